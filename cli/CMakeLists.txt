@@ -1,0 +1,8 @@
+file(GLOB RTG_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+add_executable(rtg ${RTG_CLI_SOURCES})
+target_link_libraries(rtg PRIVATE rtg_model)
+foreach(mod planner fuzzy tuner)
+  if(TARGET rtg_${mod})
+    target_link_libraries(rtg PRIVATE rtg_${mod})
+  endif()
+endforeach()

@@ -1,0 +1,9 @@
+add_library(rtg_model STATIC
+  crane.c
+  crane_eom_gen.c
+  case.c
+  sim.c
+  output.c
+)
+target_include_directories(rtg_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rtg_model PUBLIC rtg_sundials PkgConfig::GSL PkgConfig::NLOPT m)

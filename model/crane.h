@@ -1,0 +1,258 @@
+/* crane.h: the RTG crane model (public header of model/, prefix crane_).
+ *
+ * Physics: ../shared/model.md (thesis L. Morrish 1996, chs 2, 3, 5). The
+ * multi-cable model (MCM) has eight generalized coordinates, in this order:
+ *   0 x_v      vehicle (gantry) position X, m          motored
+ *   1 y_v      vehicle position Y, m                   motored
+ *   2 theta_v  vehicle yaw, rad                        motored
+ *   3 x_T      trolley position along the beam, m      motored
+ *   4 l        cable length, m                         motored
+ *   5 r_x      spreader swing, vehicle X, m            free
+ *   6 r_y      spreader swing, vehicle Y, m            free
+ *   7 theta_s  spreader rotation rel. to trolley, rad  free (frozen for hoist model none)
+ * The state x[16] is the eight positions followed by their eight rates. The
+ * input u[5] is the acceleration of the five motored coordinates (m/s^2,
+ * rad/s^2 for theta_v).
+ *
+ * Conventions (SUNDIALS/NLopt style): every function returning crane_result
+ * returns CRANE_OK (0) on success and a negative code on failure, with the
+ * message kept on the handle (crane_case_error, crane_sim_error). Objects are
+ * created by *_create / *_load and released by *_free, which accepts NULL.
+ * Arrays passed in are copied; output arrays are owned by the caller.
+ */
+#ifndef RTG_CRANE_H
+#define RTG_CRANE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#define CRANE_NQ 8
+#define CRANE_NX 16
+#define CRANE_NU 5
+
+enum crane_coord {
+    CRANE_X_V = 0, CRANE_Y_V, CRANE_THETA_V, CRANE_X_T, CRANE_L,
+    CRANE_R_X, CRANE_R_Y, CRANE_THETA_S
+};
+/* rate of coordinate i is x[CRANE_NQ + i] */
+#define CRANE_RATE(i) (CRANE_NQ + (i))
+
+typedef enum crane_result {
+    CRANE_OK = 0,
+    CRANE_ERR_INPUT = -1,   /* bad input: case file, key, value, CSV (exit status 2) */
+    CRANE_ERR_SOLVER = -2,  /* the integrator failed (exit status 1) */
+    CRANE_ERR_NOMEM = -3,   /* out of memory (exit status 1) */
+    CRANE_ERR_IO = -4       /* a file could not be read or written (exit status 2) */
+} crane_result;
+const char *crane_result_to_string(crane_result r);
+
+typedef enum crane_hoist { CRANE_HOIST_NONE = 0, CRANE_HOIST_QUADRATIC, CRANE_HOIST_EXACT } crane_hoist;
+typedef enum crane_kind { CRANE_MODEL_MCM = 0, CRANE_MODEL_CABLES } crane_kind;
+
+/* Physical parameters, SI. Defaults (crane_params_default) are the thesis data. */
+typedef struct crane_params {
+    double a;          /* trolley/spreader width, m (1.765) */
+    double b;          /* trolley/spreader length, m (4.938) */
+    double m_s;        /* spreader mass, kg */
+    double I_s;        /* spreader yaw inertia, kg m^2 */
+    double D_r;        /* radial swing damping, 1/s */
+    double D_alpha;    /* tangential swing damping, 1/s */
+    double D_theta;    /* rotational damping, 1/s */
+    double z_T;        /* trolley height above the reference (container top in ch. 7), m */
+    double g;          /* gravity, m/s^2 */
+    crane_hoist hoist; /* rotational hoist model */
+    crane_kind kind;   /* MCM (Lagrangian) or the four-cable multibody reference */
+    double EA;         /* cable axial stiffness E*A, N (multibody model) */
+    double cable_damping; /* cable axial damping ratio (multibody model), 1 */
+} crane_params;
+void crane_params_default(crane_params *p);
+/* half diagonal R = sqrt(a^2 + b^2)/2, m */
+double crane_params_R(const crane_params *p);
+/* rotational hoist q(l, theta_s) of the dynamics' hoist model, m */
+double crane_hoist_q(const crane_params *p, double l, double theta_s);
+
+/* Limits (magnitudes), SI. acc[i], vel[i] for motored coordinate i (0..4). */
+typedef struct crane_limits {
+    double acc[CRANE_NU];
+    double vel[CRANE_NU];
+    double cable_min, cable_max;     /* m */
+    double trolley_min, trolley_max; /* m, vehicle frame */
+} crane_limits;
+void crane_limits_default(crane_limits *lim);
+
+/* ------------------------------------------------------------------ */
+/* Case files                                                          */
+/* ------------------------------------------------------------------ */
+/* A case is an INI file plus --set overrides. The model module parses the
+ * sections [crane] [limits] [initial] [inputs] [move] [sim]; other modules
+ * read their own sections ([plan], [fuzzy], [tune] ...) through the
+ * crane_case_get_* accessors. Every entry records its file and line; an
+ * entry nobody read is reported by crane_case_check_unused, so a typo is an
+ * error, not a silent default. */
+typedef struct crane_case crane_case;
+
+/* One motored coordinate's input: piecewise-constant accelerations. */
+typedef struct crane_profile {
+    int n;            /* number of pieces */
+    double *acc;      /* acceleration of piece k (SI) */
+    double *dur;      /* duration of piece k, s */
+} crane_profile;
+
+typedef struct crane_move {
+    double target;            /* container centre x_c (global X), m */
+    double d0;                /* trolley start distance from the target (x_c - x_T0), m */
+    double cable_start, cable_end; /* m */
+    double landing_tolerance; /* m (0.025) */
+    double sway_tolerance;    /* m (0.001) */
+} crane_move;
+
+typedef enum crane_method { CRANE_METHOD_CVODES = 0, CRANE_METHOD_RK4 } crane_method;
+
+typedef struct crane_simopts {
+    double t_end;   /* s */
+    double dt_out;  /* output interval, s */
+    double rtol, atol;
+    crane_method method;
+    double dt_rk4;  /* fixed step of the RK4 option, s (0.01, as the thesis) */
+} crane_simopts;
+
+/* Load a case: path may be NULL (defaults only). sets[] are "section.key=value"
+ * strings. Returns NULL only on allocation failure; check crane_case_status. */
+crane_case *crane_case_load(const char *path, int nset, const char *const *sets);
+crane_result crane_case_status(const crane_case *c);
+const char *crane_case_error(const crane_case *c);
+void crane_case_free(crane_case *c);
+const char *crane_case_path(const crane_case *c);
+
+/* The model's parsed sections (valid when status is CRANE_OK). */
+const crane_params *crane_case_params(const crane_case *c);
+const crane_limits *crane_case_limits(const crane_case *c);
+const double *crane_case_initial(const crane_case *c);   /* x0[16] */
+const crane_profile *crane_case_inputs(const crane_case *c); /* [CRANE_NU] */
+int crane_case_has_motion_file(const crane_case *c);
+const crane_move *crane_case_move(const crane_case *c);
+const crane_simopts *crane_case_sim(const crane_case *c);
+/* true if the key was given in the file or by --set */
+int crane_case_given(const crane_case *c, const char *section, const char *key);
+
+/* Accessors for other modules' sections. Each marks the entry used. They
+ * return CRANE_OK with *out = def when the key is absent, CRANE_ERR_INPUT
+ * with a "file:line: [sec] key: ..." message on the case otherwise. */
+crane_result crane_case_get_double(crane_case *c, const char *section, const char *key,
+                                   double def, double *out);
+crane_result crane_case_get_int(crane_case *c, const char *section, const char *key,
+                                int def, int *out);
+/* string: returns pointer into the case (or def); valid while the case lives */
+crane_result crane_case_get_string(crane_case *c, const char *section, const char *key,
+                                   const char *def, const char **out);
+/* Set an error on the case for an entry (used by other modules' validation). */
+crane_result crane_case_fail(crane_case *c, const char *section, const char *key, const char *fmt, ...);
+/* After every module has read its sections: error for any entry not read. */
+crane_result crane_case_check_unused(crane_case *c);
+
+/* ------------------------------------------------------------------ */
+/* Equations of motion                                                 */
+/* ------------------------------------------------------------------ */
+/* xdot = f(x, u) for the MCM/SCM. Returns 0, or 1 (recoverable: cable
+ * nearly horizontal or l outside sqrt(2)R with rotation). */
+int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+              double xdot[CRANE_NX]);
+/* Exact Jacobians: J[i*16 + j] = d xdot_i / d x_j, Ju[i*5 + k] = d xdot_i / d u_k
+ * (row major). Either may be NULL. */
+int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+                  double xdot[CRANE_NX], double *J, double *Ju);
+/* Spreader centre position and velocity (global frame) and total energy
+ * T + U (J). Any output may be NULL. */
+void crane_spreader(const crane_params *p, const double x[CRANE_NX], double p_s[3], double v_s[3],
+                    double *energy);
+/* d p_s / d x and d v_s / d x, row major 3 x 16. Either may be NULL. */
+void crane_spreader_jac(const crane_params *p, const double x[CRANE_NX], double *dp_s, double *dv_s);
+
+/* ------------------------------------------------------------------ */
+/* Integration with CVODES                                             */
+/* ------------------------------------------------------------------ */
+typedef struct crane_sim crane_sim;
+
+crane_sim *crane_sim_create(const crane_params *p, double rtol, double atol);
+void crane_sim_free(crane_sim *s);
+const char *crane_sim_error(const crane_sim *s);
+/* counters since creation */
+long crane_sim_nsteps(const crane_sim *s);
+
+/* Sensitivity request for crane_sim_propagate. Columns of the result, in
+ * order: d x1 / d x0[x0_idx[k]] (nx0 of them), d x1 / d ua[k] for
+ * ua_idx[k] (nua), d x1 / d ub[k] for ub_idx[k] (nub), then d x1 / d tau
+ * when want_tau. Each column has CRANE_NX entries (column major matrix). */
+typedef struct crane_sens_req {
+    int nx0; const int *x0_idx;
+    int nua; const int *ua_idx;
+    int nub; const int *ub_idx;
+    int want_tau;
+} crane_sens_req;
+int crane_sens_count(const crane_sens_req *r);
+
+/* One segment: from x0, inputs u(t) = ua + (ub - ua) t / tau for t in
+ * [0, tau] (ub == NULL: constant ua), integrate to tau. The integrator is
+ * restarted at the segment start (a known input switch).
+ *   nsamp > 0: states at t = tau*j/nsamp, j = 1..nsamp, into xs[j-1][16]
+ *              (xs[(nsamp-1)*16..] is x1), and, when sens != NULL and S !=
+ *              NULL, sensitivities at each sample into S[(j-1)*16*ns ...].
+ *   nsamp = 0 is the same as 1 (only the end).
+ *   z_stop: if finite, stop where the spreader height z_s reaches z_stop
+ *           (CVODES root function); *t_hit gets the time (or tau if not hit).
+ * Returns CRANE_OK, CRANE_ERR_SOLVER (message on s). */
+crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const double *ua,
+                                 const double *ub, double tau, int nsamp, double *xs,
+                                 const crane_sens_req *sens, double *S,
+                                 double z_stop, double *t_hit);
+
+/* Whole piecewise-constant profile with sensitivities, chained over the
+ * segments: u[k*5 + i], tau[k] for k < nseg. Outputs x1[16], and (each may
+ * be NULL) dx1/dx0 (16 x 16), dx1/du (16 x 5 nseg), dx1/dtau (16 x nseg),
+ * all column major. */
+crane_result crane_sim_profile(crane_sim *s, const double x0[CRANE_NX], int nseg,
+                               const double *u, const double *tau, double x1[CRANE_NX],
+                               double *dx1_dx0, double *dx1_du, double *dx1_dtau);
+
+/* Classical fixed-step RK4 (the thesis's integrator) over one segment with
+ * constant u, steps of at most h. */
+void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU], double tau, double h);
+
+/* ------------------------------------------------------------------ */
+/* Simulation of a case                                                */
+/* ------------------------------------------------------------------ */
+/* Trajectory sample: t, state, inputs at t. */
+typedef struct crane_sample {
+    double t;
+    double x[CRANE_NX];
+    double u[CRANE_NU];
+    double p_s[3];
+} crane_sample;
+typedef int (*crane_sample_fn)(void *user, const crane_sample *smp); /* nonzero stops */
+
+/* Simulate the case's inputs from its initial state to sim.t_end, calling fn
+ * at every dt_out (and t = 0). The integrator is stopped and restarted at
+ * every switch of the piecewise inputs. */
+crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *user, char *err,
+                                 size_t errlen);
+
+/* Trajectory CSV of ../shared/interfaces.md */
+void crane_csv_header(FILE *f);
+void crane_csv_row(FILE *f, const crane_sample *smp);
+
+/* Atomic output: write into a temporary file beside path, rename on commit. */
+typedef struct crane_out {
+    FILE *f;
+    char *path;
+    char *tmp;
+} crane_out;
+crane_result crane_out_open(crane_out *o, const char *path, char *err, size_t errlen);
+crane_result crane_out_commit(crane_out *o, char *err, size_t errlen);
+void crane_out_abort(crane_out *o);
+
+/* ------------------------------------------------------------------ */
+/* Suspension geometry (ch. 3, 4)                                      */
+/* ------------------------------------------------------------------ */
+/* (declared by the geometry work; see model/geom.c) */
+
+#endif

@@ -1,0 +1,1 @@
+#include "crane.h"
