@@ -2,6 +2,9 @@
  * See that script for the equations, frames and units. */
 #include <math.h>
 #include "crane_eom_gen.h"
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 
 void crane_gen_none_mb(const crane_gen_par *par, const double *x, const double *u, double *M, double *b)
@@ -355,6 +358,7 @@ void crane_gen_none_kin(const crane_gen_par *par, const double *x, double *ps, d
 
 void crane_gen_none_kin_jac(const crane_gen_par *par, const double *x, double *dps, double *dvs)
 {
+    (void)par;
     const double t0 = sin(x[2]);
     const double t1 = cos(x[2]);
     const double t2 = t0*x[3] + t0*x[5] + t1*x[6];
