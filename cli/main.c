@@ -1,1 +1,94 @@
-int main(void){return 0;}
+/* rtg: the command-line front end. It parses arguments and calls the
+ * modules; every command turns results into exit statuses in one place
+ * (0 done, 1 goal not reached, 2 bad input), see ../shared/interfaces.md. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rtg_cli.h"
+
+#ifndef RTG_VERSION
+#define RTG_VERSION "0.1.0"
+#endif
+
+int rtg_fail(int code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("rtg: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return code;
+}
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *usage;
+    const char *help;
+} command;
+
+static const command commands[] = {
+    {"simulate", cmd_simulate, "rtg simulate CASE [--set KEY=VALUE]... [--out traj.csv]",
+     "Integrate the crane model over the case's input profile and write the trajectory CSV\n"
+     "(t,x_v,y_v,theta_v,x_T,l,r_x,r_y,theta_s,x_s,y_s,z_s,v_x_T,a_x_T,v_l,a_l; SI, radians).\n"
+     "Without --out the CSV goes to standard output."},
+    {"plan", cmd_plan, "rtg plan CASE [--set ...] [--out plan.csv] [--json summary.json] [--case-out replay.ini]",
+     "Time-optimal trolley and hoist profile for the case's [move]."},
+    {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv]",
+     "Plan many moves in parallel; one summary row per move."},
+    {"fuzzy", cmd_fuzzy, "rtg fuzzy CASE [--fis controller.fll] [--set ...] [--out traj.csv] [--json summary.json]",
+     "Fly the case's move with a fuzzy controller (the thesis controller by default)."},
+    {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]",
+     "Tune a fuzzy tracking controller against time-optimal plans."},
+    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--out bench.csv] [--plot DIR]",
+     "Compare the rigid-body bound, the optimal plan and the controllers across D0."},
+    {"geomext", cmd_geomext, "rtg geomext --theta-deg T --r R --l L --alpha-deg A [--width A --length B]",
+     "Rotational hoist and geometrical extension of the four-cable suspension for one pose."},
+};
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage:\n");
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        fprintf(f, "  %s\n", commands[i].usage);
+    fprintf(f, "  rtg help [COMMAND] | rtg --version\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return RTG_EXIT_USAGE;
+    }
+    const char *name = argv[1];
+    if (!strcmp(name, "--version") || !strcmp(name, "version")) {
+        printf("rtg %s\n", RTG_VERSION);
+        return RTG_EXIT_OK;
+    }
+    if (!strcmp(name, "help") || !strcmp(name, "--help") || !strcmp(name, "-h")) {
+        if (argc > 2) {
+            for (size_t i = 0; i < NCOMMANDS; i++)
+                if (!strcmp(argv[2], commands[i].name)) {
+                    printf("usage: %s\n\n%s\n", commands[i].usage, commands[i].help);
+                    return RTG_EXIT_OK;
+                }
+            return rtg_fail(RTG_EXIT_USAGE, "help: unknown command '%s'", argv[2]);
+        }
+        usage(stdout);
+        return RTG_EXIT_OK;
+    }
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        if (!strcmp(name, commands[i].name)) {
+            if (argc > 2 && (!strcmp(argv[2], "--help") || !strcmp(argv[2], "-h"))) {
+                printf("usage: %s\n\n%s\n", commands[i].usage, commands[i].help);
+                return RTG_EXIT_OK;
+            }
+            return commands[i].run(argc - 1, argv + 1);
+        }
+    rtg_fail(RTG_EXIT_USAGE, "unknown command '%s'", name);
+    usage(stderr);
+    return RTG_EXIT_USAGE;
+}

@@ -1,7 +1,7 @@
-# Each module's tests live in tests/<module>.cmake so work on one module
-# does not touch another's list.
-foreach(mod model planner fuzzy tuner cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}.cmake)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/${mod}.cmake)
-  endif()
+# Each piece of work keeps its tests in its own tests/<name>.cmake, so work
+# on one module does not touch another's list.
+file(GLOB RTG_TEST_LISTS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+list(SORT RTG_TEST_LISTS)
+foreach(f ${RTG_TEST_LISTS})
+  include(${f})
 endforeach()
