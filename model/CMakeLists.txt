@@ -2,6 +2,7 @@ add_library(rtg_model STATIC
   crane.c
   crane_eom_gen.c
   case.c
+  motion.c
   sim.c
   output.c
 )

@@ -1,1 +1,677 @@
+/* case.c: case files (INI) with --set overrides and strict validation.
+ *
+ * Format (../shared/interfaces.md): "[section]" headers, "key = value"
+ * lines, comments on lines starting with ';' or '#'. Every entry keeps its
+ * file and line so that every error can name them.
+ *
+ * Why not inih: Debian's libinih is built without INI_HANDLER_LINENO, so its
+ * handler never learns the line of an entry, and "file:line: what is wrong"
+ * is the contract of this tool. The grammar is small enough to read here.
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "crane.h"
+#include "case_impl.h"
+
+/* Sections a case may have; the model reads the first six, other modules
+ * read theirs through crane_case_get_*. */
+static const char *const known_sections[] = {
+    "crane", "limits", "initial", "inputs", "move", "sim", "plan", "fuzzy", "tune", "bench", NULL,
+};
+
+static char *dupstr(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s)) s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
+    return s;
+}
+
+static crane_result set_error(crane_case *c, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(c->err, sizeof c->err, fmt, ap);
+    va_end(ap);
+    c->status = CRANE_ERR_INPUT;
+    return CRANE_ERR_INPUT;
+}
+
+static crane_result entry_error(crane_case *c, const case_entry *e, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (e->line > 0)
+        return set_error(c, "%s:%d: [%s] %s: %s", e->file, e->line, e->section, e->key, msg);
+    return set_error(c, "--set %s.%s: %s", e->section, e->key, msg);
+}
+
+static int section_known(const char *s)
+{
+    for (int i = 0; known_sections[i]; i++)
+        if (!strcmp(known_sections[i], s)) return 1;
+    return 0;
+}
+
+static case_entry *find_entry(crane_case *c, const char *section, const char *key)
+{
+    /* the last one wins: --set entries come after the file's */
+    case_entry *found = NULL;
+    for (int i = 0; i < c->n; i++)
+        if (!strcmp(c->e[i].section, section) && !strcmp(c->e[i].key, key))
+            found = &c->e[i];
+    return found;
+}
+
+static crane_result add_entry(crane_case *c, const char *file, int line, const char *section,
+                              const char *key, const char *value)
+{
+    if (!section_known(section)) {
+        if (line > 0)
+            return set_error(c, "%s:%d: unknown section [%s]", file, line, section);
+        return set_error(c, "--set %s.%s: unknown section [%s]", section, key, section);
+    }
+    if (line > 0) {
+        case_entry *dup = find_entry(c, section, key);
+        if (dup && dup->line > 0)
+            return set_error(c, "%s:%d: [%s] %s given twice (first on line %d)", file, line, section,
+                             key, dup->line);
+    }
+    if (c->n == c->cap) {
+        int cap = c->cap ? 2 * c->cap : 32;
+        case_entry *ne = realloc(c->e, (size_t)cap * sizeof *ne);
+        if (!ne) { c->status = CRANE_ERR_NOMEM; snprintf(c->err, sizeof c->err, "out of memory"); return CRANE_ERR_NOMEM; }
+        c->e = ne;
+        c->cap = cap;
+    }
+    case_entry *e = &c->e[c->n];
+    memset(e, 0, sizeof *e);
+    e->file = file;
+    e->line = line;
+    snprintf(e->section, sizeof e->section, "%s", section);
+    snprintf(e->key, sizeof e->key, "%s", key);
+    e->value = dupstr(value);
+    if (!e->value) { c->status = CRANE_ERR_NOMEM; snprintf(c->err, sizeof c->err, "out of memory"); return CRANE_ERR_NOMEM; }
+    c->n++;
+    return CRANE_OK;
+}
+
+static crane_result parse_file(crane_case *c, const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        c->status = CRANE_ERR_IO;
+        snprintf(c->err, sizeof c->err, "%s: cannot open: %s", path, strerror(errno));
+        return CRANE_ERR_IO;
+    }
+    char buf[4096];
+    char section[64] = "";
+    int line = 0;
+    crane_result rc = CRANE_OK;
+    while (fgets(buf, sizeof buf, f)) {
+        line++;
+        size_t len = strlen(buf);
+        if (len == sizeof buf - 1 && buf[len - 1] != '\n') {
+            rc = set_error(c, "%s:%d: line longer than %zu characters", path, line, sizeof buf - 2);
+            break;
+        }
+        if (memchr(buf, '\0', len) != NULL && strlen(buf) != len) {
+            rc = set_error(c, "%s:%d: NUL byte in line", path, line);
+            break;
+        }
+        char *s = trim(buf);
+        if (!*s || *s == ';' || *s == '#')
+            continue;
+        if (*s == '[') {
+            char *end = strchr(s, ']');
+            if (!end || trim(end + 1)[0] != '\0') {
+                rc = set_error(c, "%s:%d: malformed section header '%s'", path, line, s);
+                break;
+            }
+            *end = '\0';
+            char *name = trim(s + 1);
+            if (!section_known(name)) {
+                rc = set_error(c, "%s:%d: unknown section [%s]", path, line, name);
+                break;
+            }
+            snprintf(section, sizeof section, "%s", name);
+            continue;
+        }
+        char *eq = strchr(s, '=');
+        if (!eq) {
+            rc = set_error(c, "%s:%d: expected 'key = value', got '%s'", path, line, s);
+            break;
+        }
+        *eq = '\0';
+        char *key = trim(s), *val = trim(eq + 1);
+        /* inline comment: " ;" or " #" */
+        for (char *p = val; *p; p++)
+            if ((*p == ';' || *p == '#') && p > val && isspace((unsigned char)p[-1])) {
+                *p = '\0';
+                val = trim(val);
+                break;
+            }
+        if (!*section) {
+            rc = set_error(c, "%s:%d: key '%s' before any [section]", path, line, key);
+            break;
+        }
+        if (!*key || strlen(key) >= sizeof c->e[0].key) {
+            rc = set_error(c, "%s:%d: bad key '%s'", path, line, key);
+            break;
+        }
+        rc = add_entry(c, path, line, section, key, val);
+        if (rc) break;
+    }
+    if (!rc && ferror(f)) {
+        c->status = CRANE_ERR_IO;
+        snprintf(c->err, sizeof c->err, "%s: read error", path);
+        rc = CRANE_ERR_IO;
+    }
+    fclose(f);
+    return rc;
+}
+
+static crane_result parse_set(crane_case *c, const char *set)
+{
+    const char *eq = strchr(set, '=');
+    const char *dot = strchr(set, '.');
+    if (!eq || !dot || dot > eq)
+        return set_error(c, "--set '%s': expected section.key=value", set);
+    char section[64], key[64];
+    size_t ns = (size_t)(dot - set), nk = (size_t)(eq - dot - 1);
+    if (ns == 0 || ns >= sizeof section || nk == 0 || nk >= sizeof key)
+        return set_error(c, "--set '%s': expected section.key=value", set);
+    memcpy(section, set, ns);
+    section[ns] = '\0';
+    memcpy(key, dot + 1, nk);
+    key[nk] = '\0';
+    char *val = dupstr(eq + 1);
+    if (!val) return CRANE_ERR_NOMEM;
+    crane_result rc = add_entry(c, "--set", 0, trim(section), trim(key), trim(val));
+    free(val);
+    return rc;
+}
+
+/* ---- typed values ---------------------------------------------------- */
+
+static int parse_number(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || errno == ERANGE) return 1;
+    while (isspace((unsigned char)*end)) end++;
+    if (*end || !isfinite(v)) return 1;
+    *out = v;
+    return 0;
+}
+
+static crane_result entry_number(crane_case *c, case_entry *e, double *out)
+{
+    e->used = 1;
+    if (parse_number(e->value, out))
+        return entry_error(c, e, "expected a finite number, got '%s'", e->value);
+    return CRANE_OK;
+}
+
+crane_result crane_case_get_double(crane_case *c, const char *section, const char *key, double def,
+                                   double *out)
+{
+    case_touch(c, section);
+    case_entry *e = find_entry(c, section, key);
+    if (!e) { *out = def; return CRANE_OK; }
+    return entry_number(c, e, out);
+}
+
+crane_result crane_case_get_int(crane_case *c, const char *section, const char *key, int def, int *out)
+{
+    case_touch(c, section);
+    case_entry *e = find_entry(c, section, key);
+    if (!e) { *out = def; return CRANE_OK; }
+    e->used = 1;
+    char *end;
+    errno = 0;
+    long v = strtol(e->value, &end, 10);
+    while (isspace((unsigned char)*end)) end++;
+    if (end == e->value || *end || errno || v < -1000000000L || v > 1000000000L)
+        return entry_error(c, e, "expected an integer, got '%s'", e->value);
+    *out = (int)v;
+    return CRANE_OK;
+}
+
+crane_result crane_case_get_string(crane_case *c, const char *section, const char *key, const char *def,
+                                   const char **out)
+{
+    case_touch(c, section);
+    case_entry *e = find_entry(c, section, key);
+    if (!e) { *out = def; return CRANE_OK; }
+    e->used = 1;
+    *out = e->value;
+    return CRANE_OK;
+}
+
+int crane_case_given(const crane_case *c, const char *section, const char *key)
+{
+    return find_entry((crane_case *)c, section, key) != NULL;
+}
+
+crane_result crane_case_fail(crane_case *c, const char *section, const char *key, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    case_entry *e = find_entry(c, section, key);
+    if (e) return entry_error(c, e, "%s", msg);
+    if (c->path)
+        return set_error(c, "%s: [%s] %s: %s", c->path, section, key, msg);
+    return set_error(c, "[%s] %s: %s", section, key, msg);
+}
+
+void case_touch(crane_case *c, const char *section)
+{
+    for (int i = 0; i < c->ntouched; i++)
+        if (!strcmp(c->touched[i], section)) return;
+    if (c->ntouched < (int)(sizeof c->touched / sizeof c->touched[0]))
+        snprintf(c->touched[c->ntouched++], sizeof c->touched[0], "%s", section);
+}
+
+crane_result crane_case_check_unused(crane_case *c)
+{
+    if (c->status) return c->status;
+    for (int i = 0; i < c->n; i++) {
+        case_entry *e = &c->e[i];
+        if (e->used) continue;
+        int touched = 0;
+        for (int k = 0; k < c->ntouched; k++)
+            if (!strcmp(c->touched[k], e->section)) touched = 1;
+        if (touched)
+            return entry_error(c, e, "unknown key");
+    }
+    return CRANE_OK;
+}
+
+/* ---- the model's sections -------------------------------------------- */
+
+typedef struct keyspec {
+    const char *key;
+    double *dst;
+    double scale;  /* multiply the value (deg -> rad) */
+    int check;     /* KEY_* */
+} keyspec;
+enum { KEY_ANY = 0, KEY_POS, KEY_NONNEG };
+
+static crane_result read_keys(crane_case *c, const char *section, const keyspec *ks)
+{
+    case_touch(c, section);
+    for (int i = 0; i < c->n; i++) {
+        case_entry *e = &c->e[i];
+        if (strcmp(e->section, section) || e->used) continue;
+        const keyspec *k = ks;
+        while (k->key && strcmp(k->key, e->key)) k++;
+        if (!k->key) {
+            char known[600] = "";
+            for (const keyspec *q = ks; q->key; q++) {
+                strncat(known, q->key, sizeof known - strlen(known) - 2);
+                if (q[1].key) strncat(known, " ", sizeof known - strlen(known) - 1);
+            }
+            return entry_error(c, e, "unknown key (known: %s)", known);
+        }
+        /* later entries (from --set) override earlier ones: read the last */
+        case_entry *last = find_entry(c, section, e->key);
+        for (int j = 0; j < c->n; j++)
+            if (!strcmp(c->e[j].section, section) && !strcmp(c->e[j].key, e->key)) c->e[j].used = 1;
+        double v;
+        if (entry_number(c, last, &v)) return CRANE_ERR_INPUT;
+        if (k->check == KEY_POS && !(v > 0.0))
+            return entry_error(c, last, "must be positive, got %g", v);
+        if (k->check == KEY_NONNEG && !(v >= 0.0))
+            return entry_error(c, last, "must not be negative, got %g", v);
+        *k->dst = v * k->scale;
+    }
+    return CRANE_OK;
+}
+
+static crane_result parse_profile(crane_case *c, case_entry *e, double scale, crane_profile *pr)
+{
+    e->used = 1;
+    const char *s = e->value;
+    int cap = 8, n = 0;
+    double *acc = malloc((size_t)cap * sizeof *acc), *dur = malloc((size_t)cap * sizeof *dur);
+    if (!acc || !dur) { free(acc); free(dur); return CRANE_ERR_NOMEM; }
+    int piece = 1;
+    while (*s) {
+        while (isspace((unsigned char)*s)) s++;
+        if (!*s) break;
+        char *end;
+        double a = strtod(s, &end);
+        if (end == s || !isfinite(a)) {
+            free(acc); free(dur);
+            return entry_error(c, e, "piece %d: expected 'VALUE for SECONDS', got '%s'", piece, s);
+        }
+        s = end;
+        while (isspace((unsigned char)*s)) s++;
+        if (strncmp(s, "for", 3) || !isspace((unsigned char)s[3])) {
+            free(acc); free(dur);
+            return entry_error(c, e, "piece %d: expected 'for' after %g", piece, a);
+        }
+        s += 3;
+        double d = strtod(s, &end);
+        if (end == s || !isfinite(d) || !(d > 0.0)) {
+            free(acc); free(dur);
+            return entry_error(c, e, "piece %d: duration must be a positive number of seconds", piece);
+        }
+        s = end;
+        while (isspace((unsigned char)*s)) s++;
+        if (*s == ',') s++;
+        else if (*s) {
+            free(acc); free(dur);
+            return entry_error(c, e, "piece %d: expected ',' between pieces, got '%s'", piece, s);
+        }
+        if (n == cap) {
+            cap *= 2;
+            double *na = realloc(acc, (size_t)cap * sizeof *na);
+            if (!na) { free(acc); free(dur); return CRANE_ERR_NOMEM; }
+            acc = na;
+            double *nd = realloc(dur, (size_t)cap * sizeof *nd);
+            if (!nd) { free(acc); free(dur); return CRANE_ERR_NOMEM; }
+            dur = nd;
+        }
+        acc[n] = a * scale;
+        dur[n] = d;
+        n++;
+        piece++;
+    }
+    free(pr->acc);
+    free(pr->dur);
+    pr->acc = acc;
+    pr->dur = dur;
+    pr->n = n;
+    return CRANE_OK;
+}
+
+static const char *const coord_key[CRANE_NU] = {"x_v", "y_v", "theta_v_deg", "x_T", "l"};
+static const char *const coord_what[CRANE_NU] = {"gantry X", "gantry Y", "gantry yaw", "trolley", "hoist"};
+
+/* Check a piecewise-constant acceleration profile against the limits:
+ * |acc|, |velocity| (piecewise linear: its extremes are at the switches),
+ * and the position range (piecewise quadratic: extremes at switches or
+ * where the velocity crosses zero), up to t_end. */
+static crane_result check_profile(crane_case *c, case_entry *e, int i)
+{
+    const crane_profile *pr = &c->inputs[i];
+    const crane_limits *L = &c->limits;
+    double deg = (i == CRANE_THETA_V) ? 180.0 / M_PI : 1.0;
+    double x = c->x0[i], v = c->x0[CRANE_RATE(i)], t = 0.0;
+    double lo = -INFINITY, hi = INFINITY;
+    if (i == CRANE_X_T) { lo = L->trolley_min; hi = L->trolley_max; }
+    if (i == CRANE_L) { lo = L->cable_min; hi = L->cable_max; }
+    const double tol = 1e-9;
+    for (int k = 0; k <= pr->n; k++) {
+        double a = k < pr->n ? pr->acc[k] : 0.0;
+        double d = k < pr->n ? pr->dur[k] : c->sim.t_end - t;
+        if (d <= 0.0) break;
+        if (fabs(a) > L->acc[i] * (1.0 + tol))
+            return entry_error(c, e, "piece %d: %s acceleration %g exceeds the limit %g", k + 1, coord_what[i],
+                               a * deg, L->acc[i] * deg);
+        double v1 = v + a * d;
+        if (fabs(v1) > L->vel[i] * (1.0 + tol) + 1e-12)
+            return entry_error(c, e, "%s speed reaches %.6g at t = %.6g s, above the limit %g", coord_what[i],
+                               fabs(v1) * deg, t + d, L->vel[i] * deg);
+        double xs[3] = {x, x + v * d + 0.5 * a * d * d, x};
+        int nx = 2;
+        if (a != 0.0) {
+            double tz = -v / a;
+            if (tz > 0.0 && tz < d) xs[nx++] = x + v * tz + 0.5 * a * tz * tz;
+        }
+        for (int j = 0; j < nx; j++)
+            if (xs[j] < lo - 1e-9 || xs[j] > hi + 1e-9)
+                return entry_error(c, e, "%s position %.6g leaves its range [%g, %g] before t = %.6g s",
+                                   coord_what[i], xs[j], lo, hi, t + d);
+        x = xs[1];
+        v = v1;
+        t += d;
+    }
+    return CRANE_OK;
+}
+
+static crane_result read_inputs(crane_case *c)
+{
+    case_touch(c, "inputs");
+    for (int i = 0; i < c->n; i++) {
+        case_entry *e = &c->e[i];
+        if (strcmp(e->section, "inputs")) continue;
+        int k;
+        for (k = 0; k < CRANE_NU; k++)
+            if (!strcmp(e->key, coord_key[k])) break;
+        case_entry *last = find_entry(c, "inputs", e->key);
+        if (k < CRANE_NU) {
+            e->used = 1;
+            if (last != e) continue;
+            crane_result rc = parse_profile(c, e, k == CRANE_THETA_V ? M_PI / 180.0 : 1.0, &c->inputs[k]);
+            if (rc) return rc;
+            c->input_entry[k] = e;
+        } else if (!strcmp(e->key, "file")) {
+            e->used = 1;
+            if (last != e) continue;
+            c->motion_entry = e;
+        } else if (!strcmp(e->key, "spline_dt")) {
+            double v;
+            if (entry_number(c, e, &v)) return CRANE_ERR_INPUT;
+            if (!(v > 0.0)) return entry_error(c, e, "must be positive, got %g", v);
+            c->spline_dt = v;
+        } else {
+            return entry_error(c, e, "unknown key (known: x_v y_v theta_v_deg x_T l file spline_dt)");
+        }
+    }
+    return CRANE_OK;
+}
+
+static crane_result read_model_sections(crane_case *c)
+{
+    crane_params *p = &c->params;
+    crane_limits *L = &c->limits;
+    const double D = M_PI / 180.0;
+    /* crane */
+    case_touch(c, "crane");
+    case_entry *hm = find_entry(c, "crane", "hoist_model");
+    if (hm) {
+        for (int j = 0; j < c->n; j++)
+            if (!strcmp(c->e[j].section, "crane") && !strcmp(c->e[j].key, "hoist_model")) c->e[j].used = 1;
+        if (!strcmp(hm->value, "none")) p->hoist = CRANE_HOIST_NONE;
+        else if (!strcmp(hm->value, "quadratic")) p->hoist = CRANE_HOIST_QUADRATIC;
+        else if (!strcmp(hm->value, "exact")) p->hoist = CRANE_HOIST_EXACT;
+        else return entry_error(c, hm, "expected none, quadratic or exact, got '%s'", hm->value);
+    }
+    case_entry *km = find_entry(c, "crane", "model");
+    if (km) {
+        for (int j = 0; j < c->n; j++)
+            if (!strcmp(c->e[j].section, "crane") && !strcmp(c->e[j].key, "model")) c->e[j].used = 1;
+        if (!strcmp(km->value, "mcm")) p->kind = CRANE_MODEL_MCM;
+        else if (!strcmp(km->value, "cables")) p->kind = CRANE_MODEL_CABLES;
+        else return entry_error(c, km, "expected mcm or cables, got '%s'", km->value);
+    }
+    const keyspec crane_keys[] = {
+        {"width", &p->a, 1, KEY_POS}, {"length", &p->b, 1, KEY_POS}, {"mass", &p->m_s, 1, KEY_POS},
+        {"inertia", &p->I_s, 1, KEY_POS}, {"damping_r", &p->D_r, 1, KEY_NONNEG},
+        {"damping_alpha", &p->D_alpha, 1, KEY_NONNEG}, {"damping_theta", &p->D_theta, 1, KEY_NONNEG},
+        {"trolley_height", &p->z_T, 1, KEY_ANY}, {"g", &p->g, 1, KEY_POS},
+        {"cable_EA", &p->EA, 1, KEY_POS}, {"cable_damping", &p->cable_damping, 1, KEY_NONNEG},
+        {"hoist_model", NULL, 1, 0}, {"model", NULL, 1, 0}, {NULL, NULL, 0, 0}};
+    if (read_keys(c, "crane", crane_keys)) return CRANE_ERR_INPUT;
+    /* limits */
+    const keyspec lim_keys[] = {
+        {"gantry_acc", &L->acc[CRANE_X_V], 1, KEY_POS}, {"gantry_vel", &L->vel[CRANE_X_V], 1, KEY_POS},
+        {"yaw_acc_deg", &L->acc[CRANE_THETA_V], D, KEY_POS}, {"yaw_vel_deg", &L->vel[CRANE_THETA_V], D, KEY_POS},
+        {"trolley_acc", &L->acc[CRANE_X_T], 1, KEY_POS}, {"trolley_vel", &L->vel[CRANE_X_T], 1, KEY_POS},
+        {"hoist_acc", &L->acc[CRANE_L], 1, KEY_POS}, {"hoist_vel", &L->vel[CRANE_L], 1, KEY_POS},
+        {"cable_min", &L->cable_min, 1, KEY_POS}, {"cable_max", &L->cable_max, 1, KEY_POS},
+        {"trolley_min", &L->trolley_min, 1, KEY_ANY}, {"trolley_max", &L->trolley_max, 1, KEY_ANY},
+        {NULL, NULL, 0, 0}};
+    if (read_keys(c, "limits", lim_keys)) return CRANE_ERR_INPUT;
+    L->acc[CRANE_Y_V] = L->acc[CRANE_X_V];
+    L->vel[CRANE_Y_V] = L->vel[CRANE_X_V];
+    if (!(L->cable_min < L->cable_max))
+        return crane_case_fail(c, "limits", "cable_max", "cable_max %g must exceed cable_min %g", L->cable_max,
+                               L->cable_min);
+    if (!(L->trolley_min < L->trolley_max))
+        return crane_case_fail(c, "limits", "trolley_max", "trolley_max %g must exceed trolley_min %g",
+                               L->trolley_max, L->trolley_min);
+    /* sim */
+    crane_simopts *so = &c->sim;
+    const keyspec sim_keys[] = {{"t_end", &so->t_end, 1, KEY_POS}, {"dt_out", &so->dt_out, 1, KEY_POS},
+                                {"rtol", &so->rtol, 1, KEY_POS},   {"atol", &so->atol, 1, KEY_POS},
+                                {"dt_rk4", &so->dt_rk4, 1, KEY_POS}, {"method", NULL, 1, 0},
+                                {NULL, NULL, 0, 0}};
+    case_entry *me = find_entry(c, "sim", "method");
+    if (me) {
+        for (int j = 0; j < c->n; j++)
+            if (!strcmp(c->e[j].section, "sim") && !strcmp(c->e[j].key, "method")) c->e[j].used = 1;
+        if (!strcmp(me->value, "cvodes")) so->method = CRANE_METHOD_CVODES;
+        else if (!strcmp(me->value, "rk4")) so->method = CRANE_METHOD_RK4;
+        else return entry_error(c, me, "expected cvodes or rk4, got '%s'", me->value);
+    }
+    if (read_keys(c, "sim", sim_keys)) return CRANE_ERR_INPUT;
+    if (so->rtol >= 0.1) return crane_case_fail(c, "sim", "rtol", "rtol %g is too loose (must be below 0.1)", so->rtol);
+    /* move (before initial: the ch. 7 task derives the start from it) */
+    crane_move *mv = &c->move;
+    const keyspec move_keys[] = {
+        {"target", &mv->target, 1, KEY_ANY}, {"d0", &mv->d0, 1, KEY_ANY},
+        {"cable_start", &mv->cable_start, 1, KEY_POS}, {"cable_end", &mv->cable_end, 1, KEY_POS},
+        {"landing_tolerance", &mv->landing_tolerance, 1, KEY_POS},
+        {"sway_tolerance", &mv->sway_tolerance, 1, KEY_POS}, {NULL, NULL, 0, 0}};
+    if (read_keys(c, "move", move_keys)) return CRANE_ERR_INPUT;
+    /* initial */
+    double *x = c->x0;
+    const keyspec init_keys[] = {
+        {"x_v", &x[CRANE_X_V], 1, KEY_ANY}, {"y_v", &x[CRANE_Y_V], 1, KEY_ANY},
+        {"theta_v_deg", &x[CRANE_THETA_V], D, KEY_ANY}, {"x_T", &x[CRANE_X_T], 1, KEY_ANY},
+        {"l", &x[CRANE_L], 1, KEY_POS}, {"r_x", &x[CRANE_R_X], 1, KEY_ANY}, {"r_y", &x[CRANE_R_Y], 1, KEY_ANY},
+        {"theta_s_deg", &x[CRANE_THETA_S], D, KEY_ANY},
+        {"v_x_v", &x[CRANE_RATE(CRANE_X_V)], 1, KEY_ANY}, {"v_y_v", &x[CRANE_RATE(CRANE_Y_V)], 1, KEY_ANY},
+        {"v_theta_v_deg", &x[CRANE_RATE(CRANE_THETA_V)], D, KEY_ANY},
+        {"v_x_T", &x[CRANE_RATE(CRANE_X_T)], 1, KEY_ANY}, {"v_l", &x[CRANE_RATE(CRANE_L)], 1, KEY_ANY},
+        {"v_r_x", &x[CRANE_RATE(CRANE_R_X)], 1, KEY_ANY}, {"v_r_y", &x[CRANE_RATE(CRANE_R_Y)], 1, KEY_ANY},
+        {"v_theta_s_deg", &x[CRANE_RATE(CRANE_THETA_S)], D, KEY_ANY}, {NULL, NULL, 0, 0}};
+    /* The ch. 7 move defines the default start: the trolley at global
+     * X = target + d0 and the cable at cable_start. The thesis puts the
+     * container at the origin and the vehicle centre at x_v = 8 m, so a
+     * trolley inside its range starts on the +X side (D_x = x_c - x_T0 =
+     * -d0). Explicit [initial] keys win. */
+    if (!crane_case_given(c, "initial", "x_T"))
+        x[CRANE_X_T] = mv->target + mv->d0 - x[CRANE_X_V];
+    if (!crane_case_given(c, "initial", "l"))
+        x[CRANE_L] = mv->cable_start;
+    if (read_keys(c, "initial", init_keys)) return CRANE_ERR_INPUT;
+    /* state checks */
+    const char *lkey = "l";
+    double l = x[CRANE_L], r2 = x[CRANE_R_X] * x[CRANE_R_X] + x[CRANE_R_Y] * x[CRANE_R_Y];
+    if (!(r2 < 0.99 * l * l))
+        return crane_case_fail(c, "initial", crane_case_given(c, "initial", "r_x") ? "r_x" : lkey,
+                               "swing radius %g m must be well below the cable length %g m", sqrt(r2), l);
+    double R = crane_params_R(p);
+    if (p->hoist != CRANE_HOIST_NONE && !(l > sqrt(2.0) * R))
+        return crane_case_fail(c, "initial", lkey,
+                               "cable length %g m must exceed sqrt(2) R = %.4g m for the rotating spreader "
+                               "(hoist_model %s); use hoist_model = none for shorter cables",
+                               l, sqrt(2.0) * R, p->hoist == CRANE_HOIST_EXACT ? "exact" : "quadratic");
+    if (p->hoist == CRANE_HOIST_NONE &&
+        (x[CRANE_THETA_S] != 0.0 || x[CRANE_RATE(CRANE_THETA_S)] != 0.0))
+        return crane_case_fail(c, "initial", "theta_s_deg",
+                               "the single-cable model (hoist_model = none) has no spreader rotation");
+    if (l < L->cable_min - 1e-12 || l > L->cable_max + 1e-12)
+        return crane_case_fail(c, "initial", lkey, "cable length %g m outside [cable_min, cable_max] = [%g, %g]",
+                               l, L->cable_min, L->cable_max);
+    if (x[CRANE_X_T] < L->trolley_min - 1e-12 || x[CRANE_X_T] > L->trolley_max + 1e-12)
+        return crane_case_fail(c, "initial", "x_T", "trolley position %g m outside [trolley_min, trolley_max] = [%g, %g]",
+                               x[CRANE_X_T], L->trolley_min, L->trolley_max);
+    /* inputs */
+    if (read_inputs(c)) return CRANE_ERR_INPUT;
+    for (int i = 0; i < CRANE_NU; i++)
+        if (c->input_entry[i] && check_profile(c, c->input_entry[i], i)) return CRANE_ERR_INPUT;
+    if (c->motion_entry && case_load_motion(c)) return c->status ? c->status : CRANE_ERR_INPUT;
+    return CRANE_OK;
+}
+
+static void case_defaults(crane_case *c)
+{
+    crane_params_default(&c->params);
+    crane_limits_default(&c->limits);
+    memset(c->x0, 0, sizeof c->x0);
+    /* ch. 7 default task: vehicle centre at x_v = 8 m, container at the origin */
+    c->x0[CRANE_X_V] = 8.0;
+    c->x0[CRANE_L] = 4.0;
+    c->params.z_T = 10.0;
+    c->params.D_r = 0.5;
+    c->move.target = 0.0;
+    c->move.d0 = 10.0;
+    c->move.cable_start = 4.0;
+    c->move.cable_end = 10.0;
+    c->move.landing_tolerance = 0.025;
+    c->move.sway_tolerance = 0.001;
+    c->sim.t_end = 50.0;
+    c->sim.dt_out = 0.05;
+    c->sim.rtol = 1e-8;
+    c->sim.atol = 1e-10;
+    c->sim.method = CRANE_METHOD_CVODES;
+    c->sim.dt_rk4 = 0.01;
+    c->spline_dt = 0.5;
+}
+
+crane_case *crane_case_load(const char *path, int nset, const char *const *sets)
+{
+    crane_case *c = calloc(1, sizeof *c);
+    if (!c) return NULL;
+    case_defaults(c);
+    if (path) {
+        c->path = dupstr(path);
+        if (!c->path) { free(c); return NULL; }
+        if (parse_file(c, c->path)) return c;
+    }
+    for (int i = 0; i < nset; i++)
+        if (parse_set(c, sets[i])) return c;
+    read_model_sections(c);
+    return c;
+}
+
+crane_result crane_case_status(const crane_case *c) { return c->status; }
+const char *crane_case_error(const crane_case *c) { return c->err; }
+const char *crane_case_path(const crane_case *c) { return c->path; }
+const crane_params *crane_case_params(const crane_case *c) { return &c->params; }
+const crane_limits *crane_case_limits(const crane_case *c) { return &c->limits; }
+const double *crane_case_initial(const crane_case *c) { return c->x0; }
+const crane_profile *crane_case_inputs(const crane_case *c) { return c->inputs; }
+int crane_case_has_motion_file(const crane_case *c) { return c->motion != NULL; }
+const crane_move *crane_case_move(const crane_case *c) { return &c->move; }
+const crane_simopts *crane_case_sim(const crane_case *c) { return &c->sim; }
+
+void crane_case_free(crane_case *c)
+{
+    if (!c) return;
+    for (int i = 0; i < c->n; i++) free(c->e[i].value);
+    free(c->e);
+    for (int i = 0; i < CRANE_NU; i++) {
+        free(c->inputs[i].acc);
+        free(c->inputs[i].dur);
+    }
+    case_free_motion(c);
+    free(c->path);
+    free(c);
+}

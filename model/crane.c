@@ -1,1 +1,274 @@
+/* crane.c: parameters and the equations of motion of the crane model.
+ *
+ * The equations are generated from the Lagrangian by model/gen/gen_eom.py
+ * (see there for the derivation; ../shared/model.md for the physics,
+ * thesis eqs 2.8-2.10, 2.19-2.27, 3.21, 5.3-5.9). This file solves the 3x3
+ * mass-matrix system M(x) qf'' = b(x, u) for the free accelerations
+ * (r_x'', r_y'', theta_s'') and forms the exact Jacobian
+ *   d qf'' / dx = M^-1 (db/dx - dM/dx qf'').
+ * Units: SI, radians.
+ */
+#include <math.h>
+#include <string.h>
+
 #include "crane.h"
+#include "crane_eom_gen.h"
+
+/* Below this radius the radial/tangential split of the swing damping blends
+ * smoothly into the tangential rate (P = r r^T / (r.r + eps^2)); it only
+ * matters for swings smaller than a fraction of a millimetre. m */
+#define CRANE_DAMPING_EPS 1e-4
+
+const char *crane_result_to_string(crane_result r)
+{
+    switch (r) {
+    case CRANE_OK: return "ok";
+    case CRANE_ERR_INPUT: return "bad input";
+    case CRANE_ERR_SOLVER: return "integrator failure";
+    case CRANE_ERR_NOMEM: return "out of memory";
+    case CRANE_ERR_IO: return "input/output error";
+    }
+    return "unknown result";
+}
+
+void crane_params_default(crane_params *p)
+{
+    memset(p, 0, sizeof *p);
+    p->a = 1.765;
+    p->b = 4.938;
+    p->m_s = 10000.0;
+    p->I_s = 50000.0;
+    p->D_r = 0.1;
+    p->D_alpha = 0.02;
+    p->D_theta = 0.09;
+    p->z_T = 12.59;
+    p->g = 9.81;
+    p->hoist = CRANE_HOIST_QUADRATIC;
+    p->kind = CRANE_MODEL_MCM;
+    /* E = 72 GPa, cable diameter 0.024 m (thesis ch. 4) */
+    p->EA = 72e9 * M_PI * 0.024 * 0.024 / 4.0;
+    p->cable_damping = 0.0;
+}
+
+double crane_params_R(const crane_params *p)
+{
+    return 0.5 * sqrt(p->a * p->a + p->b * p->b);
+}
+
+double crane_hoist_q(const crane_params *p, double l, double theta_s)
+{
+    double R = crane_params_R(p);
+    switch (p->hoist) {
+    case CRANE_HOIST_NONE:
+        return 0.0;
+    case CRANE_HOIST_QUADRATIC: {
+        double k = 2.0 * theta_s / M_PI;
+        return (l - sqrt(l * l - 2.0 * R * R)) * k * k;
+    }
+    case CRANE_HOIST_EXACT: {
+        double s = sin(0.5 * theta_s);
+        return l - sqrt(l * l - 4.0 * R * R * s * s);
+    }
+    }
+    return 0.0;
+}
+
+void crane_limits_default(crane_limits *lim)
+{
+    memset(lim, 0, sizeof *lim);
+    lim->acc[CRANE_X_V] = lim->acc[CRANE_Y_V] = 0.25;
+    lim->vel[CRANE_X_V] = lim->vel[CRANE_Y_V] = 2.23;
+    lim->acc[CRANE_THETA_V] = 1.0 * M_PI / 180.0;
+    lim->vel[CRANE_THETA_V] = 15.1 * M_PI / 180.0;
+    lim->acc[CRANE_X_T] = 0.25;
+    lim->vel[CRANE_X_T] = 0.87;
+    lim->acc[CRANE_L] = 0.1;
+    lim->vel[CRANE_L] = 0.452;
+    lim->cable_min = 4.0;
+    lim->cable_max = 10.0;
+    /* operating width 18.2 m, centred on the top beam */
+    lim->trolley_min = -9.1;
+    lim->trolley_max = 9.1;
+}
+
+static void gen_par(const crane_params *p, crane_gen_par *g)
+{
+    g->m_s = p->m_s;
+    g->I_s = p->I_s;
+    g->g = p->g;
+    g->z_T = p->z_T;
+    g->R = crane_params_R(p);
+    g->D_r = p->D_r;
+    g->D_alpha = p->D_alpha;
+    g->D_theta = p->D_theta;
+    g->eps = CRANE_DAMPING_EPS;
+}
+
+/* 0 if the state is inside the model's domain, 1 otherwise (recoverable for
+ * CVODES: it retries with a smaller step). */
+static int domain_check(const crane_params *p, const double *x)
+{
+    double l = x[CRANE_L], rx = x[CRANE_R_X], ry = x[CRANE_R_Y];
+    if (!(l > 0.0) || !(l * l - rx * rx - ry * ry > 1e-6 * l * l))
+        return 1;
+    if (p->hoist != CRANE_HOIST_NONE) {
+        double R = crane_params_R(p);
+        double s = sin(0.5 * x[CRANE_THETA_S]);
+        double rad = p->hoist == CRANE_HOIST_EXACT ? l * l - 4.0 * R * R * s * s : l * l - 2.0 * R * R;
+        if (!(rad > 0.0))
+            return 1;
+    }
+    return 0;
+}
+
+/* Solve the packed symmetric 3x3 system M y = rhs (ncol right-hand sides,
+ * rhs[k*3 + i]) by Cholesky. M is positive definite in the domain. */
+static int chol3(const double *Mp, double L[6])
+{
+    /* Mp: 00 01 02 11 12 22 ; L lower: l00 l10 l20 l11 l21 l22 */
+    double l00 = sqrt(Mp[0]);
+    if (!(l00 > 0.0)) return 1;
+    double l10 = Mp[1] / l00, l20 = Mp[2] / l00;
+    double d11 = Mp[3] - l10 * l10;
+    if (!(d11 > 0.0)) return 1;
+    double l11 = sqrt(d11);
+    double l21 = (Mp[4] - l20 * l10) / l11;
+    double d22 = Mp[5] - l20 * l20 - l21 * l21;
+    if (!(d22 > 0.0)) return 1;
+    L[0] = l00; L[1] = l10; L[2] = l20; L[3] = l11; L[4] = l21; L[5] = sqrt(d22);
+    return 0;
+}
+
+static void chol3_solve(const double L[6], double y[3])
+{
+    double z0 = y[0] / L[0];
+    double z1 = (y[1] - L[1] * z0) / L[3];
+    double z2 = (y[2] - L[2] * z0 - L[4] * z1) / L[5];
+    y[2] = z2 / L[5];
+    y[1] = (z1 - L[4] * y[2]) / L[3];
+    y[0] = (z0 - L[1] * y[1] - L[2] * y[2]) / L[0];
+}
+
+#define DISPATCH(H, fn, ...)                                            \
+    do {                                                                \
+        switch (H) {                                                    \
+        case CRANE_HOIST_NONE: crane_gen_none_##fn(__VA_ARGS__); break;  \
+        case CRANE_HOIST_QUADRATIC: crane_gen_quad_##fn(__VA_ARGS__); break; \
+        case CRANE_HOIST_EXACT: crane_gen_exact_##fn(__VA_ARGS__); break; \
+        }                                                               \
+    } while (0)
+
+int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+              double xdot[CRANE_NX])
+{
+    if (domain_check(p, x))
+        return 1;
+    crane_gen_par g;
+    gen_par(p, &g);
+    double M[6], b[3], L[6];
+    DISPATCH(p->hoist, mb, &g, x, u, M, b);
+    if (chol3(M, L))
+        return 1;
+    chol3_solve(L, b);
+    memcpy(xdot, x + CRANE_NQ, CRANE_NQ * sizeof(double));
+    memcpy(xdot + CRANE_NQ, u, CRANE_NU * sizeof(double));
+    xdot[CRANE_RATE(CRANE_R_X)] = b[0];
+    xdot[CRANE_RATE(CRANE_R_Y)] = b[1];
+    xdot[CRANE_RATE(CRANE_THETA_S)] = b[2];
+    return 0;
+}
+
+int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+                  double xdot[CRANE_NX], double *J, double *Ju)
+{
+    if (domain_check(p, x))
+        return 1;
+    crane_gen_par g;
+    gen_par(p, &g);
+    double M[6], b[3], L[6], dM[6 * CRANE_NX], db[3 * CRANE_NX], dbu[3 * CRANE_NU];
+    DISPATCH(p->hoist, mb_jac, &g, x, u, M, b, dM, db, dbu);
+    if (chol3(M, L))
+        return 1;
+    double a[3] = {b[0], b[1], b[2]};
+    chol3_solve(L, a); /* free accelerations */
+    if (xdot) {
+        memcpy(xdot, x + CRANE_NQ, CRANE_NQ * sizeof(double));
+        memcpy(xdot + CRANE_NQ, u, CRANE_NU * sizeof(double));
+        xdot[CRANE_RATE(CRANE_R_X)] = a[0];
+        xdot[CRANE_RATE(CRANE_R_Y)] = a[1];
+        xdot[CRANE_RATE(CRANE_THETA_S)] = a[2];
+    }
+    if (J) {
+        memset(J, 0, CRANE_NX * CRANE_NX * sizeof(double));
+        for (int i = 0; i < CRANE_NQ; i++)
+            J[i * CRANE_NX + CRANE_NQ + i] = 1.0;
+        for (int j = 0; j < CRANE_NX; j++) {
+            /* packed dM column j: 00 01 02 11 12 22 */
+            const double m00 = dM[0 * CRANE_NX + j], m01 = dM[1 * CRANE_NX + j], m02 = dM[2 * CRANE_NX + j];
+            const double m11 = dM[3 * CRANE_NX + j], m12 = dM[4 * CRANE_NX + j], m22 = dM[5 * CRANE_NX + j];
+            double y[3] = {
+                db[0 * CRANE_NX + j] - (m00 * a[0] + m01 * a[1] + m02 * a[2]),
+                db[1 * CRANE_NX + j] - (m01 * a[0] + m11 * a[1] + m12 * a[2]),
+                db[2 * CRANE_NX + j] - (m02 * a[0] + m12 * a[1] + m22 * a[2]),
+            };
+            chol3_solve(L, y);
+            J[CRANE_RATE(CRANE_R_X) * CRANE_NX + j] = y[0];
+            J[CRANE_RATE(CRANE_R_Y) * CRANE_NX + j] = y[1];
+            J[CRANE_RATE(CRANE_THETA_S) * CRANE_NX + j] = y[2];
+        }
+    }
+    if (Ju) {
+        memset(Ju, 0, CRANE_NX * CRANE_NU * sizeof(double));
+        for (int k = 0; k < CRANE_NU; k++) {
+            Ju[(CRANE_NQ + k) * CRANE_NU + k] = 1.0;
+            double y[3] = {dbu[0 * CRANE_NU + k], dbu[1 * CRANE_NU + k], dbu[2 * CRANE_NU + k]};
+            chol3_solve(L, y);
+            Ju[CRANE_RATE(CRANE_R_X) * CRANE_NU + k] = y[0];
+            Ju[CRANE_RATE(CRANE_R_Y) * CRANE_NU + k] = y[1];
+            Ju[CRANE_RATE(CRANE_THETA_S) * CRANE_NU + k] = y[2];
+        }
+    }
+    return 0;
+}
+
+void crane_spreader(const crane_params *p, const double x[CRANE_NX], double p_s[3], double v_s[3],
+                    double *energy)
+{
+    crane_gen_par g;
+    gen_par(p, &g);
+    double ps[3], vs[3], E;
+    DISPATCH(p->hoist, kin, &g, x, ps, vs, &E);
+    if (p_s) memcpy(p_s, ps, sizeof ps);
+    if (v_s) memcpy(v_s, vs, sizeof vs);
+    if (energy) *energy = E;
+}
+
+void crane_spreader_jac(const crane_params *p, const double x[CRANE_NX], double *dp_s, double *dv_s)
+{
+    crane_gen_par g;
+    gen_par(p, &g);
+    double dps[3 * CRANE_NX], dvs[3 * CRANE_NX];
+    DISPATCH(p->hoist, kin_jac, &g, x, dps, dvs);
+    if (dp_s) memcpy(dp_s, dps, sizeof dps);
+    if (dv_s) memcpy(dv_s, dvs, sizeof dvs);
+}
+
+void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU], double tau, double h)
+{
+    if (!(tau > 0.0)) return;
+    int n = (int)ceil(tau / h - 1e-9);
+    if (n < 1) n = 1;
+    double dt = tau / n;
+    double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX];
+    for (int s = 0; s < n; s++) {
+        crane_rhs(p, x, u, k1);
+        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + 0.5 * dt * k1[i];
+        crane_rhs(p, y, u, k2);
+        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + 0.5 * dt * k2[i];
+        crane_rhs(p, y, u, k3);
+        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + dt * k3[i];
+        crane_rhs(p, y, u, k4);
+        for (int i = 0; i < CRANE_NX; i++)
+            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+}

@@ -26,6 +26,10 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 #define CRANE_NQ 8
 #define CRANE_NX 16
 #define CRANE_NU 5
@@ -100,7 +104,7 @@ typedef struct crane_profile {
 
 typedef struct crane_move {
     double target;            /* container centre x_c (global X), m */
-    double d0;                /* trolley start distance from the target (x_c - x_T0), m */
+    double d0;                /* trolley start: global X = target + d0 (so D_x = x_c - x_T0 = -d0), m */
     double cable_start, cable_end; /* m */
     double landing_tolerance; /* m (0.025) */
     double sway_tolerance;    /* m (0.001) */

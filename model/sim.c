@@ -1,1 +1,580 @@
+/* sim.c: integration of the crane model with SUNDIALS CVODES.
+ *
+ * Two modes share one CVODES instance (Adams-Moulton, Newton iteration with
+ * the exact dense Jacobian of crane_rhs_jac):
+ * - segment mode (crane_sim_propagate): one input segment of duration tau,
+ *   inputs linear in time, integrated in the scaled time s = t / tau in
+ *   [0, 1]:  dx/ds = tau f(x, ua + (ub - ua) s). The duration is then an
+ *   ordinary parameter, and the forward sensitivities with respect to the
+ *   initial state, ua, ub and tau come from CVODES (staggered corrector,
+ *   sensitivity error control on) with the exact sensitivity right-hand side
+ *     dS/ds = tau J S + d(tau f)/dp.
+ *   The integrator is re-initialised at every segment start: a known input
+ *   switch is never stepped across.
+ * - real-time mode (crane_simulate_case): the case's piecewise-constant
+ *   profiles, restarted at every switch, and measured motions replayed
+ *   through their smoothing spline.
+ * Units: SI, radians, seconds.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "case_impl.h"
 #include "crane.h"
+
+#define MAX_SENS (CRANE_NX + 2 * CRANE_NU + 1)
+
+struct crane_sim {
+    SUNContext ctx;
+    void *cv;
+    N_Vector y;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+    N_Vector *yS;      /* sensitivity vectors, ns_alloc of them */
+    int ns_alloc;      /* CVodeSensInit done with this many (0: none) */
+    int sens_active;
+    crane_params par;
+    double rtol, atol;
+    /* current segment */
+    int scaled;        /* 1: segment mode (s in [0,1]); 0: real time */
+    double sigma;      /* time scale: tau in segment mode, 1 otherwise */
+    double ua[CRANE_NU], slope[CRANE_NU];
+    int ncol_x0, ncol_ua, ncol_ub, want_tau;
+    int idx_x0[CRANE_NX], idx_ua[CRANE_NU], idx_ub[CRANE_NU];
+    double z_stop;
+    const crane_case *motion; /* real-time mode with a spline input */
+    long nsteps;
+    char err[512];
+};
+
+static void sim_error(crane_sim *s, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(s->err, sizeof s->err, fmt, ap);
+    va_end(ap);
+}
+
+static void errhandler(int code, const char *module, const char *function, char *msg, void *data)
+{
+    (void)code;
+    (void)module;
+    (void)function;
+    /* keep CVODES's own text as detail; the caller adds context */
+    crane_sim *s = data;
+    snprintf(s->err, sizeof s->err, "%s", msg);
+}
+
+static void inputs_at(const crane_sim *s, double t, double u[CRANE_NU])
+{
+    for (int i = 0; i < CRANE_NU; i++) u[i] = s->ua[i] + s->slope[i] * t;
+    if (s->motion) {
+        int have[CRANE_NU];
+        double pos[CRANE_NU], vel[CRANE_NU], acc[CRANE_NU];
+        case_motion_eval(s->motion, t, have, pos, vel, acc);
+        for (int i = 0; i < CRANE_NU; i++)
+            if (have[i]) u[i] = acc[i];
+    }
+}
+
+static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
+{
+    crane_sim *s = data;
+    double u[CRANE_NU];
+    inputs_at(s, t, u);
+    double *yd = N_VGetArrayPointer(ydot);
+    int r = crane_rhs(&s->par, N_VGetArrayPointer(y), u, yd);
+    if (r) return 1;
+    if (s->sigma != 1.0)
+        for (int i = 0; i < CRANE_NX; i++) yd[i] *= s->sigma;
+    return 0;
+}
+
+static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *data, N_Vector t1, N_Vector t2,
+                  N_Vector t3)
+{
+    (void)fy;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    crane_sim *s = data;
+    double u[CRANE_NU], J[CRANE_NX * CRANE_NX];
+    inputs_at(s, t, u);
+    if (crane_rhs_jac(&s->par, N_VGetArrayPointer(y), u, NULL, J, NULL)) return 1;
+    for (int j = 0; j < CRANE_NX; j++) {
+        sunrealtype *col = SUNDenseMatrix_Column(Jm, j);
+        for (int i = 0; i < CRANE_NX; i++) col[i] = s->sigma * J[i * CRANE_NX + j];
+    }
+    return 0;
+}
+
+static int cv_sens(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector *yS, N_Vector *ySdot, void *data,
+                   N_Vector tmp1, N_Vector tmp2)
+{
+    (void)tmp1;
+    (void)tmp2;
+    crane_sim *s = data;
+    double u[CRANE_NU], J[CRANE_NX * CRANE_NX], Ju[CRANE_NX * CRANE_NU];
+    inputs_at(s, t, u);
+    if (crane_rhs_jac(&s->par, N_VGetArrayPointer(y), u, NULL, J, Ju)) return 1;
+    const double sg = s->sigma;
+    for (int k = 0; k < Ns; k++) {
+        const double *S = N_VGetArrayPointer(yS[k]);
+        double *dS = N_VGetArrayPointer(ySdot[k]);
+        for (int i = 0; i < CRANE_NX; i++) {
+            double acc = 0.0;
+            for (int j = 0; j < CRANE_NX; j++) acc += J[i * CRANE_NX + j] * S[j];
+            dS[i] = sg * acc;
+        }
+        int c = k - s->ncol_x0;
+        if (c < 0) continue;
+        if (c < s->ncol_ua) {
+            int q = s->idx_ua[c];
+            double w = s->scaled ? (1.0 - t) : 1.0;
+            for (int i = 0; i < CRANE_NX; i++) dS[i] += sg * w * Ju[i * CRANE_NU + q];
+            continue;
+        }
+        c -= s->ncol_ua;
+        if (c < s->ncol_ub) {
+            int q = s->idx_ub[c];
+            for (int i = 0; i < CRANE_NX; i++) dS[i] += sg * t * Ju[i * CRANE_NU + q];
+            continue;
+        }
+        /* d(tau f)/dtau = f = ydot / tau */
+        const double *fd = N_VGetArrayPointer(ydot);
+        for (int i = 0; i < CRANE_NX; i++) dS[i] += fd[i] / sg;
+    }
+    return 0;
+}
+
+static int cv_root(sunrealtype t, N_Vector y, sunrealtype *g, void *data)
+{
+    (void)t;
+    crane_sim *s = data;
+    double p_s[3];
+    crane_spreader(&s->par, N_VGetArrayPointer(y), p_s, NULL, NULL);
+    g[0] = p_s[2] - s->z_stop;
+    return 0;
+}
+
+crane_sim *crane_sim_create(const crane_params *p, double rtol, double atol)
+{
+    crane_sim *s = calloc(1, sizeof *s);
+    if (!s) return NULL;
+    s->par = *p;
+    s->rtol = rtol;
+    s->atol = atol;
+    s->sigma = 1.0;
+    s->z_stop = NAN;
+    if (SUNContext_Create(NULL, &s->ctx)) goto fail;
+    s->y = N_VNew_Serial(CRANE_NX, s->ctx);
+    if (!s->y) goto fail;
+    N_VConst(0.0, s->y);
+    N_VGetArrayPointer(s->y)[CRANE_L] = 10.0;
+    s->cv = CVodeCreate(CV_ADAMS, s->ctx);
+    if (!s->cv) goto fail;
+    if (CVodeInit(s->cv, cv_rhs, 0.0, s->y)) goto fail;
+    if (CVodeSetErrHandlerFn(s->cv, errhandler, s)) goto fail;
+    if (CVodeSStolerances(s->cv, rtol, atol)) goto fail;
+    if (CVodeSetUserData(s->cv, s)) goto fail;
+    s->A = SUNDenseMatrix(CRANE_NX, CRANE_NX, s->ctx);
+    if (!s->A) goto fail;
+    s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
+    if (!s->LS) goto fail;
+    if (CVodeSetLinearSolver(s->cv, s->LS, s->A)) goto fail;
+    if (CVodeSetJacFn(s->cv, cv_jac)) goto fail;
+    if (CVodeSetMaxNumSteps(s->cv, 200000)) goto fail;
+    return s;
+fail:
+    crane_sim_free(s);
+    return NULL;
+}
+
+void crane_sim_free(crane_sim *s)
+{
+    if (!s) return;
+    if (s->yS) N_VDestroyVectorArray(s->yS, s->ns_alloc);
+    if (s->cv) CVodeFree(&s->cv);
+    if (s->LS) SUNLinSolFree(s->LS);
+    if (s->A) SUNMatDestroy(s->A);
+    if (s->y) N_VDestroy(s->y);
+    if (s->ctx) SUNContext_Free(&s->ctx);
+    free(s);
+}
+
+const char *crane_sim_error(const crane_sim *s) { return s->err; }
+long crane_sim_nsteps(const crane_sim *s) { return s->nsteps; }
+
+int crane_sens_count(const crane_sens_req *r)
+{
+    if (!r) return 0;
+    return r->nx0 + r->nua + r->nub + (r->want_tau ? 1 : 0);
+}
+
+static const char *hint(int flag)
+{
+    switch (flag) {
+    case CV_TOO_MUCH_WORK: return "too many steps: loosen [sim] rtol/atol or shorten the segment";
+    case CV_TOO_MUCH_ACC: return "the tolerances are below machine precision: loosen [sim] rtol/atol";
+    case CV_ERR_FAILURE:
+    case CV_CONV_FAILURE:
+    case CV_REPTD_RHSFUNC_ERR:
+    case CV_UNREC_RHSFUNC_ERR:
+        return "the state probably left the model's domain (cable nearly horizontal, or l <= sqrt(2) R "
+               "with a rotating spreader): check the inputs and the initial state";
+    default: return "check the inputs and tolerances";
+    }
+}
+
+static crane_result cv_fail(crane_sim *s, int flag, double t_phys, const char *where)
+{
+    char detail[512];
+    snprintf(detail, sizeof detail, "%s", s->err);
+    sim_error(s, "CVODES failed at t = %.6g s%s: %s (%s)%s%s", t_phys, where, CVodeGetReturnFlagName(flag),
+              hint(flag), detail[0] ? "; CVODES said: " : "", detail);
+    return CRANE_ERR_SOLVER;
+}
+
+static crane_result setup_sens(crane_sim *s, int ns)
+{
+    if (ns == 0) {
+        if (s->sens_active) CVodeSensToggleOff(s->cv);
+        s->sens_active = 0;
+        return CRANE_OK;
+    }
+    for (int k = 0; k < ns; k++) {
+        N_VConst(0.0, s->yS[k]);
+        if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
+    }
+    int flag;
+    if (s->ns_alloc == ns) {
+        flag = CVodeSensReInit(s->cv, CV_STAGGERED, s->yS);
+    } else {
+        if (s->ns_alloc) {
+            CVodeSensFree(s->cv);
+            N_VDestroyVectorArray(s->yS, s->ns_alloc);
+            s->yS = NULL;
+            s->ns_alloc = 0;
+        }
+        s->yS = N_VCloneVectorArray(ns, s->y);
+        if (!s->yS) return CRANE_ERR_NOMEM;
+        s->ns_alloc = ns;
+        for (int k = 0; k < ns; k++) {
+            N_VConst(0.0, s->yS[k]);
+            if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
+        }
+        flag = CVodeSensInit(s->cv, ns, CV_STAGGERED, cv_sens, s->yS);
+        if (!flag) {
+            double abstol[MAX_SENS];
+            for (int k = 0; k < ns; k++) abstol[k] = s->atol;
+            flag = CVodeSensSStolerances(s->cv, s->rtol, abstol);
+        }
+        if (!flag) flag = CVodeSetSensErrCon(s->cv, SUNTRUE);
+    }
+    if (flag) {
+        sim_error(s, "CVODES sensitivity set-up failed: %s", CVodeGetReturnFlagName(flag));
+        return CRANE_ERR_SOLVER;
+    }
+    s->sens_active = 1;
+    return CRANE_OK;
+}
+
+crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const double *ua, const double *ub,
+                                 double tau, int nsamp, double *xs, const crane_sens_req *sens, double *S,
+                                 double z_stop, double *t_hit)
+{
+    s->err[0] = '\0';
+    if (!(tau > 0.0) || !isfinite(tau)) {
+        sim_error(s, "segment duration must be positive and finite, got %g s", tau);
+        return CRANE_ERR_INPUT;
+    }
+    for (int i = 0; i < CRANE_NX; i++)
+        if (!isfinite(x0[i])) {
+            sim_error(s, "non-finite initial state component %d", i);
+            return CRANE_ERR_INPUT;
+        }
+    if (nsamp < 1) nsamp = 1;
+    int ns = S ? crane_sens_count(sens) : 0;
+    if (ns > MAX_SENS || (sens && (sens->nx0 > CRANE_NX || sens->nua > CRANE_NU || sens->nub > CRANE_NU))) {
+        sim_error(s, "too many sensitivities requested");
+        return CRANE_ERR_INPUT;
+    }
+    s->scaled = 1;
+    s->sigma = tau;
+    s->motion = NULL;
+    for (int i = 0; i < CRANE_NU; i++) {
+        s->ua[i] = ua[i];
+        s->slope[i] = ub ? ub[i] - ua[i] : 0.0;
+    }
+    s->ncol_x0 = s->ncol_ua = s->ncol_ub = s->want_tau = 0;
+    if (ns) {
+        s->ncol_x0 = sens->nx0;
+        s->ncol_ua = sens->nua;
+        s->ncol_ub = sens->nub;
+        s->want_tau = sens->want_tau;
+        for (int k = 0; k < sens->nx0; k++) s->idx_x0[k] = sens->x0_idx[k];
+        for (int k = 0; k < sens->nua; k++) s->idx_ua[k] = sens->ua_idx[k];
+        for (int k = 0; k < sens->nub; k++) s->idx_ub[k] = sens->ub_idx[k];
+    }
+    memcpy(N_VGetArrayPointer(s->y), x0, CRANE_NX * sizeof(double));
+    int flag = CVodeReInit(s->cv, 0.0, s->y);
+    if (!flag) flag = CVodeSetStopTime(s->cv, 1.0);
+    s->z_stop = z_stop;
+    if (!flag) flag = CVodeRootInit(s->cv, isfinite(z_stop) ? 1 : 0, cv_root);
+    if (flag) return cv_fail(s, flag, 0.0, " (set-up)");
+    crane_result rc = setup_sens(s, ns);
+    if (rc) return rc;
+    if (t_hit) *t_hit = tau;
+    int hit = 0;
+    double t = 0.0;
+    for (int j = 1; j <= nsamp; j++) {
+        double *xj = xs + (size_t)(j - 1) * CRANE_NX;
+        if (!hit) {
+            double tout = (j == nsamp) ? 1.0 : (double)j / nsamp;
+            flag = CVode(s->cv, tout, s->y, &t, CV_NORMAL);
+            if (flag < 0) {
+                long nst = 0;
+                CVodeGetNumSteps(s->cv, &nst);
+                s->nsteps += nst;
+                return cv_fail(s, flag, t * tau, " within the segment");
+            }
+            if (flag == CV_ROOT_RETURN) {
+                hit = 1;
+                if (t_hit) *t_hit = t * tau;
+            }
+            if (ns) {
+                flag = CVodeGetSens(s->cv, &t, s->yS);
+                if (flag < 0) return cv_fail(s, flag, t * tau, " (sensitivities)");
+            }
+        }
+        memcpy(xj, N_VGetArrayPointer(s->y), CRANE_NX * sizeof(double));
+        if (ns)
+            for (int k = 0; k < ns; k++)
+                memcpy(S + ((size_t)(j - 1) * ns + k) * CRANE_NX, N_VGetArrayPointer(s->yS[k]),
+                       CRANE_NX * sizeof(double));
+    }
+    long nst = 0;
+    CVodeGetNumSteps(s->cv, &nst);
+    s->nsteps += nst;
+    return CRANE_OK;
+}
+
+/* C = A * B, all column major 16 x 16 times 16 x m */
+static void matmul16(const double *A, const double *B, int m, double *C)
+{
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < CRANE_NX; i++) {
+            double acc = 0.0;
+            for (int k = 0; k < CRANE_NX; k++) acc += A[k * CRANE_NX + i] * B[j * CRANE_NX + k];
+            C[j * CRANE_NX + i] = acc;
+        }
+}
+
+crane_result crane_sim_profile(crane_sim *s, const double x0[CRANE_NX], int nseg, const double *u,
+                               const double *tau, double x1[CRANE_NX], double *dx1_dx0, double *dx1_du,
+                               double *dx1_dtau)
+{
+    int all_x[CRANE_NX], all_u[CRANE_NU];
+    for (int i = 0; i < CRANE_NX; i++) all_x[i] = i;
+    for (int i = 0; i < CRANE_NU; i++) all_u[i] = i;
+    const crane_sens_req req = {CRANE_NX, all_x, CRANE_NU, all_u, 0, NULL, 1};
+    const int ns = crane_sens_count(&req);
+    double *S = malloc((size_t)ns * CRANE_NX * sizeof *S);
+    double *Phi = malloc(CRANE_NX * CRANE_NX * sizeof *Phi);
+    double *tmp = malloc((size_t)CRANE_NX * CRANE_NX * sizeof *tmp);
+    double *Bu = calloc((size_t)CRANE_NX * CRANE_NU * (nseg > 0 ? nseg : 1), sizeof *Bu);
+    double *Bt = calloc((size_t)CRANE_NX * (nseg > 0 ? nseg : 1), sizeof *Bt);
+    crane_result rc = CRANE_OK;
+    if (!S || !Phi || !tmp || !Bu || !Bt) { rc = CRANE_ERR_NOMEM; goto out; }
+    double x[CRANE_NX];
+    memcpy(x, x0, sizeof x);
+    memset(Phi, 0, CRANE_NX * CRANE_NX * sizeof *Phi);
+    for (int i = 0; i < CRANE_NX; i++) Phi[i * CRANE_NX + i] = 1.0;
+    for (int k = 0; k < nseg; k++) {
+        double xn[CRANE_NX];
+        rc = crane_sim_propagate(s, x, u + (size_t)k * CRANE_NU, NULL, tau[k], 1, xn, &req, S, NAN, NULL);
+        if (rc) {
+            char e[512];
+            snprintf(e, sizeof e, "%s", s->err);
+            sim_error(s, "segment %d of %d: %s", k + 1, nseg, e);
+            goto out;
+        }
+        const double *Sx = S; /* 16 x 16 */
+        /* earlier segments' columns are carried through this segment */
+        matmul16(Sx, Phi, CRANE_NX, tmp);
+        memcpy(Phi, tmp, CRANE_NX * CRANE_NX * sizeof *Phi);
+        if (k > 0) {
+            for (int j = 0; j < k; j++) {
+                matmul16(Sx, Bu + (size_t)j * CRANE_NX * CRANE_NU, CRANE_NU, tmp);
+                memcpy(Bu + (size_t)j * CRANE_NX * CRANE_NU, tmp, CRANE_NX * CRANE_NU * sizeof *tmp);
+                matmul16(Sx, Bt + (size_t)j * CRANE_NX, 1, tmp);
+                memcpy(Bt + (size_t)j * CRANE_NX, tmp, CRANE_NX * sizeof *tmp);
+            }
+        }
+        memcpy(Bu + (size_t)k * CRANE_NX * CRANE_NU, S + CRANE_NX * CRANE_NX, CRANE_NX * CRANE_NU * sizeof *S);
+        memcpy(Bt + (size_t)k * CRANE_NX, S + (size_t)(CRANE_NX + CRANE_NU) * CRANE_NX, CRANE_NX * sizeof *S);
+        memcpy(x, xn, sizeof x);
+    }
+    memcpy(x1, x, sizeof x);
+    if (dx1_dx0) memcpy(dx1_dx0, Phi, CRANE_NX * CRANE_NX * sizeof *Phi);
+    if (dx1_du) memcpy(dx1_du, Bu, (size_t)CRANE_NX * CRANE_NU * nseg * sizeof *Bu);
+    if (dx1_dtau) memcpy(dx1_dtau, Bt, (size_t)CRANE_NX * nseg * sizeof *Bt);
+out:
+    free(S);
+    free(Phi);
+    free(tmp);
+    free(Bu);
+    free(Bt);
+    return rc;
+}
+
+/* ---- simulation of a case --------------------------------------------- */
+
+/* acceleration of coordinate i's piecewise profile on the interval that
+ * contains t (pieces are [start, start + dur)), 0 after the last */
+static double profile_at(const crane_profile *pr, double t)
+{
+    double t0 = 0.0;
+    for (int k = 0; k < pr->n; k++) {
+        if (t < t0 + pr->dur[k]) return pr->acc[k];
+        t0 += pr->dur[k];
+    }
+    return 0.0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static int emit(const crane_sim *s, crane_sample_fn fn, void *user, double t, const double *x)
+{
+    crane_sample smp;
+    smp.t = t;
+    memcpy(smp.x, x, sizeof smp.x);
+    inputs_at(s, t, smp.u);
+    crane_spreader(&s->par, x, smp.p_s, NULL, NULL);
+    return fn(user, &smp);
+}
+
+/* one RK4 step with the time-varying inputs of the simulation */
+static void rk4_step(crane_sim *s, double t, double *x, double h)
+{
+    double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX], u[CRANE_NU];
+    inputs_at(s, t, u);
+    crane_rhs(&s->par, x, u, k1);
+    for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + 0.5 * h * k1[i];
+    inputs_at(s, t + 0.5 * h, u);
+    crane_rhs(&s->par, y, u, k2);
+    for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + 0.5 * h * k2[i];
+    crane_rhs(&s->par, y, u, k3);
+    for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + h * k3[i];
+    inputs_at(s, t + h, u);
+    crane_rhs(&s->par, y, u, k4);
+    for (int i = 0; i < CRANE_NX; i++) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+}
+
+crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *user, char *err, size_t errlen)
+{
+    const crane_simopts *so = &c->sim;
+    crane_sim *s = crane_sim_create(&c->params, so->rtol, so->atol);
+    if (!s) {
+        snprintf(err, errlen, "out of memory creating the integrator");
+        return CRANE_ERR_NOMEM;
+    }
+    /* switch times: every piece boundary of every profile */
+    int nsw = 0;
+    for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
+    double *sw = malloc((size_t)(nsw + 2) * sizeof *sw);
+    if (!sw) {
+        crane_sim_free(s);
+        snprintf(err, errlen, "out of memory");
+        return CRANE_ERR_NOMEM;
+    }
+    int m = 0;
+    for (int i = 0; i < CRANE_NU; i++) {
+        double t0 = 0.0;
+        for (int k = 0; k < c->inputs[i].n; k++) {
+            t0 += c->inputs[i].dur[k];
+            if (t0 < so->t_end) sw[m++] = t0;
+        }
+    }
+    sw[m++] = so->t_end;
+    qsort(sw, (size_t)m, sizeof *sw, cmp_double);
+    s->scaled = 0;
+    s->sigma = 1.0;
+    s->motion = c->motion ? c : NULL;
+    memset(s->slope, 0, sizeof s->slope);
+    double x[CRANE_NX];
+    memcpy(x, c->x0, sizeof x);
+    crane_result rc = CRANE_OK;
+    double ta = 0.0;
+    long iout = 1; /* next output index: t = iout * dt_out */
+    for (int i = 0; i < CRANE_NU; i++) s->ua[i] = profile_at(&c->inputs[i], 0.5 * (0.0 + sw[0]));
+    if (emit(s, fn, user, 0.0, x)) goto done;
+    for (int w = 0; w < m; w++) {
+        double tb = sw[w];
+        if (!(tb > ta + 1e-12)) continue;
+        for (int i = 0; i < CRANE_NU; i++) s->ua[i] = profile_at(&c->inputs[i], 0.5 * (ta + tb));
+        if (so->method == CRANE_METHOD_CVODES) {
+            memcpy(N_VGetArrayPointer(s->y), x, sizeof x);
+            int flag = CVodeReInit(s->cv, ta, s->y);
+            if (!flag) flag = CVodeSetStopTime(s->cv, tb);
+            if (!flag) flag = CVodeRootInit(s->cv, 0, NULL);
+            if (!flag && s->sens_active) { CVodeSensToggleOff(s->cv); s->sens_active = 0; }
+            if (flag) { rc = cv_fail(s, flag, ta, " (restart)"); break; }
+        }
+        double t = ta;
+        for (;;) {
+            double tout = iout * so->dt_out;
+            int is_out = tout <= tb + 1e-9 * so->dt_out;
+            double target = is_out ? (tout < tb ? tout : tb) : tb;
+            if (so->method == CRANE_METHOD_CVODES) {
+                double tret;
+                int flag = CVode(s->cv, target, s->y, &tret, CV_NORMAL);
+                if (flag < 0) { rc = cv_fail(s, flag, tret, ""); goto done; }
+                memcpy(x, N_VGetArrayPointer(s->y), sizeof x);
+            } else {
+                double span = target - t;
+                if (span > 0.0) {
+                    int n = (int)ceil(span / so->dt_rk4 - 1e-9);
+                    if (n < 1) n = 1;
+                    double h = span / n;
+                    for (int k = 0; k < n; k++) rk4_step(s, t + k * h, x, h);
+                }
+            }
+            t = target;
+            for (int i = 0; i < CRANE_NX; i++)
+                if (!isfinite(x[i])) {
+                    snprintf(s->err, sizeof s->err, "the RK4 solution became non-finite at t = %g s", t);
+                    rc = CRANE_ERR_SOLVER;
+                    goto done;
+                }
+            if (is_out) {
+                if (emit(s, fn, user, tout < tb ? tout : tb, x)) goto done;
+                iout++;
+            }
+            if (!is_out || target >= tb) break;
+        }
+        if (so->method == CRANE_METHOD_CVODES) {
+            long nst = 0;
+            CVodeGetNumSteps(s->cv, &nst);
+            s->nsteps += nst;
+        }
+        ta = tb;
+    }
+done:
+    if (rc) snprintf(err, errlen, "%s", s->err);
+    free(sw);
+    crane_sim_free(s);
+    return rc;
+}

@@ -1,0 +1,50 @@
+/* case_impl.h: the case object (private to model/). */
+#ifndef RTG_CASE_IMPL_H
+#define RTG_CASE_IMPL_H
+
+#include "crane.h"
+
+typedef struct case_entry {
+    const char *file; /* path of the case file, or "--set" */
+    int line;         /* 1-based line in file, 0 for --set */
+    char section[64];
+    char key[64];
+    char *value;
+    int used;         /* read by some module */
+} case_entry;
+
+/* Measured motor positions replayed through a least-squares cubic B-spline
+ * (GSL), one per motored coordinate present in the CSV. */
+typedef struct case_motion case_motion;
+
+struct crane_case {
+    crane_result status;
+    char err[1024];
+    char *path;
+    case_entry *e;
+    int n, cap;
+    char touched[16][64]; /* sections some module has read */
+    int ntouched;
+
+    crane_params params;
+    crane_limits limits;
+    double x0[CRANE_NX];
+    crane_profile inputs[CRANE_NU];
+    case_entry *input_entry[CRANE_NU];
+    case_entry *motion_entry;
+    double spline_dt;      /* knot spacing of the smoothing spline, s */
+    case_motion *motion;
+    crane_move move;
+    crane_simopts sim;
+};
+
+void case_touch(crane_case *c, const char *section);
+crane_result case_load_motion(crane_case *c);
+void case_free_motion(crane_case *c);
+/* Spline inputs at time t: for each motored coordinate with a spline,
+ * have[i] = 1 and pos/vel/acc filled. Returns the time range in t0/t1. */
+int case_motion_eval(const crane_case *c, double t, int have[CRANE_NU], double pos[CRANE_NU],
+                     double vel[CRANE_NU], double acc[CRANE_NU]);
+void case_motion_range(const crane_case *c, double *t0, double *t1);
+
+#endif
