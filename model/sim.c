@@ -45,6 +45,7 @@ struct crane_sim {
     double rtol, atol;
     /* current segment */
     int scaled;        /* 1: segment mode (s in [0,1]); 0: real time */
+    int has_ub;        /* segment inputs linear from ua to ub (else constant ua) */
     double sigma;      /* time scale: tau in segment mode, 1 otherwise */
     double ua[CRANE_NU], slope[CRANE_NU];
     int ncol_x0, ncol_ua, ncol_ub, want_tau;
@@ -138,7 +139,8 @@ static int cv_sens(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector *y
         if (c < 0) continue;
         if (c < s->ncol_ua) {
             int q = s->idx_ua[c];
-            double w = s->scaled ? (1.0 - t) : 1.0;
+            /* u = ua (1 - s) + ub s when ub is given, else u = ua */
+            double w = (s->scaled && s->has_ub) ? (1.0 - t) : 1.0;
             for (int i = 0; i < CRANE_NX; i++) dS[i] += sg * w * Ju[i * CRANE_NU + q];
             continue;
         }
@@ -250,12 +252,12 @@ static crane_result setup_sens(crane_sim *s, int ns)
         s->sens_active = 0;
         return CRANE_OK;
     }
-    for (int k = 0; k < ns; k++) {
-        N_VConst(0.0, s->yS[k]);
-        if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
-    }
     int flag;
     if (s->ns_alloc == ns) {
+        for (int k = 0; k < ns; k++) {
+            N_VConst(0.0, s->yS[k]);
+            if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
+        }
         flag = CVodeSensReInit(s->cv, CV_STAGGERED, s->yS);
     } else {
         if (s->ns_alloc) {
@@ -308,6 +310,7 @@ crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const 
         return CRANE_ERR_INPUT;
     }
     s->scaled = 1;
+    s->has_ub = ub != NULL;
     s->sigma = tau;
     s->motion = NULL;
     for (int i = 0; i < CRANE_NU; i++) {

@@ -1,0 +1,7 @@
+# Model tests: invariants and independent formulations (tests/test_model.c)
+add_executable(test_model ${CMAKE_CURRENT_LIST_DIR}/test_model.c ${CMAKE_CURRENT_LIST_DIR}/polar_eom_gen.c)
+target_include_directories(test_model PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+target_link_libraries(test_model PRIVATE rtg_model)
+foreach(t energy swing rotation polar jacobian sens converge)
+  add_test(NAME model_${t} COMMAND test_model ${t})
+endforeach()
