@@ -570,14 +570,18 @@ static crane_result read_model_sections(crane_case *c)
         {"v_x_T", &x[CRANE_RATE(CRANE_X_T)], 1, KEY_ANY}, {"v_l", &x[CRANE_RATE(CRANE_L)], 1, KEY_ANY},
         {"v_r_x", &x[CRANE_RATE(CRANE_R_X)], 1, KEY_ANY}, {"v_r_y", &x[CRANE_RATE(CRANE_R_Y)], 1, KEY_ANY},
         {"v_theta_s_deg", &x[CRANE_RATE(CRANE_THETA_S)], D, KEY_ANY}, {NULL, NULL, 0, 0}};
-    /* The ch. 7 move defines the default start: the trolley at global
-     * X = target + d0 and the cable at cable_start. The thesis puts the
-     * container at the origin and the vehicle centre at x_v = 8 m, so a
+    /* A case with a [move] d0 starts there: the trolley at global
+     * X = target + d0 and the cable at cable_start. The thesis (ch. 7) puts
+     * the container at the origin and the vehicle centre at x_v = 8 m, so a
      * trolley inside its range starts on the +X side (D_x = x_c - x_T0 =
      * -d0). Explicit [initial] keys win. */
-    if (!crane_case_given(c, "initial", "x_T"))
-        x[CRANE_X_T] = mv->target + mv->d0 - x[CRANE_X_V];
-    if (!crane_case_given(c, "initial", "l"))
+    if (crane_case_given(c, "move", "d0") && !crane_case_given(c, "initial", "x_T")) {
+        double xv = x[CRANE_X_V];
+        case_entry *ev = find_entry(c, "initial", "x_v");
+        if (ev && parse_number(ev->value, &xv)) return entry_number(c, ev, &xv);
+        x[CRANE_X_T] = mv->target + mv->d0 - xv;
+    }
+    if (crane_case_given(c, "move", "cable_start") && !crane_case_given(c, "initial", "l"))
         x[CRANE_L] = mv->cable_start;
     if (read_keys(c, "initial", init_keys)) return CRANE_ERR_INPUT;
     /* state checks */
@@ -600,7 +604,9 @@ static crane_result read_model_sections(crane_case *c)
         return crane_case_fail(c, "initial", lkey, "cable length %g m outside [cable_min, cable_max] = [%g, %g]",
                                l, L->cable_min, L->cable_max);
     if (x[CRANE_X_T] < L->trolley_min - 1e-12 || x[CRANE_X_T] > L->trolley_max + 1e-12)
-        return crane_case_fail(c, "initial", "x_T", "trolley position %g m outside [trolley_min, trolley_max] = [%g, %g]",
+        return crane_case_fail(c, crane_case_given(c, "initial", "x_T") ? "initial" : "move",
+                               crane_case_given(c, "initial", "x_T") ? "x_T" : "d0",
+                               "trolley start x_T = %g m (vehicle frame) outside [trolley_min, trolley_max] = [%g, %g]",
                                x[CRANE_X_T], L->trolley_min, L->trolley_max);
     /* inputs */
     if (read_inputs(c)) return CRANE_ERR_INPUT;
@@ -612,14 +618,12 @@ static crane_result read_model_sections(crane_case *c)
 
 static void case_defaults(crane_case *c)
 {
+    /* the thesis data (model.md; ch. 6): spreader fully hoisted at rest */
     crane_params_default(&c->params);
     crane_limits_default(&c->limits);
     memset(c->x0, 0, sizeof c->x0);
-    /* ch. 7 default task: vehicle centre at x_v = 8 m, container at the origin */
-    c->x0[CRANE_X_V] = 8.0;
     c->x0[CRANE_L] = 4.0;
-    c->params.z_T = 10.0;
-    c->params.D_r = 0.5;
+    /* ch. 7 transfer move: container at the origin, lowered from 4 to 10 m */
     c->move.target = 0.0;
     c->move.d0 = 10.0;
     c->move.cable_start = 4.0;

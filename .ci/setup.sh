@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs every Debian package rtg needs to build, test and plot (run as
+# root). Idempotent: packages already present are not fetched again.
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config
+      libsundials-dev coinor-libipopt-dev libnlopt-dev libgsl-dev
+      fuzzylite gnuplot-nox clang libclang-rt-14-dev)
+missing=()
+for p in "${pkgs[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "installing: ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq "${missing[@]}"
+fi

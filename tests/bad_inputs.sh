@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Bad-input cases: each tests/data/bad/*.ini names the error it must give in
+# a "; expect: TEXT" line. rtg simulate must exit with status 2, print TEXT
+# (file:line and what is wrong) on stderr, and write nothing under --out.
+# A few --set errors are checked the same way. Usage: bad_inputs.sh RTG DIR
+set -u
+rtg=$1
+dir=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+check() { # name expected_text command...
+    local name=$1 want=$2
+    shift 2
+    "$@" --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
+    local rc=$?
+    local msg
+    msg=$(cat "$tmp/err")
+    if [ "$rc" -ne 2 ]; then
+        echo "FAIL $name: exit status $rc, expected 2 ($msg)"; fail=$((fail + 1))
+    elif ! grep -qF -- "$want" "$tmp/err"; then
+        echo "FAIL $name: stderr '$msg' lacks '$want'"; fail=$((fail + 1))
+    elif ls "$tmp" | grep -q out.csv; then
+        echo "FAIL $name: an output file was written"; fail=$((fail + 1))
+    else
+        echo "ok   $name: $msg"; pass=$((pass + 1))
+    fi
+    rm -f "$tmp"/out.csv*
+}
+for f in "$dir"/*.ini; do
+    want=$(sed -n 's/^; expect: //p' "$f")
+    check "$(basename "$f")" "$want" "$rtg" simulate "$f"
+done
+good="$dir/../../../cases/ch7.ini"
+check "--set unknown key" "--set sim.tend: unknown key" "$rtg" simulate "$good" --set sim.tend=3
+check "--set bad value" "--set crane.damping_r: must not be negative" "$rtg" simulate "$good" --set crane.damping_r=-1
+check "--set malformed" "expected section.key=value" "$rtg" simulate "$good" --set damping_r=1
+check "--set trolley out of range" "--set move.d0: trolley start x_T = 10 m" "$rtg" simulate "$good" --set move.d0=18
+check "--set inf" "expected a finite number, got 'inf'" "$rtg" simulate "$good" --set limits.hoist_vel=inf
+check "--set zero limit" "--set limits.trolley_vel: must be positive" "$rtg" simulate "$good" --set limits.trolley_vel=0
+check "missing case" "cannot open" "$rtg" simulate "$dir/does_not_exist.ini"
+echo "bad_inputs: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
