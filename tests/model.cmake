@@ -6,3 +6,6 @@ foreach(t energy swing rotation polar jacobian sens converge)
   add_test(NAME model_${t} COMMAND test_model ${t})
 endforeach()
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bad_inputs.sh $<TARGET_FILE:rtg> ${CMAKE_CURRENT_LIST_DIR}/data/bad)
+# benchmark, not a test: ./build/tests/bench_model [CASE] [REPEATS]
+add_executable(bench_model ${CMAKE_CURRENT_LIST_DIR}/bench_model.c)
+target_link_libraries(bench_model PRIVATE rtg_model)

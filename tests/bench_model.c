@@ -1,0 +1,104 @@
+/* bench_model: speed of the crane model (a benchmark, not a test).
+ *   bench_model [CASE] [REPEATS]
+ * Simulates the case (default cases/exp6_all_motions.ini: the thesis's
+ * experiment 6, all motions, 50 s) with CVODES at rtol 1e-8, REPEATS times
+ * (default 21), and prints the median wall time and the speed-up over real
+ * time; then the thesis's fixed-step RK4 at 0.01 s beside it, with its
+ * error against a tight (rtol 1e-12) CVODES solution. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "crane.h"
+
+typedef struct last {
+    crane_sample s;
+    double *ps; /* spreader positions at every output */
+    int n, cap;
+} last;
+
+static int keep(void *user, const crane_sample *smp)
+{
+    last *l = user;
+    l->s = *smp;
+    if (l->n < l->cap) memcpy(l->ps + 3 * l->n, smp->p_s, 3 * sizeof(double));
+    l->n++;
+    return 0;
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int cmpd(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double run(const char *path, const char *method, const char *rtol, const char *dt, int reps, last *out)
+{
+    char s1[64], s2[64], s3[64], s4[64];
+    snprintf(s1, sizeof s1, "sim.method=%s", method);
+    snprintf(s2, sizeof s2, "sim.rtol=%s", rtol);
+    snprintf(s3, sizeof s3, "sim.dt_out=%s", dt);
+    snprintf(s4, sizeof s4, "sim.atol=1e-%d", (int)(-log10(atof(rtol))) + 2);
+    const char *sets[] = {s1, s2, s3, s4};
+    crane_case *c = crane_case_load(path, 4, sets);
+    if (!c || crane_case_status(c)) {
+        fprintf(stderr, "bench_model: %s\n", c ? crane_case_error(c) : "out of memory");
+        exit(2);
+    }
+    double *t = malloc((size_t)reps * sizeof *t);
+    char err[512];
+    for (int r = 0; r < reps; r++) {
+        out->n = 0;
+        double t0 = now();
+        if (crane_simulate_case(c, keep, out, err, sizeof err)) {
+            fprintf(stderr, "bench_model: %s\n", err);
+            exit(1);
+        }
+        t[r] = now() - t0;
+    }
+    qsort(t, (size_t)reps, sizeof *t, cmpd);
+    double med = t[reps / 2];
+    free(t);
+    crane_case_free(c);
+    return med;
+}
+
+int main(int argc, char **argv)
+{
+    const char *path = argc > 1 ? argv[1] : "cases/exp6_all_motions.ini";
+    int reps = argc > 2 ? atoi(argv[2]) : 21;
+    last ref = {0}, a = {0}, b = {0};
+    ref.cap = a.cap = b.cap = 100000;
+    ref.ps = malloc(3 * 100000 * sizeof(double));
+    a.ps = malloc(3 * 100000 * sizeof(double));
+    b.ps = malloc(3 * 100000 * sizeof(double));
+    run(path, "cvodes", "1e-12", "0.5", 1, &ref);
+    double tend = ref.s.t;
+    double tc = run(path, "cvodes", "1e-8", "0.5", reps, &a);
+    double tr = run(path, "rk4", "1e-8", "0.5", reps, &b);
+    double ec = 0, er = 0;
+    for (int i = 0; i < ref.n && i < ref.cap; i++)
+        for (int k = 0; k < 3; k++) {
+            double d1 = fabs(a.ps[3 * i + k] - ref.ps[3 * i + k]), d2 = fabs(b.ps[3 * i + k] - ref.ps[3 * i + k]);
+            if (d1 > ec) ec = d1;
+            if (d2 > er) er = d2;
+        }
+    printf("case %s, %.1f s simulated, median of %d runs, outputs every 0.5 s\n", path, tend, reps);
+    printf("%-28s %10s %14s %22s\n", "integrator", "wall [ms]", "x real time", "max |p_s - ref| [m]");
+    printf("%-28s %10.3f %14.0f %22.3e\n", "CVODES Adams, rtol 1e-8", 1e3 * tc, tend / tc, ec);
+    printf("%-28s %10.3f %14.0f %22.3e\n", "RK4, fixed 0.01 s (thesis)", 1e3 * tr, tend / tr, er);
+    printf("(reference: CVODES at rtol 1e-12)\n");
+    free(ref.ps);
+    free(a.ps);
+    free(b.ps);
+    return 0;
+}
