@@ -17,6 +17,14 @@ static int write_row(void *user, const crane_sample *smp)
     return 0;
 }
 
+/* [crane] model = cables: the same columns plus the four cable tensions */
+static int write_cables_row(void *user, const crane_cables_sample *smp)
+{
+    sim_out *o = user;
+    crane_cables_csv_row(o->f, smp);
+    return 0;
+}
+
 int cmd_simulate(int argc, char **argv)
 {
     const char *case_path = NULL, *out_path = NULL;
@@ -50,10 +58,7 @@ int cmd_simulate(int argc, char **argv)
         crane_case_free(c);
         return code;
     }
-    if (crane_case_params(c)->kind != CRANE_MODEL_MCM) {
-        crane_case_free(c);
-        return rtg_fail(RTG_EXIT_USAGE, "%s: [crane] model = cables is not available in this build", case_path);
-    }
+    const int cables = crane_case_params(c)->kind == CRANE_MODEL_CABLES;
     char err[1024] = "";
     crane_out out = {0};
     sim_out so = {stdout};
@@ -64,8 +69,14 @@ int cmd_simulate(int argc, char **argv)
         }
         so.f = out.f;
     }
-    crane_csv_header(so.f);
-    crane_result rc = crane_simulate_case(c, write_row, &so, err, sizeof err);
+    crane_result rc;
+    if (cables) {
+        crane_cables_csv_header(so.f);
+        rc = crane_cables_simulate_case(c, write_cables_row, &so, err, sizeof err, NULL);
+    } else {
+        crane_csv_header(so.f);
+        rc = crane_simulate_case(c, write_row, &so, err, sizeof err);
+    }
     crane_case_free(c);
     if (rc) {
         if (out_path) crane_out_abort(&out);

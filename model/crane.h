@@ -255,6 +255,81 @@ crane_result crane_out_commit(crane_out *o, char *err, size_t errlen);
 void crane_out_abort(crane_out *o);
 
 /* ------------------------------------------------------------------ */
+/* Multibody reference (four elastic cables)                           */
+/* ------------------------------------------------------------------ */
+/* [crane] model = cables (model/cables.c, where the equations, frames and
+ * the inertias chosen are stated). The spreader is a 6-DOF rigid body hung
+ * from the trolley frame's corners by four elastic cables of unstretched
+ * length l (the motored hoist coordinate), tension
+ *   T_k = max(0, EA (d_k - l)/l + c (d_k' - l')),  c = cable_damping sqrt(EA m_s / l),
+ * pull only. No hoist formula is used: the rotational hoist and the
+ * geometrical extension follow from the mechanics. The MCM's swing and yaw
+ * damping act with the same meaning. Cable k joins corner k of the trolley
+ * frame and of the spreader, body frame X along b, Y along a:
+ *   1 (-b/2, -a/2)  2 (-b/2, a/2)  3 (b/2, a/2)  4 (b/2, -a/2).
+ * State y[CRANE_CABLES_NY]: motored positions (0..4, as the MCM) and rates
+ * (5..9), spreader centre p (global, 10..12), velocity (13..15), unit
+ * quaternion body -> global (w, x, y, z; 16..19), body angular velocity
+ * (20..22). */
+#define CRANE_CABLES_NY 23
+#define CRANE_CABLES_P 10
+#define CRANE_CABLES_V 13
+#define CRANE_CABLES_Q 16
+#define CRANE_CABLES_W 20
+
+/* Principal inertias about body X, Y, Z (kg m^2): thin plate,
+ * I_xx = m_s a^2/12, I_yy = I_s - I_xx, I_zz = I_s. */
+void crane_cables_inertia(const crane_params *p, double I[3]);
+/* per-cable axial damping coefficient c at length l, N s/m */
+double crane_cables_damping_coef(const crane_params *p, double l);
+/* ydot = f(y, u); tensions into T[4] (may be NULL). Returns 0, or 1
+ * (recoverable: non-finite state, cable of zero length, l <= 0). */
+int crane_cables_rhs(const crane_params *p, const double y[CRANE_CABLES_NY], const double u[CRANE_NU],
+                     double ydot[CRANE_CABLES_NY], double T[4]);
+/* cable tensions T[4] (N) of state y (NaN outside the domain) */
+void crane_cables_tensions(const crane_params *p, const double y[CRANE_CABLES_NY], double T[4]);
+/* Multibody state from an MCM state x0[16]: the spreader horizontal, turned
+ * by theta_v + theta_s, its centre offset (r_x, r_y, -h) from the trolley in
+ * the vehicle frame with h solving the static axial balance (cable forces
+ * plus gravity along the line to the trolley vanish: exactly the hanging
+ * equilibrium stretch m_s g l / (4 EA) when r = 0, theta_s = 0), rates from
+ * x0 with |rho|' = l'. CRANE_ERR_INPUT if there is no such h. */
+crane_result crane_cables_init(const crane_params *p, const double x0[CRANE_NX], double y[CRANE_CABLES_NY]);
+/* MCM-like view of a multibody state: x[16] with r_x, r_y the spreader
+ * centre's horizontal offset from the trolley in the vehicle frame (the MCM's
+ * r times (1 - q/l)), theta_s the yaw of the spreader's body X axis relative
+ * to the trolley in (-pi, pi], and their rates; p_s[3] (may be NULL). */
+void crane_cables_to_mcm(const crane_params *p, const double y[CRANE_CABLES_NY], double x[CRANE_NX],
+                         double p_s[3]);
+
+/* Integrator (CVODES BDF, dense difference-quotient Jacobian). */
+typedef struct crane_cables_sim crane_cables_sim;
+crane_cables_sim *crane_cables_sim_create(const crane_params *p, double rtol, double atol);
+void crane_cables_sim_free(crane_cables_sim *s);
+const char *crane_cables_sim_error(const crane_cables_sim *s);
+long crane_cables_sim_nsteps(const crane_cables_sim *s);
+long crane_cables_sim_nrhs(const crane_cables_sim *s);
+/* From y0 with constant inputs u for tau seconds (restarted at its start):
+ * states at tau j/nsamp, j = 1..nsamp, into ys[(j-1)*CRANE_CABLES_NY ...]. */
+crane_result crane_cables_sim_propagate(crane_cables_sim *s, const double y0[CRANE_CABLES_NY],
+                                        const double u[CRANE_NU], double tau, int nsamp, double *ys);
+
+/* Simulation of a case: as crane_simulate_case (same [inputs], restarts at
+ * every switch, outputs every dt_out), from crane_cables_init of the case's
+ * [initial] state. nsteps (may be NULL) gets the integrator's step count. */
+typedef struct crane_cables_sample {
+    crane_sample s;              /* t, MCM-like state (crane_cables_to_mcm), inputs, p_s */
+    double T[4];                 /* cable tensions, N */
+    double y[CRANE_CABLES_NY];   /* multibody state */
+} crane_cables_sample;
+typedef int (*crane_cables_sample_fn)(void *user, const crane_cables_sample *smp); /* nonzero stops */
+crane_result crane_cables_simulate_case(const crane_case *c, crane_cables_sample_fn fn, void *user, char *err,
+                                        size_t errlen, long *nsteps);
+/* The trajectory CSV of crane_csv_header/row plus T1,T2,T3,T4 (N). */
+void crane_cables_csv_header(FILE *f);
+void crane_cables_csv_row(FILE *f, const crane_cables_sample *smp);
+
+/* ------------------------------------------------------------------ */
 /* Suspension geometry (ch. 3, 4)                                      */
 /* ------------------------------------------------------------------ */
 /* (declared by the geometry work; see model/geom.c) */

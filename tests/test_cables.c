@@ -1,0 +1,394 @@
+/* test_cables.c: the four-cable multibody reference model (model/cables.c)
+ * against the MCM and against statics.
+ *
+ *   hang    hanging still (motors still, several l, vehicle turned, trolley
+ *           off centre): each cable carries m g / 4 to 1e-6 relative at the
+ *           start and after 20 s, the spreader moves < 1e-9 m, and hangs at
+ *           z_T - l (1 + m g / (4 EA))
+ *   swing   small swing (1 mm) at l = 4, 7.2, 10 m, no damping: period from
+ *           up-crossings within 1% of the MCM's (exact hoist, by
+ *           crane_sim_propagate), printed beside 2 pi sqrt(l/g)
+ *   yaw     small yaw (0.5 deg) at l = 4.2, 7.2, 10 m, no damping: period
+ *           within 1% of the `exact` hoist MCM's; the `quadratic` model's
+ *           period is printed beside it (it differs by several percent)
+ *   adams   the thesis's ADAMS-comparison runs (cases/adams1_*.ini,
+ *           adams2_*.ini, section 6.2.2) in both models (MCM with the case's
+ *           quadratic hoist and with the exact one); the largest spreader
+ *           position difference against a bound built from the static cable
+ *           stretch (see bound_adams)
+ * Run: test_cables NAME [CASES_DIR]
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "crane.h"
+
+static int failures = 0;
+#define CHECK(cond, ...)                                \
+    do {                                                \
+        if (!(cond)) {                                  \
+            failures++;                                 \
+            printf("FAIL %s:%d: ", __FILE__, __LINE__); \
+            printf(__VA_ARGS__);                        \
+            printf("\n");                               \
+        }                                               \
+    } while (0)
+
+static void base_params(crane_params *p, crane_hoist h)
+{
+    crane_params_default(p);
+    p->hoist = h;
+    p->z_T = 12.59;
+    p->D_r = p->D_alpha = p->D_theta = 0.0;
+}
+
+/* ------------------------------------------------------------------ hang */
+static void test_hang(void)
+{
+    const double ls[] = {4.0, 7.2, 10.0};
+    for (int i = 0; i < 3; i++) {
+        crane_params p;
+        base_params(&p, CRANE_HOIST_EXACT);
+        p.D_r = 0.1; /* damping must not matter at rest */
+        p.cable_damping = i == 1 ? 0.05 : 0.0;
+        double x0[CRANE_NX] = {0};
+        x0[CRANE_X_V] = 3.0;
+        x0[CRANE_Y_V] = -2.0;
+        x0[CRANE_THETA_V] = (30.0 + 40.0 * i) * M_PI / 180.0;
+        x0[CRANE_X_T] = 4.5 - 3.0 * i;
+        x0[CRANE_L] = ls[i];
+        double y0[CRANE_CABLES_NY], T0[4];
+        CHECK(crane_cables_init(&p, x0, y0) == CRANE_OK, "init failed");
+        crane_cables_tensions(&p, y0, T0);
+        const double W = p.m_s * p.g / 4.0;
+        const double z_exp = p.z_T - ls[i] * (1.0 + W / p.EA);
+        crane_cables_sim *s = crane_cables_sim_create(&p, 1e-9, 1e-11);
+        const int n = 20;
+        double *ys = malloc((size_t)n * CRANE_CABLES_NY * sizeof *ys);
+        const double u[CRANE_NU] = {0};
+        crane_result rc = crane_cables_sim_propagate(s, y0, u, 20.0, n, ys);
+        CHECK(rc == CRANE_OK, "hang: %s", crane_cables_sim_error(s));
+        double worst0 = 0.0, worst = 0.0, move = 0.0;
+        for (int k = 0; k < 4; k++) worst0 = fmax(worst0, fabs(T0[k] - W) / W);
+        for (int j = 0; j < n && rc == CRANE_OK; j++) {
+            double T[4];
+            const double *y = ys + (size_t)j * CRANE_CABLES_NY;
+            crane_cables_tensions(&p, y, T);
+            for (int k = 0; k < 4; k++) worst = fmax(worst, fabs(T[k] - W) / W);
+            for (int k = 0; k < 3; k++) move = fmax(move, fabs(y[CRANE_CABLES_P + k] - y0[CRANE_CABLES_P + k]));
+        }
+        double x[CRANE_NX];
+        crane_cables_to_mcm(&p, y0, x, NULL);
+        printf("hang l = %4.1f m, theta_v = %3.0f deg: m g/4 = %.3f N, T(0) rel. err %.2e, max over 20 s %.2e, "
+               "spreader moved %.2e m, z_s - expected %.2e m, stretch %.3f mm, r = (%.1e, %.1e), theta_s %.1e\n",
+               ls[i], x0[CRANE_THETA_V] * 180.0 / M_PI, W, worst0, worst, move, y0[CRANE_CABLES_P + 2] - z_exp,
+               1e3 * ls[i] * W / p.EA, x[CRANE_R_X], x[CRANE_R_Y], x[CRANE_THETA_S]);
+        CHECK(worst0 < 1e-6 && worst < 1e-6, "hang: tension off m g / 4 by %.3e (start %.3e)", worst, worst0);
+        CHECK(move < 1e-9, "hang: the spreader moved %.3e m", move);
+        CHECK(fabs(y0[CRANE_CABLES_P + 2] - z_exp) < 1e-12 * p.z_T * 10, "hang: z_s off by %.3e m",
+              y0[CRANE_CABLES_P + 2] - z_exp);
+        CHECK(fabs(x[CRANE_R_X]) < 1e-12 && fabs(x[CRANE_R_Y]) < 1e-12 && fabs(x[CRANE_THETA_S]) < 1e-12,
+              "hang: not below the trolley");
+        free(ys);
+        crane_cables_sim_free(s);
+    }
+}
+
+/* --------------------------------------------------------------- periods */
+/* zero up-crossing times of a sampled signal (v - mean), linearly interpolated */
+static double period_of(const double *v, int n, double dt)
+{
+    double mean = 0.0;
+    for (int i = 0; i < n; i++) mean += v[i];
+    mean /= n;
+    double tc[256];
+    int nc = 0;
+    for (int i = 1; i < n && nc < 256; i++) {
+        double a = v[i - 1] - mean, b = v[i] - mean;
+        if (a < 0.0 && b >= 0.0) tc[nc++] = dt * (i - 1 + a / (a - b));
+    }
+    return nc >= 2 ? (tc[nc - 1] - tc[0]) / (nc - 1) : NAN;
+}
+
+/* period of MCM coordinate `coord` from x0 (motors still) */
+static double mcm_period(const crane_params *p, const double *x0, int coord, double tend, int nsamp)
+{
+    crane_sim *s = crane_sim_create(p, 1e-11, 1e-14);
+    double *xs = malloc((size_t)nsamp * CRANE_NX * sizeof *xs);
+    double *v = malloc((size_t)(nsamp + 1) * sizeof *v);
+    const double u[CRANE_NU] = {0};
+    double T = NAN;
+    if (crane_sim_propagate(s, x0, u, NULL, tend, nsamp, xs, NULL, NULL, NAN, NULL) == CRANE_OK) {
+        v[0] = x0[coord];
+        for (int j = 0; j < nsamp; j++) v[j + 1] = xs[(size_t)j * CRANE_NX + coord];
+        T = period_of(v, nsamp + 1, tend / nsamp);
+    } else
+        printf("MCM: %s\n", crane_sim_error(s));
+    free(xs);
+    free(v);
+    crane_sim_free(s);
+    return T;
+}
+
+/* period of the multibody model's MCM-like coordinate `coord` */
+static double cables_period(const crane_params *p, const double *x0, int coord, double tend, int nsamp,
+                            long *nsteps)
+{
+    double y0[CRANE_CABLES_NY];
+    if (crane_cables_init(p, x0, y0)) return NAN;
+    crane_cables_sim *s = crane_cables_sim_create(p, 1e-10, 1e-12);
+    double *ys = malloc((size_t)nsamp * CRANE_CABLES_NY * sizeof *ys);
+    double *v = malloc((size_t)(nsamp + 1) * sizeof *v);
+    const double u[CRANE_NU] = {0};
+    double T = NAN, x[CRANE_NX];
+    if (crane_cables_sim_propagate(s, y0, u, tend, nsamp, ys) == CRANE_OK) {
+        crane_cables_to_mcm(p, y0, x, NULL);
+        v[0] = x[coord];
+        for (int j = 0; j < nsamp; j++) {
+            crane_cables_to_mcm(p, ys + (size_t)j * CRANE_CABLES_NY, x, NULL);
+            v[j + 1] = x[coord];
+        }
+        T = period_of(v, nsamp + 1, tend / nsamp);
+    } else
+        printf("cables: %s\n", crane_cables_sim_error(s));
+    *nsteps = crane_cables_sim_nsteps(s);
+    free(ys);
+    free(v);
+    crane_cables_sim_free(s);
+    return T;
+}
+
+static void test_swing(void)
+{
+    const double ls[] = {4.0, 7.2, 10.0};
+    for (int i = 0; i < 3; i++) {
+        crane_params p;
+        base_params(&p, CRANE_HOIST_EXACT);
+        double x0[CRANE_NX] = {0};
+        x0[CRANE_L] = ls[i];
+        x0[CRANE_R_X] = -1e-3;
+        double T0 = 2.0 * M_PI * sqrt(ls[i] / p.g);
+        long nst = 0;
+        double Tm = mcm_period(&p, x0, CRANE_R_X, 10.5 * T0, 21000);
+        double Tc = cables_period(&p, x0, CRANE_R_X, 10.5 * T0, 21000, &nst);
+        /* the pendulum is longer by the static stretch: the MCM at that length */
+        double xs0[CRANE_NX];
+        memcpy(xs0, x0, sizeof xs0);
+        xs0[CRANE_L] = ls[i] * (1.0 + p.m_s * p.g / (4.0 * p.EA));
+        double Ts = mcm_period(&p, xs0, CRANE_R_X, 10.5 * T0, 21000);
+        double rel = fabs(Tc - Tm) / Tm, rels = fabs(Tc - Ts) / Ts;
+        printf("swing l = %4.1f m: cables %.6f s, MCM exact %.6f s, rel. diff %.2e; 2 pi sqrt(l/g) %.6f s; "
+               "MCM at the stretched length %.6f s, rel. diff %.1e (%ld BDF steps)\n",
+               ls[i], Tc, Tm, rel, T0, Ts, rels, nst);
+        CHECK(rel < 1e-2, "swing period differs by %.3e", rel);
+        CHECK(rels < 1e-6, "swing period %.6f s vs the MCM at the stretched length %.6f s", Tc, Ts);
+    }
+}
+
+static void test_yaw(void)
+{
+    const double ls[] = {4.2, 7.2, 10.0};
+    for (int i = 0; i < 3; i++) {
+        crane_params p, pq;
+        base_params(&p, CRANE_HOIST_EXACT);
+        base_params(&pq, CRANE_HOIST_QUADRATIC);
+        const double l = ls[i], R = crane_params_R(&p);
+        double x0[CRANE_NX] = {0};
+        x0[CRANE_L] = l;
+        x0[CRANE_THETA_S] = -0.5 * M_PI / 180.0;
+        double T0 = 2.0 * M_PI * sqrt(p.I_s * l / (p.m_s * p.g * R * R));
+        long nst = 0;
+        double Te = mcm_period(&p, x0, CRANE_THETA_S, 8.5 * T0, 17000);
+        double Tq = mcm_period(&pq, x0, CRANE_THETA_S, 8.5 * T0, 17000);
+        double Tc = cables_period(&p, x0, CRANE_THETA_S, 8.5 * T0, 17000, &nst);
+        double xs0[CRANE_NX];
+        memcpy(xs0, x0, sizeof xs0);
+        xs0[CRANE_L] = l * (1.0 + p.m_s * p.g / (4.0 * p.EA));
+        double Ts = mcm_period(&p, xs0, CRANE_THETA_S, 8.5 * T0, 17000);
+        double rel = fabs(Tc - Te) / Te, rels = fabs(Tc - Ts) / Ts;
+        printf("yaw l = %4.1f m: cables %.5f s, MCM exact %.5f s (rel. diff %.2e), MCM quadratic %.5f s "
+               "(%+.1f%% from the cables); MCM exact at the stretched length: rel. diff %.1e (%ld BDF steps)\n",
+               l, Tc, Te, rel, Tq, 100.0 * (Tq - Tc) / Tc, rels, nst);
+        CHECK(rel < 1e-2, "yaw period differs from the exact hoist model by %.3e", rel);
+        CHECK(rels < 1e-6, "yaw period differs from the exact hoist model at the stretched length by %.3e", rels);
+        CHECK(fabs(Tq - Tc) / Tc > 0.03, "the quadratic hoist's yaw period was expected to differ by > 3%%");
+    }
+}
+
+/* ------------------------------------------------------------------ adams */
+typedef struct traj {
+    double *ps; /* 3 per sample */
+    double *T;  /* 4 per sample (cables only) */
+    double *rs; /* swing radius per sample */
+    int n, cap;
+} traj;
+
+static int keep_mcm(void *user, const crane_sample *smp)
+{
+    traj *t = user;
+    if (t->n >= t->cap) return 1;
+    memcpy(t->ps + 3 * t->n, smp->p_s, 3 * sizeof(double));
+    t->rs[t->n] = hypot(smp->x[CRANE_R_X], smp->x[CRANE_R_Y]);
+    t->n++;
+    return 0;
+}
+
+static int keep_cables(void *user, const crane_cables_sample *smp)
+{
+    traj *t = user;
+    if (t->n >= t->cap) return 1;
+    memcpy(t->ps + 3 * t->n, smp->s.p_s, 3 * sizeof(double));
+    memcpy(t->T + 4 * t->n, smp->T, 4 * sizeof(double));
+    t->rs[t->n] = hypot(smp->s.x[CRANE_R_X], smp->s.x[CRANE_R_Y]);
+    t->n++;
+    return 0;
+}
+
+static crane_case *load(const char *path, const char *s1, const char *s2, const char *s3)
+{
+    const char *sets[3];
+    int n = 0;
+    if (s1) sets[n++] = s1;
+    if (s2) sets[n++] = s2;
+    if (s3) sets[n++] = s3;
+    crane_case *c = crane_case_load(path, n, sets);
+    if (!c || crane_case_status(c)) {
+        printf("FAIL loading %s: %s\n", path, c ? crane_case_error(c) : "out of memory");
+        exit(1);
+    }
+    return c;
+}
+
+static void alloc_traj(traj *t, int cap)
+{
+    t->cap = cap;
+    t->n = 0;
+    t->ps = malloc((size_t)cap * 3 * sizeof(double));
+    t->T = malloc((size_t)cap * 4 * sizeof(double));
+    t->rs = malloc((size_t)cap * sizeof(double));
+}
+
+static void free_traj(traj *t)
+{
+    free(t->ps);
+    free(t->T);
+    free(t->rs);
+}
+
+/* largest difference of spreader positions: 3D, horizontal, vertical */
+static void diff(const traj *a, const traj *b, double *d3, double *dh, double *dz)
+{
+    *d3 = *dh = *dz = 0.0;
+    for (int i = 0; i < a->n && i < b->n; i++) {
+        double ex = a->ps[3 * i] - b->ps[3 * i], ey = a->ps[3 * i + 1] - b->ps[3 * i + 1],
+               ez = a->ps[3 * i + 2] - b->ps[3 * i + 2];
+        *d3 = fmax(*d3, sqrt(ex * ex + ey * ey + ez * ez));
+        *dh = fmax(*dh, hypot(ex, ey));
+        *dz = fmax(*dz, fabs(ez));
+    }
+}
+
+static void test_adams(const char *dir)
+{
+    const char *names[] = {"adams1_trolley_gantry.ini", "adams2_trolley_rotation.ini"};
+    for (int k = 0; k < 2; k++) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+        crane_case *cc = load(path, "crane.model=cables", NULL, NULL);
+        const crane_params *p = crane_case_params(cc);
+        const double l = crane_case_initial(cc)[CRANE_L], t_end = crane_case_sim(cc)->t_end;
+        const double delta = p->m_s * p->g * l / (4.0 * p->EA); /* static stretch */
+        const int cap = (int)(t_end / crane_case_sim(cc)->dt_out) + 8;
+        traj tc, tq, te, ts;
+        alloc_traj(&tc, cap);
+        alloc_traj(&tq, cap);
+        alloc_traj(&te, cap);
+        alloc_traj(&ts, cap);
+        char err[1024];
+        long nst = 0;
+        crane_result rc = crane_cables_simulate_case(cc, keep_cables, &tc, err, sizeof err, &nst);
+        CHECK(rc == CRANE_OK, "%s cables: %s", names[k], err);
+        crane_case *cq = load(path, "crane.hoist_model=quadratic", NULL, NULL);
+        rc = crane_simulate_case(cq, keep_mcm, &tq, err, sizeof err);
+        CHECK(rc == CRANE_OK, "%s MCM: %s", names[k], err);
+        crane_case *ce = load(path, "crane.hoist_model=exact", NULL, NULL);
+        rc = crane_simulate_case(ce, keep_mcm, &te, err, sizeof err);
+        CHECK(rc == CRANE_OK, "%s MCM exact: %s", names[k], err);
+        /* the MCM with the cables' stretched length: what is left is the
+         * dynamic stretch, the geometrical extension and the hoist model */
+        char lset[64];
+        snprintf(lset, sizeof lset, "initial.l=%.17g", l + delta);
+        crane_case *cs = load(path, "crane.hoist_model=exact", lset, NULL);
+        rc = crane_simulate_case(cs, keep_mcm, &ts, err, sizeof err);
+        CHECK(rc == CRANE_OK, "%s MCM exact stretched: %s", names[k], err);
+        CHECK(tc.n == tq.n && tc.n == te.n && tc.n == ts.n, "sample counts differ");
+        double d3q, dhq, dzq, d3e, dhe, dze, d3s, dhs, dzs;
+        diff(&tc, &tq, &d3q, &dhq, &dzq);
+        diff(&tc, &te, &d3e, &dhe, &dze);
+        diff(&tc, &ts, &d3s, &dhs, &dzs);
+        double rmax = 0.0, Tmin = INFINITY, Tmax = 0.0;
+        for (int i = 0; i < tc.n; i++) {
+            rmax = fmax(rmax, tc.rs[i]);
+            for (int j = 0; j < 4; j++) {
+                Tmin = fmin(Tmin, tc.T[4 * i + j]);
+                Tmax = fmax(Tmax, tc.T[4 * i + j]);
+            }
+        }
+        /* Bound: the cables hang lower by the static stretch delta (z); the
+         * pendulum is longer by delta, so its swing runs slow by delta/(2l)
+         * in frequency, a phase lag growing to 2 pi (t_end/T) delta/(2l)
+         * rad, times the largest swing radius (horizontal); plus delta again
+         * for the dynamic stretch (tension swings of a few % of m g / 4), the
+         * geometrical extension and the hoist model (each well below 1 mm
+         * here: theta_s stays within a few degrees). */
+        const double Tsw = 2.0 * M_PI * sqrt(l / p->g);
+        const double bound_h = 2.0 * rmax * 2.0 * M_PI * (t_end / Tsw) * delta / (2.0 * l) + delta;
+        const double bound_z = 2.0 * delta;
+        const double bound = hypot(bound_h, bound_z);
+        printf("%s: %d samples, %ld BDF steps; static stretch %.2f mm; tensions %.0f .. %.0f N (m g/4 = %.0f N); "
+               "largest swing %.3f m\n",
+               names[k], tc.n, nst, 1e3 * delta, Tmin, Tmax, p->m_s * p->g / 4.0, rmax);
+        printf("  |p_s(cables) - p_s(MCM quadratic)| <= %.2f mm (horizontal %.2f, vertical %.2f)\n", 1e3 * d3q,
+               1e3 * dhq, 1e3 * dzq);
+        printf("  |p_s(cables) - p_s(MCM exact)|     <= %.2f mm (horizontal %.2f, vertical %.2f)\n", 1e3 * d3e,
+               1e3 * dhe, 1e3 * dze);
+        printf("  bound %.2f mm (horizontal %.2f, vertical %.2f)\n", 1e3 * bound, 1e3 * bound_h, 1e3 * bound_z);
+        printf("  MCM exact at l + delta (stretch removed): %.3f mm (horizontal %.3f, vertical %.3f)\n", 1e3 * d3s,
+               1e3 * dhs, 1e3 * dzs);
+        CHECK(d3q < bound && d3e < bound, "%s: difference %.3e / %.3e m above the bound %.3e m", names[k], d3q, d3e,
+              bound);
+        CHECK(dzq < bound_z && dze < bound_z, "%s: vertical difference above %.3e m", names[k], bound_z);
+        CHECK(d3s < 0.25 * d3e, "%s: removing the static stretch should explain most of the difference", names[k]);
+        CHECK(Tmin > 0.0, "%s: a cable went slack", names[k]);
+        free_traj(&tc);
+        free_traj(&tq);
+        free_traj(&te);
+        free_traj(&ts);
+        crane_case_free(cc);
+        crane_case_free(cq);
+        crane_case_free(ce);
+        crane_case_free(cs);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fprintf(stderr, "usage: test_cables hang|swing|yaw|adams [CASES_DIR]\n");
+        return 2;
+    }
+    const char *t = argv[1];
+    if (!strcmp(t, "hang")) test_hang();
+    else if (!strcmp(t, "swing")) test_swing();
+    else if (!strcmp(t, "yaw")) test_yaw();
+    else if (!strcmp(t, "adams")) test_adams(argc > 2 ? argv[2] : "cases");
+    else {
+        fprintf(stderr, "unknown test %s\n", t);
+        return 2;
+    }
+    if (failures) printf("%d failure(s)\n", failures);
+    else printf("ok\n");
+    return failures ? 1 : 0;
+}
