@@ -377,7 +377,7 @@ struct crane_cables_sim {
     crane_params par;
     double u[CRANE_NU];
     const crane_case *motion; /* spline inputs, or NULL */
-    long nsteps, nrhs;
+    long nsteps, nrhs, njac;
     char err[512];
 };
 
@@ -466,6 +466,7 @@ fail:
 const char *crane_cables_sim_error(const crane_cables_sim *s) { return s->err; }
 long crane_cables_sim_nsteps(const crane_cables_sim *s) { return s->nsteps; }
 long crane_cables_sim_nrhs(const crane_cables_sim *s) { return s->nrhs; }
+long crane_cables_sim_njac(const crane_cables_sim *s) { return s->njac; }
 
 static const char *hint(int flag)
 {
@@ -510,11 +511,14 @@ static crane_result restart(crane_cables_sim *s, double t0, const double *y0, do
     return CRANE_OK;
 }
 
+/* counters of the current (re)start, added to the totals */
 static void count_steps(crane_cables_sim *s)
 {
-    long nst = 0;
+    long nst = 0, nje = 0;
     CVodeGetNumSteps(s->cv, &nst);
+    CVodeGetNumJacEvals(s->cv, &nje);
     s->nsteps += nst;
+    s->njac += nje;
 }
 
 crane_result crane_cables_sim_propagate(crane_cables_sim *s, const double y0[CRANE_CABLES_NY],
@@ -574,18 +578,17 @@ static int emit(crane_cables_sim *s, crane_cables_sample_fn fn, void *user, doub
 }
 
 crane_result crane_cables_simulate_case(const crane_case *c, crane_cables_sample_fn fn, void *user, char *err,
-                                        size_t errlen, long *nsteps)
+                                        size_t errlen, crane_cables_stats *stats)
 {
     const crane_simopts *so = &c->sim;
     if (so->method != CRANE_METHOD_CVODES) {
-        snprintf(err, errlen, "%s: [sim] method = rk4 is not available for [crane] model = cables (stiff; use cvodes)",
-                 c->path ? c->path : "case");
+        snprintf(err, errlen, "[sim] method = rk4 is not available for [crane] model = cables (stiff: use cvodes)");
         return CRANE_ERR_INPUT;
     }
     double y[CRANE_CABLES_NY];
     if (crane_cables_init(&c->params, c->x0, y)) {
-        snprintf(err, errlen, "%s: no static equilibrium stretch for the initial state (check [initial] and "
-                 "[crane] cable_EA)", c->path ? c->path : "case");
+        snprintf(err, errlen, "no static equilibrium stretch for the [initial] state (check [initial] and "
+                 "[crane] cable_EA)");
         return CRANE_ERR_INPUT;
     }
     crane_cables_sim *s = crane_cables_sim_create(&c->params, so->rtol, so->atol);
@@ -647,7 +650,11 @@ crane_result crane_cables_simulate_case(const crane_case *c, crane_cables_sample
     }
 done:
     if (rc) snprintf(err, errlen, "%s", s->err);
-    if (nsteps) *nsteps = s->nsteps;
+    if (stats) {
+        stats->nsteps = s->nsteps;
+        stats->nrhs = s->nrhs;
+        stats->njac = s->njac;
+    }
     free(sw);
     crane_cables_sim_free(s);
     return rc;

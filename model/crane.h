@@ -309,6 +309,7 @@ void crane_cables_sim_free(crane_cables_sim *s);
 const char *crane_cables_sim_error(const crane_cables_sim *s);
 long crane_cables_sim_nsteps(const crane_cables_sim *s);
 long crane_cables_sim_nrhs(const crane_cables_sim *s);
+long crane_cables_sim_njac(const crane_cables_sim *s);
 /* From y0 with constant inputs u for tau seconds (restarted at its start):
  * states at tau j/nsamp, j = 1..nsamp, into ys[(j-1)*CRANE_CABLES_NY ...]. */
 crane_result crane_cables_sim_propagate(crane_cables_sim *s, const double y0[CRANE_CABLES_NY],
@@ -316,7 +317,12 @@ crane_result crane_cables_sim_propagate(crane_cables_sim *s, const double y0[CRA
 
 /* Simulation of a case: as crane_simulate_case (same [inputs], restarts at
  * every switch, outputs every dt_out), from crane_cables_init of the case's
- * [initial] state. nsteps (may be NULL) gets the integrator's step count. */
+ * [initial] state. stats (may be NULL) gets the integrator's counters. */
+typedef struct crane_cables_stats {
+    long nsteps; /* BDF steps */
+    long nrhs;   /* right-hand side evaluations, those of the difference-quotient Jacobians included */
+    long njac;   /* Jacobian evaluations */
+} crane_cables_stats;
 typedef struct crane_cables_sample {
     crane_sample s;              /* t, MCM-like state (crane_cables_to_mcm), inputs, p_s */
     double T[4];                 /* cable tensions, N */
@@ -324,7 +330,7 @@ typedef struct crane_cables_sample {
 } crane_cables_sample;
 typedef int (*crane_cables_sample_fn)(void *user, const crane_cables_sample *smp); /* nonzero stops */
 crane_result crane_cables_simulate_case(const crane_case *c, crane_cables_sample_fn fn, void *user, char *err,
-                                        size_t errlen, long *nsteps);
+                                        size_t errlen, crane_cables_stats *stats);
 /* The trajectory CSV of crane_csv_header/row plus T1,T2,T3,T4 (N). */
 void crane_cables_csv_header(FILE *f);
 void crane_cables_csv_row(FILE *f, const crane_cables_sample *smp);

@@ -217,6 +217,62 @@ static void test_yaw(void)
     }
 }
 
+/* ----------------------------------------------------------------- hoist */
+/* The rotational hoist emerges: a free 20 deg yaw oscillation at r = 0 lifts
+ * the spreader by the exact four-parallel-cable rise q(L, theta_s) = L -
+ * sqrt(L^2 - 4 R^2 sin^2(theta_s/2)) with L the statically stretched length,
+ * to within the dynamic stretch; the quadratic formula is visibly off. */
+static void test_hoist(void)
+{
+    crane_params p;
+    base_params(&p, CRANE_HOIST_EXACT);
+    const double l = 7.2, R = crane_params_R(&p), L = l * (1.0 + p.m_s * p.g / (4.0 * p.EA));
+    const double W = p.m_s * p.g / 4.0;
+    double x0[CRANE_NX] = {0};
+    x0[CRANE_L] = l;
+    x0[CRANE_THETA_S] = 20.0 * M_PI / 180.0;
+    double y0[CRANE_CABLES_NY];
+    CHECK(crane_cables_init(&p, x0, y0) == CRANE_OK, "init");
+    const int n = 2000;
+    const double tend = 6.0; /* more than a yaw period */
+    double *ys = malloc((size_t)n * CRANE_CABLES_NY * sizeof *ys);
+    crane_cables_sim *s = crane_cables_sim_create(&p, 1e-10, 1e-12);
+    const double u[CRANE_NU] = {0};
+    CHECK(crane_cables_sim_propagate(s, y0, u, tend, n, ys) == CRANE_OK, "hoist: %s", crane_cables_sim_error(s));
+    double err_e = 0.0, err_q = 0.0, qmax = 0.0, dyn = 0.0, rmax = 0.0, thmin = 1.0;
+    for (int j = 0; j < n; j++) {
+        const double *y = ys + (size_t)j * CRANE_CABLES_NY;
+        double x[CRANE_NX], ps[3], T[4];
+        crane_cables_to_mcm(&p, y, x, ps);
+        crane_cables_tensions(&p, y, T);
+        double th = x[CRANE_THETA_S], sn = sin(0.5 * th);
+        double rise = ps[2] - (p.z_T - L);
+        double qe = L - sqrt(L * L - 4.0 * R * R * sn * sn);
+        double kq = 2.0 * th / M_PI, qq = (L - sqrt(L * L - 2.0 * R * R)) * kq * kq;
+        err_e = fmax(err_e, fabs(rise - qe));
+        err_q = fmax(err_q, fabs(rise - qq));
+        qmax = fmax(qmax, qe);
+        for (int k = 0; k < 4; k++) dyn = fmax(dyn, fabs(T[k] - W) * l / p.EA);
+        rmax = fmax(rmax, hypot(x[CRANE_R_X], x[CRANE_R_Y]));
+        thmin = fmin(thmin, th);
+    }
+    printf("hoist: 20 deg yaw at l = 7.2 m (theta_s down to %.2f deg): rise up to %.2f mm; |rise - exact q| <= %.3f mm, "
+           "|rise - quadratic q| <= %.3f mm; dynamic stretch <= %.3f mm; centre stays within %.1e m of the axis\n",
+           thmin * 180.0 / M_PI, 1e3 * qmax, 1e3 * err_e, 1e3 * err_q, 1e3 * dyn, rmax);
+    /* the rise differs from the rigid-cable value only by how much the
+     * cables stretch beyond the static stretch, times d/h (a cable inclined
+     * from the vertical moves its end vertically by more than its change of
+     * length): d/h <= L / sqrt(L^2 - 4 R^2 sin^2(10 deg)) = 1.008 here */
+    const double sn10 = sin(10.0 * M_PI / 180.0), incl = L / sqrt(L * L - 4.0 * R * R * sn10 * sn10);
+    CHECK(err_e <= 1.02 * incl * dyn + 1e-6, "hoist: rise off the exact hoist by %.3e m (dynamic stretch %.3e m)",
+          err_e, dyn);
+    CHECK(err_q > 0.05 * qmax, "hoist: the quadratic hoist was expected to be off by > 5%% of the rise");
+    CHECK(thmin < -19.0 * M_PI / 180.0, "hoist: the yaw did not swing through");
+    CHECK(rmax < 1e-8, "hoist: the centre left the axis by %.3e m", rmax);
+    free(ys);
+    crane_cables_sim_free(s);
+}
+
 /* ------------------------------------------------------------------ adams */
 typedef struct traj {
     double *ps; /* 3 per sample */
@@ -307,8 +363,9 @@ static void test_adams(const char *dir)
         alloc_traj(&te, cap);
         alloc_traj(&ts, cap);
         char err[1024];
-        long nst = 0;
-        crane_result rc = crane_cables_simulate_case(cc, keep_cables, &tc, err, sizeof err, &nst);
+        crane_cables_stats st;
+        crane_result rc = crane_cables_simulate_case(cc, keep_cables, &tc, err, sizeof err, &st);
+        const long nst = st.nsteps;
         CHECK(rc == CRANE_OK, "%s cables: %s", names[k], err);
         crane_case *cq = load(path, "crane.hoist_model=quadratic", NULL, NULL);
         rc = crane_simulate_case(cq, keep_mcm, &tq, err, sizeof err);
@@ -328,39 +385,59 @@ static void test_adams(const char *dir)
         diff(&tc, &tq, &d3q, &dhq, &dzq);
         diff(&tc, &te, &d3e, &dhe, &dze);
         diff(&tc, &ts, &d3s, &dhs, &dzs);
-        double rmax = 0.0, Tmin = INFINITY, Tmax = 0.0;
+        const double W = p->m_s * p->g / 4.0;
+        double rmax = 0.0, Tmin = INFINITY, Tmax = 0.0, spread = 0.0, dyn = 0.0;
         for (int i = 0; i < tc.n; i++) {
             rmax = fmax(rmax, tc.rs[i]);
+            double lo = INFINITY, hi = 0.0;
             for (int j = 0; j < 4; j++) {
-                Tmin = fmin(Tmin, tc.T[4 * i + j]);
-                Tmax = fmax(Tmax, tc.T[4 * i + j]);
+                double Tj = tc.T[4 * i + j];
+                lo = fmin(lo, Tj);
+                hi = fmax(hi, Tj);
+                dyn = fmax(dyn, fabs(Tj - W) * l / p->EA);
             }
+            Tmin = fmin(Tmin, lo);
+            Tmax = fmax(Tmax, hi);
+            spread = fmax(spread, hi - lo);
         }
-        /* Bound: the cables hang lower by the static stretch delta (z); the
-         * pendulum is longer by delta, so its swing runs slow by delta/(2l)
-         * in frequency, a phase lag growing to 2 pi (t_end/T) delta/(2l)
-         * rad, times the largest swing radius (horizontal); plus delta again
-         * for the dynamic stretch (tension swings of a few % of m g / 4), the
-         * geometrical extension and the hoist model (each well below 1 mm
-         * here: theta_s stays within a few degrees). */
+        /* Bound (the sources of the difference, each bounded from the run):
+         * - static stretch delta = m g l / (4 EA): the cables hang lower by
+         *   delta (vertical), and the pendulum is longer by delta, so for the
+         *   same swing angle the spreader is farther out by delta r/l
+         *   (horizontal);
+         * - the longer pendulum swings slower by delta/(2l) in frequency: a
+         *   phase lag growing to phi = 2 pi (t_end / T_swing) delta / (2l),
+         *   which moves the spreader by at most r_max phi horizontally and
+         *   r_max (r_max phi)/l vertically (the pendulum's height r^2/(2l));
+         * - the dynamic stretch (tension changes, max |T - m g/4| l / EA),
+         *   the geometrical extension and the hoist-model difference: an
+         *   allowance of the dynamic stretch plus 0.5 mm (theta_s stays
+         *   within a few degrees, where both are far below 1 mm). */
         const double Tsw = 2.0 * M_PI * sqrt(l / p->g);
-        const double bound_h = 2.0 * rmax * 2.0 * M_PI * (t_end / Tsw) * delta / (2.0 * l) + delta;
-        const double bound_z = 2.0 * delta;
+        const double phi = 2.0 * M_PI * (t_end / Tsw) * delta / (2.0 * l);
+        const double allow = dyn + 5e-4;
+        const double bound_h = delta * rmax / l + rmax * phi + allow;
+        const double bound_z = delta + rmax * rmax * phi / l + allow;
         const double bound = hypot(bound_h, bound_z);
-        printf("%s: %d samples, %ld BDF steps; static stretch %.2f mm; tensions %.0f .. %.0f N (m g/4 = %.0f N); "
-               "largest swing %.3f m\n",
-               names[k], tc.n, nst, 1e3 * delta, Tmin, Tmax, p->m_s * p->g / 4.0, rmax);
+        printf("%s: %d samples, %ld BDF steps; static stretch %.2f mm, dynamic stretch <= %.3f mm; tensions "
+               "%.0f .. %.0f N (m g/4 = %.0f N), largest spread among the four at one time %.1f N; largest swing "
+               "%.3f m\n",
+               names[k], tc.n, nst, 1e3 * delta, 1e3 * dyn, Tmin, Tmax, W, spread, rmax);
         printf("  |p_s(cables) - p_s(MCM quadratic)| <= %.2f mm (horizontal %.2f, vertical %.2f)\n", 1e3 * d3q,
                1e3 * dhq, 1e3 * dzq);
         printf("  |p_s(cables) - p_s(MCM exact)|     <= %.2f mm (horizontal %.2f, vertical %.2f)\n", 1e3 * d3e,
                1e3 * dhe, 1e3 * dze);
         printf("  bound %.2f mm (horizontal %.2f, vertical %.2f)\n", 1e3 * bound, 1e3 * bound_h, 1e3 * bound_z);
-        printf("  MCM exact at l + delta (stretch removed): %.3f mm (horizontal %.3f, vertical %.3f)\n", 1e3 * d3s,
-               1e3 * dhs, 1e3 * dzs);
+        printf("  MCM exact at l + delta (static stretch removed): %.3f mm (horizontal %.3f, vertical %.3f), "
+               "bound 3 x dynamic stretch %.3f mm\n",
+               1e3 * d3s, 1e3 * dhs, 1e3 * dzs, 3e3 * dyn);
         CHECK(d3q < bound && d3e < bound, "%s: difference %.3e / %.3e m above the bound %.3e m", names[k], d3q, d3e,
               bound);
+        CHECK(dhq < bound_h && dhe < bound_h, "%s: horizontal difference above %.3e m", names[k], bound_h);
         CHECK(dzq < bound_z && dze < bound_z, "%s: vertical difference above %.3e m", names[k], bound_z);
-        CHECK(d3s < 0.25 * d3e, "%s: removing the static stretch should explain most of the difference", names[k]);
+        CHECK(dzq > 0.9 * delta, "%s: the cables should hang lower by about the static stretch", names[k]);
+        CHECK(d3s < 3.0 * dyn, "%s: with the static stretch removed the difference %.3e m should be within "
+              "3 x the dynamic stretch", names[k], d3s);
         CHECK(Tmin > 0.0, "%s: a cable went slack", names[k]);
         free_traj(&tc);
         free_traj(&tq);
@@ -376,13 +453,14 @@ static void test_adams(const char *dir)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fprintf(stderr, "usage: test_cables hang|swing|yaw|adams [CASES_DIR]\n");
+        fprintf(stderr, "usage: test_cables hang|swing|yaw|hoist|adams [CASES_DIR]\n");
         return 2;
     }
     const char *t = argv[1];
     if (!strcmp(t, "hang")) test_hang();
     else if (!strcmp(t, "swing")) test_swing();
     else if (!strcmp(t, "yaw")) test_yaw();
+    else if (!strcmp(t, "hoist")) test_hoist();
     else if (!strcmp(t, "adams")) test_adams(argc > 2 ? argv[2] : "cases");
     else {
         fprintf(stderr, "unknown test %s\n", t);
