@@ -52,6 +52,11 @@
  * tilt modes; the swing and yaw motions the MCM describes do not depend on
  * them to first order.
  *
+ * Start (crane_cables_init): the slow coordinates (swing r_x, r_y, yaw
+ * theta_s and their rates) from [initial]; the fast ones (height, two tilts)
+ * at the quasi-static balance of the cables, so the spreader does not bounce
+ * or rock at t = 0, and hangs still when it should.
+ *
  * The quaternion is normalised wherever it is used (and at every restart),
  * so its norm drift is harmless. Integration: CVODES BDF (the axial and
  * tilt modes, sqrt(4 EA / (l m_s)) ~ 40-60 rad/s, against swing and yaw at
@@ -268,10 +273,39 @@ void crane_cables_tensions(const crane_params *p, const double y[CRANE_CABLES_NY
     if (cable_forces(p, y, R, 0, F, M, T)) T[0] = T[1] = T[2] = T[3] = NAN;
 }
 
-/* place the spreader at height h below the trolley (offset rho = (r_x, r_y,
- * -h) in the vehicle frame), turned by theta_v + theta_s, with the rates of x0 */
-static void place(const crane_params *p, const double x0[CRANE_NX], double h, double y[CRANE_CABLES_NY])
+double crane_cables_energy(const crane_params *p, const double y[CRANE_CABLES_NY])
 {
+    double I[3], R[9], E = 0.0;
+    crane_cables_inertia(p, I);
+    quat_R(y + CRANE_CABLES_Q, R);
+    const double *v = y + CRANE_CABLES_V, *w = y + CRANE_CABLES_W;
+    E += 0.5 * p->m_s * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    E += 0.5 * (I[0] * w[0] * w[0] + I[1] * w[1] * w[1] + I[2] * w[2] * w[2]);
+    E += p->m_s * p->g * y[CRANE_CABLES_P + 2];
+    const double l = y[CRANE_L], th = y[CRANE_THETA_V], c = cos(th), s = sin(th);
+    double pT[3], vT[3];
+    trolley(p, y, pT, vT);
+    for (int j = 0; j < 4; j++) {
+        double cj[3], rb[3], e2 = 0.0;
+        corner(p, j, cj);
+        matvec(R, cj, rb);
+        double A[3] = {pT[0] + c * cj[0] - s * cj[1], pT[1] + s * cj[0] + c * cj[1], pT[2]};
+        for (int i = 0; i < 3; i++) {
+            double di = A[i] - y[CRANE_CABLES_P + i] - rb[i];
+            e2 += di * di;
+        }
+        double st = sqrt(e2) - l;
+        if (st > 0.0) E += 0.5 * p->EA / l * st * st;
+    }
+    return E;
+}
+
+/* Place the spreader at height h below the trolley (offset rho = (r_x, r_y,
+ * -h) in the vehicle frame), turned by psi = theta_v + theta_s and tilted by
+ * the body-frame rotation vector (tx, ty, 0), with the rates of x0. */
+static void place(const crane_params *p, const double x0[CRANE_NX], const double z[3], double y[CRANE_CABLES_NY])
+{
+    const double h = z[0];
     memset(y, 0, CRANE_CABLES_NY * sizeof *y);
     for (int i = 0; i < CRANE_NU; i++) {
         y[i] = x0[i];
@@ -294,47 +328,173 @@ static void place(const crane_params *p, const double x0[CRANE_NX], double h, do
     y[CRANE_CABLES_V + 0] = vT[0] + c * rv[0] - s * rv[1];
     y[CRANE_CABLES_V + 1] = vT[1] + s * rv[0] + c * rv[1];
     y[CRANE_CABLES_V + 2] = vT[2] + rv[2];
-    double psi = th + x0[CRANE_THETA_S];
-    y[CRANE_CABLES_Q + 0] = cos(0.5 * psi);
-    y[CRANE_CABLES_Q + 3] = sin(0.5 * psi);
-    y[CRANE_CABLES_W + 2] = dth + x0[CRANE_RATE(CRANE_THETA_S)];
+    /* q = q_yaw(psi) (x) q_tilt(tx, ty) */
+    const double psi = th + x0[CRANE_THETA_S], tx = z[1], ty = z[2];
+    const double ang = sqrt(tx * tx + ty * ty);
+    double qt[4] = {1.0, 0.5 * tx, 0.5 * ty, 0.0};
+    if (ang > 0.0) {
+        double k = sin(0.5 * ang) / ang;
+        qt[0] = cos(0.5 * ang);
+        qt[1] = k * tx;
+        qt[2] = k * ty;
+    }
+    const double cw = cos(0.5 * psi), sw = sin(0.5 * psi);
+    double *q = y + CRANE_CABLES_Q;
+    q[0] = cw * qt[0] - sw * qt[3];
+    q[1] = cw * qt[1] - sw * qt[2];
+    q[2] = cw * qt[2] + sw * qt[1];
+    q[3] = cw * qt[3] + sw * qt[0];
+    /* spin psi' about the global vertical, in the body frame */
+    double R[9], ez[3] = {0.0, 0.0, dth + x0[CRANE_RATE(CRANE_THETA_S)]};
+    quat_R(q, R);
+    mattvec(R, ez, y + CRANE_CABLES_W);
 }
 
-/* static axial balance: (cable forces + gravity) . (unit vector to the trolley) */
-static int balance(const crane_params *p, const double x0[CRANE_NX], double h, double *res)
+/* Quasi-static balance of the fast (elastic) coordinates at the slow pose
+ * (r_x, r_y, theta_s): res[0] = (cable forces + gravity) . (unit vector to
+ * the trolley), res[1..2] = the cables' moment about the body X and Y axes,
+ * with the static tensions (no damping). */
+static int balance(const crane_params *p, const double x0[CRANE_NX], const double z[3], double res[3])
 {
-    double y[CRANE_CABLES_NY], R[9], F[3], M[3], T[4];
-    place(p, x0, h, y);
+    double y[CRANE_CABLES_NY], R[9], F[3], M[3], T[4], Mb[3];
+    place(p, x0, z, y);
     quat_R(y + CRANE_CABLES_Q, R);
     if (cable_forces(p, y, R, 1, F, M, T)) return 1;
     F[2] -= p->m_s * p->g;
     const double th = x0[CRANE_THETA_V], c = cos(th), s = sin(th);
     const double rx = x0[CRANE_R_X], ry = x0[CRANE_R_Y];
-    double e[3] = {-(c * rx - s * ry), -(s * rx + c * ry), h};
+    double e[3] = {-(c * rx - s * ry), -(s * rx + c * ry), z[0]};
     double n = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-    *res = (F[0] * e[0] + F[1] * e[1] + F[2] * e[2]) / n;
+    mattvec(R, M, Mb);
+    res[0] = (F[0] * e[0] + F[1] * e[1] + F[2] * e[2]) / n;
+    res[1] = Mb[0];
+    res[2] = Mb[1];
+    return 0;
+}
+
+/* the four cable lengths at the placement z */
+static int lengths(const crane_params *p, const double x0[CRANE_NX], const double z[3], double d[4])
+{
+    double y[CRANE_CABLES_NY], R[9], pT[3], vT[3];
+    place(p, x0, z, y);
+    quat_R(y + CRANE_CABLES_Q, R);
+    trolley(p, y, pT, vT);
+    const double c = cos(y[CRANE_THETA_V]), s = sin(y[CRANE_THETA_V]);
+    for (int j = 0; j < 4; j++) {
+        double cj[3], rb[3], e2 = 0.0;
+        corner(p, j, cj);
+        matvec(R, cj, rb);
+        double A[3] = {pT[0] + c * cj[0] - s * cj[1], pT[1] + s * cj[0] + c * cj[1], pT[2]};
+        for (int i = 0; i < 3; i++) {
+            double di = A[i] - y[CRANE_CABLES_P + i] - rb[i];
+            e2 += di * di;
+        }
+        d[j] = sqrt(e2);
+        if (!(d[j] > 0.0)) return 1;
+    }
+    return 0;
+}
+
+/* solve the 3x3 system A d = b (Gaussian elimination, partial pivoting) */
+static int solve3(double A[9], double b[3])
+{
+    for (int k = 0; k < 3; k++) {
+        int piv = k;
+        for (int i = k + 1; i < 3; i++)
+            if (fabs(A[3 * i + k]) > fabs(A[3 * piv + k])) piv = i;
+        if (!(fabs(A[3 * piv + k]) > 0.0)) return 1;
+        if (piv != k) {
+            for (int j = 0; j < 3; j++) {
+                double t = A[3 * k + j];
+                A[3 * k + j] = A[3 * piv + j];
+                A[3 * piv + j] = t;
+            }
+            double t = b[k];
+            b[k] = b[piv];
+            b[piv] = t;
+        }
+        for (int i = k + 1; i < 3; i++) {
+            double f = A[3 * i + k] / A[3 * k + k];
+            for (int j = k; j < 3; j++) A[3 * i + j] -= f * A[3 * k + j];
+            b[i] -= f * b[k];
+        }
+    }
+    for (int i = 2; i >= 0; i--) {
+        for (int j = i + 1; j < 3; j++) b[i] -= A[3 * i + j] * b[j];
+        b[i] /= A[3 * i + i];
+    }
     return 0;
 }
 
 crane_result crane_cables_init(const crane_params *p, const double x0[CRANE_NX], double y[CRANE_CABLES_NY])
 {
     const double l = x0[CRANE_L], r2 = x0[CRANE_R_X] * x0[CRANE_R_X] + x0[CRANE_R_Y] * x0[CRANE_R_Y];
-    if (!(l > 0.0) || !(r2 < l * l)) return CRANE_ERR_INPUT;
-    /* start from the vertical static stretch; Newton on h with a central
-     * difference slope (the balance is smooth and monotone near the root) */
-    double L = l * (1.0 + p->m_s * p->g / (4.0 * p->EA));
-    double h = sqrt(L * L - r2);
-    for (int it = 0; it < 60; it++) {
-        double f0, fp, fm, dh = 1e-7 * l;
-        if (balance(p, x0, h, &f0) || balance(p, x0, h + dh, &fp) || balance(p, x0, h - dh, &fm))
-            return CRANE_ERR_INPUT;
-        double slope = (fp - fm) / (2.0 * dh);
-        if (!(slope > 0.0)) return CRANE_ERR_INPUT;
-        double step = f0 / slope;
-        h -= step;
-        if (fabs(step) < 1e-15 * l) break;
+    if (!(l > 0.0) || !(r2 < l * l) || !(p->EA > 0.0)) return CRANE_ERR_INPUT;
+    for (int i = 0; i < CRANE_NX; i++)
+        if (!isfinite(x0[i])) return CRANE_ERR_INPUT;
+    /* Stage 1, geometry: (h, tilt_x, tilt_y) making the four cable lengths
+     * closest to the statically stretched length L in least squares
+     * (Gauss-Newton; smooth, unlike the tensions, which have a kink at
+     * slack). A level spreader that is both swung and turned would have
+     * cables differing by centimetres; the tilt takes most of that up.
+     * Stage 2, statics: Newton on the balance with a central-difference
+     * Jacobian and step halving on the scaled residual. */
+    const double L = l * (1.0 + p->m_s * p->g / (4.0 * p->EA)), R = crane_params_R(p);
+    const double sn = sin(0.5 * x0[CRANE_THETA_S]);
+    double h2 = L * L - r2 - 4.0 * R * R * sn * sn;
+    double z[3] = {sqrt(h2 > 0.01 * L * L ? h2 : 0.01 * L * L), 0.0, 0.0};
+    const double dz[3] = {1e-7 * l, 1e-7, 1e-7};
+    for (int it = 0; it < 50; it++) {
+        double d0[4], J[12], A[9] = {0}, g[3] = {0};
+        if (lengths(p, x0, z, d0)) return CRANE_ERR_INPUT;
+        for (int j = 0; j < 3; j++) {
+            double zp[3] = {z[0], z[1], z[2]}, zm[3] = {z[0], z[1], z[2]}, dp[4], dm[4];
+            zp[j] += dz[j];
+            zm[j] -= dz[j];
+            if (lengths(p, x0, zp, dp) || lengths(p, x0, zm, dm)) return CRANE_ERR_INPUT;
+            for (int k = 0; k < 4; k++) J[3 * k + j] = (dp[k] - dm[k]) / (2.0 * dz[j]);
+        }
+        for (int i = 0; i < 3; i++) {
+            for (int k = 0; k < 4; k++) g[i] += J[3 * k + i] * (d0[k] - L);
+            for (int j = 0; j < 3; j++)
+                for (int k = 0; k < 4; k++) A[3 * i + j] += J[3 * k + i] * J[3 * k + j];
+        }
+        if (solve3(A, g)) return CRANE_ERR_INPUT;
+        for (int i = 0; i < 3; i++) z[i] -= g[i];
+        if (!(z[0] > 0.0)) return CRANE_ERR_INPUT;
+        if (fabs(g[0]) < 1e-14 * l && fabs(g[1]) < 1e-14 && fabs(g[2]) < 1e-14) break;
     }
-    place(p, x0, h, y);
+    const double W = p->m_s * p->g, sc[3] = {1.0 / W, 1.0 / (W * p->b), 1.0 / (W * p->b)};
+    double f[3];
+    if (balance(p, x0, z, f)) return CRANE_ERR_INPUT;
+    double nf = 0.0;
+    for (int i = 0; i < 3; i++) nf = fmax(nf, fabs(f[i]) * sc[i]);
+    for (int it = 0; it < 60 && nf > 1e-13; it++) {
+        double J[9];
+        for (int j = 0; j < 3; j++) {
+            double zp[3] = {z[0], z[1], z[2]}, zm[3] = {z[0], z[1], z[2]}, fp[3], fm[3];
+            zp[j] += dz[j];
+            zm[j] -= dz[j];
+            if (balance(p, x0, zp, fp) || balance(p, x0, zm, fm)) return CRANE_ERR_INPUT;
+            for (int i = 0; i < 3; i++) J[3 * i + j] = (fp[i] - fm[i]) / (2.0 * dz[j]);
+        }
+        double d[3] = {f[0], f[1], f[2]};
+        if (solve3(J, d)) return CRANE_ERR_INPUT;
+        double lam = 1.0, zn[3], fn[3], nn = INFINITY;
+        for (int k = 0; k < 30; k++, lam *= 0.5) {
+            for (int i = 0; i < 3; i++) zn[i] = z[i] - lam * d[i];
+            if (!(zn[0] > 0.0) || balance(p, x0, zn, fn)) continue;
+            nn = 0.0;
+            for (int i = 0; i < 3; i++) nn = fmax(nn, fabs(fn[i]) * sc[i]);
+            if (nn < nf) break;
+        }
+        if (!(nn < nf)) break; /* no more progress: round-off level */
+        memcpy(z, zn, sizeof z);
+        memcpy(f, fn, sizeof f);
+        nf = nn;
+    }
+    if (!(nf < 1e-9)) return CRANE_ERR_INPUT;
+    place(p, x0, z, y);
     return CRANE_OK;
 }
 

@@ -286,14 +286,24 @@ double crane_cables_damping_coef(const crane_params *p, double l);
  * (recoverable: non-finite state, cable of zero length, l <= 0). */
 int crane_cables_rhs(const crane_params *p, const double y[CRANE_CABLES_NY], const double u[CRANE_NU],
                      double ydot[CRANE_CABLES_NY], double T[4]);
+/* spreader energy: kinetic (translation and rotation) + m_s g z_s + the
+ * cables' strain energy sum EA/(2l) max(0, d_k - l)^2, J. Conserved when the
+ * motors are still and every damping is zero. */
+double crane_cables_energy(const crane_params *p, const double y[CRANE_CABLES_NY]);
 /* cable tensions T[4] (N) of state y (NaN outside the domain) */
 void crane_cables_tensions(const crane_params *p, const double y[CRANE_CABLES_NY], double T[4]);
-/* Multibody state from an MCM state x0[16]: the spreader horizontal, turned
- * by theta_v + theta_s, its centre offset (r_x, r_y, -h) from the trolley in
- * the vehicle frame with h solving the static axial balance (cable forces
- * plus gravity along the line to the trolley vanish: exactly the hanging
- * equilibrium stretch m_s g l / (4 EA) when r = 0, theta_s = 0), rates from
- * x0 with |rho|' = l'. CRANE_ERR_INPUT if there is no such h. */
+/* Multibody state from an MCM state x0[16], quasi-static in the fast
+ * (elastic) coordinates: the spreader's centre offset from the trolley is
+ * (r_x, r_y, -h) in the vehicle frame, its yaw theta_v + theta_s; h and the
+ * two tilt angles are solved (least-squares cable lengths, then Newton) so
+ * that the static cable forces plus gravity have no component along the
+ * line to the trolley and no moment about the body X and Y axes. At r = 0,
+ * theta_s = 0 that is exactly the hanging stretch m_s g l / (4 EA). A swung
+ * AND turned spreader comes out tilted (it turns about the pendulum axis,
+ * about 7 deg at r = 3 m, l = 10 m, theta_s = -23 deg), its cables unequally
+ * loaded (the geometrical extension). Rates from x0, with |rho|' = l' and
+ * the spin psi' about the vertical. CRANE_ERR_INPUT if there is no such
+ * balance (e.g. a cable would be slack). */
 crane_result crane_cables_init(const crane_params *p, const double x0[CRANE_NX], double y[CRANE_CABLES_NY]);
 /* MCM-like view of a multibody state: x[16] with r_x, r_y the spreader
  * centre's horizontal offset from the trolley in the vehicle frame (the MCM's

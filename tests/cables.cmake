@@ -1,7 +1,7 @@
 # Four-cable multibody reference model tests (tests/test_cables.c)
 add_executable(test_cables ${CMAKE_CURRENT_LIST_DIR}/test_cables.c)
 target_link_libraries(test_cables PRIVATE rtg_model)
-foreach(t hang swing yaw hoist adams)
+foreach(t hang energy swing yaw hoist extension adams)
   add_test(NAME cables_${t} COMMAND test_cables ${t} ${CMAKE_SOURCE_DIR}/cases)
 endforeach()
 # simulate --set crane.model=cables end to end: the CSV has the tension columns

@@ -5,12 +5,22 @@
  *           off centre): each cable carries m g / 4 to 1e-6 relative at the
  *           start and after 20 s, the spreader moves < 1e-9 m, and hangs at
  *           z_T - l (1 + m g / (4 EA))
+ *   energy  no damping, motors still, swinging, turning and tilting spreader:
+ *           energy (kinetic, gravity, cable strain) drift < 1e-7 of the
+ *           motion's energy at rtol 1e-10; the position error against an
+ *           rtol 1e-12 run falls as rtol tightens, < 0.1 mm at rtol 1e-8
  *   swing   small swing (1 mm) at l = 4, 7.2, 10 m, no damping: period from
  *           up-crossings within 1% of the MCM's (exact hoist, by
  *           crane_sim_propagate), printed beside 2 pi sqrt(l/g)
+ *   hoist   the rotational hoist emerges: a free 20 deg yaw lifts the
+ *           spreader by the exact four-cable rise within the dynamic stretch
  *   yaw     small yaw (0.5 deg) at l = 4.2, 7.2, 10 m, no damping: period
  *           within 1% of the `exact` hoist MCM's; the `quadratic` model's
  *           period is printed beside it (it differs by several percent)
+ *   extension  the quasi-static start of a swung and turned spreader: axial
+ *           and tilt accelerations vanish, no cable slack, equal tensions
+ *           for theta_s = 0; the tensions' spread (the geometrical
+ *           extension with the tilt free) printed for the thesis's pose
  *   adams   the thesis's ADAMS-comparison runs (cases/adams1_*.ini,
  *           adams2_*.ini, section 6.2.2) in both models (MCM with the case's
  *           quadratic hoist and with the exact one); the largest spreader
@@ -94,6 +104,63 @@ static void test_hang(void)
         free(ys);
         crane_cables_sim_free(s);
     }
+}
+
+/* ---------------------------------------------------------------- energy */
+/* No damping, motors still (vehicle turned, trolley off centre), a spreader
+ * swinging, turning and tilting: kinetic + gravity + strain energy drifts by
+ * < 1e-7 of the motion's energy over 30 s; and the error against an
+ * rtol 1e-12 reference falls as rtol tightens (the cvsPendulum pattern). */
+static void test_energy(void)
+{
+    crane_params p;
+    base_params(&p, CRANE_HOIST_EXACT);
+    double x0[CRANE_NX] = {0};
+    x0[CRANE_X_V] = 2.0;
+    x0[CRANE_THETA_V] = 0.4;
+    x0[CRANE_X_T] = -3.0;
+    x0[CRANE_L] = 6.0;
+    x0[CRANE_R_X] = 0.5;
+    x0[CRANE_R_Y] = -0.3;
+    x0[CRANE_THETA_S] = 15.0 * M_PI / 180.0;
+    x0[CRANE_RATE(CRANE_R_Y)] = 0.2;
+    x0[CRANE_RATE(CRANE_THETA_S)] = 0.05;
+    double y0[CRANE_CABLES_NY];
+    CHECK(crane_cables_init(&p, x0, y0) == CRANE_OK, "init");
+    y0[CRANE_CABLES_W + 0] = 0.01; /* tilt modes too */
+    y0[CRANE_CABLES_W + 1] = -0.005;
+    double yr[CRANE_CABLES_NY];
+    crane_cables_init(&p, (double[CRANE_NX]){2.0, 0.0, 0.4, -3.0, 6.0}, yr);
+    const double E0 = crane_cables_energy(&p, y0), Erest = crane_cables_energy(&p, yr);
+    const int n = 300;
+    const double tend = 30.0, u[CRANE_NU] = {0};
+    const double rtols[] = {1e-6, 1e-8, 1e-10, 1e-12};
+    double *ys[4];
+    for (int k = 0; k < 4; k++) {
+        ys[k] = malloc((size_t)n * CRANE_CABLES_NY * sizeof(double));
+        crane_cables_sim *s = crane_cables_sim_create(&p, rtols[k], rtols[k] * 1e-2);
+        CHECK(crane_cables_sim_propagate(s, y0, u, tend, n, ys[k]) == CRANE_OK, "energy: %s",
+              crane_cables_sim_error(s));
+        double worst = 0.0;
+        for (int j = 0; j < n; j++)
+            worst = fmax(worst, fabs(crane_cables_energy(&p, ys[k] + (size_t)j * CRANE_CABLES_NY) - E0));
+        printf("energy rtol %.0e: %ld BDF steps, drift %.2e J of the motion's %.3f J (%.1e)\n", rtols[k],
+               crane_cables_sim_nsteps(s), worst, E0 - Erest, worst / (E0 - Erest));
+        if (k == 2) CHECK(worst < 1e-7 * (E0 - Erest), "energy: drift %.3e J at rtol 1e-10", worst);
+        crane_cables_sim_free(s);
+    }
+    double err[3];
+    for (int k = 0; k < 3; k++) {
+        err[k] = 0.0;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < 3; i++)
+                err[k] = fmax(err[k], fabs(ys[k][(size_t)j * CRANE_CABLES_NY + CRANE_CABLES_P + i] -
+                                           ys[3][(size_t)j * CRANE_CABLES_NY + CRANE_CABLES_P + i]));
+        printf("converge rtol %.0e: max |p_s - p_s(rtol 1e-12)| = %.2e m\n", rtols[k], err[k]);
+    }
+    CHECK(err[0] > err[1] && err[1] > err[2], "converge: the error does not fall as rtol tightens");
+    CHECK(err[1] < 1e-6, "converge: error %.3e m at rtol 1e-8 (the cases' default)", err[1]);
+    for (int k = 0; k < 4; k++) free(ys[k]);
 }
 
 /* --------------------------------------------------------------- periods */
@@ -271,6 +338,60 @@ static void test_hoist(void)
     CHECK(rmax < 1e-8, "hoist: the centre left the axis by %.3e m", rmax);
     free(ys);
     crane_cables_sim_free(s);
+}
+
+/* ------------------------------------------------------------- extension */
+/* The quasi-static start of a swung and turned spreader (crane_cables_init):
+ * height and tilt balance the cables, so the fast axial and tilt modes start
+ * at rest (their accelerations vanish); the tensions then differ from cable
+ * to cable: the geometrical extension of ch. 4, here with the tilt free. The
+ * thesis's worked example pose (r = 3 m, alpha = 45 deg, l = 10 m,
+ * theta_s = -23 deg: an averaged extension of 3.4 mm, 11.05 kN by method
+ * [b], centre and shape kept level) is printed beside the poses alpha = 0
+ * and theta_s = 0, for which the thesis finds no extension. */
+static void test_extension(void)
+{
+    const double poses[][4] = {{3.0, 45.0, 10.0, -23.0}, {3.0, 0.0, 10.0, -23.0}, {3.0, 45.0, 10.0, 0.0},
+                               {1.0, 45.0, 7.2, -10.0}};
+    for (int k = 0; k < 4; k++) {
+        crane_params p;
+        base_params(&p, CRANE_HOIST_EXACT);
+        const double r = poses[k][0], al = poses[k][1] * M_PI / 180.0, l = poses[k][2];
+        double x0[CRANE_NX] = {0};
+        x0[CRANE_L] = l;
+        x0[CRANE_R_X] = r * cos(al);
+        x0[CRANE_R_Y] = r * sin(al);
+        x0[CRANE_THETA_S] = poses[k][3] * M_PI / 180.0;
+        double y[CRANE_CABLES_NY], yd[CRANE_CABLES_NY], T[4];
+        crane_result rc = crane_cables_init(&p, x0, y);
+        CHECK(rc == CRANE_OK, "extension: no quasi-static start");
+        if (rc) continue;
+        const double u[CRANE_NU] = {0};
+        crane_cables_rhs(&p, y, u, yd, T);
+        /* acceleration along the line to the trolley */
+        const double *ps = y + CRANE_CABLES_P;
+        double e[3] = {-ps[0], -ps[1], p.z_T - ps[2]}; /* the trolley is at (0, 0, z_T) */
+        double ne = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), a_ax = 0.0;
+        for (int i = 0; i < 3; i++) a_ax += yd[CRANE_CABLES_V + i] * e[i] / ne;
+        double Tlo = INFINITY, Thi = 0.0, mean = 0.0;
+        for (int j = 0; j < 4; j++) {
+            Tlo = fmin(Tlo, T[j]);
+            Thi = fmax(Thi, T[j]);
+            mean += 0.25 * T[j];
+        }
+        double dev = 0.0;
+        for (int j = 0; j < 4; j++) dev = fmax(dev, fabs(T[j] - mean));
+        const double tilt = 2.0 * hypot(y[CRANE_CABLES_Q + 1], y[CRANE_CABLES_Q + 2]);
+        printf("extension r = %.1f m, alpha = %2.0f deg, l = %4.1f m, theta_s = %+4.0f deg: tensions %.0f %.0f %.0f "
+               "%.0f N, largest deviation from their mean %.0f N (%.3f mm of stretch); tilt %.2f deg; axial and "
+               "tilt accelerations %.1e m/s^2, %.1e %.1e rad/s^2\n",
+               r, poses[k][1], l, poses[k][3], T[0], T[1], T[2], T[3], dev, 1e3 * dev * l / p.EA,
+               tilt * 180.0 / M_PI, a_ax, yd[CRANE_CABLES_W], yd[CRANE_CABLES_W + 1]);
+        CHECK(fabs(a_ax) < 1e-8 && fabs(yd[CRANE_CABLES_W]) < 1e-8 && fabs(yd[CRANE_CABLES_W + 1]) < 1e-8,
+              "extension: the start is not quasi-static");
+        CHECK(Tlo > 0.0, "extension: a cable is slack at the start");
+        if (poses[k][3] == 0.0) CHECK(dev < 1e-6 * mean, "extension: theta_s = 0 must load the cables equally");
+    }
 }
 
 /* ------------------------------------------------------------------ adams */
@@ -453,14 +574,16 @@ static void test_adams(const char *dir)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fprintf(stderr, "usage: test_cables hang|swing|yaw|hoist|adams [CASES_DIR]\n");
+        fprintf(stderr, "usage: test_cables hang|energy|swing|yaw|hoist|extension|adams [CASES_DIR]\n");
         return 2;
     }
     const char *t = argv[1];
     if (!strcmp(t, "hang")) test_hang();
+    else if (!strcmp(t, "energy")) test_energy();
     else if (!strcmp(t, "swing")) test_swing();
     else if (!strcmp(t, "yaw")) test_yaw();
     else if (!strcmp(t, "hoist")) test_hoist();
+    else if (!strcmp(t, "extension")) test_extension();
     else if (!strcmp(t, "adams")) test_adams(argc > 2 ? argv[2] : "cases");
     else {
         fprintf(stderr, "unknown test %s\n", t);
