@@ -9,3 +9,9 @@ add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bad_inputs.s
 # benchmark, not a test: ./build/tests/bench_model [CASE] [REPEATS]
 add_executable(bench_model ${CMAKE_CURRENT_LIST_DIR}/bench_model.c)
 target_link_libraries(bench_model PRIVATE rtg_model)
+add_executable(test_sim ${CMAKE_CURRENT_LIST_DIR}/test_sim.c)
+target_link_libraries(test_sim PRIVATE rtg_model)
+add_test(NAME sim_root COMMAND test_sim root)
+add_test(NAME sim_spline COMMAND test_sim spline ${CMAKE_CURRENT_BINARY_DIR})
+file(GLOB RTG_SIM_CASES ${CMAKE_SOURCE_DIR}/cases/exp*.ini ${CMAKE_SOURCE_DIR}/cases/adams*.ini)
+add_test(NAME sim_rk4_vs_cvodes COMMAND test_sim rk4 ${RTG_SIM_CASES})
