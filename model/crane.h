@@ -180,8 +180,20 @@ typedef struct crane_sim crane_sim;
 crane_sim *crane_sim_create(const crane_params *p, double rtol, double atol);
 void crane_sim_free(crane_sim *s);
 const char *crane_sim_error(const crane_sim *s);
+/* Integrate only the positions and rates of coordinates coords[0..nq-1]
+ * (default: all eight). The others are held at their values in x0, which
+ * is exact when they are at rest and unexcited: a frozen motored coordinate
+ * needs zero rate and input; a frozen r_y needs y_v and theta_v frozen, a
+ * frozen theta_s needs theta_v frozen, a frozen r_x needs x_v, x_T and
+ * theta_v frozen, each at rest at zero. The 2D chapter-7 task integrates
+ * {x_T, l, r_x}: 6 states instead of 16. crane_sim_propagate checks this and
+ * fails with CRANE_ERR_INPUT otherwise. Sensitivities may be requested only
+ * for active states; rows of frozen states are zero. */
+crane_result crane_sim_set_active(crane_sim *s, int nq, const int *coords);
 /* counters since creation */
 long crane_sim_nsteps(const crane_sim *s);
+/* CVODES counters of the last integration, one line on f */
+void crane_sim_stats(const crane_sim *s, FILE *f);
 
 /* Sensitivity request for crane_sim_propagate. Columns of the result, in
  * order: d x1 / d x0[x0_idx[k]] (nx0 of them), d x1 / d ua[k] for

@@ -43,6 +43,13 @@ struct crane_sim {
     int sens_active;
     crane_params par;
     double rtol, atol;
+    /* Active coordinates: CVODES integrates n = 2 nact states, the
+     * positions and rates of coordinates full_of[0..nact-1]; the others stay
+     * at their values in xfull (see crane_sim_set_active). */
+    int nact, n;
+    int full_of[CRANE_NX]; /* reduced state index -> full state index */
+    int red_of[CRANE_NX];  /* full -> reduced, -1 if frozen */
+    double xfull[CRANE_NX];
     /* current segment */
     int scaled;        /* 1: segment mode (s in [0,1]); 0: real time */
     int has_ub;        /* segment inputs linear from ua to ub (else constant ua) */
@@ -86,16 +93,22 @@ static void inputs_at(const crane_sim *s, double t, double u[CRANE_NU])
     }
 }
 
+/* full 16-state from the reduced one */
+static void expand(const crane_sim *s, const double *y, double *x)
+{
+    memcpy(x, s->xfull, CRANE_NX * sizeof *x);
+    for (int k = 0; k < s->n; k++) x[s->full_of[k]] = y[k];
+}
+
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
 {
     crane_sim *s = data;
-    double u[CRANE_NU];
+    double u[CRANE_NU], x[CRANE_NX], f[CRANE_NX];
     inputs_at(s, t, u);
+    expand(s, N_VGetArrayPointer(y), x);
+    if (crane_rhs(&s->par, x, u, f)) return 1;
     double *yd = N_VGetArrayPointer(ydot);
-    int r = crane_rhs(&s->par, N_VGetArrayPointer(y), u, yd);
-    if (r) return 1;
-    if (s->sigma != 1.0)
-        for (int i = 0; i < CRANE_NX; i++) yd[i] *= s->sigma;
+    for (int k = 0; k < s->n; k++) yd[k] = s->sigma * f[s->full_of[k]];
     return 0;
 }
 
@@ -107,12 +120,13 @@ static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *da
     (void)t2;
     (void)t3;
     crane_sim *s = data;
-    double u[CRANE_NU], J[CRANE_NX * CRANE_NX];
+    double u[CRANE_NU], J[CRANE_NX * CRANE_NX], x[CRANE_NX];
     inputs_at(s, t, u);
-    if (crane_rhs_jac(&s->par, N_VGetArrayPointer(y), u, NULL, J, NULL)) return 1;
-    for (int j = 0; j < CRANE_NX; j++) {
+    expand(s, N_VGetArrayPointer(y), x);
+    if (crane_rhs_jac(&s->par, x, u, NULL, J, NULL)) return 1;
+    for (int j = 0; j < s->n; j++) {
         sunrealtype *col = SUNDenseMatrix_Column(Jm, j);
-        for (int i = 0; i < CRANE_NX; i++) col[i] = s->sigma * J[i * CRANE_NX + j];
+        for (int i = 0; i < s->n; i++) col[i] = s->sigma * J[s->full_of[i] * CRANE_NX + s->full_of[j]];
     }
     return 0;
 }
@@ -123,16 +137,23 @@ static int cv_sens(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector *y
     (void)tmp1;
     (void)tmp2;
     crane_sim *s = data;
-    double u[CRANE_NU], J[CRANE_NX * CRANE_NX], Ju[CRANE_NX * CRANE_NU];
+    double u[CRANE_NU], Jf[CRANE_NX * CRANE_NX], Juf[CRANE_NX * CRANE_NU], x[CRANE_NX];
+    double J[CRANE_NX * CRANE_NX], Ju[CRANE_NX * CRANE_NU];
     inputs_at(s, t, u);
-    if (crane_rhs_jac(&s->par, N_VGetArrayPointer(y), u, NULL, J, Ju)) return 1;
+    expand(s, N_VGetArrayPointer(y), x);
+    if (crane_rhs_jac(&s->par, x, u, NULL, Jf, Juf)) return 1;
+    const int n = s->n;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) J[i * n + j] = Jf[s->full_of[i] * CRANE_NX + s->full_of[j]];
+        for (int q = 0; q < CRANE_NU; q++) Ju[i * CRANE_NU + q] = Juf[s->full_of[i] * CRANE_NU + q];
+    }
     const double sg = s->sigma;
     for (int k = 0; k < Ns; k++) {
         const double *S = N_VGetArrayPointer(yS[k]);
         double *dS = N_VGetArrayPointer(ySdot[k]);
-        for (int i = 0; i < CRANE_NX; i++) {
+        for (int i = 0; i < n; i++) {
             double acc = 0.0;
-            for (int j = 0; j < CRANE_NX; j++) acc += J[i * CRANE_NX + j] * S[j];
+            for (int j = 0; j < n; j++) acc += J[i * n + j] * S[j];
             dS[i] = sg * acc;
         }
         int c = k - s->ncol_x0;
@@ -141,18 +162,18 @@ static int cv_sens(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector *y
             int q = s->idx_ua[c];
             /* u = ua (1 - s) + ub s when ub is given, else u = ua */
             double w = (s->scaled && s->has_ub) ? (1.0 - t) : 1.0;
-            for (int i = 0; i < CRANE_NX; i++) dS[i] += sg * w * Ju[i * CRANE_NU + q];
+            for (int i = 0; i < n; i++) dS[i] += sg * w * Ju[i * CRANE_NU + q];
             continue;
         }
         c -= s->ncol_ua;
         if (c < s->ncol_ub) {
             int q = s->idx_ub[c];
-            for (int i = 0; i < CRANE_NX; i++) dS[i] += sg * t * Ju[i * CRANE_NU + q];
+            for (int i = 0; i < n; i++) dS[i] += sg * t * Ju[i * CRANE_NU + q];
             continue;
         }
         /* d(tau f)/dtau = f = ydot / tau */
         const double *fd = N_VGetArrayPointer(ydot);
-        for (int i = 0; i < CRANE_NX; i++) dS[i] += fd[i] / sg;
+        for (int i = 0; i < n; i++) dS[i] += fd[i] / sg;
     }
     return 0;
 }
@@ -161,10 +182,58 @@ static int cv_root(sunrealtype t, N_Vector y, sunrealtype *g, void *data)
 {
     (void)t;
     crane_sim *s = data;
-    double p_s[3];
-    crane_spreader(&s->par, N_VGetArrayPointer(y), p_s, NULL, NULL);
+    double p_s[3], x[CRANE_NX];
+    expand(s, N_VGetArrayPointer(y), x);
+    crane_spreader(&s->par, x, p_s, NULL, NULL);
     g[0] = p_s[2] - s->z_stop;
     return 0;
+}
+
+/* (Re)build the CVODES objects for the current active set. */
+static int sim_build(crane_sim *s)
+{
+    if (s->yS) N_VDestroyVectorArray(s->yS, s->ns_alloc);
+    s->yS = NULL;
+    s->ns_alloc = 0;
+    s->sens_active = 0;
+    if (s->cv) CVodeFree(&s->cv);
+    if (s->LS) SUNLinSolFree(s->LS);
+    if (s->A) SUNMatDestroy(s->A);
+    if (s->y) N_VDestroy(s->y);
+    s->LS = NULL;
+    s->A = NULL;
+    s->y = NULL;
+    s->y = N_VNew_Serial(s->n, s->ctx);
+    if (!s->y) return 1;
+    double x[CRANE_NX] = {0};
+    x[CRANE_L] = 10.0;
+    for (int k = 0; k < s->n; k++) N_VGetArrayPointer(s->y)[k] = x[s->full_of[k]];
+    s->cv = CVodeCreate(CV_ADAMS, s->ctx);
+    if (!s->cv) return 1;
+    if (CVodeInit(s->cv, cv_rhs, 0.0, s->y)) return 1;
+    if (CVodeSetErrHandlerFn(s->cv, errhandler, s)) return 1;
+    if (CVodeSStolerances(s->cv, s->rtol, s->atol)) return 1;
+    if (CVodeSetUserData(s->cv, s)) return 1;
+    s->A = SUNDenseMatrix(s->n, s->n, s->ctx);
+    if (!s->A) return 1;
+    s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
+    if (!s->LS) return 1;
+    if (CVodeSetLinearSolver(s->cv, s->LS, s->A)) return 1;
+    if (CVodeSetJacFn(s->cv, cv_jac)) return 1;
+    if (CVodeSetMaxNumSteps(s->cv, 200000)) return 1;
+    return 0;
+}
+
+static void set_map(crane_sim *s, int nq, const int *coords)
+{
+    s->nact = nq;
+    s->n = 2 * nq;
+    for (int i = 0; i < CRANE_NX; i++) s->red_of[i] = -1;
+    for (int k = 0; k < nq; k++) {
+        s->full_of[k] = coords[k];
+        s->full_of[nq + k] = CRANE_NQ + coords[k];
+    }
+    for (int k = 0; k < s->n; k++) s->red_of[s->full_of[k]] = k;
 }
 
 crane_sim *crane_sim_create(const crane_params *p, double rtol, double atol)
@@ -176,28 +245,34 @@ crane_sim *crane_sim_create(const crane_params *p, double rtol, double atol)
     s->atol = atol;
     s->sigma = 1.0;
     s->z_stop = NAN;
-    if (SUNContext_Create(NULL, &s->ctx)) goto fail;
-    s->y = N_VNew_Serial(CRANE_NX, s->ctx);
-    if (!s->y) goto fail;
-    N_VConst(0.0, s->y);
-    N_VGetArrayPointer(s->y)[CRANE_L] = 10.0;
-    s->cv = CVodeCreate(CV_ADAMS, s->ctx);
-    if (!s->cv) goto fail;
-    if (CVodeInit(s->cv, cv_rhs, 0.0, s->y)) goto fail;
-    if (CVodeSetErrHandlerFn(s->cv, errhandler, s)) goto fail;
-    if (CVodeSStolerances(s->cv, rtol, atol)) goto fail;
-    if (CVodeSetUserData(s->cv, s)) goto fail;
-    s->A = SUNDenseMatrix(CRANE_NX, CRANE_NX, s->ctx);
-    if (!s->A) goto fail;
-    s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
-    if (!s->LS) goto fail;
-    if (CVodeSetLinearSolver(s->cv, s->LS, s->A)) goto fail;
-    if (CVodeSetJacFn(s->cv, cv_jac)) goto fail;
-    if (CVodeSetMaxNumSteps(s->cv, 200000)) goto fail;
+    const int all[CRANE_NQ] = {0, 1, 2, 3, 4, 5, 6, 7};
+    set_map(s, CRANE_NQ, all);
+    if (SUNContext_Create(NULL, &s->ctx) || sim_build(s)) {
+        crane_sim_free(s);
+        return NULL;
+    }
     return s;
-fail:
-    crane_sim_free(s);
-    return NULL;
+}
+
+crane_result crane_sim_set_active(crane_sim *s, int nq, const int *coords)
+{
+    if (nq < 1 || nq > CRANE_NQ) {
+        sim_error(s, "crane_sim_set_active: %d coordinates (1 to %d)", nq, CRANE_NQ);
+        return CRANE_ERR_INPUT;
+    }
+    int seen[CRANE_NQ] = {0};
+    for (int k = 0; k < nq; k++) {
+        if (coords[k] < 0 || coords[k] >= CRANE_NQ || seen[coords[k]]++) {
+            sim_error(s, "crane_sim_set_active: bad or repeated coordinate %d", coords[k]);
+            return CRANE_ERR_INPUT;
+        }
+    }
+    set_map(s, nq, coords);
+    if (sim_build(s)) {
+        sim_error(s, "out of memory rebuilding the integrator");
+        return CRANE_ERR_NOMEM;
+    }
+    return CRANE_OK;
 }
 
 void crane_sim_free(crane_sim *s)
@@ -258,7 +333,7 @@ static crane_result setup_sens(crane_sim *s, int ns)
             N_VConst(0.0, s->yS[k]);
             if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
         }
-        flag = CVodeSensReInit(s->cv, CV_STAGGERED, s->yS);
+        flag = CVodeSensReInit(s->cv, getenv("RTG_SIMUL") ? CV_SIMULTANEOUS : CV_STAGGERED, s->yS);
     } else {
         if (s->ns_alloc) {
             CVodeSensFree(s->cv);
@@ -273,7 +348,7 @@ static crane_result setup_sens(crane_sim *s, int ns)
             N_VConst(0.0, s->yS[k]);
             if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
         }
-        flag = CVodeSensInit(s->cv, ns, CV_STAGGERED, cv_sens, s->yS);
+        flag = CVodeSensInit(s->cv, ns, getenv("RTG_SIMUL") ? CV_SIMULTANEOUS : CV_STAGGERED, cv_sens, s->yS);
         if (!flag) {
             double abstol[MAX_SENS];
             for (int k = 0; k < ns; k++) abstol[k] = s->atol;
@@ -287,6 +362,25 @@ static crane_result setup_sens(crane_sim *s, int ns)
     }
     s->sens_active = 1;
     return CRANE_OK;
+}
+
+/* A frozen coordinate must stay where it is: a motored one needs zero rate
+ * and input, a free one must be at rest at zero with nothing to excite it
+ * (see crane_sim_set_active). Returns the first offending coordinate or -1. */
+static int frozen_violation(const crane_sim *s, const double *x0, const double *ua, const double *ub)
+{
+    for (int i = 0; i < CRANE_NQ; i++) {
+        if (s->red_of[i] >= 0) continue;
+        if (x0[CRANE_RATE(i)] != 0.0) return i;
+        if (i < CRANE_NU && (ua[i] != 0.0 || (ub && ub[i] != 0.0))) return i;
+        if (i >= CRANE_NU && x0[i] != 0.0) return i;
+    }
+    int act_yv = s->red_of[CRANE_Y_V] >= 0, act_thv = s->red_of[CRANE_THETA_V] >= 0;
+    int act_xv = s->red_of[CRANE_X_V] >= 0, act_xT = s->red_of[CRANE_X_T] >= 0;
+    if (s->red_of[CRANE_R_Y] < 0 && (act_yv || act_thv)) return CRANE_R_Y;
+    if (s->red_of[CRANE_THETA_S] < 0 && act_thv) return CRANE_THETA_S;
+    if (s->red_of[CRANE_R_X] < 0 && (act_xv || act_xT || act_thv)) return CRANE_R_X;
+    return -1;
 }
 
 crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const double *ua, const double *ub,
@@ -309,6 +403,11 @@ crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const 
         sim_error(s, "too many sensitivities requested");
         return CRANE_ERR_INPUT;
     }
+    int bad = frozen_violation(s, x0, ua, ub);
+    if (bad >= 0) {
+        sim_error(s, "coordinate %d is frozen by crane_sim_set_active but would move", bad);
+        return CRANE_ERR_INPUT;
+    }
     s->scaled = 1;
     s->has_ub = ub != NULL;
     s->sigma = tau;
@@ -323,11 +422,19 @@ crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const 
         s->ncol_ua = sens->nua;
         s->ncol_ub = sens->nub;
         s->want_tau = sens->want_tau;
-        for (int k = 0; k < sens->nx0; k++) s->idx_x0[k] = sens->x0_idx[k];
+        for (int k = 0; k < sens->nx0; k++) {
+            int r = (sens->x0_idx[k] >= 0 && sens->x0_idx[k] < CRANE_NX) ? s->red_of[sens->x0_idx[k]] : -1;
+            if (r < 0) {
+                sim_error(s, "sensitivity to state %d requested, but it is not an active state", sens->x0_idx[k]);
+                return CRANE_ERR_INPUT;
+            }
+            s->idx_x0[k] = r;
+        }
         for (int k = 0; k < sens->nua; k++) s->idx_ua[k] = sens->ua_idx[k];
         for (int k = 0; k < sens->nub; k++) s->idx_ub[k] = sens->ub_idx[k];
     }
-    memcpy(N_VGetArrayPointer(s->y), x0, CRANE_NX * sizeof(double));
+    memcpy(s->xfull, x0, sizeof s->xfull);
+    for (int k = 0; k < s->n; k++) N_VGetArrayPointer(s->y)[k] = x0[s->full_of[k]];
     int flag = CVodeReInit(s->cv, 0.0, s->y);
     if (!flag) flag = CVodeSetStopTime(s->cv, 1.0);
     s->z_stop = z_stop;
@@ -358,11 +465,14 @@ crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const 
                 if (flag < 0) return cv_fail(s, flag, t * tau, " (sensitivities)");
             }
         }
-        memcpy(xj, N_VGetArrayPointer(s->y), CRANE_NX * sizeof(double));
+        expand(s, N_VGetArrayPointer(s->y), xj);
         if (ns)
-            for (int k = 0; k < ns; k++)
-                memcpy(S + ((size_t)(j - 1) * ns + k) * CRANE_NX, N_VGetArrayPointer(s->yS[k]),
-                       CRANE_NX * sizeof(double));
+            for (int k = 0; k < ns; k++) {
+                double *col = S + ((size_t)(j - 1) * ns + k) * CRANE_NX;
+                const double *v = N_VGetArrayPointer(s->yS[k]);
+                memset(col, 0, CRANE_NX * sizeof *col);
+                for (int q = 0; q < s->n; q++) col[s->full_of[q]] = v[q];
+            }
     }
     long nst = 0;
     CVodeGetNumSteps(s->cv, &nst);
@@ -529,6 +639,7 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
         if (!(tb > ta + 1e-12)) continue;
         for (int i = 0; i < CRANE_NU; i++) s->ua[i] = profile_at(&c->inputs[i], 0.5 * (ta + tb));
         if (so->method == CRANE_METHOD_CVODES) {
+            memcpy(s->xfull, x, sizeof x); /* all coordinates active: the identity map */
             memcpy(N_VGetArrayPointer(s->y), x, sizeof x);
             int flag = CVodeReInit(s->cv, ta, s->y);
             if (!flag) flag = CVodeSetStopTime(s->cv, tb);
@@ -580,4 +691,21 @@ done:
     free(sw);
     crane_sim_free(s);
     return rc;
+}
+
+void crane_sim_stats(const crane_sim *s, FILE *f)
+{
+    long nst = 0, nfe = 0, nsetups = 0, nni = 0, ncfn = 0, netf = 0, nfSe = 0, nfeS = 0, nsetupsS = 0, netfS = 0,
+         nniS = 0, ncfnS = 0, nje = 0;
+    CVodeGetIntegratorStats(s->cv, &nst, &nfe, &nsetups, &netf, &(int){0}, &(int){0}, &(double){0}, &(double){0},
+                            &(double){0}, &(double){0});
+    CVodeGetNonlinSolvStats(s->cv, &nni, &ncfn);
+    CVodeGetNumJacEvals(s->cv, &nje);
+    if (s->sens_active) {
+        CVodeGetSensStats(s->cv, &nfSe, &nfeS, &netfS, &nsetupsS);
+        CVodeGetSensNonlinSolvStats(s->cv, &nniS, &ncfnS);
+    }
+    fprintf(f, "steps %ld rhs %ld setups %ld err-fails %ld newton %ld conv-fails %ld jac %ld | sens rhs %ld "
+               "err-fails %ld newton %ld conv-fails %ld\n",
+            nst, nfe, nsetups, netf, nni, ncfn, nje, nfSe, netfS, nniS, ncfnS);
 }

@@ -453,6 +453,37 @@ static void test_sens(void)
     printf("sens piecewise-linear segment, 4 samples: largest relative column error %.2e\n", worst);
     CHECK(worst < 1e-5, "segment sensitivities disagree with FD: %.3e", worst);
     crane_sim_free(s);
+
+    /* the reduced 2D state (x_T, l, r_x: 6 states) against the full 16 */
+    crane_params p2;
+    base_params(&p2, CRANE_HOIST_QUADRATIC, 1);
+    crane_sim *full = crane_sim_create(&p2, 1e-10, 1e-12), *red = crane_sim_create(&p2, 1e-10, 1e-12);
+    const int act[3] = {CRANE_X_T, CRANE_L, CRANE_R_X};
+    CHECK(crane_sim_set_active(red, 3, act) == CRANE_OK, "set_active failed");
+    double x2[CRANE_NX] = {0};
+    x2[CRANE_X_V] = 8.0;
+    x2[CRANE_X_T] = 2.0;
+    x2[CRANE_L] = 4.0;
+    x2[CRANE_R_X] = 0.02;
+    const int xi2[6] = {CRANE_X_T, CRANE_L, CRANE_R_X, CRANE_RATE(CRANE_X_T), CRANE_RATE(CRANE_L),
+                        CRANE_RATE(CRANE_R_X)};
+    const int ui2[2] = {CRANE_X_T, CRANE_L};
+    crane_sens_req r2 = {6, xi2, 2, ui2, 0, NULL, 1};
+    double ua2[CRANE_NU] = {0, 0, 0, -0.25, 0.1};
+    double xf[2 * CRANE_NX], xr[2 * CRANE_NX], Sf[2 * 9 * CRANE_NX], Sr[2 * 9 * CRANE_NX];
+    crane_sim_propagate(full, x2, ua2, NULL, 3.0, 2, xf, &r2, Sf, NAN, NULL);
+    crane_sim_propagate(red, x2, ua2, NULL, 3.0, 2, xr, &r2, Sr, NAN, NULL);
+    double dx = 0, dS = 0;
+    for (int i = 0; i < 2 * CRANE_NX; i++) dx = fmax(dx, fabs(xf[i] - xr[i]));
+    for (int i = 0; i < 2 * 9 * CRANE_NX; i++) dS = fmax(dS, fabs(Sf[i] - Sr[i]) / (1.0 + fabs(Sf[i])));
+    printf("sens reduced 2D state vs full: states %.2e, sensitivities %.2e\n", dx, dS);
+    CHECK(dx < 1e-8 && dS < 1e-6, "reduced state disagrees with the full one");
+    /* a frozen coordinate that would move is refused */
+    double ua3[CRANE_NU] = {0.1, 0, 0, 0, 0};
+    CHECK(crane_sim_propagate(red, x2, ua3, NULL, 1.0, 1, xr, NULL, NULL, NAN, NULL) == CRANE_ERR_INPUT,
+          "moving a frozen coordinate was accepted");
+    crane_sim_free(full);
+    crane_sim_free(red);
 }
 
 /* ---------------------------------------------------------------- convergence */
