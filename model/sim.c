@@ -333,7 +333,7 @@ static crane_result setup_sens(crane_sim *s, int ns)
             N_VConst(0.0, s->yS[k]);
             if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
         }
-        flag = CVodeSensReInit(s->cv, getenv("RTG_SIMUL") ? CV_SIMULTANEOUS : CV_STAGGERED, s->yS);
+        flag = CVodeSensReInit(s->cv, CV_STAGGERED, s->yS);
     } else {
         if (s->ns_alloc) {
             CVodeSensFree(s->cv);
@@ -348,7 +348,7 @@ static crane_result setup_sens(crane_sim *s, int ns)
             N_VConst(0.0, s->yS[k]);
             if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
         }
-        flag = CVodeSensInit(s->cv, ns, getenv("RTG_SIMUL") ? CV_SIMULTANEOUS : CV_STAGGERED, cv_sens, s->yS);
+        flag = CVodeSensInit(s->cv, ns, CV_STAGGERED, cv_sens, s->yS);
         if (!flag) {
             double abstol[MAX_SENS];
             for (int k = 0; k < ns; k++) abstol[k] = s->atol;
