@@ -9,6 +9,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(RTG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RTG_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+if(RTG_FUZZ)
+  set(RTG_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 add_compile_options(-Wall -Wextra -Wshadow -ffp-contract=off)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
