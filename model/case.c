@@ -24,13 +24,6 @@ static const char *const known_sections[] = {
     "crane", "limits", "initial", "inputs", "move", "sim", "plan", "fuzzy", "tune", "bench", NULL,
 };
 
-static char *dupstr(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d) memcpy(d, s, n);
-    return d;
-}
 
 static char *trim(char *s)
 {
@@ -95,7 +88,7 @@ static crane_result add_entry(crane_case *c, const char *file, int line, const c
     }
     if (c->n == c->cap) {
         int cap = c->cap ? 2 * c->cap : 32;
-        case_entry *ne = realloc(c->e, (size_t)cap * sizeof *ne);
+        case_entry *ne = crane_realloc(c->e, (size_t)cap * sizeof *ne);
         if (!ne) { c->status = CRANE_ERR_NOMEM; snprintf(c->err, sizeof c->err, "out of memory"); return CRANE_ERR_NOMEM; }
         c->e = ne;
         c->cap = cap;
@@ -106,7 +99,7 @@ static crane_result add_entry(crane_case *c, const char *file, int line, const c
     e->line = line;
     snprintf(e->section, sizeof e->section, "%s", section);
     snprintf(e->key, sizeof e->key, "%s", key);
-    e->value = dupstr(value);
+    e->value = crane_strdup(value);
     if (!e->value) { c->status = CRANE_ERR_NOMEM; snprintf(c->err, sizeof c->err, "out of memory"); return CRANE_ERR_NOMEM; }
     c->n++;
     return CRANE_OK;
@@ -201,10 +194,10 @@ static crane_result parse_set(crane_case *c, const char *set)
     section[ns] = '\0';
     memcpy(key, dot + 1, nk);
     key[nk] = '\0';
-    char *val = dupstr(eq + 1);
+    char *val = crane_strdup(eq + 1);
     if (!val) return CRANE_ERR_NOMEM;
     crane_result rc = add_entry(c, "--set", 0, trim(section), trim(key), trim(val));
-    free(val);
+    crane_free(val);
     return rc;
 }
 
@@ -354,8 +347,8 @@ static crane_result parse_profile(crane_case *c, case_entry *e, double scale, cr
     e->used = 1;
     const char *s = e->value;
     int cap = 8, n = 0;
-    double *acc = malloc((size_t)cap * sizeof *acc), *dur = malloc((size_t)cap * sizeof *dur);
-    if (!acc || !dur) { free(acc); free(dur); return CRANE_ERR_NOMEM; }
+    double *acc = crane_malloc((size_t)cap * sizeof *acc), *dur = crane_malloc((size_t)cap * sizeof *dur);
+    if (!acc || !dur) { crane_free(acc); crane_free(dur); return CRANE_ERR_NOMEM; }
     int piece = 1;
     while (*s) {
         while (isspace((unsigned char)*s)) s++;
@@ -363,35 +356,35 @@ static crane_result parse_profile(crane_case *c, case_entry *e, double scale, cr
         char *end;
         double a = strtod(s, &end);
         if (end == s || !isfinite(a)) {
-            free(acc); free(dur);
+            crane_free(acc); crane_free(dur);
             return entry_error(c, e, "piece %d: expected 'VALUE for SECONDS', got '%s'", piece, s);
         }
         s = end;
         while (isspace((unsigned char)*s)) s++;
         if (strncmp(s, "for", 3) || !isspace((unsigned char)s[3])) {
-            free(acc); free(dur);
+            crane_free(acc); crane_free(dur);
             return entry_error(c, e, "piece %d: expected 'for' after %g", piece, a);
         }
         s += 3;
         double d = strtod(s, &end);
         if (end == s || !isfinite(d) || !(d > 0.0)) {
-            free(acc); free(dur);
+            crane_free(acc); crane_free(dur);
             return entry_error(c, e, "piece %d: duration must be a positive number of seconds", piece);
         }
         s = end;
         while (isspace((unsigned char)*s)) s++;
         if (*s == ',') s++;
         else if (*s) {
-            free(acc); free(dur);
+            crane_free(acc); crane_free(dur);
             return entry_error(c, e, "piece %d: expected ',' between pieces, got '%s'", piece, s);
         }
         if (n == cap) {
             cap *= 2;
-            double *na = realloc(acc, (size_t)cap * sizeof *na);
-            if (!na) { free(acc); free(dur); return CRANE_ERR_NOMEM; }
+            double *na = crane_realloc(acc, (size_t)cap * sizeof *na);
+            if (!na) { crane_free(acc); crane_free(dur); return CRANE_ERR_NOMEM; }
             acc = na;
-            double *nd = realloc(dur, (size_t)cap * sizeof *nd);
-            if (!nd) { free(acc); free(dur); return CRANE_ERR_NOMEM; }
+            double *nd = crane_realloc(dur, (size_t)cap * sizeof *nd);
+            if (!nd) { crane_free(acc); crane_free(dur); return CRANE_ERR_NOMEM; }
             dur = nd;
         }
         acc[n] = a * scale;
@@ -399,8 +392,8 @@ static crane_result parse_profile(crane_case *c, case_entry *e, double scale, cr
         n++;
         piece++;
     }
-    free(pr->acc);
-    free(pr->dur);
+    crane_free(pr->acc);
+    crane_free(pr->dur);
     pr->acc = acc;
     pr->dur = dur;
     pr->n = n;
@@ -641,12 +634,12 @@ static void case_defaults(crane_case *c)
 
 crane_case *crane_case_load(const char *path, int nset, const char *const *sets)
 {
-    crane_case *c = calloc(1, sizeof *c);
+    crane_case *c = crane_calloc(1, sizeof *c);
     if (!c) return NULL;
     case_defaults(c);
     if (path) {
-        c->path = dupstr(path);
-        if (!c->path) { free(c); return NULL; }
+        c->path = crane_strdup(path);
+        if (!c->path) { crane_free(c); return NULL; }
         if (parse_file(c, c->path)) return c;
     }
     for (int i = 0; i < nset; i++)
@@ -669,13 +662,13 @@ const crane_simopts *crane_case_sim(const crane_case *c) { return &c->sim; }
 void crane_case_free(crane_case *c)
 {
     if (!c) return;
-    for (int i = 0; i < c->n; i++) free(c->e[i].value);
-    free(c->e);
+    for (int i = 0; i < c->n; i++) crane_free(c->e[i].value);
+    crane_free(c->e);
     for (int i = 0; i < CRANE_NU; i++) {
-        free(c->inputs[i].acc);
-        free(c->inputs[i].dur);
+        crane_free(c->inputs[i].acc);
+        crane_free(c->inputs[i].dur);
     }
     case_free_motion(c);
-    free(c->path);
-    free(c);
+    crane_free(c->path);
+    crane_free(c);
 }

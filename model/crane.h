@@ -30,6 +30,16 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+/* All allocation of rtg's own code goes through these (model/alloc.c): a
+ * build with -DRTG_FAULT_INJECTION=ON fails the Nth one on request
+ * (RTG_FAIL_ALLOC=N), so tests can prove that every error path cleans up.
+ * Release with crane_free. */
+void *crane_malloc(size_t n);
+void *crane_calloc(size_t n, size_t size);
+void *crane_realloc(void *p, size_t n);
+char *crane_strdup(const char *s);
+void crane_free(void *p);
+
 #define CRANE_NQ 8
 #define CRANE_NX 16
 #define CRANE_NU 5

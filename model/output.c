@@ -27,11 +27,11 @@ crane_result crane_out_open(crane_out *o, const char *path, char *err, size_t er
 {
     memset(o, 0, sizeof *o);
     size_t n = strlen(path);
-    o->path = malloc(n + 1);
-    o->tmp = malloc(n + 32);
+    o->path = crane_malloc(n + 1);
+    o->tmp = crane_malloc(n + 32);
     if (!o->path || !o->tmp) {
-        free(o->path);
-        free(o->tmp);
+        crane_free(o->path);
+        crane_free(o->tmp);
         o->path = o->tmp = NULL;
         snprintf(err, errlen, "out of memory");
         return CRANE_ERR_NOMEM;
@@ -41,8 +41,8 @@ crane_result crane_out_open(crane_out *o, const char *path, char *err, size_t er
     o->f = fopen(o->tmp, "w");
     if (!o->f) {
         snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-        free(o->path);
-        free(o->tmp);
+        crane_free(o->path);
+        crane_free(o->tmp);
         o->path = o->tmp = NULL;
         return CRANE_ERR_IO;
     }
@@ -63,8 +63,8 @@ crane_result crane_out_commit(crane_out *o, char *err, size_t errlen)
         rc = CRANE_ERR_IO;
     }
     o->f = NULL;
-    free(o->path);
-    free(o->tmp);
+    crane_free(o->path);
+    crane_free(o->tmp);
     o->path = o->tmp = NULL;
     return rc;
 }
@@ -76,7 +76,7 @@ void crane_out_abort(crane_out *o)
         remove(o->tmp);
     }
     o->f = NULL;
-    free(o->path);
-    free(o->tmp);
+    crane_free(o->path);
+    crane_free(o->tmp);
     o->path = o->tmp = NULL;
 }

@@ -238,7 +238,7 @@ static void set_map(crane_sim *s, int nq, const int *coords)
 
 crane_sim *crane_sim_create(const crane_params *p, double rtol, double atol)
 {
-    crane_sim *s = calloc(1, sizeof *s);
+    crane_sim *s = crane_calloc(1, sizeof *s);
     if (!s) return NULL;
     s->par = *p;
     s->rtol = rtol;
@@ -284,7 +284,7 @@ void crane_sim_free(crane_sim *s)
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
     if (s->ctx) SUNContext_Free(&s->ctx);
-    free(s);
+    crane_free(s);
 }
 
 const char *crane_sim_error(const crane_sim *s) { return s->err; }
@@ -500,11 +500,11 @@ crane_result crane_sim_profile(crane_sim *s, const double x0[CRANE_NX], int nseg
     for (int i = 0; i < CRANE_NU; i++) all_u[i] = i;
     const crane_sens_req req = {CRANE_NX, all_x, CRANE_NU, all_u, 0, NULL, 1};
     const int ns = crane_sens_count(&req);
-    double *S = malloc((size_t)ns * CRANE_NX * sizeof *S);
-    double *Phi = malloc(CRANE_NX * CRANE_NX * sizeof *Phi);
-    double *tmp = malloc((size_t)CRANE_NX * CRANE_NX * sizeof *tmp);
-    double *Bu = calloc((size_t)CRANE_NX * CRANE_NU * (nseg > 0 ? nseg : 1), sizeof *Bu);
-    double *Bt = calloc((size_t)CRANE_NX * (nseg > 0 ? nseg : 1), sizeof *Bt);
+    double *S = crane_malloc((size_t)ns * CRANE_NX * sizeof *S);
+    double *Phi = crane_malloc(CRANE_NX * CRANE_NX * sizeof *Phi);
+    double *tmp = crane_malloc((size_t)CRANE_NX * CRANE_NX * sizeof *tmp);
+    double *Bu = crane_calloc((size_t)CRANE_NX * CRANE_NU * (nseg > 0 ? nseg : 1), sizeof *Bu);
+    double *Bt = crane_calloc((size_t)CRANE_NX * (nseg > 0 ? nseg : 1), sizeof *Bt);
     crane_result rc = CRANE_OK;
     if (!S || !Phi || !tmp || !Bu || !Bt) { rc = CRANE_ERR_NOMEM; goto out; }
     double x[CRANE_NX];
@@ -541,11 +541,11 @@ crane_result crane_sim_profile(crane_sim *s, const double x0[CRANE_NX], int nseg
     if (dx1_du) memcpy(dx1_du, Bu, (size_t)CRANE_NX * CRANE_NU * nseg * sizeof *Bu);
     if (dx1_dtau) memcpy(dx1_dtau, Bt, (size_t)CRANE_NX * nseg * sizeof *Bt);
 out:
-    free(S);
-    free(Phi);
-    free(tmp);
-    free(Bu);
-    free(Bt);
+    crane_free(S);
+    crane_free(Phi);
+    crane_free(tmp);
+    crane_free(Bu);
+    crane_free(Bt);
     return rc;
 }
 
@@ -607,7 +607,7 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
     /* switch times: every piece boundary of every profile */
     int nsw = 0;
     for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
-    double *sw = malloc((size_t)(nsw + 2) * sizeof *sw);
+    double *sw = crane_malloc((size_t)(nsw + 2) * sizeof *sw);
     if (!sw) {
         crane_sim_free(s);
         snprintf(err, errlen, "out of memory");
@@ -688,7 +688,7 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
     }
 done:
     if (rc) snprintf(err, errlen, "%s", s->err);
-    free(sw);
+    crane_free(sw);
     crane_sim_free(s);
     return rc;
 }

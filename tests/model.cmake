@@ -24,3 +24,6 @@ if(RTG_FUZZ)
     target_link_libraries(fuzz_${t} PRIVATE rtg_model)
   endforeach()
 endif()
+add_test(NAME fault_injection_simulate COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
+  simulate ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set sim.t_end=2 --set inputs.x_T=-0.1\ for\ 1)
+set_tests_properties(fault_injection_simulate PROPERTIES SKIP_RETURN_CODE 77)
