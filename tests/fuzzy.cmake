@@ -1,0 +1,28 @@
+# Tests of fuzzy/ (the Mamdani engine, FLL, the thesis controller).
+if(TARGET rtg_fuzzy)
+  add_executable(test_fuzzy_engine ${CMAKE_CURRENT_SOURCE_DIR}/test_fuzzy_engine.c)
+  target_link_libraries(test_fuzzy_engine PRIVATE rtg_fuzzy)
+  add_test(NAME fuzzy_engine COMMAND test_fuzzy_engine)
+
+  # fuzzylite cross-check: skipped (exit 77) when Debian's fuzzylite is absent
+  add_executable(test_fuzzy_fll ${CMAKE_CURRENT_SOURCE_DIR}/test_fuzzy_fll.c)
+  target_link_libraries(test_fuzzy_fll PRIVATE rtg_fuzzy)
+  set(_fzl_dir ${CMAKE_CURRENT_BINARY_DIR}/fuzzylite_check)
+  file(MAKE_DIRECTORY ${_fzl_dir})
+  set(_fzl "${FUZZYLITE_EXE}")
+  if(NOT _fzl)
+    set(_fzl "fuzzylite-NOTFOUND")
+  endif()
+  add_test(NAME fuzzy_fuzzylite_crosscheck
+           COMMAND test_fuzzy_fll ${PROJECT_SOURCE_DIR}/cases/thesis.fll ${_fzl} ${_fzl_dir})
+  set_tests_properties(fuzzy_fuzzylite_crosscheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+  # malformed FLL: expected line and message, one test per file
+  add_executable(test_fuzzy_badfll ${CMAKE_CURRENT_SOURCE_DIR}/test_fuzzy_badfll.c)
+  target_link_libraries(test_fuzzy_badfll PRIVATE rtg_fuzzy)
+  file(GLOB _bad_fll ${CMAKE_CURRENT_SOURCE_DIR}/data/fll/*.fll)
+  foreach(f ${_bad_fll})
+    get_filename_component(n ${f} NAME_WE)
+    add_test(NAME fuzzy_badfll_${n} COMMAND test_fuzzy_badfll ${f})
+  endforeach()
+endif()
