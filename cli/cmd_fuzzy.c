@@ -1,9 +1,140 @@
-/* rtg fuzzy: placeholder until its issue lands. */
+/* rtg fuzzy CASE [--fis controller.fll] [--set ...] [--out traj.csv] [--json summary.json]
+ *
+ * Fly the case's [move] (thesis ch. 7) with a fuzzy controller: the shipped
+ * thesis controller (cases/thesis.fll, compiled in) unless --fis names
+ * another compatible FLL file. Exit 0 when the spreader lands within
+ * [move] landing_tolerance, 1 when it does not (or does not land), 2 for bad
+ * input (case, key, FLL: "file:line: what is wrong"). The summary JSON goes
+ * to --json, or to standard output. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "crane.h"
+#include "fuzzy.h"
 #include "rtg_cli.h"
+
+static int write_row(void *user, double t, const double *x, const double *u, const double *p_s)
+{
+    crane_sample smp;
+    smp.t = t;
+    memcpy(smp.x, x, sizeof smp.x);
+    memcpy(smp.u, u, sizeof smp.u);
+    memcpy(smp.p_s, p_s, sizeof smp.p_s);
+    crane_csv_row(user, &smp);
+    return 0;
+}
+
+static void write_json(FILE *f, const fz_fly_result *r, const char *fis, double d0)
+{
+    fprintf(f,
+            "{\n  \"landed\": %s,\n  \"within_tolerance\": %s,\n  \"T_land\": %.6f,\n  \"eps_m\": %.9g,\n"
+            "  \"v_land_m_s\": %.9g,\n  \"u_land_m_s\": %.9g,\n  \"d0\": %.9g,\n  \"controller\": \"%s\",\n"
+            "  \"max_abs_aT\": %.9g,\n  \"max_abs_vT\": %.9g,\n  \"max_abs_al\": %.9g,\n  \"max_abs_vl\": %.9g,\n"
+            "  \"min_l\": %.9g,\n  \"max_l\": %.9g\n}\n",
+            r->landed ? "true" : "false", r->within ? "true" : "false", r->T_land, r->eps_m, r->v_land_m_s,
+            r->u_land_m_s, d0, fis, r->max_abs_aT, r->max_abs_vT, r->max_abs_al, r->max_abs_vl, r->min_l, r->max_l);
+}
 
 int cmd_fuzzy(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return rtg_fail(RTG_EXIT_FAIL, "'fuzzy' is not implemented yet");
+    const char *case_path = NULL, *fis = NULL, *out_path = NULL, *json_path = NULL;
+    const char **sets = calloc((size_t)argc, sizeof *sets);
+    int nset = 0;
+    if (!sets)
+        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--set") && i + 1 < argc)
+            sets[nset++] = argv[++i];
+        else if (!strncmp(argv[i], "--set=", 6))
+            sets[nset++] = argv[i] + 6;
+        else if (!strcmp(argv[i], "--fis") && i + 1 < argc)
+            fis = argv[++i];
+        else if (!strcmp(argv[i], "--out") && i + 1 < argc)
+            out_path = argv[++i];
+        else if (!strcmp(argv[i], "--json") && i + 1 < argc)
+            json_path = argv[++i];
+        else if (argv[i][0] == '-' && argv[i][1]) {
+            free(sets);
+            return rtg_fail(RTG_EXIT_USAGE, "fuzzy: unknown or incomplete option '%s' (see rtg help fuzzy)", argv[i]);
+        } else if (!case_path)
+            case_path = argv[i];
+        else {
+            free(sets);
+            return rtg_fail(RTG_EXIT_USAGE, "fuzzy: unexpected argument '%s'", argv[i]);
+        }
+    }
+    if (!case_path) {
+        free(sets);
+        return rtg_fail(RTG_EXIT_USAGE, "fuzzy: missing CASE (usage: rtg fuzzy CASE [--fis controller.fll] "
+                                        "[--set ...] [--out traj.csv] [--json summary.json])");
+    }
+    crane_case *c = crane_case_load(case_path, nset, sets);
+    free(sets);
+    if (!c)
+        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    fz_fly_opts opts;
+    if (!crane_case_status(c) && !fz_fly_opts_from_case(c, &opts))
+        crane_case_check_unused(c);
+    if (crane_case_status(c)) {
+        int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
+        rtg_fail(code, "%s", crane_case_error(c));
+        crane_case_free(c);
+        return code;
+    }
+    fz_engine *e = fis ? fz_engine_load(fis) : fz_engine_parse(fz_thesis_fll(), "cases/thesis.fll (built in)");
+    if (!e || fz_engine_status(e) != FZ_OK) {
+        int code = !e || fz_engine_status(e) == FZ_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
+        rtg_fail(code, "%s", e ? fz_engine_error(e) : "out of memory");
+        fz_engine_free(e);
+        crane_case_free(c);
+        return code;
+    }
+    char err[1024] = "";
+    crane_out out = {0}, js = {0};
+    if (out_path && crane_out_open(&out, out_path, err, sizeof err)) {
+        fz_engine_free(e);
+        crane_case_free(c);
+        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    }
+    if (json_path && crane_out_open(&js, json_path, err, sizeof err)) {
+        if (out_path)
+            crane_out_abort(&out);
+        fz_engine_free(e);
+        crane_case_free(c);
+        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    }
+    if (out_path)
+        crane_csv_header(out.f);
+    fz_fly_result r;
+    fz_result rc = fz_fly(c, e, &opts, out_path ? write_row : NULL, out_path ? out.f : NULL, &r, err, sizeof err);
+    double d0 = crane_case_move(c)->d0, tol = crane_case_move(c)->landing_tolerance;
+    fz_engine_free(e);
+    crane_case_free(c);
+    if (rc != FZ_OK) {
+        if (out_path)
+            crane_out_abort(&out);
+        if (json_path)
+            crane_out_abort(&js);
+        return rtg_fail(rc == FZ_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL, "fuzzy %s: %s", case_path, err);
+    }
+    const char *fisname = fis ? fis : "thesis (built in)";
+    if (json_path)
+        write_json(js.f, &r, fisname, d0);
+    else
+        write_json(stdout, &r, fisname, d0);
+    if (out_path && crane_out_commit(&out, err, sizeof err)) {
+        if (json_path)
+            crane_out_abort(&js);
+        return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+    }
+    if (json_path && crane_out_commit(&js, err, sizeof err))
+        return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+    if (!r.landed)
+        return rtg_fail(RTG_EXIT_FAIL, "fuzzy %s: the spreader did not land within t_max", case_path);
+    if (!r.within)
+        return rtg_fail(RTG_EXIT_FAIL, "fuzzy %s: landed %.1f mm off the container (tolerance %.1f mm)", case_path,
+                        1e3 * r.eps_m, 1e3 * tol);
+    return RTG_EXIT_OK;
 }

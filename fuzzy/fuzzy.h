@@ -159,6 +159,10 @@ typedef struct fz_fly_result {
 typedef int (*fz_fly_sample_fn)(void *user, double t, const double *x, const double *u,
                                 const double *p_s);
 
+/* The shipped controller cases/thesis.fll, compiled in (NUL-terminated
+ * FLL text, static storage): fz_engine_parse(fz_thesis_fll(), name). */
+const char *fz_thesis_fll(void);
+
 /* The case handle type of model/crane.h. */
 struct crane_case;
 /* Fly the case's [move] with controller e from the ch. 7 start state: crane
