@@ -13,7 +13,8 @@
  * the acceleration limits and to (+-v_max - v)/T_c, so the speed limits hold
  * at the next period, and held constant over the period
  * (crane_sim_propagate restarts CVODES at each period: a known input
- * switch). Touch-down is the model's root function z_s = 0 inside a
+ * switch; or, with integrator = rk4, one classical RK4 step per period,
+ * the touch-down period redone by CVODES). Touch-down is the model's root function z_s = 0 inside a
  * period; there eps = x_c - x_s, the vertical speed -z_s' and the horizontal
  * speed x_s' (the container is still) are reported. The hoist is not
  * stopped at cable_max: with z_T = cable_max the spreader touches down at
@@ -34,6 +35,7 @@ void fz_fly_opts_default(fz_fly_opts *o)
     o->t_max = 120.0;
     o->tgo_switch = 20.0 / 3.0;
     o->dt_out = 0.05;
+    o->rk4 = 0;
 }
 
 int fz_fly_opts_from_case(struct crane_case *c, fz_fly_opts *o)
@@ -44,6 +46,13 @@ int fz_fly_opts_from_case(struct crane_case *c, fz_fly_opts *o)
         crane_case_get_double(c, "fuzzy", "tgo_switch", o->tgo_switch, &o->tgo_switch) ||
         crane_case_get_double(c, "fuzzy", "dt_out", o->dt_out, &o->dt_out))
         return -1;
+    const char *integ = NULL;
+    if (crane_case_get_string(c, "fuzzy", "integrator", "cvodes", &integ))
+        return -1;
+    if (!strcmp(integ, "rk4"))
+        o->rk4 = 1;
+    else if (strcmp(integ, "cvodes"))
+        return crane_case_fail(c, "fuzzy", "integrator", "must be cvodes or rk4, got '%s'", integ), -1;
     if (!(o->control_period > 0.0 && o->control_period <= 1.0))
         return crane_case_fail(c, "fuzzy", "control_period", "must be in (0, 1] s, got %g", o->control_period), -1;
     if (!(o->t_max > 0.0 && o->t_max <= 1e5))
@@ -154,7 +163,16 @@ fz_result fz_fly(const struct crane_case *c, fz_engine *e, const fz_fly_opts *o,
         if (fn && k % every == 0 && fn(user, t, x, u, ps))
             break;
         double t_hit = Tc;
-        crane_result cr = crane_sim_propagate(sim, x, u, NULL, Tc, 1, xn, NULL, NULL, 0.0, &t_hit);
+        crane_result cr = CRANE_OK;
+        int done = 0;
+        if (o->rk4) {
+            memcpy(xn, x, sizeof xn);
+            crane_rk4(p, xn, u, Tc, Tc);
+            crane_spreader(p, xn, ps, NULL, NULL);
+            done = ps[2] > 0.0; /* else: touch-down inside, redo by CVODES */
+        }
+        if (!done)
+            cr = crane_sim_propagate(sim, x, u, NULL, Tc, 1, xn, NULL, NULL, 0.0, &t_hit);
         if (cr != CRANE_OK) {
             snprintf(err, errlen, "t = %.2f s: crane model: %s", t, crane_sim_error(sim));
             rc = FZ_ERR_MODEL;

@@ -26,3 +26,35 @@ if(TARGET rtg_fuzzy)
     add_test(NAME fuzzy_badfll_${n} COMMAND test_fuzzy_badfll ${f})
   endforeach()
 endif()
+
+if(TARGET rtg_fuzzy)
+  # closed loop on the ch. 7 task: the D0 table, limits, determinism
+  add_executable(test_fuzzy_fly ${CMAKE_CURRENT_SOURCE_DIR}/test_fuzzy_fly.c)
+  target_link_libraries(test_fuzzy_fly PRIVATE rtg_fuzzy)
+  add_test(NAME fuzzy_closed_loop COMMAND test_fuzzy_fly ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
+  set_tests_properties(fuzzy_closed_loop PROPERTIES TIMEOUT 300)
+
+  # the benchmark program (not a test): build/tests/bench_fuzzy cases/ch7.ini
+  add_executable(bench_fuzzy ${CMAKE_CURRENT_SOURCE_DIR}/bench_fuzzy.c)
+  target_link_libraries(bench_fuzzy PRIVATE rtg_fuzzy)
+
+  # rtg fuzzy: malformed FLL exits 2 with file:line; a good run exits 0 and
+  # writes its JSON; an unreachable tolerance exits 1
+  foreach(n unknown_term arity order keyword)
+    add_test(NAME fuzzy_cli_badfll_${n}
+             COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DCASE=${PROJECT_SOURCE_DIR}/cases/ch7.ini
+                     -DFIS=${CMAKE_CURRENT_SOURCE_DIR}/data/fll/${n}.fll -DMODE=bad
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzzy_cli_${n}
+                     -P ${PROJECT_SOURCE_DIR}/fuzzy/cli_check.cmake)
+  endforeach()
+  add_test(NAME fuzzy_cli_land
+           COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DCASE=${PROJECT_SOURCE_DIR}/cases/ch7.ini
+                   -DFIS=${PROJECT_SOURCE_DIR}/cases/thesis.fll -DMODE=land
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzzy_cli_land
+                   -P ${PROJECT_SOURCE_DIR}/fuzzy/cli_check.cmake)
+  add_test(NAME fuzzy_cli_miss
+           COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DCASE=${PROJECT_SOURCE_DIR}/cases/ch7.ini
+                   -DFIS=${PROJECT_SOURCE_DIR}/cases/thesis.fll -DMODE=miss
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzzy_cli_miss
+                   -P ${PROJECT_SOURCE_DIR}/fuzzy/cli_check.cmake)
+endif()
