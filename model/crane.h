@@ -253,6 +253,83 @@ void crane_out_abort(crane_out *o);
 /* ------------------------------------------------------------------ */
 /* Suspension geometry (ch. 3, 4)                                      */
 /* ------------------------------------------------------------------ */
-/* (declared by the geometry work; see model/geom.c) */
+/* Pure functions of one pose; the equations, frames and thesis equation
+ * numbers are at the top of model/geom.c. Frame: origin at the trolley
+ * centre P, X along the length b, Y along the width a, Z up. Trolley corners
+ * A(-b/2,-a/2,0) B(-b/2,a/2,0) C(b/2,a/2,0) D(b/2,-a/2,0) carry the cables
+ * to the spreader corners E F G H (same body-frame x, y). SI units, radians;
+ * theta_s > 0 turns the spreader counter-clockwise seen from above.
+ * Nothing here allocates memory that outlives a call. */
+#define CRANE_GEOM_CABLE_E 72e9   /* cable Young's modulus, Pa (thesis 4.3.6) */
+#define CRANE_GEOM_CABLE_D 0.024  /* cable diameter, m */
+
+/* cable index: the trolley corner / spreader corner pair */
+enum { CRANE_GEOM_AE = 0, CRANE_GEOM_BF = 1, CRANE_GEOM_CG = 2, CRANE_GEOM_DH = 3 };
+
+typedef struct crane_geom_pose {
+    double a, b;     /* trolley/spreader width (along Y) and length (along X), m */
+    double l;        /* cable length, m */
+    double r;        /* swing magnitude, m (>= 0, < l) */
+    double alpha;    /* swing direction from X, rad */
+    double theta_s;  /* spreader rotation, rad, |theta_s| <= pi/2 */
+} crane_geom_pose;
+
+/* The exact construction of ch. 3 for one pose. */
+typedef struct crane_geom_hoist {
+    double h_t;      /* translational hoist l - sqrt(l^2 - r^2), m (vertical) */
+    double q;        /* exact rotational hoist |Q'Q''| along Q'P, m */
+    double h_r;      /* its vertical part q cos(psi), m (eq 3.12) */
+    double psi;      /* swing angle asin(r / l), rad */
+    double phi;      /* angle the diagonal turned about the axis Q'P, rad */
+    double Q[3];     /* spreader centre Q'', m */
+    double E[3];     /* spreader corner E'' (|A E''| = l), m */
+    double G[3];     /* spreader corner G'' (|C G''| = l), m */
+} crane_geom_hoist;
+
+/* Geometrical extension of ch. 4 for one pose. */
+typedef struct crane_geom_ext {
+    double e[4];         /* extension of cable i (CRANE_GEOM_AE..DH): e_i = l - |K_i S_i''|, m */
+    double corner[4][3]; /* spreader corners E'' F'' G'' H'', m */
+    double Q[3];         /* spreader centre Q'' (the ch. 3 construction's), m */
+    double delta;        /* the thesis's averaged extension sqrt(e_0^2 + e_1^2 + e_2^2 + e_3^2), m
+                          * (eqs 4.68-4.70); for method [a] it is |e_relaxed| */
+    double rms;          /* sqrt((e_0^2 + e_1^2 + e_2^2 + e_3^2) / 4) = delta / 2, m */
+    double mean_abs;     /* (|e_0| + |e_1| + |e_2| + |e_3|) / 4, m */
+    double max_abs;      /* max |e_i|, m */
+    double angles[3];    /* method [b]: rotation from the method [a] pose, Rz Ry Rx, rad */
+    double grad_norm;    /* method [b]: |grad S| at the result, m^2/rad */
+    int evals;           /* method [b]: objective evaluations by NLopt */
+    int polish_steps;    /* method [b]: Gauss-Newton steps after NLopt */
+    int nlopt_status;    /* method [b]: the nlopt_result of the run */
+} crane_geom_ext;
+
+/* R = sqrt(a^2 + b^2) / 2, m */
+double crane_geom_R(double a, double b);
+/* Validate a pose. On failure returns CRANE_ERR_INPUT, sets *field to the
+ * offending member's name ("a", "b", "l", "r", "alpha", "theta_s") and
+ * writes a sentence into why. field and why may be NULL. Rejected: a, b,
+ * l not positive; r < 0 or r >= l; |theta_s| > pi/2; l^2 <= 2 R^2 (the
+ * rotation to 90 deg impossible); a swing so large (above 45 deg in the
+ * worst direction) that theta_s is not monotonic in the diagonal's turn. */
+crane_result crane_geom_check(const crane_geom_pose *p, const char **field, char *why, size_t whylen);
+/* The exact rotational hoist (ch. 3). CRANE_ERR_INPUT if crane_geom_check fails. */
+crane_result crane_geom_hoist_exact(const crane_geom_pose *p, crane_geom_hoist *out);
+/* |Q'Q''| of the thesis's quadratic approximation (eq 3.21):
+ * (l - sqrt(l^2 - 2R^2)) (2 theta_s / pi)^2, m; NaN if l^2 < 2R^2 */
+double crane_geom_q_quadratic(double R, double l, double theta_s);
+/* |Q'Q''| for r = 0: l - sqrt(l^2 - 4 R^2 sin^2(theta_s / 2)), m; NaN if infeasible */
+double crane_geom_q_r0(double R, double l, double theta_s);
+/* Method [a]: the cable `relaxed` (CRANE_GEOM_AE..DH) takes the whole
+ * extension, the other three keep length l. CRANE_ERR_INPUT for a bad pose
+ * or relaxed index (or no such configuration). */
+crane_result crane_geom_ext_a(const crane_geom_pose *p, int relaxed, crane_geom_ext *out);
+/* Method [b]: centre Q'' and shape kept, orientation minimising sum e_i^2
+ * (NLopt LD_LBFGS, exact gradient). CRANE_ERR_SOLVER if NLopt fails,
+ * CRANE_ERR_NOMEM if it cannot be created. */
+crane_result crane_geom_ext_b(const crane_geom_pose *p, crane_geom_ext *out);
+/* cable cross-section pi d^2 / 4, m^2 */
+double crane_geom_cable_area(void);
+/* cable load F = E A e / l, N */
+double crane_geom_cable_load(double e, double l);
 
 #endif
