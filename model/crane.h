@@ -290,7 +290,8 @@ typedef struct crane_geom_hoist {
 typedef struct crane_geom_ext {
     double e[4];         /* extension of cable i (CRANE_GEOM_AE..DH): e_i = l - |K_i S_i''|, m */
     double corner[4][3]; /* spreader corners E'' F'' G'' H'', m */
-    double Q[3];         /* spreader centre Q'' (the ch. 3 construction's), m */
+    double Q[3];         /* spreader centre Q'', m: of the ch. 3 construction on A-C (method [b],
+                          * method [a] relaxing B or D) or on B-D (method [a] relaxing A or C) */
     double delta;        /* the thesis's averaged extension sqrt(e_0^2 + e_1^2 + e_2^2 + e_3^2), m
                           * (eqs 4.68-4.70); for method [a] it is |e_relaxed| */
     double rms;          /* sqrt((e_0^2 + e_1^2 + e_2^2 + e_3^2) / 4) = delta / 2, m */
@@ -320,8 +321,11 @@ double crane_geom_q_quadratic(double R, double l, double theta_s);
 /* |Q'Q''| for r = 0: l - sqrt(l^2 - 4 R^2 sin^2(theta_s / 2)), m; NaN if infeasible */
 double crane_geom_q_r0(double R, double l, double theta_s);
 /* Method [a]: the cable `relaxed` (CRANE_GEOM_AE..DH) takes the whole
- * extension, the other three keep length l. CRANE_ERR_INPUT for a bad pose
- * or relaxed index (or no such configuration). */
+ * extension, the other three keep length l; the ch. 3 construction is made
+ * on the diagonal whose cables are both exact (A-C when relaxing B or D,
+ * B-D when relaxing A or C). CRANE_ERR_INPUT for a bad pose or relaxed
+ * index, or when no such configuration exists (extreme poses: l near
+ * sqrt(2) R with |theta_s| near 90 deg). */
 crane_result crane_geom_ext_a(const crane_geom_pose *p, int relaxed, crane_geom_ext *out);
 /* Method [b]: centre Q'' and shape kept, orientation minimising sum e_i^2
  * (NLopt LD_LBFGS, exact gradient). CRANE_ERR_SOLVER if NLopt fails,

@@ -48,20 +48,23 @@
  * trolley corner K_i to spreader corner S_i'' (eq 4.49): e_i < 0 where the
  * chord is longer than l (the cable must stretch), e_i > 0 where shorter.
  *   Method [a] (eqs 4.25-4.49): three cables keep length l, the fourth takes
- *   the whole extension. Relaxed D (the thesis's choice) or B: the diagonal
- *   E''G'' is the construction's; F'' (or H'') is where the circle of points
- *   at distances a and b from E'' and G'' meets the sphere of radius l about
- *   B (or D); the opposite corner is its mirror in Q''. Relaxed A or C: Q''
- *   is kept, the diagonal F''H'' is the one whose cables B-F and D-H have
- *   length l (again u' = w' turned about n, with the same |Q'Q''|; phi' has
- *   the sign of theta_s), and G'' (or E'') is found on the circle likewise.
+ *   the whole extension. The ch. 3 construction is made on the diagonal
+ *   whose two cables are both exact: relaxed D (the thesis's choice) or B,
+ *   on A-C (the E''G'' and Q'' above); relaxed A or C, on B-D (F''H'' and
+ *   its own Q'', theta_s measured on F''H''). The exact corner of the other
+ *   diagonal (F'' for relaxed D) is where the circle of points at distances
+ *   a and b from the diagonal's ends meets the sphere of radius l about its
+ *   trolley corner; the relaxed corner is its mirror in Q''. (Relaxing D or
+ *   B against A or C differs by 2.6% at theta_s = -10 deg for r = 3 m,
+ *   alpha = 45 deg, l = 10 m, the figure of thesis 4.3.5.)
  *   Of the two circle-sphere roots, the one reached continuously from
  *   theta_s = 0 is taken: the pose is followed from 0 to theta_s in steps of
  *   at most 1 deg, each step taking the root nearest the previous one (a
  *   rule of thumb such as "the root towards the turned corner" picks the
  *   folded branch in extreme poses).
- *   Method [b] (section 4.2.2): centre Q'' and the rigid rectangular shape
- *   are kept; the orientation (3 angles) minimises S = sum e_i^2. The thesis
+ *   Method [b] (section 4.2.2): centre Q'' (of the A-C construction, the
+ *   centre of the thesis's datum, method [a] relaxing D) and the rigid
+ *   rectangular shape are kept; the orientation (3 angles) minimises S = sum e_i^2. The thesis
  *   used a two-level grid search; here NLopt's LD_LBFGS with the exact
  *   gradient: the problem is smooth, unconstrained (wide box bounds only)
  *   and three-dimensional, so a quasi-Newton method with an analytic
@@ -76,7 +79,8 @@
  *   It is started from each of the four method [a] poses and the smallest
  *   S kept. The averaged extension is the thesis's delta = sqrt(sum e_i^2)
  *   (eqs 4.68-4.70), which equals |e| for a method [a] pose, so delta_b <=
- *   min |e_a| by construction; the RMS is delta / 2.
+ *   |e_a| by construction for relaxed B and D (same centre); the RMS is
+ *   delta / 2.
  *   Cable load (eq 4.71): F = E A e / l, E = 72 GPa, A = pi d^2 / 4,
  *   d = 0.024 m.
  */
@@ -185,7 +189,8 @@ typedef struct frame {
     double phi90;   /* phi where theta_s = 90 deg */
 } frame;
 
-static void frame_init(frame *f, const crane_geom_pose *p)
+/* the frame of the construction on diagonal idx: 0 for A-C (E''G''), 1 for B-D (F''H'') */
+static void frame_init(frame *f, const crane_geom_pose *p, int idx)
 {
     double lz = sqrt(p->l * p->l - p->r * p->r);
     f->R = crane_geom_R(p->a, p->b);
@@ -194,7 +199,7 @@ static void frame_init(frame *f, const crane_geom_pose *p)
     f->Qp[2] = -lz;
     for (int k = 0; k < 3; k++)
         f->n[k] = -f->Qp[k] / p->l;
-    corner_xy(p->a, p->b, 0, f->w);
+    corner_xy(p->a, p->b, idx, f->w);
     cross3(f->n, f->w, f->nxw);
     f->wn = dot3(f->n, f->w);
     f->wperp2 = f->R * f->R - f->wn * f->wn;
@@ -282,7 +287,7 @@ crane_result crane_geom_check(const crane_geom_pose *p, const char **field, char
                      p->l, sqrt(2.0) * R);
         } else {
             frame f;
-            frame_init(&f, p);
+            frame_init(&f, p, 0);
             if (!(f.wperp2 > f.wn * f.wn) || !(g_min(&f) > 0.0)) {
                 fld = "r";
                 snprintf(buf, sizeof buf,
@@ -331,16 +336,22 @@ static double solve_phi(const frame *f, double theta)
     return x;
 }
 
-crane_result crane_geom_hoist_exact(const crane_geom_pose *p, crane_geom_hoist *out)
+/* The construction on diagonal idx (0: A-E and C-G exact, 1: B-F and D-H
+ * exact), theta_s measured on that diagonal; out->E, out->G are its corners
+ * (E'' G'' or F'' H''). The pose must have passed crane_geom_check (which
+ * checks the A-C diagonal); -1 if the B-D one is outside its domain. */
+static int hoist_diag(const crane_geom_pose *p, int idx, crane_geom_hoist *out)
 {
     memset(out, 0, sizeof *out);
-    if (crane_geom_check(p, NULL, NULL, 0) != CRANE_OK)
-        return CRANE_ERR_INPUT;
     frame f;
-    frame_init(&f, p);
+    frame_init(&f, p, idx);
+    if (idx != 0 && (!(f.wperp2 > f.wn * f.wn) || !(g_min(&f) > 0.0)))
+        return -1;
     double phi = (p->theta_s == 0.0) ? 0.0 : solve_phi(&f, p->theta_s);
     double s = sin(0.5 * phi);
     double q = hoist_of(p->l, 4.0 * f.wperp2 * s * s);
+    if (!isfinite(q))
+        return -1;
     double rho = p->l - q;
     double u[3];
     rotate_w(&f, f.w, f.nxw, f.wn, phi, u);
@@ -354,7 +365,15 @@ crane_result crane_geom_hoist_exact(const crane_geom_pose *p, crane_geom_hoist *
         out->E[k] = out->Q[k] + u[k];
         out->G[k] = out->Q[k] - u[k];
     }
-    return CRANE_OK;
+    return 0;
+}
+
+crane_result crane_geom_hoist_exact(const crane_geom_pose *p, crane_geom_hoist *out)
+{
+    memset(out, 0, sizeof *out);
+    if (crane_geom_check(p, NULL, NULL, 0) != CRANE_OK)
+        return CRANE_ERR_INPUT;
+    return hoist_diag(p, 0, out) == 0 ? CRANE_OK : CRANE_ERR_INPUT;
 }
 
 /* ------------------------------------------------------------------ */
@@ -437,44 +456,17 @@ static void ext_finish(const crane_geom_pose *p, crane_geom_ext *out)
  * Returns 0, -1 (no configuration), -2 (choice not clear: smaller step). */
 static int a_step(const crane_geom_pose *p, int relaxed, double S[4][3], double Q[3])
 {
+    /* the diagonal with both cables exact: corners d0, d0 + 2 */
+    int d0 = (relaxed == CRANE_GEOM_BF || relaxed == CRANE_GEOM_DH) ? 0 : 1;
     crane_geom_hoist h;
-    if (crane_geom_hoist_exact(p, &h) != CRANE_OK)
+    if (hoist_diag(p, d0, &h) != 0)
         return -1;
     double R = crane_geom_R(p->a, p->b);
     double prev[4][3], Y[2][3];
     memcpy(prev, S, sizeof prev);
     memcpy(Q, h.Q, sizeof h.Q);
-    int d0; /* the diagonal with both cables exact: corners d0, d0 + 2 */
-    if (relaxed == CRANE_GEOM_BF || relaxed == CRANE_GEOM_DH) {
-        d0 = 0; /* E''G'' of the construction */
-        memcpy(S[0], h.E, sizeof h.E);
-        memcpy(S[2], h.G, sizeof h.G);
-    } else {
-        /* F''H'' with B-F and D-H of length l about the same Q'': as in
-         * ch. 3, u' = w' turned about n by phi', |u' - w'| = |u - w|; its
-         * sign is fixed by continuity, so prev[1] is not needed */
-        frame f;
-        frame_init(&f, p);
-        double w2[3], nxw2[3];
-        corner_xy(p->a, p->b, 1, w2);
-        cross3(f.n, w2, nxw2);
-        double wn2 = dot3(f.n, w2);
-        double rho = p->l - h.q;
-        double m2 = (p->l - rho) * (p->l + rho);
-        double sh2 = m2 / (4.0 * (R * R - wn2 * wn2)); /* sin^2(phi'/2) */
-        if (!(sh2 <= 1.0))
-            return -1;
-        /* phi' has the sign of theta_s: at r = 0 both diagonals turn by
-         * theta_s, and phi' = 0 only where q = 0, at theta_s = 0 */
-        double ph = copysign(2.0 * asin(sqrt(sh2)), p->theta_s);
-        double u[3];
-        rotate_w(&f, w2, nxw2, wn2, ph, u);
-        for (int k = 0; k < 3; k++)
-            S[1][k] = h.Q[k] + u[k];
-        for (int k = 0; k < 3; k++)
-            S[3][k] = 2.0 * h.Q[k] - S[1][k];
-        d0 = 1;
-    }
+    memcpy(S[d0], h.E, sizeof h.E);
+    memcpy(S[d0 + 2], h.G, sizeof h.G);
     /* the relaxed cable's diagonal partner keeps its cable: it lies on the
      * circle about the exact diagonal. Sides E-F = a, F-G = b, G-H = a, H-E = b. */
     int ex = (relaxed + 2) % 4;
@@ -800,19 +792,29 @@ static crane_result b_from(const crane_geom_pose *p, const crane_geom_ext *ref_,
 
 crane_result crane_geom_ext_b(const crane_geom_pose *p, crane_geom_ext *out)
 {
-    /* Start from each of the four method [a] poses and keep the smallest
-     * S: in the physical range all four runs end at the same minimum, in
-     * extreme poses (large swing and rotation at short cables) they guard
-     * against a local minimum near a poor start. */
+    /* Start from the orientation of each of the four method [a] poses and
+     * keep the smallest S: in the physical range all four runs end at the
+     * same minimum, in extreme poses (large swing and rotation on short
+     * cables) they guard against a local minimum near a poor start. */
     crane_result rc = CRANE_ERR_INPUT, rci;
     memset(out, 0, sizeof *out);
     if (crane_geom_check(p, NULL, NULL, 0) != CRANE_OK)
+        return CRANE_ERR_INPUT;
+    crane_geom_hoist h;
+    if (hoist_diag(p, 0, &h) != 0)
         return CRANE_ERR_INPUT;
     int evals = 0;
     for (int k = 0; k < 4; k++) {
         crane_geom_ext ref, res;
         if (crane_geom_ext_a(p, k, &ref) != CRANE_OK)
             continue;
+        /* relaxing A or C puts the centre where the B-D construction does:
+         * keep the orientation, move it to the centre Q'' method [b] keeps */
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 3; j++)
+                ref.corner[i][j] += h.Q[j] - ref.Q[j];
+        memcpy(ref.Q, h.Q, sizeof h.Q);
+        ext_finish(p, &ref);
         rci = b_from(p, &ref, &res);
         evals += res.evals;
         if (rci == CRANE_ERR_NOMEM)
