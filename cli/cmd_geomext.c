@@ -56,10 +56,18 @@ static const char *flag_of_field(const char *field)
     return "--theta-deg";
 }
 
+/* JSON array of four numbers, null for NaN */
 static void json_array(FILE *f, const char *key, const double v[4], int last)
 {
-    fprintf(f, "  \"%s\": [%.15g, %.15g, %.15g, %.15g]%s\n", key, v[0], v[1], v[2], v[3],
-            last ? "" : ",");
+    fprintf(f, "  \"%s\": [", key);
+    for (int i = 0; i < 4; i++) {
+        if (isnan(v[i]))
+            fprintf(f, "null");
+        else
+            fprintf(f, "%.15g", v[i]);
+        fprintf(f, "%s", i < 3 ? ", " : "");
+    }
+    fprintf(f, "]%s\n", last ? "" : ",");
 }
 
 static void write_json(FILE *f, const crane_geom_pose *p, const crane_geom_hoist *h,
@@ -199,12 +207,16 @@ int cmd_geomext(int argc, char **argv)
     crane_geom_ext ea[4], eb;
     if (crane_geom_hoist_exact(&p, &h) != CRANE_OK)
         return rtg_fail(RTG_EXIT_FAIL, "geomext: the rotational hoist construction failed");
+    /* e_a (relaxing D-H) is required; the other relaxed cables are written
+     * as null where no configuration exists (extreme poses) */
     for (int k = 0; k < 4; k++)
-        if (crane_geom_ext_a(&p, k, &ea[k]) != CRANE_OK)
-            return rtg_fail(RTG_EXIT_FAIL,
-                            "geomext: method [a]: no position with cable %s relaxed and the other "
-                            "three of length l (pose too extreme)",
-                            (const char *[]){"A-E", "B-F", "C-G", "D-H"}[k]);
+        if (crane_geom_ext_a(&p, k, &ea[k]) != CRANE_OK) {
+            if (k == CRANE_GEOM_DH)
+                return rtg_fail(RTG_EXIT_FAIL,
+                                "geomext: method [a]: no position with cable D-H relaxed and the "
+                                "other three of length l (pose too extreme)");
+            ea[k].e[k] = NAN;
+        }
     crane_result rc = crane_geom_ext_b(&p, &eb);
     if (rc != CRANE_OK)
         return rtg_fail(RTG_EXIT_FAIL, "geomext: method [b]: the least-squares orientation %s",

@@ -64,8 +64,8 @@
  *   folded branch in extreme poses).
  *   Method [b] (section 4.2.2): centre Q'' (of the A-C construction, the
  *   centre of the thesis's datum, method [a] relaxing D) and the rigid
- *   rectangular shape are kept; the orientation (3 angles) minimises S = sum e_i^2. The thesis
- *   used a two-level grid search; here NLopt's LD_LBFGS with the exact
+ *   rectangular shape are kept; the orientation (3 angles) minimises
+ *   S = sum e_i^2. The thesis used a two-level grid search; here NLopt's LD_LBFGS with the exact
  *   gradient: the problem is smooth, unconstrained (wide box bounds only)
  *   and three-dimensional, so a quasi-Newton method with an analytic
  *   gradient converges in about ten evaluations. Three details make it
@@ -75,7 +75,8 @@
  *   scale max|e| / R, so NLopt sees an O(1) problem whatever the size of
  *   the extension; (3) the result is checked, and if need be polished, by
  *   Gauss-Newton steps on the residuals until |grad S| <= 1e-12 of its
- *   scale (the polish moves e by under 1e-11 m over the physical range).
+ *   scale (measured: the polish moves e by under 1e-11 m over the
+ *   thesis's range).
  *   It is started from each of the four method [a] poses and the smallest
  *   S kept. The averaged extension is the thesis's delta = sqrt(sum e_i^2)
  *   (eqs 4.68-4.70), which equals |e| for a method [a] pose, so delta_b <=
@@ -83,6 +84,12 @@
  *   delta / 2.
  *   Cable load (eq 4.71): F = E A e / l, E = 72 GPa, A = pi d^2 / 4,
  *   d = 0.024 m.
+ * Worked example (thesis 4.3.6: r = 3 m, alpha = 45 deg, l = 10 m,
+ * theta_s = -23 deg: 0.0034 m, 11.05 kN), with these conventions: delta =
+ * 0.003371 m, F = 10.98 kN. 11.05 kN means the thesis's delta was 0.003392
+ * m; its grid search can only find a value at or above the minimum. With
+ * theta_s = +23 deg (the other sense, or a and b swapped) delta = 0.003279
+ * m, which does not round to 0.0034.
  */
 #include <float.h>
 #include <math.h>
