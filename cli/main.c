@@ -45,7 +45,20 @@ static const command commands[] = {
     {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--out bench.csv] [--plot DIR]",
      "Compare the rigid-body bound, the optimal plan and the controllers across D0."},
     {"geomext", cmd_geomext, "rtg geomext --theta-deg T --r R --l L --alpha-deg A [--width A --length B]",
-     "Rotational hoist and geometrical extension of the four-cable suspension for one pose."},
+     "Rotational hoist and geometrical extension of the four-cable suspension for one pose\n"
+     "(thesis ch. 3, 4). Frame: X along the spreader length (--length, default 4.938 m), Y along\n"
+     "its width (--width, default 1.765 m), Z up. --alpha-deg: swing direction from X; --theta-deg:\n"
+     "spreader rotation, counter-clockwise seen from above, |T| <= 90; --r >= 0 and --l in m,\n"
+     "l > sqrt(2) R, R = sqrt(A^2 + B^2)/2. JSON to standard output, or atomically to --json FILE.\n"
+     "Keys (SI): h_t translational hoist l - sqrt(l^2 - r^2); h_rot_exact vertical part of the exact\n"
+     "rotational hoist (cables A-E, C-G kept at l, centre moving along Q'P); h_rot_quadratic the\n"
+     "thesis's (l - sqrt(l^2 - 2R^2))(2 theta/pi)^2 times cos(psi); q_exact, q_quadratic, q_r0 the same\n"
+     "along Q'P (q_r0: the r = 0 closed form); e_a method [a]: extension l - |DH''| of cable D-H with\n"
+     "the other three at length l; e_a_relaxed the same relaxing A-E, B-F, C-G, D-H in turn (null if\n"
+     "none exists); extensions method [b]: e_i = l - |chord| of A-E, B-F, C-G, D-H, centre and shape\n"
+     "kept, orientation minimising sum e_i^2 (e < 0: cable stretched); delta_b the averaged\n"
+     "extension sqrt(e_AE^2 + e_BF^2 + e_CG^2 + e_DH^2) (thesis eq 4.68), rms_b = delta_b/2;\n"
+     "F_geom_N = E A delta_b / l (E = 72 GPa, cable diameter 0.024 m); F_cables_N = E A e_i / l."},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
