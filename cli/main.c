@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "crane.h"
 #include "rtg_cli.h"
 
 #ifndef RTG_VERSION
@@ -76,6 +77,7 @@ int main(int argc, char **argv)
         usage(stderr);
         return RTG_EXIT_USAGE;
     }
+    crane_out_cleanup_on_signals();
     const char *name = argv[1];
     if (!strcmp(name, "--version") || !strcmp(name, "version")) {
         printf("rtg %s\n", RTG_VERSION);

@@ -275,6 +275,12 @@ typedef struct crane_out {
 crane_result crane_out_open(crane_out *o, const char *path, char *err, size_t errlen);
 crane_result crane_out_commit(crane_out *o, char *err, size_t errlen);
 void crane_out_abort(crane_out *o);
+/* Install SIGINT/SIGTERM/SIGHUP handlers that remove the temporary files
+ * of outputs still being written, then die of the signal as usual: the
+ * previous result (or none) stays in place, never a truncated one. The
+ * front end calls it once; a command that wants to finish its work on a
+ * signal (tune writes its best controller) installs its own afterwards. */
+void crane_out_cleanup_on_signals(void);
 
 /* ------------------------------------------------------------------ */
 /* Suspension geometry (ch. 3, 4)                                      */

@@ -27,3 +27,5 @@ endif()
 add_test(NAME fault_injection_simulate COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
   simulate ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set sim.t_end=2 --set inputs.x_T=-0.1\ for\ 1)
 set_tests_properties(fault_injection_simulate PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME signal_atomic_simulate COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 0.3 $<TARGET_FILE:rtg>
+  simulate ${CMAKE_SOURCE_DIR}/cases/exp6_all_motions.ini --set sim.dt_out=0.0001 --set sim.rtol=1e-11 --set sim.atol=1e-13)
