@@ -587,12 +587,12 @@ void crane_cables_sim_free(crane_cables_sim *s)
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
     if (s->ctx) SUNContext_Free(&s->ctx);
-    free(s);
+    crane_free(s);
 }
 
 crane_cables_sim *crane_cables_sim_create(const crane_params *p, double rtol, double atol)
 {
-    crane_cables_sim *s = calloc(1, sizeof *s);
+    crane_cables_sim *s = crane_calloc(1, sizeof *s);
     if (!s) return NULL;
     s->par = *p;
     if (SUNContext_Create(NULL, &s->ctx)) goto fail;
@@ -758,7 +758,7 @@ crane_result crane_cables_simulate_case(const crane_case *c, crane_cables_sample
     }
     int nsw = 0;
     for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
-    double *sw = malloc((size_t)(nsw + 2) * sizeof *sw);
+    double *sw = crane_malloc((size_t)(nsw + 2) * sizeof *sw);
     if (!sw) {
         crane_cables_sim_free(s);
         snprintf(err, errlen, "out of memory");
@@ -815,7 +815,7 @@ done:
         stats->nrhs = s->nrhs;
         stats->njac = s->njac;
     }
-    free(sw);
+    crane_free(sw);
     crane_cables_sim_free(s);
     return rc;
 }

@@ -9,3 +9,23 @@ add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bad_inputs.s
 # benchmark, not a test: ./build/tests/bench_model [CASE] [REPEATS]
 add_executable(bench_model ${CMAKE_CURRENT_LIST_DIR}/bench_model.c)
 target_link_libraries(bench_model PRIVATE rtg_model)
+add_executable(test_sim ${CMAKE_CURRENT_LIST_DIR}/test_sim.c)
+target_link_libraries(test_sim PRIVATE rtg_model)
+add_test(NAME sim_root COMMAND test_sim root)
+add_test(NAME sim_spline COMMAND test_sim spline ${CMAKE_CURRENT_BINARY_DIR})
+file(GLOB RTG_SIM_CASES ${CMAKE_SOURCE_DIR}/cases/exp*.ini ${CMAKE_SOURCE_DIR}/cases/adams*.ini)
+add_test(NAME sim_rk4_vs_cvodes COMMAND test_sim rk4 ${RTG_SIM_CASES})
+# libFuzzer targets (cmake -DRTG_FUZZ=ON with clang; tests/fuzz/run.sh)
+if(RTG_FUZZ)
+  foreach(t case motion)
+    add_executable(fuzz_${t} ${CMAKE_CURRENT_LIST_DIR}/fuzz/fuzz_${t}.c)
+    target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${t} PRIVATE rtg_model)
+  endforeach()
+endif()
+add_test(NAME fault_injection_simulate COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
+  simulate ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set sim.t_end=2 --set inputs.x_T=-0.1\ for\ 1)
+set_tests_properties(fault_injection_simulate PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME signal_atomic_simulate COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 0.3 $<TARGET_FILE:rtg>
+  simulate ${CMAKE_SOURCE_DIR}/cases/exp6_all_motions.ini --set sim.dt_out=0.0001 --set sim.rtol=1e-11 --set sim.atol=1e-13)
