@@ -34,7 +34,8 @@ static const command commands[] = {
     {"simulate", cmd_simulate, "rtg simulate CASE [--set KEY=VALUE]... [--out traj.csv]",
      "Integrate the crane model over the case's input profile and write the trajectory CSV\n"
      "(t,x_v,y_v,theta_v,x_T,l,r_x,r_y,theta_s,x_s,y_s,z_s,v_x_T,a_x_T,v_l,a_l; SI, radians).\n"
-     "Without --out the CSV goes to standard output."},
+     "Without --out the CSV goes to standard output. With [crane] model = cables: the four-cable\n"
+     "multibody reference model (6-DOF spreader on elastic cables), with T1..T4 (N) appended."},
     {"plan", cmd_plan, "rtg plan CASE [--set ...] [--out plan.csv] [--json summary.json] [--case-out replay.ini]",
      "Time-optimal trolley and hoist profile for the case's [move]."},
     {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv]",
