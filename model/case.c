@@ -72,6 +72,14 @@ static case_entry *find_entry(crane_case *c, const char *section, const char *ke
     return found;
 }
 
+/* mark every entry of section.key used (the file's and the --set ones):
+ * the last one is the value read */
+static void mark_used(crane_case *c, const char *section, const char *key)
+{
+    for (int i = 0; i < c->n; i++)
+        if (!strcmp(c->e[i].section, section) && !strcmp(c->e[i].key, key)) c->e[i].used = 1;
+}
+
 static crane_result add_entry(crane_case *c, const char *file, int line, const char *section,
                               const char *key, const char *value)
 {
@@ -229,6 +237,7 @@ crane_result crane_case_get_double(crane_case *c, const char *section, const cha
     case_touch(c, section);
     case_entry *e = find_entry(c, section, key);
     if (!e) { *out = def; return CRANE_OK; }
+    mark_used(c, section, key);
     return entry_number(c, e, out);
 }
 
@@ -237,7 +246,7 @@ crane_result crane_case_get_int(crane_case *c, const char *section, const char *
     case_touch(c, section);
     case_entry *e = find_entry(c, section, key);
     if (!e) { *out = def; return CRANE_OK; }
-    e->used = 1;
+    mark_used(c, section, key);
     char *end;
     errno = 0;
     long v = strtol(e->value, &end, 10);
@@ -254,7 +263,7 @@ crane_result crane_case_get_string(crane_case *c, const char *section, const cha
     case_touch(c, section);
     case_entry *e = find_entry(c, section, key);
     if (!e) { *out = def; return CRANE_OK; }
-    e->used = 1;
+    mark_used(c, section, key);
     *out = e->value;
     return CRANE_OK;
 }
@@ -329,8 +338,7 @@ static crane_result read_keys(crane_case *c, const char *section, const keyspec 
         }
         /* later entries (from --set) override earlier ones: read the last */
         case_entry *last = find_entry(c, section, e->key);
-        for (int j = 0; j < c->n; j++)
-            if (!strcmp(c->e[j].section, section) && !strcmp(c->e[j].key, e->key)) c->e[j].used = 1;
+        mark_used(c, section, e->key);
         double v;
         if (entry_number(c, last, &v)) return CRANE_ERR_INPUT;
         if (k->check == KEY_POS && !(v > 0.0))
@@ -486,8 +494,7 @@ static crane_result read_model_sections(crane_case *c)
     case_touch(c, "crane");
     case_entry *hm = find_entry(c, "crane", "hoist_model");
     if (hm) {
-        for (int j = 0; j < c->n; j++)
-            if (!strcmp(c->e[j].section, "crane") && !strcmp(c->e[j].key, "hoist_model")) c->e[j].used = 1;
+        mark_used(c, "crane", "hoist_model");
         if (!strcmp(hm->value, "none")) p->hoist = CRANE_HOIST_NONE;
         else if (!strcmp(hm->value, "quadratic")) p->hoist = CRANE_HOIST_QUADRATIC;
         else if (!strcmp(hm->value, "exact")) p->hoist = CRANE_HOIST_EXACT;
@@ -495,8 +502,7 @@ static crane_result read_model_sections(crane_case *c)
     }
     case_entry *km = find_entry(c, "crane", "model");
     if (km) {
-        for (int j = 0; j < c->n; j++)
-            if (!strcmp(c->e[j].section, "crane") && !strcmp(c->e[j].key, "model")) c->e[j].used = 1;
+        mark_used(c, "crane", "model");
         if (!strcmp(km->value, "mcm")) p->kind = CRANE_MODEL_MCM;
         else if (!strcmp(km->value, "cables")) p->kind = CRANE_MODEL_CABLES;
         else return entry_error(c, km, "expected mcm or cables, got '%s'", km->value);
@@ -535,8 +541,7 @@ static crane_result read_model_sections(crane_case *c)
                                 {NULL, NULL, 0, 0}};
     case_entry *me = find_entry(c, "sim", "method");
     if (me) {
-        for (int j = 0; j < c->n; j++)
-            if (!strcmp(c->e[j].section, "sim") && !strcmp(c->e[j].key, "method")) c->e[j].used = 1;
+        mark_used(c, "sim", "method");
         if (!strcmp(me->value, "cvodes")) so->method = CRANE_METHOD_CVODES;
         else if (!strcmp(me->value, "rk4")) so->method = CRANE_METHOD_RK4;
         else return entry_error(c, me, "expected cvodes or rk4, got '%s'", me->value);

@@ -40,5 +40,15 @@ check "--set trolley out of range" "--set move.d0: trolley start x_T = 10 m" "$r
 check "--set inf" "expected a finite number, got 'inf'" "$rtg" simulate "$good" --set limits.hoist_vel=inf
 check "--set zero limit" "--set limits.trolley_vel: must be positive" "$rtg" simulate "$good" --set limits.trolley_vel=0
 check "missing case" "cannot open" "$rtg" simulate "$dir/does_not_exist.ini"
+# --set over a key the file already gives, in a section another module reads
+printf '[fuzzy]\ncontrol_period = 0.01\n' > "$tmp/override.ini"
+cat "$good" >> "$tmp/override.ini"
+"$rtg" fuzzy "$tmp/override.ini" --set fuzzy.control_period=0.02 --json "$tmp/o.json" >/dev/null 2>"$tmp/err"
+rc=$?
+if [ "$rc" -eq 2 ]; then
+    echo "FAIL --set over a file key of [fuzzy]: $(cat "$tmp/err")"; fail=$((fail + 1))
+else
+    echo "ok   --set over a file key of [fuzzy]: accepted (exit $rc)"; pass=$((pass + 1))
+fi
 echo "bad_inputs: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
