@@ -1,0 +1,1432 @@
+/* plan.c: time-optimal trolley and hoist moves by multiple shooting + Ipopt.
+ *
+ * Unknowns (all scaled, z = value / scale):
+ *   T                      total time, scale T_rigid; every segment lasts tau = T/N
+ *   u_k[c], k < N          piecewise-constant acceleration of motored coordinate
+ *                          cu[c] (trolley x_T, hoist l) on segment k, scale = its limit
+ *   s_k[a], 1 <= k <= N    node state: the active components A[a] of the model's
+ *                          16-vector (2D: x_T, l, r_x and their rates; with
+ *                          full_state also r_y, theta_s); s_0 is the start state
+ * laid out per segment: z = [T, u_0, s_1, u_1, s_2, ..., u_{N-1}, s_N] (banded).
+ *
+ * Constraints, in this row order per segment k, then the jerk rows:
+ *   defect   (F(s_k, u_k, tau) - s_{k+1}) / scale = 0, F = crane_sim_propagate,
+ *            Jacobian from its forward sensitivities (exact to the integrator)
+ *   range    trolley and cable range at samples/segment interior points,
+ *            in closed form (motored coordinates are double integrators)
+ *   stacks   z_s - height - margin + C d(x_s)^2 >= 0 at every sample point for
+ *            every stack, d = distance of the spreader centre outside the stack
+ *            widened by the spreader half width (C = 20 1/m: a conservative C1
+ *            edge; full clearance whenever the footprint overlaps the stack),
+ *            from the integrator's intermediate samples and their sensitivities
+ *   jerk     |u_k - u_{k-1}| <= J tau, with u_{-1} = u_N = 0 (the drive rests at
+ *            both ends): the staircase is the sample-and-hold of a profile
+ *            ramping at most at J
+ * Bounds: |u| <= acc limit; node velocities |v| <= vel limit (1 - 1e-7) (the
+ * velocity is piecewise linear, so node bounds hold between nodes); node
+ * positions in range; the final node fixed: trolley over the target, cable
+ * at l1, rates zero, swing zero (r = r' = 0; in 3D also r_y and theta_s).
+ *
+ * Objective: T / T_rigid + smooth / N * sum_k sum_c ((u_k - u_{k-1}) / acc_c)^2,
+ * a small term that picks the least-chattering profile where the time-optimal
+ * one is not unique (the axis that does not set T).
+ *
+ * Scales (from the limits): positions v^2/a of their axis, rates v, swing
+ * r0 = a_T/g l_max, swing rates r0 sqrt(g/l_min); defect rows share the
+ * scale of their state. nlp_scaling_method none.
+ *
+ * After the solve: controls clipped to their bounds, the motored end
+ * conditions made exact by a minimum-norm correction of the unsaturated
+ * controls (~1e-9), the limits checked in closed form (velocity at the nodes,
+ * position extremes inside every segment), and the controls re-flown from
+ * the start state at check_rtol; residual sway sqrt(r^2 + (r'/omega)^2),
+ * omega = sqrt(g/l(T)), and misalignment |x_c - x_s(T)| are measured there.
+ */
+#include <math.h>
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "IpStdCInterface.h"
+#include "plan.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#define EDGE_CURV 20.0      /* 1/m, stack edge parabola */
+#define VEL_MARGIN 1e-7     /* relative margin on velocity bounds in the NLP */
+#define CHECK_TOL 1e-9      /* limit excess that fails the verification */
+#define INF_BOUND 1e19
+
+/* Ipopt's MUMPS is not thread safe: every call into Ipopt holds this lock;
+ * the evaluation callbacks release it while they integrate. */
+static pthread_mutex_t ipopt_lock = PTHREAD_MUTEX_INITIALIZER;
+
+struct plan {
+    plan_spec s;            /* the problem (copy) */
+    plan_result status;     /* of creation / the last solve */
+    char err[1024];         /* last error message */
+    crane_sim *sim;         /* integrator inside the NLP (rtol, atol) */
+    crane_sim *chk;         /* verification integrator (check_rtol, check_atol) */
+    /* layout */
+    int N;                  /* segments */
+    int m;                  /* path samples per segment */
+    int nsamp;              /* samples requested from the integrator: m with stacks, else 1 */
+    int na, nu;             /* active states, controls */
+    int A[CRANE_NX];        /* active state indices */
+    int apos[CRANE_NX];     /* state index -> active slot, or -1 */
+    int cu[2];              /* input index of each control */
+    int n, ncon, nnz;       /* NLP sizes */
+    double sT;              /* time scale */
+    double *sc;             /* scale of every variable [n] */
+    double *xL, *xU, *gL, *gU;
+    int *irow, *jcol;
+    /* evaluation cache (one point) */
+    double *zc, *gc, *jc;
+    int cvalid, cok;
+    double *seg_x, *seg_S;  /* per segment samples and sensitivities */
+    int seg_xstride, seg_Sstride;
+    /* guess and solution */
+    double *zg;
+    int have_guess;
+    double *zs, *lam, *mzl, *mzu;
+    int have_sol;
+    double warm_T;          /* warm start: T and controls from another plan */
+    int warm_N;
+    double *warm_u;         /* [warm_N * 2] */
+    int warm;
+    /* results */
+    double T, T_rigid, sway, mis, clear, viol, solve_s, sim_s;
+    int iters;
+    double tau;
+    double *acc;            /* [N * CRANE_NU] final controls */
+    double *mot;            /* [(N+1) * nu * 2] exact motored position/rate at nodes */
+};
+
+/* ------------------------------------------------------------------ */
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static plan_result fail(plan *p, plan_result r, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static plan_result fail(plan *p, plan_result r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(p->err, sizeof p->err, fmt, ap);
+    va_end(ap);
+    p->status = r;
+    return r;
+}
+
+static void free_layout(plan *p)
+{
+    free(p->sc); free(p->xL); free(p->xU); free(p->gL); free(p->gU);
+    free(p->irow); free(p->jcol); free(p->zc); free(p->gc); free(p->jc);
+    free(p->seg_x); free(p->seg_S); free(p->zg); free(p->zs); free(p->lam);
+    free(p->mzl); free(p->mzu); free(p->acc); free(p->mot);
+    p->sc = p->xL = p->xU = p->gL = p->gU = NULL;
+    p->irow = p->jcol = NULL;
+    p->zc = p->gc = p->jc = p->seg_x = p->seg_S = p->zg = p->zs = p->lam = NULL;
+    p->mzl = p->mzu = p->acc = p->mot = NULL;
+    p->n = p->ncon = p->nnz = 0;
+    p->cvalid = 0;
+    p->have_sol = 0;
+}
+
+void plan_free(plan *p)
+{
+    if (!p)
+        return;
+    free_layout(p);
+    free(p->warm_u);
+    crane_sim_free(p->sim);
+    crane_sim_free(p->chk);
+    free(p);
+}
+
+plan_result plan_status(const plan *p) { return p->status; }
+const char *plan_error(const plan *p) { return p->err; }
+const plan_spec *plan_get_spec(const plan *p) { return &p->s; }
+double plan_get_T(const plan *p) { return p->T; }
+double plan_get_T_rigid(const plan *p) { return p->T_rigid; }
+double plan_get_residual_sway(const plan *p) { return p->sway; }
+double plan_get_misalignment(const plan *p) { return p->mis; }
+double plan_get_min_clearance(const plan *p) { return p->clear; }
+double plan_get_limit_violation(const plan *p) { return p->viol; }
+int plan_get_iterations(const plan *p) { return p->iters; }
+double plan_get_solve_seconds(const plan *p) { return p->solve_s; }
+double plan_get_sim_seconds(const plan *p) { return p->sim_s; }
+
+int plan_get_controls(const plan *p, double *tau, const double **acc)
+{
+    if (!p->have_sol)
+        return 0;
+    if (tau)
+        *tau = p->tau;
+    if (acc)
+        *acc = p->acc;
+    return p->N;
+}
+
+static void reset_results(plan *p)
+{
+    p->T = p->sway = p->mis = p->viol = NAN;
+    p->clear = INFINITY;
+    p->iters = 0;
+    p->solve_s = p->sim_s = 0.0;
+    p->T_rigid = plan_rigid_time(&p->s);
+}
+
+plan *plan_create(const plan_spec *spec)
+{
+    plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return NULL;
+    p->s = *spec;
+    p->status = PLAN_OPTIMAL;
+    reset_results(p);
+    const plan_spec *s = &p->s;
+    if (s->segments < 2 || s->samples < 1 || s->nstack < 0 || s->nstack > PLAN_MAX_STACKS ||
+        !(s->tol > 0) || s->max_iter < 1 || !(s->rtol > 0) || !(s->atol > 0)) {
+        fail(p, PLAN_ERR_INPUT, "plan: invalid options (segments >= 2, samples >= 1, tolerances > 0)");
+        return p;
+    }
+    const crane_limits *L = &s->limits;
+    if (!(L->acc[CRANE_X_T] > 0 && L->vel[CRANE_X_T] > 0 && L->acc[CRANE_L] > 0 && L->vel[CRANE_L] > 0)) {
+        fail(p, PLAN_ERR_INPUT, "plan: trolley and hoist acceleration and velocity limits must be > 0");
+        return p;
+    }
+    p->sim = crane_sim_create(&s->params, s->rtol, s->atol);
+    p->chk = crane_sim_create(&s->params, s->check_rtol, s->check_atol);
+    if (!p->sim || !p->chk) {
+        fail(p, PLAN_ERR_NOMEM, "plan: cannot create the integrator");
+        return p;
+    }
+    return p;
+}
+
+/* ------------------------------------------------------------------ */
+/* Layout                                                              */
+/* ------------------------------------------------------------------ */
+static int iu(const plan *p, int k, int c) { return 1 + k * (p->nu + p->na) + c; }
+static int is_(const plan *p, int k, int a) { return 1 + (k - 1) * (p->nu + p->na) + p->nu + a; }
+
+static double state_scale(const plan *p, int i)
+{
+    const crane_limits *L = &p->s.limits;
+    double g = p->s.params.g > 0 ? p->s.params.g : 9.81;
+    double r0 = L->acc[CRANE_X_T] / g * (L->cable_max > 0 ? L->cable_max : 10.0);
+    if (r0 < 0.05)
+        r0 = 0.05;
+    double w = sqrt(g / (L->cable_min > 0.5 ? L->cable_min : 0.5));
+    int q = i % CRANE_NQ, rate = i >= CRANE_NQ;
+    switch (q) {
+    case CRANE_X_T:
+    case CRANE_L: {
+        double v = L->vel[q], a = L->acc[q];
+        return rate ? v : fmax(v * v / a, 0.5);
+    }
+    case CRANE_R_X:
+    case CRANE_R_Y:
+        return rate ? r0 * w : r0;
+    case CRANE_THETA_S:
+        return 0.1;
+    default:
+        return 1.0;
+    }
+}
+
+/* the active state set */
+static void choose_states(plan *p)
+{
+    int full = p->s.full_state;
+    const double *x0 = p->s.x0;
+    if (x0[CRANE_R_Y] != 0 || x0[CRANE_RATE(CRANE_R_Y)] != 0 || x0[CRANE_THETA_S] != 0 ||
+        x0[CRANE_RATE(CRANE_THETA_S)] != 0)
+        full = 1;
+    int q[CRANE_NQ], nq = 0;
+    q[nq++] = CRANE_X_T;
+    q[nq++] = CRANE_L;
+    q[nq++] = CRANE_R_X;
+    if (full) {
+        q[nq++] = CRANE_R_Y;
+        if (p->s.params.hoist != CRANE_HOIST_NONE)
+            q[nq++] = CRANE_THETA_S;
+    }
+    p->na = 0;
+    for (int i = 0; i < CRANE_NX; i++)
+        p->apos[i] = -1;
+    for (int r = 0; r < 2; r++)
+        for (int j = 0; j < nq; j++) {
+            int i = r ? CRANE_RATE(q[j]) : q[j];
+            p->apos[i] = p->na;
+            p->A[p->na++] = i;
+        }
+    p->nu = 2;
+    p->cu[0] = CRANE_X_T;
+    p->cu[1] = CRANE_L;
+}
+
+/* Row walk: mode 0 counts rows/entries and (when p->irow) records the
+ * structure and the row bounds; mode 1 computes g and Jacobian values from
+ * the segment buffers. One routine, so structure and values cannot drift. */
+typedef struct walker {
+    plan *p;
+    int mode;
+    int row, e;
+    const double *z;
+    double *g, *jv;
+} walker;
+
+static void put(walker *w, int col, double v)
+{
+    if (w->mode == 0) {
+        if (w->p->irow) {
+            w->p->irow[w->e] = w->row;
+            w->p->jcol[w->e] = col;
+        }
+    } else {
+        w->jv[w->e] = v;
+    }
+    w->e++;
+}
+
+static void row_end(walker *w, double gval, double lo, double hi)
+{
+    if (w->mode == 0) {
+        if (w->p->gL) {
+            w->p->gL[w->row] = lo;
+            w->p->gU[w->row] = hi;
+        }
+    } else {
+        w->g[w->row] = gval;
+    }
+    w->row++;
+}
+
+static double zval(const walker *w, int col) { return w->z ? w->z[col] * w->p->sc[col] : 0.0; }
+
+/* node state component a of node k (k = 0: start state) */
+static double node(const walker *w, int k, int a)
+{
+    if (k == 0)
+        return w->p->s.x0[w->p->A[a]];
+    return zval(w, is_(w->p, k, a));
+}
+
+static void range_of(const plan *p, int q, double *lo, double *hi)
+{
+    const crane_limits *L = &p->s.limits;
+    if (q == CRANE_X_T) {
+        *lo = L->trolley_min;
+        *hi = L->trolley_max;
+    } else {
+        *lo = L->cable_min;
+        *hi = L->cable_max;
+    }
+}
+
+static double dot16(const double *g, const double *S, int col)
+{
+    double s = 0;
+    for (int i = 0; i < CRANE_NX; i++)
+        s += g[i] * S[col * CRANE_NX + i];
+    return s;
+}
+
+static void walk(walker *w)
+{
+    plan *p = w->p;
+    const int N = p->N, na = p->na, nu = p->nu, m = p->m, ns_full = na + nu + 1;
+    const double sT = p->sT;
+    const int vals = w->mode == 1;
+    double T = vals ? zval(w, 0) : 0.0, tau = T / N;
+    w->row = 0;
+    w->e = 0;
+    for (int k = 0; k < N; k++) {
+        const int ns = k == 0 ? nu + 1 : ns_full;
+        const int cx0 = 0, cuu = k == 0 ? 0 : na, ctau = cuu + nu;
+        const double *xs = vals ? p->seg_x + (size_t)k * p->seg_xstride : NULL;
+        const double *S = vals ? p->seg_S + (size_t)k * p->seg_Sstride : NULL;
+        const double *xe = vals ? xs + (size_t)(p->nsamp - 1) * CRANE_NX : NULL;
+        const double *Se = vals ? S + (size_t)(p->nsamp - 1) * CRANE_NX * ns : NULL;
+        /* defects */
+        for (int a = 0; a < na; a++) {
+            int i = p->A[a];
+            double sa = p->sc[is_(p, k + 1, a)];
+            put(w, 0, vals ? Se[ctau * CRANE_NX + i] * sT / N / sa : 0);
+            for (int c = 0; c < nu; c++)
+                put(w, iu(p, k, c), vals ? Se[(cuu + c) * CRANE_NX + i] * p->sc[iu(p, k, c)] / sa : 0);
+            if (k >= 1)
+                for (int b = 0; b < na; b++)
+                    put(w, is_(p, k, b), vals ? Se[(cx0 + b) * CRANE_NX + i] * p->sc[is_(p, k, b)] / sa : 0);
+            put(w, is_(p, k + 1, a), -1.0);
+            row_end(w, vals ? (xe[i] - node(w, k + 1, a)) / sa : 0, 0.0, 0.0);
+        }
+        /* range rows inside the segment, closed form */
+        for (int j = 1; j < m; j++) {
+            double fr = (double)j / m, t = tau * fr;
+            for (int c = 0; c < nu; c++) {
+                int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
+                double sp = p->sc[is_(p, k + 1, ap)];
+                double p0 = vals ? node(w, k, ap) : 0, v0 = vals ? node(w, k, av) : 0;
+                double u = vals ? zval(w, iu(p, k, c)) : 0;
+                put(w, 0, (v0 + u * t) * fr / N * sT / sp);
+                put(w, iu(p, k, c), 0.5 * t * t * p->sc[iu(p, k, c)] / sp);
+                if (k >= 1) {
+                    int c1 = is_(p, k, ap), c2 = is_(p, k, av);
+                    /* keep columns in ascending order within a row */
+                    if (c1 < c2) {
+                        put(w, c1, 1.0);
+                        put(w, c2, t * p->sc[c2] / sp);
+                    } else {
+                        put(w, c2, t * p->sc[c2] / sp);
+                        put(w, c1, 1.0);
+                    }
+                }
+                double lo, hi;
+                range_of(p, q, &lo, &hi);
+                row_end(w, (p0 + v0 * t + 0.5 * u * t * t) / sp, lo / sp, hi / sp);
+            }
+        }
+        /* stack clearance at the integrator's samples */
+        if (p->s.nstack > 0) {
+            for (int j = 1; j <= p->nsamp; j++) {
+                const double *xj = vals ? xs + (size_t)(j - 1) * CRANE_NX : NULL;
+                const double *Sj = vals ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
+                double ps[3] = {0, 0, 0}, dps[3 * CRANE_NX];
+                if (vals) {
+                    crane_spreader(&p->s.params, xj, ps, NULL, NULL);
+                    crane_spreader_jac(&p->s.params, xj, dps, NULL);
+                }
+                for (int st = 0; st < p->s.nstack; st++) {
+                    const plan_stack *sk = &p->s.stacks[st];
+                    double lo = sk->x_from - p->s.spreader_half_width, hi = sk->x_to + p->s.spreader_half_width;
+                    double d = 0, dd = 0;
+                    if (ps[0] < lo) {
+                        d = lo - ps[0];
+                        dd = -1;
+                    } else if (ps[0] > hi) {
+                        d = ps[0] - hi;
+                        dd = 1;
+                    }
+                    double gx[CRANE_NX] = {0};
+                    if (vals)
+                        for (int i = 0; i < CRANE_NX; i++)
+                            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * EDGE_CURV * d * dd * dps[i];
+                    put(w, 0, vals ? dot16(gx, Sj, ctau) * sT / N : 0);
+                    for (int c = 0; c < nu; c++)
+                        put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * p->sc[iu(p, k, c)] : 0);
+                    if (k >= 1)
+                        for (int b = 0; b < na; b++)
+                            put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * p->sc[is_(p, k, b)] : 0);
+                    row_end(w, ps[2] - sk->height - p->s.stack_margin + EDGE_CURV * d * d, 0.0, INF_BOUND);
+                }
+            }
+        }
+    }
+    /* jerk rows */
+    for (int c = 0; c < nu; c++) {
+        double J = c == 0 ? p->s.jerk_trolley : p->s.jerk_hoist;
+        if (!(J > 0))
+            continue;
+        double a = p->s.limits.acc[p->cu[c]];
+        for (int k = 0; k <= N; k++) {
+            double uk = (k < N && vals) ? w->z[iu(p, k, c)] : 0;
+            double um = (k >= 1 && vals) ? w->z[iu(p, k - 1, c)] : 0;
+            double jt = J * sT / (N * a);
+            for (int sgn = -1; sgn <= 1; sgn += 2) {
+                put(w, 0, sgn * jt);
+                if (k >= 1)
+                    put(w, iu(p, k - 1, c), -1.0);
+                if (k < N)
+                    put(w, iu(p, k, c), 1.0);
+                double gv = (uk - um) + sgn * jt * (vals ? w->z[0] : 0);
+                if (sgn < 0)
+                    row_end(w, gv, -INF_BOUND, 0.0);
+                else
+                    row_end(w, gv, 0.0, INF_BOUND);
+            }
+        }
+    }
+}
+
+static plan_result build(plan *p)
+{
+    free_layout(p);
+    const plan_spec *s = &p->s;
+    choose_states(p);
+    p->N = s->segments;
+    p->m = s->samples;
+    p->nsamp = s->nstack > 0 ? p->m : 1;
+    const int N = p->N, na = p->na, nu = p->nu;
+    p->n = 1 + N * (nu + na);
+    p->seg_xstride = p->nsamp * CRANE_NX;
+    p->seg_Sstride = p->nsamp * CRANE_NX * (na + nu + 1);
+    p->sT = p->T_rigid > 1.0 ? p->T_rigid : 1.0;
+
+    /* count */
+    walker w = {p, 0, 0, 0, NULL, NULL, NULL};
+    walk(&w);
+    p->ncon = w.row;
+    p->nnz = w.e;
+    size_t n = (size_t)p->n, mcon = (size_t)p->ncon, nnz = (size_t)p->nnz;
+    p->sc = malloc(n * sizeof(double));
+    p->xL = malloc(n * sizeof(double));
+    p->xU = malloc(n * sizeof(double));
+    p->zc = malloc(n * sizeof(double));
+    p->zg = malloc(n * sizeof(double));
+    p->zs = malloc(n * sizeof(double));
+    p->mzl = calloc(n, sizeof(double));
+    p->mzu = calloc(n, sizeof(double));
+    p->gL = malloc((mcon + 1) * sizeof(double));
+    p->gU = malloc((mcon + 1) * sizeof(double));
+    p->gc = malloc((mcon + 1) * sizeof(double));
+    p->lam = calloc(mcon + 1, sizeof(double));
+    p->irow = malloc((nnz + 1) * sizeof(int));
+    p->jcol = malloc((nnz + 1) * sizeof(int));
+    p->jc = malloc((nnz + 1) * sizeof(double));
+    p->seg_x = calloc((size_t)N * p->seg_xstride, sizeof(double));
+    p->seg_S = calloc((size_t)N * p->seg_Sstride, sizeof(double));
+    p->acc = calloc((size_t)N * CRANE_NU, sizeof(double));
+    p->mot = calloc((size_t)(N + 1) * nu * 2, sizeof(double));
+    if (!p->sc || !p->xL || !p->xU || !p->zc || !p->zg || !p->zs || !p->mzl || !p->mzu || !p->gL ||
+        !p->gU || !p->gc || !p->lam || !p->irow || !p->jcol || !p->jc || !p->seg_x || !p->seg_S ||
+        !p->acc || !p->mot)
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory (%d variables, %d constraints)", p->n, p->ncon);
+
+    /* scales and bounds */
+    const crane_limits *L = &s->limits;
+    p->sc[0] = p->sT;
+    p->xL[0] = fmax(0.9 * p->T_rigid, 0.1) / p->sT;
+    p->xU[0] = (20.0 * p->T_rigid + 120.0) / p->sT;
+    for (int k = 0; k < N; k++) {
+        for (int c = 0; c < nu; c++) {
+            int j = iu(p, k, c);
+            double a = L->acc[p->cu[c]];
+            p->sc[j] = a;
+            p->xL[j] = -1.0;
+            p->xU[j] = 1.0;
+        }
+        for (int a = 0; a < na; a++) {
+            int j = is_(p, k + 1, a), i = p->A[a];
+            double sc = state_scale(p, i);
+            int q = i % CRANE_NQ, rate = i >= CRANE_NQ;
+            double lo = -INF_BOUND, hi = INF_BOUND;
+            if (q == CRANE_X_T || q == CRANE_L) {
+                if (rate) {
+                    lo = -L->vel[q] * (1.0 - VEL_MARGIN);
+                    hi = -lo;
+                } else {
+                    range_of(p, q, &lo, &hi);
+                }
+            }
+            if (k + 1 == N) { /* the end: at rest over the target */
+                if (rate)
+                    lo = hi = 0.0;
+                else if (q == CRANE_X_T)
+                    lo = hi = s->x_T1;
+                else if (q == CRANE_L)
+                    lo = hi = s->l1;
+                else
+                    lo = hi = 0.0;
+            }
+            p->sc[j] = sc;
+            p->xL[j] = lo <= -INF_BOUND ? -INF_BOUND : lo / sc;
+            p->xU[j] = hi >= INF_BOUND ? INF_BOUND : hi / sc;
+        }
+    }
+    /* structure and row bounds */
+    w.mode = 0;
+    walk(&w);
+    return PLAN_OPTIMAL;
+}
+
+/* ------------------------------------------------------------------ */
+/* Evaluation                                                          */
+/* ------------------------------------------------------------------ */
+/* full 16-state of node k from z (inactive components from x0) */
+static void full_state(const plan *p, const double *z, int k, double x[CRANE_NX])
+{
+    memcpy(x, p->s.x0, sizeof(double) * CRANE_NX);
+    if (k == 0)
+        return;
+    for (int a = 0; a < p->na; a++)
+        x[p->A[a]] = z[is_(p, k, a)] * p->sc[is_(p, k, a)];
+}
+
+static void seg_input(const plan *p, const double *z, int k, double u[CRANE_NU])
+{
+    memset(u, 0, sizeof(double) * CRANE_NU);
+    for (int c = 0; c < p->nu; c++)
+        u[p->cu[c]] = z[iu(p, k, c)] * p->sc[iu(p, k, c)];
+}
+
+/* integrate all segments with sensitivities and fill the cache; no lock held */
+static int compute(plan *p, const double *z)
+{
+    double t0 = now_s();
+    const int N = p->N, na = p->na, nu = p->nu;
+    int xidx[CRANE_NX], uidx[2];
+    for (int a = 0; a < na; a++)
+        xidx[a] = p->A[a];
+    for (int c = 0; c < nu; c++)
+        uidx[c] = p->cu[c];
+    double tau = z[0] * p->sc[0] / N;
+    int ok = isfinite(tau) && tau > 0;
+    for (int k = 0; k < N && ok; k++) {
+        double x[CRANE_NX], u[CRANE_NU];
+        full_state(p, z, k, x);
+        seg_input(p, z, k, u);
+        crane_sens_req req = {k == 0 ? 0 : na, xidx, nu, uidx, 0, NULL, 1};
+        if (crane_sim_propagate(p->sim, x, u, NULL, tau, p->nsamp, p->seg_x + (size_t)k * p->seg_xstride, &req,
+                                p->seg_S + (size_t)k * p->seg_Sstride, INFINITY, NULL) != CRANE_OK)
+            ok = 0;
+    }
+    if (ok) {
+        walker w = {p, 1, 0, 0, z, p->gc, p->jc};
+        walk(&w);
+        for (int i = 0; i < p->ncon && ok; i++)
+            if (!isfinite(p->gc[i]))
+                ok = 0;
+        for (int i = 0; i < p->nnz && ok; i++)
+            if (!isfinite(p->jc[i]))
+                ok = 0;
+    }
+    memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
+    p->cvalid = 1;
+    p->cok = ok;
+    p->sim_s += now_s() - t0;
+    return ok;
+}
+
+/* called from Ipopt (lock held): release the lock around the integration */
+static int ensure(plan *p, const double *z)
+{
+    if (p->cvalid && !memcmp(z, p->zc, sizeof(double) * (size_t)p->n))
+        return p->cok;
+    pthread_mutex_unlock(&ipopt_lock);
+    int ok = compute(p, z);
+    pthread_mutex_lock(&ipopt_lock);
+    return ok;
+}
+
+static double objective(const plan *p, const double *z, double *grad)
+{
+    const int N = p->N;
+    double f = z[0];
+    if (grad) {
+        memset(grad, 0, sizeof(double) * (size_t)p->n);
+        grad[0] = 1.0;
+    }
+    double wgt = p->s.smooth / N;
+    if (wgt > 0)
+        for (int c = 0; c < p->nu; c++)
+            for (int k = 1; k < N; k++) {
+                int j1 = iu(p, k, c), j0 = iu(p, k - 1, c);
+                double d = z[j1] - z[j0];
+                f += wgt * d * d;
+                if (grad) {
+                    grad[j1] += 2 * wgt * d;
+                    grad[j0] -= 2 * wgt * d;
+                }
+            }
+    return f;
+}
+
+static Bool cb_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
+{
+    (void)n; (void)new_x;
+    *obj = objective(ud, x, NULL);
+    return TRUE;
+}
+
+static Bool cb_grad_f(Index n, Number *x, Bool new_x, Number *grad, UserDataPtr ud)
+{
+    (void)n; (void)new_x;
+    objective(ud, x, grad);
+    return TRUE;
+}
+
+static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr ud)
+{
+    (void)n; (void)new_x;
+    plan *p = ud;
+    if (!ensure(p, x))
+        return FALSE;
+    memcpy(g, p->gc, sizeof(double) * (size_t)m);
+    return TRUE;
+}
+
+static Bool cb_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *iRow, Index *jCol,
+                   Number *values, UserDataPtr ud)
+{
+    (void)n; (void)new_x; (void)m;
+    plan *p = ud;
+    if (!values) {
+        memcpy(iRow, p->irow, sizeof(int) * (size_t)nele);
+        memcpy(jCol, p->jcol, sizeof(int) * (size_t)nele);
+        return TRUE;
+    }
+    if (!ensure(p, x))
+        return FALSE;
+    memcpy(values, p->jc, sizeof(double) * (size_t)nele);
+    return TRUE;
+}
+
+static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda, Bool new_lambda,
+                 Index nele, Index *iRow, Index *jCol, Number *values, UserDataPtr ud)
+{
+    (void)n; (void)x; (void)new_x; (void)obj_factor; (void)m; (void)lambda; (void)new_lambda;
+    (void)nele; (void)iRow; (void)jCol; (void)values; (void)ud;
+    return FALSE; /* limited-memory Hessian only */
+}
+
+static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number inf_du, Number mu, Number d_norm,
+                    Number reg, Number alpha_du, Number alpha_pr, Index ls, UserDataPtr ud)
+{
+    (void)alg_mod; (void)obj; (void)inf_pr; (void)inf_du; (void)mu; (void)d_norm; (void)reg;
+    (void)alpha_du; (void)alpha_pr; (void)ls;
+    ((plan *)ud)->iters = iter;
+    return TRUE;
+}
+
+/* ------------------------------------------------------------------ */
+/* Initial guess                                                       */
+/* ------------------------------------------------------------------ */
+/* integral over [t0, t1] of a rest-to-rest trapezoid profile moving d in
+ * [ts, ts + dur] at acceleration magnitude a (the fastest that fits; the
+ * duration must be at least the bang-coast-bang minimum) */
+static double overlap(double a0, double a1, double b0, double b1)
+{
+    double lo = a0 > b0 ? a0 : b0, hi = a1 < b1 ? a1 : b1;
+    return hi > lo ? hi - lo : 0.0;
+}
+
+static double trap_int(double d, double a, double ts, double dur, double t0, double t1)
+{
+    if (d == 0.0 || dur <= 0)
+        return 0.0;
+    double D = fabs(d), disc = dur * dur - 4.0 * D / a;
+    if (disc < 0)
+        disc = 0;
+    double ta = 0.5 * (dur - sqrt(disc));
+    double sg = d > 0 ? 1.0 : -1.0;
+    return sg * a * (overlap(t0, t1, ts, ts + ta) - overlap(t0, t1, ts + dur - ta, ts + dur));
+}
+
+/* the lowest cable the stacks on the way allow (l_req), or +inf */
+static double stack_cable(const plan *p)
+{
+    const plan_spec *s = &p->s;
+    double xs0 = s->x0[CRANE_X_V] + s->x0[CRANE_X_T], xs1 = s->target;
+    double lo = fmin(xs0, xs1), hi = fmax(xs0, xs1), req = INFINITY;
+    for (int i = 0; i < s->nstack; i++) {
+        const plan_stack *k = &s->stacks[i];
+        if (k->x_to + s->spreader_half_width < lo || k->x_from - s->spreader_half_width > hi)
+            continue;
+        double l = s->params.z_T - k->height - s->stack_margin;
+        if (l < req)
+            req = l;
+    }
+    return req;
+}
+
+static void guess_controls(plan *p, double *z)
+{
+    const plan_spec *s = &p->s;
+    const int N = p->N;
+    const crane_limits *L = &s->limits;
+    double dx = s->x_T1 - s->x0[CRANE_X_T], l0 = s->x0[CRANE_L], l1 = s->l1;
+    double aT = L->acc[CRANE_X_T], vT = L->vel[CRANE_X_T], aL = L->acc[CRANE_L], vL = L->vel[CRANE_L];
+    double lreq = stack_cable(p) - 0.2;
+    int up = lreq < fmax(l0, l1) && lreq >= L->cable_min;
+    double T0;
+    if (p->warm) {
+        T0 = p->warm_T;
+    } else if (up) {
+        double lu = fmin(lreq, fmin(l0, l1));
+        double t1 = plan_bcb_time(lu - l0, aL, vL), t2 = plan_bcb_time(l1 - lu, aL, vL);
+        double tt = plan_bcb_time(dx, aT, vT);
+        T0 = 1.2 * fmax(t1 + t2 + 0.5 * tt, fmax(tt + t1, tt + t2)) + 1.0;
+    } else {
+        T0 = 1.15 * p->T_rigid + 1.0;
+    }
+    z[0] = T0 / p->sT;
+    double tau = T0 / N;
+    for (int k = 0; k < N; k++) {
+        double t0 = k * tau, t1 = t0 + tau, uT, uL;
+        if (p->warm) {
+            /* controls of the other plan in normalised time (segment averages) */
+            double acc[2] = {0, 0};
+            for (int j = 0; j < p->warm_N; j++) {
+                double o = overlap((double)k / N, (double)(k + 1) / N, (double)j / p->warm_N, (double)(j + 1) / p->warm_N);
+                for (int c = 0; c < 2; c++)
+                    acc[c] += o * p->warm_u[j * 2 + c];
+            }
+            uT = acc[0] * N;
+            uL = acc[1] * N;
+        } else if (up) {
+            double lu = fmin(lreq, fmin(l0, l1));
+            double t1h = plan_bcb_time(lu - l0, aL, vL) * 1.1, t2h = plan_bcb_time(l1 - lu, aL, vL) * 1.1;
+            uT = trap_int(dx, aT, t1h * 0.8, T0 - 0.8 * (t1h + t2h), t0, t1) / tau;
+            uL = (trap_int(lu - l0, aL, 0, t1h, t0, t1) + trap_int(l1 - lu, aL, T0 - t2h, t2h, t0, t1)) / tau;
+        } else {
+            uT = trap_int(dx, aT, 0, T0, t0, t1) / tau;
+            uL = trap_int(l1 - l0, aL, 0, T0, t0, t1) / tau;
+        }
+        z[iu(p, k, 0)] = fmax(-1.0, fmin(1.0, uT / aT));
+        z[iu(p, k, 1)] = fmax(-1.0, fmin(1.0, uL / aL));
+    }
+}
+
+/* nodes from flying the guessed controls; returns 0 on integrator failure;
+ * *drift gets the largest change of an inactive state component */
+static int guess_nodes(plan *p, double *z, double *drift)
+{
+    const int N = p->N;
+    double tau = z[0] * p->sc[0] / N, x[CRANE_NX], u[CRANE_NU], x1[CRANE_NX];
+    memcpy(x, p->s.x0, sizeof x);
+    *drift = 0;
+    for (int k = 0; k < N; k++) {
+        seg_input(p, z, k, u);
+        if (crane_sim_propagate(p->sim, x, u, NULL, tau, 1, x1, NULL, NULL, INFINITY, NULL) != CRANE_OK)
+            return 0;
+        for (int i = 0; i < CRANE_NX; i++)
+            if (p->apos[i] < 0) {
+                double dlt = fabs(x1[i] - p->s.x0[i]);
+                if (dlt > *drift)
+                    *drift = dlt;
+            }
+        for (int a = 0; a < p->na; a++) {
+            int j = is_(p, k + 1, a);
+            double v = x1[p->A[a]] / p->sc[j];
+            if (v < p->xL[j]) v = p->xL[j];
+            if (v > p->xU[j]) v = p->xU[j];
+            z[j] = v;
+        }
+        memcpy(x, x1, sizeof x);
+    }
+    return 1;
+}
+
+/* ------------------------------------------------------------------ */
+/* Checks before and after the solve                                   */
+/* ------------------------------------------------------------------ */
+static plan_result precheck(plan *p)
+{
+    const plan_spec *s = &p->s;
+    const crane_limits *L = &s->limits;
+    const double *x0 = s->x0;
+    if (x0[CRANE_THETA_V] != 0 || x0[CRANE_RATE(CRANE_X_V)] != 0 || x0[CRANE_RATE(CRANE_Y_V)] != 0 ||
+        x0[CRANE_RATE(CRANE_THETA_V)] != 0)
+        return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry still with theta_v = 0 ([initial] theta_v_deg and gantry rates)");
+    if (s->x_T1 < L->trolley_min || s->x_T1 > L->trolley_max)
+        return fail(p, PLAN_ERR_INFEASIBLE,
+                    "infeasible: target outside the trolley range: the container at x_c = %g m needs the trolley at x_T = %g m, "
+                    "outside limits.trolley_min..trolley_max = [%g, %g] m",
+                    s->target, s->x_T1, L->trolley_min, L->trolley_max);
+    if (x0[CRANE_X_T] < L->trolley_min || x0[CRANE_X_T] > L->trolley_max)
+        return fail(p, PLAN_ERR_INFEASIBLE,
+                    "infeasible: start outside the trolley range: x_T0 = %g m (move.d0), limits.trolley_min..trolley_max = [%g, %g] m",
+                    x0[CRANE_X_T], L->trolley_min, L->trolley_max);
+    if (s->l1 < L->cable_min || s->l1 > L->cable_max)
+        return fail(p, PLAN_ERR_INFEASIBLE,
+                    "infeasible: move.cable_end = %g m is outside the cable range limits.cable_min..cable_max = [%g, %g] m",
+                    s->l1, L->cable_min, L->cable_max);
+    if (x0[CRANE_L] < L->cable_min || x0[CRANE_L] > L->cable_max)
+        return fail(p, PLAN_ERR_INFEASIBLE,
+                    "infeasible: move.cable_start = %g m is outside the cable range limits.cable_min..cable_max = [%g, %g] m",
+                    x0[CRANE_L], L->cable_min, L->cable_max);
+    if (fabs(x0[CRANE_RATE(CRANE_X_T)]) > L->vel[CRANE_X_T] || fabs(x0[CRANE_RATE(CRANE_L)]) > L->vel[CRANE_L])
+        return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the start trolley or hoist speed exceeds its limit");
+    /* stacks */
+    double zmax = s->params.z_T - L->cable_min; /* highest spreader underside (r = 0) */
+    double xs0 = x0[CRANE_X_V] + x0[CRANE_X_T], xs1 = s->target;
+    double lo = fmin(xs0, xs1), hi = fmax(xs0, xs1), hw = s->spreader_half_width;
+    for (int i = 0; i < s->nstack; i++) {
+        const plan_stack *k = &s->stacks[i];
+        double a = k->x_from - hw, b = k->x_to + hw;
+        if (b < lo || a > hi)
+            continue;
+        if (k->height + s->stack_margin > zmax)
+            return fail(p, PLAN_ERR_INFEASIBLE,
+                        "infeasible: stack %d (x %g..%g m, height %g m + margin %g m) is higher than the hoist can clear: "
+                        "the spreader underside reaches at most z_T - cable_min = %g m",
+                        i + 1, k->x_from, k->x_to, k->height, s->stack_margin, zmax);
+        double z0 = s->params.z_T - x0[CRANE_L], z1 = s->params.z_T - s->l1;
+        if (xs0 > a && xs0 < b && z0 < k->height + s->stack_margin)
+            return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the spreader starts inside stack %d (with its margin)", i + 1);
+        if (xs1 > a && xs1 < b && z1 < k->height + s->stack_margin)
+            return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the target lies inside stack %d (with its margin)", i + 1);
+    }
+    return PLAN_OPTIMAL;
+}
+
+/* exact motored kinematics of the current controls: positions and rates at
+ * the nodes into p->mot[(k*nu + c)*2 + {0,1}] */
+static void motored_nodes(plan *p)
+{
+    const int N = p->N;
+    double tau = p->tau;
+    for (int c = 0; c < p->nu; c++) {
+        int q = p->cu[c];
+        double x = p->s.x0[q], v = p->s.x0[CRANE_RATE(q)];
+        for (int k = 0; k <= N; k++) {
+            p->mot[(k * p->nu + c) * 2] = x;
+            p->mot[(k * p->nu + c) * 2 + 1] = v;
+            if (k < N) {
+                double u = p->acc[k * CRANE_NU + q];
+                x += v * tau + 0.5 * u * tau * tau;
+                v += u * tau;
+            }
+        }
+    }
+}
+
+/* minimum-norm correction of the unsaturated controls of one axis so that
+ * the final position and rate are exact */
+static void exact_ends(plan *p)
+{
+    const int N = p->N;
+    double tau = p->tau;
+    for (int c = 0; c < p->nu; c++) {
+        int q = p->cu[c];
+        double amax = p->s.limits.acc[q], xt = c == 0 ? p->s.x_T1 : p->s.l1;
+        for (int pass = 0; pass < 2; pass++) {
+            double x = p->s.x0[q], v = p->s.x0[CRANE_RATE(q)];
+            for (int k = 0; k < N; k++) {
+                double u = p->acc[k * CRANE_NU + q];
+                x += v * tau + 0.5 * u * tau * tau;
+                v += u * tau;
+            }
+            double rv = v, rx = x - xt;
+            /* dv = tau sum du, dx = tau^2 sum du (N - k - 1/2); du = al + be w_k */
+            double n0 = 0, s1 = 0, s2 = 0;
+            for (int k = 0; k < N; k++)
+                if (fabs(p->acc[k * CRANE_NU + q]) < amax * (1 - 1e-6)) {
+                    double wk = N - k - 0.5;
+                    n0 += 1;
+                    s1 += wk;
+                    s2 += wk * wk;
+                }
+            double det = n0 * s2 - s1 * s1;
+            if (n0 < 2 || fabs(det) < 1e-12)
+                break;
+            double bv = -rv / tau, bx = -rx / (tau * tau);
+            double al = (bv * s2 - bx * s1) / det, be = (n0 * bx - s1 * bv) / det;
+            for (int k = 0; k < N; k++)
+                if (fabs(p->acc[k * CRANE_NU + q]) < amax * (1 - 1e-6)) {
+                    double u = p->acc[k * CRANE_NU + q] + al + be * (N - k - 0.5);
+                    p->acc[k * CRANE_NU + q] = fmax(-amax, fmin(amax, u));
+                }
+        }
+    }
+    motored_nodes(p);
+}
+
+/* largest excess over a limit of the exact motored trajectory */
+static double limit_excess(const plan *p, char *what, size_t wlen)
+{
+    const int N = p->N;
+    const crane_limits *L = &p->s.limits;
+    double tau = p->tau, worst = 0;
+    snprintf(what, wlen, "none");
+#define EXCESS(val, name, kk)                                                        \
+    do {                                                                             \
+        if ((val) > worst) {                                                         \
+            worst = (val);                                                           \
+            snprintf(what, wlen, "%s on segment %d (by %.3g)", name, kk, (double)(val)); \
+        }                                                                            \
+    } while (0)
+    for (int c = 0; c < p->nu; c++) {
+        int q = p->cu[c];
+        double lo, hi;
+        range_of(p, q, &lo, &hi);
+        double amax = L->acc[q], vmax = L->vel[q];
+        double J = c == 0 ? p->s.jerk_trolley : p->s.jerk_hoist;
+        const char *nm = c == 0 ? "trolley" : "hoist";
+        char buf[64];
+        for (int k = 0; k < N; k++) {
+            double u = p->acc[k * CRANE_NU + q];
+            double x0 = p->mot[(k * p->nu + c) * 2], v0 = p->mot[(k * p->nu + c) * 2 + 1];
+            double x1 = p->mot[((k + 1) * p->nu + c) * 2], v1 = p->mot[((k + 1) * p->nu + c) * 2 + 1];
+            snprintf(buf, sizeof buf, "%s acceleration", nm);
+            EXCESS(fabs(u) - amax, buf, k);
+            snprintf(buf, sizeof buf, "%s velocity", nm);
+            EXCESS(fabs(v1) - vmax, buf, k);
+            double xmin = fmin(x0, x1), xmax = fmax(x0, x1);
+            if (v0 * v1 < 0 && u != 0) { /* extremum inside the segment */
+                double xe = x0 - v0 * v0 / (2 * u);
+                xmin = fmin(xmin, xe);
+                xmax = fmax(xmax, xe);
+            }
+            snprintf(buf, sizeof buf, "%s range", c == 0 ? "trolley" : "cable");
+            EXCESS(lo - xmin, buf, k);
+            EXCESS(xmax - hi, buf, k);
+            if (J > 0) {
+                double um = k > 0 ? p->acc[(k - 1) * CRANE_NU + q] : 0;
+                snprintf(buf, sizeof buf, "%s jerk", nm);
+                EXCESS(fabs(u - um) - J * tau * (1 + 1e-9), buf, k);
+                if (k == N - 1)
+                    EXCESS(fabs(u) - J * tau * (1 + 1e-9), buf, k);
+            }
+        }
+        double xe = p->mot[(N * p->nu + c) * 2], ve = p->mot[(N * p->nu + c) * 2 + 1];
+        double xt = c == 0 ? p->s.x_T1 : p->s.l1;
+        snprintf(buf, sizeof buf, "%s end position", nm);
+        EXCESS(fabs(xe - xt), buf, N - 1);
+        snprintf(buf, sizeof buf, "%s end speed", nm);
+        EXCESS(fabs(ve), buf, N - 1);
+    }
+#undef EXCESS
+    return worst;
+}
+
+/* ------------------------------------------------------------------ */
+/* Flying the plan                                                     */
+/* ------------------------------------------------------------------ */
+typedef struct fly_stats {
+    double x_end[CRANE_NX];
+    double p_end[3];
+    double min_clear;
+} fly_stats;
+
+static double clearance_at(const plan *p, const double ps[3])
+{
+    double c = INFINITY, hw = p->s.spreader_half_width;
+    for (int i = 0; i < p->s.nstack; i++) {
+        const plan_stack *k = &p->s.stacks[i];
+        if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to) {
+            double d = ps[2] - k->height;
+            if (d < c)
+                c = d;
+        }
+    }
+    return c;
+}
+
+static void fix_motored(const plan *p, int k, double t, double x[CRANE_NX])
+{
+    for (int c = 0; c < p->nu; c++) {
+        int q = p->cu[c];
+        double x0 = p->mot[(k * p->nu + c) * 2], v0 = p->mot[(k * p->nu + c) * 2 + 1];
+        double u = k < p->N ? p->acc[k * CRANE_NU + q] : 0;
+        x[q] = x0 + v0 * t + 0.5 * u * t * t;
+        x[CRANE_RATE(q)] = v0 + u * t;
+    }
+}
+
+static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
+{
+    const int N = p->N;
+    double tau = p->tau;
+    int sub = (int)ceil(tau / p->s.dt_out - 1e-9);
+    if (sub < 1)
+        sub = 1;
+    if (sub > 10000)
+        sub = 10000;
+    double *xs = malloc(sizeof(double) * CRANE_NX * (size_t)sub);
+    if (!xs)
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    double x[CRANE_NX];
+    memcpy(x, p->s.x0, sizeof x);
+    st->min_clear = INFINITY;
+    crane_sample smp;
+    memset(&smp, 0, sizeof smp);
+    smp.t = 0;
+    memcpy(smp.x, x, sizeof x);
+    memcpy(smp.u, p->acc, sizeof smp.u);
+    crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
+    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.p_s));
+    int stop = fn ? fn(user, &smp) : 0;
+    for (int k = 0; k < N && !stop; k++) {
+        double u[CRANE_NU];
+        memcpy(u, p->acc + (size_t)k * CRANE_NU, sizeof u);
+        if (crane_sim_propagate(p->chk, x, u, NULL, tau, sub, xs, NULL, NULL, INFINITY, NULL) != CRANE_OK) {
+            free(xs);
+            return fail(p, PLAN_ERR_SOLVER, "plan: re-simulation failed on segment %d: %s", k, crane_sim_error(p->chk));
+        }
+        for (int j = 1; j <= sub && !stop; j++) {
+            double *xj = xs + (size_t)(j - 1) * CRANE_NX;
+            double tl = tau * j / sub;
+            smp.t = k * tau + tl;
+            memcpy(smp.x, xj, sizeof smp.x);
+            if (j == sub) {
+                fix_motored(p, k + 1, 0.0, smp.x);
+                if (k + 1 < N)
+                    memcpy(smp.u, p->acc + (size_t)(k + 1) * CRANE_NU, sizeof smp.u);
+                else
+                    memset(smp.u, 0, sizeof smp.u);
+            } else {
+                fix_motored(p, k, tl, smp.x);
+            }
+            crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
+            st->min_clear = fmin(st->min_clear, clearance_at(p, smp.p_s));
+            if (fn)
+                stop = fn(user, &smp);
+        }
+        /* carry the integrated swing on, motored coordinates exact */
+        memcpy(x, xs + (size_t)(sub - 1) * CRANE_NX, sizeof x);
+        fix_motored(p, k + 1, 0.0, x);
+    }
+    memcpy(st->x_end, x, sizeof x);
+    crane_spreader(&p->s.params, x, st->p_end, NULL, NULL);
+    free(xs);
+    return PLAN_OPTIMAL;
+}
+
+plan_result plan_trajectory(plan *p, crane_sample_fn fn, void *user)
+{
+    if (!p->have_sol)
+        return fail(p, PLAN_ERR_INPUT, "plan: no plan to fly (solve first)");
+    fly_stats st;
+    return fly(p, fn, user, &st);
+}
+
+/* ------------------------------------------------------------------ */
+/* Solve                                                               */
+/* ------------------------------------------------------------------ */
+static const char *ipopt_status_text(int st)
+{
+    switch (st) {
+    case Solve_Succeeded: return "solve succeeded";
+    case Solved_To_Acceptable_Level: return "solved to acceptable level";
+    case Infeasible_Problem_Detected: return "the constraints look infeasible (locally)";
+    case Search_Direction_Becomes_Too_Small: return "search direction became too small";
+    case Diverging_Iterates: return "iterates diverged";
+    case User_Requested_Stop: return "stopped";
+    case Feasible_Point_Found: return "feasible point found";
+    case Maximum_Iterations_Exceeded: return "maximum number of iterations exceeded (plan.max_iter)";
+    case Restoration_Failed: return "restoration phase failed";
+    case Error_In_Step_Computation: return "error in step computation";
+    case Maximum_CpuTime_Exceeded: return "CPU time limit exceeded";
+    case Not_Enough_Degrees_Of_Freedom: return "not enough degrees of freedom";
+    case Invalid_Problem_Definition: return "invalid problem definition";
+    case Invalid_Option: return "invalid option";
+    case Invalid_Number_Detected: return "invalid number (NaN/Inf) in an evaluation";
+    case Insufficient_Memory: return "insufficient memory";
+    default: return "internal error";
+    }
+}
+
+static plan_result prepare_guess(plan *p)
+{
+    double drift = 0;
+    guess_controls(p, p->zg);
+    if (!guess_nodes(p, p->zg, &drift))
+        return fail(p, PLAN_ERR_SOLVER, "plan: the initial guess could not be simulated: %s", crane_sim_error(p->sim));
+    if (drift > 1e-9 && !p->s.full_state) {
+        /* the swing leaves the plane: plan with the full swing state */
+        p->s.full_state = 1;
+        plan_result r = build(p);
+        if (r != PLAN_OPTIMAL)
+            return r;
+        guess_controls(p, p->zg);
+        if (!guess_nodes(p, p->zg, &drift))
+            return fail(p, PLAN_ERR_SOLVER, "plan: the initial guess could not be simulated: %s", crane_sim_error(p->sim));
+    }
+    p->have_guess = 1;
+    return PLAN_OPTIMAL;
+}
+
+plan_result plan_set_guess(plan *p, const plan *from)
+{
+    if (!from || !from->have_sol)
+        return fail(p, PLAN_ERR_INPUT, "plan: warm start needs a solved plan");
+    double *u = realloc(p->warm_u, sizeof(double) * 2 * (size_t)from->N);
+    if (!u)
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    p->warm_u = u;
+    p->warm_N = from->N;
+    for (int k = 0; k < from->N; k++) {
+        u[2 * k] = from->acc[k * CRANE_NU + CRANE_X_T];
+        u[2 * k + 1] = from->acc[k * CRANE_NU + CRANE_L];
+    }
+    p->warm_T = from->T * (p->T_rigid > 0 && from->T_rigid > 0 ? p->T_rigid / from->T_rigid : 1.0);
+    if (!(p->warm_T > 0))
+        p->warm_T = from->T;
+    p->warm = 1;
+    return PLAN_OPTIMAL;
+}
+
+static void add_str(IpoptProblem nlp, const char *k, const char *v) { AddIpoptStrOption(nlp, (char *)k, (char *)v); }
+static void add_num(IpoptProblem nlp, const char *k, double v) { AddIpoptNumOption(nlp, (char *)k, v); }
+static void add_int(IpoptProblem nlp, const char *k, int v) { AddIpoptIntOption(nlp, (char *)k, v); }
+
+static plan_result run_ipopt(plan *p, int *ipopt_status)
+{
+    pthread_mutex_lock(&ipopt_lock);
+    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, 0, 0, cb_f, cb_g,
+                                          cb_grad_f, cb_jac, cb_h);
+    if (!nlp) {
+        pthread_mutex_unlock(&ipopt_lock);
+        return fail(p, PLAN_ERR_SOLVER, "plan: Ipopt rejected the problem definition");
+    }
+    add_str(nlp, "sb", "yes");
+    add_int(nlp, "print_level", p->s.print_level);
+    add_str(nlp, "hessian_approximation", "limited-memory");
+    add_int(nlp, "limited_memory_max_history", 12);
+    add_str(nlp, "nlp_scaling_method", "none");
+    add_num(nlp, "tol", p->s.tol);
+    add_num(nlp, "constr_viol_tol", p->s.tol);
+    add_num(nlp, "dual_inf_tol", 1e-6);
+    add_num(nlp, "compl_inf_tol", 1e-6);
+    add_num(nlp, "acceptable_tol", 1e-6);
+    add_num(nlp, "acceptable_constr_viol_tol", 1e-8);
+    add_int(nlp, "acceptable_iter", 10);
+    add_int(nlp, "max_iter", p->s.max_iter);
+    add_str(nlp, "mu_strategy", "adaptive");
+    add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
+    add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
+    SetIntermediateCallback(nlp, cb_iter);
+    memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
+    double obj = 0;
+    enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, p->lam, p->mzl, p->mzu, p);
+    FreeIpoptProblem(nlp);
+    pthread_mutex_unlock(&ipopt_lock);
+    *ipopt_status = (int)st;
+    if (st == Solve_Succeeded || st == Solved_To_Acceptable_Level)
+        return PLAN_OPTIMAL;
+    if (st == Infeasible_Problem_Detected)
+        return fail(p, PLAN_ERR_INFEASIBLE,
+                    "infeasible: Ipopt: %s after %d iterations (limits, stacks or tolerances cannot all be met)",
+                    ipopt_status_text(st), p->iters);
+    return fail(p, PLAN_ERR_SOLVER, "solver failure: Ipopt: %s after %d iterations", ipopt_status_text(st), p->iters);
+}
+
+plan_result plan_solve(plan *p)
+{
+    if (p->status == PLAN_ERR_NOMEM || !p->sim)
+        return p->status;
+    double t0 = now_s();
+    p->status = PLAN_OPTIMAL;
+    p->err[0] = 0;
+    reset_results(p);
+    plan_result r = precheck(p);
+    if (r == PLAN_OPTIMAL)
+        r = build(p);
+    if (r == PLAN_OPTIMAL)
+        r = prepare_guess(p);
+    int ist = 0;
+    if (r == PLAN_OPTIMAL)
+        r = run_ipopt(p, &ist);
+    p->warm = 0;
+    if (r == PLAN_OPTIMAL) {
+        /* extract */
+        const int N = p->N;
+        p->T = p->zs[0] * p->sc[0];
+        p->tau = p->T / N;
+        memset(p->acc, 0, sizeof(double) * (size_t)N * CRANE_NU);
+        for (int k = 0; k < N; k++)
+            for (int c = 0; c < p->nu; c++) {
+                double v = fmax(-1.0, fmin(1.0, p->zs[iu(p, k, c)]));
+                p->acc[k * CRANE_NU + p->cu[c]] = v * p->sc[iu(p, k, c)];
+            }
+        p->have_sol = 1;
+        exact_ends(p);
+        char what[160];
+        p->viol = limit_excess(p, what, sizeof what);
+        fly_stats st;
+        double ts = now_s();
+        r = fly(p, NULL, NULL, &st);
+        p->sim_s += now_s() - ts;
+        if (r == PLAN_OPTIMAL) {
+            const double *xe = st.x_end;
+            double g = p->s.params.g, le = xe[CRANE_L];
+            double w2 = g / le;
+            double rx = xe[CRANE_R_X], ry = xe[CRANE_R_Y], vx = xe[CRANE_RATE(CRANE_R_X)], vy = xe[CRANE_RATE(CRANE_R_Y)];
+            p->sway = sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
+            p->mis = fabs(p->s.target - st.p_end[0]);
+            p->clear = st.min_clear;
+            if (p->viol > CHECK_TOL)
+                r = fail(p, PLAN_ERR_CHECK, "verification failed: %s", what);
+            else if (!(p->sway <= p->s.sway_tolerance))
+                r = fail(p, PLAN_ERR_CHECK, "verification failed: residual sway %.3g m above move.sway_tolerance = %g m",
+                         p->sway, p->s.sway_tolerance);
+            else if (!(p->mis <= p->s.landing_tolerance))
+                r = fail(p, PLAN_ERR_CHECK,
+                         "verification failed: misalignment %.3g m above move.landing_tolerance = %g m", p->mis,
+                         p->s.landing_tolerance);
+            else if (p->s.nstack > 0 && !(p->clear >= 0))
+                r = fail(p, PLAN_ERR_CHECK, "verification failed: the spreader hits a stack (clearance %.3g m)", p->clear);
+        }
+        if (r != PLAN_OPTIMAL && r != PLAN_ERR_CHECK)
+            p->have_sol = 0;
+    }
+    p->solve_s = now_s() - t0;
+    p->status = r;
+    return r;
+}
+
+/* ------------------------------------------------------------------ */
+/* Outputs                                                             */
+/* ------------------------------------------------------------------ */
+static int csv_row(void *user, const crane_sample *smp)
+{
+    crane_csv_row((FILE *)user, smp);
+    return 0;
+}
+
+plan_result plan_write_csv(plan *p, FILE *f)
+{
+    crane_csv_header(f);
+    return plan_trajectory(p, csv_row, f);
+}
+
+static void json_num(FILE *f, const char *key, double v, int last)
+{
+    if (isfinite(v))
+        fprintf(f, "  \"%s\": %.10g%s\n", key, v, last ? "" : ",");
+    else
+        fprintf(f, "  \"%s\": null%s\n", key, last ? "" : ",");
+}
+
+static void json_str(FILE *f, const char *key, const char *v)
+{
+    fprintf(f, "  \"%s\": \"", key);
+    for (const char *q = v; *q; q++) {
+        if (*q == '"' || *q == '\\')
+            fputc('\\', f);
+        if ((unsigned char)*q < 0x20)
+            fputc(' ', f);
+        else
+            fputc(*q, f);
+    }
+    fputs("\",\n", f);
+}
+
+void plan_write_json(const plan *p, FILE *f, const char *status_text)
+{
+    fputs("{\n", f);
+    json_str(f, "status", status_text ? status_text : (p->status == PLAN_OPTIMAL ? "optimal" : plan_result_to_string(p->status)));
+    if (p->status != PLAN_OPTIMAL)
+        json_str(f, "message", p->err);
+    json_num(f, "T", p->T, 0);
+    json_num(f, "T_rigid", p->T_rigid, 0);
+    json_num(f, "residual_sway_m", p->sway, 0);
+    json_num(f, "misalignment_m", p->mis, 0);
+    if (p->s.nstack > 0)
+        json_num(f, "min_stack_clearance_m", p->clear, 0);
+    json_num(f, "limit_excess", p->viol, 0);
+    fprintf(f, "  \"segments\": %d,\n", p->N);
+    fprintf(f, "  \"iterations\": %d,\n", p->iters);
+    json_num(f, "solve_s", p->solve_s, 1);
+    fputs("}\n", f);
+}
+
+static void write_profile(FILE *f, const char *key, const plan *p, int q)
+{
+    fprintf(f, "%s = ", key);
+    for (int k = 0; k < p->N; k++)
+        fprintf(f, "%s%.17g for %.17g", k ? ", " : "", p->acc[k * CRANE_NU + q], p->tau);
+    fputc('\n', f);
+}
+
+void plan_write_case(const plan *p, FILE *f)
+{
+    const plan_spec *s = &p->s;
+    const crane_params *P = &s->params;
+    const crane_limits *L = &s->limits;
+    static const char *hoist[] = {"none", "quadratic", "exact"};
+    fprintf(f, "# Replay of a time-optimal plan (rtg plan): T = %.17g s, N = %d segments of %.17g s.\n", p->T, p->N,
+            p->tau);
+    fprintf(f, "# 'rtg simulate' on this file re-flies the plan from its start state.\n\n");
+    fprintf(f, "[crane]\nwidth = %.17g\nlength = %.17g\nmass = %.17g\ninertia = %.17g\n", P->a, P->b, P->m_s, P->I_s);
+    fprintf(f, "damping_r = %.17g\ndamping_alpha = %.17g\ndamping_theta = %.17g\n", P->D_r, P->D_alpha, P->D_theta);
+    fprintf(f, "trolley_height = %.17g\nhoist_model = %s\ng = %.17g\n\n", P->z_T,
+            (unsigned)P->hoist < 3 ? hoist[P->hoist] : "none", P->g);
+    fprintf(f, "[limits]\ntrolley_acc = %.17g\ntrolley_vel = %.17g\nhoist_acc = %.17g\nhoist_vel = %.17g\n",
+            L->acc[CRANE_X_T], L->vel[CRANE_X_T], L->acc[CRANE_L], L->vel[CRANE_L]);
+    fprintf(f, "cable_min = %.17g\ncable_max = %.17g\ntrolley_min = %.17g\ntrolley_max = %.17g\n\n", L->cable_min,
+            L->cable_max, L->trolley_min, L->trolley_max);
+    fprintf(f, "[initial]\nx_v = %.17g\ny_v = %.17g\nx_T = %.17g\nl = %.17g\nr_x = %.17g\nr_y = %.17g\n",
+            s->x0[CRANE_X_V], s->x0[CRANE_Y_V], s->x0[CRANE_X_T], s->x0[CRANE_L], s->x0[CRANE_R_X], s->x0[CRANE_R_Y]);
+    fprintf(f, "theta_s_deg = %.17g\n", s->x0[CRANE_THETA_S] * 180.0 / M_PI);
+    static const char *rate[] = {NULL, NULL, NULL, "v_x_T", "v_l", "v_r_x", "v_r_y", NULL};
+    for (int q = 0; q < CRANE_NQ; q++)
+        if (rate[q] && s->x0[CRANE_RATE(q)] != 0)
+            fprintf(f, "%s = %.17g\n", rate[q], s->x0[CRANE_RATE(q)]);
+    fprintf(f, "\n[inputs]\n");
+    write_profile(f, "x_T", p, CRANE_X_T);
+    write_profile(f, "l", p, CRANE_L);
+    fprintf(f, "\n[move]\ntarget = %.17g\nd0 = %.17g\ncable_start = %.17g\ncable_end = %.17g\n", s->target,
+            s->target - s->x0[CRANE_X_V] - s->x0[CRANE_X_T], s->x0[CRANE_L], s->l1);
+    fprintf(f, "landing_tolerance = %.17g\nsway_tolerance = %.17g\n\n", s->landing_tolerance, s->sway_tolerance);
+    fprintf(f, "[sim]\nt_end = %.17g\ndt_out = %.17g\nrtol = %.17g\natol = %.17g\n", p->T, s->dt_out, s->check_rtol,
+            s->check_atol);
+}
+
+/* ------------------------------------------------------------------ */
+/* Derivative check                                                    */
+/* ------------------------------------------------------------------ */
+plan_result plan_check_jacobian(plan *p, double h, double *max_err, int *worst_row, int *worst_col)
+{
+    plan_result r = PLAN_OPTIMAL;
+    if (!p->have_guess && !p->have_sol) {
+        r = precheck(p);
+        if (r == PLAN_OPTIMAL)
+            r = build(p);
+        if (r == PLAN_OPTIMAL)
+            r = prepare_guess(p);
+        if (r != PLAN_OPTIMAL)
+            return r;
+    }
+    const int n = p->n, m = p->ncon;
+    double *z = malloc(sizeof(double) * (size_t)n), *J = calloc((size_t)n * m, sizeof(double));
+    double *gp = malloc(sizeof(double) * (size_t)m), *gm = malloc(sizeof(double) * (size_t)m);
+    if (!z || !J || !gp || !gm) {
+        free(z); free(J); free(gp); free(gm);
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    }
+    memcpy(z, p->have_sol ? p->zs : p->zg, sizeof(double) * (size_t)n);
+    /* keep the point strictly inside the time bounds */
+    if (!compute(p, z)) {
+        free(z); free(J); free(gp); free(gm);
+        return fail(p, PLAN_ERR_SOLVER, "plan: evaluation failed at the check point");
+    }
+    for (int e = 0; e < p->nnz; e++)
+        J[(size_t)p->irow[e] * n + p->jcol[e]] += p->jc[e];
+    double worst = 0;
+    int wr = -1, wc = -1;
+    for (int j = 0; j < n && r == PLAN_OPTIMAL; j++) {
+        if (p->xL[j] == p->xU[j])
+            continue; /* fixed variable: Ipopt never moves it */
+        double hj = h * fmax(1.0, fabs(z[j])), zj = z[j];
+        z[j] = zj + hj;
+        if (!compute(p, z))
+            r = fail(p, PLAN_ERR_SOLVER, "plan: evaluation failed in the FD check");
+        memcpy(gp, p->gc, sizeof(double) * (size_t)m);
+        z[j] = zj - hj;
+        if (r == PLAN_OPTIMAL && !compute(p, z))
+            r = fail(p, PLAN_ERR_SOLVER, "plan: evaluation failed in the FD check");
+        memcpy(gm, p->gc, sizeof(double) * (size_t)m);
+        z[j] = zj;
+        for (int i = 0; i < m && r == PLAN_OPTIMAL; i++) {
+            double fd = (gp[i] - gm[i]) / (2 * hj), an = J[(size_t)i * n + j];
+            double err = fabs(fd - an) / fmax(fabs(an), 1.0);
+            if (err > worst) {
+                worst = err;
+                wr = i;
+                wc = j;
+            }
+        }
+    }
+    p->cvalid = 0;
+    free(z); free(J); free(gp); free(gm);
+    if (max_err)
+        *max_err = worst;
+    if (worst_row)
+        *worst_row = wr;
+    if (worst_col)
+        *worst_col = wc;
+    return r;
+}

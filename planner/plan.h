@@ -1,0 +1,167 @@
+/* plan.h: the time-optimal move planner (public header of planner/, prefix plan_).
+ *
+ * Problem (issue 4, ../shared/model.md ch. 7): gantry still, the trolley
+ * moves along the beam and the hoist pays out or takes in cable. Starting
+ * from the case's [initial] state with the trolley at x_T0 and the cable at
+ * l0, reach at the free final time T the trolley over the target (x_T1), the
+ * cable at l1, trolley and hoist at rest and the swing at rest, and minimise
+ * T, within the case's [limits] (trolley and hoist acceleration and
+ * velocity, cable and trolley range), optional jerk limits and optional
+ * container stacks the spreader underside must clear.
+ *
+ * Transcription: multiple shooting over N equal segments of duration T/N
+ * (one time variable), piecewise-constant trolley and hoist accelerations,
+ * the model's own CVODES integrator (crane_sim_propagate) for the
+ * continuity defects and their exact Jacobians (forward sensitivities),
+ * Ipopt (C interface) with a limited-memory Hessian. See plan.c for the
+ * details of scaling and the constraints between the nodes.
+ *
+ * Call order: plan_spec_from_case (or fill a plan_spec by hand) ->
+ * plan_create -> [plan_set_guess] -> plan_solve -> plan_get_* / plan_write_*
+ * -> plan_free. A plan handle is used by one thread at a time; different
+ * handles may solve concurrently in different threads (Ipopt's linear
+ * solver MUMPS is not thread safe, so the planner serialises every call into
+ * Ipopt with one process-wide lock, released while the planner's own
+ * callbacks integrate the model: the integration, which dominates the time,
+ * runs in parallel).
+ *
+ * Ownership: every pointer passed in is copied or only read during the
+ * call; every array returned by a getter belongs to the handle and lives
+ * until the next plan_solve or plan_free.
+ */
+#ifndef RTG_PLAN_H
+#define RTG_PLAN_H
+
+#include <stdio.h>
+
+#include "crane.h"
+
+/* Results: negative values are failures, positive successes. */
+typedef enum plan_result {
+    PLAN_OPTIMAL = 1,         /* Ipopt converged and the plan passed verification */
+    PLAN_ERR_INPUT = -1,      /* bad input: key, value, stack list (exit status 2) */
+    PLAN_ERR_INFEASIBLE = -2, /* the move cannot be made within the limits (exit 1) */
+    PLAN_ERR_SOLVER = -3,     /* Ipopt did not converge, or the integrator failed (exit 1) */
+    PLAN_ERR_CHECK = -4,      /* the solved plan failed the re-simulation check (exit 1) */
+    PLAN_ERR_NOMEM = -5       /* out of memory (exit 1) */
+} plan_result;
+const char *plan_result_to_string(plan_result r);
+
+#define PLAN_MAX_STACKS 32
+
+/* A container stack: the spreader underside must stay at least `margin`
+ * above `height` wherever the spreader's footprint (centre +- half width)
+ * overlaps [x_from, x_to] (global X, m). */
+typedef struct plan_stack {
+    double x_from, x_to, height;
+} plan_stack;
+
+/* Everything that defines one planning problem; a plain value (copyable).
+ * plan_spec_from_case fills it from a case; the batch command copies it
+ * and changes the move. */
+typedef struct plan_spec {
+    crane_params params;
+    crane_limits limits;
+    double x0[CRANE_NX];     /* start state; x0[CRANE_X_T], x0[CRANE_L] are the move's start */
+    double x_T1;             /* trolley target, vehicle frame, m */
+    double l1;               /* cable at the end, m */
+    double target;           /* container centre x_c, global X, m (misalignment reference) */
+    double landing_tolerance, sway_tolerance; /* m */
+    /* [plan] options */
+    int segments;            /* N, shooting segments (40) */
+    int samples;             /* path-constraint samples per segment (4) */
+    double tol;              /* Ipopt tol on the scaled NLP (1e-8) */
+    int max_iter;            /* Ipopt iterations (500) */
+    double rtol, atol;       /* integrator tolerances inside the NLP (1e-8, 1e-10) */
+    double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
+    double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
+    double smooth;           /* weight of the control-smoothing term (1e-4) */
+    double stack_margin;     /* m (0.3) */
+    double spreader_half_width; /* m (1.219, half an ISO container width) */
+    double dt_out;           /* plan CSV output interval bound, s */
+    int print_level;         /* Ipopt print level (0) */
+    int full_state;          /* 1: include r_y, theta_s in the NLP state (3D swing) */
+    int nstack;
+    plan_stack stacks[PLAN_MAX_STACKS];
+} plan_spec;
+
+/* Default options (no stacks, no jerk limits) around a given model. */
+void plan_spec_default(plan_spec *s);
+
+/* Fill *s from a loaded case: [crane], [limits], [initial], [move], [sim]
+ * through the model's accessors and the [plan] section (keys: segments,
+ * samples, tol, max_iter, rtol, atol, check_rtol, check_atol, jerk_trolley,
+ * jerk_hoist, smooth, stacks, stack_margin, spreader_half_width,
+ * print_level, full_state). The move's start: x_T0 = target - d0 - x_v,
+ * l0 = cable_start; the target x_T1 = target - x_v. Returns PLAN_OK-like
+ * PLAN_OPTIMAL on success or PLAN_ERR_INPUT with the message in err. */
+plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen);
+
+/* Parse a stack list "x_from x_to height; x_from x_to height; ..." into s. */
+plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t errlen);
+/* Read a stack CSV file (header x_from,x_to,height) into s. */
+plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size_t errlen);
+
+/* Move helpers: set start/target from the container centre and d0. */
+void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_start,
+                        double cable_end);
+
+/* Rigid-body lower bound: trolley and hoist each bang-coast-bang under their
+ * own acceleration and velocity limits, swing ignored; max of the two. */
+double plan_rigid_time(const plan_spec *s);
+/* Minimum time of a rest-to-rest double integrator over distance d. */
+double plan_bcb_time(double d, double acc, double vel);
+
+typedef struct plan plan;
+
+/* Create a planner for a copy of *spec. Returns NULL only when out of
+ * memory; otherwise check plan_status (PLAN_ERR_INPUT for an invalid spec). */
+plan *plan_create(const plan_spec *spec);
+void plan_free(plan *p);
+plan_result plan_status(const plan *p);
+const char *plan_error(const plan *p);
+const plan_spec *plan_get_spec(const plan *p);
+
+/* Warm start: use the solution of another solved plan (any N; resampled in
+ * normalised time) as the initial guess of the next plan_solve. */
+plan_result plan_set_guess(plan *p, const plan *from);
+
+/* Solve. Returns PLAN_OPTIMAL or a failure (message on the handle); a
+ * failed solve never yields PLAN_OPTIMAL. */
+plan_result plan_solve(plan *p);
+
+/* Summary of the last solve (valid after plan_solve, also after a failed
+ * one where a number is known; NaN otherwise). */
+double plan_get_T(const plan *p);
+double plan_get_T_rigid(const plan *p);
+double plan_get_residual_sway(const plan *p);  /* m, from the verification re-simulation */
+double plan_get_misalignment(const plan *p);   /* m, |x_c - x_s(T)| */
+double plan_get_min_clearance(const plan *p);  /* m above the stacks (+inf without stacks) */
+double plan_get_limit_violation(const plan *p);/* largest limit excess, >= 0 */
+int plan_get_iterations(const plan *p);
+double plan_get_solve_seconds(const plan *p);  /* wall time of plan_solve */
+double plan_get_sim_seconds(const plan *p);    /* part of it spent integrating the model */
+
+/* The plan's controls: nseg segments of duration *tau, accelerations
+ * acc[k*CRANE_NU + i] of the motored coordinates (zero for the gantry). */
+int plan_get_controls(const plan *p, double *tau, const double **acc);
+
+/* Fly the plan's controls from the start state at the check tolerance and
+ * call fn at t = 0 and every output time (uniform, at most spec.dt_out,
+ * segment boundaries included). The motored coordinates are given in
+ * closed form (they are prescribed double integrators). */
+plan_result plan_trajectory(plan *p, crane_sample_fn fn, void *user);
+
+/* Outputs of ../shared/interfaces.md. Return PLAN_OPTIMAL or an error. */
+plan_result plan_write_csv(plan *p, FILE *f);
+void plan_write_json(const plan *p, FILE *f, const char *status_text);
+/* The plan as a case file whose [inputs] replay its acceleration profile. */
+void plan_write_case(const plan *p, FILE *f);
+
+/* Diagnostic: compare the NLP constraint Jacobian (scaled, at the current
+ * initial guess or solution) with central finite differences of step h.
+ * *max_err gets max |J - J_fd| / max(|J|, 1) over all entries (structural
+ * zeros included: a missing nonzero shows up). */
+plan_result plan_check_jacobian(plan *p, double h, double *max_err, int *worst_row, int *worst_col);
+
+#endif

@@ -1,0 +1,268 @@
+/* plan_spec.c: the planning problem as a value: defaults, reading a case,
+ * stack lists, the rigid-body lower bound.
+ *
+ * Rigid-body bound (closed form): a rest-to-rest double integrator over a
+ * distance d with |x''| <= a, |x'| <= v needs
+ *     t = 2 sqrt(d / a)      if d <= v^2 / a   (bang-bang, peak speed below v)
+ *     t = d / v + v / a      otherwise          (bang-coast-bang)
+ * T_rigid is the larger of the trolley's and the hoist's time; no swing.
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plan.h"
+
+const char *plan_result_to_string(plan_result r)
+{
+    switch (r) {
+    case PLAN_OPTIMAL: return "optimal";
+    case PLAN_ERR_INPUT: return "bad input";
+    case PLAN_ERR_INFEASIBLE: return "infeasible";
+    case PLAN_ERR_SOLVER: return "solver failure";
+    case PLAN_ERR_CHECK: return "verification failed";
+    case PLAN_ERR_NOMEM: return "out of memory";
+    }
+    return "unknown result";
+}
+
+void plan_spec_default(plan_spec *s)
+{
+    memset(s, 0, sizeof *s);
+    crane_params_default(&s->params);
+    crane_limits_default(&s->limits);
+    s->x0[CRANE_L] = 4.0;
+    s->x_T1 = 0.0;
+    s->l1 = 10.0;
+    s->target = 0.0;
+    s->landing_tolerance = 0.025;
+    s->sway_tolerance = 0.001;
+    s->segments = 40;
+    s->samples = 4;
+    s->tol = 1e-8;
+    s->max_iter = 500;
+    s->rtol = 1e-8;
+    s->atol = 1e-10;
+    s->check_rtol = 1e-11;
+    s->check_atol = 1e-13;
+    s->jerk_trolley = 0.0;
+    s->jerk_hoist = 0.0;
+    s->smooth = 1e-4;
+    s->stack_margin = 0.3;
+    s->spreader_half_width = 1.219;
+    s->dt_out = 0.1;
+    s->print_level = 0;
+    s->full_state = 0;
+    s->nstack = 0;
+}
+
+void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_start, double cable_end)
+{
+    /* gantry still, theta_v = 0: trolley global X = x_v + x_T */
+    double x_v = s->x0[CRANE_X_V];
+    s->target = target;
+    s->x0[CRANE_X_T] = target - d0 - x_v;
+    s->x_T1 = target - x_v;
+    s->x0[CRANE_L] = cable_start;
+    s->l1 = cable_end;
+}
+
+double plan_bcb_time(double d, double acc, double vel)
+{
+    d = fabs(d);
+    if (d == 0.0)
+        return 0.0;
+    if (d <= vel * vel / acc)
+        return 2.0 * sqrt(d / acc);
+    return d / vel + vel / acc;
+}
+
+double plan_rigid_time(const plan_spec *s)
+{
+    double tt = plan_bcb_time(s->x_T1 - s->x0[CRANE_X_T], s->limits.acc[CRANE_X_T], s->limits.vel[CRANE_X_T]);
+    double th = plan_bcb_time(s->l1 - s->x0[CRANE_L], s->limits.acc[CRANE_L], s->limits.vel[CRANE_L]);
+    return tt > th ? tt : th;
+}
+
+static int add_stack(plan_spec *s, double a, double b, double h, char *err, size_t errlen, const char *where)
+{
+    if (s->nstack >= PLAN_MAX_STACKS) {
+        snprintf(err, errlen, "%s: more than %d stacks", where, PLAN_MAX_STACKS);
+        return -1;
+    }
+    if (!(isfinite(a) && isfinite(b) && isfinite(h)) || !(b > a) || !(h >= 0.0)) {
+        snprintf(err, errlen, "%s: stack needs x_from < x_to and height >= 0 (got %g %g %g)", where, a, b, h);
+        return -1;
+    }
+    s->stacks[s->nstack].x_from = a;
+    s->stacks[s->nstack].x_to = b;
+    s->stacks[s->nstack].height = h;
+    s->nstack++;
+    return 0;
+}
+
+plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t errlen)
+{
+    const char *q = text;
+    int k = 0;
+    while (*q) {
+        while (isspace((unsigned char)*q) || *q == ';')
+            q++;
+        if (!*q)
+            break;
+        double v[3];
+        for (int i = 0; i < 3; i++) {
+            char *end;
+            errno = 0;
+            v[i] = strtod(q, &end);
+            if (end == q || errno) {
+                snprintf(err, errlen, "stack %d: expected 'x_from x_to height' numbers near '%.20s'", k + 1, q);
+                return PLAN_ERR_INPUT;
+            }
+            q = end;
+            while (*q == ' ' || *q == '\t' || *q == ':')
+                q++;
+        }
+        if (*q && *q != ';') {
+            snprintf(err, errlen, "stack %d: unexpected '%.20s' (stacks are separated by ';')", k + 1, q);
+            return PLAN_ERR_INPUT;
+        }
+        char where[32];
+        snprintf(where, sizeof where, "stack %d", k + 1);
+        if (add_stack(s, v[0], v[1], v[2], err, errlen, where))
+            return PLAN_ERR_INPUT;
+        k++;
+    }
+    return PLAN_OPTIMAL;
+}
+
+plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open stack file: %s", path, strerror(errno));
+        return PLAN_ERR_INPUT;
+    }
+    char line[512];
+    int lineno = 0;
+    plan_result r = PLAN_OPTIMAL;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        char *q = line;
+        while (isspace((unsigned char)*q))
+            q++;
+        if (!*q || *q == '#')
+            continue;
+        if (isalpha((unsigned char)*q)) /* header */
+            continue;
+        double a, b, h;
+        char tail[8];
+        if (sscanf(q, "%lf , %lf , %lf %7s", &a, &b, &h, tail) != 3) {
+            snprintf(err, errlen, "%s:%d: expected x_from,x_to,height", path, lineno);
+            r = PLAN_ERR_INPUT;
+            break;
+        }
+        char where[600];
+        snprintf(where, sizeof where, "%s:%d", path, lineno);
+        if (add_stack(s, a, b, h, err, errlen, where)) {
+            r = PLAN_ERR_INPUT;
+            break;
+        }
+    }
+    fclose(f);
+    return r;
+}
+
+#define GETD(key, field)                                                         \
+    do {                                                                         \
+        if (crane_case_get_double(c, "plan", key, s->field, &s->field) != CRANE_OK) \
+            goto bad;                                                            \
+    } while (0)
+#define GETI(key, field)                                                         \
+    do {                                                                         \
+        if (crane_case_get_int(c, "plan", key, s->field, &s->field) != CRANE_OK)  \
+            goto bad;                                                            \
+    } while (0)
+
+plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen)
+{
+    plan_spec_default(s);
+    if (crane_case_status(c) != CRANE_OK) {
+        snprintf(err, errlen, "%s", crane_case_error(c));
+        return PLAN_ERR_INPUT;
+    }
+    s->params = *crane_case_params(c);
+    s->limits = *crane_case_limits(c);
+    memcpy(s->x0, crane_case_initial(c), sizeof s->x0);
+    const crane_move *mv = crane_case_move(c);
+    const crane_simopts *so = crane_case_sim(c);
+    if (so && so->dt_out > 0)
+        s->dt_out = so->dt_out;
+    s->landing_tolerance = mv->landing_tolerance;
+    s->sway_tolerance = mv->sway_tolerance;
+    plan_spec_set_move(s, mv->target, mv->d0, mv->cable_start, mv->cable_end);
+
+    GETI("segments", segments);
+    GETI("samples", samples);
+    GETD("tol", tol);
+    GETI("max_iter", max_iter);
+    GETD("rtol", rtol);
+    GETD("atol", atol);
+    GETD("check_rtol", check_rtol);
+    GETD("check_atol", check_atol);
+    GETD("jerk_trolley", jerk_trolley);
+    GETD("jerk_hoist", jerk_hoist);
+    GETD("smooth", smooth);
+    GETD("stack_margin", stack_margin);
+    GETD("spreader_half_width", spreader_half_width);
+    GETI("print_level", print_level);
+    GETI("full_state", full_state);
+
+    const char *st = NULL;
+    if (crane_case_get_string(c, "plan", "stacks", NULL, &st) != CRANE_OK)
+        goto bad;
+    if (st && *st) {
+        char e2[400];
+        if (plan_parse_stacks(st, s, e2, sizeof e2) != PLAN_OPTIMAL) {
+            crane_case_fail(c, "plan", "stacks", "%s", e2);
+            goto bad;
+        }
+    }
+    const char *sf = NULL;
+    if (crane_case_get_string(c, "plan", "stack_file", NULL, &sf) != CRANE_OK)
+        goto bad;
+    if (sf && *sf) {
+        char e2[700];
+        if (plan_read_stack_file(sf, s, e2, sizeof e2) != PLAN_OPTIMAL) {
+            crane_case_fail(c, "plan", "stack_file", "%s", e2);
+            goto bad;
+        }
+    }
+
+#define CHECK(cond, key, msg)                                   \
+    do {                                                        \
+        if (!(cond)) {                                          \
+            crane_case_fail(c, "plan", key, "%s", msg);         \
+            goto bad;                                           \
+        }                                                       \
+    } while (0)
+    CHECK(s->segments >= 2 && s->segments <= 2000, "segments", "must be in 2..2000");
+    CHECK(s->samples >= 1 && s->samples <= 50, "samples", "must be in 1..50");
+    CHECK(s->tol > 0 && s->tol < 1, "tol", "must be in (0, 1)");
+    CHECK(s->max_iter >= 1, "max_iter", "must be >= 1");
+    CHECK(s->rtol > 0 && s->atol > 0, "rtol", "integrator tolerances must be > 0");
+    CHECK(s->check_rtol > 0 && s->check_atol > 0, "check_rtol", "integrator tolerances must be > 0");
+    CHECK(s->jerk_trolley >= 0, "jerk_trolley", "must be >= 0 (0: no limit)");
+    CHECK(s->jerk_hoist >= 0, "jerk_hoist", "must be >= 0 (0: no limit)");
+    CHECK(s->smooth >= 0, "smooth", "must be >= 0");
+    CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
+    CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
+#undef CHECK
+    return PLAN_OPTIMAL;
+bad:
+    snprintf(err, errlen, "%s", crane_case_error(c));
+    return PLAN_ERR_INPUT;
+}
