@@ -1,9 +1,125 @@
-/* rtg plan: placeholder until its issue lands. */
+/* rtg plan CASE [--set KEY=VALUE]... [--out plan.csv] [--json summary.json] [--case-out replay.ini]
+ *
+ * Plans the case's [move] (planner/plan.h) and writes the trajectory CSV
+ * (standard output without --out), the JSON summary and the replay case.
+ * Exit 0: optimal plan, verified; 1: infeasible move, solver failure or
+ * failed verification (the reason on stderr; a --json summary still records
+ * the failure, no CSV or replay case is written); 2: bad input. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "crane.h"
+#include "plan.h"
 #include "rtg_cli.h"
+
+static int exit_code(plan_result r)
+{
+    if (r == PLAN_OPTIMAL) return RTG_EXIT_OK;
+    return r == PLAN_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL;
+}
 
 int cmd_plan(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return rtg_fail(RTG_EXIT_FAIL, "'plan' is not implemented yet");
+    const char *case_path = NULL, *out_path = NULL, *json_path = NULL, *case_out = NULL;
+    const char **sets = calloc((size_t)argc, sizeof *sets);
+    int nset = 0;
+    if (!sets) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--set") && i + 1 < argc) sets[nset++] = argv[++i];
+        else if (!strncmp(argv[i], "--set=", 6)) sets[nset++] = argv[i] + 6;
+        else if (!strcmp(argv[i], "--out") && i + 1 < argc) out_path = argv[++i];
+        else if (!strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
+        else if (!strcmp(argv[i], "--case-out") && i + 1 < argc) case_out = argv[++i];
+        else if (argv[i][0] == '-' && argv[i][1]) {
+            free(sets);
+            return rtg_fail(RTG_EXIT_USAGE, "plan: unknown or incomplete option '%s' (see rtg help plan)", argv[i]);
+        } else if (!case_path) case_path = argv[i];
+        else {
+            free(sets);
+            return rtg_fail(RTG_EXIT_USAGE, "plan: unexpected argument '%s'", argv[i]);
+        }
+    }
+    if (!case_path) {
+        free(sets);
+        return rtg_fail(RTG_EXIT_USAGE, "plan: missing CASE (usage: rtg plan CASE [--set ...] [--out plan.csv] "
+                                        "[--json summary.json] [--case-out replay.ini])");
+    }
+    crane_case *c = crane_case_load(case_path, nset, sets);
+    free(sets);
+    if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    plan_spec spec;
+    char err[1024] = "";
+    if (crane_case_status(c) == CRANE_OK && plan_spec_from_case(c, &spec, err, sizeof err) == PLAN_OPTIMAL)
+        crane_case_check_unused(c);
+    if (crane_case_status(c)) {
+        int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
+        rtg_fail(code, "%s", crane_case_error(c));
+        crane_case_free(c);
+        return code;
+    }
+    if (crane_case_params(c)->kind != CRANE_MODEL_MCM) {
+        crane_case_free(c);
+        return rtg_fail(RTG_EXIT_USAGE, "%s: the planner needs [crane] model = mcm", case_path);
+    }
+    crane_case_free(c);
+
+    plan *p = plan_create(&spec);
+    if (!p) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    plan_result r = plan_status(p);
+    if (r == PLAN_OPTIMAL) r = plan_solve(p);
+    int code = exit_code(r);
+    if (r == PLAN_OPTIMAL)
+        fprintf(stderr, "rtg plan: optimal: T = %.4f s (T_rigid = %.4f s), residual sway %.2g m, misalignment %.2g m, "
+                        "%d iterations, %.3f s\n",
+                plan_get_T(p), plan_get_T_rigid(p), plan_get_residual_sway(p), plan_get_misalignment(p),
+                plan_get_iterations(p), plan_get_solve_seconds(p));
+    else
+        rtg_fail(code, "plan %s: %s", case_path, plan_error(p));
+
+    /* outputs: the summary always (it records a failure too), the plan only when optimal */
+    if (json_path) {
+        crane_out o = {0};
+        if (crane_out_open(&o, json_path, err, sizeof err)) {
+            plan_free(p);
+            return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+        }
+        plan_write_json(p, o.f, NULL);
+        if (crane_out_commit(&o, err, sizeof err)) {
+            plan_free(p);
+            return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+        }
+    }
+    if (r == PLAN_OPTIMAL && case_out) {
+        crane_out o = {0};
+        if (crane_out_open(&o, case_out, err, sizeof err)) {
+            plan_free(p);
+            return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+        }
+        plan_write_case(p, o.f);
+        if (crane_out_commit(&o, err, sizeof err)) {
+            plan_free(p);
+            return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+        }
+    }
+    if (r == PLAN_OPTIMAL) {
+        crane_out o = {0};
+        FILE *f = stdout;
+        if (out_path) {
+            if (crane_out_open(&o, out_path, err, sizeof err)) {
+                plan_free(p);
+                return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+            }
+            f = o.f;
+        }
+        plan_result w = plan_write_csv(p, f);
+        if (w != PLAN_OPTIMAL) {
+            if (out_path) crane_out_abort(&o);
+            code = rtg_fail(RTG_EXIT_FAIL, "plan: %s", plan_error(p));
+        } else if (out_path && crane_out_commit(&o, err, sizeof err)) {
+            code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
+        }
+    }
+    plan_free(p);
+    return code;
 }

@@ -57,6 +57,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 #define EDGE_CURV 20.0      /* 1/m, stack edge parabola */
+#define TIME_SCALE 0.03     /* scale of T relative to T_rigid */
 #define VEL_MARGIN 1e-7     /* relative margin on velocity bounds in the NLP */
 #define CHECK_TOL 1e-9      /* limit excess that fails the verification */
 #define INF_BOUND 1e19
@@ -81,6 +82,7 @@ struct plan {
     int cu[2];              /* input index of each control */
     int n, ncon, nnz;       /* NLP sizes */
     double sT;              /* time scale */
+    double Tref;            /* objective reference time: T_rigid (or 1 s) */
     double *sc;             /* scale of every variable [n] */
     double *xL, *xU, *gL, *gU;
     int *irow, *jcol;
@@ -342,6 +344,7 @@ static double dot16(const double *g, const double *S, int col)
     return s;
 }
 
+#define SCL(j) (p->sc ? p->sc[j] : 1.0)
 static void walk(walker *w)
 {
     plan *p = w->p;
@@ -361,13 +364,13 @@ static void walk(walker *w)
         /* defects */
         for (int a = 0; a < na; a++) {
             int i = p->A[a];
-            double sa = p->sc[is_(p, k + 1, a)];
+            double sa = SCL(is_(p, k + 1, a));
             put(w, 0, vals ? Se[ctau * CRANE_NX + i] * sT / N / sa : 0);
             for (int c = 0; c < nu; c++)
-                put(w, iu(p, k, c), vals ? Se[(cuu + c) * CRANE_NX + i] * p->sc[iu(p, k, c)] / sa : 0);
+                put(w, iu(p, k, c), vals ? Se[(cuu + c) * CRANE_NX + i] * SCL(iu(p, k, c)) / sa : 0);
             if (k >= 1)
                 for (int b = 0; b < na; b++)
-                    put(w, is_(p, k, b), vals ? Se[(cx0 + b) * CRANE_NX + i] * p->sc[is_(p, k, b)] / sa : 0);
+                    put(w, is_(p, k, b), vals ? Se[(cx0 + b) * CRANE_NX + i] * SCL(is_(p, k, b)) / sa : 0);
             put(w, is_(p, k + 1, a), -1.0);
             row_end(w, vals ? (xe[i] - node(w, k + 1, a)) / sa : 0, 0.0, 0.0);
         }
@@ -376,19 +379,19 @@ static void walk(walker *w)
             double fr = (double)j / m, t = tau * fr;
             for (int c = 0; c < nu; c++) {
                 int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
-                double sp = p->sc[is_(p, k + 1, ap)];
+                double sp = SCL(is_(p, k + 1, ap));
                 double p0 = vals ? node(w, k, ap) : 0, v0 = vals ? node(w, k, av) : 0;
                 double u = vals ? zval(w, iu(p, k, c)) : 0;
                 put(w, 0, (v0 + u * t) * fr / N * sT / sp);
-                put(w, iu(p, k, c), 0.5 * t * t * p->sc[iu(p, k, c)] / sp);
+                put(w, iu(p, k, c), 0.5 * t * t * SCL(iu(p, k, c)) / sp);
                 if (k >= 1) {
                     int c1 = is_(p, k, ap), c2 = is_(p, k, av);
                     /* keep columns in ascending order within a row */
                     if (c1 < c2) {
                         put(w, c1, 1.0);
-                        put(w, c2, t * p->sc[c2] / sp);
+                        put(w, c2, t * SCL(c2) / sp);
                     } else {
-                        put(w, c2, t * p->sc[c2] / sp);
+                        put(w, c2, t * SCL(c2) / sp);
                         put(w, c1, 1.0);
                     }
                 }
@@ -424,10 +427,10 @@ static void walk(walker *w)
                             gx[i] = dps[2 * CRANE_NX + i] + 2.0 * EDGE_CURV * d * dd * dps[i];
                     put(w, 0, vals ? dot16(gx, Sj, ctau) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
-                        put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * p->sc[iu(p, k, c)] : 0);
+                        put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
                     if (k >= 1)
                         for (int b = 0; b < na; b++)
-                            put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * p->sc[is_(p, k, b)] : 0);
+                            put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_end(w, ps[2] - sk->height - p->s.stack_margin + EDGE_CURV * d * d, 0.0, INF_BOUND);
                 }
             }
@@ -459,6 +462,8 @@ static void walk(walker *w)
     }
 }
 
+#undef SCL
+
 static plan_result build(plan *p)
 {
     free_layout(p);
@@ -471,7 +476,11 @@ static plan_result build(plan *p)
     p->n = 1 + N * (nu + na);
     p->seg_xstride = p->nsamp * CRANE_NX;
     p->seg_Sstride = p->nsamp * CRANE_NX * (na + nu + 1);
-    p->sT = p->T_rigid > 1.0 ? p->T_rigid : 1.0;
+    p->Tref = p->T_rigid > 1.0 ? p->T_rigid : 1.0;
+    /* T couples every defect: scaled by T_rigid, the first quasi-Newton steps
+     * (identity Hessian) put most of a correction into T (T grew eightfold
+     * before coming back); a small scale makes it a stiff variable */
+    p->sT = p->Tref * TIME_SCALE;
 
     /* count */
     walker w = {p, 0, 0, 0, NULL, NULL, NULL};
@@ -602,6 +611,8 @@ static int compute(plan *p, const double *z)
                 ok = 0;
     }
     memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
+    if (getenv("RTG_PLAN_DEBUG"))
+        fprintf(stderr, "compute: T=%.4f ok=%d steps=%ld %.1f ms\n", tau * N, ok, crane_sim_nsteps(p->sim), 1e3 * (now_s() - t0));
     p->cvalid = 1;
     p->cok = ok;
     p->sim_s += now_s() - t0;
@@ -622,10 +633,10 @@ static int ensure(plan *p, const double *z)
 static double objective(const plan *p, const double *z, double *grad)
 {
     const int N = p->N;
-    double f = z[0];
+    double f = z[0] * p->sT / p->Tref;
     if (grad) {
         memset(grad, 0, sizeof(double) * (size_t)p->n);
-        grad[0] = 1.0;
+        grad[0] = p->sT / p->Tref;
     }
     double wgt = p->s.smooth / N;
     if (wgt > 0)
@@ -1174,14 +1185,14 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     add_str(nlp, "sb", "yes");
     add_int(nlp, "print_level", p->s.print_level);
     add_str(nlp, "hessian_approximation", "limited-memory");
-    add_int(nlp, "limited_memory_max_history", 12);
+    add_int(nlp, "limited_memory_max_history", 6);
     add_str(nlp, "nlp_scaling_method", "none");
     add_num(nlp, "tol", p->s.tol);
-    add_num(nlp, "constr_viol_tol", p->s.tol);
-    add_num(nlp, "dual_inf_tol", 1e-6);
-    add_num(nlp, "compl_inf_tol", 1e-6);
-    add_num(nlp, "acceptable_tol", 1e-6);
-    add_num(nlp, "acceptable_constr_viol_tol", 1e-8);
+    add_num(nlp, "constr_viol_tol", p->s.constr_tol);
+    add_num(nlp, "dual_inf_tol", p->s.tol);
+    add_num(nlp, "compl_inf_tol", p->s.tol);
+    add_num(nlp, "acceptable_tol", 10 * p->s.tol);
+    add_num(nlp, "acceptable_constr_viol_tol", 10 * p->s.constr_tol);
     add_int(nlp, "acceptable_iter", 10);
     add_int(nlp, "max_iter", p->s.max_iter);
     add_str(nlp, "mu_strategy", "adaptive");
@@ -1359,7 +1370,7 @@ void plan_write_case(const plan *p, FILE *f)
     write_profile(f, "x_T", p, CRANE_X_T);
     write_profile(f, "l", p, CRANE_L);
     fprintf(f, "\n[move]\ntarget = %.17g\nd0 = %.17g\ncable_start = %.17g\ncable_end = %.17g\n", s->target,
-            s->target - s->x0[CRANE_X_V] - s->x0[CRANE_X_T], s->x0[CRANE_L], s->l1);
+            s->x0[CRANE_X_V] + s->x0[CRANE_X_T] - s->target, s->x0[CRANE_L], s->l1);
     fprintf(f, "landing_tolerance = %.17g\nsway_tolerance = %.17g\n\n", s->landing_tolerance, s->sway_tolerance);
     fprintf(f, "[sim]\nt_end = %.17g\ndt_out = %.17g\nrtol = %.17g\natol = %.17g\n", p->T, s->dt_out, s->check_rtol,
             s->check_atol);

@@ -70,9 +70,10 @@ typedef struct plan_spec {
     /* [plan] options */
     int segments;            /* N, shooting segments (40) */
     int samples;             /* path-constraint samples per segment (4) */
-    double tol;              /* Ipopt tol on the scaled NLP (1e-8) */
+    double tol;              /* Ipopt tol (also dual and complementarity) on the scaled NLP (1e-5) */
+    double constr_tol;       /* Ipopt constr_viol_tol on the scaled constraints (1e-6) */
     int max_iter;            /* Ipopt iterations (500) */
-    double rtol, atol;       /* integrator tolerances inside the NLP (1e-8, 1e-10) */
+    double rtol, atol;       /* integrator tolerances inside the NLP (1e-6, 1e-8) */
     double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
@@ -90,10 +91,10 @@ void plan_spec_default(plan_spec *s);
 
 /* Fill *s from a loaded case: [crane], [limits], [initial], [move], [sim]
  * through the model's accessors and the [plan] section (keys: segments,
- * samples, tol, max_iter, rtol, atol, check_rtol, check_atol, jerk_trolley,
+ * samples, tol, constr_tol, max_iter, rtol, atol, check_rtol, check_atol, jerk_trolley,
  * jerk_hoist, smooth, stacks, stack_margin, spreader_half_width,
- * print_level, full_state). The move's start: x_T0 = target - d0 - x_v,
- * l0 = cable_start; the target x_T1 = target - x_v. Returns PLAN_OK-like
+ * print_level, full_state). The move's start: x_T0 = target + d0 - x_v,
+ * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns PLAN_OK-like
  * PLAN_OPTIMAL on success or PLAN_ERR_INPUT with the message in err. */
 plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen);
 
@@ -102,7 +103,8 @@ plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t 
 /* Read a stack CSV file (header x_from,x_to,height) into s. */
 plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size_t errlen);
 
-/* Move helpers: set start/target from the container centre and d0. */
+/* Move helper: container centre (global X), trolley start at global X =
+ * target + d0, cable start/end (uses x0[CRANE_X_V]). */
 void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_start,
                         double cable_end);
 

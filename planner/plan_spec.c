@@ -42,10 +42,11 @@ void plan_spec_default(plan_spec *s)
     s->sway_tolerance = 0.001;
     s->segments = 40;
     s->samples = 4;
-    s->tol = 1e-8;
+    s->tol = 1e-5;
+    s->constr_tol = 1e-6;
     s->max_iter = 500;
-    s->rtol = 1e-8;
-    s->atol = 1e-10;
+    s->rtol = 1e-6;
+    s->atol = 1e-8;
     s->check_rtol = 1e-11;
     s->check_atol = 1e-13;
     s->jerk_trolley = 0.0;
@@ -61,10 +62,11 @@ void plan_spec_default(plan_spec *s)
 
 void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_start, double cable_end)
 {
-    /* gantry still, theta_v = 0: trolley global X = x_v + x_T */
+    /* gantry still, theta_v = 0: trolley global X = x_v + x_T; the trolley
+     * starts at global X = target + d0 (crane_move: D_x = x_c - x_T0 = -d0) */
     double x_v = s->x0[CRANE_X_V];
     s->target = target;
-    s->x0[CRANE_X_T] = target - d0 - x_v;
+    s->x0[CRANE_X_T] = target + d0 - x_v;
     s->x_T1 = target - x_v;
     s->x0[CRANE_L] = cable_start;
     s->l1 = cable_end;
@@ -203,11 +205,18 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         s->dt_out = so->dt_out;
     s->landing_tolerance = mv->landing_tolerance;
     s->sway_tolerance = mv->sway_tolerance;
+    /* the move defines the start unless [initial] names it (as the model does) */
+    double xT0 = s->x0[CRANE_X_T], l0 = s->x0[CRANE_L];
     plan_spec_set_move(s, mv->target, mv->d0, mv->cable_start, mv->cable_end);
+    if (crane_case_given(c, "initial", "x_T"))
+        s->x0[CRANE_X_T] = xT0;
+    if (crane_case_given(c, "initial", "l"))
+        s->x0[CRANE_L] = l0;
 
     GETI("segments", segments);
     GETI("samples", samples);
     GETD("tol", tol);
+    GETD("constr_tol", constr_tol);
     GETI("max_iter", max_iter);
     GETD("rtol", rtol);
     GETD("atol", atol);
@@ -252,6 +261,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->segments >= 2 && s->segments <= 2000, "segments", "must be in 2..2000");
     CHECK(s->samples >= 1 && s->samples <= 50, "samples", "must be in 1..50");
     CHECK(s->tol > 0 && s->tol < 1, "tol", "must be in (0, 1)");
+    CHECK(s->constr_tol > 0 && s->constr_tol < 1, "constr_tol", "must be in (0, 1)");
     CHECK(s->max_iter >= 1, "max_iter", "must be >= 1");
     CHECK(s->rtol > 0 && s->atol > 0, "rtol", "integrator tolerances must be > 0");
     CHECK(s->check_rtol > 0 && s->check_atol > 0, "check_rtol", "integrator tolerances must be > 0");
