@@ -19,9 +19,9 @@
  *            widened by the spreader half width (C = 20 1/m: a conservative C1
  *            edge; full clearance whenever the footprint overlaps the stack),
  *            from the integrator's intermediate samples and their sensitivities
- *   jerk     |u_k - u_{k-1}| <= J tau, with u_{-1} = u_N = 0 (the drive rests at
- *            both ends): the staircase is the sample-and-hold of a profile
- *            ramping at most at J
+ *   jerk     |u_k - u_{k-1}| <= J tau, and |u_0|, |u_{N-1}| <= J tau / 2 (the
+ *            drive rests at both ends): the staircase samples, at the segment
+ *            midpoints, a profile ramping at most at J
  * Bounds: |u| <= acc limit; node velocities |v| <= vel limit (1 - 1e-7) (the
  * velocity is piecewise linear, so node bounds hold between nodes); node
  * positions in range; the final node fixed: trolley over the target, cable
@@ -445,7 +445,9 @@ static void walk(walker *w)
         for (int k = 0; k <= N; k++) {
             double uk = (k < N && vals) ? w->z[iu(p, k, c)] : 0;
             double um = (k >= 1 && vals) ? w->z[iu(p, k - 1, c)] : 0;
-            double jt = J * sT / (N * a);
+            /* the staircase samples a jerk-limited ramp at segment midpoints:
+             * interior steps |du| <= J tau, the first and last |u| <= J tau / 2 */
+            double jt = J * sT / (N * a) * ((k == 0 || k == N) ? 0.5 : 1.0);
             for (int sgn = -1; sgn <= 1; sgn += 2) {
                 put(w, 0, sgn * jt);
                 if (k >= 1)
@@ -986,9 +988,9 @@ static double limit_excess(const plan *p, char *what, size_t wlen)
             if (J > 0) {
                 double um = k > 0 ? p->acc[(k - 1) * CRANE_NU + q] : 0;
                 snprintf(buf, sizeof buf, "%s jerk", nm);
-                EXCESS(fabs(u - um) - J * tau * (1 + 1e-9), buf, k);
+                EXCESS(fabs(u - um) - J * tau * (k == 0 ? 0.5 : 1.0) * (1 + 1e-9), buf, k);
                 if (k == N - 1)
-                    EXCESS(fabs(u) - J * tau * (1 + 1e-9), buf, k);
+                    EXCESS(fabs(u) - 0.5 * J * tau * (1 + 1e-9), buf, k);
             }
         }
         double xe = p->mot[(N * p->nu + c) * 2], ve = p->mot[(N * p->nu + c) * 2 + 1];
@@ -1424,6 +1426,8 @@ plan_result plan_check_jacobian(plan *p, double h, double *max_err, int *worst_r
         for (int i = 0; i < m && r == PLAN_OPTIMAL; i++) {
             double fd = (gp[i] - gm[i]) / (2 * hj), an = J[(size_t)i * n + j];
             double err = fabs(fd - an) / fmax(fabs(an), 1.0);
+            if (getenv("RTG_PLAN_DEBUG") && err > 1e-6)
+                fprintf(stderr, "jac row %d col %d: analytic %.10g fd %.10g\n", i, j, an, fd);
             if (err > worst) {
                 worst = err;
                 wr = i;

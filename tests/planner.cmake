@@ -1,0 +1,83 @@
+# Planner tests (issue 4). See tests/test_plan.c for what each checks.
+add_executable(test_plan ${CMAKE_CURRENT_LIST_DIR}/test_plan.c)
+target_link_libraries(test_plan PRIVATE rtg_planner m)
+set(PLAN_CASES ${CMAKE_SOURCE_DIR}/cases)
+# helper scripts, generated here so they are not picked up as test lists
+set(PLAN_EXPECT ${CMAKE_CURRENT_BINARY_DIR}/plan_expect_script.cmake)
+set(PLAN_BATCH ${CMAKE_CURRENT_BINARY_DIR}/plan_batch_script.cmake)
+file(WRITE ${PLAN_EXPECT} [==[
+# Run a command and check its exit status and stderr.
+#   -DCMD="prog;arg;..." -DEXPECT_RC="1;2" -DEXPECT_RE=regex [-DOUT_FILE=f -DNOT_EXISTS=1]
+execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "exit ${rc}; stderr: ${err}")
+list(FIND EXPECT_RC "${rc}" found)
+if(found LESS 0)
+  message(FATAL_ERROR "exit status ${rc}, expected one of ${EXPECT_RC}")
+endif()
+if(NOT err MATCHES "${EXPECT_RE}")
+  message(FATAL_ERROR "stderr does not name the cause (expected /${EXPECT_RE}/)")
+endif()
+if(OUT_FILE AND EXISTS "${OUT_FILE}")
+  message(FATAL_ERROR "${OUT_FILE} was written for a failed plan")
+endif()
+]==])
+file(WRITE ${PLAN_BATCH} [==[
+# rtg batch over cases/moves20.csv: 19 plans and one failure row.
+#   -DRTG=path -DMOVES=csv -DCASE=ini -DOUT=summary.csv
+file(REMOVE "${OUT}")
+execute_process(COMMAND ${RTG} batch ${MOVES} ${CASE} -j 2 --out ${OUT}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+message(STATUS "exit ${rc}\n${err}")
+if(NOT rc EQUAL 1)
+  message(FATAL_ERROR "batch with one infeasible move: exit ${rc}, expected 1")
+endif()
+file(STRINGS "${OUT}" lines)
+list(LENGTH lines n)
+if(NOT n EQUAL 21)
+  message(FATAL_ERROR "summary has ${n} lines, expected header + 20")
+endif()
+set(ok 0)
+set(bad 0)
+foreach(l ${lines})
+  if(l MATCHES "^\"[^\"]*\",optimal,")
+    math(EXPR ok "${ok} + 1")
+  elseif(l MATCHES "^\"bad_target\",infeasible,.*trolley range")
+    math(EXPR bad "${bad} + 1")
+  endif()
+endforeach()
+if(NOT ok EQUAL 19 OR NOT bad EQUAL 1)
+  message(FATAL_ERROR "summary: ${ok} optimal rows, ${bad} failure rows naming the trolley range; expected 19 and 1")
+endif()
+]==])
+
+
+# the chapter-7 move; D0 = 18 m needs the trolley range beyond the thesis's
+# +-9.1 m (ch7.ini: d0 <= 17.1 m), so that test widens it to 10.1 m
+foreach(d0 2 6 10)
+  add_test(NAME plan_move_d${d0} COMMAND test_plan move ${PLAN_CASES}/ch7.ini ${d0})
+endforeach()
+add_test(NAME plan_move_d18 COMMAND test_plan move ${PLAN_CASES}/ch7.ini 18 limits.trolley_max=10.1)
+add_test(NAME plan_pickup_d6 COMMAND test_plan move ${PLAN_CASES}/plan_pickup.ini 6)
+add_test(NAME plan_jerk_d6 COMMAND test_plan move ${PLAN_CASES}/ch7.ini 6 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
+add_test(NAME plan_stack COMMAND test_plan stack ${PLAN_CASES}/plan_stack.ini)
+add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
+add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
+add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
+         plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
+
+# infeasible requests: exit 1 or 2 with a message naming the cause, no plan written
+set(PLAN_NOFILE ${CMAKE_CURRENT_BINARY_DIR}/plan_infeasible.csv)
+function(plan_expect name re)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:rtg>;plan;${ARGN};--out;${PLAN_NOFILE}"
+           "-DEXPECT_RC=1;2" "-DEXPECT_RE=${re}" -DOUT_FILE=${PLAN_NOFILE} -P ${PLAN_EXPECT})
+endfunction()
+plan_expect(plan_cli_target_outside "target outside the trolley range" ${PLAN_CASES}/ch7.ini --set move.target=30)
+plan_expect(plan_cli_d18_default_range "trolley" ${PLAN_CASES}/ch7.ini --set move.d0=18)
+plan_expect(plan_cli_cable_end "cable_end.*outside the cable range" ${PLAN_CASES}/ch7.ini --set move.cable_end=12)
+plan_expect(plan_cli_stack_too_high "higher than the hoist can clear" ${PLAN_CASES}/plan_stack.ini --set "plan.stacks=3 6 7")
+plan_expect(plan_cli_bad_key "plan.*segmentz|segmentz" ${PLAN_CASES}/ch7.ini --set plan.segmentz=3)
+plan_expect(plan_cli_bad_stacks "stack" ${PLAN_CASES}/ch7.ini --set "plan.stacks=3 x 7")
+
+add_test(NAME plan_batch20 COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DMOVES=${PLAN_CASES}/moves20.csv
+         -DCASE=${PLAN_CASES}/ch7.ini -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch20_summary.csv
+         -P ${PLAN_BATCH})
