@@ -189,7 +189,7 @@ static int read_moves(const char *path, const plan_spec *base, batch *b)
         }
         if (b->n == cap) {
             cap = cap ? 2 * cap : 32;
-            move_row *nr = realloc(b->rows, (size_t)cap * sizeof *nr);
+            move_row *nr = crane_realloc(b->rows, (size_t)cap * sizeof *nr);
             if (!nr) {
                 rc = rtg_fail(RTG_EXIT_FAIL, "out of memory");
                 goto out;
@@ -253,7 +253,7 @@ int cmd_batch(int argc, char **argv)
 {
     const char *moves_path = NULL, *case_path = NULL, *out_path = NULL;
     int jobs = 0;
-    const char **sets = calloc((size_t)argc, sizeof *sets);
+    const char **sets = crane_calloc((size_t)argc, sizeof *sets);
     int nset = 0;
     if (!sets) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     for (int i = 1; i < argc; i++) {
@@ -264,26 +264,26 @@ int cmd_batch(int argc, char **argv)
             char *end;
             long v = strtol(argv[++i], &end, 10);
             if (*end || v < 1 || v > 256) {
-                free(sets);
+                crane_free(sets);
                 return rtg_fail(RTG_EXIT_USAGE, "batch: -j needs a thread count 1..256, got '%s'", argv[i]);
             }
             jobs = (int)v;
         } else if (argv[i][0] == '-' && argv[i][1]) {
-            free(sets);
+            crane_free(sets);
             return rtg_fail(RTG_EXIT_USAGE, "batch: unknown or incomplete option '%s' (see rtg help batch)", argv[i]);
         } else if (!moves_path) moves_path = argv[i];
         else if (!case_path) case_path = argv[i];
         else {
-            free(sets);
+            crane_free(sets);
             return rtg_fail(RTG_EXIT_USAGE, "batch: unexpected argument '%s'", argv[i]);
         }
     }
     if (!moves_path) {
-        free(sets);
+        crane_free(sets);
         return rtg_fail(RTG_EXIT_USAGE, "batch: missing MOVES.csv (usage: rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv])");
     }
     crane_case *c = crane_case_load(case_path, nset, sets);
-    free(sets);
+    crane_free(sets);
     if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     plan_spec base;
     char err[1024] = "";
@@ -301,7 +301,7 @@ int cmd_batch(int argc, char **argv)
     memset(&b, 0, sizeof b);
     int rc = read_moves(moves_path, &base, &b);
     if (rc) {
-        free(b.rows);
+        crane_free(b.rows);
         return rc;
     }
     if (jobs <= 0) {
@@ -310,9 +310,9 @@ int cmd_batch(int argc, char **argv)
     }
     if (jobs > b.n) jobs = b.n;
     pthread_mutex_init(&b.mu, NULL);
-    pthread_t *th = calloc((size_t)jobs, sizeof *th);
+    pthread_t *th = crane_calloc((size_t)jobs, sizeof *th);
     if (!th) {
-        free(b.rows);
+        crane_free(b.rows);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
     int started = 0;
@@ -326,14 +326,14 @@ int cmd_batch(int argc, char **argv)
     }
     if (!started) worker(&b);
     for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
-    free(th);
+    crane_free(th);
     pthread_mutex_destroy(&b.mu);
 
     crane_out o = {0};
     FILE *f = stdout;
     if (out_path) {
         if (crane_out_open(&o, out_path, err, sizeof err)) {
-            free(b.rows);
+            crane_free(b.rows);
             return rtg_fail(RTG_EXIT_USAGE, "%s", err);
         }
         f = o.f;
@@ -355,7 +355,7 @@ int cmd_batch(int argc, char **argv)
         fputc('\n', f);
         if (m->r != PLAN_OPTIMAL) failed++;
     }
-    free(b.rows);
+    crane_free(b.rows);
     if (out_path && crane_out_commit(&o, err, sizeof err)) return rtg_fail(RTG_EXIT_FAIL, "%s", err);
     if (failed) return rtg_fail(RTG_EXIT_FAIL, "batch: %d of %d moves failed (see their rows)", failed, b.n);
     return RTG_EXIT_OK;

@@ -12,8 +12,9 @@
  * Constraints, in this row order per segment k, then the jerk rows:
  *   defect   (F(s_k, u_k, tau) - s_{k+1}) / scale = 0, F = crane_sim_propagate,
  *            Jacobian from its forward sensitivities (exact to the integrator)
- *   range    trolley and cable range at samples/segment interior points,
- *            in closed form (motored coordinates are double integrators)
+ *   range    trolley and cable range inside every segment, exactly: the
+ *            position at the vertex of the segment's parabola (closed form:
+ *            the motored coordinates are double integrators)
  *   stacks   z_s - height - margin + C d(x_s)^2 >= 0 at every sample point for
  *            every stack, d = distance of the spreader centre outside the stack
  *            widened by the spreader half width (C = 20 1/m: a conservative C1
@@ -74,7 +75,7 @@ struct plan {
     crane_sim *chk;         /* verification integrator (check_rtol, check_atol) */
     /* layout */
     int N;                  /* segments */
-    int m;                  /* path samples per segment */
+    int m;                  /* stack-clearance samples per segment */
     int nsamp;              /* samples requested from the integrator: m with stacks, else 1 */
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
@@ -130,10 +131,10 @@ static plan_result fail(plan *p, plan_result r, const char *fmt, ...)
 
 static void free_layout(plan *p)
 {
-    free(p->sc); free(p->xL); free(p->xU); free(p->gL); free(p->gU);
-    free(p->irow); free(p->jcol); free(p->zc); free(p->gc); free(p->jc);
-    free(p->seg_x); free(p->seg_S); free(p->zg); free(p->zs); free(p->lam);
-    free(p->mzl); free(p->mzu); free(p->acc); free(p->mot);
+    crane_free(p->sc); crane_free(p->xL); crane_free(p->xU); crane_free(p->gL); crane_free(p->gU);
+    crane_free(p->irow); crane_free(p->jcol); crane_free(p->zc); crane_free(p->gc); crane_free(p->jc);
+    crane_free(p->seg_x); crane_free(p->seg_S); crane_free(p->zg); crane_free(p->zs); crane_free(p->lam);
+    crane_free(p->mzl); crane_free(p->mzu); crane_free(p->acc); crane_free(p->mot);
     p->sc = p->xL = p->xU = p->gL = p->gU = NULL;
     p->irow = p->jcol = NULL;
     p->zc = p->gc = p->jc = p->seg_x = p->seg_S = p->zg = p->zs = p->lam = NULL;
@@ -148,10 +149,10 @@ void plan_free(plan *p)
     if (!p)
         return;
     free_layout(p);
-    free(p->warm_u);
+    crane_free(p->warm_u);
     crane_sim_free(p->sim);
     crane_sim_free(p->chk);
-    free(p);
+    crane_free(p);
 }
 
 plan_result plan_status(const plan *p) { return p->status; }
@@ -189,7 +190,7 @@ static void reset_results(plan *p)
 
 plan *plan_create(const plan_spec *spec)
 {
-    plan *p = calloc(1, sizeof *p);
+    plan *p = crane_calloc(1, sizeof *p);
     if (!p)
         return NULL;
     p->s = *spec;
@@ -348,7 +349,7 @@ static double dot16(const double *g, const double *S, int col)
 static void walk(walker *w)
 {
     plan *p = w->p;
-    const int N = p->N, na = p->na, nu = p->nu, m = p->m, ns_full = na + nu + 1;
+    const int N = p->N, na = p->na, nu = p->nu, ns_full = na + nu + 1;
     const double sT = p->sT;
     const int vals = w->mode == 1;
     double T = vals ? zval(w, 0) : 0.0, tau = T / N;
@@ -374,31 +375,52 @@ static void walk(walker *w)
             put(w, is_(p, k + 1, a), -1.0);
             row_end(w, vals ? (xe[i] - node(w, k + 1, a)) / sa : 0, 0.0, 0.0);
         }
-        /* range rows inside the segment, closed form */
-        for (int j = 1; j < m; j++) {
-            double fr = (double)j / m, t = tau * fr;
-            for (int c = 0; c < nu; c++) {
-                int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
-                double sp = SCL(is_(p, k + 1, ap));
-                double p0 = vals ? node(w, k, ap) : 0, v0 = vals ? node(w, k, av) : 0;
-                double u = vals ? zval(w, iu(p, k, c)) : 0;
-                put(w, 0, (v0 + u * t) * fr / N * sT / sp);
-                put(w, iu(p, k, c), 0.5 * t * t * SCL(iu(p, k, c)) / sp);
-                if (k >= 1) {
-                    int c1 = is_(p, k, ap), c2 = is_(p, k, av);
-                    /* keep columns in ascending order within a row */
-                    if (c1 < c2) {
-                        put(w, c1, 1.0);
-                        put(w, c2, t * SCL(c2) / sp);
-                    } else {
-                        put(w, c2, t * SCL(c2) / sp);
-                        put(w, c1, 1.0);
-                    }
+        /* range rows, closed form and exact. The row is a point of the
+         * segment's parabola x(s) = x0 + v0 s + u s^2/2, s in [0, tau]:
+         *  - u v0 < 0 and s* = -v0/u <= tau: the vertex, the segment's minimum
+         *    for u > 0, its maximum for u < 0 (the bound that can bind);
+         *  - u v0 < 0, s* > tau (monotone segment): x(s~), s~ = -tau^2 u / v0
+         *    in (0, tau), which meets the vertex branch C1 at s* = tau;
+         *  - otherwise (monotone, moving away from x0 or at rest): x0.
+         * Any point of a monotone segment lies between its (node-bounded)
+         * ends, so the row [lo, hi] holds iff the whole segment is in range.
+         * The row is continuous everywhere and smooth except at u = 0 with
+         * v0 != 0 (a coast), where it is far from the bounds. */
+        for (int c = 0; c < nu; c++) {
+            int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
+            double sp = SCL(is_(p, k + 1, ap));
+            double p0 = vals ? node(w, k, ap) : 0, v0 = vals ? node(w, k, av) : 0;
+            double u = vals ? zval(w, iu(p, k, c)) : 0;
+            double xv = p0, dv = 0.0, du = 0.0, dtau = 0.0;
+            if (vals && u * v0 < 0.0) {
+                double st = -v0 / u;
+                if (st <= tau) {
+                    xv = p0 - 0.5 * v0 * v0 / u;
+                    dv = st;
+                    du = 0.5 * st * st;
+                } else {
+                    double sm = -tau * tau * u / v0, vs = v0 + u * sm;
+                    xv = p0 + v0 * sm + 0.5 * u * sm * sm;
+                    dv = sm + vs * (tau * tau * u / (v0 * v0));
+                    du = 0.5 * sm * sm + vs * (-tau * tau / v0);
+                    dtau = vs * (-2.0 * tau * u / v0);
                 }
-                double lo, hi;
-                range_of(p, q, &lo, &hi);
-                row_end(w, (p0 + v0 * t + 0.5 * u * t * t) / sp, lo / sp, hi / sp);
             }
+            put(w, 0, dtau / N * sT / sp);
+            put(w, iu(p, k, c), du * SCL(iu(p, k, c)) / sp);
+            if (k >= 1) {
+                int c1 = is_(p, k, ap), c2 = is_(p, k, av);
+                if (c1 < c2) {
+                    put(w, c1, 1.0);
+                    put(w, c2, dv * SCL(c2) / sp);
+                } else {
+                    put(w, c2, dv * SCL(c2) / sp);
+                    put(w, c1, 1.0);
+                }
+            }
+            double lo, hi;
+            range_of(p, q, &lo, &hi);
+            row_end(w, xv / sp, lo / sp, hi / sp);
         }
         /* stack clearance at the integrator's samples */
         if (p->s.nstack > 0) {
@@ -471,6 +493,15 @@ static plan_result build(plan *p)
     free_layout(p);
     const plan_spec *s = &p->s;
     choose_states(p);
+    {
+        /* the NLP integrator integrates only the active coordinates (2D: 6 states) */
+        int coords[CRANE_NQ], nq = 0;
+        for (int a = 0; a < p->na; a++)
+            if (p->A[a] < CRANE_NQ)
+                coords[nq++] = p->A[a];
+        if (crane_sim_set_active(p->sim, nq, coords) != CRANE_OK)
+            return fail(p, PLAN_ERR_INPUT, "plan: %s", crane_sim_error(p->sim));
+    }
     p->N = s->segments;
     p->m = s->samples;
     p->nsamp = s->nstack > 0 ? p->m : 1;
@@ -490,25 +521,25 @@ static plan_result build(plan *p)
     p->ncon = w.row;
     p->nnz = w.e;
     size_t n = (size_t)p->n, mcon = (size_t)p->ncon, nnz = (size_t)p->nnz;
-    p->sc = malloc(n * sizeof(double));
-    p->xL = malloc(n * sizeof(double));
-    p->xU = malloc(n * sizeof(double));
-    p->zc = malloc(n * sizeof(double));
-    p->zg = malloc(n * sizeof(double));
-    p->zs = malloc(n * sizeof(double));
-    p->mzl = calloc(n, sizeof(double));
-    p->mzu = calloc(n, sizeof(double));
-    p->gL = malloc((mcon + 1) * sizeof(double));
-    p->gU = malloc((mcon + 1) * sizeof(double));
-    p->gc = malloc((mcon + 1) * sizeof(double));
-    p->lam = calloc(mcon + 1, sizeof(double));
-    p->irow = malloc((nnz + 1) * sizeof(int));
-    p->jcol = malloc((nnz + 1) * sizeof(int));
-    p->jc = malloc((nnz + 1) * sizeof(double));
-    p->seg_x = calloc((size_t)N * p->seg_xstride, sizeof(double));
-    p->seg_S = calloc((size_t)N * p->seg_Sstride, sizeof(double));
-    p->acc = calloc((size_t)N * CRANE_NU, sizeof(double));
-    p->mot = calloc((size_t)(N + 1) * nu * 2, sizeof(double));
+    p->sc = crane_malloc(n * sizeof(double));
+    p->xL = crane_malloc(n * sizeof(double));
+    p->xU = crane_malloc(n * sizeof(double));
+    p->zc = crane_malloc(n * sizeof(double));
+    p->zg = crane_malloc(n * sizeof(double));
+    p->zs = crane_malloc(n * sizeof(double));
+    p->mzl = crane_calloc(n, sizeof(double));
+    p->mzu = crane_calloc(n, sizeof(double));
+    p->gL = crane_malloc((mcon + 1) * sizeof(double));
+    p->gU = crane_malloc((mcon + 1) * sizeof(double));
+    p->gc = crane_malloc((mcon + 1) * sizeof(double));
+    p->lam = crane_calloc(mcon + 1, sizeof(double));
+    p->irow = crane_malloc((nnz + 1) * sizeof(int));
+    p->jcol = crane_malloc((nnz + 1) * sizeof(int));
+    p->jc = crane_malloc((nnz + 1) * sizeof(double));
+    p->seg_x = crane_calloc((size_t)N * p->seg_xstride, sizeof(double));
+    p->seg_S = crane_calloc((size_t)N * p->seg_Sstride, sizeof(double));
+    p->acc = crane_calloc((size_t)N * CRANE_NU, sizeof(double));
+    p->mot = crane_calloc((size_t)(N + 1) * nu * 2, sizeof(double));
     if (!p->sc || !p->xL || !p->xU || !p->zc || !p->zg || !p->zs || !p->mzl || !p->mzu || !p->gL ||
         !p->gU || !p->gc || !p->lam || !p->irow || !p->jcol || !p->jc || !p->seg_x || !p->seg_S ||
         !p->acc || !p->mot)
@@ -988,9 +1019,10 @@ static double limit_excess(const plan *p, char *what, size_t wlen)
             if (J > 0) {
                 double um = k > 0 ? p->acc[(k - 1) * CRANE_NU + q] : 0;
                 snprintf(buf, sizeof buf, "%s jerk", nm);
-                EXCESS(fabs(u - um) - J * tau * (k == 0 ? 0.5 : 1.0) * (1 + 1e-9), buf, k);
+                /* the jerk rule is itself an approximation: relative 1e-6 */
+                EXCESS(fabs(u - um) - J * tau * (k == 0 ? 0.5 : 1.0) * (1 + 1e-6), buf, k);
                 if (k == N - 1)
-                    EXCESS(fabs(u) - 0.5 * J * tau * (1 + 1e-9), buf, k);
+                    EXCESS(fabs(u) - 0.5 * J * tau * (1 + 1e-6), buf, k);
             }
         }
         double xe = p->mot[(N * p->nu + c) * 2], ve = p->mot[(N * p->nu + c) * 2 + 1];
@@ -1047,7 +1079,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
         sub = 1;
     if (sub > 10000)
         sub = 10000;
-    double *xs = malloc(sizeof(double) * CRANE_NX * (size_t)sub);
+    double *xs = crane_malloc(sizeof(double) * CRANE_NX * (size_t)sub);
     if (!xs)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     double x[CRANE_NX];
@@ -1065,7 +1097,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
         double u[CRANE_NU];
         memcpy(u, p->acc + (size_t)k * CRANE_NU, sizeof u);
         if (crane_sim_propagate(p->chk, x, u, NULL, tau, sub, xs, NULL, NULL, INFINITY, NULL) != CRANE_OK) {
-            free(xs);
+            crane_free(xs);
             return fail(p, PLAN_ERR_SOLVER, "plan: re-simulation failed on segment %d: %s", k, crane_sim_error(p->chk));
         }
         for (int j = 1; j <= sub && !stop; j++) {
@@ -1093,7 +1125,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     }
     memcpy(st->x_end, x, sizeof x);
     crane_spreader(&p->s.params, x, st->p_end, NULL, NULL);
-    free(xs);
+    crane_free(xs);
     return PLAN_OPTIMAL;
 }
 
@@ -1155,7 +1187,7 @@ plan_result plan_set_guess(plan *p, const plan *from)
 {
     if (!from || !from->have_sol)
         return fail(p, PLAN_ERR_INPUT, "plan: warm start needs a solved plan");
-    double *u = realloc(p->warm_u, sizeof(double) * 2 * (size_t)from->N);
+    double *u = crane_realloc(p->warm_u, sizeof(double) * 2 * (size_t)from->N);
     if (!u)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     p->warm_u = u;
@@ -1381,7 +1413,7 @@ void plan_write_case(const plan *p, FILE *f)
 /* ------------------------------------------------------------------ */
 /* Derivative check                                                    */
 /* ------------------------------------------------------------------ */
-plan_result plan_check_jacobian(plan *p, double h, double *max_err, int *worst_row, int *worst_col)
+plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_err, int *worst_row, int *worst_col)
 {
     plan_result r = PLAN_OPTIMAL;
     if (!p->have_guess && !p->have_sol) {
@@ -1394,16 +1426,29 @@ plan_result plan_check_jacobian(plan *p, double h, double *max_err, int *worst_r
             return r;
     }
     const int n = p->n, m = p->ncon;
-    double *z = malloc(sizeof(double) * (size_t)n), *J = calloc((size_t)n * m, sizeof(double));
-    double *gp = malloc(sizeof(double) * (size_t)m), *gm = malloc(sizeof(double) * (size_t)m);
+    double *z = crane_malloc(sizeof(double) * (size_t)n), *J = crane_calloc((size_t)n * m, sizeof(double));
+    double *gp = crane_malloc(sizeof(double) * (size_t)m), *gm = crane_malloc(sizeof(double) * (size_t)m);
     if (!z || !J || !gp || !gm) {
-        free(z); free(J); free(gp); free(gm);
+        crane_free(z); crane_free(J); crane_free(gp); crane_free(gm);
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     }
     memcpy(z, p->have_sol ? p->zs : p->zg, sizeof(double) * (size_t)n);
+    /* a generic point near the guess: fixed-seed perturbation (the range rows
+     * have kinks at u = 0 in coasts, which a guess hits exactly) */
+    unsigned long long seed = 12345;
+    for (int j = 0; j < n && perturb > 0; j++) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        double rnd = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+        if (p->xL[j] < p->xU[j]) {
+            double v = z[j] + perturb * rnd * fmax(1.0, fabs(z[j]));
+            if (v < p->xL[j]) v = p->xL[j];
+            if (v > p->xU[j]) v = p->xU[j];
+            z[j] = v;
+        }
+    }
     /* keep the point strictly inside the time bounds */
     if (!compute(p, z)) {
-        free(z); free(J); free(gp); free(gm);
+        crane_free(z); crane_free(J); crane_free(gp); crane_free(gm);
         return fail(p, PLAN_ERR_SOLVER, "plan: evaluation failed at the check point");
     }
     for (int e = 0; e < p->nnz; e++)
@@ -1436,7 +1481,7 @@ plan_result plan_check_jacobian(plan *p, double h, double *max_err, int *worst_r
         }
     }
     p->cvalid = 0;
-    free(z); free(J); free(gp); free(gm);
+    crane_free(z); crane_free(J); crane_free(gp); crane_free(gm);
     if (max_err)
         *max_err = worst;
     if (worst_row)

@@ -161,9 +161,12 @@ void plan_write_json(const plan *p, FILE *f, const char *status_text);
 void plan_write_case(const plan *p, FILE *f);
 
 /* Diagnostic: compare the NLP constraint Jacobian (scaled, at the current
- * initial guess or solution) with central finite differences of step h.
+ * initial guess or solution, every free variable moved by up to perturb
+ * (relative, fixed seed) to a generic point) with central finite
+ * differences of step h (relative).
  * *max_err gets max |J - J_fd| / max(|J|, 1) over all entries (structural
  * zeros included: a missing nonzero shows up). */
-plan_result plan_check_jacobian(plan *p, double h, double *max_err, int *worst_row, int *worst_col);
+plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_err, int *worst_row,
+                                int *worst_col);
 
 #endif

@@ -71,10 +71,10 @@ function(plan_expect name re)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:rtg>;plan;${ARGN};--out;${PLAN_NOFILE}"
            "-DEXPECT_RC=1;2" "-DEXPECT_RE=${re}" -DOUT_FILE=${PLAN_NOFILE} -P ${PLAN_EXPECT})
 endfunction()
-plan_expect(plan_cli_target_outside "target outside the trolley range" ${PLAN_CASES}/ch7.ini --set move.target=30)
+plan_expect(plan_cli_target_outside "target outside the trolley range" ${PLAN_CASES}/ch7.ini --set move.target=20 --set move.d0=-10)
 plan_expect(plan_cli_d18_default_range "trolley" ${PLAN_CASES}/ch7.ini --set move.d0=18)
 plan_expect(plan_cli_cable_end "cable_end.*outside the cable range" ${PLAN_CASES}/ch7.ini --set move.cable_end=12)
-plan_expect(plan_cli_stack_too_high "higher than the hoist can clear" ${PLAN_CASES}/plan_stack.ini --set "plan.stacks=3 6 7")
+plan_expect(plan_cli_stack_too_high "higher than the hoist can clear" ${PLAN_CASES}/ch7.ini --set "plan.stacks=3 6 7")
 plan_expect(plan_cli_bad_key "plan.*segmentz|segmentz" ${PLAN_CASES}/ch7.ini --set plan.segmentz=3)
 plan_expect(plan_cli_bad_stacks "stack" ${PLAN_CASES}/ch7.ini --set "plan.stacks=3 x 7")
 
