@@ -12,9 +12,10 @@
  * Constraints, in this row order per segment k, then the jerk rows:
  *   defect   (F(s_k, u_k, tau) - s_{k+1}) / scale = 0, F = crane_sim_propagate,
  *            Jacobian from its forward sensitivities (exact to the integrator)
- *   range    trolley and cable range inside every segment, exactly: the
- *            position at the vertex of the segment's parabola (closed form:
- *            the motored coordinates are double integrators)
+ *   range    trolley and cable range inside every segment: a smooth bound on
+ *            the overshoot of the segment's parabola beyond its start (closed
+ *            form: the motored coordinates are double integrators), so that
+ *            with the node bounds the whole segment is in range
  *   stacks   z_s - height - margin + C d(x_s)^2 >= 0 at every sample point for
  *            every stack, d = distance of the spreader centre outside the stack
  *            widened by the spreader half width (C = 20 1/m: a conservative C1
@@ -375,52 +376,49 @@ static void walk(walker *w)
             put(w, is_(p, k + 1, a), -1.0);
             row_end(w, vals ? (xe[i] - node(w, k + 1, a)) / sa : 0, 0.0, 0.0);
         }
-        /* range rows, closed form and exact. The row is a point of the
-         * segment's parabola x(s) = x0 + v0 s + u s^2/2, s in [0, tau]:
-         *  - u v0 < 0 and s* = -v0/u <= tau: the vertex, the segment's minimum
-         *    for u > 0, its maximum for u < 0 (the bound that can bind);
-         *  - u v0 < 0, s* > tau (monotone segment): x(s~), s~ = -tau^2 u / v0
-         *    in (0, tau), which meets the vertex branch C1 at s* = tau;
-         *  - otherwise (monotone, moving away from x0 or at rest): x0.
-         * Any point of a monotone segment lies between its (node-bounded)
-         * ends, so the row [lo, hi] holds iff the whole segment is in range.
-         * The row is continuous everywhere and smooth except at u = 0 with
-         * v0 != 0 (a coast), where it is far from the bounds. */
+        /* range rows, closed form: x(s) = x0 + v0 s + u s^2/2 on [0, tau]
+         * leaves the range between its (node-bounded) ends only at an
+         * interior vertex, which needs the motion towards the bound to turn
+         * within the segment, and then dips at most |v0| tau / 2 beyond x0.
+         * So the rows
+         *     x0 - tau/2 phi(-v0) >= lo,   x0 + tau/2 phi(v0) <= hi,
+         * phi(v) = (v + sqrt(v^2 + eps^2)) / 2 >= max(0, v) (smooth), make the
+         * whole segment stay in range; they are conservative by at most
+         * |v0| tau / 2 + tau eps / 4 (eps = 1e-3 of the speed limit), i.e.
+         * where a motion turns round right at a bound. Segment 0 starting at
+         * rest and the last segment ending at rest cannot turn inside: their
+         * rows are x0. */
         for (int c = 0; c < nu; c++) {
             int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
-            double sp = SCL(is_(p, k + 1, ap));
+            double sp = SCL(is_(p, k + 1, ap)), eps = 1e-3 * p->s.limits.vel[q];
             double p0 = vals ? node(w, k, ap) : 0, v0 = vals ? node(w, k, av) : 0;
-            double u = vals ? zval(w, iu(p, k, c)) : 0;
-            double xv = p0, dv = 0.0, du = 0.0, dtau = 0.0;
-            if (vals && u * v0 < 0.0) {
-                double st = -v0 / u;
-                if (st <= tau) {
-                    xv = p0 - 0.5 * v0 * v0 / u;
-                    dv = st;
-                    du = 0.5 * st * st;
-                } else {
-                    double sm = -tau * tau * u / v0, vs = v0 + u * sm;
-                    xv = p0 + v0 * sm + 0.5 * u * sm * sm;
-                    dv = sm + vs * (tau * tau * u / (v0 * v0));
-                    du = 0.5 * sm * sm + vs * (-tau * tau / v0);
-                    dtau = vs * (-2.0 * tau * u / v0);
-                }
-            }
-            put(w, 0, dtau / N * sT / sp);
-            put(w, iu(p, k, c), du * SCL(iu(p, k, c)) / sp);
-            if (k >= 1) {
-                int c1 = is_(p, k, ap), c2 = is_(p, k, av);
-                if (c1 < c2) {
-                    put(w, c1, 1.0);
-                    put(w, c2, dv * SCL(c2) / sp);
-                } else {
-                    put(w, c2, dv * SCL(c2) / sp);
-                    put(w, c1, 1.0);
-                }
-            }
+            /* monotone segments: the first starting at rest, the last ending at
+             * rest (fixed final node) */
+            int rest = (k == 0 && p->s.x0[CRANE_RATE(q)] == 0.0) || k == N - 1;
             double lo, hi;
             range_of(p, q, &lo, &hi);
-            row_end(w, xv / sp, lo / sp, hi / sp);
+            for (int side = -1; side <= 1; side += 2) {
+                double vv = side * v0, rt = sqrt(vv * vv + eps * eps);
+                double phi = rest ? 0.0 : 0.5 * (vv + rt), dphi = rest ? 0.0 : 0.5 * (1.0 + vv / rt);
+                put(w, 0, side * 0.5 * phi / N * sT / sp);
+                if (k >= 1) {
+                    int c1 = is_(p, k, ap), c2 = is_(p, k, av);
+                    /* d/dv0 of side tau/2 phi(side v0) = tau/2 phi'(side v0) */
+                    double dv = 0.5 * tau * dphi * SCL(c2) / sp;
+                    if (c1 < c2) {
+                        put(w, c1, 1.0);
+                        put(w, c2, dv);
+                    } else {
+                        put(w, c2, dv);
+                        put(w, c1, 1.0);
+                    }
+                }
+                double gv = (p0 + side * 0.5 * tau * phi) / sp;
+                if (side < 0)
+                    row_end(w, gv, lo / sp, INF_BOUND);
+                else
+                    row_end(w, gv, -INF_BOUND, hi / sp);
+            }
         }
         /* stack clearance at the integrator's samples */
         if (p->s.nstack > 0) {
@@ -1232,6 +1230,30 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     add_str(nlp, "mu_strategy", "adaptive");
     add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
     add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
+    if (p->s.ipopt[0]) {
+        /* "name=value, ...": numbers with '.' or 'e' are real, other numbers integer, else string */
+        char buf[sizeof p->s.ipopt], *save = NULL;
+        snprintf(buf, sizeof buf, "%s", p->s.ipopt);
+        for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
+            char *eq = strchr(tok, '='), *end;
+            if (!eq)
+                continue;
+            *eq = 0;
+            double v = strtod(eq + 1, &end);
+            Bool ok;
+            if (*end || end == eq + 1)
+                ok = AddIpoptStrOption(nlp, tok, eq + 1);
+            else if (strpbrk(eq + 1, ".eE"))
+                ok = AddIpoptNumOption(nlp, tok, v);
+            else
+                ok = AddIpoptIntOption(nlp, tok, (int)v);
+            if (!ok) {
+                FreeIpoptProblem(nlp);
+                pthread_mutex_unlock(&ipopt_lock);
+                return fail(p, PLAN_ERR_INPUT, "plan: [plan] ipopt: Ipopt rejects option '%s'", tok);
+            }
+        }
+    }
     SetIntermediateCallback(nlp, cb_iter);
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;

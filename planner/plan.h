@@ -82,6 +82,7 @@ typedef struct plan_spec {
     double dt_out;           /* plan CSV output interval bound, s */
     int print_level;         /* Ipopt print level (0) */
     int full_state;          /* 1: include r_y, theta_s in the NLP state (3D swing) */
+    char ipopt[256];         /* extra Ipopt options "name=value, ..." (expert use) */
     int nstack;
     plan_stack stacks[PLAN_MAX_STACKS];
 } plan_spec;
@@ -93,7 +94,7 @@ void plan_spec_default(plan_spec *s);
  * through the model's accessors and the [plan] section (keys: segments,
  * samples, tol, constr_tol, max_iter, rtol, atol, check_rtol, check_atol, jerk_trolley,
  * jerk_hoist, smooth, stacks, stack_margin, spreader_half_width,
- * print_level, full_state). The move's start: x_T0 = target + d0 - x_v,
+ * print_level, full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns PLAN_OK-like
  * PLAN_OPTIMAL on success or PLAN_ERR_INPUT with the message in err. */
 plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen);

@@ -230,6 +230,14 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETI("print_level", print_level);
     GETI("full_state", full_state);
 
+    const char *io = NULL;
+    if (crane_case_get_string(c, "plan", "ipopt", "", &io) != CRANE_OK)
+        goto bad;
+    if (strlen(io) >= sizeof s->ipopt) {
+        crane_case_fail(c, "plan", "ipopt", "too long (at most %d characters)", (int)sizeof s->ipopt - 1);
+        goto bad;
+    }
+    snprintf(s->ipopt, sizeof s->ipopt, "%s", io);
     const char *st = NULL;
     if (crane_case_get_string(c, "plan", "stacks", NULL, &st) != CRANE_OK)
         goto bad;
