@@ -102,6 +102,8 @@ struct plan {
     int warm_N;
     double *warm_u;         /* [warm_N * 2] */
     int warm;
+    double *warm_lam, *warm_zl, *warm_zu; /* multipliers of the other plan (same layout) */
+    int warm_n, warm_m;
     /* results */
     double T, T_rigid, sway, mis, clear, viol, solve_s, sim_s;
     int iters;
@@ -151,6 +153,9 @@ void plan_free(plan *p)
         return;
     free_layout(p);
     crane_free(p->warm_u);
+    crane_free(p->warm_lam);
+    crane_free(p->warm_zl);
+    crane_free(p->warm_zu);
     crane_sim_free(p->sim);
     crane_sim_free(p->chk);
     crane_free(p);
@@ -664,12 +669,14 @@ static int ensure(plan *p, const double *z)
 static double objective(const plan *p, const double *z, double *grad)
 {
     const int N = p->N;
-    double f = z[0] * p->sT / p->Tref;
+    /* in units of sT (so the dual tolerances are relative to T), i.e.
+     * (T / T_rigid + smoothing) / TIME_SCALE */
+    double f = z[0] * p->sT / p->Tref / TIME_SCALE;
     if (grad) {
         memset(grad, 0, sizeof(double) * (size_t)p->n);
-        grad[0] = p->sT / p->Tref;
+        grad[0] = p->sT / p->Tref / TIME_SCALE;
     }
-    double wgt = p->s.smooth / N;
+    double wgt = p->s.smooth / N / TIME_SCALE;
     if (wgt > 0)
         for (int c = 0; c < p->nu; c++)
             for (int k = 1; k < N; k++) {
@@ -1194,6 +1201,24 @@ plan_result plan_set_guess(plan *p, const plan *from)
         u[2 * k] = from->acc[k * CRANE_NU + CRANE_X_T];
         u[2 * k + 1] = from->acc[k * CRANE_NU + CRANE_L];
     }
+    /* multipliers, usable when the layouts agree (checked again at the solve) */
+    crane_free(p->warm_lam);
+    crane_free(p->warm_zl);
+    crane_free(p->warm_zu);
+    p->warm_lam = p->warm_zl = p->warm_zu = NULL;
+    p->warm_n = p->warm_m = 0;
+    if (from->ncon > 0 && from->n > 0) {
+        p->warm_lam = crane_malloc(sizeof(double) * (size_t)from->ncon);
+        p->warm_zl = crane_malloc(sizeof(double) * (size_t)from->n);
+        p->warm_zu = crane_malloc(sizeof(double) * (size_t)from->n);
+        if (p->warm_lam && p->warm_zl && p->warm_zu) {
+            memcpy(p->warm_lam, from->lam, sizeof(double) * (size_t)from->ncon);
+            memcpy(p->warm_zl, from->mzl, sizeof(double) * (size_t)from->n);
+            memcpy(p->warm_zu, from->mzu, sizeof(double) * (size_t)from->n);
+            p->warm_n = from->n;
+            p->warm_m = from->ncon;
+        }
+    }
     p->warm_T = from->T * (p->T_rigid > 0 && from->T_rigid > 0 ? p->T_rigid / from->T_rigid : 1.0);
     if (!(p->warm_T > 0))
         p->warm_T = from->T;
@@ -1253,6 +1278,18 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
                 return fail(p, PLAN_ERR_INPUT, "plan: [plan] ipopt: Ipopt rejects option '%s'", tok);
             }
         }
+    }
+    if (p->warm && p->warm_n == p->n && p->warm_m == p->ncon) {
+        /* warm start of the interior point: the neighbour's multipliers, a
+         * small barrier parameter, the point kept close to its bounds */
+        memcpy(p->lam, p->warm_lam, sizeof(double) * (size_t)p->ncon);
+        memcpy(p->mzl, p->warm_zl, sizeof(double) * (size_t)p->n);
+        memcpy(p->mzu, p->warm_zu, sizeof(double) * (size_t)p->n);
+        add_str(nlp, "warm_start_init_point", "yes");
+        add_num(nlp, "warm_start_bound_push", 1e-6);
+        add_num(nlp, "warm_start_slack_bound_push", 1e-6);
+        add_num(nlp, "warm_start_mult_bound_push", 1e-6);
+        add_num(nlp, "mu_init", 1e-4);
     }
     SetIntermediateCallback(nlp, cb_iter);
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);

@@ -42,7 +42,7 @@ void plan_spec_default(plan_spec *s)
     s->sway_tolerance = 0.001;
     s->segments = 40;
     s->samples = 4;
-    s->tol = 1e-5;
+    s->tol = 1e-4;
     s->constr_tol = 1e-6;
     s->max_iter = 500;
     s->rtol = 1e-6;
