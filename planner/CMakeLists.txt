@@ -7,3 +7,4 @@ target_link_libraries(rtg_planner INTERFACE Threads::Threads)
 # Benchmark (built, not a test): rtg_plan_bench [CASE]
 add_executable(rtg_plan_bench bench_plan.c)
 target_link_libraries(rtg_plan_bench PRIVATE rtg_planner Threads::Threads m)
+target_compile_definitions(rtg_plan_bench PRIVATE RTG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
