@@ -647,8 +647,6 @@ static int compute(plan *p, const double *z)
                 ok = 0;
     }
     memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
-    if (getenv("RTG_PLAN_DEBUG"))
-        fprintf(stderr, "compute: T=%.4f ok=%d steps=%ld %.1f ms\n", tau * N, ok, crane_sim_nsteps(p->sim), 1e3 * (now_s() - t0));
     p->cvalid = 1;
     p->cok = ok;
     p->sim_s += now_s() - t0;
@@ -1530,8 +1528,6 @@ plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_e
         for (int i = 0; i < m && r == PLAN_OPTIMAL; i++) {
             double fd = (gp[i] - gm[i]) / (2 * hj), an = J[(size_t)i * n + j];
             double err = fabs(fd - an) / fmax(fabs(an), 1.0);
-            if (getenv("RTG_PLAN_DEBUG") && err > 1e-6)
-                fprintf(stderr, "jac row %d col %d: analytic %.10g fd %.10g\n", i, j, an, fd);
             if (err > worst) {
                 worst = err;
                 wr = i;

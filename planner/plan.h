@@ -69,7 +69,7 @@ typedef struct plan_spec {
     double landing_tolerance, sway_tolerance; /* m */
     /* [plan] options */
     int segments;            /* N, shooting segments (40) */
-    int samples;             /* path-constraint samples per segment (4) */
+    int samples;             /* stack-clearance samples per segment (4) */
     double tol;              /* Ipopt tol (also dual and complementarity) on the scaled NLP (1e-4; the
                               * objective is T in units of 0.03 T_rigid, so T is found to ~1e-6) */
     double constr_tol;       /* Ipopt constr_viol_tol on the scaled constraints (1e-6) */
