@@ -27,7 +27,9 @@
  * Bounds: |u| <= acc limit; node velocities |v| <= vel limit (1 - 1e-7) (the
  * velocity is piecewise linear, so node bounds hold between nodes); node
  * positions in range; the final node fixed: trolley over the target, cable
- * at l1, rates zero, swing zero (r = r' = 0; in 3D also r_y and theta_s).
+ * at l1, rates zero, swing zero (r_x = r_x' = 0); in 3D r_y and theta_s,
+ * which the trolley and hoist cannot excite or damp, must only have decayed
+ * into a box of half the sway tolerance.
  *
  * Objective: T / T_rigid + smooth / N * sum_k sum_c ((u_k - u_{k-1}) / acc_c)^2,
  * a small term that picks the least-chattering profile where the time-optimal
@@ -583,6 +585,16 @@ static plan_result build(plan *p)
                     lo = hi = s->l1;
                 else
                     lo = hi = 0.0;
+                if (q == CRANE_R_Y || q == CRANE_THETA_S) {
+                    /* out of the plane the trolley and hoist cannot act: the
+                     * swing only has to decay into a box whose amplitude is
+                     * half the sway tolerance (theta_s: at the corner radius) */
+                    double A = 0.5 * s->sway_tolerance / sqrt(2.0), om = sqrt(s->params.g / s->l1);
+                    if (q == CRANE_THETA_S)
+                        A /= crane_params_R(&s->params);
+                    hi = rate ? om * A : A;
+                    lo = -hi;
+                }
             }
             p->sc[j] = sc;
             p->xL[j] = lo <= -INF_BOUND ? -INF_BOUND : lo / sc;
