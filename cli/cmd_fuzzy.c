@@ -40,7 +40,7 @@ static void write_json(FILE *f, const fz_fly_result *r, const char *fis, double 
 int cmd_fuzzy(int argc, char **argv)
 {
     const char *case_path = NULL, *fis = NULL, *out_path = NULL, *json_path = NULL;
-    const char **sets = calloc((size_t)argc, sizeof *sets);
+    const char **sets = crane_calloc((size_t)argc, sizeof *sets);
     int nset = 0;
     if (!sets)
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
@@ -56,22 +56,22 @@ int cmd_fuzzy(int argc, char **argv)
         else if (!strcmp(argv[i], "--json") && i + 1 < argc)
             json_path = argv[++i];
         else if (argv[i][0] == '-' && argv[i][1]) {
-            free(sets);
+            crane_free(sets);
             return rtg_fail(RTG_EXIT_USAGE, "fuzzy: unknown or incomplete option '%s' (see rtg help fuzzy)", argv[i]);
         } else if (!case_path)
             case_path = argv[i];
         else {
-            free(sets);
+            crane_free(sets);
             return rtg_fail(RTG_EXIT_USAGE, "fuzzy: unexpected argument '%s'", argv[i]);
         }
     }
     if (!case_path) {
-        free(sets);
+        crane_free(sets);
         return rtg_fail(RTG_EXIT_USAGE, "fuzzy: missing CASE (usage: rtg fuzzy CASE [--fis controller.fll] "
                                         "[--set ...] [--out traj.csv] [--json summary.json])");
     }
     crane_case *c = crane_case_load(case_path, nset, sets);
-    free(sets);
+    crane_free(sets);
     if (!c)
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     fz_fly_opts opts;

@@ -22,7 +22,7 @@ static int exit_code(plan_result r)
 int cmd_plan(int argc, char **argv)
 {
     const char *case_path = NULL, *out_path = NULL, *json_path = NULL, *case_out = NULL;
-    const char **sets = calloc((size_t)argc, sizeof *sets);
+    const char **sets = crane_calloc((size_t)argc, sizeof *sets);
     int nset = 0;
     if (!sets) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     for (int i = 1; i < argc; i++) {
@@ -32,21 +32,21 @@ int cmd_plan(int argc, char **argv)
         else if (!strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
         else if (!strcmp(argv[i], "--case-out") && i + 1 < argc) case_out = argv[++i];
         else if (argv[i][0] == '-' && argv[i][1]) {
-            free(sets);
+            crane_free(sets);
             return rtg_fail(RTG_EXIT_USAGE, "plan: unknown or incomplete option '%s' (see rtg help plan)", argv[i]);
         } else if (!case_path) case_path = argv[i];
         else {
-            free(sets);
+            crane_free(sets);
             return rtg_fail(RTG_EXIT_USAGE, "plan: unexpected argument '%s'", argv[i]);
         }
     }
     if (!case_path) {
-        free(sets);
+        crane_free(sets);
         return rtg_fail(RTG_EXIT_USAGE, "plan: missing CASE (usage: rtg plan CASE [--set ...] [--out plan.csv] "
                                         "[--json summary.json] [--case-out replay.ini])");
     }
     crane_case *c = crane_case_load(case_path, nset, sets);
-    free(sets);
+    crane_free(sets);
     if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     plan_spec spec;
     char err[1024] = "";

@@ -29,3 +29,8 @@ add_test(NAME fault_injection_simulate COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fa
 set_tests_properties(fault_injection_simulate PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME signal_atomic_simulate COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 0.3 $<TARGET_FILE:rtg>
   simulate ${CMAKE_SOURCE_DIR}/cases/exp6_all_motions.ini --set sim.dt_out=0.0001 --set sim.rtol=1e-11 --set sim.atol=1e-13)
+add_test(NAME fault_injection_plan COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
+  plan ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set plan.segments=10 --set move.d0=3)
+add_test(NAME fault_injection_fuzzy COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
+  fuzzy ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set move.d0=3 --set fuzzy.t_max=5)
+set_tests_properties(fault_injection_plan fault_injection_fuzzy PROPERTIES SKIP_RETURN_CODE 77)
