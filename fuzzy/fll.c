@@ -423,6 +423,7 @@ static int parse_text(parser *P, char *text)
             if (!v->name)
                 return nomem(P);
             v->enabled = 1;
+            v->line = P->line;
             v->min = -INFINITY;
             v->max = INFINITY;
             v->resolution = 100; /* fuzzylite's default */
@@ -541,6 +542,13 @@ static int parse_text(parser *P, char *text)
     for (int j = 0; j < e->nout; j++)
         if (e->out[j].nterms == 0)
             return perr(P, P->line, "output '%s' has no terms", e->out[j].name);
+    /* a range is required: the centroid integrates over it, and the writer
+     * must produce a file that reads back (found by fuzzing) */
+    for (int i = 0; i < e->nin + e->nout; i++) {
+        const fz_var *v = i < e->nin ? &e->in[i] : &e->out[i - e->nin];
+        if (!isfinite(v->min) || !isfinite(v->max))
+            return perr(P, v->line, "%s '%s' has no 'range: MIN MAX'", i < e->nin ? "input" : "output", v->name);
+    }
     /* one implication for the engine */
     e->impl = FZ_OP_MINIMUM;
     int first = 1;

@@ -26,6 +26,7 @@ typedef struct fz_term {
 typedef struct fz_var {
     char *name;
     char *description;
+    int line;            /* line of its definition in the FLL it was read from */
     int enabled;
     double min, max;     /* range */
     int lock_range;

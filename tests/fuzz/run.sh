@@ -10,7 +10,7 @@ root=$(cd "$here/../.." && pwd)
 limit=${1:-60}
 build=${FUZZ_BUILD:-$root/build-fuzz}
 cmake -S "$root" -B "$build" -DCMAKE_C_COMPILER=clang -DRTG_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build "$build" -j2 --target fuzz_case fuzz_motion $(cd "$build" && make help 2>/dev/null | grep -o 'fuzz_[a-z_]*' | sort -u | grep -v -e '^fuzz_case$' -e '^fuzz_motion$' | tr '\n' ' ') >/dev/null
+cmake --build "$build" -j2 --target fuzz_case fuzz_motion fuzz_fll fuzz_moves >/dev/null
 case "$limit" in
     -runs=*) opt=$limit ;;
     *) opt=-max_total_time=$limit ;;
