@@ -537,7 +537,8 @@ static crane_result read_model_sections(crane_case *c)
     crane_simopts *so = &c->sim;
     const keyspec sim_keys[] = {{"t_end", &so->t_end, 1, KEY_POS}, {"dt_out", &so->dt_out, 1, KEY_POS},
                                 {"rtol", &so->rtol, 1, KEY_POS},   {"atol", &so->atol, 1, KEY_POS},
-                                {"dt_rk4", &so->dt_rk4, 1, KEY_POS}, {"method", NULL, 1, 0},
+                                {"dt_rk4", &so->dt_rk4, 1, KEY_POS}, {"max_steps", &so->max_steps, 1, KEY_POS},
+                                {"method", NULL, 1, 0},
                                 {NULL, NULL, 0, 0}};
     case_entry *me = find_entry(c, "sim", "method");
     if (me) {
@@ -547,6 +548,8 @@ static crane_result read_model_sections(crane_case *c)
         else return entry_error(c, me, "expected cvodes or rk4, got '%s'", me->value);
     }
     if (read_keys(c, "sim", sim_keys)) return CRANE_ERR_INPUT;
+    if (so->max_steps != floor(so->max_steps) || so->max_steps > 1e9)
+        return crane_case_fail(c, "sim", "max_steps", "expected a whole number of steps up to 1e9, got %g", so->max_steps);
     if (so->rtol >= 0.1) return crane_case_fail(c, "sim", "rtol", "rtol %g is too loose (must be below 0.1)", so->rtol);
     /* move (before initial: the ch. 7 task derives the start from it) */
     crane_move *mv = &c->move;
@@ -634,6 +637,7 @@ static void case_defaults(crane_case *c)
     c->sim.atol = 1e-10;
     c->sim.method = CRANE_METHOD_CVODES;
     c->sim.dt_rk4 = 0.01;
+    c->sim.max_steps = 200000;
     c->spline_dt = 0.5;
 }
 

@@ -128,6 +128,7 @@ typedef struct crane_simopts {
     double rtol, atol;
     crane_method method;
     double dt_rk4;  /* fixed step of the RK4 option, s (0.01, as the thesis) */
+    double max_steps; /* CVODES steps allowed between two outputs (200000) */
 } crane_simopts;
 
 /* Load a case: path may be NULL (defaults only). sets[] are "section.key=value"
@@ -200,6 +201,8 @@ const char *crane_sim_error(const crane_sim *s);
  * fails with CRANE_ERR_INPUT otherwise. Sensitivities may be requested only
  * for active states; rows of frozen states are zero. */
 crane_result crane_sim_set_active(crane_sim *s, int nq, const int *coords);
+/* CVODES steps allowed per call (between two outputs or samples; 200000) */
+crane_result crane_sim_set_max_steps(crane_sim *s, long n);
 /* counters since creation */
 long crane_sim_nsteps(const crane_sim *s);
 /* CVODES counters of the last integration, one line on f */

@@ -60,6 +60,9 @@ struct crane_sim {
     double z_stop;
     const crane_case *motion; /* real-time mode with a spline input */
     long nsteps;
+    long max_steps;    /* CVODES mxstep */
+    long domain_hits;  /* right-hand side calls outside the model's domain since the last start */
+    double domain_t;   /* (scaled) time of the last one */
     char err[512];
 };
 
@@ -106,7 +109,11 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
     double u[CRANE_NU], x[CRANE_NX], f[CRANE_NX];
     inputs_at(s, t, u);
     expand(s, N_VGetArrayPointer(y), x);
-    if (crane_rhs(&s->par, x, u, f)) return 1;
+    if (crane_rhs(&s->par, x, u, f)) {
+        s->domain_hits++;
+        s->domain_t = t;
+        return 1;
+    }
     double *yd = N_VGetArrayPointer(ydot);
     for (int k = 0; k < s->n; k++) yd[k] = s->sigma * f[s->full_of[k]];
     return 0;
@@ -220,7 +227,7 @@ static int sim_build(crane_sim *s)
     if (!s->LS) return 1;
     if (CVodeSetLinearSolver(s->cv, s->LS, s->A)) return 1;
     if (CVodeSetJacFn(s->cv, cv_jac)) return 1;
-    if (CVodeSetMaxNumSteps(s->cv, 200000)) return 1;
+    if (CVodeSetMaxNumSteps(s->cv, s->max_steps)) return 1;
     return 0;
 }
 
@@ -245,6 +252,7 @@ crane_sim *crane_sim_create(const crane_params *p, double rtol, double atol)
     s->atol = atol;
     s->sigma = 1.0;
     s->z_stop = NAN;
+    s->max_steps = 200000;
     const int all[CRANE_NQ] = {0, 1, 2, 3, 4, 5, 6, 7};
     set_map(s, CRANE_NQ, all);
     if (SUNContext_Create(NULL, &s->ctx) || sim_build(s)) {
@@ -288,6 +296,16 @@ void crane_sim_free(crane_sim *s)
 }
 
 const char *crane_sim_error(const crane_sim *s) { return s->err; }
+
+crane_result crane_sim_set_max_steps(crane_sim *s, long n)
+{
+    s->max_steps = n;
+    if (n < 1 || CVodeSetMaxNumSteps(s->cv, n)) {
+        sim_error(s, "max_steps must be positive, got %ld", n);
+        return CRANE_ERR_INPUT;
+    }
+    return CRANE_OK;
+}
 long crane_sim_nsteps(const crane_sim *s) { return s->nsteps; }
 
 int crane_sens_count(const crane_sens_req *r)
@@ -299,7 +317,7 @@ int crane_sens_count(const crane_sens_req *r)
 static const char *hint(int flag)
 {
     switch (flag) {
-    case CV_TOO_MUCH_WORK: return "too many steps: loosen [sim] rtol/atol or shorten the segment";
+    case CV_TOO_MUCH_WORK: return "too many steps: raise [sim] max_steps or loosen [sim] rtol/atol";
     case CV_TOO_MUCH_ACC: return "the tolerances are below machine precision: loosen [sim] rtol/atol";
     case CV_ERR_FAILURE:
     case CV_CONV_FAILURE:
@@ -315,6 +333,14 @@ static crane_result cv_fail(crane_sim *s, int flag, double t_phys, const char *w
 {
     char detail[512];
     snprintf(detail, sizeof detail, "%s", s->err);
+    if (s->domain_hits > 0) {
+        double td = s->scaled ? s->domain_t * s->sigma : s->domain_t;
+        sim_error(s, "CVODES failed at t = %.6g s%s: %s: the state reached the edge of the model's domain at "
+                     "t = %.6g s (swing radius close to the cable length, or l <= sqrt(2) R with a rotating "
+                     "spreader): check the initial swing and the inputs",
+                  t_phys, where, CVodeGetReturnFlagName(flag), td);
+        return CRANE_ERR_SOLVER;
+    }
     sim_error(s, "CVODES failed at t = %.6g s%s: %s (%s)%s%s", t_phys, where, CVodeGetReturnFlagName(flag),
               hint(flag), detail[0] ? "; CVODES said: " : "", detail);
     return CRANE_ERR_SOLVER;
@@ -434,6 +460,7 @@ crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const 
         for (int k = 0; k < sens->nub; k++) s->idx_ub[k] = sens->ub_idx[k];
     }
     memcpy(s->xfull, x0, sizeof s->xfull);
+    s->domain_hits = 0;
     for (int k = 0; k < s->n; k++) N_VGetArrayPointer(s->y)[k] = x0[s->full_of[k]];
     int flag = CVodeReInit(s->cv, 0.0, s->y);
     if (!flag) flag = CVodeSetStopTime(s->cv, 1.0);
@@ -604,6 +631,7 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
         snprintf(err, errlen, "out of memory creating the integrator");
         return CRANE_ERR_NOMEM;
     }
+    crane_sim_set_max_steps(s, (long)so->max_steps);
     /* switch times: every piece boundary of every profile */
     int nsw = 0;
     for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
@@ -627,6 +655,7 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
     s->sigma = 1.0;
     s->motion = c->motion ? c : NULL;
     memset(s->slope, 0, sizeof s->slope);
+    s->domain_hits = 0;
     double x[CRANE_NX];
     memcpy(x, c->x0, sizeof x);
     crane_result rc = CRANE_OK;

@@ -43,3 +43,11 @@ add_test(NAME fault_injection_plan COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_
 add_test(NAME fault_injection_fuzzy COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
   fuzzy ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set move.d0=3 --set fuzzy.t_max=5)
 set_tests_properties(fault_injection_plan fault_injection_fuzzy PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME solver_failures COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/solver_failures.sh $<TARGET_FILE:rtg> ${CMAKE_SOURCE_DIR}/cases)
+# Ctrl-C / SIGTERM during the long commands leaves the previous file or a complete new one
+add_test(NAME signal_atomic_plan COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 1 $<TARGET_FILE:rtg>
+  plan ${CMAKE_SOURCE_DIR}/cases/plan_stack.ini)
+add_test(NAME signal_atomic_batch COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 2 $<TARGET_FILE:rtg>
+  batch ${CMAKE_CURRENT_LIST_DIR}/data/moves12.csv ${CMAKE_SOURCE_DIR}/cases/ch7.ini)
+add_test(NAME signal_atomic_bench COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 1 $<TARGET_FILE:rtg>
+  bench --d0 2,6,10,14 --no-tuned)
