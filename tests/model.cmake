@@ -47,7 +47,7 @@ add_test(NAME solver_failures COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/solver_fail
 # Ctrl-C / SIGTERM during the long commands leaves the previous file or a complete new one
 add_test(NAME signal_atomic_plan COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 1 $<TARGET_FILE:rtg>
   plan ${CMAKE_SOURCE_DIR}/cases/plan_stack.ini)
-add_test(NAME signal_atomic_batch COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 2 $<TARGET_FILE:rtg>
+add_test(NAME signal_atomic_batch COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 0.6 $<TARGET_FILE:rtg>
   batch ${CMAKE_CURRENT_LIST_DIR}/data/moves12.csv ${CMAKE_SOURCE_DIR}/cases/ch7.ini)
 add_test(NAME signal_atomic_bench COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 1 $<TARGET_FILE:rtg>
   bench --d0 2,6,10,14 --no-tuned)

@@ -2,8 +2,9 @@
 # Atomic outputs under signals: a previous result file exists; the command
 # is started writing the same file and sent SIGINT (then, in a second run,
 # SIGTERM) while it works. Afterwards the file must be either the previous
-# one, byte for byte, or a complete new one (the same as an uninterrupted
-# run writes), and no temporary file may be left beside it.
+# one, byte for byte, or a complete new one (as many lines as an
+# uninterrupted run writes, the same header, ending in a newline: timings
+# inside differ from run to run), and no temporary file may be left beside it.
 #   signal_atomic.sh DELAY_S RTG ARGS...   (--out FILE is appended)
 set -u
 delay=$1
@@ -26,7 +27,9 @@ for sig in INT TERM; do
         echo "FAIL SIG$sig: left behind: $left"; fail=$((fail + 1))
     elif [ "$(cat "$tmp/res.out")" = "previous result" ]; then
         echo "ok   SIG$sig (exit $rc): the previous file is intact"; pass=$((pass + 1))
-    elif cmp -s "$tmp/res.out" "$tmp/full.out"; then
+    elif [ "$(wc -l < "$tmp/res.out")" = "$(wc -l < "$tmp/full.out")" ] &&
+         [ "$(head -1 "$tmp/res.out")" = "$(head -1 "$tmp/full.out")" ] &&
+         [ -z "$(tail -c 1 "$tmp/res.out")" ]; then
         echo "ok   SIG$sig (exit $rc): the run had finished; the new file is complete"; pass=$((pass + 1))
     else
         echo "FAIL SIG$sig: the file is neither the previous nor a complete new one"; fail=$((fail + 1))
