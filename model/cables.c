@@ -81,6 +81,16 @@
  * radius (as CRANE_DAMPING_EPS in crane.c), m */
 #define CABLES_DAMPING_EPS 1e-4
 
+/* CVodeGetReturnFlagName returns a string the caller must free: copy it
+ * into a static-size buffer of the caller's */
+static const char *flag_text(int flag, char buf[64])
+{
+    char *n = CVodeGetReturnFlagName(flag);
+    snprintf(buf, 64, "%s", n ? n : "unknown flag");
+    free(n); /* allocated by SUNDIALS with malloc */
+    return buf;
+}
+
 static const double corner_sx[4] = {-1.0, -1.0, 1.0, 1.0}; /* along b */
 static const double corner_sy[4] = {-1.0, 1.0, 1.0, -1.0}; /* along a */
 
@@ -648,7 +658,7 @@ static crane_result cv_fail(crane_cables_sim *s, int flag, double t, const char 
     char detail[512];
     snprintf(detail, sizeof detail, "%s", s->err);
     sim_error(s, "CVODES (cables model) failed at t = %.6g s%s: %s (%s)%s%s", t, where,
-              CVodeGetReturnFlagName(flag), hint(flag), detail[0] ? "; CVODES said: " : "", detail);
+              flag_text(flag, (char[64]){0}), hint(flag), detail[0] ? "; CVODES said: " : "", detail);
     return CRANE_ERR_SOLVER;
 }
 

@@ -66,6 +66,16 @@ struct crane_sim {
     char err[512];
 };
 
+/* CVodeGetReturnFlagName returns a string the caller must free: copy it
+ * into a static-size buffer of the caller's */
+static const char *flag_text(int flag, char buf[64])
+{
+    char *n = CVodeGetReturnFlagName(flag);
+    snprintf(buf, 64, "%s", n ? n : "unknown flag");
+    free(n); /* allocated by SUNDIALS with malloc */
+    return buf;
+}
+
 static void sim_error(crane_sim *s, const char *fmt, ...)
 {
     va_list ap;
@@ -338,10 +348,10 @@ static crane_result cv_fail(crane_sim *s, int flag, double t_phys, const char *w
         sim_error(s, "CVODES failed at t = %.6g s%s: %s: the state reached the edge of the model's domain at "
                      "t = %.6g s (swing radius close to the cable length, or l <= sqrt(2) R with a rotating "
                      "spreader): check the initial swing and the inputs",
-                  t_phys, where, CVodeGetReturnFlagName(flag), td);
+                  t_phys, where, flag_text(flag, (char[64]){0}), td);
         return CRANE_ERR_SOLVER;
     }
-    sim_error(s, "CVODES failed at t = %.6g s%s: %s (%s)%s%s", t_phys, where, CVodeGetReturnFlagName(flag),
+    sim_error(s, "CVODES failed at t = %.6g s%s: %s (%s)%s%s", t_phys, where, flag_text(flag, (char[64]){0}),
               hint(flag), detail[0] ? "; CVODES said: " : "", detail);
     return CRANE_ERR_SOLVER;
 }
@@ -383,7 +393,7 @@ static crane_result setup_sens(crane_sim *s, int ns)
         if (!flag) flag = CVodeSetSensErrCon(s->cv, SUNTRUE);
     }
     if (flag) {
-        sim_error(s, "CVODES sensitivity set-up failed: %s", CVodeGetReturnFlagName(flag));
+        sim_error(s, "CVODES sensitivity set-up failed: %s", flag_text(flag, (char[64]){0}));
         return CRANE_ERR_SOLVER;
     }
     s->sens_active = 1;
