@@ -1,0 +1,90 @@
+/* bench_tune.c: cost of one objective evaluation and wall time of a full
+ * default tuning (not a test).
+ * usage: rtg_tune_bench CASE [-j N] [--eval-only] [--out tuned.fll]
+ * Prints the planning time, the median of 5 objective evaluations of the
+ * starting controller (j threads), the flights per evaluation, and, unless
+ * --eval-only, the wall time of tune_run with the case's [tune] settings. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "tune.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+int main(int argc, char **argv)
+{
+    const char *path = NULL, *out = NULL;
+    int j = 2, eval_only = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "-j") && i + 1 < argc)
+            j = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--eval-only"))
+            eval_only = 1;
+        else if (!strcmp(argv[i], "--out") && i + 1 < argc)
+            out = argv[++i];
+        else
+            path = argv[i];
+    }
+    crane_case *c = crane_case_load(path, 0, NULL);
+    tune_opts o;
+    tune_opts_default(&o);
+    if (!c || crane_case_status(c) || tune_opts_from_case(c, &o)) {
+        fprintf(stderr, "%s\n", c ? crane_case_error(c) : "out of memory");
+        return 2;
+    }
+    o.threads = j;
+    o.progress = 1;
+    tune *t = tune_create(c, &o, NULL);
+    if (!t || tune_status(t) < 0) {
+        fprintf(stderr, "%s\n", t ? tune_error(t) : "out of memory");
+        return 1;
+    }
+    double t0 = now();
+    if (tune_plan(t) != TUNE_SUCCESS) {
+        fprintf(stderr, "%s\n", tune_error(t));
+        return 1;
+    }
+    printf("planning %d + %d moves: %.2f s\n", o.nd0, o.nval, now() - t0);
+    double dt[5], J = 0, me = 0;
+    for (int k = 0; k < 5; k++) {
+        double a = now();
+        tune_objective(t, tune_best(t), &J, &me);
+        dt[k] = now() - a;
+    }
+    qsort(dt, 5, sizeof dt[0], cmp);
+    printf("one objective evaluation (%d flights, -j %d): median %.1f ms (J = %.6g, max|eps| = %.3f mm)\n",
+           o.nd0 * o.nplants, j, 1e3 * dt[2], J, 1e3 * me);
+    if (!eval_only) {
+        double a = now();
+        tune_result r = tune_run(t);
+        double w = now() - a;
+        printf("full tuning (-j %d, %d + %d evaluations budget): %s, %ld evaluations, wall %.1f s "
+               "(%.1f ms per evaluation), J %.6g -> %.6g\n",
+               j, o.global_maxeval, o.local_maxeval, tune_result_to_string(r), tune_evaluations(t), w,
+               1e3 * tune_seconds_per_eval(t), tune_start_objective(t), tune_best_objective(t));
+        if (out) {
+            FILE *f = fopen(out, "w");
+            if (f) {
+                tune_write_fll(t, f);
+                fclose(f);
+            }
+        }
+    }
+    tune_free(t);
+    crane_case_free(c);
+    return 0;
+}

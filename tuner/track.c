@@ -1,0 +1,621 @@
+/* track.c: the tracking controller's closed loop (issue 6).
+ *
+ * Task (thesis ch. 7, ../shared/model.md): gantry still, the XZ plane, the
+ * active states {x_T, l, r_x} (crane_sim_set_active); container top centre
+ * at the origin; land with eps = x_c - x_s within 25 mm.
+ *
+ * Reference. The planner's solution is N segments of duration tau with
+ * constant trolley and hoist accelerations a_k, so x_T,ref(t), l_ref(t) and
+ * their rates are closed-form piecewise quadratics. The swing r_x,ref(t) is
+ * sampled by plan_trajectory every <= 0.01 s (at the check tolerance
+ * 1e-11) and interpolated by cubic Hermite on (r_x, r_x'). The planned
+ * spreader is the model's crane_spreader of (x_T,ref, l_ref, r_x,ref).
+ * After T the trolley and swing references are held at their final values
+ * and the planned spreader at its landed position; the hoist reference
+ * creeps on at TUNE_CREEP_SPEED (ramped at TUNE_CREEP_ACC), because the plan
+ * reaches z_s = 0 at rest at T, a tangency that a loop ending a fraction of
+ * a millimetre short would never touch.
+ *
+ * Control law, every period T_c (0.01 s) from t_k:
+ *   feed-forward  a_ff = (v_ref(t_k + T_c) - v_ref(t_k)) / T_c, the plan's
+ *                 acceleration averaged over the period: the period's
+ *                 velocity change is the plan's exactly, although the
+ *                 plan's switches do not fall on period boundaries;
+ *   corrections   (dT, dS, dl) = fuzzy(ex, ev, es, esd, el, evl), see tune.h;
+ *   a_T = a_ffT + dT + dS, a_l = a_ffl + dl, each saturated to the
+ *   acceleration limit and to (+-v_max - v)/T_c (fuzzy/fly.c), held over the
+ *   period.
+ * Measurements: trolley and hoist positions and speeds exactly (encoders);
+ * the spreader's horizontal position x_s with optional Gaussian noise
+ * (tune_plant.noise_sd), from which r_x = x_s - x_T (theta_s = 0: q = 0).
+ * Swing observer (the rate of a noisy position cannot be differenced): on
+ * the swing error e = r_x - r_x,ref, predicted by the linear pendulum about
+ * the reference (small angles, variable length; thesis eq 2.26 linearised)
+ *     e'' = -((g - l'') / l) e - D_r e' - (a_T - a_ffT)
+ * (semi-implicit Euler over the period, with the commanded a_T and the
+ * nominal D_r) and corrected by the innovation nu = (r_meas - r_x,ref) - e^:
+ *     e^ += alpha nu,  e^' += (beta / T_c) nu   (an alpha-beta filter,
+ * alpha = 0.05, beta = alpha^2 / (2 - alpha): critically damped, about
+ * 3.6 rad/s). Noise-free and on the nominal plant the error stays at zero,
+ * so the loop reproduces the plan.
+ * Plant: the case's MCM with optional perturbations (tune_plant): D_r
+ * scaled, an initial swing at rest, trolley/hoist actual accelerations
+ * scaled (a hoist 5% slower than commanded is hoist_gain 0.95). One
+ * classical RK4 step per period (crane_rk4), the touch-down period redone
+ * by CVODES with its z_s root (crane_sim_propagate, z_stop = 0).
+ * Tracking deviation: |(x_s, z_s) - (x_s,ref, z_s,ref)| at every period end
+ * and at touch-down, the largest over the flight.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tune_impl.h"
+
+const char *const tune_in_names[TUNE_IN_N] = {"ex", "ev", "es", "esd", "el", "evl"};
+const char *const tune_out_names[TUNE_OUT_N] = {"dT", "dS", "dl"};
+
+const char *tune_result_to_string(tune_result r)
+{
+    switch (r) {
+    case TUNE_SUCCESS: return "success";
+    case TUNE_INTERRUPTED: return "interrupted (best controller so far kept)";
+    case TUNE_ERR_INPUT: return "bad input";
+    case TUNE_ERR_PLAN: return "a reference move could not be planned";
+    case TUNE_ERR_MODEL: return "the closed loop failed";
+    case TUNE_ERR_NOMEM: return "out of memory";
+    case TUNE_ERR_IO: return "file could not be written";
+    case TUNE_ERR_NLOPT: return "NLopt failed";
+    }
+    return "unknown result";
+}
+
+void tune_plant_nominal(tune_plant *p)
+{
+    memset(p, 0, sizeof *p);
+    snprintf(p->name, sizeof p->name, "nominal");
+    p->damping_r_scale = 1.0;
+    p->hoist_gain = 1.0;
+    p->trolley_gain = 1.0;
+}
+
+void tune_fly_opts_default(tune_fly_opts *o)
+{
+    o->control_period = 0.01;
+    o->t_max = 20.0;
+    o->obs_alpha = 0.05;
+    o->obs_beta = 0.05 * 0.05 / (2.0 - 0.05);
+}
+
+/* ------------------------------------------------------------------ */
+/* Reference                                                           */
+/* ------------------------------------------------------------------ */
+typedef struct collect {
+    tune_ref *r;
+    int cap;
+    int fail;
+} collect;
+
+static int collect_sample(void *user, const crane_sample *smp)
+{
+    collect *c = user;
+    tune_ref *r = c->r;
+    if (r->ns > 0 && smp->t <= r->ts[r->ns - 1])
+        return 0; /* a repeated boundary time */
+    if (r->ns == c->cap) {
+        int cap = c->cap ? 2 * c->cap : 4096;
+        double *a = crane_realloc(r->ts, sizeof(double) * (size_t)cap);
+        if (a) r->ts = a;
+        double *b = a ? crane_realloc(r->rx, sizeof(double) * (size_t)cap) : NULL;
+        if (b) r->rx = b;
+        double *d = b ? crane_realloc(r->vrx, sizeof(double) * (size_t)cap) : NULL;
+        if (d) r->vrx = d;
+        if (!d) {
+            c->fail = 1;
+            return 1;
+        }
+        c->cap = cap;
+    }
+    r->ts[r->ns] = smp->t;
+    r->rx[r->ns] = smp->x[CRANE_R_X];
+    r->vrx[r->ns] = smp->x[CRANE_RATE(CRANE_R_X)];
+    r->ns++;
+    return 0;
+}
+
+void tune_ref_free(tune_ref *r)
+{
+    if (!r)
+        return;
+    crane_free(r->aT);
+    crane_free(r->al);
+    crane_free(r->xT);
+    crane_free(r->vT);
+    crane_free(r->l);
+    crane_free(r->vl);
+    crane_free(r->ts);
+    crane_free(r->rx);
+    crane_free(r->vrx);
+    crane_free(r);
+}
+
+tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    double tau = 0.0;
+    const double *acc = NULL;
+    int n = plan_get_controls(p, &tau, &acc);
+    if (n <= 0 || !(tau > 0.0)) {
+        snprintf(err, errlen, "tune_ref_create: the plan is not solved");
+        return TUNE_ERR_INPUT;
+    }
+    tune_ref *r = crane_calloc(1, sizeof *r);
+    if (!r)
+        goto nomem;
+    r->spec = *plan_get_spec(p);
+    r->nseg = n;
+    r->tau = tau;
+    r->T = tau * n;
+    r->d0 = r->spec.x0[CRANE_X_T] + r->spec.x0[CRANE_X_V] - r->spec.target;
+    r->aT = crane_malloc(sizeof(double) * (size_t)n);
+    r->al = crane_malloc(sizeof(double) * (size_t)n);
+    r->xT = crane_malloc(sizeof(double) * (size_t)(n + 1));
+    r->vT = crane_malloc(sizeof(double) * (size_t)(n + 1));
+    r->l = crane_malloc(sizeof(double) * (size_t)(n + 1));
+    r->vl = crane_malloc(sizeof(double) * (size_t)(n + 1));
+    if (!r->aT || !r->al || !r->xT || !r->vT || !r->l || !r->vl)
+        goto nomem;
+    r->xT[0] = r->spec.x0[CRANE_X_T];
+    r->vT[0] = r->spec.x0[CRANE_RATE(CRANE_X_T)];
+    r->l[0] = r->spec.x0[CRANE_L];
+    r->vl[0] = r->spec.x0[CRANE_RATE(CRANE_L)];
+    for (int k = 0; k < n; k++) {
+        r->aT[k] = acc[k * CRANE_NU + CRANE_X_T];
+        r->al[k] = acc[k * CRANE_NU + CRANE_L];
+        r->xT[k + 1] = r->xT[k] + r->vT[k] * tau + 0.5 * r->aT[k] * tau * tau;
+        r->vT[k + 1] = r->vT[k] + r->aT[k] * tau;
+        r->l[k + 1] = r->l[k] + r->vl[k] * tau + 0.5 * r->al[k] * tau * tau;
+        r->vl[k + 1] = r->vl[k] + r->al[k] * tau;
+    }
+    /* dense swing samples: every <= 0.01 s */
+    collect col = {r, 0, 0};
+    plan_result pr = plan_trajectory(p, collect_sample, &col);
+    if (col.fail)
+        goto nomem;
+    if (pr != PLAN_OPTIMAL || r->ns < 2) {
+        snprintf(err, errlen, "tune_ref_create: %s", plan_error(p));
+        tune_ref_free(r);
+        return TUNE_ERR_PLAN;
+    }
+    double xs, zs;
+    r->have_end = 0;
+    tune_ref_eval(r, r->T, NULL, NULL, NULL, NULL, NULL, NULL, &xs, &zs);
+    r->xs_T = xs;
+    r->zs_T = zs;
+    r->have_end = 1;
+    *out = r;
+    return TUNE_SUCCESS;
+nomem:
+    tune_ref_free(r);
+    snprintf(err, errlen, "out of memory");
+    return TUNE_ERR_NOMEM;
+}
+
+tune_result tune_ref_plan(const plan_spec *spec, tune_ref **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    plan_spec s = *spec;
+    if (!(s.dt_out > 0.0) || s.dt_out > 0.01)
+        s.dt_out = 0.01;
+    plan *p = plan_create(&s);
+    if (!p) {
+        snprintf(err, errlen, "out of memory");
+        return TUNE_ERR_NOMEM;
+    }
+    plan_result pr = plan_status(p);
+    if (pr == PLAN_OPTIMAL)
+        pr = plan_solve(p);
+    if (pr != PLAN_OPTIMAL) {
+        snprintf(err, errlen, "plan D0 = %g m: %s", s.x0[CRANE_X_T] + s.x0[CRANE_X_V] - s.target, plan_error(p));
+        plan_free(p);
+        return pr == PLAN_ERR_NOMEM ? TUNE_ERR_NOMEM : pr == PLAN_ERR_INPUT ? TUNE_ERR_INPUT : TUNE_ERR_PLAN;
+    }
+    tune_result tr = tune_ref_create(p, out, err, errlen);
+    plan_free(p);
+    return tr;
+}
+
+double tune_ref_T(const tune_ref *r) { return r->T; }
+double tune_ref_d0(const tune_ref *r) { return r->d0; }
+
+void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *l, double *vl, double *rx,
+                   double *vrx, double *xs, double *zs)
+{
+    double x_T, v_T, L, v_L, r_x, v_r;
+    int n = r->nseg;
+    if (t >= r->T) {
+        /* held; hoist creep: v = min(a_c s, v_c) */
+        double s = t - r->T, vc = TUNE_CREEP_SPEED, ac = TUNE_CREEP_ACC, s1 = vc / ac;
+        x_T = r->xT[n];
+        v_T = r->vT[n];
+        L = r->l[n] + (s <= s1 ? 0.5 * ac * s * s : 0.5 * ac * s1 * s1 + vc * (s - s1));
+        v_L = r->vl[n] + (s <= s1 ? ac * s : vc);
+        r_x = r->rx[r->ns - 1];
+        v_r = 0.0;
+    } else {
+        if (t < 0.0)
+            t = 0.0;
+        int k = (int)(t / r->tau);
+        if (k >= n)
+            k = n - 1;
+        double s = t - k * r->tau;
+        x_T = r->xT[k] + r->vT[k] * s + 0.5 * r->aT[k] * s * s;
+        v_T = r->vT[k] + r->aT[k] * s;
+        L = r->l[k] + r->vl[k] * s + 0.5 * r->al[k] * s * s;
+        v_L = r->vl[k] + r->al[k] * s;
+        /* swing: binary search, cubic Hermite */
+        int lo = 0, hi = r->ns - 1;
+        if (t >= r->ts[hi]) {
+            r_x = r->rx[hi];
+            v_r = r->vrx[hi];
+        } else {
+            while (hi - lo > 1) {
+                int mid = (lo + hi) / 2;
+                if (r->ts[mid] <= t)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            double h = r->ts[hi] - r->ts[lo], u = (t - r->ts[lo]) / h;
+            double y0 = r->rx[lo], y1 = r->rx[hi], m0 = r->vrx[lo] * h, m1 = r->vrx[hi] * h;
+            double u2 = u * u, u3 = u2 * u;
+            r_x = (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1;
+            v_r = ((6 * u2 - 6 * u) * y0 + (3 * u2 - 4 * u + 1) * m0 + (-6 * u2 + 6 * u) * y1 + (3 * u2 - 2 * u) * m1) / h;
+        }
+    }
+    if (xT) *xT = x_T;
+    if (vT) *vT = v_T;
+    if (l) *l = L;
+    if (vl) *vl = v_L;
+    if (rx) *rx = r_x;
+    if (vrx) *vrx = v_r;
+    if (xs || zs) {
+        if (t >= r->T && r->have_end) {
+            if (xs) *xs = r->xs_T;
+            if (zs) *zs = r->zs_T;
+        } else {
+            double x[CRANE_NX], ps[3];
+            memcpy(x, r->spec.x0, sizeof x);
+            x[CRANE_X_T] = x_T;
+            x[CRANE_L] = L;
+            x[CRANE_R_X] = r_x;
+            x[CRANE_RATE(CRANE_X_T)] = v_T;
+            x[CRANE_RATE(CRANE_L)] = v_L;
+            x[CRANE_RATE(CRANE_R_X)] = v_r;
+            crane_spreader(&r->spec.params, x, ps, NULL, NULL);
+            if (xs) *xs = ps[0];
+            if (zs) *zs = ps[2];
+        }
+    }
+}
+
+/* ------------------------------------------------------------------ */
+/* The starting controller                                             */
+/* ------------------------------------------------------------------ */
+static const char *const lv5[5] = {"NB", "NS", "ZE", "PS", "PB"};
+static const char *const lv7[7] = {"NB", "NM", "NS", "ZE", "PS", "PM", "PB"};
+
+typedef struct sbuf {
+    char *s;
+    size_t n, cap;
+    int fail;
+} sbuf;
+
+static void sb_printf(sbuf *b, const char *fmt, ...)
+{
+    if (b->fail)
+        return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int k = vsnprintf(b->s + b->n, b->cap - b->n, fmt, ap);
+        va_end(ap);
+        if (k < 0) {
+            b->fail = 1;
+            return;
+        }
+        if ((size_t)k < b->cap - b->n) {
+            b->n += (size_t)k;
+            return;
+        }
+        size_t cap = 2 * b->cap + (size_t)k + 1;
+        char *s = crane_realloc(b->s, cap);
+        if (!s) {
+            b->fail = 1;
+            return;
+        }
+        b->s = s;
+        b->cap = cap;
+    }
+}
+
+static void input_var(sbuf *b, const char *name, const char *desc, double R)
+{
+    /* peaks 0, +-0.25 R, +-0.6 R */
+    double p1 = 0.25 * R, p2 = 0.6 * R;
+    sb_printf(b, "InputVariable: %s\n  description: %s\n  enabled: true\n  range: %.17g %.17g\n  lock-range: true\n",
+              name, desc, -R, R);
+    sb_printf(b, "  term: NB Trapezoid -inf -inf %.17g %.17g\n", -p2, -p1);
+    sb_printf(b, "  term: NS Triangle %.17g %.17g %.17g\n", -p2, -p1, 0.0);
+    sb_printf(b, "  term: ZE Triangle %.17g %.17g %.17g\n", -p1, 0.0, p1);
+    sb_printf(b, "  term: PS Triangle %.17g %.17g %.17g\n", 0.0, p1, p2);
+    sb_printf(b, "  term: PB Trapezoid %.17g %.17g inf inf\n", p1, p2);
+}
+
+static void output_var(sbuf *b, const char *name, const char *desc, double R)
+{
+    /* peaks 0, +-0.15 R, +-0.4 R, +-0.75 R; the outer feet at the range ends */
+    double pk[7] = {-0.75 * R, -0.4 * R, -0.15 * R, 0.0, 0.15 * R, 0.4 * R, 0.75 * R};
+    sb_printf(b, "OutputVariable: %s\n  description: %s\n  enabled: true\n  range: %.17g %.17g\n  lock-range: true\n"
+                 "  aggregation: Maximum\n  defuzzifier: Centroid 10000\n  default: 0\n  lock-previous: false\n",
+              name, desc, -R, R);
+    for (int k = 0; k < 7; k++)
+        sb_printf(b, "  term: %s Triangle %.17g %.17g %.17g\n", lv7[k], k ? pk[k - 1] : -R, pk[k], k < 6 ? pk[k + 1] : R);
+}
+
+static void rule_block(sbuf *b, const char *name, const char *desc, const char *in1, const char *in2, const char *out)
+{
+    sb_printf(b, "RuleBlock: %s\n  description: %s\n  enabled: true\n  conjunction: Minimum\n  disjunction: Maximum\n"
+                 "  implication: Minimum\n  activation: General\n",
+              name, desc);
+    for (int i = 0; i < 5; i++)
+        for (int j = 0; j < 5; j++) {
+            int lvl = (i - 2) + (j - 2);
+            if (lvl < -3) lvl = -3;
+            if (lvl > 3) lvl = 3;
+            sb_printf(b, "  rule: if %s is %s and %s is %s then %s is %s\n", in1, lv5[i], in2, lv5[j], out, lv7[lvl + 3]);
+        }
+}
+
+char *tune_controller_default_fll(const crane_limits *lim)
+{
+    sbuf b = {crane_malloc(8192), 0, 8192, 0};
+    if (!b.s)
+        return NULL;
+    b.s[0] = 0;
+    sb_printf(&b, "Engine: tracking\n  description: rtg tracking controller: plan feed-forward + fuzzy corrections "
+                  "(tuner/tune.h); aT = a_plan + dT + dS, al = a_plan + dl\n");
+    input_var(&b, "ex", "trolley position error x_T,ref - x_T (m)", 0.2);
+    input_var(&b, "ev", "trolley speed error x_T,ref' - x_T' (m/s)", 0.2);
+    input_var(&b, "es", "swing error r_x - r_x,ref, observed (m)", 0.2);
+    input_var(&b, "esd", "swing rate error r_x' - r_x,ref', observed (m/s)", 0.2);
+    input_var(&b, "el", "cable length error l_ref - l (m)", 0.1);
+    input_var(&b, "evl", "hoist speed error l_ref' - l' (m/s)", 0.1);
+    output_var(&b, "dT", "trolley tracking correction (m/s^2)", lim->acc[CRANE_X_T]);
+    output_var(&b, "dS", "trolley anti-sway correction (m/s^2)", lim->acc[CRANE_X_T]);
+    output_var(&b, "dl", "hoist tracking correction (m/s^2)", lim->acc[CRANE_L]);
+    rule_block(&b, "trolley", "position/speed error to trolley correction (diagonal table)", "ex", "ev", "dT");
+    rule_block(&b, "swing", "swing error and rate to trolley correction (diagonal table)", "es", "esd", "dS");
+    rule_block(&b, "hoist", "length/speed error to hoist correction (diagonal table)", "el", "evl", "dl");
+    if (b.fail) {
+        crane_free(b.s);
+        return NULL;
+    }
+    return b.s;
+}
+
+fz_engine *tune_controller_default(const crane_limits *lim)
+{
+    char *text = tune_controller_default_fll(lim);
+    if (!text)
+        return NULL;
+    fz_engine *e = fz_engine_parse(text, "tracking (built in)");
+    crane_free(text);
+    return e;
+}
+
+int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
+{
+    for (int j = 0; j < TUNE_OUT_N; j++)
+        if (fz_engine_output_index(e, tune_out_names[j]) < 0) {
+            snprintf(err, errlen, "not a tracking controller: no output '%s' (needs dT dS dl)", tune_out_names[j]);
+            return 0;
+        }
+    int ni = fz_engine_ninputs(e);
+    for (int i = 0; i < ni; i++) {
+        int found = 0;
+        for (int k = 0; k < TUNE_IN_N; k++)
+            if (!strcmp(fz_engine_input_name(e, i), tune_in_names[k]))
+                found = 1;
+        if (!found) {
+            snprintf(err, errlen, "tracking controller input '%s' is not one of ex ev es esd el evl",
+                     fz_engine_input_name(e, i));
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* ------------------------------------------------------------------ */
+/* The loop                                                            */
+/* ------------------------------------------------------------------ */
+static uint64_t splitmix64(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+static double gauss(uint64_t *s)
+{
+    /* Box-Muller, one of the pair (deterministic, platform independent up to libm) */
+    double u1 = ((double)(splitmix64(s) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+    double u2 = ((double)(splitmix64(s) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+    return sqrt(-2.0 * log(u1)) * cos(2.0 * M_PI * u2);
+}
+
+static double clampd(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
+
+tune_result tune_fly(const tune_ref *ref, fz_engine *e, const tune_plant *pl, const tune_fly_opts *o,
+                     fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err, size_t errlen)
+{
+    memset(res, 0, sizeof *res);
+    tune_plant nom;
+    if (!pl) {
+        tune_plant_nominal(&nom);
+        pl = &nom;
+    }
+    tune_fly_opts od;
+    if (!o) {
+        tune_fly_opts_default(&od);
+        o = &od;
+    }
+    const plan_spec *sp = &ref->spec;
+    const crane_limits *L = &sp->limits;
+    crane_params P = sp->params;
+    P.D_r *= pl->damping_r_scale;
+    double Tc = o->control_period;
+
+    int ni = fz_engine_ninputs(e), map[TUNE_IN_N];
+    if (ni > TUNE_IN_N || !tune_is_tracking(e, err, errlen)) {
+        if (ni > TUNE_IN_N)
+            snprintf(err, errlen, "tracking controller has %d inputs (at most %d)", ni, TUNE_IN_N);
+        return TUNE_ERR_INPUT;
+    }
+    for (int i = 0; i < ni; i++)
+        for (int k = 0; k < TUNE_IN_N; k++)
+            if (!strcmp(fz_engine_input_name(e, i), tune_in_names[k]))
+                map[i] = k;
+    int no = fz_engine_noutputs(e), jo[TUNE_OUT_N];
+    for (int j = 0; j < TUNE_OUT_N; j++)
+        jo[j] = fz_engine_output_index(e, tune_out_names[j]);
+    double out[16];
+    if (no > 16) {
+        snprintf(err, errlen, "tracking controller has %d outputs (at most 16)", no);
+        return TUNE_ERR_INPUT;
+    }
+
+    double x[CRANE_NX], xn[CRANE_NX], u[CRANE_NU] = {0}, ps[3], vs[3];
+    memcpy(x, sp->x0, sizeof x);
+    x[CRANE_R_X] += pl->swing0;
+    crane_spreader(&P, x, ps, vs, NULL);
+    if (!(ps[2] > 0.0)) {
+        snprintf(err, errlen, "the spreader starts at or below the container top (z_s = %g m)", ps[2]);
+        return TUNE_ERR_INPUT;
+    }
+    uint64_t rng = (uint64_t)pl->noise_seed;
+    crane_sim *sim = NULL;
+    fz_engine_reset(e);
+    double g = P.g, Dr0 = sp->params.D_r;
+    double eh = 0.0, edh = 0.0;
+    double T = ref->T, tend = T + o->t_max;
+    long nmax = (long)ceil(tend / Tc - 1e-9);
+    res->T_opt = T;
+    res->T_land = tend;
+    res->min_l = res->max_l = x[CRANE_L];
+    tune_result rc = TUNE_SUCCESS;
+    double xr, vr, lr, vlr, rr, vrr, vr1, vlr1;
+    for (long k = 0; k < nmax; k++) {
+        double t = (double)k * Tc;
+        tune_ref_eval(ref, t, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
+        tune_ref_eval(ref, t + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
+        double xT = x[CRANE_X_T], vT = x[CRANE_RATE(CRANE_X_T)], l = x[CRANE_L], vl = x[CRANE_RATE(CRANE_L)];
+        /* measurement and observer correction */
+        double rm = ps[0] - (x[CRANE_X_V] + xT);
+        if (pl->noise_sd > 0.0)
+            rm += pl->noise_sd * gauss(&rng);
+        if (k == 0) {
+            eh = rm - rr;
+            edh = 0.0;
+        } else {
+            double nu = (rm - rr) - eh;
+            eh += o->obs_alpha * nu;
+            edh += o->obs_beta / Tc * nu;
+        }
+        double v[TUNE_IN_N] = {xr - xT, vr - vT, eh, edh, lr - l, vlr - vl};
+        double in[TUNE_IN_N];
+        for (int i = 0; i < ni; i++)
+            in[i] = v[map[i]];
+        fz_result fr = fz_engine_process(e, in, out);
+        if (fr != FZ_OK) {
+            snprintf(err, errlen, "t = %.2f s: controller: %s", t, fz_engine_error(e));
+            rc = TUNE_ERR_MODEL;
+            break;
+        }
+        double affT = (vr1 - vr) / Tc, affl = (vlr1 - vlr) / Tc;
+        double aT = clampd(affT + out[jo[TUNE_OUT_DT]] + out[jo[TUNE_OUT_DS]], -L->acc[CRANE_X_T], L->acc[CRANE_X_T]);
+        aT = clampd(aT, (-L->vel[CRANE_X_T] - vT) / Tc, (L->vel[CRANE_X_T] - vT) / Tc);
+        double al = clampd(affl + out[jo[TUNE_OUT_DL]], -L->acc[CRANE_L], L->acc[CRANE_L]);
+        al = clampd(al, (-L->vel[CRANE_L] - vl) / Tc, (L->vel[CRANE_L] - vl) / Tc);
+        if (fabs(aT) > res->max_abs_aT) res->max_abs_aT = fabs(aT);
+        if (fabs(al) > res->max_abs_al) res->max_abs_al = fabs(al);
+        u[CRANE_X_T] = aT;
+        u[CRANE_L] = al;
+        if (fn && fn(user, t, x, u, ps))
+            break;
+        /* observer prediction over the period (commanded accelerations) */
+        double w2 = (g - al) / l;
+        edh += Tc * (-w2 * eh - Dr0 * edh - (aT - affT));
+        eh += Tc * edh;
+        /* the plant */
+        double up[CRANE_NU] = {0};
+        up[CRANE_X_T] = pl->trolley_gain * aT;
+        up[CRANE_L] = pl->hoist_gain * al;
+        memcpy(xn, x, sizeof xn);
+        crane_rk4(&P, xn, up, Tc, Tc);
+        double t_hit = Tc;
+        crane_spreader(&P, xn, ps, vs, NULL);
+        if (!(ps[2] > 0.0) || !isfinite(ps[2])) {
+            if (!sim) {
+                sim = crane_sim_create(&P, 1e-10, 1e-12);
+                const int act[3] = {CRANE_X_T, CRANE_L, CRANE_R_X};
+                if (!sim || crane_sim_set_active(sim, 3, act) != CRANE_OK) {
+                    snprintf(err, errlen, "out of memory");
+                    rc = TUNE_ERR_NOMEM;
+                    break;
+                }
+            }
+            crane_result cr = crane_sim_propagate(sim, x, up, NULL, Tc, 1, xn, NULL, NULL, 0.0, &t_hit);
+            if (cr != CRANE_OK) {
+                snprintf(err, errlen, "t = %.2f s: crane model: %s", t, crane_sim_error(sim));
+                rc = TUNE_ERR_MODEL;
+                break;
+            }
+            crane_spreader(&P, xn, ps, vs, NULL);
+        }
+        memcpy(x, xn, sizeof x);
+        res->nperiods = k + 1;
+        double t1 = t + t_hit, xsr, zsr;
+        tune_ref_eval(ref, t1, NULL, NULL, NULL, NULL, NULL, NULL, &xsr, &zsr);
+        double dev = hypot(ps[0] - xsr, ps[2] - zsr);
+        if (dev > res->max_track_dev_m || !isfinite(dev))
+            res->max_track_dev_m = dev;
+        double vTn = fabs(x[CRANE_RATE(CRANE_X_T)]), vln = fabs(x[CRANE_RATE(CRANE_L)]);
+        if (vTn > res->max_abs_vT) res->max_abs_vT = vTn;
+        if (vln > res->max_abs_vl) res->max_abs_vl = vln;
+        if (x[CRANE_L] > res->max_l) res->max_l = x[CRANE_L];
+        if (x[CRANE_L] < res->min_l) res->min_l = x[CRANE_L];
+        if (t_hit < Tc || ps[2] <= 0.0) {
+            res->landed = 1;
+            res->T_land = t1;
+            res->eps_m = sp->target - ps[0];
+            res->v_land_m_s = -vs[2];
+            res->u_land_m_s = vs[0];
+            res->within = fabs(res->eps_m) <= sp->landing_tolerance;
+            if (fn)
+                fn(user, t1, x, u, ps);
+            break;
+        }
+        if (!isfinite(x[CRANE_R_X]) || fabs(x[CRANE_R_X]) > 0.9 * x[CRANE_L]) {
+            snprintf(err, errlen, "t = %.2f s: the swing diverged (r_x = %g m)", t1, x[CRANE_R_X]);
+            rc = TUNE_ERR_MODEL;
+            break;
+        }
+    }
+    crane_sim_free(sim);
+    return rc;
+}

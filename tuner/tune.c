@@ -1,0 +1,956 @@
+/* tune.c: NLopt tuning of the tracking controller's breakpoints (issue 6).
+ *
+ * Objective. A training flight f is a planned move D0 (default 3, 5, 7, 9,
+ * 12, 15 m) flown on a training plant (nominal, D_r x0.7 and x1.4, swing
+ * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow: none of them a
+ * robustness plant of the report). On the nominal plant the plan's
+ * feed-forward alone flies the plan (the model is the planner's), so the
+ * corrections are only exercised by a plant that differs from the model:
+ * tuning on nominal moves alone would be tuning nothing. Its score
+ *     s_f = w_dev (dev_f / 25 mm)^2 + w_eps (eps_f / 25 mm)^2
+ *         + w_time ((T_land,f - T_f) / (0.02 T_f))^2
+ * normalises each figure by its tolerance (25 mm tracking, 25 mm twistlock
+ * float, 2% of the plan's time), so 1 means "at the tolerance"; squares
+ * make a figure well inside its tolerance cost little and one outside cost
+ * much. A flight that does not land scores 1e4. Over the flights
+ *     J = mean_f s_f + max_f s_f
+ * (the mean for overall accuracy, the max because the requirement holds
+ * per move). Constraint: c = max_f |eps_f| / tolerance - 1 <= 0.
+ *
+ * Algorithms (derivative-free: the loop is not smooth in the breakpoints:
+ * saturations, the touch-down period, min/max inference):
+ *   global: GN_ISRES (improved stochastic ranking evolution strategy): a
+ *     population method that takes nonlinear inequality constraints
+ *     directly (stochastic ranking of objective and violation), needs only
+ *     box bounds, is seeded by nlopt_srand and starts from the given point.
+ *   local:  LN_COBYLA from the global best: linear models of objective and
+ *     constraint in a trust region, takes the constraint directly too, and
+ *     makes progress from a few evaluations per step in 20-odd dimensions.
+ * Parallelism: the flights of one evaluation run on `threads` threads, each
+ * with its own engine clone (the engine's buffers) and its own simulator;
+ * results land in a per-flight slot and are reduced in flight order, so J
+ * does not depend on the thread count or scheduling. With nlopt_srand(seed)
+ * and a seeded training noise the whole run is repeatable.
+ */
+#include <math.h>
+#include <nlopt.h>
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "tune_impl.h"
+
+/* ------------------------------------------------------------------ */
+/* Options                                                             */
+/* ------------------------------------------------------------------ */
+static void plant(tune_plant *p, const char *name, double dr, double sw, double noise, unsigned long long seed,
+                  double hg, double tg)
+{
+    tune_plant_nominal(p);
+    snprintf(p->name, sizeof p->name, "%s", name);
+    p->damping_r_scale = dr;
+    p->swing0 = sw;
+    p->noise_sd = noise;
+    p->noise_seed = seed;
+    p->hoist_gain = hg;
+    p->trolley_gain = tg;
+}
+
+void tune_opts_default(tune_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    static const double d0[] = {3, 5, 7, 9, 12, 15}, val[] = {2.5, 4.5, 6.5, 8.5, 11, 13, 16};
+    o->nd0 = 6;
+    memcpy(o->d0, d0, sizeof d0);
+    o->nval = 7;
+    memcpy(o->val, val, sizeof val);
+    o->nplants = 6;
+    plant(&o->plants[0], "nominal", 1, 0, 0, 0, 1, 1);
+    plant(&o->plants[1], "damping_r_x0.7", 0.7, 0, 0, 0, 1, 1);
+    plant(&o->plants[2], "damping_r_x1.4", 1.4, 0, 0, 0, 1, 1);
+    plant(&o->plants[3], "swing0_0.05m", 1, 0.05, 0, 0, 1, 1);
+    plant(&o->plants[4], "noise_2.5mm", 1, 0, 0.0025, 0, 1, 1); /* seed: per flight from tune_opts.seed */
+    plant(&o->plants[5], "hoist_trolley_3pct_slow", 1, 0, 0, 0, 0.97, 0.97);
+    o->nrobust = 5;
+    plant(&o->robust[0], "damping_r_halved", 0.5, 0, 0, 0, 1, 1);
+    plant(&o->robust[1], "damping_r_doubled", 2.0, 0, 0, 0, 1, 1);
+    plant(&o->robust[2], "swing0_0.1m", 1, 0.1, 0, 0, 1, 1);
+    plant(&o->robust[3], "noise_5mm", 1, 0, 0.005, 12345, 1, 1);
+    plant(&o->robust[4], "hoist_5pct_slow", 1, 0, 0, 0, 0.95, 1);
+    o->seed = 1;
+    o->threads = 1;
+    o->symmetric = 1;
+    o->global_maxeval = 2400;
+    o->global_population = 0;
+    o->local_maxeval = 1200;
+    o->w_dev = o->w_eps = o->w_time = 1.0;
+    o->dev_scale = 0.025;
+    o->eps_scale = 0.025;
+    o->time_frac = 0.02;
+    o->progress = 0;
+    tune_fly_opts_default(&o->fly);
+}
+
+int tune_parse_list(const char *text, double *out, int max, char *err, size_t errlen)
+{
+    char *end;
+    const char *s = text;
+    if (strchr(text, ':')) {
+        double a = strtod(s, &end);
+        if (end == s || *end != ':')
+            goto bad;
+        s = end + 1;
+        double b = strtod(s, &end);
+        if (end == s || *end != ':')
+            goto bad;
+        s = end + 1;
+        double h = strtod(s, &end);
+        if (end == s || *end)
+            goto bad;
+        if (!(h > 0) || !(b >= a) || !isfinite(a) || !isfinite(b)) {
+            snprintf(err, errlen, "list '%s': from:to:step needs step > 0 and to >= from", text);
+            return -1;
+        }
+        int n = 0;
+        for (int k = 0;; k++) {
+            double v = a + k * h;
+            if (v > b + 1e-9 * fabs(h))
+                break;
+            if (n == max) {
+                snprintf(err, errlen, "list '%s': more than %d values", text, max);
+                return -1;
+            }
+            out[n++] = v;
+        }
+        return n;
+    }
+    int n = 0;
+    for (;;) {
+        double v = strtod(s, &end);
+        if (end == s || !isfinite(v))
+            goto bad;
+        if (n == max) {
+            snprintf(err, errlen, "list '%s': more than %d values", text, max);
+            return -1;
+        }
+        out[n++] = v;
+        while (*end == ' ')
+            end++;
+        if (!*end)
+            return n;
+        if (*end != ',')
+            goto bad;
+        s = end + 1;
+    }
+bad:
+    snprintf(err, errlen, "list '%s': expected numbers like 3,5,7 or 2:10:2", text);
+    return -1;
+}
+
+int tune_opts_from_case(crane_case *c, tune_opts *o)
+{
+    const char *s = NULL;
+    char err[256];
+    if (crane_case_get_string(c, "tune", "d0", NULL, &s))
+        return -1;
+    if (s && (o->nd0 = tune_parse_list(s, o->d0, TUNE_MAX_MOVES, err, sizeof err)) < 0)
+        return crane_case_fail(c, "tune", "d0", "%s", err), -1;
+    if (crane_case_get_string(c, "tune", "validation", NULL, &s))
+        return -1;
+    if (s && (o->nval = tune_parse_list(s, o->val, TUNE_MAX_MOVES, err, sizeof err)) < 0)
+        return crane_case_fail(c, "tune", "validation", "%s", err), -1;
+    int seed = (int)o->seed, sym = o->symmetric, nplants = o->nplants;
+    if (crane_case_get_int(c, "tune", "seed", seed, &seed) ||
+        crane_case_get_int(c, "tune", "threads", o->threads, &o->threads) ||
+        crane_case_get_int(c, "tune", "symmetric", sym, &sym) ||
+        crane_case_get_int(c, "tune", "training_plants", nplants, &nplants) ||
+        crane_case_get_int(c, "tune", "global_maxeval", o->global_maxeval, &o->global_maxeval) ||
+        crane_case_get_int(c, "tune", "global_population", o->global_population, &o->global_population) ||
+        crane_case_get_int(c, "tune", "local_maxeval", o->local_maxeval, &o->local_maxeval) ||
+        crane_case_get_double(c, "tune", "w_dev", o->w_dev, &o->w_dev) ||
+        crane_case_get_double(c, "tune", "w_eps", o->w_eps, &o->w_eps) ||
+        crane_case_get_double(c, "tune", "w_time", o->w_time, &o->w_time) ||
+        crane_case_get_double(c, "fuzzy", "control_period", o->fly.control_period, &o->fly.control_period))
+        return -1;
+    if (seed < 0)
+        return crane_case_fail(c, "tune", "seed", "must be >= 0, got %d", seed), -1;
+    o->seed = (unsigned)seed;
+    if (sym != 0 && sym != 1)
+        return crane_case_fail(c, "tune", "symmetric", "must be 0 or 1, got %d", sym), -1;
+    o->symmetric = sym;
+    if (nplants < 1 || nplants > o->nplants)
+        return crane_case_fail(c, "tune", "training_plants", "must be 1..%d (the first N of the list), got %d",
+                               o->nplants, nplants), -1;
+    o->nplants = nplants;
+    if (o->threads < 1 || o->threads > 256)
+        return crane_case_fail(c, "tune", "threads", "must be 1..256, got %d", o->threads), -1;
+    if (o->global_maxeval < 0 || o->local_maxeval < 0)
+        return crane_case_fail(c, "tune", "global_maxeval", "evaluation budgets must be >= 0"), -1;
+    if (o->global_population < 0)
+        return crane_case_fail(c, "tune", "global_population", "must be >= 0, got %d", o->global_population), -1;
+    if (!(o->w_dev >= 0 && o->w_eps >= 0 && o->w_time >= 0 && o->w_dev + o->w_eps + o->w_time > 0))
+        return crane_case_fail(c, "tune", "w_dev", "weights must be >= 0, not all 0"), -1;
+    if (!(o->fly.control_period > 0.0 && o->fly.control_period <= 1.0))
+        return crane_case_fail(c, "fuzzy", "control_period", "must be in (0, 1] s, got %g", o->fly.control_period), -1;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* The handle                                                          */
+/* ------------------------------------------------------------------ */
+typedef struct flight {
+    int ref;          /* index into refs */
+    tune_plant plant;
+} flight;
+
+typedef struct hist {
+    long eval;
+    int stage;        /* 0 start, 1 global, 2 local */
+    double J, max_eps;
+} hist;
+
+struct tune {
+    tune_result status;
+    char err[1024];
+    tune_opts o;
+    char case_path[512];
+    plan_spec base;
+    double target, cable_start, cable_end, tol;
+    fz_engine *start;        /* starting controller */
+    fz_engine *best;         /* best so far (same structure) */
+    tune_pmap *pm;
+    int nz;
+    double *z_start, *z_best, *z_last;
+    double J_start, eps_start, J_best, eps_best, J_last, eps_last;
+    int have_last, best_feasible;
+    int nrefs;               /* training refs [0, nd0), validation [nd0, nd0 + nval) */
+    tune_ref **refs;
+    int nflights;
+    flight *flights;         /* training flights */
+    tune_fly_result *fres;   /* [max flights] scratch */
+    int nslots;
+    fz_engine **slot;        /* per thread */
+    long nevals;
+    double eval_seconds;
+    double t0, elapsed;
+    int stage;
+    nlopt_opt opt;           /* the running optimiser */
+    volatile sig_atomic_t *stop;
+    int nhist, caphist;
+    hist *hist;
+    double last_print;
+    tune_result run_status;
+};
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static tune_result fail(tune *t, tune_result r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(t->err, sizeof t->err, fmt, ap);
+    va_end(ap);
+    return r;
+}
+
+const char *tune_error(const tune *t) { return t->err; }
+tune_result tune_status(const tune *t) { return t->status; }
+void tune_set_stop_flag(tune *t, volatile sig_atomic_t *flag) { t->stop = flag; }
+const fz_engine *tune_best(const tune *t) { return t->best; }
+double tune_best_objective(const tune *t) { return t->J_best; }
+double tune_start_objective(const tune *t) { return t->J_start; }
+long tune_evaluations(const tune *t) { return t->nevals; }
+double tune_seconds_per_eval(const tune *t) { return t->nevals ? t->eval_seconds / (double)t->nevals : NAN; }
+
+void tune_free(tune *t)
+{
+    if (!t)
+        return;
+    fz_engine_free(t->start);
+    fz_engine_free(t->best);
+    tune_pmap_free(t->pm);
+    crane_free(t->z_start);
+    crane_free(t->z_best);
+    crane_free(t->z_last);
+    if (t->refs)
+        for (int i = 0; i < t->nrefs; i++)
+            tune_ref_free(t->refs[i]);
+    crane_free(t->refs);
+    crane_free(t->flights);
+    crane_free(t->fres);
+    if (t->slot)
+        for (int i = 0; i < t->nslots; i++)
+            fz_engine_free(t->slot[i]);
+    crane_free(t->slot);
+    crane_free(t->hist);
+    crane_free(t);
+}
+
+static unsigned long long mix(unsigned long long a, unsigned long long b)
+{
+    unsigned long long z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
+{
+    tune *t = crane_calloc(1, sizeof *t);
+    if (!t)
+        return NULL;
+    t->status = TUNE_SUCCESS;
+    t->o = *o;
+    t->J_start = t->J_best = t->eps_start = t->eps_best = NAN;
+    snprintf(t->case_path, sizeof t->case_path, "%s", crane_case_path(c) ? crane_case_path(c) : "");
+    if (o->nd0 < 1 || o->nd0 > TUNE_MAX_MOVES || o->nval < 0 || o->nval > TUNE_MAX_MOVES || o->nplants < 1 ||
+        o->nplants > TUNE_MAX_PLANTS || o->nrobust < 0 || o->nrobust > TUNE_MAX_PLANTS || o->threads < 1) {
+        t->status = fail(t, TUNE_ERR_INPUT, "tune: bad option counts (moves, plants, threads)");
+        return t;
+    }
+    char err[512];
+    if (plan_spec_from_case(c, &t->base, err, sizeof err) != PLAN_OPTIMAL) {
+        t->status = fail(t, TUNE_ERR_INPUT, "%s", err);
+        return t;
+    }
+    t->base.dt_out = 0.01;
+    const crane_move *mv = crane_case_move(c);
+    t->target = mv->target;
+    t->cable_start = mv->cable_start;
+    t->cable_end = mv->cable_end;
+    t->tol = mv->landing_tolerance;
+    t->start = start ? fz_engine_clone(start) : tune_controller_default(&t->base.limits);
+    if (!t->start) {
+        t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
+        return t;
+    }
+    if (fz_engine_status(t->start) != FZ_OK) {
+        t->status = fail(t, TUNE_ERR_INPUT, "%s", fz_engine_error(t->start));
+        return t;
+    }
+    if (!tune_is_tracking(t->start, err, sizeof err)) {
+        t->status = fail(t, TUNE_ERR_INPUT, "start controller: %s", err);
+        return t;
+    }
+    t->best = fz_engine_clone(t->start);
+    t->pm = tune_pmap_create(t->start, o->symmetric);
+    if (!t->best || !t->pm) {
+        t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
+        return t;
+    }
+    if (*tune_pmap_error(t->pm)) {
+        t->status = fail(t, TUNE_ERR_INPUT, "start controller: %s", tune_pmap_error(t->pm));
+        return t;
+    }
+    t->nz = tune_pmap_count(t->pm);
+    size_t nzb = sizeof(double) * (size_t)(t->nz ? t->nz : 1);
+    t->z_start = crane_malloc(nzb);
+    t->z_best = crane_malloc(nzb);
+    t->z_last = crane_malloc(nzb);
+    t->nrefs = o->nd0 + o->nval;
+    t->refs = crane_calloc((size_t)t->nrefs, sizeof *t->refs);
+    t->nflights = o->nd0 * o->nplants;
+    t->flights = crane_calloc((size_t)t->nflights, sizeof *t->flights);
+    int maxf = t->nflights;
+    if (o->nval * (o->nrobust + 1) > maxf)
+        maxf = o->nval * (o->nrobust + 1);
+    t->fres = crane_calloc((size_t)maxf, sizeof *t->fres);
+    t->nslots = o->threads;
+    t->slot = crane_calloc((size_t)t->nslots, sizeof *t->slot);
+    if (!t->z_start || !t->z_best || !t->z_last || !t->refs || !t->flights || !t->fres || !t->slot) {
+        t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
+        return t;
+    }
+    for (int i = 0; i < t->nslots; i++)
+        if (!(t->slot[i] = fz_engine_clone(t->start))) {
+            t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
+            return t;
+        }
+    tune_pmap_get(t->pm, t->start, t->z_start);
+    memcpy(t->z_best, t->z_start, nzb);
+    /* the start engine itself is kept as written (the report's "untuned");
+     * the tuned structure starts from its z */
+    for (int m = 0; m < o->nd0; m++)
+        for (int p = 0; p < o->nplants; p++) {
+            flight *f = &t->flights[m * o->nplants + p];
+            f->ref = m;
+            f->plant = o->plants[p];
+            if (f->plant.noise_sd > 0.0)
+                f->plant.noise_seed = mix(o->seed, (unsigned long long)(m * o->nplants + p));
+        }
+    return t;
+}
+
+/* ------------------------------------------------------------------ */
+/* Parallel work                                                       */
+/* ------------------------------------------------------------------ */
+typedef struct job {
+    tune *t;
+    int n;                       /* items */
+    int next;
+    pthread_mutex_t mu;
+    /* flights */
+    const flight *fl;            /* [n] */
+    tune_ref *const *refs;       /* per item (flights: refs[fl[i].ref]) */
+    tune_fly_result *res;
+    tune_result *rc;
+    /* planning (fl == NULL, plan_mode) */
+    int plan_mode;
+    const double *d0;
+    tune_ref **out;
+    char (*err)[512];
+} job;
+
+typedef struct worker {
+    job *j;
+    int slot;
+} worker;
+
+static void *work(void *arg)
+{
+    worker *w = arg;
+    job *j = w->j;
+    for (;;) {
+        pthread_mutex_lock(&j->mu);
+        int i = j->next++;
+        pthread_mutex_unlock(&j->mu);
+        if (i >= j->n)
+            break;
+        if (j->plan_mode) {
+            plan_spec s = j->t->base;
+            plan_spec_set_move(&s, j->t->target, j->d0[i], j->t->cable_start, j->t->cable_end);
+            j->rc[i] = tune_ref_plan(&s, &j->out[i], j->err[i], sizeof j->err[i]);
+        } else {
+            const flight *f = &j->fl[i];
+            j->rc[i] = tune_fly(j->refs[f->ref], j->t->slot[w->slot], &f->plant, &j->t->o.fly, NULL, NULL, &j->res[i],
+                                j->err[i], sizeof j->err[i]);
+        }
+    }
+    return NULL;
+}
+
+static void run_job(tune *t, job *j)
+{
+    j->next = 0;
+    pthread_mutex_init(&j->mu, NULL);
+    int nth = t->nslots < j->n ? t->nslots : j->n;
+    if (nth < 1)
+        nth = 1;
+    pthread_t th[256];
+    worker w[256];
+    int started = 0;
+    for (int i = 1; i < nth; i++) {
+        w[i].j = j;
+        w[i].slot = i;
+        if (pthread_create(&th[i], NULL, work, &w[i]) != 0)
+            break;
+        started = i;
+    }
+    w[0].j = j;
+    w[0].slot = 0;
+    work(&w[0]);
+    for (int i = 1; i <= started; i++)
+        pthread_join(th[i], NULL);
+    pthread_mutex_destroy(&j->mu);
+}
+
+tune_result tune_plan(tune *t)
+{
+    if (t->status < 0)
+        return t->status;
+    int n = t->nrefs;
+    double *d0 = crane_malloc(sizeof(double) * (size_t)n);
+    tune_result *rc = crane_calloc((size_t)n, sizeof *rc);
+    char(*errs)[512] = crane_calloc((size_t)n, sizeof *errs);
+    if (!d0 || !rc || !errs) {
+        crane_free(d0);
+        crane_free(rc);
+        crane_free(errs);
+        return t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
+    }
+    for (int i = 0; i < t->o.nd0; i++)
+        d0[i] = t->o.d0[i];
+    for (int i = 0; i < t->o.nval; i++)
+        d0[t->o.nd0 + i] = t->o.val[i];
+    job j = {0};
+    j.t = t;
+    j.n = n;
+    j.plan_mode = 1;
+    j.d0 = d0;
+    j.out = t->refs;
+    j.rc = rc;
+    j.err = errs;
+    run_job(t, &j);
+    tune_result r = TUNE_SUCCESS;
+    for (int i = 0; i < n; i++)
+        if (rc[i] != TUNE_SUCCESS) {
+            r = fail(t, rc[i], "%s", errs[i]);
+            break;
+        }
+    crane_free(d0);
+    crane_free(rc);
+    crane_free(errs);
+    if (r != TUNE_SUCCESS)
+        t->status = r;
+    return r;
+}
+
+/* ------------------------------------------------------------------ */
+/* Objective                                                           */
+/* ------------------------------------------------------------------ */
+static double score(const tune *t, const tune_fly_result *r, tune_result rc, double *abseps)
+{
+    if (rc != TUNE_SUCCESS || !r->landed || !isfinite(r->eps_m)) {
+        *abseps = 1.0;
+        return 1e4;
+    }
+    *abseps = fabs(r->eps_m);
+    double a = r->max_track_dev_m / t->o.dev_scale, b = r->eps_m / t->o.eps_scale;
+    double c = (r->T_land - r->T_opt) / (t->o.time_frac * r->T_opt);
+    return t->o.w_dev * a * a + t->o.w_eps * b * b + t->o.w_time * c * c;
+}
+
+/* Fly the training flights with the slot engines (already set). */
+static tune_result eval_slots(tune *t, double *J, double *maxeps)
+{
+    tune_result *rc = crane_calloc((size_t)t->nflights, sizeof *rc);
+    char(*errs)[512] = crane_calloc((size_t)t->nflights, sizeof *errs);
+    if (!rc || !errs) {
+        crane_free(rc);
+        crane_free(errs);
+        return fail(t, TUNE_ERR_NOMEM, "out of memory");
+    }
+    tune_ref **refs = t->refs;
+    job j = {0};
+    j.t = t;
+    j.n = t->nflights;
+    j.fl = t->flights;
+    j.refs = refs;
+    j.res = t->fres;
+    j.rc = rc;
+    j.err = errs;
+    run_job(t, &j);
+    double sum = 0.0, mx = 0.0, me = 0.0;
+    tune_result out = TUNE_SUCCESS;
+    for (int i = 0; i < t->nflights; i++) {
+        if (rc[i] == TUNE_ERR_NOMEM || rc[i] == TUNE_ERR_INPUT) {
+            out = fail(t, rc[i], "%s", errs[i]);
+            break;
+        }
+        double ae, s = score(t, &t->fres[i], rc[i], &ae);
+        sum += s;
+        if (s > mx) mx = s;
+        if (ae > me) me = ae;
+    }
+    crane_free(rc);
+    crane_free(errs);
+    *J = sum / t->nflights + mx;
+    *maxeps = me;
+    return out;
+}
+
+static void set_slots(tune *t, const double *z)
+{
+    for (int i = 0; i < t->nslots; i++)
+        tune_pmap_set(t->pm, t->slot[i], z);
+}
+
+tune_result tune_objective(tune *t, const fz_engine *e, double *J, double *max_eps)
+{
+    if (t->status < 0)
+        return t->status;
+    if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
+        return t->status;
+    /* copy e's breakpoints into the slots (same structure required) */
+    int np = fz_engine_nparams(e);
+    if (np != fz_engine_nparams(t->slot[0]))
+        return fail(t, TUNE_ERR_INPUT, "tune_objective: controller of another structure");
+    double *p = crane_malloc(sizeof(double) * (size_t)(np ? np : 1));
+    if (!p)
+        return fail(t, TUNE_ERR_NOMEM, "out of memory");
+    fz_engine_get_params(e, p);
+    for (int i = 0; i < t->nslots; i++)
+        fz_engine_set_params(t->slot[i], p);
+    crane_free(p);
+    return eval_slots(t, J, max_eps);
+}
+
+static int better(const tune *t, double J, double me, double Jb, double meb)
+{
+    int f = me <= t->tol, fb = meb <= t->tol;
+    if (isnan(Jb))
+        return 1;
+    if (f != fb)
+        return f;
+    return f ? J < Jb : me < meb || (me == meb && J < Jb);
+}
+
+static void add_hist(tune *t, double J, double me)
+{
+    if (t->nhist == t->caphist) {
+        int cap = t->caphist ? 2 * t->caphist : 256;
+        hist *h = crane_realloc(t->hist, sizeof *h * (size_t)cap);
+        if (!h)
+            return;
+        t->hist = h;
+        t->caphist = cap;
+    }
+    t->hist[t->nhist++] = (hist){t->nevals, t->stage, J, me};
+}
+
+static void progress(tune *t, int force)
+{
+    if (!t->o.progress)
+        return;
+    double el = now_s() - t->t0;
+    static const char *const st[3] = {"start", "global GN_ISRES", "local LN_COBYLA"};
+    if (t->o.progress == 2) {
+        if (!force && el - t->last_print < 0.25)
+            return;
+        fprintf(stderr, "\rrtg tune: %-16s eval %6ld  best J %.6g  max|eps| %.2f mm  %.1f s   ", st[t->stage],
+                t->nevals, t->J_best, 1e3 * t->eps_best, el);
+        if (force)
+            fputc('\n', stderr);
+    } else {
+        if (!force && t->nevals % 100)
+            return;
+        fprintf(stderr, "rtg tune: %s: %ld evaluations, best J %.6g, max|eps| %.2f mm, %.1f s\n", st[t->stage],
+                t->nevals, t->J_best, 1e3 * t->eps_best, el);
+    }
+    t->last_print = el;
+    fflush(stderr);
+}
+
+/* one evaluation at z (cached: NLopt asks for f and c at the same point) */
+static int evaluate(tune *t, const double *z)
+{
+    if (t->have_last && !memcmp(z, t->z_last, sizeof(double) * (size_t)t->nz))
+        return 0;
+    double t1 = now_s();
+    set_slots(t, z);
+    double J, me;
+    tune_result r = eval_slots(t, &J, &me);
+    t->eval_seconds += now_s() - t1;
+    if (r != TUNE_SUCCESS) {
+        t->run_status = r;
+        return -1;
+    }
+    t->nevals++;
+    memcpy(t->z_last, z, sizeof(double) * (size_t)t->nz);
+    t->have_last = 1;
+    t->J_last = J;
+    t->eps_last = me;
+    if (better(t, J, me, t->J_best, t->eps_best)) {
+        t->J_best = J;
+        t->eps_best = me;
+        memcpy(t->z_best, z, sizeof(double) * (size_t)t->nz);
+        add_hist(t, J, me);
+        progress(t, 0);
+    } else {
+        progress(t, 0);
+    }
+    return 0;
+}
+
+static double f_obj(unsigned n, const double *z, double *grad, void *data)
+{
+    (void)n;
+    (void)grad;
+    tune *t = data;
+    if ((t->stop && *t->stop) || evaluate(t, z) < 0) {
+        if (t->stop && *t->stop)
+            t->run_status = TUNE_INTERRUPTED;
+        nlopt_force_stop(t->opt);
+        return HUGE_VAL;
+    }
+    return t->J_last;
+}
+
+static double f_con(unsigned n, const double *z, double *grad, void *data)
+{
+    (void)n;
+    (void)grad;
+    tune *t = data;
+    if ((t->stop && *t->stop) || evaluate(t, z) < 0) {
+        if (t->stop && *t->stop)
+            t->run_status = TUNE_INTERRUPTED;
+        nlopt_force_stop(t->opt);
+        return HUGE_VAL;
+    }
+    return t->eps_last / t->tol - 1.0;
+}
+
+static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
+{
+    if (maxeval <= 0 || t->nz == 0)
+        return TUNE_SUCCESS;
+    nlopt_opt opt = nlopt_create(alg, (unsigned)t->nz);
+    if (!opt)
+        return fail(t, TUNE_ERR_NOMEM, "out of memory (nlopt_create)");
+    t->opt = opt;
+    t->stage = st;
+    double *lb = crane_malloc(sizeof(double) * (size_t)t->nz), *ub = crane_malloc(sizeof(double) * (size_t)t->nz);
+    double *x = crane_malloc(sizeof(double) * (size_t)t->nz);
+    if (!lb || !ub || !x) {
+        crane_free(lb);
+        crane_free(ub);
+        crane_free(x);
+        nlopt_destroy(opt);
+        return fail(t, TUNE_ERR_NOMEM, "out of memory");
+    }
+    for (int i = 0; i < t->nz; i++) {
+        lb[i] = -TUNE_Z_MAX;
+        ub[i] = TUNE_Z_MAX;
+        x[i] = t->z_best[i];
+    }
+    nlopt_set_lower_bounds(opt, lb);
+    nlopt_set_upper_bounds(opt, ub);
+    nlopt_set_min_objective(opt, f_obj, t);
+    nlopt_add_inequality_constraint(opt, f_con, t, 1e-6);
+    nlopt_set_maxeval(opt, maxeval);
+    if (alg == NLOPT_GN_ISRES)
+        nlopt_set_population(opt, (unsigned)(t->o.global_population > 0 ? t->o.global_population : 4 * (t->nz + 1)));
+    else {
+        nlopt_set_initial_step1(opt, 0.5);
+        nlopt_set_xtol_rel(opt, 1e-4);
+    }
+    double f = 0.0;
+    t->run_status = TUNE_SUCCESS;
+    nlopt_result nr = nlopt_optimize(opt, x, &f);
+    nlopt_destroy(opt);
+    t->opt = NULL;
+    crane_free(lb);
+    crane_free(ub);
+    crane_free(x);
+    progress(t, 1);
+    if (t->run_status != TUNE_SUCCESS)
+        return t->run_status;
+    if (nr < 0 && nr != NLOPT_FORCED_STOP && nr != NLOPT_ROUNDOFF_LIMITED)
+        return fail(t, TUNE_ERR_NLOPT, "NLopt %s: %s", nlopt_algorithm_name(alg), nlopt_result_to_string(nr));
+    return TUNE_SUCCESS;
+}
+
+tune_result tune_run(tune *t)
+{
+    if (t->status < 0)
+        return t->status;
+    t->t0 = now_s();
+    t->last_print = -1.0;
+    if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
+        return t->status;
+    nlopt_srand(t->o.seed);
+    /* the start: evaluated first (and the starting point of both stages' search) */
+    t->stage = 0;
+    t->J_best = t->eps_best = NAN;
+    t->have_last = 0;
+    if (evaluate(t, t->z_start) < 0)
+        return t->status = t->run_status;
+    t->J_start = t->J_last;
+    t->eps_start = t->eps_last;
+    tune_result r = TUNE_SUCCESS;
+    if (!(t->stop && *t->stop))
+        r = stage(t, NLOPT_GN_ISRES, t->o.global_maxeval, 1);
+    else
+        r = TUNE_INTERRUPTED;
+    if (r == TUNE_SUCCESS)
+        r = stage(t, NLOPT_LN_COBYLA, t->o.local_maxeval, 2);
+    t->elapsed = now_s() - t->t0;
+    /* the best so far into t->best, whatever happened */
+    tune_pmap_set(t->pm, t->best, t->z_best);
+    if (r < 0)
+        t->status = r;
+    return r;
+}
+
+/* ------------------------------------------------------------------ */
+/* Reports                                                             */
+/* ------------------------------------------------------------------ */
+int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, double *d0, const char **pname, int max)
+{
+    if (t->status < 0)
+        return -1;
+    if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
+        return -1;
+    int n = 0;
+    const tune_opts *o = &t->o;
+    n = which == 0 ? t->nflights : which == 1 ? o->nval : o->nval * o->nrobust;
+    if (n > max || n == 0)
+        return n == 0 ? 0 : (fail(t, TUNE_ERR_INPUT, "tune_fly_set: %d flights, room for %d", n, max), -1);
+    flight *fl = crane_calloc((size_t)n, sizeof *fl);
+    tune_result *rc = crane_calloc((size_t)n, sizeof *rc);
+    char(*errs)[512] = crane_calloc((size_t)n, sizeof *errs);
+    int np = fz_engine_nparams(e);
+    double *p = crane_malloc(sizeof(double) * (size_t)(np ? np : 1));
+    if (!fl || !rc || !errs || !p) {
+        crane_free(fl);
+        crane_free(rc);
+        crane_free(errs);
+        crane_free(p);
+        fail(t, TUNE_ERR_NOMEM, "out of memory");
+        return -1;
+    }
+    if (which == 0)
+        memcpy(fl, t->flights, sizeof *fl * (size_t)n);
+    else
+        for (int i = 0; i < n; i++) {
+            fl[i].ref = o->nd0 + (which == 1 ? i : i / o->nrobust);
+            if (which == 1)
+                tune_plant_nominal(&fl[i].plant);
+            else
+                fl[i].plant = o->robust[i % o->nrobust];
+        }
+    /* slot engines: clones of e (fresh; e may have another structure) */
+    fz_engine **save = t->slot;
+    fz_engine **tmp = crane_calloc((size_t)t->nslots, sizeof *tmp);
+    int ok = tmp != NULL;
+    for (int i = 0; ok && i < t->nslots; i++)
+        ok = (tmp[i] = fz_engine_clone(e)) != NULL;
+    if (ok) {
+        t->slot = tmp;
+        job j = {0};
+        j.t = t;
+        j.n = n;
+        j.fl = fl;
+        j.refs = t->refs;
+        j.res = res;
+        j.rc = rc;
+        j.err = errs;
+        run_job(t, &j);
+        t->slot = save;
+        for (int i = 0; i < n; i++) {
+            if (d0)
+                d0[i] = tune_ref_d0(t->refs[fl[i].ref]);
+            if (pname)
+                pname[i] = which == 0 ? o->plants[i % o->nplants].name
+                         : which == 1 ? "nominal" : o->robust[i % o->nrobust].name;
+            if (rc[i] != TUNE_SUCCESS && rc[i] != TUNE_ERR_MODEL) {
+                fail(t, rc[i], "%s", errs[i]);
+                ok = 0;
+            }
+        }
+    } else {
+        fail(t, TUNE_ERR_NOMEM, "out of memory");
+    }
+    if (tmp)
+        for (int i = 0; i < t->nslots; i++)
+            fz_engine_free(tmp[i]);
+    crane_free(tmp);
+    crane_free(fl);
+    crane_free(rc);
+    crane_free(errs);
+    crane_free(p);
+    return ok ? n : -1;
+}
+
+tune_result tune_write_fll(tune *t, FILE *f)
+{
+    if (fz_engine_write(t->best, f) != FZ_OK)
+        return fail(t, TUNE_ERR_IO, "%s", fz_engine_error(t->best));
+    return TUNE_SUCCESS;
+}
+
+static void json_flight(FILE *f, const tune_fly_result *r)
+{
+    fprintf(f,
+            "{\"landed\": %s, \"within\": %s, \"max_track_dev_m\": %.17g, \"eps_m\": %.17g, \"T_land\": %.17g, "
+            "\"T_opt\": %.17g, \"T_rel_err\": %.17g, \"v_land_m_s\": %.17g}",
+            r->landed ? "true" : "false", r->within ? "true" : "false", r->max_track_dev_m, r->eps_m, r->T_land,
+            r->T_opt, (r->T_land - r->T_opt) / r->T_opt, r->v_land_m_s);
+}
+
+static const char *json_num(double v, char *buf)
+{
+    if (isfinite(v))
+        snprintf(buf, 40, "%.17g", v);
+    else
+        snprintf(buf, 40, "null");
+    return buf;
+}
+
+tune_result tune_write_report(tune *t, FILE *f)
+{
+    const tune_opts *o = &t->o;
+    int maxn = t->nflights;
+    if (o->nval * o->nrobust > maxn) maxn = o->nval * o->nrobust;
+    if (o->nval > maxn) maxn = o->nval;
+    if (maxn < 1) maxn = 1;
+    tune_fly_result *a = crane_calloc((size_t)maxn, sizeof *a), *b = crane_calloc((size_t)maxn, sizeof *b);
+    double *d0 = crane_calloc((size_t)maxn, sizeof *d0);
+    const char **pn = crane_calloc((size_t)maxn, sizeof *pn);
+    if (!a || !b || !d0 || !pn) {
+        crane_free(a);
+        crane_free(b);
+        crane_free(d0);
+        crane_free(pn);
+        return fail(t, TUNE_ERR_NOMEM, "out of memory");
+    }
+    char n1[40], n2[40], n3[40], n4[40];
+    fprintf(f, "{\n  \"case\": \"%s\",\n  \"status\": \"%s\",\n  \"seed\": %u,\n  \"threads\": %d,\n  \"symmetric\": %s,\n",
+            t->case_path, t->run_status == TUNE_INTERRUPTED ? "interrupted" : "success", o->seed, o->threads,
+            o->symmetric ? "true" : "false");
+    fprintf(f, "  \"nparams\": %d,\n  \"nbreakpoints\": %d,\n", t->nz, fz_engine_nparams(t->best));
+    fprintf(f, "  \"algorithms\": {\"global\": \"GN_ISRES\", \"global_maxeval\": %d, \"global_population\": %d, "
+               "\"local\": \"LN_COBYLA\", \"local_maxeval\": %d},\n",
+            o->global_maxeval, o->global_population > 0 ? o->global_population : 4 * (t->nz + 1), o->local_maxeval);
+    fprintf(f, "  \"objective\": {\"definition\": \"J = mean_f s_f + max_f s_f, s_f = w_dev (dev/%g m)^2 + "
+               "w_eps (eps/%g m)^2 + w_time ((T_land - T_opt)/(%g T_opt))^2; constraint max|eps| <= %g m\", "
+               "\"w_dev\": %g, \"w_eps\": %g, \"w_time\": %g,\n",
+            o->dev_scale, o->eps_scale, o->time_frac, t->tol, o->w_dev, o->w_eps, o->w_time);
+    fprintf(f, "    \"start\": %s, \"start_max_eps_m\": %s, \"best\": %s, \"best_max_eps_m\": %s,\n",
+            json_num(t->J_start, n1), json_num(t->eps_start, n2), json_num(t->J_best, n3), json_num(t->eps_best, n4));
+    fprintf(f, "    \"evaluations\": %ld, \"seconds_per_evaluation\": %s, \"elapsed_s\": %s},\n", t->nevals,
+            json_num(tune_seconds_per_eval(t), n1), json_num(t->elapsed, n2));
+    fprintf(f, "  \"training_moves\": [");
+    for (int i = 0; i < o->nd0; i++)
+        fprintf(f, "%s%.17g", i ? ", " : "", o->d0[i]);
+    fprintf(f, "],\n  \"validation_moves\": [");
+    for (int i = 0; i < o->nval; i++)
+        fprintf(f, "%s%.17g", i ? ", " : "", o->val[i]);
+    fprintf(f, "],\n  \"training_plants\": [");
+    for (int i = 0; i < o->nplants; i++)
+        fprintf(f, "%s\"%s\"", i ? ", " : "", o->plants[i].name);
+    fprintf(f, "],\n  \"robustness_plants\": [");
+    for (int i = 0; i < o->nrobust; i++)
+        fprintf(f, "%s\"%s\"", i ? ", " : "", o->robust[i].name);
+    fprintf(f, "],\n  \"history\": [");
+    static const char *const st[3] = {"start", "global", "local"};
+    for (int i = 0; i < t->nhist; i++)
+        fprintf(f, "%s\n    {\"evaluation\": %ld, \"stage\": \"%s\", \"J\": %.17g, \"max_eps_m\": %.17g}", i ? "," : "",
+                t->hist[i].eval, st[t->hist[i].stage], t->hist[i].J, t->hist[i].max_eps);
+    fprintf(f, "\n  ]");
+    static const char *const sect[3] = {"training", "validation", "robustness"};
+    tune_result out = TUNE_SUCCESS;
+    for (int w = 0; w < 3; w++) {
+        int n = tune_fly_set(t, t->best, w, a, d0, pn, maxn);
+        int m = n >= 0 ? tune_fly_set(t, t->start, w, b, NULL, NULL, maxn) : -1;
+        if (n < 0 || m != n) {
+            out = t->status < 0 ? t->status : TUNE_ERR_MODEL;
+            break;
+        }
+        fprintf(f, ",\n  \"%s\": [", sect[w]);
+        for (int i = 0; i < n; i++) {
+            fprintf(f, "%s\n    {\"d0\": %.17g, \"plant\": \"%s\", \"tuned\": ", i ? "," : "", d0[i], pn[i]);
+            json_flight(f, &a[i]);
+            fprintf(f, ",\n     \"untuned\": ");
+            json_flight(f, &b[i]);
+            fprintf(f, "}");
+        }
+        fprintf(f, "\n  ]");
+    }
+    fprintf(f, "\n}\n");
+    crane_free(a);
+    crane_free(b);
+    crane_free(d0);
+    crane_free(pn);
+    if (out == TUNE_SUCCESS && ferror(f))
+        out = fail(t, TUNE_ERR_IO, "write error");
+    return out;
+}

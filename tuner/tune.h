@@ -1,0 +1,247 @@
+/* tune.h: a fuzzy tracking controller for the planner's time-optimal moves,
+ * and its automatic tuning with NLopt (public header of tuner/, prefix tune_).
+ *
+ * Task: thesis ch. 7 (../shared/model.md, "The thesis controller"): gantry
+ * still, planar (x_T, l, r_x), the spreader fully hoisted at rest, the
+ * trolley D0 from the container; land on the container top with
+ * |eps| = |x_c - x_s| <= 25 mm. The planner (planner/plan.h) gives the
+ * time-optimal move; the tracking controller flies it in closed loop:
+ *
+ *   a_T = sat( a_T,plan + dT(ex, ev) + dS(es, esd) ),   a_l = sat( a_l,plan + dl(el, evl) )
+ *
+ * with the feed-forward a_plan the plan's acceleration averaged over the
+ * control period, and three fuzzy corrections (one Mamdani engine, three
+ * rule blocks, FLL: cases/tracking_start.fll, cases/tuned.fll):
+ *   ex  = x_T,ref - x_T          m     ev  = x_T,ref' - x_T'      m/s
+ *   es  = r_x^ - r_x,ref         m     esd = r_x^' - r_x,ref'     m/s
+ *   el  = l_ref - l              m     evl = l_ref' - l'          m/s
+ *   dT, dS: trolley corrections, m/s^2; dl: hoist correction, m/s^2
+ * (r_x^ and its rate come from a swing observer fed by the measured
+ * spreader position; see track.c). sat() is the acceleration limit and
+ * (+-v_max - v)/period, as fuzzy/fly.c does. See track.c for the loop and
+ * param.c for the parameterisation of the breakpoints; tune.c for the
+ * objective and the optimiser.
+ *
+ * Conventions (NLopt style): one result enum, negative values failures,
+ * positive values successes that say why a run stopped; the last error
+ * message is kept on the handle (tune_error) or written into err. Objects
+ * from *_create are released by *_free, which accepts NULL. All memory goes
+ * through crane_malloc/crane_free. Arrays passed in are copied.
+ */
+#ifndef RTG_TUNE_H
+#define RTG_TUNE_H
+
+#include <signal.h>
+#include <stdio.h>
+
+#include "crane.h"
+#include "fuzzy.h"
+#include "plan.h"
+
+typedef enum tune_result {
+    TUNE_SUCCESS = 1,      /* done: a flight, or a tuning run to its evaluation budget */
+    TUNE_INTERRUPTED = 2,  /* a tuning run stopped on request (signal): the best so far is kept */
+    TUNE_ERR_INPUT = -1,   /* bad input: option, case key, FLL not a tracking controller (exit 2) */
+    TUNE_ERR_PLAN = -2,    /* a reference move could not be planned (exit 1) */
+    TUNE_ERR_MODEL = -3,   /* the crane model or the controller failed in the loop (exit 1) */
+    TUNE_ERR_NOMEM = -4,   /* out of memory (exit 1) */
+    TUNE_ERR_IO = -5,      /* a file could not be written (exit 2) */
+    TUNE_ERR_NLOPT = -6    /* NLopt failed (exit 1) */
+} tune_result;
+const char *tune_result_to_string(tune_result r);
+
+/* ------------------------------------------------------------------ */
+/* Reference moves                                                     */
+/* ------------------------------------------------------------------ */
+/* A reference: the solved plan's piecewise-constant accelerations (exact
+ * trolley and hoist motion in closed form) and its swing and spreader,
+ * sampled densely (every 0.01 s or finer) from plan_trajectory and
+ * interpolated (cubic Hermite on r_x, r_x'). After the plan's T the trolley
+ * reference is held; the hoist reference creeps on at creep_speed (reached
+ * at half the hoist acceleration limit) so the touch-down, a tangency at T
+ * in the plan, happens: see track.c. */
+typedef struct tune_ref tune_ref;
+
+/* From a solved plan (plan_solve returned PLAN_OPTIMAL). The reference keeps
+ * a copy of everything it needs; the plan may be freed afterwards. Returns
+ * TUNE_SUCCESS, TUNE_ERR_INPUT (plan not solved), TUNE_ERR_PLAN (the
+ * trajectory could not be flown) or TUNE_ERR_NOMEM; *out is NULL on failure. */
+tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen);
+/* Plan the move of spec (plan_create, plan_solve, tune_ref_create). */
+tune_result tune_ref_plan(const plan_spec *spec, tune_ref **out, char *err, size_t errlen);
+void tune_ref_free(tune_ref *r);
+double tune_ref_T(const tune_ref *r);    /* the plan's T, s */
+double tune_ref_d0(const tune_ref *r);   /* the move's D0 (trolley start - target), m */
+/* Reference at time t (t > T: held / creeping): trolley x_T, x_T', hoist l,
+ * l', swing r_x, r_x' and the planned spreader x_s, z_s (global). Any output
+ * may be NULL. */
+void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *l, double *vl, double *rx,
+                   double *vrx, double *xs, double *zs);
+
+/* ------------------------------------------------------------------ */
+/* Plants (perturbations of the model the controller was not told about) */
+/* ------------------------------------------------------------------ */
+typedef struct tune_plant {
+    char name[32];          /* label in reports */
+    double damping_r_scale; /* D_r of the plant = scale * D_r of the case (1) */
+    double swing0;          /* initial swing r_x at rest, m (0) */
+    double noise_sd;        /* standard deviation of the measured spreader position, m (0) */
+    unsigned long long noise_seed; /* seed of that noise (splitmix64 + Box-Muller) */
+    double hoist_gain;      /* actual / commanded hoist acceleration (1; 0.95: 5% slower) */
+    double trolley_gain;    /* actual / commanded trolley acceleration (1) */
+} tune_plant;
+void tune_plant_nominal(tune_plant *p);
+
+/* ------------------------------------------------------------------ */
+/* The tracking controller and its closed loop                         */
+/* ------------------------------------------------------------------ */
+/* The untuned starting controller (the text of cases/tracking_start.fll,
+ * generated for the given limits: output ranges are the acceleration
+ * limits). NULL when out of memory; check fz_engine_status. */
+fz_engine *tune_controller_default(const crane_limits *lim);
+/* FLL text of the same (NUL-terminated, caller frees with crane_free). */
+char *tune_controller_default_fll(const crane_limits *lim);
+/* 1 if e is a tracking controller: outputs dT, dS, dl and inputs among
+ * ex ev es esd el evl (the names above), 0 otherwise (why in err). */
+int tune_is_tracking(const fz_engine *e, char *err, size_t errlen);
+
+typedef struct tune_fly_opts {
+    double control_period; /* s (0.01) */
+    double t_max;          /* give up t_max after the plan's T, s (20) */
+    double obs_alpha;      /* swing observer position gain per period (0.05) */
+    double obs_beta;       /* swing observer rate gain per period (alpha^2/(2-alpha)) */
+} tune_fly_opts;
+void tune_fly_opts_default(tune_fly_opts *o);
+
+typedef struct tune_fly_result {
+    int landed;             /* touched down before T + t_max */
+    int within;             /* landed and |eps| <= landing tolerance */
+    double T_opt;           /* the plan's T, s */
+    double T_land;          /* touch-down time, s */
+    double eps_m;           /* x_c - x_s at touch-down, m */
+    double max_track_dev_m; /* max over the flight of |p_s - p_s,plan| (x and z, same time), m */
+    double v_land_m_s, u_land_m_s; /* vertical (down +) and horizontal spreader speed at touch-down */
+    double max_abs_aT, max_abs_vT, max_abs_al, max_abs_vl, min_l, max_l;
+    long nperiods;
+} tune_fly_result;
+
+/* Fly reference ref with controller e (a tracking controller) on plant pl
+ * (NULL: nominal). Start: the plan's start state (plus pl->swing0). One
+ * classical RK4 step per period (crane_rk4), the touch-down period redone by
+ * CVODES with its z_s root (crane_sim_propagate, z_stop = 0). fn (may be
+ * NULL) is called at t = 0, every period and at touch-down. Returns
+ * TUNE_SUCCESS (landed or not: see res), TUNE_ERR_INPUT (e not a tracking
+ * controller), TUNE_ERR_MODEL, TUNE_ERR_NOMEM. e is used (its lock-previous
+ * state reset), not kept. Thread safe for distinct e. */
+tune_result tune_fly(const tune_ref *ref, fz_engine *e, const tune_plant *pl, const tune_fly_opts *o,
+                     fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err, size_t errlen);
+
+/* ------------------------------------------------------------------ */
+/* Parameterisation of the breakpoints                                 */
+/* ------------------------------------------------------------------ */
+/* Every variable's terms form a chain (a strong fuzzy partition): peaks
+ * p_1 < ... < p_K inside the range (lo, hi); term k is Triangle(p_{k-1},
+ * p_k, p_{k+1}); the end terms are shoulders Trapezoid(-inf -inf p_1 p_2) /
+ * (p_{K-1} p_K inf inf) on inputs and Triangle(lo p_1 p_2) / (p_{K-1} p_K
+ * hi) on outputs. The K+1 gaps lo..p_1..p_K..hi are a softmax of K+1
+ * logits, the first fixed at 0, so the K free logits z in
+ * [-TUNE_Z_MAX, TUNE_Z_MAX] give ordered peaks strictly inside the range
+ * for any z. Symmetric (default): K odd, the middle peak at 0 of a
+ * symmetric range, p_{K+1-k} = -p_k: the (K+1)/2 gaps 0..p_m..hi of the
+ * upper half are a softmax, (K-1)/2 free logits per variable. */
+#define TUNE_Z_MAX 4.0
+typedef struct tune_pmap tune_pmap;
+/* Analyse e's terms. NULL when out of memory; check tune_pmap_error ("" when
+ * fine; otherwise the variable or term that does not fit). */
+tune_pmap *tune_pmap_create(const fz_engine *e, int symmetric);
+void tune_pmap_free(tune_pmap *m);
+const char *tune_pmap_error(const tune_pmap *m);
+int tune_pmap_count(const tune_pmap *m);   /* number of logits z */
+/* z of engine e (the inverse map; logits clamped to the box). */
+void tune_pmap_get(const tune_pmap *m, const fz_engine *e, double *z);
+/* Breakpoints of z into e (an engine of the same structure). */
+fz_result tune_pmap_set(const tune_pmap *m, fz_engine *e, const double *z);
+/* "var.gapN" into buf. */
+const char *tune_pmap_name(const tune_pmap *m, int k, char *buf, size_t len);
+
+/* ------------------------------------------------------------------ */
+/* Tuning                                                              */
+/* ------------------------------------------------------------------ */
+#define TUNE_MAX_MOVES 64
+#define TUNE_MAX_PLANTS 16
+
+typedef struct tune_opts {
+    int nd0;                        /* training moves */
+    double d0[TUNE_MAX_MOVES];      /* (3, 5, 7, 9, 12, 15 m) */
+    int nval;                       /* validation moves */
+    double val[TUNE_MAX_MOVES];     /* (2.5, 4.5, 6.5, 8.5, 11, 13, 16 m) */
+    int nplants;                    /* training plants (see tune_opts_default) */
+    tune_plant plants[TUNE_MAX_PLANTS];
+    int nrobust;                    /* robustness plants of the report */
+    tune_plant robust[TUNE_MAX_PLANTS];
+    unsigned seed;                  /* nlopt_srand and the training noise (1) */
+    int threads;                    /* flights of one evaluation in parallel (1) */
+    int symmetric;                  /* breakpoints symmetric about ZE (1) */
+    int global_maxeval;             /* GN_ISRES evaluations (2400) */
+    int global_population;          /* ISRES population (0: 4 (n + 1)) */
+    int local_maxeval;              /* LN_COBYLA evaluations (1200) */
+    double w_dev, w_eps, w_time;    /* objective weights (1, 1, 1) */
+    double dev_scale, eps_scale, time_frac; /* normalisers (0.025 m, 0.025 m, 0.02) */
+    int progress;                   /* 0 none, 1 a line per 100 evaluations, 2 a terminal line */
+    tune_fly_opts fly;
+} tune_opts;
+/* The defaults above; the training plants: nominal, D_r x0.7 and x1.4, swing
+ * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow. The robustness plants:
+ * D_r x0.5 and x2, swing 0.1 m, noise 5 mm (seed 12345), hoist 5% slow. */
+void tune_opts_default(tune_opts *o);
+/* Read the case's [tune] section over o (keys: d0, validation, seed,
+ * threads, symmetric, global_maxeval, global_population, local_maxeval,
+ * w_dev, w_eps, w_time; and [fuzzy] control_period). Errors land on the case
+ * (crane_case_fail). Returns 0 or -1. */
+int tune_opts_from_case(crane_case *c, tune_opts *o);
+/* Parse a D0 list "3,5,7" or "2:10:2" (from:to:step, to included). Returns
+ * the count (>= 1) or -1 with the reason in err. */
+int tune_parse_list(const char *text, double *out, int max, char *err, size_t errlen);
+
+typedef struct tune tune;
+
+/* A tuning run for the case's crane, limits and move (target, cable start
+ * and end; D0 from opts). start: the controller to start from (copied; NULL:
+ * tune_controller_default). NULL only when out of memory; check tune_status. */
+tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start);
+void tune_free(tune *t);
+tune_result tune_status(const tune *t);
+const char *tune_error(const tune *t);
+/* A flag (set by a signal handler) that stops the run at the next evaluation. */
+void tune_set_stop_flag(tune *t, volatile sig_atomic_t *flag);
+
+/* Plan every training and validation move (in parallel). */
+tune_result tune_plan(tune *t);
+/* Global stage (GN_ISRES) then local polish (LN_COBYLA), both with the
+ * constraint max |eps| <= landing tolerance. TUNE_SUCCESS or
+ * TUNE_INTERRUPTED (best so far kept) or a failure. */
+tune_result tune_run(tune *t);
+/* The best controller so far (the start before tune_run); owned by t. */
+const fz_engine *tune_best(const tune *t);
+double tune_best_objective(const tune *t);
+double tune_start_objective(const tune *t);
+long tune_evaluations(const tune *t);
+/* Objective of a controller of the tuned structure over the training set
+ * (J, and the largest |eps|, m). */
+tune_result tune_objective(tune *t, const fz_engine *e, double *J, double *max_eps);
+/* Seconds per evaluation of the objective (mean over the run). */
+double tune_seconds_per_eval(const tune *t);
+
+/* The tuned controller as FLL (fz_engine_write). */
+tune_result tune_write_fll(tune *t, FILE *f);
+/* JSON report: training, validation, robustness flights of the tuned and the
+ * starting controller, the objective's history. */
+tune_result tune_write_report(tune *t, FILE *f);
+
+/* Fly the validation (which = 1), training (0) or robustness (2) flights of
+ * controller e: n results into res[] (at most max). The order is the
+ * report's. Returns the count, or -1 (message on t). */
+int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, double *d0, const char **plant,
+                 int max);
+
+#endif
