@@ -5,7 +5,11 @@
  * another compatible FLL file. Exit 0 when the spreader lands within
  * [move] landing_tolerance, 1 when it does not (or does not land), 2 for bad
  * input (case, key, FLL: "file:line: what is wrong"). The summary JSON goes
- * to --json, or to standard output. */
+ * to --json, or to standard output.
+ * A tracking controller (tuner/tune.h: outputs dT dS dl, e.g. cases/tuned.fll)
+ * is given the planner's time-optimal move (the case's [move] and [plan])
+ * as its reference and flown by the tuner's tracking loop; the JSON then
+ * also reports max_track_dev_m and T_opt. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,7 +17,9 @@
 
 #include "crane.h"
 #include "fuzzy.h"
+#include "plan.h"
 #include "rtg_cli.h"
+#include "tune.h"
 
 static int write_row(void *user, double t, const double *x, const double *u, const double *p_s)
 {
@@ -26,14 +32,16 @@ static int write_row(void *user, double t, const double *x, const double *u, con
     return 0;
 }
 
-static void write_json(FILE *f, const fz_fly_result *r, const char *fis, double d0)
+static void write_json(FILE *f, const fz_fly_result *r, const char *fis, double d0, const tune_fly_result *tr)
 {
+    if (tr)
+        fprintf(f, "{\n  \"max_track_dev_m\": %.9g,\n  \"T_opt\": %.6f,", tr->max_track_dev_m, tr->T_opt);
     fprintf(f,
-            "{\n  \"landed\": %s,\n  \"within_tolerance\": %s,\n  \"T_land\": %.6f,\n  \"eps_m\": %.9g,\n"
+            "%s\n  \"landed\": %s,\n  \"within_tolerance\": %s,\n  \"T_land\": %.6f,\n  \"eps_m\": %.9g,\n"
             "  \"v_land_m_s\": %.9g,\n  \"u_land_m_s\": %.9g,\n  \"d0\": %.9g,\n  \"controller\": \"%s\",\n"
             "  \"max_abs_aT\": %.9g,\n  \"max_abs_vT\": %.9g,\n  \"max_abs_al\": %.9g,\n  \"max_abs_vl\": %.9g,\n"
             "  \"min_l\": %.9g,\n  \"max_l\": %.9g\n}\n",
-            r->landed ? "true" : "false", r->within ? "true" : "false", r->T_land, r->eps_m, r->v_land_m_s,
+            tr ? "" : "{", r->landed ? "true" : "false", r->within ? "true" : "false", r->T_land, r->eps_m, r->v_land_m_s,
             r->u_land_m_s, d0, fis, r->max_abs_aT, r->max_abs_vT, r->max_abs_al, r->max_abs_vl, r->min_l, r->max_l);
 }
 
@@ -75,15 +83,29 @@ int cmd_fuzzy(int argc, char **argv)
     if (!c)
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     fz_fly_opts opts;
-    if (!crane_case_status(c) && !fz_fly_opts_from_case(c, &opts))
-        crane_case_check_unused(c);
+    fz_engine *e = NULL;
+    int tracking = 0;
+    plan_spec pspec;
+    char err[1024] = "";
+    if (!crane_case_status(c) && !fz_fly_opts_from_case(c, &opts)) {
+        /* a tracking controller flies the planned move: the planner reads [plan] */
+        if (fis && (e = fz_engine_load(fis)) && fz_engine_status(e) == FZ_OK && tune_is_tracking(e, NULL, 0)) {
+            tracking = 1;
+            if (plan_spec_from_case(c, &pspec, err, sizeof err) != PLAN_OPTIMAL && !crane_case_status(c))
+                crane_case_fail(c, "plan", "segments", "%s", err);
+        }
+        if (!crane_case_status(c))
+            crane_case_check_unused(c);
+    }
     if (crane_case_status(c)) {
         int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
         rtg_fail(code, "%s", crane_case_error(c));
+        fz_engine_free(e);
         crane_case_free(c);
         return code;
     }
-    fz_engine *e = fis ? fz_engine_load(fis) : fz_engine_parse(fz_thesis_fll(), "cases/thesis.fll (built in)");
+    if (!e)
+        e = fis ? fz_engine_load(fis) : fz_engine_parse(fz_thesis_fll(), "cases/thesis.fll (built in)");
     if (!e || fz_engine_status(e) != FZ_OK) {
         int code = !e || fz_engine_status(e) == FZ_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
         rtg_fail(code, "%s", e ? fz_engine_error(e) : "out of memory");
@@ -91,7 +113,6 @@ int cmd_fuzzy(int argc, char **argv)
         crane_case_free(c);
         return code;
     }
-    char err[1024] = "";
     crane_out out = {0}, js = {0};
     if (out_path && crane_out_open(&out, out_path, err, sizeof err)) {
         fz_engine_free(e);
@@ -108,7 +129,36 @@ int cmd_fuzzy(int argc, char **argv)
     if (out_path)
         crane_csv_header(out.f);
     fz_fly_result r;
-    fz_result rc = fz_fly(c, e, &opts, out_path ? write_row : NULL, out_path ? out.f : NULL, &r, err, sizeof err);
+    tune_fly_result tr;
+    fz_result rc;
+    if (tracking) {
+        /* plan the reference, fly it with the tracking loop (tuner/track.c) */
+        tune_fly_opts to;
+        tune_fly_opts_default(&to);
+        to.control_period = opts.control_period;
+        tune_ref *ref = NULL;
+        tune_result q = tune_ref_plan(&pspec, &ref, err, sizeof err);
+        if (q == TUNE_SUCCESS)
+            q = tune_fly(ref, e, NULL, &to, out_path ? write_row : NULL, out_path ? out.f : NULL, &tr, err, sizeof err);
+        tune_ref_free(ref);
+        rc = q == TUNE_SUCCESS ? FZ_OK : q == TUNE_ERR_INPUT ? FZ_ERR_INPUT : q == TUNE_ERR_NOMEM ? FZ_ERR_NOMEM : FZ_ERR_MODEL;
+        memset(&r, 0, sizeof r);
+        r.landed = tr.landed;
+        r.within = tr.within;
+        r.T_land = tr.T_land;
+        r.eps_m = tr.eps_m;
+        r.v_land_m_s = tr.v_land_m_s;
+        r.u_land_m_s = tr.u_land_m_s;
+        r.max_abs_aT = tr.max_abs_aT;
+        r.max_abs_vT = tr.max_abs_vT;
+        r.max_abs_al = tr.max_abs_al;
+        r.max_abs_vl = tr.max_abs_vl;
+        r.min_l = tr.min_l;
+        r.max_l = tr.max_l;
+        r.nperiods = tr.nperiods;
+    } else {
+        rc = fz_fly(c, e, &opts, out_path ? write_row : NULL, out_path ? out.f : NULL, &r, err, sizeof err);
+    }
     double d0 = crane_case_move(c)->d0, tol = crane_case_move(c)->landing_tolerance;
     fz_engine_free(e);
     crane_case_free(c);
@@ -121,9 +171,9 @@ int cmd_fuzzy(int argc, char **argv)
     }
     const char *fisname = fis ? fis : "thesis (built in)";
     if (json_path)
-        write_json(js.f, &r, fisname, d0);
+        write_json(js.f, &r, fisname, d0, tracking ? &tr : NULL);
     else
-        write_json(stdout, &r, fisname, d0);
+        write_json(stdout, &r, fisname, d0, tracking ? &tr : NULL);
     if (out_path && crane_out_commit(&out, err, sizeof err)) {
         if (json_path)
             crane_out_abort(&js);

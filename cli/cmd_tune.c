@@ -1,9 +1,220 @@
-/* rtg tune: placeholder until its issue lands. */
+/* rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]
+ *              [--fis start.fll] [--set KEY=VALUE]...
+ *
+ * Tune the tracking controller (tuner/tune.h) on the case's crane and move:
+ * plan the training moves (--d0, default [tune] d0 or 3,5,7,9,12,15) and
+ * the validation moves ([tune] validation), run NLopt GN_ISRES then
+ * LN_COBYLA over the membership breakpoints, write the tuned controller as
+ * FLL (--out, default tuned.fll) and the JSON report (--json). --fis resumes
+ * from a controller (a previous run's FLL); -j runs the flights of an
+ * evaluation on N threads; --seed makes the run repeatable. Progress goes
+ * to stderr (a line updated in place on a terminal, one line per 100
+ * evaluations otherwise). SIGINT/SIGTERM stop the run at the next
+ * evaluation; the best controller so far and its report are still written
+ * (atomically). Exit: 0 the controller (and report) were written, also
+ * after an interruption; 1 the run failed (planning, model, NLopt); 2 bad
+ * input. The report's figures say whether each move landed in tolerance. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "crane.h"
+#include "fuzzy.h"
 #include "rtg_cli.h"
+#include "tune.h"
+
+static volatile sig_atomic_t stop_flag = 0;
+
+static void on_stop(int sig)
+{
+    (void)sig;
+    stop_flag = 1;
+}
+
+static int exit_of(tune_result r)
+{
+    if (r > 0)
+        return RTG_EXIT_OK;
+    return r == TUNE_ERR_INPUT || r == TUNE_ERR_IO ? RTG_EXIT_USAGE : RTG_EXIT_FAIL;
+}
+
+static int parse_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || v < lo || v > hi)
+        return -1;
+    *out = (int)v;
+    return 0;
+}
 
 int cmd_tune(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return rtg_fail(RTG_EXIT_FAIL, "'tune' is not implemented yet");
+    const char *case_path = NULL, *out_path = "tuned.fll", *json_path = NULL, *fis = NULL, *d0_list = NULL;
+    const char *seed_s = NULL, *jobs_s = NULL;
+    const char **sets = calloc((size_t)argc, sizeof *sets);
+    int nset = 0;
+    if (!sets)
+        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--set") && i + 1 < argc)
+            sets[nset++] = argv[++i];
+        else if (!strncmp(argv[i], "--set=", 6))
+            sets[nset++] = argv[i] + 6;
+        else if (!strcmp(argv[i], "--d0") && i + 1 < argc)
+            d0_list = argv[++i];
+        else if (!strcmp(argv[i], "--out") && i + 1 < argc)
+            out_path = argv[++i];
+        else if (!strcmp(argv[i], "--json") && i + 1 < argc)
+            json_path = argv[++i];
+        else if (!strcmp(argv[i], "--seed") && i + 1 < argc)
+            seed_s = argv[++i];
+        else if (!strcmp(argv[i], "-j") && i + 1 < argc)
+            jobs_s = argv[++i];
+        else if (!strncmp(argv[i], "-j", 2) && argv[i][2])
+            jobs_s = argv[i] + 2;
+        else if (!strcmp(argv[i], "--fis") && i + 1 < argc)
+            fis = argv[++i];
+        else if (argv[i][0] == '-' && argv[i][1]) {
+            free(sets);
+            return rtg_fail(RTG_EXIT_USAGE, "tune: unknown or incomplete option '%s' (see rtg help tune)", argv[i]);
+        } else if (!case_path)
+            case_path = argv[i];
+        else {
+            free(sets);
+            return rtg_fail(RTG_EXIT_USAGE, "tune: unexpected argument '%s'", argv[i]);
+        }
+    }
+    if (!case_path) {
+        free(sets);
+        return rtg_fail(RTG_EXIT_USAGE, "tune: missing CASE (usage: rtg tune CASE [--d0 LIST] [--out tuned.fll] "
+                                        "[--json report.json] [--seed N] [-j N] [--fis start.fll] [--set ...])");
+    }
+    tune_opts o;
+    tune_opts_default(&o);
+    char err[1024] = "";
+    int seed = 0, jobs = 0;
+    if (seed_s && parse_int(seed_s, 0, 2147483647, &seed)) {
+        free(sets);
+        return rtg_fail(RTG_EXIT_USAGE, "tune: --seed needs an integer >= 0, got '%s'", seed_s);
+    }
+    if (jobs_s && parse_int(jobs_s, 1, 256, &jobs)) {
+        free(sets);
+        return rtg_fail(RTG_EXIT_USAGE, "tune: -j needs an integer 1..256, got '%s'", jobs_s);
+    }
+    crane_case *c = crane_case_load(case_path, nset, sets);
+    free(sets);
+    if (!c)
+        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    if (!crane_case_status(c))
+        tune_opts_from_case(c, &o);
+    if (!crane_case_status(c) && d0_list) {
+        o.nd0 = tune_parse_list(d0_list, o.d0, TUNE_MAX_MOVES, err, sizeof err);
+        if (o.nd0 < 0) {
+            crane_case_free(c);
+            return rtg_fail(RTG_EXIT_USAGE, "tune: --d0: %s", err);
+        }
+    }
+    if (seed_s)
+        o.seed = (unsigned)seed;
+    if (jobs_s)
+        o.threads = jobs;
+    o.progress = isatty(2) ? 2 : 1;
+    fz_engine *start = NULL;
+    if (!crane_case_status(c) && fis) {
+        start = fz_engine_load(fis);
+        if (!start || fz_engine_status(start) != FZ_OK) {
+            int code = !start || fz_engine_status(start) == FZ_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
+            rtg_fail(code, "%s", start ? fz_engine_error(start) : "out of memory");
+            fz_engine_free(start);
+            crane_case_free(c);
+            return code;
+        }
+    }
+    tune *t = NULL;
+    if (!crane_case_status(c)) {
+        t = tune_create(c, &o, start); /* reads [plan] through the planner */
+        if (!t) {
+            fz_engine_free(start);
+            crane_case_free(c);
+            return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+        }
+        if (tune_status(t) >= 0)
+            crane_case_check_unused(c);
+    }
+    fz_engine_free(start);
+    if (crane_case_status(c)) {
+        int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
+        rtg_fail(code, "%s", crane_case_error(c));
+        tune_free(t);
+        crane_case_free(c);
+        return code;
+    }
+    crane_case_free(c);
+    if (tune_status(t) < 0) {
+        int code = exit_of(tune_status(t));
+        rtg_fail(code, "tune %s: %s", case_path, tune_error(t));
+        tune_free(t);
+        return code;
+    }
+    /* the outputs must be writable before a long run starts */
+    crane_out chk = {0};
+    if (crane_out_open(&chk, out_path, err, sizeof err) ||
+        (crane_out_abort(&chk), json_path && crane_out_open(&chk, json_path, err, sizeof err))) {
+        tune_free(t);
+        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    }
+    if (json_path)
+        crane_out_abort(&chk);
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    tune_set_stop_flag(t, &stop_flag);
+
+    fprintf(stderr, "rtg tune: planning %d training and %d validation moves\n", o.nd0, o.nval);
+    tune_result r = tune_plan(t);
+    if (r == TUNE_SUCCESS)
+        r = tune_run(t);
+    if (r < 0) {
+        int code = exit_of(r);
+        rtg_fail(code, "tune %s: %s", case_path, tune_error(t));
+        tune_free(t);
+        return code;
+    }
+    /* write: signals now only end the process after the files are complete */
+    crane_out fo = {0}, jo = {0};
+    int code = RTG_EXIT_OK;
+    if (crane_out_open(&fo, out_path, err, sizeof err) == CRANE_OK) {
+        if (tune_write_fll(t, fo.f) != TUNE_SUCCESS) {
+            crane_out_abort(&fo);
+            code = rtg_fail(RTG_EXIT_FAIL, "tune: %s", tune_error(t));
+        } else if (crane_out_commit(&fo, err, sizeof err)) {
+            code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
+        }
+    } else {
+        code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    }
+    if (code == RTG_EXIT_OK && json_path) {
+        if (crane_out_open(&jo, json_path, err, sizeof err) == CRANE_OK) {
+            if (tune_write_report(t, jo.f) != TUNE_SUCCESS) {
+                crane_out_abort(&jo);
+                code = rtg_fail(RTG_EXIT_FAIL, "tune: report: %s", tune_error(t));
+            } else if (crane_out_commit(&jo, err, sizeof err)) {
+                code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
+            }
+        } else {
+            code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
+        }
+    }
+    fprintf(stderr, "rtg tune: %s: J %.6g -> %.6g after %ld evaluations (%.1f ms each); wrote %s%s%s\n",
+            tune_result_to_string(r), tune_start_objective(t), tune_best_objective(t), tune_evaluations(t),
+            1e3 * tune_seconds_per_eval(t), out_path, json_path ? " and " : "", json_path ? json_path : "");
+    tune_free(t);
+    return code;
 }

@@ -1,6 +1,6 @@
 /* bench_tune.c: cost of one objective evaluation and wall time of a full
  * default tuning (not a test).
- * usage: rtg_tune_bench CASE [-j N] [--eval-only] [--out tuned.fll]
+ * usage: rtg_tune_bench CASE [-j N] [--eval-only] [--fis start.fll] [--out tuned.fll]
  * Prints the planning time, the median of 5 objective evaluations of the
  * starting controller (j threads), the flights per evaluation, and, unless
  * --eval-only, the wall time of tune_run with the case's [tune] settings. */
@@ -27,13 +27,15 @@ static int cmp(const void *a, const void *b)
 
 int main(int argc, char **argv)
 {
-    const char *path = NULL, *out = NULL;
+    const char *path = NULL, *out = NULL, *fis = NULL;
     int j = 2, eval_only = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "-j") && i + 1 < argc)
             j = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--eval-only"))
             eval_only = 1;
+        else if (!strcmp(argv[i], "--fis") && i + 1 < argc)
+            fis = argv[++i];
         else if (!strcmp(argv[i], "--out") && i + 1 < argc)
             out = argv[++i];
         else
@@ -48,7 +50,13 @@ int main(int argc, char **argv)
     }
     o.threads = j;
     o.progress = 1;
-    tune *t = tune_create(c, &o, NULL);
+    fz_engine *start = fis ? fz_engine_load(fis) : NULL;
+    if (fis && (!start || fz_engine_status(start))) {
+        fprintf(stderr, "%s\n", start ? fz_engine_error(start) : "out of memory");
+        return 2;
+    }
+    tune *t = tune_create(c, &o, start);
+    fz_engine_free(start);
     if (!t || tune_status(t) < 0) {
         fprintf(stderr, "%s\n", t ? tune_error(t) : "out of memory");
         return 1;
@@ -68,6 +76,19 @@ int main(int argc, char **argv)
     qsort(dt, 5, sizeof dt[0], cmp);
     printf("one objective evaluation (%d flights, -j %d): median %.1f ms (J = %.6g, max|eps| = %.3f mm)\n",
            o.nd0 * o.nplants, j, 1e3 * dt[2], J, 1e3 * me);
+    {
+        static tune_fly_result r[512];
+        static double d[512];
+        static const char *pn[512];
+        for (int w = 0; w < 3; w++) {
+            int n = tune_fly_set(t, tune_best(t), w, r, d, pn, 512);
+            for (int i = 0; i < n; i++)
+                printf("%s d0 %5.1f %-24s dev %7.2f mm eps %7.2f mm T_land %7.3f T_opt %7.3f (%+.2f%%)%s\n",
+                       w == 0 ? "train" : w == 1 ? "valid" : "robust", d[i], pn[i], 1e3 * r[i].max_track_dev_m,
+                       1e3 * r[i].eps_m, r[i].T_land, r[i].T_opt, 100 * (r[i].T_land / r[i].T_opt - 1),
+                       r[i].landed ? "" : " NOT LANDED");
+        }
+    }
     if (!eval_only) {
         double a = now();
         tune_result r = tune_run(t);

@@ -1,8 +1,8 @@
 /* tune.c: NLopt tuning of the tracking controller's breakpoints (issue 6).
  *
  * Objective. A training flight f is a planned move D0 (default 3, 5, 7, 9,
- * 12, 15 m) flown on a training plant (nominal, D_r x0.7 and x1.4, swing
- * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow: none of them a
+ * 12, 15 m) flown on a training plant (nominal, D_r x0.6 and x1.7, swing
+ * 0.02 m, noise 2.5 mm, hoist and trolley 3% slow: none of them a
  * robustness plant of the report). On the nominal plant the plan's
  * feed-forward alone flies the plan (the model is the planner's), so the
  * corrections are only exercised by a plant that differs from the model:
@@ -69,9 +69,9 @@ void tune_opts_default(tune_opts *o)
     memcpy(o->val, val, sizeof val);
     o->nplants = 6;
     plant(&o->plants[0], "nominal", 1, 0, 0, 0, 1, 1);
-    plant(&o->plants[1], "damping_r_x0.7", 0.7, 0, 0, 0, 1, 1);
-    plant(&o->plants[2], "damping_r_x1.4", 1.4, 0, 0, 0, 1, 1);
-    plant(&o->plants[3], "swing0_0.05m", 1, 0.05, 0, 0, 1, 1);
+    plant(&o->plants[1], "damping_r_x0.6", 0.6, 0, 0, 0, 1, 1);
+    plant(&o->plants[2], "damping_r_x1.7", 1.7, 0, 0, 0, 1, 1);
+    plant(&o->plants[3], "swing0_0.02m", 1, 0.02, 0, 0, 1, 1);
     plant(&o->plants[4], "noise_2.5mm", 1, 0, 0.0025, 0, 1, 1); /* seed: per flight from tune_opts.seed */
     plant(&o->plants[5], "hoist_trolley_3pct_slow", 1, 0, 0, 0, 0.97, 0.97);
     o->nrobust = 5;
@@ -506,7 +506,7 @@ tune_result tune_plan(tune *t)
 /* ------------------------------------------------------------------ */
 /* Objective                                                           */
 /* ------------------------------------------------------------------ */
-static double score(const tune *t, const tune_fly_result *r, tune_result rc, double *abseps)
+static double score(const tune *t, const tune_fly_result *r, tune_result rc, const tune_plant *pl, double *abseps)
 {
     if (rc != TUNE_SUCCESS || !r->landed || !isfinite(r->eps_m)) {
         *abseps = 1.0;
@@ -515,7 +515,11 @@ static double score(const tune *t, const tune_fly_result *r, tune_result rc, dou
     *abseps = fabs(r->eps_m);
     double a = r->max_track_dev_m / t->o.dev_scale, b = r->eps_m / t->o.eps_scale;
     double c = (r->T_land - r->T_opt) / (t->o.time_frac * r->T_opt);
-    return t->o.w_dev * a * a + t->o.w_eps * b * b + t->o.w_time * c * c;
+    /* the landing time only counts on plants whose hoist does what it is told:
+     * a hoist slower than commanded cannot brake as planned and lands early
+     * whatever the controller does */
+    double wt = pl->hoist_gain == 1.0 && pl->trolley_gain == 1.0 ? t->o.w_time : 0.0;
+    return t->o.w_dev * a * a + t->o.w_eps * b * b + wt * c * c;
 }
 
 /* Fly the training flights with the slot engines (already set). */
@@ -545,7 +549,7 @@ static tune_result eval_slots(tune *t, double *J, double *maxeps)
             out = fail(t, rc[i], "%s", errs[i]);
             break;
         }
-        double ae, s = score(t, &t->fres[i], rc[i], &ae);
+        double ae, s = score(t, &t->fres[i], rc[i], &t->flights[i].plant, &ae);
         sum += s;
         if (s > mx) mx = s;
         if (ae > me) me = ae;

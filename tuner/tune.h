@@ -190,8 +190,8 @@ typedef struct tune_opts {
     int progress;                   /* 0 none, 1 a line per 100 evaluations, 2 a terminal line */
     tune_fly_opts fly;
 } tune_opts;
-/* The defaults above; the training plants: nominal, D_r x0.7 and x1.4, swing
- * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow. The robustness plants:
+/* The defaults above; the training plants: nominal, D_r x0.6 and x1.7, swing
+ * 0.02 m, noise 2.5 mm, hoist and trolley 3% slow. The robustness plants:
  * D_r x0.5 and x2, swing 0.1 m, noise 5 mm (seed 12345), hoist 5% slow. */
 void tune_opts_default(tune_opts *o);
 /* Read the case's [tune] section over o (keys: d0, validation, seed,

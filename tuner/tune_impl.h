@@ -39,7 +39,7 @@ typedef struct tune_pref {
 } tune_pref;
 
 typedef struct tune_pvar {
-    char name[64];
+    char name[128];
     double lo, hi;
     int K;           /* terms (peaks) */
     int z0;          /* first logit of this variable in z */
@@ -56,7 +56,7 @@ struct tune_pmap {
     double *peaks;     /* scratch [sum K] (not thread safe: tune_pmap_set uses a local buffer) */
     int npeaks;
     int *peak0;        /* [nvar] first peak of each variable in a flat peak array */
-    char err[256];
+    char err[1024];
 };
 
 #endif

@@ -1,0 +1,371 @@
+/* test_tune.c: tests of tuner/ (issue 6), one ctest per mode.
+ *
+ *   test_tune params                   T1 the parameterisation: counts, order and range by
+ *                                         construction for random z, inverse map, symmetry,
+ *                                         a non-chain controller rejected
+ *   test_tune validate CASE FLL        T2 validation moves D0 = 2.5 .. 16 m (not trained on):
+ *                                         tracking <= 25 mm, |eps| <= 25 mm, |T_land - T| <= 2% T
+ *                                      T3 robustness plants: |eps| <= 25 mm
+ *   test_tune seed CASE DIR            T4 same seed twice (-j 2 and -j 1) -> the same FLL
+ *                                      T5 the written FLL loads back and reproduces the
+ *                                         report's validation figures exactly
+ *                                      T6 the report has the untuned controller beside the
+ *                                         tuned one, and J_best <= J_start
+ *   test_tune cli RTG CASE DIR         T7 rtg tune writes FLL and JSON; resumes from an FLL;
+ *                                         SIGINT still writes the best so far; rtg fuzzy
+ *                                         --fis tracking.fll reports max_track_dev_m
+ * Exit 0 pass, 1 fail, 2 usage.
+ */
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "tune.h"
+
+static int nfail = 0;
+#define CHECK(cond, ...)                                                                                               \
+    do {                                                                                                               \
+        if (!(cond)) {                                                                                                 \
+            nfail++;                                                                                                   \
+            fprintf(stderr, "FAIL %s:%d: ", __FILE__, __LINE__);                                                       \
+            fprintf(stderr, __VA_ARGS__);                                                                              \
+            fputc('\n', stderr);                                                                                       \
+        }                                                                                                              \
+    } while (0)
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
+        free(s);
+        s = NULL;
+    }
+    if (s)
+        s[n] = 0;
+    fclose(f);
+    return s;
+}
+
+/* ------------------------------------------------------------------ */
+static int t_params(void)
+{
+    crane_limits L;
+    crane_limits_default(&L);
+    fz_engine *e = tune_controller_default(&L);
+    CHECK(e && fz_engine_status(e) == FZ_OK, "default controller parses: %s", e ? fz_engine_error(e) : "nomem");
+    char err[256];
+    CHECK(tune_is_tracking(e, err, sizeof err), "default controller is a tracking controller: %s", err);
+    int np = fz_engine_nparams(e);
+    /* 6 inputs x (2 + 3 + 3 + 3 + 2), 3 outputs x 7 x 3 */
+    CHECK(np == 6 * 13 + 3 * 21, "breakpoints %d", np);
+    for (int sym = 1; sym >= 0; sym--) {
+        tune_pmap *m = tune_pmap_create(e, sym);
+        CHECK(m && !*tune_pmap_error(m), "pmap sym %d: %s", sym, m ? tune_pmap_error(m) : "nomem");
+        int nz = tune_pmap_count(m);
+        int want = sym ? 6 * 2 + 3 * 3 : 6 * 5 + 3 * 7;
+        CHECK(nz == want, "sym %d: %d logits, want %d (symmetry halves the count)", sym, nz, want);
+        /* inverse map of the start reproduces its breakpoints */
+        double z[64], p0[256], p1[256];
+        fz_engine_get_params(e, p0);
+        tune_pmap_get(m, e, z);
+        fz_engine *f = fz_engine_clone(e);
+        CHECK(tune_pmap_set(m, f, z) == FZ_OK, "set start z");
+        fz_engine_get_params(f, p1);
+        double dmax = 0;
+        for (int k = 0; k < np; k++)
+            dmax = fmax(dmax, fabs(p1[k] - p0[k]));
+        CHECK(dmax < 1e-12, "sym %d: inverse map round trip off by %g", sym, dmax);
+        /* random z, corners of the box included: always valid, ordered, inside the range */
+        unsigned long s = 12345;
+        for (int trial = 0; trial < 2000; trial++) {
+            for (int k = 0; k < nz; k++) {
+                s = s * 6364136223846793005ul + 1442695040888963407ul;
+                double u = (double)(s >> 11) / 9007199254740992.0;
+                z[k] = trial < 2 ? (trial ? TUNE_Z_MAX : -TUNE_Z_MAX) : -TUNE_Z_MAX + 2 * TUNE_Z_MAX * u;
+            }
+            fz_result r = tune_pmap_set(m, f, z);
+            CHECK(r == FZ_OK, "random z %d rejected: %s", trial, fz_engine_error(f));
+            tune_pmap *m2 = tune_pmap_create(f, sym); /* still a valid chain, peaks strictly inside */
+            CHECK(m2 && !*tune_pmap_error(m2), "trial %d: not a chain after set: %s", trial, m2 ? tune_pmap_error(m2) : "");
+            tune_pmap_free(m2);
+            if (nfail)
+                break;
+        }
+        fz_engine_free(f);
+        tune_pmap_free(m);
+    }
+    /* the thesis controller is no chain of this kind, and no tracking controller */
+    fz_engine *th = fz_engine_parse(fz_thesis_fll(), "thesis");
+    CHECK(!tune_is_tracking(th, err, sizeof err), "thesis.fll taken for a tracking controller");
+    tune_pmap *mt = tune_pmap_create(th, 1);
+    CHECK(mt && *tune_pmap_error(mt), "thesis.fll accepted as a chain");
+    if (mt)
+        printf("thesis.fll rejected as expected: %s\n", tune_pmap_error(mt));
+    tune_pmap_free(mt);
+    fz_engine_free(th);
+    /* list parsing */
+    double v[64];
+    CHECK(tune_parse_list("2:10:2", v, 64, err, sizeof err) == 5 && v[4] == 10, "2:10:2");
+    CHECK(tune_parse_list("3,5,7", v, 64, err, sizeof err) == 3 && v[2] == 7, "3,5,7");
+    CHECK(tune_parse_list("3,x", v, 64, err, sizeof err) < 0, "3,x accepted");
+    CHECK(tune_parse_list("5:1:1", v, 64, err, sizeof err) < 0, "5:1:1 accepted");
+    fz_engine_free(e);
+    return nfail != 0;
+}
+
+/* ------------------------------------------------------------------ */
+static crane_case *make(const char *case_path, tune_opts *o)
+{
+    crane_case *c = crane_case_load(case_path, 0, NULL);
+    if (!c || crane_case_status(c)) {
+        fprintf(stderr, "%s\n", c ? crane_case_error(c) : "nomem");
+        exit(2);
+    }
+    tune_opts_default(o);
+    if (tune_opts_from_case(c, o)) {
+        fprintf(stderr, "%s\n", crane_case_error(c));
+        exit(2);
+    }
+    return c;
+}
+
+static int t_validate(const char *case_path, const char *fll)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    o.nd0 = 1; /* no tuning here: one training move is planned but not used */
+    o.d0[0] = 3;
+    o.nplants = 1;
+    o.threads = 2;
+    static const double val[] = {2.5, 4.5, 6.5, 8.5, 11, 13, 16};
+    o.nval = 7;
+    memcpy(o.val, val, sizeof val);
+    fz_engine *e = fz_engine_load(fll);
+    CHECK(e && fz_engine_status(e) == FZ_OK, "%s: %s", fll, e ? fz_engine_error(e) : "nomem");
+    if (nfail)
+        return 1;
+    tune *t = tune_create(c, &o, e);
+    CHECK(t && tune_status(t) > 0, "tune_create: %s", t ? tune_error(t) : "nomem");
+    if (nfail)
+        return 1;
+    CHECK(tune_plan(t) == TUNE_SUCCESS, "plan: %s", tune_error(t));
+    if (nfail)
+        return 1;
+    static tune_fly_result r[256];
+    static double d0[256];
+    static const char *pn[256];
+    int n = tune_fly_set(t, e, 1, r, d0, pn, 256);
+    CHECK(n == 7, "validation flights: %d (%s)", n, tune_error(t));
+    printf("T2 validation (nominal plant), controller %s\n  D0 [m]  T_opt [s]  T_land [s]  dT [%%]  max dev [mm]  eps [mm]\n", fll);
+    for (int i = 0; i < n; i++) {
+        double rel = (r[i].T_land - r[i].T_opt) / r[i].T_opt;
+        printf("  %5.1f  %9.3f  %10.3f  %+6.2f  %12.2f  %8.2f\n", d0[i], r[i].T_opt, r[i].T_land, 100 * rel,
+               1e3 * r[i].max_track_dev_m, 1e3 * r[i].eps_m);
+        CHECK(r[i].landed, "D0 %g: did not land", d0[i]);
+        CHECK(r[i].max_track_dev_m <= 0.025, "D0 %g: tracking deviation %.2f mm > 25 mm", d0[i], 1e3 * r[i].max_track_dev_m);
+        CHECK(fabs(r[i].eps_m) <= 0.025, "D0 %g: eps %.2f mm", d0[i], 1e3 * r[i].eps_m);
+        CHECK(fabs(rel) <= 0.02, "D0 %g: landing time %.3f s vs plan %.3f s", d0[i], r[i].T_land, r[i].T_opt);
+    }
+    n = tune_fly_set(t, e, 2, r, d0, pn, 256);
+    CHECK(n == 7 * o.nrobust, "robustness flights: %d", n);
+    printf("T3 robustness (plants not tuned on)\n  D0 [m]  plant                    landed  max dev [mm]  eps [mm]\n");
+    for (int i = 0; i < n; i++) {
+        printf("  %5.1f  %-24s %6s  %12.2f  %8.2f\n", d0[i], pn[i], r[i].landed ? "yes" : "NO",
+               1e3 * r[i].max_track_dev_m, 1e3 * r[i].eps_m);
+        CHECK(r[i].landed && fabs(r[i].eps_m) <= 0.025, "robustness D0 %g %s: eps %.2f mm", d0[i], pn[i],
+              1e3 * r[i].eps_m);
+    }
+    tune_free(t);
+    fz_engine_free(e);
+    crane_case_free(c);
+    return nfail != 0;
+}
+
+/* ------------------------------------------------------------------ */
+static char *fll_text(tune *t)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    tune_write_fll(t, f);
+    fclose(f);
+    return buf;
+}
+
+/* the numbers after "key": in the validation section's "tuned" objects */
+static int json_tuned(const char *json, const char *section, const char *key, double *out, int max)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, "\"%s\": [", section);
+    const char *s = strstr(json, pat);
+    if (!s)
+        return -1;
+    const char *end = strstr(s + 1, "\n  ]");
+    int n = 0;
+    snprintf(pat, sizeof pat, "\"%s\": ", key);
+    for (const char *p = strstr(s, "\"tuned\": {"); p && p < end && n < max; p = strstr(p + 1, "\"tuned\": {")) {
+        const char *q = strstr(p, pat);
+        if (!q)
+            return -1;
+        out[n++] = strtod(q + strlen(pat), NULL);
+    }
+    return n;
+}
+
+static int t_seed(const char *case_path, const char *dir)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    o.seed = 5;
+    char *text[2] = {NULL, NULL};
+    char fll[512], js[512];
+    snprintf(fll, sizeof fll, "%s/seed_a.fll", dir);
+    snprintf(js, sizeof js, "%s/seed_a.json", dir);
+    for (int run = 0; run < 2; run++) {
+        o.threads = run ? 1 : 2;
+        tune *t = tune_create(c, &o, NULL);
+        CHECK(t && tune_status(t) > 0, "tune_create: %s", t ? tune_error(t) : "nomem");
+        if (nfail)
+            return 1;
+        tune_result r = tune_run(t);
+        CHECK(r == TUNE_SUCCESS, "tune_run: %s", tune_error(t));
+        printf("run %d (-j %d): J %.9g -> %.9g, %ld evaluations\n", run, o.threads, tune_start_objective(t),
+               tune_best_objective(t), tune_evaluations(t));
+        CHECK(tune_best_objective(t) <= tune_start_objective(t), "T6: tuning made J worse");
+        text[run] = fll_text(t);
+        if (run == 0) {
+            FILE *f = fopen(fll, "w");
+            tune_write_fll(t, f);
+            fclose(f);
+            f = fopen(js, "w");
+            CHECK(tune_write_report(t, f) == TUNE_SUCCESS, "report: %s", tune_error(t));
+            fclose(f);
+        }
+        tune_free(t);
+    }
+    CHECK(text[0] && text[1] && !strcmp(text[0], text[1]), "T4: same seed gave different controllers");
+    free(text[0]);
+    free(text[1]);
+    /* T5: reload and re-fly the validation moves */
+    char *json = slurp(js);
+    CHECK(json != NULL, "no report");
+    if (nfail)
+        return 1;
+    double dev[64], eps[64], tl[64], top[64];
+    int n1 = json_tuned(json, "validation", "max_track_dev_m", dev, 64);
+    int n2 = json_tuned(json, "validation", "eps_m", eps, 64);
+    int n3 = json_tuned(json, "validation", "T_land", tl, 64);
+    int n4 = json_tuned(json, "validation", "T_opt", top, 64);
+    CHECK(n1 == o.nval && n2 == n1 && n3 == n1 && n4 == n1, "report validation entries %d %d %d %d", n1, n2, n3, n4);
+    CHECK(strstr(json, "\"untuned\": {") != NULL, "T6: no untuned figures in the report");
+    CHECK(strstr(json, "\"robustness\": [") != NULL && strstr(json, "\"history\": [") != NULL,
+          "report lacks robustness or history");
+    fz_engine *e = fz_engine_load(fll);
+    CHECK(e && fz_engine_status(e) == FZ_OK, "reload %s: %s", fll, e ? fz_engine_error(e) : "nomem");
+    o.threads = 2;
+    tune *t = tune_create(c, &o, e);
+    static tune_fly_result r[256];
+    int n = tune_fly_set(t, e, 1, r, NULL, NULL, 256);
+    CHECK(n == n1, "re-flown %d of %d", n, n1);
+    for (int i = 0; i < n && i < n1; i++) {
+        CHECK(r[i].max_track_dev_m == dev[i] && r[i].eps_m == eps[i] && r[i].T_land == tl[i] && r[i].T_opt == top[i],
+              "T5: move %d: reloaded FLL gives dev %.17g eps %.17g T %.17g, report %.17g %.17g %.17g", i,
+              r[i].max_track_dev_m, r[i].eps_m, r[i].T_land, dev[i], eps[i], tl[i]);
+    }
+    printf("T5: %d validation moves reproduced exactly from the reloaded FLL\n", n);
+    tune_free(t);
+    fz_engine_free(e);
+    free(json);
+    crane_case_free(c);
+    return nfail != 0;
+}
+
+/* ------------------------------------------------------------------ */
+static int run_cmd(const char *cmd)
+{
+    printf("$ %s\n", cmd);
+    fflush(stdout);
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static int t_cli(const char *rtg, const char *case_path, const char *dir)
+{
+    char cmd[4096], a[512], aj[512];
+    snprintf(a, sizeof a, "%s/cli_a.fll", dir);
+    snprintf(aj, sizeof aj, "%s/cli_a.json", dir);
+    remove(a);
+    remove(aj);
+    snprintf(cmd, sizeof cmd, "%s tune %s --d0 3,9 --seed 3 -j 2 --out %s --json %s", rtg, case_path, a, aj);
+    CHECK(run_cmd(cmd) == 0, "rtg tune failed");
+    char *s = slurp(a), *j = slurp(aj);
+    CHECK(s && strstr(s, "OutputVariable: dT"), "no tuned FLL");
+    CHECK(j && strstr(j, "\"untuned\"") && strstr(j, "\"validation\""), "no report");
+    free(s);
+    free(j);
+    /* resume from the FLL */
+    snprintf(cmd, sizeof cmd, "%s tune %s --d0 3 --fis %s --set tune.global_maxeval=10 --set tune.local_maxeval=5 "
+                              "--out %s/cli_b.fll", rtg, case_path, a, dir);
+    CHECK(run_cmd(cmd) == 0, "resume failed");
+    /* bad input: exit 2 */
+    snprintf(cmd, sizeof cmd, "%s tune %s --d0 3,x --out %s/cli_c.fll 2>/dev/null", rtg, case_path, dir);
+    CHECK(run_cmd(cmd) == 2, "bad --d0 not exit 2");
+    snprintf(cmd, sizeof cmd, "%s tune %s --set tune.bogus=1 --out %s/cli_c.fll 2>/dev/null", rtg, case_path, dir);
+    CHECK(run_cmd(cmd) == 2, "unknown key not exit 2");
+    /* rtg fuzzy flies a tracking controller along the plan and reports the deviation */
+    snprintf(cmd, sizeof cmd, "%s fuzzy %s --fis %s --set move.d0=5 --json %s/cli_fuzzy.json", rtg, case_path, a, dir);
+    int rc = run_cmd(cmd);
+    CHECK(rc == 0 || rc == 1, "rtg fuzzy --fis tracking: exit %d", rc);
+    snprintf(aj, sizeof aj, "%s/cli_fuzzy.json", dir);
+    j = slurp(aj);
+    CHECK(j && strstr(j, "\"max_track_dev_m\"") && strstr(j, "\"eps_m\""), "rtg fuzzy JSON lacks max_track_dev_m");
+    free(j);
+    /* SIGINT: the best so far is still written */
+    char ia[512], ij[512];
+    snprintf(ia, sizeof ia, "%s/cli_int.fll", dir);
+    snprintf(ij, sizeof ij, "%s/cli_int.json", dir);
+    remove(ia);
+    remove(ij);
+    pid_t pid = fork();
+    if (pid == 0) {
+        execl(rtg, rtg, "tune", case_path, "--d0", "3", "--set", "tune.validation=5", "--set",
+              "tune.global_maxeval=1000000", "--out", ia, "--json", ij, (char *)NULL);
+        _exit(127);
+    }
+    sleep(6);
+    kill(pid, SIGINT);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0, "interrupted rtg tune: status %d", st);
+    s = slurp(ia);
+    j = slurp(ij);
+    CHECK(s && strstr(s, "OutputVariable: dT"), "interrupted run wrote no FLL");
+    CHECK(j && strstr(j, "\"status\": \"interrupted\""), "interrupted run's report missing or not marked");
+    free(s);
+    free(j);
+    return nfail != 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc >= 2 && !strcmp(argv[1], "params"))
+        return t_params();
+    if (argc >= 4 && !strcmp(argv[1], "validate"))
+        return t_validate(argv[2], argv[3]);
+    if (argc >= 4 && !strcmp(argv[1], "seed"))
+        return t_seed(argv[2], argv[3]);
+    if (argc >= 5 && !strcmp(argv[1], "cli"))
+        return t_cli(argv[2], argv[3], argv[4]);
+    fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR\n");
+    return 2;
+}

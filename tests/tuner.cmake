@@ -1,0 +1,17 @@
+# Tests of tuner/ (issue 6): the tracking controller and its tuning.
+if(TARGET rtg_tuner)
+  add_executable(test_tune ${CMAKE_CURRENT_SOURCE_DIR}/test_tune.c)
+  target_link_libraries(test_tune PRIVATE rtg_tuner)
+  set(_tune_dir ${CMAKE_CURRENT_BINARY_DIR}/tune_check)
+  file(MAKE_DIRECTORY ${_tune_dir})
+  add_test(NAME tune_params COMMAND test_tune params)
+  # the shipped tuned controller on validation moves and perturbed plants
+  add_test(NAME tune_validation
+           COMMAND test_tune validate ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
+  # a short tuning: repeatable with a seed, reload reproduces the report
+  add_test(NAME tune_seed_reload COMMAND test_tune seed ${PROJECT_SOURCE_DIR}/cases/tune_fast.ini ${_tune_dir})
+  # rtg tune / rtg fuzzy front end, resume, SIGINT
+  add_test(NAME tune_cli
+           COMMAND test_tune cli $<TARGET_FILE:rtg> ${PROJECT_SOURCE_DIR}/cases/tune_fast.ini ${_tune_dir})
+  set_tests_properties(tune_validation tune_seed_reload tune_cli PROPERTIES TIMEOUT 240)
+endif()
