@@ -301,6 +301,14 @@ static int run_cmd(const char *cmd)
 
 static int t_cli(const char *rtg, const char *case_path, const char *dir)
 {
+    /* the source tree's cases/ relative to the case's directory */
+    char src[512];
+    snprintf(src, sizeof src, "%s", case_path);
+    char *sl = strrchr(src, '/');
+    if (sl)
+        *sl = 0;
+    else
+        snprintf(src, sizeof src, ".");
     char cmd[4096], a[512], aj[512];
     snprintf(a, sizeof a, "%s/cli_a.fll", dir);
     snprintf(aj, sizeof aj, "%s/cli_a.json", dir);
@@ -314,8 +322,11 @@ static int t_cli(const char *rtg, const char *case_path, const char *dir)
     free(s);
     free(j);
     /* resume from the FLL */
-    snprintf(cmd, sizeof cmd, "%s tune %s --d0 3 --fis %s --set tune.global_maxeval=10 --set tune.local_maxeval=5 "
-                              "--out %s/cli_b.fll", rtg, case_path, a, dir);
+    /* (--set of a key the case file already has is reported unused by the
+     * model's case reader, so the [tune] keys are set on ch7.ini, which has none) */
+    snprintf(cmd, sizeof cmd, "%s tune %s/../cases/ch7.ini --d0 3 --fis %s --set tune.validation=5 --set tune.training_plants=2 "
+                              "--set tune.global_maxeval=10 --set tune.local_maxeval=5 --out %s/cli_b.fll",
+             rtg, src, a, dir);
     CHECK(run_cmd(cmd) == 0, "resume failed");
     /* bad input: exit 2 */
     snprintf(cmd, sizeof cmd, "%s tune %s --d0 3,x --out %s/cli_c.fll 2>/dev/null", rtg, case_path, dir);
@@ -338,8 +349,10 @@ static int t_cli(const char *rtg, const char *case_path, const char *dir)
     remove(ij);
     pid_t pid = fork();
     if (pid == 0) {
-        execl(rtg, rtg, "tune", case_path, "--d0", "3", "--set", "tune.validation=5", "--set",
-              "tune.global_maxeval=1000000", "--out", ia, "--json", ij, (char *)NULL);
+        char ch7[600];
+        snprintf(ch7, sizeof ch7, "%s/../cases/ch7.ini", src);
+        execl(rtg, rtg, "tune", ch7, "--d0", "3", "--set", "tune.validation=5", "--set", "tune.training_plants=2",
+              "--set", "tune.global_maxeval=1000000", "--out", ia, "--json", ij, (char *)NULL);
         _exit(127);
     }
     sleep(6);

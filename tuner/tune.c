@@ -2,17 +2,24 @@
  *
  * Objective. A training flight f is a planned move D0 (default 3, 5, 7, 9,
  * 12, 15 m) flown on a training plant (nominal, D_r x0.6 and x1.7, swing
- * 0.02 m, noise 2.5 mm, hoist and trolley 3% slow: none of them a
+ * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow: none of them a
  * robustness plant of the report). On the nominal plant the plan's
  * feed-forward alone flies the plan (the model is the planner's), so the
  * corrections are only exercised by a plant that differs from the model:
- * tuning on nominal moves alone would be tuning nothing. Its score
+ * tuning on nominal moves alone would be tuning nothing. The damping range
+ * is wide (x0.6 .. x1.7) because a narrower one (x0.7 .. x1.4) gave a
+ * controller that missed by up to 66 mm on the robustness plants x0.5 and
+ * x2. Its score
  *     s_f = w_dev (dev_f / 25 mm)^2 + w_eps (eps_f / 25 mm)^2
  *         + w_time ((T_land,f - T_f) / (0.02 T_f))^2
  * normalises each figure by its tolerance (25 mm tracking, 25 mm twistlock
  * float, 2% of the plan's time), so 1 means "at the tolerance"; squares
  * make a figure well inside its tolerance cost little and one outside cost
- * much. A flight that does not land scores 1e4. Over the flights
+ * much. dev_f counts only its excess over an initial swing (a deviation at
+ * t = 0 that no controller avoids); the time term counts only on plants
+ * whose drives do as commanded (a hoist slower than commanded cannot brake
+ * as planned and lands early whatever the controller does). A flight that
+ * does not land scores 1e4. Over the flights
  *     J = mean_f s_f + max_f s_f
  * (the mean for overall accuracy, the max because the requirement holds
  * per move). Constraint: c = max_f |eps_f| / tolerance - 1 <= 0.
@@ -71,7 +78,7 @@ void tune_opts_default(tune_opts *o)
     plant(&o->plants[0], "nominal", 1, 0, 0, 0, 1, 1);
     plant(&o->plants[1], "damping_r_x0.6", 0.6, 0, 0, 0, 1, 1);
     plant(&o->plants[2], "damping_r_x1.7", 1.7, 0, 0, 0, 1, 1);
-    plant(&o->plants[3], "swing0_0.02m", 1, 0.02, 0, 0, 1, 1);
+    plant(&o->plants[3], "swing0_0.05m", 1, 0.05, 0, 0, 1, 1);
     plant(&o->plants[4], "noise_2.5mm", 1, 0, 0.0025, 0, 1, 1); /* seed: per flight from tune_opts.seed */
     plant(&o->plants[5], "hoist_trolley_3pct_slow", 1, 0, 0, 0, 0.97, 0.97);
     o->nrobust = 5;
@@ -513,7 +520,10 @@ static double score(const tune *t, const tune_fly_result *r, tune_result rc, con
         return 1e4;
     }
     *abseps = fabs(r->eps_m);
-    double a = r->max_track_dev_m / t->o.dev_scale, b = r->eps_m / t->o.eps_scale;
+    /* an initial swing is a deviation at t = 0 no controller can avoid: only
+     * the excess over it counts */
+    double dev = fmax(r->max_track_dev_m - fabs(pl->swing0), 0.0);
+    double a = dev / t->o.dev_scale, b = r->eps_m / t->o.eps_scale;
     double c = (r->T_land - r->T_opt) / (t->o.time_frac * r->T_opt);
     /* the landing time only counts on plants whose hoist does what it is told:
      * a hoist slower than commanded cannot brake as planned and lands early
@@ -905,7 +915,8 @@ tune_result tune_write_report(tune *t, FILE *f)
                "\"local\": \"LN_COBYLA\", \"local_maxeval\": %d},\n",
             o->global_maxeval, o->global_population > 0 ? o->global_population : 4 * (t->nz + 1), o->local_maxeval);
     fprintf(f, "  \"objective\": {\"definition\": \"J = mean_f s_f + max_f s_f, s_f = w_dev (dev/%g m)^2 + "
-               "w_eps (eps/%g m)^2 + w_time ((T_land - T_opt)/(%g T_opt))^2; constraint max|eps| <= %g m\", "
+               "w_eps (eps/%g m)^2 + w_time ((T_land - T_opt)/(%g T_opt))^2 (dev: excess over the initial swing; time: "
+               "plants with true drives only); constraint max|eps| <= %g m\", "
                "\"w_dev\": %g, \"w_eps\": %g, \"w_time\": %g,\n",
             o->dev_scale, o->eps_scale, o->time_frac, t->tol, o->w_dev, o->w_eps, o->w_time);
     fprintf(f, "    \"start\": %s, \"start_max_eps_m\": %s, \"best\": %s, \"best_max_eps_m\": %s,\n",

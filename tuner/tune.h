@@ -191,7 +191,7 @@ typedef struct tune_opts {
     tune_fly_opts fly;
 } tune_opts;
 /* The defaults above; the training plants: nominal, D_r x0.6 and x1.7, swing
- * 0.02 m, noise 2.5 mm, hoist and trolley 3% slow. The robustness plants:
+ * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow. The robustness plants:
  * D_r x0.5 and x2, swing 0.1 m, noise 5 mm (seed 12345), hoist 5% slow. */
 void tune_opts_default(tune_opts *o);
 /* Read the case's [tune] section over o (keys: d0, validation, seed,
