@@ -8,8 +8,12 @@
  * to --json, or to standard output.
  * A tracking controller (tuner/tune.h: outputs dT dS dl, e.g. cases/tuned.fll)
  * is given the planner's time-optimal move (the case's [move] and [plan])
- * as its reference and flown by the tuner's tracking loop; the JSON then
- * also reports max_track_dev_m and T_opt. */
+ * as its reference and flown by the tuner's tracking loop. The reference is
+ * planned with the tuner's authority margin ([tune] plan_margin, default
+ * 0.9, and plan_margin_hoist, default 1: the limits the tuner planned its
+ * references with); the JSON then also reports max_track_dev_m, T_plan (the
+ * reference's T, the landing time's base) and T_opt (the true time optimum
+ * of the move, planned at the full limits). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,7 +39,8 @@ static int write_row(void *user, double t, const double *x, const double *u, con
 static void write_json(FILE *f, const fz_fly_result *r, const char *fis, double d0, const tune_fly_result *tr)
 {
     if (tr)
-        fprintf(f, "{\n  \"max_track_dev_m\": %.9g,\n  \"T_opt\": %.6f,", tr->max_track_dev_m, tr->T_opt);
+        fprintf(f, "{\n  \"max_track_dev_m\": %.9g,\n  \"T_plan\": %.6f,\n  \"T_opt\": %.6f,", tr->max_track_dev_m,
+                tr->T_plan, tr->T_opt);
     fprintf(f,
             "%s\n  \"landed\": %s,\n  \"within_tolerance\": %s,\n  \"T_land\": %.6f,\n  \"eps_m\": %.9g,\n"
             "  \"v_land_m_s\": %.9g,\n  \"u_land_m_s\": %.9g,\n  \"d0\": %.9g,\n  \"controller\": \"%s\",\n"
@@ -86,6 +91,8 @@ int cmd_fuzzy(int argc, char **argv)
     fz_engine *e = NULL;
     int tracking = 0;
     plan_spec pspec;
+    tune_opts topt;
+    tune_opts_default(&topt);
     char err[1024] = "";
     if (!crane_case_status(c) && !fz_fly_opts_from_case(c, &opts)) {
         /* a tracking controller flies the planned move: the planner reads [plan] */
@@ -93,6 +100,14 @@ int cmd_fuzzy(int argc, char **argv)
             tracking = 1;
             if (plan_spec_from_case(c, &pspec, err, sizeof err) != PLAN_OPTIMAL && !crane_case_status(c))
                 crane_case_fail(c, "plan", "segments", "%s", err);
+            if (!crane_case_status(c) &&
+                !crane_case_get_double(c, "tune", "plan_margin", topt.plan_margin, &topt.plan_margin) &&
+                !crane_case_get_double(c, "tune", "plan_margin_hoist", topt.plan_margin_hoist, &topt.plan_margin_hoist)) {
+                if (!(topt.plan_margin > 0.0 && topt.plan_margin <= 1.0))
+                    crane_case_fail(c, "tune", "plan_margin", "must be in (0, 1], got %g", topt.plan_margin);
+                else if (!(topt.plan_margin_hoist > 0.0 && topt.plan_margin_hoist <= 1.0))
+                    crane_case_fail(c, "tune", "plan_margin_hoist", "must be in (0, 1], got %g", topt.plan_margin_hoist);
+            }
         }
         if (!crane_case_status(c))
             crane_case_check_unused(c);
@@ -137,7 +152,14 @@ int cmd_fuzzy(int argc, char **argv)
         tune_fly_opts_default(&to);
         to.control_period = opts.control_period;
         tune_ref *ref = NULL;
-        tune_result q = tune_ref_plan(&pspec, &ref, err, sizeof err);
+        tune_result q = tune_ref_plan_margin(&pspec, topt.plan_margin, topt.plan_margin_hoist, &ref, err, sizeof err);
+        if (q == TUNE_SUCCESS && isnan(tune_ref_T_true(ref))) {
+            tune_ref *opt = NULL; /* the true time optimum, for the report */
+            q = tune_ref_plan(&pspec, &opt, err, sizeof err);
+            if (q == TUNE_SUCCESS)
+                tune_ref_set_T_true(ref, tune_ref_T(opt));
+            tune_ref_free(opt);
+        }
         if (q == TUNE_SUCCESS)
             q = tune_fly(ref, e, NULL, &to, out_path ? write_row : NULL, out_path ? out.f : NULL, &tr, err, sizeof err);
         tune_ref_free(ref);

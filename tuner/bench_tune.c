@@ -83,9 +83,9 @@ int main(int argc, char **argv)
         for (int w = 0; w < 3; w++) {
             int n = tune_fly_set(t, tune_best(t), w, r, d, pn, 512);
             for (int i = 0; i < n; i++)
-                printf("%s d0 %5.1f %-24s dev %7.2f mm eps %7.2f mm T_land %7.3f T_opt %7.3f (%+.2f%%)%s\n",
+                printf("%s d0 %5.1f %-24s dev %7.2f mm eps %7.2f mm T_land %7.3f T_plan %7.3f (%+.2f%%)%s\n",
                        w == 0 ? "train" : w == 1 ? "valid" : "robust", d[i], pn[i], 1e3 * r[i].max_track_dev_m,
-                       1e3 * r[i].eps_m, r[i].T_land, r[i].T_opt, 100 * (r[i].T_land / r[i].T_opt - 1),
+                       1e3 * r[i].eps_m, r[i].T_land, r[i].T_plan, 100 * (r[i].T_land / r[i].T_plan - 1),
                        r[i].landed ? "" : " NOT LANDED");
         }
     }

@@ -156,6 +156,8 @@ tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
     if (!r)
         goto nomem;
     r->spec = *plan_get_spec(p);
+    r->act = r->spec.limits;
+    r->T_true = NAN;
     r->nseg = n;
     r->tau = tau;
     r->T = tau * n;
@@ -204,12 +206,21 @@ nomem:
     return TUNE_ERR_NOMEM;
 }
 
-tune_result tune_ref_plan(const plan_spec *spec, tune_ref **out, char *err, size_t errlen)
+tune_result tune_ref_plan_margin(const plan_spec *spec, double margin_trolley, double margin_hoist, tune_ref **out,
+                                 char *err, size_t errlen)
 {
     *out = NULL;
+    if (!(margin_trolley > 0.0 && margin_trolley <= 1.0) || !(margin_hoist > 0.0 && margin_hoist <= 1.0)) {
+        snprintf(err, errlen, "plan margins must be in (0, 1], got %g and %g", margin_trolley, margin_hoist);
+        return TUNE_ERR_INPUT;
+    }
     plan_spec s = *spec;
     if (!(s.dt_out > 0.0) || s.dt_out > 0.01)
         s.dt_out = 0.01;
+    s.limits.acc[CRANE_X_T] *= margin_trolley;
+    s.limits.vel[CRANE_X_T] *= margin_trolley;
+    s.limits.acc[CRANE_L] *= margin_hoist;
+    s.limits.vel[CRANE_L] *= margin_hoist;
     plan *p = plan_create(&s);
     if (!p) {
         snprintf(err, errlen, "out of memory");
@@ -225,11 +236,23 @@ tune_result tune_ref_plan(const plan_spec *spec, tune_ref **out, char *err, size
     }
     tune_result tr = tune_ref_create(p, out, err, errlen);
     plan_free(p);
+    if (tr == TUNE_SUCCESS) {
+        (*out)->act = spec->limits;
+        if (margin_trolley == 1.0 && margin_hoist == 1.0)
+            (*out)->T_true = (*out)->T;
+    }
     return tr;
+}
+
+tune_result tune_ref_plan(const plan_spec *spec, tune_ref **out, char *err, size_t errlen)
+{
+    return tune_ref_plan_margin(spec, 1.0, 1.0, out, err, errlen);
 }
 
 double tune_ref_T(const tune_ref *r) { return r->T; }
 double tune_ref_d0(const tune_ref *r) { return r->d0; }
+double tune_ref_T_true(const tune_ref *r) { return r->T_true; }
+void tune_ref_set_T_true(tune_ref *r, double T) { r->T_true = T; }
 
 void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *l, double *vl, double *rx,
                    double *vrx, double *xs, double *zs)
@@ -475,7 +498,7 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const tune_plant *pl, co
         o = &od;
     }
     const plan_spec *sp = &ref->spec;
-    const crane_limits *L = &sp->limits;
+    const crane_limits *L = &ref->act; /* the true actuator limits, not the reference's */
     crane_params P = sp->params;
     P.D_r *= pl->damping_r_scale;
     double Tc = o->control_period;
@@ -514,7 +537,8 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const tune_plant *pl, co
     double eh = 0.0, edh = 0.0;
     double T = ref->T, tend = T + o->t_max;
     long nmax = (long)ceil(tend / Tc - 1e-9);
-    res->T_opt = T;
+    res->T_plan = T;
+    res->T_opt = ref->T_true;
     res->T_land = tend;
     res->min_l = res->max_l = x[CRANE_L];
     tune_result rc = TUNE_SUCCESS;

@@ -97,6 +97,8 @@ void tune_opts_default(tune_opts *o)
     o->dev_scale = 0.025;
     o->eps_scale = 0.025;
     o->time_frac = 0.02;
+    o->plan_margin = 0.9;
+    o->plan_margin_hoist = 1.0;
     o->progress = 0;
     tune_fly_opts_default(&o->fly);
 }
@@ -180,6 +182,8 @@ int tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "w_dev", o->w_dev, &o->w_dev) ||
         crane_case_get_double(c, "tune", "w_eps", o->w_eps, &o->w_eps) ||
         crane_case_get_double(c, "tune", "w_time", o->w_time, &o->w_time) ||
+        crane_case_get_double(c, "tune", "plan_margin", o->plan_margin, &o->plan_margin) ||
+        crane_case_get_double(c, "tune", "plan_margin_hoist", o->plan_margin_hoist, &o->plan_margin_hoist) ||
         crane_case_get_double(c, "fuzzy", "control_period", o->fly.control_period, &o->fly.control_period))
         return -1;
     if (seed < 0)
@@ -200,6 +204,10 @@ int tune_opts_from_case(crane_case *c, tune_opts *o)
         return crane_case_fail(c, "tune", "global_population", "must be >= 0, got %d", o->global_population), -1;
     if (!(o->w_dev >= 0 && o->w_eps >= 0 && o->w_time >= 0 && o->w_dev + o->w_eps + o->w_time > 0))
         return crane_case_fail(c, "tune", "w_dev", "weights must be >= 0, not all 0"), -1;
+    if (!(o->plan_margin > 0.0 && o->plan_margin <= 1.0))
+        return crane_case_fail(c, "tune", "plan_margin", "must be in (0, 1], got %g", o->plan_margin), -1;
+    if (!(o->plan_margin_hoist > 0.0 && o->plan_margin_hoist <= 1.0))
+        return crane_case_fail(c, "tune", "plan_margin_hoist", "must be in (0, 1], got %g", o->plan_margin_hoist), -1;
     if (!(o->fly.control_period > 0.0 && o->fly.control_period <= 1.0))
         return crane_case_fail(c, "fuzzy", "control_period", "must be in (0, 1] s, got %g", o->fly.control_period), -1;
     return 0;
@@ -409,7 +417,7 @@ typedef struct job {
     tune_ref *const *refs;       /* per item (flights: refs[fl[i].ref]) */
     tune_fly_result *res;
     tune_result *rc;
-    /* planning (fl == NULL, plan_mode) */
+    /* planning (fl == NULL; plan_mode 1: the references, 2: their true optima) */
     int plan_mode;
     const double *d0;
     tune_ref **out;
@@ -434,7 +442,16 @@ static void *work(void *arg)
         if (j->plan_mode) {
             plan_spec s = j->t->base;
             plan_spec_set_move(&s, j->t->target, j->d0[i], j->t->cable_start, j->t->cable_end);
-            j->rc[i] = tune_ref_plan(&s, &j->out[i], j->err[i], sizeof j->err[i]);
+            if (j->plan_mode == 1) {
+                j->rc[i] = tune_ref_plan_margin(&s, j->t->o.plan_margin, j->t->o.plan_margin_hoist, &j->out[i],
+                                                j->err[i], sizeof j->err[i]);
+            } else { /* 2: the true time optimum of reference out[i] */
+                tune_ref *opt = NULL;
+                j->rc[i] = tune_ref_plan(&s, &opt, j->err[i], sizeof j->err[i]);
+                if (j->rc[i] == TUNE_SUCCESS)
+                    tune_ref_set_T_true(j->out[i], tune_ref_T(opt));
+                tune_ref_free(opt);
+            }
         } else {
             const flight *f = &j->fl[i];
             j->rc[i] = tune_fly(j->refs[f->ref], j->t->slot[w->slot], &f->plant, &j->t->o.fly, NULL, NULL, &j->res[i],
@@ -510,6 +527,53 @@ tune_result tune_plan(tune *t)
     return r;
 }
 
+tune_result tune_plan_true(tune *t)
+{
+    if (t->status < 0)
+        return t->status;
+    if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
+        return t->status;
+    int n = 0;
+    double *d0 = crane_malloc(sizeof(double) * (size_t)t->nrefs);
+    tune_ref **which = crane_malloc(sizeof *which * (size_t)t->nrefs);
+    tune_result *rc = crane_calloc((size_t)t->nrefs, sizeof *rc);
+    char(*errs)[512] = crane_calloc((size_t)t->nrefs, sizeof *errs);
+    if (!d0 || !which || !rc || !errs) {
+        crane_free(d0);
+        crane_free(which);
+        crane_free(rc);
+        crane_free(errs);
+        return fail(t, TUNE_ERR_NOMEM, "out of memory");
+    }
+    for (int i = 0; i < t->nrefs; i++)
+        if (isnan(tune_ref_T_true(t->refs[i]))) {
+            d0[n] = i < t->o.nd0 ? t->o.d0[i] : t->o.val[i - t->o.nd0];
+            which[n++] = t->refs[i];
+        }
+    tune_result r = TUNE_SUCCESS;
+    if (n > 0) {
+        job j = {0};
+        j.t = t;
+        j.n = n;
+        j.plan_mode = 2;
+        j.d0 = d0;
+        j.out = which;
+        j.rc = rc;
+        j.err = errs;
+        run_job(t, &j);
+        for (int i = 0; i < n; i++)
+            if (rc[i] != TUNE_SUCCESS) {
+                r = fail(t, rc[i], "true time optimum: %s", errs[i]);
+                break;
+            }
+    }
+    crane_free(d0);
+    crane_free(which);
+    crane_free(rc);
+    crane_free(errs);
+    return r;
+}
+
 /* ------------------------------------------------------------------ */
 /* Objective                                                           */
 /* ------------------------------------------------------------------ */
@@ -524,7 +588,7 @@ static double score(const tune *t, const tune_fly_result *r, tune_result rc, con
      * the excess over it counts */
     double dev = fmax(r->max_track_dev_m - fabs(pl->swing0), 0.0);
     double a = dev / t->o.dev_scale, b = r->eps_m / t->o.eps_scale;
-    double c = (r->T_land - r->T_opt) / (t->o.time_frac * r->T_opt);
+    double c = (r->T_land - r->T_plan) / (t->o.time_frac * r->T_plan);
     /* the landing time only counts on plants whose hoist does what it is told:
      * a hoist slower than commanded cannot brake as planned and lands early
      * whatever the controller does */

@@ -69,8 +69,20 @@ typedef struct tune_ref tune_ref;
 tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen);
 /* Plan the move of spec (plan_create, plan_solve, tune_ref_create). */
 tune_result tune_ref_plan(const plan_spec *spec, tune_ref **out, char *err, size_t errlen);
+/* Plan the reference with reduced actuator limits: trolley acceleration and
+ * speed limits times margin_trolley, hoist's times margin_hoist (each in
+ * (0, 1]; 1 = the time-optimal move), so that the feedback keeps
+ * (1 - margin) of the actuators' authority at every instant of the move,
+ * the end included. The loop (tune_fly) still saturates at the true limits
+ * of spec. The reference's T is then longer than the time optimum. */
+tune_result tune_ref_plan_margin(const plan_spec *spec, double margin_trolley, double margin_hoist, tune_ref **out,
+                                 char *err, size_t errlen);
 void tune_ref_free(tune_ref *r);
-double tune_ref_T(const tune_ref *r);    /* the plan's T, s */
+double tune_ref_T(const tune_ref *r);    /* the reference plan's T, s */
+/* The true time optimum (the move planned at the true limits), s; NaN when
+ * not known (tune_ref_plan_margin with a margin < 1 does not plan it). */
+double tune_ref_T_true(const tune_ref *r);
+void tune_ref_set_T_true(tune_ref *r, double T);
 double tune_ref_d0(const tune_ref *r);   /* the move's D0 (trolley start - target), m */
 /* Reference at time t (t > T: held / creeping): trolley x_T, x_T', hoist l,
  * l', swing r_x, r_x' and the planned spreader x_s, z_s (global). Any output
@@ -116,7 +128,8 @@ void tune_fly_opts_default(tune_fly_opts *o);
 typedef struct tune_fly_result {
     int landed;             /* touched down before T + t_max */
     int within;             /* landed and |eps| <= landing tolerance */
-    double T_opt;           /* the plan's T, s */
+    double T_plan;          /* the reference plan's T, s (the 2% landing-time criterion's base) */
+    double T_opt;           /* the true time optimum of the move, s (NaN when not planned) */
     double T_land;          /* touch-down time, s */
     double eps_m;           /* x_c - x_s at touch-down, m */
     double max_track_dev_m; /* max over the flight of |p_s - p_s,plan| (x and z, same time), m */
@@ -187,6 +200,9 @@ typedef struct tune_opts {
     int local_maxeval;              /* LN_COBYLA evaluations (1200) */
     double w_dev, w_eps, w_time;    /* objective weights (1, 1, 1) */
     double dev_scale, eps_scale, time_frac; /* normalisers (0.025 m, 0.025 m, 0.02) */
+    double plan_margin;             /* reference moves planned at plan_margin x the trolley's
+                                       acceleration and speed limits (see tune_ref_plan_margin) */
+    double plan_margin_hoist;       /* the same for the hoist (1) */
     int progress;                   /* 0 none, 1 a line per 100 evaluations, 2 a terminal line */
     tune_fly_opts fly;
 } tune_opts;
@@ -215,8 +231,13 @@ const char *tune_error(const tune *t);
 /* A flag (set by a signal handler) that stops the run at the next evaluation. */
 void tune_set_stop_flag(tune *t, volatile sig_atomic_t *flag);
 
-/* Plan every training and validation move (in parallel). */
+/* Plan every training and validation move (in parallel), with the plan
+ * margins of the options (tune_ref_plan_margin). */
 tune_result tune_plan(tune *t);
+/* Plan the same moves at the true limits, for their true time optima
+ * (tune_ref_T_true, tune_fly_result.T_opt; nothing to do when the margins
+ * are 1). tune_write_report calls it. A failure is not kept on t->status. */
+tune_result tune_plan_true(tune *t);
 /* Global stage (GN_ISRES) then local polish (LN_COBYLA), both with the
  * constraint max |eps| <= landing tolerance. TUNE_SUCCESS or
  * TUNE_INTERRUPTED (best so far kept) or a failure. */

@@ -12,7 +12,10 @@
 #define TUNE_CREEP_ACC 0.05   /* m/s^2 */
 
 struct tune_ref {
-    plan_spec spec;     /* the plan's problem: crane, limits, start state, target */
+    plan_spec spec;     /* the plan's problem: crane, limits (the reference's, maybe reduced by a
+                           plan margin), start state, target */
+    crane_limits act;   /* the actuators' true limits: the loop saturates to these */
+    double T_true;      /* time-optimal T at the true limits, s (NaN: not planned) */
     double T;           /* plan's final time, s */
     double d0;          /* trolley start - target, m */
     int nseg;           /* segments of equal duration tau */
