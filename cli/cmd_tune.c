@@ -12,8 +12,13 @@
  * evaluations otherwise). SIGINT/SIGTERM stop the run at the next
  * evaluation; the best controller so far and its report are still written
  * (atomically). Exit: 0 the controller (and report) were written, also
- * after an interruption; 1 the run failed (planning, model, NLopt); 2 bad
- * input. The report's figures say whether each move landed in tolerance. */
+ * after an interruption, and the tuned controller meets the requirements
+ * (tune_check: validation moves tracked within 25 mm, landed within 25 mm
+ * and 2% of the reference plan's T; every robustness plant landed within
+ * 25 mm; the training constraint max |eps| <= 25 mm); 1 the run failed
+ * (planning, model, NLopt) or the tuned controller misses a requirement
+ * (then the controller and report are still written, and stderr lists the
+ * misses); 2 bad input. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -215,6 +220,17 @@ int cmd_tune(int argc, char **argv)
     fprintf(stderr, "rtg tune: %s: J %.6g -> %.6g after %ld evaluations (%.1f ms each); wrote %s%s%s\n",
             tune_result_to_string(r), tune_start_objective(t), tune_best_objective(t), tune_evaluations(t),
             1e3 * tune_seconds_per_eval(t), out_path, json_path ? " and " : "", json_path ? json_path : "");
+    if (code == RTG_EXIT_OK) {
+        /* the goal: the requirements of the validation and robustness flights */
+        tune_check_result cr;
+        if (tune_check(t, tune_best(t), &cr))
+            code = rtg_fail(RTG_EXIT_FAIL, "tune: checking the tuned controller: %s", tune_error(t));
+        else if (!cr.met)
+            code = rtg_fail(RTG_EXIT_FAIL,
+                            "tune: the tuned controller misses %d validation, %d robustness and %d training "
+                            "requirement(s) (controller and report written all the same): %s",
+                            cr.val_fail, cr.rob_fail, cr.train_fail, cr.msg);
+    }
     tune_free(t);
     return code;
 }

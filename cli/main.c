@@ -43,7 +43,9 @@ static const command commands[] = {
     {"fuzzy", cmd_fuzzy, "rtg fuzzy CASE [--fis controller.fll] [--set ...] [--out traj.csv] [--json summary.json]",
      "Fly the case's move with a fuzzy controller (the thesis controller by default)."},
     {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]",
-     "Tune a fuzzy tracking controller against time-optimal plans."},
+     "Tune a fuzzy tracking controller against time-optimal plans (references planned at [tune] plan_margin\n"
+     "of the trolley limits, 0.9); exit 1 when the tuned controller misses a validation or robustness\n"
+     "requirement (the controller and report are still written)."},
     {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--out bench.csv] [--plot DIR]",
      "Compare the rigid-body bound, the optimal plan and the controllers across D0."},
     {"geomext", cmd_geomext, "rtg geomext --theta-deg T --r R --l L --alpha-deg A [--width A --length B]",

@@ -11,7 +11,9 @@
  *                                         report's validation figures exactly
  *                                      T6 the report has the untuned controller beside the
  *                                         tuned one, and J_best <= J_start
- *   test_tune cli RTG CASE DIR         T7 rtg tune writes FLL and JSON; resumes from an FLL;
+ *   test_tune cli RTG CASE DIR         T7 rtg tune writes FLL and JSON; exit 0 iff the report
+ *                                         says the requirements are met, else 1 (a run that
+ *                                         misses still writes both); resumes from an FLL;
  *                                         SIGINT still writes the best so far; rtg fuzzy
  *                                         --fis tracking.fll reports max_track_dev_m
  * Exit 0 pass, 1 fail, 2 usage.
@@ -166,15 +168,17 @@ static int t_validate(const char *case_path, const char *fll)
     static const char *pn[256];
     int n = tune_fly_set(t, e, 1, r, d0, pn, 256);
     CHECK(n == 7, "validation flights: %d (%s)", n, tune_error(t));
-    printf("T2 validation (nominal plant), controller %s\n  D0 [m]  T_opt [s]  T_land [s]  dT [%%]  max dev [mm]  eps [mm]\n", fll);
+    printf("T2 validation (nominal plant), controller %s, plan margin %g (trolley) %g (hoist)\n"
+           "  D0 [m]  T_plan [s]  T_land [s]  dT [%%]  max dev [mm]  eps [mm]\n",
+           fll, o.plan_margin, o.plan_margin_hoist);
     for (int i = 0; i < n; i++) {
-        double rel = (r[i].T_land - r[i].T_opt) / r[i].T_opt;
-        printf("  %5.1f  %9.3f  %10.3f  %+6.2f  %12.2f  %8.2f\n", d0[i], r[i].T_opt, r[i].T_land, 100 * rel,
+        double rel = (r[i].T_land - r[i].T_plan) / r[i].T_plan;
+        printf("  %5.1f  %10.3f  %10.3f  %+6.2f  %12.2f  %8.2f\n", d0[i], r[i].T_plan, r[i].T_land, 100 * rel,
                1e3 * r[i].max_track_dev_m, 1e3 * r[i].eps_m);
         CHECK(r[i].landed, "D0 %g: did not land", d0[i]);
         CHECK(r[i].max_track_dev_m <= 0.025, "D0 %g: tracking deviation %.2f mm > 25 mm", d0[i], 1e3 * r[i].max_track_dev_m);
         CHECK(fabs(r[i].eps_m) <= 0.025, "D0 %g: eps %.2f mm", d0[i], 1e3 * r[i].eps_m);
-        CHECK(fabs(rel) <= 0.02, "D0 %g: landing time %.3f s vs plan %.3f s", d0[i], r[i].T_land, r[i].T_opt);
+        CHECK(fabs(rel) <= 0.02, "D0 %g: landing time %.3f s vs plan %.3f s", d0[i], r[i].T_land, r[i].T_plan);
     }
     n = tune_fly_set(t, e, 2, r, d0, pn, 256);
     CHECK(n == 7 * o.nrobust, "robustness flights: %d", n);
@@ -265,11 +269,13 @@ static int t_seed(const char *case_path, const char *dir)
     int n1 = json_tuned(json, "validation", "max_track_dev_m", dev, 64);
     int n2 = json_tuned(json, "validation", "eps_m", eps, 64);
     int n3 = json_tuned(json, "validation", "T_land", tl, 64);
-    int n4 = json_tuned(json, "validation", "T_opt", top, 64);
+    int n4 = json_tuned(json, "validation", "T_plan", top, 64);
     CHECK(n1 == o.nval && n2 == n1 && n3 == n1 && n4 == n1, "report validation entries %d %d %d %d", n1, n2, n3, n4);
     CHECK(strstr(json, "\"untuned\": {") != NULL, "T6: no untuned figures in the report");
     CHECK(strstr(json, "\"robustness\": [") != NULL && strstr(json, "\"history\": [") != NULL,
           "report lacks robustness or history");
+    CHECK(strstr(json, "\"requirements\": {\"met\": ") != NULL && strstr(json, "\"robustness_summary\": {") != NULL,
+          "report lacks the requirements or the robustness summary");
     fz_engine *e = fz_engine_load(fll);
     CHECK(e && fz_engine_status(e) == FZ_OK, "reload %s: %s", fll, e ? fz_engine_error(e) : "nomem");
     o.threads = 2;
@@ -278,7 +284,7 @@ static int t_seed(const char *case_path, const char *dir)
     int n = tune_fly_set(t, e, 1, r, NULL, NULL, 256);
     CHECK(n == n1, "re-flown %d of %d", n, n1);
     for (int i = 0; i < n && i < n1; i++) {
-        CHECK(r[i].max_track_dev_m == dev[i] && r[i].eps_m == eps[i] && r[i].T_land == tl[i] && r[i].T_opt == top[i],
+        CHECK(r[i].max_track_dev_m == dev[i] && r[i].eps_m == eps[i] && r[i].T_land == tl[i] && r[i].T_plan == top[i],
               "T5: move %d: reloaded FLL gives dev %.17g eps %.17g T %.17g, report %.17g %.17g %.17g", i,
               r[i].max_track_dev_m, r[i].eps_m, r[i].T_land, dev[i], eps[i], tl[i]);
     }
@@ -299,6 +305,13 @@ static int run_cmd(const char *cmd)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
+/* the report's "requirements": {"met": ...} */
+static int met(const char *json)
+{
+    const char *q = json ? strstr(json, "\"requirements\": {\"met\": ") : NULL;
+    return q && !strncmp(q + strlen("\"requirements\": {\"met\": "), "true", 4);
+}
+
 static int t_cli(const char *rtg, const char *case_path, const char *dir)
 {
     /* the source tree's cases/ relative to the case's directory */
@@ -315,10 +328,11 @@ static int t_cli(const char *rtg, const char *case_path, const char *dir)
     remove(a);
     remove(aj);
     snprintf(cmd, sizeof cmd, "%s tune %s --d0 3,9 --seed 3 -j 2 --out %s --json %s", rtg, case_path, a, aj);
-    CHECK(run_cmd(cmd) == 0, "rtg tune failed");
+    int rc = run_cmd(cmd);
     char *s = slurp(a), *j = slurp(aj);
     CHECK(s && strstr(s, "OutputVariable: dT"), "no tuned FLL");
     CHECK(j && strstr(j, "\"untuned\"") && strstr(j, "\"validation\""), "no report");
+    CHECK(rc == (met(j) ? 0 : 1), "rtg tune: exit %d, report says requirements met = %d", rc, met(j));
     free(s);
     free(j);
     /* resume from the FLL */
@@ -327,7 +341,26 @@ static int t_cli(const char *rtg, const char *case_path, const char *dir)
     snprintf(cmd, sizeof cmd, "%s tune %s/../cases/ch7.ini --d0 3 --fis %s --set tune.validation=5 --set tune.training_plants=2 "
                               "--set tune.global_maxeval=10 --set tune.local_maxeval=5 --out %s/cli_b.fll",
              rtg, src, a, dir);
-    CHECK(run_cmd(cmd) == 0, "resume failed");
+    rc = run_cmd(cmd);
+    CHECK(rc == 0 || rc == 1, "resume failed: exit %d", rc);
+    /* a run that misses its goal (a 5 mm landing tolerance no controller meets
+     * on the perturbed plants): exit 1, and the controller and report are
+     * still written */
+    snprintf(cmd, sizeof cmd, "%s tune %s/../cases/ch7.ini --d0 3 --set tune.validation=5 --set tune.training_plants=2 "
+                              "--set tune.global_maxeval=0 --set tune.local_maxeval=0 --set tune.plan_margin=1 "
+                              "--set move.landing_tolerance=0.005 --out %s/cli_miss.fll --json %s/cli_miss.json",
+             rtg, src, dir, dir);
+    snprintf(aj, sizeof aj, "%s/cli_miss.fll", dir);
+    remove(aj);
+    rc = run_cmd(cmd);
+    CHECK(rc == 1, "a tuning that misses its requirements: exit %d, want 1", rc);
+    s = slurp(aj);
+    snprintf(aj, sizeof aj, "%s/cli_miss.json", dir);
+    j = slurp(aj);
+    CHECK(s && strstr(s, "OutputVariable: dT"), "missed run wrote no FLL");
+    CHECK(j && !met(j), "missed run's report missing or says the requirements were met");
+    free(s);
+    free(j);
     /* bad input: exit 2 */
     snprintf(cmd, sizeof cmd, "%s tune %s --d0 3,x --out %s/cli_c.fll 2>/dev/null", rtg, case_path, dir);
     CHECK(run_cmd(cmd) == 2, "bad --d0 not exit 2");
@@ -335,7 +368,7 @@ static int t_cli(const char *rtg, const char *case_path, const char *dir)
     CHECK(run_cmd(cmd) == 2, "unknown key not exit 2");
     /* rtg fuzzy flies a tracking controller along the plan and reports the deviation */
     snprintf(cmd, sizeof cmd, "%s fuzzy %s --fis %s --set move.d0=5 --json %s/cli_fuzzy.json", rtg, case_path, a, dir);
-    int rc = run_cmd(cmd);
+    rc = run_cmd(cmd);
     CHECK(rc == 0 || rc == 1, "rtg fuzzy --fis tracking: exit %d", rc);
     snprintf(aj, sizeof aj, "%s/cli_fuzzy.json", dir);
     j = slurp(aj);
@@ -359,9 +392,9 @@ static int t_cli(const char *rtg, const char *case_path, const char *dir)
     kill(pid, SIGINT);
     int st = 0;
     waitpid(pid, &st, 0);
-    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0, "interrupted rtg tune: status %d", st);
     s = slurp(ia);
     j = slurp(ij);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == (j && met(j) ? 0 : 1), "interrupted rtg tune: status %d", st);
     CHECK(s && strstr(s, "OutputVariable: dT"), "interrupted run wrote no FLL");
     CHECK(j && strstr(j, "\"status\": \"interrupted\""), "interrupted run's report missing or not marked");
     free(s);

@@ -1,5 +1,24 @@
 /* tune.c: NLopt tuning of the tracking controller's breakpoints (issue 6).
  *
+ * Reference moves and the authority margin. A time-optimal plan is
+ * bang-bang: on the long moves (trolley-limited, D0 >= ~12 m) it ends with
+ * the trolley braking at its full acceleration limit, so a feedback that
+ * must correct a swing the model did not predict (a plant damped
+ * differently, an initial swing) has no authority left exactly when the
+ * spreader is being placed: the first tuning landed 27-36 mm off on D_r
+ * halved / doubled and a 0.1 m initial swing on D0 = 13 and 16 m, every
+ * other perturbed flight within 20 mm. The references are therefore planned
+ * at plan_margin (0.9) times the trolley's acceleration and speed limits
+ * (plan_margin_hoist, 1, for the hoist: the hoist-limited moves landed well
+ * without), while the loop saturates at the true limits, so 10% of the
+ * trolley's authority is always left to the corrections: trajectory planning
+ * with actuator margins. The price is time: the reference T is up to ~9%
+ * above the true time optimum on the trolley-limited moves (0 on the
+ * hoist-limited ones, T = 17.80 s); the report gives both (T_plan, T_opt)
+ * and the 2% landing-time criterion is against the reference's T_plan. A
+ * margin of 0.95 was measured and is not enough: D0 = 6.5 m then lands
+ * 26-31 mm off on D_r halved / doubled.
+ *
  * Objective. A training flight f is a planned move D0 (default 3, 5, 7, 9,
  * 12, 15 m) flown on a training plant (nominal, D_r x0.6 and x1.7, swing
  * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow: none of them a
@@ -928,6 +947,120 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
     return ok ? n : -1;
 }
 
+static const char *json_num(double v, char *buf);
+
+/* Does controller e meet the requirements (issue 6)? Validation flights
+ * (nominal plant): landed, tracking deviation <= track tolerance, |eps| <=
+ * landing tolerance, |T_land - T_plan| <= time_frac T_plan; robustness
+ * flights: landed with |eps| <= landing tolerance; training flights: the
+ * optimiser's constraint max |eps| <= landing tolerance. */
+int tune_check(tune *t, const fz_engine *e, tune_check_result *cr)
+{
+    memset(cr, 0, sizeof *cr);
+    const tune_opts *o = &t->o;
+    int maxn = t->nflights;
+    if (o->nval * o->nrobust > maxn) maxn = o->nval * o->nrobust;
+    if (o->nval > maxn) maxn = o->nval;
+    if (maxn < 1) maxn = 1;
+    tune_fly_result *r = crane_calloc((size_t)maxn, sizeof *r);
+    double *d0 = crane_calloc((size_t)maxn, sizeof *d0);
+    const char **pn = crane_calloc((size_t)maxn, sizeof *pn);
+    if (!r || !d0 || !pn) {
+        crane_free(r);
+        crane_free(d0);
+        crane_free(pn);
+        fail(t, TUNE_ERR_NOMEM, "out of memory");
+        return -1;
+    }
+    size_t len = 0;
+#define NOTE(...)                                                                                                      \
+    do {                                                                                                               \
+        if (len < sizeof cr->msg - 1) {                                                                                \
+            int k_ = snprintf(cr->msg + len, sizeof cr->msg - len, __VA_ARGS__);                                      \
+            if (k_ > 0) len += (size_t)k_;                                                                             \
+            if (len > sizeof cr->msg - 1) len = sizeof cr->msg - 1;                                                    \
+        }                                                                                                              \
+    } while (0)
+    int rc = 0;
+    for (int w = 0; w < 3 && rc == 0; w++) {
+        int n = tune_fly_set(t, e, w, r, d0, pn, maxn);
+        if (n < 0) {
+            rc = -1;
+            break;
+        }
+        for (int i = 0; i < n; i++) {
+            double ae = r[i].landed && isfinite(r[i].eps_m) ? fabs(r[i].eps_m) : HUGE_VAL;
+            double trel = fabs(r[i].T_land - r[i].T_plan) / r[i].T_plan;
+            if (w == 0) {
+                if (ae > cr->train_max_eps) cr->train_max_eps = ae;
+                if (ae > t->tol) {
+                    cr->train_fail++;
+                    NOTE("; training D0 %g m %s: |eps| %.2f mm > %g mm", d0[i], pn[i], 1e3 * ae, 1e3 * t->tol);
+                }
+            } else if (w == 1) {
+                if (ae > cr->val_max_eps) cr->val_max_eps = ae;
+                if (r[i].max_track_dev_m > cr->val_max_dev) cr->val_max_dev = r[i].max_track_dev_m;
+                if (trel > cr->val_max_trel) cr->val_max_trel = trel;
+                if (!r[i].landed || ae > t->tol || !(r[i].max_track_dev_m <= o->dev_scale) || trel > o->time_frac) {
+                    cr->val_fail++;
+                    NOTE("; validation D0 %g m: %s, tracking %.2f mm, |eps| %.2f mm, T_land %.3f s vs plan %.3f s", d0[i],
+                         r[i].landed ? "landed" : "did not land", 1e3 * r[i].max_track_dev_m, 1e3 * ae, r[i].T_land,
+                         r[i].T_plan);
+                }
+            } else {
+                if (ae > cr->rob_max_eps) cr->rob_max_eps = ae;
+                if (ae > t->tol) {
+                    cr->rob_fail++;
+                    NOTE("; robustness D0 %g m %s: %s |eps| %.2f mm > %g mm", d0[i], pn[i],
+                         r[i].landed ? "" : "did not land,", 1e3 * ae, 1e3 * t->tol);
+                }
+            }
+        }
+    }
+#undef NOTE
+    cr->met = rc == 0 && !cr->val_fail && !cr->rob_fail && !cr->train_fail;
+    if (len > 2)
+        memmove(cr->msg, cr->msg + 2, len - 1); /* drop the leading "; " */
+    crane_free(r);
+    crane_free(d0);
+    crane_free(pn);
+    return rc;
+}
+
+/* per-plant summary of one set: worst |eps|, largest tracking deviation,
+ * largest |T_land / T_plan - 1| and T_land / T_opt - 1 */
+static void json_summary(FILE *f, const tune_fly_result *r, const char **pn, int n)
+{
+    char a[40], b[40];
+    int first = 1;
+    for (int i = 0; i < n; i++) {
+        int seen = 0;
+        for (int k = 0; k < i; k++)
+            if (!strcmp(pn[k], pn[i]))
+                seen = 1;
+        if (seen)
+            continue;
+        double me = 0, md = 0, mt = 0, mto = -HUGE_VAL;
+        int nland = 0, cnt = 0;
+        for (int k = i; k < n; k++) {
+            if (strcmp(pn[k], pn[i]))
+                continue;
+            cnt++;
+            nland += r[k].landed;
+            double ae = r[k].landed ? fabs(r[k].eps_m) : HUGE_VAL;
+            if (ae > me) me = ae;
+            if (r[k].max_track_dev_m > md) md = r[k].max_track_dev_m;
+            double tr = fabs(r[k].T_land / r[k].T_plan - 1.0), to = r[k].T_land / r[k].T_opt - 1.0;
+            if (tr > mt) mt = tr;
+            if (to > mto) mto = to;
+        }
+        fprintf(f, "%s\n      {\"plant\": \"%s\", \"flights\": %d, \"landed\": %d, \"max_abs_eps_m\": %s, "
+                   "\"max_track_dev_m\": %.17g, \"max_abs_T_rel_err\": %.17g, \"max_T_rel_opt\": %s}",
+                first ? "" : ",", pn[i], cnt, nland, json_num(me, a), md, mt, json_num(isfinite(mto) ? mto : NAN, b));
+        first = 0;
+    }
+}
+
 tune_result tune_write_fll(tune *t, FILE *f)
 {
     if (fz_engine_write(t->best, f) != FZ_OK)
@@ -937,11 +1070,14 @@ tune_result tune_write_fll(tune *t, FILE *f)
 
 static void json_flight(FILE *f, const tune_fly_result *r)
 {
+    char a[40], b[40], c[40];
     fprintf(f,
             "{\"landed\": %s, \"within\": %s, \"max_track_dev_m\": %.17g, \"eps_m\": %.17g, \"T_land\": %.17g, "
-            "\"T_opt\": %.17g, \"T_rel_err\": %.17g, \"v_land_m_s\": %.17g}",
+            "\"T_plan\": %.17g, \"T_rel_err\": %.17g, \"T_opt\": %s, \"T_rel_opt\": %s, \"T_plan_over_opt\": %s, "
+            "\"v_land_m_s\": %.17g}",
             r->landed ? "true" : "false", r->within ? "true" : "false", r->max_track_dev_m, r->eps_m, r->T_land,
-            r->T_opt, (r->T_land - r->T_opt) / r->T_opt, r->v_land_m_s);
+            r->T_plan, (r->T_land - r->T_plan) / r->T_plan, json_num(r->T_opt, a),
+            json_num((r->T_land - r->T_opt) / r->T_opt, b), json_num(r->T_plan / r->T_opt - 1.0, c), r->v_land_m_s);
 }
 
 static const char *json_num(double v, char *buf)
@@ -974,12 +1110,35 @@ tune_result tune_write_report(tune *t, FILE *f)
     fprintf(f, "{\n  \"case\": \"%s\",\n  \"status\": \"%s\",\n  \"seed\": %u,\n  \"threads\": %d,\n  \"symmetric\": %s,\n",
             t->case_path, t->run_status == TUNE_INTERRUPTED ? "interrupted" : "success", o->seed, o->threads,
             o->symmetric ? "true" : "false");
+    /* the true time optima of the moves (for T_opt; nothing when the margins are 1) */
+    if (tune_plan_true(t) != TUNE_SUCCESS)
+        fprintf(stderr, "rtg tune: %s (T_opt reported as null)\n", t->err);
+    tune_check_result ct, cu;
+    if (tune_check(t, t->best, &ct) || tune_check(t, t->start, &cu)) {
+        crane_free(a);
+        crane_free(b);
+        crane_free(d0);
+        crane_free(pn);
+        return t->status < 0 ? t->status : TUNE_ERR_MODEL;
+    }
+    fprintf(f, "  \"plan_margin\": %.17g,\n  \"plan_margin_hoist\": %.17g,\n", o->plan_margin, o->plan_margin_hoist);
+    fprintf(f, "  \"requirements\": {\"met\": %s, \"untuned_met\": %s, \"validation_failures\": %d, "
+               "\"robustness_failures\": %d, \"training_failures\": %d,\n    \"tolerances\": {\"track_m\": %.17g, "
+               "\"eps_m\": %.17g, \"T_rel\": %.17g},\n    \"failures\": \"",
+            ct.met ? "true" : "false", cu.met ? "true" : "false", ct.val_fail, ct.rob_fail, ct.train_fail, o->dev_scale,
+            t->tol, o->time_frac);
+    for (const char *q = ct.msg; *q; q++)
+        if (*q == '"' || *q == '\\')
+            fprintf(f, "\\%c", *q);
+        else
+            fputc(*q, f);
+    fprintf(f, "\"},\n");
     fprintf(f, "  \"nparams\": %d,\n  \"nbreakpoints\": %d,\n", t->nz, fz_engine_nparams(t->best));
     fprintf(f, "  \"algorithms\": {\"global\": \"GN_ISRES\", \"global_maxeval\": %d, \"global_population\": %d, "
                "\"local\": \"LN_COBYLA\", \"local_maxeval\": %d},\n",
             o->global_maxeval, o->global_population > 0 ? o->global_population : 4 * (t->nz + 1), o->local_maxeval);
     fprintf(f, "  \"objective\": {\"definition\": \"J = mean_f s_f + max_f s_f, s_f = w_dev (dev/%g m)^2 + "
-               "w_eps (eps/%g m)^2 + w_time ((T_land - T_opt)/(%g T_opt))^2 (dev: excess over the initial swing; time: "
+               "w_eps (eps/%g m)^2 + w_time ((T_land - T_plan)/(%g T_plan))^2 (T_plan: the reference plan's T; dev: excess over the initial swing; time: "
                "plants with true drives only); constraint max|eps| <= %g m\", "
                "\"w_dev\": %g, \"w_eps\": %g, \"w_time\": %g,\n",
             o->dev_scale, o->eps_scale, o->time_frac, t->tol, o->w_dev, o->w_eps, o->w_time);
@@ -1023,6 +1182,11 @@ tune_result tune_write_report(tune *t, FILE *f)
             fprintf(f, "}");
         }
         fprintf(f, "\n  ]");
+        fprintf(f, ",\n  \"%s_summary\": {\n    \"tuned\": [", sect[w]);
+        json_summary(f, a, pn, n);
+        fprintf(f, "],\n    \"untuned\": [");
+        json_summary(f, b, pn, n);
+        fprintf(f, "]\n  }");
     }
     fprintf(f, "\n}\n");
     crane_free(a);

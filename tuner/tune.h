@@ -211,8 +211,9 @@ typedef struct tune_opts {
  * D_r x0.5 and x2, swing 0.1 m, noise 5 mm (seed 12345), hoist 5% slow. */
 void tune_opts_default(tune_opts *o);
 /* Read the case's [tune] section over o (keys: d0, validation, seed,
- * threads, symmetric, global_maxeval, global_population, local_maxeval,
- * w_dev, w_eps, w_time; and [fuzzy] control_period). Errors land on the case
+ * threads, symmetric, training_plants, global_maxeval, global_population,
+ * local_maxeval, w_dev, w_eps, w_time, plan_margin, plan_margin_hoist; and
+ * [fuzzy] control_period). Errors land on the case
  * (crane_case_fail). Returns 0 or -1. */
 int tune_opts_from_case(crane_case *c, tune_opts *o);
 /* Parse a D0 list "3,5,7" or "2:10:2" (from:to:step, to included). Returns
@@ -253,10 +254,27 @@ tune_result tune_objective(tune *t, const fz_engine *e, double *J, double *max_e
 /* Seconds per evaluation of the objective (mean over the run). */
 double tune_seconds_per_eval(const tune *t);
 
+/* The requirements of issue 6 checked on controller e: validation moves
+ * (nominal plant): landed, tracking deviation <= dev_scale (25 mm), |eps| <=
+ * the landing tolerance, |T_land - T_plan| <= time_frac (2%) of T_plan;
+ * robustness plants: landed with |eps| <= the landing tolerance; training
+ * flights: max |eps| <= the landing tolerance (the optimiser's constraint). */
+typedef struct tune_check_result {
+    int met;                                /* all of them */
+    int val_fail, rob_fail, train_fail;     /* flights that miss */
+    double val_max_dev, val_max_eps, val_max_trel, rob_max_eps, train_max_eps;
+    char msg[2048];                         /* the misses, "; "-separated ("" when met) */
+} tune_check_result;
+/* 0, or -1 (a flight could not be made: message on t). */
+int tune_check(tune *t, const fz_engine *e, tune_check_result *cr);
+
 /* The tuned controller as FLL (fz_engine_write). */
 tune_result tune_write_fll(tune *t, FILE *f);
-/* JSON report: training, validation, robustness flights of the tuned and the
- * starting controller, the objective's history. */
+/* JSON report: the plan margins, the requirements (tune_check of the tuned
+ * and the starting controller), training, validation, robustness flights of
+ * the tuned and the starting controller with a per-plant summary of each
+ * set, the objective's history. Plans the true time optima first
+ * (tune_plan_true). */
 tune_result tune_write_report(tune *t, FILE *f);
 
 /* Fly the validation (which = 1), training (0) or robustness (2) flights of
