@@ -100,14 +100,9 @@ int cmd_fuzzy(int argc, char **argv)
             tracking = 1;
             if (plan_spec_from_case(c, &pspec, err, sizeof err) != PLAN_OPTIMAL && !crane_case_status(c))
                 crane_case_fail(c, "plan", "segments", "%s", err);
-            if (!crane_case_status(c) &&
-                !crane_case_get_double(c, "tune", "plan_margin", topt.plan_margin, &topt.plan_margin) &&
-                !crane_case_get_double(c, "tune", "plan_margin_hoist", topt.plan_margin_hoist, &topt.plan_margin_hoist)) {
-                if (!(topt.plan_margin > 0.0 && topt.plan_margin <= 1.0))
-                    crane_case_fail(c, "tune", "plan_margin", "must be in (0, 1], got %g", topt.plan_margin);
-                else if (!(topt.plan_margin_hoist > 0.0 && topt.plan_margin_hoist <= 1.0))
-                    crane_case_fail(c, "tune", "plan_margin_hoist", "must be in (0, 1], got %g", topt.plan_margin_hoist);
-            }
+            /* the tuner's [tune] options (checked; plan_margin and plan_margin_hoist used) */
+            if (!crane_case_status(c))
+                tune_opts_from_case(c, &topt);
         }
         if (!crane_case_status(c))
             crane_case_check_unused(c);

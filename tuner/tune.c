@@ -860,6 +860,8 @@ tune_result tune_run(tune *t)
     if (r == TUNE_SUCCESS)
         r = stage(t, NLOPT_LN_COBYLA, t->o.local_maxeval, 2);
     t->elapsed = now_s() - t->t0;
+    if (r == TUNE_INTERRUPTED) /* also when the stop came before a stage started (the report's status) */
+        t->run_status = TUNE_INTERRUPTED;
     /* the best so far into t->best, whatever happened */
     tune_pmap_set(t->pm, t->best, t->z_best);
     if (r < 0)
