@@ -99,6 +99,7 @@ typedef struct bench_row {
     /* tuned controller */
     int tu_run, tu_landed, tu_within;
     double T_tu, eps_tu, dev_tu, v_tu, u_tu, tu_s;
+    double T_ref; /* T of the reference the tuned controller flies (planned with the tuner's margin) */
     char err[256];
     trace tr_plan, tr_th, tr_tu;
     int want_traces;
@@ -136,7 +137,7 @@ static void run_row(bench_job *J, bench_row *r)
 {
     char err[1024] = "";
     r->T_rigid = r->T_opt = r->T_th = r->eps_th = r->T_tu = r->eps_tu = r->dev_tu = NAN;
-    r->v_th = r->u_th = r->v_tu = r->u_tu = r->plan_s = r->th_s = r->tu_s = NAN;
+    r->v_th = r->u_th = r->v_tu = r->u_tu = r->plan_s = r->th_s = r->tu_s = r->T_ref = NAN;
     crane_case *c = load_case(J, r->d0, err, sizeof err);
     if (!c || crane_case_status(c)) {
         snprintf(r->err, sizeof r->err, "%s", c ? err : "out of memory");
@@ -145,6 +146,15 @@ static void run_row(bench_job *J, bench_row *r)
     }
     plan_spec spec;
     fz_fly_opts fo;
+#ifdef RTG_HAVE_TUNER
+    tune_opts topt;
+    tune_opts_default(&topt);
+    if (tune_opts_from_case(c, &topt)) {
+        snprintf(r->err, sizeof r->err, "%s", crane_case_error(c));
+        crane_case_free(c);
+        return;
+    }
+#endif
     if (plan_spec_from_case(c, &spec, err, sizeof err) != PLAN_OPTIMAL || fz_fly_opts_from_case(c, &fo) ||
         crane_case_check_unused(c)) {
         snprintf(r->err, sizeof r->err, "%s", crane_case_status(c) ? crane_case_error(c) : err);
@@ -197,7 +207,14 @@ static void run_row(bench_job *J, bench_row *r)
             tune_fly_opts_default(&to);
             tune_ref *ref = NULL;
             t0 = now_s();
-            tune_result rc = tune_ref_create(p, &ref, err, sizeof err);
+            /* the controller flies a reference planned with the tuner's
+             * authority margin ([tune] plan_margin), as rtg fuzzy does */
+            tune_result rc = topt.plan_margin >= 1.0 && topt.plan_margin_hoist >= 1.0
+                                 ? tune_ref_create(p, &ref, err, sizeof err)
+                                 : tune_ref_plan_margin(&spec, topt.plan_margin, topt.plan_margin_hoist, &ref, err,
+                                                        sizeof err);
+            if (rc == TUNE_SUCCESS) r->T_ref = tune_ref_T(ref);
+            t0 = now_s(); /* the flight alone, not the reference's planning */
             if (rc == TUNE_SUCCESS)
                 rc = tune_fly(ref, te, NULL, &to, r->want_traces ? fly_sample : NULL, &r->tr_tu, &tr, err, sizeof err);
             r->tu_s = now_s() - t0;
@@ -361,19 +378,19 @@ static int plot(const char *dir, const bench_row *rows, int n, int ishort, int i
                "plot 'bench.dat' u 1:2 w lp lw 2 pt 7 t 'rigid-body bound T_{rigid}', "
                "'' u 1:3 w lp lw 2 pt 5 t 'time-optimal plan T_{opt}', "
                "'' u 1:4 w lp lw 2 pt 9 t 'thesis fuzzy controller'%s\n",
-            tuned ? ", '' u 1:6 w lp lw 2 pt 11 t 'tuned tracking controller'" : "");
+            tuned ? ", '' u 1:6 w lp lw 2 pt 11 t 'tuned tracking controller (on its 0.9-margin plan)'" : "");
     fprintf(f, "set output 'misalignment.png'\nset title 'Touch-down misalignment eps = x_c - x_s'\n"
                "set ylabel 'eps [mm]'\nset key inside top right box opaque\nset yrange [%g:%g]\n"
                "plot %g w filledcurves y1=%g fc rgb '#d8f0d8' fs solid 0.5 t 'twistlock float (+-%g mm)', "
                "'bench.dat' u 1:5 w lp lw 2 pt 9 t 'thesis fuzzy controller'%s\n",
-            -1.4e3 * tol, 1.4e3 * tol, 1e3 * tol, -1e3 * tol, 1e3 * tol, tuned ? ", '' u 1:7 w lp lw 2 pt 11 t 'tuned tracking controller'" : "");
+            -1.4e3 * tol, 1.4e3 * tol, 1e3 * tol, -1e3 * tol, 1e3 * tol, tuned ? ", '' u 1:7 w lp lw 2 pt 11 t 'tuned tracking controller (on its 0.9-margin plan)'" : "");
     for (int k = 0; k < 2; k++) {
         fprintf(f, "set output 'path_%s.png'\nset title 'Spreader path in the XZ plane, D0 = %g m'\n"
-                   "set xlabel 'x_s [m]'\nset ylabel 'z_s above the container top [m]'\nset key inside top right box opaque\nset yrange [*:*]\n"
+                   "set xlabel 'x_s [m]'\nset ylabel 'z_s above the container top [m]'\nset key inside bottom right box opaque\nset yrange [*:*]\n"
                    "plot '%s_plan.dat' u 2:3 w l lw 2 t 'time-optimal plan', '%s_thesis.dat' u 2:3 w l lw 2 t "
                    "'thesis fuzzy controller'%s%s%s, 0 w l lc rgb 'black' dt 2 t 'container top'\n",
                 tag[k], rows[pick[k]].d0, tag[k], tag[k], tuned ? ", '" : "", tuned ? tag[k] : "",
-                tuned ? "_tuned.dat' u 2:3 w l lw 2 dt 4 t 'tuned tracking controller'" : "");
+                tuned ? "_tuned.dat' u 2:3 w l lw 2 dt 4 t 'tuned tracking controller (on its 0.9-margin plan)'" : "");
         fprintf(f, "set output 'speeds_%s.png'\nset title 'Trolley and hoist speeds, D0 = %g m'\n"
                    "set xlabel 't [s]'\nset ylabel 'speed [m/s]'\nset key inside bottom right box opaque\nset yrange [-1.1:1.1]\n"
                    "plot '%s_plan.dat' u 1:4 w l lw 2 lc 1 t 'trolley, plan', '%s_thesis.dat' u 1:4 w l lw 2 lc 2 t "
@@ -500,7 +517,13 @@ int cmd_bench(int argc, char **argv)
         crane_case *c = load_case(&J, d0[0], err, sizeof err);
         plan_spec spec;
         fz_fly_opts fo;
-        int bad = !c || crane_case_status(c) || plan_spec_from_case(c, &spec, err, sizeof err) != PLAN_OPTIMAL ||
+        int bad = !c || crane_case_status(c);
+#ifdef RTG_HAVE_TUNER
+        tune_opts topt;
+        tune_opts_default(&topt);
+        bad = bad || tune_opts_from_case(c, &topt);
+#endif
+        bad = bad || plan_spec_from_case(c, &spec, err, sizeof err) != PLAN_OPTIMAL ||
                   fz_fly_opts_from_case(c, &fo) || crane_case_check_unused(c);
         if (bad) {
             if (c && crane_case_status(c)) snprintf(err, sizeof err, "%s", crane_case_error(c));
@@ -582,7 +605,9 @@ int cmd_bench(int argc, char **argv)
     }
     printf("\nT_rigid: trolley and hoist each bang-coast-bang at their limits, swing ignored (a lower bound).\n"
            "T_opt: time-optimal plan, sway-free at touch-down. eps = x_c - x_s at touch-down; v: vertical\n"
-           "touch-down speed; dev_tu: largest distance between the tuned controller's spreader and the plan's.\n");
+           "touch-down speed. The tuned controller flies a plan made with the tuner's authority margin\n"
+           "([tune] plan_margin: 0.9 of the trolley limits; its T is T_ref_tuned in the CSV); dev_tu: the\n"
+           "largest distance between its spreader and that plan's.\n");
     /* performance */
     double *tp = crane_malloc((size_t)n * sizeof *tp), *tt = crane_malloc((size_t)n * sizeof *tt),
            *tu = crane_malloc((size_t)n * sizeof *tu);
@@ -610,14 +635,14 @@ int cmd_bench(int argc, char **argv)
             code = RTG_EXIT_USAGE;
         } else {
             fprintf(o.f, "d0,T_rigid,T_opt,T_thesis,eps_thesis,T_tuned,eps_tuned,track_dev_tuned,"
-                         "v_land_thesis,u_land_thesis,v_land_tuned,u_land_tuned,plan_s,thesis_s,tuned_s\n");
+                         "v_land_thesis,u_land_thesis,v_land_tuned,u_land_tuned,T_ref_tuned,plan_s,thesis_s,tuned_s\n");
             for (int i = 0; i < n; i++) {
                 bench_row *r = &J.rows[i];
-                double v[15] = {r->d0,  r->T_rigid, r->T_opt, r->th_landed ? r->T_th : NAN, r->th_landed ? r->eps_th : NAN,
+                double v[16] = {r->d0,  r->T_rigid, r->T_opt, r->th_landed ? r->T_th : NAN, r->th_landed ? r->eps_th : NAN,
                                 r->tu_landed ? r->T_tu : NAN, r->tu_landed ? r->eps_tu : NAN, r->tu_run ? r->dev_tu : NAN,
                                 r->th_landed ? r->v_th : NAN, r->th_landed ? r->u_th : NAN, r->tu_landed ? r->v_tu : NAN,
-                                r->tu_landed ? r->u_tu : NAN, r->plan_s, r->th_s, r->tu_s};
-                for (int k = 0; k < 15; k++) fprintf(o.f, k ? ",%.10g" : "%.10g", v[k]);
+                                r->tu_landed ? r->u_tu : NAN, r->T_ref, r->plan_s, r->th_s, r->tu_s};
+                for (int k = 0; k < 16; k++) fprintf(o.f, k ? ",%.10g" : "%.10g", v[k]);
                 fprintf(o.f, "\n");
             }
             if (crane_out_commit(&o, err, sizeof err)) {
