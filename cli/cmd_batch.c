@@ -251,39 +251,23 @@ out:
 
 int cmd_batch(int argc, char **argv)
 {
-    const char *moves_path = NULL, *case_path = NULL, *out_path = NULL;
+    const char *out_path = NULL, *jobs_s = NULL;
     int jobs = 0;
-    const char **sets = crane_calloc((size_t)argc, sizeof *sets);
-    int nset = 0;
-    if (!sets) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--set") && i + 1 < argc) sets[nset++] = argv[++i];
-        else if (!strncmp(argv[i], "--set=", 6)) sets[nset++] = argv[i] + 6;
-        else if (!strcmp(argv[i], "--out") && i + 1 < argc) out_path = argv[++i];
-        else if ((!strcmp(argv[i], "-j") || !strcmp(argv[i], "--jobs")) && i + 1 < argc) {
-            char *end;
-            long v = strtol(argv[++i], &end, 10);
-            if (*end || v < 1 || v > 256) {
-                crane_free(sets);
-                return rtg_fail(RTG_EXIT_USAGE, "batch: -j needs a thread count 1..256, got '%s'", argv[i]);
-            }
-            jobs = (int)v;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "batch: unknown or incomplete option '%s' (see rtg help batch)", argv[i]);
-        } else if (!moves_path) moves_path = argv[i];
-        else if (!case_path) case_path = argv[i];
-        else {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "batch: unexpected argument '%s'", argv[i]);
-        }
+    const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL}, {"--jobs", "-j", &jobs_s, NULL}, {NULL, NULL, NULL, NULL}};
+    rtg_args a;
+    int rc0 = rtg_parse_args("batch", argc, argv, opts, 2, &a);
+    if (rc0) return rc0;
+    if (jobs_s && rtg_parse_jobs("batch", jobs_s, &jobs)) {
+        rtg_args_free(&a);
+        return RTG_EXIT_USAGE;
     }
-    if (!moves_path) {
-        crane_free(sets);
+    if (a.npos < 1) {
+        rtg_args_free(&a);
         return rtg_fail(RTG_EXIT_USAGE, "batch: missing MOVES.csv (usage: rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv])");
     }
-    crane_case *c = crane_case_load(case_path, nset, sets);
-    crane_free(sets);
+    const char *moves_path = a.pos[0], *case_path = a.npos > 1 ? a.pos[1] : NULL;
+    crane_case *c = crane_case_load(case_path, a.nset, a.sets);
+    rtg_args_free(&a);
     if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     plan_spec base;
     char err[1024] = "";

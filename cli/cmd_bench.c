@@ -470,35 +470,22 @@ static void fmt(char *buf, size_t n, double v, const char *f)
 
 int cmd_bench(int argc, char **argv)
 {
-    const char *case_path = NULL, *out_path = NULL, *plot_dir = NULL, *fis = NULL, *d0s = "2,4,6,8,10,12,14,16";
+    const char *out_path = NULL, *plot_dir = NULL, *fis = NULL, *d0s = "2,4,6,8,10,12,14,16", *jobs_s = NULL;
     int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), no_tuned = 0;
-    const char **sets = crane_calloc((size_t)argc, sizeof *sets);
-    int nset = 0;
-    if (!sets) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--set") && i + 1 < argc) sets[nset++] = argv[++i];
-        else if (!strcmp(argv[i], "--out") && i + 1 < argc) out_path = argv[++i];
-        else if (!strcmp(argv[i], "--plot") && i + 1 < argc) plot_dir = argv[++i];
-        else if (!strcmp(argv[i], "--fis") && i + 1 < argc) fis = argv[++i];
-        else if (!strcmp(argv[i], "--no-tuned")) no_tuned = 1;
-        else if (!strcmp(argv[i], "--d0") && i + 1 < argc) d0s = argv[++i];
-        else if (!strcmp(argv[i], "-j") && i + 1 < argc) {
-            char *end;
-            long j = strtol(argv[++i], &end, 10);
-            if (*end || j < 1 || j > 256) {
-                crane_free(sets);
-                return rtg_fail(RTG_EXIT_USAGE, "bench: -j %s: expected a number of threads from 1 to 256", argv[i]);
-            }
-            jobs = (int)j;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "bench: unknown or incomplete option '%s' (see rtg help bench)", argv[i]);
-        } else if (!case_path) case_path = argv[i];
-        else {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "bench: unexpected argument '%s'", argv[i]);
-        }
+    const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL},  {"--plot", NULL, &plot_dir, NULL},
+                            {"--fis", NULL, &fis, NULL},       {"--no-tuned", NULL, NULL, &no_tuned},
+                            {"--d0", NULL, &d0s, NULL},        {"--jobs", "-j", &jobs_s, NULL},
+                            {NULL, NULL, NULL, NULL}};
+    rtg_args args;
+    int rc0 = rtg_parse_args("bench", argc, argv, opts, 1, &args);
+    if (rc0) return rc0;
+    if (jobs_s && rtg_parse_jobs("bench", jobs_s, &jobs)) {
+        rtg_args_free(&args);
+        return RTG_EXIT_USAGE;
     }
+    const char *case_path = args.npos ? args.pos[0] : NULL;
+    const char **sets = args.sets;
+    int nset = args.nset;
     char default_case[4096], default_fis[4096];
     snprintf(default_case, sizeof default_case, "%s/ch7.ini", RTG_CASES_DIR);
     snprintf(default_fis, sizeof default_fis, "%s/tuned.fll", RTG_CASES_DIR);
@@ -508,7 +495,7 @@ int cmd_bench(int argc, char **argv)
     double *d0 = NULL;
     int n = 0;
     if (rtg_parse_list(d0s, &d0, &n, err, sizeof err)) {
-        crane_free(sets);
+        rtg_args_free(&args);
         return rtg_fail(RTG_EXIT_USAGE, "bench: --d0 %s", err);
     }
     /* validate the case and the controller once, before any work */
@@ -528,7 +515,7 @@ int cmd_bench(int argc, char **argv)
         if (bad) {
             if (c && crane_case_status(c)) snprintf(err, sizeof err, "%s", crane_case_error(c));
             crane_case_free(c);
-            crane_free(sets);
+            rtg_args_free(&args);
             crane_free(d0);
             return rtg_fail(RTG_EXIT_USAGE, "bench: %s", err);
         }
@@ -538,7 +525,7 @@ int cmd_bench(int argc, char **argv)
             if (!e || fz_engine_status(e)) {
                 rtg_fail(RTG_EXIT_USAGE, "bench: %s", e ? fz_engine_error(e) : "out of memory");
                 fz_engine_free(e);
-                crane_free(sets);
+                rtg_args_free(&args);
                 crane_free(d0);
                 return RTG_EXIT_USAGE;
             }
@@ -547,7 +534,7 @@ int cmd_bench(int argc, char **argv)
     }
     J.rows = crane_calloc((size_t)n, sizeof *J.rows);
     if (!J.rows) {
-        crane_free(sets);
+        rtg_args_free(&args);
         crane_free(d0);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
@@ -668,7 +655,7 @@ int cmd_bench(int argc, char **argv)
         trace_free(&J.rows[i].tr_tu);
     }
     crane_free(J.rows);
-    crane_free(sets);
+    rtg_args_free(&args);
     crane_free(d0);
     return code;
 }

@@ -52,39 +52,21 @@ static void write_json(FILE *f, const fz_fly_result *r, const char *fis, double 
 
 int cmd_fuzzy(int argc, char **argv)
 {
-    const char *case_path = NULL, *fis = NULL, *out_path = NULL, *json_path = NULL;
-    const char **sets = crane_calloc((size_t)argc, sizeof *sets);
-    int nset = 0;
-    if (!sets)
-        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--set") && i + 1 < argc)
-            sets[nset++] = argv[++i];
-        else if (!strncmp(argv[i], "--set=", 6))
-            sets[nset++] = argv[i] + 6;
-        else if (!strcmp(argv[i], "--fis") && i + 1 < argc)
-            fis = argv[++i];
-        else if (!strcmp(argv[i], "--out") && i + 1 < argc)
-            out_path = argv[++i];
-        else if (!strcmp(argv[i], "--json") && i + 1 < argc)
-            json_path = argv[++i];
-        else if (argv[i][0] == '-' && argv[i][1]) {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "fuzzy: unknown or incomplete option '%s' (see rtg help fuzzy)", argv[i]);
-        } else if (!case_path)
-            case_path = argv[i];
-        else {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "fuzzy: unexpected argument '%s'", argv[i]);
-        }
-    }
-    if (!case_path) {
-        crane_free(sets);
+    const char *fis = NULL, *out_path = NULL, *json_path = NULL;
+    const rtg_opt optv[] = {{"--fis", NULL, &fis, NULL}, {"--out", NULL, &out_path, NULL},
+                            {"--json", NULL, &json_path, NULL}, {NULL, NULL, NULL, NULL}};
+    rtg_args a;
+    int rc0 = rtg_parse_args("fuzzy", argc, argv, optv, 1, &a);
+    if (rc0)
+        return rc0;
+    if (a.npos < 1) {
+        rtg_args_free(&a);
         return rtg_fail(RTG_EXIT_USAGE, "fuzzy: missing CASE (usage: rtg fuzzy CASE [--fis controller.fll] "
                                         "[--set ...] [--out traj.csv] [--json summary.json])");
     }
-    crane_case *c = crane_case_load(case_path, nset, sets);
-    crane_free(sets);
+    const char *case_path = a.pos[0];
+    crane_case *c = crane_case_load(case_path, a.nset, a.sets);
+    rtg_args_free(&a);
     if (!c)
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     fz_fly_opts opts;

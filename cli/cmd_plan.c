@@ -21,32 +21,20 @@ static int exit_code(plan_result r)
 
 int cmd_plan(int argc, char **argv)
 {
-    const char *case_path = NULL, *out_path = NULL, *json_path = NULL, *case_out = NULL;
-    const char **sets = crane_calloc((size_t)argc, sizeof *sets);
-    int nset = 0;
-    if (!sets) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--set") && i + 1 < argc) sets[nset++] = argv[++i];
-        else if (!strncmp(argv[i], "--set=", 6)) sets[nset++] = argv[i] + 6;
-        else if (!strcmp(argv[i], "--out") && i + 1 < argc) out_path = argv[++i];
-        else if (!strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
-        else if (!strcmp(argv[i], "--case-out") && i + 1 < argc) case_out = argv[++i];
-        else if (argv[i][0] == '-' && argv[i][1]) {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "plan: unknown or incomplete option '%s' (see rtg help plan)", argv[i]);
-        } else if (!case_path) case_path = argv[i];
-        else {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "plan: unexpected argument '%s'", argv[i]);
-        }
-    }
-    if (!case_path) {
-        crane_free(sets);
+    const char *out_path = NULL, *json_path = NULL, *case_out = NULL;
+    const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL}, {"--json", NULL, &json_path, NULL},
+                            {"--case-out", NULL, &case_out, NULL}, {NULL, NULL, NULL, NULL}};
+    rtg_args a;
+    int rc0 = rtg_parse_args("plan", argc, argv, opts, 1, &a);
+    if (rc0) return rc0;
+    if (a.npos < 1) {
+        rtg_args_free(&a);
         return rtg_fail(RTG_EXIT_USAGE, "plan: missing CASE (usage: rtg plan CASE [--set ...] [--out plan.csv] "
                                         "[--json summary.json] [--case-out replay.ini])");
     }
-    crane_case *c = crane_case_load(case_path, nset, sets);
-    crane_free(sets);
+    const char *case_path = a.pos[0];
+    crane_case *c = crane_case_load(case_path, a.nset, a.sets);
+    rtg_args_free(&a);
     if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     plan_spec spec;
     char err[1024] = "";

@@ -27,29 +27,18 @@ static int write_cables_row(void *user, const crane_cables_sample *smp)
 
 int cmd_simulate(int argc, char **argv)
 {
-    const char *case_path = NULL, *out_path = NULL;
-    const char **sets = crane_calloc((size_t)argc, sizeof *sets);
-    int nset = 0;
-    if (!sets) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--set") && i + 1 < argc) sets[nset++] = argv[++i];
-        else if (!strncmp(argv[i], "--set=", 6)) sets[nset++] = argv[i] + 6;
-        else if (!strcmp(argv[i], "--out") && i + 1 < argc) out_path = argv[++i];
-        else if (argv[i][0] == '-' && argv[i][1]) {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "simulate: unknown or incomplete option '%s' (see rtg help simulate)", argv[i]);
-        } else if (!case_path) case_path = argv[i];
-        else {
-            crane_free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "simulate: unexpected argument '%s'", argv[i]);
-        }
-    }
-    if (!case_path) {
-        crane_free(sets);
+    const char *out_path = NULL;
+    const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL}, {NULL, NULL, NULL, NULL}};
+    rtg_args a;
+    int rc0 = rtg_parse_args("simulate", argc, argv, opts, 1, &a);
+    if (rc0) return rc0;
+    if (a.npos < 1) {
+        rtg_args_free(&a);
         return rtg_fail(RTG_EXIT_USAGE, "simulate: missing CASE (usage: rtg simulate CASE [--set KEY=VALUE]... [--out traj.csv])");
     }
-    crane_case *c = crane_case_load(case_path, nset, sets);
-    crane_free(sets);
+    const char *case_path = a.pos[0];
+    crane_case *c = crane_case_load(case_path, a.nset, a.sets);
+    rtg_args_free(&a);
     if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     if (!crane_case_status(c)) crane_case_check_unused(c);
     if (crane_case_status(c)) {

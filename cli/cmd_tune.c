@@ -57,60 +57,36 @@ static int parse_int(const char *s, int lo, int hi, int *out)
 
 int cmd_tune(int argc, char **argv)
 {
-    const char *case_path = NULL, *out_path = "tuned.fll", *json_path = NULL, *fis = NULL, *d0_list = NULL;
+    const char *out_path = "tuned.fll", *json_path = NULL, *fis = NULL, *d0_list = NULL;
     const char *seed_s = NULL, *jobs_s = NULL;
-    const char **sets = calloc((size_t)argc, sizeof *sets);
-    int nset = 0;
-    if (!sets)
-        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--set") && i + 1 < argc)
-            sets[nset++] = argv[++i];
-        else if (!strncmp(argv[i], "--set=", 6))
-            sets[nset++] = argv[i] + 6;
-        else if (!strcmp(argv[i], "--d0") && i + 1 < argc)
-            d0_list = argv[++i];
-        else if (!strcmp(argv[i], "--out") && i + 1 < argc)
-            out_path = argv[++i];
-        else if (!strcmp(argv[i], "--json") && i + 1 < argc)
-            json_path = argv[++i];
-        else if (!strcmp(argv[i], "--seed") && i + 1 < argc)
-            seed_s = argv[++i];
-        else if (!strcmp(argv[i], "-j") && i + 1 < argc)
-            jobs_s = argv[++i];
-        else if (!strncmp(argv[i], "-j", 2) && argv[i][2])
-            jobs_s = argv[i] + 2;
-        else if (!strcmp(argv[i], "--fis") && i + 1 < argc)
-            fis = argv[++i];
-        else if (argv[i][0] == '-' && argv[i][1]) {
-            free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "tune: unknown or incomplete option '%s' (see rtg help tune)", argv[i]);
-        } else if (!case_path)
-            case_path = argv[i];
-        else {
-            free(sets);
-            return rtg_fail(RTG_EXIT_USAGE, "tune: unexpected argument '%s'", argv[i]);
-        }
-    }
-    if (!case_path) {
-        free(sets);
+    const rtg_opt opts[] = {{"--d0", NULL, &d0_list, NULL},   {"--out", NULL, &out_path, NULL},
+                            {"--json", NULL, &json_path, NULL}, {"--seed", NULL, &seed_s, NULL},
+                            {"--jobs", "-j", &jobs_s, NULL},    {"--fis", NULL, &fis, NULL},
+                            {NULL, NULL, NULL, NULL}};
+    rtg_args a;
+    int rc0 = rtg_parse_args("tune", argc, argv, opts, 1, &a);
+    if (rc0)
+        return rc0;
+    if (a.npos < 1) {
+        rtg_args_free(&a);
         return rtg_fail(RTG_EXIT_USAGE, "tune: missing CASE (usage: rtg tune CASE [--d0 LIST] [--out tuned.fll] "
                                         "[--json report.json] [--seed N] [-j N] [--fis start.fll] [--set ...])");
     }
+    const char *case_path = a.pos[0];
     tune_opts o;
     tune_opts_default(&o);
     char err[1024] = "";
     int seed = 0, jobs = 0;
     if (seed_s && parse_int(seed_s, 0, 2147483647, &seed)) {
-        free(sets);
+        rtg_args_free(&a);
         return rtg_fail(RTG_EXIT_USAGE, "tune: --seed needs an integer >= 0, got '%s'", seed_s);
     }
-    if (jobs_s && parse_int(jobs_s, 1, 256, &jobs)) {
-        free(sets);
-        return rtg_fail(RTG_EXIT_USAGE, "tune: -j needs an integer 1..256, got '%s'", jobs_s);
+    if (jobs_s && rtg_parse_jobs("tune", jobs_s, &jobs)) {
+        rtg_args_free(&a);
+        return RTG_EXIT_USAGE;
     }
-    crane_case *c = crane_case_load(case_path, nset, sets);
-    free(sets);
+    crane_case *c = crane_case_load(case_path, a.nset, a.sets);
+    rtg_args_free(&a);
     if (!c)
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     if (!crane_case_status(c))

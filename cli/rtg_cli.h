@@ -18,4 +18,27 @@ int cmd_geomext(int argc, char **argv);
 int rtg_fail(int code, const char *fmt, ...);
 
 
+/* Options shared by the commands (cli/args.c). Each rtg_opt is a named
+ * option taking one value (value != NULL) or a flag (flag != NULL); alias
+ * is a second spelling ("-j" also accepts "-jN"). --set KEY=VALUE (or
+ * --set=KEY=VALUE) is repeatable and collected in sets. At most max_pos
+ * positional arguments. Returns RTG_EXIT_OK, or the exit status with the
+ * message printed (nothing to free then); otherwise free with rtg_args_free. */
+typedef struct rtg_opt {
+    const char *name;
+    const char *alias;
+    const char **value;
+    int *flag;
+} rtg_opt;
+typedef struct rtg_args {
+    const char **sets;
+    int nset;
+    const char *pos[4];
+    int npos;
+} rtg_args;
+int rtg_parse_args(const char *cmd, int argc, char **argv, const rtg_opt *opts, int max_pos, rtg_args *a);
+void rtg_args_free(rtg_args *a);
+/* "-j N": 1..256 threads; returns RTG_EXIT_OK or RTG_EXIT_USAGE (printed) */
+int rtg_parse_jobs(const char *cmd, const char *s, int *jobs);
+
 #endif
