@@ -719,21 +719,6 @@ crane_result crane_cables_sim_propagate(crane_cables_sim *s, const double y0[CRA
 
 /* ---- simulation of a case --------------------------------------------- */
 
-static double profile_at(const crane_profile *pr, double t)
-{
-    double t0 = 0.0;
-    for (int k = 0; k < pr->n; k++) {
-        if (t < t0 + pr->dur[k]) return pr->acc[k];
-        t0 += pr->dur[k];
-    }
-    return 0.0;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static int emit(crane_cables_sim *s, crane_cables_sample_fn fn, void *user, double t, const double *y)
 {
@@ -766,34 +751,23 @@ crane_result crane_cables_simulate_case(const crane_case *c, crane_cables_sample
         snprintf(err, errlen, "out of memory creating the integrator");
         return CRANE_ERR_NOMEM;
     }
-    int nsw = 0;
-    for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
-    double *sw = crane_malloc((size_t)(nsw + 2) * sizeof *sw);
-    if (!sw) {
+    double *sw = NULL;
+    int m = case_switch_times(c, &sw);
+    if (m < 0) {
         crane_cables_sim_free(s);
         snprintf(err, errlen, "out of memory");
         return CRANE_ERR_NOMEM;
     }
-    int m = 0;
-    for (int i = 0; i < CRANE_NU; i++) {
-        double t0 = 0.0;
-        for (int k = 0; k < c->inputs[i].n; k++) {
-            t0 += c->inputs[i].dur[k];
-            if (t0 < so->t_end) sw[m++] = t0;
-        }
-    }
-    sw[m++] = so->t_end;
-    qsort(sw, (size_t)m, sizeof *sw, cmp_double);
     s->motion = c->motion ? c : NULL;
     crane_result rc = CRANE_OK;
     double ta = 0.0;
     long iout = 1;
-    for (int i = 0; i < CRANE_NU; i++) s->u[i] = profile_at(&c->inputs[i], 0.5 * sw[0]);
+    for (int i = 0; i < CRANE_NU; i++) s->u[i] = case_profile_at(&c->inputs[i], 0.5 * sw[0]);
     if (emit(s, fn, user, 0.0, y)) goto done;
     for (int w = 0; w < m; w++) {
         double tb = sw[w];
         if (!(tb > ta + 1e-12)) continue;
-        for (int i = 0; i < CRANE_NU; i++) s->u[i] = profile_at(&c->inputs[i], 0.5 * (ta + tb));
+        for (int i = 0; i < CRANE_NU; i++) s->u[i] = case_profile_at(&c->inputs[i], 0.5 * (ta + tb));
         if ((rc = restart(s, ta, y, tb))) break;
         for (;;) {
             double tout = iout * so->dt_out;

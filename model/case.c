@@ -681,3 +681,41 @@ void crane_case_free(crane_case *c)
     crane_free(c->path);
     crane_free(c);
 }
+
+/* ---- input profiles, shared by the integrators ------------------------ */
+
+double case_profile_at(const crane_profile *pr, double t)
+{
+    double t0 = 0.0;
+    for (int k = 0; k < pr->n; k++) {
+        if (t < t0 + pr->dur[k]) return pr->acc[k];
+        t0 += pr->dur[k];
+    }
+    return 0.0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int case_switch_times(const crane_case *c, double **out)
+{
+    int nsw = 0;
+    for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
+    double *sw = crane_malloc((size_t)(nsw + 1) * sizeof *sw);
+    if (!sw) return -1;
+    int m = 0;
+    for (int i = 0; i < CRANE_NU; i++) {
+        double t0 = 0.0;
+        for (int k = 0; k < c->inputs[i].n; k++) {
+            t0 += c->inputs[i].dur[k];
+            if (t0 < c->sim.t_end) sw[m++] = t0;
+        }
+    }
+    sw[m++] = c->sim.t_end;
+    qsort(sw, (size_t)m, sizeof *sw, cmp_double);
+    *out = sw;
+    return m;
+}

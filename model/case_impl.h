@@ -46,5 +46,11 @@ void case_free_motion(crane_case *c);
 int case_motion_eval(const crane_case *c, double t, int have[CRANE_NU], double pos[CRANE_NU],
                      double vel[CRANE_NU], double acc[CRANE_NU]);
 void case_motion_range(const crane_case *c, double *t0, double *t1);
+/* acceleration of a piecewise profile on the piece that contains t (pieces
+ * are [start, start + dur)), 0 after the last */
+double case_profile_at(const crane_profile *pr, double t);
+/* every input switch before sim.t_end, then t_end, sorted, into *out
+ * (crane_free it); returns the count, or -1 when out of memory */
+int case_switch_times(const crane_case *c, double **out);
 
 #endif

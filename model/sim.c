@@ -588,24 +588,6 @@ out:
 
 /* ---- simulation of a case --------------------------------------------- */
 
-/* acceleration of coordinate i's piecewise profile on the interval that
- * contains t (pieces are [start, start + dur)), 0 after the last */
-static double profile_at(const crane_profile *pr, double t)
-{
-    double t0 = 0.0;
-    for (int k = 0; k < pr->n; k++) {
-        if (t < t0 + pr->dur[k]) return pr->acc[k];
-        t0 += pr->dur[k];
-    }
-    return 0.0;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static int emit(const crane_sim *s, crane_sample_fn fn, void *user, double t, const double *x)
 {
     crane_sample smp;
@@ -642,25 +624,13 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
         return CRANE_ERR_NOMEM;
     }
     crane_sim_set_max_steps(s, (long)so->max_steps);
-    /* switch times: every piece boundary of every profile */
-    int nsw = 0;
-    for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
-    double *sw = crane_malloc((size_t)(nsw + 2) * sizeof *sw);
-    if (!sw) {
+    double *sw = NULL;
+    int m = case_switch_times(c, &sw);
+    if (m < 0) {
         crane_sim_free(s);
         snprintf(err, errlen, "out of memory");
         return CRANE_ERR_NOMEM;
     }
-    int m = 0;
-    for (int i = 0; i < CRANE_NU; i++) {
-        double t0 = 0.0;
-        for (int k = 0; k < c->inputs[i].n; k++) {
-            t0 += c->inputs[i].dur[k];
-            if (t0 < so->t_end) sw[m++] = t0;
-        }
-    }
-    sw[m++] = so->t_end;
-    qsort(sw, (size_t)m, sizeof *sw, cmp_double);
     s->scaled = 0;
     s->sigma = 1.0;
     s->motion = c->motion ? c : NULL;
@@ -671,12 +641,12 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
     crane_result rc = CRANE_OK;
     double ta = 0.0;
     long iout = 1; /* next output index: t = iout * dt_out */
-    for (int i = 0; i < CRANE_NU; i++) s->ua[i] = profile_at(&c->inputs[i], 0.5 * (0.0 + sw[0]));
+    for (int i = 0; i < CRANE_NU; i++) s->ua[i] = case_profile_at(&c->inputs[i], 0.5 * (0.0 + sw[0]));
     if (emit(s, fn, user, 0.0, x)) goto done;
     for (int w = 0; w < m; w++) {
         double tb = sw[w];
         if (!(tb > ta + 1e-12)) continue;
-        for (int i = 0; i < CRANE_NU; i++) s->ua[i] = profile_at(&c->inputs[i], 0.5 * (ta + tb));
+        for (int i = 0; i < CRANE_NU; i++) s->ua[i] = case_profile_at(&c->inputs[i], 0.5 * (ta + tb));
         if (so->method == CRANE_METHOD_CVODES) {
             memcpy(s->xfull, x, sizeof x); /* all coordinates active: the identity map */
             memcpy(N_VGetArrayPointer(s->y), x, sizeof x);
