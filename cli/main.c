@@ -37,18 +37,38 @@ static const command commands[] = {
      "Without --out the CSV goes to standard output. With [crane] model = cables: the four-cable\n"
      "multibody reference model (6-DOF spreader on elastic cables), with T1..T4 (N) appended."},
     {"plan", cmd_plan, "rtg plan CASE [--set ...] [--out plan.csv] [--json summary.json] [--case-out replay.ini]",
-     "Time-optimal trolley and hoist profile for the case's [move]."},
+     "Time-optimal trolley and hoist profile for the case's [move] (Ipopt over the CVODES shooting\n"
+     "model): start at rest at cable_start with the trolley at target + d0, land at cable_end over the\n"
+     "target at rest, sway below sway_tolerance. Writes the trajectory CSV (stdout without --out),\n"
+     "the JSON summary (status, T, T_rigid, residual_sway_m, misalignment_m, iterations, solve_s)\n"
+     "and a replay case. [plan] keys: segments (40), samples, tol, constr_tol, max_iter, rtol, atol,\n"
+     "check_rtol, check_atol, jerk_trolley, jerk_hoist, smooth, stacks (\"x_from x_to height; ...\"),\n"
+     "stack_file, stack_margin, spreader_half_width, full_state, print_level, ipopt.\n"
+     "Exit 1: infeasible move, solver failure or failed re-simulation check (never reported optimal)."},
     {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv]",
-     "Plan many moves in parallel; one summary row per move."},
+     "Plan many moves in parallel (-j, all cores by default). MOVES.csv has a header with the columns\n"
+     "name, d0 or start, target, cable_start, cable_end, stacks (any but name optional; CASE gives the\n"
+     "crane and the defaults). One summary row per move (status, T, T_rigid, residual_sway_m,\n"
+     "misalignment_m, iterations, solve_s, message); a failed move is its row, the batch goes on; exit 1\n"
+     "if any move failed."},
     {"fuzzy", cmd_fuzzy, "rtg fuzzy CASE [--fis controller.fll] [--set ...] [--out traj.csv] [--json summary.json]",
-     "Fly the case's move with a fuzzy controller (the thesis controller by default)."},
+     "Fly the case's [move] (chapter-7 task) with a fuzzy controller in closed loop: the thesis\n"
+     "controller (cases/thesis.fll, built in) by default, or any compatible FLL; a tracking controller\n"
+     "(rtg tune's output) flies the planned move and reports max_track_dev_m. JSON: landed, T_land,\n"
+     "eps_m (x_c - x_s at touch-down), v_land_m_s, u_land_m_s. [fuzzy] keys: control_period (0.01 s),\n"
+     "t_max, tgo_switch (20/3 s), dt_out, integrator (rk4 | cvodes). Exit 1 if it does not land within\n"
+     "move.landing_tolerance."},
     {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]",
      "Tune a fuzzy tracking controller against time-optimal plans (references planned at [tune] plan_margin\n"
      "of the trolley limits, 0.9); exit 1 when the tuned controller misses a validation or robustness\n"
      "requirement (the controller and report are still written)."},
-    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--out bench.csv] [--plot DIR]",
-     "Compare the rigid-body bound, the optimal plan and the controllers across D0."},
-    {"geomext", cmd_geomext, "rtg geomext --theta-deg T --r R --l L --alpha-deg A [--width A --length B]",
+    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
+     "Compare, for each D0, the rigid-body bound, the time-optimal plan, the thesis controller and the\n"
+     "tuned controller (cases/tuned.fll unless --fis or --no-tuned): aligned table, performance\n"
+     "figures, the bench CSV (--out) and gnuplot PNGs (--plot DIR). Default CASE cases/ch7.ini, D0 LIST\n"
+     "2,4,...,16 (also FROM:TO:STEP), -j N threads. Exit 1 if a plan fails or a controller misses the\n"
+     "landing tolerance."},
+    {"geomext", cmd_geomext, "rtg geomext --theta-deg T --r R --l L --alpha-deg A [--width A --length B] [--json FILE]",
      "Rotational hoist and geometrical extension of the four-cable suspension for one pose\n"
      "(thesis ch. 3, 4). Frame: X along the spreader length (--length, default 4.938 m), Y along\n"
      "its width (--width, default 1.765 m), Z up. --alpha-deg: swing direction from X; --theta-deg:\n"
