@@ -89,12 +89,11 @@ int cmd_fuzzy(int argc, char **argv)
         if (!crane_case_status(c))
             crane_case_check_unused(c);
     }
-    if (crane_case_status(c)) {
-        int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
-        rtg_fail(code, "%s", crane_case_error(c));
+    int bad = rtg_case_failed(c);
+    if (bad) {
         fz_engine_free(e);
         crane_case_free(c);
-        return code;
+        return bad;
     }
     if (!e)
         e = fis ? fz_engine_load(fis) : fz_engine_parse(fz_thesis_fll(), "cases/thesis.fll (built in)");

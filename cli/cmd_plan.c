@@ -40,11 +40,10 @@ int cmd_plan(int argc, char **argv)
     char err[1024] = "";
     if (crane_case_status(c) == CRANE_OK && plan_spec_from_case(c, &spec, err, sizeof err) == PLAN_OPTIMAL)
         crane_case_check_unused(c);
-    if (crane_case_status(c)) {
-        int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
-        rtg_fail(code, "%s", crane_case_error(c));
+    int bad = rtg_case_failed(c);
+    if (bad) {
         crane_case_free(c);
-        return code;
+        return bad;
     }
     if (crane_case_params(c)->kind != CRANE_MODEL_MCM) {
         crane_case_free(c);

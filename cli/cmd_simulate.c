@@ -41,11 +41,10 @@ int cmd_simulate(int argc, char **argv)
     rtg_args_free(&a);
     if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     if (!crane_case_status(c)) crane_case_check_unused(c);
-    if (crane_case_status(c)) {
-        int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
-        rtg_fail(code, "%s", crane_case_error(c));
+    int bad = rtg_case_failed(c);
+    if (bad) {
         crane_case_free(c);
-        return code;
+        return bad;
     }
     const int cables = crane_case_params(c)->kind == CRANE_MODEL_CABLES;
     char err[1024] = "";

@@ -126,12 +126,11 @@ int cmd_tune(int argc, char **argv)
             crane_case_check_unused(c);
     }
     fz_engine_free(start);
-    if (crane_case_status(c)) {
-        int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
-        rtg_fail(code, "%s", crane_case_error(c));
+    int bad = rtg_case_failed(c);
+    if (bad) {
         tune_free(t);
         crane_case_free(c);
-        return code;
+        return bad;
     }
     crane_case_free(c);
     if (tune_status(t) < 0) {

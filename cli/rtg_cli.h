@@ -40,5 +40,9 @@ int rtg_parse_args(const char *cmd, int argc, char **argv, const rtg_opt *opts, 
 void rtg_args_free(rtg_args *a);
 /* "-j N": 1..256 threads; returns RTG_EXIT_OK or RTG_EXIT_USAGE (printed) */
 int rtg_parse_jobs(const char *cmd, const char *s, int *jobs);
+/* A case that failed to load or validate: print its "file:line: ..." and
+ * return the exit status (1 out of memory, 2 bad input); 0 when it is fine. */
+struct crane_case;
+int rtg_case_failed(const struct crane_case *c);
 
 #endif
