@@ -5,6 +5,7 @@ add_library(rtg_model STATIC
   case.c
   motion.c
   sim.c
+  cvutil.c
   output.c
   geom.c
   cables.c

@@ -75,21 +75,12 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "case_impl.h"
+#include "cv_impl.h"
 #include "crane.h"
 
 /* the radial/tangential damping split blends into D_alpha below this swing
  * radius (as CRANE_DAMPING_EPS in crane.c), m */
 #define CABLES_DAMPING_EPS 1e-4
-
-/* CVodeGetReturnFlagName returns a string the caller must free: copy it
- * into a static-size buffer of the caller's */
-static const char *flag_text(int flag, char buf[64])
-{
-    char *n = CVodeGetReturnFlagName(flag);
-    snprintf(buf, 64, "%s", n ? n : "unknown flag");
-    free(n); /* allocated by SUNDIALS with malloc */
-    return buf;
-}
 
 static const double corner_sx[4] = {-1.0, -1.0, 1.0, 1.0}; /* along b */
 static const double corner_sy[4] = {-1.0, 1.0, 1.0, -1.0}; /* along a */
@@ -548,7 +539,7 @@ struct crane_cables_sim {
     double u[CRANE_NU];
     const crane_case *motion; /* spline inputs, or NULL */
     long nsteps, nrhs, njac;
-    char err[512];
+    char err[CRANE_CV_ERRLEN];
 };
 
 static void sim_error(crane_cables_sim *s, const char *fmt, ...)
@@ -557,15 +548,6 @@ static void sim_error(crane_cables_sim *s, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(s->err, sizeof s->err, fmt, ap);
     va_end(ap);
-}
-
-static void errhandler(int code, const char *module, const char *function, char *msg, void *data)
-{
-    (void)code;
-    (void)module;
-    (void)function;
-    crane_cables_sim *s = data;
-    snprintf(s->err, sizeof s->err, "%s", msg);
 }
 
 static void inputs_at(const crane_cables_sim *s, double t, double u[CRANE_NU])
@@ -617,7 +599,7 @@ crane_cables_sim *crane_cables_sim_create(const crane_params *p, double rtol, do
     s->cv = CVodeCreate(CV_BDF, s->ctx);
     if (!s->cv) goto fail;
     if (CVodeInit(s->cv, cv_rhs, 0.0, s->y)) goto fail;
-    if (CVodeSetErrHandlerFn(s->cv, errhandler, s)) goto fail;
+    if (CVodeSetErrHandlerFn(s->cv, crane_cv_errhandler, s->err)) goto fail;
     if (CVodeSStolerances(s->cv, rtol, atol)) goto fail;
     if (CVodeSetUserData(s->cv, s)) goto fail;
     s->A = SUNDenseMatrix(CRANE_CABLES_NY, CRANE_CABLES_NY, s->ctx);
@@ -658,7 +640,7 @@ static crane_result cv_fail(crane_cables_sim *s, int flag, double t, const char 
     char detail[512];
     snprintf(detail, sizeof detail, "%s", s->err);
     sim_error(s, "CVODES (cables model) failed at t = %.6g s%s: %s (%s)%s%s", t, where,
-              flag_text(flag, (char[64]){0}), hint(flag), detail[0] ? "; CVODES said: " : "", detail);
+              crane_cv_flag_text(flag, (char[64]){0}), hint(flag), detail[0] ? "; CVODES said: " : "", detail);
     return CRANE_ERR_SOLVER;
 }
 

@@ -28,6 +28,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "case_impl.h"
+#include "cv_impl.h"
 #include "crane.h"
 
 #define MAX_SENS (CRANE_NX + 2 * CRANE_NU + 1)
@@ -63,18 +64,8 @@ struct crane_sim {
     long max_steps;    /* CVODES mxstep */
     long domain_hits;  /* right-hand side calls outside the model's domain since the last start */
     double domain_t;   /* (scaled) time of the last one */
-    char err[512];
+    char err[CRANE_CV_ERRLEN];
 };
-
-/* CVodeGetReturnFlagName returns a string the caller must free: copy it
- * into a static-size buffer of the caller's */
-static const char *flag_text(int flag, char buf[64])
-{
-    char *n = CVodeGetReturnFlagName(flag);
-    snprintf(buf, 64, "%s", n ? n : "unknown flag");
-    free(n); /* allocated by SUNDIALS with malloc */
-    return buf;
-}
 
 static void sim_error(crane_sim *s, const char *fmt, ...)
 {
@@ -82,16 +73,6 @@ static void sim_error(crane_sim *s, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(s->err, sizeof s->err, fmt, ap);
     va_end(ap);
-}
-
-static void errhandler(int code, const char *module, const char *function, char *msg, void *data)
-{
-    (void)code;
-    (void)module;
-    (void)function;
-    /* keep CVODES's own text as detail; the caller adds context */
-    crane_sim *s = data;
-    snprintf(s->err, sizeof s->err, "%s", msg);
 }
 
 static void inputs_at(const crane_sim *s, double t, double u[CRANE_NU])
@@ -228,7 +209,7 @@ static int sim_build(crane_sim *s)
     s->cv = CVodeCreate(CV_ADAMS, s->ctx);
     if (!s->cv) return 1;
     if (CVodeInit(s->cv, cv_rhs, 0.0, s->y)) return 1;
-    if (CVodeSetErrHandlerFn(s->cv, errhandler, s)) return 1;
+    if (CVodeSetErrHandlerFn(s->cv, crane_cv_errhandler, s->err)) return 1;
     if (CVodeSStolerances(s->cv, s->rtol, s->atol)) return 1;
     if (CVodeSetUserData(s->cv, s)) return 1;
     s->A = SUNDenseMatrix(s->n, s->n, s->ctx);
@@ -348,10 +329,10 @@ static crane_result cv_fail(crane_sim *s, int flag, double t_phys, const char *w
         sim_error(s, "CVODES failed at t = %.6g s%s: %s: the state reached the edge of the model's domain at "
                      "t = %.6g s (swing radius close to the cable length, or l <= sqrt(2) R with a rotating "
                      "spreader): check the initial swing and the inputs",
-                  t_phys, where, flag_text(flag, (char[64]){0}), td);
+                  t_phys, where, crane_cv_flag_text(flag, (char[64]){0}), td);
         return CRANE_ERR_SOLVER;
     }
-    sim_error(s, "CVODES failed at t = %.6g s%s: %s (%s)%s%s", t_phys, where, flag_text(flag, (char[64]){0}),
+    sim_error(s, "CVODES failed at t = %.6g s%s: %s (%s)%s%s", t_phys, where, crane_cv_flag_text(flag, (char[64]){0}),
               hint(flag), detail[0] ? "; CVODES said: " : "", detail);
     return CRANE_ERR_SOLVER;
 }
@@ -393,7 +374,7 @@ static crane_result setup_sens(crane_sim *s, int ns)
         if (!flag) flag = CVodeSetSensErrCon(s->cv, SUNTRUE);
     }
     if (flag) {
-        sim_error(s, "CVODES sensitivity set-up failed: %s", flag_text(flag, (char[64]){0}));
+        sim_error(s, "CVODES sensitivity set-up failed: %s", crane_cv_flag_text(flag, (char[64]){0}));
         return CRANE_ERR_SOLVER;
     }
     s->sens_active = 1;
