@@ -39,7 +39,7 @@ typedef struct move_row {
     plan_result r;
     double T, T_rigid, sway, mis, solve_s;
     int iters;
-    char msg[512];
+    char msg[1024];
 } move_row;
 
 typedef struct batch {

@@ -35,7 +35,11 @@ static const command commands[] = {
      "Integrate the crane model over the case's input profile and write the trajectory CSV\n"
      "(t,x_v,y_v,theta_v,x_T,l,r_x,r_y,theta_s,x_s,y_s,z_s,v_x_T,a_x_T,v_l,a_l; SI, radians).\n"
      "Without --out the CSV goes to standard output. With [crane] model = cables: the four-cable\n"
-     "multibody reference model (6-DOF spreader on elastic cables), with T1..T4 (N) appended."},
+     "multibody reference model (6-DOF spreader on elastic cables), with T1..T4 (N) appended.\n"
+     "[sim] keys: t_end, dt_out, rtol, atol, method (cvodes | rk4), dt_rk4 (0.01 s), max_steps\n"
+     "(CVODES steps between two outputs, 200000), h_min (smallest CVODES step, s; 0: none; both\n"
+     "for the single-body models only).\n"
+     "Exit 1 if the integrator fails (the message says when in the run and what to try)."},
     {"plan", cmd_plan, "rtg plan CASE [--set ...] [--out plan.csv] [--json summary.json] [--case-out replay.ini]",
      "Time-optimal trolley and hoist profile for the case's [move] (Ipopt over the CVODES shooting\n"
      "model): start at rest at cable_start with the trolley at target + d0, land at cable_end over the\n"

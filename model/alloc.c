@@ -5,6 +5,8 @@
  * environment variables at the first allocation:
  *   RTG_FAIL_ALLOC=N   the Nth allocation (1-based) and every later one fails
  *   RTG_COUNT_ALLOC=1  print "rtg-alloc-count: K" on stderr at exit
+ * and a third for the solver-failure tests (crane_fault_point):
+ *   RTG_FAIL_SOLVER=NAME  the fault point NAME fires
  * so a test can walk N over every allocation of a command and check that
  * each failure ends cleanly. (Allocations inside SUNDIALS, GSL, Ipopt and
  * NLopt are theirs; their failures reach us as NULL handles and error
@@ -70,4 +72,15 @@ char *crane_strdup(const char *s)
 void crane_free(void *p)
 {
     free(p);
+}
+
+int crane_fault_point(const char *name)
+{
+#ifdef RTG_FAULT_INJECTION
+    const char *s = getenv("RTG_FAIL_SOLVER");
+    return s && !strcmp(s, name);
+#else
+    (void)name;
+    return 0;
+#endif
 }

@@ -538,6 +538,7 @@ static crane_result read_model_sections(crane_case *c)
     const keyspec sim_keys[] = {{"t_end", &so->t_end, 1, KEY_POS}, {"dt_out", &so->dt_out, 1, KEY_POS},
                                 {"rtol", &so->rtol, 1, KEY_POS},   {"atol", &so->atol, 1, KEY_POS},
                                 {"dt_rk4", &so->dt_rk4, 1, KEY_POS}, {"max_steps", &so->max_steps, 1, KEY_POS},
+                                {"h_min", &so->h_min, 1, KEY_NONNEG},
                                 {"method", NULL, 1, 0},
                                 {NULL, NULL, 0, 0}};
     case_entry *me = find_entry(c, "sim", "method");

@@ -39,6 +39,11 @@ void *crane_calloc(size_t n, size_t size);
 void *crane_realloc(void *p, size_t n);
 char *crane_strdup(const char *s);
 void crane_free(void *p);
+/* A named fault point for the solver-failure tests: in a fault-injection
+ * build it is 1 when the environment variable RTG_FAIL_SOLVER names it
+ * ("nlopt": the tuner hands NLopt an empty box, which NLopt itself rejects);
+ * always 0 in a production build. */
+int crane_fault_point(const char *name);
 
 #define CRANE_NQ 8
 #define CRANE_NX 16
@@ -129,6 +134,7 @@ typedef struct crane_simopts {
     crane_method method;
     double dt_rk4;  /* fixed step of the RK4 option, s (0.01, as the thesis) */
     double max_steps; /* CVODES steps allowed between two outputs (200000) */
+    double h_min;     /* smallest CVODES step, s (0: none) */
 } crane_simopts;
 
 /* Load a case: path may be NULL (defaults only). sets[] are "section.key=value"

@@ -311,7 +311,13 @@ static const char *hint(int flag)
     case CV_TOO_MUCH_WORK: return "too many steps: raise [sim] max_steps or loosen [sim] rtol/atol";
     case CV_TOO_MUCH_ACC: return "the tolerances are below machine precision: loosen [sim] rtol/atol";
     case CV_ERR_FAILURE:
+        return "the error test failed repeatedly: [sim] h_min may be too large for rtol/atol, or the state "
+               "left the model's domain (cable nearly horizontal, or l <= sqrt(2) R with a rotating spreader): "
+               "lower h_min, check the inputs and the initial state";
     case CV_CONV_FAILURE:
+        return "Newton's iteration failed repeatedly: [sim] h_min may be too large, or the state left the "
+               "model's domain (cable nearly horizontal, or l <= sqrt(2) R with a rotating spreader): lower "
+               "h_min, check the inputs and the initial state";
     case CV_REPTD_RHSFUNC_ERR:
     case CV_UNREC_RHSFUNC_ERR:
         return "the state probably left the model's domain (cable nearly horizontal, or l <= sqrt(2) R "
@@ -633,6 +639,8 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
             memcpy(N_VGetArrayPointer(s->y), x, sizeof x);
             int flag = CVodeReInit(s->cv, ta, s->y);
             if (!flag) flag = CVodeSetStopTime(s->cv, tb);
+            /* a floor on the step, but never beyond the segment (CVODES refuses hmin > the span to tstop) */
+            if (!flag && so->h_min > 0) flag = CVodeSetMinStep(s->cv, fmin(so->h_min, 0.5 * (tb - ta)));
             if (!flag) flag = CVodeRootInit(s->cv, 0, NULL);
             if (!flag && s->sens_active) { CVodeSensToggleOff(s->cv); s->sens_active = 0; }
             if (flag) { rc = cv_fail(s, flag, ta, " (restart)"); break; }

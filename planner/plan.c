@@ -90,6 +90,8 @@ struct plan {
     double *sc;             /* scale of every variable [n] */
     double *xL, *xU, *gL, *gU;
     int *irow, *jcol;
+    int *rinfo;             /* [3 * ncon] what each row is: kind, segment or node, component */
+    double *rsc;            /* [ncon] SI units per unit of the row's (scaled) value */
     /* evaluation cache (one point) */
     double *zc, *gc, *jc;
     int cvalid, cok;
@@ -140,6 +142,9 @@ static void free_layout(plan *p)
     crane_free(p->irow); crane_free(p->jcol); crane_free(p->zc); crane_free(p->gc); crane_free(p->jc);
     crane_free(p->seg_x); crane_free(p->seg_S); crane_free(p->zg); crane_free(p->zs); crane_free(p->lam);
     crane_free(p->mzl); crane_free(p->mzu); crane_free(p->acc); crane_free(p->mot);
+    crane_free(p->rinfo); crane_free(p->rsc);
+    p->rinfo = NULL;
+    p->rsc = NULL;
     p->sc = p->xL = p->xU = p->gL = p->gU = NULL;
     p->irow = p->jcol = NULL;
     p->zc = p->gc = p->jc = p->seg_x = p->seg_S = p->zg = p->zs = p->lam = NULL;
@@ -295,7 +300,20 @@ typedef struct walker {
     int row, e;
     const double *z;
     double *g, *jv;
+    int rk, rseg, rq;       /* the next row: kind, segment (node for jerk rows), component */
+    double rsc;             /* and its SI units per unit */
 } walker;
+
+/* row kinds, for saying where a failed solve is stuck */
+enum { ROW_DEFECT, ROW_RANGE_LO, ROW_RANGE_HI, ROW_STACK, ROW_JERK };
+
+static void row_is(walker *w, int kind, int seg, int q, double si)
+{
+    w->rk = kind;
+    w->rseg = seg;
+    w->rq = q;
+    w->rsc = si;
+}
 
 static void put(walker *w, int col, double v)
 {
@@ -316,6 +334,13 @@ static void row_end(walker *w, double gval, double lo, double hi)
         if (w->p->gL) {
             w->p->gL[w->row] = lo;
             w->p->gU[w->row] = hi;
+        }
+        if (w->p->rinfo) {
+            int *ri = w->p->rinfo + 3 * w->row;
+            ri[0] = w->rk;
+            ri[1] = w->rseg;
+            ri[2] = w->rq;
+            w->p->rsc[w->row] = w->rsc;
         }
     } else {
         w->g[w->row] = gval;
@@ -381,6 +406,7 @@ static void walk(walker *w)
                 for (int b = 0; b < na; b++)
                     put(w, is_(p, k, b), vals ? Se[(cx0 + b) * CRANE_NX + i] * SCL(is_(p, k, b)) / sa : 0);
             put(w, is_(p, k + 1, a), -1.0);
+            row_is(w, ROW_DEFECT, k, i, sa);
             row_end(w, vals ? (xe[i] - node(w, k + 1, a)) / sa : 0, 0.0, 0.0);
         }
         /* range rows, closed form: x(s) = x0 + v0 s + u s^2/2 on [0, tau]
@@ -421,6 +447,7 @@ static void walk(walker *w)
                     }
                 }
                 double gv = (p0 + side * 0.5 * tau * phi) / sp;
+                row_is(w, side < 0 ? ROW_RANGE_LO : ROW_RANGE_HI, k, q, sp);
                 if (side < 0)
                     row_end(w, gv, lo / sp, INF_BOUND);
                 else
@@ -458,6 +485,7 @@ static void walk(walker *w)
                     if (k >= 1)
                         for (int b = 0; b < na; b++)
                             put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
+                    row_is(w, ROW_STACK, k, st, 1.0);
                     row_end(w, ps[2] - sk->height - p->s.stack_margin + EDGE_CURV * d * d, 0.0, INF_BOUND);
                 }
             }
@@ -482,6 +510,7 @@ static void walk(walker *w)
                 if (k < N)
                     put(w, iu(p, k, c), 1.0);
                 double gv = (uk - um) + sgn * jt * (vals ? w->z[0] : 0);
+                row_is(w, ROW_JERK, k, p->cu[c], a);
                 if (sgn < 0)
                     row_end(w, gv, -INF_BOUND, 0.0);
                 else
@@ -521,7 +550,7 @@ static plan_result build(plan *p)
     p->sT = p->Tref * TIME_SCALE;
 
     /* count */
-    walker w = {p, 0, 0, 0, NULL, NULL, NULL};
+    walker w = {p, 0, 0, 0, NULL, NULL, NULL, 0, 0, 0, 1.0};
     walk(&w);
     p->ncon = w.row;
     p->nnz = w.e;
@@ -541,12 +570,14 @@ static plan_result build(plan *p)
     p->irow = crane_malloc((nnz + 1) * sizeof(int));
     p->jcol = crane_malloc((nnz + 1) * sizeof(int));
     p->jc = crane_malloc((nnz + 1) * sizeof(double));
+    p->rinfo = crane_malloc((3 * mcon + 3) * sizeof(int));
+    p->rsc = crane_malloc((mcon + 1) * sizeof(double));
     p->seg_x = crane_calloc((size_t)N * p->seg_xstride, sizeof(double));
     p->seg_S = crane_calloc((size_t)N * p->seg_Sstride, sizeof(double));
     p->acc = crane_calloc((size_t)N * CRANE_NU, sizeof(double));
     p->mot = crane_calloc((size_t)(N + 1) * nu * 2, sizeof(double));
     if (!p->sc || !p->xL || !p->xU || !p->zc || !p->zg || !p->zs || !p->mzl || !p->mzu || !p->gL ||
-        !p->gU || !p->gc || !p->lam || !p->irow || !p->jcol || !p->jc || !p->seg_x || !p->seg_S ||
+        !p->gU || !p->gc || !p->lam || !p->irow || !p->jcol || !p->jc || !p->rinfo || !p->rsc || !p->seg_x || !p->seg_S ||
         !p->acc || !p->mot)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory (%d variables, %d constraints)", p->n, p->ncon);
 
@@ -649,7 +680,7 @@ static int compute(plan *p, const double *z)
             ok = 0;
     }
     if (ok) {
-        walker w = {p, 1, 0, 0, z, p->gc, p->jc};
+        walker w = {p, 1, 0, 0, z, p->gc, p->jc, 0, 0, 0, 1.0};
         walk(&w);
         for (int i = 0; i < p->ncon && ok; i++)
             if (!isfinite(p->gc[i]))
@@ -1165,7 +1196,7 @@ static const char *ipopt_status_text(int st)
     case Diverging_Iterates: return "iterates diverged";
     case User_Requested_Stop: return "stopped";
     case Feasible_Point_Found: return "feasible point found";
-    case Maximum_Iterations_Exceeded: return "maximum number of iterations exceeded (plan.max_iter)";
+    case Maximum_Iterations_Exceeded: return "maximum number of iterations exceeded";
     case Restoration_Failed: return "restoration phase failed";
     case Error_In_Step_Computation: return "error in step computation";
     case Maximum_CpuTime_Exceeded: return "CPU time limit exceeded";
@@ -1175,6 +1206,95 @@ static const char *ipopt_status_text(int st)
     case Invalid_Number_Detected: return "invalid number (NaN/Inf) in an evaluation";
     case Insufficient_Memory: return "insufficient memory";
     default: return "internal error";
+    }
+}
+
+/* name and SI unit of state component i */
+static void state_name(int i, char *buf, size_t n, const char **unit)
+{
+    static const char *const q[CRANE_NQ] = {"x_v", "y_v", "theta_v", "x_T", "l", "r_x", "r_y", "theta_s"};
+    int rate = i >= CRANE_NQ, c = rate ? i - CRANE_NQ : i;
+    int ang = c == CRANE_THETA_V || c == CRANE_THETA_S;
+    snprintf(buf, n, "%s%s", rate ? "the rate of " : "", q[c]);
+    *unit = ang ? (rate ? "rad/s" : "rad") : (rate ? "m/s" : "m");
+}
+
+/* Where a failed solve is stuck: the most violated constraint at the last
+ * iterate (Ipopt's final point), as a phrase "...; the largest ..." */
+static void describe_stuck(plan *p, char *buf, size_t n)
+{
+    buf[0] = 0;
+    if (!p->rinfo || !p->zs || p->ncon <= 0)
+        return;
+    if (!compute(p, p->zs)) {
+        snprintf(buf, n, "; the last iterate (T = %.4g s) cannot be integrated", p->zs[0] * p->sc[0]);
+        return;
+    }
+    int worst = -1;
+    double vw = 0;
+    for (int r = 0; r < p->ncon; r++) {
+        double g = p->gc[r], v = fmax(p->gL[r] - g, g - p->gU[r]);
+        if (v > vw) {
+            vw = v;
+            worst = r;
+        }
+    }
+    double T = p->zs[0] * p->sc[0], tau = T / p->N;
+    if (worst < 0 || vw * p->rsc[worst] < 1e-9) {
+        snprintf(buf, n, "; the last iterate (T = %.4g s) meets every constraint but is not optimal", T);
+        return;
+    }
+    const int *ri = p->rinfo + 3 * worst;
+    int k = ri[1], q = ri[2];
+    double si = vw * p->rsc[worst];
+    char what[96];
+    const char *unit = "m";
+    switch (ri[0]) {
+    case ROW_DEFECT: {
+        char nm[32];
+        state_name(q, nm, sizeof nm, &unit);
+        snprintf(what, sizeof what, "continuity of %s", nm);
+        break;
+    }
+    case ROW_RANGE_LO:
+    case ROW_RANGE_HI:
+        snprintf(what, sizeof what, "the %s range (%s end)", q == CRANE_X_T ? "trolley" : "cable",
+                 ri[0] == ROW_RANGE_LO ? "lower" : "upper");
+        break;
+    case ROW_STACK:
+        snprintf(what, sizeof what, "the clearance over stack %d", q + 1);
+        break;
+    default:
+        snprintf(what, sizeof what, "the %s jerk limit", q == CRANE_X_T ? "trolley" : "hoist");
+        unit = "m/s^2";
+        break;
+    }
+    if (ri[0] == ROW_JERK)
+        snprintf(buf, n, "; the largest violation at the last iterate (T = %.4g s): %s at t = %.3g s, by %.3g %s", T,
+                 what, k * tau, si, unit);
+    else
+        snprintf(buf, n,
+                 "; the largest violation at the last iterate (T = %.4g s): %s in segment %d of %d (t = %.3g..%.3g s), "
+                 "by %.3g %s",
+                 T, what, k + 1, p->N, k * tau, (k + 1) * tau, si, unit);
+}
+
+/* what to try after Ipopt status st */
+static const char *ipopt_hint(int st)
+{
+    switch (st) {
+    case Infeasible_Problem_Detected:
+        return "try: check that the [limits] ranges, speeds and accelerations and the stacks leave room for this "
+               "move, or raise [plan] segments";
+    case Maximum_Iterations_Exceeded:
+        return "try: raise [plan] max_iter, or plan it after a neighbouring move (rtg batch warm-starts from one)";
+    case Restoration_Failed:
+        return "try: another [plan] segments, a looser [plan] constr_tol, or without custom [plan] ipopt options; "
+               "a move at the edge of the limits often ends here";
+    case Invalid_Option:
+        return "try: check the [plan] ipopt options";
+    default:
+        return "try: another [plan] segments, a tighter [plan] rtol, or a looser [plan] tol";
     }
 }
 
@@ -1310,11 +1430,14 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     *ipopt_status = (int)st;
     if (st == Solve_Succeeded || st == Solved_To_Acceptable_Level)
         return PLAN_OPTIMAL;
+    char where[320];
+    describe_stuck(p, where, sizeof where);
     if (st == Infeasible_Problem_Detected)
         return fail(p, PLAN_ERR_INFEASIBLE,
-                    "infeasible: Ipopt: %s after %d iterations (limits, stacks or tolerances cannot all be met)",
-                    ipopt_status_text(st), p->iters);
-    return fail(p, PLAN_ERR_SOLVER, "solver failure: Ipopt: %s after %d iterations", ipopt_status_text(st), p->iters);
+                    "infeasible: Ipopt: %s after %d iterations (limits, stacks or tolerances cannot all be met)%s; %s",
+                    ipopt_status_text(st), p->iters, where, ipopt_hint(st));
+    return fail(p, PLAN_ERR_SOLVER, "solver failure: Ipopt: %s after %d iterations%s; %s", ipopt_status_text(st),
+                p->iters, where, ipopt_hint(st));
 }
 
 plan_result plan_solve(plan *p)

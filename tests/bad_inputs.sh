@@ -37,6 +37,7 @@ check "--set unknown key" "--set sim.tend: unknown key" "$rtg" simulate "$good" 
 check "--set bad value" "--set crane.damping_r: must not be negative" "$rtg" simulate "$good" --set crane.damping_r=-1
 check "--set malformed" "expected section.key=value" "$rtg" simulate "$good" --set damping_r=1
 check "--set trolley out of range" "--set move.d0: trolley start x_T = 10 m" "$rtg" simulate "$good" --set move.d0=18
+check "--set negative h_min" "--set sim.h_min: must not be negative" "$rtg" simulate "$good" --set sim.h_min=-1e-3
 check "--set inf" "expected a finite number, got 'inf'" "$rtg" simulate "$good" --set limits.hoist_vel=inf
 check "--set zero limit" "--set limits.trolley_vel: must be positive" "$rtg" simulate "$good" --set limits.trolley_vel=0
 check "missing case" "cannot open" "$rtg" simulate "$dir/does_not_exist.ini"

@@ -808,6 +808,8 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
         ub[i] = TUNE_Z_MAX;
         x[i] = t->z_best[i];
     }
+    if (crane_fault_point("nlopt"))
+        lb[0] = ub[0] + 1.0; /* test builds: an empty box, which NLopt rejects */
     nlopt_set_lower_bounds(opt, lb);
     nlopt_set_upper_bounds(opt, ub);
     nlopt_set_min_objective(opt, f_obj, t);
@@ -821,7 +823,11 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
     }
     double f = 0.0;
     t->run_status = TUNE_SUCCESS;
+    long ev0 = t->nevals;
     nlopt_result nr = nlopt_optimize(opt, x, &f);
+    char said[256] = "";
+    if (nr < 0 && nlopt_get_errmsg(opt))
+        snprintf(said, sizeof said, "; NLopt said: %s", nlopt_get_errmsg(opt));
     nlopt_destroy(opt);
     t->opt = NULL;
     crane_free(lb);
@@ -831,7 +837,13 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
     if (t->run_status != TUNE_SUCCESS)
         return t->run_status;
     if (nr < 0 && nr != NLOPT_FORCED_STOP && nr != NLOPT_ROUNDOFF_LIMITED)
-        return fail(t, TUNE_ERR_NLOPT, "NLopt %s: %s", nlopt_algorithm_name(alg), nlopt_result_to_string(nr));
+        return fail(t, TUNE_ERR_NLOPT,
+                    "NLopt failed: %s in the %s stage (%s) after %ld of its %d evaluations (%ld in all; best so far "
+                    "J = %.6g, worst landing error %.4g mm)%s; try: another --seed, a different [tune] %s, or "
+                    "start from another controller (--fis)",
+                    nlopt_result_to_string(nr), st == 1 ? "global" : "local", nlopt_algorithm_name(alg),
+                    t->nevals - ev0, maxeval, t->nevals, t->J_best, 1e3 * t->eps_best, said,
+                    st == 1 ? "global_population or global_maxeval" : "local_maxeval");
     return TUNE_SUCCESS;
 }
 
