@@ -9,8 +9,10 @@
  * --plot draws PNG figures with gnuplot. Exit 1 when a plan fails or a
  * controller does not land within the landing tolerance (the table says
  * which), 2 for bad input. */
+#include <errno.h>
 #include <math.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,6 +42,7 @@ static double now_s(void)
 /* ---- traces for the plots -------------------------------------------- */
 typedef struct trace {
     int n, cap;
+    int oom; /* a sample could not be recorded */
     double *t, *xs, *zs, *vT, *vl;
 } trace;
 
@@ -50,7 +53,10 @@ static void trace_add(trace *tr, double t, const double *x, const double *p_s)
         double **arr[5] = {&tr->t, &tr->xs, &tr->zs, &tr->vT, &tr->vl};
         for (int k = 0; k < 5; k++) {
             double *na = crane_realloc(*arr[k], (size_t)cap * sizeof(double));
-            if (!na) return;
+            if (!na) {
+                tr->oom = 1;
+                return;
+            }
             *arr[k] = na;
         }
         tr->cap = cap;
@@ -318,32 +324,38 @@ int rtg_parse_list(const char *s, double **out, int *n, char *err, size_t errlen
 }
 
 /* ---- plots -------------------------------------------------------------- */
+/* The plot folder's files: data, the gnuplot script, the PNGs. They are
+ * drawn in a temporary folder inside DIR and each renamed into DIR when all
+ * are complete, so a failed run leaves the previous files (or none), never
+ * a truncated PNG. SIGINT, SIGTERM and SIGHUP are held while the plots are
+ * drawn and moved (half a second; gnuplot inherits the mask, so it is not
+ * killed half-way either) and take effect as soon as the files are in
+ * place. */
+static const char *const plot_files[] = {
+    "bench.dat", "short_plan.dat", "short_thesis.dat", "short_tuned.dat", "long_plan.dat", "long_thesis.dat",
+    "long_tuned.dat", "bench.gp", "landing_time.png", "misalignment.png", "path_short.png", "path_long.png",
+    "speeds_short.png", "speeds_long.png"};
+#define NPLOT_FILES (int)(sizeof plot_files / sizeof plot_files[0])
+
 static int write_trace(const char *dir, const char *name, const trace *tr)
 {
-    char path[4096];
+    char path[4200];
     snprintf(path, sizeof path, "%s/%s.dat", dir, name);
     FILE *f = fopen(path, "w");
     if (!f) return -1;
     fprintf(f, "# t x_s z_s v_x_T v_l\n");
     for (int i = 0; i < tr->n; i++)
         fprintf(f, "%.4f %.6f %.6f %.6f %.6f\n", tr->t[i], tr->xs[i], tr->zs[i], tr->vT[i], tr->vl[i]);
-    return fclose(f);
+    int bad = ferror(f);
+    return fclose(f) || bad ? -1 : 0;
 }
 
-static int plot(const char *dir, const bench_row *rows, int n, int ishort, int ilong, double tol, int tuned,
+/* draw into the folder tdir; 0 or -1 with err */
+static int draw(const char *tdir, const bench_row *rows, int n, int ishort, int ilong, double tol, int tuned,
                 char *err, size_t errlen)
 {
-    if (system("command -v gnuplot >/dev/null 2>&1") != 0) {
-        snprintf(err, errlen, "gnuplot is not installed (Debian package gnuplot-nox): no plots drawn; the table and "
-                              "CSV are complete");
-        return 1;
-    }
-    if (mkdir(dir, 0777) && access(dir, W_OK)) {
-        snprintf(err, errlen, "%.900s: cannot create the plot folder", dir);
-        return -1;
-    }
-    char path[4096];
-    snprintf(path, sizeof path, "%s/bench.dat", dir);
+    char path[4200];
+    snprintf(path, sizeof path, "%s/bench.dat", tdir);
     FILE *f = fopen(path, "w");
     if (!f) {
         snprintf(err, errlen, "%.900s: cannot write", path);
@@ -353,26 +365,37 @@ static int plot(const char *dir, const bench_row *rows, int n, int ishort, int i
     for (int i = 0; i < n; i++)
         fprintf(f, "%g %g %g %g %g %g %g %g\n", rows[i].d0, rows[i].T_rigid, rows[i].T_opt, rows[i].T_th,
                 1e3 * rows[i].eps_th, rows[i].T_tu, 1e3 * rows[i].eps_tu, 1e3 * rows[i].dev_tu);
-    fclose(f);
+    int bad = ferror(f);
+    if (fclose(f) || bad) {
+        snprintf(err, errlen, "%.900s: write failed", path);
+        return -1;
+    }
     const int pick[2] = {ishort, ilong};
     const char *tag[2] = {"short", "long"};
     for (int k = 0; k < 2; k++) {
-        char nm[64];
-        snprintf(nm, sizeof nm, "%s_plan", tag[k]);
-        write_trace(dir, nm, &rows[pick[k]].tr_plan);
-        snprintf(nm, sizeof nm, "%s_thesis", tag[k]);
-        write_trace(dir, nm, &rows[pick[k]].tr_th);
-        snprintf(nm, sizeof nm, "%s_tuned", tag[k]);
-        write_trace(dir, nm, &rows[pick[k]].tr_tu);
+        const trace *tr[3] = {&rows[pick[k]].tr_plan, &rows[pick[k]].tr_th, &rows[pick[k]].tr_tu};
+        const char *what[3] = {"plan", "thesis", "tuned"};
+        for (int j = 0; j < 3; j++) {
+            char nm[64];
+            snprintf(nm, sizeof nm, "%s_%s", tag[k], what[j]);
+            if (tr[j]->oom) {
+                snprintf(err, errlen, "out of memory recording the D0 = %g m trajectory for the plots",
+                         rows[pick[k]].d0);
+                return -1;
+            }
+            if (write_trace(tdir, nm, tr[j])) {
+                snprintf(err, errlen, "%.900s/%s.dat: cannot write", tdir, nm);
+                return -1;
+            }
+        }
     }
-    snprintf(path, sizeof path, "%s/bench.gp", dir);
+    snprintf(path, sizeof path, "%s/bench.gp", tdir);
     f = fopen(path, "w");
     if (!f) {
         snprintf(err, errlen, "%.900s: cannot write", path);
         return -1;
     }
     fprintf(f, "set terminal pngcairo size 900,600 font 'Sans,11'\nset grid\nset key top left box opaque\n");
-    fprintf(f, "cd '%s'\n", dir);
     fprintf(f, "set output 'landing_time.png'\nset title 'Landing time against the initial trolley distance D0'\n"
                "set xlabel 'D0 [m]'\nset ylabel 'time [s]'\nset yrange [0:*]\n"
                "plot 'bench.dat' u 1:2 w lp lw 2 pt 7 t 'rigid-body bound T_{rigid}', "
@@ -400,19 +423,94 @@ static int plot(const char *dir, const bench_row *rows, int n, int ishort, int i
                 tuned ? "_tuned.dat' u 1:4 w l lw 2 lc 3 t 'trolley, tuned'" : "", tag[k], tag[k],
                 tuned ? ", '" : "", tuned ? tag[k] : "", tuned ? "_tuned.dat' u 1:5 w l lw 2 lc 3 dt 2 t 'hoist, tuned'" : "");
     }
-    fclose(f);
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "gnuplot '%s' 2>&1", path);
+    bad = ferror(f);
+    if (fclose(f) || bad) {
+        snprintf(err, errlen, "%.900s: write failed", path);
+        return -1;
+    }
+    /* gnuplot runs in the folder: the script stays usable where it lands */
+    char cmd[4400];
+    snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot bench.gp 2>&1", tdir);
     FILE *g = popen(cmd, "r");
     char line[512], first[512] = "";
     while (g && fgets(line, sizeof line, g))
         if (!first[0]) snprintf(first, sizeof first, "%s", line);
     int st = g ? pclose(g) : -1;
     if (st != 0) {
-        snprintf(err, errlen, "gnuplot failed on %.600s: %.300s", path, first);
+        snprintf(err, errlen, "gnuplot failed on bench.gp: %.300s", first);
         return -1;
     }
     return 0;
+}
+
+/* 0 done, 1 skipped (no gnuplot; err says so), -1 failed (err) */
+static int plot(const char *dir, const bench_row *rows, int n, int ishort, int ilong, double tol, int tuned,
+                char *err, size_t errlen)
+{
+    if (system("command -v gnuplot >/dev/null 2>&1") != 0) {
+        snprintf(err, errlen, "gnuplot is not installed (Debian package gnuplot-nox): no plots drawn; the table and "
+                              "CSV are complete");
+        return 1;
+    }
+    if (strchr(dir, '\'')) {
+        snprintf(err, errlen, "%.900s: a plot folder name with a ' cannot be passed to gnuplot", dir);
+        return -1;
+    }
+    if (mkdir(dir, 0777) && (errno != EEXIST || access(dir, W_OK))) {
+        snprintf(err, errlen, "%.900s: cannot create or write the plot folder: %s", dir, strerror(errno));
+        return -1;
+    }
+    char *tdir = crane_malloc(strlen(dir) + 48);
+    char **tmp = crane_calloc(NPLOT_FILES, sizeof *tmp);
+    int rc = -1, made = 0, held = 0;
+    sigset_t old;
+    if (!tdir || !tmp) {
+        snprintf(err, errlen, "out of memory");
+        goto out;
+    }
+    sprintf(tdir, "%s/.rtg-plot.tmp.%ld", dir, (long)getpid());
+    for (int i = 0; i < NPLOT_FILES; i++) {
+        tmp[i] = crane_malloc(strlen(tdir) + strlen(plot_files[i]) + 2);
+        if (!tmp[i]) {
+            snprintf(err, errlen, "out of memory");
+            goto out;
+        }
+        sprintf(tmp[i], "%s/%s", tdir, plot_files[i]);
+    }
+    sigset_t hold;
+    sigemptyset(&hold);
+    sigaddset(&hold, SIGINT);
+    sigaddset(&hold, SIGTERM);
+    sigaddset(&hold, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &hold, &old);
+    held = 1;
+    if (mkdir(tdir, 0777)) {
+        snprintf(err, errlen, "%.900s: cannot create: %s", tdir, strerror(errno));
+        goto out;
+    }
+    made = 1;
+    if (draw(tdir, rows, n, ishort, ilong, tol, tuned, err, errlen))
+        goto out;
+    for (int i = 0; i < NPLOT_FILES; i++) {
+        char final[4200];
+        snprintf(final, sizeof final, "%s/%s", dir, plot_files[i]);
+        if (rename(tmp[i], final)) {
+            snprintf(err, errlen, "%.900s: cannot rename the finished file into place: %s", final, strerror(errno));
+            goto out;
+        }
+    }
+    rc = 0;
+out:
+    for (int i = 0; tmp && i < NPLOT_FILES; i++)
+        if (tmp[i]) {
+            if (made) unlink(tmp[i]); /* what was not renamed */
+            crane_free(tmp[i]);
+        }
+    if (made) rmdir(tdir);
+    crane_free(tmp);
+    crane_free(tdir);
+    if (held) pthread_sigmask(SIG_SETMASK, &old, NULL); /* a signal that came meanwhile ends the run now */
+    return rc;
 }
 
 /* ---- performance figures ------------------------------------------------ */
@@ -598,6 +696,20 @@ int cmd_bench(int argc, char **argv)
     /* performance */
     double *tp = crane_malloc((size_t)n * sizeof *tp), *tt = crane_malloc((size_t)n * sizeof *tt),
            *tu = crane_malloc((size_t)n * sizeof *tu);
+    if (!tp || !tt || !tu) {
+        crane_free(tp);
+        crane_free(tt);
+        crane_free(tu);
+        for (int i = 0; i < n; i++) {
+            trace_free(&J.rows[i].tr_plan);
+            trace_free(&J.rows[i].tr_th);
+            trace_free(&J.rows[i].tr_tu);
+        }
+        crane_free(J.rows);
+        rtg_args_free(&args);
+        crane_free(d0);
+        return rtg_fail(RTG_EXIT_FAIL, "bench: out of memory (nothing written)");
+    }
     for (int i = 0; i < n; i++) {
         tp[i] = J.rows[i].plan_s;
         tt[i] = J.rows[i].th_s;

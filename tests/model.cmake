@@ -42,12 +42,35 @@ add_test(NAME fault_injection_plan COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_
   plan ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set plan.segments=10 --set move.d0=3)
 add_test(NAME fault_injection_fuzzy COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
   fuzzy ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set move.d0=3 --set fuzzy.t_max=5)
-set_tests_properties(fault_injection_plan fault_injection_fuzzy PROPERTIES SKIP_RETURN_CODE 77)
+# the other commands: batch, geomext and the multibody model in full; tune and
+# bench (thousands of allocations repeating a few paths) the first 60 and
+# then every 97th / 23rd; -j 1 because the fault counter is not thread-safe
+add_test(NAME fault_injection_cables COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
+  simulate ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set crane.model=cables --set sim.t_end=1 --set inputs.x_T=-0.1\ for\ 1)
+add_test(NAME fault_injection_geomext COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh --out-flag --json
+  $<TARGET_FILE:rtg> geomext --theta-deg 20 --r 1 --l 8 --alpha-deg 30)
+add_test(NAME fault_injection_batch COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh $<TARGET_FILE:rtg>
+  batch ${CMAKE_CURRENT_LIST_DIR}/data/moves2.csv ${CMAKE_SOURCE_DIR}/cases/ch7.ini --set plan.segments=10 -j 1)
+add_test(NAME fault_injection_tune COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh --first 60 --stride 97
+  $<TARGET_FILE:rtg> tune ${CMAKE_SOURCE_DIR}/cases/tune_fast.ini --set tune.d0=3 --set tune.validation=5
+  --set tune.training_plants=1 --set tune.global_maxeval=2 --set tune.local_maxeval=2 --set tune.global_population=2 -j 1)
+add_test(NAME fault_injection_bench COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fault_injection.sh --first 60 --stride 23
+  $<TARGET_FILE:rtg> bench --d0 3 --no-tuned --set plan.segments=10 -j 1)
+set_tests_properties(fault_injection_plan fault_injection_fuzzy fault_injection_cables fault_injection_geomext
+  fault_injection_batch fault_injection_tune fault_injection_bench PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME solver_failures COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/solver_failures.sh $<TARGET_FILE:rtg> ${CMAKE_SOURCE_DIR}/cases)
 # Ctrl-C / SIGTERM during the long commands leaves the previous file or a complete new one
 add_test(NAME signal_atomic_plan COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 1 $<TARGET_FILE:rtg>
   plan ${CMAKE_SOURCE_DIR}/cases/plan_stack.ini)
 add_test(NAME signal_atomic_batch COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 0.6 $<TARGET_FILE:rtg>
   batch ${CMAKE_CURRENT_LIST_DIR}/data/moves12.csv ${CMAKE_SOURCE_DIR}/cases/ch7.ini)
+# rtg tune on a signal writes its best controller so far: a complete file;
+# signalled while planning (0.3 s) and while searching (2 s)
+add_test(NAME signal_atomic_tune_planning COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 0.3 $<TARGET_FILE:rtg>
+  tune ${CMAKE_SOURCE_DIR}/cases/tune_fast.ini --set tune.global_maxeval=400 -j 2)
+add_test(NAME signal_atomic_tune_search COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 2 $<TARGET_FILE:rtg>
+  tune ${CMAKE_SOURCE_DIR}/cases/tune_fast.ini --set tune.global_maxeval=400 -j 2)
+add_test(NAME signal_plots_bench COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_plots.sh $<TARGET_FILE:rtg>
+  bench --d0 2,6 --no-tuned -j 2)
 add_test(NAME signal_atomic_bench COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 1 $<TARGET_FILE:rtg>
   bench --d0 2,6,10,14 --no-tuned)

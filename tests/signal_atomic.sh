@@ -11,7 +11,14 @@ delay=$1
 shift
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$@" --out "$tmp/full.out" >/dev/null 2>&1 || { echo "FAIL: the uninterrupted run failed"; exit 1; }
+# the uninterrupted run: exit 0, or 1 for a result written that misses its
+# goal (rtg tune writes its controller all the same)
+"$@" --out "$tmp/full.out" >/dev/null 2>&1
+rc=$?
+if [ "$rc" -gt 1 ] || [ ! -s "$tmp/full.out" ]; then
+    echo "FAIL: the uninterrupted run failed (exit $rc)"
+    exit 1
+fi
 pass=0
 fail=0
 for sig in INT TERM; do
@@ -30,7 +37,7 @@ for sig in INT TERM; do
     elif [ "$(wc -l < "$tmp/res.out")" = "$(wc -l < "$tmp/full.out")" ] &&
          [ "$(head -1 "$tmp/res.out")" = "$(head -1 "$tmp/full.out")" ] &&
          [ -z "$(tail -c 1 "$tmp/res.out")" ]; then
-        echo "ok   SIG$sig (exit $rc): the run had finished; the new file is complete"; pass=$((pass + 1))
+        echo "ok   SIG$sig (exit $rc): the new file is complete (the run had finished, or wrote its best so far)"; pass=$((pass + 1))
     else
         echo "FAIL SIG$sig: the file is neither the previous nor a complete new one"; fail=$((fail + 1))
     fi
