@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs every Debian package rtg needs to build, test and plot (run as
-# root). Idempotent: packages already present are not fetched again.
+# root; valgrind is for tests/valgrind.sh). Idempotent: packages already
+# present are not fetched again.
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config
       libsundials-dev coinor-libipopt-dev libnlopt-dev libgsl-dev
-      fuzzylite gnuplot-nox clang libclang-rt-14-dev)
+      fuzzylite gnuplot-nox clang libclang-rt-14-dev valgrind)
 missing=()
 for p in "${pkgs[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")

@@ -220,6 +220,12 @@ static int read_moves(const char *path, const plan_spec *base, batch *b)
                               cell[k]);
                 goto out;
             }
+        for (int k = COL_CS; k <= COL_CE; k++)
+            if (*cell[k] && !(*dst[k] > 0.0)) {
+                rc = rtg_fail(RTG_EXIT_USAGE, "%s:%d: %s: a cable length must be positive, got %s m", path, lineno,
+                              col_names[k], cell[k]);
+                goto out;
+            }
         if (isfinite(start)) d0 = start - target;
         plan_spec_set_move(s, target, d0, cs, ce);
         if (*cell[COL_STACKS]) {

@@ -51,5 +51,15 @@ if [ "$rc" -eq 2 ]; then
 else
     echo "ok   --set over a file key of [fuzzy]: accepted (exit $rc)"; pass=$((pass + 1))
 fi
+# the batch moves CSV: each bad cell named by file:line and column
+moves() { # name expected_text row
+    printf 'name,d0,target,cable_start,cable_end\n%s\n' "$3" > "$tmp/moves_$1.csv"
+    check "batch $1" "$tmp/moves_$1.csv:2: $2" "$rtg" batch "$tmp/moves_$1.csv" "$good"
+}
+moves nan "d0: expected a number, got 'nan'" "a,nan,0,4,10"
+moves inf "target: expected a number, got 'inf'" "a,3,inf,4,10"
+moves zero_cable "cable_start: a cable length must be positive, got 0 m" "a,3,0,0,10"
+moves negative_cable "cable_end: a cable length must be positive, got -10 m" "a,3,0,4,-10"
+moves empty_name "empty name" ",3,0,4,10"
 echo "bad_inputs: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

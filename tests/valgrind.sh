@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Benchmark-sized runs of every command under valgrind memcheck (not a
-# ctest: about 2 minutes). Fails on any memcheck error or definite leak.
+# ctest: about 4 minutes). Fails on any memcheck error or definite leak.
 #   tests/valgrind.sh [BUILD_DIR]     (default build)
 set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -22,5 +22,6 @@ run plan "$root/cases/ch7.ini" --out "$tmp/p.csv" --json "$tmp/p.json"
 run fuzzy "$root/cases/ch7.ini" --out "$tmp/f.csv" --json "$tmp/f.json"
 run geomext --theta-deg -23 --r 3 --l 10 --alpha-deg 45 --json "$tmp/g.json"
 run batch "$root/tests/data/moves12.csv" "$root/cases/ch7.ini" -j 2 --out "$tmp/b.csv"
-run bench --d0 4,12 --out "$tmp/bench.csv"
+run bench --d0 4,12 --out "$tmp/bench.csv" --plot "$tmp/plots"
+run tune "$root/cases/tune_fast.ini" -j 2 --out "$tmp/t.fll" --json "$tmp/t.json"
 exit $status
