@@ -696,19 +696,13 @@ int cmd_bench(int argc, char **argv)
     /* performance */
     double *tp = crane_malloc((size_t)n * sizeof *tp), *tt = crane_malloc((size_t)n * sizeof *tt),
            *tu = crane_malloc((size_t)n * sizeof *tu);
+    int code = failed ? RTG_EXIT_FAIL : RTG_EXIT_OK;
     if (!tp || !tt || !tu) {
         crane_free(tp);
         crane_free(tt);
         crane_free(tu);
-        for (int i = 0; i < n; i++) {
-            trace_free(&J.rows[i].tr_plan);
-            trace_free(&J.rows[i].tr_th);
-            trace_free(&J.rows[i].tr_tu);
-        }
-        crane_free(J.rows);
-        rtg_args_free(&args);
-        crane_free(d0);
-        return rtg_fail(RTG_EXIT_FAIL, "bench: out of memory (nothing written)");
+        code = rtg_fail(RTG_EXIT_FAIL, "bench: out of memory (nothing written)");
+        goto done;
     }
     for (int i = 0; i < n; i++) {
         tp[i] = J.rows[i].plan_s;
@@ -726,7 +720,6 @@ int cmd_bench(int argc, char **argv)
     crane_free(tt);
     crane_free(tu);
     /* CSV */
-    int code = failed ? RTG_EXIT_FAIL : RTG_EXIT_OK;
     if (out_path) {
         crane_out o;
         if (crane_out_open(&o, out_path, err, sizeof err)) {
@@ -761,6 +754,7 @@ int cmd_bench(int argc, char **argv)
                    plot_dir);
     }
     if (failed) fprintf(stderr, "rtg bench: some moves did not reach their goal (see the table)\n");
+done:
     for (int i = 0; i < n; i++) {
         trace_free(&J.rows[i].tr_plan);
         trace_free(&J.rows[i].tr_th);

@@ -11,16 +11,7 @@
 
 #include "fuzzy.h"
 
-static int failures = 0;
-#define CHECK(c, ...)                                                                             \
-    do {                                                                                          \
-        if (!(c)) {                                                                               \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);                                           \
-            printf(__VA_ARGS__);                                                                  \
-            printf("\n");                                                                         \
-            failures++;                                                                           \
-        }                                                                                         \
-    } while (0)
+#include "check.h"
 #define NEAR(a, b, tol, what) CHECK(fabs((a) - (b)) <= (tol), "%s: got %.15g, want %.15g", what, (a), (b))
 
 /* one input x on [0, 1] with term A = Triangle 0 0.5 1 (mu(x) known), one

@@ -18,16 +18,7 @@
 #include "crane.h"
 #include "fuzzy.h"
 
-static int failures = 0;
-#define CHECK(c, ...)                                                                             \
-    do {                                                                                          \
-        if (!(c)) {                                                                               \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);                                           \
-            printf(__VA_ARGS__);                                                                  \
-            printf("\n");                                                                         \
-            failures++;                                                                           \
-        }                                                                                         \
-    } while (0)
+#include "check.h"
 
 static int fly_with(const char *ini, double d0, const char *integ, fz_engine *e, fz_fly_result *r)
 {

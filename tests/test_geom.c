@@ -19,18 +19,7 @@
 #define DEG (M_PI / 180.0)
 
 static const double A_W = 1.765, B_L = 4.938;
-static int nfail = 0, ncheck = 0;
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        ncheck++;                                                                                  \
-        if (!(cond)) {                                                                             \
-            nfail++;                                                                               \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);                                            \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
+#include "check.h"
 
 static crane_geom_pose pose(double l, double r, double alpha_deg, double theta_deg)
 {
@@ -430,6 +419,6 @@ int main(void)
         CHECK(isnan(crane_geom_q_r0(R, 3.7, M_PI / 2)), "closed form infeasible");
     }
 
-    printf("%d checks, %d failed\n", ncheck, nfail);
-    return nfail ? 1 : 0;
+    printf("%d checks, %d failed\n", checks, failures);
+    return failures ? 1 : 0;
 }

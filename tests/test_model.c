@@ -31,16 +31,7 @@
 #include "crane.h"
 #include "polar_eom_gen.h"
 
-static int failures = 0;
-#define CHECK(cond, ...)                                           \
-    do {                                                           \
-        if (!(cond)) {                                             \
-            failures++;                                            \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);            \
-            printf(__VA_ARGS__);                                   \
-            printf("\n");                                          \
-        }                                                          \
-    } while (0)
+#include "check.h"
 
 static void base_params(crane_params *p, crane_hoist h, int damped)
 {

@@ -28,35 +28,7 @@
 
 #include "tune.h"
 
-static int nfail = 0;
-#define CHECK(cond, ...)                                                                                               \
-    do {                                                                                                               \
-        if (!(cond)) {                                                                                                 \
-            nfail++;                                                                                                   \
-            fprintf(stderr, "FAIL %s:%d: ", __FILE__, __LINE__);                                                       \
-            fprintf(stderr, __VA_ARGS__);                                                                              \
-            fputc('\n', stderr);                                                                                       \
-        }                                                                                                              \
-    } while (0)
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
-        free(s);
-        s = NULL;
-    }
-    if (s)
-        s[n] = 0;
-    fclose(f);
-    return s;
-}
+#include "check.h"
 
 /* ------------------------------------------------------------------ */
 static int t_params(void)
@@ -100,7 +72,7 @@ static int t_params(void)
             tune_pmap *m2 = tune_pmap_create(f, sym); /* still a valid chain, peaks strictly inside */
             CHECK(m2 && !*tune_pmap_error(m2), "trial %d: not a chain after set: %s", trial, m2 ? tune_pmap_error(m2) : "");
             tune_pmap_free(m2);
-            if (nfail)
+            if (failures)
                 break;
         }
         fz_engine_free(f);
@@ -122,7 +94,7 @@ static int t_params(void)
     CHECK(tune_parse_list("3,x", v, 64, err, sizeof err) < 0, "3,x accepted");
     CHECK(tune_parse_list("5:1:1", v, 64, err, sizeof err) < 0, "5:1:1 accepted");
     fz_engine_free(e);
-    return nfail != 0;
+    return failures != 0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -154,14 +126,14 @@ static int t_validate(const char *case_path, const char *fll)
     memcpy(o.val, val, sizeof val);
     fz_engine *e = fz_engine_load(fll);
     CHECK(e && fz_engine_status(e) == FZ_OK, "%s: %s", fll, e ? fz_engine_error(e) : "nomem");
-    if (nfail)
+    if (failures)
         return 1;
     tune *t = tune_create(c, &o, e);
     CHECK(t && tune_status(t) > 0, "tune_create: %s", t ? tune_error(t) : "nomem");
-    if (nfail)
+    if (failures)
         return 1;
     CHECK(tune_plan(t) == TUNE_SUCCESS, "plan: %s", tune_error(t));
-    if (nfail)
+    if (failures)
         return 1;
     static tune_fly_result r[256];
     static double d0[256];
@@ -192,7 +164,7 @@ static int t_validate(const char *case_path, const char *fll)
     tune_free(t);
     fz_engine_free(e);
     crane_case_free(c);
-    return nfail != 0;
+    return failures != 0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -239,7 +211,7 @@ static int t_seed(const char *case_path, const char *dir)
         o.threads = run ? 1 : 2;
         tune *t = tune_create(c, &o, NULL);
         CHECK(t && tune_status(t) > 0, "tune_create: %s", t ? tune_error(t) : "nomem");
-        if (nfail)
+        if (failures)
             return 1;
         tune_result r = tune_run(t);
         CHECK(r == TUNE_SUCCESS, "tune_run: %s", tune_error(t));
@@ -263,7 +235,7 @@ static int t_seed(const char *case_path, const char *dir)
     /* T5: reload and re-fly the validation moves */
     char *json = slurp(js);
     CHECK(json != NULL, "no report");
-    if (nfail)
+    if (failures)
         return 1;
     double dev[64], eps[64], tl[64], top[64];
     int n1 = json_tuned(json, "validation", "max_track_dev_m", dev, 64);
@@ -293,7 +265,7 @@ static int t_seed(const char *case_path, const char *dir)
     fz_engine_free(e);
     free(json);
     crane_case_free(c);
-    return nfail != 0;
+    return failures != 0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -399,7 +371,7 @@ static int t_cli(const char *rtg, const char *case_path, const char *dir)
     CHECK(j && strstr(j, "\"status\": \"interrupted\""), "interrupted run's report missing or not marked");
     free(s);
     free(j);
-    return nfail != 0;
+    return failures != 0;
 }
 
 int main(int argc, char **argv)
