@@ -757,18 +757,24 @@ static int evaluate(tune *t, const double *z)
     return 0;
 }
 
+/* evaluate at z for NLopt; on a stop request or a failure stop NLopt */
+static int nlopt_eval(tune *t, const double *z)
+{
+    if ((t->stop && *t->stop) || evaluate(t, z) < 0) {
+        if (t->stop && *t->stop)
+            t->run_status = TUNE_INTERRUPTED;
+        nlopt_force_stop(t->opt);
+        return -1;
+    }
+    return 0;
+}
+
 static double f_obj(unsigned n, const double *z, double *grad, void *data)
 {
     (void)n;
     (void)grad;
     tune *t = data;
-    if ((t->stop && *t->stop) || evaluate(t, z) < 0) {
-        if (t->stop && *t->stop)
-            t->run_status = TUNE_INTERRUPTED;
-        nlopt_force_stop(t->opt);
-        return HUGE_VAL;
-    }
-    return t->J_last;
+    return nlopt_eval(t, z) ? HUGE_VAL : t->J_last;
 }
 
 static double f_con(unsigned n, const double *z, double *grad, void *data)
@@ -776,13 +782,7 @@ static double f_con(unsigned n, const double *z, double *grad, void *data)
     (void)n;
     (void)grad;
     tune *t = data;
-    if ((t->stop && *t->stop) || evaluate(t, z) < 0) {
-        if (t->stop && *t->stop)
-            t->run_status = TUNE_INTERRUPTED;
-        nlopt_force_stop(t->opt);
-        return HUGE_VAL;
-    }
-    return t->eps_last / t->tol - 1.0;
+    return nlopt_eval(t, z) ? HUGE_VAL : t->eps_last / t->tol - 1.0;
 }
 
 static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
