@@ -1430,8 +1430,18 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     *ipopt_status = (int)st;
     if (st == Solve_Succeeded || st == Solved_To_Acceptable_Level)
         return PLAN_OPTIMAL;
-    char where[320];
+    char where[640];
     describe_stuck(p, where, sizeof where);
+    const double *x0 = p->s.x0;
+    double om2 = p->s.params.g / x0[CRANE_L], vy = x0[CRANE_RATE(CRANE_R_Y)];
+    if (sqrt(x0[CRANE_R_Y] * x0[CRANE_R_Y] + vy * vy / om2) > 0.5 * p->s.sway_tolerance) {
+        size_t len = strlen(where);
+        snprintf(where + len, sizeof where - len,
+                 "; note: the start's out-of-plane swing (r_y = %.3g m, r_y' = %.3g m/s) is steered by neither the "
+                 "trolley nor the hoist, only damped, and the move cannot end before it has decayed to half the "
+                 "sway tolerance: start the move later, or from r_y = 0",
+                 x0[CRANE_R_Y], vy);
+    }
     if (st == Infeasible_Problem_Detected)
         return fail(p, PLAN_ERR_INFEASIBLE,
                     "infeasible: Ipopt: %s after %d iterations (limits, stacks or tolerances cannot all be met)%s; %s",
