@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Benchmark-sized runs of every command under valgrind memcheck (not a
-# ctest: about 4 minutes). Fails on any memcheck error or definite leak.
+# ctest: about 6 minutes). Fails on any memcheck error or definite leak.
 #   tests/valgrind.sh [BUILD_DIR]     (default build)
 set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
