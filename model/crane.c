@@ -256,11 +256,11 @@ void crane_spreader_jac(const crane_params *p, const double x[CRANE_NX], double 
 void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU], double tau, double h)
 {
     if (!(tau > 0.0)) return;
-    int n = (int)ceil(tau / h - 1e-9);
-    if (n < 1) n = 1;
+    double steps = ceil(tau / h - 1e-9);
+    long n = steps < 1.0 ? 1 : steps > 1e12 ? (long)1e12 : (long)steps; /* (a huge ratio would not fit) */
     double dt = tau / n;
     double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX];
-    for (int s = 0; s < n; s++) {
+    for (long s = 0; s < n; s++) {
         crane_rhs(p, x, u, k1);
         for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + 0.5 * dt * k1[i];
         crane_rhs(p, y, u, k2);

@@ -154,9 +154,13 @@ crane_result case_load_motion(crane_case *c)
     double tfirst = data[tcol], tlast = data[(nrow - 1) * (size_t)ncol + tcol];
     m->t0 = 0.0;
     m->t1 = tlast - tfirst;
-    size_t nbreak = (size_t)ceil(m->t1 / c->spline_dt) + 1;
+    /* knots every spline_dt, but no more than the samples can fix (nbreak + 2
+     * coefficients <= nrow); clamped in floating point first, since a long
+     * log over a tiny spline_dt does not fit a size_t */
+    double nb = ceil(m->t1 / c->spline_dt) + 1.0;
+    size_t nbreak = nb < (double)nrow ? (size_t)nb : nrow;
     if (nbreak < 2) nbreak = 2;
-    while (nbreak > 2 && nbreak + 2 > nrow) nbreak--;
+    if (nbreak > 2 && nbreak + 2 > nrow) nbreak = nrow > 4 ? nrow - 2 : 2;
     m->dB = gsl_matrix_alloc(nbreak + 2, 3);
     gsl_vector *B = gsl_vector_alloc(nbreak + 2);
     gsl_matrix *X = gsl_matrix_alloc(nrow, nbreak + 2);

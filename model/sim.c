@@ -658,10 +658,10 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
             } else {
                 double span = target - t;
                 if (span > 0.0) {
-                    int n = (int)ceil(span / so->dt_rk4 - 1e-9);
+                    long n = (long)ceil(span / so->dt_rk4 - 1e-9); /* t_end / dt_rk4 <= 1e12: checked with the case */
                     if (n < 1) n = 1;
-                    double h = span / n;
-                    for (int k = 0; k < n; k++) rk4_step(s, t + k * h, x, h);
+                    double h = span / (double)n;
+                    for (long k = 0; k < n; k++) rk4_step(s, t + (double)k * h, x, h);
                 }
             }
             t = target;

@@ -1120,11 +1120,8 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
 {
     const int N = p->N;
     double tau = p->tau;
-    int sub = (int)ceil(tau / p->s.dt_out - 1e-9);
-    if (sub < 1)
-        sub = 1;
-    if (sub > 10000)
-        sub = 10000;
+    double nsub = ceil(tau / p->s.dt_out - 1e-9); /* clamped as a double: tau / dt_out may not fit an int */
+    int sub = nsub < 1.0 ? 1 : nsub > 10000.0 ? 10000 : (int)nsub;
     double *xs = crane_malloc(sizeof(double) * CRANE_NX * (size_t)sub);
     if (!xs)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");

@@ -2,7 +2,7 @@
  * Input: an INI file; after a line "--set" each further line is one
  * "--set section.key=value" argument. The case is loaded, validated and,
  * when valid, simulated for a short time (so the validated values are
- * also run through the model). */
+ * also run through the model; sim.max_steps is capped by a last --set). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,7 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     char *buf = malloc(size + 1);
     memcpy(buf, data, size);
     buf[size] = '\0';
-    const char *sets[16];
+    const char *sets[17];
     int nset = 0;
     char *mark = strstr(buf, "\n--set\n");
     size_t filelen = size;
@@ -39,6 +39,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             p = nl + 1;
         }
     }
+    /* every run bounded: at most 2000 CVODES steps between two outputs (a
+     * case near the edge of the model's domain otherwise grinds for seconds) */
+    sets[nset++] = "sim.max_steps=2000";
     FILE *f = fopen(path, "wb");
     fwrite(buf, 1, filelen, f);
     fclose(f);
