@@ -55,8 +55,8 @@ int fz_fly_opts_from_case(struct crane_case *c, fz_fly_opts *o)
         o->rk4 = 0;
     else
         return crane_case_fail(c, "fuzzy", "integrator", "must be cvodes or rk4, got '%s'", integ), -1;
-    if (!(o->control_period > 0.0 && o->control_period <= 1.0))
-        return crane_case_fail(c, "fuzzy", "control_period", "must be in (0, 1] s, got %g", o->control_period), -1;
+    if (!(o->control_period >= 1e-4 && o->control_period <= 1.0))
+        return crane_case_fail(c, "fuzzy", "control_period", "must be in [1e-4, 1] s, got %g", o->control_period), -1;
     if (!(o->t_max > 0.0 && o->t_max <= 1e5))
         return crane_case_fail(c, "fuzzy", "t_max", "must be in (0, 1e5] s, got %g", o->t_max), -1;
     if (!(o->tgo_switch >= 0.0 && isfinite(o->tgo_switch)))

@@ -227,8 +227,8 @@ int tune_opts_from_case(crane_case *c, tune_opts *o)
         return crane_case_fail(c, "tune", "plan_margin", "must be in (0, 1], got %g", o->plan_margin), -1;
     if (!(o->plan_margin_hoist > 0.0 && o->plan_margin_hoist <= 1.0))
         return crane_case_fail(c, "tune", "plan_margin_hoist", "must be in (0, 1], got %g", o->plan_margin_hoist), -1;
-    if (!(o->fly.control_period > 0.0 && o->fly.control_period <= 1.0))
-        return crane_case_fail(c, "fuzzy", "control_period", "must be in (0, 1] s, got %g", o->fly.control_period), -1;
+    if (!(o->fly.control_period >= 1e-4 && o->fly.control_period <= 1.0))
+        return crane_case_fail(c, "fuzzy", "control_period", "must be in [1e-4, 1] s, got %g", o->fly.control_period), -1;
     return 0;
 }
 
