@@ -97,7 +97,7 @@ typedef struct bench_row {
     double d0;
     /* plan */
     int plan_ok;
-    char plan_err[256];
+    char plan_err[1024];
     double T_rigid, T_opt, plan_s;
     /* thesis controller */
     int th_landed, th_within;
@@ -106,7 +106,7 @@ typedef struct bench_row {
     int tu_run, tu_landed, tu_within;
     double T_tu, eps_tu, dev_tu, v_tu, u_tu, tu_s;
     double T_ref; /* T of the reference the tuned controller flies (planned with the tuner's margin) */
-    char err[256];
+    char err[1024];
     trace tr_plan, tr_th, tr_tu;
     int want_traces;
 } bench_row;
@@ -325,12 +325,17 @@ int rtg_parse_list(const char *s, double **out, int *n, char *err, size_t errlen
 
 /* ---- plots -------------------------------------------------------------- */
 /* The plot folder's files: data, the gnuplot script, the PNGs. They are
- * drawn in a temporary folder inside DIR and each renamed into DIR when all
- * are complete, so a failed run leaves the previous files (or none), never
- * a truncated PNG. SIGINT, SIGTERM and SIGHUP are held while the plots are
- * drawn and moved (half a second; gnuplot inherits the mask, so it is not
- * killed half-way either) and take effect as soon as the files are in
- * place. */
+ * drawn in a fresh temporary folder inside DIR (mkdtemp) and each renamed
+ * into DIR when all are complete, so a failed run leaves the previous files
+ * (or none), never a truncated PNG. SIGINT, SIGTERM and SIGHUP are held
+ * while the plots are drawn and moved (half a second): blocked in this
+ * thread, so gnuplot inherits the mask and is not killed half-way either,
+ * and caught by a handler that only notes them, should another thread
+ * (a library's pool) take one; they take effect as soon as the files are in
+ * place. Only a rename failing part-way (a full or read-only folder) can
+ * leave a mix of new and previous files; the error says so. */
+static volatile sig_atomic_t plot_signal = 0;
+static void note_signal(int sig) { plot_signal = sig; }
 static const char *const plot_files[] = {
     "bench.dat", "short_plan.dat", "short_thesis.dat", "short_tuned.dat", "long_plan.dat", "long_thesis.dat",
     "long_tuned.dat", "bench.gp", "landing_time.png", "misalignment.png", "path_short.png", "path_long.png",
@@ -460,15 +465,35 @@ static int plot(const char *dir, const bench_row *rows, int n, int ishort, int i
         snprintf(err, errlen, "%.900s: cannot create or write the plot folder: %s", dir, strerror(errno));
         return -1;
     }
-    char *tdir = crane_malloc(strlen(dir) + 48);
+    char *tdir = crane_malloc(strlen(dir) + 32);
     char **tmp = crane_calloc(NPLOT_FILES, sizeof *tmp);
     int rc = -1, made = 0, held = 0;
+    static const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+    struct sigaction prev[3];
     sigset_t old;
     if (!tdir || !tmp) {
         snprintf(err, errlen, "out of memory");
         goto out;
     }
-    sprintf(tdir, "%s/.rtg-plot.tmp.%ld", dir, (long)getpid());
+    sprintf(tdir, "%s/.rtg-plot.XXXXXX", dir);
+    sigset_t hold;
+    sigemptyset(&hold);
+    for (int i = 0; i < 3; i++)
+        sigaddset(&hold, sigs[i]);
+    pthread_sigmask(SIG_BLOCK, &hold, &old);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = note_signal;
+    sigemptyset(&sa.sa_mask);
+    plot_signal = 0;
+    for (int i = 0; i < 3; i++)
+        sigaction(sigs[i], &sa, &prev[i]);
+    held = 1;
+    if (!mkdtemp(tdir)) {
+        snprintf(err, errlen, "%.900s: cannot create a temporary folder: %s", dir, strerror(errno));
+        goto out;
+    }
+    made = 1;
     for (int i = 0; i < NPLOT_FILES; i++) {
         tmp[i] = crane_malloc(strlen(tdir) + strlen(plot_files[i]) + 2);
         if (!tmp[i]) {
@@ -477,25 +502,14 @@ static int plot(const char *dir, const bench_row *rows, int n, int ishort, int i
         }
         sprintf(tmp[i], "%s/%s", tdir, plot_files[i]);
     }
-    sigset_t hold;
-    sigemptyset(&hold);
-    sigaddset(&hold, SIGINT);
-    sigaddset(&hold, SIGTERM);
-    sigaddset(&hold, SIGHUP);
-    pthread_sigmask(SIG_BLOCK, &hold, &old);
-    held = 1;
-    if (mkdir(tdir, 0777)) {
-        snprintf(err, errlen, "%.900s: cannot create: %s", tdir, strerror(errno));
-        goto out;
-    }
-    made = 1;
     if (draw(tdir, rows, n, ishort, ilong, tol, tuned, err, errlen))
         goto out;
     for (int i = 0; i < NPLOT_FILES; i++) {
         char final[4200];
         snprintf(final, sizeof final, "%s/%s", dir, plot_files[i]);
         if (rename(tmp[i], final)) {
-            snprintf(err, errlen, "%.900s: cannot rename the finished file into place: %s", final, strerror(errno));
+            snprintf(err, errlen, "%.900s: cannot rename the finished file into place: %s%s", final, strerror(errno),
+                     i ? " (the files before it in the folder are new, the others previous)" : "");
             goto out;
         }
     }
@@ -509,7 +523,13 @@ out:
     if (made) rmdir(tdir);
     crane_free(tmp);
     crane_free(tdir);
-    if (held) pthread_sigmask(SIG_SETMASK, &old, NULL); /* a signal that came meanwhile ends the run now */
+    if (held) {
+        /* the handlers back, the mask back: a signal that came meanwhile ends the run now */
+        for (int i = 0; i < 3; i++)
+            sigaction(sigs[i], &prev[i], NULL);
+        pthread_sigmask(SIG_SETMASK, &old, NULL);
+        if (plot_signal) raise(plot_signal);
+    }
     return rc;
 }
 

@@ -553,11 +553,11 @@ static crane_result read_model_sections(crane_case *c)
         return crane_case_fail(c, "sim", "max_steps", "expected a whole number of steps up to 1e9, got %g", so->max_steps);
     if (so->rtol >= 0.1) return crane_case_fail(c, "sim", "rtol", "rtol %g is too loose (must be below 0.1)", so->rtol);
     if (so->t_end / so->dt_out > 1e9)
-        return crane_case_fail(c, "sim", crane_case_given(c, "sim", "dt_out") ? "dt_out" : "t_end",
+        return crane_case_fail(c, "sim", crane_case_given(c, "sim", "t_end") ? "t_end" : "dt_out",
                                "t_end / dt_out = %g output rows is more than 10^9: raise dt_out or shorten t_end",
                                so->t_end / so->dt_out);
     if (so->method == CRANE_METHOD_RK4 && so->t_end / so->dt_rk4 > 1e12)
-        return crane_case_fail(c, "sim", crane_case_given(c, "sim", "dt_rk4") ? "dt_rk4" : "t_end",
+        return crane_case_fail(c, "sim", crane_case_given(c, "sim", "t_end") ? "t_end" : "dt_rk4",
                                "t_end / dt_rk4 = %g RK4 steps is more than 10^12: raise dt_rk4 or shorten t_end",
                                so->t_end / so->dt_rk4);
     /* move (before initial: the ch. 7 task derives the start from it) */

@@ -257,10 +257,10 @@ void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_N
 {
     if (!(tau > 0.0)) return;
     double steps = ceil(tau / h - 1e-9);
-    long n = steps < 1.0 ? 1 : steps > 1e12 ? (long)1e12 : (long)steps; /* (a huge ratio would not fit) */
-    double dt = tau / n;
+    long long n = steps < 1.0 ? 1 : steps > 1e12 ? (long long)1e12 : (long long)steps; /* (a huge ratio would not fit) */
+    double dt = tau / (double)n;
     double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX];
-    for (long s = 0; s < n; s++) {
+    for (long long s = 0; s < n; s++) {
         crane_rhs(p, x, u, k1);
         for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + 0.5 * dt * k1[i];
         crane_rhs(p, y, u, k2);

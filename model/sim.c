@@ -62,6 +62,7 @@ struct crane_sim {
     const crane_case *motion; /* real-time mode with a spline input */
     long nsteps;
     long max_steps;    /* CVODES mxstep */
+    double h_min;      /* the [sim] h_min floor in effect, s (0: none; whole-case runs only) */
     long domain_hits;  /* right-hand side calls outside the model's domain since the last start */
     double domain_t;   /* (scaled) time of the last one */
     char err[CRANE_CV_ERRLEN];
@@ -305,19 +306,21 @@ int crane_sens_count(const crane_sens_req *r)
     return r->nx0 + r->nua + r->nub + (r->want_tau ? 1 : 0);
 }
 
-static const char *hint(int flag)
+static const char *hint(int flag, double h_min)
 {
+    if (h_min > 0 && flag == CV_ERR_FAILURE)
+        return "the error test failed repeatedly: [sim] h_min may be too large for rtol/atol, or the state "
+               "left the model's domain (cable nearly horizontal, or l <= sqrt(2) R with a rotating spreader): "
+               "lower h_min, check the inputs and the initial state";
+    if (h_min > 0 && flag == CV_CONV_FAILURE)
+        return "Newton's iteration failed repeatedly: [sim] h_min may be too large, or the state left the "
+               "model's domain (cable nearly horizontal, or l <= sqrt(2) R with a rotating spreader): lower "
+               "h_min, check the inputs and the initial state";
     switch (flag) {
     case CV_TOO_MUCH_WORK: return "too many steps: raise [sim] max_steps or loosen [sim] rtol/atol";
     case CV_TOO_MUCH_ACC: return "the tolerances are below machine precision: loosen [sim] rtol/atol";
     case CV_ERR_FAILURE:
-        return "the error test failed repeatedly: [sim] h_min may be too large for rtol/atol, or the state "
-               "left the model's domain (cable nearly horizontal, or l <= sqrt(2) R with a rotating spreader): "
-               "lower h_min, check the inputs and the initial state";
     case CV_CONV_FAILURE:
-        return "Newton's iteration failed repeatedly: [sim] h_min may be too large, or the state left the "
-               "model's domain (cable nearly horizontal, or l <= sqrt(2) R with a rotating spreader): lower "
-               "h_min, check the inputs and the initial state";
     case CV_REPTD_RHSFUNC_ERR:
     case CV_UNREC_RHSFUNC_ERR:
         return "the state probably left the model's domain (cable nearly horizontal, or l <= sqrt(2) R "
@@ -339,7 +342,7 @@ static crane_result cv_fail(crane_sim *s, int flag, double t_phys, const char *w
         return CRANE_ERR_SOLVER;
     }
     sim_error(s, "CVODES failed at t = %.6g s%s: %s (%s)%s%s", t_phys, where, crane_cv_flag_text(flag, (char[64]){0}),
-              hint(flag), detail[0] ? "; CVODES said: " : "", detail);
+              hint(flag, s->h_min), detail[0] ? "; CVODES said: " : "", detail);
     return CRANE_ERR_SOLVER;
 }
 
@@ -611,6 +614,7 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
         return CRANE_ERR_NOMEM;
     }
     crane_sim_set_max_steps(s, (long)so->max_steps);
+    s->h_min = so->method == CRANE_METHOD_CVODES ? so->h_min : 0.0;
     double *sw = NULL;
     int m = case_switch_times(c, &sw);
     if (m < 0) {
@@ -658,10 +662,10 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
             } else {
                 double span = target - t;
                 if (span > 0.0) {
-                    long n = (long)ceil(span / so->dt_rk4 - 1e-9); /* t_end / dt_rk4 <= 1e12: checked with the case */
+                    long long n = (long long)ceil(span / so->dt_rk4 - 1e-9); /* t_end / dt_rk4 <= 1e12: checked with the case */
                     if (n < 1) n = 1;
                     double h = span / (double)n;
-                    for (long k = 0; k < n; k++) rk4_step(s, t + (double)k * h, x, h);
+                    for (long long k = 0; k < n; k++) rk4_step(s, t + (double)k * h, x, h);
                 }
             }
             t = target;

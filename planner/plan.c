@@ -1290,6 +1290,8 @@ static const char *ipopt_hint(int st)
                "a move at the edge of the limits often ends here";
     case Invalid_Option:
         return "try: check the [plan] ipopt options";
+    case Maximum_CpuTime_Exceeded:
+        return "try: raise max_cpu_time in [plan] ipopt, or remove it";
     default:
         return "try: another [plan] segments, a tighter [plan] rtol, or a looser [plan] tol";
     }
@@ -1427,8 +1429,9 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     *ipopt_status = (int)st;
     if (st == Solve_Succeeded || st == Solved_To_Acceptable_Level)
         return PLAN_OPTIMAL;
-    char where[640];
-    describe_stuck(p, where, sizeof where);
+    char where[640] = "";
+    if (p->iters > 0 && st != Invalid_Option) /* else Ipopt never left the initial guess */
+        describe_stuck(p, where, sizeof where);
     const double *x0 = p->s.x0;
     double om2 = p->s.params.g / x0[CRANE_L], vy = x0[CRANE_RATE(CRANE_R_Y)];
     if (sqrt(x0[CRANE_R_Y] * x0[CRANE_R_Y] + vy * vy / om2) > 0.5 * p->s.sway_tolerance) {

@@ -72,5 +72,6 @@ add_test(NAME signal_atomic_tune_search COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/s
   tune ${CMAKE_SOURCE_DIR}/cases/tune_fast.ini --set tune.global_maxeval=400 -j 2)
 add_test(NAME signal_plots_bench COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_plots.sh $<TARGET_FILE:rtg>
   bench --d0 2,6 --no-tuned -j 2)
+set_tests_properties(signal_plots_bench PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME signal_atomic_bench COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 1 $<TARGET_FILE:rtg>
   bench --d0 2,6,10,14 --no-tuned)

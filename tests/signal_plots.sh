@@ -7,6 +7,7 @@
 # temporary folder may be left in it.
 #   signal_plots.sh RTG ARGS...   (--plot DIR is appended)
 set -u
+command -v gnuplot >/dev/null 2>&1 || { echo "gnuplot is not installed: skipped"; exit 77; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 dir=$tmp/plots

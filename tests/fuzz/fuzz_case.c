@@ -2,7 +2,7 @@
  * Input: an INI file; after a line "--set" each further line is one
  * "--set section.key=value" argument. The case is loaded, validated and,
  * when valid, simulated for a short time (so the validated values are
- * also run through the model; sim.max_steps is capped by a last --set). */
+ * also run through the model, with sim.max_steps capped). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,20 +39,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             p = nl + 1;
         }
     }
-    /* every run bounded: at most 2000 CVODES steps between two outputs (a
-     * case near the edge of the model's domain otherwise grinds for seconds) */
-    sets[nset++] = "sim.max_steps=2000";
     FILE *f = fopen(path, "wb");
     fwrite(buf, 1, filelen, f);
     fclose(f);
     crane_case *c = crane_case_load(path, nset, sets);
     if (c && !crane_case_status(c) && !crane_case_check_unused(c)) {
-        /* keep runs short: the fuzzer is after the parser, not long simulations */
+        /* keep runs short: the fuzzer is after the parser, not long
+         * simulations. A valid case is loaded once more with at most 2000
+         * CVODES steps between two outputs (one near the edge of the model's
+         * domain otherwise grinds for seconds); the first load above keeps
+         * the input's own max_steps for the parser's checks. */
         const crane_simopts *so = crane_case_sim(c);
         if (so->t_end <= 5.0 && so->dt_out >= 0.05 && so->rtol >= 1e-8 && so->method == CRANE_METHOD_CVODES) {
-            int n = 0;
-            char err[256];
-            crane_simulate_case(c, count, &n, err, sizeof err);
+            sets[nset] = "sim.max_steps=2000";
+            crane_case *cb = crane_case_load(path, nset + 1, sets);
+            if (cb && !crane_case_status(cb)) {
+                int n = 0;
+                char err[256];
+                crane_simulate_case(cb, count, &n, err, sizeof err);
+            }
+            crane_case_free(cb);
         }
     }
     crane_case_free(c);
