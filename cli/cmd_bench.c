@@ -17,7 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "crane.h"
@@ -31,13 +30,6 @@
 #ifndef RTG_CASES_DIR
 #define RTG_CASES_DIR "cases"
 #endif
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---- traces for the plots -------------------------------------------- */
 typedef struct trace {
@@ -168,11 +160,11 @@ static void run_row(bench_job *J, bench_row *r)
         return;
     }
     /* plan */
-    double t0 = now_s();
+    double t0 = crane_now_s();
     plan *p = plan_create(&spec);
     plan_result pr = p ? plan_status(p) : PLAN_ERR_NOMEM;
     if (pr == PLAN_OPTIMAL) pr = plan_solve(p);
-    r->plan_s = now_s() - t0;
+    r->plan_s = crane_now_s() - t0;
     r->T_rigid = plan_rigid_time(&spec);
     if (pr == PLAN_OPTIMAL) {
         r->plan_ok = 1;
@@ -186,9 +178,9 @@ static void run_row(bench_job *J, bench_row *r)
                                       : fz_engine_parse(fz_thesis_fll(), "thesis (built in)");
     if (e && fz_engine_status(e) == FZ_OK) {
         fz_fly_result fr;
-        t0 = now_s();
+        t0 = crane_now_s();
         fz_result rc = fz_fly(c, e, &fo, r->want_traces ? fly_sample : NULL, &r->tr_th, &fr, err, sizeof err);
-        r->th_s = now_s() - t0;
+        r->th_s = crane_now_s() - t0;
         if (rc == FZ_OK) {
             r->th_landed = fr.landed;
             r->th_within = fr.within;
@@ -212,7 +204,7 @@ static void run_row(bench_job *J, bench_row *r)
             tune_fly_opts to;
             tune_fly_opts_default(&to);
             tune_ref *ref = NULL;
-            t0 = now_s();
+            t0 = crane_now_s();
             /* the controller flies a reference planned with the tuner's
              * authority margin ([tune] plan_margin), as rtg fuzzy does */
             tune_result rc = topt.plan_margin >= 1.0 && topt.plan_margin_hoist >= 1.0
@@ -220,10 +212,10 @@ static void run_row(bench_job *J, bench_row *r)
                                  : tune_ref_plan_margin(&spec, topt.plan_margin, topt.plan_margin_hoist, &ref, err,
                                                         sizeof err);
             if (rc == TUNE_SUCCESS) r->T_ref = tune_ref_T(ref);
-            t0 = now_s(); /* the flight alone, not the reference's planning */
+            t0 = crane_now_s(); /* the flight alone, not the reference's planning */
             if (rc == TUNE_SUCCESS)
                 rc = tune_fly(ref, te, NULL, &to, r->want_traces ? fly_sample : NULL, &r->tr_tu, &tr, err, sizeof err);
-            r->tu_s = now_s() - t0;
+            r->tu_s = crane_now_s() - t0;
             tune_ref_free(ref);
             if (rc == TUNE_SUCCESS) {
                 r->tu_run = 1;
@@ -534,19 +526,13 @@ out:
 }
 
 /* ---- performance figures ------------------------------------------------ */
-static int cmpd(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static double median(double *v, int n)
 {
     int m = 0;
     for (int i = 0; i < n; i++)
         if (isfinite(v[i])) v[m++] = v[i];
     if (!m) return NAN;
-    qsort(v, (size_t)m, sizeof *v, cmpd);
+    qsort(v, (size_t)m, sizeof *v, crane_cmp_double);
     return v[m / 2];
 }
 
@@ -571,9 +557,9 @@ static double sim_speed(void)
     char err[256];
     for (int i = 0; i < 9; i++) {
         long n = 0;
-        double t0 = now_s();
+        double t0 = crane_now_s();
         crane_simulate_case(c, count_sample, &n, err, sizeof err);
-        t[i] = now_s() - t0;
+        t[i] = crane_now_s() - t0;
     }
     double tend = crane_case_sim(c)->t_end;
     crane_case_free(c);
@@ -665,13 +651,13 @@ int cmd_bench(int argc, char **argv)
     if (plot_dir) J.rows[ishort].want_traces = J.rows[ilong].want_traces = 1;
     if (jobs > n) jobs = n;
     pthread_t th[256];
-    double t_all = now_s();
+    double t_all = crane_now_s();
     int nth = 0;
     for (int k = 0; k < jobs; k++)
         if (pthread_create(&th[nth], NULL, worker, &J) == 0) nth++;
     if (nth == 0) worker(&J);
     for (int k = 0; k < nth; k++) pthread_join(th[k], NULL);
-    t_all = now_s() - t_all;
+    t_all = crane_now_s() - t_all;
     if (J.tty) fputc('\n', stderr);
 
     /* table */

@@ -9,6 +9,7 @@ add_library(rtg_model STATIC
   output.c
   geom.c
   cables.c
+  util.c
 )
 target_include_directories(rtg_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtg_model PUBLIC rtg_sundials PkgConfig::GSL PkgConfig::NLOPT m)

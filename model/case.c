@@ -703,12 +703,6 @@ double case_profile_at(const crane_profile *pr, double t)
     return 0.0;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 int case_switch_times(const crane_case *c, double **out)
 {
     int nsw = 0;
@@ -724,7 +718,7 @@ int case_switch_times(const crane_case *c, double **out)
         }
     }
     sw[m++] = c->sim.t_end;
-    qsort(sw, (size_t)m, sizeof *sw, cmp_double);
+    qsort(sw, (size_t)m, sizeof *sw, crane_cmp_double);
     *out = sw;
     return m;
 }

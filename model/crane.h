@@ -45,6 +45,11 @@ void crane_free(void *p);
  * always 0 in a production build. */
 int crane_fault_point(const char *name);
 
+/* Wall-clock time for timings, s (CLOCK_MONOTONIC), and the qsort
+ * comparator of doubles (ascending) (model/util.c). */
+double crane_now_s(void);
+int crane_cmp_double(const void *a, const void *b);
+
 #define CRANE_NQ 8
 #define CRANE_NX 16
 #define CRANE_NU 5

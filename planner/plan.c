@@ -52,7 +52,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "IpStdCInterface.h"
 #include "plan.h"
@@ -117,13 +116,6 @@ struct plan {
 };
 
 /* ------------------------------------------------------------------ */
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static plan_result fail(plan *p, plan_result r, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 static plan_result fail(plan *p, plan_result r, const char *fmt, ...)
@@ -661,7 +653,7 @@ static void seg_input(const plan *p, const double *z, int k, double u[CRANE_NU])
 /* integrate all segments with sensitivities and fill the cache; no lock held */
 static int compute(plan *p, const double *z)
 {
-    double t0 = now_s();
+    double t0 = crane_now_s();
     const int N = p->N, na = p->na, nu = p->nu;
     int xidx[CRANE_NX], uidx[2];
     for (int a = 0; a < na; a++)
@@ -692,7 +684,7 @@ static int compute(plan *p, const double *z)
     memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
     p->cvalid = 1;
     p->cok = ok;
-    p->sim_s += now_s() - t0;
+    p->sim_s += crane_now_s() - t0;
     return ok;
 }
 
@@ -1454,7 +1446,7 @@ plan_result plan_solve(plan *p)
 {
     if (p->status == PLAN_ERR_NOMEM || !p->sim)
         return p->status;
-    double t0 = now_s();
+    double t0 = crane_now_s();
     p->status = PLAN_OPTIMAL;
     p->err[0] = 0;
     reset_results(p);
@@ -1483,9 +1475,9 @@ plan_result plan_solve(plan *p)
         char what[160];
         p->viol = limit_excess(p, what, sizeof what);
         fly_stats st;
-        double ts = now_s();
+        double ts = crane_now_s();
         r = fly(p, NULL, NULL, &st);
-        p->sim_s += now_s() - ts;
+        p->sim_s += crane_now_s() - ts;
         if (r == PLAN_OPTIMAL) {
             const double *xe = st.x_end;
             double g = p->s.params.g, le = xe[CRANE_L];
@@ -1509,7 +1501,7 @@ plan_result plan_solve(plan *p)
         if (r != PLAN_OPTIMAL && r != PLAN_ERR_CHECK)
             p->have_sol = 0;
     }
-    p->solve_s = now_s() - t0;
+    p->solve_s = crane_now_s() - t0;
     p->status = r;
     return r;
 }

@@ -14,7 +14,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "crane.h"
 
@@ -34,19 +33,6 @@ static int keep_mcm(void *user, const crane_sample *smp)
 static int keep_cables(void *user, const crane_cables_sample *smp)
 {
     return keep_mcm(user, &smp->s);
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmpd(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 static crane_case *load(const char *path, const char *model, const char *rtol)
@@ -97,22 +83,22 @@ int main(int argc, char **argv)
         crane_cables_stats st = {0, 0, 0};
         for (int r = 0; r < reps; r++) {
             a.n = b.n = 0;
-            double t0 = now();
+            double t0 = crane_now_s();
             if (crane_simulate_case(cm, keep_mcm, &a, err, sizeof err)) {
                 fprintf(stderr, "bench_cables: MCM %s: %s\n", paths[k], err);
                 return 1;
             }
-            double t1 = now();
+            double t1 = crane_now_s();
             if (crane_cables_simulate_case(cc, keep_cables, &b, err, sizeof err, &st)) {
                 fprintf(stderr, "bench_cables: cables %s: %s\n", paths[k], err);
                 return 1;
             }
-            double t2 = now();
+            double t2 = crane_now_s();
             tm[r] = t1 - t0;
             tc[r] = t2 - t1;
         }
-        qsort(tm, (size_t)reps, sizeof *tm, cmpd);
-        qsort(tc, (size_t)reps, sizeof *tc, cmpd);
+        qsort(tm, (size_t)reps, sizeof *tm, crane_cmp_double);
+        qsort(tc, (size_t)reps, sizeof *tc, crane_cmp_double);
         double dmax = 0.0;
         for (int i = 0; i < a.n && i < b.n && i < cap; i++) {
             double ex = a.ps[3 * i] - b.ps[3 * i], ey = a.ps[3 * i + 1] - b.ps[3 * i + 1],

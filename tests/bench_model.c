@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "crane.h"
 
@@ -26,19 +25,6 @@ static int keep(void *user, const crane_sample *smp)
     if (l->n < l->cap) memcpy(l->ps + 3 * l->n, smp->p_s, 3 * sizeof(double));
     l->n++;
     return 0;
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmpd(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 static double run(const char *path, const char *method, const char *rtol, const char *dt, int reps, last *out)
@@ -58,14 +44,14 @@ static double run(const char *path, const char *method, const char *rtol, const 
     char err[512];
     for (int r = 0; r < reps; r++) {
         out->n = 0;
-        double t0 = now();
+        double t0 = crane_now_s();
         if (crane_simulate_case(c, keep, out, err, sizeof err)) {
             fprintf(stderr, "bench_model: %s\n", err);
             exit(1);
         }
-        t[r] = now() - t0;
+        t[r] = crane_now_s() - t0;
     }
-    qsort(t, (size_t)reps, sizeof *t, cmpd);
+    qsort(t, (size_t)reps, sizeof *t, crane_cmp_double);
     double med = t[reps / 2];
     free(t);
     crane_case_free(c);

@@ -20,6 +20,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "crane.h"
 #include "fuzzy.h"
 
 #define NPTS 1500
@@ -54,12 +55,6 @@ static char *replace_all(const char *s, const char *from, const char *to)
     return out;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 /* Perturb every breakpoint by up to 10% of its variable's range, then sort
  * within each term so the order holds; rule weights uniform in [0.3, 1]. */
 static void perturb(fz_engine *e)
@@ -91,7 +86,7 @@ static void perturb(fz_engine *e)
             fz_engine_output_range(e, vi, &lo, &hi), span = hi - lo;
         for (int q = k; q < k1; q++)
             p[q] += (urand() - 0.5) * 0.2 * span * 0.25;
-        qsort(p + k, (size_t)(k1 - k), sizeof *p, cmp_double);
+        qsort(p + k, (size_t)(k1 - k), sizeof *p, crane_cmp_double);
         k = k1;
     }
     fz_result r = fz_engine_set_params(e, p);

@@ -8,22 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "tune.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
 
 int main(int argc, char **argv)
 {
@@ -61,19 +47,19 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s\n", t ? tune_error(t) : "out of memory");
         return 1;
     }
-    double t0 = now();
+    double t0 = crane_now_s();
     if (tune_plan(t) != TUNE_SUCCESS) {
         fprintf(stderr, "%s\n", tune_error(t));
         return 1;
     }
-    printf("planning %d + %d moves: %.2f s\n", o.nd0, o.nval, now() - t0);
+    printf("planning %d + %d moves: %.2f s\n", o.nd0, o.nval, crane_now_s() - t0);
     double dt[5], J = 0, me = 0;
     for (int k = 0; k < 5; k++) {
-        double a = now();
+        double a = crane_now_s();
         tune_objective(t, tune_best(t), &J, &me);
-        dt[k] = now() - a;
+        dt[k] = crane_now_s() - a;
     }
-    qsort(dt, 5, sizeof dt[0], cmp);
+    qsort(dt, 5, sizeof dt[0], crane_cmp_double);
     printf("one objective evaluation (%d flights, -j %d): median %.1f ms (J = %.6g, max|eps| = %.3f mm)\n",
            o.nd0 * o.nplants, j, 1e3 * dt[2], J, 1e3 * me);
     {
@@ -90,9 +76,9 @@ int main(int argc, char **argv)
         }
     }
     if (!eval_only) {
-        double a = now();
+        double a = crane_now_s();
         tune_result r = tune_run(t);
-        double w = now() - a;
+        double w = crane_now_s() - a;
         printf("full tuning (-j %d, %d + %d evaluations budget): %s, %ld evaluations, wall %.1f s "
                "(%.1f ms per evaluation), J %.6g -> %.6g\n",
                j, o.global_maxeval, o.local_maxeval, tune_result_to_string(r), tune_evaluations(t), w,

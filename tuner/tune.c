@@ -65,7 +65,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "tune_impl.h"
 
@@ -278,13 +277,6 @@ struct tune {
     double last_print;
     tune_result run_status;
 };
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static tune_result fail(tune *t, tune_result r, const char *fmt, ...)
 {
@@ -707,7 +699,7 @@ static void progress(tune *t, int force)
 {
     if (!t->o.progress)
         return;
-    double el = now_s() - t->t0;
+    double el = crane_now_s() - t->t0;
     static const char *const st[3] = {"start", "global GN_ISRES", "local LN_COBYLA"};
     if (t->o.progress == 2) {
         if (!force && el - t->last_print < 0.25)
@@ -731,11 +723,11 @@ static int evaluate(tune *t, const double *z)
 {
     if (t->have_last && !memcmp(z, t->z_last, sizeof(double) * (size_t)t->nz))
         return 0;
-    double t1 = now_s();
+    double t1 = crane_now_s();
     set_slots(t, z);
     double J, me;
     tune_result r = eval_slots(t, &J, &me);
-    t->eval_seconds += now_s() - t1;
+    t->eval_seconds += crane_now_s() - t1;
     if (r != TUNE_SUCCESS) {
         t->run_status = r;
         return -1;
@@ -851,7 +843,7 @@ tune_result tune_run(tune *t)
 {
     if (t->status < 0)
         return t->status;
-    t->t0 = now_s();
+    t->t0 = crane_now_s();
     t->last_print = -1.0;
     if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
         return t->status;
@@ -871,7 +863,7 @@ tune_result tune_run(tune *t)
         r = TUNE_INTERRUPTED;
     if (r == TUNE_SUCCESS)
         r = stage(t, NLOPT_LN_COBYLA, t->o.local_maxeval, 2);
-    t->elapsed = now_s() - t->t0;
+    t->elapsed = crane_now_s() - t->t0;
     if (r == TUNE_INTERRUPTED) /* also when the stop came before a stage started (the report's status) */
         t->run_status = TUNE_INTERRUPTED;
     /* the best so far into t->best, whatever happened */
