@@ -48,6 +48,7 @@ find_program(FUZZYLITE_EXE fuzzylite)
 find_program(GNUPLOT_EXE gnuplot)
 
 enable_testing()
+add_subdirectory(util)
 add_subdirectory(model)
 foreach(mod planner fuzzy tuner)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)

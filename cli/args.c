@@ -8,7 +8,7 @@
 int rtg_parse_args(const char *cmd, int argc, char **argv, const rtg_opt *opts, int max_pos, rtg_args *a)
 {
     memset(a, 0, sizeof *a);
-    a->sets = crane_calloc((size_t)(argc > 0 ? argc : 1), sizeof *a->sets);
+    a->sets = rtg_calloc((size_t)(argc > 0 ? argc : 1), sizeof *a->sets);
     if (!a->sets) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     for (int i = 1; i < argc; i++) {
         const char *arg = argv[i];
@@ -50,7 +50,7 @@ int rtg_parse_args(const char *cmd, int argc, char **argv, const rtg_opt *opts, 
 
 void rtg_args_free(rtg_args *a)
 {
-    crane_free(a->sets);
+    rtg_free(a->sets);
     a->sets = NULL;
     a->nset = 0;
 }

@@ -189,7 +189,7 @@ static int read_moves(const char *path, const plan_spec *base, batch *b)
         }
         if (b->n == cap) {
             cap = cap ? 2 * cap : 32;
-            move_row *nr = crane_realloc(b->rows, (size_t)cap * sizeof *nr);
+            move_row *nr = rtg_realloc(b->rows, (size_t)cap * sizeof *nr);
             if (!nr) {
                 rc = rtg_fail(RTG_EXIT_FAIL, "out of memory");
                 goto out;
@@ -290,7 +290,7 @@ int cmd_batch(int argc, char **argv)
     memset(&b, 0, sizeof b);
     int rc = read_moves(moves_path, &base, &b);
     if (rc) {
-        crane_free(b.rows);
+        rtg_free(b.rows);
         return rc;
     }
     if (jobs <= 0) {
@@ -299,9 +299,9 @@ int cmd_batch(int argc, char **argv)
     }
     if (jobs > b.n) jobs = b.n;
     pthread_mutex_init(&b.mu, NULL);
-    pthread_t *th = crane_calloc((size_t)jobs, sizeof *th);
+    pthread_t *th = rtg_calloc((size_t)jobs, sizeof *th);
     if (!th) {
-        crane_free(b.rows);
+        rtg_free(b.rows);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
     int started = 0;
@@ -315,14 +315,14 @@ int cmd_batch(int argc, char **argv)
     }
     if (!started) worker(&b);
     for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
-    crane_free(th);
+    rtg_free(th);
     pthread_mutex_destroy(&b.mu);
 
-    crane_out o = {0};
+    rtg_out o = {0};
     FILE *f = stdout;
     if (out_path) {
-        if (crane_out_open(&o, out_path, err, sizeof err)) {
-            crane_free(b.rows);
+        if (rtg_out_open(&o, out_path, err, sizeof err)) {
+            rtg_free(b.rows);
             return rtg_fail(RTG_EXIT_USAGE, "%s", err);
         }
         f = o.f;
@@ -344,8 +344,8 @@ int cmd_batch(int argc, char **argv)
         fputc('\n', f);
         if (m->r != PLAN_OPTIMAL) failed++;
     }
-    crane_free(b.rows);
-    if (out_path && crane_out_commit(&o, err, sizeof err)) return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+    rtg_free(b.rows);
+    if (out_path && rtg_out_commit(&o, err, sizeof err)) return rtg_fail(RTG_EXIT_FAIL, "%s", err);
     if (failed) return rtg_fail(RTG_EXIT_FAIL, "batch: %d of %d moves failed (see their rows)", failed, b.n);
     return RTG_EXIT_OK;
 }

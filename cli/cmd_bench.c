@@ -44,7 +44,7 @@ static void trace_add(trace *tr, double t, const double *x, const double *p_s)
         int cap = tr->cap ? 2 * tr->cap : 1024;
         double **arr[5] = {&tr->t, &tr->xs, &tr->zs, &tr->vT, &tr->vl};
         for (int k = 0; k < 5; k++) {
-            double *na = crane_realloc(*arr[k], (size_t)cap * sizeof(double));
+            double *na = rtg_realloc(*arr[k], (size_t)cap * sizeof(double));
             if (!na) {
                 tr->oom = 1;
                 return;
@@ -63,11 +63,11 @@ static void trace_add(trace *tr, double t, const double *x, const double *p_s)
 
 static void trace_free(trace *tr)
 {
-    crane_free(tr->t);
-    crane_free(tr->xs);
-    crane_free(tr->zs);
-    crane_free(tr->vT);
-    crane_free(tr->vl);
+    rtg_free(tr->t);
+    rtg_free(tr->xs);
+    rtg_free(tr->zs);
+    rtg_free(tr->vT);
+    rtg_free(tr->vl);
     memset(tr, 0, sizeof *tr);
 }
 
@@ -121,12 +121,12 @@ static crane_case *load_case(const bench_job *J, double d0, char *err, size_t er
 {
     char d0set[64];
     snprintf(d0set, sizeof d0set, "move.d0=%.17g", d0);
-    const char **sets = crane_malloc((size_t)(J->nset + 1) * sizeof *sets);
+    const char **sets = rtg_malloc((size_t)(J->nset + 1) * sizeof *sets);
     if (!sets) return NULL;
     for (int i = 0; i < J->nset; i++) sets[i] = J->sets[i];
     sets[J->nset] = d0set;
     crane_case *c = crane_case_load(J->case_path, J->nset + 1, sets);
-    crane_free(sets);
+    rtg_free(sets);
     if (c && crane_case_status(c)) snprintf(err, errlen, "%s", crane_case_error(c));
     return c;
 }
@@ -160,11 +160,11 @@ static void run_row(bench_job *J, bench_row *r)
         return;
     }
     /* plan */
-    double t0 = crane_now_s();
+    double t0 = rtg_now_s();
     plan *p = plan_create(&spec);
     plan_result pr = p ? plan_status(p) : PLAN_ERR_NOMEM;
     if (pr == PLAN_OPTIMAL) pr = plan_solve(p);
-    r->plan_s = crane_now_s() - t0;
+    r->plan_s = rtg_now_s() - t0;
     r->T_rigid = plan_rigid_time(&spec);
     if (pr == PLAN_OPTIMAL) {
         r->plan_ok = 1;
@@ -178,9 +178,9 @@ static void run_row(bench_job *J, bench_row *r)
                                       : fz_engine_parse(fz_thesis_fll(), "thesis (built in)");
     if (e && fz_engine_status(e) == FZ_OK) {
         fz_fly_result fr;
-        t0 = crane_now_s();
+        t0 = rtg_now_s();
         fz_result rc = fz_fly(c, e, &fo, r->want_traces ? fly_sample : NULL, &r->tr_th, &fr, err, sizeof err);
-        r->th_s = crane_now_s() - t0;
+        r->th_s = rtg_now_s() - t0;
         if (rc == FZ_OK) {
             r->th_landed = fr.landed;
             r->th_within = fr.within;
@@ -204,7 +204,7 @@ static void run_row(bench_job *J, bench_row *r)
             tune_fly_opts to;
             tune_fly_opts_default(&to);
             tune_ref *ref = NULL;
-            t0 = crane_now_s();
+            t0 = rtg_now_s();
             /* the controller flies a reference planned with the tuner's
              * authority margin ([tune] plan_margin), as rtg fuzzy does */
             tune_result rc = topt.plan_margin >= 1.0 && topt.plan_margin_hoist >= 1.0
@@ -212,10 +212,10 @@ static void run_row(bench_job *J, bench_row *r)
                                  : tune_ref_plan_margin(&spec, topt.plan_margin, topt.plan_margin_hoist, &ref, err,
                                                         sizeof err);
             if (rc == TUNE_SUCCESS) r->T_ref = tune_ref_T(ref);
-            t0 = crane_now_s(); /* the flight alone, not the reference's planning */
+            t0 = rtg_now_s(); /* the flight alone, not the reference's planning */
             if (rc == TUNE_SUCCESS)
                 rc = tune_fly(ref, te, NULL, &to, r->want_traces ? fly_sample : NULL, &r->tr_tu, &tr, err, sizeof err);
-            r->tu_s = crane_now_s() - t0;
+            r->tu_s = rtg_now_s() - t0;
             tune_ref_free(ref);
             if (rc == TUNE_SUCCESS) {
                 r->tu_run = 1;
@@ -278,14 +278,14 @@ int rtg_parse_list(const char *s, double **out, int *n, char *err, size_t errlen
             return -1;
         }
         int m = (int)floor((b - a) / st + 1e-9) + 1;
-        *out = crane_malloc((size_t)m * sizeof **out);
+        *out = rtg_malloc((size_t)m * sizeof **out);
         if (!*out) return -1;
         for (int i = 0; i < m; i++) (*out)[i] = a + st * i;
         *n = m;
         return 0;
     }
     int cap = 16;
-    *out = crane_malloc((size_t)cap * sizeof **out);
+    *out = rtg_malloc((size_t)cap * sizeof **out);
     if (!*out) return -1;
     const char *p = s;
     while (*p) {
@@ -293,14 +293,14 @@ int rtg_parse_list(const char *s, double **out, int *n, char *err, size_t errlen
         double v = strtod(p, &end);
         if (end == p || !isfinite(v) || (*end && *end != ',')) {
             snprintf(err, errlen, "'%s': expected numbers separated by commas, or FROM:TO:STEP", s);
-            crane_free(*out);
+            rtg_free(*out);
             *out = NULL;
             return -1;
         }
         if (*n == cap) {
             cap *= 2;
-            double *nd = crane_realloc(*out, (size_t)cap * sizeof *nd);
-            if (!nd) { crane_free(*out); *out = NULL; return -1; }
+            double *nd = rtg_realloc(*out, (size_t)cap * sizeof *nd);
+            if (!nd) { rtg_free(*out); *out = NULL; return -1; }
             *out = nd;
         }
         (*out)[(*n)++] = v;
@@ -308,7 +308,7 @@ int rtg_parse_list(const char *s, double **out, int *n, char *err, size_t errlen
     }
     if (*n == 0) {
         snprintf(err, errlen, "empty list");
-        crane_free(*out);
+        rtg_free(*out);
         *out = NULL;
         return -1;
     }
@@ -457,8 +457,8 @@ static int plot(const char *dir, const bench_row *rows, int n, int ishort, int i
         snprintf(err, errlen, "%.900s: cannot create or write the plot folder: %s", dir, strerror(errno));
         return -1;
     }
-    char *tdir = crane_malloc(strlen(dir) + 32);
-    char **tmp = crane_calloc(NPLOT_FILES, sizeof *tmp);
+    char *tdir = rtg_malloc(strlen(dir) + 32);
+    char **tmp = rtg_calloc(NPLOT_FILES, sizeof *tmp);
     int rc = -1, made = 0, held = 0;
     static const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
     struct sigaction prev[3];
@@ -487,7 +487,7 @@ static int plot(const char *dir, const bench_row *rows, int n, int ishort, int i
     }
     made = 1;
     for (int i = 0; i < NPLOT_FILES; i++) {
-        tmp[i] = crane_malloc(strlen(tdir) + strlen(plot_files[i]) + 2);
+        tmp[i] = rtg_malloc(strlen(tdir) + strlen(plot_files[i]) + 2);
         if (!tmp[i]) {
             snprintf(err, errlen, "out of memory");
             goto out;
@@ -510,11 +510,11 @@ out:
     for (int i = 0; tmp && i < NPLOT_FILES; i++)
         if (tmp[i]) {
             if (made) unlink(tmp[i]); /* what was not renamed */
-            crane_free(tmp[i]);
+            rtg_free(tmp[i]);
         }
     if (made) rmdir(tdir);
-    crane_free(tmp);
-    crane_free(tdir);
+    rtg_free(tmp);
+    rtg_free(tdir);
     if (held) {
         /* the handlers back, the mask back: a signal that came meanwhile ends the run now */
         for (int i = 0; i < 3; i++)
@@ -532,7 +532,7 @@ static double median(double *v, int n)
     for (int i = 0; i < n; i++)
         if (isfinite(v[i])) v[m++] = v[i];
     if (!m) return NAN;
-    qsort(v, (size_t)m, sizeof *v, crane_cmp_double);
+    qsort(v, (size_t)m, sizeof *v, rtg_cmp_double);
     return v[m / 2];
 }
 
@@ -557,9 +557,9 @@ static double sim_speed(void)
     char err[256];
     for (int i = 0; i < 9; i++) {
         long n = 0;
-        double t0 = crane_now_s();
+        double t0 = rtg_now_s();
         crane_simulate_case(c, count_sample, &n, err, sizeof err);
-        t[i] = crane_now_s() - t0;
+        t[i] = rtg_now_s() - t0;
     }
     double tend = crane_case_sim(c)->t_end;
     crane_case_free(c);
@@ -620,7 +620,7 @@ int cmd_bench(int argc, char **argv)
             if (c && crane_case_status(c)) snprintf(err, sizeof err, "%s", crane_case_error(c));
             crane_case_free(c);
             rtg_args_free(&args);
-            crane_free(d0);
+            rtg_free(d0);
             return rtg_fail(RTG_EXIT_USAGE, "bench: %s", err);
         }
         crane_case_free(c);
@@ -630,16 +630,16 @@ int cmd_bench(int argc, char **argv)
                 rtg_fail(RTG_EXIT_USAGE, "bench: %s", e ? fz_engine_error(e) : "out of memory");
                 fz_engine_free(e);
                 rtg_args_free(&args);
-                crane_free(d0);
+                rtg_free(d0);
                 return RTG_EXIT_USAGE;
             }
             fz_engine_free(e);
         }
     }
-    J.rows = crane_calloc((size_t)n, sizeof *J.rows);
+    J.rows = rtg_calloc((size_t)n, sizeof *J.rows);
     if (!J.rows) {
         rtg_args_free(&args);
-        crane_free(d0);
+        rtg_free(d0);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
     int ishort = 0, ilong = 0;
@@ -651,13 +651,13 @@ int cmd_bench(int argc, char **argv)
     if (plot_dir) J.rows[ishort].want_traces = J.rows[ilong].want_traces = 1;
     if (jobs > n) jobs = n;
     pthread_t th[256];
-    double t_all = crane_now_s();
+    double t_all = rtg_now_s();
     int nth = 0;
     for (int k = 0; k < jobs; k++)
         if (pthread_create(&th[nth], NULL, worker, &J) == 0) nth++;
     if (nth == 0) worker(&J);
     for (int k = 0; k < nth; k++) pthread_join(th[k], NULL);
-    t_all = crane_now_s() - t_all;
+    t_all = rtg_now_s() - t_all;
     if (J.tty) fputc('\n', stderr);
 
     /* table */
@@ -700,13 +700,13 @@ int cmd_bench(int argc, char **argv)
            "([tune] plan_margin: 0.9 of the trolley limits; its T is T_ref_tuned in the CSV); dev_tu: the\n"
            "largest distance between its spreader and that plan's.\n");
     /* performance */
-    double *tp = crane_malloc((size_t)n * sizeof *tp), *tt = crane_malloc((size_t)n * sizeof *tt),
-           *tu = crane_malloc((size_t)n * sizeof *tu);
+    double *tp = rtg_malloc((size_t)n * sizeof *tp), *tt = rtg_malloc((size_t)n * sizeof *tt),
+           *tu = rtg_malloc((size_t)n * sizeof *tu);
     int code = failed ? RTG_EXIT_FAIL : RTG_EXIT_OK;
     if (!tp || !tt || !tu) {
-        crane_free(tp);
-        crane_free(tt);
-        crane_free(tu);
+        rtg_free(tp);
+        rtg_free(tt);
+        rtg_free(tu);
         code = rtg_fail(RTG_EXIT_FAIL, "bench: out of memory (nothing written)");
         goto done;
     }
@@ -722,13 +722,13 @@ int cmd_bench(int argc, char **argv)
     printf("  plan time per move:                 %.3f s\n", median(tp, n));
     printf("  closed loop, thesis controller:     %.2f ms\n", 1e3 * median(tt, n));
     if (fis) printf("  closed loop, tuned controller:      %.2f ms\n", 1e3 * median(tu, n));
-    crane_free(tp);
-    crane_free(tt);
-    crane_free(tu);
+    rtg_free(tp);
+    rtg_free(tt);
+    rtg_free(tu);
     /* CSV */
     if (out_path) {
-        crane_out o;
-        if (crane_out_open(&o, out_path, err, sizeof err)) {
+        rtg_out o;
+        if (rtg_out_open(&o, out_path, err, sizeof err)) {
             rtg_fail(RTG_EXIT_USAGE, "bench: %s", err);
             code = RTG_EXIT_USAGE;
         } else {
@@ -743,7 +743,7 @@ int cmd_bench(int argc, char **argv)
                 for (int k = 0; k < 16; k++) fprintf(o.f, k ? ",%.10g" : "%.10g", v[k]);
                 fprintf(o.f, "\n");
             }
-            if (crane_out_commit(&o, err, sizeof err)) {
+            if (rtg_out_commit(&o, err, sizeof err)) {
                 rtg_fail(RTG_EXIT_FAIL, "bench: %s", err);
                 code = RTG_EXIT_FAIL;
             }
@@ -766,8 +766,8 @@ done:
         trace_free(&J.rows[i].tr_th);
         trace_free(&J.rows[i].tr_tu);
     }
-    crane_free(J.rows);
+    rtg_free(J.rows);
     rtg_args_free(&args);
-    crane_free(d0);
+    rtg_free(d0);
     return code;
 }

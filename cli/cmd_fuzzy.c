@@ -104,15 +104,15 @@ int cmd_fuzzy(int argc, char **argv)
         crane_case_free(c);
         return code;
     }
-    crane_out out = {0}, js = {0};
-    if (out_path && crane_out_open(&out, out_path, err, sizeof err)) {
+    rtg_out out = {0}, js = {0};
+    if (out_path && rtg_out_open(&out, out_path, err, sizeof err)) {
         fz_engine_free(e);
         crane_case_free(c);
         return rtg_fail(RTG_EXIT_USAGE, "%s", err);
     }
-    if (json_path && crane_out_open(&js, json_path, err, sizeof err)) {
+    if (json_path && rtg_out_open(&js, json_path, err, sizeof err)) {
         if (out_path)
-            crane_out_abort(&out);
+            rtg_out_abort(&out);
         fz_engine_free(e);
         crane_case_free(c);
         return rtg_fail(RTG_EXIT_USAGE, "%s", err);
@@ -162,9 +162,9 @@ int cmd_fuzzy(int argc, char **argv)
     crane_case_free(c);
     if (rc != FZ_OK) {
         if (out_path)
-            crane_out_abort(&out);
+            rtg_out_abort(&out);
         if (json_path)
-            crane_out_abort(&js);
+            rtg_out_abort(&js);
         return rtg_fail(rc == FZ_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL, "fuzzy %s: %s", case_path, err);
     }
     const char *fisname = fis ? fis : "thesis (built in)";
@@ -172,12 +172,12 @@ int cmd_fuzzy(int argc, char **argv)
         write_json(js.f, &r, fisname, d0, tracking ? &tr : NULL);
     else
         write_json(stdout, &r, fisname, d0, tracking ? &tr : NULL);
-    if (out_path && crane_out_commit(&out, err, sizeof err)) {
+    if (out_path && rtg_out_commit(&out, err, sizeof err)) {
         if (json_path)
-            crane_out_abort(&js);
+            rtg_out_abort(&js);
         return rtg_fail(RTG_EXIT_FAIL, "%s", err);
     }
-    if (json_path && crane_out_commit(&js, err, sizeof err))
+    if (json_path && rtg_out_commit(&js, err, sizeof err))
         return rtg_fail(RTG_EXIT_FAIL, "%s", err);
     if (!r.landed)
         return rtg_fail(RTG_EXIT_FAIL, "fuzzy %s: the spreader did not land within t_max", case_path);

@@ -109,7 +109,7 @@ static int write_atomic(const char *path, const crane_geom_pose *p, const crane_
                         const crane_geom_ext a[4], const crane_geom_ext *b)
 {
     size_t n = strlen(path);
-    char *tmp = crane_malloc(n + 16);
+    char *tmp = rtg_malloc(n + 16);
     if (!tmp)
         return rtg_fail(RTG_EXIT_FAIL, "geomext: out of memory");
     memcpy(tmp, path, n);
@@ -118,7 +118,7 @@ static int write_atomic(const char *path, const crane_geom_pose *p, const crane_
     if (fd < 0) {
         int rc = rtg_fail(RTG_EXIT_USAGE, "geomext: --json: cannot create a file beside '%s': %s",
                           path, strerror(errno));
-        crane_free(tmp);
+        rtg_free(tmp);
         return rc;
     }
     mode_t mask = umask(0); /* mkstemp makes 0600: give the file the usual mode */
@@ -128,7 +128,7 @@ static int write_atomic(const char *path, const crane_geom_pose *p, const crane_
     if (!f) {
         close(fd);
         unlink(tmp);
-        crane_free(tmp);
+        rtg_free(tmp);
         return rtg_fail(RTG_EXIT_USAGE, "geomext: --json: cannot write '%s'", path);
     }
     write_json(f, p, h, a, b);
@@ -140,10 +140,10 @@ static int write_atomic(const char *path, const crane_geom_pose *p, const crane_
         int rc = rtg_fail(RTG_EXIT_USAGE, "geomext: --json: cannot write '%s': %s", path,
                           strerror(errno));
         unlink(tmp);
-        crane_free(tmp);
+        rtg_free(tmp);
         return rc;
     }
-    crane_free(tmp);
+    rtg_free(tmp);
     return RTG_EXIT_OK;
 }
 

@@ -66,34 +66,34 @@ int cmd_plan(int argc, char **argv)
 
     /* outputs: the summary always (it records a failure too), the plan only when optimal */
     if (json_path) {
-        crane_out o = {0};
-        if (crane_out_open(&o, json_path, err, sizeof err)) {
+        rtg_out o = {0};
+        if (rtg_out_open(&o, json_path, err, sizeof err)) {
             plan_free(p);
             return rtg_fail(RTG_EXIT_USAGE, "%s", err);
         }
         plan_write_json(p, o.f, NULL);
-        if (crane_out_commit(&o, err, sizeof err)) {
+        if (rtg_out_commit(&o, err, sizeof err)) {
             plan_free(p);
             return rtg_fail(RTG_EXIT_FAIL, "%s", err);
         }
     }
     if (r == PLAN_OPTIMAL && case_out) {
-        crane_out o = {0};
-        if (crane_out_open(&o, case_out, err, sizeof err)) {
+        rtg_out o = {0};
+        if (rtg_out_open(&o, case_out, err, sizeof err)) {
             plan_free(p);
             return rtg_fail(RTG_EXIT_USAGE, "%s", err);
         }
         plan_write_case(p, o.f);
-        if (crane_out_commit(&o, err, sizeof err)) {
+        if (rtg_out_commit(&o, err, sizeof err)) {
             plan_free(p);
             return rtg_fail(RTG_EXIT_FAIL, "%s", err);
         }
     }
     if (r == PLAN_OPTIMAL) {
-        crane_out o = {0};
+        rtg_out o = {0};
         FILE *f = stdout;
         if (out_path) {
-            if (crane_out_open(&o, out_path, err, sizeof err)) {
+            if (rtg_out_open(&o, out_path, err, sizeof err)) {
                 plan_free(p);
                 return rtg_fail(RTG_EXIT_USAGE, "%s", err);
             }
@@ -101,9 +101,9 @@ int cmd_plan(int argc, char **argv)
         }
         plan_result w = plan_write_csv(p, f);
         if (w != PLAN_OPTIMAL) {
-            if (out_path) crane_out_abort(&o);
+            if (out_path) rtg_out_abort(&o);
             code = rtg_fail(RTG_EXIT_FAIL, "plan: %s", plan_error(p));
-        } else if (out_path && crane_out_commit(&o, err, sizeof err)) {
+        } else if (out_path && rtg_out_commit(&o, err, sizeof err)) {
             code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
         }
     }

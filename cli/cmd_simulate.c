@@ -48,10 +48,10 @@ int cmd_simulate(int argc, char **argv)
     }
     const int cables = crane_case_params(c)->kind == CRANE_MODEL_CABLES;
     char err[1024] = "";
-    crane_out out = {0};
+    rtg_out out = {0};
     sim_out so = {stdout};
     if (out_path) {
-        if (crane_out_open(&out, out_path, err, sizeof err)) {
+        if (rtg_out_open(&out, out_path, err, sizeof err)) {
             crane_case_free(c);
             return rtg_fail(RTG_EXIT_USAGE, "%s", err);
         }
@@ -67,9 +67,9 @@ int cmd_simulate(int argc, char **argv)
     }
     crane_case_free(c);
     if (rc) {
-        if (out_path) crane_out_abort(&out);
+        if (out_path) rtg_out_abort(&out);
         return rtg_fail(rc == CRANE_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL, "simulate %s: %s", case_path, err);
     }
-    if (out_path && crane_out_commit(&out, err, sizeof err)) return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+    if (out_path && rtg_out_commit(&out, err, sizeof err)) return rtg_fail(RTG_EXIT_FAIL, "%s", err);
     return RTG_EXIT_OK;
 }

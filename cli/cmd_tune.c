@@ -140,14 +140,14 @@ int cmd_tune(int argc, char **argv)
         return code;
     }
     /* the outputs must be writable before a long run starts */
-    crane_out chk = {0};
-    if (crane_out_open(&chk, out_path, err, sizeof err) ||
-        (crane_out_abort(&chk), json_path && crane_out_open(&chk, json_path, err, sizeof err))) {
+    rtg_out chk = {0};
+    if (rtg_out_open(&chk, out_path, err, sizeof err) ||
+        (rtg_out_abort(&chk), json_path && rtg_out_open(&chk, json_path, err, sizeof err))) {
         tune_free(t);
         return rtg_fail(RTG_EXIT_USAGE, "%s", err);
     }
     if (json_path)
-        crane_out_abort(&chk);
+        rtg_out_abort(&chk);
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -168,24 +168,24 @@ int cmd_tune(int argc, char **argv)
         return code;
     }
     /* write: signals now only end the process after the files are complete */
-    crane_out fo = {0}, jo = {0};
+    rtg_out fo = {0}, jo = {0};
     int code = RTG_EXIT_OK;
-    if (crane_out_open(&fo, out_path, err, sizeof err) == CRANE_OK) {
+    if (rtg_out_open(&fo, out_path, err, sizeof err) == CRANE_OK) {
         if (tune_write_fll(t, fo.f) != TUNE_SUCCESS) {
-            crane_out_abort(&fo);
+            rtg_out_abort(&fo);
             code = rtg_fail(RTG_EXIT_FAIL, "tune: %s", tune_error(t));
-        } else if (crane_out_commit(&fo, err, sizeof err)) {
+        } else if (rtg_out_commit(&fo, err, sizeof err)) {
             code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
         }
     } else {
         code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
     }
     if (code == RTG_EXIT_OK && json_path) {
-        if (crane_out_open(&jo, json_path, err, sizeof err) == CRANE_OK) {
+        if (rtg_out_open(&jo, json_path, err, sizeof err) == CRANE_OK) {
             if (tune_write_report(t, jo.f) != TUNE_SUCCESS) {
-                crane_out_abort(&jo);
+                rtg_out_abort(&jo);
                 code = rtg_fail(RTG_EXIT_FAIL, "tune: report: %s", tune_error(t));
-            } else if (crane_out_commit(&jo, err, sizeof err)) {
+            } else if (rtg_out_commit(&jo, err, sizeof err)) {
                 code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
             }
         } else {

@@ -104,7 +104,7 @@ int main(int argc, char **argv)
         usage(stderr);
         return RTG_EXIT_USAGE;
     }
-    crane_out_cleanup_on_signals();
+    rtg_out_cleanup_on_signals();
     const char *name = argv[1];
     if (!strcmp(name, "--version") || !strcmp(name, "version")) {
         printf("rtg %s\n", RTG_VERSION);

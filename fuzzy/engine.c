@@ -41,7 +41,7 @@ const char *fz_result_to_string(fz_result r)
 char *fz_strdup(const char *s)
 {
     size_t n = strlen(s) + 1;
-    char *d = crane_malloc(n);
+    char *d = rtg_malloc(n);
     if (d)
         memcpy(d, s, n);
     return d;
@@ -154,23 +154,23 @@ int fz_engine_finish(fz_engine *e)
 {
     int maxb = 2;
     for (int i = 0; i < e->nin; i++) {
-        crane_free(e->in[i].mu_in);
-        e->in[i].mu_in = crane_calloc((size_t)e->in[i].nterms + 1, sizeof(double));
+        rtg_free(e->in[i].mu_in);
+        e->in[i].mu_in = rtg_calloc((size_t)e->in[i].nterms + 1, sizeof(double));
         if (!e->in[i].mu_in)
             return -1;
     }
     for (int j = 0; j < e->nout; j++) {
         fz_var *v = &e->out[j];
-        crane_free(v->deg);
-        v->deg = crane_calloc((size_t)v->nterms + 1, sizeof(double));
+        rtg_free(v->deg);
+        v->deg = rtg_calloc((size_t)v->nterms + 1, sizeof(double));
         if (!v->deg)
             return -1;
         v->previous = NAN;
         if (6 * v->nterms + 2 > maxb)
             maxb = 6 * v->nterms + 2;
     }
-    crane_free(e->xs);
-    e->xs = crane_malloc((size_t)maxb * sizeof(double));
+    rtg_free(e->xs);
+    e->xs = rtg_malloc((size_t)maxb * sizeof(double));
     if (!e->xs)
         return -1;
     e->xs_cap = maxb;
@@ -178,10 +178,10 @@ int fz_engine_finish(fz_engine *e)
     for (int j = 0; j < e->nout; j++)
         if (e->out[j].nterms > maxt)
             maxt = e->out[j].nterms;
-    crane_free(e->ya);
-    crane_free(e->yb);
-    e->ya = crane_malloc((size_t)maxt * sizeof(double));
-    e->yb = crane_malloc((size_t)maxt * sizeof(double));
+    rtg_free(e->ya);
+    rtg_free(e->yb);
+    e->ya = rtg_malloc((size_t)maxt * sizeof(double));
+    e->yb = rtg_malloc((size_t)maxt * sizeof(double));
     if (!e->ya || !e->yb)
         return -1;
     return 0;
@@ -190,12 +190,12 @@ int fz_engine_finish(fz_engine *e)
 static void free_var(fz_var *v)
 {
     for (int k = 0; k < v->nterms; k++)
-        crane_free(v->terms[k].name);
-    crane_free(v->terms);
-    crane_free(v->name);
-    crane_free(v->description);
-    crane_free(v->deg);
-    crane_free(v->mu_in);
+        rtg_free(v->terms[k].name);
+    rtg_free(v->terms);
+    rtg_free(v->name);
+    rtg_free(v->description);
+    rtg_free(v->deg);
+    rtg_free(v->mu_in);
 }
 
 void fz_engine_destroy_parts(fz_engine *e)
@@ -207,22 +207,22 @@ void fz_engine_destroy_parts(fz_engine *e)
     for (int b = 0; b < e->nblocks; b++) {
         fz_block *bl = &e->blocks[b];
         for (int r = 0; r < bl->nrules; r++) {
-            crane_free(bl->rules[r].ante);
-            crane_free(bl->rules[r].cons);
-            crane_free(bl->rules[r].text);
+            rtg_free(bl->rules[r].ante);
+            rtg_free(bl->rules[r].cons);
+            rtg_free(bl->rules[r].text);
         }
-        crane_free(bl->rules);
-        crane_free(bl->name);
-        crane_free(bl->description);
+        rtg_free(bl->rules);
+        rtg_free(bl->name);
+        rtg_free(bl->description);
     }
-    crane_free(e->in);
-    crane_free(e->out);
-    crane_free(e->blocks);
-    crane_free(e->name);
-    crane_free(e->description);
-    crane_free(e->xs);
-    crane_free(e->ya);
-    crane_free(e->yb);
+    rtg_free(e->in);
+    rtg_free(e->out);
+    rtg_free(e->blocks);
+    rtg_free(e->name);
+    rtg_free(e->description);
+    rtg_free(e->xs);
+    rtg_free(e->ya);
+    rtg_free(e->yb);
 }
 
 void fz_engine_free(fz_engine *e)
@@ -230,7 +230,7 @@ void fz_engine_free(fz_engine *e)
     if (!e)
         return;
     fz_engine_destroy_parts(e);
-    crane_free(e);
+    rtg_free(e);
 }
 
 /* ------------------------------------------------------------------ */

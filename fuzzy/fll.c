@@ -69,7 +69,7 @@ static int nomem(parser *P)
 /* grow *arr (element size sz) to hold n + 1 */
 static int grow(void **arr, int n, size_t sz)
 {
-    void *p = crane_realloc(*arr, (size_t)(n + 1) * sz);
+    void *p = rtg_realloc(*arr, (size_t)(n + 1) * sz);
     if (!p)
         return -1;
     *arr = p;
@@ -247,14 +247,14 @@ static int parse_rule(parser *P, int b, int line, const char *text)
     for (;;) {
         /* proposition: VAR is [not] TERM */
         if (i >= n) {
-            crane_free(ru.ante);
-            crane_free(ru.cons);
+            rtg_free(ru.ante);
+            rtg_free(ru.cons);
             return perr(P, line, "rule: incomplete proposition after '%s'", tok[i - 1]);
         }
         const char *vn = tok[i];
         if (i + 1 >= n || strcmp(tok[i + 1], "is")) {
-            crane_free(ru.ante);
-            crane_free(ru.cons);
+            rtg_free(ru.ante);
+            rtg_free(ru.cons);
             return perr(P, line, "rule: expected 'is' after '%s'", vn);
         }
         int neg = 0, j = i + 2;
@@ -263,15 +263,15 @@ static int parse_rule(parser *P, int b, int line, const char *text)
             j++;
         }
         if (j >= n) {
-            crane_free(ru.ante);
-            crane_free(ru.cons);
+            rtg_free(ru.ante);
+            rtg_free(ru.cons);
             return perr(P, line, "rule: missing term after '%s is'", vn);
         }
         const char *tn = tok[j];
         int vi = then_seen ? fz_engine_output_index(e, vn) : fz_engine_input_index(e, vn);
         if (vi < 0) {
-            crane_free(ru.ante);
-            crane_free(ru.cons);
+            rtg_free(ru.ante);
+            rtg_free(ru.cons);
             if (then_seen && fz_engine_input_index(e, vn) >= 0)
                 return perr(P, line, "rule: '%s' is an input, not an output", vn);
             if (!then_seen && fz_engine_output_index(e, vn) >= 0)
@@ -281,8 +281,8 @@ static int parse_rule(parser *P, int b, int line, const char *text)
         const fz_var *v = then_seen ? &e->out[vi] : &e->in[vi];
         int ti = find_term(v, tn);
         if (ti < 0) {
-            crane_free(ru.ante);
-            crane_free(ru.cons);
+            rtg_free(ru.ante);
+            rtg_free(ru.cons);
             if (is_hedge(tn))
                 return perr(P, line, "rule: hedge '%s' is not supported", tn);
             return perr(P, line, "rule: unknown term '%s' of variable '%s'", tn, vn);
@@ -290,15 +290,15 @@ static int parse_rule(parser *P, int b, int line, const char *text)
         fz_prop pr = {vi, ti, neg};
         if (then_seen) {
             if (grow((void **)&ru.cons, ru.ncons, sizeof pr)) {
-                crane_free(ru.ante);
-                crane_free(ru.cons);
+                rtg_free(ru.ante);
+                rtg_free(ru.cons);
                 return nomem(P);
             }
             ru.cons[ru.ncons++] = pr;
         } else {
             if (grow((void **)&ru.ante, ru.nante, sizeof pr)) {
-                crane_free(ru.ante);
-                crane_free(ru.cons);
+                rtg_free(ru.ante);
+                rtg_free(ru.cons);
                 return nomem(P);
             }
             ru.ante[ru.nante++] = pr;
@@ -306,8 +306,8 @@ static int parse_rule(parser *P, int b, int line, const char *text)
         i = j + 1;
         if (i >= n) {
             if (!then_seen) {
-                crane_free(ru.ante);
-                crane_free(ru.cons);
+                rtg_free(ru.ante);
+                rtg_free(ru.cons);
                 return perr(P, line, "rule: missing 'then'");
             }
             break;
@@ -319,8 +319,8 @@ static int parse_rule(parser *P, int b, int line, const char *text)
         }
         if (then_seen && !strcmp(tok[i], "with")) {
             if (i + 2 != n || parse_num(tok[i + 1], &ru.weight) || !(ru.weight >= 0.0 && ru.weight <= 1.0)) {
-                crane_free(ru.ante);
-                crane_free(ru.cons);
+                rtg_free(ru.ante);
+                rtg_free(ru.cons);
                 return perr(P, line, "rule: 'with' needs one weight in [0, 1] at the end");
             }
             ru.has_weight = 1;
@@ -328,39 +328,39 @@ static int parse_rule(parser *P, int b, int line, const char *text)
         }
         int c = !strcmp(tok[i], "and") ? 1 : !strcmp(tok[i], "or") ? 2 : 0;
         if (!c || (then_seen && c == 2)) {
-            crane_free(ru.ante);
-            crane_free(ru.cons);
+            rtg_free(ru.ante);
+            rtg_free(ru.cons);
             return perr(P, line, "rule: unexpected '%s'", tok[i]);
         }
         if (!then_seen) {
             if (conn && c != conn) {
-                crane_free(ru.ante);
-                crane_free(ru.cons);
+                rtg_free(ru.ante);
+                rtg_free(ru.cons);
                 return perr(P, line, "rule: mixing 'and' and 'or' is not supported");
             }
             conn = c;
         }
         i++;
         if (i >= n) {
-            crane_free(ru.ante);
-            crane_free(ru.cons);
+            rtg_free(ru.ante);
+            rtg_free(ru.cons);
             return perr(P, line, "rule: incomplete proposition after '%s'", tok[i - 1]);
         }
     }
     ru.is_or = conn == 2;
     if (conn == 1 && bl->conj == FZ_OP_NONE) {
-        crane_free(ru.ante);
-        crane_free(ru.cons);
+        rtg_free(ru.ante);
+        rtg_free(ru.cons);
         return perr(P, line, "rule uses 'and' but the rule block's conjunction is none");
     }
     if (conn == 2 && bl->disj == FZ_OP_NONE) {
-        crane_free(ru.ante);
-        crane_free(ru.cons);
+        rtg_free(ru.ante);
+        rtg_free(ru.cons);
         return perr(P, line, "rule uses 'or' but the rule block's disjunction is none");
     }
     if (grow((void **)&bl->rules, bl->nrules, sizeof ru)) {
-        crane_free(ru.ante);
-        crane_free(ru.cons);
+        rtg_free(ru.ante);
+        rtg_free(ru.cons);
         return nomem(P);
     }
     bl->rules[bl->nrules++] = ru;
@@ -371,7 +371,7 @@ enum { SEC_NONE, SEC_ENGINE, SEC_IN, SEC_OUT, SEC_BLOCK };
 
 static int set_desc(char **dst, const char *val)
 {
-    crane_free(*dst);
+    rtg_free(*dst);
     *dst = fz_strdup(val);
     return *dst ? 0 : -1;
 }
@@ -569,7 +569,7 @@ static int parse_text(parser *P, char *text)
 
 fz_engine *fz_engine_parse(const char *text, const char *name)
 {
-    fz_engine *e = crane_calloc(1, sizeof *e);
+    fz_engine *e = rtg_calloc(1, sizeof *e);
     if (!e)
         return NULL;
     e->status = FZ_OK;
@@ -584,11 +584,11 @@ fz_engine *fz_engine_parse(const char *text, const char *name)
         if (fz_engine_finish(e))
             nomem(&P);
     }
-    crane_free(copy);
+    rtg_free(copy);
     for (int r = 0; r < P.npend; r++)
-        crane_free(P.pend[r].text);
-    crane_free(P.pend);
-    crane_free(P.block_has_impl);
+        rtg_free(P.pend[r].text);
+    rtg_free(P.pend);
+    rtg_free(P.block_has_impl);
     return e;
 }
 
@@ -596,7 +596,7 @@ fz_engine *fz_engine_load(const char *path)
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
-        fz_engine *e = crane_calloc(1, sizeof *e);
+        fz_engine *e = rtg_calloc(1, sizeof *e);
         if (!e)
             return NULL;
         e->status = FZ_ERR_IO;
@@ -604,15 +604,15 @@ fz_engine *fz_engine_load(const char *path)
         return e;
     }
     size_t cap = 4096, n = 0;
-    char *buf = crane_malloc(cap);
+    char *buf = rtg_malloc(cap);
     while (buf) {
         size_t got = fread(buf + n, 1, cap - n - 1, f);
         n += got;
         if (n + 1 < cap)
             break;
-        char *nb = crane_realloc(buf, cap * 2);
+        char *nb = rtg_realloc(buf, cap * 2);
         if (!nb) {
-            crane_free(buf);
+            rtg_free(buf);
             buf = NULL;
             break;
         }
@@ -626,13 +626,13 @@ fz_engine *fz_engine_load(const char *path)
     buf[n] = '\0';
     fz_engine *e;
     if (rerr) {
-        e = crane_calloc(1, sizeof *e);
+        e = rtg_calloc(1, sizeof *e);
         if (e) {
             e->status = FZ_ERR_IO;
             snprintf(e->err, sizeof e->err, "%s: read error", path);
         }
     } else if (memchr(buf, '\0', n)) {
-        e = crane_calloc(1, sizeof *e);
+        e = rtg_calloc(1, sizeof *e);
         if (e) {
             e->status = FZ_ERR_PARSE;
             snprintf(e->err, sizeof e->err, "%s:1: not a text file", path);
@@ -640,7 +640,7 @@ fz_engine *fz_engine_load(const char *path)
     } else {
         e = fz_engine_parse(buf, path);
     }
-    crane_free(buf);
+    rtg_free(buf);
     return e;
 }
 
@@ -763,7 +763,7 @@ fz_engine *fz_engine_clone(const fz_engine *e)
     if (!buf)
         return NULL;
     fz_engine *c = fz_engine_parse(buf, e->name ? e->name : "<clone>");
-    crane_free(buf);
+    rtg_free(buf);
     if (c && c->status != FZ_OK) {
         fz_engine_free(c);
         return NULL;

@@ -579,12 +579,12 @@ void crane_cables_sim_free(crane_cables_sim *s)
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
     if (s->ctx) SUNContext_Free(&s->ctx);
-    crane_free(s);
+    rtg_free(s);
 }
 
 crane_cables_sim *crane_cables_sim_create(const crane_params *p, double rtol, double atol)
 {
-    crane_cables_sim *s = crane_calloc(1, sizeof *s);
+    crane_cables_sim *s = rtg_calloc(1, sizeof *s);
     if (!s) return NULL;
     s->par = *p;
     if (SUNContext_Create(NULL, &s->ctx)) goto fail;
@@ -781,7 +781,7 @@ done:
         stats->nrhs = s->nrhs;
         stats->njac = s->njac;
     }
-    crane_free(sw);
+    rtg_free(sw);
     crane_cables_sim_free(s);
     return rc;
 }

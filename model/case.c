@@ -96,7 +96,7 @@ static crane_result add_entry(crane_case *c, const char *file, int line, const c
     }
     if (c->n == c->cap) {
         int cap = c->cap ? 2 * c->cap : 32;
-        case_entry *ne = crane_realloc(c->e, (size_t)cap * sizeof *ne);
+        case_entry *ne = rtg_realloc(c->e, (size_t)cap * sizeof *ne);
         if (!ne) { c->status = CRANE_ERR_NOMEM; snprintf(c->err, sizeof c->err, "out of memory"); return CRANE_ERR_NOMEM; }
         c->e = ne;
         c->cap = cap;
@@ -107,7 +107,7 @@ static crane_result add_entry(crane_case *c, const char *file, int line, const c
     e->line = line;
     snprintf(e->section, sizeof e->section, "%s", section);
     snprintf(e->key, sizeof e->key, "%s", key);
-    e->value = crane_strdup(value);
+    e->value = rtg_strdup(value);
     if (!e->value) { c->status = CRANE_ERR_NOMEM; snprintf(c->err, sizeof c->err, "out of memory"); return CRANE_ERR_NOMEM; }
     c->n++;
     return CRANE_OK;
@@ -202,10 +202,10 @@ static crane_result parse_set(crane_case *c, const char *set)
     section[ns] = '\0';
     memcpy(key, dot + 1, nk);
     key[nk] = '\0';
-    char *val = crane_strdup(eq + 1);
+    char *val = rtg_strdup(eq + 1);
     if (!val) return CRANE_ERR_NOMEM;
     crane_result rc = add_entry(c, "--set", 0, trim(section), trim(key), trim(val));
-    crane_free(val);
+    rtg_free(val);
     return rc;
 }
 
@@ -355,8 +355,8 @@ static crane_result parse_profile(crane_case *c, case_entry *e, double scale, cr
     e->used = 1;
     const char *s = e->value;
     int cap = 8, n = 0;
-    double *acc = crane_malloc((size_t)cap * sizeof *acc), *dur = crane_malloc((size_t)cap * sizeof *dur);
-    if (!acc || !dur) { crane_free(acc); crane_free(dur); return CRANE_ERR_NOMEM; }
+    double *acc = rtg_malloc((size_t)cap * sizeof *acc), *dur = rtg_malloc((size_t)cap * sizeof *dur);
+    if (!acc || !dur) { rtg_free(acc); rtg_free(dur); return CRANE_ERR_NOMEM; }
     int piece = 1;
     while (*s) {
         while (isspace((unsigned char)*s)) s++;
@@ -364,35 +364,35 @@ static crane_result parse_profile(crane_case *c, case_entry *e, double scale, cr
         char *end;
         double a = strtod(s, &end);
         if (end == s || !isfinite(a)) {
-            crane_free(acc); crane_free(dur);
+            rtg_free(acc); rtg_free(dur);
             return entry_error(c, e, "piece %d: expected 'VALUE for SECONDS', got '%s'", piece, s);
         }
         s = end;
         while (isspace((unsigned char)*s)) s++;
         if (strncmp(s, "for", 3) || !isspace((unsigned char)s[3])) {
-            crane_free(acc); crane_free(dur);
+            rtg_free(acc); rtg_free(dur);
             return entry_error(c, e, "piece %d: expected 'for' after %g", piece, a);
         }
         s += 3;
         double d = strtod(s, &end);
         if (end == s || !isfinite(d) || !(d > 0.0)) {
-            crane_free(acc); crane_free(dur);
+            rtg_free(acc); rtg_free(dur);
             return entry_error(c, e, "piece %d: duration must be a positive number of seconds", piece);
         }
         s = end;
         while (isspace((unsigned char)*s)) s++;
         if (*s == ',') s++;
         else if (*s) {
-            crane_free(acc); crane_free(dur);
+            rtg_free(acc); rtg_free(dur);
             return entry_error(c, e, "piece %d: expected ',' between pieces, got '%s'", piece, s);
         }
         if (n == cap) {
             cap *= 2;
-            double *na = crane_realloc(acc, (size_t)cap * sizeof *na);
-            if (!na) { crane_free(acc); crane_free(dur); return CRANE_ERR_NOMEM; }
+            double *na = rtg_realloc(acc, (size_t)cap * sizeof *na);
+            if (!na) { rtg_free(acc); rtg_free(dur); return CRANE_ERR_NOMEM; }
             acc = na;
-            double *nd = crane_realloc(dur, (size_t)cap * sizeof *nd);
-            if (!nd) { crane_free(acc); crane_free(dur); return CRANE_ERR_NOMEM; }
+            double *nd = rtg_realloc(dur, (size_t)cap * sizeof *nd);
+            if (!nd) { rtg_free(acc); rtg_free(dur); return CRANE_ERR_NOMEM; }
             dur = nd;
         }
         acc[n] = a * scale;
@@ -400,8 +400,8 @@ static crane_result parse_profile(crane_case *c, case_entry *e, double scale, cr
         n++;
         piece++;
     }
-    crane_free(pr->acc);
-    crane_free(pr->dur);
+    rtg_free(pr->acc);
+    rtg_free(pr->dur);
     pr->acc = acc;
     pr->dur = dur;
     pr->n = n;
@@ -652,12 +652,12 @@ static void case_defaults(crane_case *c)
 
 crane_case *crane_case_load(const char *path, int nset, const char *const *sets)
 {
-    crane_case *c = crane_calloc(1, sizeof *c);
+    crane_case *c = rtg_calloc(1, sizeof *c);
     if (!c) return NULL;
     case_defaults(c);
     if (path) {
-        c->path = crane_strdup(path);
-        if (!c->path) { crane_free(c); return NULL; }
+        c->path = rtg_strdup(path);
+        if (!c->path) { rtg_free(c); return NULL; }
         if (parse_file(c, c->path)) return c;
     }
     for (int i = 0; i < nset; i++)
@@ -680,15 +680,15 @@ const crane_simopts *crane_case_sim(const crane_case *c) { return &c->sim; }
 void crane_case_free(crane_case *c)
 {
     if (!c) return;
-    for (int i = 0; i < c->n; i++) crane_free(c->e[i].value);
-    crane_free(c->e);
+    for (int i = 0; i < c->n; i++) rtg_free(c->e[i].value);
+    rtg_free(c->e);
     for (int i = 0; i < CRANE_NU; i++) {
-        crane_free(c->inputs[i].acc);
-        crane_free(c->inputs[i].dur);
+        rtg_free(c->inputs[i].acc);
+        rtg_free(c->inputs[i].dur);
     }
     case_free_motion(c);
-    crane_free(c->path);
-    crane_free(c);
+    rtg_free(c->path);
+    rtg_free(c);
 }
 
 /* ---- input profiles, shared by the integrators ------------------------ */
@@ -707,7 +707,7 @@ int case_switch_times(const crane_case *c, double **out)
 {
     int nsw = 0;
     for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
-    double *sw = crane_malloc((size_t)(nsw + 1) * sizeof *sw);
+    double *sw = rtg_malloc((size_t)(nsw + 1) * sizeof *sw);
     if (!sw) return -1;
     int m = 0;
     for (int i = 0; i < CRANE_NU; i++) {
@@ -718,7 +718,7 @@ int case_switch_times(const crane_case *c, double **out)
         }
     }
     sw[m++] = c->sim.t_end;
-    qsort(sw, (size_t)m, sizeof *sw, crane_cmp_double);
+    qsort(sw, (size_t)m, sizeof *sw, rtg_cmp_double);
     *out = sw;
     return m;
 }

@@ -50,7 +50,7 @@ void case_motion_range(const crane_case *c, double *t0, double *t1);
  * are [start, start + dur)), 0 after the last */
 double case_profile_at(const crane_profile *pr, double t);
 /* every input switch before sim.t_end, then t_end, sorted, into *out
- * (crane_free it); returns the count, or -1 when out of memory */
+ * (rtg_free it); returns the count, or -1 when out of memory */
 int case_switch_times(const crane_case *c, double **out);
 
 #endif

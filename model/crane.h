@@ -26,29 +26,11 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "rtg_util.h"
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-/* All allocation of rtg's own code goes through these (model/alloc.c): a
- * build with -DRTG_FAULT_INJECTION=ON fails the Nth one on request
- * (RTG_FAIL_ALLOC=N), so tests can prove that every error path cleans up.
- * Release with crane_free. */
-void *crane_malloc(size_t n);
-void *crane_calloc(size_t n, size_t size);
-void *crane_realloc(void *p, size_t n);
-char *crane_strdup(const char *s);
-void crane_free(void *p);
-/* A named fault point for the solver-failure tests: in a fault-injection
- * build it is 1 when the environment variable RTG_FAIL_SOLVER names it
- * ("nlopt": the tuner hands NLopt an empty box, which NLopt itself rejects);
- * always 0 in a production build. */
-int crane_fault_point(const char *name);
-
-/* Wall-clock time for timings, s (CLOCK_MONOTONIC), and the qsort
- * comparator of doubles (ascending) (model/util.c). */
-double crane_now_s(void);
-int crane_cmp_double(const void *a, const void *b);
 
 #define CRANE_NQ 8
 #define CRANE_NX 16
@@ -279,22 +261,6 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
 /* Trajectory CSV of ../shared/interfaces.md */
 void crane_csv_header(FILE *f);
 void crane_csv_row(FILE *f, const crane_sample *smp);
-
-/* Atomic output: write into a temporary file beside path, rename on commit. */
-typedef struct crane_out {
-    FILE *f;
-    char *path;
-    char *tmp;
-} crane_out;
-crane_result crane_out_open(crane_out *o, const char *path, char *err, size_t errlen);
-crane_result crane_out_commit(crane_out *o, char *err, size_t errlen);
-void crane_out_abort(crane_out *o);
-/* Install SIGINT/SIGTERM/SIGHUP handlers that remove the temporary files
- * of outputs still being written, then die of the signal as usual: the
- * previous result (or none) stays in place, never a truncated one. The
- * front end calls it once; a command that wants to finish its work on a
- * signal (tune writes its best controller) installs its own afterwards. */
-void crane_out_cleanup_on_signals(void);
 
 /* ------------------------------------------------------------------ */
 /* Multibody reference (four elastic cables)                           */

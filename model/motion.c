@@ -48,7 +48,7 @@ static char *resolve(const crane_case *c, const char *name)
         const char *slash = strrchr(c->path, '/');
         if (slash) dn = (size_t)(slash - c->path) + 1;
     }
-    char *p = crane_malloc(dn + strlen(name) + 1);
+    char *p = rtg_malloc(dn + strlen(name) + 1);
     if (!p) return NULL;
     memcpy(p, c->path ? c->path : "", dn);
     strcpy(p + dn, name);
@@ -64,7 +64,7 @@ void case_free_motion(crane_case *c)
         if (m->coef[i]) gsl_vector_free(m->coef[i]);
     }
     if (m->dB) gsl_matrix_free(m->dB);
-    crane_free(m);
+    rtg_free(m);
     c->motion = NULL;
 }
 
@@ -77,7 +77,7 @@ crane_result case_load_motion(crane_case *c)
     if (!f) {
         crane_result r = fail(c, "%s:%d: [inputs] file: cannot open '%s': %s", e->file, e->line, path,
                               strerror(errno));
-        crane_free(path);
+        rtg_free(path);
         return r;
     }
     crane_result rc = CRANE_OK;
@@ -117,7 +117,7 @@ crane_result case_load_motion(crane_case *c)
         if (*s == '\n' || *s == '\r' || *s == '\0' || *s == '#') continue;
         if (nrow == cap) {
             cap = cap ? 2 * cap : 256;
-            double *nd = crane_realloc(data, cap * (size_t)ncol * sizeof *nd);
+            double *nd = rtg_realloc(data, cap * (size_t)ncol * sizeof *nd);
             if (!nd) { rc = CRANE_ERR_NOMEM; goto out; }
             data = nd;
         }
@@ -148,7 +148,7 @@ crane_result case_load_motion(crane_case *c)
         nrow++;
     }
     if (nrow < 8) { rc = fail(c, "%s: need at least 8 samples, got %zu", path, nrow); goto out; }
-    case_motion *m = crane_calloc(1, sizeof *m);
+    case_motion *m = rtg_calloc(1, sizeof *m);
     if (!m) { rc = CRANE_ERR_NOMEM; goto out; }
     c->motion = m;
     double tfirst = data[tcol], tlast = data[(nrow - 1) * (size_t)ncol + tcol];
@@ -204,9 +204,9 @@ crane_result case_load_motion(crane_case *c)
 out:
     gsl_set_error_handler(old);
     if (rc == CRANE_ERR_NOMEM) { c->status = rc; snprintf(c->err, sizeof c->err, "out of memory"); }
-    crane_free(data);
+    rtg_free(data);
     fclose(f);
-    crane_free(path);
+    rtg_free(path);
     return rc;
 }
 

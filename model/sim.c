@@ -237,7 +237,7 @@ static void set_map(crane_sim *s, int nq, const int *coords)
 
 crane_sim *crane_sim_create(const crane_params *p, double rtol, double atol)
 {
-    crane_sim *s = crane_calloc(1, sizeof *s);
+    crane_sim *s = rtg_calloc(1, sizeof *s);
     if (!s) return NULL;
     s->par = *p;
     s->rtol = rtol;
@@ -284,7 +284,7 @@ void crane_sim_free(crane_sim *s)
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
     if (s->ctx) SUNContext_Free(&s->ctx);
-    crane_free(s);
+    rtg_free(s);
 }
 
 const char *crane_sim_error(const crane_sim *s) { return s->err; }
@@ -527,11 +527,11 @@ crane_result crane_sim_profile(crane_sim *s, const double x0[CRANE_NX], int nseg
     for (int i = 0; i < CRANE_NU; i++) all_u[i] = i;
     const crane_sens_req req = {CRANE_NX, all_x, CRANE_NU, all_u, 0, NULL, 1};
     const int ns = crane_sens_count(&req);
-    double *S = crane_malloc((size_t)ns * CRANE_NX * sizeof *S);
-    double *Phi = crane_malloc(CRANE_NX * CRANE_NX * sizeof *Phi);
-    double *tmp = crane_malloc((size_t)CRANE_NX * CRANE_NX * sizeof *tmp);
-    double *Bu = crane_calloc((size_t)CRANE_NX * CRANE_NU * (nseg > 0 ? nseg : 1), sizeof *Bu);
-    double *Bt = crane_calloc((size_t)CRANE_NX * (nseg > 0 ? nseg : 1), sizeof *Bt);
+    double *S = rtg_malloc((size_t)ns * CRANE_NX * sizeof *S);
+    double *Phi = rtg_malloc(CRANE_NX * CRANE_NX * sizeof *Phi);
+    double *tmp = rtg_malloc((size_t)CRANE_NX * CRANE_NX * sizeof *tmp);
+    double *Bu = rtg_calloc((size_t)CRANE_NX * CRANE_NU * (nseg > 0 ? nseg : 1), sizeof *Bu);
+    double *Bt = rtg_calloc((size_t)CRANE_NX * (nseg > 0 ? nseg : 1), sizeof *Bt);
     crane_result rc = CRANE_OK;
     if (!S || !Phi || !tmp || !Bu || !Bt) { rc = CRANE_ERR_NOMEM; goto out; }
     double x[CRANE_NX];
@@ -568,11 +568,11 @@ crane_result crane_sim_profile(crane_sim *s, const double x0[CRANE_NX], int nseg
     if (dx1_du) memcpy(dx1_du, Bu, (size_t)CRANE_NX * CRANE_NU * nseg * sizeof *Bu);
     if (dx1_dtau) memcpy(dx1_dtau, Bt, (size_t)CRANE_NX * nseg * sizeof *Bt);
 out:
-    crane_free(S);
-    crane_free(Phi);
-    crane_free(tmp);
-    crane_free(Bu);
-    crane_free(Bt);
+    rtg_free(S);
+    rtg_free(Phi);
+    rtg_free(tmp);
+    rtg_free(Bu);
+    rtg_free(Bt);
     return rc;
 }
 
@@ -690,7 +690,7 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
     }
 done:
     if (rc) snprintf(err, errlen, "%s", s->err);
-    crane_free(sw);
+    rtg_free(sw);
     crane_sim_free(s);
     return rc;
 }

@@ -21,7 +21,7 @@
 
 static double median(double *v, int n)
 {
-    qsort(v, (size_t)n, sizeof *v, crane_cmp_double);
+    qsort(v, (size_t)n, sizeof *v, rtg_cmp_double);
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
@@ -65,12 +65,12 @@ static double run_batch(const plan_spec *base, int n, int threads, int *ok, doub
     b.n = n;
     pthread_mutex_init(&b.mu, NULL);
     pthread_t th[16];
-    double t0 = crane_now_s();
+    double t0 = rtg_now_s();
     for (int t = 0; t < threads; t++)
         pthread_create(&th[t], NULL, worker, &b);
     for (int t = 0; t < threads; t++)
         pthread_join(th[t], NULL);
-    double dt = crane_now_s() - t0;
+    double dt = rtg_now_s() - t0;
     pthread_mutex_destroy(&b.mu);
     *ok = b.ok;
     *sim_share = b.solve_s > 0 ? b.sim_s / b.solve_s : 0;
@@ -98,13 +98,13 @@ int main(int argc, char **argv)
     double cold[100], warm[100], simc = 0, solc = 0, simw = 0, solw = 0, T = 0;
     int itc = 0, itw = 0;
     for (int r = 0; r < reps; r++) {
-        double t0 = crane_now_s();
+        double t0 = rtg_now_s();
         plan *p = plan_create(&s10);
         if (plan_solve(p) != PLAN_OPTIMAL) {
             fprintf(stderr, "cold solve failed: %s\n", plan_error(p));
             return 1;
         }
-        cold[r] = crane_now_s() - t0;
+        cold[r] = rtg_now_s() - t0;
         simc += plan_get_sim_seconds(p);
         solc += plan_get_solve_seconds(p);
         itc = plan_get_iterations(p);
@@ -117,14 +117,14 @@ int main(int argc, char **argv)
         return 1;
     }
     for (int r = 0; r < reps; r++) {
-        double t0 = crane_now_s();
+        double t0 = rtg_now_s();
         plan *p = plan_create(&s10);
         plan_set_guess(p, nb);
         if (plan_solve(p) != PLAN_OPTIMAL) {
             fprintf(stderr, "warm solve failed: %s\n", plan_error(p));
             return 1;
         }
-        warm[r] = crane_now_s() - t0;
+        warm[r] = rtg_now_s() - t0;
         simw += plan_get_sim_seconds(p);
         solw += plan_get_solve_seconds(p);
         itw = plan_get_iterations(p);

@@ -130,11 +130,11 @@ static plan_result fail(plan *p, plan_result r, const char *fmt, ...)
 
 static void free_layout(plan *p)
 {
-    crane_free(p->sc); crane_free(p->xL); crane_free(p->xU); crane_free(p->gL); crane_free(p->gU);
-    crane_free(p->irow); crane_free(p->jcol); crane_free(p->zc); crane_free(p->gc); crane_free(p->jc);
-    crane_free(p->seg_x); crane_free(p->seg_S); crane_free(p->zg); crane_free(p->zs); crane_free(p->lam);
-    crane_free(p->mzl); crane_free(p->mzu); crane_free(p->acc); crane_free(p->mot);
-    crane_free(p->rinfo); crane_free(p->rsc);
+    rtg_free(p->sc); rtg_free(p->xL); rtg_free(p->xU); rtg_free(p->gL); rtg_free(p->gU);
+    rtg_free(p->irow); rtg_free(p->jcol); rtg_free(p->zc); rtg_free(p->gc); rtg_free(p->jc);
+    rtg_free(p->seg_x); rtg_free(p->seg_S); rtg_free(p->zg); rtg_free(p->zs); rtg_free(p->lam);
+    rtg_free(p->mzl); rtg_free(p->mzu); rtg_free(p->acc); rtg_free(p->mot);
+    rtg_free(p->rinfo); rtg_free(p->rsc);
     p->rinfo = NULL;
     p->rsc = NULL;
     p->sc = p->xL = p->xU = p->gL = p->gU = NULL;
@@ -151,13 +151,13 @@ void plan_free(plan *p)
     if (!p)
         return;
     free_layout(p);
-    crane_free(p->warm_u);
-    crane_free(p->warm_lam);
-    crane_free(p->warm_zl);
-    crane_free(p->warm_zu);
+    rtg_free(p->warm_u);
+    rtg_free(p->warm_lam);
+    rtg_free(p->warm_zl);
+    rtg_free(p->warm_zu);
     crane_sim_free(p->sim);
     crane_sim_free(p->chk);
-    crane_free(p);
+    rtg_free(p);
 }
 
 plan_result plan_status(const plan *p) { return p->status; }
@@ -195,7 +195,7 @@ static void reset_results(plan *p)
 
 plan *plan_create(const plan_spec *spec)
 {
-    plan *p = crane_calloc(1, sizeof *p);
+    plan *p = rtg_calloc(1, sizeof *p);
     if (!p)
         return NULL;
     p->s = *spec;
@@ -547,27 +547,27 @@ static plan_result build(plan *p)
     p->ncon = w.row;
     p->nnz = w.e;
     size_t n = (size_t)p->n, mcon = (size_t)p->ncon, nnz = (size_t)p->nnz;
-    p->sc = crane_malloc(n * sizeof(double));
-    p->xL = crane_malloc(n * sizeof(double));
-    p->xU = crane_malloc(n * sizeof(double));
-    p->zc = crane_malloc(n * sizeof(double));
-    p->zg = crane_malloc(n * sizeof(double));
-    p->zs = crane_malloc(n * sizeof(double));
-    p->mzl = crane_calloc(n, sizeof(double));
-    p->mzu = crane_calloc(n, sizeof(double));
-    p->gL = crane_malloc((mcon + 1) * sizeof(double));
-    p->gU = crane_malloc((mcon + 1) * sizeof(double));
-    p->gc = crane_malloc((mcon + 1) * sizeof(double));
-    p->lam = crane_calloc(mcon + 1, sizeof(double));
-    p->irow = crane_malloc((nnz + 1) * sizeof(int));
-    p->jcol = crane_malloc((nnz + 1) * sizeof(int));
-    p->jc = crane_malloc((nnz + 1) * sizeof(double));
-    p->rinfo = crane_malloc((3 * mcon + 3) * sizeof(int));
-    p->rsc = crane_malloc((mcon + 1) * sizeof(double));
-    p->seg_x = crane_calloc((size_t)N * p->seg_xstride, sizeof(double));
-    p->seg_S = crane_calloc((size_t)N * p->seg_Sstride, sizeof(double));
-    p->acc = crane_calloc((size_t)N * CRANE_NU, sizeof(double));
-    p->mot = crane_calloc((size_t)(N + 1) * nu * 2, sizeof(double));
+    p->sc = rtg_malloc(n * sizeof(double));
+    p->xL = rtg_malloc(n * sizeof(double));
+    p->xU = rtg_malloc(n * sizeof(double));
+    p->zc = rtg_malloc(n * sizeof(double));
+    p->zg = rtg_malloc(n * sizeof(double));
+    p->zs = rtg_malloc(n * sizeof(double));
+    p->mzl = rtg_calloc(n, sizeof(double));
+    p->mzu = rtg_calloc(n, sizeof(double));
+    p->gL = rtg_malloc((mcon + 1) * sizeof(double));
+    p->gU = rtg_malloc((mcon + 1) * sizeof(double));
+    p->gc = rtg_malloc((mcon + 1) * sizeof(double));
+    p->lam = rtg_calloc(mcon + 1, sizeof(double));
+    p->irow = rtg_malloc((nnz + 1) * sizeof(int));
+    p->jcol = rtg_malloc((nnz + 1) * sizeof(int));
+    p->jc = rtg_malloc((nnz + 1) * sizeof(double));
+    p->rinfo = rtg_malloc((3 * mcon + 3) * sizeof(int));
+    p->rsc = rtg_malloc((mcon + 1) * sizeof(double));
+    p->seg_x = rtg_calloc((size_t)N * p->seg_xstride, sizeof(double));
+    p->seg_S = rtg_calloc((size_t)N * p->seg_Sstride, sizeof(double));
+    p->acc = rtg_calloc((size_t)N * CRANE_NU, sizeof(double));
+    p->mot = rtg_calloc((size_t)(N + 1) * nu * 2, sizeof(double));
     if (!p->sc || !p->xL || !p->xU || !p->zc || !p->zg || !p->zs || !p->mzl || !p->mzu || !p->gL ||
         !p->gU || !p->gc || !p->lam || !p->irow || !p->jcol || !p->jc || !p->rinfo || !p->rsc || !p->seg_x || !p->seg_S ||
         !p->acc || !p->mot)
@@ -653,7 +653,7 @@ static void seg_input(const plan *p, const double *z, int k, double u[CRANE_NU])
 /* integrate all segments with sensitivities and fill the cache; no lock held */
 static int compute(plan *p, const double *z)
 {
-    double t0 = crane_now_s();
+    double t0 = rtg_now_s();
     const int N = p->N, na = p->na, nu = p->nu;
     int xidx[CRANE_NX], uidx[2];
     for (int a = 0; a < na; a++)
@@ -684,7 +684,7 @@ static int compute(plan *p, const double *z)
     memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
     p->cvalid = 1;
     p->cok = ok;
-    p->sim_s += crane_now_s() - t0;
+    p->sim_s += rtg_now_s() - t0;
     return ok;
 }
 
@@ -1114,7 +1114,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     double tau = p->tau;
     double nsub = ceil(tau / p->s.dt_out - 1e-9); /* clamped as a double: tau / dt_out may not fit an int */
     int sub = nsub < 1.0 ? 1 : nsub > 10000.0 ? 10000 : (int)nsub;
-    double *xs = crane_malloc(sizeof(double) * CRANE_NX * (size_t)sub);
+    double *xs = rtg_malloc(sizeof(double) * CRANE_NX * (size_t)sub);
     if (!xs)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     double x[CRANE_NX];
@@ -1132,7 +1132,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
         double u[CRANE_NU];
         memcpy(u, p->acc + (size_t)k * CRANE_NU, sizeof u);
         if (crane_sim_propagate(p->chk, x, u, NULL, tau, sub, xs, NULL, NULL, INFINITY, NULL) != CRANE_OK) {
-            crane_free(xs);
+            rtg_free(xs);
             return fail(p, PLAN_ERR_SOLVER, "plan: re-simulation failed on segment %d: %s", k, crane_sim_error(p->chk));
         }
         for (int j = 1; j <= sub && !stop; j++) {
@@ -1160,7 +1160,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     }
     memcpy(st->x_end, x, sizeof x);
     crane_spreader(&p->s.params, x, st->p_end, NULL, NULL);
-    crane_free(xs);
+    rtg_free(xs);
     return PLAN_OPTIMAL;
 }
 
@@ -1313,7 +1313,7 @@ plan_result plan_set_guess(plan *p, const plan *from)
 {
     if (!from || !from->have_sol)
         return fail(p, PLAN_ERR_INPUT, "plan: warm start needs a solved plan");
-    double *u = crane_realloc(p->warm_u, sizeof(double) * 2 * (size_t)from->N);
+    double *u = rtg_realloc(p->warm_u, sizeof(double) * 2 * (size_t)from->N);
     if (!u)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     p->warm_u = u;
@@ -1323,15 +1323,15 @@ plan_result plan_set_guess(plan *p, const plan *from)
         u[2 * k + 1] = from->acc[k * CRANE_NU + CRANE_L];
     }
     /* multipliers, usable when the layouts agree (checked again at the solve) */
-    crane_free(p->warm_lam);
-    crane_free(p->warm_zl);
-    crane_free(p->warm_zu);
+    rtg_free(p->warm_lam);
+    rtg_free(p->warm_zl);
+    rtg_free(p->warm_zu);
     p->warm_lam = p->warm_zl = p->warm_zu = NULL;
     p->warm_n = p->warm_m = 0;
     if (from->ncon > 0 && from->n > 0) {
-        p->warm_lam = crane_malloc(sizeof(double) * (size_t)from->ncon);
-        p->warm_zl = crane_malloc(sizeof(double) * (size_t)from->n);
-        p->warm_zu = crane_malloc(sizeof(double) * (size_t)from->n);
+        p->warm_lam = rtg_malloc(sizeof(double) * (size_t)from->ncon);
+        p->warm_zl = rtg_malloc(sizeof(double) * (size_t)from->n);
+        p->warm_zu = rtg_malloc(sizeof(double) * (size_t)from->n);
         if (p->warm_lam && p->warm_zl && p->warm_zu) {
             memcpy(p->warm_lam, from->lam, sizeof(double) * (size_t)from->ncon);
             memcpy(p->warm_zl, from->mzl, sizeof(double) * (size_t)from->n);
@@ -1446,7 +1446,7 @@ plan_result plan_solve(plan *p)
 {
     if (p->status == PLAN_ERR_NOMEM || !p->sim)
         return p->status;
-    double t0 = crane_now_s();
+    double t0 = rtg_now_s();
     p->status = PLAN_OPTIMAL;
     p->err[0] = 0;
     reset_results(p);
@@ -1475,9 +1475,9 @@ plan_result plan_solve(plan *p)
         char what[160];
         p->viol = limit_excess(p, what, sizeof what);
         fly_stats st;
-        double ts = crane_now_s();
+        double ts = rtg_now_s();
         r = fly(p, NULL, NULL, &st);
-        p->sim_s += crane_now_s() - ts;
+        p->sim_s += rtg_now_s() - ts;
         if (r == PLAN_OPTIMAL) {
             const double *xe = st.x_end;
             double g = p->s.params.g, le = xe[CRANE_L];
@@ -1501,7 +1501,7 @@ plan_result plan_solve(plan *p)
         if (r != PLAN_OPTIMAL && r != PLAN_ERR_CHECK)
             p->have_sol = 0;
     }
-    p->solve_s = crane_now_s() - t0;
+    p->solve_s = rtg_now_s() - t0;
     p->status = r;
     return r;
 }
@@ -1620,10 +1620,10 @@ plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_e
             return r;
     }
     const int n = p->n, m = p->ncon;
-    double *z = crane_malloc(sizeof(double) * (size_t)n), *J = crane_calloc((size_t)n * m, sizeof(double));
-    double *gp = crane_malloc(sizeof(double) * (size_t)m), *gm = crane_malloc(sizeof(double) * (size_t)m);
+    double *z = rtg_malloc(sizeof(double) * (size_t)n), *J = rtg_calloc((size_t)n * m, sizeof(double));
+    double *gp = rtg_malloc(sizeof(double) * (size_t)m), *gm = rtg_malloc(sizeof(double) * (size_t)m);
     if (!z || !J || !gp || !gm) {
-        crane_free(z); crane_free(J); crane_free(gp); crane_free(gm);
+        rtg_free(z); rtg_free(J); rtg_free(gp); rtg_free(gm);
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     }
     memcpy(z, p->have_sol ? p->zs : p->zg, sizeof(double) * (size_t)n);
@@ -1642,7 +1642,7 @@ plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_e
     }
     /* keep the point strictly inside the time bounds */
     if (!compute(p, z)) {
-        crane_free(z); crane_free(J); crane_free(gp); crane_free(gm);
+        rtg_free(z); rtg_free(J); rtg_free(gp); rtg_free(gm);
         return fail(p, PLAN_ERR_SOLVER, "plan: evaluation failed at the check point");
     }
     for (int e = 0; e < p->nnz; e++)
@@ -1673,7 +1673,7 @@ plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_e
         }
     }
     p->cvalid = 0;
-    crane_free(z); crane_free(J); crane_free(gp); crane_free(gm);
+    rtg_free(z); rtg_free(J); rtg_free(gp); rtg_free(gm);
     if (max_err)
         *max_err = worst;
     if (worst_row)

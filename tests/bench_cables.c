@@ -83,22 +83,22 @@ int main(int argc, char **argv)
         crane_cables_stats st = {0, 0, 0};
         for (int r = 0; r < reps; r++) {
             a.n = b.n = 0;
-            double t0 = crane_now_s();
+            double t0 = rtg_now_s();
             if (crane_simulate_case(cm, keep_mcm, &a, err, sizeof err)) {
                 fprintf(stderr, "bench_cables: MCM %s: %s\n", paths[k], err);
                 return 1;
             }
-            double t1 = crane_now_s();
+            double t1 = rtg_now_s();
             if (crane_cables_simulate_case(cc, keep_cables, &b, err, sizeof err, &st)) {
                 fprintf(stderr, "bench_cables: cables %s: %s\n", paths[k], err);
                 return 1;
             }
-            double t2 = crane_now_s();
+            double t2 = rtg_now_s();
             tm[r] = t1 - t0;
             tc[r] = t2 - t1;
         }
-        qsort(tm, (size_t)reps, sizeof *tm, crane_cmp_double);
-        qsort(tc, (size_t)reps, sizeof *tc, crane_cmp_double);
+        qsort(tm, (size_t)reps, sizeof *tm, rtg_cmp_double);
+        qsort(tc, (size_t)reps, sizeof *tc, rtg_cmp_double);
         double dmax = 0.0;
         for (int i = 0; i < a.n && i < b.n && i < cap; i++) {
             double ex = a.ps[3 * i] - b.ps[3 * i], ey = a.ps[3 * i + 1] - b.ps[3 * i + 1],

@@ -29,20 +29,20 @@ int main(int argc, char **argv)
     fz_fly_result r;
     char err[256];
     for (int i = 0; i < runs; i++) {
-        double t0 = crane_now_s();
+        double t0 = rtg_now_s();
         fz_fly(c, e, &o, NULL, NULL, &r, err, sizeof err);
-        t[i] = crane_now_s() - t0;
+        t[i] = rtg_now_s() - t0;
     }
-    qsort(t, (size_t)runs, sizeof *t, crane_cmp_double);
+    qsort(t, (size_t)runs, sizeof *t, rtg_cmp_double);
     printf("closed loop D0 = 10 m, CVODES per period: median %.2f ms over %d runs (%ld periods, T_land %.3f s, "
            "eps %.3f mm)\n", 1e3 * t[runs / 2], runs, r.nperiods, r.T_land, 1e3 * r.eps_m);
     o.rk4 = 1;
     for (int i = 0; i < runs; i++) {
-        double t0 = crane_now_s();
+        double t0 = rtg_now_s();
         fz_fly(c, e, &o, NULL, NULL, &r, err, sizeof err);
-        t[i] = crane_now_s() - t0;
+        t[i] = rtg_now_s() - t0;
     }
-    qsort(t, (size_t)runs, sizeof *t, crane_cmp_double);
+    qsort(t, (size_t)runs, sizeof *t, rtg_cmp_double);
     printf("closed loop D0 = 10 m, RK4 per period: median %.2f ms over %d runs (%ld periods, T_land %.3f s, "
            "eps %.3f mm)\n", 1e3 * t[runs / 2], runs, r.nperiods, r.T_land, 1e3 * r.eps_m);
     /* inference */
@@ -58,21 +58,21 @@ int main(int argc, char **argv)
         }
     double out[2], sink = 0.0, ti[15];
     for (int rep = 0; rep < 15; rep++) {
-        double t0 = crane_now_s();
+        double t0 = rtg_now_s();
         for (int k = 0; k < NIN; k++) {
             fz_engine_process(e, in[k], out);
             sink += out[0];
         }
-        ti[rep] = (crane_now_s() - t0) / NIN;
+        ti[rep] = (rtg_now_s() - t0) / NIN;
     }
-    qsort(ti, 15, sizeof *ti, crane_cmp_double);
+    qsort(ti, 15, sizeof *ti, rtg_cmp_double);
     printf("one inference (exact centroid): median %.3f us (checksum %.6g)\n", 1e6 * ti[7], sink);
     fz_engine_set_centroid(e, FZ_CENTROID_DISCRETE);
-    double t0 = crane_now_s();
+    double t0 = rtg_now_s();
     for (int k = 0; k < 256; k++)
         fz_engine_process(e, in[k], out);
     printf("one inference (discretised centroid, N = %d): %.3f us\n", fz_engine_resolution(e, 0),
-           1e6 * (crane_now_s() - t0) / 256);
+           1e6 * (rtg_now_s() - t0) / 256);
     fz_engine_free(e);
     crane_case_free(c);
     return 0;

@@ -41,14 +41,14 @@ int main(int argc, char **argv)
         for (int k = 0; k < reps; k++) {
             crane_geom_hoist h;
             crane_geom_ext e;
-            double t0 = crane_now_s();
+            double t0 = rtg_now_s();
             fails += crane_geom_hoist_exact(&poses[i], &h) != CRANE_OK;
-            double t1 = crane_now_s();
+            double t1 = rtg_now_s();
             fails += crane_geom_ext_a(&poses[i], CRANE_GEOM_DH, &e) != CRANE_OK;
-            double t2 = crane_now_s();
+            double t2 = rtg_now_s();
             sink += e.e[3];
             fails += crane_geom_ext_b(&poses[i], &e) != CRANE_OK;
-            double t3 = crane_now_s();
+            double t3 = rtg_now_s();
             sink += e.delta + h.q;
             best[0] = fmin(best[0], t1 - t0);
             best[1] = fmin(best[1], t2 - t1);
@@ -61,7 +61,7 @@ int main(int argc, char **argv)
     const double target[3] = {1e-3, 1e-3, 20e-3};
     printf("%d poses, best of %d runs each; median and largest time per pose:\n", n, reps);
     for (int m = 0; m < 3; m++) {
-        qsort(t[m], (size_t)n, sizeof(double), crane_cmp_double);
+        qsort(t[m], (size_t)n, sizeof(double), rtg_cmp_double);
         printf("  %-12s median %8.1f us   max %8.1f us   (target < %.0f us)\n", names[m],
                1e6 * t[m][n / 2], 1e6 * t[m][n - 1], 1e6 * target[m]);
         free(t[m]);

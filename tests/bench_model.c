@@ -44,14 +44,14 @@ static double run(const char *path, const char *method, const char *rtol, const 
     char err[512];
     for (int r = 0; r < reps; r++) {
         out->n = 0;
-        double t0 = crane_now_s();
+        double t0 = rtg_now_s();
         if (crane_simulate_case(c, keep, out, err, sizeof err)) {
             fprintf(stderr, "bench_model: %s\n", err);
             exit(1);
         }
-        t[r] = crane_now_s() - t0;
+        t[r] = rtg_now_s() - t0;
     }
-    qsort(t, (size_t)reps, sizeof *t, crane_cmp_double);
+    qsort(t, (size_t)reps, sizeof *t, rtg_cmp_double);
     double med = t[reps / 2];
     free(t);
     crane_case_free(c);

@@ -86,7 +86,7 @@ static void perturb(fz_engine *e)
             fz_engine_output_range(e, vi, &lo, &hi), span = hi - lo;
         for (int q = k; q < k1; q++)
             p[q] += (urand() - 0.5) * 0.2 * span * 0.25;
-        qsort(p + k, (size_t)(k1 - k), sizeof *p, crane_cmp_double);
+        qsort(p + k, (size_t)(k1 - k), sizeof *p, rtg_cmp_double);
         k = k1;
     }
     fz_result r = fz_engine_set_params(e, p);

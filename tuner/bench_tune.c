@@ -47,19 +47,19 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s\n", t ? tune_error(t) : "out of memory");
         return 1;
     }
-    double t0 = crane_now_s();
+    double t0 = rtg_now_s();
     if (tune_plan(t) != TUNE_SUCCESS) {
         fprintf(stderr, "%s\n", tune_error(t));
         return 1;
     }
-    printf("planning %d + %d moves: %.2f s\n", o.nd0, o.nval, crane_now_s() - t0);
+    printf("planning %d + %d moves: %.2f s\n", o.nd0, o.nval, rtg_now_s() - t0);
     double dt[5], J = 0, me = 0;
     for (int k = 0; k < 5; k++) {
-        double a = crane_now_s();
+        double a = rtg_now_s();
         tune_objective(t, tune_best(t), &J, &me);
-        dt[k] = crane_now_s() - a;
+        dt[k] = rtg_now_s() - a;
     }
-    qsort(dt, 5, sizeof dt[0], crane_cmp_double);
+    qsort(dt, 5, sizeof dt[0], rtg_cmp_double);
     printf("one objective evaluation (%d flights, -j %d): median %.1f ms (J = %.6g, max|eps| = %.3f mm)\n",
            o.nd0 * o.nplants, j, 1e3 * dt[2], J, 1e3 * me);
     {
@@ -76,9 +76,9 @@ int main(int argc, char **argv)
         }
     }
     if (!eval_only) {
-        double a = crane_now_s();
+        double a = rtg_now_s();
         tune_result r = tune_run(t);
-        double w = crane_now_s() - a;
+        double w = rtg_now_s() - a;
         printf("full tuning (-j %d, %d + %d evaluations budget): %s, %ld evaluations, wall %.1f s "
                "(%.1f ms per evaluation), J %.6g -> %.6g\n",
                j, o.global_maxeval, o.local_maxeval, tune_result_to_string(r), tune_evaluations(t), w,

@@ -21,11 +21,11 @@ void tune_pmap_free(tune_pmap *m)
 {
     if (!m)
         return;
-    crane_free(m->vars);
-    crane_free(m->refs);
-    crane_free(m->peaks);
-    crane_free(m->peak0);
-    crane_free(m);
+    rtg_free(m->vars);
+    rtg_free(m->refs);
+    rtg_free(m->peaks);
+    rtg_free(m->peak0);
+    rtg_free(m);
 }
 
 const char *tune_pmap_error(const tune_pmap *m) { return m->err; }
@@ -47,19 +47,19 @@ static int split_name(const char *s, char *var, size_t nv, char *term, size_t nt
 
 tune_pmap *tune_pmap_create(const fz_engine *e, int symmetric)
 {
-    tune_pmap *m = crane_calloc(1, sizeof *m);
+    tune_pmap *m = rtg_calloc(1, sizeof *m);
     if (!m)
         return NULL;
     m->symmetric = symmetric;
     int np = fz_engine_nparams(e);
     int nvmax = fz_engine_ninputs(e) + fz_engine_noutputs(e);
-    double *val = crane_malloc(sizeof(double) * (size_t)(np ? np : 1));
-    m->refs = crane_calloc((size_t)(np ? np : 1), sizeof *m->refs);
-    m->vars = crane_calloc((size_t)(nvmax ? nvmax : 1), sizeof *m->vars);
-    m->peak0 = crane_calloc((size_t)(nvmax ? nvmax : 1), sizeof *m->peak0);
-    m->peaks = crane_calloc((size_t)(np ? np : 1), sizeof *m->peaks);
+    double *val = rtg_malloc(sizeof(double) * (size_t)(np ? np : 1));
+    m->refs = rtg_calloc((size_t)(np ? np : 1), sizeof *m->refs);
+    m->vars = rtg_calloc((size_t)(nvmax ? nvmax : 1), sizeof *m->vars);
+    m->peak0 = rtg_calloc((size_t)(nvmax ? nvmax : 1), sizeof *m->peak0);
+    m->peaks = rtg_calloc((size_t)(np ? np : 1), sizeof *m->peaks);
     if (!val || !m->refs || !m->vars || !m->peak0 || !m->peaks) {
-        crane_free(val);
+        rtg_free(val);
         tune_pmap_free(m);
         return NULL;
     }
@@ -196,7 +196,7 @@ tune_pmap *tune_pmap_create(const fz_engine *e, int symmetric)
         p = q;
     }
 out:
-    crane_free(val);
+    rtg_free(val);
     return m;
 }
 

@@ -107,11 +107,11 @@ static int collect_sample(void *user, const crane_sample *smp)
         return 0; /* a repeated boundary time */
     if (r->ns == c->cap) {
         int cap = c->cap ? 2 * c->cap : 4096;
-        double *a = crane_realloc(r->ts, sizeof(double) * (size_t)cap);
+        double *a = rtg_realloc(r->ts, sizeof(double) * (size_t)cap);
         if (a) r->ts = a;
-        double *b = a ? crane_realloc(r->rx, sizeof(double) * (size_t)cap) : NULL;
+        double *b = a ? rtg_realloc(r->rx, sizeof(double) * (size_t)cap) : NULL;
         if (b) r->rx = b;
-        double *d = b ? crane_realloc(r->vrx, sizeof(double) * (size_t)cap) : NULL;
+        double *d = b ? rtg_realloc(r->vrx, sizeof(double) * (size_t)cap) : NULL;
         if (d) r->vrx = d;
         if (!d) {
             c->fail = 1;
@@ -130,16 +130,16 @@ void tune_ref_free(tune_ref *r)
 {
     if (!r)
         return;
-    crane_free(r->aT);
-    crane_free(r->al);
-    crane_free(r->xT);
-    crane_free(r->vT);
-    crane_free(r->l);
-    crane_free(r->vl);
-    crane_free(r->ts);
-    crane_free(r->rx);
-    crane_free(r->vrx);
-    crane_free(r);
+    rtg_free(r->aT);
+    rtg_free(r->al);
+    rtg_free(r->xT);
+    rtg_free(r->vT);
+    rtg_free(r->l);
+    rtg_free(r->vl);
+    rtg_free(r->ts);
+    rtg_free(r->rx);
+    rtg_free(r->vrx);
+    rtg_free(r);
 }
 
 tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
@@ -152,7 +152,7 @@ tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
         snprintf(err, errlen, "tune_ref_create: the plan is not solved");
         return TUNE_ERR_INPUT;
     }
-    tune_ref *r = crane_calloc(1, sizeof *r);
+    tune_ref *r = rtg_calloc(1, sizeof *r);
     if (!r)
         goto nomem;
     r->spec = *plan_get_spec(p);
@@ -162,12 +162,12 @@ tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
     r->tau = tau;
     r->T = tau * n;
     r->d0 = r->spec.x0[CRANE_X_T] + r->spec.x0[CRANE_X_V] - r->spec.target;
-    r->aT = crane_malloc(sizeof(double) * (size_t)n);
-    r->al = crane_malloc(sizeof(double) * (size_t)n);
-    r->xT = crane_malloc(sizeof(double) * (size_t)(n + 1));
-    r->vT = crane_malloc(sizeof(double) * (size_t)(n + 1));
-    r->l = crane_malloc(sizeof(double) * (size_t)(n + 1));
-    r->vl = crane_malloc(sizeof(double) * (size_t)(n + 1));
+    r->aT = rtg_malloc(sizeof(double) * (size_t)n);
+    r->al = rtg_malloc(sizeof(double) * (size_t)n);
+    r->xT = rtg_malloc(sizeof(double) * (size_t)(n + 1));
+    r->vT = rtg_malloc(sizeof(double) * (size_t)(n + 1));
+    r->l = rtg_malloc(sizeof(double) * (size_t)(n + 1));
+    r->vl = rtg_malloc(sizeof(double) * (size_t)(n + 1));
     if (!r->aT || !r->al || !r->xT || !r->vT || !r->l || !r->vl)
         goto nomem;
     r->xT[0] = r->spec.x0[CRANE_X_T];
@@ -355,7 +355,7 @@ static void sb_printf(sbuf *b, const char *fmt, ...)
             return;
         }
         size_t cap = 2 * b->cap + (size_t)k + 1;
-        char *s = crane_realloc(b->s, cap);
+        char *s = rtg_realloc(b->s, cap);
         if (!s) {
             b->fail = 1;
             return;
@@ -405,7 +405,7 @@ static void rule_block(sbuf *b, const char *name, const char *desc, const char *
 
 char *tune_controller_default_fll(const crane_limits *lim)
 {
-    sbuf b = {crane_malloc(8192), 0, 8192, 0};
+    sbuf b = {rtg_malloc(8192), 0, 8192, 0};
     if (!b.s)
         return NULL;
     b.s[0] = 0;
@@ -424,7 +424,7 @@ char *tune_controller_default_fll(const crane_limits *lim)
     rule_block(&b, "swing", "swing error and rate to trolley correction (diagonal table)", "es", "esd", "dS");
     rule_block(&b, "hoist", "length/speed error to hoist correction (diagonal table)", "el", "evl", "dl");
     if (b.fail) {
-        crane_free(b.s);
+        rtg_free(b.s);
         return NULL;
     }
     return b.s;
@@ -436,7 +436,7 @@ fz_engine *tune_controller_default(const crane_limits *lim)
     if (!text)
         return NULL;
     fz_engine *e = fz_engine_parse(text, "tracking (built in)");
-    crane_free(text);
+    rtg_free(text);
     return e;
 }
 

@@ -303,21 +303,21 @@ void tune_free(tune *t)
     fz_engine_free(t->start);
     fz_engine_free(t->best);
     tune_pmap_free(t->pm);
-    crane_free(t->z_start);
-    crane_free(t->z_best);
-    crane_free(t->z_last);
+    rtg_free(t->z_start);
+    rtg_free(t->z_best);
+    rtg_free(t->z_last);
     if (t->refs)
         for (int i = 0; i < t->nrefs; i++)
             tune_ref_free(t->refs[i]);
-    crane_free(t->refs);
-    crane_free(t->flights);
-    crane_free(t->fres);
+    rtg_free(t->refs);
+    rtg_free(t->flights);
+    rtg_free(t->fres);
     if (t->slot)
         for (int i = 0; i < t->nslots; i++)
             fz_engine_free(t->slot[i]);
-    crane_free(t->slot);
-    crane_free(t->hist);
-    crane_free(t);
+    rtg_free(t->slot);
+    rtg_free(t->hist);
+    rtg_free(t);
 }
 
 static unsigned long long mix(unsigned long long a, unsigned long long b)
@@ -330,7 +330,7 @@ static unsigned long long mix(unsigned long long a, unsigned long long b)
 
 tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
 {
-    tune *t = crane_calloc(1, sizeof *t);
+    tune *t = rtg_calloc(1, sizeof *t);
     if (!t)
         return NULL;
     t->status = TUNE_SUCCESS;
@@ -378,19 +378,19 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
     }
     t->nz = tune_pmap_count(t->pm);
     size_t nzb = sizeof(double) * (size_t)(t->nz ? t->nz : 1);
-    t->z_start = crane_malloc(nzb);
-    t->z_best = crane_malloc(nzb);
-    t->z_last = crane_malloc(nzb);
+    t->z_start = rtg_malloc(nzb);
+    t->z_best = rtg_malloc(nzb);
+    t->z_last = rtg_malloc(nzb);
     t->nrefs = o->nd0 + o->nval;
-    t->refs = crane_calloc((size_t)t->nrefs, sizeof *t->refs);
+    t->refs = rtg_calloc((size_t)t->nrefs, sizeof *t->refs);
     t->nflights = o->nd0 * o->nplants;
-    t->flights = crane_calloc((size_t)t->nflights, sizeof *t->flights);
+    t->flights = rtg_calloc((size_t)t->nflights, sizeof *t->flights);
     int maxf = t->nflights;
     if (o->nval * (o->nrobust + 1) > maxf)
         maxf = o->nval * (o->nrobust + 1);
-    t->fres = crane_calloc((size_t)maxf, sizeof *t->fres);
+    t->fres = rtg_calloc((size_t)maxf, sizeof *t->fres);
     t->nslots = o->threads;
-    t->slot = crane_calloc((size_t)t->nslots, sizeof *t->slot);
+    t->slot = rtg_calloc((size_t)t->nslots, sizeof *t->slot);
     if (!t->z_start || !t->z_best || !t->z_last || !t->refs || !t->flights || !t->fres || !t->slot) {
         t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
         return t;
@@ -502,13 +502,13 @@ tune_result tune_plan(tune *t)
     if (t->status < 0)
         return t->status;
     int n = t->nrefs;
-    double *d0 = crane_malloc(sizeof(double) * (size_t)n);
-    tune_result *rc = crane_calloc((size_t)n, sizeof *rc);
-    char(*errs)[512] = crane_calloc((size_t)n, sizeof *errs);
+    double *d0 = rtg_malloc(sizeof(double) * (size_t)n);
+    tune_result *rc = rtg_calloc((size_t)n, sizeof *rc);
+    char(*errs)[512] = rtg_calloc((size_t)n, sizeof *errs);
     if (!d0 || !rc || !errs) {
-        crane_free(d0);
-        crane_free(rc);
-        crane_free(errs);
+        rtg_free(d0);
+        rtg_free(rc);
+        rtg_free(errs);
         return t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
     }
     for (int i = 0; i < t->o.nd0; i++)
@@ -530,9 +530,9 @@ tune_result tune_plan(tune *t)
             r = fail(t, rc[i], "%s", errs[i]);
             break;
         }
-    crane_free(d0);
-    crane_free(rc);
-    crane_free(errs);
+    rtg_free(d0);
+    rtg_free(rc);
+    rtg_free(errs);
     if (r != TUNE_SUCCESS)
         t->status = r;
     return r;
@@ -545,15 +545,15 @@ tune_result tune_plan_true(tune *t)
     if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
         return t->status;
     int n = 0;
-    double *d0 = crane_malloc(sizeof(double) * (size_t)t->nrefs);
-    tune_ref **which = crane_malloc(sizeof *which * (size_t)t->nrefs);
-    tune_result *rc = crane_calloc((size_t)t->nrefs, sizeof *rc);
-    char(*errs)[512] = crane_calloc((size_t)t->nrefs, sizeof *errs);
+    double *d0 = rtg_malloc(sizeof(double) * (size_t)t->nrefs);
+    tune_ref **which = rtg_malloc(sizeof *which * (size_t)t->nrefs);
+    tune_result *rc = rtg_calloc((size_t)t->nrefs, sizeof *rc);
+    char(*errs)[512] = rtg_calloc((size_t)t->nrefs, sizeof *errs);
     if (!d0 || !which || !rc || !errs) {
-        crane_free(d0);
-        crane_free(which);
-        crane_free(rc);
-        crane_free(errs);
+        rtg_free(d0);
+        rtg_free(which);
+        rtg_free(rc);
+        rtg_free(errs);
         return fail(t, TUNE_ERR_NOMEM, "out of memory");
     }
     for (int i = 0; i < t->nrefs; i++)
@@ -578,10 +578,10 @@ tune_result tune_plan_true(tune *t)
                 break;
             }
     }
-    crane_free(d0);
-    crane_free(which);
-    crane_free(rc);
-    crane_free(errs);
+    rtg_free(d0);
+    rtg_free(which);
+    rtg_free(rc);
+    rtg_free(errs);
     return r;
 }
 
@@ -610,11 +610,11 @@ static double score(const tune *t, const tune_fly_result *r, tune_result rc, con
 /* Fly the training flights with the slot engines (already set). */
 static tune_result eval_slots(tune *t, double *J, double *maxeps)
 {
-    tune_result *rc = crane_calloc((size_t)t->nflights, sizeof *rc);
-    char(*errs)[512] = crane_calloc((size_t)t->nflights, sizeof *errs);
+    tune_result *rc = rtg_calloc((size_t)t->nflights, sizeof *rc);
+    char(*errs)[512] = rtg_calloc((size_t)t->nflights, sizeof *errs);
     if (!rc || !errs) {
-        crane_free(rc);
-        crane_free(errs);
+        rtg_free(rc);
+        rtg_free(errs);
         return fail(t, TUNE_ERR_NOMEM, "out of memory");
     }
     tune_ref **refs = t->refs;
@@ -639,8 +639,8 @@ static tune_result eval_slots(tune *t, double *J, double *maxeps)
         if (s > mx) mx = s;
         if (ae > me) me = ae;
     }
-    crane_free(rc);
-    crane_free(errs);
+    rtg_free(rc);
+    rtg_free(errs);
     *J = sum / t->nflights + mx;
     *maxeps = me;
     return out;
@@ -662,13 +662,13 @@ tune_result tune_objective(tune *t, const fz_engine *e, double *J, double *max_e
     int np = fz_engine_nparams(e);
     if (np != fz_engine_nparams(t->slot[0]))
         return fail(t, TUNE_ERR_INPUT, "tune_objective: controller of another structure");
-    double *p = crane_malloc(sizeof(double) * (size_t)(np ? np : 1));
+    double *p = rtg_malloc(sizeof(double) * (size_t)(np ? np : 1));
     if (!p)
         return fail(t, TUNE_ERR_NOMEM, "out of memory");
     fz_engine_get_params(e, p);
     for (int i = 0; i < t->nslots; i++)
         fz_engine_set_params(t->slot[i], p);
-    crane_free(p);
+    rtg_free(p);
     return eval_slots(t, J, max_eps);
 }
 
@@ -686,7 +686,7 @@ static void add_hist(tune *t, double J, double me)
 {
     if (t->nhist == t->caphist) {
         int cap = t->caphist ? 2 * t->caphist : 256;
-        hist *h = crane_realloc(t->hist, sizeof *h * (size_t)cap);
+        hist *h = rtg_realloc(t->hist, sizeof *h * (size_t)cap);
         if (!h)
             return;
         t->hist = h;
@@ -699,7 +699,7 @@ static void progress(tune *t, int force)
 {
     if (!t->o.progress)
         return;
-    double el = crane_now_s() - t->t0;
+    double el = rtg_now_s() - t->t0;
     static const char *const st[3] = {"start", "global GN_ISRES", "local LN_COBYLA"};
     if (t->o.progress == 2) {
         if (!force && el - t->last_print < 0.25)
@@ -723,11 +723,11 @@ static int evaluate(tune *t, const double *z)
 {
     if (t->have_last && !memcmp(z, t->z_last, sizeof(double) * (size_t)t->nz))
         return 0;
-    double t1 = crane_now_s();
+    double t1 = rtg_now_s();
     set_slots(t, z);
     double J, me;
     tune_result r = eval_slots(t, &J, &me);
-    t->eval_seconds += crane_now_s() - t1;
+    t->eval_seconds += rtg_now_s() - t1;
     if (r != TUNE_SUCCESS) {
         t->run_status = r;
         return -1;
@@ -786,12 +786,12 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
         return fail(t, TUNE_ERR_NOMEM, "out of memory (nlopt_create)");
     t->opt = opt;
     t->stage = st;
-    double *lb = crane_malloc(sizeof(double) * (size_t)t->nz), *ub = crane_malloc(sizeof(double) * (size_t)t->nz);
-    double *x = crane_malloc(sizeof(double) * (size_t)t->nz);
+    double *lb = rtg_malloc(sizeof(double) * (size_t)t->nz), *ub = rtg_malloc(sizeof(double) * (size_t)t->nz);
+    double *x = rtg_malloc(sizeof(double) * (size_t)t->nz);
     if (!lb || !ub || !x) {
-        crane_free(lb);
-        crane_free(ub);
-        crane_free(x);
+        rtg_free(lb);
+        rtg_free(ub);
+        rtg_free(x);
         nlopt_destroy(opt);
         return fail(t, TUNE_ERR_NOMEM, "out of memory");
     }
@@ -800,7 +800,7 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
         ub[i] = TUNE_Z_MAX;
         x[i] = t->z_best[i];
     }
-    if (crane_fault_point("nlopt"))
+    if (rtg_fault_point("nlopt"))
         lb[0] = ub[0] + 1.0; /* test builds: an empty box, which NLopt rejects */
     nlopt_set_lower_bounds(opt, lb);
     nlopt_set_upper_bounds(opt, ub);
@@ -822,9 +822,9 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
         snprintf(said, sizeof said, "; NLopt said: %s", nlopt_get_errmsg(opt));
     nlopt_destroy(opt);
     t->opt = NULL;
-    crane_free(lb);
-    crane_free(ub);
-    crane_free(x);
+    rtg_free(lb);
+    rtg_free(ub);
+    rtg_free(x);
     progress(t, 1);
     if (t->run_status != TUNE_SUCCESS)
         return t->run_status;
@@ -843,7 +843,7 @@ tune_result tune_run(tune *t)
 {
     if (t->status < 0)
         return t->status;
-    t->t0 = crane_now_s();
+    t->t0 = rtg_now_s();
     t->last_print = -1.0;
     if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
         return t->status;
@@ -863,7 +863,7 @@ tune_result tune_run(tune *t)
         r = TUNE_INTERRUPTED;
     if (r == TUNE_SUCCESS)
         r = stage(t, NLOPT_LN_COBYLA, t->o.local_maxeval, 2);
-    t->elapsed = crane_now_s() - t->t0;
+    t->elapsed = rtg_now_s() - t->t0;
     if (r == TUNE_INTERRUPTED) /* also when the stop came before a stage started (the report's status) */
         t->run_status = TUNE_INTERRUPTED;
     /* the best so far into t->best, whatever happened */
@@ -887,16 +887,16 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
     n = which == 0 ? t->nflights : which == 1 ? o->nval : o->nval * o->nrobust;
     if (n > max || n == 0)
         return n == 0 ? 0 : (fail(t, TUNE_ERR_INPUT, "tune_fly_set: %d flights, room for %d", n, max), -1);
-    flight *fl = crane_calloc((size_t)n, sizeof *fl);
-    tune_result *rc = crane_calloc((size_t)n, sizeof *rc);
-    char(*errs)[512] = crane_calloc((size_t)n, sizeof *errs);
+    flight *fl = rtg_calloc((size_t)n, sizeof *fl);
+    tune_result *rc = rtg_calloc((size_t)n, sizeof *rc);
+    char(*errs)[512] = rtg_calloc((size_t)n, sizeof *errs);
     int np = fz_engine_nparams(e);
-    double *p = crane_malloc(sizeof(double) * (size_t)(np ? np : 1));
+    double *p = rtg_malloc(sizeof(double) * (size_t)(np ? np : 1));
     if (!fl || !rc || !errs || !p) {
-        crane_free(fl);
-        crane_free(rc);
-        crane_free(errs);
-        crane_free(p);
+        rtg_free(fl);
+        rtg_free(rc);
+        rtg_free(errs);
+        rtg_free(p);
         fail(t, TUNE_ERR_NOMEM, "out of memory");
         return -1;
     }
@@ -912,7 +912,7 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
         }
     /* slot engines: clones of e (fresh; e may have another structure) */
     fz_engine **save = t->slot;
-    fz_engine **tmp = crane_calloc((size_t)t->nslots, sizeof *tmp);
+    fz_engine **tmp = rtg_calloc((size_t)t->nslots, sizeof *tmp);
     int ok = tmp != NULL;
     for (int i = 0; ok && i < t->nslots; i++)
         ok = (tmp[i] = fz_engine_clone(e)) != NULL;
@@ -945,11 +945,11 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
     if (tmp)
         for (int i = 0; i < t->nslots; i++)
             fz_engine_free(tmp[i]);
-    crane_free(tmp);
-    crane_free(fl);
-    crane_free(rc);
-    crane_free(errs);
-    crane_free(p);
+    rtg_free(tmp);
+    rtg_free(fl);
+    rtg_free(rc);
+    rtg_free(errs);
+    rtg_free(p);
     return ok ? n : -1;
 }
 
@@ -968,13 +968,13 @@ int tune_check(tune *t, const fz_engine *e, tune_check_result *cr)
     if (o->nval * o->nrobust > maxn) maxn = o->nval * o->nrobust;
     if (o->nval > maxn) maxn = o->nval;
     if (maxn < 1) maxn = 1;
-    tune_fly_result *r = crane_calloc((size_t)maxn, sizeof *r);
-    double *d0 = crane_calloc((size_t)maxn, sizeof *d0);
-    const char **pn = crane_calloc((size_t)maxn, sizeof *pn);
+    tune_fly_result *r = rtg_calloc((size_t)maxn, sizeof *r);
+    double *d0 = rtg_calloc((size_t)maxn, sizeof *d0);
+    const char **pn = rtg_calloc((size_t)maxn, sizeof *pn);
     if (!r || !d0 || !pn) {
-        crane_free(r);
-        crane_free(d0);
-        crane_free(pn);
+        rtg_free(r);
+        rtg_free(d0);
+        rtg_free(pn);
         fail(t, TUNE_ERR_NOMEM, "out of memory");
         return -1;
     }
@@ -1027,9 +1027,9 @@ int tune_check(tune *t, const fz_engine *e, tune_check_result *cr)
     cr->met = rc == 0 && !cr->val_fail && !cr->rob_fail && !cr->train_fail;
     if (len > 2)
         memmove(cr->msg, cr->msg + 2, len - 1); /* drop the leading "; " */
-    crane_free(r);
-    crane_free(d0);
-    crane_free(pn);
+    rtg_free(r);
+    rtg_free(d0);
+    rtg_free(pn);
     return rc;
 }
 
@@ -1102,14 +1102,14 @@ tune_result tune_write_report(tune *t, FILE *f)
     if (o->nval * o->nrobust > maxn) maxn = o->nval * o->nrobust;
     if (o->nval > maxn) maxn = o->nval;
     if (maxn < 1) maxn = 1;
-    tune_fly_result *a = crane_calloc((size_t)maxn, sizeof *a), *b = crane_calloc((size_t)maxn, sizeof *b);
-    double *d0 = crane_calloc((size_t)maxn, sizeof *d0);
-    const char **pn = crane_calloc((size_t)maxn, sizeof *pn);
+    tune_fly_result *a = rtg_calloc((size_t)maxn, sizeof *a), *b = rtg_calloc((size_t)maxn, sizeof *b);
+    double *d0 = rtg_calloc((size_t)maxn, sizeof *d0);
+    const char **pn = rtg_calloc((size_t)maxn, sizeof *pn);
     if (!a || !b || !d0 || !pn) {
-        crane_free(a);
-        crane_free(b);
-        crane_free(d0);
-        crane_free(pn);
+        rtg_free(a);
+        rtg_free(b);
+        rtg_free(d0);
+        rtg_free(pn);
         return fail(t, TUNE_ERR_NOMEM, "out of memory");
     }
     char n1[40], n2[40], n3[40], n4[40];
@@ -1121,10 +1121,10 @@ tune_result tune_write_report(tune *t, FILE *f)
         fprintf(stderr, "rtg tune: %s (T_opt reported as null)\n", t->err);
     tune_check_result ct, cu;
     if (tune_check(t, t->best, &ct) || tune_check(t, t->start, &cu)) {
-        crane_free(a);
-        crane_free(b);
-        crane_free(d0);
-        crane_free(pn);
+        rtg_free(a);
+        rtg_free(b);
+        rtg_free(d0);
+        rtg_free(pn);
         return t->status < 0 ? t->status : TUNE_ERR_MODEL;
     }
     fprintf(f, "  \"plan_margin\": %.17g,\n  \"plan_margin_hoist\": %.17g,\n", o->plan_margin, o->plan_margin_hoist);
@@ -1195,10 +1195,10 @@ tune_result tune_write_report(tune *t, FILE *f)
         fprintf(f, "]\n  }");
     }
     fprintf(f, "\n}\n");
-    crane_free(a);
-    crane_free(b);
-    crane_free(d0);
-    crane_free(pn);
+    rtg_free(a);
+    rtg_free(b);
+    rtg_free(d0);
+    rtg_free(pn);
     if (out == TUNE_SUCCESS && ferror(f))
         out = fail(t, TUNE_ERR_IO, "write error");
     return out;

@@ -26,7 +26,7 @@
  * positive values successes that say why a run stopped; the last error
  * message is kept on the handle (tune_error) or written into err. Objects
  * from *_create are released by *_free, which accepts NULL. All memory goes
- * through crane_malloc/crane_free. Arrays passed in are copied.
+ * through rtg_malloc/rtg_free. Arrays passed in are copied.
  */
 #ifndef RTG_TUNE_H
 #define RTG_TUNE_H
@@ -111,7 +111,7 @@ void tune_plant_nominal(tune_plant *p);
  * generated for the given limits: output ranges are the acceleration
  * limits). NULL when out of memory; check fz_engine_status. */
 fz_engine *tune_controller_default(const crane_limits *lim);
-/* FLL text of the same (NUL-terminated, caller frees with crane_free). */
+/* FLL text of the same (NUL-terminated, caller frees with rtg_free). */
 char *tune_controller_default_fll(const crane_limits *lim);
 /* 1 if e is a tracking controller: outputs dT, dS, dl and inputs among
  * ex ev es esd el evl (the names above), 0 otherwise (why in err). */

@@ -23,7 +23,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     batch b;
     memset(&b, 0, sizeof b);
     read_moves(path, &base, &b);
-    crane_free(b.rows);
+    rtg_free(b.rows);
     unlink(path);
     return 0;
 }

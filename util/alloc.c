@@ -1,11 +1,11 @@
 /* alloc.c: the one allocation wrapper of rtg.
- * Every allocation of the project's own code goes through crane_malloc,
- * crane_calloc, crane_realloc and crane_strdup, and is released by
- * crane_free. A build configured with -DRTG_FAULT_INJECTION=ON reads two
+ * Every allocation of the project's own code goes through rtg_malloc,
+ * rtg_calloc, rtg_realloc and rtg_strdup, and is released by
+ * rtg_free. A build configured with -DRTG_FAULT_INJECTION=ON reads two
  * environment variables at the first allocation:
  *   RTG_FAIL_ALLOC=N   the Nth allocation (1-based) and every later one fails
  *   RTG_COUNT_ALLOC=1  print "rtg-alloc-count: K" on stderr at exit
- * and a third for the solver-failure tests (crane_fault_point):
+ * and a third for the solver-failure tests (rtg_fault_point):
  *   RTG_FAIL_SOLVER=NAME  the fault point NAME fires
  * so a test can walk N over every allocation of a command and check that
  * each failure ends cleanly. (Allocations inside SUNDIALS, GSL, Ipopt and
@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "crane.h"
+#include "rtg_util.h"
 
 #ifdef RTG_FAULT_INJECTION
 #include <stdio.h>
@@ -43,38 +43,38 @@ static int should_fail(void)
 #define should_fail() 0
 #endif
 
-void *crane_malloc(size_t n)
+void *rtg_malloc(size_t n)
 {
     if (should_fail()) return NULL;
     return malloc(n ? n : 1);
 }
 
-void *crane_calloc(size_t n, size_t size)
+void *rtg_calloc(size_t n, size_t size)
 {
     if (should_fail()) return NULL;
     return calloc(n ? n : 1, size ? size : 1);
 }
 
-void *crane_realloc(void *p, size_t n)
+void *rtg_realloc(void *p, size_t n)
 {
     if (should_fail()) return NULL;
     return realloc(p, n ? n : 1);
 }
 
-char *crane_strdup(const char *s)
+char *rtg_strdup(const char *s)
 {
     size_t n = strlen(s) + 1;
-    char *d = crane_malloc(n);
+    char *d = rtg_malloc(n);
     if (d) memcpy(d, s, n);
     return d;
 }
 
-void crane_free(void *p)
+void rtg_free(void *p)
 {
     free(p);
 }
 
-int crane_fault_point(const char *name)
+int rtg_fault_point(const char *name)
 {
 #ifdef RTG_FAULT_INJECTION
     const char *s = getenv("RTG_FAIL_SOLVER");

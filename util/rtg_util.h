@@ -1,0 +1,124 @@
+/* rtg_util.h: the small utility layer under every module (public header of
+ * util/, prefix rtg_): one allocator, one clock, one median, one
+ * parallel-for, one atomic-output scheme, one JSON writer.
+ *
+ * Nothing here knows about cranes. Conventions as everywhere in rtg: a
+ * function returning int returns RTG_OK (0) on success and a negative
+ * RTG_ERR_* on failure, with the reason written into err (when given).
+ * Objects passed in are only read during the call.
+ */
+#ifndef RTG_UTIL_H
+#define RTG_UTIL_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+enum { RTG_OK = 0, RTG_ERR_NOMEM = -3, RTG_ERR_IO = -4 };
+
+/* ------------------------------------------------------------------ */
+/* Allocation (util/alloc.c)                                           */
+/* ------------------------------------------------------------------ */
+/* All allocation of rtg's own code goes through these: a build with
+ * -DRTG_FAULT_INJECTION=ON fails the Nth one on request (RTG_FAIL_ALLOC=N,
+ * and every later one; RTG_COUNT_ALLOC=1 prints the count at exit), so
+ * tests can prove that every error path cleans up. Release with rtg_free
+ * (NULL is fine). A size of 0 allocates 1 byte. */
+void *rtg_malloc(size_t n);
+void *rtg_calloc(size_t n, size_t size);
+void *rtg_realloc(void *p, size_t n);
+char *rtg_strdup(const char *s);
+void rtg_free(void *p);
+/* A named fault point for the solver-failure tests: in a fault-injection
+ * build it is 1 when the environment variable RTG_FAIL_SOLVER names it
+ * ("nlopt": the tuner hands NLopt an empty box, which NLopt itself
+ * rejects); always 0 in a production build. */
+int rtg_fault_point(const char *name);
+
+/* ------------------------------------------------------------------ */
+/* Clock and statistics (util/util.c)                                  */
+/* ------------------------------------------------------------------ */
+/* Wall-clock time for timings, s (CLOCK_MONOTONIC). */
+double rtg_now_s(void);
+/* qsort comparator of doubles, ascending (NaN sorts as equal to all). */
+int rtg_cmp_double(const void *a, const void *b);
+/* Median of v[0..n-1] (sorts v in place): the middle value for odd n, the
+ * mean of the two middle values for even n; NaN for n <= 0. */
+double rtg_median(double *v, int n);
+
+/* ------------------------------------------------------------------ */
+/* Parallel for (util/par.c)                                           */
+/* ------------------------------------------------------------------ */
+/* Stack of every worker thread, bytes: CVODES with sensitivities and Ipopt's
+ * MUMPS keep large arrays on the stack (the 2 MB default of some C
+ * libraries is not enough for a 40-segment plan). */
+#define RTG_THREAD_STACK (8u << 20)
+/* fn(user, i, worker) for i = 0..n-1, on nthreads workers (at most n; 1 or
+ * less: in the calling thread, in order), each taking the next unclaimed i
+ * (dynamic scheduling, so long and short items balance); worker is
+ * 0..nthreads-1, for per-worker state. A worker that cannot be started is
+ * made up for by the others (the calling thread works too, as worker 0).
+ * Returns the number of workers that ran. */
+typedef void (*rtg_task_fn)(void *user, int i, int worker);
+int rtg_parallel_for(int n, int nthreads, rtg_task_fn fn, void *user);
+
+/* ------------------------------------------------------------------ */
+/* Atomic outputs (util/out.c)                                         */
+/* ------------------------------------------------------------------ */
+/* Every result file is written under a temporary name beside its final path
+ * (path.tmp.PID, or a mkstemp/mkdtemp name) and renamed into place only when
+ * complete; the temporary names still open are removed by the signal
+ * handler of rtg_out_cleanup_on_signals, so an interrupted run leaves the
+ * previous result or none, never a truncated one. */
+typedef struct rtg_out {
+    FILE *f;
+    char *path;  /* final name (owned) */
+    char *tmp;   /* temporary name (owned) */
+} rtg_out;
+int rtg_out_open(rtg_out *o, const char *path, char *err, size_t errlen);
+/* Close, check every write, rename into place. RTG_OK or RTG_ERR_IO (the
+ * temporary file is removed). */
+int rtg_out_commit(rtg_out *o, char *err, size_t errlen);
+/* Drop the temporary file (the previous result, if any, stays). */
+void rtg_out_abort(rtg_out *o);
+/* Register / forget a temporary path (file or empty folder) the signal
+ * handler must remove: for outputs made another way (a folder of plots).
+ * The string must live until rtg_out_forget. At most 64 at once; returns
+ * RTG_OK or RTG_ERR_NOMEM when the table is full. */
+int rtg_out_track(const char *tmp);
+void rtg_out_forget(const char *tmp);
+/* Install SIGINT/SIGTERM/SIGHUP handlers that remove the temporary files
+ * of outputs still being written, then die of the signal as usual. The
+ * front end calls it once; a command that wants to finish its work on a
+ * signal (tune writes its best controller) installs its own afterwards and
+ * calls rtg_out_cleanup_now from it. */
+void rtg_out_cleanup_on_signals(void);
+/* Remove every tracked temporary now (async-signal-safe). */
+void rtg_out_cleanup_now(void);
+
+/* ------------------------------------------------------------------ */
+/* JSON writer (util/json.c)                                           */
+/* ------------------------------------------------------------------ */
+/* A streaming writer of one JSON document, pretty-printed two spaces per
+ * level. Keys and strings are escaped; a non-finite number is written as
+ * null (JSON has no NaN or infinity). Inside an object every value takes a
+ * key; inside an array key must be NULL. Nesting at most 16 deep. */
+typedef struct rtg_json {
+    FILE *f;
+    int depth;
+    int count[16]; /* values written at each level */
+    char close[16]; /* '}' or ']' of each open level */
+} rtg_json;
+void rtg_json_init(rtg_json *j, FILE *f);
+void rtg_json_object(rtg_json *j, const char *key);   /* open { */
+void rtg_json_array(rtg_json *j, const char *key);    /* open [ */
+void rtg_json_end(rtg_json *j);                       /* close the innermost; a newline after the last */
+/* %.*g with prec significant digits (17 round-trips a double) */
+void rtg_json_num(rtg_json *j, const char *key, double v, int prec);
+/* fixed notation with dec decimals (times) */
+void rtg_json_fixed(rtg_json *j, const char *key, double v, int dec);
+void rtg_json_int(rtg_json *j, const char *key, long long v);
+void rtg_json_bool(rtg_json *j, const char *key, int v);
+void rtg_json_str(rtg_json *j, const char *key, const char *s); /* NULL: null */
+void rtg_json_null(rtg_json *j, const char *key);
+
+#endif
