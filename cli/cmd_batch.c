@@ -277,7 +277,7 @@ int cmd_batch(int argc, char **argv)
     if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     plan_spec base;
     char err[1024] = "";
-    if (crane_case_status(c) == CRANE_OK && plan_spec_from_case(c, &base, err, sizeof err) == PLAN_OPTIMAL)
+    if (crane_case_status(c) == CRANE_OK && plan_spec_from_case(c, &base, err, sizeof err) == PLAN_OK)
         crane_case_check_unused(c);
     int bad = rtg_case_failed(c);
     if (bad) {

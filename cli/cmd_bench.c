@@ -153,7 +153,7 @@ static void run_row(bench_job *J, bench_row *r)
         return;
     }
 #endif
-    if (plan_spec_from_case(c, &spec, err, sizeof err) != PLAN_OPTIMAL || fz_fly_opts_from_case(c, &fo) ||
+    if (plan_spec_from_case(c, &spec, err, sizeof err) != PLAN_OK || fz_fly_opts_from_case(c, &fo) ||
         crane_case_check_unused(c)) {
         snprintf(r->err, sizeof r->err, "%s", crane_case_status(c) ? crane_case_error(c) : err);
         crane_case_free(c);
@@ -211,13 +211,13 @@ static void run_row(bench_job *J, bench_row *r)
                                  ? tune_ref_create(p, &ref, err, sizeof err)
                                  : tune_ref_plan_margin(&spec, topt.plan_margin, topt.plan_margin_hoist, &ref, err,
                                                         sizeof err);
-            if (rc == TUNE_SUCCESS) r->T_ref = tune_ref_T(ref);
+            if (rc == TUNE_OK) r->T_ref = tune_ref_T(ref);
             t0 = rtg_now_s(); /* the flight alone, not the reference's planning */
-            if (rc == TUNE_SUCCESS)
+            if (rc == TUNE_OK)
                 rc = tune_fly(ref, te, NULL, &to, r->want_traces ? fly_sample : NULL, &r->tr_tu, &tr, err, sizeof err);
             r->tu_s = rtg_now_s() - t0;
             tune_ref_free(ref);
-            if (rc == TUNE_SUCCESS) {
+            if (rc == TUNE_OK) {
                 r->tu_run = 1;
                 r->tu_landed = tr.landed;
                 r->tu_within = tr.within;
@@ -614,7 +614,7 @@ int cmd_bench(int argc, char **argv)
         tune_opts_default(&topt);
         bad = bad || tune_opts_from_case(c, &topt);
 #endif
-        bad = bad || plan_spec_from_case(c, &spec, err, sizeof err) != PLAN_OPTIMAL ||
+        bad = bad || plan_spec_from_case(c, &spec, err, sizeof err) != PLAN_OK ||
                   fz_fly_opts_from_case(c, &fo) || crane_case_check_unused(c);
         if (bad) {
             if (c && crane_case_status(c)) snprintf(err, sizeof err, "%s", crane_case_error(c));

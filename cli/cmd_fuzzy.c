@@ -80,7 +80,7 @@ int cmd_fuzzy(int argc, char **argv)
         /* a tracking controller flies the planned move: the planner reads [plan] */
         if (fis && (e = fz_engine_load(fis)) && fz_engine_status(e) == FZ_OK && tune_is_tracking(e, NULL, 0)) {
             tracking = 1;
-            if (plan_spec_from_case(c, &pspec, err, sizeof err) != PLAN_OPTIMAL && !crane_case_status(c))
+            if (plan_spec_from_case(c, &pspec, err, sizeof err) != PLAN_OK && !crane_case_status(c))
                 crane_case_fail(c, "plan", "segments", "%s", err);
             /* the tuner's [tune] options (checked; plan_margin and plan_margin_hoist used) */
             if (!crane_case_status(c))
@@ -129,17 +129,17 @@ int cmd_fuzzy(int argc, char **argv)
         to.control_period = opts.control_period;
         tune_ref *ref = NULL;
         tune_result q = tune_ref_plan_margin(&pspec, topt.plan_margin, topt.plan_margin_hoist, &ref, err, sizeof err);
-        if (q == TUNE_SUCCESS && isnan(tune_ref_T_true(ref))) {
+        if (q == TUNE_OK && isnan(tune_ref_T_true(ref))) {
             tune_ref *opt = NULL; /* the true time optimum, for the report */
             q = tune_ref_plan(&pspec, &opt, err, sizeof err);
-            if (q == TUNE_SUCCESS)
+            if (q == TUNE_OK)
                 tune_ref_set_T_true(ref, tune_ref_T(opt));
             tune_ref_free(opt);
         }
-        if (q == TUNE_SUCCESS)
+        if (q == TUNE_OK)
             q = tune_fly(ref, e, NULL, &to, out_path ? write_row : NULL, out_path ? out.f : NULL, &tr, err, sizeof err);
         tune_ref_free(ref);
-        rc = q == TUNE_SUCCESS ? FZ_OK : q == TUNE_ERR_INPUT ? FZ_ERR_INPUT : q == TUNE_ERR_NOMEM ? FZ_ERR_NOMEM : FZ_ERR_MODEL;
+        rc = q == TUNE_OK ? FZ_OK : q == TUNE_ERR_INPUT ? FZ_ERR_INPUT : q == TUNE_ERR_NOMEM ? FZ_ERR_NOMEM : FZ_ERR_MODEL;
         memset(&r, 0, sizeof r);
         r.landed = tr.landed;
         r.within = tr.within;

@@ -38,7 +38,7 @@ int cmd_plan(int argc, char **argv)
     if (!c) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     plan_spec spec;
     char err[1024] = "";
-    if (crane_case_status(c) == CRANE_OK && plan_spec_from_case(c, &spec, err, sizeof err) == PLAN_OPTIMAL)
+    if (crane_case_status(c) == CRANE_OK && plan_spec_from_case(c, &spec, err, sizeof err) == PLAN_OK)
         crane_case_check_unused(c);
     int bad = rtg_case_failed(c);
     if (bad) {

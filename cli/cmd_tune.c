@@ -40,7 +40,7 @@ static void on_stop(int sig)
 
 static int exit_of(tune_result r)
 {
-    if (r > 0)
+    if (r >= 0)
         return RTG_EXIT_OK;
     return r == TUNE_ERR_INPUT || r == TUNE_ERR_IO ? RTG_EXIT_USAGE : RTG_EXIT_FAIL;
 }
@@ -159,7 +159,7 @@ int cmd_tune(int argc, char **argv)
 
     fprintf(stderr, "rtg tune: planning %d training and %d validation moves\n", o.nd0, o.nval);
     tune_result r = tune_plan(t);
-    if (r == TUNE_SUCCESS)
+    if (r == TUNE_OK)
         r = tune_run(t);
     if (r < 0) {
         int code = exit_of(r);
@@ -171,7 +171,7 @@ int cmd_tune(int argc, char **argv)
     rtg_out fo = {0}, jo = {0};
     int code = RTG_EXIT_OK;
     if (rtg_out_open(&fo, out_path, err, sizeof err) == CRANE_OK) {
-        if (tune_write_fll(t, fo.f) != TUNE_SUCCESS) {
+        if (tune_write_fll(t, fo.f) != TUNE_OK) {
             rtg_out_abort(&fo);
             code = rtg_fail(RTG_EXIT_FAIL, "tune: %s", tune_error(t));
         } else if (rtg_out_commit(&fo, err, sizeof err)) {
@@ -182,7 +182,7 @@ int cmd_tune(int argc, char **argv)
     }
     if (code == RTG_EXIT_OK && json_path) {
         if (rtg_out_open(&jo, json_path, err, sizeof err) == CRANE_OK) {
-            if (tune_write_report(t, jo.f) != TUNE_SUCCESS) {
+            if (tune_write_report(t, jo.f) != TUNE_OK) {
                 rtg_out_abort(&jo);
                 code = rtg_fail(RTG_EXIT_FAIL, "tune: report: %s", tune_error(t));
             } else if (rtg_out_commit(&jo, err, sizeof err)) {

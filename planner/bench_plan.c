@@ -86,7 +86,7 @@ int main(int argc, char **argv)
     crane_case *c = crane_case_load(path, 0, NULL);
     plan_spec s;
     char err[1024];
-    if (!c || plan_spec_from_case(c, &s, err, sizeof err) != PLAN_OPTIMAL) {
+    if (!c || plan_spec_from_case(c, &s, err, sizeof err) != PLAN_OK) {
         fprintf(stderr, "%s: %s\n", path, c ? crane_case_error(c) : "out of memory");
         return 2;
     }

@@ -36,9 +36,11 @@
 
 #include "crane.h"
 
-/* Results: negative values are failures, positive successes. */
+/* Results (one convention across rtg): 0 OK, negative values failures,
+ * positive values informative successes. */
 typedef enum plan_result {
-    PLAN_OPTIMAL = 1,         /* Ipopt converged and the plan passed verification */
+    PLAN_OK = 0,              /* done; for plan_solve: Ipopt converged and the plan passed verification */
+    PLAN_OPTIMAL = PLAN_OK,   /* the name plan_solve's success goes by */
     PLAN_ERR_INPUT = -1,      /* bad input: key, value, stack list (exit status 2) */
     PLAN_ERR_INFEASIBLE = -2, /* the move cannot be made within the limits (exit 1) */
     PLAN_ERR_SOLVER = -3,     /* Ipopt did not converge, or the integrator failed (exit 1) */
@@ -96,8 +98,8 @@ void plan_spec_default(plan_spec *s);
  * samples, tol, constr_tol, max_iter, rtol, atol, check_rtol, check_atol, jerk_trolley,
  * jerk_hoist, smooth, stacks, stack_margin, spreader_half_width,
  * print_level, full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
- * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns PLAN_OK-like
- * PLAN_OPTIMAL on success or PLAN_ERR_INPUT with the message in err. */
+ * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
+ * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */
 plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen);
 
 /* Parse a stack list "x_from x_to height; x_from x_to height; ..." into s. */
@@ -156,7 +158,7 @@ int plan_get_controls(const plan *p, double *tau, const double **acc);
  * closed form (they are prescribed double integrators). */
 plan_result plan_trajectory(plan *p, crane_sample_fn fn, void *user);
 
-/* Outputs of ../shared/interfaces.md. Return PLAN_OPTIMAL or an error. */
+/* Outputs of ../shared/interfaces.md. Return PLAN_OK or an error. */
 plan_result plan_write_csv(plan *p, FILE *f);
 void plan_write_json(const plan *p, FILE *f, const char *status_text);
 /* The plan as a case file whose [inputs] replay its acceleration profile. */

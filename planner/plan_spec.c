@@ -19,7 +19,7 @@
 const char *plan_result_to_string(plan_result r)
 {
     switch (r) {
-    case PLAN_OPTIMAL: return "optimal";
+    case PLAN_OK: return "optimal";
     case PLAN_ERR_INPUT: return "bad input";
     case PLAN_ERR_INFEASIBLE: return "infeasible";
     case PLAN_ERR_SOLVER: return "solver failure";
@@ -138,7 +138,7 @@ plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t 
             return PLAN_ERR_INPUT;
         k++;
     }
-    return PLAN_OPTIMAL;
+    return PLAN_OK;
 }
 
 plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size_t errlen)
@@ -150,7 +150,7 @@ plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size
     }
     char line[512];
     int lineno = 0;
-    plan_result r = PLAN_OPTIMAL;
+    plan_result r = PLAN_OK;
     while (fgets(line, sizeof line, f)) {
         lineno++;
         char *q = line;
@@ -243,7 +243,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         goto bad;
     if (st && *st) {
         char e2[400];
-        if (plan_parse_stacks(st, s, e2, sizeof e2) != PLAN_OPTIMAL) {
+        if (plan_parse_stacks(st, s, e2, sizeof e2) != PLAN_OK) {
             crane_case_fail(c, "plan", "stacks", "%s", e2);
             goto bad;
         }
@@ -253,7 +253,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         goto bad;
     if (sf && *sf) {
         char e2[700];
-        if (plan_read_stack_file(sf, s, e2, sizeof e2) != PLAN_OPTIMAL) {
+        if (plan_read_stack_file(sf, s, e2, sizeof e2) != PLAN_OK) {
             crane_case_fail(c, "plan", "stack_file", "%s", e2);
             goto bad;
         }
@@ -279,7 +279,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
 #undef CHECK
-    return PLAN_OPTIMAL;
+    return PLAN_OK;
 bad:
     snprintf(err, errlen, "%s", crane_case_error(c));
     return PLAN_ERR_INPUT;

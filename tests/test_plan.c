@@ -32,7 +32,7 @@ static int load(const char *path, int nset, const char **sets, plan_spec *s)
 {
     crane_case *c = crane_case_load(path, nset, sets);
     char err[1024];
-    if (!c || plan_spec_from_case(c, s, err, sizeof err) != PLAN_OPTIMAL ||
+    if (!c || plan_spec_from_case(c, s, err, sizeof err) != PLAN_OK ||
         crane_case_check_unused(c) != CRANE_OK) {
         fprintf(stderr, "case %s: %s\n", path, c ? crane_case_error(c) : "out of memory");
         crane_case_free(c);

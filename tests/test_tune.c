@@ -129,10 +129,10 @@ static int t_validate(const char *case_path, const char *fll)
     if (failures)
         return 1;
     tune *t = tune_create(c, &o, e);
-    CHECK(t && tune_status(t) > 0, "tune_create: %s", t ? tune_error(t) : "nomem");
+    CHECK(t && tune_status(t) >= 0, "tune_create: %s", t ? tune_error(t) : "nomem");
     if (failures)
         return 1;
-    CHECK(tune_plan(t) == TUNE_SUCCESS, "plan: %s", tune_error(t));
+    CHECK(tune_plan(t) == TUNE_OK, "plan: %s", tune_error(t));
     if (failures)
         return 1;
     static tune_fly_result r[256];
@@ -210,11 +210,11 @@ static int t_seed(const char *case_path, const char *dir)
     for (int run = 0; run < 2; run++) {
         o.threads = run ? 1 : 2;
         tune *t = tune_create(c, &o, NULL);
-        CHECK(t && tune_status(t) > 0, "tune_create: %s", t ? tune_error(t) : "nomem");
+        CHECK(t && tune_status(t) >= 0, "tune_create: %s", t ? tune_error(t) : "nomem");
         if (failures)
             return 1;
         tune_result r = tune_run(t);
-        CHECK(r == TUNE_SUCCESS, "tune_run: %s", tune_error(t));
+        CHECK(r == TUNE_OK, "tune_run: %s", tune_error(t));
         printf("run %d (-j %d): J %.9g -> %.9g, %ld evaluations\n", run, o.threads, tune_start_objective(t),
                tune_best_objective(t), tune_evaluations(t));
         CHECK(tune_best_objective(t) <= tune_start_objective(t), "T6: tuning made J worse");
@@ -224,7 +224,7 @@ static int t_seed(const char *case_path, const char *dir)
             tune_write_fll(t, f);
             fclose(f);
             f = fopen(js, "w");
-            CHECK(tune_write_report(t, f) == TUNE_SUCCESS, "report: %s", tune_error(t));
+            CHECK(tune_write_report(t, f) == TUNE_OK, "report: %s", tune_error(t));
             fclose(f);
         }
         tune_free(t);

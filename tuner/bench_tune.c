@@ -48,7 +48,7 @@ int main(int argc, char **argv)
         return 1;
     }
     double t0 = rtg_now_s();
-    if (tune_plan(t) != TUNE_SUCCESS) {
+    if (tune_plan(t) != TUNE_OK) {
         fprintf(stderr, "%s\n", tune_error(t));
         return 1;
     }

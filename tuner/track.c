@@ -61,7 +61,7 @@ const char *const tune_out_names[TUNE_OUT_N] = {"dT", "dS", "dl"};
 const char *tune_result_to_string(tune_result r)
 {
     switch (r) {
-    case TUNE_SUCCESS: return "success";
+    case TUNE_OK: return "success";
     case TUNE_INTERRUPTED: return "interrupted (best controller so far kept)";
     case TUNE_ERR_INPUT: return "bad input";
     case TUNE_ERR_PLAN: return "a reference move could not be planned";
@@ -199,7 +199,7 @@ tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
     r->zs_T = zs;
     r->have_end = 1;
     *out = r;
-    return TUNE_SUCCESS;
+    return TUNE_OK;
 nomem:
     tune_ref_free(r);
     snprintf(err, errlen, "out of memory");
@@ -236,7 +236,7 @@ tune_result tune_ref_plan_margin(const plan_spec *spec, double margin_trolley, d
     }
     tune_result tr = tune_ref_create(p, out, err, errlen);
     plan_free(p);
-    if (tr == TUNE_SUCCESS) {
+    if (tr == TUNE_OK) {
         (*out)->act = spec->limits;
         if (margin_trolley == 1.0 && margin_hoist == 1.0)
             (*out)->T_true = (*out)->T;
@@ -541,7 +541,7 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const tune_plant *pl, co
     res->T_opt = ref->T_true;
     res->T_land = tend;
     res->min_l = res->max_l = x[CRANE_L];
-    tune_result rc = TUNE_SUCCESS;
+    tune_result rc = TUNE_OK;
     double xr, vr, lr, vlr, rr, vrr, vr1, vlr1;
     for (long k = 0; k < nmax; k++) {
         double t = (double)k * Tc;

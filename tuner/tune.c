@@ -333,7 +333,7 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
     tune *t = rtg_calloc(1, sizeof *t);
     if (!t)
         return NULL;
-    t->status = TUNE_SUCCESS;
+    t->status = TUNE_OK;
     t->o = *o;
     t->J_start = t->J_best = t->eps_start = t->eps_best = NAN;
     snprintf(t->case_path, sizeof t->case_path, "%s", crane_case_path(c) ? crane_case_path(c) : "");
@@ -343,7 +343,7 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
         return t;
     }
     char err[512];
-    if (plan_spec_from_case(c, &t->base, err, sizeof err) != PLAN_OPTIMAL) {
+    if (plan_spec_from_case(c, &t->base, err, sizeof err) != PLAN_OK) {
         t->status = fail(t, TUNE_ERR_INPUT, "%s", err);
         return t;
     }
@@ -459,7 +459,7 @@ static void *work(void *arg)
             } else { /* 2: the true time optimum of reference out[i] */
                 tune_ref *opt = NULL;
                 j->rc[i] = tune_ref_plan(&s, &opt, j->err[i], sizeof j->err[i]);
-                if (j->rc[i] == TUNE_SUCCESS)
+                if (j->rc[i] == TUNE_OK)
                     tune_ref_set_T_true(j->out[i], tune_ref_T(opt));
                 tune_ref_free(opt);
             }
@@ -524,16 +524,16 @@ tune_result tune_plan(tune *t)
     j.rc = rc;
     j.err = errs;
     run_job(t, &j);
-    tune_result r = TUNE_SUCCESS;
+    tune_result r = TUNE_OK;
     for (int i = 0; i < n; i++)
-        if (rc[i] != TUNE_SUCCESS) {
+        if (rc[i] != TUNE_OK) {
             r = fail(t, rc[i], "%s", errs[i]);
             break;
         }
     rtg_free(d0);
     rtg_free(rc);
     rtg_free(errs);
-    if (r != TUNE_SUCCESS)
+    if (r != TUNE_OK)
         t->status = r;
     return r;
 }
@@ -542,7 +542,7 @@ tune_result tune_plan_true(tune *t)
 {
     if (t->status < 0)
         return t->status;
-    if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
+    if (!t->refs[0] && tune_plan(t) != TUNE_OK)
         return t->status;
     int n = 0;
     double *d0 = rtg_malloc(sizeof(double) * (size_t)t->nrefs);
@@ -561,7 +561,7 @@ tune_result tune_plan_true(tune *t)
             d0[n] = i < t->o.nd0 ? t->o.d0[i] : t->o.val[i - t->o.nd0];
             which[n++] = t->refs[i];
         }
-    tune_result r = TUNE_SUCCESS;
+    tune_result r = TUNE_OK;
     if (n > 0) {
         job j = {0};
         j.t = t;
@@ -573,7 +573,7 @@ tune_result tune_plan_true(tune *t)
         j.err = errs;
         run_job(t, &j);
         for (int i = 0; i < n; i++)
-            if (rc[i] != TUNE_SUCCESS) {
+            if (rc[i] != TUNE_OK) {
                 r = fail(t, rc[i], "true time optimum: %s", errs[i]);
                 break;
             }
@@ -590,7 +590,7 @@ tune_result tune_plan_true(tune *t)
 /* ------------------------------------------------------------------ */
 static double score(const tune *t, const tune_fly_result *r, tune_result rc, const tune_plant *pl, double *abseps)
 {
-    if (rc != TUNE_SUCCESS || !r->landed || !isfinite(r->eps_m)) {
+    if (rc != TUNE_OK || !r->landed || !isfinite(r->eps_m)) {
         *abseps = 1.0;
         return 1e4;
     }
@@ -628,7 +628,7 @@ static tune_result eval_slots(tune *t, double *J, double *maxeps)
     j.err = errs;
     run_job(t, &j);
     double sum = 0.0, mx = 0.0, me = 0.0;
-    tune_result out = TUNE_SUCCESS;
+    tune_result out = TUNE_OK;
     for (int i = 0; i < t->nflights; i++) {
         if (rc[i] == TUNE_ERR_NOMEM || rc[i] == TUNE_ERR_INPUT) {
             out = fail(t, rc[i], "%s", errs[i]);
@@ -656,7 +656,7 @@ tune_result tune_objective(tune *t, const fz_engine *e, double *J, double *max_e
 {
     if (t->status < 0)
         return t->status;
-    if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
+    if (!t->refs[0] && tune_plan(t) != TUNE_OK)
         return t->status;
     /* copy e's breakpoints into the slots (same structure required) */
     int np = fz_engine_nparams(e);
@@ -728,7 +728,7 @@ static int evaluate(tune *t, const double *z)
     double J, me;
     tune_result r = eval_slots(t, &J, &me);
     t->eval_seconds += rtg_now_s() - t1;
-    if (r != TUNE_SUCCESS) {
+    if (r != TUNE_OK) {
         t->run_status = r;
         return -1;
     }
@@ -780,7 +780,7 @@ static double f_con(unsigned n, const double *z, double *grad, void *data)
 static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
 {
     if (maxeval <= 0 || t->nz == 0)
-        return TUNE_SUCCESS;
+        return TUNE_OK;
     nlopt_opt opt = nlopt_create(alg, (unsigned)t->nz);
     if (!opt)
         return fail(t, TUNE_ERR_NOMEM, "out of memory (nlopt_create)");
@@ -814,7 +814,7 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
         nlopt_set_xtol_rel(opt, 1e-4);
     }
     double f = 0.0;
-    t->run_status = TUNE_SUCCESS;
+    t->run_status = TUNE_OK;
     long ev0 = t->nevals;
     nlopt_result nr = nlopt_optimize(opt, x, &f);
     char said[256] = "";
@@ -826,7 +826,7 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
     rtg_free(ub);
     rtg_free(x);
     progress(t, 1);
-    if (t->run_status != TUNE_SUCCESS)
+    if (t->run_status != TUNE_OK)
         return t->run_status;
     if (nr < 0 && nr != NLOPT_FORCED_STOP && nr != NLOPT_ROUNDOFF_LIMITED)
         return fail(t, TUNE_ERR_NLOPT,
@@ -836,7 +836,7 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
                     nlopt_result_to_string(nr), st == 1 ? "global" : "local", nlopt_algorithm_name(alg),
                     t->nevals - ev0, maxeval, t->nevals, t->J_best, 1e3 * t->eps_best, said,
                     st == 1 ? "global_population or global_maxeval" : "local_maxeval");
-    return TUNE_SUCCESS;
+    return TUNE_OK;
 }
 
 tune_result tune_run(tune *t)
@@ -845,7 +845,7 @@ tune_result tune_run(tune *t)
         return t->status;
     t->t0 = rtg_now_s();
     t->last_print = -1.0;
-    if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
+    if (!t->refs[0] && tune_plan(t) != TUNE_OK)
         return t->status;
     nlopt_srand(t->o.seed);
     /* the start: evaluated first (and the starting point of both stages' search) */
@@ -856,12 +856,12 @@ tune_result tune_run(tune *t)
         return t->status = t->run_status;
     t->J_start = t->J_last;
     t->eps_start = t->eps_last;
-    tune_result r = TUNE_SUCCESS;
+    tune_result r = TUNE_OK;
     if (!(t->stop && *t->stop))
         r = stage(t, NLOPT_GN_ISRES, t->o.global_maxeval, 1);
     else
         r = TUNE_INTERRUPTED;
-    if (r == TUNE_SUCCESS)
+    if (r == TUNE_OK)
         r = stage(t, NLOPT_LN_COBYLA, t->o.local_maxeval, 2);
     t->elapsed = rtg_now_s() - t->t0;
     if (r == TUNE_INTERRUPTED) /* also when the stop came before a stage started (the report's status) */
@@ -880,7 +880,7 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
 {
     if (t->status < 0)
         return -1;
-    if (!t->refs[0] && tune_plan(t) != TUNE_SUCCESS)
+    if (!t->refs[0] && tune_plan(t) != TUNE_OK)
         return -1;
     int n = 0;
     const tune_opts *o = &t->o;
@@ -934,7 +934,7 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
             if (pname)
                 pname[i] = which == 0 ? o->plants[i % o->nplants].name
                          : which == 1 ? "nominal" : o->robust[i % o->nrobust].name;
-            if (rc[i] != TUNE_SUCCESS && rc[i] != TUNE_ERR_MODEL) {
+            if (rc[i] != TUNE_OK && rc[i] != TUNE_ERR_MODEL) {
                 fail(t, rc[i], "%s", errs[i]);
                 ok = 0;
             }
@@ -1071,7 +1071,7 @@ tune_result tune_write_fll(tune *t, FILE *f)
 {
     if (fz_engine_write(t->best, f) != FZ_OK)
         return fail(t, TUNE_ERR_IO, "%s", fz_engine_error(t->best));
-    return TUNE_SUCCESS;
+    return TUNE_OK;
 }
 
 static void json_flight(FILE *f, const tune_fly_result *r)
@@ -1117,7 +1117,7 @@ tune_result tune_write_report(tune *t, FILE *f)
             t->case_path, t->run_status == TUNE_INTERRUPTED ? "interrupted" : "success", o->seed, o->threads,
             o->symmetric ? "true" : "false");
     /* the true time optima of the moves (for T_opt; nothing when the margins are 1) */
-    if (tune_plan_true(t) != TUNE_SUCCESS)
+    if (tune_plan_true(t) != TUNE_OK)
         fprintf(stderr, "rtg tune: %s (T_opt reported as null)\n", t->err);
     tune_check_result ct, cu;
     if (tune_check(t, t->best, &ct) || tune_check(t, t->start, &cu)) {
@@ -1171,7 +1171,7 @@ tune_result tune_write_report(tune *t, FILE *f)
                 t->hist[i].eval, st[t->hist[i].stage], t->hist[i].J, t->hist[i].max_eps);
     fprintf(f, "\n  ]");
     static const char *const sect[3] = {"training", "validation", "robustness"};
-    tune_result out = TUNE_SUCCESS;
+    tune_result out = TUNE_OK;
     for (int w = 0; w < 3; w++) {
         int n = tune_fly_set(t, t->best, w, a, d0, pn, maxn);
         int m = n >= 0 ? tune_fly_set(t, t->start, w, b, NULL, NULL, maxn) : -1;
@@ -1199,7 +1199,7 @@ tune_result tune_write_report(tune *t, FILE *f)
     rtg_free(b);
     rtg_free(d0);
     rtg_free(pn);
-    if (out == TUNE_SUCCESS && ferror(f))
+    if (out == TUNE_OK && ferror(f))
         out = fail(t, TUNE_ERR_IO, "write error");
     return out;
 }

@@ -22,8 +22,8 @@
  * param.c for the parameterisation of the breakpoints; tune.c for the
  * objective and the optimiser.
  *
- * Conventions (NLopt style): one result enum, negative values failures,
- * positive values successes that say why a run stopped; the last error
+ * Conventions (one across rtg): 0 OK, negative values failures, positive
+ * values informative successes (why a run stopped); the last error
  * message is kept on the handle (tune_error) or written into err. Objects
  * from *_create are released by *_free, which accepts NULL. All memory goes
  * through rtg_malloc/rtg_free. Arrays passed in are copied.
@@ -39,8 +39,8 @@
 #include "plan.h"
 
 typedef enum tune_result {
-    TUNE_SUCCESS = 1,      /* done: a flight, or a tuning run to its evaluation budget */
-    TUNE_INTERRUPTED = 2,  /* a tuning run stopped on request (signal): the best so far is kept */
+    TUNE_OK = 0,           /* done: a flight, or a tuning run to its evaluation budget */
+    TUNE_INTERRUPTED = 1,  /* a tuning run stopped on request (signal): the best so far is kept */
     TUNE_ERR_INPUT = -1,   /* bad input: option, case key, FLL not a tracking controller (exit 2) */
     TUNE_ERR_PLAN = -2,    /* a reference move could not be planned (exit 1) */
     TUNE_ERR_MODEL = -3,   /* the crane model or the controller failed in the loop (exit 1) */
@@ -64,7 +64,7 @@ typedef struct tune_ref tune_ref;
 
 /* From a solved plan (plan_solve returned PLAN_OPTIMAL). The reference keeps
  * a copy of everything it needs; the plan may be freed afterwards. Returns
- * TUNE_SUCCESS, TUNE_ERR_INPUT (plan not solved), TUNE_ERR_PLAN (the
+ * TUNE_OK, TUNE_ERR_INPUT (plan not solved), TUNE_ERR_PLAN (the
  * trajectory could not be flown) or TUNE_ERR_NOMEM; *out is NULL on failure. */
 tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen);
 /* Plan the move of spec (plan_create, plan_solve, tune_ref_create). */
@@ -143,7 +143,7 @@ typedef struct tune_fly_result {
  * classical RK4 step per period (crane_rk4), the touch-down period redone by
  * CVODES with its z_s root (crane_sim_propagate, z_stop = 0). fn (may be
  * NULL) is called at t = 0, every period and at touch-down. Returns
- * TUNE_SUCCESS (landed or not: see res), TUNE_ERR_INPUT (e not a tracking
+ * TUNE_OK (landed or not: see res), TUNE_ERR_INPUT (e not a tracking
  * controller), TUNE_ERR_MODEL, TUNE_ERR_NOMEM. e is used (its lock-previous
  * state reset), not kept. Thread safe for distinct e. */
 tune_result tune_fly(const tune_ref *ref, fz_engine *e, const tune_plant *pl, const tune_fly_opts *o,
@@ -240,7 +240,7 @@ tune_result tune_plan(tune *t);
  * are 1). tune_write_report calls it. A failure is not kept on t->status. */
 tune_result tune_plan_true(tune *t);
 /* Global stage (GN_ISRES) then local polish (LN_COBYLA), both with the
- * constraint max |eps| <= landing tolerance. TUNE_SUCCESS or
+ * constraint max |eps| <= landing tolerance. TUNE_OK or
  * TUNE_INTERRUPTED (best so far kept) or a failure. */
 tune_result tune_run(tune *t);
 /* The best controller so far (the start before tune_run); owned by t. */
