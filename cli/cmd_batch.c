@@ -269,7 +269,7 @@ int cmd_batch(int argc, char **argv)
     }
     if (a.npos < 1) {
         rtg_args_free(&a);
-        return rtg_fail(RTG_EXIT_USAGE, "batch: missing MOVES.csv (usage: rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv])");
+        return rtg_fail(RTG_EXIT_USAGE, "batch: missing MOVES.csv (usage: %s)", rtg_usage("batch"));
     }
     const char *moves_path = a.pos[0], *case_path = a.npos > 1 ? a.pos[1] : NULL;
     crane_case *c = crane_case_load(case_path, a.nset, a.sets);

@@ -61,8 +61,7 @@ int cmd_fuzzy(int argc, char **argv)
         return rc0;
     if (a.npos < 1) {
         rtg_args_free(&a);
-        return rtg_fail(RTG_EXIT_USAGE, "fuzzy: missing CASE (usage: rtg fuzzy CASE [--fis controller.fll] "
-                                        "[--set ...] [--out traj.csv] [--json summary.json])");
+        return rtg_fail(RTG_EXIT_USAGE, "fuzzy: missing CASE (usage: %s)", rtg_usage("fuzzy"));
     }
     const char *case_path = a.pos[0];
     crane_case *c = crane_case_load(case_path, a.nset, a.sets);

@@ -29,8 +29,7 @@ int cmd_plan(int argc, char **argv)
     if (rc0) return rc0;
     if (a.npos < 1) {
         rtg_args_free(&a);
-        return rtg_fail(RTG_EXIT_USAGE, "plan: missing CASE (usage: rtg plan CASE [--set ...] [--out plan.csv] "
-                                        "[--json summary.json] [--case-out replay.ini])");
+        return rtg_fail(RTG_EXIT_USAGE, "plan: missing CASE (usage: %s)", rtg_usage("plan"));
     }
     const char *case_path = a.pos[0];
     crane_case *c = crane_case_load(case_path, a.nset, a.sets);

@@ -34,7 +34,7 @@ int cmd_simulate(int argc, char **argv)
     if (rc0) return rc0;
     if (a.npos < 1) {
         rtg_args_free(&a);
-        return rtg_fail(RTG_EXIT_USAGE, "simulate: missing CASE (usage: rtg simulate CASE [--set KEY=VALUE]... [--out traj.csv])");
+        return rtg_fail(RTG_EXIT_USAGE, "simulate: missing CASE (usage: %s)", rtg_usage("simulate"));
     }
     const char *case_path = a.pos[0];
     crane_case *c = crane_case_load(case_path, a.nset, a.sets);

@@ -69,8 +69,7 @@ int cmd_tune(int argc, char **argv)
         return rc0;
     if (a.npos < 1) {
         rtg_args_free(&a);
-        return rtg_fail(RTG_EXIT_USAGE, "tune: missing CASE (usage: rtg tune CASE [--d0 LIST] [--out tuned.fll] "
-                                        "[--json report.json] [--seed N] [-j N] [--fis start.fll] [--set ...])");
+        return rtg_fail(RTG_EXIT_USAGE, "tune: missing CASE (usage: %s)", rtg_usage("tune"));
     }
     const char *case_path = a.pos[0];
     tune_opts o;

@@ -90,6 +90,14 @@ static const command commands[] = {
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
+const char *rtg_usage(const char *cmd)
+{
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        if (!strcmp(cmd, commands[i].name))
+            return commands[i].usage;
+    return "rtg help";
+}
+
 static void usage(FILE *f)
 {
     fprintf(f, "usage:\n");

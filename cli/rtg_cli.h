@@ -14,6 +14,10 @@ int cmd_tune(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_geomext(int argc, char **argv);
 
+/* The usage line of a command (cli/main.c's table, the one place usage
+ * texts are kept). */
+const char *rtg_usage(const char *cmd);
+
 /* Print "rtg: msg" to stderr; returns code. */
 int rtg_fail(int code, const char *fmt, ...);
 

@@ -11,6 +11,12 @@ int rtg_fail(int code, const char *fmt, ...)
     return code;
 }
 
+const char *rtg_usage(const char *cmd)
+{
+    (void)cmd;
+    return "";
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char path[64];
