@@ -1,7 +1,7 @@
 file(GLOB RTG_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_executable(rtg ${RTG_CLI_SOURCES})
 target_link_libraries(rtg PRIVATE rtg_model)
-foreach(mod planner fuzzy tuner)
+foreach(mod planner fuzzy tuner bench)
   if(TARGET rtg_${mod})
     target_link_libraries(rtg PRIVATE rtg_${mod})
   endif()

@@ -68,6 +68,6 @@ int rtg_parse_jobs(const char *cmd, const char *s, int *jobs)
 int rtg_case_failed(const crane_case *c)
 {
     if (!crane_case_status(c)) return RTG_EXIT_OK;
-    int code = crane_case_status(c) == CRANE_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
+    int code = rtg_exit_status(RTG_MOD_CRANE, crane_case_status(c));
     return rtg_fail(code, "%s", crane_case_error(c));
 }

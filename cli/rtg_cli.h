@@ -14,6 +14,11 @@ int cmd_tune(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_geomext(int argc, char **argv);
 
+/* The one mapping of a module's result (0 OK, negative failures, positive
+ * informative successes) to an exit status (cli/exit.c). */
+typedef enum rtg_module { RTG_MOD_UTIL, RTG_MOD_CRANE, RTG_MOD_FUZZY, RTG_MOD_PLAN, RTG_MOD_TUNE } rtg_module;
+int rtg_exit_status(rtg_module m, int result);
+
 /* The usage line of a command (cli/main.c's table, the one place usage
  * texts are kept). */
 const char *rtg_usage(const char *cmd);

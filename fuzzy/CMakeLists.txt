@@ -15,6 +15,7 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/thesis_fll.c.tmp ${CMAKE_CURRENT_BINA
 add_library(rtg_fuzzy STATIC
   engine.c
   fll.c
+  flight.c
   fly.c
   ${CMAKE_CURRENT_BINARY_DIR}/thesis_fll.c
 )

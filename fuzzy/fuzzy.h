@@ -3,8 +3,9 @@
  * (public header of fuzzy/, prefix fz_).
  *
  * Thesis: L. Morrish 1996, ch. 7 (../shared/model.md, "The thesis
- * controller"). The engine is general; the closed loop (fz_fly_*) is the
- * ch. 7 two-dimensional task.
+ * controller"). The engine is general; the flight core (fz_flight) is one
+ * closed loop for every controller, on a plant that may differ from the
+ * model; the thesis controller (fz_fly) is one of its back ends.
  *
  * Inference, as fuzzylite 6.0 does it (so results can be cross-checked with
  * Debian's `fuzzylite` program to 1e-6 of an output's range):
@@ -40,6 +41,8 @@
 
 #include <stddef.h>
 #include <stdio.h>
+
+#include "crane.h"
 
 typedef enum fz_result {
     FZ_OK = 0,
@@ -120,34 +123,143 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p);
 const char *fz_engine_param_name(const fz_engine *e, int k, char *buf, size_t len);
 
 /* ------------------------------------------------------------------ */
-/* The thesis controller in closed loop (ch. 7)                        */
+/* The flight core: one closed loop for every controller               */
 /* ------------------------------------------------------------------ */
-/* A compatible controller (the shipped cases/thesis.fll, a tuner's output)
- * has outputs named `aT` (trolley acceleration x_T'', m/s^2) and `al`
- * (lowering acceleration l'', m/s^2) and inputs among
- *   Dx   x_c - x_T, m                      vT   trolley speed x_T', m/s
- *   D    spreader height above the container top z_s, m
- *   vl   lowering speed l', m/s            tgo  the rules modifier's time
- *                                               to go |Dx|/|vT|, s (latched
- *                                               to 0 once below 20/3 s)
- * The rules modifier is expressed inside the FLL (see cases/thesis.fll): the
- * two trolley rule sets are gated by crisp terms of Dx (|Dx| <= 6 m: set 1,
- * else set 2) and the lowering rules by a crisp term of tgo, so a rule's
- * effective weight is 0 or 1 exactly as the thesis's rule weights, and
- * fuzzylite evaluates the same controller from the same inputs. */
+/* fz_flight flies a task (the crane model the controller knows, its start
+ * and its target) with any controller behind the small fz_controller
+ * interface, on a plant (the crane the controller really flies: fz_plant,
+ * the case's [plant]). The thesis controller (fz_fly, below) and the
+ * tuner's tracking controller (tuner/tune.h, tune_fly) are its two back
+ * ends. Every control period T_c (0.01 s):
+ *   1. the controller reads the sensed state (fz_sense: encoders exact, the
+ *      cable length with the plant's offset, the spreader position through
+ *      the plant's camera: noise, delay, sample rate) and returns commanded
+ *      accelerations of the motored coordinates;
+ *   2. the commands are saturated (fz_saturate): to the acceleration limits
+ *      and to (+-v_max - v)/T_c, so no speed limit is exceeded at the next
+ *      period;
+ *   3. the plant's drives turn a command a_c into gain a_c through a
+ *      first-order lag (time constant lag; 0: none), the acceleration over
+ *      the period being the lag's exact mean;
+ *   4. the plant (the task's model with the plant's damping, payload and
+ *      wind force) is integrated over the period: one classical RK4 step
+ *      (crane_rk4, [fuzzy] integrator = rk4, the default) or CVODES
+ *      (integrator = cvodes);
+ *   5. touch-down, the one rule for every controller: the period in which
+ *      the spreader height z_s reaches 0 is redone by CVODES with its z_s
+ *      root function (crane_sim_propagate, the case's [sim] rtol and atol),
+ *      and there eps = x_c - x_s, the vertical and horizontal spreader
+ *      speeds are taken.
+ * The hoist is not stopped at cable_max: with z_T = cable_max the spreader
+ * touches down at l = sqrt(z_T^2 + r^2) >= cable_max, an overrun of
+ * r^2/(2 l) (micrometres), which the result reports (max_l). A swing that
+ * grows beyond 0.9 l ends the flight as FZ_ERR_MODEL. */
+
+/* The case handle type of model/crane.h. */
+struct crane_case;
+
+/* What a flight flies: the controller's nominal crane, the true actuator
+ * limits (commands are saturated to these), the start state and the target. */
+typedef struct fz_task {
+    crane_params params;      /* the nominal model (the plant perturbs a copy) */
+    crane_limits limits;      /* actuator limits */
+    double x0[CRANE_NX];      /* start state */
+    double target;            /* container centre x_c, global X, m */
+    double landing_tolerance; /* |eps| allowed at touch-down, m */
+} fz_task;
+/* The ch. 7 task of a case: crane parameters and limits from the case,
+ * start from [initial] with the trolley at global X = target + d0 (x_T =
+ * target + d0 - x_v, vehicle frame) and l = cable_start unless [initial]
+ * gives x_T or l, at rest; the target and landing tolerance from [move].
+ * The case must have loaded (crane_case_status CRANE_OK). */
+void fz_task_from_case(const struct crane_case *c, fz_task *t);
+/* The same task with the trolley started d0 from the target instead. */
+void fz_task_set_d0(fz_task *t, double d0);
+
+/* The crane a controller really flies, when it differs from its model
+ * (the case's [plant] section; key names in ../shared/interfaces.md). */
+typedef struct fz_plant {
+    char name[64];              /* label in reports ([plant] name; default "nominal") */
+    double damping_r_scale;     /* plant D_r = scale * model D_r (1) */
+    double damping_alpha_scale; /* D_alpha (1) */
+    double damping_theta_scale; /* D_theta (1) */
+    double r_x, r_y;            /* initial swing added to the start state, m (0) */
+    double v_r_x, v_r_y;        /* initial swing rate added, m/s (0) */
+    double trolley_gain, hoist_gain, gantry_gain; /* actual / commanded acceleration, 1 (1) */
+    double trolley_lag, hoist_lag, gantry_lag;    /* first-order drive lag, s (0) */
+    double noise_sd;            /* sensed spreader position: Gaussian noise, standard deviation, m (0) */
+    double sense_delay;         /* its delay, s (0) */
+    double sense_rate;          /* its sample rate, Hz (0: every control period) */
+    unsigned long long seed;    /* of the noise (splitmix64 + Box-Muller) (0) */
+    double cable_offset;        /* measured minus true cable length, m (0) */
+    double wind_force;          /* steady horizontal force on the spreader along global X, N (0) */
+    double wind_force_y;        /* the same along global Y, N (0) */
+    double wind_gust;           /* gust amplitude, N (0): the force is
+                                 * F (1 + wind_gust/|F| (1 - cos(2 pi t / wind_gust_period)) / 2),
+                                 * along +X when there is no steady force */
+    double wind_gust_period;    /* s (8) */
+    double payload_mass;        /* container on the spreader, kg (0): adds to m_s, I_s scales in proportion */
+} fz_plant;
+void fz_plant_nominal(fz_plant *p);
+/* Read [plant] over *p (nominal first). Every key is range-checked;
+ * errors land on the case (crane_case_fail). Returns FZ_OK or FZ_ERR_INPUT. */
+fz_result fz_plant_from_case(struct crane_case *c, fz_plant *p);
+/* Plant files: a file ending in ".ini" is one plant (its [plant] section,
+ * name defaulting to the file's base name); any other file is a list, one
+ * plant file per line (relative to the list's folder; '#' starts a
+ * comment). Loads at most max plants into out[]; returns the count, or -1
+ * with "file:line: what is wrong" in err. */
+int fz_plant_load(const char *path, fz_plant *out, int max, char *err, size_t errlen);
+/* The plant's version of the task's model parameters (damping, payload). */
+void fz_plant_params(const fz_plant *pl, const crane_params *model, crane_params *out);
+
+/* What the controller senses at the start of a period. */
+typedef struct fz_sense {
+    double t;          /* s */
+    double x_T, v_T;   /* trolley position (vehicle frame), m, and speed, m/s (encoder, exact) */
+    double X_T;        /* trolley global X, m */
+    double l, v_l;     /* cable length as measured (true + cable_offset), m; its rate, m/s */
+    double x_s;        /* spreader centre, global X, m, through the camera (noise, delay, sample and hold) */
+    double z_s;        /* spreader height above the container top from the measured cable, m */
+    double target;     /* x_c, m */
+    double period;     /* T_c, s */
+} fz_sense;
+
+/* Speed-aware saturation of commanded accelerations u[CRANE_NU] (motored
+ * coordinates) against lim: |u_i| <= acc_i and |v_i + u_i T_c| <= vel_i. */
+void fz_saturate(const crane_limits *lim, const double v[CRANE_NU], double period, double u[CRANE_NU]);
+
+/* A controller. step returns commanded accelerations u[CRANE_NU] (entries
+ * it leaves alone stay 0) and FZ_OK, or a failure with the reason in err.
+ * reference (may be NULL) gives the planned spreader at t (global X and
+ * height), for the tracking deviation. t_max (INFINITY: none) ends the
+ * flight earlier than the options' t_max; T_ref is the reference's T (NaN
+ * without one). */
+typedef struct fz_controller {
+    void *self;
+    fz_result (*reset)(void *self, const fz_task *task);
+    fz_result (*step)(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen);
+    void (*reference)(void *self, double t, double *x_s, double *z_s);
+    double t_max;
+    double T_ref;
+} fz_controller;
+
 typedef struct fz_fly_opts {
     double control_period; /* s (0.01, the thesis's) */
     double t_max;          /* give up after this long, s (120) */
-    double tgo_switch;     /* lowering gate, s (20/3) */
+    double tgo_switch;     /* the thesis controller's lowering gate, s (20/3) */
     double dt_out;         /* trajectory sample interval, s (0.05); 0: every period */
     int rk4;               /* 1 (default): one classical RK4 step per period (the
-                            * thesis's integrator), the touch-down period redone
-                            * by CVODES with its z_s root function; 12x faster
-                            * than 0: each period by CVODES (crane_sim_propagate,
-                            * the case's [sim] rtol/atol), which it matches to
-                            * 0.01 mm in eps. [fuzzy] integrator = rk4 | cvodes */
+                            * thesis's integrator); 0: each period by CVODES; both
+                            * redo the touch-down period by CVODES. [fuzzy]
+                            * integrator = rk4 | cvodes */
+    double rtol, atol;     /* CVODES tolerances (the case's [sim] rtol, atol; 1e-8, 1e-10) */
 } fz_fly_opts;
 void fz_fly_opts_default(fz_fly_opts *o);
+/* Read the [fuzzy] section (control_period, t_max, tgo_switch, dt_out,
+ * integrator) and [sim] rtol, atol into o (defaults first); errors land
+ * on the case. Returns FZ_OK or FZ_ERR_INPUT. */
+fz_result fz_fly_opts_from_case(struct crane_case *c, fz_fly_opts *o);
 
 typedef struct fz_fly_result {
     int landed;          /* touched down (z_s reached 0) before t_max */
@@ -156,34 +268,54 @@ typedef struct fz_fly_result {
     double eps_m;        /* x_c - x_s at touch-down, m */
     double v_land_m_s;   /* vertical touch-down speed (downwards positive), m/s */
     double u_land_m_s;   /* horizontal spreader speed rel. to the container, m/s */
-    double max_abs_aT, max_abs_vT, max_abs_al, max_abs_vl; /* over the flight */
+    double max_abs_aT, max_abs_vT, max_abs_al, max_abs_vl; /* commanded acc., speeds, over the flight */
     double min_l, max_l;
     long nperiods;
+    double max_track_dev_m; /* max |(x_s, z_s) - reference| over the flight (NaN: no reference) */
+    double T_plan;       /* the reference's T, s (NaN: none) */
+    double T_opt;        /* the move's time optimum, s (NaN: not known) */
 } fz_fly_result;
 
-/* Per sample: t, state x[16], inputs u[5], spreader position p_s[3]. */
+/* Per sample (t = 0, every dt_out, touch-down): t, true state x[16],
+ * commanded inputs u[5], true spreader position p_s[3]. Nonzero stops. */
 typedef int (*fz_fly_sample_fn)(void *user, double t, const double *x, const double *u,
                                 const double *p_s);
+
+/* Fly task with controller ctl on plant pl (NULL: the model itself).
+ * Returns FZ_OK (landed or not: see res), FZ_ERR_INPUT (the spreader starts
+ * at or below the container, a bad plant), FZ_ERR_MODEL (the model or the
+ * controller failed; err says when), FZ_ERR_NOMEM. res->T_plan is
+ * ctl->T_ref; T_opt is left NaN. Thread safe for distinct controllers. */
+fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl, const fz_fly_opts *o,
+                    fz_fly_sample_fn fn, void *user, fz_fly_result *res, char *err, size_t errlen);
+
+/* ------------------------------------------------------------------ */
+/* The thesis controller (ch. 7)                                       */
+/* ------------------------------------------------------------------ */
+/* A compatible controller (the shipped cases/thesis.fll, or any FLL) has
+ * outputs named `aT` (trolley acceleration x_T'', m/s^2) and `al`
+ * (lowering acceleration l'', m/s^2) and inputs among
+ *   Dx   x_c - x_T (global), m             vT   trolley speed x_T', m/s
+ *   D    spreader height above the container top z_s, m
+ *   vl   lowering speed l', m/s            tgo  the rules modifier's time
+ *                                               to go |Dx|/|vT|, s (latched
+ *                                               to 0 once below tgo_switch)
+ * The rules modifier is expressed inside the FLL (see cases/thesis.fll): the
+ * two trolley rule sets are gated by crisp terms of Dx (|Dx| <= 6 m: set 1,
+ * else set 2) and the lowering rules by a crisp term of tgo, so a rule's
+ * effective weight is 0 or 1 exactly as the thesis's rule weights, and
+ * fuzzylite evaluates the same controller from the same inputs. */
 
 /* The shipped controller cases/thesis.fll, compiled in (NUL-terminated
  * FLL text, static storage): fz_engine_parse(fz_thesis_fll(), name). */
 const char *fz_thesis_fll(void);
+/* 1 if e has the thesis controller's outputs and inputs (why not in err). */
+int fz_is_thesis_compatible(const fz_engine *e, char *err, size_t errlen);
 
-/* The case handle type of model/crane.h. */
-struct crane_case;
-/* Fly the case's [move] with controller e from the ch. 7 start state: crane
- * parameters and limits from the case, gantry still at [initial] x_v,
- * trolley at x_T = target - d0 - x_v (vehicle frame), l = cable_start, at
- * rest. Controls are held over each period (crane_sim_propagate), touch-down
- * is found by the model's z_s root function. Limits: the controller's
- * outputs are saturated to the acceleration limits and, so no speed limit
- * is exceeded at the next period, to (+-v_max - v)/period; lowering stops at
- * cable_max. err receives a message on failure. fn may be NULL. */
-fz_result fz_fly(const struct crane_case *c, fz_engine *e, const fz_fly_opts *o,
+/* Fly task with the thesis-style controller e (its lock-previous state
+ * reset; used, not kept) on plant pl (NULL: the model) through fz_flight.
+ * FZ_ERR_INPUT when e is not compatible. */
+fz_result fz_fly(const fz_task *task, fz_engine *e, const fz_plant *pl, const fz_fly_opts *o,
                  fz_fly_sample_fn fn, void *user, fz_fly_result *res, char *err, size_t errlen);
-
-/* Read the [fuzzy] section (control_period, t_max, tgo_switch, dt_out) into o
- * (defaults first); errors land on the case. Returns 0 or -1. */
-int fz_fly_opts_from_case(struct crane_case *c, fz_fly_opts *o);
 
 #endif

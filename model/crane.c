@@ -149,6 +149,11 @@ static void chol3_solve(const double L[6], double y[3])
     y[0] = (z0 - L[1] * y[1] - L[2] * y[2]) / L[0];
 }
 
+/* Generalised force of the external force F_s on the free coordinates:
+ * Q_f = (dp_s/dq_f)^T F (f = r_x, r_y, theta_s), added to b. The 'none'
+ * model's theta_s row is the decoupled theta_s'' = 0 and gets nothing. */
+static void add_force(const crane_params *p, const crane_gen_par *g, const double *x, double b[3]);
+
 #define DISPATCH(H, fn, ...)                                            \
     do {                                                                \
         switch (H) {                                                    \
@@ -167,6 +172,8 @@ int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CR
     gen_par(p, &g);
     double M[6], b[3], L[6];
     DISPATCH(p->hoist, mb, &g, x, u, M, b);
+    if (p->F_s[0] != 0.0 || p->F_s[1] != 0.0)
+        add_force(p, &g, x, b);
     if (chol3(M, L))
         return 1;
     chol3_solve(L, b);
@@ -187,6 +194,24 @@ int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double 
     gen_par(p, &g);
     double M[6], b[3], L[6], dM[6 * CRANE_NX], db[3 * CRANE_NX], dbu[3 * CRANE_NU];
     DISPATCH(p->hoist, mb_jac, &g, x, u, M, b, dM, db, dbu);
+    if (p->F_s[0] != 0.0 || p->F_s[1] != 0.0) {
+        add_force(p, &g, x, b);
+        /* d Q_f / dx by central differences of dp_s/dq_f (second derivatives of
+         * the kinematics are not generated; the force is a plant perturbation,
+         * never part of a planned, sensitivity-differentiated model) */
+        double xp[CRANE_NX];
+        memcpy(xp, x, sizeof xp);
+        for (int j = 0; j < CRANE_NX; j++) {
+            double h = 1e-6 * (1.0 + fabs(x[j])), qp[3] = {0, 0, 0}, qm[3] = {0, 0, 0};
+            xp[j] = x[j] + h;
+            add_force(p, &g, xp, qp);
+            xp[j] = x[j] - h;
+            add_force(p, &g, xp, qm);
+            xp[j] = x[j];
+            for (int i = 0; i < 3; i++)
+                db[i * CRANE_NX + j] += (qp[i] - qm[i]) / (2.0 * h);
+        }
+    }
     if (chol3(M, L))
         return 1;
     double a[3] = {b[0], b[1], b[2]};
@@ -229,6 +254,17 @@ int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double 
         }
     }
     return 0;
+}
+
+static void add_force(const crane_params *p, const crane_gen_par *g, const double *x, double b[3])
+{
+    double dps[3 * CRANE_NX], dvs[3 * CRANE_NX];
+    DISPATCH(p->hoist, kin_jac, g, x, dps, dvs);
+    int nf = p->hoist == CRANE_HOIST_NONE ? 2 : 3;
+    for (int f = 0; f < nf; f++) {
+        int j = CRANE_R_X + f;
+        b[f] += p->F_s[0] * dps[0 * CRANE_NX + j] + p->F_s[1] * dps[1 * CRANE_NX + j];
+    }
 }
 
 void crane_spreader(const crane_params *p, const double x[CRANE_NX], double p_s[3], double v_s[3],

@@ -70,6 +70,8 @@ typedef struct crane_params {
     crane_kind kind;   /* MCM (Lagrangian) or the four-cable multibody reference */
     double EA;         /* cable axial stiffness E*A, N (multibody model) */
     double cable_damping; /* cable axial damping ratio (multibody model), 1 */
+    double F_s[2];     /* external horizontal force on the spreader (wind), global X and Y, N (0): the
+                        * generalised force (dp_s/dq_f)^T F on the free coordinates (MCM only) */
 } crane_params;
 void crane_params_default(crane_params *p);
 /* half diagonal R = sqrt(a^2 + b^2)/2, m */

@@ -2,7 +2,7 @@
 # rtg bench on a short D0 list: the CSV has one row per D0 with finite
 # values, T_rigid <= T_opt, touch-down speeds for every controller flown;
 # with gnuplot the plot files are written and non-empty; without it (PATH
-# emptied) a clear message, exit status still 0, table and CSV complete.
+# emptied) a clear message, exit status 1 (plots asked for, not drawn), table and CSV complete.
 #   bench_check.sh RTG
 set -u
 rtg=$1
@@ -36,7 +36,7 @@ fi
 mkdir "$tmp/empty"
 PATH="$tmp/empty" "$rtg" bench --d0 3 --no-tuned --out "$tmp/b2.csv" --plot "$tmp/p2" >/dev/null 2>"$tmp/err2"
 rc=$?
-if [ "$rc" -eq 0 ] && grep -q "gnuplot is not installed" "$tmp/err2" && [ -s "$tmp/b2.csv" ]; then
+if [ "$rc" -eq 1 ] && grep -q "gnuplot is not installed" "$tmp/err2" && [ -s "$tmp/b2.csv" ]; then
     echo "ok   without gnuplot: $(grep gnuplot "$tmp/err2")"; pass=$((pass + 1))
 else
     echo "FAIL without gnuplot: exit $rc, $(cat "$tmp/err2")"; fail=$((fail + 1))

@@ -25,12 +25,15 @@ int main(int argc, char **argv)
         fprintf(stderr, "set-up failed\n");
         return 1;
     }
+    fz_task task;
+    fz_task_from_case(c, &task);
     double t[1000];
     fz_fly_result r;
     char err[256];
+    o.rk4 = 0; /* first CVODES per period, then the default RK4 */
     for (int i = 0; i < runs; i++) {
         double t0 = rtg_now_s();
-        fz_fly(c, e, &o, NULL, NULL, &r, err, sizeof err);
+        fz_fly(&task, e, NULL, &o, NULL, NULL, &r, err, sizeof err);
         t[i] = rtg_now_s() - t0;
     }
     qsort(t, (size_t)runs, sizeof *t, rtg_cmp_double);
@@ -39,7 +42,7 @@ int main(int argc, char **argv)
     o.rk4 = 1;
     for (int i = 0; i < runs; i++) {
         double t0 = rtg_now_s();
-        fz_fly(c, e, &o, NULL, NULL, &r, err, sizeof err);
+        fz_fly(&task, e, NULL, &o, NULL, NULL, &r, err, sizeof err);
         t[i] = rtg_now_s() - t0;
     }
     qsort(t, (size_t)runs, sizeof *t, rtg_cmp_double);

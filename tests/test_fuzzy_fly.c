@@ -35,7 +35,9 @@ static int fly_with(const char *ini, double d0, const char *integ, fz_engine *e,
         return -1;
     }
     char err[512] = "";
-    fz_result rc = fz_fly(c, e, &o, NULL, NULL, r, err, sizeof err);
+    fz_task task;
+    fz_task_from_case(c, &task);
+    fz_result rc = fz_fly(&task, e, NULL, &o, NULL, NULL, r, err, sizeof err);
     CHECK(rc == FZ_OK, "D0 = %g: %s", d0, err);
     const crane_limits *L = crane_case_limits(c);
     CHECK(r->max_abs_aT <= L->acc[CRANE_X_T] + 1e-12, "D0 = %g: |aT| %g", d0, r->max_abs_aT);

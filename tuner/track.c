@@ -73,19 +73,10 @@ const char *tune_result_to_string(tune_result r)
     return "unknown result";
 }
 
-void tune_plant_nominal(tune_plant *p)
-{
-    memset(p, 0, sizeof *p);
-    snprintf(p->name, sizeof p->name, "nominal");
-    p->damping_r_scale = 1.0;
-    p->hoist_gain = 1.0;
-    p->trolley_gain = 1.0;
-}
-
 void tune_fly_opts_default(tune_fly_opts *o)
 {
-    o->control_period = 0.01;
-    o->t_max = 20.0;
+    fz_fly_opts_default(&o->fly);
+    o->t_after = 20.0;
     o->obs_alpha = 0.05;
     o->obs_beta = 0.05 * 0.05 / (2.0 - 0.05);
 }
@@ -463,183 +454,210 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 }
 
 /* ------------------------------------------------------------------ */
-/* The loop                                                            */
+/* The tracking controller: a back end of the flight core               */
 /* ------------------------------------------------------------------ */
-static uint64_t splitmix64(uint64_t *s)
+typedef struct track_ctl {
+    const tune_ref *ref;
+    fz_engine *e;
+    const tune_fly_opts *o;
+    int ni, map[TUNE_IN_N], jo[TUNE_OUT_N];
+    double out[16];
+    double g, Dr0;       /* the observer's model: nominal gravity and D_r */
+    double eh, edh;      /* observed swing error and its rate */
+    int first;
+} track_ctl;
+
+static fz_result track_reset(void *self, const fz_task *task)
 {
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
+    (void)task;
+    track_ctl *c = self;
+    c->eh = c->edh = 0.0;
+    c->first = 1;
+    fz_engine_reset(c->e);
+    return FZ_OK;
 }
 
-static double gauss(uint64_t *s)
+static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
 {
-    /* Box-Muller, one of the pair (deterministic, platform independent up to libm) */
-    double u1 = ((double)(splitmix64(s) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-    double u2 = ((double)(splitmix64(s) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-    return sqrt(-2.0 * log(u1)) * cos(2.0 * M_PI * u2);
+    track_ctl *c = self;
+    const tune_ref *ref = c->ref;
+    double Tc = s->period, t = s->t;
+    double xr, vr, lr, vlr, rr, vrr, vr1, vlr1;
+    tune_ref_eval(ref, t, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
+    tune_ref_eval(ref, t + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
+    /* measurement (the camera's x_s less the trolley) and observer correction */
+    double rm = s->x_s - s->X_T;
+    if (c->first) {
+        c->eh = rm - rr;
+        c->edh = 0.0;
+        c->first = 0;
+    } else {
+        double nu = (rm - rr) - c->eh;
+        c->eh += c->o->obs_alpha * nu;
+        c->edh += c->o->obs_beta / Tc * nu;
+    }
+    double v[TUNE_IN_N] = {xr - s->x_T, vr - s->v_T, c->eh, c->edh, lr - s->l, vlr - s->v_l};
+    double in[TUNE_IN_N];
+    for (int i = 0; i < c->ni; i++)
+        in[i] = v[c->map[i]];
+    fz_result fr = fz_engine_process(c->e, in, c->out);
+    if (fr != FZ_OK) {
+        snprintf(err, errlen, "t = %.2f s: controller: %s", t, fz_engine_error(c->e));
+        return fr;
+    }
+    double affT = (vr1 - vr) / Tc, affl = (vlr1 - vlr) / Tc;
+    u[CRANE_X_T] = affT + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]];
+    u[CRANE_L] = affl + c->out[c->jo[TUNE_OUT_DL]];
+    /* the flight core saturates the same way; the observer needs the result */
+    double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};
+    fz_saturate(&ref->act, vel, Tc, u);
+    /* observer prediction over the period (commanded accelerations) */
+    double w2 = (c->g - u[CRANE_L]) / s->l;
+    c->edh += Tc * (-w2 * c->eh - c->Dr0 * c->edh - (u[CRANE_X_T] - affT));
+    c->eh += Tc * c->edh;
+    return FZ_OK;
 }
 
-static double clampd(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
+static void track_reference(void *self, double t, double *x_s, double *z_s)
+{
+    track_ctl *c = self;
+    tune_ref_eval(c->ref, t, NULL, NULL, NULL, NULL, NULL, NULL, x_s, z_s);
+}
 
-tune_result tune_fly(const tune_ref *ref, fz_engine *e, const tune_plant *pl, const tune_fly_opts *o,
+tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, const tune_fly_opts *o,
                      fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err, size_t errlen)
 {
     memset(res, 0, sizeof *res);
-    tune_plant nom;
-    if (!pl) {
-        tune_plant_nominal(&nom);
-        pl = &nom;
-    }
     tune_fly_opts od;
     if (!o) {
         tune_fly_opts_default(&od);
         o = &od;
     }
-    const plan_spec *sp = &ref->spec;
-    const crane_limits *L = &ref->act; /* the true actuator limits, not the reference's */
-    crane_params P = sp->params;
-    P.D_r *= pl->damping_r_scale;
-    double Tc = o->control_period;
-
-    int ni = fz_engine_ninputs(e), map[TUNE_IN_N];
-    if (ni > TUNE_IN_N || !tune_is_tracking(e, err, errlen)) {
-        if (ni > TUNE_IN_N)
-            snprintf(err, errlen, "tracking controller has %d inputs (at most %d)", ni, TUNE_IN_N);
+    track_ctl c;
+    memset(&c, 0, sizeof c);
+    c.ref = ref;
+    c.e = e;
+    c.o = o;
+    c.ni = fz_engine_ninputs(e);
+    if (c.ni > TUNE_IN_N || !tune_is_tracking(e, err, errlen)) {
+        if (c.ni > TUNE_IN_N)
+            snprintf(err, errlen, "tracking controller has %d inputs (at most %d)", c.ni, TUNE_IN_N);
         return TUNE_ERR_INPUT;
     }
-    for (int i = 0; i < ni; i++)
+    if (fz_engine_noutputs(e) > 16) {
+        snprintf(err, errlen, "tracking controller has %d outputs (at most 16)", fz_engine_noutputs(e));
+        return TUNE_ERR_INPUT;
+    }
+    for (int i = 0; i < c.ni; i++)
         for (int k = 0; k < TUNE_IN_N; k++)
             if (!strcmp(fz_engine_input_name(e, i), tune_in_names[k]))
-                map[i] = k;
-    int no = fz_engine_noutputs(e), jo[TUNE_OUT_N];
+                c.map[i] = k;
     for (int j = 0; j < TUNE_OUT_N; j++)
-        jo[j] = fz_engine_output_index(e, tune_out_names[j]);
-    double out[16];
-    if (no > 16) {
-        snprintf(err, errlen, "tracking controller has %d outputs (at most 16)", no);
-        return TUNE_ERR_INPUT;
-    }
-
-    double x[CRANE_NX], xn[CRANE_NX], u[CRANE_NU] = {0}, ps[3], vs[3];
-    memcpy(x, sp->x0, sizeof x);
-    x[CRANE_R_X] += pl->swing0;
-    crane_spreader(&P, x, ps, vs, NULL);
-    if (!(ps[2] > 0.0)) {
-        snprintf(err, errlen, "the spreader starts at or below the container top (z_s = %g m)", ps[2]);
-        return TUNE_ERR_INPUT;
-    }
-    uint64_t rng = (uint64_t)pl->noise_seed;
-    crane_sim *sim = NULL;
-    fz_engine_reset(e);
-    double g = P.g, Dr0 = sp->params.D_r;
-    double eh = 0.0, edh = 0.0;
-    double T = ref->T, tend = T + o->t_max;
-    long nmax = (long)ceil(tend / Tc - 1e-9);
-    res->T_plan = T;
+        c.jo[j] = fz_engine_output_index(e, tune_out_names[j]);
+    const plan_spec *sp = &ref->spec;
+    c.g = sp->params.g;
+    c.Dr0 = sp->params.D_r;
+    fz_task task;
+    memset(&task, 0, sizeof task);
+    task.params = sp->params;
+    task.limits = ref->act; /* the true actuator limits, not the reference's */
+    memcpy(task.x0, sp->x0, sizeof task.x0);
+    task.target = sp->target;
+    task.landing_tolerance = sp->landing_tolerance;
+    fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T};
+    fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
-    res->T_land = tend;
-    res->min_l = res->max_l = x[CRANE_L];
-    tune_result rc = TUNE_OK;
-    double xr, vr, lr, vlr, rr, vrr, vr1, vlr1;
-    for (long k = 0; k < nmax; k++) {
-        double t = (double)k * Tc;
-        tune_ref_eval(ref, t, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
-        tune_ref_eval(ref, t + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
-        double xT = x[CRANE_X_T], vT = x[CRANE_RATE(CRANE_X_T)], l = x[CRANE_L], vl = x[CRANE_RATE(CRANE_L)];
-        /* measurement and observer correction */
-        double rm = ps[0] - (x[CRANE_X_V] + xT);
-        if (pl->noise_sd > 0.0)
-            rm += pl->noise_sd * gauss(&rng);
-        if (k == 0) {
-            eh = rm - rr;
-            edh = 0.0;
+    return fr == FZ_OK ? TUNE_OK : fr == FZ_ERR_INPUT ? TUNE_ERR_INPUT : fr == FZ_ERR_NOMEM ? TUNE_ERR_NOMEM
+                                                                                            : TUNE_ERR_MODEL;
+}
+
+/* ------------------------------------------------------------------ */
+/* Flying a case's move                                                */
+/* ------------------------------------------------------------------ */
+tune_result tune_setup_from_case(crane_case *c, tune_setup *s)
+{
+    memset(s, 0, sizeof *s);
+    tune_opts to;
+    tune_opts_default(&to);
+    char err[1024];
+    if (tune_opts_from_case(c, &to) != TUNE_OK)
+        return TUNE_ERR_INPUT;
+    if (plan_spec_from_case(c, &s->spec, err, sizeof err) != PLAN_OK) {
+        if (!crane_case_status(c))
+            crane_case_fail(c, "plan", "segments", "%s", err);
+        return TUNE_ERR_INPUT;
+    }
+    if (fz_plant_from_case(c, &s->plant) != FZ_OK)
+        return TUNE_ERR_INPUT;
+    fz_task_from_case(c, &s->task);
+    s->fly = to.fly;
+    s->plan_margin = to.plan_margin;
+    s->plan_margin_hoist = to.plan_margin_hoist;
+    return TUNE_OK;
+}
+
+tune_result tune_setup_ref(const tune_setup *s, double d0, plan *opt, tune_ref **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    plan_spec spec = s->spec;
+    if (!isnan(d0))
+        plan_spec_set_move(&spec, spec.target, d0, spec.x0[CRANE_L], spec.l1);
+    tune_ref *ref = NULL;
+    int margins = s->plan_margin < 1.0 || s->plan_margin_hoist < 1.0;
+    tune_result q = opt && !margins ? tune_ref_create(opt, &ref, err, errlen)
+                                    : tune_ref_plan_margin(&spec, s->plan_margin, s->plan_margin_hoist, &ref, err, errlen);
+    if (q == TUNE_OK && isnan(tune_ref_T_true(ref))) {
+        if (opt) {
+            tune_ref_set_T_true(ref, plan_get_T(opt));
         } else {
-            double nu = (rm - rr) - eh;
-            eh += o->obs_alpha * nu;
-            edh += o->obs_beta / Tc * nu;
-        }
-        double v[TUNE_IN_N] = {xr - xT, vr - vT, eh, edh, lr - l, vlr - vl};
-        double in[TUNE_IN_N];
-        for (int i = 0; i < ni; i++)
-            in[i] = v[map[i]];
-        fz_result fr = fz_engine_process(e, in, out);
-        if (fr != FZ_OK) {
-            snprintf(err, errlen, "t = %.2f s: controller: %s", t, fz_engine_error(e));
-            rc = TUNE_ERR_MODEL;
-            break;
-        }
-        double affT = (vr1 - vr) / Tc, affl = (vlr1 - vlr) / Tc;
-        double aT = clampd(affT + out[jo[TUNE_OUT_DT]] + out[jo[TUNE_OUT_DS]], -L->acc[CRANE_X_T], L->acc[CRANE_X_T]);
-        aT = clampd(aT, (-L->vel[CRANE_X_T] - vT) / Tc, (L->vel[CRANE_X_T] - vT) / Tc);
-        double al = clampd(affl + out[jo[TUNE_OUT_DL]], -L->acc[CRANE_L], L->acc[CRANE_L]);
-        al = clampd(al, (-L->vel[CRANE_L] - vl) / Tc, (L->vel[CRANE_L] - vl) / Tc);
-        if (fabs(aT) > res->max_abs_aT) res->max_abs_aT = fabs(aT);
-        if (fabs(al) > res->max_abs_al) res->max_abs_al = fabs(al);
-        u[CRANE_X_T] = aT;
-        u[CRANE_L] = al;
-        if (fn && fn(user, t, x, u, ps))
-            break;
-        /* observer prediction over the period (commanded accelerations) */
-        double w2 = (g - al) / l;
-        edh += Tc * (-w2 * eh - Dr0 * edh - (aT - affT));
-        eh += Tc * edh;
-        /* the plant */
-        double up[CRANE_NU] = {0};
-        up[CRANE_X_T] = pl->trolley_gain * aT;
-        up[CRANE_L] = pl->hoist_gain * al;
-        memcpy(xn, x, sizeof xn);
-        crane_rk4(&P, xn, up, Tc, Tc);
-        double t_hit = Tc;
-        crane_spreader(&P, xn, ps, vs, NULL);
-        if (!(ps[2] > 0.0) || !isfinite(ps[2])) {
-            if (!sim) {
-                sim = crane_sim_create(&P, 1e-10, 1e-12);
-                const int act[3] = {CRANE_X_T, CRANE_L, CRANE_R_X};
-                if (!sim || crane_sim_set_active(sim, 3, act) != CRANE_OK) {
-                    snprintf(err, errlen, "out of memory");
-                    rc = TUNE_ERR_NOMEM;
-                    break;
-                }
-            }
-            crane_result cr = crane_sim_propagate(sim, x, up, NULL, Tc, 1, xn, NULL, NULL, 0.0, &t_hit);
-            if (cr != CRANE_OK) {
-                snprintf(err, errlen, "t = %.2f s: crane model: %s", t, crane_sim_error(sim));
-                rc = TUNE_ERR_MODEL;
-                break;
-            }
-            crane_spreader(&P, xn, ps, vs, NULL);
-        }
-        memcpy(x, xn, sizeof x);
-        res->nperiods = k + 1;
-        double t1 = t + t_hit, xsr, zsr;
-        tune_ref_eval(ref, t1, NULL, NULL, NULL, NULL, NULL, NULL, &xsr, &zsr);
-        double dev = hypot(ps[0] - xsr, ps[2] - zsr);
-        if (dev > res->max_track_dev_m || !isfinite(dev))
-            res->max_track_dev_m = dev;
-        double vTn = fabs(x[CRANE_RATE(CRANE_X_T)]), vln = fabs(x[CRANE_RATE(CRANE_L)]);
-        if (vTn > res->max_abs_vT) res->max_abs_vT = vTn;
-        if (vln > res->max_abs_vl) res->max_abs_vl = vln;
-        if (x[CRANE_L] > res->max_l) res->max_l = x[CRANE_L];
-        if (x[CRANE_L] < res->min_l) res->min_l = x[CRANE_L];
-        if (t_hit < Tc || ps[2] <= 0.0) {
-            res->landed = 1;
-            res->T_land = t1;
-            res->eps_m = sp->target - ps[0];
-            res->v_land_m_s = -vs[2];
-            res->u_land_m_s = vs[0];
-            res->within = fabs(res->eps_m) <= sp->landing_tolerance;
-            if (fn)
-                fn(user, t1, x, u, ps);
-            break;
-        }
-        if (!isfinite(x[CRANE_R_X]) || fabs(x[CRANE_R_X]) > 0.9 * x[CRANE_L]) {
-            snprintf(err, errlen, "t = %.2f s: the swing diverged (r_x = %g m)", t1, x[CRANE_R_X]);
-            rc = TUNE_ERR_MODEL;
-            break;
+            tune_ref *best = NULL; /* the true time optimum, for the report */
+            q = tune_ref_plan(&spec, &best, err, errlen);
+            if (q == TUNE_OK)
+                tune_ref_set_T_true(ref, tune_ref_T(best));
+            tune_ref_free(best);
         }
     }
-    crane_sim_free(sim);
-    return rc;
+    if (q != TUNE_OK) {
+        tune_ref_free(ref);
+        return q;
+    }
+    *out = ref;
+    return TUNE_OK;
+}
+
+tune_result tune_fly_move(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, plan *opt,
+                          fz_fly_sample_fn fn, void *user, tune_fly_result *res, double *plan_s, char *err,
+                          size_t errlen)
+{
+    memset(res, 0, sizeof *res);
+    if (plan_s)
+        *plan_s = 0.0;
+    if (!pl)
+        pl = &s->plant;
+    fz_task task = s->task;
+    if (!isnan(d0))
+        fz_task_set_d0(&task, d0);
+    if (fz_is_thesis_compatible(e, NULL, 0)) {
+        fz_result fr = fz_fly(&task, e, pl, &s->fly.fly, fn, user, res, err, errlen);
+        if (opt)
+            res->T_opt = plan_get_T(opt);
+        return fr == FZ_OK ? TUNE_OK : fr == FZ_ERR_INPUT ? TUNE_ERR_INPUT : fr == FZ_ERR_NOMEM ? TUNE_ERR_NOMEM
+                                                                                                : TUNE_ERR_MODEL;
+    }
+    if (!tune_is_tracking(e, err, errlen)) {
+        char why[512];
+        snprintf(why, sizeof why, "%s", err);
+        snprintf(err, errlen, "the controller is neither a thesis-style (outputs aT, al) nor a tracking controller "
+                              "(outputs dT dS dl): %s", why);
+        return TUNE_ERR_INPUT;
+    }
+    double t0 = rtg_now_s();
+    tune_ref *ref = NULL;
+    tune_result q = tune_setup_ref(s, d0, opt, &ref, err, errlen);
+    if (plan_s)
+        *plan_s = rtg_now_s() - t0;
+    if (q == TUNE_OK)
+        q = tune_fly(ref, e, pl, &s->fly, fn, user, res, err, errlen);
+    tune_ref_free(ref);
+    return q;
 }

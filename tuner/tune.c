@@ -60,7 +60,6 @@
  */
 #include <math.h>
 #include <nlopt.h>
-#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,15 +70,15 @@
 /* ------------------------------------------------------------------ */
 /* Options                                                             */
 /* ------------------------------------------------------------------ */
-static void plant(tune_plant *p, const char *name, double dr, double sw, double noise, unsigned long long seed,
+static void plant(fz_plant *p, const char *name, double dr, double sw, double noise, unsigned long long seed,
                   double hg, double tg)
 {
-    tune_plant_nominal(p);
+    fz_plant_nominal(p);
     snprintf(p->name, sizeof p->name, "%s", name);
     p->damping_r_scale = dr;
-    p->swing0 = sw;
+    p->r_x = sw;
     p->noise_sd = noise;
-    p->noise_seed = seed;
+    p->seed = seed;
     p->hoist_gain = hg;
     p->trolley_gain = tg;
 }
@@ -177,18 +176,18 @@ bad:
     return -1;
 }
 
-int tune_opts_from_case(crane_case *c, tune_opts *o)
+tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
 {
     const char *s = NULL;
     char err[256];
     if (crane_case_get_string(c, "tune", "d0", NULL, &s))
-        return -1;
+        return TUNE_ERR_INPUT;
     if (s && (o->nd0 = tune_parse_list(s, o->d0, TUNE_MAX_MOVES, err, sizeof err)) < 0)
-        return crane_case_fail(c, "tune", "d0", "%s", err), -1;
+        return crane_case_fail(c, "tune", "d0", "%s", err), TUNE_ERR_INPUT;
     if (crane_case_get_string(c, "tune", "validation", NULL, &s))
-        return -1;
+        return TUNE_ERR_INPUT;
     if (s && (o->nval = tune_parse_list(s, o->val, TUNE_MAX_MOVES, err, sizeof err)) < 0)
-        return crane_case_fail(c, "tune", "validation", "%s", err), -1;
+        return crane_case_fail(c, "tune", "validation", "%s", err), TUNE_ERR_INPUT;
     int seed = (int)o->seed, sym = o->symmetric, nplants = o->nplants;
     if (crane_case_get_int(c, "tune", "seed", seed, &seed) ||
         crane_case_get_int(c, "tune", "threads", o->threads, &o->threads) ||
@@ -202,33 +201,31 @@ int tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "w_time", o->w_time, &o->w_time) ||
         crane_case_get_double(c, "tune", "plan_margin", o->plan_margin, &o->plan_margin) ||
         crane_case_get_double(c, "tune", "plan_margin_hoist", o->plan_margin_hoist, &o->plan_margin_hoist) ||
-        crane_case_get_double(c, "fuzzy", "control_period", o->fly.control_period, &o->fly.control_period))
-        return -1;
+        fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
+        return TUNE_ERR_INPUT;
     if (seed < 0)
-        return crane_case_fail(c, "tune", "seed", "must be >= 0, got %d", seed), -1;
+        return crane_case_fail(c, "tune", "seed", "must be >= 0, got %d", seed), TUNE_ERR_INPUT;
     o->seed = (unsigned)seed;
     if (sym != 0 && sym != 1)
-        return crane_case_fail(c, "tune", "symmetric", "must be 0 or 1, got %d", sym), -1;
+        return crane_case_fail(c, "tune", "symmetric", "must be 0 or 1, got %d", sym), TUNE_ERR_INPUT;
     o->symmetric = sym;
     if (nplants < 1 || nplants > o->nplants)
         return crane_case_fail(c, "tune", "training_plants", "must be 1..%d (the first N of the list), got %d",
-                               o->nplants, nplants), -1;
+                               o->nplants, nplants), TUNE_ERR_INPUT;
     o->nplants = nplants;
     if (o->threads < 1 || o->threads > 256)
-        return crane_case_fail(c, "tune", "threads", "must be 1..256, got %d", o->threads), -1;
+        return crane_case_fail(c, "tune", "threads", "must be 1..256, got %d", o->threads), TUNE_ERR_INPUT;
     if (o->global_maxeval < 0 || o->local_maxeval < 0)
-        return crane_case_fail(c, "tune", "global_maxeval", "evaluation budgets must be >= 0"), -1;
+        return crane_case_fail(c, "tune", "global_maxeval", "evaluation budgets must be >= 0"), TUNE_ERR_INPUT;
     if (o->global_population < 0)
-        return crane_case_fail(c, "tune", "global_population", "must be >= 0, got %d", o->global_population), -1;
+        return crane_case_fail(c, "tune", "global_population", "must be >= 0, got %d", o->global_population), TUNE_ERR_INPUT;
     if (!(o->w_dev >= 0 && o->w_eps >= 0 && o->w_time >= 0 && o->w_dev + o->w_eps + o->w_time > 0))
-        return crane_case_fail(c, "tune", "w_dev", "weights must be >= 0, not all 0"), -1;
+        return crane_case_fail(c, "tune", "w_dev", "weights must be >= 0, not all 0"), TUNE_ERR_INPUT;
     if (!(o->plan_margin > 0.0 && o->plan_margin <= 1.0))
-        return crane_case_fail(c, "tune", "plan_margin", "must be in (0, 1], got %g", o->plan_margin), -1;
+        return crane_case_fail(c, "tune", "plan_margin", "must be in (0, 1], got %g", o->plan_margin), TUNE_ERR_INPUT;
     if (!(o->plan_margin_hoist > 0.0 && o->plan_margin_hoist <= 1.0))
-        return crane_case_fail(c, "tune", "plan_margin_hoist", "must be in (0, 1], got %g", o->plan_margin_hoist), -1;
-    if (!(o->fly.control_period >= 1e-4 && o->fly.control_period <= 1.0))
-        return crane_case_fail(c, "fuzzy", "control_period", "must be in [1e-4, 1] s, got %g", o->fly.control_period), -1;
-    return 0;
+        return crane_case_fail(c, "tune", "plan_margin_hoist", "must be in (0, 1], got %g", o->plan_margin_hoist), TUNE_ERR_INPUT;
+    return TUNE_OK;
 }
 
 /* ------------------------------------------------------------------ */
@@ -236,7 +233,7 @@ int tune_opts_from_case(crane_case *c, tune_opts *o)
 /* ------------------------------------------------------------------ */
 typedef struct flight {
     int ref;          /* index into refs */
-    tune_plant plant;
+    fz_plant plant;
 } flight;
 
 typedef struct hist {
@@ -410,7 +407,7 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
             f->ref = m;
             f->plant = o->plants[p];
             if (f->plant.noise_sd > 0.0)
-                f->plant.noise_seed = mix(o->seed, (unsigned long long)(m * o->nplants + p));
+                f->plant.seed = mix(o->seed, (unsigned long long)(m * o->nplants + p));
         }
     return t;
 }
@@ -421,8 +418,6 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
 typedef struct job {
     tune *t;
     int n;                       /* items */
-    int next;
-    pthread_mutex_t mu;
     /* flights */
     const flight *fl;            /* [n] */
     tune_ref *const *refs;       /* per item (flights: refs[fl[i].ref]) */
@@ -435,66 +430,33 @@ typedef struct job {
     char (*err)[512];
 } job;
 
-typedef struct worker {
-    job *j;
-    int slot;
-} worker;
-
-static void *work(void *arg)
+static void work_item(void *user, int i, int slot)
 {
-    worker *w = arg;
-    job *j = w->j;
-    for (;;) {
-        pthread_mutex_lock(&j->mu);
-        int i = j->next++;
-        pthread_mutex_unlock(&j->mu);
-        if (i >= j->n)
-            break;
-        if (j->plan_mode) {
-            plan_spec s = j->t->base;
-            plan_spec_set_move(&s, j->t->target, j->d0[i], j->t->cable_start, j->t->cable_end);
-            if (j->plan_mode == 1) {
-                j->rc[i] = tune_ref_plan_margin(&s, j->t->o.plan_margin, j->t->o.plan_margin_hoist, &j->out[i],
-                                                j->err[i], sizeof j->err[i]);
-            } else { /* 2: the true time optimum of reference out[i] */
-                tune_ref *opt = NULL;
-                j->rc[i] = tune_ref_plan(&s, &opt, j->err[i], sizeof j->err[i]);
-                if (j->rc[i] == TUNE_OK)
-                    tune_ref_set_T_true(j->out[i], tune_ref_T(opt));
-                tune_ref_free(opt);
-            }
-        } else {
-            const flight *f = &j->fl[i];
-            j->rc[i] = tune_fly(j->refs[f->ref], j->t->slot[w->slot], &f->plant, &j->t->o.fly, NULL, NULL, &j->res[i],
-                                j->err[i], sizeof j->err[i]);
+    job *j = user;
+    if (j->plan_mode) {
+        plan_spec s = j->t->base;
+        plan_spec_set_move(&s, j->t->target, j->d0[i], j->t->cable_start, j->t->cable_end);
+        if (j->plan_mode == 1) {
+            j->rc[i] = tune_ref_plan_margin(&s, j->t->o.plan_margin, j->t->o.plan_margin_hoist, &j->out[i], j->err[i],
+                                            sizeof j->err[i]);
+        } else { /* 2: the true time optimum of reference out[i] */
+            tune_ref *opt = NULL;
+            j->rc[i] = tune_ref_plan(&s, &opt, j->err[i], sizeof j->err[i]);
+            if (j->rc[i] == TUNE_OK)
+                tune_ref_set_T_true(j->out[i], tune_ref_T(opt));
+            tune_ref_free(opt);
         }
+    } else {
+        const flight *f = &j->fl[i];
+        j->rc[i] = tune_fly(j->refs[f->ref], j->t->slot[slot], &f->plant, &j->t->o.fly, NULL, NULL, &j->res[i],
+                            j->err[i], sizeof j->err[i]);
     }
-    return NULL;
 }
 
+/* the items of j on the handle's threads, each worker with its own engine slot */
 static void run_job(tune *t, job *j)
 {
-    j->next = 0;
-    pthread_mutex_init(&j->mu, NULL);
-    int nth = t->nslots < j->n ? t->nslots : j->n;
-    if (nth < 1)
-        nth = 1;
-    pthread_t th[256];
-    worker w[256];
-    int started = 0;
-    for (int i = 1; i < nth; i++) {
-        w[i].j = j;
-        w[i].slot = i;
-        if (pthread_create(&th[i], NULL, work, &w[i]) != 0)
-            break;
-        started = i;
-    }
-    w[0].j = j;
-    w[0].slot = 0;
-    work(&w[0]);
-    for (int i = 1; i <= started; i++)
-        pthread_join(th[i], NULL);
-    pthread_mutex_destroy(&j->mu);
+    rtg_parallel_for(j->n, t->nslots, work_item, j);
 }
 
 tune_result tune_plan(tune *t)
@@ -588,7 +550,7 @@ tune_result tune_plan_true(tune *t)
 /* ------------------------------------------------------------------ */
 /* Objective                                                           */
 /* ------------------------------------------------------------------ */
-static double score(const tune *t, const tune_fly_result *r, tune_result rc, const tune_plant *pl, double *abseps)
+static double score(const tune *t, const tune_fly_result *r, tune_result rc, const fz_plant *pl, double *abseps)
 {
     if (rc != TUNE_OK || !r->landed || !isfinite(r->eps_m)) {
         *abseps = 1.0;
@@ -597,7 +559,7 @@ static double score(const tune *t, const tune_fly_result *r, tune_result rc, con
     *abseps = fabs(r->eps_m);
     /* an initial swing is a deviation at t = 0 no controller can avoid: only
      * the excess over it counts */
-    double dev = fmax(r->max_track_dev_m - fabs(pl->swing0), 0.0);
+    double dev = fmax(r->max_track_dev_m - hypot(pl->r_x, pl->r_y), 0.0);
     double a = dev / t->o.dev_scale, b = r->eps_m / t->o.eps_scale;
     double c = (r->T_land - r->T_plan) / (t->o.time_frac * r->T_plan);
     /* the landing time only counts on plants whose hoist does what it is told:
@@ -906,7 +868,7 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
         for (int i = 0; i < n; i++) {
             fl[i].ref = o->nd0 + (which == 1 ? i : i / o->nrobust);
             if (which == 1)
-                tune_plant_nominal(&fl[i].plant);
+                fz_plant_nominal(&fl[i].plant);
             else
                 fl[i].plant = o->robust[i % o->nrobust];
         }

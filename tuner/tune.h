@@ -90,19 +90,8 @@ double tune_ref_d0(const tune_ref *r);   /* the move's D0 (trolley start - targe
 void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *l, double *vl, double *rx,
                    double *vrx, double *xs, double *zs);
 
-/* ------------------------------------------------------------------ */
-/* Plants (perturbations of the model the controller was not told about) */
-/* ------------------------------------------------------------------ */
-typedef struct tune_plant {
-    char name[32];          /* label in reports */
-    double damping_r_scale; /* D_r of the plant = scale * D_r of the case (1) */
-    double swing0;          /* initial swing r_x at rest, m (0) */
-    double noise_sd;        /* standard deviation of the measured spreader position, m (0) */
-    unsigned long long noise_seed; /* seed of that noise (splitmix64 + Box-Muller) */
-    double hoist_gain;      /* actual / commanded hoist acceleration (1; 0.95: 5% slower) */
-    double trolley_gain;    /* actual / commanded trolley acceleration (1) */
-} tune_plant;
-void tune_plant_nominal(tune_plant *p);
+/* Plants are the flight core's (fuzzy.h: fz_plant, the case's [plant],
+ * plant files). */
 
 /* ------------------------------------------------------------------ */
 /* The tracking controller and its closed loop                         */
@@ -118,36 +107,65 @@ char *tune_controller_default_fll(const crane_limits *lim);
 int tune_is_tracking(const fz_engine *e, char *err, size_t errlen);
 
 typedef struct tune_fly_opts {
-    double control_period; /* s (0.01) */
-    double t_max;          /* give up t_max after the plan's T, s (20) */
+    fz_fly_opts fly;       /* the flight core's options ([fuzzy], [sim] rtol/atol) */
+    double t_after;        /* give up t_after past the plan's T, s (20) */
     double obs_alpha;      /* swing observer position gain per period (0.05) */
     double obs_beta;       /* swing observer rate gain per period (alpha^2/(2-alpha)) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
-typedef struct tune_fly_result {
-    int landed;             /* touched down before T + t_max */
-    int within;             /* landed and |eps| <= landing tolerance */
-    double T_plan;          /* the reference plan's T, s (the 2% landing-time criterion's base) */
-    double T_opt;           /* the true time optimum of the move, s (NaN when not planned) */
-    double T_land;          /* touch-down time, s */
-    double eps_m;           /* x_c - x_s at touch-down, m */
-    double max_track_dev_m; /* max over the flight of |p_s - p_s,plan| (x and z, same time), m */
-    double v_land_m_s, u_land_m_s; /* vertical (down +) and horizontal spreader speed at touch-down */
-    double max_abs_aT, max_abs_vT, max_abs_al, max_abs_vl, min_l, max_l;
-    long nperiods;
-} tune_fly_result;
+/* The flight core's result (fuzzy.h); T_plan is the reference's T (the 2%
+ * landing-time criterion's base), T_opt the move's true time optimum. */
+typedef fz_fly_result tune_fly_result;
 
 /* Fly reference ref with controller e (a tracking controller) on plant pl
- * (NULL: nominal). Start: the plan's start state (plus pl->swing0). One
- * classical RK4 step per period (crane_rk4), the touch-down period redone by
- * CVODES with its z_s root (crane_sim_propagate, z_stop = 0). fn (may be
- * NULL) is called at t = 0, every period and at touch-down. Returns
- * TUNE_OK (landed or not: see res), TUNE_ERR_INPUT (e not a tracking
- * controller), TUNE_ERR_MODEL, TUNE_ERR_NOMEM. e is used (its lock-previous
+ * (NULL: the model) through the flight core (fz_flight): the task is the
+ * plan's (its crane, start state and target) with the true actuator limits
+ * (those of the reference's spec before any plan margin). Returns TUNE_OK
+ * (landed or not: see res), TUNE_ERR_INPUT (e not a tracking controller, a
+ * bad plant), TUNE_ERR_MODEL, TUNE_ERR_NOMEM. e is used (its lock-previous
  * state reset), not kept. Thread safe for distinct e. */
-tune_result tune_fly(const tune_ref *ref, fz_engine *e, const tune_plant *pl, const tune_fly_opts *o,
+tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, const tune_fly_opts *o,
                      fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err, size_t errlen);
+
+/* ------------------------------------------------------------------ */
+/* Flying a case's move with either kind of controller                 */
+/* ------------------------------------------------------------------ */
+/* Everything a flight of a case's move needs, read once from the case:
+ * the move and [plan] (the reference), [fuzzy] and [sim] tolerances (the
+ * loop), [plant] (the crane flown), [tune] plan_margin and
+ * plan_margin_hoist (the tracking controller's reference). */
+typedef struct tune_setup {
+    plan_spec spec;
+    fz_task task;
+    tune_fly_opts fly;
+    fz_plant plant;
+    double plan_margin, plan_margin_hoist;
+} tune_setup;
+/* Read it (the whole [tune] section is checked); errors land on the case.
+ * Returns TUNE_OK or TUNE_ERR_INPUT. */
+tune_result tune_setup_from_case(crane_case *c, tune_setup *s);
+
+/* Fly the setup's move, the trolley started d0 from the target (NaN: the
+ * case's), with controller e on plant pl (NULL: the setup's [plant]):
+ *   - a thesis-style controller (fz_is_thesis_compatible: outputs aT, al)
+ *     flies the move by feedback alone (fz_fly);
+ *   - a tracking controller (tune_is_tracking) flies the move's plan, made
+ *     at the plan margins; the true time optimum is planned too (for
+ *     res->T_opt) unless opt, the move's solved time-optimal plan, is given
+ *     (it is then also the reference when both margins are 1).
+ * fn samples as fz_flight. plan_s (may be NULL) gets the seconds spent
+ * planning. Returns TUNE_OK (landed or not: see res), TUNE_ERR_INPUT (e
+ * fits neither), TUNE_ERR_PLAN (the move could not be planned), or a flight
+ * failure; the reason in err. */
+/* The reference a tracking controller flies on the setup's move, the
+ * trolley started d0 from the target (NaN: the case's): planned at the
+ * plan margins (or taken from opt, the move's solved time-optimal plan,
+ * when both margins are 1), its T_true from opt or planned. */
+tune_result tune_setup_ref(const tune_setup *s, double d0, plan *opt, tune_ref **out, char *err, size_t errlen);
+tune_result tune_fly_move(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, plan *opt,
+                          fz_fly_sample_fn fn, void *user, tune_fly_result *res, double *plan_s, char *err,
+                          size_t errlen);
 
 /* ------------------------------------------------------------------ */
 /* Parameterisation of the breakpoints                                 */
@@ -189,9 +207,9 @@ typedef struct tune_opts {
     int nval;                       /* validation moves */
     double val[TUNE_MAX_MOVES];     /* (2.5, 4.5, 6.5, 8.5, 11, 13, 16 m) */
     int nplants;                    /* training plants (see tune_opts_default) */
-    tune_plant plants[TUNE_MAX_PLANTS];
+    fz_plant plants[TUNE_MAX_PLANTS];
     int nrobust;                    /* robustness plants of the report */
-    tune_plant robust[TUNE_MAX_PLANTS];
+    fz_plant robust[TUNE_MAX_PLANTS];
     unsigned seed;                  /* nlopt_srand and the training noise (1) */
     int threads;                    /* flights of one evaluation in parallel (1) */
     int symmetric;                  /* breakpoints symmetric about ZE (1) */
@@ -213,9 +231,10 @@ void tune_opts_default(tune_opts *o);
 /* Read the case's [tune] section over o (keys: d0, validation, seed,
  * threads, symmetric, training_plants, global_maxeval, global_population,
  * local_maxeval, w_dev, w_eps, w_time, plan_margin, plan_margin_hoist; and
- * [fuzzy] control_period). Errors land on the case
- * (crane_case_fail). Returns 0 or -1. */
-int tune_opts_from_case(crane_case *c, tune_opts *o);
+ * the [fuzzy] section and [sim] rtol, atol through fz_fly_opts_from_case).
+ * Errors land on the case (crane_case_fail). Returns TUNE_OK or
+ * TUNE_ERR_INPUT. */
+tune_result tune_opts_from_case(crane_case *c, tune_opts *o);
 /* Parse a D0 list "3,5,7" or "2:10:2" (from:to:step, to included). Returns
  * the count (>= 1) or -1 with the reason in err. */
 int tune_parse_list(const char *text, double *out, int max, char *err, size_t errlen);

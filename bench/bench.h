@@ -1,0 +1,113 @@
+/* bench.h: the benchmark across the initial trolley distance D0 (public
+ * header of bench/, prefix bench_; the module above the tuner).
+ *
+ * For each D0 of a case's move (thesis ch. 7 by default, cases/ch7.ini):
+ * the rigid-body lower bound T_rigid, the time-optimal plan's T_opt, the
+ * thesis controller's landing and the tuned tracking controller's landing
+ * and largest deviation from its plan, all flown through the flight core
+ * on the case's [plant]; and, over a list of plants (plant files, fuzzy.h),
+ * the worst |eps| and the worst T_land / T_opt of the thesis, the untuned
+ * and the tuned controller. The options of every flight are read once
+ * from the case (tune_setup_from_case). Also the simulator's speed and the
+ * gnuplot figures.
+ *
+ * Call order: bench_create -> bench_run -> bench_row / bench_plot ... ->
+ * bench_free. Conventions as in every rtg module: 0 OK, negative failures,
+ * the message kept on the handle (bench_error).
+ */
+#ifndef RTG_BENCH_H
+#define RTG_BENCH_H
+
+#include "crane.h"
+#include "fuzzy.h"
+#include "tune.h"
+
+typedef enum bench_result {
+    BENCH_OK = 0,
+    BENCH_ERR_INPUT = -1, /* bad case, key, controller or plant file (exit 2) */
+    BENCH_ERR_NOMEM = -2, /* out of memory (exit 1) */
+    BENCH_ERR_PLOT = -3   /* the plots could not be drawn (exit 1; the table and CSV are complete) */
+} bench_result;
+
+#define BENCH_MAX_PLANTS 64
+
+typedef struct bench_opts {
+    const char *case_path;   /* the case (its [move] d0 is replaced by each D0) */
+    int nset;
+    const char *const *sets; /* --set overrides */
+    const char *fis_tuned;   /* the tuned controller's FLL, or NULL: none */
+    const char *plants;      /* plant file or list for the robustness columns, or NULL */
+    int threads;             /* moves in parallel (>= 1) */
+    int progress;            /* 0 none, 1 a line per move (stderr), 2 a terminal line */
+} bench_opts;
+
+/* A controller's flight of one move. */
+typedef struct bench_flight {
+    int run;                 /* flown (a failure to fly: see the row's err) */
+    int landed, within;
+    double T_land, eps, dev, v_land, u_land; /* s, m, m (tracking only), m/s, m/s */
+    double T_ref;            /* the reference's T (tracking), s */
+    double seconds;          /* wall time of the flight alone */
+} bench_flight;
+
+enum { BENCH_THESIS = 0, BENCH_UNTUNED = 1, BENCH_TUNED = 2, BENCH_NCTL = 3 };
+
+/* A sampled trajectory, for the plots. */
+typedef struct bench_trace {
+    int n, cap;
+    int oom;
+    double *t, *xs, *zs, *vT, *vl;
+} bench_trace;
+
+typedef struct bench_row {
+    double d0;
+    int plan_ok;
+    char plan_err[512];
+    double T_rigid, T_opt, plan_s;
+    bench_flight th, tu;            /* thesis and tuned controller on the case's plant */
+    /* over the plant list, per controller (BENCH_THESIS, _UNTUNED, _TUNED; not flown: NaN) */
+    double rob_eps[BENCH_NCTL];     /* worst |eps|, m */
+    double rob_trel[BENCH_NCTL];    /* worst T_land / T_opt */
+    int rob_miss[BENCH_NCTL];       /* flights that did not land within the tolerance */
+    char err[1024];                 /* what went wrong on this row ("" when nothing) */
+    bench_trace tr_plan, tr_th, tr_tu; /* traces (the shortest and longest D0, when plotting) */
+    int want_traces;
+} bench_row;
+
+typedef struct bench bench;
+
+/* Load and check the case, the controllers and the plants once, before any
+ * work. NULL only when out of memory; check bench_status. */
+bench *bench_create(const bench_opts *o);
+void bench_free(bench *b);
+bench_result bench_status(const bench *b);
+const char *bench_error(const bench *b);
+/* the settings read (for table notes and legends) */
+const tune_setup *bench_setup(const bench *b);
+int bench_nplants(const bench *b);
+const fz_plant *bench_plant(const bench *b, int i);
+
+/* Run the moves d0[0..n-1] on the option's threads; rows are owned by b
+ * (bench_row). want_traces: record the shortest and the longest move for
+ * the plots. Returns BENCH_OK (a move that fails is its row's business) or
+ * a failure. *wall gets the wall time, *threads the workers that ran. */
+bench_result bench_run(bench *b, const double *d0, int n, int want_traces, double *wall, int *threads);
+const bench_row *bench_get_row(const bench *b, int i);
+/* 1 when the row met every goal (planned; each controller flown landed within the tolerance). */
+int bench_row_ok(const bench *b, const bench_row *r);
+
+/* Simulation speed: thesis experiment 6 (cases_dir/exp6_all_motions.ini,
+ * 50 s, CVODES rtol 1e-8) as a multiple of real time, median of 9 runs;
+ * NaN when it cannot be run. */
+double bench_sim_speed(const char *cases_dir);
+
+/* Draw the PNG figures into dir with gnuplot: landing time and misalignment
+ * against D0, the XZ paths and the speed profiles of the shortest and the
+ * longest move, and with plants the worst |eps| and T_land/T_opt per D0.
+ * Drawn in a temporary folder inside dir and renamed into place, signals
+ * held meanwhile. BENCH_OK, BENCH_ERR_PLOT (gnuplot missing or failing,
+ * message on b) or BENCH_ERR_NOMEM. files (may be NULL) gets a printable
+ * list of the PNGs drawn. */
+bench_result bench_plot(bench *b, const char *dir, char *files, size_t fileslen);
+
+#endif
