@@ -56,22 +56,41 @@ static const command commands[] = {
      "misalignment_m, iterations, solve_s, message); a failed move is its row, the batch goes on; exit 1\n"
      "if any move failed."},
     {"fuzzy", cmd_fuzzy, "rtg fuzzy CASE [--fis controller.fll] [--set ...] [--out traj.csv] [--json summary.json]",
-     "Fly the case's [move] (chapter-7 task) with a fuzzy controller in closed loop: the thesis\n"
-     "controller (cases/thesis.fll, built in) by default, or any compatible FLL; a tracking controller\n"
-     "(rtg tune's output) flies the planned move and reports max_track_dev_m. JSON: landed, T_land,\n"
-     "eps_m (x_c - x_s at touch-down), v_land_m_s, u_land_m_s. [fuzzy] keys: control_period (0.01 s),\n"
-     "t_max, tgo_switch (20/3 s), dt_out, integrator (rk4 | cvodes). Exit 1 if it does not land within\n"
-     "move.landing_tolerance."},
+     "Fly the case's [move] (chapter-7 task) with a fuzzy controller in closed loop, on the crane the\n"
+     "case's [plant] describes (absent: the model itself): the thesis controller (cases/thesis.fll, built\n"
+     "in) by default, or any compatible FLL; a tracking controller (rtg tune's output) flies the planned\n"
+     "move (made at [tune] plan_margin of the trolley limits) and reports max_track_dev_m, T_plan, T_opt.\n"
+     "JSON: landed, T_land, eps_m (x_c - x_s at touch-down), v_land_m_s, u_land_m_s, plant.\n"
+     "[fuzzy] keys: control_period (0.01 s), t_max (120 s), tgo_switch (20/3 s), dt_out (0.05 s),\n"
+     "integrator (rk4 | cvodes); the touch-down period is redone by CVODES at [sim] rtol, atol.\n"
+     "[plant] keys (the plan and the controller's model stay nominal; defaults in brackets):\n"
+     "  name (nominal; custom when any key is given)\n"
+     "  damping_r_scale damping_alpha_scale damping_theta_scale (1; 0..100): the plant's swing and skew damping\n"
+     "  r_x r_y (0 m) v_r_x v_r_y (0 m/s): initial swing added to the start\n"
+     "  trolley_gain hoist_gain gantry_gain (1; 0.01..10): actual / commanded acceleration\n"
+     "  trolley_lag hoist_lag gantry_lag (0 s; 0..10): first-order drive lags\n"
+     "  noise_sd (0 m), sense_delay (0 s), sense_rate (0 Hz: every period), seed (0): the camera that\n"
+     "    senses the spreader's x_s (Gaussian noise per sample, delay, sample and hold)\n"
+     "  cable_offset (0 m): measured minus true cable length (the height the controller sees shifts too)\n"
+     "  wind_force wind_force_y (0 N): steady horizontal force on the spreader; wind_gust (0 N) and\n"
+     "    wind_gust_period (8 s): F (1 + gust/|F| (1 - cos(2 pi t / period)) / 2), along X when F = 0\n"
+     "  payload_mass (0 kg): a container on the spreader (m_s and I_s grow in proportion)\n"
+     "Plant files (cases/plants/*.ini, one [plant] section each) and lists of them (*.list) are what\n"
+     "rtg tune trains on ([tune] plants, robust_plants) and what rtg bench --plants flies.\n"
+     "Exit 1 if it does not land within move.landing_tolerance."},
     {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]",
      "Tune a fuzzy tracking controller against time-optimal plans (references planned at [tune] plan_margin\n"
      "of the trolley limits, 0.9); exit 1 when the tuned controller misses a validation or robustness\n"
      "requirement (the controller and report are still written)."},
-    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
+    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
      "Compare, for each D0, the rigid-body bound, the time-optimal plan, the thesis controller and the\n"
-     "tuned controller (cases/tuned.fll unless --fis or --no-tuned): aligned table, performance\n"
-     "figures, the bench CSV (--out) and gnuplot PNGs (--plot DIR). Default CASE cases/ch7.ini, D0 LIST\n"
-     "2,4,...,16 (also FROM:TO:STEP), -j N threads. Exit 1 if a plan fails or a controller misses the\n"
-     "landing tolerance."},
+     "tuned controller (cases/tuned.fll unless --fis or --no-tuned) on the case's [plant]: aligned table,\n"
+     "performance figures, the bench CSV (--out) and gnuplot PNGs (--plot DIR). --plants FILE (a plant\n"
+     "file or a list, e.g. cases/plants/robust.list) adds, per D0, the worst |eps| and the worst\n"
+     "T_land / T_opt of the thesis, the untuned and the tuned controller over those plants (columns\n"
+     "worst_eps_*, worst_trel_*, misses_*; a plot). Default CASE cases/ch7.ini, D0 LIST 2,4,...,16 (also\n"
+     "FROM:TO:STEP), -j N threads. Exit 1 if a plan fails, a controller misses the landing tolerance on\n"
+     "the case's plant, or the plots cannot be drawn (gnuplot missing)."},
     {"geomext", cmd_geomext, "rtg geomext --theta-deg T --r R --l L --alpha-deg A [--width A --length B] [--json FILE]",
      "Rotational hoist and geometrical extension of the four-cable suspension for one pose\n"
      "(thesis ch. 3, 4). Frame: X along the spreader length (--length, default 4.938 m), Y along\n"

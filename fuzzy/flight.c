@@ -158,11 +158,11 @@ fz_result fz_plant_from_case(struct crane_case *c, fz_plant *p)
         if (crane_case_get_double(c, "plant", k->key, *v, v))
             return FZ_ERR_INPUT;
         if (!(*v >= k->lo && *v <= k->hi))
-            return crane_case_fail(c, "plant", k->key, "must be in [%g, %g]%s, got %.17g", k->lo, k->hi, k->unit, *v),
+            return crane_case_fail(c, "plant", k->key, "must be in [%g, %g]%s, got %.15g", k->lo, k->hi, k->unit, *v),
                    FZ_ERR_INPUT;
     }
     if (p->sense_rate > 0.0 && p->sense_rate < 0.1)
-        return crane_case_fail(c, "plant", "sense_rate", "must be 0 (every control period) or >= 0.1 Hz, got %.17g",
+        return crane_case_fail(c, "plant", "sense_rate", "must be 0 (every control period) or >= 0.1 Hz, got %.15g",
                                p->sense_rate),
                FZ_ERR_INPUT;
     int seed = 0;
@@ -172,7 +172,11 @@ fz_result fz_plant_from_case(struct crane_case *c, fz_plant *p)
         return crane_case_fail(c, "plant", "seed", "must be >= 0, got %d", seed), FZ_ERR_INPUT;
     p->seed = (unsigned long long)seed;
     const char *name = NULL;
-    if (crane_case_get_string(c, "plant", "name", "nominal", &name))
+    int any = 0; /* a perturbed plant without a name is "custom" */
+    for (size_t i = 0; i < sizeof plant_keys / sizeof plant_keys[0]; i++)
+        any |= crane_case_given(c, "plant", plant_keys[i].key);
+    any |= crane_case_given(c, "plant", "seed");
+    if (crane_case_get_string(c, "plant", "name", any ? "custom" : "nominal", &name))
         return FZ_ERR_INPUT;
     if (!*name || strlen(name) >= sizeof p->name || strpbrk(name, "\",\n\r\t"))
         return crane_case_fail(c, "plant", "name", "must be 1..%d characters without quotes, commas or tabs",

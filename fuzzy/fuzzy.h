@@ -179,7 +179,7 @@ void fz_task_set_d0(fz_task *t, double d0);
 /* The crane a controller really flies, when it differs from its model
  * (the case's [plant] section; key names in ../shared/interfaces.md). */
 typedef struct fz_plant {
-    char name[64];              /* label in reports ([plant] name; default "nominal") */
+    char name[64];              /* label in reports ([plant] name; default "nominal", "custom" when a key is given) */
     double damping_r_scale;     /* plant D_r = scale * model D_r (1) */
     double damping_alpha_scale; /* D_alpha (1) */
     double damping_theta_scale; /* D_theta (1) */

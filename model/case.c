@@ -21,7 +21,7 @@
 /* Sections a case may have; the model reads the first six, other modules
  * read theirs through crane_case_get_*. */
 static const char *const known_sections[] = {
-    "crane", "limits", "initial", "inputs", "move", "sim", "plan", "fuzzy", "tune", "bench", NULL,
+    "crane", "limits", "initial", "inputs", "move", "sim", "plan", "fuzzy", "tune", "bench", "plant", NULL,
 };
 
 

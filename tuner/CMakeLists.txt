@@ -6,3 +6,5 @@ target_link_libraries(rtg_tuner PUBLIC rtg_planner rtg_fuzzy rtg_model Threads::
 # Benchmark (built, not a test): rtg_tune_bench [CASE] [-j N]
 add_executable(rtg_tune_bench bench_tune.c)
 target_link_libraries(rtg_tune_bench PRIVATE rtg_tuner)
+# the shipped plant files (cases/plants/) are the default training and robustness plants
+target_compile_definitions(rtg_tuner PRIVATE RTG_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")

@@ -70,17 +70,36 @@
 /* ------------------------------------------------------------------ */
 /* Options                                                             */
 /* ------------------------------------------------------------------ */
-static void plant(fz_plant *p, const char *name, double dr, double sw, double noise, unsigned long long seed,
-                  double hg, double tg)
+#ifndef RTG_CASES_DIR
+#define RTG_CASES_DIR "cases"
+#endif
+
+/* A plant file named by the case: relative to the case's folder, else to
+ * the shipped cases folder (for the defaults). */
+static tune_result load_plants(crane_case *c, const char *key, const char *def, fz_plant *out, int *n)
 {
-    fz_plant_nominal(p);
-    snprintf(p->name, sizeof p->name, "%s", name);
-    p->damping_r_scale = dr;
-    p->r_x = sw;
-    p->noise_sd = noise;
-    p->seed = seed;
-    p->hoist_gain = hg;
-    p->trolley_gain = tg;
+    const char *name = NULL;
+    if (crane_case_get_string(c, "tune", key, def, &name))
+        return TUNE_ERR_INPUT;
+    char path[4096];
+    const char *cp = crane_case_path(c), *slash = cp ? strrchr(cp, '/') : NULL;
+    if (name[0] == '/' || !cp)
+        snprintf(path, sizeof path, "%s", name);
+    else if (slash)
+        snprintf(path, sizeof path, "%.*s/%s", (int)(slash - cp), cp, name);
+    else
+        snprintf(path, sizeof path, "%s", name);
+    FILE *f = fopen(path, "r");
+    if (f)
+        fclose(f);
+    else if (!crane_case_given(c, "tune", key))
+        snprintf(path, sizeof path, "%s/%s", RTG_CASES_DIR, name);
+    char err[2048];
+    int k = fz_plant_load(path, out, TUNE_MAX_PLANTS, err, sizeof err);
+    if (k < 0)
+        return crane_case_fail(c, "tune", key, "%s", err), TUNE_ERR_INPUT;
+    *n = k;
+    return TUNE_OK;
 }
 
 void tune_opts_default(tune_opts *o)
@@ -91,19 +110,12 @@ void tune_opts_default(tune_opts *o)
     memcpy(o->d0, d0, sizeof d0);
     o->nval = 7;
     memcpy(o->val, val, sizeof val);
-    o->nplants = 6;
-    plant(&o->plants[0], "nominal", 1, 0, 0, 0, 1, 1);
-    plant(&o->plants[1], "damping_r_x0.6", 0.6, 0, 0, 0, 1, 1);
-    plant(&o->plants[2], "damping_r_x1.7", 1.7, 0, 0, 0, 1, 1);
-    plant(&o->plants[3], "swing0_0.05m", 1, 0.05, 0, 0, 1, 1);
-    plant(&o->plants[4], "noise_2.5mm", 1, 0, 0.0025, 0, 1, 1); /* seed: per flight from tune_opts.seed */
-    plant(&o->plants[5], "hoist_trolley_3pct_slow", 1, 0, 0, 0, 0.97, 0.97);
-    o->nrobust = 5;
-    plant(&o->robust[0], "damping_r_halved", 0.5, 0, 0, 0, 1, 1);
-    plant(&o->robust[1], "damping_r_doubled", 2.0, 0, 0, 0, 1, 1);
-    plant(&o->robust[2], "swing0_0.1m", 1, 0.1, 0, 0, 1, 1);
-    plant(&o->robust[3], "noise_5mm", 1, 0, 0.005, 12345, 1, 1);
-    plant(&o->robust[4], "hoist_5pct_slow", 1, 0, 0, 0, 0.95, 1);
+    /* the plants: nominal only until tune_opts_from_case reads the plant
+     * files ([tune] plants, robust_plants; default the shipped
+     * cases/plants/train.list and robust.list) */
+    o->nplants = 1;
+    fz_plant_nominal(&o->plants[0]);
+    o->nrobust = 0;
     o->seed = 1;
     o->threads = 1;
     o->symmetric = 1;
@@ -188,6 +200,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         return TUNE_ERR_INPUT;
     if (s && (o->nval = tune_parse_list(s, o->val, TUNE_MAX_MOVES, err, sizeof err)) < 0)
         return crane_case_fail(c, "tune", "validation", "%s", err), TUNE_ERR_INPUT;
+    if (load_plants(c, "plants", "plants/train.list", o->plants, &o->nplants) != TUNE_OK ||
+        load_plants(c, "robust_plants", "plants/robust.list", o->robust, &o->nrobust) != TUNE_OK)
+        return TUNE_ERR_INPUT;
     int seed = (int)o->seed, sym = o->symmetric, nplants = o->nplants;
     if (crane_case_get_int(c, "tune", "seed", seed, &seed) ||
         crane_case_get_int(c, "tune", "threads", o->threads, &o->threads) ||

@@ -224,12 +224,17 @@ typedef struct tune_opts {
     int progress;                   /* 0 none, 1 a line per 100 evaluations, 2 a terminal line */
     tune_fly_opts fly;
 } tune_opts;
-/* The defaults above; the training plants: nominal, D_r x0.6 and x1.7, swing
- * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow. The robustness plants:
- * D_r x0.5 and x2, swing 0.1 m, noise 5 mm (seed 12345), hoist 5% slow. */
+/* The defaults above, with the nominal plant alone for training and no
+ * robustness plants: tune_opts_from_case reads the plant files. */
 void tune_opts_default(tune_opts *o);
-/* Read the case's [tune] section over o (keys: d0, validation, seed,
- * threads, symmetric, training_plants, global_maxeval, global_population,
+/* Read the case's [tune] section over o (keys: d0, validation, plants (the
+ * training plants: a plant file or list, fuzzy.h fz_plant_load; relative to
+ * the case's folder, the default plants/train.list also to the shipped
+ * cases folder: nominal, D_r x0.6 and x1.7, swing 0.05 m, noise 2.5 mm,
+ * hoist and trolley 3% slow), robust_plants (the report's, default
+ * plants/robust.list: D_r x0.5 and x2, swing 0.1 m, noise 5 mm, hoist 5%
+ * slow), seed, threads, symmetric, training_plants (the first N of
+ * plants), global_maxeval, global_population,
  * local_maxeval, w_dev, w_eps, w_time, plan_margin, plan_margin_hoist; and
  * the [fuzzy] section and [sim] rtol, atol through fz_fly_opts_from_case).
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
