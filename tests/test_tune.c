@@ -246,7 +246,7 @@ static int t_seed(const char *case_path, const char *dir)
     CHECK(strstr(json, "\"untuned\": {") != NULL, "T6: no untuned figures in the report");
     CHECK(strstr(json, "\"robustness\": [") != NULL && strstr(json, "\"history\": [") != NULL,
           "report lacks robustness or history");
-    CHECK(strstr(json, "\"requirements\": {\"met\": ") != NULL && strstr(json, "\"robustness_summary\": {") != NULL,
+    CHECK(strstr(json, "\"requirements\": {") != NULL && strstr(json, "\"met\": ") != NULL && strstr(json, "\"robustness_summary\": {") != NULL,
           "report lacks the requirements or the robustness summary");
     fz_engine *e = fz_engine_load(fll);
     CHECK(e && fz_engine_status(e) == FZ_OK, "reload %s: %s", fll, e ? fz_engine_error(e) : "nomem");
@@ -277,11 +277,12 @@ static int run_cmd(const char *cmd)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-/* the report's "requirements": {"met": ...} */
+/* the report's "requirements": {... "met": ...} */
 static int met(const char *json)
 {
-    const char *q = json ? strstr(json, "\"requirements\": {\"met\": ") : NULL;
-    return q && !strncmp(q + strlen("\"requirements\": {\"met\": "), "true", 4);
+    const char *q = json ? strstr(json, "\"requirements\": {") : NULL;
+    q = q ? strstr(q, "\"met\": ") : NULL;
+    return q && !strncmp(q + strlen("\"met\": "), "true", 4);
 }
 
 static int t_cli(const char *rtg, const char *case_path, const char *dir)

@@ -930,7 +930,6 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
     return ok ? n : -1;
 }
 
-static const char *json_num(double v, char *buf);
 
 /* Does controller e meet the requirements (issue 6)? Validation flights
  * (nominal plant): landed, tracking deviation <= track tolerance, |eps| <=
@@ -1012,10 +1011,8 @@ int tune_check(tune *t, const fz_engine *e, tune_check_result *cr)
 
 /* per-plant summary of one set: worst |eps|, largest tracking deviation,
  * largest |T_land / T_plan - 1| and T_land / T_opt - 1 */
-static void json_summary(FILE *f, const tune_fly_result *r, const char **pn, int n)
+static void json_summary(rtg_json *j, const tune_fly_result *r, const char **pn, int n)
 {
-    char a[40], b[40];
-    int first = 1;
     for (int i = 0; i < n; i++) {
         int seen = 0;
         for (int k = 0; k < i; k++)
@@ -1037,10 +1034,15 @@ static void json_summary(FILE *f, const tune_fly_result *r, const char **pn, int
             if (tr > mt) mt = tr;
             if (to > mto) mto = to;
         }
-        fprintf(f, "%s\n      {\"plant\": \"%s\", \"flights\": %d, \"landed\": %d, \"max_abs_eps_m\": %s, "
-                   "\"max_track_dev_m\": %.17g, \"max_abs_T_rel_err\": %.17g, \"max_T_rel_opt\": %s}",
-                first ? "" : ",", pn[i], cnt, nland, json_num(me, a), md, mt, json_num(isfinite(mto) ? mto : NAN, b));
-        first = 0;
+        rtg_json_object(j, NULL);
+        rtg_json_str(j, "plant", pn[i]);
+        rtg_json_int(j, "flights", cnt);
+        rtg_json_int(j, "landed", nland);
+        rtg_json_num(j, "max_abs_eps_m", me, 17);
+        rtg_json_num(j, "max_track_dev_m", md, 17);
+        rtg_json_num(j, "max_abs_T_rel_err", mt, 17);
+        rtg_json_num(j, "max_T_rel_opt", mto, 17);
+        rtg_json_end(j);
     }
 }
 
@@ -1051,25 +1053,21 @@ tune_result tune_write_fll(tune *t, FILE *f)
     return TUNE_OK;
 }
 
-static void json_flight(FILE *f, const tune_fly_result *r)
+static void json_flight(rtg_json *j, const char *key, const tune_fly_result *r)
 {
-    char a[40], b[40], c[40];
-    fprintf(f,
-            "{\"landed\": %s, \"within\": %s, \"max_track_dev_m\": %.17g, \"eps_m\": %.17g, \"T_land\": %.17g, "
-            "\"T_plan\": %.17g, \"T_rel_err\": %.17g, \"T_opt\": %s, \"T_rel_opt\": %s, \"T_plan_over_opt\": %s, "
-            "\"v_land_m_s\": %.17g}",
-            r->landed ? "true" : "false", r->within ? "true" : "false", r->max_track_dev_m, r->eps_m, r->T_land,
-            r->T_plan, (r->T_land - r->T_plan) / r->T_plan, json_num(r->T_opt, a),
-            json_num((r->T_land - r->T_opt) / r->T_opt, b), json_num(r->T_plan / r->T_opt - 1.0, c), r->v_land_m_s);
-}
-
-static const char *json_num(double v, char *buf)
-{
-    if (isfinite(v))
-        snprintf(buf, 40, "%.17g", v);
-    else
-        snprintf(buf, 40, "null");
-    return buf;
+    rtg_json_object(j, key);
+    rtg_json_bool(j, "landed", r->landed);
+    rtg_json_bool(j, "within", r->within);
+    rtg_json_num(j, "max_track_dev_m", r->max_track_dev_m, 17);
+    rtg_json_num(j, "eps_m", r->eps_m, 17);
+    rtg_json_num(j, "T_land", r->T_land, 17);
+    rtg_json_num(j, "T_plan", r->T_plan, 17);
+    rtg_json_num(j, "T_rel_err", (r->T_land - r->T_plan) / r->T_plan, 17);
+    rtg_json_num(j, "T_opt", r->T_opt, 17);
+    rtg_json_num(j, "T_rel_opt", (r->T_land - r->T_opt) / r->T_opt, 17);
+    rtg_json_num(j, "T_plan_over_opt", r->T_plan / r->T_opt - 1.0, 17);
+    rtg_json_num(j, "v_land_m_s", r->v_land_m_s, 17);
+    rtg_json_end(j);
 }
 
 tune_result tune_write_report(tune *t, FILE *f)
@@ -1089,10 +1087,6 @@ tune_result tune_write_report(tune *t, FILE *f)
         rtg_free(pn);
         return fail(t, TUNE_ERR_NOMEM, "out of memory");
     }
-    char n1[40], n2[40], n3[40], n4[40];
-    fprintf(f, "{\n  \"case\": \"%s\",\n  \"status\": \"%s\",\n  \"seed\": %u,\n  \"threads\": %d,\n  \"symmetric\": %s,\n",
-            t->case_path, t->run_status == TUNE_INTERRUPTED ? "interrupted" : "success", o->seed, o->threads,
-            o->symmetric ? "true" : "false");
     /* the true time optima of the moves (for T_opt; nothing when the margins are 1) */
     if (tune_plan_true(t) != TUNE_OK)
         fprintf(stderr, "rtg tune: %s (T_opt reported as null)\n", t->err);
@@ -1104,49 +1098,84 @@ tune_result tune_write_report(tune *t, FILE *f)
         rtg_free(pn);
         return t->status < 0 ? t->status : TUNE_ERR_MODEL;
     }
-    fprintf(f, "  \"plan_margin\": %.17g,\n  \"plan_margin_hoist\": %.17g,\n", o->plan_margin, o->plan_margin_hoist);
-    fprintf(f, "  \"requirements\": {\"met\": %s, \"untuned_met\": %s, \"validation_failures\": %d, "
-               "\"robustness_failures\": %d, \"training_failures\": %d,\n    \"tolerances\": {\"track_m\": %.17g, "
-               "\"eps_m\": %.17g, \"T_rel\": %.17g},\n    \"failures\": \"",
-            ct.met ? "true" : "false", cu.met ? "true" : "false", ct.val_fail, ct.rob_fail, ct.train_fail, o->dev_scale,
-            t->tol, o->time_frac);
-    for (const char *q = ct.msg; *q; q++)
-        if (*q == '"' || *q == '\\')
-            fprintf(f, "\\%c", *q);
-        else
-            fputc(*q, f);
-    fprintf(f, "\"},\n");
-    fprintf(f, "  \"nparams\": %d,\n  \"nbreakpoints\": %d,\n", t->nz, fz_engine_nparams(t->best));
-    fprintf(f, "  \"algorithms\": {\"global\": \"GN_ISRES\", \"global_maxeval\": %d, \"global_population\": %d, "
-               "\"local\": \"LN_COBYLA\", \"local_maxeval\": %d},\n",
-            o->global_maxeval, o->global_population > 0 ? o->global_population : 4 * (t->nz + 1), o->local_maxeval);
-    fprintf(f, "  \"objective\": {\"definition\": \"J = mean_f s_f + max_f s_f, s_f = w_dev (dev/%g m)^2 + "
-               "w_eps (eps/%g m)^2 + w_time ((T_land - T_plan)/(%g T_plan))^2 (T_plan: the reference plan's T; dev: excess over the initial swing; time: "
-               "plants with true drives only); constraint max|eps| <= %g m\", "
-               "\"w_dev\": %g, \"w_eps\": %g, \"w_time\": %g,\n",
-            o->dev_scale, o->eps_scale, o->time_frac, t->tol, o->w_dev, o->w_eps, o->w_time);
-    fprintf(f, "    \"start\": %s, \"start_max_eps_m\": %s, \"best\": %s, \"best_max_eps_m\": %s,\n",
-            json_num(t->J_start, n1), json_num(t->eps_start, n2), json_num(t->J_best, n3), json_num(t->eps_best, n4));
-    fprintf(f, "    \"evaluations\": %ld, \"seconds_per_evaluation\": %s, \"elapsed_s\": %s},\n", t->nevals,
-            json_num(tune_seconds_per_eval(t), n1), json_num(t->elapsed, n2));
-    fprintf(f, "  \"training_moves\": [");
+    rtg_json j;
+    rtg_json_init(&j, f);
+    rtg_json_object(&j, NULL);
+    rtg_json_str(&j, "case", t->case_path);
+    rtg_json_str(&j, "status", t->run_status == TUNE_INTERRUPTED ? "interrupted" : "success");
+    rtg_json_int(&j, "seed", o->seed);
+    rtg_json_int(&j, "threads", o->threads);
+    rtg_json_bool(&j, "symmetric", o->symmetric);
+    rtg_json_num(&j, "plan_margin", o->plan_margin, 17);
+    rtg_json_num(&j, "plan_margin_hoist", o->plan_margin_hoist, 17);
+    rtg_json_object(&j, "requirements");
+    rtg_json_bool(&j, "met", ct.met);
+    rtg_json_bool(&j, "untuned_met", cu.met);
+    rtg_json_int(&j, "validation_failures", ct.val_fail);
+    rtg_json_int(&j, "robustness_failures", ct.rob_fail);
+    rtg_json_int(&j, "training_failures", ct.train_fail);
+    rtg_json_object(&j, "tolerances");
+    rtg_json_num(&j, "track_m", o->dev_scale, 17);
+    rtg_json_num(&j, "eps_m", t->tol, 17);
+    rtg_json_num(&j, "T_rel", o->time_frac, 17);
+    rtg_json_end(&j);
+    rtg_json_str(&j, "failures", ct.msg);
+    rtg_json_end(&j);
+    rtg_json_int(&j, "nparams", t->nz);
+    rtg_json_int(&j, "nbreakpoints", fz_engine_nparams(t->best));
+    rtg_json_object(&j, "algorithms");
+    rtg_json_str(&j, "global", "GN_ISRES");
+    rtg_json_int(&j, "global_maxeval", o->global_maxeval);
+    rtg_json_int(&j, "global_population", o->global_population > 0 ? o->global_population : 4 * (t->nz + 1));
+    rtg_json_str(&j, "local", "LN_COBYLA");
+    rtg_json_int(&j, "local_maxeval", o->local_maxeval);
+    rtg_json_end(&j);
+    char def[512];
+    snprintf(def, sizeof def,
+             "J = mean_f s_f + max_f s_f, s_f = w_dev (dev/%g m)^2 + w_eps (eps/%g m)^2 + w_time ((T_land - "
+             "T_plan)/(%g T_plan))^2 (T_plan: the reference plan's T; dev: excess over the initial swing; time: "
+             "plants with true drives only); constraint max|eps| <= %g m",
+             o->dev_scale, o->eps_scale, o->time_frac, t->tol);
+    rtg_json_object(&j, "objective");
+    rtg_json_str(&j, "definition", def);
+    rtg_json_num(&j, "w_dev", o->w_dev, 17);
+    rtg_json_num(&j, "w_eps", o->w_eps, 17);
+    rtg_json_num(&j, "w_time", o->w_time, 17);
+    rtg_json_num(&j, "start", t->J_start, 17);
+    rtg_json_num(&j, "start_max_eps_m", t->eps_start, 17);
+    rtg_json_num(&j, "best", t->J_best, 17);
+    rtg_json_num(&j, "best_max_eps_m", t->eps_best, 17);
+    rtg_json_int(&j, "evaluations", t->nevals);
+    rtg_json_num(&j, "seconds_per_evaluation", tune_seconds_per_eval(t), 17);
+    rtg_json_num(&j, "elapsed_s", t->elapsed, 17);
+    rtg_json_end(&j);
+    rtg_json_array(&j, "training_moves");
     for (int i = 0; i < o->nd0; i++)
-        fprintf(f, "%s%.17g", i ? ", " : "", o->d0[i]);
-    fprintf(f, "],\n  \"validation_moves\": [");
+        rtg_json_num(&j, NULL, o->d0[i], 17);
+    rtg_json_end(&j);
+    rtg_json_array(&j, "validation_moves");
     for (int i = 0; i < o->nval; i++)
-        fprintf(f, "%s%.17g", i ? ", " : "", o->val[i]);
-    fprintf(f, "],\n  \"training_plants\": [");
+        rtg_json_num(&j, NULL, o->val[i], 17);
+    rtg_json_end(&j);
+    rtg_json_array(&j, "training_plants");
     for (int i = 0; i < o->nplants; i++)
-        fprintf(f, "%s\"%s\"", i ? ", " : "", o->plants[i].name);
-    fprintf(f, "],\n  \"robustness_plants\": [");
+        rtg_json_str(&j, NULL, o->plants[i].name);
+    rtg_json_end(&j);
+    rtg_json_array(&j, "robustness_plants");
     for (int i = 0; i < o->nrobust; i++)
-        fprintf(f, "%s\"%s\"", i ? ", " : "", o->robust[i].name);
-    fprintf(f, "],\n  \"history\": [");
+        rtg_json_str(&j, NULL, o->robust[i].name);
+    rtg_json_end(&j);
+    rtg_json_array(&j, "history");
     static const char *const st[3] = {"start", "global", "local"};
-    for (int i = 0; i < t->nhist; i++)
-        fprintf(f, "%s\n    {\"evaluation\": %ld, \"stage\": \"%s\", \"J\": %.17g, \"max_eps_m\": %.17g}", i ? "," : "",
-                t->hist[i].eval, st[t->hist[i].stage], t->hist[i].J, t->hist[i].max_eps);
-    fprintf(f, "\n  ]");
+    for (int i = 0; i < t->nhist; i++) {
+        rtg_json_object(&j, NULL);
+        rtg_json_int(&j, "evaluation", t->hist[i].eval);
+        rtg_json_str(&j, "stage", st[t->hist[i].stage]);
+        rtg_json_num(&j, "J", t->hist[i].J, 17);
+        rtg_json_num(&j, "max_eps_m", t->hist[i].max_eps, 17);
+        rtg_json_end(&j);
+    }
+    rtg_json_end(&j);
     static const char *const sect[3] = {"training", "validation", "robustness"};
     tune_result out = TUNE_OK;
     for (int w = 0; w < 3; w++) {
@@ -1156,22 +1185,29 @@ tune_result tune_write_report(tune *t, FILE *f)
             out = t->status < 0 ? t->status : TUNE_ERR_MODEL;
             break;
         }
-        fprintf(f, ",\n  \"%s\": [", sect[w]);
+        rtg_json_array(&j, sect[w]);
         for (int i = 0; i < n; i++) {
-            fprintf(f, "%s\n    {\"d0\": %.17g, \"plant\": \"%s\", \"tuned\": ", i ? "," : "", d0[i], pn[i]);
-            json_flight(f, &a[i]);
-            fprintf(f, ",\n     \"untuned\": ");
-            json_flight(f, &b[i]);
-            fprintf(f, "}");
+            rtg_json_object(&j, NULL);
+            rtg_json_num(&j, "d0", d0[i], 17);
+            rtg_json_str(&j, "plant", pn[i]);
+            json_flight(&j, "tuned", &a[i]);
+            json_flight(&j, "untuned", &b[i]);
+            rtg_json_end(&j);
         }
-        fprintf(f, "\n  ]");
-        fprintf(f, ",\n  \"%s_summary\": {\n    \"tuned\": [", sect[w]);
-        json_summary(f, a, pn, n);
-        fprintf(f, "],\n    \"untuned\": [");
-        json_summary(f, b, pn, n);
-        fprintf(f, "]\n  }");
+        rtg_json_end(&j);
+        char key[64];
+        snprintf(key, sizeof key, "%s_summary", sect[w]);
+        rtg_json_object(&j, key);
+        rtg_json_array(&j, "tuned");
+        json_summary(&j, a, pn, n);
+        rtg_json_end(&j);
+        rtg_json_array(&j, "untuned");
+        json_summary(&j, b, pn, n);
+        rtg_json_end(&j);
+        rtg_json_end(&j);
     }
-    fprintf(f, "\n}\n");
+    while (j.depth > 0)
+        rtg_json_end(&j);
     rtg_free(a);
     rtg_free(b);
     rtg_free(d0);
