@@ -38,12 +38,7 @@ static void on_stop(int sig)
     stop_flag = 1;
 }
 
-static int exit_of(tune_result r)
-{
-    if (r >= 0)
-        return RTG_EXIT_OK;
-    return r == TUNE_ERR_INPUT || r == TUNE_ERR_IO ? RTG_EXIT_USAGE : RTG_EXIT_FAIL;
-}
+static int exit_of(tune_result r) { return rtg_exit_status(RTG_MOD_TUNE, r); }
 
 static int parse_int(const char *s, int lo, int hi, int *out)
 {
@@ -106,7 +101,7 @@ int cmd_tune(int argc, char **argv)
     if (!crane_case_status(c) && fis) {
         start = fz_engine_load(fis);
         if (!start || fz_engine_status(start) != FZ_OK) {
-            int code = !start || fz_engine_status(start) == FZ_ERR_NOMEM ? RTG_EXIT_FAIL : RTG_EXIT_USAGE;
+            int code = start ? rtg_exit_status(RTG_MOD_FUZZY, fz_engine_status(start)) : RTG_EXIT_FAIL;
             rtg_fail(code, "%s", start ? fz_engine_error(start) : "out of memory");
             fz_engine_free(start);
             crane_case_free(c);
