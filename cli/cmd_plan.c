@@ -48,10 +48,41 @@ int cmd_plan(int argc, char **argv)
         crane_case_free(c);
         return rtg_fail(RTG_EXIT_USAGE, "%s: the planner needs [crane] model = mcm", case_path);
     }
+    const int csv_on_stdout = !out_path || !strcmp(out_path, "-");
+    if (spec.print_level > 0 && (csv_on_stdout || (json_path && !strcmp(json_path, "-")) ||
+                                 (case_out && !strcmp(case_out, "-")))) {
+        crane_case_fail(c, "plan", "print_level",
+                        "%d would mix Ipopt's log (printed on standard output) into the output going there: "
+                        "give --out FILE (and no '-' output) or print_level = 0", spec.print_level);
+        bad = rtg_case_failed(c);
+        crane_case_free(c);
+        return bad;
+    }
     crane_case_free(c);
 
+    /* every output is opened (its temporary made) before the job: a bad
+     * path costs nothing; the summary is always written (it records a
+     * failure too), the plan and the replay case only when optimal */
+    rtg_out oj = {0}, oc = {0}, ov = {0};
+    if (json_path && rtg_out_open(&oj, json_path, err, sizeof err))
+        return rtg_fail(RTG_EXIT_USAGE, "plan: --json %s", err);
+    if (case_out && rtg_out_open(&oc, case_out, err, sizeof err)) {
+        if (json_path) rtg_out_abort(&oj);
+        return rtg_fail(RTG_EXIT_USAGE, "plan: --case-out %s", err);
+    }
+    if (rtg_out_open(&ov, out_path ? out_path : "-", err, sizeof err)) {
+        if (json_path) rtg_out_abort(&oj);
+        if (case_out) rtg_out_abort(&oc);
+        return rtg_fail(RTG_EXIT_USAGE, "plan: --out %s", err);
+    }
+
     plan *p = plan_create(&spec);
-    if (!p) return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    if (!p) {
+        if (json_path) rtg_out_abort(&oj);
+        if (case_out) rtg_out_abort(&oc);
+        rtg_out_abort(&ov);
+        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    }
     plan_result r = plan_status(p);
     if (r == PLAN_OPTIMAL) r = plan_solve(p);
     int code = exit_code(r);
@@ -63,48 +94,28 @@ int cmd_plan(int argc, char **argv)
     else
         rtg_fail(code, "plan %s: %s", case_path, plan_error(p));
 
-    /* outputs: the summary always (it records a failure too), the plan only when optimal */
     if (json_path) {
-        rtg_out o = {0};
-        if (rtg_out_open(&o, json_path, err, sizeof err)) {
-            plan_free(p);
-            return rtg_fail(RTG_EXIT_USAGE, "%s", err);
-        }
-        plan_write_json(p, o.f, NULL);
-        if (rtg_out_commit(&o, err, sizeof err)) {
-            plan_free(p);
-            return rtg_fail(RTG_EXIT_FAIL, "%s", err);
-        }
+        plan_write_json(p, oj.f, NULL);
+        if (rtg_out_commit(&oj, err, sizeof err)) code = rtg_fail(RTG_EXIT_FAIL, "plan: --json %s", err);
     }
-    if (r == PLAN_OPTIMAL && case_out) {
-        rtg_out o = {0};
-        if (rtg_out_open(&o, case_out, err, sizeof err)) {
-            plan_free(p);
-            return rtg_fail(RTG_EXIT_USAGE, "%s", err);
-        }
-        plan_write_case(p, o.f);
-        if (rtg_out_commit(&o, err, sizeof err)) {
-            plan_free(p);
-            return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+    if (case_out) {
+        if (r == PLAN_OPTIMAL) {
+            plan_write_case(p, oc.f);
+            if (rtg_out_commit(&oc, err, sizeof err)) code = rtg_fail(RTG_EXIT_FAIL, "plan: --case-out %s", err);
+        } else {
+            rtg_out_abort(&oc);
         }
     }
     if (r == PLAN_OPTIMAL) {
-        rtg_out o = {0};
-        FILE *f = stdout;
-        if (out_path) {
-            if (rtg_out_open(&o, out_path, err, sizeof err)) {
-                plan_free(p);
-                return rtg_fail(RTG_EXIT_USAGE, "%s", err);
-            }
-            f = o.f;
-        }
-        plan_result w = plan_write_csv(p, f);
+        plan_result w = plan_write_csv(p, ov.f);
         if (w != PLAN_OPTIMAL) {
-            if (out_path) rtg_out_abort(&o);
+            rtg_out_abort(&ov);
             code = rtg_fail(RTG_EXIT_FAIL, "plan: %s", plan_error(p));
-        } else if (out_path && rtg_out_commit(&o, err, sizeof err)) {
-            code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
+        } else if (rtg_out_commit(&ov, err, sizeof err)) {
+            code = rtg_fail(RTG_EXIT_FAIL, "plan: --out %s", err);
         }
+    } else {
+        rtg_out_abort(&ov);
     }
     plan_free(p);
     return code;

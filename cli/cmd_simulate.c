@@ -10,11 +10,12 @@ typedef struct sim_out {
     FILE *f;
 } sim_out;
 
+/* a failed write (full disk) stops the run: its end would be lost anyway */
 static int write_row(void *user, const crane_sample *smp)
 {
     sim_out *o = user;
     crane_csv_row(o->f, smp);
-    return 0;
+    return ferror(o->f) != 0;
 }
 
 /* [crane] model = cables: the same columns plus the four cable tensions */
@@ -22,7 +23,7 @@ static int write_cables_row(void *user, const crane_cables_sample *smp)
 {
     sim_out *o = user;
     crane_cables_csv_row(o->f, smp);
-    return 0;
+    return ferror(o->f) != 0;
 }
 
 int cmd_simulate(int argc, char **argv)
@@ -49,14 +50,12 @@ int cmd_simulate(int argc, char **argv)
     const int cables = crane_case_params(c)->kind == CRANE_MODEL_CABLES;
     char err[1024] = "";
     rtg_out out = {0};
-    sim_out so = {stdout};
-    if (out_path) {
-        if (rtg_out_open(&out, out_path, err, sizeof err)) {
-            crane_case_free(c);
-            return rtg_fail(RTG_EXIT_USAGE, "%s", err);
-        }
-        so.f = out.f;
+    /* the CSV: --out FILE, or standard output ("-" or no --out) */
+    if (rtg_out_open(&out, out_path ? out_path : "-", err, sizeof err)) {
+        crane_case_free(c);
+        return rtg_fail(RTG_EXIT_USAGE, "simulate: --out %s", err);
     }
+    sim_out so = {out.f};
     crane_result rc;
     if (cables) {
         crane_cables_csv_header(so.f);
@@ -66,10 +65,14 @@ int cmd_simulate(int argc, char **argv)
         rc = crane_simulate_case(c, write_row, &so, err, sizeof err);
     }
     crane_case_free(c);
+    if (ferror(so.f)) { /* the write failed (and stopped the run) */
+        rtg_out_commit(&out, err, sizeof err);
+        return rtg_fail(RTG_EXIT_FAIL, "simulate: %s", err);
+    }
     if (rc) {
-        if (out_path) rtg_out_abort(&out);
+        rtg_out_abort(&out);
         return rtg_fail(rc == CRANE_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL, "simulate %s: %s", case_path, err);
     }
-    if (out_path && rtg_out_commit(&out, err, sizeof err)) return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+    if (rtg_out_commit(&out, err, sizeof err)) return rtg_fail(RTG_EXIT_FAIL, "simulate: %s", err);
     return RTG_EXIT_OK;
 }

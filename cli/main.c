@@ -12,14 +12,23 @@
 #define RTG_VERSION "0.1.0"
 #endif
 
+/* The message with control bytes (a value's ESC, CR, NUL...) shown as \xNN,
+ * so that what a file or argument holds cannot drive the terminal; line
+ * breaks of multi-line messages stay. */
 int rtg_fail(int code, const char *fmt, ...)
 {
+    char msg[4096];
     va_list ap;
     va_start(ap, fmt);
-    fputs("rtg: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    fputs("rtg: ", stderr);
+    for (const unsigned char *p = (const unsigned char *)msg; *p; p++)
+        if ((*p < 0x20 && *p != '\n') || *p == 0x7f)
+            fprintf(stderr, "\\x%02x", *p);
+        else
+            fputc(*p, stderr);
+    fputc('\n', stderr);
     return code;
 }
 
@@ -106,7 +115,23 @@ static void usage(FILE *f)
     fprintf(f, "  rtg help [COMMAND] | rtg --version\n");
 }
 
+static int run(int argc, char **argv);
+
+/* Every command, then the check of standard output: a CSV or JSON cut by a
+ * full disk, /dev/full or a closed pipe is exit 1 with a message, never 0. */
 int main(int argc, char **argv)
+{
+    int code = run(argc, argv);
+    char err[256];
+    if (rtg_out_close_stdout(err, sizeof err) != RTG_OK) {
+        rtg_fail(RTG_EXIT_FAIL, "%s", err);
+        if (code == RTG_EXIT_OK)
+            code = RTG_EXIT_FAIL;
+    }
+    return code;
+}
+
+static int run(int argc, char **argv)
 {
     if (argc < 2) {
         usage(stderr);

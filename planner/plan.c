@@ -55,6 +55,7 @@
 
 #include "IpStdCInterface.h"
 #include "plan.h"
+#include "plan_ipopt.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -1377,22 +1378,26 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
     add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
     if (p->s.ipopt[0]) {
-        /* "name=value, ...": numbers with '.' or 'e' are real, other numbers integer, else string */
-        char buf[sizeof p->s.ipopt], *save = NULL;
+        /* "name=value, ...", each typed as Ipopt registers the option
+         * (plan_ipopt.h; plan_spec_from_case has checked the list) */
+        char buf[sizeof p->s.ipopt], *save = NULL, cerr[400];
         snprintf(buf, sizeof buf, "%s", p->s.ipopt);
-        for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
-            char *eq = strchr(tok, '='), *end;
-            if (!eq)
-                continue;
+        if (plan_ipopt_check(p->s.ipopt, cerr, sizeof cerr) != 0) {
+            FreeIpoptProblem(nlp);
+            pthread_mutex_unlock(&ipopt_lock);
+            return fail(p, PLAN_ERR_INPUT, "plan: [plan] ipopt: %s", cerr);
+        }
+        for (char *tok = strtok_r(buf, ", \t", &save); tok; tok = strtok_r(NULL, ", \t", &save)) {
+            char *eq = strchr(tok, '=');
             *eq = 0;
-            double v = strtod(eq + 1, &end);
+            char type = plan_ipopt_type(tok);
             Bool ok;
-            if (*end || end == eq + 1)
+            if (type == 'S')
                 ok = AddIpoptStrOption(nlp, tok, eq + 1);
-            else if (strpbrk(eq + 1, ".eE"))
-                ok = AddIpoptNumOption(nlp, tok, v);
+            else if (type == 'N')
+                ok = AddIpoptNumOption(nlp, tok, strtod(eq + 1, NULL));
             else
-                ok = AddIpoptIntOption(nlp, tok, (int)v);
+                ok = AddIpoptIntOption(nlp, tok, (int)strtol(eq + 1, NULL, 10));
             if (!ok) {
                 FreeIpoptProblem(nlp);
                 pthread_mutex_unlock(&ipopt_lock);

@@ -15,6 +15,129 @@
 #include <string.h>
 
 #include "plan.h"
+#include "plan_ipopt.h"
+
+/* ---- [plan] ipopt: checked against Ipopt's registry at spec time ----- */
+
+typedef struct ipopt_opt {
+    const char *name;
+    char type;             /* 'N', 'I', 'S' */
+    double lo;             /* bounds of N and I options (+-1e300: none) */
+    int lo_strict;
+    double hi;
+    int hi_strict;
+    const char *settings;  /* valid settings of an S option, '|'-separated; "*": any */
+} ipopt_opt;
+static const ipopt_opt ipopt_opts[] = {
+#include "ipopt_options.inc"
+};
+#define NIPOPT (sizeof ipopt_opts / sizeof ipopt_opts[0])
+
+static int ipopt_cmp(const void *k, const void *e) { return strcmp(k, ((const ipopt_opt *)e)->name); }
+
+static const ipopt_opt *ipopt_find(const char *name)
+{
+    return bsearch(name, ipopt_opts, NIPOPT, sizeof ipopt_opts[0], ipopt_cmp);
+}
+
+char plan_ipopt_type(const char *name)
+{
+    const ipopt_opt *o = ipopt_find(name);
+    return o ? o->type : 0;
+}
+
+/* options a case may not set: they write or read files, or print where a
+ * CSV may be going (Ipopt's console is standard output) */
+static const char *const ipopt_refused[][2] = {
+    {"output_file", "it makes Ipopt write a file"},
+    {"file_print_level", "it belongs to output_file, which rtg refuses"},
+    {"option_file_name", "it makes Ipopt read a file"},
+    {"print_options_documentation", "it prints Ipopt's manual onto standard output"},
+    {"print_level", "use [plan] print_level"},
+    {NULL, NULL},
+};
+
+int plan_ipopt_check(const char *text, char *err, size_t errlen)
+{
+    size_t n = strlen(text);
+    char *buf = rtg_malloc(n + 1);
+    if (!buf) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    memcpy(buf, text, n + 1);
+    int rc = 0;
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ", \t", &save); tok && !rc; tok = strtok_r(NULL, ", \t", &save)) {
+        char *eq = strchr(tok, '=');
+        if (!eq || eq == tok || !eq[1]) {
+            snprintf(err, errlen, "'%s': expected name=value (options separated by ',' or spaces)", tok);
+            rc = -1;
+            break;
+        }
+        *eq = '\0';
+        const char *val = eq + 1;
+        for (int i = 0; ipopt_refused[i][0]; i++)
+            if (!strcmp(tok, ipopt_refused[i][0])) {
+                snprintf(err, errlen, "option '%s' is not allowed: %s", tok, ipopt_refused[i][1]);
+                rc = -1;
+            }
+        if (rc)
+            break;
+        const ipopt_opt *o = ipopt_find(tok);
+        if (!o) {
+            snprintf(err, errlen, "'%s' is not an option of Ipopt " "(see Ipopt's options reference)", tok);
+            rc = -1;
+            break;
+        }
+        if (o->type == 'S') {
+            if (!strcmp(o->settings, "*"))
+                continue;
+            size_t vl = strlen(val);
+            int found = 0;
+            for (const char *p = o->settings; *p;) {
+                const char *bar = strchr(p, '|');
+                size_t len = bar ? (size_t)(bar - p) : strlen(p);
+                if (len == vl && !strncmp(p, val, len))
+                    found = 1;
+                p += len + (bar ? 1 : 0);
+            }
+            if (!found) {
+                char list[400];
+                snprintf(list, sizeof list, "%s", o->settings);
+                for (char *q = list; *q; q++)
+                    if (*q == '|')
+                        *q = ' ';
+                snprintf(err, errlen, "option '%s': '%s' is not one of its settings (%s)", tok, val, list);
+                rc = -1;
+            }
+            continue;
+        }
+        char *end;
+        errno = 0;
+        double v = o->type == 'N' ? strtod(val, &end) : (double)strtol(val, &end, 10);
+        if (end == val || *end || errno == ERANGE || !isfinite(v) || (o->type == 'I' && fabs(v) > 2147483647.0)) {
+            snprintf(err, errlen, "option '%s': expected %s, got '%s'", tok,
+                     o->type == 'N' ? "a finite number" : "an integer", val);
+            rc = -1;
+            break;
+        }
+        int below = o->lo > -1e299 && (o->lo_strict ? !(v > o->lo) : !(v >= o->lo));
+        int above = o->hi < 1e299 && (o->hi_strict ? !(v < o->hi) : !(v <= o->hi));
+        if (below || above) {
+            char range[160] = "";
+            if (o->lo > -1e299)
+                snprintf(range, sizeof range, "%s %.17g", o->lo_strict ? ">" : ">=", o->lo);
+            if (o->hi < 1e299)
+                snprintf(range + strlen(range), sizeof range - strlen(range), "%s%s %.17g", *range ? " and " : "",
+                         o->hi_strict ? "<" : "<=", o->hi);
+            snprintf(err, errlen, "option '%s': %s is out of its range (must be %s)", tok, val, range);
+            rc = -1;
+        }
+    }
+    rtg_free(buf);
+    return rc;
+}
 
 const char *plan_result_to_string(plan_result r)
 {
@@ -148,6 +271,7 @@ plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size
         snprintf(err, errlen, "%s: cannot open stack file: %s", path, strerror(errno));
         return PLAN_ERR_INPUT;
     }
+    rtg_input_note(path);
     char line[512];
     int lineno = 0;
     plan_result r = PLAN_OK;
@@ -238,6 +362,13 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         goto bad;
     }
     snprintf(s->ipopt, sizeof s->ipopt, "%s", io);
+    {
+        char e2[600];
+        if (plan_ipopt_check(s->ipopt, e2, sizeof e2) != 0) {
+            crane_case_fail(c, "plan", "ipopt", "%s", e2);
+            goto bad;
+        }
+    }
     const char *st = NULL;
     if (crane_case_get_string(c, "plan", "stacks", NULL, &st) != CRANE_OK)
         goto bad;
@@ -266,6 +397,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
             goto bad;                                           \
         }                                                       \
     } while (0)
+    CHECK(s->print_level >= 0 && s->print_level <= 12, "print_level", "must be in 0..12 (Ipopt's print_level)");
     CHECK(s->segments >= 2 && s->segments <= 2000, "segments", "must be in 2..2000");
     CHECK(s->samples >= 1 && s->samples <= 50, "samples", "must be in 1..50");
     CHECK(s->tol > 0 && s->tol < 1, "tol", "must be in (0, 1)");

@@ -64,22 +64,57 @@ int rtg_parallel_for(int n, int nthreads, rtg_task_fn fn, void *user);
 /* ------------------------------------------------------------------ */
 /* Atomic outputs (util/out.c)                                         */
 /* ------------------------------------------------------------------ */
-/* Every result file is written under a temporary name beside its final path
- * (path.tmp.PID, or a mkstemp/mkdtemp name) and renamed into place only when
- * complete; the temporary names still open are removed by the signal
- * handler of rtg_out_cleanup_on_signals, so an interrupted run leaves the
- * previous result or none, never a truncated one. */
+/* An output never destroys what it replaces:
+ *  - a regular file (or a new name) is written under a temporary name
+ *    beside its final path and renamed into place only when complete
+ *    (rtg_out_commit); symbolic links are followed first, so the link's
+ *    target is replaced and the link stays. The temporary is the final name
+ *    (its head, when longer than 255 bytes with the suffix) + ".tmp.PID"
+ *    (+ ".K" when that is taken); the signal handler of
+ *    rtg_out_cleanup_on_signals removes those still open, so an interrupted
+ *    run leaves the previous result or none, never a truncated one (after
+ *    SIGKILL, NAME.tmp.PID may stay: see the README);
+ *  - anything else (/dev/null, /dev/stdout, a FIFO, any name under /dev/ or
+ *    /proc/) is written in place, never renamed onto;
+ *  - "-" is standard output (at most one output of a run).
+ * Every write is checked: a stream error or a failed flush, fsync or close
+ * is RTG_ERR_IO from rtg_out_commit, and the previous file stays.
+ * rtg_out_open refuses (RTG_ERR_IO, message in err) a folder, a name that
+ * is also an input of the run (rtg_input_note) or another output still
+ * open: open every output before the job starts, so that a bad output path
+ * costs nothing. */
+enum { RTG_OUT_ATOMIC = 0, RTG_OUT_INPLACE = 1, RTG_OUT_STDOUT = 2 };
 typedef struct rtg_out {
-    FILE *f;
-    char *path;  /* final name (owned) */
-    char *tmp;   /* temporary name (owned) */
+    FILE *f;     /* write here */
+    char *path;  /* the name as given (owned) */
+    char *real;  /* symbolic links followed (owned; NULL for "-") */
+    char *tmp;   /* temporary name (owned; NULL unless RTG_OUT_ATOMIC) */
+    int mode;    /* RTG_OUT_* */
 } rtg_out;
 int rtg_out_open(rtg_out *o, const char *path, char *err, size_t errlen);
-/* Close, check every write, rename into place. RTG_OK or RTG_ERR_IO (the
- * temporary file is removed). */
+/* Check every write, close, rename into place. RTG_OK or RTG_ERR_IO (the
+ * temporary file is removed, the previous file stays). For "-": flushes
+ * standard output (rtg_out_close_stdout closes it at the end). */
 int rtg_out_commit(rtg_out *o, char *err, size_t errlen);
 /* Drop the temporary file (the previous result, if any, stays). */
 void rtg_out_abort(rtg_out *o);
+/* Note an input file of this run (a regular file; others are ignored):
+ * rtg_out_open refuses it as an output. The readers of case, motion, stack,
+ * moves and FLL files call it. At most 64 are kept. */
+void rtg_input_note(const char *path);
+void rtg_input_forget_all(void);
+/* Read one line of a text input into buf (cap bytes, the '\n' kept) and
+ * count it in *lineno (start at 0). A UTF-8 byte-order mark before the
+ * first line is skipped. RTG_LINE_OK; RTG_LINE_EOF at the end;
+ * RTG_LINE_LONG for a line of cap - 1 bytes or more (the rest of it is
+ * skipped); RTG_LINE_NUL for a line with a NUL byte (which a C string
+ * would silently cut); RTG_LINE_ERROR for a read error. */
+enum { RTG_LINE_OK = 1, RTG_LINE_EOF = 0, RTG_LINE_LONG = -1, RTG_LINE_NUL = -2, RTG_LINE_ERROR = -3 };
+int rtg_read_line(FILE *f, char *buf, size_t cap, int *lineno);
+/* The front end's last act: flush and close standard output, RTG_OK or
+ * RTG_ERR_IO with "standard output: write failed: ..." in err (a full
+ * disk, /dev/full, a closed pipe). */
+int rtg_out_close_stdout(char *err, size_t errlen);
 /* Register / forget a temporary path (file or empty folder) the signal
  * handler must remove: for outputs made another way (a folder of plots).
  * The string must live until rtg_out_forget. At most 64 at once; returns

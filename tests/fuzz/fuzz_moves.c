@@ -1,21 +1,10 @@
-/* libFuzzer target: the batch moves CSV reader of `rtg batch` (the reader
- * is static in cli/cmd_batch.c, so the file is compiled in here). */
+/* libFuzzer target: the batch moves CSV reader of `rtg batch`
+ * (plan_read_moves, planner/plan_moves.c). */
 #include <stdint.h>
+#include <stdio.h>
 #include <unistd.h>
 
-#include "../../cli/cmd_batch.c"
-
-int rtg_fail(int code, const char *fmt, ...)
-{
-    (void)fmt;
-    return code;
-}
-
-const char *rtg_usage(const char *cmd)
-{
-    (void)cmd;
-    return "";
-}
+#include "plan_moves.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -26,10 +15,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fclose(f);
     plan_spec base;
     plan_spec_default(&base);
-    batch b;
-    memset(&b, 0, sizeof b);
-    read_moves(path, &base, &b);
-    rtg_free(b.rows);
+    plan_move *mv = NULL;
+    int n = 0;
+    char err[1024];
+    plan_read_moves(path, &base, &mv, &n, err, sizeof err);
+    rtg_free(mv);
+    rtg_input_forget_all();
     unlink(path);
     return 0;
 }
