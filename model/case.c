@@ -18,12 +18,83 @@
 #include "crane.h"
 #include "case_impl.h"
 
-/* Sections a case may have; the model reads the first six, other modules
- * read theirs through crane_case_get_*. */
-static const char *const known_sections[] = {
-    "crane", "limits", "initial", "inputs", "move", "sim", "plan", "fuzzy", "tune", "bench", NULL,
+/* Every section a case may have and every key of it, in one place: a case
+ * is checked against this table whichever command runs, so a typo in a
+ * section the command does not read (`simulate --set plan.typo=3`) is an
+ * error too. The model reads the first six sections; the planner [plan],
+ * the fuzzy controller [fuzzy], the tuner [tune] (through
+ * crane_case_get_*): a key added there must be added here. */
+static const char *const keys_crane[] = {"width", "length", "mass", "inertia", "damping_r", "damping_alpha",
+                                         "damping_theta", "trolley_height", "g", "cable_EA", "cable_damping",
+                                         "hoist_model", "model", NULL};
+static const char *const keys_limits[] = {"gantry_acc", "gantry_vel", "yaw_acc_deg", "yaw_vel_deg", "trolley_acc",
+                                          "trolley_vel", "hoist_acc", "hoist_vel", "cable_min", "cable_max",
+                                          "trolley_min", "trolley_max", NULL};
+static const char *const keys_initial[] = {"x_v", "y_v", "theta_v_deg", "x_T", "l", "r_x", "r_y", "theta_s_deg",
+                                           "v_x_v", "v_y_v", "v_theta_v_deg", "v_x_T", "v_l", "v_r_x", "v_r_y",
+                                           "v_theta_s_deg", NULL};
+static const char *const keys_inputs[] = {"x_v", "y_v", "theta_v_deg", "x_T", "l", "file", "spline_dt", NULL};
+static const char *const keys_move[] = {"target", "d0", "cable_start", "cable_end", "landing_tolerance",
+                                        "sway_tolerance", NULL};
+static const char *const keys_sim[] = {"t_end", "dt_out", "rtol", "atol", "method", "dt_rk4", "max_steps", "h_min",
+                                       "max_output_bytes", NULL};
+static const char *const keys_plan[] = {"segments", "samples", "tol", "constr_tol", "max_iter", "rtol", "atol",
+                                        "check_rtol", "check_atol", "jerk_trolley", "jerk_hoist", "smooth",
+                                        "stack_margin", "spreader_half_width", "print_level", "full_state",
+                                        "ipopt", "stacks", "stack_file", NULL};
+static const char *const keys_fuzzy[] = {"control_period", "t_max", "tgo_switch", "dt_out", "integrator", NULL};
+static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "symmetric", "training_plants",
+                                        "global_maxeval", "global_population", "local_maxeval", "w_dev", "w_eps",
+                                        "w_time", "plan_margin", "plan_margin_hoist", NULL};
+static const char *const keys_none[] = {NULL};
+static const struct {
+    const char *name;
+    const char *const *keys;
+} sections[] = {
+    {"crane", keys_crane}, {"limits", keys_limits}, {"initial", keys_initial}, {"inputs", keys_inputs},
+    {"move", keys_move},   {"sim", keys_sim},       {"plan", keys_plan},       {"fuzzy", keys_fuzzy},
+    {"tune", keys_tune},   {"bench", keys_none},
 };
+#define NSECTIONS (int)(sizeof sections / sizeof sections[0])
 
+static int section_index(const char *s)
+{
+    for (int i = 0; i < NSECTIONS; i++)
+        if (!strcmp(sections[i].name, s)) return i;
+    return -1;
+}
+
+static int key_known(int sec, const char *key)
+{
+    for (const char *const *k = sections[sec].keys; *k; k++)
+        if (!strcmp(*k, key)) return 1;
+    return 0;
+}
+
+static void known_keys(int sec, char *buf, size_t len)
+{
+    buf[0] = '\0';
+    for (const char *const *k = sections[sec].keys; *k; k++) {
+        size_t n = strlen(buf);
+        snprintf(buf + n, len - n, "%s%s", n ? " " : "", *k);
+    }
+    if (!buf[0]) snprintf(buf, len, "none: the section is reserved");
+}
+
+/* A number as printed in messages: the shortest %g that reads back as the
+ * same double (%g alone shows 3.9999999999 as 4). */
+typedef struct numstr {
+    char s[32];
+} numstr;
+static numstr N(double v)
+{
+    numstr r;
+    for (int p = 6; p <= 17; p++) {
+        snprintf(r.s, sizeof r.s, "%.*g", p, v);
+        if (strtod(r.s, NULL) == v) break;
+    }
+    return r;
+}
 
 static char *trim(char *s)
 {
@@ -33,12 +104,20 @@ static char *trim(char *s)
     return s;
 }
 
+/* the message, with control bytes of values (ESC, CR, ...) shown as \xNN */
 static crane_result set_error(crane_case *c, const char *fmt, ...)
 {
+    char msg[sizeof c->err];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(c->err, sizeof c->err, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    size_t o = 0;
+    for (const unsigned char *p = (const unsigned char *)msg; *p && o + 5 < sizeof c->err; p++) {
+        if (*p < 0x20 || *p == 0x7f) o += (size_t)snprintf(c->err + o, sizeof c->err - o, "\\x%02x", *p);
+        else c->err[o++] = (char)*p;
+    }
+    c->err[o] = '\0';
     c->status = CRANE_ERR_INPUT;
     return CRANE_ERR_INPUT;
 }
@@ -55,44 +134,86 @@ static crane_result entry_error(crane_case *c, const case_entry *e, const char *
     return set_error(c, "--set %s.%s: %s", e->section, e->key, msg);
 }
 
-static int section_known(const char *s)
+static int section_known(const char *s) { return section_index(s) >= 0; }
+
+/* ---- lookup: a hash of section.key over the entries ------------------- */
+
+static unsigned hash_key(const char *section, const char *key)
 {
-    for (int i = 0; known_sections[i]; i++)
-        if (!strcmp(known_sections[i], s)) return 1;
+    unsigned h = 2166136261u; /* FNV-1a */
+    for (const char *p = section; *p; p++) h = (h ^ (unsigned char)*p) * 16777619u;
+    h = (h ^ '.') * 16777619u;
+    for (const char *p = key; *p; p++) h = (h ^ (unsigned char)*p) * 16777619u;
+    return h;
+}
+
+/* slot of section.key: the one holding it, or the empty one where it goes */
+static int hash_slot(const crane_case *c, const char *section, const char *key)
+{
+    unsigned mask = (unsigned)c->htcap - 1, i = hash_key(section, key) & mask;
+    while (c->ht[i] >= 0) {
+        const case_entry *e = &c->e[c->ht[i]];
+        if (!strcmp(e->section, section) && !strcmp(e->key, key)) break;
+        i = (i + 1) & mask;
+    }
+    return (int)i;
+}
+
+static int hash_grow(crane_case *c)
+{
+    int cap = c->htcap ? 2 * c->htcap : 64;
+    int *ht = rtg_malloc((size_t)cap * sizeof *ht);
+    if (!ht) return -1;
+    for (int i = 0; i < cap; i++) ht[i] = -1;
+    rtg_free(c->ht);
+    c->ht = ht;
+    c->htcap = cap;
+    for (int i = 0; i < c->n; i++) /* the last entry of each key holds the slot */
+        c->ht[hash_slot(c, c->e[i].section, c->e[i].key)] = i;
     return 0;
 }
 
 static case_entry *find_entry(crane_case *c, const char *section, const char *key)
 {
     /* the last one wins: --set entries come after the file's */
-    case_entry *found = NULL;
-    for (int i = 0; i < c->n; i++)
-        if (!strcmp(c->e[i].section, section) && !strcmp(c->e[i].key, key))
-            found = &c->e[i];
-    return found;
+    if (!c->htcap) return NULL;
+    int i = c->ht[hash_slot(c, section, key)];
+    return i >= 0 ? &c->e[i] : NULL;
 }
 
 /* mark every entry of section.key used (the file's and the --set ones):
  * the last one is the value read */
 static void mark_used(crane_case *c, const char *section, const char *key)
 {
-    for (int i = 0; i < c->n; i++)
-        if (!strcmp(c->e[i].section, section) && !strcmp(c->e[i].key, key)) c->e[i].used = 1;
+    for (case_entry *e = find_entry(c, section, key); e; e = e->prev >= 0 ? &c->e[e->prev] : NULL) e->used = 1;
 }
 
 static crane_result add_entry(crane_case *c, const char *file, int line, const char *section,
                               const char *key, const char *value)
 {
-    if (!section_known(section)) {
+    int sec = section_index(section);
+    if (sec < 0) {
         if (line > 0)
             return set_error(c, "%s:%d: unknown section [%s]", file, line, section);
         return set_error(c, "--set %s.%s: unknown section [%s]", section, key, section);
+    }
+    if (!key_known(sec, key)) {
+        char known[600];
+        known_keys(sec, known, sizeof known);
+        if (line > 0)
+            return set_error(c, "%s:%d: [%s] %s: unknown key (known: %s)", file, line, section, key, known);
+        return set_error(c, "--set %s.%s: unknown key (known: %s)", section, key, known);
     }
     if (line > 0) {
         case_entry *dup = find_entry(c, section, key);
         if (dup && dup->line > 0)
             return set_error(c, "%s:%d: [%s] %s given twice (first on line %d)", file, line, section,
                              key, dup->line);
+    }
+    if (2 * (c->n + 1) > c->htcap && hash_grow(c)) {
+        c->status = CRANE_ERR_NOMEM;
+        snprintf(c->err, sizeof c->err, "out of memory");
+        return CRANE_ERR_NOMEM;
     }
     if (c->n == c->cap) {
         int cap = c->cap ? 2 * c->cap : 32;
@@ -109,6 +230,9 @@ static crane_result add_entry(crane_case *c, const char *file, int line, const c
     snprintf(e->key, sizeof e->key, "%s", key);
     e->value = rtg_strdup(value);
     if (!e->value) { c->status = CRANE_ERR_NOMEM; snprintf(c->err, sizeof c->err, "out of memory"); return CRANE_ERR_NOMEM; }
+    int slot = hash_slot(c, e->section, e->key);
+    e->prev = c->ht[slot];
+    c->ht[slot] = c->n;
     c->n++;
     return CRANE_OK;
 }
@@ -121,19 +245,20 @@ static crane_result parse_file(crane_case *c, const char *path)
         snprintf(c->err, sizeof c->err, "%s: cannot open: %s", path, strerror(errno));
         return CRANE_ERR_IO;
     }
+    rtg_input_note(path);
     char buf[4096];
     char section[64] = "";
     int line = 0;
     crane_result rc = CRANE_OK;
-    while (fgets(buf, sizeof buf, f)) {
-        line++;
-        size_t len = strlen(buf);
-        if (len == sizeof buf - 1 && buf[len - 1] != '\n') {
+    for (;;) {
+        int lr = rtg_read_line(f, buf, sizeof buf, &line);
+        if (lr == RTG_LINE_EOF || lr == RTG_LINE_ERROR) break;
+        if (lr == RTG_LINE_LONG) {
             rc = set_error(c, "%s:%d: line longer than %zu characters", path, line, sizeof buf - 2);
             break;
         }
-        if (memchr(buf, '\0', len) != NULL && strlen(buf) != len) {
-            rc = set_error(c, "%s:%d: NUL byte in line", path, line);
+        if (lr == RTG_LINE_NUL) {
+            rc = set_error(c, "%s:%d: NUL byte in the line (a value would be cut there)", path, line);
             break;
         }
         char *s = trim(buf);
@@ -209,6 +334,16 @@ static crane_result parse_set(crane_case *c, const char *set)
     return rc;
 }
 
+/* Of two keys that together make a value wrong (t_end / dt_out), the one
+ * to name: one given by --set, else the first given, else the first. */
+static const char *blame(crane_case *c, const char *section, const char *k1, const char *k2)
+{
+    const case_entry *e1 = find_entry(c, section, k1), *e2 = find_entry(c, section, k2);
+    if (e2 && e2->line == 0 && !(e1 && e1->line == 0)) return k2;
+    if (e1 || !e2) return k1;
+    return k2;
+}
+
 /* ---- typed values ---------------------------------------------------- */
 
 static int parse_number(const char *s, double *out)
@@ -216,7 +351,8 @@ static int parse_number(const char *s, double *out)
     char *end;
     errno = 0;
     double v = strtod(s, &end);
-    if (end == s || errno == ERANGE) return 1;
+    /* ERANGE on underflow (1e-310) still gives the nearest double: keep it */
+    if (end == s || (errno == ERANGE && fabs(v) >= 1.0)) return 1;
     while (isspace((unsigned char)*end)) end++;
     if (*end || !isfinite(v)) return 1;
     *out = v;
@@ -342,9 +478,9 @@ static crane_result read_keys(crane_case *c, const char *section, const keyspec 
         double v;
         if (entry_number(c, last, &v)) return CRANE_ERR_INPUT;
         if (k->check == KEY_POS && !(v > 0.0))
-            return entry_error(c, last, "must be positive, got %g", v);
+            return entry_error(c, last, "must be positive, got %s", N(v).s);
         if (k->check == KEY_NONNEG && !(v >= 0.0))
-            return entry_error(c, last, "must not be negative, got %g", v);
+            return entry_error(c, last, "must not be negative, got %s", N(v).s);
         *k->dst = v * k->scale;
     }
     return CRANE_OK;
@@ -371,7 +507,7 @@ static crane_result parse_profile(crane_case *c, case_entry *e, double scale, cr
         while (isspace((unsigned char)*s)) s++;
         if (strncmp(s, "for", 3) || !isspace((unsigned char)s[3])) {
             rtg_free(acc); rtg_free(dur);
-            return entry_error(c, e, "piece %d: expected 'for' after %g", piece, a);
+            return entry_error(c, e, "piece %d: expected 'for' after %s", piece, N(a).s);
         }
         s += 3;
         double d = strtod(s, &end);
@@ -430,12 +566,12 @@ static crane_result check_profile(crane_case *c, case_entry *e, int i)
         double d = k < pr->n ? pr->dur[k] : c->sim.t_end - t;
         if (d <= 0.0) break;
         if (fabs(a) > L->acc[i] * (1.0 + tol))
-            return entry_error(c, e, "piece %d: %s acceleration %g exceeds the limit %g", k + 1, coord_what[i],
-                               a * deg, L->acc[i] * deg);
+            return entry_error(c, e, "piece %d: %s acceleration %s exceeds the limit %s", k + 1, coord_what[i],
+                               N(a * deg).s, N(L->acc[i] * deg).s);
         double v1 = v + a * d;
         if (fabs(v1) > L->vel[i] * (1.0 + tol) + 1e-12)
-            return entry_error(c, e, "%s speed reaches %.6g at t = %.6g s, above the limit %g", coord_what[i],
-                               fabs(v1) * deg, t + d, L->vel[i] * deg);
+            return entry_error(c, e, "%s speed reaches %s at t = %.6g s, above the limit %s", coord_what[i],
+                               N(fabs(v1) * deg).s, t + d, N(L->vel[i] * deg).s);
         double xs[3] = {x, x + v * d + 0.5 * a * d * d, x};
         int nx = 2;
         if (a != 0.0) {
@@ -444,8 +580,8 @@ static crane_result check_profile(crane_case *c, case_entry *e, int i)
         }
         for (int j = 0; j < nx; j++)
             if (xs[j] < lo - 1e-9 || xs[j] > hi + 1e-9)
-                return entry_error(c, e, "%s position %.6g leaves its range [%g, %g] before t = %.6g s",
-                                   coord_what[i], xs[j], lo, hi, t + d);
+                return entry_error(c, e, "%s position %s leaves its range [%s, %s] before t = %.6g s",
+                                   coord_what[i], N(xs[j]).s, N(lo).s, N(hi).s, t + d);
         x = xs[1];
         v = v1;
         t += d;
@@ -476,7 +612,7 @@ static crane_result read_inputs(crane_case *c)
         } else if (!strcmp(e->key, "spline_dt")) {
             double v;
             if (entry_number(c, e, &v)) return CRANE_ERR_INPUT;
-            if (!(v > 0.0)) return entry_error(c, e, "must be positive, got %g", v);
+            if (!(v > 0.0)) return entry_error(c, e, "must be positive, got %s", N(v).s);
             c->spline_dt = v;
         } else {
             return entry_error(c, e, "unknown key (known: x_v y_v theta_v_deg x_T l file spline_dt)");
@@ -528,17 +664,18 @@ static crane_result read_model_sections(crane_case *c)
     L->acc[CRANE_Y_V] = L->acc[CRANE_X_V];
     L->vel[CRANE_Y_V] = L->vel[CRANE_X_V];
     if (!(L->cable_min < L->cable_max))
-        return crane_case_fail(c, "limits", "cable_max", "cable_max %g must exceed cable_min %g", L->cable_max,
-                               L->cable_min);
+        return crane_case_fail(c, "limits", crane_case_given(c, "limits", "cable_max") ? "cable_max" : "cable_min",
+                               "cable_max %s must exceed cable_min %s", N(L->cable_max).s, N(L->cable_min).s);
     if (!(L->trolley_min < L->trolley_max))
-        return crane_case_fail(c, "limits", "trolley_max", "trolley_max %g must exceed trolley_min %g",
-                               L->trolley_max, L->trolley_min);
+        return crane_case_fail(c, "limits", crane_case_given(c, "limits", "trolley_max") ? "trolley_max" : "trolley_min",
+                               "trolley_max %s must exceed trolley_min %s", N(L->trolley_max).s, N(L->trolley_min).s);
     /* sim */
     crane_simopts *so = &c->sim;
     const keyspec sim_keys[] = {{"t_end", &so->t_end, 1, KEY_POS}, {"dt_out", &so->dt_out, 1, KEY_POS},
                                 {"rtol", &so->rtol, 1, KEY_POS},   {"atol", &so->atol, 1, KEY_POS},
                                 {"dt_rk4", &so->dt_rk4, 1, KEY_POS}, {"max_steps", &so->max_steps, 1, KEY_POS},
                                 {"h_min", &so->h_min, 1, KEY_NONNEG},
+                                {"max_output_bytes", &so->max_output_bytes, 1, KEY_ANY},
                                 {"method", NULL, 1, 0},
                                 {NULL, NULL, 0, 0}};
     case_entry *me = find_entry(c, "sim", "method");
@@ -550,16 +687,25 @@ static crane_result read_model_sections(crane_case *c)
     }
     if (read_keys(c, "sim", sim_keys)) return CRANE_ERR_INPUT;
     if (so->max_steps != floor(so->max_steps) || so->max_steps > 1e9)
-        return crane_case_fail(c, "sim", "max_steps", "expected a whole number of steps up to 1e9, got %g", so->max_steps);
-    if (so->rtol >= 0.1) return crane_case_fail(c, "sim", "rtol", "rtol %g is too loose (must be below 0.1)", so->rtol);
-    if (so->t_end / so->dt_out > 1e9)
-        return crane_case_fail(c, "sim", crane_case_given(c, "sim", "t_end") ? "t_end" : "dt_out",
-                               "t_end / dt_out = %g output rows is more than 10^9: raise dt_out or shorten t_end",
-                               so->t_end / so->dt_out);
+        return crane_case_fail(c, "sim", "max_steps", "expected a whole number of steps up to 1e9, got %s", N(so->max_steps).s);
+    if (so->rtol >= 0.1) return crane_case_fail(c, "sim", "rtol", "rtol %s is too loose (must be below 0.1)", N(so->rtol).s);
+    /* the trajectory CSV's size, estimated before anything runs: rows times
+     * the widest row (16 or 20 columns of up to 16 characters) */
+    if (!(so->max_output_bytes >= 1.0))
+        return crane_case_fail(c, "sim", "max_output_bytes", "must be at least 1, got %s", N(so->max_output_bytes).s);
+    {
+        double rows = floor(so->t_end / so->dt_out) + 1.0;
+        double bytes = rows * (p->kind == CRANE_MODEL_CABLES ? 20 : 16) * 16.0;
+        if (bytes > so->max_output_bytes)
+            return crane_case_fail(c, "sim", blame(c, "sim", "dt_out", "t_end"),
+                                   "%s output rows (t_end / dt_out + 1), up to %.3g bytes of trajectory, more than "
+                                   "[sim] max_output_bytes = %s: raise dt_out, shorten t_end or raise max_output_bytes",
+                                   N(rows).s, bytes, N(so->max_output_bytes).s);
+    }
     if (so->method == CRANE_METHOD_RK4 && so->t_end / so->dt_rk4 > 1e12)
-        return crane_case_fail(c, "sim", crane_case_given(c, "sim", "t_end") ? "t_end" : "dt_rk4",
-                               "t_end / dt_rk4 = %g RK4 steps is more than 10^12: raise dt_rk4 or shorten t_end",
-                               so->t_end / so->dt_rk4);
+        return crane_case_fail(c, "sim", blame(c, "sim", "dt_rk4", "t_end"),
+                               "t_end / dt_rk4 = %s RK4 steps is more than 10^12: raise dt_rk4 or shorten t_end",
+                               N(so->t_end / so->dt_rk4).s);
     /* move (before initial: the ch. 7 task derives the start from it) */
     crane_move *mv = &c->move;
     const keyspec move_keys[] = {
@@ -594,30 +740,41 @@ static crane_result read_model_sections(crane_case *c)
     if (crane_case_given(c, "move", "cable_start") && !crane_case_given(c, "initial", "l"))
         x[CRANE_L] = mv->cable_start;
     if (read_keys(c, "initial", init_keys)) return CRANE_ERR_INPUT;
-    /* state checks */
-    const char *lkey = "l";
+    /* The trolley start from d0 is target + d0 - x_v in floating point:
+     * d0 = 17.1 on the ch. 7 crane gives 9.100000000000001 for the range
+     * end 9.1. A start within 1e-12 m of an end of the range is accepted
+     * (also from [initial] x_T) and set onto it, so the model and the
+     * planner (plan_spec_from_case does the same) see one start. */
+    if (x[CRANE_X_T] > L->trolley_max && x[CRANE_X_T] <= L->trolley_max + 1e-12) x[CRANE_X_T] = L->trolley_max;
+    if (x[CRANE_X_T] < L->trolley_min && x[CRANE_X_T] >= L->trolley_min - 1e-12) x[CRANE_X_T] = L->trolley_min;
+    /* state checks; the cable length comes from [initial] l, else from
+     * [move] cable_start: blame the key the user wrote */
+    const int l_from_move = !crane_case_given(c, "initial", "l") && crane_case_given(c, "move", "cable_start");
+    const char *lsec = l_from_move ? "move" : "initial", *lkey = l_from_move ? "cable_start" : "l";
     double l = x[CRANE_L], r2 = x[CRANE_R_X] * x[CRANE_R_X] + x[CRANE_R_Y] * x[CRANE_R_Y];
-    if (!(r2 < 0.99 * l * l))
-        return crane_case_fail(c, "initial", crane_case_given(c, "initial", "r_x") ? "r_x" : lkey,
-                               "swing radius %g m must be well below the cable length %g m", sqrt(r2), l);
+    if (!(r2 < 0.99 * l * l)) {
+        const char *rkey = crane_case_given(c, "initial", "r_x") ? "r_x" : crane_case_given(c, "initial", "r_y") ? "r_y" : NULL;
+        return crane_case_fail(c, rkey ? "initial" : lsec, rkey ? rkey : lkey,
+                               "swing radius %s m must be well below the cable length %s m", N(sqrt(r2)).s, N(l).s);
+    }
     double R = crane_params_R(p);
     if (p->hoist != CRANE_HOIST_NONE && !(l > sqrt(2.0) * R))
-        return crane_case_fail(c, "initial", lkey,
-                               "cable length %g m must exceed sqrt(2) R = %.4g m for the rotating spreader "
+        return crane_case_fail(c, lsec, lkey,
+                               "cable length %s m must exceed sqrt(2) R = %.4g m for the rotating spreader "
                                "(hoist_model %s); use hoist_model = none for shorter cables",
-                               l, sqrt(2.0) * R, p->hoist == CRANE_HOIST_EXACT ? "exact" : "quadratic");
+                               N(l).s, sqrt(2.0) * R, p->hoist == CRANE_HOIST_EXACT ? "exact" : "quadratic");
     if (p->hoist == CRANE_HOIST_NONE &&
         (x[CRANE_THETA_S] != 0.0 || x[CRANE_RATE(CRANE_THETA_S)] != 0.0))
         return crane_case_fail(c, "initial", "theta_s_deg",
                                "the single-cable model (hoist_model = none) has no spreader rotation");
     if (l < L->cable_min - 1e-12 || l > L->cable_max + 1e-12)
-        return crane_case_fail(c, "initial", lkey, "cable length %g m outside [cable_min, cable_max] = [%g, %g]",
-                               l, L->cable_min, L->cable_max);
-    if (x[CRANE_X_T] < L->trolley_min - 1e-12 || x[CRANE_X_T] > L->trolley_max + 1e-12)
+        return crane_case_fail(c, lsec, lkey, "cable length %s m outside [cable_min, cable_max] = [%s, %s]",
+                               N(l).s, N(L->cable_min).s, N(L->cable_max).s);
+    if (x[CRANE_X_T] < L->trolley_min || x[CRANE_X_T] > L->trolley_max)
         return crane_case_fail(c, crane_case_given(c, "initial", "x_T") ? "initial" : "move",
                                crane_case_given(c, "initial", "x_T") ? "x_T" : "d0",
-                               "trolley start x_T = %g m (vehicle frame) outside [trolley_min, trolley_max] = [%g, %g]",
-                               x[CRANE_X_T], L->trolley_min, L->trolley_max);
+                               "trolley start x_T = %s m (vehicle frame) outside [trolley_min, trolley_max] = [%s, %s]",
+                               N(x[CRANE_X_T]).s, N(L->trolley_min).s, N(L->trolley_max).s);
     /* inputs */
     if (read_inputs(c)) return CRANE_ERR_INPUT;
     for (int i = 0; i < CRANE_NU; i++)
@@ -647,6 +804,7 @@ static void case_defaults(crane_case *c)
     c->sim.method = CRANE_METHOD_CVODES;
     c->sim.dt_rk4 = 0.01;
     c->sim.max_steps = 200000;
+    c->sim.max_output_bytes = 4e9;
     c->spline_dt = 0.5;
 }
 
@@ -682,6 +840,7 @@ void crane_case_free(crane_case *c)
     if (!c) return;
     for (int i = 0; i < c->n; i++) rtg_free(c->e[i].value);
     rtg_free(c->e);
+    rtg_free(c->ht);
     for (int i = 0; i < CRANE_NU; i++) {
         rtg_free(c->inputs[i].acc);
         rtg_free(c->inputs[i].dur);

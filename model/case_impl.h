@@ -11,6 +11,7 @@ typedef struct case_entry {
     char key[64];
     char *value;
     int used;         /* read by some module */
+    int prev;         /* index of the previous entry with this section.key, -1 */
 } case_entry;
 
 /* Measured motor positions replayed through a least-squares cubic B-spline
@@ -23,6 +24,8 @@ struct crane_case {
     char *path;
     case_entry *e;
     int n, cap;
+    int *ht;      /* hash of section.key -> index of its last entry (-1: empty) */
+    int htcap;    /* a power of 2, more than twice n */
     char touched[16][64]; /* sections some module has read */
     int ntouched;
 

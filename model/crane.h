@@ -122,6 +122,7 @@ typedef struct crane_simopts {
     double dt_rk4;  /* fixed step of the RK4 option, s (0.01, as the thesis) */
     double max_steps; /* CVODES steps allowed between two outputs (200000) */
     double h_min;     /* smallest CVODES step, s (0: none) */
+    double max_output_bytes; /* largest trajectory CSV a case may ask for (4e9) */
 } crane_simopts;
 
 /* Load a case: path may be NULL (defaults only). sets[] are "section.key=value"

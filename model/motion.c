@@ -87,11 +87,18 @@ crane_result case_load_motion(crane_case *c)
     char line[4096];
     int lineno = 0;
     gsl_error_handler_t *old = gsl_set_error_handler_off();
-    if (!fgets(line, sizeof line, f)) {
-        rc = fail(c, "%s:1: empty motion file", path);
+    rtg_input_note(path);
+    /* lines through rtg_read_line: a byte-order mark skipped, a NUL byte or
+     * an over-long line an error */
+#define MOTION_LINE(lr)                                                                                      \
+    ((lr) == RTG_LINE_LONG  ? fail(c, "%s:%d: line longer than %zu characters", path, lineno, sizeof line - 2) \
+     : (lr) == RTG_LINE_NUL ? fail(c, "%s:%d: NUL byte in the line (not a text file?)", path, lineno)          \
+                            : CRANE_OK)
+    int lr = rtg_read_line(f, line, sizeof line, &lineno);
+    if (lr <= RTG_LINE_EOF) {
+        rc = lr == RTG_LINE_EOF || lr == RTG_LINE_ERROR ? fail(c, "%s:1: empty motion file", path) : MOTION_LINE(lr);
         goto out;
     }
-    lineno = 1;
     for (char *tok = strtok(line, ",\r\n"); tok; tok = strtok(NULL, ",\r\n")) {
         while (*tok == ' ') tok++;
         char *end = tok + strlen(tok);
@@ -110,8 +117,8 @@ crane_result case_load_motion(crane_case *c)
         col_of[ncol++] = k;
     }
     if (tcol < 0 || ncol < 2) { rc = fail(c, "%s:1: need a 't' column and at least one motor column", path); goto out; }
-    while (fgets(line, sizeof line, f)) {
-        lineno++;
+    while ((lr = rtg_read_line(f, line, sizeof line, &lineno)) != RTG_LINE_EOF && lr != RTG_LINE_ERROR) {
+        if (lr != RTG_LINE_OK) { rc = MOTION_LINE(lr); goto out; }
         char *s = line;
         while (*s == ' ' || *s == '\t') s++;
         if (*s == '\n' || *s == '\r' || *s == '\0' || *s == '#') continue;
@@ -147,6 +154,7 @@ crane_result case_load_motion(crane_case *c)
         }
         nrow++;
     }
+    if (lr == RTG_LINE_ERROR) { rc = fail(c, "%s: read error", path); goto out; }
     if (nrow < 8) { rc = fail(c, "%s: need at least 8 samples, got %zu", path, nrow); goto out; }
     case_motion *m = rtg_calloc(1, sizeof *m);
     if (!m) { rc = CRANE_ERR_NOMEM; goto out; }

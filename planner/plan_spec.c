@@ -336,6 +336,15 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         s->x0[CRANE_X_T] = xT0;
     if (crane_case_given(c, "initial", "l"))
         s->x0[CRANE_L] = l0;
+    /* as the model does (model/case.c): a start within 1e-12 m of an end of
+     * the trolley range (target + d0 - x_v in floating point) is set onto
+     * it, so that a start the case accepts is one the planner accepts */
+    {
+        double *xt = &s->x0[CRANE_X_T];
+        const crane_limits *L = &s->limits;
+        if (*xt > L->trolley_max && *xt <= L->trolley_max + 1e-12) *xt = L->trolley_max;
+        if (*xt < L->trolley_min && *xt >= L->trolley_min - 1e-12) *xt = L->trolley_min;
+    }
 
     GETI("segments", segments);
     GETI("samples", samples);
