@@ -13,8 +13,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "crane.h"
 #include "rtg_cli.h"
@@ -28,6 +26,7 @@ typedef struct flag {
     double *dst;
     int required;
     int seen;
+    const char *text; /* the value as given */
 } flag;
 
 static int parse_number(const char *name, const char *s, double *out)
@@ -56,18 +55,13 @@ static const char *flag_of_field(const char *field)
     return "--theta-deg";
 }
 
-/* JSON array of four numbers, null for NaN */
-static void json_array(FILE *f, const char *key, const double v[4], int last)
+/* four numbers, null where NaN (the JSON writer's rule for non-finite) */
+static void json_four(rtg_json *j, const char *key, const double v[4])
 {
-    fprintf(f, "  \"%s\": [", key);
-    for (int i = 0; i < 4; i++) {
-        if (isnan(v[i]))
-            fprintf(f, "null");
-        else
-            fprintf(f, "%.15g", v[i]);
-        fprintf(f, "%s", i < 3 ? ", " : "");
-    }
-    fprintf(f, "]%s\n", last ? "" : ",");
+    rtg_json_array(j, key);
+    for (int i = 0; i < 4; i++)
+        rtg_json_num(j, NULL, v[i], 15);
+    rtg_json_end(j);
 }
 
 static void write_json(FILE *f, const crane_geom_pose *p, const crane_geom_hoist *h,
@@ -81,70 +75,34 @@ static void write_json(FILE *f, const crane_geom_pose *p, const crane_geom_hoist
         e_relaxed[i] = a[i].e[i];
         F[i] = crane_geom_cable_load(b->e[i], p->l);
     }
-    fprintf(f, "{\n");
-    fprintf(f, "  \"theta_deg\": %.15g,\n  \"r\": %.15g,\n  \"l\": %.15g,\n  \"alpha_deg\": %.15g,\n",
-            p->theta_s * 180.0 / M_PI, p->r, p->l, p->alpha * 180.0 / M_PI);
-    fprintf(f, "  \"width\": %.15g,\n  \"length\": %.15g,\n  \"R\": %.15g,\n", p->a, p->b, R);
-    fprintf(f, "  \"e_a\": %.15g,\n", a[CRANE_GEOM_DH].e[CRANE_GEOM_DH]);
-    json_array(f, "e_a_relaxed", e_relaxed, 0);
-    fprintf(f, "  \"delta_b\": %.15g,\n", b->delta);
-    fprintf(f, "  \"delta_b_definition\": \"sqrt(e_AE^2 + e_BF^2 + e_CG^2 + e_DH^2) of method [b] "
-               "(thesis eqs 4.68-4.70); the RMS is delta_b / 2\",\n");
-    json_array(f, "extensions", b->e, 0);
-    fprintf(f, "  \"rms_b\": %.15g,\n", b->rms);
-    fprintf(f, "  \"h_t\": %.15g,\n", h->h_t);
-    fprintf(f, "  \"h_rot_exact\": %.15g,\n", h->h_r);
-    fprintf(f, "  \"h_rot_quadratic\": %.15g,\n", q_quad * cpsi);
-    fprintf(f, "  \"q_exact\": %.15g,\n", h->q);
-    fprintf(f, "  \"q_quadratic\": %.15g,\n", q_quad);
-    fprintf(f, "  \"q_r0\": %.15g,\n", crane_geom_q_r0(R, p->l, p->theta_s));
-    fprintf(f, "  \"F_geom_N\": %.15g,\n", crane_geom_cable_load(b->delta, p->l));
-    json_array(f, "F_cables_N", F, 0);
-    fprintf(f, "  \"E_Pa\": %.15g,\n  \"cable_diameter\": %.15g\n}\n", (double)CRANE_GEOM_CABLE_E,
-            (double)CRANE_GEOM_CABLE_D);
-}
-
-/* write into a temporary file beside path, rename when complete */
-static int write_atomic(const char *path, const crane_geom_pose *p, const crane_geom_hoist *h,
-                        const crane_geom_ext a[4], const crane_geom_ext *b)
-{
-    size_t n = strlen(path);
-    char *tmp = rtg_malloc(n + 16);
-    if (!tmp)
-        return rtg_fail(RTG_EXIT_FAIL, "geomext: out of memory");
-    memcpy(tmp, path, n);
-    memcpy(tmp + n, ".tmp.XXXXXX", 12);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        int rc = rtg_fail(RTG_EXIT_USAGE, "geomext: --json: cannot create a file beside '%s': %s",
-                          path, strerror(errno));
-        rtg_free(tmp);
-        return rc;
-    }
-    mode_t mask = umask(0); /* mkstemp makes 0600: give the file the usual mode */
-    umask(mask);
-    (void)fchmod(fd, (mode_t)(0666 & ~mask));
-    FILE *f = fdopen(fd, "w");
-    if (!f) {
-        close(fd);
-        unlink(tmp);
-        rtg_free(tmp);
-        return rtg_fail(RTG_EXIT_USAGE, "geomext: --json: cannot write '%s'", path);
-    }
-    write_json(f, p, h, a, b);
-    int bad = ferror(f);
-    bad |= fflush(f) != 0;
-    bad |= fsync(fileno(f)) != 0;
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        int rc = rtg_fail(RTG_EXIT_USAGE, "geomext: --json: cannot write '%s': %s", path,
-                          strerror(errno));
-        unlink(tmp);
-        rtg_free(tmp);
-        return rc;
-    }
-    rtg_free(tmp);
-    return RTG_EXIT_OK;
+    rtg_json j;
+    rtg_json_init(&j, f);
+    rtg_json_object(&j, NULL);
+    rtg_json_num(&j, "theta_deg", p->theta_s * 180.0 / M_PI, 15);
+    rtg_json_num(&j, "r", p->r, 15);
+    rtg_json_num(&j, "l", p->l, 15);
+    rtg_json_num(&j, "alpha_deg", p->alpha * 180.0 / M_PI, 15);
+    rtg_json_num(&j, "width", p->a, 15);
+    rtg_json_num(&j, "length", p->b, 15);
+    rtg_json_num(&j, "R", R, 15);
+    rtg_json_num(&j, "e_a", a[CRANE_GEOM_DH].e[CRANE_GEOM_DH], 15);
+    json_four(&j, "e_a_relaxed", e_relaxed);
+    rtg_json_num(&j, "delta_b", b->delta, 15);
+    rtg_json_str(&j, "delta_b_definition", "sqrt(e_AE^2 + e_BF^2 + e_CG^2 + e_DH^2) of method [b] "
+                                           "(thesis eqs 4.68-4.70); the RMS is delta_b / 2");
+    json_four(&j, "extensions", b->e);
+    rtg_json_num(&j, "rms_b", b->rms, 15);
+    rtg_json_num(&j, "h_t", h->h_t, 15);
+    rtg_json_num(&j, "h_rot_exact", h->h_r, 15);
+    rtg_json_num(&j, "h_rot_quadratic", q_quad * cpsi, 15);
+    rtg_json_num(&j, "q_exact", h->q, 15);
+    rtg_json_num(&j, "q_quadratic", q_quad, 15);
+    rtg_json_num(&j, "q_r0", crane_geom_q_r0(R, p->l, p->theta_s), 15);
+    rtg_json_num(&j, "F_geom_N", crane_geom_cable_load(b->delta, p->l), 15);
+    json_four(&j, "F_cables_N", F);
+    rtg_json_num(&j, "E_Pa", (double)CRANE_GEOM_CABLE_E, 15);
+    rtg_json_num(&j, "cable_diameter", (double)CRANE_GEOM_CABLE_D, 15);
+    rtg_json_end(&j);
 }
 
 int cmd_geomext(int argc, char **argv)
@@ -152,8 +110,8 @@ int cmd_geomext(int argc, char **argv)
     double theta_deg = 0.0, r = 0.0, l = 0.0, alpha_deg = 0.0, a = 1.765, b = 4.938;
     const char *json = NULL;
     flag flags[] = {
-        {"--theta-deg", &theta_deg, 1, 0}, {"--r", &r, 1, 0},         {"--l", &l, 1, 0},
-        {"--alpha-deg", &alpha_deg, 1, 0}, {"--width", &a, 0, 0},     {"--length", &b, 0, 0},
+        {"--theta-deg", &theta_deg, 1, 0, ""}, {"--r", &r, 1, 0, ""},     {"--l", &l, 1, 0, ""},
+        {"--alpha-deg", &alpha_deg, 1, 0, ""}, {"--width", &a, 0, 0, ""}, {"--length", &b, 0, 0, ""},
     };
     const size_t nflags = sizeof flags / sizeof flags[0];
     for (int i = 1; i < argc; i++) {
@@ -191,42 +149,64 @@ int cmd_geomext(int argc, char **argv)
         if (parse_number(fl->name, val, fl->dst) != RTG_EXIT_OK)
             return RTG_EXIT_USAGE;
         fl->seen = 1;
+        fl->text = val;
     }
     for (size_t k = 0; k < nflags; k++)
         if (flags[k].required && !flags[k].seen)
             return rtg_fail(RTG_EXIT_USAGE, "geomext: %s is required (see rtg help geomext)",
                             flags[k].name);
 
+    /* the geometry squares lengths: beyond 1e6 m (1e300 say) the squares
+     * overflow or swallow the swing, and the construction would report
+     * nonsense (a zero swing), so such lengths are refused here */
+    for (size_t k = 1; k < nflags; k++)
+        if (flags[k].dst != &alpha_deg && fabs(*flags[k].dst) > 1e6)
+            return rtg_fail(RTG_EXIT_USAGE, "geomext: %s %s: at most 1e6 m (the geometry of a crane, in metres)",
+                            flags[k].name, flags[k].text);
+
+    /* the output (its temporary) before the computation: a bad path costs nothing */
+    rtg_out out = {0};
+    char err[1024];
+    if (rtg_out_open(&out, json ? json : "-", err, sizeof err))
+        return rtg_fail(RTG_EXIT_USAGE, "geomext: --json %s", err);
+
     crane_geom_pose p = {a, b, l, r, alpha_deg * M_PI / 180.0, theta_deg * M_PI / 180.0};
     const char *field = NULL;
     char why[256];
-    if (crane_geom_check(&p, &field, why, sizeof why) != CRANE_OK)
-        return rtg_fail(RTG_EXIT_USAGE, "geomext: %s: %s", flag_of_field(field), why);
-
+    int code = RTG_EXIT_OK;
     crane_geom_hoist h;
     crane_geom_ext ea[4], eb;
-    if (crane_geom_hoist_exact(&p, &h) != CRANE_OK)
-        return rtg_fail(RTG_EXIT_FAIL, "geomext: the rotational hoist construction failed");
+    crane_result rc;
+    if (crane_geom_check(&p, &field, why, sizeof why) != CRANE_OK) {
+        code = rtg_fail(RTG_EXIT_USAGE, "geomext: %s: %s", flag_of_field(field), why);
+        goto fail;
+    }
+    if (crane_geom_hoist_exact(&p, &h) != CRANE_OK) {
+        code = rtg_fail(RTG_EXIT_FAIL, "geomext: the rotational hoist construction failed");
+        goto fail;
+    }
     /* e_a (relaxing D-H) is required; the other relaxed cables are written
      * as null where no configuration exists (extreme poses) */
     for (int k = 0; k < 4; k++)
         if (crane_geom_ext_a(&p, k, &ea[k]) != CRANE_OK) {
-            if (k == CRANE_GEOM_DH)
-                return rtg_fail(RTG_EXIT_FAIL,
-                                "geomext: method [a]: no position with cable D-H relaxed and the "
-                                "other three of length l (pose too extreme)");
+            if (k == CRANE_GEOM_DH) {
+                code = rtg_fail(RTG_EXIT_FAIL, "geomext: method [a]: no position with cable D-H relaxed and the "
+                                               "other three of length l (pose too extreme)");
+                goto fail;
+            }
             ea[k].e[k] = NAN;
         }
-    crane_result rc = crane_geom_ext_b(&p, &eb);
-    if (rc != CRANE_OK)
-        return rtg_fail(RTG_EXIT_FAIL, "geomext: method [b]: the least-squares orientation %s",
-                        rc == CRANE_ERR_NOMEM ? "could not be set up (out of memory)"
-                                              : "did not converge");
-    if (!json) {
-        write_json(stdout, &p, &h, ea, &eb);
-        if (fflush(stdout) != 0 || ferror(stdout))
-            return rtg_fail(RTG_EXIT_FAIL, "geomext: cannot write to standard output");
-        return RTG_EXIT_OK;
+    rc = crane_geom_ext_b(&p, &eb);
+    if (rc != CRANE_OK) {
+        code = rtg_fail(RTG_EXIT_FAIL, "geomext: method [b]: the least-squares orientation %s",
+                        rc == CRANE_ERR_NOMEM ? "could not be set up (out of memory)" : "did not converge");
+        goto fail;
     }
-    return write_atomic(json, &p, &h, ea, &eb);
+    write_json(out.f, &p, &h, ea, &eb);
+    if (rtg_out_commit(&out, err, sizeof err))
+        return rtg_fail(RTG_EXIT_FAIL, "geomext: --json %s", err);
+    return RTG_EXIT_OK;
+fail:
+    rtg_out_abort(&out);
+    return code;
 }
