@@ -45,6 +45,40 @@ check "--set too many RK4 steps" "--set sim.t_end: t_end / dt_rk4 = 1e+22 RK4 st
 check "--set inf" "expected a finite number, got 'inf'" "$rtg" simulate "$good" --set limits.hoist_vel=inf
 check "--set zero limit" "--set limits.trolley_vel: must be positive" "$rtg" simulate "$good" --set limits.trolley_vel=0
 check "missing case" "cannot open" "$rtg" simulate "$dir/does_not_exist.ini"
+# issue 15: keys of sections the command does not read, sizes, messages
+check "--set key of a section simulate does not read" "--set plan.typo: unknown key (known: segments" \
+    "$rtg" simulate "$good" --set plan.typo=3
+check "--set too large an output" "--set sim.dt_out: 1000000001 output rows" "$rtg" simulate "$good" --set sim.dt_out=5e-8
+check "--set dt_out blamed, not t_end" "--set sim.dt_out:" "$rtg" simulate "$dir/../../../cases/exp6_all_motions.ini" --set sim.dt_out=1e-12
+check "--set max_output_bytes" "--set sim.max_output_bytes: must be at least 1" "$rtg" simulate "$good" --set sim.max_output_bytes=0
+check "--set cable length printed exactly" "--set initial.l: cable length 3.9999999999 m outside" \
+    "$rtg" simulate "$good" --set initial.l=3.9999999999
+check "--set cable_start blamed, not [initial] l" "--set move.cable_start: cable length 3.9 m outside" \
+    "$rtg" simulate "$good" --set move.cable_start=3.9
+check "--set overflow" "expected a finite number, got '1e400'" "$rtg" simulate "$good" --set crane.damping_r=1e400
+check "--set control bytes escaped" "--set crane.mass: expected a finite number, got '1\x1b[31m'" \
+    "$rtg" simulate "$good" --set "crane.mass=1$(printf '\033')[31m"
+# an underflowing value is a number (the nearest double), not an error
+if "$rtg" simulate "$good" --set crane.damping_r=1e-310 --set sim.t_end=1 >/dev/null 2>"$tmp/err"; then
+    echo "ok   --set damping_r = 1e-310 accepted"; pass=$((pass + 1))
+else
+    echo "FAIL --set damping_r = 1e-310: $(cat "$tmp/err")"; fail=$((fail + 1))
+fi
+# a UTF-8 byte-order mark (spreadsheet exports) is skipped: case, motion CSV
+printf '\357\273\277[sim]\nt_end = 1\n[inputs]\nfile = bom_motion.csv\n' > "$tmp/bom.ini"
+printf '\357\273\277t,x_T\r\n' > "$tmp/bom_motion.csv"
+for i in 0 1 2 3 4 5 6 7 8 9; do printf '0.%s,0\r\n' "$i" >> "$tmp/bom_motion.csv"; done
+if "$rtg" simulate "$tmp/bom.ini" >/dev/null 2>"$tmp/err"; then
+    echo "ok   byte-order marks and CRLF in case and motion CSV accepted"; pass=$((pass + 1))
+else
+    echo "FAIL byte-order mark: $(cat "$tmp/err")"; fail=$((fail + 1))
+fi
+printf 't,x_T\n0,0\n0.1,0\000\n' > "$tmp/nul_motion.csv"
+printf '[inputs]\nfile = nul_motion.csv\n' > "$tmp/nul_motion.ini"
+check "NUL byte in a motion CSV" "nul_motion.csv:3: NUL byte in the line" "$rtg" simulate "$tmp/nul_motion.ini"
+# 100,000 keys: an error at the first unknown one, at once (ctest TIMEOUT)
+awk 'BEGIN { print "[crane]"; for (i = 0; i < 100000; i++) print "k" i " = " i }' > "$tmp/many.ini"
+check "100,000 keys" "many.ini:2: [crane] k0: unknown key" "$rtg" simulate "$tmp/many.ini"
 # --set over a key the file already gives, in a section another module reads
 printf '[fuzzy]\ncontrol_period = 0.01\n' > "$tmp/override.ini"
 cat "$good" >> "$tmp/override.ini"
@@ -65,5 +99,15 @@ moves inf "target: expected a number, got 'inf'" "a,3,inf,4,10"
 moves zero_cable "cable_start: a cable length must be positive, got 0 m" "a,3,0,0,10"
 moves negative_cable "cable_end: a cable length must be positive, got -10 m" "a,3,0,4,-10"
 moves empty_name "empty name" ",3,0,4,10"
+moves decimal_comma "6 fields where the header has 5 (a decimal comma?" "a,1,5,0,4,10"
+moves extra_field "6 fields where the header has 5" "a,3,0,4,10,7"
+moves missing_field "4 fields where the header has 5" "a,3,0,4"
+moves quoted_number "d0: expected a number, got '1,5' (a decimal comma? numbers take a point)" 'a,"1,5",0,4,10'
+moves stray_quote "field 1: a quote inside an unquoted field" 'a"b,3,0,4,10'
+moves open_quote "field 1: a quoted field is not closed" '"a,3,0,4,10'
+moves after_quote "field 1: text after the closing quote" '"a"b,3,0,4,10'
+printf '\357\273\277name,d0\n"x, \"\"y\"\"",nan\n' > "$tmp/moves_bom.csv"
+check "batch moves: BOM skipped, quoted name with comma and quotes" "$tmp/moves_bom.csv:2: d0: expected a number, got 'nan'" \
+    "$rtg" batch "$tmp/moves_bom.csv" "$good"
 echo "bad_inputs: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -6,6 +6,11 @@ foreach(t energy swing rotation polar jacobian sens converge)
   add_test(NAME model_${t} COMMAND test_model ${t})
 endforeach()
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bad_inputs.sh $<TARGET_FILE:rtg> ${CMAKE_CURRENT_LIST_DIR}/data/bad)
+# a hang guard: 100,000 keys parse at once (they took over 60 s, quadratic)
+set_tests_properties(cli_bad_inputs PROPERTIES TIMEOUT 120)
+# outputs never destroy what they replace; bad output paths cost nothing (issue 15)
+add_test(NAME cli_outputs COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/outputs.sh $<TARGET_FILE:rtg> ${CMAKE_SOURCE_DIR}/cases)
+set_tests_properties(cli_outputs PROPERTIES TIMEOUT 300)
 # benchmark, not a test: ./build/tests/bench_model [CASE] [REPEATS]
 add_executable(bench_model ${CMAKE_CURRENT_LIST_DIR}/bench_model.c)
 target_link_libraries(bench_model PRIVATE rtg_model)
@@ -59,6 +64,8 @@ set_tests_properties(fault_injection_plan fault_injection_fuzzy fault_injection_
   fault_injection_batch fault_injection_tune fault_injection_bench PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME solver_failures COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/solver_failures.sh $<TARGET_FILE:rtg> ${CMAKE_SOURCE_DIR}/cases)
 # Ctrl-C / SIGTERM during the long commands leaves the previous file or a complete new one
+add_test(NAME signal_atomic_simulate_link COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh --link 0.3 $<TARGET_FILE:rtg>
+  simulate ${CMAKE_SOURCE_DIR}/cases/exp6_all_motions.ini --set sim.dt_out=0.0001 --set sim.rtol=1e-11 --set sim.atol=1e-13)
 add_test(NAME signal_atomic_plan COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 1 $<TARGET_FILE:rtg>
   plan ${CMAKE_SOURCE_DIR}/cases/plan_stack.ini)
 add_test(NAME signal_atomic_batch COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_atomic.sh 0.6 $<TARGET_FILE:rtg>

@@ -5,8 +5,15 @@
 # one, byte for byte, or a complete new one (as many lines as an
 # uninterrupted run writes, the same header, ending in a newline: timings
 # inside differ from run to run), and no temporary file may be left beside it.
-#   signal_atomic.sh DELAY_S RTG ARGS...   (--out FILE is appended)
+# With --link the output is a symbolic link to the result file: the link
+# must stay a link and its target obey the same rule (issue 15).
+#   signal_atomic.sh [--link] DELAY_S RTG ARGS...   (--out FILE is appended)
 set -u
+link=0
+if [ "$1" = --link ]; then
+    link=1
+    shift
+fi
 delay=$1
 shift
 tmp=$(mktemp -d)
@@ -23,14 +30,22 @@ pass=0
 fail=0
 for sig in INT TERM; do
     echo "previous result" > "$tmp/res.out"
-    "$@" --out "$tmp/res.out" >/dev/null 2>&1 &
+    out="$tmp/res.out"
+    if [ "$link" -eq 1 ]; then
+        rm -f "$tmp/link.out"
+        ln -s res.out "$tmp/link.out"
+        out="$tmp/link.out"
+    fi
+    "$@" --out "$out" >/dev/null 2>&1 &
     pid=$!
     sleep "$delay"
     kill -s "$sig" "$pid" 2>/dev/null
     wait "$pid"
     rc=$?
-    left=$(ls "$tmp" | grep -v -e '^res.out$' -e '^full.out$' | tr '\n' ' ')
-    if [ -n "$left" ]; then
+    left=$(ls "$tmp" | grep -v -e '^res.out$' -e '^full.out$' -e '^link.out$' | tr '\n' ' ')
+    if [ "$link" -eq 1 ] && [ ! -L "$tmp/link.out" ]; then
+        echo "FAIL SIG$sig: the symbolic link was replaced"; fail=$((fail + 1))
+    elif [ -n "$left" ]; then
         echo "FAIL SIG$sig: left behind: $left"; fail=$((fail + 1))
     elif [ "$(cat "$tmp/res.out")" = "previous result" ]; then
         echo "ok   SIG$sig (exit $rc): the previous file is intact"; pass=$((pass + 1))
