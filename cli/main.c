@@ -47,7 +47,10 @@ static const command commands[] = {
      "multibody reference model (6-DOF spreader on elastic cables), with T1..T4 (N) appended.\n"
      "[sim] keys: t_end, dt_out, rtol, atol, method (cvodes | rk4), dt_rk4 (0.01 s), max_steps\n"
      "(CVODES steps between two outputs, 200000), h_min (smallest CVODES step, s; 0: none; both\n"
-     "for the single-body models only).\n"
+     "for the single-body models only), max_output_bytes (the largest trajectory CSV the case may\n"
+     "ask for, 4e9: (t_end / dt_out + 1) rows of up to 16 bytes a column are estimated before the run).\n"
+     "Outputs: '-' is standard output; a device or FIFO is written in place; a symbolic link is\n"
+     "followed; an output that is also an input is refused.\n"
      "Exit 1 if the integrator fails (the message says when in the run and what to try)."},
     {"plan", cmd_plan, "rtg plan CASE [--set ...] [--out plan.csv] [--json summary.json] [--case-out replay.ini]",
      "Time-optimal trolley and hoist profile for the case's [move] (Ipopt over the CVODES shooting\n"
@@ -56,7 +59,9 @@ static const command commands[] = {
      "the JSON summary (status, T, T_rigid, residual_sway_m, misalignment_m, iterations, solve_s)\n"
      "and a replay case. [plan] keys: segments (40), samples, tol, constr_tol, max_iter, rtol, atol,\n"
      "check_rtol, check_atol, jerk_trolley, jerk_hoist, smooth, stacks (\"x_from x_to height; ...\"),\n"
-     "stack_file, stack_margin, spreader_half_width, full_state, print_level, ipopt.\n"
+     "stack_file, stack_margin, spreader_half_width, full_state, print_level (Ipopt's log, on\n"
+     "standard output: only with --out FILE), ipopt (\"name=value, ...\": Ipopt options, each checked\n"
+     "against Ipopt's own list for its type and range; output_file and other file options refused).\n"
      "Exit 1: infeasible move, solver failure or failed re-simulation check (never reported optimal)."},
     {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv]",
      "Plan many moves in parallel (-j, all cores by default). MOVES.csv has a header with the columns\n"
