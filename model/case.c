@@ -423,6 +423,17 @@ crane_result crane_case_fail(crane_case *c, const char *section, const char *key
     return set_error(c, "[%s] %s: %s", section, key, msg);
 }
 
+crane_result crane_case_check_output(crane_case *c, const char *section, const char *key, double rows, int columns)
+{
+    double bytes = rows * columns * 16.0;
+    if (!(bytes <= c->sim.max_output_bytes))
+        return crane_case_fail(c, section, key,
+                               "%s output rows of %d columns, up to %.3g bytes, more than [sim] max_output_bytes = %s: "
+                               "raise %s or [sim] max_output_bytes", N(rows).s, columns, bytes,
+                               N(c->sim.max_output_bytes).s, key);
+    return CRANE_OK;
+}
+
 void case_touch(crane_case *c, const char *section)
 {
     for (int i = 0; i < c->ntouched; i++)

@@ -154,6 +154,11 @@ crane_result crane_case_get_int(crane_case *c, const char *section, const char *
 /* string: returns pointer into the case (or def); valid while the case lives */
 crane_result crane_case_get_string(crane_case *c, const char *section, const char *key,
                                    const char *def, const char **out);
+/* An output of rows x columns numbers (up to 16 bytes each) against [sim]
+ * max_output_bytes, before the run: CRANE_OK, or CRANE_ERR_INPUT with the
+ * message naming section.key (the key that sets the rows, e.g. [fuzzy]
+ * dt_out). The model checks its own trajectory CSV ([sim] dt_out). */
+crane_result crane_case_check_output(crane_case *c, const char *section, const char *key, double rows, int columns);
 /* Set an error on the case for an entry (used by other modules' validation). */
 crane_result crane_case_fail(crane_case *c, const char *section, const char *key, const char *fmt, ...);
 /* After every module has read its sections: error for any entry not read. */

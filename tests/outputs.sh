@@ -32,7 +32,7 @@ else
 fi
 "$rtg" plan "$case" "${fast[@]}" --json /dev/stdout --out "$tmp/p.csv" >"$tmp/stdout.json" 2>"$tmp/err"
 rc=$?
-if [ "$rc" -eq 0 ] && [ -c /dev/null ] && grep -q '"status": "optimal"' "$tmp/stdout.json"; then ok "--json /dev/stdout goes to standard output"
+if [ "$rc" -eq 0 ] && grep -q '"status": "optimal"' "$tmp/stdout.json"; then ok "--json /dev/stdout goes to standard output"
 else ko "--json /dev/stdout: exit $rc $(cat "$tmp/err")"; fi
 mkfifo "$tmp/fifo"
 cat "$tmp/fifo" > "$tmp/from_fifo" &

@@ -62,6 +62,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
     }
     crane_case_free(c);
+    rtg_input_forget_all(); /* the run's input table: one run per input here */
     free(buf);
     unlink(path);
     return 0;

@@ -20,6 +20,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fclose(f);
     crane_case *c = crane_case_load(ini, 0, NULL);
     crane_case_free(c);
+    rtg_input_forget_all(); /* the run's input table: one run per input here */
     unlink(csv);
     unlink(ini);
     return 0;
