@@ -195,6 +195,16 @@ int cmd_batch(int argc, char **argv)
     rtg_free(th);
     pthread_mutex_destroy(&b.mu);
 
+    /* out of memory is no result of a move: the summary would be a list
+     * of the machine's trouble, so none is written (the previous one stays) */
+    for (int i = 0; i < b.n; i++)
+        if (b.rows[i].r == PLAN_ERR_NOMEM) {
+            rtg_out_abort(&o);
+            int code = rtg_fail(RTG_EXIT_FAIL, "batch: out of memory planning move %s: no summary written%s",
+                                b.rows[i].name, out_path ? " (the previous file, if any, is kept)" : "");
+            rtg_free(b.rows);
+            return code;
+        }
     FILE *f = o.f;
     fprintf(f, "name,status,T,T_rigid,residual_sway_m,misalignment_m,iterations,solve_s,message\n");
     int failed = 0;
