@@ -192,7 +192,7 @@ int rtg_out_open(rtg_out *o, const char *path, char *err, size_t errlen)
 {
     memset(o, 0, sizeof *o);
     if (!path || !*path) {
-        snprintf(err, errlen, "an output needs a file name ('-' for standard output)");
+        snprintf(err, errlen, "'': not a file name ('-' is standard output)");
         return RTG_ERR_IO;
     }
     o->path = rtg_strdup(path);
