@@ -100,9 +100,26 @@ int cmd_bench(int argc, char **argv)
         rtg_free(d0);
         return code;
     }
+    if (bench_setup(b)->spec.print_level > 0) {
+        rtg_fail(RTG_EXIT_USAGE, "bench: [plan] print_level = %d would mix Ipopt's log into the table: give 0",
+                 bench_setup(b)->spec.print_level);
+        bench_free(b);
+        rtg_free(d0);
+        return RTG_EXIT_USAGE;
+    }
+    /* the CSV is opened (checked, made distinct from the inputs) before the work */
+    rtg_out o = {0};
+    if (out_path && rtg_out_open(&o, out_path, err, sizeof err)) {
+        rtg_fail(RTG_EXIT_USAGE, "bench: %s", err);
+        bench_free(b);
+        rtg_free(d0);
+        return RTG_EXIT_USAGE;
+    }
     double wall = 0.0;
     int nth = 1;
     if (bench_run(b, d0, n, plot_dir != NULL, &wall, &nth) != BENCH_OK) {
+        if (out_path)
+            rtg_out_abort(&o);
         rtg_fail(RTG_EXIT_FAIL, "bench: %s", bench_error(b));
         bench_free(b);
         rtg_free(d0);
@@ -183,6 +200,8 @@ int cmd_bench(int argc, char **argv)
         rtg_free(tp);
         rtg_free(tt);
         rtg_free(tu);
+        if (out_path)
+            rtg_out_abort(&o);
         code = rtg_fail(RTG_EXIT_FAIL, "bench: out of memory (nothing written)");
         goto done;
     }
@@ -206,14 +225,9 @@ int cmd_bench(int argc, char **argv)
     rtg_free(tu);
     /* CSV */
     if (out_path) {
-        rtg_out o;
-        if (rtg_out_open(&o, out_path, err, sizeof err)) {
-            code = rtg_fail(RTG_EXIT_USAGE, "bench: %s", err);
-        } else {
-            write_csv(b, n, o.f);
-            if (rtg_out_commit(&o, err, sizeof err))
-                code = rtg_fail(RTG_EXIT_FAIL, "bench: %s", err);
-        }
+        write_csv(b, n, o.f);
+        if (rtg_out_commit(&o, err, sizeof err))
+            code = rtg_fail(RTG_EXIT_FAIL, "bench: %s", err);
     }
     if (plot_dir) {
         char files[4400];

@@ -80,8 +80,18 @@ int cmd_fuzzy(int argc, char **argv)
     if (!c)
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     tune_setup setup;
-    if (!crane_case_status(c) && tune_setup_from_case(c, &setup) == TUNE_OK)
-        crane_case_check_unused(c);
+    if (!crane_case_status(c) && tune_setup_from_case(c, &setup) == TUNE_OK) {
+        const fz_fly_opts *fo = &setup.fly.fly;
+        double rows = fo->t_max / (fo->dt_out > 0.0 ? fo->dt_out : fo->control_period) + 2.0;
+        if (out_path)
+            crane_case_check_output(c, "fuzzy", "dt_out", rows, 16);
+        if (!crane_case_status(c))
+            crane_case_check_unused(c);
+        if (!crane_case_status(c) && setup.spec.print_level > 0 && (!json_path || !strcmp(json_path, "-")))
+            crane_case_fail(c, "plan", "print_level",
+                            "%d would mix Ipopt's log into the JSON summary on standard output: give --json FILE or 0",
+                            setup.spec.print_level);
+    }
     int bad = rtg_case_failed(c);
     double d0 = crane_case_move(c)->d0;
     crane_case_free(c);

@@ -118,6 +118,11 @@ int cmd_tune(int argc, char **argv)
         }
         if (tune_status(t) >= 0)
             crane_case_check_unused(c);
+        const plan_spec *ps = tune_status(t) >= 0 ? tune_spec(t) : NULL;
+        if (ps && ps->print_level > 0 && !crane_case_status(c))
+            crane_case_fail(c, "plan", "print_level",
+                            "%d would mix Ipopt's log into rtg tune's progress on standard output: give 0",
+                            ps->print_level);
     }
     fz_engine_free(start);
     int bad = rtg_case_failed(c);
@@ -133,15 +138,20 @@ int cmd_tune(int argc, char **argv)
         tune_free(t);
         return code;
     }
-    /* the outputs must be writable before a long run starts */
-    rtg_out chk = {0};
-    if (rtg_out_open(&chk, out_path, err, sizeof err) ||
-        (rtg_out_abort(&chk), json_path && rtg_out_open(&chk, json_path, err, sizeof err))) {
+    /* the outputs must be writable (and distinct, and no input) before a long run starts */
+    rtg_out chk = {0}, chk2 = {0};
+    if (rtg_out_open(&chk, out_path, err, sizeof err)) {
         tune_free(t);
         return rtg_fail(RTG_EXIT_USAGE, "%s", err);
     }
-    if (json_path)
+    if (json_path && rtg_out_open(&chk2, json_path, err, sizeof err)) {
         rtg_out_abort(&chk);
+        tune_free(t);
+        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    }
+    rtg_out_abort(&chk);
+    if (json_path)
+        rtg_out_abort(&chk2);
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -164,7 +174,7 @@ int cmd_tune(int argc, char **argv)
     /* write: signals now only end the process after the files are complete */
     rtg_out fo = {0}, jo = {0};
     int code = RTG_EXIT_OK;
-    if (rtg_out_open(&fo, out_path, err, sizeof err) == CRANE_OK) {
+    if (rtg_out_open(&fo, out_path, err, sizeof err) == RTG_OK) {
         if (tune_write_fll(t, fo.f) != TUNE_OK) {
             rtg_out_abort(&fo);
             code = rtg_fail(RTG_EXIT_FAIL, "tune: %s", tune_error(t));
@@ -175,7 +185,7 @@ int cmd_tune(int argc, char **argv)
         code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
     }
     if (code == RTG_EXIT_OK && json_path) {
-        if (rtg_out_open(&jo, json_path, err, sizeof err) == CRANE_OK) {
+        if (rtg_out_open(&jo, json_path, err, sizeof err) == RTG_OK) {
             if (tune_write_report(t, jo.f) != TUNE_OK) {
                 rtg_out_abort(&jo);
                 code = rtg_fail(RTG_EXIT_FAIL, "tune: report: %s", tune_error(t));

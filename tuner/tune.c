@@ -301,6 +301,7 @@ static tune_result fail(tune *t, tune_result r, const char *fmt, ...)
 
 const char *tune_error(const tune *t) { return t->err; }
 tune_result tune_status(const tune *t) { return t->status; }
+const plan_spec *tune_spec(const tune *t) { return &t->base; }
 void tune_set_stop_flag(tune *t, volatile sig_atomic_t *flag) { t->stop = flag; }
 const fz_engine *tune_best(const tune *t) { return t->best; }
 double tune_best_objective(const tune *t) { return t->J_best; }

@@ -252,6 +252,8 @@ typedef struct tune tune;
 tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start);
 void tune_free(tune *t);
 tune_result tune_status(const tune *t);
+/* The planning problem of the run's moves (the case's [plan], move and crane). */
+const plan_spec *tune_spec(const tune *t);
 const char *tune_error(const tune *t);
 /* A flag (set by a signal handler) that stops the run at the next evaluation. */
 void tune_set_stop_flag(tune *t, volatile sig_atomic_t *flag);
