@@ -54,6 +54,124 @@ static int le(double a, double b) { return eq(a, b) || a < b; }
 static int gt(double a, double b) { return !eq(a, b) && a > b; }
 static int ge(double a, double b) { return eq(a, b) || a > b; }
 
+const char *const fz_kind_name[FZ_KIND_N] = {
+    "Triangle", "Trapezoid", "Ramp", "Rectangle", "Gaussian", "GaussianProduct", "Bell",
+    "Sigmoid", "SShape", "ZShape", "PiShape", "Cosine", "Spike", "Discrete"};
+const int fz_kind_np[FZ_KIND_N] = {3, 4, 2, 2, 2, 4, 3, 2, 2, 2, 4, 2, 2, 0};
+
+int fz_kind_linear(fz_kind k)
+{
+    return k == FZ_TRIANGLE || k == FZ_TRAPEZOID || k == FZ_RAMP || k == FZ_RECTANGLE || k == FZ_DISCRETE;
+}
+
+const char *const fz_hedge_name[6] = {"not", "very", "somewhat", "seldom", "extremely", "any"};
+
+/* fuzzylite 6.0's hedges (src/hedge/) */
+double fz_hedge_apply(int h, double x)
+{
+    switch (h) {
+    case FZ_H_NOT: return 1.0 - x;
+    case FZ_H_VERY: return x * x;
+    case FZ_H_SOMEWHAT: return sqrt(x);
+    case FZ_H_SELDOM: return le(x, 0.5) ? sqrt(0.5 * x) : (1.0 - sqrt(0.5 * (1.0 - x)));
+    case FZ_H_EXTREMELY: return le(x, 0.5) ? 2.0 * x * x : (1.0 - 2.0 * (1.0 - x) * (1.0 - x));
+    case FZ_H_ANY: return 1.0;
+    }
+    return x;
+}
+
+/* Discrete: fuzzylite's lower_bound search and Op::scale, on sorted x */
+static double discrete_mu(const fz_term *t, double x, int tolerant)
+{
+    const double *xy = t->xy;
+    int n = t->nxy;
+    if (tolerant ? le(x, xy[0]) : x <= xy[0])
+        return t->height * xy[1];
+    if (tolerant ? ge(x, xy[2 * (n - 1)]) : x >= xy[2 * (n - 1)])
+        return t->height * xy[2 * (n - 1) + 1];
+    int lo = 0, hi = n - 1; /* first index with x_i >= x, in (0, n-1] */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (xy[2 * mid] < x)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    if (tolerant && eq(x, xy[2 * hi]))
+        return t->height * xy[2 * hi + 1];
+    double x0 = xy[2 * lo], y0 = xy[2 * lo + 1], x1 = xy[2 * hi], y1 = xy[2 * hi + 1];
+    return t->height * ((y1 - y0) / (x1 - x0) * (x - x0) + y0);
+}
+
+/* SShape / ZShape / PiShape halves, fuzzylite's expressions */
+static double s_half(double x, double a, double b, int tolerant)
+{
+    if (tolerant ? le(x, a) : x <= a)
+        return 0.0;
+    if (tolerant ? le(x, 0.5 * (a + b)) : x <= 0.5 * (a + b))
+        return 2.0 * pow((x - a) / (b - a), 2);
+    if (tolerant ? lt(x, b) : x < b)
+        return 1.0 - 2.0 * pow((x - b) / (b - a), 2);
+    return 1.0;
+}
+
+static double z_half(double x, double a, double b, int tolerant)
+{
+    if (tolerant ? le(x, a) : x <= a)
+        return 1.0;
+    if (tolerant ? le(x, 0.5 * (a + b)) : x <= 0.5 * (a + b))
+        return 1.0 - 2.0 * pow((x - a) / (b - a), 2);
+    if (tolerant ? lt(x, b) : x < b)
+        return 2.0 * pow((x - b) / (b - a), 2);
+    return 0.0;
+}
+
+/* The terms beyond Triangle, Trapezoid and Ramp, as fuzzylite 6.0 computes
+ * them (src/term/); tolerant: its 1e-6 comparisons, else exact ones. */
+static double term_mu_more(const fz_term *t, double x, int tolerant)
+{
+    const double *p = t->p, h = t->height;
+    switch (t->kind) {
+    case FZ_RECTANGLE:
+        if (tolerant ? (ge(x, p[0]) && le(x, p[1])) : (x >= p[0] && x <= p[1]))
+            return h * 1.0;
+        return h * 0.0;
+    case FZ_GAUSSIAN:
+        return h * exp((-(x - p[0]) * (x - p[0])) / (2.0 * p[1] * p[1]));
+    case FZ_GAUSSPROD: {
+        double a = 1.0, b = 1.0;
+        if (tolerant ? lt(x, p[0]) : x < p[0])
+            a = exp((-(x - p[0]) * (x - p[0])) / (2.0 * p[1] * p[1]));
+        if (tolerant ? gt(x, p[2]) : x > p[2])
+            b = exp((-(x - p[2]) * (x - p[2])) / (2.0 * p[3] * p[3]));
+        return h * a * b;
+    }
+    case FZ_BELL:
+        return h * (1.0 / (1.0 + pow(fabs((x - p[0]) / p[1]), 2.0 * p[2])));
+    case FZ_SIGMOID:
+        return h * 1.0 / (1.0 + exp(-p[1] * (x - p[0])));
+    case FZ_SSHAPE:
+        return h * s_half(x, p[0], p[1], tolerant);
+    case FZ_ZSHAPE:
+        return h * z_half(x, p[0], p[1], tolerant);
+    case FZ_PISHAPE:
+        return h * s_half(x, p[0], p[1], tolerant) * z_half(x, p[2], p[3], tolerant);
+    case FZ_COSINE: {
+        if (tolerant ? (lt(x, p[0] - 0.5 * p[1]) || gt(x, p[0] + 0.5 * p[1]))
+                     : (x < p[0] - 0.5 * p[1] || x > p[0] + 0.5 * p[1]))
+            return h * 0.0;
+        const double pi = 4.0 * atan(1.0);
+        return h * (0.5 * (1.0 + cos(2.0 / p[1] * pi * (x - p[0]))));
+    }
+    case FZ_SPIKE:
+        return h * exp(-fabs(10.0 / p[1] * (x - p[0])));
+    case FZ_DISCRETE:
+        return discrete_mu(t, x, tolerant);
+    default:
+        return 0.0;
+    }
+}
+
 double fz_term_mu(const fz_term *t, double x)
 {
     const double *p = t->p, h = t->height;
@@ -97,12 +215,14 @@ double fz_term_mu(const fz_term *t, double x)
         if (le(x, p[1]))
             return h;
         return h * (p[0] - x) / (p[0] - p[1]);
+    default:
+        return term_mu_more(t, x, 1);
     }
-    return 0.0;
 }
 
-/* The ideal (tolerance-free) membership, for the exact integral: linear
- * between consecutive vertices, so it may be sampled inside an interval. */
+/* The ideal (tolerance-free) membership, for the exact integral: for the
+ * piecewise-linear kinds linear between consecutive vertices, so it may be
+ * sampled inside an interval. */
 static double term_mu_ideal(const fz_term *t, double x)
 {
     const double *p = t->p, h = t->height;
@@ -129,8 +249,9 @@ static double term_mu_ideal(const fz_term *t, double x)
         if (p[0] < p[1])
             return x <= p[0] ? 0.0 : x >= p[1] ? h : h * (x - p[0]) / (p[1] - p[0]);
         return x >= p[0] ? 0.0 : x <= p[1] ? h : h * (p[0] - x) / (p[0] - p[1]);
+    default:
+        return term_mu_more(t, x, 0);
     }
-    return 0.0;
 }
 
 static double tnorm(fz_op op, double a, double b)
@@ -166,8 +287,13 @@ int fz_engine_finish(fz_engine *e)
         if (!v->deg)
             return -1;
         v->previous = NAN;
-        if (6 * v->nterms + 2 > maxb)
-            maxb = 6 * v->nterms + 2;
+        /* breakpoints: range ends; per term its parameters and two clip
+         * points (Discrete: each x and one clip point per segment) */
+        int nb = 2;
+        for (int k = 0; k < v->nterms; k++)
+            nb += v->terms[k].np + 2 + 2 * v->terms[k].nxy;
+        if (nb > maxb)
+            maxb = nb;
     }
     rtg_free(e->xs);
     e->xs = rtg_malloc((size_t)maxb * sizeof(double));
@@ -184,13 +310,25 @@ int fz_engine_finish(fz_engine *e)
     e->yb = rtg_malloc((size_t)maxt * sizeof(double));
     if (!e->ya || !e->yb)
         return -1;
+    int maxn = 1;
+    for (int b = 0; b < e->nblocks; b++)
+        for (int r = 0; r < e->blocks[b].nrules; r++)
+            if (e->blocks[b].rules[r].nante > maxn)
+                maxn = e->blocks[b].rules[r].nante;
+    rtg_free(e->stack);
+    e->stack = rtg_malloc((size_t)maxn * sizeof(double));
+    if (!e->stack)
+        return -1;
+    e->stack_cap = maxn;
     return 0;
 }
 
 static void free_var(fz_var *v)
 {
-    for (int k = 0; k < v->nterms; k++)
+    for (int k = 0; k < v->nterms; k++) {
         rtg_free(v->terms[k].name);
+        rtg_free(v->terms[k].xy);
+    }
     rtg_free(v->terms);
     rtg_free(v->name);
     rtg_free(v->description);
@@ -223,6 +361,8 @@ void fz_engine_destroy_parts(fz_engine *e)
     rtg_free(e->xs);
     rtg_free(e->ya);
     rtg_free(e->yb);
+    rtg_free(e->stack);
+    rtg_free(e->source);
 }
 
 void fz_engine_free(fz_engine *e)
@@ -282,8 +422,8 @@ static fz_result fail(fz_engine *e, fz_result r, const char *msg)
 
 fz_result fz_engine_set_resolution(fz_engine *e, int j, int n)
 {
-    if (n < 1 || j < -1 || j >= e->nout)
-        return fail(e, FZ_ERR_INPUT, "fz_engine_set_resolution: need N >= 1 and a valid output");
+    if (n < 1 || n > FZ_MAX_RESOLUTION || j < -1 || j >= e->nout)
+        return fail(e, FZ_ERR_INPUT, "fz_engine_set_resolution: need 1 <= N <= 1000000 and a valid output");
     for (int k = 0; k < e->nout; k++)
         if (j < 0 || j == k)
             e->out[k].resolution = n;
@@ -355,9 +495,15 @@ fz_result fz_engine_set_rule_weight(fz_engine *e, int r, double w)
 /* ------------------------------------------------------------------ */
 /* Parameters                                                          */
 /* ------------------------------------------------------------------ */
-/* Calls fn for every finite vertex in order; returns the count. */
+/* The parameters of a term: its fixed parameters p[0..np), then (Discrete)
+ * the x of each pair; those that are finite are tunable. Slot k of term t. */
+static int term_nslots(const fz_term *t) { return t->np + (t->kind == FZ_DISCRETE ? t->nxy : 0); }
+
+static double *term_slot(fz_term *t, int k) { return k < t->np ? &t->p[k] : &t->xy[2 * (k - t->np)]; }
+
 typedef struct param_ref { fz_var *v; int term; int k; } param_ref;
 
+/* Walks every tunable parameter in order; fills out for index want; returns the count. */
 static int param_walk(const fz_engine *e, int want, param_ref *out)
 {
     int n = 0;
@@ -365,9 +511,10 @@ static int param_walk(const fz_engine *e, int want, param_ref *out)
         int nv = side ? e->nout : e->nin;
         fz_var *vars = side ? e->out : e->in;
         for (int i = 0; i < nv; i++)
-            for (int t = 0; t < vars[i].nterms; t++)
-                for (int k = 0; k < vars[i].terms[t].np; k++) {
-                    if (!isfinite(vars[i].terms[t].p[k]))
+            for (int t = 0; t < vars[i].nterms; t++) {
+                fz_term *tm = &vars[i].terms[t];
+                for (int k = 0; k < term_nslots(tm); k++) {
+                    if (!isfinite(*term_slot(tm, k)))
                         continue;
                     if (n == want && out) {
                         out->v = &vars[i];
@@ -376,6 +523,7 @@ static int param_walk(const fz_engine *e, int want, param_ref *out)
                     }
                     n++;
                 }
+            }
     }
     return n;
 }
@@ -389,10 +537,12 @@ void fz_engine_get_params(const fz_engine *e, double *p)
         int nv = side ? e->nout : e->nin;
         const fz_var *vars = side ? e->out : e->in;
         for (int i = 0; i < nv; i++)
-            for (int t = 0; t < vars[i].nterms; t++)
-                for (int k = 0; k < vars[i].terms[t].np; k++)
-                    if (isfinite(vars[i].terms[t].p[k]))
-                        p[n++] = vars[i].terms[t].p[k];
+            for (int t = 0; t < vars[i].nterms; t++) {
+                fz_term *tm = &vars[i].terms[t];
+                for (int k = 0; k < term_nslots(tm); k++)
+                    if (isfinite(*term_slot(tm, k)))
+                        p[n++] = *term_slot(tm, k);
+            }
     }
 }
 
@@ -407,29 +557,98 @@ const char *fz_engine_param_name(const fz_engine *e, int k, char *buf, size_t le
     return buf;
 }
 
+int fz_engine_param_line(const fz_engine *e, int k)
+{
+    param_ref r = {0};
+    if (k < 0 || k >= param_walk(e, k, &r))
+        return 0;
+    return r.v->terms[r.term].line;
+}
+
+const char *fz_engine_source(const fz_engine *e) { return e && e->source ? e->source : ""; }
+
+static int all_finite(const double *p, int n)
+{
+    for (int k = 0; k < n; k++)
+        if (!isfinite(p[k]))
+            return 0;
+    return 1;
+}
+
 const char *fz_term_check(const fz_term *t)
 {
+    const double *p = t->p;
     for (int k = 0; k < t->np; k++)
-        if (isnan(t->p[k]))
-            return "vertex is NaN";
-    if (t->kind == FZ_RAMP)
-        return t->p[0] == t->p[1] ? "Ramp start equals end" : "";
-    for (int k = 0; k + 1 < t->np; k++)
-        if (t->p[k] > t->p[k + 1])
-            return "breakpoints out of order";
-    if (t->kind == FZ_TRIANGLE && (t->p[1] == -INFINITY || t->p[1] == INFINITY))
-        return "Triangle peak must be finite";
-    if (t->kind == FZ_TRAPEZOID) {
-        /* fuzzylite 6.0 handles a = -inf only with b = -inf (and d = inf with c = inf) */
-        if ((t->p[0] == -INFINITY) != (t->p[1] == -INFINITY) ||
-            (t->p[2] == INFINITY) != (t->p[3] == INFINITY))
-            return "a shoulder needs both vertices infinite (-inf -inf c d or a b inf inf)";
-        if (t->p[1] == INFINITY || t->p[2] == -INFINITY)
-            return "Trapezoid plateau must be finite";
-    }
+        if (isnan(p[k]))
+            return "parameter is NaN";
     if (!(t->height >= 0.0 && t->height <= 1.0))
         return "height must be in [0, 1]";
-    return "";
+    switch (t->kind) {
+    case FZ_RAMP:
+        if (!all_finite(p, 2))
+            return "Ramp start and end must be finite";
+        return p[0] == p[1] ? "Ramp start equals end" : "";
+    case FZ_TRIANGLE:
+    case FZ_TRAPEZOID:
+        for (int k = 0; k + 1 < t->np; k++)
+            if (p[k] > p[k + 1])
+                return "breakpoints out of order";
+        if (t->kind == FZ_TRIANGLE && (p[1] == -INFINITY || p[1] == INFINITY))
+            return "Triangle peak must be finite";
+        if (t->kind == FZ_TRAPEZOID) {
+            /* fuzzylite 6.0 handles a = -inf only with b = -inf (and d = inf with c = inf) */
+            if ((p[0] == -INFINITY) != (p[1] == -INFINITY) || (p[2] == INFINITY) != (p[3] == INFINITY))
+                return "a shoulder needs both vertices infinite (-inf -inf c d or a b inf inf)";
+            if (p[1] == INFINITY || p[2] == -INFINITY)
+                return "Trapezoid plateau must be finite";
+        }
+        return "";
+    case FZ_RECTANGLE:
+        /* -inf / inf ends give shoulders (fuzzylite's comparisons hold for them) */
+        if (p[0] > p[1])
+            return "Rectangle start must be <= end";
+        if (p[0] == INFINITY || p[1] == -INFINITY)
+            return "Rectangle is empty";
+        return "";
+    default:
+        break;
+    }
+    if (t->kind != FZ_DISCRETE && !all_finite(p, t->np))
+        return "parameters must be finite";
+    switch (t->kind) {
+    case FZ_GAUSSIAN:
+        return p[1] > 0.0 ? "" : "Gaussian standard deviation must be > 0";
+    case FZ_GAUSSPROD:
+        return p[1] > 0.0 && p[3] > 0.0 ? "" : "GaussianProduct standard deviations must be > 0";
+    case FZ_BELL:
+        return p[1] > 0.0 ? "" : "Bell width must be > 0";
+    case FZ_SIGMOID:
+        return "";
+    case FZ_SSHAPE:
+    case FZ_ZSHAPE:
+        return p[0] < p[1] ? "" : "start must be < end";
+    case FZ_PISHAPE:
+        if (!(p[0] < p[1] && p[1] <= p[2] && p[2] < p[3]))
+            return "PiShape needs bottomLeft < topLeft <= topRight < bottomRight";
+        return "";
+    case FZ_COSINE:
+    case FZ_SPIKE:
+        return p[1] > 0.0 ? "" : "width must be > 0";
+    case FZ_DISCRETE:
+        if (t->nxy < 1)
+            return "Discrete needs at least one x y pair";
+        for (int i = 0; i < t->nxy; i++) {
+            if (!isfinite(t->xy[2 * i]) || !isfinite(t->xy[2 * i + 1]))
+                return "Discrete values must be finite";
+            if (!(t->xy[2 * i + 1] >= 0.0 && t->xy[2 * i + 1] <= 1.0))
+                return "Discrete membership values must be in [0, 1]";
+            if (i && !(t->xy[2 * i] > t->xy[2 * i - 2]))
+                return "Discrete x values must increase";
+        }
+        return "";
+    default:
+        return "";
+    }
 }
 
 fz_result fz_engine_set_params(fz_engine *e, const double *p)
@@ -446,10 +665,19 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p)
         for (int i = 0; i < nv; i++)
             for (int t = 0; t < vars[i].nterms; t++) {
                 fz_term tmp = vars[i].terms[t];
-                for (int k = 0; k < tmp.np; k++)
-                    if (isfinite(tmp.p[k]))
-                        tmp.p[k] = p[idx++];
+                double *xy = NULL;
+                if (tmp.kind == FZ_DISCRETE) {
+                    xy = rtg_malloc((size_t)tmp.nxy * 2 * sizeof *xy);
+                    if (!xy)
+                        return fail(e, FZ_ERR_NOMEM, "fz_engine_set_params: out of memory");
+                    memcpy(xy, tmp.xy, (size_t)tmp.nxy * 2 * sizeof *xy);
+                    tmp.xy = xy;
+                }
+                for (int k = 0; k < term_nslots(&tmp); k++)
+                    if (isfinite(*term_slot(&tmp, k)))
+                        *term_slot(&tmp, k) = p[idx++];
                 const char *why = fz_term_check(&tmp);
+                rtg_free(xy);
                 if (*why) {
                     snprintf(e->err, sizeof e->err, "fz_engine_set_params: %s.%s: %s", vars[i].name,
                              tmp.name, why);
@@ -462,10 +690,12 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p)
         int nv = side ? e->nout : e->nin;
         fz_var *vars = side ? e->out : e->in;
         for (int i = 0; i < nv; i++)
-            for (int t = 0; t < vars[i].nterms; t++)
-                for (int k = 0; k < vars[i].terms[t].np; k++)
-                    if (isfinite(vars[i].terms[t].p[k]))
-                        vars[i].terms[t].p[k] = p[idx++];
+            for (int t = 0; t < vars[i].nterms; t++) {
+                fz_term *tm = &vars[i].terms[t];
+                for (int k = 0; k < term_nslots(tm); k++)
+                    if (isfinite(*term_slot(tm, k)))
+                        *term_slot(tm, k) = p[idx++];
+            }
     }
     return FZ_OK;
 }
@@ -520,10 +750,194 @@ static void add_piece(double x0, double y0, double x1, double y1, double *A, dou
     *M += w * (y0 * (2.0 * x0 + x1) + y1 * (x0 + 2.0 * x1)) / 6.0;
 }
 
+/* Points where active term t clipped at degree d (0 < d < height) meets its
+ * clip level T(x) = d, appended to xs (those strictly inside (lo, hi)). */
+static int clip_points(const fz_term *t, double d, double lo, double hi, double *xs, int n)
+{
+    const double *p = t->p;
+    double f = d / t->height, c[2] = {NAN, NAN};
+    int nc = 2;
+    switch (t->kind) {
+    case FZ_TRIANGLE:
+        c[0] = p[0] + f * (p[1] - p[0]);
+        c[1] = p[2] - f * (p[2] - p[1]);
+        break;
+    case FZ_TRAPEZOID:
+        c[0] = p[0] + f * (p[1] - p[0]);
+        c[1] = p[3] - f * (p[3] - p[2]);
+        break;
+    case FZ_RAMP:
+        c[0] = p[0] + f * (p[1] - p[0]);
+        break;
+    case FZ_RECTANGLE:
+        break;
+    case FZ_GAUSSIAN: {
+        double r = p[1] * sqrt(-2.0 * log(f));
+        c[0] = p[0] - r;
+        c[1] = p[0] + r;
+        break;
+    }
+    case FZ_GAUSSPROD:
+        c[0] = p[0] - p[1] * sqrt(-2.0 * log(f));
+        c[1] = p[2] + p[3] * sqrt(-2.0 * log(f));
+        break;
+    case FZ_BELL:
+        if (p[2] != 0.0) {
+            double r = p[1] * pow(1.0 / f - 1.0, 1.0 / (2.0 * p[2]));
+            c[0] = p[0] - r;
+            c[1] = p[0] + r;
+        }
+        break;
+    case FZ_SIGMOID:
+        if (p[1] != 0.0)
+            c[0] = p[0] - log(1.0 / f - 1.0) / p[1];
+        break;
+    case FZ_SSHAPE:
+    case FZ_ZSHAPE: {
+        double g = t->kind == FZ_SSHAPE ? f : 1.0 - f; /* S(x) = g */
+        c[0] = g <= 0.5 ? p[0] + (p[1] - p[0]) * sqrt(0.5 * g) : p[1] - (p[1] - p[0]) * sqrt(0.5 * (1.0 - g));
+        break;
+    }
+    case FZ_PISHAPE:
+        c[0] = f <= 0.5 ? p[0] + (p[1] - p[0]) * sqrt(0.5 * f) : p[1] - (p[1] - p[0]) * sqrt(0.5 * (1.0 - f));
+        c[1] = f <= 0.5 ? p[3] - (p[3] - p[2]) * sqrt(0.5 * f) : p[2] + (p[3] - p[2]) * sqrt(0.5 * (1.0 - f));
+        break;
+    case FZ_COSINE: {
+        double r = p[1] / (8.0 * atan(1.0)) * acos(2.0 * f - 1.0);
+        c[0] = p[0] - r;
+        c[1] = p[0] + r;
+        break;
+    }
+    case FZ_SPIKE: {
+        double r = -p[1] / 10.0 * log(f);
+        c[0] = p[0] - r;
+        c[1] = p[0] + r;
+        break;
+    }
+    case FZ_DISCRETE:
+        nc = 0;
+        for (int i = 0; i + 1 < t->nxy; i++) {
+            double x0 = t->xy[2 * i], y0 = t->xy[2 * i + 1], x1 = t->xy[2 * i + 2], y1 = t->xy[2 * i + 3];
+            if ((y0 - f) * (y1 - f) < 0.0) {
+                double x = x0 + (f - y0) / (y1 - y0) * (x1 - x0);
+                if (x > lo && x < hi)
+                    xs[n++] = x;
+            }
+        }
+        break;
+    default:
+        break;
+    }
+    for (int q = 0; q < nc; q++)
+        if (c[q] > lo && c[q] < hi)
+            xs[n++] = c[q];
+    return n;
+}
+
+/* aggregated shape with the ideal memberships */
+static double agg_mu_ideal(const fz_var *v, fz_op impl, double x)
+{
+    double mu = 0.0;
+    for (int k = 0; k < v->nterms; k++) {
+        if (v->deg[k] <= 0.0)
+            continue;
+        double m = tnorm(impl, term_mu_ideal(&v->terms[k], x), v->deg[k]);
+        if (m > mu)
+            mu = m;
+    }
+    return mu;
+}
+
+/* Gauss-Kronrod 7-15 nodes (abscissae in [0, 1) of the half interval) and weights */
+static const double gk_x[8] = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+                               0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+                               0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+                               0.207784955007898467600689403773245, 0.000000000000000000000000000000000};
+static const double gk_wk[8] = {0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+                                0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+                                0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+                                0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+static const double gk_wg[4] = {0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+                                0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+
+typedef struct gk_ctx {
+    const fz_var *v;
+    fz_op impl;
+    double mid;        /* moments about the range centre */
+    double tol_a;      /* accepted error of the area per unit length */
+    double tol_m;      /* ... of the moment */
+    double A, M;
+} gk_ctx;
+
+/* K15 and G7 of f and (x - mid) f on [a, b] */
+static void gk15(const gk_ctx *g, double a, double b, double *KA, double *KM, double *GA, double *GM)
+{
+    double c = 0.5 * (a + b), h = 0.5 * (b - a);
+    double ka = 0.0, km = 0.0, ga = 0.0, gm = 0.0;
+    for (int i = 0; i < 8; i++) {
+        int n = i == 7 ? 1 : 2;
+        for (int s = 0; s < n; s++) {
+            double x = s ? c - h * gk_x[i] : c + h * gk_x[i];
+            double y = agg_mu_ideal(g->v, g->impl, x), ym = (x - g->mid) * y;
+            ka += gk_wk[i] * y;
+            km += gk_wk[i] * ym;
+            if (i % 2 == 1) {
+                ga += gk_wg[i / 2] * y;
+                gm += gk_wg[i / 2] * ym;
+            }
+        }
+    }
+    *KA = ka * h;
+    *KM = km * h;
+    *GA = ga * h;
+    *GM = gm * h;
+}
+
+static void gk_adapt(gk_ctx *g, double a, double b, int depth)
+{
+    double KA, KM, GA, GM;
+    gk15(g, a, b, &KA, &KM, &GA, &GM);
+    double w = b - a;
+    if (depth >= 48 || (fabs(KA - GA) <= g->tol_a * w && fabs(KM - GM) <= g->tol_m * w)) {
+        g->A += KA;
+        g->M += KM;
+        return;
+    }
+    double m = 0.5 * (a + b);
+    gk_adapt(g, a, m, depth + 1);
+    gk_adapt(g, m, b, depth + 1);
+}
+
+/* Centroid of a shape with curved terms: adaptive Gauss-Kronrod 7-15 between
+ * the breakpoints xs[0..n) (sorted), bisecting until |K15 - G7| of the area
+ * is below 1e-11 A0 / (hi - lo) per unit length, A0 a first estimate of the
+ * area (and of the moment about the range centre likewise scaled by
+ * (hi - lo) / 2): the centroid's error is then about 1e-11 of the range. */
+static double centroid_adaptive(const fz_var *v, fz_op impl, const double *xs, int n)
+{
+    gk_ctx g = {v, impl, 0.5 * (v->min + v->max), 0.0, 0.0, 0.0, 0.0};
+    double R = v->max - v->min, A0 = 0.0;
+    for (int s = 0; s + 1 < n; s++) {
+        double KA, KM, GA, GM;
+        if (xs[s + 1] > xs[s]) {
+            gk15(&g, xs[s], xs[s + 1], &KA, &KM, &GA, &GM);
+            A0 += fabs(KA);
+        }
+    }
+    if (!(A0 > 0.0))
+        A0 = 1e-300;
+    g.tol_a = 1e-11 * A0 / R;
+    g.tol_m = g.tol_a * 0.5 * R;
+    for (int s = 0; s + 1 < n; s++)
+        if (xs[s + 1] > xs[s])
+            gk_adapt(&g, xs[s], xs[s + 1], 0);
+    return g.mid + g.M / g.A;
+}
+
 static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
 {
     double *xs = e->xs;
-    int n = 0;
+    int n = 0, linear = 1;
     double lo = v->min, hi = v->max;
     xs[n++] = lo;
     xs[n++] = hi;
@@ -533,29 +947,20 @@ static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
             continue;
         const fz_term *t = &v->terms[k];
         const double *p = t->p;
+        if (!fz_kind_linear(t->kind))
+            linear = 0;
         for (int q = 0; q < t->np; q++)
             if (p[q] > lo && p[q] < hi)
                 xs[n++] = p[q];
-        if (impl != FZ_OP_PRODUCT && d < t->height && t->height > 0.0) {
-            /* clip points on the rising and falling edges: T(x) = d */
-            double f = d / t->height, a, b;
-            if (t->kind == FZ_TRIANGLE) {
-                a = p[0] + f * (p[1] - p[0]);
-                b = p[2] - f * (p[2] - p[1]);
-            } else if (t->kind == FZ_TRAPEZOID) {
-                a = p[0] + f * (p[1] - p[0]);
-                b = p[3] - f * (p[3] - p[2]);
-            } else {
-                a = p[0] + f * (p[1] - p[0]);
-                b = a;
-            }
-            if (a > lo && a < hi)
-                xs[n++] = a;
-            if (b > lo && b < hi)
-                xs[n++] = b;
-        }
+        for (int q = 0; t->kind == FZ_DISCRETE && q < t->nxy; q++)
+            if (t->xy[2 * q] > lo && t->xy[2 * q] < hi)
+                xs[n++] = t->xy[2 * q];
+        if (impl != FZ_OP_PRODUCT && d < t->height && t->height > 0.0)
+            n = clip_points(t, d, lo, hi, xs, n);
     }
     sort_doubles(xs, n);
+    if (!linear)
+        return centroid_adaptive(v, impl, xs, n);
     double A = 0.0, M = 0.0;
     for (int s = 0; s + 1 < n; s++) {
         double x0 = xs[s], x1 = xs[s + 1], w = x1 - x0;
@@ -615,6 +1020,42 @@ static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
 /* ------------------------------------------------------------------ */
 /* Inference                                                           */
 /* ------------------------------------------------------------------ */
+/* fuzzylite's Antecedent::activationDegree on a proposition */
+static double prop_degree(const fz_engine *e, const fz_prop *pr)
+{
+    const fz_var *v = &e->in[pr->var];
+    if (!v->enabled)
+        return 0.0;
+    int h = pr->nhedge - 1;
+    double mu;
+    if (h >= 0 && pr->hedge[h] == FZ_H_ANY) {
+        mu = 1.0; /* "is [hedges] any": the hedges before any, applied to 1 */
+        h--;
+    } else {
+        mu = v->mu_in[pr->term];
+    }
+    for (; h >= 0; h--)
+        mu = fz_hedge_apply(pr->hedge[h], mu);
+    return mu;
+}
+
+/* weight * antecedent degree, the antecedent evaluated in postfix order */
+static double rule_degree(fz_engine *e, const fz_block *bl, const fz_rule *ru)
+{
+    double *st = e->stack;
+    int top = 0;
+    for (int a = 0; a < ru->nante; a++) {
+        const fz_node *nd = &ru->ante[a];
+        if (nd->kind == FZ_N_PROP) {
+            st[top++] = prop_degree(e, &nd->prop);
+        } else {
+            double r = st[--top], l = st[top - 1];
+            st[top - 1] = nd->kind == FZ_N_AND ? tnorm(bl->conj, l, r) : snorm(bl->disj, l, r);
+        }
+    }
+    return ru->weight * st[0];
+}
+
 fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
 {
     int bad = 0;
@@ -648,28 +1089,22 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             continue;
         for (int r = 0; r < bl->nrules; r++) {
             const fz_rule *ru = &bl->rules[r];
-            double d = 0.0;
-            for (int a = 0; a < ru->nante; a++) {
-                const fz_prop *pr = &ru->ante[a];
-                double mu = e->in[pr->var].mu_in[pr->term];
-                if (pr->negate)
-                    mu = 1.0 - mu;
-                if (a == 0)
-                    d = mu;
-                else
-                    d = ru->is_or ? snorm(bl->disj, d, mu) : tnorm(bl->conj, d, mu);
-            }
-            d *= ru->weight;
+            double d = rule_degree(e, bl, ru);
             if (!(d >= FZ_MACHEPS)) /* fuzzylite: Op::isGt(d, 0) */
                 continue;
             e->nfired++;
             for (int c = 0; c < ru->ncons; c++) {
-                fz_var *v = &e->out[ru->cons[c].var];
+                const fz_prop *pr = &ru->cons[c];
+                fz_var *v = &e->out[pr->var];
                 if (!v->enabled)
                     continue;
+                /* fuzzylite's Consequent::modify: the hedges of a conclusion
+                 * change the degree passed on to the later ones too */
+                for (int h = pr->nhedge - 1; h >= 0; h--)
+                    d = fz_hedge_apply(pr->hedge[h], d);
                 v->fired = 1;
-                if (d > v->deg[ru->cons[c].term])
-                    v->deg[ru->cons[c].term] = d;
+                if (d > v->deg[pr->term])
+                    v->deg[pr->term] = d;
             }
         }
     }

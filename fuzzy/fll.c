@@ -129,53 +129,130 @@ static char *trim(char *s)
     return s;
 }
 
+/* words of fuzzylite's rule syntax and its formula parser (Function's
+ * operators and functions): a variable or term so named would be misread */
+static const char *const reserved[] = {
+    "if", "is", "then", "with", "and", "or", "not", "very", "somewhat", "seldom", "extremely", "any",
+    "gt", "ge", "eq", "neq", "le", "lt", "min", "max", "acos", "asin", "atan", "ceil", "cos", "cosh",
+    "exp", "abs", "fabs", "floor", "log", "log10", "round", "sin", "sinh", "sqrt", "tan", "tanh",
+    "log1p", "acosh", "asinh", "atanh", "pow", "atan2", "fmod", NULL};
+
+/* fuzzylite keeps only letters, digits, '_' and '.' of a name (Op::validName),
+ * silently; we refuse the rest. "" if fine, else what is wrong. */
+static const char *name_check(const char *s)
+{
+    if (!*s)
+        return "is empty";
+    for (const char *c = s; *c; c++)
+        if (!(isalnum((unsigned char)*c) || *c == '_' || *c == '.'))
+            return "may hold only letters, digits, '_' and '.' (fuzzylite drops the other characters)";
+    for (int i = 0; reserved[i]; i++)
+        if (!strcmp(s, reserved[i]))
+            return "is a word of fuzzylite's rule syntax";
+    return "";
+}
+
 static int parse_term(parser *P, fz_var *v, char *val)
 {
-    char *tok[8];
-    int n = tokens(val, tok, 7);
-    if (n < 2)
+    /* count tokens first: Discrete takes any number of pairs */
+    int cnt = 0;
+    for (char *q = val; *q;) {
+        while (isspace((unsigned char)*q))
+            q++;
+        if (!*q)
+            break;
+        cnt++;
+        while (*q && !isspace((unsigned char)*q))
+            q++;
+    }
+    if (cnt < 2)
         return perr(P, P->line, "term: expected 'term: NAME Kind parameters...'");
-    static const struct { const char *name; fz_kind kind; int np; } kinds[] = {
-        {"Triangle", FZ_TRIANGLE, 3}, {"Trapezoid", FZ_TRAPEZOID, 4}, {"Ramp", FZ_RAMP, 2}};
-    int ki = -1;
-    for (int i = 0; i < 3; i++)
-        if (!strcmp(tok[1], kinds[i].name))
+    char **tok = rtg_malloc((size_t)cnt * sizeof *tok);
+    if (!tok)
+        return nomem(P);
+    int n = tokens(val, tok, cnt);
+    int ki = -1, rc = -1;
+    for (int i = 0; i < FZ_KIND_N; i++)
+        if (!strcmp(tok[1], fz_kind_name[i]))
             ki = i;
-    if (ki < 0)
-        return perr(P, P->line, "term '%s': unsupported term type '%s' (Triangle, Trapezoid, Ramp)",
-                    tok[0], tok[1]);
-    int np = kinds[ki].np, got = n - 2;
-    if (n > 7 || (got != np && got != np + 1))
-        return perr(P, P->line, "term '%s': %s takes %d parameters and an optional height, got %d",
-                    tok[0], tok[1], np, n > 7 ? n - 2 : got);
-    for (int k = 0; k < v->nterms; k++)
-        if (!strcmp(v->terms[k].name, tok[0]))
-            return perr(P, P->line, "term '%s' defined twice in variable '%s'", tok[0], v->name);
     fz_term t = {0};
-    t.kind = kinds[ki].kind;
+    const char *why = name_check(tok[0]);
+    if (*why) {
+        perr(P, P->line, "term name '%s' %s", tok[0], why);
+        goto out;
+    }
+    if (ki < 0) {
+        perr(P, P->line,
+             "term '%s': unsupported term type '%s' (Triangle, Trapezoid, Ramp, Rectangle, Gaussian, "
+             "GaussianProduct, Bell, Sigmoid, SShape, ZShape, PiShape, Cosine, Spike, Discrete)",
+             tok[0], tok[1]);
+        goto out;
+    }
+    int np = fz_kind_np[ki], got = n - 2;
+    if (ki == FZ_DISCRETE) {
+        if (got < 2) {
+            perr(P, P->line, "term '%s': Discrete takes x y pairs and an optional height, got %d values",
+                 tok[0], got);
+            goto out;
+        }
+    } else if (got != np && got != np + 1) {
+        perr(P, P->line, "term '%s': %s takes %d parameters and an optional height, got %d", tok[0], tok[1],
+             np, got);
+        goto out;
+    }
+    for (int k = 0; k < v->nterms; k++)
+        if (!strcmp(v->terms[k].name, tok[0])) {
+            perr(P, P->line, "term '%s' defined twice in variable '%s'", tok[0], v->name);
+            goto out;
+        }
+    t.kind = (fz_kind)ki;
     t.np = np;
     t.height = 1.0;
+    t.line = P->line;
+    if (ki == FZ_DISCRETE) {
+        t.nxy = got / 2;
+        t.xy = rtg_malloc((size_t)t.nxy * 2 * sizeof(double));
+        if (!t.xy) {
+            nomem(P);
+            goto out;
+        }
+    }
     for (int k = 0; k < got; k++) {
         double x;
-        if (parse_num(tok[2 + k], &x))
-            return perr(P, P->line, "term '%s': '%s' is not a number", tok[0], tok[2 + k]);
-        if (k < np)
+        if (parse_num(tok[2 + k], &x)) {
+            perr(P, P->line, "term '%s': '%s' is not a number", tok[0], tok[2 + k]);
+            goto out;
+        }
+        if (ki == FZ_DISCRETE && k < 2 * t.nxy)
+            t.xy[k] = x;
+        else if (ki != FZ_DISCRETE && k < np)
             t.p[k] = x;
         else {
             t.height = x;
             t.has_height = 1;
         }
     }
-    const char *why = fz_term_check(&t);
-    if (*why)
-        return perr(P, P->line, "term '%s': %s", tok[0], why);
-    if (grow((void **)&v->terms, v->nterms, sizeof(fz_term)))
-        return nomem(P);
+    why = fz_term_check(&t);
+    if (*why) {
+        perr(P, P->line, "term '%s': %s", tok[0], why);
+        goto out;
+    }
+    if (grow((void **)&v->terms, v->nterms, sizeof(fz_term))) {
+        nomem(P);
+        goto out;
+    }
     t.name = fz_strdup(tok[0]);
-    if (!t.name)
-        return nomem(P);
+    if (!t.name) {
+        nomem(P);
+        goto out;
+    }
     v->terms[v->nterms++] = t;
-    return 0;
+    t.xy = NULL;
+    rc = 0;
+out:
+    rtg_free(t.xy);
+    rtg_free(tok);
+    return rc;
 }
 
 static int parse_op(const char *s, int kind, fz_op *op)
@@ -217,153 +294,265 @@ static int find_term(const fz_var *v, const char *name)
     return -1;
 }
 
-static int is_hedge(const char *s)
+static int hedge_index(const char *s)
 {
-    static const char *h[] = {"very", "somewhat", "extremely", "seldom", "any", NULL};
-    for (int i = 0; h[i]; i++)
-        if (!strcmp(s, h[i]))
-            return 1;
-    return 0;
+    for (int i = 0; i < 6; i++)
+        if (!strcmp(s, fz_hedge_name[i]))
+            return i;
+    return -1;
 }
 
-/* Parse one rule into block b. */
+#define RULE_MAXTOK 512
+
+/* A rule, as fuzzylite 6.0 reads it (Rule::load, Antecedent::load,
+ * Consequent::load): "if ANTECEDENT then CONSEQUENT [with WEIGHT]"; the
+ * antecedent goes to postfix by Function::toPostfix's shunting yard ('(' and
+ * ')' split off, `and` precedence 60 over `or` 50, both left-associative),
+ * then through Antecedent::load's state machine over the postfix tokens. */
+enum { S_VARIABLE = 1, S_IS = 2, S_HEDGE = 4, S_TERM = 8, S_AND_OR = 16 };
+
+typedef struct rule_build {
+    fz_rule ru;
+    int *roots; /* operand roots while reading the postfix */
+} rule_build;
+
+static void rule_clean(rule_build *B)
+{
+    rtg_free(B->ru.ante);
+    rtg_free(B->ru.cons);
+    rtg_free(B->roots);
+    memset(B, 0, sizeof *B);
+}
+
+static int rule_fail(parser *P, rule_build *B, int line, const char *fmt, ...)
+{
+    char msg[FZ_ERRLEN / 2];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    rule_clean(B);
+    return perr(P, line, "rule: %s", msg);
+}
+
 static int parse_rule(parser *P, int b, int line, const char *text)
 {
     fz_engine *e = P->e;
     fz_block *bl = &e->blocks[b];
-    char buf[2048];
-    if (strlen(text) >= sizeof buf)
-        return perr(P, line, "rule too long");
-    strcpy(buf, text);
-    char *tok[256];
-    int n = tokens(buf, tok, 255);
-    if (n > 255)
-        return perr(P, line, "rule too long");
+    rule_build B = {0};
+    B.ru.weight = 1.0;
+    /* split off parentheses, then at whitespace */
+    char buf[4 * 2048];
+    size_t o = 0;
+    for (const char *c = text; *c; c++) {
+        if (o + 4 >= sizeof buf)
+            return rule_fail(P, &B, line, "too long");
+        if (*c == '(' || *c == ')') {
+            buf[o++] = ' ';
+            buf[o++] = *c;
+            buf[o++] = ' ';
+        } else {
+            buf[o++] = *c;
+        }
+    }
+    buf[o] = '\0';
+    char *tok[RULE_MAXTOK + 1];
+    int n = tokens(buf, tok, RULE_MAXTOK);
+    if (n > RULE_MAXTOK)
+        return rule_fail(P, &B, line, "too long (more than %d words)", RULE_MAXTOK);
     if (n < 1 || strcmp(tok[0], "if"))
         return perr(P, line, "rule must start with 'if'");
-    fz_rule ru = {0};
-    ru.weight = 1.0;
-    int i = 1, then_seen = 0, conn = 0; /* conn: 1 and, 2 or */
-    for (;;) {
-        /* proposition: VAR is [not] TERM */
-        if (i >= n) {
-            rtg_free(ru.ante);
-            rtg_free(ru.cons);
-            return perr(P, line, "rule: incomplete proposition after '%s'", tok[i - 1]);
-        }
-        const char *vn = tok[i];
-        if (i + 1 >= n || strcmp(tok[i + 1], "is")) {
-            rtg_free(ru.ante);
-            rtg_free(ru.cons);
-            return perr(P, line, "rule: expected 'is' after '%s'", vn);
-        }
-        int neg = 0, j = i + 2;
-        if (j < n && !then_seen && !strcmp(tok[j], "not")) {
-            neg = 1;
-            j++;
-        }
-        if (j >= n) {
-            rtg_free(ru.ante);
-            rtg_free(ru.cons);
-            return perr(P, line, "rule: missing term after '%s is'", vn);
-        }
-        const char *tn = tok[j];
-        int vi = then_seen ? fz_engine_output_index(e, vn) : fz_engine_input_index(e, vn);
-        if (vi < 0) {
-            rtg_free(ru.ante);
-            rtg_free(ru.cons);
-            if (then_seen && fz_engine_input_index(e, vn) >= 0)
-                return perr(P, line, "rule: '%s' is an input, not an output", vn);
-            if (!then_seen && fz_engine_output_index(e, vn) >= 0)
-                return perr(P, line, "rule: output '%s' in the antecedent is not supported", vn);
-            return perr(P, line, "rule: unknown variable '%s'", vn);
-        }
-        const fz_var *v = then_seen ? &e->out[vi] : &e->in[vi];
-        int ti = find_term(v, tn);
-        if (ti < 0) {
-            rtg_free(ru.ante);
-            rtg_free(ru.cons);
-            if (is_hedge(tn))
-                return perr(P, line, "rule: hedge '%s' is not supported", tn);
-            return perr(P, line, "rule: unknown term '%s' of variable '%s'", tn, vn);
-        }
-        fz_prop pr = {vi, ti, neg};
-        if (then_seen) {
-            if (grow((void **)&ru.cons, ru.ncons, sizeof pr)) {
-                rtg_free(ru.ante);
-                rtg_free(ru.cons);
-                return nomem(P);
+    int then_at = -1, with_at = -1;
+    for (int i = 1; i < n && then_at < 0; i++)
+        if (!strcmp(tok[i], "then"))
+            then_at = i;
+    if (then_at < 0)
+        return rule_fail(P, &B, line, "missing 'then'");
+    for (int i = then_at + 1; i < n && with_at < 0; i++)
+        if (!strcmp(tok[i], "with"))
+            with_at = i;
+    if (then_at == 1)
+        return rule_fail(P, &B, line, "empty antecedent (nothing between 'if' and 'then')");
+    int cons_end = with_at < 0 ? n : with_at;
+    if (cons_end == then_at + 1)
+        return rule_fail(P, &B, line, "empty consequent (nothing after 'then')");
+    if (with_at >= 0) {
+        if (with_at + 2 != n || parse_num(tok[with_at + 1], &B.ru.weight) ||
+            !(B.ru.weight >= 0.0 && B.ru.weight <= 1.0))
+            return rule_fail(P, &B, line, "'with' needs one weight in [0, 1] at the end");
+        B.ru.has_weight = 1;
+    }
+
+    /* antecedent to postfix */
+    int post[RULE_MAXTOK], npost = 0, opstk[RULE_MAXTOK], nop = 0;
+    for (int i = 1; i < then_at; i++) {
+        const char *t = tok[i];
+        int prec = !strcmp(t, "and") ? 60 : !strcmp(t, "or") ? 50 : 0;
+        if (prec) {
+            while (nop > 0 && strcmp(tok[opstk[nop - 1]], "(")) {
+                int p2 = !strcmp(tok[opstk[nop - 1]], "and") ? 60 : 50;
+                if (prec > p2)
+                    break;
+                post[npost++] = opstk[--nop];
             }
-            ru.cons[ru.ncons++] = pr;
+            opstk[nop++] = i;
+        } else if (!strcmp(t, "(")) {
+            opstk[nop++] = i;
+        } else if (!strcmp(t, ")")) {
+            while (nop > 0 && strcmp(tok[opstk[nop - 1]], "("))
+                post[npost++] = opstk[--nop];
+            if (nop == 0)
+                return rule_fail(P, &B, line, "a ')' without its '('");
+            nop--;
         } else {
-            if (grow((void **)&ru.ante, ru.nante, sizeof pr)) {
-                rtg_free(ru.ante);
-                rtg_free(ru.cons);
-                return nomem(P);
-            }
-            ru.ante[ru.nante++] = pr;
-        }
-        i = j + 1;
-        if (i >= n) {
-            if (!then_seen) {
-                rtg_free(ru.ante);
-                rtg_free(ru.cons);
-                return perr(P, line, "rule: missing 'then'");
-            }
-            break;
-        }
-        if (!then_seen && !strcmp(tok[i], "then")) {
-            then_seen = 1;
-            i++;
-            continue;
-        }
-        if (then_seen && !strcmp(tok[i], "with")) {
-            if (i + 2 != n || parse_num(tok[i + 1], &ru.weight) || !(ru.weight >= 0.0 && ru.weight <= 1.0)) {
-                rtg_free(ru.ante);
-                rtg_free(ru.cons);
-                return perr(P, line, "rule: 'with' needs one weight in [0, 1] at the end");
-            }
-            ru.has_weight = 1;
-            break;
-        }
-        int c = !strcmp(tok[i], "and") ? 1 : !strcmp(tok[i], "or") ? 2 : 0;
-        if (!c || (then_seen && c == 2)) {
-            rtg_free(ru.ante);
-            rtg_free(ru.cons);
-            return perr(P, line, "rule: unexpected '%s'", tok[i]);
-        }
-        if (!then_seen) {
-            if (conn && c != conn) {
-                rtg_free(ru.ante);
-                rtg_free(ru.cons);
-                return perr(P, line, "rule: mixing 'and' and 'or' is not supported");
-            }
-            conn = c;
-        }
-        i++;
-        if (i >= n) {
-            rtg_free(ru.ante);
-            rtg_free(ru.cons);
-            return perr(P, line, "rule: incomplete proposition after '%s'", tok[i - 1]);
+            post[npost++] = i;
         }
     }
-    ru.is_or = conn == 2;
-    if (conn == 1 && bl->conj == FZ_OP_NONE) {
-        rtg_free(ru.ante);
-        rtg_free(ru.cons);
-        return perr(P, line, "rule uses 'and' but the rule block's conjunction is none");
+    while (nop > 0) {
+        if (!strcmp(tok[opstk[nop - 1]], "("))
+            return rule_fail(P, &B, line, "a '(' without its ')'");
+        post[npost++] = opstk[--nop];
     }
-    if (conn == 2 && bl->disj == FZ_OP_NONE) {
-        rtg_free(ru.ante);
-        rtg_free(ru.cons);
-        return perr(P, line, "rule uses 'or' but the rule block's disjunction is none");
-    }
-    if (grow((void **)&bl->rules, bl->nrules, sizeof ru)) {
-        rtg_free(ru.ante);
-        rtg_free(ru.cons);
+    if (npost == 0)
+        return rule_fail(P, &B, line, "empty antecedent");
+
+    /* the state machine over the postfix tokens */
+    B.ru.ante = rtg_calloc((size_t)npost, sizeof(fz_node));
+    B.roots = rtg_malloc((size_t)npost * sizeof(int));
+    if (!B.ru.ante || !B.roots) {
+        rule_clean(&B);
         return nomem(P);
     }
-    bl->rules[bl->nrules++] = ru;
+    int state = S_VARIABLE, nroots = 0;
+    fz_node *cur = NULL;
+    const char *last = tok[0];
+    for (int q = 0; q < npost; q++) {
+        const char *t = tok[post[q]];
+        last = t;
+        if (state & S_VARIABLE) {
+            int vi = fz_engine_input_index(e, t);
+            if (vi < 0 && fz_engine_output_index(e, t) >= 0)
+                return rule_fail(P, &B, line, "output '%s' in the antecedent is not supported", t);
+            if (vi >= 0) {
+                cur = &B.ru.ante[B.ru.nante];
+                cur->kind = FZ_N_PROP;
+                cur->prop.var = vi;
+                cur->prop.term = -1;
+                B.roots[nroots++] = B.ru.nante++;
+                state = S_IS;
+                continue;
+            }
+        }
+        if ((state & S_IS) && !strcmp(t, "is")) {
+            state = S_HEDGE | S_TERM;
+            continue;
+        }
+        if (state & S_HEDGE) {
+            int h = hedge_index(t);
+            if (h >= 0) {
+                if (cur->prop.nhedge == FZ_MAXHEDGE)
+                    return rule_fail(P, &B, line, "more than %d hedges in one proposition", FZ_MAXHEDGE);
+                cur->prop.hedge[cur->prop.nhedge++] = (unsigned char)h;
+                state = h == FZ_H_ANY ? S_VARIABLE | S_AND_OR : S_HEDGE | S_TERM;
+                continue;
+            }
+        }
+        if (state & S_TERM) {
+            int ti = find_term(&e->in[cur->prop.var], t);
+            if (ti >= 0) {
+                cur->prop.term = ti;
+                state = S_VARIABLE | S_AND_OR;
+                continue;
+            }
+        }
+        if ((state & S_AND_OR) && (!strcmp(t, "and") || !strcmp(t, "or"))) {
+            int isand = t[0] == 'a';
+            if (nroots < 2)
+                return rule_fail(P, &B, line, "'%s' needs a proposition on each side", t);
+            if (isand && bl->conj == FZ_OP_NONE) {
+                rule_clean(&B);
+                return perr(P, line, "rule uses 'and' but the rule block's conjunction is none");
+            }
+            if (!isand && bl->disj == FZ_OP_NONE) {
+                rule_clean(&B);
+                return perr(P, line, "rule uses 'or' but the rule block's disjunction is none");
+            }
+            fz_node *nd = &B.ru.ante[B.ru.nante];
+            nd->kind = isand ? FZ_N_AND : FZ_N_OR;
+            nd->left = B.roots[nroots - 2];
+            nroots -= 2;
+            B.roots[nroots++] = B.ru.nante++;
+            state = S_VARIABLE | S_AND_OR;
+            continue;
+        }
+        /* what fuzzylite would say, with our words */
+        if (state & (S_VARIABLE | S_AND_OR)) {
+            if (!(state & S_AND_OR) || (q + 1 < npost && !strcmp(tok[post[q + 1]], "is")))
+                return rule_fail(P, &B, line, "unknown variable '%s'", t);
+            return rule_fail(P, &B, line, "expected a variable, 'and' or 'or', got '%s'", t);
+        }
+        if (state & S_IS)
+            return rule_fail(P, &B, line, "expected 'is' after '%s', got '%s'",
+                             e->in[cur->prop.var].name, t);
+        if (!strcmp(t, "and") || !strcmp(t, "or") || !strcmp(t, "then"))
+            return rule_fail(P, &B, line, "missing term after '%s is'", e->in[cur->prop.var].name);
+        return rule_fail(P, &B, line, "unknown term '%s' of variable '%s'", t, e->in[cur->prop.var].name);
+    }
+    if (state & S_IS)
+        return rule_fail(P, &B, line, "expected 'is' after '%s'", last);
+    if (state == (S_HEDGE | S_TERM))
+        return rule_fail(P, &B, line, "missing term after '%s is'", e->in[cur->prop.var].name);
+    if (nroots != 1)
+        return rule_fail(P, &B, line, "propositions not joined by 'and' or 'or'");
+    rtg_free(B.roots);
+    B.roots = NULL;
+
+    /* consequent: W is [hedge]... T {and W is [hedge]... T} (Consequent::load) */
+    int i = then_at + 1;
+    for (;;) {
+        const char *vn = tok[i];
+        if (!strcmp(vn, "(") || !strcmp(vn, ")"))
+            return rule_fail(P, &B, line, "parentheses are not allowed in the consequent");
+        int vi = fz_engine_output_index(e, vn);
+        if (vi < 0) {
+            if (fz_engine_input_index(e, vn) >= 0)
+                return rule_fail(P, &B, line, "'%s' is an input, not an output", vn);
+            return rule_fail(P, &B, line, "unknown variable '%s'", vn);
+        }
+        if (i + 1 >= cons_end || strcmp(tok[i + 1], "is"))
+            return rule_fail(P, &B, line, "expected 'is' after '%s'", vn);
+        fz_prop pr = {vi, -1, 0, {0}};
+        int j = i + 2;
+        while (j < cons_end && hedge_index(tok[j]) >= 0) {
+            if (pr.nhedge == FZ_MAXHEDGE)
+                return rule_fail(P, &B, line, "more than %d hedges in one proposition", FZ_MAXHEDGE);
+            pr.hedge[pr.nhedge++] = (unsigned char)hedge_index(tok[j]);
+            j++;
+        }
+        if (j >= cons_end)
+            return rule_fail(P, &B, line, "missing term after '%s is'", vn);
+        pr.term = find_term(&e->out[vi], tok[j]);
+        if (pr.term < 0)
+            return rule_fail(P, &B, line, "unknown term '%s' of variable '%s'", tok[j], vn);
+        if (grow((void **)&B.ru.cons, B.ru.ncons, sizeof pr)) {
+            rule_clean(&B);
+            return nomem(P);
+        }
+        B.ru.cons[B.ru.ncons++] = pr;
+        i = j + 1;
+        if (i >= cons_end)
+            break;
+        if (strcmp(tok[i], "and"))
+            return rule_fail(P, &B, line, "unexpected '%s'", tok[i]);
+        i++;
+        if (i >= cons_end)
+            return rule_fail(P, &B, line, "incomplete proposition after 'and'");
+    }
+    if (grow((void **)&bl->rules, bl->nrules, sizeof B.ru)) {
+        rule_clean(&B);
+        return nomem(P);
+    }
+    bl->rules[bl->nrules++] = B.ru;
     return 0;
 }
 
@@ -411,6 +600,9 @@ static int parse_text(parser *P, char *text)
             int isin = key[0] == 'I';
             if (!*val || strchr(val, ' '))
                 return perr(P, P->line, "%s needs a name without spaces", key);
+            const char *why = name_check(val);
+            if (*why)
+                return perr(P, P->line, "%s name '%s' %s", key, val, why);
             if (var_name_taken(e, val))
                 return perr(P, P->line, "variable '%s' defined twice", val);
             fz_var **arr = isin ? &e->in : &e->out;
@@ -484,8 +676,15 @@ static int parse_text(parser *P, char *text)
                     return perr(P, P->line, "defuzzifier: only 'Centroid [N]' is supported");
                 if (nt == 2) {
                     double r;
-                    if (parse_num(tok[1], &r) || r != floor(r) || r < 1 || r > 1e8)
+                    if (parse_num(tok[1], &r) || r != floor(r) || r < 1)
                         return perr(P, P->line, "defuzzifier: resolution must be an integer >= 1, got '%s'",
+                                    tok[1]);
+                    if (r > FZ_MAX_RESOLUTION)
+                        return perr(P, P->line,
+                                    "defuzzifier: Centroid %s is above the largest resolution, 1000000: each "
+                                    "inference evaluates the output's terms at N points (10^6 already takes "
+                                    "milliseconds, longer than a control period); rtg's exact centroid "
+                                    "(the default) needs no N",
                                     tok[1]);
                     v->resolution = (int)r;
                 }
@@ -577,8 +776,9 @@ fz_engine *fz_engine_parse(const char *text, const char *name)
     parser P = {0};
     P.e = e;
     P.name = name ? name : "<fll>";
+    e->source = fz_strdup(P.name);
     char *copy = fz_strdup(text);
-    if (!copy) {
+    if (!copy || !e->source) {
         nomem(&P);
     } else if (parse_text(&P, copy) == 0) {
         if (fz_engine_finish(e))
@@ -680,7 +880,6 @@ static const char *op_name(fz_op op)
 
 static void write_var(FILE *f, const fz_var *v, int out)
 {
-    static const char *kn[] = {"Triangle", "Trapezoid", "Ramp"};
     fprintf(f, "%s: %s\n", out ? "OutputVariable" : "InputVariable", v->name);
     if (v->description && *v->description)
         fprintf(f, "  description: %s\n", v->description);
@@ -696,10 +895,14 @@ static void write_var(FILE *f, const fz_var *v, int out)
     }
     for (int k = 0; k < v->nterms; k++) {
         const fz_term *t = &v->terms[k];
-        fprintf(f, "  term: %s %s", t->name, kn[t->kind]);
+        fprintf(f, "  term: %s %s", t->name, fz_kind_name[t->kind]);
         for (int q = 0; q < t->np; q++) {
             fputc(' ', f);
             put_num(f, t->p[q]);
+        }
+        for (int q = 0; t->kind == FZ_DISCRETE && q < 2 * t->nxy; q++) {
+            fputc(' ', f);
+            put_num(f, t->xy[q]);
         }
         if (t->has_height || t->height != 1.0) {
             fputc(' ', f);
@@ -707,6 +910,31 @@ static void write_var(FILE *f, const fz_var *v, int out)
         }
         fputc('\n', f);
     }
+}
+
+/* antecedent node k in infix, parenthesised where fuzzylite's precedence
+ * (and over or, left to right) would group it otherwise */
+static void write_node(FILE *f, const fz_engine *e, const fz_rule *ru, int k, int parent_prec, int right)
+{
+    const fz_node *nd = &ru->ante[k];
+    if (nd->kind == FZ_N_PROP) {
+        const fz_prop *pr = &nd->prop;
+        fprintf(f, " %s is", e->in[pr->var].name);
+        for (int h = 0; h < pr->nhedge; h++)
+            fprintf(f, " %s", fz_hedge_name[pr->hedge[h]]);
+        if (pr->term >= 0)
+            fprintf(f, " %s", e->in[pr->var].terms[pr->term].name);
+        return;
+    }
+    int prec = nd->kind == FZ_N_AND ? 60 : 50;
+    int paren = prec < parent_prec || (prec == parent_prec && right);
+    if (paren)
+        fputs(" (", f);
+    write_node(f, e, ru, nd->left, prec, 0);
+    fputs(nd->kind == FZ_N_AND ? " and" : " or", f);
+    write_node(f, e, ru, k - 1, prec, 1);
+    if (paren)
+        fputs(" )", f);
 }
 
 fz_result fz_engine_write(fz_engine *e, FILE *f)
@@ -729,14 +957,15 @@ fz_result fz_engine_write(fz_engine *e, FILE *f)
         for (int r = 0; r < bl->nrules; r++) {
             const fz_rule *ru = &bl->rules[r];
             fputs("  rule: if", f);
-            for (int a = 0; a < ru->nante; a++)
-                fprintf(f, "%s %s is %s%s", a ? (ru->is_or ? " or" : " and") : "", e->in[ru->ante[a].var].name,
-                        ru->ante[a].negate ? "not " : "",
-                        e->in[ru->ante[a].var].terms[ru->ante[a].term].name);
+            write_node(f, e, ru, ru->nante - 1, 0, 0);
             fputs(" then", f);
-            for (int c = 0; c < ru->ncons; c++)
-                fprintf(f, "%s %s is %s", c ? " and" : "", e->out[ru->cons[c].var].name,
-                        e->out[ru->cons[c].var].terms[ru->cons[c].term].name);
+            for (int c = 0; c < ru->ncons; c++) {
+                const fz_prop *pr = &ru->cons[c];
+                fprintf(f, "%s %s is", c ? " and" : "", e->out[pr->var].name);
+                for (int h = 0; h < pr->nhedge; h++)
+                    fprintf(f, " %s", fz_hedge_name[pr->hedge[h]]);
+                fprintf(f, " %s", e->out[pr->var].terms[pr->term].name);
+            }
             if (ru->has_weight || ru->weight != 1.0) {
                 fputs(" with ", f);
                 put_num(f, ru->weight);

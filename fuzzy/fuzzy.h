@@ -7,24 +7,46 @@
  * ch. 7 two-dimensional task.
  *
  * Inference, as fuzzylite 6.0 does it (so results can be cross-checked with
- * Debian's `fuzzylite` program to 1e-6 of an output's range):
- *   - membership functions: Triangle a b c, Trapezoid a b c d (a = -inf or
- *     d = inf give shoulders, as fuzzylite writes them), Ramp start end;
- *     each with an optional height (last parameter). Comparisons with
- *     breakpoints use fuzzylite's tolerance 1e-6.
- *   - a rule's degree is weight * (conjunction or disjunction of its
- *     propositions, left to right); conjunction Minimum or AlgebraicProduct,
- *     disjunction Maximum or AlgebraicSum; `is not` complements (1 - mu).
+ * Debian's `fuzzylite` program to 1e-7 of an output's range):
+ *   - membership functions, fuzzylite's formulas and edge conventions (its
+ *     tolerance 1e-6 in comparisons with breakpoints), each with an optional
+ *     height h in [0, 1] as last parameter:
+ *       Triangle a b c, Trapezoid a b c d (a = -inf or d = inf give
+ *       shoulders, as fuzzylite writes them), Ramp start end,
+ *       Rectangle start end (h on [start, end]; -inf/inf ends allowed),
+ *       Gaussian mean sd (sd > 0), GaussianProduct meanA sdA meanB sdB
+ *       (1 between the means), Bell center width slope
+ *       h / (1 + |(x - c)/w|^(2 slope)), Sigmoid inflection slope,
+ *       SShape start end, ZShape start end, PiShape bl tl tr br (the
+ *       product of an S and a Z; bl < tl <= tr < br), Cosine center width
+ *       (h (1 + cos(2 pi (x - c) / w)) / 2 on |x - c| <= w/2), Spike center
+ *       width h exp(-|10 (x - c) / w|), Discrete x1 y1 x2 y2 ... (linear
+ *       between the pairs, x increasing, constant beyond the ends).
+ *   - a rule's antecedent is propositions `V is [hedge]... TERM` (or
+ *     `V is [hedge]... any`) joined by `and` (conjunction) and `or`
+ *     (disjunction) with parentheses; as fuzzylite's parser, `and` binds
+ *     tighter than `or` and both group from the left. Hedges, applied
+ *     right to left: not 1 - x, very x^2, somewhat sqrt(x), seldom and
+ *     extremely fuzzylite's piecewise ones, any (always 1). A proposition
+ *     on a disabled input is 0. The degree is weight * antecedent.
  *   - a rule fires when its degree is >= 1e-6 (fuzzylite: Op::isGt(d, 0)) and
- *     its block is enabled; each consequent term is then clipped (implication
- *     Minimum) or scaled (AlgebraicProduct) by the degree; aggregation
- *     Maximum. Several rules on one term reduce to the largest degree.
+ *     its block is enabled; each consequent term (`W is [hedge]... T`, the
+ *     hedges applied to the degree, and as in fuzzylite to the degree of the
+ *     later conclusions of the rule too) is clipped (implication Minimum) or
+ *     scaled (AlgebraicProduct) by the degree; aggregation Maximum. Several
+ *     rules on one term reduce to the largest degree.
  *   - centroid defuzzification over the output's range, either
- *       FZ_CENTROID_EXACT:    the exact integral of the piecewise-linear
- *                             aggregated shape (upper envelope of clipped
- *                             terms, integrated analytically), or
+ *       FZ_CENTROID_EXACT:    with piecewise-linear terms only (Triangle,
+ *                             Trapezoid, Ramp, Rectangle, Discrete) the exact
+ *                             integral of the aggregated shape (upper
+ *                             envelope of the clipped terms, integrated
+ *                             analytically); when a curved term is active,
+ *                             adaptive Gauss-Kronrod 7-15 between the
+ *                             breakpoints and clip points, to about 1e-11 of
+ *                             the range in the centroid, or
  *       FZ_CENTROID_DISCRETE: fuzzylite's midpoint sum with the N of
- *                             `defuzzifier: Centroid N` (default 100).
+ *                             `defuzzifier: Centroid N` (default 100,
+ *                             1 <= N <= 10^6).
  *   - an output no rule fired takes its `default:` value (or, with
  *     `lock-previous: true`, its last finite value); with `lock-range: true`
  *     the value (default included) is bounded to the range. Inputs with
@@ -84,7 +106,7 @@ void fz_engine_input_range(const fz_engine *e, int i, double *min, double *max);
 void fz_engine_output_range(const fz_engine *e, int j, double *min, double *max);
 
 /* Centroid method of every output (default FZ_CENTROID_EXACT), and the
- * discretised centroid's N of output j (N >= 1; -1 for all outputs). */
+ * discretised centroid's N of output j (1 <= N <= 10^6; j = -1: all outputs). */
 void fz_engine_set_centroid(fz_engine *e, fz_centroid mode);
 fz_result fz_engine_set_resolution(fz_engine *e, int j, int n);
 int fz_engine_resolution(const fz_engine *e, int j);
@@ -108,16 +130,23 @@ int fz_engine_nrules(const fz_engine *e);
 double fz_engine_rule_weight(const fz_engine *e, int r);
 fz_result fz_engine_set_rule_weight(fz_engine *e, int r, double w); /* 0 <= w <= 1 */
 
-/* Tunable parameters: every finite membership breakpoint of every term, in
- * file order (inputs, then outputs; within a term its vertices in order).
- * Infinite shoulder ends and heights are not parameters. set validates that
- * each term's vertices stay ordered (Triangle a<=b<=c, Trapezoid a<=b<=c<=d,
- * Ramp start != end) and finite, and changes nothing on failure. */
+/* Tunable parameters: every finite parameter of every term, in file order
+ * (inputs, then outputs; within a term its parameters in FLL order, for
+ * Discrete the x of each pair). Heights, Discrete's membership values and
+ * infinite shoulder ends are not parameters. set validates each term as the
+ * reader does (Triangle a<=b<=c, Trapezoid a<=b<=c<=d, Ramp start != end,
+ * widths and standard deviations > 0, Discrete x increasing, ...), all
+ * finite, and changes nothing on failure. */
 int fz_engine_nparams(const fz_engine *e);
 void fz_engine_get_params(const fz_engine *e, double *p);
 fz_result fz_engine_set_params(fz_engine *e, const double *p);
-/* "var.term.k" (k = vertex index 0..3) into buf; returns buf. */
+/* "var.term.k" (k = the parameter's index within its term) into buf; returns buf. */
 const char *fz_engine_param_name(const fz_engine *e, int k, char *buf, size_t len);
+/* The FLL line of the term parameter k belongs to (0 if unknown, e.g. out of
+ * range), and the name the engine was read under (the file path given to
+ * fz_engine_load, the name given to fz_engine_parse): for "file:line: ..." */
+int fz_engine_param_line(const fz_engine *e, int k);
+const char *fz_engine_source(const fz_engine *e);
 
 /* ------------------------------------------------------------------ */
 /* The thesis controller in closed loop (ch. 7)                        */

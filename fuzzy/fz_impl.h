@@ -8,7 +8,22 @@
 #define FZ_MACHEPS 1e-6
 #define FZ_ERRLEN 512
 
-typedef enum fz_kind { FZ_TRIANGLE = 0, FZ_TRAPEZOID, FZ_RAMP } fz_kind;
+/* term types, fuzzylite 6.0's formulas (engine.c); FZ_KIND_N counts them */
+typedef enum fz_kind {
+    FZ_TRIANGLE = 0, FZ_TRAPEZOID, FZ_RAMP, FZ_RECTANGLE, FZ_GAUSSIAN, FZ_GAUSSPROD, FZ_BELL,
+    FZ_SIGMOID, FZ_SSHAPE, FZ_ZSHAPE, FZ_PISHAPE, FZ_COSINE, FZ_SPIKE, FZ_DISCRETE, FZ_KIND_N
+} fz_kind;
+/* FLL name and fixed parameter count of each kind (Discrete: 0, its pairs in xy) */
+extern const char *const fz_kind_name[FZ_KIND_N];
+extern const int fz_kind_np[FZ_KIND_N];
+/* piecewise linear in x (Triangle, Trapezoid, Ramp, Rectangle, Discrete) */
+int fz_kind_linear(fz_kind k);
+
+/* hedges, fuzzylite 6.0's */
+typedef enum fz_hedge { FZ_H_NOT = 0, FZ_H_VERY, FZ_H_SOMEWHAT, FZ_H_SELDOM, FZ_H_EXTREMELY, FZ_H_ANY } fz_hedge;
+#define FZ_MAXHEDGE 8
+/* the largest Centroid N (see fll.c) */
+#define FZ_MAX_RESOLUTION 1000000
 /* t-norms / s-norms by FLL name */
 typedef enum fz_op {
     FZ_OP_NONE = 0, FZ_OP_MINIMUM, FZ_OP_PRODUCT, FZ_OP_MAXIMUM, FZ_OP_SUM
@@ -17,10 +32,13 @@ typedef enum fz_op {
 typedef struct fz_term {
     char *name;
     fz_kind kind;
-    int np;          /* vertices: 3, 4 or 2 */
-    double p[4];     /* vertices */
+    int np;          /* fixed parameters (fz_kind_np) */
+    double p[4];     /* vertices / shape parameters in FLL order */
     double height;   /* 1 unless given */
     int has_height;  /* height written in the file */
+    int line;        /* line of the term in the FLL it was read from (0: unknown) */
+    int nxy;         /* Discrete: number of (x, y) pairs in xy[2 nxy], x increasing */
+    double *xy;
 } fz_term;
 
 typedef struct fz_var {
@@ -44,15 +62,23 @@ typedef struct fz_var {
 
 typedef struct fz_prop {
     int var;    /* input (antecedent) or output (consequent) index */
-    int term;
-    int negate; /* "is not" */
+    int term;   /* -1: "is any" (antecedent only) */
+    int nhedge; /* hedges as written ("is very not T": very, not), applied last first */
+    unsigned char hedge[FZ_MAXHEDGE];
 } fz_prop;
 
+/* antecedent node, in postfix order: a proposition or an operator on the
+ * two nodes before it (left: its left operand's index, right = index - 1) */
+enum { FZ_N_PROP = 0, FZ_N_AND, FZ_N_OR };
+typedef struct fz_node {
+    int kind;
+    int left;   /* operators: index of the left operand's root */
+    fz_prop prop;
+} fz_node;
+
 typedef struct fz_rule {
-    int nante;
-    fz_prop *ante;
-    fz_op op;       /* FZ_OP_MINIMUM-like "and" (conjunction) or "or" (disjunction) */
-    int is_or;
+    int nante;      /* nodes of the antecedent, postfix; the root is the last */
+    fz_node *ante;
     int ncons;
     fz_prop *cons;
     double weight;
@@ -71,6 +97,7 @@ typedef struct fz_block {
 
 struct fz_engine {
     char *name;
+    char *source;     /* the name it was read under (file path), for messages */
     char *description;
     int nin, nout, nblocks;
     fz_var *in;
@@ -85,10 +112,14 @@ struct fz_engine {
     double *xs;       /* breakpoints [6 nterms + 2] */
     int xs_cap;
     double *ya, *yb;  /* line ends per active term [nterms] */
+    double *stack;    /* rule evaluation [max antecedent nodes] */
+    int stack_cap;
 };
 
 /* engine.c */
 double fz_term_mu(const fz_term *t, double x);
+double fz_hedge_apply(int h, double x);
+extern const char *const fz_hedge_name[6];
 /* vertex order and shape of one term: "" if fine, else what is wrong */
 const char *fz_term_check(const fz_term *t);
 int fz_engine_finish(fz_engine *e);   /* allocate buffers, 0 or -1 (nomem) */
