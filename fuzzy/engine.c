@@ -291,7 +291,7 @@ int fz_engine_finish(fz_engine *e)
          * points (Discrete: each x and one clip point per segment) */
         int nb = 2;
         for (int k = 0; k < v->nterms; k++)
-            nb += v->terms[k].np + 2 + 2 * v->terms[k].nxy;
+            nb += v->terms[k].np + 2 + 2 * v->terms[k].nxy + 6;
         if (nb > maxb)
             maxb = nb;
     }
@@ -834,18 +834,54 @@ static int clip_points(const fz_term *t, double d, double lo, double hi, double 
     return n;
 }
 
-/* aggregated shape with the ideal memberships */
-static double agg_mu_ideal(const fz_var *v, fz_op impl, double x)
+/* Points at the length scale of curved term t (its centre plus and minus a
+ * few widths, the joins of S/Z/Pi's quadratics), appended to xs when inside
+ * (lo, hi): so that no feature of the shape is narrower than the interval
+ * the quadrature starts on, which it could miss (at most 6 points). */
+static int scale_points(const fz_term *t, double lo, double hi, double *xs, int n)
 {
-    double mu = 0.0;
-    for (int k = 0; k < v->nterms; k++) {
-        if (v->deg[k] <= 0.0)
-            continue;
-        double m = tnorm(impl, term_mu_ideal(&v->terms[k], x), v->deg[k]);
-        if (m > mu)
-            mu = m;
+    const double *p = t->p;
+    double c[6];
+    int nc = 0;
+    switch (t->kind) {
+    case FZ_GAUSSIAN:
+    case FZ_SPIKE:
+    case FZ_SIGMOID:
+    case FZ_BELL:
+    case FZ_COSINE: {
+        double s = t->kind == FZ_GAUSSIAN ? p[1]
+                   : t->kind == FZ_SPIKE  ? 0.1 * p[1]
+                   : t->kind == FZ_SIGMOID ? (p[1] != 0.0 ? 1.0 / fabs(p[1]) : 0.0)
+                   : t->kind == FZ_BELL    ? p[1]
+                                           : 0.25 * p[1];
+        double f[3] = {1.0, 0.5, t->kind == FZ_COSINE ? 2.0 : 4.0};
+        for (int i = 0; i < 3 && s > 0.0; i++) {
+            c[nc++] = p[0] - f[i] * s;
+            c[nc++] = p[0] + f[i] * s;
+        }
+        break;
     }
-    return mu;
+    case FZ_GAUSSPROD:
+        c[nc++] = p[0] - p[1];
+        c[nc++] = p[0] - 4.0 * p[1];
+        c[nc++] = p[2] + p[3];
+        c[nc++] = p[2] + 4.0 * p[3];
+        break;
+    case FZ_SSHAPE:
+    case FZ_ZSHAPE:
+        c[nc++] = 0.5 * (p[0] + p[1]);
+        break;
+    case FZ_PISHAPE:
+        c[nc++] = 0.5 * (p[0] + p[1]);
+        c[nc++] = 0.5 * (p[2] + p[3]);
+        break;
+    default:
+        break;
+    }
+    for (int q = 0; q < nc; q++)
+        if (c[q] > lo && c[q] < hi)
+            xs[n++] = c[q];
+    return n;
 }
 
 /* Gauss-Kronrod 7-15 nodes (abscissae in [0, 1) of the half interval) and weights */
@@ -869,16 +905,49 @@ typedef struct gk_ctx {
     double A, M;
 } gk_ctx;
 
-/* K15 and G7 of f and (x - mid) f on [a, b] */
-static void gk15(const gk_ctx *g, double a, double b, double *KA, double *KM, double *GA, double *GM)
+/* one activated term k (-1: the zero function) at x */
+static double act_mu(const gk_ctx *g, int k, double x)
+{
+    return k < 0 ? 0.0 : tnorm(g->impl, term_mu_ideal(&g->v->terms[k], x), g->v->deg[k]);
+}
+
+/* the aggregated shape at x and the term that gives it (-1 if all are 0) */
+static double agg_arg(const gk_ctx *g, double x, int *arg)
+{
+    double mu = 0.0;
+    *arg = -1;
+    for (int k = 0; k < g->v->nterms; k++) {
+        if (g->v->deg[k] <= 0.0)
+            continue;
+        double m = act_mu(g, k, x);
+        if (m > mu) {
+            mu = m;
+            *arg = k;
+        }
+    }
+    return mu;
+}
+
+/* K15 and G7 of f and (x - mid) f on [a, b]; *cross: a point between two
+ * samples (ends included, taken 1e-9 of the width inside) where the term
+ * that is the maximum changes, found by bisection on their difference, or
+ * NAN if one term is the maximum at all 17 samples */
+static void gk15(const gk_ctx *g, double a, double b, double *KA, double *KM, double *GA, double *GM,
+                 double *cross)
 {
     double c = 0.5 * (a + b), h = 0.5 * (b - a);
     double ka = 0.0, km = 0.0, ga = 0.0, gm = 0.0;
+    double xs[17];
+    int arg[17];
+    xs[0] = a + 1e-9 * (b - a);
+    xs[16] = b - 1e-9 * (b - a);
     for (int i = 0; i < 8; i++) {
         int n = i == 7 ? 1 : 2;
         for (int s = 0; s < n; s++) {
-            double x = s ? c - h * gk_x[i] : c + h * gk_x[i];
-            double y = agg_mu_ideal(g->v, g->impl, x), ym = (x - g->mid) * y;
+            double x = s ? c + h * gk_x[i] : c - h * gk_x[i];
+            int slot = s ? 15 - i : 1 + i; /* samples in increasing x */
+            double y = agg_arg(g, x, &arg[slot]), ym = (x - g->mid) * y;
+            xs[slot] = x;
             ka += gk_wk[i] * y;
             km += gk_wk[i] * ym;
             if (i % 2 == 1) {
@@ -887,40 +956,64 @@ static void gk15(const gk_ctx *g, double a, double b, double *KA, double *KM, do
             }
         }
     }
+    agg_arg(g, xs[0], &arg[0]);
+    agg_arg(g, xs[16], &arg[16]);
     *KA = ka * h;
     *KM = km * h;
     *GA = ga * h;
     *GM = gm * h;
+    *cross = NAN;
+    for (int q = 0; q < 16; q++) {
+        if (arg[q] == arg[q + 1])
+            continue;
+        /* d(x) = f_i - f_j: >= 0 at xs[q] (i the maximum there), <= 0 at xs[q + 1] */
+        int ti = arg[q], tj = arg[q + 1];
+        double l = xs[q], r = xs[q + 1];
+        for (int it = 0; it < 100 && r - l > 1e-15 * (b - a); it++) {
+            double m = 0.5 * (l + r);
+            if (act_mu(g, ti, m) - act_mu(g, tj, m) >= 0.0)
+                l = m;
+            else
+                r = m;
+        }
+        *cross = 0.5 * (l + r);
+        return;
+    }
 }
 
 static void gk_adapt(gk_ctx *g, double a, double b, int depth)
 {
-    double KA, KM, GA, GM;
-    gk15(g, a, b, &KA, &KM, &GA, &GM);
+    double KA, KM, GA, GM, cross;
+    gk15(g, a, b, &KA, &KM, &GA, &GM, &cross);
     double w = b - a;
-    if (depth >= 48 || (fabs(KA - GA) <= g->tol_a * w && fabs(KM - GM) <= g->tol_m * w)) {
+    if (depth >= 40 || (isnan(cross) && fabs(KA - GA) <= g->tol_a * w && fabs(KM - GM) <= g->tol_m * w)) {
         g->A += KA;
         g->M += KM;
         return;
     }
-    double m = 0.5 * (a + b);
+    /* split where the maximum changes term, else in the middle */
+    double m = !isnan(cross) && cross > a + 1e-6 * w && cross < b - 1e-6 * w ? cross : 0.5 * (a + b);
     gk_adapt(g, a, m, depth + 1);
     gk_adapt(g, m, b, depth + 1);
 }
 
-/* Centroid of a shape with curved terms: adaptive Gauss-Kronrod 7-15 between
- * the breakpoints xs[0..n) (sorted), bisecting until |K15 - G7| of the area
- * is below 1e-11 A0 / (hi - lo) per unit length, A0 a first estimate of the
- * area (and of the moment about the range centre likewise scaled by
- * (hi - lo) / 2): the centroid's error is then about 1e-11 of the range. */
+/* Centroid of a shape with curved terms, by adaptive Gauss-Kronrod 7-15
+ * between the breakpoints xs[0..n) (sorted: term parameters, clip points,
+ * points a few widths from each curved term's centre). An interval is
+ * accepted when one term is the maximum at all its samples and |K15 - G7|
+ * of the area is below 1e-11 A0 / (hi - lo) per unit length (A0 a first
+ * estimate of the area; the moment about the range centre likewise, scaled
+ * by (hi - lo) / 2): the centroid's error is then about 1e-11 of the range.
+ * Otherwise it is split where the maximum changes term (the crossing, by
+ * bisection), or in the middle; at most 40 levels. */
 static double centroid_adaptive(const fz_var *v, fz_op impl, const double *xs, int n)
 {
     gk_ctx g = {v, impl, 0.5 * (v->min + v->max), 0.0, 0.0, 0.0, 0.0};
     double R = v->max - v->min, A0 = 0.0;
     for (int s = 0; s + 1 < n; s++) {
-        double KA, KM, GA, GM;
+        double KA, KM, GA, GM, cross;
         if (xs[s + 1] > xs[s]) {
-            gk15(&g, xs[s], xs[s + 1], &KA, &KM, &GA, &GM);
+            gk15(&g, xs[s], xs[s + 1], &KA, &KM, &GA, &GM, &cross);
             A0 += fabs(KA);
         }
     }
@@ -947,8 +1040,10 @@ static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
             continue;
         const fz_term *t = &v->terms[k];
         const double *p = t->p;
-        if (!fz_kind_linear(t->kind))
+        if (!fz_kind_linear(t->kind)) {
             linear = 0;
+            n = scale_points(t, lo, hi, xs, n);
+        }
         for (int q = 0; q < t->np; q++)
             if (p[q] > lo && p[q] < hi)
                 xs[n++] = p[q];

@@ -13,8 +13,13 @@ if(TARGET rtg_fuzzy)
   if(NOT _fzl)
     set(_fzl "fuzzylite-NOTFOUND")
   endif()
+  # the further controllers: every term type, hedge and rule form; a MATLAB
+  # .fis converted by fuzzylite (`fuzzylite -i crane_matlab.fis -if fis -o
+  # crane_matlab.fll -of fll -decimals 15`); the thesis with parenthesised rules
+  set(_good ${CMAKE_CURRENT_SOURCE_DIR}/data/fll/good)
   add_test(NAME fuzzy_fuzzylite_crosscheck
-           COMMAND test_fuzzy_fll ${PROJECT_SOURCE_DIR}/cases/thesis.fll ${_fzl} ${_fzl_dir})
+           COMMAND test_fuzzy_fll ${PROJECT_SOURCE_DIR}/cases/thesis.fll ${_fzl} ${_fzl_dir}
+                   ${_good}/all_terms.fll ${_good}/crane_matlab.fll ${_good}/thesis_parens.fll)
   set_tests_properties(fuzzy_fuzzylite_crosscheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
   # malformed FLL: expected line and message, one test per file
@@ -52,6 +57,15 @@ if(TARGET rtg_fuzzy)
                    -DFIS=${PROJECT_SOURCE_DIR}/cases/thesis.fll -DMODE=land
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzzy_cli_land
                    -P ${PROJECT_SOURCE_DIR}/fuzzy/cli_check.cmake)
+  # fuzzylite's own syntax flies: the MATLAB-converted controller, the
+  # thesis controller with parenthesised rules (D0 = 4 m, landing within 25 mm)
+  foreach(n crane_matlab thesis_parens)
+    add_test(NAME fuzzy_cli_land_${n}
+             COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DCASE=${PROJECT_SOURCE_DIR}/cases/ch7.ini
+                     -DFIS=${CMAKE_CURRENT_SOURCE_DIR}/data/fll/good/${n}.fll -DMODE=land
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzzy_cli_land_${n}
+                     -P ${PROJECT_SOURCE_DIR}/fuzzy/cli_check.cmake)
+  endforeach()
   add_test(NAME fuzzy_cli_miss
            COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DCASE=${PROJECT_SOURCE_DIR}/cases/ch7.ini
                    -DFIS=${PROJECT_SOURCE_DIR}/cases/thesis.fll -DMODE=miss
