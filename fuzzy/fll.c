@@ -682,9 +682,9 @@ static int parse_text(parser *P, char *text)
                     if (r > FZ_MAX_RESOLUTION)
                         return perr(P, P->line,
                                     "defuzzifier: Centroid %s is above the largest resolution, 1000000: each "
-                                    "inference evaluates the output's terms at N points (10^6 already takes "
-                                    "milliseconds, longer than a control period); rtg's exact centroid "
-                                    "(the default) needs no N",
+                                    "inference evaluates the output's terms at N points (at 10^6 the thesis "
+                                    "controller takes 70 ms an inference, 7 control periods); rtg's exact "
+                                    "centroid (the default) needs no N",
                                     tok[1]);
                     v->resolution = (int)r;
                 }

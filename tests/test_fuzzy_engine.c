@@ -4,9 +4,22 @@
  * checked against integrals worked by hand (1e-12), the discretised one
  * against the exact one (N = 100000, 1e-7), and the edge rules (nothing
  * fires, weights, lock-range, parameter validation) both ways.
+ * Cases 14-21 cover fuzzylite's further syntax: each term type against
+ * values worked by hand at chosen points, each hedge, the precedence of
+ * and/or and parentheses, the curved-term exact centroid against a closed
+ * form and an independent Simpson integral, their parameters, the writer,
+ * the resolution limit. A degree is measured through the engine: rules
+ * "if EXPR then y is HI" and "if u is any then y is LO" on two unit
+ * Rectangles at [2, 3] and [0, 1] give the centroid (0.5 + 2.5 d) / (1 + d),
+ * so d = (c - 0.5) / (2.5 - c) exactly (0 when EXPR's degree is below the
+ * firing threshold 1e-6).
  */
 #include <math.h>
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "fuzzy.h"
@@ -38,6 +51,79 @@ static double run(fz_engine *e, double x, fz_centroid c)
     fz_engine_set_centroid(e, c);
     fz_engine_process(e, &x, &y);
     return y;
+}
+
+/* the degree of antecedent expr; inputs a, b, c (values va vb vc) with the
+ * given terms; conj / disj the block's operators */
+static double degree3(const char *terms_a, const char *expr, double va, double vb, double vc, const char *conj,
+                      const char *disj, const char *a_extra)
+{
+    char buf[4096];
+    snprintf(buf, sizeof buf,
+             "Engine: m\nInputVariable: a\n%s  range: -10 10\n%s"
+             "InputVariable: b\n  range: -10 10\n  term: T Triangle 0 1 2\n"
+             "InputVariable: c\n  range: -10 10\n  term: T Triangle 0 1 2\n"
+             "InputVariable: u\n  range: 0 1\n  term: U Triangle 0 0.5 1\n"
+             "OutputVariable: y\n  range: 0 3\n  default: -1\n  term: LO Rectangle 0 1\n  term: HI Rectangle 2 3\n"
+             "RuleBlock: r\n  conjunction: %s\n  disjunction: %s\n  implication: Minimum\n"
+             "  rule: if %s then y is HI\n  rule: if u is any then y is LO\n",
+             a_extra, terms_a, conj, disj, expr);
+    fz_engine *e = fz_engine_parse(buf, "degree");
+    if (fz_engine_status(e) != FZ_OK) {
+        CHECK(0, "degree: %s", fz_engine_error(e));
+        fz_engine_free(e);
+        return NAN;
+    }
+    double in[4] = {va, vb, vc, 0.5}, yv;
+    fz_engine_process(e, in, &yv);
+    fz_engine_free(e);
+    return (yv - 0.5) / (2.5 - yv);
+}
+
+/* the membership of term spec ("Gaussian 5 2") at x */
+static double mu_of(const char *spec, double x)
+{
+    char t[512];
+    snprintf(t, sizeof t, "  term: T %s\n", spec);
+    return degree3(t, "a is T", x, 0, 0, "Minimum", "Maximum", "");
+}
+
+static double tri(double x, double a, double b, double c)
+{
+    return x <= a || x >= c ? 0.0 : x < b ? (x - a) / (b - a) : (c - x) / (c - b);
+}
+
+/* independent memberships for case 18 (the formulas of fuzzylite's docs) */
+static double ind_shape(int k, double x)
+{
+    switch (k) {
+    case 0: return exp(-(x - 1.5) * (x - 1.5) / (2 * 0.4 * 0.4));                 /* Gaussian 1.5 0.4 */
+    case 1: return 1.0 / (1.0 + pow(fabs((x - 2.5) / 0.5), 4.0));                /* Bell 2.5 0.5 2 */
+    case 2: return 1.0 / (1.0 + exp(-8.0 * (x - 3.0)));                          /* Sigmoid 3 8 */
+    case 3: return exp(-fabs(10.0 / 2.0 * (x - 1.0)));                           /* Spike 1 2 */
+    case 4: return fabs(x - 2.0) <= 0.75 ? 0.5 * (1 + cos(M_PI * (x - 2.0) / 0.75)) : 0.0; /* Cosine 2 1.5 */
+    default: return tri(x, 0.5, 1.0, 3.5);                                         /* Triangle */
+    }
+}
+
+/* Simpson on [0, 4] with n panels of the max of clipped shapes, each
+ * interval between kinks of a term split at its breakpoints */
+static double ind_centroid(const double *d, int n)
+{
+    double h = 4.0 / n, A = 0.0, M = 0.0;
+    for (int i = 0; i <= n; i++) {
+        double x = i * h, y = 0.0;
+        for (int k = 0; k < 6; k++) {
+            double m = ind_shape(k, x);
+            m = m < d[k] ? m : d[k];
+            if (d[k] > 0 && m > y)
+                y = m;
+        }
+        double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        A += w * y;
+        M += w * x * y;
+    }
+    return M / A;
 }
 
 int main(void)
@@ -183,6 +269,247 @@ int main(void)
         NEAR(y, 3.0, 0, "13 output lock-range bounds the default");
         CHECK(fz_engine_resolution(e, 0) == 100, "13 default resolution 100");
         fz_engine_free(e);
+    }
+
+    /* 14. every further term type at points worked by hand (fuzzylite's
+     * formulas: src/term/ of fuzzylite 6.0) */
+    {
+        const double e05 = exp(-0.5), e2 = exp(-2.0);
+        struct { const char *spec; double x, want; } mc[] = {
+            {"Rectangle 1 3 0.8", 2, 0.8}, {"Rectangle 1 3 0.8", 0.5, 0}, {"Rectangle 1 3 0.8", 1, 0.8},
+            {"Rectangle 1 3 0.8", 3, 0.8}, {"Rectangle 1 3 0.8", 3.5, 0},
+            {"Rectangle 1 3 0.8", 1 - 5e-7, 0.8}, /* fuzzylite's 1e-6 tolerance */
+            {"Rectangle -inf 3", -9, 1},
+            {"Gaussian 5 2", 5, 1}, {"Gaussian 5 2", 7, e05}, {"Gaussian 5 2", 1, e2}, {"Gaussian 5 2 0.5", 3, 0.5 * e05},
+            {"GaussianProduct 2 0.5 4 1", 3, 1}, {"GaussianProduct 2 0.5 4 1", 2, 1},
+            {"GaussianProduct 2 0.5 4 1", 1.5, e05}, {"GaussianProduct 2 0.5 4 1", 6, e2},
+            {"GaussianProduct 4 1 2 0.5", 3, exp(-2.5)}, /* means crossed: both factors */
+            {"Bell 0 2 3", 0, 1}, {"Bell 0 2 3", 2, 0.5}, {"Bell 0 2 3", 4, 1.0 / 65}, {"Bell 0 2 3", -1, 64.0 / 65},
+            {"Bell 0 2 3 0.6", -2, 0.3},
+            {"Sigmoid 1 4", 1, 0.5}, {"Sigmoid 1 4", 1.5, 1 / (1 + exp(-2.0))}, {"Sigmoid 1 -4", 1.5, 1 / (1 + exp(2.0))},
+            {"SShape 0 4", -1, 0}, {"SShape 0 4", 1, 0.125}, {"SShape 0 4", 2, 0.5}, {"SShape 0 4", 3, 0.875},
+            {"SShape 0 4", 5, 1}, {"SShape 0 4 0.5", 3, 0.4375},
+            {"ZShape 0 4", -1, 1}, {"ZShape 0 4", 1, 0.875}, {"ZShape 0 4", 3, 0.125}, {"ZShape 0 4", 4.5, 0},
+            {"PiShape 0 2 4 8", 1, 0.5}, {"PiShape 0 2 4 8", 3, 1}, {"PiShape 0 2 4 8", 5, 0.875},
+            {"PiShape 0 2 4 8", 7, 0.125}, {"PiShape 0 2 4 8", 9, 0}, {"PiShape 0 2 4 8", -1, 0},
+            {"Cosine 2 4", 2, 1}, {"Cosine 2 4", 3, 0.5}, {"Cosine 2 4", 3.5, 0.5 * (1 - sqrt(0.5))},
+            {"Cosine 2 4", 4.5, 0}, {"Cosine 2 4", 0, 0}, {"Cosine 2 4 0.4", 1, 0.2},
+            {"Spike 1 5", 1, 1}, {"Spike 1 5", 1.5, exp(-1.0)}, {"Spike 1 5", 0, e2},
+            {"Discrete 0 0 1 1 3 0.5", -1, 0}, {"Discrete 0 0 1 1 3 0.5", 0.5, 0.5}, {"Discrete 0 0 1 1 3 0.5", 2, 0.75},
+            {"Discrete 0 0 1 1 3 0.5", 4, 0.5}, {"Discrete 0 0 1 1 3 0.5", 1, 1},
+            {"Discrete 0 0.2 2 1 0.5", 1, 0.3}, {"Discrete 0 0.2 2 1 0.5", -3, 0.1},
+            {"Discrete 0 0.4", 7, 0.4},
+        };
+        int n = (int)(sizeof mc / sizeof mc[0]);
+        for (int i = 0; i < n; i++) {
+            char what[128];
+            snprintf(what, sizeof what, "14 %s at %g", mc[i].spec, mc[i].x);
+            NEAR(mu_of(mc[i].spec, mc[i].x), mc[i].want, 1e-13, what);
+        }
+        printf("14 %d memberships checked\n", n);
+    }
+    /* 15. hedges on T = Triangle 0 1 2 at a = 0.2 (mu .2) and 0.8 (mu .8) */
+    {
+        const char *T = "  term: T Triangle 0 1 2\n";
+        struct { const char *h; double x, want; } hc[] = {
+            {"not", 0.2, 0.8}, {"very", 0.2, 0.04}, {"very", 0.8, 0.64}, {"somewhat", 0.2, sqrt(0.2)},
+            {"seldom", 0.2, sqrt(0.1)}, {"seldom", 0.8, 1 - sqrt(0.1)}, {"extremely", 0.2, 0.08},
+            {"extremely", 0.8, 0.92}, {"very not", 0.2, 0.64}, {"not very", 0.2, 0.96},
+            {"somewhat very", 0.8, 0.8}, {"very very", 0.8, 0.4096}, {"any", 0.2, 1}, {"any", -5, 1},
+            {"not any", 0.2, 0}, {"very any", 0.7, 1}, {"extremely seldom", 0.8, 1 - 2 * 0.1},
+        };
+        int n = (int)(sizeof hc / sizeof hc[0]);
+        for (int i = 0; i < n; i++) {
+            char expr[128], what[160];
+            int any = strstr(hc[i].h, "any") != NULL;
+            snprintf(expr, sizeof expr, "a is %s%s", hc[i].h, any ? "" : " T");
+            snprintf(what, sizeof what, "15 '%s' at %g", expr, hc[i].x);
+            NEAR(degree3(T, expr, hc[i].x, 0, 0, "Minimum", "Maximum", ""), hc[i].want, 1e-13, what);
+        }
+        /* a proposition on a disabled input is 0, hedges or not (fuzzylite) */
+        NEAR(degree3(T, "a is not T", 0.2, 0, 0, "Minimum", "Maximum", "  enabled: false\n"), 0.0, 0,
+             "15 disabled input: 'is not' is 0");
+        NEAR(degree3(T, "a is any", 0.2, 0, 0, "Minimum", "Maximum", "  enabled: false\n"), 0.0, 0,
+             "15 disabled input: 'is any' is 0");
+        /* consequent hedges scale the degree passed on (fuzzylite's Consequent::modify) */
+        const char *txt = "Engine: h\nInputVariable: a\n  range: 0 1\n  term: T Triangle 0 1 2\n"
+                          "InputVariable: u\n  range: 0 1\n  term: U Triangle 0 0.5 1\n"
+                          "OutputVariable: y\n  range: 0 3\n  term: LO Rectangle 0 1\n  term: HI Rectangle 2 3\n"
+                          "RuleBlock: r\n  implication: Minimum\n  conjunction: Minimum\n"
+                          "  rule: if a is T then y is very HI\n  rule: if u is any then y is LO\n";
+        fz_engine *h = fz_engine_parse(txt, "case15");
+        CHECK(fz_engine_status(h) == FZ_OK, "15 parse %s", fz_engine_error(h));
+        double in[2] = {0.5, 0.5}, yv;
+        fz_engine_process(h, in, &yv);
+        NEAR((yv - 0.5) / (2.5 - yv), 0.25, 1e-13, "15 consequent 'very HI' at degree 0.5");
+        fz_engine_free(h);
+        printf("15 %d hedges checked\n", n + 3);
+    }
+    /* 16. and/or precedence and parentheses (fuzzylite: and binds tighter,
+     * both from the left); a = .7, b = .2, c = .5 */
+    {
+        const char *T = "  term: T Triangle 0 1 2\n";
+        struct { const char *expr, *conj, *disj; double want; } pc[] = {
+            {"a is T or b is T and c is T", "Minimum", "Maximum", 0.7},
+            {"(a is T or b is T) and c is T", "Minimum", "Maximum", 0.5},
+            {"a is T and b is T or c is T", "Minimum", "Maximum", 0.5},
+            {"a is T and (b is T or c is T)", "Minimum", "Maximum", 0.5},
+            {"((a is T))", "Minimum", "Maximum", 0.7},
+            {"a is T or b is T and c is T", "AlgebraicProduct", "AlgebraicSum", 0.7 + 0.1 - 0.07},
+            {"(a is T or b is T) and c is T", "AlgebraicProduct", "AlgebraicSum", (0.7 + 0.2 - 0.14) * 0.5},
+            {"c is T and (a is T or b is T) and b is T", "AlgebraicProduct", "AlgebraicSum", 0.5 * 0.76 * 0.2},
+            {"(a is T)or(b is T)", "Minimum", "Maximum", 0.7},
+            {"a is not T and (b is very T or c is T)", "Minimum", "Maximum", 0.3},
+        };
+        int n = (int)(sizeof pc / sizeof pc[0]);
+        for (int i = 0; i < n; i++) {
+            char what[200];
+            snprintf(what, sizeof what, "16 '%s' (%s, %s)", pc[i].expr, pc[i].conj, pc[i].disj);
+            NEAR(degree3(T, pc[i].expr, 0.7, 0.2, 0.5, pc[i].conj, pc[i].disj, ""), pc[i].want, 1e-13, what);
+        }
+        printf("16 %d expressions checked\n", n);
+    }
+    /* 17. the writer keeps the grouping: parentheses only where needed */
+    {
+        const char *txt = "Engine: w\nInputVariable: a\n  range: 0 2\n  term: T Triangle 0 1 2\n"
+                          "InputVariable: b\n  range: 0 2\n  term: T Triangle 0 1 2\n"
+                          "InputVariable: c\n  range: 0 2\n  term: T Discrete 0 0 1 1 2 0.5\n"
+                          "OutputVariable: y\n  range: 0 3\n  term: LO Rectangle 0 1\n  term: G Gaussian 2 0.3\n"
+                          "RuleBlock: r\n  implication: Minimum\n  conjunction: Minimum\n  disjunction: Maximum\n"
+                          "  rule: if (a is T or b is very T) and c is T then y is G\n"
+                          "  rule: if a is T or (b is T and c is T) then y is LO\n"
+                          "  rule: if a is T and (b is T and c is not T) then y is somewhat LO\n";
+        fz_engine *w = fz_engine_parse(txt, "case17");
+        CHECK(fz_engine_status(w) == FZ_OK, "17 parse %s", fz_engine_error(w));
+        char *buf = NULL;
+        size_t len = 0;
+        FILE *m = open_memstream(&buf, &len);
+        fz_engine_write(w, m);
+        fclose(m);
+        CHECK(strstr(buf, "rule: if ( a is T or b is very T ) and c is T then y is G\n") != NULL, "17 rule 1: %s", buf);
+        CHECK(strstr(buf, "rule: if a is T or b is T and c is T then y is LO\n") != NULL, "17 rule 2");
+        CHECK(strstr(buf, "rule: if a is T and ( b is T and c is not T ) then y is somewhat LO\n") != NULL, "17 rule 3");
+        CHECK(strstr(buf, "term: T Discrete 0 0 1 1 2 0.5\n") && strstr(buf, "term: G Gaussian 2 0.3\n"), "17 terms");
+        fz_engine *w2 = fz_engine_parse(buf, "case17-written");
+        CHECK(fz_engine_status(w2) == FZ_OK, "17 reread %s", fz_engine_error(w2));
+        int same = 1;
+        for (double a = 0; a <= 2; a += 0.25)
+            for (double b = 0; b <= 2; b += 0.25)
+                for (double c = 0; c <= 2; c += 0.25) {
+                    double in[3] = {a, b, c}, y1, y2;
+                    fz_engine_process(w, in, &y1);
+                    fz_engine_process(w2, in, &y2);
+                    same &= y1 == y2 || (isnan(y1) && isnan(y2));
+                }
+        CHECK(same, "17 written engine gives the same outputs");
+        free(buf);
+        fz_engine_free(w2);
+        fz_engine_free(w);
+    }
+    /* 18. exact centroid with curved terms: a truncated normal (closed form)
+     * and a max of clipped curved terms against Simpson on 4e6 panels */
+    {
+        const char *txt = "Engine: g\nInputVariable: x\n  range: 0 1\n  term: A Ramp 0 1\n"
+                          "OutputVariable: y\n  range: 0 10\n  term: G Gaussian 3 1\n"
+                          "RuleBlock: r\n  implication: Minimum\n  rule: if x is A then y is G\n";
+        fz_engine *g = fz_engine_parse(txt, "case18");
+        double x = 1.0, yv;
+        fz_engine_process(g, &x, &yv);
+        /* mean of N(3, 1) truncated to [0, 10]: 3 + (phi(-3) - phi(7)) / (Phi(7) - Phi(-3)) */
+        double phi3 = exp(-4.5) / sqrt(2 * M_PI), phi7 = exp(-24.5) / sqrt(2 * M_PI);
+        double want = 3.0 + (phi3 - phi7) / (0.5 * (erf(7 / sqrt(2.0)) - erf(-3 / sqrt(2.0))));
+        NEAR(yv, want, 1e-12, "18 truncated normal mean");
+        fz_engine_free(g);
+        /* inputs set the clip degrees of six output terms */
+        const char *txt2 = "Engine: c\nInputVariable: x0\n  range: 0 1\n  term: A Ramp 0 1\n"
+                           "InputVariable: x1\n  range: 0 1\n  term: A Ramp 0 1\n"
+                           "InputVariable: x2\n  range: 0 1\n  term: A Ramp 0 1\n"
+                           "InputVariable: x3\n  range: 0 1\n  term: A Ramp 0 1\n"
+                           "InputVariable: x4\n  range: 0 1\n  term: A Ramp 0 1\n"
+                           "InputVariable: x5\n  range: 0 1\n  term: A Ramp 0 1\n"
+                           "OutputVariable: y\n  range: 0 4\n  term: G Gaussian 1.5 0.4\n  term: B Bell 2.5 0.5 2\n"
+                           "  term: S Sigmoid 3 8\n  term: P Spike 1 2\n  term: C Cosine 2 1.5\n"
+                           "  term: T Triangle 0.5 1 3.5\n"
+                           "RuleBlock: r\n  implication: Minimum\n"
+                           "  rule: if x0 is A then y is G\n  rule: if x1 is A then y is B\n"
+                           "  rule: if x2 is A then y is S\n  rule: if x3 is A then y is P\n"
+                           "  rule: if x4 is A then y is C\n  rule: if x5 is A then y is T\n";
+        g = fz_engine_parse(txt2, "case18b");
+        CHECK(fz_engine_status(g) == FZ_OK, "18 parse %s", fz_engine_error(g));
+        double sets[4][6] = {{0.7, 0.3, 0.9, 0.5, 0.2, 0.4}, {1, 1, 1, 1, 1, 1},
+                             {0.05, 0.6, 0.01, 0.8, 0.95, 0.001}, {0.3, 0, 0, 0.3, 0, 0.3}};
+        double worst = 0.0;
+        for (int s = 0; s < 4; s++) {
+            double ind = ind_centroid(sets[s], 4000000);
+            fz_engine_process(g, sets[s], &yv);
+            double d = fabs(yv - ind);
+            if (d > worst)
+                worst = d;
+            char what[64];
+            snprintf(what, sizeof what, "18 curved shape %d", s);
+            NEAR(yv, ind, 4e-10, what);
+        }
+        printf("18 curved exact centroid vs Simpson: max difference %.3g of the range\n", worst / 4);
+        fz_engine_free(g);
+    }
+    /* 19. parameters of the further terms: every finite parameter, Discrete's x */
+    {
+        const char *txt = "Engine: p\nInputVariable: x\n  range: 0 10\n  term: g Gaussian 5 1\n"
+                          "  term: d Discrete 0 0 1 1 2 0 0.5\n  term: r Rectangle -inf 3\n"
+                          "OutputVariable: y\n  range: 0 3\n  term: b Bell 1 0.5 2\n"
+                          "RuleBlock: r\n  implication: Minimum\n  rule: if x is g then y is b\n";
+        fz_engine *pe = fz_engine_parse(txt, "case19");
+        CHECK(fz_engine_status(pe) == FZ_OK, "19 parse %s", fz_engine_error(pe));
+        int np = fz_engine_nparams(pe);
+        CHECK(np == 2 + 3 + 1 + 3, "19 nparams %d", np);
+        double p[16], q[16];
+        fz_engine_get_params(pe, p);
+        CHECK(p[0] == 5 && p[1] == 1 && p[2] == 0 && p[3] == 1 && p[4] == 2 && p[5] == 3 && p[6] == 1, "19 values");
+        char name[64];
+        CHECK(!strcmp(fz_engine_param_name(pe, 4, name, sizeof name), "x.d.2"), "19 name %s", name);
+        CHECK(!strcmp(fz_engine_param_name(pe, 5, name, sizeof name), "x.r.1"), "19 name %s", name);
+        CHECK(fz_engine_param_line(pe, 4) == 5 && fz_engine_param_line(pe, 7) == 9, "19 lines %d %d",
+              fz_engine_param_line(pe, 4), fz_engine_param_line(pe, 7));
+        CHECK(!strcmp(fz_engine_source(pe), "case19"), "19 source");
+        memcpy(q, p, sizeof q);
+        q[1] = 0.0;
+        CHECK(fz_engine_set_params(pe, q) == FZ_ERR_INPUT && strstr(fz_engine_error(pe), "standard deviation"),
+              "19 sd 0 rejected: %s", fz_engine_error(pe));
+        q[1] = 1.0;
+        q[3] = 2.5; /* Discrete x: 0 2.5 2 */
+        CHECK(fz_engine_set_params(pe, q) == FZ_ERR_INPUT && strstr(fz_engine_error(pe), "increase"),
+              "19 Discrete order rejected: %s", fz_engine_error(pe));
+        fz_engine_get_params(pe, q);
+        CHECK(!memcmp(p, q, (size_t)np * sizeof *p), "19 unchanged after rejection");
+        q[3] = 1.5;
+        q[8] = 1.5; /* Bell slope */
+        CHECK(fz_engine_set_params(pe, q) == FZ_OK, "19 valid set: %s", fz_engine_error(pe));
+        fz_engine *c = fz_engine_clone(pe);
+        CHECK(c != NULL, "19 clone");
+        if (c) {
+            double r[16];
+            fz_engine_get_params(c, r);
+            CHECK(fz_engine_nparams(c) == np && !memcmp(q, r, (size_t)np * sizeof *r), "19 clone keeps the params");
+            fz_engine_free(c);
+        }
+        fz_engine_free(pe);
+    }
+    /* 20. the resolution limit */
+    {
+        fz_engine *r = one("Triangle 0 1 3", 0, 4, "Minimum", "");
+        CHECK(fz_engine_set_resolution(r, -1, 1000000) == FZ_OK, "20 N = 10^6 accepted");
+        CHECK(fz_engine_set_resolution(r, -1, 1000001) == FZ_ERR_INPUT, "20 N > 10^6 rejected");
+        fz_engine_free(r);
+        const char *txt = "Engine: t\nInputVariable: x\n  range: 0 1\n  term: A Ramp 0 1\n"
+                          "OutputVariable: y\n  range: 0 3\n  defuzzifier: Centroid 1000000000\n"
+                          "  term: T Triangle 0 1 2\nRuleBlock: b\n  implication: Minimum\n"
+                          "  rule: if x is A then y is T\n";
+        r = fz_engine_parse(txt, "case20");
+        CHECK(fz_engine_status(r) == FZ_ERR_PARSE && strstr(fz_engine_error(r), "case20:7: ") &&
+                  strstr(fz_engine_error(r), "largest resolution, 1000000"),
+              "20 Centroid 10^9: %s", fz_engine_error(r));
+        printf("20 %s\n", fz_engine_error(r));
+        fz_engine_free(r);
     }
     fz_engine_free(NULL);
     printf("%s (%d failures)\n", failures ? "FAILED" : "passed", failures);
