@@ -903,7 +903,13 @@ typedef struct gk_ctx {
     double tol_a;      /* accepted error of the area per unit length */
     double tol_m;      /* ... of the moment */
     double A, M;
+    int budget;        /* panels left (GK_BUDGET per centroid) */
 } gk_ctx;
+
+/* the most Gauss-Kronrod panels one centroid evaluates: beyond, every
+ * remaining panel is accepted as it is (a bound on the time, reached only by
+ * degenerate shapes, e.g. two terms equal to rounding over a long stretch) */
+#define GK_BUDGET 5000
 
 /* one activated term k (-1: the zero function) at x */
 static double act_mu(const gk_ctx *g, int k, double x)
@@ -968,6 +974,9 @@ static void gk15(const gk_ctx *g, double a, double b, double *KA, double *KM, do
             continue;
         /* d(x) = f_i - f_j: >= 0 at xs[q] (i the maximum there), <= 0 at xs[q + 1] */
         int ti = arg[q], tj = arg[q + 1];
+        double fj = act_mu(g, tj, xs[q + 1]), fi = act_mu(g, ti, xs[q + 1]);
+        if (fj - fi <= 1e-13 * fj)
+            continue; /* equal to rounding: no kink to resolve */
         double l = xs[q], r = xs[q + 1];
         for (int it = 0; it < 100 && r - l > 1e-15 * (b - a); it++) {
             double m = 0.5 * (l + r);
@@ -986,7 +995,10 @@ static void gk_adapt(gk_ctx *g, double a, double b, int depth)
     double KA, KM, GA, GM, cross;
     gk15(g, a, b, &KA, &KM, &GA, &GM, &cross);
     double w = b - a;
-    if (depth >= 40 || (isnan(cross) && fabs(KA - GA) <= g->tol_a * w && fabs(KM - GM) <= g->tol_m * w)) {
+    g->budget--;
+    int fine = fabs(KA - GA) <= g->tol_a * w || fabs(KA - GA) <= 1e-14 * fabs(KA);
+    fine = fine && (fabs(KM - GM) <= g->tol_m * w || fabs(KM - GM) <= 1e-14 * fabs(KM));
+    if (depth >= 40 || g->budget <= 0 || (isnan(cross) && fine) || !(w > 0.0)) {
         g->A += KA;
         g->M += KM;
         return;
@@ -1005,10 +1017,10 @@ static void gk_adapt(gk_ctx *g, double a, double b, int depth)
  * estimate of the area; the moment about the range centre likewise, scaled
  * by (hi - lo) / 2): the centroid's error is then about 1e-11 of the range.
  * Otherwise it is split where the maximum changes term (the crossing, by
- * bisection), or in the middle; at most 40 levels. */
+ * bisection), or in the middle; at most 40 levels and GK_BUDGET panels. */
 static double centroid_adaptive(const fz_var *v, fz_op impl, const double *xs, int n)
 {
-    gk_ctx g = {v, impl, 0.5 * (v->min + v->max), 0.0, 0.0, 0.0, 0.0};
+    gk_ctx g = {v, impl, 0.5 * (v->min + v->max), 0.0, 0.0, 0.0, 0.0, GK_BUDGET};
     double R = v->max - v->min, A0 = 0.0;
     for (int s = 0; s + 1 < n; s++) {
         double KA, KM, GA, GM, cross;
