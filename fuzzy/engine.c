@@ -1149,18 +1149,30 @@ static double prop_degree(const fz_engine *e, const fz_prop *pr)
 /* weight * antecedent degree, the antecedent evaluated in postfix order */
 static double rule_degree(fz_engine *e, const fz_block *bl, const fz_rule *ru)
 {
+    const fz_node *nd0 = ru->ante;
+#define PROP_MU(nd) ((nd)->prop.nhedge ? prop_degree(e, &(nd)->prop) : e->in[(nd)->prop.var].mu_in[(nd)->prop.term])
+    if (ru->chain == FZ_N_AND || ru->chain == FZ_N_OR) {
+        double d = PROP_MU(nd0);
+        for (int a = 1; a < ru->nante; a += 2) {
+            double m = PROP_MU(nd0 + a);
+            d = ru->chain == FZ_N_AND ? tnorm(bl->conj, d, m) : snorm(bl->disj, d, m);
+        }
+        return ru->weight * d;
+    }
     double *st = e->stack;
     int top = 0;
     for (int a = 0; a < ru->nante; a++) {
         const fz_node *nd = &ru->ante[a];
         if (nd->kind == FZ_N_PROP) {
-            st[top++] = prop_degree(e, &nd->prop);
+            /* no hedges: the membership (0 for a disabled input) */
+            st[top++] = PROP_MU(nd);
         } else {
             double r = st[--top], l = st[top - 1];
             st[top - 1] = nd->kind == FZ_N_AND ? tnorm(bl->conj, l, r) : snorm(bl->disj, l, r);
         }
     }
     return ru->weight * st[0];
+#undef PROP_MU
 }
 
 fz_result fz_engine_process(fz_engine *e, const double *in, double *out)

@@ -504,6 +504,11 @@ static int parse_rule(parser *P, int b, int line, const char *text)
         return rule_fail(P, &B, line, "missing term after '%s is'", e->in[cur->prop.var].name);
     if (nroots != 1)
         return rule_fail(P, &B, line, "propositions not joined by 'and' or 'or'");
+    /* a chain of one operator from the left, for a faster evaluation */
+    B.ru.chain = B.ru.nante >= 3 ? B.ru.ante[2].kind : 0;
+    for (int a = 0; a < B.ru.nante && B.ru.chain; a++)
+        if ((a == 0 || a % 2 == 1) ? B.ru.ante[a].kind != FZ_N_PROP : B.ru.ante[a].kind != B.ru.chain)
+            B.ru.chain = 0;
     rtg_free(B.roots);
     B.roots = NULL;
 

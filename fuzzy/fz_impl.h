@@ -79,6 +79,8 @@ typedef struct fz_node {
 typedef struct fz_rule {
     int nante;      /* nodes of the antecedent, postfix; the root is the last */
     fz_node *ante;
+    int chain;      /* FZ_N_AND / FZ_N_OR: the antecedent is p0 op p1 op p2 ... grouped
+                     * from the left (postfix p0 p1 op p2 op ...), one operator; else 0 */
     int ncons;
     fz_prop *cons;
     double weight;
