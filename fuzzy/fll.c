@@ -3,19 +3,27 @@
  * FLL is line oriented: "Engine: name", then "InputVariable: name",
  * "OutputVariable: name", "RuleBlock: name" sections, each followed by
  * indented "key: value" lines; '#' starts a comment. Supported subset (the
- * rest is rejected with "file:line: what is wrong", never ignored):
+ * rest is rejected with "file:line: what is wrong", never ignored; fuzzylite
+ * itself prints a message for a rule it cannot read and goes on without it):
  *   InputVariable   description enabled range lock-range term
  *   OutputVariable  the same and aggregation (Maximum) defuzzifier
- *                   (Centroid [N]) default lock-previous
+ *                   (Centroid [N], 1 <= N <= 10^6) default lock-previous
  *   RuleBlock       description enabled conjunction (none Minimum
  *                   AlgebraicProduct) disjunction (none Maximum AlgebraicSum)
  *                   implication (Minimum AlgebraicProduct) activation
  *                   (General) rule
- *   term: NAME Triangle a b c [h] | Trapezoid a b c d [h] | Ramp s e [h]
- *   rule: if V is [not] T {and|or V is [not] T} then W is T {and W is T}
- *         [with weight]
- * Rules are resolved after the whole file is read, so their variables may
- * be declared anywhere.
+ *   term: NAME Kind parameters... [height], Kind one of fuzzylite's Triangle
+ *         Trapezoid Ramp Rectangle Gaussian GaussianProduct Bell Sigmoid
+ *         SShape ZShape PiShape Cosine Spike Discrete (fuzzy.h)
+ *   rule: if ANTECEDENT then W is [hedge]... T {and W is [hedge]... T} [with weight]
+ *         ANTECEDENT: propositions V is [hedge]... T (or V is [hedge]... any)
+ *         joined by and / or with parentheses, read as fuzzylite 6.0 does
+ *         (parse_rule); hedges not very somewhat seldom extremely any.
+ * Names (variables, terms) are letters, digits, '_' and '.' (fuzzylite
+ * silently drops other characters) and not a word of the rule syntax or of
+ * fuzzylite's formula parser (which would misread the rule). Rules are
+ * resolved after the whole file is read, so their variables may be declared
+ * anywhere.
  */
 #include <ctype.h>
 #include <errno.h>
@@ -1002,7 +1010,25 @@ fz_engine *fz_engine_clone(const fz_engine *e)
         fz_engine_free(c);
         return NULL;
     }
-    if (c)
+    if (c) {
+        /* the original's name and lines, for messages about the copy */
         c->centroid = e->centroid;
+        char *src = fz_strdup(e->source ? e->source : "");
+        if (!src) {
+            fz_engine_free(c);
+            return NULL;
+        }
+        rtg_free(c->source);
+        c->source = src;
+        for (int side = 0; side < 2; side++) {
+            int nv = side ? e->nout : e->nin;
+            fz_var *from = side ? e->out : e->in, *to = side ? c->out : c->in;
+            for (int i = 0; i < nv; i++) {
+                to[i].line = from[i].line;
+                for (int k = 0; k < from[i].nterms; k++)
+                    to[i].terms[k].line = from[i].terms[k].line;
+            }
+        }
+    }
     return c;
 }

@@ -490,6 +490,8 @@ int main(void)
             double r[16];
             fz_engine_get_params(c, r);
             CHECK(fz_engine_nparams(c) == np && !memcmp(q, r, (size_t)np * sizeof *r), "19 clone keeps the params");
+            CHECK(fz_engine_param_line(c, 4) == 5 && !strcmp(fz_engine_source(c), "case19"),
+                  "19 clone keeps the lines and the source");
             fz_engine_free(c);
         }
         fz_engine_free(pe);
