@@ -7,7 +7,8 @@
  * ch. 7 two-dimensional task.
  *
  * Inference, as fuzzylite 6.0 does it (so results can be cross-checked with
- * Debian's `fuzzylite` program to 1e-7 of an output's range):
+ * Debian's `fuzzylite` program: the discretised centroid to 1e-7 of an
+ * output's range, the exact one to fuzzylite's discretisation error):
  *   - membership functions, fuzzylite's formulas and edge conventions (its
  *     tolerance 1e-6 in comparisons with breakpoints), each with an optional
  *     height h in [0, 1] as last parameter:
@@ -43,7 +44,8 @@
  *                             analytically); when a curved term is active,
  *                             adaptive Gauss-Kronrod 7-15 between the
  *                             breakpoints and clip points, to about 1e-11 of
- *                             the range in the centroid, or
+ *                             the range in the centroid (at most 5000
+ *                             panels an output), or
  *       FZ_CENTROID_DISCRETE: fuzzylite's midpoint sum with the N of
  *                             `defuzzifier: Centroid N` (default 100,
  *                             1 <= N <= 10^6).
