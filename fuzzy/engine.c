@@ -679,8 +679,12 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p)
                 const char *why = fz_term_check(&tmp);
                 rtg_free(xy);
                 if (*why) {
-                    snprintf(e->err, sizeof e->err, "fz_engine_set_params: %s.%s: %s", vars[i].name,
-                             tmp.name, why);
+                    /* the term's place in the FLL it came from, when known */
+                    char where[300] = "";
+                    if (e->source && tmp.line > 0)
+                        snprintf(where, sizeof where, " (term of %s:%d)", e->source, tmp.line);
+                    snprintf(e->err, sizeof e->err, "fz_engine_set_params: %s.%s%s: %s", vars[i].name, tmp.name,
+                             where, why);
                     return FZ_ERR_INPUT;
                 }
             }
