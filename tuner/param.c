@@ -29,6 +29,19 @@ void tune_pmap_free(tune_pmap *m)
 }
 
 const char *tune_pmap_error(const tune_pmap *m) { return m->err; }
+
+/* "file:line: " of engine parameter k (the FLL's term line), for messages */
+static void where(const fz_engine *e, int k, char *buf, size_t len)
+{
+    const char *src = fz_engine_source(e);
+    int line = fz_engine_param_line(e, k);
+    if (src && *src && line > 0)
+        snprintf(buf, len, "%s:%d: ", src, line);
+    else if (src && *src)
+        snprintf(buf, len, "%s: ", src);
+    else
+        buf[0] = 0;
+}
 int tune_pmap_count(const tune_pmap *m) { return m->nz; }
 
 /* split "var.term.k" */
@@ -65,7 +78,7 @@ tune_pmap *tune_pmap_create(const fz_engine *e, int symmetric)
     }
     m->np = np;
     fz_engine_get_params(e, val);
-    char name[256], var[128], term[128], prevterm[128] = "";
+    char name[256], var[128], term[128], prevterm[128] = "", at[600] = "";
     int k = 0;
     /* pass 1: variables and their terms (each term a run of parameters) */
     int p = 0;
@@ -128,9 +141,9 @@ tune_pmap *tune_pmap_create(const fz_engine *e, int symmetric)
                 if (t == K - 1) exp_[2] = -2;
             } else {
                 fz_engine_param_name(e, first[t], name, sizeof name);
-                snprintf(m->err, sizeof m->err,
-                         "%s: not a chain term (Triangle between its neighbours' peaks; shoulders on inputs, "
-                         "Triangles to the range ends on outputs)", name);
+                where(e, first[t], at, sizeof at);
+                snprintf(m->err, sizeof m->err, "%s%s: not a chain term (Triangle between its neighbours' peaks; shoulders on inputs, "
+                         "Triangles to the range ends on outputs)", at, name);
                 goto out;
             }
             for (int j = 0; j < ne; j++) {
@@ -149,8 +162,9 @@ tune_pmap *tune_pmap_create(const fz_engine *e, int symmetric)
             if (R->peak < 0) {
                 if (fabs(val[r] - R->value) > tol) {
                     fz_engine_param_name(e, r, name, sizeof name);
-                    snprintf(m->err, sizeof m->err, "%s = %.17g: an output's outer foot must be the range end %.17g",
-                             name, val[r], R->value);
+                    where(e, r, at, sizeof at);
+                    snprintf(m->err, sizeof m->err, "%s%s = %.17g: an output's outer foot must be the range end %.17g",
+                             at, name, val[r], R->value);
                     goto out;
                 }
                 continue;
@@ -160,8 +174,9 @@ tune_pmap *tune_pmap_create(const fz_engine *e, int symmetric)
                 *pk = val[r];
             else if (fabs(*pk - val[r]) > tol) {
                 fz_engine_param_name(e, r, name, sizeof name);
-                snprintf(m->err, sizeof m->err, "%s = %.17g: not shared with its neighbour (%.17g): not a chain",
-                         name, val[r], *pk);
+                where(e, r, at, sizeof at);
+                snprintf(m->err, sizeof m->err, "%s%s = %.17g: not shared with its neighbour (%.17g): not a chain",
+                         at, name, val[r], *pk);
                 goto out;
             }
         }
