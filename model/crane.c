@@ -14,9 +14,11 @@
 #include "crane.h"
 #include "crane_eom_gen.h"
 
-/* Below this radius the radial/tangential split of the swing damping blends
- * smoothly into the tangential rate (P = r r^T / (r.r + eps^2)); it only
- * matters for swings smaller than a fraction of a millimetre. m */
+/* Regularisation of the radial/tangential split of the swing damping at
+ * r = 0 (model/gen/gen_eom.py): the tangential part r_perp (r_perp . r') /
+ * (r.r + eps^2) is the one regularised, so a planar swing (r' parallel to r)
+ * sees D_r exactly, also through r = 0 (tests/test_logs.c planar); only a
+ * swing passing within about eps of r = 0 off a line sees a blend. m */
 #define CRANE_DAMPING_EPS 1e-4
 
 const char *crane_result_to_string(crane_result r)

@@ -21,7 +21,10 @@ Physics (../shared/model.md, thesis eqs 2.8-2.10, 2.19-2.27, 3.21, 5.3-5.9):
   with p_s'' = J q'' + (dJ/dt) q'. Solved as M(x) qf'' = b(x, u).
   Damping: the swing-rate vector splits into radial and tangential parts,
     Q_(r_x,r_y) = -m (D_alpha I2 + (D_r - D_alpha) P) (r_x', r_y'),
-    P = r r^T / (r.r + eps^2)   (eps regularises the undefined split at r = 0),
+    P = (r r^T + eps^2 I2) / (r.r + eps^2)   (eps regularises the undefined
+    split at r = 0; P = I2 - r_perp r_perp^T / (r.r + eps^2), so the tangential
+    part r_perp . r' / |r| is what is regularised: a planar swing, r' parallel
+    to r, has r_perp . r' = 0 and sees D_r exactly, also through r = 0),
     Q_th_s = -I D_theta th_s'.
   Hoist models: none (qh = 0, theta_s frozen), quadratic (thesis eq 3.21),
   exact (r = 0 closed form).
@@ -77,7 +80,7 @@ def build(model):
     M[2, 2] += I
     # damping
     rr = rx**2 + ry**2 + eps**2
-    P = sp.Matrix([[rx * rx, rx * ry], [rx * ry, ry * ry]]) / rr
+    P = sp.Matrix([[rx * rx + eps**2, rx * ry], [rx * ry, ry * ry + eps**2]]) / rr
     rdot = sp.Matrix([qd[5], qd[6]])
     Qs = -m * (Da * rdot + (Dr - Da) * P * rdot)
     Q = sp.Matrix([Qs[0], Qs[1], -I * Dth * qd[7]])
