@@ -453,6 +453,41 @@ static crane_result check_profile(crane_case *c, case_entry *e, int i)
     return CRANE_OK;
 }
 
+/* [inputs] keys of crane logs (model/motion.c, rtg fit): 1 if e is one
+ * (an error is then on the case), 0 otherwise */
+static int log_key(crane_case *c, case_entry *e)
+{
+    static const char *const noise_keys[CRANE_NU + 4] = {"noise_x_v", "noise_y_v", "noise_theta_v_deg", "noise_x_T",
+                                                         "noise_l", "noise_x_s", "noise_y_s", "noise_z_s",
+                                                         "noise_theta_s_deg"};
+    double v;
+    for (int k = 0; k < CRANE_NU + 4; k++)
+        if (!strcmp(e->key, noise_keys[k])) {
+            if (entry_number(c, e, &v)) return 1;
+            if (!(v > 0.0)) { entry_error(c, e, "must be positive, got %g", v); return 1; }
+            c->noise[k] = v * (strstr(e->key, "_deg") ? M_PI / 180.0 : 1.0);
+            return 1;
+        }
+    if (!strcmp(e->key, "clip")) {
+        e->used = 1;
+        if (!strcmp(e->value, "true") || !strcmp(e->value, "1")) c->clip = 1;
+        else if (!strcmp(e->value, "false") || !strcmp(e->value, "0")) c->clip = 0;
+        else entry_error(c, e, "expected true or false, got '%s'", e->value);
+        return 1;
+    }
+    if (!strcmp(e->key, "file_from")) {
+        if (entry_number(c, e, &v)) return 1;
+        c->file_from = v;
+        return 1;
+    }
+    if (!strcmp(e->key, "cable_offset")) {
+        if (entry_number(c, e, &v)) return 1;
+        c->cable_offset = v;
+        return 1;
+    }
+    return 0;
+}
+
 static crane_result read_inputs(crane_case *c)
 {
     case_touch(c, "inputs");
@@ -478,8 +513,12 @@ static crane_result read_inputs(crane_case *c)
             if (entry_number(c, e, &v)) return CRANE_ERR_INPUT;
             if (!(v > 0.0)) return entry_error(c, e, "must be positive, got %g", v);
             c->spline_dt = v;
+        } else if (log_key(c, e)) {
+            if (c->status) return CRANE_ERR_INPUT;
         } else {
-            return entry_error(c, e, "unknown key (known: x_v y_v theta_v_deg x_T l file spline_dt)");
+            return entry_error(c, e, "unknown key (known: x_v y_v theta_v_deg x_T l file spline_dt noise_x_v noise_y_v "
+                                     "noise_theta_v_deg noise_x_T noise_l noise_x_s noise_y_s noise_z_s "
+                                     "noise_theta_s_deg clip file_from cable_offset)");
         }
     }
     return CRANE_OK;
@@ -648,6 +687,7 @@ static void case_defaults(crane_case *c)
     c->sim.dt_rk4 = 0.01;
     c->sim.max_steps = 200000;
     c->spline_dt = 0.5;
+    c->file_from = NAN;
 }
 
 crane_case *crane_case_load(const char *path, int nset, const char *const *sets)
@@ -707,9 +747,13 @@ int case_switch_times(const crane_case *c, double **out)
 {
     int nsw = 0;
     for (int i = 0; i < CRANE_NU; i++) nsw += c->inputs[i].n;
-    double *sw = rtg_malloc((size_t)(nsw + 1) * sizeof *sw);
+    double *sw = rtg_malloc((size_t)(nsw + 2 + CRANE_NU) * sizeof *sw);
     if (!sw) return -1;
     int m = 0;
+    double msw[1 + CRANE_NU];
+    int nm = case_motion_switches(c, msw);
+    for (int k = 0; k < nm; k++)
+        if (msw[k] > 0 && msw[k] < c->sim.t_end) sw[m++] = msw[k];
     for (int i = 0; i < CRANE_NU; i++) {
         double t0 = 0.0;
         for (int k = 0; k < c->inputs[i].n; k++) {

@@ -36,7 +36,13 @@ struct crane_case {
     case_motion *motion;
     crane_move move;
     crane_simopts sim;
+    /* crane logs ([inputs] of motion files; rtg fit) */
+    double noise[CRANE_NU + 4]; /* stated noise of each log column (motors, then x_s y_s z_s theta_s), 0: none */
+    int clip;                   /* [inputs] clip: clip the replayed acceleration to its limit */
+    double file_from;           /* [inputs] file_from: log time of t = 0 (NaN: the first sample) */
+    double cable_offset;        /* [inputs] cable_offset: log's l minus the true cable length, m */
 };
+#define CASE_NMEAS 4 /* measured spreader columns of a log: x_s y_s z_s theta_s */
 
 void case_touch(crane_case *c, const char *section);
 crane_result case_load_motion(crane_case *c);
@@ -46,6 +52,13 @@ void case_free_motion(crane_case *c);
 int case_motion_eval(const crane_case *c, double t, int have[CRANE_NU], double pos[CRANE_NU],
                      double vel[CRANE_NU], double acc[CRANE_NU]);
 void case_motion_range(const crane_case *c, double *t0, double *t1);
+/* times where the replayed motion switches (the log's end, the end of each
+ * motor's braking) into sw (room for 1 + CRANE_NU); returns the count */
+int case_motion_switches(const crane_case *c, double *sw);
+/* the log of the motion file, simulation time: n rows, t[n], cols[k][n] for
+ * k < CRANE_NU + CASE_NMEAS (NULL where the log has no such column). 0 if
+ * the case has no motion file. */
+int case_log(const crane_case *c, size_t *n, const double **t, const double *const **cols);
 /* acceleration of a piecewise profile on the piece that contains t (pieces
  * are [start, start + dur)), 0 after the last */
 double case_profile_at(const crane_profile *pr, double t);

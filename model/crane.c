@@ -274,3 +274,34 @@ void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_N
             x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
 }
+
+int crane_rhs_dpar(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+                   double dfdp[CRANE_NX * CRANE_NPAR])
+{
+    if (domain_check(p, x))
+        return 1;
+    crane_gen_par g;
+    gen_par(p, &g);
+    double M[6], b[3], L[6];
+    DISPATCH(p->hoist, mb, &g, x, u, M, b);
+    if (chol3(M, L))
+        return 1;
+    memset(dfdp, 0, CRANE_NX * CRANE_NPAR * sizeof *dfdp);
+    /* Q_(r_x,r_y) = -m (D_alpha (I - P) + D_r P) r', P = (r r^T + eps^2 I) / (r.r + eps^2)
+     * (model/gen/gen_eom.py); Q_theta_s = -I D_theta theta_s' */
+    const double rx = x[CRANE_R_X], ry = x[CRANE_R_Y], vx = x[CRANE_RATE(CRANE_R_X)], vy = x[CRANE_RATE(CRANE_R_Y)];
+    const double e2 = CRANE_DAMPING_EPS * CRANE_DAMPING_EPS, rr = rx * rx + ry * ry + e2;
+    const double Pv[2] = {((rx * rx + e2) * vx + rx * ry * vy) / rr, (rx * ry * vx + (ry * ry + e2) * vy) / rr};
+    double col[CRANE_NPAR][3] = {
+        {-p->m_s * Pv[0], -p->m_s * Pv[1], 0.0},
+        {-p->m_s * (vx - Pv[0]), -p->m_s * (vy - Pv[1]), 0.0},
+        {0.0, 0.0, p->hoist == CRANE_HOIST_NONE ? 0.0 : -p->I_s * x[CRANE_RATE(CRANE_THETA_S)]},
+    };
+    for (int k = 0; k < CRANE_NPAR; k++) {
+        chol3_solve(L, col[k]);
+        dfdp[CRANE_RATE(CRANE_R_X) * CRANE_NPAR + k] = col[k][0];
+        dfdp[CRANE_RATE(CRANE_R_Y) * CRANE_NPAR + k] = col[k][1];
+        dfdp[CRANE_RATE(CRANE_THETA_S) * CRANE_NPAR + k] = col[k][2];
+    }
+    return 0;
+}

@@ -138,6 +138,24 @@ const crane_limits *crane_case_limits(const crane_case *c);
 const double *crane_case_initial(const crane_case *c);   /* x0[16] */
 const crane_profile *crane_case_inputs(const crane_case *c); /* [CRANE_NU] */
 int crane_case_has_motion_file(const crane_case *c);
+/* How a motion file's motor column was smoothed (model/motion.c): returns 1
+ * and fills out for a motored coordinate the log drives, 0 otherwise. */
+typedef struct crane_motion_fit {
+    int present;
+    const char *column;   /* "x_T", ... */
+    const char *method;   /* "discrepancy" (a noise level was stated) or "gcv" */
+    const char *note;     /* NULL, or why lambda sits at the end of its range */
+    double noise;         /* stated noise (m, rad), 0: none */
+    double lambda;        /* penalty weight on the integral of s''(t)^2, s^3 */
+    double edf;           /* effective degrees of freedom, tr H */
+    double rms;           /* residual RMS of the fit (m, rad) */
+    double peak_vel, t_peak_vel; /* fitted peak |speed| over the replay and when (simulation time) */
+    double peak_acc, t_peak_acc; /* fitted peak |acceleration| (before any clipping) and when */
+    int ncoef, nsamples;
+    int clip;             /* [inputs] clip = true */
+    char excursion[200];  /* with clip: the first limit excursion, or "" */
+} crane_motion_fit;
+int crane_case_motion_fit(const crane_case *c, int coord, crane_motion_fit *out);
 const crane_move *crane_case_move(const crane_case *c);
 const crane_simopts *crane_case_sim(const crane_case *c);
 /* true if the key was given in the file or by --set */
@@ -169,6 +187,11 @@ int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CR
  * (row major). Either may be NULL. */
 int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
                   double xdot[CRANE_NX], double *J, double *Ju);
+/* Parameters with exact sensitivities: d xdot / d par, J[i*CRANE_NPAR + k]
+ * (the damping enters the free accelerations linearly: M^-1 db/dD). */
+enum { CRANE_PAR_D_R = 0, CRANE_PAR_D_ALPHA, CRANE_PAR_D_THETA, CRANE_NPAR };
+int crane_rhs_dpar(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+                   double dfdp[CRANE_NX * CRANE_NPAR]);
 /* Spreader centre position and velocity (global frame) and total energy
  * T + U (J). Any output may be NULL. */
 void crane_spreader(const crane_params *p, const double x[CRANE_NX], double p_s[3], double v_s[3],
@@ -204,12 +227,18 @@ void crane_sim_stats(const crane_sim *s, FILE *f);
 /* Sensitivity request for crane_sim_propagate. Columns of the result, in
  * order: d x1 / d x0[x0_idx[k]] (nx0 of them), d x1 / d ua[k] for
  * ua_idx[k] (nua), d x1 / d ub[k] for ub_idx[k] (nub), then d x1 / d tau
- * when want_tau. Each column has CRANE_NX entries (column major matrix). */
+ * when want_tau, then d x1 / d par for par_idx[k] (npar). Each column has CRANE_NX entries (column major matrix). */
 typedef struct crane_sens_req {
     int nx0; const int *x0_idx;
     int nua; const int *ua_idx;
     int nub; const int *ub_idx;
     int want_tau;
+    /* after tau: d x1 / d par[par_idx[k]] (CRANE_PAR_*), npar of them */
+    int npar; const int *par_idx;
+    /* initial sensitivities, CRANE_NX per column for every column (full
+     * state), or NULL: unit vectors for the x0 columns, zero for the others.
+     * With S0 a chain of segments carries its sensitivities on. */
+    const double *S0;
 } crane_sens_req;
 int crane_sens_count(const crane_sens_req *r);
 

@@ -1,13 +1,37 @@
-/* motion.c: measured motor positions from a CSV, replayed through a
- * least-squares cubic B-spline (GSL gsl_bspline + gsl_multifit_linear).
+/* motion.c: crane logs (measured motor positions, and the measured spreader
+ * for rtg fit) from a CSV, replayed through a penalised regression spline.
  *
  * CSV: a header row naming the columns, "t" (s) and any of x_v y_v theta_v
- * x_T l (m, rad); one row per sample, times strictly increasing. The knots
- * are uniform with spacing [inputs] spline_dt (0.5 s by default): fewer
- * coefficients than samples, so the fit smooths measurement noise. The
- * spline's second derivative drives the motored coordinate; its value and
- * slope at the first sample give the initial position and rate. Time is
- * shifted so that the first sample is t = 0.
+ * x_T l (motors, m, rad) and x_s y_s z_s theta_s (the measured spreader, m,
+ * rad: read for rtg fit, not replayed); one row per sample, times strictly
+ * increasing, no gap longer than 5 median sample intervals.
+ *
+ * Smoothing: each motor column y_i = s(t_i) + noise is fitted by a cubic
+ * B-spline s = sum c_q B_q (GSL gsl_bspline; uniform knots every [inputs]
+ * spline_dt, 0.5 s, at most as many coefficients as samples) minimising
+ *   |y - X c|^2 + lambda |D c|^2
+ * with the penalty |D c|^2 = integral of s''(t)^2 over the log (O'Sullivan's
+ * penalised regression spline: with knots at the samples it is the cubic
+ * smoothing spline, natural at the ends, s'' = 0, so noise at a log's ends
+ * does not turn into acceleration). The normal equations (X'X + lambda
+ * D'D) c = X'y are banded (half-bandwidth 3) and solved by a banded
+ * Cholesky factorisation. lambda:
+ * - with a stated noise level ([inputs] noise_x_T, noise_l, ... in m,
+ *   noise_theta_v_deg in degrees) the discrepancy principle: the largest
+ *   smoothing whose residual RMS equals the noise (bisection on log lambda;
+ *   the residual grows monotonically with lambda);
+ * - otherwise generalised cross-validation, GCV(lambda) = n RSS /
+ *   (n - tr H)^2, H = X (X'X + lambda D'D)^-1 X', minimised over log lambda.
+ * The spline's second derivative drives the motored coordinate; its value and
+ * slope at the start give the initial position and rate. Time: the
+ * simulation's t = 0 is [inputs] file_from (a time of the log's t column;
+ * default its first sample). After the log's last sample each motor brakes
+ * at its [limits] acceleration to rest (none when it ended at rest) and is
+ * held there. The fitted motion is checked against the [limits]
+ * (acceleration, speed, trolley and cable range): beyond them is an error
+ * naming coordinate, time and value, unless [inputs] clip = true, which
+ * clips the replayed acceleration to its limit (the motor then lags the log)
+ * and reports speed and range excursions instead of failing.
  */
 #include <errno.h>
 #include <math.h>
@@ -21,13 +45,24 @@
 #include "case_impl.h"
 
 struct case_motion {
-    double t0, t1;                      /* range after the shift, s */
+    double t0, t1;                      /* fitted range in simulation time (t0 <= 0 < t1), s */
+    double tlog0;                       /* log time of the simulation's t = 0, s */
     gsl_bspline_workspace *bw[CRANE_NU]; /* NULL where the CSV has no column */
     gsl_vector *coef[CRANE_NU];
     gsl_matrix *dB;
+    double amax[CRANE_NU];              /* acceleration limit (clip, braking) */
+    int clip;
+    double p1[CRANE_NU], v1[CRANE_NU];  /* state at t1 */
+    double tstop[CRANE_NU];             /* braking to rest ends at t1 + tstop */
+    crane_motion_fit rep[CRANE_NU];
+    /* the log itself, simulation time (for rtg fit) */
+    size_t n;
+    double *t;
+    double *col[CRANE_NU + CASE_NMEAS]; /* NULL where absent */
 };
 
-static const char *const motion_cols[CRANE_NU] = {"x_v", "y_v", "theta_v", "x_T", "l"};
+static const char *const motion_cols[CRANE_NU + CASE_NMEAS] = {"x_v", "y_v", "theta_v", "x_T", "l",
+                                                               "x_s", "y_s", "z_s", "theta_s"};
 
 static crane_result fail(crane_case *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 #include <stdarg.h>
@@ -63,9 +98,396 @@ void case_free_motion(crane_case *c)
         if (m->bw[i]) gsl_bspline_free(m->bw[i]);
         if (m->coef[i]) gsl_vector_free(m->coef[i]);
     }
+    for (int i = 0; i < CRANE_NU + CASE_NMEAS; i++) rtg_free(m->col[i]);
+    rtg_free(m->t);
     if (m->dB) gsl_matrix_free(m->dB);
     rtg_free(m);
     c->motion = NULL;
+}
+
+/* ---- the penalised regression spline -------------------------------------- */
+
+#define HB 3 /* half-bandwidth of X'X and of the penalty matrix (cubic B-splines) */
+
+/* Banded symmetric positive definite matrix, A[i*(HB+1) + d] = A(i, i+d). */
+typedef struct pspline {
+    size_t n, p;
+    size_t *first;   /* first nonzero basis function of each row of X */
+    double *xv;      /* its 4 values, xv[r*4 + k] */
+    const double *y;
+    double *G;       /* X'X, banded */
+    double *P;       /* the penalty integral of B_i'' B_j'', banded */
+    double *Xty;     /* X'y */
+    double *A, *c, *z;
+    double yy;
+} pspline;
+
+/* in-place banded Cholesky A = R'R (upper R in the same storage); 1 if not positive definite */
+static int band_chol(double *A, size_t p)
+{
+    for (size_t i = 0; i < p; i++) {
+        double d = A[i * (HB + 1)];
+        for (size_t k = (i > HB ? i - HB : 0); k < i; k++) {
+            double r = A[k * (HB + 1) + (i - k)];
+            d -= r * r;
+        }
+        if (!(d > 0.0)) return 1;
+        d = sqrt(d);
+        A[i * (HB + 1)] = d;
+        for (size_t j = i + 1; j <= i + HB && j < p; j++) {
+            double v = A[i * (HB + 1) + (j - i)];
+            for (size_t k = (j > HB ? j - HB : 0); k < i; k++)
+                v -= A[k * (HB + 1) + (i - k)] * A[k * (HB + 1) + (j - k)];
+            A[i * (HB + 1) + (j - i)] = v / d;
+        }
+    }
+    return 0;
+}
+
+/* solve R'R x = b in place */
+static void band_solve(const double *R, size_t p, double *b)
+{
+    for (size_t i = 0; i < p; i++) {
+        double v = b[i];
+        for (size_t k = (i > HB ? i - HB : 0); k < i; k++) v -= R[k * (HB + 1) + (i - k)] * b[k];
+        b[i] = v / R[i * (HB + 1)];
+    }
+    for (size_t ii = p; ii-- > 0;) {
+        double v = b[ii];
+        for (size_t j = ii + 1; j <= ii + HB && j < p; j++) v -= R[ii * (HB + 1) + (j - ii)] * b[j];
+        b[ii] = v / R[ii * (HB + 1)];
+    }
+}
+
+/* fit at lambda: coefficients into ps->c, returns RSS (or -1 if singular);
+ * trH (may be NULL) gets tr H = tr(A^-1 X'X) */
+static double ps_fit(pspline *ps, double lambda, double *trH)
+{
+    size_t p = ps->p;
+    for (size_t i = 0; i < p * (HB + 1); i++) ps->A[i] = ps->G[i] + lambda * ps->P[i];
+    if (band_chol(ps->A, p)) return -1.0;
+    memcpy(ps->c, ps->Xty, p * sizeof *ps->c);
+    band_solve(ps->A, p, ps->c);
+    double rss = 0.0;
+    for (size_t r = 0; r < ps->n; r++) {
+        double f = 0.0;
+        for (int k = 0; k < 4; k++) f += ps->xv[r * 4 + k] * ps->c[ps->first[r] + k];
+        double e = ps->y[r] - f;
+        rss += e * e;
+    }
+    if (trH) {
+        /* tr(A^-1 G) = sum_j (A^-1 G e_j)_j: column j of G has at most 2 HB + 1 entries */
+        double tr = 0.0;
+        for (size_t j = 0; j < p; j++) {
+            memset(ps->z, 0, p * sizeof *ps->z);
+            for (size_t i = (j > HB ? j - HB : 0); i <= j + HB && i < p; i++)
+                ps->z[i] = i <= j ? ps->G[i * (HB + 1) + (j - i)] : ps->G[j * (HB + 1) + (i - j)];
+            band_solve(ps->A, p, ps->z);
+            tr += ps->z[j];
+        }
+        *trH = tr;
+    }
+    return rss;
+}
+
+static double ps_gcv(pspline *ps, double loglam)
+{
+    double tr;
+    double rss = ps_fit(ps, pow(10.0, loglam), &tr);
+    if (rss < 0) return INFINITY;
+    double d = (double)ps->n - tr;
+    return d > 0 ? (double)ps->n * rss / (d * d) : INFINITY;
+}
+
+/* Choose lambda and fit: noise > 0: discrepancy principle, else GCV. The
+ * scale of lambda is tr(X'X)/tr(D'D), searched over 10^-10..10^8 of it. */
+static int ps_choose(pspline *ps, double noise, crane_motion_fit *rep)
+{
+    double tg = 0, tp = 0;
+    for (size_t i = 0; i < ps->p; i++) { tg += ps->G[i * (HB + 1)]; tp += ps->P[i * (HB + 1)]; }
+    const double base = log10(tg / tp);
+    double lo = base - 10.0, hi = base + 8.0, ll;
+    if (noise > 0) {
+        const double target = (double)ps->n * noise * noise;
+        double rlo = ps_fit(ps, pow(10.0, lo), NULL), rhi = ps_fit(ps, pow(10.0, hi), NULL);
+        if (rlo < 0 || rhi < 0) return 1;
+        rep->method = "discrepancy";
+        if (rlo >= target) {
+            ll = lo;
+            rep->note = "the residual exceeds the stated noise even at the least smoothing";
+        } else if (rhi <= target) {
+            ll = hi;
+            rep->note = "the stated noise exceeds the residual of the smoothest fit";
+        } else {
+            for (int it = 0; it < 60; it++) {
+                double mid = 0.5 * (lo + hi);
+                double r = ps_fit(ps, pow(10.0, mid), NULL);
+                if (r < 0) return 1;
+                if (r < target) lo = mid;
+                else hi = mid;
+            }
+            ll = 0.5 * (lo + hi);
+        }
+    } else {
+        rep->method = "gcv";
+        /* grid, then golden section around the best point */
+        double best = INFINITY, bl = lo;
+        for (int k = 0; k <= 36; k++) {
+            double x = lo + (hi - lo) * k / 36.0, g = ps_gcv(ps, x);
+            if (g < best) { best = g; bl = x; }
+        }
+        double a = bl - 0.5, b = bl + 0.5;
+        const double gr = 0.5 * (sqrt(5.0) - 1.0);
+        double x1 = b - gr * (b - a), x2 = a + gr * (b - a), g1 = ps_gcv(ps, x1), g2 = ps_gcv(ps, x2);
+        for (int it = 0; it < 30; it++) {
+            if (g1 < g2) { b = x2; x2 = x1; g2 = g1; x1 = b - gr * (b - a); g1 = ps_gcv(ps, x1); }
+            else { a = x1; x1 = x2; g1 = g2; x2 = a + gr * (b - a); g2 = ps_gcv(ps, x2); }
+        }
+        ll = g1 < g2 ? x1 : x2;
+        if (!(fmin(g1, g2) <= best)) ll = bl;
+    }
+    double tr;
+    double rss = ps_fit(ps, pow(10.0, ll), &tr);
+    if (rss < 0) return 1;
+    rep->lambda = pow(10.0, ll);
+    rep->edf = tr;
+    rep->rms = sqrt(rss / (double)ps->n);
+    return 0;
+}
+
+/* spline value, slope and curvature at t (inside [t0, t1]) */
+static void spline_eval(const case_motion *m, int i, double t, double *p, double *v, double *a)
+{
+    gsl_bspline_deriv_eval(t, 2, m->dB, m->bw[i]);
+    double pp = 0, vv = 0, aa = 0;
+    for (size_t q = 0; q < m->coef[i]->size; q++) {
+        double cq = gsl_vector_get(m->coef[i], q);
+        pp += cq * gsl_matrix_get(m->dB, q, 0);
+        vv += cq * gsl_matrix_get(m->dB, q, 1);
+        aa += cq * gsl_matrix_get(m->dB, q, 2);
+    }
+    *p = pp;
+    *v = vv;
+    *a = aa;
+}
+
+static const char *const coord_name[CRANE_NU] = {"gantry X (x_v)", "gantry Y (y_v)", "gantry yaw (theta_v)",
+                                                  "trolley (x_T)", "hoist (l)"};
+static const char *const acc_key[CRANE_NU] = {"gantry_acc", "gantry_acc", "yaw_acc_deg", "trolley_acc", "hoist_acc"};
+static const char *const vel_key[CRANE_NU] = {"gantry_vel", "gantry_vel", "yaw_vel_deg", "trolley_vel", "hoist_vel"};
+
+/* Scan the replayed part [0, t1] (and the braking after it) against the
+ * limits; peaks into the report. */
+static crane_result check_limits(crane_case *c, const char *path, int i)
+{
+    case_motion *m = c->motion;
+    crane_motion_fit *rep = &m->rep[i];
+    const crane_limits *L = &c->limits;
+    const double deg = i == CRANE_THETA_V ? 180.0 / M_PI : 1.0;
+    const char *unit = i == CRANE_THETA_V ? "deg" : "m";
+    double lo = -INFINITY, hi = INFINITY;
+    const char *rkey = NULL;
+    if (i == CRANE_X_T) { lo = L->trolley_min; hi = L->trolley_max; rkey = "trolley_min/trolley_max"; }
+    if (i == CRANE_L) { lo = L->cable_min; hi = L->cable_max; rkey = "cable_min/cable_max"; }
+    double span = m->t1;
+    size_t nstep = (size_t)fmin(2e5, ceil(span / (c->spline_dt / 20.0)));
+    if (nstep < 200) nstep = 200;
+    const double tol = 1e-9;
+    for (size_t k = 0; k <= nstep; k++) {
+        double t = span * (double)k / (double)nstep, p, v, a;
+        spline_eval(m, i, t, &p, &v, &a);
+        if (fabs(v) > rep->peak_vel) { rep->peak_vel = fabs(v); rep->t_peak_vel = t; }
+        if (fabs(a) > rep->peak_acc) { rep->peak_acc = fabs(a); rep->t_peak_acc = t; }
+        const char *what = NULL;
+        char lim[160] = "";
+        double val = 0;
+        if (fabs(a) > L->acc[i] * (1.0 + tol) && !m->clip) {
+            what = "acceleration";
+            val = a * deg;
+            snprintf(lim, sizeof lim, "[limits] %s = %g", acc_key[i], L->acc[i] * deg);
+        } else if (fabs(v) > L->vel[i] * (1.0 + tol)) {
+            what = "speed";
+            val = v * deg;
+            snprintf(lim, sizeof lim, "[limits] %s = %g", vel_key[i], L->vel[i] * deg);
+        } else if (p < lo - 1e-9 || p > hi + 1e-9) {
+            what = "position";
+            val = p;
+            snprintf(lim, sizeof lim, "the range [%g, %g] %s ([limits] %s)", lo, hi, unit, rkey);
+        }
+        if (what) {
+            if (m->clip) {
+                if (!rep->excursion[0])
+                    snprintf(rep->excursion, sizeof rep->excursion, "fitted %s %.4g at t = %.3f s beyond %s", what,
+                             val, t + m->tlog0, lim);
+                continue;
+            }
+            return fail(c, "%s: column %s: the fitted %s motion reaches %s %.4g at t = %.3f s (log time), beyond %s "
+                           "(residual RMS %.3g, smoothing %s): state the log's noise ([inputs] noise_%s) or set "
+                           "[inputs] clip = true to clip the replayed acceleration",
+                        path, motion_cols[i], coord_name[i], what, val, t + m->tlog0, lim, rep->rms * deg,
+                        rep->method, i == CRANE_THETA_V ? "theta_v_deg" : motion_cols[i]);
+        }
+    }
+    /* braking to rest after the last sample */
+    double p1 = m->p1[i], v1 = m->v1[i];
+    double pstop = p1 + (v1 >= 0 ? 1.0 : -1.0) * v1 * v1 / (2.0 * m->amax[i]);
+    if ((pstop < lo - 1e-9 || pstop > hi + 1e-9) && !m->clip)
+        return fail(c, "%s: column %s: the log ends moving at %.4g; braking at [limits] %s it stops at %.4g %s at "
+                       "t = %.3f s, outside [%g, %g] %s",
+                    path, motion_cols[i], v1 * deg, acc_key[i], pstop, unit, m->t1 + m->tstop[i] + m->tlog0, lo, hi,
+                    unit);
+    return CRANE_OK;
+}
+
+static crane_result fit_log(crane_case *c, const char *path, const double *data, size_t nrow, int ncol, int tcol,
+                            const int *col_of)
+{
+    case_motion *m = rtg_calloc(1, sizeof *m);
+    if (!m) return CRANE_ERR_NOMEM;
+    c->motion = m;
+    const double tfirst = data[tcol], tlast = data[(nrow - 1) * (size_t)ncol + tcol];
+    /* gaps: longer than 5 median intervals */
+    double *dt = rtg_malloc((nrow - 1) * sizeof *dt);
+    if (!dt) return CRANE_ERR_NOMEM;
+    for (size_t r = 0; r + 1 < nrow; r++) dt[r] = data[(r + 1) * (size_t)ncol + tcol] - data[r * (size_t)ncol + tcol];
+    double med = rtg_median(dt, nrow - 1);
+    for (size_t r = 0; r + 1 < nrow; r++) {
+        double a = data[r * (size_t)ncol + tcol], b = data[(r + 1) * (size_t)ncol + tcol];
+        if (b - a > 5.0 * med) {
+            rtg_free(dt);
+            return fail(c, "%s: a gap of %g s between the samples at t = %g s and t = %g s (the median sample "
+                           "interval is %g s): the log must be sampled without gaps (split it, or give --from after "
+                           "the gap)",
+                        path, b - a, a, b, med);
+        }
+    }
+    rtg_free(dt);
+    double tstart = isnan(c->file_from) ? tfirst : c->file_from;
+    if (!(tstart >= tfirst && tstart < tlast))
+        return crane_case_fail(c, "inputs", "file_from", "%g s is outside the log's time range [%g, %g] s", tstart,
+                               tfirst, tlast);
+    m->tlog0 = tstart;
+    m->t0 = tfirst - tstart;
+    m->t1 = tlast - tstart;
+    m->clip = c->clip;
+    m->n = nrow;
+    m->t = rtg_malloc(nrow * sizeof *m->t);
+    if (!m->t) return CRANE_ERR_NOMEM;
+    for (size_t r = 0; r < nrow; r++) m->t[r] = data[r * (size_t)ncol + tcol] - tstart;
+    for (int j = 0; j < ncol; j++) {
+        int k = col_of[j];
+        if (k < 0) continue;
+        m->col[k] = rtg_malloc(nrow * sizeof *m->col[k]);
+        if (!m->col[k]) return CRANE_ERR_NOMEM;
+        for (size_t r = 0; r < nrow; r++) m->col[k][r] = data[r * (size_t)ncol + j];
+    }
+    /* knots every spline_dt, but no more than the samples can fix (nbreak + 2
+     * coefficients <= nrow); clamped in floating point first, since a long
+     * log over a tiny spline_dt does not fit a size_t */
+    double span = m->t1 - m->t0;
+    double nb = ceil(span / c->spline_dt) + 1.0;
+    size_t nbreak = nb < (double)nrow ? (size_t)nb : nrow;
+    if (nbreak < 2) nbreak = 2;
+    if (nbreak > 2 && nbreak + 2 > nrow) nbreak = nrow > 4 ? nrow - 2 : 2;
+    const size_t p = nbreak + 2;
+    m->dB = gsl_matrix_alloc(p, 3);
+    gsl_vector *B4 = gsl_vector_alloc(4);
+    pspline ps = {0};
+    ps.n = nrow;
+    ps.p = p;
+    ps.first = rtg_malloc(nrow * sizeof *ps.first);
+    ps.xv = rtg_malloc(nrow * 4 * sizeof *ps.xv);
+    ps.G = rtg_calloc(p * (HB + 1), sizeof *ps.G);
+    ps.P = rtg_calloc(p * (HB + 1), sizeof *ps.P);
+    ps.A = rtg_malloc(p * (HB + 1) * sizeof *ps.A);
+    ps.Xty = rtg_malloc(p * sizeof *ps.Xty);
+    ps.c = rtg_malloc(p * sizeof *ps.c);
+    ps.z = rtg_malloc(p * sizeof *ps.z);
+    crane_result rc = CRANE_OK;
+    if (!m->dB || !B4 || !ps.first || !ps.xv || !ps.G || !ps.P || !ps.A || !ps.Xty || !ps.c || !ps.z)
+        rc = CRANE_ERR_NOMEM;
+    /* D'D of the second differences (1, -2, 1), banded */
+    int first_col = 1;
+    for (int j = 0; j < ncol && !rc; j++) {
+        int k = col_of[j];
+        if (k < 0 || k >= CRANE_NU) continue;
+        m->bw[k] = gsl_bspline_alloc(4, nbreak);
+        m->coef[k] = gsl_vector_alloc(p);
+        if (!m->bw[k] || !m->coef[k]) { rc = CRANE_ERR_NOMEM; break; }
+        gsl_bspline_knots_uniform(m->t0, m->t1, m->bw[k]);
+        if (first_col) {
+            /* the same knots for every column: X, X'X once */
+            for (size_t r = 0; r < nrow; r++) {
+                size_t istart, iend;
+                if (gsl_bspline_eval_nonzero(m->t[r], B4, &istart, &iend, m->bw[k])) { rc = CRANE_ERR_NOMEM; break; }
+                ps.first[r] = istart;
+                for (int q = 0; q < 4; q++) ps.xv[r * 4 + q] = gsl_vector_get(B4, (size_t)q);
+            }
+            if (rc) break;
+            for (size_t r = 0; r < nrow; r++)
+                for (int a = 0; a < 4; a++)
+                    for (int b = a; b < 4; b++)
+                        ps.G[(ps.first[r] + (size_t)a) * (HB + 1) + (size_t)(b - a)] += ps.xv[r * 4 + a] * ps.xv[r * 4 + b];
+            /* the penalty integral of s''^2: B'' is linear on each knot
+             * interval, so 2-point Gauss-Legendre is exact */
+            gsl_matrix *dB4 = gsl_matrix_alloc(4, 3);
+            if (!dB4) { rc = CRANE_ERR_NOMEM; break; }
+            const double h = (m->t1 - m->t0) / (double)(nbreak - 1), gq = 0.5 / sqrt(3.0);
+            for (size_t iv = 0; iv + 1 < nbreak; iv++)
+                for (int g = 0; g < 2; g++) {
+                    double tq = m->t0 + h * ((double)iv + 0.5 + (g ? gq : -gq));
+                    size_t istart, iend;
+                    gsl_bspline_deriv_eval_nonzero(tq, 2, dB4, &istart, &iend, m->bw[k]);
+                    for (int a = 0; a < 4; a++)
+                        for (int b = a; b < 4; b++)
+                            ps.P[(istart + (size_t)a) * (HB + 1) + (size_t)(b - a)] +=
+                                0.5 * h * gsl_matrix_get(dB4, (size_t)a, 2) * gsl_matrix_get(dB4, (size_t)b, 2);
+                }
+            gsl_matrix_free(dB4);
+            first_col = 0;
+        }
+        ps.y = m->col[k];
+        memset(ps.Xty, 0, p * sizeof *ps.Xty);
+        for (size_t r = 0; r < nrow; r++)
+            for (int a = 0; a < 4; a++) ps.Xty[ps.first[r] + (size_t)a] += ps.xv[r * 4 + a] * ps.y[r];
+        crane_motion_fit *rep = &m->rep[k];
+        rep->present = 1;
+        rep->column = motion_cols[k];
+        rep->noise = c->noise[k] > 0 ? c->noise[k] : 0.0;
+        rep->ncoef = (int)p;
+        rep->nsamples = (int)nrow;
+        rep->clip = c->clip;
+        if (ps_choose(&ps, rep->noise, rep)) {
+            rc = fail(c, "%s: the spline fit of column '%s' failed (singular system)", path, motion_cols[k]);
+            break;
+        }
+        for (size_t q = 0; q < p; q++) gsl_vector_set(m->coef[k], q, ps.c[q]);
+        m->amax[k] = c->limits.acc[k];
+        double a1;
+        spline_eval(m, k, m->t1, &m->p1[k], &m->v1[k], &a1);
+        m->tstop[k] = fabs(m->v1[k]) / m->amax[k];
+        rc = check_limits(c, path, k);
+    }
+    gsl_vector_free(B4);
+    rtg_free(ps.first);
+    rtg_free(ps.xv);
+    rtg_free(ps.G);
+    rtg_free(ps.P);
+    rtg_free(ps.A);
+    rtg_free(ps.Xty);
+    rtg_free(ps.c);
+    rtg_free(ps.z);
+    if (!rc) {
+        int have[CRANE_NU];
+        double pos[CRANE_NU], vel[CRANE_NU], acc[CRANE_NU];
+        case_motion_eval(c, 0.0, have, pos, vel, acc);
+        for (int i = 0; i < CRANE_NU; i++)
+            if (have[i]) {
+                c->x0[i] = pos[i] - (i == CRANE_L ? c->cable_offset : 0.0);
+                c->x0[CRANE_RATE(i)] = vel[i];
+            }
+    }
+    return rc;
 }
 
 crane_result case_load_motion(crane_case *c)
@@ -99,17 +521,29 @@ crane_result case_load_motion(crane_case *c)
         if (ncol == 16) { rc = fail(c, "%s:1: too many columns", path); goto out; }
         int k = -2;
         if (!strcmp(tok, "t")) { k = -1; tcol = ncol; }
-        for (int i = 0; i < CRANE_NU; i++)
+        for (int i = 0; i < CRANE_NU + CASE_NMEAS; i++)
             if (!strcmp(tok, motion_cols[i])) k = i;
         if (k == -2) {
-            rc = fail(c, "%s:1: unknown column '%s' (known: t x_v y_v theta_v x_T l)", path, tok);
+            rc = fail(c, "%s:1: unknown column '%s' (known: t x_v y_v theta_v x_T l x_s y_s z_s theta_s)", path, tok);
             goto out;
         }
         for (int j = 0; j < ncol; j++)
             if (col_of[j] == k) { rc = fail(c, "%s:1: column '%s' given twice", path, tok); goto out; }
         col_of[ncol++] = k;
     }
-    if (tcol < 0 || ncol < 2) { rc = fail(c, "%s:1: need a 't' column and at least one motor column", path); goto out; }
+    int nmotor = 0;
+    for (int j = 0; j < ncol; j++)
+        if (col_of[j] >= 0 && col_of[j] < CRANE_NU) {
+            nmotor++;
+            case_entry *pe = c->input_entry[col_of[j]];
+            if (pe) {
+                rc = fail(c, "%s:%d: [inputs] %s: a profile for a coordinate the motion file '%s' also drives "
+                          "(column %s): give one or the other",
+                          pe->file, pe->line, pe->key, path, motion_cols[col_of[j]]);
+                goto out;
+            }
+        }
+    if (tcol < 0 || nmotor < 1) { rc = fail(c, "%s:1: need a 't' column and at least one motor column (x_v y_v theta_v x_T l)", path); goto out; }
     while (fgets(line, sizeof line, f)) {
         lineno++;
         char *s = line;
@@ -148,59 +582,7 @@ crane_result case_load_motion(crane_case *c)
         nrow++;
     }
     if (nrow < 8) { rc = fail(c, "%s: need at least 8 samples, got %zu", path, nrow); goto out; }
-    case_motion *m = rtg_calloc(1, sizeof *m);
-    if (!m) { rc = CRANE_ERR_NOMEM; goto out; }
-    c->motion = m;
-    double tfirst = data[tcol], tlast = data[(nrow - 1) * (size_t)ncol + tcol];
-    m->t0 = 0.0;
-    m->t1 = tlast - tfirst;
-    /* knots every spline_dt, but no more than the samples can fix (nbreak + 2
-     * coefficients <= nrow); clamped in floating point first, since a long
-     * log over a tiny spline_dt does not fit a size_t */
-    double nb = ceil(m->t1 / c->spline_dt) + 1.0;
-    size_t nbreak = nb < (double)nrow ? (size_t)nb : nrow;
-    if (nbreak < 2) nbreak = 2;
-    if (nbreak > 2 && nbreak + 2 > nrow) nbreak = nrow > 4 ? nrow - 2 : 2;
-    m->dB = gsl_matrix_alloc(nbreak + 2, 3);
-    gsl_vector *B = gsl_vector_alloc(nbreak + 2);
-    gsl_matrix *X = gsl_matrix_alloc(nrow, nbreak + 2);
-    gsl_vector *y = gsl_vector_alloc(nrow);
-    gsl_matrix *cov = gsl_matrix_alloc(nbreak + 2, nbreak + 2);
-    gsl_multifit_linear_workspace *mw = gsl_multifit_linear_alloc(nrow, nbreak + 2);
-    if (!m->dB || !B || !X || !y || !cov || !mw) rc = CRANE_ERR_NOMEM;
-    for (int j = 0; j < ncol && !rc; j++) {
-        int k = col_of[j];
-        if (k < 0) continue;
-        m->bw[k] = gsl_bspline_alloc(4, nbreak);
-        m->coef[k] = gsl_vector_alloc(nbreak + 2);
-        if (!m->bw[k] || !m->coef[k]) { rc = CRANE_ERR_NOMEM; break; }
-        gsl_bspline_knots_uniform(m->t0, m->t1, m->bw[k]);
-        for (size_t r = 0; r < nrow; r++) {
-            gsl_bspline_eval(data[r * (size_t)ncol + tcol] - tfirst, B, m->bw[k]);
-            for (size_t q = 0; q < nbreak + 2; q++) gsl_matrix_set(X, r, q, gsl_vector_get(B, q));
-            gsl_vector_set(y, r, data[r * (size_t)ncol + j]);
-        }
-        double chisq;
-        if (gsl_multifit_linear(X, y, m->coef[k], cov, &chisq, mw)) {
-            rc = fail(c, "%s: the spline fit of column '%s' failed", path, motion_cols[k]);
-            break;
-        }
-    }
-    gsl_vector_free(B);
-    gsl_matrix_free(X);
-    gsl_vector_free(y);
-    gsl_matrix_free(cov);
-    gsl_multifit_linear_free(mw);
-    if (!rc) {
-        int have[CRANE_NU];
-        double pos[CRANE_NU], vel[CRANE_NU], acc[CRANE_NU];
-        case_motion_eval(c, 0.0, have, pos, vel, acc);
-        for (int i = 0; i < CRANE_NU; i++)
-            if (have[i]) {
-                c->x0[i] = pos[i];
-                c->x0[CRANE_RATE(i)] = vel[i];
-            }
-    }
+    rc = fit_log(c, path, data, nrow, ncol, tcol, col_of);
 out:
     gsl_set_error_handler(old);
     if (rc == CRANE_ERR_NOMEM) { c->status = rc; snprintf(c->err, sizeof c->err, "out of memory"); }
@@ -217,19 +599,21 @@ int case_motion_eval(const crane_case *c, double t, int have[CRANE_NU], double p
     for (int i = 0; i < CRANE_NU; i++) {
         have[i] = m && m->bw[i];
         if (!have[i]) continue;
-        double tt = t < m->t0 ? m->t0 : t > m->t1 ? m->t1 : t;
-        gsl_bspline_deriv_eval(tt, 2, m->dB, m->bw[i]);
-        double p = 0, v = 0, a = 0;
-        for (size_t q = 0; q < m->coef[i]->size; q++) {
-            double cq = gsl_vector_get(m->coef[i], q);
-            p += cq * gsl_matrix_get(m->dB, q, 0);
-            v += cq * gsl_matrix_get(m->dB, q, 1);
-            a += cq * gsl_matrix_get(m->dB, q, 2);
+        double p, v, a;
+        if (t <= m->t1) {
+            spline_eval(m, i, t < m->t0 ? m->t0 : t, &p, &v, &a);
+            if (m->clip) a = fmax(-m->amax[i], fmin(m->amax[i], a));
+        } else {
+            /* braking at the acceleration limit to rest, then held */
+            double s = m->v1[i] >= 0 ? 1.0 : -1.0, tb = fmin(t - m->t1, m->tstop[i]);
+            a = t - m->t1 < m->tstop[i] ? -s * m->amax[i] : 0.0;
+            v = m->v1[i] - s * m->amax[i] * tb;
+            p = m->p1[i] + m->v1[i] * tb - 0.5 * s * m->amax[i] * tb * tb;
+            if (!(t - m->t1 < m->tstop[i])) v = 0.0;
         }
-        if (t > m->t1) { p += v * (t - m->t1); a = 0.0; }
         pos[i] = p;
         vel[i] = v;
-        acc[i] = (t > m->t1 || t < m->t0) ? 0.0 : a;
+        acc[i] = a;
     }
     return 0;
 }
@@ -238,4 +622,32 @@ void case_motion_range(const crane_case *c, double *t0, double *t1)
 {
     *t0 = c->motion ? c->motion->t0 : 0.0;
     *t1 = c->motion ? c->motion->t1 : 0.0;
+}
+
+int case_motion_switches(const crane_case *c, double *sw)
+{
+    case_motion *m = c->motion;
+    if (!m) return 0;
+    int n = 0;
+    sw[n++] = m->t1;
+    for (int i = 0; i < CRANE_NU; i++)
+        if (m->bw[i] && m->tstop[i] > 0) sw[n++] = m->t1 + m->tstop[i];
+    return n;
+}
+
+int crane_case_motion_fit(const crane_case *c, int coord, crane_motion_fit *out)
+{
+    memset(out, 0, sizeof *out);
+    if (!c->motion || coord < 0 || coord >= CRANE_NU || !c->motion->bw[coord]) return 0;
+    *out = c->motion->rep[coord];
+    return 1;
+}
+
+int case_log(const crane_case *c, size_t *n, const double **t, const double *const **cols)
+{
+    if (!c->motion) return 0;
+    *n = c->motion->n;
+    *t = c->motion->t;
+    *cols = (const double *const *)c->motion->col;
+    return 1;
 }

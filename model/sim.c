@@ -31,7 +31,7 @@
 #include "cv_impl.h"
 #include "crane.h"
 
-#define MAX_SENS (CRANE_NX + 2 * CRANE_NU + 1)
+#define MAX_SENS (CRANE_NX + 2 * CRANE_NU + 1 + CRANE_NPAR)
 
 struct crane_sim {
     SUNContext ctx;
@@ -56,8 +56,9 @@ struct crane_sim {
     int has_ub;        /* segment inputs linear from ua to ub (else constant ua) */
     double sigma;      /* time scale: tau in segment mode, 1 otherwise */
     double ua[CRANE_NU], slope[CRANE_NU];
-    int ncol_x0, ncol_ua, ncol_ub, want_tau;
-    int idx_x0[CRANE_NX], idx_ua[CRANE_NU], idx_ub[CRANE_NU];
+    int ncol_x0, ncol_ua, ncol_ub, want_tau, ncol_par;
+    int idx_x0[CRANE_NX], idx_ua[CRANE_NU], idx_ub[CRANE_NU], idx_par[CRANE_NPAR];
+    const double *S0;  /* initial sensitivities (full-state columns), or NULL */
     double z_stop;
     const crane_case *motion; /* real-time mode with a spline input */
     long nsteps;
@@ -170,9 +171,20 @@ static int cv_sens(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector *y
             for (int i = 0; i < n; i++) dS[i] += sg * t * Ju[i * CRANE_NU + q];
             continue;
         }
-        /* d(tau f)/dtau = f = ydot / tau */
-        const double *fd = N_VGetArrayPointer(ydot);
-        for (int i = 0; i < n; i++) dS[i] += fd[i] / sg;
+        c -= s->ncol_ub;
+        if (c == 0 && s->want_tau) {
+            /* d(tau f)/dtau = f = ydot / tau */
+            const double *fd = N_VGetArrayPointer(ydot);
+            for (int i = 0; i < n; i++) dS[i] += fd[i] / sg;
+            continue;
+        }
+        c -= s->want_tau ? 1 : 0;
+        if (c < s->ncol_par) {
+            double dfp[CRANE_NX * CRANE_NPAR];
+            if (crane_rhs_dpar(&s->par, x, u, dfp)) return 1;
+            int q = s->idx_par[c];
+            for (int i = 0; i < n; i++) dS[i] += sg * dfp[s->full_of[i] * CRANE_NPAR + q];
+        }
     }
     return 0;
 }
@@ -357,7 +369,9 @@ static crane_result setup_sens(crane_sim *s, int ns)
     if (s->ns_alloc == ns) {
         for (int k = 0; k < ns; k++) {
             N_VConst(0.0, s->yS[k]);
-            if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
+            if (s->S0)
+                for (int q = 0; q < s->n; q++) N_VGetArrayPointer(s->yS[k])[q] = s->S0[(size_t)k * CRANE_NX + s->full_of[q]];
+            else if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
         }
         flag = CVodeSensReInit(s->cv, CV_STAGGERED, s->yS);
     } else {
@@ -372,7 +386,9 @@ static crane_result setup_sens(crane_sim *s, int ns)
         s->ns_alloc = ns;
         for (int k = 0; k < ns; k++) {
             N_VConst(0.0, s->yS[k]);
-            if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
+            if (s->S0)
+                for (int q = 0; q < s->n; q++) N_VGetArrayPointer(s->yS[k])[q] = s->S0[(size_t)k * CRANE_NX + s->full_of[q]];
+            else if (k < s->ncol_x0) N_VGetArrayPointer(s->yS[k])[s->idx_x0[k]] = 1.0;
         }
         flag = CVodeSensInit(s->cv, ns, CV_STAGGERED, cv_sens, s->yS);
         if (!flag) {
@@ -425,7 +441,8 @@ crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const 
         }
     if (nsamp < 1) nsamp = 1;
     int ns = S ? crane_sens_count(sens) : 0;
-    if (ns > MAX_SENS || (sens && (sens->nx0 > CRANE_NX || sens->nua > CRANE_NU || sens->nub > CRANE_NU))) {
+    if (ns > MAX_SENS || (sens && (sens->nx0 > CRANE_NX || sens->nua > CRANE_NU || sens->nub > CRANE_NU ||
+                                   sens->npar < 0 || sens->npar > CRANE_NPAR))) {
         sim_error(s, "too many sensitivities requested");
         return CRANE_ERR_INPUT;
     }
@@ -442,8 +459,18 @@ crane_result crane_sim_propagate(crane_sim *s, const double x0[CRANE_NX], const 
         s->ua[i] = ua[i];
         s->slope[i] = ub ? ub[i] - ua[i] : 0.0;
     }
-    s->ncol_x0 = s->ncol_ua = s->ncol_ub = s->want_tau = 0;
+    s->ncol_x0 = s->ncol_ua = s->ncol_ub = s->want_tau = s->ncol_par = 0;
+    s->S0 = NULL;
     if (ns) {
+        s->S0 = sens->S0;
+        s->ncol_par = sens->npar;
+        for (int k = 0; k < sens->npar; k++) {
+            if (sens->par_idx[k] < 0 || sens->par_idx[k] >= CRANE_NPAR) {
+                sim_error(s, "sensitivity to parameter %d requested (0 to %d)", sens->par_idx[k], CRANE_NPAR - 1);
+                return CRANE_ERR_INPUT;
+            }
+            s->idx_par[k] = sens->par_idx[k];
+        }
         s->ncol_x0 = sens->nx0;
         s->ncol_ua = sens->nua;
         s->ncol_ub = sens->nub;
@@ -525,7 +552,7 @@ crane_result crane_sim_profile(crane_sim *s, const double x0[CRANE_NX], int nseg
     int all_x[CRANE_NX], all_u[CRANE_NU];
     for (int i = 0; i < CRANE_NX; i++) all_x[i] = i;
     for (int i = 0; i < CRANE_NU; i++) all_u[i] = i;
-    const crane_sens_req req = {CRANE_NX, all_x, CRANE_NU, all_u, 0, NULL, 1};
+    const crane_sens_req req = {CRANE_NX, all_x, CRANE_NU, all_u, 0, NULL, 1, 0, NULL, NULL};
     const int ns = crane_sens_count(&req);
     double *S = rtg_malloc((size_t)ns * CRANE_NX * sizeof *S);
     double *Phi = rtg_malloc(CRANE_NX * CRANE_NX * sizeof *Phi);

@@ -666,7 +666,7 @@ static int compute(plan *p, const double *z)
         double x[CRANE_NX], u[CRANE_NU];
         full_state(p, z, k, x);
         seg_input(p, z, k, u);
-        crane_sens_req req = {k == 0 ? 0 : na, xidx, nu, uidx, 0, NULL, 1};
+        crane_sens_req req = {k == 0 ? 0 : na, xidx, nu, uidx, 0, NULL, 1, 0, NULL, NULL};
         if (crane_sim_propagate(p->sim, x, u, NULL, tau, p->nsamp, p->seg_x + (size_t)k * p->seg_xstride, &req,
                                 p->seg_S + (size_t)k * p->seg_Sstride, INFINITY, NULL) != CRANE_OK)
             ok = 0;

@@ -5,7 +5,15 @@
  *            independent ODE in the swing angle, r_x = l sin phi, integrated
  *            by GSL's rk8pd at 1e-13), for hoist models none and quadratic:
  *            within 1e-6 m over 30 s
- * Run: test_logs NAME [ARGS]
+ *   replay   a known simulated run (trolley 0.6 m/s and lowering 0.24 m/s,
+ *            initial swing 0.3 m, D_r = 0.3 1/s, 30 s) logged at 2 Hz, every
+ *            column quantised in 4 cm steps plus 1 cm Gaussian noise
+ *            (tests/test_logs.c make_log, seed fixed): replayed with the
+ *            stated noise, the spreader x_s is within 1.5 x the log's noise
+ *            floor (RMS of measured minus true x_s) of the measured x_s; the
+ *            motion is held at rest after the log; the fitted peak speed is
+ *            within 5% of the true one
+ * Run: test_logs NAME [DIR]
  */
 #include <math.h>
 #include <stdio.h>
@@ -92,13 +100,164 @@ static void test_planar(void)
     }
 }
 
+/* ---- a known run, logged ---------------------------------------------------- */
+
+#define LOG_Q 0.04      /* quantisation step, m */
+#define LOG_SIGMA 0.01  /* Gaussian noise, m */
+#define LOG_DT 0.5      /* 2 Hz */
+#define LOG_T 30.0
+#define TRUE_DR 0.3
+#define TRUE_RX 0.3
+#define TRUE_VRX 0.1
+#define TRUE_VMAX 0.6
+static const char *const truth_sets[] = {
+    "crane.damping_r=0.3", "initial.l=6", "initial.x_T=-5", "initial.r_x=0.3", "initial.v_r_x=0.1",
+    "inputs.x_T=0.2 for 3, 0 for 5, -0.2 for 3", "inputs.l=0.08 for 3, 0 for 4, -0.08 for 3",
+    "sim.t_end=30", "sim.dt_out=0.5", "sim.rtol=1e-10", "sim.atol=1e-12"};
+#define NTRUTH ((int)(sizeof truth_sets / sizeof truth_sets[0]))
+
+typedef struct run {
+    int n;
+    double t[256], xT[256], l[256], xs[256], zs[256];
+} run;
+
+static int rec_run(void *user, const crane_sample *smp)
+{
+    run *r = user;
+    if (r->n < 256) {
+        r->t[r->n] = smp->t;
+        r->xT[r->n] = smp->x[CRANE_X_T];
+        r->l[r->n] = smp->x[CRANE_L];
+        r->xs[r->n] = smp->p_s[0];
+        r->zs[r->n] = smp->p_s[2];
+        r->n++;
+    }
+    return 0;
+}
+
+static unsigned long long rng_state = 12345;
+static double urand(void)
+{
+    rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return ((rng_state >> 11) + 0.5) / 9007199254740992.0;
+}
+static double gauss(void) { return sqrt(-2.0 * log(urand())) * cos(2.0 * M_PI * urand()); }
+static double measure(double v) { return LOG_Q * round(v / LOG_Q) + LOG_SIGMA * gauss(); }
+
+/* the true run into *truth, the log (t,x_T,l,x_s,z_s; log clock starting at
+ * 100 s) into DIR/log.csv; floor[] = RMS(measured - true) of x_T, l, x_s, z_s */
+static void make_log(const char *dir, run *truth, double floor_[4])
+{
+    crane_case *c = crane_case_load(NULL, NTRUTH, truth_sets);
+    CHECK(crane_case_status(c) == CRANE_OK, "truth case: %s", crane_case_error(c));
+    char err[512];
+    truth->n = 0;
+    CHECK(crane_simulate_case(c, rec_run, truth, err, sizeof err) == CRANE_OK, "truth: %s", err);
+    crane_case_free(c);
+    char path[600];
+    snprintf(path, sizeof path, "%s/log.csv", dir);
+    FILE *f = fopen(path, "w");
+    fprintf(f, "t,x_T,l,x_s,z_s\n");
+    double ss[4] = {0};
+    rng_state = 12345;
+    for (int k = 0; k < truth->n; k++) {
+        double v[4] = {truth->xT[k], truth->l[k], truth->xs[k], truth->zs[k]}, mv[4];
+        for (int j = 0; j < 4; j++) {
+            mv[j] = measure(v[j]);
+            ss[j] += (mv[j] - v[j]) * (mv[j] - v[j]);
+        }
+        fprintf(f, "%.2f,%.6f,%.6f,%.6f,%.6f\n", 100.0 + truth->t[k], mv[0], mv[1], mv[2], mv[3]);
+    }
+    fclose(f);
+    for (int j = 0; j < 4; j++) floor_[j] = sqrt(ss[j] / truth->n);
+}
+
+static double *read_col(const char *path, int col, int *n)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return NULL;
+    char line[1024];
+    double *v = calloc(4096, sizeof *v);
+    *n = 0;
+    if (!fgets(line, sizeof line, f)) { fclose(f); return v; }
+    while (fgets(line, sizeof line, f) && *n < 4096) {
+        char *s = line;
+        for (int j = 0; j < col; j++) {
+            s = strchr(s, ',');
+            if (!s) break;
+            s++;
+        }
+        if (s) v[(*n)++] = strtod(s, NULL);
+    }
+    fclose(f);
+    return v;
+}
+
+static void test_replay(const char *dir)
+{
+    run *truth = calloc(1, sizeof *truth);
+    double fl[4];
+    make_log(dir, truth, fl);
+    const double noise = sqrt(LOG_Q * LOG_Q / 12.0 + LOG_SIGMA * LOG_SIGMA);
+    char ini[600];
+    snprintf(ini, sizeof ini, "%s/replay.ini", dir);
+    FILE *f = fopen(ini, "w");
+    fprintf(f, "[crane]\ndamping_r = %g\n[initial]\nr_x = %g\nv_r_x = %g\n[inputs]\nfile = log.csv\n"
+               "noise_x_T = %.6f\nnoise_l = %.6f\n[sim]\nt_end = 40\ndt_out = 0.5\nrtol = 1e-10\natol = 1e-12\n",
+            TRUE_DR, TRUE_RX, TRUE_VRX, noise, noise);
+    fclose(f);
+    crane_case *c = crane_case_load(ini, 0, NULL);
+    CHECK(crane_case_status(c) == CRANE_OK, "replay case: %s", crane_case_error(c));
+    printf("replay: noise floors x_T %.4f l %.4f x_s %.4f z_s %.4f m (stated %.4f)\n", fl[0], fl[1], fl[2], fl[3], noise);
+    if (crane_case_status(c)) { crane_case_free(c); free(truth); return; }
+    run *rp = calloc(1, sizeof *rp);
+    char err[512];
+    CHECK(crane_simulate_case(c, rec_run, rp, err, sizeof err) == CRANE_OK, "replay: %s", err);
+    crane_motion_fit mf;
+    CHECK(crane_case_motion_fit(c, CRANE_X_T, &mf) == 1, "no fit report for x_T");
+    printf("replay: x_T smoothed by %s, lambda %.3g, edf %.1f of %d coefficients, residual RMS %.4f m (noise %.4f), "
+           "peak speed %.3f m/s at %.2f s (true %.3f), peak acc %.3f m/s^2 at %.2f s\n",
+           mf.method, mf.lambda, mf.edf, mf.ncoef, mf.rms, mf.noise, mf.peak_vel, mf.t_peak_vel, TRUE_VMAX,
+           mf.peak_acc, mf.t_peak_acc);
+    int n;
+    snprintf(ini, sizeof ini, "%s/log.csv", dir);
+    double *xs_meas = read_col(ini, 3, &n);
+    CHECK(n == truth->n && rp->n >= n, "log rows %d, truth %d, replay %d", n, truth->n, rp->n);
+    double sm = 0, st = 0;
+    for (int k = 0; k < n && k < rp->n; k++) {
+        sm += (rp->xs[k] - xs_meas[k]) * (rp->xs[k] - xs_meas[k]);
+        st += (rp->xs[k] - truth->xs[k]) * (rp->xs[k] - truth->xs[k]);
+    }
+    { double ex = 0, el = 0; for (int k = 0; k < n; k++) { ex += pow(rp->xT[k] - truth->xT[k], 2); el += pow(rp->l[k] - truth->l[k], 2); } printf("dbg: x_T err %.4f l err %.4f\n", sqrt(ex / n), sqrt(el / n)); }
+    sm = sqrt(sm / n);
+    st = sqrt(st / n);
+    printf("replay: x_s RMS vs measured %.4f m, vs true %.4f m; noise floor %.4f m (ratio %.2f, limit 1.5)\n", sm, st,
+           fl[2], sm / fl[2]);
+    CHECK(sm < 1.5 * fl[2], "replayed x_s is %.4f m RMS from the measured, above 1.5 x the noise floor %.4f", sm,
+          fl[2]);
+    CHECK(fabs(mf.peak_vel - TRUE_VMAX) < 0.05 * TRUE_VMAX, "fitted peak speed %.3f vs true %.3f", mf.peak_vel,
+          TRUE_VMAX);
+    /* after the log (t > 30 s): at rest */
+    double vmax_after = 0;
+    for (int k = 1; k < rp->n; k++)
+        if (rp->t[k] > LOG_T + 2.0) vmax_after = fmax(vmax_after, fabs(rp->xT[k] - rp->xT[k - 1]) / LOG_DT);
+    printf("replay: after the log, trolley speed below %.2e m/s\n", vmax_after);
+    CHECK(vmax_after < 1e-9, "after the log the trolley moves at %.3e m/s", vmax_after);
+    free(xs_meas);
+    free(rp);
+    free(truth);
+    crane_case_free(c);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
         fprintf(stderr, "usage: test_logs planar | ...\n");
         return 2;
     }
+    const char *dir = argc > 2 ? argv[2] : ".";
     if (!strcmp(argv[1], "planar")) test_planar();
+    else if (!strcmp(argv[1], "replay")) test_replay(dir);
     else {
         fprintf(stderr, "unknown test %s\n", argv[1]);
         return 2;

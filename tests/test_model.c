@@ -409,7 +409,7 @@ static void test_sens(void)
     /* piecewise-linear segment with intermediate samples: d/d ua, d/d ub */
     const int ua_idx[2] = {CRANE_X_T, CRANE_L}, ub_idx[2] = {CRANE_X_T, CRANE_L}, x_idx[3] = {CRANE_X_T, CRANE_R_X,
                                                                                               CRANE_RATE(CRANE_R_X)};
-    crane_sens_req req = {3, x_idx, 2, ua_idx, 2, ub_idx, 1};
+    crane_sens_req req = {3, x_idx, 2, ua_idx, 2, ub_idx, 1, 0, NULL, NULL};
     int ns = crane_sens_count(&req);
     double ua[CRANE_NU] = {0, 0, 0, 0.2, 0.05}, ub[CRANE_NU] = {0, 0, 0, -0.1, 0.08};
     double xs[4 * CRANE_NX], S[4 * 8 * CRANE_NX];
@@ -459,7 +459,7 @@ static void test_sens(void)
     const int xi2[6] = {CRANE_X_T, CRANE_L, CRANE_R_X, CRANE_RATE(CRANE_X_T), CRANE_RATE(CRANE_L),
                         CRANE_RATE(CRANE_R_X)};
     const int ui2[2] = {CRANE_X_T, CRANE_L};
-    crane_sens_req r2 = {6, xi2, 2, ui2, 0, NULL, 1};
+    crane_sens_req r2 = {6, xi2, 2, ui2, 0, NULL, 1, 0, NULL, NULL};
     double ua2[CRANE_NU] = {0, 0, 0, -0.25, 0.1};
     double xf[2 * CRANE_NX], xr[2 * CRANE_NX], Sf[2 * 9 * CRANE_NX], Sr[2 * 9 * CRANE_NX];
     crane_sim_propagate(full, x2, ua2, NULL, 3.0, 2, xf, &r2, Sf, NAN, NULL);
