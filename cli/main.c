@@ -87,6 +87,21 @@ static const command commands[] = {
      "kept, orientation minimising sum e_i^2 (e < 0: cable stretched); delta_b the averaged\n"
      "extension sqrt(e_AE^2 + e_BF^2 + e_CG^2 + e_DH^2) (thesis eq 4.68), rms_b = delta_b/2;\n"
      "F_geom_N = E A delta_b / l (E = 72 GPa, cable diameter 0.024 m); F_cables_N = E A e_i / l."},
+    {"fit", cmd_fit, "rtg fit CASE LOG.csv [--set ...] [--from SECONDS] [--out fitted.ini] [--json report.json] [--plot DIR]",
+     "Calibrate the model from a crane log: columns t and the motors (x_v y_v theta_v x_T l, replayed through\n"
+     "the smoothing spline of [inputs] file) and the measured spreader (x_s y_s z_s; theta_s). Nonlinear\n"
+     "least squares (GSL Levenberg-Marquardt) with the exact Jacobian from the CVODES sensitivities estimates,\n"
+     "from --from (a time of the log's t column; default its first sample) to the log's end: the swing r_x,\n"
+     "v_r_x (and r_y, v_r_y with y_s) at --from, damping_r (damping_alpha with y_s; theta_s, v_theta_s,\n"
+     "damping_theta with theta_s), cable_offset (log's l minus the true cable length) and offsets of the\n"
+     "measured spreader. Residuals are weighted by [inputs] noise_x_s noise_y_s noise_z_s noise_theta_s_deg\n"
+     "(unstated: weight 1 and standard errors scaled by sqrt(chi^2/dof)); [inputs] noise_x_T, noise_l ...\n"
+     "set the motors' smoothing. Prints the parameters with standard errors and the residual RMS per\n"
+     "column before (the case as given) and after. --out: the fitted case, replayable by rtg simulate\n"
+     "([inputs] file, file_from, cable_offset; [initial] swing; [crane] damping); --json: parameters (value,\n"
+     "se, initial, unit), residual_rms (before, after, noise), chi2, dof, iterations, seconds; --plot DIR:\n"
+     "DIR/fit.png (gnuplot), measured against predicted per column, with fit.dat and fit.gp.\n"
+     "Exit 2 for a bad log (too short, a gap, a constant column, no spreader column); 1 if the solver fails."},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

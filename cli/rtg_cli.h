@@ -13,6 +13,7 @@ int cmd_fuzzy(int argc, char **argv);
 int cmd_tune(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_geomext(int argc, char **argv);
+int cmd_fit(int argc, char **argv);
 
 /* The usage line of a command (cli/main.c's table, the one place usage
  * texts are kept). */

@@ -3,6 +3,7 @@ add_library(rtg_model STATIC
   crane_eom_gen.c
   case.c
   motion.c
+  fit.c
   sim.c
   cvutil.c
   output.c

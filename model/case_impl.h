@@ -58,6 +58,9 @@ int case_motion_switches(const crane_case *c, double *sw);
 /* the log of the motion file, simulation time: n rows, t[n], cols[k][n] for
  * k < CRANE_NU + CASE_NMEAS (NULL where the log has no such column). 0 if
  * the case has no motion file. */
+/* the spline's breakpoints (the same for every column; simulation time)
+ * into *out (rtg_free it); returns the count, 0 without a log, -1 out of memory */
+int case_motion_breaks(const crane_case *c, double **out);
 int case_log(const crane_case *c, size_t *n, const double **t, const double *const **cols);
 /* acceleration of a piecewise profile on the piece that contains t (pieces
  * are [start, start + dur)), 0 after the last */

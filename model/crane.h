@@ -292,6 +292,54 @@ void crane_csv_header(FILE *f);
 void crane_csv_row(FILE *f, const crane_sample *smp);
 
 /* ------------------------------------------------------------------ */
+/* Calibration from a crane log (rtg fit, model/fit.c)                 */
+/* ------------------------------------------------------------------ */
+/* The case must replay a log ([inputs] file, its t = 0 at [inputs]
+ * file_from: the start of the fit) whose spreader columns x_s y_s z_s
+ * theta_s are the measurements. Nonlinear least squares (GSL
+ * gsl_multifit_nlinear, Levenberg-Marquardt with geodesic acceleration) on
+ *   r_j = (pred_k(t_j; p) + o_k - meas_k(t_j)) / sigma_k
+ * over the samples from t = 0 to the log's end, sigma_k = [inputs]
+ * noise_x_s ... (1 when not stated: the standard errors are then scaled by
+ * sqrt(chi^2/dof)). Parameters p: the swing r_x, v_r_x (and r_y, v_r_y with
+ * a y_s column) at t = 0, D_r (and D_alpha with y_s; theta_s, v_theta_s,
+ * D_theta with a theta_s column), the cable offset (log's l minus true l),
+ * offsets o_k of the measured spreader. The Jacobian is exact: CVODES
+ * forward sensitivities to the initial state and to the damping parameters
+ * (crane_rhs_dpar), carried from sample to sample (crane_sens_req.S0). */
+#define CRANE_FIT_MAXP 16
+typedef struct crane_fit_param {
+    const char *name;    /* "r_x", "v_r_x", "damping_r", "cable_offset", "offset_x_s", ... */
+    const char *unit;
+    double initial, value, se;
+} crane_fit_param;
+typedef struct crane_fit {
+    int np;
+    crane_fit_param par[CRANE_FIT_MAXP];
+    int ncol;
+    const char *col[4];         /* measured columns used */
+    double sigma[4];            /* their weights' noise (m, rad), 0: not stated */
+    double rms_before[4], rms_after[4]; /* residual RMS per column, m (rad) */
+    size_t n;                   /* samples used */
+    double *t;                  /* their times (simulation time: log time - file_from) */
+    double *meas[4], *pred[4];  /* measured and predicted (after the fit, offsets included) */
+    int iterations;
+    double chi2, dof;
+    double t_from;              /* log time of t = 0 */
+    double seconds;             /* wall time of the fit */
+    char msg[512];              /* failure message */
+} crane_fit;
+/* CRANE_OK, CRANE_ERR_INPUT (bad log: too short, a constant column, no
+ * measured column; message in f->msg), CRANE_ERR_SOLVER (integration or
+ * the solver failed), CRANE_ERR_NOMEM. Free with crane_fit_free. */
+crane_result crane_fit_log(const crane_case *c, crane_fit *f);
+void crane_fit_free(crane_fit *f);
+/* The fitted case: the case's entries with [initial] swing, [crane]
+ * damping, [inputs] cable_offset and [sim] t_end replaced, [inputs] file =
+ * log_path (absolute) and file_from; replayable by rtg simulate. */
+void crane_fit_write_case(const crane_case *c, const crane_fit *f, const char *log_path, FILE *out);
+
+/* ------------------------------------------------------------------ */
 /* Multibody reference (four elastic cables)                           */
 /* ------------------------------------------------------------------ */
 /* [crane] model = cables (model/cables.c, where the equations, frames and

@@ -651,3 +651,20 @@ int case_log(const crane_case *c, size_t *n, const double **t, const double *con
     *cols = (const double *const *)c->motion->col;
     return 1;
 }
+
+int case_motion_breaks(const crane_case *c, double **out)
+{
+    case_motion *m = c->motion;
+    *out = NULL;
+    if (!m) return 0;
+    for (int i = 0; i < CRANE_NU; i++)
+        if (m->bw[i]) {
+            size_t nb = gsl_bspline_nbreak(m->bw[i]);
+            double *b = rtg_malloc((nb ? nb : 1) * sizeof *b);
+            if (!b) return -1;
+            for (size_t k = 0; k < nb; k++) b[k] = gsl_bspline_breakpoint(k, m->bw[i]);
+            *out = b;
+            return (int)nb;
+        }
+    return 0;
+}

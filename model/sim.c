@@ -315,7 +315,7 @@ long crane_sim_nsteps(const crane_sim *s) { return s->nsteps; }
 int crane_sens_count(const crane_sens_req *r)
 {
     if (!r) return 0;
-    return r->nx0 + r->nua + r->nub + (r->want_tau ? 1 : 0);
+    return r->nx0 + r->nua + r->nub + (r->want_tau ? 1 : 0) + r->npar;
 }
 
 static const char *hint(int flag, double h_min)
