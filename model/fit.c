@@ -12,6 +12,7 @@
  * Units: SI, radians.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -47,7 +48,7 @@ typedef struct fitctx {
     double *J;               /* (n * ncol) x np, row major, of the residuals */
     double *cache_p;
     int have_cache;
-    int nsim;
+    int nsim, nfail;
     char err[400];
 } fitctx;
 
@@ -80,10 +81,10 @@ static int simulate(fitctx *x, const double *p, int want_jac)
         switch (x->pd[k].kind) {
         case P_STATE: x0[x->pd[k].idx] = p[k]; break;
         case P_CABLE: x0[CRANE_L] -= p[k]; break;
-        case P_DAMP:
-            if (x->pd[k].idx == CRANE_PAR_D_R) par.D_r = p[k];
-            if (x->pd[k].idx == CRANE_PAR_D_ALPHA) par.D_alpha = p[k];
-            if (x->pd[k].idx == CRANE_PAR_D_THETA) par.D_theta = p[k];
+        case P_DAMP: /* p = log D: the damping stays positive (a negative one makes the swing grow) */
+            if (x->pd[k].idx == CRANE_PAR_D_R) par.D_r = exp(p[k]);
+            if (x->pd[k].idx == CRANE_PAR_D_ALPHA) par.D_alpha = exp(p[k]);
+            if (x->pd[k].idx == CRANE_PAR_D_THETA) par.D_theta = exp(p[k]);
             break;
         default: break;
         }
@@ -104,7 +105,8 @@ static int simulate(fitctx *x, const double *p, int want_jac)
     const int ns = want_jac ? nsx + nd : 0;
     crane_sim *s = crane_sim_create(&par, x->c->sim.rtol, x->c->sim.atol);
     if (!s) { snprintf(x->err, sizeof x->err, "out of memory"); return CRANE_ERR_NOMEM; }
-    crane_sim_set_max_steps(s, (long)x->c->sim.max_steps);
+    /* a trial step that makes the swing run away fails fast (the solver then shrinks its step) */
+    crane_sim_set_max_steps(s, (long)fmin(x->c->sim.max_steps, 20000));
     crane_sens_req req = {nsx, sidx, 0, NULL, 0, NULL, 0, nd, didx, NULL};
     double *S = rtg_calloc((size_t)(ns > 0 ? ns : 1) * CRANE_NX, sizeof *S);
     double *S0 = rtg_calloc((size_t)(ns > 0 ? ns : 1) * CRANE_NX, sizeof *S0);
@@ -139,6 +141,7 @@ static int simulate(fitctx *x, const double *p, int want_jac)
                             d = k < 3 ? dps[k * CRANE_NX + st] : (st == CRANE_THETA_S ? 1.0 : 0.0);
                         }
                         if (x->pd[pk].kind == P_CABLE) d = -d;
+                        if (x->pd[pk].kind == P_DAMP) d *= exp(p[pk]);
                     }
                     x->J[row * (size_t)x->np + (size_t)pk] = d * x->w[q];
                 }
@@ -160,6 +163,12 @@ static int simulate(fitctx *x, const double *p, int want_jac)
         if (ns) memcpy(S0, S, (size_t)ns * CRANE_NX * sizeof *S);
     }
     x->nsim++;
+    if (getenv("RTG_FIT_TRACE")) {
+        fprintf(stderr, "fit: simulation %d (%s):", x->nsim, want_jac ? "jacobian" : "residual");
+        for (int k = 0; k < x->np; k++)
+            fprintf(stderr, " %s=%.6g", x->f->par[k].name, x->pd[k].kind == P_DAMP ? exp(p[k]) : p[k]);
+        fprintf(stderr, " steps %ld rc %d\n", crane_sim_nsteps(s), rc);
+    }
     rtg_free(S);
     rtg_free(S0);
     crane_sim_free(s);
@@ -169,7 +178,14 @@ static int simulate(fitctx *x, const double *p, int want_jac)
 static int f_res(const gsl_vector *pv, void *data, gsl_vector *r)
 {
     fitctx *x = data;
-    if (simulate(x, pv->data, 1)) return GSL_EFAILED;
+    if (simulate(x, pv->data, 1)) {
+        /* the integration failed at this trial point: a huge residual, so
+         * the trust region rejects the step and shrinks */
+        x->have_cache = 0;
+        gsl_vector_set_all(r, 1e6);
+        x->nfail++;
+        return GSL_SUCCESS;
+    }
     memcpy(x->cache_p, pv->data, (size_t)x->np * sizeof *x->cache_p);
     x->have_cache = 1;
     for (size_t j = 0; j < x->n; j++)
@@ -330,7 +346,10 @@ crane_result crane_fit_log(const crane_case *c, crane_fit *f)
     for (size_t j = 0; j < X.n; j++) f->t[j] = X.ts[j];
     for (int q = 0; q < X.ncol; q++) memcpy(f->meas[q], X.meas[q], X.n * sizeof *X.meas[q]);
     double p0[CRANE_FIT_MAXP];
-    for (int k = 0; k < X.np; k++) p0[k] = f->par[k].initial;
+    for (int k = 0; k < X.np; k++) {
+        p0[k] = f->par[k].initial;
+        if (X.pd[k].kind == P_DAMP) p0[k] = log(p0[k] > 1e-3 ? p0[k] : 1e-3);
+    }
     /* before: the case as given (offsets zero) */
     if (simulate(&X, p0, 0)) { rc = CRANE_ERR_SOLVER; snprintf(f->msg, sizeof f->msg, "%s", X.err); goto out; }
     col_rms(&X, p0, f->rms_before);
@@ -379,6 +398,10 @@ crane_result crane_fit_log(const crane_case *c, crane_fit *f)
             pf[k] = gsl_vector_get(pr, (size_t)k);
             f->par[k].value = pf[k];
             f->par[k].se = scale * sqrt(gsl_matrix_get(cov, (size_t)k, (size_t)k));
+            if (X.pd[k].kind == P_DAMP) { /* estimated as log D: se(D) = D se(log D) */
+                f->par[k].value = exp(pf[k]);
+                f->par[k].se *= f->par[k].value;
+            }
         }
         gsl_multifit_nlinear_free(w);
         gsl_matrix_free(cov);

@@ -2,3 +2,7 @@
 add_executable(test_logs ${CMAKE_CURRENT_LIST_DIR}/test_logs.c)
 target_link_libraries(test_logs PRIVATE rtg_model)
 add_test(NAME logs_planar_damping COMMAND test_logs planar)
+add_test(NAME logs_replay COMMAND test_logs replay ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME logs_cli COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/logs_cli.sh $<TARGET_FILE:rtg> $<TARGET_FILE:test_logs>
+  ${CMAKE_CURRENT_BINARY_DIR}/logs_cli)
+add_test(NAME logs_fit COMMAND test_logs fit ${CMAKE_CURRENT_BINARY_DIR})
