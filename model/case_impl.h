@@ -38,7 +38,7 @@ struct crane_case {
     crane_simopts sim;
     /* crane logs ([inputs] of motion files; rtg fit) */
     double noise[CRANE_NU + 4]; /* stated noise of each log column (motors, then x_s y_s z_s theta_s), 0: none */
-    int clip;                   /* [inputs] clip: clip the replayed acceleration to its limit */
+    int clip;                   /* [inputs] clip: smooth more to keep the fitted motion within the limits */
     double file_from;           /* [inputs] file_from: log time of t = 0 (NaN: the first sample) */
     double cable_offset;        /* [inputs] cable_offset: log's l minus the true cable length, m */
 };

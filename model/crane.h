@@ -146,14 +146,16 @@ typedef struct crane_motion_fit {
     const char *method;   /* "discrepancy" (a noise level was stated) or "gcv" */
     const char *note;     /* NULL, or why lambda sits at the end of its range */
     double noise;         /* stated noise (m, rad), 0: none */
-    double lambda;        /* penalty weight on the integral of s''(t)^2, s^3 */
+    double lambda;        /* penalty weight on the integral of s'''(t)^2 (the jerk), s^5 */
     double edf;           /* effective degrees of freedom, tr H */
     double rms;           /* residual RMS of the fit (m, rad) */
     double peak_vel, t_peak_vel; /* fitted peak |speed| over the replay and when (simulation time) */
     double peak_acc, t_peak_acc; /* fitted peak |acceleration| (before any clipping) and when */
     int ncoef, nsamples;
     int clip;             /* [inputs] clip = true */
-    char excursion[200];  /* with clip: the first limit excursion, or "" */
+    int clipped;          /* lambda was raised from lambda_chosen to keep within the limits */
+    double lambda_chosen; /* the discrepancy/GCV choice before that */
+    double loglam_max;    /* (internal) top of the searched range */
 } crane_motion_fit;
 int crane_case_motion_fit(const crane_case *c, int coord, crane_motion_fit *out);
 const crane_move *crane_case_move(const crane_case *c);

@@ -10,16 +10,21 @@
  * B-spline s = sum c_q B_q (GSL gsl_bspline; uniform knots every [inputs]
  * spline_dt, 0.5 s, at most as many coefficients as samples) minimising
  *   |y - X c|^2 + lambda |D c|^2
- * with the penalty |D c|^2 = integral of s''(t)^2 over the log (O'Sullivan's
- * penalised regression spline: with knots at the samples it is the cubic
- * smoothing spline, natural at the ends, s'' = 0, so noise at a log's ends
- * does not turn into acceleration). The normal equations (X'X + lambda
- * D'D) c = X'y are banded (half-bandwidth 3) and solved by a banded
+ * with the penalty |D c|^2 = integral of s'''(t)^2, the jerk, over the log
+ * (O'Sullivan's penalised regression spline). The jerk, not the
+ * acceleration, is penalised: a drive's acceleration profile (piecewise
+ * constant up to its jerk) is then not shrunk towards zero, and the swing,
+ * which the acceleration drives, is replayed closer (on the test log of
+ * tests/test_logs.c replay, with GCV: x_s within 1.33 x the noise floor,
+ * against 1.72 x with the integral of s''^2). The normal equations (X'X +
+ * lambda D'D) c = X'y are banded (half-bandwidth 3) and solved by a banded
  * Cholesky factorisation. lambda:
- * - with a stated noise level ([inputs] noise_x_T, noise_l, ... in m,
- *   noise_theta_v_deg in degrees) the discrepancy principle: the largest
- *   smoothing whose residual RMS equals the noise (bisection on log lambda;
- *   the residual grows monotonically with lambda);
+ * - with a stated noise level sigma ([inputs] noise_x_T, noise_l, ... in m,
+ *   noise_theta_v_deg in degrees) the discrepancy principle in its
+ *   degrees-of-freedom form: RSS(lambda) = sigma^2 (n - tr H(lambda)), the
+ *   expected residual of a linear smoother (the plain RSS = n sigma^2
+ *   oversmooths: it takes the fitted degrees of freedom for noise);
+ *   bisection on log lambda;
  * - otherwise generalised cross-validation, GCV(lambda) = n RSS /
  *   (n - tr H)^2, H = X (X'X + lambda D'D)^-1 X', minimised over log lambda.
  * The spline's second derivative drives the motored coordinate; its value and
@@ -29,9 +34,12 @@
  * at its [limits] acceleration to rest (none when it ended at rest) and is
  * held there. The fitted motion is checked against the [limits]
  * (acceleration, speed, trolley and cable range): beyond them is an error
- * naming coordinate, time and value, unless [inputs] clip = true, which
- * clips the replayed acceleration to its limit (the motor then lags the log)
- * and reports speed and range excursions instead of failing.
+ * naming coordinate, time and value, unless [inputs] clip = true: then
+ * the smoothing is raised (lambda, bisection on its log) to the least that
+ * keeps the fitted acceleration and speed within the limits, so the
+ * replayed motion stays a smooth fit of the log (clipping the acceleration
+ * itself would let the motor drift away from the log); a position outside
+ * the range stays an error.
  */
 #include <errno.h>
 #include <math.h>
@@ -50,8 +58,7 @@ struct case_motion {
     gsl_bspline_workspace *bw[CRANE_NU]; /* NULL where the CSV has no column */
     gsl_vector *coef[CRANE_NU];
     gsl_matrix *dB;
-    double amax[CRANE_NU];              /* acceleration limit (clip, braking) */
-    int clip;
+    double amax[CRANE_NU];              /* acceleration limit (braking) */
     double p1[CRANE_NU], v1[CRANE_NU];  /* state at t1 */
     double tstop[CRANE_NU];             /* braking to rest ends at t1 + tstop */
     crane_motion_fit rep[CRANE_NU];
@@ -116,7 +123,7 @@ typedef struct pspline {
     double *xv;      /* its 4 values, xv[r*4 + k] */
     const double *y;
     double *G;       /* X'X, banded */
-    double *P;       /* the penalty integral of B_i'' B_j'', banded */
+    double *P;       /* the penalty integral of B_i''' B_j''', banded */
     double *Xty;     /* X'y */
     double *A, *c, *z;
     double yy;
@@ -206,29 +213,48 @@ static int ps_choose(pspline *ps, double noise, crane_motion_fit *rep)
     double tg = 0, tp = 0;
     for (size_t i = 0; i < ps->p; i++) { tg += ps->G[i * (HB + 1)]; tp += ps->P[i * (HB + 1)]; }
     const double base = log10(tg / tp);
-    double lo = base - 10.0, hi = base + 8.0, ll;
+    double lo = base - 10.0, hi = base + 8.0, ll = base;
     if (noise > 0) {
-        const double target = (double)ps->n * noise * noise;
-        double rlo = ps_fit(ps, pow(10.0, lo), NULL), rhi = ps_fit(ps, pow(10.0, hi), NULL);
-        if (rlo < 0 || rhi < 0) return 1;
+        /* E[RSS] = sigma^2 (n - 2 tr H + tr H^2) ~ sigma^2 (n - tr H) for a
+         * linear smoother: solve RSS(lambda) = sigma^2 (n - tr H(lambda)) */
+        const double s2 = noise * noise;
         rep->method = "discrepancy";
-        if (rlo >= target) {
-            ll = lo;
-            rep->note = "the residual exceeds the stated noise even at the least smoothing";
-        } else if (rhi <= target) {
+        /* g(lambda) = RSS - sigma^2 (n - tr H): positive for the smoothest
+         * fits, negative in between, and back to 0 at interpolation (tr H ->
+         * n): the root wanted is the first sign change coming from the
+         * smooth side, found on a grid and then by bisection */
+        double tr, gprev = 0, lprev = hi;
+        int found = 0;
+        for (int k = 0; k <= 72; k++) {
+            double x = hi - (hi - lo) * k / 72.0, r = ps_fit(ps, pow(10.0, x), &tr);
+            if (r < 0) return 1;
+            double g = r - s2 * ((double)ps->n - tr);
+            if (k == 0 && g <= 0) break;
+            /* (a sign change next to interpolation, tr H near n, is not a fit) */
+            if (tr > 0.8 * (double)ps->n) break;
+            if (k > 0 && gprev > 0 && g <= 0) { found = 1; lo = x; hi = lprev; break; }
+            gprev = g;
+            lprev = x;
+        }
+        if (!found && gprev > 0) {
+            /* the log is noisier than stated: interpolating it would be worse than GCV */
+            rep->note = "the log's residual exceeds the stated noise at every smoothing: lambda by GCV instead";
+            noise = 0;
+        } else if (!found) {
             ll = hi;
             rep->note = "the stated noise exceeds the residual of the smoothest fit";
         } else {
-            for (int it = 0; it < 60; it++) {
+            for (int it = 0; it < 40; it++) {
                 double mid = 0.5 * (lo + hi);
-                double r = ps_fit(ps, pow(10.0, mid), NULL);
+                double r = ps_fit(ps, pow(10.0, mid), &tr);
                 if (r < 0) return 1;
-                if (r < target) lo = mid;
+                if (r - s2 * ((double)ps->n - tr) <= 0) lo = mid;
                 else hi = mid;
             }
             ll = 0.5 * (lo + hi);
         }
-    } else {
+    }
+    if (!(noise > 0)) {
         rep->method = "gcv";
         /* grid, then golden section around the best point */
         double best = INFINITY, bl = lo;
@@ -249,6 +275,7 @@ static int ps_choose(pspline *ps, double noise, crane_motion_fit *rep)
     double tr;
     double rss = ps_fit(ps, pow(10.0, ll), &tr);
     if (rss < 0) return 1;
+    rep->loglam_max = base + 8.0;
     rep->lambda = pow(10.0, ll);
     rep->edf = tr;
     rep->rms = sqrt(rss / (double)ps->n);
@@ -276,9 +303,11 @@ static const char *const coord_name[CRANE_NU] = {"gantry X (x_v)", "gantry Y (y_
 static const char *const acc_key[CRANE_NU] = {"gantry_acc", "gantry_acc", "yaw_acc_deg", "trolley_acc", "hoist_acc"};
 static const char *const vel_key[CRANE_NU] = {"gantry_vel", "gantry_vel", "yaw_vel_deg", "trolley_vel", "hoist_vel"};
 
-/* Scan the replayed part [0, t1] (and the braking after it) against the
- * limits; peaks into the report. */
-static crane_result check_limits(crane_case *c, const char *path, int i)
+/* Scan the replayed part [0, t1] against the limits; peaks into the
+ * report. Returns 0 when within, else 1 (acceleration), 2 (speed),
+ * 3 (position) with the first violation's time and value and the limit's
+ * description in lim. */
+static int scan_limits(crane_case *c, int i, double *tv, double *val, char *lim, size_t limlen)
 {
     case_motion *m = c->motion;
     crane_motion_fit *rep = &m->rep[i];
@@ -286,56 +315,100 @@ static crane_result check_limits(crane_case *c, const char *path, int i)
     const double deg = i == CRANE_THETA_V ? 180.0 / M_PI : 1.0;
     const char *unit = i == CRANE_THETA_V ? "deg" : "m";
     double lo = -INFINITY, hi = INFINITY;
-    const char *rkey = NULL;
+    const char *rkey = "";
     if (i == CRANE_X_T) { lo = L->trolley_min; hi = L->trolley_max; rkey = "trolley_min/trolley_max"; }
     if (i == CRANE_L) { lo = L->cable_min; hi = L->cable_max; rkey = "cable_min/cable_max"; }
     double span = m->t1;
     size_t nstep = (size_t)fmin(2e5, ceil(span / (c->spline_dt / 20.0)));
     if (nstep < 200) nstep = 200;
     const double tol = 1e-9;
+    rep->peak_vel = rep->peak_acc = 0.0;
+    int found = 0;
     for (size_t k = 0; k <= nstep; k++) {
         double t = span * (double)k / (double)nstep, p, v, a;
         spline_eval(m, i, t, &p, &v, &a);
         if (fabs(v) > rep->peak_vel) { rep->peak_vel = fabs(v); rep->t_peak_vel = t; }
         if (fabs(a) > rep->peak_acc) { rep->peak_acc = fabs(a); rep->t_peak_acc = t; }
-        const char *what = NULL;
-        char lim[160] = "";
-        double val = 0;
-        if (fabs(a) > L->acc[i] * (1.0 + tol) && !m->clip) {
-            what = "acceleration";
-            val = a * deg;
-            snprintf(lim, sizeof lim, "[limits] %s = %g", acc_key[i], L->acc[i] * deg);
+        if (found) continue;
+        if (fabs(a) > L->acc[i] * (1.0 + tol)) {
+            found = 1;
+            *val = a * deg;
+            snprintf(lim, limlen, "[limits] %s = %g", acc_key[i], L->acc[i] * deg);
         } else if (fabs(v) > L->vel[i] * (1.0 + tol)) {
-            what = "speed";
-            val = v * deg;
-            snprintf(lim, sizeof lim, "[limits] %s = %g", vel_key[i], L->vel[i] * deg);
+            found = 2;
+            *val = v * deg;
+            snprintf(lim, limlen, "[limits] %s = %g", vel_key[i], L->vel[i] * deg);
         } else if (p < lo - 1e-9 || p > hi + 1e-9) {
-            what = "position";
-            val = p;
-            snprintf(lim, sizeof lim, "the range [%g, %g] %s ([limits] %s)", lo, hi, unit, rkey);
+            found = 3;
+            *val = p;
+            snprintf(lim, limlen, "the range [%g, %g] %s ([limits] %s)", lo, hi, unit, rkey);
         }
-        if (what) {
-            if (m->clip) {
-                if (!rep->excursion[0])
-                    snprintf(rep->excursion, sizeof rep->excursion, "fitted %s %.4g at t = %.3f s beyond %s", what,
-                             val, t + m->tlog0, lim);
-                continue;
-            }
-            return fail(c, "%s: column %s: the fitted %s motion reaches %s %.4g at t = %.3f s (log time), beyond %s "
-                           "(residual RMS %.3g, smoothing %s): state the log's noise ([inputs] noise_%s) or set "
-                           "[inputs] clip = true to clip the replayed acceleration",
-                        path, motion_cols[i], coord_name[i], what, val, t + m->tlog0, lim, rep->rms * deg,
-                        rep->method, i == CRANE_THETA_V ? "theta_v_deg" : motion_cols[i]);
-        }
+        if (found) *tv = t;
     }
     /* braking to rest after the last sample */
-    double p1 = m->p1[i], v1 = m->v1[i];
-    double pstop = p1 + (v1 >= 0 ? 1.0 : -1.0) * v1 * v1 / (2.0 * m->amax[i]);
-    if ((pstop < lo - 1e-9 || pstop > hi + 1e-9) && !m->clip)
-        return fail(c, "%s: column %s: the log ends moving at %.4g; braking at [limits] %s it stops at %.4g %s at "
-                       "t = %.3f s, outside [%g, %g] %s",
-                    path, motion_cols[i], v1 * deg, acc_key[i], pstop, unit, m->t1 + m->tstop[i] + m->tlog0, lo, hi,
-                    unit);
+    double pstop = m->p1[i] + (m->v1[i] >= 0 ? 1.0 : -1.0) * m->v1[i] * m->v1[i] / (2.0 * m->amax[i]);
+    if (!found && (pstop < lo - 1e-9 || pstop > hi + 1e-9)) {
+        found = 3;
+        *val = pstop;
+        *tv = m->t1 + m->tstop[i];
+        snprintf(lim, limlen, "the range [%g, %g] %s ([limits] %s; braking at %s after the log's end)", lo, hi, unit,
+                 rkey, acc_key[i]);
+    }
+    return found;
+}
+
+/* coefficients of ps into column i, its end state and braking */
+static void set_column(case_motion *m, int i, const pspline *ps)
+{
+    for (size_t q = 0; q < ps->p; q++) gsl_vector_set(m->coef[i], q, ps->c[q]);
+    double a1;
+    spline_eval(m, i, m->t1, &m->p1[i], &m->v1[i], &a1);
+    m->tstop[i] = fabs(m->v1[i]) / m->amax[i];
+}
+
+static crane_result check_limits(crane_case *c, const char *path, int i, pspline *ps)
+{
+    case_motion *m = c->motion;
+    crane_motion_fit *rep = &m->rep[i];
+    static const char *const what_s[4] = {"", "acceleration", "speed", "position"};
+    const double deg = i == CRANE_THETA_V ? 180.0 / M_PI : 1.0;
+    double tv = 0, val = 0;
+    char lim[200];
+    int w = scan_limits(c, i, &tv, &val, lim, sizeof lim);
+    if (w && w < 3 && c->clip) {
+        /* the least extra smoothing that keeps acceleration and speed within the limits */
+        double lo = log10(rep->lambda), hi = rep->loglam_max, tr;
+        if (ps_fit(ps, pow(10.0, hi), NULL) < 0) return CRANE_ERR_NOMEM;
+        set_column(m, i, ps);
+        int wh = scan_limits(c, i, &tv, &val, lim, sizeof lim);
+        if (!wh) {
+            for (int it = 0; it < 40; it++) {
+                double mid = 0.5 * (lo + hi);
+                ps_fit(ps, pow(10.0, mid), NULL);
+                set_column(m, i, ps);
+                if (scan_limits(c, i, &tv, &val, lim, sizeof lim)) lo = mid;
+                else hi = mid;
+            }
+            rep->lambda_chosen = rep->lambda;
+            rep->lambda = pow(10.0, hi);
+            double rss = ps_fit(ps, rep->lambda, &tr);
+            set_column(m, i, ps);
+            rep->rms = sqrt(rss / (double)ps->n);
+            rep->edf = tr;
+            rep->clipped = 1;
+            w = scan_limits(c, i, &tv, &val, lim, sizeof lim);
+        } else {
+            w = wh;
+        }
+    }
+    if (w)
+        return fail(c, "%s: column %s: the fitted %s motion reaches %s %.4g at t = %.3f s (log time), beyond %s "
+                       "(residual RMS %.3g, lambda by %s)%s",
+                    path, motion_cols[i], coord_name[i], what_s[w], val, tv + m->tlog0, lim, rep->rms * deg,
+                    rep->method,
+                    w == 3 ? "" : c->clip ? ": even the smoothest fit does" :
+                    ": state the log's noise ([inputs] noise_...) or set [inputs] clip = true to smooth it "
+                    "within the limits");
     return CRANE_OK;
 }
 
@@ -369,7 +442,6 @@ static crane_result fit_log(crane_case *c, const char *path, const double *data,
     m->tlog0 = tstart;
     m->t0 = tfirst - tstart;
     m->t1 = tlast - tstart;
-    m->clip = c->clip;
     m->n = nrow;
     m->t = rtg_malloc(nrow * sizeof *m->t);
     if (!m->t) return CRANE_ERR_NOMEM;
@@ -428,20 +500,20 @@ static crane_result fit_log(crane_case *c, const char *path, const double *data,
                 for (int a = 0; a < 4; a++)
                     for (int b = a; b < 4; b++)
                         ps.G[(ps.first[r] + (size_t)a) * (HB + 1) + (size_t)(b - a)] += ps.xv[r * 4 + a] * ps.xv[r * 4 + b];
-            /* the penalty integral of s''^2: B'' is linear on each knot
-             * interval, so 2-point Gauss-Legendre is exact */
-            gsl_matrix *dB4 = gsl_matrix_alloc(4, 3);
+            /* the penalty integral of s'''^2: B''' is constant on each knot
+             * interval, so the 2-point Gauss-Legendre rule is exact */
+            gsl_matrix *dB4 = gsl_matrix_alloc(4, 4);
             if (!dB4) { rc = CRANE_ERR_NOMEM; break; }
             const double h = (m->t1 - m->t0) / (double)(nbreak - 1), gq = 0.5 / sqrt(3.0);
             for (size_t iv = 0; iv + 1 < nbreak; iv++)
                 for (int g = 0; g < 2; g++) {
                     double tq = m->t0 + h * ((double)iv + 0.5 + (g ? gq : -gq));
                     size_t istart, iend;
-                    gsl_bspline_deriv_eval_nonzero(tq, 2, dB4, &istart, &iend, m->bw[k]);
+                    gsl_bspline_deriv_eval_nonzero(tq, 3, dB4, &istart, &iend, m->bw[k]);
                     for (int a = 0; a < 4; a++)
                         for (int b = a; b < 4; b++)
                             ps.P[(istart + (size_t)a) * (HB + 1) + (size_t)(b - a)] +=
-                                0.5 * h * gsl_matrix_get(dB4, (size_t)a, 2) * gsl_matrix_get(dB4, (size_t)b, 2);
+                                0.5 * h * gsl_matrix_get(dB4, (size_t)a, 3) * gsl_matrix_get(dB4, (size_t)b, 3);
                 }
             gsl_matrix_free(dB4);
             first_col = 0;
@@ -461,12 +533,9 @@ static crane_result fit_log(crane_case *c, const char *path, const double *data,
             rc = fail(c, "%s: the spline fit of column '%s' failed (singular system)", path, motion_cols[k]);
             break;
         }
-        for (size_t q = 0; q < p; q++) gsl_vector_set(m->coef[k], q, ps.c[q]);
         m->amax[k] = c->limits.acc[k];
-        double a1;
-        spline_eval(m, k, m->t1, &m->p1[k], &m->v1[k], &a1);
-        m->tstop[k] = fabs(m->v1[k]) / m->amax[k];
-        rc = check_limits(c, path, k);
+        set_column(m, k, &ps);
+        rc = check_limits(c, path, k, &ps);
     }
     gsl_vector_free(B4);
     rtg_free(ps.first);
@@ -602,7 +671,6 @@ int case_motion_eval(const crane_case *c, double t, int have[CRANE_NU], double p
         double p, v, a;
         if (t <= m->t1) {
             spline_eval(m, i, t < m->t0 ? m->t0 : t, &p, &v, &a);
-            if (m->clip) a = fmax(-m->amax[i], fmin(m->amax[i], a));
         } else {
             /* braking at the acceleration limit to rest, then held */
             double s = m->v1[i] >= 0 ? 1.0 : -1.0, tb = fmin(t - m->t1, m->tstop[i]);

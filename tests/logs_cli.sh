@@ -13,7 +13,7 @@ fail=0; n=0
 check() { n=$((n+1)); if ! eval "$1"; then echo "FAIL: $2"; fail=$((fail+1)); fi; }
 "$TL" replay "$D" > /dev/null
 N=0.0153
-printf '[inputs]\nnoise_x_T = %s\nnoise_l = %s\nnoise_x_s = %s\nnoise_z_s = %s\n' $N $N $N $N > "$D/fitcase.ini"
+printf '[inputs]\nclip = true\nnoise_x_s = %s\nnoise_z_s = %s\n' $N $N > "$D/fitcase.ini"
 "$RTG" fit "$D/fitcase.ini" "$D/log.csv" --from 112 --out "$D/fitted.ini" --json "$D/fit.json" > "$D/fit.txt" 2>&1
 rc=$?
 cat "$D/fit.txt"
