@@ -15,7 +15,27 @@
 #include "crane.h"
 #include "rtg_cli.h"
 
-static void write_json(FILE *o, const crane_fit *f)
+void rtg_motion_note(const crane_case *c)
+{
+    static const char *const unit[CRANE_NU] = {"m", "m", "deg", "m", "m"};
+    for (int i = 0; i < CRANE_NU; i++) {
+        crane_motion_fit m;
+        if (!crane_case_motion_fit(c, i, &m)) continue;
+        double k = i == CRANE_THETA_V ? 180.0 / M_PI : 1.0;
+        char nz[64] = "";
+        if (m.noise > 0) snprintf(nz, sizeof nz, ", noise %.3g %s", m.noise * k, unit[i]);
+        fprintf(stderr,
+                "rtg: log column %s: smoothed with lambda %.3g (%s%s), %.1f degrees of freedom of %d coefficients, "
+                "residual RMS %.3g %s over %d samples; fitted peak speed %.4g %s/s at t = %.2f s of the replay, peak "
+                "acceleration %.4g %s/s^2 at t = %.2f s%s; held at rest after the log\n",
+                m.column, m.lambda, m.method, nz, m.edf, m.ncoef, m.rms * k, unit[i], m.nsamples, m.peak_vel * k,
+                unit[i], m.t_peak_vel, m.peak_acc * k, unit[i], m.t_peak_acc,
+                m.clipped ? " (smoothing raised to keep within the limits)" : "");
+        if (m.note) fprintf(stderr, "rtg:   %s\n", m.note);
+    }
+}
+
+static void write_json(FILE *o, const crane_case *c, const crane_fit *f)
 {
     rtg_json j;
     rtg_json_init(&j, o);
@@ -33,6 +53,21 @@ static void write_json(FILE *o, const crane_fit *f)
         rtg_json_num(&j, "se", f->par[k].se, 4);
         rtg_json_num(&j, "initial", f->par[k].initial, 10);
         rtg_json_str(&j, "unit", f->par[k].unit);
+        rtg_json_end(&j);
+    }
+    rtg_json_end(&j);
+    rtg_json_object(&j, "smoothing");
+    for (int i = 0; i < CRANE_NU; i++) {
+        crane_motion_fit m;
+        if (!crane_case_motion_fit(c, i, &m)) continue;
+        rtg_json_object(&j, m.column);
+        rtg_json_str(&j, "method", m.method);
+        rtg_json_num(&j, "lambda", m.lambda, 6);
+        rtg_json_num(&j, "edf", m.edf, 6);
+        rtg_json_num(&j, "residual_rms", m.rms, 6);
+        rtg_json_num(&j, "peak_speed", m.peak_vel, 6);
+        rtg_json_num(&j, "peak_acc", m.peak_acc, 6);
+        rtg_json_bool(&j, "raised_to_limits", m.clipped);
         rtg_json_end(&j);
     }
     rtg_json_end(&j);
@@ -133,6 +168,7 @@ int cmd_fit(int argc, char **argv)
     if (!crane_case_status(c)) crane_case_check_unused(c);
     int bad = rtg_case_failed(c);
     if (bad) { crane_case_free(c); return bad; }
+    rtg_motion_note(c);
     crane_fit f;
     crane_result rc = crane_fit_log(c, &f);
     if (rc) {
@@ -165,7 +201,7 @@ int cmd_fit(int argc, char **argv)
         rtg_out o = {0};
         if (rtg_out_open(&o, json_path, err, sizeof err)) code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
         else {
-            write_json(o.f, &f);
+            write_json(o.f, c, &f);
             if (rtg_out_commit(&o, err, sizeof err)) code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
         }
     }

@@ -46,6 +46,7 @@ int cmd_simulate(int argc, char **argv)
         crane_case_free(c);
         return bad;
     }
+    rtg_motion_note(c);
     const int cables = crane_case_params(c)->kind == CRANE_MODEL_CABLES;
     char err[1024] = "";
     rtg_out out = {0};

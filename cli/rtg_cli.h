@@ -14,6 +14,10 @@ int cmd_tune(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_geomext(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
+/* A case replaying a log: one stderr note per motor column (smoothing,
+ * residual RMS, fitted peak speed and acceleration; cli/cmd_fit.c). */
+struct crane_case;
+void rtg_motion_note(const struct crane_case *c);
 
 /* The usage line of a command (cli/main.c's table, the one place usage
  * texts are kept). */

@@ -6,3 +6,4 @@ add_test(NAME logs_replay COMMAND test_logs replay ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME logs_cli COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/logs_cli.sh $<TARGET_FILE:rtg> $<TARGET_FILE:test_logs>
   ${CMAKE_CURRENT_BINARY_DIR}/logs_cli)
 add_test(NAME logs_fit COMMAND test_logs fit ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME logs_dpar_sens COMMAND test_logs dpar)

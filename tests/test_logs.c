@@ -23,6 +23,11 @@
  *            1.0 cm) and v_r_x within 3 of its standard errors,
  *            the x_s residual RMS within 1.15 x the log's noise floor over
  *            the fitted samples and below the residual before the fit
+ *   dpar     the damping sensitivities: crane_rhs_dpar against central
+ *            differences of crane_rhs (1e-7 relative), and the CVODES
+ *            parameter columns of crane_sim_propagate (carried over two
+ *            segments through S0) against central differences of the
+ *            integration (1e-5 relative), for the three hoist models
  * Run: test_logs NAME [DIR]
  */
 #include <math.h>
@@ -356,6 +361,68 @@ static void test_fit(const char *dir)
     crane_case_free(c);
 }
 
+static void test_dpar(void)
+{
+    const crane_hoist hs[3] = {CRANE_HOIST_NONE, CRANE_HOIST_QUADRATIC, CRANE_HOIST_EXACT};
+    for (int h = 0; h < 3; h++) {
+        crane_params p;
+        crane_params_default(&p);
+        p.hoist = hs[h];
+        double x[CRANE_NX] = {0};
+        x[CRANE_L] = 8.0;
+        x[CRANE_R_X] = 0.4; x[CRANE_R_Y] = -0.2; x[CRANE_RATE(CRANE_R_X)] = 0.1; x[CRANE_RATE(CRANE_R_Y)] = 0.3;
+        x[CRANE_RATE(CRANE_X_T)] = 0.5; x[CRANE_RATE(CRANE_L)] = 0.2;
+        if (hs[h] != CRANE_HOIST_NONE) { x[CRANE_THETA_S] = 0.3; x[CRANE_RATE(CRANE_THETA_S)] = -0.1; }
+        double u[CRANE_NU] = {0.1, 0, 0.001, 0.2, -0.05}, J[CRANE_NX * CRANE_NPAR];
+        CHECK(crane_rhs_dpar(&p, x, u, J) == 0, "crane_rhs_dpar failed");
+        double worst = 0;
+        for (int k = 0; k < CRANE_NPAR; k++) {
+            double *D = k == 0 ? &p.D_r : k == 1 ? &p.D_alpha : &p.D_theta, d0 = *D, e = 1e-6;
+            double fp[CRANE_NX], fm[CRANE_NX];
+            *D = d0 + e; crane_rhs(&p, x, u, fp);
+            *D = d0 - e; crane_rhs(&p, x, u, fm);
+            *D = d0;
+            for (int i = 0; i < CRANE_NX; i++) {
+                double fd = (fp[i] - fm[i]) / (2 * e), an = J[i * CRANE_NPAR + k];
+                double err = fabs(fd - an) / (fabs(fd) + 1e-3);
+                if (err > worst) worst = err;
+            }
+        }
+        /* the integration: two segments of 2 s, sensitivities carried through S0 */
+        int pidx[3] = {0, 1, 2}, xidx[1] = {CRANE_R_X};
+        crane_sens_req req = {1, xidx, 0, NULL, 0, NULL, 0, 3, pidx, NULL};
+        double S[4 * CRANE_NX], S1[4 * CRANE_NX], x1[CRANE_NX], x2[CRANE_NX];
+        crane_sim *s = crane_sim_create(&p, 1e-11, 1e-13);
+        CHECK(crane_sim_propagate(s, x, u, NULL, 2.0, 1, x1, &req, S1, NAN, NULL) == CRANE_OK, "%s", crane_sim_error(s));
+        req.S0 = S1;
+        CHECK(crane_sim_propagate(s, x1, u, NULL, 2.0, 1, x2, &req, S, NAN, NULL) == CRANE_OK, "%s", crane_sim_error(s));
+        crane_sim_free(s);
+        double worst_int = 0;
+        for (int k = 0; k < CRANE_NPAR; k++) {
+            crane_params q = p;
+            double *D = k == 0 ? &q.D_r : k == 1 ? &q.D_alpha : &q.D_theta, d0 = *D, e = 1e-4, xp[CRANE_NX], xm[CRANE_NX];
+            for (int sgn = 0; sgn < 2; sgn++) {
+                *D = d0 + (sgn ? -e : e);
+                crane_sim *t = crane_sim_create(&q, 1e-12, 1e-14);
+                double xa[CRANE_NX];
+                crane_sim_propagate(t, x, u, NULL, 2.0, 1, xa, NULL, NULL, NAN, NULL);
+                crane_sim_propagate(t, xa, u, NULL, 2.0, 1, sgn ? xm : xp, NULL, NULL, NAN, NULL);
+                crane_sim_free(t);
+            }
+            double nrm = 0;
+            for (int i = 0; i < CRANE_NX; i++) nrm = fmax(nrm, fabs(S[(1 + k) * CRANE_NX + i]));
+            for (int i = 0; i < CRANE_NX; i++) {
+                double fd = (xp[i] - xm[i]) / (2 * e);
+                worst_int = fmax(worst_int, fabs(fd - S[(1 + k) * CRANE_NX + i]) / (nrm + 1e-12));
+            }
+        }
+        printf("dpar (hoist %d): d xdot / dD vs central differences %.2e relative; CVODES parameter sensitivities "
+               "over two chained segments vs central differences %.2e relative\n", h, worst, worst_int);
+        CHECK(worst < 1e-7, "crane_rhs_dpar off by %.2e", worst);
+        CHECK(worst_int < 1e-5, "parameter sensitivities off by %.2e", worst_int);
+    }
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -366,6 +433,7 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "planar")) test_planar();
     else if (!strcmp(argv[1], "replay")) test_replay(dir);
     else if (!strcmp(argv[1], "fit")) test_fit(dir);
+    else if (!strcmp(argv[1], "dpar")) test_dpar();
     else {
         fprintf(stderr, "unknown test %s\n", argv[1]);
         return 2;
