@@ -606,9 +606,11 @@ crane_result case_load_motion(crane_case *c)
             nmotor++;
             case_entry *pe = c->input_entry[col_of[j]];
             if (pe) {
-                rc = fail(c, "%s:%d: [inputs] %s: a profile for a coordinate the motion file '%s' also drives "
-                          "(column %s): give one or the other",
-                          pe->file, pe->line, pe->key, path, motion_cols[col_of[j]]);
+                char where[600];
+                if (pe->line > 0) snprintf(where, sizeof where, "%s:%d: [inputs] %s", pe->file, pe->line, pe->key);
+                else snprintf(where, sizeof where, "--set inputs.%s", pe->key);
+                rc = fail(c, "%s: a profile for a coordinate the motion file '%s' also drives (column %s): give one "
+                          "or the other", where, path, motion_cols[col_of[j]]);
                 goto out;
             }
         }
