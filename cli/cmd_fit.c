@@ -7,6 +7,7 @@
 #define _DEFAULT_SOURCE
 #include <errno.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,15 +23,18 @@ void rtg_motion_note(const crane_case *c)
         crane_motion_fit m;
         if (!crane_case_motion_fit(c, i, &m)) continue;
         double k = i == CRANE_THETA_V ? 180.0 / M_PI : 1.0;
-        char nz[64] = "";
+        char nz[64] = "", brake[160] = "held at rest after the log";
+        if (fabs(m.end_speed) > 1e-6)
+            snprintf(brake, sizeof brake, "the log ends at %.3g %s/s: then braked at the acceleration limit to rest "
+                     "and held", m.end_speed * k, unit[i]);
         if (m.noise > 0) snprintf(nz, sizeof nz, ", noise %.3g %s", m.noise * k, unit[i]);
         fprintf(stderr,
                 "rtg: log column %s: smoothed with lambda %.3g (%s%s), %.1f degrees of freedom of %d coefficients, "
                 "residual RMS %.3g %s over %d samples; fitted peak speed %.4g %s/s at t = %.2f s of the replay, peak "
-                "acceleration %.4g %s/s^2 at t = %.2f s%s; held at rest after the log\n",
+                "acceleration %.4g %s/s^2 at t = %.2f s%s; %s\n",
                 m.column, m.lambda, m.method, nz, m.edf, m.ncoef, m.rms * k, unit[i], m.nsamples, m.peak_vel * k,
                 unit[i], m.t_peak_vel, m.peak_acc * k, unit[i], m.t_peak_acc,
-                m.clipped ? " (smoothing raised to keep within the limits)" : "");
+                m.clipped ? " (smoothing raised to keep within the limits)" : "", brake);
         if (m.note) fprintf(stderr, "rtg:   %s\n", m.note);
     }
 }

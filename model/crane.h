@@ -156,6 +156,7 @@ typedef struct crane_motion_fit {
     int clipped;          /* lambda was raised from lambda_chosen to keep within the limits */
     double lambda_chosen; /* the discrepancy/GCV choice before that */
     double loglam_max;    /* (internal) top of the searched range */
+    double end_speed;     /* fitted speed at the log's last sample: braked to rest at the acceleration limit after it */
 } crane_motion_fit;
 int crane_case_motion_fit(const crane_case *c, int coord, crane_motion_fit *out);
 const crane_move *crane_case_move(const crane_case *c);

@@ -710,6 +710,7 @@ int crane_case_motion_fit(const crane_case *c, int coord, crane_motion_fit *out)
     memset(out, 0, sizeof *out);
     if (!c->motion || coord < 0 || coord >= CRANE_NU || !c->motion->bw[coord]) return 0;
     *out = c->motion->rep[coord];
+    out->end_speed = c->motion->v1[coord];
     return 1;
 }
 
