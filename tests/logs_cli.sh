@@ -9,6 +9,7 @@
 #   gap, a constant spreader column, a profile for a coordinate the log drives
 set -u
 RTG=$1; TL=$2; D=$3
+mkdir -p "$D"
 fail=0; n=0
 check() { n=$((n+1)); if ! eval "$1"; then echo "FAIL: $2"; fail=$((fail+1)); fi; }
 "$TL" replay "$D" > /dev/null
