@@ -59,9 +59,7 @@ endforeach()
 add_test(NAME plan_move_d18 COMMAND test_plan move ${PLAN_CASES}/ch7.ini 18 limits.trolley_max=10.1)
 add_test(NAME plan_pickup_d6 COMMAND test_plan move ${PLAN_CASES}/plan_pickup.ini 6)
 add_test(NAME plan_jerk_d6 COMMAND test_plan move ${PLAN_CASES}/ch7.ini 6 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
-# max_iter 1000: since the planar swing sees D_r exactly through r = 0 (issue 14) Ipopt takes 538
-# iterations here (T = 25.630 s, better than the 25.819 s it found in 168 before)
-add_test(NAME plan_stack COMMAND test_plan stack ${PLAN_CASES}/plan_stack.ini plan.max_iter=1000)
+add_test(NAME plan_stack COMMAND test_plan stack ${PLAN_CASES}/plan_stack.ini)
 add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
