@@ -61,6 +61,8 @@ int case_motion_switches(const crane_case *c, double *sw);
 /* the spline's breakpoints (the same for every column; simulation time)
  * into *out (rtg_free it); returns the count, 0 without a log, -1 out of memory */
 int case_motion_breaks(const crane_case *c, double **out);
+/* log time of the simulation's t = 0 */
+double case_log_t0(const crane_case *c);
 int case_log(const crane_case *c, size_t *n, const double **t, const double *const **cols);
 /* acceleration of a piecewise profile on the piece that contains t (pieces
  * are [start, start + dur)), 0 after the last */

@@ -9,6 +9,7 @@
  * across segments as the next segment's initial sensitivities. The cable
  * offset d shifts the initial cable length (l0 = l_log(0) - d: l is
  * integrated from its acceleration), so its column is minus the l0 column.
+ * RTG_FIT_TRACE=1 in the environment prints every simulation's parameters.
  * Units: SI, radians.
  */
 #include <math.h>
@@ -250,9 +251,8 @@ crane_result crane_fit_log(const crane_case *c, crane_fit *f)
         snprintf(f->msg, sizeof f->msg, "the case has no log ([inputs] file)");
         return CRANE_ERR_INPUT;
     }
-    f->t_from = c->motion ? (isnan(c->file_from) ? t[0] : c->file_from) : 0.0;
-    if (!isnan(c->file_from)) f->t_from = c->file_from;
-    else f->t_from = t[0]; /* t is simulation time: the log's first sample is 0 */
+    /* log time of t = 0: file_from, else the first sample (simulation time 0) */
+    f->t_from = !isnan(c->file_from) ? c->file_from : case_log_t0(c);
     fitctx X = {0};
     X.c = c;
     X.f = f;

@@ -739,3 +739,5 @@ int case_motion_breaks(const crane_case *c, double **out)
         }
     return 0;
 }
+
+double case_log_t0(const crane_case *c) { return c->motion ? c->motion->tlog0 : 0.0; }
