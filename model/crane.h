@@ -141,6 +141,27 @@ const crane_limits *crane_case_limits(const crane_case *c);
 const double *crane_case_initial(const crane_case *c);   /* x0[16] */
 const crane_profile *crane_case_inputs(const crane_case *c); /* [CRANE_NU] */
 int crane_case_has_motion_file(const crane_case *c);
+/* How a motion file's motor column was smoothed (model/motion.c): returns 1
+ * and fills out for a motored coordinate the log drives, 0 otherwise. */
+typedef struct crane_motion_fit {
+    int present;
+    const char *column;   /* "x_T", ... */
+    const char *method;   /* "discrepancy" (a noise level was stated) or "gcv" */
+    const char *note;     /* NULL, or why lambda sits at the end of its range */
+    double noise;         /* stated noise (m, rad), 0: none */
+    double lambda;        /* penalty weight on the integral of s'''(t)^2 (the jerk), s^5 */
+    double edf;           /* effective degrees of freedom, tr H */
+    double rms;           /* residual RMS of the fit (m, rad) */
+    double peak_vel, t_peak_vel; /* fitted peak |speed| over the replay and when (simulation time) */
+    double peak_acc, t_peak_acc; /* fitted peak |acceleration| (before any clipping) and when */
+    int ncoef, nsamples;
+    int clip;             /* [inputs] clip = true */
+    int clipped;          /* lambda was raised from lambda_chosen to keep within the limits */
+    double lambda_chosen; /* the discrepancy/GCV choice before that */
+    double loglam_max;    /* (internal) top of the searched range */
+    double end_speed;     /* fitted speed at the log's last sample: braked to rest at the acceleration limit after it */
+} crane_motion_fit;
+int crane_case_motion_fit(const crane_case *c, int coord, crane_motion_fit *out);
 const crane_move *crane_case_move(const crane_case *c);
 const crane_simopts *crane_case_sim(const crane_case *c);
 /* true if the key was given in the file or by --set */
@@ -177,6 +198,11 @@ int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CR
  * (row major). Either may be NULL. */
 int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
                   double xdot[CRANE_NX], double *J, double *Ju);
+/* Parameters with exact sensitivities: d xdot / d par, J[i*CRANE_NPAR + k]
+ * (the damping enters the free accelerations linearly: M^-1 db/dD). */
+enum { CRANE_PAR_D_R = 0, CRANE_PAR_D_ALPHA, CRANE_PAR_D_THETA, CRANE_NPAR };
+int crane_rhs_dpar(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+                   double dfdp[CRANE_NX * CRANE_NPAR]);
 /* Spreader centre position and velocity (global frame) and total energy
  * T + U (J). Any output may be NULL. */
 void crane_spreader(const crane_params *p, const double x[CRANE_NX], double p_s[3], double v_s[3],
@@ -212,12 +238,18 @@ void crane_sim_stats(const crane_sim *s, FILE *f);
 /* Sensitivity request for crane_sim_propagate. Columns of the result, in
  * order: d x1 / d x0[x0_idx[k]] (nx0 of them), d x1 / d ua[k] for
  * ua_idx[k] (nua), d x1 / d ub[k] for ub_idx[k] (nub), then d x1 / d tau
- * when want_tau. Each column has CRANE_NX entries (column major matrix). */
+ * when want_tau, then d x1 / d par for par_idx[k] (npar). Each column has CRANE_NX entries (column major matrix). */
 typedef struct crane_sens_req {
     int nx0; const int *x0_idx;
     int nua; const int *ua_idx;
     int nub; const int *ub_idx;
     int want_tau;
+    /* after tau: d x1 / d par[par_idx[k]] (CRANE_PAR_*), npar of them */
+    int npar; const int *par_idx;
+    /* initial sensitivities, CRANE_NX per column for every column (full
+     * state), or NULL: unit vectors for the x0 columns, zero for the others.
+     * With S0 a chain of segments carries its sensitivities on. */
+    const double *S0;
 } crane_sens_req;
 int crane_sens_count(const crane_sens_req *r);
 
@@ -269,6 +301,54 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
 /* Trajectory CSV of ../shared/interfaces.md */
 void crane_csv_header(FILE *f);
 void crane_csv_row(FILE *f, const crane_sample *smp);
+
+/* ------------------------------------------------------------------ */
+/* Calibration from a crane log (rtg fit, model/fit.c)                 */
+/* ------------------------------------------------------------------ */
+/* The case must replay a log ([inputs] file, its t = 0 at [inputs]
+ * file_from: the start of the fit) whose spreader columns x_s y_s z_s
+ * theta_s are the measurements. Nonlinear least squares (GSL
+ * gsl_multifit_nlinear, Levenberg-Marquardt with geodesic acceleration) on
+ *   r_j = (pred_k(t_j; p) + o_k - meas_k(t_j)) / sigma_k
+ * over the samples from t = 0 to the log's end, sigma_k = [inputs]
+ * noise_x_s ... (1 when not stated: the standard errors are then scaled by
+ * sqrt(chi^2/dof)). Parameters p: the swing r_x, v_r_x (and r_y, v_r_y with
+ * a y_s column) at t = 0, D_r (and D_alpha with y_s; theta_s, v_theta_s,
+ * D_theta with a theta_s column), the cable offset (log's l minus true l),
+ * offsets o_k of the measured spreader. The Jacobian is exact: CVODES
+ * forward sensitivities to the initial state and to the damping parameters
+ * (crane_rhs_dpar), carried from sample to sample (crane_sens_req.S0). */
+#define CRANE_FIT_MAXP 16
+typedef struct crane_fit_param {
+    const char *name;    /* "r_x", "v_r_x", "damping_r", "cable_offset", "offset_x_s", ... */
+    const char *unit;
+    double initial, value, se;
+} crane_fit_param;
+typedef struct crane_fit {
+    int np;
+    crane_fit_param par[CRANE_FIT_MAXP];
+    int ncol;
+    const char *col[4];         /* measured columns used */
+    double sigma[4];            /* their weights' noise (m, rad), 0: not stated */
+    double rms_before[4], rms_after[4]; /* residual RMS per column, m (rad) */
+    size_t n;                   /* samples used */
+    double *t;                  /* their times (simulation time: log time - file_from) */
+    double *meas[4], *pred[4];  /* measured and predicted (after the fit, offsets included) */
+    int iterations;
+    double chi2, dof;
+    double t_from;              /* log time of t = 0 */
+    double seconds;             /* wall time of the fit */
+    char msg[512];              /* failure message */
+} crane_fit;
+/* CRANE_OK, CRANE_ERR_INPUT (bad log: too short, a constant column, no
+ * measured column; message in f->msg), CRANE_ERR_SOLVER (integration or
+ * the solver failed), CRANE_ERR_NOMEM. Free with crane_fit_free. */
+crane_result crane_fit_log(const crane_case *c, crane_fit *f);
+void crane_fit_free(crane_fit *f);
+/* The fitted case: the case's entries with [initial] swing, [crane]
+ * damping, [inputs] cable_offset and [sim] t_end replaced, [inputs] file =
+ * log_path (absolute) and file_from; replayable by rtg simulate. */
+void crane_fit_write_case(const crane_case *c, const crane_fit *f, const char *log_path, FILE *out);
 
 /* ------------------------------------------------------------------ */
 /* Multibody reference (four elastic cables)                           */
