@@ -17,6 +17,26 @@
  *     spreader underside clears every stack at every output sample
  *   test_plan warm CASE                  a warm start from a neighbouring D0
  *     reaches the same T as a cold start (1e-4 relative)
+ * Known answers (issue 12), numbers the planner does not compute:
+ *   test_plan rigid CASE D0 [--set ...]  a hoist-limited move: T_rigid from
+ *     the closed-form bang-coast-bang time written here (not plan_rigid_time);
+ *     the hoist's time must exceed the trolley's (else the case is not
+ *     hoist-limited and the test says so), and
+ *       T_rigid (1 - 1e-9) <= T <= T_rigid (1 + 5e-4)
+ *     (below is impossible: no move beats its rigid bound; above means the
+ *     planner lost time: N = 40 costs it 3.3e-4 at D0 = 2..10 m)
+ *   test_plan answer CASE D0 FILE [--set ...]  a trolley-limited move against
+ *     the time-optimal T of the answer file (d0,T rows, '#' comments; made by
+ *     tests/answers/ch7_topt.py, an independent collocation of the
+ *     continuous-time problem):
+ *       T_ans (1 - 1e-4) <= T <= T_ans (1 + 2e-3)
+ *     The lower side is the strict one: a plan faster than the continuous
+ *     optimum by more than the answer's uncertainty (~1e-5) is impossible
+ *     (its piecewise-constant controls are admissible controls of that
+ *     problem), so it is a planner that stopped imposing a constraint. The
+ *     upper side allows for the planner's N = 40 piecewise-constant controls
+ *     (about 0.18 % above the continuous optimum at these D0) and fails a
+ *     planner that lost a further ~0.02 %.
  * Exit 0 on success; a failure prints which check and the numbers.
  */
 #include <math.h>
@@ -237,25 +257,123 @@ static int test_warm(const char *path, int nset, const char **sets)
     return failures ? 1 : 0;
 }
 
+/* rest-to-rest minimum time over distance d, |acc| <= a, |vel| <= v: the
+ * triangular profile while the peak speed sqrt(a d) stays within v, else
+ * accelerate to v, coast, brake (written here, independent of the planner) */
+static double rigid_axis_time(double d, double a, double v)
+{
+    d = fabs(d);
+    double t_acc = v / a, d_acc = 0.5 * a * t_acc * t_acc;
+    if (2.0 * d_acc >= d)
+        return 2.0 * sqrt(d / a);
+    return 2.0 * t_acc + (d - 2.0 * d_acc) / v;
+}
+
+static int test_rigid(const char *path, double d0, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    plan_spec_set_move(&s, s.target, d0, s.x0[CRANE_L], s.l1);
+    const crane_limits *L = &s.limits;
+    double tT = rigid_axis_time(s.x_T1 - s.x0[CRANE_X_T], L->acc[CRANE_X_T], L->vel[CRANE_X_T]);
+    double tL = rigid_axis_time(s.l1 - s.x0[CRANE_L], L->acc[CRANE_L], L->vel[CRANE_L]);
+    double Tr = fmax(tT, tL);
+    fprintf(stderr, "rigid bound D0 = %g m: trolley %.9f s, hoist %.9f s\n", d0, tT, tL);
+    CHECK(tL > tT, "D0 = %g m is not hoist-limited (trolley %.6f s >= hoist %.6f s): use the answer test", d0, tT, tL);
+    plan *p = solve(&s);
+    CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
+    if (!p || plan_status(p) != PLAN_OPTIMAL) {
+        plan_free(p);
+        return 1;
+    }
+    double T = plan_get_T(p);
+    fprintf(stderr, "  T = %.9f s, T / T_rigid - 1 = %.3e (allowed [-1e-9, 5e-4])\n", T, T / Tr - 1.0);
+    CHECK(T >= Tr * (1.0 - 1e-9), "T = %.9f s below the rigid bound %.9f s", T, Tr);
+    CHECK(T <= Tr * (1.0 + 5e-4), "T = %.9f s more than 5e-4 above the rigid bound %.9f s (%.3e)", T, Tr, T / Tr - 1);
+    CHECK(fabs(plan_get_T_rigid(p) - Tr) <= 1e-12 * Tr, "plan_get_T_rigid %.12g differs from the closed form %.12g",
+          plan_get_T_rigid(p), Tr);
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
+/* T of row d0 in an answer file (d0,T; '#' comment lines, a header line), or NaN */
+static double answer_T(const char *file, double d0)
+{
+    FILE *f = fopen(file, "r");
+    if (!f) {
+        fprintf(stderr, "cannot open the answer file %s\n", file);
+        return NAN;
+    }
+    char line[512];
+    double T = NAN;
+    while (fgets(line, sizeof line, f)) {
+        double d, t;
+        if (line[0] == '#' || sscanf(line, "%lf,%lf", &d, &t) != 2)
+            continue;
+        if (fabs(d - d0) < 1e-9)
+            T = t;
+    }
+    fclose(f);
+    return T;
+}
+
+static int test_answer(const char *path, double d0, const char *file, int nset, const char **sets)
+{
+    double Ta = answer_T(file, d0);
+    CHECK(isfinite(Ta) && Ta > 0, "no answer for D0 = %g m in %s", d0, file);
+    if (!(isfinite(Ta) && Ta > 0))
+        return 1;
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    plan_spec_set_move(&s, s.target, d0, s.x0[CRANE_L], s.l1);
+    plan *p = solve(&s);
+    CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
+    if (!p || plan_status(p) != PLAN_OPTIMAL) {
+        plan_free(p);
+        return 1;
+    }
+    double T = plan_get_T(p), rel = T / Ta - 1.0;
+    fprintf(stderr, "  D0 = %g m: T = %.9f s, answer %.9f s, T / T_ans - 1 = %+.3e (allowed [-1e-4, +2e-3])\n", d0, T,
+            Ta, rel);
+    CHECK(rel >= -1e-4, "T = %.9f s is below the time-optimal answer %.9f s by %.3e: impossible", T, Ta, -rel);
+    CHECK(rel <= 2e-3, "T = %.9f s is %.3f %% above the time-optimal answer %.9f s (allowed 0.2 %%)", T, 100 * rel, Ta);
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
-        fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | jacobian CASE [..] | stack CASE [..] | warm CASE\n");
+        fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
+                        "       jacobian CASE [..] | stack CASE [..] | warm CASE\n");
         return 2;
     }
     const char *mode = argv[1], *path = argv[2];
     int first = 3;
     double d0 = 0;
-    if (!strcmp(mode, "move")) {
+    const char *file = NULL;
+    if (!strcmp(mode, "move") || !strcmp(mode, "rigid") || !strcmp(mode, "answer")) {
         if (argc < 4)
             return 2;
         d0 = atof(argv[3]);
         first = 4;
+        if (!strcmp(mode, "answer")) {
+            if (argc < 5)
+                return 2;
+            file = argv[4];
+            first = 5;
+        }
     }
     int nset = argc - first;
     const char **sets = (const char **)(argv + first);
     if (!strcmp(mode, "move"))
         return test_move(path, d0, nset, sets);
+    if (!strcmp(mode, "rigid"))
+        return test_rigid(path, d0, nset, sets);
+    if (!strcmp(mode, "answer"))
+        return test_answer(path, d0, file, nset, sets);
     if (!strcmp(mode, "jacobian"))
         return test_jacobian(path, nset, sets);
     if (!strcmp(mode, "stack"))
