@@ -39,8 +39,10 @@ the swing left at T by the collocated controls.
 
 Solver: a primal-dual interior-point method written here (log barrier on the
 simple bounds, Newton steps on the KKT system with a sparse LU, exact Hessian
-from complex-step/finite differences, made positive semidefinite interval by
-interval, l1-merit line search), only numpy/scipy (Debian python3-numpy,
+from complex-step/finite differences, regularised where a step meets negative
+curvature (or made positive semidefinite subinterval by subinterval, the
+fallback when that does not converge), l1-merit line search with a
+second-order correction), only numpy/scipy (Debian python3-numpy,
 python3-scipy).
 
 Usage:
@@ -342,10 +344,16 @@ def refly(pb, z, rtol=1e-11):
 
 
 # ---------------------------------------------------------------- interior point
-PSD = os.environ.get('PSD', '1') == '1'
-
-
 def solve_ip(pb, z0, mu0=1e-3, tol=1e-10, max_iter=400, verbose=False):
+    """exact Hessian first, the per-subinterval PSD one if that does not converge"""
+    try:
+        return solve_ip1(pb, z0, mu0, tol, max_iter, verbose, False)
+    except RuntimeError as e:
+        print("  (%s; again with the PSD Hessian)" % e, flush=True)
+        return solve_ip1(pb, z0, mu0, tol, max_iter, verbose, True)
+
+
+def solve_ip1(pb, z0, mu0, tol, max_iter, verbose, PSD):
     """min T s.t. defects = 0, lo <= x <= hi. Returns (z, lam, iterations)."""
     n, m = pb.n, pb.m
     lo, hi = pb.lo_full[pb.free], pb.hi_full[pb.free]
