@@ -385,6 +385,7 @@ def solve_ip1(pb, z0, mu0, tol, max_iter, verbose, PSD):
 
     c = pb.c(x)
     alpha_last = 0.0
+    small = 0
     for it in range(max_iter):
         J = pb.jac(x)
         sL = np.where(hasL, x - lo, 1.0)
@@ -440,11 +441,25 @@ def solve_ip1(pb, z0, mu0, tol, max_iter, verbose, PSD):
         phi0 = barrier(x, mu) + nu * c1
         dphi = gphi @ dx - nu * c1
         alpha, acc = amax, False
-        for ls in range(40):
+        if small >= 4:   # watchdog: after 4 short steps in a row, try the full step once
+            small = 0
+            xt = x + amax * dx
+            ct = pb.c(xt)
+            if np.isfinite(barrier(xt, mu)) and np.abs(ct).sum() <= 10 * c1 + 1e-8:
+                x, c, lam = xt, ct, lam + amax * dl
+                zL = zL + az * dzL
+                zU = zU + az * dzU
+                acc = None
+        for ls in range(40 if acc is not None else 0):
             xt = x + alpha * dx
             ct = pb.c(xt)
             phit = barrier(xt, mu) + nu * np.abs(ct).sum()
-            if phit <= phi0 + 1e-4 * alpha * dphi:
+            th0, tht = c1, np.abs(ct).sum()
+            # l1-merit Armijo, or (as a filter would) a step that cuts the
+            # infeasibility or the barrier function by enough on its own
+            if phit <= phi0 + 1e-4 * alpha * dphi or (th0 > 1e-9 and (
+                    tht <= (1 - 1e-5) * th0 and barrier(xt, mu) <= barrier(x, mu) + 1e-5 * th0 or
+                    tht <= th0 and barrier(xt, mu) <= barrier(x, mu) - 1e-5 * th0)):
                 acc = True
                 break
             if ls == 0:   # second-order correction
@@ -463,6 +478,7 @@ def solve_ip1(pb, z0, mu0, tol, max_iter, verbose, PSD):
                     break
             alpha *= 0.5
         alpha_last = alpha if acc is not None else -1
+        small = small + 1 if (acc is not None and alpha < 0.1 * amax) else 0
         if acc is None:
             pass
         elif acc:
@@ -515,7 +531,7 @@ def solve_d0(d0, levels, log):
     for k, N in enumerate(levels):
         if k > 0:
             pb, z0 = refine(pb, z, N)
-            z, lam, it = solve_ip(pb, z0, mu0=1e-5)
+            z, lam, it = solve_ip(pb, z0, mu0=float(os.environ.get("MU_WARM", "1e-5")))
         y, sway = refly(pb, z)
         T = z[0] * SC_T
         out.append((N, T, sway, it))
