@@ -46,11 +46,13 @@ second-order correction), only numpy/scipy (Debian python3-numpy,
 python3-scipy).
 
 Usage:
-    python3 tests/answers/ch7_topt.py [--d0 12,14,16,18] [--levels 40,80,...]
-                                      [--out tests/answers/ch7_topt.csv]
-    python3 tests/answers/ch7_topt.py --pwc 40 --d0 12   (the N = 40 piecewise-
-                                      constant optimum, M = 8, like the planner's N)
+    python3 tests/answers/ch7_topt.py [--d0 12,14,16,18] [--levels 20,40,...]
+                                      [--out FILE]
     python3 tests/answers/ch7_topt.py --check-sim build/cli/rtg
+Environment: MU_WARM (1e-5) the barrier parameter a refined level starts with.
+The answer file tests/answers/ch7_topt.csv pastes together one run per d0 (its
+header lists them). Known limitation: at d0 = 16 m the solver stalls past
+N = 40 (tiny steps, the dual infeasibility does not close).
 """
 import argparse
 import math
