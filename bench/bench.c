@@ -284,9 +284,13 @@ static void row_task(void *user, int i, int worker)
     b->done++;
     if (b->o.progress == 2)
         fprintf(stderr, "\rbench: %d/%d moves done", b->done, b->nrows);
-    else if (b->o.progress == 1)
-        fprintf(stderr, "bench: D0 = %g m done (%d/%d): T_opt %.3f s, thesis %.3f s, tuned %.3f s\n", r->d0, b->done,
-                b->nrows, r->T_opt, r->th.T_land, r->tu.T_land);
+    else if (b->o.progress == 1) {
+        char tu[48] = "";
+        if (r->tu.run)
+            snprintf(tu, sizeof tu, ", tuned %.3f s", r->tu.T_land);
+        fprintf(stderr, "bench: D0 = %g m done (%d/%d): T_opt %.3f s, thesis %.3f s%s\n", r->d0, b->done, b->nrows,
+                r->T_opt, r->th.T_land, tu);
+    }
     pthread_mutex_unlock(&progress_lock);
 }
 
@@ -329,25 +333,32 @@ static int count_sample(void *u, const crane_sample *s)
     return 0;
 }
 
-double bench_sim_speed(const char *cases_dir)
+bench_result bench_sim_speed(const char *cases_dir, double *speed, char *err, size_t errlen)
 {
+    *speed = NAN;
     char path[4096];
     snprintf(path, sizeof path, "%s/exp6_all_motions.ini", cases_dir);
     const char *sets[] = {"sim.dt_out=0.5"};
     crane_case *c = crane_case_load(path, 1, sets);
     if (!c || crane_case_status(c)) {
+        snprintf(err, errlen, "%s", c ? crane_case_error(c) : "out of memory");
+        bench_result r = !c || crane_case_status(c) == CRANE_ERR_NOMEM ? BENCH_ERR_NOMEM : BENCH_ERR_INPUT;
         crane_case_free(c);
-        return NAN;
+        return r;
     }
     double t[9];
-    char err[256];
     for (int i = 0; i < 9; i++) {
         long n = 0;
         double t0 = rtg_now_s();
-        crane_simulate_case(c, count_sample, &n, err, sizeof err);
+        crane_result cr = crane_simulate_case(c, count_sample, &n, err, errlen);
         t[i] = rtg_now_s() - t0;
+        if (cr != CRANE_OK) {
+            crane_case_free(c);
+            return cr == CRANE_ERR_NOMEM ? BENCH_ERR_NOMEM : BENCH_ERR_INPUT;
+        }
     }
     double tend = crane_case_sim(c)->t_end;
     crane_case_free(c);
-    return tend / rtg_median(t, 9);
+    *speed = tend / rtg_median(t, 9);
+    return BENCH_OK;
 }

@@ -213,7 +213,16 @@ int cmd_bench(int argc, char **argv)
         if (r->tu.run)
             tu[ntu++] = r->tu.seconds;
     }
-    double speed = bench_sim_speed(RTG_CASES_DIR);
+    double speed = NAN;
+    if (bench_sim_speed(RTG_CASES_DIR, &speed, err, sizeof err) != BENCH_OK) {
+        if (out_path)
+            rtg_out_abort(&o);
+        rtg_free(tp);
+        rtg_free(tt);
+        rtg_free(tu);
+        code = rtg_fail(RTG_EXIT_FAIL, "bench: the simulator's speed could not be measured (nothing written): %s", err);
+        goto done;
+    }
     printf("\nperformance (medians over the moves, %d thread%s, wall %.2f s):\n", nth, nth == 1 ? "" : "s", wall);
     printf("  simulation, thesis experiment 6 (50 s, CVODES rtol 1e-8): %.0f x real time\n", speed);
     printf("  plan time per move:                 %.3f s\n", rtg_median(tp, n));
