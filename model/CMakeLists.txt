@@ -4,6 +4,7 @@ add_library(rtg_model STATIC
   case.c
   motion.c
   sim.c
+  rk4sens.c
   cvutil.c
   output.c
   geom.c

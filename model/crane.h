@@ -240,6 +240,21 @@ crane_result crane_sim_profile(crane_sim *s, const double x0[CRANE_NX], int nseg
  * constant u, steps of at most h. */
 void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU], double tau, double h);
 
+/* Fixed-step RK4 with exact discrete forward sensitivities (model/rk4sens.c):
+ * nsteps steps of h = tau / nsteps (rounded up to a multiple of nsamp) from
+ * x0 with constant inputs u; only the na states A[0..na-1] (full-state
+ * indices, e.g. the positions and rates of the active coordinates) move,
+ * the others keep their x0 values. Outputs as crane_sim_propagate: states
+ * at t = tau j / nsamp, j = 1..nsamp, into xs[(j-1)*16 ...] and, when sens
+ * and S are given, the sensitivities of the discrete map (columns d/dx0 for
+ * sens->x0_idx (active states only), d/du for sens->ua_idx, then d/dtau;
+ * nub must be 0) into S[(j-1)*16*ns + col*16 + i], rows of inactive states
+ * zero. Returns CRANE_OK, CRANE_ERR_SOLVER when a stage leaves the model's
+ * domain, CRANE_ERR_INPUT for a bad request. */
+crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
+                                 const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
+                                 const crane_sens_req *sens, double *S);
+
 /* ------------------------------------------------------------------ */
 /* Simulation of a case                                                */
 /* ------------------------------------------------------------------ */

@@ -1,14 +1,18 @@
 /* bench_plan.c: planner benchmark (built, not a test).
  *
- *   rtg_plan_bench [CASE] [REPEATS]     (CASE default: cases/ch7.ini)
+ *   rtg_plan_bench [CASE] [REPEATS] [BATCH]   (CASE default: cases/ch7.ini, 7 repeats, 100 moves)
  *
- * Prints the median wall time of the D0 = 10 m chapter-7 move planned cold
- * and warm-started from the D0 = 9.5 m plan, the share of the time spent
- * integrating the model (CVODES with sensitivities) against Ipopt's own
- * work, and the throughput (moves/s) of a 100-move batch (D0 from 2 to 17 m)
- * on 1 and 2 threads, each thread with its own planner. */
+ * For each NLP method ([plan] integrator = rk4, the default, and cvodes, the
+ * method before issue 13) in the same run: the median wall time of the
+ * D0 = 10 m chapter-7 move planned cold and warm-started from the D0 = 9.5 m
+ * plan, its iterations, the share of the time integrating inside the NLP and
+ * in the verification re-flight (CVODES at check_rtol), T; then T at
+ * D0 = 2..18 m for both methods side by side (the relative difference), and
+ * the throughput (moves/s) of a BATCH-move batch (D0 from 2 to 17 m, cold
+ * plans) on 1 and 2 threads of rtg_parallel_for with the default method
+ * (threads: the Ipopt calls are serialised by the planner's lock; rtg batch
+ * uses worker processes instead). */
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,70 +23,99 @@
 #define RTG_SOURCE_DIR "."
 #endif
 
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, rtg_cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-typedef struct pool {
+typedef struct bjob {
     plan_spec base;
-    int n, next, ok;
-    double sim_s, solve_s;
-    pthread_mutex_t mu;
-} pool;
+    int n;
+    int ok[100000];
+} bjob;
 
-static void *worker(void *arg)
+static void batch_one(void *user, int i, int worker)
 {
-    pool *b = arg;
-    for (;;) {
-        pthread_mutex_lock(&b->mu);
-        int i = b->next < b->n ? b->next++ : -1;
-        pthread_mutex_unlock(&b->mu);
-        if (i < 0)
-            break;
-        plan_spec s = b->base;
-        plan_spec_set_move(&s, s.target, 2.0 + 15.0 * i / (b->n - 1), s.x0[CRANE_L], s.l1);
-        plan *p = plan_create(&s);
-        int ok = p && plan_solve(p) == PLAN_OPTIMAL;
-        pthread_mutex_lock(&b->mu);
-        b->ok += ok;
-        if (p) {
-            b->sim_s += plan_get_sim_seconds(p);
-            b->solve_s += plan_get_solve_seconds(p);
-        }
-        pthread_mutex_unlock(&b->mu);
-        plan_free(p);
-    }
-    return NULL;
+    (void)worker;
+    bjob *b = user;
+    plan_spec s = b->base;
+    plan_spec_set_move(&s, s.target, 2.0 + 15.0 * i / (b->n > 1 ? b->n - 1 : 1), s.x0[CRANE_L], s.l1);
+    plan *p = plan_create(&s);
+    b->ok[i] = p && plan_solve(p) == PLAN_OPTIMAL;
+    plan_free(p);
 }
 
-static double run_batch(const plan_spec *base, int n, int threads, int *ok, double *sim_share)
+static double run_batch(const plan_spec *base, int n, int threads, int *ok)
 {
-    pool b;
-    memset(&b, 0, sizeof b);
+    static bjob b;
     b.base = *base;
     b.n = n;
-    pthread_mutex_init(&b.mu, NULL);
-    pthread_t th[16];
     double t0 = rtg_now_s();
-    for (int t = 0; t < threads; t++)
-        pthread_create(&th[t], NULL, worker, &b);
-    for (int t = 0; t < threads; t++)
-        pthread_join(th[t], NULL);
+    rtg_parallel_for(n, threads, batch_one, &b);
     double dt = rtg_now_s() - t0;
-    pthread_mutex_destroy(&b.mu);
-    *ok = b.ok;
-    *sim_share = b.solve_s > 0 ? b.sim_s / b.solve_s : 0;
+    *ok = 0;
+    for (int i = 0; i < n; i++)
+        *ok += b.ok[i];
     return n / dt;
+}
+
+typedef struct mres {
+    double cold, warm, T, sim_c, ver_c, sim_w, ver_w;
+    int itc, itw;
+} mres;
+
+static int bench_method(const plan_spec *s10, const plan_spec *s95, int reps, mres *o)
+{
+    double cold[100], warm[100], simc = 0, solc = 0, verc = 0, simw = 0, solw = 0, verw = 0;
+    for (int r = 0; r < reps; r++) {
+        double t0 = rtg_now_s();
+        plan *p = plan_create(s10);
+        if (plan_solve(p) != PLAN_OPTIMAL) {
+            fprintf(stderr, "cold solve failed: %s\n", plan_error(p));
+            return 1;
+        }
+        cold[r] = rtg_now_s() - t0;
+        simc += plan_get_sim_seconds(p) - plan_get_verify_seconds(p);
+        verc += plan_get_verify_seconds(p);
+        solc += plan_get_solve_seconds(p);
+        o->itc = plan_get_iterations(p);
+        o->T = plan_get_T(p);
+        plan_free(p);
+    }
+    plan *nb = plan_create(s95);
+    if (plan_solve(nb) != PLAN_OPTIMAL) {
+        fprintf(stderr, "neighbour solve failed: %s\n", plan_error(nb));
+        return 1;
+    }
+    for (int r = 0; r < reps; r++) {
+        double t0 = rtg_now_s();
+        plan *p = plan_create(s10);
+        plan_set_guess(p, nb);
+        if (plan_solve(p) != PLAN_OPTIMAL) {
+            fprintf(stderr, "warm solve failed: %s\n", plan_error(p));
+            return 1;
+        }
+        warm[r] = rtg_now_s() - t0;
+        simw += plan_get_sim_seconds(p) - plan_get_verify_seconds(p);
+        verw += plan_get_verify_seconds(p);
+        solw += plan_get_solve_seconds(p);
+        o->itw = plan_get_iterations(p);
+        plan_free(p);
+    }
+    plan_free(nb);
+    o->cold = rtg_median(cold, reps);
+    o->warm = rtg_median(warm, reps);
+    o->sim_c = simc / solc;
+    o->ver_c = verc / solc;
+    o->sim_w = simw / solw;
+    o->ver_w = verw / solw;
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
     const char *path = argc > 1 ? argv[1] : RTG_SOURCE_DIR "/cases/ch7.ini";
     int reps = argc > 2 ? atoi(argv[2]) : 7;
+    int nb = argc > 3 ? atoi(argv[3]) : 100;
     if (reps < 1 || reps > 100)
         reps = 7;
+    if (nb < 0 || nb > 100000)
+        nb = 100;
     crane_case *c = crane_case_load(path, 0, NULL);
     plan_spec s;
     char err[1024];
@@ -91,58 +124,44 @@ int main(int argc, char **argv)
         return 2;
     }
     crane_case_free(c);
-    plan_spec s10 = s, s95 = s;
-    plan_spec_set_move(&s10, s.target, 10.0, s.x0[CRANE_L], s.l1);
-    plan_spec_set_move(&s95, s.target, 9.5, s.x0[CRANE_L], s.l1);
-
-    double cold[100], warm[100], simc = 0, solc = 0, simw = 0, solw = 0, T = 0;
-    int itc = 0, itw = 0;
-    for (int r = 0; r < reps; r++) {
-        double t0 = rtg_now_s();
-        plan *p = plan_create(&s10);
-        if (plan_solve(p) != PLAN_OPTIMAL) {
-            fprintf(stderr, "cold solve failed: %s\n", plan_error(p));
+    static const char *name[2] = {"rk4 (new)", "cvodes (old)"};
+    static const int meth[2] = {PLAN_INTEGRATOR_RK4, PLAN_INTEGRATOR_CVODES};
+    printf("planner benchmark, %s, N = %d segments, D0 = 10 m (T_rigid = %.4f s), medians over %d runs\n", path,
+           s.segments, plan_rigid_time(&s), reps);
+    printf("  %-13s %9s %5s %6s %6s %9s %5s %6s %6s %12s\n", "method", "cold [s]", "iter", "nlp%", "ver%",
+           "warm [s]", "iter", "nlp%", "ver%", "T [s]");
+    for (int m = 0; m < 2; m++) {
+        plan_spec s10 = s, s95 = s;
+        s10.integrator = s95.integrator = meth[m];
+        plan_spec_set_move(&s10, s.target, 10.0, s.x0[CRANE_L], s.l1);
+        plan_spec_set_move(&s95, s.target, 9.5, s.x0[CRANE_L], s.l1);
+        mres o;
+        if (bench_method(&s10, &s95, reps, &o))
             return 1;
+        printf("  %-13s %9.4f %5d %6.0f %6.0f %9.4f %5d %6.0f %6.0f %12.6f\n", name[m], o.cold, o.itc, 100 * o.sim_c,
+               100 * o.ver_c, o.warm, o.itw, 100 * o.sim_w, 100 * o.ver_w, o.T);
+    }
+    printf("  (nlp%%: integrating inside the NLP; ver%%: the CVODES re-flight at check_rtol = %g)\n", s.check_rtol);
+    printf("  T across D0, cold plans:\n  %6s %12s %12s %10s %6s %6s\n", "D0", "T rk4", "T cvodes", "rel diff", "it", "it");
+    for (int d = 2; d <= 18; d++) {
+        double T[2];
+        int it[2];
+        for (int m = 0; m < 2; m++) {
+            plan_spec sd = s;
+            sd.integrator = meth[m];
+            plan_spec_set_move(&sd, s.target, d, s.x0[CRANE_L], s.l1);
+            plan *p = plan_create(&sd);
+            T[m] = plan_solve(p) == PLAN_OPTIMAL ? plan_get_T(p) : NAN;
+            it[m] = plan_get_iterations(p);
+            plan_free(p);
         }
-        cold[r] = rtg_now_s() - t0;
-        simc += plan_get_sim_seconds(p);
-        solc += plan_get_solve_seconds(p);
-        itc = plan_get_iterations(p);
-        T = plan_get_T(p);
-        plan_free(p);
+        printf("  %6d %12.6f %12.6f %10.2e %6d %6d\n", d, T[0], T[1], (T[0] - T[1]) / T[1], it[0], it[1]);
     }
-    plan *nb = plan_create(&s95);
-    if (plan_solve(nb) != PLAN_OPTIMAL) {
-        fprintf(stderr, "neighbour solve failed: %s\n", plan_error(nb));
-        return 1;
-    }
-    for (int r = 0; r < reps; r++) {
-        double t0 = rtg_now_s();
-        plan *p = plan_create(&s10);
-        plan_set_guess(p, nb);
-        if (plan_solve(p) != PLAN_OPTIMAL) {
-            fprintf(stderr, "warm solve failed: %s\n", plan_error(p));
-            return 1;
-        }
-        warm[r] = rtg_now_s() - t0;
-        simw += plan_get_sim_seconds(p);
-        solw += plan_get_solve_seconds(p);
-        itw = plan_get_iterations(p);
-        plan_free(p);
-    }
-    plan_free(nb);
-    printf("planner benchmark, %s, N = %d segments, D0 = 10 m (T = %.4f s, T_rigid = %.4f s)\n", path, s.segments, T,
-           plan_rigid_time(&s10));
-    printf("  cold:  median %.3f s over %d runs, %d iterations, %.0f %% of the time integrating (CVODES + sensitivities)\n",
-           median(cold, reps), reps, itc, 100 * simc / solc);
-    printf("  warm (from D0 = 9.5 m): median %.3f s, %d iterations, %.0f %% integrating\n", median(warm, reps), itw,
-           100 * simw / solw);
-    for (int th = 1; th <= 2; th++) {
+    for (int th = 1; th <= 2 && nb > 0; th++) {
         int ok;
-        double share;
-        double mps = run_batch(&s, 100, th, &ok, &share);
-        printf("  batch of 100 moves (D0 2..17 m), %d thread%s: %.2f moves/s, %d optimal, %.0f %% integrating\n", th,
-               th > 1 ? "s" : "", mps, ok, 100 * share);
+        double mps = run_batch(&s, nb, th, &ok);
+        printf("  batch of %d moves (D0 2..17 m, cold, rk4), %d thread%s: %.2f moves/s, %d optimal\n", nb, th,
+               th > 1 ? "s" : "", mps, ok);
     }
     return 0;
 }

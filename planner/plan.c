@@ -79,6 +79,8 @@ struct plan {
     int N;                  /* segments */
     int m;                  /* stack-clearance samples per segment */
     int nsamp;              /* samples requested from the integrator: m with stacks, else 1 */
+    int rk4_n;              /* rk4: steps per segment (fixed for the move, from its cold guess) */
+    crane_params npar;      /* rk4: the model inside the NLP (see nlp_params) */
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
     int apos[CRANE_NX];     /* state index -> active slot, or -1 */
@@ -108,7 +110,7 @@ struct plan {
     double *warm_lam, *warm_zl, *warm_zu; /* multipliers of the other plan (same layout) */
     int warm_n, warm_m;
     /* results */
-    double T, T_rigid, sway, mis, clear, viol, solve_s, sim_s;
+    double T, T_rigid, sway, mis, clear, viol, solve_s, sim_s, verify_s;
     int iters;
     double tau;
     double *acc;            /* [N * CRANE_NU] final controls */
@@ -172,6 +174,7 @@ double plan_get_limit_violation(const plan *p) { return p->viol; }
 int plan_get_iterations(const plan *p) { return p->iters; }
 double plan_get_solve_seconds(const plan *p) { return p->solve_s; }
 double plan_get_sim_seconds(const plan *p) { return p->sim_s; }
+double plan_get_verify_seconds(const plan *p) { return p->verify_s; }
 
 int plan_get_controls(const plan *p, double *tau, const double **acc)
 {
@@ -189,7 +192,7 @@ static void reset_results(plan *p)
     p->T = p->sway = p->mis = p->viol = NAN;
     p->clear = INFINITY;
     p->iters = 0;
-    p->solve_s = p->sim_s = 0.0;
+    p->solve_s = p->sim_s = p->verify_s = 0.0;
     p->T_rigid = plan_rigid_time(&p->s);
 }
 
@@ -527,6 +530,11 @@ static plan_result build(plan *p)
                 coords[nq++] = p->A[a];
         if (crane_sim_set_active(p->sim, nq, coords) != CRANE_OK)
             return fail(p, PLAN_ERR_INPUT, "plan: %s", crane_sim_error(p->sim));
+        /* the verification too: the frozen coordinates are at rest and
+         * unexcited, which crane_sim_propagate checks (it refuses a frozen
+         * coordinate that would move), so this is the full model's answer */
+        if (crane_sim_set_active(p->chk, nq, coords) != CRANE_OK)
+            return fail(p, PLAN_ERR_INPUT, "plan: %s", crane_sim_error(p->chk));
     }
     p->N = s->segments;
     p->m = s->samples;
@@ -667,9 +675,13 @@ static int compute(plan *p, const double *z)
         full_state(p, z, k, x);
         seg_input(p, z, k, u);
         crane_sens_req req = {k == 0 ? 0 : na, xidx, nu, uidx, 0, NULL, 1};
-        if (crane_sim_propagate(p->sim, x, u, NULL, tau, p->nsamp, p->seg_x + (size_t)k * p->seg_xstride, &req,
-                                p->seg_S + (size_t)k * p->seg_Sstride, INFINITY, NULL) != CRANE_OK)
+        double *xs = p->seg_x + (size_t)k * p->seg_xstride, *S = p->seg_S + (size_t)k * p->seg_Sstride;
+        if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+            if (crane_rk4_propagate(&p->npar, na, p->A, x, u, tau, p->rk4_n, p->nsamp, xs, &req, S) != CRANE_OK)
+                ok = 0;
+        } else if (crane_sim_propagate(p->sim, x, u, NULL, tau, p->nsamp, xs, &req, S, INFINITY, NULL) != CRANE_OK) {
             ok = 0;
+        }
     }
     if (ok) {
         walker w = {p, 1, 0, 0, z, p->gc, p->jc, 0, 0, 0, 1.0};
@@ -880,8 +892,14 @@ static int guess_nodes(plan *p, double *z, double *drift)
     *drift = 0;
     for (int k = 0; k < N; k++) {
         seg_input(p, z, k, u);
-        if (crane_sim_propagate(p->sim, x, u, NULL, tau, 1, x1, NULL, NULL, INFINITY, NULL) != CRANE_OK)
+        if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+            /* all 16 states, so that a swing leaving the plane shows as drift */
+            static const int all[CRANE_NX] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+            if (crane_rk4_propagate(&p->npar, CRANE_NX, all, x, u, tau, p->rk4_n, 1, x1, NULL, NULL) != CRANE_OK)
+                return 0;
+        } else if (crane_sim_propagate(p->sim, x, u, NULL, tau, 1, x1, NULL, NULL, INFINITY, NULL) != CRANE_OK) {
             return 0;
+        }
         for (int i = 0; i < CRANE_NX; i++)
             if (p->apos[i] < 0) {
                 double dlt = fabs(x1[i] - p->s.x0[i]);
@@ -1289,9 +1307,36 @@ static const char *ipopt_hint(int st)
     }
 }
 
+/* rk4 steps per segment: from the cold guess's duration (not a warm
+ * start's, so that a move's NLP does not depend on its neighbour) */
+static void choose_steps(plan *p)
+{
+    /* The model inside the rk4 NLP. In the plane (r_y = 0) the swing rate
+     * is radial wherever r > 0.1 mm, so only the radial damping D_r acts;
+     * the model blends to the tangential D_alpha inside |r| < 0.1 mm, where
+     * the radial split is undefined. That 0.1 mm band is far narrower than a
+     * fixed step: whether a stage lands in it would make the discrete map's
+     * derivatives jump from one iterate to the next (L-BFGS then stalls), so
+     * the planar NLP uses D_alpha = D_r; the effect on the trajectory is of
+     * the order of the band's width times the damping difference over a
+     * crossing, and the verification flies the true model. */
+    p->npar = p->s.params;
+    if (p->apos[CRANE_R_Y] < 0)
+        p->npar.D_alpha = p->npar.D_r;
+    int warm = p->warm;
+    p->warm = 0;
+    guess_controls(p, p->zg);
+    p->warm = warm;
+    double tau = p->zg[0] * p->sT / p->N, n = ceil(tau / p->s.rk4_step - 1e-9);
+    p->rk4_n = n < 1 ? 1 : n > 10000 ? 10000 : (int)n;
+    if (p->rk4_n % p->nsamp)
+        p->rk4_n += p->nsamp - p->rk4_n % p->nsamp;
+}
+
 static plan_result prepare_guess(plan *p)
 {
     double drift = 0;
+    choose_steps(p);
     guess_controls(p, p->zg);
     if (!guess_nodes(p, p->zg, &drift))
         return fail(p, PLAN_ERR_SOLVER, "plan: the initial guess could not be simulated: %s", crane_sim_error(p->sim));
@@ -1301,6 +1346,7 @@ static plan_result prepare_guess(plan *p)
         plan_result r = build(p);
         if (r != PLAN_OPTIMAL)
             return r;
+        choose_steps(p);
         guess_controls(p, p->zg);
         if (!guess_nodes(p, p->zg, &drift))
             return fail(p, PLAN_ERR_SOLVER, "plan: the initial guess could not be simulated: %s", crane_sim_error(p->sim));
@@ -1477,7 +1523,8 @@ plan_result plan_solve(plan *p)
         fly_stats st;
         double ts = rtg_now_s();
         r = fly(p, NULL, NULL, &st);
-        p->sim_s += rtg_now_s() - ts;
+        p->verify_s = rtg_now_s() - ts;
+        p->sim_s += p->verify_s;
         if (r == PLAN_OPTIMAL) {
             const double *xe = st.x_end;
             double g = p->s.params.g, le = xe[CRANE_L];

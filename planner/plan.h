@@ -51,6 +51,13 @@ const char *plan_result_to_string(plan_result r);
 
 #define PLAN_MAX_STACKS 32
 
+/* The integrator inside the NLP ([plan] integrator). The verification
+ * re-flight is CVODES at check_rtol either way. */
+typedef enum plan_integrator {
+    PLAN_INTEGRATOR_RK4 = 0,   /* fixed-step RK4, exact discrete sensitivities (crane_rk4_propagate) */
+    PLAN_INTEGRATOR_CVODES = 1 /* CVODES Adams with forward sensitivities at rtol, atol (the method before issue 13) */
+} plan_integrator;
+
 /* A container stack: the spreader underside must stay at least `margin`
  * above `height` wherever the spreader's footprint (centre +- half width)
  * overlaps [x_from, x_to] (global X, m). */
@@ -76,7 +83,9 @@ typedef struct plan_spec {
                               * objective is T in units of 0.03 T_rigid, so T is found to ~1e-6) */
     double constr_tol;       /* Ipopt constr_viol_tol on the scaled constraints (1e-6) */
     int max_iter;            /* Ipopt iterations (500) */
-    double rtol, atol;       /* integrator tolerances inside the NLP (1e-6, 1e-8) */
+    int integrator;          /* NLP integrator: PLAN_INTEGRATOR_RK4 (default) or PLAN_INTEGRATOR_CVODES */
+    double rk4_step;         /* rk4: largest step, s (0.05); the step count per segment is fixed per move */
+    double rtol, atol;       /* cvodes: integrator tolerances inside the NLP (1e-6, 1e-8) */
     double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
@@ -147,6 +156,7 @@ double plan_get_limit_violation(const plan *p);/* largest limit excess, >= 0 */
 int plan_get_iterations(const plan *p);
 double plan_get_solve_seconds(const plan *p);  /* wall time of plan_solve */
 double plan_get_sim_seconds(const plan *p);    /* part of it spent integrating the model */
+double plan_get_verify_seconds(const plan *p); /* of that, the verification re-flight (CVODES, check_rtol) */
 
 /* The plan's controls: nseg segments of duration *tau, accelerations
  * acc[k*CRANE_NU + i] of the motored coordinates (zero for the gantry). */

@@ -1,0 +1,145 @@
+/* rk4sens.c: classical fixed-step RK4 over one segment with exact discrete
+ * forward sensitivities (crane_rk4_propagate; the planner's NLP integrator,
+ * issue 13).
+ *
+ * The map x1 = Phi(x0, u, tau) is n steps of RK4 with h = tau / n and
+ * constant u; its derivatives are those of the discrete map itself, not of
+ * the ODE (the "internal numerical differentiation" of acados and ACADO),
+ * so the NLP's Jacobian is exact to rounding for the function the NLP sees.
+ * Per step, for every sensitivity column j with dh_j = dh/dp_j (1/n for the
+ * duration, 0 otherwise) and du_j the input direction (unit for an input
+ * column, 0 otherwise), with J_i, Ju_i the exact Jacobians of crane_rhs_jac
+ * at stage i:
+ *   k1 = f(x),              dk1 = J1 S + Ju1 du
+ *   y2 = x + h/2 k1,        dy2 = S + h/2 dk1 + dh/2 k1,   dk2 = J2 dy2 + Ju2 du
+ *   y3 = x + h/2 k2,        dy3 = S + h/2 dk2 + dh/2 k2,   dk3 = J3 dy3 + Ju3 du
+ *   y4 = x + h k3,          dy4 = S + h dk3 + dh k3,       dk4 = J4 dy4 + Ju4 du
+ *   x+ = x + h/6 K,         S+  = S + h/6 dK + dh/6 K,     K = k1 + 2 k2 + 2 k3 + k4.
+ * Only the active states (positions and rates of the active coordinates)
+ * move; the others keep their values in x0 (as crane_sim_set_active). The
+ * motored coordinates are double integrators, which RK4 integrates exactly.
+ */
+#include <string.h>
+
+#include "crane.h"
+
+#define MAXA CRANE_NX
+#define MAXS (CRANE_NX + 2 * CRANE_NU + 1)
+
+/* dk[a][j] = sum_b J[A[a]][A[b]] dy[b][j] + Ju[A[a]][ucol[j]] (ucol < 0: none) */
+static void stage_sens(int na, const int *A, int ns, const int *ucol, const double *J, const double *Ju,
+                       const double dy[MAXA][MAXS], double dk[MAXA][MAXS])
+{
+    for (int a = 0; a < na; a++) {
+        const double *Ja = J + A[a] * CRANE_NX;
+        double *out = dk[a];
+        for (int j = 0; j < ns; j++)
+            out[j] = ucol[j] >= 0 ? Ju[A[a] * CRANE_NU + ucol[j]] : 0.0;
+        for (int b = 0; b < na; b++) {
+            double jab = Ja[A[b]];
+            if (jab == 0.0)
+                continue;
+            const double *in = dy[b];
+            for (int j = 0; j < ns; j++)
+                out[j] += jab * in[j];
+        }
+    }
+}
+
+crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
+                                 const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
+                                 const crane_sens_req *sens, double *S)
+{
+    if (na < 1 || na > MAXA || !(tau > 0.0) || nsteps < 1)
+        return CRANE_ERR_INPUT;
+    if (nsamp < 1)
+        nsamp = 1;
+    if (nsteps % nsamp)
+        nsteps += nsamp - nsteps % nsamp;
+    int ns = sens ? crane_sens_count(sens) : 0;
+    if (ns > MAXS || (sens && sens->nub > 0))
+        return CRANE_ERR_INPUT;
+    int want = sens && S && ns > 0;
+    int red[CRANE_NX];
+    for (int i = 0; i < CRANE_NX; i++)
+        red[i] = -1;
+    for (int a = 0; a < na; a++)
+        red[A[a]] = a;
+    /* column setup */
+    int ucol[MAXS];
+    double dhc[MAXS];
+    double Sx[MAXA][MAXS], dy[MAXA][MAXS], dK[MAXA][MAXS], dk[MAXA][MAXS];
+    memset(Sx, 0, sizeof Sx);
+    double h = tau / nsteps;
+    if (want) {
+        int j = 0;
+        for (int k = 0; k < sens->nx0; k++, j++) {
+            int r = red[sens->x0_idx[k]];
+            if (r < 0)
+                return CRANE_ERR_INPUT;
+            Sx[r][j] = 1.0;
+            ucol[j] = -1;
+            dhc[j] = 0.0;
+        }
+        for (int k = 0; k < sens->nua; k++, j++) {
+            ucol[j] = sens->ua_idx[k];
+            dhc[j] = 0.0;
+        }
+        if (sens->want_tau) {
+            ucol[j] = -1;
+            dhc[j] = 1.0 / nsteps;
+            j++;
+        }
+    } else {
+        ns = 0;
+    }
+    double x[CRANE_NX], y[CRANE_NX], k[4][CRANE_NX], J[CRANE_NX * CRANE_NX], Ju[CRANE_NX * CRANE_NU];
+    memcpy(x, x0, sizeof x);
+    static const double cst[4] = {0.0, 0.5, 0.5, 1.0}; /* stage offsets */
+    static const double wgt[4] = {1.0, 2.0, 2.0, 1.0};
+    int per = nsteps / nsamp;
+    for (int st = 0; st < nsteps; st++) {
+        double K[CRANE_NX] = {0};
+        if (ns)
+            memset(dK, 0, sizeof dK);
+        for (int s = 0; s < 4; s++) {
+            /* stage point y = x + c h k_{s-1}, dy = S + c h dk_{s-1} + c dh k_{s-1} */
+            memcpy(y, x, sizeof y);
+            if (s > 0)
+                for (int a = 0; a < na; a++)
+                    y[A[a]] += cst[s] * h * k[s - 1][A[a]];
+            if (ns) {
+                for (int a = 0; a < na; a++)
+                    for (int j = 0; j < ns; j++)
+                        dy[a][j] = Sx[a][j] + (s > 0 ? cst[s] * (h * dk[a][j] + dhc[j] * k[s - 1][A[a]]) : 0.0);
+                if (crane_rhs_jac(p, y, u, k[s], J, Ju))
+                    return CRANE_ERR_SOLVER;
+                stage_sens(na, A, ns, ucol, J, Ju, dy, dk);
+                for (int a = 0; a < na; a++)
+                    for (int j = 0; j < ns; j++)
+                        dK[a][j] += wgt[s] * dk[a][j];
+            } else if (crane_rhs(p, y, u, k[s])) {
+                return CRANE_ERR_SOLVER;
+            }
+            for (int a = 0; a < na; a++)
+                K[A[a]] += wgt[s] * k[s][A[a]];
+        }
+        for (int a = 0; a < na; a++) {
+            x[A[a]] += h / 6.0 * K[A[a]];
+            for (int j = 0; j < ns; j++)
+                Sx[a][j] += h / 6.0 * dK[a][j] + dhc[j] / 6.0 * K[A[a]];
+        }
+        if ((st + 1) % per == 0) {
+            int smp = (st + 1) / per - 1;
+            memcpy(xs + (size_t)smp * CRANE_NX, x, sizeof x);
+            if (ns) {
+                double *Sj = S + (size_t)smp * CRANE_NX * ns;
+                memset(Sj, 0, sizeof(double) * CRANE_NX * (size_t)ns);
+                for (int a = 0; a < na; a++)
+                    for (int j = 0; j < ns; j++)
+                        Sj[j * CRANE_NX + A[a]] = Sx[a][j];
+            }
+        }
+    }
+    return CRANE_OK;
+}
