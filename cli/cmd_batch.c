@@ -11,17 +11,21 @@
  *   stacks        stack profile: a file x_from,x_to,height (a name ending in
  *                 .csv, relative to MOVES.csv) or an inline list
  *                 "x_from x_to height; ..."; replaces the case's stacks
- * The moves are planned in parallel by N threads (default: all cores), each
- * with its own planner (own integrator and Ipopt problem). A line per
- * finished move goes to stderr; the summary CSV (standard output without
- * --out) has one row per move in input order:
+ * The moves are planned in parallel by N worker processes (default: all
+ * cores; util's rtg_process_for: Ipopt's MUMPS is not thread safe, so
+ * threads would serialise on its lock), in an order that puts similar moves
+ * next to each other (stacks, target, start, cables); each worker
+ * warm-starts a move from the nearest move it has already solved (within
+ * WARM_DIST, same stacks), and the planner falls back to a cold start when
+ * that fails. On a terminal, stderr shows one progress line with the rate
+ * and an ETA; otherwise a line per finished move. The summary CSV (standard
+ * output without --out) has one row per move in input order:
  *   name,status,T,T_rigid,residual_sway_m,misalignment_m,iterations,solve_s,message
  * A failed move is reported in its row and does not stop the batch; the exit
  * status is then 1. Bad input (the moves file, the case) is exit 2. */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,9 +48,26 @@ typedef struct move_row {
 
 typedef struct batch {
     move_row *rows;
-    int n, next, done;
-    pthread_mutex_t mu;
+    int n;
+    /* parent: progress */
+    int done, failed, tty;
+    double t0, last_print;
+    /* worker process: the plans it has solved (warm starts) */
+    plan **hist;
+    int *hist_row;
+    int nhist, next_hist;
 } batch;
+
+/* what a worker sends back per move */
+typedef struct move_result {
+    plan_result r;
+    double T, T_rigid, sway, mis, solve_s;
+    int iters;
+    char msg[1024];
+} move_result;
+
+#define WARM_HIST 32     /* solved plans a worker keeps for warm starts */
+#define WARM_DIST 3.0    /* m: the largest move distance warm-started from */
 
 enum { COL_NAME, COL_D0, COL_START, COL_TARGET, COL_CS, COL_CE, COL_STACKS, NCOL };
 static const char *col_names[NCOL] = {"name", "d0", "start", "target", "cable_start", "cable_end", "stacks"};
@@ -88,43 +109,149 @@ static int parse_num(const char *s, double *v)
     return end != s && !*end && !errno && isfinite(*v);
 }
 
-static void *worker(void *arg)
+/* distance between two moves (m): start, target and cable lengths; moves
+ * over different stacks are never neighbours */
+static double move_dist(const plan_spec *a, const plan_spec *b)
 {
-    batch *b = arg;
-    for (;;) {
-        pthread_mutex_lock(&b->mu);
-        int i = b->next < b->n ? b->next++ : -1;
-        pthread_mutex_unlock(&b->mu);
-        if (i < 0) break;
-        move_row *m = &b->rows[i];
-        plan *p = plan_create(&m->spec);
-        if (!p) {
-            m->r = PLAN_ERR_NOMEM;
-            snprintf(m->msg, sizeof m->msg, "out of memory");
-        } else {
-            m->r = plan_status(p);
-            if (m->r == PLAN_OPTIMAL) m->r = plan_solve(p);
-            m->T = plan_get_T(p);
-            m->T_rigid = plan_get_T_rigid(p);
-            m->sway = plan_get_residual_sway(p);
-            m->mis = plan_get_misalignment(p);
-            m->iters = plan_get_iterations(p);
-            m->solve_s = plan_get_solve_seconds(p);
-            snprintf(m->msg, sizeof m->msg, "%s", m->r == PLAN_OPTIMAL ? "" : plan_error(p));
-            plan_free(p);
-        }
-        pthread_mutex_lock(&b->mu);
-        b->done++;
-        if (m->r == PLAN_OPTIMAL)
-            fprintf(stderr, "batch: [%d/%d] %s: optimal, T = %.3f s (T_rigid %.3f s), %.2f s\n", b->done, b->n,
-                    m->name, m->T, m->T_rigid, m->solve_s);
-        else
-            fprintf(stderr, "batch: [%d/%d] %s: FAILED (%s): %s\n", b->done, b->n, m->name,
-                    plan_result_to_string(m->r), m->msg);
-        fflush(stderr);
-        pthread_mutex_unlock(&b->mu);
+    if (a->nstack != b->nstack || memcmp(a->stacks, b->stacks, sizeof(plan_stack) * (size_t)a->nstack))
+        return INFINITY;
+    return fabs(a->x0[CRANE_X_T] - b->x0[CRANE_X_T]) + fabs(a->x_T1 - b->x_T1) + fabs(a->x0[CRANE_L] - b->x0[CRANE_L]) +
+           fabs(a->l1 - b->l1);
+}
+
+/* in a worker: plan move i, warm-started from its nearest solved move */
+static size_t plan_move(void *user, int i, int worker, void *out, size_t cap)
+{
+    (void)worker;
+    batch *b = user;
+    move_row *m = &b->rows[i];
+    move_result *res = out;
+    if (cap < sizeof *res)
+        return 0;
+    memset(res, 0, sizeof *res);
+    if (!b->hist) {
+        b->hist = rtg_calloc(WARM_HIST, sizeof *b->hist);
+        b->hist_row = rtg_calloc(WARM_HIST, sizeof *b->hist_row);
     }
-    return NULL;
+    plan *p = plan_create(&m->spec);
+    if (!p) {
+        res->r = PLAN_ERR_NOMEM;
+        snprintf(res->msg, sizeof res->msg, "out of memory");
+        return sizeof *res;
+    }
+    res->r = plan_status(p);
+    if (res->r == PLAN_OPTIMAL) {
+        int best = -1;
+        double bd = WARM_DIST;
+        for (int h = 0; h < b->nhist && b->hist; h++) {
+            double d = move_dist(&m->spec, plan_get_spec(b->hist[h]));
+            if (d <= bd) {
+                bd = d;
+                best = h;
+            }
+        }
+        if (best >= 0)
+            plan_set_guess(p, b->hist[best]);
+        res->r = plan_solve(p);
+    }
+    res->T = plan_get_T(p);
+    res->T_rigid = plan_get_T_rigid(p);
+    res->sway = plan_get_residual_sway(p);
+    res->mis = plan_get_misalignment(p);
+    res->iters = plan_get_iterations(p);
+    res->solve_s = plan_get_solve_seconds(p);
+    snprintf(res->msg, sizeof res->msg, "%s", res->r == PLAN_OPTIMAL ? "" : plan_error(p));
+    if (res->r == PLAN_OPTIMAL && b->hist && b->hist_row) {
+        /* keep it (ring of WARM_HIST) */
+        int h = b->nhist < WARM_HIST ? b->nhist++ : b->next_hist;
+        if (h == b->next_hist && b->nhist == WARM_HIST && b->hist[h])
+            plan_free(b->hist[h]);
+        b->hist[h] = p;
+        b->hist_row[h] = i;
+        b->next_hist = (h + 1) % WARM_HIST;
+    } else {
+        plan_free(p);
+    }
+    return sizeof *res;
+}
+
+static void fmt_dur(char *buf, size_t n, double s)
+{
+    if (!(s >= 0) || s > 1e7)
+        snprintf(buf, n, "?");
+    else if (s >= 3600)
+        snprintf(buf, n, "%dh%02dm", (int)(s / 3600), (int)(fmod(s, 3600) / 60));
+    else if (s >= 60)
+        snprintf(buf, n, "%dm%02ds", (int)(s / 60), (int)fmod(s, 60));
+    else
+        snprintf(buf, n, "%.0fs", s);
+}
+
+/* in the parent: store a move's result, report progress */
+static void move_done(void *user, int i, const void *resv, size_t len)
+{
+    batch *b = user;
+    move_row *m = &b->rows[i];
+    const move_result *res = resv;
+    if (!res || len != sizeof *res) {
+        m->r = PLAN_ERR_SOLVER;
+        m->T = m->T_rigid = m->sway = m->mis = m->solve_s = NAN;
+        snprintf(m->msg, sizeof m->msg, "%s", len == (size_t)-1 ? "the worker process planning this move died"
+                                                                : "out of memory in the worker process");
+    } else {
+        m->r = res->r;
+        m->T = res->T;
+        m->T_rigid = res->T_rigid;
+        m->sway = res->sway;
+        m->mis = res->mis;
+        m->iters = res->iters;
+        m->solve_s = res->solve_s;
+        snprintf(m->msg, sizeof m->msg, "%s", res->msg);
+    }
+    b->done++;
+    if (m->r != PLAN_OPTIMAL)
+        b->failed++;
+    double now = rtg_now_s(), el = now - b->t0;
+    if (b->tty) {
+        if (now - b->last_print < 0.2 && b->done < b->n)
+            return;
+        b->last_print = now;
+        char e1[32], e2[32];
+        double rate = el > 0 ? b->done / el : 0;
+        fmt_dur(e1, sizeof e1, el);
+        fmt_dur(e2, sizeof e2, rate > 0 ? (b->n - b->done) / rate : -1);
+        fprintf(stderr, "\rbatch: %d/%d moves, %d failed, %.1f moves/s, %s elapsed, ETA %s   ", b->done, b->n,
+                b->failed, rate, e1, e2);
+        if (b->done == b->n)
+            fputc('\n', stderr);
+    } else if (m->r == PLAN_OPTIMAL) {
+        fprintf(stderr, "batch: [%d/%d] %s: optimal, T = %.3f s (T_rigid %.3f s), %.2f s\n", b->done, b->n, m->name,
+                m->T, m->T_rigid, m->solve_s);
+    } else {
+        fprintf(stderr, "batch: [%d/%d] %s: FAILED (%s): %s\n", b->done, b->n, m->name, plan_result_to_string(m->r),
+                m->msg);
+    }
+    fflush(stderr);
+}
+
+/* the order the moves are handed out: similar moves next to each other */
+static const move_row *sort_rows;
+static double stack_key(const plan_spec *s)
+{
+    double k = s->nstack * 1e6;
+    for (int j = 0; j < s->nstack; j++)
+        k += s->stacks[j].x_from * 7 + s->stacks[j].x_to * 3 + s->stacks[j].height;
+    return k;
+}
+static int cmp_rows(const void *pa, const void *pb)
+{
+    const plan_spec *a = &sort_rows[*(const int *)pa].spec, *b = &sort_rows[*(const int *)pb].spec;
+    double ka[5] = {stack_key(a), a->x_T1, a->x0[CRANE_X_T], a->x0[CRANE_L], a->l1};
+    double kb[5] = {stack_key(b), b->x_T1, b->x0[CRANE_X_T], b->x0[CRANE_L], b->l1};
+    for (int k = 0; k < 5; k++)
+        if (ka[k] != kb[k])
+            return ka[k] < kb[k] ? -1 : 1;
+    return 0;
 }
 
 static void csv_text(FILE *f, const char *s)
@@ -298,25 +425,27 @@ int cmd_batch(int argc, char **argv)
         jobs = nc > 0 ? (int)nc : 1;
     }
     if (jobs > b.n) jobs = b.n;
-    pthread_mutex_init(&b.mu, NULL);
-    pthread_t *th = rtg_calloc((size_t)jobs, sizeof *th);
-    if (!th) {
+    int *order = rtg_malloc(sizeof(int) * (size_t)b.n);
+    if (!order) {
         rtg_free(b.rows);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
-    int started = 0;
-    for (int t = 0; t < jobs; t++) {
-        /* 8 MB stacks: CVODES and Ipopt (MUMPS) use the stack freely */
-        pthread_attr_t at;
-        pthread_attr_init(&at);
-        pthread_attr_setstacksize(&at, 8u << 20);
-        if (pthread_create(&th[t], &at, worker, &b) == 0) started++;
-        pthread_attr_destroy(&at);
+    for (int i = 0; i < b.n; i++) order[i] = i;
+    sort_rows = b.rows;
+    qsort(order, (size_t)b.n, sizeof *order, cmp_rows);
+    b.tty = isatty(2);
+    b.t0 = rtg_now_s();
+    int ran = rtg_process_for(b.n, order, jobs, sizeof(move_result), plan_move, move_done, &b);
+    rtg_free(order);
+    /* the in-process path (-j 1) kept its warm-start plans here */
+    for (int h = 0; h < b.nhist && b.hist; h++) plan_free(b.hist[h]);
+    rtg_free(b.hist);
+    rtg_free(b.hist_row);
+    b.hist = NULL;
+    if (ran < 0) {
+        rtg_free(b.rows);
+        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
-    if (!started) worker(&b);
-    for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
-    rtg_free(th);
-    pthread_mutex_destroy(&b.mu);
 
     rtg_out o = {0};
     FILE *f = stdout;

@@ -2,8 +2,8 @@
  *
  *   rtg_plan_bench [CASE] [REPEATS] [BATCH]   (CASE default: cases/ch7.ini, 7 repeats, 100 moves)
  *
- * For each NLP method ([plan] integrator = rk4, the default, and cvodes, the
- * method before issue 13) in the same run: the median wall time of the
+ * For each NLP method ([plan] integrator = rk4, the default, and cvodes with
+ * tol = 1e-4 and retries = 0: the method before issue 13) in the same run: the median wall time of the
  * D0 = 10 m chapter-7 move planned cold and warm-started from the D0 = 9.5 m
  * plan, its iterations, the share of the time integrating inside the NLP and
  * in the verification re-flight (CVODES at check_rtol), T; then T at
@@ -133,6 +133,8 @@ int main(int argc, char **argv)
     for (int m = 0; m < 2; m++) {
         plan_spec s10 = s, s95 = s;
         s10.integrator = s95.integrator = meth[m];
+        if (meth[m] == PLAN_INTEGRATOR_CVODES) /* the method before issue 13: tol 1e-4, no retries */
+            s10.tol = s95.tol = 1e-4, s10.retries = s95.retries = 0;
         plan_spec_set_move(&s10, s.target, 10.0, s.x0[CRANE_L], s.l1);
         plan_spec_set_move(&s95, s.target, 9.5, s.x0[CRANE_L], s.l1);
         mres o;
@@ -149,6 +151,8 @@ int main(int argc, char **argv)
         for (int m = 0; m < 2; m++) {
             plan_spec sd = s;
             sd.integrator = meth[m];
+            if (meth[m] == PLAN_INTEGRATOR_CVODES)
+                sd.tol = 1e-4, sd.retries = 0;
             plan_spec_set_move(&sd, s.target, d, s.x0[CRANE_L], s.l1);
             plan *p = plan_create(&sd);
             T[m] = plan_solve(p) == PLAN_OPTIMAL ? plan_get_T(p) : NAN;

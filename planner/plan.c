@@ -62,7 +62,6 @@
 #define EDGE_CURV 20.0      /* 1/m, stack edge parabola */
 #define TIME_SCALE 0.03     /* scale of T relative to T_rigid */
 #define VEL_MARGIN 1e-7     /* relative margin on velocity bounds in the NLP */
-#define CHECK_TOL 1e-9      /* limit excess that fails the verification */
 #define INF_BOUND 1e19
 
 /* Ipopt's MUMPS is not thread safe: every call into Ipopt holds this lock;
@@ -80,7 +79,11 @@ struct plan {
     int m;                  /* stack-clearance samples per segment */
     int nsamp;              /* samples requested from the integrator: m with stacks, else 1 */
     int rk4_n;              /* rk4: steps per segment (fixed for the move, from its cold guess) */
-    crane_params npar;      /* rk4: the model inside the NLP (see nlp_params) */
+    crane_params npar;      /* rk4: the model inside the NLP (see choose_steps) */
+    int guess_high;         /* retry guess: hoist fully up, cross, lower, with more time */
+    int mu_monotone;        /* retry: Ipopt's monotone barrier update instead of the adaptive one */
+    int iter_cap;           /* Ipopt max_iter of this attempt */
+    int iters_total;        /* over every attempt of the last solve */
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
     int apos[CRANE_NX];     /* state index -> active slot, or -1 */
@@ -843,6 +846,11 @@ static void guess_controls(plan *p, double *z)
     double aT = L->acc[CRANE_X_T], vT = L->vel[CRANE_X_T], aL = L->acc[CRANE_L], vL = L->vel[CRANE_L];
     double lreq = stack_cable(p) - 0.2;
     int up = lreq < fmax(l0, l1) && lreq >= L->cable_min;
+    if (p->guess_high && s->nstack > 0) {
+        /* the retry over stacks: right up to the hoist's limit, then across */
+        lreq = L->cable_min;
+        up = 1;
+    }
     double T0;
     if (p->warm) {
         T0 = p->warm_T;
@@ -851,8 +859,10 @@ static void guess_controls(plan *p, double *z)
         double t1 = plan_bcb_time(lu - l0, aL, vL), t2 = plan_bcb_time(l1 - lu, aL, vL);
         double tt = plan_bcb_time(dx, aT, vT);
         T0 = 1.2 * fmax(t1 + t2 + 0.5 * tt, fmax(tt + t1, tt + t2)) + 1.0;
+        if (p->guess_high)
+            T0 = 1.1 * (t1 + t2 + tt) + 2.0; /* hoist up, then cross, then lower: sequential */
     } else {
-        T0 = 1.15 * p->T_rigid + 1.0;
+        T0 = (p->guess_high ? 1.4 : 1.15) * p->T_rigid + 1.0;
     }
     z[0] = T0 / p->sT;
     double tau = T0 / N;
@@ -871,7 +881,8 @@ static void guess_controls(plan *p, double *z)
         } else if (up) {
             double lu = fmin(lreq, fmin(l0, l1));
             double t1h = plan_bcb_time(lu - l0, aL, vL) * 1.1, t2h = plan_bcb_time(l1 - lu, aL, vL) * 1.1;
-            uT = trap_int(dx, aT, t1h * 0.8, T0 - 0.8 * (t1h + t2h), t0, t1) / tau;
+            double lag = p->guess_high ? 1.0 : 0.8; /* the trolley starts when the hoist is (nearly) up */
+            uT = trap_int(dx, aT, t1h * lag, T0 - lag * (t1h + t2h), t0, t1) / tau;
             uL = (trap_int(lu - l0, aL, 0, t1h, t0, t1) + trap_int(l1 - lu, aL, T0 - t2h, t2h, t0, t1)) / tau;
         } else {
             uT = trap_int(dx, aT, 0, T0, t0, t1) / tau;
@@ -1001,7 +1012,7 @@ static void exact_ends(plan *p)
     for (int c = 0; c < p->nu; c++) {
         int q = p->cu[c];
         double amax = p->s.limits.acc[q], xt = c == 0 ? p->s.x_T1 : p->s.l1;
-        for (int pass = 0; pass < 2; pass++) {
+        for (int pass = 0; pass < 8; pass++) {
             double x = p->s.x0[q], v = p->s.x0[CRANE_RATE(q)];
             for (int k = 0; k < N; k++) {
                 double u = p->acc[k * CRANE_NU + q];
@@ -1009,6 +1020,8 @@ static void exact_ends(plan *p)
                 v += u * tau;
             }
             double rv = v, rx = x - xt;
+            if (fabs(rv) < 1e-14 && fabs(rx) < 1e-13)
+                break;
             /* dv = tau sum du, dx = tau^2 sum du (N - k - 1/2); du = al + be w_k */
             double n0 = 0, s1 = 0, s2 = 0;
             for (int k = 0; k < N; k++)
@@ -1033,25 +1046,40 @@ static void exact_ends(plan *p)
     motored_nodes(p);
 }
 
-/* largest excess over a limit of the exact motored trajectory */
-static double limit_excess(const plan *p, char *what, size_t wlen)
+/* Largest excess over a limit of the exact motored trajectory (returned),
+ * and *bad = 1 when some excess is above its tolerance, described in what.
+ * The tolerances are the accuracy the NLP was asked for (issue 13): a
+ * position (range, end position) constr_tol times the axis's position scale
+ * (v^2/a, at least 0.5 m: 2e-6 m for the hoist and 3e-6 m for the trolley
+ * with the defaults), a speed constr_tol times the speed limit (4.5e-7 m/s
+ * for the hoist); the accelerations are clipped to their limits exactly
+ * (1e-9 relative); the jerk rule itself is an approximation (1e-6 relative).
+ * The motored coordinates are given in closed form, so the check does not
+ * depend on any integrator. */
+static double limit_excess(const plan *p, char *what, size_t wlen, int *bad)
 {
     const int N = p->N;
     const crane_limits *L = &p->s.limits;
-    double tau = p->tau, worst = 0;
+    double tau = p->tau, worst = 0, wratio = 1.0;
+    *bad = 0;
     snprintf(what, wlen, "none");
-#define EXCESS(val, name, kk)                                                        \
-    do {                                                                             \
-        if ((val) > worst) {                                                         \
-            worst = (val);                                                           \
-            snprintf(what, wlen, "%s on segment %d (by %.3g)", name, kk, (double)(val)); \
-        }                                                                            \
+#define EXCESS(val, tl, name, kk)                                                                      \
+    do {                                                                                               \
+        double v_ = (val), t_ = (tl);                                                                  \
+        if (v_ > worst)                                                                                \
+            worst = v_;                                                                                \
+        if (v_ > t_ && v_ / t_ > wratio) {                                                             \
+            wratio = v_ / t_;                                                                          \
+            *bad = 1;                                                                                  \
+            snprintf(what, wlen, "%s on segment %d (by %.3g, tolerance %.3g)", name, kk, v_, t_);      \
+        }                                                                                              \
     } while (0)
     for (int c = 0; c < p->nu; c++) {
         int q = p->cu[c];
         double lo, hi;
         range_of(p, q, &lo, &hi);
         double amax = L->acc[q], vmax = L->vel[q];
+        double tol_x = p->s.constr_tol * state_scale(p, q), tol_v = p->s.constr_tol * vmax, tol_a = 1e-9 * amax;
         double J = c == 0 ? p->s.jerk_trolley : p->s.jerk_hoist;
         const char *nm = c == 0 ? "trolley" : "hoist";
         char buf[64];
@@ -1060,9 +1088,9 @@ static double limit_excess(const plan *p, char *what, size_t wlen)
             double x0 = p->mot[(k * p->nu + c) * 2], v0 = p->mot[(k * p->nu + c) * 2 + 1];
             double x1 = p->mot[((k + 1) * p->nu + c) * 2], v1 = p->mot[((k + 1) * p->nu + c) * 2 + 1];
             snprintf(buf, sizeof buf, "%s acceleration", nm);
-            EXCESS(fabs(u) - amax, buf, k);
+            EXCESS(fabs(u) - amax, tol_a, buf, k);
             snprintf(buf, sizeof buf, "%s velocity", nm);
-            EXCESS(fabs(v1) - vmax, buf, k);
+            EXCESS(fabs(v1) - vmax, tol_v, buf, k);
             double xmin = fmin(x0, x1), xmax = fmax(x0, x1);
             if (v0 * v1 < 0 && u != 0) { /* extremum inside the segment */
                 double xe = x0 - v0 * v0 / (2 * u);
@@ -1070,23 +1098,23 @@ static double limit_excess(const plan *p, char *what, size_t wlen)
                 xmax = fmax(xmax, xe);
             }
             snprintf(buf, sizeof buf, "%s range", c == 0 ? "trolley" : "cable");
-            EXCESS(lo - xmin, buf, k);
-            EXCESS(xmax - hi, buf, k);
+            EXCESS(lo - xmin, tol_x, buf, k);
+            EXCESS(xmax - hi, tol_x, buf, k);
             if (J > 0) {
                 double um = k > 0 ? p->acc[(k - 1) * CRANE_NU + q] : 0;
                 snprintf(buf, sizeof buf, "%s jerk", nm);
                 /* the jerk rule is itself an approximation: relative 1e-6 */
-                EXCESS(fabs(u - um) - J * tau * (k == 0 ? 0.5 : 1.0) * (1 + 1e-6), buf, k);
+                EXCESS(fabs(u - um) - J * tau * (k == 0 ? 0.5 : 1.0) * (1 + 1e-6), tol_a, buf, k);
                 if (k == N - 1)
-                    EXCESS(fabs(u) - 0.5 * J * tau * (1 + 1e-6), buf, k);
+                    EXCESS(fabs(u) - 0.5 * J * tau * (1 + 1e-6), tol_a, buf, k);
             }
         }
         double xe = p->mot[(N * p->nu + c) * 2], ve = p->mot[(N * p->nu + c) * 2 + 1];
         double xt = c == 0 ? p->s.x_T1 : p->s.l1;
         snprintf(buf, sizeof buf, "%s end position", nm);
-        EXCESS(fabs(xe - xt), buf, N - 1);
+        EXCESS(fabs(xe - xt), tol_x, buf, N - 1);
         snprintf(buf, sizeof buf, "%s end speed", nm);
-        EXCESS(fabs(ve), buf, N - 1);
+        EXCESS(fabs(ve), tol_v, buf, N - 1);
     }
 #undef EXCESS
     return worst;
@@ -1418,8 +1446,8 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     add_num(nlp, "acceptable_tol", 10 * p->s.tol);
     add_num(nlp, "acceptable_constr_viol_tol", 10 * p->s.constr_tol);
     add_int(nlp, "acceptable_iter", 10);
-    add_int(nlp, "max_iter", p->s.max_iter);
-    add_str(nlp, "mu_strategy", "adaptive");
+    add_int(nlp, "max_iter", p->iter_cap > 0 ? p->iter_cap : p->s.max_iter);
+    add_str(nlp, "mu_strategy", p->mu_monotone ? "monotone" : "adaptive");
     add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
     add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
     if (p->s.ipopt[0]) {
@@ -1488,6 +1516,90 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
                 p->iters, where, ipopt_hint(st));
 }
 
+/* extract the controls of Ipopt's solution, make the motored ends exact,
+ * check the limits and re-fly the plan from the start state with CVODES at
+ * check_rtol (the verification) */
+static plan_result extract_and_verify(plan *p)
+{
+    const int N = p->N;
+    p->T = p->zs[0] * p->sc[0];
+    p->tau = p->T / N;
+    memset(p->acc, 0, sizeof(double) * (size_t)N * CRANE_NU);
+    for (int k = 0; k < N; k++)
+        for (int c = 0; c < p->nu; c++) {
+            double v = fmax(-1.0, fmin(1.0, p->zs[iu(p, k, c)]));
+            p->acc[k * CRANE_NU + p->cu[c]] = v * p->sc[iu(p, k, c)];
+        }
+    p->have_sol = 1;
+    exact_ends(p);
+    char what[200];
+    int bad = 0;
+    p->viol = limit_excess(p, what, sizeof what, &bad);
+    fly_stats st;
+    double ts = rtg_now_s();
+    plan_result r = fly(p, NULL, NULL, &st);
+    p->verify_s += rtg_now_s() - ts;
+    p->sim_s += rtg_now_s() - ts;
+    if (r == PLAN_OPTIMAL) {
+        const double *xe = st.x_end;
+        double g = p->s.params.g, le = xe[CRANE_L];
+        double w2 = g / le;
+        double rx = xe[CRANE_R_X], ry = xe[CRANE_R_Y], vx = xe[CRANE_RATE(CRANE_R_X)], vy = xe[CRANE_RATE(CRANE_R_Y)];
+        p->sway = sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
+        p->mis = fabs(p->s.target - st.p_end[0]);
+        p->clear = st.min_clear;
+        if (bad)
+            r = fail(p, PLAN_ERR_CHECK, "verification failed: %s", what);
+        else if (!(p->sway <= p->s.sway_tolerance))
+            r = fail(p, PLAN_ERR_CHECK, "verification failed: residual sway %.3g m above move.sway_tolerance = %g m",
+                     p->sway, p->s.sway_tolerance);
+        else if (!(p->mis <= p->s.landing_tolerance))
+            r = fail(p, PLAN_ERR_CHECK,
+                     "verification failed: misalignment %.3g m above move.landing_tolerance = %g m", p->mis,
+                     p->s.landing_tolerance);
+        else if (p->s.nstack > 0 && !(p->clear >= 0))
+            r = fail(p, PLAN_ERR_CHECK, "verification failed: the spreader hits a stack (clearance %.3g m)", p->clear);
+    }
+    if (r != PLAN_OPTIMAL && r != PLAN_ERR_CHECK)
+        p->have_sol = 0;
+    return r;
+}
+
+/* The attempts of one solve (issue 13: a plan fails only when it is
+ * infeasible, and an infeasible verdict is checked before it is reported):
+ *   0  the given start (the neighbour's plan when warm, else the cold guess),
+ *      Ipopt's adaptive barrier update, at most FIRST_CAP iterations when
+ *      there are retries left and no stacks;
+ *   1  the cold guess with the monotone barrier update (the adaptive one
+ *      can drive mu to its floor early and then crawl: the iteration-limit
+ *      moves of the issue);
+ *   2  with stacks, or after an infeasible verdict: a hoist-up, cross,
+ *      lower guess (cable at its minimum over the stacks) with more time.
+ * The first that passes verification is the plan; the attempts stop at a
+ * bad input or out of memory. */
+#define FIRST_CAP 150
+static double phase1(plan *p);
+static plan_result attempt(plan *p, int a, int retries)
+{
+    p->guess_high = a == 2;
+    p->mu_monotone = a == 1;
+    /* moves over stacks take a few hundred iterations: no cap for them */
+    p->iter_cap = (a == 0 && retries && p->s.nstack == 0 && p->s.max_iter > FIRST_CAP) ? FIRST_CAP : p->s.max_iter;
+    if (a > 0)
+        p->warm = 0;
+    p->iters = 0;
+    p->T = p->sway = p->mis = p->viol = NAN;
+    p->clear = INFINITY;
+    plan_result r = prepare_guess(p);
+    int ist = 0;
+    if (r == PLAN_OPTIMAL)
+        r = run_ipopt(p, &ist);
+    p->iters_total += p->iters;
+    if (r == PLAN_OPTIMAL)
+        r = extract_and_verify(p);
+    return r;
+}
+
 plan_result plan_solve(plan *p)
 {
     if (p->status == PLAN_ERR_NOMEM || !p->sim)
@@ -1496,61 +1608,193 @@ plan_result plan_solve(plan *p)
     p->status = PLAN_OPTIMAL;
     p->err[0] = 0;
     reset_results(p);
+    p->iters_total = 0;
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);
-    if (r == PLAN_OPTIMAL)
-        r = prepare_guess(p);
-    int ist = 0;
-    if (r == PLAN_OPTIMAL)
-        r = run_ipopt(p, &ist);
-    p->warm = 0;
     if (r == PLAN_OPTIMAL) {
-        /* extract */
-        const int N = p->N;
-        p->T = p->zs[0] * p->sc[0];
-        p->tau = p->T / N;
-        memset(p->acc, 0, sizeof(double) * (size_t)N * CRANE_NU);
-        for (int k = 0; k < N; k++)
-            for (int c = 0; c < p->nu; c++) {
-                double v = fmax(-1.0, fmin(1.0, p->zs[iu(p, k, c)]));
-                p->acc[k * CRANE_NU + p->cu[c]] = v * p->sc[iu(p, k, c)];
+        char first[sizeof p->err];
+        plan_result r0 = PLAN_OPTIMAL;
+        char tried[256] = "";
+        int retry = p->s.retries;
+        for (int a = 0; a < 3; a++) {
+            if (a == 2 && !(p->s.nstack > 0 || r == PLAN_ERR_INFEASIBLE || r0 == PLAN_ERR_INFEASIBLE))
+                break;
+            r = attempt(p, a, retry);
+            if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM || !retry)
+                break;
+            if (a == 0) {
+                snprintf(first, sizeof first, "%s", p->err);
+                r0 = r;
+            } else {
+                size_t len = strlen(tried);
+                snprintf(tried + len, sizeof tried - len, "%s%s (%s after %d iterations)", len ? "; " : "",
+                         a == 1 ? "from the cold guess with the monotone barrier update"
+                                : "from a hoist-up, cross, lower guess",
+                         plan_result_to_string(r), p->iters);
             }
-        p->have_sol = 1;
-        exact_ends(p);
-        char what[160];
-        p->viol = limit_excess(p, what, sizeof what);
-        fly_stats st;
-        double ts = rtg_now_s();
-        r = fly(p, NULL, NULL, &st);
-        p->verify_s = rtg_now_s() - ts;
-        p->sim_s += p->verify_s;
-        if (r == PLAN_OPTIMAL) {
-            const double *xe = st.x_end;
-            double g = p->s.params.g, le = xe[CRANE_L];
-            double w2 = g / le;
-            double rx = xe[CRANE_R_X], ry = xe[CRANE_R_Y], vx = xe[CRANE_RATE(CRANE_R_X)], vy = xe[CRANE_RATE(CRANE_R_Y)];
-            p->sway = sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
-            p->mis = fabs(p->s.target - st.p_end[0]);
-            p->clear = st.min_clear;
-            if (p->viol > CHECK_TOL)
-                r = fail(p, PLAN_ERR_CHECK, "verification failed: %s", what);
-            else if (!(p->sway <= p->s.sway_tolerance))
-                r = fail(p, PLAN_ERR_CHECK, "verification failed: residual sway %.3g m above move.sway_tolerance = %g m",
-                         p->sway, p->s.sway_tolerance);
-            else if (!(p->mis <= p->s.landing_tolerance))
-                r = fail(p, PLAN_ERR_CHECK,
-                         "verification failed: misalignment %.3g m above move.landing_tolerance = %g m", p->mis,
-                         p->s.landing_tolerance);
-            else if (p->s.nstack > 0 && !(p->clear >= 0))
-                r = fail(p, PLAN_ERR_CHECK, "verification failed: the spreader hits a stack (clearance %.3g m)", p->clear);
         }
-        if (r != PLAN_OPTIMAL && r != PLAN_ERR_CHECK)
-            p->have_sol = 0;
+        if (r != PLAN_OPTIMAL && retry && tried[0] && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM &&
+            r != PLAN_ERR_CHECK && r0 != PLAN_ERR_CHECK) {
+            /* Every attempt failed in Ipopt: is there a feasible point? */
+            double v = phase1(p);
+            if (v <= 10.0 * p->s.constr_tol) {
+                /* yes: optimise from it */
+                memcpy(p->zg, p->zs, sizeof(double) * (size_t)p->n);
+                p->mu_monotone = 0;
+                p->iter_cap = p->s.max_iter;
+                p->iters = 0;
+                int ist = 0;
+                r = run_ipopt(p, &ist);
+                p->iters_total += p->iters;
+                if (r == PLAN_OPTIMAL)
+                    r = extract_and_verify(p);
+                if (r != PLAN_OPTIMAL) {
+                    size_t len = strlen(tried);
+                    snprintf(tried + len, sizeof tried - len, "; from the feasible point a phase-1 solve found (%s)",
+                             plan_result_to_string(r));
+                }
+            } else if (isfinite(v)) {
+                /* no: the verdict is infeasible, and checked */
+                char where[640] = "";
+                describe_stuck(p, where, sizeof where);
+                r0 = r = PLAN_ERR_INFEASIBLE;
+                snprintf(first, sizeof first,
+                         "infeasible: Ipopt: the constraints look infeasible (locally): a feasibility solve (phase 1, "
+                         "least squares of the constraint violations from the cold guess) ends with a violation of "
+                         "%.3g (scaled)%s; %s",
+                         v, where, ipopt_hint(Infeasible_Problem_Detected));
+            }
+            if (r != PLAN_OPTIMAL) {
+                /* report the first attempt's diagnosis, and that it was checked */
+                r = r0;
+                fail(p, r, "%s; checked by retrying %s", first, tried);
+            }
+        } else if (r != PLAN_OPTIMAL && retry && tried[0] && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
+            r = r0;
+            fail(p, r, "%s; checked by retrying %s", first, tried);
+        }
     }
+    p->warm = 0;
+    p->iters = p->iters_total;
     p->solve_s = rtg_now_s() - t0;
     p->status = r;
     return r;
+}
+
+/* ------------------------------------------------------------------ */
+/* Phase 1: is there a feasible point at all?                          */
+/* ------------------------------------------------------------------ */
+/* Least squares of the constraint violations (scaled rows), under the
+ * variable bounds, no constraints: f = 1/2 sum_r v_r^2 with v_r = g_r - gL_r
+ * on equality rows and the excess over a violated bound on inequality rows
+ * (a smooth squared hinge). Its minimum is zero exactly when the NLP has a
+ * feasible point (locally): the check behind an infeasible verdict. */
+static double p1_viol(const plan *p, int r, double *sgn)
+{
+    double g = p->gc[r], lo = p->gL[r], hi = p->gU[r];
+    *sgn = 1.0;
+    if (lo == hi)
+        return g - lo;
+    if (g < lo) {
+        *sgn = 1.0;
+        return g - lo;
+    }
+    if (g > hi)
+        return g - hi;
+    return 0.0;
+}
+
+static Bool p1_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
+{
+    (void)n; (void)new_x;
+    plan *p = ud;
+    if (!ensure(p, x))
+        return FALSE;
+    double f = 0, sg;
+    for (int r = 0; r < p->ncon; r++) {
+        double v = p1_viol(p, r, &sg);
+        f += 0.5 * v * v;
+    }
+    *obj = f;
+    return TRUE;
+}
+
+static Bool p1_grad(Index n, Number *x, Bool new_x, Number *grad, UserDataPtr ud)
+{
+    (void)new_x;
+    plan *p = ud;
+    if (!ensure(p, x))
+        return FALSE;
+    memset(grad, 0, sizeof(double) * (size_t)n);
+    double sg;
+    for (int e = 0; e < p->nnz; e++) {
+        double v = p1_viol(p, p->irow[e], &sg);
+        if (v != 0.0)
+            grad[p->jcol[e]] += v * p->jc[e];
+    }
+    return TRUE;
+}
+
+static Bool p1_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr ud)
+{
+    (void)n; (void)x; (void)new_x; (void)m; (void)g; (void)ud;
+    return TRUE;
+}
+
+static Bool p1_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *iRow, Index *jCol, Number *values,
+                   UserDataPtr ud)
+{
+    (void)n; (void)x; (void)new_x; (void)m; (void)nele; (void)iRow; (void)jCol; (void)values; (void)ud;
+    return TRUE;
+}
+
+/* Runs phase 1 from the cold guess; the result is left in p->zs. Returns the
+ * largest scaled violation reached (NaN if the solve could not run or did
+ * not converge: then it proves nothing either way, unless it reached a
+ * feasible point). */
+static double phase1(plan *p)
+{
+    p->warm = 0;
+    p->guess_high = 0;
+    if (prepare_guess(p) != PLAN_OPTIMAL)
+        return NAN;
+    pthread_mutex_lock(&ipopt_lock);
+    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, 0, NULL, NULL, 0, 0, 0, p1_f, p1_g, p1_grad, p1_jac, cb_h);
+    if (!nlp) {
+        pthread_mutex_unlock(&ipopt_lock);
+        return NAN;
+    }
+    add_str(nlp, "sb", "yes");
+    add_int(nlp, "print_level", p->s.print_level);
+    add_str(nlp, "hessian_approximation", "limited-memory");
+    add_str(nlp, "nlp_scaling_method", "none");
+    /* stationarity of the least squares: at a feasible point f = 0, at an
+     * infeasible local minimum the gradient J^T v vanishes with v > 0 */
+    add_num(nlp, "tol", 1e-12);
+    add_num(nlp, "acceptable_tol", 1e-9);
+    add_int(nlp, "acceptable_iter", 10);
+    add_int(nlp, "max_iter", p->s.max_iter);
+    add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
+    add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
+    SetIntermediateCallback(nlp, cb_iter);
+    memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
+    double obj = 0;
+    p->iters = 0;
+    enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, NULL, p->mzl, p->mzu, p);
+    FreeIpoptProblem(nlp);
+    pthread_mutex_unlock(&ipopt_lock);
+    p->iters_total += p->iters;
+    if (!compute(p, p->zs))
+        return NAN;
+    double worst = 0, sg;
+    for (int r = 0; r < p->ncon; r++)
+        worst = fmax(worst, fabs(p1_viol(p, r, &sg)));
+    memset(p->mzl, 0, sizeof(double) * (size_t)p->n);
+    memset(p->mzu, 0, sizeof(double) * (size_t)p->n);
+    if (worst > 10.0 * p->s.constr_tol && st != Solve_Succeeded && st != Solved_To_Acceptable_Level)
+        return NAN;
+    return worst;
 }
 
 /* ------------------------------------------------------------------ */

@@ -79,10 +79,13 @@ typedef struct plan_spec {
     /* [plan] options */
     int segments;            /* N, shooting segments (40) */
     int samples;             /* stack-clearance samples per segment (4) */
-    double tol;              /* Ipopt tol (also dual and complementarity) on the scaled NLP (1e-4; the
-                              * objective is T in units of 0.03 T_rigid, so T is found to ~1e-6) */
+    double tol;              /* Ipopt tol (also dual and complementarity) on the scaled NLP (1e-5; the
+                              * objective is T in units of 0.03 T_rigid: T is found to ~1e-6 relative
+                              * whatever the start, so warm and cold starts agree to 1e-5; before
+                              * issue 13 it was 1e-4, and T could differ by 2e-5 between starts) */
     double constr_tol;       /* Ipopt constr_viol_tol on the scaled constraints (1e-6) */
     int max_iter;            /* Ipopt iterations (500) */
+    int retries;             /* 1: retry a failed solve (cold monotone, hoist-up guess) before reporting it (1) */
     int integrator;          /* NLP integrator: PLAN_INTEGRATOR_RK4 (default) or PLAN_INTEGRATOR_CVODES */
     double rk4_step;         /* rk4: largest step, s (0.05); the step count per segment is fixed per move */
     double rtol, atol;       /* cvodes: integrator tolerances inside the NLP (1e-6, 1e-8) */

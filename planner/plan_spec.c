@@ -42,9 +42,10 @@ void plan_spec_default(plan_spec *s)
     s->sway_tolerance = 0.001;
     s->segments = 40;
     s->samples = 4;
-    s->tol = 1e-4;
+    s->tol = 1e-5;
     s->constr_tol = 1e-6;
     s->max_iter = 500;
+    s->retries = 1;
     s->integrator = PLAN_INTEGRATOR_RK4;
     s->rk4_step = 0.1;
     s->rtol = 1e-6;
@@ -220,6 +221,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("tol", tol);
     GETD("constr_tol", constr_tol);
     GETI("max_iter", max_iter);
+    GETI("retries", retries);
     const char *ig = NULL;
     if (crane_case_get_string(c, "plan", "integrator", "rk4", &ig) != CRANE_OK)
         goto bad;
@@ -285,6 +287,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->tol > 0 && s->tol < 1, "tol", "must be in (0, 1)");
     CHECK(s->constr_tol > 0 && s->constr_tol < 1, "constr_tol", "must be in (0, 1)");
     CHECK(s->max_iter >= 1, "max_iter", "must be >= 1");
+    CHECK(s->retries == 0 || s->retries == 1, "retries", "must be 0 or 1");
     CHECK(s->rk4_step > 0 && s->rk4_step <= 1, "rk4_step", "must be in (0, 1] s");
     CHECK(s->rtol > 0 && s->atol > 0, "rtol", "integrator tolerances must be > 0");
     CHECK(s->check_rtol > 0 && s->check_atol > 0, "check_rtol", "integrator tolerances must be > 0");

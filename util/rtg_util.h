@@ -62,6 +62,23 @@ typedef void (*rtg_task_fn)(void *user, int i, int worker);
 int rtg_parallel_for(int n, int nthreads, rtg_task_fn fn, void *user);
 
 /* ------------------------------------------------------------------ */
+/* Process pool (util/proc.c)                                          */
+/* ------------------------------------------------------------------ */
+/* For work that cannot run in threads of one process (Ipopt's MUMPS is not
+ * thread safe). fn(user, i, worker, out, cap) runs in one of nproc forked
+ * worker processes (worker 0..nproc-1; each keeps its own state between
+ * its tasks) and writes at most cap bytes of result into out, returning
+ * their number; done(user, i, res, len) runs in the calling process for
+ * every task as its result arrives (len = (size_t)-1, res NULL: the worker
+ * died on it). Tasks are handed out in the order order[0..n-1] (NULL:
+ * 0..n-1), each to the next idle worker. nproc <= 1: everything in the
+ * calling process, in order, fn then done. Returns the number of worker
+ * processes that ran (1 when in-process), or -1 when out of memory. */
+typedef size_t (*rtg_proc_fn)(void *user, int i, int worker, void *out, size_t cap);
+typedef void (*rtg_proc_done)(void *user, int i, const void *res, size_t len);
+int rtg_process_for(int n, const int *order, int nproc, size_t cap, rtg_proc_fn fn, rtg_proc_done done, void *user);
+
+/* ------------------------------------------------------------------ */
 /* Atomic outputs (util/out.c)                                         */
 /* ------------------------------------------------------------------ */
 /* Every result file is written under a temporary name beside its final path

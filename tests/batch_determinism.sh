@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# rtg batch gives every move the same status and T (1e-5 relative) whatever
+# -j and the order of the rows (issue 13): -j 1, -j 2 and -j 2 on a shuffled
+# copy of the same yard moves (cases/yard/gen_yard.py, fixed seed).
+#   batch_determinism.sh RTG SOURCE_DIR [N]
+set -u
+rtg=$1
+src=$2
+n=${3:-16}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+python3 "$src/cases/yard/gen_yard.py" "$n" 5 > "$tmp/moves.csv" || exit 1
+python3 - "$tmp/moves.csv" "$tmp/shuffled.csv" <<'PY'
+import random, sys
+lines = open(sys.argv[1]).read().splitlines()
+body = lines[1:]
+random.Random(3).shuffle(body)
+open(sys.argv[2], "w").write("\n".join([lines[0]] + body) + "\n")
+PY
+for run in "j1 moves 1" "j2 moves 2" "sh shuffled 2"; do
+    set -- $run
+    "$rtg" batch "$tmp/$2.csv" "$src/cases/yard/yard.ini" -j "$3" --out "$tmp/$1.out" 2>/dev/null
+    rc=$?
+    if [ "$rc" -gt 1 ] || [ ! -s "$tmp/$1.out" ]; then
+        echo "FAIL: batch $1 exit $rc"
+        exit 1
+    fi
+done
+python3 - "$tmp/j1.out" "$tmp/j2.out" "$tmp/sh.out" "$n" <<'PY'
+import csv, sys
+runs = [{r["name"]: r for r in csv.DictReader(open(f))} for f in sys.argv[1:4]]
+n = int(sys.argv[4])
+bad = 0
+worst = 0.0
+for name, a in runs[0].items():
+    for lab, other in (("-j 2", runs[1]), ("shuffled -j 2", runs[2])):
+        b = other.get(name)
+        if b is None or a["status"] != b["status"]:
+            print("FAIL %s: status %s (-j 1) vs %s (%s)" % (name, a["status"], b and b["status"], lab))
+            bad += 1
+            continue
+        if a["status"] == "optimal":
+            ta, tb = float(a["T"]), float(b["T"])
+            rel = abs(ta - tb) / ta
+            worst = max(worst, rel)
+            if rel > 1e-5:
+                print("FAIL %s: T %.9g (-j 1) vs %.9g (%s), %.2e relative" % (name, ta, tb, lab, rel))
+                bad += 1
+ok = sum(1 for r in runs[0].values() if r["status"] == "optimal")
+print("batch determinism: %d moves (%d optimal), largest T difference %.2e relative, %d mismatches"
+      % (len(runs[0]), ok, worst, bad))
+if len(runs[0]) != n or any(len(r) != n for r in runs):
+    print("FAIL: a summary lacks rows")
+    bad += 1
+sys.exit(1 if bad else 0)
+PY
