@@ -9,9 +9,9 @@
  * in the verification re-flight (CVODES at check_rtol), T; then T at
  * D0 = 2..18 m for both methods side by side (the relative difference), and
  * the throughput (moves/s) of a BATCH-move batch (D0 from 2 to 17 m, cold
- * plans) on 1 and 2 threads of rtg_parallel_for with the default method
- * (threads: the Ipopt calls are serialised by the planner's lock; rtg batch
- * uses worker processes instead). */
+ * plans, the default method) in 1 and 2 worker processes of util's
+ * rtg_process_for (as rtg batch; threads would serialise on the planner's
+ * Ipopt lock) and the speed-up. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,32 +25,40 @@
 
 typedef struct bjob {
     plan_spec base;
-    int n;
-    int ok[100000];
+    int n, ok;
 } bjob;
 
-static void batch_one(void *user, int i, int worker)
+/* in a worker process: plan move i cold, return 1 byte (optimal or not) */
+static size_t batch_one(void *user, int i, int worker, void *out, size_t cap)
 {
     (void)worker;
+    (void)cap;
     bjob *b = user;
     plan_spec s = b->base;
     plan_spec_set_move(&s, s.target, 2.0 + 15.0 * i / (b->n > 1 ? b->n - 1 : 1), s.x0[CRANE_L], s.l1);
     plan *p = plan_create(&s);
-    b->ok[i] = p && plan_solve(p) == PLAN_OPTIMAL;
+    *(char *)out = p && plan_solve(p) == PLAN_OPTIMAL;
     plan_free(p);
+    return 1;
 }
 
-static double run_batch(const plan_spec *base, int n, int threads, int *ok)
+static void batch_done(void *user, int i, const void *res, size_t len)
 {
-    static bjob b;
+    (void)i;
+    bjob *b = user;
+    b->ok += res && len == 1 && *(const char *)res;
+}
+
+static double run_batch(const plan_spec *base, int n, int procs, int *ok)
+{
+    bjob b;
     b.base = *base;
     b.n = n;
+    b.ok = 0;
     double t0 = rtg_now_s();
-    rtg_parallel_for(n, threads, batch_one, &b);
+    rtg_process_for(n, NULL, procs, 1, batch_one, batch_done, &b);
     double dt = rtg_now_s() - t0;
-    *ok = 0;
-    for (int i = 0; i < n; i++)
-        *ok += b.ok[i];
+    *ok = b.ok;
     return n / dt;
 }
 
@@ -161,11 +169,17 @@ int main(int argc, char **argv)
         }
         printf("  %6d %12.6f %12.6f %10.2e %6d %6d\n", d, T[0], T[1], (T[0] - T[1]) / T[1], it[0], it[1]);
     }
+    double mps1 = 0;
     for (int th = 1; th <= 2 && nb > 0; th++) {
         int ok;
         double mps = run_batch(&s, nb, th, &ok);
-        printf("  batch of %d moves (D0 2..17 m, cold, rk4), %d thread%s: %.2f moves/s, %d optimal\n", nb, th,
-               th > 1 ? "s" : "", mps, ok);
+        if (th == 1)
+            mps1 = mps;
+        printf("  batch of %d moves (D0 2..17 m, cold, rk4), %d process%s: %.2f moves/s, %d optimal", nb, th,
+               th > 1 ? "es" : "", mps, ok);
+        if (th > 1)
+            printf(", %.2fx the one-process rate", mps / mps1);
+        printf("\n");
     }
     return 0;
 }

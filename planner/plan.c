@@ -18,8 +18,12 @@
  *            with the node bounds the whole segment is in range
  *   stacks   z_s - height - margin + C d(x_s)^2 >= 0 at every sample point for
  *            every stack, d = distance of the spreader centre outside the stack
- *            widened by the spreader half width (C = 20 1/m: a conservative C1
- *            edge; full clearance whenever the footprint overlaps the stack),
+ *            widened by the spreader half width (C = [plan] stack_edge, 20 1/m: a
+ *            conservative C1 edge; full clearance whenever the footprint
+ *            overlaps the stack; at C = 20 the relief 0.41 m beside a stack, the
+ *            gap between container rows 2.85 m apart, is 3.4 m, so landing
+ *            beside a stack of two tiers needs a steeper edge: the yard case
+ *            uses 100),
  *            from the integrator's intermediate samples and their sensitivities
  *   jerk     |u_k - u_{k-1}| <= J tau, and |u_0|, |u_{N-1}| <= J tau / 2 (the
  *            drive rests at both ends): the staircase samples, at the segment
@@ -59,7 +63,6 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-#define EDGE_CURV 20.0      /* 1/m, stack edge parabola */
 #define TIME_SCALE 0.03     /* scale of T relative to T_rigid */
 #define VEL_MARGIN 1e-7     /* relative margin on velocity bounds in the NLP */
 #define INF_BOUND 1e19
@@ -476,7 +479,7 @@ static void walk(walker *w)
                     double gx[CRANE_NX] = {0};
                     if (vals)
                         for (int i = 0; i < CRANE_NX; i++)
-                            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * EDGE_CURV * d * dd * dps[i];
+                            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * p->s.stack_edge * d * dd * dps[i];
                     put(w, 0, vals ? dot16(gx, Sj, ctau) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
                         put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
@@ -484,7 +487,7 @@ static void walk(walker *w)
                         for (int b = 0; b < na; b++)
                             put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
-                    row_end(w, ps[2] - sk->height - p->s.stack_margin + EDGE_CURV * d * d, 0.0, INF_BOUND);
+                    row_end(w, ps[2] - sk->height - p->s.stack_margin + p->s.stack_edge * d * d, 0.0, INF_BOUND);
                 }
             }
         }
@@ -1774,7 +1777,7 @@ static double phase1(plan *p)
     add_num(nlp, "tol", 1e-12);
     add_num(nlp, "acceptable_tol", 1e-9);
     add_int(nlp, "acceptable_iter", 10);
-    add_int(nlp, "max_iter", p->s.max_iter);
+    add_int(nlp, "max_iter", p->s.max_iter < 300 ? p->s.max_iter : 300);
     add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
     add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
     SetIntermediateCallback(nlp, cb_iter);

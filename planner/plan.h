@@ -93,6 +93,7 @@ typedef struct plan_spec {
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
     double stack_margin;     /* m (0.3) */
+    double stack_edge;       /* 1/m (20): curvature of the clearance relief beside a stack (plan.c) */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     double dt_out;           /* plan CSV output interval bound, s */
     int print_level;         /* Ipopt print level (0) */

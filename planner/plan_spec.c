@@ -56,6 +56,7 @@ void plan_spec_default(plan_spec *s)
     s->jerk_hoist = 0.0;
     s->smooth = 1e-4;
     s->stack_margin = 0.3;
+    s->stack_edge = 20.0;
     s->spreader_half_width = 1.219;
     s->dt_out = 0.1;
     s->print_level = 0;
@@ -242,6 +243,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("jerk_hoist", jerk_hoist);
     GETD("smooth", smooth);
     GETD("stack_margin", stack_margin);
+    GETD("stack_edge", stack_edge);
     GETD("spreader_half_width", spreader_half_width);
     GETI("print_level", print_level);
     GETI("full_state", full_state);
@@ -295,6 +297,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->jerk_hoist >= 0, "jerk_hoist", "must be >= 0 (0: no limit)");
     CHECK(s->smooth >= 0, "smooth", "must be >= 0");
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
+    CHECK(s->stack_edge > 0 && s->stack_edge <= 1e4, "stack_edge", "must be in (0, 1e4] 1/m");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
 #undef CHECK
     return PLAN_OK;
