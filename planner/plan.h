@@ -11,10 +11,14 @@
  *
  * Transcription: multiple shooting over N equal segments of duration T/N
  * (one time variable), piecewise-constant trolley and hoist accelerations,
- * the model's own CVODES integrator (crane_sim_propagate) for the
- * continuity defects and their exact Jacobians (forward sensitivities),
- * Ipopt (C interface) with a limited-memory Hessian. See plan.c for the
- * details of scaling and the constraints between the nodes.
+ * the continuity defects from a fixed-step RK4 with exact discrete
+ * sensitivities (crane_rk4_propagate; [plan] integrator = cvodes: the
+ * model's CVODES integrator with forward sensitivities, the method before
+ * issue 13), Ipopt (C interface) with a limited-memory Hessian. Every plan
+ * is re-flown with CVODES at check_rtol before it is called optimal. A
+ * failed solve is retried and an infeasible verdict checked by a phase-1
+ * feasibility solve ([plan] retries). See plan.c for the details of scaling
+ * and the constraints between the nodes.
  *
  * Call order: plan_spec_from_case (or fill a plan_spec by hand) ->
  * plan_create -> [plan_set_guess] -> plan_solve -> plan_get_* / plan_write_*
@@ -22,8 +26,9 @@
  * handles may solve concurrently in different threads (Ipopt's linear
  * solver MUMPS is not thread safe, so the planner serialises every call into
  * Ipopt with one process-wide lock, released while the planner's own
- * callbacks integrate the model: the integration, which dominates the time,
- * runs in parallel).
+ * callbacks integrate the model). Since the RK4 NLP, Ipopt's own work
+ * dominates: for parallel planning use processes (util's rtg_process_for,
+ * as rtg batch does).
  *
  * Ownership: every pointer passed in is copied or only read during the
  * call; every array returned by a getter belongs to the handle and lives

@@ -44,12 +44,14 @@ check "CVODES repeated error test failures" "CV_ERR_FAILURE (the error test fail
 check "Ipopt iteration limit" "maximum number of iterations exceeded after 2 iterations" \
     "the largest violation at the last iterate" "in segment " "try: raise [plan] max_iter" -- \
     "$rtg" plan "$cases/ch7.ini" --set plan.max_iter=2
-# (two segments cannot stop the swing; the CVODES NLP ends with Ipopt's
-# infeasibility verdict, the default rk4 one with an iteration limit after its
-# retries: a solver failure, which the first check covers)
+# (two segments cannot stop the swing; the CVODES NLP ends with Ipopt's own
+# infeasibility verdict, which this checks the reporting of, without the
+# retries and phase-1 check of issue 13: minutes with CVODES on 136 s
+# segments; the default rk4 NLP ends with an iteration limit after its
+# retries, a solver failure, which the first check covers)
 check "Ipopt infeasible" "infeasible: Ipopt: the constraints look infeasible (locally)" "in segment " \
     "try: check that the [limits]" -- "$rtg" plan "$cases/ch7.ini" --set plan.segments=2 --set move.d0=8 \
-    --set plan.integrator=cvodes
+    --set plan.integrator=cvodes --set plan.retries=0
 # restoration demanded at the start and asked to reach full feasibility
 # (required_infeasibility_reduction = 0): Ipopt's restoration phase fails
 check "Ipopt restoration failure" "restoration phase failed" "the last iterate (T = " "try: another [plan] segments" -- \
