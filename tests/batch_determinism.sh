@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # rtg batch gives every move the same status and T (1e-5 relative) whatever
 # -j and the order of the rows (issue 13): -j 1, -j 2 and -j 2 on a shuffled
-# copy of the same yard moves (cases/yard/gen_yard.py, fixed seed).
+# copy of the same yard moves (cases/yard/gen_yard.py, fixed seed) and their
+# twins.
 #   batch_determinism.sh RTG SOURCE_DIR [N]
 set -u
 rtg=$1
@@ -9,13 +10,23 @@ src=$2
 n=${3:-16}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-python3 "$src/cases/yard/gen_yard.py" "$n" 5 > "$tmp/moves.csv" || exit 1
-python3 - "$tmp/moves.csv" "$tmp/shuffled.csv" <<'PY'
+python3 "$src/cases/yard/gen_yard.py" "$n" 5 > "$tmp/yard.csv" || exit 1
+# every move and a twin starting on 0.25 m less cable: a neighbour
+# close enough to warm-start from (WARM_DIST), solved warm or cold depending
+# on -j and the order
+python3 - "$tmp/yard.csv" "$tmp/moves.csv" "$tmp/shuffled.csv" <<'PY'
 import random, sys
 lines = open(sys.argv[1]).read().splitlines()
-body = lines[1:]
-random.Random(3).shuffle(body)
+body = []
+for row in lines[1:]:
+    f = row.split(",")
+    body.append(row)
+    f[0] += "b"
+    f[3] = "%.2f" % (float(f[3]) - 0.25)
+    body.append(",".join(f))
 open(sys.argv[2], "w").write("\n".join([lines[0]] + body) + "\n")
+random.Random(3).shuffle(body)
+open(sys.argv[3], "w").write("\n".join([lines[0]] + body) + "\n")
 PY
 for run in "j1 moves 1" "j2 moves 2" "sh shuffled 2"; do
     set -- $run
@@ -26,7 +37,7 @@ for run in "j1 moves 1" "j2 moves 2" "sh shuffled 2"; do
         exit 1
     fi
 done
-python3 - "$tmp/j1.out" "$tmp/j2.out" "$tmp/sh.out" "$n" <<'PY'
+python3 - "$tmp/j1.out" "$tmp/j2.out" "$tmp/sh.out" "$((2 * n))" <<'PY'
 import csv, sys
 runs = [{r["name"]: r for r in csv.DictReader(open(f))} for f in sys.argv[1:4]]
 n = int(sys.argv[4])
