@@ -1440,7 +1440,17 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     add_str(nlp, "sb", "yes");
     add_int(nlp, "print_level", p->s.print_level);
     add_str(nlp, "hessian_approximation", "limited-memory");
-    add_int(nlp, "limited_memory_max_history", 6);
+    if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+        /* the low-rank update inside the factorised system instead of
+         * Sherman-Morrison's 2 x history extra solves per iteration, and a
+         * shorter history: MUMPS's solves were half of the time (issue 13,
+         * callgrind: 1.17e9 -> 0.64e9 instructions for D0 = 10 m cold, the
+         * same iterations) */
+        add_str(nlp, "limited_memory_aug_solver", "extended");
+        add_int(nlp, "limited_memory_max_history", 3);
+    } else {
+        add_int(nlp, "limited_memory_max_history", 6);
+    }
     add_str(nlp, "nlp_scaling_method", "none");
     add_num(nlp, "tol", p->s.tol);
     add_num(nlp, "constr_viol_tol", p->s.constr_tol);
