@@ -113,8 +113,9 @@ void plan_spec_default(plan_spec *s);
 
 /* Fill *s from a loaded case: [crane], [limits], [initial], [move], [sim]
  * through the model's accessors and the [plan] section (keys: segments,
- * samples, tol, constr_tol, max_iter, rtol, atol, check_rtol, check_atol, jerk_trolley,
- * jerk_hoist, smooth, stacks, stack_margin, spreader_half_width,
+ * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
+ * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
+ * smooth, stacks, stack_margin, stack_edge, spreader_half_width,
  * print_level, full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
  * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */
