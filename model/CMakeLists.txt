@@ -5,6 +5,7 @@ add_library(rtg_model STATIC
   motion.c
   fit.c
   sim.c
+  rk4sens.c
   cvutil.c
   output.c
   geom.c

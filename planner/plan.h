@@ -11,10 +11,14 @@
  *
  * Transcription: multiple shooting over N equal segments of duration T/N
  * (one time variable), piecewise-constant trolley and hoist accelerations,
- * the model's own CVODES integrator (crane_sim_propagate) for the
- * continuity defects and their exact Jacobians (forward sensitivities),
- * Ipopt (C interface) with a limited-memory Hessian. See plan.c for the
- * details of scaling and the constraints between the nodes.
+ * the continuity defects from a fixed-step RK4 with exact discrete
+ * sensitivities (crane_rk4_propagate; [plan] integrator = cvodes: the
+ * model's CVODES integrator with forward sensitivities, the method before
+ * issue 13), Ipopt (C interface) with a limited-memory Hessian. Every plan
+ * is re-flown with CVODES at check_rtol before it is called optimal. A
+ * failed solve is retried and an infeasible verdict checked by a phase-1
+ * feasibility solve ([plan] retries). See plan.c for the details of scaling
+ * and the constraints between the nodes.
  *
  * Call order: plan_spec_from_case (or fill a plan_spec by hand) ->
  * plan_create -> [plan_set_guess] -> plan_solve -> plan_get_* / plan_write_*
@@ -22,8 +26,9 @@
  * handles may solve concurrently in different threads (Ipopt's linear
  * solver MUMPS is not thread safe, so the planner serialises every call into
  * Ipopt with one process-wide lock, released while the planner's own
- * callbacks integrate the model: the integration, which dominates the time,
- * runs in parallel).
+ * callbacks integrate the model). Since the RK4 NLP, Ipopt's own work
+ * dominates: for parallel planning use processes (util's rtg_process_for,
+ * as rtg batch does).
  *
  * Ownership: every pointer passed in is copied or only read during the
  * call; every array returned by a getter belongs to the handle and lives
@@ -51,6 +56,13 @@ const char *plan_result_to_string(plan_result r);
 
 #define PLAN_MAX_STACKS 32
 
+/* The integrator inside the NLP ([plan] integrator). The verification
+ * re-flight is CVODES at check_rtol either way. */
+typedef enum plan_integrator {
+    PLAN_INTEGRATOR_RK4 = 0,   /* fixed-step RK4, exact discrete sensitivities (crane_rk4_propagate) */
+    PLAN_INTEGRATOR_CVODES = 1 /* CVODES Adams with forward sensitivities at rtol, atol (the method before issue 13) */
+} plan_integrator;
+
 /* A container stack: the spreader underside must stay at least `margin`
  * above `height` wherever the spreader's footprint (centre +- half width)
  * overlaps [x_from, x_to] (global X, m). */
@@ -72,15 +84,21 @@ typedef struct plan_spec {
     /* [plan] options */
     int segments;            /* N, shooting segments (40) */
     int samples;             /* stack-clearance samples per segment (4) */
-    double tol;              /* Ipopt tol (also dual and complementarity) on the scaled NLP (1e-4; the
-                              * objective is T in units of 0.03 T_rigid, so T is found to ~1e-6) */
+    double tol;              /* Ipopt tol (also dual and complementarity) on the scaled NLP (1e-5; the
+                              * objective is T in units of 0.03 T_rigid: T is found to ~1e-6 relative
+                              * whatever the start, so warm and cold starts agree to 1e-5; before
+                              * issue 13 it was 1e-4, and T could differ by 2e-5 between starts) */
     double constr_tol;       /* Ipopt constr_viol_tol on the scaled constraints (1e-6) */
     int max_iter;            /* Ipopt iterations (500) */
-    double rtol, atol;       /* integrator tolerances inside the NLP (1e-6, 1e-8) */
+    int retries;             /* 1: retry a failed solve (cold monotone, hoist-up guess) before reporting it (1) */
+    int integrator;          /* NLP integrator: PLAN_INTEGRATOR_RK4 (default) or PLAN_INTEGRATOR_CVODES */
+    double rk4_step;         /* rk4: largest step, s (0.05); the step count per segment is fixed per move */
+    double rtol, atol;       /* cvodes: integrator tolerances inside the NLP (1e-6, 1e-8) */
     double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
     double stack_margin;     /* m (0.3) */
+    double stack_edge;       /* 1/m (20): curvature of the clearance relief beside a stack (plan.c) */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     double dt_out;           /* plan CSV output interval bound, s */
     int print_level;         /* Ipopt print level (0) */
@@ -95,8 +113,9 @@ void plan_spec_default(plan_spec *s);
 
 /* Fill *s from a loaded case: [crane], [limits], [initial], [move], [sim]
  * through the model's accessors and the [plan] section (keys: segments,
- * samples, tol, constr_tol, max_iter, rtol, atol, check_rtol, check_atol, jerk_trolley,
- * jerk_hoist, smooth, stacks, stack_margin, spreader_half_width,
+ * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
+ * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
+ * smooth, stacks, stack_margin, stack_edge, spreader_half_width,
  * print_level, full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
  * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */
@@ -147,6 +166,7 @@ double plan_get_limit_violation(const plan *p);/* largest limit excess, >= 0 */
 int plan_get_iterations(const plan *p);
 double plan_get_solve_seconds(const plan *p);  /* wall time of plan_solve */
 double plan_get_sim_seconds(const plan *p);    /* part of it spent integrating the model */
+double plan_get_verify_seconds(const plan *p); /* of that, the verification re-flight (CVODES, check_rtol) */
 
 /* The plan's controls: nseg segments of duration *tau, accelerations
  * acc[k*CRANE_NU + i] of the motored coordinates (zero for the gantry). */

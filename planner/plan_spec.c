@@ -165,9 +165,12 @@ void plan_spec_default(plan_spec *s)
     s->sway_tolerance = 0.001;
     s->segments = 40;
     s->samples = 4;
-    s->tol = 1e-4;
+    s->tol = 1e-5;
     s->constr_tol = 1e-6;
     s->max_iter = 500;
+    s->retries = 1;
+    s->integrator = PLAN_INTEGRATOR_RK4;
+    s->rk4_step = 0.1;
     s->rtol = 1e-6;
     s->atol = 1e-8;
     s->check_rtol = 1e-11;
@@ -176,6 +179,7 @@ void plan_spec_default(plan_spec *s)
     s->jerk_hoist = 0.0;
     s->smooth = 1e-4;
     s->stack_margin = 0.3;
+    s->stack_edge = 20.0;
     s->spreader_half_width = 1.219;
     s->dt_out = 0.1;
     s->print_level = 0;
@@ -351,6 +355,19 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("tol", tol);
     GETD("constr_tol", constr_tol);
     GETI("max_iter", max_iter);
+    GETI("retries", retries);
+    const char *ig = NULL;
+    if (crane_case_get_string(c, "plan", "integrator", "rk4", &ig) != CRANE_OK)
+        goto bad;
+    if (!strcmp(ig, "rk4"))
+        s->integrator = PLAN_INTEGRATOR_RK4;
+    else if (!strcmp(ig, "cvodes"))
+        s->integrator = PLAN_INTEGRATOR_CVODES;
+    else {
+        crane_case_fail(c, "plan", "integrator", "expected rk4 or cvodes, got '%s'", ig);
+        goto bad;
+    }
+    GETD("rk4_step", rk4_step);
     GETD("rtol", rtol);
     GETD("atol", atol);
     GETD("check_rtol", check_rtol);
@@ -359,6 +376,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("jerk_hoist", jerk_hoist);
     GETD("smooth", smooth);
     GETD("stack_margin", stack_margin);
+    GETD("stack_edge", stack_edge);
     GETD("spreader_half_width", spreader_half_width);
     GETI("print_level", print_level);
     GETI("full_state", full_state);
@@ -412,12 +430,15 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->tol > 0 && s->tol < 1, "tol", "must be in (0, 1)");
     CHECK(s->constr_tol > 0 && s->constr_tol < 1, "constr_tol", "must be in (0, 1)");
     CHECK(s->max_iter >= 1, "max_iter", "must be >= 1");
+    CHECK(s->retries == 0 || s->retries == 1, "retries", "must be 0 or 1");
+    CHECK(s->rk4_step > 0 && s->rk4_step <= 1, "rk4_step", "must be in (0, 1] s");
     CHECK(s->rtol > 0 && s->atol > 0, "rtol", "integrator tolerances must be > 0");
     CHECK(s->check_rtol > 0 && s->check_atol > 0, "check_rtol", "integrator tolerances must be > 0");
     CHECK(s->jerk_trolley >= 0, "jerk_trolley", "must be >= 0 (0: no limit)");
     CHECK(s->jerk_hoist >= 0, "jerk_hoist", "must be >= 0 (0: no limit)");
     CHECK(s->smooth >= 0, "smooth", "must be >= 0");
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
+    CHECK(s->stack_edge > 0 && s->stack_edge <= 1e4, "stack_edge", "must be in (0, 1e4] 1/m");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
 #undef CHECK
     return PLAN_OK;
