@@ -1830,45 +1830,26 @@ plan_result plan_write_csv(plan *p, FILE *f)
     return plan_trajectory(p, csv_row, f);
 }
 
-static void json_num(FILE *f, const char *key, double v, int last)
-{
-    if (isfinite(v))
-        fprintf(f, "  \"%s\": %.10g%s\n", key, v, last ? "" : ",");
-    else
-        fprintf(f, "  \"%s\": null%s\n", key, last ? "" : ",");
-}
-
-static void json_str(FILE *f, const char *key, const char *v)
-{
-    fprintf(f, "  \"%s\": \"", key);
-    for (const char *q = v; *q; q++) {
-        if (*q == '"' || *q == '\\')
-            fputc('\\', f);
-        if ((unsigned char)*q < 0x20)
-            fputc(' ', f);
-        else
-            fputc(*q, f);
-    }
-    fputs("\",\n", f);
-}
-
 void plan_write_json(const plan *p, FILE *f, const char *status_text)
 {
-    fputs("{\n", f);
-    json_str(f, "status", status_text ? status_text : (p->status == PLAN_OPTIMAL ? "optimal" : plan_result_to_string(p->status)));
+    rtg_json j;
+    rtg_json_init(&j, f);
+    rtg_json_object(&j, NULL);
+    rtg_json_str(&j, "status",
+                 status_text ? status_text : (p->status == PLAN_OPTIMAL ? "optimal" : plan_result_to_string(p->status)));
     if (p->status != PLAN_OPTIMAL)
-        json_str(f, "message", p->err);
-    json_num(f, "T", p->T, 0);
-    json_num(f, "T_rigid", p->T_rigid, 0);
-    json_num(f, "residual_sway_m", p->sway, 0);
-    json_num(f, "misalignment_m", p->mis, 0);
+        rtg_json_str(&j, "message", p->err);
+    rtg_json_num(&j, "T", p->T, 10);
+    rtg_json_num(&j, "T_rigid", p->T_rigid, 10);
+    rtg_json_num(&j, "residual_sway_m", p->sway, 10);
+    rtg_json_num(&j, "misalignment_m", p->mis, 10);
     if (p->s.nstack > 0)
-        json_num(f, "min_stack_clearance_m", p->clear, 0);
-    json_num(f, "limit_excess", p->viol, 0);
-    fprintf(f, "  \"segments\": %d,\n", p->N);
-    fprintf(f, "  \"iterations\": %d,\n", p->iters);
-    json_num(f, "solve_s", p->solve_s, 1);
-    fputs("}\n", f);
+        rtg_json_num(&j, "min_stack_clearance_m", p->clear, 10);
+    rtg_json_num(&j, "limit_excess", p->viol, 10);
+    rtg_json_int(&j, "segments", p->N);
+    rtg_json_int(&j, "iterations", p->iters);
+    rtg_json_num(&j, "solve_s", p->solve_s, 10);
+    rtg_json_end(&j);
 }
 
 static void write_profile(FILE *f, const char *key, const plan *p, int q)
