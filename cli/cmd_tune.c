@@ -153,12 +153,7 @@ int cmd_tune(int argc, char **argv)
     if (json_path)
         rtg_out_abort(&chk2);
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    rtg_on_signals(on_stop, 0); /* SIGHUP keeps the cleanup of the temporary files */
     tune_set_stop_flag(t, &stop_flag);
 
     fprintf(stderr, "rtg tune: planning %d training and %d validation moves\n", o.nd0, o.nval);

@@ -69,15 +69,21 @@ static void on_signal(int sig)
     raise(sig);
 }
 
-void rtg_out_cleanup_on_signals(void)
+void rtg_on_signals(void (*handler)(int), int with_hup)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
+    sa.sa_handler = handler;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);
+    if (with_hup)
+        sigaction(SIGHUP, &sa, NULL);
+}
+
+void rtg_out_cleanup_on_signals(void)
+{
+    rtg_on_signals(on_signal, 1);
 }
 
 /* ---- the run's inputs and open outputs ------------------------------- */

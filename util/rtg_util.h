@@ -144,6 +144,8 @@ void rtg_out_forget(const char *tmp);
  * signal (tune writes its best controller) installs its own afterwards and
  * calls rtg_out_cleanup_now from it. */
 void rtg_out_cleanup_on_signals(void);
+/* Install handler for SIGINT and SIGTERM (and SIGHUP when with_hup). */
+void rtg_on_signals(void (*handler)(int), int with_hup);
 /* Remove every tracked temporary now (async-signal-safe). */
 void rtg_out_cleanup_now(void);
 
