@@ -173,11 +173,26 @@ int cmd_fit(int argc, char **argv)
     int bad = rtg_case_failed(c);
     if (bad) { crane_case_free(c); return bad; }
     rtg_motion_note(c);
+    /* the outputs (their temporaries) before the fit: a bad path, or an output
+     * that is an input, costs nothing */
+    char err[1024] = "";
+    rtg_out oc = {0}, oj = {0};
+    if (out_path && rtg_out_open(&oc, out_path, err, sizeof err)) {
+        crane_case_free(c);
+        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    }
+    if (json_path && rtg_out_open(&oj, json_path, err, sizeof err)) {
+        if (out_path) rtg_out_abort(&oc);
+        crane_case_free(c);
+        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    }
     crane_fit f;
     crane_result rc = crane_fit_log(c, &f);
     if (rc) {
-        int code = rc == CRANE_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL;
+        int code = rtg_exit_status(RTG_MOD_CRANE, rc);
         rtg_fail(code, "fit %s: %s", log_path, f.msg);
+        if (out_path) rtg_out_abort(&oc);
+        if (json_path) rtg_out_abort(&oj);
         crane_fit_free(&f);
         crane_case_free(c);
         return code;
@@ -191,22 +206,17 @@ int cmd_fit(int argc, char **argv)
     printf("%-14s %14s %12s %14s\n", "residual RMS", "before", "after", "noise");
     for (int q = 0; q < f.ncol; q++)
         printf("%-14s %14.4g %12.4g %14.4g\n", f.col[q], f.rms_before[q], f.rms_after[q], f.sigma[q]);
-    char err[1024] = "";
     int code = RTG_EXIT_OK;
     if (out_path) {
-        rtg_out o = {0};
-        if (rtg_out_open(&o, out_path, err, sizeof err)) code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
-        else {
-            crane_fit_write_case(c, &f, abs_log, o.f);
-            if (rtg_out_commit(&o, err, sizeof err)) code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
-        }
+        crane_fit_write_case(c, &f, abs_log, oc.f);
+        if (rtg_out_commit(&oc, err, sizeof err)) code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
     }
-    if (!code && json_path) {
-        rtg_out o = {0};
-        if (rtg_out_open(&o, json_path, err, sizeof err)) code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
-        else {
-            write_json(o.f, c, &f);
-            if (rtg_out_commit(&o, err, sizeof err)) code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
+    if (json_path) {
+        if (code) {
+            rtg_out_abort(&oj);
+        } else {
+            write_json(oj.f, c, &f);
+            if (rtg_out_commit(&oj, err, sizeof err)) code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
         }
     }
     if (!code && plot_dir) {
