@@ -579,6 +579,7 @@ tune_result tune_setup_from_case(crane_case *c, tune_setup *s)
     memset(s, 0, sizeof *s);
     tune_opts to;
     tune_opts_default(&to);
+    to.read_plants = 0; /* a flight needs no training plants */
     char err[1024];
     if (tune_opts_from_case(c, &to) != TUNE_OK)
         return TUNE_ERR_INPUT;

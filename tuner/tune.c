@@ -76,11 +76,13 @@
 
 /* A plant file named by the case: relative to the case's folder, else to
  * the shipped cases folder (for the defaults). */
-static tune_result load_plants(crane_case *c, const char *key, const char *def, fz_plant *out, int *n)
+static tune_result load_plants(crane_case *c, const char *key, const char *def, fz_plant *out, int *n, int load)
 {
     const char *name = NULL;
     if (crane_case_get_string(c, "tune", key, def, &name))
         return TUNE_ERR_INPUT;
+    if (!load)
+        return TUNE_OK;
     char path[4096];
     const char *cp = crane_case_path(c), *slash = cp ? strrchr(cp, '/') : NULL;
     if (name[0] == '/' || !cp)
@@ -129,6 +131,7 @@ void tune_opts_default(tune_opts *o)
     o->plan_margin = 0.9;
     o->plan_margin_hoist = 1.0;
     o->progress = 0;
+    o->read_plants = 1;
     tune_fly_opts_default(&o->fly);
 }
 
@@ -200,8 +203,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         return TUNE_ERR_INPUT;
     if (s && (o->nval = tune_parse_list(s, o->val, TUNE_MAX_MOVES, err, sizeof err)) < 0)
         return crane_case_fail(c, "tune", "validation", "%s", err), TUNE_ERR_INPUT;
-    if (load_plants(c, "plants", "plants/train.list", o->plants, &o->nplants) != TUNE_OK ||
-        load_plants(c, "robust_plants", "plants/robust.list", o->robust, &o->nrobust) != TUNE_OK)
+    if (load_plants(c, "plants", "plants/train.list", o->plants, &o->nplants, o->read_plants) != TUNE_OK ||
+        load_plants(c, "robust_plants", "plants/robust.list", o->robust, &o->nrobust, o->read_plants) != TUNE_OK)
         return TUNE_ERR_INPUT;
     int seed = (int)o->seed, sym = o->symmetric, nplants = o->nplants;
     if (crane_case_get_int(c, "tune", "seed", seed, &seed) ||
@@ -224,10 +227,11 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (sym != 0 && sym != 1)
         return crane_case_fail(c, "tune", "symmetric", "must be 0 or 1, got %d", sym), TUNE_ERR_INPUT;
     o->symmetric = sym;
-    if (nplants < 1 || nplants > o->nplants)
+    if (o->read_plants && (nplants < 1 || nplants > o->nplants))
         return crane_case_fail(c, "tune", "training_plants", "must be 1..%d (the first N of the list), got %d",
                                o->nplants, nplants), TUNE_ERR_INPUT;
-    o->nplants = nplants;
+    if (o->read_plants)
+        o->nplants = nplants;
     if (o->threads < 1 || o->threads > 256)
         return crane_case_fail(c, "tune", "threads", "must be 1..256, got %d", o->threads), TUNE_ERR_INPUT;
     if (o->global_maxeval < 0 || o->local_maxeval < 0)

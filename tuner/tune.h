@@ -222,6 +222,8 @@ typedef struct tune_opts {
                                        acceleration and speed limits (see tune_ref_plan_margin) */
     double plan_margin_hoist;       /* the same for the hoist (1) */
     int progress;                   /* 0 none, 1 a line per 100 evaluations, 2 a terminal line */
+    int read_plants;                /* 1: tune_opts_from_case loads the plant files; 0: it only reads their
+                                       keys (a flight that needs no training plants, e.g. rtg fuzzy) */
     tune_fly_opts fly;
 } tune_opts;
 /* The defaults above, with the nominal plant alone for training and no
