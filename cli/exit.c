@@ -5,9 +5,7 @@
 #include "fuzzy.h"
 #include "plan.h"
 #include "rtg_cli.h"
-#ifdef RTG_HAVE_TUNER
 #include "tune.h"
-#endif
 
 int rtg_exit_status(rtg_module m, int result)
 {
@@ -20,11 +18,7 @@ int rtg_exit_status(rtg_module m, int result)
         return result == FZ_ERR_PARSE || result == FZ_ERR_INPUT || result == FZ_ERR_IO ? RTG_EXIT_USAGE : RTG_EXIT_FAIL;
     case RTG_MOD_PLAN: return result == PLAN_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL;
     case RTG_MOD_TUNE:
-#ifdef RTG_HAVE_TUNER
         return result == TUNE_ERR_INPUT || result == TUNE_ERR_IO ? RTG_EXIT_USAGE : RTG_EXIT_FAIL;
-#else
-        return RTG_EXIT_FAIL;
-#endif
     }
     return RTG_EXIT_FAIL;
 }

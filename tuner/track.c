@@ -524,6 +524,12 @@ static void track_reference(void *self, double t, double *x_s, double *z_s)
     tune_ref_eval(c->ref, t, NULL, NULL, NULL, NULL, NULL, NULL, x_s, z_s);
 }
 
+/* a flight core result as the tuner's */
+static tune_result tune_of_flight(fz_result fr)
+{
+    return fr == FZ_OK ? TUNE_OK : fr == FZ_ERR_INPUT ? TUNE_ERR_INPUT : fr == FZ_ERR_NOMEM ? TUNE_ERR_NOMEM : TUNE_ERR_MODEL;
+}
+
 tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, const tune_fly_opts *o,
                      fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err, size_t errlen)
 {
@@ -567,8 +573,7 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T};
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
-    return fr == FZ_OK ? TUNE_OK : fr == FZ_ERR_INPUT ? TUNE_ERR_INPUT : fr == FZ_ERR_NOMEM ? TUNE_ERR_NOMEM
-                                                                                            : TUNE_ERR_MODEL;
+    return tune_of_flight(fr);
 }
 
 /* ------------------------------------------------------------------ */
@@ -642,8 +647,7 @@ tune_result tune_fly_move(const tune_setup *s, double d0, fz_engine *e, const fz
         fz_result fr = fz_fly(&task, e, pl, &s->fly.fly, fn, user, res, err, errlen);
         if (opt)
             res->T_opt = plan_get_T(opt);
-        return fr == FZ_OK ? TUNE_OK : fr == FZ_ERR_INPUT ? TUNE_ERR_INPUT : fr == FZ_ERR_NOMEM ? TUNE_ERR_NOMEM
-                                                                                                : TUNE_ERR_MODEL;
+        return tune_of_flight(fr);
     }
     if (!tune_is_tracking(e, err, errlen)) {
         char why[512];
