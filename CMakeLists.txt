@@ -37,11 +37,12 @@ else()
   target_link_libraries(rtg_ipopt INTERFACE PkgConfig::IPOPT)
 endif()
 find_library(SUNDIALS_CVODES sundials_cvodes REQUIRED)
+find_library(SUNDIALS_ARKODE sundials_arkode REQUIRED)
 find_library(SUNDIALS_NVECSERIAL sundials_nvecserial REQUIRED)
 find_library(SUNDIALS_SUNMATDENSE sundials_sunmatrixdense REQUIRED)
 find_library(SUNDIALS_SUNLSDENSE sundials_sunlinsoldense REQUIRED)
 add_library(rtg_sundials INTERFACE)
-target_link_libraries(rtg_sundials INTERFACE ${SUNDIALS_CVODES} ${SUNDIALS_NVECSERIAL}
+target_link_libraries(rtg_sundials INTERFACE ${SUNDIALS_CVODES} ${SUNDIALS_ARKODE} ${SUNDIALS_NVECSERIAL}
   ${SUNDIALS_SUNMATDENSE} ${SUNDIALS_SUNLSDENSE})
 find_package(Threads REQUIRED)
 find_program(FUZZYLITE_EXE fuzzylite)

@@ -315,11 +315,50 @@ int fz_engine_finish(fz_engine *e)
         for (int r = 0; r < e->blocks[b].nrules; r++)
             if (e->blocks[b].rules[r].nante > maxn)
                 maxn = e->blocks[b].rules[r].nante;
+    /* one allocation: the stack, the rule masks, the active-term list */
+    int nrules = fz_engine_nrules(e), nterms_in = 0;
+    for (int i = 0; i < e->nin; i++)
+        nterms_in += e->in[i].nterms;
+    int nw = (nrules + 63) / 64;
+    if (nw < 1)
+        nw = 1;
+    size_t nmask = (size_t)nw * ((size_t)nterms_in + (size_t)e->nin + 1);
     rtg_free(e->stack);
-    e->stack = rtg_malloc((size_t)maxn * sizeof(double));
+    e->stack = rtg_malloc((size_t)maxn * sizeof(double) + nmask * sizeof(unsigned long long) +
+                          (size_t)maxt * sizeof(int));
     if (!e->stack)
         return -1;
     e->stack_cap = maxn;
+    e->nw = nw;
+    e->use = (unsigned long long *)(void *)(e->stack + maxn);
+    e->usevar = e->use + (size_t)nw * nterms_in;
+    e->live = e->usevar + (size_t)nw * e->nin;
+    e->act = (int *)(void *)(e->live + nw);
+    memset(e->use, 0, nmask * sizeof(unsigned long long));
+    int g = 0;
+    for (int b = 0; b < e->nblocks; b++)
+        for (int r = 0; r < e->blocks[b].nrules; r++, g++) {
+            const fz_rule *ru = &e->blocks[b].rules[r];
+            int simple = ru->nante == 1 || ru->chain == FZ_N_AND;
+            for (int a = 0; a < ru->nante && simple; a++) {
+                const fz_node *nd = &ru->ante[a];
+                if (nd->kind == FZ_N_PROP && (nd->prop.nhedge || nd->prop.term < 0))
+                    simple = 0;
+            }
+            if (!simple)
+                continue;
+            unsigned long long bit = 1ull << (g % 64);
+            for (int a = 0; a < ru->nante; a++) {
+                const fz_node *nd = &ru->ante[a];
+                if (nd->kind != FZ_N_PROP)
+                    continue;
+                int off = 0;
+                for (int i = 0; i < nd->prop.var; i++)
+                    off += e->in[i].nterms;
+                e->use[(size_t)(off + nd->prop.term) * nw + g / 64] |= bit;
+                e->usevar[(size_t)nd->prop.var * nw + g / 64] |= bit;
+            }
+        }
     return 0;
 }
 
@@ -1072,6 +1111,10 @@ static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
     sort_doubles(xs, n);
     if (!linear)
         return centroid_adaptive(v, impl, xs, n);
+    int *act = e->act, na = 0; /* the active terms, in order */
+    for (int k = 0; k < v->nterms; k++)
+        if (v->deg[k] > 0.0)
+            act[na++] = k;
     double A = 0.0, M = 0.0;
     for (int s = 0; s + 1 < n; s++) {
         double x0 = xs[s], x1 = xs[s + 1], w = x1 - x0;
@@ -1082,9 +1125,8 @@ static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
         double q0 = x0 + 0.25 * w, q1 = x1 - 0.25 * w;
         double *ya = e->ya, *yb = e->yb; /* values at x0+, x1- */
         int m = 0;
-        for (int k = 0; k < v->nterms; k++) {
-            if (v->deg[k] <= 0.0)
-                continue;
+        for (int ia = 0; ia < na; ia++) {
+            const int k = act[ia];
             double f0 = tnorm(impl, term_mu_ideal(&v->terms[k], q0), v->deg[k]);
             double f1 = tnorm(impl, term_mu_ideal(&v->terms[k], q1), v->deg[k]);
             if (f0 == 0.0 && f1 == 0.0)
@@ -1206,11 +1248,35 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
     }
     e->nfired = 0;
     fz_op impl = e->impl;
+    /* the rules that can fire: a simple rule (fz_engine_finish) is out when an
+     * input it names has all the terms it names at 0 (min or product with 0) */
+    const int nw = e->nw;
+    unsigned long long *live = e->live;
+    for (int w = 0; w < nw; w++)
+        live[w] = ~0ull;
+    for (int i = 0, off = 0; i < e->nin; off += e->in[i].nterms, i++) {
+        const unsigned long long *uv = e->usevar + (size_t)i * nw;
+        const fz_var *v = &e->in[i];
+        for (int w = 0; w < nw; w++) {
+            if (!uv[w])
+                continue;
+            unsigned long long any = 0;
+            for (int k = 0; k < v->nterms; k++)
+                if (v->mu_in[k] > 0.0)
+                    any |= e->use[(size_t)(off + k) * nw + w];
+            live[w] &= ~uv[w] | any;
+        }
+    }
+    int g = 0;
     for (int b = 0; b < e->nblocks; b++) {
         const fz_block *bl = &e->blocks[b];
-        if (!bl->enabled)
+        if (!bl->enabled) {
+            g += bl->nrules;
             continue;
-        for (int r = 0; r < bl->nrules; r++) {
+        }
+        for (int r = 0; r < bl->nrules; r++, g++) {
+            if (!(live[g / 64] >> (g % 64) & 1ull))
+                continue;
             const fz_rule *ru = &bl->rules[r];
             double d = rule_degree(e, bl, ru);
             if (!(d >= FZ_MACHEPS)) /* fuzzylite: Op::isGt(d, 0) */

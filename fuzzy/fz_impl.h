@@ -116,6 +116,16 @@ struct fz_engine {
     double *ya, *yb;  /* line ends per active term [nterms] */
     double *stack;    /* rule evaluation [max antecedent nodes] */
     int stack_cap;
+    /* Rule skipping (fz_engine_finish; in the stack's allocation): a rule whose
+     * antecedent is one proposition or an and-chain without hedges and "any"
+     * has degree 0 when one of its inputs has every term it names at
+     * membership 0; such rules are not evaluated. nw 64-bit words a mask,
+     * rules numbered across the blocks. */
+    int nw;
+    unsigned long long *use;     /* [sum of input terms][nw]: simple rules naming input term (i, k) */
+    unsigned long long *usevar;  /* [nin][nw]: simple rules naming input i */
+    unsigned long long *live;    /* [nw] scratch */
+    int *act;                    /* [max output terms] scratch: active output terms */
 };
 
 /* engine.c */

@@ -719,7 +719,7 @@ crane_result crane_cables_simulate_case(const crane_case *c, crane_cables_sample
 {
     const crane_simopts *so = &c->sim;
     if (so->method != CRANE_METHOD_CVODES) {
-        snprintf(err, errlen, "[sim] method = rk4 is not available for [crane] model = cables (stiff: use cvodes)");
+        snprintf(err, errlen, "[sim] method = %s is not available for [crane] model = cables (stiff: use cvodes)", so->method == CRANE_METHOD_RK4 ? "rk4" : "erk");
         return CRANE_ERR_INPUT;
     }
     double y[CRANE_CABLES_NY];

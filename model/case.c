@@ -743,7 +743,8 @@ static crane_result read_model_sections(crane_case *c)
         mark_used(c, "sim", "method");
         if (!strcmp(me->value, "cvodes")) so->method = CRANE_METHOD_CVODES;
         else if (!strcmp(me->value, "rk4")) so->method = CRANE_METHOD_RK4;
-        else return entry_error(c, me, "expected cvodes or rk4, got '%s'", me->value);
+        else if (!strcmp(me->value, "erk")) so->method = CRANE_METHOD_ERK;
+        else return entry_error(c, me, "expected cvodes, erk or rk4, got '%s'", me->value);
     }
     if (read_keys(c, "sim", sim_keys)) return CRANE_ERR_INPUT;
     if (so->max_steps != floor(so->max_steps) || so->max_steps > 1e9)

@@ -114,7 +114,9 @@ typedef struct crane_move {
     double sway_tolerance;    /* m (0.001) */
 } crane_move;
 
-typedef enum crane_method { CRANE_METHOD_CVODES = 0, CRANE_METHOD_RK4 } crane_method;
+/* [sim] method: cvodes (Adams, variable order), rk4 (fixed step dt_rk4), erk (ARKODE's explicit
+ * Verner 8(5)6 pair with error control at rtol/atol: whole-case runs without sensitivities) */
+typedef enum crane_method { CRANE_METHOD_CVODES = 0, CRANE_METHOD_RK4, CRANE_METHOD_ERK } crane_method;
 
 typedef struct crane_simopts {
     double t_end;   /* s */

@@ -14,6 +14,14 @@
  * - real-time mode (crane_simulate_case): the case's piecewise-constant
  *   profiles, restarted at every switch, and measured motions replayed
  *   through their smoothing spline.
+ * - [sim] method = erk (crane_simulate_case only): an explicit embedded
+ *   Runge-Kutta pair, ARKODE's Butcher table (ERK_TABLE below), stepped
+ *   here on plain arrays (ARKODE's own ERKStep spends most of its time in
+ *   N_Vector operations at 16 states, and its Hermite dense output is less
+ *   accurate than the steps), with the local-extrapolation error estimate in
+ *   CVODES's weighted RMS norm (rtol |y| + atol), a standard step controller,
+ *   and steps that end exactly on every output time and input switch (no
+ *   interpolation). No sensitivities.
  * Units: SI, radians, seconds.
  */
 #include <math.h>
@@ -21,6 +29,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <stdio.h>
+
+#include <arkode/arkode_butcher_erk.h>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -632,6 +643,169 @@ static void rk4_step(crane_sim *s, double t, double *x, double h)
     for (int i = 0; i < CRANE_NX; i++) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
+/* ---- explicit embedded Runge-Kutta ([sim] method = erk) ----------------- */
+
+/* The pair: ARKODE's Verner 6(5) (8 stages), the fastest at rtol 1e-8 on experiment 6 of the pairs
+ * measured (tests/bench_model: Cash-Karp 5(4), Dormand-Prince 5(4), ARK 5(4), Fehlberg 8(7), whose
+ * error estimate is of its lower order and misses the tolerance); RTG_ERK_TABLE in the
+ * environment of tests/bench_model picks another, by number. */
+#define ERK_TABLE ARKODE_VERNER_8_5_6
+#define ERK_MAXS 13
+
+typedef struct erk_tab {
+    int s, q, p, fsal;
+    double A[ERK_MAXS][ERK_MAXS], b[ERK_MAXS], c[ERK_MAXS], e[ERK_MAXS]; /* e = b - d (the error weights) */
+} erk_tab;
+
+static int erk_load(erk_tab *T)
+{
+    const char *env = getenv("RTG_ERK_TABLE"); /* for measuring other pairs */
+    ARKodeButcherTable B = ARKodeButcherTable_LoadERK(env ? (ARKODE_ERKTableID)atoi(env) : ERK_TABLE);
+    if (!B) return 1;
+    if (B->stages > ERK_MAXS || !B->d) {
+        ARKodeButcherTable_Free(B);
+        return 1;
+    }
+    memset(T, 0, sizeof *T);
+    T->s = B->stages;
+    T->q = B->q;
+    T->p = B->p;
+    for (int i = 0; i < T->s; i++) {
+        for (int j = 0; j < T->s; j++) T->A[i][j] = B->A[i][j];
+        T->b[i] = B->b[i];
+        T->c[i] = B->c[i];
+        T->e[i] = B->b[i] - B->d[i];
+    }
+    T->fsal = T->c[T->s - 1] == 1.0;
+    for (int j = 0; j < T->s && T->fsal; j++)
+        if (T->A[T->s - 1][j] != T->b[j]) T->fsal = 0;
+    ARKodeButcherTable_Free(B);
+    return 0;
+}
+
+typedef struct erk_state {
+    erk_tab T;
+    double h;        /* next step to try (0: estimate) */
+    double k[ERK_MAXS][CRANE_NX];
+    int k0_valid;    /* k[0] holds f(t, x) (FSAL) */
+    long nrhs, nrej;
+} erk_state;
+
+static int erk_f(crane_sim *s, double t, const double *x, double *f)
+{
+    double u[CRANE_NU];
+    inputs_at(s, t, u);
+    if (crane_rhs(&s->par, x, u, f)) {
+        s->domain_hits++;
+        s->domain_t = t;
+        return 1;
+    }
+    return 0;
+}
+
+static double erk_norm(const crane_sim *s, const double *v, const double *y0, const double *y1)
+{
+    double acc = 0.0;
+    for (int i = 0; i < CRANE_NX; i++) {
+        double w = s->rtol * fmax(fabs(y0[i]), fabs(y1[i])) + s->atol, r = v[i] / w;
+        acc += r * r;
+    }
+    return sqrt(acc / CRANE_NX);
+}
+
+/* Integrate x from t to tout (inputs constant in s->ua, or the motion's
+ * spline). Returns 0, or 1 with the message on s. */
+static int erk_advance(crane_sim *s, erk_state *E, double *t, double *x, double tout, long max_steps)
+{
+    const erk_tab *T = &E->T;
+    const int ns = T->s;
+    double y[CRANE_NX], y1[CRANE_NX], err[CRANE_NX];
+    long steps = 0;
+    int nfail = 0;
+    while (*t < tout) {
+        double span = tout - *t;
+        if (!E->k0_valid) {
+            if (erk_f(s, *t, x, E->k[0])) {
+                sim_error(s, "ERK failed at t = %.6g s: the state is outside the model's domain (cable nearly "
+                             "horizontal, or l <= sqrt(2) R with a rotating spreader): check the initial swing and "
+                             "the inputs", *t);
+                return 1;
+            }
+            E->nrhs++;
+            E->k0_valid = 1;
+        }
+        if (!(E->h > 0.0)) {
+            /* first step: Hairer and Wanner's estimate 0.01 ||x|| / ||f|| */
+            double zero[CRANE_NX] = {0};
+            double d0 = erk_norm(s, x, x, zero), d1 = erk_norm(s, E->k[0], x, zero);
+            E->h = d0 < 1e-5 || d1 < 1e-5 ? 1e-6 : 0.01 * d0 / d1;
+        }
+        double h = E->h, hs = h;
+        int last = 0;
+        if (h >= span * (1.0 - 1e-12)) {
+            h = span;
+            last = 1;
+        } else if (h > 0.5 * span) {
+            h = 0.5 * span; /* two equal steps rather than a long and a sliver */
+        }
+        if (++steps > max_steps) {
+            sim_error(s, "ERK failed at t = %.6g s: more than %ld steps before t = %.6g s: raise [sim] max_steps or "
+                         "loosen [sim] rtol/atol", *t, max_steps, tout);
+            return 1;
+        }
+        int bad = 0;
+        for (int i = 1; i < ns && !bad; i++) {
+            for (int q = 0; q < CRANE_NX; q++) {
+                double acc = 0.0;
+                for (int j = 0; j < i; j++) acc += T->A[i][j] * E->k[j][q];
+                y[q] = x[q] + h * acc;
+            }
+            bad = erk_f(s, *t + T->c[i] * h, y, E->k[i]);
+            E->nrhs++;
+        }
+        double en = INFINITY;
+        if (!bad) {
+            for (int q = 0; q < CRANE_NX; q++) {
+                double acc = 0.0, ea = 0.0;
+                for (int j = 0; j < ns; j++) {
+                    acc += T->b[j] * E->k[j][q];
+                    ea += T->e[j] * E->k[j][q];
+                }
+                y1[q] = T->fsal ? y[q] : x[q] + h * acc;
+                err[q] = h * ea;
+            }
+            en = erk_norm(s, err, x, y1);
+        }
+        int order = (T->p < T->q ? T->p : T->q) + 1;
+        if (!(en <= 1.0)) {
+            E->nrej++;
+            if (++nfail > 50 || h < 1e-14 * fmax(1.0, fabs(*t))) {
+                sim_error(s, "ERK failed at t = %.6g s: %s", *t,
+                          bad ? "the state left the model's domain (cable nearly horizontal, or l <= sqrt(2) R with "
+                                "a rotating spreader): check the initial swing and the inputs"
+                              : "the error test failed repeatedly: loosen [sim] rtol/atol");
+                return 1;
+            }
+            double fac = isfinite(en) ? fmax(0.1, 0.9 * pow(en, -1.0 / order)) : 0.25;
+            E->h = h * fac;
+            continue;
+        }
+        nfail = 0;
+        *t = last ? tout : *t + h;
+        memcpy(x, y1, sizeof y1);
+        if (T->fsal)
+            memcpy(E->k[0], E->k[ns - 1], sizeof E->k[0]);
+        else
+            E->k0_valid = 0;
+        double fac = en > 0.0 ? fmin(5.0, fmax(0.2, 0.9 * pow(en, -1.0 / order))) : 5.0;
+        /* a step shortened to land on tout keeps the step it would have taken */
+        E->h = (last && h < hs ? hs : h) * fac;
+        if (E->h > hs * 5.0) E->h = hs * 5.0;
+    }
+    s->nsteps += steps;
+    return 0;
+}
+
 crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *user, char *err, size_t errlen)
 {
     const crane_simopts *so = &c->sim;
@@ -660,6 +834,20 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
     double ta = 0.0;
     long iout = 1; /* next output index: t = iout * dt_out */
     for (int i = 0; i < CRANE_NU; i++) s->ua[i] = case_profile_at(&c->inputs[i], 0.5 * (0.0 + sw[0]));
+    erk_state *E = NULL;
+    if (so->method == CRANE_METHOD_ERK) {
+        E = rtg_calloc(1, sizeof *E);
+        if (!E) {
+            snprintf(s->err, sizeof s->err, "out of memory");
+            rc = CRANE_ERR_NOMEM;
+            goto done;
+        }
+        if (erk_load(&E->T)) {
+            snprintf(s->err, sizeof s->err, "the ERK table could not be loaded");
+            rc = CRANE_ERR_SOLVER;
+            goto done;
+        }
+    }
     if (emit(s, fn, user, 0.0, x)) goto done;
     for (int w = 0; w < m; w++) {
         double tb = sw[w];
@@ -675,6 +863,8 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
             if (!flag) flag = CVodeRootInit(s->cv, 0, NULL);
             if (!flag && s->sens_active) { CVodeSensToggleOff(s->cv); s->sens_active = 0; }
             if (flag) { rc = cv_fail(s, flag, ta, " (restart)"); break; }
+        } else if (E) {
+            E->k0_valid = 0; /* the input switched: f(ta, x) is new */
         }
         double t = ta;
         for (;;) {
@@ -686,6 +876,8 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
                 int flag = CVode(s->cv, target, s->y, &tret, CV_NORMAL);
                 if (flag < 0) { rc = cv_fail(s, flag, tret, ""); goto done; }
                 memcpy(x, N_VGetArrayPointer(s->y), sizeof x);
+            } else if (E) {
+                if (erk_advance(s, E, &t, x, target, (long)so->max_steps)) { rc = CRANE_ERR_SOLVER; goto done; }
             } else {
                 double span = target - t;
                 if (span > 0.0) {
@@ -716,6 +908,9 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
         ta = tb;
     }
 done:
+    if (E && getenv("RTG_ERK_STATS"))
+        fprintf(stderr, "erk: %ld steps, %ld rejected, %ld rhs\n", s->nsteps, E->nrej, E->nrhs);
+    rtg_free(E);
     if (rc) snprintf(err, errlen, "%s", s->err);
     rtg_free(sw);
     crane_sim_free(s);

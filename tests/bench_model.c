@@ -58,12 +58,24 @@ static double run(const char *path, const char *method, const char *rtol, const 
     return med;
 }
 
+static double maxerr(const last *ref, const last *a)
+{
+    double m = 0.0;
+    for (int i = 0; i < ref->n && i < ref->cap && i < a->n; i++)
+        for (int k = 0; k < 3; k++) {
+            double d = fabs(a->ps[3 * i + k] - ref->ps[3 * i + k]);
+            if (d > m) m = d;
+        }
+    return m;
+}
+
 int main(int argc, char **argv)
 {
     const char *path = argc > 1 ? argv[1] : "cases/exp6_all_motions.ini";
     int reps = argc > 2 ? atoi(argv[2]) : 21;
-    last ref = {0}, a = {0}, b = {0};
-    ref.cap = a.cap = b.cap = 100000;
+    last ref = {0}, a = {0}, b = {0}, e = {0};
+    ref.cap = a.cap = b.cap = e.cap = 100000;
+    e.ps = malloc(3 * 100000 * sizeof(double));
     ref.ps = malloc(3 * 100000 * sizeof(double));
     a.ps = malloc(3 * 100000 * sizeof(double));
     b.ps = malloc(3 * 100000 * sizeof(double));
@@ -71,20 +83,17 @@ int main(int argc, char **argv)
     double tend = ref.s.t;
     double tc = run(path, "cvodes", "1e-8", "0.5", reps, &a);
     double tr = run(path, "rk4", "1e-8", "0.5", reps, &b);
-    double ec = 0, er = 0;
-    for (int i = 0; i < ref.n && i < ref.cap; i++)
-        for (int k = 0; k < 3; k++) {
-            double d1 = fabs(a.ps[3 * i + k] - ref.ps[3 * i + k]), d2 = fabs(b.ps[3 * i + k] - ref.ps[3 * i + k]);
-            if (d1 > ec) ec = d1;
-            if (d2 > er) er = d2;
-        }
+    double te = run(path, "erk", "1e-8", "0.5", reps, &e);
+    double ec = maxerr(&ref, &a), er = maxerr(&ref, &b), ee = maxerr(&ref, &e);
     printf("case %s, %.1f s simulated, median of %d runs, outputs every 0.5 s\n", path, tend, reps);
-    printf("%-28s %10s %14s %22s\n", "integrator", "wall [ms]", "x real time", "max |p_s - ref| [m]");
-    printf("%-28s %10.3f %14.0f %22.3e\n", "CVODES Adams, rtol 1e-8", 1e3 * tc, tend / tc, ec);
-    printf("%-28s %10.3f %14.0f %22.3e\n", "RK4, fixed 0.01 s (thesis)", 1e3 * tr, tend / tr, er);
+    printf("%-34s %10s %14s %22s\n", "integrator", "wall [ms]", "x real time", "max |p_s - ref| [m]");
+    printf("%-34s %10.3f %14.0f %22.3e\n", "CVODES Adams, rtol 1e-8 (before)", 1e3 * tc, tend / tc, ec);
+    printf("%-34s %10.3f %14.0f %22.3e\n", "ERK Verner 6(5), rtol 1e-8 (new)", 1e3 * te, tend / te, ee);
+    printf("%-34s %10.3f %14.0f %22.3e\n", "RK4, fixed 0.01 s (thesis)", 1e3 * tr, tend / tr, er);
     printf("(reference: CVODES at rtol 1e-12)\n");
     free(ref.ps);
     free(a.ps);
     free(b.ps);
+    free(e.ps);
     return 0;
 }
