@@ -165,9 +165,50 @@ static void add_force(const crane_params *p, const crane_gen_par *g, const doubl
         }                                                               \
     } while (0)
 
+/* The planar state: theta_v, r_y, theta_s and their rates zero, no y_v or
+ * theta_v acceleration and no force across the plane (the chapter-7 task).
+ * There M is diagonal with M_00 = m l^2 / w^2 (w^2 = l^2 - r_x^2), r_y'' =
+ * theta_s'' = 0 and, for every hoist model (q and dq/dtheta_s vanish at
+ * theta_s = 0),
+ *   r_x'' = (w^2 / l^2) (-D_r r_x' - g r_x / w - x_v'' - x_T'' + l'' l r_x / w^2
+ *           - (l'^2 r_x^3 - 2 l' r_x' l r_x^2 + r_x'^2 l^2 r_x) / w^4) + F_x w^2 / (m l^2)
+ * (model/gen/gen_eom.py's equations with those coordinates set to zero, by
+ * sympy; tests/test_model.c planar checks it against the generated code). */
+static int planar_state(const crane_params *p, const double *x, const double *u)
+{
+    return x[CRANE_THETA_V] == 0.0 && x[CRANE_R_Y] == 0.0 && x[CRANE_THETA_S] == 0.0 &&
+           x[CRANE_RATE(CRANE_THETA_V)] == 0.0 && x[CRANE_RATE(CRANE_R_Y)] == 0.0 &&
+           x[CRANE_RATE(CRANE_THETA_S)] == 0.0 && (!u || (u[CRANE_Y_V] == 0.0 && u[CRANE_THETA_V] == 0.0)) &&
+           p->F_s[1] == 0.0;
+}
+
+/* crane_rhs in the planar state: 0, or 1 outside the domain (as domain_check) */
+static int planar_rhs(const crane_params *p, const double *x, const double *u, double *xdot)
+{
+    const double l = x[CRANE_L], r = x[CRANE_R_X], ld = x[CRANE_RATE(CRANE_L)], rd = x[CRANE_RATE(CRANE_R_X)];
+    const double l2 = l * l, w2 = l2 - r * r;
+    if (!(l > 0.0) || !(w2 > 1e-6 * l2))
+        return 1;
+    /* the hoist models' domain at theta_s = 0: l^2 - 2 R^2 > 0 for the quadratic one */
+    if (p->hoist == CRANE_HOIST_QUADRATIC && !(l2 - 0.5 * (p->a * p->a + p->b * p->b) > 0.0))
+        return 1;
+    const double w = sqrt(w2), iw2 = 1.0 / w2;
+    const double cor = (ld * ld * r * r * r - 2.0 * ld * rd * l * r * r + rd * rd * l2 * r) * iw2 * iw2;
+    double a = -p->D_r * rd - p->g * r / w - u[CRANE_X_V] - u[CRANE_X_T] + u[CRANE_L] * l * r * iw2 - cor;
+    a += p->F_s[0] / p->m_s;
+    memcpy(xdot, x + CRANE_NQ, CRANE_NQ * sizeof(double));
+    memcpy(xdot + CRANE_NQ, u, CRANE_NU * sizeof(double));
+    xdot[CRANE_RATE(CRANE_R_X)] = a * w2 / l2;
+    xdot[CRANE_RATE(CRANE_R_Y)] = 0.0;
+    xdot[CRANE_RATE(CRANE_THETA_S)] = 0.0;
+    return 0;
+}
+
 int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
               double xdot[CRANE_NX])
 {
+    if (planar_state(p, x, u))
+        return planar_rhs(p, x, u, xdot);
     if (domain_check(p, x))
         return 1;
     crane_gen_par g;
@@ -272,6 +313,18 @@ static void add_force(const crane_params *p, const crane_gen_par *g, const doubl
 void crane_spreader(const crane_params *p, const double x[CRANE_NX], double p_s[3], double v_s[3],
                     double *energy)
 {
+    if (planar_state(p, x, NULL) && x[CRANE_L] > 0.0) {
+        /* p_s = (x_v + x_T + r_x, y_v, z_T - w), w = sqrt(l^2 - r_x^2) (every hoist model at theta_s = 0) */
+        const double l = x[CRANE_L], r = x[CRANE_R_X], w = sqrt(l * l - r * r);
+        const double ps[3] = {x[CRANE_X_V] + x[CRANE_X_T] + r, x[CRANE_Y_V], p->z_T - w};
+        const double vs[3] = {x[CRANE_RATE(CRANE_X_V)] + x[CRANE_RATE(CRANE_X_T)] + x[CRANE_RATE(CRANE_R_X)],
+                              x[CRANE_RATE(CRANE_Y_V)],
+                              (r * x[CRANE_RATE(CRANE_R_X)] - l * x[CRANE_RATE(CRANE_L)]) / w};
+        if (p_s) memcpy(p_s, ps, sizeof ps);
+        if (v_s) memcpy(v_s, vs, sizeof vs);
+        if (energy) *energy = p->m_s * (0.5 * (vs[0] * vs[0] + vs[1] * vs[1] + vs[2] * vs[2]) + p->g * ps[2]);
+        return;
+    }
     crane_gen_par g;
     gen_par(p, &g);
     double ps[3], vs[3], E;

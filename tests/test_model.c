@@ -507,6 +507,63 @@ static void test_converge(void)
     }
 }
 
+/* The planar fast path of crane_rhs / crane_spreader (model/crane.c, the
+ * chapter-7 state: theta_v, r_y, theta_s at rest at zero) against the
+ * generated equations: crane_rhs_jac's xdot (the generated mb_jac, never the
+ * fast path) and crane_spreader at r_y = 1e-300 (not planar, so the
+ * generated kinematics; physically the same state), for every hoist model,
+ * at random states, inputs and X forces: within 1e-12 relative. */
+static void test_planar(void)
+{
+    unsigned long long sd = 7;
+    double worst = 0.0, worst_k = 0.0;
+    for (int hm = 0; hm < 3; hm++)
+        for (int n = 0; n < 2000; n++) {
+            crane_params p;
+            crane_params_default(&p);
+            p.hoist = (crane_hoist)hm;
+            double r01[16];
+            for (int i = 0; i < 16; i++) {
+                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
+                r01[i] = (double)(sd >> 11) / 9007199254740992.0;
+            }
+            double x[CRANE_NX] = {0}, u[CRANE_NU] = {0}, f1[CRANE_NX], f2[CRANE_NX];
+            x[CRANE_X_V] = 10 * r01[0] - 5;
+            x[CRANE_Y_V] = 10 * r01[1] - 5;
+            x[CRANE_X_T] = 18 * r01[2] - 9;
+            x[CRANE_L] = 4 + 6 * r01[3];
+            x[CRANE_R_X] = (2 * r01[4] - 1) * 0.5 * x[CRANE_L];
+            x[CRANE_RATE(CRANE_X_V)] = 4 * r01[5] - 2;
+            x[CRANE_RATE(CRANE_Y_V)] = 4 * r01[6] - 2;
+            x[CRANE_RATE(CRANE_X_T)] = 2 * r01[7] - 1;
+            x[CRANE_RATE(CRANE_L)] = r01[8] - 0.5;
+            x[CRANE_RATE(CRANE_R_X)] = 2 * r01[9] - 1;
+            u[CRANE_X_V] = 0.5 * r01[10] - 0.25;
+            u[CRANE_X_T] = 0.5 * r01[11] - 0.25;
+            u[CRANE_L] = 0.2 * r01[12] - 0.1;
+            p.F_s[0] = n % 2 ? 4e4 * r01[13] - 2e4 : 0.0;
+            CHECK(crane_rhs(&p, x, u, f1) == 0 && crane_rhs_jac(&p, x, u, f2, NULL, NULL) == 0, "domain at n = %d", n);
+            for (int i = 0; i < CRANE_NX; i++) {
+                double d = fabs(f1[i] - f2[i]) / (1.0 + fabs(f2[i]));
+                if (d > worst) worst = d;
+            }
+            double ps1[3], vs1[3], e1, ps2[3], vs2[3], e2, xg[CRANE_NX];
+            memcpy(xg, x, sizeof xg);
+            xg[CRANE_R_Y] = 1e-300;
+            crane_spreader(&p, x, ps1, vs1, &e1);
+            crane_spreader(&p, xg, ps2, vs2, &e2);
+            for (int i = 0; i < 3; i++) {
+                worst_k = fmax(worst_k, fabs(ps1[i] - ps2[i]) / (1.0 + fabs(ps2[i])));
+                worst_k = fmax(worst_k, fabs(vs1[i] - vs2[i]) / (1.0 + fabs(vs2[i])));
+            }
+            worst_k = fmax(worst_k, fabs(e1 - e2) / (1.0 + fabs(e2)));
+        }
+    printf("planar fast path vs generated equations, 6000 states: rhs %.2e, spreader/energy %.2e relative\n", worst,
+           worst_k);
+    CHECK(worst < 1e-12, "planar rhs off by %.3e", worst);
+    CHECK(worst_k < 1e-12, "planar spreader off by %.3e", worst_k);
+}
+
 int main(int argc, char **argv)
 {
     const char *name = argc > 1 ? argv[1] : "";
@@ -517,8 +574,9 @@ int main(int argc, char **argv)
     else if (!strcmp(name, "jacobian")) test_jacobian();
     else if (!strcmp(name, "sens")) test_sens();
     else if (!strcmp(name, "converge")) test_converge();
+    else if (!strcmp(name, "planar")) test_planar();
     else {
-        fprintf(stderr, "usage: test_model energy|swing|rotation|polar|jacobian|sens|converge\n");
+        fprintf(stderr, "usage: test_model energy|swing|rotation|polar|jacobian|sens|converge|planar\n");
         return 2;
     }
     printf("%s: %s\n", name, failures ? "FAILED" : "passed");
