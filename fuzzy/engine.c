@@ -1111,10 +1111,19 @@ static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
     sort_doubles(xs, n);
     if (!linear)
         return centroid_adaptive(v, impl, xs, n);
-    int *act = e->act, na = 0; /* the active terms, in order */
+    int *act = e->act, na = 0; /* the active terms, in order, with their supports */
+    double sup0[64], sup1[64];
     for (int k = 0; k < v->nterms; k++)
-        if (v->deg[k] > 0.0)
+        if (v->deg[k] > 0.0) {
+            const fz_term *t = &v->terms[k];
+            int cut = na < 64 && (t->kind == FZ_TRIANGLE || t->kind == FZ_TRAPEZOID);
+            if (na < 64) {
+                /* outside (p_0, p_last) a Triangle or Trapezoid is 0 (its shoulders' ends are infinite) */
+                sup0[na] = cut ? t->p[0] : -INFINITY;
+                sup1[na] = cut ? t->p[t->kind == FZ_TRIANGLE ? 2 : 3] : INFINITY;
+            }
             act[na++] = k;
+        }
     double A = 0.0, M = 0.0;
     for (int s = 0; s + 1 < n; s++) {
         double x0 = xs[s], x1 = xs[s + 1], w = x1 - x0;
@@ -1127,6 +1136,8 @@ static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
         int m = 0;
         for (int ia = 0; ia < na; ia++) {
             const int k = act[ia];
+            if (ia < 64 && (q1 < sup0[ia] || q0 > sup1[ia]))
+                continue; /* 0 at both quarter points */
             double f0 = tnorm(impl, term_mu_ideal(&v->terms[k], q0), v->deg[k]);
             double f1 = tnorm(impl, term_mu_ideal(&v->terms[k], q1), v->deg[k]);
             if (f0 == 0.0 && f1 == 0.0)
