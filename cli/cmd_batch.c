@@ -27,20 +27,29 @@
 #include "plan_moves.h"
 #include "rtg_cli.h"
 
+/* One move. Its spec is the base spec with the row's move (start, target,
+ * cables, stacks) kept compactly, so that the batch's memory grows by a few
+ * hundred bytes a move, not by a spec (1.6 kB) and a message buffer (1 kB):
+ * full is a copy of the whole spec only for a row that differs from the base
+ * elsewhere (none does today: planner/plan_moves.c sets only these). */
 typedef struct move_row {
     char name[128];
-    plan_spec spec;
     int lineno;
+    double x_T0, l0, x_T1, l1, target;
+    int nstack;
+    plan_stack *stacks;   /* nstack of them (rtg_malloc), NULL when none */
+    plan_spec *full;      /* NULL: base + the fields above */
     /* results */
     plan_result r;
     double T, T_rigid, sway, mis, solve_s;
     int iters;
-    char msg[1024];
+    char *msg;            /* NULL: no message (rtg_malloc) */
 } move_row;
 
 typedef struct batch {
     move_row *rows;
     int n;
+    plan_spec base;
     /* parent: progress */
     int done, failed, tty;
     double t0, last_print;
@@ -49,6 +58,35 @@ typedef struct batch {
     int *hist_row;
     int nhist, next_hist;
 } batch;
+
+/* the spec of row m */
+static void row_spec(const batch *b, const move_row *m, plan_spec *s)
+{
+    if (m->full) {
+        *s = *m->full;
+        return;
+    }
+    *s = b->base;
+    s->x0[CRANE_X_T] = m->x_T0;
+    s->x0[CRANE_L] = m->l0;
+    s->x_T1 = m->x_T1;
+    s->l1 = m->l1;
+    s->target = m->target;
+    s->nstack = m->nstack;
+    if (m->nstack)
+        memcpy(s->stacks, m->stacks, sizeof(plan_stack) * (size_t)m->nstack);
+}
+
+static void free_rows(batch *b)
+{
+    for (int i = 0; b->rows && i < b->n; i++) {
+        rtg_free(b->rows[i].stacks);
+        rtg_free(b->rows[i].full);
+        rtg_free(b->rows[i].msg);
+    }
+    rtg_free(b->rows);
+    b->rows = NULL;
+}
 
 /* what a worker sends back per move */
 typedef struct move_result {
@@ -85,7 +123,9 @@ static size_t plan_one_move(void *user, int i, int worker, void *out, size_t cap
         b->hist = rtg_calloc(WARM_HIST, sizeof *b->hist);
         b->hist_row = rtg_calloc(WARM_HIST, sizeof *b->hist_row);
     }
-    plan *p = plan_create(&m->spec);
+    plan_spec spec;
+    row_spec(b, m, &spec);
+    plan *p = plan_create(&spec);
     if (!p) {
         res->r = PLAN_ERR_NOMEM;
         snprintf(res->msg, sizeof res->msg, "out of memory");
@@ -96,7 +136,7 @@ static size_t plan_one_move(void *user, int i, int worker, void *out, size_t cap
         int best = -1;
         double bd = WARM_DIST;
         for (int h = 0; h < b->nhist && b->hist; h++) {
-            double d = move_dist(&m->spec, plan_get_spec(b->hist[h]));
+            double d = move_dist(&spec, plan_get_spec(b->hist[h]));
             if (d <= bd) {
                 bd = d;
                 best = h;
@@ -145,11 +185,11 @@ static void move_done(void *user, int i, const void *resv, size_t len)
     batch *b = user;
     move_row *m = &b->rows[i];
     const move_result *res = resv;
+    const char *msg;
     if (!res || len != sizeof *res) {
         m->r = PLAN_ERR_SOLVER;
         m->T = m->T_rigid = m->sway = m->mis = m->solve_s = NAN;
-        snprintf(m->msg, sizeof m->msg, "%s", len == (size_t)-1 ? "the worker process planning this move died"
-                                                                : "out of memory in the worker process");
+        msg = len == (size_t)-1 ? "the worker process planning this move died" : "out of memory in the worker process";
     } else {
         m->r = res->r;
         m->T = res->T;
@@ -158,7 +198,17 @@ static void move_done(void *user, int i, const void *resv, size_t len)
         m->mis = res->mis;
         m->iters = res->iters;
         m->solve_s = res->solve_s;
-        snprintf(m->msg, sizeof m->msg, "%s", res->msg);
+        msg = res->msg;
+    }
+    if (*msg) {
+        size_t ml = strnlen(msg, sizeof res->msg - 1);
+        m->msg = rtg_malloc(ml + 1);
+        if (m->msg) {
+            memcpy(m->msg, msg, ml);
+            m->msg[ml] = 0;
+        } else {
+            m->r = PLAN_ERR_NOMEM; /* (the batch then stops: no summary) */
+        }
     }
     b->done++;
     if (m->r != PLAN_OPTIMAL)
@@ -181,25 +231,38 @@ static void move_done(void *user, int i, const void *resv, size_t len)
                 m->T, m->T_rigid, m->solve_s);
     } else {
         fprintf(stderr, "batch: [%d/%d] %s: FAILED (%s): %s\n", b->done, b->n, m->name, plan_result_to_string(m->r),
-                m->msg);
+                m->msg ? m->msg : "");
     }
     fflush(stderr);
 }
 
 /* the order the moves are handed out: similar moves next to each other */
 static const move_row *sort_rows;
-static double stack_key(const plan_spec *s)
+static const plan_stack *row_stacks(const move_row *m, int *n)
 {
-    double k = s->nstack * 1e6;
-    for (int j = 0; j < s->nstack; j++)
-        k += s->stacks[j].x_from * 7 + s->stacks[j].x_to * 3 + s->stacks[j].height;
+    if (m->full) {
+        *n = m->full->nstack;
+        return m->full->stacks;
+    }
+    *n = m->nstack;
+    return m->stacks;
+}
+static double stack_key(const move_row *m)
+{
+    int n;
+    const plan_stack *st = row_stacks(m, &n);
+    double k = n * 1e6;
+    for (int j = 0; j < n; j++)
+        k += st[j].x_from * 7 + st[j].x_to * 3 + st[j].height;
     return k;
 }
 static int cmp_rows(const void *pa, const void *pb)
 {
-    const plan_spec *a = &sort_rows[*(const int *)pa].spec, *b = &sort_rows[*(const int *)pb].spec;
-    double ka[5] = {stack_key(a), a->x_T1, a->x0[CRANE_X_T], a->x0[CRANE_L], a->l1};
-    double kb[5] = {stack_key(b), b->x_T1, b->x0[CRANE_X_T], b->x0[CRANE_L], b->l1};
+    const move_row *a = &sort_rows[*(const int *)pa], *b = &sort_rows[*(const int *)pb];
+    double ka[5] = {stack_key(a), a->full ? a->full->x_T1 : a->x_T1, a->full ? a->full->x0[CRANE_X_T] : a->x_T0,
+                    a->full ? a->full->x0[CRANE_L] : a->l0, a->full ? a->full->l1 : a->l1};
+    double kb[5] = {stack_key(b), b->full ? b->full->x_T1 : b->x_T1, b->full ? b->full->x0[CRANE_X_T] : b->x_T0,
+                    b->full ? b->full->x0[CRANE_L] : b->l0, b->full ? b->full->l1 : b->l1};
     for (int k = 0; k < 5; k++)
         if (ka[k] != kb[k])
             return ka[k] < kb[k] ? -1 : 1;
@@ -226,6 +289,7 @@ static void csv_num(FILE *f, double v)
  * with the message printed */
 static int read_moves(const char *path, const plan_spec *base, batch *b)
 {
+    b->base = *base;
     char err[1024];
     plan_move *mv = NULL;
     int n = 0;
@@ -236,12 +300,42 @@ static int read_moves(const char *path, const plan_spec *base, batch *b)
         rtg_free(mv);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
-    for (int i = 0; i < n; i++) {
-        snprintf(b->rows[i].name, sizeof b->rows[i].name, "%s", mv[i].name);
-        b->rows[i].spec = mv[i].spec;
-        b->rows[i].lineno = mv[i].lineno;
-    }
     b->n = n;
+    for (int i = 0; i < n; i++) {
+        move_row *m = &b->rows[i];
+        const plan_spec *sp = &mv[i].spec;
+        snprintf(m->name, sizeof m->name, "%s", mv[i].name);
+        m->lineno = mv[i].lineno;
+        m->x_T0 = sp->x0[CRANE_X_T];
+        m->l0 = sp->x0[CRANE_L];
+        m->x_T1 = sp->x_T1;
+        m->l1 = sp->l1;
+        m->target = sp->target;
+        m->nstack = sp->nstack;
+        int ok = 1;
+        if (sp->nstack) {
+            m->stacks = rtg_malloc(sizeof(plan_stack) * (size_t)sp->nstack);
+            ok = m->stacks != NULL;
+            if (ok) memcpy(m->stacks, sp->stacks, sizeof(plan_stack) * (size_t)sp->nstack);
+        }
+        if (ok) {
+            /* the compact form must give the row's spec back, byte for byte */
+            plan_spec re;
+            row_spec(b, m, &re);
+            if (memcmp(&re, sp, sizeof re)) {
+                rtg_free(m->stacks);
+                m->stacks = NULL;
+                m->nstack = 0;
+                m->full = rtg_malloc(sizeof *m->full);
+                ok = m->full != NULL;
+                if (ok) *m->full = *sp;
+            }
+        }
+        if (!ok) {
+            rtg_free(mv);
+            return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+        }
+    }
     rtg_free(mv);
     return 0;
 }
@@ -287,14 +381,14 @@ int cmd_batch(int argc, char **argv)
     memset(&b, 0, sizeof b);
     int rc = read_moves(moves_path, &base, &b);
     if (rc) {
-        rtg_free(b.rows);
+        free_rows(&b);
         return rc;
     }
     /* the summary's file (its temporary) before any move is planned: a bad
      * path costs nothing */
     rtg_out o = {0};
     if (rtg_out_open(&o, out_path ? out_path : "-", err, sizeof err)) {
-        rtg_free(b.rows);
+        free_rows(&b);
         return rtg_fail(RTG_EXIT_USAGE, "batch: --out %s", err);
     }
     if (jobs <= 0) {
@@ -305,7 +399,7 @@ int cmd_batch(int argc, char **argv)
     int *order = rtg_malloc(sizeof(int) * (size_t)b.n);
     if (!order) {
         rtg_out_abort(&o);
-        rtg_free(b.rows);
+        free_rows(&b);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
     for (int i = 0; i < b.n; i++) order[i] = i;
@@ -322,7 +416,7 @@ int cmd_batch(int argc, char **argv)
     b.hist = NULL;
     if (ran < 0) {
         rtg_out_abort(&o);
-        rtg_free(b.rows);
+        free_rows(&b);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
     /* out of memory is no result of a move: the summary would be a list
@@ -332,7 +426,7 @@ int cmd_batch(int argc, char **argv)
             rtg_out_abort(&o);
             int code = rtg_fail(RTG_EXIT_FAIL, "batch: out of memory planning move %s: no summary written%s",
                                 b.rows[i].name, out_path ? " (the previous file, if any, is kept)" : "");
-            rtg_free(b.rows);
+            free_rows(&b);
             return code;
         }
     FILE *f = o.f;
@@ -349,11 +443,11 @@ int cmd_batch(int argc, char **argv)
         fprintf(f, ",%d", m->iters);
         csv_num(f, m->solve_s);
         fputc(',', f);
-        csv_text(f, m->msg);
+        csv_text(f, m->msg ? m->msg : "");
         fputc('\n', f);
         if (m->r != PLAN_OPTIMAL) failed++;
     }
-    rtg_free(b.rows);
+    free_rows(&b);
     if (rtg_out_commit(&o, err, sizeof err)) return rtg_fail(RTG_EXIT_FAIL, "batch: --out %s", err);
     if (failed) return rtg_fail(RTG_EXIT_FAIL, "batch: %d of %d moves failed (see their rows)", failed, b.n);
     return RTG_EXIT_OK;
