@@ -13,7 +13,10 @@
  * output without --out) has one row per move in input order:
  *   name,status,T,T_rigid,residual_sway_m,misalignment_m,iterations,solve_s,message
  * A failed move is reported in its row and does not stop the batch; the exit
- * status is then 1. Bad input (the moves file, the case) is exit 2. */
+ * status is then 1. Bad input (the moves file, the case) is exit 2.
+ * Built with RTG_MPI and started by mpirun -n N: rank 0 hands the moves out
+ * to ranks 1..N-1 (one at a time, in the same order) and writes the summary;
+ * -j is then not used (util/mpi.c). */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -340,8 +343,25 @@ static int read_moves(const char *path, const plan_spec *base, batch *b)
     return 0;
 }
 
+static int batch_main(int argc, char **argv);
+
+/* Under mpirun (an RTG_MPI build) every rank runs the batch: each reads the
+ * moves and the case (the same, so an input error stops every rank alike,
+ * reported by rank 0 only), rank 0 hands the moves out and writes the
+ * summary, the others plan (util/mpi.c). */
 int cmd_batch(int argc, char **argv)
 {
+    int size = rtg_mpi_init();
+    if (size > 1 && rtg_mpi_rank() != 0 && !freopen("/dev/null", "w", stderr))
+        return RTG_EXIT_FAIL;
+    int rc = batch_main(argc, argv);
+    rtg_mpi_finalize();
+    return rc;
+}
+
+static int batch_main(int argc, char **argv)
+{
+    const int mpi_size = rtg_mpi_size(), worker_rank = mpi_size > 1 && rtg_mpi_rank() != 0;
     const char *out_path = NULL, *jobs_s = NULL;
     int jobs = 0;
     const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL}, {"--jobs", "-j", &jobs_s, NULL}, {NULL, NULL, NULL, NULL}};
@@ -387,7 +407,7 @@ int cmd_batch(int argc, char **argv)
     /* the summary's file (its temporary) before any move is planned: a bad
      * path costs nothing */
     rtg_out o = {0};
-    if (rtg_out_open(&o, out_path ? out_path : "-", err, sizeof err)) {
+    if (!worker_rank && rtg_out_open(&o, out_path ? out_path : "-", err, sizeof err)) {
         free_rows(&b);
         return rtg_fail(RTG_EXIT_USAGE, "batch: --out %s", err);
     }
@@ -398,7 +418,7 @@ int cmd_batch(int argc, char **argv)
     if (jobs > b.n) jobs = b.n;
     int *order = rtg_malloc(sizeof(int) * (size_t)b.n);
     if (!order) {
-        rtg_out_abort(&o);
+        if (!worker_rank) rtg_out_abort(&o);
         free_rows(&b);
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
     }
@@ -407,13 +427,19 @@ int cmd_batch(int argc, char **argv)
     qsort(order, (size_t)b.n, sizeof *order, cmp_rows);
     b.tty = isatty(2);
     b.t0 = rtg_now_s();
-    int ran = rtg_process_for(b.n, order, jobs, sizeof(move_result), plan_one_move, move_done, &b);
+    int ran = mpi_size > 1 ? rtg_mpi_for(b.n, order, sizeof(move_result), plan_one_move, move_done, &b)
+                           : rtg_process_for(b.n, order, jobs, sizeof(move_result), plan_one_move, move_done, &b);
     rtg_free(order);
     /* the in-process path (-j 1) kept its warm-start plans here */
     for (int h = 0; h < b.nhist && b.hist; h++) plan_free(b.hist[h]);
     rtg_free(b.hist);
     rtg_free(b.hist_row);
     b.hist = NULL;
+    if (worker_rank) {
+        /* a planning rank: its moves' results went to rank 0 */
+        free_rows(&b);
+        return ran < 0 ? RTG_EXIT_FAIL : RTG_EXIT_OK;
+    }
     if (ran < 0) {
         rtg_out_abort(&o);
         free_rows(&b);

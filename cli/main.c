@@ -70,7 +70,8 @@ static const command commands[] = {
      "name, d0 or start, target, cable_start, cable_end, stacks (any but name optional; CASE gives the\n"
      "crane and the defaults). One summary row per move (status, T, T_rigid, residual_sway_m,\n"
      "misalignment_m, iterations, solve_s, message); a failed move is its row, the batch goes on; exit 1\n"
-     "if any move failed."},
+     "if any move failed. Built with cmake -DRTG_MPI=ON: mpirun -n N rtg batch ... plans on ranks 1..N-1\n"
+     "(rank 0 hands the moves out and writes the summary; -j is not used)."},
     {"fuzzy", cmd_fuzzy, "rtg fuzzy CASE [--fis controller.fll] [--set ...] [--out traj.csv] [--json summary.json]",
      "Fly the case's [move] (chapter-7 task) with a fuzzy controller in closed loop, on the crane the\n"
      "case's [plant] describes (absent: the model itself): the thesis controller (cases/thesis.fll, built\n"

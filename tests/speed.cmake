@@ -4,3 +4,9 @@
 add_test(NAME batch_determinism COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/batch_determinism.sh $<TARGET_FILE:rtg>
   ${CMAKE_SOURCE_DIR} 16)
 set_tests_properties(batch_determinism PROPERTIES TIMEOUT 900)
+# the MPI build (cmake -DRTG_MPI=ON): mpirun -n 2 and -n 3 against -j 1
+if(RTG_MPI)
+  add_test(NAME batch_mpi COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/batch_mpi.sh $<TARGET_FILE:rtg> ${MPIEXEC_EXECUTABLE}
+    ${CMAKE_SOURCE_DIR})
+  set_tests_properties(batch_mpi PROPERTIES TIMEOUT 300)
+endif()

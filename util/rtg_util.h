@@ -78,6 +78,20 @@ typedef size_t (*rtg_proc_fn)(void *user, int i, int worker, void *out, size_t c
 typedef void (*rtg_proc_done)(void *user, int i, const void *res, size_t len);
 int rtg_process_for(int n, const int *order, int nproc, size_t cap, rtg_proc_fn fn, rtg_proc_done done, void *user);
 
+/* The same across MPI ranks (util/mpi.c; cmake -DRTG_MPI=ON): rtg_mpi_init
+ * initialises MPI when the process was started by mpirun and returns the
+ * number of ranks (1 otherwise, and always without RTG_MPI); then, with more
+ * than one rank, rtg_mpi_for on every rank: rank 0 hands the tasks (in the
+ * order given) to ranks 1..N-1 and calls done() for each result as it
+ * arrives, and returns N - 1; the other ranks run fn on the tasks they get
+ * and return 0. -1: one rank only, or out of memory. rtg_mpi_finalize before
+ * exit (every rank). */
+int rtg_mpi_init(void);
+void rtg_mpi_finalize(void);
+int rtg_mpi_rank(void);
+int rtg_mpi_size(void);
+int rtg_mpi_for(int n, const int *order, size_t cap, rtg_proc_fn fn, rtg_proc_done done, void *user);
+
 /* ------------------------------------------------------------------ */
 /* Atomic outputs (util/out.c)                                         */
 /* ------------------------------------------------------------------ */
