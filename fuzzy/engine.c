@@ -254,6 +254,8 @@ static double term_mu_ideal(const fz_term *t, double x)
     }
 }
 
+static void sort_doubles(double *a, int n);
+
 static double tnorm(fz_op op, double a, double b)
 {
     if (op == FZ_OP_PRODUCT)
@@ -271,6 +273,63 @@ static double snorm(fz_op op, double a, double b)
 /* ------------------------------------------------------------------ */
 /* Buffers                                                             */
 /* ------------------------------------------------------------------ */
+/* The exact centroid's grid of output v (fz_var; at load and whenever the
+ * parameters change): when every term is a Triangle or Trapezoid whose
+ * finite vertices strictly increase, each term is continuous and linear
+ * between consecutive grid points, so its line on an interval is given by
+ * its values at the ends. Otherwise (or with more than FZ_GRID_MAXT terms)
+ * grid_ok = 0 and centroid_exact takes its general path. */
+static void grid_build(fz_var *v)
+{
+    v->grid_ok = 0;
+    v->ng = 0;
+    if (v->nterms > FZ_GRID_MAXT || !(v->max > v->min))
+        return;
+    double *gx = v->gx;
+    int ng = 0;
+    gx[ng++] = v->min;
+    gx[ng++] = v->max;
+    for (int k = 0; k < v->nterms; k++) {
+        const fz_term *t = &v->terms[k];
+        int np = t->kind == FZ_TRIANGLE ? 3 : t->kind == FZ_TRAPEZOID ? 4 : 0;
+        if (!np)
+            return;
+        double last = -INFINITY;
+        for (int q = 0; q < np; q++) {
+            double p = t->p[q];
+            if (!isfinite(p))
+                continue;
+            if (!(p > last))
+                return; /* a vertical edge (or a point): not continuous */
+            last = p;
+            if (p > v->min && p < v->max)
+                gx[ng++] = p;
+        }
+    }
+    sort_doubles(gx, ng);
+    int m = 1;
+    for (int i = 1; i < ng; i++)
+        if (gx[i] > gx[m - 1])
+            gx[m++] = gx[i];
+    ng = m;
+    int ne = 0;
+    for (int g = 0; g + 1 < ng; g++) {
+        v->goff[g] = ne;
+        for (int k = 0; k < v->nterms; k++) {
+            double y0 = term_mu_ideal(&v->terms[k], gx[g]), y1 = term_mu_ideal(&v->terms[k], gx[g + 1]);
+            if (y0 == 0.0 && y1 == 0.0)
+                continue;
+            v->gk[ne] = k;
+            v->gy0[ne] = y0;
+            v->gy1[ne] = y1;
+            ne++;
+        }
+    }
+    v->goff[ng - 1] = ne;
+    v->ng = ng;
+    v->grid_ok = 1;
+}
+
 int fz_engine_finish(fz_engine *e)
 {
     int maxb = 2;
@@ -283,9 +342,18 @@ int fz_engine_finish(fz_engine *e)
     for (int j = 0; j < e->nout; j++) {
         fz_var *v = &e->out[j];
         rtg_free(v->deg);
-        v->deg = rtg_calloc((size_t)v->nterms + 1, sizeof(double));
+        /* deg, then the centroid grid (grid_build): ng <= 4 nterms + 2 points,
+         * at most nterms entries an interval */
+        size_t nt = (size_t)v->nterms, ngm = v->nterms <= FZ_GRID_MAXT ? 4 * nt + 2 : 0, ne = ngm * nt;
+        v->deg = rtg_calloc(nt + 1 + ngm + 2 * ne + (ngm + 1 + ne + 1) / 2 + 1, sizeof(double));
         if (!v->deg)
             return -1;
+        v->gx = v->deg + nt + 1;
+        v->gy0 = v->gx + ngm;
+        v->gy1 = v->gy0 + ne;
+        v->goff = (int *)(void *)(v->gy1 + ne);
+        v->gk = v->goff + ngm + 1;
+        grid_build(v);
         v->previous = NAN;
         /* breakpoints: range ends; per term its parameters and two clip
          * points (Discrete: each x and one clip point per segment) */
@@ -740,6 +808,8 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p)
                         *term_slot(tm, k) = p[idx++];
             }
     }
+    for (int j = 0; j < e->nout; j++)
+        grid_build(&e->out[j]);
     return FZ_OK;
 }
 
@@ -1082,8 +1152,102 @@ static double centroid_adaptive(const fz_var *v, fz_op impl, const double *xs, i
     return g.mid + g.M / g.A;
 }
 
+/* Area and moment of the upper envelope of m lines y_k(t) = ya[k] + (yb[k] -
+ * ya[k]) t over t in [0, 1] mapped onto [x0, x0 + w], added to *A, *M. */
+static void envelope(const double *ya, const double *yb, int m, double x0, double w, double *A, double *M)
+{
+    if (m == 1) {
+        add_piece(x0, ya[0], x0 + w, yb[0], A, M);
+        return;
+    }
+    double t = 0.0;
+    int cur = 0;
+    for (int k = 1; k < m; k++) {
+        double sk = yb[k] - ya[k], sc = yb[cur] - ya[cur];
+        if (ya[k] > ya[cur] || (ya[k] == ya[cur] && sk > sc))
+            cur = k;
+    }
+    while (t < 1.0) {
+        double sc = yb[cur] - ya[cur], tn = 1.0;
+        int nxt = -1;
+        for (int k = 0; k < m; k++) {
+            double sk = yb[k] - ya[k];
+            if (k == cur || sk <= sc)
+                continue;
+            double tc = (ya[cur] - ya[k]) / (sk - sc); /* crossing */
+            if (tc > t && tc < tn) {
+                tn = tc;
+                nxt = k;
+            }
+        }
+        double y0 = ya[cur] + sc * t, y1 = ya[cur] + sc * tn;
+        add_piece(x0 + w * t, y0, x0 + w * tn, y1, A, M);
+        t = tn;
+        if (nxt < 0)
+            break;
+        cur = nxt;
+    }
+}
+
+/* The exact centroid on the grid (grid_build): on each interval the active
+ * terms' lines come from the grid; with the min implication each is clipped
+ * at its degree, which splits the interval where a line meets its clip
+ * level; on every piece the activated lines are lines and their upper
+ * envelope is integrated exactly. No sorting and no membership evaluation
+ * per inference; the same integral as the general walk (to rounding: tests
+ * fuzzy_engine 19). */
+static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
+{
+    double A = 0.0, M = 0.0, *ya = e->ya, *yb = e->yb;
+    const int clip = impl != FZ_OP_PRODUCT;
+    for (int g = 0; g + 1 < v->ng; g++) {
+        double y0[FZ_GRID_MAXT], y1[FZ_GRID_MAXT], d[FZ_GRID_MAXT], ts[FZ_GRID_MAXT + 2];
+        int m = 0, nt = 0;
+        for (int q = v->goff[g]; q < v->goff[g + 1]; q++) {
+            double dk = v->deg[v->gk[q]];
+            if (dk <= 0.0)
+                continue;
+            y0[m] = v->gy0[q];
+            y1[m] = v->gy1[q];
+            d[m] = dk;
+            if (clip && (y0[m] - dk) * (y1[m] - dk) < 0.0)
+                ts[nt++] = (dk - y0[m]) / (y1[m] - y0[m]); /* where the line meets its clip level */
+            m++;
+        }
+        if (!m)
+            continue;
+        const double x0 = v->gx[g], w = v->gx[g + 1] - x0;
+        if (!clip) {
+            for (int k = 0; k < m; k++) {
+                ya[k] = y0[k] * d[k];
+                yb[k] = y1[k] * d[k];
+            }
+            envelope(ya, yb, m, x0, w, &A, &M);
+            continue;
+        }
+        /* pieces [0, t_1, ..., 1] of the interval */
+        sort_doubles(ts, nt);
+        double ta = 0.0;
+        for (int p = 0; p <= nt; p++) {
+            double tb = p < nt ? ts[p] : 1.0;
+            if (!(tb > ta))
+                continue;
+            for (int k = 0; k < m; k++) {
+                double sl = y1[k] - y0[k], va = y0[k] + sl * ta, vb = y0[k] + sl * tb;
+                ya[k] = va < d[k] ? va : d[k];
+                yb[k] = vb < d[k] ? vb : d[k];
+            }
+            envelope(ya, yb, m, x0 + w * ta, w * (tb - ta), &A, &M);
+            ta = tb;
+        }
+    }
+    return M / A;
+}
+
 static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
 {
+    if (v->grid_ok && !e->no_grid)
+        return centroid_grid(e, v, impl);
     double *xs = e->xs;
     int n = 0, linear = 1;
     double lo = v->min, hi = v->max;
@@ -1149,34 +1313,7 @@ static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
         }
         if (m == 0)
             continue;
-        /* upper envelope of the lines y_k(t) = ya + (yb - ya) t, t in [0, 1] */
-        double t = 0.0;
-        int cur = 0;
-        for (int k = 1; k < m; k++) {
-            double sk = yb[k] - ya[k], sc = yb[cur] - ya[cur];
-            if (ya[k] > ya[cur] || (ya[k] == ya[cur] && sk > sc))
-                cur = k;
-        }
-        while (t < 1.0) {
-            double sc = yb[cur] - ya[cur], tn = 1.0;
-            int nxt = -1;
-            for (int k = 0; k < m; k++) {
-                double sk = yb[k] - ya[k];
-                if (k == cur || sk <= sc)
-                    continue;
-                double tc = (ya[cur] - ya[k]) / (sk - sc); /* crossing */
-                if (tc > t && tc < tn) {
-                    tn = tc;
-                    nxt = k;
-                }
-            }
-            double y0 = ya[cur] + sc * t, y1 = ya[cur] + sc * tn;
-            add_piece(x0 + w * t, y0, x0 + w * tn, y1, &A, &M);
-            t = tn;
-            if (nxt < 0)
-                break;
-            cur = nxt;
-        }
+        envelope(ya, yb, m, x0, w, &A, &M);
     }
     return M / A;
 }
@@ -1242,8 +1379,15 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             bad = 1;
         if (v->lock_range)
             x = x < v->min ? v->min : x > v->max ? v->max : x;
-        for (int k = 0; k < v->nterms; k++)
-            v->mu_in[k] = v->enabled ? fz_term_mu(&v->terms[k], x) : 0.0;
+        for (int k = 0; k < v->nterms; k++) {
+            const fz_term *t = &v->terms[k];
+            /* a Triangle or Trapezoid is 0 more than its tolerance (FZ_MACHEPS) outside its ends */
+            int pl = t->kind == FZ_TRIANGLE ? 2 : t->kind == FZ_TRAPEZOID ? 3 : -1;
+            if (!v->enabled || (pl > 0 && (x < t->p[0] - 2.0 * FZ_MACHEPS || x > t->p[pl] + 2.0 * FZ_MACHEPS)))
+                v->mu_in[k] = 0.0;
+            else
+                v->mu_in[k] = fz_term_mu(t, x);
+        }
     }
     if (bad) {
         for (int j = 0; j < e->nout; j++)
@@ -1278,33 +1422,40 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             live[w] &= ~uv[w] | any;
         }
     }
-    int g = 0;
-    for (int b = 0; b < e->nblocks; b++) {
+    int g0 = 0; /* number of the block's first rule */
+    for (int b = 0; b < e->nblocks; g0 += e->blocks[b].nrules, b++) {
         const fz_block *bl = &e->blocks[b];
-        if (!bl->enabled) {
-            g += bl->nrules;
+        if (!bl->enabled)
             continue;
-        }
-        for (int r = 0; r < bl->nrules; r++, g++) {
-            if (!(live[g / 64] >> (g % 64) & 1ull))
-                continue;
-            const fz_rule *ru = &bl->rules[r];
-            double d = rule_degree(e, bl, ru);
-            if (!(d >= FZ_MACHEPS)) /* fuzzylite: Op::isGt(d, 0) */
-                continue;
-            e->nfired++;
-            for (int c = 0; c < ru->ncons; c++) {
-                const fz_prop *pr = &ru->cons[c];
-                fz_var *v = &e->out[pr->var];
-                if (!v->enabled)
+        /* the block's live rules in order: the set bits of live in [g0, g0 + nrules) */
+        const int g1 = g0 + bl->nrules;
+        for (int w = g0 / 64; w * 64 < g1; w++) {
+            unsigned long long bits = live[w];
+            if (w == g0 / 64 && g0 % 64)
+                bits &= ~0ull << (g0 % 64);
+            while (bits) {
+                int g = w * 64 + __builtin_ctzll(bits);
+                bits &= bits - 1;
+                if (g >= g1)
+                    break;
+                const fz_rule *ru = &bl->rules[g - g0];
+                double d = rule_degree(e, bl, ru);
+                if (!(d >= FZ_MACHEPS)) /* fuzzylite: Op::isGt(d, 0) */
                     continue;
-                /* fuzzylite's Consequent::modify: the hedges of a conclusion
-                 * change the degree passed on to the later ones too */
-                for (int h = pr->nhedge - 1; h >= 0; h--)
-                    d = fz_hedge_apply(pr->hedge[h], d);
-                v->fired = 1;
-                if (d > v->deg[pr->term])
-                    v->deg[pr->term] = d;
+                e->nfired++;
+                for (int c = 0; c < ru->ncons; c++) {
+                    const fz_prop *pr = &ru->cons[c];
+                    fz_var *v = &e->out[pr->var];
+                    if (!v->enabled)
+                        continue;
+                    /* fuzzylite's Consequent::modify: the hedges of a conclusion
+                     * change the degree passed on to the later ones too */
+                    for (int h = pr->nhedge - 1; h >= 0; h--)
+                        d = fz_hedge_apply(pr->hedge[h], d);
+                    v->fired = 1;
+                    if (d > v->deg[pr->term])
+                        v->deg[pr->term] = d;
+                }
             }
         }
     }

@@ -58,7 +58,16 @@ typedef struct fz_var {
     double *deg;         /* [nterms] largest firing degree of each term, this step */
     int fired;           /* some rule fired on this output this step */
     double *mu_in;       /* inputs only: [nterms] memberships, this step */
+    /* outputs: the exact centroid's grid (engine.c grid_build; in deg's
+     * allocation), valid when every term is a continuous Triangle/Trapezoid
+     * and nterms <= FZ_GRID_MAXT: the sorted distinct vertices gx[0..ng) in
+     * the range (its ends included); on interval g, the terms that are not 0
+     * there, gk[goff[g]..goff[g+1]), with their values gy0, gy1 at its ends */
+    int grid_ok, ng;
+    double *gx, *gy0, *gy1;
+    int *goff, *gk;
 } fz_var;
+#define FZ_GRID_MAXT 32
 
 typedef struct fz_prop {
     int var;    /* input (antecedent) or output (consequent) index */
@@ -126,6 +135,7 @@ struct fz_engine {
     unsigned long long *usevar;  /* [nin][nw]: simple rules naming input i */
     unsigned long long *live;    /* [nw] scratch */
     int *act;                    /* [max output terms] scratch: active output terms */
+    int no_grid;                 /* 1: the exact centroid never takes the grid (tests compare the two) */
 };
 
 /* engine.c */

@@ -23,6 +23,7 @@
 #include <string.h>
 
 #include "fuzzy.h"
+#include "fz_impl.h" /* 21: the general centroid walk (no_grid) */
 
 #include "check.h"
 #define NEAR(a, b, tol, what) CHECK(fabs((a) - (b)) <= (tol), "%s: got %.15g, want %.15g", what, (a), (b))
@@ -512,6 +513,67 @@ int main(void)
               "20 Centroid 10^9: %s", fz_engine_error(r));
         printf("20 %s\n", fz_engine_error(r));
         fz_engine_free(r);
+    }
+    /* 21. the exact centroid's grid (engine.c centroid_grid, taken when every
+     * output term is a continuous Triangle/Trapezoid) against the general
+     * walk over sorted breakpoints (no_grid): the thesis controller (min
+     * implication, shoulders), the same with product implication, and its
+     * parameters scaled by fz_engine_set_params (the grid rebuilt), at 20 000
+     * pseudo-random inputs each: within 1e-12 of the output range */
+    {
+        const char *fll = fz_thesis_fll();
+        char *prod = malloc(strlen(fll) * 2 + 1), *q = prod;
+        for (const char *p = fll; *p;) {
+            if (!strncmp(p, "implication: Minimum", 20)) {
+                q += sprintf(q, "implication: AlgebraicProduct");
+                p += 20;
+            } else {
+                *q++ = *p++;
+            }
+        }
+        *q = 0;
+        double worst = 0.0;
+        for (int variant = 0; variant < 3; variant++) {
+            fz_engine *g = fz_engine_parse(variant == 1 ? prod : fll, "case21");
+            fz_engine *w = fz_engine_parse(variant == 1 ? prod : fll, "case21");
+            CHECK(fz_engine_status(g) == FZ_OK && fz_engine_status(w) == FZ_OK, "21 parse");
+            if (variant == 2) {
+                /* every vertex scaled by 0.9 (the order kept): the grid follows */
+                int np = fz_engine_nparams(g);
+                double *pv = malloc(sizeof(double) * (size_t)np);
+                fz_engine_get_params(g, pv);
+                for (int k = 0; k < np; k++)
+                    pv[k] *= 0.9;
+                CHECK(fz_engine_set_params(g, pv) == FZ_OK && fz_engine_set_params(w, pv) == FZ_OK,
+                      "21 set params: %s", fz_engine_error(g));
+                free(pv);
+            }
+            w->no_grid = 1;
+            CHECK(g->out[0].grid_ok && g->out[1].grid_ok, "21 the thesis outputs take the grid");
+            unsigned long long sd = 99 + (unsigned long long)variant;
+            for (int k = 0; k < 20000; k++) {
+                double in[5], o1[2], o2[2];
+                for (int i = 0; i < 5; i++) {
+                    sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
+                    double u = (double)(sd >> 11) / 9007199254740992.0, lo, hi;
+                    fz_engine_input_range(g, i, &lo, &hi);
+                    in[i] = i == 4 ? (u < 0.5 ? 0.0 : 50.0 * u) : lo + (hi - lo) * u;
+                }
+                fz_engine_process(g, in, o1);
+                fz_engine_process(w, in, o2);
+                for (int j = 0; j < 2; j++) {
+                    double lo, hi;
+                    fz_engine_output_range(g, j, &lo, &hi);
+                    double d = fabs(o1[j] - o2[j]) / (hi - lo);
+                    if (d > worst || isnan(d)) worst = isnan(d) ? INFINITY : d;
+                }
+            }
+            fz_engine_free(g);
+            fz_engine_free(w);
+        }
+        free(prod);
+        printf("21 grid centroid vs general walk, 60 000 inferences: %.3g of the range\n", worst);
+        CHECK(worst <= 1e-12, "21 grid centroid off by %.3g of the range", worst);
     }
     fz_engine_free(NULL);
     printf("%s (%d failures)\n", failures ? "FAILED" : "passed", failures);
