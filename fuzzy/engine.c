@@ -172,7 +172,12 @@ static double term_mu_more(const fz_term *t, double x, int tolerant)
     }
 }
 
-double fz_term_mu(const fz_term *t, double x)
+static inline double term_mu_tol(const fz_term *t, double x);
+
+double fz_term_mu(const fz_term *t, double x) { return term_mu_tol(t, x); }
+
+/* fz_term_mu, inlined where the engine evaluates its inputs */
+static inline double term_mu_tol(const fz_term *t, double x)
 {
     const double *p = t->p, h = t->height;
     if (isnan(x))
@@ -279,6 +284,20 @@ static double snorm(fz_op op, double a, double b)
  * between consecutive grid points, so its line on an interval is given by
  * its values at the ends. Otherwise (or with more than FZ_GRID_MAXT terms)
  * grid_ok = 0 and centroid_exact takes its general path. */
+/* Where input term t is surely 0: more than twice fuzzylite's tolerance
+ * (FZ_MACHEPS) outside a Triangle's or Trapezoid's ends (fz_term_mu is then
+ * 0: its comparisons are outside the tolerance); nowhere for other kinds. */
+static void term_support(fz_term *t)
+{
+    int pl = t->kind == FZ_TRIANGLE ? 2 : t->kind == FZ_TRAPEZOID ? 3 : -1;
+    t->s0 = pl > 0 ? t->p[0] - 2.0 * FZ_MACHEPS : -INFINITY;
+    t->s1 = pl > 0 ? t->p[pl] + 2.0 * FZ_MACHEPS : INFINITY;
+    if (isnan(t->s0) || isnan(t->s1)) {
+        t->s0 = -INFINITY;
+        t->s1 = INFINITY;
+    }
+}
+
 static void grid_build(fz_var *v)
 {
     v->grid_ok = 0;
@@ -334,6 +353,8 @@ int fz_engine_finish(fz_engine *e)
 {
     int maxb = 2;
     for (int i = 0; i < e->nin; i++) {
+        for (int k = 0; k < e->in[i].nterms; k++)
+            term_support(&e->in[i].terms[k]);
         rtg_free(e->in[i].mu_in);
         e->in[i].mu_in = rtg_calloc((size_t)e->in[i].nterms + 1, sizeof(double));
         if (!e->in[i].mu_in)
@@ -406,13 +427,14 @@ int fz_engine_finish(fz_engine *e)
     int g = 0;
     for (int b = 0; b < e->nblocks; b++)
         for (int r = 0; r < e->blocks[b].nrules; r++, g++) {
-            const fz_rule *ru = &e->blocks[b].rules[r];
+            fz_rule *ru = &e->blocks[b].rules[r];
             int simple = ru->nante == 1 || ru->chain == FZ_N_AND;
             for (int a = 0; a < ru->nante && simple; a++) {
                 const fz_node *nd = &ru->ante[a];
                 if (nd->kind == FZ_N_PROP && (nd->prop.nhedge || nd->prop.term < 0))
                     simple = 0;
             }
+            ru->simple = simple;
             if (!simple)
                 continue;
             unsigned long long bit = 1ull << (g % 64);
@@ -810,6 +832,9 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p)
     }
     for (int j = 0; j < e->nout; j++)
         grid_build(&e->out[j]);
+    for (int i = 0; i < e->nin; i++)
+        for (int k = 0; k < e->in[i].nterms; k++)
+            term_support(&e->in[i].terms[k]);
     return FZ_OK;
 }
 
@@ -1217,6 +1242,17 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
         if (!m)
             continue;
         const double x0 = v->gx[g], w = v->gx[g + 1] - x0;
+        if (m == 1 && clip) {
+            /* one clipped line: at most two pieces */
+            if (nt) {
+                double tc = ts[0], xc = x0 + w * tc;
+                add_piece(x0, y0[0] < d[0] ? y0[0] : d[0], xc, d[0], &A, &M);
+                add_piece(xc, d[0], x0 + w, y1[0] < d[0] ? y1[0] : d[0], &A, &M);
+            } else {
+                add_piece(x0, y0[0] < d[0] ? y0[0] : d[0], x0 + w, y1[0] < d[0] ? y1[0] : d[0], &A, &M);
+            }
+            continue;
+        }
         if (!clip) {
             for (int k = 0; k < m; k++) {
                 ya[k] = y0[k] * d[k];
@@ -1372,21 +1408,41 @@ static double rule_degree(fz_engine *e, const fz_block *bl, const fz_rule *ru)
 fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
 {
     int bad = 0;
-    for (int i = 0; i < e->nin; i++) {
+    /* the memberships, and the rules that can fire: a simple rule
+     * (fz_engine_finish) is out when an input it names has all the terms it
+     * names at 0 (min or product with 0) */
+    const int nw = e->nw, small = nw <= 4;
+    unsigned long long *live = e->live;
+    for (int w = 0; w < nw; w++)
+        live[w] = ~0ull;
+    for (int i = 0, off = 0; i < e->nin; off += e->in[i].nterms, i++) {
         fz_var *v = &e->in[i];
         double x = in[i];
         if (isnan(x))
             bad = 1;
         if (v->lock_range)
             x = x < v->min ? v->min : x > v->max ? v->max : x;
+        unsigned long long anyv[4] = {0, 0, 0, 0};
         for (int k = 0; k < v->nterms; k++) {
             const fz_term *t = &v->terms[k];
-            /* a Triangle or Trapezoid is 0 more than its tolerance (FZ_MACHEPS) outside its ends */
-            int pl = t->kind == FZ_TRIANGLE ? 2 : t->kind == FZ_TRAPEZOID ? 3 : -1;
-            if (!v->enabled || (pl > 0 && (x < t->p[0] - 2.0 * FZ_MACHEPS || x > t->p[pl] + 2.0 * FZ_MACHEPS)))
-                v->mu_in[k] = 0.0;
-            else
-                v->mu_in[k] = fz_term_mu(t, x);
+            double mu = !v->enabled || x < t->s0 || x > t->s1 ? 0.0 : term_mu_tol(t, x);
+            v->mu_in[k] = mu;
+            if (small && mu > 0.0)
+                for (int w = 0; w < nw; w++)
+                    anyv[w] |= e->use[(size_t)(off + k) * nw + w];
+        }
+        const unsigned long long *uv = e->usevar + (size_t)i * nw;
+        for (int w = 0; w < nw; w++) {
+            if (!uv[w])
+                continue;
+            unsigned long long any = anyv[small ? w : 0];
+            if (!small) {
+                any = 0;
+                for (int k = 0; k < v->nterms; k++)
+                    if (v->mu_in[k] > 0.0)
+                        any |= e->use[(size_t)(off + k) * nw + w];
+            }
+            live[w] &= ~uv[w] | any;
         }
     }
     if (bad) {
@@ -1403,25 +1459,6 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
     }
     e->nfired = 0;
     fz_op impl = e->impl;
-    /* the rules that can fire: a simple rule (fz_engine_finish) is out when an
-     * input it names has all the terms it names at 0 (min or product with 0) */
-    const int nw = e->nw;
-    unsigned long long *live = e->live;
-    for (int w = 0; w < nw; w++)
-        live[w] = ~0ull;
-    for (int i = 0, off = 0; i < e->nin; off += e->in[i].nterms, i++) {
-        const unsigned long long *uv = e->usevar + (size_t)i * nw;
-        const fz_var *v = &e->in[i];
-        for (int w = 0; w < nw; w++) {
-            if (!uv[w])
-                continue;
-            unsigned long long any = 0;
-            for (int k = 0; k < v->nterms; k++)
-                if (v->mu_in[k] > 0.0)
-                    any |= e->use[(size_t)(off + k) * nw + w];
-            live[w] &= ~uv[w] | any;
-        }
-    }
     int g0 = 0; /* number of the block's first rule */
     for (int b = 0; b < e->nblocks; g0 += e->blocks[b].nrules, b++) {
         const fz_block *bl = &e->blocks[b];
@@ -1439,7 +1476,19 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
                 if (g >= g1)
                     break;
                 const fz_rule *ru = &bl->rules[g - g0];
-                double d = rule_degree(e, bl, ru);
+                double d;
+                if (ru->simple) {
+                    /* the memberships of an and-chain without hedges (rule_degree's first case) */
+                    const fz_node *nd = ru->ante;
+                    d = e->in[nd->prop.var].mu_in[nd->prop.term];
+                    for (int a = 1; a < ru->nante; a += 2) {
+                        double m = e->in[nd[a].prop.var].mu_in[nd[a].prop.term];
+                        d = bl->conj == FZ_OP_PRODUCT ? d * m : (d < m ? d : m);
+                    }
+                    d *= ru->weight;
+                } else {
+                    d = rule_degree(e, bl, ru);
+                }
                 if (!(d >= FZ_MACHEPS)) /* fuzzylite: Op::isGt(d, 0) */
                     continue;
                 e->nfired++;

@@ -39,6 +39,7 @@ typedef struct fz_term {
     int line;        /* line of the term in the FLL it was read from (0: unknown) */
     int nxy;         /* Discrete: number of (x, y) pairs in xy[2 nxy], x increasing */
     double *xy;
+    double s0, s1;   /* inputs (engine.c term_support): the membership is 0 for x < s0 or x > s1 */
 } fz_term;
 
 typedef struct fz_var {
@@ -95,6 +96,7 @@ typedef struct fz_rule {
     double weight;
     int has_weight;
     char *text;     /* as read (without "with w"), for writing */
+    int simple;     /* (fz_engine_finish) one proposition or an and-chain, no hedges, no "any" */
 } fz_rule;
 
 typedef struct fz_block {
