@@ -411,7 +411,7 @@ int fz_engine_finish(fz_engine *e)
     int nw = (nrules + 63) / 64;
     if (nw < 1)
         nw = 1;
-    size_t nmask = (size_t)nw * ((size_t)nterms_in + (size_t)e->nin + 1);
+    size_t nmask = (size_t)nw * ((size_t)nterms_in + 1);
     rtg_free(e->stack);
     e->stack = rtg_malloc((size_t)maxn * sizeof(double) + nmask * sizeof(unsigned long long) +
                           (size_t)maxt * sizeof(int));
@@ -420,8 +420,7 @@ int fz_engine_finish(fz_engine *e)
     e->stack_cap = maxn;
     e->nw = nw;
     e->use = (unsigned long long *)(void *)(e->stack + maxn);
-    e->usevar = e->use + (size_t)nw * nterms_in;
-    e->live = e->usevar + (size_t)nw * e->nin;
+    e->live = e->use + (size_t)nw * nterms_in;
     e->act = (int *)(void *)(e->live + nw);
     memset(e->use, 0, nmask * sizeof(unsigned long long));
     int g = 0;
@@ -446,7 +445,6 @@ int fz_engine_finish(fz_engine *e)
                 for (int i = 0; i < nd->prop.var; i++)
                     off += e->in[i].nterms;
                 e->use[(size_t)(off + nd->prop.term) * nw + g / 64] |= bit;
-                e->usevar[(size_t)nd->prop.var * nw + g / 64] |= bit;
             }
         }
     return 0;
@@ -1185,6 +1183,21 @@ static void envelope(const double *ya, const double *yb, int m, double x0, doubl
         add_piece(x0, ya[0], x0 + w, yb[0], A, M);
         return;
     }
+    if (m == 2) {
+        /* two lines: one above the other, or they cross once inside */
+        double da = ya[0] - ya[1], db = yb[0] - yb[1];
+        if (da >= 0.0 && db >= 0.0) {
+            add_piece(x0, ya[0], x0 + w, yb[0], A, M);
+        } else if (da <= 0.0 && db <= 0.0) {
+            add_piece(x0, ya[1], x0 + w, yb[1], A, M);
+        } else {
+            double tc = da / (da - db), xc = x0 + w * tc, yc = ya[0] + (yb[0] - ya[0]) * tc;
+            int first = da > 0.0 ? 0 : 1;
+            add_piece(x0, ya[first], xc, yc, A, M);
+            add_piece(xc, yc, x0 + w, yb[1 - first], A, M);
+        }
+        return;
+    }
     double t = 0.0;
     int cur = 0;
     for (int k = 1; k < m; k++) {
@@ -1409,12 +1422,13 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
 {
     int bad = 0;
     /* the memberships, and the rules that can fire: a simple rule
-     * (fz_engine_finish) is out when an input it names has all the terms it
-     * names at 0 (min or product with 0) */
-    const int nw = e->nw, small = nw <= 4;
+     * (fz_engine_finish: an and-chain of memberships) that names a term whose
+     * membership is 0 has degree 0 (min or product with 0) and is not
+     * evaluated: live = the complement of the OR of those terms' rule masks */
+    const int nw = e->nw;
     unsigned long long *live = e->live;
     for (int w = 0; w < nw; w++)
-        live[w] = ~0ull;
+        live[w] = 0; /* (the dead rules first) */
     for (int i = 0, off = 0; i < e->nin; off += e->in[i].nterms, i++) {
         fz_var *v = &e->in[i];
         double x = in[i];
@@ -1422,29 +1436,19 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             bad = 1;
         if (v->lock_range)
             x = x < v->min ? v->min : x > v->max ? v->max : x;
-        unsigned long long anyv[4] = {0, 0, 0, 0};
         for (int k = 0; k < v->nterms; k++) {
             const fz_term *t = &v->terms[k];
             double mu = !v->enabled || x < t->s0 || x > t->s1 ? 0.0 : term_mu_tol(t, x);
             v->mu_in[k] = mu;
-            if (small && mu > 0.0)
+            if (mu == 0.0) {
+                const unsigned long long *u = e->use + (size_t)(off + k) * nw;
                 for (int w = 0; w < nw; w++)
-                    anyv[w] |= e->use[(size_t)(off + k) * nw + w];
-        }
-        const unsigned long long *uv = e->usevar + (size_t)i * nw;
-        for (int w = 0; w < nw; w++) {
-            if (!uv[w])
-                continue;
-            unsigned long long any = anyv[small ? w : 0];
-            if (!small) {
-                any = 0;
-                for (int k = 0; k < v->nterms; k++)
-                    if (v->mu_in[k] > 0.0)
-                        any |= e->use[(size_t)(off + k) * nw + w];
+                    live[w] |= u[w];
             }
-            live[w] &= ~uv[w] | any;
         }
     }
+    for (int w = 0; w < nw; w++)
+        live[w] = ~live[w];
     if (bad) {
         for (int j = 0; j < e->nout; j++)
             out[j] = NAN;

@@ -129,12 +129,11 @@ struct fz_engine {
     int stack_cap;
     /* Rule skipping (fz_engine_finish; in the stack's allocation): a rule whose
      * antecedent is one proposition or an and-chain without hedges and "any"
-     * has degree 0 when one of its inputs has every term it names at
-     * membership 0; such rules are not evaluated. nw 64-bit words a mask,
-     * rules numbered across the blocks. */
+     * (fz_rule.simple) has degree 0 when a term it names has membership 0;
+     * such rules are not evaluated. nw 64-bit words a mask, rules numbered
+     * across the blocks. */
     int nw;
     unsigned long long *use;     /* [sum of input terms][nw]: simple rules naming input term (i, k) */
-    unsigned long long *usevar;  /* [nin][nw]: simple rules naming input i */
     unsigned long long *live;    /* [nw] scratch */
     int *act;                    /* [max output terms] scratch: active output terms */
     int no_grid;                 /* 1: the exact centroid never takes the grid (tests compare the two) */
