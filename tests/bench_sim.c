@@ -12,7 +12,7 @@
  *     (cases/tuned.fll, flying its plan; the plan is made once, outside the
  *     timing), in ms.
  * Wall time and this process's CPU time (on a busy machine the wall time
- * includes waiting for a core). The batch's peak memory is measured by
+ * includes waiting for a core); the real-time factor is 50 s over the CPU time. The batch's peak memory is measured by
  * tests/bench_sim.sh (a child process). */
 #include <math.h>
 #include <stdio.h>
@@ -101,7 +101,7 @@ int main(int argc, char **argv)
     static rec ref, a, b;
     printf("experiment 6 (cases/exp6_all_motions.ini, 50 s simulated), rtol 1e-8, atol 1e-10, median of %d runs\n",
            runs);
-    printf("%-8s %-24s %10s %10s %14s %20s\n", "outputs", "integrator", "wall [ms]", "cpu [ms]", "x real time",
+    printf("%-8s %-24s %10s %10s %14s %20s\n", "outputs", "integrator", "wall [ms]", "cpu [ms]", "x real (cpu)",
            "max |p_s - ref| [m]");
     const char *dts[2] = {"0.05", "0.5"};
     for (int q = 0; q < 2; q++) {
@@ -110,9 +110,9 @@ int main(int argc, char **argv)
         double tc = sim_median("cvodes", "1e-8", "1e-10", dts[q], runs, &a, &cc);
         double te = sim_median("erk", "1e-8", "1e-10", dts[q], runs, &b, &ce);
         printf("%-8s %-24s %10.3f %10.3f %14.0f %20.3e\n", dts[q], "CVODES Adams (before)", 1e3 * tc, 1e3 * cc,
-               50.0 / tc, maxerr(&a, &ref));
+               50.0 / cc, maxerr(&a, &ref));
         printf("%-8s %-24s %10.3f %10.3f %14.0f %20.3e\n", dts[q], "erk: Verner 6(5) (new)", 1e3 * te, 1e3 * ce,
-               50.0 / te, maxerr(&b, &ref));
+               50.0 / ce, maxerr(&b, &ref));
     }
     printf("(ref: CVODES at rtol 1e-12, atol 1e-14)\n\n");
 
