@@ -46,7 +46,7 @@ static const command commands[] = {
      "Without --out the CSV goes to standard output. With [crane] model = cables: the four-cable\n"
      "multibody reference model (6-DOF spreader on elastic cables), with T1..T4 (N) appended.\n"
      "[sim] keys: t_end, dt_out, rtol, atol, method (cvodes | erk | rk4; erk: explicit Verner 6(5)\n"
-     "pair with error control at rtol/atol, steps ending on every output, about 8x faster than cvodes\n"
+     "pair with error control at rtol/atol, steps ending on every output, 4-8x faster than cvodes\n"
      "on experiment 6), dt_rk4 (0.01 s), max_steps\n"
      "(integrator steps between two outputs, 200000), h_min (smallest CVODES step, s; 0: none; both\n"
      "for the single-body models only), max_output_bytes (the largest trajectory CSV the case may\n"
