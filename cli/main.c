@@ -62,6 +62,14 @@ static const command commands[] = {
      "stack_file, stack_margin, spreader_half_width, full_state, print_level (Ipopt's log, on\n"
      "standard output: only with --out FILE), ipopt (\"name=value, ...\": Ipopt options, each checked\n"
      "against Ipopt's own list for its type and range; output_file and other file options refused).\n"
+     "3D moves: [move] gantry_d0 (gantry X travel, m: it starts at [initial] x_v and ends at x_v -\n"
+     "gantry_d0), target_y (the container's global Y, m; default: the gantry keeps its Y),\n"
+     "theta_v_end_deg (gantry yaw at the end; the start is [initial] theta_v_deg; within +-45 deg),\n"
+     "skew_tolerance_deg (0.1). A gantry axis whose end differs from its start is driven (its\n"
+     "[limits] gantry_acc, gantry_vel, yaw_acc_deg, yaw_vel_deg), a still one stays still; the\n"
+     "trolley then moves only if its own end differs; the end adds the spreader's Y over target_y,\n"
+     "r_y and theta_s at rest and the residual skew below skew_tolerance_deg (JSON\n"
+     "residual_skew_deg, 3D moves only).\n"
      "Exit 1: infeasible move, solver failure or failed re-simulation check (never reported optimal)."},
     {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv]",
      "Plan many moves in parallel (-j, all cores by default). MOVES.csv has a header with the columns\n"

@@ -38,7 +38,8 @@ static const char *const keys_inputs[] = {"x_v", "y_v", "theta_v_deg", "x_T", "l
                                           "noise_x_s", "noise_y_s", "noise_z_s", "noise_theta_s_deg", "clip",
                                           "file_from", "cable_offset", NULL};
 static const char *const keys_move[] = {"target", "d0", "cable_start", "cable_end", "landing_tolerance",
-                                        "sway_tolerance", NULL};
+                                        "sway_tolerance", "gantry_d0", "target_y", "theta_v_end_deg",
+                                        "skew_tolerance_deg", NULL};
 static const char *const keys_sim[] = {"t_end", "dt_out", "rtol", "atol", "method", "dt_rk4", "max_steps", "h_min",
                                        "max_output_bytes", NULL};
 static const char *const keys_plan[] = {"segments", "samples", "tol", "constr_tol", "max_iter", "rtol", "atol",
@@ -772,7 +773,10 @@ static crane_result read_model_sections(crane_case *c)
         {"target", &mv->target, 1, KEY_ANY}, {"d0", &mv->d0, 1, KEY_ANY},
         {"cable_start", &mv->cable_start, 1, KEY_POS}, {"cable_end", &mv->cable_end, 1, KEY_POS},
         {"landing_tolerance", &mv->landing_tolerance, 1, KEY_POS},
-        {"sway_tolerance", &mv->sway_tolerance, 1, KEY_POS}, {NULL, NULL, 0, 0}};
+        {"sway_tolerance", &mv->sway_tolerance, 1, KEY_POS},
+        {"gantry_d0", &mv->gantry_d0, 1, KEY_ANY}, {"target_y", &mv->target_y, 1, KEY_ANY},
+        {"theta_v_end_deg", &mv->theta_v_end, D, KEY_ANY}, {"skew_tolerance_deg", &mv->skew_tolerance, D, KEY_POS},
+        {NULL, NULL, 0, 0}};
     if (read_keys(c, "move", move_keys)) return CRANE_ERR_INPUT;
     /* initial */
     double *x = c->x0;
@@ -857,6 +861,10 @@ static void case_defaults(crane_case *c)
     c->move.cable_end = 10.0;
     c->move.landing_tolerance = 0.025;
     c->move.sway_tolerance = 0.001;
+    c->move.gantry_d0 = 0.0;
+    c->move.target_y = NAN;
+    c->move.theta_v_end = NAN;
+    c->move.skew_tolerance = 0.1 * M_PI / 180.0;
     c->sim.t_end = 50.0;
     c->sim.dt_out = 0.05;
     c->sim.rtol = 1e-8;

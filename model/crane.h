@@ -112,6 +112,11 @@ typedef struct crane_move {
     double cable_start, cable_end; /* m */
     double landing_tolerance; /* m (0.025) */
     double sway_tolerance;    /* m (0.001) */
+    /* 3D moves (issue 17; read by the planner, plan_spec_set_move3d) */
+    double gantry_d0;         /* gantry X travel: x_v at the start minus x_v at the end, m (0) */
+    double target_y;          /* container centre, global Y, m (NAN: the gantry keeps its Y) */
+    double theta_v_end;       /* gantry yaw at the end, rad (NAN: as at the start); key theta_v_end_deg */
+    double skew_tolerance;    /* residual spreader skew, rad (0.1 deg); key skew_tolerance_deg */
 } crane_move;
 
 typedef enum crane_method { CRANE_METHOD_CVODES = 0, CRANE_METHOD_RK4 } crane_method;

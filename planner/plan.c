@@ -91,7 +91,8 @@ struct plan {
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
     int apos[CRANE_NX];     /* state index -> active slot, or -1 */
-    int cu[2];              /* input index of each control */
+    int cu[CRANE_NU];       /* input index of each control: x_T, l (planar), then the driven gantry axes */
+    int steer_y, steer_th;  /* 3D: r_y, theta_s are steered (driven to rest), not only decayed */
     int n, ncon, nnz;       /* NLP sizes */
     double sT;              /* time scale */
     double Tref;            /* objective reference time: T_rigid (or 1 s) */
@@ -112,12 +113,12 @@ struct plan {
     int have_sol;
     double warm_T;          /* warm start: T and controls from another plan */
     int warm_N;
-    double *warm_u;         /* [warm_N * 2] */
+    double *warm_u;         /* [warm_N * CRANE_NU] */
     int warm;
     double *warm_lam, *warm_zl, *warm_zu; /* multipliers of the other plan (same layout) */
     int warm_n, warm_m;
     /* results */
-    double T, T_rigid, sway, mis, clear, viol, solve_s, sim_s, verify_s;
+    double T, T_rigid, sway, skew, mis, clear, viol, solve_s, sim_s, verify_s;
     int iters;
     double tau;
     double *acc;            /* [N * CRANE_NU] final controls */
@@ -175,6 +176,7 @@ const plan_spec *plan_get_spec(const plan *p) { return &p->s; }
 double plan_get_T(const plan *p) { return p->T; }
 double plan_get_T_rigid(const plan *p) { return p->T_rigid; }
 double plan_get_residual_sway(const plan *p) { return p->sway; }
+double plan_get_residual_skew(const plan *p) { return p->skew; }
 double plan_get_misalignment(const plan *p) { return p->mis; }
 double plan_get_min_clearance(const plan *p) { return p->clear; }
 double plan_get_limit_violation(const plan *p) { return p->viol; }
@@ -196,7 +198,7 @@ int plan_get_controls(const plan *p, double *tau, const double **acc)
 
 static void reset_results(plan *p)
 {
-    p->T = p->sway = p->mis = p->viol = NAN;
+    p->T = p->sway = p->skew = p->mis = p->viol = NAN;
     p->clear = INFINITY;
     p->iters = 0;
     p->solve_s = p->sim_s = p->verify_s = 0.0;
@@ -222,6 +224,11 @@ plan *plan_create(const plan_spec *spec)
         fail(p, PLAN_ERR_INPUT, "plan: trolley and hoist acceleration and velocity limits must be > 0");
         return p;
     }
+    for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+        if (plan_drives(s, q) && !(L->acc[q] > 0 && L->vel[q] > 0 && isfinite(plan_end_of(s, q)))) {
+            fail(p, PLAN_ERR_INPUT, "plan: a driven gantry axis needs acceleration and velocity limits > 0 and a finite end");
+            return p;
+        }
     p->sim = crane_sim_create(&s->params, s->rtol, s->atol);
     p->chk = crane_sim_create(&s->params, s->check_rtol, s->check_atol);
     if (!p->sim || !p->chk) {
@@ -248,10 +255,14 @@ static double state_scale(const plan *p, int i)
     int q = i % CRANE_NQ, rate = i >= CRANE_NQ;
     switch (q) {
     case CRANE_X_T:
-    case CRANE_L: {
+    case CRANE_L:
+    case CRANE_X_V:
+    case CRANE_Y_V: {
         double v = L->vel[q], a = L->acc[q];
         return rate ? v : fmax(v * v / a, 0.5);
     }
+    case CRANE_THETA_V:
+        return rate ? L->vel[q] : 0.1;
     case CRANE_R_X:
     case CRANE_R_Y:
         return rate ? r0 * w : r0;
@@ -262,23 +273,36 @@ static double state_scale(const plan *p, int i)
     }
 }
 
-/* the active state set */
+/* the active state set: planar x_T, l, r_x (and r_y, theta_s with
+ * full_state); a 3D move adds the driven gantry coordinates (the trolley's
+ * only when it moves) and the out-of-plane swing they excite */
 static void choose_states(plan *p)
 {
-    int full = p->s.full_state;
-    const double *x0 = p->s.x0;
+    const plan_spec *s = &p->s;
+    int full = s->full_state;
+    const double *x0 = s->x0;
     if (x0[CRANE_R_Y] != 0 || x0[CRANE_RATE(CRANE_R_Y)] != 0 || x0[CRANE_THETA_S] != 0 ||
         x0[CRANE_RATE(CRANE_THETA_S)] != 0)
         full = 1;
+    int dxv = plan_drives(s, CRANE_X_V), dyv = plan_drives(s, CRANE_Y_V), dth = plan_drives(s, CRANE_THETA_V);
+    /* y_v and yaw swing the spreader across the beam, so does x_v when the gantry is turned */
+    p->steer_y = dyv || dth || (dxv && x0[CRANE_THETA_V] != 0);
+    p->steer_th = dth && s->params.hoist != CRANE_HOIST_NONE;
+    if (p->steer_y || p->steer_th)
+        full = 1;
     int q[CRANE_NQ], nq = 0;
-    q[nq++] = CRANE_X_T;
+    if (plan_drives(s, CRANE_X_T))
+        q[nq++] = CRANE_X_T;
     q[nq++] = CRANE_L;
     q[nq++] = CRANE_R_X;
     if (full) {
         q[nq++] = CRANE_R_Y;
-        if (p->s.params.hoist != CRANE_HOIST_NONE)
+        if (s->params.hoist != CRANE_HOIST_NONE)
             q[nq++] = CRANE_THETA_S;
     }
+    for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+        if (plan_drives(s, g))
+            q[nq++] = g;
     p->na = 0;
     for (int i = 0; i < CRANE_NX; i++)
         p->apos[i] = -1;
@@ -288,10 +312,23 @@ static void choose_states(plan *p)
             p->apos[i] = p->na;
             p->A[p->na++] = i;
         }
-    p->nu = 2;
-    p->cu[0] = CRANE_X_T;
-    p->cu[1] = CRANE_L;
+    p->nu = 0;
+    if (plan_drives(s, CRANE_X_T))
+        p->cu[p->nu++] = CRANE_X_T;
+    p->cu[p->nu++] = CRANE_L;
+    for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+        if (plan_drives(s, g))
+            p->cu[p->nu++] = g;
 }
+
+/* jerk limit of motored coordinate q (0: none; the gantry has none) */
+static double jerk_of(const plan *p, int q)
+{
+    return q == CRANE_X_T ? p->s.jerk_trolley : q == CRANE_L ? p->s.jerk_hoist : 0.0;
+}
+
+/* coordinates with a range (trolley, cable); the gantry has none */
+static int has_range(int q) { return q == CRANE_X_T || q == CRANE_L; }
 
 /* Row walk: mode 0 counts rows/entries and (when p->irow) records the
  * structure and the row bounds; mode 1 computes g and Jacobian values from
@@ -425,6 +462,8 @@ static void walk(walker *w)
          * rows are x0. */
         for (int c = 0; c < nu; c++) {
             int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
+            if (!has_range(q))
+                continue;
             double sp = SCL(is_(p, k + 1, ap)), eps = 1e-3 * p->s.limits.vel[q];
             double p0 = vals ? node(w, k, ap) : 0, v0 = vals ? node(w, k, av) : 0;
             /* monotone segments: the first starting at rest, the last ending at
@@ -495,7 +534,7 @@ static void walk(walker *w)
     }
     /* jerk rows */
     for (int c = 0; c < nu; c++) {
-        double J = c == 0 ? p->s.jerk_trolley : p->s.jerk_hoist;
+        double J = jerk_of(p, p->cu[c]);
         if (!(J > 0))
             continue;
         double a = p->s.limits.acc[p->cu[c]];
@@ -606,24 +645,22 @@ static plan_result build(plan *p)
             double sc = state_scale(p, i);
             int q = i % CRANE_NQ, rate = i >= CRANE_NQ;
             double lo = -INF_BOUND, hi = INF_BOUND;
-            if (q == CRANE_X_T || q == CRANE_L) {
+            if (q < CRANE_NU) {
                 if (rate) {
                     lo = -L->vel[q] * (1.0 - VEL_MARGIN);
                     hi = -lo;
-                } else {
+                } else if (has_range(q)) {
                     range_of(p, q, &lo, &hi);
                 }
             }
             if (k + 1 == N) { /* the end: at rest over the target */
                 if (rate)
                     lo = hi = 0.0;
-                else if (q == CRANE_X_T)
-                    lo = hi = s->x_T1;
-                else if (q == CRANE_L)
-                    lo = hi = s->l1;
+                else if (q < CRANE_NU)
+                    lo = hi = plan_end_of(s, q);
                 else
                     lo = hi = 0.0;
-                if (q == CRANE_R_Y || q == CRANE_THETA_S) {
+                if ((q == CRANE_R_Y && !p->steer_y) || (q == CRANE_THETA_S && !p->steer_th)) {
                     /* out of the plane the trolley and hoist cannot act: the
                      * swing only has to decay into a box whose amplitude is
                      * half the sway tolerance (theta_s: at the corner radius) */
@@ -670,7 +707,7 @@ static int compute(plan *p, const double *z)
 {
     double t0 = rtg_now_s();
     const int N = p->N, na = p->na, nu = p->nu;
-    int xidx[CRANE_NX], uidx[2];
+    int xidx[CRANE_NX], uidx[CRANE_NU];
     for (int a = 0; a < na; a++)
         xidx[a] = p->A[a];
     for (int c = 0; c < nu; c++)
@@ -862,6 +899,9 @@ static void guess_controls(plan *p, double *z)
         double lu = fmin(lreq, fmin(l0, l1));
         double t1 = plan_bcb_time(lu - l0, aL, vL), t2 = plan_bcb_time(l1 - lu, aL, vL);
         double tt = plan_bcb_time(dx, aT, vT);
+        for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++) /* 3D: the slowest horizontal axis */
+            if (plan_drives(s, g))
+                tt = fmax(tt, plan_bcb_time(plan_end_of(s, g) - s->x0[g], L->acc[g], L->vel[g]));
         T0 = 1.2 * fmax(t1 + t2 + 0.5 * tt, fmax(tt + t1, tt + t2)) + 1.0;
         if (p->guess_high)
             T0 = 1.1 * (t1 + t2 + tt) + 2.0; /* hoist up, then cross, then lower: sequential */
@@ -872,28 +912,41 @@ static void guess_controls(plan *p, double *z)
     double tau = T0 / N;
     for (int k = 0; k < N; k++) {
         double t0 = k * tau, t1 = t0 + tau, uT, uL;
+        double ug[CRANE_NU] = {0, 0, 0, 0, 0}; /* 3D: the gantry axes, as the trolley */
         if (p->warm) {
             /* controls of the other plan in normalised time (segment averages) */
-            double acc[2] = {0, 0};
+            double acc[CRANE_NU] = {0, 0, 0, 0, 0};
             for (int j = 0; j < p->warm_N; j++) {
                 double o = overlap((double)k / N, (double)(k + 1) / N, (double)j / p->warm_N, (double)(j + 1) / p->warm_N);
-                for (int c = 0; c < 2; c++)
-                    acc[c] += o * p->warm_u[j * 2 + c];
+                for (int c = 0; c < p->nu; c++)
+                    acc[p->cu[c]] += o * p->warm_u[j * CRANE_NU + p->cu[c]];
             }
-            uT = acc[0] * N;
-            uL = acc[1] * N;
+            uT = acc[CRANE_X_T] * N;
+            uL = acc[CRANE_L] * N;
+            for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+                ug[g] = acc[g] * N;
         } else if (up) {
             double lu = fmin(lreq, fmin(l0, l1));
             double t1h = plan_bcb_time(lu - l0, aL, vL) * 1.1, t2h = plan_bcb_time(l1 - lu, aL, vL) * 1.1;
             double lag = p->guess_high ? 1.0 : 0.8; /* the trolley starts when the hoist is (nearly) up */
             uT = trap_int(dx, aT, t1h * lag, T0 - lag * (t1h + t2h), t0, t1) / tau;
             uL = (trap_int(lu - l0, aL, 0, t1h, t0, t1) + trap_int(l1 - lu, aL, T0 - t2h, t2h, t0, t1)) / tau;
+            for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+                if (plan_drives(s, g))
+                    ug[g] = trap_int(plan_end_of(s, g) - s->x0[g], L->acc[g], t1h * lag, T0 - lag * (t1h + t2h), t0,
+                                     t1) / tau;
         } else {
             uT = trap_int(dx, aT, 0, T0, t0, t1) / tau;
             uL = trap_int(l1 - l0, aL, 0, T0, t0, t1) / tau;
+            for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+                if (plan_drives(s, g))
+                    ug[g] = trap_int(plan_end_of(s, g) - s->x0[g], L->acc[g], 0, T0, t0, t1) / tau;
         }
-        z[iu(p, k, 0)] = fmax(-1.0, fmin(1.0, uT / aT));
-        z[iu(p, k, 1)] = fmax(-1.0, fmin(1.0, uL / aL));
+        for (int c = 0; c < p->nu; c++) {
+            int q = p->cu[c];
+            double u = q == CRANE_X_T ? uT : q == CRANE_L ? uL : ug[q];
+            z[iu(p, k, c)] = fmax(-1.0, fmin(1.0, u / L->acc[q]));
+        }
     }
 }
 
@@ -941,9 +994,10 @@ static plan_result precheck(plan *p)
     const plan_spec *s = &p->s;
     const crane_limits *L = &s->limits;
     const double *x0 = s->x0;
-    if (x0[CRANE_THETA_V] != 0 || x0[CRANE_RATE(CRANE_X_V)] != 0 || x0[CRANE_RATE(CRANE_Y_V)] != 0 ||
-        x0[CRANE_RATE(CRANE_THETA_V)] != 0)
-        return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry still with theta_v = 0 ([initial] theta_v_deg and gantry rates)");
+    if (x0[CRANE_RATE(CRANE_X_V)] != 0 || x0[CRANE_RATE(CRANE_Y_V)] != 0 || x0[CRANE_RATE(CRANE_THETA_V)] != 0)
+        return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry at rest at the start ([initial] v_x_v, v_y_v, v_theta_v_deg)");
+    if (!(fabs(x0[CRANE_THETA_V]) < M_PI / 4) || !(fabs(plan_end_of(s, CRANE_THETA_V)) < M_PI / 4))
+        return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry yaw within (-45, 45) deg at both ends");
     if (s->x_T1 < L->trolley_min || s->x_T1 > L->trolley_max)
         return fail(p, PLAN_ERR_INFEASIBLE,
                     "infeasible: target outside the trolley range: the container at x_c = %g m needs the trolley at x_T = %g m, "
@@ -1015,7 +1069,7 @@ static void exact_ends(plan *p)
     double tau = p->tau;
     for (int c = 0; c < p->nu; c++) {
         int q = p->cu[c];
-        double amax = p->s.limits.acc[q], xt = c == 0 ? p->s.x_T1 : p->s.l1;
+        double amax = p->s.limits.acc[q], xt = plan_end_of(&p->s, q);
         for (int pass = 0; pass < 8; pass++) {
             double x = p->s.x0[q], v = p->s.x0[CRANE_RATE(q)];
             for (int k = 0; k < N; k++) {
@@ -1080,12 +1134,14 @@ static double limit_excess(const plan *p, char *what, size_t wlen, int *bad)
     } while (0)
     for (int c = 0; c < p->nu; c++) {
         int q = p->cu[c];
-        double lo, hi;
-        range_of(p, q, &lo, &hi);
+        static const char *const axis[CRANE_NU] = {"gantry X", "gantry Y", "gantry yaw", "trolley", "hoist"};
+        double lo = -INFINITY, hi = INFINITY;
+        if (has_range(q))
+            range_of(p, q, &lo, &hi);
         double amax = L->acc[q], vmax = L->vel[q];
         double tol_x = p->s.constr_tol * state_scale(p, q), tol_v = p->s.constr_tol * vmax, tol_a = 1e-9 * amax;
-        double J = c == 0 ? p->s.jerk_trolley : p->s.jerk_hoist;
-        const char *nm = c == 0 ? "trolley" : "hoist";
+        double J = jerk_of(p, q);
+        const char *nm = axis[q];
         char buf[64];
         for (int k = 0; k < N; k++) {
             double u = p->acc[k * CRANE_NU + q];
@@ -1101,9 +1157,11 @@ static double limit_excess(const plan *p, char *what, size_t wlen, int *bad)
                 xmin = fmin(xmin, xe);
                 xmax = fmax(xmax, xe);
             }
-            snprintf(buf, sizeof buf, "%s range", c == 0 ? "trolley" : "cable");
-            EXCESS(lo - xmin, tol_x, buf, k);
-            EXCESS(xmax - hi, tol_x, buf, k);
+            if (has_range(q)) {
+                snprintf(buf, sizeof buf, "%s range", q == CRANE_X_T ? "trolley" : "cable");
+                EXCESS(lo - xmin, tol_x, buf, k);
+                EXCESS(xmax - hi, tol_x, buf, k);
+            }
             if (J > 0) {
                 double um = k > 0 ? p->acc[(k - 1) * CRANE_NU + q] : 0;
                 snprintf(buf, sizeof buf, "%s jerk", nm);
@@ -1114,7 +1172,7 @@ static double limit_excess(const plan *p, char *what, size_t wlen, int *bad)
             }
         }
         double xe = p->mot[(N * p->nu + c) * 2], ve = p->mot[(N * p->nu + c) * 2 + 1];
-        double xt = c == 0 ? p->s.x_T1 : p->s.l1;
+        double xt = plan_end_of(&p->s, q);
         snprintf(buf, sizeof buf, "%s end position", nm);
         EXCESS(fabs(xe - xt), tol_x, buf, N - 1);
         snprintf(buf, sizeof buf, "%s end speed", nm);
@@ -1359,7 +1417,13 @@ static void choose_steps(plan *p)
     p->warm = 0;
     guess_controls(p, p->zg);
     p->warm = warm;
-    double tau = p->zg[0] * p->sT / p->N, n = ceil(tau / p->s.rk4_step - 1e-9);
+    /* 3D: half the step. Off the plane the radial and tangential damping
+     * differ (D_r, D_alpha) and the split turns with the swing's direction,
+     * fast where the swing is small (the end of the move): RK4's error at the
+     * 0.1 s step was 0.7 mm of residual sway on the re-flight (gantry X and
+     * Y with the trolley, D0 = 14 m), 3e-5 m at 0.05 s */
+    double h = plan_is_3d(&p->s) ? 0.5 * p->s.rk4_step : p->s.rk4_step;
+    double tau = p->zg[0] * p->sT / p->N, n = ceil(tau / h - 1e-9);
     p->rk4_n = n < 1 ? 1 : n > 10000 ? 10000 : (int)n;
     if (p->rk4_n % p->nsamp)
         p->rk4_n += p->nsamp - p->rk4_n % p->nsamp;
@@ -1391,15 +1455,12 @@ plan_result plan_set_guess(plan *p, const plan *from)
 {
     if (!from || !from->have_sol)
         return fail(p, PLAN_ERR_INPUT, "plan: warm start needs a solved plan");
-    double *u = rtg_realloc(p->warm_u, sizeof(double) * 2 * (size_t)from->N);
+    double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)from->N);
     if (!u)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     p->warm_u = u;
     p->warm_N = from->N;
-    for (int k = 0; k < from->N; k++) {
-        u[2 * k] = from->acc[k * CRANE_NU + CRANE_X_T];
-        u[2 * k + 1] = from->acc[k * CRANE_NU + CRANE_L];
-    }
+    memcpy(u, from->acc, sizeof(double) * CRANE_NU * (size_t)from->N);
     /* multipliers, usable when the layouts agree (checked again at the solve) */
     rtg_free(p->warm_lam);
     rtg_free(p->warm_zl);
@@ -1565,12 +1626,29 @@ static plan_result extract_and_verify(plan *p)
         double rx = xe[CRANE_R_X], ry = xe[CRANE_R_Y], vx = xe[CRANE_RATE(CRANE_R_X)], vy = xe[CRANE_RATE(CRANE_R_Y)];
         p->sway = sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
         p->mis = fabs(p->s.target - st.p_end[0]);
+        p->skew = 0.0;
+        int d3 = plan_is_3d(&p->s);
+        if (d3)
+            p->mis = hypot(p->s.target - st.p_end[0], p->s.target_y - st.p_end[1]);
+        if (p->apos[CRANE_THETA_S] >= 0) {
+            /* amplitude of the spreader's yaw oscillation left at T: its
+             * frequency from the model's exact Jacobian at the end state */
+            double J[CRANE_NX * CRANE_NX], u0[CRANE_NU] = {0, 0, 0, 0, 0}, xd[CRANE_NX];
+            double th = xe[CRANE_THETA_S], vth = xe[CRANE_RATE(CRANE_THETA_S)], om2 = 0;
+            if (crane_rhs_jac(&p->s.params, xe, u0, xd, J, NULL) == 0)
+                om2 = -J[CRANE_RATE(CRANE_THETA_S) * CRANE_NX + CRANE_THETA_S];
+            p->skew = om2 > 0 ? sqrt(th * th + vth * vth / om2) : fabs(th) + (vth != 0 ? INFINITY : 0);
+        }
         p->clear = st.min_clear;
         if (bad)
             r = fail(p, PLAN_ERR_CHECK, "verification failed: %s", what);
         else if (!(p->sway <= p->s.sway_tolerance))
             r = fail(p, PLAN_ERR_CHECK, "verification failed: residual sway %.3g m above move.sway_tolerance = %g m",
                      p->sway, p->s.sway_tolerance);
+        else if (d3 && !(p->skew <= p->s.skew_tolerance))
+            r = fail(p, PLAN_ERR_CHECK,
+                     "verification failed: residual skew %.3g deg above move.skew_tolerance_deg = %g deg",
+                     p->skew * 180.0 / M_PI, p->s.skew_tolerance * 180.0 / M_PI);
         else if (!(p->mis <= p->s.landing_tolerance))
             r = fail(p, PLAN_ERR_CHECK,
                      "verification failed: misalignment %.3g m above move.landing_tolerance = %g m", p->mis,
@@ -1842,6 +1920,8 @@ void plan_write_json(const plan *p, FILE *f, const char *status_text)
     rtg_json_num(&j, "T", p->T, 10);
     rtg_json_num(&j, "T_rigid", p->T_rigid, 10);
     rtg_json_num(&j, "residual_sway_m", p->sway, 10);
+    if (plan_is_3d(&p->s))
+        rtg_json_num(&j, "residual_skew_deg", p->skew * 180.0 / M_PI, 10);
     rtg_json_num(&j, "misalignment_m", p->mis, 10);
     if (p->s.nstack > 0)
         rtg_json_num(&j, "min_stack_clearance_m", p->clear, 10);
@@ -1875,11 +1955,17 @@ void plan_write_case(const plan *p, FILE *f)
             (unsigned)P->hoist < 3 ? hoist[P->hoist] : "none", P->g);
     fprintf(f, "[limits]\ntrolley_acc = %.17g\ntrolley_vel = %.17g\nhoist_acc = %.17g\nhoist_vel = %.17g\n",
             L->acc[CRANE_X_T], L->vel[CRANE_X_T], L->acc[CRANE_L], L->vel[CRANE_L]);
+    if (plan_is_3d(s))
+        fprintf(f, "gantry_acc = %.17g\ngantry_vel = %.17g\nyaw_acc_deg = %.17g\nyaw_vel_deg = %.17g\n", L->acc[CRANE_X_V],
+                L->vel[CRANE_X_V], L->acc[CRANE_THETA_V] * 180.0 / M_PI, L->vel[CRANE_THETA_V] * 180.0 / M_PI);
     fprintf(f, "cable_min = %.17g\ncable_max = %.17g\ntrolley_min = %.17g\ntrolley_max = %.17g\n\n", L->cable_min,
             L->cable_max, L->trolley_min, L->trolley_max);
     fprintf(f, "[initial]\nx_v = %.17g\ny_v = %.17g\nx_T = %.17g\nl = %.17g\nr_x = %.17g\nr_y = %.17g\n",
             s->x0[CRANE_X_V], s->x0[CRANE_Y_V], s->x0[CRANE_X_T], s->x0[CRANE_L], s->x0[CRANE_R_X], s->x0[CRANE_R_Y]);
     fprintf(f, "theta_s_deg = %.17g\n", s->x0[CRANE_THETA_S] * 180.0 / M_PI);
+    int d3 = plan_is_3d(s);
+    if (d3 || s->x0[CRANE_THETA_V] != 0)
+        fprintf(f, "theta_v_deg = %.17g\n", s->x0[CRANE_THETA_V] * 180.0 / M_PI);
     static const char *rate[] = {NULL, NULL, NULL, "v_x_T", "v_l", "v_r_x", "v_r_y", NULL};
     for (int q = 0; q < CRANE_NQ; q++)
         if (rate[q] && s->x0[CRANE_RATE(q)] != 0)
@@ -1887,9 +1973,26 @@ void plan_write_case(const plan *p, FILE *f)
     fprintf(f, "\n[inputs]\n");
     write_profile(f, "x_T", p, CRANE_X_T);
     write_profile(f, "l", p, CRANE_L);
+    if (d3) {
+        static const char *const gk[3] = {"x_v", "y_v", "theta_v_deg"};
+        for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+            if (plan_drives(s, q)) {
+                /* theta_v_deg: the profile in deg/s^2 */
+                fprintf(f, "%s = ", gk[q]);
+                double sc = q == CRANE_THETA_V ? 180.0 / M_PI : 1.0;
+                for (int k = 0; k < p->N; k++)
+                    fprintf(f, "%s%.17g for %.17g", k ? ", " : "", p->acc[k * CRANE_NU + q] * sc, p->tau);
+                fputc('\n', f);
+            }
+    }
     fprintf(f, "\n[move]\ntarget = %.17g\nd0 = %.17g\ncable_start = %.17g\ncable_end = %.17g\n", s->target,
             s->x0[CRANE_X_V] + s->x0[CRANE_X_T] - s->target, s->x0[CRANE_L], s->l1);
-    fprintf(f, "landing_tolerance = %.17g\nsway_tolerance = %.17g\n\n", s->landing_tolerance, s->sway_tolerance);
+    fprintf(f, "landing_tolerance = %.17g\nsway_tolerance = %.17g\n", s->landing_tolerance, s->sway_tolerance);
+    if (d3)
+        fprintf(f, "gantry_d0 = %.17g\ntarget_y = %.17g\ntheta_v_end_deg = %.17g\nskew_tolerance_deg = %.17g\n",
+                s->x0[CRANE_X_V] - plan_end_of(s, CRANE_X_V), s->target_y, plan_end_of(s, CRANE_THETA_V) * 180.0 / M_PI,
+                s->skew_tolerance * 180.0 / M_PI);
+    fputc('\n', f);
     fprintf(f, "[sim]\nt_end = %.17g\ndt_out = %.17g\nrtol = %.17g\natol = %.17g\n", p->T, s->dt_out, s->check_rtol,
             s->check_atol);
 }

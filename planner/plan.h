@@ -81,6 +81,12 @@ typedef struct plan_spec {
     double l1;               /* cable at the end, m */
     double target;           /* container centre x_c, global X, m (misalignment reference) */
     double landing_tolerance, sway_tolerance; /* m */
+    /* 3D moves (issue 17): the gantry's end pose, NAN = where it starts (a
+     * still axis; the planar move has all three NAN). plan_spec_set_move3d
+     * sets them with x_T1 and target_y from the container's position. */
+    double x_v1, y_v1, theta_v1;  /* m, m, rad */
+    double target_y;         /* container centre, global Y, m (NAN: the trolley's end Y) */
+    double skew_tolerance;   /* residual skew, rad (0.1 deg) */
     /* [plan] options */
     int segments;            /* N, shooting segments (40) */
     int samples;             /* stack-clearance samples per segment (4) */
@@ -131,8 +137,31 @@ plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size
 void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_start,
                         double cable_end);
 
-/* Rigid-body lower bound: trolley and hoist each bang-coast-bang under their
- * own acceleration and velocity limits, swing ignored; max of the two. */
+/* 3D move (issue 17): the container centre at global (target, target_y)
+ * (target_y NAN: the gantry stays at its Y), the trolley starting at
+ * global X = target + d0 (as plan_spec_set_move, along the beam at the
+ * start yaw: x_T0 = (target + d0 - x_v0) / cos theta_v0), the gantry
+ * travelling gantry_d0 along X (x_v1 = x_v0 - gantry_d0, as d0: start =
+ * end + d0) and yawing from x0[CRANE_THETA_V] to theta_v1 (rad); the
+ * trolley's end x_T1 = (target - x_v1) / cos theta_v1 and the gantry's end
+ * y_v1 = target_y - x_T1 sin theta_v1 put it over the container. With
+ * gantry_d0 = 0, theta_v1 = theta_v0 = 0 and target_y NAN this is
+ * plan_spec_set_move. */
+void plan_spec_set_move3d(plan_spec *s, double target, double target_y, double d0, double gantry_d0,
+                          double theta_v1, double cable_start, double cable_end);
+
+/* End value of motored coordinate q (CRANE_X_V .. CRANE_L) of the move. */
+double plan_end_of(const plan_spec *s, int q);
+/* 1 if the move drives coordinate q: the hoist always, a gantry axis when
+ * its end differs from its start, the trolley when it moves or no gantry
+ * axis does (a still drive stays still: it is not used to damp sway). */
+int plan_drives(const plan_spec *s, int q);
+/* 1 if a gantry axis moves (a 3D move). */
+int plan_is_3d(const plan_spec *s);
+
+/* Rigid-body lower bound: every driven axis (trolley, hoist, gantry X, Y,
+ * yaw) bang-coast-bang under its own acceleration and velocity limits,
+ * swing ignored; max over the axes. */
 double plan_rigid_time(const plan_spec *s);
 /* Minimum time of a rest-to-rest double integrator over distance d. */
 double plan_bcb_time(double d, double acc, double vel);
@@ -160,7 +189,8 @@ plan_result plan_solve(plan *p);
 double plan_get_T(const plan *p);
 double plan_get_T_rigid(const plan *p);
 double plan_get_residual_sway(const plan *p);  /* m, from the verification re-simulation */
-double plan_get_misalignment(const plan *p);   /* m, |x_c - x_s(T)| */
+double plan_get_residual_skew(const plan *p);  /* rad, amplitude sqrt(theta_s^2 + (theta_s'/w)^2) at T */
+double plan_get_misalignment(const plan *p);   /* m, |x_c - x_s(T)| (3D: horizontal distance) */
 double plan_get_min_clearance(const plan *p);  /* m above the stacks (+inf without stacks) */
 double plan_get_limit_violation(const plan *p);/* largest limit excess, >= 0 */
 int plan_get_iterations(const plan *p);

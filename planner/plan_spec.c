@@ -163,6 +163,8 @@ void plan_spec_default(plan_spec *s)
     s->target = 0.0;
     s->landing_tolerance = 0.025;
     s->sway_tolerance = 0.001;
+    s->x_v1 = s->y_v1 = s->theta_v1 = s->target_y = NAN;
+    s->skew_tolerance = 0.1 * M_PI / 180.0;
     s->segments = 40;
     s->samples = 4;
     s->tol = 1e-5;
@@ -189,6 +191,12 @@ void plan_spec_default(plan_spec *s)
 
 void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_start, double cable_end)
 {
+    if (plan_is_3d(s) || s->x0[CRANE_THETA_V] != 0.0) {
+        /* a 3D move: keep its gantry travel, yaw and Y target */
+        plan_spec_set_move3d(s, target, s->target_y, d0, s->x0[CRANE_X_V] - plan_end_of(s, CRANE_X_V),
+                             plan_end_of(s, CRANE_THETA_V), cable_start, cable_end);
+        return;
+    }
     /* gantry still, theta_v = 0: trolley global X = x_v + x_T; the trolley
      * starts at global X = target + d0 (crane_move: D_x = x_c - x_T0 = -d0) */
     double x_v = s->x0[CRANE_X_V];
@@ -197,6 +205,54 @@ void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_sta
     s->x_T1 = target - x_v;
     s->x0[CRANE_L] = cable_start;
     s->l1 = cable_end;
+}
+
+void plan_spec_set_move3d(plan_spec *s, double target, double target_y, double d0, double gantry_d0,
+                          double theta_v1, double cable_start, double cable_end)
+{
+    double xv0 = s->x0[CRANE_X_V], yv0 = s->x0[CRANE_Y_V], th0 = s->x0[CRANE_THETA_V];
+    double xv1 = xv0 - gantry_d0;
+    s->target = target;
+    s->x0[CRANE_X_T] = (target + d0 - xv0) / cos(th0);
+    s->x_T1 = (target - xv1) / cos(theta_v1);
+    s->x0[CRANE_L] = cable_start;
+    s->l1 = cable_end;
+    s->x_v1 = xv1 != xv0 ? xv1 : NAN;
+    s->theta_v1 = theta_v1 != th0 ? theta_v1 : NAN;
+    double yv1 = isnan(target_y) ? yv0 : target_y - s->x_T1 * sin(theta_v1);
+    s->y_v1 = yv1 != yv0 ? yv1 : NAN;
+    s->target_y = isnan(target_y) ? yv0 + s->x_T1 * sin(theta_v1) : target_y;
+}
+
+double plan_end_of(const plan_spec *s, int q)
+{
+    switch (q) {
+    case CRANE_X_T: return s->x_T1;
+    case CRANE_L: return s->l1;
+    case CRANE_X_V: return isnan(s->x_v1) ? s->x0[CRANE_X_V] : s->x_v1;
+    case CRANE_Y_V: return isnan(s->y_v1) ? s->x0[CRANE_Y_V] : s->y_v1;
+    case CRANE_THETA_V: return isnan(s->theta_v1) ? s->x0[CRANE_THETA_V] : s->theta_v1;
+    default: return NAN;
+    }
+}
+
+int plan_is_3d(const plan_spec *s)
+{
+    for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+        if (plan_end_of(s, q) != s->x0[q])
+            return 1;
+    return 0;
+}
+
+int plan_drives(const plan_spec *s, int q)
+{
+    if (q == CRANE_L)
+        return 1;
+    if (q == CRANE_X_T)
+        return s->x_T1 != s->x0[CRANE_X_T] || !plan_is_3d(s);
+    if (q >= CRANE_X_V && q <= CRANE_THETA_V)
+        return plan_end_of(s, q) != s->x0[q];
+    return 0;
 }
 
 double plan_bcb_time(double d, double acc, double vel)
@@ -213,7 +269,14 @@ double plan_rigid_time(const plan_spec *s)
 {
     double tt = plan_bcb_time(s->x_T1 - s->x0[CRANE_X_T], s->limits.acc[CRANE_X_T], s->limits.vel[CRANE_X_T]);
     double th = plan_bcb_time(s->l1 - s->x0[CRANE_L], s->limits.acc[CRANE_L], s->limits.vel[CRANE_L]);
-    return tt > th ? tt : th;
+    double t = tt > th ? tt : th;
+    for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+        if (plan_drives(s, q)) {
+            double tg = plan_bcb_time(plan_end_of(s, q) - s->x0[q], s->limits.acc[q], s->limits.vel[q]);
+            if (tg > t)
+                t = tg;
+        }
+    return t;
 }
 
 static int add_stack(plan_spec *s, double a, double b, double h, char *err, size_t errlen, const char *where)
@@ -336,6 +399,35 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     /* the move defines the start unless [initial] names it (as the model does) */
     double xT0 = s->x0[CRANE_X_T], l0 = s->x0[CRANE_L];
     plan_spec_set_move(s, mv->target, mv->d0, mv->cable_start, mv->cable_end);
+    {
+        /* a 3D move (issue 17): [move] gantry_d0, target_y, theta_v_end_deg (read by the model) */
+        double gd0 = mv->gantry_d0, ty = mv->target_y, th1 = mv->theta_v_end;
+        if (!isfinite(gd0)) {
+            crane_case_fail(c, "move", "gantry_d0", "must be a finite distance in m");
+            goto bad;
+        }
+        if (crane_case_given(c, "move", "target_y") && !isfinite(ty)) {
+            crane_case_fail(c, "move", "target_y", "must be a finite position in m");
+            goto bad;
+        }
+        if (isnan(th1))
+            th1 = s->x0[CRANE_THETA_V];
+        if (!(fabs(th1) < M_PI / 4)) {
+            crane_case_fail(c, "move", "theta_v_end_deg", "must be within (-45, 45) deg");
+            goto bad;
+        }
+        if (!(fabs(s->x0[CRANE_THETA_V]) < M_PI / 4)) {
+            crane_case_fail(c, "initial", "theta_v_deg", "the planner needs a start yaw within (-45, 45) deg");
+            goto bad;
+        }
+        if (!(mv->skew_tolerance < M_PI / 2)) {
+            crane_case_fail(c, "move", "skew_tolerance_deg", "must be below 90 deg");
+            goto bad;
+        }
+        s->skew_tolerance = mv->skew_tolerance;
+        if (gd0 != 0.0 || !isnan(ty) || th1 != s->x0[CRANE_THETA_V] || s->x0[CRANE_THETA_V] != 0.0)
+            plan_spec_set_move3d(s, mv->target, ty, mv->d0, gd0, th1, mv->cable_start, mv->cable_end);
+    }
     if (crane_case_given(c, "initial", "x_T"))
         s->x0[CRANE_X_T] = xT0;
     if (crane_case_given(c, "initial", "l"))
