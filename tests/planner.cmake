@@ -77,6 +77,25 @@ add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini pla
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
 
+# 3D moves (issue 17): see tests/test_plan.c for what each checks
+add_test(NAME plan_3d_move COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini)
+add_test(NAME plan_3d_gantry_y COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.target_y=10)
+add_test(NAME plan_3d_yaw COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.theta_v_end_deg=5)
+add_test(NAME plan_3d_gantry_x_trolley COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.gantry_d0=6
+         move.target_y=20 move.theta_v_end_deg=-4)
+# symmetry: trolley-limited (cable_end = 6 m: the hoist needs 8.9 s) and hoist-limited
+add_test(NAME plan_3d_sym_d14 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 14 move.cable_end=6)
+add_test(NAME plan_3d_sym_d8 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 8)
+add_test(NAME plan_3d_combined COMMAND test_plan combined ${PLAN_CASES}/plan_3d.ini)
+add_test(NAME plan_3d_cables COMMAND test_plan cables ${PLAN_CASES}/plan_3d.ini)
+add_test(NAME plan_3d_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/plan_3d.ini plan.segments=6 plan.samples=3)
+# gantry X with a stack and jerk limits: the stack rows' relief curves so much
+# that the central difference at the default step 1e-5 is off by ~8e-5
+# (truncation: 7.5e-7 at 1e-6), so this one uses the step 1e-6
+add_test(NAME plan_3d_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_3d.ini plan.segments=6
+         plan.samples=3 move.gantry_d0=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2 "plan.stacks=-5 -3 2.6")
+set_tests_properties(plan_3d_jacobian_stack_jerk PROPERTIES ENVIRONMENT RTG_FD_H=1e-6)
+
 # infeasible requests: exit 1 or 2 with a message naming the cause, no plan written
 set(PLAN_NOFILE ${CMAKE_CURRENT_BINARY_DIR}/plan_infeasible.csv)
 function(plan_expect name re)
@@ -89,6 +108,7 @@ plan_expect(plan_cli_cable_end "cable_end.*outside the cable range" ${PLAN_CASES
 plan_expect(plan_cli_stack_too_high "higher than the hoist can clear" ${PLAN_CASES}/ch7.ini --set "plan.stacks=3 6 7")
 plan_expect(plan_cli_bad_key "plan.*segmentz|segmentz" ${PLAN_CASES}/ch7.ini --set plan.segmentz=3)
 plan_expect(plan_cli_bad_stacks "stack" ${PLAN_CASES}/ch7.ini --set "plan.stacks=3 x 7")
+plan_expect(plan_cli_3d_yaw_range "theta_v_end_deg" ${PLAN_CASES}/plan_3d.ini --set move.theta_v_end_deg=50)
 
 add_test(NAME plan_batch20 COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DMOVES=${PLAN_CASES}/moves20.csv
          -DCASE=${PLAN_CASES}/ch7.ini -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch20_summary.csv

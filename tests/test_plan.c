@@ -37,6 +37,27 @@
  *     upper side allows for the planner's N = 40 piecewise-constant controls
  *     (about 0.18 % above the continuous optimum at these D0) and fails a
  *     planner that lost a further ~0.02 %.
+ * 3D moves (issue 17):
+ *   test_plan move3d CASE [--set ...]    a 3D move: optimal; re-flown
+ *     independently (every coordinate integrated, CVODES rtol 1e-11) the
+ *     sway sqrt(r_x^2 + r_y^2 + (r_x'^2 + r_y'^2)/omega^2) below
+ *     move.sway_tolerance, the misalignment (horizontal distance to
+ *     (target, target_y)) below 1 mm, the largest |theta_s| over 30 s after
+ *     T with the drives still below move.skew_tolerance_deg; every drive's
+ *     acceleration and speed limit at every output sample to 1e-9; T >=
+ *     each driven axis's rigid time (closed form written here)
+ *   test_plan sym CASE D0 [--set ...]    symmetry: the trolley-only move of
+ *     D0 with the trolley's limits set to the gantry's, and the gantry-only
+ *     move (gantry_d0 = D0, trolley still): the same dynamics (p_T = x_v +
+ *     x_T at theta_v = 0), so the same time optimum, |T_g / T_t - 1| <= 1e-5
+ *     (each is solved to ~1e-6); the gantry plan never drives the trolley
+ *   test_plan combined CASE [--set ...]  a gantry + trolley + hoist move:
+ *     T >= every single axis's rigid time and T < their sum (the axes
+ *     one after another), time saved printed
+ *   test_plan cables CASE [--set ...]    a move with yaw planned on the MCM
+ *     and re-flown on the four-cable multibody model ([crane] model =
+ *     cables): the largest |theta_s| over 30 s after T below
+ *     move.skew_tolerance_deg
  * Exit 0 on success; a failure prints which check and the numbers.
  */
 #include <math.h>
@@ -343,18 +364,247 @@ static int test_answer(const char *path, double d0, const char *file, int nset, 
     return failures ? 1 : 0;
 }
 
+/* ---- 3D moves (issue 17) ---------------------------------------------- */
+static const char *const axis_name[CRANE_NU] = {"gantry X", "gantry Y", "gantry yaw", "trolley", "hoist"};
+
+static int sample_limits3d(void *user, const crane_sample *smp)
+{
+    lim_check *lc = user;
+    const crane_limits *L = &lc->s->limits;
+    char nm[64];
+    for (int q = 0; q < CRANE_NU; q++) {
+        snprintf(nm, sizeof nm, "%s acceleration", axis_name[q]);
+        excess(lc, fabs(smp->u[q]) - L->acc[q] * (1 + 1e-9), nm, smp->t);
+        snprintf(nm, sizeof nm, "%s velocity", axis_name[q]);
+        excess(lc, fabs(smp->x[CRANE_RATE(q)]) - L->vel[q], nm, smp->t);
+    }
+    return sample_limits(user, smp);
+}
+
+/* independent re-flight of a 3D plan, all eight coordinates, then 30 s with
+ * the drives still: end sway, misalignment, the largest |theta_s| after T */
+static void refly3d(plan *p, double *sway, double *mis, double *skew, double xend[CRANE_NX])
+{
+    const plan_spec *s = plan_get_spec(p);
+    double tau;
+    const double *acc;
+    int N = plan_get_controls(p, &tau, &acc);
+    crane_sim *sim = crane_sim_create(&s->params, 1e-11, 1e-13);
+    double x[CRANE_NX], x1[CRANE_NX], xs[CRANE_NX * 60], u0[CRANE_NU] = {0, 0, 0, 0, 0};
+    memcpy(x, s->x0, sizeof x);
+    *sway = *mis = *skew = INFINITY;
+    for (int k = 0; k < N; k++) {
+        if (crane_sim_propagate(sim, x, acc + (size_t)k * CRANE_NU, NULL, tau, 1, x1, NULL, NULL, NAN, NULL) !=
+            CRANE_OK) {
+            fprintf(stderr, "re-flight failed: %s\n", crane_sim_error(sim));
+            crane_sim_free(sim);
+            return;
+        }
+        memcpy(x, x1, sizeof x);
+    }
+    double w2 = s->params.g / x[CRANE_L], ps[3];
+    double rx = x[CRANE_R_X], vx = x[CRANE_RATE(CRANE_R_X)], ry = x[CRANE_R_Y], vy = x[CRANE_RATE(CRANE_R_Y)];
+    *sway = sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
+    crane_spreader(&s->params, x, ps, NULL, NULL);
+    *mis = hypot(s->target - ps[0], s->target_y - ps[1]);
+    memcpy(xend, x, sizeof x);
+    /* the motored rates are zero at T to the planner's accuracy: set them
+     * exactly still for the free flight after the move */
+    for (int q = 0; q < CRANE_NU; q++)
+        x[CRANE_RATE(q)] = 0.0;
+    double sk = fabs(x[CRANE_THETA_S]);
+    if (crane_sim_propagate(sim, x, u0, NULL, 30.0, 60, xs, NULL, NULL, NAN, NULL) == CRANE_OK) {
+        for (int j = 0; j < 60; j++)
+            sk = fmax(sk, fabs(xs[j * CRANE_NX + CRANE_THETA_S]));
+        *skew = sk;
+    }
+    fprintf(stderr,
+            "  re-flight: x_v %.6f, y_v %.6f, theta_v %.6f deg, x_T %.6f, l %.6f; sway %.3g m, misalignment %.3g m, "
+            "max |theta_s| after T %.3g deg\n",
+            x[CRANE_X_V], x[CRANE_Y_V], x[CRANE_THETA_V] * 180 / M_PI, x[CRANE_X_T], x[CRANE_L], *sway, *mis,
+            *skew * 180 / M_PI);
+    crane_sim_free(sim);
+}
+
+static double axis_rigid(const plan_spec *s, int q)
+{
+    return rigid_axis_time(plan_end_of(s, q) - s->x0[q], s->limits.acc[q], s->limits.vel[q]);
+}
+
+static int test_move3d(const char *path, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    CHECK(plan_is_3d(&s), "the case is not a 3D move");
+    plan *p = solve(&s);
+    CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
+    if (!p || plan_status(p) != PLAN_OPTIMAL) {
+        plan_free(p);
+        return 1;
+    }
+    double T = plan_get_T(p);
+    double sway, mis, skew, xe[CRANE_NX];
+    refly3d(p, &sway, &mis, &skew, xe);
+    /* the rigid time of the distance each axis travelled on the re-flight
+     * (the planned end is exact only to the NLP's accuracy, ~1e-7 m, which
+     * at full speed is ~1e-7 s: more than the 1e-9 relative allowed here) */
+    for (int q = 0; q < CRANE_NU; q++) {
+        double tq = rigid_axis_time(xe[q] - s.x0[q], s.limits.acc[q], s.limits.vel[q]);
+        CHECK(T >= tq * (1 - 1e-9), "T = %.9f s below the %s's rigid time %.9f s", T, axis_name[q], tq);
+    }
+    CHECK(sway < s.sway_tolerance, "residual sway %.3g m >= %.3g m", sway, s.sway_tolerance);
+    CHECK(mis < 1e-3, "misalignment %.3g m >= 1 mm", mis);
+    CHECK(skew < s.skew_tolerance, "residual skew %.3g deg >= %.3g deg", skew * 180 / M_PI,
+          s.skew_tolerance * 180 / M_PI);
+    lim_check lc = {&s, 0.0, "none", INFINITY, 0};
+    CHECK(plan_trajectory(p, sample_limits3d, &lc) == PLAN_OPTIMAL, "trajectory: %s", plan_error(p));
+    fprintf(stderr, "  limits: %d samples, worst excess %.3g (%s)\n", lc.n, lc.worst, lc.what);
+    CHECK(lc.worst <= 1e-9, "limit exceeded by %.3g: %s", lc.worst, lc.what);
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
+static int test_sym(const char *path, double d0, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    plan_spec t = s, g = s;
+    /* trolley-only: the trolley gets the gantry's limits */
+    t.limits.acc[CRANE_X_T] = s.limits.acc[CRANE_X_V];
+    t.limits.vel[CRANE_X_T] = s.limits.vel[CRANE_X_V];
+    plan_spec_set_move(&t, s.target, d0, s.x0[CRANE_L], s.l1);
+    /* gantry-only: the gantry travels d0, the trolley stays where it starts */
+    plan_spec_set_move3d(&g, s.target, NAN, d0, d0, 0.0, s.x0[CRANE_L], s.l1);
+    CHECK(!plan_is_3d(&t) && plan_is_3d(&g) && !plan_drives(&g, CRANE_X_T), "set-up: not a trolley-only and a gantry-only move");
+    CHECK(fabs(g.x_T1 - g.x0[CRANE_X_T]) < 1e-12, "set-up: the gantry-only move moves the trolley");
+    fprintf(stderr, "trolley-only (trolley at the gantry's limits %g m/s^2, %g m/s), D0 = %g m:\n",
+            t.limits.acc[CRANE_X_T], t.limits.vel[CRANE_X_T], d0);
+    plan *pt = solve(&t);
+    fprintf(stderr, "gantry-only, gantry_d0 = %g m:\n", d0);
+    plan *pg = solve(&g);
+    int ok = pt && pg && plan_status(pt) == PLAN_OPTIMAL && plan_status(pg) == PLAN_OPTIMAL;
+    CHECK(ok, "plans not optimal: %s / %s", pt ? plan_error(pt) : "no memory", pg ? plan_error(pg) : "no memory");
+    if (ok) {
+        double Tt = plan_get_T(pt), Tg = plan_get_T(pg), rel = Tg / Tt - 1;
+        double Tr = plan_get_T_rigid(pt);
+        fprintf(stderr, "  T trolley %.9f s, T gantry %.9f s: T_g / T_t - 1 = %+.3e (allowed 1e-5); T_rigid %.6f s\n",
+                Tt, Tg, rel, Tr);
+        CHECK(fabs(rel) <= 1e-5, "gantry-only T %.9f s differs from trolley-only T %.9f s by %.3e", Tg, Tt, rel);
+        double tau;
+        const double *acc;
+        int N = plan_get_controls(pg, &tau, &acc), moved = 0;
+        for (int k = 0; k < N; k++) {
+            CHECK(acc[k * CRANE_NU + CRANE_X_T] == 0.0, "the gantry-only plan drives the trolley (segment %d)", k);
+            moved |= acc[k * CRANE_NU + CRANE_X_V] != 0.0;
+        }
+        CHECK(moved, "the gantry-only plan does not drive the gantry");
+    }
+    plan_free(pt);
+    plan_free(pg);
+    return failures ? 1 : 0;
+}
+
+static int test_combined(const char *path, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    double sum = 0, mx = 0;
+    int n = 0;
+    for (int q = 0; q < CRANE_NU; q++) {
+        double tq = axis_rigid(&s, q);
+        if (tq > 0) {
+            fprintf(stderr, "  %s alone (rigid): %.6f s\n", axis_name[q], tq);
+            sum += tq;
+            mx = fmax(mx, tq);
+            n++;
+        }
+    }
+    CHECK(n >= 3 && plan_drives(&s, CRANE_X_T) && plan_drives(&s, CRANE_L) &&
+              (plan_drives(&s, CRANE_X_V) || plan_drives(&s, CRANE_Y_V)),
+          "the case is not a gantry + trolley + hoist move");
+    plan *p = solve(&s);
+    CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
+    if (p && plan_status(p) == PLAN_OPTIMAL) {
+        double T = plan_get_T(p);
+        fprintf(stderr, "  combined T = %.6f s; slowest axis %.6f s; one after another %.6f s: saved %.6f s (%.1f %%)\n",
+                T, mx, sum, sum - T, 100 * (sum - T) / sum);
+        CHECK(T >= mx * (1 - 1e-9), "T = %.9f s below the slowest axis's rigid time %.9f s", T, mx);
+        CHECK(T < sum, "T = %.9f s not below the axes one after another, %.9f s", T, sum);
+    }
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
+static int test_cables(const char *path, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    CHECK(plan_drives(&s, CRANE_THETA_V), "the case has no yaw");
+    crane_params P = s.params;
+    s.params.kind = CRANE_MODEL_MCM; /* planned on the MCM */
+    plan *p = solve(&s);
+    CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
+    if (!p || plan_status(p) != PLAN_OPTIMAL) {
+        plan_free(p);
+        return 1;
+    }
+    P.kind = CRANE_MODEL_CABLES;
+    double tau;
+    const double *acc;
+    int N = plan_get_controls(p, &tau, &acc);
+    double y[CRANE_CABLES_NY], ys[CRANE_CABLES_NY * 300], xm[CRANE_NX], u0[CRANE_NU] = {0, 0, 0, 0, 0};
+    CHECK(crane_cables_init(&P, s.x0, y) == CRANE_OK, "cables: no static start");
+    crane_cables_sim *cs = crane_cables_sim_create(&P, 1e-9, 1e-11);
+    CHECK(cs != NULL, "cables: no integrator");
+    double sk_move = 0, sk_after = 0;
+    int ok = cs != NULL;
+    for (int k = 0; k < N && ok; k++) {
+        ok = crane_cables_sim_propagate(cs, y, acc + (size_t)k * CRANE_NU, tau, 4, ys) == CRANE_OK;
+        for (int j = 0; ok && j < 4; j++) {
+            crane_cables_to_mcm(&P, ys + j * CRANE_CABLES_NY, xm, NULL);
+            sk_move = fmax(sk_move, fabs(xm[CRANE_THETA_S]));
+        }
+        if (ok)
+            memcpy(y, ys + 3 * CRANE_CABLES_NY, sizeof y);
+    }
+    /* the motored rates are zero at T to the planner's accuracy: exactly still after it */
+    for (int q = 0; q < CRANE_NU; q++)
+        y[CRANE_NU + q] = 0.0;
+    if (ok)
+        ok = crane_cables_sim_propagate(cs, y, u0, 30.0, 300, ys) == CRANE_OK;
+    for (int j = 0; ok && j < 300; j++) {
+        crane_cables_to_mcm(&P, ys + j * CRANE_CABLES_NY, xm, NULL);
+        sk_after = fmax(sk_after, fabs(xm[CRANE_THETA_S]));
+    }
+    CHECK(ok, "cables re-flight failed: %s", cs ? crane_cables_sim_error(cs) : "");
+    fprintf(stderr, "  four-cable re-flight: max |theta_s| during the move %.4f deg, over 30 s after T %.4f deg "
+                    "(allowed %.3g deg); MCM planner's residual skew %.3g deg\n",
+            sk_move * 180 / M_PI, sk_after * 180 / M_PI, s.skew_tolerance * 180 / M_PI,
+            plan_get_residual_skew(p) * 180 / M_PI);
+    CHECK(ok && sk_after <= s.skew_tolerance, "residual skew on the four-cable model %.4f deg above %.3g deg",
+          sk_after * 180 / M_PI, s.skew_tolerance * 180 / M_PI);
+    crane_cables_sim_free(cs);
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
-                        "       jacobian CASE [..] | stack CASE [..] | warm CASE\n");
+                        "       jacobian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
+                        "       combined CASE [..] | cables CASE [..]\n");
         return 2;
     }
     const char *mode = argv[1], *path = argv[2];
     int first = 3;
     double d0 = 0;
     const char *file = NULL;
-    if (!strcmp(mode, "move") || !strcmp(mode, "rigid") || !strcmp(mode, "answer")) {
+    if (!strcmp(mode, "move") || !strcmp(mode, "rigid") || !strcmp(mode, "answer") || !strcmp(mode, "sym")) {
         if (argc < 4)
             return 2;
         d0 = atof(argv[3]);
@@ -380,6 +630,14 @@ int main(int argc, char **argv)
         return test_stack(path, nset, sets);
     if (!strcmp(mode, "warm"))
         return test_warm(path, nset, sets);
+    if (!strcmp(mode, "move3d"))
+        return test_move3d(path, nset, sets);
+    if (!strcmp(mode, "sym"))
+        return test_sym(path, d0, nset, sets);
+    if (!strcmp(mode, "combined"))
+        return test_combined(path, nset, sets);
+    if (!strcmp(mode, "cables"))
+        return test_cables(path, nset, sets);
     fprintf(stderr, "unknown mode %s\n", mode);
     return 2;
 }
