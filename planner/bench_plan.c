@@ -11,7 +11,10 @@
  * the throughput (moves/s) of a BATCH-move batch (D0 from 2 to 17 m, cold
  * plans, the default method) in 1 and 2 worker processes of util's
  * rtg_process_for (as rtg batch; threads would serialise on the planner's
- * Ipopt lock) and the speed-up. */
+ * Ipopt lock) and the speed-up. A 3D case (cases/plan_3d.ini, issue 17)
+ * keeps its gantry travel, yaw and Y target while D0 changes
+ * (plan_spec_set_move): `rtg_plan_bench cases/plan_3d.ini 5 0` measures a
+ * 3D move cold and warm. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -87,6 +87,8 @@ struct plan {
     int guess_high;         /* retry guess: hoist fully up, cross, lower, with more time */
     int mu_monotone;        /* retry: Ipopt's monotone barrier update instead of the adaptive one */
     int iter_cap;           /* Ipopt max_iter of this attempt */
+    int step_div;           /* rk4: the step is rk4_step / step_div (3D refinement: 2) */
+    int check_dyn;          /* the last verification failed on sway, skew or misalignment */
     int iters_total;        /* over every attempt of the last solve */
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
@@ -1417,12 +1419,14 @@ static void choose_steps(plan *p)
     p->warm = 0;
     guess_controls(p, p->zg);
     p->warm = warm;
-    /* 3D: half the step. Off the plane the radial and tangential damping
-     * differ (D_r, D_alpha) and the split turns with the swing's direction,
-     * fast where the swing is small (the end of the move): RK4's error at the
-     * 0.1 s step was 0.7 mm of residual sway on the re-flight (gantry X and
-     * Y with the trolley, D0 = 14 m), 3e-5 m at 0.05 s */
-    double h = plan_is_3d(&p->s) ? 0.5 * p->s.rk4_step : p->s.rk4_step;
+    /* 3D refinement (attempt): a plan that misses the sway, skew or
+     * landing tolerance on the re-flight is solved again at half the step.
+     * Off the plane the radial and tangential damping differ (D_r, D_alpha)
+     * and their split turns with the swing's direction, fast where the swing
+     * is small: RK4's error at the 0.1 s step reached 0.7 mm of residual sway
+     * on the re-flight (ch7.ini, gantry X and Y with the trolley, D0 = 14 m,
+     * quadratic hoist), 3e-5 m at 0.05 s */
+    double h = p->s.rk4_step / (p->step_div > 1 ? p->step_div : 1);
     double tau = p->zg[0] * p->sT / p->N, n = ceil(tau / h - 1e-9);
     p->rk4_n = n < 1 ? 1 : n > 10000 ? 10000 : (int)n;
     if (p->rk4_n % p->nsamp)
@@ -1640,6 +1644,8 @@ static plan_result extract_and_verify(plan *p)
             p->skew = om2 > 0 ? sqrt(th * th + vth * vth / om2) : fabs(th) + (vth != 0 ? INFINITY : 0);
         }
         p->clear = st.min_clear;
+        p->check_dyn = !bad && !(p->sway <= p->s.sway_tolerance && p->mis <= p->s.landing_tolerance &&
+                                 (!d3 || p->skew <= p->s.skew_tolerance));
         if (bad)
             r = fail(p, PLAN_ERR_CHECK, "verification failed: %s", what);
         else if (!(p->sway <= p->s.sway_tolerance))
@@ -1693,6 +1699,27 @@ static plan_result attempt(plan *p, int a, int retries)
     p->iters_total += p->iters;
     if (r == PLAN_OPTIMAL)
         r = extract_and_verify(p);
+    if (r == PLAN_ERR_CHECK && p->check_dyn && plan_is_3d(&p->s) && p->s.integrator == PLAN_INTEGRATOR_RK4 &&
+        p->step_div == 1 && p->have_sol) {
+        /* 3D: again at half the RK4 step, from this plan (see choose_steps) */
+        double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)p->N);
+        if (!u)
+            return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+        p->warm_u = u;
+        memcpy(u, p->acc, sizeof(double) * CRANE_NU * (size_t)p->N);
+        p->warm_N = p->N;
+        p->warm_T = p->T;
+        p->warm_n = p->warm_m = 0; /* no multipliers: another NLP */
+        p->warm = 1;
+        p->step_div = 2;
+        p->iters = 0;
+        r = prepare_guess(p);
+        if (r == PLAN_OPTIMAL)
+            r = run_ipopt(p, &ist);
+        p->iters_total += p->iters;
+        if (r == PLAN_OPTIMAL)
+            r = extract_and_verify(p);
+    }
     return r;
 }
 
@@ -1705,6 +1732,7 @@ plan_result plan_solve(plan *p)
     p->err[0] = 0;
     reset_results(p);
     p->iters_total = 0;
+    p->step_div = 1;
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);

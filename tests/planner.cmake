@@ -83,6 +83,10 @@ add_test(NAME plan_3d_gantry_y COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini mo
 add_test(NAME plan_3d_yaw COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.theta_v_end_deg=5)
 add_test(NAME plan_3d_gantry_x_trolley COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.gantry_d0=6
          move.target_y=20 move.theta_v_end_deg=-4)
+# a move whose plan at the 0.1 s RK4 step leaves 0.7 mm of sway on the re-flight:
+# with a 0.5 mm tolerance the planner must solve it again at half the step
+add_test(NAME plan_3d_refine COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.target_y=20
+         move.gantry_d0=6 move.sway_tolerance=0.0005)
 # symmetry: trolley-limited (cable_end = 6 m: the hoist needs 8.9 s) and hoist-limited
 add_test(NAME plan_3d_sym_d14 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 14 move.cable_end=6)
 add_test(NAME plan_3d_sym_d8 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 8)
