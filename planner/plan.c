@@ -67,6 +67,7 @@
 #define TIME_SCALE 0.03     /* scale of T relative to T_rigid */
 #define VEL_MARGIN 1e-7     /* relative margin on velocity bounds in the NLP */
 #define INF_BOUND 1e19
+#define CLEAR_TOL 1e-3      /* the dense re-flight keeps stack_margin to 1 mm */
 
 /* Ipopt's MUMPS is not thread safe: every call into Ipopt holds this lock;
  * the evaluation callbacks release it while they integrate. */
@@ -89,6 +90,8 @@ struct plan {
     int iter_cap;           /* Ipopt max_iter of this attempt */
     int step_div;           /* rk4: the step is rk4_step / step_div (3D refinement: 2) */
     int check_dyn;          /* the last verification failed on sway, skew or misalignment */
+    int check_clear;        /* ... on the stack clearance (the dense re-flight dips below the margin) */
+    double margin_extra;    /* added to stack_margin in the NLP (raised when the dense re-flight dips) */
     int iters_total;        /* over every attempt of the last solve */
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
@@ -332,6 +335,28 @@ static double jerk_of(const plan *p, int q)
 /* coordinates with a range (trolley, cable); the gantry has none */
 static int has_range(int q) { return q == CRANE_X_T || q == CRANE_L; }
 
+/* Laden moves: the half extent along global X of the load's footprint
+ * (the spreader's, or the container's when wider) at spreader yaw psi
+ * (global: theta_v + theta_s): w/2 |cos psi| + L/2 |sin psi|, the width w
+ * along X at psi = 0 */
+static double foot_hw_at(const plan_spec *s, double psi)
+{
+    double w = fmax(s->spreader_half_width, 0.5 * s->container_width);
+    if (!(s->container_length > 0))
+        return w;
+    return w * fabs(cos(psi)) + 0.5 * s->container_length * fabs(sin(psi));
+}
+
+/* the NLP's constant footprint: at the largest gantry yaw of the move plus
+ * 2 deg of spreader skew (the dense re-flight checks the true footprint) */
+static double foot_hw(const plan_spec *s)
+{
+    if (!(s->container_length > 0))
+        return fmax(s->spreader_half_width, 0.5 * s->container_width);
+    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
+    return foot_hw_at(s, psi);
+}
+
 /* Row walk: mode 0 counts rows/entries and (when p->irow) records the
  * structure and the row bounds; mode 1 computes g and Jacobian values from
  * the segment buffers. One routine, so structure and values cannot drift. */
@@ -509,7 +534,7 @@ static void walk(walker *w)
                 }
                 for (int st = 0; st < p->s.nstack; st++) {
                     const plan_stack *sk = &p->s.stacks[st];
-                    double lo = sk->x_from - p->s.spreader_half_width, hi = sk->x_to + p->s.spreader_half_width;
+                    double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
                     double d = 0, dd = 0;
                     if (ps[0] < lo) {
                         d = lo - ps[0];
@@ -529,7 +554,9 @@ static void walk(walker *w)
                         for (int b = 0; b < na; b++)
                             put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
-                    row_end(w, ps[2] - sk->height - p->s.stack_margin + p->s.stack_edge * d * d, 0.0, INF_BOUND);
+                    row_end(w, ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
+                                   p->s.stack_edge * d * d,
+                            0.0, INF_BOUND);
                 }
             }
         }
@@ -871,9 +898,10 @@ static double stack_cable(const plan *p)
     double lo = fmin(xs0, xs1), hi = fmax(xs0, xs1), req = INFINITY;
     for (int i = 0; i < s->nstack; i++) {
         const plan_stack *k = &s->stacks[i];
-        if (k->x_to + s->spreader_half_width < lo || k->x_from - s->spreader_half_width > hi)
+        double hw = foot_hw(s);
+        if (k->x_to + hw < lo || k->x_from - hw > hi)
             continue;
-        double l = s->params.z_T - k->height - s->stack_margin;
+        double l = s->params.z_T - s->container_height - k->height - s->stack_margin;
         if (l < req)
             req = l;
     }
@@ -1020,9 +1048,9 @@ static plan_result precheck(plan *p)
     if (fabs(x0[CRANE_RATE(CRANE_X_T)]) > L->vel[CRANE_X_T] || fabs(x0[CRANE_RATE(CRANE_L)]) > L->vel[CRANE_L])
         return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the start trolley or hoist speed exceeds its limit");
     /* stacks */
-    double zmax = s->params.z_T - L->cable_min; /* highest spreader underside (r = 0) */
+    double zmax = s->params.z_T - L->cable_min - s->container_height; /* highest underside of the load (r = 0) */
     double xs0 = x0[CRANE_X_V] + x0[CRANE_X_T], xs1 = s->target;
-    double lo = fmin(xs0, xs1), hi = fmax(xs0, xs1), hw = s->spreader_half_width;
+    double lo = fmin(xs0, xs1), hi = fmax(xs0, xs1), hw = foot_hw(s);
     for (int i = 0; i < s->nstack; i++) {
         const plan_stack *k = &s->stacks[i];
         double a = k->x_from - hw, b = k->x_to + hw;
@@ -1031,9 +1059,11 @@ static plan_result precheck(plan *p)
         if (k->height + s->stack_margin > zmax)
             return fail(p, PLAN_ERR_INFEASIBLE,
                         "infeasible: stack %d (x %g..%g m, height %g m + margin %g m) is higher than the hoist can clear: "
-                        "the spreader underside reaches at most z_T - cable_min = %g m",
-                        i + 1, k->x_from, k->x_to, k->height, s->stack_margin, zmax);
-        double z0 = s->params.z_T - x0[CRANE_L], z1 = s->params.z_T - s->l1;
+                        "the %s underside reaches at most z_T - cable_min%s = %g m",
+                        i + 1, k->x_from, k->x_to, k->height, s->stack_margin,
+                        s->container_height > 0 ? "container's" : "spreader's",
+                        s->container_height > 0 ? " - container_height" : "", zmax);
+        double z0 = s->params.z_T - x0[CRANE_L] - s->container_height, z1 = s->params.z_T - s->l1 - s->container_height;
         if (xs0 > a && xs0 < b && z0 < k->height + s->stack_margin)
             return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the spreader starts inside stack %d (with its margin)", i + 1);
         if (xs1 > a && xs1 < b && z1 < k->height + s->stack_margin)
@@ -1193,13 +1223,15 @@ typedef struct fly_stats {
     double min_clear;
 } fly_stats;
 
-static double clearance_at(const plan *p, const double ps[3])
+/* clearance of the load's underside over the stacks its footprint overlaps
+ * (state x: the footprint at the spreader's yaw theta_v + theta_s) */
+static double clearance_at(const plan *p, const double x[CRANE_NX], const double ps[3])
 {
-    double c = INFINITY, hw = p->s.spreader_half_width;
+    double c = INFINITY, hw = foot_hw_at(&p->s, x[CRANE_THETA_V] + x[CRANE_THETA_S]);
     for (int i = 0; i < p->s.nstack; i++) {
         const plan_stack *k = &p->s.stacks[i];
         if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to) {
-            double d = ps[2] - k->height;
+            double d = ps[2] - p->s.container_height - k->height;
             if (d < c)
                 c = d;
         }
@@ -1224,6 +1256,10 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     double tau = p->tau;
     double nsub = ceil(tau / p->s.dt_out - 1e-9); /* clamped as a double: tau / dt_out may not fit an int */
     int sub = nsub < 1.0 ? 1 : nsub > 10000.0 ? 10000 : (int)nsub;
+    /* the verification over stacks: at least 32 samples per segment (a
+     * segment of 0.5 s at 0.87 m/s: 14 mm of travel between samples) */
+    if (!fn && p->s.nstack > 0 && sub < 32)
+        sub = 32;
     double *xs = rtg_malloc(sizeof(double) * CRANE_NX * (size_t)sub);
     if (!xs)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
@@ -1236,7 +1272,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     memcpy(smp.x, x, sizeof x);
     memcpy(smp.u, p->acc, sizeof smp.u);
     crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.p_s));
+    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s));
     int stop = fn ? fn(user, &smp) : 0;
     for (int k = 0; k < N && !stop; k++) {
         double u[CRANE_NU];
@@ -1260,7 +1296,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
                 fix_motored(p, k, tl, smp.x);
             }
             crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-            st->min_clear = fmin(st->min_clear, clearance_at(p, smp.p_s));
+            st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s));
             if (fn)
                 stop = fn(user, &smp);
         }
@@ -1644,6 +1680,7 @@ static plan_result extract_and_verify(plan *p)
             p->skew = om2 > 0 ? sqrt(th * th + vth * vth / om2) : fabs(th) + (vth != 0 ? INFINITY : 0);
         }
         p->clear = st.min_clear;
+        p->check_clear = 0;
         p->check_dyn = !bad && !(p->sway <= p->s.sway_tolerance && p->mis <= p->s.landing_tolerance &&
                                  (!d3 || p->skew <= p->s.skew_tolerance));
         if (bad)
@@ -1659,8 +1696,13 @@ static plan_result extract_and_verify(plan *p)
             r = fail(p, PLAN_ERR_CHECK,
                      "verification failed: misalignment %.3g m above move.landing_tolerance = %g m", p->mis,
                      p->s.landing_tolerance);
-        else if (p->s.nstack > 0 && !(p->clear >= 0))
-            r = fail(p, PLAN_ERR_CHECK, "verification failed: the spreader hits a stack (clearance %.3g m)", p->clear);
+        else if (p->s.nstack > 0 && !(p->clear >= p->s.stack_margin - CLEAR_TOL)) {
+            p->check_clear = 1;
+            r = fail(p, PLAN_ERR_CHECK,
+                     "verification failed: the %s underside comes within %.3g m of a stack on the re-flight "
+                     "(plan.stack_margin = %g m)",
+                     p->s.container_height > 0 ? "container's" : "spreader's", p->clear, p->s.stack_margin);
+        }
     }
     if (r != PLAN_OPTIMAL && r != PLAN_ERR_CHECK)
         p->have_sol = 0;
@@ -1681,6 +1723,43 @@ static plan_result extract_and_verify(plan *p)
  * bad input or out of memory. */
 #define FIRST_CAP 150
 static double phase1(plan *p);
+
+/* solve again warm from this plan (its controls, T and multipliers) */
+static plan_result again(plan *p)
+{
+    double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)p->N);
+    double *lam = rtg_realloc(p->warm_lam, sizeof(double) * (size_t)(p->ncon + 1));
+    if (u)
+        p->warm_u = u;
+    if (lam)
+        p->warm_lam = lam;
+    double *zl = rtg_realloc(p->warm_zl, sizeof(double) * (size_t)p->n);
+    if (zl)
+        p->warm_zl = zl;
+    double *zu = rtg_realloc(p->warm_zu, sizeof(double) * (size_t)p->n);
+    if (zu)
+        p->warm_zu = zu;
+    if (!u || !lam || !zl || !zu)
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    memcpy(u, p->acc, sizeof(double) * CRANE_NU * (size_t)p->N);
+    memcpy(lam, p->lam, sizeof(double) * (size_t)p->ncon);
+    memcpy(zl, p->mzl, sizeof(double) * (size_t)p->n);
+    memcpy(zu, p->mzu, sizeof(double) * (size_t)p->n);
+    p->warm_n = p->n;
+    p->warm_m = p->ncon;
+    p->warm_N = p->N;
+    p->warm_T = p->T;
+    p->warm = 1;
+    p->iters = 0;
+    int ist = 0;
+    plan_result r = prepare_guess(p);
+    if (r == PLAN_OPTIMAL)
+        r = run_ipopt(p, &ist);
+    p->iters_total += p->iters;
+    if (r == PLAN_OPTIMAL)
+        r = extract_and_verify(p);
+    return r;
+}
 static plan_result attempt(plan *p, int a, int retries)
 {
     p->guess_high = a == 2;
@@ -1699,26 +1778,18 @@ static plan_result attempt(plan *p, int a, int retries)
     p->iters_total += p->iters;
     if (r == PLAN_OPTIMAL)
         r = extract_and_verify(p);
-    if (r == PLAN_ERR_CHECK && p->check_dyn && plan_is_3d(&p->s) && p->s.integrator == PLAN_INTEGRATOR_RK4 &&
-        p->step_div == 1 && p->have_sol) {
-        /* 3D: again at half the RK4 step, from this plan (see choose_steps) */
-        double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)p->N);
-        if (!u)
-            return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
-        p->warm_u = u;
-        memcpy(u, p->acc, sizeof(double) * CRANE_NU * (size_t)p->N);
-        p->warm_N = p->N;
-        p->warm_T = p->T;
-        p->warm_n = p->warm_m = 0; /* no multipliers: another NLP */
-        p->warm = 1;
-        p->step_div = 2;
-        p->iters = 0;
-        r = prepare_guess(p);
-        if (r == PLAN_OPTIMAL)
-            r = run_ipopt(p, &ist);
-        p->iters_total += p->iters;
-        if (r == PLAN_OPTIMAL)
-            r = extract_and_verify(p);
+    /* a verified failure of a solved plan: solve again from it
+     *   3D sway, skew or landing missed: at half the RK4 step (choose_steps)
+     *   the dense re-flight dips below stack_margin between the NLP's
+     *   samples: with the NLP's margin raised by the dip (up to 3 times) */
+    for (int round = 0; round < 4 && r == PLAN_ERR_CHECK && p->have_sol; round++) {
+        if (p->check_dyn && plan_is_3d(&p->s) && p->s.integrator == PLAN_INTEGRATOR_RK4 && p->step_div == 1)
+            p->step_div = 2;
+        else if (p->check_clear && !p->check_dyn && round < 3 && isfinite(p->clear))
+            p->margin_extra += p->s.stack_margin - p->clear + 2e-3;
+        else
+            break;
+        r = again(p);
     }
     return r;
 }
@@ -1733,6 +1804,7 @@ plan_result plan_solve(plan *p)
     reset_results(p);
     p->iters_total = 0;
     p->step_div = 1;
+    p->margin_extra = 0.0;
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);

@@ -106,6 +106,11 @@ typedef struct plan_spec {
     double stack_margin;     /* m (0.3) */
     double stack_edge;       /* 1/m (20): curvature of the clearance relief beside a stack (plan.c) */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
+    /* laden moves (issue 17): the container below the spreader; its underside
+     * and footprint must clear the stacks. 0: the empty spreader. */
+    double container_height; /* m below the spreader's underside (0; ISO 2.591, high cube 2.896) */
+    double container_width;  /* m along the beam X at zero yaw (0: the footprint is spreader_half_width) */
+    double container_length; /* m across the beam (0: none); with yaw it widens the footprint along X */
     double dt_out;           /* plan CSV output interval bound, s */
     int print_level;         /* Ipopt print level (0) */
     int full_state;          /* 1: include r_y, theta_s in the NLP state (3D swing) */
@@ -122,7 +127,8 @@ void plan_spec_default(plan_spec *s);
  * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
  * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
  * smooth, stacks, stack_margin, stack_edge, spreader_half_width,
- * print_level, full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
+ * container_height, container_width, container_length, print_level,
+ * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
  * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */
 plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen);

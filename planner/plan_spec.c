@@ -470,6 +470,9 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("stack_margin", stack_margin);
     GETD("stack_edge", stack_edge);
     GETD("spreader_half_width", spreader_half_width);
+    GETD("container_height", container_height);
+    GETD("container_width", container_width);
+    GETD("container_length", container_length);
     GETI("print_level", print_level);
     GETI("full_state", full_state);
 
@@ -532,6 +535,9 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
     CHECK(s->stack_edge > 0 && s->stack_edge <= 1e4, "stack_edge", "must be in (0, 1e4] 1/m");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
+    CHECK(s->container_height >= 0 && s->container_height < 10, "container_height", "must be in [0, 10) m");
+    CHECK(s->container_width >= 0 && s->container_width < 10, "container_width", "must be in [0, 10) m");
+    CHECK(s->container_length >= 0 && s->container_length < 20, "container_length", "must be in [0, 20) m");
 #undef CHECK
     return PLAN_OK;
 bad:

@@ -72,6 +72,11 @@ add_test(NAME plan_answer_d18 COMMAND test_plan answer ${PLAN_CASES}/ch7.ini 18 
 add_test(NAME plan_pickup_d6 COMMAND test_plan move ${PLAN_CASES}/plan_pickup.ini 6)
 add_test(NAME plan_jerk_d6 COMMAND test_plan move ${PLAN_CASES}/ch7.ini 6 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
 add_test(NAME plan_stack COMMAND test_plan stack ${PLAN_CASES}/plan_stack.ini)
+# the clearance on a dense output (dt_out 0.01 s), and laden moves (issue 17)
+add_test(NAME plan_stack_dense COMMAND test_plan stack ${PLAN_CASES}/plan_stack.ini sim.dt_out=0.01)
+add_test(NAME plan_laden COMMAND test_plan stack ${PLAN_CASES}/plan_laden.ini sim.dt_out=0.01)
+add_test(NAME plan_laden_3d COMMAND test_plan stack ${PLAN_CASES}/plan_laden.ini sim.dt_out=0.01 move.target_y=12
+         crane.hoist_model=exact)
 add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini

@@ -14,7 +14,11 @@
  *     near the initial guess (perturbed 2 %, fixed seed; integrator at rtol
  *     1e-12 so the FD noise is ~1e-7)
  *   test_plan stack CASE [--set ...]     a move over a stack: optimal, the
- *     spreader underside clears every stack at every output sample
+ *     load's underside (the spreader's, or the container's: [plan]
+ *     container_height, footprint container_width, container_length) keeps
+ *     stack_margin to 1 mm over every stack its footprint overlaps at every
+ *     output sample ([sim] dt_out; issue 17: before, only clearance >= 0
+ *     was checked, and plan_stack.ini kept 0.27 m against 0.3 m)
  *   test_plan warm CASE                  a warm start from a neighbouring D0
  *     reaches the same T as a cold start (1e-4 relative)
  * Known answers (issue 12), numbers the planner does not compute:
@@ -126,11 +130,18 @@ static int sample_limits(void *user, const crane_sample *smp)
     excess(lc, x[CRANE_X_T] - L->trolley_max, "trolley range (max)", smp->t);
     excess(lc, L->cable_min - x[CRANE_L], "cable range (min)", smp->t);
     excess(lc, x[CRANE_L] - L->cable_max, "cable range (max)", smp->t);
-    double hw = lc->s->spreader_half_width;
+    /* the load's footprint along X: the spreader's or the container's
+     * (width along X, length across, turned by theta_v + theta_s) */
+    const plan_spec *ps = lc->s;
+    double psi = x[CRANE_THETA_V] + x[CRANE_THETA_S];
+    double hw = fmax(ps->spreader_half_width, 0.5 * ps->container_width) * fabs(cos(psi)) +
+                0.5 * ps->container_length * fabs(sin(psi));
+    if (!(ps->container_length > 0))
+        hw = fmax(ps->spreader_half_width, 0.5 * ps->container_width);
     for (int i = 0; i < lc->s->nstack; i++) {
         const plan_stack *k = &lc->s->stacks[i];
         if (smp->p_s[0] + hw > k->x_from && smp->p_s[0] - hw < k->x_to) {
-            double c = smp->p_s[2] - k->height;
+            double c = smp->p_s[2] - ps->container_height - k->height;
             if (c < lc->tmin_clear)
                 lc->tmin_clear = c;
         }
@@ -246,7 +257,8 @@ static int test_stack(const char *path, int nset, const char **sets)
     plan_trajectory(p, sample_limits, &lc);
     fprintf(stderr, "  stacks: min clearance %.4f m (margin %.3f m), limits worst excess %.3g (%s)\n", lc.tmin_clear,
             s.stack_margin, lc.worst, lc.what);
-    CHECK(lc.tmin_clear >= 0.0, "the spreader hits a stack: clearance %.4f m", lc.tmin_clear);
+    CHECK(lc.tmin_clear >= s.stack_margin - 1e-3, "the load comes within %.4f m of a stack (margin %.3f m)",
+          lc.tmin_clear, s.stack_margin);
     CHECK(lc.worst <= 1e-9, "limit exceeded by %.3g: %s", lc.worst, lc.what);
     CHECK(plan_get_T(p) >= plan_get_T_rigid(p), "T < T_rigid");
     double sway, mis;
