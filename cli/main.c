@@ -75,7 +75,8 @@ static const command commands[] = {
      "Exit 1: infeasible move, solver failure or failed re-simulation check (never reported optimal)."},
     {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv]",
      "Plan many moves in parallel (-j, all cores by default). MOVES.csv has a header with the columns\n"
-     "name, d0 or start, target, cable_start, cable_end, stacks (any but name optional; CASE gives the\n"
+     "name, d0 or start, target, cable_start, cable_end, gantry_d0, target_y, theta_v_end_deg (3D\n"
+     "moves, as the [move] keys), stacks (any but name optional; CASE gives the\n"
      "crane and the defaults). One summary row per move (status, T, T_rigid, residual_sway_m,\n"
      "misalignment_m, iterations, solve_s, message); a failed move is its row, the batch goes on; exit 1\n"
      "if any move failed."},

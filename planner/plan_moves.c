@@ -9,8 +9,9 @@
 
 #include "plan_moves.h"
 
-enum { COL_NAME, COL_D0, COL_START, COL_TARGET, COL_CS, COL_CE, COL_STACKS, NCOL };
-static const char *const col_names[NCOL] = {"name", "d0", "start", "target", "cable_start", "cable_end", "stacks"};
+enum { COL_NAME, COL_D0, COL_START, COL_TARGET, COL_CS, COL_CE, COL_GD0, COL_TY, COL_TH1, COL_STACKS, NCOL };
+static const char *const col_names[NCOL] = {"name",      "d0",        "start",     "target",          "cable_start",
+                                            "cable_end", "gantry_d0", "target_y",  "theta_v_end_deg", "stacks"};
 #define MAX_FIELDS 64
 
 typedef struct reader {
@@ -147,7 +148,9 @@ plan_result plan_read_moves(const char *path, const plan_spec *base, plan_move *
                 for (k = 0; k < NCOL; k++)
                     if (!strcmp(fl[i], col_names[k])) break;
                 if (k == NCOL) {
-                    rc = bad(&r, "unknown column '%s' (known: name, d0, start, target, cable_start, cable_end, stacks)",
+                    rc = bad(&r,
+                             "unknown column '%s' (known: name, d0, start, target, cable_start, cable_end, gantry_d0, "
+                             "target_y, theta_v_end_deg, stacks)",
                              fl[i]);
                     goto out;
                 }
@@ -186,11 +189,13 @@ plan_result plan_read_moves(const char *path, const plan_spec *base, plan_move *
         snprintf(m->name, sizeof m->name, "%s", cell[COL_NAME]);
         /* the base move */
         plan_spec *s = &m->spec;
-        double x_v = s->x0[CRANE_X_V];
-        double target = s->target, d0 = s->x0[CRANE_X_T] + x_v - s->target, cs = s->x0[CRANE_L], ce = s->l1;
+        double x_v = s->x0[CRANE_X_V], th0 = s->x0[CRANE_THETA_V];
+        double target = s->target, d0 = s->x0[CRANE_X_T] * cos(th0) + x_v - s->target, cs = s->x0[CRANE_L], ce = s->l1;
         double start = NAN;
-        double *dst[NCOL] = {NULL, &d0, &start, &target, &cs, &ce, NULL};
-        for (int k = COL_D0; k <= COL_CE; k++)
+        /* 3D (issue 17): the base's gantry travel, Y target and end yaw */
+        double gd0 = x_v - plan_end_of(s, CRANE_X_V), ty = s->target_y, th1 = plan_end_of(s, CRANE_THETA_V) * 180.0 / M_PI;
+        double *dst[NCOL] = {NULL, &d0, &start, &target, &cs, &ce, &gd0, &ty, &th1, NULL};
+        for (int k = COL_D0; k <= COL_TH1; k++)
             if (*cell[k] && !parse_num(cell[k], dst[k])) {
                 rc = bad(&r, "%s: expected a number, got '%s'%s", col_names[k], cell[k],
                          strchr(cell[k], ',') ? " (a decimal comma? numbers take a point)" : "");
@@ -202,7 +207,15 @@ plan_result plan_read_moves(const char *path, const plan_spec *base, plan_move *
                 goto out;
             }
         if (isfinite(start)) d0 = start - target;
-        plan_spec_set_move(s, target, d0, cs, ce);
+        if (*cell[COL_TH1] && !(fabs(th1) < 45.0)) {
+            rc = bad(&r, "theta_v_end_deg: must be within (-45, 45) deg, got %s", cell[COL_TH1]);
+            goto out;
+        }
+        if (*cell[COL_GD0] || *cell[COL_TY] || *cell[COL_TH1] || plan_is_3d(s) || th0 != 0.0)
+            plan_spec_set_move3d(s, target, ty, d0, gd0, *cell[COL_TH1] ? th1 * M_PI / 180.0 : plan_end_of(s, CRANE_THETA_V),
+                                 cs, ce);
+        else
+            plan_spec_set_move(s, target, d0, cs, ce);
         if (*cell[COL_STACKS]) {
             char e2[1024];
             s->nstack = 0;

@@ -8,6 +8,10 @@
  *   start         trolley start, global X, m (instead of d0)
  *   target        container centre x_c, global X, m
  *   cable_start   cable_end   m
+ *   gantry_d0     gantry X travel, m (x_v at the start minus at the end)
+ *   target_y      container centre, global Y, m
+ *   theta_v_end_deg  gantry yaw at the end, deg (3D moves, issue 17: as
+ *                 the [move] keys, plan_spec_set_move3d)
  *   stacks        stack profile: a file x_from,x_to,height (a name ending in
  *                 .csv, relative to the moves file) or an inline list
  *                 "x_from x_to height; ..."; replaces the base's stacks

@@ -119,6 +119,9 @@ plan_expect(plan_cli_bad_key "plan.*segmentz|segmentz" ${PLAN_CASES}/ch7.ini --s
 plan_expect(plan_cli_bad_stacks "stack" ${PLAN_CASES}/ch7.ini --set "plan.stacks=3 x 7")
 plan_expect(plan_cli_3d_yaw_range "theta_v_end_deg" ${PLAN_CASES}/plan_3d.ini --set move.theta_v_end_deg=50)
 
+# 3D moves file (issue 17): every move optimal (exit 0), the summary has a row each
+add_test(NAME plan_batch3d COMMAND $<TARGET_FILE:rtg> batch ${PLAN_CASES}/moves3d.csv ${PLAN_CASES}/plan_3d.ini -j 2
+         --out ${CMAKE_CURRENT_BINARY_DIR}/batch3d_summary.csv)
 add_test(NAME plan_batch20 COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DMOVES=${PLAN_CASES}/moves20.csv
          -DCASE=${PLAN_CASES}/ch7.ini -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch20_summary.csv
          -P ${PLAN_BATCH})
