@@ -92,6 +92,10 @@ add_test(NAME plan_3d_gantry_x_trolley COMMAND test_plan move3d ${PLAN_CASES}/ch
 # with a 0.5 mm tolerance the planner must solve it again at half the step
 add_test(NAME plan_3d_refine COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.target_y=20
          move.gantry_d0=6 move.sway_tolerance=0.0005)
+# a start with out-of-plane swing (5 cm) or skew (1 deg): the gantry Y and the yaw
+# steer them, so the plan ends with both at rest
+add_test(NAME plan_3d_initial_swing COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini initial.r_y=0.05)
+add_test(NAME plan_3d_initial_skew COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini initial.theta_s_deg=1)
 # symmetry: trolley-limited (cable_end = 6 m: the hoist needs 8.9 s) and hoist-limited
 add_test(NAME plan_3d_sym_d14 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 14 move.cable_end=6)
 add_test(NAME plan_3d_sym_d8 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 8)
