@@ -58,7 +58,7 @@ static const command commands[] = {
      "target at rest, sway below sway_tolerance. Writes the trajectory CSV (stdout without --out),\n"
      "the JSON summary (status, T, T_rigid, residual_sway_m, misalignment_m, iterations, solve_s)\n"
      "and a replay case. [plan] keys: segments (40), samples, tol, constr_tol, max_iter, rtol, atol,\n"
-     "check_rtol, check_atol, jerk_trolley, jerk_hoist, smooth, stacks (\"x_from x_to height; ...\"),\n"
+     "check_rtol, check_atol, jerk_trolley, jerk_hoist, smooth, smooth_3d (0), stacks (\"x_from x_to height; ...\"),\n"
      "stack_file, stack_margin, spreader_half_width, container_height, container_width,\n"
      "container_length (a laden move: the container's underside and footprint clear the stacks,\n"
      "checked against stack_margin on the dense re-flight), full_state, print_level (Ipopt's log, on\n"

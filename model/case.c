@@ -46,7 +46,7 @@ static const char *const keys_plan[] = {"segments", "samples", "tol", "constr_to
                                         "check_rtol", "check_atol", "jerk_trolley", "jerk_hoist", "smooth",
                                         "stack_margin", "spreader_half_width", "print_level", "full_state",
                                         "ipopt", "stacks", "stack_file", "integrator", "rk4_step", "retries",
-                                        "stack_edge", "container_height", "container_width",
+                                        "stack_edge", "container_height", "container_width", "smooth_3d",
                                         "container_length", NULL};
 static const char *const keys_fuzzy[] = {"control_period", "t_max", "tgo_switch", "dt_out", "integrator", NULL};
 static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "symmetric", "training_plants",

@@ -103,6 +103,7 @@ typedef struct plan_spec {
     double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
+    double smooth_3d;        /* the same for a 3D move (0) */
     double stack_margin;     /* m (0.3) */
     double stack_edge;       /* 1/m (20): curvature of the clearance relief beside a stack (plan.c) */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
@@ -126,7 +127,7 @@ void plan_spec_default(plan_spec *s);
  * through the model's accessors and the [plan] section (keys: segments,
  * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
  * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
- * smooth, stacks, stack_margin, stack_edge, spreader_half_width,
+ * smooth, smooth_3d, stacks, stack_margin, stack_edge, spreader_half_width,
  * container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns

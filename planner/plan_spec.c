@@ -180,6 +180,7 @@ void plan_spec_default(plan_spec *s)
     s->jerk_trolley = 0.0;
     s->jerk_hoist = 0.0;
     s->smooth = 1e-4;
+    s->smooth_3d = 0.0;
     s->stack_margin = 0.3;
     s->stack_edge = 20.0;
     s->spreader_half_width = 1.219;
@@ -467,6 +468,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("jerk_trolley", jerk_trolley);
     GETD("jerk_hoist", jerk_hoist);
     GETD("smooth", smooth);
+    GETD("smooth_3d", smooth_3d);
     GETD("stack_margin", stack_margin);
     GETD("stack_edge", stack_edge);
     GETD("spreader_half_width", spreader_half_width);
@@ -532,6 +534,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->jerk_trolley >= 0, "jerk_trolley", "must be >= 0 (0: no limit)");
     CHECK(s->jerk_hoist >= 0, "jerk_hoist", "must be >= 0 (0: no limit)");
     CHECK(s->smooth >= 0, "smooth", "must be >= 0");
+    CHECK(s->smooth_3d >= 0, "smooth_3d", "must be >= 0");
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
     CHECK(s->stack_edge > 0 && s->stack_edge <= 1e4, "stack_edge", "must be in (0, 1e4] 1/m");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
