@@ -794,10 +794,12 @@ static double objective(const plan *p, const double *z, double *grad)
         memset(grad, 0, sizeof(double) * (size_t)p->n);
         grad[0] = p->sT / p->Tref / TIME_SCALE;
     }
-    /* 3D moves: their own weight (smooth_3d, 0 by default: with four or five
-     * controls the smoothing term slowed L-BFGS down, e.g. 342 against 20
-     * iterations for the 30 m gantry move of cases/moves3d.csv) */
-    double wgt = (plan_is_3d(&p->s) ? p->s.smooth_3d : p->s.smooth) / N / TIME_SCALE;
+    /* 3D moves without stacks: their own weight (smooth_3d, 0 by default:
+     * with four or five controls the smoothing term slowed L-BFGS down, e.g.
+     * 342 against 20 iterations for the 30 m gantry move of
+     * cases/moves3d.csv); over stacks it helps (plan_stack.ini with
+     * target_y = 3 m: 315 iterations with it, 2171 without) */
+    double wgt = (plan_is_3d(&p->s) && p->s.nstack == 0 ? p->s.smooth_3d : p->s.smooth) / N / TIME_SCALE;
     if (wgt > 0)
         for (int c = 0; c < p->nu; c++)
             for (int k = 1; k < N; k++) {

@@ -103,7 +103,7 @@ typedef struct plan_spec {
     double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
-    double smooth_3d;        /* the same for a 3D move (0) */
+    double smooth_3d;        /* the same for a 3D move without stacks (0; over stacks: smooth) */
     double stack_margin;     /* m (0.3) */
     double stack_edge;       /* 1/m (20): curvature of the clearance relief beside a stack (plan.c) */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
