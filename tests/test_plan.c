@@ -487,8 +487,10 @@ static int test_sym(const char *path, double d0, int nset, const char **sets)
     t.limits.acc[CRANE_X_T] = s.limits.acc[CRANE_X_V];
     t.limits.vel[CRANE_X_T] = s.limits.vel[CRANE_X_V];
     plan_spec_set_move(&t, s.target, d0, s.x0[CRANE_L], s.l1);
-    /* gantry-only: the gantry travels d0, the trolley stays where it starts */
+    /* gantry-only: the gantry travels d0, the trolley stays where it starts;
+     * the same objective (a 3D move's smoothing weight is smooth_3d) */
     plan_spec_set_move3d(&g, s.target, NAN, d0, d0, 0.0, s.x0[CRANE_L], s.l1);
+    g.smooth_3d = g.smooth;
     CHECK(!plan_is_3d(&t) && plan_is_3d(&g) && !plan_drives(&g, CRANE_X_T), "set-up: not a trolley-only and a gantry-only move");
     CHECK(fabs(g.x_T1 - g.x0[CRANE_X_T]) < 1e-12, "set-up: the gantry-only move moves the trolley");
     fprintf(stderr, "trolley-only (trolley at the gantry's limits %g m/s^2, %g m/s), D0 = %g m:\n",
