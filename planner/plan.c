@@ -1,4 +1,7 @@
-/* plan.c: time-optimal trolley and hoist moves by multiple shooting + Ipopt.
+/* plan.c: time-optimal trolley and hoist moves by multiple shooting + Ipopt
+ * (and the gantry's travel and yaw in a 3D move, issue 17: the controls are
+ * x_T, l then the driven gantry axes, the state adds their coordinates and
+ * r_y, theta_s; the gantry has no range and no jerk rows).
  *
  * Unknowns (all scaled, z = value / scale):
  *   T                      total time, scale T_rigid; every segment lasts tau = T/N
@@ -42,6 +45,13 @@
  * Scales (from the limits): positions v^2/a of their axis, rates v, swing
  * r0 = a_T/g l_max, swing rates r0 sqrt(g/l_min); defect rows share the
  * scale of their state. nlp_scaling_method none.
+ *
+ * Over stacks the re-flight samples every segment at least 32 times and
+ * needs the load's underside (container_height below the spreader) to keep
+ * stack_margin to 1 mm wherever its footprint overlaps a stack; a dip
+ * between the NLP's samples is solved again with the NLP's margin raised by
+ * the dip (attempt). A 3D plan that misses sway, skew or landing on the
+ * re-flight is solved again at half the RK4 step.
  *
  * After the solve: controls clipped to their bounds, the motored end
  * conditions made exact by a minimum-norm correction of the unsaturated

@@ -9,6 +9,16 @@
  * velocity, cable and trolley range), optional jerk limits and optional
  * container stacks the spreader underside must clear.
  *
+ * 3D moves (issue 17): a move whose gantry end pose (x_v1, y_v1, theta_v1;
+ * plan_spec_set_move3d) differs from its start also drives those gantry
+ * axes within their [limits] (a still axis stays still; with a gantry axis
+ * moving, the trolley is driven only when its own end differs), on the full
+ * model (r_y, theta_s in the state); the end puts the spreader over
+ * (target, target_y) with r_y, theta_s at rest where a driven axis steers
+ * them, and the re-flight checks the residual skew against skew_tolerance.
+ * Laden moves: [plan] container_height, container_width, container_length;
+ * over stacks the re-flight checks stack_margin densely (plan.c).
+ *
  * Transcription: multiple shooting over N equal segments of duration T/N
  * (one time variable), piecewise-constant trolley and hoist accelerations,
  * the continuity defects from a fixed-step RK4 with exact discrete
