@@ -1,4 +1,7 @@
-/* plan.c: time-optimal trolley and hoist moves by multiple shooting + Ipopt.
+/* plan.c: time-optimal trolley and hoist moves by multiple shooting + Ipopt
+ * (and the gantry's travel and yaw in a 3D move, issue 17: the controls are
+ * x_T, l then the driven gantry axes, the state adds their coordinates and
+ * r_y, theta_s; the gantry has no range and no jerk rows).
  *
  * Unknowns (all scaled, z = value / scale):
  *   T                      total time, scale T_rigid; every segment lasts tau = T/N
@@ -43,6 +46,13 @@
  * r0 = a_T/g l_max, swing rates r0 sqrt(g/l_min); defect rows share the
  * scale of their state. nlp_scaling_method none.
  *
+ * Over stacks the re-flight samples every segment at least 32 times and
+ * needs the load's underside (container_height below the spreader) to keep
+ * stack_margin to 1 mm wherever its footprint overlaps a stack; a dip
+ * between the NLP's samples is solved again with the NLP's margin raised by
+ * the dip (attempt). A 3D plan that misses sway, skew or landing on the
+ * re-flight is solved again at half the RK4 step.
+ *
  * After the solve: controls clipped to their bounds, the motored end
  * conditions made exact by a minimum-norm correction of the unsaturated
  * controls (~1e-9), the limits checked in closed form (velocity at the nodes,
@@ -67,6 +77,7 @@
 #define TIME_SCALE 0.03     /* scale of T relative to T_rigid */
 #define VEL_MARGIN 1e-7     /* relative margin on velocity bounds in the NLP */
 #define INF_BOUND 1e19
+#define CLEAR_TOL 1e-3      /* the dense re-flight keeps stack_margin to 1 mm */
 
 /* Ipopt's MUMPS is not thread safe: every call into Ipopt holds this lock;
  * the evaluation callbacks release it while they integrate. */
@@ -87,11 +98,16 @@ struct plan {
     int guess_high;         /* retry guess: hoist fully up, cross, lower, with more time */
     int mu_monotone;        /* retry: Ipopt's monotone barrier update instead of the adaptive one */
     int iter_cap;           /* Ipopt max_iter of this attempt */
+    int step_div;           /* rk4: the step is rk4_step / step_div (3D refinement: 2) */
+    int check_dyn;          /* the last verification failed on sway, skew or misalignment */
+    int check_clear;        /* ... on the stack clearance (the dense re-flight dips below the margin) */
+    double margin_extra;    /* added to stack_margin in the NLP (raised when the dense re-flight dips) */
     int iters_total;        /* over every attempt of the last solve */
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
     int apos[CRANE_NX];     /* state index -> active slot, or -1 */
-    int cu[2];              /* input index of each control */
+    int cu[CRANE_NU];       /* input index of each control: x_T, l (planar), then the driven gantry axes */
+    int steer_y, steer_th;  /* 3D: r_y, theta_s are steered (driven to rest), not only decayed */
     int n, ncon, nnz;       /* NLP sizes */
     double sT;              /* time scale */
     double Tref;            /* objective reference time: T_rigid (or 1 s) */
@@ -112,12 +128,12 @@ struct plan {
     int have_sol;
     double warm_T;          /* warm start: T and controls from another plan */
     int warm_N;
-    double *warm_u;         /* [warm_N * 2] */
+    double *warm_u;         /* [warm_N * CRANE_NU] */
     int warm;
     double *warm_lam, *warm_zl, *warm_zu; /* multipliers of the other plan (same layout) */
     int warm_n, warm_m;
     /* results */
-    double T, T_rigid, sway, mis, clear, viol, solve_s, sim_s, verify_s;
+    double T, T_rigid, sway, skew, mis, clear, viol, solve_s, sim_s, verify_s;
     int iters;
     double tau;
     double *acc;            /* [N * CRANE_NU] final controls */
@@ -175,6 +191,7 @@ const plan_spec *plan_get_spec(const plan *p) { return &p->s; }
 double plan_get_T(const plan *p) { return p->T; }
 double plan_get_T_rigid(const plan *p) { return p->T_rigid; }
 double plan_get_residual_sway(const plan *p) { return p->sway; }
+double plan_get_residual_skew(const plan *p) { return p->skew; }
 double plan_get_misalignment(const plan *p) { return p->mis; }
 double plan_get_min_clearance(const plan *p) { return p->clear; }
 double plan_get_limit_violation(const plan *p) { return p->viol; }
@@ -196,7 +213,7 @@ int plan_get_controls(const plan *p, double *tau, const double **acc)
 
 static void reset_results(plan *p)
 {
-    p->T = p->sway = p->mis = p->viol = NAN;
+    p->T = p->sway = p->skew = p->mis = p->viol = NAN;
     p->clear = INFINITY;
     p->iters = 0;
     p->solve_s = p->sim_s = p->verify_s = 0.0;
@@ -222,6 +239,11 @@ plan *plan_create(const plan_spec *spec)
         fail(p, PLAN_ERR_INPUT, "plan: trolley and hoist acceleration and velocity limits must be > 0");
         return p;
     }
+    for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+        if (plan_drives(s, q) && !(L->acc[q] > 0 && L->vel[q] > 0 && isfinite(plan_end_of(s, q)))) {
+            fail(p, PLAN_ERR_INPUT, "plan: a driven gantry axis needs acceleration and velocity limits > 0 and a finite end");
+            return p;
+        }
     p->sim = crane_sim_create(&s->params, s->rtol, s->atol);
     p->chk = crane_sim_create(&s->params, s->check_rtol, s->check_atol);
     if (!p->sim || !p->chk) {
@@ -248,10 +270,14 @@ static double state_scale(const plan *p, int i)
     int q = i % CRANE_NQ, rate = i >= CRANE_NQ;
     switch (q) {
     case CRANE_X_T:
-    case CRANE_L: {
+    case CRANE_L:
+    case CRANE_X_V:
+    case CRANE_Y_V: {
         double v = L->vel[q], a = L->acc[q];
         return rate ? v : fmax(v * v / a, 0.5);
     }
+    case CRANE_THETA_V:
+        return rate ? L->vel[q] : 0.1;
     case CRANE_R_X:
     case CRANE_R_Y:
         return rate ? r0 * w : r0;
@@ -262,23 +288,36 @@ static double state_scale(const plan *p, int i)
     }
 }
 
-/* the active state set */
+/* the active state set: planar x_T, l, r_x (and r_y, theta_s with
+ * full_state); a 3D move adds the driven gantry coordinates (the trolley's
+ * only when it moves) and the out-of-plane swing they excite */
 static void choose_states(plan *p)
 {
-    int full = p->s.full_state;
-    const double *x0 = p->s.x0;
+    const plan_spec *s = &p->s;
+    int full = s->full_state;
+    const double *x0 = s->x0;
     if (x0[CRANE_R_Y] != 0 || x0[CRANE_RATE(CRANE_R_Y)] != 0 || x0[CRANE_THETA_S] != 0 ||
         x0[CRANE_RATE(CRANE_THETA_S)] != 0)
         full = 1;
+    int dxv = plan_drives(s, CRANE_X_V), dyv = plan_drives(s, CRANE_Y_V), dth = plan_drives(s, CRANE_THETA_V);
+    /* y_v and yaw swing the spreader across the beam, so does x_v when the gantry is turned */
+    p->steer_y = dyv || dth || (dxv && x0[CRANE_THETA_V] != 0);
+    p->steer_th = dth && s->params.hoist != CRANE_HOIST_NONE;
+    if (p->steer_y || p->steer_th)
+        full = 1;
     int q[CRANE_NQ], nq = 0;
-    q[nq++] = CRANE_X_T;
+    if (plan_drives(s, CRANE_X_T))
+        q[nq++] = CRANE_X_T;
     q[nq++] = CRANE_L;
     q[nq++] = CRANE_R_X;
     if (full) {
         q[nq++] = CRANE_R_Y;
-        if (p->s.params.hoist != CRANE_HOIST_NONE)
+        if (s->params.hoist != CRANE_HOIST_NONE)
             q[nq++] = CRANE_THETA_S;
     }
+    for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+        if (plan_drives(s, g))
+            q[nq++] = g;
     p->na = 0;
     for (int i = 0; i < CRANE_NX; i++)
         p->apos[i] = -1;
@@ -288,9 +327,44 @@ static void choose_states(plan *p)
             p->apos[i] = p->na;
             p->A[p->na++] = i;
         }
-    p->nu = 2;
-    p->cu[0] = CRANE_X_T;
-    p->cu[1] = CRANE_L;
+    p->nu = 0;
+    if (plan_drives(s, CRANE_X_T))
+        p->cu[p->nu++] = CRANE_X_T;
+    p->cu[p->nu++] = CRANE_L;
+    for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+        if (plan_drives(s, g))
+            p->cu[p->nu++] = g;
+}
+
+/* jerk limit of motored coordinate q (0: none; the gantry has none) */
+static double jerk_of(const plan *p, int q)
+{
+    return q == CRANE_X_T ? p->s.jerk_trolley : q == CRANE_L ? p->s.jerk_hoist : 0.0;
+}
+
+/* coordinates with a range (trolley, cable); the gantry has none */
+static int has_range(int q) { return q == CRANE_X_T || q == CRANE_L; }
+
+/* Laden moves: the half extent along global X of the load's footprint
+ * (the spreader's, or the container's when wider) at spreader yaw psi
+ * (global: theta_v + theta_s): w/2 |cos psi| + L/2 |sin psi|, the width w
+ * along X at psi = 0 */
+static double foot_hw_at(const plan_spec *s, double psi)
+{
+    double w = fmax(s->spreader_half_width, 0.5 * s->container_width);
+    if (!(s->container_length > 0))
+        return w;
+    return w * fabs(cos(psi)) + 0.5 * s->container_length * fabs(sin(psi));
+}
+
+/* the NLP's constant footprint: at the largest gantry yaw of the move plus
+ * 2 deg of spreader skew (the dense re-flight checks the true footprint) */
+static double foot_hw(const plan_spec *s)
+{
+    if (!(s->container_length > 0))
+        return fmax(s->spreader_half_width, 0.5 * s->container_width);
+    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
+    return foot_hw_at(s, psi);
 }
 
 /* Row walk: mode 0 counts rows/entries and (when p->irow) records the
@@ -425,6 +499,8 @@ static void walk(walker *w)
          * rows are x0. */
         for (int c = 0; c < nu; c++) {
             int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
+            if (!has_range(q))
+                continue;
             double sp = SCL(is_(p, k + 1, ap)), eps = 1e-3 * p->s.limits.vel[q];
             double p0 = vals ? node(w, k, ap) : 0, v0 = vals ? node(w, k, av) : 0;
             /* monotone segments: the first starting at rest, the last ending at
@@ -468,7 +544,7 @@ static void walk(walker *w)
                 }
                 for (int st = 0; st < p->s.nstack; st++) {
                     const plan_stack *sk = &p->s.stacks[st];
-                    double lo = sk->x_from - p->s.spreader_half_width, hi = sk->x_to + p->s.spreader_half_width;
+                    double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
                     double d = 0, dd = 0;
                     if (ps[0] < lo) {
                         d = lo - ps[0];
@@ -488,14 +564,16 @@ static void walk(walker *w)
                         for (int b = 0; b < na; b++)
                             put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
-                    row_end(w, ps[2] - sk->height - p->s.stack_margin + p->s.stack_edge * d * d, 0.0, INF_BOUND);
+                    row_end(w, ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
+                                   p->s.stack_edge * d * d,
+                            0.0, INF_BOUND);
                 }
             }
         }
     }
     /* jerk rows */
     for (int c = 0; c < nu; c++) {
-        double J = c == 0 ? p->s.jerk_trolley : p->s.jerk_hoist;
+        double J = jerk_of(p, p->cu[c]);
         if (!(J > 0))
             continue;
         double a = p->s.limits.acc[p->cu[c]];
@@ -606,24 +684,22 @@ static plan_result build(plan *p)
             double sc = state_scale(p, i);
             int q = i % CRANE_NQ, rate = i >= CRANE_NQ;
             double lo = -INF_BOUND, hi = INF_BOUND;
-            if (q == CRANE_X_T || q == CRANE_L) {
+            if (q < CRANE_NU) {
                 if (rate) {
                     lo = -L->vel[q] * (1.0 - VEL_MARGIN);
                     hi = -lo;
-                } else {
+                } else if (has_range(q)) {
                     range_of(p, q, &lo, &hi);
                 }
             }
             if (k + 1 == N) { /* the end: at rest over the target */
                 if (rate)
                     lo = hi = 0.0;
-                else if (q == CRANE_X_T)
-                    lo = hi = s->x_T1;
-                else if (q == CRANE_L)
-                    lo = hi = s->l1;
+                else if (q < CRANE_NU)
+                    lo = hi = plan_end_of(s, q);
                 else
                     lo = hi = 0.0;
-                if (q == CRANE_R_Y || q == CRANE_THETA_S) {
+                if ((q == CRANE_R_Y && !p->steer_y) || (q == CRANE_THETA_S && !p->steer_th)) {
                     /* out of the plane the trolley and hoist cannot act: the
                      * swing only has to decay into a box whose amplitude is
                      * half the sway tolerance (theta_s: at the corner radius) */
@@ -670,7 +746,7 @@ static int compute(plan *p, const double *z)
 {
     double t0 = rtg_now_s();
     const int N = p->N, na = p->na, nu = p->nu;
-    int xidx[CRANE_NX], uidx[2];
+    int xidx[CRANE_NX], uidx[CRANE_NU];
     for (int a = 0; a < na; a++)
         xidx[a] = p->A[a];
     for (int c = 0; c < nu; c++)
@@ -728,7 +804,12 @@ static double objective(const plan *p, const double *z, double *grad)
         memset(grad, 0, sizeof(double) * (size_t)p->n);
         grad[0] = p->sT / p->Tref / TIME_SCALE;
     }
-    double wgt = p->s.smooth / N / TIME_SCALE;
+    /* 3D moves without stacks: their own weight (smooth_3d, 0 by default:
+     * with four or five controls the smoothing term slowed L-BFGS down, e.g.
+     * 342 against 20 iterations for the 30 m gantry move of
+     * cases/moves3d.csv); over stacks it helps (plan_stack.ini with
+     * target_y = 3 m: 315 iterations with it, 2171 without) */
+    double wgt = (plan_is_3d(&p->s) && p->s.nstack == 0 ? p->s.smooth_3d : p->s.smooth) / N / TIME_SCALE;
     if (wgt > 0)
         for (int c = 0; c < p->nu; c++)
             for (int k = 1; k < N; k++) {
@@ -832,9 +913,10 @@ static double stack_cable(const plan *p)
     double lo = fmin(xs0, xs1), hi = fmax(xs0, xs1), req = INFINITY;
     for (int i = 0; i < s->nstack; i++) {
         const plan_stack *k = &s->stacks[i];
-        if (k->x_to + s->spreader_half_width < lo || k->x_from - s->spreader_half_width > hi)
+        double hw = foot_hw(s);
+        if (k->x_to + hw < lo || k->x_from - hw > hi)
             continue;
-        double l = s->params.z_T - k->height - s->stack_margin;
+        double l = s->params.z_T - s->container_height - k->height - s->stack_margin;
         if (l < req)
             req = l;
     }
@@ -862,6 +944,9 @@ static void guess_controls(plan *p, double *z)
         double lu = fmin(lreq, fmin(l0, l1));
         double t1 = plan_bcb_time(lu - l0, aL, vL), t2 = plan_bcb_time(l1 - lu, aL, vL);
         double tt = plan_bcb_time(dx, aT, vT);
+        for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++) /* 3D: the slowest horizontal axis */
+            if (plan_drives(s, g))
+                tt = fmax(tt, plan_bcb_time(plan_end_of(s, g) - s->x0[g], L->acc[g], L->vel[g]));
         T0 = 1.2 * fmax(t1 + t2 + 0.5 * tt, fmax(tt + t1, tt + t2)) + 1.0;
         if (p->guess_high)
             T0 = 1.1 * (t1 + t2 + tt) + 2.0; /* hoist up, then cross, then lower: sequential */
@@ -872,28 +957,41 @@ static void guess_controls(plan *p, double *z)
     double tau = T0 / N;
     for (int k = 0; k < N; k++) {
         double t0 = k * tau, t1 = t0 + tau, uT, uL;
+        double ug[CRANE_NU] = {0, 0, 0, 0, 0}; /* 3D: the gantry axes, as the trolley */
         if (p->warm) {
             /* controls of the other plan in normalised time (segment averages) */
-            double acc[2] = {0, 0};
+            double acc[CRANE_NU] = {0, 0, 0, 0, 0};
             for (int j = 0; j < p->warm_N; j++) {
                 double o = overlap((double)k / N, (double)(k + 1) / N, (double)j / p->warm_N, (double)(j + 1) / p->warm_N);
-                for (int c = 0; c < 2; c++)
-                    acc[c] += o * p->warm_u[j * 2 + c];
+                for (int c = 0; c < p->nu; c++)
+                    acc[p->cu[c]] += o * p->warm_u[j * CRANE_NU + p->cu[c]];
             }
-            uT = acc[0] * N;
-            uL = acc[1] * N;
+            uT = acc[CRANE_X_T] * N;
+            uL = acc[CRANE_L] * N;
+            for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+                ug[g] = acc[g] * N;
         } else if (up) {
             double lu = fmin(lreq, fmin(l0, l1));
             double t1h = plan_bcb_time(lu - l0, aL, vL) * 1.1, t2h = plan_bcb_time(l1 - lu, aL, vL) * 1.1;
             double lag = p->guess_high ? 1.0 : 0.8; /* the trolley starts when the hoist is (nearly) up */
             uT = trap_int(dx, aT, t1h * lag, T0 - lag * (t1h + t2h), t0, t1) / tau;
             uL = (trap_int(lu - l0, aL, 0, t1h, t0, t1) + trap_int(l1 - lu, aL, T0 - t2h, t2h, t0, t1)) / tau;
+            for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+                if (plan_drives(s, g))
+                    ug[g] = trap_int(plan_end_of(s, g) - s->x0[g], L->acc[g], t1h * lag, T0 - lag * (t1h + t2h), t0,
+                                     t1) / tau;
         } else {
             uT = trap_int(dx, aT, 0, T0, t0, t1) / tau;
             uL = trap_int(l1 - l0, aL, 0, T0, t0, t1) / tau;
+            for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+                if (plan_drives(s, g))
+                    ug[g] = trap_int(plan_end_of(s, g) - s->x0[g], L->acc[g], 0, T0, t0, t1) / tau;
         }
-        z[iu(p, k, 0)] = fmax(-1.0, fmin(1.0, uT / aT));
-        z[iu(p, k, 1)] = fmax(-1.0, fmin(1.0, uL / aL));
+        for (int c = 0; c < p->nu; c++) {
+            int q = p->cu[c];
+            double u = q == CRANE_X_T ? uT : q == CRANE_L ? uL : ug[q];
+            z[iu(p, k, c)] = fmax(-1.0, fmin(1.0, u / L->acc[q]));
+        }
     }
 }
 
@@ -941,9 +1039,10 @@ static plan_result precheck(plan *p)
     const plan_spec *s = &p->s;
     const crane_limits *L = &s->limits;
     const double *x0 = s->x0;
-    if (x0[CRANE_THETA_V] != 0 || x0[CRANE_RATE(CRANE_X_V)] != 0 || x0[CRANE_RATE(CRANE_Y_V)] != 0 ||
-        x0[CRANE_RATE(CRANE_THETA_V)] != 0)
-        return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry still with theta_v = 0 ([initial] theta_v_deg and gantry rates)");
+    if (x0[CRANE_RATE(CRANE_X_V)] != 0 || x0[CRANE_RATE(CRANE_Y_V)] != 0 || x0[CRANE_RATE(CRANE_THETA_V)] != 0)
+        return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry at rest at the start ([initial] v_x_v, v_y_v, v_theta_v_deg)");
+    if (!(fabs(x0[CRANE_THETA_V]) < M_PI / 4) || !(fabs(plan_end_of(s, CRANE_THETA_V)) < M_PI / 4))
+        return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry yaw within (-45, 45) deg at both ends");
     if (s->x_T1 < L->trolley_min || s->x_T1 > L->trolley_max)
         return fail(p, PLAN_ERR_INFEASIBLE,
                     "infeasible: target outside the trolley range: the container at x_c = %g m needs the trolley at x_T = %g m, "
@@ -964,9 +1063,9 @@ static plan_result precheck(plan *p)
     if (fabs(x0[CRANE_RATE(CRANE_X_T)]) > L->vel[CRANE_X_T] || fabs(x0[CRANE_RATE(CRANE_L)]) > L->vel[CRANE_L])
         return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the start trolley or hoist speed exceeds its limit");
     /* stacks */
-    double zmax = s->params.z_T - L->cable_min; /* highest spreader underside (r = 0) */
+    double zmax = s->params.z_T - L->cable_min - s->container_height; /* highest underside of the load (r = 0) */
     double xs0 = x0[CRANE_X_V] + x0[CRANE_X_T], xs1 = s->target;
-    double lo = fmin(xs0, xs1), hi = fmax(xs0, xs1), hw = s->spreader_half_width;
+    double lo = fmin(xs0, xs1), hi = fmax(xs0, xs1), hw = foot_hw(s);
     for (int i = 0; i < s->nstack; i++) {
         const plan_stack *k = &s->stacks[i];
         double a = k->x_from - hw, b = k->x_to + hw;
@@ -975,9 +1074,11 @@ static plan_result precheck(plan *p)
         if (k->height + s->stack_margin > zmax)
             return fail(p, PLAN_ERR_INFEASIBLE,
                         "infeasible: stack %d (x %g..%g m, height %g m + margin %g m) is higher than the hoist can clear: "
-                        "the spreader underside reaches at most z_T - cable_min = %g m",
-                        i + 1, k->x_from, k->x_to, k->height, s->stack_margin, zmax);
-        double z0 = s->params.z_T - x0[CRANE_L], z1 = s->params.z_T - s->l1;
+                        "the %s underside reaches at most z_T - cable_min%s = %g m",
+                        i + 1, k->x_from, k->x_to, k->height, s->stack_margin,
+                        s->container_height > 0 ? "container's" : "spreader's",
+                        s->container_height > 0 ? " - container_height" : "", zmax);
+        double z0 = s->params.z_T - x0[CRANE_L] - s->container_height, z1 = s->params.z_T - s->l1 - s->container_height;
         if (xs0 > a && xs0 < b && z0 < k->height + s->stack_margin)
             return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the spreader starts inside stack %d (with its margin)", i + 1);
         if (xs1 > a && xs1 < b && z1 < k->height + s->stack_margin)
@@ -1015,7 +1116,7 @@ static void exact_ends(plan *p)
     double tau = p->tau;
     for (int c = 0; c < p->nu; c++) {
         int q = p->cu[c];
-        double amax = p->s.limits.acc[q], xt = c == 0 ? p->s.x_T1 : p->s.l1;
+        double amax = p->s.limits.acc[q], xt = plan_end_of(&p->s, q);
         for (int pass = 0; pass < 8; pass++) {
             double x = p->s.x0[q], v = p->s.x0[CRANE_RATE(q)];
             for (int k = 0; k < N; k++) {
@@ -1080,12 +1181,14 @@ static double limit_excess(const plan *p, char *what, size_t wlen, int *bad)
     } while (0)
     for (int c = 0; c < p->nu; c++) {
         int q = p->cu[c];
-        double lo, hi;
-        range_of(p, q, &lo, &hi);
+        static const char *const axis[CRANE_NU] = {"gantry X", "gantry Y", "gantry yaw", "trolley", "hoist"};
+        double lo = -INFINITY, hi = INFINITY;
+        if (has_range(q))
+            range_of(p, q, &lo, &hi);
         double amax = L->acc[q], vmax = L->vel[q];
         double tol_x = p->s.constr_tol * state_scale(p, q), tol_v = p->s.constr_tol * vmax, tol_a = 1e-9 * amax;
-        double J = c == 0 ? p->s.jerk_trolley : p->s.jerk_hoist;
-        const char *nm = c == 0 ? "trolley" : "hoist";
+        double J = jerk_of(p, q);
+        const char *nm = axis[q];
         char buf[64];
         for (int k = 0; k < N; k++) {
             double u = p->acc[k * CRANE_NU + q];
@@ -1101,9 +1204,11 @@ static double limit_excess(const plan *p, char *what, size_t wlen, int *bad)
                 xmin = fmin(xmin, xe);
                 xmax = fmax(xmax, xe);
             }
-            snprintf(buf, sizeof buf, "%s range", c == 0 ? "trolley" : "cable");
-            EXCESS(lo - xmin, tol_x, buf, k);
-            EXCESS(xmax - hi, tol_x, buf, k);
+            if (has_range(q)) {
+                snprintf(buf, sizeof buf, "%s range", q == CRANE_X_T ? "trolley" : "cable");
+                EXCESS(lo - xmin, tol_x, buf, k);
+                EXCESS(xmax - hi, tol_x, buf, k);
+            }
             if (J > 0) {
                 double um = k > 0 ? p->acc[(k - 1) * CRANE_NU + q] : 0;
                 snprintf(buf, sizeof buf, "%s jerk", nm);
@@ -1114,7 +1219,7 @@ static double limit_excess(const plan *p, char *what, size_t wlen, int *bad)
             }
         }
         double xe = p->mot[(N * p->nu + c) * 2], ve = p->mot[(N * p->nu + c) * 2 + 1];
-        double xt = c == 0 ? p->s.x_T1 : p->s.l1;
+        double xt = plan_end_of(&p->s, q);
         snprintf(buf, sizeof buf, "%s end position", nm);
         EXCESS(fabs(xe - xt), tol_x, buf, N - 1);
         snprintf(buf, sizeof buf, "%s end speed", nm);
@@ -1133,13 +1238,15 @@ typedef struct fly_stats {
     double min_clear;
 } fly_stats;
 
-static double clearance_at(const plan *p, const double ps[3])
+/* clearance of the load's underside over the stacks its footprint overlaps
+ * (state x: the footprint at the spreader's yaw theta_v + theta_s) */
+static double clearance_at(const plan *p, const double x[CRANE_NX], const double ps[3])
 {
-    double c = INFINITY, hw = p->s.spreader_half_width;
+    double c = INFINITY, hw = foot_hw_at(&p->s, x[CRANE_THETA_V] + x[CRANE_THETA_S]);
     for (int i = 0; i < p->s.nstack; i++) {
         const plan_stack *k = &p->s.stacks[i];
         if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to) {
-            double d = ps[2] - k->height;
+            double d = ps[2] - p->s.container_height - k->height;
             if (d < c)
                 c = d;
         }
@@ -1164,6 +1271,10 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     double tau = p->tau;
     double nsub = ceil(tau / p->s.dt_out - 1e-9); /* clamped as a double: tau / dt_out may not fit an int */
     int sub = nsub < 1.0 ? 1 : nsub > 10000.0 ? 10000 : (int)nsub;
+    /* the verification over stacks: at least 32 samples per segment (a
+     * segment of 0.5 s at 0.87 m/s: 14 mm of travel between samples) */
+    if (!fn && p->s.nstack > 0 && sub < 32)
+        sub = 32;
     double *xs = rtg_malloc(sizeof(double) * CRANE_NX * (size_t)sub);
     if (!xs)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
@@ -1176,7 +1287,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     memcpy(smp.x, x, sizeof x);
     memcpy(smp.u, p->acc, sizeof smp.u);
     crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.p_s));
+    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s));
     int stop = fn ? fn(user, &smp) : 0;
     for (int k = 0; k < N && !stop; k++) {
         double u[CRANE_NU];
@@ -1200,7 +1311,7 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
                 fix_motored(p, k, tl, smp.x);
             }
             crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-            st->min_clear = fmin(st->min_clear, clearance_at(p, smp.p_s));
+            st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s));
             if (fn)
                 stop = fn(user, &smp);
         }
@@ -1359,7 +1470,15 @@ static void choose_steps(plan *p)
     p->warm = 0;
     guess_controls(p, p->zg);
     p->warm = warm;
-    double tau = p->zg[0] * p->sT / p->N, n = ceil(tau / p->s.rk4_step - 1e-9);
+    /* 3D refinement (attempt): a plan that misses the sway, skew or
+     * landing tolerance on the re-flight is solved again at half the step.
+     * Off the plane the radial and tangential damping differ (D_r, D_alpha)
+     * and their split turns with the swing's direction, fast where the swing
+     * is small: RK4's error at the 0.1 s step reached 0.7 mm of residual sway
+     * on the re-flight (ch7.ini, gantry X and Y with the trolley, D0 = 14 m,
+     * quadratic hoist), 3e-5 m at 0.05 s */
+    double h = p->s.rk4_step / (p->step_div > 1 ? p->step_div : 1);
+    double tau = p->zg[0] * p->sT / p->N, n = ceil(tau / h - 1e-9);
     p->rk4_n = n < 1 ? 1 : n > 10000 ? 10000 : (int)n;
     if (p->rk4_n % p->nsamp)
         p->rk4_n += p->nsamp - p->rk4_n % p->nsamp;
@@ -1391,15 +1510,12 @@ plan_result plan_set_guess(plan *p, const plan *from)
 {
     if (!from || !from->have_sol)
         return fail(p, PLAN_ERR_INPUT, "plan: warm start needs a solved plan");
-    double *u = rtg_realloc(p->warm_u, sizeof(double) * 2 * (size_t)from->N);
+    double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)from->N);
     if (!u)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     p->warm_u = u;
     p->warm_N = from->N;
-    for (int k = 0; k < from->N; k++) {
-        u[2 * k] = from->acc[k * CRANE_NU + CRANE_X_T];
-        u[2 * k + 1] = from->acc[k * CRANE_NU + CRANE_L];
-    }
+    memcpy(u, from->acc, sizeof(double) * CRANE_NU * (size_t)from->N);
     /* multipliers, usable when the layouts agree (checked again at the solve) */
     rtg_free(p->warm_lam);
     rtg_free(p->warm_zl);
@@ -1565,18 +1681,43 @@ static plan_result extract_and_verify(plan *p)
         double rx = xe[CRANE_R_X], ry = xe[CRANE_R_Y], vx = xe[CRANE_RATE(CRANE_R_X)], vy = xe[CRANE_RATE(CRANE_R_Y)];
         p->sway = sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
         p->mis = fabs(p->s.target - st.p_end[0]);
+        p->skew = 0.0;
+        int d3 = plan_is_3d(&p->s);
+        if (d3)
+            p->mis = hypot(p->s.target - st.p_end[0], p->s.target_y - st.p_end[1]);
+        if (p->apos[CRANE_THETA_S] >= 0) {
+            /* amplitude of the spreader's yaw oscillation left at T: its
+             * frequency from the model's exact Jacobian at the end state */
+            double J[CRANE_NX * CRANE_NX], u0[CRANE_NU] = {0, 0, 0, 0, 0}, xd[CRANE_NX];
+            double th = xe[CRANE_THETA_S], vth = xe[CRANE_RATE(CRANE_THETA_S)], om2 = 0;
+            if (crane_rhs_jac(&p->s.params, xe, u0, xd, J, NULL) == 0)
+                om2 = -J[CRANE_RATE(CRANE_THETA_S) * CRANE_NX + CRANE_THETA_S];
+            p->skew = om2 > 0 ? sqrt(th * th + vth * vth / om2) : fabs(th) + (vth != 0 ? INFINITY : 0);
+        }
         p->clear = st.min_clear;
+        p->check_clear = 0;
+        p->check_dyn = !bad && !(p->sway <= p->s.sway_tolerance && p->mis <= p->s.landing_tolerance &&
+                                 (!d3 || p->skew <= p->s.skew_tolerance));
         if (bad)
             r = fail(p, PLAN_ERR_CHECK, "verification failed: %s", what);
         else if (!(p->sway <= p->s.sway_tolerance))
             r = fail(p, PLAN_ERR_CHECK, "verification failed: residual sway %.3g m above move.sway_tolerance = %g m",
                      p->sway, p->s.sway_tolerance);
+        else if (d3 && !(p->skew <= p->s.skew_tolerance))
+            r = fail(p, PLAN_ERR_CHECK,
+                     "verification failed: residual skew %.3g deg above move.skew_tolerance_deg = %g deg",
+                     p->skew * 180.0 / M_PI, p->s.skew_tolerance * 180.0 / M_PI);
         else if (!(p->mis <= p->s.landing_tolerance))
             r = fail(p, PLAN_ERR_CHECK,
                      "verification failed: misalignment %.3g m above move.landing_tolerance = %g m", p->mis,
                      p->s.landing_tolerance);
-        else if (p->s.nstack > 0 && !(p->clear >= 0))
-            r = fail(p, PLAN_ERR_CHECK, "verification failed: the spreader hits a stack (clearance %.3g m)", p->clear);
+        else if (p->s.nstack > 0 && !(p->clear >= p->s.stack_margin - CLEAR_TOL)) {
+            p->check_clear = 1;
+            r = fail(p, PLAN_ERR_CHECK,
+                     "verification failed: the %s underside comes within %.3g m of a stack on the re-flight "
+                     "(plan.stack_margin = %g m)",
+                     p->s.container_height > 0 ? "container's" : "spreader's", p->clear, p->s.stack_margin);
+        }
     }
     if (r != PLAN_OPTIMAL && r != PLAN_ERR_CHECK)
         p->have_sol = 0;
@@ -1597,6 +1738,43 @@ static plan_result extract_and_verify(plan *p)
  * bad input or out of memory. */
 #define FIRST_CAP 150
 static double phase1(plan *p);
+
+/* solve again warm from this plan (its controls, T and multipliers) */
+static plan_result again(plan *p)
+{
+    double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)p->N);
+    double *lam = rtg_realloc(p->warm_lam, sizeof(double) * (size_t)(p->ncon + 1));
+    if (u)
+        p->warm_u = u;
+    if (lam)
+        p->warm_lam = lam;
+    double *zl = rtg_realloc(p->warm_zl, sizeof(double) * (size_t)p->n);
+    if (zl)
+        p->warm_zl = zl;
+    double *zu = rtg_realloc(p->warm_zu, sizeof(double) * (size_t)p->n);
+    if (zu)
+        p->warm_zu = zu;
+    if (!u || !lam || !zl || !zu)
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    memcpy(u, p->acc, sizeof(double) * CRANE_NU * (size_t)p->N);
+    memcpy(lam, p->lam, sizeof(double) * (size_t)p->ncon);
+    memcpy(zl, p->mzl, sizeof(double) * (size_t)p->n);
+    memcpy(zu, p->mzu, sizeof(double) * (size_t)p->n);
+    p->warm_n = p->n;
+    p->warm_m = p->ncon;
+    p->warm_N = p->N;
+    p->warm_T = p->T;
+    p->warm = 1;
+    p->iters = 0;
+    int ist = 0;
+    plan_result r = prepare_guess(p);
+    if (r == PLAN_OPTIMAL)
+        r = run_ipopt(p, &ist);
+    p->iters_total += p->iters;
+    if (r == PLAN_OPTIMAL)
+        r = extract_and_verify(p);
+    return r;
+}
 static plan_result attempt(plan *p, int a, int retries)
 {
     p->guess_high = a == 2;
@@ -1615,6 +1793,19 @@ static plan_result attempt(plan *p, int a, int retries)
     p->iters_total += p->iters;
     if (r == PLAN_OPTIMAL)
         r = extract_and_verify(p);
+    /* a verified failure of a solved plan: solve again from it
+     *   3D sway, skew or landing missed: at half the RK4 step (choose_steps)
+     *   the dense re-flight dips below stack_margin between the NLP's
+     *   samples: with the NLP's margin raised by the dip (up to 3 times) */
+    for (int round = 0; round < 4 && r == PLAN_ERR_CHECK && p->have_sol; round++) {
+        if (p->check_dyn && plan_is_3d(&p->s) && p->s.integrator == PLAN_INTEGRATOR_RK4 && p->step_div == 1)
+            p->step_div = 2;
+        else if (p->check_clear && !p->check_dyn && round < 3 && isfinite(p->clear))
+            p->margin_extra += p->s.stack_margin - p->clear + 2e-3;
+        else
+            break;
+        r = again(p);
+    }
     return r;
 }
 
@@ -1627,6 +1818,8 @@ plan_result plan_solve(plan *p)
     p->err[0] = 0;
     reset_results(p);
     p->iters_total = 0;
+    p->step_div = 1;
+    p->margin_extra = 0.0;
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);
@@ -1842,6 +2035,8 @@ void plan_write_json(const plan *p, FILE *f, const char *status_text)
     rtg_json_num(&j, "T", p->T, 10);
     rtg_json_num(&j, "T_rigid", p->T_rigid, 10);
     rtg_json_num(&j, "residual_sway_m", p->sway, 10);
+    if (plan_is_3d(&p->s))
+        rtg_json_num(&j, "residual_skew_deg", p->skew * 180.0 / M_PI, 10);
     rtg_json_num(&j, "misalignment_m", p->mis, 10);
     if (p->s.nstack > 0)
         rtg_json_num(&j, "min_stack_clearance_m", p->clear, 10);
@@ -1875,11 +2070,17 @@ void plan_write_case(const plan *p, FILE *f)
             (unsigned)P->hoist < 3 ? hoist[P->hoist] : "none", P->g);
     fprintf(f, "[limits]\ntrolley_acc = %.17g\ntrolley_vel = %.17g\nhoist_acc = %.17g\nhoist_vel = %.17g\n",
             L->acc[CRANE_X_T], L->vel[CRANE_X_T], L->acc[CRANE_L], L->vel[CRANE_L]);
+    if (plan_is_3d(s))
+        fprintf(f, "gantry_acc = %.17g\ngantry_vel = %.17g\nyaw_acc_deg = %.17g\nyaw_vel_deg = %.17g\n", L->acc[CRANE_X_V],
+                L->vel[CRANE_X_V], L->acc[CRANE_THETA_V] * 180.0 / M_PI, L->vel[CRANE_THETA_V] * 180.0 / M_PI);
     fprintf(f, "cable_min = %.17g\ncable_max = %.17g\ntrolley_min = %.17g\ntrolley_max = %.17g\n\n", L->cable_min,
             L->cable_max, L->trolley_min, L->trolley_max);
     fprintf(f, "[initial]\nx_v = %.17g\ny_v = %.17g\nx_T = %.17g\nl = %.17g\nr_x = %.17g\nr_y = %.17g\n",
             s->x0[CRANE_X_V], s->x0[CRANE_Y_V], s->x0[CRANE_X_T], s->x0[CRANE_L], s->x0[CRANE_R_X], s->x0[CRANE_R_Y]);
     fprintf(f, "theta_s_deg = %.17g\n", s->x0[CRANE_THETA_S] * 180.0 / M_PI);
+    int d3 = plan_is_3d(s);
+    if (d3 || s->x0[CRANE_THETA_V] != 0)
+        fprintf(f, "theta_v_deg = %.17g\n", s->x0[CRANE_THETA_V] * 180.0 / M_PI);
     static const char *rate[] = {NULL, NULL, NULL, "v_x_T", "v_l", "v_r_x", "v_r_y", NULL};
     for (int q = 0; q < CRANE_NQ; q++)
         if (rate[q] && s->x0[CRANE_RATE(q)] != 0)
@@ -1887,9 +2088,26 @@ void plan_write_case(const plan *p, FILE *f)
     fprintf(f, "\n[inputs]\n");
     write_profile(f, "x_T", p, CRANE_X_T);
     write_profile(f, "l", p, CRANE_L);
+    if (d3) {
+        static const char *const gk[3] = {"x_v", "y_v", "theta_v_deg"};
+        for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+            if (plan_drives(s, q)) {
+                /* theta_v_deg: the profile in deg/s^2 */
+                fprintf(f, "%s = ", gk[q]);
+                double sc = q == CRANE_THETA_V ? 180.0 / M_PI : 1.0;
+                for (int k = 0; k < p->N; k++)
+                    fprintf(f, "%s%.17g for %.17g", k ? ", " : "", p->acc[k * CRANE_NU + q] * sc, p->tau);
+                fputc('\n', f);
+            }
+    }
     fprintf(f, "\n[move]\ntarget = %.17g\nd0 = %.17g\ncable_start = %.17g\ncable_end = %.17g\n", s->target,
             s->x0[CRANE_X_V] + s->x0[CRANE_X_T] - s->target, s->x0[CRANE_L], s->l1);
-    fprintf(f, "landing_tolerance = %.17g\nsway_tolerance = %.17g\n\n", s->landing_tolerance, s->sway_tolerance);
+    fprintf(f, "landing_tolerance = %.17g\nsway_tolerance = %.17g\n", s->landing_tolerance, s->sway_tolerance);
+    if (d3)
+        fprintf(f, "gantry_d0 = %.17g\ntarget_y = %.17g\ntheta_v_end_deg = %.17g\nskew_tolerance_deg = %.17g\n",
+                s->x0[CRANE_X_V] - plan_end_of(s, CRANE_X_V), s->target_y, plan_end_of(s, CRANE_THETA_V) * 180.0 / M_PI,
+                s->skew_tolerance * 180.0 / M_PI);
+    fputc('\n', f);
     fprintf(f, "[sim]\nt_end = %.17g\ndt_out = %.17g\nrtol = %.17g\natol = %.17g\n", p->T, s->dt_out, s->check_rtol,
             s->check_atol);
 }

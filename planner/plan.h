@@ -9,6 +9,16 @@
  * velocity, cable and trolley range), optional jerk limits and optional
  * container stacks the spreader underside must clear.
  *
+ * 3D moves (issue 17): a move whose gantry end pose (x_v1, y_v1, theta_v1;
+ * plan_spec_set_move3d) differs from its start also drives those gantry
+ * axes within their [limits] (a still axis stays still; with a gantry axis
+ * moving, the trolley is driven only when its own end differs), on the full
+ * model (r_y, theta_s in the state); the end puts the spreader over
+ * (target, target_y) with r_y, theta_s at rest where a driven axis steers
+ * them, and the re-flight checks the residual skew against skew_tolerance.
+ * Laden moves: [plan] container_height, container_width, container_length;
+ * over stacks the re-flight checks stack_margin densely (plan.c).
+ *
  * Transcription: multiple shooting over N equal segments of duration T/N
  * (one time variable), piecewise-constant trolley and hoist accelerations,
  * the continuity defects from a fixed-step RK4 with exact discrete
@@ -81,6 +91,12 @@ typedef struct plan_spec {
     double l1;               /* cable at the end, m */
     double target;           /* container centre x_c, global X, m (misalignment reference) */
     double landing_tolerance, sway_tolerance; /* m */
+    /* 3D moves (issue 17): the gantry's end pose, NAN = where it starts (a
+     * still axis; the planar move has all three NAN). plan_spec_set_move3d
+     * sets them with x_T1 and target_y from the container's position. */
+    double x_v1, y_v1, theta_v1;  /* m, m, rad */
+    double target_y;         /* container centre, global Y, m (NAN: the trolley's end Y) */
+    double skew_tolerance;   /* residual skew, rad (0.1 deg) */
     /* [plan] options */
     int segments;            /* N, shooting segments (40) */
     int samples;             /* stack-clearance samples per segment (4) */
@@ -97,9 +113,15 @@ typedef struct plan_spec {
     double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
+    double smooth_3d;        /* the same for a 3D move without stacks (0; over stacks: smooth) */
     double stack_margin;     /* m (0.3) */
     double stack_edge;       /* 1/m (20): curvature of the clearance relief beside a stack (plan.c) */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
+    /* laden moves (issue 17): the container below the spreader; its underside
+     * and footprint must clear the stacks. 0: the empty spreader. */
+    double container_height; /* m below the spreader's underside (0; ISO 2.591, high cube 2.896) */
+    double container_width;  /* m along the beam X at zero yaw (0: the footprint is spreader_half_width) */
+    double container_length; /* m across the beam (0: none); with yaw it widens the footprint along X */
     double dt_out;           /* plan CSV output interval bound, s */
     int print_level;         /* Ipopt print level (0) */
     int full_state;          /* 1: include r_y, theta_s in the NLP state (3D swing) */
@@ -115,8 +137,9 @@ void plan_spec_default(plan_spec *s);
  * through the model's accessors and the [plan] section (keys: segments,
  * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
  * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
- * smooth, stacks, stack_margin, stack_edge, spreader_half_width,
- * print_level, full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
+ * smooth, smooth_3d, stacks, stack_margin, stack_edge, spreader_half_width,
+ * container_height, container_width, container_length, print_level,
+ * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
  * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */
 plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen);
@@ -131,8 +154,31 @@ plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size
 void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_start,
                         double cable_end);
 
-/* Rigid-body lower bound: trolley and hoist each bang-coast-bang under their
- * own acceleration and velocity limits, swing ignored; max of the two. */
+/* 3D move (issue 17): the container centre at global (target, target_y)
+ * (target_y NAN: the gantry stays at its Y), the trolley starting at
+ * global X = target + d0 (as plan_spec_set_move, along the beam at the
+ * start yaw: x_T0 = (target + d0 - x_v0) / cos theta_v0), the gantry
+ * travelling gantry_d0 along X (x_v1 = x_v0 - gantry_d0, as d0: start =
+ * end + d0) and yawing from x0[CRANE_THETA_V] to theta_v1 (rad); the
+ * trolley's end x_T1 = (target - x_v1) / cos theta_v1 and the gantry's end
+ * y_v1 = target_y - x_T1 sin theta_v1 put it over the container. With
+ * gantry_d0 = 0, theta_v1 = theta_v0 = 0 and target_y NAN this is
+ * plan_spec_set_move. */
+void plan_spec_set_move3d(plan_spec *s, double target, double target_y, double d0, double gantry_d0,
+                          double theta_v1, double cable_start, double cable_end);
+
+/* End value of motored coordinate q (CRANE_X_V .. CRANE_L) of the move. */
+double plan_end_of(const plan_spec *s, int q);
+/* 1 if the move drives coordinate q: the hoist always, a gantry axis when
+ * its end differs from its start, the trolley when it moves or no gantry
+ * axis does (a still drive stays still: it is not used to damp sway). */
+int plan_drives(const plan_spec *s, int q);
+/* 1 if a gantry axis moves (a 3D move). */
+int plan_is_3d(const plan_spec *s);
+
+/* Rigid-body lower bound: every driven axis (trolley, hoist, gantry X, Y,
+ * yaw) bang-coast-bang under its own acceleration and velocity limits,
+ * swing ignored; max over the axes. */
 double plan_rigid_time(const plan_spec *s);
 /* Minimum time of a rest-to-rest double integrator over distance d. */
 double plan_bcb_time(double d, double acc, double vel);
@@ -160,7 +206,8 @@ plan_result plan_solve(plan *p);
 double plan_get_T(const plan *p);
 double plan_get_T_rigid(const plan *p);
 double plan_get_residual_sway(const plan *p);  /* m, from the verification re-simulation */
-double plan_get_misalignment(const plan *p);   /* m, |x_c - x_s(T)| */
+double plan_get_residual_skew(const plan *p);  /* rad, amplitude sqrt(theta_s^2 + (theta_s'/w)^2) at T */
+double plan_get_misalignment(const plan *p);   /* m, |x_c - x_s(T)| (3D: horizontal distance) */
 double plan_get_min_clearance(const plan *p);  /* m above the stacks (+inf without stacks) */
 double plan_get_limit_violation(const plan *p);/* largest limit excess, >= 0 */
 int plan_get_iterations(const plan *p);

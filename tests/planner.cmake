@@ -72,10 +72,42 @@ add_test(NAME plan_answer_d18 COMMAND test_plan answer ${PLAN_CASES}/ch7.ini 18 
 add_test(NAME plan_pickup_d6 COMMAND test_plan move ${PLAN_CASES}/plan_pickup.ini 6)
 add_test(NAME plan_jerk_d6 COMMAND test_plan move ${PLAN_CASES}/ch7.ini 6 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
 add_test(NAME plan_stack COMMAND test_plan stack ${PLAN_CASES}/plan_stack.ini)
+# the clearance on a dense output (dt_out 0.01 s), and laden moves (issue 17)
+add_test(NAME plan_stack_dense COMMAND test_plan stack ${PLAN_CASES}/plan_stack.ini sim.dt_out=0.01)
+add_test(NAME plan_laden COMMAND test_plan stack ${PLAN_CASES}/plan_laden.ini sim.dt_out=0.01)
+add_test(NAME plan_laden_3d COMMAND test_plan stack ${PLAN_CASES}/plan_laden.ini sim.dt_out=0.01 move.target_y=12
+         crane.hoist_model=exact)
 add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
+
+# 3D moves (issue 17): see tests/test_plan.c for what each checks
+add_test(NAME plan_3d_move COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini)
+add_test(NAME plan_3d_gantry_y COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.target_y=10)
+add_test(NAME plan_3d_yaw COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.theta_v_end_deg=5)
+add_test(NAME plan_3d_gantry_x_trolley COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.gantry_d0=6
+         move.target_y=20 move.theta_v_end_deg=-4)
+# a move whose plan at the 0.1 s RK4 step leaves 0.7 mm of sway on the re-flight:
+# with a 0.5 mm tolerance the planner must solve it again at half the step
+add_test(NAME plan_3d_refine COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move.d0=14 move.target_y=20
+         move.gantry_d0=6 move.sway_tolerance=0.0005)
+# a start with out-of-plane swing (5 cm) or skew (1 deg): the gantry Y and the yaw
+# steer them, so the plan ends with both at rest
+add_test(NAME plan_3d_initial_swing COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini initial.r_y=0.05)
+add_test(NAME plan_3d_initial_skew COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini initial.theta_s_deg=1)
+# symmetry: trolley-limited (cable_end = 6 m: the hoist needs 8.9 s) and hoist-limited
+add_test(NAME plan_3d_sym_d14 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 14 move.cable_end=6)
+add_test(NAME plan_3d_sym_d8 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 8)
+add_test(NAME plan_3d_combined COMMAND test_plan combined ${PLAN_CASES}/plan_3d.ini)
+add_test(NAME plan_3d_cables COMMAND test_plan cables ${PLAN_CASES}/plan_3d.ini)
+add_test(NAME plan_3d_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/plan_3d.ini plan.segments=6 plan.samples=3)
+# gantry X with a stack and jerk limits: the stack rows' relief curves so much
+# that the central difference at the default step 1e-5 is off by ~8e-5
+# (truncation: 7.5e-7 at 1e-6), so this one uses the step 1e-6
+add_test(NAME plan_3d_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_3d.ini plan.segments=6
+         plan.samples=3 move.gantry_d0=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2 "plan.stacks=-5 -3 2.6")
+set_tests_properties(plan_3d_jacobian_stack_jerk PROPERTIES ENVIRONMENT RTG_FD_H=1e-6)
 
 # infeasible requests: exit 1 or 2 with a message naming the cause, no plan written
 set(PLAN_NOFILE ${CMAKE_CURRENT_BINARY_DIR}/plan_infeasible.csv)
@@ -89,7 +121,11 @@ plan_expect(plan_cli_cable_end "cable_end.*outside the cable range" ${PLAN_CASES
 plan_expect(plan_cli_stack_too_high "higher than the hoist can clear" ${PLAN_CASES}/ch7.ini --set "plan.stacks=3 6 7")
 plan_expect(plan_cli_bad_key "plan.*segmentz|segmentz" ${PLAN_CASES}/ch7.ini --set plan.segmentz=3)
 plan_expect(plan_cli_bad_stacks "stack" ${PLAN_CASES}/ch7.ini --set "plan.stacks=3 x 7")
+plan_expect(plan_cli_3d_yaw_range "theta_v_end_deg" ${PLAN_CASES}/plan_3d.ini --set move.theta_v_end_deg=50)
 
+# 3D moves file (issue 17): every move optimal (exit 0), the summary has a row each
+add_test(NAME plan_batch3d COMMAND $<TARGET_FILE:rtg> batch ${PLAN_CASES}/moves3d.csv ${PLAN_CASES}/plan_3d.ini -j 2
+         --out ${CMAKE_CURRENT_BINARY_DIR}/batch3d_summary.csv)
 add_test(NAME plan_batch20 COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DMOVES=${PLAN_CASES}/moves20.csv
          -DCASE=${PLAN_CASES}/ch7.ini -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch20_summary.csv
          -P ${PLAN_BATCH})
