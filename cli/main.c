@@ -73,7 +73,8 @@ static const command commands[] = {
      "Fly the case's [move] (chapter-7 task) with a fuzzy controller in closed loop, on the crane the\n"
      "case's [plant] describes (absent: the model itself): the thesis controller (cases/thesis.fll, built\n"
      "in) by default, or any compatible FLL; a tracking controller (rtg tune's output) flies the planned\n"
-     "move (made at [tune] plan_margin of the trolley limits) and reports max_track_dev_m, T_plan, T_opt.\n"
+     "move (made at [tune] plan_margin of the trolley limits, 1: the time optimum) and reports\n"
+     "max_track_dev_m, T_plan, T_opt.\n"
      "JSON: landed, T_land, eps_m (x_c - x_s at touch-down), v_land_m_s, u_land_m_s, plant.\n"
      "[fuzzy] keys: control_period (0.01 s), t_max (120 s), tgo_switch (20/3 s), dt_out (0.05 s),\n"
      "integrator (rk4 | cvodes); the touch-down period is redone by CVODES at [sim] rtol, atol.\n"
@@ -94,8 +95,15 @@ static const command commands[] = {
      "Exit 1 if it does not land within move.landing_tolerance."},
     {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]",
      "Tune a fuzzy tracking controller against time-optimal plans (references planned at [tune] plan_margin\n"
-     "of the trolley limits, 0.9); exit 1 when the tuned controller misses a validation or robustness\n"
-     "requirement (the controller and report are still written)."},
+     "of the trolley limits, 1); exit 1 when the tuned controller misses a validation or robustness\n"
+     "requirement (the controller and report are still written).\n"
+     "The loop's observer and estimators ([tune] keys, defaults in brackets): obs_bandwidth (3 rad/s,\n"
+     "swing), obs_disturbance (0.5 rad/s: a steady force such as wind, estimated; the trolley reference\n"
+     "is offset so that the spreader lands on the target; 0: none), gain_time (2 s: the drives' gains\n"
+     "estimated from the encoders and divided out; 0: none), damp_adapt (0 1/s: an adapted swing\n"
+     "damping, cancelled through the trolley by the fraction damp_cancel, 1), camera_delay_max (0 s: the\n"
+     "camera's delay searched in [0, this]; camera_delay_ratio 0.3), replan (0 s: re-plan the rest of\n"
+     "the move from the observed state every replan s, none within replan_stop, 2 s, of its end)."},
     {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
      "Compare, for each D0, the rigid-body bound, the time-optimal plan, the thesis controller and the\n"
      "tuned controller (cases/tuned.fll unless --fis or --no-tuned) on the case's [plant]: aligned table,\n"

@@ -10,6 +10,15 @@
 #     T_ans (1 - 1e-4) <= T_opt <= T_ans (1 + 2e-3); otherwise, for a
 #     hoist-limited move (D0 <= 10 m), T_rigid (1 - 1e-9) <= T_opt <=
 #     T_rigid (1 + 5e-4); any other D0 has no known answer and fails;
+#   - the tuned controller on the nominal plant (issue 16): |eps| <= 5 mm,
+#     T_land <= 1.02 T_opt (the plan is the time optimum), tracking
+#     deviation <= 1 mm;
+#   - over the check plants (cases/plants/check.list: trolley 10% strong,
+#     hoist 10% weak, 10 mm camera noise, a cable reading 0.1 m short, the
+#     issue's combination of small errors; none trained on) at D0 = 3, 12 m:
+#     every flight landed, the tuned controller's worst |eps| <= 17.1 mm
+#     (16.26 mm measured when cases/tuned.fll was made, + 5%; the issue's
+#     figure is 25 mm) and worst T_land / T_opt <= 1.05;
 #   - the six plot files written and non-empty;
 #   - without gnuplot (PATH emptied) a clear message, exit status 1 (plots
 #     asked for, not drawn), table and CSV complete.
@@ -68,6 +77,29 @@ awk -F, -v answers="${answers:-/nonexistent}" '
         } else { printf "FAIL d0 %g: no known answer for T_opt (not hoist-limited, not in %s)\n", d0, answers; bad++ }
     }
     END { exit bad > 0 || NR < 2 }' "$tmp/bench.csv" 2>/dev/null && pass=$((pass + 1)) || fail=$((fail + 1))
+# the tuned controller on the nominal plant: the issue's figures
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    {
+        d0 = $(col["d0"]) + 0; T = $(col["T_opt"]) + 0; Tt = $(col["T_tuned"]) + 0
+        e = $(col["eps_tuned"]) * 1e3; dev = $(col["track_dev_tuned"]) * 1e3; ae = e < 0 ? -e : e
+        if (ae > 5 || Tt > 1.02 * T || dev > 1) { printf "FAIL d0 %g nominal: |eps| %.3f mm (<= 5), T_land/T_opt %.4f (<= 1.02), dev %.3f mm (<= 1)\n", d0, ae, Tt / T, dev; bad++ }
+        else printf "ok   d0 %g nominal: |eps| %.3f mm, T_land/T_opt %.4f, dev %.3f mm\n", d0, ae, Tt / T, dev
+    }
+    END { exit bad > 0 || NR < 2 }' "$tmp/bench.csv" && pass=$((pass + 1)) || fail=$((fail + 1))
+# over the check plants (none trained on): the tuned controller's worst figures
+checklist=$(dirname "$0")/../cases/plants/check.list
+eps_check=17.1
+"$rtg" bench --d0 $d0s ${fis:+--fis "$fis"} --plants "$checklist" --out "$tmp/rob.csv" >"$tmp/rtable" 2>"$tmp/rerr"
+rc=$?
+cat "$tmp/rtable"
+[ "$rc" -eq 0 ] && ok "bench --plants exit status 0" || bad "bench --plants exit status $rc: $(cat "$tmp/rerr")"
+awk -F, -v lim="$eps_check" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    {
+        d0 = $(col["d0"]) + 0; we = $(col["worst_eps_tuned"]) * 1e3; wr = $(col["worst_trel_tuned"]) + 0; m = $(col["misses_tuned"]) + 0
+        if (!(we <= lim) || !(wr <= 1.05) || m != 0) { printf "FAIL d0 %g check plants: worst |eps| %.2f mm (<= %g), worst T_land/T_opt %.4f (<= 1.05), %d not landed\n", d0, we, lim, wr, m; bad++ }
+        else printf "ok   d0 %g check plants: worst |eps| %.2f mm (<= %g), worst T_land/T_opt %.4f (<= 1.05)\n", d0, we, lim, wr
+    }
+    END { exit bad > 0 || NR < 2 }' "$tmp/rob.csv" && pass=$((pass + 1)) || fail=$((fail + 1))
 for f in landing_time misalignment path_short path_long speeds_short speeds_long; do
     [ -s "$tmp/plots/$f.png" ] && ok "plot $f.png" || bad "plot $f.png missing or empty"
 done

@@ -283,12 +283,13 @@ int main(int argc, char **argv)
         char path[4096], err[2048];
         snprintf(path, sizeof path, "%s/train.list", argv[2]);
         int n = fz_plant_load(path, p, 16, err, sizeof err);
-        CHECK(n == 6, "F9 train.list: %d plants (%s)", n, n < 0 ? err : "");
-        if (n == 6) {
+        CHECK(n == 7, "F9 train.list: %d plants (%s)", n, n < 0 ? err : "");
+        if (n == 7) {
             CHECK(!strcmp(p[0].name, "nominal") && p[0].damping_r_scale == 1.0, "F9 train[0] %s", p[0].name);
             CHECK(p[1].damping_r_scale == 0.6 && p[2].damping_r_scale == 1.7, "F9 damping");
             CHECK(p[3].r_x == 0.05 && p[4].noise_sd == 0.0025, "F9 swing, noise");
             CHECK(p[5].hoist_gain == 0.97 && p[5].trolley_gain == 0.97, "F9 gains");
+            CHECK(p[6].wind_force == -1500 && p[6].wind_gust == 300 && p[6].wind_gust_period == 6, "F9 wind");
         }
         snprintf(path, sizeof path, "%s/robust.list", argv[2]);
         n = fz_plant_load(path, p, 16, err, sizeof err);

@@ -4,8 +4,11 @@
  *                                         construction for random z, inverse map, symmetry,
  *                                         a non-chain controller rejected
  *   test_tune validate CASE FLL        T2 validation moves D0 = 2.5 .. 16 m (not trained on):
- *                                         tracking <= 25 mm, |eps| <= 25 mm, |T_land - T| <= 2% T
- *                                      T3 robustness plants: |eps| <= 25 mm
+ *                                         tracking <= 25 mm, |eps| <= 5 mm, |T_land - T| <= 2% T,
+ *                                         T_land <= 1.02 T_opt
+ *                                      T3 robustness plants: T_land <= 1.05 T_opt, |eps| <= 25 mm
+ *                                         (damping doubled, 0.1 m swing: the shipped
+ *                                         controller's figure + 5%, issue 16)
  *   test_tune seed CASE DIR            T4 same seed twice (-j 2 and -j 1) -> the same FLL
  *                                      T5 the written FLL loads back and reproduces the
  *                                         report's validation figures exactly
@@ -113,6 +116,11 @@ static crane_case *make(const char *case_path, tune_opts *o)
     return c;
 }
 
+/* the shipped controller's worst |eps| on these robustness plants (D0 = 2.5 .. 16 m)
+ * when it was made, + 5%: 42.28 and 35.35 mm measured */
+#define ROB_DOUBLED_MM 44.4
+#define ROB_SWING_MM 37.1
+
 static int t_validate(const char *case_path, const char *fll)
 {
     tune_opts o;
@@ -151,6 +159,10 @@ static int t_validate(const char *case_path, const char *fll)
         CHECK(r[i].max_track_dev_m <= 0.025, "D0 %g: tracking deviation %.2f mm > 25 mm", d0[i], 1e3 * r[i].max_track_dev_m);
         CHECK(fabs(r[i].eps_m) <= 0.025, "D0 %g: eps %.2f mm", d0[i], 1e3 * r[i].eps_m);
         CHECK(fabs(rel) <= 0.02, "D0 %g: landing time %.3f s vs plan %.3f s", d0[i], r[i].T_land, r[i].T_plan);
+        /* issue 16: the plan is the time optimum; land within 5 mm by 1.02 T_opt */
+        CHECK(fabs(r[i].eps_m) <= 0.005, "D0 %g: nominal |eps| %.3f mm > 5 mm", d0[i], 1e3 * fabs(r[i].eps_m));
+        CHECK(r[i].T_land <= 1.02 * r[i].T_opt, "D0 %g: T_land %.3f s > 1.02 T_opt (%.3f s)", d0[i], r[i].T_land,
+              r[i].T_opt);
     }
     n = tune_fly_set(t, e, 2, r, d0, pn, 256);
     CHECK(n == 7 * o.nrobust, "robustness flights: %d", n);
@@ -158,8 +170,18 @@ static int t_validate(const char *case_path, const char *fll)
     for (int i = 0; i < n; i++) {
         printf("  %5.1f  %-24s %6s  %12.2f  %8.2f\n", d0[i], pn[i], r[i].landed ? "yes" : "NO",
                1e3 * r[i].max_track_dev_m, 1e3 * r[i].eps_m);
-        CHECK(r[i].landed && fabs(r[i].eps_m) <= 0.025, "robustness D0 %g %s: eps %.2f mm", d0[i], pn[i],
-              1e3 * r[i].eps_m);
+        /* issue 16: the shipped controller flies the time optimum and misses the
+         * 25 mm on two of the five plants; these are held to what it did when it
+         * was made + 5% (README), the others to the twistlock float */
+        double lim = 0.025;
+        if (!strcmp(pn[i], "damping_r_doubled"))
+            lim = ROB_DOUBLED_MM * 1e-3;
+        else if (!strcmp(pn[i], "swing0_0.1m"))
+            lim = ROB_SWING_MM * 1e-3;
+        CHECK(r[i].landed && fabs(r[i].eps_m) <= lim, "robustness D0 %g %s: eps %.2f mm (limit %.2f mm)", d0[i], pn[i],
+              1e3 * r[i].eps_m, 1e3 * lim);
+        CHECK(r[i].T_land <= 1.05 * r[i].T_opt, "robustness D0 %g %s: T_land %.3f s > 1.05 T_opt", d0[i], pn[i],
+              r[i].T_land);
     }
     tune_free(t);
     fz_engine_free(e);

@@ -8,3 +8,7 @@ add_executable(rtg_tune_bench bench_tune.c)
 target_link_libraries(rtg_tune_bench PRIVATE rtg_tuner)
 # the shipped plant files (cases/plants/) are the default training and robustness plants
 target_compile_definitions(rtg_tuner PRIVATE RTG_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
+
+# Figures (built, not a test): rtg_track_family CASE FLL PLANTS [D0LIST] [-j N] [--set KEY=VALUE]...
+add_executable(rtg_track_family track_family.c)
+target_link_libraries(rtg_track_family PRIVATE rtg_tuner)

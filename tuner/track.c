@@ -14,7 +14,10 @@
  * and the planned spreader at its landed position; the hoist reference
  * creeps on at TUNE_CREEP_SPEED (ramped at TUNE_CREEP_ACC), because the plan
  * reaches z_s = 0 at rest at T, a tangency that a loop ending a fraction of
- * a millimetre short would never touch.
+ * a millimetre short would never touch, and a cable sensor that reads long
+ * leaves the spreader above the container at T: the creep (0.15 m/s at
+ * 0.1 m/s^2, the hoist's acceleration limit) lowers a 0.1 m offset in 1.4 s
+ * and touches down below 0.2 m/s.
  *
  * Control law, every period T_c (0.01 s) from t_k:
  *   feed-forward  a_ff = (v_ref(t_k + T_c) - v_ref(t_k)) / T_c, the plan's
@@ -22,27 +25,41 @@
  *                 velocity change is the plan's exactly, although the
  *                 plan's switches do not fall on period boundaries;
  *   corrections   (dT, dS, dl) = fuzzy(ex, ev, es, esd, el, evl), see tune.h;
- *   a_T = a_ffT + dT + dS, a_l = a_ffl + dl, each saturated to the
- *   acceleration limit and to (+-v_max - v)/T_c (fuzzy/fly.c), held over the
- *   period.
- * Measurements: trolley and hoist positions and speeds exactly (encoders);
- * the spreader's horizontal position x_s with optional Gaussian noise
- * (tune_plant.noise_sd), from which r_x = x_s - x_T (theta_s = 0: q = 0).
- * Swing observer (the rate of a noisy position cannot be differenced): on
- * the swing error e = r_x - r_x,ref, predicted by the linear pendulum about
- * the reference (small angles, variable length; thesis eq 2.26 linearised)
- *     e'' = -((g - l'') / l) e - D_r e' - (a_T - a_ffT)
- * (semi-implicit Euler over the period, with the commanded a_T and the
- * nominal D_r) and corrected by the innovation nu = (r_meas - r_x,ref) - e^:
- *     e^ += alpha nu,  e^' += (beta / T_c) nu   (an alpha-beta filter,
- * alpha = 0.05, beta = alpha^2 / (2 - alpha): critically damped, about
- * 3.6 rad/s). Noise-free and on the nominal plant the error stays at zero,
- * so the loop reproduces the plan.
- * Plant: the case's MCM with optional perturbations (tune_plant): D_r
- * scaled, an initial swing at rest, trolley/hoist actual accelerations
- * scaled (a hoist 5% slower than commanded is hoist_gain 0.95). One
- * classical RK4 step per period (crane_rk4), the touch-down period redone
- * by CVODES with its z_s root (crane_sim_propagate, z_stop = 0).
+ *   a_T = (a_ffT - a_eq + dT + dS) / g_T, a_l = (a_ffl + dl) / g_l (a_eq:
+ *   the wind offset's acceleration, g: the drives' estimated gains, both
+ *   below), each saturated to the acceleration limit and to
+ *   (+-v_max - v)/T_c (fuzzy/fly.c), held over the period.
+ * Measurements: trolley and hoist positions and speeds exactly (encoders;
+ * the cable length with the plant's offset); the spreader's x_s through
+ * the plant's camera (noise, delay, sample and hold).
+ * Observer (issue 16), per period, on the swing error e = r_x - r_x,ref:
+ *   prediction over the last period with the accelerations the drives
+ *   really gave, a = (v(t_k) - v(t_k-1)) / T_c from the encoder speeds
+ *   (a drive gain or lag is then not mistaken for swing), by the linear
+ *   pendulum about the reference (small angles, variable length)
+ *     e'' = -((g - a_l) / l) e - D_r e' - (a_T - a_T,ff) + b,   b' = 0,
+ *   with b the acceleration of a steady force (wind) not in the model;
+ *   correction by the innovation nu = (x_s,meas - X_T) - r_x,ref - e^ only
+ *   when the camera gives a new sample (a changed value; a 10 Hz camera is
+ *   held 10 periods), with the gains of the n periods since the last one:
+ *     e^ += k1 nu, e^' += n k2 nu, b^ += n k3 nu,
+ *   k1..k3 placing the error dynamics' poles at exp(-w T_c) (double, w =
+ *   obs_bandwidth 3 rad/s) and exp(-w_b T_c) (w_b = obs_disturbance 0.5
+ *   rad/s). Noise-free and on the nominal plant the error stays at zero,
+ *   so the loop reproduces the plan.
+ * Wind: a steady b holds the swing at e_eq = b l / g; the trolley reference
+ *   is offset by -e_eq (along the planned cable l_ref, its rate and
+ *   acceleration fed forward) and the swing error taken about e_eq, so the
+ *   spreader, not the trolley, follows the plan and lands on the target.
+ * Drive gains: least squares of the encoder acceleration on the command,
+ *   forgotten over gain_time (2 s), clamped to [0.7, 1.4]; the commands are
+ *   divided by the estimate (a weak drive at its limit still saturates).
+ * Options measured and left off by default (tune.h): an adapted damping
+ *   error cancelled through the trolley (damp_adapt), a camera delay found
+ *   among candidates (camera_delay_max), re-planning the rest of the move
+ *   from the observed state with the observed wind and the drives' gains
+ *   (replan).
+ * Plant: the flight core's (fuzzy/flight.c, fz_plant).
  * Tracking deviation: |(x_s, z_s) - (x_s,ref, z_s,ref)| at every period end
  * and at touch-down, the largest over the flight.
  */
@@ -77,8 +94,15 @@ void tune_fly_opts_default(tune_fly_opts *o)
 {
     fz_fly_opts_default(&o->fly);
     o->t_after = 20.0;
-    o->obs_alpha = 0.05;
-    o->obs_beta = 0.05 * 0.05 / (2.0 - 0.05);
+    o->obs_bandwidth = 3.0;
+    o->obs_disturbance = 0.5;
+    o->gain_time = 2.0;
+    o->damp_adapt = 0.0;
+    o->damp_cancel = 1.0;
+    o->camera_delay_max = 0.0;
+    o->camera_delay_ratio = 0.3;
+    o->replan = 0.0;
+    o->replan_stop = 2.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -456,6 +480,8 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 /* ------------------------------------------------------------------ */
 /* The tracking controller: a back end of the flight core               */
 /* ------------------------------------------------------------------ */
+#define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
+
 typedef struct track_ctl {
     const tune_ref *ref;
     fz_engine *e;
@@ -463,40 +489,225 @@ typedef struct track_ctl {
     int ni, map[TUNE_IN_N], jo[TUNE_OUT_N];
     double out[16];
     double g, Dr0;       /* the observer's model: nominal gravity and D_r */
-    double eh, edh;      /* observed swing error and its rate */
+    double k1, k2, k3;   /* observer gains (triple pole, see track_step) */
+    double eh, edh, bh;  /* observed swing error, its rate, the disturbance (m/s^2) */
+    double vT0, vl0, l0; /* trolley and hoist speeds, cable, at the last period's start */
+    double u0[2];        /* last commanded trolley and hoist accelerations */
+    double aff0;         /* last period's planned trolley acceleration */
+    double S[2][2];      /* drive gain estimates: sum a u, sum u u (forgetting) */
+    double bw, dD;       /* the steady disturbance (m/s^2) and the damping error (1/s) */
+    double sd[2];        /* sensitivity of the observed swing error (and rate) to dD */
+    double vrr0;         /* last period's reference swing rate */
+    /* the camera: a new sample is a changed value; its delay is the candidate
+     * (0 .. TRACK_NDELAY - 1 periods) whose predicted spreader positions
+     * explain the samples best (squared innovations, forgotten) */
+    double xs_hist[TRACK_NDELAY]; /* predicted spreader X at the last periods (ring, by k) */
+    double sse[TRACK_NDELAY];
+    double meas0;        /* last sample */
+    long k, k_sample;    /* period count, period of the last new sample */
+    int jd;              /* the delay chosen, periods */
+    double gn[2];        /* estimated drive gains (trolley, hoist) */
+    tune_ref *cur;       /* the reference re-planned from the measured state (NULL: ref) */
+    plan *last;          /* its plan (warm start of the next) */
+    double t0;           /* cur's time 0 in the flight's time, s */
+    double b_plan;       /* the disturbance (m/s^2) cur was planned with */
+    double next_replan;  /* s */
+    int nreplan, nreplan_fail;
     int first;
 } track_ctl;
+
+/* Re-plan the rest of the move from the sensed and observed state: the
+ * trolley and hoist from the encoders (the cable as measured), the swing
+ * and its rate from the observer, the observed steady force (wind) in the
+ * model, the acceleration limits scaled by the drives' estimated gains
+ * where these are below 1 (what the drives can really give). A failed
+ * re-plan keeps the reference flown so far. */
+static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr)
+{
+    const tune_ref *base = c->ref;
+    plan_spec sp = base->spec;
+    sp.limits = base->act;
+    for (int i = 0; i < 2; i++) {
+        int q = i ? CRANE_L : CRANE_X_T;
+        if (c->gn[i] < 1.0)
+            sp.limits.acc[q] *= c->gn[i];
+    }
+    sp.x0[CRANE_X_T] = s->x_T;
+    sp.x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
+    sp.x0[CRANE_L] = s->l;
+    sp.x0[CRANE_RATE(CRANE_L)] = s->v_l;
+    sp.x0[CRANE_R_X] = rr + c->eh;
+    sp.x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
+    sp.params.F_s[0] = c->bw * sp.params.m_s;
+    sp.print_level = 0;
+    plan *p = plan_create(&sp);
+    tune_ref *nr = NULL;
+    char err[512];
+    if (p && plan_status(p) == PLAN_OPTIMAL && (!c->last || plan_set_guess(p, c->last) == PLAN_OPTIMAL) &&
+        plan_solve(p) == PLAN_OPTIMAL && tune_ref_create(p, &nr, err, sizeof err) == TUNE_OK) {
+        nr->act = base->act;
+        nr->T_true = base->T_true;
+        tune_ref_free(c->cur);
+        plan_free(c->last);
+        c->cur = nr;
+        c->last = p;
+        c->t0 = s->t;
+        c->b_plan = c->bw;
+        /* the errors are now about the new reference */
+        double r1, v1;
+        tune_ref_eval(nr, 0.0, NULL, NULL, NULL, NULL, &r1, &v1, NULL, NULL);
+        c->eh = rr + c->eh - r1;
+        c->edh = vrr + c->edh - v1;
+        c->nreplan++;
+    } else {
+        plan_free(p);
+        c->nreplan_fail++;
+    }
+}
 
 static fz_result track_reset(void *self, const fz_task *task)
 {
     (void)task;
     track_ctl *c = self;
-    c->eh = c->edh = 0.0;
+    c->eh = c->edh = c->bh = 0.0;
+    c->gn[0] = c->gn[1] = 1.0;
+    memset(c->S, 0, sizeof c->S);
+    c->bw = c->dD = 0.0;
+    c->sd[0] = c->sd[1] = 0.0;
+    memset(c->xs_hist, 0, sizeof c->xs_hist);
+    memset(c->sse, 0, sizeof c->sse);
+    c->k = c->k_sample = 0;
+    c->jd = 0;
+    tune_ref_free(c->cur);
+    plan_free(c->last);
+    c->cur = NULL;
+    c->last = NULL;
+    c->t0 = c->b_plan = 0.0;
+    c->next_replan = c->o->replan;
+    c->nreplan = c->nreplan_fail = 0;
     c->first = 1;
     fz_engine_reset(c->e);
     return FZ_OK;
 }
 
+/* drive gain: least squares of the actual acceleration a (from the
+ * encoder's speed change) on the command u, exponentially forgotten */
+static void gain_update(track_ctl *c, int i, double a, double u, double Tc)
+{
+    const tune_fly_opts *o = c->o;
+    if (!(o->gain_time > 0.0))
+        return;
+    double f = exp(-Tc / o->gain_time);
+    c->S[i][0] = f * c->S[i][0] + a * u;
+    c->S[i][1] = f * c->S[i][1] + u * u;
+    double umin = 0.02 * c->ref->act.acc[i ? CRANE_L : CRANE_X_T];
+    if (c->S[i][1] > umin * umin / (1.0 - f)) {
+        double gn = c->S[i][0] / c->S[i][1];
+        c->gn[i] = gn < 0.7 ? 0.7 : gn > 1.4 ? 1.4 : gn;
+    }
+}
+
 static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
 {
     track_ctl *c = self;
-    const tune_ref *ref = c->ref;
+    const tune_fly_opts *o = c->o;
     double Tc = s->period, t = s->t;
+    if (o->replan > 0.0 && !c->first && t >= c->next_replan) {
+        const tune_ref *rf = c->cur ? c->cur : c->ref;
+        c->next_replan += o->replan;
+        if (t - c->t0 < rf->T - o->replan_stop) {
+            double rr0, vrr0;
+            tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
+            replan(c, s, rr0, vrr0);
+        }
+    }
+    const tune_ref *ref = c->cur ? c->cur : c->ref;
+    double tr = t - c->t0;
     double xr, vr, lr, vlr, rr, vrr, vr1, vlr1;
-    tune_ref_eval(ref, t, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
-    tune_ref_eval(ref, t + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
-    /* measurement (the camera's x_s less the trolley) and observer correction */
+    tune_ref_eval(ref, tr, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
+    tune_ref_eval(ref, tr + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
+    /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
     if (c->first) {
+        /* poles a (double: swing) and b (the disturbance) of the error dynamics */
+        double a = exp(-o->obs_bandwidth * Tc), b = o->obs_disturbance > 0.0 ? exp(-o->obs_disturbance * Tc) : 1.0;
+        c->k1 = 1.0 - a * a * b;
+        c->k2 = (1.0 - a) * (1.0 + a - 2.0 * a * b) / Tc;
+        c->k3 = (1.0 - a) * (1.0 - a) * (1.0 - b) / (Tc * Tc);
         c->eh = rm - rr;
         c->edh = 0.0;
         c->first = 0;
+        c->meas0 = s->x_s;
+        for (int j = 0; j < TRACK_NDELAY; j++)
+            c->xs_hist[j] = s->x_s;
     } else {
-        double nu = (rm - rr) - c->eh;
-        c->eh += c->o->obs_alpha * nu;
-        c->edh += c->o->obs_beta / Tc * nu;
+        /* the last period again, with the accelerations the drives really
+         * gave (encoder speeds): a drive gain or lag does not look like swing */
+        double aT = (s->v_T - c->vT0) / Tc, al = (s->v_l - c->vl0) / Tc;
+        gain_update(c, 0, aT, c->u0[0], Tc);
+        gain_update(c, 1, al, c->u0[1], Tc);
+        double w2 = (c->g - al) / c->l0;
+        double rdot = c->edh + c->vrr0; /* the swing rate, observed */
+        if (o->damp_adapt > 0.0) {
+            /* sensitivity of e to the damping error: s'' = -w^2 s - D s' - r' */
+            c->sd[1] += Tc * (-w2 * c->sd[0] - (c->Dr0 + c->dD) * c->sd[1] - rdot);
+            c->sd[0] += Tc * c->sd[1];
+        }
+        c->edh += Tc * (-w2 * c->eh - c->Dr0 * c->edh - c->dD * rdot - (aT - c->aff0) + c->bh - c->b_plan);
+        c->eh += Tc * c->edh;
+        c->k++;
+        c->xs_hist[c->k % TRACK_NDELAY] = s->X_T + rr + c->eh;
+        double nu = 0.0;
+        long n = c->k - c->k_sample;
+        if (s->x_s != c->meas0) {
+            /* a new sample: its delay, then the correction, with the gains
+             * of n periods (the camera's sample interval) */
+            int nd = o->camera_delay_max > 0.0 ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1;
+            if (nd > TRACK_NDELAY) nd = TRACK_NDELAY;
+            if ((long)nd > c->k + 1) nd = (int)c->k + 1;
+            double f = exp(-(double)n * Tc / 2.0);
+            int jb = 0;
+            for (int j = 0; j < nd; j++) {
+                double d = s->x_s - c->xs_hist[(c->k - j) % TRACK_NDELAY];
+                c->sse[j] = f * c->sse[j] + d * d;
+                if (c->sse[j] < c->sse[jb]) jb = j;
+            }
+            /* a delay is taken only where it explains the samples clearly
+             * better (a model error also looks a little like a delay) */
+            if (c->jd >= nd) c->jd = nd - 1;
+            if (c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
+                c->jd = jb;
+            nu = s->x_s - c->xs_hist[(c->k - c->jd) % TRACK_NDELAY];
+            double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
+            if (g1 > 0.5) g1 = 0.5;
+            c->eh += g1 * nu;
+            c->edh += gn * c->k2 * nu;
+            c->bh += gn * c->k3 * nu;
+            c->meas0 = s->x_s;
+            c->k_sample = c->k;
+        }
+        /* the damping error: a normalised gradient step along the
+         * sensitivity of the observed swing to it */
+        if (o->damp_adapt > 0.0) {
+            double sn = c->sd[0];
+            c->dD += o->damp_adapt * Tc * nu * sn / (1e-4 + sn * sn);
+            double lo = -0.9 * c->Dr0, hi = 4.0 * c->Dr0;
+            c->dD = c->dD < lo ? lo : c->dD > hi ? hi : c->dD;
+            c->sd[0] -= c->k1 * sn;
+            c->sd[1] -= c->k2 * sn;
+        }
+        c->bw = c->bh;
     }
-    double v[TUNE_IN_N] = {xr - s->x_T, vr - s->v_T, c->eh, c->edh, lr - s->l, vlr - s->v_l};
+    /* a steady disturbance (wind) holds the swing at e_eq = b / w^2: the
+     * trolley reference is shifted by -e_eq so that the spreader, not the
+     * trolley, is on the plan, and the swing is corrected about e_eq */
+    double beq = (c->bw - c->b_plan) / c->g;
+    if (beq > 0.1) beq = 0.1;
+    if (beq < -0.1) beq = -0.1;
+    /* along the planned cable: the offset's rate and acceleration are fed
+     * forward too (the swing offset grows with the cable) */
+    double eeq = beq * lr, veq = beq * vlr, aeq = beq * (vlr1 - vlr) / Tc;
+    double v[TUNE_IN_N] = {xr - eeq - s->x_T, vr - veq - s->v_T, c->eh - eeq, c->edh - veq, lr - s->l, vlr - s->v_l};
     double in[TUNE_IN_N];
     for (int i = 0; i < c->ni; i++)
         in[i] = v[c->map[i]];
@@ -506,15 +717,21 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         return fr;
     }
     double affT = (vr1 - vr) / Tc, affl = (vlr1 - vlr) / Tc;
-    u[CRANE_X_T] = affT + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]];
-    u[CRANE_L] = affl + c->out[c->jo[TUNE_OUT_DL]];
+    /* a damping error is cancelled through the trolley: the swing then
+     * follows the planned (nominal) dynamics */
+    double acan = -o->damp_cancel * c->dD * (vrr + c->edh);
+    u[CRANE_X_T] = (affT - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
+    u[CRANE_L] = (affl + c->out[c->jo[TUNE_OUT_DL]]) / c->gn[1];
     /* the flight core saturates the same way; the observer needs the result */
     double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};
     fz_saturate(&ref->act, vel, Tc, u);
-    /* observer prediction over the period (commanded accelerations) */
-    double w2 = (c->g - u[CRANE_L]) / s->l;
-    c->edh += Tc * (-w2 * c->eh - c->Dr0 * c->edh - (u[CRANE_X_T] - affT));
-    c->eh += Tc * c->edh;
+    c->vT0 = s->v_T;
+    c->vl0 = s->v_l;
+    c->l0 = s->l;
+    c->u0[0] = u[CRANE_X_T];
+    c->u0[1] = u[CRANE_L];
+    c->aff0 = affT - aeq + acan;
+    c->vrr0 = vrr;
     return FZ_OK;
 }
 
@@ -573,6 +790,8 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T};
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
+    tune_ref_free(c.cur);
+    plan_free(c.last);
     return tune_of_flight(fr);
 }
 

@@ -3,26 +3,29 @@
  * Reference moves and the authority margin. A time-optimal plan is
  * bang-bang: on the long moves (trolley-limited, D0 >= ~12 m) it ends with
  * the trolley braking at its full acceleration limit, so a feedback that
- * must correct a swing the model did not predict (a plant damped
- * differently, an initial swing) has no authority left exactly when the
- * spreader is being placed: the first tuning landed 27-36 mm off on D_r
- * halved / doubled and a 0.1 m initial swing on D0 = 13 and 16 m, every
- * other perturbed flight within 20 mm. The references are therefore planned
- * at plan_margin (0.9) times the trolley's acceleration and speed limits
- * (plan_margin_hoist, 1, for the hoist: the hoist-limited moves landed well
- * without), while the loop saturates at the true limits, so 10% of the
- * trolley's authority is always left to the corrections: trajectory planning
- * with actuator margins. The price is time: the reference T is up to ~9%
- * above the true time optimum on the trolley-limited moves (0 on the
- * hoist-limited ones, T = 17.80 s); the report gives both (T_plan, T_opt)
- * and the 2% landing-time criterion is against the reference's T_plan. A
- * margin of 0.95 was measured and is not enough: D0 = 6.5 m then lands
- * 26-31 mm off on D_r halved / doubled.
+ * must correct what the model did not predict has no authority left
+ * exactly when the spreader is being placed. Until issue 16 the references
+ * were therefore planned at plan_margin 0.9 of the trolley's limits (the
+ * loop saturating at the true ones), which cost up to 9% of landing time
+ * on the trolley-limited moves. Since issue 16 the default is the time
+ * optimum itself (plan_margin 1): the loop's observer estimates what the
+ * model lacks (the drives' real accelerations from the encoders, their
+ * gains, a steady force such as wind: track.c) so that the corrections
+ * only have to correct what is left; a plant that cannot follow the time
+ * optimum (a weak drive at its limit) lands late or off by what it lacks
+ * (README, issue 16). plan_margin < 1 is still accepted.
  *
  * Objective. A training flight f is a planned move D0 (default 3, 5, 7, 9,
- * 12, 15 m) flown on a training plant (nominal, D_r x0.6 and x1.7, swing
- * 0.05 m, noise 2.5 mm, hoist and trolley 3% slow: none of them a
- * robustness plant of the report). On the nominal plant the plan's
+ * 12, 15 m) flown on a training plant (cases/plants/train.list: nominal,
+ * D_r x0.6 and x1.7, swing 0.05 m, noise 2.5 mm, hoist and trolley 3%
+ * slow, a 1.5 kN wind against the move: none of them a robustness plant of
+ * the report or of the family). Measured and not kept (issue 16): adding
+ * drive lags of 0.15 s and a 20 Hz camera 0.05 s late (moves 3, 7, 12,
+ * 15 m) gave a controller that missed the halved and doubled damping by
+ * up to 75 mm; adding a 1.2 kN wind along the move (which a trolley braking
+ * at its limit cannot lean into on the long moves) left ISRES and COBYLA at
+ * J = 76 with 53 mm on the training set.
+ * On the nominal plant the plan's
  * feed-forward alone flies the plan (the model is the planner's), so the
  * corrections are only exercised by a plant that differs from the model:
  * tuning on nominal moves alone would be tuning nothing. The damping range
@@ -128,7 +131,7 @@ void tune_opts_default(tune_opts *o)
     o->dev_scale = 0.025;
     o->eps_scale = 0.025;
     o->time_frac = 0.02;
-    o->plan_margin = 0.9;
+    o->plan_margin = 1.0;
     o->plan_margin_hoist = 1.0;
     o->progress = 0;
     o->read_plants = 1;
@@ -219,6 +222,15 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "w_time", o->w_time, &o->w_time) ||
         crane_case_get_double(c, "tune", "plan_margin", o->plan_margin, &o->plan_margin) ||
         crane_case_get_double(c, "tune", "plan_margin_hoist", o->plan_margin_hoist, &o->plan_margin_hoist) ||
+        crane_case_get_double(c, "tune", "obs_bandwidth", o->fly.obs_bandwidth, &o->fly.obs_bandwidth) ||
+        crane_case_get_double(c, "tune", "obs_disturbance", o->fly.obs_disturbance, &o->fly.obs_disturbance) ||
+        crane_case_get_double(c, "tune", "gain_time", o->fly.gain_time, &o->fly.gain_time) ||
+        crane_case_get_double(c, "tune", "damp_adapt", o->fly.damp_adapt, &o->fly.damp_adapt) ||
+        crane_case_get_double(c, "tune", "damp_cancel", o->fly.damp_cancel, &o->fly.damp_cancel) ||
+        crane_case_get_double(c, "tune", "camera_delay_max", o->fly.camera_delay_max, &o->fly.camera_delay_max) ||
+        crane_case_get_double(c, "tune", "camera_delay_ratio", o->fly.camera_delay_ratio, &o->fly.camera_delay_ratio) ||
+        crane_case_get_double(c, "tune", "replan", o->fly.replan, &o->fly.replan) ||
+        crane_case_get_double(c, "tune", "replan_stop", o->fly.replan_stop, &o->fly.replan_stop) ||
         fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -244,6 +256,33 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         return crane_case_fail(c, "tune", "plan_margin", "must be in (0, 1], got %g", o->plan_margin), TUNE_ERR_INPUT;
     if (!(o->plan_margin_hoist > 0.0 && o->plan_margin_hoist <= 1.0))
         return crane_case_fail(c, "tune", "plan_margin_hoist", "must be in (0, 1], got %g", o->plan_margin_hoist), TUNE_ERR_INPUT;
+    if (!(o->fly.obs_bandwidth > 0.0 && o->fly.obs_bandwidth <= 50.0))
+        return crane_case_fail(c, "tune", "obs_bandwidth", "must be in (0, 50] rad/s, got %g", o->fly.obs_bandwidth),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.obs_disturbance >= 0.0 && o->fly.obs_disturbance < o->fly.obs_bandwidth))
+        return crane_case_fail(c, "tune", "obs_disturbance", "must be in [0, obs_bandwidth) rad/s, got %g",
+                               o->fly.obs_disturbance), TUNE_ERR_INPUT;
+    if (!(o->fly.gain_time >= 0.0 && o->fly.gain_time <= 1e3))
+        return crane_case_fail(c, "tune", "gain_time", "must be in [0, 1000] s, got %g", o->fly.gain_time),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.damp_adapt >= 0.0 && o->fly.damp_adapt <= 1e3))
+        return crane_case_fail(c, "tune", "damp_adapt", "must be in [0, 1000] 1/s, got %g", o->fly.damp_adapt),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.camera_delay_max >= 0.0 && o->fly.camera_delay_max <= 0.3))
+        return crane_case_fail(c, "tune", "camera_delay_max", "must be in [0, 0.3] s, got %g", o->fly.camera_delay_max),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.camera_delay_ratio > 0.0 && o->fly.camera_delay_ratio <= 1.0))
+        return crane_case_fail(c, "tune", "camera_delay_ratio", "must be in (0, 1], got %g", o->fly.camera_delay_ratio),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan == 0.0 || (o->fly.replan >= 0.1 && o->fly.replan <= 1e3)))
+        return crane_case_fail(c, "tune", "replan", "must be 0 (never) or in [0.1, 1000] s, got %g", o->fly.replan),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_stop >= 0.0 && o->fly.replan_stop <= 1e3))
+        return crane_case_fail(c, "tune", "replan_stop", "must be in [0, 1000] s, got %g", o->fly.replan_stop),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.damp_cancel >= 0.0 && o->fly.damp_cancel <= 2.0))
+        return crane_case_fail(c, "tune", "damp_cancel", "must be in [0, 2], got %g", o->fly.damp_cancel),
+               TUNE_ERR_INPUT;
     return TUNE_OK;
 }
 

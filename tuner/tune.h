@@ -7,17 +7,20 @@
  * |eps| = |x_c - x_s| <= 25 mm. The planner (planner/plan.h) gives the
  * time-optimal move; the tracking controller flies it in closed loop:
  *
- *   a_T = sat( a_T,plan + dT(ex, ev) + dS(es, esd) ),   a_l = sat( a_l,plan + dl(el, evl) )
+ *   a_T = sat( (a_T,plan - a_eq + dT(ex, ev) + dS(es, esd)) / g_T ),   a_l = sat( (a_l,plan + dl(el, evl)) / g_l )
  *
  * with the feed-forward a_plan the plan's acceleration averaged over the
  * control period, and three fuzzy corrections (one Mamdani engine, three
  * rule blocks, FLL: cases/tracking_start.fll, cases/tuned.fll):
- *   ex  = x_T,ref - x_T          m     ev  = x_T,ref' - x_T'      m/s
- *   es  = r_x^ - r_x,ref         m     esd = r_x^' - r_x,ref'     m/s
+ *   ex  = x_T,ref - e_eq - x_T   m     ev  = x_T,ref' - e_eq' - x_T'   m/s
+ *   es  = r_x^ - r_x,ref - e_eq  m     esd = r_x^' - r_x,ref' - e_eq'  m/s
  *   el  = l_ref - l              m     evl = l_ref' - l'          m/s
  *   dT, dS: trolley corrections, m/s^2; dl: hoist correction, m/s^2
  * (r_x^ and its rate come from a swing observer fed by the measured
- * spreader position; see track.c). sat() is the acceleration limit and
+ * spreader position, the drives' real accelerations from the encoders;
+ * e_eq = b^ l_ref / g is the swing a steady force (wind) the observer
+ * estimates holds; g_T, g_l the drives' gains estimated from the encoders;
+ * see track.c). sat() is the acceleration limit and
  * (+-v_max - v)/period, as fuzzy/fly.c does. See track.c for the loop and
  * param.c for the parameterisation of the breakpoints; tune.c for the
  * objective and the optimiser.
@@ -109,8 +112,17 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen);
 typedef struct tune_fly_opts {
     fz_fly_opts fly;       /* the flight core's options ([fuzzy], [sim] rtol/atol) */
     double t_after;        /* give up t_after past the plan's T, s (20) */
-    double obs_alpha;      /* swing observer position gain per period (0.05) */
-    double obs_beta;       /* swing observer rate gain per period (alpha^2/(2-alpha)) */
+    double obs_bandwidth;  /* swing observer: its double pole (swing error and rate), rad/s (3) */
+    double obs_disturbance; /* its disturbance pole, rad/s (0.5): the observer estimates a steady
+                              force (wind) and the trolley reference is offset by its swing; 0: none */
+    double gain_time;      /* drive gain estimate: forgetting time, s (2); 0: gains taken as 1 */
+    double damp_adapt;     /* swing damping error estimate: adaptation rate, 1/s (0: none) */
+    double damp_cancel;    /* fraction of the estimated damping error cancelled by the trolley (1) */
+    double camera_delay_max; /* the observer looks for the camera's delay in [0, this], s (0: none, the default) */
+    double camera_delay_ratio; /* a delay replaces the current one when it explains the samples with
+                                  this fraction of the squared innovations (0.3) */
+    double replan;         /* re-plan the rest of the move from the observed state every replan s (0: never) */
+    double replan_stop;    /* no re-plan within replan_stop s of the reference's end (2) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
@@ -233,11 +245,15 @@ void tune_opts_default(tune_opts *o);
  * training plants: a plant file or list, fuzzy.h fz_plant_load; relative to
  * the case's folder, the default plants/train.list also to the shipped
  * cases folder: nominal, D_r x0.6 and x1.7, swing 0.05 m, noise 2.5 mm,
- * hoist and trolley 3% slow), robust_plants (the report's, default
+ * hoist and trolley 3% slow, a 1.5 kN wind against the move),
+ * robust_plants (the report's, default
  * plants/robust.list: D_r x0.5 and x2, swing 0.1 m, noise 5 mm, hoist 5%
  * slow), seed, threads, symmetric, training_plants (the first N of
  * plants), global_maxeval, global_population,
- * local_maxeval, w_dev, w_eps, w_time, plan_margin, plan_margin_hoist; and
+ * local_maxeval, w_dev, w_eps, w_time, plan_margin (1), plan_margin_hoist
+ * (1), the loop's obs_bandwidth, obs_disturbance, gain_time, damp_adapt,
+ * damp_cancel, camera_delay_max, camera_delay_ratio, replan, replan_stop
+ * (tune_fly_opts); and
  * the [fuzzy] section and [sim] rtol, atol through fz_fly_opts_from_case).
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
  * TUNE_ERR_INPUT. */

@@ -8,8 +8,8 @@
  * the container top, a tangency the closed loop may just miss; the hoist
  * reference therefore goes on lowering at TUNE_CREEP_SPEED, reached at
  * TUNE_CREEP_ACC, until touch-down. */
-#define TUNE_CREEP_SPEED 0.02 /* m/s */
-#define TUNE_CREEP_ACC 0.05   /* m/s^2 */
+#define TUNE_CREEP_SPEED 0.15 /* m/s */
+#define TUNE_CREEP_ACC 0.1    /* m/s^2 */
 
 struct tune_ref {
     plan_spec spec;     /* the plan's problem: crane, limits (the reference's, maybe reduced by a
