@@ -489,7 +489,7 @@ typedef struct track_ctl {
     int ni, map[TUNE_IN_N], jo[TUNE_OUT_N];
     double out[16];
     double g, Dr0;       /* the observer's model: nominal gravity and D_r */
-    double k1, k2, k3;   /* observer gains (triple pole, see track_step) */
+    double k1, k2, k3;   /* observer gains (their poles: see track_step) */
     double eh, edh, bh;  /* observed swing error, its rate, the disturbance (m/s^2) */
     double vT0, vl0, l0; /* trolley and hoist speeds, cable, at the last period's start */
     double u0[2];        /* last commanded trolley and hoist accelerations */
