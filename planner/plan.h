@@ -177,11 +177,18 @@ int plan_drives(const plan_spec *s, int q);
 int plan_is_3d(const plan_spec *s);
 
 /* Rigid-body lower bound: every driven axis (trolley, hoist, gantry X, Y,
- * yaw) bang-coast-bang under its own acceleration and velocity limits,
- * swing ignored; max over the axes. */
+ * yaw) bang-coast-bang under its own acceleration and velocity limits from
+ * its start speed to rest at its end (plan_min_time), swing ignored; max
+ * over the axes. From a moving start (re-planning) it is the moving start's
+ * bound, not the rest-to-rest one, which is longer: the planner bounds T
+ * below by 0.9 T_rigid, and with the rest-to-rest bound a re-plan from a
+ * state on a time-optimal plan came out 2-6% late (test plan_replan_*). */
 double plan_rigid_time(const plan_spec *s);
 /* Minimum time of a rest-to-rest double integrator over distance d. */
 double plan_bcb_time(double d, double acc, double vel);
+/* Minimum time from speed v0 to rest over the signed distance d under
+ * |a| <= acc, |v| <= vel (a double integrator; v0 = 0: plan_bcb_time). */
+double plan_min_time(double d, double v0, double acc, double vel);
 
 typedef struct plan plan;
 

@@ -266,14 +266,43 @@ double plan_bcb_time(double d, double acc, double vel)
     return d / vel + vel / acc;
 }
 
+/* Minimum time of a double integrator from speed v0 to rest over the signed
+ * distance d, |acceleration| <= acc, |speed| <= vel (|v0| <= vel assumed,
+ * clamped otherwise): bang-coast-bang from a moving start. Moving away from
+ * the target it first stops, overshooting it stops and comes back; else it
+ * accelerates to the peak speed vp (or vel, then coasts) and brakes to rest.
+ * v0 = 0 gives plan_bcb_time. */
+double plan_min_time(double d, double v0, double acc, double vel)
+{
+    if (d < 0.0) {
+        d = -d;
+        v0 = -v0;
+    }
+    v0 = fmax(-vel, fmin(vel, v0));
+    if (v0 == 0.0) /* rest to rest: exactly the bang-coast-bang time (bit for bit) */
+        return plan_bcb_time(d, acc, vel);
+    if (v0 < 0.0) /* stop first: -v0/acc, then rest to rest over the longer way */
+        return -v0 / acc + plan_bcb_time(d + v0 * v0 / (2.0 * acc), acc, vel);
+    double ds = v0 * v0 / (2.0 * acc); /* stopping distance */
+    if (ds >= d)                       /* overshoot: stop, then come back */
+        return v0 / acc + plan_bcb_time(ds - d, acc, vel);
+    double vp = sqrt(acc * d + 0.5 * v0 * v0); /* peak of the triangle: (2 vp^2 - v0^2) / (2 acc) = d */
+    if (vp <= vel)
+        return (2.0 * vp - v0) / acc;
+    return (vel - v0) / acc + vel / acc + (d - (2.0 * vel * vel - v0 * v0) / (2.0 * acc)) / vel;
+}
+
 double plan_rigid_time(const plan_spec *s)
 {
-    double tt = plan_bcb_time(s->x_T1 - s->x0[CRANE_X_T], s->limits.acc[CRANE_X_T], s->limits.vel[CRANE_X_T]);
-    double th = plan_bcb_time(s->l1 - s->x0[CRANE_L], s->limits.acc[CRANE_L], s->limits.vel[CRANE_L]);
+    const double *x0 = s->x0;
+    double tt = plan_min_time(s->x_T1 - x0[CRANE_X_T], x0[CRANE_RATE(CRANE_X_T)], s->limits.acc[CRANE_X_T],
+                              s->limits.vel[CRANE_X_T]);
+    double th = plan_min_time(s->l1 - x0[CRANE_L], x0[CRANE_RATE(CRANE_L)], s->limits.acc[CRANE_L],
+                              s->limits.vel[CRANE_L]);
     double t = tt > th ? tt : th;
     for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
         if (plan_drives(s, q)) {
-            double tg = plan_bcb_time(plan_end_of(s, q) - s->x0[q], s->limits.acc[q], s->limits.vel[q]);
+            double tg = plan_min_time(plan_end_of(s, q) - x0[q], x0[CRANE_RATE(q)], s->limits.acc[q], s->limits.vel[q]);
             if (tg > t)
                 t = tg;
         }

@@ -69,6 +69,12 @@ foreach(d0 12 14)
   add_test(NAME plan_answer_d${d0} COMMAND test_plan answer ${PLAN_CASES}/ch7.ini ${d0} ${PLAN_ANSWERS})
 endforeach()
 add_test(NAME plan_answer_d18 COMMAND test_plan answer ${PLAN_CASES}/ch7.ini 18 ${PLAN_ANSWERS} limits.trolley_max=10.1)
+# re-planning from states on the plan (Bellman): the rest planned again at T/4,
+# T/2, 3T/4 loses at most 0.1% and never beats the answer (before the moving
+# start's rigid bound, D0 = 12 m lost 2.2-5.6%: plan.h, plan_rigid_time)
+foreach(d0 12 14)
+  add_test(NAME plan_replan_d${d0} COMMAND test_plan replan ${PLAN_CASES}/ch7.ini ${d0} ${PLAN_ANSWERS})
+endforeach()
 add_test(NAME plan_pickup_d6 COMMAND test_plan move ${PLAN_CASES}/plan_pickup.ini 6)
 add_test(NAME plan_jerk_d6 COMMAND test_plan move ${PLAN_CASES}/ch7.ini 6 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
 add_test(NAME plan_stack COMMAND test_plan stack ${PLAN_CASES}/plan_stack.ini)

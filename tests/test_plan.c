@@ -376,6 +376,73 @@ static int test_answer(const char *path, double d0, const char *file, int nset, 
     return failures ? 1 : 0;
 }
 
+/* Re-planning from a state on the plan (issue 16's re-planning, found by its
+ * helper: each re-plan from a moving state landed later). Bellman: the rest of
+ * a time-optimal move, planned again from the state the plan reaches at
+ * t_cut, takes no longer than the plan's remainder (up to the transcription:
+ * N segments over the rest), and the whole can never beat the continuous
+ * optimum of the answer file. For each cut t_cut = T/4, T/2, 3T/4:
+ *   T_ans (1 - 1e-4) <= t_cut + T_rest <= T (1 + 1e-3)
+ * The state at t_cut is re-flown here with CVODES at rtol 1e-11 from the
+ * start (not the shooting nodes). */
+static int test_replan(const char *path, double d0, const char *file, int nset, const char **sets)
+{
+    double Ta = answer_T(file, d0);
+    CHECK(isfinite(Ta) && Ta > 0, "no answer for D0 = %g m in %s", d0, file);
+    if (!(isfinite(Ta) && Ta > 0))
+        return 1;
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    plan_spec_set_move(&s, s.target, d0, s.x0[CRANE_L], s.l1);
+    plan *p = solve(&s);
+    CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
+    if (!p || plan_status(p) != PLAN_OPTIMAL) {
+        plan_free(p);
+        return 1;
+    }
+    double T = plan_get_T(p), tau;
+    const double *acc;
+    int N = plan_get_controls(p, &tau, &acc);
+    crane_sim *sim = crane_sim_create(&s.params, 1e-11, 1e-13);
+    double x[CRANE_NX], x1[CRANE_NX];
+    memcpy(x, s.x0, sizeof x);
+    int next_cut = 1;
+    for (int k = 0; k < N && next_cut <= 3; k++) {
+        if (!sim || crane_sim_propagate(sim, x, acc + (size_t)k * CRANE_NU, NULL, tau, 1, x1, NULL, NULL, NAN,
+                                        NULL) != CRANE_OK) {
+            CHECK(0, "re-flight of the plan failed");
+            break;
+        }
+        memcpy(x, x1, sizeof x);
+        if (k + 1 != next_cut * N / 4)
+            continue;
+        double t_cut = (k + 1) * tau;
+        plan_spec s2 = s;
+        memcpy(s2.x0, x, sizeof x);
+        plan *q = solve(&s2);
+        int ok = q && plan_status(q) == PLAN_OPTIMAL;
+        CHECK(ok, "re-plan at t = %.3f s not optimal: %s", t_cut, q ? plan_error(q) : "no memory");
+        if (ok) {
+            double tot = t_cut + plan_get_T(q);
+            fprintf(stderr,
+                    "  D0 = %g m, cut at %.3f s (v_T %.3f m/s, v_l %.3f m/s, r_x %.4f m): rest %.6f s, total %.6f s,"
+                    " plan %.6f s (%+.2e), answer %.6f s (%+.2e)\n",
+                    d0, t_cut, x[CRANE_RATE(CRANE_X_T)], x[CRANE_RATE(CRANE_L)], x[CRANE_R_X], plan_get_T(q), tot, T,
+                    tot / T - 1, Ta, tot / Ta - 1);
+            CHECK(tot >= Ta * (1 - 1e-4), "cut %.3f s: %.6f s beats the time optimum %.6f s: impossible", t_cut, tot,
+                  Ta);
+            CHECK(tot <= T * (1 + 1e-3), "cut %.3f s: re-planned total %.6f s is %.3f %% over the plan's %.6f s", t_cut,
+                  tot, 100 * (tot / T - 1), T);
+        }
+        plan_free(q);
+        next_cut++;
+    }
+    crane_sim_free(sim);
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
 /* ---- 3D moves (issue 17) ---------------------------------------------- */
 static const char *const axis_name[CRANE_NU] = {"gantry X", "gantry Y", "gantry yaw", "trolley", "hoist"};
 
@@ -610,6 +677,7 @@ int main(int argc, char **argv)
 {
     if (argc < 3) {
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
+                        "       replan CASE D0 FILE [..] |\n"
                         "       jacobian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
                         "       combined CASE [..] | cables CASE [..]\n");
         return 2;
@@ -618,12 +686,13 @@ int main(int argc, char **argv)
     int first = 3;
     double d0 = 0;
     const char *file = NULL;
-    if (!strcmp(mode, "move") || !strcmp(mode, "rigid") || !strcmp(mode, "answer") || !strcmp(mode, "sym")) {
+    if (!strcmp(mode, "move") || !strcmp(mode, "rigid") || !strcmp(mode, "answer") || !strcmp(mode, "sym") ||
+        !strcmp(mode, "replan")) {
         if (argc < 4)
             return 2;
         d0 = atof(argv[3]);
         first = 4;
-        if (!strcmp(mode, "answer")) {
+        if (!strcmp(mode, "answer") || !strcmp(mode, "replan")) {
             if (argc < 5)
                 return 2;
             file = argv[4];
@@ -638,6 +707,8 @@ int main(int argc, char **argv)
         return test_rigid(path, d0, nset, sets);
     if (!strcmp(mode, "answer"))
         return test_answer(path, d0, file, nset, sets);
+    if (!strcmp(mode, "replan"))
+        return test_replan(path, d0, file, nset, sets);
     if (!strcmp(mode, "jacobian"))
         return test_jacobian(path, nset, sets);
     if (!strcmp(mode, "stack"))
