@@ -111,4 +111,37 @@ bench_result bench_sim_speed(const char *cases_dir, double *speed, char *err, si
  * list of the PNGs drawn. */
 bench_result bench_plot(bench *b, const char *dir, char *files, size_t fileslen);
 
+/* ---- the 3D table (issue 17) ---------------------------------------------
+ * Every move of a moves file (the columns of `rtg batch`: d0, target_y,
+ * gantry_d0, theta_v_end_deg, cable_start, cable_end, ...; plan_moves.h)
+ * planned on the case's spec: T_rigid (the slowest driven axis alone,
+ * bang-coast-bang at its limits, swing ignored), T_opt (the 3D time-optimal
+ * plan, verified), T_seq (the axes one after another: the sum of every
+ * driven axis's rigid time T_axis, a lower bound of any sequential move),
+ * saved_pct = 100 (T_seq - T_opt) / T_seq, and the plan's residual sway
+ * (amplitude over both directions), skew and misalignment. No tracking
+ * controller flies 3D plans yet. */
+typedef struct bench3d_row {
+    char name[128];
+    int lineno;                 /* of the moves file */
+    int status, plan_ok;        /* plan_result of the solve; 1 when optimal */
+    char err[512];
+    double dist[CRANE_NU];      /* travel of each driven axis (m; rad for the yaw), 0 when still */
+    double T_axis[CRANE_NU];    /* that axis's rigid time alone, s (0 when still) */
+    double T_rigid, T_seq, T_opt, saved_pct; /* s, s, s, % */
+    double sway, skew, mis;     /* m, rad, m (from the plan's verification re-flight) */
+    double skew_wait;           /* s the plan waits for the damping of a skew nothing steers (0: none) */
+    int iters;
+    double plan_s;              /* wall time of the plan */
+} bench3d_row;
+
+/* 1 when the case (with the --set overrides) is a 3D move (plan_is_3d). */
+int bench3d_case_is_3d(const char *case_path, int nset, const char *const *sets);
+/* Plan every move of moves_path on the case, threads in parallel. BENCH_OK
+ * with *rows (rtg_free them) and *n, or a failure with the reason in err
+ * (bad case or moves file: BENCH_ERR_INPUT). A move that fails to plan is
+ * its row's business. */
+bench_result bench3d_run(const char *case_path, int nset, const char *const *sets, const char *moves_path,
+                         int threads, bench3d_row **rows, int *n, double *wall, char *err, size_t errlen);
+
 #endif

@@ -60,15 +60,114 @@ static int write_csv(const bench *b, int n, FILE *f)
     return ferror(f) ? -1 : 0;
 }
 
+
+/* The 3D table (issue 17): moves file, case, CSV; exit 1 when a plan fails. */
+static const char *const axis3d[CRANE_NU] = {"dx_v", "dy_v", "dtheta_v_deg", "dx_T", "dl"};
+
+static int write_csv3d(const bench3d_row *rows, int n, FILE *f)
+{
+    fprintf(f, "name,status");
+    for (int q = 0; q < CRANE_NU; q++)
+        fprintf(f, ",%s", axis3d[q]);
+    fprintf(f, ",T_rigid,T_seq,T_opt,saved_pct,residual_sway_m,residual_skew_deg,misalignment_m,skew_wait_s,"
+               "iterations,plan_s,message\n");
+    for (int i = 0; i < n; i++) {
+        const bench3d_row *r = &rows[i];
+        fprintf(f, "\"%s\",%s", r->name, r->plan_ok ? "optimal" : plan_result_to_string((plan_result)r->status));
+        for (int q = 0; q < CRANE_NU; q++)
+            fprintf(f, ",%.10g", q == CRANE_THETA_V ? r->dist[q] * 180.0 / M_PI : r->dist[q]);
+        double v[8] = {r->T_rigid, r->T_seq, r->T_opt, r->saved_pct, r->sway, r->skew * 180.0 / M_PI, r->mis,
+                       r->skew_wait};
+        for (int k = 0; k < 8; k++)
+            fprintf(f, ",%.10g", v[k]);
+        fprintf(f, ",%d,%.6g,\"", r->iters, r->plan_s);
+        for (const char *c = r->err; *c; c++)
+            fputs(*c == '"' ? "\"\"" : (char[2]){*c, 0}, f);
+        fputs("\"\n", f);
+    }
+    return ferror(f) ? -1 : 0;
+}
+
+static int cmd_bench3d(const char *case_path, const char *moves, int nset, const char *const *sets,
+                       const char *out_path, int jobs)
+{
+    char err[2048] = "";
+    rtg_out o = {0};
+    if (out_path && rtg_out_open(&o, out_path, err, sizeof err))
+        return rtg_fail(RTG_EXIT_USAGE, "bench: %s", err);
+    bench3d_row *rows = NULL;
+    int n = 0;
+    double wall = 0;
+    bench_result br = bench3d_run(case_path, nset, sets, moves, jobs, &rows, &n, &wall, err, sizeof err);
+    if (br != BENCH_OK) {
+        if (out_path)
+            rtg_out_abort(&o);
+        return rtg_fail(br == BENCH_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL, "bench: %s", err);
+    }
+    int failed = 0, waited = 0;
+    printf("rtg bench (3D): %s, moves %s\n\n", case_path, moves);
+    printf("%-16s %7s %7s %7s %7s %7s | %8s %8s %8s %7s | %9s %9s %8s\n", "move", "dx_v", "dy_v", "dth_v", "dx_T",
+           "dl", "T_rigid", "T_opt", "T_seq", "saved", "sway", "skew", "wait");
+    printf("%-16s %7s %7s %7s %7s %7s | %8s %8s %8s %7s | %9s %9s %8s\n", "", "[m]", "[m]", "[deg]", "[m]", "[m]",
+           "[s]", "[s]", "[s]", "[%]", "[mm]", "[deg]", "[s]");
+    double *tp = rtg_malloc((size_t)n * sizeof *tp);
+    for (int i = 0; i < n; i++) {
+        const bench3d_row *r = &rows[i];
+        char a[6][32];
+        fmt(a[0], 32, r->T_opt, "%.3f");
+        fmt(a[1], 32, r->saved_pct, "%.1f");
+        fmt(a[2], 32, 1e3 * r->sway, "%.4f");
+        fmt(a[3], 32, r->skew * 180.0 / M_PI, "%.4f");
+        fmt(a[4], 32, r->skew_wait, "%.2f");
+        printf("%-16s %7.2f %7.2f %7.2f %7.2f %7.2f | %8.3f %8s %8.3f %7s | %9s %9s %8s", r->name,
+               r->dist[CRANE_X_V], r->dist[CRANE_Y_V], r->dist[CRANE_THETA_V] * 180.0 / M_PI, r->dist[CRANE_X_T],
+               r->dist[CRANE_L], r->T_rigid, r->plan_ok ? a[0] : "-", r->T_seq, a[1], a[2], a[3],
+               r->skew_wait > 0 ? a[4] : "-");
+        if (!r->plan_ok) {
+            printf("  plan failed: %s", r->err);
+            failed = 1;
+        }
+        if (r->skew_wait > 0)
+            waited = 1;
+        printf("\n");
+        if (tp)
+            tp[i] = r->plan_s;
+    }
+    printf("\nT_rigid: the slowest driven axis alone (gantry X, Y, yaw, trolley, hoist), bang-coast-bang at its\n"
+           "limits, swing ignored (a lower bound). T_opt: the 3D time-optimal plan, verified (sway-, skew-free at\n"
+           "touch-down). T_seq: the axes one after another, the sum of every driven axis's rigid time (a lower\n"
+           "bound of any sequential move, so 'saved' = (T_seq - T_opt) / T_seq is a lower bound of the time\n"
+           "saved). sway: residual amplitude over both directions; skew: residual spreader yaw amplitude.\n"
+           "No tuned-controller column: the 3D tracking controller is not built yet.\n");
+    if (waited)
+        printf("wait: the plan holds at the end for the damping of a skew no driven axis steers (rtg plan's note).\n");
+    if (tp) {
+        printf("\nperformance (%d move%s, wall %.2f s): plan time per move, median %.3f s\n", n, n == 1 ? "" : "s",
+               wall, rtg_median(tp, n));
+        rtg_free(tp);
+    }
+    int code = failed ? RTG_EXIT_FAIL : RTG_EXIT_OK;
+    if (out_path) {
+        write_csv3d(rows, n, o.f);
+        if (rtg_out_commit(&o, err, sizeof err))
+            code = rtg_fail(RTG_EXIT_FAIL, "bench: %s", err);
+    }
+    if (failed)
+        fprintf(stderr, "rtg bench: some 3D moves did not plan (see the table)\n");
+    rtg_free(rows);
+    return code;
+}
+
 int cmd_bench(int argc, char **argv)
 {
-    const char *out_path = NULL, *plot_dir = NULL, *fis = NULL, *d0s = "2,4,6,8,10,12,14,16", *jobs_s = NULL,
-               *plants = NULL;
+    const char *out_path = NULL, *plot_dir = NULL, *fis = NULL, *d0s = NULL, *jobs_s = NULL,
+               *plants = NULL, *moves3d = NULL;
     int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), no_tuned = 0;
     const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL},  {"--plot", NULL, &plot_dir, NULL},
                             {"--fis", NULL, &fis, NULL},       {"--no-tuned", NULL, NULL, &no_tuned},
                             {"--d0", NULL, &d0s, NULL},        {"--jobs", "-j", &jobs_s, NULL},
-                            {"--plants", NULL, &plants, NULL}, {NULL, NULL, NULL, NULL}};
+                            {"--plants", NULL, &plants, NULL}, {"--moves3d", NULL, &moves3d, NULL},
+                            {NULL, NULL, NULL, NULL}};
     rtg_args args;
     int rc0 = rtg_parse_args("bench", argc, argv, opts, 1, &args);
     if (rc0)
@@ -81,6 +180,25 @@ int cmd_bench(int argc, char **argv)
     snprintf(default_case, sizeof default_case, "%s/ch7.ini", RTG_CASES_DIR);
     snprintf(default_fis, sizeof default_fis, "%s/tuned.fll", RTG_CASES_DIR);
     const char *case_path = args.npos ? args.pos[0] : default_case;
+    /* the 3D table: --moves3d FILE (default case cases/plan_3d.ini), or a 3D
+     * case (default moves cases/moves3d.csv) */
+    if (moves3d || (args.npos && bench3d_case_is_3d(case_path, args.nset, (const char *const *)args.sets))) {
+        char default3d[4096], moves3d_default[4096];
+        snprintf(default3d, sizeof default3d, "%s/plan_3d.ini", RTG_CASES_DIR);
+        snprintf(moves3d_default, sizeof moves3d_default, "%s/moves3d.csv", RTG_CASES_DIR);
+        int code;
+        if (d0s || fis || plants || plot_dir)
+            code = rtg_fail(RTG_EXIT_USAGE, "bench: %s with the 3D table (no controller flies 3D plans yet)",
+                            d0s ? "--d0 is not used (the moves file gives the moves)"
+                                : fis ? "--fis is not used" : plants ? "--plants is not used" : "--plot is not drawn");
+        else
+            code = cmd_bench3d(args.npos ? case_path : default3d, moves3d ? moves3d : moves3d_default, args.nset,
+                               (const char *const *)args.sets, out_path, jobs);
+        rtg_args_free(&args);
+        return code;
+    }
+    if (!d0s)
+        d0s = "2,4,6,8,10,12,14,16";
     if (!fis && !no_tuned && access(default_fis, R_OK) == 0)
         fis = default_fis;
     double *d0 = rtg_malloc(sizeof(double) * BENCH_MAX_MOVES);

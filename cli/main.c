@@ -111,7 +111,8 @@ static const command commands[] = {
      "Tune a fuzzy tracking controller against time-optimal plans (references planned at [tune] plan_margin\n"
      "of the trolley limits, 0.9); exit 1 when the tuned controller misses a validation or robustness\n"
      "requirement (the controller and report are still written)."},
-    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
+    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]\n"
+     "       rtg bench [CASE_3D] --moves3d MOVES.csv [--out bench3d.csv] [-j N]",
      "Compare, for each D0, the rigid-body bound, the time-optimal plan, the thesis controller and the\n"
      "tuned controller (cases/tuned.fll unless --fis or --no-tuned) on the case's [plant]: aligned table,\n"
      "performance figures, the bench CSV (--out) and gnuplot PNGs (--plot DIR). --plants FILE (a plant\n"
@@ -119,7 +120,18 @@ static const command commands[] = {
      "T_land / T_opt of the thesis, the untuned and the tuned controller over those plants (columns\n"
      "worst_eps_*, worst_trel_*, misses_*; a plot). Default CASE cases/ch7.ini, D0 LIST 2,4,...,16 (also\n"
      "FROM:TO:STEP), -j N threads. Exit 1 if a plan fails, a controller misses the landing tolerance on\n"
-     "the case's plant, or the plots cannot be drawn (gnuplot missing)."},
+     "the case's plant, or the plots cannot be drawn (gnuplot missing).\n"
+     "The 3D table (issue 17): --moves3d MOVES.csv (the moves-file columns of rtg batch: d0, target_y,\n"
+     "gantry_d0, theta_v_end_deg, cable_start, cable_end, ...; default CASE cases/plan_3d.ini), or a 3D\n"
+     "CASE alone (default moves cases/moves3d.csv). Per move: the travel of each driven axis, T_rigid\n"
+     "(the slowest axis alone, bang-coast-bang at its limits), T_opt (the 3D time-optimal plan, as rtg\n"
+     "plan), T_seq (the axes one after another: the SUM of the axes' rigid bang-coast-bang times, swing\n"
+     "ignored, a lower bound of any sequential move), saved = 100 (T_seq - T_opt) / T_seq %, the residual\n"
+     "sway (both directions), skew and, where the plan waits for the damping of a skew nothing steers,\n"
+     "the wait. --out writes the 3D CSV (its own columns: name,status,dx_v,dy_v,dtheta_v_deg,dx_T,dl,\n"
+     "T_rigid,T_seq,T_opt,saved_pct,residual_sway_m,residual_skew_deg,misalignment_m,skew_wait_s,\n"
+     "iterations,plan_s,message). No controller column, no plot: the 3D tracking controller is not\n"
+     "built yet (--d0, --fis, --plants, --plot are usage errors there). Exit 1 if a plan fails."},
     {"geomext", cmd_geomext, "rtg geomext --theta-deg T --r R --l L --alpha-deg A [--width A --length B] [--json FILE]",
      "Rotational hoist and geometrical extension of the four-cable suspension for one pose\n"
      "(thesis ch. 3, 4). Frame: X along the spreader length (--length, default 4.938 m), Y along\n"

@@ -3,3 +3,7 @@
 # bound), the tuned controller and the plots (missing ones fail, not skip)
 add_test(NAME bench_short COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_check.sh $<TARGET_FILE:rtg>
          ${CMAKE_CURRENT_LIST_DIR}/answers/ch7_topt.csv ${CMAKE_SOURCE_DIR}/cases/tuned.fll)
+# the 3D table (issue 17): T_rigid <= T_opt < T_seq, T_rigid and T_seq from the
+# limits, saved %, T_opt against an independent rtg plan of each move
+add_test(NAME bench_3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench3d_check.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR}/cases)
