@@ -51,6 +51,7 @@ static void task(void *user, int i, int worker)
         r->skew = plan_get_residual_skew(p);
         r->mis = plan_get_misalignment(p);
         r->iters = plan_get_iterations(p);
+        r->skew_wait = plan_get_skew_wait(p);
     }
     r->plan_ok = pr == PLAN_OK;
     if (!r->plan_ok)

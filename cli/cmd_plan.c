@@ -91,7 +91,10 @@ int cmd_plan(int argc, char **argv)
                         "%d iterations, %.3f s\n",
                 plan_get_T(p), plan_get_T_rigid(p), plan_get_residual_sway(p), plan_get_misalignment(p),
                 plan_get_iterations(p), plan_get_solve_seconds(p));
-    else
+    char note[512];
+    if (r == PLAN_OPTIMAL && plan_skew_note(p, note, sizeof note))
+        fprintf(stderr, "rtg plan: note: %s\n", note);
+    if (r != PLAN_OPTIMAL)
         rtg_fail(code, "plan %s: %s", case_path, plan_error(p));
 
     if (json_path) {

@@ -75,6 +75,11 @@ static const command commands[] = {
      "trolley then moves only if its own end differs; the end adds the spreader's Y over target_y,\n"
      "r_y and theta_s at rest and the residual skew below skew_tolerance_deg (JSON\n"
      "residual_skew_deg, 3D moves only).\n"
+     "A start skew ([initial] theta_s_deg, v_theta_s_deg) that no driven axis steers (no gantry yaw):\n"
+     "the move ends at T as it may, then the plan holds at the end, drives at rest, for the damping\n"
+     "until the skew is within skew_tolerance_deg (the hold re-flown), and says so: a note on stderr;\n"
+     "JSON skew_at_T_deg, skew_wait_s (the verified hold), skew_wait_estimate_s (2 ln(A_T / tol) / c,\n"
+     "c the yaw's damping), T_ready = T + skew_wait_s, note; residual_skew_deg is then after the hold.\n"
      "Exit 1: infeasible move, solver failure or failed re-simulation check (never reported optimal)."},
     {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv]",
      "Plan many moves in parallel (-j, all cores by default). MOVES.csv has a header with the columns\n"

@@ -134,6 +134,7 @@ struct plan {
     int warm_n, warm_m;
     /* results */
     double T, T_rigid, sway, skew, mis, clear, viol, solve_s, sim_s, verify_s;
+    double skew_T, skew_wait, skew_wait_est; /* a skew nothing steers: its amplitude at T, the verified hold, the estimate */
     int iters;
     double tau;
     double *acc;            /* [N * CRANE_NU] final controls */
@@ -192,6 +193,9 @@ double plan_get_T(const plan *p) { return p->T; }
 double plan_get_T_rigid(const plan *p) { return p->T_rigid; }
 double plan_get_residual_sway(const plan *p) { return p->sway; }
 double plan_get_residual_skew(const plan *p) { return p->skew; }
+double plan_get_skew_wait(const plan *p) { return p->skew_wait; }
+double plan_get_skew_wait_estimate(const plan *p) { return p->skew_wait_est; }
+double plan_get_skew_at_T(const plan *p) { return p->skew_T; }
 double plan_get_misalignment(const plan *p) { return p->mis; }
 double plan_get_min_clearance(const plan *p) { return p->clear; }
 double plan_get_limit_violation(const plan *p) { return p->viol; }
@@ -214,6 +218,8 @@ int plan_get_controls(const plan *p, double *tau, const double **acc)
 static void reset_results(plan *p)
 {
     p->T = p->sway = p->skew = p->mis = p->viol = NAN;
+    p->skew_T = NAN;
+    p->skew_wait = p->skew_wait_est = 0.0;
     p->clear = INFINITY;
     p->iters = 0;
     p->solve_s = p->sim_s = p->verify_s = 0.0;
@@ -699,7 +705,14 @@ static plan_result build(plan *p)
                     lo = hi = plan_end_of(s, q);
                 else
                     lo = hi = 0.0;
-                if ((q == CRANE_R_Y && !p->steer_y) || (q == CRANE_THETA_S && !p->steer_th)) {
+                if (q == CRANE_THETA_S && !p->steer_th &&
+                    (s->x0[CRANE_THETA_S] != 0 || s->x0[CRANE_RATE(CRANE_THETA_S)] != 0)) {
+                    /* a start skew no driven axis steers (no yaw): the
+                     * move ends where it may, and the plan then holds for
+                     * the damping (extract_and_verify: skew_wait) */
+                    lo = -INF_BOUND;
+                    hi = INF_BOUND;
+                } else if ((q == CRANE_R_Y && !p->steer_y) || (q == CRANE_THETA_S && !p->steer_th)) {
                     /* out of the plane the trolley and hoist cannot act: the
                      * swing only has to decay into a box whose amplitude is
                      * half the sway tolerance (theta_s: at the corner radius) */
@@ -1650,6 +1663,62 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
                 p->iters, where, ipopt_hint(st));
 }
 
+/* amplitude sqrt(theta_s^2 + (theta_s'/w)^2) of the spreader's yaw
+ * oscillation at x, its frequency from the model's exact Jacobian; *c gets
+ * the yaw's damping -d(theta_s'')/d(theta_s') (1/s; the amplitude decays as
+ * exp(-c t / 2)) */
+static double skew_amplitude(const plan *p, const double *x, double *c)
+{
+    double J[CRANE_NX * CRANE_NX], u0[CRANE_NU] = {0, 0, 0, 0, 0}, xd[CRANE_NX];
+    double th = x[CRANE_THETA_S], vth = x[CRANE_RATE(CRANE_THETA_S)], om2 = 0;
+    const int r = CRANE_RATE(CRANE_THETA_S);
+    if (c)
+        *c = 0;
+    if (crane_rhs_jac(&p->s.params, x, u0, xd, J, NULL) == 0) {
+        om2 = -J[r * CRANE_NX + CRANE_THETA_S];
+        if (c)
+            *c = -J[r * CRANE_NX + r];
+    }
+    return om2 > 0 ? sqrt(th * th + vth * vth / om2) : fabs(th) + (vth != 0 ? INFINITY : 0);
+}
+
+/* A skew left at T that no driven axis steers (no yaw): the plan holds at
+ * the end, every drive at rest, until the damping has brought it within
+ * skew_tolerance. The estimate t = 2 ln(A_T / tol) / c (the amplitude's
+ * exponential decay at the end state's damping c); the hold is verified by
+ * flying on from the end at check_rtol, lengthened by 5 % of the estimate
+ * until the skew is within the tolerance (and the sway still is). Returns
+ * PLAN_OPTIMAL (p->skew, p->sway then at the end of the hold) or a failure. */
+static plan_result wait_for_skew(plan *p, const double *xe)
+{
+    double c = 0, A = skew_amplitude(p, xe, &c), tol = p->s.skew_tolerance;
+    p->skew_T = A;
+    if (!(c > 0) || !isfinite(A))
+        return fail(p, PLAN_ERR_INFEASIBLE,
+                    "infeasible: the start's skew (theta_s) is steered by no driven axis (no gantry yaw) and not "
+                    "damped ([crane] D_theta = 0): %.3g deg left at T above move.skew_tolerance_deg = %g deg",
+                    A * 180.0 / M_PI, tol * 180.0 / M_PI);
+    double est = 2.0 * log(A / tol) / c, t = est;
+    p->skew_wait_est = est;
+    double u0[CRANE_NU] = {0, 0, 0, 0, 0}, x[CRANE_NX];
+    for (int it = 0; it < 200; it++) {
+        if (crane_sim_propagate(p->chk, xe, u0, NULL, t, 1, x, NULL, NULL, INFINITY, NULL) != CRANE_OK)
+            return fail(p, PLAN_ERR_SOLVER, "plan: the re-flight of the hold for the skew failed: %s",
+                        crane_sim_error(p->chk));
+        double a = skew_amplitude(p, x, NULL);
+        if (a <= tol) {
+            double w2 = p->s.params.g / x[CRANE_L], rx = x[CRANE_R_X], ry = x[CRANE_R_Y];
+            double vx = x[CRANE_RATE(CRANE_R_X)], vy = x[CRANE_RATE(CRANE_R_Y)];
+            p->skew = a;
+            p->skew_wait = t;
+            p->sway = fmax(p->sway, sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2));
+            return PLAN_OPTIMAL;
+        }
+        t += 0.05 * est + 0.01;
+    }
+    return fail(p, PLAN_ERR_CHECK, "verification failed: the skew nothing steers has not decayed within %.3g s", t);
+}
+
 /* extract the controls of Ipopt's solution, make the motored ends exact,
  * check the limits and re-fly the plan from the start state with CVODES at
  * check_rtol (the verification) */
@@ -1686,13 +1755,17 @@ static plan_result extract_and_verify(plan *p)
         if (d3)
             p->mis = hypot(p->s.target - st.p_end[0], p->s.target_y - st.p_end[1]);
         if (p->apos[CRANE_THETA_S] >= 0) {
-            /* amplitude of the spreader's yaw oscillation left at T: its
-             * frequency from the model's exact Jacobian at the end state */
-            double J[CRANE_NX * CRANE_NX], u0[CRANE_NU] = {0, 0, 0, 0, 0}, xd[CRANE_NX];
-            double th = xe[CRANE_THETA_S], vth = xe[CRANE_RATE(CRANE_THETA_S)], om2 = 0;
-            if (crane_rhs_jac(&p->s.params, xe, u0, xd, J, NULL) == 0)
-                om2 = -J[CRANE_RATE(CRANE_THETA_S) * CRANE_NX + CRANE_THETA_S];
-            p->skew = om2 > 0 ? sqrt(th * th + vth * vth / om2) : fabs(th) + (vth != 0 ? INFINITY : 0);
+            /* amplitude of the spreader's yaw oscillation left at T */
+            p->skew = p->skew_T = skew_amplitude(p, xe, NULL);
+            if (!p->steer_th && !(p->skew <= p->s.skew_tolerance)) {
+                d3 = 1; /* the skew is checked (after the hold) whatever the move */
+                plan_result rw = wait_for_skew(p, xe);
+                if (rw != PLAN_OPTIMAL) {
+                    if (rw != PLAN_ERR_CHECK)
+                        p->have_sol = 0;
+                    return rw;
+                }
+            }
         }
         p->clear = st.min_clear;
         p->check_clear = 0;
@@ -2023,6 +2096,22 @@ plan_result plan_write_csv(plan *p, FILE *f)
     return plan_trajectory(p, csv_row, f);
 }
 
+int plan_skew_note(const plan *p, char *buf, size_t len)
+{
+    if (!(p->skew_wait > 0)) {
+        if (len)
+            buf[0] = 0;
+        return 0;
+    }
+    snprintf(buf, len,
+             "the start's skew is steered by no driven axis (no gantry yaw): %.3g deg left at T = %.4g s; the plan "
+             "holds at the end, drives at rest, %.3g s for the damping (estimated %.3g s from the decay rate; "
+             "re-flown: %.3g deg after the hold, move.skew_tolerance_deg = %g), ready at %.4g s",
+             p->skew_T * 180.0 / M_PI, p->T, p->skew_wait, p->skew_wait_est, p->skew * 180.0 / M_PI,
+             p->s.skew_tolerance * 180.0 / M_PI, p->T + p->skew_wait);
+    return 1;
+}
+
 void plan_write_json(const plan *p, FILE *f, const char *status_text)
 {
     rtg_json j;
@@ -2035,8 +2124,18 @@ void plan_write_json(const plan *p, FILE *f, const char *status_text)
     rtg_json_num(&j, "T", p->T, 10);
     rtg_json_num(&j, "T_rigid", p->T_rigid, 10);
     rtg_json_num(&j, "residual_sway_m", p->sway, 10);
-    if (plan_is_3d(&p->s))
+    if (plan_is_3d(&p->s) || p->skew_wait > 0)
         rtg_json_num(&j, "residual_skew_deg", p->skew * 180.0 / M_PI, 10);
+    if (p->skew_wait > 0) {
+        /* the plan holds at the end for the damping of a skew nothing steers */
+        rtg_json_num(&j, "skew_at_T_deg", p->skew_T * 180.0 / M_PI, 10);
+        rtg_json_num(&j, "skew_wait_s", p->skew_wait, 10);
+        rtg_json_num(&j, "skew_wait_estimate_s", p->skew_wait_est, 10);
+        rtg_json_num(&j, "T_ready", p->T + p->skew_wait, 10);
+        char note[512];
+        plan_skew_note(p, note, sizeof note);
+        rtg_json_str(&j, "note", note);
+    }
     rtg_json_num(&j, "misalignment_m", p->mis, 10);
     if (p->s.nstack > 0)
         rtg_json_num(&j, "min_stack_clearance_m", p->clear, 10);

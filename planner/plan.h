@@ -207,6 +207,18 @@ double plan_get_T(const plan *p);
 double plan_get_T_rigid(const plan *p);
 double plan_get_residual_sway(const plan *p);  /* m, from the verification re-simulation */
 double plan_get_residual_skew(const plan *p);  /* rad, amplitude sqrt(theta_s^2 + (theta_s'/w)^2) at T */
+/* A start skew that no driven axis steers (a move without gantry yaw,
+ * [initial] theta_s_deg or v_theta_s_deg != 0): the move ends at T where the
+ * drives may, and the plan then holds at the end (drives at rest) for the
+ * damping until the skew is within skew_tolerance (verified by re-flying
+ * the hold). skew_wait: that hold, s (0: none); the estimate 2 ln(A_T /
+ * tol) / c from the yaw's damping c at the end; the skew amplitude at T
+ * (residual_skew is then the one after the hold). plan_skew_note: the note
+ * for stderr and the JSON (returns 0 and "" when there is no hold). */
+double plan_get_skew_wait(const plan *p);
+double plan_get_skew_wait_estimate(const plan *p);
+double plan_get_skew_at_T(const plan *p);
+int plan_skew_note(const plan *p, char *buf, size_t len);
 double plan_get_misalignment(const plan *p);   /* m, |x_c - x_s(T)| (3D: horizontal distance) */
 double plan_get_min_clearance(const plan *p);  /* m above the stacks (+inf without stacks) */
 double plan_get_limit_violation(const plan *p);/* largest limit excess, >= 0 */

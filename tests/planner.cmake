@@ -129,3 +129,7 @@ add_test(NAME plan_batch3d COMMAND $<TARGET_FILE:rtg> batch ${PLAN_CASES}/moves3
 add_test(NAME plan_batch20 COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DMOVES=${PLAN_CASES}/moves20.csv
          -DCASE=${PLAN_CASES}/ch7.ini -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch20_summary.csv
          -P ${PLAN_BATCH})
+# a start skew nothing steers (issue 17): the plan holds for the damping, says
+# so, and rtg simulate of its replay case confirms the hold
+add_test(NAME plan_skew_wait COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_skew_wait.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR}/cases)
