@@ -373,6 +373,26 @@ static double foot_hw(const plan_spec *s)
     return foot_hw_at(s, psi);
 }
 
+/* the footprint's half extent across the beam (global Y at zero gantry
+ * yaw) at yaw psi: the container's half length (0 without a container
+ * length: the spreader's centre line) turned by psi */
+static double foot_hy_at(const plan_spec *s, double psi)
+{
+    double w = fmax(s->spreader_half_width, 0.5 * s->container_width), L = 0.5 * s->container_length;
+    if (!(s->container_length > 0))
+        return w * fabs(sin(psi));
+    return w * fabs(sin(psi)) + L * fabs(cos(psi));
+}
+
+/* the NLP's constant extent across the beam: the largest over the move's
+ * yaw plus 2 deg of skew (sin grows, cos <= 1) */
+static double foot_hy(const plan_spec *s)
+{
+    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
+    double w = fmax(s->spreader_half_width, 0.5 * s->container_width);
+    return w * sin(psi) + 0.5 * s->container_length;
+}
+
 /* Row walk: mode 0 counts rows/entries and (when p->irow) records the
  * structure and the row bounds; mode 1 computes g and Jacobian values from
  * the segment buffers. One routine, so structure and values cannot drift. */
@@ -551,7 +571,8 @@ static void walk(walker *w)
                 for (int st = 0; st < p->s.nstack; st++) {
                     const plan_stack *sk = &p->s.stacks[st];
                     double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
-                    double d = 0, dd = 0;
+                    double hy = foot_hy(&p->s), ylo = sk->y_from - hy, yhi = sk->y_to + hy;
+                    double d = 0, dd = 0, e = 0, de = 0;
                     if (ps[0] < lo) {
                         d = lo - ps[0];
                         dd = -1;
@@ -559,10 +580,19 @@ static void walk(walker *w)
                         d = ps[0] - hi;
                         dd = 1;
                     }
+                    /* a stack of a block (bounded in Y): the relief grows
+                     * with the distance outside it in X and Y, C (d^2 + e^2) */
+                    if (ps[1] < ylo) {
+                        e = ylo - ps[1];
+                        de = -1;
+                    } else if (ps[1] > yhi) {
+                        e = ps[1] - yhi;
+                        de = 1;
+                    }
                     double gx[CRANE_NX] = {0};
                     if (vals)
                         for (int i = 0; i < CRANE_NX; i++)
-                            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * p->s.stack_edge * d * dd * dps[i];
+                            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * p->s.stack_edge * (d * dd * dps[i] + e * de * dps[CRANE_NX + i]);
                     put(w, 0, vals ? dot16(gx, Sj, ctau) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
                         put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
@@ -571,7 +601,7 @@ static void walk(walker *w)
                             put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
                     row_end(w, ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
-                                   p->s.stack_edge * d * d,
+                                   p->s.stack_edge * (d * d + e * e),
                             0.0, INF_BOUND);
                 }
             }
@@ -918,6 +948,17 @@ static double trap_int(double d, double a, double ts, double dur, double t0, dou
     return sg * a * (overlap(t0, t1, ts, ts + ta) - overlap(t0, t1, ts + dur - ta, ts + dur));
 }
 
+/* 1 when stack k lies off the move's band across the beam (global Y from
+ * the spreader's start to target_y, widened by the footprint): a stack of
+ * another bay */
+static int off_path_y(const plan_spec *s, const plan_stack *k)
+{
+    double ps[3];
+    crane_spreader(&s->params, s->x0, ps, NULL, NULL);
+    double y1 = isfinite(s->target_y) ? s->target_y : ps[1], hy = foot_hy(s);
+    return k->y_to + hy < fmin(ps[1], y1) || k->y_from - hy > fmax(ps[1], y1);
+}
+
 /* the lowest cable the stacks on the way allow (l_req), or +inf */
 static double stack_cable(const plan *p)
 {
@@ -927,7 +968,7 @@ static double stack_cable(const plan *p)
     for (int i = 0; i < s->nstack; i++) {
         const plan_stack *k = &s->stacks[i];
         double hw = foot_hw(s);
-        if (k->x_to + hw < lo || k->x_from - hw > hi)
+        if (k->x_to + hw < lo || k->x_from - hw > hi || off_path_y(s, k))
             continue;
         double l = s->params.z_T - s->container_height - k->height - s->stack_margin;
         if (l < req)
@@ -1082,7 +1123,7 @@ static plan_result precheck(plan *p)
     for (int i = 0; i < s->nstack; i++) {
         const plan_stack *k = &s->stacks[i];
         double a = k->x_from - hw, b = k->x_to + hw;
-        if (b < lo || a > hi)
+        if (b < lo || a > hi || off_path_y(s, k))
             continue;
         if (k->height + s->stack_margin > zmax)
             return fail(p, PLAN_ERR_INFEASIBLE,
@@ -1092,9 +1133,13 @@ static plan_result precheck(plan *p)
                         s->container_height > 0 ? "container's" : "spreader's",
                         s->container_height > 0 ? " - container_height" : "", zmax);
         double z0 = s->params.z_T - x0[CRANE_L] - s->container_height, z1 = s->params.z_T - s->l1 - s->container_height;
-        if (xs0 > a && xs0 < b && z0 < k->height + s->stack_margin)
+        double ps0[3], hy = foot_hy(s);
+        crane_spreader(&s->params, x0, ps0, NULL, NULL);
+        double ys1 = isfinite(s->target_y) ? s->target_y : ps0[1];
+        int in0 = ps0[1] > k->y_from - hy && ps0[1] < k->y_to + hy, in1 = ys1 > k->y_from - hy && ys1 < k->y_to + hy;
+        if (in0 && xs0 > a && xs0 < b && z0 < k->height + s->stack_margin)
             return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the spreader starts inside stack %d (with its margin)", i + 1);
-        if (xs1 > a && xs1 < b && z1 < k->height + s->stack_margin)
+        if (in1 && xs1 > a && xs1 < b && z1 < k->height + s->stack_margin)
             return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the target lies inside stack %d (with its margin)", i + 1);
     }
     return PLAN_OPTIMAL;
@@ -1255,10 +1300,11 @@ typedef struct fly_stats {
  * (state x: the footprint at the spreader's yaw theta_v + theta_s) */
 static double clearance_at(const plan *p, const double x[CRANE_NX], const double ps[3])
 {
-    double c = INFINITY, hw = foot_hw_at(&p->s, x[CRANE_THETA_V] + x[CRANE_THETA_S]);
+    double psi = x[CRANE_THETA_V] + x[CRANE_THETA_S];
+    double c = INFINITY, hw = foot_hw_at(&p->s, psi), hy = foot_hy_at(&p->s, psi);
     for (int i = 0; i < p->s.nstack; i++) {
         const plan_stack *k = &p->s.stacks[i];
-        if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to) {
+        if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to && ps[1] + hy > k->y_from && ps[1] - hy < k->y_to) {
             double d = ps[2] - p->s.container_height - k->height;
             if (d < c)
                 c = d;

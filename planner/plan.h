@@ -75,9 +75,13 @@ typedef enum plan_integrator {
 
 /* A container stack: the spreader underside must stay at least `margin`
  * above `height` wherever the spreader's footprint (centre +- half width)
- * overlaps [x_from, x_to] (global X, m). */
+ * overlaps [x_from, x_to] (global X, m) and, for a stack laid out along
+ * both axes (issue 17: a block of rows along X and bays along Y),
+ * [y_from, y_to] (global Y, m; -inf..+inf: the whole gantry travel, the
+ * stacks of a planar move). */
 typedef struct plan_stack {
     double x_from, x_to, height;
+    double y_from, y_to;
 } plan_stack;
 
 /* Everything that defines one planning problem; a plain value (copyable).
@@ -144,9 +148,11 @@ void plan_spec_default(plan_spec *s);
  * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */
 plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen);
 
-/* Parse a stack list "x_from x_to height; x_from x_to height; ..." into s. */
+/* Parse a stack list "x_from x_to height; x_from x_to height; ..." into s
+ * (an entry of five numbers: "x_from x_to y_from y_to height"). */
 plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t errlen);
-/* Read a stack CSV file (header x_from,x_to,height) into s. */
+/* Read a stack CSV file (header x_from,x_to,height, or
+ * x_from,x_to,y_from,y_to,height: stacks along both axes) into s. */
 plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size_t errlen);
 
 /* Move helper: container centre (global X), trolley start at global X =

@@ -280,8 +280,13 @@ double plan_rigid_time(const plan_spec *s)
     return t;
 }
 
-static int add_stack(plan_spec *s, double a, double b, double h, char *err, size_t errlen, const char *where)
+static int add_stack_xy(plan_spec *s, double a, double b, double ya, double yb, double h, char *err, size_t errlen,
+                        const char *where)
 {
+    if (!(yb > ya) || isnan(ya) || isnan(yb)) {
+        snprintf(err, errlen, "%s: stack needs y_from < y_to (got %g %g)", where, ya, yb);
+        return -1;
+    }
     if (s->nstack >= PLAN_MAX_STACKS) {
         snprintf(err, errlen, "%s: more than %d stacks", where, PLAN_MAX_STACKS);
         return -1;
@@ -293,8 +298,15 @@ static int add_stack(plan_spec *s, double a, double b, double h, char *err, size
     s->stacks[s->nstack].x_from = a;
     s->stacks[s->nstack].x_to = b;
     s->stacks[s->nstack].height = h;
+    s->stacks[s->nstack].y_from = ya;
+    s->stacks[s->nstack].y_to = yb;
     s->nstack++;
     return 0;
+}
+
+static int add_stack(plan_spec *s, double a, double b, double h, char *err, size_t errlen, const char *where)
+{
+    return add_stack_xy(s, a, b, -INFINITY, INFINITY, h, err, errlen, where);
 }
 
 plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t errlen)
@@ -306,18 +318,28 @@ plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t 
             q++;
         if (!*q)
             break;
-        double v[3];
-        for (int i = 0; i < 3; i++) {
+        double v[5];
+        int nv = 0;
+        while (*q && *q != ';') {
             char *end;
             errno = 0;
-            v[i] = strtod(q, &end);
-            if (end == q || errno) {
-                snprintf(err, errlen, "stack %d: expected 'x_from x_to height' numbers near '%.20s'", k + 1, q);
+            double x = strtod(q, &end);
+            if (end == q || errno || nv == 5) {
+                snprintf(err, errlen,
+                         "stack %d: expected 'x_from x_to height' or 'x_from x_to y_from y_to height' numbers near "
+                         "'%.20s'",
+                         k + 1, q);
                 return PLAN_ERR_INPUT;
             }
+            v[nv++] = x;
             q = end;
             while (*q == ' ' || *q == '\t' || *q == ':')
                 q++;
+        }
+        if (nv != 3 && nv != 5) {
+            snprintf(err, errlen, "stack %d: %d numbers; expected 3 (x_from x_to height) or 5 (x_from x_to y_from y_to height)",
+                     k + 1, nv);
+            return PLAN_ERR_INPUT;
         }
         if (*q && *q != ';') {
             snprintf(err, errlen, "stack %d: unexpected '%.20s' (stacks are separated by ';')", k + 1, q);
@@ -325,7 +347,8 @@ plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t 
         }
         char where[32];
         snprintf(where, sizeof where, "stack %d", k + 1);
-        if (add_stack(s, v[0], v[1], v[2], err, errlen, where))
+        if (nv == 3 ? add_stack(s, v[0], v[1], v[2], err, errlen, where)
+                    : add_stack_xy(s, v[0], v[1], v[2], v[3], v[4], err, errlen, where))
             return PLAN_ERR_INPUT;
         k++;
     }
@@ -352,16 +375,17 @@ plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size
             continue;
         if (isalpha((unsigned char)*q)) /* header */
             continue;
-        double a, b, h;
+        double a, b, h, ya, yb;
         char tail[8];
-        if (sscanf(q, "%lf , %lf , %lf %7s", &a, &b, &h, tail) != 3) {
-            snprintf(err, errlen, "%s:%d: expected x_from,x_to,height", path, lineno);
+        int nf = sscanf(q, "%lf , %lf , %lf , %lf , %lf %7s", &a, &b, &ya, &yb, &h, tail);
+        if (nf != 5 && (nf != 3 || sscanf(q, "%lf , %lf , %lf %7s", &a, &b, &h, tail) != 3)) {
+            snprintf(err, errlen, "%s:%d: expected x_from,x_to,height or x_from,x_to,y_from,y_to,height", path, lineno);
             r = PLAN_ERR_INPUT;
             break;
         }
         char where[600];
         snprintf(where, sizeof where, "%s:%d", path, lineno);
-        if (add_stack(s, a, b, h, err, errlen, where)) {
+        if (nf == 5 ? add_stack_xy(s, a, b, ya, yb, h, err, errlen, where) : add_stack(s, a, b, h, err, errlen, where)) {
             r = PLAN_ERR_INPUT;
             break;
         }
@@ -507,7 +531,12 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     if (crane_case_get_string(c, "plan", "stack_file", NULL, &sf) != CRANE_OK)
         goto bad;
     if (sf && *sf) {
-        char e2[700];
+        char e2[700], full[4096];
+        /* a relative name: relative to the case file (issue 17), as a moves
+         * file's stack files are to the moves file */
+        const char *cp = crane_case_path(c), *slash = cp ? strrchr(cp, '/') : NULL;
+        if (sf[0] != '/' && slash && snprintf(full, sizeof full, "%.*s/%s", (int)(slash - cp), cp, sf) < (int)sizeof full)
+            sf = full;
         if (plan_read_stack_file(sf, s, e2, sizeof e2) != PLAN_OK) {
             crane_case_fail(c, "plan", "stack_file", "%s", e2);
             goto bad;

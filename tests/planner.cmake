@@ -133,3 +133,7 @@ add_test(NAME plan_batch20 COMMAND ${CMAKE_COMMAND} -DRTG=$<TARGET_FILE:rtg> -DM
 # so, and rtg simulate of its replay case confirms the hold
 add_test(NAME plan_skew_wait COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_skew_wait.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR}/cases)
+# stacks laid out along both axes (issue 17): the footprint checked in X and Y
+# on rtg simulate of the replay case; a stack off the way in Y is ignored
+add_test(NAME plan_block3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block3d.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR}/cases)
