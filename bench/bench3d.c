@@ -121,6 +121,13 @@ bench_result bench3d_run(const char *case_path, int nset, const char *const *set
     if (wall)
         *wall = rtg_now_s() - t0;
     rtg_free(mv);
+    /* out of memory in a move: the whole run fails (nothing half-written) */
+    for (int i = 0; i < nm; i++)
+        if (w.rows[i].status == PLAN_ERR_NOMEM || strstr(w.rows[i].err, "out of memory")) {
+            snprintf(err, errlen, "move %s (line %d): out of memory", w.rows[i].name, w.rows[i].lineno);
+            rtg_free(w.rows);
+            return BENCH_ERR_NOMEM;
+        }
     *rows = w.rows;
     *n = nm;
     return BENCH_OK;

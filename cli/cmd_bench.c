@@ -105,12 +105,18 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
         return rtg_fail(br == BENCH_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL, "bench: %s", err);
     }
     int failed = 0, waited = 0;
+    double *tp = rtg_malloc((size_t)n * sizeof *tp);
+    if (!tp) {
+        rtg_free(rows);
+        if (out_path)
+            rtg_out_abort(&o);
+        return rtg_fail(RTG_EXIT_FAIL, "bench: out of memory (nothing written)");
+    }
     printf("rtg bench (3D): %s, moves %s\n\n", case_path, moves);
     printf("%-16s %7s %7s %7s %7s %7s | %8s %8s %8s %7s | %9s %9s %8s\n", "move", "dx_v", "dy_v", "dth_v", "dx_T",
            "dl", "T_rigid", "T_opt", "T_seq", "saved", "sway", "skew", "wait");
     printf("%-16s %7s %7s %7s %7s %7s | %8s %8s %8s %7s | %9s %9s %8s\n", "", "[m]", "[m]", "[deg]", "[m]", "[m]",
            "[s]", "[s]", "[s]", "[%]", "[mm]", "[deg]", "[s]");
-    double *tp = rtg_malloc((size_t)n * sizeof *tp);
     for (int i = 0; i < n; i++) {
         const bench3d_row *r = &rows[i];
         char a[6][32];
@@ -130,8 +136,7 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
         if (r->skew_wait > 0)
             waited = 1;
         printf("\n");
-        if (tp)
-            tp[i] = r->plan_s;
+        tp[i] = r->plan_s;
     }
     printf("\nT_rigid: the slowest driven axis alone (gantry X, Y, yaw, trolley, hoist), bang-coast-bang at its\n"
            "limits, swing ignored (a lower bound). T_opt: the 3D time-optimal plan, verified (sway-, skew-free at\n"
@@ -141,11 +146,9 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
            "No tuned-controller column: the 3D tracking controller is not built yet.\n");
     if (waited)
         printf("wait: the plan holds at the end for the damping of a skew no driven axis steers (rtg plan's note).\n");
-    if (tp) {
-        printf("\nperformance (%d move%s, wall %.2f s): plan time per move, median %.3f s\n", n, n == 1 ? "" : "s",
-               wall, rtg_median(tp, n));
-        rtg_free(tp);
-    }
+    printf("\nperformance (%d move%s, wall %.2f s): plan time per move, median %.3f s\n", n, n == 1 ? "" : "s", wall,
+           rtg_median(tp, n));
+    rtg_free(tp);
     int code = failed ? RTG_EXIT_FAIL : RTG_EXIT_OK;
     if (out_path) {
         write_csv3d(rows, n, o.f);
