@@ -119,8 +119,7 @@ static const command commands[] = {
      "Tune a fuzzy tracking controller against time-optimal plans (references planned at [tune] plan_margin\n"
      "of the trolley limits, 0.9); exit 1 when the tuned controller misses a validation or robustness\n"
      "requirement (the controller and report are still written)."},
-    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]\n"
-     "       rtg bench [CASE_3D] --moves3d MOVES.csv [--out bench3d.csv] [-j N]",
+    {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
      "Compare, for each D0, the rigid-body bound, the time-optimal plan, the thesis controller and the\n"
      "tuned controller (cases/tuned.fll unless --fis or --no-tuned) on the case's [plant]: aligned table,\n"
      "performance figures, the bench CSV (--out) and gnuplot PNGs (--plot DIR). --plants FILE (a plant\n"
@@ -129,7 +128,8 @@ static const command commands[] = {
      "worst_eps_*, worst_trel_*, misses_*; a plot). Default CASE cases/ch7.ini, D0 LIST 2,4,...,16 (also\n"
      "FROM:TO:STEP), -j N threads. Exit 1 if a plan fails, a controller misses the landing tolerance on\n"
      "the case's plant, or the plots cannot be drawn (gnuplot missing).\n"
-     "The 3D table (issue 17): --moves3d MOVES.csv (the moves-file columns of rtg batch: d0, target_y,\n"
+     "rtg bench [CASE_3D] --moves3d MOVES.csv [--out bench3d.csv] [-j N]: the 3D table (issue 17):\n"
+     "--moves3d MOVES.csv (the moves-file columns of rtg batch: d0, target_y,\n"
      "gantry_d0, theta_v_end_deg, cable_start, cable_end, ...; default CASE cases/plan_3d.ini), or a 3D\n"
      "CASE alone (default moves cases/moves3d.csv). Per move: the travel of each driven axis, T_rigid\n"
      "(the slowest axis alone, bang-coast-bang at its limits), T_opt (the 3D time-optimal plan, as rtg\n"
