@@ -134,6 +134,7 @@ struct plan {
     int warm_n, warm_m;
     /* results */
     double T, T_rigid, sway, skew, mis, clear, viol, solve_s, sim_s, verify_s;
+    double skew_T, skew_wait, skew_wait_est; /* a skew nothing steers: its amplitude at T, the verified hold, the estimate */
     int iters;
     double tau;
     double *acc;            /* [N * CRANE_NU] final controls */
@@ -192,6 +193,9 @@ double plan_get_T(const plan *p) { return p->T; }
 double plan_get_T_rigid(const plan *p) { return p->T_rigid; }
 double plan_get_residual_sway(const plan *p) { return p->sway; }
 double plan_get_residual_skew(const plan *p) { return p->skew; }
+double plan_get_skew_wait(const plan *p) { return p->skew_wait; }
+double plan_get_skew_wait_estimate(const plan *p) { return p->skew_wait_est; }
+double plan_get_skew_at_T(const plan *p) { return p->skew_T; }
 double plan_get_misalignment(const plan *p) { return p->mis; }
 double plan_get_min_clearance(const plan *p) { return p->clear; }
 double plan_get_limit_violation(const plan *p) { return p->viol; }
@@ -214,6 +218,8 @@ int plan_get_controls(const plan *p, double *tau, const double **acc)
 static void reset_results(plan *p)
 {
     p->T = p->sway = p->skew = p->mis = p->viol = NAN;
+    p->skew_T = NAN;
+    p->skew_wait = p->skew_wait_est = 0.0;
     p->clear = INFINITY;
     p->iters = 0;
     p->solve_s = p->sim_s = p->verify_s = 0.0;
@@ -365,6 +371,26 @@ static double foot_hw(const plan_spec *s)
         return fmax(s->spreader_half_width, 0.5 * s->container_width);
     double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
     return foot_hw_at(s, psi);
+}
+
+/* the footprint's half extent across the beam (global Y at zero gantry
+ * yaw) at yaw psi: the container's half length (0 without a container
+ * length: the spreader's centre line) turned by psi */
+static double foot_hy_at(const plan_spec *s, double psi)
+{
+    double w = fmax(s->spreader_half_width, 0.5 * s->container_width), L = 0.5 * s->container_length;
+    if (!(s->container_length > 0))
+        return w * fabs(sin(psi));
+    return w * fabs(sin(psi)) + L * fabs(cos(psi));
+}
+
+/* the NLP's constant extent across the beam: the largest over the move's
+ * yaw plus 2 deg of skew (sin grows, cos <= 1) */
+static double foot_hy(const plan_spec *s)
+{
+    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
+    double w = fmax(s->spreader_half_width, 0.5 * s->container_width);
+    return w * sin(psi) + 0.5 * s->container_length;
 }
 
 /* Row walk: mode 0 counts rows/entries and (when p->irow) records the
@@ -545,7 +571,8 @@ static void walk(walker *w)
                 for (int st = 0; st < p->s.nstack; st++) {
                     const plan_stack *sk = &p->s.stacks[st];
                     double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
-                    double d = 0, dd = 0;
+                    double hy = foot_hy(&p->s), ylo = sk->y_from - hy, yhi = sk->y_to + hy;
+                    double d = 0, dd = 0, e = 0, de = 0;
                     if (ps[0] < lo) {
                         d = lo - ps[0];
                         dd = -1;
@@ -553,10 +580,19 @@ static void walk(walker *w)
                         d = ps[0] - hi;
                         dd = 1;
                     }
+                    /* a stack of a block (bounded in Y): the relief grows
+                     * with the distance outside it in X and Y, C (d^2 + e^2) */
+                    if (ps[1] < ylo) {
+                        e = ylo - ps[1];
+                        de = -1;
+                    } else if (ps[1] > yhi) {
+                        e = ps[1] - yhi;
+                        de = 1;
+                    }
                     double gx[CRANE_NX] = {0};
                     if (vals)
                         for (int i = 0; i < CRANE_NX; i++)
-                            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * p->s.stack_edge * d * dd * dps[i];
+                            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * p->s.stack_edge * (d * dd * dps[i] + e * de * dps[CRANE_NX + i]);
                     put(w, 0, vals ? dot16(gx, Sj, ctau) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
                         put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
@@ -565,7 +601,7 @@ static void walk(walker *w)
                             put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
                     row_end(w, ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
-                                   p->s.stack_edge * d * d,
+                                   p->s.stack_edge * (d * d + e * e),
                             0.0, INF_BOUND);
                 }
             }
@@ -699,7 +735,14 @@ static plan_result build(plan *p)
                     lo = hi = plan_end_of(s, q);
                 else
                     lo = hi = 0.0;
-                if ((q == CRANE_R_Y && !p->steer_y) || (q == CRANE_THETA_S && !p->steer_th)) {
+                if (q == CRANE_THETA_S && !p->steer_th &&
+                    (s->x0[CRANE_THETA_S] != 0 || s->x0[CRANE_RATE(CRANE_THETA_S)] != 0)) {
+                    /* a start skew no driven axis steers (no yaw): the
+                     * move ends where it may, and the plan then holds for
+                     * the damping (extract_and_verify: skew_wait) */
+                    lo = -INF_BOUND;
+                    hi = INF_BOUND;
+                } else if ((q == CRANE_R_Y && !p->steer_y) || (q == CRANE_THETA_S && !p->steer_th)) {
                     /* out of the plane the trolley and hoist cannot act: the
                      * swing only has to decay into a box whose amplitude is
                      * half the sway tolerance (theta_s: at the corner radius) */
@@ -905,6 +948,17 @@ static double trap_int(double d, double a, double ts, double dur, double t0, dou
     return sg * a * (overlap(t0, t1, ts, ts + ta) - overlap(t0, t1, ts + dur - ta, ts + dur));
 }
 
+/* 1 when stack k lies off the move's band across the beam (global Y from
+ * the spreader's start to target_y, widened by the footprint): a stack of
+ * another bay */
+static int off_path_y(const plan_spec *s, const plan_stack *k)
+{
+    double ps[3];
+    crane_spreader(&s->params, s->x0, ps, NULL, NULL);
+    double y1 = isfinite(s->target_y) ? s->target_y : ps[1], hy = foot_hy(s);
+    return k->y_to + hy < fmin(ps[1], y1) || k->y_from - hy > fmax(ps[1], y1);
+}
+
 /* the lowest cable the stacks on the way allow (l_req), or +inf */
 static double stack_cable(const plan *p)
 {
@@ -914,7 +968,7 @@ static double stack_cable(const plan *p)
     for (int i = 0; i < s->nstack; i++) {
         const plan_stack *k = &s->stacks[i];
         double hw = foot_hw(s);
-        if (k->x_to + hw < lo || k->x_from - hw > hi)
+        if (k->x_to + hw < lo || k->x_from - hw > hi || off_path_y(s, k))
             continue;
         double l = s->params.z_T - s->container_height - k->height - s->stack_margin;
         if (l < req)
@@ -1069,7 +1123,7 @@ static plan_result precheck(plan *p)
     for (int i = 0; i < s->nstack; i++) {
         const plan_stack *k = &s->stacks[i];
         double a = k->x_from - hw, b = k->x_to + hw;
-        if (b < lo || a > hi)
+        if (b < lo || a > hi || off_path_y(s, k))
             continue;
         if (k->height + s->stack_margin > zmax)
             return fail(p, PLAN_ERR_INFEASIBLE,
@@ -1079,9 +1133,13 @@ static plan_result precheck(plan *p)
                         s->container_height > 0 ? "container's" : "spreader's",
                         s->container_height > 0 ? " - container_height" : "", zmax);
         double z0 = s->params.z_T - x0[CRANE_L] - s->container_height, z1 = s->params.z_T - s->l1 - s->container_height;
-        if (xs0 > a && xs0 < b && z0 < k->height + s->stack_margin)
+        double ps0[3], hy = foot_hy(s);
+        crane_spreader(&s->params, x0, ps0, NULL, NULL);
+        double ys1 = isfinite(s->target_y) ? s->target_y : ps0[1];
+        int in0 = ps0[1] > k->y_from - hy && ps0[1] < k->y_to + hy, in1 = ys1 > k->y_from - hy && ys1 < k->y_to + hy;
+        if (in0 && xs0 > a && xs0 < b && z0 < k->height + s->stack_margin)
             return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the spreader starts inside stack %d (with its margin)", i + 1);
-        if (xs1 > a && xs1 < b && z1 < k->height + s->stack_margin)
+        if (in1 && xs1 > a && xs1 < b && z1 < k->height + s->stack_margin)
             return fail(p, PLAN_ERR_INFEASIBLE, "infeasible: the target lies inside stack %d (with its margin)", i + 1);
     }
     return PLAN_OPTIMAL;
@@ -1242,10 +1300,11 @@ typedef struct fly_stats {
  * (state x: the footprint at the spreader's yaw theta_v + theta_s) */
 static double clearance_at(const plan *p, const double x[CRANE_NX], const double ps[3])
 {
-    double c = INFINITY, hw = foot_hw_at(&p->s, x[CRANE_THETA_V] + x[CRANE_THETA_S]);
+    double psi = x[CRANE_THETA_V] + x[CRANE_THETA_S];
+    double c = INFINITY, hw = foot_hw_at(&p->s, psi), hy = foot_hy_at(&p->s, psi);
     for (int i = 0; i < p->s.nstack; i++) {
         const plan_stack *k = &p->s.stacks[i];
-        if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to) {
+        if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to && ps[1] + hy > k->y_from && ps[1] - hy < k->y_to) {
             double d = ps[2] - p->s.container_height - k->height;
             if (d < c)
                 c = d;
@@ -1650,6 +1709,62 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
                 p->iters, where, ipopt_hint(st));
 }
 
+/* amplitude sqrt(theta_s^2 + (theta_s'/w)^2) of the spreader's yaw
+ * oscillation at x, its frequency from the model's exact Jacobian; *c gets
+ * the yaw's damping -d(theta_s'')/d(theta_s') (1/s; the amplitude decays as
+ * exp(-c t / 2)) */
+static double skew_amplitude(const plan *p, const double *x, double *c)
+{
+    double J[CRANE_NX * CRANE_NX], u0[CRANE_NU] = {0, 0, 0, 0, 0}, xd[CRANE_NX];
+    double th = x[CRANE_THETA_S], vth = x[CRANE_RATE(CRANE_THETA_S)], om2 = 0;
+    const int r = CRANE_RATE(CRANE_THETA_S);
+    if (c)
+        *c = 0;
+    if (crane_rhs_jac(&p->s.params, x, u0, xd, J, NULL) == 0) {
+        om2 = -J[r * CRANE_NX + CRANE_THETA_S];
+        if (c)
+            *c = -J[r * CRANE_NX + r];
+    }
+    return om2 > 0 ? sqrt(th * th + vth * vth / om2) : fabs(th) + (vth != 0 ? INFINITY : 0);
+}
+
+/* A skew left at T that no driven axis steers (no yaw): the plan holds at
+ * the end, every drive at rest, until the damping has brought it within
+ * skew_tolerance. The estimate t = 2 ln(A_T / tol) / c (the amplitude's
+ * exponential decay at the end state's damping c); the hold is verified by
+ * flying on from the end at check_rtol, lengthened by 5 % of the estimate
+ * until the skew is within the tolerance (and the sway still is). Returns
+ * PLAN_OPTIMAL (p->skew, p->sway then at the end of the hold) or a failure. */
+static plan_result wait_for_skew(plan *p, const double *xe)
+{
+    double c = 0, A = skew_amplitude(p, xe, &c), tol = p->s.skew_tolerance;
+    p->skew_T = A;
+    if (!(c > 0) || !isfinite(A))
+        return fail(p, PLAN_ERR_INFEASIBLE,
+                    "infeasible: the start's skew (theta_s) is steered by no driven axis (no gantry yaw) and not "
+                    "damped ([crane] D_theta = 0): %.3g deg left at T above move.skew_tolerance_deg = %g deg",
+                    A * 180.0 / M_PI, tol * 180.0 / M_PI);
+    double est = 2.0 * log(A / tol) / c, t = est;
+    p->skew_wait_est = est;
+    double u0[CRANE_NU] = {0, 0, 0, 0, 0}, x[CRANE_NX];
+    for (int it = 0; it < 200; it++) {
+        if (crane_sim_propagate(p->chk, xe, u0, NULL, t, 1, x, NULL, NULL, INFINITY, NULL) != CRANE_OK)
+            return fail(p, PLAN_ERR_SOLVER, "plan: the re-flight of the hold for the skew failed: %s",
+                        crane_sim_error(p->chk));
+        double a = skew_amplitude(p, x, NULL);
+        if (a <= tol) {
+            double w2 = p->s.params.g / x[CRANE_L], rx = x[CRANE_R_X], ry = x[CRANE_R_Y];
+            double vx = x[CRANE_RATE(CRANE_R_X)], vy = x[CRANE_RATE(CRANE_R_Y)];
+            p->skew = a;
+            p->skew_wait = t;
+            p->sway = fmax(p->sway, sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2));
+            return PLAN_OPTIMAL;
+        }
+        t += 0.05 * est + 0.01;
+    }
+    return fail(p, PLAN_ERR_CHECK, "verification failed: the skew nothing steers has not decayed within %.3g s", t);
+}
+
 /* extract the controls of Ipopt's solution, make the motored ends exact,
  * check the limits and re-fly the plan from the start state with CVODES at
  * check_rtol (the verification) */
@@ -1686,13 +1801,17 @@ static plan_result extract_and_verify(plan *p)
         if (d3)
             p->mis = hypot(p->s.target - st.p_end[0], p->s.target_y - st.p_end[1]);
         if (p->apos[CRANE_THETA_S] >= 0) {
-            /* amplitude of the spreader's yaw oscillation left at T: its
-             * frequency from the model's exact Jacobian at the end state */
-            double J[CRANE_NX * CRANE_NX], u0[CRANE_NU] = {0, 0, 0, 0, 0}, xd[CRANE_NX];
-            double th = xe[CRANE_THETA_S], vth = xe[CRANE_RATE(CRANE_THETA_S)], om2 = 0;
-            if (crane_rhs_jac(&p->s.params, xe, u0, xd, J, NULL) == 0)
-                om2 = -J[CRANE_RATE(CRANE_THETA_S) * CRANE_NX + CRANE_THETA_S];
-            p->skew = om2 > 0 ? sqrt(th * th + vth * vth / om2) : fabs(th) + (vth != 0 ? INFINITY : 0);
+            /* amplitude of the spreader's yaw oscillation left at T */
+            p->skew = p->skew_T = skew_amplitude(p, xe, NULL);
+            if (!p->steer_th && !(p->skew <= p->s.skew_tolerance)) {
+                d3 = 1; /* the skew is checked (after the hold) whatever the move */
+                plan_result rw = wait_for_skew(p, xe);
+                if (rw != PLAN_OPTIMAL) {
+                    if (rw != PLAN_ERR_CHECK)
+                        p->have_sol = 0;
+                    return rw;
+                }
+            }
         }
         p->clear = st.min_clear;
         p->check_clear = 0;
@@ -2023,6 +2142,22 @@ plan_result plan_write_csv(plan *p, FILE *f)
     return plan_trajectory(p, csv_row, f);
 }
 
+int plan_skew_note(const plan *p, char *buf, size_t len)
+{
+    if (!(p->skew_wait > 0)) {
+        if (len)
+            buf[0] = 0;
+        return 0;
+    }
+    snprintf(buf, len,
+             "the start's skew is steered by no driven axis (no gantry yaw): %.3g deg left at T = %.4g s; the plan "
+             "holds at the end, drives at rest, %.3g s for the damping (estimated %.3g s from the decay rate; "
+             "re-flown: %.3g deg after the hold, move.skew_tolerance_deg = %g), ready at %.4g s",
+             p->skew_T * 180.0 / M_PI, p->T, p->skew_wait, p->skew_wait_est, p->skew * 180.0 / M_PI,
+             p->s.skew_tolerance * 180.0 / M_PI, p->T + p->skew_wait);
+    return 1;
+}
+
 void plan_write_json(const plan *p, FILE *f, const char *status_text)
 {
     rtg_json j;
@@ -2035,8 +2170,18 @@ void plan_write_json(const plan *p, FILE *f, const char *status_text)
     rtg_json_num(&j, "T", p->T, 10);
     rtg_json_num(&j, "T_rigid", p->T_rigid, 10);
     rtg_json_num(&j, "residual_sway_m", p->sway, 10);
-    if (plan_is_3d(&p->s))
+    if (plan_is_3d(&p->s) || p->skew_wait > 0)
         rtg_json_num(&j, "residual_skew_deg", p->skew * 180.0 / M_PI, 10);
+    if (p->skew_wait > 0) {
+        /* the plan holds at the end for the damping of a skew nothing steers */
+        rtg_json_num(&j, "skew_at_T_deg", p->skew_T * 180.0 / M_PI, 10);
+        rtg_json_num(&j, "skew_wait_s", p->skew_wait, 10);
+        rtg_json_num(&j, "skew_wait_estimate_s", p->skew_wait_est, 10);
+        rtg_json_num(&j, "T_ready", p->T + p->skew_wait, 10);
+        char note[512];
+        plan_skew_note(p, note, sizeof note);
+        rtg_json_str(&j, "note", note);
+    }
     rtg_json_num(&j, "misalignment_m", p->mis, 10);
     if (p->s.nstack > 0)
         rtg_json_num(&j, "min_stack_clearance_m", p->clear, 10);

@@ -75,9 +75,13 @@ typedef enum plan_integrator {
 
 /* A container stack: the spreader underside must stay at least `margin`
  * above `height` wherever the spreader's footprint (centre +- half width)
- * overlaps [x_from, x_to] (global X, m). */
+ * overlaps [x_from, x_to] (global X, m) and, for a stack laid out along
+ * both axes (issue 17: a block of rows along X and bays along Y),
+ * [y_from, y_to] (global Y, m; -inf..+inf: the whole gantry travel, the
+ * stacks of a planar move). */
 typedef struct plan_stack {
     double x_from, x_to, height;
+    double y_from, y_to;
 } plan_stack;
 
 /* Everything that defines one planning problem; a plain value (copyable).
@@ -144,9 +148,11 @@ void plan_spec_default(plan_spec *s);
  * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */
 plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t errlen);
 
-/* Parse a stack list "x_from x_to height; x_from x_to height; ..." into s. */
+/* Parse a stack list "x_from x_to height; x_from x_to height; ..." into s
+ * (an entry of five numbers: "x_from x_to y_from y_to height"). */
 plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t errlen);
-/* Read a stack CSV file (header x_from,x_to,height) into s. */
+/* Read a stack CSV file (header x_from,x_to,height, or
+ * x_from,x_to,y_from,y_to,height: stacks along both axes) into s. */
 plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size_t errlen);
 
 /* Move helper: container centre (global X), trolley start at global X =
@@ -214,6 +220,18 @@ double plan_get_T(const plan *p);
 double plan_get_T_rigid(const plan *p);
 double plan_get_residual_sway(const plan *p);  /* m, from the verification re-simulation */
 double plan_get_residual_skew(const plan *p);  /* rad, amplitude sqrt(theta_s^2 + (theta_s'/w)^2) at T */
+/* A start skew that no driven axis steers (a move without gantry yaw,
+ * [initial] theta_s_deg or v_theta_s_deg != 0): the move ends at T where the
+ * drives may, and the plan then holds at the end (drives at rest) for the
+ * damping until the skew is within skew_tolerance (verified by re-flying
+ * the hold). skew_wait: that hold, s (0: none); the estimate 2 ln(A_T /
+ * tol) / c from the yaw's damping c at the end; the skew amplitude at T
+ * (residual_skew is then the one after the hold). plan_skew_note: the note
+ * for stderr and the JSON (returns 0 and "" when there is no hold). */
+double plan_get_skew_wait(const plan *p);
+double plan_get_skew_wait_estimate(const plan *p);
+double plan_get_skew_at_T(const plan *p);
+int plan_skew_note(const plan *p, char *buf, size_t len);
 double plan_get_misalignment(const plan *p);   /* m, |x_c - x_s(T)| (3D: horizontal distance) */
 double plan_get_min_clearance(const plan *p);  /* m above the stacks (+inf without stacks) */
 double plan_get_limit_violation(const plan *p);/* largest limit excess, >= 0 */
