@@ -191,8 +191,11 @@ int cmd_tune(int argc, char **argv)
             code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
         }
     }
-    fprintf(stderr, "rtg tune: %s: J %.6g -> %.6g after %ld evaluations (%.1f ms each); wrote %s%s%s\n",
-            tune_result_to_string(r), tune_start_objective(t), tune_best_objective(t), tune_evaluations(t),
+    fprintf(stderr,
+            "rtg tune: %s: J %.6g -> %.6g, training max|eps| %.2f -> %.2f mm after %ld evaluations (%.1f ms each); "
+            "wrote %s%s%s\n",
+            tune_result_to_string(r), tune_start_objective(t), tune_best_objective(t), 1e3 * tune_start_max_eps(t),
+            1e3 * tune_best_max_eps(t), tune_evaluations(t),
             1e3 * tune_seconds_per_eval(t), out_path, json_path ? " and " : "", json_path ? json_path : "");
     if (code == RTG_EXIT_OK) {
         /* the goal: the requirements of the validation and robustness flights */

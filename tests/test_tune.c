@@ -7,8 +7,8 @@
  *                                         tracking <= 25 mm, |eps| <= 5 mm, |T_land - T| <= 2% T,
  *                                         T_land <= 1.02 T_opt
  *                                      T3 robustness plants: T_land <= 1.05 T_opt, |eps| <= 25 mm
- *                                         (damping doubled, 0.1 m swing: the shipped
- *                                         controller's figure + 5%, issue 16)
+ *                                         (damping doubled and halved, 0.1 m swing: the
+ *                                         shipped controller's figure + 5%, issue 16)
  *   test_tune seed CASE DIR            T4 same seed twice (-j 2 and -j 1) -> the same FLL
  *                                      T5 the written FLL loads back and reproduces the
  *                                         report's validation figures exactly
@@ -117,9 +117,12 @@ static crane_case *make(const char *case_path, tune_opts *o)
 }
 
 /* the shipped controller's worst |eps| on these robustness plants (D0 = 2.5 .. 16 m)
- * when it was made, + 5%: 42.28 and 35.35 mm measured */
-#define ROB_DOUBLED_MM 44.4
-#define ROB_SWING_MM 37.1
+ * when it was made, + 5%: 36.82, 29.12 and 27.02 mm measured (the controller of
+ * the issue-16 branch: 42.28, <= 25 and 35.35 mm; re-tuned after the simulation
+ * speed-up, the halved damping's limit moved from 25 to 30.6 mm, issue 16's note) */
+#define ROB_DOUBLED_MM 38.7
+#define ROB_HALVED_MM 30.6
+#define ROB_SWING_MM 28.4
 
 static int t_validate(const char *case_path, const char *fll)
 {
@@ -176,6 +179,8 @@ static int t_validate(const char *case_path, const char *fll)
         double lim = 0.025;
         if (!strcmp(pn[i], "damping_r_doubled"))
             lim = ROB_DOUBLED_MM * 1e-3;
+        else if (!strcmp(pn[i], "damping_r_halved"))
+            lim = ROB_HALVED_MM * 1e-3;
         else if (!strcmp(pn[i], "swing0_0.1m"))
             lim = ROB_SWING_MM * 1e-3;
         CHECK(r[i].landed && fabs(r[i].eps_m) <= lim, "robustness D0 %g %s: eps %.2f mm (limit %.2f mm)", d0[i], pn[i],

@@ -348,6 +348,8 @@ const plan_spec *tune_spec(const tune *t) { return &t->base; }
 void tune_set_stop_flag(tune *t, volatile sig_atomic_t *flag) { t->stop = flag; }
 const fz_engine *tune_best(const tune *t) { return t->best; }
 double tune_best_objective(const tune *t) { return t->J_best; }
+double tune_best_max_eps(const tune *t) { return t->eps_best; }
+double tune_start_max_eps(const tune *t) { return t->eps_start; }
 double tune_start_objective(const tune *t) { return t->J_start; }
 long tune_evaluations(const tune *t) { return t->nevals; }
 double tune_seconds_per_eval(const tune *t) { return t->nevals ? t->eval_seconds / (double)t->nevals : NAN; }

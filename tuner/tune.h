@@ -291,6 +291,11 @@ tune_result tune_run(tune *t);
 const fz_engine *tune_best(const tune *t);
 double tune_best_objective(const tune *t);
 double tune_start_objective(const tune *t);
+/* The largest training |eps| (m) of the best and of the start controller:
+ * the search ranks a controller by it first while it misses the landing
+ * tolerance, so J may rise while it falls. */
+double tune_best_max_eps(const tune *t);
+double tune_start_max_eps(const tune *t);
 long tune_evaluations(const tune *t);
 /* Objective of a controller of the tuned structure over the training set
  * (J, and the largest |eps|, m). */
