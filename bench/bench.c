@@ -333,13 +333,14 @@ static int count_sample(void *u, const crane_sample *s)
     return 0;
 }
 
-bench_result bench_sim_speed(const char *cases_dir, double *speed, char *err, size_t errlen)
+bench_result bench_sim_speed(const char *cases_dir, const char *method, double *speed, char *err, size_t errlen)
 {
     *speed = NAN;
-    char path[4096];
+    char path[4096], meth[64];
     snprintf(path, sizeof path, "%s/exp6_all_motions.ini", cases_dir);
-    const char *sets[] = {"sim.dt_out=0.5"};
-    crane_case *c = crane_case_load(path, 1, sets);
+    snprintf(meth, sizeof meth, "sim.method=%s", method);
+    const char *sets[] = {"sim.dt_out=0.5", meth};
+    crane_case *c = crane_case_load(path, 2, sets);
     if (!c || crane_case_status(c)) {
         snprintf(err, errlen, "%s", c ? crane_case_error(c) : "out of memory");
         bench_result r = !c || crane_case_status(c) == CRANE_ERR_NOMEM ? BENCH_ERR_NOMEM : BENCH_ERR_INPUT;

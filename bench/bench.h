@@ -97,10 +97,11 @@ const bench_row *bench_get_row(const bench *b, int i);
 int bench_row_ok(const bench *b, const bench_row *r);
 
 /* Simulation speed: thesis experiment 6 (cases_dir/exp6_all_motions.ini,
- * 50 s, CVODES rtol 1e-8) as a multiple of real time, median of 9 runs,
- * into *speed. BENCH_OK, or a failure (every run must complete) with the
- * reason in err and *speed NaN. */
-bench_result bench_sim_speed(const char *cases_dir, double *speed, char *err, size_t errlen);
+ * 50 s, rtol 1e-8, outputs every 0.5 s) with [sim] method = `method`
+ * ("cvodes" or "erk") as a multiple of real time, median of 9 runs, into
+ * *speed. BENCH_OK, or a failure (every run must complete) with the reason
+ * in err and *speed NaN. */
+bench_result bench_sim_speed(const char *cases_dir, const char *method, double *speed, char *err, size_t errlen);
 
 /* Draw the PNG figures into dir with gnuplot: landing time and misalignment
  * against D0, the XZ paths and the speed profiles of the shortest and the

@@ -334,8 +334,9 @@ int cmd_bench(int argc, char **argv)
         if (r->tu.run)
             tu[ntu++] = r->tu.seconds;
     }
-    double speed = NAN;
-    if (bench_sim_speed(RTG_CASES_DIR, &speed, err, sizeof err) != BENCH_OK) {
+    double speed = NAN, speed_erk = NAN;
+    if (bench_sim_speed(RTG_CASES_DIR, "cvodes", &speed, err, sizeof err) != BENCH_OK ||
+        bench_sim_speed(RTG_CASES_DIR, "erk", &speed_erk, err, sizeof err) != BENCH_OK) {
         if (out_path)
             rtg_out_abort(&o);
         rtg_free(tp);
@@ -345,7 +346,8 @@ int cmd_bench(int argc, char **argv)
         goto done;
     }
     printf("\nperformance (medians over the moves, %d thread%s, wall %.2f s):\n", nth, nth == 1 ? "" : "s", wall);
-    printf("  simulation, thesis experiment 6 (50 s, CVODES rtol 1e-8): %.0f x real time\n", speed);
+    printf("  simulation, thesis experiment 6 (50 s, rtol 1e-8): CVODES %.0f x, [sim] method = erk %.0f x real time\n",
+           speed, speed_erk);
     printf("  plan time per move:                 %.3f s\n", rtg_median(tp, n));
     printf("  closed loop, thesis controller:     %.2f ms\n", 1e3 * rtg_median(tt, n));
     if (ntu)
