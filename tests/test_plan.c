@@ -351,22 +351,37 @@ static double answer_T(const char *file, double d0)
     return T;
 }
 
-static int test_answer(const char *path, double d0, const char *file, int nset, const char **sets)
+/* The known answer for d0 and the plan of the move at d0: 0 and *out
+ * optimal, or the test's exit status (1 failed, 2 bad case). */
+static int plan_with_answer(const char *path, double d0, const char *file, int nset, const char **sets,
+                            plan_spec *s, double *Ta, plan **out)
 {
-    double Ta = answer_T(file, d0);
-    CHECK(isfinite(Ta) && Ta > 0, "no answer for D0 = %g m in %s", d0, file);
-    if (!(isfinite(Ta) && Ta > 0))
+    *out = NULL;
+    *Ta = answer_T(file, d0);
+    CHECK(isfinite(*Ta) && *Ta > 0, "no answer for D0 = %g m in %s", d0, file);
+    if (!(isfinite(*Ta) && *Ta > 0))
         return 1;
-    plan_spec s;
-    if (load(path, nset, sets, &s))
+    if (load(path, nset, sets, s))
         return 2;
-    plan_spec_set_move(&s, s.target, d0, s.x0[CRANE_L], s.l1);
-    plan *p = solve(&s);
+    plan_spec_set_move(s, s->target, d0, s->x0[CRANE_L], s->l1);
+    plan *p = solve(s);
     CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
     if (!p || plan_status(p) != PLAN_OPTIMAL) {
         plan_free(p);
         return 1;
     }
+    *out = p;
+    return 0;
+}
+
+static int test_answer(const char *path, double d0, const char *file, int nset, const char **sets)
+{
+    plan_spec s;
+    double Ta;
+    plan *p;
+    int rc = plan_with_answer(path, d0, file, nset, sets, &s, &Ta, &p);
+    if (rc)
+        return rc;
     double T = plan_get_T(p), rel = T / Ta - 1.0;
     fprintf(stderr, "  D0 = %g m: T = %.9f s, answer %.9f s, T / T_ans - 1 = %+.3e (allowed [-1e-4, +2e-3])\n", d0, T,
             Ta, rel);
@@ -387,20 +402,12 @@ static int test_answer(const char *path, double d0, const char *file, int nset, 
  * start (not the shooting nodes). */
 static int test_replan(const char *path, double d0, const char *file, int nset, const char **sets)
 {
-    double Ta = answer_T(file, d0);
-    CHECK(isfinite(Ta) && Ta > 0, "no answer for D0 = %g m in %s", d0, file);
-    if (!(isfinite(Ta) && Ta > 0))
-        return 1;
     plan_spec s;
-    if (load(path, nset, sets, &s))
-        return 2;
-    plan_spec_set_move(&s, s.target, d0, s.x0[CRANE_L], s.l1);
-    plan *p = solve(&s);
-    CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
-    if (!p || plan_status(p) != PLAN_OPTIMAL) {
-        plan_free(p);
-        return 1;
-    }
+    double Ta;
+    plan *p;
+    int rc = plan_with_answer(path, d0, file, nset, sets, &s, &Ta, &p);
+    if (rc)
+        return rc;
     double T = plan_get_T(p), tau;
     const double *acc;
     int N = plan_get_controls(p, &tau, &acc);
