@@ -150,6 +150,31 @@ static int sample_limits(void *user, const crane_sample *smp)
     return 0;
 }
 
+/* Fly segments k0 .. k1-1 of the plan's controls (acc, tau) from x, in
+ * place, with sim (CVODES at the re-flight tolerance). 0, or -1 after
+ * saying why on stderr. */
+static int fly_controls(crane_sim *sim, const double *acc, double tau, int k0, int k1, double x[CRANE_NX])
+{
+    double x1[CRANE_NX];
+    for (int k = k0; k < k1; k++) {
+        if (!sim || crane_sim_propagate(sim, x, acc + (size_t)k * CRANE_NU, NULL, tau, 1, x1, NULL, NULL, NAN,
+                                        NULL) != CRANE_OK) {
+            fprintf(stderr, "re-flight failed: %s\n", sim ? crane_sim_error(sim) : "out of memory");
+            return -1;
+        }
+        memcpy(x, x1, sizeof x1);
+    }
+    return 0;
+}
+
+/* residual sway amplitude over both directions, sqrt(r^2 + (r'/omega)^2), m */
+static double sway_of(const plan_spec *s, const double x[CRANE_NX])
+{
+    double w2 = s->params.g / x[CRANE_L];
+    double rx = x[CRANE_R_X], vx = x[CRANE_RATE(CRANE_R_X)], ry = x[CRANE_R_Y], vy = x[CRANE_RATE(CRANE_R_Y)];
+    return sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
+}
+
 /* P2: independent re-flight of the controls from the start state */
 static void refly(plan *p, double *sway, double *mis)
 {
@@ -158,21 +183,14 @@ static void refly(plan *p, double *sway, double *mis)
     const double *acc;
     int N = plan_get_controls(p, &tau, &acc);
     crane_sim *sim = crane_sim_create(&s->params, 1e-11, 1e-13);
-    double x[CRANE_NX], x1[CRANE_NX];
+    double x[CRANE_NX], ps[3];
     memcpy(x, s->x0, sizeof x);
-    for (int k = 0; k < N; k++) {
-        if (crane_sim_propagate(sim, x, acc + (size_t)k * CRANE_NU, NULL, tau, 1, x1, NULL, NULL, NAN, NULL) !=
-            CRANE_OK) {
-            fprintf(stderr, "re-flight failed: %s\n", crane_sim_error(sim));
-            *sway = *mis = INFINITY;
-            crane_sim_free(sim);
-            return;
-        }
-        memcpy(x, x1, sizeof x);
+    if (fly_controls(sim, acc, tau, 0, N, x)) {
+        *sway = *mis = INFINITY;
+        crane_sim_free(sim);
+        return;
     }
-    double w2 = s->params.g / x[CRANE_L], ps[3];
-    double rx = x[CRANE_R_X], vx = x[CRANE_RATE(CRANE_R_X)], ry = x[CRANE_R_Y], vy = x[CRANE_RATE(CRANE_R_Y)];
-    *sway = sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
+    *sway = sway_of(s, x);
     crane_spreader(&s->params, x, ps, NULL, NULL);
     *mis = fabs(s->target - ps[0]);
     fprintf(stderr, "  re-flight: x_T(T) = %.9f (target %.9f), l(T) = %.9f, sway %.3g m, misalignment %.3g m\n",
@@ -412,16 +430,14 @@ static int test_replan(const char *path, double d0, const char *file, int nset, 
     const double *acc;
     int N = plan_get_controls(p, &tau, &acc);
     crane_sim *sim = crane_sim_create(&s.params, 1e-11, 1e-13);
-    double x[CRANE_NX], x1[CRANE_NX];
+    double x[CRANE_NX];
     memcpy(x, s.x0, sizeof x);
     int next_cut = 1;
     for (int k = 0; k < N && next_cut <= 3; k++) {
-        if (!sim || crane_sim_propagate(sim, x, acc + (size_t)k * CRANE_NU, NULL, tau, 1, x1, NULL, NULL, NAN,
-                                        NULL) != CRANE_OK) {
+        if (fly_controls(sim, acc, tau, k, k + 1, x)) {
             CHECK(0, "re-flight of the plan failed");
             break;
         }
-        memcpy(x, x1, sizeof x);
         if (k + 1 != next_cut * N / 4)
             continue;
         double t_cut = (k + 1) * tau;
@@ -476,21 +492,14 @@ static void refly3d(plan *p, double *sway, double *mis, double *skew, double xen
     const double *acc;
     int N = plan_get_controls(p, &tau, &acc);
     crane_sim *sim = crane_sim_create(&s->params, 1e-11, 1e-13);
-    double x[CRANE_NX], x1[CRANE_NX], xs[CRANE_NX * 60], u0[CRANE_NU] = {0, 0, 0, 0, 0};
+    double x[CRANE_NX], xs[CRANE_NX * 60], u0[CRANE_NU] = {0, 0, 0, 0, 0}, ps[3];
     memcpy(x, s->x0, sizeof x);
     *sway = *mis = *skew = INFINITY;
-    for (int k = 0; k < N; k++) {
-        if (crane_sim_propagate(sim, x, acc + (size_t)k * CRANE_NU, NULL, tau, 1, x1, NULL, NULL, NAN, NULL) !=
-            CRANE_OK) {
-            fprintf(stderr, "re-flight failed: %s\n", crane_sim_error(sim));
-            crane_sim_free(sim);
-            return;
-        }
-        memcpy(x, x1, sizeof x);
+    if (fly_controls(sim, acc, tau, 0, N, x)) {
+        crane_sim_free(sim);
+        return;
     }
-    double w2 = s->params.g / x[CRANE_L], ps[3];
-    double rx = x[CRANE_R_X], vx = x[CRANE_RATE(CRANE_R_X)], ry = x[CRANE_R_Y], vy = x[CRANE_RATE(CRANE_R_Y)];
-    *sway = sqrt(rx * rx + ry * ry + (vx * vx + vy * vy) / w2);
+    *sway = sway_of(s, x);
     crane_spreader(&s->params, x, ps, NULL, NULL);
     *mis = hypot(s->target - ps[0], s->target_y - ps[1]);
     memcpy(xend, x, sizeof x);
