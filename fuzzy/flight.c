@@ -53,6 +53,8 @@ void fz_task_from_case(const struct crane_case *c, fz_task *t)
         t->x0[CRANE_L] = mv->cable_start;
     t->target = mv->target;
     t->landing_tolerance = mv->landing_tolerance;
+    t->target_y = t->x0[CRANE_Y_V];
+    t->target_theta = t->x0[CRANE_THETA_V];
 }
 
 void fz_task_set_d0(fz_task *t, double d0)
@@ -331,7 +333,7 @@ typedef struct camera {
     uint64_t rng;
 } camera;
 
-static double camera_read(camera *cam, const fz_plant *pl, long k, double Tc, double xs_true)
+static double camera_read(camera *cam, const fz_plant *pl, double sd, long k, double Tc, double xs_true)
 {
     cam->ring[k % cam->n] = xs_true;
     long j = pl->sense_rate > 0.0 ? (long)floor((double)k * Tc * pl->sense_rate + 1e-9) : k;
@@ -354,8 +356,8 @@ static double camera_read(camera *cam, const fz_plant *pl, long k, double Tc, do
                 w = 0.0;
             v = (1.0 - w) * cam->ring[k0 % cam->n] + w * cam->ring[k1 % cam->n];
         }
-        if (pl->noise_sd > 0.0)
-            v += pl->noise_sd * gauss(&cam->rng);
+        if (sd > 0.0)
+            v += sd * gauss(&cam->rng);
         cam->value = v;
     }
     return cam->value;
@@ -367,7 +369,7 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
                     fz_fly_sample_fn fn, void *user, fz_fly_result *res, char *err, size_t errlen)
 {
     memset(res, 0, sizeof *res);
-    res->max_track_dev_m = ctl->reference ? 0.0 : NAN;
+    res->max_track_dev_m = ctl->reference || ctl->reference3 ? 0.0 : NAN;
     res->T_plan = ctl->T_ref;
     res->T_opt = NAN;
     fz_plant nom;
@@ -408,7 +410,7 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
     }
     /* The ch. 7 task is planar when nothing leaves the XZ plane: only x_T, l
      * and r_x move (6 states for CVODES, not 16). */
-    int planar = x[CRANE_R_Y] == 0.0 && x[CRANE_THETA_S] == 0.0 && x[CRANE_THETA_V] == 0.0 && pl->wind_force_y == 0.0;
+    int planar = !task->full && x[CRANE_R_Y] == 0.0 && x[CRANE_THETA_S] == 0.0 && x[CRANE_THETA_V] == 0.0 && pl->wind_force_y == 0.0;
     for (int i = 0; i < CRANE_NQ; i++)
         if (i != CRANE_X_T && i != CRANE_L && i != CRANE_R_X && x[CRANE_RATE(i)] != 0.0)
             planar = 0;
@@ -417,14 +419,25 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
     crane_sim *sim = NULL;
     camera cam = {NULL, 1, -1, 0.0, (uint64_t)pl->seed};
     cam.n = (long)ceil(pl->sense_delay / Tc) + 3;
+    /* the Y and skew cameras: the same timing, their own noise streams */
+    uint64_t sy = (uint64_t)pl->seed ^ 0xA5A5A5A55A5A5A5Aull, sth = (uint64_t)pl->seed ^ 0x3C3C3C3CC3C3C3C3ull;
+    camera cam_y = {NULL, cam.n, -1, 0.0, splitmix64(&sy)}, cam_th = {NULL, cam.n, -1, 0.0, splitmix64(&sth)};
     cam.ring = rtg_malloc(sizeof(double) * (size_t)cam.n);
-    if (!cam.ring) {
+    cam_y.ring = rtg_malloc(sizeof(double) * (size_t)cam.n);
+    cam_th.ring = rtg_malloc(sizeof(double) * (size_t)cam.n);
+    if (!cam.ring || !cam_y.ring || !cam_th.ring) {
+        rtg_free(cam.ring);
+        rtg_free(cam_y.ring);
+        rtg_free(cam_th.ring);
         snprintf(err, errlen, "out of memory");
         return FZ_ERR_NOMEM;
     }
+    double sd_th = sqrt(2.0) * pl->noise_sd / P.b;
     if (ctl->reset && (rc = ctl->reset(ctl->self, task)) != FZ_OK) {
         snprintf(err, errlen, "the controller could not start");
         rtg_free(cam.ring);
+        rtg_free(cam_y.ring);
+        rtg_free(cam_th.ring);
         return rc;
     }
     const double gain[CRANE_NU] = {pl->gantry_gain, pl->gantry_gain, pl->gantry_gain, pl->trolley_gain, pl->hoist_gain};
@@ -448,10 +461,21 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         s.X_T = x[CRANE_X_V] + x[CRANE_X_T] * cos(x[CRANE_THETA_V]);
         s.l = x[CRANE_L] + pl->cable_offset;
         s.v_l = x[CRANE_RATE(CRANE_L)];
-        s.x_s = camera_read(&cam, pl, k, Tc, ps[0]);
+        s.x_s = camera_read(&cam, pl, pl->noise_sd, k, Tc, ps[0]);
         s.z_s = ps[2] - pl->cable_offset;
         s.target = task->target;
         s.period = Tc;
+        s.x_v = x[CRANE_X_V];
+        s.y_v = x[CRANE_Y_V];
+        s.theta_v = x[CRANE_THETA_V];
+        s.v_x_v = x[CRANE_RATE(CRANE_X_V)];
+        s.v_y_v = x[CRANE_RATE(CRANE_Y_V)];
+        s.v_theta_v = x[CRANE_RATE(CRANE_THETA_V)];
+        s.Y_T = x[CRANE_Y_V] + x[CRANE_X_T] * sin(x[CRANE_THETA_V]);
+        s.y_s = camera_read(&cam_y, pl, pl->noise_sd, k, Tc, ps[1]);
+        s.theta_s = camera_read(&cam_th, pl, sd_th, k, Tc, x[CRANE_THETA_S]);
+        s.target_y = task->target_y;
+        s.target_theta = task->target_theta;
         /* command */
         double u[CRANE_NU] = {0}, v[CRANE_NU];
         for (int i = 0; i < CRANE_NU; i++)
@@ -530,7 +554,14 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         res->nperiods = k + 1;
         crane_spreader(&P, x, ps, vs, NULL);
         double t1 = t + t_hit;
-        if (ctl->reference) {
+        if (ctl->reference3) {
+            double pr[3];
+            ctl->reference3(ctl->self, t1, pr);
+            double dev = sqrt((ps[0] - pr[0]) * (ps[0] - pr[0]) + (ps[1] - pr[1]) * (ps[1] - pr[1]) +
+                              (ps[2] - pr[2]) * (ps[2] - pr[2]));
+            if (dev > res->max_track_dev_m || !isfinite(dev))
+                res->max_track_dev_m = dev;
+        } else if (ctl->reference) {
             double xr, zr;
             ctl->reference(ctl->self, t1, &xr, &zr);
             double dev = hypot(ps[0] - xr, ps[2] - zr);
@@ -553,6 +584,10 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
             res->v_land_m_s = -vs[2];
             res->u_land_m_s = vs[0];
             res->within = fabs(res->eps_m) <= task->landing_tolerance;
+            res->eps_y_m = task->target_y - ps[1];
+            res->skew_rad = x[CRANE_THETA_V] + x[CRANE_THETA_S] - task->target_theta;
+            double skt = task->skew_tolerance > 0.0 ? task->skew_tolerance : 0.24 * M_PI / 180.0;
+            res->within3 = res->within && fabs(res->eps_y_m) <= task->landing_tolerance && fabs(res->skew_rad) <= skt;
             if (fn)
                 fn(user, t1, x, u, ps);
             break;
@@ -566,5 +601,7 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
     }
     crane_sim_free(sim);
     rtg_free(cam.ring);
+    rtg_free(cam_y.ring);
+    rtg_free(cam_th.ring);
     return rc;
 }

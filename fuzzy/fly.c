@@ -113,6 +113,6 @@ fz_result fz_fly(const fz_task *task, fz_engine *e, const fz_plant *pl, const fz
                 c.map[i] = k;
     c.jT = fz_engine_output_index(e, "aT");
     c.jl = fz_engine_output_index(e, "al");
-    fz_controller ctl = {&c, thesis_reset, thesis_step, NULL, INFINITY, NAN};
+    fz_controller ctl = {&c, thesis_reset, thesis_step, NULL, INFINITY, NAN, NULL};
     return fz_flight(task, &ctl, pl, o, fn, user, res, err, errlen);
 }

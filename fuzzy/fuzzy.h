@@ -197,6 +197,14 @@ typedef struct fz_task {
     double x0[CRANE_NX];      /* start state */
     double target;            /* container centre x_c, global X, m */
     double landing_tolerance; /* |eps| allowed at touch-down, m */
+    double skew_tolerance;    /* |skew| allowed at touch-down (within3), rad (0: 0.24 deg, a 25 mm
+                               * corner offset on a 40 ft container) */
+    /* 3D flights (issue 17; all 0 from memset or fz_task_from_case: planar) */
+    int full;                 /* 1: integrate every state (gantry X, Y, yaw, trolley, hoist, swing in
+                               * both directions, skew) even where the start is planar */
+    double target_y;          /* container centre y_c, global Y, m (planar: the gantry's y_v) */
+    double target_theta;      /* container heading, global yaw, rad: the skew at touch-down is
+                               * theta_v + theta_s - target_theta */
 } fz_task;
 /* The ch. 7 task of a case: crane parameters and limits from the case,
  * start from [initial] with the trolley at global X = target + d0 (x_T =
@@ -254,6 +262,17 @@ typedef struct fz_sense {
     double z_s;        /* spreader height above the container top from the measured cable, m */
     double target;     /* x_c, m */
     double period;     /* T_c, s */
+    /* 3D (issue 17), sensed in every flight (planar flights: still gantry,
+     * y_s and theta_s near 0; planar controllers ignore them): */
+    double x_v, y_v, theta_v;       /* gantry position, m, and yaw, rad (encoders, exact) */
+    double v_x_v, v_y_v, v_theta_v; /* their rates, m/s, rad/s */
+    double Y_T;        /* trolley global Y, m */
+    double y_s;        /* spreader centre, global Y, m, through the camera (noise_sd, delay, rate as x_s;
+                        * its own noise stream) */
+    double theta_s;    /* spreader skew relative to the trolley, rad, through the camera (delay and rate
+                        * as x_s; noise sqrt(2) noise_sd / b: the two ends of the spreader, b apart) */
+    double target_y;   /* y_c, m */
+    double target_theta; /* container heading, rad */
 } fz_sense;
 
 /* Speed-aware saturation of commanded accelerations u[CRANE_NU] (motored
@@ -273,6 +292,10 @@ typedef struct fz_controller {
     void (*reference)(void *self, double t, double *x_s, double *z_s);
     double t_max;
     double T_ref;
+    /* 3D reference (may be NULL; when given it is used instead of reference):
+     * the planned spreader p[3] (global X, Y, height) at t, the tracking
+     * deviation then the 3D distance. */
+    void (*reference3)(void *self, double t, double p[3]);
 } fz_controller;
 
 typedef struct fz_fly_opts {
@@ -305,6 +328,10 @@ typedef struct fz_fly_result {
     double max_track_dev_m; /* max |(x_s, z_s) - reference| over the flight (NaN: no reference) */
     double T_plan;       /* the reference's T, s (NaN: none) */
     double T_opt;        /* the move's time optimum, s (NaN: not known) */
+    /* 3D (issue 17), set in every flight that lands: */
+    double eps_y_m;      /* y_c - y_s at touch-down, m */
+    double skew_rad;     /* theta_v + theta_s - target_theta at touch-down, rad */
+    int within3;         /* landed, |eps|, |eps_y| <= landing_tolerance and |skew| <= skew_tolerance */
 } fz_fly_result;
 
 /* Per sample (t = 0, every dt_out, touch-down): t, true state x[16],

@@ -90,7 +90,7 @@ static trace tr;
 
 static fz_result fly_const(const fz_task *task, const fz_plant *pl, double t_max, fz_fly_result *r)
 {
-    fz_controller ctl = {&cc, cc_reset, cc_step, NULL, INFINITY, NAN};
+    fz_controller ctl = {&cc, cc_reset, cc_step, NULL, INFINITY, NAN, NULL};
     fz_fly_opts o;
     fz_fly_opts_default(&o);
     o.t_max = t_max;

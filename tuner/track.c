@@ -787,7 +787,9 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     memcpy(task.x0, sp->x0, sizeof task.x0);
     task.target = sp->target;
     task.landing_tolerance = sp->landing_tolerance;
-    fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T};
+    task.target_y = sp->x0[CRANE_Y_V];
+    task.target_theta = sp->x0[CRANE_THETA_V];
+    fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T, NULL};
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
     tune_ref_free(c.cur);
