@@ -141,6 +141,38 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
                      fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err, size_t errlen);
 
 /* ------------------------------------------------------------------ */
+/* 3D moves (issue 17): gantry X, Y, yaw, trolley and hoist            */
+/* ------------------------------------------------------------------ */
+/* A 3D reference: the plan's accelerations of all five motored axes in
+ * closed form, the swing in both directions and the skew sampled densely
+ * (plan_trajectory) and interpolated; after T held, the hoist creeping on
+ * as tune_ref's. From a solved plan (2D or 3D); the plan may be freed
+ * afterwards. See track3d.c. */
+typedef struct tune_ref3 tune_ref3;
+tune_result tune_ref3_create(plan *p, tune_ref3 **out, char *err, size_t errlen);
+/* Plan spec's move at its limits (the time optimum) and make its reference. */
+tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, size_t errlen);
+void tune_ref3_free(tune_ref3 *r);
+double tune_ref3_T(const tune_ref3 *r);
+double tune_ref3_T_true(const tune_ref3 *r); /* T of tune_ref3_plan; NaN from tune_ref3_create */
+const plan_spec *tune_ref3_spec(const tune_ref3 *r);
+/* At t: motored positions q[CRANE_NU] and rates v[CRANE_NU] (CRANE_X_V ..
+ * CRANE_L), sw[6] = r_x, r_y, theta_s and their rates, the planned spreader
+ * ps[3] (global X, Y, height). Any output may be NULL. */
+void tune_ref3_eval(const tune_ref3 *r, double t, double q[CRANE_NU], double v[CRANE_NU], double sw[6],
+                    double ps[3]);
+/* Fly ref with tracking controller e (the 2D rule base: trolley, hoist,
+ * and by symmetry the gantry along X and Y, scaled by the gantry's limits)
+ * and e_yaw (the yaw channel's, the same structure; NULL: e) on plant pl
+ * (NULL: the model) through fz_flight on the full model (fz_task.full).
+ * res gets eps_m, eps_y_m, skew_rad (against the plan's end heading),
+ * within3 (0.24 deg). Options damp_adapt, camera_delay_max, replan must be
+ * 0. Returns as tune_fly. Thread safe for distinct engines. */
+tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_yaw, const fz_plant *pl,
+                       const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
+                       size_t errlen);
+
+/* ------------------------------------------------------------------ */
 /* Flying a case's move with either kind of controller                 */
 /* ------------------------------------------------------------------ */
 /* Everything a flight of a case's move needs, read once from the case:

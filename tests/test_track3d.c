@@ -1,0 +1,241 @@
+/* test_track3d.c: the tracking controller on 3D moves (issue 17, tuner/track3d.c).
+ *
+ *   test_track3d moves CASE MOVES FLL [PLANT...]
+ *       every move of MOVES planned on CASE and flown by the 3D controller
+ *       (FLL: the 2D tracking rule base) on the nominal plant: landed,
+ *       |eps_x|, |eps_y| <= 5 mm, skew <= 0.05 deg, T_land <= 1.05 T_opt,
+ *       and the tracking deviation (3D) <= 25 mm; then on each PLANT file:
+ *       landed, |eps_x|, |eps_y| <= 25 mm, skew <= 0.24 deg, T_land <= 1.05
+ *       T_opt (the issue's landing figures). Prints every flight.
+ *   test_track3d symmetry CASE FLL
+ *       a gantry-only move (y_v: 10 m, trolley still) flown by the 3D
+ *       controller against the trolley-only move over 10 m with the
+ *       trolley at the gantry's limits flown by the 2D controller
+ *       (tune_fly): the same landing time to 1%, eps of both <= 5 mm and
+ *       their difference <= 2 mm (the physics of the two directions differ
+ *       only through the spreader's shape, a and b).
+ *   test_track3d planar CASE FLL
+ *       the case's planar move flown by the 3D controller (full model)
+ *       and by the 2D one (planar model): the same landing to 0.5 mm and
+ *       1% of T, eps_y and skew 0 to 1e-9.
+ * Exit 0 pass, 1 fail, 2 usage.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plan_moves.h"
+#include "tune.h"
+
+#include "check.h"
+
+#define DEG (M_PI / 180.0)
+
+static int load_spec(const char *path, plan_spec *s, fz_plant *pl, tune_fly_opts *fo)
+{
+    crane_case *c = crane_case_load(path, 0, NULL);
+    tune_setup su;
+    if (!c || crane_case_status(c) != CRANE_OK || tune_setup_from_case(c, &su) != TUNE_OK) {
+        printf("%s: %s\n", path, c ? crane_case_error(c) : "nomem");
+        crane_case_free(c);
+        return -1;
+    }
+    *s = su.spec;
+    if (pl) *pl = su.plant;
+    if (fo) *fo = su.fly;
+    crane_case_free(c);
+    return 0;
+}
+
+static fz_engine *load_fll(const char *path)
+{
+    fz_engine *e = fz_engine_load(path);
+    if (!e || fz_engine_status(e) != FZ_OK) {
+        printf("%s: %s\n", path, e ? fz_engine_error(e) : "nomem");
+        fz_engine_free(e);
+        return NULL;
+    }
+    return e;
+}
+
+static void show(const char *name, const char *plant, const tune_fly_result *r)
+{
+    printf("%-16s %-26s landed %d T_land %8.3f T_opt %8.3f ratio %.4f eps_x %+8.2f mm eps_y %+8.2f mm skew %+8.5f deg"
+           " dev %6.2f mm\n",
+           name, plant, r->landed, r->T_land, r->T_opt, r->T_land / r->T_opt, 1e3 * r->eps_m, 1e3 * r->eps_y_m,
+           r->skew_rad / DEG, 1e3 * r->max_track_dev_m);
+    fflush(stdout);
+}
+
+static int t_moves(int argc, char **argv)
+{
+    if (argc < 5)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    if (load_spec(argv[2], &base, NULL, &fo))
+        return 1;
+    fz_engine *e = load_fll(argv[4]);
+    if (!e)
+        return 1;
+    int np = argc - 5;
+    fz_plant *pls = calloc((size_t)np + 1, sizeof *pls);
+    fz_plant_nominal(&pls[0]);
+    for (int i = 0; i < np; i++) {
+        char err[1024];
+        if (fz_plant_load(argv[5 + i], &pls[1 + i], 1, err, sizeof err) != 1) {
+            printf("%s\n", err);
+            return 1;
+        }
+    }
+    plan_move *mv = NULL;
+    int nm = 0;
+    char err[2048];
+    CHECK(plan_read_moves(argv[3], &base, &mv, &nm, err, sizeof err) == PLAN_OK, "moves: %s", err);
+    double worst[2][4] = {{0}}; /* nominal, plants: max |eps_x|, |eps_y|, |skew|, T_land/T_opt */
+    for (int m = 0; m < nm; m++) {
+        tune_ref3 *ref = NULL;
+        tune_result q = tune_ref3_plan(&mv[m].spec, &ref, err, sizeof err);
+        CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
+        if (q != TUNE_OK)
+            continue;
+        for (int k = 0; k <= np; k++) {
+            tune_fly_result r;
+            q = tune_fly3d(ref, e, NULL, &pls[k], &fo, NULL, NULL, &r, err, sizeof err);
+            CHECK(q == TUNE_OK, "%s on %s: %s", mv[m].name, pls[k].name, err);
+            if (q != TUNE_OK)
+                continue;
+            show(mv[m].name, pls[k].name, &r);
+            double tol = k ? 0.025 : 0.005, stol = k ? 0.24 * DEG : 0.05 * DEG;
+            CHECK(r.landed, "%s on %s: did not land", mv[m].name, pls[k].name);
+            CHECK(fabs(r.eps_m) <= tol && fabs(r.eps_y_m) <= tol, "%s on %s: eps (%g, %g) mm > %g mm", mv[m].name,
+                  pls[k].name, 1e3 * r.eps_m, 1e3 * r.eps_y_m, 1e3 * tol);
+            CHECK(fabs(r.skew_rad) <= stol, "%s on %s: skew %g deg > %g deg", mv[m].name, pls[k].name,
+                  r.skew_rad / DEG, stol / DEG);
+            CHECK(r.T_land <= 1.05 * r.T_opt, "%s on %s: T_land %g s > 1.05 T_opt (%g s)", mv[m].name, pls[k].name,
+                  r.T_land, r.T_opt);
+            if (!k)
+                CHECK(r.max_track_dev_m <= 0.025, "%s: tracking deviation %g mm > 25 mm", mv[m].name,
+                      1e3 * r.max_track_dev_m);
+            double *w = worst[k ? 1 : 0];
+            w[0] = fmax(w[0], fabs(r.eps_m));
+            w[1] = fmax(w[1], fabs(r.eps_y_m));
+            w[2] = fmax(w[2], fabs(r.skew_rad));
+            w[3] = fmax(w[3], r.T_land / r.T_opt);
+        }
+        tune_ref3_free(ref);
+    }
+    for (int k = 0; k < 2; k++)
+        printf("worst %s: |eps_x| %.2f mm, |eps_y| %.2f mm, |skew| %.4f deg, T_land/T_opt %.4f\n",
+               k ? "over the plants" : "nominal", 1e3 * worst[k][0], 1e3 * worst[k][1], worst[k][2] / DEG, worst[k][3]);
+    rtg_free(mv);
+    free(pls);
+    fz_engine_free(e);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+static int t_symmetry(int argc, char **argv)
+{
+    if (argc < 4)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    if (load_spec(argv[2], &base, NULL, &fo))
+        return 1;
+    fz_engine *e = load_fll(argv[3]);
+    if (!e)
+        return 1;
+    char err[2048];
+    double D = 10.0;
+    /* gantry only: the trolley over the container in X, the gantry D along Y */
+    plan_spec g = base;
+    plan_spec_set_move3d(&g, base.target, base.x0[CRANE_Y_V] + D, 0.0, 0.0, 0.0, base.x0[CRANE_L], base.l1);
+    CHECK(plan_is_3d(&g) && !plan_drives(&g, CRANE_X_T) && plan_drives(&g, CRANE_Y_V), "a gantry-only move");
+    /* trolley only, at the gantry's limits */
+    plan_spec tr = base;
+    plan_spec_set_move(&tr, base.target, D, base.x0[CRANE_L], base.l1);
+    tr.limits.acc[CRANE_X_T] = base.limits.acc[CRANE_Y_V];
+    tr.limits.vel[CRANE_X_T] = base.limits.vel[CRANE_Y_V];
+    if (tr.limits.trolley_max < tr.x0[CRANE_X_T] + 1.0)
+        tr.limits.trolley_max = tr.x0[CRANE_X_T] + 1.0;
+    tune_ref3 *rg = NULL;
+    tune_ref *rt = NULL;
+    CHECK(tune_ref3_plan(&g, &rg, err, sizeof err) == TUNE_OK, "gantry plan: %s", err);
+    CHECK(tune_ref_plan(&tr, &rt, err, sizeof err) == TUNE_OK, "trolley plan: %s", err);
+    if (!rg || !rt)
+        return 1;
+    printf("T_opt gantry-only %.6f s, trolley-only at the gantry's limits %.6f s\n", tune_ref3_T(rg), tune_ref_T(rt));
+    tune_fly_result a, b;
+    CHECK(tune_fly3d(rg, e, NULL, NULL, &fo, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
+    CHECK(tune_fly(rt, e, NULL, &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
+    show("gantry-only", "nominal (3D controller)", &a);
+    show("trolley-only", "nominal (2D controller)", &b);
+    CHECK(a.landed && b.landed, "both land");
+    CHECK(fabs(a.T_land - b.T_land) <= 0.01 * b.T_land, "T_land %g vs %g s", a.T_land, b.T_land);
+    CHECK(fabs(a.eps_y_m) <= 0.005 && fabs(b.eps_m) <= 0.005, "eps %g, %g mm", 1e3 * a.eps_y_m, 1e3 * b.eps_m);
+    /* the move's direction: the gantry's +Y against the trolley's -X (d0 > 0: the trolley moves to -X) */
+    CHECK(fabs(fabs(a.eps_y_m) - fabs(b.eps_m)) <= 0.002, "|eps| differ: %g vs %g mm", 1e3 * a.eps_y_m, 1e3 * b.eps_m);
+    CHECK(fabs(a.eps_m) <= 0.002 && fabs(a.skew_rad) <= 0.05 * DEG, "gantry-only: eps_x %g mm, skew %g deg",
+          1e3 * a.eps_m, a.skew_rad / DEG);
+    tune_ref3_free(rg);
+    tune_ref_free(rt);
+    fz_engine_free(e);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+static int t_planar(int argc, char **argv)
+{
+    if (argc < 4)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    if (load_spec(argv[2], &base, NULL, &fo))
+        return 1;
+    fz_engine *e = load_fll(argv[3]);
+    if (!e)
+        return 1;
+    char err[2048];
+    plan *p = plan_create(&base);
+    CHECK(p && plan_status(p) == PLAN_OK && plan_solve(p) == PLAN_OK, "plan: %s", p ? plan_error(p) : "nomem");
+    tune_ref3 *r3 = NULL;
+    tune_ref *r2 = NULL;
+    CHECK(tune_ref3_create(p, &r3, err, sizeof err) == TUNE_OK, "ref3: %s", err);
+    CHECK(tune_ref_create(p, &r2, err, sizeof err) == TUNE_OK, "ref: %s", err);
+    if (!r3 || !r2)
+        return 1;
+    tune_ref_set_T_true(r2, plan_get_T(p));
+    tune_fly_result a, b;
+    CHECK(tune_fly3d(r3, e, NULL, NULL, &fo, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
+    CHECK(tune_fly(r2, e, NULL, &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
+    a.T_opt = b.T_opt = plan_get_T(p);
+    show("planar", "nominal (3D controller)", &a);
+    show("planar", "nominal (2D controller)", &b);
+    CHECK(a.landed && b.landed, "both land");
+    CHECK(fabs(a.eps_m - b.eps_m) <= 5e-4, "eps %g vs %g mm", 1e3 * a.eps_m, 1e3 * b.eps_m);
+    CHECK(fabs(a.T_land - b.T_land) <= 0.01 * b.T_land, "T_land %g vs %g s", a.T_land, b.T_land);
+    CHECK(fabs(a.eps_y_m - (base.x0[CRANE_Y_V] - base.x0[CRANE_Y_V])) <= 1e-9 && fabs(a.skew_rad) <= 1e-9,
+          "a planar move stays planar: eps_y %g m, skew %g rad", a.eps_y_m, a.skew_rad);
+    tune_ref3_free(r3);
+    tune_ref_free(r2);
+    plan_free(p);
+    fz_engine_free(e);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2)
+        return 2;
+    if (!strcmp(argv[1], "moves"))
+        return t_moves(argc, argv);
+    if (!strcmp(argv[1], "symmetry"))
+        return t_symmetry(argc, argv);
+    if (!strcmp(argv[1], "planar"))
+        return t_planar(argc, argv);
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar ...\n");
+    return 2;
+}
