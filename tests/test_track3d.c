@@ -79,6 +79,8 @@ static int t_moves(int argc, char **argv)
     fz_engine *e = load_fll(argv[4]);
     if (!e)
         return 1;
+    if (getenv("TRACK3D_SM"))
+        base.smooth_3d = atof(getenv("TRACK3D_SM"));
     int np = argc - 5;
     fz_plant *pls = calloc((size_t)np + 1, sizeof *pls);
     fz_plant_nominal(&pls[0]);
@@ -96,7 +98,9 @@ static int t_moves(int argc, char **argv)
     double worst[2][4] = {{0}}; /* nominal, plants: max |eps_x|, |eps_y|, |skew|, T_land/T_opt */
     for (int m = 0; m < nm; m++) {
         tune_ref3 *ref = NULL;
-        tune_result q = tune_ref3_plan(&mv[m].spec, &ref, err, sizeof err);
+        double mg = getenv("TRACK3D_MG") ? atof(getenv("TRACK3D_MG")) : 1.0;
+        double mt = getenv("TRACK3D_MT") ? atof(getenv("TRACK3D_MT")) : 1.0;
+        tune_result q = tune_ref3_plan_margin(&mv[m].spec, mt, 1.0, mg, &ref, err, sizeof err);
         CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
         if (q != TUNE_OK)
             continue;
@@ -148,37 +152,54 @@ static int t_symmetry(int argc, char **argv)
     if (!e)
         return 1;
     char err[2048];
-    double D = 10.0;
+    double D = 24.0; /* the gantry's time (22.4 s at 0.25 m/s^2, 2.23 m/s), not the hoist's, sets T */
     /* gantry only: the trolley over the container in X, the gantry D along Y */
     plan_spec g = base;
     plan_spec_set_move3d(&g, base.target, base.x0[CRANE_Y_V] + D, 0.0, 0.0, 0.0, base.x0[CRANE_L], base.l1);
-    CHECK(plan_is_3d(&g) && !plan_drives(&g, CRANE_X_T) && plan_drives(&g, CRANE_Y_V), "a gantry-only move");
+    CHECK(plan_is_3d(&g) && !plan_drives(&g, CRANE_X_T) && plan_drives(&g, CRANE_Y_V) && !plan_drives(&g, CRANE_X_V) &&
+              !plan_drives(&g, CRANE_THETA_V), "a gantry-only move");
     /* trolley only, at the gantry's limits */
     plan_spec tr = base;
+    tr.x_v1 = tr.y_v1 = tr.theta_v1 = tr.target_y = NAN; /* planar */
     plan_spec_set_move(&tr, base.target, D, base.x0[CRANE_L], base.l1);
     tr.limits.acc[CRANE_X_T] = base.limits.acc[CRANE_Y_V];
     tr.limits.vel[CRANE_X_T] = base.limits.vel[CRANE_Y_V];
-    if (tr.limits.trolley_max < tr.x0[CRANE_X_T] + 1.0)
-        tr.limits.trolley_max = tr.x0[CRANE_X_T] + 1.0;
+    tr.limits.trolley_max = fmax(tr.limits.trolley_max, tr.x0[CRANE_X_T] + 1.0);
+    tr.limits.trolley_min = fmin(tr.limits.trolley_min, tr.x_T1 - 1.0);
     tune_ref3 *rg = NULL;
     tune_ref *rt = NULL;
-    CHECK(tune_ref3_plan(&g, &rg, err, sizeof err) == TUNE_OK, "gantry plan: %s", err);
-    CHECK(tune_ref_plan(&tr, &rt, err, sizeof err) == TUNE_OK, "trolley plan: %s", err);
+    double mg = argc > 4 ? atof(argv[4]) : 1.0;
+    CHECK(tune_ref3_plan_margin(&g, 1.0, 1.0, mg, &rg, err, sizeof err) == TUNE_OK, "gantry plan: %s", err);
+    CHECK(tune_ref_plan_margin(&tr, mg, 1.0, &rt, err, sizeof err) == TUNE_OK, "trolley plan: %s", err);
+    if (rt && mg < 1.0)
+        tune_ref_set_T_true(rt, tune_ref3_T_true(rg));
     if (!rg || !rt)
         return 1;
     printf("T_opt gantry-only %.6f s, trolley-only at the gantry's limits %.6f s\n", tune_ref3_T(rg), tune_ref_T(rt));
-    tune_fly_result a, b;
-    CHECK(tune_fly3d(rg, e, NULL, NULL, &fo, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
-    CHECK(tune_fly(rt, e, NULL, &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
-    show("gantry-only", "nominal (3D controller)", &a);
-    show("trolley-only", "nominal (2D controller)", &b);
-    CHECK(a.landed && b.landed, "both land");
-    CHECK(fabs(a.T_land - b.T_land) <= 0.01 * b.T_land, "T_land %g vs %g s", a.T_land, b.T_land);
-    CHECK(fabs(a.eps_y_m) <= 0.005 && fabs(b.eps_m) <= 0.005, "eps %g, %g mm", 1e3 * a.eps_y_m, 1e3 * b.eps_m);
-    /* the move's direction: the gantry's +Y against the trolley's -X (d0 > 0: the trolley moves to -X) */
-    CHECK(fabs(fabs(a.eps_y_m) - fabs(b.eps_m)) <= 0.002, "|eps| differ: %g vs %g mm", 1e3 * a.eps_y_m, 1e3 * b.eps_m);
-    CHECK(fabs(a.eps_m) <= 0.002 && fabs(a.skew_rad) <= 0.05 * DEG, "gantry-only: eps_x %g mm, skew %g deg",
-          1e3 * a.eps_m, a.skew_rad / DEG);
+    /* the nominal plant, the swing damping x0.6, a start swing of 0.05 m against the move (mirrored:
+     * the gantry's move goes to +Y, the trolley's to -X) */
+    fz_plant pa[3], pb[3];
+    for (int k = 0; k < 3; k++) {
+        fz_plant_nominal(&pa[k]);
+        pb[k] = pa[k];
+    }
+    pa[1].damping_r_scale = pb[1].damping_r_scale = 0.6;
+    pa[2].r_y = -0.05;
+    pb[2].r_x = 0.05;
+    const char *pn[3] = {"nominal", "damping_r x0.6", "swing 0.05 m"};
+    for (int k = 0; k < 3; k++) {
+        tune_fly_result a, b;
+        CHECK(tune_fly3d(rg, e, NULL, &pa[k], &fo, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
+        CHECK(tune_fly(rt, e, &pb[k], &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
+        show("gantry-only 3D", pn[k], &a);
+        show("trolley-only 2D", pn[k], &b);
+        CHECK(a.landed && b.landed, "%s: both land", pn[k]);
+        CHECK(fabs(a.T_land - b.T_land) <= 0.01 * b.T_land, "%s: T_land %g vs %g s", pn[k], a.T_land, b.T_land);
+        CHECK(fabs(a.eps_y_m + b.eps_m) <= 0.001, "%s: eps_y (gantry) %g mm vs -eps_x (trolley) %g mm", pn[k],
+              1e3 * a.eps_y_m, -1e3 * b.eps_m);
+        CHECK(fabs(a.eps_m) <= 0.001 && fabs(a.skew_rad) <= 0.01 * DEG, "%s: gantry-only: eps_x %g mm, skew %g deg",
+              pn[k], 1e3 * a.eps_m, a.skew_rad / DEG);
+    }
     tune_ref3_free(rg);
     tune_ref_free(rt);
     fz_engine_free(e);
@@ -226,8 +247,60 @@ static int t_planar(int argc, char **argv)
     return failures != 0;
 }
 
+/* trace CASE MOVES FLL NAME PLANT: t, state errors against the reference (a diagnosis aid) */
+typedef struct trc {
+    const tune_ref3 *r;
+} trc;
+static int trace_fn(void *user, double t, const double *x, const double *u, const double *p_s)
+{
+    trc *c = user;
+    double q[CRANE_NU], v[CRANE_NU], sw[6], ps[3];
+    tune_ref3_eval(c->r, t, q, v, sw, ps);
+    printf("%7.2f  dxv %+8.4f dyv %+8.4f dth %+8.5f dxT %+8.4f dl %+8.4f | rx %+7.4f rxr %+7.4f ry %+7.4f ryr %+7.4f "
+           "ths %+8.5f thr %+8.5f | dps %+7.4f %+7.4f %+7.4f | u %+6.3f %+6.3f %+7.4f %+6.3f %+6.3f\n",
+           t, x[0] - q[0], x[1] - q[1], x[2] - q[2], x[3] - q[3], x[4] - q[4], x[CRANE_R_X], sw[0], x[CRANE_R_Y], sw[1],
+           x[CRANE_THETA_S], sw[2], p_s[0] - ps[0], p_s[1] - ps[1], p_s[2] - ps[2], u[0], u[1], u[2], u[3], u[4]);
+    return 0;
+}
+
+static int t_trace(int argc, char **argv)
+{
+    if (argc < 7)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    if (load_spec(argv[2], &base, NULL, &fo))
+        return 1;
+    fz_engine *e = load_fll(argv[4]);
+    fz_plant pl;
+    char err[2048];
+    if (!e || fz_plant_load(argv[6], &pl, 1, err, sizeof err) != 1)
+        return 1;
+    fo.fly.dt_out = 0.5;
+    plan_move *mv = NULL;
+    int nm = 0;
+    if (plan_read_moves(argv[3], &base, &mv, &nm, err, sizeof err) != PLAN_OK)
+        return 1;
+    for (int m = 0; m < nm; m++)
+        if (!strcmp(mv[m].name, argv[5])) {
+            tune_ref3 *ref = NULL;
+            if (tune_ref3_plan(&mv[m].spec, &ref, err, sizeof err) != TUNE_OK)
+                return 1;
+            trc c = {ref};
+            tune_fly_result r;
+            tune_fly3d(ref, e, NULL, &pl, &fo, trace_fn, &c, &r, err, sizeof err);
+            show(mv[m].name, pl.name, &r);
+            tune_ref3_free(ref);
+        }
+    rtg_free(mv);
+    fz_engine_free(e);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (!strcmp(argc > 1 ? argv[1] : "", "trace"))
+        return t_trace(argc, argv);
     if (argc < 2)
         return 2;
     if (!strcmp(argv[1], "moves"))

@@ -178,10 +178,9 @@ nomem:
     return TUNE_ERR_NOMEM;
 }
 
-tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, size_t errlen)
+static tune_result plan3(const plan_spec *s0, tune_ref3 **out, plan **keep, char *err, size_t errlen)
 {
-    *out = NULL;
-    plan_spec s = *spec;
+    plan_spec s = *s0;
     if (!(s.dt_out > 0.0) || s.dt_out > 0.01)
         s.dt_out = 0.01;
     s.print_level = 0;
@@ -198,11 +197,52 @@ tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, si
         plan_free(p);
         return pr == PLAN_ERR_NOMEM ? TUNE_ERR_NOMEM : pr == PLAN_ERR_INPUT ? TUNE_ERR_INPUT : TUNE_ERR_PLAN;
     }
-    tune_result tr = tune_ref3_create(p, out, err, errlen);
-    plan_free(p);
-    if (tr == TUNE_OK)
-        (*out)->T_true = (*out)->T;
+    tune_result tr = out ? tune_ref3_create(p, out, err, errlen) : TUNE_OK;
+    if (keep && tr == TUNE_OK)
+        *keep = p;
+    else
+        plan_free(p);
     return tr;
+}
+
+tune_result tune_ref3_plan_margin(const plan_spec *spec, double m_trolley, double m_hoist, double m_gantry,
+                                  tune_ref3 **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    if (!(m_trolley > 0.0 && m_trolley <= 1.0) || !(m_hoist > 0.0 && m_hoist <= 1.0) ||
+        !(m_gantry > 0.0 && m_gantry <= 1.0)) {
+        snprintf(err, errlen, "plan margins must be in (0, 1], got %g, %g and %g", m_trolley, m_hoist, m_gantry);
+        return TUNE_ERR_INPUT;
+    }
+    plan_spec s = *spec;
+    const double m[CRANE_NU] = {m_gantry, m_gantry, m_gantry, m_trolley, m_hoist};
+    for (int i = 0; i < CRANE_NU; i++) {
+        s.limits.acc[i] *= m[i];
+        s.limits.vel[i] *= m[i];
+    }
+    tune_result tr = plan3(&s, out, NULL, err, errlen);
+    if (tr != TUNE_OK)
+        return tr;
+    (*out)->act = spec->limits;
+    if (m_trolley == 1.0 && m_hoist == 1.0 && m_gantry == 1.0) {
+        (*out)->T_true = (*out)->T;
+    } else {
+        plan *p = NULL; /* the true time optimum, for the report */
+        tr = plan3(spec, NULL, &p, err, errlen);
+        if (tr != TUNE_OK) {
+            tune_ref3_free(*out);
+            *out = NULL;
+            return tr;
+        }
+        (*out)->T_true = plan_get_T(p);
+        plan_free(p);
+    }
+    return TUNE_OK;
+}
+
+tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, size_t errlen)
+{
+    return tune_ref3_plan_margin(spec, 1.0, 1.0, 1.0, out, err, errlen);
 }
 
 double tune_ref3_T(const tune_ref3 *r) { return r->T; }
@@ -303,6 +343,7 @@ typedef struct ctl3 {
     double k_x, k_y, k_th; /* scales: gantry X, Y and yaw limits over the trolley's */
     double g, Dr0, Da0;
     double sw0[6];       /* the reference swing of the last period */
+    int cancel;
     double k1, k2, k3;
     obs3 ob[CH_N];
     double gn[CRANE_NU], S[CRANE_NU][2];
@@ -500,7 +541,17 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
                              bx->edh - veq[0], lr - s->l, vlr - s->v_l};
     if ((fr = infer(c->e, c->ni, c->map, vin, c->out, t, err, errlen)) != FZ_OK)
         return fr;
-    double ffT = aff[CRANE_X_T] - aeq[0];
+    /* the swing's damping as the rule base knows it (D_r on the error's rate, the planar swing):
+     * the difference to the model's (D_alpha across the swing) is cancelled by the drives */
+    double can[2] = {0.0, 0.0};
+    if (c->cancel) {
+        double dh[2], dr[2];
+        swing_damping(c->Dr0, c->Da0, sw[0] + bx->eh, sw[1] + by->eh, sw[3] + bx->edh, sw[4] + by->edh, dh);
+        swing_damping(c->Dr0, c->Da0, sw[0], sw[1], sw[3], sw[4], dr);
+        can[0] = c->Dr0 * bx->edh - (dh[0] - dr[0]);
+        can[1] = c->Dr0 * by->edh - (dh[1] - dr[1]);
+    }
+    double ffT = aff[CRANE_X_T] - aeq[0] + can[0];
     u[CRANE_X_T] = (ffT + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[CRANE_X_T];
     u[CRANE_L] = (aff[CRANE_L] + c->out[c->jo[TUNE_OUT_DL]]) / c->gn[CRANE_L];
     /* gantry Y: the same rule base on r_y, scaled by k_y */
@@ -509,7 +560,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
                             (by->eh - eeq[1]) / ky, (by->edh - veq[1]) / ky, 0.0, 0.0};
     if ((fr = infer(c->e, c->ni, c->map, vy, c->out, t, err, errlen)) != FZ_OK)
         return fr;
-    double ffY = aff[CRANE_Y_V] - aeq[1];
+    double ffY = aff[CRANE_Y_V] - aeq[1] + can[1];
     u[CRANE_Y_V] = (ffY + ky * (c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]])) / c->gn[CRANE_Y_V];
     /* gantry X: position tracking */
     double kx = c->k_x;
@@ -526,6 +577,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     u[CRANE_THETA_V] = (aff[CRANE_THETA_V] + kt * (c->out[c->joy[TUNE_OUT_DT]] + c->out[c->joy[TUNE_OUT_DS]])) /
                        c->gn[CRANE_THETA_V];
     fz_saturate(&ref->act, vel, Tc, u);
+    if (getenv("TRACK3D_DBG") && c->k % 50 == 0)
+        fprintf(stderr, "%7.2f obs ex %+8.4f ey %+8.4f bx %+8.4f by %+8.4f eth %+9.6f\n", t, bx->eh, by->eh, bx->bh, by->bh, bt->eh);
     /* what the observers predict the next period with: the feed-forward in the vehicle frame */
     c->ob[CH_X].aff0 = ffT + aff[CRANE_X_V] * ct + ffY * st;
     c->ob[CH_Y].aff0 = -aff[CRANE_X_V] * st + ffY * ct + s->x_T * aff[CRANE_THETA_V];
@@ -600,6 +653,7 @@ tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_yaw, con
     c.g = sp->params.g;
     c.Dr0 = sp->params.D_r;
     c.Da0 = sp->params.D_alpha;
+    c.cancel = getenv("TRACK3D_CAN") ? atoi(getenv("TRACK3D_CAN")) : 0;
     c.Bth = -1.0;
     fz_task task;
     memset(&task, 0, sizeof task);

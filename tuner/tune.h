@@ -152,6 +152,12 @@ typedef struct tune_ref3 tune_ref3;
 tune_result tune_ref3_create(plan *p, tune_ref3 **out, char *err, size_t errlen);
 /* Plan spec's move at its limits (the time optimum) and make its reference. */
 tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, size_t errlen);
+/* The same planned with reduced limits (tune_ref_plan_margin): the
+ * trolley's, the hoist's and the gantry's (X, Y and yaw) acceleration and
+ * speed limits times the margins (each in (0, 1]); the loop saturates at
+ * spec's. T_true: the move planned at spec's limits too (when a margin < 1). */
+tune_result tune_ref3_plan_margin(const plan_spec *spec, double m_trolley, double m_hoist, double m_gantry,
+                                  tune_ref3 **out, char *err, size_t errlen);
 void tune_ref3_free(tune_ref3 *r);
 double tune_ref3_T(const tune_ref3 *r);
 double tune_ref3_T_true(const tune_ref3 *r); /* T of tune_ref3_plan; NaN from tune_ref3_create */
