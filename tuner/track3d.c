@@ -35,8 +35,10 @@
  *                    theta_s / (-B) follows the pendulum's equation with
  *                    theta_v'' in place of the trolley's acceleration, and
  *                    the inputs are scaled by k = A_yaw / A_trolley as for
- *                    the gantry. The yaw's breakpoints may be a different
- *                    engine of the same structure (tune_fly3d's e_yaw).
+ *                    the gantry.
+ * The gantry's and the yaw's channels may run a different engine of the
+ * same structure (tune_fly3d's e_gantry: the 3D tuning's, cases/tuned3d.fll)
+ * than the trolley's and the hoist's (the 2D controller, cases/tuned.fll).
  * Observers: track.c's (swing error, its rate, a steady disturbance; the
  *   poles obs_bandwidth, obs_disturbance; corrected when the camera gives a
  *   new sample), one per channel (r_x, r_y, theta_s), each predicted with
