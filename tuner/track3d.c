@@ -47,7 +47,10 @@
  *   theta_v + y_v'' sin theta_v, its Y acceleration -x_v'' sin theta_v +
  *   y_v'' cos theta_v + x_T theta_v''), the measured swing the camera's
  *   (x_s - X_T, y_s - Y_T) turned into the vehicle frame, the skew the
- *   camera's theta_s.
+ *   camera's theta_s. The swing's damping in the prediction is the
+ *   model's: radial D_r, tangential D_alpha (model/crane.c), about the
+ *   observed swing r_ref + e (the error's damping is D_alpha, not D_r,
+ *   across a swing the gantry's travel holds).
  * Drive gains: track.c's least squares per drive (trolley, hoist, gantry
  *   X, Y, yaw), clamped to [0.7, 1.4].
  * Not in 3D (rejected): damp_adapt, camera_delay_max, replan; plan margins
@@ -337,7 +340,7 @@ typedef struct obs3 {
 
 typedef struct ctl3 {
     const tune_ref3 *ref;
-    fz_engine *e, *ey;  /* trolley/gantry/hoist engine, yaw engine */
+    fz_engine *e, *ey;  /* trolley and hoist engine; gantry (X, Y) and yaw engine */
     const tune_fly_opts *o;
     int ni, map[TUNE_IN_N], jo[TUNE_OUT_N];
     int niy, mapy[TUNE_IN_N], joy[TUNE_OUT_N];
@@ -345,7 +348,6 @@ typedef struct ctl3 {
     double k_x, k_y, k_th; /* scales: gantry X, Y and yaw limits over the trolley's */
     double g, Dr0, Da0;
     double sw0[6];       /* the reference swing of the last period */
-    int cancel;
     double k1, k2, k3;
     obs3 ob[CH_N];
     double gn[CRANE_NU], S[CRANE_NU][2];
@@ -543,33 +545,23 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
                              bx->edh - veq[0], lr - s->l, vlr - s->v_l};
     if ((fr = infer(c->e, c->ni, c->map, vin, c->out, t, err, errlen)) != FZ_OK)
         return fr;
-    /* the swing's damping as the rule base knows it (D_r on the error's rate, the planar swing):
-     * the difference to the model's (D_alpha across the swing) is cancelled by the drives */
-    double can[2] = {0.0, 0.0};
-    if (c->cancel) {
-        double dh[2], dr[2];
-        swing_damping(c->Dr0, c->Da0, sw[0] + bx->eh, sw[1] + by->eh, sw[3] + bx->edh, sw[4] + by->edh, dh);
-        swing_damping(c->Dr0, c->Da0, sw[0], sw[1], sw[3], sw[4], dr);
-        can[0] = c->Dr0 * bx->edh - (dh[0] - dr[0]);
-        can[1] = c->Dr0 * by->edh - (dh[1] - dr[1]);
-    }
-    double ffT = aff[CRANE_X_T] - aeq[0] + can[0];
+    double ffT = aff[CRANE_X_T] - aeq[0];
     u[CRANE_X_T] = (ffT + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[CRANE_X_T];
     u[CRANE_L] = (aff[CRANE_L] + c->out[c->jo[TUNE_OUT_DL]]) / c->gn[CRANE_L];
     /* gantry Y: the same rule base on r_y, scaled by k_y */
     double ky = c->k_y;
     double vy[TUNE_IN_N] = {(qr[CRANE_Y_V] - eeq[1] - s->y_v) / ky, (vr[CRANE_Y_V] - veq[1] - s->v_y_v) / ky,
                             (by->eh - eeq[1]) / ky, (by->edh - veq[1]) / ky, 0.0, 0.0};
-    if ((fr = infer(c->e, c->ni, c->map, vy, c->out, t, err, errlen)) != FZ_OK)
+    if ((fr = infer(c->ey, c->niy, c->mapy, vy, c->out, t, err, errlen)) != FZ_OK)
         return fr;
-    double ffY = aff[CRANE_Y_V] - aeq[1] + can[1];
-    u[CRANE_Y_V] = (ffY + ky * (c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]])) / c->gn[CRANE_Y_V];
+    double ffY = aff[CRANE_Y_V] - aeq[1];
+    u[CRANE_Y_V] = (ffY + ky * (c->out[c->joy[TUNE_OUT_DT]] + c->out[c->joy[TUNE_OUT_DS]])) / c->gn[CRANE_Y_V];
     /* gantry X: position tracking */
     double kx = c->k_x;
     double vx[TUNE_IN_N] = {(qr[CRANE_X_V] - s->x_v) / kx, (vr[CRANE_X_V] - s->v_x_v) / kx, 0.0, 0.0, 0.0, 0.0};
-    if ((fr = infer(c->e, c->ni, c->map, vx, c->out, t, err, errlen)) != FZ_OK)
+    if ((fr = infer(c->ey, c->niy, c->mapy, vx, c->out, t, err, errlen)) != FZ_OK)
         return fr;
-    u[CRANE_X_V] = (aff[CRANE_X_V] + kx * c->out[c->jo[TUNE_OUT_DT]]) / c->gn[CRANE_X_V];
+    u[CRANE_X_V] = (aff[CRANE_X_V] + kx * c->out[c->joy[TUNE_OUT_DT]]) / c->gn[CRANE_X_V];
     /* yaw: the skew as a swing, s = theta_s / (-B) */
     double kt = c->k_th, sb = -1.0 / c->Bth;
     double vt[TUNE_IN_N] = {(qr[CRANE_THETA_V] - s->theta_v) / kt, (vr[CRANE_THETA_V] - s->v_theta_v) / kt,
@@ -579,8 +571,6 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     u[CRANE_THETA_V] = (aff[CRANE_THETA_V] + kt * (c->out[c->joy[TUNE_OUT_DT]] + c->out[c->joy[TUNE_OUT_DS]])) /
                        c->gn[CRANE_THETA_V];
     fz_saturate(&ref->act, vel, Tc, u);
-    if (getenv("TRACK3D_DBG") && c->k % 50 == 0)
-        fprintf(stderr, "%7.2f obs ex %+8.4f ey %+8.4f bx %+8.4f by %+8.4f eth %+9.6f\n", t, bx->eh, by->eh, bx->bh, by->bh, bt->eh);
     /* what the observers predict the next period with: the feed-forward in the vehicle frame */
     c->ob[CH_X].aff0 = ffT + aff[CRANE_X_V] * ct + ffY * st;
     c->ob[CH_Y].aff0 = -aff[CRANE_X_V] * st + ffY * ct + s->x_T * aff[CRANE_THETA_V];
@@ -621,7 +611,7 @@ static int map_engine(fz_engine *e, int *ni, int *map, int *jo, char *err, size_
     return 0;
 }
 
-tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_yaw, const fz_plant *pl,
+tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
                        const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
                        size_t errlen)
 {
@@ -639,7 +629,7 @@ tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_yaw, con
     memset(&c, 0, sizeof c);
     c.ref = ref;
     c.e = e;
-    c.ey = e_yaw ? e_yaw : e;
+    c.ey = e_gantry ? e_gantry : e;
     c.o = o;
     if (map_engine(c.e, &c.ni, c.map, c.jo, err, errlen) || map_engine(c.ey, &c.niy, c.mapy, c.joy, err, errlen))
         return TUNE_ERR_INPUT;
@@ -655,7 +645,6 @@ tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_yaw, con
     c.g = sp->params.g;
     c.Dr0 = sp->params.D_r;
     c.Da0 = sp->params.D_alpha;
-    c.cancel = getenv("TRACK3D_CAN") ? atoi(getenv("TRACK3D_CAN")) : 0;
     c.Bth = -1.0;
     fz_task task;
     memset(&task, 0, sizeof task);

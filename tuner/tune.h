@@ -167,14 +167,14 @@ const plan_spec *tune_ref3_spec(const tune_ref3 *r);
  * ps[3] (global X, Y, height). Any output may be NULL. */
 void tune_ref3_eval(const tune_ref3 *r, double t, double q[CRANE_NU], double v[CRANE_NU], double sw[6],
                     double ps[3]);
-/* Fly ref with tracking controller e (the 2D rule base: trolley, hoist,
- * and by symmetry the gantry along X and Y, scaled by the gantry's limits)
- * and e_yaw (the yaw channel's, the same structure; NULL: e) on plant pl
+/* Fly ref with tracking controller e (the 2D rule base: trolley, hoist)
+ * and e_gantry (the gantry's X and Y and the yaw's, by symmetry the same
+ * structure scaled by their limits; NULL: e) on plant pl
  * (NULL: the model) through fz_flight on the full model (fz_task.full).
  * res gets eps_m, eps_y_m, skew_rad (against the plan's end heading),
  * within3 (0.24 deg). Options damp_adapt, camera_delay_max, replan must be
  * 0. Returns as tune_fly. Thread safe for distinct engines. */
-tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_yaw, const fz_plant *pl,
+tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
                        const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
                        size_t errlen);
 
