@@ -120,8 +120,10 @@ bench_result bench_plot(bench *b, const char *dir, char *files, size_t fileslen)
  * plan, verified), T_seq (the axes one after another: the sum of every
  * driven axis's rigid time T_axis, a lower bound of any sequential move),
  * saved_pct = 100 (T_seq - T_opt) / T_seq, and the plan's residual sway
- * (amplitude over both directions), skew and misalignment. No tracking
- * controller flies 3D plans yet. */
+ * (amplitude over both directions), skew and misalignment; with a tracking
+ * controller (bench3d_run_tuned) its flight of the plan on the case's
+ * [plant] (tuner/track3d.c, tune_fly3d): T_land, the misalignment in X and
+ * Y and the skew at touch-down, the 3D tracking deviation. */
 typedef struct bench3d_row {
     char name[128];
     int lineno;                 /* of the moves file */
@@ -134,6 +136,11 @@ typedef struct bench3d_row {
     double skew_wait;           /* s the plan waits for the damping of a skew nothing steers (0: none) */
     int iters;
     double plan_s;              /* wall time of the plan */
+    /* the tracking controller's flight (bench3d_run_tuned; ctl_run 0: none) */
+    int ctl_run, ctl_ok;        /* flown; the flight completed (landed or not) */
+    int landed, within;         /* touched down; |eps_x|, |eps_y| <= landing tolerance and |skew| <= 0.24 deg */
+    double T_land, eps_x, eps_y, skew_land, track_dev; /* s, m, m, rad, m */
+    double fly_s;               /* wall time of the flight */
 } bench3d_row;
 
 /* 1 when the case (with the --set overrides) is a 3D move (plan_is_3d). */
@@ -144,5 +151,13 @@ int bench3d_case_is_3d(const char *case_path, int nset, const char *const *sets)
  * its row's business. */
 bench_result bench3d_run(const char *case_path, int nset, const char *const *sets, const char *moves_path,
                          int threads, bench3d_row **rows, int *n, double *wall, char *err, size_t errlen);
+/* The same, every solved plan also flown by the tracking controller fll
+ * (trolley and hoist; a tracking FLL, cases/tuned.fll) with fll_gantry for
+ * the gantry and yaw channels (NULL: fll; cases/tuned3d.fll) on the case's
+ * [plant] with its [tune] and [fuzzy] loop settings. A controller file that
+ * does not load or is not a tracking controller: BENCH_ERR_INPUT. */
+bench_result bench3d_run_tuned(const char *case_path, int nset, const char *const *sets, const char *moves_path,
+                               const char *fll, const char *fll_gantry, int threads, bench3d_row **rows, int *n,
+                               double *wall, char *err, size_t errlen);
 
 #endif

@@ -1,4 +1,5 @@
 /* rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--set ...]
+ * rtg bench --moves3d MOVES [CASE] [--fis tuned.fll] [--fis-gantry tuned3d.fll] [--no-tuned] [--out b.csv] [-j N]
  *
  * The front end of the benchmark module (bench/bench.h): options, the
  * aligned table, the performance section, the bench CSV of
@@ -70,7 +71,12 @@ static int write_csv3d(const bench3d_row *rows, int n, FILE *f)
     for (int q = 0; q < CRANE_NU; q++)
         fprintf(f, ",%s", axis3d[q]);
     fprintf(f, ",T_rigid,T_seq,T_opt,saved_pct,residual_sway_m,residual_skew_deg,misalignment_m,skew_wait_s,"
-               "iterations,plan_s,message\n");
+               "iterations,plan_s,message");
+    int ctl = n > 0 && rows[0].ctl_run;
+    if (ctl)
+        fprintf(f, ",T_land_tuned,T_land_over_T_opt,eps_x_tuned_m,eps_y_tuned_m,skew_land_tuned_deg,track_dev_tuned_m,"
+                   "within_tuned,fly_s");
+    fputc('\n', f);
     for (int i = 0; i < n; i++) {
         const bench3d_row *r = &rows[i];
         fprintf(f, "\"%s\",%s", r->name, r->plan_ok ? "optimal" : plan_result_to_string((plan_result)r->status));
@@ -83,13 +89,21 @@ static int write_csv3d(const bench3d_row *rows, int n, FILE *f)
         fprintf(f, ",%d,%.6g,\"", r->iters, r->plan_s);
         for (const char *c = r->err; *c; c++)
             fputs(*c == '"' ? "\"\"" : (char[2]){*c, 0}, f);
-        fputs("\"\n", f);
+        fputs("\"", f);
+        if (ctl) {
+            double w[6] = {r->landed ? r->T_land : NAN, r->landed ? r->T_land / r->T_opt : NAN, r->eps_x, r->eps_y,
+                           r->skew_land * 180.0 / M_PI, r->track_dev};
+            for (int k = 0; k < 6; k++)
+                fprintf(f, ",%.10g", w[k]);
+            fprintf(f, ",%d,%.6g", r->within, r->fly_s);
+        }
+        fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
 }
 
 static int cmd_bench3d(const char *case_path, const char *moves, int nset, const char *const *sets,
-                       const char *out_path, int jobs)
+                       const char *out_path, int jobs, const char *fis, const char *fis_gantry)
 {
     char err[2048] = "";
     rtg_out o = {0};
@@ -98,13 +112,15 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
     bench3d_row *rows = NULL;
     int n = 0;
     double wall = 0;
-    bench_result br = bench3d_run(case_path, nset, sets, moves, jobs, &rows, &n, &wall, err, sizeof err);
+    bench_result br = fis ? bench3d_run_tuned(case_path, nset, sets, moves, fis, fis_gantry, jobs, &rows, &n, &wall,
+                                              err, sizeof err)
+                          : bench3d_run(case_path, nset, sets, moves, jobs, &rows, &n, &wall, err, sizeof err);
     if (br != BENCH_OK) {
         if (out_path)
             rtg_out_abort(&o);
         return rtg_fail(br == BENCH_ERR_INPUT ? RTG_EXIT_USAGE : RTG_EXIT_FAIL, "bench: %s", err);
     }
-    int failed = 0, waited = 0;
+    int failed = 0, waited = 0, missed = 0;
     double *tp = rtg_malloc((size_t)n * sizeof *tp);
     if (!tp) {
         rtg_free(rows);
@@ -112,11 +128,18 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
             rtg_out_abort(&o);
         return rtg_fail(RTG_EXIT_FAIL, "bench: out of memory (nothing written)");
     }
-    printf("rtg bench (3D): %s, moves %s\n\n", case_path, moves);
-    printf("%-16s %7s %7s %7s %7s %7s | %8s %8s %8s %7s | %9s %9s %8s\n", "move", "dx_v", "dy_v", "dth_v", "dx_T",
+    printf("rtg bench (3D): %s, moves %s\n", case_path, moves);
+    if (fis)
+        printf("tracking controller: %s (trolley, hoist), %s (gantry, yaw)\n", fis, fis_gantry ? fis_gantry : fis);
+    printf("\n%-16s %7s %7s %7s %7s %7s | %8s %8s %8s %7s | %9s %9s %8s", "move", "dx_v", "dy_v", "dth_v", "dx_T",
            "dl", "T_rigid", "T_opt", "T_seq", "saved", "sway", "skew", "wait");
-    printf("%-16s %7s %7s %7s %7s %7s | %8s %8s %8s %7s | %9s %9s %8s\n", "", "[m]", "[m]", "[deg]", "[m]", "[m]",
+    if (fis)
+        printf(" | %8s %6s %7s %7s %7s", "T_land", "/T_opt", "eps_x", "eps_y", "skew");
+    printf("\n%-16s %7s %7s %7s %7s %7s | %8s %8s %8s %7s | %9s %9s %8s", "", "[m]", "[m]", "[deg]", "[m]", "[m]",
            "[s]", "[s]", "[s]", "[%]", "[mm]", "[deg]", "[s]");
+    if (fis)
+        printf(" | %8s %6s %7s %7s %7s", "[s]", "", "[mm]", "[mm]", "[deg]");
+    printf("\n");
     for (int i = 0; i < n; i++) {
         const bench3d_row *r = &rows[i];
         char a[6][32];
@@ -129,6 +152,22 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
                r->dist[CRANE_X_V], r->dist[CRANE_Y_V], r->dist[CRANE_THETA_V] * 180.0 / M_PI, r->dist[CRANE_X_T],
                r->dist[CRANE_L], r->T_rigid, r->plan_ok ? a[0] : "-", r->T_seq, a[1], a[2], a[3],
                r->skew_wait > 0 ? a[4] : "-");
+        if (fis) {
+            char c[5][32];
+            fmt(c[0], 32, r->landed ? r->T_land : NAN, "%.3f");
+            fmt(c[1], 32, r->landed ? r->T_land / r->T_opt : NAN, "%.4f");
+            fmt(c[2], 32, 1e3 * r->eps_x, "%+.2f");
+            fmt(c[3], 32, 1e3 * r->eps_y, "%+.2f");
+            fmt(c[4], 32, r->skew_land * 180.0 / M_PI, "%+.4f");
+            printf(" | %8s %6s %7s %7s %7s", c[0], c[1], c[2], c[3], c[4]);
+            if (r->plan_ok && !r->ctl_ok) {
+                printf("  %s", r->err);
+                missed = 1;
+            } else if (r->plan_ok && !r->within) {
+                printf("  %s", r->landed ? "missed" : "did not land");
+                missed = 1;
+            }
+        }
         if (!r->plan_ok) {
             printf("  plan failed: %s", r->err);
             failed = 1;
@@ -142,14 +181,19 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
            "limits, swing ignored (a lower bound). T_opt: the 3D time-optimal plan, verified (sway-, skew-free at\n"
            "touch-down). T_seq: the axes one after another, the sum of every driven axis's rigid time (a lower\n"
            "bound of any sequential move, so 'saved' = (T_seq - T_opt) / T_seq is a lower bound of the time\n"
-           "saved). sway: residual amplitude over both directions; skew: residual spreader yaw amplitude.\n"
-           "No tuned-controller column: the 3D tracking controller is not built yet.\n");
+           "saved). sway: residual amplitude over both directions; skew: residual spreader yaw amplitude.\n");
+    if (fis)
+        printf("T_land, eps_x, eps_y, skew: the tracking controller's flight of the plan on the case's [plant]\n"
+               "(tuner/track3d.c): touch-down time, x_c - x_s, y_c - y_s and theta_v + theta_s - theta_v,end at\n"
+               "touch-down; 'missed': beyond move.landing_tolerance or 0.24 deg.\n");
+    else
+        printf("No controller columns (--no-tuned).\n");
     if (waited)
         printf("wait: the plan holds at the end for the damping of a skew no driven axis steers (rtg plan's note).\n");
     printf("\nperformance (%d move%s, wall %.2f s): plan time per move, median %.3f s\n", n, n == 1 ? "" : "s", wall,
            rtg_median(tp, n));
     rtg_free(tp);
-    int code = failed ? RTG_EXIT_FAIL : RTG_EXIT_OK;
+    int code = failed || missed ? RTG_EXIT_FAIL : RTG_EXIT_OK;
     if (out_path) {
         write_csv3d(rows, n, o.f);
         if (rtg_out_commit(&o, err, sizeof err))
@@ -157,6 +201,8 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
     }
     if (failed)
         fprintf(stderr, "rtg bench: some 3D moves did not plan (see the table)\n");
+    if (missed)
+        fprintf(stderr, "rtg bench: the tracking controller did not land every 3D move within the tolerances\n");
     rtg_free(rows);
     return code;
 }
@@ -164,13 +210,13 @@ static int cmd_bench3d(const char *case_path, const char *moves, int nset, const
 int cmd_bench(int argc, char **argv)
 {
     const char *out_path = NULL, *plot_dir = NULL, *fis = NULL, *d0s = NULL, *jobs_s = NULL,
-               *plants = NULL, *moves3d = NULL;
+               *plants = NULL, *moves3d = NULL, *fis_gantry = NULL;
     int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), no_tuned = 0;
     const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL},  {"--plot", NULL, &plot_dir, NULL},
                             {"--fis", NULL, &fis, NULL},       {"--no-tuned", NULL, NULL, &no_tuned},
                             {"--d0", NULL, &d0s, NULL},        {"--jobs", "-j", &jobs_s, NULL},
                             {"--plants", NULL, &plants, NULL}, {"--moves3d", NULL, &moves3d, NULL},
-                            {NULL, NULL, NULL, NULL}};
+                            {"--fis-gantry", NULL, &fis_gantry, NULL}, {NULL, NULL, NULL, NULL}};
     rtg_args args;
     int rc0 = rtg_parse_args("bench", argc, argv, opts, 1, &args);
     if (rc0)
@@ -189,14 +235,24 @@ int cmd_bench(int argc, char **argv)
         char default3d[4096], moves3d_default[4096];
         snprintf(default3d, sizeof default3d, "%s/plan_3d.ini", RTG_CASES_DIR);
         snprintf(moves3d_default, sizeof moves3d_default, "%s/moves3d.csv", RTG_CASES_DIR);
+        char default_fis3d[4096];
+        snprintf(default_fis3d, sizeof default_fis3d, "%s/tuned3d.fll", RTG_CASES_DIR);
+        if (!fis && !no_tuned && access(default_fis, R_OK) == 0)
+            fis = default_fis;
+        if (fis && !fis_gantry && !no_tuned && access(default_fis3d, R_OK) == 0)
+            fis_gantry = default_fis3d;
         int code;
-        if (d0s || fis || plants || plot_dir)
-            code = rtg_fail(RTG_EXIT_USAGE, "bench: %s with the 3D table (no controller flies 3D plans yet)",
+        if (d0s || plants || plot_dir || (no_tuned && (fis || fis_gantry)))
+            code = rtg_fail(RTG_EXIT_USAGE, "bench: %s with the 3D table",
                             d0s ? "--d0 is not used (the moves file gives the moves)"
-                                : fis ? "--fis is not used" : plants ? "--plants is not used" : "--plot is not drawn");
+                                : plants ? "--plants is not used" : plot_dir ? "--plot is not drawn"
+                                : "--no-tuned contradicts --fis/--fis-gantry");
+        else if (fis_gantry && !fis)
+            code = rtg_fail(RTG_EXIT_USAGE, "bench: --fis-gantry needs the trolley's controller (--fis)");
         else
             code = cmd_bench3d(args.npos ? case_path : default3d, moves3d ? moves3d : moves3d_default, args.nset,
-                               (const char *const *)args.sets, out_path, jobs);
+                               (const char *const *)args.sets, out_path, jobs, no_tuned ? NULL : fis,
+                               no_tuned ? NULL : fis_gantry);
         rtg_args_free(&args);
         return code;
     }

@@ -11,6 +11,10 @@
 #   T_opt against an independent `rtg plan` of the same move (the moves
 #   file's cells given as --set move.KEY=VALUE) to 1e-5 s;
 #   residual sway <= 1 mm, skew <= 0.1 deg;
+# the tracking controller's columns (the shipped cases/tuned.fll by
+# default, tuner/track3d.c): every move landed within 5 mm in X and Y and
+# 0.05 deg of skew on the nominal plant, T_land <= 1.05 T_opt and the
+# ratio column = T_land / T_opt; --no-tuned: no controller columns;
 # and the command line: a 3D case alone gives the same table (default
 # moves), --d0 with the 3D table is a usage error (exit 2).
 set -u
@@ -47,6 +51,11 @@ for r in rows:
     check(Tr <= To < Ts, '%s: not T_rigid %.10g <= T_opt %.10g < T_seq %.10g' % (n, Tr, To, Ts))
     check(abs(sv - 100 * (Ts - To) / Ts) <= 1e-6, '%s: saved %.10g %%' % (n, sv))
     check(float(r['residual_sway_m']) <= 1e-3 and float(r['residual_skew_deg']) <= 0.1, n + ': sway or skew')
+    Tl, rt, ex, ey, sk = (float(r[k]) for k in ('T_land_tuned', 'T_land_over_T_opt', 'eps_x_tuned_m', 'eps_y_tuned_m',
+                                                 'skew_land_tuned_deg'))
+    check(r['within_tuned'] == '1' and abs(ex) <= 0.005 and abs(ey) <= 0.005 and abs(sk) <= 0.05,
+          '%s: tuned controller eps (%g, %g) mm, skew %g deg' % (n, 1e3 * ex, 1e3 * ey, sk))
+    check(abs(rt - Tl / To) <= 1e-8 and Tl <= 1.05 * To, '%s: T_land %g s, ratio %g, T_opt %g s' % (n, Tl, rt, To))
     m = moves[n]
     sets = ' '.join('--set move.%s=%s' % (k, v) for k, v in m.items() if k != 'name' and v != '')
     print('%s %.12g %s' % (n, To, sets))
@@ -71,6 +80,9 @@ b = [(r['name'], r['T_opt']) for r in csv.DictReader(open(sys.argv[2]))]
 sys.exit(a != b)
 PY
 then echo "FAIL: rtg bench plan_3d.ini (default moves, -j 2) differs from --moves3d moves3d.csv -j 1"; fail=1; fi
+nice -n 5 "$RTG" bench --moves3d "$CASES/moves3d.csv" --no-tuned --out "$T/n.csv" -j 2 >/dev/null 2>&1 ||
+    { echo "FAIL: rtg bench --moves3d --no-tuned"; fail=1; }
+if head -1 "$T/n.csv" | grep -q T_land_tuned; then echo "FAIL: --no-tuned has controller columns"; fail=1; fi
 "$RTG" bench "$CASES/plan_3d.ini" --d0 3 >/dev/null 2>&1
 rc=$?
 [ $rc -eq 2 ] || { echo "FAIL: --d0 with the 3D table: exit $rc, not 2"; fail=1; }
