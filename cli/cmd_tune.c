@@ -52,7 +52,8 @@ static int parse_int(const char *s, int lo, int hi, int *out)
 
 int cmd_tune(int argc, char **argv)
 {
-    const char *out_path = "tuned.fll", *json_path = NULL, *fis = NULL, *d0_list = NULL;
+    static const char default_out[] = "tuned.fll";
+    const char *out_path = default_out, *json_path = NULL, *fis = NULL, *d0_list = NULL;
     const char *seed_s = NULL, *jobs_s = NULL;
     const rtg_opt opts[] = {{"--d0", NULL, &d0_list, NULL},   {"--out", NULL, &out_path, NULL},
                             {"--json", NULL, &json_path, NULL}, {"--seed", NULL, &seed_s, NULL},
@@ -83,6 +84,15 @@ int cmd_tune(int argc, char **argv)
     rtg_args_free(&a);
     if (!c)
         return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    /* issue 17: a case with 3D training moves tunes the 3D controller's gantry and yaw engine */
+    if (!crane_case_status(c) && crane_case_given(c, "tune", "moves3d")) {
+        if (d0_list) {
+            crane_case_free(c);
+            return rtg_fail(RTG_EXIT_USAGE, "tune: --d0 is not used with [tune] moves3d (the moves file gives the moves)");
+        }
+        return cmd_tune3d(c, case_path, fis, out_path == default_out ? "tuned3d.fll" : out_path, json_path,
+                          seed_s ? seed : -1, jobs_s ? jobs : 0);
+    }
     if (!crane_case_status(c))
         tune_opts_from_case(c, &o);
     if (!crane_case_status(c) && d0_list) {

@@ -11,6 +11,10 @@ int cmd_plan(int argc, char **argv);
 int cmd_batch(int argc, char **argv);
 int cmd_fuzzy(int argc, char **argv);
 int cmd_tune(int argc, char **argv);
+/* rtg tune's 3D branch (a case with [tune] moves3d; cmd_tune3d.c): takes c. */
+struct crane_case;
+int cmd_tune3d(struct crane_case *c, const char *case_path, const char *fis, const char *out_path,
+               const char *json_path, long seed, int jobs);
 int cmd_bench(int argc, char **argv);
 int cmd_geomext(int argc, char **argv);
 int cmd_fit(int argc, char **argv);

@@ -178,6 +178,45 @@ tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, 
                        const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
                        size_t errlen);
 
+/* Tuning the 3D controller's gantry and yaw engine on 3D moves
+ * (tune3d.c): the case's [tune] moves3d (a moves CSV, relative to the
+ * case) planned at the limits and flown on the training plants ([tune]
+ * plants, training_plants) with the 2D controller e2d fixed on the trolley
+ * and the hoist; LN_COBYLA over the gantry engine's breakpoints of ex, ev,
+ * es, esd, dT, dS ([tune] local_maxeval evaluations, seed, threads, w_eps,
+ * w_time, w_skew), from start (NULL: e2d's). Objective: the mean over the
+ * flights of w_eps (max(|eps_x|, |eps_y|) / 25 mm)^2 + w_skew (skew /
+ * 0.24 deg)^2 + w_time (max(0, T_land / T_opt - 1) / 2 %)^2 (1e4 for a
+ * flight that does not land). The same seed gives the same result at any
+ * thread count. NULL only when out of memory; check tune3d_status.
+ * Progress (a line every 25 evaluations) goes to stderr. */
+typedef struct tune3d tune3d;
+/* threads > 0, seed >= 0 override [tune] threads, seed. */
+tune3d *tune3d_create(crane_case *c, const fz_engine *e2d, const fz_engine *start, int threads, long seed);
+void tune3d_free(tune3d *t);
+tune_result tune3d_status(const tune3d *t);
+const char *tune3d_error(const tune3d *t);
+void tune3d_set_stop_flag(tune3d *t, volatile sig_atomic_t *flag);
+tune_result tune3d_plan(tune3d *t);  /* plan the training moves (serially) */
+tune_result tune3d_run(tune3d *t);   /* TUNE_OK, TUNE_INTERRUPTED (best kept) or a failure */
+const fz_engine *tune3d_best(const tune3d *t);
+double tune3d_best_objective(const tune3d *t);
+double tune3d_start_objective(const tune3d *t);
+double tune3d_best_max_eps(const tune3d *t);  /* max over the flights of max(|eps_x|, |eps_y|), m */
+double tune3d_start_max_eps(const tune3d *t);
+long tune3d_evaluations(const tune3d *t);
+double tune3d_seconds_per_eval(const tune3d *t);
+int tune3d_nmoves(const tune3d *t);
+int tune3d_nplants(const tune3d *t);
+/* J and max |eps| of gantry engine eg over the training flights. */
+tune_result tune3d_objective(tune3d *t, const fz_engine *eg, double *J, double *max_eps);
+/* The training flights of eg (move-major), at most max; the count or -1. */
+int tune3d_fly_set(tune3d *t, const fz_engine *eg, tune_fly_result *res, const char **move, const char **plant,
+                   int max);
+tune_result tune3d_write_fll(tune3d *t, FILE *f);
+/* JSON: evaluations, J and max |eps| of the start and the tuned engine, every training flight of both. */
+tune_result tune3d_write_report(tune3d *t, FILE *f);
+
 /* ------------------------------------------------------------------ */
 /* Flying a case's move with either kind of controller                 */
 /* ------------------------------------------------------------------ */
