@@ -1,12 +1,13 @@
 /* test_track3d.c: the tracking controller on 3D moves (issue 17, tuner/track3d.c).
  *
- *   test_track3d moves CASE MOVES FLL [PLANT...]
+ *   test_track3d moves CASE MOVES FLL GFLL EPS_MM SKEW_DEG [PLANT...]
  *       every move of MOVES planned on CASE and flown by the 3D controller
- *       (FLL: the 2D tracking rule base) on the nominal plant: landed,
+ *       (FLL: the 2D tracking controller on the trolley and the hoist; GFLL
+ *       the gantry and yaw engine, "-": FLL) on the nominal plant: landed,
  *       |eps_x|, |eps_y| <= 5 mm, skew <= 0.05 deg, T_land <= 1.05 T_opt,
- *       and the tracking deviation (3D) <= 25 mm; then on each PLANT file:
- *       landed, |eps_x|, |eps_y| <= 25 mm, skew <= 0.24 deg, T_land <= 1.05
- *       T_opt (the issue's landing figures). Prints every flight.
+ *       and the tracking deviation (3D) <= 25 mm; then on each PLANT file
+ *       (or list): landed, |eps_x|, |eps_y| <= EPS_MM, skew <= SKEW_DEG,
+ *       T_land <= 1.05 T_opt. Prints every flight and the worst figures.
  *   test_track3d symmetry CASE FLL
  *       a gantry-only move (y_v: 10 m, trolley still) flown by the 3D
  *       controller against the trolley-only move over 10 m with the
@@ -18,12 +19,19 @@
  *       the case's planar move flown by the 3D controller (full model)
  *       and by the 2D one (planar model): the same landing to 0.5 mm and
  *       1% of T, eps_y and skew 0 to 1e-9.
+ *   test_track3d tune CASE FLL MOVES DIR RTG
+ *       a reduced 3D tuning (MOVES, the first 2 training plants, 12
+ *       evaluations): the same seed gives byte-identical FLLs at 1 and 2
+ *       threads, J_best <= J_start, the written FLL loads back and its
+ *       objective is J_best exactly; rtg tune CASE --set tune.moves3d=...
+ *       writes the FLL and the JSON report and exits 0 or 1 (a miss).
  * Exit 0 pass, 1 fail, 2 usage.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 
 #include "plan_moves.h"
 #include "tune.h"
@@ -70,27 +78,29 @@ static void show(const char *name, const char *plant, const tune_fly_result *r)
 
 static int t_moves(int argc, char **argv)
 {
-    if (argc < 5)
+    if (argc < 8)
         return 2;
     plan_spec base;
     tune_fly_opts fo;
     if (load_spec(argv[2], &base, NULL, &fo))
         return 1;
-    fz_engine *e = load_fll(argv[4]);
-    if (!e)
+    fz_engine *e = load_fll(argv[4]), *eg = strcmp(argv[5], "-") ? load_fll(argv[5]) : NULL;
+    if (!e || (strcmp(argv[5], "-") && !eg))
         return 1;
-    if (getenv("TRACK3D_SM"))
-        base.smooth_3d = atof(getenv("TRACK3D_SM"));
-    int np = argc - 5;
-    fz_plant *pls = calloc((size_t)np + 1, sizeof *pls);
-    fz_plant_nominal(&pls[0]);
-    for (int i = 0; i < np; i++) {
+    double ptol = 1e-3 * atof(argv[6]), pstol = atof(argv[7]) * DEG;
+    int np = 0;
+    fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
+    fz_plant_nominal(&pls[np++]);
+    for (int i = 8; i < argc; i++) {
         char err[1024];
-        if (fz_plant_load(argv[5 + i], &pls[1 + i], 1, err, sizeof err) != 1) {
+        int k = fz_plant_load(argv[i], &pls[np], 16, err, sizeof err);
+        if (k < 1) {
             printf("%s\n", err);
             return 1;
         }
+        np += k;
     }
+    np--; /* plants besides the nominal one */
     plan_move *mv = NULL;
     int nm = 0;
     char err[2048];
@@ -98,20 +108,18 @@ static int t_moves(int argc, char **argv)
     double worst[2][4] = {{0}}; /* nominal, plants: max |eps_x|, |eps_y|, |skew|, T_land/T_opt */
     for (int m = 0; m < nm; m++) {
         tune_ref3 *ref = NULL;
-        double mg = getenv("TRACK3D_MG") ? atof(getenv("TRACK3D_MG")) : 1.0;
-        double mt = getenv("TRACK3D_MT") ? atof(getenv("TRACK3D_MT")) : 1.0;
-        tune_result q = tune_ref3_plan_margin(&mv[m].spec, mt, 1.0, mg, &ref, err, sizeof err);
+        tune_result q = tune_ref3_plan(&mv[m].spec, &ref, err, sizeof err);
         CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
         if (q != TUNE_OK)
             continue;
         for (int k = 0; k <= np; k++) {
             tune_fly_result r;
-            q = tune_fly3d(ref, e, NULL, &pls[k], &fo, NULL, NULL, &r, err, sizeof err);
+            q = tune_fly3d(ref, e, eg, &pls[k], &fo, NULL, NULL, &r, err, sizeof err);
             CHECK(q == TUNE_OK, "%s on %s: %s", mv[m].name, pls[k].name, err);
             if (q != TUNE_OK)
                 continue;
             show(mv[m].name, pls[k].name, &r);
-            double tol = k ? 0.025 : 0.005, stol = k ? 0.24 * DEG : 0.05 * DEG;
+            double tol = k ? ptol : 0.005, stol = k ? pstol : 0.05 * DEG;
             CHECK(r.landed, "%s on %s: did not land", mv[m].name, pls[k].name);
             CHECK(fabs(r.eps_m) <= tol && fabs(r.eps_y_m) <= tol, "%s on %s: eps (%g, %g) mm > %g mm", mv[m].name,
                   pls[k].name, 1e3 * r.eps_m, 1e3 * r.eps_y_m, 1e3 * tol);
@@ -136,6 +144,7 @@ static int t_moves(int argc, char **argv)
     rtg_free(mv);
     free(pls);
     fz_engine_free(e);
+    fz_engine_free(eg);
     printf("%d checks, %d failures\n", checks, failures);
     return failures != 0;
 }
@@ -297,8 +306,89 @@ static int t_trace(int argc, char **argv)
     return 0;
 }
 
+static char *tune_once(const char *case_path, const char *moves, const fz_engine *e2d, int threads, double *J0,
+                       double *J1, tune3d **keep)
+{
+    char s1[4200];
+    snprintf(s1, sizeof s1, "tune.moves3d=%s", moves);
+    const char *sets[] = {s1, "tune.training_plants=2", "tune.local_maxeval=12"};
+    crane_case *c = crane_case_load(case_path, 3, sets);
+    tune3d *t = c && crane_case_status(c) == CRANE_OK ? tune3d_create(c, e2d, NULL, threads, 1) : NULL;
+    CHECK(t && tune3d_status(t) == TUNE_OK, "tune3d_create: %s", t ? tune3d_error(t) : c ? crane_case_error(c) : "");
+    crane_case_free(c);
+    if (!t || tune3d_status(t) != TUNE_OK)
+        return NULL;
+    tune_result r = tune3d_plan(t);
+    if (r == TUNE_OK)
+        r = tune3d_run(t);
+    CHECK(r == TUNE_OK, "tune3d_run: %s", tune3d_error(t));
+    CHECK(tune3d_evaluations(t) == 12, "%ld evaluations", tune3d_evaluations(t));
+    *J0 = tune3d_start_objective(t);
+    *J1 = tune3d_best_objective(t);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    CHECK(f && tune3d_write_fll(t, f) == TUNE_OK, "write FLL");
+    if (f)
+        fclose(f);
+    *keep = t;
+    return buf;
+}
+
+static int t_tune(int argc, char **argv)
+{
+    if (argc < 7)
+        return 2;
+    fz_engine *e2d = load_fll(argv[3]);
+    if (!e2d)
+        return 1;
+    double a0, a1, b0, b1;
+    tune3d *ta = NULL, *tb = NULL;
+    char *fa = tune_once(argv[2], argv[4], e2d, 1, &a0, &a1, &ta);
+    char *fb = tune_once(argv[2], argv[4], e2d, 2, &b0, &b1, &tb);
+    CHECK(fa && fb && !strcmp(fa, fb), "the same seed at -j 1 and -j 2: different FLLs");
+    CHECK(a0 == b0 && a1 == b1, "J %.17g -> %.17g (-j 1) vs %.17g -> %.17g (-j 2)", a0, a1, b0, b1);
+    CHECK(a1 <= a0, "J_best %g > J_start %g", a1, a0);
+    printf("reduced 3D tuning: J %.6g -> %.6g in 12 evaluations\n", a0, a1);
+    if (fa && ta) {
+        fz_engine *back = fz_engine_parse(fa, "tuned3d");
+        double J, me;
+        CHECK(back && fz_engine_status(back) == FZ_OK, "the written FLL loads back");
+        CHECK(back && tune3d_objective(ta, back, &J, &me) == TUNE_OK && J == a1, "reloaded J %.17g vs %.17g", J, a1);
+        fz_engine_free(back);
+    }
+    free(fa);
+    free(fb);
+    tune3d_free(ta);
+    tune3d_free(tb);
+    /* the front end */
+    char cmd[16384];
+    snprintf(cmd, sizeof cmd,
+             "'%s' tune '%s' --fis '%s' --set tune.moves3d='%s' --set tune.training_plants=2 "
+             "--set tune.local_maxeval=4 --out '%s/t3.fll' --json '%s/t3.json' -j 2 2>'%s/t3.err'",
+             argv[6], argv[2], argv[3], argv[4], argv[5], argv[5], argv[5]);
+    int rc = system(cmd);
+    rc = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    CHECK(rc == 0 || rc == 1, "rtg tune (3D): exit %d", rc);
+    char p1[4200], p2[4200];
+    snprintf(p1, sizeof p1, "%s/t3.fll", argv[5]);
+    snprintf(p2, sizeof p2, "%s/t3.json", argv[5]);
+    fz_engine *w = fz_engine_load(p1);
+    char why[256];
+    CHECK(w && fz_engine_status(w) == FZ_OK && tune_is_tracking(w, why, sizeof why), "rtg tune wrote a tracking FLL");
+    fz_engine_free(w);
+    char *js = slurp(p2);
+    CHECK(js && strstr(js, "\"J_best\"") && strstr(js, "\"tuned\""), "rtg tune wrote the JSON report");
+    free(js);
+    fz_engine_free(e2d);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (!strcmp(argc > 1 ? argv[1] : "", "tune"))
+        return t_tune(argc, argv);
     if (!strcmp(argc > 1 ? argv[1] : "", "trace"))
         return t_trace(argc, argv);
     if (argc < 2)

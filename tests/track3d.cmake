@@ -1,13 +1,25 @@
-# Tests of the tracking controller on 3D moves (issue 17, tuner/track3d.c).
+# Tests of the tracking controller on 3D moves (issue 17, tuner/track3d.c,
+# tuner/tune3d.c). Plants in cases/plants/ (3d/: the gantry's).
 if(TARGET rtg_tuner)
   add_executable(test_track3d ${CMAKE_CURRENT_SOURCE_DIR}/test_track3d.c)
   target_link_libraries(test_track3d PRIVATE rtg_tuner)
-  add_test(NAME track3d_planar
-           COMMAND test_track3d planar ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
-  add_test(NAME track3d_symmetry
-           COMMAND test_track3d symmetry ${PROJECT_SOURCE_DIR}/cases/plan_3d.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
+  set(_c ${PROJECT_SOURCE_DIR}/cases)
+  # a planar move: the 3D controller (full model) lands as the 2D one (planar model)
+  add_test(NAME track3d_planar COMMAND test_track3d planar ${_c}/ch7.ini ${_c}/tuned.fll)
+  # a 24 m gantry-only move = the trolley-only move at the gantry's limits, on three plants
+  add_test(NAME track3d_symmetry COMMAND test_track3d symmetry ${_c}/plan_3d.ini ${_c}/tuned.fll)
+  # every move of cases/moves3d.csv on the nominal plant (5 mm, 0.05 deg, 1.05 T_opt), and on the
+  # plants the shipped controller meets the issue's 25 mm and 0.24 deg with
   add_test(NAME track3d_moves
-           COMMAND test_track3d moves ${PROJECT_SOURCE_DIR}/cases/plan_3d.ini ${PROJECT_SOURCE_DIR}/cases/moves3d.csv
-                   ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
-  set_tests_properties(track3d_planar track3d_symmetry track3d_moves PROPERTIES TIMEOUT 300)
+           COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll - 25 0.24
+                   ${_c}/plants/3d/gantry_strong.ini ${_c}/plants/3d/noise_2.5mm.ini
+                   ${_c}/plants/robust/noise_5mm.ini ${_c}/plants/robust/hoist_5pct_slow.ini
+                   ${_c}/plants/train/hoist_trolley_3pct_slow.ini)
+  # a reduced 3D tuning: the same seed, the same FLL at -j 1 and -j 2; the front end
+  set(_t3d_dir ${CMAKE_CURRENT_BINARY_DIR}/tune3d_check)
+  file(MAKE_DIRECTORY ${_t3d_dir})
+  add_test(NAME track3d_tune
+           COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
+                   ${_t3d_dir} $<TARGET_FILE:rtg>)
+  set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_tune PROPERTIES TIMEOUT 300)
 endif()

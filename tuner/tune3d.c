@@ -277,15 +277,9 @@ static double flight_J(const tune3d *t, const tune_fly_result *r, int rc)
     return t->o.w_eps * e * e + t->w_skew * s * s + t->o.w_time * tl * tl;
 }
 
-/* fly every training flight of the candidate z (full logits): J, max |eps| */
-static int eval_z(tune3d *t, const double *z, double *J, double *max_eps)
+/* fly every training flight of the worker engines as they are: J, max |eps| */
+static int eval_now(tune3d *t, double *J, double *max_eps)
 {
-    for (int w = 0; w < t->nthreads; w++)
-        if (tune_pmap_set(t->map, t->wg[w], z) != FZ_OK) {
-            *J = HUGE_VAL;
-            *max_eps = HUGE_VAL;
-            return 0;
-        }
     int nf = t->nmoves * t->o.nplants;
     fjob j = {t, ""};
     double t0 = rtg_now_s();
@@ -309,6 +303,37 @@ static int eval_z(tune3d *t, const double *z, double *J, double *max_eps)
     *J = s / nf;
     *max_eps = me;
     return 0;
+}
+
+/* the gantry engine's breakpoints p (fz_engine_get_params order) into every worker */
+static int set_workers(tune3d *t, const double *p)
+{
+    for (int w = 0; w < t->nthreads; w++)
+        if (fz_engine_set_params(t->wg[w], p) != FZ_OK)
+            return -1;
+    return 0;
+}
+
+/* the candidate z (full logits) */
+static int eval_z(tune3d *t, const double *z, double *J, double *max_eps)
+{
+    double *p = rtg_malloc(sizeof(double) * ((size_t)fz_engine_nparams(t->wg[0]) + 1));
+    if (!p) {
+        fail3(t, TUNE_ERR_NOMEM, "%s", "out of memory");
+        return -1;
+    }
+    int ok = tune_pmap_set(t->map, t->wg[0], z) == FZ_OK;
+    if (ok) {
+        fz_engine_get_params(t->wg[0], p);
+        ok = set_workers(t, p) == 0;
+    }
+    rtg_free(p);
+    if (!ok) {
+        *J = HUGE_VAL;
+        *max_eps = HUGE_VAL;
+        return 0;
+    }
+    return eval_now(t, J, max_eps);
 }
 
 static double f_obj3(unsigned n, const double *x, double *grad, void *data)
@@ -341,13 +366,18 @@ static double f_obj3(unsigned n, const double *x, double *grad, void *data)
 
 tune_result tune3d_objective(tune3d *t, const fz_engine *eg, double *J, double *max_eps)
 {
-    double *z = rtg_calloc((size_t)t->nz + 1, sizeof(double));
-    if (!z)
+    int np = fz_engine_nparams(eg);
+    if (np != fz_engine_nparams(t->wg[0]))
+        return fail3(t, TUNE_ERR_INPUT, "%s", "the gantry controller's structure differs from the tuned one");
+    double *p = rtg_malloc(sizeof(double) * ((size_t)np + 1));
+    if (!p)
         return fail3(t, TUNE_ERR_NOMEM, "%s", "out of memory");
-    tune_pmap_get(t->map, eg, z);
-    int r = eval_z(t, z, J, max_eps);
-    rtg_free(z);
-    return r ? t->status : TUNE_OK;
+    fz_engine_get_params(eg, p);
+    int r = set_workers(t, p);
+    rtg_free(p);
+    if (r)
+        return fail3(t, TUNE_ERR_INPUT, "%s", "the gantry controller's breakpoints do not fit");
+    return eval_now(t, J, max_eps) ? t->status : TUNE_OK;
 }
 
 tune_result tune3d_run(tune3d *t)
