@@ -23,6 +23,7 @@ typedef struct b3 {
     bench3d_row *rows;
     const fz_engine *e, *eg; /* NULL: no controller */
     const tune_setup *su;
+    double mg;               /* [tune] plan_margin_gantry */
 } b3;
 
 static void fly(const b3 *w, plan *p, bench3d_row *r)
@@ -33,7 +34,11 @@ static void fly(const b3 *w, plan *p, bench3d_row *r)
     fz_engine *e = fz_engine_clone(w->e), *eg = w->eg ? fz_engine_clone(w->eg) : NULL;
     tune_ref3 *ref = NULL;
     char err[400];
-    tune_result q = !e || (w->eg && !eg) ? TUNE_ERR_NOMEM : tune_ref3_create(p, &ref, err, sizeof err);
+    int margins = w->su->plan_margin < 1.0 || w->su->plan_margin_hoist < 1.0 || w->mg < 1.0;
+    tune_result q = !e || (w->eg && !eg) ? TUNE_ERR_NOMEM
+                    : margins ? tune_ref3_plan_margin(plan_get_spec(p), w->su->plan_margin, w->su->plan_margin_hoist,
+                                                      w->mg, &ref, err, sizeof err)
+                              : tune_ref3_create(p, &ref, err, sizeof err);
     tune_fly_result fr;
     if (q == TUNE_OK)
         q = tune_fly3d(ref, e, eg, &w->su->plant, &w->su->fly, NULL, NULL, &fr, err, sizeof err);
@@ -41,7 +46,7 @@ static void fly(const b3 *w, plan *p, bench3d_row *r)
         r->ctl_ok = 1;
         r->landed = fr.landed;
         r->within = fr.within3;
-        r->T_land = fr.T_land;
+        r->T_land = fr.T_land; /* against the true time optimum r->T_opt */
         if (fr.landed) {
             r->eps_x = fr.eps_m;
             r->eps_y = fr.eps_y_m;
@@ -99,7 +104,7 @@ static void task(void *user, int i, int worker)
 }
 
 static bench_result load_base(const char *case_path, int nset, const char *const *sets, plan_spec *base,
-                              tune_setup *su, int check_unused, char *err, size_t errlen)
+                              tune_setup *su, double *mg, int check_unused, char *err, size_t errlen)
 {
     crane_case *c = crane_case_load(case_path, nset, sets);
     if (!c) {
@@ -109,7 +114,8 @@ static bench_result load_base(const char *case_path, int nset, const char *const
     char e2[1024] = "";
     if (su) {
         /* the flights' settings too: [plant], [tune], [fuzzy] (tune_setup_from_case reads the plan's spec) */
-        if (crane_case_status(c) == CRANE_OK && tune_setup_from_case(c, su) == TUNE_OK) {
+        if (crane_case_status(c) == CRANE_OK && tune_setup_from_case(c, su) == TUNE_OK &&
+            tune3d_margin_from_case(c, mg) == TUNE_OK) {
             *base = su->spec;
             if (check_unused)
                 crane_case_check_unused(c);
@@ -138,7 +144,7 @@ int bench3d_case_is_3d(const char *case_path, int nset, const char *const *sets)
 {
     plan_spec s;
     char err[1024];
-    if (load_base(case_path, nset, sets, &s, NULL, 0, err, sizeof err) != BENCH_OK)
+    if (load_base(case_path, nset, sets, &s, NULL, NULL, 0, err, sizeof err) != BENCH_OK)
         return 0;
     return plan_is_3d(&s);
 }
@@ -166,7 +172,8 @@ static bench_result run3d(const char *case_path, int nset, const char *const *se
     *n = 0;
     plan_spec base;
     tune_setup su;
-    bench_result r = load_base(case_path, nset, sets, &base, fll ? &su : NULL, 1, err, errlen);
+    double mg = 1.0;
+    bench_result r = load_base(case_path, nset, sets, &base, fll ? &su : NULL, &mg, 1, err, errlen);
     if (r != BENCH_OK)
         return r;
     fz_engine *e = NULL, *eg = NULL;
@@ -182,7 +189,7 @@ static bench_result run3d(const char *case_path, int nset, const char *const *se
         fz_engine_free(eg);
         return pr == PLAN_ERR_NOMEM ? BENCH_ERR_NOMEM : BENCH_ERR_INPUT;
     }
-    b3 w = {mv, rtg_calloc((size_t)nm, sizeof(bench3d_row)), e, eg, fll ? &su : NULL};
+    b3 w = {mv, rtg_calloc((size_t)nm, sizeof(bench3d_row)), e, eg, fll ? &su : NULL, mg};
     if (!w.rows) {
         fz_engine_free(e);
         fz_engine_free(eg);

@@ -33,7 +33,8 @@ static int write_row(void *user, double t, const double *x, const double *u, con
     return 0;
 }
 
-static void write_json(FILE *f, const fz_fly_result *r, const char *fis, const char *plant, double d0, int tracking)
+static void write_json(FILE *f, const fz_fly_result *r, const char *fis, const char *plant, double d0, int tracking,
+                       int d3)
 {
     rtg_json j;
     rtg_json_init(&j, f);
@@ -49,6 +50,11 @@ static void write_json(FILE *f, const fz_fly_result *r, const char *fis, const c
     rtg_json_num(&j, "eps_m", r->landed ? r->eps_m : NAN, 9);
     rtg_json_num(&j, "v_land_m_s", r->landed ? r->v_land_m_s : NAN, 9);
     rtg_json_num(&j, "u_land_m_s", r->landed ? r->u_land_m_s : NAN, 9);
+    if (d3) { /* a 3D move (issue 17): the 3D controller's landing across the beam and skew */
+        rtg_json_num(&j, "eps_y_m", r->landed ? r->eps_y_m : NAN, 9);
+        rtg_json_num(&j, "skew_land_deg", r->landed ? r->skew_rad * 180.0 / M_PI : NAN, 9);
+        rtg_json_bool(&j, "within_3d", r->within3);
+    }
     rtg_json_num(&j, "d0", d0, 9);
     rtg_json_str(&j, "controller", fis);
     rtg_json_str(&j, "plant", plant);
@@ -131,7 +137,8 @@ int cmd_fuzzy(int argc, char **argv)
         return rtg_fail(rtg_exit_status(RTG_MOD_TUNE, rc), "fuzzy %s: %s", case_path, err);
     }
     const char *fisname = fis ? fis : "thesis (built in)";
-    write_json(json_path ? js.f : stdout, &r, fisname, setup.plant.name, d0, tracking);
+    int d3 = tracking && plan_is_3d(&setup.spec);
+    write_json(json_path ? js.f : stdout, &r, fisname, setup.plant.name, d0, tracking, d3);
     if (out_path && rtg_out_commit(&out, err, sizeof err)) {
         if (json_path)
             rtg_out_abort(&js);
@@ -144,5 +151,9 @@ int cmd_fuzzy(int argc, char **argv)
     if (!r.within)
         return rtg_fail(RTG_EXIT_FAIL, "fuzzy %s: landed %.1f mm off the container (tolerance %.1f mm)", case_path,
                         1e3 * r.eps_m, 1e3 * setup.task.landing_tolerance);
+    if (d3 && !r.within3)
+        return rtg_fail(RTG_EXIT_FAIL, "fuzzy %s: landed %.1f mm off the container across the beam, skew %.3f deg "
+                                       "(tolerances %.1f mm, 0.24 deg)",
+                        case_path, 1e3 * r.eps_y_m, r.skew_rad * 180.0 / M_PI, 1e3 * setup.task.landing_tolerance);
     return RTG_EXIT_OK;
 }

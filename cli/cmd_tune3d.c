@@ -85,6 +85,7 @@ int cmd_tune3d(crane_case *c, const char *case_path, const char *fis, const char
         rtg_out_abort(&chk2);
     rtg_on_signals(on_stop3, 0);
     tune3d_set_stop_flag(t, &stop3);
+    tune3d_set_progress(t, 1);
     fprintf(stderr, "rtg tune (3D): planning %d moves; %d flights an evaluation (gantry and yaw engine; trolley and "
                     "hoist: %s)\n",
             tune3d_nmoves(t), tune3d_nmoves(t) * tune3d_nplants(t), fis);

@@ -126,7 +126,14 @@ static const command commands[] = {
      "estimated from the encoders and divided out; 0: none), damp_adapt (0 1/s: an adapted swing\n"
      "damping, cancelled through the trolley by the fraction damp_cancel, 1), camera_delay_max (0 s: the\n"
      "camera's delay searched in [0, this]; camera_delay_ratio 0.3), replan (0 s: re-plan the rest of\n"
-     "the move from the observed state every replan s, none within replan_stop, 2 s, of its end)."},
+     "the move from the observed state every replan s, none within replan_stop, 2 s, of its end).\n"
+     "3D (issue 17): a case with [tune] moves3d (a moves CSV of 3D moves, relative to the case) tunes\n"
+     "the 3D controller's gantry and yaw engine instead (tuner/tune3d.c): --fis is the 2D controller\n"
+     "(default cases/tuned.fll), fixed on the trolley and hoist and the start of the gantry's\n"
+     "breakpoints; LN_COBYLA over [tune] local_maxeval evaluations of the moves on the training plants\n"
+     "([tune] plants, training_plants; objective weights w_eps, w_time and w_skew, 1); --out (default\n"
+     "tuned3d.fll) the gantry/yaw engine, --json a report. Example: rtg tune cases/tune_3d.ini --fis\n"
+     "cases/tuned.fll --out cases/tuned3d.fll -j 2. Exit 1 when a training flight misses 25 mm/0.24 deg."},
     {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
      "Compare, for each D0, the rigid-body bound, the time-optimal plan, the thesis controller and the\n"
      "tuned controller (cases/tuned.fll unless --fis or --no-tuned) on the case's [plant]: aligned table,\n"
@@ -136,7 +143,8 @@ static const command commands[] = {
      "worst_eps_*, worst_trel_*, misses_*; a plot). Default CASE cases/ch7.ini, D0 LIST 2,4,...,16 (also\n"
      "FROM:TO:STEP), -j N threads. Exit 1 if a plan fails, a controller misses the landing tolerance on\n"
      "the case's plant, or the plots cannot be drawn (gnuplot missing).\n"
-     "rtg bench [CASE_3D] --moves3d MOVES.csv [--out bench3d.csv] [-j N]: the 3D table (issue 17):\n"
+     "rtg bench [CASE_3D] --moves3d MOVES.csv [--fis tuned.fll] [--fis-gantry tuned3d.fll] [--no-tuned]\n"
+     "[--out bench3d.csv] [-j N]: the 3D table (issue 17):\n"
      "--moves3d MOVES.csv (the moves-file columns of rtg batch: d0, target_y,\n"
      "gantry_d0, theta_v_end_deg, cable_start, cable_end, ...; default CASE cases/plan_3d.ini), or a 3D\n"
      "CASE alone (default moves cases/moves3d.csv). Per move: the travel of each driven axis, T_rigid\n"
@@ -146,8 +154,14 @@ static const command commands[] = {
      "sway (both directions), skew and, where the plan waits for the damping of a skew nothing steers,\n"
      "the wait. --out writes the 3D CSV (its own columns: name,status,dx_v,dy_v,dtheta_v_deg,dx_T,dl,\n"
      "T_rigid,T_seq,T_opt,saved_pct,residual_sway_m,residual_skew_deg,misalignment_m,skew_wait_s,\n"
-     "iterations,plan_s,message). No controller column, no plot: the 3D tracking controller is not\n"
-     "built yet (--d0, --fis, --plants, --plot are usage errors there). Exit 1 if a plan fails."},
+     "iterations,plan_s,message), then, with the tracking controller (the 3D controller of\n"
+     "tuner/track3d.c: --fis, default cases/tuned.fll, on the trolley and hoist, --fis-gantry, default\n"
+     "cases/tuned3d.fll if present, else --fis, on the gantry and yaw; --no-tuned: none), its flight of\n"
+     "each plan on the case's [plant]: T_land,T_land_over_T_opt (table: T_land, /T_opt), eps_x, eps_y\n"
+     "(m; table mm) and skew at touch-down (theta_v + theta_s - the plan's end yaw, deg), the 3D\n"
+     "tracking deviation, within (|eps| <= move.landing_tolerance both ways, skew <= 0.24 deg), fly_s.\n"
+     "No plot (--d0, --plants, --plot are usage errors there). Exit 1 if a plan fails or the controller\n"
+     "misses."},
     {"geomext", cmd_geomext, "rtg geomext --theta-deg T --r R --l L --alpha-deg A [--width A --length B] [--json FILE]",
      "Rotational hoist and geometrical extension of the four-cable suspension for one pose\n"
      "(thesis ch. 3, 4). Frame: X along the spreader length (--length, default 4.938 m), Y along\n"

@@ -7,7 +7,10 @@
  *       |eps_x|, |eps_y| <= 5 mm, skew <= 0.05 deg, T_land <= 1.05 T_opt,
  *       and the tracking deviation (3D) <= 25 mm; then on each PLANT file
  *       (or list): landed, |eps_x|, |eps_y| <= EPS_MM, skew <= SKEW_DEG,
- *       T_land <= 1.05 T_opt. Prints every flight and the worst figures.
+ *       T_land <= 1.05 T_opt. The references are planned at the case's
+ *       [tune] plan margins (plan_margin, plan_margin_hoist,
+ *       plan_margin_gantry), T_opt at the limits. Prints every flight and
+ *       the worst figures.
  *   test_track3d symmetry CASE FLL
  *       a gantry-only move (y_v: 10 m, trolley still) flown by the 3D
  *       controller against the trolley-only move over 10 m with the
@@ -40,16 +43,21 @@
 
 #define DEG (M_PI / 180.0)
 
+static double margin[3] = {1.0, 1.0, 1.0}; /* the case's [tune] plan margins: trolley, hoist, gantry */
+
 static int load_spec(const char *path, plan_spec *s, fz_plant *pl, tune_fly_opts *fo)
 {
     crane_case *c = crane_case_load(path, 0, NULL);
     tune_setup su;
-    if (!c || crane_case_status(c) != CRANE_OK || tune_setup_from_case(c, &su) != TUNE_OK) {
+    if (!c || crane_case_status(c) != CRANE_OK || tune_setup_from_case(c, &su) != TUNE_OK ||
+        tune3d_margin_from_case(c, &margin[2]) != TUNE_OK) {
         printf("%s: %s\n", path, c ? crane_case_error(c) : "nomem");
         crane_case_free(c);
         return -1;
     }
     *s = su.spec;
+    margin[0] = su.plan_margin;
+    margin[1] = su.plan_margin_hoist;
     if (pl) *pl = su.plant;
     if (fo) *fo = su.fly;
     crane_case_free(c);
@@ -108,7 +116,7 @@ static int t_moves(int argc, char **argv)
     double worst[2][4] = {{0}}; /* nominal, plants: max |eps_x|, |eps_y|, |skew|, T_land/T_opt */
     for (int m = 0; m < nm; m++) {
         tune_ref3 *ref = NULL;
-        tune_result q = tune_ref3_plan(&mv[m].spec, &ref, err, sizeof err);
+        tune_result q = tune_ref3_plan_margin(&mv[m].spec, margin[0], margin[1], margin[2], &ref, err, sizeof err);
         CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
         if (q != TUNE_OK)
             continue;

@@ -820,6 +820,7 @@ tune_result tune_setup_from_case(crane_case *c, tune_setup *s)
     s->fly = to.fly;
     s->plan_margin = to.plan_margin;
     s->plan_margin_hoist = to.plan_margin_hoist;
+    s->plan_margin_gantry = to.plan_margin_gantry;
     return TUNE_OK;
 }
 
@@ -877,6 +878,8 @@ tune_result tune_fly_move(const tune_setup *s, double d0, fz_engine *e, const fz
                               "(outputs dT dS dl): %s", why);
         return TUNE_ERR_INPUT;
     }
+    if (plan_is_3d(&s->spec)) /* issue 17: the 3D controller (track3d.c) */
+        return tune_fly_move3d(s, d0, e, pl, fn, user, res, plan_s, err, errlen);
     double t0 = rtg_now_s();
     tune_ref *ref = NULL;
     tune_result q = tune_setup_ref(s, d0, opt, &ref, err, errlen);

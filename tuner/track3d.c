@@ -662,3 +662,22 @@ tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, 
     return fr == FZ_OK ? TUNE_OK : fr == FZ_ERR_INPUT ? TUNE_ERR_INPUT : fr == FZ_ERR_NOMEM ? TUNE_ERR_NOMEM
                                                                                             : TUNE_ERR_MODEL;
 }
+
+tune_result tune_fly_move3d(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, fz_fly_sample_fn fn,
+                            void *user, tune_fly_result *res, double *plan_s, char *err, size_t errlen)
+{
+    memset(res, 0, sizeof *res);
+    plan_spec spec = s->spec;
+    if (!isnan(d0))
+        plan_spec_set_move(&spec, spec.target, d0, spec.x0[CRANE_L], spec.l1);
+    double t0 = rtg_now_s();
+    tune_ref3 *ref = NULL;
+    tune_result q =
+        tune_ref3_plan_margin(&spec, s->plan_margin, s->plan_margin_hoist, s->plan_margin_gantry, &ref, err, errlen);
+    if (plan_s)
+        *plan_s = rtg_now_s() - t0;
+    if (q == TUNE_OK)
+        q = tune_fly3d(ref, e, NULL, pl ? pl : &s->plant, &s->fly, fn, user, res, err, errlen);
+    tune_ref3_free(ref);
+    return q;
+}

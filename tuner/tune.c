@@ -133,6 +133,7 @@ void tune_opts_default(tune_opts *o)
     o->time_frac = 0.02;
     o->plan_margin = 1.0;
     o->plan_margin_hoist = 1.0;
+    tune3d_opts_default(o); /* the 3D keys (tune3d.c) */
     o->progress = 0;
     o->read_plants = 1;
     tune_fly_opts_default(&o->fly);
@@ -231,7 +232,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "camera_delay_ratio", o->fly.camera_delay_ratio, &o->fly.camera_delay_ratio) ||
         crane_case_get_double(c, "tune", "replan", o->fly.replan, &o->fly.replan) ||
         crane_case_get_double(c, "tune", "replan_stop", o->fly.replan_stop, &o->fly.replan_stop) ||
-        fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
+        tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
         return crane_case_fail(c, "tune", "seed", "must be >= 0, got %d", seed), TUNE_ERR_INPUT;

@@ -150,6 +150,11 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
  * afterwards. See track3d.c. */
 typedef struct tune_ref3 tune_ref3;
 tune_result tune_ref3_create(plan *p, tune_ref3 **out, char *err, size_t errlen);
+/* [tune] plan_margin_gantry of a case (default 1, in (0, 1]): the 3D references are planned at
+ * that fraction of the gantry's (X, Y, yaw) acceleration and speed limits, the trolley's and
+ * the hoist's at [tune] plan_margin and plan_margin_hoist. Errors land on the case; returns
+ * TUNE_OK or TUNE_ERR_INPUT. */
+tune_result tune3d_margin_from_case(crane_case *c, double *margin_gantry);
 /* Plan spec's move at its limits (the time optimum) and make its reference. */
 tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, size_t errlen);
 /* The same planned with reduced limits (tune_ref_plan_margin): the
@@ -197,6 +202,7 @@ void tune3d_free(tune3d *t);
 tune_result tune3d_status(const tune3d *t);
 const char *tune3d_error(const tune3d *t);
 void tune3d_set_stop_flag(tune3d *t, volatile sig_atomic_t *flag);
+void tune3d_set_progress(tune3d *t, int on); /* a line on stderr every 50 evaluations */
 tune_result tune3d_plan(tune3d *t);  /* plan the training moves (serially) */
 tune_result tune3d_run(tune3d *t);   /* TUNE_OK, TUNE_INTERRUPTED (best kept) or a failure */
 const fz_engine *tune3d_best(const tune3d *t);
@@ -230,6 +236,7 @@ typedef struct tune_setup {
     tune_fly_opts fly;
     fz_plant plant;
     double plan_margin, plan_margin_hoist;
+    double plan_margin_gantry; /* [tune] plan_margin_gantry (3D moves, issue 17) */
 } tune_setup;
 /* Read it (the whole [tune] section is checked); errors land on the case.
  * Returns TUNE_OK or TUNE_ERR_INPUT. */
@@ -255,6 +262,11 @@ tune_result tune_setup_ref(const tune_setup *s, double d0, plan *opt, tune_ref *
 tune_result tune_fly_move(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, plan *opt,
                           fz_fly_sample_fn fn, void *user, tune_fly_result *res, double *plan_s, char *err,
                           size_t errlen);
+/* A 3D move of the setup (plan_is_3d; tune_fly_move calls it for a tracking
+ * controller): planned at the setup's margins (tune_ref3_plan_margin) and
+ * flown by tune_fly3d with e on every channel. */
+tune_result tune_fly_move3d(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, fz_fly_sample_fn fn,
+                            void *user, tune_fly_result *res, double *plan_s, char *err, size_t errlen);
 
 /* ------------------------------------------------------------------ */
 /* Parameterisation of the breakpoints                                 */
@@ -310,6 +322,10 @@ typedef struct tune_opts {
     double plan_margin;             /* reference moves planned at plan_margin x the trolley's
                                        acceleration and speed limits (see tune_ref_plan_margin) */
     double plan_margin_hoist;       /* the same for the hoist (1) */
+    /* 3D (issue 17, tune3d.c): */
+    double plan_margin_gantry;      /* the gantry's (X, Y, yaw) plan margin (1) */
+    double w_skew;                  /* the 3D tuning's skew weight (1) */
+    char moves3d[1024];             /* the 3D tuning's moves file as given ("": a 2D tuning) */
     int progress;                   /* 0 none, 1 a line per 100 evaluations, 2 a terminal line */
     int read_plants;                /* 1: tune_opts_from_case loads the plant files; 0: it only reads their
                                        keys (a flight that needs no training plants, e.g. rtg fuzzy) */
@@ -335,6 +351,10 @@ void tune_opts_default(tune_opts *o);
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
  * TUNE_ERR_INPUT. */
 tune_result tune_opts_from_case(crane_case *c, tune_opts *o);
+/* The 3D keys of tune_opts: defaults; [tune] plan_margin_gantry, w_skew, moves3d
+ * (tune_opts_from_case calls it). */
+void tune3d_opts_default(tune_opts *o);
+tune_result tune3d_opts_from_case(crane_case *c, tune_opts *o);
 /* Parse a D0 list "3,5,7" or "2:10:2" (from:to:step, to included). Returns
  * the count (>= 1) or -1 with the reason in err. */
 int tune_parse_list(const char *text, double *out, int max, char *err, size_t errlen);

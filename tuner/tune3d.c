@@ -11,7 +11,8 @@
  * cases/tuned.fll --out cases/tuned3d.fll`).
  *
  * Training set: every move of the [tune] moves3d file (a moves CSV as rtg
- * batch's, planned on the case at its limits) flown on every training
+ * batch's, planned on the case at its limits times [tune] plan_margin,
+ * plan_margin_hoist and plan_margin_gantry: tune_ref3_plan_margin) flown on every training
  * plant ([tune] plants, the first training_plants of them). Only the
  * inputs and outputs the gantry and yaw channels use are tuned (ex, ev,
  * es, esd, dT, dS: the symmetric chain parameterisation of param.c).
@@ -45,6 +46,7 @@ struct tune3d {
     char err[2048];
     tune_opts o;
     double w_skew;
+    double mg;               /* [tune] plan_margin_gantry */
     char moves_path[4096];
     int nmoves;
     char names[TUNE3D_MAX_MOVES][128];
@@ -85,6 +87,43 @@ double tune3d_seconds_per_eval(const tune3d *t) { return t->nevals ? t->eval_s /
 int tune3d_nmoves(const tune3d *t) { return t->nmoves; }
 int tune3d_nplants(const tune3d *t) { return t->o.nplants; }
 void tune3d_set_stop_flag(tune3d *t, volatile sig_atomic_t *flag) { t->stop = flag; }
+void tune3d_set_progress(tune3d *t, int on) { t->o.progress = on; }
+
+void tune3d_opts_default(tune_opts *o)
+{
+    o->plan_margin_gantry = 1.0;
+    o->w_skew = 1.0;
+    o->moves3d[0] = '\0';
+}
+
+tune_result tune3d_opts_from_case(crane_case *c, tune_opts *o)
+{
+    const char *mv = NULL;
+    if (tune3d_margin_from_case(c, &o->plan_margin_gantry) != TUNE_OK ||
+        crane_case_get_double(c, "tune", "w_skew", o->w_skew, &o->w_skew) ||
+        crane_case_get_string(c, "tune", "moves3d", o->moves3d, &mv))
+        return TUNE_ERR_INPUT;
+    if (!(o->w_skew >= 0.0))
+        return crane_case_fail(c, "tune", "w_skew", "must be >= 0, got %g", o->w_skew), TUNE_ERR_INPUT;
+    if (strlen(mv) >= sizeof o->moves3d)
+        return crane_case_fail(c, "tune", "moves3d", "a path of at most %d characters", (int)sizeof o->moves3d - 1),
+               TUNE_ERR_INPUT;
+    if (mv != o->moves3d)
+        snprintf(o->moves3d, sizeof o->moves3d, "%s", mv);
+    return TUNE_OK;
+}
+
+tune_result tune3d_margin_from_case(crane_case *c, double *margin_gantry)
+{
+    *margin_gantry = 1.0;
+    if (crane_case_get_double(c, "tune", "plan_margin_gantry", 1.0, margin_gantry))
+        return TUNE_ERR_INPUT;
+    if (!(*margin_gantry > 0.0 && *margin_gantry <= 1.0)) {
+        crane_case_fail(c, "tune", "plan_margin_gantry", "must be in (0, 1], got %g", *margin_gantry);
+        return TUNE_ERR_INPUT;
+    }
+    return TUNE_OK;
+}
 
 void tune3d_free(tune3d *t)
 {
@@ -138,18 +177,9 @@ tune3d *tune3d_create(crane_case *c, const fz_engine *e2d, const fz_engine *star
         t->o.threads = threads;
     if (seed >= 0)
         t->o.seed = (unsigned)seed;
-    t->w_skew = 1.0;
-    const char *mv = NULL;
-    if (crane_case_get_double(c, "tune", "w_skew", t->w_skew, &t->w_skew) ||
-        crane_case_get_string(c, "tune", "moves3d", "", &mv)) {
-        fail3(t, TUNE_ERR_INPUT, "%s", crane_case_error(c));
-        return t;
-    }
-    if (!(t->w_skew >= 0.0)) {
-        crane_case_fail(c, "tune", "w_skew", "must be >= 0");
-        fail3(t, TUNE_ERR_INPUT, "%s", crane_case_error(c));
-        return t;
-    }
+    t->w_skew = t->o.w_skew;
+    t->mg = t->o.plan_margin_gantry;
+    const char *mv = t->o.moves3d;
     if (!*mv) {
         crane_case_fail(c, "tune", "moves3d", "the 3D tuning needs a moves file (a moves CSV of 3D moves)");
         fail3(t, TUNE_ERR_INPUT, "%s", crane_case_error(c));
@@ -241,7 +271,8 @@ tune_result tune3d_plan(tune3d *t)
         return t->status;
     for (int i = 0; i < t->nmoves; i++) {
         char err[1536];
-        tune_result q = tune_ref3_plan(&t->specs[i], &t->refs[i], err, sizeof err);
+        tune_result q = tune_ref3_plan_margin(&t->specs[i], t->o.plan_margin, t->o.plan_margin_hoist, t->mg,
+                                              &t->refs[i], err, sizeof err);
         if (q != TUNE_OK) {
             t->status = q;
             snprintf(t->err, sizeof t->err, "move %s: %s", t->names[i], err);
@@ -358,7 +389,7 @@ static double f_obj3(unsigned n, const double *x, double *grad, void *data)
         t->eps_best = me;
         memcpy(t->zbest, t->zfull, sizeof(double) * (size_t)t->nz);
     }
-    if (t->o.progress && t->nevals % 25 == 0)
+    if (t->o.progress && t->nevals % 50 == 0)
         fprintf(stderr, "rtg tune (3D): %ld evaluations, J %.6g (start %.6g), max|eps| %.2f mm\n", t->nevals,
                 t->J_best, t->J_start, 1e3 * t->eps_best);
     return J;
