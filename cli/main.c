@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "crane.h"
 #include "rtg_cli.h"
@@ -199,6 +200,22 @@ static void usage(FILE *f)
 
 static int run(int argc, char **argv);
 
+/* Ipopt 3.11 (Debian 12's) reads ./ipopt.opt from the working directory on
+ * every solve, after the planner has set its options, and the file's
+ * options win: a stray `max_iter 1` there turns every plan into a solver
+ * failure with no hint why. The commands that plan say so before they run. */
+static void ipopt_opt_note(const char *cmd)
+{
+    static const char *const planning[] = {"plan", "batch", "tune", "bench", "fuzzy"};
+    for (size_t i = 0; i < sizeof planning / sizeof planning[0]; i++)
+        if (!strcmp(cmd, planning[i])) {
+            if (access("ipopt.opt", F_OK) == 0)
+                fprintf(stderr, "rtg: note: ./ipopt.opt is read by Ipopt on every plan and its options override the "
+                                "case's [plan] settings (rename it unless that is intended)\n");
+            return;
+        }
+}
+
 /* Every command, then the check of standard output: a CSV or JSON cut by a
  * full disk, /dev/full or a closed pipe is exit 1 with a message, never 0. */
 int main(int argc, char **argv)
@@ -243,6 +260,7 @@ static int run(int argc, char **argv)
                 printf("usage: %s\n\n%s\n", commands[i].usage, commands[i].help);
                 return RTG_EXIT_OK;
             }
+            ipopt_opt_note(name);
             return commands[i].run(argc - 1, argv + 1);
         }
     rtg_fail(RTG_EXIT_USAGE, "unknown command '%s'", name);

@@ -153,5 +153,17 @@ tb=$(sed -n 's/.*"T": \([0-9.e+-]*\).*/\1/p' "$tmp/b.json")
 if [ "$ra" -eq 0 ] && [ "$rb" -eq 0 ] && [ -n "$ta" ] && [ "$ta" = "$tb" ]; then ok "move.d0=17.1 and initial.x_T=9.1 (the same start, the range end) plan alike: T = $ta s"
 else ko "d0=17.1 exit $ra T=$ta ($(cat "$tmp/err_a")), x_T=9.1 exit $rb T=$tb"; fi
 
+# --- a stray ./ipopt.opt is named (Ipopt 3.11 reads it, its options win) -
+mkdir "$tmp/wd"
+echo "max_iter 1" > "$tmp/wd/ipopt.opt"
+( cd "$tmp/wd" && "$rtg" plan "$case" "${fast[@]}" --json "$tmp/wd/o.json" ) 2>"$tmp/err"
+rc=$?
+if [ "$rc" -eq 1 ] && grep -q "ipopt.opt" "$tmp/err" && grep -q "after 1 iterations" "$tmp/err"; then ok "./ipopt.opt (max_iter 1) makes the plan fail, and stderr names the file"
+else ko "ipopt.opt: exit $rc, $(cat "$tmp/err")"; fi
+( cd "$tmp" && "$rtg" plan "$case" "${fast[@]}" --json "$tmp/o2.json" ) 2>"$tmp/err"
+rc=$?
+if [ "$rc" -eq 0 ] && ! grep -q "ipopt.opt" "$tmp/err"; then ok "without ./ipopt.opt no note"
+else ko "note without the file: $(cat "$tmp/err")"; fi
+
 echo "outputs: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
