@@ -184,6 +184,13 @@ static inline double term_mu_tol(const fz_term *t, double x)
         return NAN;
     switch (t->kind) {
     case FZ_TRIANGLE:
+        /* at least the tolerance away from the vertices around x, every
+         * tolerant comparison below decides as the plain one: the same
+         * formula, without them (the breakpoints are ordered: fz_term_check) */
+        if (x - p[0] >= FZ_MACHEPS && p[1] - x >= FZ_MACHEPS)
+            return p[0] == -INFINITY ? h : h * (x - p[0]) / (p[1] - p[0]);
+        if (x - p[1] >= FZ_MACHEPS && p[2] - x >= FZ_MACHEPS)
+            return p[2] == INFINITY ? h : h * (p[2] - x) / (p[2] - p[1]);
         if (lt(x, p[0]) || gt(x, p[2]))
             return 0.0;
         if (eq(x, p[1]))
@@ -192,6 +199,15 @@ static inline double term_mu_tol(const fz_term *t, double x)
             return p[0] == -INFINITY ? h : h * (x - p[0]) / (p[1] - p[0]);
         return p[2] == INFINITY ? h : h * (p[2] - x) / (p[2] - p[1]);
     case FZ_TRAPEZOID:
+        /* the plateau and the flanks, away from the vertices (as Triangle's) */
+        if (x - p[1] >= FZ_MACHEPS && p[2] - x >= FZ_MACHEPS)
+            return h;
+        if (x - p[0] >= FZ_MACHEPS && p[1] - x >= FZ_MACHEPS) {
+            double v = (x - p[0]) / (p[1] - p[0]);
+            return h * (v < 1.0 ? v : 1.0);
+        }
+        if (x - p[2] >= FZ_MACHEPS && p[3] - x >= FZ_MACHEPS)
+            return p[3] == INFINITY ? h : h * (p[3] - x) / (p[3] - p[2]);
         if (lt(x, p[0]) || gt(x, p[3]))
             return 0.0;
         if (lt(x, p[1])) {
@@ -332,12 +348,19 @@ static void grid_build(fz_var *v)
             gx[m++] = gx[i];
     ng = m;
     int ne = 0;
+    for (int k = 0; k < v->nterms; k++) {
+        v->gfirst[k] = ng;
+        v->glast[k] = -1;
+    }
     for (int g = 0; g + 1 < ng; g++) {
         v->goff[g] = ne;
         for (int k = 0; k < v->nterms; k++) {
             double y0 = term_mu_ideal(&v->terms[k], gx[g]), y1 = term_mu_ideal(&v->terms[k], gx[g + 1]);
             if (y0 == 0.0 && y1 == 0.0)
                 continue;
+            if (g < v->gfirst[k])
+                v->gfirst[k] = g;
+            v->glast[k] = g;
             v->gk[ne] = k;
             v->gy0[ne] = y0;
             v->gy1[ne] = y1;
@@ -366,7 +389,7 @@ int fz_engine_finish(fz_engine *e)
         /* deg, then the centroid grid (grid_build): ng <= 4 nterms + 2 points,
          * at most nterms entries an interval */
         size_t nt = (size_t)v->nterms, ngm = v->nterms <= FZ_GRID_MAXT ? 4 * nt + 2 : 0, ne = ngm * nt;
-        v->deg = rtg_calloc(nt + 1 + ngm + 2 * ne + (ngm + 1 + ne + 1) / 2 + 1, sizeof(double));
+        v->deg = rtg_calloc(nt + 1 + ngm + 2 * ne + (ngm + 1 + ne + 1) / 2 + 1 + nt, sizeof(double));
         if (!v->deg)
             return -1;
         v->gx = v->deg + nt + 1;
@@ -374,6 +397,8 @@ int fz_engine_finish(fz_engine *e)
         v->gy1 = v->gy0 + ne;
         v->goff = (int *)(void *)(v->gy1 + ne);
         v->gk = v->goff + ngm + 1;
+        v->gfirst = v->gk + ne;
+        v->glast = v->gfirst + nt;
         grid_build(v);
         v->previous = NAN;
         /* breakpoints: range ends; per term its parameters and two clip
@@ -1238,7 +1263,16 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
 {
     double A = 0.0, M = 0.0, *ya = e->ya, *yb = e->yb;
     const int clip = impl != FZ_OP_PRODUCT;
-    for (int g = 0; g + 1 < v->ng; g++) {
+    /* only the intervals where an active term is not 0 (the others add nothing) */
+    int g_lo = v->ng, g_hi = -1;
+    for (int k = 0; k < v->nterms; k++)
+        if (v->deg[k] > 0.0) {
+            if (v->gfirst[k] < g_lo)
+                g_lo = v->gfirst[k];
+            if (v->glast[k] > g_hi)
+                g_hi = v->glast[k];
+        }
+    for (int g = g_lo; g <= g_hi && g + 1 < v->ng; g++) {
         double y0[FZ_GRID_MAXT], y1[FZ_GRID_MAXT], d[FZ_GRID_MAXT], ts[FZ_GRID_MAXT + 2];
         int m = 0, nt = 0;
         for (int q = v->goff[g]; q < v->goff[g + 1]; q++) {

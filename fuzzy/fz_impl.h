@@ -67,6 +67,7 @@ typedef struct fz_var {
     int grid_ok, ng;
     double *gx, *gy0, *gy1;
     int *goff, *gk;
+    int *gfirst, *glast; /* [nterms]: the first and last interval where term k is not 0 (none: ng, -1) */
 } fz_var;
 #define FZ_GRID_MAXT 32
 
