@@ -372,6 +372,80 @@ static void grid_build(fz_var *v)
     v->grid_ok = 1;
 }
 
+/* Which rule blocks are tables (fz_block.table): their rules are found from
+ * the two inputs' terms that are not 0 instead of by the rule masks (when
+ * the rules fill at least half the table). A rule
+ * there is "A is a and B is b" (either order: min and product commute) with
+ * one consequent without hedges; the block's degrees per output term are
+ * the largest over its rules in any order, so the table gives the same
+ * results as the walk over the rules. Returns 0, or -1 out of memory. */
+static int table_rule(const fz_rule *ru, int *va, int *ta, int *vb, int *tb)
+{
+    if (ru->nante != 3 || ru->chain != FZ_N_AND || ru->ncons != 1 || ru->cons[0].nhedge)
+        return 0;
+    const fz_node *n = ru->ante;
+    if (n[0].kind != FZ_N_PROP || n[1].kind != FZ_N_PROP || n[0].prop.nhedge || n[1].prop.nhedge ||
+        n[0].prop.term < 0 || n[1].prop.term < 0)
+        return 0;
+    *va = n[0].prop.var, *ta = n[0].prop.term, *vb = n[1].prop.var, *tb = n[1].prop.term;
+    return *va != *vb;
+}
+
+static int table_blocks(fz_engine *e)
+{
+    size_t need = 0;
+    for (int b = 0; b < e->nblocks; b++) {
+        fz_block *bl = &e->blocks[b];
+        bl->table = 0;
+        bl->gtab = NULL;
+        int va = 0, ta = 0, vb = 0, tb = 0, ok = bl->nrules > 0 && !e->no_table;
+        for (int r = 0; r < bl->nrules && ok; r++) {
+            ok = table_rule(&bl->rules[r], &va, &ta, &vb, &tb);
+            if (ok && r == 0) {
+                bl->ga = va;
+                bl->gb = vb;
+            }
+            ok = ok && ((va == bl->ga && vb == bl->gb) || (va == bl->gb && vb == bl->ga));
+        }
+        /* dense tables only: a sparse one would visit more empty cells than rules */
+        if (ok && 2 * bl->nrules >= e->in[bl->ga].nterms * e->in[bl->gb].nterms) {
+            bl->table = 1;
+            bl->ntb = e->in[bl->gb].nterms;
+            need += (size_t)e->in[bl->ga].nterms * (size_t)bl->ntb;
+        }
+    }
+    rtg_free(e->tables);
+    e->tables = NULL;
+    if (!need)
+        return 0;
+    e->tables = rtg_malloc(need * sizeof(int));
+    if (!e->tables)
+        return -1;
+    int *t = e->tables;
+    for (int b = 0; b < e->nblocks; b++) {
+        fz_block *bl = &e->blocks[b];
+        if (!bl->table)
+            continue;
+        size_t n = (size_t)e->in[bl->ga].nterms * (size_t)bl->ntb;
+        bl->gtab = t;
+        t += n;
+        for (size_t q = 0; q < n; q++)
+            bl->gtab[q] = -1;
+        for (int r = 0; r < bl->nrules; r++) {
+            int va = 0, ta = 0, vb = 0, tb = 0;
+            table_rule(&bl->rules[r], &va, &ta, &vb, &tb);
+            int a = va == bl->ga ? ta : tb, c = va == bl->ga ? tb : ta;
+            int *cell = &bl->gtab[(size_t)a * bl->ntb + c];
+            if (*cell >= 0) {
+                bl->table = 0; /* (a, b) twice: the walk over the rules */
+                break;
+            }
+            *cell = r;
+        }
+    }
+    return 0;
+}
+
 int fz_engine_finish(fz_engine *e)
 {
     int maxb = 2;
@@ -439,7 +513,7 @@ int fz_engine_finish(fz_engine *e)
     size_t nmask = (size_t)nw * ((size_t)nterms_in + 1);
     rtg_free(e->stack);
     e->stack = rtg_malloc((size_t)maxn * sizeof(double) + nmask * sizeof(unsigned long long) +
-                          (size_t)maxt * sizeof(int));
+                          ((size_t)maxt + (size_t)nterms_in + 2 * (size_t)e->nin + 1) * sizeof(int));
     if (!e->stack)
         return -1;
     e->stack_cap = maxn;
@@ -447,7 +521,15 @@ int fz_engine_finish(fz_engine *e)
     e->use = (unsigned long long *)(void *)(e->stack + maxn);
     e->live = e->use + (size_t)nw * nterms_in;
     e->act = (int *)(void *)(e->live + nw);
+    e->nzk = e->act + maxt;
+    e->nzoff = e->nzk + nterms_in;
+    e->nnz = e->nzoff + e->nin;
+    for (int i = 0, off = 0; i < e->nin; off += e->in[i].nterms, i++)
+        e->nzoff[i] = off;
+    if (table_blocks(e))
+        return -1;
     memset(e->use, 0, nmask * sizeof(unsigned long long));
+    e->masked = 0;
     int g = 0;
     for (int b = 0; b < e->nblocks; b++)
         for (int r = 0; r < e->blocks[b].nrules; r++, g++) {
@@ -459,8 +541,9 @@ int fz_engine_finish(fz_engine *e)
                     simple = 0;
             }
             ru->simple = simple;
-            if (!simple)
-                continue;
+            if (!simple || e->blocks[b].table)
+                continue; /* (a table block finds its rules by the terms that are not 0) */
+            e->masked = 1;
             unsigned long long bit = 1ull << (g % 64);
             for (int a = 0; a < ru->nante; a++) {
                 const fz_node *nd = &ru->ante[a];
@@ -514,6 +597,7 @@ void fz_engine_destroy_parts(fz_engine *e)
     rtg_free(e->ya);
     rtg_free(e->yb);
     rtg_free(e->stack);
+    rtg_free(e->tables);
     rtg_free(e->source);
 }
 
@@ -1470,16 +1554,27 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             bad = 1;
         if (v->lock_range)
             x = x < v->min ? v->min : x > v->max ? v->max : x;
+        int *nz = e->nzk + off, n = 0;
+        const int list = e->tables != NULL, masked = e->masked; /* table blocks' lists, other blocks' masks */
         for (int k = 0; k < v->nterms; k++) {
             const fz_term *t = &v->terms[k];
             double mu = !v->enabled || x < t->s0 || x > t->s1 ? 0.0 : term_mu_tol(t, x);
             v->mu_in[k] = mu;
             if (mu == 0.0) {
-                const unsigned long long *u = e->use + (size_t)(off + k) * nw;
-                for (int w = 0; w < nw; w++)
-                    live[w] |= u[w];
+                if (masked) {
+                    const unsigned long long *u = e->use + (size_t)(off + k) * nw;
+                    live[0] |= u[0]; /* (nw >= 1; two words cover 128 rules) */
+                    if (nw > 1) {
+                        live[1] |= u[1];
+                        for (int w = 2; w < nw; w++)
+                            live[w] |= u[w];
+                    }
+                }
+            } else if (list) {
+                nz[n++] = k;
             }
         }
+        e->nnz[i] = n;
     }
     for (int w = 0; w < nw; w++)
         live[w] = ~live[w];
@@ -1502,6 +1597,34 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
         const fz_block *bl = &e->blocks[b];
         if (!bl->enabled)
             continue;
+        if (bl->table) {
+            /* the rules of the terms not 0 of its two inputs (table_blocks) */
+            const fz_var *va = &e->in[bl->ga], *vb = &e->in[bl->gb];
+            const int *za = e->nzk + e->nzoff[bl->ga], *zb = e->nzk + e->nzoff[bl->gb];
+            for (int ia = 0; ia < e->nnz[bl->ga]; ia++) {
+                const double ma = va->mu_in[za[ia]];
+                const int *row = bl->gtab + (size_t)za[ia] * bl->ntb;
+                for (int ib = 0; ib < e->nnz[bl->gb]; ib++) {
+                    int r = row[zb[ib]];
+                    if (r < 0)
+                        continue;
+                    const fz_rule *ru = &bl->rules[r];
+                    const double mb = vb->mu_in[zb[ib]];
+                    double d = bl->conj == FZ_OP_PRODUCT ? ma * mb : (ma < mb ? ma : mb);
+                    d *= ru->weight;
+                    if (!(d >= FZ_MACHEPS))
+                        continue;
+                    e->nfired++;
+                    fz_var *v = &e->out[ru->cons[0].var];
+                    if (!v->enabled)
+                        continue;
+                    v->fired = 1;
+                    if (d > v->deg[ru->cons[0].term])
+                        v->deg[ru->cons[0].term] = d;
+                }
+            }
+            continue;
+        }
         /* the block's live rules in order: the set bits of live in [g0, g0 + nrules) */
         const int g1 = g0 + bl->nrules;
         for (int w = g0 / 64; w * 64 < g1; w++) {

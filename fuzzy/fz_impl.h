@@ -107,6 +107,12 @@ typedef struct fz_block {
     fz_op conj, disj, impl;
     int nrules;
     fz_rule *rules;
+    /* (fz_engine_finish) a table block: every rule "if A is a and B is b then
+     * O is o" (simple, two propositions on the same two inputs ga, gb, one
+     * consequent without hedges), each (a, b) at most once: gtab[a * ntb + b]
+     * is its rule (-1: none), in the engine's table allocation */
+    int table, ga, gb, ntb;
+    int *gtab;
 } fz_block;
 
 struct fz_engine {
@@ -137,7 +143,12 @@ struct fz_engine {
     unsigned long long *use;     /* [sum of input terms][nw]: simple rules naming input term (i, k) */
     unsigned long long *live;    /* [nw] scratch */
     int *act;                    /* [max output terms] scratch: active output terms */
+    int *nzk;                    /* [sum of input terms] scratch: each input's terms not 0, from nzoff[i] */
+    int *nzoff, *nnz;            /* [nin] */
+    int *tables;                 /* the table blocks' gtab (one allocation) */
+    int masked;                  /* some simple rule outside a table block (use[] is not all 0) */
     int no_grid;                 /* 1: the exact centroid never takes the grid (tests compare the two) */
+    int no_table;                /* 1 (then fz_engine_finish again): no table blocks (tests compare the two) */
 };
 
 /* engine.c */

@@ -575,6 +575,79 @@ int main(void)
         printf("21 grid centroid vs general walk, 60 000 inferences: %.3g of the range\n", worst);
         CHECK(worst <= 1e-12, "21 grid centroid off by %.3g of the range", worst);
     }
+    /* 22. table blocks (engine.c table_blocks: every rule "A is a and B is b"
+     * on the same two inputs, the table at least half full) against the walk
+     * over the rule masks (no_table): a full 5x5 table with random weights,
+     * one rule written B-first, a sparse block and a three-proposition block
+     * beside it (both walked), min and product conjunction; 20 000 inputs
+     * each, a quarter of them on a vertex: the same outputs bit for bit and
+     * the same number of rules fired */
+    for (int conj = 0; conj < 2; conj++) {
+        static const char *const tn[5] = {"NB", "NS", "ZE", "PS", "PB"};
+        static const double vx[5] = {-1.0, -0.4, 0.0, 0.3, 1.0};
+        char txt[12000], *q = txt;
+        q += sprintf(q, "Engine: case22\n");
+        const char *iv[3] = {"a", "b", "c"};
+        for (int i = 0; i < 3; i++) {
+            q += sprintf(q, "InputVariable: %s\n  enabled: true\n  range: -1 1\n  lock-range: true\n", iv[i]);
+            q += sprintf(q, "  term: NB Trapezoid -inf -inf -1.000 -0.400\n");
+            for (int k = 1; k < 4; k++)
+                q += sprintf(q, "  term: %s Triangle %.3f %.3f %.3f\n", tn[k], vx[k - 1], vx[k], vx[k + 1]);
+            q += sprintf(q, "  term: PB Trapezoid 0.300 1.000 inf inf\n");
+        }
+        for (int o = 0; o < 2; o++) {
+            q += sprintf(q, "OutputVariable: o%d\n  enabled: true\n  range: -1 1\n  lock-range: false\n", o);
+            q += sprintf(q, "  aggregation: Maximum\n  defuzzifier: Centroid 100\n  default: 0\n");
+            for (int k = 0; k < 5; k++)
+                q += sprintf(q, "  term: %s Triangle %.3f %.3f %.3f\n", tn[k], vx[k] - 0.5, vx[k], vx[k] + 0.5);
+        }
+        unsigned long long sd = 7 + (unsigned long long)conj;
+        q += sprintf(q, "RuleBlock: full\n  enabled: true\n  conjunction: %s\n  disjunction: Maximum\n"
+                        "  implication: Minimum\n  activation: General\n", conj ? "AlgebraicProduct" : "Minimum");
+        for (int ka = 0; ka < 5; ka++)
+            for (int kb = 0; kb < 5; kb++) {
+                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
+                double wgt = 0.2 + 0.8 * (double)(sd >> 11) / 9007199254740992.0;
+                if (ka == 1 && kb == 3)
+                    q += sprintf(q, "  rule: if b is %s and a is %s then o0 is %s with %.4f\n", tn[kb], tn[ka],
+                                 tn[(ka + kb) % 5], wgt);
+                else
+                    q += sprintf(q, "  rule: if a is %s and b is %s then o0 is %s with %.4f\n", tn[ka], tn[kb],
+                                 tn[(ka * 3 + kb) % 5], wgt);
+            }
+        q += sprintf(q, "RuleBlock: sparse\n  enabled: true\n  conjunction: Minimum\n  disjunction: Maximum\n"
+                        "  implication: Minimum\n  activation: General\n");
+        for (int k = 0; k < 5; k++)
+            q += sprintf(q, "  rule: if a is %s and c is %s then o1 is %s\n", tn[k], tn[4 - k], tn[k]);
+        q += sprintf(q, "  rule: if a is ZE and b is ZE and c is PS then o1 is PB\n");
+        fz_engine *t = fz_engine_parse(txt, "case22");
+        fz_engine *w = fz_engine_parse(txt, "case22");
+        CHECK(fz_engine_status(t) == FZ_OK && fz_engine_status(w) == FZ_OK, "22 parse: %s", fz_engine_error(t));
+        w->no_table = 1;
+        CHECK(fz_engine_finish(w) == 0, "22 finish");
+        CHECK(t->blocks[0].table && !t->blocks[1].table && !w->blocks[0].table, "22 the full block is a table");
+        int same = 1, nf_same = 1;
+        for (int k = 0; k < 20000 && t->blocks[0].table; k++) {
+            double in[3], o1[2], o2[2];
+            for (int i = 0; i < 3; i++) {
+                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
+                double u = (double)(sd >> 11) / 9007199254740992.0;
+                in[i] = k % 4 == 0 ? vx[(int)(u * 5) % 5] : -1.1 + 2.2 * u;
+            }
+            fz_engine_process(t, in, o1);
+            fz_engine_process(w, in, o2);
+            for (int j = 0; j < 2; j++)
+                if (memcmp(&o1[j], &o2[j], sizeof(double)))
+                    same = 0;
+            if (fz_engine_nfired(t) != fz_engine_nfired(w))
+                nf_same = 0;
+        }
+        CHECK(same && nf_same, "22 conj %d: table and rule walk differ (outputs %d, nfired %d)", conj, same, nf_same);
+        printf("22 table block vs rule walk, conjunction %s: %s\n", conj ? "product" : "min",
+               same && nf_same ? "identical" : "DIFFER");
+        fz_engine_free(t);
+        fz_engine_free(w);
+    }
     fz_engine_free(NULL);
     printf("%s (%d failures)\n", failures ? "FAILED" : "passed", failures);
     return failures ? 1 : 0;
