@@ -182,43 +182,34 @@ static inline double term_mu_tol(const fz_term *t, double x)
     const double *p = t->p, h = t->height;
     if (isnan(x))
         return NAN;
+    /* The tolerant comparisons, each as one subtraction against FZ_MACHEPS
+     * (fabs(a - b) is the exact |b - a|; the breakpoints are ordered,
+     * fz_term_check; +-inf vertices give +-inf differences):
+     *   lt(x, p) <=> p - x >= eps,  gt(x, p) <=> x - p >= eps,
+     *   eq(x, p) <=> |x - p| < eps, le(x, p) <=> x - p < eps. */
     switch (t->kind) {
-    case FZ_TRIANGLE:
-        /* at least the tolerance away from the vertices around x, every
-         * tolerant comparison below decides as the plain one: the same
-         * formula, without them (the breakpoints are ordered: fz_term_check) */
-        if (x - p[0] >= FZ_MACHEPS && p[1] - x >= FZ_MACHEPS)
-            return p[0] == -INFINITY ? h : h * (x - p[0]) / (p[1] - p[0]);
-        if (x - p[1] >= FZ_MACHEPS && p[2] - x >= FZ_MACHEPS)
-            return p[2] == INFINITY ? h : h * (p[2] - x) / (p[2] - p[1]);
-        if (lt(x, p[0]) || gt(x, p[2]))
+    case FZ_TRIANGLE: {
+        if (p[0] - x >= FZ_MACHEPS || x - p[2] >= FZ_MACHEPS)
             return 0.0;
-        if (eq(x, p[1]))
+        const double d1 = x - p[1];
+        if (fabs(d1) < FZ_MACHEPS)
             return h;
-        if (lt(x, p[1]))
+        if (d1 < 0.0)
             return p[0] == -INFINITY ? h : h * (x - p[0]) / (p[1] - p[0]);
         return p[2] == INFINITY ? h : h * (p[2] - x) / (p[2] - p[1]);
+    }
     case FZ_TRAPEZOID:
-        /* the plateau and the flanks, away from the vertices (as Triangle's) */
-        if (x - p[1] >= FZ_MACHEPS && p[2] - x >= FZ_MACHEPS)
-            return h;
-        if (x - p[0] >= FZ_MACHEPS && p[1] - x >= FZ_MACHEPS) {
-            double v = (x - p[0]) / (p[1] - p[0]);
-            return h * (v < 1.0 ? v : 1.0);
-        }
-        if (x - p[2] >= FZ_MACHEPS && p[3] - x >= FZ_MACHEPS)
-            return p[3] == INFINITY ? h : h * (p[3] - x) / (p[3] - p[2]);
-        if (lt(x, p[0]) || gt(x, p[3]))
+        if (p[0] - x >= FZ_MACHEPS || x - p[3] >= FZ_MACHEPS)
             return 0.0;
-        if (lt(x, p[1])) {
+        if (p[1] - x >= FZ_MACHEPS) {
             if (p[0] == -INFINITY)
                 return h;
             double v = (x - p[0]) / (p[1] - p[0]);
             return h * (v < 1.0 ? v : 1.0);
         }
-        if (le(x, p[2]))
+        if (x - p[2] < FZ_MACHEPS)
             return h;
-        if (lt(x, p[3]))
+        if (p[3] - x >= FZ_MACHEPS)
             return p[3] == INFINITY ? h : h * (p[3] - x) / (p[3] - p[2]);
         return p[3] == INFINITY ? h : 0.0;
     case FZ_RAMP:
