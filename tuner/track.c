@@ -294,19 +294,22 @@ void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *
         v_T = r->vT[k] + r->aT[k] * s;
         L = r->l[k] + r->vl[k] * s + 0.5 * r->al[k] * s * s;
         v_L = r->vl[k] + r->al[k] * s;
-        /* swing: binary search, cubic Hermite */
+        /* swing: cubic Hermite on the sample bracket ts[lo] <= t < ts[lo + 1]
+         * (unique: ts is non-decreasing), found from the index the sample
+         * spacing suggests (plan_trajectory's are nearly even) */
         int lo = 0, hi = r->ns - 1;
         if (t >= r->ts[hi]) {
             r_x = r->rx[hi];
             v_r = r->vrx[hi];
         } else {
-            while (hi - lo > 1) {
-                int mid = (lo + hi) / 2;
-                if (r->ts[mid] <= t)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
+            lo = (int)(t / r->ts[hi] * (double)hi);
+            if (lo > hi - 1)
+                lo = hi - 1;
+            while (lo > 0 && r->ts[lo] > t)
+                lo--;
+            while (lo + 1 < hi && r->ts[lo + 1] <= t)
+                lo++;
+            hi = lo + 1;
             double h = r->ts[hi] - r->ts[lo], u = (t - r->ts[lo]) / h;
             double y0 = r->rx[lo], y1 = r->rx[hi], m0 = r->vrx[lo] * h, m1 = r->vrx[hi] * h;
             double u2 = u * u, u3 = u2 * u;
