@@ -220,6 +220,7 @@ static void ipopt_opt_note(const char *cmd)
  * full disk, /dev/full or a closed pipe is exit 1 with a message, never 0. */
 int main(int argc, char **argv)
 {
+    rtg_malloc_tune();
     int code = run(argc, argv);
     char err[256];
     if (rtg_out_close_stdout(err, sizeof err) != RTG_OK) {

@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "plan.h"
+#include "rtg_util.h"
 
 #ifndef RTG_SOURCE_DIR
 #define RTG_SOURCE_DIR "."
@@ -120,6 +121,7 @@ static int bench_method(const plan_spec *s10, const plan_spec *s95, int reps, mr
 
 int main(int argc, char **argv)
 {
+    rtg_malloc_tune(); /* (as rtg's main) */
     const char *path = argc > 1 ? argv[1] : RTG_SOURCE_DIR "/cases/ch7.ini";
     int reps = argc > 2 ? atoi(argv[2]) : 7;
     int nb = argc > 3 ? atoi(argv[3]) : 100;

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rtg_util.h"
 #include "tune.h"
 
 typedef struct job {
@@ -33,6 +34,7 @@ static void fly_one(void *user, int i, int slot)
 
 int main(int argc, char **argv)
 {
+    rtg_malloc_tune(); /* (as rtg's main) */
     const char *pos[4] = {0};
     int npos = 0, nth = 2, nset = 0;
     const char *sets[32];

@@ -13,6 +13,9 @@
  * codes.) Not thread-safe in the fault-injection build's counting; the
  * production build adds nothing to malloc. */
 #include <stdlib.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <string.h>
 
 #include "rtg_util.h"
@@ -82,5 +85,13 @@ int rtg_fault_point(const char *name)
 #else
     (void)name;
     return 0;
+#endif
+}
+
+void rtg_malloc_tune(void)
+{
+#if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD)
+    mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 128 * 1024 * 1024);
 #endif
 }

@@ -33,6 +33,14 @@ void rtg_free(void *p);
  * ("nlopt": the tuner hands NLopt an empty box, which NLopt itself
  * rejects); always 0 in a production build. */
 int rtg_fault_point(const char *name);
+/* For a program's main (the rtg front end, the benchmarks): glibc's malloc
+ * keeps large blocks (to 64 MB) in the heap instead of mapping and
+ * unmapping them, and returns free memory at the top only above 128 MB.
+ * Ipopt's MUMPS allocates its workspace afresh at every solve; mapped
+ * anew each time it costs a page fault a page (a warm-started plan:
+ * 9,600 -> 2,500 page faults and 11% of the CPU over 60 moves). A no-op
+ * where mallopt is not glibc's. */
+void rtg_malloc_tune(void);
 
 /* ------------------------------------------------------------------ */
 /* Clock and statistics (util/util.c)                                  */
