@@ -204,6 +204,57 @@ static int planar_rhs(const crane_params *p, const double *x, const double *u, d
     return 0;
 }
 
+/* The derivatives of planar_rhs's r_x'' = s A, s = w^2 / l^2, with
+ * N = l'^2 r^3 - 2 l' r' l r^2 + r'^2 l^2 r (the Coriolis numerator):
+ *   dA/dl  = g r l / w^3 + l'' r (w^2 - 2 l^2) / w^4 - N_l / w^4 + 4 l N / w^6
+ *   dA/dr  = -g l^2 / w^3 + l'' l (w^2 + 2 r^2) / w^4 - N_r / w^4 - 4 r N / w^6
+ *   dA/dl' = -N_l' / w^4,  dA/dr' = -D_r - N_r' / w^4,
+ *   dA/dx_v'' = dA/dx_T'' = -1,  dA/dl'' = l r / w^2,
+ *   ds/dl = 2 r^2 / l^3,  ds/dr = -2 r / l^2  (tests/test_model.c plane
+ * checks them against the generated Jacobian). */
+int crane_rhs_jac_plane(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+                        double xdot[CRANE_NX], double *J, double *Ju)
+{
+    if (!planar_state(p, x, u) || p->F_s[0] != 0.0)
+        return -1;
+    double xd[CRANE_NX];
+    if (planar_rhs(p, x, u, xd))
+        return 1;
+    if (xdot)
+        memcpy(xdot, xd, sizeof xd);
+    const double l = x[CRANE_L], r = x[CRANE_R_X], ld = x[CRANE_RATE(CRANE_L)], rd = x[CRANE_RATE(CRANE_R_X)];
+    const double l2 = l * l, w2 = l2 - r * r, w = sqrt(w2), iw2 = 1.0 / w2, iw4 = iw2 * iw2, iw3 = iw2 / w;
+    const double ul = u[CRANE_L], g = p->g;
+    const double N = ld * ld * r * r * r - 2.0 * ld * rd * l * r * r + rd * rd * l2 * r;
+    const double N_l = -2.0 * ld * rd * r * r + 2.0 * rd * rd * l * r;
+    const double N_r = 3.0 * ld * ld * r * r - 4.0 * ld * rd * l * r + rd * rd * l2;
+    const double N_ld = 2.0 * ld * r * r * r - 2.0 * rd * l * r * r;
+    const double N_rd = -2.0 * ld * l * r * r + 2.0 * rd * l2 * r;
+    const double A = -p->D_r * rd - g * r / w - u[CRANE_X_V] - u[CRANE_X_T] + ul * l * r * iw2 - N * iw4;
+    const double s = w2 / l2, s_l = 2.0 * r * r / (l2 * l), s_r = -2.0 * r / l2;
+    const double A_l = g * r * l * iw3 + ul * r * (w2 - 2.0 * l2) * iw4 - N_l * iw4 + 4.0 * l * N * iw4 * iw2;
+    const double A_r = -g * l2 * iw3 + ul * l * (w2 + 2.0 * r * r) * iw4 - N_r * iw4 - 4.0 * r * N * iw4 * iw2;
+    const int rr = CRANE_RATE(CRANE_R_X);
+    if (J) {
+        memset(J, 0, CRANE_NX * CRANE_NX * sizeof(double));
+        for (int i = 0; i < CRANE_NQ; i++)
+            J[i * CRANE_NX + CRANE_NQ + i] = 1.0;
+        J[rr * CRANE_NX + CRANE_L] = s_l * A + s * A_l;
+        J[rr * CRANE_NX + CRANE_R_X] = s_r * A + s * A_r;
+        J[rr * CRANE_NX + CRANE_RATE(CRANE_L)] = -s * N_ld * iw4;
+        J[rr * CRANE_NX + rr] = s * (-p->D_r - N_rd * iw4);
+    }
+    if (Ju) {
+        memset(Ju, 0, CRANE_NX * CRANE_NU * sizeof(double));
+        for (int k = 0; k < CRANE_NU; k++)
+            Ju[(CRANE_NQ + k) * CRANE_NU + k] = 1.0;
+        Ju[rr * CRANE_NU + CRANE_X_V] = -s;
+        Ju[rr * CRANE_NU + CRANE_X_T] = -s;
+        Ju[rr * CRANE_NU + CRANE_L] = s * l * r * iw2;
+    }
+    return 0;
+}
+
 int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
               double xdot[CRANE_NX])
 {

@@ -205,6 +205,16 @@ int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CR
  * (row major). Either may be NULL. */
 int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
                   double xdot[CRANE_NX], double *J, double *Ju);
+/* crane_rhs_jac's in-plane block, closed form, in the planar state (theta_v,
+ * r_y, theta_s and their rates 0, u_y_v = u_theta_v = 0, no force on the
+ * spreader): xdot as crane_rhs; of J and Ju the rows and columns of x_v,
+ * x_T, l, r_x and their rates (the entries that couple
+ * them; every other entry is 0, not the out-of-plane pendulum's). For
+ * callers that integrate only in-plane states (the planner's RK4 with
+ * sensitivities). Returns 0; 1 outside the domain; -1 when (x, u, p) is not
+ * planar (call crane_rhs_jac). */
+int crane_rhs_jac_plane(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
+                        double xdot[CRANE_NX], double *J, double *Ju);
 /* Parameters with exact sensitivities: d xdot / d par, J[i*CRANE_NPAR + k]
  * (the damping enters the free accelerations linearly: M^-1 db/dD). */
 enum { CRANE_PAR_D_R = 0, CRANE_PAR_D_ALPHA, CRANE_PAR_D_THETA, CRANE_NPAR };

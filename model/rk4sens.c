@@ -63,8 +63,16 @@ crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, co
     int red[CRANE_NX];
     for (int i = 0; i < CRANE_NX; i++)
         red[i] = -1;
-    for (int a = 0; a < na; a++)
+    /* every active state in the plane (x_v, x_T, l, r_x and rates): the
+     * in-plane Jacobian block suffices (crane_rhs_jac_plane, where the state
+     * is planar) */
+    int in_plane = 1;
+    for (int a = 0; a < na; a++) {
         red[A[a]] = a;
+        int q = A[a] % CRANE_NQ;
+        if (q != CRANE_X_V && q != CRANE_X_T && q != CRANE_L && q != CRANE_R_X)
+            in_plane = 0;
+    }
     /* column setup */
     int ucol[MAXS];
     double dhc[MAXS];
@@ -112,7 +120,10 @@ crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, co
                 for (int a = 0; a < na; a++)
                     for (int j = 0; j < ns; j++)
                         dy[a][j] = Sx[a][j] + (s > 0 ? cst[s] * (h * dk[a][j] + dhc[j] * k[s - 1][A[a]]) : 0.0);
-                if (crane_rhs_jac(p, y, u, k[s], J, Ju))
+                int jr = in_plane ? crane_rhs_jac_plane(p, y, u, k[s], J, Ju) : -1;
+                if (jr < 0)
+                    jr = crane_rhs_jac(p, y, u, k[s], J, Ju);
+                if (jr)
                     return CRANE_ERR_SOLVER;
                 stage_sens(na, A, ns, ucol, J, Ju, dy, dk);
                 for (int a = 0; a < na; a++)
