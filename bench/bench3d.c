@@ -156,7 +156,7 @@ static fz_engine *load_fll(const char *path, char *err, size_t errlen)
     if (!e || fz_engine_status(e) != FZ_OK) {
         snprintf(err, errlen, "%s", e ? fz_engine_error(e) : "out of memory");
     } else if (!tune_is_tracking(e, why, sizeof why)) {
-        snprintf(err, errlen, "%s: not a tracking controller: %s", path, why);
+        snprintf(err, errlen, "%s: %s", path, why);
     } else {
         return e;
     }
