@@ -11,13 +11,16 @@
  *       [tune] plan margins (plan_margin, plan_margin_hoist,
  *       plan_margin_gantry), T_opt at the limits. Prints every flight and
  *       the worst figures.
- *   test_track3d symmetry CASE FLL
- *       a gantry-only move (y_v: 10 m, trolley still) flown by the 3D
- *       controller against the trolley-only move over 10 m with the
- *       trolley at the gantry's limits flown by the 2D controller
- *       (tune_fly): the same landing time to 1%, eps of both <= 5 mm and
- *       their difference <= 2 mm (the physics of the two directions differ
- *       only through the spreader's shape, a and b).
+ *   test_track3d symmetry CASE FLL [MARGIN]
+ *       a gantry-only move (y_v: 24 m, trolley still; the gantry's time,
+ *       not the hoist's, sets T) flown by the 3D controller against the
+ *       trolley-only move over 24 m with the trolley at the gantry's limits
+ *       flown by the 2D controller (tune_fly), both references planned at
+ *       MARGIN (1) of the moving axis's limits, on the nominal plant, D_r
+ *       x0.6 and a 5 cm start swing against the move (mirrored): the same
+ *       landing time to 1%, eps_y of the one = -eps_x of the other to 1 mm
+ *       (measured: 0.12 mm on D_r x0.6, where both miss by 112 mm), the
+ *       gantry-only move's eps_x <= 1 mm and skew <= 0.01 deg.
  *   test_track3d planar CASE FLL
  *       the case's planar move flown by the 3D controller (full model)
  *       and by the 2D one (planar model): the same landing to 0.5 mm and
