@@ -790,7 +790,9 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     memcpy(task.x0, sp->x0, sizeof task.x0);
     task.target = sp->target;
     task.landing_tolerance = sp->landing_tolerance;
-    fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T};
+    task.target_y = sp->x0[CRANE_Y_V];
+    task.target_theta = sp->x0[CRANE_THETA_V];
+    fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T, NULL};
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
     tune_ref_free(c.cur);
@@ -821,6 +823,7 @@ tune_result tune_setup_from_case(crane_case *c, tune_setup *s)
     s->fly = to.fly;
     s->plan_margin = to.plan_margin;
     s->plan_margin_hoist = to.plan_margin_hoist;
+    s->plan_margin_gantry = to.plan_margin_gantry;
     return TUNE_OK;
 }
 
@@ -878,6 +881,8 @@ tune_result tune_fly_move(const tune_setup *s, double d0, fz_engine *e, const fz
                               "(outputs dT dS dl): %s", why);
         return TUNE_ERR_INPUT;
     }
+    if (plan_is_3d(&s->spec)) /* issue 17: the 3D controller (track3d.c) */
+        return tune_fly_move3d(s, d0, e, pl, fn, user, res, plan_s, err, errlen);
     double t0 = rtg_now_s();
     tune_ref *ref = NULL;
     tune_result q = tune_setup_ref(s, d0, opt, &ref, err, errlen);

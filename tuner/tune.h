@@ -141,6 +141,89 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
                      fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err, size_t errlen);
 
 /* ------------------------------------------------------------------ */
+/* 3D moves (issue 17): gantry X, Y, yaw, trolley and hoist            */
+/* ------------------------------------------------------------------ */
+/* A 3D reference: the plan's accelerations of all five motored axes in
+ * closed form, the swing in both directions and the skew sampled densely
+ * (plan_trajectory) and interpolated; after T held, the hoist creeping on
+ * as tune_ref's. From a solved plan (2D or 3D); the plan may be freed
+ * afterwards. See track3d.c. */
+typedef struct tune_ref3 tune_ref3;
+tune_result tune_ref3_create(plan *p, tune_ref3 **out, char *err, size_t errlen);
+/* [tune] plan_margin_gantry of a case (default 1, in (0, 1]): the 3D references are planned at
+ * that fraction of the gantry's (X, Y, yaw) acceleration and speed limits, the trolley's and
+ * the hoist's at [tune] plan_margin and plan_margin_hoist. Errors land on the case; returns
+ * TUNE_OK or TUNE_ERR_INPUT. */
+tune_result tune3d_margin_from_case(crane_case *c, double *margin_gantry);
+/* Plan spec's move at its limits (the time optimum) and make its reference. */
+tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, size_t errlen);
+/* The same planned with reduced limits (tune_ref_plan_margin): the
+ * trolley's, the hoist's and the gantry's (X, Y and yaw) acceleration and
+ * speed limits times the margins (each in (0, 1]); the loop saturates at
+ * spec's. T_true: the move planned at spec's limits too (when a margin < 1). */
+tune_result tune_ref3_plan_margin(const plan_spec *spec, double m_trolley, double m_hoist, double m_gantry,
+                                  tune_ref3 **out, char *err, size_t errlen);
+void tune_ref3_free(tune_ref3 *r);
+double tune_ref3_T(const tune_ref3 *r);
+double tune_ref3_T_true(const tune_ref3 *r); /* T of tune_ref3_plan; NaN from tune_ref3_create */
+const plan_spec *tune_ref3_spec(const tune_ref3 *r);
+/* At t: motored positions q[CRANE_NU] and rates v[CRANE_NU] (CRANE_X_V ..
+ * CRANE_L), sw[6] = r_x, r_y, theta_s and their rates, the planned spreader
+ * ps[3] (global X, Y, height). Any output may be NULL. */
+void tune_ref3_eval(const tune_ref3 *r, double t, double q[CRANE_NU], double v[CRANE_NU], double sw[6],
+                    double ps[3]);
+/* Fly ref with tracking controller e (the 2D rule base: trolley, hoist)
+ * and e_gantry (the gantry's X and Y and the yaw's, by symmetry the same
+ * structure scaled by their limits; NULL: e) on plant pl
+ * (NULL: the model) through fz_flight on the full model (fz_task.full).
+ * res gets eps_m, eps_y_m, skew_rad (against the plan's end heading),
+ * within3 (0.24 deg). Options damp_adapt, camera_delay_max, replan must be
+ * 0. Returns as tune_fly. Thread safe for distinct engines. */
+tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
+                       const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
+                       size_t errlen);
+
+/* Tuning the 3D controller's gantry and yaw engine on 3D moves
+ * (tune3d.c): the case's [tune] moves3d (a moves CSV, relative to the
+ * case) planned at the limits and flown on the training plants ([tune]
+ * plants, training_plants) with the 2D controller e2d fixed on the trolley
+ * and the hoist; LN_COBYLA over the gantry engine's breakpoints of ex, ev,
+ * es, esd, dT, dS ([tune] local_maxeval evaluations, seed, threads, w_eps,
+ * w_time, w_skew), from start (NULL: e2d's). Objective: the mean over the
+ * flights of w_eps (max(|eps_x|, |eps_y|) / 25 mm)^2 + w_skew (skew /
+ * 0.24 deg)^2 + w_time (max(0, T_land / T_opt - 1) / 2 %)^2 (1e4 for a
+ * flight that does not land). The same seed gives the same result at any
+ * thread count. NULL only when out of memory; check tune3d_status.
+ * Progress (a line every 25 evaluations) goes to stderr. */
+typedef struct tune3d tune3d;
+/* threads > 0, seed >= 0 override [tune] threads, seed. */
+tune3d *tune3d_create(crane_case *c, const fz_engine *e2d, const fz_engine *start, int threads, long seed);
+void tune3d_free(tune3d *t);
+tune_result tune3d_status(const tune3d *t);
+const char *tune3d_error(const tune3d *t);
+void tune3d_set_stop_flag(tune3d *t, volatile sig_atomic_t *flag);
+void tune3d_set_progress(tune3d *t, int on); /* a line on stderr every 50 evaluations */
+tune_result tune3d_plan(tune3d *t);  /* plan the training moves (serially) */
+tune_result tune3d_run(tune3d *t);   /* TUNE_OK, TUNE_INTERRUPTED (best kept) or a failure */
+const fz_engine *tune3d_best(const tune3d *t);
+double tune3d_best_objective(const tune3d *t);
+double tune3d_start_objective(const tune3d *t);
+double tune3d_best_max_eps(const tune3d *t);  /* max over the flights of max(|eps_x|, |eps_y|), m */
+double tune3d_start_max_eps(const tune3d *t);
+long tune3d_evaluations(const tune3d *t);
+double tune3d_seconds_per_eval(const tune3d *t);
+int tune3d_nmoves(const tune3d *t);
+int tune3d_nplants(const tune3d *t);
+/* J and max |eps| of gantry engine eg over the training flights. */
+tune_result tune3d_objective(tune3d *t, const fz_engine *eg, double *J, double *max_eps);
+/* The training flights of eg (move-major), at most max; the count or -1. */
+int tune3d_fly_set(tune3d *t, const fz_engine *eg, tune_fly_result *res, const char **move, const char **plant,
+                   int max);
+tune_result tune3d_write_fll(tune3d *t, FILE *f);
+/* JSON: evaluations, J and max |eps| of the start and the tuned engine, every training flight of both. */
+tune_result tune3d_write_report(tune3d *t, FILE *f);
+
+/* ------------------------------------------------------------------ */
 /* Flying a case's move with either kind of controller                 */
 /* ------------------------------------------------------------------ */
 /* Everything a flight of a case's move needs, read once from the case:
@@ -153,6 +236,7 @@ typedef struct tune_setup {
     tune_fly_opts fly;
     fz_plant plant;
     double plan_margin, plan_margin_hoist;
+    double plan_margin_gantry; /* [tune] plan_margin_gantry (3D moves, issue 17) */
 } tune_setup;
 /* Read it (the whole [tune] section is checked); errors land on the case.
  * Returns TUNE_OK or TUNE_ERR_INPUT. */
@@ -178,6 +262,11 @@ tune_result tune_setup_ref(const tune_setup *s, double d0, plan *opt, tune_ref *
 tune_result tune_fly_move(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, plan *opt,
                           fz_fly_sample_fn fn, void *user, tune_fly_result *res, double *plan_s, char *err,
                           size_t errlen);
+/* A 3D move of the setup (plan_is_3d; tune_fly_move calls it for a tracking
+ * controller): planned at the setup's margins (tune_ref3_plan_margin) and
+ * flown by tune_fly3d with e on every channel. */
+tune_result tune_fly_move3d(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, fz_fly_sample_fn fn,
+                            void *user, tune_fly_result *res, double *plan_s, char *err, size_t errlen);
 
 /* ------------------------------------------------------------------ */
 /* Parameterisation of the breakpoints                                 */
@@ -233,6 +322,10 @@ typedef struct tune_opts {
     double plan_margin;             /* reference moves planned at plan_margin x the trolley's
                                        acceleration and speed limits (see tune_ref_plan_margin) */
     double plan_margin_hoist;       /* the same for the hoist (1) */
+    /* 3D (issue 17, tune3d.c): */
+    double plan_margin_gantry;      /* the gantry's (X, Y, yaw) plan margin (1) */
+    double w_skew;                  /* the 3D tuning's skew weight (1) */
+    char moves3d[1024];             /* the 3D tuning's moves file as given ("": a 2D tuning) */
     int progress;                   /* 0 none, 1 a line per 100 evaluations, 2 a terminal line */
     int read_plants;                /* 1: tune_opts_from_case loads the plant files; 0: it only reads their
                                        keys (a flight that needs no training plants, e.g. rtg fuzzy) */
@@ -258,6 +351,10 @@ void tune_opts_default(tune_opts *o);
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
  * TUNE_ERR_INPUT. */
 tune_result tune_opts_from_case(crane_case *c, tune_opts *o);
+/* The 3D keys of tune_opts: defaults; [tune] plan_margin_gantry, w_skew, moves3d
+ * (tune_opts_from_case calls it). */
+void tune3d_opts_default(tune_opts *o);
+tune_result tune3d_opts_from_case(crane_case *c, tune_opts *o);
 /* Parse a D0 list "3,5,7" or "2:10:2" (from:to:step, to included). Returns
  * the count (>= 1) or -1 with the reason in err. */
 int tune_parse_list(const char *text, double *out, int max, char *err, size_t errlen);

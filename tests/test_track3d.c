@@ -1,0 +1,415 @@
+/* test_track3d.c: the tracking controller on 3D moves (issue 17, tuner/track3d.c).
+ *
+ *   test_track3d moves CASE MOVES FLL GFLL EPS_MM SKEW_DEG [PLANT...]
+ *       every move of MOVES planned on CASE and flown by the 3D controller
+ *       (FLL: the 2D tracking controller on the trolley and the hoist; GFLL
+ *       the gantry and yaw engine, "-": FLL) on the nominal plant: landed,
+ *       |eps_x|, |eps_y| <= 5 mm, skew <= 0.05 deg, T_land <= 1.05 T_opt,
+ *       and the tracking deviation (3D) <= 25 mm; then on each PLANT file
+ *       (or list): landed, |eps_x|, |eps_y| <= EPS_MM, skew <= SKEW_DEG,
+ *       T_land <= 1.05 T_opt. The references are planned at the case's
+ *       [tune] plan margins (plan_margin, plan_margin_hoist,
+ *       plan_margin_gantry), T_opt at the limits. Prints every flight and
+ *       the worst figures.
+ *   test_track3d symmetry CASE FLL [MARGIN]
+ *       a gantry-only move (y_v: 24 m, trolley still; the gantry's time,
+ *       not the hoist's, sets T) flown by the 3D controller against the
+ *       trolley-only move over 24 m with the trolley at the gantry's limits
+ *       flown by the 2D controller (tune_fly), both references planned at
+ *       MARGIN (1) of the moving axis's limits, on the nominal plant, D_r
+ *       x0.6 and a 5 cm start swing against the move (mirrored): the same
+ *       landing time to 1%, eps_y of the one = -eps_x of the other to 1 mm
+ *       (measured: 0.12 mm on D_r x0.6, where both miss by 112 mm), the
+ *       gantry-only move's eps_x <= 1 mm and skew <= 0.01 deg.
+ *   test_track3d planar CASE FLL
+ *       the case's planar move flown by the 3D controller (full model)
+ *       and by the 2D one (planar model): the same landing to 0.5 mm and
+ *       1% of T, eps_y and skew 0 to 1e-9.
+ *   test_track3d tune CASE FLL MOVES DIR RTG
+ *       a reduced 3D tuning (MOVES, the first 2 training plants, 12
+ *       evaluations): the same seed gives byte-identical FLLs at 1 and 2
+ *       threads, J_best <= J_start, the written FLL loads back and its
+ *       objective is J_best exactly; rtg tune CASE --set tune.moves3d=...
+ *       writes the FLL and the JSON report and exits 0 or 1 (a miss).
+ * Exit 0 pass, 1 fail, 2 usage.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+#include "plan_moves.h"
+#include "tune.h"
+
+#include "check.h"
+
+#define DEG (M_PI / 180.0)
+
+static double margin[3] = {1.0, 1.0, 1.0}; /* the case's [tune] plan margins: trolley, hoist, gantry */
+
+static int load_spec(const char *path, plan_spec *s, fz_plant *pl, tune_fly_opts *fo)
+{
+    crane_case *c = crane_case_load(path, 0, NULL);
+    tune_setup su;
+    if (!c || crane_case_status(c) != CRANE_OK || tune_setup_from_case(c, &su) != TUNE_OK ||
+        tune3d_margin_from_case(c, &margin[2]) != TUNE_OK) {
+        printf("%s: %s\n", path, c ? crane_case_error(c) : "nomem");
+        crane_case_free(c);
+        return -1;
+    }
+    *s = su.spec;
+    margin[0] = su.plan_margin;
+    margin[1] = su.plan_margin_hoist;
+    if (pl) *pl = su.plant;
+    if (fo) *fo = su.fly;
+    crane_case_free(c);
+    return 0;
+}
+
+static fz_engine *load_fll(const char *path)
+{
+    fz_engine *e = fz_engine_load(path);
+    if (!e || fz_engine_status(e) != FZ_OK) {
+        printf("%s: %s\n", path, e ? fz_engine_error(e) : "nomem");
+        fz_engine_free(e);
+        return NULL;
+    }
+    return e;
+}
+
+static void show(const char *name, const char *plant, const tune_fly_result *r)
+{
+    printf("%-16s %-26s landed %d T_land %8.3f T_opt %8.3f ratio %.4f eps_x %+8.2f mm eps_y %+8.2f mm skew %+8.5f deg"
+           " dev %6.2f mm\n",
+           name, plant, r->landed, r->T_land, r->T_opt, r->T_land / r->T_opt, 1e3 * r->eps_m, 1e3 * r->eps_y_m,
+           r->skew_rad / DEG, 1e3 * r->max_track_dev_m);
+    fflush(stdout);
+}
+
+static int t_moves(int argc, char **argv)
+{
+    if (argc < 8)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    if (load_spec(argv[2], &base, NULL, &fo))
+        return 1;
+    fz_engine *e = load_fll(argv[4]), *eg = strcmp(argv[5], "-") ? load_fll(argv[5]) : NULL;
+    if (!e || (strcmp(argv[5], "-") && !eg))
+        return 1;
+    double ptol = 1e-3 * atof(argv[6]), pstol = atof(argv[7]) * DEG;
+    int np = 0;
+    fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
+    fz_plant_nominal(&pls[np++]);
+    for (int i = 8; i < argc; i++) {
+        char err[1024];
+        int k = fz_plant_load(argv[i], &pls[np], 16, err, sizeof err);
+        if (k < 1) {
+            printf("%s\n", err);
+            return 1;
+        }
+        np += k;
+    }
+    np--; /* plants besides the nominal one */
+    plan_move *mv = NULL;
+    int nm = 0;
+    char err[2048];
+    CHECK(plan_read_moves(argv[3], &base, &mv, &nm, err, sizeof err) == PLAN_OK, "moves: %s", err);
+    double worst[2][4] = {{0}}; /* nominal, plants: max |eps_x|, |eps_y|, |skew|, T_land/T_opt */
+    for (int m = 0; m < nm; m++) {
+        tune_ref3 *ref = NULL;
+        tune_result q = tune_ref3_plan_margin(&mv[m].spec, margin[0], margin[1], margin[2], &ref, err, sizeof err);
+        CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
+        if (q != TUNE_OK)
+            continue;
+        for (int k = 0; k <= np; k++) {
+            tune_fly_result r;
+            q = tune_fly3d(ref, e, eg, &pls[k], &fo, NULL, NULL, &r, err, sizeof err);
+            CHECK(q == TUNE_OK, "%s on %s: %s", mv[m].name, pls[k].name, err);
+            if (q != TUNE_OK)
+                continue;
+            show(mv[m].name, pls[k].name, &r);
+            double tol = k ? ptol : 0.005, stol = k ? pstol : 0.05 * DEG;
+            CHECK(r.landed, "%s on %s: did not land", mv[m].name, pls[k].name);
+            CHECK(fabs(r.eps_m) <= tol && fabs(r.eps_y_m) <= tol, "%s on %s: eps (%g, %g) mm > %g mm", mv[m].name,
+                  pls[k].name, 1e3 * r.eps_m, 1e3 * r.eps_y_m, 1e3 * tol);
+            CHECK(fabs(r.skew_rad) <= stol, "%s on %s: skew %g deg > %g deg", mv[m].name, pls[k].name,
+                  r.skew_rad / DEG, stol / DEG);
+            CHECK(r.T_land <= 1.05 * r.T_opt, "%s on %s: T_land %g s > 1.05 T_opt (%g s)", mv[m].name, pls[k].name,
+                  r.T_land, r.T_opt);
+            if (!k)
+                CHECK(r.max_track_dev_m <= 0.025, "%s: tracking deviation %g mm > 25 mm", mv[m].name,
+                      1e3 * r.max_track_dev_m);
+            double *w = worst[k ? 1 : 0];
+            w[0] = fmax(w[0], fabs(r.eps_m));
+            w[1] = fmax(w[1], fabs(r.eps_y_m));
+            w[2] = fmax(w[2], fabs(r.skew_rad));
+            w[3] = fmax(w[3], r.T_land / r.T_opt);
+        }
+        tune_ref3_free(ref);
+    }
+    for (int k = 0; k < 2; k++)
+        printf("worst %s: |eps_x| %.2f mm, |eps_y| %.2f mm, |skew| %.4f deg, T_land/T_opt %.4f\n",
+               k ? "over the plants" : "nominal", 1e3 * worst[k][0], 1e3 * worst[k][1], worst[k][2] / DEG, worst[k][3]);
+    rtg_free(mv);
+    free(pls);
+    fz_engine_free(e);
+    fz_engine_free(eg);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+static int t_symmetry(int argc, char **argv)
+{
+    if (argc < 4)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    if (load_spec(argv[2], &base, NULL, &fo))
+        return 1;
+    fz_engine *e = load_fll(argv[3]);
+    if (!e)
+        return 1;
+    char err[2048];
+    double D = 24.0; /* the gantry's time (22.4 s at 0.25 m/s^2, 2.23 m/s), not the hoist's, sets T */
+    /* gantry only: the trolley over the container in X, the gantry D along Y */
+    plan_spec g = base;
+    plan_spec_set_move3d(&g, base.target, base.x0[CRANE_Y_V] + D, 0.0, 0.0, 0.0, base.x0[CRANE_L], base.l1);
+    CHECK(plan_is_3d(&g) && !plan_drives(&g, CRANE_X_T) && plan_drives(&g, CRANE_Y_V) && !plan_drives(&g, CRANE_X_V) &&
+              !plan_drives(&g, CRANE_THETA_V), "a gantry-only move");
+    /* trolley only, at the gantry's limits */
+    plan_spec tr = base;
+    tr.x_v1 = tr.y_v1 = tr.theta_v1 = tr.target_y = NAN; /* planar */
+    plan_spec_set_move(&tr, base.target, D, base.x0[CRANE_L], base.l1);
+    tr.limits.acc[CRANE_X_T] = base.limits.acc[CRANE_Y_V];
+    tr.limits.vel[CRANE_X_T] = base.limits.vel[CRANE_Y_V];
+    tr.limits.trolley_max = fmax(tr.limits.trolley_max, tr.x0[CRANE_X_T] + 1.0);
+    tr.limits.trolley_min = fmin(tr.limits.trolley_min, tr.x_T1 - 1.0);
+    tune_ref3 *rg = NULL;
+    tune_ref *rt = NULL;
+    double mg = argc > 4 ? atof(argv[4]) : 1.0;
+    CHECK(tune_ref3_plan_margin(&g, 1.0, 1.0, mg, &rg, err, sizeof err) == TUNE_OK, "gantry plan: %s", err);
+    CHECK(tune_ref_plan_margin(&tr, mg, 1.0, &rt, err, sizeof err) == TUNE_OK, "trolley plan: %s", err);
+    if (rt && mg < 1.0)
+        tune_ref_set_T_true(rt, tune_ref3_T_true(rg));
+    if (!rg || !rt)
+        return 1;
+    printf("T_opt gantry-only %.6f s, trolley-only at the gantry's limits %.6f s\n", tune_ref3_T(rg), tune_ref_T(rt));
+    /* the nominal plant, the swing damping x0.6, a start swing of 0.05 m against the move (mirrored:
+     * the gantry's move goes to +Y, the trolley's to -X) */
+    fz_plant pa[3], pb[3];
+    for (int k = 0; k < 3; k++) {
+        fz_plant_nominal(&pa[k]);
+        pb[k] = pa[k];
+    }
+    pa[1].damping_r_scale = pb[1].damping_r_scale = 0.6;
+    pa[2].r_y = -0.05;
+    pb[2].r_x = 0.05;
+    const char *pn[3] = {"nominal", "damping_r x0.6", "swing 0.05 m"};
+    for (int k = 0; k < 3; k++) {
+        tune_fly_result a, b;
+        CHECK(tune_fly3d(rg, e, NULL, &pa[k], &fo, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
+        CHECK(tune_fly(rt, e, &pb[k], &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
+        show("gantry-only 3D", pn[k], &a);
+        show("trolley-only 2D", pn[k], &b);
+        CHECK(a.landed && b.landed, "%s: both land", pn[k]);
+        CHECK(fabs(a.T_land - b.T_land) <= 0.01 * b.T_land, "%s: T_land %g vs %g s", pn[k], a.T_land, b.T_land);
+        CHECK(fabs(a.eps_y_m + b.eps_m) <= 0.001, "%s: eps_y (gantry) %g mm vs -eps_x (trolley) %g mm", pn[k],
+              1e3 * a.eps_y_m, -1e3 * b.eps_m);
+        CHECK(fabs(a.eps_m) <= 0.001 && fabs(a.skew_rad) <= 0.01 * DEG, "%s: gantry-only: eps_x %g mm, skew %g deg",
+              pn[k], 1e3 * a.eps_m, a.skew_rad / DEG);
+    }
+    tune_ref3_free(rg);
+    tune_ref_free(rt);
+    fz_engine_free(e);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+static int t_planar(int argc, char **argv)
+{
+    if (argc < 4)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    if (load_spec(argv[2], &base, NULL, &fo))
+        return 1;
+    fz_engine *e = load_fll(argv[3]);
+    if (!e)
+        return 1;
+    char err[2048];
+    plan *p = plan_create(&base);
+    CHECK(p && plan_status(p) == PLAN_OK && plan_solve(p) == PLAN_OK, "plan: %s", p ? plan_error(p) : "nomem");
+    tune_ref3 *r3 = NULL;
+    tune_ref *r2 = NULL;
+    CHECK(tune_ref3_create(p, &r3, err, sizeof err) == TUNE_OK, "ref3: %s", err);
+    CHECK(tune_ref_create(p, &r2, err, sizeof err) == TUNE_OK, "ref: %s", err);
+    if (!r3 || !r2)
+        return 1;
+    tune_ref_set_T_true(r2, plan_get_T(p));
+    tune_fly_result a, b;
+    CHECK(tune_fly3d(r3, e, NULL, NULL, &fo, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
+    CHECK(tune_fly(r2, e, NULL, &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
+    a.T_opt = b.T_opt = plan_get_T(p);
+    show("planar", "nominal (3D controller)", &a);
+    show("planar", "nominal (2D controller)", &b);
+    CHECK(a.landed && b.landed, "both land");
+    CHECK(fabs(a.eps_m - b.eps_m) <= 5e-4, "eps %g vs %g mm", 1e3 * a.eps_m, 1e3 * b.eps_m);
+    CHECK(fabs(a.T_land - b.T_land) <= 0.01 * b.T_land, "T_land %g vs %g s", a.T_land, b.T_land);
+    CHECK(fabs(a.eps_y_m - (base.x0[CRANE_Y_V] - base.x0[CRANE_Y_V])) <= 1e-9 && fabs(a.skew_rad) <= 1e-9,
+          "a planar move stays planar: eps_y %g m, skew %g rad", a.eps_y_m, a.skew_rad);
+    tune_ref3_free(r3);
+    tune_ref_free(r2);
+    plan_free(p);
+    fz_engine_free(e);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+/* trace CASE MOVES FLL NAME PLANT: t, state errors against the reference (a diagnosis aid) */
+typedef struct trc {
+    const tune_ref3 *r;
+} trc;
+static int trace_fn(void *user, double t, const double *x, const double *u, const double *p_s)
+{
+    trc *c = user;
+    double q[CRANE_NU], v[CRANE_NU], sw[6], ps[3];
+    tune_ref3_eval(c->r, t, q, v, sw, ps);
+    printf("%7.2f  dxv %+8.4f dyv %+8.4f dth %+8.5f dxT %+8.4f dl %+8.4f | rx %+7.4f rxr %+7.4f ry %+7.4f ryr %+7.4f "
+           "ths %+8.5f thr %+8.5f | dps %+7.4f %+7.4f %+7.4f | u %+6.3f %+6.3f %+7.4f %+6.3f %+6.3f\n",
+           t, x[0] - q[0], x[1] - q[1], x[2] - q[2], x[3] - q[3], x[4] - q[4], x[CRANE_R_X], sw[0], x[CRANE_R_Y], sw[1],
+           x[CRANE_THETA_S], sw[2], p_s[0] - ps[0], p_s[1] - ps[1], p_s[2] - ps[2], u[0], u[1], u[2], u[3], u[4]);
+    return 0;
+}
+
+static int t_trace(int argc, char **argv)
+{
+    if (argc < 7)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    if (load_spec(argv[2], &base, NULL, &fo))
+        return 1;
+    fz_engine *e = load_fll(argv[4]);
+    fz_plant pl;
+    char err[2048];
+    if (!e || fz_plant_load(argv[6], &pl, 1, err, sizeof err) != 1)
+        return 1;
+    fo.fly.dt_out = 0.5;
+    plan_move *mv = NULL;
+    int nm = 0;
+    if (plan_read_moves(argv[3], &base, &mv, &nm, err, sizeof err) != PLAN_OK)
+        return 1;
+    for (int m = 0; m < nm; m++)
+        if (!strcmp(mv[m].name, argv[5])) {
+            tune_ref3 *ref = NULL;
+            if (tune_ref3_plan(&mv[m].spec, &ref, err, sizeof err) != TUNE_OK)
+                return 1;
+            trc c = {ref};
+            tune_fly_result r;
+            tune_fly3d(ref, e, NULL, &pl, &fo, trace_fn, &c, &r, err, sizeof err);
+            show(mv[m].name, pl.name, &r);
+            tune_ref3_free(ref);
+        }
+    rtg_free(mv);
+    fz_engine_free(e);
+    return 0;
+}
+
+static char *tune_once(const char *case_path, const char *moves, const fz_engine *e2d, int threads, double *J0,
+                       double *J1, tune3d **keep)
+{
+    char s1[4200];
+    snprintf(s1, sizeof s1, "tune.moves3d=%s", moves);
+    const char *sets[] = {s1, "tune.training_plants=2", "tune.local_maxeval=12"};
+    crane_case *c = crane_case_load(case_path, 3, sets);
+    tune3d *t = c && crane_case_status(c) == CRANE_OK ? tune3d_create(c, e2d, NULL, threads, 1) : NULL;
+    CHECK(t && tune3d_status(t) == TUNE_OK, "tune3d_create: %s", t ? tune3d_error(t) : c ? crane_case_error(c) : "");
+    crane_case_free(c);
+    if (!t || tune3d_status(t) != TUNE_OK)
+        return NULL;
+    tune_result r = tune3d_plan(t);
+    if (r == TUNE_OK)
+        r = tune3d_run(t);
+    CHECK(r == TUNE_OK, "tune3d_run: %s", tune3d_error(t));
+    CHECK(tune3d_evaluations(t) == 12, "%ld evaluations", tune3d_evaluations(t));
+    *J0 = tune3d_start_objective(t);
+    *J1 = tune3d_best_objective(t);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    CHECK(f && tune3d_write_fll(t, f) == TUNE_OK, "write FLL");
+    if (f)
+        fclose(f);
+    *keep = t;
+    return buf;
+}
+
+static int t_tune(int argc, char **argv)
+{
+    if (argc < 7)
+        return 2;
+    fz_engine *e2d = load_fll(argv[3]);
+    if (!e2d)
+        return 1;
+    double a0, a1, b0, b1;
+    tune3d *ta = NULL, *tb = NULL;
+    char *fa = tune_once(argv[2], argv[4], e2d, 1, &a0, &a1, &ta);
+    char *fb = tune_once(argv[2], argv[4], e2d, 2, &b0, &b1, &tb);
+    CHECK(fa && fb && !strcmp(fa, fb), "the same seed at -j 1 and -j 2: different FLLs");
+    CHECK(a0 == b0 && a1 == b1, "J %.17g -> %.17g (-j 1) vs %.17g -> %.17g (-j 2)", a0, a1, b0, b1);
+    CHECK(a1 <= a0, "J_best %g > J_start %g", a1, a0);
+    printf("reduced 3D tuning: J %.6g -> %.6g in 12 evaluations\n", a0, a1);
+    if (fa && ta) {
+        fz_engine *back = fz_engine_parse(fa, "tuned3d");
+        double J, me;
+        CHECK(back && fz_engine_status(back) == FZ_OK, "the written FLL loads back");
+        CHECK(back && tune3d_objective(ta, back, &J, &me) == TUNE_OK && J == a1, "reloaded J %.17g vs %.17g", J, a1);
+        fz_engine_free(back);
+    }
+    free(fa);
+    free(fb);
+    tune3d_free(ta);
+    tune3d_free(tb);
+    /* the front end */
+    char cmd[16384];
+    snprintf(cmd, sizeof cmd,
+             "'%s' tune '%s' --fis '%s' --set tune.moves3d='%s' --set tune.training_plants=2 "
+             "--set tune.local_maxeval=4 --out '%s/t3.fll' --json '%s/t3.json' -j 2 2>'%s/t3.err'",
+             argv[6], argv[2], argv[3], argv[4], argv[5], argv[5], argv[5]);
+    int rc = system(cmd);
+    rc = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    CHECK(rc == 0 || rc == 1, "rtg tune (3D): exit %d", rc);
+    char p1[4200], p2[4200];
+    snprintf(p1, sizeof p1, "%s/t3.fll", argv[5]);
+    snprintf(p2, sizeof p2, "%s/t3.json", argv[5]);
+    fz_engine *w = fz_engine_load(p1);
+    char why[256];
+    CHECK(w && fz_engine_status(w) == FZ_OK && tune_is_tracking(w, why, sizeof why), "rtg tune wrote a tracking FLL");
+    fz_engine_free(w);
+    char *js = slurp(p2);
+    CHECK(js && strstr(js, "\"J_best\"") && strstr(js, "\"tuned\""), "rtg tune wrote the JSON report");
+    free(js);
+    fz_engine_free(e2d);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (!strcmp(argc > 1 ? argv[1] : "", "tune"))
+        return t_tune(argc, argv);
+    if (!strcmp(argc > 1 ? argv[1] : "", "trace"))
+        return t_trace(argc, argv);
+    if (argc < 2)
+        return 2;
+    if (!strcmp(argv[1], "moves"))
+        return t_moves(argc, argv);
+    if (!strcmp(argv[1], "symmetry"))
+        return t_symmetry(argc, argv);
+    if (!strcmp(argv[1], "planar"))
+        return t_planar(argc, argv);
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar ...\n");
+    return 2;
+}
