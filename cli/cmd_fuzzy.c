@@ -111,6 +111,15 @@ int cmd_fuzzy(int argc, char **argv)
         return code;
     }
     int tracking = tune_is_tracking(e, NULL, 0);
+    if (!tracking && plan_is_3d(&setup.spec)) {
+        /* the thesis's controller knows the trolley and the hoist only */
+        fz_engine_free(e);
+        return rtg_fail(RTG_EXIT_USAGE,
+                        "fuzzy %s: the move drives the gantry or its yaw ([move] gantry_d0, target_y, "
+                        "theta_v_end_deg), and the thesis controller flies trolley and hoist only: give "
+                        "--fis cases/tuned.fll (the tracking controller flies 3D moves)",
+                        case_path);
+    }
     char err[1024] = "";
     rtg_out out = {0}, js = {0};
     if (out_path && rtg_out_open(&out, out_path, err, sizeof err)) {
