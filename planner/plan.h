@@ -155,6 +155,30 @@ plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t 
  * x_from,x_to,y_from,y_to,height: stacks along both axes) into s. */
 plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size_t errlen);
 
+/* A block of container stacks given as a grid (issue 17, [plan]
+ * block_file): a CSV file with a line per bay (along global Y) and a
+ * column per row (along global X), each cell the tier count of that
+ * stack (a whole number, 0: no container). The cell of bay i, row j
+ * (from 0) is a container of width along X and length along Y centred at
+ * (origin_x + j row_pitch, origin_y + i bay_pitch), tiers x tier high.
+ * Lines starting with '#' are comments; blank lines only at the end. */
+typedef struct plan_block {
+    double origin_x, origin_y; /* global X, Y of the centre of row 1 of bay 1 (the file's first cell), m */
+    double row_pitch;          /* rows' centre distance along X (the trolley's direction), m */
+    double bay_pitch;          /* bays' centre distance along Y (the gantry's direction), m */
+    double width, length;      /* a container's extent along X and along Y, m (20 ft ISO: 2.438, 6.058) */
+    double tier;               /* a tier's height, m (8'6" ISO: 2.591) */
+} plan_block;
+/* Read a block file into stacks of s (appended): equal neighbouring cells
+ * are merged into one stack where that is exact, i.e. where the load's
+ * footprint (s's spreader_half_width, container_width, container_length,
+ * at any yaw) overlaps the merged rectangle exactly where it overlaps one
+ * of the cells: cells that touch, or whose gap is narrower than the
+ * footprint's smallest extent along that axis. Runs of equal cells along X
+ * within a bay first, then equal runs of consecutive bays. PLAN_OK, or
+ * PLAN_ERR_INPUT with "file:line:column: ..." in err. */
+plan_result plan_read_block_file(const char *path, const plan_block *b, plan_spec *s, char *err, size_t errlen);
+
 /* Move helper: container centre (global X), trolley start at global X =
  * target + d0, cable start/end (uses x0[CRANE_X_V]). */
 void plan_spec_set_move(plan_spec *s, double target, double d0, double cable_start,

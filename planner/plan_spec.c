@@ -423,6 +423,200 @@ plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size
     return r;
 }
 
+/* ---- a block as a bay x row grid of tier counts (issue 17) ---------- */
+
+#define BLOCK_MAX_ROWS 64
+#define BLOCK_MAX_BAYS 512
+#define BLOCK_MAX_TIERS 99
+
+/* the smallest half extent of the load's footprint along X (axis 0) or Y
+ * (axis 1) at any yaw psi: along X w |cos psi| + L |sin psi|, along Y
+ * w |sin psi| + L |cos psi| (w the half width, L the half length; plan.c's
+ * foot_hw_at, foot_hy_at), so min(w, L); without a container length the
+ * footprint is w along X and the centre line (0) along Y */
+static double foot_min_half(const plan_spec *s, int axis)
+{
+    double w = fmax(s->spreader_half_width, 0.5 * s->container_width);
+    if (!(s->container_length > 0))
+        return axis == 0 ? w : 0.0;
+    return fmin(w, 0.5 * s->container_length);
+}
+
+/* two equal cells with a gap between them (m) are one stack exactly when
+ * they touch or no footprint fits in the gap (an open footprint interval
+ * that overlaps the merged one but neither cell lies inside the gap) */
+static int merge_exact(double gap, double min_half) { return gap <= 0.0 || gap < 2.0 * min_half; }
+
+typedef struct block_rect {
+    int j0, j1, i0, i1, tiers;
+} block_rect;
+
+plan_result plan_read_block_file(const char *path, const plan_block *b, plan_spec *s, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open block file: %s", path, strerror(errno));
+        return PLAN_ERR_INPUT;
+    }
+    rtg_input_note(path);
+    int *t = rtg_malloc(sizeof(int) * BLOCK_MAX_ROWS * BLOCK_MAX_BAYS);
+    block_rect *rc = rtg_malloc(sizeof(block_rect) * BLOCK_MAX_ROWS * BLOCK_MAX_BAYS);
+    if (!t || !rc) {
+        fclose(f);
+        rtg_free(t);
+        rtg_free(rc);
+        snprintf(err, errlen, "out of memory");
+        return PLAN_ERR_NOMEM;
+    }
+    char line[4096];
+    int lineno = 0, nbays = 0, nrows = 0, blank = 0;
+    plan_result r = PLAN_OK;
+#define BAD(col, ...)                                                              \
+    do {                                                                           \
+        int o_ = snprintf(err, errlen, "%s:%d:%d: ", path, lineno, (int)(col));    \
+        if (o_ >= 0 && (size_t)o_ < errlen)                                        \
+            snprintf(err + o_, errlen - (size_t)o_, __VA_ARGS__);                  \
+        r = PLAN_ERR_INPUT;                                                        \
+        goto done;                                                                 \
+    } while (0)
+    for (;;) {
+        int lr = rtg_read_line(f, line, sizeof line, &lineno);
+        if (lr == RTG_LINE_EOF)
+            break;
+        if (lr == RTG_LINE_LONG)
+            BAD(1, "line longer than %zu characters", sizeof line - 2);
+        if (lr == RTG_LINE_NUL)
+            BAD(1, "NUL byte in the line (not a text file?)");
+        if (lr == RTG_LINE_ERROR)
+            BAD(1, "read error");
+        char *q = line;
+        while (*q == ' ' || *q == '\t')
+            q++;
+        if (*q == '#')
+            continue;
+        if (!*q || *q == '\n' || *q == '\r') {
+            if (!blank)
+                blank = lineno;
+            continue;
+        }
+        if (blank) {
+            int l0 = lineno;
+            lineno = blank;
+            BAD(1, "blank line inside the grid (a bay without containers is a line of zeros; line %d is the next "
+                   "bay)", l0);
+        }
+        if (nbays == BLOCK_MAX_BAYS)
+            BAD(1, "more than %d bays", BLOCK_MAX_BAYS);
+        int j = 0;
+        char *p = line;
+        for (;;) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            char *cell = p;
+            while (*p && *p != ',' && *p != '\n' && *p != '\r')
+                p++;
+            char *e = p;
+            while (e > cell && (e[-1] == ' ' || e[-1] == '\t'))
+                e--;
+            int col = (int)(cell - line) + 1, last = *p != ',';
+            if (j == BLOCK_MAX_ROWS)
+                BAD(col, "bay %d: more than %d rows", nbays + 1, BLOCK_MAX_ROWS);
+            if (nbays > 0 && j == nrows)
+                BAD(col, "bay %d has more rows than bay 1 (%d): every line is one bay with a tier count per row", nbays + 1,
+                    nrows);
+            if (e == cell)
+                BAD(col, "bay %d, row %d: empty cell (a tier count; 0 for no container)", nbays + 1, j + 1);
+            long v = 0;
+            int ok = 1;
+            for (char *d = cell; d < e; d++)
+                if (*d < '0' || *d > '9' || v > 1000000)
+                    ok = 0;
+                else
+                    v = 10 * v + (*d - '0');
+            if (!ok)
+                BAD(col, "bay %d, row %d: '%.*s' is not a tier count (a whole number of containers, 0..%d)%s", nbays + 1,
+                    j + 1, (int)(e - cell > 40 ? 40 : e - cell), cell, BLOCK_MAX_TIERS,
+                    isalpha((unsigned char)*cell) ? "; the grid has no header row (comments start with '#')" : "");
+            if (v > BLOCK_MAX_TIERS)
+                BAD(col, "bay %d, row %d: %ld tiers, more than %d", nbays + 1, j + 1, v, BLOCK_MAX_TIERS);
+            t[nbays * BLOCK_MAX_ROWS + j++] = (int)v;
+            if (last)
+                break;
+            p++;
+        }
+        if (nbays == 0)
+            nrows = j;
+        else if (j < nrows)
+            BAD((int)strcspn(line, "\r\n") + 1, "bay %d has %d rows where bay 1 has %d: every line is one bay with a "
+                "tier count per row", nbays + 1, j, nrows);
+        nbays++;
+    }
+    lineno = 0;
+    if (nbays == 0) {
+        snprintf(err, errlen, "%s: no bays (a line per bay, a comma-separated tier count per row)", path);
+        r = PLAN_ERR_INPUT;
+        goto done;
+    }
+#undef BAD
+    {
+        /* runs of equal cells along X in each bay, then equal runs of
+         * consecutive bays: rc[0..nr) ordered by first bay, then row */
+        const int mx = merge_exact(b->row_pitch - b->width, foot_min_half(s, 0));
+        const int my = merge_exact(b->bay_pitch - b->length, foot_min_half(s, 1));
+        int nr = 0;
+        for (int i = 0; i < nbays && nr <= PLAN_MAX_STACKS; i++) {
+            int first_new = nr;
+            for (int j = 0; j < nrows;) {
+                int v = t[i * BLOCK_MAX_ROWS + j], j1 = j;
+                if (v == 0) {
+                    j++;
+                    continue;
+                }
+                while (mx && j1 + 1 < nrows && t[i * BLOCK_MAX_ROWS + j1 + 1] == v)
+                    j1++;
+                int k;
+                for (k = 0; my && k < first_new; k++)
+                    if (rc[k].i1 == i - 1 && rc[k].j0 == j && rc[k].j1 == j1 && rc[k].tiers == v)
+                        break;
+                if (my && k < first_new)
+                    rc[k].i1 = i;
+                else
+                    rc[nr++] = (block_rect){j, j1, i, i, v};
+                j = j1 + 1;
+            }
+        }
+        if (s->nstack + nr > PLAN_MAX_STACKS) {
+            if (nr > PLAN_MAX_STACKS)
+                snprintf(err, errlen, "%s: the block makes more than %d stacks after merging equal neighbours (the "
+                         "planner takes at most %d)", path, PLAN_MAX_STACKS, PLAN_MAX_STACKS);
+            else
+                snprintf(err, errlen, "%s: the block makes %d stacks after merging equal neighbours, %d with the case's "
+                         "other stacks (the planner takes at most %d)", path, nr, s->nstack + nr, PLAN_MAX_STACKS);
+            r = PLAN_ERR_INPUT;
+            goto done;
+        }
+        /* edges and heights rounded to the nanometre: the same rectangles
+         * typed into a stack file with up to 9 decimals read back as the
+         * same doubles (the NLP is not convex: a plan over stacks can
+         * change with their last bit) */
+#define NM(v) (round((v) * 1e9) / 1e9)
+        for (int k = 0; k < nr; k++) {
+            plan_stack *st = &s->stacks[s->nstack++];
+            st->x_from = NM(b->origin_x + rc[k].j0 * b->row_pitch - 0.5 * b->width);
+            st->x_to = NM(b->origin_x + rc[k].j1 * b->row_pitch + 0.5 * b->width);
+            st->y_from = NM(b->origin_y + rc[k].i0 * b->bay_pitch - 0.5 * b->length);
+            st->y_to = NM(b->origin_y + rc[k].i1 * b->bay_pitch + 0.5 * b->length);
+            st->height = NM(rc[k].tiers * b->tier);
+        }
+#undef NM
+    }
+done:
+    fclose(f);
+    rtg_free(t);
+    rtg_free(rc);
+    return r;
+}
+
 #define GETD(key, field)                                                         \
     do {                                                                         \
         if (crane_case_get_double(c, "plan", key, s->field, &s->field) != CRANE_OK) \
@@ -569,6 +763,62 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         if (plan_read_stack_file(sf, s, e2, sizeof e2) != PLAN_OK) {
             crane_case_fail(c, "plan", "stack_file", "%s", e2);
             goto bad;
+        }
+    }
+    {
+        /* a block as a bay x row grid of tier counts (issue 17) */
+        plan_block bk = {0.0, 0.0, NAN, NAN, 2.438, 6.058, 2.591};
+        static const char *const bkeys[] = {"block_origin_x", "block_origin_y", "block_row_pitch", "block_bay_pitch",
+                                            "block_container_width", "block_container_length", "block_tier_height"};
+        double *bdst[] = {&bk.origin_x, &bk.origin_y, &bk.row_pitch, &bk.bay_pitch, &bk.width, &bk.length, &bk.tier};
+        for (int i = 0; i < 7; i++)
+            if (crane_case_get_double(c, "plan", bkeys[i], *bdst[i], bdst[i]) != CRANE_OK)
+                goto bad;
+        const char *bf = NULL;
+        if (crane_case_get_string(c, "plan", "block_file", NULL, &bf) != CRANE_OK)
+            goto bad;
+        if (!bf || !*bf) {
+            for (int i = 0; i < 7; i++)
+                if (crane_case_given(c, "plan", bkeys[i])) {
+                    crane_case_fail(c, "plan", bkeys[i], "only with [plan] block_file (the grid it places)");
+                    goto bad;
+                }
+        } else {
+#define BCHECK(cond, i, msg)                                    \
+    do {                                                        \
+        if (!(cond)) {                                          \
+            crane_case_fail(c, "plan", bkeys[i], "%s", msg);    \
+            goto bad;                                           \
+        }                                                       \
+    } while (0)
+            BCHECK(isfinite(bk.origin_x), 0, "must be a finite position in m");
+            BCHECK(isfinite(bk.origin_y), 1, "must be a finite position in m");
+            BCHECK(!isnan(bk.row_pitch), 2, "block_file needs it: the rows' centre distance along X (the trolley's "
+                                            "direction), m");
+            BCHECK(!isnan(bk.bay_pitch), 3, "block_file needs it: the bays' centre distance along Y (the gantry's "
+                                            "direction), m");
+            BCHECK(bk.width > 0 && bk.width < 10, 4, "must be in (0, 10) m");
+            BCHECK(bk.length > 0 && bk.length < 20, 5, "must be in (0, 20) m");
+            BCHECK(bk.tier > 0 && bk.tier < 10, 6, "must be in (0, 10) m");
+            BCHECK(bk.row_pitch >= bk.width && bk.row_pitch < 1e3, 2,
+                   "must be at least block_container_width (neighbouring rows would overlap) and below 1000 m");
+            BCHECK(bk.bay_pitch >= bk.length && bk.bay_pitch < 1e3, 3,
+                   "must be at least block_container_length (neighbouring bays would overlap) and below 1000 m");
+#undef BCHECK
+            char e2[700], full[4096];
+            const char *cp = crane_case_path(c), *slash = cp ? strrchr(cp, '/') : NULL;
+            if (bf[0] != '/' && slash && snprintf(full, sizeof full, "%.*s/%s", (int)(slash - cp), cp, bf) < (int)sizeof full)
+                bf = full;
+            /* the footprint that decides the merging is the load's: its keys are read above */
+            plan_result br = plan_read_block_file(bf, &bk, s, e2, sizeof e2);
+            if (br == PLAN_ERR_NOMEM) {
+                snprintf(err, errlen, "out of memory");
+                return PLAN_ERR_NOMEM;
+            }
+            if (br != PLAN_OK) {
+                crane_case_fail(c, "plan", "block_file", "%s", e2);
+                goto bad;
+            }
         }
     }
 

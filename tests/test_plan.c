@@ -689,13 +689,29 @@ static int test_cables(const char *path, int nset, const char **sets)
     return failures ? 1 : 0;
 }
 
+/* test_plan stacks CASE [--set ...]: the case's stacks after reading (a
+ * [plan] block_file's grid merged into rectangles), one per line as
+ * x_from,x_to,y_from,y_to,height (%.17g) on stdout, for
+ * tests/plan_block_grid.sh to compare with an independent conversion */
+static int print_stacks(const char *path, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    printf("x_from,x_to,y_from,y_to,height\n");
+    for (int i = 0; i < s.nstack; i++)
+        printf("%.17g,%.17g,%.17g,%.17g,%.17g\n", s.stacks[i].x_from, s.stacks[i].x_to, s.stacks[i].y_from,
+               s.stacks[i].y_to, s.stacks[i].height);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
                         "       replan CASE D0 FILE [..] |\n"
                         "       jacobian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
-                        "       combined CASE [..] | cables CASE [..]\n");
+                        "       combined CASE [..] | cables CASE [..] | stacks CASE [..]\n");
         return 2;
     }
     const char *mode = argv[1], *path = argv[2];
@@ -737,6 +753,8 @@ int main(int argc, char **argv)
         return test_sym(path, d0, nset, sets);
     if (!strcmp(mode, "combined"))
         return test_combined(path, nset, sets);
+    if (!strcmp(mode, "stacks"))
+        return print_stacks(path, nset, sets);
     if (!strcmp(mode, "cables"))
         return test_cables(path, nset, sets);
     fprintf(stderr, "unknown mode %s\n", mode);
