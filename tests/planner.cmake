@@ -143,3 +143,9 @@ add_test(NAME plan_skew_wait COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_skew_wa
 # on rtg simulate of the replay case; a stack off the way in Y is ignored
 add_test(NAME plan_block3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block3d.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR}/cases)
+# a block as a bay x row grid of tier counts ([plan] block_file, issue 17): the
+# stacks against an independent conversion, bad cells named by file:line:column,
+# and a move over cases/yard3d.ini's grid re-flown by rtg simulate clears every
+# loaded cell by the margin
+add_test(NAME plan_block_grid COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block_grid.sh $<TARGET_FILE:rtg>
+         $<TARGET_FILE:test_plan> ${CMAKE_SOURCE_DIR}/cases)
