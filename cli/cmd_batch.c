@@ -11,7 +11,7 @@
  * that fails. On a terminal, stderr shows one progress line with the rate
  * and an ETA; otherwise a line per finished move. The summary CSV (standard
  * output without --out) has one row per move in input order:
- *   name,status,T,T_rigid,residual_sway_m,misalignment_m,iterations,solve_s,message
+ *   name,status,T,T_rigid,residual_sway_m,misalignment_m,residual_skew_deg,iterations,solve_s,message
  * A failed move is reported in its row and does not stop the batch; the exit
  * status is then 1. Bad input (the moves file, the case) is exit 2.
  * Built with RTG_MPI and started by mpirun -n N: rank 0 hands the moves out
@@ -44,7 +44,7 @@ typedef struct move_row {
     plan_spec *full;      /* NULL: base + the fields above */
     /* results */
     plan_result r;
-    double T, T_rigid, sway, mis, solve_s;
+    double T, T_rigid, sway, mis, skew, solve_s;
     int iters;
     char *msg;            /* NULL: no message (rtg_malloc) */
 } move_row;
@@ -94,7 +94,7 @@ static void free_rows(batch *b)
 /* what a worker sends back per move */
 typedef struct move_result {
     plan_result r;
-    double T, T_rigid, sway, mis, solve_s;
+    double T, T_rigid, sway, mis, skew, solve_s;
     int iters;
     char msg[1024];
 } move_result;
@@ -102,14 +102,23 @@ typedef struct move_result {
 #define WARM_HIST 32     /* solved plans a worker keeps for warm starts */
 #define WARM_DIST 3.0    /* m: the largest move distance warm-started from */
 
-/* distance between two moves (m): start, target and cable lengths; moves
- * over different stacks are never neighbours */
+/* distance between two moves (m): start, target and cable lengths, and
+ * (3D moves, issue 17) the gantry's start and end in X and Y and its yaw
+ * (as the displacement it makes at the end of the beam: the trolley's
+ * half range times the angle); moves over different stacks are never
+ * neighbours */
 static double move_dist(const plan_spec *a, const plan_spec *b)
 {
     if (a->nstack != b->nstack || memcmp(a->stacks, b->stacks, sizeof(plan_stack) * (size_t)a->nstack))
         return INFINITY;
-    return fabs(a->x0[CRANE_X_T] - b->x0[CRANE_X_T]) + fabs(a->x_T1 - b->x_T1) + fabs(a->x0[CRANE_L] - b->x0[CRANE_L]) +
-           fabs(a->l1 - b->l1);
+    double d = fabs(a->x0[CRANE_X_T] - b->x0[CRANE_X_T]) + fabs(a->x_T1 - b->x_T1) + fabs(a->x0[CRANE_L] - b->x0[CRANE_L]) +
+               fabs(a->l1 - b->l1);
+    double lever = 0.5 * (a->limits.trolley_max - a->limits.trolley_min);
+    for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++) {
+        double w = q == CRANE_THETA_V ? lever : 1.0;
+        d += w * (fabs(a->x0[q] - b->x0[q]) + fabs(plan_end_of(a, q) - plan_end_of(b, q)));
+    }
+    return d;
 }
 
 /* in a worker: plan move i, warm-started from its nearest solved move */
@@ -153,6 +162,7 @@ static size_t plan_one_move(void *user, int i, int worker, void *out, size_t cap
     res->T_rigid = plan_get_T_rigid(p);
     res->sway = plan_get_residual_sway(p);
     res->mis = plan_get_misalignment(p);
+    res->skew = plan_get_residual_skew(p);
     res->iters = plan_get_iterations(p);
     res->solve_s = plan_get_solve_seconds(p);
     snprintf(res->msg, sizeof res->msg, "%s", res->r == PLAN_OPTIMAL ? "" : plan_error(p));
@@ -191,7 +201,7 @@ static void move_done(void *user, int i, const void *resv, size_t len)
     const char *msg;
     if (!res || len != sizeof *res) {
         m->r = PLAN_ERR_SOLVER;
-        m->T = m->T_rigid = m->sway = m->mis = m->solve_s = NAN;
+        m->T = m->T_rigid = m->sway = m->mis = m->skew = m->solve_s = NAN;
         msg = len == (size_t)-1 ? "the worker process planning this move died" : "out of memory in the worker process";
     } else {
         m->r = res->r;
@@ -199,6 +209,7 @@ static void move_done(void *user, int i, const void *resv, size_t len)
         m->T_rigid = res->T_rigid;
         m->sway = res->sway;
         m->mis = res->mis;
+        m->skew = res->skew;
         m->iters = res->iters;
         m->solve_s = res->solve_s;
         msg = res->msg;
@@ -240,7 +251,11 @@ static void move_done(void *user, int i, const void *resv, size_t len)
 }
 
 /* the order the moves are handed out: similar moves next to each other */
+typedef struct batch_sort {
+    const plan_spec *base;
+} batch_sort;
 static const move_row *sort_rows;
+static batch_sort sort_ctx;
 static const plan_stack *row_stacks(const move_row *m, int *n)
 {
     if (m->full) {
@@ -255,18 +270,37 @@ static double stack_key(const move_row *m)
     int n;
     const plan_stack *st = row_stacks(m, &n);
     double k = n * 1e6;
-    for (int j = 0; j < n; j++)
+    for (int j = 0; j < n; j++) {
         k += st[j].x_from * 7 + st[j].x_to * 3 + st[j].height;
+        /* a stack bounded in Y (issue 17); -inf..inf (the whole gantry
+         * travel) adds nothing, so planar stacks keep their key */
+        if (isfinite(st[j].y_from))
+            k += st[j].y_from * 5;
+        if (isfinite(st[j].y_to))
+            k += st[j].y_to * 2;
+    }
     return k;
+}
+/* a 3D move's gantry end (issue 17): x_v, y_v, theta_v at the end (a
+ * planar move's are its start's, the same for every row, so planar batches
+ * keep their order) */
+static double gantry_key(const batch_sort *bs, const move_row *m, int q)
+{
+    return plan_end_of(m->full ? m->full : bs->base, q);
 }
 static int cmp_rows(const void *pa, const void *pb)
 {
     const move_row *a = &sort_rows[*(const int *)pa], *b = &sort_rows[*(const int *)pb];
-    double ka[5] = {stack_key(a), a->full ? a->full->x_T1 : a->x_T1, a->full ? a->full->x0[CRANE_X_T] : a->x_T0,
-                    a->full ? a->full->x0[CRANE_L] : a->l0, a->full ? a->full->l1 : a->l1};
-    double kb[5] = {stack_key(b), b->full ? b->full->x_T1 : b->x_T1, b->full ? b->full->x0[CRANE_X_T] : b->x_T0,
-                    b->full ? b->full->x0[CRANE_L] : b->l0, b->full ? b->full->l1 : b->l1};
-    for (int k = 0; k < 5; k++)
+    const batch_sort *bs = &sort_ctx;
+    double ka[8] = {stack_key(a), gantry_key(bs, a, CRANE_Y_V), gantry_key(bs, a, CRANE_X_V),
+                    gantry_key(bs, a, CRANE_THETA_V), a->full ? a->full->x_T1 : a->x_T1,
+                    a->full ? a->full->x0[CRANE_X_T] : a->x_T0, a->full ? a->full->x0[CRANE_L] : a->l0,
+                    a->full ? a->full->l1 : a->l1};
+    double kb[8] = {stack_key(b), gantry_key(bs, b, CRANE_Y_V), gantry_key(bs, b, CRANE_X_V),
+                    gantry_key(bs, b, CRANE_THETA_V), b->full ? b->full->x_T1 : b->x_T1,
+                    b->full ? b->full->x0[CRANE_X_T] : b->x_T0, b->full ? b->full->x0[CRANE_L] : b->l0,
+                    b->full ? b->full->l1 : b->l1};
+    for (int k = 0; k < 8; k++)
         if (ka[k] != kb[k])
             return ka[k] < kb[k] ? -1 : 1;
     return 0;
@@ -424,6 +458,7 @@ static int batch_main(int argc, char **argv)
     }
     for (int i = 0; i < b.n; i++) order[i] = i;
     sort_rows = b.rows;
+    sort_ctx.base = &b.base;
     qsort(order, (size_t)b.n, sizeof *order, cmp_rows);
     b.tty = isatty(2);
     b.t0 = rtg_now_s();
@@ -456,7 +491,7 @@ static int batch_main(int argc, char **argv)
             return code;
         }
     FILE *f = o.f;
-    fprintf(f, "name,status,T,T_rigid,residual_sway_m,misalignment_m,iterations,solve_s,message\n");
+    fprintf(f, "name,status,T,T_rigid,residual_sway_m,misalignment_m,residual_skew_deg,iterations,solve_s,message\n");
     int failed = 0;
     for (int i = 0; i < b.n; i++) {
         move_row *m = &b.rows[i];
@@ -466,6 +501,7 @@ static int batch_main(int argc, char **argv)
         csv_num(f, m->T_rigid);
         csv_num(f, m->sway);
         csv_num(f, m->mis);
+        csv_num(f, m->skew * 180.0 / M_PI);
         fprintf(f, ",%d", m->iters);
         csv_num(f, m->solve_s);
         fputc(',', f);

@@ -2,27 +2,45 @@
 # rtg batch gives every move the same status and T (1e-5 relative) whatever
 # -j and the order of the rows (issue 13): -j 1, -j 2 and -j 2 on a shuffled
 # copy of the same yard moves (cases/yard/gen_yard.py, fixed seed) and their
-# twins.
-#   batch_determinism.sh RTG SOURCE_DIR [N]
+# twins. With 3d (issue 17): the 3D moves of cases/moves3d.csv on
+# cases/plan_3d.ini and their twins (the container 0.5 m further along Y
+# and the trolley starting 0.25 m closer, a neighbour in the gantry axes
+# too); N is then unused.
+#   batch_determinism.sh RTG SOURCE_DIR [N] [3d]
 set -u
 rtg=$1
 src=$2
 n=${3:-16}
+mode=${4:-yard}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-python3 "$src/cases/yard/gen_yard.py" "$n" 5 > "$tmp/yard.csv" || exit 1
-# every move and a twin starting on 0.25 m less cable: a neighbour
+if [ "$mode" = 3d ]; then
+    grep -v '^#' "$src/cases/moves3d.csv" > "$tmp/yard.csv" || exit 1
+    case=$src/cases/plan_3d.ini
+    n=$(($(wc -l < "$tmp/yard.csv") - 1))
+else
+    python3 "$src/cases/yard/gen_yard.py" "$n" 5 > "$tmp/yard.csv" || exit 1
+    case=$src/cases/yard/yard.ini
+fi
+# every move and a twin starting on 0.25 m less cable (3D: the twin's
+# container 0.5 m further along Y, its trolley 0.25 m closer): a neighbour
 # close enough to warm-start from (WARM_DIST), solved warm or cold depending
 # on -j and the order
-python3 - "$tmp/yard.csv" "$tmp/moves.csv" "$tmp/shuffled.csv" <<'PY'
+python3 - "$tmp/yard.csv" "$tmp/moves.csv" "$tmp/shuffled.csv" "$mode" <<'PY'
 import random, sys
 lines = open(sys.argv[1]).read().splitlines()
+head = lines[0].split(",")
 body = []
 for row in lines[1:]:
     f = row.split(",")
     body.append(row)
     f[0] += "b"
-    f[3] = "%.2f" % (float(f[3]) - 0.25)
+    if sys.argv[4] == "3d":
+        ty, d0 = head.index("target_y"), head.index("d0")
+        f[ty] = "%.2f" % (float(f[ty] or 0) + 0.5)
+        f[d0] = "%.2f" % (float(f[d0]) - 0.25)
+    else:
+        f[3] = "%.2f" % (float(f[3]) - 0.25)
     body.append(",".join(f))
 open(sys.argv[2], "w").write("\n".join([lines[0]] + body) + "\n")
 random.Random(3).shuffle(body)
@@ -30,7 +48,7 @@ open(sys.argv[3], "w").write("\n".join([lines[0]] + body) + "\n")
 PY
 for run in "j1 moves 1" "j2 moves 2" "sh shuffled 2"; do
     set -- $run
-    "$rtg" batch "$tmp/$2.csv" "$src/cases/yard/yard.ini" -j "$3" --out "$tmp/$1.out" 2>/dev/null
+    "$rtg" batch "$tmp/$2.csv" "$case" -j "$3" --out "$tmp/$1.out" 2>/dev/null
     rc=$?
     if [ "$rc" -gt 1 ] || [ ! -s "$tmp/$1.out" ]; then
         echo "FAIL: batch $1 exit $rc"
@@ -50,6 +68,9 @@ for name, a in runs[0].items():
             print("FAIL %s: status %s (-j 1) vs %s (%s)" % (name, a["status"], b and b["status"], lab))
             bad += 1
             continue
+        if a["status"] == "optimal" and not float(b["residual_skew_deg"]) <= 0.1:
+            print("FAIL %s: residual_skew_deg %s (%s) above move.skew_tolerance_deg = 0.1" % (name, b["residual_skew_deg"], lab))
+            bad += 1
         if a["status"] == "optimal":
             ta, tb = float(a["T"]), float(b["T"])
             rel = abs(ta - tb) / ta

@@ -10,3 +10,8 @@ if(RTG_MPI)
     ${CMAKE_SOURCE_DIR})
   set_tests_properties(batch_mpi PROPERTIES TIMEOUT 300)
 endif()
+# the same for 3D moves (issue 17): the warm-start distance and the order
+# count the gantry axes
+add_test(NAME batch_determinism_3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/batch_determinism.sh $<TARGET_FILE:rtg>
+  ${CMAKE_SOURCE_DIR} 0 3d)
+set_tests_properties(batch_determinism_3d PROPERTIES TIMEOUT 900)
