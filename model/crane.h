@@ -323,6 +323,10 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
 /* Trajectory CSV of ../shared/interfaces.md */
 void crane_csv_header(FILE *f);
 void crane_csv_row(FILE *f, const crane_sample *smp);
+/* The same with the gantry's rates and accelerations appended
+ * (v_x_v,a_x_v,v_y_v,a_y_v,v_theta_v,a_theta_v): rtg plan's trajectory. */
+void crane_csv_header_gantry(FILE *f);
+void crane_csv_row_gantry(FILE *f, const crane_sample *smp);
 
 /* ------------------------------------------------------------------ */
 /* Calibration from a crane log (rtg fit, model/fit.c)                 */

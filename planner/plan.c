@@ -2132,13 +2132,13 @@ static double phase1(plan *p)
 /* ------------------------------------------------------------------ */
 static int csv_row(void *user, const crane_sample *smp)
 {
-    crane_csv_row((FILE *)user, smp);
+    crane_csv_row_gantry((FILE *)user, smp);
     return 0;
 }
 
 plan_result plan_write_csv(plan *p, FILE *f)
 {
-    crane_csv_header(f);
+    crane_csv_header_gantry(f);
     return plan_trajectory(p, csv_row, f);
 }
 

@@ -149,3 +149,6 @@ add_test(NAME plan_block3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block3d.s
 # loaded cell by the margin
 add_test(NAME plan_block_grid COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block_grid.sh $<TARGET_FILE:rtg>
          $<TARGET_FILE:test_plan> ${CMAKE_SOURCE_DIR}/cases)
+# the trajectory CSV's gantry rates and accelerations (issue 17) integrate to the positions
+add_test(NAME plan_csv_gantry COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_csv_gantry.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR}/cases)
