@@ -43,7 +43,8 @@ static const char *const keys_move[] = {"target", "d0", "cable_start", "cable_en
 static const char *const keys_sim[] = {"t_end", "dt_out", "rtol", "atol", "method", "dt_rk4", "max_steps", "h_min",
                                        "max_output_bytes", NULL};
 static const char *const keys_plan[] = {"segments", "samples", "tol", "constr_tol", "max_iter", "rtol", "atol",
-                                        "check_rtol", "check_atol", "jerk_trolley", "jerk_hoist", "smooth",
+                                        "check_rtol", "check_atol", "jerk_trolley", "jerk_hoist", "jerk_gantry",
+                                        "jerk_yaw_deg", "smooth",
                                         "stack_margin", "spreader_half_width", "print_level", "full_state",
                                         "ipopt", "stacks", "stack_file", "integrator", "rk4_step", "retries",
                                         "stack_edge", "container_height", "container_width", "smooth_3d",

@@ -1,7 +1,8 @@
 /* plan.c: time-optimal trolley and hoist moves by multiple shooting + Ipopt
  * (and the gantry's travel and yaw in a 3D move, issue 17: the controls are
  * x_T, l then the driven gantry axes, the state adds their coordinates and
- * r_y, theta_s; the gantry has no range and no jerk rows).
+ * r_y, theta_s; the gantry has no range; its jerk rows, [plan] jerk_gantry
+ * and jerk_yaw_deg, are the trolley's).
  *
  * Unknowns (all scaled, z = value / scale):
  *   T                      total time, scale T_rigid; every segment lasts tau = T/N
@@ -342,10 +343,18 @@ static void choose_states(plan *p)
             p->cu[p->nu++] = g;
 }
 
-/* jerk limit of motored coordinate q (0: none; the gantry has none) */
+/* jerk limit of motored coordinate q (0: none; the gantry's X and Y share
+ * jerk_gantry, its yaw jerk_yaw: issue 17) */
 static double jerk_of(const plan *p, int q)
 {
-    return q == CRANE_X_T ? p->s.jerk_trolley : q == CRANE_L ? p->s.jerk_hoist : 0.0;
+    switch (q) {
+    case CRANE_X_T: return p->s.jerk_trolley;
+    case CRANE_L: return p->s.jerk_hoist;
+    case CRANE_X_V:
+    case CRANE_Y_V: return p->s.jerk_gantry;
+    case CRANE_THETA_V: return p->s.jerk_yaw;
+    default: return 0.0;
+    }
 }
 
 /* coordinates with a range (trolley, cable); the gantry has none */
@@ -1474,8 +1483,9 @@ static void describe_stuck(plan *p, char *buf, size_t n)
         snprintf(what, sizeof what, "the clearance over stack %d", q + 1);
         break;
     default:
-        snprintf(what, sizeof what, "the %s jerk limit", q == CRANE_X_T ? "trolley" : "hoist");
-        unit = "m/s^2";
+        snprintf(what, sizeof what, "the %s jerk limit",
+                 q == CRANE_X_T ? "trolley" : q == CRANE_L ? "hoist" : q == CRANE_X_V ? "gantry X" : q == CRANE_Y_V ? "gantry Y" : "gantry yaw");
+        unit = q == CRANE_THETA_V ? "rad/s^2" : "m/s^2";
         break;
     }
     if (ri[0] == ROW_JERK)

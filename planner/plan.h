@@ -116,6 +116,8 @@ typedef struct plan_spec {
     double rtol, atol;       /* cvodes: integrator tolerances inside the NLP (1e-6, 1e-8) */
     double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
+    double jerk_gantry;      /* gantry X and Y, m/s^3, 0 = none (issue 17) */
+    double jerk_yaw;         /* gantry yaw, rad/s^3 ([plan] jerk_yaw_deg), 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
     double smooth_3d;        /* the same for a 3D move without stacks (0; over stacks: smooth) */
     double stack_margin;     /* m (0.3) */
@@ -141,7 +143,7 @@ void plan_spec_default(plan_spec *s);
  * through the model's accessors and the [plan] section (keys: segments,
  * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
  * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
- * smooth, smooth_3d, stacks, stack_margin, stack_edge, spreader_half_width,
+ * jerk_gantry, jerk_yaw_deg, smooth, smooth_3d, stacks, stack_margin, stack_edge, spreader_half_width,
  * container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns

@@ -714,6 +714,13 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("check_atol", check_atol);
     GETD("jerk_trolley", jerk_trolley);
     GETD("jerk_hoist", jerk_hoist);
+    GETD("jerk_gantry", jerk_gantry);
+    {
+        double jy = s->jerk_yaw * 180.0 / M_PI;
+        if (crane_case_get_double(c, "plan", "jerk_yaw_deg", jy, &jy) != CRANE_OK)
+            goto bad;
+        s->jerk_yaw = jy * M_PI / 180.0;
+    }
     GETD("smooth", smooth);
     GETD("smooth_3d", smooth_3d);
     GETD("stack_margin", stack_margin);
@@ -841,6 +848,8 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->check_rtol > 0 && s->check_atol > 0, "check_rtol", "integrator tolerances must be > 0");
     CHECK(s->jerk_trolley >= 0, "jerk_trolley", "must be >= 0 (0: no limit)");
     CHECK(s->jerk_hoist >= 0, "jerk_hoist", "must be >= 0 (0: no limit)");
+    CHECK(s->jerk_gantry >= 0, "jerk_gantry", "must be >= 0 (0: no limit)");
+    CHECK(s->jerk_yaw >= 0, "jerk_yaw_deg", "must be >= 0 (0: no limit)");
     CHECK(s->smooth >= 0, "smooth", "must be >= 0");
     CHECK(s->smooth_3d >= 0, "smooth_3d", "must be >= 0");
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");

@@ -152,3 +152,11 @@ add_test(NAME plan_block_grid COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block_
 # the trajectory CSV's gantry rates and accelerations (issue 17) integrate to the positions
 add_test(NAME plan_csv_gantry COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_csv_gantry.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR}/cases)
+# jerk limits on the gantry axes (issue 17): the replay's staircase within them;
+# the independent 3D re-flight with them; their Jacobian rows vs finite differences
+add_test(NAME plan_jerk_gantry COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_jerk_gantry.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR}/cases)
+add_test(NAME plan_3d_jerk_gantry COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini move.gantry_d0=3
+         plan.jerk_gantry=0.05 plan.jerk_yaw_deg=0.3)
+add_test(NAME plan_3d_jacobian_gantry_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_3d.ini plan.segments=6
+         plan.samples=3 move.gantry_d0=3 plan.jerk_gantry=0.2 plan.jerk_yaw_deg=1)
