@@ -143,8 +143,11 @@ void plan_spec_default(plan_spec *s);
  * through the model's accessors and the [plan] section (keys: segments,
  * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
  * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
- * jerk_gantry, jerk_yaw_deg, smooth, smooth_3d, stacks, stack_margin, stack_edge, spreader_half_width,
- * container_height, container_width, container_length, print_level,
+ * jerk_gantry, jerk_yaw_deg, smooth, smooth_3d, stacks, stack_file,
+ * block_file with block_origin_x, block_origin_y, block_row_pitch,
+ * block_bay_pitch, block_container_width, block_container_length,
+ * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
+ * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
  * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */

@@ -817,12 +817,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
             if (bf[0] != '/' && slash && snprintf(full, sizeof full, "%.*s/%s", (int)(slash - cp), cp, bf) < (int)sizeof full)
                 bf = full;
             /* the footprint that decides the merging is the load's: its keys are read above */
-            plan_result br = plan_read_block_file(bf, &bk, s, e2, sizeof e2);
-            if (br == PLAN_ERR_NOMEM) {
-                snprintf(err, errlen, "out of memory");
-                return PLAN_ERR_NOMEM;
-            }
-            if (br != PLAN_OK) {
+            if (plan_read_block_file(bf, &bk, s, e2, sizeof e2) != PLAN_OK) {
                 crane_case_fail(c, "plan", "block_file", "%s", e2);
                 goto bad;
             }
