@@ -160,3 +160,6 @@ add_test(NAME plan_3d_jerk_gantry COMMAND test_plan move3d ${PLAN_CASES}/plan_3d
          plan.jerk_gantry=0.05 plan.jerk_yaw_deg=0.3)
 add_test(NAME plan_3d_jacobian_gantry_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_3d.ini plan.segments=6
          plan.samples=3 move.gantry_d0=3 plan.jerk_gantry=0.2 plan.jerk_yaw_deg=1)
+# the 3D yard example's moves over its grid (issue 17): every move optimal (exit 0)
+add_test(NAME plan_batch_yard3d COMMAND $<TARGET_FILE:rtg> batch ${PLAN_CASES}/yard3d_moves.csv ${PLAN_CASES}/yard3d.ini
+         -j 2 --out ${CMAKE_CURRENT_BINARY_DIR}/batch_yard3d_summary.csv)
