@@ -1484,7 +1484,11 @@ static void describe_stuck(plan *p, char *buf, size_t n)
         break;
     default:
         snprintf(what, sizeof what, "the %s jerk limit",
-                 q == CRANE_X_T ? "trolley" : q == CRANE_L ? "hoist" : q == CRANE_X_V ? "gantry X" : q == CRANE_Y_V ? "gantry Y" : "gantry yaw");
+                 q == CRANE_X_T ? "trolley"
+                 : q == CRANE_L ? "hoist"
+                 : q == CRANE_X_V ? "gantry X"
+                 : q == CRANE_Y_V ? "gantry Y"
+                                  : "gantry yaw");
         unit = q == CRANE_THETA_V ? "rad/s^2" : "m/s^2";
         break;
     }
