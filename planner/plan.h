@@ -116,6 +116,8 @@ typedef struct plan_spec {
     double rtol, atol;       /* cvodes: integrator tolerances inside the NLP (1e-6, 1e-8) */
     double check_rtol, check_atol; /* verification re-simulation (1e-11, 1e-13) */
     double jerk_trolley, jerk_hoist; /* m/s^3, 0 = none */
+    double jerk_gantry;      /* gantry X and Y, m/s^3, 0 = none (issue 17) */
+    double jerk_yaw;         /* gantry yaw, rad/s^3 ([plan] jerk_yaw_deg), 0 = none */
     double smooth;           /* weight of the control-smoothing term (1e-4) */
     double smooth_3d;        /* the same for a 3D move without stacks (0; over stacks: smooth) */
     double stack_margin;     /* m (0.3) */
@@ -141,8 +143,11 @@ void plan_spec_default(plan_spec *s);
  * through the model's accessors and the [plan] section (keys: segments,
  * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
  * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
- * smooth, smooth_3d, stacks, stack_margin, stack_edge, spreader_half_width,
- * container_height, container_width, container_length, print_level,
+ * jerk_gantry, jerk_yaw_deg, smooth, smooth_3d, stacks, stack_file,
+ * block_file with block_origin_x, block_origin_y, block_row_pitch,
+ * block_bay_pitch, block_container_width, block_container_length,
+ * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
+ * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
  * PLAN_OK on success or PLAN_ERR_INPUT with the message in err. */
@@ -154,6 +159,30 @@ plan_result plan_parse_stacks(const char *text, plan_spec *s, char *err, size_t 
 /* Read a stack CSV file (header x_from,x_to,height, or
  * x_from,x_to,y_from,y_to,height: stacks along both axes) into s. */
 plan_result plan_read_stack_file(const char *path, plan_spec *s, char *err, size_t errlen);
+
+/* A block of container stacks given as a grid (issue 17, [plan]
+ * block_file): a CSV file with a line per bay (along global Y) and a
+ * column per row (along global X), each cell the tier count of that
+ * stack (a whole number, 0: no container). The cell of bay i, row j
+ * (from 0) is a container of width along X and length along Y centred at
+ * (origin_x + j row_pitch, origin_y + i bay_pitch), tiers x tier high.
+ * Lines starting with '#' are comments; blank lines only at the end. */
+typedef struct plan_block {
+    double origin_x, origin_y; /* global X, Y of the centre of row 1 of bay 1 (the file's first cell), m */
+    double row_pitch;          /* rows' centre distance along X (the trolley's direction), m */
+    double bay_pitch;          /* bays' centre distance along Y (the gantry's direction), m */
+    double width, length;      /* a container's extent along X and along Y, m (20 ft ISO: 2.438, 6.058) */
+    double tier;               /* a tier's height, m (8'6" ISO: 2.591) */
+} plan_block;
+/* Read a block file into stacks of s (appended): equal neighbouring cells
+ * are merged into one stack where that is exact, i.e. where the load's
+ * footprint (s's spreader_half_width, container_width, container_length,
+ * at any yaw) overlaps the merged rectangle exactly where it overlaps one
+ * of the cells: cells that touch, or whose gap is narrower than the
+ * footprint's smallest extent along that axis. Runs of equal cells along X
+ * within a bay first, then equal runs of consecutive bays. PLAN_OK, or
+ * PLAN_ERR_INPUT with "file:line:column: ..." in err. */
+plan_result plan_read_block_file(const char *path, const plan_block *b, plan_spec *s, char *err, size_t errlen);
 
 /* Move helper: container centre (global X), trolley start at global X =
  * target + d0, cable start/end (uses x0[CRANE_X_V]). */

@@ -143,3 +143,23 @@ add_test(NAME plan_skew_wait COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_skew_wa
 # on rtg simulate of the replay case; a stack off the way in Y is ignored
 add_test(NAME plan_block3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block3d.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR}/cases)
+# a block as a bay x row grid of tier counts ([plan] block_file, issue 17): the
+# stacks against an independent conversion, bad cells named by file:line:column,
+# and a move over cases/yard3d.ini's grid re-flown by rtg simulate clears every
+# loaded cell by the margin
+add_test(NAME plan_block_grid COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block_grid.sh $<TARGET_FILE:rtg>
+         $<TARGET_FILE:test_plan> ${CMAKE_SOURCE_DIR}/cases)
+# the trajectory CSV's gantry rates and accelerations (issue 17) integrate to the positions
+add_test(NAME plan_csv_gantry COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_csv_gantry.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR}/cases)
+# jerk limits on the gantry axes (issue 17): the replay's staircase within them;
+# the independent 3D re-flight with them; their Jacobian rows vs finite differences
+add_test(NAME plan_jerk_gantry COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_jerk_gantry.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR}/cases)
+add_test(NAME plan_3d_jerk_gantry COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini move.gantry_d0=3
+         plan.jerk_gantry=0.05 plan.jerk_yaw_deg=0.3)
+add_test(NAME plan_3d_jacobian_gantry_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_3d.ini plan.segments=6
+         plan.samples=3 move.gantry_d0=3 plan.jerk_gantry=0.2 plan.jerk_yaw_deg=1)
+# the 3D yard example's moves over its grid (issue 17): every move optimal (exit 0)
+add_test(NAME plan_batch_yard3d COMMAND $<TARGET_FILE:rtg> batch ${PLAN_CASES}/yard3d_moves.csv ${PLAN_CASES}/yard3d.ini
+         -j 2 --out ${CMAKE_CURRENT_BINARY_DIR}/batch_yard3d_summary.csv)
