@@ -101,6 +101,9 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_cancel = 1.0;
     o->camera_delay_max = 0.0;
     o->camera_delay_ratio = 0.3;
+    o->camera_delay = 0.0;
+    o->touchdown_speed = 0.16;
+    o->touchdown_margin = 0.05;
     o->replan = 0.0;
     o->replan_stop = 2.0;
 }
@@ -501,7 +504,8 @@ typedef struct track_ctl {
     /* the camera: a new sample is a changed value; its delay is the candidate
      * (0 .. TRACK_NDELAY - 1 periods) whose predicted spreader positions
      * explain the samples best (squared innovations, forgotten) */
-    double xs_hist[TRACK_NDELAY]; /* predicted spreader X at the last periods (ring, by k) */
+    double xT_hist[TRACK_NDELAY]; /* trolley X_T (encoder) at the last periods (ring, by k), m */
+    double rr_hist[TRACK_NDELAY]; /* the reference swing r_x,ref (and wind offset) there, m */
     double sse[TRACK_NDELAY];
     double meas0;        /* last sample */
     long k, k_sample;    /* period count, period of the last new sample */
@@ -574,7 +578,8 @@ static fz_result track_reset(void *self, const fz_task *task)
     memset(c->S, 0, sizeof c->S);
     c->bw = c->dD = 0.0;
     c->sd[0] = c->sd[1] = 0.0;
-    memset(c->xs_hist, 0, sizeof c->xs_hist);
+    memset(c->xT_hist, 0, sizeof c->xT_hist);
+    memset(c->rr_hist, 0, sizeof c->rr_hist);
     memset(c->sse, 0, sizeof c->sse);
     c->k = c->k_sample = 0;
     c->jd = 0;
@@ -588,6 +593,21 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->first = 1;
     fz_engine_reset(c->e);
     return FZ_OK;
+}
+
+/* The spreader X the camera should see with a delay of jf periods
+ * (fractional): the trolley's and the reference swing's values then
+ * (histories, exact), the swing error from its current estimate taken
+ * back along its rate. Against the current estimate, not the prediction
+ * made then: corrections since then are not lost. */
+static double track_xs_delayed(const track_ctl *c, double jf, double Tc)
+{
+    if (jf > (double)c->k) jf = (double)c->k;
+    long j0 = (long)floor(jf);
+    double w = jf - (double)j0;
+    long i0 = (c->k - j0) % TRACK_NDELAY, i1 = (c->k - j0 - (w > 0.0)) % TRACK_NDELAY;
+    double xr = (1.0 - w) * (c->xT_hist[i0] + c->rr_hist[i0]) + w * (c->xT_hist[i1] + c->rr_hist[i1]);
+    return xr + c->eh - jf * Tc * c->edh;
 }
 
 /* drive gain: least squares of the actual acceleration a (from the
@@ -638,8 +658,10 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         c->edh = 0.0;
         c->first = 0;
         c->meas0 = s->x_s;
-        for (int j = 0; j < TRACK_NDELAY; j++)
-            c->xs_hist[j] = s->x_s;
+        for (int j = 0; j < TRACK_NDELAY; j++) {
+            c->xT_hist[j] = s->X_T;
+            c->rr_hist[j] = rr;
+        }
     } else {
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
@@ -656,7 +678,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         c->edh += Tc * (-w2 * c->eh - c->Dr0 * c->edh - c->dD * rdot - (aT - c->aff0) + c->bh - c->b_plan);
         c->eh += Tc * c->edh;
         c->k++;
-        c->xs_hist[c->k % TRACK_NDELAY] = s->X_T + rr + c->eh;
+        c->xT_hist[c->k % TRACK_NDELAY] = s->X_T;
+        c->rr_hist[c->k % TRACK_NDELAY] = rr;
         double nu = 0.0;
         long n = c->k - c->k_sample;
         if (s->x_s != c->meas0) {
@@ -668,7 +691,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             double f = exp(-(double)n * Tc / 2.0);
             int jb = 0;
             for (int j = 0; j < nd; j++) {
-                double d = s->x_s - c->xs_hist[(c->k - j) % TRACK_NDELAY];
+                double d = s->x_s - track_xs_delayed(c, (double)j, Tc);
                 c->sse[j] = f * c->sse[j] + d * d;
                 if (c->sse[j] < c->sse[jb]) jb = j;
             }
@@ -677,7 +700,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             if (c->jd >= nd) c->jd = nd - 1;
             if (c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
                 c->jd = jb;
-            nu = s->x_s - c->xs_hist[(c->k - c->jd) % TRACK_NDELAY];
+            nu = s->x_s - track_xs_delayed(c, o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd, Tc);
             double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
             c->eh += g1 * nu;
@@ -722,6 +745,18 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     double acan = -o->damp_cancel * c->dD * (vrr + c->edh);
     u[CRANE_X_T] = (affT - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
     u[CRANE_L] = (affl + c->out[c->jo[TUNE_OUT_DL]]) / c->gn[1];
+    if (o->touchdown_speed > 0.0) {
+        /* braking curve: lowering at most v_c(h) = sqrt(v_td^2 + 2 a_b max(0, h - m)), h the cable
+         * still to pay out to the planned landing (measured), a_b the hoist's limit times its
+         * estimated gain (below 1), m = touchdown_margin: a spreader that meets the container up to
+         * m early (a cable reading short, a weak hoist overrunning) touches down at v_td */
+        double h = ref->l[ref->nseg] - s->l, ab = ref->act.acc[CRANE_L] * (c->gn[1] < 1.0 ? c->gn[1] : 1.0);
+        double hm = h - o->touchdown_margin, vtd = o->touchdown_speed;
+        double vc = sqrt(vtd * vtd + 2.0 * ab * (hm > 0.0 ? hm : 0.0));
+        double ub = (vc - s->v_l) / (Tc * c->gn[1]);
+        if (u[CRANE_L] > ub)
+            u[CRANE_L] = ub;
+    }
     /* the flight core saturates the same way; the observer needs the result */
     double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};
     fz_saturate(&ref->act, vel, Tc, u);

@@ -229,6 +229,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "damp_cancel", o->fly.damp_cancel, &o->fly.damp_cancel) ||
         crane_case_get_double(c, "tune", "camera_delay_max", o->fly.camera_delay_max, &o->fly.camera_delay_max) ||
         crane_case_get_double(c, "tune", "camera_delay_ratio", o->fly.camera_delay_ratio, &o->fly.camera_delay_ratio) ||
+        crane_case_get_double(c, "tune", "camera_delay", o->fly.camera_delay, &o->fly.camera_delay) ||
+        crane_case_get_double(c, "tune", "touchdown_speed", o->fly.touchdown_speed, &o->fly.touchdown_speed) ||
+        crane_case_get_double(c, "tune", "touchdown_margin", o->fly.touchdown_margin, &o->fly.touchdown_margin) ||
         crane_case_get_double(c, "tune", "replan", o->fly.replan, &o->fly.replan) ||
         crane_case_get_double(c, "tune", "replan_stop", o->fly.replan_stop, &o->fly.replan_stop) ||
         fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
@@ -270,6 +273,15 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (!(o->fly.camera_delay_max >= 0.0 && o->fly.camera_delay_max <= 0.3))
         return crane_case_fail(c, "tune", "camera_delay_max", "must be in [0, 0.3] s, got %g", o->fly.camera_delay_max),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.camera_delay >= 0.0 && o->fly.camera_delay <= 0.3))
+        return crane_case_fail(c, "tune", "camera_delay", "must be in [0, 0.3] s, got %g", o->fly.camera_delay),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.touchdown_speed == 0.0 || (o->fly.touchdown_speed >= 0.01 && o->fly.touchdown_speed <= 10.0)))
+        return crane_case_fail(c, "tune", "touchdown_speed", "must be 0 (off) or in [0.01, 10] m/s, got %g",
+                               o->fly.touchdown_speed), TUNE_ERR_INPUT;
+    if (!(o->fly.touchdown_margin >= 0.0 && o->fly.touchdown_margin <= 5.0))
+        return crane_case_fail(c, "tune", "touchdown_margin", "must be in [0, 5] m, got %g", o->fly.touchdown_margin),
                TUNE_ERR_INPUT;
     if (!(o->fly.camera_delay_ratio > 0.0 && o->fly.camera_delay_ratio <= 1.0))
         return crane_case_fail(c, "tune", "camera_delay_ratio", "must be in (0, 1], got %g", o->fly.camera_delay_ratio),

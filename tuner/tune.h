@@ -121,6 +121,11 @@ typedef struct tune_fly_opts {
     double camera_delay_max; /* the observer looks for the camera's delay in [0, this], s (0: none, the default) */
     double camera_delay_ratio; /* a delay replaces the current one when it explains the samples with
                                   this fraction of the squared innovations (0.3) */
+    double camera_delay;   /* the camera's delay, known, s (0); when > 0 it replaces the search */
+    double touchdown_speed; /* hoist braking curve near touch-down: the lowering speed allowed at
+                              touchdown_margin above the planned landing (and below), m/s (0.16; 0: off) */
+    double touchdown_margin; /* how far early the spreader may meet the container (a cable reading
+                                short), m (0.05) */
     double replan;         /* re-plan the rest of the move from the observed state every replan s (0: never) */
     double replan_stop;    /* no re-plan within replan_stop s of the reference's end (2) */
 } tune_fly_opts;
@@ -252,7 +257,8 @@ void tune_opts_default(tune_opts *o);
  * plants), global_maxeval, global_population,
  * local_maxeval, w_dev, w_eps, w_time, plan_margin (1), plan_margin_hoist
  * (1), the loop's obs_bandwidth, obs_disturbance, gain_time, damp_adapt,
- * damp_cancel, camera_delay_max, camera_delay_ratio, replan, replan_stop
+ * damp_cancel, camera_delay_max, camera_delay_ratio, camera_delay, touchdown_speed,
+ * touchdown_margin, replan, replan_stop
  * (tune_fly_opts); and
  * the [fuzzy] section and [sim] rtol, atol through fz_fly_opts_from_case).
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
