@@ -483,6 +483,14 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 /* ------------------------------------------------------------------ */
 /* The tracking controller: a back end of the flight core               */
 /* ------------------------------------------------------------------ */
+/* the camera delay search (camera_delay_max): one observer per candidate delay, each corrected by its
+ * own innovation; a candidate is chosen on at least TRACK_DELAY_SAMPLES samples (forgotten over
+ * TRACK_DELAY_MEMORY s), not before TRACK_DELAY_WAIT s (the trolley moving: a noisy first second
+ * otherwise locks a wrong delay in, and in a steady cruise every candidate's observer explains the
+ * samples as well: the delay's offset looks like a steady force) */
+#define TRACK_DELAY_SAMPLES 10.0
+#define TRACK_DELAY_MEMORY 5.0
+#define TRACK_DELAY_WAIT 1.0
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
 
 typedef struct track_ctl {
@@ -507,6 +515,8 @@ typedef struct track_ctl {
     double xT_hist[TRACK_NDELAY]; /* trolley X_T (encoder) at the last periods (ring, by k), m */
     double rr_hist[TRACK_NDELAY]; /* the reference swing r_x,ref (and wind offset) there, m */
     double sse[TRACK_NDELAY];
+    double nsse;         /* the samples in sse (forgotten the same way) */
+    double bank[TRACK_NDELAY][3]; /* camera_delay_max: one observer (e^, e^', b^) per candidate delay */
     double meas0;        /* last sample */
     long k, k_sample;    /* period count, period of the last new sample */
     int jd;              /* the delay chosen, periods */
@@ -581,6 +591,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     memset(c->xT_hist, 0, sizeof c->xT_hist);
     memset(c->rr_hist, 0, sizeof c->rr_hist);
     memset(c->sse, 0, sizeof c->sse);
+    c->nsse = 0.0;
     c->k = c->k_sample = 0;
     c->jd = 0;
     tune_ref_free(c->cur);
@@ -600,14 +611,14 @@ static fz_result track_reset(void *self, const fz_task *task)
  * (histories, exact), the swing error from its current estimate taken
  * back along its rate. Against the current estimate, not the prediction
  * made then: corrections since then are not lost. */
-static double track_xs_delayed(const track_ctl *c, double jf, double Tc)
+static double track_xs_delayed(const track_ctl *c, double jf, double Tc, double eh, double edh)
 {
     if (jf > (double)c->k) jf = (double)c->k;
     long j0 = (long)floor(jf);
     double w = jf - (double)j0;
     long i0 = (c->k - j0) % TRACK_NDELAY, i1 = (c->k - j0 - (w > 0.0)) % TRACK_NDELAY;
     double xr = (1.0 - w) * (c->xT_hist[i0] + c->rr_hist[i0]) + w * (c->xT_hist[i1] + c->rr_hist[i1]);
-    return xr + c->eh - jf * Tc * c->edh;
+    return xr + eh - jf * Tc * edh;
 }
 
 /* drive gain: least squares of the actual acceleration a (from the
@@ -661,6 +672,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         for (int j = 0; j < TRACK_NDELAY; j++) {
             c->xT_hist[j] = s->X_T;
             c->rr_hist[j] = rr;
+            c->bank[j][0] = c->eh;
+            c->bank[j][1] = c->bank[j][2] = 0.0;
         }
     } else {
         /* the last period again, with the accelerations the drives really
@@ -677,6 +690,13 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         }
         c->edh += Tc * (-w2 * c->eh - c->Dr0 * c->edh - c->dD * rdot - (aT - c->aff0) + c->bh - c->b_plan);
         c->eh += Tc * c->edh;
+        if (o->camera_delay_max > 0.0)
+            for (int j = 0; j < TRACK_NDELAY; j++) {
+                double *bk = c->bank[j];
+                bk[1] += Tc * (-w2 * bk[0] - c->Dr0 * bk[1] - c->dD * (bk[1] + c->vrr0) - (aT - c->aff0) + bk[2] -
+                               c->b_plan);
+                bk[0] += Tc * bk[1];
+            }
         c->k++;
         c->xT_hist[c->k % TRACK_NDELAY] = s->X_T;
         c->rr_hist[c->k % TRACK_NDELAY] = rr;
@@ -688,26 +708,42 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             int nd = o->camera_delay_max > 0.0 ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1;
             if (nd > TRACK_NDELAY) nd = TRACK_NDELAY;
             if ((long)nd > c->k + 1) nd = (int)c->k + 1;
-            double f = exp(-(double)n * Tc / 2.0);
+            double f = exp(-(double)n * Tc / TRACK_DELAY_MEMORY);
             int jb = 0;
             for (int j = 0; j < nd; j++) {
-                double d = s->x_s - track_xs_delayed(c, (double)j, Tc);
+                double *bk = c->bank[j];
+                double d = s->x_s - track_xs_delayed(c, (double)j, Tc, bk[0], bk[1]);
                 c->sse[j] = f * c->sse[j] + d * d;
                 if (c->sse[j] < c->sse[jb]) jb = j;
             }
             /* a delay is taken only where it explains the samples clearly
              * better (a model error also looks a little like a delay) */
             if (c->jd >= nd) c->jd = nd - 1;
-            if (c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
+            c->nsse = f * c->nsse + 1.0;
+            if (c->nsse >= TRACK_DELAY_SAMPLES && t >= TRACK_DELAY_WAIT && c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
                 c->jd = jb;
-            nu = s->x_s - track_xs_delayed(c, o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd, Tc);
+            nu = s->x_s - track_xs_delayed(c, o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd, Tc, c->eh,
+                                           c->edh);
             double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
+            for (int j = 0; j < nd && nd > 1; j++) {
+                /* each candidate's observer corrected by its own innovation */
+                double *bk = c->bank[j], d = s->x_s - track_xs_delayed(c, (double)j, Tc, bk[0], bk[1]);
+                bk[0] += g1 * d;
+                bk[1] += gn * c->k2 * d;
+                bk[2] += gn * c->k3 * d;
+            }
             c->eh += g1 * nu;
             c->edh += gn * c->k2 * nu;
             c->bh += gn * c->k3 * nu;
             c->meas0 = s->x_s;
             c->k_sample = c->k;
+            if (nd > 1) {
+                /* the observer is the chosen candidate's */
+                c->eh = c->bank[c->jd][0];
+                c->edh = c->bank[c->jd][1];
+                c->bh = c->bank[c->jd][2];
+            }
         }
         /* the damping error: a normalised gradient step along the
          * sensitivity of the observed swing to it */
