@@ -786,7 +786,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
          * still to pay out to the planned landing (measured), a_b the hoist's limit times its
          * estimated gain (below 1), m = touchdown_margin: a spreader that meets the container up to
          * m early (a cable reading short, a weak hoist overrunning) touches down at v_td */
-        double h = ref->l[ref->nseg] - s->l, ab = ref->act.acc[CRANE_L] * (c->gn[1] < 1.0 ? c->gn[1] : 1.0);
+        double h = ref->l[ref->nseg] - s->l, ab = ref->act.acc[CRANE_L];
         double hm = h - o->touchdown_margin, vtd = o->touchdown_speed;
         double vc = sqrt(vtd * vtd + 2.0 * ab * (hm > 0.0 ? hm : 0.0));
         double ub = (vc - s->v_l) / (Tc * c->gn[1]);
