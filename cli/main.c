@@ -124,9 +124,12 @@ static const command commands[] = {
      "swing), obs_disturbance (0.5 rad/s: a steady force such as wind, estimated; the trolley reference\n"
      "is offset so that the spreader lands on the target; 0: none), gain_time (2 s: the drives' gains\n"
      "estimated from the encoders and divided out; 0: none), damp_adapt (0 1/s: an adapted swing\n"
-     "damping, cancelled through the trolley by the fraction damp_cancel, 1), camera_delay_max (0 s: the\n"
-     "camera's delay searched in [0, this]; camera_delay_ratio 0.3), replan (0 s: re-plan the rest of\n"
-     "the move from the observed state every replan s, none within replan_stop, 2 s, of its end)."},
+     "damping, cancelled through the trolley by the fraction damp_cancel, 1), camera_delay (0 s: the\n"
+     "camera's delay, known), camera_delay_max (0 s: the camera's delay searched in [0, this];\n"
+     "camera_delay_ratio 0.3), touchdown_speed (0.16 m/s; 0: off) and touchdown_margin (0.05 m): the\n"
+     "hoist's lowering speed capped at sqrt(speed^2 + 2 a_max (h - margin)), h the cable still to\n"
+     "lower; replan (0 s: re-plan the rest of the move from the observed state every replan s, none\n"
+     "within replan_stop, 2 s, of its end)."},
     {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
      "Compare, for each D0, the rigid-body bound, the time-optimal plan, the thesis controller and the\n"
      "tuned controller (cases/tuned.fll unless --fis or --no-tuned) on the case's [plant]: aligned table,\n"

@@ -19,6 +19,17 @@
  *                                         misses still writes both); resumes from an FLL;
  *                                         SIGINT still writes the best so far; rtg fuzzy
  *                                         --fis tracking.fll reports max_track_dev_m
+ *   test_tune loop CASE FLL            T8 the loop's touch-down law (controller FLL):
+ *                                         a cable read 0.1 m short (D0 = 3 m) touches down at
+ *                                         <= sqrt(v_td^2 + 2 a_max (0.1 + v T_c - m)), below
+ *                                         0.2 m/s, and a 10% weak hoist (12 m) below 0.2 m/s;
+ *                                         the nominal flights are the same bits with the law off
+ *                                      T9 the camera (the untuned controller): with its delay known (camera_delay), a
+ *                                         10 Hz camera 0.1 s late gives the nominal flight
+ *                                         (deviation and eps within 0.5 mm of it); with the
+ *                                         delay searched (camera_delay_max 0.15 s), |eps| within
+ *                                         the measured 7.0 mm + 5%, the deviation a quarter of
+ *                                         the unmodelled delay's, and the nominal flight unchanged
  * Exit 0 pass, 1 fail, 2 usage.
  */
 #include <math.h>
@@ -402,8 +413,106 @@ static int t_cli(const char *rtg, const char *case_path, const char *dir)
     return failures != 0;
 }
 
+/* ------------------------------------------------------------------ */
+static int fly_one(const tune_setup *st, const tune_fly_opts *fo, double d0, fz_engine *e, const fz_plant *pl,
+                   tune_fly_result *r)
+{
+    tune_setup s = *st;
+    s.fly = *fo;
+    char err[512];
+    tune_result q = tune_fly_move(&s, d0, e, pl, NULL, NULL, NULL, r, NULL, err, sizeof err);
+    CHECK(q == TUNE_OK && r->landed, "D0 %g plant %s: %s (landed %d)", d0, pl->name, q == TUNE_OK ? "" : err,
+          r->landed);
+    return q == TUNE_OK;
+}
+
+static int t_loop(const char *case_path, const char *fll)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *e = tune_controller_default(&st.spec.limits), *et = fz_engine_load(fll);
+    CHECK(e && fz_engine_status(e) == FZ_OK, "the untuned controller");
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    if (failures)
+        return 1;
+    tune_fly_opts fo = st.fly, off = st.fly;
+    off.touchdown_speed = 0.0;
+    double a = st.spec.limits.acc[CRANE_L], Tc = st.fly.fly.control_period;
+    fz_plant nom, shortc, weak, cam;
+    fz_plant_nominal(&nom);
+    shortc = weak = cam = nom;
+    snprintf(shortc.name, sizeof shortc.name, "cable_short");
+    shortc.cable_offset = -0.1;
+    snprintf(weak.name, sizeof weak.name, "hoist_weak");
+    weak.hoist_gain = 0.9;
+    snprintf(cam.name, sizeof cam.name, "camera_slow");
+    cam.sense_rate = 10.0;
+    cam.sense_delay = 0.1;
+    tune_fly_result r, r0, rn;
+    printf("T8 touch-down law (v_td %.3g m/s, margin %.3g m), controller %s\n", fo.touchdown_speed,
+           fo.touchdown_margin, fll);
+    /* the bound: the speed at contact (true h = 0, measured h = 0.1 m) is at
+     * most the curve's one period's travel up, plus one period's speed change
+     * (the cap holds at the period's end) */
+    double vmax = st.spec.limits.vel[CRANE_L];
+    double vb = sqrt(fo.touchdown_speed * fo.touchdown_speed + 2.0 * a * (0.1 + vmax * Tc - fo.touchdown_margin)) +
+                a * Tc;
+    for (int d = 3; d <= 12; d += 9)
+        if (fly_one(&st, &fo, d, et, &shortc, &r) && fly_one(&st, &off, d, et, &shortc, &r0)) {
+            printf("  cable read 0.1 m short, D0 %d m: v_land %.4f m/s (law off %.4f), bound %.4f\n", d,
+                   r.v_land_m_s, r0.v_land_m_s, vb);
+            CHECK(r.v_land_m_s <= vb && r.v_land_m_s <= 0.2, "cable_short D0 %d: v_land %.4f m/s > %.4f", d,
+                  r.v_land_m_s, vb);
+            CHECK(r.T_land <= 1.05 * r.T_opt, "cable_short D0 %d: T_land %.3f s > 1.05 T_opt", d, r.T_land);
+        }
+    for (int d = 3; d <= 12; d += 9)
+        if (fly_one(&st, &fo, d, et, &weak, &r) && fly_one(&st, &off, d, et, &weak, &r0)) {
+            printf("  hoist 10%% weak, D0 %d m: v_land %.4f m/s (law off %.4f)\n", d, r.v_land_m_s, r0.v_land_m_s);
+            CHECK(r.v_land_m_s <= 0.2, "hoist_weak D0 %d: v_land %.4f m/s > 0.2", d, r.v_land_m_s);
+        }
+    static const double d0s[] = {2, 7, 12, 16};
+    for (int i = 0; i < 4; i++)
+        if (fly_one(&st, &fo, d0s[i], et, &nom, &r) && fly_one(&st, &off, d0s[i], et, &nom, &r0)) {
+            CHECK(r.T_land == r0.T_land && r.eps_m == r0.eps_m && r.max_track_dev_m == r0.max_track_dev_m &&
+                      r.v_land_m_s == r0.v_land_m_s,
+                  "nominal D0 %g: the law acted (T_land %.17g / %.17g)", d0s[i], r.T_land, r0.T_land);
+        }
+    printf("T9 camera 10 Hz, 0.1 s late, D0 12 m (untuned controller)\n");
+    tune_fly_opts known = fo, search = fo;
+    known.camera_delay = 0.1;
+    search.camera_delay_max = 0.15;
+    if (fly_one(&st, &fo, 12.0, e, &nom, &rn) && fly_one(&st, &fo, 12.0, e, &cam, &r0)) {
+        printf("  nominal plant: dev %.3f mm, eps %+.3f mm; slow camera, delay not modelled: dev %.2f mm, eps %+.2f "
+               "mm\n", 1e3 * rn.max_track_dev_m, 1e3 * rn.eps_m, 1e3 * r0.max_track_dev_m, 1e3 * r0.eps_m);
+        if (fly_one(&st, &known, 12.0, e, &cam, &r)) {
+            printf("  delay known: dev %.3f mm, eps %+.3f mm\n", 1e3 * r.max_track_dev_m, 1e3 * r.eps_m);
+            CHECK(fabs(r.max_track_dev_m - rn.max_track_dev_m) <= 5e-4 && fabs(r.eps_m - rn.eps_m) <= 5e-4,
+                  "known delay: dev %.3f mm eps %.3f mm against the nominal's %.3f / %.3f", 1e3 * r.max_track_dev_m,
+                  1e3 * r.eps_m, 1e3 * rn.max_track_dev_m, 1e3 * rn.eps_m);
+        }
+        if (fly_one(&st, &search, 12.0, e, &cam, &r)) {
+            printf("  delay searched: dev %.3f mm, eps %+.3f mm\n", 1e3 * r.max_track_dev_m, 1e3 * r.eps_m);
+            /* measured 7.02 mm (the delay is found at 1.3 s), + 5% */
+            CHECK(fabs(r.eps_m) <= 7.37e-3 && r.max_track_dev_m < 0.25 * r0.max_track_dev_m,
+                  "searched delay: eps %.3f mm (limit 7.37), dev %.2f mm against %.2f without", 1e3 * r.eps_m,
+                  1e3 * r.max_track_dev_m, 1e3 * r0.max_track_dev_m);
+        }
+        if (fly_one(&st, &search, 12.0, e, &nom, &r))
+            CHECK(r.T_land == rn.T_land && r.eps_m == rn.eps_m && r.max_track_dev_m == rn.max_track_dev_m,
+                  "the search changed the nominal flight: eps %.17g / %.17g", r.eps_m, rn.eps_m);
+    }
+    fz_engine_free(e);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 4 && !strcmp(argv[1], "loop"))
+        return t_loop(argv[2], argv[3]);
     if (argc >= 2 && !strcmp(argv[1], "params"))
         return t_params();
     if (argc >= 4 && !strcmp(argv[1], "validate"))
@@ -412,6 +521,6 @@ int main(int argc, char **argv)
         return t_seed(argv[2], argv[3]);
     if (argc >= 5 && !strcmp(argv[1], "cli"))
         return t_cli(argv[2], argv[3], argv[4]);
-    fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR\n");
+    fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL\n");
     return 2;
 }

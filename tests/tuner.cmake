@@ -13,6 +13,9 @@ if(TARGET rtg_tuner)
   # rtg tune / rtg fuzzy front end, resume, SIGINT
   add_test(NAME tune_cli
            COMMAND test_tune cli $<TARGET_FILE:rtg> ${PROJECT_SOURCE_DIR}/cases/tune_fast.ini ${_tune_dir})
+  # the loop's touch-down law and camera delay (issue 16)
+  add_test(NAME tune_loop
+           COMMAND test_tune loop ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
   set_tests_properties(tune_validation tune_seed_reload tune_cli PROPERTIES TIMEOUT 240)
 endif()
 # benchmark, not a test (issue 13): bash tests/bench_sim.sh (runs build/tests/bench_sim and a batch)

@@ -29,6 +29,17 @@
  *   the wind offset's acceleration, g: the drives' estimated gains, both
  *   below), each saturated to the acceleration limit and to
  *   (+-v_max - v)/T_c (fuzzy/fly.c), held over the period.
+ * Touch-down (touchdown_speed v_td 0.16 m/s, touchdown_margin m 0.05 m):
+ *   the hoist lowers at most v_c(h) = sqrt(v_td^2 + 2 a_l,max max(0, h - m)),
+ *   h = l_ref(end) - l - l' T_c the cable still to pay out (measured) at
+ *   the period's end, a braking
+ *   curve at the hoist's limit that the plan (decelerating at that limit
+ *   onto z_s = 0 at rest) never reaches (v_td^2 > 2 a_l,max m). A spreader
+ *   that meets the container early, a cable read short that the loop
+ *   catches up with late or a weak hoist overrunning, touches down at no
+ *   more than sqrt(v_td^2 + 2 a_l,max (0.1 - m)) = 0.19 m/s for 0.1 m; the
+ *   price, where the spreader is really higher than measured (a cable read
+ *   long), is braking early: 1.03 T_opt.
  * Measurements: trolley and hoist positions and speeds exactly (encoders;
  * the cable length with the plant's offset); the spreader's x_s through
  * the plant's camera (noise, delay, sample and hold).
@@ -39,7 +50,11 @@
  *   pendulum about the reference (small angles, variable length)
  *     e'' = -((g - a_l) / l) e - D_r e' - (a_T - a_T,ff) + b,   b' = 0,
  *   with b the acceleration of a steady force (wind) not in the model;
- *   correction by the innovation nu = (x_s,meas - X_T) - r_x,ref - e^ only
+ *   correction by the innovation nu = x_s,meas - (X_T + r_x,ref)(t - d) -
+ *   (e^ - d e^') (the camera's delay d: camera_delay, known, or searched,
+ *   below; 0 by default: nu = x_s,meas - X_T - r_x,ref - e^), the trolley
+ *   and the reference taken from their histories at t - d, the swing
+ *   error from its current estimate, only
  *   when the camera gives a new sample (a changed value; a 10 Hz camera is
  *   held 10 periods), with the gains of the n periods since the last one:
  *     e^ += k1 nu, e^' += n k2 nu, b^ += n k3 nu,
@@ -56,7 +71,10 @@
  *   divided by the estimate (a weak drive at its limit still saturates).
  * Options measured and left off by default (tune.h): an adapted damping
  *   error cancelled through the trolley (damp_adapt), a camera delay found
- *   among candidates (camera_delay_max), re-planning the rest of the move
+ *   among candidates (camera_delay_max: a bank of observers, one per
+ *   candidate delay of 0, T_c, ..., each corrected by its own innovation,
+ *   the one whose squared innovations are camera_delay_ratio of the
+ *   current one's taken), re-planning the rest of the move
  *   from the observed state with the observed wind and the drives' gains
  *   (replan).
  * Plant: the flight core's (fuzzy/flight.c, fz_plant).
@@ -786,7 +804,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
          * still to pay out to the planned landing (measured), a_b the hoist's limit times its
          * estimated gain (below 1), m = touchdown_margin: a spreader that meets the container up to
          * m early (a cable reading short, a weak hoist overrunning) touches down at v_td */
-        double h = ref->l[ref->nseg] - s->l, ab = ref->act.acc[CRANE_L];
+        double h = ref->l[ref->nseg] - s->l - s->v_l * Tc, ab = ref->act.acc[CRANE_L]; /* at the period's end */
         double hm = h - o->touchdown_margin, vtd = o->touchdown_speed;
         double vc = sqrt(vtd * vtd + 2.0 * ab * (hm > 0.0 ? hm : 0.0));
         double ub = (vc - s->v_l) / (Tc * c->gn[1]);
