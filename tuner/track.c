@@ -29,6 +29,17 @@
  *   the wind offset's acceleration, g: the drives' estimated gains, both
  *   below), each saturated to the acceleration limit and to
  *   (+-v_max - v)/T_c (fuzzy/fly.c), held over the period.
+ * Touch-down (touchdown_speed v_td 0.16 m/s, touchdown_margin m 0.05 m):
+ *   the hoist lowers at most v_c(h) = sqrt(v_td^2 + 2 a_l,max max(0, h - m)),
+ *   h = l_ref(end) - l - l' T_c the cable still to pay out (measured) at
+ *   the period's end, a braking
+ *   curve at the hoist's limit that the plan (decelerating at that limit
+ *   onto z_s = 0 at rest) never reaches (v_td^2 > 2 a_l,max m). A spreader
+ *   that meets the container early, a cable read short that the loop
+ *   catches up with late or a weak hoist overrunning, touches down at no
+ *   more than sqrt(v_td^2 + 2 a_l,max (0.1 - m)) = 0.19 m/s for 0.1 m; the
+ *   price, where the spreader is really higher than measured (a cable read
+ *   long), is braking early: 1.03 T_opt.
  * Measurements: trolley and hoist positions and speeds exactly (encoders;
  * the cable length with the plant's offset); the spreader's x_s through
  * the plant's camera (noise, delay, sample and hold).
@@ -39,7 +50,11 @@
  *   pendulum about the reference (small angles, variable length)
  *     e'' = -((g - a_l) / l) e - D_r e' - (a_T - a_T,ff) + b,   b' = 0,
  *   with b the acceleration of a steady force (wind) not in the model;
- *   correction by the innovation nu = (x_s,meas - X_T) - r_x,ref - e^ only
+ *   correction by the innovation nu = x_s,meas - (X_T + r_x,ref)(t - d) -
+ *   (e^ - d e^') (the camera's delay d: camera_delay, known, or searched,
+ *   below; 0 by default: nu = x_s,meas - X_T - r_x,ref - e^), the trolley
+ *   and the reference taken from their histories at t - d, the swing
+ *   error from its current estimate, only
  *   when the camera gives a new sample (a changed value; a 10 Hz camera is
  *   held 10 periods), with the gains of the n periods since the last one:
  *     e^ += k1 nu, e^' += n k2 nu, b^ += n k3 nu,
@@ -56,7 +71,10 @@
  *   divided by the estimate (a weak drive at its limit still saturates).
  * Options measured and left off by default (tune.h): an adapted damping
  *   error cancelled through the trolley (damp_adapt), a camera delay found
- *   among candidates (camera_delay_max), re-planning the rest of the move
+ *   among candidates (camera_delay_max: a bank of observers, one per
+ *   candidate delay of 0, T_c, ..., each corrected by its own innovation,
+ *   the one whose squared innovations are camera_delay_ratio of the
+ *   current one's taken), re-planning the rest of the move
  *   from the observed state with the observed wind and the drives' gains
  *   (replan).
  * Plant: the flight core's (fuzzy/flight.c, fz_plant).
@@ -101,6 +119,9 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_cancel = 1.0;
     o->camera_delay_max = 0.0;
     o->camera_delay_ratio = 0.3;
+    o->camera_delay = 0.0;
+    o->touchdown_speed = 0.16;
+    o->touchdown_margin = 0.05;
     o->replan = 0.0;
     o->replan_stop = 2.0;
 }
@@ -483,6 +504,14 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 /* ------------------------------------------------------------------ */
 /* The tracking controller: a back end of the flight core               */
 /* ------------------------------------------------------------------ */
+/* the camera delay search (camera_delay_max): one observer per candidate delay, each corrected by its
+ * own innovation; a candidate is chosen on at least TRACK_DELAY_SAMPLES samples (forgotten over
+ * TRACK_DELAY_MEMORY s), not before TRACK_DELAY_WAIT s (the trolley moving: a noisy first second
+ * otherwise locks a wrong delay in, and in a steady cruise every candidate's observer explains the
+ * samples as well: the delay's offset looks like a steady force) */
+#define TRACK_DELAY_SAMPLES 10.0
+#define TRACK_DELAY_MEMORY 5.0
+#define TRACK_DELAY_WAIT 1.0
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
 
 typedef struct track_ctl {
@@ -504,8 +533,11 @@ typedef struct track_ctl {
     /* the camera: a new sample is a changed value; its delay is the candidate
      * (0 .. TRACK_NDELAY - 1 periods) whose predicted spreader positions
      * explain the samples best (squared innovations, forgotten) */
-    double xs_hist[TRACK_NDELAY]; /* predicted spreader X at the last periods (ring, by k) */
+    double xT_hist[TRACK_NDELAY]; /* trolley X_T (encoder) at the last periods (ring, by k), m */
+    double rr_hist[TRACK_NDELAY]; /* the reference swing r_x,ref (and wind offset) there, m */
     double sse[TRACK_NDELAY];
+    double nsse;         /* the samples in sse (forgotten the same way) */
+    double bank[TRACK_NDELAY][3]; /* camera_delay_max: one observer (e^, e^', b^) per candidate delay */
     double meas0;        /* last sample */
     long k, k_sample;    /* period count, period of the last new sample */
     int jd;              /* the delay chosen, periods */
@@ -577,8 +609,10 @@ static fz_result track_reset(void *self, const fz_task *task)
     memset(c->S, 0, sizeof c->S);
     c->bw = c->dD = 0.0;
     c->sd[0] = c->sd[1] = 0.0;
-    memset(c->xs_hist, 0, sizeof c->xs_hist);
+    memset(c->xT_hist, 0, sizeof c->xT_hist);
+    memset(c->rr_hist, 0, sizeof c->rr_hist);
     memset(c->sse, 0, sizeof c->sse);
+    c->nsse = 0.0;
     c->k = c->k_sample = 0;
     c->jd = 0;
     tune_ref_free(c->cur);
@@ -591,6 +625,21 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->first = 1;
     fz_engine_reset(c->e);
     return FZ_OK;
+}
+
+/* The spreader X the camera should see with a delay of jf periods
+ * (fractional): the trolley's and the reference swing's values then
+ * (histories, exact), the swing error from its current estimate taken
+ * back along its rate. Against the current estimate, not the prediction
+ * made then: corrections since then are not lost. */
+static double track_xs_delayed(const track_ctl *c, double jf, double Tc, double eh, double edh)
+{
+    if (jf > (double)c->k) jf = (double)c->k;
+    long j0 = (long)floor(jf);
+    double w = jf - (double)j0;
+    long i0 = (c->k - j0) % TRACK_NDELAY, i1 = (c->k - j0 - (w > 0.0)) % TRACK_NDELAY;
+    double xr = (1.0 - w) * (c->xT_hist[i0] + c->rr_hist[i0]) + w * (c->xT_hist[i1] + c->rr_hist[i1]);
+    return xr + eh - jf * Tc * edh;
 }
 
 /* drive gain: least squares of the actual acceleration a (from the
@@ -641,8 +690,12 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         c->edh = 0.0;
         c->first = 0;
         c->meas0 = s->x_s;
-        for (int j = 0; j < TRACK_NDELAY; j++)
-            c->xs_hist[j] = s->x_s;
+        for (int j = 0; j < TRACK_NDELAY; j++) {
+            c->xT_hist[j] = s->X_T;
+            c->rr_hist[j] = rr;
+            c->bank[j][0] = c->eh;
+            c->bank[j][1] = c->bank[j][2] = 0.0;
+        }
     } else {
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
@@ -658,8 +711,16 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         }
         c->edh += Tc * (-w2 * c->eh - c->Dr0 * c->edh - c->dD * rdot - (aT - c->aff0) + c->bh - c->b_plan);
         c->eh += Tc * c->edh;
+        if (o->camera_delay_max > 0.0)
+            for (int j = 0; j < TRACK_NDELAY; j++) {
+                double *bk = c->bank[j];
+                bk[1] += Tc * (-w2 * bk[0] - c->Dr0 * bk[1] - c->dD * (bk[1] + c->vrr0) - (aT - c->aff0) + bk[2] -
+                               c->b_plan);
+                bk[0] += Tc * bk[1];
+            }
         c->k++;
-        c->xs_hist[c->k % TRACK_NDELAY] = s->X_T + rr + c->eh;
+        c->xT_hist[c->k % TRACK_NDELAY] = s->X_T;
+        c->rr_hist[c->k % TRACK_NDELAY] = rr;
         double nu = 0.0;
         long n = c->k - c->k_sample;
         if (s->x_s != c->meas0) {
@@ -668,26 +729,42 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             int nd = o->camera_delay_max > 0.0 ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1;
             if (nd > TRACK_NDELAY) nd = TRACK_NDELAY;
             if ((long)nd > c->k + 1) nd = (int)c->k + 1;
-            double f = exp(-(double)n * Tc / 2.0);
+            double f = exp(-(double)n * Tc / TRACK_DELAY_MEMORY);
             int jb = 0;
             for (int j = 0; j < nd; j++) {
-                double d = s->x_s - c->xs_hist[(c->k - j) % TRACK_NDELAY];
+                double *bk = c->bank[j];
+                double d = s->x_s - track_xs_delayed(c, (double)j, Tc, bk[0], bk[1]);
                 c->sse[j] = f * c->sse[j] + d * d;
                 if (c->sse[j] < c->sse[jb]) jb = j;
             }
             /* a delay is taken only where it explains the samples clearly
              * better (a model error also looks a little like a delay) */
             if (c->jd >= nd) c->jd = nd - 1;
-            if (c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
+            c->nsse = f * c->nsse + 1.0;
+            if (c->nsse >= TRACK_DELAY_SAMPLES && t >= TRACK_DELAY_WAIT && c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
                 c->jd = jb;
-            nu = s->x_s - c->xs_hist[(c->k - c->jd) % TRACK_NDELAY];
+            nu = s->x_s - track_xs_delayed(c, o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd, Tc, c->eh,
+                                           c->edh);
             double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
+            for (int j = 0; j < nd && nd > 1; j++) {
+                /* each candidate's observer corrected by its own innovation */
+                double *bk = c->bank[j], d = s->x_s - track_xs_delayed(c, (double)j, Tc, bk[0], bk[1]);
+                bk[0] += g1 * d;
+                bk[1] += gn * c->k2 * d;
+                bk[2] += gn * c->k3 * d;
+            }
             c->eh += g1 * nu;
             c->edh += gn * c->k2 * nu;
             c->bh += gn * c->k3 * nu;
             c->meas0 = s->x_s;
             c->k_sample = c->k;
+            if (nd > 1) {
+                /* the observer is the chosen candidate's */
+                c->eh = c->bank[c->jd][0];
+                c->edh = c->bank[c->jd][1];
+                c->bh = c->bank[c->jd][2];
+            }
         }
         /* the damping error: a normalised gradient step along the
          * sensitivity of the observed swing to it */
@@ -725,6 +802,18 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     double acan = -o->damp_cancel * c->dD * (vrr + c->edh);
     u[CRANE_X_T] = (affT - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
     u[CRANE_L] = (affl + c->out[c->jo[TUNE_OUT_DL]]) / c->gn[1];
+    if (o->touchdown_speed > 0.0) {
+        /* braking curve: lowering at most v_c(h) = sqrt(v_td^2 + 2 a_b max(0, h - m)), h the cable
+         * still to pay out to the planned landing (measured), a_b the hoist's limit times its
+         * estimated gain (below 1), m = touchdown_margin: a spreader that meets the container up to
+         * m early (a cable reading short, a weak hoist overrunning) touches down at v_td */
+        double h = ref->l[ref->nseg] - s->l - s->v_l * Tc, ab = ref->act.acc[CRANE_L]; /* at the period's end */
+        double hm = h - o->touchdown_margin, vtd = o->touchdown_speed;
+        double vc = sqrt(vtd * vtd + 2.0 * ab * (hm > 0.0 ? hm : 0.0));
+        double ub = (vc - s->v_l) / (Tc * c->gn[1]);
+        if (u[CRANE_L] > ub)
+            u[CRANE_L] = ub;
+    }
     /* the flight core saturates the same way; the observer needs the result */
     double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};
     fz_saturate(&ref->act, vel, Tc, u);
