@@ -47,7 +47,7 @@ static const char *const keys_plan[] = {"segments", "samples", "tol", "constr_to
                                         "stack_margin", "spreader_half_width", "print_level", "full_state",
                                         "ipopt", "stacks", "stack_file", "integrator", "rk4_step", "retries",
                                         "stack_edge", "container_height", "container_width", "smooth_3d",
-                                        "container_length", NULL};
+                                        "container_length", "stack_strategy", NULL};
 static const char *const keys_fuzzy[] = {"control_period", "t_max", "tgo_switch", "dt_out", "integrator", NULL};
 static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "symmetric", "training_plants",
                                         "global_maxeval", "global_population", "local_maxeval", "w_dev", "w_eps",

@@ -103,6 +103,8 @@ struct plan {
     int check_clear;        /* ... on the stack clearance (the dense re-flight dips below the margin) */
     double margin_extra;    /* added to stack_margin in the NLP (raised when the dense re-flight dips) */
     int iters_total;        /* over every attempt of the last solve */
+    int sky_ok;             /* the skyline guess was found (planar moves over stacks) */
+    double sky_T, sky_ts, sky_tx, sky_lu, sky_tu, sky_td; /* its T, trolley start and duration, hoist level and times */
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
     int apos[CRANE_NX];     /* state index -> active slot, or -1 */
@@ -977,6 +979,127 @@ static double stack_cable(const plan *p)
     return req;
 }
 
+/* ---- the skyline guess (planar moves over stacks) ----
+ * A rigid profile that clears the stacks with room to spare, swing ignored
+ * but covered: the hoist takes the load up at its limits from l0 to lu (the
+ * lowest cable the stacks on the way allow, less SKY_DZ; or l0 when the load
+ * starts higher), holds, and lowers to l1 at its limits to end at T; the
+ * trolley runs one rest-to-rest trapezoid (acceleration limit, duration tx
+ * >= its bang-coast-bang minimum) starting at ts. The shortest T for which
+ * some (ts, tx) keeps the load's underside SKY_DZ + stack_margin over every
+ * stack the footprint, widened by the swing bound 2 a_T l / g, overlaps
+ * (the trolley at its end points excepted: the start and the target are
+ * checked by precheck) is searched by bisection, (ts, tx) on a grid. The
+ * sequential profile (up, cross at lu, lower) always clears, so the search
+ * has a feasible upper end. This replaces the plain move's profile as the
+ * cold guess over stacks (issue 13/17: from the plain guess the NLP found
+ * local optima up to 12% longer and crawled for hundreds of iterations). */
+#define SKY_DZ 0.2      /* m of vertical room of the guess over the margin */
+#define SKY_NT 160      /* time samples of the check */
+#define SKY_NS 24       /* trolley start times tried */
+#define SKY_NX 8        /* trolley durations tried */
+
+/* position of a rest-to-rest trapezoid moving d in dur at acceleration a
+ * (as trap_int), at time tau after its start */
+static double trap_pos(double d, double a, double dur, double tau)
+{
+    if (d == 0.0 || dur <= 0)
+        return 0.0;
+    if (tau <= 0)
+        return 0.0;
+    if (tau >= dur)
+        return d;
+    double D = fabs(d), disc = dur * dur - 4.0 * D / a;
+    if (disc < 0)
+        disc = 0;
+    double ta = 0.5 * (dur - sqrt(disc)), x;
+    if (tau < ta)
+        x = 0.5 * a * tau * tau;
+    else if (tau <= dur - ta)
+        x = 0.5 * a * ta * ta + a * ta * (tau - ta);
+    else
+        x = D - 0.5 * a * (dur - tau) * (dur - tau);
+    return d > 0 ? x : -x;
+}
+
+/* 1 if the skyline profile with these times clears every stack */
+static int sky_clears(const plan *p, double T, double ts, double tx, double lu, double tu, double td)
+{
+    const plan_spec *s = &p->s;
+    const crane_limits *L = &s->limits;
+    double xs0 = s->x0[CRANE_X_V] + s->x0[CRANE_X_T], dx = s->target - xs0;
+    double l0 = s->x0[CRANE_L], aT = L->acc[CRANE_X_T], aL = L->acc[CRANE_L], hw = foot_hw(s);
+    double g = s->params.g > 0 ? s->params.g : 9.81, zc = s->params.z_T - s->container_height;
+    double lo = fmin(xs0, s->target), hi = fmax(xs0, s->target);
+    for (int i = 1; i < SKY_NT; i++) {
+        double t = T * i / SKY_NT;
+        if (t <= ts || t >= ts + tx)
+            continue; /* the trolley at rest at its start or end */
+        double x = xs0 + trap_pos(dx, aT, tx, t - ts);
+        double l = t < tu ? l0 + trap_pos(lu - l0, aL, tu, t)
+                 : t > T - td ? lu + trap_pos(s->l1 - lu, aL, td, t - (T - td)) : lu;
+        double dl = 2.0 * aT / g * l, z = zc - l;
+        for (int k = 0; k < s->nstack; k++) {
+            const plan_stack *st = &s->stacks[k];
+            if (st->x_to + hw < lo || st->x_from - hw > hi || off_path_y(s, st))
+                continue; /* as stack_cable: not on the way */
+            if (x > st->x_from - hw - dl && x < st->x_to + hw + dl && z < st->height + s->stack_margin + SKY_DZ)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* the skyline profile into p->sky_*; returns 1 when found */
+static int sky_profile(plan *p)
+{
+    const plan_spec *s = &p->s;
+    const crane_limits *L = &s->limits;
+    double lreq = stack_cable(p) - SKY_DZ, l0 = s->x0[CRANE_L];
+    if (!(isfinite(lreq)) || lreq < L->cable_min)
+        return 0;
+    double lu = fmin(l0, lreq), aL = L->acc[CRANE_L], vL = L->vel[CRANE_L];
+    double aT = L->acc[CRANE_X_T], vT = L->vel[CRANE_X_T];
+    double dx = s->x_T1 - s->x0[CRANE_X_T];
+    double tu = plan_bcb_time(lu - l0, aL, vL), td = plan_bcb_time(s->l1 - lu, aL, vL);
+    double tx0 = plan_bcb_time(dx, aT, vT);
+    /* sequential: always clears */
+    double Thi = tu + tx0 + td, Tlo = fmax(p->T_rigid, fmax(tu + td, tx0));
+    double best_ts = tu, best_tx = tx0;
+    if (!sky_clears(p, Thi, tu, tx0, lu, tu, td))
+        return 0;
+    while (Thi - Tlo > 0.02) {
+        double T = 0.5 * (Tlo + Thi);
+        int found = 0;
+        double fts = 0, ftx = 0;
+        for (int ix = 0; ix < SKY_NX && !found; ix++) {
+            double tx = tx0 + (T - tx0) * ix / SKY_NX;
+            for (int is = 0; is <= SKY_NS && !found; is++) {
+                double ts = (T - tx) * is / SKY_NS;
+                if (sky_clears(p, T, ts, tx, lu, tu, td)) {
+                    found = 1;
+                    fts = ts;
+                    ftx = tx;
+                }
+            }
+        }
+        if (found) {
+            Thi = T;
+            best_ts = fts;
+            best_tx = ftx;
+        } else {
+            Tlo = T;
+        }
+    }
+    p->sky_T = Thi;
+    p->sky_ts = best_ts;
+    p->sky_tx = best_tx;
+    p->sky_lu = lu;
+    p->sky_tu = tu;
+    p->sky_td = td;
+    return 1;
+}
+
 static void guess_controls(plan *p, double *z)
 {
     const plan_spec *s = &p->s;
@@ -992,8 +1115,11 @@ static void guess_controls(plan *p, double *z)
         up = 1;
     }
     double T0;
+    int sky = !p->warm && !p->guess_high && p->sky_ok;
     if (p->warm) {
         T0 = p->warm_T;
+    } else if (sky) {
+        T0 = p->sky_T;
     } else if (up) {
         double lu = fmin(lreq, fmin(l0, l1));
         double t1 = plan_bcb_time(lu - l0, aL, vL), t2 = plan_bcb_time(l1 - lu, aL, vL);
@@ -1024,6 +1150,10 @@ static void guess_controls(plan *p, double *z)
             uL = acc[CRANE_L] * N;
             for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
                 ug[g] = acc[g] * N;
+        } else if (sky) {
+            uT = trap_int(dx, aT, p->sky_ts, p->sky_tx, t0, t1) / tau;
+            uL = (trap_int(p->sky_lu - l0, aL, 0, p->sky_tu, t0, t1) +
+                  trap_int(l1 - p->sky_lu, aL, T0 - p->sky_td, p->sky_td, t0, t1)) / tau;
         } else if (up) {
             double lu = fmin(lreq, fmin(l0, l1));
             double t1h = plan_bcb_time(lu - l0, aL, vL) * 1.1, t2h = plan_bcb_time(l1 - lu, aL, vL) * 1.1;
@@ -1923,6 +2053,8 @@ static plan_result attempt(plan *p, int a, int retries)
             p->margin_extra += p->s.stack_margin - p->clear + 2e-3;
         else
             break;
+        if (getenv("RTG_SKY_DEBUG"))
+            fprintf(stderr, "again: attempt %d round %d after %d iterations: %s\n", a, round, p->iters, p->err);
         r = again(p);
     }
     return r;
@@ -1942,6 +2074,16 @@ plan_result plan_solve(plan *p)
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);
+    /* over stacks (planar, from rest): the skyline guess */
+    {
+        const double *x0 = p->s.x0;
+        p->sky_ok = r == PLAN_OPTIMAL && p->s.nstack > 0 && p->s.stack_strategy == PLAN_STACKS_SKYLINE &&
+                    !plan_is_3d(&p->s) && x0[CRANE_RATE(CRANE_X_T)] == 0 &&
+                    x0[CRANE_RATE(CRANE_L)] == 0 && sky_profile(p);
+        if (getenv("RTG_SKY_DEBUG") && p->sky_ok)
+            fprintf(stderr, "sky: T %.3f ts %.3f tx %.3f lu %.3f tu %.3f td %.3f (T_rigid %.3f)\n", p->sky_T, p->sky_ts,
+                    p->sky_tx, p->sky_lu, p->sky_tu, p->sky_td, p->T_rigid);
+    }
     if (r == PLAN_OPTIMAL) {
         char first[sizeof p->err];
         plan_result r0 = PLAN_OPTIMAL;
@@ -1951,6 +2093,8 @@ plan_result plan_solve(plan *p)
             if (a == 2 && !(p->s.nstack > 0 || r == PLAN_ERR_INFEASIBLE || r0 == PLAN_ERR_INFEASIBLE))
                 break;
             r = attempt(p, a, retry);
+            if (getenv("RTG_SKY_DEBUG"))
+                fprintf(stderr, "attempt %d: %s (%d iterations in all)\n", a, plan_result_to_string(r), p->iters_total);
             if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM || !retry)
                 break;
             if (a == 0) {

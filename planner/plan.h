@@ -73,6 +73,13 @@ typedef enum plan_integrator {
     PLAN_INTEGRATOR_CVODES = 1 /* CVODES Adams with forward sensitivities at rtol, atol (the method before issue 13) */
 } plan_integrator;
 
+/* How a planar move over stacks is solved ([plan] stack_strategy). */
+typedef enum plan_stack_strategy {
+    PLAN_STACKS_SKYLINE = 0, /* the cold guess: a rigid hoist-up, cross, lower profile that clears the
+                              * stacks (plan.c, sky_profile; issues 13, 17) */
+    PLAN_STACKS_PLAIN = 1    /* the method before: the plain move's guess, the samples as points */
+} plan_stack_strategy;
+
 /* A container stack: the spreader underside must stay at least `margin`
  * above `height` wherever the spreader's footprint (centre +- half width)
  * overlaps [x_from, x_to] (global X, m) and, for a stack laid out along
@@ -120,6 +127,7 @@ typedef struct plan_spec {
     double smooth_3d;        /* the same for a 3D move without stacks (0; over stacks: smooth) */
     double stack_margin;     /* m (0.3) */
     double stack_edge;       /* 1/m (20): curvature of the clearance relief beside a stack (plan.c) */
+    int stack_strategy;      /* PLAN_STACKS_SKYLINE (default) or PLAN_STACKS_PLAIN (planar moves over stacks) */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     /* laden moves (issue 17): the container below the spreader; its underside
      * and footprint must clear the stacks. 0: the empty spreader. */
@@ -141,7 +149,7 @@ void plan_spec_default(plan_spec *s);
  * through the model's accessors and the [plan] section (keys: segments,
  * samples, tol, constr_tol, max_iter, retries, integrator (rk4 | cvodes),
  * rk4_step, rtol, atol, check_rtol, check_atol, jerk_trolley, jerk_hoist,
- * smooth, smooth_3d, stacks, stack_margin, stack_edge, spreader_half_width,
+ * smooth, smooth_3d, stacks, stack_margin, stack_edge, stack_strategy (skyline | plain), spreader_half_width,
  * container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns

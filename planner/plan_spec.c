@@ -183,6 +183,7 @@ void plan_spec_default(plan_spec *s)
     s->smooth_3d = 0.0;
     s->stack_margin = 0.3;
     s->stack_edge = 20.0;
+    s->stack_strategy = PLAN_STACKS_SKYLINE;
     s->spreader_half_width = 1.219;
     s->dt_out = 0.1;
     s->print_level = 0;
@@ -511,6 +512,17 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         s->integrator = PLAN_INTEGRATOR_CVODES;
     else {
         crane_case_fail(c, "plan", "integrator", "expected rk4 or cvodes, got '%s'", ig);
+        goto bad;
+    }
+    const char *sg = NULL;
+    if (crane_case_get_string(c, "plan", "stack_strategy", "skyline", &sg) != CRANE_OK)
+        goto bad;
+    if (!strcmp(sg, "skyline"))
+        s->stack_strategy = PLAN_STACKS_SKYLINE;
+    else if (!strcmp(sg, "plain"))
+        s->stack_strategy = PLAN_STACKS_PLAIN;
+    else {
+        crane_case_fail(c, "plan", "stack_strategy", "expected skyline or plain, got '%s'", sg);
         goto bad;
     }
     GETD("rk4_step", rk4_step);
