@@ -102,6 +102,7 @@ struct plan {
     int check_dyn;          /* the last verification failed on sway, skew or misalignment */
     int check_clear;        /* ... on the stack clearance (the dense re-flight dips below the margin) */
     double margin_extra;    /* added to stack_margin in the NLP (raised when the dense re-flight dips) */
+    int samp_mul;           /* the clearance samples per segment are samples x samp_mul (a second dip: 2) */
     int iters_total;        /* over every attempt of the last solve */
     int sky_ok;             /* the skyline guess was found (planar moves over stacks) */
     double sky_T, sky_ts, sky_tx, sky_lu, sky_tu, sky_td; /* its T, trolley start and duration, hoist level and times */
@@ -660,7 +661,7 @@ static plan_result build(plan *p)
             return fail(p, PLAN_ERR_INPUT, "plan: %s", crane_sim_error(p->chk));
     }
     p->N = s->segments;
-    p->m = s->samples;
+    p->m = s->samples * (p->samp_mul > 1 ? p->samp_mul : 1);
     p->nsamp = s->nstack > 0 ? p->m : 1;
     const int N = p->N, na = p->na, nu = p->nu;
     p->n = 1 + N * (nu + na);
@@ -994,7 +995,9 @@ static double stack_cable(const plan *p)
  * has a feasible upper end. This replaces the plain move's profile as the
  * cold guess over stacks (issue 13/17: from the plain guess the NLP found
  * local optima up to 12% longer and crawled for hundreds of iterations). */
-#define SKY_DZ 0.2      /* m of vertical room of the guess over the margin */
+#define SKY_DZ 0.2      /* m of vertical room of the guess over the margin (0.05: no better on the
+                         * yard's moves, where the guess's T fell by 1-2 s and the optimum it led to
+                         * did not) */
 #define SKY_NT 160      /* time samples of the check */
 #define SKY_NS 24       /* trolley start times tried */
 #define SKY_NX 8        /* trolley durations tried */
@@ -1043,7 +1046,7 @@ static int sky_clears(const plan *p, double T, double ts, double tx, double lu, 
             const plan_stack *st = &s->stacks[k];
             if (st->x_to + hw < lo || st->x_from - hw > hi || off_path_y(s, st))
                 continue; /* as stack_cable: not on the way */
-            if (x > st->x_from - hw - dl && x < st->x_to + hw + dl && z < st->height + s->stack_margin + SKY_DZ)
+            if (x > st->x_from - hw - dl && x < st->x_to + hw + dl && z < st->height + s->stack_margin + SKY_DZ - 1e-6)
                 return 0;
         }
     }
@@ -1988,8 +1991,10 @@ static plan_result extract_and_verify(plan *p)
 #define FIRST_CAP 150
 static double phase1(plan *p);
 
-/* solve again warm from this plan (its controls, T and multipliers) */
-static plan_result again(plan *p)
+/* solve again warm from this plan (its controls, T and multipliers);
+ * rebuild: lay the NLP out again first (more clearance samples: the
+ * multipliers then do not fit, the controls and T still start it) */
+static plan_result again(plan *p, int rebuild)
 {
     double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)p->N);
     double *lam = rtg_realloc(p->warm_lam, sizeof(double) * (size_t)(p->ncon + 1));
@@ -2016,7 +2021,9 @@ static plan_result again(plan *p)
     p->warm = 1;
     p->iters = 0;
     int ist = 0;
-    plan_result r = prepare_guess(p);
+    plan_result r = rebuild ? build(p) : PLAN_OPTIMAL;
+    if (r == PLAN_OPTIMAL)
+        r = prepare_guess(p);
     if (r == PLAN_OPTIMAL)
         r = run_ipopt(p, &ist);
     p->iters_total += p->iters;
@@ -2047,15 +2054,20 @@ static plan_result attempt(plan *p, int a, int retries)
      *   the dense re-flight dips below stack_margin between the NLP's
      *   samples: with the NLP's margin raised by the dip (up to 3 times) */
     for (int round = 0; round < 4 && r == PLAN_ERR_CHECK && p->have_sol; round++) {
+        int rebuild = 0;
         if (p->check_dyn && plan_is_3d(&p->s) && p->s.integrator == PLAN_INTEGRATOR_RK4 && p->step_div == 1)
             p->step_div = 2;
-        else if (p->check_clear && !p->check_dyn && round < 3 && isfinite(p->clear))
+        else if (p->check_clear && !p->check_dyn && round < 3 && isfinite(p->clear)) {
             p->margin_extra += p->s.stack_margin - p->clear + 2e-3;
-        else
+            /* skyline strategy: a second dip doubles the samples (the plan
+             * passed its corner between them again) */
+            if (p->sky_ok && round >= 1 && p->samp_mul == 1) {
+                p->samp_mul = 2;
+                rebuild = 1;
+            }
+        } else
             break;
-        if (getenv("RTG_SKY_DEBUG"))
-            fprintf(stderr, "again: attempt %d round %d after %d iterations: %s\n", a, round, p->iters, p->err);
-        r = again(p);
+        r = again(p, rebuild);
     }
     return r;
 }
@@ -2071,6 +2083,7 @@ plan_result plan_solve(plan *p)
     p->iters_total = 0;
     p->step_div = 1;
     p->margin_extra = 0.0;
+    p->samp_mul = 1;
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);
@@ -2080,9 +2093,6 @@ plan_result plan_solve(plan *p)
         p->sky_ok = r == PLAN_OPTIMAL && p->s.nstack > 0 && p->s.stack_strategy == PLAN_STACKS_SKYLINE &&
                     !plan_is_3d(&p->s) && x0[CRANE_RATE(CRANE_X_T)] == 0 &&
                     x0[CRANE_RATE(CRANE_L)] == 0 && sky_profile(p);
-        if (getenv("RTG_SKY_DEBUG") && p->sky_ok)
-            fprintf(stderr, "sky: T %.3f ts %.3f tx %.3f lu %.3f tu %.3f td %.3f (T_rigid %.3f)\n", p->sky_T, p->sky_ts,
-                    p->sky_tx, p->sky_lu, p->sky_tu, p->sky_td, p->T_rigid);
     }
     if (r == PLAN_OPTIMAL) {
         char first[sizeof p->err];
@@ -2093,8 +2103,6 @@ plan_result plan_solve(plan *p)
             if (a == 2 && !(p->s.nstack > 0 || r == PLAN_ERR_INFEASIBLE || r0 == PLAN_ERR_INFEASIBLE))
                 break;
             r = attempt(p, a, retry);
-            if (getenv("RTG_SKY_DEBUG"))
-                fprintf(stderr, "attempt %d: %s (%d iterations in all)\n", a, plan_result_to_string(r), p->iters_total);
             if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM || !retry)
                 break;
             if (a == 0) {

@@ -83,6 +83,24 @@ add_test(NAME plan_stack_dense COMMAND test_plan stack ${PLAN_CASES}/plan_stack.
 add_test(NAME plan_laden COMMAND test_plan stack ${PLAN_CASES}/plan_laden.ini sim.dt_out=0.01)
 add_test(NAME plan_laden_3d COMMAND test_plan stack ${PLAN_CASES}/plan_laden.ini sim.dt_out=0.01 move.target_y=12
          crane.hoist_model=exact)
+# yard moves over stacks (cases/yard, gen_yard.py 1000) that failed at the
+# commit before the skyline guess ([plan] stack_strategy; solver failure,
+# 500 iterations, in every attempt): now optimal, the clearance verified on
+# the dense output, T between T_rigid and the sequential hoist-up, cross,
+# lower time (test_plan stack). And a hoist-limited one whose stack the
+# hoist clears on its way down at full speed (y00044): T_rigid, the rigid
+# test's 5e-4 (at main a local optimum, T = 25.46 s against T_rigid 22.60 s).
+set(YARD ${PLAN_CASES}/yard/yard.ini)
+add_test(NAME plan_yard_stack_rigid_y00044 COMMAND test_plan rigid ${YARD} -5.7 move.target=5.7 move.cable_start=6.74
+         move.cable_end=14.91 "plan.stacks=1.63 4.07 7.77")
+add_test(NAME plan_yard_stack_y00416 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=14.25 move.d0=-5.7
+         move.cable_start=5.04 move.cable_end=17.5 "plan.stacks=10.18 12.62 10.36")
+add_test(NAME plan_yard_stack_y00579 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=8.55 move.d0=-5.7
+         move.cable_start=5.80 move.cable_end=14.91 "plan.stacks=4.48 6.92 10.36")
+add_test(NAME plan_yard_stack_y00736 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=2.85 move.d0=5.7
+         move.cable_start=4.91 move.cable_end=14.91 "plan.stacks=4.48 6.92 10.36")
+add_test(NAME plan_yard_stack_y00863 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=0 move.d0=8.55
+         move.cable_start=6.49 move.cable_end=17.5 "plan.stacks=1.63 4.07 7.77; 4.48 6.92 5.18")
 add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini

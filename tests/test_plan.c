@@ -259,6 +259,33 @@ static int test_jacobian(const char *path, int nset, const char **sets)
     return failures ? 1 : 0;
 }
 
+static double rigid_axis_time(double d, double a, double v);
+
+/* A bound on a planar move over stacks that anyone can fly (written here):
+ * the hoist takes the load up at its limits to the level that clears the
+ * highest stack the footprint can meet on the way (cable z_T -
+ * container_height - height - margin, or stays at the start when higher),
+ * then the trolley crosses, then the hoist lowers, one after another:
+ * T_seq = t_up + t_cross + t_down. 0 when no such level exists. */
+static double sequential_time(const plan_spec *s)
+{
+    const crane_limits *L = &s->limits;
+    double hw = s->spreader_half_width > 0.5 * s->container_width ? s->spreader_half_width : 0.5 * s->container_width;
+    double xs0 = s->x0[CRANE_X_V] + s->x0[CRANE_X_T], xs1 = s->target;
+    double lo = xs0 < xs1 ? xs0 : xs1, hi = xs0 < xs1 ? xs1 : xs0, hmax = -INFINITY;
+    for (int i = 0; i < s->nstack; i++)
+        if (s->stacks[i].x_to + hw > lo && s->stacks[i].x_from - hw < hi && s->stacks[i].height > hmax)
+            hmax = s->stacks[i].height;
+    double l0 = s->x0[CRANE_L], lu = s->params.z_T - s->container_height - hmax - s->stack_margin;
+    if (lu > l0)
+        lu = l0;
+    if (!(lu >= L->cable_min))
+        return 0.0;
+    return rigid_axis_time(l0 - lu, L->acc[CRANE_L], L->vel[CRANE_L]) +
+           rigid_axis_time(s->x_T1 - s->x0[CRANE_X_T], L->acc[CRANE_X_T], L->vel[CRANE_X_T]) +
+           rigid_axis_time(s->l1 - lu, L->acc[CRANE_L], L->vel[CRANE_L]);
+}
+
 static int test_stack(const char *path, int nset, const char **sets)
 {
     plan_spec s;
@@ -279,6 +306,15 @@ static int test_stack(const char *path, int nset, const char **sets)
           lc.tmin_clear, s.stack_margin);
     CHECK(lc.worst <= 1e-9, "limit exceeded by %.3g: %s", lc.worst, lc.what);
     CHECK(plan_get_T(p) >= plan_get_T_rigid(p), "T < T_rigid");
+    if (!plan_is_3d(&s)) {
+        /* no worse than the sequential hoist-up, cross, lower move (a local
+         * optimum above it is a planner that lost its way: at main before the
+         * skyline guess, yard moves ended up to 12 % above better optima) */
+        double ts = sequential_time(&s);
+        fprintf(stderr, "  T = %.4f s, T_rigid %.4f s, sequential hoist-up, cross, lower %.4f s\n", plan_get_T(p),
+                plan_get_T_rigid(p), ts);
+        CHECK(!(ts > 0) || plan_get_T(p) <= ts, "T = %.4f s above the sequential move's %.4f s", plan_get_T(p), ts);
+    }
     double sway, mis;
     refly(p, &sway, &mis);
     CHECK(sway < s.sway_tolerance && mis < 1e-3, "sway %.3g, misalignment %.3g", sway, mis);
