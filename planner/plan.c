@@ -992,9 +992,16 @@ static double stack_cable(const plan *p)
  * (the trolley at its end points excepted: the start and the target are
  * checked by precheck) is searched by bisection, (ts, tx) on a grid. The
  * sequential profile (up, cross at lu, lower) always clears, so the search
- * has a feasible upper end. This replaces the plain move's profile as the
- * cold guess over stacks (issue 13/17: from the plain guess the NLP found
- * local optima up to 12% longer and crawled for hundreds of iterations). */
+ * has a feasible upper end. With [plan] stack_strategy = skyline (the
+ * default) this is the cold guess of a planar move over stacks, from rest,
+ * instead of the plain move's profile (issues 13, 17). On the 69 stack moves
+ * of gen_yard.py 1000: 68 optimal against 60 (the plain guess's 9 failures
+ * were iteration limits; the skyline's one is y00684 before the doubled
+ * samples below), half the CPU time, median 216 iterations against 290. The
+ * NLP is not convex, and either start can lead to the better local optimum:
+ * against the plain guess's plans 9 came out more than 0.1 % shorter (y00044
+ * 22.60 s, T_rigid, against 25.46 s) and 7 longer (y00662 24.80 s against
+ * 22.91 s), the median ratio 1.000. */
 #define SKY_DZ 0.2      /* m of vertical room of the guess over the margin (0.05: no better on the
                          * yard's moves, where the guess's T fell by 1-2 s and the optimum it led to
                          * did not) */
@@ -1986,6 +1993,9 @@ static plan_result extract_and_verify(plan *p)
  *      moves of the issue);
  *   2  with stacks, or after an infeasible verdict: a hoist-up, cross,
  *      lower guess (cable at its minimum over the stacks) with more time.
+ * Over stacks with stack_strategy = skyline, attempts 0 and 1 start from the
+ * skyline guess (sky_profile), and a plan whose dense re-flight dips below
+ * the margin a second time is solved again with twice the samples.
  * The first that passes verification is the plan; the attempts stop at a
  * bad input or out of memory. */
 #define FIRST_CAP 150
