@@ -103,6 +103,8 @@ struct plan {
     int check_clear;        /* ... on the stack clearance (the dense re-flight dips below the margin) */
     double margin_extra;    /* added to stack_margin in the NLP (raised when the dense re-flight dips) */
     int samp_mul;           /* the clearance samples per segment are samples x samp_mul (a second dip: 2) */
+    int nst;                /* the NLP's stacks (merge_stacks): the spec's, adjacent equal ones merged */
+    plan_stack st[PLAN_MAX_STACKS];
     int iters_total;        /* over every attempt of the last solve */
     int sky_ok;             /* the skyline guess was found (planar moves over stacks) */
     double sky_T, sky_ts, sky_tx, sky_lu, sky_tu, sky_td; /* its T, trolley start and duration, hoist level and times */
@@ -562,7 +564,7 @@ static void walk(walker *w)
             }
         }
         /* stack clearance at the integrator's samples */
-        if (p->s.nstack > 0) {
+        if (p->nst > 0) {
             for (int j = 1; j <= p->nsamp; j++) {
                 const double *xj = vals ? xs + (size_t)(j - 1) * CRANE_NX : NULL;
                 const double *Sj = vals ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
@@ -571,8 +573,8 @@ static void walk(walker *w)
                     crane_spreader(&p->s.params, xj, ps, NULL, NULL);
                     crane_spreader_jac(&p->s.params, xj, dps, NULL);
                 }
-                for (int st = 0; st < p->s.nstack; st++) {
-                    const plan_stack *sk = &p->s.stacks[st];
+                for (int st = 0; st < p->nst; st++) {
+                    const plan_stack *sk = &p->st[st];
                     double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
                     double hy = foot_hy(&p->s), ylo = sk->y_from - hy, yhi = sk->y_to + hy;
                     double d = 0, dd = 0, e = 0, de = 0;
@@ -641,6 +643,42 @@ static void walk(walker *w)
 
 #undef SCL
 
+/* The NLP's stacks: the spec's, with stacks of the same height and the same
+ * extent along Y whose gap along X is narrower than the footprint (2
+ * foot_hw) merged into one (skyline strategy). The merge is exact for the
+ * NLP's rows: a footprint over the gap overlaps one of them, so in the gap
+ * either row asks the full clearance, and outside the pair the nearer row's
+ * relief is the merged row's. Two such rows are the same row where both ask
+ * the full clearance, and the duplicate active constraints made the NLP
+ * degenerate: two adjacent rows of a block listed as two stacks did not
+ * converge (issue 17). The verification flies the spec's stacks. */
+static void merge_stacks(plan *p)
+{
+    const plan_spec *s = &p->s;
+    p->nst = s->nstack;
+    memcpy(p->st, s->stacks, sizeof(plan_stack) * (size_t)s->nstack);
+    if (s->stack_strategy != PLAN_STACKS_SKYLINE)
+        return;
+    double gap_max = 2.0 * foot_hw(s);
+    for (int again = 1; again;) {
+        again = 0;
+        for (int i = 0; i < p->nst && !again; i++)
+            for (int j = i + 1; j < p->nst && !again; j++) {
+                plan_stack *a = &p->st[i], *b = &p->st[j];
+                if (a->height != b->height || a->y_from != b->y_from || a->y_to != b->y_to)
+                    continue;
+                double gap = fmax(a->x_from, b->x_from) - fmin(a->x_to, b->x_to);
+                if (!(gap < gap_max))
+                    continue;
+                a->x_from = fmin(a->x_from, b->x_from);
+                a->x_to = fmax(a->x_to, b->x_to);
+                memmove(b, b + 1, sizeof(plan_stack) * (size_t)(p->nst - j - 1));
+                p->nst--;
+                again = 1;
+            }
+    }
+}
+
 static plan_result build(plan *p)
 {
     free_layout(p);
@@ -663,6 +701,7 @@ static plan_result build(plan *p)
     p->N = s->segments;
     p->m = s->samples * (p->samp_mul > 1 ? p->samp_mul : 1);
     p->nsamp = s->nstack > 0 ? p->m : 1;
+    merge_stacks(p);
     const int N = p->N, na = p->na, nu = p->nu;
     p->n = 1 + N * (nu + na);
     p->seg_xstride = p->nsamp * CRANE_NX;
