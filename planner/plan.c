@@ -660,10 +660,10 @@ static void merge_stacks(plan *p)
     if (s->stack_strategy != PLAN_STACKS_SKYLINE)
         return;
     double gap_max = 2.0 * foot_hw(s);
-    for (int again = 1; again;) {
-        again = 0;
-        for (int i = 0; i < p->nst && !again; i++)
-            for (int j = i + 1; j < p->nst && !again; j++) {
+    for (int merged = 1; merged;) {
+        merged = 0;
+        for (int i = 0; i < p->nst && !merged; i++)
+            for (int j = i + 1; j < p->nst && !merged; j++) {
                 plan_stack *a = &p->st[i], *b = &p->st[j];
                 if (a->height != b->height || a->y_from != b->y_from || a->y_to != b->y_to)
                     continue;
@@ -674,7 +674,7 @@ static void merge_stacks(plan *p)
                 a->x_to = fmax(a->x_to, b->x_to);
                 memmove(b, b + 1, sizeof(plan_stack) * (size_t)(p->nst - j - 1));
                 p->nst--;
-                again = 1;
+                merged = 1;
             }
     }
 }
