@@ -649,9 +649,12 @@ static void walk(walker *w)
  * NLP's rows: a footprint over the gap overlaps one of them, so in the gap
  * either row asks the full clearance, and outside the pair the nearer row's
  * relief is the merged row's. Two such rows are the same row where both ask
- * the full clearance, and the duplicate active constraints made the NLP
- * degenerate: two adjacent rows of a block listed as two stacks did not
- * converge (issue 17). The verification flies the spec's stacks. */
+ * the full clearance: duplicate active constraints, a degenerate NLP (issue
+ * 17 noted that two adjacent rows of a block listed apart did not converge;
+ * at the commit before this one they did, plan_block3d.ini over
+ * tests/data/block3d_rows.csv: T = 22.57 s in 251 iterations, another local
+ * optimum than the one rectangle's 22.86 s, which the merged rows now give).
+ * The verification flies the spec's stacks. */
 static void merge_stacks(plan *p)
 {
     const plan_spec *s = &p->s;

@@ -13,7 +13,7 @@
 # plan_block3d.sh RTG CASES_DIR STACK_FILE: check 1 over STACK_FILE instead,
 # and its T against the plan over cases/block3d_stacks.csv (1e-6 relative):
 # tests/data/block3d_rows.csv lists bay 1's two rows as two stacks, which
-# the planner merges exactly (plan.c, merge_stacks; before: no convergence)
+# the planner merges exactly (plan.c, merge_stacks)
 set -u
 RTG=$1
 CASES=$2

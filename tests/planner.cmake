@@ -162,6 +162,7 @@ add_test(NAME plan_skew_wait COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_skew_wa
 add_test(NAME plan_block3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block3d.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR}/cases)
 # bay 1's two rows listed as two stacks (0.362 m apart): merged exactly, the
-# same plan as the one rectangle (before: no convergence in 3000 iterations)
+# same plan as the one rectangle (the commit before planned them to another
+# local optimum, 22.57 s against 22.86 s, so this checks the merge, not a fix)
 add_test(NAME plan_block3d_rows COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block3d.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR}/cases ${CMAKE_CURRENT_LIST_DIR}/data/block3d_rows.csv)
