@@ -1037,13 +1037,13 @@ static double stack_cable(const plan *p)
  * has a feasible upper end. With [plan] stack_strategy = skyline (the
  * default) this is the cold guess of a planar move over stacks, from rest,
  * instead of the plain move's profile (issues 13, 17). On the 69 stack moves
- * of gen_yard.py 1000: 68 optimal against 60 (the plain guess's 9 failures
- * were iteration limits; the skyline's one is y00684 before the doubled
- * samples below), half the CPU time, median 216 iterations against 290. The
- * NLP is not convex, and either start can lead to the better local optimum:
- * against the plain guess's plans 9 came out more than 0.1 % shorter (y00044
- * 22.60 s, T_rigid, against 25.46 s) and 7 longer (y00662 24.80 s against
- * 22.91 s), the median ratio 1.000. */
+ * of gen_yard.py 1000 (cases/yard/bench_stacks.py): 68 optimal against 60
+ * (the plain guess's 9 failures were iteration limits in every attempt; the
+ * skyline's one, y00905, too), 129 s of CPU against 275 s. The NLP is not
+ * convex, and either start can lead to the better local optimum: against
+ * the plain guess's plans 10 came out more than 0.1 % shorter (down to 0.78
+ * of it; y00044 22.60 s, T_rigid, against 25.46 s) and 8 longer (up to 1.08;
+ * y00662 24.80 s against 22.91 s), the median ratio 1.000. */
 #define SKY_DZ 0.2      /* m of vertical room of the guess over the margin (0.05: no better on the
                          * yard's moves, where the guess's T fell by 1-2 s and the optimum it led to
                          * did not) */
