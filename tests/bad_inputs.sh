@@ -35,6 +35,8 @@ done
 good="$dir/../../../cases/ch7.ini"
 check "--set unknown key" "--set sim.tend: unknown key" "$rtg" simulate "$good" --set sim.tend=3
 check "--set bad value" "--set crane.damping_r: must not be negative" "$rtg" simulate "$good" --set crane.damping_r=-1
+check "--set bad plan.stack_strategy" "--set plan.stack_strategy: expected skyline or plain, got 'fast'" \
+    "$rtg" plan "$good" --set plan.stack_strategy=fast
 check "--set malformed" "expected section.key=value" "$rtg" simulate "$good" --set damping_r=1
 check "--set trolley out of range" "--set move.d0: trolley start x_T = 10 m" "$rtg" simulate "$good" --set move.d0=18
 check "--set negative h_min" "--set sim.h_min: must not be negative" "$rtg" simulate "$good" --set sim.h_min=-1e-3
