@@ -103,7 +103,12 @@ struct plan {
     int check_dyn;          /* the last verification failed on sway, skew or misalignment */
     int check_clear;        /* ... on the stack clearance (the dense re-flight dips below the margin) */
     double margin_extra;    /* added to stack_margin in the NLP (raised when the dense re-flight dips) */
+    int samp_mul;           /* the clearance samples per segment are samples x samp_mul (a second dip: 2) */
+    int nst;                /* the NLP's stacks (merge_stacks): the spec's, adjacent equal ones merged */
+    plan_stack st[PLAN_MAX_STACKS];
     int iters_total;        /* over every attempt of the last solve */
+    int sky_ok;             /* the skyline guess was found (planar moves over stacks) */
+    double sky_T, sky_ts, sky_tx, sky_lu, sky_tu, sky_td; /* its T, trolley start and duration, hoist level and times */
     int na, nu;             /* active states, controls */
     int A[CRANE_NX];        /* active state indices */
     int apos[CRANE_NX];     /* state index -> active slot, or -1 */
@@ -568,7 +573,7 @@ static void walk(walker *w)
             }
         }
         /* stack clearance at the integrator's samples */
-        if (p->s.nstack > 0) {
+        if (p->nst > 0) {
             for (int j = 1; j <= p->nsamp; j++) {
                 const double *xj = vals ? xs + (size_t)(j - 1) * CRANE_NX : NULL;
                 const double *Sj = vals ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
@@ -577,8 +582,8 @@ static void walk(walker *w)
                     crane_spreader(&p->s.params, xj, ps, NULL, NULL);
                     crane_spreader_jac(&p->s.params, xj, dps, NULL);
                 }
-                for (int st = 0; st < p->s.nstack; st++) {
-                    const plan_stack *sk = &p->s.stacks[st];
+                for (int st = 0; st < p->nst; st++) {
+                    const plan_stack *sk = &p->st[st];
                     double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
                     double hy = foot_hy(&p->s), ylo = sk->y_from - hy, yhi = sk->y_to + hy;
                     double d = 0, dd = 0, e = 0, de = 0;
@@ -647,6 +652,45 @@ static void walk(walker *w)
 
 #undef SCL
 
+/* The NLP's stacks: the spec's, with stacks of the same height and the same
+ * extent along Y whose gap along X is narrower than the footprint (2
+ * foot_hw) merged into one (skyline strategy). The merge is exact for the
+ * NLP's rows: a footprint over the gap overlaps one of them, so in the gap
+ * either row asks the full clearance, and outside the pair the nearer row's
+ * relief is the merged row's. Two such rows are the same row where both ask
+ * the full clearance: duplicate active constraints, a degenerate NLP (issue
+ * 17 noted that two adjacent rows of a block listed apart did not converge;
+ * at the commit before this one they did, plan_block3d.ini over
+ * tests/data/block3d_rows.csv: T = 22.57 s in 251 iterations, another local
+ * optimum than the one rectangle's 22.86 s, which the merged rows now give).
+ * The verification flies the spec's stacks. */
+static void merge_stacks(plan *p)
+{
+    const plan_spec *s = &p->s;
+    p->nst = s->nstack;
+    memcpy(p->st, s->stacks, sizeof(plan_stack) * (size_t)s->nstack);
+    if (s->stack_strategy != PLAN_STACKS_SKYLINE)
+        return;
+    double gap_max = 2.0 * foot_hw(s);
+    for (int merged = 1; merged;) {
+        merged = 0;
+        for (int i = 0; i < p->nst && !merged; i++)
+            for (int j = i + 1; j < p->nst && !merged; j++) {
+                plan_stack *a = &p->st[i], *b = &p->st[j];
+                if (a->height != b->height || a->y_from != b->y_from || a->y_to != b->y_to)
+                    continue;
+                double gap = fmax(a->x_from, b->x_from) - fmin(a->x_to, b->x_to);
+                if (!(gap < gap_max))
+                    continue;
+                a->x_from = fmin(a->x_from, b->x_from);
+                a->x_to = fmax(a->x_to, b->x_to);
+                memmove(b, b + 1, sizeof(plan_stack) * (size_t)(p->nst - j - 1));
+                p->nst--;
+                merged = 1;
+            }
+    }
+}
+
 static plan_result build(plan *p)
 {
     free_layout(p);
@@ -667,8 +711,9 @@ static plan_result build(plan *p)
             return fail(p, PLAN_ERR_INPUT, "plan: %s", crane_sim_error(p->chk));
     }
     p->N = s->segments;
-    p->m = s->samples;
+    p->m = s->samples * (p->samp_mul > 1 ? p->samp_mul : 1);
     p->nsamp = s->nstack > 0 ? p->m : 1;
+    merge_stacks(p);
     const int N = p->N, na = p->na, nu = p->nu;
     p->n = 1 + N * (nu + na);
     p->seg_xstride = p->nsamp * CRANE_NX;
@@ -986,6 +1031,136 @@ static double stack_cable(const plan *p)
     return req;
 }
 
+/* ---- the skyline guess (planar moves over stacks) ----
+ * A rigid profile that clears the stacks with room to spare, swing ignored
+ * but covered: the hoist takes the load up at its limits from l0 to lu (the
+ * lowest cable the stacks on the way allow, less SKY_DZ; or l0 when the load
+ * starts higher), holds, and lowers to l1 at its limits to end at T; the
+ * trolley runs one rest-to-rest trapezoid (acceleration limit, duration tx
+ * >= its bang-coast-bang minimum) starting at ts. The shortest T for which
+ * some (ts, tx) keeps the load's underside SKY_DZ + stack_margin over every
+ * stack the footprint, widened by the swing bound 2 a_T l / g, overlaps
+ * (the trolley at its end points excepted: the start and the target are
+ * checked by precheck) is searched by bisection, (ts, tx) on a grid. The
+ * sequential profile (up, cross at lu, lower) always clears, so the search
+ * has a feasible upper end. With [plan] stack_strategy = skyline (the
+ * default) this is the cold guess of a planar move over stacks, from rest,
+ * instead of the plain move's profile (issues 13, 17). On the 69 stack moves
+ * of gen_yard.py 1000 (cases/yard/bench_stacks.py): 68 optimal against 60
+ * (the plain guess's 9 failures were iteration limits in every attempt; the
+ * skyline's one, y00905, too), 129 s of CPU against 275 s. The NLP is not
+ * convex, and either start can lead to the better local optimum: against
+ * the plain guess's plans 10 came out more than 0.1 % shorter (down to 0.78
+ * of it; y00044 22.60 s, T_rigid, against 25.46 s) and 8 longer (up to 1.08;
+ * y00662 24.80 s against 22.91 s), the median ratio 1.000. */
+#define SKY_DZ 0.2      /* m of vertical room of the guess over the margin (0.05: no better on the
+                         * yard's moves, where the guess's T fell by 1-2 s and the optimum it led to
+                         * did not) */
+#define SKY_NT 160      /* time samples of the check */
+#define SKY_NS 24       /* trolley start times tried */
+#define SKY_NX 8        /* trolley durations tried */
+
+/* position of a rest-to-rest trapezoid moving d in dur at acceleration a
+ * (as trap_int), at time tau after its start */
+static double trap_pos(double d, double a, double dur, double tau)
+{
+    if (d == 0.0 || dur <= 0)
+        return 0.0;
+    if (tau <= 0)
+        return 0.0;
+    if (tau >= dur)
+        return d;
+    double D = fabs(d), disc = dur * dur - 4.0 * D / a;
+    if (disc < 0)
+        disc = 0;
+    double ta = 0.5 * (dur - sqrt(disc)), x;
+    if (tau < ta)
+        x = 0.5 * a * tau * tau;
+    else if (tau <= dur - ta)
+        x = 0.5 * a * ta * ta + a * ta * (tau - ta);
+    else
+        x = D - 0.5 * a * (dur - tau) * (dur - tau);
+    return d > 0 ? x : -x;
+}
+
+/* 1 if the skyline profile with these times clears every stack */
+static int sky_clears(const plan *p, double T, double ts, double tx, double lu, double tu, double td)
+{
+    const plan_spec *s = &p->s;
+    const crane_limits *L = &s->limits;
+    double xs0 = s->x0[CRANE_X_V] + s->x0[CRANE_X_T], dx = s->target - xs0;
+    double l0 = s->x0[CRANE_L], aT = L->acc[CRANE_X_T], aL = L->acc[CRANE_L], hw = foot_hw(s);
+    double g = s->params.g > 0 ? s->params.g : 9.81, zc = s->params.z_T - s->container_height;
+    double lo = fmin(xs0, s->target), hi = fmax(xs0, s->target);
+    for (int i = 1; i < SKY_NT; i++) {
+        double t = T * i / SKY_NT;
+        if (t <= ts || t >= ts + tx)
+            continue; /* the trolley at rest at its start or end */
+        double x = xs0 + trap_pos(dx, aT, tx, t - ts);
+        double l = t < tu ? l0 + trap_pos(lu - l0, aL, tu, t)
+                 : t > T - td ? lu + trap_pos(s->l1 - lu, aL, td, t - (T - td)) : lu;
+        double dl = 2.0 * aT / g * l, z = zc - l;
+        for (int k = 0; k < s->nstack; k++) {
+            const plan_stack *st = &s->stacks[k];
+            if (st->x_to + hw < lo || st->x_from - hw > hi || off_path_y(s, st))
+                continue; /* as stack_cable: not on the way */
+            if (x > st->x_from - hw - dl && x < st->x_to + hw + dl && z < st->height + s->stack_margin + SKY_DZ - 1e-6)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* the skyline profile into p->sky_*; returns 1 when found */
+static int sky_profile(plan *p)
+{
+    const plan_spec *s = &p->s;
+    const crane_limits *L = &s->limits;
+    double lreq = stack_cable(p) - SKY_DZ, l0 = s->x0[CRANE_L];
+    if (!(isfinite(lreq)) || lreq < L->cable_min)
+        return 0;
+    double lu = fmin(l0, lreq), aL = L->acc[CRANE_L], vL = L->vel[CRANE_L];
+    double aT = L->acc[CRANE_X_T], vT = L->vel[CRANE_X_T];
+    double dx = s->x_T1 - s->x0[CRANE_X_T];
+    double tu = plan_bcb_time(lu - l0, aL, vL), td = plan_bcb_time(s->l1 - lu, aL, vL);
+    double tx0 = plan_bcb_time(dx, aT, vT);
+    /* sequential: always clears */
+    double Thi = tu + tx0 + td, Tlo = fmax(p->T_rigid, fmax(tu + td, tx0));
+    double best_ts = tu, best_tx = tx0;
+    if (!sky_clears(p, Thi, tu, tx0, lu, tu, td))
+        return 0;
+    while (Thi - Tlo > 0.02) {
+        double T = 0.5 * (Tlo + Thi);
+        int found = 0;
+        double fts = 0, ftx = 0;
+        for (int ix = 0; ix < SKY_NX && !found; ix++) {
+            double tx = tx0 + (T - tx0) * ix / SKY_NX;
+            for (int is = 0; is <= SKY_NS && !found; is++) {
+                double ts = (T - tx) * is / SKY_NS;
+                if (sky_clears(p, T, ts, tx, lu, tu, td)) {
+                    found = 1;
+                    fts = ts;
+                    ftx = tx;
+                }
+            }
+        }
+        if (found) {
+            Thi = T;
+            best_ts = fts;
+            best_tx = ftx;
+        } else {
+            Tlo = T;
+        }
+    }
+    p->sky_T = Thi;
+    p->sky_ts = best_ts;
+    p->sky_tx = best_tx;
+    p->sky_lu = lu;
+    p->sky_tu = tu;
+    p->sky_td = td;
+    return 1;
+}
+
 static void guess_controls(plan *p, double *z)
 {
     const plan_spec *s = &p->s;
@@ -1001,8 +1176,11 @@ static void guess_controls(plan *p, double *z)
         up = 1;
     }
     double T0;
+    int sky = !p->warm && !p->guess_high && p->sky_ok;
     if (p->warm) {
         T0 = p->warm_T;
+    } else if (sky) {
+        T0 = p->sky_T;
     } else if (up) {
         double lu = fmin(lreq, fmin(l0, l1));
         double t1 = plan_bcb_time(lu - l0, aL, vL), t2 = plan_bcb_time(l1 - lu, aL, vL);
@@ -1033,6 +1211,10 @@ static void guess_controls(plan *p, double *z)
             uL = acc[CRANE_L] * N;
             for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
                 ug[g] = acc[g] * N;
+        } else if (sky) {
+            uT = trap_int(dx, aT, p->sky_ts, p->sky_tx, t0, t1) / tau;
+            uL = (trap_int(p->sky_lu - l0, aL, 0, p->sky_tu, t0, t1) +
+                  trap_int(l1 - p->sky_lu, aL, T0 - p->sky_td, p->sky_td, t0, t1)) / tau;
         } else if (up) {
             double lu = fmin(lreq, fmin(l0, l1));
             double t1h = plan_bcb_time(lu - l0, aL, vL) * 1.1, t2h = plan_bcb_time(l1 - lu, aL, vL) * 1.1;
@@ -1867,13 +2049,18 @@ static plan_result extract_and_verify(plan *p)
  *      moves of the issue);
  *   2  with stacks, or after an infeasible verdict: a hoist-up, cross,
  *      lower guess (cable at its minimum over the stacks) with more time.
+ * Over stacks with stack_strategy = skyline, attempts 0 and 1 start from the
+ * skyline guess (sky_profile), and a plan whose dense re-flight dips below
+ * the margin a second time is solved again with twice the samples.
  * The first that passes verification is the plan; the attempts stop at a
  * bad input or out of memory. */
 #define FIRST_CAP 150
 static double phase1(plan *p);
 
-/* solve again warm from this plan (its controls, T and multipliers) */
-static plan_result again(plan *p)
+/* solve again warm from this plan (its controls, T and multipliers);
+ * rebuild: lay the NLP out again first (more clearance samples: the
+ * multipliers then do not fit, the controls and T still start it) */
+static plan_result again(plan *p, int rebuild)
 {
     double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)p->N);
     double *lam = rtg_realloc(p->warm_lam, sizeof(double) * (size_t)(p->ncon + 1));
@@ -1900,7 +2087,9 @@ static plan_result again(plan *p)
     p->warm = 1;
     p->iters = 0;
     int ist = 0;
-    plan_result r = prepare_guess(p);
+    plan_result r = rebuild ? build(p) : PLAN_OPTIMAL;
+    if (r == PLAN_OPTIMAL)
+        r = prepare_guess(p);
     if (r == PLAN_OPTIMAL)
         r = run_ipopt(p, &ist);
     p->iters_total += p->iters;
@@ -1931,13 +2120,20 @@ static plan_result attempt(plan *p, int a, int retries)
      *   the dense re-flight dips below stack_margin between the NLP's
      *   samples: with the NLP's margin raised by the dip (up to 3 times) */
     for (int round = 0; round < 4 && r == PLAN_ERR_CHECK && p->have_sol; round++) {
+        int rebuild = 0;
         if (p->check_dyn && plan_is_3d(&p->s) && p->s.integrator == PLAN_INTEGRATOR_RK4 && p->step_div == 1)
             p->step_div = 2;
-        else if (p->check_clear && !p->check_dyn && round < 3 && isfinite(p->clear))
+        else if (p->check_clear && !p->check_dyn && round < 3 && isfinite(p->clear)) {
             p->margin_extra += p->s.stack_margin - p->clear + 2e-3;
-        else
+            /* skyline strategy: a second dip doubles the samples (the plan
+             * passed its corner between them again) */
+            if (p->sky_ok && round >= 1 && p->samp_mul == 1) {
+                p->samp_mul = 2;
+                rebuild = 1;
+            }
+        } else
             break;
-        r = again(p);
+        r = again(p, rebuild);
     }
     return r;
 }
@@ -1953,9 +2149,17 @@ plan_result plan_solve(plan *p)
     p->iters_total = 0;
     p->step_div = 1;
     p->margin_extra = 0.0;
+    p->samp_mul = 1;
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);
+    /* over stacks (planar, from rest): the skyline guess */
+    {
+        const double *x0 = p->s.x0;
+        p->sky_ok = r == PLAN_OPTIMAL && p->s.nstack > 0 && p->s.stack_strategy == PLAN_STACKS_SKYLINE &&
+                    !plan_is_3d(&p->s) && x0[CRANE_RATE(CRANE_X_T)] == 0 &&
+                    x0[CRANE_RATE(CRANE_L)] == 0 && sky_profile(p);
+    }
     if (r == PLAN_OPTIMAL) {
         char first[sizeof p->err];
         plan_result r0 = PLAN_OPTIMAL;
