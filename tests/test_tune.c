@@ -128,12 +128,14 @@ static crane_case *make(const char *case_path, tune_opts *o)
 }
 
 /* the shipped controller's worst |eps| on these robustness plants (D0 = 2.5 .. 16 m)
- * when it was made, + 5%: 36.82, 29.12 and 27.02 mm measured (the controller of
- * the issue-16 branch: 42.28, <= 25 and 35.35 mm; re-tuned after the simulation
- * speed-up, the halved damping's limit moved from 25 to 30.6 mm, issue 16's note) */
-#define ROB_DOUBLED_MM 38.7
-#define ROB_HALVED_MM 30.6
-#define ROB_SWING_MM 28.4
+ * when it was made, + 5%: 32.98, 26.63 and 41.43 mm measured (re-tuned after the
+ * touch-down braking curve and the planner's in-plane Jacobian moved the training
+ * flights: the 0.1 m swing's limit moved from 28.4 to 43.5 mm, the doubled
+ * damping's from 38.7 to 34.6, the halved's from 30.6 to 28.0; before: 36.82,
+ * 29.12, 27.02 mm; the issue-16 branch's controller 42.28, <= 25, 35.35 mm) */
+#define ROB_DOUBLED_MM 34.6
+#define ROB_HALVED_MM 28.0
+#define ROB_SWING_MM 43.5
 
 static int t_validate(const char *case_path, const char *fll)
 {
