@@ -472,8 +472,15 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         s.v_y_v = x[CRANE_RATE(CRANE_Y_V)];
         s.v_theta_v = x[CRANE_RATE(CRANE_THETA_V)];
         s.Y_T = x[CRANE_Y_V] + x[CRANE_X_T] * sin(x[CRANE_THETA_V]);
-        s.y_s = camera_read(&cam_y, pl, pl->noise_sd, k, Tc, ps[1]);
-        s.theta_s = camera_read(&cam_th, pl, sd_th, k, Tc, x[CRANE_THETA_S]);
+        if (task->full) {
+            s.y_s = camera_read(&cam_y, pl, pl->noise_sd, k, Tc, ps[1]);
+            s.theta_s = camera_read(&cam_th, pl, sd_th, k, Tc, x[CRANE_THETA_S]);
+        } else {
+            /* a planar task: its controllers read neither, and the cameras across
+             * the plane (their own noise streams) are not simulated */
+            s.y_s = ps[1];
+            s.theta_s = x[CRANE_THETA_S];
+        }
         s.target_y = task->target_y;
         s.target_theta = task->target_theta;
         /* command */
