@@ -21,11 +21,14 @@ fail=0
     { echo "FAIL: mpirun -n 2 exit $?"; cat "$tmp/m2.err"; exit 1; }
 "$mpiexec" -n 3 --oversubscribe "$rtg" batch "$moves" "$case" --out "$tmp/m3.csv" 2> "$tmp/m3.err" ||
     { echo "FAIL: mpirun -n 3 exit $?"; cat "$tmp/m3.err"; exit 1; }
-# everything but solve_s (column 8), CSV-aware (the message is quoted)
+# everything but solve_s (found by its header: residual_skew_deg came before it),
+# CSV-aware (the message is quoted)
 strip() {
     python3 -c 'import csv, sys
 w = csv.writer(sys.stdout, lineterminator="\n")
-for r in csv.reader(open(sys.argv[1])): w.writerow(r[:7] + r[8:])' "$1"
+rows = list(csv.reader(open(sys.argv[1])))
+k = rows[0].index("solve_s")
+for r in rows: w.writerow(r[:k] + r[k + 1:])' "$1"
 }
 if cmp -s <(strip "$tmp/j1.csv") <(strip "$tmp/m2.csv"); then
     echo "mpirun -n 2: summary identical to -j 1 (but solve_s), $(($(wc -l < "$tmp/j1.csv") - 1)) rows"
