@@ -4,17 +4,29 @@
  * naming the columns, RFC 4180 quoting, every row as many fields).
  * The moves are planned in parallel by N worker processes (default: all
  * cores; util's rtg_process_for: Ipopt's MUMPS is not thread safe, so
- * threads would serialise on its lock), in an order that puts similar moves
- * next to each other (stacks, target, start, cables); each worker
- * warm-starts a move from the nearest move it has already solved (within
- * WARM_DIST, same stacks), and the planner falls back to a cold start when
- * that fails. On a terminal, stderr shows one progress line with the rate
- * and an ETA; otherwise a line per finished move. The summary CSV (standard
- * output without --out) has one row per move in input order:
+ * threads would serialise on its lock).
+ *
+ * Warm starts that do not depend on the schedule (issue 13: every move's
+ * status and T the same whatever -j and the order of the rows): the moves
+ * are sorted by their content alone (stacks, gantry end, target, start,
+ * cables, then the whole spec), identical moves are planned once, and the
+ * sorted moves are cut into chains: a chain ends where the next move is
+ * further than WARM_DIST from the one before (or over other stacks) or at
+ * chain_max(n) moves, a length that depends only on the number of rows. A
+ * chain is one task: a worker plans its moves in order, each warm-started
+ * from the nearest move of the chain already solved (within WARM_DIST; the
+ * planner falls back to a cold start when that fails), the first one cold.
+ * A move's plan is then a function of the moves file's content, the same
+ * bits at any -j, in any row order and under mpirun. Chains over stacks
+ * (the slow moves) are handed out first.
+ *
+ * On a terminal, stderr shows one progress line with the rate and an ETA;
+ * otherwise a line per finished move. The summary CSV (standard output
+ * without --out) has one row per move in input order:
  *   name,status,T,T_rigid,residual_sway_m,misalignment_m,residual_skew_deg,iterations,solve_s,message
  * A failed move is reported in its row and does not stop the batch; the exit
  * status is then 1. Bad input (the moves file, the case) is exit 2.
- * Built with RTG_MPI and started by mpirun -n N: rank 0 hands the moves out
+ * Built with RTG_MPI and started by mpirun -n N: rank 0 hands the chains out
  * to ranks 1..N-1 (one at a time, in the same order) and writes the summary;
  * -j is then not used (util/mpi.c). */
 #include <ctype.h>
@@ -47,6 +59,7 @@ typedef struct move_row {
     double T, T_rigid, sway, mis, skew, solve_s;
     int iters;
     char *msg;            /* NULL: no message (rtg_malloc) */
+    int next_dup;         /* the next row identical to this one (planned once), -1: none */
 } move_row;
 
 typedef struct batch {
@@ -56,10 +69,9 @@ typedef struct batch {
     /* parent: progress */
     int done, failed, tty;
     double t0, last_print;
-    /* worker process: the plans it has solved (warm starts) */
-    plan **hist;
-    int *hist_row;
-    int nhist, next_hist;
+    /* the chains: chain c plans the rows order[chain[c]] .. order[chain[c + 1] - 1]
+     * (order: the sorted distinct moves) */
+    int *order, *chain, nchain;
 } batch;
 
 /* the spec of row m */
@@ -99,8 +111,17 @@ typedef struct move_result {
     char msg[1024];
 } move_result;
 
-#define WARM_HIST 32     /* solved plans a worker keeps for warm starts */
 #define WARM_DIST 3.0    /* m: the largest move distance warm-started from */
+#define CHAIN_MAX 16     /* moves in a chain at most */
+
+/* the longest chain for a batch of n rows: short chains for small batches
+ * (enough of them to keep every core busy), CHAIN_MAX for large ones; a
+ * function of n only, never of -j */
+static int chain_max(int n)
+{
+    int k = n / 16;
+    return k < 2 ? 2 : k > CHAIN_MAX ? CHAIN_MAX : k;
+}
 
 /* distance between two moves (m): start, target and cable lengths, and
  * (3D moves, issue 17) the gantry's start and end in X and Y and its yaw
@@ -121,63 +142,62 @@ static double move_dist(const plan_spec *a, const plan_spec *b)
     return d;
 }
 
-/* in a worker: plan move i, warm-started from its nearest solved move */
-static size_t plan_one_move(void *user, int i, int worker, void *out, size_t cap)
+/* in a worker: plan chain c, each move warm-started from the nearest one
+ * of the chain solved before it; out: one move_result per move */
+static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
 {
     (void)worker;
     batch *b = user;
-    move_row *m = &b->rows[i];
+    const int first = b->chain[c], n = b->chain[c + 1] - first;
     move_result *res = out;
-    if (cap < sizeof *res)
+    if (cap < sizeof *res * (size_t)n)
         return 0;
-    memset(res, 0, sizeof *res);
-    if (!b->hist) {
-        b->hist = rtg_calloc(WARM_HIST, sizeof *b->hist);
-        b->hist_row = rtg_calloc(WARM_HIST, sizeof *b->hist_row);
-    }
-    plan_spec spec;
-    row_spec(b, m, &spec);
-    plan *p = plan_create(&spec);
-    if (!p) {
-        res->r = PLAN_ERR_NOMEM;
-        snprintf(res->msg, sizeof res->msg, "out of memory");
-        return sizeof *res;
-    }
-    res->r = plan_status(p);
-    if (res->r == PLAN_OPTIMAL) {
-        int best = -1;
-        double bd = WARM_DIST;
-        for (int h = 0; h < b->nhist && b->hist; h++) {
-            double d = move_dist(&spec, plan_get_spec(b->hist[h]));
-            if (d <= bd) {
-                bd = d;
-                best = h;
-            }
+    memset(res, 0, sizeof *res * (size_t)n);
+    plan *solved[CHAIN_MAX] = {0};
+    for (int k = 0; k < n; k++) {
+        move_row *m = &b->rows[b->order[first + k]];
+        move_result *rk = &res[k];
+        plan_spec spec;
+        row_spec(b, m, &spec);
+        plan *p = plan_create(&spec);
+        if (!p) {
+            rk->r = PLAN_ERR_NOMEM;
+            snprintf(rk->msg, sizeof rk->msg, "out of memory");
+            continue;
         }
-        if (best >= 0)
-            plan_set_guess(p, b->hist[best]);
-        res->r = plan_solve(p);
+        rk->r = plan_status(p);
+        if (rk->r == PLAN_OPTIMAL) {
+            int best = -1;
+            double bd = WARM_DIST;
+            for (int h = 0; h < k; h++) {
+                if (!solved[h])
+                    continue;
+                double d = move_dist(&spec, plan_get_spec(solved[h]));
+                if (d <= bd) {
+                    bd = d;
+                    best = h;
+                }
+            }
+            if (best >= 0)
+                plan_set_guess(p, solved[best]);
+            rk->r = plan_solve(p);
+        }
+        rk->T = plan_get_T(p);
+        rk->T_rigid = plan_get_T_rigid(p);
+        rk->sway = plan_get_residual_sway(p);
+        rk->mis = plan_get_misalignment(p);
+        rk->skew = plan_get_residual_skew(p);
+        rk->iters = plan_get_iterations(p);
+        rk->solve_s = plan_get_solve_seconds(p);
+        snprintf(rk->msg, sizeof rk->msg, "%s", rk->r == PLAN_OPTIMAL ? "" : plan_error(p));
+        if (rk->r == PLAN_OPTIMAL)
+            solved[k] = p;
+        else
+            plan_free(p);
     }
-    res->T = plan_get_T(p);
-    res->T_rigid = plan_get_T_rigid(p);
-    res->sway = plan_get_residual_sway(p);
-    res->mis = plan_get_misalignment(p);
-    res->skew = plan_get_residual_skew(p);
-    res->iters = plan_get_iterations(p);
-    res->solve_s = plan_get_solve_seconds(p);
-    snprintf(res->msg, sizeof res->msg, "%s", res->r == PLAN_OPTIMAL ? "" : plan_error(p));
-    if (res->r == PLAN_OPTIMAL && b->hist && b->hist_row) {
-        /* keep it (ring of WARM_HIST) */
-        int h = b->nhist < WARM_HIST ? b->nhist++ : b->next_hist;
-        if (h == b->next_hist && b->nhist == WARM_HIST && b->hist[h])
-            plan_free(b->hist[h]);
-        b->hist[h] = p;
-        b->hist_row[h] = i;
-        b->next_hist = (h + 1) % WARM_HIST;
-    } else {
-        plan_free(p);
-    }
-    return sizeof *res;
+    for (int k = 0; k < n; k++)
+        plan_free(solved[k]);
+    return sizeof *res * (size_t)n;
 }
 
 static void fmt_dur(char *buf, size_t n, double s)
@@ -193,16 +213,14 @@ static void fmt_dur(char *buf, size_t n, double s)
 }
 
 /* in the parent: store a move's result, report progress */
-static void move_done(void *user, int i, const void *resv, size_t len)
+static void move_done(batch *b, int i, const move_result *res, const char *lost)
 {
-    batch *b = user;
     move_row *m = &b->rows[i];
-    const move_result *res = resv;
     const char *msg;
-    if (!res || len != sizeof *res) {
+    if (!res) {
         m->r = PLAN_ERR_SOLVER;
         m->T = m->T_rigid = m->sway = m->mis = m->skew = m->solve_s = NAN;
-        msg = len == (size_t)-1 ? "the worker process planning this move died" : "out of memory in the worker process";
+        msg = lost;
     } else {
         m->r = res->r;
         m->T = res->T;
@@ -215,7 +233,7 @@ static void move_done(void *user, int i, const void *resv, size_t len)
         msg = res->msg;
     }
     if (*msg) {
-        size_t ml = strnlen(msg, sizeof res->msg - 1);
+        size_t ml = strnlen(msg, sizeof ((move_result *)0)->msg - 1);
         m->msg = rtg_malloc(ml + 1);
         if (m->msg) {
             memcpy(m->msg, msg, ml);
@@ -250,12 +268,26 @@ static void move_done(void *user, int i, const void *resv, size_t len)
     fflush(stderr);
 }
 
+/* in the parent: a chain's results, to its moves and their duplicates */
+static void chain_done(void *user, int c, const void *resv, size_t len)
+{
+    batch *b = user;
+    const int first = b->chain[c], n = b->chain[c + 1] - first;
+    const move_result *res = len == sizeof(move_result) * (size_t)n ? resv : NULL;
+    const char *lost = len == (size_t)-1 ? "the worker process planning this move (its chain of warm starts) died"
+                                         : "out of memory in the worker process";
+    for (int k = 0; k < n; k++)
+        for (int i = b->order[first + k]; i >= 0; i = b->rows[i].next_dup)
+            move_done(b, i, res ? &res[k] : NULL, lost);
+}
+
 /* the order the moves are handed out: similar moves next to each other */
 typedef struct batch_sort {
     const plan_spec *base;
 } batch_sort;
 static const move_row *sort_rows;
 static batch_sort sort_ctx;
+static const batch *sort_batch;
 static const plan_stack *row_stacks(const move_row *m, int *n)
 {
     if (m->full) {
@@ -303,7 +335,13 @@ static int cmp_rows(const void *pa, const void *pb)
     for (int k = 0; k < 8; k++)
         if (ka[k] != kb[k])
             return ka[k] < kb[k] ? -1 : 1;
-    return 0;
+    /* then the whole spec (the keys may tie for different stacks): the
+     * order is one of the content, whatever the rows' order; 0 only for
+     * identical moves */
+    plan_spec sa, sb;
+    row_spec(sort_batch, a, &sa);
+    row_spec(sort_batch, b, &sb);
+    return memcmp(&sa, &sb, sizeof sa);
 }
 
 static void csv_text(FILE *f, const char *s)
@@ -374,6 +412,52 @@ static int read_moves(const char *path, const plan_spec *base, batch *b)
         }
     }
     rtg_free(mv);
+    return 0;
+}
+
+/* sort the rows by content, link identical ones (planned once) and cut the
+ * distinct moves into chains (see the top); 0 or -1 (out of memory) */
+static int make_chains(batch *b)
+{
+    int *sorted = rtg_malloc(sizeof(int) * (size_t)b->n);
+    b->order = rtg_malloc(sizeof(int) * (size_t)b->n);
+    b->chain = rtg_malloc(sizeof(int) * ((size_t)b->n + 1));
+    if (!sorted || !b->order || !b->chain) {
+        rtg_free(sorted);
+        return -1;
+    }
+    for (int i = 0; i < b->n; i++) {
+        sorted[i] = i;
+        b->rows[i].next_dup = -1;
+    }
+    sort_rows = b->rows;
+    sort_ctx.base = &b->base;
+    sort_batch = b;
+    qsort(sorted, (size_t)b->n, sizeof *sorted, cmp_rows);
+    const int lmax = chain_max(b->n);
+    int nd = 0, len = 0, last_dup = -1;
+    plan_spec prev, cur;
+    b->nchain = 0;
+    for (int k = 0; k < b->n; k++) {
+        int i = sorted[k];
+        row_spec(b, &b->rows[i], &cur);
+        if (nd > 0 && !memcmp(&cur, &prev, sizeof cur)) {
+            /* the same move as the one before: planned once */
+            b->rows[last_dup].next_dup = i;
+            last_dup = i;
+            continue;
+        }
+        if (nd == 0 || len == lmax || !(move_dist(&cur, &prev) <= WARM_DIST)) {
+            b->chain[b->nchain++] = nd;
+            len = 0;
+        }
+        b->order[nd++] = i;
+        len++;
+        last_dup = i;
+        prev = cur;
+    }
+    b->chain[b->nchain] = nd;
+    rtg_free(sorted);
     return 0;
 }
 
@@ -449,27 +533,32 @@ static int batch_main(int argc, char **argv)
         long nc = sysconf(_SC_NPROCESSORS_ONLN);
         jobs = nc > 0 ? (int)nc : 1;
     }
-    if (jobs > b.n) jobs = b.n;
-    int *order = rtg_malloc(sizeof(int) * (size_t)b.n);
-    if (!order) {
-        if (!worker_rank) rtg_out_abort(&o);
-        free_rows(&b);
-        return rtg_fail(RTG_EXIT_FAIL, "out of memory");
+    int ran = make_chains(&b);
+    if (ran == 0) {
+        if (jobs > b.nchain) jobs = b.nchain;
+        int *handout = rtg_malloc(sizeof(int) * (size_t)b.nchain);
+        if (handout) {
+            /* chains over stacks first (their moves take seconds), each
+             * group in the sorted order */
+            int k = 0;
+            for (int pass = 0; pass < 2; pass++)
+                for (int ci = 0; ci < b.nchain; ci++) {
+                    int n_st;
+                    row_stacks(&b.rows[b.order[b.chain[ci]]], &n_st);
+                    if ((n_st > 0) == (pass == 0)) handout[k++] = ci;
+                }
+            b.tty = isatty(2);
+            b.t0 = rtg_now_s();
+            const size_t cap = sizeof(move_result) * CHAIN_MAX;
+            ran = mpi_size > 1 ? rtg_mpi_for(b.nchain, handout, cap, plan_chain, chain_done, &b)
+                               : rtg_process_for(b.nchain, handout, jobs, cap, plan_chain, chain_done, &b);
+            rtg_free(handout);
+        } else {
+            ran = -1;
+        }
     }
-    for (int i = 0; i < b.n; i++) order[i] = i;
-    sort_rows = b.rows;
-    sort_ctx.base = &b.base;
-    qsort(order, (size_t)b.n, sizeof *order, cmp_rows);
-    b.tty = isatty(2);
-    b.t0 = rtg_now_s();
-    int ran = mpi_size > 1 ? rtg_mpi_for(b.n, order, sizeof(move_result), plan_one_move, move_done, &b)
-                           : rtg_process_for(b.n, order, jobs, sizeof(move_result), plan_one_move, move_done, &b);
-    rtg_free(order);
-    /* the in-process path (-j 1) kept its warm-start plans here */
-    for (int h = 0; h < b.nhist && b.hist; h++) plan_free(b.hist[h]);
-    rtg_free(b.hist);
-    rtg_free(b.hist_row);
-    b.hist = NULL;
+    rtg_free(b.order);
+    rtg_free(b.chain);
     if (worker_rank) {
         /* a planning rank: its moves' results went to rank 0 */
         free_rows(&b);

@@ -2165,6 +2165,7 @@ plan_result plan_solve(plan *p)
         plan_result r0 = PLAN_OPTIMAL;
         char tried[256] = "";
         int retry = p->s.retries;
+        const int warm0 = p->warm;
         for (int a = 0; a < 3; a++) {
             if (a == 2 && !(p->s.nstack > 0 || r == PLAN_ERR_INFEASIBLE || r0 == PLAN_ERR_INFEASIBLE))
                 break;
@@ -2174,6 +2175,25 @@ plan_result plan_solve(plan *p)
             if (a == 0) {
                 snprintf(first, sizeof first, "%s", p->err);
                 r0 = r;
+                if (warm0) {
+                    /* the neighbour's start failed: first the start this
+                     * move has alone (attempt 0 cold), so that a move never
+                     * plans worse in a batch than by itself */
+                    p->warm = 0;
+                    p->step_div = 1;
+                    p->margin_extra = 0.0;
+                    r = PLAN_OPTIMAL;
+                    if (p->samp_mul != 1) {
+                        p->samp_mul = 1;
+                        r = build(p);
+                    }
+                    if (r == PLAN_OPTIMAL)
+                        r = attempt(p, 0, retry);
+                    if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM)
+                        break;
+                    snprintf(tried, sizeof tried, "from the cold guess (%s after %d iterations)",
+                             plan_result_to_string(r), p->iters);
+                }
             } else {
                 size_t len = strlen(tried);
                 snprintf(tried + len, sizeof tried - len, "%s%s (%s after %d iterations)", len ? "; " : "",

@@ -2,7 +2,9 @@
 # rtg batch gives every move the same status and T (1e-5 relative) whatever
 # -j and the order of the rows (issue 13): -j 1, -j 2 and -j 2 on a shuffled
 # copy of the same yard moves (cases/yard/gen_yard.py, fixed seed) and their
-# twins. With 3d (issue 17): the 3D moves of cases/moves3d.csv on
+# twins. The warm starts follow chains of the sorted moves (cli/cmd_batch.c),
+# so the plans are in fact the same bits: the test asks for the same T and
+# iteration count as printed, and the 1e-5 of the issue is reported. With 3d (issue 17): the 3D moves of cases/moves3d.csv on
 # cases/plan_3d.ini and their twins (the container 0.5 m further along Y
 # and the trolley starting 0.25 m closer, a neighbour in the gantry axes
 # too); N is then unused.
@@ -77,6 +79,10 @@ for name, a in runs[0].items():
             worst = max(worst, rel)
             if rel > 1e-5:
                 print("FAIL %s: T %.9g (-j 1) vs %.9g (%s), %.2e relative" % (name, ta, tb, lab, rel))
+                bad += 1
+            elif (a["T"], a["iterations"]) != (b["T"], b["iterations"]):
+                print("FAIL %s: T %s in %s iterations (-j 1) vs %s in %s (%s): the chains' plans should be the "
+                      "same bits" % (name, a["T"], a["iterations"], b["T"], b["iterations"], lab))
                 bad += 1
 ok = sum(1 for r in runs[0].values() if r["status"] == "optimal")
 print("batch determinism: %d moves (%d optimal), largest T difference %.2e relative, %d mismatches"
