@@ -4,6 +4,7 @@
 
 #include "crane.h"
 #include "rtg_cli.h"
+#include "rtg_util.h"
 
 int rtg_parse_args(const char *cmd, int argc, char **argv, const rtg_opt *opts, int max_pos, rtg_args *a)
 {
@@ -70,4 +71,36 @@ int rtg_case_failed(const crane_case *c)
     if (!crane_case_status(c)) return RTG_EXIT_OK;
     int code = rtg_exit_status(RTG_MOD_CRANE, crane_case_status(c));
     return rtg_fail(code, "%s", crane_case_error(c));
+}
+
+int rtg_outputs_check(const char *const *paths, int n)
+{
+    rtg_out o[4] = {{0}};
+    char err[1024];
+    int k = 0, code = RTG_EXIT_OK;
+    for (; k < n && k < 4; k++)
+        if (paths[k] && rtg_out_open(&o[k], paths[k], err, sizeof err)) {
+            code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
+            break;
+        }
+    while (k-- > 0)
+        if (paths[k])
+            rtg_out_abort(&o[k]);
+    return code;
+}
+
+int rtg_output_write(const char *path, const char *cmd, const char *what, rtg_write_fn write, void *ctx)
+{
+    rtg_out o = {0};
+    char err[1024];
+    if (rtg_out_open(&o, path, err, sizeof err))
+        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    const char *msg = write(ctx, o.f);
+    if (msg) {
+        rtg_out_abort(&o);
+        return rtg_fail(RTG_EXIT_FAIL, "%s: %s%s%s", cmd, what ? what : "", what ? ": " : "", msg);
+    }
+    if (rtg_out_commit(&o, err, sizeof err))
+        return rtg_fail(RTG_EXIT_FAIL, "%s", err);
+    return RTG_EXIT_OK;
 }

@@ -50,6 +50,16 @@ static int parse_int(const char *s, int lo, int hi, int *out)
     return 0;
 }
 
+/* the outputs (cli/args.c's rtg_output_write) */
+static const char *write_fll(void *t, FILE *f)
+{
+    return tune_write_fll(t, f) == TUNE_OK ? NULL : tune_error(t);
+}
+static const char *write_report(void *t, FILE *f)
+{
+    return tune_write_report(t, f) == TUNE_OK ? NULL : tune_error(t);
+}
+
 int cmd_tune(int argc, char **argv)
 {
     static const char default_out[] = "tuned.fll";
@@ -149,19 +159,14 @@ int cmd_tune(int argc, char **argv)
         return code;
     }
     /* the outputs must be writable (and distinct, and no input) before a long run starts */
-    rtg_out chk = {0}, chk2 = {0};
-    if (rtg_out_open(&chk, out_path, err, sizeof err)) {
-        tune_free(t);
-        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    {
+        const char *outs[] = {out_path, json_path};
+        int bad_out = rtg_outputs_check(outs, 2);
+        if (bad_out) {
+            tune_free(t);
+            return bad_out;
+        }
     }
-    if (json_path && rtg_out_open(&chk2, json_path, err, sizeof err)) {
-        rtg_out_abort(&chk);
-        tune_free(t);
-        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
-    }
-    rtg_out_abort(&chk);
-    if (json_path)
-        rtg_out_abort(&chk2);
 
     rtg_on_signals(on_stop, 0); /* SIGHUP keeps the cleanup of the temporary files */
     tune_set_stop_flag(t, &stop_flag);
@@ -177,30 +182,9 @@ int cmd_tune(int argc, char **argv)
         return code;
     }
     /* write: signals now only end the process after the files are complete */
-    rtg_out fo = {0}, jo = {0};
-    int code = RTG_EXIT_OK;
-    if (rtg_out_open(&fo, out_path, err, sizeof err) == RTG_OK) {
-        if (tune_write_fll(t, fo.f) != TUNE_OK) {
-            rtg_out_abort(&fo);
-            code = rtg_fail(RTG_EXIT_FAIL, "tune: %s", tune_error(t));
-        } else if (rtg_out_commit(&fo, err, sizeof err)) {
-            code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
-        }
-    } else {
-        code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
-    }
-    if (code == RTG_EXIT_OK && json_path) {
-        if (rtg_out_open(&jo, json_path, err, sizeof err) == RTG_OK) {
-            if (tune_write_report(t, jo.f) != TUNE_OK) {
-                rtg_out_abort(&jo);
-                code = rtg_fail(RTG_EXIT_FAIL, "tune: report: %s", tune_error(t));
-            } else if (rtg_out_commit(&jo, err, sizeof err)) {
-                code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
-            }
-        } else {
-            code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
-        }
-    }
+    int code = rtg_output_write(out_path, "tune", NULL, write_fll, t);
+    if (code == RTG_EXIT_OK && json_path)
+        code = rtg_output_write(json_path, "tune", "report", write_report, t);
     fprintf(stderr,
             "rtg tune: %s: J %.6g -> %.6g, training max|eps| %.2f -> %.2f mm after %ld evaluations (%.1f ms each); "
             "wrote %s%s%s\n",

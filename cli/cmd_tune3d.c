@@ -35,10 +35,20 @@ static void on_stop3(int sig)
 
 static int exit3(tune_result r) { return rtg_exit_status(RTG_MOD_TUNE, r); }
 
+/* the outputs (cli/args.c's rtg_output_write) */
+static const char *write_fll3(void *t, FILE *f)
+{
+    return tune3d_write_fll(t, f) == TUNE_OK ? NULL : tune3d_error(t);
+}
+static const char *write_report3(void *t, FILE *f)
+{
+    return tune3d_write_report(t, f) == TUNE_OK ? NULL : tune3d_error(t);
+}
+
 int cmd_tune3d(crane_case *c, const char *case_path, const char *fis, const char *out_path, const char *json_path,
                long seed, int jobs)
 {
-    char default_fis[4096], err[1024] = "";
+    char default_fis[4096];
     snprintf(default_fis, sizeof default_fis, "%s/tuned.fll", RTG_CASES_DIR);
     if (!fis)
         fis = default_fis;
@@ -70,19 +80,14 @@ int cmd_tune3d(crane_case *c, const char *case_path, const char *fis, const char
         tune3d_free(t);
         return code;
     }
-    rtg_out chk = {0}, chk2 = {0};
-    if (rtg_out_open(&chk, out_path, err, sizeof err)) {
-        tune3d_free(t);
-        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
+    {
+        const char *outs[] = {out_path, json_path};
+        int bad_out = rtg_outputs_check(outs, 2);
+        if (bad_out) {
+            tune3d_free(t);
+            return bad_out;
+        }
     }
-    if (json_path && rtg_out_open(&chk2, json_path, err, sizeof err)) {
-        rtg_out_abort(&chk);
-        tune3d_free(t);
-        return rtg_fail(RTG_EXIT_USAGE, "%s", err);
-    }
-    rtg_out_abort(&chk);
-    if (json_path)
-        rtg_out_abort(&chk2);
     rtg_on_signals(on_stop3, 0);
     tune3d_set_stop_flag(t, &stop3);
     tune3d_set_progress(t, 1);
@@ -99,30 +104,9 @@ int cmd_tune3d(crane_case *c, const char *case_path, const char *fis, const char
         tune3d_free(t);
         return code;
     }
-    rtg_out fo = {0}, jo = {0};
-    int code = RTG_EXIT_OK;
-    if (rtg_out_open(&fo, out_path, err, sizeof err) == RTG_OK) {
-        if (tune3d_write_fll(t, fo.f) != TUNE_OK) {
-            rtg_out_abort(&fo);
-            code = rtg_fail(RTG_EXIT_FAIL, "tune: %s", tune3d_error(t));
-        } else if (rtg_out_commit(&fo, err, sizeof err)) {
-            code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
-        }
-    } else {
-        code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
-    }
-    if (code == RTG_EXIT_OK && json_path) {
-        if (rtg_out_open(&jo, json_path, err, sizeof err) == RTG_OK) {
-            if (tune3d_write_report(t, jo.f) != TUNE_OK) {
-                rtg_out_abort(&jo);
-                code = rtg_fail(RTG_EXIT_FAIL, "tune: report: %s", tune3d_error(t));
-            } else if (rtg_out_commit(&jo, err, sizeof err)) {
-                code = rtg_fail(RTG_EXIT_FAIL, "%s", err);
-            }
-        } else {
-            code = rtg_fail(RTG_EXIT_USAGE, "%s", err);
-        }
-    }
+    int code = rtg_output_write(out_path, "tune", NULL, write_fll3, t);
+    if (code == RTG_EXIT_OK && json_path)
+        code = rtg_output_write(json_path, "tune", "report", write_report3, t);
     fprintf(stderr,
             "rtg tune (3D): %s: J %.6g -> %.6g, training max|eps| %.2f -> %.2f mm after %ld evaluations (%.1f ms "
             "each), %.1f s; wrote %s%s%s\n",

@@ -2,6 +2,8 @@
 #ifndef RTG_CLI_H
 #define RTG_CLI_H
 
+#include <stdio.h>
+
 /* Exit statuses of ../shared/interfaces.md */
 enum { RTG_EXIT_OK = 0, RTG_EXIT_FAIL = 1, RTG_EXIT_USAGE = 2 };
 
@@ -62,5 +64,15 @@ int rtg_parse_jobs(const char *cmd, const char *s, int *jobs);
  * return the exit status (1 out of memory, 2 bad input); 0 when it is fine. */
 struct crane_case;
 int rtg_case_failed(const struct crane_case *c);
+
+/* Output files of a long run (cli/args.c): rtg_outputs_check opens and
+ * drops each of the n paths (NULL ones skipped) before the run starts, so
+ * a bad path costs nothing; returns 0 or RTG_EXIT_USAGE (printed).
+ * rtg_output_write writes one through its temporary: write(ctx, f) returns
+ * 0 or a message (the file is then not written, "cmd: what: message");
+ * returns RTG_EXIT_OK or the exit status (printed). */
+int rtg_outputs_check(const char *const *paths, int n);
+typedef const char *(*rtg_write_fn)(void *ctx, FILE *f);
+int rtg_output_write(const char *path, const char *cmd, const char *what, rtg_write_fn write, void *ctx);
 
 #endif
