@@ -67,8 +67,13 @@ typedef struct batch {
     int n;
     plan_spec base;
     /* parent: progress */
-    int done, failed, tty;
+    int done, failed, tty, jobs;
     double t0, last_print;
+    /* the ETA: per class (0 plain, 1 over stacks: handed out first and
+     * ~50 times slower) the rows left, the rows done and their solve time
+     * (jobs: the workers) */
+    int left[2], ndone[2];
+    double spent[2];
     /* the chains: chain c plans the rows order[chain[c]] .. order[chain[c + 1] - 1]
      * (order: the sorted distinct moves) */
     int *order, *chain, nchain;
@@ -90,6 +95,17 @@ static void row_spec(const batch *b, const move_row *m, plan_spec *s)
     s->nstack = m->nstack;
     if (m->nstack)
         memcpy(s->stacks, m->stacks, sizeof(plan_stack) * (size_t)m->nstack);
+}
+
+/* the stacks of row m */
+static const plan_stack *row_stacks(const move_row *m, int *n)
+{
+    if (m->full) {
+        *n = m->full->nstack;
+        return m->full->stacks;
+    }
+    *n = m->nstack;
+    return m->stacks;
 }
 
 static void free_rows(batch *b)
@@ -245,6 +261,15 @@ static void move_done(batch *b, int i, const move_result *res, const char *lost)
     b->done++;
     if (m->r != PLAN_OPTIMAL)
         b->failed++;
+    {
+        int n_st, k;
+        row_stacks(m, &n_st);
+        k = n_st > 0;
+        b->left[k]--;
+        b->ndone[k]++;
+        if (isfinite(m->solve_s))
+            b->spent[k] += m->solve_s;
+    }
     double now = rtg_now_s(), el = now - b->t0;
     if (b->tty) {
         if (now - b->last_print < 0.2 && b->done < b->n)
@@ -253,9 +278,23 @@ static void move_done(batch *b, int i, const move_result *res, const char *lost)
         char e1[32], e2[32];
         double rate = el > 0 ? b->done / el : 0;
         fmt_dur(e1, sizeof e1, el);
-        fmt_dur(e2, sizeof e2, rate > 0 ? (b->n - b->done) / rate : -1);
-        fprintf(stderr, "\rbatch: %d/%d moves, %d failed, %.1f moves/s, %s elapsed, ETA %s   ", b->done, b->n,
-                b->failed, rate, e1, e2);
+        /* the time left from each class's mean solve time so far (a class
+         * not yet started is not counted: the ETA is then a lower bound) */
+        double eta = 0;
+        int unknown = 0;
+        for (int k = 0; k < 2; k++) {
+            if (b->left[k] > 0 && b->ndone[k] == 0)
+                unknown = 1;
+            else if (b->left[k] > 0)
+                eta += b->left[k] * b->spent[k] / b->ndone[k];
+        }
+        /* the elapsed time per solve second so far (the workers' share of
+         * the machine, the work outside the solves) */
+        double spent = b->spent[0] + b->spent[1];
+        eta *= spent > 0 ? el / spent : 1.0 / (b->jobs > 0 ? b->jobs : 1);
+        fmt_dur(e2, sizeof e2, eta);
+        fprintf(stderr, "\rbatch: %d/%d moves, %d failed, %.1f moves/s, %s elapsed, ETA %s%s   ", b->done, b->n,
+                b->failed, rate, e1, unknown ? ">= " : "", e2);
         if (b->done == b->n)
             fputc('\n', stderr);
     } else if (m->r == PLAN_OPTIMAL) {
@@ -288,15 +327,6 @@ typedef struct batch_sort {
 static const move_row *sort_rows;
 static batch_sort sort_ctx;
 static const batch *sort_batch;
-static const plan_stack *row_stacks(const move_row *m, int *n)
-{
-    if (m->full) {
-        *n = m->full->nstack;
-        return m->full->stacks;
-    }
-    *n = m->nstack;
-    return m->stacks;
-}
 static double stack_key(const move_row *m)
 {
     int n;
@@ -539,15 +569,34 @@ static int batch_main(int argc, char **argv)
         int *handout = rtg_malloc(sizeof(int) * (size_t)b.nchain);
         if (handout) {
             /* chains over stacks first (their moves take seconds), each
-             * group in the sorted order */
+             * class in a fixed pseudo-random order (the sorted order would
+             * hand out the short moves first and bias the ETA); the results
+             * do not depend on it */
             int k = 0;
-            for (int pass = 0; pass < 2; pass++)
+            unsigned long long rng = 88172645463325252ULL;
+            for (int pass = 0; pass < 2; pass++) {
+                int k0 = k;
                 for (int ci = 0; ci < b.nchain; ci++) {
                     int n_st;
                     row_stacks(&b.rows[b.order[b.chain[ci]]], &n_st);
                     if ((n_st > 0) == (pass == 0)) handout[k++] = ci;
                 }
+                for (int j = k - 1; j > k0; j--) {
+                    rng ^= rng << 13;
+                    rng ^= rng >> 7;
+                    rng ^= rng << 17;
+                    int r = k0 + (int)(rng % (unsigned long long)(j - k0 + 1)), tmp = handout[j];
+                    handout[j] = handout[r];
+                    handout[r] = tmp;
+                }
+            }
             b.tty = isatty(2);
+            b.jobs = mpi_size > 1 ? mpi_size - 1 : jobs;
+            for (int i = 0; i < b.n; i++) {
+                int n_st;
+                row_stacks(&b.rows[i], &n_st);
+                b.left[n_st > 0]++;
+            }
             b.t0 = rtg_now_s();
             const size_t cap = sizeof(move_result) * CHAIN_MAX;
             ran = mpi_size > 1 ? rtg_mpi_for(b.nchain, handout, cap, plan_chain, chain_done, &b)
