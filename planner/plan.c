@@ -104,6 +104,7 @@ struct plan {
     int check_clear;        /* ... on the stack clearance (the dense re-flight dips below the margin) */
     double margin_extra;    /* added to stack_margin in the NLP (raised when the dense re-flight dips) */
     int samp_mul;           /* the clearance samples per segment are samples x samp_mul (a second dip: 2) */
+    int seg_add;            /* segments beyond the spec's (the last attempt of a plain move: a fifth more) */
     int nst;                /* the NLP's stacks (merge_stacks): the spec's, adjacent equal ones merged */
     plan_stack st[PLAN_MAX_STACKS];
     int iters_total;        /* over every attempt of the last solve */
@@ -710,7 +711,7 @@ static plan_result build(plan *p)
         if (crane_sim_set_active(p->chk, nq, coords) != CRANE_OK)
             return fail(p, PLAN_ERR_INPUT, "plan: %s", crane_sim_error(p->chk));
     }
-    p->N = s->segments;
+    p->N = s->segments + p->seg_add;
     p->m = s->samples * (p->samp_mul > 1 ? p->samp_mul : 1);
     p->nsamp = s->nstack > 0 ? p->m : 1;
     merge_stacks(p);
@@ -2150,6 +2151,7 @@ plan_result plan_solve(plan *p)
     p->step_div = 1;
     p->margin_extra = 0.0;
     p->samp_mul = 1;
+    p->seg_add = 0;
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);
@@ -2200,6 +2202,26 @@ plan_result plan_solve(plan *p)
                          a == 1 ? "from the cold guess with the monotone barrier update"
                                 : "from a hoist-up, cross, lower guess",
                          plan_result_to_string(r), p->iters);
+            }
+        }
+        if (r == PLAN_ERR_SOLVER && retry && p->s.nstack == 0 && r0 == PLAN_ERR_SOLVER) {
+            /* a move without stacks that no start solved: the iterations
+             * crawl with the dual infeasibility stuck (y00043 of
+             * `gen_yard.py 120 3`: 1e-3 for hundreds of iterations at 40
+             * segments, whatever the barrier update, history or tolerance;
+             * optimal in 115 at 48): another discretisation, a fifth more
+             * segments, cold */
+            p->seg_add = p->s.segments / 5 > 2 ? p->s.segments / 5 : 2;
+            p->step_div = 1;
+            p->margin_extra = 0.0;
+            p->warm = 0;
+            r = build(p);
+            if (r == PLAN_OPTIMAL)
+                r = attempt(p, 0, 0);
+            if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
+                size_t len = strlen(tried);
+                snprintf(tried + len, sizeof tried - len, "%swith %d segments (%s after %d iterations)",
+                         len ? "; " : "", p->N, plan_result_to_string(r), p->iters);
             }
         }
         if (r != PLAN_OPTIMAL && retry && tried[0] && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM &&
