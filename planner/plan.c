@@ -105,6 +105,7 @@ struct plan {
     double margin_extra;    /* added to stack_margin in the NLP (raised when the dense re-flight dips) */
     int samp_mul;           /* the clearance samples per segment are samples x samp_mul (a second dip: 2) */
     int seg_add;            /* segments beyond the spec's (the last attempt of a plain move: a fifth more) */
+    int sr1;                /* the symmetric rank-one quasi-Newton update instead of BFGS (a last attempt) */
     int nst;                /* the NLP's stacks (merge_stacks): the spec's, adjacent equal ones merged */
     plan_stack st[PLAN_MAX_STACKS];
     int iters_total;        /* over every attempt of the last solve */
@@ -1824,6 +1825,8 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     } else {
         add_int(nlp, "limited_memory_max_history", 6);
     }
+    if (p->sr1)
+        add_str(nlp, "limited_memory_update_type", "sr1");
     add_str(nlp, "nlp_scaling_method", "none");
     add_num(nlp, "tol", p->s.tol);
     add_num(nlp, "constr_viol_tol", p->s.constr_tol);
@@ -2152,6 +2155,7 @@ plan_result plan_solve(plan *p)
     p->margin_extra = 0.0;
     p->samp_mul = 1;
     p->seg_add = 0;
+    p->sr1 = 0;
     plan_result r = precheck(p);
     if (r == PLAN_OPTIMAL)
         r = build(p);
@@ -2204,24 +2208,27 @@ plan_result plan_solve(plan *p)
                          plan_result_to_string(r), p->iters);
             }
         }
-        if (r == PLAN_ERR_SOLVER && retry && p->s.nstack == 0 && r0 == PLAN_ERR_SOLVER) {
-            /* a move without stacks that no start solved: the iterations
-             * crawl with the dual infeasibility stuck (y00043 of
-             * `gen_yard.py 120 3`: 1e-3 for hundreds of iterations at 40
-             * segments, whatever the barrier update, history or tolerance;
-             * optimal in 115 at 48): another discretisation, a fifth more
-             * segments, cold */
-            p->seg_add = p->s.segments / 5 > 2 ? p->s.segments / 5 : 2;
+        for (int last = 0; last < 2 && r == PLAN_ERR_SOLVER && retry && p->s.nstack == 0 && r0 == PLAN_ERR_SOLVER;
+             last++) {
+            /* a move without stacks that no start solved: BFGS crawls with
+             * full steps, mu at its floor and the dual infeasibility stuck
+             * (y00043 of `gen_yard.py 120 3`: 1e-3 for hundreds of
+             * iterations, whatever the barrier update, history or
+             * tolerance). Cold, from the move's own guess: the symmetric
+             * rank-one update (optimal in 38 iterations), then a fifth more
+             * segments (BFGS: optimal in 115) */
+            p->sr1 = last == 0;
+            p->seg_add = last == 0 ? 0 : p->s.segments / 5 > 2 ? p->s.segments / 5 : 2;
             p->step_div = 1;
             p->margin_extra = 0.0;
             p->warm = 0;
-            r = build(p);
+            r = last == 0 ? PLAN_OPTIMAL : build(p);
             if (r == PLAN_OPTIMAL)
                 r = attempt(p, 0, 0);
             if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
                 size_t len = strlen(tried);
-                snprintf(tried + len, sizeof tried - len, "%swith %d segments (%s after %d iterations)",
-                         len ? "; " : "", p->N, plan_result_to_string(r), p->iters);
+                snprintf(tried + len, sizeof tried - len, "%swith %s (%s after %d iterations)", len ? "; " : "",
+                         last == 0 ? "the SR1 update" : "a fifth more segments", plan_result_to_string(r), p->iters);
             }
         }
         if (r != PLAN_OPTIMAL && retry && tried[0] && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM &&

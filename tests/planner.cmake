@@ -101,9 +101,9 @@ add_test(NAME plan_yard_stack_y00736 COMMAND test_plan stack ${YARD} sim.dt_out=
          move.cable_start=4.91 move.cable_end=14.91 "plan.stacks=4.48 6.92 10.36")
 add_test(NAME plan_yard_stack_y00863 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=0 move.d0=8.55
          move.cable_start=6.49 move.cable_end=17.5 "plan.stacks=1.63 4.07 7.77; 4.48 6.92 5.18")
-# a plain yard move (gen_yard.py 120 3, y00043) whose NLP at 40 segments
-# crawls with the dual infeasibility stuck at 1e-3 from every start: the last
-# attempt's fifth more segments plans it (before: solver failure)
+# a plain yard move (gen_yard.py 120 3, y00043) whose NLP crawls under BFGS
+# with the dual infeasibility stuck at 1e-3 from every start: the last
+# attempts (SR1, then a fifth more segments) plan it (before: solver failure)
 add_test(NAME plan_yard_y00043 COMMAND test_plan move ${YARD} 11.4 move.target=5.7 move.cable_start=5.39
          move.cable_end=9.73)
 add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
