@@ -32,13 +32,13 @@ static void fly(const b3 *w, plan *p, bench3d_row *r)
     r->T_land = r->eps_x = r->eps_y = r->skew_land = r->track_dev = NAN;
     double t0 = rtg_now_s();
     fz_engine *e = fz_engine_clone(w->e), *eg = w->eg ? fz_engine_clone(w->eg) : NULL;
-    tune_ref3 *ref = NULL;
+    tune_ref *ref = NULL;
     char err[400];
     int margins = w->su->plan_margin < 1.0 || w->su->plan_margin_hoist < 1.0 || w->mg < 1.0;
     tune_result q = !e || (w->eg && !eg) ? TUNE_ERR_NOMEM
-                    : margins ? tune_ref3_plan_margin(plan_get_spec(p), w->su->plan_margin, w->su->plan_margin_hoist,
+                    : margins ? tune_ref_plan_margin3(plan_get_spec(p), w->su->plan_margin, w->su->plan_margin_hoist,
                                                       w->mg, &ref, err, sizeof err)
-                              : tune_ref3_create(p, &ref, err, sizeof err);
+                              : tune_ref_create(p, &ref, err, sizeof err);
     tune_fly_result fr;
     if (q == TUNE_OK)
         q = tune_fly3d(ref, e, eg, &w->su->plant, &w->su->fly, NULL, NULL, &fr, err, sizeof err);
@@ -57,7 +57,7 @@ static void fly(const b3 *w, plan *p, bench3d_row *r)
         snprintf(r->err, sizeof r->err, "controller: %s", q == TUNE_ERR_NOMEM ? "out of memory" : err);
     }
     r->fly_s = rtg_now_s() - t0;
-    tune_ref3_free(ref);
+    tune_ref_free(ref);
     fz_engine_free(e);
     fz_engine_free(eg);
 }

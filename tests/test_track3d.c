@@ -118,8 +118,8 @@ static int t_moves(int argc, char **argv)
     CHECK(plan_read_moves(argv[3], &base, &mv, &nm, err, sizeof err) == PLAN_OK, "moves: %s", err);
     double worst[2][4] = {{0}}; /* nominal, plants: max |eps_x|, |eps_y|, |skew|, T_land/T_opt */
     for (int m = 0; m < nm; m++) {
-        tune_ref3 *ref = NULL;
-        tune_result q = tune_ref3_plan_margin(&mv[m].spec, margin[0], margin[1], margin[2], &ref, err, sizeof err);
+        tune_ref *ref = NULL;
+        tune_result q = tune_ref_plan_margin3(&mv[m].spec, margin[0], margin[1], margin[2], &ref, err, sizeof err);
         CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
         if (q != TUNE_OK)
             continue;
@@ -147,7 +147,7 @@ static int t_moves(int argc, char **argv)
             w[2] = fmax(w[2], fabs(r.skew_rad));
             w[3] = fmax(w[3], r.T_land / r.T_opt);
         }
-        tune_ref3_free(ref);
+        tune_ref_free(ref);
     }
     for (int k = 0; k < 2; k++)
         printf("worst %s: |eps_x| %.2f mm, |eps_y| %.2f mm, |skew| %.4f deg, T_land/T_opt %.4f\n",
@@ -186,16 +186,16 @@ static int t_symmetry(int argc, char **argv)
     tr.limits.vel[CRANE_X_T] = base.limits.vel[CRANE_Y_V];
     tr.limits.trolley_max = fmax(tr.limits.trolley_max, tr.x0[CRANE_X_T] + 1.0);
     tr.limits.trolley_min = fmin(tr.limits.trolley_min, tr.x_T1 - 1.0);
-    tune_ref3 *rg = NULL;
+    tune_ref *rg = NULL;
     tune_ref *rt = NULL;
     double mg = argc > 4 ? atof(argv[4]) : 1.0;
-    CHECK(tune_ref3_plan_margin(&g, 1.0, 1.0, mg, &rg, err, sizeof err) == TUNE_OK, "gantry plan: %s", err);
+    CHECK(tune_ref_plan_margin3(&g, 1.0, 1.0, mg, &rg, err, sizeof err) == TUNE_OK, "gantry plan: %s", err);
     CHECK(tune_ref_plan_margin(&tr, mg, 1.0, &rt, err, sizeof err) == TUNE_OK, "trolley plan: %s", err);
     if (rt && mg < 1.0)
-        tune_ref_set_T_true(rt, tune_ref3_T_true(rg));
+        tune_ref_set_T_true(rt, tune_ref_T_true(rg));
     if (!rg || !rt)
         return 1;
-    printf("T_opt gantry-only %.6f s, trolley-only at the gantry's limits %.6f s\n", tune_ref3_T(rg), tune_ref_T(rt));
+    printf("T_opt gantry-only %.6f s, trolley-only at the gantry's limits %.6f s\n", tune_ref_T(rg), tune_ref_T(rt));
     /* the nominal plant, the swing damping x0.6, a start swing of 0.05 m against the move (mirrored:
      * the gantry's move goes to +Y, the trolley's to -X) */
     fz_plant pa[3], pb[3];
@@ -223,7 +223,7 @@ static int t_symmetry(int argc, char **argv)
         CHECK(fabs(a.eps_m) <= 0.001 && fabs(a.skew_rad) <= 0.01 * DEG, "%s: gantry-only: eps_x %g mm, skew %g deg",
               pn[k], 1e3 * a.eps_m, a.skew_rad / DEG);
     }
-    tune_ref3_free(rg);
+    tune_ref_free(rg);
     tune_ref_free(rt);
     fz_engine_free(e);
     printf("%d checks, %d failures\n", checks, failures);
@@ -244,9 +244,9 @@ static int t_planar(int argc, char **argv)
     char err[2048];
     plan *p = plan_create(&base);
     CHECK(p && plan_status(p) == PLAN_OK && plan_solve(p) == PLAN_OK, "plan: %s", p ? plan_error(p) : "nomem");
-    tune_ref3 *r3 = NULL;
+    tune_ref *r3 = NULL;
     tune_ref *r2 = NULL;
-    CHECK(tune_ref3_create(p, &r3, err, sizeof err) == TUNE_OK, "ref3: %s", err);
+    CHECK(tune_ref_create(p, &r3, err, sizeof err) == TUNE_OK, "ref (3D): %s", err);
     CHECK(tune_ref_create(p, &r2, err, sizeof err) == TUNE_OK, "ref: %s", err);
     if (!r3 || !r2)
         return 1;
@@ -262,7 +262,7 @@ static int t_planar(int argc, char **argv)
     CHECK(fabs(a.T_land - b.T_land) <= 0.01 * b.T_land, "T_land %g vs %g s", a.T_land, b.T_land);
     CHECK(fabs(a.eps_y_m - (base.x0[CRANE_Y_V] - base.x0[CRANE_Y_V])) <= 1e-9 && fabs(a.skew_rad) <= 1e-9,
           "a planar move stays planar: eps_y %g m, skew %g rad", a.eps_y_m, a.skew_rad);
-    tune_ref3_free(r3);
+    tune_ref_free(r3);
     tune_ref_free(r2);
     plan_free(p);
     fz_engine_free(e);
@@ -272,13 +272,13 @@ static int t_planar(int argc, char **argv)
 
 /* trace CASE MOVES FLL NAME PLANT: t, state errors against the reference (a diagnosis aid) */
 typedef struct trc {
-    const tune_ref3 *r;
+    const tune_ref *r;
 } trc;
 static int trace_fn(void *user, double t, const double *x, const double *u, const double *p_s)
 {
     trc *c = user;
     double q[CRANE_NU], v[CRANE_NU], sw[6], ps[3];
-    tune_ref3_eval(c->r, t, q, v, sw, ps);
+    tune_ref_eval3(c->r, t, q, v, sw, ps);
     printf("%7.2f  dxv %+8.4f dyv %+8.4f dth %+8.5f dxT %+8.4f dl %+8.4f | rx %+7.4f rxr %+7.4f ry %+7.4f ryr %+7.4f "
            "ths %+8.5f thr %+8.5f | dps %+7.4f %+7.4f %+7.4f | u %+6.3f %+6.3f %+7.4f %+6.3f %+6.3f\n",
            t, x[0] - q[0], x[1] - q[1], x[2] - q[2], x[3] - q[3], x[4] - q[4], x[CRANE_R_X], sw[0], x[CRANE_R_Y], sw[1],
@@ -306,14 +306,14 @@ static int t_trace(int argc, char **argv)
         return 1;
     for (int m = 0; m < nm; m++)
         if (!strcmp(mv[m].name, argv[5])) {
-            tune_ref3 *ref = NULL;
-            if (tune_ref3_plan(&mv[m].spec, &ref, err, sizeof err) != TUNE_OK)
+            tune_ref *ref = NULL;
+            if (tune_ref_plan(&mv[m].spec, &ref, err, sizeof err) != TUNE_OK)
                 return 1;
             trc c = {ref};
             tune_fly_result r;
             tune_fly3d(ref, e, NULL, &pl, &fo, trace_fn, &c, &r, err, sizeof err);
             show(mv[m].name, pl.name, &r);
-            tune_ref3_free(ref);
+            tune_ref_free(ref);
         }
     rtg_free(mv);
     fz_engine_free(e);

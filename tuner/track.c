@@ -129,6 +129,9 @@ void tune_fly_opts_default(tune_fly_opts *o)
 /* ------------------------------------------------------------------ */
 /* Reference                                                           */
 /* ------------------------------------------------------------------ */
+/* One reference for both controllers: the 2D one reads the trolley's, the
+ * hoist's and r_x's channels (tune_ref_eval), the 3D one every channel
+ * (tune_ref_eval3, track3d.c). */
 typedef struct collect {
     tune_ref *r;
     int cap;
@@ -145,19 +148,22 @@ static int collect_sample(void *user, const crane_sample *smp)
         int cap = c->cap ? 2 * c->cap : 4096;
         double *a = rtg_realloc(r->ts, sizeof(double) * (size_t)cap);
         if (a) r->ts = a;
-        double *b = a ? rtg_realloc(r->rx, sizeof(double) * (size_t)cap) : NULL;
-        if (b) r->rx = b;
-        double *d = b ? rtg_realloc(r->vrx, sizeof(double) * (size_t)cap) : NULL;
-        if (d) r->vrx = d;
-        if (!d) {
+        double *b = a ? rtg_realloc(r->sw, sizeof(double) * (size_t)cap * TUNE_SW_N) : NULL;
+        if (b) r->sw = b;
+        if (!b) {
             c->fail = 1;
             return 1;
         }
         c->cap = cap;
     }
     r->ts[r->ns] = smp->t;
-    r->rx[r->ns] = smp->x[CRANE_R_X];
-    r->vrx[r->ns] = smp->x[CRANE_RATE(CRANE_R_X)];
+    double *w = r->sw + (size_t)r->ns * TUNE_SW_N;
+    w[TUNE_SW_RX] = smp->x[CRANE_R_X];
+    w[TUNE_SW_RY] = smp->x[CRANE_R_Y];
+    w[TUNE_SW_TH] = smp->x[CRANE_THETA_S];
+    w[3 + TUNE_SW_RX] = smp->x[CRANE_RATE(CRANE_R_X)];
+    w[3 + TUNE_SW_RY] = smp->x[CRANE_RATE(CRANE_R_Y)];
+    w[3 + TUNE_SW_TH] = smp->x[CRANE_RATE(CRANE_THETA_S)];
     r->ns++;
     return 0;
 }
@@ -166,15 +172,11 @@ void tune_ref_free(tune_ref *r)
 {
     if (!r)
         return;
-    rtg_free(r->aT);
-    rtg_free(r->al);
-    rtg_free(r->xT);
-    rtg_free(r->vT);
-    rtg_free(r->l);
-    rtg_free(r->vl);
+    rtg_free(r->a);
+    rtg_free(r->q);
+    rtg_free(r->v);
     rtg_free(r->ts);
-    rtg_free(r->rx);
-    rtg_free(r->vrx);
+    rtg_free(r->sw);
     rtg_free(r);
 }
 
@@ -198,26 +200,23 @@ tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
     r->tau = tau;
     r->T = tau * n;
     r->d0 = r->spec.x0[CRANE_X_T] + r->spec.x0[CRANE_X_V] - r->spec.target;
-    r->aT = rtg_malloc(sizeof(double) * (size_t)n);
-    r->al = rtg_malloc(sizeof(double) * (size_t)n);
-    r->xT = rtg_malloc(sizeof(double) * (size_t)(n + 1));
-    r->vT = rtg_malloc(sizeof(double) * (size_t)(n + 1));
-    r->l = rtg_malloc(sizeof(double) * (size_t)(n + 1));
-    r->vl = rtg_malloc(sizeof(double) * (size_t)(n + 1));
-    if (!r->aT || !r->al || !r->xT || !r->vT || !r->l || !r->vl)
+    r->a = rtg_malloc(sizeof(double) * (size_t)n * CRANE_NU);
+    r->q = rtg_malloc(sizeof(double) * (size_t)(n + 1) * CRANE_NU);
+    r->v = rtg_malloc(sizeof(double) * (size_t)(n + 1) * CRANE_NU);
+    if (!r->a || !r->q || !r->v)
         goto nomem;
-    r->xT[0] = r->spec.x0[CRANE_X_T];
-    r->vT[0] = r->spec.x0[CRANE_RATE(CRANE_X_T)];
-    r->l[0] = r->spec.x0[CRANE_L];
-    r->vl[0] = r->spec.x0[CRANE_RATE(CRANE_L)];
-    for (int k = 0; k < n; k++) {
-        r->aT[k] = acc[k * CRANE_NU + CRANE_X_T];
-        r->al[k] = acc[k * CRANE_NU + CRANE_L];
-        r->xT[k + 1] = r->xT[k] + r->vT[k] * tau + 0.5 * r->aT[k] * tau * tau;
-        r->vT[k + 1] = r->vT[k] + r->aT[k] * tau;
-        r->l[k + 1] = r->l[k] + r->vl[k] * tau + 0.5 * r->al[k] * tau * tau;
-        r->vl[k + 1] = r->vl[k] + r->al[k] * tau;
+    for (int i = 0; i < CRANE_NU; i++) {
+        r->q[i] = r->spec.x0[i];
+        r->v[i] = r->spec.x0[CRANE_RATE(i)];
     }
+    for (int k = 0; k < n; k++)
+        for (int i = 0; i < CRANE_NU; i++) {
+            double a = acc[k * CRANE_NU + i];
+            const double *q = r->q + k * CRANE_NU, *v = r->v + k * CRANE_NU;
+            r->a[k * CRANE_NU + i] = a;
+            r->q[(k + 1) * CRANE_NU + i] = q[i] + v[i] * tau + 0.5 * a * tau * tau;
+            r->v[(k + 1) * CRANE_NU + i] = v[i] + a * tau;
+        }
     /* dense swing samples: every <= 0.01 s */
     collect col = {r, 0, 0};
     plan_result pr = plan_trajectory(p, collect_sample, &col);
@@ -228,12 +227,12 @@ tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
         tune_ref_free(r);
         return TUNE_ERR_PLAN;
     }
-    double xs, zs;
     r->have_end = 0;
-    tune_ref_eval(r, r->T, NULL, NULL, NULL, NULL, NULL, NULL, &xs, &zs);
-    r->xs_T = xs;
-    r->zs_T = zs;
+    tune_ref_eval(r, r->T, NULL, NULL, NULL, NULL, NULL, NULL, &r->xs_T, &r->zs_T);
+    tune_ref_eval3(r, r->T, NULL, NULL, NULL, r->ps_T);
     r->have_end = 1;
+    r->target_theta = plan_end_of(&r->spec, CRANE_THETA_V);
+    r->target_y = isnan(r->spec.target_y) ? r->ps_T[1] : r->spec.target_y;
     *out = r;
     return TUNE_OK;
 nomem:
@@ -242,21 +241,21 @@ nomem:
     return TUNE_ERR_NOMEM;
 }
 
-tune_result tune_ref_plan_margin(const plan_spec *spec, double margin_trolley, double margin_hoist, tune_ref **out,
-                                 char *err, size_t errlen)
+/* plan s0 at the fraction m[i] of drive i's limits (quiet: Ipopt silent), its reference in *out
+ * (NULL: none), the solved plan in *keep (NULL: freed) */
+static tune_result ref_plan(const plan_spec *s0, const double m[CRANE_NU], int quiet, tune_ref **out, plan **keep,
+                            char *err, size_t errlen)
 {
-    *out = NULL;
-    if (!(margin_trolley > 0.0 && margin_trolley <= 1.0) || !(margin_hoist > 0.0 && margin_hoist <= 1.0)) {
-        snprintf(err, errlen, "plan margins must be in (0, 1], got %g and %g", margin_trolley, margin_hoist);
-        return TUNE_ERR_INPUT;
-    }
-    plan_spec s = *spec;
+    plan_spec s = *s0;
     if (!(s.dt_out > 0.0) || s.dt_out > 0.01)
         s.dt_out = 0.01;
-    s.limits.acc[CRANE_X_T] *= margin_trolley;
-    s.limits.vel[CRANE_X_T] *= margin_trolley;
-    s.limits.acc[CRANE_L] *= margin_hoist;
-    s.limits.vel[CRANE_L] *= margin_hoist;
+    if (quiet)
+        s.print_level = 0;
+    for (int i = 0; i < CRANE_NU; i++)
+        if (m[i] != 1.0) {
+            s.limits.acc[i] *= m[i];
+            s.limits.vel[i] *= m[i];
+        }
     plan *p = plan_create(&s);
     if (!p) {
         snprintf(err, errlen, "out of memory");
@@ -270,13 +269,28 @@ tune_result tune_ref_plan_margin(const plan_spec *spec, double margin_trolley, d
         plan_free(p);
         return pr == PLAN_ERR_NOMEM ? TUNE_ERR_NOMEM : pr == PLAN_ERR_INPUT ? TUNE_ERR_INPUT : TUNE_ERR_PLAN;
     }
-    tune_result tr = tune_ref_create(p, out, err, errlen);
-    plan_free(p);
-    if (tr == TUNE_OK) {
-        (*out)->act = spec->limits;
-        if (margin_trolley == 1.0 && margin_hoist == 1.0)
-            (*out)->T_true = (*out)->T;
+    tune_result tr = out ? tune_ref_create(p, out, err, errlen) : TUNE_OK;
+    if (out && tr == TUNE_OK)
+        (*out)->act = s0->limits;
+    if (keep && tr == TUNE_OK)
+        *keep = p;
+    else
+        plan_free(p);
+    return tr;
+}
+
+tune_result tune_ref_plan_margin(const plan_spec *spec, double margin_trolley, double margin_hoist, tune_ref **out,
+                                 char *err, size_t errlen)
+{
+    *out = NULL;
+    if (!(margin_trolley > 0.0 && margin_trolley <= 1.0) || !(margin_hoist > 0.0 && margin_hoist <= 1.0)) {
+        snprintf(err, errlen, "plan margins must be in (0, 1], got %g and %g", margin_trolley, margin_hoist);
+        return TUNE_ERR_INPUT;
     }
+    double m[CRANE_NU] = {1.0, 1.0, 1.0, margin_trolley, margin_hoist};
+    tune_result tr = ref_plan(spec, m, 0, out, NULL, err, errlen);
+    if (tr == TUNE_OK && margin_trolley == 1.0 && margin_hoist == 1.0)
+        (*out)->T_true = (*out)->T;
     return tr;
 }
 
@@ -285,65 +299,117 @@ tune_result tune_ref_plan(const plan_spec *spec, tune_ref **out, char *err, size
     return tune_ref_plan_margin(spec, 1.0, 1.0, out, err, errlen);
 }
 
+tune_result tune_ref_plan_margin3(const plan_spec *spec, double m_trolley, double m_hoist, double m_gantry,
+                                  tune_ref **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    if (!(m_trolley > 0.0 && m_trolley <= 1.0) || !(m_hoist > 0.0 && m_hoist <= 1.0) ||
+        !(m_gantry > 0.0 && m_gantry <= 1.0)) {
+        snprintf(err, errlen, "plan margins must be in (0, 1], got %g, %g and %g", m_trolley, m_hoist, m_gantry);
+        return TUNE_ERR_INPUT;
+    }
+    const double m[CRANE_NU] = {m_gantry, m_gantry, m_gantry, m_trolley, m_hoist}, one[CRANE_NU] = {1, 1, 1, 1, 1};
+    tune_result tr = ref_plan(spec, m, 1, out, NULL, err, errlen);
+    if (tr != TUNE_OK)
+        return tr;
+    if (m_trolley == 1.0 && m_hoist == 1.0 && m_gantry == 1.0) {
+        (*out)->T_true = (*out)->T;
+    } else {
+        plan *p = NULL; /* the true time optimum, for the report */
+        tr = ref_plan(spec, one, 1, NULL, &p, err, errlen);
+        if (tr != TUNE_OK) {
+            tune_ref_free(*out);
+            *out = NULL;
+            return tr;
+        }
+        (*out)->T_true = plan_get_T(p);
+        plan_free(p);
+    }
+    return TUNE_OK;
+}
+
 double tune_ref_T(const tune_ref *r) { return r->T; }
 double tune_ref_d0(const tune_ref *r) { return r->d0; }
 double tune_ref_T_true(const tune_ref *r) { return r->T_true; }
 void tune_ref_set_T_true(tune_ref *r, double T) { r->T_true = T; }
+const plan_spec *tune_ref_spec(const tune_ref *r) { return &r->spec; }
+
+/* motored axis i at t (t >= T: held, the hoist creeping: v = min(a_c s, v_c)) */
+static void ref_axis(const tune_ref *r, double t, int i, double *q, double *v)
+{
+    int n = r->nseg;
+    if (t >= r->T) {
+        *q = r->q[n * CRANE_NU + i];
+        *v = r->v[n * CRANE_NU + i];
+        if (i == CRANE_L) {
+            double s = t - r->T, vc = TUNE_CREEP_SPEED, ac = TUNE_CREEP_ACC, s1 = vc / ac;
+            *q += s <= s1 ? 0.5 * ac * s * s : 0.5 * ac * s1 * s1 + vc * (s - s1);
+            *v += s <= s1 ? ac * s : vc;
+        }
+        return;
+    }
+    if (t < 0.0)
+        t = 0.0;
+    int k = (int)(t / r->tau);
+    if (k >= n)
+        k = n - 1;
+    double s = t - k * r->tau, a = r->a[k * CRANE_NU + i], v0 = r->v[k * CRANE_NU + i];
+    *q = r->q[k * CRANE_NU + i] + v0 * s + 0.5 * a * s * s;
+    *v = v0 + a * s;
+}
+
+/* the swing channels j0 .. j1 - 1 (TUNE_SW_*) at t into w[j], their rates into w[3 + j]: cubic
+ * Hermite on the sample bracket ts[lo] <= t < ts[lo + 1] (unique: ts is increasing), found from
+ * the index the sample spacing suggests (plan_trajectory's are nearly even); after T held at rest */
+static void ref_swing(const tune_ref *r, double t, int j0, int j1, double w[TUNE_SW_N])
+{
+    int lo = 0, hi = r->ns - 1;
+    if (t >= r->T) {
+        for (int j = j0; j < j1; j++) {
+            w[j] = r->sw[(size_t)hi * TUNE_SW_N + j];
+            w[3 + j] = 0.0;
+        }
+        return;
+    }
+    if (t < 0.0)
+        t = 0.0;
+    if (t >= r->ts[hi]) {
+        for (int j = j0; j < j1; j++) {
+            w[j] = r->sw[(size_t)hi * TUNE_SW_N + j];
+            w[3 + j] = r->sw[(size_t)hi * TUNE_SW_N + 3 + j];
+        }
+        return;
+    }
+    lo = (int)(t / r->ts[hi] * (double)hi);
+    if (lo > hi - 1)
+        lo = hi - 1;
+    while (lo > 0 && r->ts[lo] > t)
+        lo--;
+    while (lo + 1 < hi && r->ts[lo + 1] <= t)
+        lo++;
+    hi = lo + 1;
+    double h = r->ts[hi] - r->ts[lo], u = (t - r->ts[lo]) / h, u2 = u * u, u3 = u2 * u;
+    const double *a = r->sw + (size_t)lo * TUNE_SW_N, *b = r->sw + (size_t)hi * TUNE_SW_N;
+    for (int j = j0; j < j1; j++) {
+        double y0 = a[j], y1 = b[j], m0 = a[3 + j] * h, m1 = b[3 + j] * h;
+        w[j] = (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1;
+        w[3 + j] = ((6 * u2 - 6 * u) * y0 + (3 * u2 - 4 * u + 1) * m0 + (-6 * u2 + 6 * u) * y1 + (3 * u2 - 2 * u) * m1) / h;
+    }
+}
 
 void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *l, double *vl, double *rx,
                    double *vrx, double *xs, double *zs)
 {
-    double x_T, v_T, L, v_L, r_x, v_r;
-    int n = r->nseg;
-    if (t >= r->T) {
-        /* held; hoist creep: v = min(a_c s, v_c) */
-        double s = t - r->T, vc = TUNE_CREEP_SPEED, ac = TUNE_CREEP_ACC, s1 = vc / ac;
-        x_T = r->xT[n];
-        v_T = r->vT[n];
-        L = r->l[n] + (s <= s1 ? 0.5 * ac * s * s : 0.5 * ac * s1 * s1 + vc * (s - s1));
-        v_L = r->vl[n] + (s <= s1 ? ac * s : vc);
-        r_x = r->rx[r->ns - 1];
-        v_r = 0.0;
-    } else {
-        if (t < 0.0)
-            t = 0.0;
-        int k = (int)(t / r->tau);
-        if (k >= n)
-            k = n - 1;
-        double s = t - k * r->tau;
-        x_T = r->xT[k] + r->vT[k] * s + 0.5 * r->aT[k] * s * s;
-        v_T = r->vT[k] + r->aT[k] * s;
-        L = r->l[k] + r->vl[k] * s + 0.5 * r->al[k] * s * s;
-        v_L = r->vl[k] + r->al[k] * s;
-        /* swing: cubic Hermite on the sample bracket ts[lo] <= t < ts[lo + 1]
-         * (unique: ts is non-decreasing), found from the index the sample
-         * spacing suggests (plan_trajectory's are nearly even) */
-        int lo = 0, hi = r->ns - 1;
-        if (t >= r->ts[hi]) {
-            r_x = r->rx[hi];
-            v_r = r->vrx[hi];
-        } else {
-            lo = (int)(t / r->ts[hi] * (double)hi);
-            if (lo > hi - 1)
-                lo = hi - 1;
-            while (lo > 0 && r->ts[lo] > t)
-                lo--;
-            while (lo + 1 < hi && r->ts[lo + 1] <= t)
-                lo++;
-            hi = lo + 1;
-            double h = r->ts[hi] - r->ts[lo], u = (t - r->ts[lo]) / h;
-            double y0 = r->rx[lo], y1 = r->rx[hi], m0 = r->vrx[lo] * h, m1 = r->vrx[hi] * h;
-            double u2 = u * u, u3 = u2 * u;
-            r_x = (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1;
-            v_r = ((6 * u2 - 6 * u) * y0 + (3 * u2 - 4 * u + 1) * m0 + (-6 * u2 + 6 * u) * y1 + (3 * u2 - 2 * u) * m1) / h;
-        }
-    }
+    double x_T, v_T, L, v_L, w[TUNE_SW_N];
+    ref_axis(r, t, CRANE_X_T, &x_T, &v_T);
+    ref_axis(r, t, CRANE_L, &L, &v_L);
+    ref_swing(r, t, TUNE_SW_RX, TUNE_SW_RX + 1, w);
     if (xT) *xT = x_T;
     if (vT) *vT = v_T;
     if (l) *l = L;
     if (vl) *vl = v_L;
-    if (rx) *rx = r_x;
-    if (vrx) *vrx = v_r;
+    if (rx) *rx = w[TUNE_SW_RX];
+    if (vrx) *vrx = w[3 + TUNE_SW_RX];
     if (xs || zs) {
         if (t >= r->T && r->have_end) {
             if (xs) *xs = r->xs_T;
@@ -353,13 +419,43 @@ void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *
             memcpy(x, r->spec.x0, sizeof x);
             x[CRANE_X_T] = x_T;
             x[CRANE_L] = L;
-            x[CRANE_R_X] = r_x;
+            x[CRANE_R_X] = w[TUNE_SW_RX];
             x[CRANE_RATE(CRANE_X_T)] = v_T;
             x[CRANE_RATE(CRANE_L)] = v_L;
-            x[CRANE_RATE(CRANE_R_X)] = v_r;
+            x[CRANE_RATE(CRANE_R_X)] = w[3 + TUNE_SW_RX];
             crane_spreader(&r->spec.params, x, ps, NULL, NULL);
             if (xs) *xs = ps[0];
             if (zs) *zs = ps[2];
+        }
+    }
+}
+
+void tune_ref_eval3(const tune_ref *r, double t, double q[CRANE_NU], double v[CRANE_NU], double sw[6], double ps[3])
+{
+    double Q[CRANE_NU], V[CRANE_NU], W[TUNE_SW_N];
+    for (int i = 0; i < CRANE_NU; i++)
+        ref_axis(r, t, i, &Q[i], &V[i]);
+    ref_swing(r, t, 0, 3, W);
+    if (q) memcpy(q, Q, sizeof Q);
+    if (v) memcpy(v, V, sizeof V);
+    if (sw) memcpy(sw, W, sizeof W);
+    if (ps) {
+        if (t >= r->T && r->have_end) {
+            memcpy(ps, r->ps_T, 3 * sizeof(double));
+        } else {
+            double x[CRANE_NX];
+            memcpy(x, r->spec.x0, sizeof x);
+            for (int i = 0; i < CRANE_NU; i++) {
+                x[i] = Q[i];
+                x[CRANE_RATE(i)] = V[i];
+            }
+            x[CRANE_R_X] = W[TUNE_SW_RX];
+            x[CRANE_R_Y] = W[TUNE_SW_RY];
+            x[CRANE_THETA_S] = W[TUNE_SW_TH];
+            x[CRANE_RATE(CRANE_R_X)] = W[3 + TUNE_SW_RX];
+            x[CRANE_RATE(CRANE_R_Y)] = W[3 + TUNE_SW_RY];
+            x[CRANE_RATE(CRANE_THETA_S)] = W[3 + TUNE_SW_TH];
+            crane_spreader(&r->spec.params, x, ps, NULL, NULL);
         }
     }
 }
@@ -644,19 +740,46 @@ static double track_xs_delayed(const track_ctl *c, double jf, double Tc, double 
 
 /* drive gain: least squares of the actual acceleration a (from the
  * encoder's speed change) on the command u, exponentially forgotten */
-static void gain_update(track_ctl *c, int i, double a, double u, double Tc)
+void tune_gain_update(const tune_fly_opts *o, double S[2], double *gn, double a, double u, double acc, double Tc)
 {
-    const tune_fly_opts *o = c->o;
     if (!(o->gain_time > 0.0))
         return;
     double f = exp(-Tc / o->gain_time);
-    c->S[i][0] = f * c->S[i][0] + a * u;
-    c->S[i][1] = f * c->S[i][1] + u * u;
-    double umin = 0.02 * c->ref->act.acc[i ? CRANE_L : CRANE_X_T];
-    if (c->S[i][1] > umin * umin / (1.0 - f)) {
-        double gn = c->S[i][0] / c->S[i][1];
-        c->gn[i] = gn < 0.7 ? 0.7 : gn > 1.4 ? 1.4 : gn;
+    S[0] = f * S[0] + a * u;
+    S[1] = f * S[1] + u * u;
+    double umin = 0.02 * acc;
+    if (S[1] > umin * umin / (1.0 - f)) {
+        double g = S[0] / S[1];
+        *gn = g < 0.7 ? 0.7 : g > 1.4 ? 1.4 : g;
     }
+}
+
+/* poles a (double: swing) and b (the disturbance) of the observer's error dynamics */
+void tune_obs_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3)
+{
+    double a = exp(-o->obs_bandwidth * Tc), b = o->obs_disturbance > 0.0 ? exp(-o->obs_disturbance * Tc) : 1.0;
+    *k1 = 1.0 - a * a * b;
+    *k2 = (1.0 - a) * (1.0 + a - 2.0 * a * b) / Tc;
+    *k3 = (1.0 - a) * (1.0 - a) * (1.0 - b) / (Tc * Tc);
+}
+
+double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, double dl, double gn, double l,
+                      double v_l, double Tc)
+{
+    double u = (affl + dl) / gn;
+    if (o->touchdown_speed > 0.0) {
+        /* braking curve: lowering at most v_c(h) = sqrt(v_td^2 + 2 a_b max(0, h - m)), h the cable
+         * still to pay out to the planned landing (measured), a_b the hoist's limit times its
+         * estimated gain (below 1), m = touchdown_margin: a spreader that meets the container up to
+         * m early (a cable reading short, a weak hoist overrunning) touches down at v_td */
+        double h = ref->q[ref->nseg * CRANE_NU + CRANE_L] - l - v_l * Tc, ab = ref->act.acc[CRANE_L]; /* at the period's end */
+        double hm = h - o->touchdown_margin, vtd = o->touchdown_speed;
+        double vc = sqrt(vtd * vtd + 2.0 * ab * (hm > 0.0 ? hm : 0.0));
+        double ub = (vc - v_l) / (Tc * gn);
+        if (u > ub)
+            u = ub;
+    }
+    return u;
 }
 
 static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
@@ -681,11 +804,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
     if (c->first) {
-        /* poles a (double: swing) and b (the disturbance) of the error dynamics */
-        double a = exp(-o->obs_bandwidth * Tc), b = o->obs_disturbance > 0.0 ? exp(-o->obs_disturbance * Tc) : 1.0;
-        c->k1 = 1.0 - a * a * b;
-        c->k2 = (1.0 - a) * (1.0 + a - 2.0 * a * b) / Tc;
-        c->k3 = (1.0 - a) * (1.0 - a) * (1.0 - b) / (Tc * Tc);
+        tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
         c->eh = rm - rr;
         c->edh = 0.0;
         c->first = 0;
@@ -700,8 +819,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
         double aT = (s->v_T - c->vT0) / Tc, al = (s->v_l - c->vl0) / Tc;
-        gain_update(c, 0, aT, c->u0[0], Tc);
-        gain_update(c, 1, al, c->u0[1], Tc);
+        tune_gain_update(o, c->S[0], &c->gn[0], aT, c->u0[0], c->ref->act.acc[CRANE_X_T], Tc);
+        tune_gain_update(o, c->S[1], &c->gn[1], al, c->u0[1], c->ref->act.acc[CRANE_L], Tc);
         double w2 = (c->g - al) / c->l0;
         double rdot = c->edh + c->vrr0; /* the swing rate, observed */
         if (o->damp_adapt > 0.0) {
@@ -801,19 +920,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
      * follows the planned (nominal) dynamics */
     double acan = -o->damp_cancel * c->dD * (vrr + c->edh);
     u[CRANE_X_T] = (affT - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
-    u[CRANE_L] = (affl + c->out[c->jo[TUNE_OUT_DL]]) / c->gn[1];
-    if (o->touchdown_speed > 0.0) {
-        /* braking curve: lowering at most v_c(h) = sqrt(v_td^2 + 2 a_b max(0, h - m)), h the cable
-         * still to pay out to the planned landing (measured), a_b the hoist's limit times its
-         * estimated gain (below 1), m = touchdown_margin: a spreader that meets the container up to
-         * m early (a cable reading short, a weak hoist overrunning) touches down at v_td */
-        double h = ref->l[ref->nseg] - s->l - s->v_l * Tc, ab = ref->act.acc[CRANE_L]; /* at the period's end */
-        double hm = h - o->touchdown_margin, vtd = o->touchdown_speed;
-        double vc = sqrt(vtd * vtd + 2.0 * ab * (hm > 0.0 ? hm : 0.0));
-        double ub = (vc - s->v_l) / (Tc * c->gn[1]);
-        if (u[CRANE_L] > ub)
-            u[CRANE_L] = ub;
-    }
+    u[CRANE_L] = tune_hoist_law(ref, o, affl, c->out[c->jo[TUNE_OUT_DL]], c->gn[1], s->l, s->v_l, Tc);
     /* the flight core saturates the same way; the observer needs the result */
     double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};
     fz_saturate(&ref->act, vel, Tc, u);
@@ -833,10 +940,30 @@ static void track_reference(void *self, double t, double *x_s, double *z_s)
     tune_ref_eval(c->ref, t, NULL, NULL, NULL, NULL, NULL, NULL, x_s, z_s);
 }
 
-/* a flight core result as the tuner's */
-static tune_result tune_of_flight(fz_result fr)
+tune_result tune_of_flight(fz_result fr)
 {
     return fr == FZ_OK ? TUNE_OK : fr == FZ_ERR_INPUT ? TUNE_ERR_INPUT : fr == FZ_ERR_NOMEM ? TUNE_ERR_NOMEM : TUNE_ERR_MODEL;
+}
+
+int tune_map_engine(fz_engine *e, int *ni, int *map, int *jo, char *err, size_t errlen)
+{
+    *ni = fz_engine_ninputs(e);
+    if (*ni > TUNE_IN_N || !tune_is_tracking(e, err, errlen)) {
+        if (*ni > TUNE_IN_N)
+            snprintf(err, errlen, "tracking controller has %d inputs (at most %d)", *ni, TUNE_IN_N);
+        return -1;
+    }
+    if (fz_engine_noutputs(e) > 16) {
+        snprintf(err, errlen, "tracking controller has %d outputs (at most 16)", fz_engine_noutputs(e));
+        return -1;
+    }
+    for (int i = 0; i < *ni; i++)
+        for (int k = 0; k < TUNE_IN_N; k++)
+            if (!strcmp(fz_engine_input_name(e, i), tune_in_names[k]))
+                map[i] = k;
+    for (int j = 0; j < TUNE_OUT_N; j++)
+        jo[j] = fz_engine_output_index(e, tune_out_names[j]);
+    return 0;
 }
 
 tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, const tune_fly_opts *o,
@@ -853,22 +980,8 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     c.ref = ref;
     c.e = e;
     c.o = o;
-    c.ni = fz_engine_ninputs(e);
-    if (c.ni > TUNE_IN_N || !tune_is_tracking(e, err, errlen)) {
-        if (c.ni > TUNE_IN_N)
-            snprintf(err, errlen, "tracking controller has %d inputs (at most %d)", c.ni, TUNE_IN_N);
+    if (tune_map_engine(e, &c.ni, c.map, c.jo, err, errlen))
         return TUNE_ERR_INPUT;
-    }
-    if (fz_engine_noutputs(e) > 16) {
-        snprintf(err, errlen, "tracking controller has %d outputs (at most 16)", fz_engine_noutputs(e));
-        return TUNE_ERR_INPUT;
-    }
-    for (int i = 0; i < c.ni; i++)
-        for (int k = 0; k < TUNE_IN_N; k++)
-            if (!strcmp(fz_engine_input_name(e, i), tune_in_names[k]))
-                c.map[i] = k;
-    for (int j = 0; j < TUNE_OUT_N; j++)
-        c.jo[j] = fz_engine_output_index(e, tune_out_names[j]);
     const plan_spec *sp = &ref->spec;
     c.g = sp->params.g;
     c.Dr0 = sp->params.D_r;

@@ -7,18 +7,20 @@
  * the heading theta_v1 of the plan's end: |eps_x|, |eps_y| <= the landing
  * tolerance and |skew| = |theta_v + theta_s - theta_v1| <= 0.24 deg.
  *
- * Reference (tune_ref3): the plan's piecewise-constant accelerations of all
- * five motored axes in closed form, the swing in both directions (r_x,
- * r_y) and the skew theta_s with their rates sampled by plan_trajectory
- * (every <= 0.01 s at the check tolerance) and interpolated by cubic
- * Hermite; after T held, the hoist creeping on as in track.c
- * (TUNE_CREEP_SPEED, TUNE_CREEP_ACC).
+ * Reference: track.c's tune_ref (tune_ref_create, tune_ref_eval3): the
+ * plan's piecewise-constant accelerations of all five motored axes in
+ * closed form, the swing in both directions (r_x, r_y) and the skew
+ * theta_s with their rates sampled by plan_trajectory (every <= 0.01 s at
+ * the check tolerance) and interpolated by cubic Hermite; after T held,
+ * the hoist creeping on (TUNE_CREEP_SPEED, TUNE_CREEP_ACC).
  *
  * Channels, every period T_c, all through ONE tracking rule base (the 2D
  * controller's FLL: dT(ex, ev), dS(es, esd), dl(el, evl)):
  *   trolley + hoist  exactly the 2D law of track.c (feed-forward, dT + dS
- *                    on the trolley about the wind offset, dl on the hoist),
- *                    the swing r_x in the vehicle frame;
+ *                    on the trolley about the wind offset; the hoist's law
+ *                    tune_hoist_law: dl and the touch-down braking curve,
+ *                    touchdown_speed, touchdown_margin), the swing r_x in
+ *                    the vehicle frame;
  *   gantry Y (y_v)   the same rule base along Y, on the swing r_y, its
  *                    inputs divided and its outputs multiplied by
  *                    k = A_gantry / A_trolley (the acceleration limits): on
@@ -51,12 +53,10 @@
  *   model's: radial D_r, tangential D_alpha (model/crane.c), about the
  *   observed swing r_ref + e (the error's damping is D_alpha, not D_r,
  *   across a swing the gantry's travel holds).
- * Drive gains: track.c's least squares per drive (trolley, hoist, gantry
- *   X, Y, yaw), clamped to [0.7, 1.4].
+ * Drive gains: track.c's least squares per drive (tune_gain_update:
+ *   trolley, hoist, gantry X, Y, yaw), clamped to [0.7, 1.4].
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan;
- *   plan margins (the reference is the time-optimal plan). Not in 3D either:
- *   issue 16's touch-down braking curve (touchdown_speed, a 2D default: the
- *   3D hoist channel lowers as the plan and the creep say).
+ *   plan margins (the reference is the time-optimal plan).
  */
 #include <math.h>
 #include <stdio.h>
@@ -64,271 +64,6 @@
 #include <string.h>
 
 #include "tune_impl.h"
-
-struct tune_ref3 {
-    plan_spec spec;     /* the plan's problem */
-    crane_limits act;   /* actuator limits (the loop saturates to these) */
-    double T, tau, T_true;
-    int nseg;
-    double *a;          /* [nseg * CRANE_NU] accelerations */
-    double *q, *v;      /* [(nseg + 1) * CRANE_NU] motored positions and rates at the segment starts */
-    int ns;
-    double *ts;         /* [ns] */
-    double *sw;         /* [ns * 6]: r_x, r_y, theta_s, r_x', r_y', theta_s' */
-    double ps_T[3];     /* planned spreader at T */
-    int have_end;
-    double target_y, target_theta;
-};
-
-enum { SW_RX, SW_RY, SW_TH, SW_N = 6 };
-
-typedef struct col3 {
-    tune_ref3 *r;
-    int cap, fail;
-} col3;
-
-static int col3_sample(void *user, const crane_sample *smp)
-{
-    col3 *c = user;
-    tune_ref3 *r = c->r;
-    if (r->ns > 0 && smp->t <= r->ts[r->ns - 1])
-        return 0;
-    if (r->ns == c->cap) {
-        int cap = c->cap ? 2 * c->cap : 4096;
-        double *a = rtg_realloc(r->ts, sizeof(double) * (size_t)cap);
-        if (a) r->ts = a;
-        double *b = a ? rtg_realloc(r->sw, sizeof(double) * (size_t)cap * SW_N) : NULL;
-        if (b) r->sw = b;
-        if (!b) {
-            c->fail = 1;
-            return 1;
-        }
-        c->cap = cap;
-    }
-    r->ts[r->ns] = smp->t;
-    double *w = r->sw + (size_t)r->ns * SW_N;
-    w[0] = smp->x[CRANE_R_X];
-    w[1] = smp->x[CRANE_R_Y];
-    w[2] = smp->x[CRANE_THETA_S];
-    w[3] = smp->x[CRANE_RATE(CRANE_R_X)];
-    w[4] = smp->x[CRANE_RATE(CRANE_R_Y)];
-    w[5] = smp->x[CRANE_RATE(CRANE_THETA_S)];
-    r->ns++;
-    return 0;
-}
-
-void tune_ref3_free(tune_ref3 *r)
-{
-    if (!r)
-        return;
-    rtg_free(r->a);
-    rtg_free(r->q);
-    rtg_free(r->v);
-    rtg_free(r->ts);
-    rtg_free(r->sw);
-    rtg_free(r);
-}
-
-tune_result tune_ref3_create(plan *p, tune_ref3 **out, char *err, size_t errlen)
-{
-    *out = NULL;
-    double tau = 0.0;
-    const double *acc = NULL;
-    int n = plan_get_controls(p, &tau, &acc);
-    if (n <= 0 || !(tau > 0.0)) {
-        snprintf(err, errlen, "tune_ref3_create: the plan is not solved");
-        return TUNE_ERR_INPUT;
-    }
-    tune_ref3 *r = rtg_calloc(1, sizeof *r);
-    if (!r)
-        goto nomem;
-    r->spec = *plan_get_spec(p);
-    r->act = r->spec.limits;
-    r->T_true = NAN;
-    r->nseg = n;
-    r->tau = tau;
-    r->T = tau * n;
-    r->a = rtg_malloc(sizeof(double) * (size_t)n * CRANE_NU);
-    r->q = rtg_malloc(sizeof(double) * (size_t)(n + 1) * CRANE_NU);
-    r->v = rtg_malloc(sizeof(double) * (size_t)(n + 1) * CRANE_NU);
-    if (!r->a || !r->q || !r->v)
-        goto nomem;
-    for (int i = 0; i < CRANE_NU; i++) {
-        r->q[i] = r->spec.x0[i];
-        r->v[i] = r->spec.x0[CRANE_RATE(i)];
-    }
-    for (int k = 0; k < n; k++)
-        for (int i = 0; i < CRANE_NU; i++) {
-            double a = acc[k * CRANE_NU + i];
-            r->a[k * CRANE_NU + i] = a;
-            r->q[(k + 1) * CRANE_NU + i] = r->q[k * CRANE_NU + i] + r->v[k * CRANE_NU + i] * tau + 0.5 * a * tau * tau;
-            r->v[(k + 1) * CRANE_NU + i] = r->v[k * CRANE_NU + i] + a * tau;
-        }
-    col3 col = {r, 0, 0};
-    plan_result pr = plan_trajectory(p, col3_sample, &col);
-    if (col.fail)
-        goto nomem;
-    if (pr != PLAN_OPTIMAL || r->ns < 2) {
-        snprintf(err, errlen, "tune_ref3_create: %s", plan_error(p));
-        tune_ref3_free(r);
-        return TUNE_ERR_PLAN;
-    }
-    tune_ref3_eval(r, r->T, NULL, NULL, NULL, r->ps_T);
-    r->have_end = 1;
-    r->target_theta = plan_end_of(&r->spec, CRANE_THETA_V);
-    r->target_y = isnan(r->spec.target_y) ? r->ps_T[1] : r->spec.target_y;
-    *out = r;
-    return TUNE_OK;
-nomem:
-    tune_ref3_free(r);
-    snprintf(err, errlen, "out of memory");
-    return TUNE_ERR_NOMEM;
-}
-
-static tune_result plan3(const plan_spec *s0, tune_ref3 **out, plan **keep, char *err, size_t errlen)
-{
-    plan_spec s = *s0;
-    if (!(s.dt_out > 0.0) || s.dt_out > 0.01)
-        s.dt_out = 0.01;
-    s.print_level = 0;
-    plan *p = plan_create(&s);
-    if (!p) {
-        snprintf(err, errlen, "out of memory");
-        return TUNE_ERR_NOMEM;
-    }
-    plan_result pr = plan_status(p);
-    if (pr == PLAN_OPTIMAL)
-        pr = plan_solve(p);
-    if (pr != PLAN_OPTIMAL) {
-        snprintf(err, errlen, "plan: %s", plan_error(p));
-        plan_free(p);
-        return pr == PLAN_ERR_NOMEM ? TUNE_ERR_NOMEM : pr == PLAN_ERR_INPUT ? TUNE_ERR_INPUT : TUNE_ERR_PLAN;
-    }
-    tune_result tr = out ? tune_ref3_create(p, out, err, errlen) : TUNE_OK;
-    if (keep && tr == TUNE_OK)
-        *keep = p;
-    else
-        plan_free(p);
-    return tr;
-}
-
-tune_result tune_ref3_plan_margin(const plan_spec *spec, double m_trolley, double m_hoist, double m_gantry,
-                                  tune_ref3 **out, char *err, size_t errlen)
-{
-    *out = NULL;
-    if (!(m_trolley > 0.0 && m_trolley <= 1.0) || !(m_hoist > 0.0 && m_hoist <= 1.0) ||
-        !(m_gantry > 0.0 && m_gantry <= 1.0)) {
-        snprintf(err, errlen, "plan margins must be in (0, 1], got %g, %g and %g", m_trolley, m_hoist, m_gantry);
-        return TUNE_ERR_INPUT;
-    }
-    plan_spec s = *spec;
-    const double m[CRANE_NU] = {m_gantry, m_gantry, m_gantry, m_trolley, m_hoist};
-    for (int i = 0; i < CRANE_NU; i++) {
-        s.limits.acc[i] *= m[i];
-        s.limits.vel[i] *= m[i];
-    }
-    tune_result tr = plan3(&s, out, NULL, err, errlen);
-    if (tr != TUNE_OK)
-        return tr;
-    (*out)->act = spec->limits;
-    if (m_trolley == 1.0 && m_hoist == 1.0 && m_gantry == 1.0) {
-        (*out)->T_true = (*out)->T;
-    } else {
-        plan *p = NULL; /* the true time optimum, for the report */
-        tr = plan3(spec, NULL, &p, err, errlen);
-        if (tr != TUNE_OK) {
-            tune_ref3_free(*out);
-            *out = NULL;
-            return tr;
-        }
-        (*out)->T_true = plan_get_T(p);
-        plan_free(p);
-    }
-    return TUNE_OK;
-}
-
-tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, size_t errlen)
-{
-    return tune_ref3_plan_margin(spec, 1.0, 1.0, 1.0, out, err, errlen);
-}
-
-double tune_ref3_T(const tune_ref3 *r) { return r->T; }
-double tune_ref3_T_true(const tune_ref3 *r) { return r->T_true; }
-const plan_spec *tune_ref3_spec(const tune_ref3 *r) { return &r->spec; }
-
-void tune_ref3_eval(const tune_ref3 *r, double t, double q[CRANE_NU], double v[CRANE_NU], double sw[6], double ps[3])
-{
-    double Q[CRANE_NU], V[CRANE_NU], W[SW_N];
-    int n = r->nseg;
-    if (t >= r->T) {
-        for (int i = 0; i < CRANE_NU; i++) {
-            Q[i] = r->q[n * CRANE_NU + i];
-            V[i] = r->v[n * CRANE_NU + i];
-        }
-        double s = t - r->T, vc = TUNE_CREEP_SPEED, ac = TUNE_CREEP_ACC, s1 = vc / ac;
-        Q[CRANE_L] += s <= s1 ? 0.5 * ac * s * s : 0.5 * ac * s1 * s1 + vc * (s - s1);
-        V[CRANE_L] += s <= s1 ? ac * s : vc;
-        const double *w = r->sw + (size_t)(r->ns - 1) * SW_N;
-        for (int j = 0; j < 3; j++) {
-            W[j] = w[j];
-            W[3 + j] = 0.0;
-        }
-    } else {
-        if (t < 0.0)
-            t = 0.0;
-        int k = (int)(t / r->tau);
-        if (k >= n)
-            k = n - 1;
-        double s = t - k * r->tau;
-        for (int i = 0; i < CRANE_NU; i++) {
-            double a = r->a[k * CRANE_NU + i], v0 = r->v[k * CRANE_NU + i];
-            Q[i] = r->q[k * CRANE_NU + i] + v0 * s + 0.5 * a * s * s;
-            V[i] = v0 + a * s;
-        }
-        int lo = 0, hi = r->ns - 1;
-        if (t >= r->ts[hi]) {
-            memcpy(W, r->sw + (size_t)hi * SW_N, sizeof W);
-        } else {
-            while (hi - lo > 1) {
-                int mid = (lo + hi) / 2;
-                if (r->ts[mid] <= t)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            double h = r->ts[hi] - r->ts[lo], u = (t - r->ts[lo]) / h, u2 = u * u, u3 = u2 * u;
-            const double *a = r->sw + (size_t)lo * SW_N, *b = r->sw + (size_t)hi * SW_N;
-            for (int j = 0; j < 3; j++) {
-                double y0 = a[j], y1 = b[j], m0 = a[3 + j] * h, m1 = b[3 + j] * h;
-                W[j] = (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1;
-                W[3 + j] = ((6 * u2 - 6 * u) * y0 + (3 * u2 - 4 * u + 1) * m0 + (-6 * u2 + 6 * u) * y1 +
-                            (3 * u2 - 2 * u) * m1) / h;
-            }
-        }
-    }
-    if (q) memcpy(q, Q, sizeof Q);
-    if (v) memcpy(v, V, sizeof V);
-    if (sw) memcpy(sw, W, sizeof W);
-    if (ps) {
-        if (t >= r->T && r->have_end) {
-            memcpy(ps, r->ps_T, 3 * sizeof(double));
-        } else {
-            double x[CRANE_NX];
-            memcpy(x, r->spec.x0, sizeof x);
-            for (int i = 0; i < CRANE_NU; i++) {
-                x[i] = Q[i];
-                x[CRANE_RATE(i)] = V[i];
-            }
-            x[CRANE_R_X] = W[0];
-            x[CRANE_R_Y] = W[1];
-            x[CRANE_THETA_S] = W[2];
-            x[CRANE_RATE(CRANE_R_X)] = W[3];
-            x[CRANE_RATE(CRANE_R_Y)] = W[4];
-            x[CRANE_RATE(CRANE_THETA_S)] = W[5];
-            crane_spreader(&r->spec.params, x, ps, NULL, NULL);
-        }
-    }
-}
 
 /* ------------------------------------------------------------------ */
 /* The controller                                                      */
@@ -341,7 +76,7 @@ typedef struct obs3 {
 } obs3;
 
 typedef struct ctl3 {
-    const tune_ref3 *ref;
+    const tune_ref *ref;
     fz_engine *e, *ey;  /* trolley and hoist engine; gantry (X, Y) and yaw engine */
     const tune_fly_opts *o;
     int ni, map[TUNE_IN_N], jo[TUNE_OUT_N];
@@ -374,22 +109,6 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
     return FZ_OK;
-}
-
-/* track.c's drive gain estimate, for drive i (a CRANE_NU index) */
-static void gain3(ctl3 *c, int i, double a, double u, double Tc)
-{
-    const tune_fly_opts *o = c->o;
-    if (!(o->gain_time > 0.0))
-        return;
-    double f = exp(-Tc / o->gain_time);
-    c->S[i][0] = f * c->S[i][0] + a * u;
-    c->S[i][1] = f * c->S[i][1] + u * u;
-    double umin = 0.02 * c->ref->act.acc[i];
-    if (c->S[i][1] > umin * umin / (1.0 - f)) {
-        double gn = c->S[i][0] / c->S[i][1];
-        c->gn[i] = gn < 0.7 ? 0.7 : gn > 1.4 ? 1.4 : gn;
-    }
 }
 
 /* one inference with the tracking inputs v[TUNE_IN_N] */
@@ -480,11 +199,11 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
 {
     ctl3 *c = self;
     const tune_fly_opts *o = c->o;
-    const tune_ref3 *ref = c->ref;
+    const tune_ref *ref = c->ref;
     double Tc = s->period, t = s->t;
     double qr[CRANE_NU], vr[CRANE_NU], vr1[CRANE_NU], sw[6];
-    tune_ref3_eval(ref, t, qr, vr, sw, NULL);
-    tune_ref3_eval(ref, t + Tc, NULL, vr1, NULL, NULL);
+    tune_ref_eval3(ref, t, qr, vr, sw, NULL);
+    tune_ref_eval3(ref, t + Tc, NULL, vr1, NULL, NULL);
     double vel[CRANE_NU] = {s->v_x_v, s->v_y_v, s->v_theta_v, s->v_T, s->v_l};
     double ct = cos(s->theta_v), st = sin(s->theta_v);
     /* the measured swing in the vehicle frame, the skew */
@@ -492,10 +211,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     double rm[CH_N] = {dx * ct + dy * st, -dx * st + dy * ct, s->theta_s};
     skew_lin(c, s, sw);
     if (c->first) {
-        double a = exp(-o->obs_bandwidth * Tc), b = o->obs_disturbance > 0.0 ? exp(-o->obs_disturbance * Tc) : 1.0;
-        c->k1 = 1.0 - a * a * b;
-        c->k2 = (1.0 - a) * (1.0 + a - 2.0 * a * b) / Tc;
-        c->k3 = (1.0 - a) * (1.0 - a) * (1.0 - b) / (Tc * Tc);
+        tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
         for (int ch = 0; ch < CH_N; ch++) {
             c->ob[ch].eh = rm[ch] - sw[ch];
             c->ob[ch].edh = c->ob[ch].bh = 0.0;
@@ -508,7 +224,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         double am[CRANE_NU];
         for (int i = 0; i < CRANE_NU; i++) {
             am[i] = (vel[i] - c->v0[i]) / Tc;
-            gain3(c, i, am[i], c->u0[i], Tc);
+            tune_gain_update(o, c->S[i], &c->gn[i], am[i], c->u0[i], c->ref->act.acc[i], Tc);
         }
         double w2 = (c->g - am[CRANE_L]) / c->l0;
         double ax = am[CRANE_X_T] + am[CRANE_X_V] * ct + am[CRANE_Y_V] * st;
@@ -549,7 +265,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         return fr;
     double ffT = aff[CRANE_X_T] - aeq[0];
     u[CRANE_X_T] = (ffT + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[CRANE_X_T];
-    u[CRANE_L] = (aff[CRANE_L] + c->out[c->jo[TUNE_OUT_DL]]) / c->gn[CRANE_L];
+    u[CRANE_L] = tune_hoist_law(ref, o, aff[CRANE_L], c->out[c->jo[TUNE_OUT_DL]], c->gn[CRANE_L], s->l, s->v_l, Tc);
     /* gantry Y: the same rule base on r_y, scaled by k_y */
     double ky = c->k_y;
     double vy[TUNE_IN_N] = {(qr[CRANE_Y_V] - eeq[1] - s->y_v) / ky, (vr[CRANE_Y_V] - veq[1] - s->v_y_v) / ky,
@@ -589,31 +305,10 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
 static void ctl3_reference(void *self, double t, double p[3])
 {
     ctl3 *c = self;
-    tune_ref3_eval(c->ref, t, NULL, NULL, NULL, p);
+    tune_ref_eval3(c->ref, t, NULL, NULL, NULL, p);
 }
 
-static int map_engine(fz_engine *e, int *ni, int *map, int *jo, char *err, size_t errlen)
-{
-    *ni = fz_engine_ninputs(e);
-    if (*ni > TUNE_IN_N || !tune_is_tracking(e, err, errlen)) {
-        if (*ni > TUNE_IN_N)
-            snprintf(err, errlen, "tracking controller has %d inputs (at most %d)", *ni, TUNE_IN_N);
-        return -1;
-    }
-    if (fz_engine_noutputs(e) > 16) {
-        snprintf(err, errlen, "tracking controller has %d outputs (at most 16)", fz_engine_noutputs(e));
-        return -1;
-    }
-    for (int i = 0; i < *ni; i++)
-        for (int k = 0; k < TUNE_IN_N; k++)
-            if (!strcmp(fz_engine_input_name(e, i), tune_in_names[k]))
-                map[i] = k;
-    for (int j = 0; j < TUNE_OUT_N; j++)
-        jo[j] = fz_engine_output_index(e, tune_out_names[j]);
-    return 0;
-}
-
-tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
+tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
                        const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
                        size_t errlen)
 {
@@ -634,7 +329,8 @@ tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, 
     c.e = e;
     c.ey = e_gantry ? e_gantry : e;
     c.o = o;
-    if (map_engine(c.e, &c.ni, c.map, c.jo, err, errlen) || map_engine(c.ey, &c.niy, c.mapy, c.joy, err, errlen))
+    if (tune_map_engine(c.e, &c.ni, c.map, c.jo, err, errlen) ||
+        tune_map_engine(c.ey, &c.niy, c.mapy, c.joy, err, errlen))
         return TUNE_ERR_INPUT;
     const plan_spec *sp = &ref->spec;
     const crane_limits *L = &ref->act;
@@ -662,8 +358,7 @@ tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, 
     fz_controller ctl = {&c, ctl3_reset, ctl3_step, NULL, ref->T + o->t_after, ref->T, ctl3_reference};
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
-    return fr == FZ_OK ? TUNE_OK : fr == FZ_ERR_INPUT ? TUNE_ERR_INPUT : fr == FZ_ERR_NOMEM ? TUNE_ERR_NOMEM
-                                                                                            : TUNE_ERR_MODEL;
+    return tune_of_flight(fr);
 }
 
 tune_result tune_fly_move3d(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, fz_fly_sample_fn fn,
@@ -674,13 +369,13 @@ tune_result tune_fly_move3d(const tune_setup *s, double d0, fz_engine *e, const 
     if (!isnan(d0))
         plan_spec_set_move(&spec, spec.target, d0, spec.x0[CRANE_L], spec.l1);
     double t0 = rtg_now_s();
-    tune_ref3 *ref = NULL;
+    tune_ref *ref = NULL;
     tune_result q =
-        tune_ref3_plan_margin(&spec, s->plan_margin, s->plan_margin_hoist, s->plan_margin_gantry, &ref, err, errlen);
+        tune_ref_plan_margin3(&spec, s->plan_margin, s->plan_margin_hoist, s->plan_margin_gantry, &ref, err, errlen);
     if (plan_s)
         *plan_s = rtg_now_s() - t0;
     if (q == TUNE_OK)
         q = tune_fly3d(ref, e, NULL, pl ? pl : &s->plant, &s->fly, fn, user, res, err, errlen);
-    tune_ref3_free(ref);
+    tune_ref_free(ref);
     return q;
 }

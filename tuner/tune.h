@@ -148,34 +148,27 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
 /* ------------------------------------------------------------------ */
 /* 3D moves (issue 17): gantry X, Y, yaw, trolley and hoist            */
 /* ------------------------------------------------------------------ */
-/* A 3D reference: the plan's accelerations of all five motored axes in
- * closed form, the swing in both directions and the skew sampled densely
- * (plan_trajectory) and interpolated; after T held, the hoist creeping on
- * as tune_ref's. From a solved plan (2D or 3D); the plan may be freed
- * afterwards. See track3d.c. */
-typedef struct tune_ref3 tune_ref3;
-tune_result tune_ref3_create(plan *p, tune_ref3 **out, char *err, size_t errlen);
+/* A 3D reference is a tune_ref (one structure and one construction for
+ * both controllers: tune_ref_create takes a solved 2D or 3D plan): the
+ * plan's accelerations of all five motored axes in closed form, the swing
+ * in both directions and the skew sampled densely (plan_trajectory) and
+ * interpolated; after T held, the hoist creeping on. See track.c. */
 /* [tune] plan_margin_gantry of a case (default 1, in (0, 1]): the 3D references are planned at
  * that fraction of the gantry's (X, Y, yaw) acceleration and speed limits, the trolley's and
  * the hoist's at [tune] plan_margin and plan_margin_hoist. Errors land on the case; returns
  * TUNE_OK or TUNE_ERR_INPUT. */
 tune_result tune3d_margin_from_case(crane_case *c, double *margin_gantry);
-/* Plan spec's move at its limits (the time optimum) and make its reference. */
-tune_result tune_ref3_plan(const plan_spec *spec, tune_ref3 **out, char *err, size_t errlen);
-/* The same planned with reduced limits (tune_ref_plan_margin): the
- * trolley's, the hoist's and the gantry's (X, Y and yaw) acceleration and
- * speed limits times the margins (each in (0, 1]); the loop saturates at
+/* Plan with reduced limits (as tune_ref_plan_margin): the trolley's, the
+ * hoist's and the gantry's (X, Y and yaw) acceleration and speed limits
+ * times the margins (each in (0, 1]), Ipopt silent; the loop saturates at
  * spec's. T_true: the move planned at spec's limits too (when a margin < 1). */
-tune_result tune_ref3_plan_margin(const plan_spec *spec, double m_trolley, double m_hoist, double m_gantry,
-                                  tune_ref3 **out, char *err, size_t errlen);
-void tune_ref3_free(tune_ref3 *r);
-double tune_ref3_T(const tune_ref3 *r);
-double tune_ref3_T_true(const tune_ref3 *r); /* T of tune_ref3_plan; NaN from tune_ref3_create */
-const plan_spec *tune_ref3_spec(const tune_ref3 *r);
+tune_result tune_ref_plan_margin3(const plan_spec *spec, double m_trolley, double m_hoist, double m_gantry,
+                                  tune_ref **out, char *err, size_t errlen);
+const plan_spec *tune_ref_spec(const tune_ref *r);
 /* At t: motored positions q[CRANE_NU] and rates v[CRANE_NU] (CRANE_X_V ..
  * CRANE_L), sw[6] = r_x, r_y, theta_s and their rates, the planned spreader
  * ps[3] (global X, Y, height). Any output may be NULL. */
-void tune_ref3_eval(const tune_ref3 *r, double t, double q[CRANE_NU], double v[CRANE_NU], double sw[6],
+void tune_ref_eval3(const tune_ref *r, double t, double q[CRANE_NU], double v[CRANE_NU], double sw[6],
                     double ps[3]);
 /* Fly ref with tracking controller e (the 2D rule base: trolley, hoist)
  * and e_gantry (the gantry's X and Y and the yaw's, by symmetry the same
@@ -184,7 +177,7 @@ void tune_ref3_eval(const tune_ref3 *r, double t, double q[CRANE_NU], double v[C
  * res gets eps_m, eps_y_m, skew_rad (against the plan's end heading),
  * within3 (0.24 deg). Options damp_adapt, camera_delay_max, replan must be
  * 0. Returns as tune_fly. Thread safe for distinct engines. */
-tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
+tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
                        const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
                        size_t errlen);
 
@@ -268,7 +261,7 @@ tune_result tune_fly_move(const tune_setup *s, double d0, fz_engine *e, const fz
                           fz_fly_sample_fn fn, void *user, tune_fly_result *res, double *plan_s, char *err,
                           size_t errlen);
 /* A 3D move of the setup (plan_is_3d; tune_fly_move calls it for a tracking
- * controller): planned at the setup's margins (tune_ref3_plan_margin) and
+ * controller): planned at the setup's margins (tune_ref_plan_margin3) and
  * flown by tune_fly3d with e on every channel. */
 tune_result tune_fly_move3d(const tune_setup *s, double d0, fz_engine *e, const fz_plant *pl, fz_fly_sample_fn fn,
                             void *user, tune_fly_result *res, double *plan_s, char *err, size_t errlen);

@@ -12,7 +12,7 @@
  *
  * Training set: every move of the [tune] moves3d file (a moves CSV as rtg
  * batch's, planned on the case at its limits times [tune] plan_margin,
- * plan_margin_hoist and plan_margin_gantry: tune_ref3_plan_margin) flown on every training
+ * plan_margin_hoist and plan_margin_gantry: tune_ref_plan_margin3) flown on every training
  * plant ([tune] plants, the first training_plants of them). Only the
  * inputs and outputs the gantry and yaw channels use are tuned (ex, ev,
  * es, esd, dT, dS: the symmetric chain parameterisation of param.c).
@@ -51,7 +51,7 @@ struct tune3d {
     int nmoves;
     char names[TUNE3D_MAX_MOVES][128];
     plan_spec specs[TUNE3D_MAX_MOVES];
-    tune_ref3 *refs[TUNE3D_MAX_MOVES];
+    tune_ref *refs[TUNE3D_MAX_MOVES];
     fz_engine *e2d;          /* trolley and hoist (fixed) */
     fz_engine *start, *best; /* gantry and yaw */
     tune_pmap *map;
@@ -130,7 +130,7 @@ void tune3d_free(tune3d *t)
     if (!t)
         return;
     for (int i = 0; i < t->nmoves; i++)
-        tune_ref3_free(t->refs[i]);
+        tune_ref_free(t->refs[i]);
     for (int w = 0; w < t->nthreads; w++) {
         if (t->we)
             fz_engine_free(t->we[w]);
@@ -271,7 +271,7 @@ tune_result tune3d_plan(tune3d *t)
         return t->status;
     for (int i = 0; i < t->nmoves; i++) {
         char err[1536];
-        tune_result q = tune_ref3_plan_margin(&t->specs[i], t->o.plan_margin, t->o.plan_margin_hoist, t->mg,
+        tune_result q = tune_ref_plan_margin3(&t->specs[i], t->o.plan_margin, t->o.plan_margin_hoist, t->mg,
                                               &t->refs[i], err, sizeof err);
         if (q != TUNE_OK) {
             t->status = q;

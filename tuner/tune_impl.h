@@ -11,6 +11,10 @@
 #define TUNE_CREEP_SPEED 0.15 /* m/s */
 #define TUNE_CREEP_ACC 0.1    /* m/s^2 */
 
+/* A reference (track.c), 2D or 3D: the plan's piecewise-constant
+ * accelerations of the five motored axes in closed form, the swing in both
+ * directions and the skew sampled densely. */
+enum { TUNE_SW_RX, TUNE_SW_RY, TUNE_SW_TH, TUNE_SW_N = 6 }; /* sw: r_x, r_y, theta_s, then their rates */
 struct tune_ref {
     plan_spec spec;     /* the plan's problem: crane, limits (the reference's, maybe reduced by a
                            plan margin), start state, target */
@@ -20,13 +24,34 @@ struct tune_ref {
     double d0;          /* trolley start - target, m */
     int nseg;           /* segments of equal duration tau */
     double tau;
-    double *aT, *al;    /* [nseg] accelerations of trolley and hoist */
-    double *xT, *vT, *l, *vl; /* [nseg + 1] states at the segment starts (closed form) */
-    int ns;             /* dense samples of the swing */
-    double *ts, *rx, *vrx; /* [ns] times (increasing), r_x, r_x' */
-    double xs_T, zs_T;  /* planned spreader at T (held afterwards), global */
-    int have_end;       /* xs_T, zs_T known */
+    double *a;          /* [nseg * CRANE_NU] accelerations of the motored axes */
+    double *q, *v;      /* [(nseg + 1) * CRANE_NU] their positions and rates at the segment starts (closed form) */
+    int ns;             /* dense samples of the swing and the skew */
+    double *ts;         /* [ns] times (increasing) */
+    double *sw;         /* [ns * TUNE_SW_N] r_x, r_y, theta_s, r_x', r_y', theta_s' */
+    double xs_T, zs_T;  /* planned spreader at T (held afterwards), global: the planar reference's */
+    double ps_T[3];     /* the same, the 3D reference's (every state of the plan) */
+    int have_end;       /* xs_T, zs_T, ps_T known */
+    double target_y, target_theta; /* the landing's Y and heading (3D) */
 };
+
+/* The hoist's law, both controllers' (track.c): the plan's acceleration
+ * affl and the fuzzy correction dl over the drive's estimated gain gn,
+ * limited by the touch-down braking curve (tune_fly_opts touchdown_speed,
+ * touchdown_margin) at the sensed cable l and its rate v_l. */
+double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, double dl, double gn, double l,
+                      double v_l, double Tc);
+/* A drive's gain estimate (track.c): least squares of the actual
+ * acceleration a on the command u, forgotten over o->gain_time; S[2] the
+ * sums, *gn the estimate (clamped to [0.7, 1.4]), acc the drive's limit. */
+void tune_gain_update(const tune_fly_opts *o, double S[2], double *gn, double a, double u, double acc, double Tc);
+/* The observer's gains (track.c: the poles obs_bandwidth, obs_disturbance) at period Tc. */
+void tune_obs_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3);
+/* A tracking engine's inputs by name (map[ni]: TUNE_IN_*) and outputs (jo[TUNE_OUT_N]); -1 (why in err)
+ * when e is not a tracking controller. */
+int tune_map_engine(fz_engine *e, int *ni, int *map, int *jo, char *err, size_t errlen);
+/* a flight core result as the tuner's */
+tune_result tune_of_flight(fz_result fr);
 
 /* The six tracking inputs and three outputs, by name. */
 enum { TUNE_IN_EX, TUNE_IN_EV, TUNE_IN_ES, TUNE_IN_ESD, TUNE_IN_EL, TUNE_IN_EVL, TUNE_IN_N };
