@@ -75,6 +75,21 @@ typedef struct obs3 {
     double aff0;        /* the feed-forward acceleration (vehicle frame) the last period was commanded with */
 } obs3;
 
+/* A drive's lag (first order, tau) is found among candidates 0, 0.05, ... 0.3 s: for each, the
+ * drive's mean acceleration over a period modelled from the commands (the flight core's lag,
+ * fuzzy/flight.c), its gain by least squares against the encoder's, forgotten over gain_time;
+ * the candidate taken is the one whose residual is TRACK3D_LAG_RATIO of the current one's. */
+#define TRACK3D_NLAG 7
+#define TRACK3D_LAG_RATIO 0.3
+#define TRACK3D_LAG_UNEXPLAINED 1e-4
+static double lag_tau(int j) { return 0.05 * (double)j; }
+
+typedef struct lag3 {
+    double s[TRACK3D_NLAG];      /* the modelled drive acceleration at the period's start, per candidate */
+    double S[TRACK3D_NLAG][3];   /* sums a m, m m, a a (forgotten) */
+    int j;                       /* the candidate taken */
+} lag3;
+
 typedef struct ctl3 {
     const tune_ref *ref;
     fz_engine *e, *ey;  /* trolley and hoist engine; gantry (X, Y) and yaw engine */
@@ -87,6 +102,7 @@ typedef struct ctl3 {
     double sw0[6];       /* the reference swing of the last period */
     double k1, k2, k3;
     obs3 ob[CH_N];
+    lag3 lag[CRANE_NU];  /* the drives' lags */
     double gn[CRANE_NU], S[CRANE_NU][2];
     double v0[CRANE_NU], u0[CRANE_NU];
     double l0, w2th, Dth, Bth;
@@ -100,6 +116,7 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     (void)task;
     ctl3 *c = self;
     memset(c->ob, 0, sizeof c->ob);
+    memset(c->lag, 0, sizeof c->lag);
     for (int i = 0; i < CRANE_NU; i++)
         c->gn[i] = 1.0;
     memset(c->S, 0, sizeof c->S);
@@ -109,6 +126,43 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
     return FZ_OK;
+}
+
+/* the lag of drive i: its mean acceleration a over the last period, commanded u */
+static void lag_update(ctl3 *c, int i, double a, double u, double Tc)
+{
+    const tune_fly_opts *o = c->o;
+    lag3 *L = &c->lag[i];
+    if (!(o->gain_time > 0.0))
+        return;
+    double f = exp(-Tc / o->gain_time), umin = 0.02 * c->ref->act.acc[i];
+    int jb = 0;
+    for (int j = 0; j < TRACK3D_NLAG; j++) {
+        double tau = lag_tau(j), m = u, e = tau > 0.0 ? exp(-Tc / tau) : 0.0;
+        if (tau > 0.0)
+            m = u + (L->s[j] - u) * (tau / Tc) * (1.0 - e);
+        L->s[j] = u + (L->s[j] - u) * e;
+        double *S = L->S[j];
+        S[0] = f * S[0] + a * m;
+        S[1] = f * S[1] + m * m;
+        S[2] = f * S[2] + a * a;
+    }
+    if (L->S[0][1] <= umin * umin / (1.0 - f))
+        return;
+    double res[TRACK3D_NLAG];
+    for (int j = 0; j < TRACK3D_NLAG; j++) {
+        const double *S = L->S[j];
+        res[j] = S[1] > 0.0 ? fmax(S[2] - S[0] * S[0] / S[1], 0.0) : INFINITY;
+        if (res[j] < res[jb]) jb = j;
+    }
+    /* the current candidate must leave TRACK3D_LAG_UNEXPLAINED of the acceleration's energy
+     * unexplained (not rounding), the new one explain it clearly better */
+    if (res[L->j] > TRACK3D_LAG_UNEXPLAINED * L->S[L->j][2] && res[jb] < TRACK3D_LAG_RATIO * res[L->j])
+        L->j = jb;
+    if (L->j > 0) {
+        double g = L->S[L->j][0] / L->S[L->j][1];
+        c->gn[i] = g < 0.7 ? 0.7 : g > 1.4 ? 1.4 : g;
+    }
 }
 
 /* one inference with the tracking inputs v[TUNE_IN_N] */
@@ -225,6 +279,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         for (int i = 0; i < CRANE_NU; i++) {
             am[i] = (vel[i] - c->v0[i]) / Tc;
             tune_gain_update(o, c->S[i], &c->gn[i], am[i], c->u0[i], c->ref->act.acc[i], Tc);
+            lag_update(c, i, am[i], c->u0[i], Tc);
         }
         double w2 = (c->g - am[CRANE_L]) / c->l0;
         double ax = am[CRANE_X_T] + am[CRANE_X_V] * ct + am[CRANE_Y_V] * st;
@@ -256,6 +311,16 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     double aff[CRANE_NU];
     for (int i = 0; i < CRANE_NU; i++)
         aff[i] = (vr1[i] - vr[i]) / Tc;
+    /* a drive's lag: the plan's acceleration commanded the lag earlier (dlag: the command's
+     * feed-forward less the plan's; the observers take the plan's) */
+    double dlag[CRANE_NU] = {0};
+    for (int i = 0; i < CRANE_NU; i++)
+        if (c->lag[i].j > 0) {
+            double va[CRANE_NU], vb[CRANE_NU], tl = lag_tau(c->lag[i].j);
+            tune_ref_eval3(ref, t + tl, NULL, va, NULL, NULL);
+            tune_ref_eval3(ref, t + tl + Tc, NULL, vb, NULL, NULL);
+            dlag[i] = (vb[i] - va[i]) / Tc - aff[i];
+        }
     fz_result fr;
     /* trolley and hoist: track.c's law */
     const obs3 *bx = &c->ob[CH_X], *by = &c->ob[CH_Y], *bt = &c->ob[CH_TH];
@@ -264,8 +329,10 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     if ((fr = infer(c->e, c->ni, c->map, vin, c->out, t, err, errlen)) != FZ_OK)
         return fr;
     double ffT = aff[CRANE_X_T] - aeq[0];
-    u[CRANE_X_T] = (ffT + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[CRANE_X_T];
-    u[CRANE_L] = tune_hoist_law(ref, o, aff[CRANE_L], c->out[c->jo[TUNE_OUT_DL]], c->gn[CRANE_L], s->l, s->v_l, Tc);
+    u[CRANE_X_T] =
+        (ffT + dlag[CRANE_X_T] + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[CRANE_X_T];
+    u[CRANE_L] = tune_hoist_law(ref, o, aff[CRANE_L] + dlag[CRANE_L], c->out[c->jo[TUNE_OUT_DL]], c->gn[CRANE_L], s->l,
+                                s->v_l, Tc);
     /* gantry Y: the same rule base on r_y, scaled by k_y */
     double ky = c->k_y;
     double vy[TUNE_IN_N] = {(qr[CRANE_Y_V] - eeq[1] - s->y_v) / ky, (vr[CRANE_Y_V] - veq[1] - s->v_y_v) / ky,
@@ -273,20 +340,22 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     if ((fr = infer(c->ey, c->niy, c->mapy, vy, c->out, t, err, errlen)) != FZ_OK)
         return fr;
     double ffY = aff[CRANE_Y_V] - aeq[1];
-    u[CRANE_Y_V] = (ffY + ky * (c->out[c->joy[TUNE_OUT_DT]] + c->out[c->joy[TUNE_OUT_DS]])) / c->gn[CRANE_Y_V];
+    u[CRANE_Y_V] = (ffY + dlag[CRANE_Y_V] + ky * (c->out[c->joy[TUNE_OUT_DT]] + c->out[c->joy[TUNE_OUT_DS]])) /
+                   c->gn[CRANE_Y_V];
     /* gantry X: position tracking */
     double kx = c->k_x;
     double vx[TUNE_IN_N] = {(qr[CRANE_X_V] - s->x_v) / kx, (vr[CRANE_X_V] - s->v_x_v) / kx, 0.0, 0.0, 0.0, 0.0};
     if ((fr = infer(c->ey, c->niy, c->mapy, vx, c->out, t, err, errlen)) != FZ_OK)
         return fr;
-    u[CRANE_X_V] = (aff[CRANE_X_V] + kx * c->out[c->joy[TUNE_OUT_DT]]) / c->gn[CRANE_X_V];
+    u[CRANE_X_V] = (aff[CRANE_X_V] + dlag[CRANE_X_V] + kx * c->out[c->joy[TUNE_OUT_DT]]) / c->gn[CRANE_X_V];
     /* yaw: the skew as a swing, s = theta_s / (-B) */
     double kt = c->k_th, sb = -1.0 / c->Bth;
     double vt[TUNE_IN_N] = {(qr[CRANE_THETA_V] - s->theta_v) / kt, (vr[CRANE_THETA_V] - s->v_theta_v) / kt,
                             sb * bt->eh / kt, sb * bt->edh / kt, 0.0, 0.0};
     if ((fr = infer(c->ey, c->niy, c->mapy, vt, c->out, t, err, errlen)) != FZ_OK)
         return fr;
-    u[CRANE_THETA_V] = (aff[CRANE_THETA_V] + kt * (c->out[c->joy[TUNE_OUT_DT]] + c->out[c->joy[TUNE_OUT_DS]])) /
+    u[CRANE_THETA_V] = (aff[CRANE_THETA_V] + dlag[CRANE_THETA_V] +
+                        kt * (c->out[c->joy[TUNE_OUT_DT]] + c->out[c->joy[TUNE_OUT_DS]])) /
                        c->gn[CRANE_THETA_V];
     fz_saturate(&ref->act, vel, Tc, u);
     /* what the observers predict the next period with: the feed-forward in the vehicle frame */
