@@ -55,6 +55,17 @@
  *   across a swing the gantry's travel holds).
  * Drive gains: track.c's least squares per drive (tune_gain_update:
  *   trolley, hoist, gantry X, Y, yaw), clamped to [0.7, 1.4].
+ * Drive lags (issue 16's lags up to 0.3 s; the gantry's 0.1 s missed by
+ *   99 mm across the beam on bay3_yaw): per drive, a bank of first-order
+ *   lag candidates 0, 0.05, ..., 0.3 s, each the flight core's lag model
+ *   (the period's mean acceleration) of the commands, its gain and residual
+ *   by least squares against the encoder's acceleration (forgotten over
+ *   gain_time); a candidate is taken when it leaves 0.3 of the current one's
+ *   residual and the current one explains less than 1 - 1e-4 of the
+ *   acceleration's energy (the lag-free one explains an ideal drive
+ *   exactly: the nominal flights do not change). With a lag tau taken, the
+ *   drive is commanded the plan's acceleration at t + tau (its gain from
+ *   the same fit); the observers keep the plan's acceleration at t.
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan;
  *   plan margins (the reference is the time-optimal plan).
  */
