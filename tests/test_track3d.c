@@ -85,6 +85,12 @@ static fz_engine *load_fll(const char *path)
     return e;
 }
 
+/* the case's move and options, and the engine of FLL (NULL when either fails) */
+static fz_engine *load_case_fll(const char *case_path, const char *fll, plan_spec *base, tune_fly_opts *fo)
+{
+    return load_spec(case_path, base, NULL, fo) ? NULL : load_fll(fll);
+}
+
 static void show(const char *name, const char *plant, const tune_fly_result *r)
 {
     printf("%-16s %-26s landed %d T_land %8.3f T_opt %8.3f ratio %.4f eps_x %+8.2f mm eps_y %+8.2f mm skew %+8.5f deg"
@@ -173,9 +179,7 @@ static int t_symmetry(int argc, char **argv)
         return 2;
     plan_spec base;
     tune_fly_opts fo;
-    if (load_spec(argv[2], &base, NULL, &fo))
-        return 1;
-    fz_engine *e = load_fll(argv[3]);
+    fz_engine *e = load_case_fll(argv[2], argv[3], &base, &fo);
     if (!e)
         return 1;
     char err[2048];
@@ -243,9 +247,7 @@ static int t_planar(int argc, char **argv)
         return 2;
     plan_spec base;
     tune_fly_opts fo;
-    if (load_spec(argv[2], &base, NULL, &fo))
-        return 1;
-    fz_engine *e = load_fll(argv[3]);
+    fz_engine *e = load_case_fll(argv[2], argv[3], &base, &fo);
     if (!e)
         return 1;
     char err[2048];
@@ -283,9 +285,7 @@ static int t_touchdown(int argc, char **argv)
         return 2;
     plan_spec base;
     tune_fly_opts fo;
-    if (load_spec(argv[2], &base, NULL, &fo))
-        return 1;
-    fz_engine *e = load_fll(argv[4]);
+    fz_engine *e = load_case_fll(argv[2], argv[4], &base, &fo);
     if (!e)
         return 1;
     char err[2048];
