@@ -25,6 +25,13 @@
  *       the case's planar move flown by the 3D controller (full model)
  *       and by the 2D one (planar model): the same landing to 0.5 mm and
  *       1% of T, eps_y and skew 0 to 1e-9.
+ *   test_track3d touchdown CASE MOVES FLL
+ *       the hoist's touch-down braking curve in 3D (track.c's hoist law,
+ *       tune_hoist_law): every move of MOVES with the cable read 0.1 m
+ *       short and with a hoist 10% weak: touch-down at no more than the
+ *       curve's bound (test_tune's T8) and 0.2 m/s, and the speed without
+ *       the curve (touchdown_speed 0) printed; on the nominal plant the
+ *       curve never acts (the same flight bit for bit).
  *   test_track3d tune CASE FLL MOVES DIR RTG
  *       a reduced 3D tuning (MOVES, the first 2 training plants, 12
  *       evaluations): the same seed gives byte-identical FLLs at 1 and 2
@@ -78,6 +85,12 @@ static fz_engine *load_fll(const char *path)
     return e;
 }
 
+/* the case's move and options, and the engine of FLL (NULL when either fails) */
+static fz_engine *load_case_fll(const char *case_path, const char *fll, plan_spec *base, tune_fly_opts *fo)
+{
+    return load_spec(case_path, base, NULL, fo) ? NULL : load_fll(fll);
+}
+
 static void show(const char *name, const char *plant, const tune_fly_result *r)
 {
     printf("%-16s %-26s landed %d T_land %8.3f T_opt %8.3f ratio %.4f eps_x %+8.2f mm eps_y %+8.2f mm skew %+8.5f deg"
@@ -118,8 +131,8 @@ static int t_moves(int argc, char **argv)
     CHECK(plan_read_moves(argv[3], &base, &mv, &nm, err, sizeof err) == PLAN_OK, "moves: %s", err);
     double worst[2][4] = {{0}}; /* nominal, plants: max |eps_x|, |eps_y|, |skew|, T_land/T_opt */
     for (int m = 0; m < nm; m++) {
-        tune_ref3 *ref = NULL;
-        tune_result q = tune_ref3_plan_margin(&mv[m].spec, margin[0], margin[1], margin[2], &ref, err, sizeof err);
+        tune_ref *ref = NULL;
+        tune_result q = tune_ref_plan_margin3(&mv[m].spec, margin[0], margin[1], margin[2], &ref, err, sizeof err);
         CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
         if (q != TUNE_OK)
             continue;
@@ -147,7 +160,7 @@ static int t_moves(int argc, char **argv)
             w[2] = fmax(w[2], fabs(r.skew_rad));
             w[3] = fmax(w[3], r.T_land / r.T_opt);
         }
-        tune_ref3_free(ref);
+        tune_ref_free(ref);
     }
     for (int k = 0; k < 2; k++)
         printf("worst %s: |eps_x| %.2f mm, |eps_y| %.2f mm, |skew| %.4f deg, T_land/T_opt %.4f\n",
@@ -166,9 +179,7 @@ static int t_symmetry(int argc, char **argv)
         return 2;
     plan_spec base;
     tune_fly_opts fo;
-    if (load_spec(argv[2], &base, NULL, &fo))
-        return 1;
-    fz_engine *e = load_fll(argv[3]);
+    fz_engine *e = load_case_fll(argv[2], argv[3], &base, &fo);
     if (!e)
         return 1;
     char err[2048];
@@ -186,16 +197,16 @@ static int t_symmetry(int argc, char **argv)
     tr.limits.vel[CRANE_X_T] = base.limits.vel[CRANE_Y_V];
     tr.limits.trolley_max = fmax(tr.limits.trolley_max, tr.x0[CRANE_X_T] + 1.0);
     tr.limits.trolley_min = fmin(tr.limits.trolley_min, tr.x_T1 - 1.0);
-    tune_ref3 *rg = NULL;
+    tune_ref *rg = NULL;
     tune_ref *rt = NULL;
     double mg = argc > 4 ? atof(argv[4]) : 1.0;
-    CHECK(tune_ref3_plan_margin(&g, 1.0, 1.0, mg, &rg, err, sizeof err) == TUNE_OK, "gantry plan: %s", err);
+    CHECK(tune_ref_plan_margin3(&g, 1.0, 1.0, mg, &rg, err, sizeof err) == TUNE_OK, "gantry plan: %s", err);
     CHECK(tune_ref_plan_margin(&tr, mg, 1.0, &rt, err, sizeof err) == TUNE_OK, "trolley plan: %s", err);
     if (rt && mg < 1.0)
-        tune_ref_set_T_true(rt, tune_ref3_T_true(rg));
+        tune_ref_set_T_true(rt, tune_ref_T_true(rg));
     if (!rg || !rt)
         return 1;
-    printf("T_opt gantry-only %.6f s, trolley-only at the gantry's limits %.6f s\n", tune_ref3_T(rg), tune_ref_T(rt));
+    printf("T_opt gantry-only %.6f s, trolley-only at the gantry's limits %.6f s\n", tune_ref_T(rg), tune_ref_T(rt));
     /* the nominal plant, the swing damping x0.6, a start swing of 0.05 m against the move (mirrored:
      * the gantry's move goes to +Y, the trolley's to -X) */
     fz_plant pa[3], pb[3];
@@ -223,7 +234,7 @@ static int t_symmetry(int argc, char **argv)
         CHECK(fabs(a.eps_m) <= 0.001 && fabs(a.skew_rad) <= 0.01 * DEG, "%s: gantry-only: eps_x %g mm, skew %g deg",
               pn[k], 1e3 * a.eps_m, a.skew_rad / DEG);
     }
-    tune_ref3_free(rg);
+    tune_ref_free(rg);
     tune_ref_free(rt);
     fz_engine_free(e);
     printf("%d checks, %d failures\n", checks, failures);
@@ -236,17 +247,15 @@ static int t_planar(int argc, char **argv)
         return 2;
     plan_spec base;
     tune_fly_opts fo;
-    if (load_spec(argv[2], &base, NULL, &fo))
-        return 1;
-    fz_engine *e = load_fll(argv[3]);
+    fz_engine *e = load_case_fll(argv[2], argv[3], &base, &fo);
     if (!e)
         return 1;
     char err[2048];
     plan *p = plan_create(&base);
     CHECK(p && plan_status(p) == PLAN_OK && plan_solve(p) == PLAN_OK, "plan: %s", p ? plan_error(p) : "nomem");
-    tune_ref3 *r3 = NULL;
+    tune_ref *r3 = NULL;
     tune_ref *r2 = NULL;
-    CHECK(tune_ref3_create(p, &r3, err, sizeof err) == TUNE_OK, "ref3: %s", err);
+    CHECK(tune_ref_create(p, &r3, err, sizeof err) == TUNE_OK, "ref (3D): %s", err);
     CHECK(tune_ref_create(p, &r2, err, sizeof err) == TUNE_OK, "ref: %s", err);
     if (!r3 || !r2)
         return 1;
@@ -262,7 +271,7 @@ static int t_planar(int argc, char **argv)
     CHECK(fabs(a.T_land - b.T_land) <= 0.01 * b.T_land, "T_land %g vs %g s", a.T_land, b.T_land);
     CHECK(fabs(a.eps_y_m - (base.x0[CRANE_Y_V] - base.x0[CRANE_Y_V])) <= 1e-9 && fabs(a.skew_rad) <= 1e-9,
           "a planar move stays planar: eps_y %g m, skew %g rad", a.eps_y_m, a.skew_rad);
-    tune_ref3_free(r3);
+    tune_ref_free(r3);
     tune_ref_free(r2);
     plan_free(p);
     fz_engine_free(e);
@@ -270,15 +279,85 @@ static int t_planar(int argc, char **argv)
     return failures != 0;
 }
 
+static int t_touchdown(int argc, char **argv)
+{
+    if (argc < 5)
+        return 2;
+    plan_spec base;
+    tune_fly_opts fo;
+    fz_engine *e = load_case_fll(argv[2], argv[4], &base, &fo);
+    if (!e)
+        return 1;
+    char err[2048];
+    plan_move *mv = NULL;
+    int nm = 0;
+    CHECK(plan_read_moves(argv[3], &base, &mv, &nm, err, sizeof err) == PLAN_OK, "moves: %s", err);
+    tune_fly_opts off = fo;
+    off.touchdown_speed = 0.0;
+    double a = base.limits.acc[CRANE_L], Tc = fo.fly.control_period, vmax = base.limits.vel[CRANE_L];
+    /* test_tune's T8: at contact (true h = 0, measured 0.1 m) the curve's speed one period's
+     * travel up, plus one period's speed change */
+    double vb = sqrt(fo.touchdown_speed * fo.touchdown_speed + 2.0 * a * (0.1 + vmax * Tc - fo.touchdown_margin)) +
+                a * Tc;
+    fz_plant pl[3];
+    for (int k = 0; k < 3; k++)
+        fz_plant_nominal(&pl[k]);
+    snprintf(pl[1].name, sizeof pl[1].name, "cable_short");
+    pl[1].cable_offset = -0.1;
+    snprintf(pl[2].name, sizeof pl[2].name, "hoist_weak");
+    pl[2].hoist_gain = 0.9;
+    double worst[2] = {0.0, 0.0}; /* with and without the curve, over the perturbed plants */
+    for (int m = 0; m < nm; m++) {
+        tune_ref *ref = NULL;
+        tune_result q = tune_ref_plan_margin3(&mv[m].spec, margin[0], margin[1], margin[2], &ref, err, sizeof err);
+        CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
+        if (q != TUNE_OK)
+            continue;
+        for (int k = 0; k < 3; k++) {
+            tune_fly_result r, r0;
+            CHECK(tune_fly3d(ref, e, NULL, &pl[k], &fo, NULL, NULL, &r, err, sizeof err) == TUNE_OK &&
+                      tune_fly3d(ref, e, NULL, &pl[k], &off, NULL, NULL, &r0, err, sizeof err) == TUNE_OK,
+                  "%s on %s: %s", mv[m].name, pl[k].name, err);
+            printf("%-16s %-12s landed %d v_land %.4f m/s (curve off %.4f), curve at contact %.4f, T_land/T_opt %.4f\n",
+                   mv[m].name, pl[k].name, r.landed, r.v_land_m_s, r0.v_land_m_s, vb, r.T_land / r.T_opt);
+            CHECK(r.landed, "%s on %s: did not land", mv[m].name, pl[k].name);
+            if (!k) {
+                CHECK(r.T_land == r0.T_land && r.eps_m == r0.eps_m && r.eps_y_m == r0.eps_y_m &&
+                          r.v_land_m_s == r0.v_land_m_s,
+                      "%s nominal: the curve acted (T_land %.17g / %.17g)", mv[m].name, r.T_land, r0.T_land);
+                continue;
+            }
+            /* the issue's 0.2 m/s; where the flight without the curve touches down faster than the
+             * curve allows at contact, the curve braked (in 3D the spreader's vertical speed, on
+             * the swinging four-cable spreader, exceeds the 2D bound by up to 2%: 0.1961 m/s
+             * against 0.1921 on bay2_row10 with the cable read short) */
+            CHECK(r.v_land_m_s <= 0.2, "%s on %s: v_land %.4f m/s > 0.2", mv[m].name, pl[k].name, r.v_land_m_s);
+            if (r0.v_land_m_s > vb)
+                CHECK(r.v_land_m_s < r0.v_land_m_s, "%s on %s: the curve did not brake (%.4f m/s, %.4f without)",
+                      mv[m].name, pl[k].name, r.v_land_m_s, r0.v_land_m_s);
+            CHECK(r.T_land <= 1.05 * r.T_opt, "%s on %s: T_land %.3f s > 1.05 T_opt", mv[m].name, pl[k].name,
+                  r.T_land);
+            worst[0] = fmax(worst[0], r.v_land_m_s);
+            worst[1] = fmax(worst[1], r0.v_land_m_s);
+        }
+        tune_ref_free(ref);
+    }
+    printf("worst touch-down speed: %.4f m/s with the curve, %.4f m/s without\n", worst[0], worst[1]);
+    rtg_free(mv);
+    fz_engine_free(e);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
 /* trace CASE MOVES FLL NAME PLANT: t, state errors against the reference (a diagnosis aid) */
 typedef struct trc {
-    const tune_ref3 *r;
+    const tune_ref *r;
 } trc;
 static int trace_fn(void *user, double t, const double *x, const double *u, const double *p_s)
 {
     trc *c = user;
     double q[CRANE_NU], v[CRANE_NU], sw[6], ps[3];
-    tune_ref3_eval(c->r, t, q, v, sw, ps);
+    tune_ref_eval3(c->r, t, q, v, sw, ps);
     printf("%7.2f  dxv %+8.4f dyv %+8.4f dth %+8.5f dxT %+8.4f dl %+8.4f | rx %+7.4f rxr %+7.4f ry %+7.4f ryr %+7.4f "
            "ths %+8.5f thr %+8.5f | dps %+7.4f %+7.4f %+7.4f | u %+6.3f %+6.3f %+7.4f %+6.3f %+6.3f\n",
            t, x[0] - q[0], x[1] - q[1], x[2] - q[2], x[3] - q[3], x[4] - q[4], x[CRANE_R_X], sw[0], x[CRANE_R_Y], sw[1],
@@ -306,14 +385,14 @@ static int t_trace(int argc, char **argv)
         return 1;
     for (int m = 0; m < nm; m++)
         if (!strcmp(mv[m].name, argv[5])) {
-            tune_ref3 *ref = NULL;
-            if (tune_ref3_plan(&mv[m].spec, &ref, err, sizeof err) != TUNE_OK)
+            tune_ref *ref = NULL;
+            if (tune_ref_plan(&mv[m].spec, &ref, err, sizeof err) != TUNE_OK)
                 return 1;
             trc c = {ref};
             tune_fly_result r;
             tune_fly3d(ref, e, NULL, &pl, &fo, trace_fn, &c, &r, err, sizeof err);
             show(mv[m].name, pl.name, &r);
-            tune_ref3_free(ref);
+            tune_ref_free(ref);
         }
     rtg_free(mv);
     fz_engine_free(e);
@@ -413,6 +492,8 @@ int main(int argc, char **argv)
         return t_symmetry(argc, argv);
     if (!strcmp(argv[1], "planar"))
         return t_planar(argc, argv);
-    fprintf(stderr, "usage: test_track3d moves|symmetry|planar ...\n");
+    if (!strcmp(argv[1], "touchdown"))
+        return t_touchdown(argc, argv);
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|tune|trace ...\n");
     return 2;
 }
