@@ -458,7 +458,9 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         s.t = t;
         s.x_T = x[CRANE_X_T];
         s.v_T = x[CRANE_RATE(CRANE_X_T)];
-        s.X_T = x[CRANE_X_V] + x[CRANE_X_T] * cos(x[CRANE_THETA_V]);
+        /* (theta_v = 0, the planar tasks: cos 1 and sin +-0 exactly, without libm) */
+        const double th_v = x[CRANE_THETA_V], cth = th_v == 0.0 ? 1.0 : cos(th_v), sth_v = th_v == 0.0 ? th_v : sin(th_v);
+        s.X_T = x[CRANE_X_V] + x[CRANE_X_T] * cth;
         s.l = x[CRANE_L] + pl->cable_offset;
         s.v_l = x[CRANE_RATE(CRANE_L)];
         s.x_s = camera_read(&cam, pl, pl->noise_sd, k, Tc, ps[0]);
@@ -471,7 +473,7 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         s.v_x_v = x[CRANE_RATE(CRANE_X_V)];
         s.v_y_v = x[CRANE_RATE(CRANE_Y_V)];
         s.v_theta_v = x[CRANE_RATE(CRANE_THETA_V)];
-        s.Y_T = x[CRANE_Y_V] + x[CRANE_X_T] * sin(x[CRANE_THETA_V]);
+        s.Y_T = x[CRANE_Y_V] + x[CRANE_X_T] * sth_v;
         if (task->full) {
             s.y_s = camera_read(&cam_y, pl, pl->noise_sd, k, Tc, ps[1]);
             s.theta_s = camera_read(&cam_th, pl, sd_th, k, Tc, x[CRANE_THETA_S]);
@@ -528,7 +530,7 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         if (o->rk4) {
             memcpy(xn, x, sizeof xn);
             crane_rk4(&P, xn, up, Tc, Tc);
-            crane_spreader(&P, xn, ps, NULL, NULL);
+            crane_spreader(&P, xn, ps, vs, NULL);
             done = ps[2] > 0.0 && isfinite(ps[2]);
         }
         if (!done) {
@@ -559,7 +561,8 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         }
         memcpy(x, xn, sizeof x);
         res->nperiods = k + 1;
-        crane_spreader(&P, x, ps, vs, NULL);
+        if (!done)
+            crane_spreader(&P, x, ps, vs, NULL); /* (RK4's state: ps, vs above) */
         double t1 = t + t_hit;
         if (ctl->reference3) {
             double pr[3];
@@ -599,7 +602,7 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
                 fn(user, t1, x, u, ps);
             break;
         }
-        double r = hypot(x[CRANE_R_X], x[CRANE_R_Y]);
+        double r = x[CRANE_R_Y] == 0.0 ? fabs(x[CRANE_R_X]) : hypot(x[CRANE_R_X], x[CRANE_R_Y]); /* (hypot(a, 0) = |a|) */
         if (!isfinite(r) || r > 0.9 * x[CRANE_L]) {
             snprintf(err, errlen, "t = %.2f s: the swing diverged (r = %g m on a %g m cable)", t1, r, x[CRANE_L]);
             rc = FZ_ERR_MODEL;

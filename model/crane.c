@@ -395,6 +395,62 @@ void crane_spreader_jac(const crane_params *p, const double x[CRANE_NX], double 
     if (dv_s) memcpy(dv_s, dvs, sizeof dvs);
 }
 
+/* crane_rk4's steps from a planar state (planar_state(p, x, u)): every
+ * stage stays planar (the zero coordinates and rates get +-0 increments and
+ * u and F_s do not change), so each stage is planar_rhs, its arithmetic
+ * (planar_acc) with the constants taken out of the stages: the same bits as
+ * crane_rhs's. 0, or 1 when a stage leaves the domain (x is then partly
+ * advanced). */
+typedef struct planar_k {
+    double hq;         /* the quadratic hoist model's domain l^2 > hq = 0.5 (a^2 + b^2) (others: -inf) */
+    double D_r, g;
+    double fm;         /* F_x / m_s */
+} planar_k;
+
+static inline int planar_acc(const planar_k *c, const double *z, const double *u, double k[CRANE_NX])
+{
+    const double l = z[CRANE_L], r = z[CRANE_R_X], ld = z[CRANE_RATE(CRANE_L)], rd = z[CRANE_RATE(CRANE_R_X)];
+    const double l2 = l * l, w2 = l2 - r * r;
+    if (!(l > 0.0) || !(w2 > 1e-6 * l2))
+        return 1;
+    if (!(l2 - c->hq > 0.0)) /* (hq = -inf: no such domain) */
+        return 1;
+    const double w = sqrt(w2), iw2 = 1.0 / w2;
+    const double cor = (ld * ld * r * r * r - 2.0 * ld * rd * l * r * r + rd * rd * l2 * r) * iw2 * iw2;
+    double a = -c->D_r * rd - c->g * r / w - u[CRANE_X_V] - u[CRANE_X_T] + u[CRANE_L] * l * r * iw2 - cor;
+    a += c->fm;
+    memcpy(k, z + CRANE_NQ, CRANE_NQ * sizeof(double));
+    memcpy(k + CRANE_NQ, u, CRANE_NU * sizeof(double));
+    k[CRANE_RATE(CRANE_R_X)] = a * w2 / l2;
+    k[CRANE_RATE(CRANE_R_Y)] = 0.0;
+    k[CRANE_RATE(CRANE_THETA_S)] = 0.0;
+    return 0;
+}
+
+static int rk4_planar(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU], double dt, long long n)
+{
+    const planar_k c = {p->hoist == CRANE_HOIST_QUADRATIC ? 0.5 * (p->a * p->a + p->b * p->b) : -INFINITY, p->D_r,
+                        p->g, p->F_s[0] / p->m_s};
+    const double h2 = 0.5 * dt, h6 = dt / 6.0;
+    double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX];
+    for (long long s = 0; s < n; s++) {
+        if (planar_acc(&c, x, u, k1))
+            return 1;
+        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + h2 * k1[i];
+        if (planar_acc(&c, y, u, k2))
+            return 1;
+        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + h2 * k2[i];
+        if (planar_acc(&c, y, u, k3))
+            return 1;
+        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + dt * k3[i];
+        if (planar_acc(&c, y, u, k4))
+            return 1;
+        for (int i = 0; i < CRANE_NX; i++)
+            x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    return 0;
+}
+
 void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU], double tau, double h)
 {
     if (!(tau > 0.0)) return;
@@ -402,6 +458,13 @@ void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_N
     long long n = steps < 1.0 ? 1 : steps > 1e12 ? (long long)1e12 : (long long)steps; /* (a huge ratio would not fit) */
     double dt = tau / (double)n;
     double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX];
+    if (planar_state(p, x, u)) {
+        /* the planar fast path; a step leaving the domain is redone below from the start */
+        memcpy(y, x, sizeof y);
+        if (!rk4_planar(p, x, u, dt, n))
+            return;
+        memcpy(x, y, sizeof y);
+    }
     for (long long s = 0; s < n; s++) {
         crane_rhs(p, x, u, k1);
         for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + 0.5 * dt * k1[i];
