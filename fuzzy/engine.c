@@ -437,6 +437,16 @@ static int table_blocks(fz_engine *e)
     return 0;
 }
 
+/* Forget fz_engine_process's memos (fz_var): after anything that changes
+ * what an input or a set of degrees maps to (terms, rules, masks, modes). */
+static void memo_clear(fz_engine *e)
+{
+    for (int i = 0; i < e->nin; i++)
+        e->in[i].memo = e->in[i].zok = e->in[i].cell = 0;
+    for (int j = 0; j < e->nout; j++)
+        e->out[j].cmemo = 0;
+}
+
 int fz_engine_finish(fz_engine *e)
 {
     int maxb = 2;
@@ -454,10 +464,11 @@ int fz_engine_finish(fz_engine *e)
         /* deg, then the centroid grid (grid_build): ng <= 4 nterms + 2 points,
          * at most nterms entries an interval */
         size_t nt = (size_t)v->nterms, ngm = v->nterms <= FZ_GRID_MAXT ? 4 * nt + 2 : 0, ne = ngm * nt;
-        v->deg = rtg_calloc(nt + 1 + ngm + 2 * ne + (ngm + 1 + ne + 1) / 2 + 1 + nt, sizeof(double));
+        v->deg = rtg_calloc(nt + 1 + nt + ngm + 2 * ne + (ngm + 1 + ne + 1) / 2 + 1 + nt, sizeof(double));
         if (!v->deg)
             return -1;
-        v->gx = v->deg + nt + 1;
+        v->cdeg = v->deg + nt + 1;
+        v->gx = v->cdeg + nt;
         v->gy0 = v->gx + ngm;
         v->gy1 = v->gy0 + ne;
         v->goff = (int *)(void *)(v->gy1 + ne);
@@ -501,20 +512,22 @@ int fz_engine_finish(fz_engine *e)
     int nw = (nrules + 63) / 64;
     if (nw < 1)
         nw = 1;
-    size_t nmask = (size_t)nw * ((size_t)nterms_in + 1);
+    size_t nmask = (size_t)nw * ((size_t)nterms_in + 1 + (size_t)e->nin);
     rtg_free(e->stack);
     e->stack = rtg_malloc((size_t)maxn * sizeof(double) + nmask * sizeof(unsigned long long) +
-                          ((size_t)maxt + (size_t)nterms_in + 2 * (size_t)e->nin + 1) * sizeof(int));
+                          ((size_t)maxt + 2 * (size_t)nterms_in + 2 * (size_t)e->nin + 1) * sizeof(int));
     if (!e->stack)
         return -1;
     e->stack_cap = maxn;
     e->nw = nw;
     e->use = (unsigned long long *)(void *)(e->stack + maxn);
     e->live = e->use + (size_t)nw * nterms_in;
-    e->act = (int *)(void *)(e->live + nw);
+    e->zmask = e->live + nw;
+    e->act = (int *)(void *)(e->zmask + (size_t)nw * e->nin);
     e->nzk = e->act + maxt;
     e->nzoff = e->nzk + nterms_in;
     e->nnz = e->nzoff + e->nin;
+    e->sup = e->nnz + e->nin;
     for (int i = 0, off = 0; i < e->nin; off += e->in[i].nterms, i++)
         e->nzoff[i] = off;
     if (table_blocks(e))
@@ -546,6 +559,7 @@ int fz_engine_finish(fz_engine *e)
                 e->use[(size_t)(off + nd->prop.term) * nw + g / 64] |= bit;
             }
         }
+    memo_clear(e);
     return 0;
 }
 
@@ -639,7 +653,11 @@ void fz_engine_output_range(const fz_engine *e, int j, double *min, double *max)
     *max = e->out[j].max;
 }
 
-void fz_engine_set_centroid(fz_engine *e, fz_centroid mode) { e->centroid = mode; }
+void fz_engine_set_centroid(fz_engine *e, fz_centroid mode)
+{
+    e->centroid = mode;
+    memo_clear(e);
+}
 
 static fz_result fail(fz_engine *e, fz_result r, const char *msg)
 {
@@ -654,6 +672,7 @@ fz_result fz_engine_set_resolution(fz_engine *e, int j, int n)
     for (int k = 0; k < e->nout; k++)
         if (j < 0 || j == k)
             e->out[k].resolution = n;
+    memo_clear(e);
     return FZ_OK;
 }
 
@@ -663,6 +682,7 @@ void fz_engine_reset(fz_engine *e)
 {
     for (int j = 0; j < e->nout; j++)
         e->out[j].previous = NAN;
+    memo_clear(e);
 }
 
 int fz_engine_nfired(const fz_engine *e) { return e->nfired; }
@@ -682,6 +702,7 @@ fz_result fz_engine_set_block_enabled(fz_engine *e, int b, int enabled)
     if (b < 0 || b >= e->nblocks)
         return fail(e, FZ_ERR_INPUT, "fz_engine_set_block_enabled: no such rule block");
     e->blocks[b].enabled = enabled != 0;
+    memo_clear(e);
     return FZ_OK;
 }
 
@@ -716,6 +737,7 @@ fz_result fz_engine_set_rule_weight(fz_engine *e, int r, double w)
         return fail(e, FZ_ERR_INPUT, "fz_engine_set_rule_weight: need a valid rule and 0 <= w <= 1");
     ru->weight = w;
     ru->has_weight = 1;
+    memo_clear(e);
     return FZ_OK;
 }
 
@@ -933,6 +955,7 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p)
     for (int i = 0; i < e->nin; i++)
         for (int k = 0; k < e->in[i].nterms; k++)
             term_support(&e->in[i].terms[k]);
+    memo_clear(e);
     return FZ_OK;
 }
 
@@ -1545,27 +1568,84 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             bad = 1;
         if (v->lock_range)
             x = x < v->min ? v->min : x > v->max ? v->max : x;
-        int *nz = e->nzk + off, n = 0;
-        const int list = e->tables != NULL, masked = e->masked; /* table blocks' lists, other blocks' masks */
-        for (int k = 0; k < v->nterms; k++) {
-            const fz_term *t = &v->terms[k];
-            double mu = !v->enabled || x < t->s0 || x > t->s1 ? 0.0 : term_mu_tol(t, x);
-            v->mu_in[k] = mu;
-            if (mu == 0.0) {
-                if (masked) {
-                    const unsigned long long *u = e->use + (size_t)(off + k) * nw;
-                    live[0] |= u[0]; /* (nw >= 1; two words cover 128 rules) */
-                    if (nw > 1) {
-                        live[1] |= u[1];
-                        for (int w = 2; w < nw; w++)
-                            live[w] |= u[w];
-                    }
+        const int masked = e->masked; /* table blocks' lists, other blocks' masks */
+        unsigned long long *zm = e->zmask + (size_t)i * nw;
+        if (!v->memo || memcmp(&x, &v->x_memo, sizeof x)) {
+            /* the memberships (the same input bit for bit: the memo's) */
+            int *nz = e->nzk + off, n = 0, *sp = e->sup + off;
+            const int list = e->tables != NULL;
+            unsigned long long pat = 0;
+            if (v->cell && x > v->c_lo && x < v->c_hi) {
+                /* in the memo's cell: only its terms in support change (the others stay 0) */
+                pat = v->c_pat;
+                for (int q = 0; q < v->nsup; q++) {
+                    const int k = sp[q];
+                    double mu = term_mu_tol(&v->terms[k], x);
+                    v->mu_in[k] = mu;
+                    if (mu == 0.0)
+                        pat |= 1ull << k;
+                    else if (list)
+                        nz[n++] = k;
                 }
-            } else if (list) {
-                nz[n++] = k;
+            } else {
+                double lo = -INFINITY, hi = INFINITY;
+                int ns = 0, ok = v->enabled && v->nterms <= 64 && !isnan(x);
+                unsigned long long outside = 0;
+                for (int k = 0; k < v->nterms; k++) {
+                    const fz_term *t = &v->terms[k];
+                    const int in_sup = v->enabled && !(x < t->s0 || x > t->s1);
+                    double mu = in_sup ? term_mu_tol(t, x) : 0.0;
+                    v->mu_in[k] = mu;
+                    if (mu == 0.0)
+                        pat |= k < 64 ? 1ull << k : 0;
+                    else if (list)
+                        nz[n++] = k;
+                    if (in_sup)
+                        sp[ns++] = k;
+                    else
+                        outside |= k < 64 ? 1ull << k : 0;
+                    /* the cell: the nearest support ends on either side */
+                    if (t->s0 < x)
+                        lo = t->s0 > lo ? t->s0 : lo;
+                    else if (t->s0 > x)
+                        hi = t->s0 < hi ? t->s0 : hi;
+                    else
+                        ok = 0;
+                    if (t->s1 < x)
+                        lo = t->s1 > lo ? t->s1 : lo;
+                    else if (t->s1 > x)
+                        hi = t->s1 < hi ? t->s1 : hi;
+                    else
+                        ok = 0;
+                }
+                v->cell = ok;
+                v->nsup = ns;
+                v->c_lo = lo;
+                v->c_hi = hi;
+                v->c_pat = outside;
             }
+            e->nnz[i] = n;
+            if (masked && !(v->zok && pat == v->zpat)) {
+                /* the OR of the masks of the terms that are 0 (another set than the memo's) */
+                for (int w = 0; w < nw; w++)
+                    zm[w] = 0;
+                for (int k = 0; k < v->nterms; k++)
+                    if (v->mu_in[k] == 0.0) {
+                        const unsigned long long *u = e->use + (size_t)(off + k) * nw;
+                        for (int w = 0; w < nw; w++)
+                            zm[w] |= u[w];
+                    }
+                v->zpat = pat;
+                v->zok = v->nterms <= 64;
+            }
+            v->x_memo = x;
+            v->memo = !isnan(x);
         }
-        e->nnz[i] = n;
+        if (masked) {
+            live[0] |= zm[0]; /* (nw >= 1; two words cover 128 rules) */
+            for (int w = 1; w < nw; w++)
+                live[w] |= zm[w];
+        }
     }
     for (int w = 0; w < nw; w++)
         live[w] = ~live[w];
@@ -1665,9 +1745,18 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
         fz_var *v = &e->out[j];
         double y;
         if (v->fired) {
-            /* one implication per engine (checked at load) */
-            y = e->centroid == FZ_CENTROID_DISCRETE ? centroid_discrete(v, impl)
-                                                     : centroid_exact(e, v, impl);
+            /* one implication per engine (checked at load); the same degrees
+             * bit for bit as the memo's: its centroid */
+            const int key = 2 * (int)e->centroid + (e->no_grid != 0);
+            if (v->cmemo && v->ckey == key && !memcmp(v->deg, v->cdeg, (size_t)v->nterms * sizeof(double))) {
+                y = v->cval;
+            } else {
+                y = e->centroid == FZ_CENTROID_DISCRETE ? centroid_discrete(v, impl) : centroid_exact(e, v, impl);
+                memcpy(v->cdeg, v->deg, (size_t)v->nterms * sizeof(double));
+                v->cval = y;
+                v->ckey = key;
+                v->cmemo = 1;
+            }
         } else if (v->lock_previous && !isnan(v->previous)) {
             y = v->previous;
         } else {

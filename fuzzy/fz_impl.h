@@ -68,6 +68,24 @@ typedef struct fz_var {
     double *gx, *gy0, *gy1;
     int *goff, *gk;
     int *gfirst, *glast; /* [nterms]: the first and last interval where term k is not 0 (none: ng, -1) */
+    /* fz_engine_process's memos (engine.c memo_clear: at load and whenever
+     * the engine changes). Inputs: memo = 1 when mu_in, the engine's list of
+     * terms not 0 and its zmask row were computed for the (clipped) input
+     * x_memo; zok = 1 when that row is the OR of the rule masks of exactly
+     * the terms in zpat (bit k: term k has membership 0; nterms <= 64).
+     * Outputs: cmemo = 1 when cval is the centroid of the degrees cdeg
+     * [nterms] (in deg's allocation) computed the way ckey says. */
+    int memo, zok, cmemo, ckey;
+    double x_memo, cval;
+    unsigned long long zpat;
+    double *cdeg;
+    /* inputs: the cell of x_memo (cell = 1): on (c_lo, c_hi) no term's
+     * support (s0, s1) begins or ends, so the terms in support are the same
+     * nsup, listed in the engine's sup from its nzoff (in order); the others
+     * are 0 (their bits: c_pat) */
+    int cell, nsup;
+    double c_lo, c_hi;
+    unsigned long long c_pat;
 } fz_var;
 #define FZ_GRID_MAXT 32
 
@@ -145,8 +163,10 @@ struct fz_engine {
     int *act;                    /* [max output terms] scratch: active output terms */
     int *nzk;                    /* [sum of input terms] scratch: each input's terms not 0, from nzoff[i] */
     int *nzoff, *nnz;            /* [nin] */
+    int *sup;                    /* [sum of input terms]: each input's terms in support at x_memo, from nzoff[i] */
     int *tables;                 /* the table blocks' gtab (one allocation) */
     int masked;                  /* some simple rule outside a table block (use[] is not all 0) */
+    unsigned long long *zmask;   /* [nin][nw]: per input the OR of use over its terms with membership 0 */
     int no_grid;                 /* 1: the exact centroid never takes the grid (tests compare the two) */
     int no_table;                /* 1 (then fz_engine_finish again): no table blocks (tests compare the two) */
 };
