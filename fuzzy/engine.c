@@ -1550,6 +1550,19 @@ static double rule_degree(fz_engine *e, const fz_block *bl, const fz_rule *ru)
 #undef PROP_MU
 }
 
+/* a[0..n) and b[0..n) the same bit for bit (memcmp, inline) */
+static inline int same_bits(const double *a, const double *b, int n)
+{
+    for (int i = 0; i < n; i++) {
+        unsigned long long ua, ub;
+        memcpy(&ua, &a[i], sizeof ua);
+        memcpy(&ub, &b[i], sizeof ub);
+        if (ua != ub)
+            return 0;
+    }
+    return 1;
+}
+
 fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
 {
     int bad = 0;
@@ -1570,7 +1583,7 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             x = x < v->min ? v->min : x > v->max ? v->max : x;
         const int masked = e->masked; /* table blocks' lists, other blocks' masks */
         unsigned long long *zm = e->zmask + (size_t)i * nw;
-        if (!v->memo || memcmp(&x, &v->x_memo, sizeof x)) {
+        if (!v->memo || !same_bits(&x, &v->x_memo, 1)) {
             /* the memberships (the same input bit for bit: the memo's) */
             int *nz = e->nzk + off, n = 0, *sp = e->sup + off;
             const int list = e->tables != NULL;
@@ -1748,7 +1761,7 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             /* one implication per engine (checked at load); the same degrees
              * bit for bit as the memo's: its centroid */
             const int key = 2 * (int)e->centroid + (e->no_grid != 0);
-            if (v->cmemo && v->ckey == key && !memcmp(v->deg, v->cdeg, (size_t)v->nterms * sizeof(double))) {
+            if (v->cmemo && v->ckey == key && same_bits(v->deg, v->cdeg, v->nterms)) {
                 y = v->cval;
             } else {
                 y = e->centroid == FZ_CENTROID_DISCRETE ? centroid_discrete(v, impl) : centroid_exact(e, v, impl);

@@ -302,6 +302,8 @@ int fz_plant_load(const char *path, fz_plant *out, int max, char *err, size_t er
 void fz_saturate(const crane_limits *lim, const double v[CRANE_NU], double period, double u[CRANE_NU])
 {
     for (int i = 0; i < CRANE_NU; i++) {
+        if (u[i] == 0.0 && fabs(v[i]) <= lim->vel[i] && lim->acc[i] >= 0.0)
+            continue; /* (an axis at rest: 0 is inside both bounds, u unchanged) */
         double a = lim->acc[i], lo = (-lim->vel[i] - v[i]) / period, hi = (lim->vel[i] - v[i]) / period;
         double x = u[i] < -a ? -a : u[i] > a ? a : u[i];
         u[i] = x < lo ? lo : x > hi ? hi : x;
