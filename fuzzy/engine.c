@@ -1300,6 +1300,26 @@ static double centroid_adaptive(const fz_var *v, fz_op impl, const double *xs, i
 
 /* Area and moment of the upper envelope of m lines y_k(t) = ya[k] + (yb[k] -
  * ya[k]) t over t in [0, 1] mapped onto [x0, x0 + w], added to *A, *M. */
+/* envelope of two lines (a0 -> b0, a1 -> b1): one above the other, or they cross once inside */
+static inline void envelope2(double a0, double a1, double b0, double b1, double x0, double w, double *A, double *M)
+{
+    double da = a0 - a1, db = b0 - b1;
+    if (da >= 0.0 && db >= 0.0) {
+        add_piece(x0, a0, x0 + w, b0, A, M);
+    } else if (da <= 0.0 && db <= 0.0) {
+        add_piece(x0, a1, x0 + w, b1, A, M);
+    } else {
+        double tc = da / (da - db), xc = x0 + w * tc, yc = a0 + (b0 - a0) * tc;
+        if (da > 0.0) {
+            add_piece(x0, a0, xc, yc, A, M);
+            add_piece(xc, yc, x0 + w, b1, A, M);
+        } else {
+            add_piece(x0, a1, xc, yc, A, M);
+            add_piece(xc, yc, x0 + w, b0, A, M);
+        }
+    }
+}
+
 static void envelope(const double *ya, const double *yb, int m, double x0, double w, double *A, double *M)
 {
     if (m == 1) {
@@ -1307,18 +1327,7 @@ static void envelope(const double *ya, const double *yb, int m, double x0, doubl
         return;
     }
     if (m == 2) {
-        /* two lines: one above the other, or they cross once inside */
-        double da = ya[0] - ya[1], db = yb[0] - yb[1];
-        if (da >= 0.0 && db >= 0.0) {
-            add_piece(x0, ya[0], x0 + w, yb[0], A, M);
-        } else if (da <= 0.0 && db <= 0.0) {
-            add_piece(x0, ya[1], x0 + w, yb[1], A, M);
-        } else {
-            double tc = da / (da - db), xc = x0 + w * tc, yc = ya[0] + (yb[0] - ya[0]) * tc;
-            int first = da > 0.0 ? 0 : 1;
-            add_piece(x0, ya[first], xc, yc, A, M);
-            add_piece(xc, yc, x0 + w, yb[1 - first], A, M);
-        }
+        envelope2(ya[0], ya[1], yb[0], yb[1], x0, w, A, M);
         return;
     }
     double t = 0.0;
@@ -1395,6 +1404,27 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
                 add_piece(xc, d[0], x0 + w, y1[0] < d[0] ? y1[0] : d[0], &A, &M);
             } else {
                 add_piece(x0, y0[0] < d[0] ? y0[0] : d[0], x0 + w, y1[0] < d[0] ? y1[0] : d[0], &A, &M);
+            }
+            continue;
+        }
+        if (m == 2 && clip) {
+            /* two clipped lines (the common case): envelope's pieces inline */
+            if (nt == 2 && ts[0] > ts[1]) {
+                double tt = ts[0];
+                ts[0] = ts[1];
+                ts[1] = tt;
+            }
+            const double sl0 = y1[0] - y0[0], sl1 = y1[1] - y0[1];
+            double ta = 0.0;
+            for (int p = 0; p <= nt; p++) {
+                double tb = p < nt ? ts[p] : 1.0;
+                if (!(tb > ta))
+                    continue;
+                double va0 = y0[0] + sl0 * ta, vb0 = y0[0] + sl0 * tb;
+                double va1 = y0[1] + sl1 * ta, vb1 = y0[1] + sl1 * tb;
+                envelope2(va0 < d[0] ? va0 : d[0], va1 < d[1] ? va1 : d[1], vb0 < d[0] ? vb0 : d[0],
+                          vb1 < d[1] ? vb1 : d[1], x0 + w * ta, w * (tb - ta), &A, &M);
+                ta = tb;
             }
             continue;
         }
