@@ -1433,7 +1433,12 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
                 ya[k] = y0[k] * d[k];
                 yb[k] = y1[k] * d[k];
             }
-            envelope(ya, yb, m, x0, w, &A, &M);
+            {
+                double a = A, mm = M; /* (A and M stay in registers) */
+                envelope(ya, yb, m, x0, w, &a, &mm);
+                A = a;
+                M = mm;
+            }
             continue;
         }
         /* pieces [0, t_1, ..., 1] of the interval */
@@ -1448,7 +1453,12 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
                 ya[k] = va < d[k] ? va : d[k];
                 yb[k] = vb < d[k] ? vb : d[k];
             }
-            envelope(ya, yb, m, x0 + w * ta, w * (tb - ta), &A, &M);
+            {
+                double a = A, mm = M; /* (A and M stay in registers) */
+                envelope(ya, yb, m, x0 + w * ta, w * (tb - ta), &a, &mm);
+                A = a;
+                M = mm;
+            }
             ta = tb;
         }
     }
