@@ -397,19 +397,21 @@ void crane_spreader_jac(const crane_params *p, const double x[CRANE_NX], double 
 
 /* crane_rk4's steps from a planar state (planar_state(p, x, u)): every
  * stage stays planar (the zero coordinates and rates get +-0 increments and
- * u and F_s do not change), so each stage is planar_rhs, its arithmetic
- * (planar_acc) with the constants taken out of the stages: the same bits as
- * crane_rhs's. 0, or 1 when a stage leaves the domain (x is then partly
- * advanced). */
+ * u and F_s do not change), so each stage's r_x'' is planar_rhs's (planar_acc,
+ * the same arithmetic with the constants taken out of the stages) and the
+ * rest of its derivative is the state's rates and u. Written out per
+ * component (r2, r3, r4: the rates of the stage states y2, y3, y4), the same
+ * operations as crane_rk4's loops: the same bits. 0, or 1 when a stage
+ * leaves the domain (x may then be partly advanced). */
 typedef struct planar_k {
     double hq;         /* the quadratic hoist model's domain l^2 > hq = 0.5 (a^2 + b^2) (others: -inf) */
     double D_r, g;
     double fm;         /* F_x / m_s */
 } planar_k;
 
-static inline int planar_acc(const planar_k *c, const double *z, const double *u, double k[CRANE_NX])
+/* r_x'' at l, r_x, l', r_x' (planar_rhs's); 0, or 1 outside the domain */
+static inline int planar_acc(const planar_k *c, double l, double r, double ld, double rd, const double *u, double *acc)
 {
-    const double l = z[CRANE_L], r = z[CRANE_R_X], ld = z[CRANE_RATE(CRANE_L)], rd = z[CRANE_RATE(CRANE_R_X)];
     const double l2 = l * l, w2 = l2 - r * r;
     if (!(l > 0.0) || !(w2 > 1e-6 * l2))
         return 1;
@@ -419,11 +421,7 @@ static inline int planar_acc(const planar_k *c, const double *z, const double *u
     const double cor = (ld * ld * r * r * r - 2.0 * ld * rd * l * r * r + rd * rd * l2 * r) * iw2 * iw2;
     double a = -c->D_r * rd - c->g * r / w - u[CRANE_X_V] - u[CRANE_X_T] + u[CRANE_L] * l * r * iw2 - cor;
     a += c->fm;
-    memcpy(k, z + CRANE_NQ, CRANE_NQ * sizeof(double));
-    memcpy(k + CRANE_NQ, u, CRANE_NU * sizeof(double));
-    k[CRANE_RATE(CRANE_R_X)] = a * w2 / l2;
-    k[CRANE_RATE(CRANE_R_Y)] = 0.0;
-    k[CRANE_RATE(CRANE_THETA_S)] = 0.0;
+    *acc = a * w2 / l2;
     return 0;
 }
 
@@ -432,21 +430,36 @@ static int rk4_planar(const crane_params *p, double x[CRANE_NX], const double u[
     const planar_k c = {p->hoist == CRANE_HOIST_QUADRATIC ? 0.5 * (p->a * p->a + p->b * p->b) : -INFINITY, p->D_r,
                         p->g, p->F_s[0] / p->m_s};
     const double h2 = 0.5 * dt, h6 = dt / 6.0;
-    double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX];
+    enum { L = CRANE_L, R = CRANE_R_X, NQ = CRANE_NQ };
     for (long long s = 0; s < n; s++) {
-        if (planar_acc(&c, x, u, k1))
+        double r2[NQ], r3[NQ], r4[NQ], A1, A2, A3, A4;
+        for (int i = 0; i < CRANE_NU; i++) {
+            r2[i] = x[NQ + i] + h2 * u[i];
+            r3[i] = r2[i];
+            r4[i] = x[NQ + i] + dt * u[i];
+        }
+        for (int i = R + 1; i < NQ; i++) { /* r_y', theta_s': their derivatives are 0 */
+            r2[i] = r3[i] = x[NQ + i] + h2 * 0.0;
+            r4[i] = x[NQ + i] + dt * 0.0;
+        }
+        if (planar_acc(&c, x[L], x[R], x[NQ + L], x[NQ + R], u, &A1))
             return 1;
-        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + h2 * k1[i];
-        if (planar_acc(&c, y, u, k2))
+        r2[R] = x[NQ + R] + h2 * A1;
+        if (planar_acc(&c, x[L] + h2 * x[NQ + L], x[R] + h2 * x[NQ + R], r2[L], r2[R], u, &A2))
             return 1;
-        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + h2 * k2[i];
-        if (planar_acc(&c, y, u, k3))
+        r3[R] = x[NQ + R] + h2 * A2;
+        if (planar_acc(&c, x[L] + h2 * r2[L], x[R] + h2 * r2[R], r3[L], r3[R], u, &A3))
             return 1;
-        for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + dt * k3[i];
-        if (planar_acc(&c, y, u, k4))
+        r4[R] = x[NQ + R] + dt * A3;
+        if (planar_acc(&c, x[L] + dt * r3[L], x[R] + dt * r3[R], r4[L], r4[R], u, &A4))
             return 1;
-        for (int i = 0; i < CRANE_NX; i++)
-            x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        for (int i = 0; i < NQ; i++) /* the coordinates (their derivatives: the rates, old ones first) */
+            x[i] += h6 * (x[NQ + i] + 2.0 * r2[i] + 2.0 * r3[i] + r4[i]);
+        for (int i = 0; i < CRANE_NU; i++)
+            x[NQ + i] += h6 * (u[i] + 2.0 * u[i] + 2.0 * u[i] + u[i]);
+        x[NQ + R] += h6 * (A1 + 2.0 * A2 + 2.0 * A3 + A4);
+        for (int i = R + 1; i < NQ; i++)
+            x[NQ + i] += h6 * (0.0 + 2.0 * 0.0 + 2.0 * 0.0 + 0.0);
     }
     return 0;
 }
