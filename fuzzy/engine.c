@@ -172,12 +172,17 @@ static double term_mu_more(const fz_term *t, double x, int tolerant)
     }
 }
 
-static inline double term_mu_tol(const fz_term *t, double x);
+#if defined(__GNUC__)
+#define FZ_INLINE inline __attribute__((always_inline))
+#else
+#define FZ_INLINE inline
+#endif
+static FZ_INLINE double term_mu_tol(const fz_term *t, double x);
 
 double fz_term_mu(const fz_term *t, double x) { return term_mu_tol(t, x); }
 
 /* fz_term_mu, inlined where the engine evaluates its inputs */
-static inline double term_mu_tol(const fz_term *t, double x)
+static FZ_INLINE double term_mu_tol(const fz_term *t, double x)
 {
     const double *p = t->p, h = t->height;
     if (isnan(x))
