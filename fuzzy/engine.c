@@ -564,6 +564,25 @@ int fz_engine_finish(fz_engine *e)
                 e->use[(size_t)(off + nd->prop.term) * nw + g / 64] |= bit;
             }
         }
+    /* the compiled simple rules (fz_fast) */
+    rtg_free(e->fast);
+    e->fast = rtg_calloc((size_t)(nrules > 0 ? nrules : 1), sizeof(fz_fast));
+    if (!e->fast)
+        return -1;
+    g = 0;
+    for (int b = 0; b < e->nblocks; b++)
+        for (int r = 0; r < e->blocks[b].nrules; r++, g++) {
+            const fz_rule *ru = &e->blocks[b].rules[r];
+            fz_fast *f = &e->fast[g];
+            if (!ru->simple || e->blocks[b].table || ru->ncons != 1 || ru->cons[0].nhedge ||
+                ru->nante > 2 * FZ_FAST_MAXP - 1)
+                continue;
+            for (int a = 0; a < ru->nante; a = a ? a + 2 : 1)
+                f->mu[f->n++] = &e->in[ru->ante[a].prop.var].mu_in[ru->ante[a].prop.term];
+            f->term = ru->cons[0].term;
+            f->ov = &e->out[ru->cons[0].var];
+            f->ru = ru;
+        }
     memo_clear(e);
     return 0;
 }
@@ -608,6 +627,7 @@ void fz_engine_destroy_parts(fz_engine *e)
     rtg_free(e->yb);
     rtg_free(e->stack);
     rtg_free(e->tables);
+    rtg_free(e->fast);
     rtg_free(e->source);
 }
 
@@ -1755,7 +1775,7 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             continue;
         }
         /* the block's live rules in order: the set bits of live in [g0, g0 + nrules) */
-        const int g1 = g0 + bl->nrules;
+        const int g1 = g0 + bl->nrules, prod = bl->conj == FZ_OP_PRODUCT;
         for (int w = g0 / 64; w * 64 < g1; w++) {
             unsigned long long bits = live[w];
             if (w == g0 / 64 && g0 % 64)
@@ -1765,6 +1785,26 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
                 bits &= bits - 1;
                 if (g >= g1)
                     break;
+                const fz_fast *f = &e->fast[g];
+                if (f->n) {
+                    /* the compiled rule: the same operations in the same order as below */
+                    double d = *f->mu[0];
+                    for (int a = 1; a < f->n; a++) {
+                        const double m = *f->mu[a];
+                        d = prod ? d * m : (d < m ? d : m);
+                    }
+                    d *= f->ru->weight;
+                    if (!(d >= FZ_MACHEPS))
+                        continue;
+                    e->nfired++;
+                    fz_var *v = f->ov;
+                    if (!v->enabled)
+                        continue;
+                    v->fired = 1;
+                    if (d > v->deg[f->term])
+                        v->deg[f->term] = d;
+                    continue;
+                }
                 const fz_rule *ru = &bl->rules[g - g0];
                 double d;
                 if (ru->simple) {

@@ -133,6 +133,19 @@ typedef struct fz_block {
     int *gtab;
 } fz_block;
 
+/* A simple rule outside a table block compiled for fz_engine_process
+ * (fz_engine_finish): its n <= FZ_FAST_MAXP memberships in the antecedent's
+ * order (pointers into the inputs' mu_in), its one consequent without
+ * hedges (out[ov].deg[term]); n = 0: the rule is evaluated as written. */
+#define FZ_FAST_MAXP 4
+typedef struct fz_fast {
+    const double *mu[FZ_FAST_MAXP];
+    int n;
+    int term;
+    fz_var *ov;
+    const fz_rule *ru; /* (its weight) */
+} fz_fast;
+
 struct fz_engine {
     char *name;
     char *source;     /* the name it was read under (file path), for messages */
@@ -165,6 +178,7 @@ struct fz_engine {
     int *nzoff, *nnz;            /* [nin] */
     int *sup;                    /* [sum of input terms]: each input's terms in support at x_memo, from nzoff[i] */
     int *tables;                 /* the table blocks' gtab (one allocation) */
+    fz_fast *fast;               /* [rules, numbered across the blocks] */
     int masked;                  /* some simple rule outside a table block (use[] is not all 0) */
     unsigned long long *zmask;   /* [nin][nw]: per input the OR of use over its terms with membership 0 */
     int no_grid;                 /* 1: the exact centroid never takes the grid (tests compare the two) */
