@@ -444,7 +444,7 @@ static int table_blocks(fz_engine *e)
 
 /* Forget fz_engine_process's memos (fz_var): after anything that changes
  * what an input or a set of degrees maps to (terms, rules, masks, modes). */
-static void memo_clear(fz_engine *e)
+void fz_engine_memo_clear(fz_engine *e)
 {
     for (int i = 0; i < e->nin; i++)
         e->in[i].memo = e->in[i].zok = e->in[i].cell = 0;
@@ -574,7 +574,7 @@ int fz_engine_finish(fz_engine *e)
         for (int r = 0; r < e->blocks[b].nrules; r++, g++) {
             const fz_rule *ru = &e->blocks[b].rules[r];
             fz_fast *f = &e->fast[g];
-            if (!ru->simple || e->blocks[b].table || ru->ncons != 1 || ru->cons[0].nhedge ||
+            if (e->no_fast || !ru->simple || e->blocks[b].table || ru->ncons != 1 || ru->cons[0].nhedge ||
                 ru->nante > 2 * FZ_FAST_MAXP - 1)
                 continue;
             for (int a = 0; a < ru->nante; a = a ? a + 2 : 1)
@@ -583,7 +583,7 @@ int fz_engine_finish(fz_engine *e)
             f->ov = &e->out[ru->cons[0].var];
             f->ru = ru;
         }
-    memo_clear(e);
+    fz_engine_memo_clear(e);
     return 0;
 }
 
@@ -681,7 +681,7 @@ void fz_engine_output_range(const fz_engine *e, int j, double *min, double *max)
 void fz_engine_set_centroid(fz_engine *e, fz_centroid mode)
 {
     e->centroid = mode;
-    memo_clear(e);
+    fz_engine_memo_clear(e);
 }
 
 static fz_result fail(fz_engine *e, fz_result r, const char *msg)
@@ -697,7 +697,7 @@ fz_result fz_engine_set_resolution(fz_engine *e, int j, int n)
     for (int k = 0; k < e->nout; k++)
         if (j < 0 || j == k)
             e->out[k].resolution = n;
-    memo_clear(e);
+    fz_engine_memo_clear(e);
     return FZ_OK;
 }
 
@@ -707,7 +707,7 @@ void fz_engine_reset(fz_engine *e)
 {
     for (int j = 0; j < e->nout; j++)
         e->out[j].previous = NAN;
-    memo_clear(e);
+    fz_engine_memo_clear(e);
 }
 
 int fz_engine_nfired(const fz_engine *e) { return e->nfired; }
@@ -727,7 +727,7 @@ fz_result fz_engine_set_block_enabled(fz_engine *e, int b, int enabled)
     if (b < 0 || b >= e->nblocks)
         return fail(e, FZ_ERR_INPUT, "fz_engine_set_block_enabled: no such rule block");
     e->blocks[b].enabled = enabled != 0;
-    memo_clear(e);
+    fz_engine_memo_clear(e);
     return FZ_OK;
 }
 
@@ -762,7 +762,7 @@ fz_result fz_engine_set_rule_weight(fz_engine *e, int r, double w)
         return fail(e, FZ_ERR_INPUT, "fz_engine_set_rule_weight: need a valid rule and 0 <= w <= 1");
     ru->weight = w;
     ru->has_weight = 1;
-    memo_clear(e);
+    fz_engine_memo_clear(e);
     return FZ_OK;
 }
 
@@ -980,7 +980,7 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p)
     for (int i = 0; i < e->nin; i++)
         for (int k = 0; k < e->in[i].nterms; k++)
             term_support(&e->in[i].terms[k]);
-    memo_clear(e);
+    fz_engine_memo_clear(e);
     return FZ_OK;
 }
 

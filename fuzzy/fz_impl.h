@@ -183,6 +183,7 @@ struct fz_engine {
     unsigned long long *zmask;   /* [nin][nw]: per input the OR of use over its terms with membership 0 */
     int no_grid;                 /* 1: the exact centroid never takes the grid (tests compare the two) */
     int no_table;                /* 1 (then fz_engine_finish again): no table blocks (tests compare the two) */
+    int no_fast;                 /* 1 (then fz_engine_finish again): no compiled rules (tests compare the two) */
 };
 
 /* engine.c */
@@ -192,6 +193,8 @@ extern const char *const fz_hedge_name[6];
 /* vertex order and shape of one term: "" if fine, else what is wrong */
 const char *fz_term_check(const fz_term *t);
 int fz_engine_finish(fz_engine *e);   /* allocate buffers, 0 or -1 (nomem) */
+/* forget fz_engine_process's memos (fz_var; fz_engine_reset does too) */
+void fz_engine_memo_clear(fz_engine *e);
 void fz_engine_destroy_parts(fz_engine *e);
 char *fz_strdup(const char *s);
 

@@ -23,7 +23,7 @@
 #include <string.h>
 
 #include "fuzzy.h"
-#include "fz_impl.h" /* 21: the general centroid walk (no_grid) */
+#include "fz_impl.h" /* 21: the general centroid walk (no_grid); 22, 23: no_table, no_fast, the memos */
 
 #include "check.h"
 #define NEAR(a, b, tol, what) CHECK(fabs((a) - (b)) <= (tol), "%s: got %.15g, want %.15g", what, (a), (b))
@@ -647,6 +647,76 @@ int main(void)
                same && nf_same ? "identical" : "DIFFER");
         fz_engine_free(t);
         fz_engine_free(w);
+    }
+    /* 23. fz_engine_process's memos (same input: same memberships; the same
+     * terms 0: the same rule masks; inside a cell of the supports only its
+     * terms evaluated; the same degrees: the same centroid) and the compiled
+     * rules (fz_fast), against the same controller with its memos cleared
+     * before every inference and no compiled rules (no_fast): the thesis
+     * controller with min and with product conjunction, 20 000 inferences of
+     * inputs that walk slowly (each held exactly for some steps, stepping
+     * onto vertices and support ends, 2e-6 around them, and out of range):
+     * the same outputs bit for bit and the same number of rules fired */
+    for (int conj = 0; conj < 2; conj++) {
+        const char *fll = fz_thesis_fll();
+        char *txt = malloc(strlen(fll) * 2 + 1), *q = txt;
+        for (const char *p = fll; *p;) {
+            if (conj && !strncmp(p, "conjunction: Minimum", 20)) {
+                q += sprintf(q, "conjunction: AlgebraicProduct");
+                p += 20;
+            } else {
+                *q++ = *p++;
+            }
+        }
+        *q = 0;
+        fz_engine *m = fz_engine_parse(txt, "case23");
+        fz_engine *w = fz_engine_parse(txt, "case23");
+        CHECK(fz_engine_status(m) == FZ_OK && fz_engine_status(w) == FZ_OK, "23 parse: %s", fz_engine_error(m));
+        w->no_fast = 1;
+        CHECK(fz_engine_finish(w) == 0, "23 finish");
+        int nin = fz_engine_ninputs(m), same = 1, nf_same = 1, hits = 0;
+        double in[8] = {0};
+        unsigned long long sd = 23 + (unsigned long long)conj;
+        for (int k = 0; k < 20000; k++) {
+            for (int i = 0; i < nin; i++) {
+                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
+                double u = (double)(sd >> 11) / 9007199254740992.0, lo, hi;
+                fz_engine_input_range(m, i, &lo, &hi);
+                const fz_var *v = &m->in[i];
+                if (u < 0.4) {
+                    /* held exactly */
+                } else if (u < 0.5) {
+                    /* onto a vertex or a support end, or just beside one */
+                    const fz_term *t = &v->terms[(int)(u * 1000) % v->nterms];
+                    double c[6] = {t->p[0], t->p[1], t->p[2], t->s0, t->s1, t->p[(int)(u * 77) % t->np]};
+                    double x = c[(int)(u * 10000) % 6];
+                    in[i] = isfinite(x) ? x + ((int)(u * 3e5) % 3 - 1) * 2e-6 * ((int)(u * 7e5) % 2) : lo;
+                } else if (u < 0.52) {
+                    in[i] = lo - 1.0; /* out of range (lock-range clips) */
+                } else {
+                    in[i] += (u - 0.76) * 0.02 * (hi - lo); /* a small step */
+                }
+            }
+            double o1[2], o2[2];
+            fz_engine_process(m, in, o1);
+            fz_engine_memo_clear(w);
+            fz_engine_process(w, in, o2);
+            for (int j = 0; j < 2; j++)
+                if (memcmp(&o1[j], &o2[j], sizeof(double)))
+                    same = 0;
+            if (fz_engine_nfired(m) != fz_engine_nfired(w))
+                nf_same = 0;
+            for (int i = 0; i < nin; i++)
+                hits += m->in[i].cell;
+        }
+        CHECK(same && nf_same, "23 conj %d: memos and compiled rules differ (outputs %d, nfired %d)", conj, same,
+              nf_same);
+        CHECK(hits > 0, "23 the cells were used");
+        printf("23 memos and compiled rules vs none, conjunction %s: %s\n", conj ? "product" : "min",
+               same && nf_same ? "identical" : "DIFFER");
+        fz_engine_free(m);
+        fz_engine_free(w);
+        free(txt);
     }
     fz_engine_free(NULL);
     printf("%s (%d failures)\n", failures ? "FAILED" : "passed", failures);
