@@ -549,6 +549,12 @@ typedef struct track_ctl {
     double next_replan;  /* s */
     int nreplan, nreplan_fail;
     int first;
+    /* per-period constants computed once (the same values: the same bits) */
+    double gf, gf_Tc, gf_gt; /* exp(-Tc / gain_time) at Tc = gf_Tc, gain_time = gf_gt (0, 0: none yet) */
+    double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
+    long df_n;
+    double pg, pg_k1;        /* pow(1 - k1, n) at n = pg_n, k1 = pg_k1 */
+    long pg_n;
 } track_ctl;
 
 /* Re-plan the rest of the move from the sensed and observed state: the
@@ -649,7 +655,12 @@ static void gain_update(track_ctl *c, int i, double a, double u, double Tc)
     const tune_fly_opts *o = c->o;
     if (!(o->gain_time > 0.0))
         return;
-    double f = exp(-Tc / o->gain_time);
+    if (!(Tc == c->gf_Tc && o->gain_time == c->gf_gt)) {
+        c->gf = exp(-Tc / o->gain_time);
+        c->gf_Tc = Tc;
+        c->gf_gt = o->gain_time;
+    }
+    double f = c->gf;
     c->S[i][0] = f * c->S[i][0] + a * u;
     c->S[i][1] = f * c->S[i][1] + u * u;
     double umin = 0.02 * c->ref->act.acc[i ? CRANE_L : CRANE_X_T];
@@ -729,7 +740,12 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             int nd = o->camera_delay_max > 0.0 ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1;
             if (nd > TRACK_NDELAY) nd = TRACK_NDELAY;
             if ((long)nd > c->k + 1) nd = (int)c->k + 1;
-            double f = exp(-(double)n * Tc / TRACK_DELAY_MEMORY);
+            if (!(n == c->df_n && Tc == c->df_Tc)) {
+                c->df = exp(-(double)n * Tc / TRACK_DELAY_MEMORY);
+                c->df_n = n;
+                c->df_Tc = Tc;
+            }
+            double f = c->df;
             int jb = 0;
             for (int j = 0; j < nd; j++) {
                 double *bk = c->bank[j];
@@ -745,7 +761,12 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 c->jd = jb;
             nu = s->x_s - track_xs_delayed(c, o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd, Tc, c->eh,
                                            c->edh);
-            double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
+            if (!(n == c->pg_n && c->k1 == c->pg_k1)) {
+                c->pg = pow(1.0 - c->k1, (double)n);
+                c->pg_n = n;
+                c->pg_k1 = c->k1;
+            }
+            double g1 = 1.0 - c->pg, gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
             for (int j = 0; j < nd && nd > 1; j++) {
                 /* each candidate's observer corrected by its own innovation */
@@ -850,6 +871,7 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     }
     track_ctl c;
     memset(&c, 0, sizeof c);
+    c.df_n = c.pg_n = -1; /* (no cached constants yet) */
     c.ref = ref;
     c.e = e;
     c.o = o;
