@@ -14,7 +14,13 @@
  *     int x y dx = (x1 - x0) (y0 (2 x0 + x1) + y1 (x0 + 2 x1)) / 6,
  * and the centroid is the ratio of the sums. Everything the inference needs
  * is allocated at load (fz_engine_finish); fz_engine_process allocates
- * nothing.
+ * nothing. It remembers, between inferences, what depends only on an input
+ * (its memberships, the rule masks of its terms that are 0, the terms in
+ * support around it) and each output's last centroid with its degrees
+ * (fz_var's memos, cleared whenever the engine changes): a closed loop's
+ * inputs move little from one period to the next. The memos and the
+ * compiled rules (fz_fast) give the results of the plain evaluation bit for
+ * bit (tests/test_fuzzy_engine.c 23).
  */
 #include <math.h>
 #include <stdio.h>
