@@ -14,7 +14,13 @@
  *     int x y dx = (x1 - x0) (y0 (2 x0 + x1) + y1 (x0 + 2 x1)) / 6,
  * and the centroid is the ratio of the sums. Everything the inference needs
  * is allocated at load (fz_engine_finish); fz_engine_process allocates
- * nothing.
+ * nothing. It remembers, between inferences, what depends only on an input
+ * (its memberships, the rule masks of its terms that are 0, the terms in
+ * support around it) and each output's last centroid with its degrees
+ * (fz_var's memos, cleared whenever the engine changes): a closed loop's
+ * inputs move little from one period to the next. The memos and the
+ * compiled rules (fz_fast) give the results of the plain evaluation bit for
+ * bit (tests/test_fuzzy_engine.c 23).
  */
 #include <math.h>
 #include <stdio.h>
@@ -172,12 +178,17 @@ static double term_mu_more(const fz_term *t, double x, int tolerant)
     }
 }
 
-static inline double term_mu_tol(const fz_term *t, double x);
+#if defined(__GNUC__)
+#define FZ_INLINE inline __attribute__((always_inline))
+#else
+#define FZ_INLINE inline
+#endif
+static FZ_INLINE double term_mu_tol(const fz_term *t, double x);
 
 double fz_term_mu(const fz_term *t, double x) { return term_mu_tol(t, x); }
 
 /* fz_term_mu, inlined where the engine evaluates its inputs */
-static inline double term_mu_tol(const fz_term *t, double x)
+static FZ_INLINE double term_mu_tol(const fz_term *t, double x)
 {
     const double *p = t->p, h = t->height;
     if (isnan(x))
@@ -437,6 +448,16 @@ static int table_blocks(fz_engine *e)
     return 0;
 }
 
+/* Forget fz_engine_process's memos (fz_var): after anything that changes
+ * what an input or a set of degrees maps to (terms, rules, masks, modes). */
+void fz_engine_memo_clear(fz_engine *e)
+{
+    for (int i = 0; i < e->nin; i++)
+        e->in[i].memo = e->in[i].zok = e->in[i].cell = 0;
+    for (int j = 0; j < e->nout; j++)
+        e->out[j].cmemo = 0;
+}
+
 int fz_engine_finish(fz_engine *e)
 {
     int maxb = 2;
@@ -454,10 +475,11 @@ int fz_engine_finish(fz_engine *e)
         /* deg, then the centroid grid (grid_build): ng <= 4 nterms + 2 points,
          * at most nterms entries an interval */
         size_t nt = (size_t)v->nterms, ngm = v->nterms <= FZ_GRID_MAXT ? 4 * nt + 2 : 0, ne = ngm * nt;
-        v->deg = rtg_calloc(nt + 1 + ngm + 2 * ne + (ngm + 1 + ne + 1) / 2 + 1 + nt, sizeof(double));
+        v->deg = rtg_calloc(nt + 1 + nt + ngm + 2 * ne + (ngm + 1 + ne + 1) / 2 + 1 + nt, sizeof(double));
         if (!v->deg)
             return -1;
-        v->gx = v->deg + nt + 1;
+        v->cdeg = v->deg + nt + 1;
+        v->gx = v->cdeg + nt;
         v->gy0 = v->gx + ngm;
         v->gy1 = v->gy0 + ne;
         v->goff = (int *)(void *)(v->gy1 + ne);
@@ -501,20 +523,22 @@ int fz_engine_finish(fz_engine *e)
     int nw = (nrules + 63) / 64;
     if (nw < 1)
         nw = 1;
-    size_t nmask = (size_t)nw * ((size_t)nterms_in + 1);
+    size_t nmask = (size_t)nw * ((size_t)nterms_in + 1 + (size_t)e->nin);
     rtg_free(e->stack);
     e->stack = rtg_malloc((size_t)maxn * sizeof(double) + nmask * sizeof(unsigned long long) +
-                          ((size_t)maxt + (size_t)nterms_in + 2 * (size_t)e->nin + 1) * sizeof(int));
+                          ((size_t)maxt + 2 * (size_t)nterms_in + 2 * (size_t)e->nin + 1) * sizeof(int));
     if (!e->stack)
         return -1;
     e->stack_cap = maxn;
     e->nw = nw;
     e->use = (unsigned long long *)(void *)(e->stack + maxn);
     e->live = e->use + (size_t)nw * nterms_in;
-    e->act = (int *)(void *)(e->live + nw);
+    e->zmask = e->live + nw;
+    e->act = (int *)(void *)(e->zmask + (size_t)nw * e->nin);
     e->nzk = e->act + maxt;
     e->nzoff = e->nzk + nterms_in;
     e->nnz = e->nzoff + e->nin;
+    e->sup = e->nnz + e->nin;
     for (int i = 0, off = 0; i < e->nin; off += e->in[i].nterms, i++)
         e->nzoff[i] = off;
     if (table_blocks(e))
@@ -546,6 +570,26 @@ int fz_engine_finish(fz_engine *e)
                 e->use[(size_t)(off + nd->prop.term) * nw + g / 64] |= bit;
             }
         }
+    /* the compiled simple rules (fz_fast) */
+    rtg_free(e->fast);
+    e->fast = rtg_calloc((size_t)(nrules > 0 ? nrules : 1), sizeof(fz_fast));
+    if (!e->fast)
+        return -1;
+    g = 0;
+    for (int b = 0; b < e->nblocks; b++)
+        for (int r = 0; r < e->blocks[b].nrules; r++, g++) {
+            const fz_rule *ru = &e->blocks[b].rules[r];
+            fz_fast *f = &e->fast[g];
+            if (e->no_fast || !ru->simple || e->blocks[b].table || ru->ncons != 1 || ru->cons[0].nhedge ||
+                ru->nante > 2 * FZ_FAST_MAXP - 1)
+                continue;
+            for (int a = 0; a < ru->nante; a = a ? a + 2 : 1)
+                f->mu[f->n++] = &e->in[ru->ante[a].prop.var].mu_in[ru->ante[a].prop.term];
+            f->term = ru->cons[0].term;
+            f->ov = &e->out[ru->cons[0].var];
+            f->ru = ru;
+        }
+    fz_engine_memo_clear(e);
     return 0;
 }
 
@@ -589,6 +633,7 @@ void fz_engine_destroy_parts(fz_engine *e)
     rtg_free(e->yb);
     rtg_free(e->stack);
     rtg_free(e->tables);
+    rtg_free(e->fast);
     rtg_free(e->source);
 }
 
@@ -639,7 +684,11 @@ void fz_engine_output_range(const fz_engine *e, int j, double *min, double *max)
     *max = e->out[j].max;
 }
 
-void fz_engine_set_centroid(fz_engine *e, fz_centroid mode) { e->centroid = mode; }
+void fz_engine_set_centroid(fz_engine *e, fz_centroid mode)
+{
+    e->centroid = mode;
+    fz_engine_memo_clear(e);
+}
 
 static fz_result fail(fz_engine *e, fz_result r, const char *msg)
 {
@@ -654,6 +703,7 @@ fz_result fz_engine_set_resolution(fz_engine *e, int j, int n)
     for (int k = 0; k < e->nout; k++)
         if (j < 0 || j == k)
             e->out[k].resolution = n;
+    fz_engine_memo_clear(e);
     return FZ_OK;
 }
 
@@ -663,6 +713,7 @@ void fz_engine_reset(fz_engine *e)
 {
     for (int j = 0; j < e->nout; j++)
         e->out[j].previous = NAN;
+    fz_engine_memo_clear(e);
 }
 
 int fz_engine_nfired(const fz_engine *e) { return e->nfired; }
@@ -682,6 +733,7 @@ fz_result fz_engine_set_block_enabled(fz_engine *e, int b, int enabled)
     if (b < 0 || b >= e->nblocks)
         return fail(e, FZ_ERR_INPUT, "fz_engine_set_block_enabled: no such rule block");
     e->blocks[b].enabled = enabled != 0;
+    fz_engine_memo_clear(e);
     return FZ_OK;
 }
 
@@ -716,6 +768,7 @@ fz_result fz_engine_set_rule_weight(fz_engine *e, int r, double w)
         return fail(e, FZ_ERR_INPUT, "fz_engine_set_rule_weight: need a valid rule and 0 <= w <= 1");
     ru->weight = w;
     ru->has_weight = 1;
+    fz_engine_memo_clear(e);
     return FZ_OK;
 }
 
@@ -933,6 +986,7 @@ fz_result fz_engine_set_params(fz_engine *e, const double *p)
     for (int i = 0; i < e->nin; i++)
         for (int k = 0; k < e->in[i].nterms; k++)
             term_support(&e->in[i].terms[k]);
+    fz_engine_memo_clear(e);
     return FZ_OK;
 }
 
@@ -1277,6 +1331,26 @@ static double centroid_adaptive(const fz_var *v, fz_op impl, const double *xs, i
 
 /* Area and moment of the upper envelope of m lines y_k(t) = ya[k] + (yb[k] -
  * ya[k]) t over t in [0, 1] mapped onto [x0, x0 + w], added to *A, *M. */
+/* envelope of two lines (a0 -> b0, a1 -> b1): one above the other, or they cross once inside */
+static inline void envelope2(double a0, double a1, double b0, double b1, double x0, double w, double *A, double *M)
+{
+    double da = a0 - a1, db = b0 - b1;
+    if (da >= 0.0 && db >= 0.0) {
+        add_piece(x0, a0, x0 + w, b0, A, M);
+    } else if (da <= 0.0 && db <= 0.0) {
+        add_piece(x0, a1, x0 + w, b1, A, M);
+    } else {
+        double tc = da / (da - db), xc = x0 + w * tc, yc = a0 + (b0 - a0) * tc;
+        if (da > 0.0) {
+            add_piece(x0, a0, xc, yc, A, M);
+            add_piece(xc, yc, x0 + w, b1, A, M);
+        } else {
+            add_piece(x0, a1, xc, yc, A, M);
+            add_piece(xc, yc, x0 + w, b0, A, M);
+        }
+    }
+}
+
 static void envelope(const double *ya, const double *yb, int m, double x0, double w, double *A, double *M)
 {
     if (m == 1) {
@@ -1284,18 +1358,7 @@ static void envelope(const double *ya, const double *yb, int m, double x0, doubl
         return;
     }
     if (m == 2) {
-        /* two lines: one above the other, or they cross once inside */
-        double da = ya[0] - ya[1], db = yb[0] - yb[1];
-        if (da >= 0.0 && db >= 0.0) {
-            add_piece(x0, ya[0], x0 + w, yb[0], A, M);
-        } else if (da <= 0.0 && db <= 0.0) {
-            add_piece(x0, ya[1], x0 + w, yb[1], A, M);
-        } else {
-            double tc = da / (da - db), xc = x0 + w * tc, yc = ya[0] + (yb[0] - ya[0]) * tc;
-            int first = da > 0.0 ? 0 : 1;
-            add_piece(x0, ya[first], xc, yc, A, M);
-            add_piece(xc, yc, x0 + w, yb[1 - first], A, M);
-        }
+        envelope2(ya[0], ya[1], yb[0], yb[1], x0, w, A, M);
         return;
     }
     double t = 0.0;
@@ -1375,12 +1438,38 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
             }
             continue;
         }
+        if (m == 2 && clip) {
+            /* two clipped lines (the common case): envelope's pieces inline */
+            if (nt == 2 && ts[0] > ts[1]) {
+                double tt = ts[0];
+                ts[0] = ts[1];
+                ts[1] = tt;
+            }
+            const double sl0 = y1[0] - y0[0], sl1 = y1[1] - y0[1];
+            double ta = 0.0;
+            for (int p = 0; p <= nt; p++) {
+                double tb = p < nt ? ts[p] : 1.0;
+                if (!(tb > ta))
+                    continue;
+                double va0 = y0[0] + sl0 * ta, vb0 = y0[0] + sl0 * tb;
+                double va1 = y0[1] + sl1 * ta, vb1 = y0[1] + sl1 * tb;
+                envelope2(va0 < d[0] ? va0 : d[0], va1 < d[1] ? va1 : d[1], vb0 < d[0] ? vb0 : d[0],
+                          vb1 < d[1] ? vb1 : d[1], x0 + w * ta, w * (tb - ta), &A, &M);
+                ta = tb;
+            }
+            continue;
+        }
         if (!clip) {
             for (int k = 0; k < m; k++) {
                 ya[k] = y0[k] * d[k];
                 yb[k] = y1[k] * d[k];
             }
-            envelope(ya, yb, m, x0, w, &A, &M);
+            {
+                double a = A, mm = M; /* (A and M stay in registers) */
+                envelope(ya, yb, m, x0, w, &a, &mm);
+                A = a;
+                M = mm;
+            }
             continue;
         }
         /* pieces [0, t_1, ..., 1] of the interval */
@@ -1395,7 +1484,12 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
                 ya[k] = va < d[k] ? va : d[k];
                 yb[k] = vb < d[k] ? vb : d[k];
             }
-            envelope(ya, yb, m, x0 + w * ta, w * (tb - ta), &A, &M);
+            {
+                double a = A, mm = M; /* (A and M stay in registers) */
+                envelope(ya, yb, m, x0 + w * ta, w * (tb - ta), &a, &mm);
+                A = a;
+                M = mm;
+            }
             ta = tb;
         }
     }
@@ -1527,6 +1621,19 @@ static double rule_degree(fz_engine *e, const fz_block *bl, const fz_rule *ru)
 #undef PROP_MU
 }
 
+/* a[0..n) and b[0..n) the same bit for bit (memcmp, inline) */
+static inline int same_bits(const double *a, const double *b, int n)
+{
+    for (int i = 0; i < n; i++) {
+        unsigned long long ua, ub;
+        memcpy(&ua, &a[i], sizeof ua);
+        memcpy(&ub, &b[i], sizeof ub);
+        if (ua != ub)
+            return 0;
+    }
+    return 1;
+}
+
 fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
 {
     int bad = 0;
@@ -1545,27 +1652,84 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             bad = 1;
         if (v->lock_range)
             x = x < v->min ? v->min : x > v->max ? v->max : x;
-        int *nz = e->nzk + off, n = 0;
-        const int list = e->tables != NULL, masked = e->masked; /* table blocks' lists, other blocks' masks */
-        for (int k = 0; k < v->nterms; k++) {
-            const fz_term *t = &v->terms[k];
-            double mu = !v->enabled || x < t->s0 || x > t->s1 ? 0.0 : term_mu_tol(t, x);
-            v->mu_in[k] = mu;
-            if (mu == 0.0) {
-                if (masked) {
-                    const unsigned long long *u = e->use + (size_t)(off + k) * nw;
-                    live[0] |= u[0]; /* (nw >= 1; two words cover 128 rules) */
-                    if (nw > 1) {
-                        live[1] |= u[1];
-                        for (int w = 2; w < nw; w++)
-                            live[w] |= u[w];
-                    }
+        const int masked = e->masked; /* table blocks' lists, other blocks' masks */
+        unsigned long long *zm = e->zmask + (size_t)i * nw;
+        if (!v->memo || !same_bits(&x, &v->x_memo, 1)) {
+            /* the memberships (the same input bit for bit: the memo's) */
+            int *nz = e->nzk + off, n = 0, *sp = e->sup + off;
+            const int list = e->tables != NULL;
+            unsigned long long pat = 0;
+            if (v->cell && x > v->c_lo && x < v->c_hi) {
+                /* in the memo's cell: only its terms in support change (the others stay 0) */
+                pat = v->c_pat;
+                for (int q = 0; q < v->nsup; q++) {
+                    const int k = sp[q];
+                    double mu = term_mu_tol(&v->terms[k], x);
+                    v->mu_in[k] = mu;
+                    if (mu == 0.0)
+                        pat |= 1ull << k;
+                    else if (list)
+                        nz[n++] = k;
                 }
-            } else if (list) {
-                nz[n++] = k;
+            } else {
+                double lo = -INFINITY, hi = INFINITY;
+                int ns = 0, ok = v->enabled && v->nterms <= 64 && !isnan(x);
+                unsigned long long outside = 0;
+                for (int k = 0; k < v->nterms; k++) {
+                    const fz_term *t = &v->terms[k];
+                    const int in_sup = v->enabled && !(x < t->s0 || x > t->s1);
+                    double mu = in_sup ? term_mu_tol(t, x) : 0.0;
+                    v->mu_in[k] = mu;
+                    if (mu == 0.0)
+                        pat |= k < 64 ? 1ull << k : 0;
+                    else if (list)
+                        nz[n++] = k;
+                    if (in_sup)
+                        sp[ns++] = k;
+                    else
+                        outside |= k < 64 ? 1ull << k : 0;
+                    /* the cell: the nearest support ends on either side */
+                    if (t->s0 < x)
+                        lo = t->s0 > lo ? t->s0 : lo;
+                    else if (t->s0 > x)
+                        hi = t->s0 < hi ? t->s0 : hi;
+                    else
+                        ok = 0;
+                    if (t->s1 < x)
+                        lo = t->s1 > lo ? t->s1 : lo;
+                    else if (t->s1 > x)
+                        hi = t->s1 < hi ? t->s1 : hi;
+                    else
+                        ok = 0;
+                }
+                v->cell = ok;
+                v->nsup = ns;
+                v->c_lo = lo;
+                v->c_hi = hi;
+                v->c_pat = outside;
             }
+            e->nnz[i] = n;
+            if (masked && !(v->zok && pat == v->zpat)) {
+                /* the OR of the masks of the terms that are 0 (another set than the memo's) */
+                for (int w = 0; w < nw; w++)
+                    zm[w] = 0;
+                for (int k = 0; k < v->nterms; k++)
+                    if (v->mu_in[k] == 0.0) {
+                        const unsigned long long *u = e->use + (size_t)(off + k) * nw;
+                        for (int w = 0; w < nw; w++)
+                            zm[w] |= u[w];
+                    }
+                v->zpat = pat;
+                v->zok = v->nterms <= 64;
+            }
+            v->x_memo = x;
+            v->memo = !isnan(x);
         }
-        e->nnz[i] = n;
+        if (masked) {
+            live[0] |= zm[0]; /* (nw >= 1; two words cover 128 rules) */
+            for (int w = 1; w < nw; w++)
+                live[w] |= zm[w];
+        }
     }
     for (int w = 0; w < nw; w++)
         live[w] = ~live[w];
@@ -1617,7 +1781,7 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             continue;
         }
         /* the block's live rules in order: the set bits of live in [g0, g0 + nrules) */
-        const int g1 = g0 + bl->nrules;
+        const int g1 = g0 + bl->nrules, prod = bl->conj == FZ_OP_PRODUCT;
         for (int w = g0 / 64; w * 64 < g1; w++) {
             unsigned long long bits = live[w];
             if (w == g0 / 64 && g0 % 64)
@@ -1627,6 +1791,26 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
                 bits &= bits - 1;
                 if (g >= g1)
                     break;
+                const fz_fast *f = &e->fast[g];
+                if (f->n) {
+                    /* the compiled rule: the same operations in the same order as below */
+                    double d = *f->mu[0];
+                    for (int a = 1; a < f->n; a++) {
+                        const double m = *f->mu[a];
+                        d = prod ? d * m : (d < m ? d : m);
+                    }
+                    d *= f->ru->weight;
+                    if (!(d >= FZ_MACHEPS))
+                        continue;
+                    e->nfired++;
+                    fz_var *v = f->ov;
+                    if (!v->enabled)
+                        continue;
+                    v->fired = 1;
+                    if (d > v->deg[f->term])
+                        v->deg[f->term] = d;
+                    continue;
+                }
                 const fz_rule *ru = &bl->rules[g - g0];
                 double d;
                 if (ru->simple) {
@@ -1665,9 +1849,18 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
         fz_var *v = &e->out[j];
         double y;
         if (v->fired) {
-            /* one implication per engine (checked at load) */
-            y = e->centroid == FZ_CENTROID_DISCRETE ? centroid_discrete(v, impl)
-                                                     : centroid_exact(e, v, impl);
+            /* one implication per engine (checked at load); the same degrees
+             * bit for bit as the memo's: its centroid */
+            const int key = 2 * (int)e->centroid + (e->no_grid != 0);
+            if (v->cmemo && v->ckey == key && same_bits(v->deg, v->cdeg, v->nterms)) {
+                y = v->cval;
+            } else {
+                y = e->centroid == FZ_CENTROID_DISCRETE ? centroid_discrete(v, impl) : centroid_exact(e, v, impl);
+                memcpy(v->cdeg, v->deg, (size_t)v->nterms * sizeof(double));
+                v->cval = y;
+                v->ckey = key;
+                v->cmemo = 1;
+            }
         } else if (v->lock_previous && !isnan(v->previous)) {
             y = v->previous;
         } else {

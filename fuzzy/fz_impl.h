@@ -68,6 +68,24 @@ typedef struct fz_var {
     double *gx, *gy0, *gy1;
     int *goff, *gk;
     int *gfirst, *glast; /* [nterms]: the first and last interval where term k is not 0 (none: ng, -1) */
+    /* fz_engine_process's memos (engine.c memo_clear: at load and whenever
+     * the engine changes). Inputs: memo = 1 when mu_in, the engine's list of
+     * terms not 0 and its zmask row were computed for the (clipped) input
+     * x_memo; zok = 1 when that row is the OR of the rule masks of exactly
+     * the terms in zpat (bit k: term k has membership 0; nterms <= 64).
+     * Outputs: cmemo = 1 when cval is the centroid of the degrees cdeg
+     * [nterms] (in deg's allocation) computed the way ckey says. */
+    int memo, zok, cmemo, ckey;
+    double x_memo, cval;
+    unsigned long long zpat;
+    double *cdeg;
+    /* inputs: the cell of x_memo (cell = 1): on (c_lo, c_hi) no term's
+     * support (s0, s1) begins or ends, so the terms in support are the same
+     * nsup, listed in the engine's sup from its nzoff (in order); the others
+     * are 0 (their bits: c_pat) */
+    int cell, nsup;
+    double c_lo, c_hi;
+    unsigned long long c_pat;
 } fz_var;
 #define FZ_GRID_MAXT 32
 
@@ -115,6 +133,19 @@ typedef struct fz_block {
     int *gtab;
 } fz_block;
 
+/* A simple rule outside a table block compiled for fz_engine_process
+ * (fz_engine_finish): its n <= FZ_FAST_MAXP memberships in the antecedent's
+ * order (pointers into the inputs' mu_in), its one consequent without
+ * hedges (out[ov].deg[term]); n = 0: the rule is evaluated as written. */
+#define FZ_FAST_MAXP 4
+typedef struct fz_fast {
+    const double *mu[FZ_FAST_MAXP];
+    int n;
+    int term;
+    fz_var *ov;
+    const fz_rule *ru; /* (its weight) */
+} fz_fast;
+
 struct fz_engine {
     char *name;
     char *source;     /* the name it was read under (file path), for messages */
@@ -145,10 +176,14 @@ struct fz_engine {
     int *act;                    /* [max output terms] scratch: active output terms */
     int *nzk;                    /* [sum of input terms] scratch: each input's terms not 0, from nzoff[i] */
     int *nzoff, *nnz;            /* [nin] */
+    int *sup;                    /* [sum of input terms]: each input's terms in support at x_memo, from nzoff[i] */
     int *tables;                 /* the table blocks' gtab (one allocation) */
+    fz_fast *fast;               /* [rules, numbered across the blocks] */
     int masked;                  /* some simple rule outside a table block (use[] is not all 0) */
+    unsigned long long *zmask;   /* [nin][nw]: per input the OR of use over its terms with membership 0 */
     int no_grid;                 /* 1: the exact centroid never takes the grid (tests compare the two) */
     int no_table;                /* 1 (then fz_engine_finish again): no table blocks (tests compare the two) */
+    int no_fast;                 /* 1 (then fz_engine_finish again): no compiled rules (tests compare the two) */
 };
 
 /* engine.c */
@@ -158,6 +193,8 @@ extern const char *const fz_hedge_name[6];
 /* vertex order and shape of one term: "" if fine, else what is wrong */
 const char *fz_term_check(const fz_term *t);
 int fz_engine_finish(fz_engine *e);   /* allocate buffers, 0 or -1 (nomem) */
+/* forget fz_engine_process's memos (fz_var; fz_engine_reset does too) */
+void fz_engine_memo_clear(fz_engine *e);
 void fz_engine_destroy_parts(fz_engine *e);
 char *fz_strdup(const char *s);
 
