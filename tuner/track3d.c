@@ -66,8 +66,10 @@
  *   exactly: the nominal flights do not change). With a lag tau taken, the
  *   drive is commanded the plan's acceleration at t + tau (its gain from
  *   the same fit); the observers keep the plan's acceleration at t.
- * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan;
- *   plan margins (the reference is the time-optimal plan).
+ * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan.
+ * Plan margins: the reference is planned at plan_margin (trolley),
+ *   plan_margin_hoist and plan_margin_gantry of the limits
+ *   (tune_ref_plan_margin3), T_opt at the true limits.
  */
 #include <math.h>
 #include <stdio.h>
