@@ -1823,6 +1823,19 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     } else {
         add_int(nlp, "limited_memory_max_history", 6);
     }
+    if (p->nst > 0 && !plan_is_3d(&p->s)) {
+        /* planar moves over stacks: the symmetric rank-one update instead of BFGS: the
+         * active clearance rows' relief (stack_edge d^2) and the smooth range
+         * rows at the hoist's top give the Lagrangian strong curvature of
+         * either sign in a few directions; BFGS (kept positive definite)
+         * took full steps (alpha = 1) that gained 1e-4 of T each for
+         * hundreds of iterations at mu = 1e-11 with inf_du ~ 1e-2 (no
+         * restoration, no regularisation), SR1 follows it (cases/yard/
+         * bench_stacks.py 1000: 69 of 69 optimal against 64, the iterations
+         * 29102 -> 15153, CPU -30 %; 3D moves keep BFGS: plan_block3d.ini
+         * took 704 iterations with SR1 against 557) */
+        add_str(nlp, "limited_memory_update_type", "sr1");
+    }
     add_str(nlp, "nlp_scaling_method", "none");
     add_num(nlp, "tol", p->s.tol);
     add_num(nlp, "constr_viol_tol", p->s.constr_tol);
