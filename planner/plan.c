@@ -28,7 +28,15 @@
  *            gap between container rows 2.85 m apart, is 3.4 m, so landing
  *            beside a stack of two tiers needs a steeper edge: the yard case
  *            uses 100),
- *            from the integrator's intermediate samples and their sensitivities
+ *            from the integrator's intermediate samples and their sensitivities;
+ *            planar moves measure d beyond kap |v_x| dt_s instead (kap =
+ *            EDGE_STEPS = 1, v_x the spreader's speed along X, dt_s = tau /
+ *            samples the time between samples): the sample just after (or
+ *            before) the instant the footprint leaves (or reaches) the stack
+ *            lies within about one step of the edge and keeps the full
+ *            clearance, so the NLP cuts the corner between two samples less
+ *            (with d from the edge the dense re-flight dipped 2-7 cm below
+ *            the margin on half of the yard's stack moves, each dip a re-solve)
  *   jerk     |u_k - u_{k-1}| <= J tau, and |u_0|, |u_{N-1}| <= J tau / 2 (the
  *            drive rests at both ends): the staircase samples, at the segment
  *            midpoints, a profile ramping at most at J
@@ -79,6 +87,7 @@
 #define VEL_MARGIN 1e-7     /* relative margin on velocity bounds in the NLP */
 #define INF_BOUND 1e19
 #define CLEAR_TOL 1e-3      /* the dense re-flight keeps stack_margin to 1 mm */
+#define EDGE_STEPS 1.0      /* planar: the stack rows' relief starts this many sample steps beyond the edge */
 
 /* Ipopt's MUMPS is not thread safe: every call into Ipopt holds this lock;
  * the evaluation callbacks release it while they integrate. */
@@ -577,11 +586,13 @@ static void walk(walker *w)
             for (int j = 1; j <= p->nsamp; j++) {
                 const double *xj = vals ? xs + (size_t)(j - 1) * CRANE_NX : NULL;
                 const double *Sj = vals ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
-                double ps[3] = {0, 0, 0}, dps[3 * CRANE_NX];
+                double ps[3] = {0, 0, 0}, vs[3] = {0, 0, 0}, dps[3 * CRANE_NX], dvs[3 * CRANE_NX];
                 if (vals) {
-                    crane_spreader(&p->s.params, xj, ps, NULL, NULL);
-                    crane_spreader_jac(&p->s.params, xj, dps, NULL);
+                    crane_spreader(&p->s.params, xj, ps, vs, NULL);
+                    crane_spreader_jac(&p->s.params, xj, dps, dvs);
                 }
+                /* planar: the relief starts EDGE_STEPS sample steps beyond the edge */
+                const double kap = plan_is_3d(&p->s) ? 0.0 : EDGE_STEPS, dts = tau / p->nsamp;
                 for (int st = 0; st < p->nst; st++) {
                     const plan_stack *sk = &p->st[st];
                     double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
@@ -603,11 +614,29 @@ static void walk(walker *w)
                         e = ps[1] - yhi;
                         de = 1;
                     }
-                    double gx[CRANE_NX] = {0};
+                    /* planar (kap > 0): the relief from d - kap |v_x| dts, the
+                     * distance outside less what the spreader covers in kap
+                     * sample steps at its speed v_x (smoothed at 1 mm/s), so
+                     * that the sample next to where the footprint crosses the
+                     * edge asks the full clearance (see the head comment) */
+                    double gx[CRANE_NX] = {0}, dl = 0, ddl[CRANE_NX] = {0}, dlT = 0;
+                    if (vals && kap > 0 && d > 0) {
+                        double va = sqrt(vs[0] * vs[0] + 1e-6);
+                        dl = kap * dts * va;
+                        if (d > dl) {
+                            for (int i = 0; i < CRANE_NX; i++)
+                                ddl[i] = kap * dts * vs[0] / va * dvs[i];
+                            dlT = kap * va / p->nsamp;
+                            d -= dl;
+                        } else {
+                            d = 0;
+                        }
+                    }
                     if (vals)
                         for (int i = 0; i < CRANE_NX; i++)
-                            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * p->s.stack_edge * (d * dd * dps[i] + e * de * dps[CRANE_NX + i]);
-                    put(w, 0, vals ? dot16(gx, Sj, ctau) * sT / N : 0);
+                            gx[i] = dps[2 * CRANE_NX + i] +
+                                    2.0 * p->s.stack_edge * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
+                    put(w, 0, vals ? (dot16(gx, Sj, ctau) - 2.0 * p->s.stack_edge * d * dlT) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
                         put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
                     if (k >= 1)
