@@ -101,6 +101,20 @@ add_test(NAME plan_yard_stack_y00736 COMMAND test_plan stack ${YARD} sim.dt_out=
          move.cable_start=4.91 move.cable_end=14.91 "plan.stacks=4.48 6.92 10.36")
 add_test(NAME plan_yard_stack_y00863 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=0 move.d0=8.55
          move.cable_start=6.49 move.cable_end=17.5 "plan.stacks=1.63 4.07 7.77; 4.48 6.92 5.18")
+# the five stack moves of gen_yard.py 1000 that hit the iteration limit in
+# every attempt at the commit before Ipopt's SR1 update over stacks and the
+# relief one sample step beyond the edge (plan.c): optimal, verified as above
+add_test(NAME plan_yard_stack_y00199 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=14.25 move.d0=-14.25
+         move.cable_start=4.38 move.cable_end=12.32
+         "plan.stacks=1.63 4.07 12.95; 4.48 6.92 10.36; 7.33 9.77 10.36; 10.18 12.62 2.59")
+add_test(NAME plan_yard_stack_y00294 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=14.25 move.d0=-11.4
+         move.cable_start=5.76 move.cable_end=17.5 "plan.stacks=4.48 6.92 12.95; 7.33 9.77 7.77; 10.18 12.62 2.59")
+add_test(NAME plan_yard_stack_y00684 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=14.25 move.d0=-11.4
+         move.cable_start=4.09 move.cable_end=12.32 "plan.stacks=4.48 6.92 5.18; 7.33 9.77 12.95; 10.18 12.62 2.59")
+add_test(NAME plan_yard_stack_y00830 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=17.1 move.d0=-8.55
+         move.cable_start=4.78 move.cable_end=9.73 "plan.stacks=10.18 12.62 12.95; 13.03 15.47 5.18")
+add_test(NAME plan_yard_stack_y00905 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=8.55 move.d0=-8.55
+         move.cable_start=4.61 move.cable_end=12.32 "plan.stacks=1.63 4.07 12.95; 4.48 6.92 12.95")
 add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
