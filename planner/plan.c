@@ -1859,8 +1859,8 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
          * either sign in a few directions; BFGS (kept positive definite)
          * took full steps (alpha = 1) that gained 1e-4 of T each for
          * hundreds of iterations at mu = 1e-11 with inf_du ~ 1e-2 (no
-         * restoration, no regularisation), SR1 follows it (cases/yard/
-         * bench_stacks.py 1000: 69 of 69 optimal against 64, the iterations
+         * restoration, no regularisation), SR1 follows it (the 69 stack
+         * moves of gen_yard.py 1000, rtg batch: 69 of 69 optimal against 64, the iterations
          * 29102 -> 15153, CPU -30 %; 3D moves keep BFGS: plan_block3d.ini
          * took 704 iterations with SR1 against 557) */
         add_str(nlp, "limited_memory_update_type", "sr1");
