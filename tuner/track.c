@@ -124,6 +124,9 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->touchdown_margin = 0.05;
     o->replan = 0.0;
     o->replan_stop = 2.0;
+    o->replan_deficit = 0.0;
+    o->replan_margin = 0.95;
+    o->replan_gap = 3.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -547,6 +550,8 @@ typedef struct track_ctl {
     double t0;           /* cur's time 0 in the flight's time, s */
     double b_plan;       /* the disturbance (m/s^2) cur was planned with */
     double next_replan;  /* s */
+    double lost;         /* trolley speed the saturation has cost since the last re-plan, m/s */
+    double next_deficit; /* no re-plan on the deficit before this time, s */
     int nreplan, nreplan_fail;
     int first;
 } track_ctl;
@@ -555,13 +560,16 @@ typedef struct track_ctl {
  * trolley and hoist from the encoders (the cable as measured), the swing
  * and its rate from the observer, the observed steady force (wind) in the
  * model, the acceleration limits scaled by the drives' estimated gains
- * where these are below 1 (what the drives can really give). A failed
- * re-plan keeps the reference flown so far. */
-static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr)
+ * where these are below 1 (what the drives can really give), the
+ * trolley's by margin too (replan_margin: authority left to the feedback;
+ * 1 for the periodic re-plan). A failed re-plan keeps the reference flown
+ * so far. */
+static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin)
 {
     const tune_ref *base = c->ref;
     plan_spec sp = base->spec;
     sp.limits = base->act;
+    sp.limits.acc[CRANE_X_T] *= margin;
     for (int i = 0; i < 2; i++) {
         int q = i ? CRANE_L : CRANE_X_T;
         if (c->gn[i] < 1.0)
@@ -621,6 +629,8 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->last = NULL;
     c->t0 = c->b_plan = 0.0;
     c->next_replan = c->o->replan;
+    c->lost = 0.0;
+    c->next_deficit = 0.0;
     c->nreplan = c->nreplan_fail = 0;
     c->first = 1;
     fz_engine_reset(c->e);
@@ -670,7 +680,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         if (t - c->t0 < rf->T - o->replan_stop) {
             double rr0, vrr0;
             tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
-            replan(c, s, rr0, vrr0);
+            replan(c, s, rr0, vrr0, 1.0);
         }
     }
     const tune_ref *ref = c->cur ? c->cur : c->ref;
@@ -816,7 +826,19 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     }
     /* the flight core saturates the same way; the observer needs the result */
     double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};
+    double uT = u[CRANE_X_T];
     fz_saturate(&ref->act, vel, Tc, u);
+    if (o->replan_deficit > 0.0) {
+        /* the speed the trolley's saturation cost this period (in the drive's real acceleration),
+         * summed since the last re-plan: the plan at the limits leaves the feedback no authority,
+         * so the rest of the move is re-planned from the state reached, below the limit */
+        c->lost += Tc * fabs(uT - u[CRANE_X_T]) * c->gn[0];
+        if (c->lost > o->replan_deficit && t >= c->next_deficit && tr < ref->T - o->replan_stop) {
+            replan(c, s, rr, vrr, o->replan_margin); /* (ref may be freed: not used below) */
+            c->lost = 0.0;
+            c->next_deficit = t + o->replan_gap;
+        }
+    }
     c->vT0 = s->v_T;
     c->vl0 = s->v_l;
     c->l0 = s->l;

@@ -235,6 +235,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "touchdown_margin", o->fly.touchdown_margin, &o->fly.touchdown_margin) ||
         crane_case_get_double(c, "tune", "replan", o->fly.replan, &o->fly.replan) ||
         crane_case_get_double(c, "tune", "replan_stop", o->fly.replan_stop, &o->fly.replan_stop) ||
+        crane_case_get_double(c, "tune", "replan_deficit", o->fly.replan_deficit, &o->fly.replan_deficit) ||
+        crane_case_get_double(c, "tune", "replan_margin", o->fly.replan_margin, &o->fly.replan_margin) ||
+        crane_case_get_double(c, "tune", "replan_gap", o->fly.replan_gap, &o->fly.replan_gap) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -292,6 +295,15 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_stop >= 0.0 && o->fly.replan_stop <= 1e3))
         return crane_case_fail(c, "tune", "replan_stop", "must be in [0, 1000] s, got %g", o->fly.replan_stop),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_deficit >= 0.0 && o->fly.replan_deficit <= 100.0))
+        return crane_case_fail(c, "tune", "replan_deficit", "must be 0 (never) or in (0, 100] m/s, got %g",
+                               o->fly.replan_deficit), TUNE_ERR_INPUT;
+    if (!(o->fly.replan_margin >= 0.5 && o->fly.replan_margin <= 1.0))
+        return crane_case_fail(c, "tune", "replan_margin", "must be in [0.5, 1], got %g", o->fly.replan_margin),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_gap >= 0.0 && o->fly.replan_gap <= 1e3))
+        return crane_case_fail(c, "tune", "replan_gap", "must be in [0, 1000] s, got %g", o->fly.replan_gap),
                TUNE_ERR_INPUT;
     if (!(o->fly.damp_cancel >= 0.0 && o->fly.damp_cancel <= 2.0))
         return crane_case_fail(c, "tune", "damp_cancel", "must be in [0, 2], got %g", o->fly.damp_cancel),

@@ -128,6 +128,12 @@ typedef struct tune_fly_opts {
                                 short), m (0.05) */
     double replan;         /* re-plan the rest of the move from the observed state every replan s (0: never) */
     double replan_stop;    /* no re-plan within replan_stop s of the reference's end (2) */
+    double replan_deficit; /* re-plan the rest of the move when the trolley's saturation has cost this
+                              much speed (the command clipped at the limit, integrated) since the last
+                              re-plan, m/s (0: never, the default) */
+    double replan_margin;  /* such a re-plan is made at this fraction of the trolley's acceleration
+                              limit, leaving the feedback authority for the rest (0.95) */
+    double replan_gap;     /* at least this long between two such re-plans, s (3) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
@@ -351,7 +357,7 @@ void tune_opts_default(tune_opts *o);
  * local_maxeval, w_dev, w_eps, w_time, plan_margin (1), plan_margin_hoist
  * (1), the loop's obs_bandwidth, obs_disturbance, gain_time, damp_adapt,
  * damp_cancel, camera_delay_max, camera_delay_ratio, camera_delay, touchdown_speed,
- * touchdown_margin, replan, replan_stop
+ * touchdown_margin, replan, replan_stop, replan_deficit, replan_margin, replan_gap
  * (tune_fly_opts); and
  * the [fuzzy] section and [sim] rtol, atol through fz_fly_opts_from_case).
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
