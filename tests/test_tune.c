@@ -30,6 +30,12 @@
  *                                         delay searched (camera_delay_max 0.15 s), |eps| within
  *                                         the measured 7.0 mm + 5%, the deviation a quarter of
  *                                         the unmodelled delay's, and the nominal flight unchanged
+ *                                      T10 the re-plan on the trolley's saturation deficit (replan_deficit
+ *                                         0.03 m/s): a 10% weak trolley at 12 m (trolley-limited) lands
+ *                                         within 25 mm, 1.05 T_opt, 0.2 m/s (shipped and untuned controller);
+ *                                         the untuned one misses without it and lands within 1 mm with it,
+ *                                         T_land / T_opt <= 1 + (measured 0.0260 + 5%); nominal D0 2..16 m
+ *                                         the same bits with it on
  * Exit 0 pass, 1 fail, 2 usage.
  */
 #include <math.h>
@@ -504,6 +510,37 @@ static int t_loop(const char *case_path, const char *fll)
         if (fly_one(&st, &search, 12.0, e, &nom, &r))
             CHECK(r.T_land == rn.T_land && r.eps_m == rn.eps_m && r.max_track_dev_m == rn.max_track_dev_m,
                   "the search changed the nominal flight: eps %.17g / %.17g", r.eps_m, rn.eps_m);
+    }
+    /* T10: a trolley 10% weak on the trolley-limited 12 m move: the plan at the true limits leaves the
+     * feedback no authority; the re-plan on the saturation's deficit (replan_deficit) from the state
+     * reached, at replan_margin of the limit, lands it; the nominal flights are the same bits */
+    fz_plant tw = nom;
+    snprintf(tw.name, sizeof tw.name, "trolley_weak");
+    tw.trolley_gain = 0.9;
+    tune_fly_opts rp = fo;
+    rp.replan_deficit = 0.03;
+    for (int k = 0; k < 2; k++) {
+        fz_engine *ek = k ? et : e;
+        printf("T10 trolley 10%% weak, D0 12 m, re-plan on a %.3g m/s deficit at %.3g of the limit (%s)\n",
+               rp.replan_deficit, rp.replan_margin, k ? fll : "untuned controller");
+        if (fly_one(&st, &fo, 12.0, ek, &tw, &r0) && fly_one(&st, &rp, 12.0, ek, &tw, &r)) {
+            printf("  off: eps %+.2f mm, T_land / T_opt %.4f; on: eps %+.2f mm, T_land / T_opt %.4f\n",
+                   1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m, r.T_land / r.T_opt);
+            /* the family figures with it on (any controller; the shipped one is re-tuned) */
+            CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                  "re-plan on: eps %.2f mm, T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
+                  r.v_land_m_s);
+            /* the untuned controller (fixed by the code): a miss without (measured 131.9 mm), within 1 mm
+             * with (measured 0.03 mm), at most 1.0260 (measured) + 5% of the re-plans' lateness */
+            if (!k)
+                CHECK(fabs(r0.eps_m) > 0.025 && fabs(r.eps_m) <= 1e-3 && r.T_land / r.T_opt <= 1.0 + 1.05 * 0.0260,
+                      "untuned: eps off %.2f mm (> 25 expected), on %.3f mm (<= 1), T_land / T_opt %.4f (<= %.4f)",
+                      1e3 * r0.eps_m, 1e3 * r.eps_m, r.T_land / r.T_opt, 1.0 + 1.05 * 0.0260);
+        }
+        for (int i = 0; i < 4; i++)
+            if (fly_one(&st, &fo, d0s[i], ek, &nom, &r0) && fly_one(&st, &rp, d0s[i], ek, &nom, &r))
+                CHECK(r.T_land == r0.T_land && r.eps_m == r0.eps_m && r.max_track_dev_m == r0.max_track_dev_m,
+                      "nominal D0 %g: the deficit re-plan acted (eps %.17g / %.17g)", d0s[i], r.eps_m, r0.eps_m);
     }
     fz_engine_free(e);
     fz_engine_free(et);
