@@ -53,7 +53,7 @@
  *   across a swing the gantry's travel holds).
  * Drive gains: track.c's least squares per drive (trolley, hoist, gantry
  *   X, Y, yaw), clamped to [0.7, 1.4].
- * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan;
+ * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan, replan_deficit;
  *   plan margins (the reference is the time-optimal plan). Not in 3D either:
  *   issue 16's touch-down braking curve (touchdown_speed, a 2D default: the
  *   3D hoist channel lowers as the plan and the creep say).
@@ -623,9 +623,10 @@ tune_result tune_fly3d(const tune_ref3 *ref, fz_engine *e, fz_engine *e_gantry, 
         tune_fly_opts_default(&od);
         o = &od;
     }
-    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan > 0.0) {
+    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan > 0.0 ||
+        o->replan_deficit > 0.0) {
         snprintf(err, errlen,
-                 "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max or replan (give 0)");
+                 "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max, replan or replan_deficit (give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;
