@@ -66,7 +66,8 @@
  *   exactly: the nominal flights do not change). With a lag tau taken, the
  *   drive is commanded the plan's acceleration at t + tau (its gain from
  *   the same fit); the observers keep the plan's acceleration at t.
- * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan.
+ * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan,
+ *   replan_deficit.
  * Plan margins: the reference is planned at plan_margin (trolley),
  *   plan_margin_hoist and plan_margin_gantry of the limits
  *   (tune_ref_plan_margin3), T_opt at the true limits.
@@ -400,9 +401,10 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
         tune_fly_opts_default(&od);
         o = &od;
     }
-    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan > 0.0) {
+    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan > 0.0 ||
+        o->replan_deficit > 0.0) {
         snprintf(err, errlen,
-                 "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max or replan (give 0)");
+                 "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max, replan or replan_deficit (give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;
