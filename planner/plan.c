@@ -1878,7 +1878,11 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     SetIntermediateCallback(nlp, cb_iter);
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;
+    /* Ipopt's timing clock from the wall clock, not getrusage (a third of
+     * the plan's time, ipopt_clock.c), unless the options read it */
+    plan_ipopt_clock_fast(!strstr(p->s.ipopt, "cpu_time") && !strstr(p->s.ipopt, "timing"));
     enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, p->lam, p->mzl, p->mzu, p);
+    plan_ipopt_clock_fast(0);
     FreeIpoptProblem(nlp);
     pthread_mutex_unlock(&ipopt_lock);
     *ipopt_status = (int)st;
@@ -2329,7 +2333,9 @@ static double phase1(plan *p)
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;
     p->iters = 0;
+    plan_ipopt_clock_fast(1); /* (no [plan] ipopt options here) */
     enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, NULL, p->mzl, p->mzu, p);
+    plan_ipopt_clock_fast(0);
     FreeIpoptProblem(nlp);
     pthread_mutex_unlock(&ipopt_lock);
     p->iters_total += p->iters;

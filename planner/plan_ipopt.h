@@ -15,5 +15,8 @@ char plan_ipopt_type(const char *name);
  * the option's type, range and, for a string option, one of its settings.
  * 0, or -1 with the reason in err. */
 int plan_ipopt_check(const char *text, char *err, size_t errlen);
+/* Ipopt's CPU clock (getrusage) on this thread from the monotonic wall
+ * clock (on != 0) or from the kernel (0, the default): ipopt_clock.c */
+void plan_ipopt_clock_fast(int on);
 
 #endif
