@@ -1161,6 +1161,55 @@ static int sky_profile(plan *p)
     return 1;
 }
 
+/* the other plan's controls on segment k of this one, in normalised time
+ * (segment averages), by input index */
+static void warm_acc(const plan *p, int k, double acc[CRANE_NU])
+{
+    const int N = p->N;
+    for (int i = 0; i < CRANE_NU; i++)
+        acc[i] = 0.0;
+    for (int j = 0; j < p->warm_N; j++) {
+        double o = overlap((double)k / N, (double)(k + 1) / N, (double)j / p->warm_N, (double)(j + 1) / p->warm_N);
+        for (int c = 0; c < p->nu; c++)
+            acc[p->cu[c]] += o * p->warm_u[j * CRANE_NU + p->cu[c]];
+    }
+    for (int i = 0; i < CRANE_NU; i++)
+        acc[i] *= N;
+}
+
+/* Warm start from a neighbouring move: the factor on each motored axis's
+ * acceleration profile (by input index) that makes it travel this move's
+ * distance in T0. A motored coordinate is a double integrator, so from
+ * rest a profile that ends at rest still ends at rest scaled, and lands
+ * exactly; the swing it excites scales with it to first order (the end
+ * swing stays near zero). 1 where the axis does not start at rest, the
+ * profile does not end at rest, either distance is zero, or the factor is
+ * outside [0.5, 2] (then the neighbour is not near). */
+static void warm_scale(const plan *p, double T0, double f[CRANE_NU])
+{
+    const plan_spec *s = &p->s;
+    const int N = p->N;
+    double tau = T0 / N, disp[CRANE_NU] = {0, 0, 0, 0, 0}, vend[CRANE_NU] = {0, 0, 0, 0, 0};
+    for (int k = 0; k < N; k++) {
+        double acc[CRANE_NU];
+        warm_acc(p, k, acc);
+        for (int c = 0; c < p->nu; c++) {
+            int q = p->cu[c];
+            disp[q] += acc[q] * tau * tau * (N - k - 0.5);
+            vend[q] += acc[q] * tau;
+        }
+    }
+    for (int i = 0; i < CRANE_NU; i++)
+        f[i] = 1.0;
+    for (int c = 0; c < p->nu; c++) {
+        int q = p->cu[c];
+        double D = plan_end_of(s, q) - s->x0[q], k = D / disp[q];
+        if (s->x0[CRANE_RATE(q)] == 0.0 && fabs(vend[q]) <= 1e-6 * s->limits.vel[q] && D != 0.0 && k >= 0.5 &&
+            k <= 2.0)
+            f[q] = k;
+    }
+}
+
 static void guess_controls(plan *p, double *z)
 {
     const plan_spec *s = &p->s;
@@ -1195,22 +1244,20 @@ static void guess_controls(plan *p, double *z)
         T0 = (p->guess_high ? 1.4 : 1.15) * p->T_rigid + 1.0;
     }
     z[0] = T0 / p->sT;
-    double tau = T0 / N;
+    double tau = T0 / N, wf[CRANE_NU] = {1, 1, 1, 1, 1};
+    if (p->warm)
+        warm_scale(p, T0, wf);
     for (int k = 0; k < N; k++) {
         double t0 = k * tau, t1 = t0 + tau, uT, uL;
         double ug[CRANE_NU] = {0, 0, 0, 0, 0}; /* 3D: the gantry axes, as the trolley */
         if (p->warm) {
-            /* controls of the other plan in normalised time (segment averages) */
-            double acc[CRANE_NU] = {0, 0, 0, 0, 0};
-            for (int j = 0; j < p->warm_N; j++) {
-                double o = overlap((double)k / N, (double)(k + 1) / N, (double)j / p->warm_N, (double)(j + 1) / p->warm_N);
-                for (int c = 0; c < p->nu; c++)
-                    acc[p->cu[c]] += o * p->warm_u[j * CRANE_NU + p->cu[c]];
-            }
-            uT = acc[CRANE_X_T] * N;
-            uL = acc[CRANE_L] * N;
+            /* controls of the other plan in normalised time, scaled to this move's distances */
+            double acc[CRANE_NU];
+            warm_acc(p, k, acc);
+            uT = acc[CRANE_X_T] * wf[CRANE_X_T];
+            uL = acc[CRANE_L] * wf[CRANE_L];
             for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
-                ug[g] = acc[g] * N;
+                ug[g] = acc[g] * wf[g];
         } else if (sky) {
             uT = trap_int(dx, aT, p->sky_ts, p->sky_tx, t0, t1) / tau;
             uL = (trap_int(p->sky_lu - l0, aL, 0, p->sky_tu, t0, t1) +
