@@ -245,6 +245,13 @@ const char *crane_sim_error(const crane_sim *s);
  * fails with CRANE_ERR_INPUT otherwise. Sensitivities may be requested only
  * for active states; rows of frozen states are zero. */
 crane_result crane_sim_set_active(crane_sim *s, int nq, const int *coords);
+/* Adams with fixed-point (functional) iteration instead of Newton's (on != 0;
+ * default off), for integrations without sensitivities: no Jacobian and no
+ * linear solve, cheaper on the nonstiff swing at tight tolerances (the
+ * planner's re-flight at rtol 1e-11: the ch. 7 move's 25.5e6 -> 19.9e6
+ * instructions, the 3D move of cases/plan_3d.ini 78e6 -> 46e6), at the same
+ * tolerances. Rebuilds the integrator (as crane_sim_set_active). */
+crane_result crane_sim_set_fixed_point(crane_sim *s, int on);
 /* CVODES steps allowed per call (between two outputs or samples; 200000) */
 crane_result crane_sim_set_max_steps(crane_sim *s, long n);
 /* counters since creation */

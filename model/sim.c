@@ -36,6 +36,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "case_impl.h"
@@ -50,6 +51,8 @@ struct crane_sim {
     N_Vector y;
     SUNMatrix A;
     SUNLinearSolver LS;
+    SUNNonlinearSolver NLS; /* fixed-point iteration (crane_sim_set_fixed_point), or NULL: CVODES's Newton */
+    int fixed_point;
     N_Vector *yS;      /* sensitivity vectors, ns_alloc of them */
     int ns_alloc;      /* CVodeSensInit done with this many (0: none) */
     int sens_active;
@@ -220,8 +223,10 @@ static int sim_build(crane_sim *s)
     s->sens_active = 0;
     if (s->cv) CVodeFree(&s->cv);
     if (s->LS) SUNLinSolFree(s->LS);
+    if (s->NLS) SUNNonlinSolFree(s->NLS);
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
+    s->NLS = NULL;
     s->LS = NULL;
     s->A = NULL;
     s->y = NULL;
@@ -243,6 +248,10 @@ static int sim_build(crane_sim *s)
     if (CVodeSetLinearSolver(s->cv, s->LS, s->A)) return 1;
     if (CVodeSetJacFn(s->cv, cv_jac)) return 1;
     if (CVodeSetMaxNumSteps(s->cv, s->max_steps)) return 1;
+    if (s->fixed_point) {
+        s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx);
+        if (!s->NLS || CVodeSetNonlinearSolver(s->cv, s->NLS)) return 1;
+    }
     return 0;
 }
 
@@ -298,12 +307,23 @@ crane_result crane_sim_set_active(crane_sim *s, int nq, const int *coords)
     return CRANE_OK;
 }
 
+crane_result crane_sim_set_fixed_point(crane_sim *s, int on)
+{
+    s->fixed_point = on != 0;
+    if (sim_build(s)) {
+        sim_error(s, "out of memory rebuilding the integrator");
+        return CRANE_ERR_NOMEM;
+    }
+    return CRANE_OK;
+}
+
 void crane_sim_free(crane_sim *s)
 {
     if (!s) return;
     if (s->yS) N_VDestroyVectorArray(s->yS, s->ns_alloc);
     if (s->cv) CVodeFree(&s->cv);
     if (s->LS) SUNLinSolFree(s->LS);
+    if (s->NLS) SUNNonlinSolFree(s->NLS);
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
     if (s->ctx) SUNContext_Free(&s->ctx);
