@@ -2,7 +2,8 @@
  *
  *   rtg_plan_bench [CASE] [REPEATS] [BATCH]   (CASE default: cases/ch7.ini, 7 repeats, 100 moves)
  *
- * For each NLP method ([plan] integrator = rk4, the default, and cvodes with
+ * For each NLP method ([plan] integrator = rk4, the default, rk4 as before
+ * the warm-start work (plan_spec.before_warm), and cvodes with
  * tol = 1e-4 and retries = 0: the method before issue 13) in the same run: the median wall time of the
  * D0 = 10 m chapter-7 move planned cold and warm-started from the D0 = 9.5 m
  * plan, its iterations, the share of the time integrating inside the NLP and
@@ -137,15 +138,16 @@ int main(int argc, char **argv)
         return 2;
     }
     crane_case_free(c);
-    static const char *name[2] = {"rk4 (new)", "cvodes (old)"};
-    static const int meth[2] = {PLAN_INTEGRATOR_RK4, PLAN_INTEGRATOR_CVODES};
+    static const char *name[3] = {"rk4 (new)", "rk4 (before)", "cvodes (old)"};
+    static const int meth[3] = {PLAN_INTEGRATOR_RK4, PLAN_INTEGRATOR_RK4, PLAN_INTEGRATOR_CVODES};
     printf("planner benchmark, %s, N = %d segments, D0 = 10 m (T_rigid = %.4f s), medians over %d runs\n", path,
            s.segments, plan_rigid_time(&s), reps);
     printf("  %-13s %9s %5s %6s %6s %9s %5s %6s %6s %12s\n", "method", "cold [s]", "iter", "nlp%", "ver%",
            "warm [s]", "iter", "nlp%", "ver%", "T [s]");
-    for (int m = 0; m < 2; m++) {
+    for (int m = 0; m < 3; m++) {
         plan_spec s10 = s, s95 = s;
         s10.integrator = s95.integrator = meth[m];
+        s10.before_warm = s95.before_warm = m > 0; /* (plan.h) */
         if (meth[m] == PLAN_INTEGRATOR_CVODES) /* the method before issue 13: tol 1e-4, no retries */
             s10.tol = s95.tol = 1e-4, s10.retries = s95.retries = 0;
         plan_spec_set_move(&s10, s.target, 10.0, s.x0[CRANE_L], s.l1);
@@ -156,15 +158,19 @@ int main(int argc, char **argv)
         printf("  %-13s %9.4f %5d %6.0f %6.0f %9.4f %5d %6.0f %6.0f %12.6f\n", name[m], o.cold, o.itc, 100 * o.sim_c,
                100 * o.ver_c, o.warm, o.itw, 100 * o.sim_w, 100 * o.ver_w, o.T);
     }
-    printf("  (nlp%%: integrating inside the NLP; ver%%: the CVODES re-flight at check_rtol = %g)\n", s.check_rtol);
+    printf("  (nlp%%: integrating inside the NLP; ver%%: the CVODES re-flight at check_rtol = %g; rk4 (before):\n"
+           "  before the warm-start work, plan_spec.before_warm: the neighbour's profile not scaled to the move,\n"
+           "  the re-flight with Newton's iteration, MUMPS's automatic ordering, Ipopt's getrusage clock)\n",
+           s.check_rtol);
     printf("  T across D0, cold plans:\n  %6s %12s %12s %10s %6s %6s\n", "D0", "T rk4", "T cvodes", "rel diff", "it", "it");
     for (int d = 2; d <= 18; d++) {
         double T[2];
         int it[2];
         for (int m = 0; m < 2; m++) {
             plan_spec sd = s;
-            sd.integrator = meth[m];
-            if (meth[m] == PLAN_INTEGRATOR_CVODES)
+            sd.integrator = meth[2 * m]; /* rk4 (new), cvodes (old) */
+            sd.before_warm = m;
+            if (sd.integrator == PLAN_INTEGRATOR_CVODES)
                 sd.tol = 1e-4, sd.retries = 0;
             plan_spec_set_move(&sd, s.target, d, s.x0[CRANE_L], s.l1);
             plan *p = plan_create(&sd);

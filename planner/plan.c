@@ -258,7 +258,9 @@ plan *plan_create(const plan_spec *spec)
         }
     p->sim = crane_sim_create(&s->params, s->rtol, s->atol);
     p->chk = crane_sim_create(&s->params, s->check_rtol, s->check_atol);
-    if (!p->sim || !p->chk) {
+    /* the re-flight without Newton's iteration: a fifth of its work on the
+     * ch. 7 move, two fifths in 3D, at check_rtol (crane_sim_set_fixed_point) */
+    if (!p->sim || !p->chk || (!s->before_warm && crane_sim_set_fixed_point(p->chk, 1) != CRANE_OK)) {
         fail(p, PLAN_ERR_NOMEM, "plan: cannot create the integrator");
         return p;
     }
@@ -1245,7 +1247,7 @@ static void guess_controls(plan *p, double *z)
     }
     z[0] = T0 / p->sT;
     double tau = T0 / N, wf[CRANE_NU] = {1, 1, 1, 1, 1};
-    if (p->warm)
+    if (p->warm && !s->before_warm)
         warm_scale(p, T0, wf);
     for (int k = 0; k < N; k++) {
         double t0 = k * tau, t1 = t0 + tau, uT, uL;
@@ -1874,7 +1876,7 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
          * stacks: there the different rounding takes the solve down
          * another path (cases/plan_stack.ini 154 -> 174 iterations, T
          * 25.961 -> 25.713 s; plan_laden.ini 558 -> 549, 27.573 -> 27.447 s) */
-        if (p->nst == 0)
+        if (p->nst == 0 && !p->s.before_warm)
             add_int(nlp, "mumps_pivot_order", 6);
     } else {
         add_int(nlp, "limited_memory_max_history", 6);
@@ -1936,7 +1938,7 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     double obj = 0;
     /* Ipopt's timing clock from the wall clock, not getrusage (a third of
      * the plan's time, ipopt_clock.c), unless the options read it */
-    plan_ipopt_clock_fast(!strstr(p->s.ipopt, "cpu_time") && !strstr(p->s.ipopt, "timing"));
+    plan_ipopt_clock_fast(!strstr(p->s.ipopt, "cpu_time") && !strstr(p->s.ipopt, "timing") && !p->s.before_warm);
     enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, p->lam, p->mzl, p->mzu, p);
     plan_ipopt_clock_fast(0);
     FreeIpoptProblem(nlp);

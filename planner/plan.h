@@ -140,6 +140,10 @@ typedef struct plan_spec {
     int print_level;         /* Ipopt print level (0) */
     int full_state;          /* 1: include r_y, theta_s in the NLP state (3D swing) */
     char ipopt[256];         /* extra Ipopt options "name=value, ..." (expert use) */
+    int before_warm;         /* no case key, for rtg_plan_bench's side by side: 1 plans as before the
+                              * warm-start work of issue 13 (the neighbour's profile not scaled to
+                              * the move, the re-flight with Newton's iteration, MUMPS's automatic
+                              * ordering, Ipopt's getrusage clock); 0 (default) */
     int nstack;
     plan_stack stacks[PLAN_MAX_STACKS];
 } plan_spec;

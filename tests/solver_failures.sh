@@ -56,6 +56,11 @@ check "Ipopt infeasible" "infeasible: Ipopt: the constraints look infeasible (lo
 # (required_infeasibility_reduction = 0): Ipopt's restoration phase fails
 check "Ipopt restoration failure" "restoration phase failed" "the last iterate (T = " "try: another [plan] segments" -- \
     "$rtg" plan "$cases/ch7.ini" --set "plan.ipopt=start_with_resto=yes, required_infeasibility_reduction=0.0"
+# Ipopt's CPU-time limit still stops the solve (the planner's fast timing
+# clock, planner/ipopt_clock.c, is off when the options name it, and Ipopt
+# reads getrusage from the kernel)
+check "Ipopt CPU time limit" "CPU time limit exceeded" "try: raise max_cpu_time" -- \
+    "$rtg" plan "$cases/ch7.ini" --set plan.retries=0 --set "plan.ipopt=max_cpu_time=1e-6"
 # NLopt: no case reaches an NLopt error, so a fault-injection build hands it
 # an empty box (RTG_FAIL_SOLVER=nlopt), which NLopt itself rejects
 probe=$(RTG_COUNT_ALLOC=1 "$rtg" simulate "$cases/ch7.ini" --set sim.t_end=0.1 --out "$tmp/probe" 2>&1 >/dev/null)

@@ -338,9 +338,43 @@ static int test_warm(const char *path, int nset, const char **sets)
     CHECK(r == PLAN_OPTIMAL, "warm start failed: %s", plan_error(warm));
     double rel = fabs(plan_get_T(warm) - plan_get_T(cold)) / plan_get_T(cold);
     CHECK(rel < 1e-4, "warm T %.9g differs from cold T %.9g", plan_get_T(warm), plan_get_T(cold));
+    /* the neighbour's profile scaled to this move's distances (issue 13)
+     * against the neighbour's profile as it is (before_warm): the scaled
+     * start lands, so it takes fewer iterations (measured: 1 against 7) */
+    plan_spec bb = b;
+    bb.before_warm = 1;
+    plan *before = plan_create(&bb);
+    CHECK(plan_set_guess(before, pa) == PLAN_OPTIMAL, "set_guess: %s", plan_error(before));
+    r = plan_solve(before);
+    fprintf(stderr, "  warm as before: %s, T = %.6f s, %d iterations\n", plan_result_to_string(r), plan_get_T(before),
+            plan_get_iterations(before));
+    CHECK(r == PLAN_OPTIMAL, "warm start as before failed: %s", plan_error(before));
+    CHECK(plan_get_iterations(warm) < plan_get_iterations(before), "scaled warm start: %d iterations, as before %d",
+          plan_get_iterations(warm), plan_get_iterations(before));
+    plan_free(before);
     plan_free(pa);
     plan_free(cold);
     plan_free(warm);
+    /* hoist-limited moves warm from a neighbour on either side: the same
+     * status and T as cold to 1e-6 (measured within 2e-8) */
+    for (double d = 3.0; d <= 11.0; d += 4.0)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            plan_spec c = s, nbs = s;
+            plan_spec_set_move(&c, s.target, d, s.x0[CRANE_L], s.l1);
+            plan_spec_set_move(&nbs, s.target, d + 0.5 * sg, s.x0[CRANE_L], s.l1);
+            plan *pn = solve(&nbs), *pc = solve(&c), *pw = plan_create(&c);
+            CHECK(plan_set_guess(pw, pn) == PLAN_OPTIMAL, "set_guess: %s", plan_error(pw));
+            plan_result rw = plan_solve(pw);
+            double e = (plan_get_T(pw) - plan_get_T(pc)) / plan_get_T(pc);
+            fprintf(stderr, "  D0 = %g m from %g m: %s, T - T_cold = %.2e relative, %d iterations (cold %d)\n", d,
+                    d + 0.5 * sg, plan_result_to_string(rw), e, plan_get_iterations(pw), plan_get_iterations(pc));
+            CHECK(rw == PLAN_OPTIMAL && plan_status(pc) == PLAN_OPTIMAL, "D0 = %g m warm %s, cold %s", d,
+                  plan_result_to_string(rw), plan_result_to_string(plan_status(pc)));
+            CHECK(fabs(e) < 1e-6, "D0 = %g m: warm T %.9g, cold T %.9g", d, plan_get_T(pw), plan_get_T(pc));
+            plan_free(pn);
+            plan_free(pc);
+            plan_free(pw);
+        }
     return failures ? 1 : 0;
 }
 
