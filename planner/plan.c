@@ -133,6 +133,8 @@ struct plan {
     double *zs, *lam, *mzl, *mzu;
     int have_sol;
     double warm_T;          /* warm start: T and controls from another plan */
+    double warm_Tf;         /* ... that plan's T */
+    int warm_rest;          /* ... both plans start at rest (the coast is lengthened: warm_acc) */
     int warm_N;
     double *warm_u;         /* [warm_N * CRANE_NU] */
     int warm;
@@ -1163,13 +1165,73 @@ static int sky_profile(plan *p)
     return 1;
 }
 
-/* the other plan's controls on segment k of this one, in normalised time
- * (segment averages), by input index */
+/* integral of the other plan's control q over its time [s0, s1] */
+static double warm_int(const plan *p, int q, double s0, double s1)
+{
+    double to = p->warm_Tf / p->warm_N, v = 0.0;
+    if (!(s1 > s0))
+        return 0.0;
+    for (int j = 0; j < p->warm_N; j++)
+        v += overlap(s0, s1, j * to, (j + 1) * to) * p->warm_u[j * CRANE_NU + q];
+    return v;
+}
+
+/* the centre (the other plan's time) of the longest run of its segments
+ * where axis q coasts (|u| <= 1e-3 of its limit), its length in *len; -1 if none */
+static double warm_coast(const plan *p, int q, double *len)
+{
+    double to = p->warm_Tf / p->warm_N, best = 0.0, c = -1.0, lim = 1e-3 * p->s.limits.acc[q];
+    for (int j = 0; j < p->warm_N;) {
+        if (!(fabs(p->warm_u[j * CRANE_NU + q]) <= lim)) {
+            j++;
+            continue;
+        }
+        int j0 = j;
+        while (j < p->warm_N && fabs(p->warm_u[j * CRANE_NU + q]) <= lim)
+            j++;
+        if ((j - j0) * to > best && j0 > 0 && j < p->warm_N) {
+            best = (j - j0) * to;
+            c = 0.5 * (j0 + j) * to;
+        }
+    }
+    *len = best;
+    return c;
+}
+
+/* The other plan's controls on segment k of this one (segment averages,
+ * by input index). From a plan of another duration, both from rest: on
+ * each axis that coasts (a run of segments at zero acceleration inside its
+ * profile) the coast is lengthened, or shortened at its centre, by the
+ * difference of the durations, the acceleration phases kept in time (a
+ * longer trolley move is the same move with a longer coast; the swing the
+ * phases excite and cancel keeps its timing); an axis without a coast, or
+ * with a coast shorter than the cut, is stretched in time, as are all
+ * axes when a plan starts moving (a re-plan in closed loop) or the durations
+ * agree (the neighbour of a hoist-limited move). Trolley-limited moves of
+ * ch7.ini (D0 = 11.5..17 m) warm from 0.5 m away: 15.8 -> 12.4 iterations
+ * (D0 = 2..17 m: 8.0 -> 6.7, T as cold to 1e-5). */
 static void warm_acc(const plan *p, int k, double acc[CRANE_NU])
 {
     const int N = p->N;
     for (int i = 0; i < CRANE_NU; i++)
         acc[i] = 0.0;
+    double T0 = p->warm_T, dT = T0 - p->warm_Tf, t0 = k * T0 / N, t1 = (k + 1) * T0 / N;
+    if (p->warm_rest && !p->s.before_warm && fabs(dT) > 1e-9 * T0) {
+        for (int c = 0; c < p->nu; c++) {
+            int q = p->cu[c];
+            double len, cc = warm_coast(p, q, &len);
+            if (cc >= 0 && (dT > 0 || len >= -dT)) {
+                /* the coast lengthened (dT > 0) or shortened at its centre */
+                double a = dT > 0 ? cc : cc + 0.5 * dT, b = a + (dT > 0 ? dT : 0.0);
+                double v = warm_int(p, q, t0, fmin(t1, a)) + warm_int(p, q, fmax(t0, b) - dT, t1 - dT);
+                acc[q] = v / (t1 - t0);
+                continue;
+            }
+            /* else stretched in time */
+            acc[q] = warm_int(p, q, (double)k / N * p->warm_Tf, (double)(k + 1) / N * p->warm_Tf) / (p->warm_Tf / N);
+        }
+        return;
+    }
     for (int j = 0; j < p->warm_N; j++) {
         double o = overlap((double)k / N, (double)(k + 1) / N, (double)j / p->warm_N, (double)(j + 1) / p->warm_N);
         for (int c = 0; c < p->nu; c++)
@@ -1838,6 +1900,14 @@ plan_result plan_set_guess(plan *p, const plan *from)
             p->warm_m = from->ncon;
         }
     }
+    p->warm_Tf = from->T;
+    p->warm_rest = 1; /* both moves start with every motored axis at rest */
+    for (int c = 0; c < from->nu; c++)
+        if (from->s.x0[CRANE_RATE(from->cu[c])] != 0.0)
+            p->warm_rest = 0;
+    for (int c = 0; c < p->nu; c++)
+        if (p->s.x0[CRANE_RATE(p->cu[c])] != 0.0)
+            p->warm_rest = 0;
     p->warm_T = from->T * (p->T_rigid > 0 && from->T_rigid > 0 ? p->T_rigid / from->T_rigid : 1.0);
     if (!(p->warm_T > 0))
         p->warm_T = from->T;
@@ -2145,7 +2215,8 @@ static plan_result again(plan *p, int rebuild)
     p->warm_n = p->n;
     p->warm_m = p->ncon;
     p->warm_N = p->N;
-    p->warm_T = p->T;
+    p->warm_T = p->warm_Tf = p->T;
+    p->warm_rest = 0;
     p->warm = 1;
     p->iters = 0;
     int ist = 0;
