@@ -248,8 +248,13 @@ plan_result plan_status(const plan *p);
 const char *plan_error(const plan *p);
 const plan_spec *plan_get_spec(const plan *p);
 
-/* Warm start: use the solution of another solved plan (any N; resampled in
- * normalised time) as the initial guess of the next plan_solve. */
+/* Warm start: use the solution of another solved plan (any N) as the
+ * initial guess of the next plan_solve, with its multipliers when the
+ * layouts agree. Its controls are resampled onto this plan's segments (a
+ * coasting axis's coast lengthened or shortened by the difference of the
+ * durations when both moves start at rest, else in normalised time), and
+ * each motored axis's acceleration scaled to this move's distance when it
+ * starts and ends at rest (plan.c: warm_acc, warm_scale). */
 plan_result plan_set_guess(plan *p, const plan *from);
 
 /* Solve. Returns PLAN_OPTIMAL or a failure (message on the handle); a
