@@ -135,6 +135,7 @@ struct plan {
     double warm_T;          /* warm start: T and controls from another plan */
     double warm_Tf;         /* ... that plan's T */
     int warm_rest;          /* ... both plans start at rest (the coast is lengthened: warm_acc) */
+    int warm_self;          /* ... is this plan's own solution (again): taken as it is */
     int warm_N;
     double *warm_u;         /* [warm_N * CRANE_NU] */
     int warm;
@@ -261,8 +262,13 @@ plan *plan_create(const plan_spec *spec)
     p->sim = crane_sim_create(&s->params, s->rtol, s->atol);
     p->chk = crane_sim_create(&s->params, s->check_rtol, s->check_atol);
     /* the re-flight without Newton's iteration: a fifth of its work on the
-     * ch. 7 move, two fifths in 3D, at check_rtol (crane_sim_set_fixed_point) */
-    if (!p->sim || !p->chk || (!s->before_warm && crane_sim_set_fixed_point(p->chk, 1) != CRANE_OK)) {
+     * ch. 7 move, two fifths in 3D, at check_rtol (crane_sim_set_fixed_point).
+     * Not over stacks: the clearance the re-flight measures moves at the
+     * 1e-10 m level, which raises the NLP's margin (attempt) by as much, and
+     * the solve over stacks takes another path (the yard move y00164 of
+     * gen_yard.py 1000: 523 -> 481 iterations, T 26.313 -> 26.584 s) */
+    if (!p->sim || !p->chk ||
+        (!s->before_warm && s->nstack == 0 && crane_sim_set_fixed_point(p->chk, 1) != CRANE_OK)) {
         fail(p, PLAN_ERR_NOMEM, "plan: cannot create the integrator");
         return p;
     }
@@ -1309,7 +1315,7 @@ static void guess_controls(plan *p, double *z)
     }
     z[0] = T0 / p->sT;
     double tau = T0 / N, wf[CRANE_NU] = {1, 1, 1, 1, 1};
-    if (p->warm && !s->before_warm)
+    if (p->warm && !p->warm_self && !s->before_warm)
         warm_scale(p, T0, wf);
     for (int k = 0; k < N; k++) {
         double t0 = k * tau, t1 = t0 + tau, uT, uL;
@@ -1901,6 +1907,7 @@ plan_result plan_set_guess(plan *p, const plan *from)
         }
     }
     p->warm_Tf = from->T;
+    p->warm_self = 0;
     p->warm_rest = 1; /* both moves start with every motored axis at rest */
     for (int c = 0; c < from->nu; c++)
         if (from->s.x0[CRANE_RATE(from->cu[c])] != 0.0)
@@ -2217,6 +2224,7 @@ static plan_result again(plan *p, int rebuild)
     p->warm_N = p->N;
     p->warm_T = p->warm_Tf = p->T;
     p->warm_rest = 0;
+    p->warm_self = 1;
     p->warm = 1;
     p->iters = 0;
     int ist = 0;
