@@ -15,7 +15,8 @@
  * no CPU-time limit or timing output, the only users of the clock) it
  * returns the monotonic wall clock as the user time and zero for everything
  * else; every other call, every other thread, goes to the kernel as before.
- * The plan's numerics do not depend on it (bit for bit). */
+ * The plan's numerics do not depend on it (bit for bit); the "CPU secs"
+ * Ipopt prints at [plan] print_level >= 3 are then wall seconds. */
 #define _DEFAULT_SOURCE
 #include <string.h>
 #include <sys/resource.h>
