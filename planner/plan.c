@@ -1260,6 +1260,7 @@ static void warm_scale(const plan *p, double T0, double f[CRANE_NU])
     const plan_spec *s = &p->s;
     const int N = p->N;
     double tau = T0 / N, disp[CRANE_NU] = {0, 0, 0, 0, 0}, vend[CRANE_NU] = {0, 0, 0, 0, 0};
+    double amax[CRANE_NU] = {0, 0, 0, 0, 0}, vmax[CRANE_NU] = {0, 0, 0, 0, 0};
     for (int k = 0; k < N; k++) {
         double acc[CRANE_NU];
         warm_acc(p, k, acc);
@@ -1267,6 +1268,8 @@ static void warm_scale(const plan *p, double T0, double f[CRANE_NU])
             int q = p->cu[c];
             disp[q] += acc[q] * tau * tau * (N - k - 0.5);
             vend[q] += acc[q] * tau;
+            amax[q] = fmax(amax[q], fabs(acc[q]));
+            vmax[q] = fmax(vmax[q], fabs(vend[q]));
         }
     }
     for (int i = 0; i < CRANE_NU; i++)
@@ -1274,6 +1277,13 @@ static void warm_scale(const plan *p, double T0, double f[CRANE_NU])
     for (int c = 0; c < p->nu; c++) {
         int q = p->cu[c];
         double D = plan_end_of(s, q) - s->x0[q], k = D / disp[q];
+        /* a profile at its acceleration or velocity limit is scaled up only
+         * as far as the limit (the rest is the coast's, warm_acc: scaled
+         * past its limits, the guess stalled warm starts of the yard) */
+        double kmax = fmin(amax[q] > 0 ? s->limits.acc[q] / amax[q] : INFINITY,
+                           vmax[q] > 0 ? s->limits.vel[q] * (1.0 - VEL_MARGIN) / vmax[q] : INFINITY);
+        if (k > kmax)
+            k = fmax(1.0, kmax);
         if (s->x0[CRANE_RATE(q)] == 0.0 && fabs(vend[q]) <= 1e-6 * s->limits.vel[q] && D != 0.0 && k >= 0.5 &&
             k <= 2.0)
             f[q] = k;
