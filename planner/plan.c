@@ -144,6 +144,9 @@ struct plan {
     double *zs, *lam, *mzl, *mzu;
     int have_sol;
     double warm_T;          /* warm start: T and controls from another plan */
+    double warm_Tf;         /* ... that plan's T */
+    int warm_rest;          /* ... both plans start at rest (the coast is lengthened: warm_acc) */
+    int warm_self;          /* ... is this plan's own solution (again): taken as it is */
     int warm_N;
     double *warm_u;         /* [warm_N * CRANE_NU] */
     int warm;
@@ -269,7 +272,14 @@ plan *plan_create(const plan_spec *spec)
         }
     p->sim = crane_sim_create(&s->params, s->rtol, s->atol);
     p->chk = crane_sim_create(&s->params, s->check_rtol, s->check_atol);
-    if (!p->sim || !p->chk) {
+    /* the re-flight without Newton's iteration: a fifth of its work on the
+     * ch. 7 move, two fifths in 3D, at check_rtol (crane_sim_set_fixed_point).
+     * Not over stacks: the clearance the re-flight measures moves at the
+     * 1e-10 m level, which raises the NLP's margin (attempt) by as much, and
+     * the solve over stacks takes another path (the yard move y00164 of
+     * gen_yard.py 1000: 523 -> 481 iterations, T 26.313 -> 26.584 s) */
+    if (!p->sim || !p->chk ||
+        (!s->before_warm && s->nstack == 0 && crane_sim_set_fixed_point(p->chk, 1) != CRANE_OK)) {
         fail(p, PLAN_ERR_NOMEM, "plan: cannot create the integrator");
         return p;
     }
@@ -1192,6 +1202,125 @@ static int sky_profile(plan *p)
     return 1;
 }
 
+/* integral of the other plan's control q over its time [s0, s1] */
+static double warm_int(const plan *p, int q, double s0, double s1)
+{
+    double to = p->warm_Tf / p->warm_N, v = 0.0;
+    if (!(s1 > s0))
+        return 0.0;
+    for (int j = 0; j < p->warm_N; j++)
+        v += overlap(s0, s1, j * to, (j + 1) * to) * p->warm_u[j * CRANE_NU + q];
+    return v;
+}
+
+/* the centre (the other plan's time) of the longest run of its segments
+ * where axis q coasts (|u| <= 1e-3 of its limit), its length in *len; -1 if none */
+static double warm_coast(const plan *p, int q, double *len)
+{
+    double to = p->warm_Tf / p->warm_N, best = 0.0, c = -1.0, lim = 1e-3 * p->s.limits.acc[q];
+    for (int j = 0; j < p->warm_N;) {
+        if (!(fabs(p->warm_u[j * CRANE_NU + q]) <= lim)) {
+            j++;
+            continue;
+        }
+        int j0 = j;
+        while (j < p->warm_N && fabs(p->warm_u[j * CRANE_NU + q]) <= lim)
+            j++;
+        if ((j - j0) * to > best && j0 > 0 && j < p->warm_N) {
+            best = (j - j0) * to;
+            c = 0.5 * (j0 + j) * to;
+        }
+    }
+    *len = best;
+    return c;
+}
+
+/* The other plan's controls on segment k of this one (segment averages,
+ * by input index). From a plan of another duration, both from rest: on
+ * each axis that coasts (a run of segments at zero acceleration inside its
+ * profile) the coast is lengthened, or shortened at its centre, by the
+ * difference of the durations, the acceleration phases kept in time (a
+ * longer trolley move is the same move with a longer coast; the swing the
+ * phases excite and cancel keeps its timing); an axis without a coast, or
+ * with a coast shorter than the cut, is stretched in time, as are all
+ * axes when a plan starts moving (a re-plan in closed loop) or the durations
+ * agree (the neighbour of a hoist-limited move). Trolley-limited moves of
+ * ch7.ini (D0 = 11.5..17 m) warm from 0.5 m away: 15.8 -> 12.4 iterations
+ * (D0 = 2..17 m: 8.0 -> 6.7, T as cold to 1e-5). */
+static void warm_acc(const plan *p, int k, double acc[CRANE_NU])
+{
+    const int N = p->N;
+    for (int i = 0; i < CRANE_NU; i++)
+        acc[i] = 0.0;
+    double T0 = p->warm_T, dT = T0 - p->warm_Tf, t0 = k * T0 / N, t1 = (k + 1) * T0 / N;
+    if (p->warm_rest && !p->s.before_warm && fabs(dT) > 1e-9 * T0) {
+        for (int c = 0; c < p->nu; c++) {
+            int q = p->cu[c];
+            double len, cc = warm_coast(p, q, &len);
+            if (cc >= 0 && (dT > 0 || len >= -dT)) {
+                /* the coast lengthened (dT > 0) or shortened at its centre */
+                double a = dT > 0 ? cc : cc + 0.5 * dT, b = a + (dT > 0 ? dT : 0.0);
+                double v = warm_int(p, q, t0, fmin(t1, a)) + warm_int(p, q, fmax(t0, b) - dT, t1 - dT);
+                acc[q] = v / (t1 - t0);
+                continue;
+            }
+            /* else stretched in time */
+            acc[q] = warm_int(p, q, (double)k / N * p->warm_Tf, (double)(k + 1) / N * p->warm_Tf) / (p->warm_Tf / N);
+        }
+        return;
+    }
+    for (int j = 0; j < p->warm_N; j++) {
+        double o = overlap((double)k / N, (double)(k + 1) / N, (double)j / p->warm_N, (double)(j + 1) / p->warm_N);
+        for (int c = 0; c < p->nu; c++)
+            acc[p->cu[c]] += o * p->warm_u[j * CRANE_NU + p->cu[c]];
+    }
+    for (int i = 0; i < CRANE_NU; i++)
+        acc[i] *= N;
+}
+
+/* Warm start from a neighbouring move: the factor on each motored axis's
+ * acceleration profile (by input index) that makes it travel this move's
+ * distance in T0. A motored coordinate is a double integrator, so from
+ * rest a profile that ends at rest still ends at rest scaled, and lands
+ * exactly; the swing it excites scales with it to first order (the end
+ * swing stays near zero). 1 where the axis does not start at rest, the
+ * profile does not end at rest, either distance is zero, or the factor is
+ * outside [0.5, 2] (then the neighbour is not near). */
+static void warm_scale(const plan *p, double T0, double f[CRANE_NU])
+{
+    const plan_spec *s = &p->s;
+    const int N = p->N;
+    double tau = T0 / N, disp[CRANE_NU] = {0, 0, 0, 0, 0}, vend[CRANE_NU] = {0, 0, 0, 0, 0};
+    double amax[CRANE_NU] = {0, 0, 0, 0, 0}, vmax[CRANE_NU] = {0, 0, 0, 0, 0};
+    for (int k = 0; k < N; k++) {
+        double acc[CRANE_NU];
+        warm_acc(p, k, acc);
+        for (int c = 0; c < p->nu; c++) {
+            int q = p->cu[c];
+            disp[q] += acc[q] * tau * tau * (N - k - 0.5);
+            vend[q] += acc[q] * tau;
+            amax[q] = fmax(amax[q], fabs(acc[q]));
+            vmax[q] = fmax(vmax[q], fabs(vend[q]));
+        }
+    }
+    for (int i = 0; i < CRANE_NU; i++)
+        f[i] = 1.0;
+    for (int c = 0; c < p->nu; c++) {
+        int q = p->cu[c];
+        double D = plan_end_of(s, q) - s->x0[q], k = D / disp[q];
+        /* a profile at its acceleration or velocity limit is scaled up only
+         * as far as the limit (the rest is the coast's, warm_acc: scaled
+         * past its limits, the guess stalled warm starts of the yard) */
+        double kmax = fmin(amax[q] > 0 ? s->limits.acc[q] / amax[q] : INFINITY,
+                           vmax[q] > 0 ? s->limits.vel[q] * (1.0 - VEL_MARGIN) / vmax[q] : INFINITY);
+        if (k > kmax)
+            k = fmax(1.0, kmax);
+        if (s->x0[CRANE_RATE(q)] == 0.0 && fabs(vend[q]) <= 1e-6 * s->limits.vel[q] && D != 0.0 && k >= 0.5 &&
+            k <= 2.0)
+            f[q] = k;
+    }
+}
+
 static void guess_controls(plan *p, double *z)
 {
     const plan_spec *s = &p->s;
@@ -1226,22 +1355,20 @@ static void guess_controls(plan *p, double *z)
         T0 = (p->guess_high ? 1.4 : 1.15) * p->T_rigid + 1.0;
     }
     z[0] = T0 / p->sT;
-    double tau = T0 / N;
+    double tau = T0 / N, wf[CRANE_NU] = {1, 1, 1, 1, 1};
+    if (p->warm && !p->warm_self && !s->before_warm)
+        warm_scale(p, T0, wf);
     for (int k = 0; k < N; k++) {
         double t0 = k * tau, t1 = t0 + tau, uT, uL;
         double ug[CRANE_NU] = {0, 0, 0, 0, 0}; /* 3D: the gantry axes, as the trolley */
         if (p->warm) {
-            /* controls of the other plan in normalised time (segment averages) */
-            double acc[CRANE_NU] = {0, 0, 0, 0, 0};
-            for (int j = 0; j < p->warm_N; j++) {
-                double o = overlap((double)k / N, (double)(k + 1) / N, (double)j / p->warm_N, (double)(j + 1) / p->warm_N);
-                for (int c = 0; c < p->nu; c++)
-                    acc[p->cu[c]] += o * p->warm_u[j * CRANE_NU + p->cu[c]];
-            }
-            uT = acc[CRANE_X_T] * N;
-            uL = acc[CRANE_L] * N;
+            /* controls of the other plan in normalised time, scaled to this move's distances */
+            double acc[CRANE_NU];
+            warm_acc(p, k, acc);
+            uT = acc[CRANE_X_T] * wf[CRANE_X_T];
+            uL = acc[CRANE_L] * wf[CRANE_L];
             for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
-                ug[g] = acc[g] * N;
+                ug[g] = acc[g] * wf[g];
         } else if (sky) {
             uT = trap_int(dx, aT, p->sky_ts, p->sky_tx, t0, t1) / tau;
             uL = (trap_int(p->sky_lu - l0, aL, 0, p->sky_tu, t0, t1) +
@@ -1820,6 +1947,15 @@ plan_result plan_set_guess(plan *p, const plan *from)
             p->warm_m = from->ncon;
         }
     }
+    p->warm_Tf = from->T;
+    p->warm_self = 0;
+    p->warm_rest = 1; /* both moves start with every motored axis at rest */
+    for (int c = 0; c < from->nu; c++)
+        if (from->s.x0[CRANE_RATE(from->cu[c])] != 0.0)
+            p->warm_rest = 0;
+    for (int c = 0; c < p->nu; c++)
+        if (p->s.x0[CRANE_RATE(p->cu[c])] != 0.0)
+            p->warm_rest = 0;
     p->warm_T = from->T * (p->T_rigid > 0 && from->T_rigid > 0 ? p->T_rigid / from->T_rigid : 1.0);
     if (!(p->warm_T > 0))
         p->warm_T = from->T;
@@ -1851,6 +1987,15 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
          * same iterations) */
         add_str(nlp, "limited_memory_aug_solver", "extended");
         add_int(nlp, "limited_memory_max_history", 3);
+        /* MUMPS's fill-reducing ordering: QAMD (6) instead of its automatic
+         * choice (7): less fill in the banded KKT system, the same
+         * iterations and T to 1e-12 at D0 = 2..17 m (callgrind, D0 = 10 m:
+         * cold 428e6 -> 363e6 instructions, warm 79e6 -> 70e6). Not over
+         * stacks: there the different rounding takes the solve down
+         * another path (cases/plan_stack.ini 154 -> 174 iterations, T
+         * 25.961 -> 25.713 s; plan_laden.ini 558 -> 549, 27.573 -> 27.447 s) */
+        if (p->nst == 0 && !p->s.before_warm)
+            add_int(nlp, "mumps_pivot_order", 6);
     } else {
         add_int(nlp, "limited_memory_max_history", 6);
     }
@@ -1923,7 +2068,11 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     SetIntermediateCallback(nlp, cb_iter);
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;
+    /* Ipopt's timing clock from the wall clock, not getrusage (a third of
+     * the plan's time, ipopt_clock.c), unless the options read it */
+    plan_ipopt_clock_fast(!strstr(p->s.ipopt, "cpu_time") && !strstr(p->s.ipopt, "timing") && !p->s.before_warm);
     enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, p->lam, p->mzl, p->mzu, p);
+    plan_ipopt_clock_fast(0);
     FreeIpoptProblem(nlp);
     pthread_mutex_unlock(&ipopt_lock);
     *ipopt_status = (int)st;
@@ -2128,7 +2277,9 @@ static plan_result again(plan *p, int rebuild)
     p->warm_n = p->n;
     p->warm_m = p->ncon;
     p->warm_N = p->N;
-    p->warm_T = p->T;
+    p->warm_T = p->warm_Tf = p->T;
+    p->warm_rest = 0;
+    p->warm_self = 1;
     p->warm = 1;
     p->iters = 0;
     int ist = 0;
@@ -2419,7 +2570,9 @@ static double phase1(plan *p)
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;
     p->iters = 0;
+    plan_ipopt_clock_fast(1); /* (no [plan] ipopt options here) */
     enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, NULL, p->mzl, p->mzu, p);
+    plan_ipopt_clock_fast(0);
     FreeIpoptProblem(nlp);
     pthread_mutex_unlock(&ipopt_lock);
     p->iters_total += p->iters;
