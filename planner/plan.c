@@ -1987,15 +1987,6 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
          * same iterations) */
         add_str(nlp, "limited_memory_aug_solver", "extended");
         add_int(nlp, "limited_memory_max_history", 3);
-        /* MUMPS's fill-reducing ordering: QAMD (6) instead of its automatic
-         * choice (7): less fill in the banded KKT system, the same
-         * iterations and T to 1e-12 at D0 = 2..17 m (callgrind, D0 = 10 m:
-         * cold 428e6 -> 363e6 instructions, warm 79e6 -> 70e6). Not over
-         * stacks: there the different rounding takes the solve down
-         * another path (cases/plan_stack.ini 154 -> 174 iterations, T
-         * 25.961 -> 25.713 s; plan_laden.ini 558 -> 549, 27.573 -> 27.447 s) */
-        if (p->nst == 0 && !p->s.before_warm)
-            add_int(nlp, "mumps_pivot_order", 6);
     } else {
         add_int(nlp, "limited_memory_max_history", 6);
     }
