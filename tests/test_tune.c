@@ -134,14 +134,15 @@ static crane_case *make(const char *case_path, tune_opts *o)
 }
 
 /* the shipped controller's worst |eps| on these robustness plants (D0 = 2.5 .. 16 m)
- * when it was made, + 5%: 32.98, 26.63 and 41.43 mm measured (re-tuned after the
- * touch-down braking curve and the planner's in-plane Jacobian moved the training
- * flights: the 0.1 m swing's limit moved from 28.4 to 43.5 mm, the doubled
- * damping's from 38.7 to 34.6, the halved's from 30.6 to 28.0; before: 36.82,
- * 29.12, 27.02 mm; the issue-16 branch's controller 42.28, <= 25, 35.35 mm) */
-#define ROB_DOUBLED_MM 34.6
-#define ROB_HALVED_MM 28.0
-#define ROB_SWING_MM 43.5
+ * when it was made, + 5%: 43.36, 29.91 and 25.02 mm measured (re-tuned after the
+ * warm-start work moved the training flights' plans in their last bits: the
+ * doubled damping's limit moved from 34.6 to 45.5 mm and the halved's from 28.0
+ * to 31.4, looser; the 0.1 m swing's from 43.5 to 26.3, tighter; before that
+ * 32.98, 26.63, 41.43 mm and earlier 36.82, 29.12, 27.02 mm; the issue-16
+ * branch's controller 42.28, <= 25, 35.35 mm) */
+#define ROB_DOUBLED_MM 45.5
+#define ROB_HALVED_MM 31.4
+#define ROB_SWING_MM 26.3
 
 static int t_validate(const char *case_path, const char *fll)
 {

@@ -13,19 +13,22 @@ if(TARGET rtg_tuner)
   # plan_3d.ini's plan_margin_gantry 0.95; the damping and wind plants miss: README; the gantry's
   # lag: track3d_lag;
   # robust/noise_5mm and robust/swing0_0.1m left the list with the controller re-tuned after the
-  # touch-down braking curve: 34.6 mm across the beam on bay3_yaw, 25.3-26.7 mm on two moves)
+  # touch-down braking curve (34.6 mm across the beam on bay3_yaw, 25.3-26.7 mm on two moves) and
+  # came back with the one re-tuned after the warm-start work: 6.5 and 14.2 mm)
   add_test(NAME track3d_moves
            COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll - 25 0.24
                    ${_c}/plants/3d/gantry_weak.ini ${_c}/plants/3d/gantry_strong.ini
                    ${_c}/plants/3d/swing_y_0.02m.ini ${_c}/plants/3d/noise_2.5mm.ini
                    ${_c}/plants/robust/hoist_5pct_slow.ini ${_c}/plants/train/swing0_0.05m.ini
-                   ${_c}/plants/train/hoist_trolley_3pct_slow.ini)
+                   ${_c}/plants/train/hoist_trolley_3pct_slow.ini ${_c}/plants/robust/noise_5mm.ini
+                   ${_c}/plants/robust/swing0_0.1m.ini)
   # the gantry's lag (0.1 s, cases/plants/3d/gantry_lag.ini): the drives' lags found and the plan's
-  # acceleration commanded that much earlier (tuner/track3d.c); measured + 5%: |eps| 25.09 mm on
-  # bay4_row12 (the gantry-bound 30 m move; 98.98 mm on bay3_yaw before the lag was modelled), skew
-  # 0.0096 deg (0.11 deg before)
+  # acceleration commanded that much earlier (tuner/track3d.c); measured + 5% with the shipped
+  # controller: |eps| 13.49 mm, skew 0.0158 deg (bay2_row10; with the controller before its
+  # re-tuning after the warm-start work 25.09 mm on bay4_row12, 0.0096 deg: the skew limit is
+  # looser, from 0.0100 deg; 98.98 mm and 0.11 deg on bay3_yaw before the lag was modelled)
   add_test(NAME track3d_lag
-           COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll - 26.3 0.0100
+           COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll - 14.2 0.0166
                    ${_c}/plants/3d/gantry_lag.ini)
   # the touch-down braking curve in 3D (track.c's hoist law): a cable read 0.1 m short, a hoist 10%
   # weak; the nominal flights untouched
