@@ -320,12 +320,8 @@ static void chain_done(void *user, int c, const void *resv, size_t len)
             move_done(b, i, res ? &res[k] : NULL, lost);
 }
 
-/* the order the moves are handed out: similar moves next to each other */
-typedef struct batch_sort {
-    const plan_spec *base;
-} batch_sort;
-static const move_row *sort_rows;
-static batch_sort sort_ctx;
+/* the content order of the moves: similar moves next to each other (qsort
+ * takes no context: the batch being sorted) */
 static const batch *sort_batch;
 static double stack_key(const move_row *m)
 {
@@ -346,14 +342,14 @@ static double stack_key(const move_row *m)
 /* a 3D move's gantry end (issue 17): x_v, y_v, theta_v at the end (a
  * planar move's are its start's, the same for every row, so planar batches
  * keep their order) */
-static double gantry_key(const batch_sort *bs, const move_row *m, int q)
+static double gantry_key(const batch *bs, const move_row *m, int q)
 {
-    return plan_end_of(m->full ? m->full : bs->base, q);
+    return plan_end_of(m->full ? m->full : &bs->base, q);
 }
 static int cmp_rows(const void *pa, const void *pb)
 {
-    const move_row *a = &sort_rows[*(const int *)pa], *b = &sort_rows[*(const int *)pb];
-    const batch_sort *bs = &sort_ctx;
+    const batch *bs = sort_batch;
+    const move_row *a = &bs->rows[*(const int *)pa], *b = &bs->rows[*(const int *)pb];
     double ka[8] = {stack_key(a), gantry_key(bs, a, CRANE_Y_V), gantry_key(bs, a, CRANE_X_V),
                     gantry_key(bs, a, CRANE_THETA_V), a->full ? a->full->x_T1 : a->x_T1,
                     a->full ? a->full->x0[CRANE_X_T] : a->x_T0, a->full ? a->full->x0[CRANE_L] : a->l0,
@@ -369,8 +365,8 @@ static int cmp_rows(const void *pa, const void *pb)
      * order is one of the content, whatever the rows' order; 0 only for
      * identical moves */
     plan_spec sa, sb;
-    row_spec(sort_batch, a, &sa);
-    row_spec(sort_batch, b, &sb);
+    row_spec(bs, a, &sa);
+    row_spec(bs, b, &sb);
     return memcmp(&sa, &sb, sizeof sa);
 }
 
@@ -460,8 +456,6 @@ static int make_chains(batch *b)
         sorted[i] = i;
         b->rows[i].next_dup = -1;
     }
-    sort_rows = b->rows;
-    sort_ctx.base = &b->base;
     sort_batch = b;
     qsort(sorted, (size_t)b->n, sizeof *sorted, cmp_rows);
     const int lmax = chain_max(b->n);
