@@ -9,7 +9,11 @@
  *                                      T3 robustness plants: T_land <= 1.05 T_opt, |eps| <= 25 mm
  *                                         (damping doubled and halved, 0.1 m swing: the
  *                                         shipped controller's figure + 5%, issue 16)
- *   test_tune seed CASE DIR            T4 same seed twice (-j 2 and -j 1) -> the same FLL
+ *   test_tune seed CASE DIR            T4 same seed twice (-j 2 and -j 1) -> the same FLL, with
+ *                                         [tune] starts = 2 (multi-start): the kept start is the
+ *                                         one with the better training result, its J re-evaluated
+ *                                         from the FLL exactly, start 0 the single tuning (starts = 1)
+ *                                         to the bit, the starts' NLopt seeds distinct
  *                                      T5 the written FLL loads back and reproduces the
  *                                         report's validation figures exactly
  *                                      T6 the report has the untuned controller beside the
@@ -254,6 +258,29 @@ static int t_seed(const char *case_path, const char *dir)
     char fll[512], js[512];
     snprintf(fll, sizeof fll, "%s/seed_a.fll", dir);
     snprintf(js, sizeof js, "%s/seed_a.json", dir);
+    /* the starts' NLopt seeds: start 0 the seed itself, all distinct */
+    for (int k = 0; k < TUNE_MAX_STARTS; k++)
+        for (int m = 0; m < k; m++)
+            CHECK(tune_start_seed(o.seed, k) != tune_start_seed(o.seed, m), "T4: starts %d and %d share a seed", m, k);
+    CHECK(tune_start_seed(o.seed, 0) == o.seed, "T4: start 0 is not the single tuning's seed");
+    /* the single tuning (starts = 1), for start 0 of the multi-start */
+    double J1 = NAN, e1 = NAN;
+    {
+        tune_opts o1 = o;
+        o1.starts = 1;
+        o1.threads = 2;
+        tune *t = tune_create(c, &o1, NULL);
+        CHECK(t && tune_status(t) >= 0 && tune_run(t) == TUNE_OK, "single tuning: %s", t ? tune_error(t) : "nomem");
+        if (t) {
+            J1 = tune_best_objective(t);
+            e1 = tune_best_max_eps(t);
+            CHECK(tune_starts_run(t) == 1 && tune_best_start(t) == 0, "T4: starts = 1 ran %d starts, kept %d",
+                  tune_starts_run(t), tune_best_start(t));
+        }
+        tune_free(t);
+        printf("starts = 1: J %.9g, max|eps| %.4f mm\n", J1, 1e3 * e1);
+    }
+    o.starts = 2;
     for (int run = 0; run < 2; run++) {
         o.threads = run ? 1 : 2;
         tune *t = tune_create(c, &o, NULL);
@@ -262,9 +289,35 @@ static int t_seed(const char *case_path, const char *dir)
             return 1;
         tune_result r = tune_run(t);
         CHECK(r == TUNE_OK, "tune_run: %s", tune_error(t));
-        printf("run %d (-j %d): J %.9g -> %.9g, %ld evaluations\n", run, o.threads, tune_start_objective(t),
-               tune_best_objective(t), tune_evaluations(t));
+        printf("run %d (-j %d, starts 2): J %.9g -> %.9g, %ld evaluations, kept start %d\n", run, o.threads,
+               tune_start_objective(t), tune_best_objective(t), tune_evaluations(t), tune_best_start(t));
         CHECK(tune_best_objective(t) <= tune_start_objective(t), "T6: tuning made J worse");
+        /* the multi-start: both starts ran, start 0 is the single tuning to the bit, the kept one
+         * is the better training result (feasible first, then J) and its J is the FLL's */
+        CHECK(tune_starts_run(t) == 2, "T4: %d starts ran, 2 asked", tune_starts_run(t));
+        double ek[2], Jk[2];
+        long nk[2];
+        for (int k = 0; k < 2; k++) {
+            Jk[k] = tune_start_J(t, k, &ek[k], &nk[k]);
+            printf("  start %d (NLopt seed %u): J %.9g, max|eps| %.4f mm, %ld evaluations\n", k,
+                   tune_start_seed(o.seed, k), Jk[k], 1e3 * ek[k], nk[k]);
+        }
+        CHECK(Jk[0] == J1 && ek[0] == e1, "T4: start 0 (J %.17g, %.17g m) is not the single tuning (%.17g, %.17g m)",
+              Jk[0], ek[0], J1, e1);
+        CHECK(nk[0] + nk[1] + 1 == tune_evaluations(t), "T4: starts' evaluations %ld + %ld + 1 != %ld", nk[0], nk[1],
+              tune_evaluations(t));
+        double tol = crane_case_move(c)->landing_tolerance;
+        int f0 = ek[0] <= tol, f1 = ek[1] <= tol;
+        int want = f0 != f1 ? (f1 ? 1 : 0) : f0 ? (Jk[1] < Jk[0] ? 1 : 0) : (ek[1] < ek[0] || (ek[1] == ek[0] && Jk[1] < Jk[0]) ? 1 : 0);
+        CHECK(tune_best_start(t) == want, "T4: kept start %d, the better training result is start %d",
+              tune_best_start(t), want);
+        CHECK(tune_best_objective(t) == Jk[want] && tune_best_max_eps(t) == ek[want], "T4: kept J is not start %d's",
+              want);
+        double Jr, er;
+        CHECK(tune_objective(t, tune_best(t), &Jr, &er) == TUNE_OK && Jr == tune_best_objective(t) &&
+                  er == tune_best_max_eps(t),
+              "T4: the kept controller re-evaluates to J %.17g (%.17g m), kept %.17g (%.17g m)", Jr, er,
+              tune_best_objective(t), tune_best_max_eps(t));
         text[run] = fll_text(t);
         if (run == 0) {
             FILE *f = fopen(fll, "w");
@@ -291,6 +344,8 @@ static int t_seed(const char *case_path, const char *dir)
     int n4 = json_tuned(json, "validation", "T_plan", top, 64);
     CHECK(n1 == o.nval && n2 == n1 && n3 == n1 && n4 == n1, "report validation entries %d %d %d %d", n1, n2, n3, n4);
     CHECK(strstr(json, "\"untuned\": {") != NULL, "T6: no untuned figures in the report");
+    CHECK(strstr(json, "\"multistart\": {") != NULL && strstr(json, "\"kept\": ") != NULL,
+          "report lacks the multi-start's runs");
     CHECK(strstr(json, "\"robustness\": [") != NULL && strstr(json, "\"history\": [") != NULL,
           "report lacks robustness or history");
     CHECK(strstr(json, "\"requirements\": {") != NULL && strstr(json, "\"met\": ") != NULL && strstr(json, "\"robustness_summary\": {") != NULL,

@@ -127,6 +127,7 @@ void tune_opts_default(tune_opts *o)
     o->global_maxeval = 2400;
     o->global_population = 0;
     o->local_maxeval = 1200;
+    o->starts = 1;
     o->w_dev = o->w_eps = o->w_time = 1.0;
     o->dev_scale = 0.025;
     o->eps_scale = 0.025;
@@ -218,6 +219,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_int(c, "tune", "global_maxeval", o->global_maxeval, &o->global_maxeval) ||
         crane_case_get_int(c, "tune", "global_population", o->global_population, &o->global_population) ||
         crane_case_get_int(c, "tune", "local_maxeval", o->local_maxeval, &o->local_maxeval) ||
+        crane_case_get_int(c, "tune", "starts", o->starts, &o->starts) ||
         crane_case_get_double(c, "tune", "w_dev", o->w_dev, &o->w_dev) ||
         crane_case_get_double(c, "tune", "w_eps", o->w_eps, &o->w_eps) ||
         crane_case_get_double(c, "tune", "w_time", o->w_time, &o->w_time) ||
@@ -255,6 +257,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         return crane_case_fail(c, "tune", "threads", "must be 1..256, got %d", o->threads), TUNE_ERR_INPUT;
     if (o->global_maxeval < 0 || o->local_maxeval < 0)
         return crane_case_fail(c, "tune", "global_maxeval", "evaluation budgets must be >= 0"), TUNE_ERR_INPUT;
+    if (o->starts < 1 || o->starts > TUNE_MAX_STARTS)
+        return crane_case_fail(c, "tune", "starts", "must be 1..%d, got %d", TUNE_MAX_STARTS, o->starts),
+               TUNE_ERR_INPUT;
     if (o->global_population < 0)
         return crane_case_fail(c, "tune", "global_population", "must be >= 0, got %d", o->global_population), TUNE_ERR_INPUT;
     if (!(o->w_dev >= 0 && o->w_eps >= 0 && o->w_time >= 0 && o->w_dev + o->w_eps + o->w_time > 0))
@@ -321,6 +326,7 @@ typedef struct flight {
 
 typedef struct hist {
     long eval;
+    int start;        /* the multi-start's k */
     int stage;        /* 0 start, 1 global, 2 local */
     double J, max_eps;
 } hist;
@@ -356,6 +362,9 @@ struct tune {
     hist *hist;
     double last_print;
     tune_result run_status;
+    int cur_start, nstarts_run, best_start; /* multi-start: the running one, how many ran, the one kept */
+    double start_J[TUNE_MAX_STARTS], start_eps[TUNE_MAX_STARTS];
+    long start_evals[TUNE_MAX_STARTS];
 };
 
 static tune_result fail(tune *t, tune_result r, const char *fmt, ...)
@@ -419,10 +428,16 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
     t->status = TUNE_OK;
     t->o = *o;
     t->J_start = t->J_best = t->eps_start = t->eps_best = NAN;
+    t->best_start = -1;
+    for (int k = 0; k < TUNE_MAX_STARTS; k++) {
+        t->start_J[k] = t->start_eps[k] = NAN;
+        t->start_evals[k] = -1;
+    }
     snprintf(t->case_path, sizeof t->case_path, "%s", crane_case_path(c) ? crane_case_path(c) : "");
     if (o->nd0 < 1 || o->nd0 > TUNE_MAX_MOVES || o->nval < 0 || o->nval > TUNE_MAX_MOVES || o->nplants < 1 ||
-        o->nplants > TUNE_MAX_PLANTS || o->nrobust < 0 || o->nrobust > TUNE_MAX_PLANTS || o->threads < 1) {
-        t->status = fail(t, TUNE_ERR_INPUT, "tune: bad option counts (moves, plants, threads)");
+        o->nplants > TUNE_MAX_PLANTS || o->nrobust < 0 || o->nrobust > TUNE_MAX_PLANTS || o->threads < 1 ||
+        o->starts < 1 || o->starts > TUNE_MAX_STARTS) {
+        t->status = fail(t, TUNE_ERR_INPUT, "tune: bad option counts (moves, plants, threads, starts)");
         return t;
     }
     char err[512];
@@ -740,7 +755,7 @@ static void add_hist(tune *t, double J, double me)
         t->hist = h;
         t->caphist = cap;
     }
-    t->hist[t->nhist++] = (hist){t->nevals, t->stage, J, me};
+    t->hist[t->nhist++] = (hist){t->nevals, t->cur_start, t->stage, J, me};
 }
 
 static void progress(tune *t, int force)
@@ -752,15 +767,23 @@ static void progress(tune *t, int force)
     if (t->o.progress == 2) {
         if (!force && el - t->last_print < 0.25)
             return;
-        fprintf(stderr, "\rrtg tune: %-16s eval %6ld  best J %.6g  max|eps| %.2f mm  %.1f s   ", st[t->stage],
-                t->nevals, t->J_best, 1e3 * t->eps_best, el);
+        if (t->o.starts > 1)
+            fprintf(stderr, "\rrtg tune: start %d/%d %-16s eval %6ld  best J %.6g  max|eps| %.2f mm  %.1f s   ",
+                    t->cur_start + 1, t->o.starts, st[t->stage], t->nevals, t->J_best, 1e3 * t->eps_best, el);
+        else
+            fprintf(stderr, "\rrtg tune: %-16s eval %6ld  best J %.6g  max|eps| %.2f mm  %.1f s   ", st[t->stage],
+                    t->nevals, t->J_best, 1e3 * t->eps_best, el);
         if (force)
             fputc('\n', stderr);
     } else {
         if (!force && t->nevals % 100)
             return;
-        fprintf(stderr, "rtg tune: %s: %ld evaluations, best J %.6g, max|eps| %.2f mm, %.1f s\n", st[t->stage],
-                t->nevals, t->J_best, 1e3 * t->eps_best, el);
+        if (t->o.starts > 1)
+            fprintf(stderr, "rtg tune: start %d/%d: %s: %ld evaluations, best J %.6g, max|eps| %.2f mm, %.1f s\n",
+                    t->cur_start + 1, t->o.starts, st[t->stage], t->nevals, t->J_best, 1e3 * t->eps_best, el);
+        else
+            fprintf(stderr, "rtg tune: %s: %ld evaluations, best J %.6g, max|eps| %.2f mm, %.1f s\n", st[t->stage],
+                    t->nevals, t->J_best, 1e3 * t->eps_best, el);
     }
     t->last_print = el;
     fflush(stderr);
@@ -887,6 +910,32 @@ static tune_result stage(tune *t, nlopt_algorithm alg, int maxeval, int st)
     return TUNE_OK;
 }
 
+unsigned tune_start_seed(unsigned seed, int k)
+{
+    if (k <= 0)
+        return seed;
+    return (unsigned)(mix(seed, 0x5eedull + (unsigned long long)k) & 0x7fffffffull);
+}
+
+int tune_starts_run(const tune *t) { return t->nstarts_run; }
+int tune_best_start(const tune *t) { return t->best_start; }
+double tune_start_J(const tune *t, int k, double *max_eps, long *evals)
+{
+    int ok = k >= 0 && k < t->nstarts_run;
+    if (max_eps)
+        *max_eps = ok ? t->start_eps[k] : NAN;
+    if (evals)
+        *evals = ok ? t->start_evals[k] : -1;
+    return ok ? t->start_J[k] : NAN;
+}
+
+/* Multi-start: start k runs both stages from the start controller with
+ * NLopt seeded by tune_start_seed(seed, k); the training flights (and their
+ * noise, seeded by seed) are the same for every start, so their objectives
+ * compare, and the start with the better training result (better(): feasible
+ * first, then J) is kept; a tie keeps the earlier start. Nothing else
+ * (validation, robustness, the family) enters the choice. Each start is as
+ * repeatable as the single tuning, so the result does not depend on -j. */
 tune_result tune_run(tune *t)
 {
     if (t->status < 0)
@@ -895,22 +944,68 @@ tune_result tune_run(tune *t)
     t->last_print = -1.0;
     if (!t->refs[0] && tune_plan(t) != TUNE_OK)
         return t->status;
+    size_t nzb = sizeof(double) * (size_t)(t->nz ? t->nz : 1);
+    double *zk = rtg_malloc(nzb);
+    if (!zk)
+        return t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
     nlopt_srand(t->o.seed);
     /* the start: evaluated first (and the starting point of both stages' search) */
     t->stage = 0;
+    t->cur_start = 0;
+    t->nstarts_run = 0;
+    t->best_start = -1;
     t->J_best = t->eps_best = NAN;
     t->have_last = 0;
-    if (evaluate(t, t->z_start) < 0)
+    if (evaluate(t, t->z_start) < 0) {
+        rtg_free(zk);
         return t->status = t->run_status;
+    }
     t->J_start = t->J_last;
     t->eps_start = t->eps_last;
     tune_result r = TUNE_OK;
-    if (!(t->stop && *t->stop))
-        r = stage(t, NLOPT_GN_ISRES, t->o.global_maxeval, 1);
-    else
-        r = TUNE_INTERRUPTED;
-    if (r == TUNE_OK)
-        r = stage(t, NLOPT_LN_COBYLA, t->o.local_maxeval, 2);
+    double Jk = NAN, ek = NAN; /* the best start so far (zk) */
+    for (int k = 0; k < t->o.starts; k++) {
+        t->cur_start = k;
+        long ev0 = t->nevals;
+        if (k > 0) { /* a fresh search from the start controller */
+            nlopt_srand(tune_start_seed(t->o.seed, k));
+            t->J_best = t->J_start;
+            t->eps_best = t->eps_start;
+            memcpy(t->z_best, t->z_start, nzb);
+        }
+        if (!(t->stop && *t->stop))
+            r = stage(t, NLOPT_GN_ISRES, t->o.global_maxeval, 1);
+        else
+            r = TUNE_INTERRUPTED;
+        if (r == TUNE_OK)
+            r = stage(t, NLOPT_LN_COBYLA, t->o.local_maxeval, 2);
+        if (r < 0)
+            break;
+        t->start_J[k] = t->J_best;
+        t->start_eps[k] = t->eps_best;
+        t->start_evals[k] = t->nevals - ev0;
+        t->nstarts_run = k + 1;
+        if (t->best_start < 0 || better(t, t->J_best, t->eps_best, Jk, ek)) {
+            t->best_start = k;
+            Jk = t->J_best;
+            ek = t->eps_best;
+            memcpy(zk, t->z_best, nzb);
+        }
+        if (t->o.progress && t->o.starts > 1) {
+            fprintf(stderr, "rtg tune: start %d/%d (NLopt seed %u): J %.6g, training max|eps| %.2f mm%s\n", k + 1,
+                    t->o.starts, tune_start_seed(t->o.seed, k), t->J_best, 1e3 * t->eps_best,
+                    t->best_start == k ? " (best so far)" : "");
+            fflush(stderr);
+        }
+        if (r != TUNE_OK)
+            break;
+    }
+    if (t->best_start >= 0) { /* the kept start's controller */
+        t->J_best = Jk;
+        t->eps_best = ek;
+        memcpy(t->z_best, zk, nzb);
+    }
+    rtg_free(zk);
     t->elapsed = rtg_now_s() - t->t0;
     if (r == TUNE_INTERRUPTED) /* also when the stop came before a stage started (the report's status) */
         t->run_status = TUNE_INTERRUPTED;
@@ -1200,6 +1295,24 @@ tune_result tune_write_report(tune *t, FILE *f)
     rtg_json_int(&j, "global_population", o->global_population > 0 ? o->global_population : 4 * (t->nz + 1));
     rtg_json_str(&j, "local", "LN_COBYLA");
     rtg_json_int(&j, "local_maxeval", o->local_maxeval);
+    rtg_json_int(&j, "starts", o->starts);
+    rtg_json_end(&j);
+    /* the multi-start: every start's training result, the one kept */
+    rtg_json_object(&j, "multistart");
+    rtg_json_int(&j, "starts", o->starts);
+    rtg_json_int(&j, "kept", t->best_start);
+    rtg_json_str(&j, "selection", "the best training objective (feasible max|eps| first, then J)");
+    rtg_json_array(&j, "runs");
+    for (int k = 0; k < t->nstarts_run; k++) {
+        rtg_json_object(&j, NULL);
+        rtg_json_int(&j, "start", k);
+        rtg_json_int(&j, "nlopt_seed", (long)tune_start_seed(o->seed, k));
+        rtg_json_num(&j, "J", t->start_J[k], 17);
+        rtg_json_num(&j, "max_eps_m", t->start_eps[k], 17);
+        rtg_json_int(&j, "evaluations", t->start_evals[k]);
+        rtg_json_end(&j);
+    }
+    rtg_json_end(&j);
     rtg_json_end(&j);
     char def[512];
     snprintf(def, sizeof def,
@@ -1241,6 +1354,7 @@ tune_result tune_write_report(tune *t, FILE *f)
     for (int i = 0; i < t->nhist; i++) {
         rtg_json_object(&j, NULL);
         rtg_json_int(&j, "evaluation", t->hist[i].eval);
+        rtg_json_int(&j, "start", t->hist[i].start);
         rtg_json_str(&j, "stage", st[t->hist[i].stage]);
         rtg_json_num(&j, "J", t->hist[i].J, 17);
         rtg_json_num(&j, "max_eps_m", t->hist[i].max_eps, 17);

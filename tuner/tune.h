@@ -305,6 +305,7 @@ const char *tune_pmap_name(const tune_pmap *m, int k, char *buf, size_t len);
 /* ------------------------------------------------------------------ */
 #define TUNE_MAX_MOVES 64
 #define TUNE_MAX_PLANTS 16
+#define TUNE_MAX_STARTS 16
 
 typedef struct tune_opts {
     int nd0;                        /* training moves */
@@ -321,6 +322,9 @@ typedef struct tune_opts {
     int global_maxeval;             /* GN_ISRES evaluations (2400) */
     int global_population;          /* ISRES population (0: 4 (n + 1)) */
     int local_maxeval;              /* LN_COBYLA evaluations (1200) */
+    int starts;                     /* independent tunings (ISRES + COBYLA from the start controller),
+                                       NLopt seeded by tune_start_seed(seed, k), k = 0..starts-1;
+                                       the one with the best TRAINING objective is kept (1; 1..TUNE_MAX_STARTS) */
     double w_dev, w_eps, w_time;    /* objective weights (1, 1, 1) */
     double dev_scale, eps_scale, time_frac; /* normalisers (0.025 m, 0.025 m, 0.02) */
     double plan_margin;             /* reference moves planned at plan_margin x the trolley's
@@ -347,7 +351,7 @@ void tune_opts_default(tune_opts *o);
  * plants/robust.list: D_r x0.5 and x2, swing 0.1 m, noise 5 mm, hoist 5%
  * slow), seed, threads, symmetric, training_plants (the first N of
  * plants), global_maxeval, global_population,
- * local_maxeval, w_dev, w_eps, w_time, plan_margin (1), plan_margin_hoist
+ * local_maxeval, starts, w_dev, w_eps, w_time, plan_margin (1), plan_margin_hoist
  * (1), the loop's obs_bandwidth, obs_disturbance, gain_time, damp_adapt,
  * damp_cancel, camera_delay_max, camera_delay_ratio, camera_delay, touchdown_speed,
  * touchdown_margin, replan, replan_stop, replan_deficit, replan_margin, replan_gap
@@ -404,6 +408,16 @@ long tune_evaluations(const tune *t);
 tune_result tune_objective(tune *t, const fz_engine *e, double *J, double *max_eps);
 /* Seconds per evaluation of the objective (mean over the run). */
 double tune_seconds_per_eval(const tune *t);
+/* Multi-start ([tune] starts): NLopt's seed of start k (k = 0: seed itself,
+ * so starts = 1 is the single tuning; the training noise stays on seed for
+ * every start: one training objective). */
+unsigned tune_start_seed(unsigned seed, int k);
+/* Starts run so far, the one kept (its controller is tune_best; -1 before
+ * tune_run) and start k's best J, max |eps| (m) and evaluations (NaN / -1
+ * for a start not run). */
+int tune_starts_run(const tune *t);
+int tune_best_start(const tune *t);
+double tune_start_J(const tune *t, int k, double *max_eps, long *evals);
 
 /* The requirements of issue 6 checked on controller e: validation moves
  * (nominal plant): landed, tracking deviation <= dev_scale (25 mm), |eps| <=
