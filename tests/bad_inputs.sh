@@ -42,6 +42,7 @@ check "--set trolley out of range" "--set move.d0: trolley start x_T = 10 m" "$r
 check "3D controller with a known camera delay (2D only)" "has no damp_adapt, camera_delay" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.camera_delay=0.1
 check "3D controller with the deficit re-plan (2D only)" "replan or replan_deficit (give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_deficit=0.03
 check "--set bad tune.replan_margin" "replan_margin: must be in [0.5, 1], got 1.2" "$rtg" fuzzy "$good" --set tune.replan_margin=1.2
+check "--set bad tune.starts" "starts: must be 1..16, got 17" "$rtg" tune "$dir/../../../cases/tune_fast.ini" --set tune.starts=17
 check "thesis controller on a 3D move" "the thesis controller flies trolley and hoist only" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini"
 check "--set negative h_min" "--set sim.h_min: must not be negative" "$rtg" simulate "$good" --set sim.h_min=-1e-3
 check "--set too many output rows" "--set sim.dt_out: 1e+26 output rows (t_end / dt_out + 1), up to 2.56e+28 bytes" \
