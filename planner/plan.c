@@ -1043,6 +1043,24 @@ static double trap_int(double d, double a, double ts, double dur, double t0, dou
     return sg * a * (overlap(t0, t1, ts, ts + ta) - overlap(t0, t1, ts + dur - ta, ts + dur));
 }
 
+/* as trap_int from the start speed v0 (a re-plan's moving gantry), ending
+ * at rest at ts + dur: moving towards the target with room to brake, it
+ * coasts at v0 and brakes at a to stop on it (if that ends in time); else
+ * it brakes to rest at once and moves the rest of d as a trapezoid in the
+ * time left. v0 = 0: trap_int (bit for bit). A guess only. */
+static double move_int(double d, double v0, double a, double ts, double dur, double t0, double t1)
+{
+    if (v0 == 0.0)
+        return trap_int(d, a, ts, dur, t0, t1);
+    double te = ts + dur, tb = fabs(v0) / a, db = 0.5 * v0 * tb, sg = v0 > 0 ? 1.0 : -1.0;
+    if (d * sg > 0 && fabs(d) >= fabs(db)) {
+        double tc = (d - db) / v0;
+        if (tc + tb <= te)
+            return -sg * a * overlap(t0, t1, tc, tc + tb);
+    }
+    return -sg * a * overlap(t0, t1, 0.0, tb) + trap_int(d - db, a, tb, te - tb, t0, t1);
+}
+
 /* 1 when stack k lies off the move's band across the beam (global Y from
  * the spreader's start to target_y, widened by the footprint): a stack of
  * another bay */
@@ -1347,7 +1365,7 @@ static void guess_controls(plan *p, double *z)
         double tt = plan_bcb_time(dx, aT, vT);
         for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++) /* 3D: the slowest horizontal axis */
             if (plan_drives(s, g))
-                tt = fmax(tt, plan_bcb_time(plan_end_of(s, g) - s->x0[g], L->acc[g], L->vel[g]));
+                tt = fmax(tt, plan_min_time(plan_end_of(s, g) - s->x0[g], s->x0[CRANE_RATE(g)], L->acc[g], L->vel[g]));
         T0 = 1.2 * fmax(t1 + t2 + 0.5 * tt, fmax(tt + t1, tt + t2)) + 1.0;
         if (p->guess_high)
             T0 = 1.1 * (t1 + t2 + tt) + 2.0; /* hoist up, then cross, then lower: sequential */
@@ -1381,14 +1399,15 @@ static void guess_controls(plan *p, double *z)
             uL = (trap_int(lu - l0, aL, 0, t1h, t0, t1) + trap_int(l1 - lu, aL, T0 - t2h, t2h, t0, t1)) / tau;
             for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
                 if (plan_drives(s, g))
-                    ug[g] = trap_int(plan_end_of(s, g) - s->x0[g], L->acc[g], t1h * lag, T0 - lag * (t1h + t2h), t0,
-                                     t1) / tau;
+                    ug[g] = move_int(plan_end_of(s, g) - s->x0[g], s->x0[CRANE_RATE(g)], L->acc[g], t1h * lag,
+                                     T0 - lag * (t1h + t2h), t0, t1) / tau;
         } else {
             uT = trap_int(dx, aT, 0, T0, t0, t1) / tau;
             uL = trap_int(l1 - l0, aL, 0, T0, t0, t1) / tau;
             for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
                 if (plan_drives(s, g))
-                    ug[g] = trap_int(plan_end_of(s, g) - s->x0[g], L->acc[g], 0, T0, t0, t1) / tau;
+                    ug[g] = move_int(plan_end_of(s, g) - s->x0[g], s->x0[CRANE_RATE(g)], L->acc[g], 0, T0, t0, t1) /
+                            tau;
         }
         for (int c = 0; c < p->nu; c++) {
             int q = p->cu[c];
@@ -1442,8 +1461,12 @@ static plan_result precheck(plan *p)
     const plan_spec *s = &p->s;
     const crane_limits *L = &s->limits;
     const double *x0 = s->x0;
-    if (x0[CRANE_RATE(CRANE_X_V)] != 0 || x0[CRANE_RATE(CRANE_Y_V)] != 0 || x0[CRANE_RATE(CRANE_THETA_V)] != 0)
-        return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry at rest at the start ([initial] v_x_v, v_y_v, v_theta_v_deg)");
+    if (fabs(x0[CRANE_RATE(CRANE_X_V)]) > L->vel[CRANE_X_V] || fabs(x0[CRANE_RATE(CRANE_Y_V)]) > L->vel[CRANE_Y_V] ||
+        fabs(x0[CRANE_RATE(CRANE_THETA_V)]) > L->vel[CRANE_THETA_V] || !isfinite(x0[CRANE_RATE(CRANE_X_V)]) ||
+        !isfinite(x0[CRANE_RATE(CRANE_Y_V)]) || !isfinite(x0[CRANE_RATE(CRANE_THETA_V)]))
+        return fail(p, PLAN_ERR_INFEASIBLE,
+                    "infeasible: the start gantry speed exceeds its limit ([initial] v_x_v, v_y_v: limits.gantry_vel; "
+                    "v_theta_v_deg: limits.yaw_vel_deg)");
     if (!(fabs(x0[CRANE_THETA_V]) < M_PI / 4) || !(fabs(plan_end_of(s, CRANE_THETA_V)) < M_PI / 4))
         return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry yaw within (-45, 45) deg at both ends");
     if (s->x_T1 < L->trolley_min || s->x_T1 > L->trolley_max)
@@ -1959,6 +1982,40 @@ plan_result plan_set_guess(plan *p, const plan *from)
     p->warm_T = from->T * (p->T_rigid > 0 && from->T_rigid > 0 ? p->T_rigid / from->T_rigid : 1.0);
     if (!(p->warm_T > 0))
         p->warm_T = from->T;
+    p->warm = 1;
+    return PLAN_OPTIMAL;
+}
+
+plan_result plan_set_guess_tail(plan *p, const plan *from, double t)
+{
+    if (!from || !from->have_sol)
+        return fail(p, PLAN_ERR_INPUT, "plan: warm start needs a solved plan");
+    double Tf = from->T, rest = Tf - t;
+    if (!(t >= 0.0) || !(rest > 0.0))
+        return fail(p, PLAN_ERR_INPUT, "plan: the tail of a plan of %g s from t = %g s is empty", Tf, t);
+    const int M = from->N;
+    double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)M);
+    if (!u)
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    p->warm_u = u;
+    p->warm_N = M;
+    /* the controls over [t, T] resampled onto M segments of the rest */
+    double to = Tf / M, tn = rest / M;
+    for (int j = 0; j < M; j++)
+        for (int q = 0; q < CRANE_NU; q++) {
+            double a = t + j * tn, b = a + tn, v = 0.0;
+            for (int i = (int)fmax(0.0, floor(a / to) - 1); i < M && i * to < b; i++)
+                v += overlap(a, b, i * to, (i + 1) * to) * from->acc[i * CRANE_NU + q];
+            u[j * CRANE_NU + q] = v / tn;
+        }
+    rtg_free(p->warm_lam);
+    rtg_free(p->warm_zl);
+    rtg_free(p->warm_zu);
+    p->warm_lam = p->warm_zl = p->warm_zu = NULL;
+    p->warm_n = p->warm_m = 0;
+    p->warm_Tf = p->warm_T = rest;
+    p->warm_self = 0;
+    p->warm_rest = 0;
     p->warm = 1;
     return PLAN_OPTIMAL;
 }
@@ -2678,10 +2735,11 @@ void plan_write_case(const plan *p, FILE *f)
     int d3 = plan_is_3d(s);
     if (d3 || s->x0[CRANE_THETA_V] != 0)
         fprintf(f, "theta_v_deg = %.17g\n", s->x0[CRANE_THETA_V] * 180.0 / M_PI);
-    static const char *rate[] = {NULL, NULL, NULL, "v_x_T", "v_l", "v_r_x", "v_r_y", NULL};
+    static const char *rate[] = {"v_x_v", "v_y_v", "v_theta_v_deg", "v_x_T", "v_l", "v_r_x", "v_r_y", "v_theta_s_deg"};
     for (int q = 0; q < CRANE_NQ; q++)
-        if (rate[q] && s->x0[CRANE_RATE(q)] != 0)
-            fprintf(f, "%s = %.17g\n", rate[q], s->x0[CRANE_RATE(q)]);
+        if (s->x0[CRANE_RATE(q)] != 0)
+            fprintf(f, "%s = %.17g\n", rate[q],
+                    s->x0[CRANE_RATE(q)] * (q == CRANE_THETA_V || q == CRANE_THETA_S ? 180.0 / M_PI : 1.0));
     fprintf(f, "\n[inputs]\n");
     write_profile(f, "x_T", p, CRANE_X_T);
     write_profile(f, "l", p, CRANE_L);

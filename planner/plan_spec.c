@@ -241,7 +241,7 @@ double plan_end_of(const plan_spec *s, int q)
 int plan_is_3d(const plan_spec *s)
 {
     for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
-        if (plan_end_of(s, q) != s->x0[q])
+        if (plan_end_of(s, q) != s->x0[q] || s->x0[CRANE_RATE(q)] != 0.0)
             return 1;
     return 0;
 }
@@ -251,9 +251,9 @@ int plan_drives(const plan_spec *s, int q)
     if (q == CRANE_L)
         return 1;
     if (q == CRANE_X_T)
-        return s->x_T1 != s->x0[CRANE_X_T] || !plan_is_3d(s);
-    if (q >= CRANE_X_V && q <= CRANE_THETA_V)
-        return plan_end_of(s, q) != s->x0[q];
+        return s->x_T1 != s->x0[CRANE_X_T] || s->x0[CRANE_RATE(CRANE_X_T)] != 0.0 || !plan_is_3d(s);
+    if (q >= CRANE_X_V && q <= CRANE_THETA_V) /* moving there, or moving at the start (a re-plan) */
+        return plan_end_of(s, q) != s->x0[q] || s->x0[CRANE_RATE(q)] != 0.0;
     return 0;
 }
 

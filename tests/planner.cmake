@@ -139,6 +139,11 @@ add_test(NAME plan_3d_refine COMMAND test_plan move3d ${PLAN_CASES}/ch7.ini move
 # steer them, so the plan ends with both at rest
 add_test(NAME plan_3d_initial_swing COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini initial.r_y=0.05)
 add_test(NAME plan_3d_initial_skew COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini initial.theta_s_deg=1)
+# re-planning from a moving start (the gantry, trolley and hoist moving, swing and skew as
+# they are) at T/4, T/2, 3T/4 of the plan: Bellman and each axis's bound from its speed
+add_test(NAME plan_3d_replan COMMAND test_plan replan3d ${PLAN_CASES}/plan_3d.ini)
+add_test(NAME plan_3d_replan_gantry_x COMMAND test_plan replan3d ${PLAN_CASES}/ch7.ini move.d0=14 move.gantry_d0=6
+         move.target_y=20 move.theta_v_end_deg=-4)
 # symmetry: trolley-limited (cable_end = 6 m: the hoist needs 8.9 s) and hoist-limited
 add_test(NAME plan_3d_sym_d14 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 14 move.cable_end=6)
 add_test(NAME plan_3d_sym_d8 COMMAND test_plan sym ${PLAN_CASES}/ch7.ini 8)

@@ -55,6 +55,9 @@
  *     move (gantry_d0 = D0, trolley still): the same dynamics (p_T = x_v +
  *     x_T at theta_v = 0), so the same time optimum, |T_g / T_t - 1| <= 1e-5
  *     (each is solved to ~1e-6); the gantry plan never drives the trolley
+ *   test_plan replan3d CASE [--set ...]  re-planning a 3D move from the
+ *     state its plan reaches at T/4, T/2, 3T/4 (gantry moving): see
+ *     test_replan3d
  *   test_plan combined CASE [--set ...]  a gantry + trolley + hoist move:
  *     T >= every single axis's rigid time and T < their sum (the axes
  *     one after another), time saved printed
@@ -513,7 +516,13 @@ static int test_replan(const char *path, double d0, const char *file, int nset, 
         double t_cut = (k + 1) * tau;
         plan_spec s2 = s;
         memcpy(s2.x0, x, sizeof x);
-        plan *q = solve(&s2);
+        plan *q = plan_create(&s2);
+        if (q && plan_set_guess_tail(q, p, t_cut) == PLAN_OPTIMAL) {
+            plan_solve(q);
+            fprintf(stderr, "  re-plan (warm from the plan's rest): %s, T = %.6f s, %d iterations%s%s\n",
+                    plan_result_to_string(plan_status(q)), plan_get_T(q), plan_get_iterations(q),
+                    plan_status(q) == PLAN_OPTIMAL ? "" : ": ", plan_status(q) == PLAN_OPTIMAL ? "" : plan_error(q));
+        }
         int ok = q && plan_status(q) == PLAN_OPTIMAL;
         CHECK(ok, "re-plan at t = %.3f s not optimal: %s", t_cut, q ? plan_error(q) : "no memory");
         if (ok) {
@@ -626,6 +635,160 @@ static int test_move3d(const char *path, int nset, const char **sets)
     CHECK(plan_trajectory(p, sample_limits3d, &lc) == PLAN_OPTIMAL, "trajectory: %s", plan_error(p));
     fprintf(stderr, "  limits: %d samples, worst excess %.3g (%s)\n", lc.n, lc.worst, lc.what);
     CHECK(lc.worst <= 1e-9, "limit exceeded by %.3g: %s", lc.worst, lc.what);
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
+/* Minimum time of a double integrator, |acc| <= A, |vel| <= V, from speed v0
+ * to rest over the distance d (independent of the planner's plan_min_time:
+ * bisection on T over the reachable set). Ending at rest at T, the farthest
+ * reach is the profile v(t) = min(v0 + A t, V, A (T - t)) and the nearest
+ * max(v0 - A t, -V, -A (T - t)) (T >= |v0| / A); T is feasible when d lies
+ * between their integrals (exact: the trapezoid rule between the profile's
+ * kinks, all of which are among the lines' crossings), and the feasible T
+ * form a half-line. */
+static double reach_v(double v0, double A, double V, double T, int far, double t)
+{
+    return far ? fmin(fmin(v0 + A * t, V), A * (T - t)) : fmax(fmax(v0 - A * t, -V), -A * (T - t));
+}
+
+static double reach_dist(double v0, double A, double V, double T, int far)
+{
+    double sg = far ? 1.0 : -1.0, tk[8] = {0.0, T, (sg * V - v0) / (sg * A), T - V / A, (A * T - sg * v0) / (2.0 * A)};
+    int n = 5;
+    for (int i = 1; i < n; i++) /* sort (insertion) */
+        for (int j = i; j > 0 && tk[j] < tk[j - 1]; j--) {
+            double w = tk[j];
+            tk[j] = tk[j - 1];
+            tk[j - 1] = w;
+        }
+    double sum = 0.0;
+    for (int i = 0; i + 1 < n; i++) {
+        double a = fmax(0.0, fmin(T, tk[i])), b = fmax(0.0, fmin(T, tk[i + 1]));
+        sum += 0.5 * (b - a) * (reach_v(v0, A, V, T, far, a) + reach_v(v0, A, V, T, far, b));
+    }
+    return sum;
+}
+
+static double reach_time(double d, double v0, double A, double V)
+{
+    double lo = fabs(v0) / A, hi = lo + 2.0 * sqrt(fabs(d) / A + 1.0) + fabs(d) / V + 2.0 * V / A + 1.0;
+    double eps = 1e-12 * (1.0 + fabs(d));
+    if (reach_dist(v0, A, V, lo, 0) <= d + eps && d <= reach_dist(v0, A, V, lo, 1) + eps)
+        return lo;
+    for (int it = 0; it < 60; it++) {
+        double m = 0.5 * (lo + hi);
+        if (reach_dist(v0, A, V, m, 0) <= d + eps && d <= reach_dist(v0, A, V, m, 1) + eps)
+            hi = m;
+        else
+            lo = m;
+    }
+    return hi;
+}
+
+/* test_plan replan3d CASE: re-planning a 3D move from a moving start. The
+ * case's move planned from rest (T), its controls flown independently to
+ * t = T/4, T/2, 3T/4 (every coordinate, CVODES rtol 1e-11), the rest
+ * re-planned from the state there (the gantry moving, the swing and skew
+ * as they are; warm from the plan's rest, plan_set_guess_tail, as the 3D
+ * tracking controller re-plans): optimal; re-flown it meets the same sway,
+ * misalignment and skew figures as test_plan move3d; its time is at least
+ * each driven axis's double-integrator time from its speed there
+ * (reach_time, written here) and, Bellman, t + T_rest reproduces T: not
+ * below T (1 - 1e-4) (the re-plan's N segments are finer than the plan's,
+ * so it may be a little faster: measured on plan_3d.ini -4.1e-5, -1.4e-5,
+ * +1e-9), not above T (1 + 1e-3) (test_plan replan's bound in 2D; measured
+ * +1.6e-4 at T/4 of the gantry X move, a neighbouring local optimum). From
+ * the cold guess instead the cut at T/2 ends 0.37 % over T (another local
+ * optimum) and the one at 3T/4 fails (the hoist's guess starts from rest,
+ * not at the 0.45 m/s it has there). */
+static int test_replan3d(const char *path, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    CHECK(plan_is_3d(&s), "the case is not a 3D move");
+    plan *p = solve(&s);
+    if (!p || plan_status(p) != PLAN_OPTIMAL) {
+        CHECK(0, "plan not optimal: %s", p ? plan_error(p) : "no memory");
+        plan_free(p);
+        return 1;
+    }
+    double T = plan_get_T(p), tau;
+    const double *acc;
+    int N = plan_get_controls(p, &tau, &acc);
+    crane_sim *sim = crane_sim_create(&s.params, 1e-11, 1e-13);
+    double x[CRANE_NX], vg = 0.0;
+    memcpy(x, s.x0, sizeof x);
+    int k0 = 0;
+    for (int cut = 1; cut <= 3; cut++) {
+        int k1 = cut * N / 4;
+        if (fly_controls(sim, acc, tau, k0, k1, x)) {
+            CHECK(0, "re-flight of the plan failed");
+            break;
+        }
+        k0 = k1;
+        double t_cut = k1 * tau;
+        plan_spec s2 = s;
+        memcpy(s2.x0, x, sizeof x);
+        for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+            vg = fmax(vg, fabs(x[CRANE_RATE(q)]));
+        plan *q = plan_create(&s2);
+        if (q && plan_set_guess_tail(q, p, t_cut) == PLAN_OPTIMAL) {
+            plan_solve(q);
+            fprintf(stderr, "  re-plan (warm from the plan's rest): %s, T = %.6f s, %d iterations%s%s\n",
+                    plan_result_to_string(plan_status(q)), plan_get_T(q), plan_get_iterations(q),
+                    plan_status(q) == PLAN_OPTIMAL ? "" : ": ", plan_status(q) == PLAN_OPTIMAL ? "" : plan_error(q));
+        }
+        int ok = q && plan_status(q) == PLAN_OPTIMAL;
+        CHECK(ok, "re-plan at t = %.3f s not optimal: %s", t_cut, q ? plan_error(q) : "no memory");
+        if (ok) {
+            double Tr = plan_get_T(q), tot = t_cut + Tr;
+            fprintf(stderr,
+                    "  cut at %.3f s (v_x_v %.3f, v_y_v %.3f m/s, v_theta_v %.3f deg/s, v_T %.3f, v_l %.3f m/s, r_y "
+                    "%.4f m, theta_s %.4f deg): rest %.6f s, total %.6f s, plan %.6f s (%+.2e)\n",
+                    t_cut, x[CRANE_RATE(CRANE_X_V)], x[CRANE_RATE(CRANE_Y_V)], x[CRANE_RATE(CRANE_THETA_V)] * 180 / M_PI,
+                    x[CRANE_RATE(CRANE_X_T)], x[CRANE_RATE(CRANE_L)], x[CRANE_R_Y], x[CRANE_THETA_S] * 180 / M_PI, Tr,
+                    tot, T, tot / T - 1);
+            CHECK(tot >= T * (1 - 1e-4), "cut %.3f s: re-planned total %.6f s is %+.3e under the plan's %.6f s",
+                  t_cut, tot, tot / T - 1, T);
+            CHECK(tot <= T * (1 + 1e-3), "cut %.3f s: re-planned total %.6f s is %+.3e over the plan's %.6f s",
+                  t_cut, tot, tot / T - 1, T);
+            double sway, mis, skew, xe[CRANE_NX];
+            refly3d(q, &sway, &mis, &skew, xe);
+            /* the distance each axis travelled on the re-flight (the planned end is exact to the NLP's
+             * accuracy), the least time within 1e-7 m of it (a start braking just onto the target,
+             * as the hoist at 3T/4, puts the time on a square root's edge in the distance) */
+            for (int a = 0; a < CRANE_NU; a++) {
+                if (!plan_drives(&s2, a))
+                    continue;
+                double d = xe[a] - x[a], tq = INFINITY;
+                for (int j = -1; j <= 1; j++)
+                    tq = fmin(tq, reach_time(d + j * 1e-7, x[CRANE_RATE(a)], s.limits.acc[a], s.limits.vel[a]));
+                CHECK(Tr >= tq * (1 - 1e-9), "cut %.3f s: T_rest = %.9f s below the %s's time %.9f s from its speed",
+                      t_cut, Tr, axis_name[a], tq);
+            }
+            CHECK(sway < s.sway_tolerance, "cut %.3f s: residual sway %.3g m >= %.3g m", t_cut, sway, s.sway_tolerance);
+            CHECK(mis < 1e-3, "cut %.3f s: misalignment %.3g m >= 1 mm", t_cut, mis);
+            CHECK(skew < s.skew_tolerance, "cut %.3f s: residual skew %.3g deg >= %.3g deg", t_cut, skew * 180 / M_PI,
+                  s.skew_tolerance * 180 / M_PI);
+        }
+        plan_free(q);
+    }
+    CHECK(vg > 0.1, "no cut had the gantry moving (largest speed %.3g): not a test of a moving start", vg);
+    /* the bisection itself against cases done by hand (A = 1 m/s^2, V = 10 m/s): 4 m from rest, the
+     * triangle, 4 s; moving away at 1 m/s, 1 s to stop (0.5 m further), then 4.5 m from rest,
+     * 1 + 2 sqrt(4.5) s */
+    CHECK(fabs(reach_time(4.0, 0.0, 1.0, 10.0) - 4.0) < 1e-6, "reach_time(4, 0) = %.9f, not 4", reach_time(4.0, 0.0, 1.0, 10.0));
+    CHECK(fabs(reach_time(4.0, -1.0, 1.0, 10.0) - (1.0 + 2.0 * sqrt(4.5))) < 1e-6, "reach_time(4, -1) = %.9f",
+          reach_time(4.0, -1.0, 1.0, 10.0));
+    for (int i = 0; i < 5; i++) {
+        /* the library's closed form against the bisection */
+        double dd[5] = {4.0, 0.2, -3.0, 30.0, 1.0}, vv[5] = {1.0, 1.5, 0.7, -2.0, 0.0};
+        double a = reach_time(dd[i], vv[i], 0.25, 2.2), b = plan_min_time(dd[i], vv[i], 0.25, 2.2);
+        CHECK(fabs(a - b) < 1e-6 * (1 + b), "plan_min_time(%g, %g) = %.9f, the bisection %.9f", dd[i], vv[i], b, a);
+    }
+    crane_sim_free(sim);
     plan_free(p);
     return failures ? 1 : 0;
 }
@@ -781,7 +944,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
                         "       replan CASE D0 FILE [..] |\n"
                         "       jacobian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
-                        "       combined CASE [..] | cables CASE [..] | stacks CASE [..]\n");
+                        "       combined CASE [..] | cables CASE [..] | stacks CASE [..] | replan3d CASE [..]\n");
         return 2;
     }
     const char *mode = argv[1], *path = argv[2];
@@ -821,6 +984,8 @@ int main(int argc, char **argv)
         return test_move3d(path, nset, sets);
     if (!strcmp(mode, "sym"))
         return test_sym(path, d0, nset, sets);
+    if (!strcmp(mode, "replan3d"))
+        return test_replan3d(path, nset, sets);
     if (!strcmp(mode, "combined"))
         return test_combined(path, nset, sets);
     if (!strcmp(mode, "stacks"))
