@@ -1986,14 +1986,11 @@ plan_result plan_set_guess(plan *p, const plan *from)
     return PLAN_OPTIMAL;
 }
 
-plan_result plan_set_guess_tail(plan *p, const plan *from, double t)
+plan_result plan_set_guess_tail(plan *p, const double *acc, int M, double tau, double t)
 {
-    if (!from || !from->have_sol)
-        return fail(p, PLAN_ERR_INPUT, "plan: warm start needs a solved plan");
-    double Tf = from->T, rest = Tf - t;
-    if (!(t >= 0.0) || !(rest > 0.0))
-        return fail(p, PLAN_ERR_INPUT, "plan: the tail of a plan of %g s from t = %g s is empty", Tf, t);
-    const int M = from->N;
+    double Tf = M * tau, rest = Tf - t;
+    if (!acc || M < 1 || !(tau > 0.0) || !(t >= 0.0) || !(rest > 0.0))
+        return fail(p, PLAN_ERR_INPUT, "plan: the rest of %d controls of %g s from t = %g s is empty", M, tau, t);
     double *u = rtg_realloc(p->warm_u, sizeof(double) * CRANE_NU * (size_t)M);
     if (!u)
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
@@ -2005,7 +2002,7 @@ plan_result plan_set_guess_tail(plan *p, const plan *from, double t)
         for (int q = 0; q < CRANE_NU; q++) {
             double a = t + j * tn, b = a + tn, v = 0.0;
             for (int i = (int)fmax(0.0, floor(a / to) - 1); i < M && i * to < b; i++)
-                v += overlap(a, b, i * to, (i + 1) * to) * from->acc[i * CRANE_NU + q];
+                v += overlap(a, b, i * to, (i + 1) * to) * acc[i * CRANE_NU + q];
             u[j * CRANE_NU + q] = v / tn;
         }
     rtg_free(p->warm_lam);

@@ -257,10 +257,12 @@ const plan_spec *plan_get_spec(const plan *p);
  * starts and ends at rest (plan.c: warm_acc, warm_scale). */
 plan_result plan_set_guess(plan *p, const plan *from);
 
-/* Warm start from the rest of a solved plan: its controls over [t, T]
- * (resampled, in normalised time) and T - t as the guess of a plan that
- * starts from the state `from` reaches at t (a re-plan in closed loop). */
-plan_result plan_set_guess_tail(plan *p, const plan *from, double t);
+/* Warm start from the rest of a move: the controls acc[M * CRANE_NU] of M
+ * segments of tau (a solved plan's, plan_get_controls) over [t, M tau],
+ * resampled in normalised time, and M tau - t as the guess of a plan that
+ * starts from the state they reach at t (a re-plan in closed loop). No
+ * multipliers. */
+plan_result plan_set_guess_tail(plan *p, const double *acc, int M, double tau, double t);
 
 /* Solve. Returns PLAN_OPTIMAL or a failure (message on the handle); a
  * failed solve never yields PLAN_OPTIMAL. */

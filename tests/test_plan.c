@@ -517,7 +517,7 @@ static int test_replan(const char *path, double d0, const char *file, int nset, 
         plan_spec s2 = s;
         memcpy(s2.x0, x, sizeof x);
         plan *q = plan_create(&s2);
-        if (q && plan_set_guess_tail(q, p, t_cut) == PLAN_OPTIMAL) {
+        if (q && plan_set_guess_tail(q, acc, N, tau, t_cut) == PLAN_OPTIMAL) {
             plan_solve(q);
             fprintf(stderr, "  re-plan (warm from the plan's rest): %s, T = %.6f s, %d iterations%s%s\n",
                     plan_result_to_string(plan_status(q)), plan_get_T(q), plan_get_iterations(q),
@@ -734,7 +734,7 @@ static int test_replan3d(const char *path, int nset, const char **sets)
         for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
             vg = fmax(vg, fabs(x[CRANE_RATE(q)]));
         plan *q = plan_create(&s2);
-        if (q && plan_set_guess_tail(q, p, t_cut) == PLAN_OPTIMAL) {
+        if (q && plan_set_guess_tail(q, acc, N, tau, t_cut) == PLAN_OPTIMAL) {
             plan_solve(q);
             fprintf(stderr, "  re-plan (warm from the plan's rest): %s, T = %.6f s, %d iterations%s%s\n",
                     plan_result_to_string(plan_status(q)), plan_get_T(q), plan_get_iterations(q),

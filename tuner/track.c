@@ -127,6 +127,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_deficit = 0.0;
     o->replan_margin = 0.95;
     o->replan_gap = 3.0;
+    o->replan_wind = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -657,40 +658,65 @@ typedef struct track_ctl {
     long pg_n;
 } track_ctl;
 
-/* Re-plan the rest of the move from the sensed and observed state: the
- * trolley and hoist from the encoders (the cable as measured), the swing
- * and its rate from the observer, the observed steady force (wind) in the
- * model, the acceleration limits scaled by the drives' estimated gains
- * where these are below 1 (what the drives can really give), the
- * trolley's by margin too (replan_margin: authority left to the feedback;
- * 1 for the periodic re-plan). A failed re-plan keeps the reference flown
- * so far. */
-static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin)
+int tune_replan(const tune_ref *base, const crane_limits *lim, const double x0[CRANE_NX], const double F_s[2],
+                const double gn[CRANE_NU], double margin, const plan *last, const tune_ref *tail_of, double tail,
+                tune_ref **nr_out, plan **p_out)
 {
-    const tune_ref *base = c->ref;
     plan_spec sp = base->spec;
-    sp.limits = base->act;
+    sp.limits = *lim;
     sp.limits.acc[CRANE_X_T] *= margin;
-    for (int i = 0; i < 2; i++) {
-        int q = i ? CRANE_L : CRANE_X_T;
-        if (c->gn[i] < 1.0)
-            sp.limits.acc[q] *= c->gn[i];
-    }
-    sp.x0[CRANE_X_T] = s->x_T;
-    sp.x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
-    sp.x0[CRANE_L] = s->l;
-    sp.x0[CRANE_RATE(CRANE_L)] = s->v_l;
-    sp.x0[CRANE_R_X] = rr + c->eh;
-    sp.x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
-    sp.params.F_s[0] = c->bw * sp.params.m_s;
+    for (int q = 0; q < CRANE_NU; q++)
+        if (gn[q] < 1.0)
+            sp.limits.acc[q] *= gn[q];
+    memcpy(sp.x0, x0, sizeof sp.x0);
+    sp.params.F_s[0] = F_s[0];
+    sp.params.F_s[1] = F_s[1];
     sp.print_level = 0;
     plan *p = plan_create(&sp);
     tune_ref *nr = NULL;
     char err[512];
-    if (p && plan_status(p) == PLAN_OPTIMAL && (!c->last || plan_set_guess(p, c->last) == PLAN_OPTIMAL) &&
-        plan_solve(p) == PLAN_OPTIMAL && tune_ref_create(p, &nr, err, sizeof err) == TUNE_OK) {
+    int guess = 1;
+    if (p && plan_status(p) == PLAN_OPTIMAL) {
+        if (tail_of)
+            guess = plan_set_guess_tail(p, tail_of->a, tail_of->nseg, tail_of->tau, tail) == PLAN_OPTIMAL;
+        else if (last)
+            guess = plan_set_guess(p, last) == PLAN_OPTIMAL;
+    }
+    if (p && plan_status(p) == PLAN_OPTIMAL && guess && plan_solve(p) == PLAN_OPTIMAL &&
+        tune_ref_create(p, &nr, err, sizeof err) == TUNE_OK) {
         nr->act = base->act;
         nr->T_true = base->T_true;
+        *nr_out = nr;
+        *p_out = p;
+        return 0;
+    }
+    plan_free(p);
+    return -1;
+}
+
+/* Re-plan the rest of the move from the sensed and observed state
+ * (tune_replan): the trolley and hoist from the encoders (the cable as
+ * measured), the swing and its rate from the observer, the observed
+ * steady force (wind) in the model, the acceleration limits scaled by the
+ * drives' estimated gains where these are below 1 (what the drives can
+ * really give), the trolley's by margin too (replan_margin: authority left
+ * to the feedback; 1 for the periodic re-plan), warm from the last
+ * re-plan. A failed re-plan keeps the reference flown so far. */
+static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin)
+{
+    const tune_ref *base = c->ref;
+    double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
+    double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    memcpy(x0, base->spec.x0, sizeof x0);
+    x0[CRANE_X_T] = s->x_T;
+    x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
+    x0[CRANE_L] = s->l;
+    x0[CRANE_RATE(CRANE_L)] = s->v_l;
+    x0[CRANE_R_X] = rr + c->eh;
+    x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
+    tune_ref *nr = NULL;
+    plan *p = NULL;
+    if (tune_replan(base, &base->act, x0, F, gn, margin, c->last, NULL, 0.0, &nr, &p) == 0) {
         tune_ref_free(c->cur);
         plan_free(c->last);
         c->cur = nr;
@@ -704,7 +730,6 @@ static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, doubl
         c->edh = vrr + c->edh - v1;
         c->nreplan++;
     } else {
-        plan_free(p);
         c->nreplan_fail++;
     }
 }

@@ -123,7 +123,21 @@ typedef struct ctl3 {
     double meas0[3];
     long k, k_sample;
     int first;
+    /* re-planning (replan): the reference re-planned from the observed state (NULL: ref) */
+    tune_ref *cur;
+    double t0;           /* cur's time 0 in the flight's time, s */
+    double b_plan[2];    /* the swing channels' disturbances (m/s^2, vehicle frame) cur was planned with */
+    double next_replan;  /* s */
+    double bf[2];        /* the swing channels' disturbances low-passed (TRACK3D_WIND_TIME): the steady part */
+    double next_wind;    /* no re-plan on the disturbance before this time, s */
+    int nreplan, nreplan_fail;
 } ctl3;
+
+/* the steady part of the swing channels' disturbances (replan_wind, and the force a re-plan
+ * models): b^ low-passed over this time, s, about a swing period at the cables here (2 pi /
+ * sqrt(g / l): 4-6 s), so that a damping error, whose b^ swings with the spreader, is not taken
+ * for a wind */
+#define TRACK3D_WIND_TIME 4.0
 
 static fz_result ctl3_reset(void *self, const fz_task *task)
 {
@@ -136,6 +150,13 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     memset(c->S, 0, sizeof c->S);
     c->k = c->k_sample = 0;
     c->first = 1;
+    tune_ref_free(c->cur);
+    c->cur = NULL;
+    c->t0 = c->b_plan[0] = c->b_plan[1] = 0.0;
+    c->next_replan = c->o->replan;
+    c->bf[0] = c->bf[1] = 0.0;
+    c->next_wind = 0.0;
+    c->nreplan = c->nreplan_fail = 0;
     fz_engine_reset(c->e);
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
@@ -247,8 +268,8 @@ static void obs_predict_swing(ctl3 *c, double w2, double ax, double ay, double T
     swing_damping(c->Dr0, c->Da0, c->sw0[0] + bx->eh, c->sw0[1] + by->eh, c->sw0[3] + bx->edh, c->sw0[4] + by->edh,
                   dh);
     swing_damping(c->Dr0, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
-    bx->edh += Tc * (-w2 * bx->eh - (dh[0] - dr[0]) - (ax - bx->aff0) + bx->bh);
-    by->edh += Tc * (-w2 * by->eh - (dh[1] - dr[1]) - (ay - by->aff0) + by->bh);
+    bx->edh += Tc * (-w2 * bx->eh - (dh[0] - dr[0]) - (ax - bx->aff0) + (bx->bh - c->b_plan[0]));
+    by->edh += Tc * (-w2 * by->eh - (dh[1] - dr[1]) - (ay - by->aff0) + (by->bh - c->b_plan[1]));
     bx->eh += Tc * bx->edh;
     by->eh += Tc * by->edh;
 }
@@ -263,21 +284,74 @@ static void obs_correct(ctl3 *c, int ch, double nu, long n)
     b->bh += gn * c->k3 * nu;
 }
 
+/* Re-plan the rest of the move from the sensed and observed state (track.c's tune_replan, as the 2D
+ * controller's replan): the axes the move drives from the encoders (the others held at the plan's
+ * start, at rest), the swing r_x, r_y and the skew with their rates from the observers (the
+ * reference sw[6] at the time of the flown reference plus the observed errors), the observed steady
+ * disturbances of the swing channels (vehicle frame) as a force on the spreader (global), the
+ * reference's limits (its plan margins) with the drives' estimated gains below 1, warm from the
+ * rest of the flown reference. On success the observed errors are re-expressed about the new
+ * reference; a failed re-plan keeps the reference flown so far. */
+static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6])
+{
+    const tune_ref *base = c->ref;
+    const plan_spec *bs = &base->spec;
+    double x0[CRANE_NX];
+    memcpy(x0, bs->x0, sizeof x0);
+    const double pos[CRANE_NU] = {s->x_v, s->y_v, s->theta_v, s->x_T, s->l};
+    const double vel[CRANE_NU] = {s->v_x_v, s->v_y_v, s->v_theta_v, s->v_T, s->v_l};
+    for (int q = 0; q < CRANE_NU; q++)
+        if (plan_drives(bs, q)) {
+            x0[q] = pos[q];
+            x0[CRANE_RATE(q)] = vel[q];
+        } else {
+            x0[CRANE_RATE(q)] = 0.0;
+        }
+    static const int fq[CH_N] = {CRANE_R_X, CRANE_R_Y, CRANE_THETA_S};
+    for (int ch = 0; ch < CH_N; ch++) {
+        x0[fq[ch]] = sw[ch] + c->ob[ch].eh;
+        x0[CRANE_RATE(fq[ch])] = sw[3 + ch] + c->ob[ch].edh;
+    }
+    double bx = c->bf[0], by = c->bf[1], ct = cos(s->theta_v), st = sin(s->theta_v), m = bs->params.m_s;
+    double F[2] = {m * (bx * ct - by * st), m * (bx * st + by * ct)};
+    tune_ref *nr = NULL;
+    plan *p = NULL;
+    if (tune_replan(base, &bs->limits, x0, F, c->gn, 1.0, NULL, ref, tr, &nr, &p)) {
+        c->nreplan_fail++;
+        return -1;
+    }
+    plan_free(p);
+    double sw1[6];
+    tune_ref_eval3(nr, 0.0, NULL, NULL, sw1, NULL);
+    for (int ch = 0; ch < CH_N; ch++) {
+        c->ob[ch].eh += sw[ch] - sw1[ch];
+        c->ob[ch].edh += sw[3 + ch] - sw1[3 + ch];
+    }
+    tune_ref_free(c->cur);
+    c->cur = nr;
+    c->t0 = s->t;
+    c->b_plan[0] = bx;
+    c->b_plan[1] = by;
+    c->nreplan++;
+    return 0;
+}
+
 static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
 {
     ctl3 *c = self;
     const tune_fly_opts *o = c->o;
-    const tune_ref *ref = c->ref;
-    double Tc = s->period, t = s->t;
+    const tune_ref *ref = c->cur ? c->cur : c->ref;
+    double Tc = s->period, t = s->t, tr = t - c->t0;
     double qr[CRANE_NU], vr[CRANE_NU], vr1[CRANE_NU], sw[6];
-    tune_ref_eval3(ref, t, qr, vr, sw, NULL);
-    tune_ref_eval3(ref, t + Tc, NULL, vr1, NULL, NULL);
+    tune_ref_eval3(ref, tr, qr, vr, sw, NULL);
+    tune_ref_eval3(ref, tr + Tc, NULL, vr1, NULL, NULL);
     double vel[CRANE_NU] = {s->v_x_v, s->v_y_v, s->v_theta_v, s->v_T, s->v_l};
     double ct = cos(s->theta_v), st = sin(s->theta_v);
     /* the measured swing in the vehicle frame, the skew */
     double dx = s->x_s - s->X_T, dy = s->y_s - s->Y_T;
     double rm[CH_N] = {dx * ct + dy * st, -dx * st + dy * ct, s->theta_s};
     skew_lin(c, s, sw);
+    int was_first = c->first;
     if (c->first) {
         tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
         for (int ch = 0; ch < CH_N; ch++) {
@@ -311,11 +385,36 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             c->k_sample = c->k;
         }
     }
+    /* re-planning: the rest of the move from the observed state, every replan s or when the steady
+     * disturbance has moved by replan_wind from the planned one */
+    int due = 0;
+    if (!was_first) {
+        double f = Tc / TRACK3D_WIND_TIME;
+        for (int ch = 0; ch < 2; ch++)
+            c->bf[ch] += f * (c->ob[ch].bh - c->bf[ch]);
+        if (o->replan > 0.0 && t >= c->next_replan) {
+            c->next_replan += o->replan;
+            due = 1;
+        }
+        if (o->replan_wind > 0.0 && t >= c->next_wind &&
+            hypot(c->bf[0] - c->b_plan[0], c->bf[1] - c->b_plan[1]) > o->replan_wind) {
+            due = 1;
+            c->next_wind = t + o->replan_gap;
+        }
+    }
+    if (due) {
+        if (tr < ref->T - o->replan_stop && replan3(c, s, ref, tr, sw) == 0) {
+            ref = c->cur;
+            tr = 0.0;
+            tune_ref_eval3(ref, tr, qr, vr, sw, NULL);
+            tune_ref_eval3(ref, tr + Tc, NULL, vr1, NULL, NULL);
+        }
+    }
     /* the wind offsets of the two swing channels (track.c) along the planned cable */
     double lr = qr[CRANE_L], vlr = vr[CRANE_L], alr = (vr1[CRANE_L] - vr[CRANE_L]) / Tc;
     double eeq[2], veq[2], aeq[2];
     for (int ch = 0; ch < 2; ch++) {
-        double beq = c->ob[ch].bh / c->g;
+        double beq = (c->ob[ch].bh - c->b_plan[ch]) / c->g;
         if (beq > 0.1) beq = 0.1;
         if (beq < -0.1) beq = -0.1;
         eeq[ch] = beq * lr;
@@ -331,8 +430,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     for (int i = 0; i < CRANE_NU; i++)
         if (c->lag[i].j > 0) {
             double va[CRANE_NU], vb[CRANE_NU], tl = lag_tau(c->lag[i].j);
-            tune_ref_eval3(ref, t + tl, NULL, va, NULL, NULL);
-            tune_ref_eval3(ref, t + tl + Tc, NULL, vb, NULL, NULL);
+            tune_ref_eval3(ref, tr + tl, NULL, va, NULL, NULL);
+            tune_ref_eval3(ref, tr + tl + Tc, NULL, vb, NULL, NULL);
             dlag[i] = (vb[i] - va[i]) / Tc - aff[i];
         }
     fz_result fr;
@@ -385,10 +484,11 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     return FZ_OK;
 }
 
+/* the planned spreader: the reference flown (re-planned: the latest, from its start) */
 static void ctl3_reference(void *self, double t, double p[3])
 {
     ctl3 *c = self;
-    tune_ref_eval3(c->ref, t, NULL, NULL, NULL, p);
+    tune_ref_eval3(c->cur ? c->cur : c->ref, t - c->t0, NULL, NULL, NULL, p);
 }
 
 tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
@@ -401,10 +501,9 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
         tune_fly_opts_default(&od);
         o = &od;
     }
-    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan > 0.0 ||
-        o->replan_deficit > 0.0) {
+    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan_deficit > 0.0) {
         snprintf(err, errlen,
-                 "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max, replan or replan_deficit (give 0)");
+                 "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max or replan_deficit (give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;
@@ -441,6 +540,7 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
     task.target_theta = ref->target_theta;
     fz_controller ctl = {&c, ctl3_reset, ctl3_step, NULL, ref->T + o->t_after, ref->T, ctl3_reference};
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
+    tune_ref_free(c.cur);
     res->T_opt = ref->T_true;
     return tune_of_flight(fr);
 }

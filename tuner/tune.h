@@ -134,6 +134,10 @@ typedef struct tune_fly_opts {
     double replan_margin;  /* such a re-plan is made at this fraction of the trolley's acceleration
                               limit, leaving the feedback authority for the rest (0.95) */
     double replan_gap;     /* at least this long between two such re-plans, s (3) */
+    double replan_wind;    /* 3D: re-plan the rest of the move when the observed steady disturbance (the
+                              swing observers' b^ low-passed over TRACK3D_WIND_TIME, a wind) differs from
+                              the one the reference was planned with by this much, m/s^2 (0: never, the
+                              default); at least replan_gap apart, none within replan_stop of the end */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
