@@ -32,6 +32,9 @@
  *       curve's bound (test_tune's T8) and 0.2 m/s, and the speed without
  *       the curve (touchdown_speed 0) printed; on the nominal plant the
  *       curve never acts (the same flight bit for bit).
+ *   test_track3d replan CASE MOVES FLL REPLAN_WIND EPS_MM PLANT...
+ *       re-planning on the observed disturbance (t_replan): the nominal
+ *       flights the same bits with it, the PLANTs within EPS_MM with it.
  *   test_track3d tune CASE FLL MOVES DIR RTG
  *       a reduced 3D tuning (MOVES, the first 2 training plants, 12
  *       evaluations): the same seed gives byte-identical FLLs at 1 and 2
@@ -169,6 +172,82 @@ static int t_moves(int argc, char **argv)
     free(pls);
     fz_engine_free(e);
     fz_engine_free(eg);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+/* test_track3d replan CASE MOVES FLL REPLAN_WIND EPS_MM PLANT...: re-planning on the observed
+ * disturbance ([tune] replan_wind = REPLAN_WIND, tuner/track3d.c). Every move of MOVES: on the
+ * nominal plant the flight with it is the flight without, bit for bit (the observers see no
+ * disturbance: no re-plan); on each PLANT, with it: landed, |eps_x|, |eps_y| <= EPS_MM, skew
+ * <= 0.24 deg, T_land <= 1.05 T_opt (the figures without it printed beside). */
+static int t_replan(int argc, char **argv)
+{
+    if (argc < 8)
+        return 2;
+    plan_spec base;
+    tune_fly_opts off, on;
+    if (load_spec(argv[2], &base, NULL, &off))
+        return 1;
+    fz_engine *e = load_fll(argv[4]);
+    if (!e)
+        return 1;
+    on = off;
+    on.replan_wind = atof(argv[5]);
+    double tol = 1e-3 * atof(argv[6]);
+    int np = 0;
+    fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
+    char err[2048];
+    for (int i = 7; i < argc; i++) {
+        int k = fz_plant_load(argv[i], &pls[np], 16, err, sizeof err);
+        if (k < 1) {
+            printf("%s\n", err);
+            return 1;
+        }
+        np += k;
+    }
+    plan_move *mv = NULL;
+    int nm = 0;
+    CHECK(plan_read_moves(argv[3], &base, &mv, &nm, err, sizeof err) == PLAN_OK, "moves: %s", err);
+    for (int m = 0; m < nm; m++) {
+        tune_ref *ref = NULL;
+        tune_result q = tune_ref_plan_margin3(&mv[m].spec, margin[0], margin[1], margin[2], &ref, err, sizeof err);
+        CHECK(q == TUNE_OK, "%s: plan: %s", mv[m].name, err);
+        if (q != TUNE_OK)
+            continue;
+        fz_plant nom;
+        fz_plant_nominal(&nom);
+        tune_fly_result a, b;
+        CHECK(tune_fly3d(ref, e, NULL, &nom, &off, NULL, NULL, &a, err, sizeof err) == TUNE_OK &&
+                  tune_fly3d(ref, e, NULL, &nom, &on, NULL, NULL, &b, err, sizeof err) == TUNE_OK,
+              "%s nominal: %s", mv[m].name, err);
+        CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.eps_y_m == b.eps_y_m && a.skew_rad == b.skew_rad &&
+                  a.max_track_dev_m == b.max_track_dev_m,
+              "%s nominal: re-planning changed the flight (eps %.17g / %.17g)", mv[m].name, a.eps_m, b.eps_m);
+        for (int k = 0; k < np; k++) {
+            q = tune_fly3d(ref, e, NULL, &pls[k], &off, NULL, NULL, &a, err, sizeof err);
+            if (q == TUNE_OK)
+                q = tune_fly3d(ref, e, NULL, &pls[k], &on, NULL, NULL, &b, err, sizeof err);
+            CHECK(q == TUNE_OK, "%s on %s: %s", mv[m].name, pls[k].name, err);
+            if (q != TUNE_OK)
+                continue;
+            printf("without: ");
+            show(mv[m].name, pls[k].name, &a);
+            printf("with:    ");
+            show(mv[m].name, pls[k].name, &b);
+            CHECK(b.landed, "%s on %s: did not land", mv[m].name, pls[k].name);
+            CHECK(fabs(b.eps_m) <= tol && fabs(b.eps_y_m) <= tol, "%s on %s: eps (%g, %g) mm > %g mm", mv[m].name,
+                  pls[k].name, 1e3 * b.eps_m, 1e3 * b.eps_y_m, 1e3 * tol);
+            CHECK(fabs(b.skew_rad) <= 0.24 * DEG, "%s on %s: skew %g deg > 0.24 deg", mv[m].name, pls[k].name,
+                  b.skew_rad / DEG);
+            CHECK(b.T_land <= 1.05 * b.T_opt, "%s on %s: T_land %g s > 1.05 T_opt (%g s)", mv[m].name, pls[k].name,
+                  b.T_land, b.T_opt);
+        }
+        tune_ref_free(ref);
+    }
+    rtg_free(mv);
+    free(pls);
+    fz_engine_free(e);
     printf("%d checks, %d failures\n", checks, failures);
     return failures != 0;
 }
@@ -494,6 +573,8 @@ int main(int argc, char **argv)
         return t_planar(argc, argv);
     if (!strcmp(argv[1], "touchdown"))
         return t_touchdown(argc, argv);
-    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|tune|trace ...\n");
+    if (!strcmp(argv[1], "replan"))
+        return t_replan(argc, argv);
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|tune|trace ...\n");
     return 2;
 }

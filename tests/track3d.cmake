@@ -30,6 +30,12 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_lag
            COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll - 14.2 0.0166
                    ${_c}/plants/3d/gantry_lag.ini)
+  # re-planning on the observed wind ([tune] replan_wind = 0.02 m/s^2, tuner/track3d.c): the nominal
+  # flights the same bits with it; the 500 N wind across the beam within 37.5 mm on every move
+  # (measured + 5%: 35.74 mm on bay4_row12; without it 80.6 mm on bay2_row10, 4 of 8 moves over 25 mm)
+  add_test(NAME track3d_replan_wind
+           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 37.5
+                   ${_c}/plants/3d/wind_y_500N.ini)
   # the touch-down braking curve in 3D (track.c's hoist law): a cable read 0.1 m short, a hoist 10%
   # weak; the nominal flights untouched
   add_test(NAME track3d_touchdown COMMAND test_track3d touchdown ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll)
@@ -39,6 +45,6 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_tune
            COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
-  set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_touchdown track3d_tune
+  set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

@@ -659,10 +659,11 @@ typedef struct track_ctl {
 } track_ctl;
 
 int tune_replan(const tune_ref *base, const crane_limits *lim, const double x0[CRANE_NX], const double F_s[2],
-                const double gn[CRANE_NU], double margin, const plan *last, const tune_ref *tail_of, double tail,
-                tune_ref **nr_out, plan **p_out)
+                const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
+                double tail, tune_ref **nr_out, plan **p_out)
 {
     plan_spec sp = base->spec;
+    sp.retries = retries;
     sp.limits = *lim;
     sp.limits.acc[CRANE_X_T] *= margin;
     for (int q = 0; q < CRANE_NU; q++)
@@ -716,7 +717,7 @@ static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, doubl
     x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, &base->act, x0, F, gn, margin, c->last, NULL, 0.0, &nr, &p) == 0) {
+    if (tune_replan(base, &base->act, x0, F, gn, margin, base->spec.retries, c->last, NULL, 0.0, &nr, &p) == 0) {
         tune_ref_free(c->cur);
         plan_free(c->last);
         c->cur = nr;

@@ -66,7 +66,18 @@
  *   exactly: the nominal flights do not change). With a lag tau taken, the
  *   drive is commanded the plan's acceleration at t + tau (its gain from
  *   the same fit); the observers keep the plan's acceleration at t.
- * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max, replan,
+ * Re-planning (off by default): the rest of the move re-planned from the
+ *   observed state (track.c's tune_replan, the 2D replan's: the driven axes
+ *   from the encoders, swing and skew from the observers, the steady
+ *   disturbance as a wind force in the model, the true limits times the
+ *   drives' estimated gains below 1; warm from the rest of the flown
+ *   reference, plan_set_guess_tail), every replan s, or (replan_wind) when
+ *   the steady part of the swing observers' disturbance (b^ low-passed over
+ *   TRACK3D_WIND_TIME) has moved replan_wind from the one planned with, at
+ *   least replan_gap apart; none within replan_stop of the reference's end.
+ *   The observers and the wind offsets then take the disturbance less the
+ *   planned one; the tracking deviation is against the reference flown.
+ * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit.
  * Plan margins: the reference is planned at plan_margin (trolley),
  *   plan_margin_hoist and plan_margin_gantry of the limits
@@ -288,9 +299,12 @@ static void obs_correct(ctl3 *c, int ch, double nu, long n)
  * controller's replan): the axes the move drives from the encoders (the others held at the plan's
  * start, at rest), the swing r_x, r_y and the skew with their rates from the observers (the
  * reference sw[6] at the time of the flown reference plus the observed errors), the observed steady
- * disturbances of the swing channels (vehicle frame) as a force on the spreader (global), the
- * reference's limits (its plan margins) with the drives' estimated gains below 1, warm from the
- * rest of the flown reference. On success the observed errors are re-expressed about the new
+ * disturbances of the swing channels (low-passed, bf: vehicle frame) as a force on the spreader
+ * (global; the observers' b^ itself, which a damping error swings, measured worse: 29 failures
+ * against 27), the
+ * drives' true limits (as in 2D; the reference's, at its plan margins, measured 27 against 26
+ * failures with replan_wind = 0.02) times their estimated gains below 1, warm from the rest of
+ * the flown reference, no retry (plan_spec retries 0: a failed re-plan keeps the reference). On success the observed errors are re-expressed about the new
  * reference; a failed re-plan keeps the reference flown so far. */
 static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6])
 {
@@ -316,7 +330,7 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     double F[2] = {m * (bx * ct - by * st), m * (bx * st + by * ct)};
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, &bs->limits, x0, F, c->gn, 1.0, NULL, ref, tr, &nr, &p)) {
+    if (tune_replan(base, &base->act, x0, F, c->gn, 1.0, 0, NULL, ref, tr, &nr, &p)) {
         c->nreplan_fail++;
         return -1;
     }

@@ -185,8 +185,9 @@ void tune_ref_eval3(const tune_ref *r, double t, double q[CRANE_NU], double v[CR
  * structure scaled by their limits; NULL: e) on plant pl
  * (NULL: the model) through fz_flight on the full model (fz_task.full).
  * res gets eps_m, eps_y_m, skew_rad (against the plan's end heading),
- * within3 (0.24 deg). Options damp_adapt, camera_delay_max, replan must be
- * 0. Returns as tune_fly. Thread safe for distinct engines. */
+ * within3 (0.24 deg). Options damp_adapt, camera_delay, camera_delay_max,
+ * replan_deficit must be 0; replan and replan_wind re-plan the rest of the
+ * move (track3d.c). Returns as tune_fly. Thread safe for distinct engines. */
 tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
                        const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
                        size_t errlen);
@@ -354,7 +355,8 @@ void tune_opts_default(tune_opts *o);
  * local_maxeval, w_dev, w_eps, w_time, plan_margin (1), plan_margin_hoist
  * (1), the loop's obs_bandwidth, obs_disturbance, gain_time, damp_adapt,
  * damp_cancel, camera_delay_max, camera_delay_ratio, camera_delay, touchdown_speed,
- * touchdown_margin, replan, replan_stop, replan_deficit, replan_margin, replan_gap
+ * touchdown_margin, replan, replan_stop, replan_deficit, replan_margin, replan_gap,
+ * replan_wind
  * (tune_fly_opts); and
  * the [fuzzy] section and [sim] rtol, atol through fz_fly_opts_from_case).
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
