@@ -2014,6 +2014,18 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     add_int(nlp, "acceptable_iter", 10);
     add_int(nlp, "max_iter", p->iter_cap > 0 ? p->iter_cap : p->s.max_iter);
     add_str(nlp, "mu_strategy", p->mu_monotone ? "monotone" : "adaptive");
+    if (!p->mu_monotone && p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_mu_max > 0) {
+        /* planar moves over stacks: the adaptive barrier parameter capped
+         * ([plan] stack_mu_max, 1e-2). Uncapped, Ipopt's quality-function
+         * oracle chose mu ~ 1 from the (infeasible, near-optimal) skyline
+         * guess, the barrier pushed the iterate off to ~3 x T_rigid and
+         * 100 iterations brought it back (yard y00045: 156 iterations,
+         * capped at 1e-2: 59, 1e-3: 26). The 69 stack moves of gen_yard.py
+         * 1000 (rtg batch -j 1, the same machine and load): iterations 13530
+         * -> 7659; 1e-3: 8840, 1e-4: 10745, monotone from 1e-2: 7574 (the
+         * local optima of either side: see README) */
+        add_num(nlp, "mu_max", p->s.stack_mu_max);
+    }
     add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
     add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
     if (p->s.ipopt[0]) {

@@ -184,6 +184,7 @@ void plan_spec_default(plan_spec *s)
     s->stack_margin = 0.3;
     s->stack_edge = 20.0;
     s->stack_strategy = PLAN_STACKS_SKYLINE;
+    s->stack_mu_max = 1e-2;
     s->spreader_half_width = 1.219;
     s->dt_out = 0.1;
     s->print_level = 0;
@@ -737,6 +738,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("smooth_3d", smooth_3d);
     GETD("stack_margin", stack_margin);
     GETD("stack_edge", stack_edge);
+    GETD("stack_mu_max", stack_mu_max);
     GETD("spreader_half_width", spreader_half_width);
     GETD("container_height", container_height);
     GETD("container_width", container_width);
@@ -861,6 +863,8 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->smooth_3d >= 0, "smooth_3d", "must be >= 0");
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
     CHECK(s->stack_edge > 0 && s->stack_edge <= 1e4, "stack_edge", "must be in (0, 1e4] 1/m");
+    CHECK(s->stack_mu_max == 0 || (s->stack_mu_max >= 1e-9 && s->stack_mu_max <= 1e5), "stack_mu_max",
+          "must be 0 (Ipopt's own) or in [1e-9, 1e5]");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
     CHECK(s->container_height >= 0 && s->container_height < 10, "container_height", "must be in [0, 10) m");
     CHECK(s->container_width >= 0 && s->container_width < 10, "container_width", "must be in [0, 10) m");
