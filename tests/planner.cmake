@@ -120,6 +120,11 @@ add_test(NAME plan_yard_stack_y00830 COMMAND test_plan stack ${YARD} sim.dt_out=
          move.cable_start=4.78 move.cable_end=9.73 "plan.stacks=10.18 12.62 12.95; 13.03 15.47 5.18")
 add_test(NAME plan_yard_stack_y00905 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=8.55 move.d0=-8.55
          move.cable_start=4.61 move.cable_end=12.32 "plan.stacks=1.63 4.07 12.95; 4.48 6.92 12.95")
+# moves over stacks plan no longer than the method before (main at f14e994,
+# the known answers in the script) and no shorter than T_rigid
+add_test(NAME plan_yard_stack_T_not_worse COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_T.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(plan_yard_stack_T_not_worse PROPERTIES TIMEOUT 600)
 add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
