@@ -1,19 +1,24 @@
 #!/usr/bin/env python3
 """Benchmark of the moves over stacks (issues 13, 17): the yard's stack moves
-planned with [plan] stack_strategy = plain (the method before: the plain
-move's guess) and skyline (the default: a rigid hoist-up, cross, lower
-profile that clears the stacks as the cold guess), side by side, in one run.
+planned by each method side by side, in one run:
+    plain     [plan] stack_strategy = plain (the plain move's guess; two
+              methods before)
+    uncapped  skyline guess, Ipopt's own adaptive barrier parameter
+              ([plan] stack_mu_max = 0: the method before)
+    now       the defaults (skyline guess, stack_mu_max = 1e-2)
 
-    python3 cases/yard/bench_stacks.py RTG [N] [SEED] [-j J]
-        (N = 1000, SEED = 13: the moves of gen_yard.py N SEED that cross stacks)
+    python3 cases/yard/bench_stacks.py RTG [N] [SEED] [-j J] [--methods a,b,..]
+        (N = 1000, SEED = 13: the moves of gen_yard.py N SEED that cross
+        stacks; --methods: default uncapped,now; plain takes ~4 s a move)
 
-Each strategy is one `rtg batch` of those moves on the yard case (moves over
+Each method is one `rtg batch` of those moves on the yard case (moves over
 stacks are never warm-started from one another: every one is a cold plan).
-Prints per strategy: optimal / failed, the batch's CPU time (user + system of
+Prints per method: optimal / failed, the batch's CPU time (user + system of
 the batch and its workers: the machine may be shared, so CPU, not wall), the
-median and largest plan time (solve_s) and iterations, and over the moves
-both plan optimally, how many the skyline strategy plans faster than the
-plain one and how many slower by more than 0.1 %, and the median T ratio.
+plan time (solve_s, wall) median, quartiles, largest and how many <= 0.5 s,
+the iterations (median, largest, total), and against the first method, over
+the moves both plan optimally, the T ratio (median, range) and how many are
+longer or shorter by more than 0.01 %.
 """
 import csv
 import os
@@ -24,12 +29,16 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+METHODS = {
+    "plain": ["--set", "plan.stack_strategy=plain", "--set", "plan.stack_mu_max=0"],
+    "uncapped": ["--set", "plan.stack_mu_max=0"],
+    "now": [],
+}
 
 
-def run_batch(rtg, moves, strategy, jobs, out):
+def run_batch(rtg, moves, method, jobs, out):
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cmd = [rtg, "batch", moves, os.path.join(HERE, "yard.ini"), "--set", "plan.stack_strategy=" + strategy,
-           "-j", str(jobs), "--out", out]
+    cmd = [rtg, "batch", moves, os.path.join(HERE, "yard.ini")] + METHODS[method] + ["-j", str(jobs), "--out", out]
     subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -41,10 +50,17 @@ def run_batch(rtg, moves, strategy, jobs, out):
 def main():
     args = [a for a in sys.argv[1:]]
     jobs = 2
+    methods = ["uncapped", "now"]
     if "-j" in args:
         i = args.index("-j")
         jobs = int(args[i + 1])
         del args[i:i + 2]
+    if "--methods" in args:
+        i = args.index("--methods")
+        methods = args[i + 1].split(",")
+        del args[i:i + 2]
+        if any(m not in METHODS for m in methods):
+            sys.exit("methods: %s" % ", ".join(METHODS))
     if not args:
         sys.exit(__doc__)
     rtg = args[0]
@@ -57,42 +73,56 @@ def main():
         moves = os.path.join(tmp, "stack_moves.csv")
         with open(moves, "w") as f:
             f.write("\n".join(lines) + "\n")
-        print("%d of the %s moves of gen_yard.py %s %s cross stacks; rtg batch -j %d per strategy" %
+        print("%d of the %s moves of gen_yard.py %s %s cross stacks; rtg batch -j %d per method" %
               (len(lines) - 1, n, n, seed, jobs), flush=True)
         res = {}
-        for st in ("plain", "skyline"):
-            res[st] = run_batch(rtg, moves, st, jobs, os.path.join(tmp, st + ".csv"))
-    print("%-34s %14s %14s" % ("", "plain (before)", "skyline (now)"))
+        for m in methods:
+            res[m] = run_batch(rtg, moves, m, jobs, os.path.join(tmp, m + ".csv"))
+    print("%-34s" % "" + "".join("%14s" % m for m in methods))
 
     def row(label, fn, fmt):
-        print("%-34s %14s %14s" % (label, fmt % fn("plain"), fmt % fn("skyline")))
+        print("%-34s" % label + "".join("%14s" % (fmt % fn(m)) for m in methods))
 
-    def ok(st):
-        return [r for r in res[st][1].values() if r["status"] == "optimal"]
+    def ok(m):
+        return [r for r in res[m][1].values() if r["status"] == "optimal"]
 
-    def col(st, key):
-        return [float(r[key] or 0) for r in res[st][1].values()]
+    def col(m, key):
+        return [float(r[key] or 0) for r in res[m][1].values()]
 
-    row("moves", lambda st: len(res[st][1]), "%d")
-    row("optimal", lambda st: len(ok(st)), "%d")
-    row("failed", lambda st: len(res[st][1]) - len(ok(st)), "%d")
-    row("batch CPU time, s", lambda st: res[st][0], "%.1f")
-    row("plan time (solve_s) median, s", lambda st: statistics.median(col(st, "solve_s")), "%.2f")
-    row("plan time (solve_s) largest, s", lambda st: max(col(st, "solve_s")), "%.2f")
-    row("iterations median", lambda st: statistics.median(col(st, "iterations")), "%.0f")
-    row("iterations largest", lambda st: max(col(st, "iterations")), "%.0f")
-    both = [k for k, r in res["plain"][1].items()
-            if r["status"] == "optimal" and res["skyline"][1].get(k, {}).get("status") == "optimal"]
-    ratio = [float(res["skyline"][1][k]["T"]) / float(res["plain"][1][k]["T"]) for k in both]
-    if ratio:
-        print("over the %d moves both plan: T(skyline) / T(plain) median %.5f, smallest %.4f, largest %.4f;"
-              " skyline shorter by > 0.1 %%: %d, longer by > 0.1 %%: %d" %
-              (len(ratio), statistics.median(ratio), min(ratio), max(ratio), sum(r < 0.999 for r in ratio),
-               sum(r > 1.001 for r in ratio)))
-    for st in ("plain", "skyline"):
-        for k, r in sorted(res[st][1].items()):
+    def q(m, key, i):
+        return statistics.quantiles(col(m, key), n=4)[i]
+
+    row("moves", lambda m: len(res[m][1]), "%d")
+    row("optimal", lambda m: len(ok(m)), "%d")
+    row("failed", lambda m: len(res[m][1]) - len(ok(m)), "%d")
+    row("batch CPU time, s", lambda m: res[m][0], "%.1f")
+    row("plan time (solve_s) median, s", lambda m: statistics.median(col(m, "solve_s")), "%.2f")
+    row("plan time quartile 1, s", lambda m: q(m, "solve_s", 0), "%.2f")
+    row("plan time quartile 3, s", lambda m: q(m, "solve_s", 2), "%.2f")
+    row("plan time largest, s", lambda m: max(col(m, "solve_s")), "%.2f")
+    row("plan time <= 0.5 s", lambda m: sum(t <= 0.5 for t in col(m, "solve_s")), "%d")
+    row("iterations median", lambda m: statistics.median(col(m, "iterations")), "%.0f")
+    row("iterations largest", lambda m: max(col(m, "iterations")), "%.0f")
+    row("iterations total", lambda m: sum(col(m, "iterations")), "%.0f")
+    base = methods[0]
+    for m in methods[1:]:
+        both = [k for k, r in res[base][1].items()
+                if r["status"] == "optimal" and res[m][1].get(k, {}).get("status") == "optimal"]
+        ratio = {k: float(res[m][1][k]["T"]) / float(res[base][1][k]["T"]) for k in both}
+        if ratio:
+            v = list(ratio.values())
+            print("%s against %s over the %d moves both plan: T ratio median %.5f, smallest %.4f, largest %.4f;"
+                  " shorter by > 0.01 %%: %d, longer by > 0.01 %%: %d" %
+                  (m, base, len(v), statistics.median(v), min(v), max(v), sum(r < 0.9999 for r in v),
+                   sum(r > 1.0001 for r in v)))
+            for k in sorted(ratio, key=lambda k: -ratio[k]):
+                if abs(ratio[k] - 1) > 1e-4:
+                    print("  %s: T %s %.3f s, %s %.3f s (%+.2f %%)" % (k, base, float(res[base][1][k]["T"]), m,
+                                                                    float(res[m][1][k]["T"]), 100 * (ratio[k] - 1)))
+    for m in methods:
+        for k, r in sorted(res[m][1].items()):
             if r["status"] != "optimal":
-                print("%s failed: %s %s after %s iterations: %s" % (st, k, r["status"], r["iterations"],
+                print("%s failed: %s %s after %s iterations: %s" % (m, k, r["status"], r["iterations"],
                                                                   r["message"][:160]))
 
 
