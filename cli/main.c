@@ -76,6 +76,8 @@ static const command commands[] = {
      "footprint cannot fit in the gap); a bad cell is an error naming file:line:column,\n"
      "stack_margin, stack_strategy (skyline: start from a rigid hoist-up, cross,\n"
      "lower profile that clears the stacks; plain: the plain move's guess, the method before),\n"
+     "stack_mu_max (planar moves over stacks: the cap of Ipopt's adaptive barrier parameter, 1e-2;\n"
+     "0: Ipopt's own, the method before),\n"
      "spreader_half_width,\n"
      "container_height, container_width,\n"
      "container_length (a laden move: the container's underside and footprint clear the stacks,\n"
