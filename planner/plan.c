@@ -107,6 +107,7 @@ struct plan {
     crane_params npar;      /* rk4: the model inside the NLP (see choose_steps) */
     int guess_high;         /* retry guess: hoist fully up, cross, lower, with more time */
     int mu_monotone;        /* retry: Ipopt's monotone barrier update instead of the adaptive one */
+    int mu_uncap;           /* retry over stacks: the adaptive barrier parameter not capped (stack_mu_max) */
     int iter_cap;           /* Ipopt max_iter of this attempt */
     int step_div;           /* rk4: the step is rk4_step / step_div (3D refinement: 2) */
     int check_dyn;          /* the last verification failed on sway, skew or misalignment */
@@ -2014,7 +2015,7 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     add_int(nlp, "acceptable_iter", 10);
     add_int(nlp, "max_iter", p->iter_cap > 0 ? p->iter_cap : p->s.max_iter);
     add_str(nlp, "mu_strategy", p->mu_monotone ? "monotone" : "adaptive");
-    if (!p->mu_monotone && p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_mu_max > 0) {
+    if (!p->mu_monotone && !p->mu_uncap && p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_mu_max > 0) {
         /* planar moves over stacks: the adaptive barrier parameter capped
          * ([plan] stack_mu_max, 1e-2). Uncapped, Ipopt's quality-function
          * oracle chose mu ~ 1 from the (infeasible, near-optimal) skyline
@@ -2401,6 +2402,29 @@ plan_result plan_solve(plan *p)
                          a == 1 ? "from the cold guess with the monotone barrier update"
                                 : "from a hoist-up, cross, lower guess",
                          plan_result_to_string(r), p->iters);
+            }
+        }
+        if (r == PLAN_ERR_SOLVER && retry && p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_mu_max > 0) {
+            /* a planar move over stacks that no attempt solved with the
+             * barrier parameter capped: attempt 0 again with Ipopt's own
+             * (the method before; y08345 of gen_yard.py's 10,000: 500
+             * iterations in each capped attempt, uncapped optimal in 405) */
+            p->mu_uncap = 1;
+            p->step_div = 1;
+            p->margin_extra = 0.0;
+            p->warm = 0;
+            r = PLAN_OPTIMAL;
+            if (p->samp_mul != 1) {
+                p->samp_mul = 1;
+                r = build(p);
+            }
+            if (r == PLAN_OPTIMAL)
+                r = attempt(p, 0, retry);
+            p->mu_uncap = 0;
+            if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
+                size_t len = strlen(tried);
+                snprintf(tried + len, sizeof tried - len, "%swith the barrier parameter uncapped (%s after %d iterations)",
+                         len ? "; " : "", plan_result_to_string(r), p->iters);
             }
         }
         for (int last = 0; last < 2 && r == PLAN_ERR_SOLVER && retry && p->s.nstack == 0 && r0 == PLAN_ERR_SOLVER;

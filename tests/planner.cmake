@@ -120,6 +120,12 @@ add_test(NAME plan_yard_stack_y00830 COMMAND test_plan stack ${YARD} sim.dt_out=
          move.cable_start=4.78 move.cable_end=9.73 "plan.stacks=10.18 12.62 12.95; 13.03 15.47 5.18")
 add_test(NAME plan_yard_stack_y00905 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=8.55 move.d0=-8.55
          move.cable_start=4.61 move.cable_end=12.32 "plan.stacks=1.63 4.07 12.95; 4.48 6.92 12.95")
+# a move of gen_yard.py's 10,000 (y08345) that hit the iteration limit in
+# every attempt with the barrier parameter capped ([plan] stack_mu_max): the
+# retry with Ipopt's own plans it (optimal, verified as above)
+add_test(NAME plan_yard_stack_y08345 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=17.1 move.d0=-14.25
+         move.cable_start=6.15 move.cable_end=17.5
+         "plan.stacks=4.48 6.92 2.59; 7.33 9.77 12.95; 10.18 12.62 5.18; 13.03 15.47 12.95")
 # moves over stacks plan no longer than the method before (main at f14e994,
 # the known answers in the script) and no shorter than T_rigid
 add_test(NAME plan_yard_stack_T_not_worse COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_T.sh $<TARGET_FILE:rtg>
