@@ -77,6 +77,7 @@ typedef struct batch {
     /* the chains: chain c plans the rows order[chain[c]] .. order[chain[c + 1] - 1]
      * (order: the sorted distinct moves) */
     int *order, *chain, nchain;
+    int cold;             /* --cold: every move from its own cold start (no warm starts) */
 } batch;
 
 /* the spec of row m */
@@ -128,7 +129,7 @@ typedef struct move_result {
 } move_result;
 
 #define WARM_DIST 3.0    /* m: the largest move distance warm-started from */
-#define CHAIN_MAX 16     /* moves in a chain at most */
+#define CHAIN_MAX 64     /* moves in a chain at most */
 
 /* the longest chain for a batch of n rows: short chains for small batches
  * (enough of them to keep every core busy), CHAIN_MAX for large ones; a
@@ -158,6 +159,15 @@ static double move_dist(const plan_spec *a, const plan_spec *b)
     return d;
 }
 
+/* The guard of a warm start: it may end at another, worse, local point
+ * after many iterations (y00028 of the 1000-move yard: 91 iterations, 0.12 %
+ * above its cold T), and a warm start that stalls costs more than a cold
+ * one. So a warm-started solve gets at most as many iterations as the
+ * chain's cold solves so far took (at least GUARD_ITERS) and no retries;
+ * past that the move is planned from its own cold start (with its retries),
+ * and its iterations and solve time are then both solves'. */
+#define GUARD_ITERS 20
+
 /* in a worker: plan chain c, each move warm-started from the nearest one
  * of the chain solved before it; out: one move_result per move */
 static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
@@ -170,6 +180,7 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
         return 0;
     memset(res, 0, sizeof *res * (size_t)n);
     plan *solved[CHAIN_MAX] = {0};
+    int cold_iters = GUARD_ITERS; /* the most iterations a cold solve of the chain took (at least GUARD_ITERS) */
     for (int k = 0; k < n; k++) {
         move_row *m = &b->rows[b->order[first + k]];
         move_result *rk = &res[k];
@@ -182,10 +193,12 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
             continue;
         }
         rk->r = plan_status(p);
+        int extra_iters = 0;
+        double extra_s = 0;
         if (rk->r == PLAN_OPTIMAL) {
             int best = -1;
             double bd = WARM_DIST;
-            for (int h = 0; h < k; h++) {
+            for (int h = 0; h < k && !b->cold; h++) {
                 if (!solved[h])
                     continue;
                 double d = move_dist(&spec, plan_get_spec(solved[h]));
@@ -194,17 +207,43 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
                     best = h;
                 }
             }
-            if (best >= 0)
-                plan_set_guess(p, solved[best]);
-            rk->r = plan_solve(p);
+            if (best >= 0) {
+                /* warm, capped (the guard above) */
+                plan_spec sw = spec;
+                sw.max_iter = cold_iters < spec.max_iter ? cold_iters : spec.max_iter;
+                sw.retries = 0;
+                plan *w = plan_create(&sw);
+                if (!w) {
+                    plan_free(p);
+                    rk->r = PLAN_ERR_NOMEM;
+                    snprintf(rk->msg, sizeof rk->msg, "out of memory");
+                    continue;
+                }
+                if (plan_status(w) == PLAN_OPTIMAL && plan_set_guess(w, solved[best]) == PLAN_OPTIMAL &&
+                    plan_solve(w) == PLAN_OPTIMAL) {
+                    plan_free(p);
+                    p = w;
+                } else {
+                    extra_iters = plan_get_iterations(w);
+                    extra_s = plan_get_solve_seconds(w);
+                    plan_free(w);
+                    best = -1;
+                }
+            }
+            if (best < 0) {
+                rk->r = plan_solve(p);
+                if (plan_get_iterations(p) > cold_iters)
+                    cold_iters = plan_get_iterations(p);
+            }
+            rk->r = plan_status(p);
         }
         rk->T = plan_get_T(p);
         rk->T_rigid = plan_get_T_rigid(p);
         rk->sway = plan_get_residual_sway(p);
         rk->mis = plan_get_misalignment(p);
         rk->skew = plan_get_residual_skew(p);
-        rk->iters = plan_get_iterations(p);
-        rk->solve_s = plan_get_solve_seconds(p);
+        rk->iters = plan_get_iterations(p) + extra_iters;
+        rk->solve_s = plan_get_solve_seconds(p) + extra_s;
         snprintf(rk->msg, sizeof rk->msg, "%s", rk->r == PLAN_OPTIMAL ? "" : plan_error(p));
         if (rk->r == PLAN_OPTIMAL)
             solved[k] = p;
@@ -352,12 +391,12 @@ static int cmp_rows(const void *pa, const void *pb)
     const move_row *a = &bs->rows[*(const int *)pa], *b = &bs->rows[*(const int *)pb];
     double ka[8] = {stack_key(a), gantry_key(bs, a, CRANE_Y_V), gantry_key(bs, a, CRANE_X_V),
                     gantry_key(bs, a, CRANE_THETA_V), a->full ? a->full->x_T1 : a->x_T1,
-                    a->full ? a->full->x0[CRANE_X_T] : a->x_T0, a->full ? a->full->x0[CRANE_L] : a->l0,
-                    a->full ? a->full->l1 : a->l1};
+                    a->full ? a->full->x0[CRANE_X_T] : a->x_T0, a->full ? a->full->l1 : a->l1,
+                    a->full ? a->full->x0[CRANE_L] : a->l0};
     double kb[8] = {stack_key(b), gantry_key(bs, b, CRANE_Y_V), gantry_key(bs, b, CRANE_X_V),
                     gantry_key(bs, b, CRANE_THETA_V), b->full ? b->full->x_T1 : b->x_T1,
-                    b->full ? b->full->x0[CRANE_X_T] : b->x_T0, b->full ? b->full->x0[CRANE_L] : b->l0,
-                    b->full ? b->full->l1 : b->l1};
+                    b->full ? b->full->x0[CRANE_X_T] : b->x_T0, b->full ? b->full->l1 : b->l1,
+                    b->full ? b->full->x0[CRANE_L] : b->l0};
     for (int k = 0; k < 8; k++)
         if (ka[k] != kb[k])
             return ka[k] < kb[k] ? -1 : 1;
@@ -441,15 +480,43 @@ static int read_moves(const char *path, const plan_spec *base, batch *b)
     return 0;
 }
 
+/* the quantities move_dist weighs, of one move (a row of NFEAT) */
+#define NFEAT 10
+static void move_feat(const plan_spec *s, double *f)
+{
+    double lever = 0.5 * (s->limits.trolley_max - s->limits.trolley_min);
+    f[0] = s->x0[CRANE_X_T];
+    f[1] = s->x_T1;
+    f[2] = s->x0[CRANE_L];
+    f[3] = s->l1;
+    for (int q = CRANE_X_V, j = 4; q <= CRANE_THETA_V; q++, j += 2) {
+        double w = q == CRANE_THETA_V ? lever : 1.0;
+        f[j] = w * s->x0[q];
+        f[j + 1] = w * plan_end_of(s, q);
+    }
+}
+
 /* sort the rows by content, link identical ones (planned once) and cut the
- * distinct moves into chains (see the top); 0 or -1 (out of memory) */
+ * distinct moves into chains (see the top): within each run of moves over
+ * the same stacks (sorted order), a chain starts at the first move not yet
+ * chained and goes on to the nearest move not yet chained within WARM_DIST
+ * of its last one (ties: the first in sorted order), at most chain_max(n)
+ * moves. A function of the moves' content alone. 0 or -1 (out of memory) */
 static int make_chains(batch *b)
 {
     int *sorted = rtg_malloc(sizeof(int) * (size_t)b->n);
+    int *dist = rtg_malloc(sizeof(int) * (size_t)b->n);       /* the distinct moves, sorted */
+    int *run = rtg_malloc(sizeof(int) * ((size_t)b->n + 1));  /* run r: dist[run[r] .. run[r + 1] - 1] */
+    double *feat = rtg_malloc(sizeof(double) * NFEAT * (size_t)b->n);
+    char *used = rtg_calloc((size_t)b->n, 1);
     b->order = rtg_malloc(sizeof(int) * (size_t)b->n);
     b->chain = rtg_malloc(sizeof(int) * ((size_t)b->n + 1));
-    if (!sorted || !b->order || !b->chain) {
+    if (!sorted || !dist || !run || !feat || !used || !b->order || !b->chain) {
         rtg_free(sorted);
+        rtg_free(dist);
+        rtg_free(run);
+        rtg_free(feat);
+        rtg_free(used);
         return -1;
     }
     for (int i = 0; i < b->n; i++) {
@@ -458,10 +525,9 @@ static int make_chains(batch *b)
     }
     sort_batch = b;
     qsort(sorted, (size_t)b->n, sizeof *sorted, cmp_rows);
-    const int lmax = chain_max(b->n);
-    int nd = 0, len = 0, last_dup = -1;
+    const int lmax = b->cold ? 1 : chain_max(b->n);
+    int nd = 0, nrun = 0, last_dup = -1;
     plan_spec prev, cur;
-    b->nchain = 0;
     for (int k = 0; k < b->n; k++) {
         int i = sorted[k];
         row_spec(b, &b->rows[i], &cur);
@@ -471,17 +537,55 @@ static int make_chains(batch *b)
             last_dup = i;
             continue;
         }
-        if (nd == 0 || len == lmax || !(move_dist(&cur, &prev) <= WARM_DIST)) {
-            b->chain[b->nchain++] = nd;
-            len = 0;
-        }
-        b->order[nd++] = i;
-        len++;
+        if (nd == 0 || !isfinite(move_dist(&cur, &prev)))
+            run[nrun++] = nd;
+        move_feat(&cur, feat + NFEAT * (size_t)nd);
+        dist[nd++] = i;
         last_dup = i;
         prev = cur;
     }
-    b->chain[b->nchain] = nd;
+    run[nrun] = nd;
+    int no = 0;
+    b->nchain = 0;
+    for (int r = 0; r < nrun; r++) {
+        for (int head = run[r]; head < run[r + 1]; head++) {
+            if (used[head])
+                continue;
+            b->chain[b->nchain++] = no;
+            int last = head, len = 1;
+            used[head] = 1;
+            b->order[no++] = dist[head];
+            while (len < lmax) {
+                const double *fl = feat + NFEAT * (size_t)last;
+                int best = -1;
+                double bd = WARM_DIST;
+                for (int j = head + 1; j < run[r + 1]; j++) {
+                    if (used[j])
+                        continue;
+                    const double *fj = feat + NFEAT * (size_t)j;
+                    double d = 0;
+                    for (int q = 0; q < NFEAT && d <= bd; q++)
+                        d += fabs(fl[q] - fj[q]);
+                    if (d < bd || (d == bd && best < 0)) {
+                        bd = d;
+                        best = j;
+                    }
+                }
+                if (best < 0)
+                    break;
+                used[best] = 1;
+                b->order[no++] = dist[best];
+                last = best;
+                len++;
+            }
+        }
+    }
+    b->chain[b->nchain] = no;
     rtg_free(sorted);
+    rtg_free(dist);
+    rtg_free(run);
+    rtg_free(feat);
+    rtg_free(used);
     return 0;
 }
 
@@ -505,8 +609,11 @@ static int batch_main(int argc, char **argv)
 {
     const int mpi_size = rtg_mpi_size(), worker_rank = mpi_size > 1 && rtg_mpi_rank() != 0;
     const char *out_path = NULL, *jobs_s = NULL;
-    int jobs = 0;
-    const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL}, {"--jobs", "-j", &jobs_s, NULL}, {NULL, NULL, NULL, NULL}};
+    int jobs = 0, cold = 0;
+    const rtg_opt opts[] = {{"--out", NULL, &out_path, NULL},
+                            {"--jobs", "-j", &jobs_s, NULL},
+                            {"--cold", NULL, NULL, &cold},
+                            {NULL, NULL, NULL, NULL}};
     rtg_args a;
     int rc0 = rtg_parse_args("batch", argc, argv, opts, 2, &a);
     if (rc0) return rc0;
@@ -541,6 +648,7 @@ static int batch_main(int argc, char **argv)
 
     batch b;
     memset(&b, 0, sizeof b);
+    b.cold = cold;
     int rc = read_moves(moves_path, &base, &b);
     if (rc) {
         free_rows(&b);
