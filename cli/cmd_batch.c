@@ -163,7 +163,8 @@ static double move_dist(const plan_spec *a, const plan_spec *b)
  * after many iterations (y00028 of the 1000-move yard: 91 iterations, 0.12 %
  * above its cold T), and a warm start that stalls costs more than a cold
  * one. So a warm-started solve gets at most as many iterations as the
- * chain's cold solves so far took (at least GUARD_ITERS) and no retries;
+ * fewest a cold solve of the chain took so far (at least GUARD_ITERS; a
+ * cold solve always comes first) and no retries;
  * past that the move is planned from its own cold start (with its retries),
  * and its iterations and solve time are then both solves'. */
 #define GUARD_ITERS 20
@@ -180,7 +181,7 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
         return 0;
     memset(res, 0, sizeof *res * (size_t)n);
     plan *solved[CHAIN_MAX] = {0};
-    int cold_iters = GUARD_ITERS; /* the most iterations a cold solve of the chain took (at least GUARD_ITERS) */
+    int cold_iters = -1; /* the fewest iterations a cold solve of the chain took, -1: none yet */
     for (int k = 0; k < n; k++) {
         move_row *m = &b->rows[b->order[first + k]];
         move_result *rk = &res[k];
@@ -210,7 +211,8 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
             if (best >= 0) {
                 /* warm, capped (the guard above) */
                 plan_spec sw = spec;
-                sw.max_iter = cold_iters < spec.max_iter ? cold_iters : spec.max_iter;
+                int cap_it = cold_iters > GUARD_ITERS ? cold_iters : GUARD_ITERS;
+                sw.max_iter = cap_it < spec.max_iter ? cap_it : spec.max_iter;
                 sw.retries = 0;
                 plan *w = plan_create(&sw);
                 if (!w) {
@@ -232,7 +234,7 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
             }
             if (best < 0) {
                 rk->r = plan_solve(p);
-                if (plan_get_iterations(p) > cold_iters)
+                if (rk->r == PLAN_OPTIMAL && (cold_iters < 0 || plan_get_iterations(p) < cold_iters))
                     cold_iters = plan_get_iterations(p);
             }
             rk->r = plan_status(p);
