@@ -15,3 +15,7 @@ endif()
 add_test(NAME batch_determinism_3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/batch_determinism.sh $<TARGET_FILE:rtg>
   ${CMAKE_SOURCE_DIR} 0 3d)
 set_tests_properties(batch_determinism_3d PROPERTIES TIMEOUT 900)
+# warm starts against cold ones (rtg batch --cold): never a worse T than
+# the move's own cold plan (1e-5 relative), fewer iterations in all
+add_test(NAME batch_cold COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/batch_cold.sh $<TARGET_FILE:rtg> ${CMAKE_SOURCE_DIR} 60)
+set_tests_properties(batch_cold PROPERTIES TIMEOUT 900)
