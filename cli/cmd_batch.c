@@ -1,4 +1,4 @@
-/* rtg batch MOVES.csv [CASE] [--set KEY=VALUE]... [-j N] [--out summary.csv]
+/* rtg batch MOVES.csv [CASE] [--set KEY=VALUE]... [-j N] [--cold] [--out summary.csv]
  *
  * MOVES.csv: the moves, one a row (planner/plan_moves.h reads it: a header
  * naming the columns, RFC 4180 quoting, every row as many fields).
@@ -10,15 +10,18 @@
  * status and T the same whatever -j and the order of the rows): the moves
  * are sorted by their content alone (stacks, gantry end, target, start,
  * cables, then the whole spec), identical moves are planned once, and the
- * sorted moves are cut into chains: a chain ends where the next move is
- * further than WARM_DIST from the one before (or over other stacks) or at
- * chain_max(n) moves, a length that depends only on the number of rows. A
+ * distinct moves over the same stacks are linked into chains of neighbours
+ * (make_chains: greedy nearest neighbours within WARM_DIST, at most
+ * chain_max(n) moves, a length that depends only on the number of rows). A
  * chain is one task: a worker plans its moves in order, each warm-started
- * from the nearest move of the chain already solved (within WARM_DIST; the
- * planner falls back to a cold start when that fails), the first one cold.
- * A move's plan is then a function of the moves file's content, the same
- * bits at any -j, in any row order and under mpirun. Chains over stacks
- * (the slow moves) are handed out first.
+ * from the nearest move of the chain already solved (within WARM_DIST), the
+ * first one cold; a warm solve is capped (GUARD_ITERS, plan_chain) and past
+ * the cap the move is planned from its own cold start. A move's plan is
+ * then a function of the moves file's content, the same bits at any -j, in
+ * any row order and under mpirun. Chains over stacks (the slow moves) are
+ * handed out first. --cold: every move from its own cold start (one move a
+ * chain), the reference the warm starts are checked against
+ * (tests/batch_cold.sh).
  *
  * On a terminal, stderr shows one progress line with the rate and an ETA;
  * otherwise a line per finished move. The summary CSV (standard output

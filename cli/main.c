@@ -96,14 +96,16 @@ static const command commands[] = {
      "JSON skew_at_T_deg, skew_wait_s (the verified hold), skew_wait_estimate_s (2 ln(A_T / tol) / c,\n"
      "c the yaw's damping), T_ready = T + skew_wait_s, note; residual_skew_deg is then after the hold.\n"
      "Exit 1: infeasible move, solver failure or failed re-simulation check (never reported optimal)."},
-    {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--out summary.csv]",
+    {"batch", cmd_batch, "rtg batch MOVES.csv [CASE] [-j N] [--cold] [--out summary.csv]",
      "Plan many moves in parallel (-j, all cores by default). MOVES.csv has a header with the columns\n"
      "name, d0 or start, target, cable_start, cable_end, gantry_d0, target_y, theta_v_end_deg (3D\n"
      "moves, as the [move] keys), stacks (any but name optional; CASE gives the\n"
      "crane and the defaults). One summary row per move (status, T, T_rigid, residual_sway_m,\n"
      "misalignment_m, residual_skew_deg, iterations, solve_s, message); a failed move is its row, the batch goes on; exit 1\n"
      "if any move failed. Built with cmake -DRTG_MPI=ON: mpirun -n N rtg batch ... plans on ranks 1..N-1\n"
-     "(rank 0 hands the moves out and writes the summary; -j is not used)."},
+     "(rank 0 hands the moves out and writes the summary; -j is not used). --cold: every move from its\n"
+     "own cold start, no warm starts from neighbouring moves (the reference the warm starts are checked\n"
+     "against)."},
     {"fuzzy", cmd_fuzzy, "rtg fuzzy CASE [--fis controller.fll] [--set ...] [--out traj.csv] [--json summary.json]",
      "Fly the case's [move] (chapter-7 task) with a fuzzy controller in closed loop, on the crane the\n"
      "case's [plant] describes (absent: the model itself): the thesis controller (cases/thesis.fll, built\n"
