@@ -165,11 +165,15 @@ static double move_dist(const plan_spec *a, const plan_spec *b)
 /* The guard of a warm start: it may end at another, worse, local point
  * after many iterations (y00028 of the 1000-move yard: 91 iterations, 0.12 %
  * above its cold T), and a warm start that stalls costs more than a cold
- * one. So a warm-started solve gets at most as many iterations as the
- * fewest a cold solve of the chain took so far (at least GUARD_ITERS; a
- * cold solve always comes first) and no retries;
+ * one. So a warm-started solve of a plain move gets at most as many
+ * iterations as the fewest a cold solve of the chain took so far (at least
+ * GUARD_ITERS; a cold solve always comes first) and no retries;
  * past that the move is planned from its own cold start (with its retries),
- * and its iterations and solve time are then both solves'. */
+ * and its iterations and solve time are then both solves'. Moves over
+ * stacks take a few hundred iterations, warm or cold, and far more varied
+ * (a cap from the chain's fewest cold iterations cost two of the 69 of the
+ * 1000-move yard 61 and 111 iterations more): warm with the planner's own
+ * retries, as before. */
 #define GUARD_ITERS 20
 
 /* in a worker: plan chain c, each move warm-started from the nearest one
@@ -197,7 +201,7 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
             continue;
         }
         rk->r = plan_status(p);
-        int extra_iters = 0;
+        int extra_iters = 0, warm_st = 0; /* warm_st: warm over stacks (uncapped) */
         double extra_s = 0;
         if (rk->r == PLAN_OPTIMAL) {
             int best = -1;
@@ -211,7 +215,12 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
                     best = h;
                 }
             }
-            if (best >= 0) {
+            if (best >= 0 && spec.nstack > 0) {
+                /* over stacks (a few hundred iterations, cold or warm, and
+                 * far more varied): warm with the planner's own retries */
+                warm_st = plan_set_guess(p, solved[best]) == PLAN_OPTIMAL;
+                best = -1;
+            } else if (best >= 0) {
                 /* warm, capped (the guard above) */
                 plan_spec sw = spec;
                 int cap_it = cold_iters > GUARD_ITERS ? cold_iters : GUARD_ITERS;
@@ -237,7 +246,7 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
             }
             if (best < 0) {
                 rk->r = plan_solve(p);
-                if (rk->r == PLAN_OPTIMAL && (cold_iters < 0 || plan_get_iterations(p) < cold_iters))
+                if (!warm_st && rk->r == PLAN_OPTIMAL && (cold_iters < 0 || plan_get_iterations(p) < cold_iters))
                     cold_iters = plan_get_iterations(p);
             }
             rk->r = plan_status(p);
