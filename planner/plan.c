@@ -2392,6 +2392,23 @@ static plan_result attempt(plan *p, int a, int retries)
     return r;
 }
 
+/* attempt 0 again from the move's own cold guess, the refinement state of
+ * the attempts before (step_div, margin_extra, doubled samples) reset */
+static plan_result cold_restart(plan *p, int retry)
+{
+    p->warm = 0;
+    p->step_div = 1;
+    p->margin_extra = 0.0;
+    plan_result r = PLAN_OPTIMAL;
+    if (p->samp_mul != 1) {
+        p->samp_mul = 1;
+        r = build(p);
+    }
+    if (r == PLAN_OPTIMAL)
+        r = attempt(p, 0, retry);
+    return r;
+}
+
 plan_result plan_solve(plan *p)
 {
     if (p->status == PLAN_ERR_NOMEM || !p->sim)
@@ -2435,16 +2452,7 @@ plan_result plan_solve(plan *p)
                     /* the neighbour's start failed: first the start this
                      * move has alone (attempt 0 cold), so that a move never
                      * plans worse in a batch than by itself */
-                    p->warm = 0;
-                    p->step_div = 1;
-                    p->margin_extra = 0.0;
-                    r = PLAN_OPTIMAL;
-                    if (p->samp_mul != 1) {
-                        p->samp_mul = 1;
-                        r = build(p);
-                    }
-                    if (r == PLAN_OPTIMAL)
-                        r = attempt(p, 0, retry);
+                    r = cold_restart(p, retry);
                     if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM)
                         break;
                     snprintf(tried, sizeof tried, "from the cold guess (%s after %d iterations)",
@@ -2464,16 +2472,7 @@ plan_result plan_solve(plan *p)
              * (the method before; y08345 of gen_yard.py's 10,000: 500
              * iterations in each capped attempt, uncapped optimal in 405) */
             p->mu_uncap = 1;
-            p->step_div = 1;
-            p->margin_extra = 0.0;
-            p->warm = 0;
-            r = PLAN_OPTIMAL;
-            if (p->samp_mul != 1) {
-                p->samp_mul = 1;
-                r = build(p);
-            }
-            if (r == PLAN_OPTIMAL)
-                r = attempt(p, 0, retry);
+            r = cold_restart(p, retry);
             p->mu_uncap = 0;
             if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
                 size_t len = strlen(tried);
