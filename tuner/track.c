@@ -658,13 +658,13 @@ typedef struct track_ctl {
     long pg_n;
 } track_ctl;
 
-int tune_replan(const tune_ref *base, const crane_limits *lim, const double x0[CRANE_NX], const double F_s[2],
+int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2],
                 const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
                 double tail, tune_ref **nr_out, plan **p_out)
 {
     plan_spec sp = base->spec;
     sp.retries = retries;
-    sp.limits = *lim;
+    sp.limits = base->act;
     sp.limits.acc[CRANE_X_T] *= margin;
     for (int q = 0; q < CRANE_NU; q++)
         if (gn[q] < 1.0)
@@ -717,7 +717,7 @@ static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, doubl
     x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, &base->act, x0, F, gn, margin, base->spec.retries, c->last, NULL, 0.0, &nr, &p) == 0) {
+    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, c->last, NULL, 0.0, &nr, &p) == 0) {
         tune_ref_free(c->cur);
         plan_free(c->last);
         c->cur = nr;

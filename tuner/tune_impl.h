@@ -53,14 +53,14 @@ int tune_map_engine(fz_engine *e, int *ni, int *map, int *jo, char *err, size_t 
 /* Re-plan the rest of base's move in closed loop (track.c; the 2D and the 3D
  * controller's): from the state x0 (every coordinate and rate: the
  * encoders' and the observers'), the steady force F_s (global X, Y, N: the
- * observed wind) in the model, the limits lim with each drive's
+ * observed wind) in the model, base's true limits (act) with each drive's
  * acceleration limit times its estimated gain gn[q] where that is below 1
  * and the trolley's times margin, retries the spec's retries (plan_spec);
  * warm from the rest of tail_of's controls
  * from its time tail (plan_set_guess_tail), else from the plan last
  * (plan_set_guess), else cold. 0 and *nr (its act and T_true base's), *p
  * (the plan, a later warm start) on success; -1, nothing allocated, else. */
-int tune_replan(const tune_ref *base, const crane_limits *lim, const double x0[CRANE_NX], const double F_s[2],
+int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2],
                 const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
                 double tail, tune_ref **nr, plan **p);
 /* a flight core result as the tuner's */
