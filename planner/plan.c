@@ -1462,12 +1462,11 @@ static plan_result precheck(plan *p)
     const plan_spec *s = &p->s;
     const crane_limits *L = &s->limits;
     const double *x0 = s->x0;
-    if (fabs(x0[CRANE_RATE(CRANE_X_V)]) > L->vel[CRANE_X_V] || fabs(x0[CRANE_RATE(CRANE_Y_V)]) > L->vel[CRANE_Y_V] ||
-        fabs(x0[CRANE_RATE(CRANE_THETA_V)]) > L->vel[CRANE_THETA_V] || !isfinite(x0[CRANE_RATE(CRANE_X_V)]) ||
-        !isfinite(x0[CRANE_RATE(CRANE_Y_V)]) || !isfinite(x0[CRANE_RATE(CRANE_THETA_V)]))
-        return fail(p, PLAN_ERR_INFEASIBLE,
-                    "infeasible: the start gantry speed exceeds its limit ([initial] v_x_v, v_y_v: limits.gantry_vel; "
-                    "v_theta_v_deg: limits.yaw_vel_deg)");
+    for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+        if (!(fabs(x0[CRANE_RATE(q)]) <= L->vel[q])) /* NaN too */
+            return fail(p, PLAN_ERR_INFEASIBLE,
+                        "infeasible: the start gantry speed exceeds its limit ([initial] v_x_v, v_y_v: limits.gantry_vel; "
+                        "v_theta_v_deg: limits.yaw_vel_deg)");
     if (!(fabs(x0[CRANE_THETA_V]) < M_PI / 4) || !(fabs(plan_end_of(s, CRANE_THETA_V)) < M_PI / 4))
         return fail(p, PLAN_ERR_INPUT, "plan: the planner needs the gantry yaw within (-45, 45) deg at both ends");
     if (s->x_T1 < L->trolley_min || s->x_T1 > L->trolley_max)
@@ -2018,6 +2017,10 @@ plan_result plan_set_guess_tail(plan *p, const double *acc, int M, double tau, d
     return PLAN_OPTIMAL;
 }
 
+/* 1 when the move's adaptive barrier parameter is capped by [plan]
+ * stack_mu_max (planar moves over stacks; run_ipopt) */
+static int stack_mu_capped(const plan *p) { return p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_mu_max > 0; }
+
 static void add_str(IpoptProblem nlp, const char *k, const char *v) { AddIpoptStrOption(nlp, (char *)k, (char *)v); }
 static void add_num(IpoptProblem nlp, const char *k, double v) { AddIpoptNumOption(nlp, (char *)k, v); }
 static void add_int(IpoptProblem nlp, const char *k, int v) { AddIpoptIntOption(nlp, (char *)k, v); }
@@ -2069,7 +2072,7 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     add_int(nlp, "acceptable_iter", 10);
     add_int(nlp, "max_iter", p->iter_cap > 0 ? p->iter_cap : p->s.max_iter);
     add_str(nlp, "mu_strategy", p->mu_monotone ? "monotone" : "adaptive");
-    if (!p->mu_monotone && !p->mu_uncap && p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_mu_max > 0) {
+    if (!p->mu_monotone && !p->mu_uncap && stack_mu_capped(p)) {
         /* planar moves over stacks: the adaptive barrier parameter capped
          * ([plan] stack_mu_max, 1e-2). Uncapped, Ipopt's quality-function
          * oracle chose mu ~ 1 from the (infeasible, near-optimal) skyline
@@ -2466,7 +2469,7 @@ plan_result plan_solve(plan *p)
                          plan_result_to_string(r), p->iters);
             }
         }
-        if (r == PLAN_ERR_SOLVER && retry && p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_mu_max > 0) {
+        if (r == PLAN_ERR_SOLVER && retry && stack_mu_capped(p)) {
             /* a planar move over stacks that no attempt solved with the
              * barrier parameter capped: attempt 0 again with Ipopt's own
              * (the method before; y08345 of gen_yard.py's 10,000: 500
