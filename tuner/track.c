@@ -128,6 +128,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_margin = 0.95;
     o->replan_gap = 3.0;
     o->replan_wind = 0.0;
+    o->replan_damping = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -660,9 +661,10 @@ typedef struct track_ctl {
 
 int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2],
                 const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
-                double tail, tune_ref **nr_out, plan **p_out)
+                double tail, double D_r_scale, tune_ref **nr_out, plan **p_out)
 {
     plan_spec sp = base->spec;
+    sp.params.D_r *= D_r_scale;
     sp.retries = retries;
     sp.limits = base->act;
     sp.limits.acc[CRANE_X_T] *= margin;
@@ -717,7 +719,7 @@ static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, doubl
     x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, c->last, NULL, 0.0, &nr, &p) == 0) {
+    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, c->last, NULL, 0.0, 1.0, &nr, &p) == 0) {
         tune_ref_free(c->cur);
         plan_free(c->last);
         c->cur = nr;

@@ -93,6 +93,16 @@
 /* ------------------------------------------------------------------ */
 /* The controller                                                      */
 /* ------------------------------------------------------------------ */
+/* replan_damping's bank: D_r scales 2^((j - 8) / 4), 0.25 .. 4 (damp_scale) */
+#define TRACK3D_NDAMP 17
+/* the squared innovations forgotten over this time, s */
+#define TRACK3D_DAMP_MEMORY 3.0
+/* an estimate is settled when the best candidate leaves less than this fraction of the squared
+ * innovations of the observers' model (the reference's D_r), after TRACK3D_DAMP_SAMPLES samples */
+#define TRACK3D_DAMP_RATIO 0.5
+#define TRACK3D_DAMP_SAMPLES 20.0
+static double damp_scale(int j) { return exp2(0.25 * (double)(j - TRACK3D_NDAMP / 2)); }
+
 enum { CH_X, CH_Y, CH_TH, CH_N };       /* observed channels: r_x, r_y, theta_s */
 
 typedef struct obs3 {
@@ -142,6 +152,16 @@ typedef struct ctl3 {
     double bf[2];        /* the swing channels' disturbances low-passed (TRACK3D_WIND_TIME): the steady part */
     double next_wind;    /* no re-plan on the disturbance before this time, s */
     int nreplan, nreplan_fail;
+    /* replan_damping: the radial damping estimated by a bank of swing observers (r_x, r_y: e, e',
+     * b^ each) over D_r scales (damp_scale), each predicted with its D_r on the observed swing and
+     * corrected by its own innovation; their squared innovations forgotten over TRACK3D_DAMP_MEMORY */
+    double dscale;       /* the reference flown was planned with D_r times this */
+    double Dr_plan;      /* that D_r (the observers' model), 1/s */
+    double dbank[TRACK3D_NDAMP][2][3];
+    double dsse[TRACK3D_NDAMP], dsse_plan, dn; /* the candidates', the observers' (D_r_plan), samples */
+    double damp_est;     /* the estimated D_r scale (0: not settled) */
+    int damp_jb;         /* its candidate */
+    double next_damp;    /* no re-plan on the damping before this time, s */
 } ctl3;
 
 /* the steady part of the swing channels' disturbances (replan_wind, and the force a re-plan
@@ -168,6 +188,13 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->bf[0] = c->bf[1] = 0.0;
     c->next_wind = 0.0;
     c->nreplan = c->nreplan_fail = 0;
+    c->dscale = 1.0;
+    c->Dr_plan = c->Dr0;
+    memset(c->dbank, 0, sizeof c->dbank);
+    memset(c->dsse, 0, sizeof c->dsse);
+    c->dsse_plan = c->dn = 0.0;
+    c->damp_est = 0.0;
+    c->next_damp = 0.0;
     fz_engine_reset(c->e);
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
@@ -276,13 +303,66 @@ static void obs_predict_swing(ctl3 *c, double w2, double ax, double ay, double T
 {
     obs3 *bx = &c->ob[CH_X], *by = &c->ob[CH_Y];
     double dh[2], dr[2];
-    swing_damping(c->Dr0, c->Da0, c->sw0[0] + bx->eh, c->sw0[1] + by->eh, c->sw0[3] + bx->edh, c->sw0[4] + by->edh,
-                  dh);
-    swing_damping(c->Dr0, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
+    swing_damping(c->Dr_plan, c->Da0, c->sw0[0] + bx->eh, c->sw0[1] + by->eh, c->sw0[3] + bx->edh,
+                  c->sw0[4] + by->edh, dh);
+    swing_damping(c->Dr_plan, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
     bx->edh += Tc * (-w2 * bx->eh - (dh[0] - dr[0]) - (ax - bx->aff0) + (bx->bh - c->b_plan[0]));
     by->edh += Tc * (-w2 * by->eh - (dh[1] - dr[1]) - (ay - by->aff0) + (by->bh - c->b_plan[1]));
     bx->eh += Tc * bx->edh;
     by->eh += Tc * by->edh;
+}
+
+/* replan_damping's bank: each candidate's two swing observers predicted as obs_predict_swing's,
+ * with its own D_r on the observed swing (the reference's swing damped at D_r_plan) */
+static void damp_predict(ctl3 *c, double w2, double ax, double ay, double Tc)
+{
+    double dr[2];
+    swing_damping(c->Dr_plan, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
+    for (int j = 0; j < TRACK3D_NDAMP; j++) {
+        double *x = c->dbank[j][0], *y = c->dbank[j][1], dh[2];
+        swing_damping(c->Dr0 * damp_scale(j), c->Da0, c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1],
+                      c->sw0[4] + y[1], dh);
+        x[1] += Tc * (-w2 * x[0] - (dh[0] - dr[0]) - (ax - c->ob[CH_X].aff0) + (x[2] - c->b_plan[0]));
+        y[1] += Tc * (-w2 * y[0] - (dh[1] - dr[1]) - (ay - c->ob[CH_Y].aff0) + (y[2] - c->b_plan[1]));
+        x[0] += Tc * x[1];
+        y[0] += Tc * y[1];
+    }
+}
+
+/* a new sample (innovations nu[2] of the observers, their n periods): the candidates' squared
+ * innovations, their corrections (obs_correct's gains), the estimate: the best candidate refined
+ * by a parabola through its neighbours' (log D_r), settled when it leaves TRACK3D_DAMP_RATIO of
+ * the observers' (0 else) */
+static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const double nu[2], long n, double Tc)
+{
+    double f = exp(-(double)n * Tc / TRACK3D_DAMP_MEMORY);
+    double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
+    if (g1 > 0.5) g1 = 0.5;
+    c->dsse_plan = f * c->dsse_plan + nu[0] * nu[0] + nu[1] * nu[1];
+    c->dn = f * c->dn + 1.0;
+    int jb = 0;
+    for (int j = 0; j < TRACK3D_NDAMP; j++) {
+        double s = 0.0;
+        for (int ch = 0; ch < 2; ch++) {
+            double *b = c->dbank[j][ch], d = rm[ch] - sw[ch] - b[0];
+            s += d * d;
+            b[0] += g1 * d;
+            b[1] += gn * c->k2 * d;
+            b[2] += gn * c->k3 * d;
+        }
+        c->dsse[j] = f * c->dsse[j] + s;
+        if (c->dsse[j] < c->dsse[jb]) jb = j;
+    }
+    c->damp_est = 0.0;
+    if (c->dn < TRACK3D_DAMP_SAMPLES || !(c->dsse[jb] < TRACK3D_DAMP_RATIO * c->dsse_plan))
+        return;
+    double off = 0.0;
+    if (jb > 0 && jb < TRACK3D_NDAMP - 1) {
+        double y0 = c->dsse[jb - 1], y1 = c->dsse[jb], y2 = c->dsse[jb + 1], q = y0 - 2.0 * y1 + y2;
+        if (q > 0.0) off = 0.5 * (y0 - y2) / q;
+    }
+    c->damp_est = exp2(0.25 * ((double)jb + off - (double)(TRACK3D_NDAMP / 2)));
+    c->damp_jb = jb;
 }
 
 static void obs_correct(ctl3 *c, int ch, double nu, long n)
@@ -306,7 +386,7 @@ static void obs_correct(ctl3 *c, int ch, double nu, long n)
  * failures with replan_wind = 0.02) times their estimated gains below 1, warm from the rest of
  * the flown reference, no retry (plan_spec retries 0: a failed re-plan keeps the reference). On success the observed errors are re-expressed about the new
  * reference; a failed re-plan keeps the reference flown so far. */
-static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6])
+static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6], double dscale)
 {
     const tune_ref *base = c->ref;
     const plan_spec *bs = &base->spec;
@@ -330,7 +410,7 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     double F[2] = {m * (bx * ct - by * st), m * (bx * st + by * ct)};
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, x0, F, c->gn, 1.0, 0, NULL, ref, tr, &nr, &p)) {
+    if (tune_replan(base, x0, F, c->gn, 1.0, 0, NULL, ref, tr, dscale, &nr, &p)) {
         c->nreplan_fail++;
         return -1;
     }
@@ -341,6 +421,13 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         c->ob[ch].eh += sw[ch] - sw1[ch];
         c->ob[ch].edh += sw[3 + ch] - sw1[3 + ch];
     }
+    for (int j = 0; j < TRACK3D_NDAMP && c->o->replan_damping > 0.0; j++)
+        for (int ch = 0; ch < 2; ch++) {
+            c->dbank[j][ch][0] += sw[ch] - sw1[ch];
+            c->dbank[j][ch][1] += sw[3 + ch] - sw1[3 + ch];
+        }
+    c->dscale = dscale;
+    c->Dr_plan = c->Dr0 * dscale;
     tune_ref_free(c->cur);
     c->cur = nr;
     c->t0 = s->t;
@@ -387,10 +474,16 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         double ax = am[CRANE_X_T] + am[CRANE_X_V] * ct + am[CRANE_Y_V] * st;
         double ay = -am[CRANE_X_V] * st + am[CRANE_Y_V] * ct + s->x_T * am[CRANE_THETA_V];
         obs_predict_swing(c, w2, ax, ay, Tc);
+        if (o->replan_damping > 0.0)
+            damp_predict(c, w2, ax, ay, Tc);
         obs_predict(c, CH_TH, c->w2th, c->Dth, c->Bth, am[CRANE_THETA_V], Tc);
         c->k++;
         if (s->x_s != c->meas0[0] || s->y_s != c->meas0[1] || s->theta_s != c->meas0[2]) {
             long n = c->k - c->k_sample;
+            if (o->replan_damping > 0.0) {
+                double nu[2] = {rm[0] - sw[0] - c->ob[CH_X].eh, rm[1] - sw[1] - c->ob[CH_Y].eh};
+                damp_correct(c, rm, sw, nu, n, Tc);
+            }
             for (int ch = 0; ch < CH_N; ch++)
                 obs_correct(c, ch, rm[ch] - sw[ch] - c->ob[ch].eh, n);
             c->meas0[0] = s->x_s;
@@ -416,8 +509,23 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             c->next_wind = t + o->replan_gap;
         }
     }
+    double dscale = c->dscale;
+    int ddue = 0;
+    if (!was_first && o->replan_damping > 0.0 && c->damp_est > 0.0 && t >= c->next_damp &&
+        fabs(c->damp_est / dscale - 1.0) > o->replan_damping && tr < ref->T - o->replan_stop) {
+        due = 1;
+        dscale = c->damp_est;
+        ddue = 1;
+        c->next_damp = t + o->replan_gap;
+    }
     if (due) {
-        if (tr < ref->T - o->replan_stop && replan3(c, s, ref, tr, sw) == 0) {
+        if (tr < ref->T - o->replan_stop && replan3(c, s, ref, tr, sw, dscale) == 0) {
+            if (ddue) {
+                /* the candidates' innovations start again against the new model */
+                memset(c->dsse, 0, sizeof c->dsse);
+                c->dsse_plan = c->dn = 0.0;
+                c->damp_est = 0.0;
+            }
             ref = c->cur;
             tr = 0.0;
             tune_ref_eval3(ref, tr, qr, vr, sw, NULL);

@@ -241,6 +241,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_margin", o->fly.replan_margin, &o->fly.replan_margin) ||
         crane_case_get_double(c, "tune", "replan_gap", o->fly.replan_gap, &o->fly.replan_gap) ||
         crane_case_get_double(c, "tune", "replan_wind", o->fly.replan_wind, &o->fly.replan_wind) ||
+        crane_case_get_double(c, "tune", "replan_damping", o->fly.replan_damping, &o->fly.replan_damping) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -314,6 +315,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_wind >= 0.0 && o->fly.replan_wind <= 10.0))
         return crane_case_fail(c, "tune", "replan_wind", "must be 0 (never) or in (0, 10] m/s^2, got %g",
                                o->fly.replan_wind), TUNE_ERR_INPUT;
+    if (!(o->fly.replan_damping >= 0.0 && o->fly.replan_damping <= 10.0))
+        return crane_case_fail(c, "tune", "replan_damping", "must be 0 (never) or in (0, 10] (a fraction of D_r), got %g",
+                               o->fly.replan_damping), TUNE_ERR_INPUT;
     if (!(o->fly.damp_cancel >= 0.0 && o->fly.damp_cancel <= 2.0))
         return crane_case_fail(c, "tune", "damp_cancel", "must be in [0, 2], got %g", o->fly.damp_cancel),
                TUNE_ERR_INPUT;

@@ -138,6 +138,11 @@ typedef struct tune_fly_opts {
                               swing observers' b^ low-passed over TRACK3D_WIND_TIME, a wind) differs from
                               the one the reference was planned with by this much, m/s^2 (0: never, the
                               default); at least replan_gap apart, none within replan_stop of the end */
+    double replan_damping; /* 3D: re-plan the rest of the move with the swing's radial damping D_r
+                              estimated in flight (a bank of swing observers over D_r scales,
+                              TRACK3D_NDAMP) when the estimate has settled and differs from the D_r
+                              the reference was planned with by more than this fraction (0: never);
+                              at least replan_gap apart, none within replan_stop of the end */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 

@@ -59,10 +59,12 @@ int tune_map_engine(fz_engine *e, int *ni, int *map, int *jo, char *err, size_t 
  * warm from the rest of tail_of's controls
  * from its time tail (plan_set_guess_tail), else from the plan last
  * (plan_set_guess), else cold. 0 and *nr (its act and T_true base's), *p
- * (the plan, a later warm start) on success; -1, nothing allocated, else. */
+ * (the plan, a later warm start) on success; -1, nothing allocated, else.
+ * D_r_scale: the model's radial swing damping D_r times this (1: base's; the 3D controller's
+ * replan_damping). */
 int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2],
                 const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
-                double tail, tune_ref **nr, plan **p);
+                double tail, double D_r_scale, tune_ref **nr, plan **p);
 /* a flight core result as the tuner's */
 tune_result tune_of_flight(fz_result fr);
 
