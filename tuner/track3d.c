@@ -98,9 +98,17 @@
 /* the squared innovations forgotten over this time, s */
 #define TRACK3D_DAMP_MEMORY 3.0
 /* an estimate is settled when the best candidate leaves less than this fraction of the squared
- * innovations of the observers' model (the reference's D_r), after TRACK3D_DAMP_SAMPLES samples */
-#define TRACK3D_DAMP_RATIO 0.5
+ * innovations of the observers' model (the reference's D_r), after TRACK3D_DAMP_SAMPLES samples
+ * (the damping plants' right candidate leaves 1e-4 of them, a wind's onset 0.17 with a wrong
+ * damping: at 0.5 the 500 N wind across the beam re-planned bay2_row6 with D_r x2.2 and missed
+ * by 45 mm against 20; at 0.1, 0.03, 0.01 no wind plant re-plans) */
+#define TRACK3D_DAMP_RATIO 0.1
 #define TRACK3D_DAMP_SAMPLES 20.0
+/* and has stayed interior to the bank and within this fraction of one value for TRACK3D_DAMP_HOLD s
+ * (a wind's onset, which the bank's slow disturbance states take up over seconds, is explained
+ * best by a changing, edge or wandering, damping) */
+#define TRACK3D_DAMP_SETTLE 0.05
+#define TRACK3D_DAMP_HOLD 0.5
 static double damp_scale(int j) { return exp2(0.25 * (double)(j - TRACK3D_NDAMP / 2)); }
 
 enum { CH_X, CH_Y, CH_TH, CH_N };       /* observed channels: r_x, r_y, theta_s */
@@ -161,6 +169,8 @@ typedef struct ctl3 {
     double dsse[TRACK3D_NDAMP], dsse_plan, dn; /* the candidates', the observers' (D_r_plan), samples */
     double damp_est;     /* the estimated D_r scale (0: not settled) */
     int damp_jb;         /* its candidate */
+    double damp_ref, damp_since; /* the estimate has stayed within TRACK3D_DAMP_SETTLE of damp_ref since
+                                    damp_since, s (< 0: no estimate) */
     double next_damp;    /* no re-plan on the damping before this time, s */
 } ctl3;
 
@@ -194,6 +204,8 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     memset(c->dsse, 0, sizeof c->dsse);
     c->dsse_plan = c->dn = 0.0;
     c->damp_est = 0.0;
+    c->damp_ref = 0.0;
+    c->damp_since = -1.0;
     c->next_damp = 0.0;
     fz_engine_reset(c->e);
     if (c->ey != c->e)
@@ -333,7 +345,7 @@ static void damp_predict(ctl3 *c, double w2, double ax, double ay, double Tc)
  * innovations, their corrections (obs_correct's gains), the estimate: the best candidate refined
  * by a parabola through its neighbours' (log D_r), settled when it leaves TRACK3D_DAMP_RATIO of
  * the observers' (0 else) */
-static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const double nu[2], long n, double Tc)
+static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const double nu[2], long n, double Tc, double t)
 {
     double f = exp(-(double)n * Tc / TRACK3D_DAMP_MEMORY);
     double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
@@ -354,15 +366,22 @@ static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const 
         if (c->dsse[j] < c->dsse[jb]) jb = j;
     }
     c->damp_est = 0.0;
-    if (c->dn < TRACK3D_DAMP_SAMPLES || !(c->dsse[jb] < TRACK3D_DAMP_RATIO * c->dsse_plan))
+    if (c->dn < TRACK3D_DAMP_SAMPLES || !(c->dsse[jb] < TRACK3D_DAMP_RATIO * c->dsse_plan) || jb == 0 ||
+        jb == TRACK3D_NDAMP - 1) {
+        c->damp_since = -1.0;
         return;
-    double off = 0.0;
-    if (jb > 0 && jb < TRACK3D_NDAMP - 1) {
-        double y0 = c->dsse[jb - 1], y1 = c->dsse[jb], y2 = c->dsse[jb + 1], q = y0 - 2.0 * y1 + y2;
-        if (q > 0.0) off = 0.5 * (y0 - y2) / q;
     }
-    c->damp_est = exp2(0.25 * ((double)jb + off - (double)(TRACK3D_NDAMP / 2)));
-    c->damp_jb = jb;
+    double off = 0.0, y0 = c->dsse[jb - 1], y1 = c->dsse[jb], y2 = c->dsse[jb + 1], q = y0 - 2.0 * y1 + y2;
+    if (q > 0.0) off = 0.5 * (y0 - y2) / q;
+    double est = exp2(0.25 * ((double)jb + off - (double)(TRACK3D_NDAMP / 2)));
+    if (c->damp_since < 0.0 || fabs(est / c->damp_ref - 1.0) > TRACK3D_DAMP_SETTLE) {
+        c->damp_ref = est;
+        c->damp_since = t;
+    }
+    if (t - c->damp_since >= TRACK3D_DAMP_HOLD) {
+        c->damp_est = est;
+        c->damp_jb = jb;
+    }
 }
 
 static void obs_correct(ctl3 *c, int ch, double nu, long n)
@@ -482,7 +501,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             long n = c->k - c->k_sample;
             if (o->replan_damping > 0.0) {
                 double nu[2] = {rm[0] - sw[0] - c->ob[CH_X].eh, rm[1] - sw[1] - c->ob[CH_Y].eh};
-                damp_correct(c, rm, sw, nu, n, Tc);
+                damp_correct(c, rm, sw, nu, n, Tc, t);
             }
             for (int ch = 0; ch < CH_N; ch++)
                 obs_correct(c, ch, rm[ch] - sw[ch] - c->ob[ch].eh, n);
@@ -521,10 +540,19 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     if (due) {
         if (tr < ref->T - o->replan_stop && replan3(c, s, ref, tr, sw, dscale) == 0) {
             if (ddue) {
-                /* the candidates' innovations start again against the new model */
+                /* the swing observers become the chosen candidate's (its error, rate and disturbance
+                 * explain the swing with the damping now planned: worst landing of the damping plants
+                 * 4.65 mm against 11.45 keeping the observers' own, 6.16 taking all but b^), and the
+                 * candidates' innovations start again against the new model */
+                for (int ch = 0; ch < 2; ch++) {
+                    c->ob[ch].eh = c->dbank[c->damp_jb][ch][0];
+                    c->ob[ch].edh = c->dbank[c->damp_jb][ch][1];
+                    c->ob[ch].bh = c->dbank[c->damp_jb][ch][2];
+                }
                 memset(c->dsse, 0, sizeof c->dsse);
                 c->dsse_plan = c->dn = 0.0;
                 c->damp_est = 0.0;
+                c->damp_since = -1.0;
             }
             ref = c->cur;
             tr = 0.0;
