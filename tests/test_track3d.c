@@ -11,7 +11,7 @@
  *       [tune] plan margins (plan_margin, plan_margin_hoist,
  *       plan_margin_gantry), T_opt at the limits. Prints every flight and
  *       the worst figures.
- *   test_track3d symmetry CASE FLL [MARGIN]
+ *   test_track3d symmetry CASE FLL [MARGIN] (replan_damping off, as in 2D)
  *       a gantry-only move (y_v: 24 m, trolley still; the gantry's time,
  *       not the hoist's, sets T) flown by the 3D controller against the
  *       trolley-only move over 24 m with the trolley at the gantry's limits
@@ -35,6 +35,11 @@
  *   test_track3d replan CASE MOVES FLL REPLAN_WIND EPS_MM PLANT...
  *       re-planning on the observed disturbance (t_replan): the nominal
  *       flights the same bits with it, the PLANTs within EPS_MM with it.
+ *   test_track3d replan_damping CASE MOVES FLL REPLAN_DAMPING EPS_MM PLANT...
+ *       re-planning with the damping estimated in flight ([tune] replan_damping,
+ *       t_replan): against the case with replan_damping = 0, the nominal
+ *       flights the same bits, the PLANTs within EPS_MM with it, and at
+ *       least one of them outside EPS_MM without it.
  *   test_track3d tune CASE FLL MOVES DIR RTG
  *       a reduced 3D tuning (MOVES, the first 2 training plants, 12
  *       evaluations): the same seed gives byte-identical FLLs at 1 and 2
@@ -180,11 +185,15 @@ static int t_moves(int argc, char **argv)
  * disturbance ([tune] replan_wind = REPLAN_WIND, tuner/track3d.c). Every move of MOVES: on the
  * nominal plant the flight with it is the flight without, bit for bit (the observers see no
  * disturbance: no re-plan); on each PLANT, with it: landed, |eps_x|, |eps_y| <= EPS_MM, skew
- * <= 0.24 deg, T_land <= 1.05 T_opt (the figures without it printed beside). */
+ * <= 0.24 deg, T_land <= 1.05 T_opt (the figures without it printed beside).
+ * replan_damping: the same for [tune] replan_damping = the value (without: the case with
+ * replan_damping = 0), and at least one flight without it missing EPS_MM (the feature is what
+ * lands them). */
 static int t_replan(int argc, char **argv)
 {
     if (argc < 8)
         return 2;
+    int damping = !strcmp(argv[1], "replan_damping");
     plan_spec base;
     tune_fly_opts off, on;
     if (load_spec(argv[2], &base, NULL, &off))
@@ -193,7 +202,13 @@ static int t_replan(int argc, char **argv)
     if (!e)
         return 1;
     on = off;
-    on.replan_wind = atof(argv[5]);
+    if (damping) {
+        on.replan_damping = atof(argv[5]);
+        off.replan_damping = 0.0;
+    } else {
+        on.replan_wind = atof(argv[5]);
+    }
+    int off_missed = 0;
     double tol = 1e-3 * atof(argv[6]);
     int np = 0;
     fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
@@ -233,6 +248,7 @@ static int t_replan(int argc, char **argv)
                 continue;
             printf("without: ");
             show(mv[m].name, pls[k].name, &a);
+            off_missed += !(fabs(a.eps_m) <= tol && fabs(a.eps_y_m) <= tol);
             printf("with:    ");
             show(mv[m].name, pls[k].name, &b);
             CHECK(b.landed, "%s on %s: did not land", mv[m].name, pls[k].name);
@@ -245,6 +261,10 @@ static int t_replan(int argc, char **argv)
         }
         tune_ref_free(ref);
     }
+    if (damping)
+        CHECK(off_missed > 0, "without replan_damping every flight lands within %g mm: the test shows nothing",
+              1e3 * tol);
+    printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
     rtg_free(mv);
     free(pls);
     fz_engine_free(e);
@@ -261,6 +281,7 @@ static int t_symmetry(int argc, char **argv)
     fz_engine *e = load_case_fll(argv[2], argv[3], &base, &fo);
     if (!e)
         return 1;
+    fo.replan_damping = 0.0; /* the 2D controller has none: the same controller on both moves */
     char err[2048];
     double D = 24.0; /* the gantry's time (22.4 s at 0.25 m/s^2, 2.23 m/s), not the hoist's, sets T */
     /* gantry only: the trolley over the container in X, the gantry D along Y */
@@ -573,8 +594,8 @@ int main(int argc, char **argv)
         return t_planar(argc, argv);
     if (!strcmp(argv[1], "touchdown"))
         return t_touchdown(argc, argv);
-    if (!strcmp(argv[1], "replan"))
+    if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping"))
         return t_replan(argc, argv);
-    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|tune|trace ...\n");
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|tune|trace ...\n");
     return 2;
 }

@@ -10,7 +10,8 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_symmetry COMMAND test_track3d symmetry ${_c}/plan_3d.ini ${_c}/tuned.fll)
   # every move of cases/moves3d.csv on the nominal plant (5 mm, 0.05 deg, 1.05 T_opt), and on the
   # plants the shipped controller meets the issue's 25 mm and 0.24 deg with (references at
-  # plan_3d.ini's plan_margin_gantry 0.95; the damping and wind plants miss: README; the gantry's
+  # plan_3d.ini's plan_margin_gantry 0.95; the wind plants miss: README; the damping plants:
+  # track3d_replan_damping; the gantry's
   # lag: track3d_lag;
   # robust/noise_5mm and robust/swing0_0.1m left the list with the controller re-tuned after the
   # touch-down braking curve (34.6 mm across the beam on bay3_yaw, 25.3-26.7 mm on two moves) and
@@ -36,6 +37,15 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_replan_wind
            COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 37.5
                    ${_c}/plants/3d/wind_y_500N.ini)
+  # re-planning with the radial damping estimated in flight ([tune] replan_damping = 0.1, plan_3d.ini's
+  # default, tuner/track3d.c): the nominal flights the same bits as with replan_damping = 0; D_r x0.5,
+  # x0.6, x1.7, x2 within 4.88 mm on every move (measured + 5%: 4.65 mm, D_r x1.7 on bay3_yaw across
+  # the beam; D_r x2 2.78 mm); without it 30 of the 32 flights miss 4.88 mm (5-6 of 8 a plant miss
+  # 25 mm, worst 157 mm)
+  add_test(NAME track3d_replan_damping
+           COMMAND test_track3d replan_damping ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.1 4.88
+                   ${_c}/plants/robust/damping_r_halved.ini ${_c}/plants/train/damping_r_x0.6.ini
+                   ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/robust/damping_r_doubled.ini)
   # the touch-down braking curve in 3D (track.c's hoist law): a cable read 0.1 m short, a hoist 10%
   # weak; the nominal flights untouched
   add_test(NAME track3d_touchdown COMMAND test_track3d touchdown ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll)
@@ -45,6 +55,7 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_tune
            COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
-  set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_touchdown track3d_tune
+  set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_damping
+                       track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()
