@@ -697,6 +697,31 @@ int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_
     return -1;
 }
 
+double tune_damp_scale(int j) { return exp2(0.25 * (double)(j - TUNE_NDAMP / 2)); }
+
+double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
+                        int *jb_out)
+{
+    int jb = 0;
+    for (int j = 1; j < TUNE_NDAMP; j++)
+        if (sse[j] < sse[jb]) jb = j;
+    if (dn < TUNE_DAMP_SAMPLES || !(sse[jb] < TUNE_DAMP_RATIO * sse_plan) || jb == 0 || jb == TUNE_NDAMP - 1) {
+        *since = -1.0;
+        return 0.0;
+    }
+    double off = 0.0, y0 = sse[jb - 1], y1 = sse[jb], y2 = sse[jb + 1], q = y0 - 2.0 * y1 + y2;
+    if (q > 0.0) off = 0.5 * (y0 - y2) / q;
+    double est = exp2(0.25 * ((double)jb + off - (double)(TUNE_NDAMP / 2)));
+    if (*since < 0.0 || fabs(est / *ref - 1.0) > TUNE_DAMP_SETTLE) {
+        *ref = est;
+        *since = t;
+    }
+    if (t - *since < TUNE_DAMP_HOLD)
+        return 0.0;
+    *jb_out = jb;
+    return est;
+}
+
 /* Re-plan the rest of the move from the sensed and observed state
  * (tune_replan): the trolley and hoist from the encoders (the cable as
  * measured), the swing and its rate from the observer, the observed

@@ -93,23 +93,8 @@
 /* ------------------------------------------------------------------ */
 /* The controller                                                      */
 /* ------------------------------------------------------------------ */
-/* replan_damping's bank: D_r scales 2^((j - 8) / 4), 0.25 .. 4 (damp_scale) */
-#define TRACK3D_NDAMP 17
-/* the squared innovations forgotten over this time, s */
-#define TRACK3D_DAMP_MEMORY 3.0
-/* an estimate is settled when the best candidate leaves less than this fraction of the squared
- * innovations of the observers' model (the reference's D_r), after TRACK3D_DAMP_SAMPLES samples
- * (the damping plants' right candidate leaves 1e-4 of them, a wind's onset 0.17 with a wrong
- * damping: at 0.5 the 500 N wind across the beam re-planned bay2_row6 with D_r x2.2 and missed
- * by 45 mm against 20; at 0.1, 0.03, 0.01 no wind plant re-plans) */
-#define TRACK3D_DAMP_RATIO 0.1
-#define TRACK3D_DAMP_SAMPLES 20.0
-/* and has stayed interior to the bank and within this fraction of one value for TRACK3D_DAMP_HOLD s
- * (a wind's onset, which the bank's slow disturbance states take up over seconds, is explained
- * best by a changing, edge or wandering, damping) */
-#define TRACK3D_DAMP_SETTLE 0.05
-#define TRACK3D_DAMP_HOLD 0.5
-static double damp_scale(int j) { return exp2(0.25 * (double)(j - TRACK3D_NDAMP / 2)); }
+#define TRACK3D_NDAMP TUNE_NDAMP
+#define damp_scale tune_damp_scale
 
 enum { CH_X, CH_Y, CH_TH, CH_N };       /* observed channels: r_x, r_y, theta_s */
 
@@ -342,17 +327,14 @@ static void damp_predict(ctl3 *c, double w2, double ax, double ay, double Tc)
 }
 
 /* a new sample (innovations nu[2] of the observers, their n periods): the candidates' squared
- * innovations, their corrections (obs_correct's gains), the estimate: the best candidate refined
- * by a parabola through its neighbours' (log D_r), settled when it leaves TRACK3D_DAMP_RATIO of
- * the observers' (0 else) */
+ * innovations, their corrections (obs_correct's gains), the estimate (tune_damp_settle) */
 static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const double nu[2], long n, double Tc, double t)
 {
-    double f = exp(-(double)n * Tc / TRACK3D_DAMP_MEMORY);
+    double f = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
     double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
     if (g1 > 0.5) g1 = 0.5;
     c->dsse_plan = f * c->dsse_plan + nu[0] * nu[0] + nu[1] * nu[1];
     c->dn = f * c->dn + 1.0;
-    int jb = 0;
     for (int j = 0; j < TRACK3D_NDAMP; j++) {
         double s = 0.0;
         for (int ch = 0; ch < 2; ch++) {
@@ -363,25 +345,8 @@ static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const 
             b[2] += gn * c->k3 * d;
         }
         c->dsse[j] = f * c->dsse[j] + s;
-        if (c->dsse[j] < c->dsse[jb]) jb = j;
     }
-    c->damp_est = 0.0;
-    if (c->dn < TRACK3D_DAMP_SAMPLES || !(c->dsse[jb] < TRACK3D_DAMP_RATIO * c->dsse_plan) || jb == 0 ||
-        jb == TRACK3D_NDAMP - 1) {
-        c->damp_since = -1.0;
-        return;
-    }
-    double off = 0.0, y0 = c->dsse[jb - 1], y1 = c->dsse[jb], y2 = c->dsse[jb + 1], q = y0 - 2.0 * y1 + y2;
-    if (q > 0.0) off = 0.5 * (y0 - y2) / q;
-    double est = exp2(0.25 * ((double)jb + off - (double)(TRACK3D_NDAMP / 2)));
-    if (c->damp_since < 0.0 || fabs(est / c->damp_ref - 1.0) > TRACK3D_DAMP_SETTLE) {
-        c->damp_ref = est;
-        c->damp_since = t;
-    }
-    if (t - c->damp_since >= TRACK3D_DAMP_HOLD) {
-        c->damp_est = est;
-        c->damp_jb = jb;
-    }
+    c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
 }
 
 static void obs_correct(ctl3 *c, int ch, double nu, long n)

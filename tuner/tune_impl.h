@@ -65,6 +65,27 @@ int tune_map_engine(fz_engine *e, int *ni, int *map, int *jo, char *err, size_t 
 int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2],
                 const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
                 double tail, double D_r_scale, tune_ref **nr, plan **p);
+/* replan_damping's bank of swing observers (track.c, track3d.c): TUNE_NDAMP candidates, D_r
+ * times tune_damp_scale(j) = 2^((j - 8) / 4), 0.25 .. 4, their squared innovations forgotten
+ * over TUNE_DAMP_MEMORY s. tune_damp_settle: the estimate (a D_r scale; 0: none) from the
+ * candidates' squared innovations sse, the observers' own sse_plan (the reference's D_r) over
+ * dn samples at time t: the best candidate refined by a parabola through its neighbours' (log
+ * D_r), taken when it is interior to the bank, leaves less than TUNE_DAMP_RATIO of sse_plan
+ * after TUNE_DAMP_SAMPLES samples, and has stayed within TUNE_DAMP_SETTLE of one value (*ref,
+ * since *since; < 0: none) for TUNE_DAMP_HOLD s; *jb its candidate.
+ * (The damping plants' right candidate leaves 1e-4 of sse_plan, a wind's onset, which the
+ * candidates' slow disturbance states take up over seconds, 0.14-0.2 with a wrong damping: at
+ * a ratio of 0.5 the 3D 500 N wind across the beam re-planned bay2_row6 with D_r x2.2 and
+ * missed by 45 mm against 20; at 0.1, 0.03, 0.01 no wind plant re-plans.) */
+#define TUNE_NDAMP 17
+#define TUNE_DAMP_MEMORY 3.0
+#define TUNE_DAMP_RATIO 0.1
+#define TUNE_DAMP_SAMPLES 20.0
+#define TUNE_DAMP_SETTLE 0.05
+#define TUNE_DAMP_HOLD 0.5
+double tune_damp_scale(int j);
+double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
+                        int *jb);
 /* a flight core result as the tuner's */
 tune_result tune_of_flight(fz_result fr);
 
