@@ -652,6 +652,15 @@ typedef struct track_ctl {
     double next_deficit; /* no re-plan on the deficit before this time, s */
     int nreplan, nreplan_fail;
     int first;
+    /* replan_damping: a bank of swing observers (e, e', b^) over D_r scales (tune_damp_scale),
+     * each predicted with its D_r on the observed swing and corrected by its own innovation (at
+     * the camera's delay as the observer's), their squared innovations forgotten over
+     * TUNE_DAMP_MEMORY; the estimate tune_damp_settle's */
+    double dscale, Dr_plan;  /* the reference flown was planned with D_r times dscale, Dr_plan (the observer's) */
+    double dbank[TUNE_NDAMP][3];
+    double dsse[TUNE_NDAMP], dsse_plan, dn;
+    double damp_est, damp_ref, damp_since, next_damp;
+    int damp_jb;
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
     long df_n;
@@ -730,7 +739,7 @@ double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn
  * really give), the trolley's by margin too (replan_margin: authority left
  * to the feedback; 1 for the periodic re-plan), warm from the last
  * re-plan. A failed re-plan keeps the reference flown so far. */
-static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin)
+static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale)
 {
     const tune_ref *base = c->ref;
     double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
@@ -744,7 +753,7 @@ static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, doubl
     x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, c->last, NULL, 0.0, 1.0, &nr, &p) == 0) {
+    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, c->last, NULL, 0.0, dscale, &nr, &p) == 0) {
         tune_ref_free(c->cur);
         plan_free(c->last);
         c->cur = nr;
@@ -756,10 +765,17 @@ static void replan(track_ctl *c, const fz_sense *s, double rr, double vrr, doubl
         tune_ref_eval(nr, 0.0, NULL, NULL, NULL, NULL, &r1, &v1, NULL, NULL);
         c->eh = rr + c->eh - r1;
         c->edh = vrr + c->edh - v1;
+        for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0; j++) {
+            c->dbank[j][0] += rr - r1;
+            c->dbank[j][1] += vrr - v1;
+        }
+        c->dscale = dscale;
+        c->Dr_plan = c->Dr0 * dscale;
         c->nreplan++;
-    } else {
-        c->nreplan_fail++;
+        return 0;
     }
+    c->nreplan_fail++;
+    return -1;
 }
 
 static fz_result track_reset(void *self, const fz_task *task)
@@ -787,6 +803,15 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->next_deficit = 0.0;
     c->nreplan = c->nreplan_fail = 0;
     c->first = 1;
+    c->dscale = 1.0;
+    c->Dr_plan = c->Dr0;
+    memset(c->dbank, 0, sizeof c->dbank);
+    memset(c->dsse, 0, sizeof c->dsse);
+    c->dsse_plan = c->dn = 0.0;
+    c->damp_est = c->damp_ref = 0.0;
+    c->damp_since = -1.0;
+    c->next_damp = 0.0;
+    c->damp_jb = TUNE_NDAMP / 2;
     fz_engine_reset(c->e);
     return FZ_OK;
 }
@@ -861,7 +886,27 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         if (t - c->t0 < rf->T - o->replan_stop) {
             double rr0, vrr0;
             tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
-            replan(c, s, rr0, vrr0, 1.0);
+            replan(c, s, rr0, vrr0, 1.0, c->dscale);
+        }
+    }
+    if (o->replan_damping > 0.0 && !c->first && c->damp_est > 0.0 && t >= c->next_damp &&
+        fabs(c->damp_est / c->dscale - 1.0) > o->replan_damping) {
+        /* the damping estimated differs from the planned: the rest of the move with it; the
+         * observer then the chosen candidate's, the candidates' innovations against the new model */
+        const tune_ref *rf = c->cur ? c->cur : c->ref;
+        c->next_damp = t + o->replan_gap;
+        if (t - c->t0 < rf->T - o->replan_stop) {
+            double rr0, vrr0;
+            tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
+            if (replan(c, s, rr0, vrr0, 1.0, c->damp_est) == 0) {
+                c->eh = c->dbank[c->damp_jb][0];
+                c->edh = c->dbank[c->damp_jb][1];
+                c->bh = c->bw = c->dbank[c->damp_jb][2];
+                memset(c->dsse, 0, sizeof c->dsse);
+                c->dsse_plan = c->dn = 0.0;
+                c->damp_est = 0.0;
+                c->damp_since = -1.0;
+            }
         }
     }
     const tune_ref *ref = c->cur ? c->cur : c->ref;
@@ -883,6 +928,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             c->bank[j][0] = c->eh;
             c->bank[j][1] = c->bank[j][2] = 0.0;
         }
+        for (int j = 0; j < TUNE_NDAMP; j++)
+            c->dbank[j][0] = c->eh;
     } else {
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
@@ -896,12 +943,19 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             c->sd[1] += Tc * (-w2 * c->sd[0] - (c->Dr0 + c->dD) * c->sd[1] - rdot);
             c->sd[0] += Tc * c->sd[1];
         }
-        c->edh += Tc * (-w2 * c->eh - c->Dr0 * c->edh - c->dD * rdot - (aT - c->aff0) + c->bh - c->b_plan);
+        c->edh += Tc * (-w2 * c->eh - c->Dr_plan * c->edh - c->dD * rdot - (aT - c->aff0) + c->bh - c->b_plan);
         c->eh += Tc * c->edh;
+        for (int j = 0; j < TUNE_NDAMP && o->replan_damping > 0.0; j++) {
+            /* e'' = -w^2 e - D_plan e' - (D_j - D_plan) (r_ref' + e') - (a - a_ff) + b - b_plan */
+            double *bk = c->dbank[j], Dj = c->Dr0 * tune_damp_scale(j);
+            bk[1] += Tc * (-w2 * bk[0] - c->Dr_plan * bk[1] - (Dj - c->Dr_plan) * (bk[1] + c->vrr0) - (aT - c->aff0) +
+                           bk[2] - c->b_plan);
+            bk[0] += Tc * bk[1];
+        }
         if (o->camera_delay_max > 0.0)
             for (int j = 0; j < TRACK_NDELAY; j++) {
                 double *bk = c->bank[j];
-                bk[1] += Tc * (-w2 * bk[0] - c->Dr0 * bk[1] - c->dD * (bk[1] + c->vrr0) - (aT - c->aff0) + bk[2] -
+                bk[1] += Tc * (-w2 * bk[0] - c->Dr_plan * bk[1] - c->dD * (bk[1] + c->vrr0) - (aT - c->aff0) + bk[2] -
                                c->b_plan);
                 bk[0] += Tc * bk[1];
             }
@@ -944,6 +998,21 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
             double g1 = 1.0 - c->pg, gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
+            if (o->replan_damping > 0.0) {
+                double jf = o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd;
+                double fd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
+                c->dsse_plan = fd * c->dsse_plan + nu * nu;
+                c->dn = fd * c->dn + 1.0;
+                for (int j = 0; j < TUNE_NDAMP; j++) {
+                    double *bk = c->dbank[j], d = s->x_s - track_xs_delayed(c, jf, Tc, bk[0], bk[1]);
+                    c->dsse[j] = fd * c->dsse[j] + d * d;
+                    bk[0] += g1 * d;
+                    bk[1] += gn * c->k2 * d;
+                    bk[2] += gn * c->k3 * d;
+                }
+                c->damp_est =
+                    tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+            }
             for (int j = 0; j < nd && nd > 1; j++) {
                 /* each candidate's observer corrected by its own innovation */
                 double *bk = c->bank[j], d = s->x_s - track_xs_delayed(c, (double)j, Tc, bk[0], bk[1]);
@@ -1009,7 +1078,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
          * so the rest of the move is re-planned from the state reached, below the limit */
         c->lost += Tc * fabs(uT - u[CRANE_X_T]) * c->gn[0];
         if (c->lost > o->replan_deficit && t >= c->next_deficit && tr < ref->T - o->replan_stop) {
-            replan(c, s, rr, vrr, o->replan_margin); /* (ref may be freed: not used below) */
+            replan(c, s, rr, vrr, o->replan_margin, c->dscale); /* (ref may be freed: not used below) */
             c->lost = 0.0;
             c->next_deficit = t + o->replan_gap;
         }
