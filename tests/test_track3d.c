@@ -40,6 +40,9 @@
  *       t_replan): against the case with replan_damping = 0, the nominal
  *       flights the same bits, the PLANTs within EPS_MM with it, and at
  *       least one of them outside EPS_MM without it.
+ *   test_track3d replan_damping2d CASE FLL REPLAN_DAMPING EPS_MM D0LIST PLANT...
+ *       the same for the 2D controller (tune_fly) on CASE's planar move at
+ *       each D0 of D0LIST (references as rtg_track_family's, tune_setup_ref).
  *   test_track3d tune CASE FLL MOVES DIR RTG
  *       a reduced 3D tuning (MOVES, the first 2 training plants, 12
  *       evaluations): the same seed gives byte-identical FLLs at 1 and 2
@@ -266,6 +269,78 @@ static int t_replan(int argc, char **argv)
               1e3 * tol);
     printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
     rtg_free(mv);
+    free(pls);
+    fz_engine_free(e);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
+/* the 2D controller's replan_damping (tuner/track.c), as t_replan's */
+static int t_replan2d(int argc, char **argv)
+{
+    if (argc < 8)
+        return 2;
+    crane_case *cc = crane_case_load(argv[2], 0, NULL);
+    tune_setup su;
+    if (!cc || crane_case_status(cc) != CRANE_OK || tune_setup_from_case(cc, &su) != TUNE_OK) {
+        printf("%s: %s\n", argv[2], cc ? crane_case_error(cc) : "nomem");
+        crane_case_free(cc);
+        return 1;
+    }
+    crane_case_free(cc);
+    fz_engine *e = load_fll(argv[3]);
+    if (!e)
+        return 1;
+    tune_fly_opts off = su.fly, on = su.fly;
+    off.replan_damping = 0.0;
+    on.replan_damping = atof(argv[4]);
+    double tol = 1e-3 * atof(argv[5]), d0[32];
+    char err[2048];
+    int nd = tune_parse_list(argv[6], d0, 32, err, sizeof err), np = 0, off_missed = 0;
+    CHECK(nd > 0, "D0LIST: %s", err);
+    fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
+    for (int i = 7; i < argc; i++) {
+        int k = fz_plant_load(argv[i], &pls[np], 16, err, sizeof err);
+        if (k < 1) {
+            printf("%s\n", err);
+            return 1;
+        }
+        np += k;
+    }
+    for (int m = 0; m < nd; m++) {
+        tune_ref *ref = NULL;
+        tune_result q = tune_setup_ref(&su, d0[m], NULL, &ref, err, sizeof err);
+        CHECK(q == TUNE_OK, "D0 = %g: plan: %s", d0[m], err);
+        if (q != TUNE_OK)
+            continue;
+        fz_plant nom;
+        fz_plant_nominal(&nom);
+        tune_fly_result a, b;
+        CHECK(tune_fly(ref, e, &nom, &off, NULL, NULL, &a, err, sizeof err) == TUNE_OK &&
+                  tune_fly(ref, e, &nom, &on, NULL, NULL, &b, err, sizeof err) == TUNE_OK,
+              "D0 = %g nominal: %s", d0[m], err);
+        CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.max_track_dev_m == b.max_track_dev_m,
+              "D0 = %g nominal: replan_damping changed the flight (eps %.17g / %.17g)", d0[m], a.eps_m, b.eps_m);
+        for (int k = 0; k < np; k++) {
+            q = tune_fly(ref, e, &pls[k], &off, NULL, NULL, &a, err, sizeof err);
+            if (q == TUNE_OK)
+                q = tune_fly(ref, e, &pls[k], &on, NULL, NULL, &b, err, sizeof err);
+            CHECK(q == TUNE_OK, "D0 = %g on %s: %s", d0[m], pls[k].name, err);
+            if (q != TUNE_OK)
+                continue;
+            printf("D0 %5.1f %-20s without: eps %+8.2f mm T_land/T_opt %.4f; with: eps %+8.2f mm T_land/T_opt %.4f\n",
+                   d0[m], pls[k].name, 1e3 * a.eps_m, a.T_land / a.T_opt, 1e3 * b.eps_m, b.T_land / b.T_opt);
+            off_missed += !(fabs(a.eps_m) <= tol);
+            CHECK(b.landed, "D0 = %g on %s: did not land", d0[m], pls[k].name);
+            CHECK(fabs(b.eps_m) <= tol, "D0 = %g on %s: eps %g mm > %g mm", d0[m], pls[k].name, 1e3 * b.eps_m,
+                  1e3 * tol);
+            CHECK(b.T_land <= 1.05 * b.T_opt, "D0 = %g on %s: T_land %g s > 1.05 T_opt (%g s)", d0[m], pls[k].name,
+                  b.T_land, b.T_opt);
+        }
+        tune_ref_free(ref);
+    }
+    CHECK(off_missed > 0, "without replan_damping every flight lands within %g mm: the test shows nothing", 1e3 * tol);
+    printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
     free(pls);
     fz_engine_free(e);
     printf("%d checks, %d failures\n", checks, failures);
@@ -596,6 +671,8 @@ int main(int argc, char **argv)
         return t_touchdown(argc, argv);
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping"))
         return t_replan(argc, argv);
-    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|tune|trace ...\n");
+    if (!strcmp(argv[1], "replan_damping2d"))
+        return t_replan2d(argc, argv);
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|replan_damping2d|tune|trace ...\n");
     return 2;
 }

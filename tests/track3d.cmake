@@ -46,6 +46,15 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d replan_damping ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.1 4.88
                    ${_c}/plants/robust/damping_r_halved.ini ${_c}/plants/train/damping_r_x0.6.ini
                    ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/robust/damping_r_doubled.ini)
+  # the same in the 2D controller (tuner/track.c; off by default there: [tune] replan_damping = 0.1 set
+  # by the test), ch7.ini's move at D0 = 3, 6, 9, 12, 15 m: the nominal flights the same bits; the four
+  # damping plants within 5.45 mm (measured + 5%: 5.19 mm, D_r x0.5 at D0 = 15) and 1.05 T_opt (the
+  # model's; D_r x2 at D0 = 12 1.034: its re-plan is slower); without it 16 of the 20 flights miss
+  # 5.45 mm, 4 miss 25 mm (worst 49 mm)
+  add_test(NAME track3d_replan_damping_2d
+           COMMAND test_track3d replan_damping2d ${_c}/ch7.ini ${_c}/tuned.fll 0.1 5.45 3,6,9,12,15
+                   ${_c}/plants/robust/damping_r_halved.ini ${_c}/plants/train/damping_r_x0.6.ini
+                   ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/robust/damping_r_doubled.ini)
   # the touch-down braking curve in 3D (track.c's hoist law): a cable read 0.1 m short, a hoist 10%
   # weak; the nominal flights untouched
   add_test(NAME track3d_touchdown COMMAND test_track3d touchdown ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll)
@@ -56,6 +65,6 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
   set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_damping
-                       track3d_touchdown track3d_tune
+                       track3d_replan_damping_2d                       track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()
