@@ -50,7 +50,7 @@ if(TARGET rtg_tuner)
   # by the test), ch7.ini's move at D0 = 3, 6, 9, 12, 15 m: the nominal flights the same bits; the four
   # damping plants within 5.45 mm (measured + 5%: 5.19 mm, D_r x0.5 at D0 = 15) and 1.05 T_opt (the
   # model's; D_r x2 at D0 = 12 1.034: its re-plan is slower); without it 16 of the 20 flights miss
-  # 5.45 mm, 4 miss 25 mm (worst 49 mm)
+  # 5.45 mm, 6 miss 25 mm (worst 49 mm)
   add_test(NAME track3d_replan_damping_2d
            COMMAND test_track3d replan_damping2d ${_c}/ch7.ini ${_c}/tuned.fll 0.1 5.45 3,6,9,12,15
                    ${_c}/plants/robust/damping_r_halved.ini ${_c}/plants/train/damping_r_x0.6.ini
