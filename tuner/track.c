@@ -76,7 +76,13 @@
  *   the one whose squared innovations are camera_delay_ratio of the
  *   current one's taken), re-planning the rest of the move
  *   from the observed state with the observed wind and the drives' gains
- *   (replan).
+ *   (replan), and re-planning it with the radial damping D_r estimated in
+ *   flight (replan_damping: a bank of TUNE_NDAMP observers over D_r scales
+ *   0.25..4, each corrected by its own innovation at the camera's delay,
+ *   tune_damp_settle; re-planned when the estimate has settled and differs
+ *   from the planned D_r by more than replan_damping, the observer then
+ *   the chosen candidate's; off in 2D by default: on, the training plants'
+ *   flights move, and with them the tuning).
  * Plant: the flight core's (fuzzy/flight.c, fz_plant).
  * Tracking deviation: |(x_s, z_s) - (x_s,ref, z_s,ref)| at every period end
  * and at touch-down, the largest over the flight.

@@ -77,6 +77,15 @@
  *   least replan_gap apart; none within replan_stop of the reference's end.
  *   The observers and the wind offsets then take the disturbance less the
  *   planned one; the tracking deviation is against the reference flown.
+ *   replan_damping (0.1 in plan_3d.ini): the radial damping D_r estimated
+ *   by a bank of TUNE_NDAMP swing observer pairs (r_x, r_y) over D_r x
+ *   0.25..4, each predicted with its D_r on the observed swing and
+ *   corrected by its own innovation (tune_damp_settle); when the settled
+ *   estimate differs from the D_r the reference was planned with by more
+ *   than replan_damping, the rest of the move is re-planned with it (the
+ *   model's D_r scaled; D_alpha the model's), the observers taking the
+ *   chosen candidate's states. The bank only watches: without a re-plan
+ *   the flight is the same bits.
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit.
  * Plan margins: the reference is planned at plan_margin (trolley),

@@ -138,11 +138,12 @@ typedef struct tune_fly_opts {
                               swing observers' b^ low-passed over TRACK3D_WIND_TIME, a wind) differs from
                               the one the reference was planned with by this much, m/s^2 (0: never, the
                               default); at least replan_gap apart, none within replan_stop of the end */
-    double replan_damping; /* 3D: re-plan the rest of the move with the swing's radial damping D_r
-                              estimated in flight (a bank of swing observers over D_r scales,
-                              TRACK3D_NDAMP) when the estimate has settled and differs from the D_r
-                              the reference was planned with by more than this fraction (0: never);
-                              at least replan_gap apart, none within replan_stop of the end */
+    double replan_damping; /* re-plan the rest of the move with the swing's radial damping D_r
+                              estimated in flight (a bank of swing observers over D_r x 0.25..4,
+                              tuner/track.c tune_damp_settle) when the estimate has settled and
+                              differs from the D_r the reference was planned with by more than this
+                              fraction (0: never, the default; plan_3d.ini 0.1); at least
+                              replan_gap apart, none within replan_stop of the end */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
@@ -191,8 +192,8 @@ void tune_ref_eval3(const tune_ref *r, double t, double q[CRANE_NU], double v[CR
  * (NULL: the model) through fz_flight on the full model (fz_task.full).
  * res gets eps_m, eps_y_m, skew_rad (against the plan's end heading),
  * within3 (0.24 deg). Options damp_adapt, camera_delay, camera_delay_max,
- * replan_deficit must be 0; replan and replan_wind re-plan the rest of the
- * move (track3d.c). Returns as tune_fly. Thread safe for distinct engines. */
+ * replan_deficit must be 0; replan, replan_wind and replan_damping re-plan
+ * the rest of the move (track3d.c). Returns as tune_fly. Thread safe for distinct engines. */
 tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
                        const tune_fly_opts *o, fz_fly_sample_fn fn, void *user, tune_fly_result *res, char *err,
                        size_t errlen);
