@@ -39,20 +39,20 @@ if(TARGET rtg_tuner)
                    ${_c}/plants/3d/wind_y_500N.ini)
   # re-planning with the radial damping estimated in flight ([tune] replan_damping = 0.1, plan_3d.ini's
   # default, tuner/track3d.c): the nominal flights the same bits as with replan_damping = 0; D_r x0.5,
-  # x0.6, x1.7, x2 within 4.88 mm on every move (measured + 5%: 4.65 mm, D_r x1.7 on bay3_yaw across
-  # the beam; D_r x2 2.78 mm); without it 30 of the 32 flights miss 4.88 mm (5-6 of 8 a plant miss
+  # x0.6, x1.7, x2 within 5.08 mm on every move (measured + 5%: 4.84 mm, D_r x1.7 on bay3_yaw across
+  # the beam; D_r x2 2.93 mm); without it 30 of the 32 flights miss 5.08 mm (5-6 of 8 a plant miss
   # 25 mm, worst 157 mm)
   add_test(NAME track3d_replan_damping
-           COMMAND test_track3d replan_damping ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.1 4.88
+           COMMAND test_track3d replan_damping ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.1 5.08
                    ${_c}/plants/robust/damping_r_halved.ini ${_c}/plants/train/damping_r_x0.6.ini
                    ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/robust/damping_r_doubled.ini)
   # the same in the 2D controller (tuner/track.c; off by default there: [tune] replan_damping = 0.1 set
   # by the test), ch7.ini's move at D0 = 3, 6, 9, 12, 15 m: the nominal flights the same bits; the four
-  # damping plants within 5.45 mm (measured + 5%: 5.19 mm, D_r x0.5 at D0 = 15) and 1.05 T_opt (the
+  # damping plants within 5.48 mm (measured + 5%: 5.22 mm, D_r x0.5 at D0 = 15) and 1.05 T_opt (the
   # model's; D_r x2 at D0 = 12 1.034: its re-plan is slower); without it 16 of the 20 flights miss
-  # 5.45 mm, 6 miss 25 mm (worst 49 mm)
+  # 5.48 mm, 6 miss 25 mm (worst 49 mm)
   add_test(NAME track3d_replan_damping_2d
-           COMMAND test_track3d replan_damping2d ${_c}/ch7.ini ${_c}/tuned.fll 0.1 5.45 3,6,9,12,15
+           COMMAND test_track3d replan_damping2d ${_c}/ch7.ini ${_c}/tuned.fll 0.1 5.48 3,6,9,12,15
                    ${_c}/plants/robust/damping_r_halved.ini ${_c}/plants/train/damping_r_x0.6.ini
                    ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/robust/damping_r_doubled.ini)
   # the touch-down braking curve in 3D (track.c's hoist law): a cable read 0.1 m short, a hoist 10%

@@ -665,6 +665,7 @@ typedef struct track_ctl {
     double dscale, Dr_plan;  /* the reference flown was planned with D_r times dscale, Dr_plan (the observer's) */
     double dbank[TUNE_NDAMP][3];
     double dsse[TUNE_NDAMP], dsse_plan, dn;
+    double dm[TUNE_NDAMP + 1]; /* their innovations (and the observer's, last) smoothed over TUNE_DAMP_SMOOTH */
     double damp_est, damp_ref, damp_since, next_damp;
     int damp_jb;
     /* per-period constants computed once (the same values: the same bits) */
@@ -813,6 +814,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->Dr_plan = c->Dr0;
     memset(c->dbank, 0, sizeof c->dbank);
     memset(c->dsse, 0, sizeof c->dsse);
+    memset(c->dm, 0, sizeof c->dm);
     c->dsse_plan = c->dn = 0.0;
     c->damp_est = c->damp_ref = 0.0;
     c->damp_since = -1.0;
@@ -909,6 +911,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 c->edh = c->dbank[c->damp_jb][1];
                 c->bh = c->bw = c->dbank[c->damp_jb][2];
                 memset(c->dsse, 0, sizeof c->dsse);
+                memset(c->dm, 0, sizeof c->dm);
                 c->dsse_plan = c->dn = 0.0;
                 c->damp_est = 0.0;
                 c->damp_since = -1.0;
@@ -1007,11 +1010,14 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             if (o->replan_damping > 0.0) {
                 double jf = o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd;
                 double fd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
-                c->dsse_plan = fd * c->dsse_plan + nu * nu;
+                double as = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                c->dm[TUNE_NDAMP] += as * (nu - c->dm[TUNE_NDAMP]);
+                c->dsse_plan = fd * c->dsse_plan + c->dm[TUNE_NDAMP] * c->dm[TUNE_NDAMP];
                 c->dn = fd * c->dn + 1.0;
                 for (int j = 0; j < TUNE_NDAMP; j++) {
                     double *bk = c->dbank[j], d = s->x_s - track_xs_delayed(c, jf, Tc, bk[0], bk[1]);
-                    c->dsse[j] = fd * c->dsse[j] + d * d;
+                    c->dm[j] += as * (d - c->dm[j]);
+                    c->dsse[j] = fd * c->dsse[j] + c->dm[j] * c->dm[j];
                     bk[0] += g1 * d;
                     bk[1] += gn * c->k2 * d;
                     bk[2] += gn * c->k3 * d;

@@ -161,6 +161,7 @@ typedef struct ctl3 {
     double Dr_plan;      /* that D_r (the observers' model), 1/s */
     double dbank[TRACK3D_NDAMP][2][3];
     double dsse[TRACK3D_NDAMP], dsse_plan, dn; /* the candidates', the observers' (D_r_plan), samples */
+    double dm[TRACK3D_NDAMP + 1][2]; /* their innovations (and the observers', last) smoothed over TUNE_DAMP_SMOOTH */
     double damp_est;     /* the estimated D_r scale (0: not settled) */
     int damp_jb;         /* its candidate */
     double damp_ref, damp_since; /* the estimate has stayed within TRACK3D_DAMP_SETTLE of damp_ref since
@@ -196,6 +197,7 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->Dr_plan = c->Dr0;
     memset(c->dbank, 0, sizeof c->dbank);
     memset(c->dsse, 0, sizeof c->dsse);
+    memset(c->dm, 0, sizeof c->dm);
     c->dsse_plan = c->dn = 0.0;
     c->damp_est = 0.0;
     c->damp_ref = 0.0;
@@ -336,19 +338,25 @@ static void damp_predict(ctl3 *c, double w2, double ax, double ay, double Tc)
 }
 
 /* a new sample (innovations nu[2] of the observers, their n periods): the candidates' squared
- * innovations, their corrections (obs_correct's gains), the estimate (tune_damp_settle) */
+ * smoothed innovations (TUNE_DAMP_SMOOTH), their corrections (obs_correct's gains), the estimate
+ * (tune_damp_settle) */
 static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const double nu[2], long n, double Tc, double t)
 {
     double f = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
     double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
     if (g1 > 0.5) g1 = 0.5;
-    c->dsse_plan = f * c->dsse_plan + nu[0] * nu[0] + nu[1] * nu[1];
+    double al = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+    double *mp = c->dm[TRACK3D_NDAMP];
+    mp[0] += al * (nu[0] - mp[0]);
+    mp[1] += al * (nu[1] - mp[1]);
+    c->dsse_plan = f * c->dsse_plan + mp[0] * mp[0] + mp[1] * mp[1];
     c->dn = f * c->dn + 1.0;
     for (int j = 0; j < TRACK3D_NDAMP; j++) {
         double s = 0.0;
         for (int ch = 0; ch < 2; ch++) {
             double *b = c->dbank[j][ch], d = rm[ch] - sw[ch] - b[0];
-            s += d * d;
+            c->dm[j][ch] += al * (d - c->dm[j][ch]);
+            s += c->dm[j][ch] * c->dm[j][ch];
             b[0] += g1 * d;
             b[1] += gn * c->k2 * d;
             b[2] += gn * c->k3 * d;
@@ -524,6 +532,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
                     c->ob[ch].bh = c->dbank[c->damp_jb][ch][2];
                 }
                 memset(c->dsse, 0, sizeof c->dsse);
+                memset(c->dm, 0, sizeof c->dm);
                 c->dsse_plan = c->dn = 0.0;
                 c->damp_est = 0.0;
                 c->damp_since = -1.0;

@@ -76,13 +76,19 @@ int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_
  * (The damping plants' right candidate leaves 1e-4 of sse_plan, a wind's onset, which the
  * candidates' slow disturbance states take up over seconds, 0.14-0.2 with a wrong damping: at
  * a ratio of 0.5 the 3D 500 N wind across the beam re-planned bay2_row6 with D_r x2.2 and
- * missed by 45 mm against 20; at 0.1, 0.03, 0.01 no wind plant re-plans.) */
+ * missed by 45 mm against 20; at 0.1, 0.03, 0.01 no wind plant re-plans.)
+ * The innovations squared are first smoothed (exponentially, over TUNE_DAMP_SMOOTH s): camera
+ * noise, white, then weighs Tc / (2 TUNE_DAMP_SMOOTH) of its variance, a damping's error, at the
+ * swing's frequency, nearly all of its; unsmoothed, 2.5 and 5 mm of noise left the right
+ * candidate 0.7-0.9 of sse_plan and D_r x2 missed on 6 of 8 3D moves (162 mm), smoothed over 1 s
+ * on none (24 mm), over 0.3 s a D_r x2 flight re-planned wrong (26 mm). */
 #define TUNE_NDAMP 17
 #define TUNE_DAMP_MEMORY 3.0
 #define TUNE_DAMP_RATIO 0.1
 #define TUNE_DAMP_SAMPLES 20.0
 #define TUNE_DAMP_SETTLE 0.05
 #define TUNE_DAMP_HOLD 0.5
+#define TUNE_DAMP_SMOOTH 1.0
 double tune_damp_scale(int j);
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb);
