@@ -139,6 +139,15 @@ struct plan {
     int cvalid, cok;
     double *seg_x, *seg_S;  /* per segment samples and sensitivities */
     int seg_xstride, seg_Sstride;
+    /* the Lagrangian's Hessian (stack_hessian = exact: use_hessian) */
+    int hess;               /* this layout gives Ipopt eval_h */
+    int hnnz;               /* its lower-triangle entries: the T column, a block per segment, the smoothing band */
+    int *hrow, *hcol;
+    double *hz, *hg, *hjv;  /* [n], [ncon], [nnz]: a perturbed point's rows and Jacobian */
+    double *hG0, *hG1;      /* [n]: J^T lambda at the point and at the perturbed one */
+    double *hD;             /* [N * nb * nb]: each segment's block, column by column */
+    double *hT;             /* [n]: the T column */
+    long hevals;            /* Hessian evaluations (for the tests' and benchmarks' counts) */
     /* guess and solution */
     double *zg;
     int have_guess;
@@ -182,6 +191,12 @@ static void free_layout(plan *p)
     rtg_free(p->seg_x); rtg_free(p->seg_S); rtg_free(p->zg); rtg_free(p->zs); rtg_free(p->lam);
     rtg_free(p->mzl); rtg_free(p->mzu); rtg_free(p->acc); rtg_free(p->mot);
     rtg_free(p->rinfo); rtg_free(p->rsc);
+    rtg_free(p->hrow); rtg_free(p->hcol); rtg_free(p->hz); rtg_free(p->hg); rtg_free(p->hjv);
+    rtg_free(p->hG0); rtg_free(p->hG1); rtg_free(p->hD); rtg_free(p->hT);
+    p->hrow = p->hcol = NULL;
+    p->hz = p->hg = p->hjv = p->hG0 = p->hG1 = p->hD = p->hT = NULL;
+    p->hess = 0;
+    p->hnnz = 0;
     p->rinfo = NULL;
     p->rsc = NULL;
     p->sc = p->xL = p->xU = p->gL = p->gU = NULL;
@@ -733,6 +748,9 @@ static void merge_stacks(plan *p)
     }
 }
 
+static int use_hessian(const plan *p);
+static int hess_layout(plan *p);
+
 static plan_result build(plan *p)
 {
     free_layout(p);
@@ -857,6 +875,8 @@ static plan_result build(plan *p)
     /* structure and row bounds */
     w.mode = 0;
     walk(&w);
+    if (use_hessian(p) && !hess_layout(p))
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory (the Hessian of %d variables)", p->n);
     return PLAN_OPTIMAL;
 }
 
@@ -880,10 +900,10 @@ static void seg_input(const plan *p, const double *z, int k, double u[CRANE_NU])
         u[p->cu[c]] = z[iu(p, k, c)] * p->sc[iu(p, k, c)];
 }
 
-/* integrate all segments with sensitivities and fill the cache; no lock held */
-static int compute(plan *p, const double *z)
+/* integrate all segments with sensitivities, the rows into g and the
+ * Jacobian's values into jv; no lock held */
+static int compute_rows(plan *p, const double *z, double *g, double *jv)
 {
-    double t0 = rtg_now_s();
     const int N = p->N, na = p->na, nu = p->nu;
     int xidx[CRANE_NX], uidx[CRANE_NU];
     for (int a = 0; a < na; a++)
@@ -906,15 +926,23 @@ static int compute(plan *p, const double *z)
         }
     }
     if (ok) {
-        walker w = {p, 1, 0, 0, z, p->gc, p->jc, 0, 0, 0, 1.0};
+        walker w = {p, 1, 0, 0, z, g, jv, 0, 0, 0, 1.0};
         walk(&w);
         for (int i = 0; i < p->ncon && ok; i++)
-            if (!isfinite(p->gc[i]))
+            if (!isfinite(g[i]))
                 ok = 0;
         for (int i = 0; i < p->nnz && ok; i++)
-            if (!isfinite(p->jc[i]))
+            if (!isfinite(jv[i]))
                 ok = 0;
     }
+    return ok;
+}
+
+/* compute_rows at z into the cache */
+static int compute(plan *p, const double *z)
+{
+    double t0 = rtg_now_s();
+    int ok = compute_rows(p, z, p->gc, p->jc);
     memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
     p->cvalid = 1;
     p->cok = ok;
@@ -933,6 +961,12 @@ static int ensure(plan *p, const double *z)
     return ok;
 }
 
+/* the objective's weight of a squared control step (objective) */
+static double smooth_weight(const plan *p)
+{
+    return (plan_is_3d(&p->s) && p->s.nstack == 0 ? p->s.smooth_3d : p->s.smooth) / p->N / TIME_SCALE;
+}
+
 static double objective(const plan *p, const double *z, double *grad)
 {
     const int N = p->N;
@@ -948,7 +982,7 @@ static double objective(const plan *p, const double *z, double *grad)
      * 342 against 20 iterations for the 30 m gantry move of
      * cases/moves3d.csv); over stacks it helps (plan_stack.ini with
      * target_y = 3 m: 315 iterations with it, 2171 without) */
-    double wgt = (plan_is_3d(&p->s) && p->s.nstack == 0 ? p->s.smooth_3d : p->s.smooth) / N / TIME_SCALE;
+    double wgt = smooth_weight(p);
     if (wgt > 0)
         for (int c = 0; c < p->nu; c++)
             for (int k = 1; k < N; k++) {
@@ -961,6 +995,180 @@ static double objective(const plan *p, const double *z, double *grad)
                 }
             }
     return f;
+}
+
+/* ------------------------------------------------------------------ */
+/* The Lagrangian's Hessian (planar moves over stacks, stack_hessian = exact) */
+/* ------------------------------------------------------------------ */
+/* Every row of segment k depends on T, u_k and s_k only, and on s_{k+1}
+ * linearly (the defect's -s_{k+1}); the jerk rows are linear; the
+ * objective is T plus a constant quadratic in u_k - u_{k-1}. So the
+ * Hessian of L = obj_factor f + lambda^T g is block-arrow: the T row and
+ * column, a dense block over segment k's (s_k, u_k) (contiguous in z; segment
+ * 0: u_0 only), and the smoothing's band between u_{k-1} and u_k. Its
+ * constraint part is a forward difference of G(z) = J(z)^T lambda, J the
+ * exact (discrete RK4) Jacobian: one perturbation of T, then one per local
+ * variable l of a block, every segment's l at once (the segments'
+ * gradients do not share variables: G's entries of block k change only
+ * with block k's variables), 1 + na + nu Jacobian evaluations in all; each
+ * block symmetrised. The T column is G's change under T's perturbation. */
+#define HESS_STEP 1e-7      /* forward-difference step, relative to max(1, |z_j|) (scaled variables) */
+
+static int use_hessian(const plan *p)
+{
+    return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) &&
+           p->s.integrator == PLAN_INTEGRATOR_RK4;
+}
+
+/* column of local variable l of segment k's block (l < na: s_k[l], else
+ * u_k[l - na]), -1 where segment 0 has none (s_0 is fixed) */
+static int hblk_col(const plan *p, int k, int l)
+{
+    if (k == 0)
+        return l >= p->na ? iu(p, 0, l - p->na) : -1;
+    return is_(p, k, 0) + l;
+}
+
+/* the entries in order: mode 0 counts them (and records the structure when
+ * p->hrow is set), mode 1 writes the values from hT, hD and the objective */
+static int hess_walk(plan *p, int mode, double obj_factor, double *val)
+{
+    const int N = p->N, na = p->na, nu = p->nu, nb = na + nu;
+    int e = 0;
+#define HPUT(r, c, v)                         \
+    do {                                      \
+        if (mode == 0 && p->hrow) {           \
+            p->hrow[e] = (r);                 \
+            p->hcol[e] = (c);                 \
+        } else if (mode == 1) {               \
+            val[e] = (v);                     \
+        }                                     \
+        e++;                                  \
+    } while (0)
+    const int nvar = is_(p, N, 0); /* s_N enters linearly: no entries */
+    for (int j = 0; j < nvar; j++)
+        HPUT(j, 0, mode == 1 ? p->hT[j] : 0.0);
+    double wgt = smooth_weight(p);
+    for (int k = 0; k < N; k++) {
+        const double *D = mode == 1 ? p->hD + (size_t)k * nb * nb : NULL;
+        for (int l = 0; l < nb; l++) {
+            int cl = hblk_col(p, k, l);
+            if (cl < 0)
+                continue;
+            for (int i = l; i < nb; i++) {
+                double v = 0.0;
+                if (mode == 1) {
+                    v = 0.5 * (D[i * nb + l] + D[l * nb + i]);
+                    if (i == l && l >= na && wgt > 0) /* u_k's squared steps: to u_{k-1} and u_{k+1} */
+                        v += obj_factor * 2.0 * wgt * ((k >= 1) + (k + 1 < N));
+                }
+                HPUT(hblk_col(p, k, i), cl, v);
+            }
+        }
+        if (k >= 1 && wgt > 0)
+            for (int c = 0; c < nu; c++)
+                HPUT(iu(p, k, c), iu(p, k - 1, c), -obj_factor * 2.0 * wgt);
+    }
+#undef HPUT
+    return e;
+}
+
+/* lay the Hessian out (build, when use_hessian) */
+static int hess_layout(plan *p)
+{
+    const int nb = p->na + p->nu;
+    p->hess = 1;
+    p->hnnz = hess_walk(p, 0, 0.0, NULL);
+    p->hrow = rtg_malloc(sizeof(int) * (size_t)p->hnnz);
+    p->hcol = rtg_malloc(sizeof(int) * (size_t)p->hnnz);
+    p->hz = rtg_malloc(sizeof(double) * (size_t)p->n);
+    p->hg = rtg_malloc(sizeof(double) * (size_t)(p->ncon + 1));
+    p->hjv = rtg_malloc(sizeof(double) * (size_t)(p->nnz + 1));
+    p->hG0 = rtg_malloc(sizeof(double) * (size_t)p->n);
+    p->hG1 = rtg_malloc(sizeof(double) * (size_t)p->n);
+    p->hT = rtg_malloc(sizeof(double) * (size_t)p->n);
+    p->hD = rtg_calloc((size_t)p->N * nb * nb, sizeof(double));
+    if (!p->hrow || !p->hcol || !p->hz || !p->hg || !p->hjv || !p->hG0 || !p->hG1 || !p->hT || !p->hD)
+        return 0;
+    hess_walk(p, 0, 0.0, NULL);
+    return 1;
+}
+
+/* G = J^T lambda from Jacobian values jv */
+static void lag_grad(const plan *p, const double *jv, const double *lam, double *G)
+{
+    memset(G, 0, sizeof(double) * (size_t)p->n);
+    for (int e = 0; e < p->nnz; e++)
+        G[p->jcol[e]] += jv[e] * lam[p->irow[e]];
+}
+
+/* the constraint part of the Hessian at z into hT and hD (p->jc holds
+ * the Jacobian at z); no lock held. 0 if an evaluation failed. */
+static int hess_fd(plan *p, const double *z, const double *lam)
+{
+    const int n = p->n, N = p->N, na = p->na, nu = p->nu, nb = na + nu;
+    lag_grad(p, p->jc, lam, p->hG0);
+    /* T */
+    memcpy(p->hz, z, sizeof(double) * (size_t)n);
+    double h0 = HESS_STEP * fmax(1.0, fabs(z[0]));
+    p->hz[0] = z[0] + h0;
+    h0 = p->hz[0] - z[0];
+    if (!compute_rows(p, p->hz, p->hg, p->hjv))
+        return 0;
+    lag_grad(p, p->hjv, lam, p->hG1);
+    for (int j = 0; j < n; j++)
+        p->hT[j] = (p->hG1[j] - p->hG0[j]) / h0;
+    /* the blocks, local variable l of every segment at once */
+    for (int l = 0; l < nb; l++) {
+        memcpy(p->hz, z, sizeof(double) * (size_t)n);
+        for (int k = 0; k < N; k++) {
+            int c = hblk_col(p, k, l);
+            if (c >= 0)
+                p->hz[c] = z[c] + HESS_STEP * fmax(1.0, fabs(z[c]));
+        }
+        if (!compute_rows(p, p->hz, p->hg, p->hjv))
+            return 0;
+        lag_grad(p, p->hjv, lam, p->hG1);
+        for (int k = 0; k < N; k++) {
+            int c = hblk_col(p, k, l);
+            if (c < 0)
+                continue;
+            double h = p->hz[c] - z[c], *D = p->hD + (size_t)k * nb * nb;
+            for (int i = 0; i < nb; i++) {
+                int ci = hblk_col(p, k, i);
+                D[i * nb + l] = ci >= 0 ? (p->hG1[ci] - p->hG0[ci]) / h : 0.0;
+            }
+        }
+    }
+    (void)nu;
+    return 1;
+}
+
+/* called from Ipopt (lock held) */
+static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda, Bool new_lambda,
+                 Index nele, Index *iRow, Index *jCol, Number *values, UserDataPtr ud)
+{
+    (void)n; (void)new_x; (void)m; (void)new_lambda;
+    plan *p = ud;
+    if (!p->hess || nele != p->hnnz)
+        return FALSE;
+    if (!values) {
+        memcpy(iRow, p->hrow, sizeof(int) * (size_t)nele);
+        memcpy(jCol, p->hcol, sizeof(int) * (size_t)nele);
+        return TRUE;
+    }
+    if (!ensure(p, x))
+        return FALSE;
+    pthread_mutex_unlock(&ipopt_lock);
+    double t0 = rtg_now_s();
+    int ok = hess_fd(p, x, lambda);
+    p->sim_s += rtg_now_s() - t0;
+    pthread_mutex_lock(&ipopt_lock);
+    if (!ok)
+        return FALSE;
+    p->hevals++;
+    hess_walk(p, 1, obj_factor, values);
+    return TRUE;
 }
 
 static Bool cb_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
@@ -1003,12 +1211,12 @@ static Bool cb_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *i
     return TRUE;
 }
 
-static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda, Bool new_lambda,
-                 Index nele, Index *iRow, Index *jCol, Number *values, UserDataPtr ud)
+static Bool cb_no_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda, Bool new_lambda,
+                    Index nele, Index *iRow, Index *jCol, Number *values, UserDataPtr ud)
 {
     (void)n; (void)x; (void)new_x; (void)obj_factor; (void)m; (void)lambda; (void)new_lambda;
     (void)nele; (void)iRow; (void)jCol; (void)values; (void)ud;
-    return FALSE; /* limited-memory Hessian only */
+    return FALSE; /* limited-memory Hessian only (phase 1) */
 }
 
 static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number inf_du, Number mu, Number d_norm,
@@ -2028,16 +2236,19 @@ static void add_int(IpoptProblem nlp, const char *k, int v) { AddIpoptIntOption(
 static plan_result run_ipopt(plan *p, int *ipopt_status)
 {
     pthread_mutex_lock(&ipopt_lock);
-    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, 0, 0, cb_f, cb_g,
-                                          cb_grad_f, cb_jac, cb_h);
+    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, p->hess ? p->hnnz : 0, 0,
+                                          cb_f, cb_g, cb_grad_f, cb_jac, p->hess ? cb_h : cb_no_h);
     if (!nlp) {
         pthread_mutex_unlock(&ipopt_lock);
         return fail(p, PLAN_ERR_SOLVER, "plan: Ipopt rejected the problem definition");
     }
     add_str(nlp, "sb", "yes");
     add_int(nlp, "print_level", p->s.print_level);
-    add_str(nlp, "hessian_approximation", "limited-memory");
-    if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+    if (p->hess) {
+        /* planar moves over stacks with stack_hessian = exact: cb_h */
+        add_str(nlp, "hessian_approximation", "exact");
+    } else if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+        add_str(nlp, "hessian_approximation", "limited-memory");
         /* the low-rank update inside the factorised system instead of
          * Sherman-Morrison's 2 x history extra solves per iteration, and a
          * shorter history: MUMPS's solves were half of the time (issue 13,
@@ -2046,9 +2257,10 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
         add_str(nlp, "limited_memory_aug_solver", "extended");
         add_int(nlp, "limited_memory_max_history", 3);
     } else {
+        add_str(nlp, "hessian_approximation", "limited-memory");
         add_int(nlp, "limited_memory_max_history", 6);
     }
-    if (p->sr1 || (p->nst > 0 && !plan_is_3d(&p->s))) {
+    if (!p->hess && (p->sr1 || (p->nst > 0 && !plan_is_3d(&p->s)))) {
         /* planar moves over stacks: the symmetric rank-one update instead of BFGS: the
          * active clearance rows' relief (stack_edge d^2) and the smooth range
          * rows at the hoist's top give the Lagrangian strong curvature of
@@ -2632,7 +2844,7 @@ static double phase1(plan *p)
     if (prepare_guess(p) != PLAN_OPTIMAL)
         return NAN;
     pthread_mutex_lock(&ipopt_lock);
-    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, 0, NULL, NULL, 0, 0, 0, p1_f, p1_g, p1_grad, p1_jac, cb_h);
+    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, 0, NULL, NULL, 0, 0, 0, p1_f, p1_g, p1_grad, p1_jac, cb_no_h);
     if (!nlp) {
         pthread_mutex_unlock(&ipopt_lock);
         return NAN;

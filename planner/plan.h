@@ -80,6 +80,14 @@ typedef enum plan_stack_strategy {
     PLAN_STACKS_PLAIN = 1    /* the method before: the plain move's guess, the samples as points */
 } plan_stack_strategy;
 
+/* Ipopt's Hessian of the Lagrangian for a planar move over stacks ([plan]
+ * stack_hessian; plain and 3D moves keep their quasi-Newton update). */
+typedef enum plan_stack_hessian {
+    PLAN_HESS_SR1 = 0,       /* limited-memory SR1 (the method before) */
+    PLAN_HESS_EXACT = 1      /* the Lagrangian's Hessian, block-arrow, by differences of the exact
+                              * segment Jacobians (plan.c, cb_h; rk4 integrator only) */
+} plan_stack_hessian;
+
 /* A container stack: the spreader underside must stay at least `margin`
  * above `height` wherever the spreader's footprint (centre +- half width)
  * overlaps [x_from, x_to] (global X, m) and, for a stack laid out along
@@ -132,6 +140,7 @@ typedef struct plan_spec {
     int stack_strategy;      /* PLAN_STACKS_SKYLINE (default) or PLAN_STACKS_PLAIN (planar moves over stacks) */
     double stack_mu_max;     /* planar moves over stacks: cap of Ipopt's adaptive barrier parameter (1e-2;
                               * 0: Ipopt's own, the method before; plan.c run_ipopt) */
+    int stack_hessian;       /* planar moves over stacks: PLAN_HESS_SR1 or PLAN_HESS_EXACT */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     /* laden moves (issue 17): the container below the spreader; its underside
      * and footprint must clear the stacks. 0: the empty spreader. */
@@ -161,7 +170,7 @@ void plan_spec_default(plan_spec *s);
  * block_file with block_origin_x, block_origin_y, block_row_pitch,
  * block_bay_pitch, block_container_width, block_container_length,
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
- * stack_strategy (skyline | plain), stack_mu_max,
+ * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (exact | sr1),
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns

@@ -185,6 +185,7 @@ void plan_spec_default(plan_spec *s)
     s->stack_edge = 20.0;
     s->stack_strategy = PLAN_STACKS_SKYLINE;
     s->stack_mu_max = 1e-2;
+    s->stack_hessian = PLAN_HESS_SR1;
     s->spreader_half_width = 1.219;
     s->dt_out = 0.1;
     s->print_level = 0;
@@ -718,6 +719,18 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         s->stack_strategy = PLAN_STACKS_PLAIN;
     else {
         crane_case_fail(c, "plan", "stack_strategy", "expected skyline or plain, got '%s'", sg);
+        goto bad;
+    }
+    const char *sh = NULL;
+    if (crane_case_get_string(c, "plan", "stack_hessian", s->stack_hessian == PLAN_HESS_EXACT ? "exact" : "sr1", &sh) !=
+        CRANE_OK)
+        goto bad;
+    if (!strcmp(sh, "exact"))
+        s->stack_hessian = PLAN_HESS_EXACT;
+    else if (!strcmp(sh, "sr1"))
+        s->stack_hessian = PLAN_HESS_SR1;
+    else {
+        crane_case_fail(c, "plan", "stack_hessian", "expected exact or sr1, got '%s'", sh);
         goto bad;
     }
     GETD("rk4_step", rk4_step);

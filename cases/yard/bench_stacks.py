@@ -33,6 +33,8 @@ METHODS = {
     "plain": ["--set", "plan.stack_strategy=plain", "--set", "plan.stack_mu_max=0"],
     "uncapped": ["--set", "plan.stack_mu_max=0"],
     "now": [],
+    "sr1": ["--set", "plan.stack_hessian=sr1"],
+    "exact": ["--set", "plan.stack_hessian=exact"],
 }
 
 
