@@ -319,6 +319,22 @@ crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, co
                                  const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
                                  const crane_sens_req *sens, double *S);
 
+/* The adjoint of crane_rk4_propagate's map (model/rk4sens.c): the gradient
+ * of L = sum_j w_j . x_j over its samples x_j (the same steps and samples,
+ * into xs), where wfn gives w_j (16 entries, zeroed before the call; only
+ * the active ones count) at each sample after the forward sweep, so a
+ * weight may depend on the sample (a Lagrangian's rows at it). Outputs
+ * gx0[a] = dL/dx0[A[a]], gu[c] = dL/du[uidx[c]] (c < nua), *gtau = dL/dtau.
+ * work: crane_rk4_adjoint_work(na, nua, nsteps, nsamp) doubles. Returns as
+ * crane_rk4_propagate. One gradient for the price of about one forward
+ * sweep with Jacobians (the forward sensitivities of all columns cost 3-4). */
+typedef void (*crane_rk4_weights_fn)(void *user, int j, const double x[CRANE_NX], double w[CRANE_NX]);
+size_t crane_rk4_adjoint_work(int na, int nua, int nsteps, int nsamp);
+crane_result crane_rk4_adjoint(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
+                               const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
+                               crane_rk4_weights_fn wfn, void *user, int nua, const int *uidx, double *gx0,
+                               double *gu, double *gtau, double *work);
+
 /* ------------------------------------------------------------------ */
 /* Simulation of a case                                                */
 /* ------------------------------------------------------------------ */

@@ -154,3 +154,135 @@ crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, co
     }
     return CRANE_OK;
 }
+
+/* Adjoint (reverse) of crane_rk4_propagate's map for a weighted sum of its
+ * samples, L = sum_j w_j . x_j (crane.h). The same steps forward, each
+ * stage's f, reduced Jacobians and the step's start kept on a tape; then
+ * backwards through every step (mu = dL/dx after the step, kap_s = dL/dk_s):
+ *   x+ = x + h/6 K:       xbar = mu, kap_s = h/6 wgt_s mu, hbar += mu . K / 6
+ *   k_s = f(y_s, u):      ybar = J_s^T kap_s, ubar += Ju_s^T kap_s
+ *   y_s = x + c_s h k_{s-1}: xbar += ybar, kap_{s-1} += c_s h ybar, hbar += c_s ybar . k_{s-1}
+ * and dL/dtau = hbar / nsteps (h = tau / nsteps). */
+static int adj_steps(int nsteps, int nsamp)
+{
+    if (nsamp < 1)
+        nsamp = 1;
+    if (nsteps % nsamp)
+        nsteps += nsamp - nsteps % nsamp;
+    return nsteps;
+}
+
+size_t crane_rk4_adjoint_work(int na, int nua, int nsteps, int nsamp)
+{
+    size_t per = (size_t)na + 4 * ((size_t)na + (size_t)na * na + (size_t)na * nua);
+    return (size_t)adj_steps(nsteps, nsamp) * per + (size_t)(nsamp < 1 ? 1 : nsamp) * CRANE_NX;
+}
+
+crane_result crane_rk4_adjoint(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
+                               const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
+                               crane_rk4_weights_fn wfn, void *user, int nua, const int *uidx, double *gx0,
+                               double *gu, double *gtau, double *work)
+{
+    if (na < 1 || na > MAXA || nua < 0 || nua > CRANE_NU || !(tau > 0.0) || nsteps < 1 || !wfn || !work)
+        return CRANE_ERR_INPUT;
+    if (nsamp < 1)
+        nsamp = 1;
+    nsteps = adj_steps(nsteps, nsamp);
+    int in_plane = 1;
+    for (int a = 0; a < na; a++) {
+        int q = A[a] % CRANE_NQ;
+        if (q != CRANE_X_V && q != CRANE_X_T && q != CRANE_L && q != CRANE_R_X)
+            in_plane = 0;
+    }
+    const size_t sk = (size_t)na + (size_t)na * na + (size_t)na * nua, per = (size_t)na + 4 * sk;
+    double *W = work + (size_t)nsteps * per;
+    static const double cst[4] = {0.0, 0.5, 0.5, 1.0};
+    static const double wgt[4] = {1.0, 2.0, 2.0, 1.0};
+    double x[CRANE_NX], y[CRANE_NX], k[4][CRANE_NX], J[CRANE_NX * CRANE_NX], Ju[CRANE_NX * CRANE_NU];
+    memcpy(x, x0, sizeof x);
+    const double h = tau / nsteps;
+    const int spp = nsteps / nsamp;
+    for (int st = 0; st < nsteps; st++) {
+        double *tp = work + (size_t)st * per;
+        double K[CRANE_NX] = {0};
+        for (int a = 0; a < na; a++)
+            tp[a] = x[A[a]];
+        for (int s = 0; s < 4; s++) {
+            memcpy(y, x, sizeof y);
+            if (s > 0)
+                for (int a = 0; a < na; a++)
+                    y[A[a]] += cst[s] * h * k[s - 1][A[a]];
+            int jr = in_plane ? crane_rhs_jac_plane(p, y, u, k[s], J, Ju) : -1;
+            if (jr < 0)
+                jr = crane_rhs_jac(p, y, u, k[s], J, Ju);
+            if (jr)
+                return CRANE_ERR_SOLVER;
+            double *ks = tp + na + (size_t)s * sk, *Js = ks + na, *Jus = Js + (size_t)na * na;
+            for (int a = 0; a < na; a++) {
+                ks[a] = k[s][A[a]];
+                for (int b = 0; b < na; b++)
+                    Js[a * na + b] = J[A[a] * CRANE_NX + A[b]];
+                for (int c = 0; c < nua; c++)
+                    Jus[a * nua + c] = Ju[A[a] * CRANE_NU + uidx[c]];
+                K[A[a]] += wgt[s] * k[s][A[a]];
+            }
+        }
+        for (int a = 0; a < na; a++)
+            x[A[a]] += h / 6.0 * K[A[a]];
+        if ((st + 1) % spp == 0)
+            memcpy(xs + (size_t)((st + 1) / spp - 1) * CRANE_NX, x, sizeof x);
+    }
+    for (int j = 0; j < nsamp; j++) {
+        memset(W + (size_t)j * CRANE_NX, 0, sizeof(double) * CRANE_NX);
+        wfn(user, j, xs + (size_t)j * CRANE_NX, W + (size_t)j * CRANE_NX);
+    }
+    double mu[MAXA] = {0}, hbar = 0.0;
+    for (int c = 0; c < nua; c++)
+        gu[c] = 0.0;
+    for (int st = nsteps - 1; st >= 0; st--) {
+        const double *tp = work + (size_t)st * per;
+        if ((st + 1) % spp == 0) {
+            const double *Wj = W + (size_t)((st + 1) / spp - 1) * CRANE_NX;
+            for (int a = 0; a < na; a++)
+                mu[a] += Wj[A[a]];
+        }
+        double xbar[MAXA], kap[4][MAXA];
+        for (int a = 0; a < na; a++) {
+            double Ka = 0.0;
+            for (int s = 0; s < 4; s++) {
+                Ka += wgt[s] * tp[na + (size_t)s * sk + a];
+                kap[s][a] = h / 6.0 * wgt[s] * mu[a];
+            }
+            hbar += mu[a] * Ka / 6.0;
+            xbar[a] = mu[a];
+        }
+        for (int s = 3; s >= 0; s--) {
+            const double *ks = tp + na + (size_t)s * sk, *Js = ks + na, *Jus = Js + (size_t)na * na;
+            (void)ks;
+            double ybar[MAXA] = {0};
+            for (int b = 0; b < na; b++) {
+                double kb = kap[s][b];
+                if (kb == 0.0)
+                    continue;
+                for (int a = 0; a < na; a++)
+                    ybar[a] += Js[b * na + a] * kb;
+                for (int c = 0; c < nua; c++)
+                    gu[c] += Jus[b * nua + c] * kb;
+            }
+            for (int a = 0; a < na; a++)
+                xbar[a] += ybar[a];
+            if (s > 0) {
+                const double *kp = tp + na + (size_t)(s - 1) * sk;
+                for (int a = 0; a < na; a++) {
+                    kap[s - 1][a] += cst[s] * h * ybar[a];
+                    hbar += cst[s] * ybar[a] * kp[a];
+                }
+            }
+        }
+        memcpy(mu, xbar, sizeof(double) * (size_t)na);
+    }
+    for (int a = 0; a < na; a++)
+        gx0[a] = mu[a];
+    *gtau = hbar / nsteps;
+    return CRANE_OK;
+}

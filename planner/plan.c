@@ -148,6 +148,9 @@ struct plan {
     double *hD;             /* [N * nb * nb]: each segment's block, column by column */
     double *hT;             /* [n]: the T column */
     long hevals;            /* Hessian evaluations (for the tests' and benchmarks' counts) */
+    int *hrow0;             /* [N]: each segment's first row */
+    double *hwork;          /* the adjoint's tape (crane_rk4_adjoint_work) */
+    size_t hwork_n;
     /* guess and solution */
     double *zg;
     int have_guess;
@@ -193,6 +196,10 @@ static void free_layout(plan *p)
     rtg_free(p->rinfo); rtg_free(p->rsc);
     rtg_free(p->hrow); rtg_free(p->hcol); rtg_free(p->hz); rtg_free(p->hg); rtg_free(p->hjv);
     rtg_free(p->hG0); rtg_free(p->hG1); rtg_free(p->hD); rtg_free(p->hT);
+    rtg_free(p->hrow0); rtg_free(p->hwork);
+    p->hrow0 = NULL;
+    p->hwork = NULL;
+    p->hwork_n = 0;
     p->hrow = p->hcol = NULL;
     p->hz = p->hg = p->hjv = p->hG0 = p->hG1 = p->hD = p->hT = NULL;
     p->hess = 0;
@@ -531,6 +538,64 @@ static double dot16(const double *g, const double *S, int col)
     return s;
 }
 
+/* the clearance row of stack sk at one sample (walk): the spreader's
+ * position ps and velocity vs there and, with vals, their Jacobians dps,
+ * dvs over the full state; kap, dts as in walk. Returns the row's value;
+ * gx gets its gradient over the sample's state (vals), *dlt the direct part
+ * of its derivative per unit of tau (the relief's kap |v_x| dts) to be
+ * subtracted. */
+static double stack_row(const plan *p, const plan_stack *sk, int vals, const double ps[3], const double vs[3],
+                        const double *dps, const double *dvs, double kap, double dts, double gx[CRANE_NX],
+                        double *dlt)
+{
+    double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
+    double hy = foot_hy(&p->s), ylo = sk->y_from - hy, yhi = sk->y_to + hy;
+    double d = 0, dd = 0, e = 0, de = 0;
+    if (ps[0] < lo) {
+        d = lo - ps[0];
+        dd = -1;
+    } else if (ps[0] > hi) {
+        d = ps[0] - hi;
+        dd = 1;
+    }
+    /* a stack of a block (bounded in Y): the relief grows
+     * with the distance outside it in X and Y, C (d^2 + e^2) */
+    if (ps[1] < ylo) {
+        e = ylo - ps[1];
+        de = -1;
+    } else if (ps[1] > yhi) {
+        e = ps[1] - yhi;
+        de = 1;
+    }
+    /* planar (kap > 0): the relief from d - kap |v_x| dts, the
+     * distance outside less what the spreader covers in kap
+     * sample steps at its speed v_x (smoothed at 1 mm/s), so
+     * that the sample next to where the footprint crosses the
+     * edge asks the full clearance (see the head comment) */
+    double dl = 0, ddl[CRANE_NX] = {0}, dlT = 0;
+    for (int i = 0; i < CRANE_NX; i++)
+        gx[i] = 0.0;
+    if (vals && kap > 0 && d > 0) {
+        double va = sqrt(vs[0] * vs[0] + 1e-6);
+        dl = kap * dts * va;
+        if (d > dl) {
+            for (int i = 0; i < CRANE_NX; i++)
+                ddl[i] = kap * dts * vs[0] / va * dvs[i];
+            dlT = kap * va / p->nsamp;
+            d -= dl;
+        } else {
+            d = 0;
+        }
+    }
+    if (vals)
+        for (int i = 0; i < CRANE_NX; i++)
+            gx[i] = dps[2 * CRANE_NX + i] +
+                    2.0 * p->s.stack_edge * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
+    *dlt = 2.0 * p->s.stack_edge * d * dlT;
+    return ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
+           p->s.stack_edge * (d * d + e * e);
+}
+
 #define SCL(j) (p->sc ? p->sc[j] : 1.0)
 static void walk(walker *w)
 {
@@ -623,57 +688,16 @@ static void walk(walker *w)
                 const double kap = plan_is_3d(&p->s) ? 0.0 : EDGE_STEPS, dts = tau / p->nsamp;
                 for (int st = 0; st < p->nst; st++) {
                     const plan_stack *sk = &p->st[st];
-                    double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
-                    double hy = foot_hy(&p->s), ylo = sk->y_from - hy, yhi = sk->y_to + hy;
-                    double d = 0, dd = 0, e = 0, de = 0;
-                    if (ps[0] < lo) {
-                        d = lo - ps[0];
-                        dd = -1;
-                    } else if (ps[0] > hi) {
-                        d = ps[0] - hi;
-                        dd = 1;
-                    }
-                    /* a stack of a block (bounded in Y): the relief grows
-                     * with the distance outside it in X and Y, C (d^2 + e^2) */
-                    if (ps[1] < ylo) {
-                        e = ylo - ps[1];
-                        de = -1;
-                    } else if (ps[1] > yhi) {
-                        e = ps[1] - yhi;
-                        de = 1;
-                    }
-                    /* planar (kap > 0): the relief from d - kap |v_x| dts, the
-                     * distance outside less what the spreader covers in kap
-                     * sample steps at its speed v_x (smoothed at 1 mm/s), so
-                     * that the sample next to where the footprint crosses the
-                     * edge asks the full clearance (see the head comment) */
-                    double gx[CRANE_NX] = {0}, dl = 0, ddl[CRANE_NX] = {0}, dlT = 0;
-                    if (vals && kap > 0 && d > 0) {
-                        double va = sqrt(vs[0] * vs[0] + 1e-6);
-                        dl = kap * dts * va;
-                        if (d > dl) {
-                            for (int i = 0; i < CRANE_NX; i++)
-                                ddl[i] = kap * dts * vs[0] / va * dvs[i];
-                            dlT = kap * va / p->nsamp;
-                            d -= dl;
-                        } else {
-                            d = 0;
-                        }
-                    }
-                    if (vals)
-                        for (int i = 0; i < CRANE_NX; i++)
-                            gx[i] = dps[2 * CRANE_NX + i] +
-                                    2.0 * p->s.stack_edge * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
-                    put(w, 0, vals ? (dot16(gx, Sj, ctau) - 2.0 * p->s.stack_edge * d * dlT) * sT / N : 0);
+                    double gx[CRANE_NX], dlt;
+                    double gv = stack_row(p, sk, vals, ps, vs, vals ? dps : NULL, vals ? dvs : NULL, kap, dts, gx, &dlt);
+                    put(w, 0, vals ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
                         put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
                     if (k >= 1)
                         for (int b = 0; b < na; b++)
                             put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
-                    row_end(w, ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
-                                   p->s.stack_edge * (d * d + e * e),
-                            0.0, INF_BOUND);
+                    row_end(w, gv, 0.0, INF_BOUND);
                 }
             }
         }
@@ -1088,9 +1112,13 @@ static int hess_layout(plan *p)
     p->hG1 = rtg_malloc(sizeof(double) * (size_t)p->n);
     p->hT = rtg_malloc(sizeof(double) * (size_t)p->n);
     p->hD = rtg_calloc((size_t)p->N * nb * nb, sizeof(double));
-    if (!p->hrow || !p->hcol || !p->hz || !p->hg || !p->hjv || !p->hG0 || !p->hG1 || !p->hT || !p->hD)
+    p->hrow0 = rtg_malloc(sizeof(int) * (size_t)p->N);
+    if (!p->hrow || !p->hcol || !p->hz || !p->hg || !p->hjv || !p->hG0 || !p->hG1 || !p->hT || !p->hD || !p->hrow0)
         return 0;
     hess_walk(p, 0, 0.0, NULL);
+    for (int r = p->ncon - 1; r >= 0; r--)
+        if (p->rinfo[3 * r] != ROW_JERK)
+            p->hrow0[p->rinfo[3 * r + 1]] = r;
     return 1;
 }
 
@@ -1102,20 +1130,116 @@ static void lag_grad(const plan *p, const double *jv, const double *lam, double 
         G[p->jcol[e]] += jv[e] * lam[p->irow[e]];
 }
 
-/* the constraint part of the Hessian at z into hT and hD (p->jc holds
- * the Jacobian at z); no lock held. 0 if an evaluation failed. */
+/* segment k's Lagrangian sum_i lambda_i g_i over its rows: the weights of
+ * its samples for crane_rk4_adjoint (stack rows at every sample, the
+ * defects at the last), collecting the stack rows' direct tau terms */
+typedef struct seg_lag {
+    plan *p;
+    int k;
+    const double *lam;
+    double tau;
+    double dtau;            /* direct d/dtau of the stack rows' relief, lambda-weighted */
+} seg_lag;
+
+static void seg_weights(void *user, int j, const double x[CRANE_NX], double w[CRANE_NX])
+{
+    seg_lag *L = user;
+    plan *p = L->p;
+    const int na = p->na, r0 = p->hrow0[L->k];
+    int nr = 0;
+    for (int c = 0; c < p->nu; c++)
+        nr += has_range(p->cu[c]) ? 2 : 0;
+    if (p->nst > 0) {
+        double ps[3], vs[3], dps[3 * CRANE_NX], dvs[3 * CRANE_NX];
+        crane_spreader(&p->s.params, x, ps, vs, NULL);
+        crane_spreader_jac(&p->s.params, x, dps, dvs);
+        const double kap = plan_is_3d(&p->s) ? 0.0 : EDGE_STEPS, dts = L->tau / p->nsamp;
+        for (int st = 0; st < p->nst; st++) {
+            double lam = L->lam[r0 + na + nr + j * p->nst + st], gx[CRANE_NX], dlt;
+            if (lam == 0.0)
+                continue;
+            stack_row(p, &p->st[st], 1, ps, vs, dps, dvs, kap, dts, gx, &dlt);
+            for (int i = 0; i < CRANE_NX; i++)
+                w[i] += lam * gx[i];
+            L->dtau -= lam * dlt;
+        }
+    }
+    if (j == p->nsamp - 1)
+        for (int a = 0; a < na; a++)
+            w[p->A[a]] += L->lam[r0 + a] / p->sc[is_(p, L->k + 1, a)];
+}
+
+/* G = the gradient of lambda^T g over T and every segment's block (the
+ * entries that depend on z nonlinearly; the defects' -s_{k+1} and the jerk
+ * rows are left out), by the adjoint of each segment's RK4 map and the
+ * range rows in closed form (walk). 0 if an evaluation failed. */
+static int hess_grad(plan *p, const double *z, const double *lam, double *G)
+{
+    const int N = p->N, na = p->na, nu = p->nu;
+    memset(G, 0, sizeof(double) * (size_t)p->n);
+    double tau = z[0] * p->sc[0] / N;
+    if (!(isfinite(tau) && tau > 0))
+        return 0;
+    size_t need = crane_rk4_adjoint_work(na, nu, p->rk4_n, p->nsamp);
+    if (need > p->hwork_n) {
+        double *wk = rtg_realloc(p->hwork, sizeof(double) * need);
+        if (!wk)
+            return 0;
+        p->hwork = wk;
+        p->hwork_n = need;
+    }
+    const double sT = p->sT;
+    for (int k = 0; k < N; k++) {
+        double x[CRANE_NX], u[CRANE_NU], gx0[CRANE_NX], gu[CRANE_NU], gtau = 0;
+        full_state(p, z, k, x);
+        seg_input(p, z, k, u);
+        seg_lag L = {p, k, lam, tau, 0.0};
+        if (crane_rk4_adjoint(&p->npar, na, p->A, x, u, tau, p->rk4_n, p->nsamp, p->seg_x, seg_weights, &L, nu, p->cu,
+                              gx0, gu, &gtau, p->hwork) != CRANE_OK)
+            return 0;
+        G[0] += (gtau + L.dtau) * sT / N;
+        for (int c = 0; c < nu; c++)
+            G[iu(p, k, c)] = gu[c] * p->sc[iu(p, k, c)];
+        if (k >= 1)
+            for (int b = 0; b < na; b++)
+                G[is_(p, k, b)] = gx0[b] * p->sc[is_(p, k, b)];
+        /* the range rows (walk): p0 + side tau/2 phi(side v0), scaled by sp */
+        int r = p->hrow0[k] + na;
+        for (int c = 0; c < nu; c++) {
+            int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
+            if (!has_range(q))
+                continue;
+            double sp = p->sc[is_(p, k + 1, ap)], eps = 1e-3 * p->s.limits.vel[q];
+            double v0 = k == 0 ? p->s.x0[p->A[av]] : z[is_(p, k, av)] * p->sc[is_(p, k, av)];
+            int rest = (k == 0 && p->s.x0[CRANE_RATE(q)] == 0.0) || k == N - 1;
+            for (int side = -1; side <= 1; side += 2, r++) {
+                double vv = side * v0, rt = sqrt(vv * vv + eps * eps);
+                double phi = rest ? 0.0 : 0.5 * (vv + rt), dphi = rest ? 0.0 : 0.5 * (1.0 + vv / rt);
+                G[0] += lam[r] * side * 0.5 * phi / N * sT / sp;
+                if (k >= 1) {
+                    G[is_(p, k, ap)] += lam[r] * p->sc[is_(p, k, ap)] / sp;
+                    G[is_(p, k, av)] += lam[r] * 0.5 * tau * dphi * p->sc[is_(p, k, av)] / sp;
+                }
+            }
+        }
+    }
+    return 1;
+}
+
+/* the constraint part of the Hessian at z into hT and hD; no lock held.
+ * 0 if an evaluation failed. */
 static int hess_fd(plan *p, const double *z, const double *lam)
 {
     const int n = p->n, N = p->N, na = p->na, nu = p->nu, nb = na + nu;
-    lag_grad(p, p->jc, lam, p->hG0);
+    if (!hess_grad(p, z, lam, p->hG0))
+        return 0;
     /* T */
     memcpy(p->hz, z, sizeof(double) * (size_t)n);
     double h0 = HESS_STEP * fmax(1.0, fabs(z[0]));
     p->hz[0] = z[0] + h0;
     h0 = p->hz[0] - z[0];
-    if (!compute_rows(p, p->hz, p->hg, p->hjv))
+    if (!hess_grad(p, p->hz, lam, p->hG1))
         return 0;
-    lag_grad(p, p->hjv, lam, p->hG1);
     for (int j = 0; j < n; j++)
         p->hT[j] = (p->hG1[j] - p->hG0[j]) / h0;
     /* the blocks, local variable l of every segment at once */
@@ -1126,9 +1250,8 @@ static int hess_fd(plan *p, const double *z, const double *lam)
             if (c >= 0)
                 p->hz[c] = z[c] + HESS_STEP * fmax(1.0, fabs(z[c]));
         }
-        if (!compute_rows(p, p->hz, p->hg, p->hjv))
+        if (!hess_grad(p, p->hz, lam, p->hG1))
             return 0;
-        lag_grad(p, p->hjv, lam, p->hG1);
         for (int k = 0; k < N; k++) {
             int c = hblk_col(p, k, l);
             if (c < 0)
@@ -1157,8 +1280,6 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
         memcpy(jCol, p->hcol, sizeof(int) * (size_t)nele);
         return TRUE;
     }
-    if (!ensure(p, x))
-        return FALSE;
     pthread_mutex_unlock(&ipopt_lock);
     double t0 = rtg_now_s();
     int ok = hess_fd(p, x, lambda);
