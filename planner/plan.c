@@ -141,6 +141,9 @@ struct plan {
     int seg_xstride, seg_Sstride;
     /* the Lagrangian's Hessian (stack_hessian = exact: use_hessian) */
     int hess;               /* this layout gives Ipopt eval_h */
+    int hess_on;            /* ... and this Ipopt run uses it (stack_hessian = switch: after SR1's stop) */
+    int hess_stop;          /* SR1's run of stack_hessian = switch: stop at stack_sr1_iter */
+    double mu_last;         /* Ipopt's barrier parameter at the last iteration */
     int hnnz;               /* its lower-triangle entries: the T column, a block per segment, the smoothing band */
     int *hrow, *hcol;
     double *hz, *hg, *hjv;  /* [n], [ncon], [nnz]: a perturbed point's rows and Jacobian */
@@ -1036,11 +1039,11 @@ static double objective(const plan *p, const double *z, double *grad)
  * gradients do not share variables: G's entries of block k change only
  * with block k's variables), 1 + na + nu Jacobian evaluations in all; each
  * block symmetrised. The T column is G's change under T's perturbation. */
-#define HESS_STEP 1e-7      /* forward-difference step, relative to max(1, |z_j|) (scaled variables) */
+static double HESS_STEP = 1e-7;
 
 static int use_hessian(const plan *p)
 {
-    return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) &&
+    return p->s.stack_hessian != PLAN_HESS_SR1 && p->nst > 0 && !plan_is_3d(&p->s) &&
            p->s.integrator == PLAN_INTEGRATOR_RK4;
 }
 
@@ -1231,6 +1234,7 @@ static int hess_grad(plan *p, const double *z, const double *lam, double *G)
 static int hess_fd(plan *p, const double *z, const double *lam)
 {
     const int n = p->n, N = p->N, na = p->na, nu = p->nu, nb = na + nu;
+    if (getenv("HESS_STEP")) HESS_STEP = atof(getenv("HESS_STEP"));
     if (!hess_grad(p, z, lam, p->hG0))
         return 0;
     /* T */
@@ -1273,7 +1277,7 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
 {
     (void)n; (void)new_x; (void)m; (void)new_lambda;
     plan *p = ud;
-    if (!p->hess || nele != p->hnnz)
+    if (!p->hess_on || nele != p->hnnz)
         return FALSE;
     if (!values) {
         memcpy(iRow, p->hrow, sizeof(int) * (size_t)nele);
@@ -1343,10 +1347,12 @@ static Bool cb_no_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, 
 static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number inf_du, Number mu, Number d_norm,
                     Number reg, Number alpha_du, Number alpha_pr, Index ls, UserDataPtr ud)
 {
-    (void)alg_mod; (void)obj; (void)inf_pr; (void)inf_du; (void)mu; (void)d_norm; (void)reg;
+    (void)alg_mod; (void)obj; (void)inf_pr; (void)inf_du; (void)d_norm; (void)reg;
     (void)alpha_du; (void)alpha_pr; (void)ls;
-    ((plan *)ud)->iters = iter;
-    return TRUE;
+    plan *p = ud;
+    p->iters = iter;
+    p->mu_last = mu;
+    return !(p->hess_stop && iter >= p->s.stack_sr1_iter);
 }
 
 /* ------------------------------------------------------------------ */
@@ -2354,19 +2360,71 @@ static void add_str(IpoptProblem nlp, const char *k, const char *v) { AddIpoptSt
 static void add_num(IpoptProblem nlp, const char *k, double v) { AddIpoptNumOption(nlp, (char *)k, v); }
 static void add_int(IpoptProblem nlp, const char *k, int v) { AddIpoptIntOption(nlp, (char *)k, v); }
 
+static plan_result run_ipopt_once(plan *p, int *ipopt_status);
+
+/* Ipopt on the NLP; stack_hessian = switch: SR1 until stack_sr1_iter, then
+ * the exact Hessian warm from SR1's point, multipliers and barrier
+ * parameter (a move that SR1 solves sooner plans as with sr1) */
 static plan_result run_ipopt(plan *p, int *ipopt_status)
 {
+    p->hess_on = p->hess && p->s.stack_hessian == PLAN_HESS_EXACT;
+    p->hess_stop = p->hess && p->s.stack_hessian == PLAN_HESS_SWITCH;
+    plan_result r = run_ipopt_once(p, ipopt_status);
+    if (!p->hess_stop)
+        return r;
+    p->hess_stop = 0;
+    if (*ipopt_status != User_Requested_Stop)
+        return r;
+    /* the switch: warm from where SR1 stopped */
+    int it1 = p->iters, warm = p->warm, cap = p->iter_cap, n = p->n, m = p->ncon;
+    double *zg = rtg_malloc(sizeof(double) * (size_t)n);
+    double *lam = rtg_realloc(p->warm_lam, sizeof(double) * (size_t)(m + 1));
+    if (lam)
+        p->warm_lam = lam;
+    double *zl = rtg_realloc(p->warm_zl, sizeof(double) * (size_t)n);
+    if (zl)
+        p->warm_zl = zl;
+    double *zu = rtg_realloc(p->warm_zu, sizeof(double) * (size_t)n);
+    if (zu)
+        p->warm_zu = zu;
+    if (!zg || !lam || !zl || !zu) {
+        rtg_free(zg);
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    }
+    memcpy(zg, p->zg, sizeof(double) * (size_t)n);
+    memcpy(p->zg, p->zs, sizeof(double) * (size_t)n);
+    memcpy(lam, p->lam, sizeof(double) * (size_t)m);
+    memcpy(zl, p->mzl, sizeof(double) * (size_t)n);
+    memcpy(zu, p->mzu, sizeof(double) * (size_t)n);
+    p->warm_n = n;
+    p->warm_m = m;
+    p->warm = 2; /* run_ipopt_once: mu_init from mu_last */
+    p->hess_on = 1;
+    int full = cap > 0 ? cap : p->s.max_iter;
+    p->iter_cap = full > it1 ? full - it1 : 1;
+    r = run_ipopt_once(p, ipopt_status);
+    p->iters += it1;
+    p->iter_cap = cap;
+    p->warm = warm;
+    p->hess_on = 0;
+    memcpy(p->zg, zg, sizeof(double) * (size_t)n);
+    rtg_free(zg);
+    return r;
+}
+
+static plan_result run_ipopt_once(plan *p, int *ipopt_status)
+{
     pthread_mutex_lock(&ipopt_lock);
-    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, p->hess ? p->hnnz : 0, 0,
-                                          cb_f, cb_g, cb_grad_f, cb_jac, p->hess ? cb_h : cb_no_h);
+    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, p->hess_on ? p->hnnz : 0,
+                                          0, cb_f, cb_g, cb_grad_f, cb_jac, p->hess_on ? cb_h : cb_no_h);
     if (!nlp) {
         pthread_mutex_unlock(&ipopt_lock);
         return fail(p, PLAN_ERR_SOLVER, "plan: Ipopt rejected the problem definition");
     }
     add_str(nlp, "sb", "yes");
     add_int(nlp, "print_level", p->s.print_level);
-    if (p->hess) {
-        /* planar moves over stacks with stack_hessian = exact: cb_h */
+    if (p->hess_on) {
+        /* planar moves over stacks with stack_hessian = exact (switch: after SR1): cb_h */
         add_str(nlp, "hessian_approximation", "exact");
     } else if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
         add_str(nlp, "hessian_approximation", "limited-memory");
@@ -2381,7 +2439,7 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
         add_str(nlp, "hessian_approximation", "limited-memory");
         add_int(nlp, "limited_memory_max_history", 6);
     }
-    if (!p->hess && (p->sr1 || (p->nst > 0 && !plan_is_3d(&p->s)))) {
+    if (!p->hess_on && (p->sr1 || (p->nst > 0 && !plan_is_3d(&p->s)))) {
         /* planar moves over stacks: the symmetric rank-one update instead of BFGS: the
          * active clearance rows' relief (stack_edge d^2) and the smooth range
          * rows at the hoist's top give the Lagrangian strong curvature of
@@ -2457,7 +2515,7 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
         add_num(nlp, "warm_start_bound_push", 1e-6);
         add_num(nlp, "warm_start_slack_bound_push", 1e-6);
         add_num(nlp, "warm_start_mult_bound_push", 1e-6);
-        add_num(nlp, "mu_init", 1e-4);
+        add_num(nlp, "mu_init", p->warm == 2 ? p->mu_last : 1e-4);
     }
     SetIntermediateCallback(nlp, cb_iter);
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
@@ -3205,6 +3263,107 @@ plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_e
     }
     p->cvalid = 0;
     rtg_free(z); rtg_free(J); rtg_free(gp); rtg_free(gm);
+    if (max_err)
+        *max_err = worst;
+    if (worst_row)
+        *worst_row = wr;
+    if (worst_col)
+        *worst_col = wc;
+    return r;
+}
+
+/* The Hessian of the Lagrangian (stack_hessian = exact) against central
+ * differences of the full Lagrangian's gradient, grad f + J^T lambda, from
+ * the objective and the forward-sensitivity Jacobian (compute; independent
+ * of the adjoint that cb_h differentiates), at the perturbed guess as
+ * plan_check_jacobian, lambda pseudo-random in [-1, 1], obj_factor 1. Every
+ * entry of the n x n matrix counts (one outside the declared structure is
+ * compared with 0). *max_err: the largest |H - FD| / max(1, |FD|). */
+plan_result plan_check_hessian(plan *p, double h, double perturb, double *max_err, int *worst_row, int *worst_col,
+                               int *nnz)
+{
+    plan_result r = PLAN_OPTIMAL;
+    if (!p->have_guess && !p->have_sol) {
+        r = precheck(p);
+        if (r == PLAN_OPTIMAL)
+            r = build(p);
+        if (r == PLAN_OPTIMAL)
+            r = prepare_guess(p);
+        if (r != PLAN_OPTIMAL)
+            return r;
+    }
+    if (!p->hess)
+        return fail(p, PLAN_ERR_INPUT, "plan: this move has no Hessian (stack_hessian = exact: planar, over stacks, rk4)");
+    const int n = p->n, m = p->ncon;
+    double *z = rtg_malloc(sizeof(double) * (size_t)n), *H = rtg_calloc((size_t)n * n, sizeof(double));
+    double *lam = rtg_malloc(sizeof(double) * (size_t)m), *val = rtg_malloc(sizeof(double) * (size_t)p->hnnz);
+    double *gp = rtg_malloc(sizeof(double) * (size_t)n), *gm = rtg_malloc(sizeof(double) * (size_t)n);
+    double *fg = rtg_malloc(sizeof(double) * (size_t)n);
+    if (!z || !H || !lam || !val || !gp || !gm || !fg) {
+        rtg_free(z); rtg_free(H); rtg_free(lam); rtg_free(val); rtg_free(gp); rtg_free(gm); rtg_free(fg);
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    }
+    memcpy(z, p->have_sol ? p->zs : p->zg, sizeof(double) * (size_t)n);
+    unsigned long long seed = 12345;
+    for (int j = 0; j < n && perturb > 0; j++) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        double rnd = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+        if (p->xL[j] < p->xU[j]) {
+            double v = z[j] + perturb * rnd * fmax(1.0, fabs(z[j]));
+            if (v < p->xL[j]) v = p->xL[j];
+            if (v > p->xU[j]) v = p->xU[j];
+            z[j] = v;
+        }
+    }
+    for (int i = 0; i < m; i++) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        lam[i] = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+    }
+    if (!hess_fd(p, z, lam)) {
+        r = fail(p, PLAN_ERR_SOLVER, "plan: the Hessian's evaluation failed at the check point");
+    } else {
+        hess_walk(p, 1, 1.0, val);
+        for (int e = 0; e < p->hnnz; e++) {
+            H[(size_t)p->hrow[e] * n + p->hcol[e]] += val[e];
+            if (p->hrow[e] != p->hcol[e])
+                H[(size_t)p->hcol[e] * n + p->hrow[e]] += val[e];
+        }
+    }
+    double worst = 0;
+    int wr = -1, wc = -1;
+    for (int j = 0; j < n && r == PLAN_OPTIMAL; j++) {
+        if (p->xL[j] == p->xU[j])
+            continue; /* fixed variable: Ipopt never moves it */
+        double hj = h * fmax(1.0, fabs(z[j])), zj = z[j];
+        for (int sd = 0; sd < 2 && r == PLAN_OPTIMAL; sd++) {
+            double *gl = sd ? gm : gp;
+            z[j] = zj + (sd ? -hj : hj);
+            if (!compute(p, z)) {
+                r = fail(p, PLAN_ERR_SOLVER, "plan: evaluation failed in the FD check");
+                break;
+            }
+            objective(p, z, fg);
+            lag_grad(p, p->jc, lam, gl);
+            for (int i = 0; i < n; i++)
+                gl[i] += fg[i];
+        }
+        z[j] = zj;
+        for (int i = 0; i < n && r == PLAN_OPTIMAL; i++) {
+            if (p->xL[i] == p->xU[i])
+                continue;
+            double fd = (gp[i] - gm[i]) / (2 * hj), an = H[(size_t)i * n + j];
+            double err = fabs(fd - an) / fmax(fabs(fd), 1.0);
+            if (err > worst) {
+                worst = err;
+                wr = i;
+                wc = j;
+            }
+        }
+    }
+    p->cvalid = 0;
+    if (nnz)
+        *nnz = p->hnnz;
+    rtg_free(z); rtg_free(H); rtg_free(lam); rtg_free(val); rtg_free(gp); rtg_free(gm); rtg_free(fg);
     if (max_err)
         *max_err = worst;
     if (worst_row)

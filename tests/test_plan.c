@@ -262,6 +262,27 @@ static int test_jacobian(const char *path, int nset, const char **sets)
     return failures ? 1 : 0;
 }
 
+/* the Lagrangian's Hessian of a planar move over stacks (stack_hessian =
+ * exact) against central differences of its gradient (plan_check_hessian) */
+static int test_hessian(const char *path, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    s.stack_hessian = PLAN_HESS_EXACT;
+    plan *p = plan_create(&s);
+    double err = 0;
+    int r = -1, c = -1, nnz = 0;
+    double h = getenv("RTG_FD_H") ? atof(getenv("RTG_FD_H")) : 1e-5;
+    plan_result res = plan_check_hessian(p, h, 0.02, &err, &r, &c, &nnz);
+    CHECK(res == PLAN_OPTIMAL, "check failed: %s", plan_error(p));
+    fprintf(stderr, "Hessian vs FD of the Lagrangian's gradient: max scaled error %.3g (row %d, column %d), %d entries, N = %d, %d stacks\n",
+            err, r, c, nnz, s.segments, s.nstack);
+    CHECK(err <= 1e-4, "Hessian differs from finite differences by %.3g (row %d, column %d)", err, r, c);
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
 static double rigid_axis_time(double d, double a, double v);
 
 /* A bound on a planar move over stacks that anyone can fly (written here):
@@ -943,7 +964,7 @@ int main(int argc, char **argv)
     if (argc < 3) {
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
                         "       replan CASE D0 FILE [..] |\n"
-                        "       jacobian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
+                        "       jacobian CASE [..] | hessian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
                         "       combined CASE [..] | cables CASE [..] | stacks CASE [..] | replan3d CASE [..]\n");
         return 2;
     }
@@ -976,6 +997,8 @@ int main(int argc, char **argv)
         return test_replan(path, d0, file, nset, sets);
     if (!strcmp(mode, "jacobian"))
         return test_jacobian(path, nset, sets);
+    if (!strcmp(mode, "hessian"))
+        return test_hessian(path, nset, sets);
     if (!strcmp(mode, "stack"))
         return test_stack(path, nset, sets);
     if (!strcmp(mode, "warm"))
