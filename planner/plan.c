@@ -1039,7 +1039,9 @@ static double objective(const plan *p, const double *z, double *grad)
  * gradients do not share variables: G's entries of block k change only
  * with block k's variables), 1 + na + nu Jacobian evaluations in all; each
  * block symmetrised. The T column is G's change under T's perturbation. */
-static double HESS_STEP = 1e-7;
+#define HESS_STEP 1e-7 /* forward-difference step, relative to max(1, |z_j|) (scaled variables): its
+                        * truncation error, 1e-3 relative on the largest curvatures of the yard's
+                        * y00044 (1e-8: 1e-4), does not slow Newton's iteration down */
 
 static int use_hessian(const plan *p)
 {
@@ -1234,7 +1236,6 @@ static int hess_grad(plan *p, const double *z, const double *lam, double *G)
 static int hess_fd(plan *p, const double *z, const double *lam)
 {
     const int n = p->n, N = p->N, na = p->na, nu = p->nu, nb = na + nu;
-    if (getenv("HESS_STEP")) HESS_STEP = atof(getenv("HESS_STEP"));
     if (!hess_grad(p, z, lam, p->hG0))
         return 0;
     /* T */

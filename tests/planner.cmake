@@ -135,6 +135,12 @@ add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
+# the Hessian of [plan] stack_hessian = exact (planar moves over stacks)
+add_test(NAME plan_hessian_stack_jerk COMMAND test_plan hessian ${PLAN_CASES}/plan_stack.ini
+         plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
+add_test(NAME plan_hessian_yard_y00044 COMMAND test_plan hessian ${YARD} move.target=5.7 move.d0=-5.7
+         move.cable_start=6.74 move.cable_end=14.91 "plan.stacks=1.63 4.07 7.77")
+set_tests_properties(plan_hessian_yard_y00044 PROPERTIES ENVIRONMENT RTG_FD_H=1e-6)
 
 # 3D moves (issue 17): see tests/test_plan.c for what each checks
 add_test(NAME plan_3d_move COMMAND test_plan move3d ${PLAN_CASES}/plan_3d.ini)
