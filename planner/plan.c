@@ -141,12 +141,9 @@ struct plan {
     int seg_xstride, seg_Sstride;
     /* the Lagrangian's Hessian (stack_hessian = exact: use_hessian) */
     int hess;               /* this layout gives Ipopt eval_h */
-    int hess_on;            /* ... and this Ipopt run uses it (stack_hessian = switch: after SR1's stop) */
-    int hess_stop;          /* SR1's run of stack_hessian = switch: stop at stack_sr1_iter */
-    double mu_last;         /* Ipopt's barrier parameter at the last iteration */
     int hnnz;               /* its lower-triangle entries: the T column, a block per segment, the smoothing band */
     int *hrow, *hcol;
-    double *hz, *hg, *hjv;  /* [n], [ncon], [nnz]: a perturbed point's rows and Jacobian */
+    double *hz;             /* [n]: the perturbed point */
     double *hG0, *hG1;      /* [n]: J^T lambda at the point and at the perturbed one */
     double *hD;             /* [N * nb * nb]: each segment's block, column by column */
     double *hT;             /* [n]: the T column */
@@ -197,14 +194,14 @@ static void free_layout(plan *p)
     rtg_free(p->seg_x); rtg_free(p->seg_S); rtg_free(p->zg); rtg_free(p->zs); rtg_free(p->lam);
     rtg_free(p->mzl); rtg_free(p->mzu); rtg_free(p->acc); rtg_free(p->mot);
     rtg_free(p->rinfo); rtg_free(p->rsc);
-    rtg_free(p->hrow); rtg_free(p->hcol); rtg_free(p->hz); rtg_free(p->hg); rtg_free(p->hjv);
+    rtg_free(p->hrow); rtg_free(p->hcol); rtg_free(p->hz);
     rtg_free(p->hG0); rtg_free(p->hG1); rtg_free(p->hD); rtg_free(p->hT);
     rtg_free(p->hrow0); rtg_free(p->hwork);
     p->hrow0 = NULL;
     p->hwork = NULL;
     p->hwork_n = 0;
     p->hrow = p->hcol = NULL;
-    p->hz = p->hg = p->hjv = p->hG0 = p->hG1 = p->hD = p->hT = NULL;
+    p->hz = p->hG0 = p->hG1 = p->hD = p->hT = NULL;
     p->hess = 0;
     p->hnnz = 0;
     p->rinfo = NULL;
@@ -1033,19 +1030,26 @@ static double objective(const plan *p, const double *z, double *grad)
  * Hessian of L = obj_factor f + lambda^T g is block-arrow: the T row and
  * column, a dense block over segment k's (s_k, u_k) (contiguous in z; segment
  * 0: u_0 only), and the smoothing's band between u_{k-1} and u_k. Its
- * constraint part is a forward difference of G(z) = J(z)^T lambda, J the
- * exact (discrete RK4) Jacobian: one perturbation of T, then one per local
- * variable l of a block, every segment's l at once (the segments'
+ * constraint part is a forward difference of G(z) = J(z)^T lambda, the
+ * exact gradient of the discrete (RK4) rows, computed per segment by the
+ * adjoint of its RK4 map (crane_rk4_adjoint: one reverse sweep instead of
+ * the forward sensitivities' na + nu + 1 columns; eval_h 1383 -> 897 M
+ * instructions on the yard's y00044): one perturbation of T, then one per
+ * local variable l of a block, every segment's l at once (the segments'
  * gradients do not share variables: G's entries of block k change only
- * with block k's variables), 1 + na + nu Jacobian evaluations in all; each
- * block symmetrised. The T column is G's change under T's perturbation. */
+ * with block k's variables), 2 + na + nu gradients in all; each block
+ * symmetrised. The T column is G's change under T's perturbation.
+ * Ipopt then factors the true KKT matrix, no low-rank update (the yard's
+ * 69 stack moves: about half the iterations of SR1; the problem is not
+ * convex, and the moves end in other local optima as often shorter as
+ * longer: README). */
 #define HESS_STEP 1e-7 /* forward-difference step, relative to max(1, |z_j|) (scaled variables): its
                         * truncation error, 1e-3 relative on the largest curvatures of the yard's
                         * y00044 (1e-8: 1e-4), does not slow Newton's iteration down */
 
 static int use_hessian(const plan *p)
 {
-    return p->s.stack_hessian != PLAN_HESS_SR1 && p->nst > 0 && !plan_is_3d(&p->s) &&
+    return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) &&
            p->s.integrator == PLAN_INTEGRATOR_RK4;
 }
 
@@ -1111,14 +1115,12 @@ static int hess_layout(plan *p)
     p->hrow = rtg_malloc(sizeof(int) * (size_t)p->hnnz);
     p->hcol = rtg_malloc(sizeof(int) * (size_t)p->hnnz);
     p->hz = rtg_malloc(sizeof(double) * (size_t)p->n);
-    p->hg = rtg_malloc(sizeof(double) * (size_t)(p->ncon + 1));
-    p->hjv = rtg_malloc(sizeof(double) * (size_t)(p->nnz + 1));
     p->hG0 = rtg_malloc(sizeof(double) * (size_t)p->n);
     p->hG1 = rtg_malloc(sizeof(double) * (size_t)p->n);
     p->hT = rtg_malloc(sizeof(double) * (size_t)p->n);
     p->hD = rtg_calloc((size_t)p->N * nb * nb, sizeof(double));
     p->hrow0 = rtg_malloc(sizeof(int) * (size_t)p->N);
-    if (!p->hrow || !p->hcol || !p->hz || !p->hg || !p->hjv || !p->hG0 || !p->hG1 || !p->hT || !p->hD || !p->hrow0)
+    if (!p->hrow || !p->hcol || !p->hz || !p->hG0 || !p->hG1 || !p->hT || !p->hD || !p->hrow0)
         return 0;
     hess_walk(p, 0, 0.0, NULL);
     for (int r = p->ncon - 1; r >= 0; r--)
@@ -1235,7 +1237,7 @@ static int hess_grad(plan *p, const double *z, const double *lam, double *G)
  * 0 if an evaluation failed. */
 static int hess_fd(plan *p, const double *z, const double *lam)
 {
-    const int n = p->n, N = p->N, na = p->na, nu = p->nu, nb = na + nu;
+    const int n = p->n, N = p->N, nb = p->na + p->nu;
     if (!hess_grad(p, z, lam, p->hG0))
         return 0;
     /* T */
@@ -1268,7 +1270,6 @@ static int hess_fd(plan *p, const double *z, const double *lam)
             }
         }
     }
-    (void)nu;
     return 1;
 }
 
@@ -1278,7 +1279,7 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
 {
     (void)n; (void)new_x; (void)m; (void)new_lambda;
     plan *p = ud;
-    if (!p->hess_on || nele != p->hnnz)
+    if (!p->hess || nele != p->hnnz)
         return FALSE;
     if (!values) {
         memcpy(iRow, p->hrow, sizeof(int) * (size_t)nele);
@@ -1348,12 +1349,10 @@ static Bool cb_no_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, 
 static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number inf_du, Number mu, Number d_norm,
                     Number reg, Number alpha_du, Number alpha_pr, Index ls, UserDataPtr ud)
 {
-    (void)alg_mod; (void)obj; (void)inf_pr; (void)inf_du; (void)d_norm; (void)reg;
+    (void)alg_mod; (void)obj; (void)inf_pr; (void)inf_du; (void)mu; (void)d_norm; (void)reg;
     (void)alpha_du; (void)alpha_pr; (void)ls;
-    plan *p = ud;
-    p->iters = iter;
-    p->mu_last = mu;
-    return !(p->hess_stop && iter >= p->s.stack_sr1_iter);
+    ((plan *)ud)->iters = iter;
+    return TRUE;
 }
 
 /* ------------------------------------------------------------------ */
@@ -2361,71 +2360,19 @@ static void add_str(IpoptProblem nlp, const char *k, const char *v) { AddIpoptSt
 static void add_num(IpoptProblem nlp, const char *k, double v) { AddIpoptNumOption(nlp, (char *)k, v); }
 static void add_int(IpoptProblem nlp, const char *k, int v) { AddIpoptIntOption(nlp, (char *)k, v); }
 
-static plan_result run_ipopt_once(plan *p, int *ipopt_status);
-
-/* Ipopt on the NLP; stack_hessian = switch: SR1 until stack_sr1_iter, then
- * the exact Hessian warm from SR1's point, multipliers and barrier
- * parameter (a move that SR1 solves sooner plans as with sr1) */
 static plan_result run_ipopt(plan *p, int *ipopt_status)
 {
-    p->hess_on = p->hess && p->s.stack_hessian == PLAN_HESS_EXACT;
-    p->hess_stop = p->hess && p->s.stack_hessian == PLAN_HESS_SWITCH;
-    plan_result r = run_ipopt_once(p, ipopt_status);
-    if (!p->hess_stop)
-        return r;
-    p->hess_stop = 0;
-    if (*ipopt_status != User_Requested_Stop)
-        return r;
-    /* the switch: warm from where SR1 stopped */
-    int it1 = p->iters, warm = p->warm, cap = p->iter_cap, n = p->n, m = p->ncon;
-    double *zg = rtg_malloc(sizeof(double) * (size_t)n);
-    double *lam = rtg_realloc(p->warm_lam, sizeof(double) * (size_t)(m + 1));
-    if (lam)
-        p->warm_lam = lam;
-    double *zl = rtg_realloc(p->warm_zl, sizeof(double) * (size_t)n);
-    if (zl)
-        p->warm_zl = zl;
-    double *zu = rtg_realloc(p->warm_zu, sizeof(double) * (size_t)n);
-    if (zu)
-        p->warm_zu = zu;
-    if (!zg || !lam || !zl || !zu) {
-        rtg_free(zg);
-        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
-    }
-    memcpy(zg, p->zg, sizeof(double) * (size_t)n);
-    memcpy(p->zg, p->zs, sizeof(double) * (size_t)n);
-    memcpy(lam, p->lam, sizeof(double) * (size_t)m);
-    memcpy(zl, p->mzl, sizeof(double) * (size_t)n);
-    memcpy(zu, p->mzu, sizeof(double) * (size_t)n);
-    p->warm_n = n;
-    p->warm_m = m;
-    p->warm = 2; /* run_ipopt_once: mu_init from mu_last */
-    p->hess_on = 1;
-    int full = cap > 0 ? cap : p->s.max_iter;
-    p->iter_cap = full > it1 ? full - it1 : 1;
-    r = run_ipopt_once(p, ipopt_status);
-    p->iters += it1;
-    p->iter_cap = cap;
-    p->warm = warm;
-    p->hess_on = 0;
-    memcpy(p->zg, zg, sizeof(double) * (size_t)n);
-    rtg_free(zg);
-    return r;
-}
-
-static plan_result run_ipopt_once(plan *p, int *ipopt_status)
-{
     pthread_mutex_lock(&ipopt_lock);
-    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, p->hess_on ? p->hnnz : 0,
-                                          0, cb_f, cb_g, cb_grad_f, cb_jac, p->hess_on ? cb_h : cb_no_h);
+    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, p->hess ? p->hnnz : 0,
+                                          0, cb_f, cb_g, cb_grad_f, cb_jac, p->hess ? cb_h : cb_no_h);
     if (!nlp) {
         pthread_mutex_unlock(&ipopt_lock);
         return fail(p, PLAN_ERR_SOLVER, "plan: Ipopt rejected the problem definition");
     }
     add_str(nlp, "sb", "yes");
     add_int(nlp, "print_level", p->s.print_level);
-    if (p->hess_on) {
-        /* planar moves over stacks with stack_hessian = exact (switch: after SR1): cb_h */
+    if (p->hess) {
+        /* planar moves over stacks with stack_hessian = exact: cb_h */
         add_str(nlp, "hessian_approximation", "exact");
     } else if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
         add_str(nlp, "hessian_approximation", "limited-memory");
@@ -2440,7 +2387,7 @@ static plan_result run_ipopt_once(plan *p, int *ipopt_status)
         add_str(nlp, "hessian_approximation", "limited-memory");
         add_int(nlp, "limited_memory_max_history", 6);
     }
-    if (!p->hess_on && (p->sr1 || (p->nst > 0 && !plan_is_3d(&p->s)))) {
+    if (!p->hess && (p->sr1 || (p->nst > 0 && !plan_is_3d(&p->s)))) {
         /* planar moves over stacks: the symmetric rank-one update instead of BFGS: the
          * active clearance rows' relief (stack_edge d^2) and the smooth range
          * rows at the hoist's top give the Lagrangian strong curvature of
@@ -2516,7 +2463,7 @@ static plan_result run_ipopt_once(plan *p, int *ipopt_status)
         add_num(nlp, "warm_start_bound_push", 1e-6);
         add_num(nlp, "warm_start_slack_bound_push", 1e-6);
         add_num(nlp, "warm_start_mult_bound_push", 1e-6);
-        add_num(nlp, "mu_init", p->warm == 2 ? p->mu_last : 1e-4);
+        add_num(nlp, "mu_init", 1e-4);
     }
     SetIntermediateCallback(nlp, cb_iter);
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);

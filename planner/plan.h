@@ -84,10 +84,8 @@ typedef enum plan_stack_strategy {
  * stack_hessian; plain and 3D moves keep their quasi-Newton update). */
 typedef enum plan_stack_hessian {
     PLAN_HESS_SR1 = 0,       /* limited-memory SR1 (the method before) */
-    PLAN_HESS_EXACT = 1,     /* the Lagrangian's Hessian, block-arrow, by differences of the exact
+    PLAN_HESS_EXACT = 1      /* the Lagrangian's Hessian, block-arrow, by differences of the exact
                               * segment gradients (plan.c, cb_h; rk4 integrator only) */
-    PLAN_HESS_SWITCH = 2     /* SR1 for the first stack_sr1_iter iterations, then the exact Hessian
-                              * from where SR1 stopped (its multipliers and barrier parameter) */
 } plan_stack_hessian;
 
 /* A container stack: the spreader underside must stay at least `margin`
@@ -142,8 +140,7 @@ typedef struct plan_spec {
     int stack_strategy;      /* PLAN_STACKS_SKYLINE (default) or PLAN_STACKS_PLAIN (planar moves over stacks) */
     double stack_mu_max;     /* planar moves over stacks: cap of Ipopt's adaptive barrier parameter (1e-2;
                               * 0: Ipopt's own, the method before; plan.c run_ipopt) */
-    int stack_hessian;       /* planar moves over stacks: PLAN_HESS_SR1, PLAN_HESS_EXACT or PLAN_HESS_SWITCH */
-    int stack_sr1_iter;      /* PLAN_HESS_SWITCH: SR1's iterations before the switch (60) */
+    int stack_hessian;       /* planar moves over stacks: PLAN_HESS_SR1 (default) or PLAN_HESS_EXACT */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     /* laden moves (issue 17): the container below the spreader; its underside
      * and footprint must clear the stacks. 0: the empty spreader. */
@@ -173,7 +170,7 @@ void plan_spec_default(plan_spec *s);
  * block_file with block_origin_x, block_origin_y, block_row_pitch,
  * block_bay_pitch, block_container_width, block_container_length,
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
- * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact | switch), stack_sr1_iter,
+ * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact),
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns

@@ -186,7 +186,6 @@ void plan_spec_default(plan_spec *s)
     s->stack_strategy = PLAN_STACKS_SKYLINE;
     s->stack_mu_max = 1e-2;
     s->stack_hessian = PLAN_HESS_SR1;
-    s->stack_sr1_iter = 60;
     s->spreader_half_width = 1.219;
     s->dt_out = 0.1;
     s->print_level = 0;
@@ -723,20 +722,17 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         goto bad;
     }
     const char *sh = NULL;
-    static const char *const hnames[] = {"sr1", "exact", "switch"};
-    if (crane_case_get_string(c, "plan", "stack_hessian", hnames[s->stack_hessian], &sh) != CRANE_OK)
+    if (crane_case_get_string(c, "plan", "stack_hessian", s->stack_hessian == PLAN_HESS_EXACT ? "exact" : "sr1", &sh) !=
+        CRANE_OK)
         goto bad;
     if (!strcmp(sh, "exact"))
         s->stack_hessian = PLAN_HESS_EXACT;
     else if (!strcmp(sh, "sr1"))
         s->stack_hessian = PLAN_HESS_SR1;
-    else if (!strcmp(sh, "switch"))
-        s->stack_hessian = PLAN_HESS_SWITCH;
     else {
-        crane_case_fail(c, "plan", "stack_hessian", "expected sr1, exact or switch, got '%s'", sh);
+        crane_case_fail(c, "plan", "stack_hessian", "expected sr1 or exact, got '%s'", sh);
         goto bad;
     }
-    GETI("stack_sr1_iter", stack_sr1_iter);
     GETD("rk4_step", rk4_step);
     GETD("rtol", rtol);
     GETD("atol", atol);
@@ -877,7 +873,6 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->jerk_gantry >= 0, "jerk_gantry", "must be >= 0 (0: no limit)");
     CHECK(s->jerk_yaw >= 0, "jerk_yaw_deg", "must be >= 0 (0: no limit)");
     CHECK(s->smooth >= 0, "smooth", "must be >= 0");
-    CHECK(s->stack_sr1_iter >= 1, "stack_sr1_iter", "must be >= 1");
     CHECK(s->smooth_3d >= 0, "smooth_3d", "must be >= 0");
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
     CHECK(s->stack_edge > 0 && s->stack_edge <= 1e4, "stack_edge", "must be in (0, 1e4] 1/m");
