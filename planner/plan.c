@@ -1240,25 +1240,33 @@ static int hess_fd(plan *p, const double *z, const double *lam)
     const int n = p->n, N = p->N, nb = p->na + p->nu;
     if (!hess_grad(p, z, lam, p->hG0))
         return 0;
-    /* T */
-    memcpy(p->hz, z, sizeof(double) * (size_t)n);
-    double h0 = HESS_STEP * fmax(1.0, fabs(z[0]));
-    p->hz[0] = z[0] + h0;
-    h0 = p->hz[0] - z[0];
-    if (!hess_grad(p, p->hz, lam, p->hG1))
-        return 0;
+    /* T (a step that leaves the model's domain: the other way) */
+    double h0 = 0.0;
+    for (int sg = 1; sg >= -1; sg -= 2) {
+        memcpy(p->hz, z, sizeof(double) * (size_t)n);
+        p->hz[0] = z[0] + sg * HESS_STEP * fmax(1.0, fabs(z[0]));
+        h0 = p->hz[0] - z[0];
+        if (hess_grad(p, p->hz, lam, p->hG1))
+            break;
+        if (sg < 0)
+            return 0;
+    }
     for (int j = 0; j < n; j++)
         p->hT[j] = (p->hG1[j] - p->hG0[j]) / h0;
     /* the blocks, local variable l of every segment at once */
     for (int l = 0; l < nb; l++) {
-        memcpy(p->hz, z, sizeof(double) * (size_t)n);
-        for (int k = 0; k < N; k++) {
-            int c = hblk_col(p, k, l);
-            if (c >= 0)
-                p->hz[c] = z[c] + HESS_STEP * fmax(1.0, fabs(z[c]));
+        for (int sg = 1; sg >= -1; sg -= 2) {
+            memcpy(p->hz, z, sizeof(double) * (size_t)n);
+            for (int k = 0; k < N; k++) {
+                int c = hblk_col(p, k, l);
+                if (c >= 0)
+                    p->hz[c] = z[c] + sg * HESS_STEP * fmax(1.0, fabs(z[c]));
+            }
+            if (hess_grad(p, p->hz, lam, p->hG1))
+                break;
+            if (sg < 0)
+                return 0;
         }
-        if (!hess_grad(p, p->hz, lam, p->hG1))
-            return 0;
         for (int k = 0; k < N; k++) {
             int c = hblk_col(p, k, l);
             if (c < 0)
