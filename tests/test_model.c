@@ -15,6 +15,10 @@
  *              segment against central finite differences of whole
  *              simulations: 1e-5 relative
  *   converge   the error against a 1e-12 reference falls as rtol tightens
+ *   adjoint    crane_rk4_adjoint's gradient of a sample-dependent weighted sum
+ *              against the same from crane_rk4_propagate's forward
+ *              sensitivities (60 planar segments): 1e-12 relative, the
+ *              samples bit for bit
  * Run: test_model NAME
  */
 #include <math.h>
@@ -591,6 +595,85 @@ static void test_planar(void)
     CHECK(worst_j < 1e-11, "plane jacobian off by %.3e", worst_j);
 }
 
+/* ---------------------------------------------------------------- adjoint */
+/* crane_rk4_adjoint's sum_j w_j^T dx_j/dp (p = x0, u, tau) with weights
+ * that depend on the sample, w_j = c_j + x_j (as the planner's rows'
+ * gradients at a sample do), against the same from crane_rk4_propagate's
+ * forward sensitivities, sum_j w_j^T S_j, on planar segments (x_T, l, r_x
+ * and rates active; inputs x_T, l), for every hoist model: to rounding */
+typedef struct adj_w {
+    double c[8][CRANE_NX];
+} adj_w;
+
+static void adj_weights(void *user, int j, const double x[CRANE_NX], double w[CRANE_NX])
+{
+    const adj_w *a = user;
+    for (int i = 0; i < CRANE_NX; i++)
+        w[i] = a->c[j][i] + x[i];
+}
+
+static void test_adjoint(void)
+{
+    const crane_hoist hs[] = {CRANE_HOIST_NONE, CRANE_HOIST_QUADRATIC, CRANE_HOIST_EXACT};
+    const int A[6] = {CRANE_X_T, CRANE_L, CRANE_R_X, CRANE_RATE(CRANE_X_T), CRANE_RATE(CRANE_L), CRANE_RATE(CRANE_R_X)};
+    const int ui[2] = {CRANE_X_T, CRANE_L};
+    double worst = 0, scale = 0;
+    unsigned long long seed = 7;
+    for (int h = 0; h < 3; h++)
+        for (int n = 0; n < 20; n++) {
+            crane_params p;
+            base_params(&p, hs[h], 1);
+            double r[12];
+            for (int i = 0; i < 12; i++) {
+                seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+                r[i] = (double)(seed >> 11) / 9007199254740992.0;
+            }
+            double x0[CRANE_NX] = {0}, u[CRANE_NU] = {0};
+            x0[CRANE_X_V] = 3.0;
+            x0[CRANE_X_T] = 8.0 * r[0] - 4.0;
+            x0[CRANE_L] = 4.0 + 6.0 * r[1];
+            x0[CRANE_R_X] = 0.4 * r[2] - 0.2;
+            x0[CRANE_RATE(CRANE_X_T)] = 1.6 * r[3] - 0.8;
+            x0[CRANE_RATE(CRANE_L)] = 0.8 * r[4] - 0.4;
+            x0[CRANE_RATE(CRANE_R_X)] = 0.2 * r[5] - 0.1;
+            u[CRANE_X_T] = 0.8 * r[6] - 0.4;
+            u[CRANE_L] = 0.2 * r[7] - 0.1;
+            double tau = 0.3 + r[8];
+            int nsteps = 4 + (int)(8 * r[9]), nsamp = 1 + (int)(4 * r[10]);
+            adj_w wt;
+            for (int j = 0; j < 8; j++)
+                for (int i = 0; i < CRANE_NX; i++) {
+                    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+                    wt.c[j][i] = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+                }
+            /* forward: 6 + 2 + 1 columns */
+            crane_sens_req req = {6, A, 2, ui, 0, NULL, 1, 0, NULL, NULL};
+            double xs[8 * CRANE_NX], S[8 * CRANE_NX * 9], xa[8 * CRANE_NX];
+            CHECK(crane_rk4_propagate(&p, 6, A, x0, u, tau, nsteps, nsamp, xs, &req, S) == CRANE_OK, "propagate");
+            double gf[9] = {0};
+            for (int j = 0; j < nsamp; j++)
+                for (int c = 0; c < 9; c++)
+                    for (int i = 0; i < CRANE_NX; i++)
+                        gf[c] += (wt.c[j][i] + xs[j * CRANE_NX + i]) * S[(size_t)j * CRANE_NX * 9 + c * CRANE_NX + i];
+            size_t nw = crane_rk4_adjoint_work(6, 2, nsteps, nsamp);
+            double *work = malloc(sizeof(double) * nw), gx[6], gu[2], gt = 0;
+            CHECK(work && crane_rk4_adjoint(&p, 6, A, x0, u, tau, nsteps, nsamp, xa, adj_weights, &wt, 2, ui, gx, gu, &gt,
+                                            work) == CRANE_OK,
+                  "adjoint");
+            free(work);
+            double ga[9] = {gx[0], gx[1], gx[2], gx[3], gx[4], gx[5], gu[0], gu[1], gt};
+            for (int c = 0; c < 9; c++) {
+                worst = fmax(worst, fabs(ga[c] - gf[c]) / (1.0 + fabs(gf[c])));
+                scale = fmax(scale, fabs(gf[c]));
+            }
+            for (int i = 0; i < nsamp * CRANE_NX; i++)
+                CHECK(xa[i] == xs[i], "adjoint's samples differ from propagate's at %d", i);
+        }
+    printf("crane_rk4_adjoint vs forward sensitivities, 60 segments: gradient %.2e relative (largest entry %.3g)\n",
+           worst, scale);
+    CHECK(worst < 1e-12, "adjoint gradient off by %.3e", worst);
+}
+
 int main(int argc, char **argv)
 {
     const char *name = argc > 1 ? argv[1] : "";
@@ -602,8 +685,9 @@ int main(int argc, char **argv)
     else if (!strcmp(name, "sens")) test_sens();
     else if (!strcmp(name, "converge")) test_converge();
     else if (!strcmp(name, "planar")) test_planar();
+    else if (!strcmp(name, "adjoint")) test_adjoint();
     else {
-        fprintf(stderr, "usage: test_model energy|swing|rotation|polar|jacobian|sens|converge|planar\n");
+        fprintf(stderr, "usage: test_model energy|swing|rotation|polar|jacobian|sens|converge|planar|adjoint\n");
         return 2;
     }
     printf("%s: %s\n", name, failures ? "FAILED" : "passed");
