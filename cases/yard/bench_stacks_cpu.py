@@ -9,7 +9,8 @@ load falls on both alike.
 
 e.g. `... build/cli/rtg:plan.stack_mu_max=0 build/cli/rtg` (the method before
 and now, one build), or two builds. Prints per entry: the CPU a move (median,
-quartiles, largest, all), how many <= 0.5 s, failures.
+quartiles, largest, all), how many <= 0.5 s, failures; then each entry's T
+against the first's (the moves longer or shorter by more than 0.01 %).
 """
 import csv
 import io
@@ -65,6 +66,19 @@ def main():
         print("%s: median %.3f s, quartiles %.3f / %.3f s, largest %.2f s, all %.1f s, <= 0.5 s: %d of %d, failed %d" %
               (e, statistics.median(c), q[0], q[2], c[-1], sum(c), sum(x <= 0.5 for x in c), len(c),
                sum(v[1] != 0 for v in res[e].values())))
+    base = entries[0]
+    for e in entries[1:]:
+        both = [k for k, v in res[base].items() if v[1] == 0 and v[2] and res[e][k][1] == 0 and res[e][k][2]]
+        ratio = {k: res[e][k][2] / res[base][k][2] for k in both}
+        if ratio:
+            v = list(ratio.values())
+            print("%s against %s, T over the %d moves both plan: median ratio %.5f, shorter by > 0.01 %%: %d, "
+                  "longer by > 0.01 %%: %d, sum %.2f s against %.2f s" %
+                  (e, base, len(v), statistics.median(v), sum(r < 0.9999 for r in v), sum(r > 1.0001 for r in v),
+                   sum(res[e][k][2] for k in both), sum(res[base][k][2] for k in both)))
+            for k in sorted(ratio, key=lambda k: -ratio[k]):
+                if abs(ratio[k] - 1) > 1e-4:
+                    print("  %s: T %.3f s -> %.3f s (%+.2f %%)" % (k, res[base][k][2], res[e][k][2], 100 * (ratio[k] - 1)))
 
 
 if __name__ == "__main__":
