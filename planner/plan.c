@@ -51,6 +51,10 @@
  * a small term that picks the least-chattering profile where the time-optimal
  * one is not unique (the axis that does not set T).
  *
+ * Hessian: Ipopt's limited-memory update (BFGS; SR1 for planar moves over
+ * stacks), or there with [plan] stack_hessian = exact the Lagrangian's own,
+ * block-arrow, from differences of adjoint gradients (cb_h and above it).
+ *
  * Scales (from the limits): positions v^2/a of their axis, rates v, swing
  * r0 = a_T/g l_max, swing rates r0 sqrt(g/l_min); defect rows share the
  * scale of their state. nlp_scaling_method none.
@@ -144,10 +148,9 @@ struct plan {
     int hnnz;               /* its lower-triangle entries: the T column, a block per segment, the smoothing band */
     int *hrow, *hcol;
     double *hz;             /* [n]: the perturbed point */
-    double *hG0, *hG1;      /* [n]: J^T lambda at the point and at the perturbed one */
+    double *hG0, *hG1;      /* [n]: the gradient of lambda^T g at the point and at the perturbed one (hess_grad) */
     double *hD;             /* [N * nb * nb]: each segment's block, column by column */
     double *hT;             /* [n]: the T column */
-    long hevals;            /* Hessian evaluations (for the tests' and benchmarks' counts) */
     int *hrow0;             /* [N]: each segment's first row */
     double *hwork;          /* the adjoint's tape (crane_rk4_adjoint_work) */
     size_t hwork_n;
@@ -1301,7 +1304,6 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
     pthread_mutex_lock(&ipopt_lock);
     if (!ok)
         return FALSE;
-    p->hevals++;
     hess_walk(p, 1, obj_factor, values);
     return TRUE;
 }
