@@ -51,6 +51,10 @@
  * a small term that picks the least-chattering profile where the time-optimal
  * one is not unique (the axis that does not set T).
  *
+ * Hessian: Ipopt's limited-memory update (BFGS; SR1 for planar moves over
+ * stacks), or there with [plan] stack_hessian = exact the Lagrangian's own,
+ * block-arrow, from differences of adjoint gradients (cb_h and above it).
+ *
  * Scales (from the limits): positions v^2/a of their axis, rates v, swing
  * r0 = a_T/g l_max, swing rates r0 sqrt(g/l_min); defect rows share the
  * scale of their state. nlp_scaling_method none.
@@ -139,6 +143,17 @@ struct plan {
     int cvalid, cok;
     double *seg_x, *seg_S;  /* per segment samples and sensitivities */
     int seg_xstride, seg_Sstride;
+    /* the Lagrangian's Hessian (stack_hessian = exact: use_hessian) */
+    int hess;               /* this layout gives Ipopt eval_h */
+    int hnnz;               /* its lower-triangle entries: the T column, a block per segment, the smoothing band */
+    int *hrow, *hcol;
+    double *hz;             /* [n]: the perturbed point */
+    double *hG0, *hG1;      /* [n]: the gradient of lambda^T g at the point and at the perturbed one (hess_grad) */
+    double *hD;             /* [N * nb * nb]: each segment's block, column by column */
+    double *hT;             /* [n]: the T column */
+    int *hrow0;             /* [N]: each segment's first row */
+    double *hwork;          /* the adjoint's tape (crane_rk4_adjoint_work) */
+    size_t hwork_n;
     /* guess and solution */
     double *zg;
     int have_guess;
@@ -182,6 +197,16 @@ static void free_layout(plan *p)
     rtg_free(p->seg_x); rtg_free(p->seg_S); rtg_free(p->zg); rtg_free(p->zs); rtg_free(p->lam);
     rtg_free(p->mzl); rtg_free(p->mzu); rtg_free(p->acc); rtg_free(p->mot);
     rtg_free(p->rinfo); rtg_free(p->rsc);
+    rtg_free(p->hrow); rtg_free(p->hcol); rtg_free(p->hz);
+    rtg_free(p->hG0); rtg_free(p->hG1); rtg_free(p->hD); rtg_free(p->hT);
+    rtg_free(p->hrow0); rtg_free(p->hwork);
+    p->hrow0 = NULL;
+    p->hwork = NULL;
+    p->hwork_n = 0;
+    p->hrow = p->hcol = NULL;
+    p->hz = p->hG0 = p->hG1 = p->hD = p->hT = NULL;
+    p->hess = 0;
+    p->hnnz = 0;
     p->rinfo = NULL;
     p->rsc = NULL;
     p->sc = p->xL = p->xU = p->gL = p->gU = NULL;
@@ -516,6 +541,64 @@ static double dot16(const double *g, const double *S, int col)
     return s;
 }
 
+/* the clearance row of stack sk at one sample (walk): the spreader's
+ * position ps and velocity vs there and, with vals, their Jacobians dps,
+ * dvs over the full state; kap, dts as in walk. Returns the row's value;
+ * gx gets its gradient over the sample's state (vals), *dlt the direct part
+ * of its derivative per unit of tau (the relief's kap |v_x| dts) to be
+ * subtracted. */
+static double stack_row(const plan *p, const plan_stack *sk, int vals, const double ps[3], const double vs[3],
+                        const double *dps, const double *dvs, double kap, double dts, double gx[CRANE_NX],
+                        double *dlt)
+{
+    double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
+    double hy = foot_hy(&p->s), ylo = sk->y_from - hy, yhi = sk->y_to + hy;
+    double d = 0, dd = 0, e = 0, de = 0;
+    if (ps[0] < lo) {
+        d = lo - ps[0];
+        dd = -1;
+    } else if (ps[0] > hi) {
+        d = ps[0] - hi;
+        dd = 1;
+    }
+    /* a stack of a block (bounded in Y): the relief grows
+     * with the distance outside it in X and Y, C (d^2 + e^2) */
+    if (ps[1] < ylo) {
+        e = ylo - ps[1];
+        de = -1;
+    } else if (ps[1] > yhi) {
+        e = ps[1] - yhi;
+        de = 1;
+    }
+    /* planar (kap > 0): the relief from d - kap |v_x| dts, the
+     * distance outside less what the spreader covers in kap
+     * sample steps at its speed v_x (smoothed at 1 mm/s), so
+     * that the sample next to where the footprint crosses the
+     * edge asks the full clearance (see the head comment) */
+    double dl = 0, ddl[CRANE_NX] = {0}, dlT = 0;
+    for (int i = 0; i < CRANE_NX; i++)
+        gx[i] = 0.0;
+    if (vals && kap > 0 && d > 0) {
+        double va = sqrt(vs[0] * vs[0] + 1e-6);
+        dl = kap * dts * va;
+        if (d > dl) {
+            for (int i = 0; i < CRANE_NX; i++)
+                ddl[i] = kap * dts * vs[0] / va * dvs[i];
+            dlT = kap * va / p->nsamp;
+            d -= dl;
+        } else {
+            d = 0;
+        }
+    }
+    if (vals)
+        for (int i = 0; i < CRANE_NX; i++)
+            gx[i] = dps[2 * CRANE_NX + i] +
+                    2.0 * p->s.stack_edge * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
+    *dlt = 2.0 * p->s.stack_edge * d * dlT;
+    return ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
+           p->s.stack_edge * (d * d + e * e);
+}
+
 #define SCL(j) (p->sc ? p->sc[j] : 1.0)
 static void walk(walker *w)
 {
@@ -608,57 +691,16 @@ static void walk(walker *w)
                 const double kap = plan_is_3d(&p->s) ? 0.0 : EDGE_STEPS, dts = tau / p->nsamp;
                 for (int st = 0; st < p->nst; st++) {
                     const plan_stack *sk = &p->st[st];
-                    double hw = foot_hw(&p->s), lo = sk->x_from - hw, hi = sk->x_to + hw;
-                    double hy = foot_hy(&p->s), ylo = sk->y_from - hy, yhi = sk->y_to + hy;
-                    double d = 0, dd = 0, e = 0, de = 0;
-                    if (ps[0] < lo) {
-                        d = lo - ps[0];
-                        dd = -1;
-                    } else if (ps[0] > hi) {
-                        d = ps[0] - hi;
-                        dd = 1;
-                    }
-                    /* a stack of a block (bounded in Y): the relief grows
-                     * with the distance outside it in X and Y, C (d^2 + e^2) */
-                    if (ps[1] < ylo) {
-                        e = ylo - ps[1];
-                        de = -1;
-                    } else if (ps[1] > yhi) {
-                        e = ps[1] - yhi;
-                        de = 1;
-                    }
-                    /* planar (kap > 0): the relief from d - kap |v_x| dts, the
-                     * distance outside less what the spreader covers in kap
-                     * sample steps at its speed v_x (smoothed at 1 mm/s), so
-                     * that the sample next to where the footprint crosses the
-                     * edge asks the full clearance (see the head comment) */
-                    double gx[CRANE_NX] = {0}, dl = 0, ddl[CRANE_NX] = {0}, dlT = 0;
-                    if (vals && kap > 0 && d > 0) {
-                        double va = sqrt(vs[0] * vs[0] + 1e-6);
-                        dl = kap * dts * va;
-                        if (d > dl) {
-                            for (int i = 0; i < CRANE_NX; i++)
-                                ddl[i] = kap * dts * vs[0] / va * dvs[i];
-                            dlT = kap * va / p->nsamp;
-                            d -= dl;
-                        } else {
-                            d = 0;
-                        }
-                    }
-                    if (vals)
-                        for (int i = 0; i < CRANE_NX; i++)
-                            gx[i] = dps[2 * CRANE_NX + i] +
-                                    2.0 * p->s.stack_edge * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
-                    put(w, 0, vals ? (dot16(gx, Sj, ctau) - 2.0 * p->s.stack_edge * d * dlT) * sT / N : 0);
+                    double gx[CRANE_NX], dlt;
+                    double gv = stack_row(p, sk, vals, ps, vs, vals ? dps : NULL, vals ? dvs : NULL, kap, dts, gx, &dlt);
+                    put(w, 0, vals ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
                         put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
                     if (k >= 1)
                         for (int b = 0; b < na; b++)
                             put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
-                    row_end(w, ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
-                                   p->s.stack_edge * (d * d + e * e),
-                            0.0, INF_BOUND);
+                    row_end(w, gv, 0.0, INF_BOUND);
                 }
             }
         }
@@ -732,6 +774,9 @@ static void merge_stacks(plan *p)
             }
     }
 }
+
+static int use_hessian(const plan *p);
+static int hess_layout(plan *p);
 
 static plan_result build(plan *p)
 {
@@ -857,6 +902,8 @@ static plan_result build(plan *p)
     /* structure and row bounds */
     w.mode = 0;
     walk(&w);
+    if (use_hessian(p) && !hess_layout(p))
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory (the Hessian of %d variables)", p->n);
     return PLAN_OPTIMAL;
 }
 
@@ -880,10 +927,10 @@ static void seg_input(const plan *p, const double *z, int k, double u[CRANE_NU])
         u[p->cu[c]] = z[iu(p, k, c)] * p->sc[iu(p, k, c)];
 }
 
-/* integrate all segments with sensitivities and fill the cache; no lock held */
-static int compute(plan *p, const double *z)
+/* integrate all segments with sensitivities, the rows into g and the
+ * Jacobian's values into jv; no lock held */
+static int compute_rows(plan *p, const double *z, double *g, double *jv)
 {
-    double t0 = rtg_now_s();
     const int N = p->N, na = p->na, nu = p->nu;
     int xidx[CRANE_NX], uidx[CRANE_NU];
     for (int a = 0; a < na; a++)
@@ -906,15 +953,23 @@ static int compute(plan *p, const double *z)
         }
     }
     if (ok) {
-        walker w = {p, 1, 0, 0, z, p->gc, p->jc, 0, 0, 0, 1.0};
+        walker w = {p, 1, 0, 0, z, g, jv, 0, 0, 0, 1.0};
         walk(&w);
         for (int i = 0; i < p->ncon && ok; i++)
-            if (!isfinite(p->gc[i]))
+            if (!isfinite(g[i]))
                 ok = 0;
         for (int i = 0; i < p->nnz && ok; i++)
-            if (!isfinite(p->jc[i]))
+            if (!isfinite(jv[i]))
                 ok = 0;
     }
+    return ok;
+}
+
+/* compute_rows at z into the cache */
+static int compute(plan *p, const double *z)
+{
+    double t0 = rtg_now_s();
+    int ok = compute_rows(p, z, p->gc, p->jc);
     memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
     p->cvalid = 1;
     p->cok = ok;
@@ -933,6 +988,12 @@ static int ensure(plan *p, const double *z)
     return ok;
 }
 
+/* the objective's weight of a squared control step (objective) */
+static double smooth_weight(const plan *p)
+{
+    return (plan_is_3d(&p->s) && p->s.nstack == 0 ? p->s.smooth_3d : p->s.smooth) / p->N / TIME_SCALE;
+}
+
 static double objective(const plan *p, const double *z, double *grad)
 {
     const int N = p->N;
@@ -948,7 +1009,7 @@ static double objective(const plan *p, const double *z, double *grad)
      * 342 against 20 iterations for the 30 m gantry move of
      * cases/moves3d.csv); over stacks it helps (plan_stack.ini with
      * target_y = 3 m: 315 iterations with it, 2171 without) */
-    double wgt = (plan_is_3d(&p->s) && p->s.nstack == 0 ? p->s.smooth_3d : p->s.smooth) / N / TIME_SCALE;
+    double wgt = smooth_weight(p);
     if (wgt > 0)
         for (int c = 0; c < p->nu; c++)
             for (int k = 1; k < N; k++) {
@@ -961,6 +1022,290 @@ static double objective(const plan *p, const double *z, double *grad)
                 }
             }
     return f;
+}
+
+/* ------------------------------------------------------------------ */
+/* The Lagrangian's Hessian (planar moves over stacks, stack_hessian = exact) */
+/* ------------------------------------------------------------------ */
+/* Every row of segment k depends on T, u_k and s_k only, and on s_{k+1}
+ * linearly (the defect's -s_{k+1}); the jerk rows are linear; the
+ * objective is T plus a constant quadratic in u_k - u_{k-1}. So the
+ * Hessian of L = obj_factor f + lambda^T g is block-arrow: the T row and
+ * column, a dense block over segment k's (s_k, u_k) (contiguous in z; segment
+ * 0: u_0 only), and the smoothing's band between u_{k-1} and u_k. Its
+ * constraint part is a forward difference of G(z) = J(z)^T lambda, the
+ * exact gradient of the discrete (RK4) rows, computed per segment by the
+ * adjoint of its RK4 map (crane_rk4_adjoint: one reverse sweep instead of
+ * the forward sensitivities' na + nu + 1 columns; eval_h 1383 -> 897 M
+ * instructions on the yard's y00044): one perturbation of T, then one per
+ * local variable l of a block, every segment's l at once (the segments'
+ * gradients do not share variables: G's entries of block k change only
+ * with block k's variables), 2 + na + nu gradients in all; each block
+ * symmetrised. The T column is G's change under T's perturbation.
+ * Ipopt then factors the true KKT matrix, no low-rank update (the yard's
+ * 69 stack moves: about half the iterations of SR1; the problem is not
+ * convex, and the moves end in other local optima as often shorter as
+ * longer: README). */
+#define HESS_STEP 1e-7 /* forward-difference step, relative to max(1, |z_j|) (scaled variables): its
+                        * truncation error, 1e-3 relative on the largest curvatures of the yard's
+                        * y00044 (1e-8: 1e-4), does not slow Newton's iteration down */
+
+static int use_hessian(const plan *p)
+{
+    return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) &&
+           p->s.integrator == PLAN_INTEGRATOR_RK4;
+}
+
+/* column of local variable l of segment k's block (l < na: s_k[l], else
+ * u_k[l - na]), -1 where segment 0 has none (s_0 is fixed) */
+static int hblk_col(const plan *p, int k, int l)
+{
+    if (k == 0)
+        return l >= p->na ? iu(p, 0, l - p->na) : -1;
+    return is_(p, k, 0) + l;
+}
+
+/* the entries in order: mode 0 counts them (and records the structure when
+ * p->hrow is set), mode 1 writes the values from hT, hD and the objective */
+static int hess_walk(plan *p, int mode, double obj_factor, double *val)
+{
+    const int N = p->N, na = p->na, nu = p->nu, nb = na + nu;
+    int e = 0;
+#define HPUT(r, c, v)                         \
+    do {                                      \
+        if (mode == 0 && p->hrow) {           \
+            p->hrow[e] = (r);                 \
+            p->hcol[e] = (c);                 \
+        } else if (mode == 1) {               \
+            val[e] = (v);                     \
+        }                                     \
+        e++;                                  \
+    } while (0)
+    const int nvar = is_(p, N, 0); /* s_N enters linearly: no entries */
+    for (int j = 0; j < nvar; j++)
+        HPUT(j, 0, mode == 1 ? p->hT[j] : 0.0);
+    double wgt = smooth_weight(p);
+    for (int k = 0; k < N; k++) {
+        const double *D = mode == 1 ? p->hD + (size_t)k * nb * nb : NULL;
+        for (int l = 0; l < nb; l++) {
+            int cl = hblk_col(p, k, l);
+            if (cl < 0)
+                continue;
+            for (int i = l; i < nb; i++) {
+                double v = 0.0;
+                if (mode == 1) {
+                    v = 0.5 * (D[i * nb + l] + D[l * nb + i]);
+                    if (i == l && l >= na && wgt > 0) /* u_k's squared steps: to u_{k-1} and u_{k+1} */
+                        v += obj_factor * 2.0 * wgt * ((k >= 1) + (k + 1 < N));
+                }
+                HPUT(hblk_col(p, k, i), cl, v);
+            }
+        }
+        if (k >= 1 && wgt > 0)
+            for (int c = 0; c < nu; c++)
+                HPUT(iu(p, k, c), iu(p, k - 1, c), -obj_factor * 2.0 * wgt);
+    }
+#undef HPUT
+    return e;
+}
+
+/* lay the Hessian out (build, when use_hessian) */
+static int hess_layout(plan *p)
+{
+    const int nb = p->na + p->nu;
+    p->hess = 1;
+    p->hnnz = hess_walk(p, 0, 0.0, NULL);
+    p->hrow = rtg_malloc(sizeof(int) * (size_t)p->hnnz);
+    p->hcol = rtg_malloc(sizeof(int) * (size_t)p->hnnz);
+    p->hz = rtg_malloc(sizeof(double) * (size_t)p->n);
+    p->hG0 = rtg_malloc(sizeof(double) * (size_t)p->n);
+    p->hG1 = rtg_malloc(sizeof(double) * (size_t)p->n);
+    p->hT = rtg_malloc(sizeof(double) * (size_t)p->n);
+    p->hD = rtg_calloc((size_t)p->N * nb * nb, sizeof(double));
+    p->hrow0 = rtg_malloc(sizeof(int) * (size_t)p->N);
+    if (!p->hrow || !p->hcol || !p->hz || !p->hG0 || !p->hG1 || !p->hT || !p->hD || !p->hrow0)
+        return 0;
+    hess_walk(p, 0, 0.0, NULL);
+    for (int r = p->ncon - 1; r >= 0; r--)
+        if (p->rinfo[3 * r] != ROW_JERK)
+            p->hrow0[p->rinfo[3 * r + 1]] = r;
+    return 1;
+}
+
+/* G = J^T lambda from Jacobian values jv */
+static void lag_grad(const plan *p, const double *jv, const double *lam, double *G)
+{
+    memset(G, 0, sizeof(double) * (size_t)p->n);
+    for (int e = 0; e < p->nnz; e++)
+        G[p->jcol[e]] += jv[e] * lam[p->irow[e]];
+}
+
+/* segment k's Lagrangian sum_i lambda_i g_i over its rows: the weights of
+ * its samples for crane_rk4_adjoint (stack rows at every sample, the
+ * defects at the last), collecting the stack rows' direct tau terms */
+typedef struct seg_lag {
+    plan *p;
+    int k;
+    const double *lam;
+    double tau;
+    double dtau;            /* direct d/dtau of the stack rows' relief, lambda-weighted */
+} seg_lag;
+
+static void seg_weights(void *user, int j, const double x[CRANE_NX], double w[CRANE_NX])
+{
+    seg_lag *L = user;
+    plan *p = L->p;
+    const int na = p->na, r0 = p->hrow0[L->k];
+    int nr = 0;
+    for (int c = 0; c < p->nu; c++)
+        nr += has_range(p->cu[c]) ? 2 : 0;
+    if (p->nst > 0) {
+        double ps[3], vs[3], dps[3 * CRANE_NX], dvs[3 * CRANE_NX];
+        crane_spreader(&p->s.params, x, ps, vs, NULL);
+        crane_spreader_jac(&p->s.params, x, dps, dvs);
+        const double kap = plan_is_3d(&p->s) ? 0.0 : EDGE_STEPS, dts = L->tau / p->nsamp;
+        for (int st = 0; st < p->nst; st++) {
+            double lam = L->lam[r0 + na + nr + j * p->nst + st], gx[CRANE_NX], dlt;
+            if (lam == 0.0)
+                continue;
+            stack_row(p, &p->st[st], 1, ps, vs, dps, dvs, kap, dts, gx, &dlt);
+            for (int i = 0; i < CRANE_NX; i++)
+                w[i] += lam * gx[i];
+            L->dtau -= lam * dlt;
+        }
+    }
+    if (j == p->nsamp - 1)
+        for (int a = 0; a < na; a++)
+            w[p->A[a]] += L->lam[r0 + a] / p->sc[is_(p, L->k + 1, a)];
+}
+
+/* G = the gradient of lambda^T g over T and every segment's block (the
+ * entries that depend on z nonlinearly; the defects' -s_{k+1} and the jerk
+ * rows are left out), by the adjoint of each segment's RK4 map and the
+ * range rows in closed form (walk). 0 if an evaluation failed. */
+static int hess_grad(plan *p, const double *z, const double *lam, double *G)
+{
+    const int N = p->N, na = p->na, nu = p->nu;
+    memset(G, 0, sizeof(double) * (size_t)p->n);
+    double tau = z[0] * p->sc[0] / N;
+    if (!(isfinite(tau) && tau > 0))
+        return 0;
+    size_t need = crane_rk4_adjoint_work(na, nu, p->rk4_n, p->nsamp);
+    if (need > p->hwork_n) {
+        double *wk = rtg_realloc(p->hwork, sizeof(double) * need);
+        if (!wk)
+            return 0;
+        p->hwork = wk;
+        p->hwork_n = need;
+    }
+    const double sT = p->sT;
+    for (int k = 0; k < N; k++) {
+        double x[CRANE_NX], u[CRANE_NU], gx0[CRANE_NX], gu[CRANE_NU], gtau = 0;
+        full_state(p, z, k, x);
+        seg_input(p, z, k, u);
+        seg_lag L = {p, k, lam, tau, 0.0};
+        if (crane_rk4_adjoint(&p->npar, na, p->A, x, u, tau, p->rk4_n, p->nsamp, p->seg_x, seg_weights, &L, nu, p->cu,
+                              gx0, gu, &gtau, p->hwork) != CRANE_OK)
+            return 0;
+        G[0] += (gtau + L.dtau) * sT / N;
+        for (int c = 0; c < nu; c++)
+            G[iu(p, k, c)] = gu[c] * p->sc[iu(p, k, c)];
+        if (k >= 1)
+            for (int b = 0; b < na; b++)
+                G[is_(p, k, b)] = gx0[b] * p->sc[is_(p, k, b)];
+        /* the range rows (walk): p0 + side tau/2 phi(side v0), scaled by sp */
+        int r = p->hrow0[k] + na;
+        for (int c = 0; c < nu; c++) {
+            int q = p->cu[c], ap = p->apos[q], av = p->apos[CRANE_RATE(q)];
+            if (!has_range(q))
+                continue;
+            double sp = p->sc[is_(p, k + 1, ap)], eps = 1e-3 * p->s.limits.vel[q];
+            double v0 = k == 0 ? p->s.x0[p->A[av]] : z[is_(p, k, av)] * p->sc[is_(p, k, av)];
+            int rest = (k == 0 && p->s.x0[CRANE_RATE(q)] == 0.0) || k == N - 1;
+            for (int side = -1; side <= 1; side += 2, r++) {
+                double vv = side * v0, rt = sqrt(vv * vv + eps * eps);
+                double phi = rest ? 0.0 : 0.5 * (vv + rt), dphi = rest ? 0.0 : 0.5 * (1.0 + vv / rt);
+                G[0] += lam[r] * side * 0.5 * phi / N * sT / sp;
+                if (k >= 1) {
+                    G[is_(p, k, ap)] += lam[r] * p->sc[is_(p, k, ap)] / sp;
+                    G[is_(p, k, av)] += lam[r] * 0.5 * tau * dphi * p->sc[is_(p, k, av)] / sp;
+                }
+            }
+        }
+    }
+    return 1;
+}
+
+/* the constraint part of the Hessian at z into hT and hD; no lock held.
+ * 0 if an evaluation failed. */
+static int hess_fd(plan *p, const double *z, const double *lam)
+{
+    const int n = p->n, N = p->N, nb = p->na + p->nu;
+    if (!hess_grad(p, z, lam, p->hG0))
+        return 0;
+    /* T (a step that leaves the model's domain: the other way) */
+    double h0 = 0.0;
+    for (int sg = 1; sg >= -1; sg -= 2) {
+        memcpy(p->hz, z, sizeof(double) * (size_t)n);
+        p->hz[0] = z[0] + sg * HESS_STEP * fmax(1.0, fabs(z[0]));
+        h0 = p->hz[0] - z[0];
+        if (hess_grad(p, p->hz, lam, p->hG1))
+            break;
+        if (sg < 0)
+            return 0;
+    }
+    for (int j = 0; j < n; j++)
+        p->hT[j] = (p->hG1[j] - p->hG0[j]) / h0;
+    /* the blocks, local variable l of every segment at once */
+    for (int l = 0; l < nb; l++) {
+        for (int sg = 1; sg >= -1; sg -= 2) {
+            memcpy(p->hz, z, sizeof(double) * (size_t)n);
+            for (int k = 0; k < N; k++) {
+                int c = hblk_col(p, k, l);
+                if (c >= 0)
+                    p->hz[c] = z[c] + sg * HESS_STEP * fmax(1.0, fabs(z[c]));
+            }
+            if (hess_grad(p, p->hz, lam, p->hG1))
+                break;
+            if (sg < 0)
+                return 0;
+        }
+        for (int k = 0; k < N; k++) {
+            int c = hblk_col(p, k, l);
+            if (c < 0)
+                continue;
+            double h = p->hz[c] - z[c], *D = p->hD + (size_t)k * nb * nb;
+            for (int i = 0; i < nb; i++) {
+                int ci = hblk_col(p, k, i);
+                D[i * nb + l] = ci >= 0 ? (p->hG1[ci] - p->hG0[ci]) / h : 0.0;
+            }
+        }
+    }
+    return 1;
+}
+
+/* called from Ipopt (lock held) */
+static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda, Bool new_lambda,
+                 Index nele, Index *iRow, Index *jCol, Number *values, UserDataPtr ud)
+{
+    (void)n; (void)new_x; (void)m; (void)new_lambda;
+    plan *p = ud;
+    if (!p->hess || nele != p->hnnz)
+        return FALSE;
+    if (!values) {
+        memcpy(iRow, p->hrow, sizeof(int) * (size_t)nele);
+        memcpy(jCol, p->hcol, sizeof(int) * (size_t)nele);
+        return TRUE;
+    }
+    pthread_mutex_unlock(&ipopt_lock);
+    double t0 = rtg_now_s();
+    int ok = hess_fd(p, x, lambda);
+    p->sim_s += rtg_now_s() - t0;
+    pthread_mutex_lock(&ipopt_lock);
+    if (!ok)
+        return FALSE;
+    hess_walk(p, 1, obj_factor, values);
+    return TRUE;
 }
 
 static Bool cb_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
@@ -1003,12 +1348,12 @@ static Bool cb_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *i
     return TRUE;
 }
 
-static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda, Bool new_lambda,
-                 Index nele, Index *iRow, Index *jCol, Number *values, UserDataPtr ud)
+static Bool cb_no_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda, Bool new_lambda,
+                    Index nele, Index *iRow, Index *jCol, Number *values, UserDataPtr ud)
 {
     (void)n; (void)x; (void)new_x; (void)obj_factor; (void)m; (void)lambda; (void)new_lambda;
     (void)nele; (void)iRow; (void)jCol; (void)values; (void)ud;
-    return FALSE; /* limited-memory Hessian only */
+    return FALSE; /* limited-memory Hessian only (phase 1) */
 }
 
 static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number inf_du, Number mu, Number d_norm,
@@ -2028,16 +2373,19 @@ static void add_int(IpoptProblem nlp, const char *k, int v) { AddIpoptIntOption(
 static plan_result run_ipopt(plan *p, int *ipopt_status)
 {
     pthread_mutex_lock(&ipopt_lock);
-    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, 0, 0, cb_f, cb_g,
-                                          cb_grad_f, cb_jac, cb_h);
+    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, p->ncon, p->gL, p->gU, p->nnz, p->hess ? p->hnnz : 0,
+                                          0, cb_f, cb_g, cb_grad_f, cb_jac, p->hess ? cb_h : cb_no_h);
     if (!nlp) {
         pthread_mutex_unlock(&ipopt_lock);
         return fail(p, PLAN_ERR_SOLVER, "plan: Ipopt rejected the problem definition");
     }
     add_str(nlp, "sb", "yes");
     add_int(nlp, "print_level", p->s.print_level);
-    add_str(nlp, "hessian_approximation", "limited-memory");
-    if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+    if (p->hess) {
+        /* planar moves over stacks with stack_hessian = exact: cb_h */
+        add_str(nlp, "hessian_approximation", "exact");
+    } else if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+        add_str(nlp, "hessian_approximation", "limited-memory");
         /* the low-rank update inside the factorised system instead of
          * Sherman-Morrison's 2 x history extra solves per iteration, and a
          * shorter history: MUMPS's solves were half of the time (issue 13,
@@ -2046,9 +2394,10 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
         add_str(nlp, "limited_memory_aug_solver", "extended");
         add_int(nlp, "limited_memory_max_history", 3);
     } else {
+        add_str(nlp, "hessian_approximation", "limited-memory");
         add_int(nlp, "limited_memory_max_history", 6);
     }
-    if (p->sr1 || (p->nst > 0 && !plan_is_3d(&p->s))) {
+    if (!p->hess && (p->sr1 || (p->nst > 0 && !plan_is_3d(&p->s)))) {
         /* planar moves over stacks: the symmetric rank-one update instead of BFGS: the
          * active clearance rows' relief (stack_edge d^2) and the smooth range
          * rows at the hoist's top give the Lagrangian strong curvature of
@@ -2632,7 +2981,7 @@ static double phase1(plan *p)
     if (prepare_guess(p) != PLAN_OPTIMAL)
         return NAN;
     pthread_mutex_lock(&ipopt_lock);
-    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, 0, NULL, NULL, 0, 0, 0, p1_f, p1_g, p1_grad, p1_jac, cb_h);
+    IpoptProblem nlp = CreateIpoptProblem(p->n, p->xL, p->xU, 0, NULL, NULL, 0, 0, 0, p1_f, p1_g, p1_grad, p1_jac, cb_no_h);
     if (!nlp) {
         pthread_mutex_unlock(&ipopt_lock);
         return NAN;
@@ -2872,6 +3221,107 @@ plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_e
     }
     p->cvalid = 0;
     rtg_free(z); rtg_free(J); rtg_free(gp); rtg_free(gm);
+    if (max_err)
+        *max_err = worst;
+    if (worst_row)
+        *worst_row = wr;
+    if (worst_col)
+        *worst_col = wc;
+    return r;
+}
+
+/* The Hessian of the Lagrangian (stack_hessian = exact) against central
+ * differences of the full Lagrangian's gradient, grad f + J^T lambda, from
+ * the objective and the forward-sensitivity Jacobian (compute; independent
+ * of the adjoint that cb_h differentiates), at the perturbed guess as
+ * plan_check_jacobian, lambda pseudo-random in [-1, 1], obj_factor 1. Every
+ * entry of the n x n matrix counts (one outside the declared structure is
+ * compared with 0). *max_err: the largest |H - FD| / max(1, |FD|). */
+plan_result plan_check_hessian(plan *p, double h, double perturb, double *max_err, int *worst_row, int *worst_col,
+                               int *nnz)
+{
+    plan_result r = PLAN_OPTIMAL;
+    if (!p->have_guess && !p->have_sol) {
+        r = precheck(p);
+        if (r == PLAN_OPTIMAL)
+            r = build(p);
+        if (r == PLAN_OPTIMAL)
+            r = prepare_guess(p);
+        if (r != PLAN_OPTIMAL)
+            return r;
+    }
+    if (!p->hess)
+        return fail(p, PLAN_ERR_INPUT, "plan: this move has no Hessian (stack_hessian = exact: planar, over stacks, rk4)");
+    const int n = p->n, m = p->ncon;
+    double *z = rtg_malloc(sizeof(double) * (size_t)n), *H = rtg_calloc((size_t)n * n, sizeof(double));
+    double *lam = rtg_malloc(sizeof(double) * (size_t)m), *val = rtg_malloc(sizeof(double) * (size_t)p->hnnz);
+    double *gp = rtg_malloc(sizeof(double) * (size_t)n), *gm = rtg_malloc(sizeof(double) * (size_t)n);
+    double *fg = rtg_malloc(sizeof(double) * (size_t)n);
+    if (!z || !H || !lam || !val || !gp || !gm || !fg) {
+        rtg_free(z); rtg_free(H); rtg_free(lam); rtg_free(val); rtg_free(gp); rtg_free(gm); rtg_free(fg);
+        return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
+    }
+    memcpy(z, p->have_sol ? p->zs : p->zg, sizeof(double) * (size_t)n);
+    unsigned long long seed = 12345;
+    for (int j = 0; j < n && perturb > 0; j++) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        double rnd = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+        if (p->xL[j] < p->xU[j]) {
+            double v = z[j] + perturb * rnd * fmax(1.0, fabs(z[j]));
+            if (v < p->xL[j]) v = p->xL[j];
+            if (v > p->xU[j]) v = p->xU[j];
+            z[j] = v;
+        }
+    }
+    for (int i = 0; i < m; i++) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        lam[i] = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+    }
+    if (!hess_fd(p, z, lam)) {
+        r = fail(p, PLAN_ERR_SOLVER, "plan: the Hessian's evaluation failed at the check point");
+    } else {
+        hess_walk(p, 1, 1.0, val);
+        for (int e = 0; e < p->hnnz; e++) {
+            H[(size_t)p->hrow[e] * n + p->hcol[e]] += val[e];
+            if (p->hrow[e] != p->hcol[e])
+                H[(size_t)p->hcol[e] * n + p->hrow[e]] += val[e];
+        }
+    }
+    double worst = 0;
+    int wr = -1, wc = -1;
+    for (int j = 0; j < n && r == PLAN_OPTIMAL; j++) {
+        if (p->xL[j] == p->xU[j])
+            continue; /* fixed variable: Ipopt never moves it */
+        double hj = h * fmax(1.0, fabs(z[j])), zj = z[j];
+        for (int sd = 0; sd < 2 && r == PLAN_OPTIMAL; sd++) {
+            double *gl = sd ? gm : gp;
+            z[j] = zj + (sd ? -hj : hj);
+            if (!compute(p, z)) {
+                r = fail(p, PLAN_ERR_SOLVER, "plan: evaluation failed in the FD check");
+                break;
+            }
+            objective(p, z, fg);
+            lag_grad(p, p->jc, lam, gl);
+            for (int i = 0; i < n; i++)
+                gl[i] += fg[i];
+        }
+        z[j] = zj;
+        for (int i = 0; i < n && r == PLAN_OPTIMAL; i++) {
+            if (p->xL[i] == p->xU[i])
+                continue;
+            double fd = (gp[i] - gm[i]) / (2 * hj), an = H[(size_t)i * n + j];
+            double err = fabs(fd - an) / fmax(fabs(fd), 1.0);
+            if (err > worst) {
+                worst = err;
+                wr = i;
+                wc = j;
+            }
+        }
+    }
+    p->cvalid = 0;
+    if (nnz)
+        *nnz = p->hnnz;
+    rtg_free(z); rtg_free(H); rtg_free(lam); rtg_free(val); rtg_free(gp); rtg_free(gm); rtg_free(fg);
     if (max_err)
         *max_err = worst;
     if (worst_row)

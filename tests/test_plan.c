@@ -13,6 +13,11 @@
  *     finite differences (step 1e-5), max |J - J_fd| / max(|J|, 1) <= 1e-5,
  *     near the initial guess (perturbed 2 %, fixed seed; integrator at rtol
  *     1e-12 so the FD noise is ~1e-7)
+ *   test_plan hessian CASE [--set ...]   the Lagrangian's Hessian of a planar
+ *     move over stacks ([plan] stack_hessian = exact) vs central finite
+ *     differences of the Lagrangian's gradient from the constraint Jacobian
+ *     (step RTG_FD_H, 1e-5), max |H - H_fd| / max(|H_fd|, 1) <= 5e-3 over all
+ *     n x n entries, at the perturbed guess with pseudo-random multipliers
  *   test_plan stack CASE [--set ...]     a move over a stack: optimal, the
  *     load's underside (the spreader's, or the container's: [plan]
  *     container_height, footprint container_width, container_length) keeps
@@ -258,6 +263,30 @@ static int test_jacobian(const char *path, int nset, const char **sets)
     fprintf(stderr, "Jacobian vs FD: max scaled error %.3g (row %d, column %d), N = %d, %d stacks, jerk %g/%g\n", err,
             r, c, s.segments, s.nstack, s.jerk_trolley, s.jerk_hoist);
     CHECK(err <= 1e-5, "Jacobian differs from finite differences by %.3g (row %d, column %d)", err, r, c);
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
+/* the Lagrangian's Hessian of a planar move over stacks (stack_hessian =
+ * exact) against central differences of its gradient (plan_check_hessian) */
+static int test_hessian(const char *path, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    s.stack_hessian = PLAN_HESS_EXACT;
+    plan *p = plan_create(&s);
+    double err = 0;
+    int r = -1, c = -1, nnz = 0;
+    double h = getenv("RTG_FD_H") ? atof(getenv("RTG_FD_H")) : 1e-5;
+    plan_result res = plan_check_hessian(p, h, 0.02, &err, &r, &c, &nnz);
+    CHECK(res == PLAN_OPTIMAL, "check failed: %s", plan_error(p));
+    fprintf(stderr, "Hessian vs FD of the Lagrangian's gradient: max scaled error %.3g (row %d, column %d), %d entries, N = %d, %d stacks\n",
+            err, r, c, nnz, s.segments, s.nstack);
+    /* the Hessian is itself a forward difference (step 1e-7): O(h) truncation,
+     * measured 2.2e-3 on the yard move y00044 (N = 40) against the central
+     * difference at 1e-5, 1.3e-3 at 1e-6; a wrong or missing entry is O(1) */
+    CHECK(err <= 5e-3, "Hessian differs from finite differences by %.3g (row %d, column %d)", err, r, c);
     plan_free(p);
     return failures ? 1 : 0;
 }
@@ -943,7 +972,7 @@ int main(int argc, char **argv)
     if (argc < 3) {
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
                         "       replan CASE D0 FILE [..] |\n"
-                        "       jacobian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
+                        "       jacobian CASE [..] | hessian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
                         "       combined CASE [..] | cables CASE [..] | stacks CASE [..] | replan3d CASE [..]\n");
         return 2;
     }
@@ -976,6 +1005,8 @@ int main(int argc, char **argv)
         return test_replan(path, d0, file, nset, sets);
     if (!strcmp(mode, "jacobian"))
         return test_jacobian(path, nset, sets);
+    if (!strcmp(mode, "hessian"))
+        return test_hessian(path, nset, sets);
     if (!strcmp(mode, "stack"))
         return test_stack(path, nset, sets);
     if (!strcmp(mode, "warm"))
