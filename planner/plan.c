@@ -2132,7 +2132,10 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
     /* Ipopt's timing clock from the wall clock, not getrusage (a third of
      * the plan's time, ipopt_clock.c), unless the options read it */
     plan_ipopt_clock_fast(!strstr(p->s.ipopt, "cpu_time") && !strstr(p->s.ipopt, "timing") && !p->s.before_warm);
+    /* nor MUMPS's save-file sizes (mumps_save.c; the same bits either way) */
+    plan_mumps_skip_save_size(!p->s.before_warm);
     enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, p->lam, p->mzl, p->mzu, p);
+    plan_mumps_skip_save_size(0);
     plan_ipopt_clock_fast(0);
     FreeIpoptProblem(nlp);
     pthread_mutex_unlock(&ipopt_lock);
@@ -2654,7 +2657,9 @@ static double phase1(plan *p)
     double obj = 0;
     p->iters = 0;
     plan_ipopt_clock_fast(1); /* (no [plan] ipopt options here) */
+    plan_mumps_skip_save_size(1);
     enum ApplicationReturnStatus st = IpoptSolve(nlp, p->zs, NULL, &obj, NULL, p->mzl, p->mzu, p);
+    plan_mumps_skip_save_size(0);
     plan_ipopt_clock_fast(0);
     FreeIpoptProblem(nlp);
     pthread_mutex_unlock(&ipopt_lock);

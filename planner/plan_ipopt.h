@@ -18,5 +18,8 @@ int plan_ipopt_check(const char *text, char *err, size_t errlen);
 /* Ipopt's CPU clock (getrusage) on this thread from the monotonic wall
  * clock (on != 0) or from the kernel (0, the default): ipopt_clock.c */
 void plan_ipopt_clock_fast(int on);
+/* MUMPS's save-file size bookkeeping skipped on this thread (on != 0) or
+ * done (0, the default): mumps_save.c */
+void plan_mumps_skip_save_size(int on);
 
 #endif
