@@ -169,12 +169,25 @@ static double move_dist(const plan_spec *a, const plan_spec *b)
  * iterations as the fewest a cold solve of the chain took so far (at least
  * GUARD_ITERS; a cold solve always comes first) and no retries;
  * past that the move is planned from its own cold start (with its retries),
- * and its iterations and solve time are then both solves'. Moves over
+ * and its iterations and solve time are then both solves'. GUARD_ITERS was
+ * 20: every plain move of the 10 000-move yard that took 40 iterations or
+ * more (181 of them, 24 900 iterations) was such a warm solve stopped at
+ * its cap and then its cold plan (the same T), the sway-limited moves'
+ * cold plans taking 100-750 iterations (D0 = 5.7 m landing on four tiers,
+ * l = 7.14 m); from the neighbour most of them converge in 20-55 (y04142:
+ * 516 -> 30, y02670: 765 -> 26). At 60 the 9254 plain moves took 69 287
+ * iterations (76 567 at 20; 336 moves 40 more, a warm solve that failed at
+ * 60 instead of 20), 5 moves' T moved by more than 1e-5: 3 below their
+ * cold plan's (by up to 9.4e-5), y03973 and y06044 above it (4.5e-5,
+ * 1.2e-5); the 931 plain moves of the 1000-move yard: 10 843 against
+ * 11 579, y00184, y00462 1.0e-5 above their cold T (none before). Uncapped
+ * (500), that yard took 13 011 (y00599: 464 iterations, 1.3e-4 above its
+ * cold T). Moves over
  * stacks take a few hundred iterations, warm or cold, and far more varied
  * (a cap from the chain's fewest cold iterations cost two of the 69 of the
  * 1000-move yard 61 and 111 iterations more): warm with the planner's own
  * retries, as before. */
-#define GUARD_ITERS 20
+#define GUARD_ITERS 60
 
 /* in a worker: plan chain c, each move warm-started from the nearest one
  * of the chain solved before it; out: one move_result per move */
