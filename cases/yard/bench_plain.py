@@ -11,8 +11,8 @@ worker processes included) from getrusage.
 e.g. `... /work/main/build/cli/rtg build/cli/rtg` (main's build and this
 one). Prints per entry: the batch's CPU (median over the rounds, each
 round), its Ipopt iterations (all, median a move), the moves' median solve
-time, how many optimal, and whether every move's row (all columns but
-solve_s) is the same as the first entry's.
+time, how many optimal, how many rows (all columns but solve_s) are the
+same as the first entry's and how many T differ from it by more than 1e-5.
 """
 import csv
 import io
@@ -82,16 +82,19 @@ def main():
     ref = None
     for e in entries:
         s = summ[e]
-        key = [tuple(v for k, v in r.items() if k != "solve_s") for r in s]
         if ref is None:
-            ref = key
+            ref = s
+        same = sum(1 for a, b in zip(s, ref) if {k: v for k, v in a.items() if k != "solve_s"} ==
+                   {k: v for k, v in b.items() if k != "solve_s"})
+        moved = sum(1 for a, b in zip(s, ref) if a["T"] and b["T"] and
+                    abs(float(a["T"]) - float(b["T"])) > 1e-5 * float(b["T"]))
         it = [int(r["iterations"]) for r in s]
         st = [float(r["solve_s"]) for r in s if r["solve_s"]]
         print("%s: CPU median %.1f s (rounds: %s), iterations %d (median %s a move), solve median %.4f s, "
-              "optimal %d of %d, rows %s the first entry's" %
+              "optimal %d of %d; rows the same as the first entry's (all but solve_s): %d, T beyond 1e-5 of it: %d" %
               (e, statistics.median(cpu[e]), " ".join("%.1f" % c for c in cpu[e]), sum(it),
                statistics.median(it) if it else "-", statistics.median(st) if st else float("nan"),
-               sum(r["status"] == "optimal" for r in s), len(s), "=" if key == ref else "!="))
+               sum(r["status"] == "optimal" for r in s), len(s), same if len(s) == len(ref) else -1, moved))
 
 
 if __name__ == "__main__":
