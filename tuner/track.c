@@ -414,11 +414,13 @@ void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *
     double x_T, v_T, L, v_L, w[TUNE_SW_N];
     ref_axis(r, t, CRANE_X_T, &x_T, &v_T);
     ref_axis(r, t, CRANE_L, &L, &v_L);
-    ref_swing(r, t, TUNE_SW_RX, TUNE_SW_RX + 1, w);
     if (xT) *xT = x_T;
     if (vT) *vT = v_T;
     if (l) *l = L;
     if (vl) *vl = v_L;
+    if (!(rx || vrx || xs || zs)) /* (the tracking loop's look-ahead asks for speeds only) */
+        return;
+    ref_swing(r, t, TUNE_SW_RX, TUNE_SW_RX + 1, w);
     if (rx) *rx = w[TUNE_SW_RX];
     if (vrx) *vrx = w[3 + TUNE_SW_RX];
     if (xs || zs) {
@@ -664,10 +666,14 @@ typedef struct track_ctl {
      * TUNE_DAMP_MEMORY; the estimate tune_damp_settle's */
     double dscale, Dr_plan;  /* the reference flown was planned with D_r times dscale, Dr_plan (the observer's) */
     double dbank[TUNE_NDAMP][3];
+    double Dj[TUNE_NDAMP]; /* the candidates' D_r, 1/s: Dr0 * tune_damp_scale(j), once a flight */
     double dsse[TUNE_NDAMP], dsse_plan, dn;
     double dm[TUNE_NDAMP + 1]; /* their innovations (and the observer's, last) smoothed over TUNE_DAMP_SMOOTH */
     double damp_est, damp_ref, damp_since, next_damp;
     int damp_jb;
+    double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
+    long dfd_n;
+    double gf, gf_Tc; /* tune_gain_forget(o, gf_Tc) (gf_Tc 0: none yet) */
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
     long df_n;
@@ -829,23 +835,30 @@ static fz_result track_reset(void *self, const fz_task *task)
  * (histories, exact), the swing error from its current estimate taken
  * back along its rate. Against the current estimate, not the prediction
  * made then: corrections since then are not lost. */
+static double track_xr_delayed(const track_ctl *c, double *jf)
+{
+    if (*jf > (double)c->k) *jf = (double)c->k;
+    long j0 = (long)floor(*jf);
+    double w = *jf - (double)j0;
+    long i0 = (c->k - j0) % TRACK_NDELAY, i1 = (c->k - j0 - (w > 0.0)) % TRACK_NDELAY;
+    return (1.0 - w) * (c->xT_hist[i0] + c->rr_hist[i0]) + w * (c->xT_hist[i1] + c->rr_hist[i1]);
+}
 static double track_xs_delayed(const track_ctl *c, double jf, double Tc, double eh, double edh)
 {
-    if (jf > (double)c->k) jf = (double)c->k;
-    long j0 = (long)floor(jf);
-    double w = jf - (double)j0;
-    long i0 = (c->k - j0) % TRACK_NDELAY, i1 = (c->k - j0 - (w > 0.0)) % TRACK_NDELAY;
-    double xr = (1.0 - w) * (c->xT_hist[i0] + c->rr_hist[i0]) + w * (c->xT_hist[i1] + c->rr_hist[i1]);
+    double xr = track_xr_delayed(c, &jf);
     return xr + eh - jf * Tc * edh;
 }
 
 /* drive gain: least squares of the actual acceleration a (from the
  * encoder's speed change) on the command u, exponentially forgotten */
-void tune_gain_update(const tune_fly_opts *o, double S[2], double *gn, double a, double u, double acc, double Tc)
+double tune_gain_forget(const tune_fly_opts *o, double Tc)
+{
+    return o->gain_time > 0.0 ? exp(-Tc / o->gain_time) : 0.0;
+}
+void tune_gain_update(const tune_fly_opts *o, double S[2], double *gn, double a, double u, double acc, double f)
 {
     if (!(o->gain_time > 0.0))
         return;
-    double f = exp(-Tc / o->gain_time);
     S[0] = f * S[0] + a * u;
     S[1] = f * S[1] + u * u;
     double umin = 0.02 * acc;
@@ -920,6 +933,10 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     }
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     double tr = t - c->t0;
+    /* the damping bank watches while a re-plan can still come: no trigger re-plans within
+     * replan_stop of the reference's end, so t0 and the window stay as they are once it closes
+     * (the flight the same bits as with the bank running on) */
+    const int dbank_on = o->replan_damping > 0.0 && tr < ref->T - o->replan_stop;
     double xr, vr, lr, vlr, rr, vrr, vr1, vlr1;
     tune_ref_eval(ref, tr, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
     tune_ref_eval(ref, tr + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
@@ -943,8 +960,12 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
         double aT = (s->v_T - c->vT0) / Tc, al = (s->v_l - c->vl0) / Tc;
-        tune_gain_update(o, c->S[0], &c->gn[0], aT, c->u0[0], c->ref->act.acc[CRANE_X_T], Tc);
-        tune_gain_update(o, c->S[1], &c->gn[1], al, c->u0[1], c->ref->act.acc[CRANE_L], Tc);
+        if (!(Tc == c->gf_Tc)) {
+            c->gf = tune_gain_forget(o, Tc);
+            c->gf_Tc = Tc;
+        }
+        tune_gain_update(o, c->S[0], &c->gn[0], aT, c->u0[0], c->ref->act.acc[CRANE_X_T], c->gf);
+        tune_gain_update(o, c->S[1], &c->gn[1], al, c->u0[1], c->ref->act.acc[CRANE_L], c->gf);
         double w2 = (c->g - al) / c->l0;
         double rdot = c->edh + c->vrr0; /* the swing rate, observed */
         if (o->damp_adapt > 0.0) {
@@ -954,12 +975,15 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         }
         c->edh += Tc * (-w2 * c->eh - c->Dr_plan * c->edh - c->dD * rdot - (aT - c->aff0) + c->bh - c->b_plan);
         c->eh += Tc * c->edh;
-        for (int j = 0; j < TUNE_NDAMP && o->replan_damping > 0.0; j++) {
-            /* e'' = -w^2 e - D_plan e' - (D_j - D_plan) (r_ref' + e') - (a - a_ff) + b - b_plan */
-            double *bk = c->dbank[j], Dj = c->Dr0 * tune_damp_scale(j);
-            bk[1] += Tc * (-w2 * bk[0] - c->Dr_plan * bk[1] - (Dj - c->Dr_plan) * (bk[1] + c->vrr0) - (aT - c->aff0) +
-                           bk[2] - c->b_plan);
-            bk[0] += Tc * bk[1];
+        if (dbank_on) {
+            /* e'' = -w^2 e - D_plan e' - (D_j - D_plan) (r_ref' + e') - (a - a_ff) + b - b_plan
+             * (the loop's invariants in locals: the same operations, in the same order) */
+            const double Dp = c->Dr_plan, vr0 = c->vrr0, da = aT - c->aff0, bp = c->b_plan;
+            for (int j = 0; j < TUNE_NDAMP; j++) {
+                double *bk = c->dbank[j], Dj = c->Dj[j];
+                bk[1] += Tc * (-w2 * bk[0] - Dp * bk[1] - (Dj - Dp) * (bk[1] + vr0) - da + bk[2] - bp);
+                bk[0] += Tc * bk[1];
+            }
         }
         if (o->camera_delay_max > 0.0)
             for (int j = 0; j < TRACK_NDELAY; j++) {
@@ -1007,20 +1031,28 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
             double g1 = 1.0 - c->pg, gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
-            if (o->replan_damping > 0.0) {
+            if (dbank_on) {
                 double jf = o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd;
-                double fd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
-                double as = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                if (!(n == c->dfd_n && Tc == c->dfd_Tc)) {
+                    c->dfd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
+                    c->das = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                    c->dfd_n = n;
+                    c->dfd_Tc = Tc;
+                }
+                double fd = c->dfd, as = c->das;
+                double xr_d = track_xr_delayed(c, &jf); /* (the same for every candidate) */
                 c->dm[TUNE_NDAMP] += as * (nu - c->dm[TUNE_NDAMP]);
                 c->dsse_plan = fd * c->dsse_plan + c->dm[TUNE_NDAMP] * c->dm[TUNE_NDAMP];
                 c->dn = fd * c->dn + 1.0;
+                const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->k2, gk3 = gn * c->k3;
                 for (int j = 0; j < TUNE_NDAMP; j++) {
-                    double *bk = c->dbank[j], d = s->x_s - track_xs_delayed(c, jf, Tc, bk[0], bk[1]);
-                    c->dm[j] += as * (d - c->dm[j]);
-                    c->dsse[j] = fd * c->dsse[j] + c->dm[j] * c->dm[j];
+                    double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
+                    double m = c->dm[j] + as * (d - c->dm[j]);
+                    c->dm[j] = m;
+                    c->dsse[j] = fd * c->dsse[j] + m * m;
                     bk[0] += g1 * d;
-                    bk[1] += gn * c->k2 * d;
-                    bk[2] += gn * c->k3 * d;
+                    bk[1] += gk2 * d;
+                    bk[2] += gk3 * d;
                 }
                 c->damp_est =
                     tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
@@ -1148,7 +1180,7 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     }
     track_ctl c;
     memset(&c, 0, sizeof c);
-    c.df_n = c.pg_n = -1; /* (no cached constants yet) */
+    c.df_n = c.pg_n = c.dfd_n = -1; /* (no cached constants yet) */
     c.ref = ref;
     c.e = e;
     c.o = o;
@@ -1157,6 +1189,8 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     const plan_spec *sp = &ref->spec;
     c.g = sp->params.g;
     c.Dr0 = sp->params.D_r;
+    for (int j = 0; j < TUNE_NDAMP; j++)
+        c.Dj[j] = c.Dr0 * tune_damp_scale(j);
     fz_task task;
     memset(&task, 0, sizeof task);
     task.params = sp->params;

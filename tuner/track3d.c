@@ -160,6 +160,7 @@ typedef struct ctl3 {
     double dscale;       /* the reference flown was planned with D_r times this */
     double Dr_plan;      /* that D_r (the observers' model), 1/s */
     double dbank[TRACK3D_NDAMP][2][3];
+    double Dj[TRACK3D_NDAMP]; /* the candidates' D_r, 1/s: Dr0 * damp_scale(j), once a flight */
     double dsse[TRACK3D_NDAMP], dsse_plan, dn; /* the candidates', the observers' (D_r_plan), samples */
     double dm[TRACK3D_NDAMP + 1][2]; /* their innovations (and the observers', last) smoothed over TUNE_DAMP_SMOOTH */
     double damp_est;     /* the estimated D_r scale (0: not settled) */
@@ -328,7 +329,7 @@ static void damp_predict(ctl3 *c, double w2, double ax, double ay, double Tc)
     swing_damping(c->Dr_plan, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
     for (int j = 0; j < TRACK3D_NDAMP; j++) {
         double *x = c->dbank[j][0], *y = c->dbank[j][1], dh[2];
-        swing_damping(c->Dr0 * damp_scale(j), c->Da0, c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1],
+        swing_damping(c->Dj[j], c->Da0, c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1],
                       c->sw0[4] + y[1], dh);
         x[1] += Tc * (-w2 * x[0] - (dh[0] - dr[0]) - (ax - c->ob[CH_X].aff0) + (x[2] - c->b_plan[0]));
         y[1] += Tc * (-w2 * y[0] - (dh[1] - dr[1]) - (ay - c->ob[CH_Y].aff0) + (y[2] - c->b_plan[1]));
@@ -465,10 +466,10 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         c->meas0[2] = s->theta_s;
         c->first = 0;
     } else {
-        double am[CRANE_NU];
+        double am[CRANE_NU], gf = tune_gain_forget(o, Tc);
         for (int i = 0; i < CRANE_NU; i++) {
             am[i] = (vel[i] - c->v0[i]) / Tc;
-            tune_gain_update(o, c->S[i], &c->gn[i], am[i], c->u0[i], c->ref->act.acc[i], Tc);
+            tune_gain_update(o, c->S[i], &c->gn[i], am[i], c->u0[i], c->ref->act.acc[i], gf);
             lag_update(c, i, am[i], c->u0[i], Tc);
         }
         double w2 = (c->g - am[CRANE_L]) / c->l0;
@@ -659,6 +660,8 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
     }
     c.g = sp->params.g;
     c.Dr0 = sp->params.D_r;
+    for (int j = 0; j < TRACK3D_NDAMP; j++)
+        c.Dj[j] = c.Dr0 * damp_scale(j);
     c.Da0 = sp->params.D_alpha;
     c.Bth = -1.0;
     fz_task task;

@@ -43,8 +43,11 @@ double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, 
                       double v_l, double Tc);
 /* A drive's gain estimate (track.c): least squares of the actual
  * acceleration a on the command u, forgotten over o->gain_time; S[2] the
- * sums, *gn the estimate (clamped to [0.7, 1.4]), acc the drive's limit. */
-void tune_gain_update(const tune_fly_opts *o, double S[2], double *gn, double a, double u, double acc, double Tc);
+ * sums, *gn the estimate (clamped to [0.7, 1.4]), acc the drive's limit, f the
+ * forgetting factor of one period, tune_gain_forget(o, Tc) (the same for
+ * every drive and period: computed once). */
+double tune_gain_forget(const tune_fly_opts *o, double Tc);
+void tune_gain_update(const tune_fly_opts *o, double S[2], double *gn, double a, double u, double acc, double f);
 /* The observer's gains (track.c: the poles obs_bandwidth, obs_disturbance) at period Tc. */
 void tune_obs_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3);
 /* A tracking engine's inputs by name (map[ni]: TUNE_IN_*) and outputs (jo[TUNE_OUT_N]); -1 (why in err)
