@@ -185,13 +185,14 @@ static int t_moves(int argc, char **argv)
 }
 
 /* test_track3d replan CASE MOVES FLL REPLAN_WIND EPS_MM PLANT...: re-planning on the observed
- * disturbance ([tune] replan_wind = REPLAN_WIND, tuner/track3d.c). Every move of MOVES: on the
- * nominal plant the flight with it is the flight without, bit for bit (the observers see no
- * disturbance: no re-plan); on each PLANT, with it: landed, |eps_x|, |eps_y| <= EPS_MM, skew
- * <= 0.24 deg, T_land <= 1.05 T_opt (the figures without it printed beside).
+ * disturbance ([tune] replan_wind = REPLAN_WIND, tuner/track3d.c; without: the case with
+ * replan_wind = 0). Every move of MOVES: on the nominal plant the flight with it is the flight
+ * without, bit for bit (the observers see no disturbance: no re-plan); on each PLANT, with it:
+ * landed, |eps_x|, |eps_y| <= EPS_MM, skew <= 0.24 deg, T_land <= 1.05 T_opt (the figures
+ * without it printed beside), and at least one flight without it missing EPS_MM (the feature
+ * is what lands them).
  * replan_damping: the same for [tune] replan_damping = the value (without: the case with
- * replan_damping = 0), and at least one flight without it missing EPS_MM (the feature is what
- * lands them). */
+ * replan_damping = 0). */
 static int t_replan(int argc, char **argv)
 {
     if (argc < 8)
@@ -210,6 +211,7 @@ static int t_replan(int argc, char **argv)
         off.replan_damping = 0.0;
     } else {
         on.replan_wind = atof(argv[5]);
+        off.replan_wind = 0.0;
     }
     int off_missed = 0;
     double tol = 1e-3 * atof(argv[6]);
@@ -264,9 +266,8 @@ static int t_replan(int argc, char **argv)
         }
         tune_ref_free(ref);
     }
-    if (damping)
-        CHECK(off_missed > 0, "without replan_damping every flight lands within %g mm: the test shows nothing",
-              1e3 * tol);
+    CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing",
+          damping ? "replan_damping" : "replan_wind", 1e3 * tol);
     printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
     rtg_free(mv);
     free(pls);

@@ -31,9 +31,10 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_lag
            COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll - 14.2 0.0166
                    ${_c}/plants/3d/gantry_lag.ini)
-  # re-planning on the observed wind ([tune] replan_wind = 0.02 m/s^2, tuner/track3d.c): the nominal
-  # flights the same bits with it; the 500 N wind across the beam within 37.5 mm on every move
-  # (measured + 5%: 35.74 mm on bay4_row12; without it 80.6 mm on bay2_row10, 4 of 8 moves over 25 mm)
+  # re-planning on the observed wind ([tune] replan_wind = 0.02 m/s^2, plan_3d.ini's default,
+  # tuner/track3d.c): the nominal flights the same bits as with replan_wind = 0; the 500 N wind across
+  # the beam within 37.5 mm on every move (measured + 5%: 35.74 mm on bay4_row12; without it 80.6 mm
+  # on bay2_row10, 4 of 8 moves over 25 mm, 3 over 37.5 mm)
   add_test(NAME track3d_replan_wind
            COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 37.5
                    ${_c}/plants/3d/wind_y_500N.ini)
