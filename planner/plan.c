@@ -3159,6 +3159,27 @@ void plan_write_case(const plan *p, FILE *f)
 /* ------------------------------------------------------------------ */
 /* Derivative check                                                    */
 /* ------------------------------------------------------------------ */
+/* the point the checks differentiate at: the solution (or the guess), each
+ * free unknown moved by up to perturb of max(1, |z|) from a fixed-seed
+ * generator (*seed, advanced), inside its bounds: a generic point near the
+ * guess (the range rows have kinks at u = 0 in coasts, which a guess hits
+ * exactly) */
+static void check_point(const plan *p, double *z, double perturb, unsigned long long *seed)
+{
+    const int n = p->n;
+    memcpy(z, p->have_sol ? p->zs : p->zg, sizeof(double) * (size_t)n);
+    for (int j = 0; j < n && perturb > 0; j++) {
+        *seed = *seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        double rnd = (double)(*seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+        if (p->xL[j] < p->xU[j]) {
+            double v = z[j] + perturb * rnd * fmax(1.0, fabs(z[j]));
+            if (v < p->xL[j]) v = p->xL[j];
+            if (v > p->xU[j]) v = p->xU[j];
+            z[j] = v;
+        }
+    }
+}
+
 plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_err, int *worst_row, int *worst_col)
 {
     plan_result r = PLAN_OPTIMAL;
@@ -3178,20 +3199,8 @@ plan_result plan_check_jacobian(plan *p, double h, double perturb, double *max_e
         rtg_free(z); rtg_free(J); rtg_free(gp); rtg_free(gm);
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     }
-    memcpy(z, p->have_sol ? p->zs : p->zg, sizeof(double) * (size_t)n);
-    /* a generic point near the guess: fixed-seed perturbation (the range rows
-     * have kinks at u = 0 in coasts, which a guess hits exactly) */
     unsigned long long seed = 12345;
-    for (int j = 0; j < n && perturb > 0; j++) {
-        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-        double rnd = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-        if (p->xL[j] < p->xU[j]) {
-            double v = z[j] + perturb * rnd * fmax(1.0, fabs(z[j]));
-            if (v < p->xL[j]) v = p->xL[j];
-            if (v > p->xU[j]) v = p->xU[j];
-            z[j] = v;
-        }
-    }
+    check_point(p, z, perturb, &seed);
     /* keep the point strictly inside the time bounds */
     if (!compute(p, z)) {
         rtg_free(z); rtg_free(J); rtg_free(gp); rtg_free(gm);
@@ -3266,18 +3275,8 @@ plan_result plan_check_hessian(plan *p, double h, double perturb, double *max_er
         rtg_free(z); rtg_free(H); rtg_free(lam); rtg_free(val); rtg_free(gp); rtg_free(gm); rtg_free(fg);
         return fail(p, PLAN_ERR_NOMEM, "plan: out of memory");
     }
-    memcpy(z, p->have_sol ? p->zs : p->zg, sizeof(double) * (size_t)n);
     unsigned long long seed = 12345;
-    for (int j = 0; j < n && perturb > 0; j++) {
-        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-        double rnd = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-        if (p->xL[j] < p->xU[j]) {
-            double v = z[j] + perturb * rnd * fmax(1.0, fabs(z[j]));
-            if (v < p->xL[j]) v = p->xL[j];
-            if (v > p->xU[j]) v = p->xU[j];
-            z[j] = v;
-        }
-    }
+    check_point(p, z, perturb, &seed);
     for (int i = 0; i < m; i++) {
         seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
         lam[i] = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
