@@ -111,6 +111,22 @@ static void show(const char *name, const char *plant, const tune_fly_result *r)
     fflush(stdout);
 }
 
+/* the plant files argv[from..argc-1] appended to pls[*np] (a file may hold up to 16); a bad
+ * file's message printed, 1 */
+static int load_plants(int argc, char **argv, int from, fz_plant *pls, int *np)
+{
+    for (int i = from; i < argc; i++) {
+        char err[2048];
+        int k = fz_plant_load(argv[i], &pls[*np], 16, err, sizeof err);
+        if (k < 1) {
+            printf("%s\n", err);
+            return 1;
+        }
+        *np += k;
+    }
+    return 0;
+}
+
 static int t_moves(int argc, char **argv)
 {
     if (argc < 8)
@@ -126,14 +142,9 @@ static int t_moves(int argc, char **argv)
     int np = 0;
     fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
     fz_plant_nominal(&pls[np++]);
-    for (int i = 8; i < argc; i++) {
-        char err[1024];
-        int k = fz_plant_load(argv[i], &pls[np], 16, err, sizeof err);
-        if (k < 1) {
-            printf("%s\n", err);
-            return 1;
-        }
-        np += k;
+    if (load_plants(argc, argv, 8, pls, &np)) {
+        free(pls);
+        return 1;
     }
     np--; /* plants besides the nominal one */
     plan_move *mv = NULL;
@@ -218,13 +229,9 @@ static int t_replan(int argc, char **argv)
     int np = 0;
     fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
     char err[2048];
-    for (int i = 7; i < argc; i++) {
-        int k = fz_plant_load(argv[i], &pls[np], 16, err, sizeof err);
-        if (k < 1) {
-            printf("%s\n", err);
-            return 1;
-        }
-        np += k;
+    if (load_plants(argc, argv, 7, pls, &np)) {
+        free(pls);
+        return 1;
     }
     plan_move *mv = NULL;
     int nm = 0;
@@ -300,13 +307,9 @@ static int t_replan2d(int argc, char **argv)
     int nd = tune_parse_list(argv[6], d0, 32, err, sizeof err), np = 0, off_missed = 0;
     CHECK(nd > 0, "D0LIST: %s", err);
     fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
-    for (int i = 7; i < argc; i++) {
-        int k = fz_plant_load(argv[i], &pls[np], 16, err, sizeof err);
-        if (k < 1) {
-            printf("%s\n", err);
-            return 1;
-        }
-        np += k;
+    if (load_plants(argc, argv, 7, pls, &np)) {
+        free(pls);
+        return 1;
     }
     for (int m = 0; m < nd; m++) {
         tune_ref *ref = NULL;
