@@ -772,26 +772,21 @@ static void progress(tune *t, int force)
         return;
     double el = rtg_now_s() - t->t0;
     static const char *const st[3] = {"start", "global GN_ISRES", "local LN_COBYLA"};
+    if (!force && (t->o.progress == 2 ? el - t->last_print < 0.25 : t->nevals % 100 != 0))
+        return;
+    /* a multi-start names the start: "start 2/3 " on the terminal, "start 2/3: " in a log */
+    char who[48] = "";
+    if (t->o.starts > 1)
+        snprintf(who, sizeof who, t->o.progress == 2 ? "start %d/%d " : "start %d/%d: ", t->cur_start + 1,
+                 t->o.starts);
     if (t->o.progress == 2) {
-        if (!force && el - t->last_print < 0.25)
-            return;
-        if (t->o.starts > 1)
-            fprintf(stderr, "\rrtg tune: start %d/%d %-16s eval %6ld  best J %.6g  max|eps| %.2f mm  %.1f s   ",
-                    t->cur_start + 1, t->o.starts, st[t->stage], t->nevals, t->J_best, 1e3 * t->eps_best, el);
-        else
-            fprintf(stderr, "\rrtg tune: %-16s eval %6ld  best J %.6g  max|eps| %.2f mm  %.1f s   ", st[t->stage],
-                    t->nevals, t->J_best, 1e3 * t->eps_best, el);
+        fprintf(stderr, "\rrtg tune: %s%-16s eval %6ld  best J %.6g  max|eps| %.2f mm  %.1f s   ", who, st[t->stage],
+                t->nevals, t->J_best, 1e3 * t->eps_best, el);
         if (force)
             fputc('\n', stderr);
     } else {
-        if (!force && t->nevals % 100)
-            return;
-        if (t->o.starts > 1)
-            fprintf(stderr, "rtg tune: start %d/%d: %s: %ld evaluations, best J %.6g, max|eps| %.2f mm, %.1f s\n",
-                    t->cur_start + 1, t->o.starts, st[t->stage], t->nevals, t->J_best, 1e3 * t->eps_best, el);
-        else
-            fprintf(stderr, "rtg tune: %s: %ld evaluations, best J %.6g, max|eps| %.2f mm, %.1f s\n", st[t->stage],
-                    t->nevals, t->J_best, 1e3 * t->eps_best, el);
+        fprintf(stderr, "rtg tune: %s%s: %ld evaluations, best J %.6g, max|eps| %.2f mm, %.1f s\n", who, st[t->stage],
+                t->nevals, t->J_best, 1e3 * t->eps_best, el);
     }
     t->last_print = el;
     fflush(stderr);
