@@ -73,8 +73,8 @@
  *   drives' estimated gains below 1; warm from the rest of the flown
  *   reference, plan_set_guess_tail), every replan s, or (replan_wind) when
  *   the steady part of the swing observers' disturbance (b^ low-passed over
- *   TRACK3D_WIND_TIME) has moved replan_wind from the one planned with, at
- *   least replan_gap apart; none within replan_stop of the reference's end.
+ *   TRACK3D_WIND_TIME without the low-pass's lag: 2 L b^ - L L b^) has moved
+ *   replan_wind from the one planned with, at least replan_gap apart; none within replan_stop of the reference's end.
  *   The observers and the wind offsets then take the disturbance less the
  *   planned one; the tracking deviation is against the reference flown.
  *   replan_damping (0.1 in plan_3d.ini): the radial damping D_r estimated
@@ -151,7 +151,8 @@ typedef struct ctl3 {
     double t0;           /* cur's time 0 in the flight's time, s */
     double b_plan[2];    /* the swing channels' disturbances (m/s^2, vehicle frame) cur was planned with */
     double next_replan;  /* s */
-    double bf[2];        /* the swing channels' disturbances low-passed (TRACK3D_WIND_TIME): the steady part */
+    double bf[2];        /* the steady part of the swing channels' disturbances: 2 bl - bl2 (TRACK3D_WIND_TIME) */
+    double bl[2], bl2[2]; /* b^ low-passed, and that low-passed again (TRACK3D_WIND_TIME each) */
     double next_wind;    /* no re-plan on the disturbance before this time, s */
     int nreplan, nreplan_fail;
     /* replan_damping: the radial damping estimated by a bank of swing observers (r_x, r_y: e, e',
@@ -173,7 +174,11 @@ typedef struct ctl3 {
 /* the steady part of the swing channels' disturbances (replan_wind, and the force a re-plan
  * models): b^ low-passed over this time, s, about a swing period at the cables here (2 pi /
  * sqrt(g / l): 4-6 s), so that a damping error, whose b^ swings with the spreader, is not taken
- * for a wind */
+ * for a wind; without the low-pass's lag (Brown's double smoothing: 2 L b^ - L L b^, L the
+ * low-pass; exact on a ramp): b^ grows over the first 5-10 s of a wind (the observer's
+ * convergence), and the single low-pass, 0.03 m/s^2 (20 %) short of the 1.5 kN wind at the last
+ * re-plan (t = 11.6 s), left 4 of the 777 checks of README's command failing (7, 7, 4, 5, 5 at
+ * 3, 3.5, 4, 4.5, 5 s), the double one 2 (5, 1, 2, 1, 4) */
 #define TRACK3D_WIND_TIME 4.0
 
 static fz_result ctl3_reset(void *self, const fz_task *task)
@@ -192,6 +197,8 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->t0 = c->b_plan[0] = c->b_plan[1] = 0.0;
     c->next_replan = c->o->replan;
     c->bf[0] = c->bf[1] = 0.0;
+    memset(c->bl, 0, sizeof c->bl);
+    memset(c->bl2, 0, sizeof c->bl2);
     c->next_wind = 0.0;
     c->nreplan = c->nreplan_fail = 0;
     c->dscale = 1.0;
@@ -408,7 +415,10 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         x0[fq[ch]] = sw[ch] + c->ob[ch].eh;
         x0[CRANE_RATE(fq[ch])] = sw[3 + ch] + c->ob[ch].edh;
     }
-    double bx = c->bf[0], by = c->bf[1], ct = cos(s->theta_v), st = sin(s->theta_v), m = bs->params.m_s;
+    /* the damping's re-plan: the single low-pass (its b^ swings with the damping error, which the
+     * double smoothing passes twice as much of: D_r x2 5.51 mm against 2.93) */
+    const double *bs_ = dscale != c->dscale ? c->bl : c->bf;
+    double bx = bs_[0], by = bs_[1], ct = cos(s->theta_v), st = sin(s->theta_v), m = bs->params.m_s;
     double F[2] = {m * (bx * ct - by * st), m * (bx * st + by * ct)};
     tune_ref *nr = NULL;
     plan *p = NULL;
@@ -499,8 +509,11 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     int due = 0;
     if (!was_first) {
         double f = Tc / TRACK3D_WIND_TIME;
-        for (int ch = 0; ch < 2; ch++)
-            c->bf[ch] += f * (c->ob[ch].bh - c->bf[ch]);
+        for (int ch = 0; ch < 2; ch++) {
+            c->bl[ch] += f * (c->ob[ch].bh - c->bl[ch]);
+            c->bl2[ch] += f * (c->bl[ch] - c->bl2[ch]);
+            c->bf[ch] = 2.0 * c->bl[ch] - c->bl2[ch];
+        }
         if (o->replan > 0.0 && t >= c->next_replan) {
             c->next_replan += o->replan;
             due = 1;
