@@ -177,8 +177,8 @@ typedef struct ctl3 {
  * for a wind; without the low-pass's lag (Brown's double smoothing: 2 L b^ - L L b^, L the
  * low-pass; exact on a ramp): b^ grows over the first 5-10 s of a wind (the observer's
  * convergence), and the single low-pass, 0.03 m/s^2 (20 %) short of the 1.5 kN wind at the last
- * re-plan (t = 11.6 s), left 4 of the 777 checks of README's command failing (7, 7, 4, 5, 5 at
- * 3, 3.5, 4, 4.5, 5 s), the double one 2 (5, 1, 2, 1, 4) */
+ * re-plan (t = 11.6 s), left 4 of the 777 checks of README's command failing (7, 7, 4, 5, 5 with
+ * this time 3, 3.5, 4, 4.5, 5 s), the double one 2 (5, 2, 2, 1, 3) */
 #define TRACK3D_WIND_TIME 4.0
 
 static fz_result ctl3_reset(void *self, const fz_task *task)
