@@ -111,13 +111,15 @@ static void show(const char *name, const char *plant, const tune_fly_result *r)
     fflush(stdout);
 }
 
-/* the plant files argv[from..argc-1] appended to pls[*np] (a file may hold up to 16); a bad
+#define TEST_MAX_PLANTS 32 /* plants a file may hold (cases/plants/family.list: 19) */
+
+/* the plant files argv[from..argc-1] appended to pls[*np] (a file may hold up to TEST_MAX_PLANTS); a bad
  * file's message printed, 1 */
 static int load_plants(int argc, char **argv, int from, fz_plant *pls, int *np)
 {
     for (int i = from; i < argc; i++) {
         char err[2048];
-        int k = fz_plant_load(argv[i], &pls[*np], 16, err, sizeof err);
+        int k = fz_plant_load(argv[i], &pls[*np], TEST_MAX_PLANTS, err, sizeof err);
         if (k < 1) {
             printf("%s\n", err);
             return 1;
@@ -140,7 +142,7 @@ static int t_moves(int argc, char **argv)
         return 1;
     double ptol = 1e-3 * atof(argv[6]), pstol = atof(argv[7]) * DEG;
     int np = 0;
-    fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
+    fz_plant *pls = calloc(TEST_MAX_PLANTS * (size_t)argc + 1, sizeof *pls);
     fz_plant_nominal(&pls[np++]);
     if (load_plants(argc, argv, 8, pls, &np)) {
         free(pls);
@@ -227,7 +229,7 @@ static int t_replan(int argc, char **argv)
     int off_missed = 0;
     double tol = 1e-3 * atof(argv[6]);
     int np = 0;
-    fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
+    fz_plant *pls = calloc(TEST_MAX_PLANTS * (size_t)argc + 1, sizeof *pls);
     char err[2048];
     if (load_plants(argc, argv, 7, pls, &np)) {
         free(pls);
@@ -306,7 +308,7 @@ static int t_replan2d(int argc, char **argv)
     char err[2048];
     int nd = tune_parse_list(argv[6], d0, 32, err, sizeof err), np = 0, off_missed = 0;
     CHECK(nd > 0, "D0LIST: %s", err);
-    fz_plant *pls = calloc(16 * (size_t)argc + 1, sizeof *pls);
+    fz_plant *pls = calloc(TEST_MAX_PLANTS * (size_t)argc + 1, sizeof *pls);
     if (load_plants(argc, argv, 7, pls, &np)) {
         free(pls);
         return 1;
