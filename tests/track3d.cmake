@@ -33,17 +33,18 @@ if(TARGET rtg_tuner)
                    ${_c}/plants/3d/gantry_lag.ini)
   # re-planning on the observed wind ([tune] replan_wind = 0.02 m/s^2, plan_3d.ini's default,
   # tuner/track3d.c): the nominal flights the same bits as with replan_wind = 0; the 500 N wind across
-  # the beam within 22.7 mm on every move (measured + 5%: 21.58 mm on bay2_row10; 35.74 mm on
-  # bay4_row12 with the steady disturbance's single low-pass, before its lag was taken out; without
-  # the re-plan 80.6 mm on bay2_row10, 4 of 8 moves over 25 mm)
+  # the beam within 24.1 mm on every move (measured + 5%: 22.93 mm on bay2_row6; 35.74 mm on
+  # bay4_row12 before the steady disturbance's lag was taken out, the planned force kept global and
+  # a wind's re-plan made at the gantry's margin; without the re-plan 80.6 mm on bay2_row10, 4 of 8
+  # moves over 25 mm)
   add_test(NAME track3d_replan_wind
-           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 22.7
+           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 24.1
                    ${_c}/plants/3d/wind_y_500N.ini)
   # the 1.5 kN wind along X (gusting 0.3 kN): every move on time (T_land <= 1.05 T_opt; bay3_yaw at
-  # 1.0698 with the single low-pass: its late re-plan with the lagging estimate) and within 74.4 mm
-  # (measured + 5%: 70.85 mm across the beam on bay4_row12; 2 of 8 over 25 mm, README)
+  # 1.0698 before, its late re-plan with the lagging estimate) and within 26.3 mm (measured + 5%:
+  # 25.00 mm along X on bay1_row4; 39.1 mm across the beam on bay2_row10 before)
   add_test(NAME track3d_replan_wind_x
-           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 74.4
+           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 26.3
                    ${_c}/plants/train/wind_1.5kN.ini)
   # re-planning with the radial damping estimated in flight ([tune] replan_damping = 0.1, plan_3d.ini's
   # default, tuner/track3d.c): the nominal flights the same bits as with replan_damping = 0; D_r x0.5,

@@ -150,6 +150,7 @@ typedef struct ctl3 {
     tune_ref *cur;
     double t0;           /* cur's time 0 in the flight's time, s */
     double b_plan[2];    /* the swing channels' disturbances (m/s^2, vehicle frame) cur was planned with */
+    double f_plan[2];    /* that force over m_s, global (m/s^2): b_plan is its projection at the heading now */
     double next_replan;  /* s */
     double bf[2];        /* the steady part of the swing channels' disturbances: 2 bl - bl2 (TRACK3D_WIND_TIME) */
     double bl[2], bl2[2]; /* b^ low-passed, and that low-passed again (TRACK3D_WIND_TIME each) */
@@ -178,7 +179,8 @@ typedef struct ctl3 {
  * low-pass; exact on a ramp): b^ grows over the first 5-10 s of a wind (the observer's
  * convergence), and the single low-pass, 0.03 m/s^2 (20 %) short of the 1.5 kN wind at the last
  * re-plan (t = 11.6 s), left 4 of the 777 checks of README's command failing (7, 7, 4, 5, 5 with
- * this time 3, 3.5, 4, 4.5, 5 s), the double one 2 (5, 2, 2, 1, 3) */
+ * this time 3, 3.5, 4, 4.5, 5 s), the double one 2 (5, 2, 2, 1, 3); with the planned force
+ * global and a wind's re-plan at the gantry's margin (replan3) 1 (6, 1, 1, 2, 3) */
 #define TRACK3D_WIND_TIME 4.0
 
 static fz_result ctl3_reset(void *self, const fz_task *task)
@@ -195,6 +197,7 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     tune_ref_free(c->cur);
     c->cur = NULL;
     c->t0 = c->b_plan[0] = c->b_plan[1] = 0.0;
+    c->f_plan[0] = c->f_plan[1] = 0.0;
     c->next_replan = c->o->replan;
     c->bf[0] = c->bf[1] = 0.0;
     memset(c->bl, 0, sizeof c->bl);
@@ -422,7 +425,18 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     double F[2] = {m * (bx * ct - by * st), m * (bx * st + by * ct)};
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, x0, F, c->gn, 1.0, 0, NULL, ref, tr, dscale, &nr, &p)) {
+    /* a wind's re-plan: the gantry's and the yaw's accelerations at the first reference's margin
+     * (plan_margin_gantry, as bs's limits), authority left to the feedback (at the true limits the
+     * 1.5 kN wind along X re-planned bay4_row12 at 19.6 s with the gantry 39 mm behind, 2.8 s
+     * longer: 73.6 mm across the beam at 1.13 T_opt; 8.2 mm at 1.025 so); the damping's at the
+     * true limits (at the margin D_r x1.7 6.1 mm against 4.8, every damping flight ~1.024 T_opt) */
+    double gq[CRANE_NU];
+    for (int q = 0; q < CRANE_NU; q++) {
+        gq[q] = c->gn[q];
+        if (dscale == c->dscale && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
+            gq[q] = fmin(gq[q], 1.0) * bs->limits.acc[q] / base->act.acc[q];
+    }
+    if (tune_replan(base, x0, F, gq, 1.0, 0, NULL, ref, tr, dscale, &nr, &p)) {
         c->nreplan_fail++;
         return -1;
     }
@@ -445,6 +459,8 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     c->t0 = s->t;
     c->b_plan[0] = bx;
     c->b_plan[1] = by;
+    c->f_plan[0] = F[0] / m;
+    c->f_plan[1] = F[1] / m;
     c->nreplan++;
     return 0;
 }
@@ -463,6 +479,14 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     /* the measured swing in the vehicle frame, the skew */
     double dx = s->x_s - s->X_T, dy = s->y_s - s->Y_T;
     double rm[CH_N] = {dx * ct + dy * st, -dx * st + dy * ct, s->theta_s};
+    if (c->cur) {
+        /* the force re-planned with is global (a wind): in the vehicle frame at the heading now (held
+         * at the heading of the re-plan, the yawing moves' planned force turned with the gantry and
+         * b^ took the difference across the beam: the 1.5 kN wind along X 23.4 / 34.0 mm across the
+         * beam on bay2_row6 / bay2_row10, 1.3 / 14.7 mm so) */
+        c->b_plan[0] = c->f_plan[0] * ct + c->f_plan[1] * st;
+        c->b_plan[1] = -c->f_plan[0] * st + c->f_plan[1] * ct;
+    }
     skew_lin(c, s, sw);
     int was_first = c->first;
     if (c->first) {
