@@ -69,14 +69,17 @@
  * Re-planning (off by default): the rest of the move re-planned from the
  *   observed state (track.c's tune_replan, the 2D replan's: the driven axes
  *   from the encoders, swing and skew from the observers, the steady
- *   disturbance as a wind force in the model, the true limits times the
- *   drives' estimated gains below 1; warm from the rest of the flown
- *   reference, plan_set_guess_tail), every replan s, or (replan_wind) when
- *   the steady part of the swing observers' disturbance (b^ low-passed over
- *   TRACK3D_WIND_TIME without the low-pass's lag: 2 L b^ - L L b^) has moved
- *   replan_wind from the one planned with, at least replan_gap apart; none within replan_stop of the reference's end.
+ *   disturbance as a wind force in the model, global, the true limits times
+ *   the drives' estimated gains below 1, a wind's re-plan the gantry's and
+ *   the yaw's accelerations at the first reference's margin; warm from the
+ *   rest of the flown reference, plan_set_guess_tail), every replan s, or
+ *   (replan_wind) when the steady part of the swing observers' disturbance
+ *   (b^ low-passed over TRACK3D_WIND_TIME without the low-pass's lag: 2 L b^
+ *   - L L b^) has moved replan_wind from the one planned with, at least
+ *   replan_gap apart; none within replan_stop of the reference's end.
  *   The observers and the wind offsets then take the disturbance less the
- *   planned one; the tracking deviation is against the reference flown.
+ *   planned one (its projection at the heading now); the tracking deviation
+ *   is against the reference flown.
  *   replan_damping (0.1 in plan_3d.ini): the radial damping D_r estimated
  *   by a bank of TUNE_NDAMP swing observer pairs (r_x, r_y) over D_r x
  *   0.25..4, each predicted with its D_r on the observed swing and
