@@ -215,7 +215,7 @@ static int planar_rhs(const crane_params *p, const double *x, const double *u, d
 int crane_rhs_jac_plane(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
                         double xdot[CRANE_NX], double *J, double *Ju)
 {
-    if (!planar_state(p, x, u) || p->F_s[0] != 0.0)
+    if (!planar_state(p, x, u))
         return -1;
     double xd[CRANE_NX];
     if (planar_rhs(p, x, u, xd))
@@ -230,7 +230,9 @@ int crane_rhs_jac_plane(const crane_params *p, const double x[CRANE_NX], const d
     const double N_r = 3.0 * ld * ld * r * r - 4.0 * ld * rd * l * r + rd * rd * l2;
     const double N_ld = 2.0 * ld * r * r * r - 2.0 * rd * l * r * r;
     const double N_rd = -2.0 * ld * l * r * r + 2.0 * rd * l2 * r;
-    const double A = -p->D_r * rd - g * r / w - u[CRANE_X_V] - u[CRANE_X_T] + ul * l * r * iw2 - N * iw4;
+    /* the force along X: F_x / m_s in the bracket (planar_rhs), no derivative of its own */
+    const double A =
+        -p->D_r * rd - g * r / w - u[CRANE_X_V] - u[CRANE_X_T] + ul * l * r * iw2 - N * iw4 + p->F_s[0] / p->m_s;
     const double s = w2 / l2, s_l = 2.0 * r * r / (l2 * l), s_r = -2.0 * r / l2;
     const double A_l = g * r * l * iw3 + ul * r * (w2 - 2.0 * l2) * iw4 - N_l * iw4 + 4.0 * l * N * iw4 * iw2;
     const double A_r = -g * l2 * iw3 + ul * l * (w2 + 2.0 * r * r) * iw4 - N_r * iw4 - 4.0 * r * N * iw4 * iw2;
@@ -291,8 +293,9 @@ int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double 
     if (p->F_s[0] != 0.0 || p->F_s[1] != 0.0) {
         add_force(p, &g, x, b);
         /* d Q_f / dx by central differences of dp_s/dq_f (second derivatives of
-         * the kinematics are not generated; the force is a plant perturbation,
-         * never part of a planned, sensitivity-differentiated model) */
+         * the kinematics are not generated; a planned force, the 2D re-plan's
+         * observed wind, is planar and takes crane_rhs_jac_plane's exact
+         * closed form; the 3D re-plan's comes here) */
         double xp[CRANE_NX];
         memcpy(xp, x, sizeof xp);
         for (int j = 0; j < CRANE_NX; j++) {

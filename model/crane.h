@@ -206,8 +206,11 @@ int crane_rhs(const crane_params *p, const double x[CRANE_NX], const double u[CR
 int crane_rhs_jac(const crane_params *p, const double x[CRANE_NX], const double u[CRANE_NU],
                   double xdot[CRANE_NX], double *J, double *Ju);
 /* crane_rhs_jac's in-plane block, closed form, in the planar state (theta_v,
- * r_y, theta_s and their rates 0, u_y_v = u_theta_v = 0, no force on the
- * spreader): xdot as crane_rhs; of J and Ju the rows and columns of x_v,
+ * r_y, theta_s and their rates 0, u_y_v = u_theta_v = 0, no force across the
+ * plane, F_s[1] = 0; a force along X, F_s[0], enters r_x'' as the constant
+ * F_x / m_s inside the bracket of planar_rhs, so its derivatives are the
+ * bracket's times the same factor: exact, where crane_rhs_jac takes the
+ * force's by central differences): xdot as crane_rhs; of J and Ju the rows and columns of x_v,
  * x_T, l, r_x and their rates (the entries that couple
  * them; every other entry is 0, not the out-of-plane pendulum's). For
  * callers that integrate only in-plane states (the planner's RK4 with

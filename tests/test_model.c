@@ -518,11 +518,13 @@ static void test_converge(void)
  * generated kinematics; physically the same state), for every hoist model,
  * at random states, inputs and X forces: within 1e-12 relative; and
  * crane_rhs_jac_plane's in-plane Jacobian block against crane_rhs_jac's
- * (generated) at the states without a force: within 1e-11 relative. */
+ * (generated; its force term by central differences) at the states without
+ * and with a force along X: within 1e-11 relative; -1 (not planar) with a
+ * force across the plane. */
 static void test_planar(void)
 {
     unsigned long long sd = 7;
-    double worst = 0.0, worst_k = 0.0, worst_j = 0.0;
+    double worst = 0.0, worst_k = 0.0, worst_j = 0.0, worst_jf = 0.0;
     for (int hm = 0; hm < 3; hm++)
         for (int n = 0; n < 2000; n++) {
             crane_params p;
@@ -563,36 +565,39 @@ static void test_planar(void)
                 worst_k = fmax(worst_k, fabs(vs1[i] - vs2[i]) / (1.0 + fabs(vs2[i])));
             }
             worst_k = fmax(worst_k, fabs(e1 - e2) / (1.0 + fabs(e2)));
-            /* crane_rhs_jac_plane's in-plane block (no force: -1 with one) */
+            /* crane_rhs_jac_plane's in-plane block, with and without a force along X (a force
+             * across the plane: -1, not planar) */
             double J1[CRANE_NX * CRANE_NX], Ju1[CRANE_NX * CRANE_NU], J2[CRANE_NX * CRANE_NX], Ju2[CRANE_NX * CRANE_NU];
+            p.F_s[1] = 1.0;
+            CHECK(crane_rhs_jac_plane(&p, x, u, f1, J1, Ju1) == -1, "plane jacobian with a force across the plane");
+            p.F_s[1] = 0.0;
             int rc = crane_rhs_jac_plane(&p, x, u, f1, J1, Ju1);
-            if (p.F_s[0] != 0.0) {
-                CHECK(rc == -1, "plane jacobian with a force: %d", rc);
-                continue;
-            }
             CHECK(rc == 0 && crane_rhs_jac(&p, x, u, f2, J2, Ju2) == 0, "plane jacobian domain at n = %d", n);
+            double *wj = p.F_s[0] != 0.0 ? &worst_jf : &worst_j;
             static const int in_plane[8] = {CRANE_X_V, CRANE_X_T, CRANE_L, CRANE_R_X, CRANE_RATE(CRANE_X_V),
                                             CRANE_RATE(CRANE_X_T), CRANE_RATE(CRANE_L), CRANE_RATE(CRANE_R_X)};
             for (int a = 0; a < 8; a++) {
                 int i = in_plane[a];
-                worst_j = fmax(worst_j, fabs(f1[i] - f2[i]) / (1.0 + fabs(f2[i])));
+                *wj = fmax(*wj, fabs(f1[i] - f2[i]) / (1.0 + fabs(f2[i])));
                 for (int b = 0; b < 8; b++) {
                     int j = in_plane[b];
-                    worst_j = fmax(worst_j, fabs(J1[i * CRANE_NX + j] - J2[i * CRANE_NX + j]) /
-                                                (1.0 + fabs(J2[i * CRANE_NX + j])));
+                    *wj = fmax(*wj, fabs(J1[i * CRANE_NX + j] - J2[i * CRANE_NX + j]) / (1.0 + fabs(J2[i * CRANE_NX + j])));
                 }
                 for (int k = 0; k < CRANE_NU; k++)
                     if (k == CRANE_X_V || k == CRANE_X_T || k == CRANE_L)
-                        worst_j = fmax(worst_j, fabs(Ju1[i * CRANE_NU + k] - Ju2[i * CRANE_NU + k]) /
-                                                    (1.0 + fabs(Ju2[i * CRANE_NU + k])));
+                        *wj = fmax(*wj, fabs(Ju1[i * CRANE_NU + k] - Ju2[i * CRANE_NU + k]) /
+                                            (1.0 + fabs(Ju2[i * CRANE_NU + k])));
             }
         }
     printf("planar fast path vs generated equations, 6000 states: rhs %.2e, spreader/energy %.2e relative\n", worst,
            worst_k);
     CHECK(worst < 1e-12, "planar rhs off by %.3e", worst);
     CHECK(worst_k < 1e-12, "planar spreader off by %.3e", worst_k);
-    printf("crane_rhs_jac_plane vs the generated Jacobian, 3000 states: in-plane block %.2e relative\n", worst_j);
+    printf("crane_rhs_jac_plane vs the generated Jacobian, 3000 states: in-plane block %.2e relative; 3000 with a "
+           "force along X (the generated one's force term by central differences) %.2e\n",
+           worst_j, worst_jf);
     CHECK(worst_j < 1e-11, "plane jacobian off by %.3e", worst_j);
+    CHECK(worst_jf < 1e-11, "plane jacobian with a force off by %.3e", worst_jf);
 }
 
 /* ---------------------------------------------------------------- adjoint */
