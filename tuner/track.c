@@ -88,6 +88,7 @@
  * and at touch-down, the largest over the flight.
  */
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -179,10 +180,33 @@ static int collect_sample(void *user, const crane_sample *smp)
     return 0;
 }
 
+/* tune_replan's prototypes of one reference (tune_impl.h): a ring of TUNE_PROTO_MAX */
+typedef struct tune_proto {
+    double tail, margin; /* the key: the reference's time, the trolley's margin */
+    long qd;             /* and the D_r scale's rounded log (TUNE_PROTO_DSCALE) */
+    plan *p;             /* the solved prototype (NULL: it failed) */
+} tune_proto;
+struct tune_protos {
+    pthread_mutex_t lock;
+    int n, next;
+    tune_proto e[TUNE_PROTO_MAX];
+};
+
+static void protos_free(struct tune_protos *c)
+{
+    if (!c)
+        return;
+    for (int i = 0; i < c->n; i++)
+        plan_free(c->e[i].p);
+    pthread_mutex_destroy(&c->lock);
+    rtg_free(c);
+}
+
 void tune_ref_free(tune_ref *r)
 {
     if (!r)
         return;
+    protos_free(r->protos);
     rtg_free(r->a);
     rtg_free(r->q);
     rtg_free(r->v);
@@ -206,6 +230,12 @@ tune_result tune_ref_create(plan *p, tune_ref **out, char *err, size_t errlen)
         goto nomem;
     r->spec = *plan_get_spec(p);
     r->act = r->spec.limits;
+    r->protos = rtg_calloc(1, sizeof *r->protos);
+    if (!r->protos || pthread_mutex_init(&r->protos->lock, NULL)) {
+        rtg_free(r->protos);
+        r->protos = NULL;
+        goto nomem;
+    }
     r->T_true = NAN;
     r->nseg = n;
     r->tau = tau;
@@ -652,7 +682,7 @@ typedef struct track_ctl {
     int jd;              /* the delay chosen, periods */
     double gn[2];        /* estimated drive gains (trolley, hoist) */
     tune_ref *cur;       /* the reference re-planned from the measured state (NULL: ref) */
-    plan *last;          /* its plan (warm start of the next) */
+    long iters_replan;   /* the successful re-plans' Ipopt iterations (plan_get_iterations) */
     double t0;           /* cur's time 0 in the flight's time, s */
     double b_plan;       /* the disturbance (m/s^2) cur was planned with */
     double next_replan;  /* s */
@@ -681,28 +711,103 @@ typedef struct track_ctl {
     long pg_n;
 } track_ctl;
 
-int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2],
-                const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
-                double tail, double D_r_scale, tune_ref **nr_out, plan **p_out)
+/* the re-plan's problem: base's with the start x0, the force F_s, D_r times D_r_scale, the true
+ * limits times the estimated gains below 1 (and the trolley's times margin) */
+static void replan_spec(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2], const double gn[CRANE_NU],
+                        double margin, int retries, double D_r_scale, plan_spec *sp)
 {
-    plan_spec sp = base->spec;
-    sp.params.D_r *= D_r_scale;
-    sp.retries = retries;
-    sp.limits = base->act;
-    sp.limits.acc[CRANE_X_T] *= margin;
+    *sp = base->spec;
+    sp->params.D_r *= D_r_scale;
+    sp->retries = retries;
+    sp->limits = base->act;
+    sp->limits.acc[CRANE_X_T] *= margin;
     for (int q = 0; q < CRANE_NU; q++)
         if (gn[q] < 1.0)
-            sp.limits.acc[q] *= gn[q];
-    memcpy(sp.x0, x0, sizeof sp.x0);
-    sp.params.F_s[0] = F_s[0];
-    sp.params.F_s[1] = F_s[1];
-    sp.print_level = 0;
+            sp->limits.acc[q] *= gn[q];
+    memcpy(sp->x0, x0, sizeof sp->x0);
+    sp->params.F_s[0] = F_s[0];
+    sp->params.F_s[1] = F_s[1];
+    sp->print_level = 0;
+}
+
+/* the prototype of (tail_of, tail, margin, D_r_scale rounded) (tune_impl.h): solved, or NULL */
+static plan *proto_solve(const tune_ref *base, const tune_ref *tail_of, double tail, double margin, int retries,
+                         double dq)
+{
+    double x0[CRANE_NX], gn[CRANE_NU] = {1.0, 1.0, 1.0, 1.0, 1.0};
+    memcpy(x0, base->spec.x0, sizeof x0);
+    tune_ref_eval(tail_of, tail, &x0[CRANE_X_T], &x0[CRANE_RATE(CRANE_X_T)], &x0[CRANE_L], &x0[CRANE_RATE(CRANE_L)],
+                  &x0[CRANE_R_X], &x0[CRANE_RATE(CRANE_R_X)], NULL, NULL);
+    plan_spec sp;
+    replan_spec(base, x0, base->spec.params.F_s, gn, margin, retries, dq, &sp);
+    plan *p = plan_create(&sp);
+    if (p && plan_status(p) == PLAN_OPTIMAL &&
+        plan_set_guess_tail(p, tail_of->a, tail_of->nseg, tail_of->tau, tail) == PLAN_OPTIMAL &&
+        plan_solve(p) == PLAN_OPTIMAL)
+        return p;
+    plan_free(p);
+    return NULL;
+}
+
+/* p's warm start from the prototype of tail_of at tail (kept, else solved and kept): 1 when
+ * set, 0 when the prototype failed (or memory), -1 on a failed plan_set_guess */
+static int proto_guess(plan *p, const tune_ref *base, const tune_ref *tail_of, double tail, double margin, int retries,
+                       double D_r_scale)
+{
+    struct tune_protos *c = tail_of->protos;
+    if (!c)
+        return 0;
+    long qd = lround(log(D_r_scale) / log1p(TUNE_PROTO_DSCALE));
+    double dq = pow(1.0 + TUNE_PROTO_DSCALE, (double)qd);
+    int r = 0, found = 0;
+    pthread_mutex_lock(&c->lock);
+    for (int i = 0; i < c->n && !found; i++)
+        if (c->e[i].tail == tail && c->e[i].margin == margin && c->e[i].qd == qd) {
+            found = 1;
+            if (c->e[i].p)
+                r = plan_set_guess(p, c->e[i].p) == PLAN_OPTIMAL ? 1 : -1;
+        }
+    pthread_mutex_unlock(&c->lock);
+    if (found)
+        return r;
+    plan *pp = proto_solve(base, tail_of, tail, margin, retries, dq);
+    if (pp)
+        r = plan_set_guess(p, pp) == PLAN_OPTIMAL ? 1 : -1;
+    pthread_mutex_lock(&c->lock);
+    for (int i = 0; i < c->n && !found; i++)
+        found = c->e[i].tail == tail && c->e[i].margin == margin && c->e[i].qd == qd;
+    if (!found) { /* (else another thread kept the same prototype meanwhile) */
+        int i = c->n < TUNE_PROTO_MAX ? c->n++ : c->next;
+        if (i == c->next)
+            c->next = (c->next + 1) % TUNE_PROTO_MAX;
+        if (c->e[i].p)
+            plan_free(c->e[i].p);
+        c->e[i].tail = tail;
+        c->e[i].margin = margin;
+        c->e[i].qd = qd;
+        c->e[i].p = pp;
+        pp = NULL;
+    }
+    pthread_mutex_unlock(&c->lock);
+    plan_free(pp);
+    return r;
+}
+
+int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2],
+                const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
+                double tail, int proto, double D_r_scale, tune_ref **nr_out, plan **p_out)
+{
+    plan_spec sp;
+    replan_spec(base, x0, F_s, gn, margin, retries, D_r_scale, &sp);
     plan *p = plan_create(&sp);
     tune_ref *nr = NULL;
     char err[512];
     int guess = 1;
     if (p && plan_status(p) == PLAN_OPTIMAL) {
-        if (tail_of)
+        int pg = proto && tail_of ? proto_guess(p, base, tail_of, tail, margin, retries, D_r_scale) : 0;
+        if (pg)
+            guess = pg > 0;
+        else if (tail_of)
             guess = plan_set_guess_tail(p, tail_of->a, tail_of->nseg, tail_of->tau, tail) == PLAN_OPTIMAL;
         else if (last)
             guess = plan_set_guess(p, last) == PLAN_OPTIMAL;
@@ -766,11 +871,14 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
     x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, c->last, NULL, 0.0, dscale, &nr, &p) == 0) {
+    /* warm from the rest of the reference flown; the first re-plan of a flight (from the
+     * reference it was given) from that reference's prototype (tune_replan's proto) */
+    const tune_ref *rf = c->cur ? c->cur : c->ref;
+    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p) == 0) {
+        c->iters_replan += plan_get_iterations(p);
+        plan_free(p);
         tune_ref_free(c->cur);
-        plan_free(c->last);
         c->cur = nr;
-        c->last = p;
         c->t0 = s->t;
         c->b_plan = c->bw;
         /* the errors are now about the new reference */
@@ -807,9 +915,8 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->k = c->k_sample = 0;
     c->jd = 0;
     tune_ref_free(c->cur);
-    plan_free(c->last);
     c->cur = NULL;
-    c->last = NULL;
+    c->iters_replan = 0;
     c->t0 = c->b_plan = 0.0;
     c->next_replan = c->o->replan;
     c->lost = 0.0;
@@ -1204,7 +1311,6 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
     tune_ref_free(c.cur);
-    plan_free(c.last);
     return tune_of_flight(fr);
 }
 

@@ -412,7 +412,7 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     double F[2] = {m * (bx * ct - by * st), m * (bx * st + by * ct)};
     tune_ref *nr = NULL;
     plan *p = NULL;
-    if (tune_replan(base, x0, F, c->gn, 1.0, 0, NULL, ref, tr, dscale, &nr, &p)) {
+    if (tune_replan(base, x0, F, c->gn, 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
         c->nreplan_fail++;
         return -1;
     }

@@ -33,6 +33,7 @@ struct tune_ref {
     double ps_T[3];     /* the same, the 3D reference's (every state of the plan) */
     int have_end;       /* xs_T, zs_T, ps_T known */
     double target_y, target_theta; /* the landing's Y and heading (3D) */
+    struct tune_protos *protos; /* the 2D re-plans' warm starts from this reference (tune_replan's proto) */
 };
 
 /* The hoist's law, both controllers' (track.c): the plan's acceleration
@@ -67,7 +68,22 @@ int tune_map_engine(fz_engine *e, int *ni, int *map, int *jo, char *err, size_t 
  * replan_damping). */
 int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_s[2],
                 const double gn[CRANE_NU], double margin, int retries, const plan *last, const tune_ref *tail_of,
-                double tail, double D_r_scale, tune_ref **nr, plan **p);
+                double tail, int proto, double D_r_scale, tune_ref **nr, plan **p);
+/* tune_replan's proto (the 2D controller's first re-plan of a flight, from the reference it
+ * was given): the warm start is not the rest of tail_of's controls but the prototype, the
+ * re-plan of the same rest from tail_of's own state at tail (the reference's x_T, l, r_x and
+ * rates; the other coordinates base's start), without a force, at base's true limits (the
+ * trolley's times margin), D_r times D_r_scale rounded to TUNE_PROTO_DSCALE (relative), itself
+ * warm from the rest of tail_of's controls: a solved plan of the same layout, so its
+ * multipliers start the interior point too (plan_set_guess; a flight's state is within
+ * millimetres of its reference's when the damping is found: 3-4 iterations instead of 13-40).
+ * The prototype is a function of (tail_of, tail, margin, the rounded scale) alone, kept in
+ * tail_of (at most TUNE_PROTO_MAX, thread safe: the tuner's flights of one reference share
+ * it), so a flight re-plans the same bits whether it was kept or solved again: the tuner's
+ * evaluations on one reference re-plan at the same time with the same rounded estimate and
+ * solve it once. A prototype that failed is kept as failed (the tail's warm start then). */
+#define TUNE_PROTO_MAX 16
+#define TUNE_PROTO_DSCALE 0.01
 /* replan_damping's bank of swing observers (track.c, track3d.c): TUNE_NDAMP candidates, D_r
  * times tune_damp_scale(j) = 2^((j - 8) / 4), 0.25 .. 4, their squared innovations forgotten
  * over TUNE_DAMP_MEMORY s. tune_damp_settle: the estimate (a D_r scale; 0: none) from the
