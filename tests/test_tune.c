@@ -51,6 +51,7 @@
 #include <unistd.h>
 
 #include "tune.h"
+#include "tune_impl.h"
 
 #include "check.h"
 
@@ -604,8 +605,71 @@ static int t_loop(const char *case_path, const char *fll)
     return failures != 0;
 }
 
+/* The 2D in-flight re-plan's warm starts (track.c's replan, tune_replan): from a state a few
+ * millimetres off the reference at 0.72 s (where the training damping plants' re-plans come),
+ * D_r x0.6, a 50 N force (the observed wind is never 0), D0 = 3, 12, 15 m: the re-plan warm
+ * from the rest of the reference (plan_set_guess_tail) and the one from the reference's
+ * prototype (proto) land within 1e-4 relative of the cold re-plan's T (every one verified, the
+ * planner's re-flight), the prototype's in fewer Ipopt iterations than the cold one, and a
+ * second re-plan from the kept prototype is the same bits as the first (the prototype is a
+ * function of the reference, the time and the rounded scale alone). */
+static int t_replan_warm(const char *case_path)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    const double d0s[3] = {3.0, 12.0, 15.0}, tail = 0.72, ds = 0.6;
+    long it_cold = 0, it_proto = 0;
+    for (int k = 0; k < 3 && !failures; k++) {
+        tune_ref *ref = NULL;
+        char err[512];
+        CHECK(tune_setup_ref(&st, d0s[k], NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0s[k], err);
+        if (!ref)
+            break;
+        double x0[CRANE_NX];
+        memcpy(x0, ref->spec.x0, sizeof x0);
+        tune_ref_eval(ref, tail, &x0[CRANE_X_T], &x0[CRANE_RATE(CRANE_X_T)], &x0[CRANE_L], &x0[CRANE_RATE(CRANE_L)],
+                      &x0[CRANE_R_X], &x0[CRANE_RATE(CRANE_R_X)], NULL, NULL);
+        x0[CRANE_X_T] += 1e-3;
+        x0[CRANE_RATE(CRANE_X_T)] -= 2e-3;
+        x0[CRANE_R_X] += 2e-3;
+        x0[CRANE_RATE(CRANE_R_X)] += 2e-3;
+        const double F[2] = {50.0, 0.0}, gn[CRANE_NU] = {1, 1, 1, 1, 1};
+        double T[4];
+        int it[4];
+        for (int m = 0; m < 4; m++) { /* cold, the tail, the prototype (solved), the prototype (kept) */
+            tune_ref *nr = NULL;
+            plan *p = NULL;
+            int rc = tune_replan(ref, x0, F, gn, 1.0, ref->spec.retries, NULL, m ? ref : NULL, tail, m >= 2, ds, &nr,
+                                 &p);
+            CHECK(rc == 0, "D0 %g: re-plan %d failed", d0s[k], m);
+            T[m] = rc == 0 ? plan_get_T(p) : NAN;
+            it[m] = rc == 0 ? plan_get_iterations(p) : 0;
+            plan_free(p);
+            tune_ref_free(nr);
+        }
+        printf("D0 %4.1f: T cold %.6f (%d iterations), tail %.6f (%d), prototype %.6f (%d), kept %.6f (%d)\n", d0s[k],
+               T[0], it[0], T[1], it[1], T[2], it[2], T[3], it[3]);
+        for (int m = 1; m < 4; m++)
+            CHECK(fabs(T[m] / T[0] - 1.0) <= 1e-4, "D0 %g: warm start %d: T %.9g against the cold %.9g", d0s[k], m, T[m],
+                  T[0]);
+        CHECK(T[3] == T[2] && it[3] == it[2], "D0 %g: the kept prototype re-planned %.17g (%d) against %.17g (%d)",
+              d0s[k], T[3], it[3], T[2], it[2]);
+        CHECK(it[2] < it[0], "D0 %g: the prototype's re-plan took %d iterations, the cold one %d", d0s[k], it[2], it[0]);
+        it_cold += it[0];
+        it_proto += it[2];
+        tune_ref_free(ref);
+    }
+    printf("iterations: cold %ld, from the prototype %ld\n", it_cold, it_proto);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 3 && !strcmp(argv[1], "replan_warm"))
+        return t_replan_warm(argv[2]);
     if (argc >= 4 && !strcmp(argv[1], "loop"))
         return t_loop(argv[2], argv[3]);
     if (argc >= 2 && !strcmp(argv[1], "params"))
@@ -616,6 +680,7 @@ int main(int argc, char **argv)
         return t_seed(argv[2], argv[3]);
     if (argc >= 5 && !strcmp(argv[1], "cli"))
         return t_cli(argv[2], argv[3], argv[4]);
-    fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL\n");
+    fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
+                    "replan_warm CASE\n");
     return 2;
 }
