@@ -136,6 +136,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_gap = 3.0;
     o->replan_wind = 0.0;
     o->replan_damping = 0.0;
+    o->replan_damping_grid = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -183,21 +184,28 @@ static int collect_sample(void *user, const crane_sample *smp)
 /* tune_replan's prototypes of one reference (tune_impl.h): a ring of TUNE_PROTO_MAX */
 typedef struct tune_proto {
     double tail, margin; /* the key: the reference's time, the trolley's margin */
-    long qd;             /* and the D_r scale's rounded log (TUNE_PROTO_DSCALE) */
+    long q[3];           /* and the rounded logs (TUNE_PROTO_DSCALE) of the D_r scale, the trolley's
+                          * and the hoist's gain (0: >= 1) */
+    double grid;         /* and the start: tail_of's state at tail plus grid times dx */
+    long dx[6];          /* (x_T, x_T', l, l', r_x, r_x') */
     plan *p;             /* the solved prototype (NULL: it failed) */
+    tune_ref *ref;       /* its reference (tune_replan_proto; NULL: not yet made) */
+    int ref_failed;
 } tune_proto;
 struct tune_protos {
     pthread_mutex_t lock;
-    int n, next;
-    tune_proto e[TUNE_PROTO_MAX];
+    int n;
+    tune_proto e[TUNE_PROTO_MAX]; /* kept until the reference is freed (a flight may fly e[i].ref) */
 };
 
 static void protos_free(struct tune_protos *c)
 {
     if (!c)
         return;
-    for (int i = 0; i < c->n; i++)
+    for (int i = 0; i < c->n; i++) {
         plan_free(c->e[i].p);
+        tune_ref_free(c->e[i].ref);
+    }
     pthread_mutex_destroy(&c->lock);
     rtg_free(c);
 }
@@ -682,6 +690,7 @@ typedef struct track_ctl {
     int jd;              /* the delay chosen, periods */
     double gn[2];        /* estimated drive gains (trolley, hoist) */
     tune_ref *cur;       /* the reference re-planned from the measured state (NULL: ref) */
+    int cur_kept;        /* cur is the reference's prototype's (tune_replan_proto): not the flight's to free */
     long iters_replan;   /* the successful re-plans' Ipopt iterations (plan_get_iterations) */
     double t0;           /* cur's time 0 in the flight's time, s */
     double b_plan;       /* the disturbance (m/s^2) cur was planned with */
@@ -731,13 +740,32 @@ static void replan_spec(const tune_ref *base, const double x0[CRANE_NX], const d
 }
 
 /* the prototype of (tail_of, tail, margin, D_r_scale rounded) (tune_impl.h): solved, or NULL */
-static plan *proto_solve(const tune_ref *base, const tune_ref *tail_of, double tail, double margin, int retries,
-                         double dq)
+static int proto_same(const tune_proto *e, double tail, double margin, const long q[3], double grid, const long dx[6])
 {
-    double x0[CRANE_NX], gn[CRANE_NU] = {1.0, 1.0, 1.0, 1.0, 1.0};
+    return e->tail == tail && e->margin == margin && !memcmp(e->q, q, sizeof e->q) && e->grid == grid &&
+           !memcmp(e->dx, dx, sizeof e->dx);
+}
+static double proto_unq(long q) { return pow(1.0 + TUNE_PROTO_DSCALE, (double)q); }
+static long proto_q(double x) { return lround(log(x) / log1p(TUNE_PROTO_DSCALE)); }
+/* the key of a D_r scale and the drives' estimated gains (those below 1 scale the limits) */
+static void proto_key(double D_r_scale, const double gn[CRANE_NU], long q[3])
+{
+    q[0] = proto_q(D_r_scale);
+    q[1] = gn[CRANE_X_T] < 1.0 ? proto_q(gn[CRANE_X_T]) : 0;
+    q[2] = gn[CRANE_L] < 1.0 ? proto_q(gn[CRANE_L]) : 0;
+}
+
+static plan *proto_solve(const tune_ref *base, const tune_ref *tail_of, double tail, double margin, int retries,
+                         const long q[3], double grid, const long dx[6])
+{
+    double x0[CRANE_NX], gn[CRANE_NU] = {1.0, 1.0, 1.0, proto_unq(q[1]), proto_unq(q[2])}, dq = proto_unq(q[0]);
     memcpy(x0, base->spec.x0, sizeof x0);
     tune_ref_eval(tail_of, tail, &x0[CRANE_X_T], &x0[CRANE_RATE(CRANE_X_T)], &x0[CRANE_L], &x0[CRANE_RATE(CRANE_L)],
                   &x0[CRANE_R_X], &x0[CRANE_RATE(CRANE_R_X)], NULL, NULL);
+    static const int xi[6] = {CRANE_X_T, CRANE_RATE(CRANE_X_T), CRANE_L, CRANE_RATE(CRANE_L), CRANE_R_X,
+                              CRANE_RATE(CRANE_R_X)};
+    for (int k = 0; k < 6; k++)
+        x0[xi[k]] += grid * (double)dx[k];
     plan_spec sp;
     replan_spec(base, x0, base->spec.params.F_s, gn, margin, retries, dq, &sp);
     plan *p = plan_create(&sp);
@@ -749,47 +777,99 @@ static plan *proto_solve(const tune_ref *base, const tune_ref *tail_of, double t
     return NULL;
 }
 
+/* the kept entry of tail_of's prototype at (tail, margin, q, grid, dx), solved and kept when missing;
+ * returns with c->lock held; NULL when the ring is full (then *own the prototype solved, or
+ * NULL: the caller's to free) */
+static tune_proto *proto_entry(struct tune_protos *c, const tune_ref *base, const tune_ref *tail_of, double tail,
+                               double margin, int retries, const long q[3], double grid, const long dx[6],
+                               plan **own)
+{
+    *own = NULL;
+    pthread_mutex_lock(&c->lock);
+    for (int i = 0; i < c->n; i++)
+        if (proto_same(&c->e[i], tail, margin, q, grid, dx))
+            return &c->e[i];
+    pthread_mutex_unlock(&c->lock);
+    plan *pp = proto_solve(base, tail_of, tail, margin, retries, q, grid, dx);
+    pthread_mutex_lock(&c->lock);
+    for (int i = 0; i < c->n; i++)
+        if (proto_same(&c->e[i], tail, margin, q, grid, dx)) {
+            plan_free(pp); /* another thread kept the same prototype meanwhile */
+            return &c->e[i];
+        }
+    if (c->n == TUNE_PROTO_MAX) {
+        *own = pp;
+        return NULL;
+    }
+    tune_proto *e = &c->e[c->n++];
+    memset(e, 0, sizeof *e);
+    e->tail = tail;
+    e->margin = margin;
+    memcpy(e->q, q, sizeof e->q);
+    e->grid = grid;
+    memcpy(e->dx, dx, sizeof e->dx);
+    e->p = pp;
+    return e;
+}
+
+
 /* p's warm start from the prototype of tail_of at tail (kept, else solved and kept): 1 when
  * set, 0 when the prototype failed (or memory), -1 on a failed plan_set_guess */
 static int proto_guess(plan *p, const tune_ref *base, const tune_ref *tail_of, double tail, double margin, int retries,
-                       double D_r_scale)
+                       double D_r_scale, const double gn[CRANE_NU])
 {
+    long q[3];
+    proto_key(D_r_scale, gn, q);
     struct tune_protos *c = tail_of->protos;
     if (!c)
         return 0;
-    long qd = lround(log(D_r_scale) / log1p(TUNE_PROTO_DSCALE));
-    double dq = pow(1.0 + TUNE_PROTO_DSCALE, (double)qd);
-    int r = 0, found = 0;
-    pthread_mutex_lock(&c->lock);
-    for (int i = 0; i < c->n && !found; i++)
-        if (c->e[i].tail == tail && c->e[i].margin == margin && c->e[i].qd == qd) {
-            found = 1;
-            if (c->e[i].p)
-                r = plan_set_guess(p, c->e[i].p) == PLAN_OPTIMAL ? 1 : -1;
-        }
+    plan *own = NULL;
+    static const long dx0[6] = {0, 0, 0, 0, 0, 0};
+    tune_proto *e = proto_entry(c, base, tail_of, tail, margin, retries, q, 0.0, dx0, &own);
+    const plan *from = e ? e->p : own;
+    int r = from ? (plan_set_guess(p, from) == PLAN_OPTIMAL ? 1 : -1) : 0;
     pthread_mutex_unlock(&c->lock);
-    if (found)
-        return r;
-    plan *pp = proto_solve(base, tail_of, tail, margin, retries, dq);
-    if (pp)
-        r = plan_set_guess(p, pp) == PLAN_OPTIMAL ? 1 : -1;
-    pthread_mutex_lock(&c->lock);
-    for (int i = 0; i < c->n && !found; i++)
-        found = c->e[i].tail == tail && c->e[i].margin == margin && c->e[i].qd == qd;
-    if (!found) { /* (else another thread kept the same prototype meanwhile) */
-        int i = c->n < TUNE_PROTO_MAX ? c->n++ : c->next;
-        if (i == c->next)
-            c->next = (c->next + 1) % TUNE_PROTO_MAX;
-        if (c->e[i].p)
-            plan_free(c->e[i].p);
-        c->e[i].tail = tail;
-        c->e[i].margin = margin;
-        c->e[i].qd = qd;
-        c->e[i].p = pp;
-        pp = NULL;
+    plan_free(own);
+    return r;
+}
+
+tune_ref *tune_replan_proto(const tune_ref *base, const tune_ref *tail_of, double tail, double margin, int retries,
+                            double D_r_scale, const double gn[CRANE_NU], double grid, const double meas[6],
+                            double *dq, int *kept)
+{
+    struct tune_protos *c = tail_of->protos;
+    *kept = 0;
+    if (!c)
+        return NULL;
+    long q[3];
+    proto_key(D_r_scale, gn, q);
+    *dq = proto_unq(q[0]);
+    plan *own = NULL;
+    tune_ref *r = NULL;
+    char err[512];
+    double ref[6];
+    long dx[6];
+    tune_ref_eval(tail_of, tail, &ref[0], &ref[1], &ref[2], &ref[3], &ref[4], &ref[5], NULL, NULL);
+    for (int k = 0; k < 6; k++)
+        dx[k] = grid > 0.0 ? lround((meas[k] - ref[k]) / grid) : 0;
+    tune_proto *e = proto_entry(c, base, tail_of, tail, margin, retries, q, grid, dx, &own);
+    if (e && e->p && !e->ref && !e->ref_failed) {
+        if (tune_ref_create(e->p, &e->ref, err, sizeof err) == TUNE_OK) {
+            e->ref->act = base->act;
+            e->ref->T_true = base->T_true;
+        } else {
+            e->ref_failed = 1;
+        }
+    }
+    if (e) {
+        r = e->ref;
+        *kept = r != NULL;
+    } else if (own && tune_ref_create(own, &r, err, sizeof err) == TUNE_OK) {
+        r->act = base->act;
+        r->T_true = base->T_true;
     }
     pthread_mutex_unlock(&c->lock);
-    plan_free(pp);
+    plan_free(own);
     return r;
 }
 
@@ -804,7 +884,7 @@ int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_
     char err[512];
     int guess = 1;
     if (p && plan_status(p) == PLAN_OPTIMAL) {
-        int pg = proto && tail_of ? proto_guess(p, base, tail_of, tail, margin, retries, D_r_scale) : 0;
+        int pg = proto && tail_of ? proto_guess(p, base, tail_of, tail, margin, retries, D_r_scale, gn) : 0;
         if (pg)
             guess = pg > 0;
         else if (tail_of)
@@ -857,6 +937,42 @@ double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn
  * really give), the trolley's by margin too (replan_margin: authority left
  * to the feedback; 1 for the periodic re-plan), warm from the last
  * re-plan. A failed re-plan keeps the reference flown so far. */
+/* the re-planned reference nr (kept: the reference's prototype, not the flight's to free) from
+ * now on: the errors re-expressed about it; planned with the disturbance b (m/s^2) and D_r
+ * times dscale */
+static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int kept, double rr, double vrr, double b,
+                           double dscale)
+{
+    if (!c->cur_kept)
+        tune_ref_free(c->cur);
+    c->cur = nr;
+    c->cur_kept = kept;
+    c->t0 = s->t;
+    c->b_plan = b;
+    /* the errors are now about the new reference */
+    double r1, v1;
+    tune_ref_eval(nr, 0.0, NULL, NULL, NULL, NULL, &r1, &v1, NULL, NULL);
+    c->eh = rr + c->eh - r1;
+    c->edh = vrr + c->edh - v1;
+    for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0; j++) {
+        c->dbank[j][0] += rr - r1;
+        c->dbank[j][1] += vrr - v1;
+    }
+    c->dscale = dscale;
+    c->Dr_plan = c->Dr0 * dscale;
+    c->nreplan++;
+}
+
+/* Re-plan the rest of the move from the sensed and observed state
+ * (tune_replan): the trolley and hoist from the encoders (the cable as
+ * measured), the swing and its rate from the observer, the observed
+ * steady force (wind) in the model, the acceleration limits scaled by the
+ * drives' estimated gains where these are below 1 (what the drives can
+ * really give), the trolley's by margin too (replan_margin: authority left
+ * to the feedback; 1 for the periodic re-plan), warm from the rest of the
+ * reference flown (the first re-plan of a flight from its reference's
+ * prototype: tune_replan's proto). A failed re-plan keeps the reference
+ * flown so far. */
 static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale)
 {
     const tune_ref *base = c->ref;
@@ -871,32 +987,36 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
     x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
     tune_ref *nr = NULL;
     plan *p = NULL;
-    /* warm from the rest of the reference flown; the first re-plan of a flight (from the
-     * reference it was given) from that reference's prototype (tune_replan's proto) */
     const tune_ref *rf = c->cur ? c->cur : c->ref;
     if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p) == 0) {
         c->iters_replan += plan_get_iterations(p);
         plan_free(p);
-        tune_ref_free(c->cur);
-        c->cur = nr;
-        c->t0 = s->t;
-        c->b_plan = c->bw;
-        /* the errors are now about the new reference */
-        double r1, v1;
-        tune_ref_eval(nr, 0.0, NULL, NULL, NULL, NULL, &r1, &v1, NULL, NULL);
-        c->eh = rr + c->eh - r1;
-        c->edh = vrr + c->edh - v1;
-        for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0; j++) {
-            c->dbank[j][0] += rr - r1;
-            c->dbank[j][1] += vrr - v1;
-        }
-        c->dscale = dscale;
-        c->Dr_plan = c->Dr0 * dscale;
-        c->nreplan++;
+        replan_install(c, s, nr, 0, rr, vrr, c->bw, dscale);
         return 0;
     }
     c->nreplan_fail++;
     return -1;
+}
+
+/* replan_damping_grid: the damping re-plan of the reference given from the measured state rounded
+ * to the grid about the reference's (its prototype, kept in it: tune_replan_proto), D_r times
+ * dscale and the limits times the gains rounded, the base's force; the rest of the errors
+ * carried over (re-expressed about the new reference) */
+static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, double dscale)
+{
+    const tune_ref *base = c->ref;
+    double dq = 1.0;
+    int kept = 0;
+    const double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    const double meas[6] = {s->x_T, s->v_T, s->l, s->v_l, rr + c->eh, vrr + c->edh};
+    tune_ref *nr = tune_replan_proto(base, base, s->t - c->t0, 1.0, base->spec.retries, dscale, gn,
+                                     c->o->replan_damping_grid, meas, &dq, &kept);
+    if (!nr) {
+        c->nreplan_fail++;
+        return -1;
+    }
+    replan_install(c, s, nr, kept, rr, vrr, base->spec.params.F_s[0] / base->spec.params.m_s, dq);
+    return 0;
 }
 
 static fz_result track_reset(void *self, const fz_task *task)
@@ -914,8 +1034,10 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->nsse = 0.0;
     c->k = c->k_sample = 0;
     c->jd = 0;
-    tune_ref_free(c->cur);
+    if (!c->cur_kept)
+        tune_ref_free(c->cur);
     c->cur = NULL;
+    c->cur_kept = 0;
     c->iters_replan = 0;
     c->t0 = c->b_plan = 0.0;
     c->next_replan = c->o->replan;
@@ -1026,7 +1148,9 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         if (t - c->t0 < rf->T - o->replan_stop) {
             double rr0, vrr0;
             tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
-            if (replan(c, s, rr0, vrr0, 1.0, c->damp_est) == 0) {
+            int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, c->damp_est)
+                                                      : replan(c, s, rr0, vrr0, 1.0, c->damp_est);
+            if (rc == 0) {
                 c->eh = c->dbank[c->damp_jb][0];
                 c->edh = c->dbank[c->damp_jb][1];
                 c->bh = c->bw = c->dbank[c->damp_jb][2];
@@ -1310,7 +1434,8 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T, NULL};
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
-    tune_ref_free(c.cur);
+    if (!c.cur_kept)
+        tune_ref_free(c.cur);
     return tune_of_flight(fr);
 }
 

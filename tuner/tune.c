@@ -242,6 +242,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_gap", o->fly.replan_gap, &o->fly.replan_gap) ||
         crane_case_get_double(c, "tune", "replan_wind", o->fly.replan_wind, &o->fly.replan_wind) ||
         crane_case_get_double(c, "tune", "replan_damping", o->fly.replan_damping, &o->fly.replan_damping) ||
+        crane_case_get_double(c, "tune", "replan_damping_grid", o->fly.replan_damping_grid,
+                              &o->fly.replan_damping_grid) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -315,6 +317,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_wind >= 0.0 && o->fly.replan_wind <= 10.0))
         return crane_case_fail(c, "tune", "replan_wind", "must be 0 (never) or in (0, 10] m/s^2, got %g",
                                o->fly.replan_wind), TUNE_ERR_INPUT;
+    if (!(o->fly.replan_damping_grid >= 0.0 && o->fly.replan_damping_grid <= 10.0))
+        return crane_case_fail(c, "tune", "replan_damping_grid", "must be 0 (the measured state) or in (0, 10] m, got %g",
+                               o->fly.replan_damping_grid), TUNE_ERR_INPUT;
     if (!(o->fly.replan_damping >= 0.0 && o->fly.replan_damping <= 10.0))
         return crane_case_fail(c, "tune", "replan_damping", "must be 0 (never) or in (0, 10] (a fraction of D_r), got %g",
                                o->fly.replan_damping), TUNE_ERR_INPUT;

@@ -144,6 +144,15 @@ typedef struct tune_fly_opts {
                               differs from the D_r the reference was planned with by more than this
                               fraction (0: never, the default; plan_3d.ini 0.1); at least
                               replan_gap apart, none within replan_stop of the end */
+    double replan_damping_grid; /* 2D: > 0: the first damping re-plan of a flight (from the reference
+                              given) starts not from the measured state but from the reference's own
+                              state at that time plus the measured deviations rounded to this grid (m
+                              and m/s for x_T, l, r_x and their rates; the rest of them carried over to
+                              the feedback), without the observed force, D_r times the estimate and the
+                              limits times the drives' gains below 1 rounded to 1% (track.c
+                              tune_replan_proto): a function of the reference, the time and the rounded
+                              values alone, kept in the reference, so that the tuner's evaluations
+                              re-plan a training flight once; 0 (default): from the measured state */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 

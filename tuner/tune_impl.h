@@ -73,17 +73,28 @@ int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_
  * was given): the warm start is not the rest of tail_of's controls but the prototype, the
  * re-plan of the same rest from tail_of's own state at tail (the reference's x_T, l, r_x and
  * rates; the other coordinates base's start), without a force, at base's true limits (the
- * trolley's times margin), D_r times D_r_scale rounded to TUNE_PROTO_DSCALE (relative), itself
+ * trolley's times margin) times the gains gn below 1 and D_r times D_r_scale, these rounded to
+ * TUNE_PROTO_DSCALE (relative, a step of the logarithm), itself
  * warm from the rest of tail_of's controls: a solved plan of the same layout, so its
  * multipliers start the interior point too (plan_set_guess; a flight's state is within
  * millimetres of its reference's when the damping is found: 3-4 iterations instead of 13-40).
  * The prototype is a function of (tail_of, tail, margin, the rounded scale) alone, kept in
  * tail_of (at most TUNE_PROTO_MAX, thread safe: the tuner's flights of one reference share
- * it), so a flight re-plans the same bits whether it was kept or solved again: the tuner's
- * evaluations on one reference re-plan at the same time with the same rounded estimate and
- * solve it once. A prototype that failed is kept as failed (the tail's warm start then). */
-#define TUNE_PROTO_MAX 16
+ * it; when they are all taken, solved and not kept), so a flight re-plans the same bits whether
+ * it was kept or solved again: the tuner's evaluations on one reference re-plan at the same
+ * time with the same rounded estimate and solve it once. A prototype that failed is kept as
+ * failed (the tail's warm start then). */
+#define TUNE_PROTO_MAX 64
 #define TUNE_PROTO_DSCALE 0.01
+/* replan_damping_grid's re-plan: the prototype of tail_of at tail from its state plus the
+ * measured one's deviation from it (meas: x_T, x_T', l, l', r_x, r_x') rounded to grid (m, m/s;
+ * 0: none, the reference's state), at the limits times the gains gn below 1, D_r times
+ * D_r_scale (both rounded as above), and its reference: kept in tail_of with the prototype
+ * (*kept 1: not the caller's to free; 0: all TUNE_PROTO_MAX taken, the caller's), NULL when the
+ * prototype failed; *dq the rounded D_r scale it was planned with. */
+tune_ref *tune_replan_proto(const tune_ref *base, const tune_ref *tail_of, double tail, double margin, int retries,
+                            double D_r_scale, const double gn[CRANE_NU], double grid, const double meas[6],
+                            double *dq, int *kept);
 /* replan_damping's bank of swing observers (track.c, track3d.c): TUNE_NDAMP candidates, D_r
  * times tune_damp_scale(j) = 2^((j - 8) / 4), 0.25 .. 4, their squared innovations forgotten
  * over TUNE_DAMP_MEMORY s. tune_damp_settle: the estimate (a D_r scale; 0: none) from the
