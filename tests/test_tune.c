@@ -612,7 +612,8 @@ static int t_loop(const char *case_path, const char *fll)
  * prototype (proto) land within 1e-4 relative of the cold re-plan's T (every one verified, the
  * planner's re-flight), the prototype's in fewer Ipopt iterations than the cold one, and a
  * second re-plan from the kept prototype is the same bits as the first (the prototype is a
- * function of the reference, the time and the rounded scale alone). */
+ * function of the reference, the time and the rounded scale alone); replan_damping_grid's
+ * re-plan from the rounded state (tune_replan_proto) against a cold one from that state. */
 static int t_replan_warm(const char *case_path)
 {
     tune_opts o;
@@ -659,6 +660,44 @@ static int t_replan_warm(const char *case_path)
         CHECK(it[2] < it[0], "D0 %g: the prototype's re-plan took %d iterations, the cold one %d", d0s[k], it[2], it[0]);
         it_cold += it[0];
         it_proto += it[2];
+        /* replan_damping_grid's re-plan (tune_replan_proto): the reference's state plus the
+         * deviations rounded to the grid (x_T 1 mm, r_x 2 mm at a 5 mm grid: 0), kept; its T
+         * within 1e-4 of a cold re-plan from the same state with the same rounded D_r; a second
+         * call the same kept reference; r_x 3 mm off (rounded up): the new reference starts 5 mm
+         * off the old one's swing */
+        const double grid = 0.005, meas[6] = {x0[CRANE_X_T], x0[CRANE_RATE(CRANE_X_T)], x0[CRANE_L],
+                                              x0[CRANE_RATE(CRANE_L)], x0[CRANE_R_X], x0[CRANE_RATE(CRANE_R_X)]};
+        double dq = 0.0, dq2 = 0.0, xr[CRANE_NX];
+        int kept = 0, kept2 = 0;
+        tune_ref *g1 = tune_replan_proto(ref, ref, tail, 1.0, ref->spec.retries, ds, gn, grid, meas, &dq, &kept);
+        tune_ref *g2 = tune_replan_proto(ref, ref, tail, 1.0, ref->spec.retries, ds, gn, grid, meas, &dq2, &kept2);
+        CHECK(g1 && kept && g2 == g1 && kept2 && dq2 == dq && fabs(dq / ds - 1.0) <= 0.005,
+              "D0 %g: the grid re-plan %p (kept %d) and again %p (kept %d), D_r scale %g", d0s[k], (void *)g1, kept,
+              (void *)g2, kept2, dq);
+        memcpy(xr, ref->spec.x0, sizeof xr);
+        tune_ref_eval(ref, tail, &xr[CRANE_X_T], &xr[CRANE_RATE(CRANE_X_T)], &xr[CRANE_L], &xr[CRANE_RATE(CRANE_L)],
+                      &xr[CRANE_R_X], &xr[CRANE_RATE(CRANE_R_X)], NULL, NULL);
+        tune_ref *nr = NULL;
+        plan *p = NULL;
+        const double F0[2] = {0.0, 0.0};
+        int rc = tune_replan(ref, xr, F0, gn, 1.0, ref->spec.retries, NULL, NULL, 0.0, 0, dq, &nr, &p);
+        CHECK(rc == 0, "D0 %g: the cold re-plan from the reference's state failed", d0s[k]);
+        if (g1 && rc == 0)
+            CHECK(fabs(tune_ref_T(g1) / plan_get_T(p) - 1.0) <= 1e-4, "D0 %g: the grid re-plan's T %.9g, cold %.9g",
+                  d0s[k], tune_ref_T(g1), plan_get_T(p));
+        plan_free(p);
+        tune_ref_free(nr);
+        double m3[6], r0, r1;
+        memcpy(m3, meas, sizeof m3);
+        m3[4] = xr[CRANE_R_X] + 3e-3;
+        tune_ref *g3 = tune_replan_proto(ref, ref, tail, 1.0, ref->spec.retries, ds, gn, grid, m3, &dq, &kept);
+        CHECK(g3 && kept && g3 != g1, "D0 %g: the grid re-plan 3 mm off", d0s[k]);
+        if (g3) {
+            tune_ref_eval(g3, 0.0, NULL, NULL, NULL, NULL, &r1, NULL, NULL, NULL);
+            tune_ref_eval(ref, tail, NULL, NULL, NULL, NULL, &r0, NULL, NULL, NULL);
+            CHECK(fabs(r1 - r0 - grid) <= 1e-9, "D0 %g: the grid re-plan 3 mm off starts %.3g mm off", d0s[k],
+                  1e3 * (r1 - r0));
+        }
         tune_ref_free(ref);
     }
     printf("iterations: cold %ld, from the prototype %ld\n", it_cold, it_proto);
