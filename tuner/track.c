@@ -1368,10 +1368,14 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     return FZ_OK;
 }
 
+/* the planned spreader: the reference flown (re-planned: the latest, from its start; as the 3D
+ * controller's), so that a flight's tracking deviation is from what it flies, not from a plan
+ * it has left (before, a re-planned flight's deviation grew by the re-plan's difference: 302-1094
+ * mm on the damping plants, and rtg tune's dev term was that); without a re-plan the same */
 static void track_reference(void *self, double t, double *x_s, double *z_s)
 {
     track_ctl *c = self;
-    tune_ref_eval(c->ref, t, NULL, NULL, NULL, NULL, NULL, NULL, x_s, z_s);
+    tune_ref_eval(c->cur ? c->cur : c->ref, t - c->t0, NULL, NULL, NULL, NULL, NULL, NULL, x_s, z_s);
 }
 
 tune_result tune_of_flight(fz_result fr)
