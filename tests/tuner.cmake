@@ -10,6 +10,10 @@ if(TARGET rtg_tuner)
            COMMAND test_tune validate ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
   # a short tuning: repeatable with a seed, reload reproduces the report
   add_test(NAME tune_seed_reload COMMAND test_tune seed ${PROJECT_SOURCE_DIR}/cases/tune_fast.ini ${_tune_dir})
+  # the same with the 2D damping re-plan in the loop (kept prototypes shared by the threads)
+  file(MAKE_DIRECTORY ${_tune_dir}/replan)
+  add_test(NAME tune_seed_replan
+           COMMAND test_tune seed ${CMAKE_CURRENT_SOURCE_DIR}/data/tune_fast_replan.ini ${_tune_dir}/replan)
   # rtg tune / rtg fuzzy front end, resume, SIGINT
   add_test(NAME tune_cli
            COMMAND test_tune cli $<TARGET_FILE:rtg> ${PROJECT_SOURCE_DIR}/cases/tune_fast.ini ${_tune_dir})
