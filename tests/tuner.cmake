@@ -10,12 +10,18 @@ if(TARGET rtg_tuner)
            COMMAND test_tune validate ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
   # a short tuning: repeatable with a seed, reload reproduces the report
   add_test(NAME tune_seed_reload COMMAND test_tune seed ${PROJECT_SOURCE_DIR}/cases/tune_fast.ini ${_tune_dir})
+  # the same with the 2D damping re-plan in the loop (kept prototypes shared by the threads)
+  file(MAKE_DIRECTORY ${_tune_dir}/replan)
+  add_test(NAME tune_seed_replan
+           COMMAND test_tune seed ${CMAKE_CURRENT_SOURCE_DIR}/data/tune_fast_replan.ini ${_tune_dir}/replan)
   # rtg tune / rtg fuzzy front end, resume, SIGINT
   add_test(NAME tune_cli
            COMMAND test_tune cli $<TARGET_FILE:rtg> ${PROJECT_SOURCE_DIR}/cases/tune_fast.ini ${_tune_dir})
   # the loop's touch-down law and camera delay (issue 16)
   add_test(NAME tune_loop
            COMMAND test_tune loop ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
+  # the 2D re-plan's warm starts (the rest of the reference, its prototype) against the cold re-plan
+  add_test(NAME tune_replan_warm COMMAND test_tune replan_warm ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   set_tests_properties(tune_validation tune_seed_reload tune_cli PROPERTIES TIMEOUT 240)
 endif()
 # benchmark, not a test (issue 13): bash tests/bench_sim.sh (runs build/tests/bench_sim and a batch)

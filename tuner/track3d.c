@@ -439,7 +439,7 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         if (dscale == c->dscale && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
             gq[q] = fmin(gq[q], 1.0) * bs->limits.acc[q] / base->act.acc[q];
     }
-    if (tune_replan(base, x0, F, gq, 1.0, 0, NULL, ref, tr, dscale, &nr, &p)) {
+    if (tune_replan(base, x0, F, gq, 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
         c->nreplan_fail++;
         return -1;
     }
