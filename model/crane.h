@@ -319,6 +319,13 @@ crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, co
                                  const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
                                  const crane_sens_req *sens, double *S);
 
+/* The states alone of crane_rk4_propagate with sensitivities (the same
+ * samples into xs, bit for bit: each stage's f from the functions that
+ * sweep calls), for the points where a caller needs no derivatives (the
+ * planner's line-search trial points, issue 13). Returns as it. */
+crane_result crane_rk4_states(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
+                              const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs);
+
 /* The adjoint of crane_rk4_propagate's map (model/rk4sens.c): the gradient
  * of L = sum_j w_j . x_j over its samples x_j (the same steps and samples,
  * into xs), where wfn gives w_j (16 entries, zeroed before the call; only

@@ -46,9 +46,11 @@ static void stage_sens(int na, const int *A, int ns, const int *ucol, const doub
     }
 }
 
-crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
-                                 const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
-                                 const crane_sens_req *sens, double *S)
+/* the propagation; like_sens: no sensitivities, but every stage's f from
+ * the functions the sensitivity sweep calls (crane_rk4_states) */
+static crane_result rk4_run(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
+                            const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
+                            const crane_sens_req *sens, double *S, int like_sens)
 {
     if (na < 1 || na > MAXA || !(tau > 0.0) || nsteps < 1)
         return CRANE_ERR_INPUT;
@@ -129,6 +131,12 @@ crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, co
                 for (int a = 0; a < na; a++)
                     for (int j = 0; j < ns; j++)
                         dK[a][j] += wgt[s] * dk[a][j];
+            } else if (like_sens) {
+                int jr = in_plane ? crane_rhs_jac_plane(p, y, u, k[s], NULL, NULL) : -1;
+                if (jr < 0)
+                    jr = crane_rhs_jac(p, y, u, k[s], J, Ju);
+                if (jr)
+                    return CRANE_ERR_SOLVER;
             } else if (crane_rhs(p, y, u, k[s])) {
                 return CRANE_ERR_SOLVER;
             }
@@ -153,6 +161,19 @@ crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, co
         }
     }
     return CRANE_OK;
+}
+
+crane_result crane_rk4_propagate(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
+                                 const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs,
+                                 const crane_sens_req *sens, double *S)
+{
+    return rk4_run(p, na, A, x0, u, tau, nsteps, nsamp, xs, sens, S, 0);
+}
+
+crane_result crane_rk4_states(const crane_params *p, int na, const int *A, const double x0[CRANE_NX],
+                              const double u[CRANE_NU], double tau, int nsteps, int nsamp, double *xs)
+{
+    return rk4_run(p, na, A, x0, u, tau, nsteps, nsamp, xs, NULL, NULL, 1);
 }
 
 /* Adjoint (reverse) of crane_rk4_propagate's map for a weighted sum of its

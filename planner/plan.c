@@ -140,7 +140,7 @@ struct plan {
     double *rsc;            /* [ncon] SI units per unit of the row's (scaled) value */
     /* evaluation cache (one point) */
     double *zc, *gc, *jc;
-    int cvalid, cok;
+    int cvalid, jvalid, cok; /* the cache at zc: the rows' values, and their Jacobian (jvalid) */
     double *seg_x, *seg_S;  /* per segment samples and sensitivities */
     int seg_xstride, seg_Sstride;
     /* the Lagrangian's Hessian (stack_hessian = exact: use_hessian) */
@@ -485,7 +485,7 @@ static void put(walker *w, int col, double v)
             w->p->irow[w->e] = w->row;
             w->p->jcol[w->e] = col;
         }
-    } else {
+    } else if (w->mode == 1) {
         w->jv[w->e] = v;
     }
     w->e++;
@@ -605,7 +605,7 @@ static void walk(walker *w)
     plan *p = w->p;
     const int N = p->N, na = p->na, nu = p->nu, ns_full = na + nu + 1;
     const double sT = p->sT;
-    const int vals = w->mode == 1;
+    const int vals = w->mode >= 1, jac = w->mode == 1; /* mode 2: the rows' values only */
     double T = vals ? zval(w, 0) : 0.0, tau = T / N;
     w->row = 0;
     w->e = 0;
@@ -613,19 +613,19 @@ static void walk(walker *w)
         const int ns = k == 0 ? nu + 1 : ns_full;
         const int cx0 = 0, cuu = k == 0 ? 0 : na, ctau = cuu + nu;
         const double *xs = vals ? p->seg_x + (size_t)k * p->seg_xstride : NULL;
-        const double *S = vals ? p->seg_S + (size_t)k * p->seg_Sstride : NULL;
+        const double *S = jac ? p->seg_S + (size_t)k * p->seg_Sstride : NULL;
         const double *xe = vals ? xs + (size_t)(p->nsamp - 1) * CRANE_NX : NULL;
-        const double *Se = vals ? S + (size_t)(p->nsamp - 1) * CRANE_NX * ns : NULL;
+        const double *Se = jac ? S + (size_t)(p->nsamp - 1) * CRANE_NX * ns : NULL;
         /* defects */
         for (int a = 0; a < na; a++) {
             int i = p->A[a];
             double sa = SCL(is_(p, k + 1, a));
-            put(w, 0, vals ? Se[ctau * CRANE_NX + i] * sT / N / sa : 0);
+            put(w, 0, jac ? Se[ctau * CRANE_NX + i] * sT / N / sa : 0);
             for (int c = 0; c < nu; c++)
-                put(w, iu(p, k, c), vals ? Se[(cuu + c) * CRANE_NX + i] * SCL(iu(p, k, c)) / sa : 0);
+                put(w, iu(p, k, c), jac ? Se[(cuu + c) * CRANE_NX + i] * SCL(iu(p, k, c)) / sa : 0);
             if (k >= 1)
                 for (int b = 0; b < na; b++)
-                    put(w, is_(p, k, b), vals ? Se[(cx0 + b) * CRANE_NX + i] * SCL(is_(p, k, b)) / sa : 0);
+                    put(w, is_(p, k, b), jac ? Se[(cx0 + b) * CRANE_NX + i] * SCL(is_(p, k, b)) / sa : 0);
             put(w, is_(p, k + 1, a), -1.0);
             row_is(w, ROW_DEFECT, k, i, sa);
             row_end(w, vals ? (xe[i] - node(w, k + 1, a)) / sa : 0, 0.0, 0.0);
@@ -681,7 +681,7 @@ static void walk(walker *w)
         if (p->nst > 0) {
             for (int j = 1; j <= p->nsamp; j++) {
                 const double *xj = vals ? xs + (size_t)(j - 1) * CRANE_NX : NULL;
-                const double *Sj = vals ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
+                const double *Sj = jac ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
                 double ps[3] = {0, 0, 0}, vs[3] = {0, 0, 0}, dps[3 * CRANE_NX], dvs[3 * CRANE_NX];
                 if (vals) {
                     crane_spreader(&p->s.params, xj, ps, vs, NULL);
@@ -693,12 +693,12 @@ static void walk(walker *w)
                     const plan_stack *sk = &p->st[st];
                     double gx[CRANE_NX], dlt;
                     double gv = stack_row(p, sk, vals, ps, vs, vals ? dps : NULL, vals ? dvs : NULL, kap, dts, gx, &dlt);
-                    put(w, 0, vals ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
+                    put(w, 0, jac ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
-                        put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
+                        put(w, iu(p, k, c), jac ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
                     if (k >= 1)
                         for (int b = 0; b < na; b++)
-                            put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
+                            put(w, is_(p, k, b), jac ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
                     row_end(w, gv, 0.0, INF_BOUND);
                 }
@@ -928,9 +928,12 @@ static void seg_input(const plan *p, const double *z, int k, double u[CRANE_NU])
 }
 
 /* integrate all segments with sensitivities, the rows into g and the
- * Jacobian's values into jv; no lock held */
+ * Jacobian's values into jv; no lock held. jv NULL: the rows' values
+ * only (rk4: the states without sensitivities, crane_rk4_states, the same
+ * bits; seg_S is then not that point's) */
 static int compute_rows(plan *p, const double *z, double *g, double *jv)
 {
+    const int jac = jv != NULL || p->s.integrator != PLAN_INTEGRATOR_RK4;
     const int N = p->N, na = p->na, nu = p->nu;
     int xidx[CRANE_NX], uidx[CRANE_NU];
     for (int a = 0; a < na; a++)
@@ -945,7 +948,10 @@ static int compute_rows(plan *p, const double *z, double *g, double *jv)
         seg_input(p, z, k, u);
         crane_sens_req req = {k == 0 ? 0 : na, xidx, nu, uidx, 0, NULL, 1, 0, NULL, NULL};
         double *xs = p->seg_x + (size_t)k * p->seg_xstride, *S = p->seg_S + (size_t)k * p->seg_Sstride;
-        if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+        if (!jac) {
+            if (crane_rk4_states(&p->npar, na, p->A, x, u, tau, p->rk4_n, p->nsamp, xs) != CRANE_OK)
+                ok = 0;
+        } else if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
             if (crane_rk4_propagate(&p->npar, na, p->A, x, u, tau, p->rk4_n, p->nsamp, xs, &req, S) != CRANE_OK)
                 ok = 0;
         } else if (crane_sim_propagate(p->sim, x, u, NULL, tau, p->nsamp, xs, &req, S, INFINITY, NULL) != CRANE_OK) {
@@ -953,40 +959,48 @@ static int compute_rows(plan *p, const double *z, double *g, double *jv)
         }
     }
     if (ok) {
-        walker w = {p, 1, 0, 0, z, g, jv, 0, 0, 0, 1.0};
+        walker w = {p, jv ? 1 : 2, 0, 0, z, g, jv, 0, 0, 0, 1.0};
         walk(&w);
         for (int i = 0; i < p->ncon && ok; i++)
             if (!isfinite(g[i]))
                 ok = 0;
-        for (int i = 0; i < p->nnz && ok; i++)
+        for (int i = 0; jv && i < p->nnz && ok; i++)
             if (!isfinite(jv[i]))
                 ok = 0;
     }
     return ok;
 }
 
-/* compute_rows at z into the cache */
-static int compute(plan *p, const double *z)
+/* compute_rows at z into the cache; jac 0: the rows' values only */
+static int compute_at(plan *p, const double *z, int jac)
 {
     double t0 = rtg_now_s();
-    int ok = compute_rows(p, z, p->gc, p->jc);
+    int ok = compute_rows(p, z, p->gc, jac ? p->jc : NULL);
     memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
     p->cvalid = 1;
+    p->jvalid = jac;
     p->cok = ok;
     p->sim_s += rtg_now_s() - t0;
     return ok;
 }
+static int compute(plan *p, const double *z) { return compute_at(p, z, 1); }
 
-/* called from Ipopt (lock held): release the lock around the integration */
-static int ensure(plan *p, const double *z)
+/* called from Ipopt (lock held): release the lock around the integration.
+ * jac 0: the rows' values only. Ipopt asks the constraints at every
+ * line-search trial point and the Jacobian only at the accepted one; the
+ * stack moves' trial points were 8 for each accepted on y00622 of the
+ * 1000-move yard (945 evaluations, 120 Jacobians): their sensitivities
+ * are not computed (issue 13) */
+static int ensure_at(plan *p, const double *z, int jac)
 {
-    if (p->cvalid && !memcmp(z, p->zc, sizeof(double) * (size_t)p->n))
+    if (p->cvalid && (p->jvalid || !jac) && !memcmp(z, p->zc, sizeof(double) * (size_t)p->n))
         return p->cok;
     pthread_mutex_unlock(&ipopt_lock);
-    int ok = compute(p, z);
+    int ok = compute_at(p, z, jac);
     pthread_mutex_lock(&ipopt_lock);
     return ok;
 }
+static int ensure(plan *p, const double *z) { return ensure_at(p, z, 1); }
 
 /* the objective's weight of a squared control step (objective) */
 static double smooth_weight(const plan *p)
@@ -1326,7 +1340,7 @@ static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr
 {
     (void)n; (void)new_x;
     plan *p = ud;
-    if (!ensure(p, x))
+    if (!ensure_at(p, x, 0))
         return FALSE;
     memcpy(g, p->gc, sizeof(double) * (size_t)m);
     return TRUE;
@@ -2933,7 +2947,7 @@ static Bool p1_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
 {
     (void)n; (void)new_x;
     plan *p = ud;
-    if (!ensure(p, x))
+    if (!ensure_at(p, x, 0))
         return FALSE;
     double f = 0, sg;
     for (int r = 0; r < p->ncon; r++) {
