@@ -141,6 +141,7 @@ struct plan {
     /* evaluation cache (one point) */
     double *zc, *gc, *jc;
     int cvalid, jvalid, cok; /* the cache at zc: the rows' values, and their Jacobian (jvalid) */
+    int trial_full;         /* the next constraint evaluation is a line search's first trial: with the Jacobian */
     double *seg_x, *seg_S;  /* per segment samples and sensitivities */
     int seg_xstride, seg_Sstride;
     /* the Lagrangian's Hessian (stack_hessian = exact: use_hessian) */
@@ -543,7 +544,7 @@ static double dot16(const double *g, const double *S, int col)
 
 /* the clearance row of stack sk at one sample (walk): the spreader's
  * position ps and velocity vs there and, with vals, their Jacobians dps,
- * dvs over the full state; kap, dts as in walk. Returns the row's value;
+ * dvs over the full state (NULL: the value only); kap, dts as in walk. Returns the row's value;
  * gx gets its gradient over the sample's state (vals), *dlt the direct part
  * of its derivative per unit of tau (the relief's kap |v_x| dts) to be
  * subtracted. */
@@ -582,7 +583,7 @@ static double stack_row(const plan *p, const plan_stack *sk, int vals, const dou
         double va = sqrt(vs[0] * vs[0] + 1e-6);
         dl = kap * dts * va;
         if (d > dl) {
-            for (int i = 0; i < CRANE_NX; i++)
+            for (int i = 0; dvs && i < CRANE_NX; i++)
                 ddl[i] = kap * dts * vs[0] / va * dvs[i];
             dlT = kap * va / p->nsamp;
             d -= dl;
@@ -590,7 +591,7 @@ static double stack_row(const plan *p, const plan_stack *sk, int vals, const dou
             d = 0;
         }
     }
-    if (vals)
+    if (vals && dps)
         for (int i = 0; i < CRANE_NX; i++)
             gx[i] = dps[2 * CRANE_NX + i] +
                     2.0 * p->s.stack_edge * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
@@ -685,14 +686,15 @@ static void walk(walker *w)
                 double ps[3] = {0, 0, 0}, vs[3] = {0, 0, 0}, dps[3 * CRANE_NX], dvs[3 * CRANE_NX];
                 if (vals) {
                     crane_spreader(&p->s.params, xj, ps, vs, NULL);
-                    crane_spreader_jac(&p->s.params, xj, dps, dvs);
+                    if (jac)
+                        crane_spreader_jac(&p->s.params, xj, dps, dvs);
                 }
                 /* planar: the relief starts EDGE_STEPS sample steps beyond the edge */
                 const double kap = plan_is_3d(&p->s) ? 0.0 : EDGE_STEPS, dts = tau / p->nsamp;
                 for (int st = 0; st < p->nst; st++) {
                     const plan_stack *sk = &p->st[st];
                     double gx[CRANE_NX], dlt;
-                    double gv = stack_row(p, sk, vals, ps, vs, vals ? dps : NULL, vals ? dvs : NULL, kap, dts, gx, &dlt);
+                    double gv = stack_row(p, sk, vals, ps, vs, jac ? dps : NULL, jac ? dvs : NULL, kap, dts, gx, &dlt);
                     put(w, 0, jac ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
                         put(w, iu(p, k, c), jac ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
@@ -1340,7 +1342,12 @@ static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr
 {
     (void)n; (void)new_x;
     plan *p = ud;
-    if (!ensure_at(p, x, 0))
+    /* the first trial point of a line search is most often accepted:
+     * with its Jacobian; a backtracking or second-order-correction trial
+     * without (ensure_at) */
+    int jac = p->trial_full;
+    p->trial_full = 0;
+    if (!ensure_at(p, x, jac))
         return FALSE;
     memcpy(g, p->gc, sizeof(double) * (size_t)m);
     return TRUE;
@@ -1376,6 +1383,7 @@ static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number
     (void)alg_mod; (void)obj; (void)inf_pr; (void)inf_du; (void)mu; (void)d_norm; (void)reg;
     (void)alpha_du; (void)alpha_pr; (void)ls;
     ((plan *)ud)->iters = iter;
+    ((plan *)ud)->trial_full = 1;
     return TRUE;
 }
 
@@ -2490,6 +2498,7 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
         add_num(nlp, "mu_init", 1e-4);
     }
     SetIntermediateCallback(nlp, cb_iter);
+    p->trial_full = 1;
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;
     /* Ipopt's timing clock from the wall clock, not getrusage (a third of
@@ -3016,6 +3025,7 @@ static double phase1(plan *p)
     add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
     add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
     SetIntermediateCallback(nlp, cb_iter);
+    p->trial_full = 1;
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;
     p->iters = 0;
