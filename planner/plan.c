@@ -141,6 +141,7 @@ struct plan {
     /* evaluation cache (one point) */
     double *zc, *gc, *jc;
     int cvalid, jvalid, cok; /* the cache at zc: the rows' values, and their Jacobian (jvalid) */
+    long n_rows, n_jac;     /* row evaluations of the last solve, of them with the Jacobian */
     int trial_full;         /* the next constraint evaluation is a line search's first trial: with the Jacobian */
     double *seg_x, *seg_S;  /* per segment samples and sensitivities */
     int seg_xstride, seg_Sstride;
@@ -250,6 +251,11 @@ int plan_get_iterations(const plan *p) { return p->iters; }
 double plan_get_solve_seconds(const plan *p) { return p->solve_s; }
 double plan_get_sim_seconds(const plan *p) { return p->sim_s; }
 double plan_get_verify_seconds(const plan *p) { return p->verify_s; }
+void plan_get_evaluations(const plan *p, long *rows, long *jacobians)
+{
+    *rows = p->n_rows;
+    *jacobians = p->n_jac;
+}
 
 int plan_get_controls(const plan *p, double *tau, const double **acc)
 {
@@ -982,6 +988,8 @@ static int compute_at(plan *p, const double *z, int jac)
     p->cvalid = 1;
     p->jvalid = jac;
     p->cok = ok;
+    p->n_rows++;
+    p->n_jac += jac;
     p->sim_s += rtg_now_s() - t0;
     return ok;
 }
@@ -2796,6 +2804,7 @@ plan_result plan_solve(plan *p)
     p->err[0] = 0;
     reset_results(p);
     p->iters_total = 0;
+    p->n_rows = p->n_jac = 0;
     p->step_div = 1;
     p->margin_extra = 0.0;
     p->samp_mul = 1;

@@ -304,6 +304,10 @@ int plan_get_iterations(const plan *p);
 double plan_get_solve_seconds(const plan *p);  /* wall time of plan_solve */
 double plan_get_sim_seconds(const plan *p);    /* part of it spent integrating the model */
 double plan_get_verify_seconds(const plan *p); /* of that, the verification re-flight (CVODES, check_rtol) */
+/* evaluations of the NLP's rows over the last plan_solve (every attempt)
+ * into *rows, and of those the ones with the Jacobian (sensitivities) into
+ * *jacobians: a line search's rejected trial points need no Jacobian */
+void plan_get_evaluations(const plan *p, long *rows, long *jacobians);
 
 /* The plan's controls: nseg segments of duration *tau, accelerations
  * acc[k*CRANE_NU + i] of the motored coordinates (zero for the gantry). */

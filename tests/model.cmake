@@ -2,7 +2,7 @@
 add_executable(test_model ${CMAKE_CURRENT_LIST_DIR}/test_model.c ${CMAKE_CURRENT_LIST_DIR}/polar_eom_gen.c)
 target_include_directories(test_model PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(test_model PRIVATE rtg_model)
-foreach(t energy swing rotation polar jacobian sens converge planar adjoint)
+foreach(t energy swing rotation polar jacobian sens converge planar adjoint states)
   add_test(NAME model_${t} COMMAND test_model ${t})
 endforeach()
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bad_inputs.sh $<TARGET_FILE:rtg> ${CMAKE_CURRENT_LIST_DIR}/data/bad)

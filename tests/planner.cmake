@@ -126,6 +126,12 @@ add_test(NAME plan_yard_stack_y00905 COMMAND test_plan stack ${YARD} sim.dt_out=
 add_test(NAME plan_yard_stack_y08345 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=17.1 move.d0=-14.25
          move.cable_start=6.15 move.cable_end=17.5
          "plan.stacks=4.48 6.92 2.59; 7.33 9.77 12.95; 10.18 12.62 5.18; 13.03 15.47 12.95")
+# a stack move of gen_yard.py 1000 (y00622) whose line searches backtrack:
+# the trial points' rows without the Jacobian (plan.c ensure_at; measured
+# 198 Jacobians of 1023 row evaluations, 119 iterations; guard + 5 %)
+add_test(NAME plan_yard_stack_trials_y00622 COMMAND test_plan trials ${YARD} 208 move.target=17.10 move.d0=-14.25
+         move.cable_start=4.90 move.cable_end=7.14
+         "plan.stacks=4.48 6.92 2.59; 7.33 9.77 10.36; 10.18 12.62 2.59; 13.03 15.47 5.18")
 # moves over stacks plan no longer than the method before (main at f14e994,
 # the known answers in the script) and no shorter than T_rigid
 add_test(NAME plan_yard_stack_T_not_worse COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_T.sh $<TARGET_FILE:rtg>

@@ -674,6 +674,71 @@ static void test_adjoint(void)
     CHECK(worst < 1e-12, "adjoint gradient off by %.3e", worst);
 }
 
+/* ---------------------------------------------------------------- states */
+/* crane_rk4_states (the planner's line-search trial points, issue 13)
+ * against crane_rk4_propagate with sensitivities: the same samples, bit for
+ * bit, in the plane (x_T, l, r_x and rates; crane_rhs_jac_plane) and off it
+ * (r_y, theta_s too, swinging across: crane_rhs_jac), every hoist model; and
+ * crane_rk4_propagate without sensitivities (crane_rhs) differs off the
+ * plane on some segment, so the comparison can see a wrong stage function */
+static void test_states(void)
+{
+    const crane_hoist hs[] = {CRANE_HOIST_NONE, CRANE_HOIST_QUADRATIC, CRANE_HOIST_EXACT};
+    const int A[10] = {CRANE_X_T, CRANE_L, CRANE_R_X, CRANE_R_Y, CRANE_THETA_S, CRANE_RATE(CRANE_X_T),
+                       CRANE_RATE(CRANE_L), CRANE_RATE(CRANE_R_X), CRANE_RATE(CRANE_R_Y), CRANE_RATE(CRANE_THETA_S)};
+    const int A6[6] = {CRANE_X_T, CRANE_L, CRANE_R_X, CRANE_RATE(CRANE_X_T), CRANE_RATE(CRANE_L), CRANE_RATE(CRANE_R_X)};
+    const int ui[2] = {CRANE_X_T, CRANE_L};
+    unsigned long long seed = 11;
+    int n_seg = 0, n_other = 0;
+    for (int h = 0; h < 3; h++)
+        for (int plane = 0; plane < 2; plane++)
+            for (int n = 0; n < 20; n++) {
+                crane_params p;
+                base_params(&p, hs[h], 1);
+                double r[14];
+                for (int i = 0; i < 14; i++) {
+                    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+                    r[i] = (double)(seed >> 11) / 9007199254740992.0;
+                }
+                double x0[CRANE_NX] = {0}, u[CRANE_NU] = {0};
+                x0[CRANE_X_V] = 3.0;
+                x0[CRANE_X_T] = 8.0 * r[0] - 4.0;
+                x0[CRANE_L] = 4.0 + 6.0 * r[1];
+                x0[CRANE_R_X] = 0.4 * r[2] - 0.2;
+                x0[CRANE_RATE(CRANE_X_T)] = 1.6 * r[3] - 0.8;
+                x0[CRANE_RATE(CRANE_L)] = 0.8 * r[4] - 0.4;
+                x0[CRANE_RATE(CRANE_R_X)] = 0.2 * r[5] - 0.1;
+                if (!plane) {
+                    x0[CRANE_R_Y] = 0.3 * r[11] - 0.15;
+                    x0[CRANE_RATE(CRANE_R_Y)] = 0.2 * r[12] - 0.1;
+                    x0[CRANE_THETA_S] = 0.02 * r[13] - 0.01;
+                }
+                u[CRANE_X_T] = 0.8 * r[6] - 0.4;
+                u[CRANE_L] = 0.2 * r[7] - 0.1;
+                double tau = 0.3 + r[8];
+                int nsteps = 4 + (int)(8 * r[9]), nsamp = 1 + (int)(4 * r[10]), na = plane ? 6 : 10;
+                const int *AA = plane ? A6 : A;
+                crane_sens_req req = {na, AA, 2, ui, 0, NULL, 1, 0, NULL, NULL};
+                double xs[8 * CRANE_NX], S[8 * CRANE_NX * 13], xv[8 * CRANE_NX], xr[8 * CRANE_NX];
+                CHECK(crane_rk4_propagate(&p, na, AA, x0, u, tau, nsteps, nsamp, xs, &req, S) == CRANE_OK, "propagate");
+                CHECK(crane_rk4_states(&p, na, AA, x0, u, tau, nsteps, nsamp, xv) == CRANE_OK, "states");
+                CHECK(crane_rk4_propagate(&p, na, AA, x0, u, tau, nsteps, nsamp, xr, NULL, NULL) == CRANE_OK, "plain");
+                int same = 1, other = 0;
+                for (int i = 0; i < nsamp * CRANE_NX; i++) {
+                    same &= memcmp(&xv[i], &xs[i], sizeof(double)) == 0;
+                    other |= memcmp(&xr[i], &xs[i], sizeof(double)) != 0;
+                }
+                CHECK(same, "crane_rk4_states differs from the sensitivity sweep's samples (hoist %d, %s, segment %d)", h,
+                      plane ? "planar" : "3D", n);
+                n_seg++;
+                n_other += other;
+            }
+    printf("crane_rk4_states vs crane_rk4_propagate with sensitivities, %d segments: the same bits; without "
+           "sensitivities (crane_rhs) %d differ\n",
+           n_seg, n_other);
+    CHECK(n_other > 0, "no segment tells crane_rhs's stages from the sensitivity sweep's: the check sees nothing");
+}
+
 int main(int argc, char **argv)
 {
     const char *name = argc > 1 ? argv[1] : "";
@@ -686,8 +751,9 @@ int main(int argc, char **argv)
     else if (!strcmp(name, "converge")) test_converge();
     else if (!strcmp(name, "planar")) test_planar();
     else if (!strcmp(name, "adjoint")) test_adjoint();
+    else if (!strcmp(name, "states")) test_states();
     else {
-        fprintf(stderr, "usage: test_model energy|swing|rotation|polar|jacobian|sens|converge|planar|adjoint\n");
+        fprintf(stderr, "usage: test_model energy|swing|rotation|polar|jacobian|sens|converge|planar|adjoint|states\n");
         return 2;
     }
     printf("%s: %s\n", name, failures ? "FAILED" : "passed");

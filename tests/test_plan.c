@@ -354,6 +354,35 @@ static int test_stack(const char *path, int nset, const char **sets)
     return failures ? 1 : 0;
 }
 
+/* a stack move whose line searches backtrack (issue 13): the rows are
+ * evaluated at every trial point, their Jacobian (the sensitivities, most
+ * of an evaluation's cost) only at the first trial of a line search and at
+ * the accepted points: optimal, verified clear of the stacks, and no more
+ * Jacobians than maxjac (measured + 5 %), under half the row evaluations */
+static int test_trials(const char *path, double maxjac, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    plan *p = solve(&s);
+    CHECK(p && plan_status(p) == PLAN_OPTIMAL, "plan not optimal: %s", p ? plan_error(p) : "no memory");
+    if (!p || plan_status(p) != PLAN_OPTIMAL) {
+        plan_free(p);
+        return 1;
+    }
+    long rows = 0, jac = 0;
+    plan_get_evaluations(p, &rows, &jac);
+    fprintf(stderr, "  T = %.6f s, %d iterations, %ld row evaluations, %ld with the Jacobian (guard %g), clearance %.4f m\n",
+            plan_get_T(p), plan_get_iterations(p), rows, jac, maxjac, plan_get_min_clearance(p));
+    CHECK(jac <= maxjac, "%ld Jacobian evaluations > %g", jac, maxjac);
+    CHECK(2 * jac < rows, "%ld Jacobian evaluations of %ld: the trial points are not evaluated without", jac, rows);
+    CHECK(jac > plan_get_iterations(p), "%ld Jacobians for %d iterations", jac, plan_get_iterations(p));
+    CHECK(plan_get_min_clearance(p) >= s.stack_margin - 1e-3, "clearance %.4f m on the re-flight",
+          plan_get_min_clearance(p));
+    plan_free(p);
+    return failures ? 1 : 0;
+}
+
 static int test_warm(const char *path, int nset, const char **sets)
 {
     plan_spec s;
@@ -972,7 +1001,7 @@ int main(int argc, char **argv)
     if (argc < 3) {
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
                         "       replan CASE D0 FILE [..] |\n"
-                        "       jacobian CASE [..] | hessian CASE [..] | stack CASE [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
+                        "       jacobian CASE [..] | hessian CASE [..] | stack CASE [..] | trials CASE MAXJAC [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
                         "       combined CASE [..] | cables CASE [..] | stacks CASE [..] | replan3d CASE [..]\n");
         return 2;
     }
@@ -981,7 +1010,7 @@ int main(int argc, char **argv)
     double d0 = 0;
     const char *file = NULL;
     if (!strcmp(mode, "move") || !strcmp(mode, "rigid") || !strcmp(mode, "answer") || !strcmp(mode, "sym") ||
-        !strcmp(mode, "replan")) {
+        !strcmp(mode, "replan") || !strcmp(mode, "trials")) {
         if (argc < 4)
             return 2;
         d0 = atof(argv[3]);
@@ -1009,6 +1038,8 @@ int main(int argc, char **argv)
         return test_hessian(path, nset, sets);
     if (!strcmp(mode, "stack"))
         return test_stack(path, nset, sets);
+    if (!strcmp(mode, "trials"))
+        return test_trials(path, d0, nset, sets);
     if (!strcmp(mode, "warm"))
         return test_warm(path, nset, sets);
     if (!strcmp(mode, "move3d"))
