@@ -80,6 +80,8 @@ static const command commands[] = {
      "0: Ipopt's own, the method before), stack_hessian (planar moves over stacks with the rk4\n"
      "integrator: sr1, the limited-memory SR1 update (default); exact, the Lagrangian's Hessian by\n"
      "differences of each segment's adjoint gradient: fewer iterations, other local optima),\n"
+     "stack_aggregate (planar moves over stacks, 1/m: 0, a clearance row per sample (default); rho > 0,\n"
+     "one row per segment and stack, the samples' smooth minimum, conservative by <= log(samples)/rho),\n"
      "spreader_half_width,\n"
      "container_height, container_width,\n"
      "container_length (a laden move: the container's underside and footprint clear the stacks,\n"

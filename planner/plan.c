@@ -607,6 +607,70 @@ static double stack_row(const plan *p, const plan_stack *sk, int vals, const dou
 }
 
 #define SCL(j) (p->sc ? p->sc[j] : 1.0)
+/* [plan] stack_aggregate = rho > 0 (planar moves over stacks): one row per
+ * segment and stack instead of one per sample, the samples' rows g_j
+ * aggregated by the Kreisselmeier-Steinhauser function
+ *     G = g_min - log(sum_j exp(-rho (g_j - g_min))) / rho <= min_j g_j
+ * (conservative by at most log(samples) / rho), its gradient the
+ * exp-weighted mean of the samples' (issue 13: fewer rows in Ipopt's KKT
+ * system, the same samples checked) */
+static int stack_agg(const plan *p) { return p->s.stack_aggregate > 0 && !plan_is_3d(&p->s); }
+
+#define AGG_MAXS 100        /* samples (50) x samp_mul (2) */
+#define AGG_MAXC (1 + CRANE_NU + CRANE_NX)
+static void stack_rows_agg(walker *w, int k, const double *xs, const double *S, int ns, int cx0, int cuu, int ctau,
+                           double tau)
+{
+    plan *p = w->p;
+    const int N = p->N, na = p->na, nu = p->nu, vals = w->mode >= 1, jac = w->mode == 1, m = p->nsamp;
+    const double rho = p->s.stack_aggregate, kap = EDGE_STEPS, dts = tau / m;
+    static _Thread_local double ps[AGG_MAXS][3], vs[AGG_MAXS][3], dps[AGG_MAXS][3 * CRANE_NX], dvs[AGG_MAXS][3 * CRANE_NX];
+    if (vals)
+        for (int j = 0; j < m; j++) {
+            const double *xj = xs + (size_t)j * CRANE_NX;
+            crane_spreader(&p->s.params, xj, ps[j], vs[j], NULL);
+            if (jac)
+                crane_spreader_jac(&p->s.params, xj, dps[j], dvs[j]);
+        }
+    for (int st = 0; st < p->nst; st++) {
+        const plan_stack *sk = &p->st[st];
+        double gv[AGG_MAXS], col[AGG_MAXC] = {0}, gmin = INFINITY;
+        for (int j = 0; j < m && vals; j++) {
+            double gx[CRANE_NX], dlt;
+            gv[j] = stack_row(p, sk, 1, ps[j], vs[j], jac ? dps[j] : NULL, jac ? dvs[j] : NULL, kap, dts, gx, &dlt);
+            if (gv[j] < gmin)
+                gmin = gv[j];
+        }
+        double W = 0, G = 0;
+        for (int j = 0; j < m && vals; j++)
+            W += exp(-rho * (gv[j] - gmin));
+        if (vals)
+            G = gmin - log(W) / rho;
+        for (int j = 0; j < m && jac; j++) {
+            double wj = exp(-rho * (gv[j] - gmin)) / W;
+            if (wj < 1e-300)
+                continue;
+            double gx[CRANE_NX], dlt;
+            stack_row(p, sk, 1, ps[j], vs[j], dps[j], dvs[j], kap, dts, gx, &dlt);
+            const double *Sj = S + (size_t)j * CRANE_NX * ns;
+            col[0] += wj * (dot16(gx, Sj, ctau) - dlt) * p->sT / N;
+            for (int c = 0; c < nu; c++)
+                col[1 + c] += wj * dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c));
+            if (k >= 1)
+                for (int b = 0; b < na; b++)
+                    col[1 + nu + b] += wj * dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b));
+        }
+        put(w, 0, col[0]);
+        for (int c = 0; c < nu; c++)
+            put(w, iu(p, k, c), col[1 + c]);
+        if (k >= 1)
+            for (int b = 0; b < na; b++)
+                put(w, is_(p, k, b), col[1 + nu + b]);
+        row_is(w, ROW_STACK, k, st, 1.0);
+        row_end(w, G, 0.0, INF_BOUND);
+    }
+}
+
 static void walk(walker *w)
 {
     plan *p = w->p;
@@ -685,7 +749,9 @@ static void walk(walker *w)
             }
         }
         /* stack clearance at the integrator's samples */
-        if (p->nst > 0) {
+        if (p->nst > 0 && stack_agg(p)) {
+            stack_rows_agg(w, k, xs, S, ns, cx0, cuu, ctau, tau);
+        } else if (p->nst > 0) {
             for (int j = 1; j <= p->nsamp; j++) {
                 const double *xj = vals ? xs + (size_t)(j - 1) * CRANE_NX : NULL;
                 const double *Sj = jac ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
@@ -1076,7 +1142,7 @@ static double objective(const plan *p, const double *z, double *grad)
 
 static int use_hessian(const plan *p)
 {
-    return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) &&
+    return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) && !stack_agg(p) &&
            p->s.integrator == PLAN_INTEGRATOR_RK4;
 }
 

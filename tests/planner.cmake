@@ -141,6 +141,9 @@ add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
+# [plan] stack_aggregate: the clearance rows' smooth minimum over a segment's samples
+add_test(NAME plan_jacobian_stack_aggregate COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
+         plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2 plan.stack_aggregate=1000)
 # the Hessian of [plan] stack_hessian = exact (planar moves over stacks)
 add_test(NAME plan_hessian_stack_jerk COMMAND test_plan hessian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
