@@ -624,7 +624,8 @@ static void stack_rows_agg(walker *w, int k, const double *xs, const double *S, 
     plan *p = w->p;
     const int N = p->N, na = p->na, nu = p->nu, vals = w->mode >= 1, jac = w->mode == 1, m = p->nsamp;
     const double rho = p->s.stack_aggregate, kap = EDGE_STEPS, dts = tau / m;
-    static _Thread_local double ps[AGG_MAXS][3], vs[AGG_MAXS][3], dps[AGG_MAXS][3 * CRANE_NX], dvs[AGG_MAXS][3 * CRANE_NX];
+    static _Thread_local double ps[AGG_MAXS][3], vs[AGG_MAXS][3];
+    static _Thread_local double dps[AGG_MAXS][3 * CRANE_NX], dvs[AGG_MAXS][3 * CRANE_NX];
     if (vals)
         for (int j = 0; j < m; j++) {
             const double *xj = xs + (size_t)j * CRANE_NX;

@@ -686,7 +686,8 @@ static void test_states(void)
     const crane_hoist hs[] = {CRANE_HOIST_NONE, CRANE_HOIST_QUADRATIC, CRANE_HOIST_EXACT};
     const int A[10] = {CRANE_X_T, CRANE_L, CRANE_R_X, CRANE_R_Y, CRANE_THETA_S, CRANE_RATE(CRANE_X_T),
                        CRANE_RATE(CRANE_L), CRANE_RATE(CRANE_R_X), CRANE_RATE(CRANE_R_Y), CRANE_RATE(CRANE_THETA_S)};
-    const int A6[6] = {CRANE_X_T, CRANE_L, CRANE_R_X, CRANE_RATE(CRANE_X_T), CRANE_RATE(CRANE_L), CRANE_RATE(CRANE_R_X)};
+    const int A6[6] = {CRANE_X_T,           CRANE_L,           CRANE_R_X,
+                       CRANE_RATE(CRANE_X_T), CRANE_RATE(CRANE_L), CRANE_RATE(CRANE_R_X)};
     const int ui[2] = {CRANE_X_T, CRANE_L};
     unsigned long long seed = 11;
     int n_seg = 0, n_other = 0;
@@ -728,8 +729,8 @@ static void test_states(void)
                     same &= memcmp(&xv[i], &xs[i], sizeof(double)) == 0;
                     other |= memcmp(&xr[i], &xs[i], sizeof(double)) != 0;
                 }
-                CHECK(same, "crane_rk4_states differs from the sensitivity sweep's samples (hoist %d, %s, segment %d)", h,
-                      plane ? "planar" : "3D", n);
+                CHECK(same, "crane_rk4_states differs from the sensitivity sweep's samples (hoist %d, %s, segment %d)",
+                      h, plane ? "planar" : "3D", n);
                 n_seg++;
                 n_other += other;
             }

@@ -372,7 +372,8 @@ static int test_trials(const char *path, double maxjac, int nset, const char **s
     }
     long rows = 0, jac = 0;
     plan_get_evaluations(p, &rows, &jac);
-    fprintf(stderr, "  T = %.6f s, %d iterations, %ld row evaluations, %ld with the Jacobian (guard %g), clearance %.4f m\n",
+    fprintf(stderr,
+            "  T = %.6f s, %d iterations, %ld row evaluations, %ld with the Jacobian (guard %g), clearance %.4f m\n",
             plan_get_T(p), plan_get_iterations(p), rows, jac, maxjac, plan_get_min_clearance(p));
     CHECK(jac <= maxjac, "%ld Jacobian evaluations > %g", jac, maxjac);
     CHECK(2 * jac < rows, "%ld Jacobian evaluations of %ld: the trial points are not evaluated without", jac, rows);
@@ -1001,7 +1002,8 @@ int main(int argc, char **argv)
     if (argc < 3) {
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
                         "       replan CASE D0 FILE [..] |\n"
-                        "       jacobian CASE [..] | hessian CASE [..] | stack CASE [..] | trials CASE MAXJAC [..] | warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
+                        "       jacobian CASE [..] | hessian CASE [..] | stack CASE [..] | trials CASE MAXJAC [..] |\n"
+                        "       warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
                         "       combined CASE [..] | cables CASE [..] | stacks CASE [..] | replan3d CASE [..]\n");
         return 2;
     }
