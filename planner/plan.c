@@ -140,7 +140,9 @@ struct plan {
     double *rsc;            /* [ncon] SI units per unit of the row's (scaled) value */
     /* evaluation cache (one point) */
     double *zc, *gc, *jc;
-    int cvalid, cok;
+    int cvalid, jvalid, cok; /* the cache at zc: the rows' values, and their Jacobian (jvalid) */
+    long n_rows, n_jac;     /* row evaluations of the last solve, of them with the Jacobian */
+    int trial_full;         /* the next constraint evaluation is a line search's first trial: with the Jacobian */
     double *seg_x, *seg_S;  /* per segment samples and sensitivities */
     int seg_xstride, seg_Sstride;
     /* the Lagrangian's Hessian (stack_hessian = exact: use_hessian) */
@@ -249,6 +251,11 @@ int plan_get_iterations(const plan *p) { return p->iters; }
 double plan_get_solve_seconds(const plan *p) { return p->solve_s; }
 double plan_get_sim_seconds(const plan *p) { return p->sim_s; }
 double plan_get_verify_seconds(const plan *p) { return p->verify_s; }
+void plan_get_evaluations(const plan *p, long *rows, long *jacobians)
+{
+    *rows = p->n_rows;
+    *jacobians = p->n_jac;
+}
 
 int plan_get_controls(const plan *p, double *tau, const double **acc)
 {
@@ -485,7 +492,7 @@ static void put(walker *w, int col, double v)
             w->p->irow[w->e] = w->row;
             w->p->jcol[w->e] = col;
         }
-    } else {
+    } else if (w->mode == 1) {
         w->jv[w->e] = v;
     }
     w->e++;
@@ -543,7 +550,7 @@ static double dot16(const double *g, const double *S, int col)
 
 /* the clearance row of stack sk at one sample (walk): the spreader's
  * position ps and velocity vs there and, with vals, their Jacobians dps,
- * dvs over the full state; kap, dts as in walk. Returns the row's value;
+ * dvs over the full state (NULL: the value only); kap, dts as in walk. Returns the row's value;
  * gx gets its gradient over the sample's state (vals), *dlt the direct part
  * of its derivative per unit of tau (the relief's kap |v_x| dts) to be
  * subtracted. */
@@ -582,7 +589,7 @@ static double stack_row(const plan *p, const plan_stack *sk, int vals, const dou
         double va = sqrt(vs[0] * vs[0] + 1e-6);
         dl = kap * dts * va;
         if (d > dl) {
-            for (int i = 0; i < CRANE_NX; i++)
+            for (int i = 0; dvs && i < CRANE_NX; i++)
                 ddl[i] = kap * dts * vs[0] / va * dvs[i];
             dlT = kap * va / p->nsamp;
             d -= dl;
@@ -590,7 +597,7 @@ static double stack_row(const plan *p, const plan_stack *sk, int vals, const dou
             d = 0;
         }
     }
-    if (vals)
+    if (vals && dps)
         for (int i = 0; i < CRANE_NX; i++)
             gx[i] = dps[2 * CRANE_NX + i] +
                     2.0 * p->s.stack_edge * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
@@ -600,12 +607,77 @@ static double stack_row(const plan *p, const plan_stack *sk, int vals, const dou
 }
 
 #define SCL(j) (p->sc ? p->sc[j] : 1.0)
+/* [plan] stack_aggregate = rho > 0 (planar moves over stacks): one row per
+ * segment and stack instead of one per sample, the samples' rows g_j
+ * aggregated by the Kreisselmeier-Steinhauser function
+ *     G = g_min - log(sum_j exp(-rho (g_j - g_min))) / rho <= min_j g_j
+ * (conservative by at most log(samples) / rho), its gradient the
+ * exp-weighted mean of the samples' (issue 13: fewer rows in Ipopt's KKT
+ * system, the same samples checked) */
+static int stack_agg(const plan *p) { return p->s.stack_aggregate > 0 && !plan_is_3d(&p->s); }
+
+#define AGG_MAXS 100        /* samples (50) x samp_mul (2) */
+#define AGG_MAXC (1 + CRANE_NU + CRANE_NX)
+static void stack_rows_agg(walker *w, int k, const double *xs, const double *S, int ns, int cx0, int cuu, int ctau,
+                           double tau)
+{
+    plan *p = w->p;
+    const int N = p->N, na = p->na, nu = p->nu, vals = w->mode >= 1, jac = w->mode == 1, m = p->nsamp;
+    const double rho = p->s.stack_aggregate, kap = EDGE_STEPS, dts = tau / m;
+    static _Thread_local double ps[AGG_MAXS][3], vs[AGG_MAXS][3];
+    static _Thread_local double dps[AGG_MAXS][3 * CRANE_NX], dvs[AGG_MAXS][3 * CRANE_NX];
+    if (vals)
+        for (int j = 0; j < m; j++) {
+            const double *xj = xs + (size_t)j * CRANE_NX;
+            crane_spreader(&p->s.params, xj, ps[j], vs[j], NULL);
+            if (jac)
+                crane_spreader_jac(&p->s.params, xj, dps[j], dvs[j]);
+        }
+    for (int st = 0; st < p->nst; st++) {
+        const plan_stack *sk = &p->st[st];
+        double gv[AGG_MAXS], col[AGG_MAXC] = {0}, gmin = INFINITY;
+        for (int j = 0; j < m && vals; j++) {
+            double gx[CRANE_NX], dlt;
+            gv[j] = stack_row(p, sk, 1, ps[j], vs[j], jac ? dps[j] : NULL, jac ? dvs[j] : NULL, kap, dts, gx, &dlt);
+            if (gv[j] < gmin)
+                gmin = gv[j];
+        }
+        double W = 0, G = 0;
+        for (int j = 0; j < m && vals; j++)
+            W += exp(-rho * (gv[j] - gmin));
+        if (vals)
+            G = gmin - log(W) / rho;
+        for (int j = 0; j < m && jac; j++) {
+            double wj = exp(-rho * (gv[j] - gmin)) / W;
+            if (wj < 1e-300)
+                continue;
+            double gx[CRANE_NX], dlt;
+            stack_row(p, sk, 1, ps[j], vs[j], dps[j], dvs[j], kap, dts, gx, &dlt);
+            const double *Sj = S + (size_t)j * CRANE_NX * ns;
+            col[0] += wj * (dot16(gx, Sj, ctau) - dlt) * p->sT / N;
+            for (int c = 0; c < nu; c++)
+                col[1 + c] += wj * dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c));
+            if (k >= 1)
+                for (int b = 0; b < na; b++)
+                    col[1 + nu + b] += wj * dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b));
+        }
+        put(w, 0, col[0]);
+        for (int c = 0; c < nu; c++)
+            put(w, iu(p, k, c), col[1 + c]);
+        if (k >= 1)
+            for (int b = 0; b < na; b++)
+                put(w, is_(p, k, b), col[1 + nu + b]);
+        row_is(w, ROW_STACK, k, st, 1.0);
+        row_end(w, G, 0.0, INF_BOUND);
+    }
+}
+
 static void walk(walker *w)
 {
     plan *p = w->p;
     const int N = p->N, na = p->na, nu = p->nu, ns_full = na + nu + 1;
     const double sT = p->sT;
-    const int vals = w->mode == 1;
+    const int vals = w->mode >= 1, jac = w->mode == 1; /* mode 2: the rows' values only */
     double T = vals ? zval(w, 0) : 0.0, tau = T / N;
     w->row = 0;
     w->e = 0;
@@ -613,19 +685,19 @@ static void walk(walker *w)
         const int ns = k == 0 ? nu + 1 : ns_full;
         const int cx0 = 0, cuu = k == 0 ? 0 : na, ctau = cuu + nu;
         const double *xs = vals ? p->seg_x + (size_t)k * p->seg_xstride : NULL;
-        const double *S = vals ? p->seg_S + (size_t)k * p->seg_Sstride : NULL;
+        const double *S = jac ? p->seg_S + (size_t)k * p->seg_Sstride : NULL;
         const double *xe = vals ? xs + (size_t)(p->nsamp - 1) * CRANE_NX : NULL;
-        const double *Se = vals ? S + (size_t)(p->nsamp - 1) * CRANE_NX * ns : NULL;
+        const double *Se = jac ? S + (size_t)(p->nsamp - 1) * CRANE_NX * ns : NULL;
         /* defects */
         for (int a = 0; a < na; a++) {
             int i = p->A[a];
             double sa = SCL(is_(p, k + 1, a));
-            put(w, 0, vals ? Se[ctau * CRANE_NX + i] * sT / N / sa : 0);
+            put(w, 0, jac ? Se[ctau * CRANE_NX + i] * sT / N / sa : 0);
             for (int c = 0; c < nu; c++)
-                put(w, iu(p, k, c), vals ? Se[(cuu + c) * CRANE_NX + i] * SCL(iu(p, k, c)) / sa : 0);
+                put(w, iu(p, k, c), jac ? Se[(cuu + c) * CRANE_NX + i] * SCL(iu(p, k, c)) / sa : 0);
             if (k >= 1)
                 for (int b = 0; b < na; b++)
-                    put(w, is_(p, k, b), vals ? Se[(cx0 + b) * CRANE_NX + i] * SCL(is_(p, k, b)) / sa : 0);
+                    put(w, is_(p, k, b), jac ? Se[(cx0 + b) * CRANE_NX + i] * SCL(is_(p, k, b)) / sa : 0);
             put(w, is_(p, k + 1, a), -1.0);
             row_is(w, ROW_DEFECT, k, i, sa);
             row_end(w, vals ? (xe[i] - node(w, k + 1, a)) / sa : 0, 0.0, 0.0);
@@ -678,27 +750,30 @@ static void walk(walker *w)
             }
         }
         /* stack clearance at the integrator's samples */
-        if (p->nst > 0) {
+        if (p->nst > 0 && stack_agg(p)) {
+            stack_rows_agg(w, k, xs, S, ns, cx0, cuu, ctau, tau);
+        } else if (p->nst > 0) {
             for (int j = 1; j <= p->nsamp; j++) {
                 const double *xj = vals ? xs + (size_t)(j - 1) * CRANE_NX : NULL;
-                const double *Sj = vals ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
+                const double *Sj = jac ? S + (size_t)(j - 1) * CRANE_NX * ns : NULL;
                 double ps[3] = {0, 0, 0}, vs[3] = {0, 0, 0}, dps[3 * CRANE_NX], dvs[3 * CRANE_NX];
                 if (vals) {
                     crane_spreader(&p->s.params, xj, ps, vs, NULL);
-                    crane_spreader_jac(&p->s.params, xj, dps, dvs);
+                    if (jac)
+                        crane_spreader_jac(&p->s.params, xj, dps, dvs);
                 }
                 /* planar: the relief starts EDGE_STEPS sample steps beyond the edge */
                 const double kap = plan_is_3d(&p->s) ? 0.0 : EDGE_STEPS, dts = tau / p->nsamp;
                 for (int st = 0; st < p->nst; st++) {
                     const plan_stack *sk = &p->st[st];
                     double gx[CRANE_NX], dlt;
-                    double gv = stack_row(p, sk, vals, ps, vs, vals ? dps : NULL, vals ? dvs : NULL, kap, dts, gx, &dlt);
-                    put(w, 0, vals ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
+                    double gv = stack_row(p, sk, vals, ps, vs, jac ? dps : NULL, jac ? dvs : NULL, kap, dts, gx, &dlt);
+                    put(w, 0, jac ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
                     for (int c = 0; c < nu; c++)
-                        put(w, iu(p, k, c), vals ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
+                        put(w, iu(p, k, c), jac ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
                     if (k >= 1)
                         for (int b = 0; b < na; b++)
-                            put(w, is_(p, k, b), vals ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
+                            put(w, is_(p, k, b), jac ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
                     row_is(w, ROW_STACK, k, st, 1.0);
                     row_end(w, gv, 0.0, INF_BOUND);
                 }
@@ -928,9 +1003,12 @@ static void seg_input(const plan *p, const double *z, int k, double u[CRANE_NU])
 }
 
 /* integrate all segments with sensitivities, the rows into g and the
- * Jacobian's values into jv; no lock held */
+ * Jacobian's values into jv; no lock held. jv NULL: the rows' values
+ * only (rk4: the states without sensitivities, crane_rk4_states, the same
+ * bits; seg_S is then not that point's) */
 static int compute_rows(plan *p, const double *z, double *g, double *jv)
 {
+    const int jac = jv != NULL || p->s.integrator != PLAN_INTEGRATOR_RK4;
     const int N = p->N, na = p->na, nu = p->nu;
     int xidx[CRANE_NX], uidx[CRANE_NU];
     for (int a = 0; a < na; a++)
@@ -945,7 +1023,10 @@ static int compute_rows(plan *p, const double *z, double *g, double *jv)
         seg_input(p, z, k, u);
         crane_sens_req req = {k == 0 ? 0 : na, xidx, nu, uidx, 0, NULL, 1, 0, NULL, NULL};
         double *xs = p->seg_x + (size_t)k * p->seg_xstride, *S = p->seg_S + (size_t)k * p->seg_Sstride;
-        if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
+        if (!jac) {
+            if (crane_rk4_states(&p->npar, na, p->A, x, u, tau, p->rk4_n, p->nsamp, xs) != CRANE_OK)
+                ok = 0;
+        } else if (p->s.integrator == PLAN_INTEGRATOR_RK4) {
             if (crane_rk4_propagate(&p->npar, na, p->A, x, u, tau, p->rk4_n, p->nsamp, xs, &req, S) != CRANE_OK)
                 ok = 0;
         } else if (crane_sim_propagate(p->sim, x, u, NULL, tau, p->nsamp, xs, &req, S, INFINITY, NULL) != CRANE_OK) {
@@ -953,40 +1034,50 @@ static int compute_rows(plan *p, const double *z, double *g, double *jv)
         }
     }
     if (ok) {
-        walker w = {p, 1, 0, 0, z, g, jv, 0, 0, 0, 1.0};
+        walker w = {p, jv ? 1 : 2, 0, 0, z, g, jv, 0, 0, 0, 1.0};
         walk(&w);
         for (int i = 0; i < p->ncon && ok; i++)
             if (!isfinite(g[i]))
                 ok = 0;
-        for (int i = 0; i < p->nnz && ok; i++)
+        for (int i = 0; jv && i < p->nnz && ok; i++)
             if (!isfinite(jv[i]))
                 ok = 0;
     }
     return ok;
 }
 
-/* compute_rows at z into the cache */
-static int compute(plan *p, const double *z)
+/* compute_rows at z into the cache; jac 0: the rows' values only */
+static int compute_at(plan *p, const double *z, int jac)
 {
     double t0 = rtg_now_s();
-    int ok = compute_rows(p, z, p->gc, p->jc);
+    int ok = compute_rows(p, z, p->gc, jac ? p->jc : NULL);
     memcpy(p->zc, z, sizeof(double) * (size_t)p->n);
     p->cvalid = 1;
+    p->jvalid = jac;
     p->cok = ok;
+    p->n_rows++;
+    p->n_jac += jac;
     p->sim_s += rtg_now_s() - t0;
     return ok;
 }
+static int compute(plan *p, const double *z) { return compute_at(p, z, 1); }
 
-/* called from Ipopt (lock held): release the lock around the integration */
-static int ensure(plan *p, const double *z)
+/* called from Ipopt (lock held): release the lock around the integration.
+ * jac 0: the rows' values only. Ipopt asks the constraints at every
+ * line-search trial point and the Jacobian only at the accepted one; the
+ * stack moves' trial points were 8 for each accepted on y00622 of the
+ * 1000-move yard (945 evaluations, 120 Jacobians): their sensitivities
+ * are not computed (issue 13) */
+static int ensure_at(plan *p, const double *z, int jac)
 {
-    if (p->cvalid && !memcmp(z, p->zc, sizeof(double) * (size_t)p->n))
+    if (p->cvalid && (p->jvalid || !jac) && !memcmp(z, p->zc, sizeof(double) * (size_t)p->n))
         return p->cok;
     pthread_mutex_unlock(&ipopt_lock);
-    int ok = compute(p, z);
+    int ok = compute_at(p, z, jac);
     pthread_mutex_lock(&ipopt_lock);
     return ok;
 }
+static int ensure(plan *p, const double *z) { return ensure_at(p, z, 1); }
 
 /* the objective's weight of a squared control step (objective) */
 static double smooth_weight(const plan *p)
@@ -1052,7 +1143,7 @@ static double objective(const plan *p, const double *z, double *grad)
 
 static int use_hessian(const plan *p)
 {
-    return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) &&
+    return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) && !stack_agg(p) &&
            p->s.integrator == PLAN_INTEGRATOR_RK4;
 }
 
@@ -1326,7 +1417,12 @@ static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr
 {
     (void)n; (void)new_x;
     plan *p = ud;
-    if (!ensure(p, x))
+    /* the first trial point of a line search is most often accepted:
+     * with its Jacobian; a backtracking or second-order-correction trial
+     * without (ensure_at) */
+    int jac = p->trial_full;
+    p->trial_full = 0;
+    if (!ensure_at(p, x, jac))
         return FALSE;
     memcpy(g, p->gc, sizeof(double) * (size_t)m);
     return TRUE;
@@ -1362,6 +1458,7 @@ static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number
     (void)alg_mod; (void)obj; (void)inf_pr; (void)inf_du; (void)mu; (void)d_norm; (void)reg;
     (void)alpha_du; (void)alpha_pr; (void)ls;
     ((plan *)ud)->iters = iter;
+    ((plan *)ud)->trial_full = 1;
     return TRUE;
 }
 
@@ -2476,6 +2573,7 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
         add_num(nlp, "mu_init", 1e-4);
     }
     SetIntermediateCallback(nlp, cb_iter);
+    p->trial_full = 1;
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;
     /* Ipopt's timing clock from the wall clock, not getrusage (a third of
@@ -2773,6 +2871,7 @@ plan_result plan_solve(plan *p)
     p->err[0] = 0;
     reset_results(p);
     p->iters_total = 0;
+    p->n_rows = p->n_jac = 0;
     p->step_div = 1;
     p->margin_extra = 0.0;
     p->samp_mul = 1;
@@ -2933,7 +3032,7 @@ static Bool p1_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
 {
     (void)n; (void)new_x;
     plan *p = ud;
-    if (!ensure(p, x))
+    if (!ensure_at(p, x, 0))
         return FALSE;
     double f = 0, sg;
     for (int r = 0; r < p->ncon; r++) {
@@ -3002,6 +3101,7 @@ static double phase1(plan *p)
     add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
     add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);
     SetIntermediateCallback(nlp, cb_iter);
+    p->trial_full = 1;
     memcpy(p->zs, p->zg, sizeof(double) * (size_t)p->n);
     double obj = 0;
     p->iters = 0;

@@ -141,6 +141,8 @@ typedef struct plan_spec {
     double stack_mu_max;     /* planar moves over stacks: cap of Ipopt's adaptive barrier parameter (1e-2;
                               * 0: Ipopt's own, the method before; plan.c run_ipopt) */
     int stack_hessian;       /* planar moves over stacks: PLAN_HESS_SR1 (default) or PLAN_HESS_EXACT */
+    double stack_aggregate;  /* 1/m, planar moves over stacks: 0 (default) a clearance row per sample; rho > 0
+                              * one per segment and stack, the samples' Kreisselmeier-Steinhauser minimum */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     /* laden moves (issue 17): the container below the spreader; its underside
      * and footprint must clear the stacks. 0: the empty spreader. */
@@ -170,7 +172,7 @@ void plan_spec_default(plan_spec *s);
  * block_file with block_origin_x, block_origin_y, block_row_pitch,
  * block_bay_pitch, block_container_width, block_container_length,
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
- * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact),
+ * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact), stack_aggregate,
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
@@ -304,6 +306,10 @@ int plan_get_iterations(const plan *p);
 double plan_get_solve_seconds(const plan *p);  /* wall time of plan_solve */
 double plan_get_sim_seconds(const plan *p);    /* part of it spent integrating the model */
 double plan_get_verify_seconds(const plan *p); /* of that, the verification re-flight (CVODES, check_rtol) */
+/* evaluations of the NLP's rows over the last plan_solve (every attempt)
+ * into *rows, and of those the ones with the Jacobian (sensitivities) into
+ * *jacobians: a line search's rejected trial points need no Jacobian */
+void plan_get_evaluations(const plan *p, long *rows, long *jacobians);
 
 /* The plan's controls: nseg segments of duration *tau, accelerations
  * acc[k*CRANE_NU + i] of the motored coordinates (zero for the gantry). */
