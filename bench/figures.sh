@@ -22,7 +22,7 @@ run bench_robust "$rtg" bench --d0 3,12 --plants cases/plants/robust.list --out 
 run bench_family "$rtg" bench --d0 3,12 --plants cases/plants/family.list --out "$out/family.csv"
 run track_family "$b/tuner/rtg_track_family" cases/ch7.ini cases/tuned.fll cases/plants/family.list 3,12 -j 2
 run bench_3d "$rtg" bench --moves3d cases/moves3d.csv -j 2 --out "$out/bench3d.csv"
-run track3d_moves "$b/tests/test_track3d" moves cases/plan_3d.ini cases/moves3d.csv cases/tuned.fll - 25 0.24 \
+run track3d_moves "$b/tests/test_track3d" moves cases/plan_3d.ini cases/moves3d.csv cases/tuned_noreplan.fll - 25 0.24 \
     cases/plants/3d.list cases/plants/train.list cases/plants/robust.list
 run fuzzy_ch7 "$rtg" fuzzy cases/ch7.ini --fis cases/tuned.fll --out "$out/fuzzy_ch7.csv"
 grep -h "exit" "$out"/*.txt | sort | uniq -c >&2

@@ -237,6 +237,10 @@ int cmd_bench(int argc, char **argv)
         snprintf(moves3d_default, sizeof moves3d_default, "%s/moves3d.csv", RTG_CASES_DIR);
         char default_fis3d[4096];
         snprintf(default_fis3d, sizeof default_fis3d, "%s/tuned3d.fll", RTG_CASES_DIR);
+        /* the trolley and hoist of 3D moves: the 2D controller tuned without the damping re-plan
+         * (cases/tuned_noreplan.fll; README, issue 17: the re-plan-trained cases/tuned.fll misses
+         * 7 of the 777 plant checks in 3D against 1) */
+        snprintf(default_fis, sizeof default_fis, "%s/tuned_noreplan.fll", RTG_CASES_DIR);
         if (!fis && !no_tuned && access(default_fis, R_OK) == 0)
             fis = default_fis;
         if (fis && !fis_gantry && !no_tuned && access(default_fis3d, R_OK) == 0)

@@ -117,7 +117,7 @@ int cmd_fuzzy(int argc, char **argv)
         return rtg_fail(RTG_EXIT_USAGE,
                         "fuzzy %s: the move drives the gantry or its yaw ([move] gantry_d0, target_y, "
                         "theta_v_end_deg), and the thesis controller flies trolley and hoist only: give "
-                        "--fis cases/tuned.fll (the tracking controller flies 3D moves)",
+                        "--fis cases/tuned_noreplan.fll (the tracking controller flies 3D moves)",
                         case_path);
     }
     char err[1024] = "";

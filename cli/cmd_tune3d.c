@@ -3,7 +3,7 @@
  * The 3D branch of rtg tune (issue 17, tuner/tune3d.c): a case whose [tune]
  * gives moves3d tunes the 3D tracking controller's gantry and yaw engine
  * on those moves and the training plants, with the 2D controller (--fis,
- * default cases/tuned.fll) fixed on the trolley and the hoist, starting
+ * default cases/tuned_noreplan.fll, as rtg bench --moves3d) fixed on the trolley and the hoist, starting
  * from its breakpoints. Writes the tuned gantry/yaw engine as FLL (--out)
  * and a JSON report (--json), atomically; SIGINT/SIGTERM stop at the next
  * evaluation with the best so far written. Exit 0: written and every
@@ -49,7 +49,7 @@ int cmd_tune3d(crane_case *c, const char *case_path, const char *fis, const char
                long seed, int jobs)
 {
     char default_fis[4096];
-    snprintf(default_fis, sizeof default_fis, "%s/tuned.fll", RTG_CASES_DIR);
+    snprintf(default_fis, sizeof default_fis, "%s/tuned_noreplan.fll", RTG_CASES_DIR); /* as rtg bench --moves3d */
     if (!fis)
         fis = default_fis;
     fz_engine *e2d = fz_engine_load(fis);

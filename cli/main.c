@@ -163,11 +163,11 @@ static const command commands[] = {
      "TRAINING objective (never chosen on validation or robustness flights); the same at any -j.\n"
      "3D (issue 17): a case with [tune] moves3d (a moves CSV of 3D moves, relative to the case) tunes\n"
      "the 3D controller's gantry and yaw engine instead (tuner/tune3d.c): --fis is the 2D controller\n"
-     "(default cases/tuned.fll), fixed on the trolley and hoist and the start of the gantry's\n"
+     "(default cases/tuned_noreplan.fll), fixed on the trolley and hoist and the start of the gantry's\n"
      "breakpoints; LN_COBYLA over [tune] local_maxeval evaluations of the moves on the training plants\n"
      "([tune] plants, training_plants; objective weights w_eps, w_time and w_skew, 1); --out (default\n"
      "tuned3d.fll) the gantry/yaw engine, --json a report. Example: rtg tune cases/tune_3d.ini --fis\n"
-     "cases/tuned.fll --out cases/tuned3d.fll -j 2. Exit 1 when a training flight misses 25 mm/0.24 deg."},
+     "cases/tuned_noreplan.fll --out cases/tuned3d.fll -j 2. Exit 1 when a training flight misses 25 mm/0.24 deg."},
     {"bench", cmd_bench, "rtg bench [CASE] [--d0 LIST] [--fis tuned.fll] [--plants FILE] [--out bench.csv] [--plot DIR] [-j N] [--no-tuned]",
      "Compare, for each D0, the rigid-body bound, the time-optimal plan, the thesis controller and the\n"
      "tuned controller (cases/tuned.fll unless --fis or --no-tuned) on the case's [plant]: aligned table,\n"
@@ -189,7 +189,8 @@ static const command commands[] = {
      "the wait. --out writes the 3D CSV (its own columns: name,status,dx_v,dy_v,dtheta_v_deg,dx_T,dl,\n"
      "T_rigid,T_seq,T_opt,saved_pct,residual_sway_m,residual_skew_deg,misalignment_m,skew_wait_s,\n"
      "iterations,plan_s,message), then, with the tracking controller (the 3D controller of\n"
-     "tuner/track3d.c: --fis, default cases/tuned.fll, on the trolley and hoist, --fis-gantry, default\n"
+     "tuner/track3d.c: --fis, default cases/tuned_noreplan.fll (tuned without the 2D damping re-plan), on\n"
+     "the trolley and hoist, --fis-gantry, default\n"
      "cases/tuned3d.fll if present, else --fis, on the gantry and yaw; --no-tuned: none), its flight of\n"
      "each plan on the case's [plant]: T_land,T_land_over_T_opt (table: T_land, /T_opt), eps_x, eps_y\n"
      "(m; table mm) and skew at touch-down (theta_v + theta_s - the plan's end yaw, deg), the 3D\n"
@@ -268,6 +269,14 @@ static void ipopt_opt_note(const char *cmd)
 int main(int argc, char **argv)
 {
     rtg_malloc_tune();
+    /* stdout into a file or a pipe: one 64 KB buffer instead of stdio's 4 KB, so that a help
+     * text (unchecked printf) reaches the file whole at exit, where rtg_out_close_stdout sees
+     * the write's errno (a write failing mid-text leaves only the stream's error flag: EIO
+     * reported where it was ENOSPC, tests/outputs.sh's /dev/full check); a terminal stays
+     * line-buffered */
+    static char stdout_buf[1 << 16];
+    if (!isatty(STDOUT_FILENO))
+        setvbuf(stdout, stdout_buf, _IOFBF, sizeof stdout_buf);
     int code = run(argc, argv);
     char err[256];
     if (rtg_out_close_stdout(err, sizeof err) != RTG_OK) {

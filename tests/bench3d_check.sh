@@ -11,7 +11,7 @@
 #   T_opt against an independent `rtg plan` of the same move (the moves
 #   file's cells given as --set move.KEY=VALUE) to 1e-5 s;
 #   residual sway <= 1 mm, skew <= 0.1 deg;
-# the tracking controller's columns (the shipped cases/tuned.fll by
+# the tracking controller's columns (the shipped cases/tuned_noreplan.fll by
 # default, tuner/track3d.c): every move landed within 5 mm in X and Y and
 # 0.05 deg of skew on the nominal plant, T_land <= 1.05 T_opt and the
 # ratio column = T_land / T_opt; --no-tuned: no controller columns;

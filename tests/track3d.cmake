@@ -4,10 +4,12 @@ if(TARGET rtg_tuner)
   add_executable(test_track3d ${CMAKE_CURRENT_SOURCE_DIR}/test_track3d.c)
   target_link_libraries(test_track3d PRIVATE rtg_tuner)
   set(_c ${PROJECT_SOURCE_DIR}/cases)
+  # the 3D moves fly cases/tuned_noreplan.fll on the trolley and hoist (rtg bench --moves3d's default:
+  # the 2D controller tuned without the 2D damping re-plan; README, issue 17), the planar ones tuned.fll
   # a planar move: the 3D controller (full model) lands as the 2D one (planar model)
   add_test(NAME track3d_planar COMMAND test_track3d planar ${_c}/ch7.ini ${_c}/tuned.fll)
   # a 24 m gantry-only move = the trolley-only move at the gantry's limits, on three plants
-  add_test(NAME track3d_symmetry COMMAND test_track3d symmetry ${_c}/plan_3d.ini ${_c}/tuned.fll)
+  add_test(NAME track3d_symmetry COMMAND test_track3d symmetry ${_c}/plan_3d.ini ${_c}/tuned_noreplan.fll)
   # every move of cases/moves3d.csv on the nominal plant (5 mm, 0.05 deg, 1.05 T_opt), and on the
   # plants the shipped controller meets the issue's 25 mm and 0.24 deg with (references at
   # plan_3d.ini's plan_margin_gantry 0.95; the wind plants miss: README; the damping plants:
@@ -17,7 +19,7 @@ if(TARGET rtg_tuner)
   # touch-down braking curve (34.6 mm across the beam on bay3_yaw, 25.3-26.7 mm on two moves) and
   # came back with the one re-tuned after the warm-start work: 6.5 and 14.2 mm)
   add_test(NAME track3d_moves
-           COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll - 25 0.24
+           COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll - 25 0.24
                    ${_c}/plants/3d/gantry_weak.ini ${_c}/plants/3d/gantry_strong.ini
                    ${_c}/plants/3d/swing_y_0.02m.ini ${_c}/plants/3d/noise_2.5mm.ini
                    ${_c}/plants/robust/hoist_5pct_slow.ini ${_c}/plants/train/swing0_0.05m.ini
@@ -29,7 +31,7 @@ if(TARGET rtg_tuner)
   # re-tuning after the warm-start work 25.09 mm on bay4_row12, 0.0096 deg: the skew limit is
   # looser, from 0.0100 deg; 98.98 mm and 0.11 deg on bay3_yaw before the lag was modelled)
   add_test(NAME track3d_lag
-           COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll - 14.2 0.0166
+           COMMAND test_track3d moves ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll - 14.2 0.0166
                    ${_c}/plants/3d/gantry_lag.ini)
   # re-planning on the observed wind ([tune] replan_wind = 0.02 m/s^2, plan_3d.ini's default,
   # tuner/track3d.c): the nominal flights the same bits as with replan_wind = 0; the 500 N wind across
@@ -38,13 +40,13 @@ if(TARGET rtg_tuner)
   # a wind's re-plan made at the gantry's margin; without the re-plan 80.6 mm on bay2_row10, 4 of 8
   # moves over 25 mm)
   add_test(NAME track3d_replan_wind
-           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 24.1
+           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.02 24.1
                    ${_c}/plants/3d/wind_y_500N.ini)
   # the 1.5 kN wind along X (gusting 0.3 kN): every move on time (T_land <= 1.05 T_opt; bay3_yaw at
   # 1.0698 before, its late re-plan with the lagging estimate) and within 26.3 mm (measured + 5%:
   # 25.00 mm along X on bay1_row4; 39.1 mm across the beam on bay2_row10 before)
   add_test(NAME track3d_replan_wind_x
-           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.02 26.3
+           COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.02 26.3
                    ${_c}/plants/train/wind_1.5kN.ini)
   # re-planning with the radial damping estimated in flight ([tune] replan_damping = 0.1, plan_3d.ini's
   # default, tuner/track3d.c): the nominal flights the same bits as with replan_damping = 0; D_r x0.5,
@@ -52,7 +54,7 @@ if(TARGET rtg_tuner)
   # the beam; D_r x2 2.93 mm); without it 30 of the 32 flights miss 5.08 mm (5-6 of 8 a plant miss
   # 25 mm, worst 157 mm)
   add_test(NAME track3d_replan_damping
-           COMMAND test_track3d replan_damping ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll 0.1 5.08
+           COMMAND test_track3d replan_damping ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.1 5.08
                    ${_c}/plants/robust/damping_r_halved.ini ${_c}/plants/train/damping_r_x0.6.ini
                    ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/robust/damping_r_doubled.ini)
   # the same in the 2D controller (tuner/track.c; off by default there: [tune] replan_damping = 0.1 set
@@ -66,12 +68,12 @@ if(TARGET rtg_tuner)
                    ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/robust/damping_r_doubled.ini)
   # the touch-down braking curve in 3D (track.c's hoist law): a cable read 0.1 m short, a hoist 10%
   # weak; the nominal flights untouched
-  add_test(NAME track3d_touchdown COMMAND test_track3d touchdown ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned.fll)
+  add_test(NAME track3d_touchdown COMMAND test_track3d touchdown ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll)
   # a reduced 3D tuning: the same seed, the same FLL at -j 1 and -j 2; the front end
   set(_t3d_dir ${CMAKE_CURRENT_BINARY_DIR}/tune3d_check)
   file(MAKE_DIRECTORY ${_t3d_dir})
   add_test(NAME track3d_tune
-           COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
+           COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned_noreplan.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
   set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_wind_x track3d_replan_damping
                        track3d_replan_damping_2d                       track3d_touchdown track3d_tune
