@@ -154,7 +154,7 @@ static const command commands[] = {
      "its acceleration limit, at least replan_gap, 3 s, apart; none within replan_stop of the end);\n"
      "replan_wind (3D, 0 m/s^2: re-plan the rest of the move when the observed steady disturbance, a\n"
      "wind, differs from the planned one by this much, at least replan_gap apart); replan_damping (0;\n"
-     "plan_3d.ini 0.1: re-plan the rest of the move with the radial swing damping D_r estimated in\n"
+     "0.1 in plan_3d.ini and ch7.ini: re-plan the rest of the move with the radial swing damping D_r estimated in\n"
      "flight when it differs from the planned one by more than this fraction, at least replan_gap apart);\n"
      "replan_damping_grid (2D, 0 m; > 0: the first such re-plan from the reference's own state plus the\n"
      "measured deviations rounded to this grid: kept in the reference, the tuner's evaluations solve it once).\n"
