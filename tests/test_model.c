@@ -617,6 +617,32 @@ static void adj_weights(void *user, int j, const double x[CRANE_NX], double w[CR
         w[i] = a->c[j][i] + x[i];
 }
 
+/* a random segment about the ch. 7 crane (the adjoint and states checks): r[0..nr) uniform in
+ * [0, 1) from the LCG seed; the planar start state, the inputs from r[0..7], tau r[8], the steps
+ * r[9], the samples r[10] */
+static void random_segment(unsigned long long *seed, double *r, int nr, double x0[CRANE_NX], double u[CRANE_NU],
+                           double *tau, int *nsteps, int *nsamp)
+{
+    for (int i = 0; i < nr; i++) {
+        *seed = *seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        r[i] = (double)(*seed >> 11) / 9007199254740992.0;
+    }
+    memset(x0, 0, sizeof(double) * CRANE_NX);
+    memset(u, 0, sizeof(double) * CRANE_NU);
+    x0[CRANE_X_V] = 3.0;
+    x0[CRANE_X_T] = 8.0 * r[0] - 4.0;
+    x0[CRANE_L] = 4.0 + 6.0 * r[1];
+    x0[CRANE_R_X] = 0.4 * r[2] - 0.2;
+    x0[CRANE_RATE(CRANE_X_T)] = 1.6 * r[3] - 0.8;
+    x0[CRANE_RATE(CRANE_L)] = 0.8 * r[4] - 0.4;
+    x0[CRANE_RATE(CRANE_R_X)] = 0.2 * r[5] - 0.1;
+    u[CRANE_X_T] = 0.8 * r[6] - 0.4;
+    u[CRANE_L] = 0.2 * r[7] - 0.1;
+    *tau = 0.3 + r[8];
+    *nsteps = 4 + (int)(8 * r[9]);
+    *nsamp = 1 + (int)(4 * r[10]);
+}
+
 static void test_adjoint(void)
 {
     const crane_hoist hs[] = {CRANE_HOIST_NONE, CRANE_HOIST_QUADRATIC, CRANE_HOIST_EXACT};
@@ -628,23 +654,9 @@ static void test_adjoint(void)
         for (int n = 0; n < 20; n++) {
             crane_params p;
             base_params(&p, hs[h], 1);
-            double r[12];
-            for (int i = 0; i < 12; i++) {
-                seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-                r[i] = (double)(seed >> 11) / 9007199254740992.0;
-            }
-            double x0[CRANE_NX] = {0}, u[CRANE_NU] = {0};
-            x0[CRANE_X_V] = 3.0;
-            x0[CRANE_X_T] = 8.0 * r[0] - 4.0;
-            x0[CRANE_L] = 4.0 + 6.0 * r[1];
-            x0[CRANE_R_X] = 0.4 * r[2] - 0.2;
-            x0[CRANE_RATE(CRANE_X_T)] = 1.6 * r[3] - 0.8;
-            x0[CRANE_RATE(CRANE_L)] = 0.8 * r[4] - 0.4;
-            x0[CRANE_RATE(CRANE_R_X)] = 0.2 * r[5] - 0.1;
-            u[CRANE_X_T] = 0.8 * r[6] - 0.4;
-            u[CRANE_L] = 0.2 * r[7] - 0.1;
-            double tau = 0.3 + r[8];
-            int nsteps = 4 + (int)(8 * r[9]), nsamp = 1 + (int)(4 * r[10]);
+            double r[12], x0[CRANE_NX], u[CRANE_NU], tau;
+            int nsteps, nsamp;
+            random_segment(&seed, r, 12, x0, u, &tau, &nsteps, &nsamp);
             adj_w wt;
             for (int j = 0; j < 8; j++)
                 for (int i = 0; i < CRANE_NX; i++) {
@@ -701,28 +713,15 @@ static void test_states(void)
             for (int n = 0; n < 20; n++) {
                 crane_params p;
                 base_params(&p, hs[h], 1);
-                double r[14];
-                for (int i = 0; i < 14; i++) {
-                    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-                    r[i] = (double)(seed >> 11) / 9007199254740992.0;
-                }
-                double x0[CRANE_NX] = {0}, u[CRANE_NU] = {0};
-                x0[CRANE_X_V] = 3.0;
-                x0[CRANE_X_T] = 8.0 * r[0] - 4.0;
-                x0[CRANE_L] = 4.0 + 6.0 * r[1];
-                x0[CRANE_R_X] = 0.4 * r[2] - 0.2;
-                x0[CRANE_RATE(CRANE_X_T)] = 1.6 * r[3] - 0.8;
-                x0[CRANE_RATE(CRANE_L)] = 0.8 * r[4] - 0.4;
-                x0[CRANE_RATE(CRANE_R_X)] = 0.2 * r[5] - 0.1;
+                double r[14], x0[CRANE_NX], u[CRANE_NU], tau;
+                int nsteps, nsamp;
+                random_segment(&seed, r, 14, x0, u, &tau, &nsteps, &nsamp);
                 if (!plane) {
                     x0[CRANE_R_Y] = 0.3 * r[11] - 0.15;
                     x0[CRANE_RATE(CRANE_R_Y)] = 0.2 * r[12] - 0.1;
                     x0[CRANE_THETA_S] = 0.02 * r[13] - 0.01;
                 }
-                u[CRANE_X_T] = 0.8 * r[6] - 0.4;
-                u[CRANE_L] = 0.2 * r[7] - 0.1;
-                double tau = 0.3 + r[8];
-                int nsteps = 4 + (int)(8 * r[9]), nsamp = 1 + (int)(4 * r[10]), na = plane ? 6 : 10;
+                int na = plane ? 6 : 10;
                 const int *AA = plane ? A6 : A;
                 crane_sens_req req = {na, AA, 2, ui, 0, NULL, 1, 0, NULL, NULL};
                 double xs[8 * CRANE_NX], S[8 * CRANE_NX * 13], xv[8 * CRANE_NX], xr[8 * CRANE_NX];
