@@ -521,6 +521,13 @@ static void test_converge(void)
  * (generated; its force term by central differences) at the states without
  * and with a force along X: within 1e-11 relative; -1 (not planar) with a
  * force across the plane. */
+/* the tests' random numbers: uniform in [0, 1), the 64-bit LCG's top 53 bits */
+static double lcg01(unsigned long long *seed)
+{
+    *seed = *seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*seed >> 11) / 9007199254740992.0;
+}
+
 static void test_planar(void)
 {
     unsigned long long sd = 7;
@@ -531,10 +538,8 @@ static void test_planar(void)
             crane_params_default(&p);
             p.hoist = (crane_hoist)hm;
             double r01[16];
-            for (int i = 0; i < 16; i++) {
-                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
-                r01[i] = (double)(sd >> 11) / 9007199254740992.0;
-            }
+            for (int i = 0; i < 16; i++)
+                r01[i] = lcg01(&sd);
             double x[CRANE_NX] = {0}, u[CRANE_NU] = {0}, f1[CRANE_NX], f2[CRANE_NX];
             x[CRANE_X_V] = 10 * r01[0] - 5;
             x[CRANE_Y_V] = 10 * r01[1] - 5;
@@ -623,10 +628,8 @@ static void adj_weights(void *user, int j, const double x[CRANE_NX], double w[CR
 static void random_segment(unsigned long long *seed, double *r, int nr, double x0[CRANE_NX], double u[CRANE_NU],
                            double *tau, int *nsteps, int *nsamp)
 {
-    for (int i = 0; i < nr; i++) {
-        *seed = *seed * 6364136223846793005ULL + 1442695040888963407ULL;
-        r[i] = (double)(*seed >> 11) / 9007199254740992.0;
-    }
+    for (int i = 0; i < nr; i++)
+        r[i] = lcg01(seed);
     memset(x0, 0, sizeof(double) * CRANE_NX);
     memset(u, 0, sizeof(double) * CRANE_NU);
     x0[CRANE_X_V] = 3.0;
@@ -659,10 +662,8 @@ static void test_adjoint(void)
             random_segment(&seed, r, 12, x0, u, &tau, &nsteps, &nsamp);
             adj_w wt;
             for (int j = 0; j < 8; j++)
-                for (int i = 0; i < CRANE_NX; i++) {
-                    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-                    wt.c[j][i] = (double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-                }
+                for (int i = 0; i < CRANE_NX; i++)
+                    wt.c[j][i] = lcg01(&seed) * 2.0 - 1.0;
             /* forward: 6 + 2 + 1 columns */
             crane_sens_req req = {6, A, 2, ui, 0, NULL, 1, 0, NULL, NULL};
             double xs[8 * CRANE_NX], S[8 * CRANE_NX * 9], xa[8 * CRANE_NX];
