@@ -705,8 +705,107 @@ static int t_replan_warm(const char *case_path)
     return failures != 0;
 }
 
+/* tune_plant_T_opt (the move planned on the plant itself) against the same move planned from a case
+ * that describes the plant in the model's own keys ([crane] damping, [limits] acceleration, [initial]
+ * swing): the plant's mapping onto the model checked through another path; and its physics: a weak
+ * trolley slows the trolley-limited 12 m move and not the hoist-limited 3 m one, a strong one speeds it,
+ * three times the damping slows the 12 m move by more than 5% (the damping_x3 plant's landing time
+ * cannot meet 1.05 T_opt: issue 16), the nominal plant is T_opt itself */
+static int t_plant_opt(const char *case_path)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    const double d0s[2] = {3.0, 12.0};
+    for (int k = 0; k < 2 && !failures; k++) {
+        tune_ref *ref = NULL;
+        char err[512];
+        CHECK(tune_setup_ref(&st, d0s[k], NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0s[k], err);
+        if (!ref)
+            break;
+        const double T_opt = tune_ref_T_true(ref);
+        fz_plant pl;
+        double T_nom, T_d3, T_tw, T_ts, T_sw;
+        fz_plant_nominal(&pl);
+        CHECK(tune_plant_T_opt(ref, &pl, &T_nom, err, sizeof err) == TUNE_OK, "nominal: %s", err);
+        CHECK(T_nom == T_opt, "D0 %g: nominal plant %.9g s, T_opt %.9g s", d0s[k], T_nom, T_opt);
+        pl.damping_r_scale = pl.damping_alpha_scale = pl.damping_theta_scale = 3.0;
+        CHECK(tune_plant_T_opt(ref, &pl, &T_d3, err, sizeof err) == TUNE_OK, "damping x3: %s", err);
+        fz_plant_nominal(&pl);
+        pl.trolley_gain = 0.9;
+        CHECK(tune_plant_T_opt(ref, &pl, &T_tw, err, sizeof err) == TUNE_OK, "trolley 0.9: %s", err);
+        pl.trolley_gain = 1.1;
+        CHECK(tune_plant_T_opt(ref, &pl, &T_ts, err, sizeof err) == TUNE_OK, "trolley 1.1: %s", err);
+        fz_plant_nominal(&pl);
+        pl.r_x = 0.2;
+        CHECK(tune_plant_T_opt(ref, &pl, &T_sw, err, sizeof err) == TUNE_OK, "swing 0.2 m: %s", err);
+        /* the same plants as the model's keys */
+        char sets[5][96];
+        const crane_params *P = &ref->spec.params;
+        snprintf(sets[0], sizeof sets[0], "crane.damping_r=%.17g", 3.0 * P->D_r);
+        snprintf(sets[1], sizeof sets[1], "crane.damping_alpha=%.17g", 3.0 * P->D_alpha);
+        snprintf(sets[2], sizeof sets[2], "crane.damping_theta=%.17g", 3.0 * P->D_theta);
+        snprintf(sets[3], sizeof sets[3], "move.d0=%.17g", d0s[k]);
+        const char *sv[5] = {sets[0], sets[1], sets[2], sets[3], NULL};
+        double T_case[3];
+        for (int m = 0; m < 3 && !failures; m++) {
+            int ns = 3;
+            if (m == 0) {
+                ns = 4; /* damping */
+            } else if (m == 1) {
+                snprintf(sets[4], sizeof sets[4], "limits.trolley_acc=%.17g", 0.9 * ref->act.acc[CRANE_X_T]);
+                sv[0] = sets[3];
+                sv[1] = sets[4];
+                ns = 2;
+            } else {
+                snprintf(sets[4], sizeof sets[4], "initial.r_x=%.17g", ref->spec.x0[CRANE_R_X] + 0.2);
+                sv[0] = sets[3];
+                sv[1] = sets[4];
+                ns = 2;
+            }
+            crane_case *c2 = crane_case_load(case_path, ns, sv);
+            plan_spec sp;
+            CHECK(c2 && !crane_case_status(c2) && plan_spec_from_case(c2, &sp, err, sizeof err) == PLAN_OK,
+                  "case %d: %s %s", m, c2 ? crane_case_error(c2) : "nomem", err);
+            T_case[m] = NAN;
+            err[0] = 0;
+            if (!failures) {
+                sp.print_level = 0;
+                plan *p = plan_create(&sp);
+                CHECK(p && plan_solve(p) == PLAN_OPTIMAL, "case %d: %s", m, p ? plan_error(p) : "nomem");
+                T_case[m] = plan_get_T(p);
+                plan_free(p);
+            }
+            crane_case_free(c2);
+        }
+        printf("D0 %g m: T_opt %.6f s; plant optimum / T_opt: damping x3 %.4f (case %.4f), trolley 0.9 %.4f (case "
+               "%.4f), 1.1 %.4f, swing 0.2 m %.4f (case %.4f)\n",
+               d0s[k], T_opt, T_d3 / T_opt, T_case[0] / T_opt, T_tw / T_opt, T_case[1] / T_opt, T_ts / T_opt,
+               T_sw / T_opt, T_case[2] / T_opt);
+        CHECK(fabs(T_d3 - T_case[0]) <= 1e-5 * T_opt, "D0 %g: damping x3 %.9g s, as a case %.9g s", d0s[k], T_d3,
+              T_case[0]);
+        CHECK(fabs(T_tw - T_case[1]) <= 1e-5 * T_opt, "D0 %g: trolley 0.9 %.9g s, as a case %.9g s", d0s[k], T_tw,
+              T_case[1]);
+        CHECK(fabs(T_sw - T_case[2]) <= 1e-5 * T_opt, "D0 %g: swing 0.2 m %.9g s, as a case %.9g s", d0s[k], T_sw,
+              T_case[2]);
+        if (d0s[k] > 10.0) { /* trolley-limited */
+            CHECK(T_tw > 1.005 * T_opt && T_ts < 0.995 * T_opt, "D0 %g: trolley 0.9 / 1.1: %.4f / %.4f T_opt", d0s[k],
+                  T_tw / T_opt, T_ts / T_opt);
+            CHECK(T_d3 > 1.05 * T_opt, "D0 %g: damping x3 %.4f T_opt", d0s[k], T_d3 / T_opt);
+        } else { /* hoist-limited: the trolley's gain does not matter */
+            CHECK(fabs(T_tw - T_opt) <= 1e-4 * T_opt, "D0 %g: trolley 0.9 %.6f T_opt", d0s[k], T_tw / T_opt);
+        }
+        tune_ref_free(ref);
+    }
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 3 && !strcmp(argv[1], "plant_opt"))
+        return t_plant_opt(argv[2]);
     if (argc >= 3 && !strcmp(argv[1], "replan_warm"))
         return t_replan_warm(argv[2]);
     if (argc >= 4 && !strcmp(argv[1], "loop"))
@@ -720,6 +819,6 @@ int main(int argc, char **argv)
     if (argc >= 5 && !strcmp(argv[1], "cli"))
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
-                    "replan_warm CASE\n");
+                    "replan_warm CASE | plant_opt CASE\n");
     return 2;
 }

@@ -1,5 +1,5 @@
 # tuner/: the tracking controller for planned moves and its NLopt tuning (issue 6)
-add_library(rtg_tuner STATIC track.c track3d.c param.c tune.c tune3d.c)
+add_library(rtg_tuner STATIC track.c track3d.c param.c plant_opt.c tune.c tune3d.c)
 target_include_directories(rtg_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtg_tuner PUBLIC rtg_planner rtg_fuzzy rtg_model Threads::Threads PkgConfig::NLOPT m)
 

@@ -2,9 +2,14 @@
  * and move (a benchmark that prints figures, not a test).
  * usage: rtg_track_family CASE FLL PLANTS [D0LIST] [-j N] [--set KEY=VALUE]...
  * Prints one line per (D0, plant): eps (mm), T_land / T_opt, vertical
- * touch-down speed (m/s), the largest tracking deviation (mm), and a
- * summary: the worst |eps|, T_land / T_opt and touch-down speed, and the
- * flights that miss |eps| <= 25 mm, T_land <= 1.05 T_opt or v <= 0.2 m/s. */
+ * touch-down speed (m/s), the largest tracking deviation (mm), the flown
+ * reference's T / T_opt, the plant's own time optimum / T_opt (T_pl: the
+ * move planned on the plant, tune_plant_T_opt: what no controller of that
+ * plant can beat), and a summary: the worst |eps|, T_land / T_opt and
+ * touch-down speed, and the flights that miss |eps| <= 25 mm, T_land <= 1.05
+ * T_opt or v <= 0.2 m/s; a miss on T_land alone that lands within 1.05 of
+ * the plant's own optimum is marked "MISS (plant)": the plant cannot
+ * physically follow the model's optimum. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +26,7 @@ typedef struct job {
     int np;
     tune_fly_result *res;
     tune_result *rc;
+    double *T_pl; /* the plant's own time optimum, s (NaN: not planned) */
     char (*err)[512];
 } job;
 
@@ -30,6 +36,11 @@ static void fly_one(void *user, int i, int slot)
     int m = i / j->np, p = i % j->np;
     j->rc[i] = tune_fly(j->refs[m], j->eng[slot], &j->pl[p], &j->s->fly, NULL, NULL, &j->res[i], j->err[i],
                         sizeof j->err[i]);
+    char e2[512];
+    if (tune_plant_T_opt(j->refs[m], &j->pl[p], &j->T_pl[i], e2, sizeof e2) != TUNE_OK) {
+        j->T_pl[i] = NAN;
+        fprintf(stderr, "rtg_track_family: %s\n", e2);
+    }
 }
 
 int main(int argc, char **argv)
@@ -89,11 +100,13 @@ int main(int argc, char **argv)
     tune_fly_result *res = rtg_calloc((size_t)n, sizeof *res);
     tune_result *rc = rtg_calloc((size_t)n, sizeof *rc);
     char(*errs)[512] = rtg_calloc((size_t)n, sizeof *errs);
-    job j = {&s, refs, eng, pl, np, res, rc, errs};
+    double *T_pl = rtg_calloc((size_t)n, sizeof *T_pl);
+    job j = {&s, refs, eng, pl, np, res, rc, T_pl, errs};
     rtg_parallel_for(n, nth < 16 ? nth : 16, fly_one, &j);
     double weps = 0, wrel = 0, wv = 0;
-    int miss = 0;
-    printf("%6s %-20s %9s %8s %7s %8s %8s\n", "D0", "plant", "eps_mm", "T/Topt", "v_land", "dev_mm", "T_ref/To");
+    int miss = 0, miss_plant = 0;
+    printf("%6s %-20s %9s %8s %7s %8s %8s %8s\n", "D0", "plant", "eps_mm", "T/Topt", "v_land", "dev_mm", "T_ref/To",
+           "T_pl/To");
     for (int m = 0; m < nd; m++)
         for (int p = 0; p < np; p++) {
             int i = m * np + p;
@@ -104,16 +117,21 @@ int main(int argc, char **argv)
                 continue;
             }
             double rel = r->T_land / r->T_opt;
-            printf("%6g %-20s %+9.2f %8.4f %7.3f %8.2f %8.4f%s\n", d0[m], pl[p].name, 1e3 * r->eps_m, rel,
-                   r->v_land_m_s, 1e3 * r->max_track_dev_m, r->T_plan / r->T_opt,
-                   fabs(r->eps_m) > 0.025 || rel > 1.05 || r->v_land_m_s > 0.2 ? "  MISS" : "");
+            int bad = fabs(r->eps_m) > 0.025 || rel > 1.05 || r->v_land_m_s > 0.2;
+            /* missed on the landing time alone, within 1.05 of the plant's own optimum */
+            int plant = bad && fabs(r->eps_m) <= 0.025 && r->v_land_m_s <= 0.2 && r->T_land <= 1.05 * T_pl[i];
+            printf("%6g %-20s %+9.2f %8.4f %7.3f %8.2f %8.4f %8.4f%s\n", d0[m], pl[p].name, 1e3 * r->eps_m, rel,
+                   r->v_land_m_s, 1e3 * r->max_track_dev_m, r->T_plan / r->T_opt, T_pl[i] / r->T_opt,
+                   plant ? "  MISS (plant)" : bad ? "  MISS" : "");
             weps = fmax(weps, fabs(r->eps_m));
             wrel = fmax(wrel, rel);
             wv = fmax(wv, r->v_land_m_s);
-            miss += fabs(r->eps_m) > 0.025 || rel > 1.05 || r->v_land_m_s > 0.2;
+            miss += bad;
+            miss_plant += plant;
         }
-    printf("worst |eps| %.2f mm, worst T_land/T_opt %.4f, worst v_land %.3f m/s, misses %d of %d\n", 1e3 * weps, wrel,
-           wv, miss, n);
+    printf("worst |eps| %.2f mm, worst T_land/T_opt %.4f, worst v_land %.3f m/s, misses %d of %d"
+           " (%d of them within 1.05 of the plant's own optimum)\n",
+           1e3 * weps, wrel, wv, miss, n, miss_plant);
     for (int m = 0; m < nd; m++)
         tune_ref_free(refs[m]);
     for (int k = 0; k < nth && k < 16; k++)
@@ -122,6 +140,7 @@ int main(int argc, char **argv)
     rtg_free(res);
     rtg_free(rc);
     rtg_free(errs);
+    rtg_free(T_pl);
     crane_case_free(c);
     return 0;
 }

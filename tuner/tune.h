@@ -95,6 +95,14 @@ void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *
 
 /* Plants are the flight core's (fuzzy.h: fz_plant, the case's [plant],
  * plant files). */
+/* The move of ref planned on plant pl itself (tuner/plant_opt.c): at the true
+ * limits, the accelerations times the drives' gains, the plant's damping and
+ * payload, the initial swing; not lags, noise, the camera or the cable
+ * offset (information, not capacity), nor the wind (plant_opt.c). *T: its time
+ * optimum, s, the landing time a perfect controller of that plant could
+ * reach (NaN on failure). Returns TUNE_OK, TUNE_ERR_PLAN (why in err),
+ * TUNE_ERR_INPUT or TUNE_ERR_NOMEM. Thread safe. */
+tune_result tune_plant_T_opt(const tune_ref *ref, const fz_plant *pl, double *T, char *err, size_t errlen);
 
 /* ------------------------------------------------------------------ */
 /* The tracking controller and its closed loop                         */
