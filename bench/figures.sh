@@ -21,6 +21,8 @@ run bench_main "$rtg" bench --out "$out/bench.csv" --plot "$out/plots"
 run bench_robust "$rtg" bench --d0 3,12 --plants cases/plants/robust.list --out "$out/robust.csv"
 run bench_family "$rtg" bench --d0 3,12 --plants cases/plants/family.list --out "$out/family.csv"
 run track_family "$b/tuner/rtg_track_family" cases/ch7.ini cases/tuned.fll cases/plants/family.list 3,12 -j 2
+# random combinations of the family's effects (cases/plants/gen_mix.py 24 1), four D0
+run track_mix "$b/tuner/rtg_track_family" cases/ch7.ini cases/tuned.fll cases/plants/mix.list 3,7,12,15 -j 2
 run bench_3d "$rtg" bench --moves3d cases/moves3d.csv -j 2 --out "$out/bench3d.csv"
 run track3d_moves "$b/tests/test_track3d" moves cases/plan_3d.ini cases/moves3d.csv cases/tuned_noreplan.fll - 25 0.24 \
     cases/plants/3d.list cases/plants/train.list cases/plants/robust.list

@@ -22,6 +22,9 @@ if(TARGET rtg_tuner)
            COMMAND test_tune loop ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
   # the 2D re-plan's warm starts (the rest of the reference, its prototype) against the cold re-plan
   add_test(NAME tune_replan_warm COMMAND test_tune replan_warm ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
+  # the shipped random combinations of plants (cases/plants/mix.list) are what their generator writes
+  add_test(NAME plants_mix_generated
+           COMMAND bash -c "d=$(mktemp -d) && python3 ${PROJECT_SOURCE_DIR}/cases/plants/gen_mix.py 24 1 $d >/dev/null && diff -r $d/mix ${PROJECT_SOURCE_DIR}/cases/plants/mix && diff $d/mix.list ${PROJECT_SOURCE_DIR}/cases/plants/mix.list; r=$?; rm -rf $d; exit $r")
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   set_tests_properties(tune_validation tune_seed_reload tune_cli PROPERTIES TIMEOUT 240)
