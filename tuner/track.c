@@ -137,6 +137,8 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_wind = 0.0;
     o->replan_damping = 0.0;
     o->replan_damping_grid = 0.0;
+    o->replan_gain = 0.0;
+    o->replan_gain_margin = 1.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -712,6 +714,13 @@ typedef struct track_ctl {
     int damp_jb;
     double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
     long dfd_n;
+    /* replan_gain (track_gain_*): per drive (trolley, hoist) the forgotten sums of a a, a u, u u of
+     * the encoder acceleration a on the command u (the fit's quality: a lag is no gain), the
+     * settling estimate and since when, the gains (<= 1) the reference flown was planned with */
+    struct {
+        double S[2][3], ref[2], since[2], plan[2], next;
+        int nrep; /* c->nreplan when plan was last set */
+    } gq;
     double gf, gf_Tc; /* tune_gain_forget(o, gf_Tc) (gf_Tc 0: none yet) */
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
@@ -1019,6 +1028,87 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
     return 0;
 }
 
+/* replan_gain: re-plan the rest of the move at the drives' estimated gains (replan's: the
+ * acceleration limits times the gains below 1; the plant's speed limit stays: a weak drive's
+ * saturated command (v_max - v) / T_c still closes the gap to v_max by its gain each period) when
+ * a drive's estimate has settled (within TRACK_GAIN_SETTLE for TRACK_GAIN_HOLD s, the least
+ * squares fit explaining all but TRACK_GAIN_FIT of the acceleration's square: a lag fits no
+ * gain) and differs from the gain the reference was planned with (1 at first) by more than
+ * replan_gain; replan_gap apart, none within replan_stop of the reference's end. The plant's
+ * weak drive gives g a_c of the command a_c: a plan at the true limits asks a_max of a drive that
+ * gives g a_max, its feed-forward divided by g saturates, and the loop lands on time but off
+ * target (trolley 10% weak, 12 m: 42 mm); the plan at g a_max it can follow. */
+#define TRACK_GAIN_SETTLE 0.005
+#define TRACK_GAIN_HOLD 0.5
+#define TRACK_GAIN_FIT 1e-3
+
+static void track_gain_reset(track_ctl *c)
+{
+    memset(&c->gq, 0, sizeof c->gq);
+    for (int i = 0; i < 2; i++) {
+        c->gq.ref[i] = 1.0;
+        c->gq.since[i] = -1.0;
+        c->gq.plan[i] = 1.0;
+    }
+}
+
+/* the period's encoder accelerations a[i] on the last commands into the fit's sums; 1 when the
+ * gain of some drive has settled and differs from the planned one by more than replan_gain */
+static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
+{
+    const tune_fly_opts *o = c->o;
+    if (c->gq.nrep != c->nreplan) {
+        /* another trigger re-planned: at the gains then (replan_spec's) */
+        for (int i = 0; i < 2; i++)
+            c->gq.plan[i] = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
+        c->gq.nrep = c->nreplan;
+    }
+    double Tc = s->period, f = tune_gain_forget(o, Tc);
+    const double a[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
+    const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
+    int fire = 0;
+    for (int i = 0; i < 2; i++) {
+        double *S = c->gq.S[i], u = c->u0[i];
+        S[0] = f * S[0] + a[i] * a[i];
+        S[1] = f * S[1] + a[i] * u;
+        S[2] = f * S[2] + u * u;
+        double umin = 0.02 * acc[i];
+        if (!(S[2] > umin * umin / (1.0 - f)) || !(S[0] > 0.0)) {
+            c->gq.since[i] = -1.0;
+            continue;
+        }
+        double g = S[1] / S[2], miss = 1.0 - S[1] * S[1] / (S[0] * S[2]);
+        if (c->gq.since[i] < 0.0 || fabs(g / c->gq.ref[i] - 1.0) > TRACK_GAIN_SETTLE || !(miss < TRACK_GAIN_FIT)) {
+            c->gq.ref[i] = g;
+            c->gq.since[i] = miss < TRACK_GAIN_FIT ? t : -1.0;
+            continue;
+        }
+        double ge = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
+        if (t - c->gq.since[i] >= TRACK_GAIN_HOLD && fabs(ge - c->gq.plan[i]) > o->replan_gain)
+            fire = 1;
+    }
+    return fire;
+}
+
+/* the trigger (track_step's start): the rest of the move re-planned at the gains */
+static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
+{
+    const tune_fly_opts *o = c->o;
+    if (!track_gain_watch(c, s, t) || t < c->gq.next)
+        return;
+    const tune_ref *rf = c->cur ? c->cur : c->ref;
+    c->gq.next = t + o->replan_gap;
+    if (!(t - c->t0 < rf->T - o->replan_stop))
+        return;
+    double rr0, vrr0;
+    tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
+    if (replan(c, s, rr0, vrr0, o->replan_gain_margin, c->dscale) == 0) {
+        for (int i = 0; i < 2; i++)
+            c->gq.plan[i] = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
+        c->gq.nrep = c->nreplan;
+    }
+}
+
 static fz_result track_reset(void *self, const fz_task *task)
 {
     (void)task;
@@ -1055,6 +1145,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->damp_since = -1.0;
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
+    track_gain_reset(c);
     fz_engine_reset(c->e);
     return FZ_OK;
 }
@@ -1162,6 +1253,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
         }
     }
+    if (o->replan_gain > 0.0 && !c->first)
+        track_gain_replan(c, s, t);
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     double tr = t - c->t0;
     /* the damping bank watches while a re-plan can still come: no trigger re-plans within

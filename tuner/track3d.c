@@ -90,7 +90,7 @@
  *   chosen candidate's states. The bank only watches: without a re-plan
  *   the flight is the same bits.
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
- *   replan_deficit.
+ *   replan_deficit, replan_gain (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
  *   plan_margin_hoist and plan_margin_gantry of the limits
  *   (tune_ref_plan_margin3), T_opt at the true limits.
@@ -678,6 +678,10 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
     if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan_deficit > 0.0) {
         snprintf(err, errlen,
                  "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max or replan_deficit (give 0)");
+        return TUNE_ERR_INPUT;
+    }
+    if (o->replan_gain > 0.0) {
+        snprintf(err, errlen, "the 3D tracking controller has no replan_gain (2D only: give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;

@@ -244,6 +244,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_damping", o->fly.replan_damping, &o->fly.replan_damping) ||
         crane_case_get_double(c, "tune", "replan_damping_grid", o->fly.replan_damping_grid,
                               &o->fly.replan_damping_grid) ||
+        crane_case_get_double(c, "tune", "replan_gain", o->fly.replan_gain, &o->fly.replan_gain) ||
+        crane_case_get_double(c, "tune", "replan_gain_margin", o->fly.replan_gain_margin,
+                              &o->fly.replan_gain_margin) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -320,6 +323,12 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_damping_grid >= 0.0 && o->fly.replan_damping_grid <= 10.0))
         return crane_case_fail(c, "tune", "replan_damping_grid", "must be 0 (the measured state) or in (0, 10] m, got %g",
                                o->fly.replan_damping_grid), TUNE_ERR_INPUT;
+    if (!(o->fly.replan_gain >= 0.0 && o->fly.replan_gain <= 0.5))
+        return crane_case_fail(c, "tune", "replan_gain", "must be 0 (never) or in (0, 0.5] (a gain's change), got %g",
+                               o->fly.replan_gain), TUNE_ERR_INPUT;
+    if (!(o->fly.replan_gain_margin >= 0.5 && o->fly.replan_gain_margin <= 1.0))
+        return crane_case_fail(c, "tune", "replan_gain_margin", "must be in [0.5, 1], got %g",
+                               o->fly.replan_gain_margin), TUNE_ERR_INPUT;
     if (!(o->fly.replan_damping >= 0.0 && o->fly.replan_damping <= 10.0))
         return crane_case_fail(c, "tune", "replan_damping", "must be 0 (never) or in (0, 10] (a fraction of D_r), got %g",
                                o->fly.replan_damping), TUNE_ERR_INPUT;
