@@ -1052,8 +1052,20 @@ static void track_gain_reset(track_ctl *c)
     }
 }
 
+/* the largest acceleration of motored axis q that ref asks for from its time tr on, m/s^2 */
+static double track_gain_demand(const tune_ref *ref, double tr, int q)
+{
+    int k0 = tr > 0.0 ? (int)(tr / ref->tau) : 0;
+    double m = 0.0;
+    for (int k = k0; k < ref->nseg; k++)
+        m = fmax(m, fabs(ref->a[k * CRANE_NU + q]));
+    return m;
+}
+
 /* the period's encoder accelerations a[i] on the last commands into the fit's sums; 1 when the
- * gain of some drive has settled and differs from the planned one by more than replan_gain */
+ * gain of some drive has settled and differs from the planned one by more than replan_gain, and
+ * the drive is stronger than planned or the rest of the reference asks more of it than it gives
+ * (a weak trolley on a hoist-limited move follows its plan: no re-plan) */
 static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
 {
     const tune_fly_opts *o = c->o;
@@ -1084,8 +1096,12 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
             continue;
         }
         double ge = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
-        if (t - c->gq.since[i] >= TRACK_GAIN_HOLD && fabs(ge - c->gq.plan[i]) > o->replan_gain)
-            fire = 1;
+        if (t - c->gq.since[i] >= TRACK_GAIN_HOLD && fabs(ge - c->gq.plan[i]) > o->replan_gain) {
+            const tune_ref *rf = c->cur ? c->cur : c->ref;
+            int q = i ? CRANE_L : CRANE_X_T;
+            if (ge > c->gq.plan[i] || track_gain_demand(rf, t - c->t0, q) > ge * acc[i])
+                fire = 1;
+        }
     }
     return fire;
 }

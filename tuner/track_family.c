@@ -1,8 +1,12 @@
 /* track_family.c: a tracking controller flown over a plant file, per plant
  * and move (a benchmark that prints figures, not a test).
- * usage: rtg_track_family CASE FLL PLANTS [D0LIST] [-j N] [--set KEY=VALUE]...
+ * usage: rtg_track_family CASE FLL PLANTS [D0LIST] [-j N] [--dep] [--set KEY=VALUE]...
  * Prints one line per (D0, plant): eps (mm), T_land / T_opt, vertical
- * touch-down speed (m/s), the largest tracking deviation (mm), and a
+ * touch-down speed (m/s), the largest tracking deviation (mm, from the
+ * reference flown: a re-planned flight's from its latest), with --dep the
+ * largest departure from the reference the flight started with (dep_mm:
+ * the plan at the case's plan margin, the time optimum at 1; the spreader
+ * sampled every [fuzzy] dt_out and at touch-down), and a
  * summary: the worst |eps|, T_land / T_opt and touch-down speed, and the
  * flights that miss |eps| <= 25 mm, T_land <= 1.05 T_opt or v <= 0.2 m/s. */
 #include <math.h>
@@ -22,32 +26,57 @@ typedef struct job {
     tune_fly_result *res;
     tune_result *rc;
     char (*err)[512];
+    double *dep; /* --dep: the departures (NULL: not asked) */
 } job;
+
+typedef struct dep_acc {
+    const tune_ref *ref;
+    double max;
+} dep_acc;
+
+/* the spreader's distance from the plan the flight started with, the largest so far */
+static int dep_sample(void *user, double t, const double *x, const double *u, const double *p_s)
+{
+    (void)x;
+    (void)u;
+    dep_acc *d = user;
+    double xs, zs;
+    tune_ref_eval(d->ref, t, NULL, NULL, NULL, NULL, NULL, NULL, &xs, &zs);
+    double e = hypot(p_s[0] - xs, p_s[2] - zs);
+    if (e > d->max)
+        d->max = e;
+    return 0;
+}
 
 static void fly_one(void *user, int i, int slot)
 {
     job *j = user;
     int m = i / j->np, p = i % j->np;
-    j->rc[i] = tune_fly(j->refs[m], j->eng[slot], &j->pl[p], &j->s->fly, NULL, NULL, &j->res[i], j->err[i],
-                        sizeof j->err[i]);
+    dep_acc d = {j->refs[m], 0.0};
+    j->rc[i] = tune_fly(j->refs[m], j->eng[slot], &j->pl[p], &j->s->fly, j->dep ? dep_sample : NULL, &d, &j->res[i],
+                        j->err[i], sizeof j->err[i]);
+    if (j->dep)
+        j->dep[i] = d.max;
 }
 
 int main(int argc, char **argv)
 {
     rtg_malloc_tune(); /* (as rtg's main) */
     const char *pos[4] = {0};
-    int npos = 0, nth = 2, nset = 0;
+    int npos = 0, nth = 2, nset = 0, want_dep = 0;
     const char *sets[32];
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "-j") && i + 1 < argc)
             nth = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--dep"))
+            want_dep = 1;
         else if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 32)
             sets[nset++] = argv[++i];
         else if (npos < 4)
             pos[npos++] = argv[i];
     }
     if (npos < 3) {
-        fprintf(stderr, "usage: rtg_track_family CASE FLL PLANTS [D0LIST] [-j N] [--set KEY=VALUE]...\n");
+        fprintf(stderr, "usage: rtg_track_family CASE FLL PLANTS [D0LIST] [-j N] [--dep] [--set KEY=VALUE]...\n");
         return 2;
     }
     crane_case *c = crane_case_load(pos[0], nset, sets);
@@ -89,11 +118,13 @@ int main(int argc, char **argv)
     tune_fly_result *res = rtg_calloc((size_t)n, sizeof *res);
     tune_result *rc = rtg_calloc((size_t)n, sizeof *rc);
     char(*errs)[512] = rtg_calloc((size_t)n, sizeof *errs);
-    job j = {&s, refs, eng, pl, np, res, rc, errs};
+    double *dep = want_dep ? rtg_calloc((size_t)n, sizeof *dep) : NULL;
+    job j = {&s, refs, eng, pl, np, res, rc, errs, dep};
     rtg_parallel_for(n, nth < 16 ? nth : 16, fly_one, &j);
     double weps = 0, wrel = 0, wv = 0;
     int miss = 0;
-    printf("%6s %-20s %9s %8s %7s %8s %8s\n", "D0", "plant", "eps_mm", "T/Topt", "v_land", "dev_mm", "T_ref/To");
+    printf("%6s %-20s %9s %8s %7s %8s %8s%s\n", "D0", "plant", "eps_mm", "T/Topt", "v_land", "dev_mm", "T_ref/To",
+           dep ? "   dep_mm" : "");
     for (int m = 0; m < nd; m++)
         for (int p = 0; p < np; p++) {
             int i = m * np + p;
@@ -104,8 +135,11 @@ int main(int argc, char **argv)
                 continue;
             }
             double rel = r->T_land / r->T_opt;
-            printf("%6g %-20s %+9.2f %8.4f %7.3f %8.2f %8.4f%s\n", d0[m], pl[p].name, 1e3 * r->eps_m, rel,
-                   r->v_land_m_s, 1e3 * r->max_track_dev_m, r->T_plan / r->T_opt,
+            char dcol[32] = "";
+            if (dep)
+                snprintf(dcol, sizeof dcol, " %8.2f", 1e3 * dep[i]);
+            printf("%6g %-20s %+9.2f %8.4f %7.3f %8.2f %8.4f%s%s\n", d0[m], pl[p].name, 1e3 * r->eps_m, rel,
+                   r->v_land_m_s, 1e3 * r->max_track_dev_m, r->T_plan / r->T_opt, dcol,
                    fabs(r->eps_m) > 0.025 || rel > 1.05 || r->v_land_m_s > 0.2 ? "  MISS" : "");
             weps = fmax(weps, fabs(r->eps_m));
             wrel = fmax(wrel, rel);
@@ -120,6 +154,7 @@ int main(int argc, char **argv)
         fz_engine_free(eng[k]);
     fz_engine_free(e);
     rtg_free(res);
+    rtg_free(dep);
     rtg_free(rc);
     rtg_free(errs);
     crane_case_free(c);
