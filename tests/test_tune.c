@@ -40,6 +40,15 @@
  *                                         the untuned one misses without it and lands within 1 mm with it,
  *                                         T_land / T_opt <= 1 + (measured 0.0260 + 5%); nominal D0 2..16 m
  *                                         the same bits with it on
+ *   test_tune gain CASE FLL TRAIN_CASE T11 the gain re-plan (CASE's replan_gain): a 10% weak trolley at 12 m
+ *                                         and a 10% weak hoist at 3 and 12 m land within 25 mm, 1.05
+ *                                         T_opt, 0.2 m/s (shipped and untuned controller; the untuned
+ *                                         misses the trolley without it, within 0.1 mm with it at
+ *                                         measured lateness + 5%); the same bits with it off on the
+ *                                         nominal plant (2..16 m), 0.3 s lags (3, 12 m), the weak
+ *                                         trolley at 3 m (hoist-limited), and every flight of the
+ *                                         tuning (TRAIN_CASE's training and robustness plants, training
+ *                                         and validation moves)
  * Exit 0 pass, 1 fail, 2 usage.
  */
 #include <math.h>
@@ -574,13 +583,15 @@ static int t_loop(const char *case_path, const char *fll)
     fz_plant tw = nom;
     snprintf(tw.name, sizeof tw.name, "trolley_weak");
     tw.trolley_gain = 0.9;
-    tune_fly_opts rp = fo;
+    tune_fly_opts fo0 = fo, rp; /* (the deficit re-plan alone: the case's gain re-plan off, T11 tests it) */
+    fo0.replan_gain = 0.0;
+    rp = fo0;
     rp.replan_deficit = 0.03;
     for (int k = 0; k < 2; k++) {
         fz_engine *ek = k ? et : e;
         printf("T10 trolley 10%% weak, D0 12 m, re-plan on a %.3g m/s deficit at %.3g of the limit (%s)\n",
                rp.replan_deficit, rp.replan_margin, k ? fll : "untuned controller");
-        if (fly_one(&st, &fo, 12.0, ek, &tw, &r0) && fly_one(&st, &rp, 12.0, ek, &tw, &r)) {
+        if (fly_one(&st, &fo0, 12.0, ek, &tw, &r0) && fly_one(&st, &rp, 12.0, ek, &tw, &r)) {
             printf("  off: eps %+.2f mm, T_land / T_opt %.4f; on: eps %+.2f mm, T_land / T_opt %.4f\n",
                    1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m, r.T_land / r.T_opt);
             /* the family figures with it on (any controller; the shipped one is re-tuned) */
@@ -595,7 +606,7 @@ static int t_loop(const char *case_path, const char *fll)
                       1e3 * r0.eps_m, 1e3 * r.eps_m, r.T_land / r.T_opt, 1.0 + 1.05 * 0.0260);
         }
         for (int i = 0; i < 4; i++)
-            if (fly_one(&st, &fo, d0s[i], ek, &nom, &r0) && fly_one(&st, &rp, d0s[i], ek, &nom, &r))
+            if (fly_one(&st, &fo0, d0s[i], ek, &nom, &r0) && fly_one(&st, &rp, d0s[i], ek, &nom, &r))
                 CHECK(r.T_land == r0.T_land && r.eps_m == r0.eps_m && r.max_track_dev_m == r0.max_track_dev_m,
                       "nominal D0 %g: the deficit re-plan acted (eps %.17g / %.17g)", d0s[i], r.eps_m, r0.eps_m);
     }
@@ -705,8 +716,136 @@ static int t_replan_warm(const char *case_path)
     return failures != 0;
 }
 
+/* T11 the gain re-plan (replan_gain, the case's: ch7.ini's 0.06): a drive 10% weak on a move it
+ * limits re-plans the rest at its estimated gain and lands within the issue's figures; where
+ * it cannot act (a lag: no gain fits; a weak trolley on a hoist-limited move: the plan asks no
+ * more than it gives; the nominal plant; the training and robustness plants, 3% and 5% slow)
+ * the flights are the same bits with it off */
+static int same_flight(const tune_fly_result *a, const tune_fly_result *b)
+{
+    return a->T_land == b->T_land && a->eps_m == b->eps_m && a->max_track_dev_m == b->max_track_dev_m &&
+           a->v_land_m_s == b->v_land_m_s && a->nperiods == b->nperiods;
+}
+
+static int t_gain(const char *case_path, const char *fll, const char *train_case)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *e = tune_controller_default(&st.spec.limits), *et = fz_engine_load(fll);
+    CHECK(e && fz_engine_status(e) == FZ_OK, "the untuned controller");
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    CHECK(st.fly.replan_gain > 0.0, "%s: no [tune] replan_gain", case_path);
+    if (failures)
+        return 1;
+    tune_fly_opts on = st.fly, off = st.fly;
+    off.replan_gain = 0.0;
+    fz_plant nom, tw, hw, lag;
+    fz_plant_nominal(&nom);
+    tw = hw = lag = nom;
+    snprintf(tw.name, sizeof tw.name, "trolley_weak");
+    tw.trolley_gain = 0.9;
+    snprintf(hw.name, sizeof hw.name, "hoist_weak");
+    hw.hoist_gain = 0.9;
+    snprintf(lag.name, sizeof lag.name, "drive_lags");
+    lag.trolley_lag = lag.hoist_lag = 0.3;
+    tune_fly_result r, r0;
+    /* the weak trolley's own time optimum at 12 m (the plan at 0.9 of its acceleration limit from the
+     * start, the speed limit as it is: the plant's saturated command closes 90% of the gap to v_max
+     * each period): the flight that re-plans at the estimated gain after 0.5 s lands no earlier and
+     * within 0.5% of it */
+    plan_spec s9 = st.spec;
+    plan_spec_set_move(&s9, s9.target, 12.0, s9.x0[CRANE_L], s9.l1);
+    s9.limits.acc[CRANE_X_T] *= 0.9;
+    tune_ref *r9 = NULL;
+    char err9[512];
+    CHECK(tune_ref_plan(&s9, &r9, err9, sizeof err9) == TUNE_OK, "the 0.9 trolley's plan: %s", err9);
+    double T9 = r9 ? tune_ref_T(r9) : NAN;
+    tune_ref_free(r9);
+    for (int k = 0; k < 2; k++) {
+        fz_engine *ek = k ? et : e;
+        const char *name = k ? fll : "untuned controller";
+        printf("T11 gain re-plan at %.3g (%s)\n", on.replan_gain, name);
+        if (fly_one(&st, &off, 12.0, ek, &tw, &r0) && fly_one(&st, &on, 12.0, ek, &tw, &r)) {
+            printf("  trolley 10%% weak, 12 m: off eps %+.2f mm, T_land / T_opt %.4f; on eps %+.5f mm, %.5f, v_land "
+                   "%.3f m/s\n", 1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+            printf("  the 0.9 trolley's time optimum %.4f s = %.5f T_opt; T_land %.4f s\n", T9, T9 / r.T_opt, r.T_land);
+            CHECK(r.T_land >= T9 - 0.01 && r.T_land <= 1.005 * T9, "trolley_weak 12 m: T_land %.4f s against the 0.9 "
+                  "trolley's optimum %.4f s", r.T_land, T9);
+            /* the family figures with it on (any controller) */
+            CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                  "trolley_weak 12 m, re-plan on: eps %.2f mm, T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m,
+                  r.T_land / r.T_opt, r.v_land_m_s);
+            /* the untuned controller (fixed by the code): misses without (measured 131.9 mm); with it
+             * |eps| <= measured 0.0340 mm + 5%, T_land / T_opt <= 1 + (measured 0.01775 + 5%) */
+            if (!k)
+                CHECK(fabs(r0.eps_m) > 0.025 && fabs(r.eps_m) <= 1.05 * 0.0340e-3 &&
+                          r.T_land / r.T_opt <= 1.0 + 1.05 * 0.01775,
+                      "untuned: eps off %.2f mm (> 25 expected), on %.5f mm (<= %.5f), T_land / T_opt %.5f (<= %.5f)",
+                      1e3 * r0.eps_m, 1e3 * r.eps_m, 1.05 * 0.0340, r.T_land / r.T_opt, 1.0 + 1.05 * 0.01775);
+        }
+        for (int d = 3; d <= 12; d += 9)
+            if (fly_one(&st, &on, d, ek, &hw, &r)) {
+                printf("  hoist 10%% weak, %d m: eps %+.3f mm, T_land / T_opt %.4f, v_land %.3f m/s\n", d,
+                       1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+                CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                      "hoist_weak %d m, re-plan on: eps %.2f mm, T_land / T_opt %.4f, v_land %.3f m/s", d,
+                      1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+            }
+        /* no re-plan: the weak trolley on the hoist-limited 3 m move, the lags, the nominal plant */
+        const fz_plant *same[3] = {&tw, &lag, &nom};
+        static const double d0s[] = {2, 3, 7, 12, 16};
+        for (int q = 0; q < 3; q++)
+            for (int i = 0; i < 5; i++) {
+                if ((q == 0 && d0s[i] != 3.0) || (q == 1 && d0s[i] != 3.0 && d0s[i] != 12.0))
+                    continue;
+                if (fly_one(&st, &off, d0s[i], ek, same[q], &r0) && fly_one(&st, &on, d0s[i], ek, same[q], &r))
+                    CHECK(same_flight(&r, &r0), "%s D0 %g: the gain re-plan acted (eps %.17g / %.17g, T_land %.17g / "
+                          "%.17g)", same[q]->name, d0s[i], r.eps_m, r0.eps_m, r.T_land, r0.T_land);
+            }
+    }
+    crane_case_free(c);
+    /* the tuning's flights (the training case's loop, training and robustness plants, training and
+     * validation moves): the same bits with the gain re-plan on, so it leaves the shipped tuning as
+     * it is */
+    c = make(train_case, &o);
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    on = off = st.fly;
+    on.replan_gain = 0.06;
+    off.replan_gain = 0.0;
+    int nfl = 0;
+    for (int m = 0; m < o.nd0 + o.nval && !failures; m++) {
+        double d0 = m < o.nd0 ? o.d0[m] : o.val[m - o.nd0];
+        tune_ref *ref = NULL;
+        char err[512];
+        CHECK(tune_setup_ref(&st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
+        for (int p = 0; ref && p < o.nplants + o.nrobust; p++) {
+            const fz_plant *pl = p < o.nplants ? &o.plants[p] : &o.robust[p - o.nplants];
+            for (int k = 0; k < 2; k++) {
+                fz_engine *ek = k ? et : e;
+                tune_result q0 = tune_fly(ref, ek, pl, &off, NULL, NULL, &r0, err, sizeof err);
+                tune_result q1 = tune_fly(ref, ek, pl, &on, NULL, NULL, &r, err, sizeof err);
+                CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
+                      "tuning flight D0 %g plant %s (%s): the gain re-plan acted (eps %.17g / %.17g)", d0, pl->name,
+                      k ? fll : "untuned", r.eps_m, r0.eps_m);
+                nfl++;
+            }
+        }
+        tune_ref_free(ref);
+    }
+    printf("tuning flights the same bits with replan_gain 0.06: %d pairs (%d moves, %d + %d plants)\n", nfl,
+           o.nd0 + o.nval, o.nplants, o.nrobust);
+    fz_engine_free(e);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "gain"))
+        return t_gain(argv[2], argv[3], argv[4]);
     if (argc >= 3 && !strcmp(argv[1], "replan_warm"))
         return t_replan_warm(argv[2]);
     if (argc >= 4 && !strcmp(argv[1], "loop"))
@@ -720,6 +859,6 @@ int main(int argc, char **argv)
     if (argc >= 5 && !strcmp(argv[1], "cli"))
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
-                    "replan_warm CASE\n");
+                    "replan_warm CASE | gain CASE FLL TRAIN_CASE\n");
     return 2;
 }
