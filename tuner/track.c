@@ -82,7 +82,11 @@
  *   tune_damp_settle; re-planned when the estimate has settled and differs
  *   from the planned D_r by more than replan_damping, the observer then
  *   the chosen candidate's; off in 2D by default: on, the training plants'
- *   flights move, and with them the tuning).
+ *   flights move, and with them the tuning); re-planning it at the drives'
+ *   estimated gains (replan_gain, track_gain_*: a settled estimate that a
+ *   gain explains, more than replan_gain from the gain planned with, on a
+ *   reference that asks more of that drive than it gives; off by default,
+ *   0.06 in cases/ch7.ini).
  * Plant: the flight core's (fuzzy/flight.c, fz_plant).
  * Tracking deviation: |(x_s, z_s) - (x_s,ref, z_s,ref)| at every period end
  * and at touch-down, the largest over the flight.

@@ -382,7 +382,7 @@ void tune_opts_default(tune_opts *o);
  * (1), the loop's obs_bandwidth, obs_disturbance, gain_time, damp_adapt,
  * damp_cancel, camera_delay_max, camera_delay_ratio, camera_delay, touchdown_speed,
  * touchdown_margin, replan, replan_stop, replan_deficit, replan_margin, replan_gap,
- * replan_wind
+ * replan_wind, replan_damping, replan_damping_grid, replan_gain, replan_gain_margin
  * (tune_fly_opts); and
  * the [fuzzy] section and [sim] rtol, atol through fz_fly_opts_from_case).
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
