@@ -442,7 +442,10 @@ static int t_planar(int argc, char **argv)
         return 1;
     tune_ref_set_T_true(r2, plan_get_T(p));
     tune_fly_result a, b;
-    CHECK(tune_fly3d(r3, e, NULL, NULL, &fo, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
+    tune_fly_opts fo3 = fo; /* ch7.ini's 2D gain re-plan off: the 3D controller has none (it refuses the key);
+                             * the nominal plant's flight never re-plans on a gain */
+    fo3.replan_gain = 0.0;
+    CHECK(tune_fly3d(r3, e, NULL, NULL, &fo3, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
     CHECK(tune_fly(r2, e, NULL, &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
     a.T_opt = b.T_opt = plan_get_T(p);
     show("planar", "nominal (3D controller)", &a);
