@@ -27,6 +27,10 @@ if(TARGET rtg_tuner)
            COMMAND bash -c "d=$(mktemp -d) && python3 ${PROJECT_SOURCE_DIR}/cases/plants/gen_mix.py 24 1 $d >/dev/null && diff -r $d/mix ${PROJECT_SOURCE_DIR}/cases/plants/mix && diff $d/mix.list ${PROJECT_SOURCE_DIR}/cases/plants/mix.list; r=$?; rm -rf $d; exit $r")
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
+  # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits
+  add_test(NAME tune_replan_gain
+           COMMAND test_tune gain ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
   set_tests_properties(tune_validation tune_seed_reload tune_cli PROPERTIES TIMEOUT 240)
 endif()
 # benchmark, not a test (issue 13): bash tests/bench_sim.sh (runs build/tests/bench_sim and a batch)
