@@ -83,7 +83,7 @@
  *   from the planned D_r by more than replan_damping, the observer then
  *   the chosen candidate's; off in 2D by default: on, the training plants'
  *   flights move, and with them the tuning); re-planning it at the drives'
- *   estimated gains (replan_gain, track_gain_*: a settled estimate that a
+ *   estimated gains (replan_gain, track_gain_*: a settled trolley estimate that a
  *   gain explains, more than replan_gain from the gain planned with, on a
  *   reference that asks more of that drive than it gives; off by default,
  *   0.06 in cases/ch7.ini).
@@ -1035,7 +1035,7 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
 /* replan_gain: re-plan the rest of the move at the drives' estimated gains (replan's: the
  * acceleration limits times the gains below 1; the plant's speed limit stays: a weak drive's
  * saturated command (v_max - v) / T_c still closes the gap to v_max by its gain each period) when
- * a drive's estimate has settled (within TRACK_GAIN_SETTLE for TRACK_GAIN_HOLD s, the least
+ * the trolley's estimate has settled (within TRACK_GAIN_SETTLE for TRACK_GAIN_HOLD s, the least
  * squares fit explaining all but TRACK_GAIN_FIT of the acceleration's square: a lag fits no
  * gain) and differs from the gain the reference was planned with (1 at first) by more than
  * replan_gain; replan_gap apart, none within replan_stop of the reference's end. The plant's
@@ -1100,7 +1100,11 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
             continue;
         }
         double ge = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
-        if (t - c->gq.since[i] >= TRACK_GAIN_HOLD && fabs(ge - c->gq.plan[i]) > o->replan_gain) {
+        /* the trolley's only: a weak hoist is left to the braking curve (touchdown_speed). Re-planned,
+         * a hoist-limited move lands at rest but late (hoist_weak 3 m 0.961 -> 1.028 T_opt), which a
+         * cable read long then pushes past 1.05 (gen_mix.py's mix_15, 0.908 hoist and 56 mm: 1.013 ->
+         * 1.082 at 3 m, 1.023 -> 1.139 at 12 m; the mix 44 -> 43 misses of 96 trolley-only) */
+        if (i == 0 && t - c->gq.since[i] >= TRACK_GAIN_HOLD && fabs(ge - c->gq.plan[i]) > o->replan_gain) {
             const tune_ref *rf = c->cur ? c->cur : c->ref;
             int q = i ? CRANE_L : CRANE_X_T;
             if (ge > c->gq.plan[i] || track_gain_demand(rf, t - c->t0, q) > ge * acc[i])

@@ -162,9 +162,9 @@ typedef struct tune_fly_opts {
                               values alone, kept in the reference, so that the tuner's evaluations
                               re-plan a training flight once; 0 (default): from the measured state */
     double replan_gain;    /* 2D: re-plan the rest of the move at the drives' estimated gains (the
-                              acceleration limits times the gains below 1) when a drive's estimate has
-                              settled and differs from the gain the reference was planned with (1 at
-                              first) by more than this (0: never, the default; ch7.ini 0.06); at least
+                              acceleration limits times the gains below 1) when the trolley's estimate
+                              has settled and differs from the gain the reference was planned with (1
+                              at first) by more than this (a weak hoist is left to the braking curve) (0: never, the default; ch7.ini 0.06); at least
                               replan_gap apart, none within replan_stop of the end (track.c) */
     double replan_gain_margin; /* such a re-plan is made at this fraction of the trolley's limit times
                               its gain (1) */
