@@ -24,7 +24,13 @@
  *             0), each sample the true x_s at (sample time - sense_delay),
  *             linearly interpolated between period starts, plus Gaussian
  *             noise N(0, noise_sd^2) drawn once per sample (splitmix64 seeded
- *             by seed, Box-Muller), held until the next sample;
+ *             by seed, Box-Muller), held until the next sample; with the
+ *             sample its frame's time stamp (sense_stamp, on by default:
+ *             industrial sway cameras stamp their frames on a clock
+ *             synchronised with the controller's), the time the image was
+ *             taken (sample time - sense_delay) plus sense_stamp_error (a
+ *             clock off by that much); the delay itself is not told, only
+ *             the stamp, so a stamp error is a wrong age;
  *   encoders  trolley position and speed exact; the cable length reads
  *             l + cable_offset, and the height the controller sees is
  *             z_s - cable_offset.
@@ -115,6 +121,7 @@ void fz_plant_nominal(fz_plant *p)
     p->damping_r_scale = p->damping_alpha_scale = p->damping_theta_scale = 1.0;
     p->trolley_gain = p->hoist_gain = p->gantry_gain = 1.0;
     p->wind_gust_period = 8.0;
+    p->sense_stamp = 1.0;
 }
 
 void fz_plant_params(const fz_plant *pl, const crane_params *model, crane_params *out)
@@ -147,7 +154,7 @@ static const plant_key plant_keys[] = {
     PK(gantry_lag, 0, 10, " s"),       PK(noise_sd, 0, 1, " m"),             PK(sense_delay, 0, 5, " s"),
     PK(sense_rate, 0, 1e4, " Hz"),     PK(cable_offset, -5, 5, " m"),        PK(wind_force, -1e6, 1e6, " N"),
     PK(wind_force_y, -1e6, 1e6, " N"), PK(wind_gust, 0, 1e6, " N"),          PK(wind_gust_period, 0.01, 1e4, " s"),
-    PK(payload_mass, 0, 1e6, " kg"),
+    PK(payload_mass, 0, 1e6, " kg"),   PK(sense_stamp, 0, 1, ""),            PK(sense_stamp_error, -1, 1, " s"),
 };
 #undef PK
 
@@ -167,6 +174,8 @@ fz_result fz_plant_from_case(struct crane_case *c, fz_plant *p)
         return crane_case_fail(c, "plant", "sense_rate", "must be 0 (every control period) or >= 0.1 Hz, got %.15g",
                                p->sense_rate),
                FZ_ERR_INPUT;
+    if (p->sense_stamp != 0.0 && p->sense_stamp != 1.0)
+        return crane_case_fail(c, "plant", "sense_stamp", "must be 0 or 1, got %.15g", p->sense_stamp), FZ_ERR_INPUT;
     int seed = 0;
     if (crane_case_get_int(c, "plant", "seed", 0, &seed))
         return FZ_ERR_INPUT;
@@ -332,6 +341,7 @@ typedef struct camera {
     long n;
     long last;    /* index of the current sample (-1: none yet) */
     double value; /* the held sample */
+    double stamp; /* its frame's time stamp: the exposure's time (+ sense_stamp_error), s */
     uint64_t rng;
 } camera;
 
@@ -361,6 +371,7 @@ static double camera_read(camera *cam, const fz_plant *pl, double sd, long k, do
         if (sd > 0.0)
             v += sd * gauss(&cam->rng);
         cam->value = v;
+        cam->stamp = ts - pl->sense_delay + pl->sense_stamp_error;
     }
     return cam->value;
 }
@@ -419,11 +430,11 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
 
     fz_result rc = FZ_OK;
     crane_sim *sim = NULL;
-    camera cam = {NULL, 1, -1, 0.0, (uint64_t)pl->seed};
+    camera cam = {NULL, 1, -1, 0.0, 0.0, (uint64_t)pl->seed};
     cam.n = (long)ceil(pl->sense_delay / Tc) + 3;
     /* the Y and skew cameras: the same timing, their own noise streams */
     uint64_t sy = (uint64_t)pl->seed ^ 0xA5A5A5A55A5A5A5Aull, sth = (uint64_t)pl->seed ^ 0x3C3C3C3CC3C3C3C3ull;
-    camera cam_y = {NULL, cam.n, -1, 0.0, splitmix64(&sy)}, cam_th = {NULL, cam.n, -1, 0.0, splitmix64(&sth)};
+    camera cam_y = {NULL, cam.n, -1, 0.0, 0.0, splitmix64(&sy)}, cam_th = {NULL, cam.n, -1, 0.0, 0.0, splitmix64(&sth)};
     cam.ring = rtg_malloc(sizeof(double) * (size_t)cam.n);
     cam_y.ring = rtg_malloc(sizeof(double) * (size_t)cam.n);
     cam_th.ring = rtg_malloc(sizeof(double) * (size_t)cam.n);
@@ -466,6 +477,7 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         s.l = x[CRANE_L] + pl->cable_offset;
         s.v_l = x[CRANE_RATE(CRANE_L)];
         s.x_s = camera_read(&cam, pl, pl->noise_sd, k, Tc, ps[0]);
+        s.t_x_s = pl->sense_stamp > 0.0 ? cam.stamp : NAN;
         s.z_s = ps[2] - pl->cable_offset;
         s.target = task->target;
         s.period = Tc;

@@ -229,6 +229,10 @@ typedef struct fz_plant {
     double noise_sd;            /* sensed spreader position: Gaussian noise, standard deviation, m (0) */
     double sense_delay;         /* its delay, s (0) */
     double sense_rate;          /* its sample rate, Hz (0: every control period) */
+    double sense_stamp;         /* 1 (the default): the camera time-stamps its frames, the stamp the
+                                 * exposure's time on the controller's clock (fz_sense.t_x_s); 0: it
+                                 * does not (t_x_s NAN) */
+    double sense_stamp_error;   /* the stamp's constant error, s (0): a camera clock off the controller's */
     unsigned long long seed;    /* of the noise (splitmix64 + Box-Muller) (0) */
     double cable_offset;        /* measured minus true cable length, m (0) */
     double wind_force;          /* steady horizontal force on the spreader along global X, N (0) */
@@ -259,6 +263,9 @@ typedef struct fz_sense {
     double X_T;        /* trolley global X, m */
     double l, v_l;     /* cable length as measured (true + cable_offset), m; its rate, m/s */
     double x_s;        /* spreader centre, global X, m, through the camera (noise, delay, sample and hold) */
+    double t_x_s;      /* the held x_s's frame time stamp: the time its image was taken (the true
+                        * x_s then), plus the plant's sense_stamp_error, on the controller's clock, s;
+                        * t - t_x_s is the sample's age. NAN when the camera does not stamp its frames */
     double z_s;        /* spreader height above the container top from the measured cable, m */
     double target;     /* x_c, m */
     double period;     /* T_c, s */

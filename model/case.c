@@ -62,13 +62,14 @@ static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "
                                         "plan_margin_gantry", "camera_delay", "touchdown_speed",
                                         "touchdown_margin", "replan_deficit", "replan_margin",
                                         "replan_gap", "starts", "replan_wind", "replan_damping",
-                                        "replan_damping_grid", NULL};
+                                        "replan_damping_grid", "camera_stamp", NULL};
 /* [plant]: the crane a controller flies (fuzzy/flight.c, fz_plant_from_case) */
 static const char *const keys_plant[] = {"name", "damping_r_scale", "damping_alpha_scale", "damping_theta_scale",
                                          "r_x", "r_y", "v_r_x", "v_r_y", "trolley_gain", "hoist_gain", "gantry_gain",
                                          "trolley_lag", "hoist_lag", "gantry_lag", "noise_sd", "sense_delay",
                                          "sense_rate", "seed", "cable_offset", "wind_force", "wind_force_y",
-                                         "wind_gust", "wind_gust_period", "payload_mass", NULL};
+                                         "wind_gust", "wind_gust_period", "payload_mass", "sense_stamp",
+                                         "sense_stamp_error", NULL};
 static const char *const keys_none[] = {NULL};
 static const struct {
     const char *name;

@@ -127,6 +127,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->camera_delay_max = 0.0;
     o->camera_delay_ratio = 0.3;
     o->camera_delay = 0.0;
+    o->camera_stamp = 0.0;
     o->touchdown_speed = 0.16;
     o->touchdown_margin = 0.05;
     o->replan = 0.0;
@@ -1078,6 +1079,28 @@ static double track_xs_delayed(const track_ctl *c, double jf, double Tc, double 
     return xr + eh - jf * Tc * edh;
 }
 
+/* camera_stamp (issue 16): the held sample's age from its frame's time stamp, in periods, the
+ * innovation's delay; -1 when the option is off or the camera does not stamp its frames (then
+ * camera_delay's or the search's). Rounded to 1e-9 periods (a 0.1 s camera at 0.01 s: 10 periods,
+ * not 10 plus the clocks' rounding); a stamp ahead of the clock (a stamp error) is a sample of now,
+ * one older than the histories (0.31 s at 0.01 s) their oldest. Without a delay the age is 0: the
+ * default observer's innovation, the same bits. */
+static double track_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double Tc)
+{
+    if (!(o->camera_stamp > 0.0) || isnan(s->t_x_s))
+        return -1.0;
+    double jf = floor((s->t - s->t_x_s) / Tc * 1e9 + 0.5) * 1e-9;
+    if (!(jf > 0.0))
+        return 0.0;
+    return jf > (double)(TRACK_NDELAY - 1) ? (double)(TRACK_NDELAY - 1) : jf;
+}
+/* the innovation's delay in periods: the stamp's age, else the known camera_delay, else the search's */
+static double track_lag(const track_ctl *c, const fz_sense *s, double Tc)
+{
+    double js = track_stamp_lag(c->o, s, Tc);
+    return js >= 0.0 ? js : c->o->camera_delay > 0.0 ? c->o->camera_delay / Tc : (double)c->jd;
+}
+
 /* drive gain: least squares of the actual acceleration a (from the
  * encoder's speed change) on the command u, exponentially forgotten */
 double tune_gain_forget(const tune_fly_opts *o, double Tc)
@@ -1231,7 +1254,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         if (s->x_s != c->meas0) {
             /* a new sample: its delay, then the correction, with the gains
              * of n periods (the camera's sample interval) */
-            int nd = o->camera_delay_max > 0.0 ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1;
+            int nd = o->camera_delay_max > 0.0 && track_stamp_lag(o, s, Tc) < 0.0
+                         ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1; /* (stamped: no search) */
             if (nd > TRACK_NDELAY) nd = TRACK_NDELAY;
             if ((long)nd > c->k + 1) nd = (int)c->k + 1;
             if (!(n == c->df_n && Tc == c->df_Tc)) {
@@ -1253,8 +1277,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             c->nsse = f * c->nsse + 1.0;
             if (c->nsse >= TRACK_DELAY_SAMPLES && t >= TRACK_DELAY_WAIT && c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
                 c->jd = jb;
-            nu = s->x_s - track_xs_delayed(c, o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd, Tc, c->eh,
-                                           c->edh);
+            nu = s->x_s - track_xs_delayed(c, track_lag(c, s, Tc), Tc, c->eh, c->edh);
             if (!(n == c->pg_n && c->k1 == c->pg_k1)) {
                 c->pg = pow(1.0 - c->k1, (double)n);
                 c->pg_n = n;
@@ -1263,7 +1286,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             double g1 = 1.0 - c->pg, gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
             if (dbank_on) {
-                double jf = o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd;
+                double jf = track_lag(c, s, Tc);
                 if (!(n == c->dfd_n && Tc == c->dfd_Tc)) {
                     c->dfd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
                     c->das = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);

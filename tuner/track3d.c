@@ -90,7 +90,7 @@
  *   chosen candidate's states. The bank only watches: without a re-plan
  *   the flight is the same bits.
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
- *   replan_deficit.
+ *   camera_stamp, replan_deficit.
  * Plan margins: the reference is planned at plan_margin (trolley),
  *   plan_margin_hoist and plan_margin_gantry of the limits
  *   (tune_ref_plan_margin3), T_opt at the true limits.
@@ -675,9 +675,10 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
         tune_fly_opts_default(&od);
         o = &od;
     }
-    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan_deficit > 0.0) {
-        snprintf(err, errlen,
-                 "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max or replan_deficit (give 0)");
+    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->camera_stamp > 0.0 ||
+        o->replan_deficit > 0.0) {
+        snprintf(err, errlen, "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max, "
+                              "camera_stamp or replan_deficit (give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;

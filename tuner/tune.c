@@ -233,6 +233,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "camera_delay_max", o->fly.camera_delay_max, &o->fly.camera_delay_max) ||
         crane_case_get_double(c, "tune", "camera_delay_ratio", o->fly.camera_delay_ratio, &o->fly.camera_delay_ratio) ||
         crane_case_get_double(c, "tune", "camera_delay", o->fly.camera_delay, &o->fly.camera_delay) ||
+        crane_case_get_double(c, "tune", "camera_stamp", o->fly.camera_stamp, &o->fly.camera_stamp) ||
         crane_case_get_double(c, "tune", "touchdown_speed", o->fly.touchdown_speed, &o->fly.touchdown_speed) ||
         crane_case_get_double(c, "tune", "touchdown_margin", o->fly.touchdown_margin, &o->fly.touchdown_margin) ||
         crane_case_get_double(c, "tune", "replan", o->fly.replan, &o->fly.replan) ||
@@ -289,6 +290,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (!(o->fly.camera_delay >= 0.0 && o->fly.camera_delay <= 0.3))
         return crane_case_fail(c, "tune", "camera_delay", "must be in [0, 0.3] s, got %g", o->fly.camera_delay),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.camera_stamp == 0.0 || o->fly.camera_stamp == 1.0))
+        return crane_case_fail(c, "tune", "camera_stamp", "must be 0 or 1, got %g", o->fly.camera_stamp),
                TUNE_ERR_INPUT;
     if (!(o->fly.touchdown_speed == 0.0 || (o->fly.touchdown_speed >= 0.01 && o->fly.touchdown_speed <= 10.0)))
         return crane_case_fail(c, "tune", "touchdown_speed", "must be 0 (off) or in [0.01, 10] m/s, got %g",

@@ -122,6 +122,10 @@ typedef struct tune_fly_opts {
     double camera_delay_ratio; /* a delay replaces the current one when it explains the samples with
                                   this fraction of the squared innovations (0.3) */
     double camera_delay;   /* the camera's delay, known, s (0); when > 0 it replaces the search */
+    double camera_stamp;   /* 1: the innovation's delay is each sample's age from the camera's frame
+                              time stamp (fz_sense.t_x_s), where the camera stamps its frames; it
+                              replaces camera_delay and the search there (0, the default; 1 in
+                              cases/ch7.ini and cases/tune_ch7.ini) */
     double touchdown_speed; /* hoist braking curve near touch-down: the lowering speed allowed at
                               touchdown_margin above the planned landing (and below), m/s (0.16; 0: off) */
     double touchdown_margin; /* how far early the spreader may meet the container (a cable reading
