@@ -959,6 +959,10 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
         c->dbank[j][0] += rr - r1;
         c->dbank[j][1] += vrr - v1;
     }
+    for (int j = 0; j < TRACK_NDELAY && c->o->camera_delay_max > 0.0; j++) { /* (the delay bank too) */
+        c->bank[j][0] += rr - r1;
+        c->bank[j][1] += vrr - v1;
+    }
     c->dscale = dscale;
     c->Dr_plan = c->Dr0 * dscale;
     c->nreplan++;
@@ -1101,6 +1105,22 @@ static double track_lag(const track_ctl *c, const fz_sense *s, double Tc)
     return js >= 0.0 ? js : c->o->camera_delay > 0.0 ? c->o->camera_delay / Tc : (double)c->jd;
 }
 
+/* camera_delay_max: the chosen candidate's observer is the loop's (the loop's own is the chosen one's
+ * after every sample), except where the loop's was changed since: re-expressed about a re-planned
+ * reference (replan_install shifts the bank too) or set to a damping candidate's at a damping
+ * re-plan. Taken back into the chosen candidate before its innovation, so that the observer the
+ * loop flies is never replaced by a stale one: while the delay chosen is 0 the loop's observer is
+ * then never changed by the bank (candidate 0's arithmetic is the loop's: the same bits). */
+static void track_bank_sync(track_ctl *c, int nd)
+{
+    if (nd <= 1)
+        return;
+    int j = c->jd < nd ? c->jd : nd - 1;
+    c->bank[j][0] = c->eh;
+    c->bank[j][1] = c->edh;
+    c->bank[j][2] = c->bh;
+}
+
 /* drive gain: least squares of the actual acceleration a (from the
  * encoder's speed change) on the command u, exponentially forgotten */
 double tune_gain_forget(const tune_fly_opts *o, double Tc)
@@ -1239,7 +1259,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 bk[0] += Tc * bk[1];
             }
         }
-        if (o->camera_delay_max > 0.0)
+        if (o->camera_delay_max > 0.0 && track_stamp_lag(o, s, Tc) < 0.0)
             for (int j = 0; j < TRACK_NDELAY; j++) {
                 double *bk = c->bank[j];
                 bk[1] += Tc * (-w2 * bk[0] - c->Dr_plan * bk[1] - c->dD * (bk[1] + c->vrr0) - (aT - c->aff0) + bk[2] -
@@ -1258,6 +1278,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                          ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1; /* (stamped: no search) */
             if (nd > TRACK_NDELAY) nd = TRACK_NDELAY;
             if ((long)nd > c->k + 1) nd = (int)c->k + 1;
+            track_bank_sync(c, nd);
             if (!(n == c->df_n && Tc == c->df_Tc)) {
                 c->df = exp(-(double)n * Tc / TRACK_DELAY_MEMORY);
                 c->df_n = n;
