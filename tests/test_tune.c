@@ -545,10 +545,12 @@ static int t_loop(const char *case_path, const char *fll)
                   "nominal D0 %g: the law acted (T_land %.17g / %.17g)", d0s[i], r.T_land, r0.T_land);
         }
     printf("T9 camera 10 Hz, 0.1 s late, D0 12 m (untuned controller)\n");
-    tune_fly_opts known = fo, search = fo;
+    tune_fly_opts ns = fo; /* a camera without frame stamps, or the loop ignoring them (stamped: test camstamp) */
+    ns.camera_stamp = 0.0;
+    tune_fly_opts known = ns, search = ns;
     known.camera_delay = 0.1;
     search.camera_delay_max = 0.15;
-    if (fly_one(&st, &fo, 12.0, e, &nom, &rn) && fly_one(&st, &fo, 12.0, e, &cam, &r0)) {
+    if (fly_one(&st, &ns, 12.0, e, &nom, &rn) && fly_one(&st, &ns, 12.0, e, &cam, &r0)) {
         printf("  nominal plant: dev %.3f mm, eps %+.3f mm; slow camera, delay not modelled: dev %.2f mm, eps %+.2f "
                "mm\n", 1e3 * rn.max_track_dev_m, 1e3 * rn.eps_m, 1e3 * r0.max_track_dev_m, 1e3 * r0.eps_m);
         if (fly_one(&st, &known, 12.0, e, &cam, &r)) {
