@@ -17,6 +17,10 @@
  *        by microseconds): the slow camera at 12 m within the measured 0.86 mm (eps) and
  *        6.13 mm (deviation) + 5% (the shipped controller: a stamp error is a wrong age;
  *        +5 / +10 ms, the age read short: 11 / 26 mm)
+ *     S6 a camera without stamps (camera_stamp off), the delay searched as cases/ch7.ini does
+ *        (camera_delay_max 0.1 s, camera_delay_ratio 0.1): the slow camera within 25 mm at 3
+ *        and 12 m; the 2 kN gusty wind (D0 3..16 m), a 10 Hz camera without delay and the
+ *        nominal plant the same bits as without the search
  * Exit 0 pass, 1 fail, 2 usage.
  */
 #include <math.h>
@@ -221,6 +225,30 @@ int main(int argc, char **argv)
                   1e3 * r.eps_m, 1e3 * r.max_track_dev_m);
         }
     }
+    printf("S6 cameras without stamps: the delay searched (ch7.ini's camera_delay_max %g s, ratio %g)\n",
+           st.fly.camera_delay_max, st.fly.camera_delay_ratio);
+    tune_fly_opts srch = off, none = off;
+    none.camera_delay_max = 0.0;
+    CHECK(srch.camera_delay_max == 0.1 && srch.camera_delay_ratio == 0.1, "%s: camera_delay_max %g, ratio %g (0.1, 0.1)",
+          argv[1], srch.camera_delay_max, srch.camera_delay_ratio);
+    for (int d = 3; d <= 12; d += 9)
+        if (fly(&st, &srch, d, e, &cam, &r)) {
+            printf("  camera_slow D0 %2d m: eps %+.2f mm, dev %.2f mm\n", d, 1e3 * r.eps_m, 1e3 * r.max_track_dev_m);
+            CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt, "searched, camera_slow D0 %d: eps %.2f mm", d,
+                  1e3 * r.eps_m);
+        }
+    /* the 2 kN gusty wind: the stricter ratio (0.1; 0.3 took a 0.1 s delay at 12 m, t = 3.2 s, while the
+     * disturbance estimate was still rising) leaves it as without the search, the 10 Hz camera without a
+     * delay, the nominal plant too */
+    static const double dw[] = {3, 9, 12, 14, 16};
+    fz_plant r10 = prompt;
+    for (int i = 0; i < 5; i++)
+        for (int k = 0; k < 3; k++) {
+            const fz_plant *pk = k == 0 ? &wind : k == 1 ? &r10 : &nom;
+            if (fly(&st, &srch, dw[i], e, pk, &r) && fly(&st, &none, dw[i], e, pk, &r0))
+                CHECK(same(&r, &r0), "searched, %s D0 %g: eps %.17g against %.17g without the search", pk->name,
+                      dw[i], r.eps_m, r0.eps_m);
+        }
     printf("%d checks, %d failed\n", checks, failures);
     fz_engine_free(e);
     crane_case_free(c);

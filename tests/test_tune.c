@@ -547,6 +547,7 @@ static int t_loop(const char *case_path, const char *fll)
     printf("T9 camera 10 Hz, 0.1 s late, D0 12 m (untuned controller)\n");
     tune_fly_opts ns = fo; /* a camera without frame stamps, or the loop ignoring them (stamped: test camstamp) */
     ns.camera_stamp = 0.0;
+    ns.camera_delay_max = 0.0; /* (ch7.ini's search off: the delay not modelled) */
     tune_fly_opts known = ns, search = ns;
     known.camera_delay = 0.1;
     search.camera_delay_max = 0.15;

@@ -125,7 +125,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_adapt = 0.0;
     o->damp_cancel = 1.0;
     o->camera_delay_max = 0.0;
-    o->camera_delay_ratio = 0.3;
+    o->camera_delay_ratio = 0.1;
     o->camera_delay = 0.0;
     o->camera_stamp = 0.0;
     o->touchdown_speed = 0.16;
@@ -1098,6 +1098,11 @@ static double track_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double 
         return 0.0;
     return jf > (double)(TRACK_NDELAY - 1) ? (double)(TRACK_NDELAY - 1) : jf;
 }
+/* the delay searched (camera_delay_max): neither stamped nor known (camera_delay) */
+static int track_searching(const tune_fly_opts *o, const fz_sense *s, double Tc)
+{
+    return o->camera_delay_max > 0.0 && !(o->camera_delay > 0.0) && track_stamp_lag(o, s, Tc) < 0.0;
+}
 /* the innovation's delay in periods: the stamp's age, else the known camera_delay, else the search's */
 static double track_lag(const track_ctl *c, const fz_sense *s, double Tc)
 {
@@ -1259,7 +1264,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 bk[0] += Tc * bk[1];
             }
         }
-        if (o->camera_delay_max > 0.0 && track_stamp_lag(o, s, Tc) < 0.0)
+        if (track_searching(o, s, Tc))
             for (int j = 0; j < TRACK_NDELAY; j++) {
                 double *bk = c->bank[j];
                 bk[1] += Tc * (-w2 * bk[0] - c->Dr_plan * bk[1] - c->dD * (bk[1] + c->vrr0) - (aT - c->aff0) + bk[2] -
@@ -1274,8 +1279,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         if (s->x_s != c->meas0) {
             /* a new sample: its delay, then the correction, with the gains
              * of n periods (the camera's sample interval) */
-            int nd = o->camera_delay_max > 0.0 && track_stamp_lag(o, s, Tc) < 0.0
-                         ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1; /* (stamped: no search) */
+            int nd = track_searching(o, s, Tc) ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1;
             if (nd > TRACK_NDELAY) nd = TRACK_NDELAY;
             if ((long)nd > c->k + 1) nd = (int)c->k + 1;
             track_bank_sync(c, nd);

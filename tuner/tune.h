@@ -120,7 +120,7 @@ typedef struct tune_fly_opts {
     double damp_cancel;    /* fraction of the estimated damping error cancelled by the trolley (1) */
     double camera_delay_max; /* the observer looks for the camera's delay in [0, this], s (0: none, the default) */
     double camera_delay_ratio; /* a delay replaces the current one when it explains the samples with
-                                  this fraction of the squared innovations (0.3) */
+                                  this fraction of the squared innovations (0.1) */
     double camera_delay;   /* the camera's delay, known, s (0); when > 0 it replaces the search */
     double camera_stamp;   /* 1: the innovation's delay is each sample's age from the camera's frame
                               time stamp (fz_sense.t_x_s), where the camera stamps its frames; it
