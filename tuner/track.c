@@ -1265,7 +1265,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
         }
         if (track_searching(o, s, Tc))
-            for (int j = 0; j < TRACK_NDELAY; j++) {
+            for (int j = 0, nb = (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1; j < TRACK_NDELAY && j < nb; j++) {
                 double *bk = c->bank[j];
                 bk[1] += Tc * (-w2 * bk[0] - c->Dr_plan * bk[1] - c->dD * (bk[1] + c->vrr0) - (aT - c->aff0) + bk[2] -
                                c->b_plan);
