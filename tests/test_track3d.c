@@ -431,6 +431,9 @@ static int t_planar(int argc, char **argv)
     fz_engine *e = load_case_fll(argv[2], argv[3], &base, &fo);
     if (!e)
         return 1;
+    /* ch7.ini's camera options (frame stamps, the delay search) are the 2D controller's only (the 3D
+     * one rejects them); on the nominal plant they change no 2D flight (test camstamp) */
+    fo.camera_stamp = fo.camera_delay_max = 0.0;
     char err[2048];
     plan *p = plan_create(&base);
     CHECK(p && plan_status(p) == PLAN_OK && plan_solve(p) == PLAN_OK, "plan: %s", p ? plan_error(p) : "nomem");

@@ -51,8 +51,10 @@
  *     e'' = -((g - a_l) / l) e - D_r e' - (a_T - a_T,ff) + b,   b' = 0,
  *   with b the acceleration of a steady force (wind) not in the model;
  *   correction by the innovation nu = x_s,meas - (X_T + r_x,ref)(t - d) -
- *   (e^ - d e^') (the camera's delay d: camera_delay, known, or searched,
- *   below; 0 by default: nu = x_s,meas - X_T - r_x,ref - e^), the trolley
+ *   (e^ - d e^') (the camera's delay d: the sample's age t - t_x_s from the
+ *   camera's frame time stamp where it stamps its frames and camera_stamp
+ *   is on (cases/ch7.ini), else camera_delay, known, or searched, below; 0
+ *   by default: nu = x_s,meas - X_T - r_x,ref - e^), the trolley
  *   and the reference taken from their histories at t - d, the swing
  *   error from its current estimate, only
  *   when the camera gives a new sample (a changed value; a 10 Hz camera is
@@ -71,10 +73,14 @@
  *   divided by the estimate (a weak drive at its limit still saturates).
  * Options measured and left off by default (tune.h): an adapted damping
  *   error cancelled through the trolley (damp_adapt), a camera delay found
- *   among candidates (camera_delay_max: a bank of observers, one per
+ *   among candidates (camera_delay_max, on in cases/ch7.ini for cameras
+ *   that do not stamp their frames: a bank of observers, one per
  *   candidate delay of 0, T_c, ..., each corrected by its own innovation,
- *   the one whose squared innovations are camera_delay_ratio of the
- *   current one's taken), re-planning the rest of the move
+ *   the one whose squared innovations are camera_delay_ratio, 0.1, of the
+ *   current one's taken; the loop's observer taken back into the chosen
+ *   candidate before each sample, so a zero delay leaves it untouched; an
+ *   unconverged wind estimate also looks like a delay, hence the strict
+ *   ratio), re-planning the rest of the move
  *   from the observed state with the observed wind and the drives' gains
  *   (replan), and re-planning it with the radial damping D_r estimated in
  *   flight (replan_damping: a bank of TUNE_NDAMP observers over D_r scales
