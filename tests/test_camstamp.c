@@ -7,7 +7,8 @@
  *     S2 camera_stamp on (cases/ch7.ini's default) with the shipped controller FLL: the slow
  *        camera (10 Hz, 0.1 s) lands within 25 mm and 1.05 T_opt at D0 = 3 and 12 m (the
  *        delay not modelled: 13.4 / 72.5 mm), and flies as the same plant with a prompt
- *        camera (10 Hz, no delay): |eps| and the deviation within 1 mm of its
+ *        camera (10 Hz, no delay): |eps| and the deviation within 1 mm of its; a 7 Hz camera
+ *        0.1 s late (frames off the control periods: ages 0.1..0.11 s) within 1 mm at 12 m
  *     S3 the same bits with camera_stamp on and off where no sample is late: nominal D0 2, 7,
  *        12, 16 m, the 2 kN gusty wind (with and against the move) at 3 and 12 m, 10 mm noise
  *     S4 a camera that does not stamp (sense_stamp 0): the loop falls back to camera_delay
@@ -188,6 +189,20 @@ int main(int argc, char **argv)
                   "camera_slow D0 %d: eps %.3f / dev %.3f mm against the prompt camera's %.3f / %.3f", d,
                   1e3 * r.eps_m, 1e3 * r.max_track_dev_m, 1e3 * rp.eps_m, 1e3 * rp.max_track_dev_m);
         }
+
+    /* frames off the control periods (7 Hz, 0.1 s): each sample waits up to a period more to be read,
+     * an age a constant camera_delay does not know (measured 19.1 mm at 12 m), the stamp does (0.00) */
+    fz_plant c7 = cam;
+    snprintf(c7.name, sizeof c7.name, "camera_7Hz");
+    c7.sense_rate = 7.0;
+    tune_fly_opts kd = off;
+    kd.camera_delay = 0.1;
+    if (fly(&st, &on, 12.0, e, &c7, &r) && fly(&st, &kd, 12.0, e, &c7, &r0)) {
+        printf("  7 Hz, 0.1 s, D0 12 m: stamped eps %+.2f mm, dev %.2f mm; camera_delay 0.1: eps %+.2f mm\n",
+               1e3 * r.eps_m, 1e3 * r.max_track_dev_m, 1e3 * r0.eps_m);
+        CHECK(fabs(r.eps_m) <= 1e-3 && r.max_track_dev_m <= 1e-3, "7 Hz camera stamped: eps %.3f mm, dev %.3f mm (<= 1)",
+              1e3 * r.eps_m, 1e3 * r.max_track_dev_m);
+    }
 
     printf("S3 no late sample: the same bits with camera_stamp on and off\n");
     static const double d0s[] = {2, 7, 12, 16};
