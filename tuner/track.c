@@ -51,8 +51,10 @@
  *     e'' = -((g - a_l) / l) e - D_r e' - (a_T - a_T,ff) + b,   b' = 0,
  *   with b the acceleration of a steady force (wind) not in the model;
  *   correction by the innovation nu = x_s,meas - (X_T + r_x,ref)(t - d) -
- *   (e^ - d e^') (the camera's delay d: camera_delay, known, or searched,
- *   below; 0 by default: nu = x_s,meas - X_T - r_x,ref - e^), the trolley
+ *   (e^ - d e^') (the camera's delay d: the sample's age t - t_x_s from the
+ *   camera's frame time stamp where it stamps its frames and camera_stamp
+ *   is on (cases/ch7.ini), else camera_delay, known, or searched, below; 0
+ *   by default: nu = x_s,meas - X_T - r_x,ref - e^), the trolley
  *   and the reference taken from their histories at t - d, the swing
  *   error from its current estimate, only
  *   when the camera gives a new sample (a changed value; a 10 Hz camera is
@@ -71,10 +73,14 @@
  *   divided by the estimate (a weak drive at its limit still saturates).
  * Options measured and left off by default (tune.h): an adapted damping
  *   error cancelled through the trolley (damp_adapt), a camera delay found
- *   among candidates (camera_delay_max: a bank of observers, one per
+ *   among candidates (camera_delay_max, on in cases/ch7.ini for cameras
+ *   that do not stamp their frames: a bank of observers, one per
  *   candidate delay of 0, T_c, ..., each corrected by its own innovation,
- *   the one whose squared innovations are camera_delay_ratio of the
- *   current one's taken), re-planning the rest of the move
+ *   the one whose squared innovations are camera_delay_ratio, 0.1, of the
+ *   current one's taken; the loop's observer taken back into the chosen
+ *   candidate before each sample, so a zero delay leaves it untouched; an
+ *   unconverged wind estimate also looks like a delay, hence the strict
+ *   ratio), re-planning the rest of the move
  *   from the observed state with the observed wind and the drives' gains
  *   (replan), and re-planning it with the radial damping D_r estimated in
  *   flight (replan_damping: a bank of TUNE_NDAMP observers over D_r scales
@@ -129,8 +135,9 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_adapt = 0.0;
     o->damp_cancel = 1.0;
     o->camera_delay_max = 0.0;
-    o->camera_delay_ratio = 0.3;
+    o->camera_delay_ratio = 0.1;
     o->camera_delay = 0.0;
+    o->camera_stamp = 0.0;
     o->touchdown_speed = 0.16;
     o->touchdown_margin = 0.05;
     o->replan = 0.0;
@@ -971,6 +978,10 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
         c->dbank[j][0] += rr - r1;
         c->dbank[j][1] += vrr - v1;
     }
+    for (int j = 0; j < TRACK_NDELAY && c->o->camera_delay_max > 0.0; j++) { /* (the delay bank too) */
+        c->bank[j][0] += rr - r1;
+        c->bank[j][1] += vrr - v1;
+    }
     c->dscale = dscale;
     c->Dr_plan = c->Dr0 * dscale;
     c->nreplan++;
@@ -1193,6 +1204,49 @@ static double track_xs_delayed(const track_ctl *c, double jf, double Tc, double 
     return xr + eh - jf * Tc * edh;
 }
 
+/* camera_stamp (issue 16): the held sample's age from its frame's time stamp, in periods, the
+ * innovation's delay; -1 when the option is off or the camera does not stamp its frames (then
+ * camera_delay's or the search's). Rounded to 1e-9 periods (a 0.1 s camera at 0.01 s: 10 periods,
+ * not 10 plus the clocks' rounding); a stamp ahead of the clock (a stamp error) is a sample of now,
+ * one older than the histories (0.31 s at 0.01 s) their oldest. Without a delay the age is 0: the
+ * default observer's innovation, the same bits. */
+static double track_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double Tc)
+{
+    if (!(o->camera_stamp > 0.0) || isnan(s->t_x_s))
+        return -1.0;
+    double jf = floor((s->t - s->t_x_s) / Tc * 1e9 + 0.5) * 1e-9;
+    if (!(jf > 0.0))
+        return 0.0;
+    return jf > (double)(TRACK_NDELAY - 1) ? (double)(TRACK_NDELAY - 1) : jf;
+}
+/* the delay searched (camera_delay_max): neither stamped nor known (camera_delay) */
+static int track_searching(const tune_fly_opts *o, const fz_sense *s, double Tc)
+{
+    return o->camera_delay_max > 0.0 && !(o->camera_delay > 0.0) && track_stamp_lag(o, s, Tc) < 0.0;
+}
+/* the innovation's delay in periods: the stamp's age, else the known camera_delay, else the search's */
+static double track_lag(const track_ctl *c, const fz_sense *s, double Tc)
+{
+    double js = track_stamp_lag(c->o, s, Tc);
+    return js >= 0.0 ? js : c->o->camera_delay > 0.0 ? c->o->camera_delay / Tc : (double)c->jd;
+}
+
+/* camera_delay_max: the chosen candidate's observer is the loop's (the loop's own is the chosen one's
+ * after every sample), except where the loop's was changed since: re-expressed about a re-planned
+ * reference (replan_install shifts the bank too) or set to a damping candidate's at a damping
+ * re-plan. Taken back into the chosen candidate before its innovation, so that the observer the
+ * loop flies is never replaced by a stale one: while the delay chosen is 0 the loop's observer is
+ * then never changed by the bank (candidate 0's arithmetic is the loop's: the same bits). */
+static void track_bank_sync(track_ctl *c, int nd)
+{
+    if (nd <= 1)
+        return;
+    int j = c->jd < nd ? c->jd : nd - 1;
+    c->bank[j][0] = c->eh;
+    c->bank[j][1] = c->edh;
+    c->bank[j][2] = c->bh;
+}
+
 /* drive gain: least squares of the actual acceleration a (from the
  * encoder's speed change) on the command u, exponentially forgotten */
 double tune_gain_forget(const tune_fly_opts *o, double Tc)
@@ -1333,8 +1387,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 bk[0] += Tc * bk[1];
             }
         }
-        if (o->camera_delay_max > 0.0)
-            for (int j = 0; j < TRACK_NDELAY; j++) {
+        if (track_searching(o, s, Tc))
+            for (int j = 0, nb = (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1; j < TRACK_NDELAY && j < nb; j++) {
                 double *bk = c->bank[j];
                 bk[1] += Tc * (-w2 * bk[0] - c->Dr_plan * bk[1] - c->dD * (bk[1] + c->vrr0) - (aT - c->aff0) + bk[2] -
                                c->b_plan);
@@ -1348,9 +1402,10 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         if (s->x_s != c->meas0) {
             /* a new sample: its delay, then the correction, with the gains
              * of n periods (the camera's sample interval) */
-            int nd = o->camera_delay_max > 0.0 ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1;
+            int nd = track_searching(o, s, Tc) ? (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1 : 1;
             if (nd > TRACK_NDELAY) nd = TRACK_NDELAY;
             if ((long)nd > c->k + 1) nd = (int)c->k + 1;
+            track_bank_sync(c, nd);
             if (!(n == c->df_n && Tc == c->df_Tc)) {
                 c->df = exp(-(double)n * Tc / TRACK_DELAY_MEMORY);
                 c->df_n = n;
@@ -1370,8 +1425,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             c->nsse = f * c->nsse + 1.0;
             if (c->nsse >= TRACK_DELAY_SAMPLES && t >= TRACK_DELAY_WAIT && c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
                 c->jd = jb;
-            nu = s->x_s - track_xs_delayed(c, o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd, Tc, c->eh,
-                                           c->edh);
+            nu = s->x_s - track_xs_delayed(c, track_lag(c, s, Tc), Tc, c->eh, c->edh);
             if (!(n == c->pg_n && c->k1 == c->pg_k1)) {
                 c->pg = pow(1.0 - c->k1, (double)n);
                 c->pg_n = n;
@@ -1380,7 +1434,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             double g1 = 1.0 - c->pg, gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
             if (dbank_on) {
-                double jf = o->camera_delay > 0.0 ? o->camera_delay / Tc : (double)c->jd;
+                double jf = track_lag(c, s, Tc);
                 if (!(n == c->dfd_n && Tc == c->dfd_Tc)) {
                     c->dfd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
                     c->das = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
