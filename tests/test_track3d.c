@@ -43,6 +43,13 @@
  *   test_track3d replan_damping2d CASE FLL REPLAN_DAMPING EPS_MM D0LIST PLANT...
  *       the same for the 2D controller (tune_fly) on CASE's planar move at
  *       each D0 of D0LIST (references as rtg_track_family's, tune_setup_ref).
+ *   test_track3d replan_wind2d CASE FLL REPLAN_WIND EPS_MM D0LIST PLANT...
+ *       the same for the 2D wind re-plan ([tune] replan_wind, tuner/track.c): the nominal
+ *       flights the same bits with it; every PLANT lands within EPS_MM and 1.05 T_opt with it,
+ *       and at least one misses EPS_MM without it.
+ *   test_track3d replan_wind2d_same CASE FLL REPLAN_WIND D0LIST PLANT...
+ *       every flight (the nominal one and each PLANT's at each D0) the same bits with
+ *       [tune] replan_wind = REPLAN_WIND as with 0 (the re-plan does not trigger).
  *   test_track3d tune CASE FLL MOVES DIR RTG
  *       a reduced 3D tuning (MOVES, the first 2 training plants, 12
  *       evaluations): the same seed gives byte-identical FLLs at 1 and 2
@@ -288,7 +295,7 @@ static int t_replan(int argc, char **argv)
 /* the 2D controller's replan_damping (tuner/track.c), as t_replan's */
 static int t_replan2d(int argc, char **argv)
 {
-    if (argc < 8)
+    if (argc < 7)
         return 2;
     crane_case *cc = crane_case_load(argv[2], 0, NULL);
     tune_setup su;
@@ -302,14 +309,21 @@ static int t_replan2d(int argc, char **argv)
     if (!e)
         return 1;
     tune_fly_opts off = su.fly, on = su.fly;
-    off.replan_damping = 0.0;
-    on.replan_damping = atof(argv[4]);
-    double tol = 1e-3 * atof(argv[5]), d0[32];
+    /* replan_damping2d, replan_wind2d, replan_wind2d_same (no EPS_MM: every flight the same bits) */
+    int wind = !strncmp(argv[1], "replan_wind2d", 13), same = !strcmp(argv[1], "replan_wind2d_same"), a0 = same ? 5 : 6;
+    if (wind) {
+        off.replan_wind = 0.0;
+        on.replan_wind = atof(argv[4]);
+    } else {
+        off.replan_damping = 0.0;
+        on.replan_damping = atof(argv[4]);
+    }
+    double tol = same ? 0.0 : 1e-3 * atof(argv[5]), d0[32];
     char err[2048];
-    int nd = tune_parse_list(argv[6], d0, 32, err, sizeof err), np = 0, off_missed = 0;
+    int nd = tune_parse_list(argv[a0], d0, 32, err, sizeof err), np = 0, off_missed = 0;
     CHECK(nd > 0, "D0LIST: %s", err);
     fz_plant *pls = calloc(TEST_MAX_PLANTS * (size_t)argc + 1, sizeof *pls);
-    if (load_plants(argc, argv, 7, pls, &np)) {
+    if (load_plants(argc, argv, a0 + 1, pls, &np)) {
         free(pls);
         return 1;
     }
@@ -326,7 +340,7 @@ static int t_replan2d(int argc, char **argv)
                   tune_fly(ref, e, &nom, &on, NULL, NULL, &b, err, sizeof err) == TUNE_OK,
               "D0 = %g nominal: %s", d0[m], err);
         CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.max_track_dev_m == b.max_track_dev_m,
-              "D0 = %g nominal: replan_damping changed the flight (eps %.17g / %.17g)", d0[m], a.eps_m, b.eps_m);
+              "D0 = %g nominal: %s changed the flight (eps %.17g / %.17g)", d0[m], argv[1], a.eps_m, b.eps_m);
         for (int k = 0; k < np; k++) {
             q = tune_fly(ref, e, &pls[k], &off, NULL, NULL, &a, err, sizeof err);
             if (q == TUNE_OK)
@@ -336,6 +350,13 @@ static int t_replan2d(int argc, char **argv)
                 continue;
             printf("D0 %5.1f %-20s without: eps %+8.2f mm T_land/T_opt %.4f; with: eps %+8.2f mm T_land/T_opt %.4f\n",
                    d0[m], pls[k].name, 1e3 * a.eps_m, a.T_land / a.T_opt, 1e3 * b.eps_m, b.T_land / b.T_opt);
+            if (same) {
+                CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.max_track_dev_m == b.max_track_dev_m &&
+                          a.v_land_m_s == b.v_land_m_s,
+                      "D0 = %g on %s: %s changed the flight (eps %.17g / %.17g)", d0[m], pls[k].name, argv[1],
+                      a.eps_m, b.eps_m);
+                continue;
+            }
             off_missed += !(fabs(a.eps_m) <= tol);
             CHECK(b.landed, "D0 = %g on %s: did not land", d0[m], pls[k].name);
             CHECK(fabs(b.eps_m) <= tol, "D0 = %g on %s: eps %g mm > %g mm", d0[m], pls[k].name, 1e3 * b.eps_m,
@@ -345,8 +366,10 @@ static int t_replan2d(int argc, char **argv)
         }
         tune_ref_free(ref);
     }
-    CHECK(off_missed > 0, "without replan_damping every flight lands within %g mm: the test shows nothing", 1e3 * tol);
-    printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
+    if (!same) {
+        CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing", argv[1], 1e3 * tol);
+        printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
+    }
     free(pls);
     fz_engine_free(e);
     printf("%d checks, %d failures\n", checks, failures);
@@ -677,8 +700,9 @@ int main(int argc, char **argv)
         return t_touchdown(argc, argv);
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping"))
         return t_replan(argc, argv);
-    if (!strcmp(argv[1], "replan_damping2d"))
+    if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
+        !strcmp(argv[1], "replan_wind2d_same"))
         return t_replan2d(argc, argv);
-    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|replan_damping2d|tune|trace ...\n");
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|replan_damping2d|replan_wind2d|replan_wind2d_same|tune|trace ...\n");
     return 2;
 }

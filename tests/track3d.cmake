@@ -66,6 +66,31 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d replan_damping2d ${_c}/ch7.ini ${_c}/tuned.fll 0.1 5.48 3,6,9,12,15
                    ${_c}/plants/robust/damping_r_halved.ini ${_c}/plants/train/damping_r_x0.6.ini
                    ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/robust/damping_r_doubled.ini)
+  # the 2D wind re-plan ([tune] replan_wind = 0.05, cases/ch7.ini's, tuner/track.c replan_wind_check:
+  # the rest at 0.97 of the trolley's speed limit when a wind holds the spreader back while the
+  # plan cruises at that limit): the nominal flights the same bits as with replan_wind = 0; a steady
+  # 2 kN wind at D0 = 11..17 m within 7.70 mm (measured + 5%: 7.33 mm at 12 m) and 1.05 T_opt
+  # (1.030), without it -37..-107 mm; the family's 2 kN wind with 500 N gusts at 12 and 15 m within
+  # 9.27 mm (8.83 at 15 m; without -99 and -157 mm)
+  set(_w2d ${CMAKE_CURRENT_SOURCE_DIR}/data/plants)
+  add_test(NAME track3d_replan_wind_2d
+           COMMAND test_track3d replan_wind2d ${_c}/ch7.ini ${_c}/tuned.fll 0.05 7.70 11,12,13,14,15,16,17
+                   ${_w2d}/wind_2kN_steady.ini)
+  add_test(NAME track3d_replan_wind_2d_gust
+           COMMAND test_track3d replan_wind2d ${_c}/ch7.ini ${_c}/tuned.fll 0.05 9.27 12,15
+                   ${_c}/plants/family/wind_2kN.ini)
+  # ... and where it must not trigger, the same bits with it: tune_ch7.ini's training plants (the
+  # 1.5 kN wind is along the move: the tuning does not move) at the training D0 and 13, 16 m, the
+  # family's wind along the move and its plants without wind
+  add_test(NAME track3d_replan_wind_2d_same
+           COMMAND test_track3d replan_wind2d_same ${_c}/tune_ch7.ini ${_c}/tuned.fll 0.05 3,5,7,9,12,13,15,16
+                   ${_c}/plants/train/nominal.ini ${_c}/plants/train/damping_r_x0.6.ini
+                   ${_c}/plants/train/damping_r_x1.7.ini ${_c}/plants/train/swing0_0.05m.ini
+                   ${_c}/plants/train/noise_2.5mm.ini ${_c}/plants/train/hoist_trolley_3pct_slow.ini
+                   ${_c}/plants/train/wind_1.5kN.ini ${_c}/plants/family/wind_2kN_against.ini
+                   ${_c}/plants/family/swing_rate.ini ${_c}/plants/family/camera_slow.ini
+                   ${_c}/plants/family/damping_x3.ini ${_c}/plants/family/drive_lags.ini
+                   ${_c}/plants/family/combined_strong.ini)
   # the touch-down braking curve in 3D (track.c's hoist law): a cable read 0.1 m short, a hoist 10%
   # weak; the nominal flights untouched
   add_test(NAME track3d_touchdown COMMAND test_track3d touchdown ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll)
@@ -76,6 +101,7 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned_noreplan.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
   set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_wind_x track3d_replan_damping
-                       track3d_replan_damping_2d                       track3d_touchdown track3d_tune
+                       track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
+                       track3d_replan_wind_2d_same track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

@@ -718,6 +718,10 @@ typedef struct track_ctl {
     long df_n;
     double pg, pg_k1;        /* pow(1 - k1, n) at n = pg_n, k1 = pg_k1 */
     long pg_n;
+    /* replan_wind: the steady part of the disturbance, tune_wind_smooth's 2 wl - wl2 */
+    double wf, wl, wl2;
+    double next_wind;        /* no re-plan on the wind before this time, s */
+    int nwind;               /* the wind's re-plans so far */
 } track_ctl;
 
 /* the re-plan's problem: base's with the start x0, the force F_s, D_r times D_r_scale, the true
@@ -1019,6 +1023,93 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
     return 0;
 }
 
+/* replan_wind in 2D (issue 16): the wind's re-plan of the rest of the move at TRACK_WIND_VEL of
+ * the trolley's speed limit, without the wind in the model. Why (rtg_track_family, the family
+ * at D0 = 3, 12 m): at 12 m the plan cruises at the trolley's speed limit; a wind against the
+ * move holds the spreader back by e_eq = b l / g, which grows with the cable (0.08 -> 0.2 m for
+ * 2 kN), so the trolley, to keep the spreader on the plan, has to lead by more and more while it
+ * may not go faster: it ended 0.11 m short of its offset reference (eps -99 mm); a wind along
+ * the move asks it to lag, which it can (0.6 mm). The 3D controller's re-plan, the rest planned
+ * with the steady force in the model, lands the 2 kN wind at 12 m within 12 mm, but the
+ * planner's end state (r_x = 0 at rest, an equilibrium only without a force) then has the
+ * planned swing pass through r_x = 0 at T, off its equilibrium by e_eq: a touch-down away from
+ * T (a cable read 0.1 m short or long, the combinations) lands 0.3-0.5 m off. So the trolley's
+ * speed is what the re-plan gives back: the rest planned from the observed state (the gains
+ * below 1 as replan's, the base's force) at TRACK_WIND_VEL of the speed limit, the wind offset
+ * left to the feedback (b_plan unchanged), once a flight, when the steady part of the
+ * disturbance (wf: b^ double-smoothed over TUNE_WIND_TIME, as in 3D) exceeds replan_wind from
+ * the planned one, the wind holds the spreader back (wf against the trolley's remaining travel)
+ * and the rest of the reference reaches the trolley's speed limit; not within replan_stop of
+ * the end, not in a period that re-planned already. Without it nothing of the flight changes
+ * (wf only watches). */
+#define TRACK_WIND_VEL 0.97
+
+double tune_wind_smooth(double *bl, double *bl2, double bh, double f)
+{
+    *bl += f * (bh - *bl);
+    *bl2 += f * (*bl - *bl2);
+    return 2.0 * *bl - *bl2;
+}
+
+/* 1 when the rest of rf from tr has the trolley at (0.999 of) its speed limit */
+static int wind_cruise_ahead(const tune_ref *rf, double tr)
+{
+    int k0 = tr > 0.0 ? (int)(tr / rf->tau) : 0;
+    double vmax = 0.999 * rf->act.vel[CRANE_X_T];
+    for (int k = k0; k <= rf->nseg; k++)
+        if (fabs(rf->v[k * CRANE_NU + CRANE_X_T]) >= vmax)
+            return 1;
+    return 0;
+}
+
+static void replan_wind_check(track_ctl *c, const fz_sense *s)
+{
+    const tune_fly_opts *o = c->o;
+    double t = s->t;
+    if (!(o->replan_wind > 0.0) || c->first || c->nwind > 0 || t < c->next_wind || c->t0 == t ||
+        !(fabs(c->wf - c->b_plan) > o->replan_wind))
+        return;
+    const tune_ref *rf = c->cur ? c->cur : c->ref;
+    double tr = t - c->t0;
+    if (!(tr < rf->T - o->replan_stop))
+        return;
+    double rest = rf->q[rf->nseg * CRANE_NU + CRANE_X_T] - s->x_T;
+    if (!((c->wf - c->b_plan) * rest < 0.0) || !wind_cruise_ahead(rf, tr))
+        return;
+    /* (the planner takes no start faster than its limits: a wind seen once the trolley cruises
+     * at its limit is left to the feedback, the one re-plan spent) */
+    c->next_wind = t + o->replan_gap;
+    c->nwind++;
+    if (!(fabs(s->v_T) < TRACK_WIND_VEL * c->ref->act.vel[CRANE_X_T]))
+        return;
+    double rr0, vrr0;
+    tune_ref_eval(rf, tr, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
+    double x0[CRANE_NX], gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    memcpy(x0, c->ref->spec.x0, sizeof x0);
+    x0[CRANE_X_T] = s->x_T;
+    x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
+    x0[CRANE_L] = s->l;
+    x0[CRANE_RATE(CRANE_L)] = s->v_l;
+    x0[CRANE_R_X] = rr0 + c->eh;
+    x0[CRANE_RATE(CRANE_R_X)] = vrr0 + c->edh;
+    /* the base with the trolley's speed limit reduced (tune_replan plans at base->act); the new
+     * reference then saturates at the true limits again */
+    tune_ref b2 = *c->ref;
+    b2.act.vel[CRANE_X_T] *= TRACK_WIND_VEL;
+    b2.protos = NULL;
+    tune_ref *nr = NULL;
+    plan *p = NULL;
+    if (tune_replan(&b2, x0, c->ref->spec.params.F_s, gn, 1.0, c->ref->spec.retries, NULL, rf, tr, 0, c->dscale, &nr,
+                    &p) == 0) {
+        c->iters_replan += plan_get_iterations(p);
+        plan_free(p);
+        nr->act = c->ref->act;
+        replan_install(c, s, nr, 0, rr0, vrr0, c->b_plan, c->dscale);
+    } else {
+        c->nreplan_fail++;
+    }
+}
+
 static fz_result track_reset(void *self, const fz_task *task)
 {
     (void)task;
@@ -1055,6 +1146,9 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->damp_since = -1.0;
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
+    c->wf = c->wl = c->wl2 = 0.0;
+    c->next_wind = 0.0;
+    c->nwind = 0;
     fz_engine_reset(c->e);
     return FZ_OK;
 }
@@ -1162,6 +1256,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
         }
     }
+    replan_wind_check(c, s);
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     double tr = t - c->t0;
     /* the damping bank watches while a re-plan can still come: no trigger re-plans within
@@ -1318,6 +1413,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             c->sd[1] -= c->k2 * sn;
         }
         c->bw = c->bh;
+        if (o->replan_wind > 0.0)
+            c->wf = tune_wind_smooth(&c->wl, &c->wl2, c->bh, Tc / TUNE_WIND_TIME);
     }
     /* a steady disturbance (wind) holds the swing at e_eq = b / w^2: the
      * trolley reference is shifted by -e_eq so that the spreader, not the

@@ -184,7 +184,7 @@ typedef struct ctl3 {
  * re-plan (t = 11.6 s), left 4 of the 777 checks of README's command failing (7, 7, 4, 5, 5 with
  * this time 3, 3.5, 4, 4.5, 5 s), the double one 2 (5, 2, 2, 1, 3); with the planned force
  * global and a wind's re-plan at the gantry's margin (replan3) 1 (6, 1, 1, 2, 3) */
-#define TRACK3D_WIND_TIME 4.0
+#define TRACK3D_WIND_TIME TUNE_WIND_TIME /* (tune_impl.h: the 2D loop's too) */
 
 static fz_result ctl3_reset(void *self, const fz_task *task)
 {
@@ -537,9 +537,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     if (!was_first) {
         double f = Tc / TRACK3D_WIND_TIME;
         for (int ch = 0; ch < 2; ch++) {
-            c->bl[ch] += f * (c->ob[ch].bh - c->bl[ch]);
-            c->bl2[ch] += f * (c->bl[ch] - c->bl2[ch]);
-            c->bf[ch] = 2.0 * c->bl[ch] - c->bl2[ch];
+            c->bf[ch] = tune_wind_smooth(&c->bl[ch], &c->bl2[ch], c->ob[ch].bh, f);
         }
         if (o->replan > 0.0 && t >= c->next_replan) {
             c->next_replan += o->replan;

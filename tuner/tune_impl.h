@@ -122,6 +122,12 @@ tune_ref *tune_replan_proto(const tune_ref *base, const tune_ref *tail_of, doubl
 double tune_damp_scale(int j);
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb);
+/* replan_wind's steady disturbance (track.c, track3d.c): the observer's b^ low-passed over
+ * TUNE_WIND_TIME s (f = T_c / TUNE_WIND_TIME a period), *bl, and that low-passed again, *bl2,
+ * each period; returns 2 bl - bl2 (Brown's double smoothing: the low-pass without its lag,
+ * exact on a ramp; track3d.c says why 4 s and why double). */
+#define TUNE_WIND_TIME 4.0
+double tune_wind_smooth(double *bl, double *bl2, double bh, double f);
 /* a flight core result as the tuner's */
 tune_result tune_of_flight(fz_result fr);
 
