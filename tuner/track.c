@@ -82,7 +82,10 @@
  *   tune_damp_settle; re-planned when the estimate has settled and differs
  *   from the planned D_r by more than replan_damping, the observer then
  *   the chosen candidate's; off in 2D by default: on, the training plants'
- *   flights move, and with them the tuning).
+ *   flights move, and with them the tuning), and re-planning it once at
+ *   0.97 of the trolley's speed limit when a steady wind holds the spreader
+ *   back while the plan cruises at that limit (replan_wind, below
+ *   replan_wind_check; ch7.ini 0.05 m/s^2).
  * Plant: the flight core's (fuzzy/flight.c, fz_plant).
  * Tracking deviation: |(x_s, z_s) - (x_s,ref, z_s,ref)| at every period end
  * and at touch-down, the largest over the flight.

@@ -134,10 +134,16 @@ typedef struct tune_fly_opts {
     double replan_margin;  /* such a re-plan is made at this fraction of the trolley's acceleration
                               limit, leaving the feedback authority for the rest (0.95) */
     double replan_gap;     /* at least this long between two such re-plans, s (3) */
-    double replan_wind;    /* 3D: re-plan the rest of the move when the observed steady disturbance (the
-                              swing observers' b^ low-passed over TRACK3D_WIND_TIME, a wind) differs from
+    double replan_wind;    /* re-plan the rest of the move when the observed steady disturbance (the
+                              swing observers' b^ double-smoothed over TUNE_WIND_TIME, a wind) differs from
                               the one the reference was planned with by this much, m/s^2 (0: never, the
-                              default); at least replan_gap apart, none within replan_stop of the end */
+                              default; plan_3d.ini 0.02, ch7.ini 0.05); at least replan_gap apart, none
+                              within replan_stop of the end. 3D: with the force in the model. 2D
+                              (track.c replan_wind_check): once a flight, only when the wind holds the
+                              spreader back (against the trolley's remaining travel) and the rest of the
+                              reference cruises at the trolley's speed limit, the rest then planned
+                              without the force at 0.97 of that speed limit (the wind offset stays the
+                              feedback's) */
     double replan_damping; /* re-plan the rest of the move with the swing's radial damping D_r
                               estimated in flight (a bank of swing observers over D_r x 0.25..4,
                               tuner/track.c tune_damp_settle) when the estimate has settled and
