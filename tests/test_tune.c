@@ -40,6 +40,10 @@
  *                                         the untuned one misses without it and lands within 1 mm with it,
  *                                         T_land / T_opt <= 1 + (measured 0.0260 + 5%); nominal D0 2..16 m
  *                                         the same bits with it on
+ *   test_tune wind_smooth              T11 replan_wind's steady disturbance (tune_wind_smooth, the 2D and the
+ *                                         3D controller's): Brown's 2 L - L L is exact on a ramp (after the
+ *                                         start-up, (1 - f)^k), and on a constant; the single low-pass lags
+ *                                         the ramp by its slope (1 - f) / f periods (independent formula)
  * Exit 0 pass, 1 fail, 2 usage.
  */
 #include <math.h>
@@ -705,8 +709,30 @@ static int t_replan_warm(const char *case_path)
     return failures != 0;
 }
 
+static int t_wind_smooth(void)
+{
+    const double Tc = 0.01, f = Tc / TUNE_WIND_TIME, a = 0.03, sl = 0.002; /* m/s^2, m/s^2 per period */
+    double bl = 0.0, bl2 = 0.0, y = 0.0, x = 0.0;
+    long n = (long)ceil(60.0 / f); /* (1 - f)^n < e^-60 */
+    for (long k = 0; k < n; k++) {
+        x = a + sl * (double)k;
+        y = tune_wind_smooth(&bl, &bl2, x, f);
+    }
+    CHECK(fabs(y - x) <= 1e-9 * fabs(x), "ramp: 2 L - L L %.17g against %.17g", y, x);
+    CHECK(fabs((x - bl) - sl * (1.0 - f) / f) <= 1e-9 * fabs(x), "ramp: the low-pass lags %.17g, not %.17g", x - bl,
+          sl * (1.0 - f) / f);
+    bl = bl2 = 0.0;
+    for (long k = 0; k < n; k++)
+        y = tune_wind_smooth(&bl, &bl2, a, f);
+    CHECK(fabs(y - a) <= 1e-12, "constant: %.17g against %.17g", y, a);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 2 && !strcmp(argv[1], "wind_smooth"))
+        return t_wind_smooth();
     if (argc >= 3 && !strcmp(argv[1], "replan_warm"))
         return t_replan_warm(argv[2]);
     if (argc >= 4 && !strcmp(argv[1], "loop"))
@@ -720,6 +746,6 @@ int main(int argc, char **argv)
     if (argc >= 5 && !strcmp(argv[1], "cli"))
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
-                    "replan_warm CASE\n");
+                    "replan_warm CASE | wind_smooth\n");
     return 2;
 }

@@ -22,6 +22,8 @@ if(TARGET rtg_tuner)
            COMMAND test_tune loop ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
   # the 2D re-plan's warm starts (the rest of the reference, its prototype) against the cold re-plan
   add_test(NAME tune_replan_warm COMMAND test_tune replan_warm ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
+  # replan_wind's smoothing (tune_wind_smooth): exact on a ramp and a constant
+  add_test(NAME tune_wind_smooth COMMAND test_tune wind_smooth)
   set_tests_properties(tune_validation tune_seed_reload tune_cli PROPERTIES TIMEOUT 240)
 endif()
 # benchmark, not a test (issue 13): bash tests/bench_sim.sh (runs build/tests/bench_sim and a batch)
