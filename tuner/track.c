@@ -82,7 +82,11 @@
  *   tune_damp_settle; re-planned when the estimate has settled and differs
  *   from the planned D_r by more than replan_damping, the observer then
  *   the chosen candidate's; off in 2D by default: on, the training plants'
- *   flights move, and with them the tuning), and re-planning it once at
+ *   flights move, and with them the tuning); re-planning it at the drives'
+ *   estimated gains (replan_gain, track_gain_*: a settled trolley estimate that a
+ *   gain explains, more than replan_gain from the gain planned with, on a
+ *   reference that asks more of that drive than it gives; off by default,
+ *   0.06 in cases/ch7.ini); and re-planning it once at
  *   0.97 of the trolley's speed limit when a steady wind holds the spreader
  *   back while the plan cruises at that limit (replan_wind, below
  *   replan_wind_check; ch7.ini 0.05 m/s^2).
@@ -140,6 +144,8 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_wind = 0.0;
     o->replan_damping = 0.0;
     o->replan_damping_grid = 0.0;
+    o->replan_gain = 0.0;
+    o->replan_gain_margin = 1.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -715,6 +721,13 @@ typedef struct track_ctl {
     int damp_jb;
     double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
     long dfd_n;
+    /* replan_gain (track_gain_*): per drive (trolley, hoist) the forgotten sums of a a, a u, u u of
+     * the encoder acceleration a on the command u (the fit's quality: a lag is no gain), the
+     * settling estimate and since when, the gains (<= 1) the reference flown was planned with */
+    struct {
+        double S[2][3], ref[2], since[2], plan[2], next;
+        int nrep; /* c->nreplan when plan was last set */
+    } gq;
     double gf, gf_Tc; /* tune_gain_forget(o, gf_Tc) (gf_Tc 0: none yet) */
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
@@ -1026,6 +1039,107 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
     return 0;
 }
 
+/* replan_gain: re-plan the rest of the move at the drives' estimated gains (replan's: the
+ * acceleration limits times the gains below 1; the plant's speed limit stays: a weak drive's
+ * saturated command (v_max - v) / T_c still closes the gap to v_max by its gain each period) when
+ * the trolley's estimate has settled (within TRACK_GAIN_SETTLE for TRACK_GAIN_HOLD s, the least
+ * squares fit explaining all but TRACK_GAIN_FIT of the acceleration's square: a lag fits no
+ * gain) and differs from the gain the reference was planned with (1 at first) by more than
+ * replan_gain; replan_gap apart, none within replan_stop of the reference's end. The plant's
+ * weak drive gives g a_c of the command a_c: a plan at the true limits asks a_max of a drive that
+ * gives g a_max, its feed-forward divided by g saturates, and the loop lands on time but off
+ * target (trolley 10% weak, 12 m: 42 mm); the plan at g a_max it can follow. */
+#define TRACK_GAIN_SETTLE 0.005
+#define TRACK_GAIN_HOLD 0.5
+#define TRACK_GAIN_FIT 1e-3
+
+static void track_gain_reset(track_ctl *c)
+{
+    memset(&c->gq, 0, sizeof c->gq);
+    for (int i = 0; i < 2; i++) {
+        c->gq.ref[i] = 1.0;
+        c->gq.since[i] = -1.0;
+        c->gq.plan[i] = 1.0;
+    }
+}
+
+/* the largest acceleration of motored axis q that ref asks for from its time tr on, m/s^2 */
+static double track_gain_demand(const tune_ref *ref, double tr, int q)
+{
+    int k0 = tr > 0.0 ? (int)(tr / ref->tau) : 0;
+    double m = 0.0;
+    for (int k = k0; k < ref->nseg; k++)
+        m = fmax(m, fabs(ref->a[k * CRANE_NU + q]));
+    return m;
+}
+
+/* the period's encoder accelerations a[i] on the last commands into the fit's sums; 1 when the
+ * gain of some drive has settled and differs from the planned one by more than replan_gain, and
+ * the drive is stronger than planned or the rest of the reference asks more of it than it gives
+ * (a weak trolley on a hoist-limited move follows its plan: no re-plan) */
+static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
+{
+    const tune_fly_opts *o = c->o;
+    if (c->gq.nrep != c->nreplan) {
+        /* another trigger re-planned: at the gains then (replan_spec's) */
+        for (int i = 0; i < 2; i++)
+            c->gq.plan[i] = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
+        c->gq.nrep = c->nreplan;
+    }
+    double Tc = s->period, f = tune_gain_forget(o, Tc);
+    const double a[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
+    const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
+    int fire = 0;
+    for (int i = 0; i < 2; i++) {
+        double *S = c->gq.S[i], u = c->u0[i];
+        S[0] = f * S[0] + a[i] * a[i];
+        S[1] = f * S[1] + a[i] * u;
+        S[2] = f * S[2] + u * u;
+        double umin = 0.02 * acc[i];
+        if (!(S[2] > umin * umin / (1.0 - f)) || !(S[0] > 0.0)) {
+            c->gq.since[i] = -1.0;
+            continue;
+        }
+        double g = S[1] / S[2], miss = 1.0 - S[1] * S[1] / (S[0] * S[2]);
+        if (c->gq.since[i] < 0.0 || fabs(g / c->gq.ref[i] - 1.0) > TRACK_GAIN_SETTLE || !(miss < TRACK_GAIN_FIT)) {
+            c->gq.ref[i] = g;
+            c->gq.since[i] = miss < TRACK_GAIN_FIT ? t : -1.0;
+            continue;
+        }
+        double ge = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
+        /* the trolley's only: a weak hoist is left to the braking curve (touchdown_speed). Re-planned,
+         * a hoist-limited move lands at rest but late (hoist_weak 3 m 0.961 -> 1.028 T_opt), which a
+         * cable read long then pushes past 1.05 (gen_mix.py's mix_15, 0.908 hoist and 56 mm: 1.013 ->
+         * 1.082 at 3 m, 1.023 -> 1.139 at 12 m; the mix 44 -> 43 misses of 96 trolley-only) */
+        if (i == 0 && t - c->gq.since[i] >= TRACK_GAIN_HOLD && fabs(ge - c->gq.plan[i]) > o->replan_gain) {
+            const tune_ref *rf = c->cur ? c->cur : c->ref;
+            int q = i ? CRANE_L : CRANE_X_T;
+            if (ge > c->gq.plan[i] || track_gain_demand(rf, t - c->t0, q) > ge * acc[i])
+                fire = 1;
+        }
+    }
+    return fire;
+}
+
+/* the trigger (track_step's start): the rest of the move re-planned at the gains */
+static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
+{
+    const tune_fly_opts *o = c->o;
+    if (!track_gain_watch(c, s, t) || t < c->gq.next)
+        return;
+    const tune_ref *rf = c->cur ? c->cur : c->ref;
+    c->gq.next = t + o->replan_gap;
+    if (!(t - c->t0 < rf->T - o->replan_stop))
+        return;
+    double rr0, vrr0;
+    tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
+    if (replan(c, s, rr0, vrr0, o->replan_gain_margin, c->dscale) == 0) {
+        for (int i = 0; i < 2; i++)
+            c->gq.plan[i] = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
+        c->gq.nrep = c->nreplan;
+    }
+}
+
 /* replan_wind in 2D (issue 16): the wind's re-plan of the rest of the move at TRACK_WIND_VEL of
  * the trolley's speed limit, without the wind in the model. Why (rtg_track_family, the family
  * at D0 = 3, 12 m): at 12 m the plan cruises at the trolley's speed limit; a wind against the
@@ -1037,8 +1151,8 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
  * planner's end state (r_x = 0 at rest, an equilibrium only without a force) then has the
  * planned swing pass through r_x = 0 at T, off its equilibrium by e_eq: a touch-down away from
  * T (a cable read 0.1 m short or long, the combinations) lands 0.3-0.5 m off. So the trolley's
- * speed is what the re-plan gives back: the rest planned from the observed state (the gains
- * below 1 as replan's, the base's force) at TRACK_WIND_VEL of the speed limit, the wind offset
+ * speed is what the re-plan gives back: the rest planned from the observed state (the trolley's
+ * gain below 1 as replan's, the base's force) at TRACK_WIND_VEL of the speed limit, the wind offset
  * left to the feedback (b_plan unchanged), once a flight, when the steady part of the
  * disturbance (wf: b^ double-smoothed over TUNE_WIND_TIME, as in 3D) exceeds replan_wind from
  * the planned one, the wind holds the spreader back (wf against the trolley's remaining travel)
@@ -1087,7 +1201,10 @@ static void replan_wind_check(track_ctl *c, const fz_sense *s)
         return;
     double rr0, vrr0;
     tune_ref_eval(rf, tr, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
-    double x0[CRANE_NX], gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    /* the trolley's gain as replan's, the hoist's not (as the gain re-plan's, track_gain_*: a hoist
+     * estimate under 1 early in a flight is mostly its lag, and the re-planned hoist then lands
+     * late: combined_weak at 12 m 1.163 T_opt with it, 1.028 without) */
+    double x0[CRANE_NX], gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], 1.0};
     memcpy(x0, c->ref->spec.x0, sizeof x0);
     x0[CRANE_X_T] = s->x_T;
     x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
@@ -1149,6 +1266,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->damp_since = -1.0;
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
+    track_gain_reset(c);
     c->wf = c->wl = c->wl2 = 0.0;
     c->next_wind = 0.0;
     c->nwind = 0;
@@ -1259,6 +1377,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
         }
     }
+    if (o->replan_gain > 0.0 && !c->first)
+        track_gain_replan(c, s, t);
     replan_wind_check(c, s);
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     double tr = t - c->t0;

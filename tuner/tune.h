@@ -95,6 +95,14 @@ void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *
 
 /* Plants are the flight core's (fuzzy.h: fz_plant, the case's [plant],
  * plant files). */
+/* The move of ref planned on plant pl itself (tuner/plant_opt.c): at the true
+ * limits, the accelerations times the drives' gains, the plant's damping and
+ * payload, the initial swing; not lags, noise, the camera or the cable
+ * offset (information, not capacity), nor the wind (plant_opt.c). *T: its time
+ * optimum, s, the landing time a perfect controller of that plant could
+ * reach (NaN on failure). Returns TUNE_OK, TUNE_ERR_PLAN (why in err),
+ * TUNE_ERR_INPUT or TUNE_ERR_NOMEM. Thread safe. */
+tune_result tune_plant_T_opt(const tune_ref *ref, const fz_plant *pl, double *T, char *err, size_t errlen);
 
 /* ------------------------------------------------------------------ */
 /* The tracking controller and its closed loop                         */
@@ -159,6 +167,13 @@ typedef struct tune_fly_opts {
                               tune_replan_proto): a function of the reference, the time and the rounded
                               values alone, kept in the reference, so that the tuner's evaluations
                               re-plan a training flight once; 0 (default): from the measured state */
+    double replan_gain;    /* 2D: re-plan the rest of the move at the drives' estimated gains (the
+                              acceleration limits times the gains below 1) when the trolley's estimate
+                              has settled and differs from the gain the reference was planned with (1
+                              at first) by more than this (a weak hoist is left to the braking curve) (0: never, the default; ch7.ini 0.06); at least
+                              replan_gap apart, none within replan_stop of the end (track.c) */
+    double replan_gain_margin; /* such a re-plan is made at this fraction of the trolley's limit times
+                              its gain (1) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
@@ -381,7 +396,7 @@ void tune_opts_default(tune_opts *o);
  * (1), the loop's obs_bandwidth, obs_disturbance, gain_time, damp_adapt,
  * damp_cancel, camera_delay_max, camera_delay_ratio, camera_delay, touchdown_speed,
  * touchdown_margin, replan, replan_stop, replan_deficit, replan_margin, replan_gap,
- * replan_wind
+ * replan_wind, replan_damping, replan_damping_grid, replan_gain, replan_gain_margin
  * (tune_fly_opts); and
  * the [fuzzy] section and [sim] rtol, atol through fz_fly_opts_from_case).
  * Errors land on the case (crane_case_fail). Returns TUNE_OK or
