@@ -2862,6 +2862,76 @@ static plan_result cold_restart(plan *p, int retry)
     return r;
 }
 
+/* [plan] stack_plain_first (planar moves over stacks from rest, issue 13):
+ * first the move planned without its stacks (the plain move's own cold
+ * plan, bit for bit, a few dozen cheap iterations on the small KKT system
+ * where the stack NLP takes 20-400 on a large one), taken as this move's
+ * plan when it has this NLP's layout and scaling (the same segments: not
+ * the plain retries' fifth more) and its dense re-flight passes this move's
+ * verification over the stacks (extract_and_verify: the load's underside
+ * keeps stack_margin over every stack its footprint overlaps, as every
+ * plan). A plan of the move without the stacks that clears them is a plan
+ * of the move, and none over the stacks is shorter near it (its T is the
+ * optimum of the larger feasible set). Otherwise the stack NLP is solved as
+ * before (its start and every attempt unchanged: the same bits). Tried only
+ * when the shorter of the end cables is within PLAIN_FIRST_DL of the
+ * lowest cable the stacks on the way allow (stack_cable): a plain plan
+ * hoists between its end cables, so it passes under a stack higher than
+ * both ends. Returns PLAN_OPTIMAL when taken; the plain solve's iterations
+ * go into iters_total either way. */
+#define PLAIN_FIRST_DL 0.1 /* m: tried only when the shorter end cable is within this of the stacks' (l_req) */
+static plan_result plain_first(plan *p)
+{
+    plan_spec s = p->s;
+    s.nstack = 0;
+    plan *q = plan_create(&s);
+    if (!q)
+        return PLAN_ERR_NOMEM;
+    plan_result r = plan_status(q) == PLAN_OPTIMAL ? plan_solve(q) : plan_status(q);
+    p->iters_total += q->iters;
+    p->sim_s += q->sim_s;
+    p->verify_s += q->verify_s;
+    int ok = r == PLAN_OPTIMAL && q->N == p->N && q->n == p->n && q->na == p->na && q->nu == p->nu &&
+             !memcmp(q->A, p->A, sizeof p->A) && !memcmp(q->cu, p->cu, sizeof p->cu) &&
+             !memcmp(q->sc, p->sc, sizeof(double) * (size_t)p->n) && q->sT == p->sT;
+    if (ok) {
+        /* the multipliers (a neighbour's warm start): the plain rows in the
+         * same order, the clearance rows' zero */
+        int j = 0;
+        for (int i = 0; i < p->ncon && ok; i++) {
+            if (p->rinfo[3 * i] == ROW_STACK) {
+                p->lam[i] = 0.0;
+                continue;
+            }
+            if (j >= q->ncon || memcmp(p->rinfo + 3 * i, q->rinfo + 3 * j, 3 * sizeof(int)))
+                ok = 0;
+            else
+                p->lam[i] = q->lam[j++];
+        }
+        ok = ok && j == q->ncon;
+    }
+    if (ok) {
+        memcpy(p->zs, q->zs, sizeof(double) * (size_t)p->n);
+        memcpy(p->mzl, q->mzl, sizeof(double) * (size_t)p->n);
+        memcpy(p->mzu, q->mzu, sizeof(double) * (size_t)p->n);
+        p->iters = q->iters;
+        r = extract_and_verify(p);
+    } else {
+        r = PLAN_ERR_SOLVER;
+    }
+    plan_free(q);
+    if (r != PLAN_OPTIMAL) {
+        /* not taken: the stack NLP from its own start, as before */
+        p->have_sol = 0;
+        p->err[0] = 0;
+        p->status = PLAN_OPTIMAL;
+        p->T = p->sway = p->mis = p->viol = p->skew = NAN;
+        p->clear = INFINITY;
+        p->check_clear = p->check_dyn = 0;
+    }
+    return r;
+}
+
 plan_result plan_solve(plan *p)
 {
     if (p->status == PLAN_ERR_NOMEM || !p->sim)
@@ -2887,7 +2957,15 @@ plan_result plan_solve(plan *p)
                     !plan_is_3d(&p->s) && x0[CRANE_RATE(CRANE_X_T)] == 0 &&
                     x0[CRANE_RATE(CRANE_L)] == 0 && sky_profile(p);
     }
-    if (r == PLAN_OPTIMAL) {
+    int plain_taken = 0;
+    if (r == PLAN_OPTIMAL && p->sky_ok && p->s.stack_plain_first &&
+        fmin(p->s.x0[CRANE_L], p->s.l1) <= stack_cable(p) + PLAIN_FIRST_DL) {
+        plan_result rp = plain_first(p);
+        if (rp == PLAN_ERR_NOMEM)
+            r = fail(p, rp, "plan: out of memory");
+        plain_taken = rp == PLAN_OPTIMAL;
+    }
+    if (r == PLAN_OPTIMAL && !plain_taken) {
         char first[sizeof p->err];
         plan_result r0 = PLAN_OPTIMAL;
         char tried[256] = "";

@@ -143,6 +143,8 @@ typedef struct plan_spec {
     int stack_hessian;       /* planar moves over stacks: PLAN_HESS_SR1 (default) or PLAN_HESS_EXACT */
     double stack_aggregate;  /* 1/m, planar moves over stacks: 0 (default) a clearance row per sample; rho > 0
                               * one per segment and stack, the samples' Kreisselmeier-Steinhauser minimum */
+    int stack_plain_first;   /* planar moves over stacks from rest: 1 (default) first the move planned without
+                              * its stacks, taken when it clears them (plan.c plain_first); 0: the method before */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     /* laden moves (issue 17): the container below the spreader; its underside
      * and footprint must clear the stacks. 0: the empty spreader. */

@@ -120,6 +120,21 @@ add_test(NAME plan_yard_stack_y00830 COMMAND test_plan stack ${YARD} sim.dt_out=
          move.cable_start=4.78 move.cable_end=9.73 "plan.stacks=10.18 12.62 12.95; 13.03 15.47 5.18")
 add_test(NAME plan_yard_stack_y00905 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=8.55 move.d0=-8.55
          move.cable_start=4.61 move.cable_end=12.32 "plan.stacks=1.63 4.07 12.95; 4.48 6.92 12.95")
+# [plan] stack_plain_first (issue 13): stack moves of gen_yard.py 1000 whose
+# plan without the stacks clears them (y00573: 185 iterations over stacks,
+# 19 without; y00531: 154, 22), one whose plain plan passes into a stack
+# (y00045: the same T, hoist-limited, but the trolley early; the stack NLP
+# plans it as before, the same bits) and one not tried (y00062: a 12.95 m
+# stack above both end cables' reach)
+add_test(NAME plan_yard_stack_plain_first_y00573 COMMAND test_plan plainfirst ${YARD} 1 move.target=14.25 move.d0=-5.7
+         move.cable_start=5.36 move.cable_end=7.14 "plan.stacks=10.18 12.62 7.77")
+add_test(NAME plan_yard_stack_plain_first_y00531 COMMAND test_plan plainfirst ${YARD} 1 move.target=5.70 move.d0=11.4
+         move.cable_start=4.72 move.cable_end=7.14 "plan.stacks=7.33 9.77 2.59; 10.18 12.62 7.77; 13.03 15.47 10.36")
+add_test(NAME plan_yard_stack_plain_first_y00045 COMMAND test_plan plainfirst ${YARD} 0 move.target=8.55 move.d0=-8.55
+         move.cable_start=4.79 move.cable_end=14.91 "plan.stacks=1.63 4.07 5.18; 4.48 6.92 5.18")
+add_test(NAME plan_yard_stack_plain_first_y00062 COMMAND test_plan plainfirst ${YARD} 2 move.target=0 move.d0=14.25
+         move.cable_start=4.64 move.cable_end=9.73
+         "plan.stacks=1.63 4.07 12.95; 4.48 6.92 2.59; 7.33 9.77 5.18; 10.18 12.62 7.77")
 # a move of gen_yard.py's 10,000 (y08345) that hit the iteration limit in
 # every attempt with the barrier parameter capped ([plan] stack_mu_max): the
 # retry with Ipopt's own plans it (optimal, verified as above)

@@ -384,6 +384,65 @@ static int test_trials(const char *path, double maxjac, int nset, const char **s
     return failures ? 1 : 0;
 }
 
+/* [plan] stack_plain_first (issue 13): a planar move over stacks planned
+ * first without its stacks. taken = 1: the move's plan is the plain move's
+ * own plan (the same T, bits, and iterations as plan_solve of the spec
+ * without stacks), it clears the stacks on an independent dense re-flight
+ * (sample_limits), its T is not above the stack NLP's
+ * (stack_plain_first = 0) by more than 1e-5, and it takes fewer
+ * iterations. taken = 0: the plain plan does not clear, and the move plans
+ * the same bits as the stack NLP alone, its iterations that plan's and the
+ * plain plan's. taken = 2: not tried (a stack higher than both end cables
+ * allow): the stack NLP alone, the same bits and iterations. */
+static int test_plainfirst(const char *path, int taken, int nset, const char **sets)
+{
+    plan_spec s;
+    if (load(path, nset, sets, &s))
+        return 2;
+    CHECK(s.nstack > 0 && s.stack_plain_first == 1, "the case has no stacks or stack_plain_first is off");
+    plan_spec s0 = s, sp = s;
+    s0.stack_plain_first = 0;
+    sp.nstack = 0;
+    plan *p = solve(&s), *p0 = solve(&s0), *pp = solve(&sp);
+    int ok = p && p0 && pp && plan_status(p) == PLAN_OPTIMAL && plan_status(p0) == PLAN_OPTIMAL &&
+             plan_status(pp) == PLAN_OPTIMAL;
+    CHECK(ok, "a plan is not optimal: %s / %s / %s", p ? plan_error(p) : "no memory", p0 ? plan_error(p0) : "no memory",
+          pp ? plan_error(pp) : "no memory");
+    if (ok) {
+        fprintf(stderr,
+                "  plain first: T = %.9f s, %d iterations; stack NLP alone: T = %.9f s, %d iterations; without the "
+                "stacks: T = %.9f s, %d iterations\n",
+                plan_get_T(p), plan_get_iterations(p), plan_get_T(p0), plan_get_iterations(p0), plan_get_T(pp),
+                plan_get_iterations(pp));
+        if (taken == 1) {
+            CHECK(plan_get_T(p) == plan_get_T(pp) && plan_get_iterations(p) == plan_get_iterations(pp),
+                  "not the plain plan");
+            CHECK(plan_get_T(p) <= plan_get_T(p0) * (1 + 1e-5), "T %.9f s above the stack NLP's %.9f s", plan_get_T(p),
+                  plan_get_T(p0));
+            CHECK(plan_get_iterations(p) < plan_get_iterations(p0), "%d iterations, the stack NLP %d",
+                  plan_get_iterations(p), plan_get_iterations(p0));
+            lim_check lc = {&s, 0.0, "none", INFINITY, 0};
+            plan_trajectory(p, sample_limits, &lc);
+            fprintf(stderr, "  min clearance %.4f m (margin %.3f m), limits worst excess %.3g (%s)\n", lc.tmin_clear,
+                    s.stack_margin, lc.worst, lc.what);
+            CHECK(lc.tmin_clear >= s.stack_margin - 1e-3, "the load comes within %.4f m of a stack", lc.tmin_clear);
+            CHECK(lc.worst <= 1e-9, "limit exceeded by %.3g: %s", lc.worst, lc.what);
+            double sway, mis;
+            refly(p, &sway, &mis);
+            CHECK(sway < s.sway_tolerance && mis < 1e-3, "sway %.3g, misalignment %.3g", sway, mis);
+        } else {
+            CHECK(plan_get_T(p) == plan_get_T(p0), "T %.9f s, the stack NLP alone %.9f s", plan_get_T(p),
+                  plan_get_T(p0));
+            int want = plan_get_iterations(p0) + (taken == 2 ? 0 : plan_get_iterations(pp));
+            CHECK(plan_get_iterations(p) == want, "%d iterations, not %d", plan_get_iterations(p), want);
+        }
+    }
+    plan_free(p);
+    plan_free(p0);
+    plan_free(pp);
+    return failures ? 1 : 0;
+}
+
 static int test_warm(const char *path, int nset, const char **sets)
 {
     plan_spec s;
@@ -1003,6 +1062,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: test_plan move CASE D0 [KEY=VALUE...] | rigid CASE D0 [..] | answer CASE D0 FILE [..] |\n"
                         "       replan CASE D0 FILE [..] |\n"
                         "       jacobian CASE [..] | hessian CASE [..] | stack CASE [..] | trials CASE MAXJAC [..] |\n"
+                        "       plainfirst CASE TAKEN(0|1) [..] |\n"
                         "       warm CASE | move3d CASE [..] | sym CASE D0 [..] |\n"
                         "       combined CASE [..] | cables CASE [..] | stacks CASE [..] | replan3d CASE [..]\n");
         return 2;
@@ -1012,7 +1072,7 @@ int main(int argc, char **argv)
     double d0 = 0;
     const char *file = NULL;
     if (!strcmp(mode, "move") || !strcmp(mode, "rigid") || !strcmp(mode, "answer") || !strcmp(mode, "sym") ||
-        !strcmp(mode, "replan") || !strcmp(mode, "trials")) {
+        !strcmp(mode, "replan") || !strcmp(mode, "trials") || !strcmp(mode, "plainfirst")) {
         if (argc < 4)
             return 2;
         d0 = atof(argv[3]);
@@ -1044,6 +1104,8 @@ int main(int argc, char **argv)
         return test_trials(path, d0, nset, sets);
     if (!strcmp(mode, "warm"))
         return test_warm(path, nset, sets);
+    if (!strcmp(mode, "plainfirst"))
+        return test_plainfirst(path, (int)d0, nset, sets);
     if (!strcmp(mode, "move3d"))
         return test_move3d(path, nset, sets);
     if (!strcmp(mode, "sym"))
