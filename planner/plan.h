@@ -175,6 +175,7 @@ void plan_spec_default(plan_spec *s);
  * block_bay_pitch, block_container_width, block_container_length,
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
  * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact), stack_aggregate,
+ * stack_plain_first (0 | 1),
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns
