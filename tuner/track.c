@@ -733,6 +733,7 @@ typedef struct track_ctl {
      * settling estimate and since when, the gains (<= 1) the reference flown was planned with */
     struct {
         double S[2][3], ref[2], since[2], plan[2], next;
+        double f, f_Tc; /* tune_gain_forget(o, f_Tc) (f_Tc 0: none yet) */
         int nrep; /* c->nreplan when plan was last set */
     } gq;
     double gf, gf_Tc; /* tune_gain_forget(o, gf_Tc) (gf_Tc 0: none yet) */
@@ -745,6 +746,16 @@ typedef struct track_ctl {
     double wf, wl, wl2;
     double next_wind;        /* no re-plan on the wind before this time, s */
     int nwind;               /* the wind's re-plans so far */
+    /* the reference at the period's end as track_reference evaluated it for the flight core's
+     * deviation (the next period's start: track_step takes it from here instead of evaluating
+     * it again, the same values), valid for the reference re_ref at re_tr after re_nreplan
+     * re-plans */
+    struct {
+        const tune_ref *ref;
+        double tr;
+        int nreplan;
+        double xT, vT, l, vl, rx, vrx;
+    } re;
 } track_ctl;
 
 /* the re-plan's problem: base's with the start x0, the force F_s, D_r times D_r_scale, the true
@@ -1097,7 +1108,12 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
             c->gq.plan[i] = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
         c->gq.nrep = c->nreplan;
     }
-    double Tc = s->period, f = tune_gain_forget(o, Tc);
+    double Tc = s->period;
+    if (!(Tc == c->gq.f_Tc)) { /* exp(-Tc / gain_time), once a period length */
+        c->gq.f = tune_gain_forget(o, Tc);
+        c->gq.f_Tc = Tc;
+    }
+    const double f = c->gq.f;
     const double a[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     int fire = 0;
@@ -1245,6 +1261,7 @@ static fz_result track_reset(void *self, const fz_task *task)
 {
     (void)task;
     track_ctl *c = self;
+    c->re.ref = NULL; /* (a reference freed since may come back at the same address) */
     c->eh = c->edh = c->bh = 0.0;
     c->gn[0] = c->gn[1] = 1.0;
     memset(c->S, 0, sizeof c->S);
@@ -1314,6 +1331,8 @@ static double track_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double 
 {
     if (!(o->camera_stamp > 0.0) || isnan(s->t_x_s))
         return -1.0;
+    if (s->t_x_s == s->t) /* a prompt sample (what the rounding below gives for it, cheaper) */
+        return 0.0;
     double jf = floor((s->t - s->t_x_s) / Tc * 1e9 + 0.5) * 1e-9;
     if (!(jf > 0.0))
         return 0.0;
@@ -1441,7 +1460,16 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
      * (the flight the same bits as with the bank running on) */
     const int dbank_on = o->replan_damping > 0.0 && tr < ref->T - o->replan_stop;
     double xr, vr, lr, vlr, rr, vrr, vr1, vlr1;
-    tune_ref_eval(ref, tr, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
+    if (c->re.ref == ref && c->re.tr == tr && c->re.nreplan == c->nreplan) {
+        xr = c->re.xT;
+        vr = c->re.vT;
+        lr = c->re.l;
+        vlr = c->re.vl;
+        rr = c->re.rx;
+        vrr = c->re.vrx;
+    } else {
+        tune_ref_eval(ref, tr, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
+    }
     tune_ref_eval(ref, tr + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
@@ -1649,7 +1677,12 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
 static void track_reference(void *self, double t, double *x_s, double *z_s)
 {
     track_ctl *c = self;
-    tune_ref_eval(c->cur ? c->cur : c->ref, t - c->t0, NULL, NULL, NULL, NULL, NULL, NULL, x_s, z_s);
+    const tune_ref *ref = c->cur ? c->cur : c->ref;
+    const double tr = t - c->t0;
+    tune_ref_eval(ref, tr, &c->re.xT, &c->re.vT, &c->re.l, &c->re.vl, &c->re.rx, &c->re.vrx, x_s, z_s);
+    c->re.ref = ref;
+    c->re.tr = tr;
+    c->re.nreplan = c->nreplan;
 }
 
 tune_result tune_of_flight(fz_result fr)
