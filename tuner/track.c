@@ -1785,6 +1785,13 @@ tune_result tune_setup_ref(const tune_setup *s, double d0, plan *opt, tune_ref *
         plan_spec_set_move(&spec, spec.target, d0, spec.x0[CRANE_L], spec.l1);
     tune_ref *ref = NULL;
     int margins = s->plan_margin < 1.0 || s->plan_margin_hoist < 1.0;
+    /* opt is the reference only where its trajectory is sampled as ref_plan's (dt_out <= 0.01 s):
+     * a plan sampled at the case's dt_out made a coarser swing reference, and rtg bench (which
+     * passes its T_opt plan) flew other flights than rtg fuzzy (combined_weak at 12 m 61.7
+     * against 47.7 mm) */
+    const double dto = opt ? plan_get_spec(opt)->dt_out : 0.0;
+    if (opt && !(dto > 0.0 && dto <= 0.01))
+        opt = NULL;
     tune_result q = opt && !margins ? tune_ref_create(opt, &ref, err, errlen)
                                     : tune_ref_plan_margin(&spec, s->plan_margin, s->plan_margin_hoist, &ref, err, errlen);
     if (q == TUNE_OK && isnan(tune_ref_T_true(ref))) {
