@@ -41,18 +41,12 @@ tune_result tune_plant_T_opt(const tune_ref *ref, const fz_plant *pl, double *T,
     s.x0[CRANE_R_Y] += pl->r_y;
     s.x0[CRANE_RATE(CRANE_R_X)] += pl->v_r_x;
     s.x0[CRANE_RATE(CRANE_R_Y)] += pl->v_r_y;
-    plan *p = plan_create(&s);
-    if (!p) {
-        snprintf(err, errlen, "out of memory");
-        return TUNE_ERR_NOMEM;
-    }
-    plan_result pr = plan_status(p);
-    if (pr == PLAN_OPTIMAL)
-        pr = plan_solve(p);
-    if (pr != PLAN_OPTIMAL) {
-        snprintf(err, errlen, "plant %s, D0 = %g m: %s", pl->name, ref->d0, plan_error(p));
-        plan_free(p);
-        return pr == PLAN_ERR_NOMEM ? TUNE_ERR_NOMEM : pr == PLAN_ERR_INPUT ? TUNE_ERR_INPUT : TUNE_ERR_PLAN;
+    plan *p = NULL;
+    char why[1024];
+    tune_result q = tune_solve_plan(&s, &p, why, sizeof why);
+    if (q != TUNE_OK) {
+        snprintf(err, errlen, "plant %s, D0 = %g m: %s", pl->name, ref->d0, why);
+        return q;
     }
     *T = plan_get_T(p);
     plan_free(p);

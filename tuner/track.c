@@ -306,6 +306,26 @@ nomem:
     return TUNE_ERR_NOMEM;
 }
 
+tune_result tune_solve_plan(const plan_spec *s, plan **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    plan *p = plan_create(s);
+    if (!p) {
+        snprintf(err, errlen, "out of memory");
+        return TUNE_ERR_NOMEM;
+    }
+    plan_result pr = plan_status(p);
+    if (pr == PLAN_OPTIMAL)
+        pr = plan_solve(p);
+    if (pr != PLAN_OPTIMAL) {
+        snprintf(err, errlen, "%s", plan_error(p));
+        plan_free(p);
+        return pr == PLAN_ERR_NOMEM ? TUNE_ERR_NOMEM : pr == PLAN_ERR_INPUT ? TUNE_ERR_INPUT : TUNE_ERR_PLAN;
+    }
+    *out = p;
+    return TUNE_OK;
+}
+
 /* plan s0 at the fraction m[i] of drive i's limits (quiet: Ipopt silent), its reference in *out
  * (NULL: none), the solved plan in *keep (NULL: freed) */
 static tune_result ref_plan(const plan_spec *s0, const double m[CRANE_NU], int quiet, tune_ref **out, plan **keep,
@@ -321,18 +341,12 @@ static tune_result ref_plan(const plan_spec *s0, const double m[CRANE_NU], int q
             s.limits.acc[i] *= m[i];
             s.limits.vel[i] *= m[i];
         }
-    plan *p = plan_create(&s);
-    if (!p) {
-        snprintf(err, errlen, "out of memory");
-        return TUNE_ERR_NOMEM;
-    }
-    plan_result pr = plan_status(p);
-    if (pr == PLAN_OPTIMAL)
-        pr = plan_solve(p);
-    if (pr != PLAN_OPTIMAL) {
-        snprintf(err, errlen, "plan D0 = %g m: %s", s.x0[CRANE_X_T] + s.x0[CRANE_X_V] - s.target, plan_error(p));
-        plan_free(p);
-        return pr == PLAN_ERR_NOMEM ? TUNE_ERR_NOMEM : pr == PLAN_ERR_INPUT ? TUNE_ERR_INPUT : TUNE_ERR_PLAN;
+    plan *p = NULL;
+    char why[1024];
+    tune_result q = tune_solve_plan(&s, &p, why, sizeof why);
+    if (q != TUNE_OK) {
+        snprintf(err, errlen, "plan D0 = %g m: %s", s.x0[CRANE_X_T] + s.x0[CRANE_X_V] - s.target, why);
+        return q;
     }
     tune_result tr = out ? tune_ref_create(p, out, err, errlen) : TUNE_OK;
     if (out && tr == TUNE_OK)

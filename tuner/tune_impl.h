@@ -11,6 +11,10 @@
 #define TUNE_CREEP_SPEED 0.15 /* m/s */
 #define TUNE_CREEP_ACC 0.1    /* m/s^2 */
 
+/* plan_create and plan_solve of s (track.c): TUNE_OK with *out the solved plan (the caller frees
+ * it), else the failure (TUNE_ERR_NOMEM, _INPUT, _PLAN) with the plan's error in err, *out NULL */
+tune_result tune_solve_plan(const plan_spec *s, plan **out, char *err, size_t errlen);
+
 /* A reference (track.c), 2D or 3D: the plan's piecewise-constant
  * accelerations of the five motored axes in closed form, the swing in both
  * directions and the skew sampled densely. */
