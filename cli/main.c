@@ -169,6 +169,8 @@ static const command commands[] = {
      "replan_gain (2D, 0; 0.06 in ch7.ini and tune_ch7.ini: re-plan the rest of the move at the drives' gains\n"
      "estimated in flight when the trolley's has settled more than this from the gain planned with and the\n"
      "plan asks more of it than it gives; at replan_gain_margin, 1, of the trolley's limit times its gain).\n"
+     "damp_bank_disturbance (2D, 0 = the observer's obs_disturbance, the default: the disturbance pole of the\n"
+     "damping bank's candidates, rad/s; faster, a wind's onset is taken up as wind, not as damping).\n"
      "Multi-start: [tune] starts (1) runs the whole tuning (ISRES, then COBYLA, from the start\n"
      "controller) from that many NLopt seeds derived from --seed and keeps the controller with the best\n"
      "TRAINING objective (never chosen on validation or robustness flights); the same at any -j.\n"

@@ -966,8 +966,53 @@ static int t_wind_smooth(void)
     return failures != 0;
 }
 
+/* T12 the damping bank's own disturbance pole ([tune] damp_bank_disturbance = 1.5 rad/s against the
+ * observer's 0.5; off by default, README issue 16): a damping error under a wind and a camera delay
+ * (cases/plants/mix/mix_07.ini: D_r x0.341, 829 N, 0.05 s at 10 Hz) re-planned with the damping
+ * the bank finds, flown by the untuned controller (fixed by the code, not by a tuning): without
+ * it the bank takes the wind's onset for damping and the flight misses (measured -77.3 / -81.4
+ * mm at 3 / 7 m), with it lands within the issue's figures (-4.79 / -7.85 mm); the nominal
+ * flights the same bits (the bank only watches) */
+static int t_bank(const char *case_path, const char *plant_file)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *e = tune_controller_default(&st.spec.limits);
+    fz_plant pl, nom;
+    char err[512];
+    CHECK(fz_plant_load(plant_file, &pl, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts on = st.fly, off = st.fly;
+    off.damp_bank_disturbance = 0.0;
+    on.damp_bank_disturbance = 1.5;
+    tune_fly_result r, r0;
+    for (int d = 3; d <= 7; d += 4)
+        if (fly_one(&st, &off, d, e, &pl, &r0) && fly_one(&st, &on, d, e, &pl, &r)) {
+            printf("T12 %s, %d m, untuned: the bank at the observer's pole eps %+.2f mm, T_land / T_opt %.4f; at "
+                   "%.3g rad/s %+.2f mm, %.4f, v_land %.3f m/s\n", pl.name, d, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+                   on.damp_bank_disturbance, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+            CHECK(fabs(r0.eps_m) > 0.025, "%d m: without it %.2f mm: the test shows nothing", d, 1e3 * r0.eps_m);
+            CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                  "%d m: eps %.2f mm, T_land / T_opt %.4f, v_land %.3f m/s", d, 1e3 * r.eps_m, r.T_land / r.T_opt,
+                  r.v_land_m_s);
+        }
+    for (int d = 2; d <= 16; d += 7)
+        if (fly_one(&st, &off, d, e, &nom, &r0) && fly_one(&st, &on, d, e, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: the bank's pole changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(e);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 4 && !strcmp(argv[1], "bank"))
+        return t_bank(argv[2], argv[3]);
     if (argc >= 3 && !strcmp(argv[1], "plant_opt"))
         return t_plant_opt(argv[2]);
     if (argc >= 5 && !strcmp(argv[1], "gain"))

@@ -25,6 +25,9 @@ if(TARGET rtg_tuner)
   # the shipped random combinations of plants (cases/plants/mix.list) are what their generator writes
   add_test(NAME plants_mix_generated
            COMMAND bash -c "d=$(mktemp -d) && python3 ${PROJECT_SOURCE_DIR}/cases/plants/gen_mix.py 24 1 $d >/dev/null && diff -r $d/mix ${PROJECT_SOURCE_DIR}/cases/plants/mix && diff $d/mix.list ${PROJECT_SOURCE_DIR}/cases/plants/mix.list; r=$?; rm -rf $d; exit $r")
+  # the damping bank's own disturbance pole (damp_bank_disturbance): a damping error under wind and delay
+  add_test(NAME tune_bank_disturbance
+           COMMAND test_tune bank ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini)
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits

@@ -153,6 +153,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_damping_grid = 0.0;
     o->replan_gain = 0.0;
     o->replan_gain_margin = 1.0;
+    o->damp_bank_disturbance = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -740,6 +741,7 @@ typedef struct track_ctl {
     double dm[TUNE_NDAMP + 1]; /* their innovations (and the observer's, last) smoothed over TUNE_DAMP_SMOOTH */
     double damp_est, damp_ref, damp_since, next_damp;
     int damp_jb;
+    double bk1, bk2, bk3; /* the bank's observer gains (damp_bank_disturbance; else the observer's k1..k3) */
     double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
     long dfd_n;
     /* replan_gain (track_gain_*): per drive (trolley, hoist) the forgotten sums of a a, a u, u u of
@@ -1489,6 +1491,14 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     double rm = s->x_s - s->X_T;
     if (c->first) {
         tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
+        c->bk1 = c->k1;
+        c->bk2 = c->k2;
+        c->bk3 = c->k3;
+        if (o->damp_bank_disturbance > 0.0) {
+            tune_fly_opts ob = *o;
+            ob.obs_disturbance = o->damp_bank_disturbance;
+            tune_obs_gains(&ob, Tc, &c->bk1, &c->bk2, &c->bk3);
+        }
         c->eh = rm - rr;
         c->edh = 0.0;
         c->first = 0;
@@ -1589,13 +1599,17 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 c->dm[TUNE_NDAMP] += as * (nu - c->dm[TUNE_NDAMP]);
                 c->dsse_plan = fd * c->dsse_plan + c->dm[TUNE_NDAMP] * c->dm[TUNE_NDAMP];
                 c->dn = fd * c->dn + 1.0;
-                const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->k2, gk3 = gn * c->k3;
+                const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->bk2, gk3 = gn * c->bk3;
+                /* (the observer's g1 where the bank's pole is the observer's: the same bits) */
+                double g1b = c->bk1 == c->k1 ? g1 : 1.0 - pow(1.0 - c->bk1, gn);
+                if (g1b > 0.5)
+                    g1b = 0.5;
                 for (int j = 0; j < TUNE_NDAMP; j++) {
                     double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
                     double m = c->dm[j] + as * (d - c->dm[j]);
                     c->dm[j] = m;
                     c->dsse[j] = fd * c->dsse[j] + m * m;
-                    bk[0] += g1 * d;
+                    bk[0] += g1b * d;
                     bk[1] += gk2 * d;
                     bk[2] += gk3 * d;
                 }

@@ -248,6 +248,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_gain", o->fly.replan_gain, &o->fly.replan_gain) ||
         crane_case_get_double(c, "tune", "replan_gain_margin", o->fly.replan_gain_margin,
                               &o->fly.replan_gain_margin) ||
+        crane_case_get_double(c, "tune", "damp_bank_disturbance", o->fly.damp_bank_disturbance,
+                              &o->fly.damp_bank_disturbance) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -327,6 +329,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_damping_grid >= 0.0 && o->fly.replan_damping_grid <= 10.0))
         return crane_case_fail(c, "tune", "replan_damping_grid", "must be 0 (the measured state) or in (0, 10] m, got %g",
                                o->fly.replan_damping_grid), TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_disturbance >= 0.0 && o->fly.damp_bank_disturbance <= 20.0))
+        return crane_case_fail(c, "tune", "damp_bank_disturbance",
+                               "must be 0 (the observer's pole) or in (0, 20] rad/s, got %g", o->fly.damp_bank_disturbance),
+               TUNE_ERR_INPUT;
     if (!(o->fly.replan_gain >= 0.0 && o->fly.replan_gain <= 0.5))
         return crane_case_fail(c, "tune", "replan_gain", "must be 0 (never) or in (0, 0.5] (a gain's change), got %g",
                                o->fly.replan_gain), TUNE_ERR_INPUT;

@@ -178,6 +178,9 @@ typedef struct tune_fly_opts {
                               replan_gap apart, none within replan_stop of the end (track.c) */
     double replan_gain_margin; /* such a re-plan is made at this fraction of the trolley's limit times
                               its gain (1) */
+    double damp_bank_disturbance; /* 2D: the damping bank's candidates' disturbance pole, rad/s (0: the
+                              observer's obs_disturbance, the default): faster than the observer's, a
+                              wind's onset is taken up as wind, not as damping (measured, off: README) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
