@@ -1021,6 +1021,20 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     c->nreplan++;
 }
 
+/* a re-plan's start: the first reference's state with the trolley and hoist from the encoders
+ * (the cable as measured) and the swing and its rate from the observer about the reference's
+ * rr, vrr */
+static void replan_start(const track_ctl *c, const fz_sense *s, double rr, double vrr, double x0[CRANE_NX])
+{
+    memcpy(x0, c->ref->spec.x0, sizeof(double) * CRANE_NX);
+    x0[CRANE_X_T] = s->x_T;
+    x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
+    x0[CRANE_L] = s->l;
+    x0[CRANE_RATE(CRANE_L)] = s->v_l;
+    x0[CRANE_R_X] = rr + c->eh;
+    x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
+}
+
 /* Re-plan the rest of the move from the sensed and observed state
  * (tune_replan): the trolley and hoist from the encoders (the cable as
  * measured), the swing and its rate from the observer, the observed
@@ -1036,13 +1050,7 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
     const tune_ref *base = c->ref;
     double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
     double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
-    memcpy(x0, base->spec.x0, sizeof x0);
-    x0[CRANE_X_T] = s->x_T;
-    x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
-    x0[CRANE_L] = s->l;
-    x0[CRANE_RATE(CRANE_L)] = s->v_l;
-    x0[CRANE_R_X] = rr + c->eh;
-    x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
+    replan_start(c, s, rr, vrr, x0);
     tune_ref *nr = NULL;
     plan *p = NULL;
     const tune_ref *rf = c->cur ? c->cur : c->ref;
@@ -1248,13 +1256,7 @@ static void replan_wind_check(track_ctl *c, const fz_sense *s)
      * estimate under 1 early in a flight is mostly its lag, and the re-planned hoist then lands
      * late: combined_weak at 12 m 1.163 T_opt with it, 1.028 without) */
     double x0[CRANE_NX], gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], 1.0};
-    memcpy(x0, c->ref->spec.x0, sizeof x0);
-    x0[CRANE_X_T] = s->x_T;
-    x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
-    x0[CRANE_L] = s->l;
-    x0[CRANE_RATE(CRANE_L)] = s->v_l;
-    x0[CRANE_R_X] = rr0 + c->eh;
-    x0[CRANE_RATE(CRANE_R_X)] = vrr0 + c->edh;
+    replan_start(c, s, rr0, vrr0, x0);
     /* the base with the trolley's speed limit reduced (tune_replan plans at base->act); the new
      * reference then saturates at the true limits again */
     tune_ref b2 = *c->ref;
