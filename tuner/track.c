@@ -154,6 +154,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_gain = 0.0;
     o->replan_gain_margin = 1.0;
     o->damp_bank_disturbance = 0.0;
+    o->replan_cable = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -691,6 +692,16 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_DELAY_MEMORY 5.0
 #define TRACK_DELAY_WAIT 1.0
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
+/* replan_cable's bank: TRACK_NCABLE candidate offsets TRACK_CABLE_STEP apart about 0 */
+#define TRACK_NCABLE 13
+#define TRACK_CABLE_STEP 0.025
+#define TRACK_CABLE_OFF(j) (TRACK_CABLE_STEP * (double)((j) - TRACK_NCABLE / 2))
+#define TRACK_CABLE_MEMORY 4.0
+#define TRACK_CABLE_RATIO 0.5
+#define TRACK_CABLE_SAMPLES 20.0
+#define TRACK_CABLE_SETTLE 0.01
+#define TRACK_CABLE_HOLD 1.0
+#define TRACK_CABLE_WAIT 2.0
 
 typedef struct track_ctl {
     const tune_ref *ref;
@@ -758,6 +769,19 @@ typedef struct track_ctl {
     long df_n;
     double pg, pg_k1;        /* pow(1 - k1, n) at n = pg_n, k1 = pg_k1 */
     long pg_n;
+    /* replan_cable (track_cable_*): the cable offset corrected (the loop's cable is the measured
+     * less loff, m) and a bank of swing observers (e, e', b^) over offsets TRACK_CABLE_OFF(j),
+     * each predicted with its cable on the observed swing and corrected by its own innovation,
+     * their smoothed squared innovations forgotten over TRACK_CABLE_MEMORY, as the damping bank's */
+    double loff;
+    double lr0, alr0; /* the last period's reference cable (m) and hoist acceleration (m/s^2) */
+    double cbank[TRACK_NCABLE][3];
+    double csse[TRACK_NCABLE], csse_plan, cn;
+    double cm[TRACK_NCABLE + 1];
+    double cable_est, cable_ref, cable_since, next_cable;
+    int cable_ok;
+    double cf, cas, cf_Tc; /* exp(-n Tc / TRACK_CABLE_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = cf_n */
+    long cf_n;
     /* replan_wind: the steady part of the disturbance, tune_wind_smooth's 2 wl - wl2 */
     double wf, wl, wl2;
     double next_wind;        /* no re-plan on the wind before this time, s */
@@ -1011,6 +1035,10 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0; j++) {
         c->dbank[j][0] += rr - r1;
         c->dbank[j][1] += vrr - v1;
+    }
+    for (int j = 0; j < TRACK_NCABLE && c->o->replan_cable > 0.0; j++) {
+        c->cbank[j][0] += rr - r1;
+        c->cbank[j][1] += vrr - v1;
     }
     for (int j = 0; j < TRACK_NDELAY && c->o->camera_delay_max > 0.0; j++) { /* (the delay bank too) */
         c->bank[j][0] += rr - r1;
@@ -1316,6 +1344,15 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->wf = c->wl = c->wl2 = 0.0;
     c->next_wind = 0.0;
     c->nwind = 0;
+    c->loff = 0.0;
+    memset(c->cbank, 0, sizeof c->cbank);
+    memset(c->csse, 0, sizeof c->csse);
+    memset(c->cm, 0, sizeof c->cm);
+    c->csse_plan = c->cn = 0.0;
+    c->cable_est = c->cable_ref = 0.0;
+    c->cable_since = -1.0;
+    c->next_cable = 0.0;
+    c->cable_ok = 0;
     fz_engine_reset(c->e);
     return FZ_OK;
 }
@@ -1431,10 +1468,84 @@ double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, 
     return u;
 }
 
-static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
+/* replan_cable's estimate from the bank's squared innovations: the candidate explaining the samples
+ * best, refined by the parabola through it and its neighbours, taken when it is interior to the
+ * bank, leaves less than TRACK_CABLE_RATIO of the loop's observer's after TRACK_CABLE_SAMPLES
+ * samples and has stayed within TRACK_CABLE_SETTLE of one value for TRACK_CABLE_HOLD s */
+static void track_cable_settle(track_ctl *c, double t)
+{
+    int jb = 0;
+    for (int j = 1; j < TRACK_NCABLE; j++)
+        if (c->csse[j] < c->csse[jb]) jb = j;
+    c->cable_ok = 0;
+    if (getenv("RTG_CABLE_DEBUG2") && fmod(t + 1e-9, 0.5) < 0.01) {
+        fprintf(stderr, "t %5.2f jb %2d rms_plan %.2e ratio %.3f |", t, jb, sqrt(c->csse_plan / c->cn), c->csse[jb] / c->csse_plan);
+        for (int j = 0; j < TRACK_NCABLE; j++) fprintf(stderr, " %.2f", c->csse[j] / c->csse_plan);
+        fprintf(stderr, "\n");
+    }
+    if (t < TRACK_CABLE_WAIT || c->cn < TRACK_CABLE_SAMPLES || !(c->csse[jb] < TRACK_CABLE_RATIO * c->csse_plan) || jb == 0 ||
+        jb == TRACK_NCABLE - 1) {
+        c->cable_since = -1.0;
+        return;
+    }
+    double off = 0.0, y0 = c->csse[jb - 1], y1 = c->csse[jb], y2 = c->csse[jb + 1], q = y0 - 2.0 * y1 + y2;
+    if (q > 0.0) off = 0.5 * (y0 - y2) / q;
+    double est = TRACK_CABLE_OFF(jb) + off * TRACK_CABLE_STEP;
+    if (c->cable_since < 0.0 || fabs(est - c->cable_ref) > TRACK_CABLE_SETTLE) {
+        c->cable_ref = est;
+        c->cable_since = t;
+    }
+    if (getenv("RTG_CABLE_DEBUG"))
+        fprintf(stderr, "t %.2f jb %d est %.4f ratio %.3f since %.2f\n", t, jb, est, c->csse[jb] / c->csse_plan,
+                c->cable_since);
+    if (t - c->cable_since < TRACK_CABLE_HOLD)
+        return;
+    c->cable_est = est;
+    c->cable_ok = 1;
+}
+
+/* replan_cable's trigger (track_step's start): the settled estimate differs from the offset corrected
+ * so far by more than replan_cable: the loop's cable is the measured less the estimate from now on
+ * (*sc, the sense the loop reads, too) and the rest of the move re-planned from the corrected state
+ * (a failed re-plan keeps the reference and the correction flown so far) */
+static void track_cable_replan(track_ctl *c, const fz_sense *s, fz_sense *sc)
+{
+    const tune_fly_opts *o = c->o;
+    double t = s->t;
+    if (!(o->replan_cable > 0.0) || c->first || !c->cable_ok || t < c->next_cable ||
+        !(fabs(c->cable_est - c->loff) > o->replan_cable))
+        return;
+    const tune_ref *rf = c->cur ? c->cur : c->ref;
+    c->next_cable = t + o->replan_gap;
+    if (!(t - c->t0 < rf->T - o->replan_stop))
+        return;
+    double old = c->loff, rr0, vrr0;
+    c->loff = c->cable_est;
+    c->l0 -= c->loff - old;
+    sc->l = s->l - c->loff;
+    tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
+    if (replan(c, sc, rr0, vrr0, 1.0, c->dscale) != 0) {
+        c->l0 += c->loff - old;
+        c->loff = old;
+        sc->l = s->l - c->loff;
+    }
+    if (getenv("RTG_CABLE_DEBUG"))
+        fprintf(stderr, "t %.2f cable re-plan loff %.4f (n %d fail %d)\n", t, c->loff, c->nreplan, c->nreplan_fail);
+}
+
+static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err, size_t errlen)
 {
     track_ctl *c = self;
     const tune_fly_opts *o = c->o;
+    /* replan_cable: the loop reads the cable corrected by the offset estimated (without it the
+     * sense as given) */
+    fz_sense sc;
+    const fz_sense *s = s_in;
+    if (o->replan_cable > 0.0) {
+        sc = *s_in;
+        sc.l = s_in->l - c->loff;
+        s = &sc;
+    }
     double Tc = s->period, t = s->t;
     if (o->replan > 0.0 && !c->first && t >= c->next_replan) {
         const tune_ref *rf = c->cur ? c->cur : c->ref;
@@ -1471,12 +1582,15 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     if (o->replan_gain > 0.0 && !c->first)
         track_gain_replan(c, s, t);
     replan_wind_check(c, s);
+    if (o->replan_cable > 0.0)
+        track_cable_replan(c, s_in, &sc);
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     double tr = t - c->t0;
     /* the damping bank watches while a re-plan can still come: no trigger re-plans within
      * replan_stop of the reference's end, so t0 and the window stay as they are once it closes
      * (the flight the same bits as with the bank running on) */
     const int dbank_on = o->replan_damping > 0.0 && tr < ref->T - o->replan_stop;
+    const int cbank_on = o->replan_cable > 0.0 && tr < ref->T - o->replan_stop;
     double xr, vr, lr, vlr, rr, vrr, vr1, vlr1;
     if (c->re.ref == ref && c->re.tr == tr && c->re.nreplan == c->nreplan) {
         xr = c->re.xT;
@@ -1513,6 +1627,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         }
         for (int j = 0; j < TUNE_NDAMP; j++)
             c->dbank[j][0] = c->eh;
+        for (int j = 0; j < TRACK_NCABLE; j++)
+            c->cbank[j][0] = c->eh;
     } else {
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
@@ -1539,6 +1655,19 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             for (int j = 0; j < TUNE_NDAMP; j++) {
                 double *bk = c->dbank[j], Dj = c->Dj[j];
                 bk[1] += Tc * (-w2 * bk[0] - Dp * bk[1] - (Dj - Dp) * (bk[1] + vr0) - da + bk[2] - bp);
+                bk[0] += Tc * bk[1];
+            }
+        }
+        if (cbank_on) {
+            /* e'' = -w_j^2 e - D_plan e' - (w_j^2 - w_ref^2) r_ref - (a - a_ff) + b - b_plan, w_j^2 the
+             * pendulum's on the cable measured less candidate j's offset (at the hoist's measured
+             * acceleration), w_ref^2 the reference's (its cable and hoist acceleration): a hoist off
+             * its reference (a lag, a weak drive) is then no offset */
+            const double Dp = c->Dr_plan, rr0 = c->rr_hist[c->k % TRACK_NDELAY], da = aT - c->aff0, bp = c->b_plan;
+            const double lm = c->l0 + c->loff, w2r = (c->g - c->alr0) / c->lr0;
+            for (int j = 0; j < TRACK_NCABLE; j++) {
+                double *bk = c->cbank[j], w2j = (c->g - al) / (lm - TRACK_CABLE_OFF(j));
+                bk[1] += Tc * (-w2j * bk[0] - Dp * bk[1] - (w2j - w2r) * rr0 - da + bk[2] - bp);
                 bk[0] += Tc * bk[1];
             }
         }
@@ -1617,6 +1746,34 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 }
                 c->damp_est =
                     tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+            }
+            if (cbank_on) {
+                double jf = track_lag(c, s, Tc);
+                if (!(n == c->cf_n && Tc == c->cf_Tc)) {
+                    c->cf = exp(-(double)n * Tc / TRACK_CABLE_MEMORY);
+                    c->cas = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                    c->cf_n = n;
+                    c->cf_Tc = Tc;
+                }
+                double fd = c->cf, as = c->cas;
+                double xr_d = track_xr_delayed(c, &jf);
+                c->cm[TRACK_NCABLE] += as * (nu - c->cm[TRACK_NCABLE]);
+                c->csse_plan = fd * c->csse_plan + c->cm[TRACK_NCABLE] * c->cm[TRACK_NCABLE];
+                c->cn = fd * c->cn + 1.0;
+                const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->bk2, gk3 = gn * c->bk3;
+                double g1b = c->bk1 == c->k1 ? g1 : 1.0 - pow(1.0 - c->bk1, gn);
+                if (g1b > 0.5)
+                    g1b = 0.5;
+                for (int j = 0; j < TRACK_NCABLE; j++) {
+                    double *bk = c->cbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
+                    double m = c->cm[j] + as * (d - c->cm[j]);
+                    c->cm[j] = m;
+                    c->csse[j] = fd * c->csse[j] + m * m;
+                    bk[0] += g1b * d;
+                    bk[1] += gk2 * d;
+                    bk[2] += gk3 * d;
+                }
+                track_cable_settle(c, t);
             }
             for (int j = 0; j < nd && nd > 1; j++) {
                 /* each candidate's observer corrected by its own innovation */
@@ -1697,6 +1854,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     c->u0[1] = u[CRANE_L];
     c->aff0 = affT - aeq + acan;
     c->vrr0 = vrr;
+    c->lr0 = lr;
+    c->alr0 = affl;
     return FZ_OK;
 }
 
@@ -1752,7 +1911,7 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     }
     track_ctl c;
     memset(&c, 0, sizeof c);
-    c.df_n = c.pg_n = c.dfd_n = -1; /* (no cached constants yet) */
+    c.df_n = c.pg_n = c.dfd_n = c.cf_n = -1; /* (no cached constants yet) */
     c.ref = ref;
     c.e = e;
     c.o = o;

@@ -250,6 +250,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.replan_gain_margin) ||
         crane_case_get_double(c, "tune", "damp_bank_disturbance", o->fly.damp_bank_disturbance,
                               &o->fly.damp_bank_disturbance) ||
+        crane_case_get_double(c, "tune", "replan_cable", o->fly.replan_cable, &o->fly.replan_cable) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -333,6 +334,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         return crane_case_fail(c, "tune", "damp_bank_disturbance",
                                "must be 0 (the observer's pole) or in (0, 20] rad/s, got %g", o->fly.damp_bank_disturbance),
                TUNE_ERR_INPUT;
+    if (!(o->fly.replan_cable >= 0.0 && o->fly.replan_cable <= 0.1))
+        return crane_case_fail(c, "tune", "replan_cable", "must be 0 (never) or in (0, 0.1] m, got %g",
+                               o->fly.replan_cable), TUNE_ERR_INPUT;
     if (!(o->fly.replan_gain >= 0.0 && o->fly.replan_gain <= 0.5))
         return crane_case_fail(c, "tune", "replan_gain", "must be 0 (never) or in (0, 0.5] (a gain's change), got %g",
                                o->fly.replan_gain), TUNE_ERR_INPUT;

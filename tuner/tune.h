@@ -181,6 +181,13 @@ typedef struct tune_fly_opts {
     double damp_bank_disturbance; /* 2D: the damping bank's candidates' disturbance pole, rad/s (0: the
                               observer's obs_disturbance, the default): faster than the observer's, a
                               wind's onset is taken up as wind, not as damping (measured, off: README) */
+    double replan_cable;   /* 2D: the cable-length sensor's offset (measured minus true l, m) estimated in
+                              flight from the swing's frequency (a bank of swing observers over offsets
+                              -0.15..0.15 m, tuner/track.c track_cable_*); when the estimate has settled and
+                              differs from the offset corrected so far by more than this (m), the cable is
+                              corrected by it from then on and the rest of the move re-planned from the
+                              corrected state (0: never, the default); at least replan_gap apart, none
+                              within replan_stop of the end */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
