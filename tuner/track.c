@@ -697,7 +697,7 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_CABLE_STEP 0.025
 #define TRACK_CABLE_OFF(j) (TRACK_CABLE_STEP * (double)((j) - TRACK_NCABLE / 2))
 #define TRACK_CABLE_MEMORY 4.0
-#define TRACK_CABLE_RATIO 0.5
+#define TRACK_CABLE_RATIO 0.2
 #define TRACK_CABLE_SAMPLES 20.0
 #define TRACK_CABLE_SETTLE 0.01
 #define TRACK_CABLE_HOLD 1.0
