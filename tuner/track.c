@@ -697,11 +697,13 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_CABLE_STEP 0.025
 #define TRACK_CABLE_OFF(j) (TRACK_CABLE_STEP * (double)((j) - TRACK_NCABLE / 2))
 #define TRACK_CABLE_MEMORY 4.0
+#define TRACK_CABLE_BANDWIDTH 0.7
 #define TRACK_CABLE_RATIO 0.2
 #define TRACK_CABLE_SAMPLES 20.0
 #define TRACK_CABLE_SETTLE 0.01
 #define TRACK_CABLE_HOLD 1.0
 #define TRACK_CABLE_WAIT 2.0
+#define TRACK_CABLE_MARGIN 0.97
 
 typedef struct track_ctl {
     const tune_ref *ref;
@@ -776,10 +778,11 @@ typedef struct track_ctl {
     double loff;
     double lr0, alr0; /* the last period's reference cable (m) and hoist acceleration (m/s^2) */
     double cbank[TRACK_NCABLE][3];
-    double csse[TRACK_NCABLE], csse_plan, cn;
-    double cm[TRACK_NCABLE + 1];
+    double csse[TRACK_NCABLE], cn;
+    double cm[TRACK_NCABLE];
     double cable_est, cable_ref, cable_since, next_cable;
     int cable_ok;
+    double ck1, ck2, ck3; /* the cable bank's observer gains (TRACK_CABLE_BANDWIDTH) */
     double cf, cas, cf_Tc; /* exp(-n Tc / TRACK_CABLE_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = cf_n */
     long cf_n;
     /* replan_wind: the steady part of the disturbance, tune_wind_smooth's 2 wl - wl2 */
@@ -1047,6 +1050,7 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     c->dscale = dscale;
     c->Dr_plan = c->Dr0 * dscale;
     c->nreplan++;
+
 }
 
 /* a re-plan's start: the first reference's state with the trolley and hoist from the encoders
@@ -1348,7 +1352,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     memset(c->cbank, 0, sizeof c->cbank);
     memset(c->csse, 0, sizeof c->csse);
     memset(c->cm, 0, sizeof c->cm);
-    c->csse_plan = c->cn = 0.0;
+    c->cn = 0.0;
     c->cable_est = c->cable_ref = 0.0;
     c->cable_since = -1.0;
     c->next_cable = 0.0;
@@ -1478,12 +1482,14 @@ static void track_cable_settle(track_ctl *c, double t)
     for (int j = 1; j < TRACK_NCABLE; j++)
         if (c->csse[j] < c->csse[jb]) jb = j;
     c->cable_ok = 0;
-    if (getenv("RTG_CABLE_DEBUG2") && fmod(t + 1e-9, 0.5) < 0.01) {
-        fprintf(stderr, "t %5.2f jb %2d rms_plan %.2e ratio %.3f |", t, jb, sqrt(c->csse_plan / c->cn), c->csse[jb] / c->csse_plan);
-        for (int j = 0; j < TRACK_NCABLE; j++) fprintf(stderr, " %.2f", c->csse[j] / c->csse_plan);
-        fprintf(stderr, "\n");
-    }
-    if (t < TRACK_CABLE_WAIT || c->cn < TRACK_CABLE_SAMPLES || !(c->csse[jb] < TRACK_CABLE_RATIO * c->csse_plan) || jb == 0 ||
+    /* the bank's squared innovations at the offset corrected so far (interpolated) */
+    double uj = c->loff / TRACK_CABLE_STEP + (double)(TRACK_NCABLE / 2);
+    int j0 = (int)floor(uj);
+    if (j0 < 0) j0 = 0;
+    if (j0 > TRACK_NCABLE - 2) j0 = TRACK_NCABLE - 2;
+    double wj = uj - (double)j0, s_cur = (1.0 - wj) * c->csse[j0] + wj * c->csse[j0 + 1];
+
+    if (t < TRACK_CABLE_WAIT || c->cn < TRACK_CABLE_SAMPLES || !(c->csse[jb] < TRACK_CABLE_RATIO * s_cur) || jb == 0 ||
         jb == TRACK_NCABLE - 1) {
         c->cable_since = -1.0;
         return;
@@ -1495,9 +1501,6 @@ static void track_cable_settle(track_ctl *c, double t)
         c->cable_ref = est;
         c->cable_since = t;
     }
-    if (getenv("RTG_CABLE_DEBUG"))
-        fprintf(stderr, "t %.2f jb %d est %.4f ratio %.3f since %.2f\n", t, jb, est, c->csse[jb] / c->csse_plan,
-                c->cable_since);
     if (t - c->cable_since < TRACK_CABLE_HOLD)
         return;
     c->cable_est = est;
@@ -1524,13 +1527,11 @@ static void track_cable_replan(track_ctl *c, const fz_sense *s, fz_sense *sc)
     c->l0 -= c->loff - old;
     sc->l = s->l - c->loff;
     tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
-    if (replan(c, sc, rr0, vrr0, 1.0, c->dscale) != 0) {
+    if (replan(c, sc, rr0, vrr0, TRACK_CABLE_MARGIN, c->dscale) != 0) {
         c->l0 += c->loff - old;
         c->loff = old;
         sc->l = s->l - c->loff;
     }
-    if (getenv("RTG_CABLE_DEBUG"))
-        fprintf(stderr, "t %.2f cable re-plan loff %.4f (n %d fail %d)\n", t, c->loff, c->nreplan, c->nreplan_fail);
 }
 
 static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err, size_t errlen)
@@ -1614,6 +1615,11 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             tune_fly_opts ob = *o;
             ob.obs_disturbance = o->damp_bank_disturbance;
             tune_obs_gains(&ob, Tc, &c->bk1, &c->bk2, &c->bk3);
+        }
+        if (o->replan_cable > 0.0) {
+            tune_fly_opts ob = *o;
+            ob.obs_bandwidth = TRACK_CABLE_BANDWIDTH;
+            tune_obs_gains(&ob, Tc, &c->ck1, &c->ck2, &c->ck3);
         }
         c->eh = rm - rr;
         c->edh = 0.0;
@@ -1757,11 +1763,9 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                 }
                 double fd = c->cf, as = c->cas;
                 double xr_d = track_xr_delayed(c, &jf);
-                c->cm[TRACK_NCABLE] += as * (nu - c->cm[TRACK_NCABLE]);
-                c->csse_plan = fd * c->csse_plan + c->cm[TRACK_NCABLE] * c->cm[TRACK_NCABLE];
                 c->cn = fd * c->cn + 1.0;
-                const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->bk2, gk3 = gn * c->bk3;
-                double g1b = c->bk1 == c->k1 ? g1 : 1.0 - pow(1.0 - c->bk1, gn);
+                const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->ck2, gk3 = gn * c->ck3;
+                double g1b = 1.0 - pow(1.0 - c->ck1, gn);
                 if (g1b > 0.5)
                     g1b = 0.5;
                 for (int j = 0; j < TRACK_NCABLE; j++) {
