@@ -339,6 +339,8 @@ typedef struct fz_fly_result {
     double eps_y_m;      /* y_c - y_s at touch-down, m */
     double skew_rad;     /* theta_v + theta_s - target_theta at touch-down, rad */
     int within3;         /* landed, |eps|, |eps_y| <= landing_tolerance and |skew| <= skew_tolerance */
+    double cable_offset_est; /* 2D tracking controller (tuner/track.c replan_cable): the cable sensor's
+                              offset it corrected at the end of the flight, m (0: none) */
 } fz_fly_result;
 
 /* Per sample (t = 0, every dt_out, touch-down): t, true state x[16],

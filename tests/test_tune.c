@@ -1009,8 +1009,72 @@ static int t_bank(const char *case_path, const char *plant_file)
     return failures != 0;
 }
 
+/* T13 the cable offset's re-plan ([tune] replan_cable = 0.04 in cases/ch7.ini, README issue 16):
+ * a cable sensor reading 0.1 m long lands late without it (the spreader 0.1 m above the container at
+ * the plan's end: measured 1.091 T_opt at 3 and 12 m), one reading 0.1 m short early (0.925-0.931
+ * T_opt, the trolley still moving); with it the offset estimated from the swing's frequency (within
+ * 5 mm: measured 0.1-0.2 mm) and the rest of the move re-planned at the corrected cable, both land
+ * within the issue's figures (measured |eps| <= 0.02 mm, T_land <= 1.0191 T_opt, v_land <= 0.006
+ * m/s); the nominal plant and a training plant with an initial swing (whose estimate, -0.033 m, a
+ * threshold of 0.03 m took) fly the same bits with it as without */
+static int t_cable(const char *case_path, const char *fll, const char *swing_plant)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    CHECK(st.fly.replan_cable == 0.04, "%s: replan_cable %g, not 0.04", case_path, st.fly.replan_cable);
+    fz_engine *e = fz_engine_load(fll);
+    CHECK(e && fz_engine_status(e) == FZ_OK, "%s: %s", fll, e ? fz_engine_error(e) : "nomem");
+    fz_plant nom, sw;
+    char err[512];
+    CHECK(fz_plant_load(swing_plant, &sw, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts on = st.fly, off = st.fly;
+    off.replan_cable = 0.0;
+    tune_fly_result r, r0;
+    for (int i = 0; i < 2; i++) {
+        fz_plant pl = nom;
+        pl.cable_offset = i ? -0.1 : 0.1;
+        snprintf(pl.name, sizeof pl.name, "%s", i ? "cable_short" : "cable_long");
+        for (int d = 3; d <= 12; d += 9)
+            if (fly_one(&st, &off, d, e, &pl, &r0) && fly_one(&st, &on, d, e, &pl, &r)) {
+                printf("T13 %s (%+.3f m), %d m: without eps %+.2f mm, T_land / T_opt %.4f, v_land %.3f m/s; with "
+                       "the offset estimated %+.4f m: eps %+.2f mm, %.4f, %.3f m/s\n",
+                       pl.name, pl.cable_offset, d, 1e3 * r0.eps_m, r0.T_land / r0.T_opt, r0.v_land_m_s,
+                       r.cable_offset_est, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+                CHECK(i ? r0.T_land < 0.95 * r0.T_opt : r0.T_land > 1.05 * r0.T_opt,
+                      "%s %d m: without it T_land / T_opt %.4f: the test shows nothing", pl.name, d,
+                      r0.T_land / r0.T_opt);
+                CHECK(r0.cable_offset_est == 0.0, "%s %d m: off, yet corrected %g m", pl.name, d, r0.cable_offset_est);
+                CHECK(fabs(r.cable_offset_est - pl.cable_offset) <= 0.005, "%s %d m: estimated %+.4f m of %+.3f",
+                      pl.name, d, r.cable_offset_est, pl.cable_offset);
+                CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt && r.T_land >= 0.98 * r.T_opt &&
+                          r.v_land_m_s <= 0.2,
+                      "%s %d m: eps %.2f mm, T_land / T_opt %.4f, v_land %.3f m/s", pl.name, d, 1e3 * r.eps_m,
+                      r.T_land / r.T_opt, r.v_land_m_s);
+            }
+    }
+    for (int d = 2; d <= 16; d += 7)
+        if (fly_one(&st, &off, d, e, &nom, &r0) && fly_one(&st, &on, d, e, &nom, &r))
+            CHECK(same_flight(&r, &r0) && r.cable_offset_est == 0.0,
+                  "nominal %d m: the cable bank changed the flight (eps %.17g / %.17g)", d, r.eps_m, r0.eps_m);
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, e, &sw, &r0) && fly_one(&st, &on, d, e, &sw, &r))
+            CHECK(same_flight(&r, &r0) && r.cable_offset_est == 0.0,
+                  "%s %d m: the cable bank changed the flight (corrected %g m)", sw.name, d, r.cable_offset_est);
+    fz_engine_free(e);
+    crane_case_free(c);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "cable"))
+        return t_cable(argv[2], argv[3], argv[4]);
     if (argc >= 4 && !strcmp(argv[1], "bank"))
         return t_bank(argv[2], argv[3]);
     if (argc >= 3 && !strcmp(argv[1], "plant_opt"))
@@ -1032,6 +1096,6 @@ int main(int argc, char **argv)
     if (argc >= 5 && !strcmp(argv[1], "cli"))
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
-                    "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth\n");
+                    "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth | cable CASE FLL SWING_PLANT\n");
     return 2;
 }

@@ -34,6 +34,10 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_replan_gain
            COMMAND test_tune gain ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
+  # the 2D cable offset's re-plan (replan_cable): the offset estimated, cable_long/short land; nominal the same bits
+  add_test(NAME tune_replan_cable
+           COMMAND test_tune cable ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train/swing0_0.05m.ini)
   # replan_wind's smoothing (tune_wind_smooth): exact on a ramp and a constant
   add_test(NAME tune_wind_smooth COMMAND test_tune wind_smooth)
   set_tests_properties(tune_validation tune_seed_reload tune_cli PROPERTIES TIMEOUT 240)

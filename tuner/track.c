@@ -1938,6 +1938,7 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     fz_controller ctl = {&c, track_reset, track_step, track_reference, ref->T + o->t_after, ref->T, NULL};
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
+    res->cable_offset_est = c.loff;
     if (!c.cur_kept)
         tune_ref_free(c.cur);
     return tune_of_flight(fr);
