@@ -95,7 +95,9 @@
  *   0.06 in cases/ch7.ini); and re-planning it once at
  *   0.97 of the trolley's speed limit when a steady wind holds the spreader
  *   back while the plan cruises at that limit (replan_wind, below
- *   replan_wind_check; ch7.ini 0.05 m/s^2).
+ *   replan_wind_check; ch7.ini 0.05 m/s^2); and re-planning it with the cable corrected by
+ *   the cable sensor's offset estimated in flight from the swing's frequency (replan_cable, a
+ *   bank of observers over offsets, track_cable_*; ch7.ini 0.04 m).
  * Plant: the flight core's (fuzzy/flight.c, fz_plant).
  * Tracking deviation: |(x_s, z_s) - (x_s,ref, z_s,ref)| at every period end
  * and at touch-down, the largest over the flight.
@@ -692,7 +694,16 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_DELAY_MEMORY 5.0
 #define TRACK_DELAY_WAIT 1.0
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
-/* replan_cable's bank: TRACK_NCABLE candidate offsets TRACK_CABLE_STEP apart about 0 */
+/* replan_cable's bank (issue 16, README): TRACK_NCABLE candidate cable offsets (measured minus true
+ * l) TRACK_CABLE_STEP (m) apart about 0, -0.15..0.15 m; their observers' poles at
+ * TRACK_CABLE_BANDWIDTH rad/s (the loop's obs_bandwidth, 3, absorbs an offset's model error:
+ * innovations of 0.03 mm rms on a 0.1 m offset, lost in any camera noise), their innovations
+ * smoothed over TUNE_DAMP_SMOOTH s, squared and forgotten over TRACK_CABLE_MEMORY s; the estimate
+ * taken (track_cable_settle) from TRACK_CABLE_WAIT s on (an initial swing's transient first) after
+ * TRACK_CABLE_SAMPLES samples, when it leaves less than TRACK_CABLE_RATIO of the squared
+ * innovations of the candidate at the offset corrected so far and has stayed within
+ * TRACK_CABLE_SETTLE m for TRACK_CABLE_HOLD s; the re-plan at TRACK_CABLE_MARGIN of the
+ * trolley's limit (at 1 a lagging trolley landing on time was 124 mm off: mix_15 at 12 m) */
 #define TRACK_NCABLE 13
 #define TRACK_CABLE_STEP 0.025
 #define TRACK_CABLE_OFF(j) (TRACK_CABLE_STEP * (double)((j) - TRACK_NCABLE / 2))
@@ -1050,7 +1061,6 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     c->dscale = dscale;
     c->Dr_plan = c->Dr0 * dscale;
     c->nreplan++;
-
 }
 
 /* a re-plan's start: the first reference's state with the trolley and hoist from the encoders
@@ -1473,9 +1483,11 @@ double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, 
 }
 
 /* replan_cable's estimate from the bank's squared innovations: the candidate explaining the samples
- * best, refined by the parabola through it and its neighbours, taken when it is interior to the
- * bank, leaves less than TRACK_CABLE_RATIO of the loop's observer's after TRACK_CABLE_SAMPLES
- * samples and has stayed within TRACK_CABLE_SETTLE of one value for TRACK_CABLE_HOLD s */
+ * best, refined by the parabola through it and its neighbours, taken (cable_ok, cable_est) from
+ * TRACK_CABLE_WAIT s on when it is interior to the bank, leaves less than TRACK_CABLE_RATIO of
+ * the squared innovations at the offset corrected so far (interpolated between its candidates)
+ * after TRACK_CABLE_SAMPLES samples and has stayed within TRACK_CABLE_SETTLE of one value for
+ * TRACK_CABLE_HOLD s */
 static void track_cable_settle(track_ctl *c, double t)
 {
     int jb = 0;
@@ -1488,9 +1500,8 @@ static void track_cable_settle(track_ctl *c, double t)
     if (j0 < 0) j0 = 0;
     if (j0 > TRACK_NCABLE - 2) j0 = TRACK_NCABLE - 2;
     double wj = uj - (double)j0, s_cur = (1.0 - wj) * c->csse[j0] + wj * c->csse[j0 + 1];
-
-    if (t < TRACK_CABLE_WAIT || c->cn < TRACK_CABLE_SAMPLES || !(c->csse[jb] < TRACK_CABLE_RATIO * s_cur) || jb == 0 ||
-        jb == TRACK_NCABLE - 1) {
+    if (t < TRACK_CABLE_WAIT || c->cn < TRACK_CABLE_SAMPLES || !(c->csse[jb] < TRACK_CABLE_RATIO * s_cur) ||
+        jb == 0 || jb == TRACK_NCABLE - 1) {
         c->cable_since = -1.0;
         return;
     }
