@@ -154,6 +154,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_gain = 0.0;
     o->replan_gain_margin = 1.0;
     o->damp_bank_disturbance = 0.0;
+    o->replan_damping_late = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1045,7 +1046,7 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * reference flown (the first re-plan of a flight from its reference's
  * prototype: tune_replan's proto). A failed re-plan keeps the reference
  * flown so far. */
-static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale)
+static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale, double end_max)
 {
     const tune_ref *base = c->ref;
     double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
@@ -1057,6 +1058,10 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
     if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p) == 0) {
         c->iters_replan += plan_get_iterations(p);
         plan_free(p);
+        if (s->t + nr->T > end_max) { /* (replan_damping_late) */
+            tune_ref_free(nr);
+            return 1;
+        }
         replan_install(c, s, nr, 0, rr, vrr, c->bw, dscale);
         return 0;
     }
@@ -1068,7 +1073,7 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
  * to the grid about the reference's (its prototype, kept in it: tune_replan_proto), D_r times
  * dscale and the limits times the gains rounded, the base's force; the rest of the errors
  * carried over (re-expressed about the new reference) */
-static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, double dscale)
+static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, double dscale, double end_max)
 {
     const tune_ref *base = c->ref;
     double dq = 1.0;
@@ -1080,6 +1085,11 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
     if (!nr) {
         c->nreplan_fail++;
         return -1;
+    }
+    if (s->t + nr->T > end_max) { /* (replan_damping_late; a kept prototype stays the reference's) */
+        if (!kept)
+            tune_ref_free(nr);
+        return 1;
     }
     replan_install(c, s, nr, kept, rr, vrr, base->spec.params.F_s[0] / base->spec.params.m_s, dq);
     return 0;
@@ -1184,7 +1194,7 @@ static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
         return;
     double rr0, vrr0;
     tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
-    if (replan(c, s, rr0, vrr0, o->replan_gain_margin, c->dscale) == 0) {
+    if (replan(c, s, rr0, vrr0, o->replan_gain_margin, c->dscale, INFINITY) == 0) {
         for (int i = 0; i < 2; i++)
             c->gq.plan[i] = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
         c->gq.nrep = c->nreplan;
@@ -1442,7 +1452,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         if (t - c->t0 < rf->T - o->replan_stop) {
             double rr0, vrr0;
             tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
-            replan(c, s, rr0, vrr0, 1.0, c->dscale);
+            replan(c, s, rr0, vrr0, 1.0, c->dscale, INFINITY);
         }
     }
     if (o->replan_damping > 0.0 && !c->first && c->damp_est > 0.0 && t >= c->next_damp &&
@@ -1454,8 +1464,11 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         if (t - c->t0 < rf->T - o->replan_stop) {
             double rr0, vrr0;
             tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
-            int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, c->damp_est)
-                                                      : replan(c, s, rr0, vrr0, 1.0, c->damp_est);
+            /* replan_damping_late: refused when it ends that much later than the reference flown */
+            double end_max = o->replan_damping_late > 0.0 ? c->t0 + rf->T + o->replan_damping_late * c->ref->T : INFINITY;
+            int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, c->damp_est, end_max)
+                                                      : replan(c, s, rr0, vrr0, 1.0, c->damp_est, end_max);
+            if (getenv("RTG_DTRACE")) fprintf(stderr, "DREPLAN %.2f est %.3f rc %d\n", t, c->damp_est, rc);
             if (rc == 0) {
                 c->eh = c->dbank[c->damp_jb][0];
                 c->edh = c->dbank[c->damp_jb][1];
@@ -1491,6 +1504,9 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     tune_ref_eval(ref, tr + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
+    if (getenv("RTG_DTRACE") && fmod(t + 1e-9, 0.25) < Tc)
+        fprintf(stderr, "ST %.2f tr %.2f T %.2f xT %.4f xr %.4f xs %.4f l %.3f lr %.3f vT %.3f vr %.3f\n", t, tr, ref->T, s->x_T, xr,
+                s->x_s, s->l, lr, s->v_T, vr);
     if (c->first) {
         tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
         c->bk1 = c->k1;
@@ -1617,6 +1633,12 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 }
                 c->damp_est =
                     tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+                if (getenv("RTG_DTRACE")) {
+                    int jq = 0;
+                    for (int j = 1; j < TUNE_NDAMP; j++) if (c->dsse[j] < c->dsse[jq]) jq = j;
+                    fprintf(stderr, "DT %.2f bh %.4f jb %d bj %.4f ratio %.4f est %.3f dscale %.3f sp %.3g\n", t, c->bh, jq, c->dbank[jq][2],
+                            c->dsse[jq] / c->dsse_plan, c->damp_est, c->dscale, c->dsse_plan);
+                }
             }
             for (int j = 0; j < nd && nd > 1; j++) {
                 /* each candidate's observer corrected by its own innovation */
@@ -1685,7 +1707,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
          * so the rest of the move is re-planned from the state reached, below the limit */
         c->lost += Tc * fabs(uT - u[CRANE_X_T]) * c->gn[0];
         if (c->lost > o->replan_deficit && t >= c->next_deficit && tr < ref->T - o->replan_stop) {
-            replan(c, s, rr, vrr, o->replan_margin, c->dscale); /* (ref may be freed: not used below) */
+            replan(c, s, rr, vrr, o->replan_margin, c->dscale, INFINITY); /* (ref may be freed: not used below) */
             c->lost = 0.0;
             c->next_deficit = t + o->replan_gap;
         }

@@ -181,6 +181,11 @@ typedef struct tune_fly_opts {
     double damp_bank_disturbance; /* 2D: the damping bank's candidates' disturbance pole, rad/s (0: the
                               observer's obs_disturbance, the default): faster than the observer's, a
                               wind's onset is taken up as wind, not as damping (measured, off: README) */
+    double replan_damping_late; /* 2D: a damping re-plan whose reference ends later than the reference
+                              flown by more than this fraction of the flight's first reference's T is
+                              refused (the reference flown kept; 0: none refused, the default): a
+                              re-plan from a state late in a move that the planner can only stop
+                              slowly lands nowhere near its end (track.c) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
