@@ -1468,7 +1468,6 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             double end_max = o->replan_damping_late > 0.0 ? c->t0 + rf->T + o->replan_damping_late * c->ref->T : INFINITY;
             int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, c->damp_est, end_max)
                                                       : replan(c, s, rr0, vrr0, 1.0, c->damp_est, end_max);
-            if (getenv("RTG_DTRACE")) fprintf(stderr, "DREPLAN %.2f est %.3f rc %d\n", t, c->damp_est, rc);
             if (rc == 0) {
                 c->eh = c->dbank[c->damp_jb][0];
                 c->edh = c->dbank[c->damp_jb][1];
@@ -1504,9 +1503,6 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
     tune_ref_eval(ref, tr + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
-    if (getenv("RTG_DTRACE") && fmod(t + 1e-9, 0.25) < Tc)
-        fprintf(stderr, "ST %.2f tr %.2f T %.2f xT %.4f xr %.4f xs %.4f l %.3f lr %.3f vT %.3f vr %.3f\n", t, tr, ref->T, s->x_T, xr,
-                s->x_s, s->l, lr, s->v_T, vr);
     if (c->first) {
         tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
         c->bk1 = c->k1;
@@ -1633,12 +1629,6 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 }
                 c->damp_est =
                     tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
-                if (getenv("RTG_DTRACE")) {
-                    int jq = 0;
-                    for (int j = 1; j < TUNE_NDAMP; j++) if (c->dsse[j] < c->dsse[jq]) jq = j;
-                    fprintf(stderr, "DT %.2f bh %.4f jb %d bj %.4f ratio %.4f est %.3f dscale %.3f sp %.3g\n", t, c->bh, jq, c->dbank[jq][2],
-                            c->dsse[jq] / c->dsse_plan, c->damp_est, c->dscale, c->dsse_plan);
-                }
             }
             for (int j = 0; j < nd && nd > 1; j++) {
                 /* each candidate's observer corrected by its own innovation */
