@@ -1009,8 +1009,130 @@ static int t_bank(const char *case_path, const char *plant_file)
     return failures != 0;
 }
 
+/* T13 replan_damping_late (README issue 16): with the bank's own pole (damp_bank_disturbance 1.5)
+ * the untuned controller on combined_strong (damping x3, strong drives, a 0.15 s trolley lag, a
+ * short cable reading, 2 kN against) at 12 m estimates the damping right (x2.96) but re-plans at
+ * 15 s a rest of the move that ends 5.8 s after the reference flown and the spreader, landing on
+ * the short cable at 17.5 s, misses by 770 mm (measured); refused at 0.1 of T, the flight is the
+ * one without the bank's pole, bit for bit (the observer untouched by a refused re-plan), and it
+ * does not refuse the bank's good re-plans of T12 (mix_07 at 3 and 7 m: the same flights with it
+ * as without); the nominal flights the same bits */
+static int t_bank_late(const char *case_path, const char *strong_file, const char *mix07_file)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *e = tune_controller_default(&st.spec.limits);
+    fz_plant ps, p7, nom;
+    char err[512];
+    CHECK(fz_plant_load(strong_file, &ps, 1, err, sizeof err) == 1, "%s", err);
+    CHECK(fz_plant_load(mix07_file, &p7, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, bd = st.fly, late = st.fly;
+    off.damp_bank_disturbance = 0.0;
+    off.replan_damping_late = 0.0;
+    bd.damp_bank_disturbance = 1.5;
+    bd.replan_damping_late = 0.0;
+    late.damp_bank_disturbance = 1.5;
+    late.replan_damping_late = 0.1;
+    tune_fly_result r0, r1, r2;
+    if (fly_one(&st, &off, 12, e, &ps, &r0) && fly_one(&st, &bd, 12, e, &ps, &r1) && fly_one(&st, &late, 12, e, &ps, &r2)) {
+        printf("T13 %s 12 m, untuned: the observer's pole eps %+.2f mm (T_land / T_opt %.4f); the bank at 1.5 rad/s "
+               "%+.2f mm (%.4f); with replan_damping_late 0.1 %+.2f mm (%.4f)\n", ps.name, 1e3 * r0.eps_m,
+               r0.T_land / r0.T_opt, 1e3 * r1.eps_m, r1.T_land / r1.T_opt, 1e3 * r2.eps_m, r2.T_land / r2.T_opt);
+        CHECK(fabs(r1.eps_m) > 0.3, "the bank's pole alone %.2f mm: the test shows nothing", 1e3 * r1.eps_m);
+        CHECK(same_flight(&r2, &r0), "refused: eps %.17g against %.17g without the bank's pole", r2.eps_m, r0.eps_m);
+    }
+    for (int d = 3; d <= 7; d += 4)
+        if (fly_one(&st, &bd, d, e, &p7, &r1) && fly_one(&st, &late, d, e, &p7, &r2)) {
+            CHECK(fabs(r1.eps_m) <= 0.025, "%s %d m: %.2f mm (T12's flight)", p7.name, d, 1e3 * r1.eps_m);
+            CHECK(same_flight(&r2, &r1), "%s %d m: a good re-plan refused (eps %.17g / %.17g)", p7.name, d, r2.eps_m,
+                  r1.eps_m);
+        }
+    for (int d = 2; d <= 16; d += 7)
+        if (fly_one(&st, &off, d, e, &nom, &r0) && fly_one(&st, &late, d, e, &nom, &r2))
+            CHECK(same_flight(&r2, &r0), "nominal %d m: changed (eps %.17g / %.17g)", d, r2.eps_m, r0.eps_m);
+    fz_engine_free(e);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+static double det4(double M[4][4])
+{
+    double A[4][4], d = 1.0;
+    memcpy(A, M, sizeof A);
+    for (int c = 0; c < 4; c++) {
+        int p = c;
+        for (int r = c + 1; r < 4; r++)
+            if (fabs(A[r][c]) > fabs(A[p][c])) p = r;
+        if (p != c) {
+            for (int j = 0; j < 4; j++) {
+                double t = A[c][j];
+                A[c][j] = A[p][j];
+                A[p][j] = t;
+            }
+            d = -d;
+        }
+        if (A[c][c] == 0.0)
+            return 0.0;
+        d *= A[c][c];
+        for (int r = c + 1; r < 4; r++) {
+            double f = A[r][c] / A[c][c];
+            for (int j = c; j < 4; j++)
+                A[r][j] -= f * A[c][j];
+        }
+    }
+    return d;
+}
+
+/* T14 damp_bank_rate's gains (tune_bank_rate_gains): the corrected error's dynamics (I - L C) A_n
+ * (A_n the four-state prediction over n periods, multiplied out here) have the characteristic
+ * polynomial (z - exp(-w_a n Tc))^2 (z - exp(-w_b n Tc))^2, checked as det(z I - M) at five z
+ * (the polynomial is fixed by them), for a camera every period and every 10 */
+static int t_bank_rate_gains(void)
+{
+    const double Tc = 0.01, wa = 3.0, wb = 1.5;
+    for (long n = 1; n <= 10; n += 9) {
+        double L[4], A[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+        const double A1[4][4] = {{1, Tc, Tc * Tc, 0}, {0, 1, Tc, 0}, {0, 0, 1, Tc}, {0, 0, 0, 1}};
+        tune_bank_rate_gains(Tc, n, wa, wb, L);
+        for (long k = 0; k < n; k++) {
+            double B[4][4] = {{0}};
+            for (int i = 0; i < 4; i++)
+                for (int j = 0; j < 4; j++)
+                    for (int m = 0; m < 4; m++)
+                        B[i][j] += A[i][m] * A1[m][j];
+            memcpy(A, B, sizeof A);
+        }
+        double M[4][4]; /* (I - L C) A: row i less L_i times A's first row */
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                M[i][j] = A[i][j] - L[i] * A[0][j];
+        double za = exp(-wa * (double)n * Tc), zb = exp(-wb * (double)n * Tc);
+        const double zs[5] = {0.0, 0.5, 0.9, 1.1, -1.0};
+        for (int q = 0; q < 5; q++) {
+            double z = zs[q], Z[4][4];
+            for (int i = 0; i < 4; i++)
+                for (int j = 0; j < 4; j++)
+                    Z[i][j] = (i == j ? z : 0.0) - M[i][j];
+            double got = det4(Z), want = (z - za) * (z - za) * (z - zb) * (z - zb);
+            CHECK(fabs(got - want) <= 1e-9 * (1.0 + fabs(want)), "n %ld z %g: det %.17g against %.17g", n, z, got, want);
+        }
+        printf("T14 n %ld: L = %.6g %.6g %.6g %.6g\n", n, L[0], L[1], L[2], L[3]);
+    }
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "bank_late"))
+        return t_bank_late(argv[2], argv[3], argv[4]);
+    if (argc >= 2 && !strcmp(argv[1], "bank_rate_gains"))
+        return t_bank_rate_gains();
     if (argc >= 4 && !strcmp(argv[1], "bank"))
         return t_bank(argv[2], argv[3]);
     if (argc >= 3 && !strcmp(argv[1], "plant_opt"))
@@ -1032,6 +1154,7 @@ int main(int argc, char **argv)
     if (argc >= 5 && !strcmp(argv[1], "cli"))
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
-                    "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth\n");
+                    "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth | bank CASE PLANT | "
+                    "bank_late CASE PLANT PLANT | bank_rate_gains\n");
     return 2;
 }

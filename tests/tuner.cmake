@@ -28,6 +28,12 @@ if(TARGET rtg_tuner)
   # the damping bank's own disturbance pole (damp_bank_disturbance): a damping error under wind and delay
   add_test(NAME tune_bank_disturbance
            COMMAND test_tune bank ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini)
+  # replan_damping_late: a late damping re-plan refused (the untuned controller, combined_strong 12 m)
+  add_test(NAME tune_bank_late
+           COMMAND test_tune bank_late ${PROJECT_SOURCE_DIR}/cases/ch7.ini
+                   ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_strong.ini ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini)
+  # damp_bank_rate's observer gains: the poles placed
+  add_test(NAME tune_bank_rate_gains COMMAND test_tune bank_rate_gains)
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits

@@ -155,6 +155,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_gain_margin = 1.0;
     o->damp_bank_disturbance = 0.0;
     o->replan_damping_late = 0.0;
+    o->damp_bank_rate = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -736,7 +737,10 @@ typedef struct track_ctl {
      * the camera's delay as the observer's), their squared innovations forgotten over
      * TUNE_DAMP_MEMORY; the estimate tune_damp_settle's */
     double dscale, Dr_plan;  /* the reference flown was planned with D_r times dscale, Dr_plan (the observer's) */
-    double dbank[TUNE_NDAMP][3];
+    double dbank[TUNE_NDAMP][4]; /* e, e', b^ (and b^' with damp_bank_rate) */
+    double bL[4];        /* damp_bank_rate: the bank's gains for a sample bL_n periods of bL_Tc s after the last */
+    long bL_n;
+    double bL_Tc;
     double Dj[TUNE_NDAMP]; /* the candidates' D_r, 1/s: Dr0 * tune_damp_scale(j), once a flight */
     double dsse[TUNE_NDAMP], dsse_plan, dn;
     double dm[TUNE_NDAMP + 1]; /* their innovations (and the observer's, last) smoothed over TUNE_DAMP_SMOOTH */
@@ -1315,6 +1319,8 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->dscale = 1.0;
     c->Dr_plan = c->Dr0;
     memset(c->dbank, 0, sizeof c->dbank);
+    c->bL_n = 0;
+    c->bL_Tc = 0.0;
     memset(c->dsse, 0, sizeof c->dsse);
     memset(c->dm, 0, sizeof c->dm);
     c->dsse_plan = c->dn = 0.0;
@@ -1441,6 +1447,90 @@ double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, 
     return u;
 }
 
+/* M x = the last column of M (4 x 5), Gaussian elimination with partial pivoting */
+static void solve4(double M[4][5], double x[4])
+{
+    for (int c = 0; c < 4; c++) {
+        int p = c;
+        for (int r = c + 1; r < 4; r++)
+            if (fabs(M[r][c]) > fabs(M[p][c])) p = r;
+        for (int j = 0; j < 5; j++) {
+            double tmp = M[c][j];
+            M[c][j] = M[p][j];
+            M[p][j] = tmp;
+        }
+        for (int r = 0; r < 4; r++)
+            if (r != c) {
+                double f = M[r][c] / M[c][c];
+                for (int j = c; j < 5; j++)
+                    M[r][j] -= f * M[c][j];
+            }
+    }
+    for (int i = 0; i < 4; i++)
+        x[i] = M[i][4] / M[i][i];
+}
+
+/* damp_bank_rate: the gains L of the bank's four-state observers (e, e', b, b': the periods'
+ * prediction e' += T_c b, e += T_c e', b += T_c b', the swing's own dynamics left out as in
+ * tune_obs_gains) for a sample n periods after the last: A the prediction over the n periods
+ * (A1^n), the correction x += L (y - x_0); the corrected error's dynamics (I - L C) A, whose
+ * poles are those of A - (A L) C, placed (Ackermann) at exp(-w_a n T_c) twice (the swing, w_a
+ * = obs_bandwidth) and exp(-w_b n T_c) twice (the disturbance and its rate). (The same
+ * construction on the three-state observer gives tune_obs_gains' k1..k3 at n = 1.) */
+void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4])
+{
+    double A1[4][4] = {{1, Tc, Tc * Tc, 0}, {0, 1, Tc, 0}, {0, 0, 1, Tc}, {0, 0, 0, 1}}, A[4][4], P[5][4][4];
+    memset(A, 0, sizeof A);
+    for (int i = 0; i < 4; i++)
+        A[i][i] = 1.0;
+    for (long k = 0; k < n; k++) {
+        double B[4][4];
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                B[i][j] = 0.0;
+                for (int m = 0; m < 4; m++)
+                    B[i][j] += A[i][m] * A1[m][j];
+            }
+        memcpy(A, B, sizeof A);
+    }
+    /* P[k] = A^k */
+    memset(P, 0, sizeof P);
+    for (int i = 0; i < 4; i++)
+        P[0][i][i] = 1.0;
+    for (int k = 1; k <= 4; k++)
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                for (int m = 0; m < 4; m++)
+                    P[k][i][j] += P[k - 1][i][m] * A[m][j];
+    /* the desired characteristic polynomial, z^4 + c1 z^3 + ... + c4 */
+    double za = exp(-w_a * (double)n * Tc), zb = exp(-w_b * (double)n * Tc), r[4] = {za, za, zb, zb}, co[5] = {1, 0, 0, 0, 0};
+    for (int q = 0; q < 4; q++)
+        for (int k = q + 1; k >= 1; k--)
+            co[k] -= r[q] * co[k - 1];
+    /* the observability matrix's rows C A^k (C = (1 0 0 0)): solve O x = e_4 */
+    double M[4][5];
+    for (int k = 0; k < 4; k++) {
+        for (int j = 0; j < 4; j++)
+            M[k][j] = P[k][0][j];
+        M[k][4] = k == 3 ? 1.0 : 0.0;
+    }
+    double x[4], Lp[4];
+    solve4(M, x);
+    for (int i = 0; i < 4; i++) {
+        Lp[i] = 0.0;
+        for (int k = 0; k <= 4; k++)
+            for (int j = 0; j < 4; j++)
+                Lp[i] += co[k] * P[4 - k][i][j] * x[j];
+    }
+    /* L = A^-1 L' */
+    for (int i = 0; i < 4; i++) {
+        for (int j = 0; j < 4; j++)
+            M[i][j] = A[i][j];
+        M[i][4] = Lp[i];
+    }
+    solve4(M, L);
+}
+
 static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
 {
     track_ctl *c = self;
@@ -1553,6 +1643,9 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 bk[1] += Tc * (-w2 * bk[0] - Dp * bk[1] - (Dj - Dp) * (bk[1] + vr0) - da + bk[2] - bp);
                 bk[0] += Tc * bk[1];
             }
+            if (o->damp_bank_rate > 0.0)
+                for (int j = 0; j < TUNE_NDAMP; j++)
+                    c->dbank[j][2] += Tc * c->dbank[j][3];
         }
         if (track_searching(o, s, Tc))
             for (int j = 0, nb = (int)ceil(o->camera_delay_max / Tc - 1e-9) + 1; j < TRACK_NDELAY && j < nb; j++) {
@@ -1618,16 +1711,30 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
                 double g1b = c->bk1 == c->k1 ? g1 : 1.0 - pow(1.0 - c->bk1, gn);
                 if (g1b > 0.5)
                     g1b = 0.5;
+                if (o->damp_bank_rate > 0.0 && !(n == c->bL_n && Tc == c->bL_Tc)) {
+                    tune_bank_rate_gains(Tc, n, o->obs_bandwidth,
+                                         o->damp_bank_disturbance > 0.0 ? o->damp_bank_disturbance : o->obs_disturbance,
+                                         c->bL);
+                    c->bL_n = n;
+                    c->bL_Tc = Tc;
+                }
                 for (int j = 0; j < TUNE_NDAMP; j++) {
                     double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
                     double m = c->dm[j] + as * (d - c->dm[j]);
                     c->dm[j] = m;
                     c->dsse[j] = fd * c->dsse[j] + m * m;
-                    bk[0] += g1b * d;
-                    bk[1] += gk2 * d;
-                    bk[2] += gk3 * d;
+                    if (o->damp_bank_rate > 0.0) {
+                        bk[0] += c->bL[0] * d;
+                        bk[1] += c->bL[1] * d;
+                        bk[2] += c->bL[2] * d;
+                        bk[3] += c->bL[3] * d;
+                    } else {
+                        bk[0] += g1b * d;
+                        bk[1] += gk2 * d;
+                        bk[2] += gk3 * d;
+                    }
                 }
-                c->damp_est =
+c->damp_est =
                     tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
             }
             for (int j = 0; j < nd && nd > 1; j++) {

@@ -252,6 +252,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.damp_bank_disturbance) ||
         crane_case_get_double(c, "tune", "replan_damping_late", o->fly.replan_damping_late,
                               &o->fly.replan_damping_late) ||
+        crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -334,6 +335,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.damp_bank_disturbance >= 0.0 && o->fly.damp_bank_disturbance <= 20.0))
         return crane_case_fail(c, "tune", "damp_bank_disturbance",
                                "must be 0 (the observer's pole) or in (0, 20] rad/s, got %g", o->fly.damp_bank_disturbance),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_rate == 0.0 || o->fly.damp_bank_rate == 1.0))
+        return crane_case_fail(c, "tune", "damp_bank_rate", "must be 0 (off) or 1 (on), got %g", o->fly.damp_bank_rate),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_damping_late >= 0.0 && o->fly.replan_damping_late <= 10.0))
         return crane_case_fail(c, "tune", "replan_damping_late", "must be 0 (none refused) or in (0, 10], got %g",

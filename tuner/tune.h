@@ -181,6 +181,11 @@ typedef struct tune_fly_opts {
     double damp_bank_disturbance; /* 2D: the damping bank's candidates' disturbance pole, rad/s (0: the
                               observer's obs_disturbance, the default): faster than the observer's, a
                               wind's onset is taken up as wind, not as damping (measured, off: README) */
+    double damp_bank_rate; /* 2D: 1: the damping bank's candidates estimate the disturbance's rate too
+                              (e, e', b^, b^'; a ramp: a gust's slow swell is not taken for damping),
+                              the two disturbance poles at damp_bank_disturbance (else the observer's),
+                              the gains placed for the camera's sample interval (track.c); 0: off, the
+                              default */
     double replan_damping_late; /* 2D: a damping re-plan whose reference ends later than the reference
                               flown by more than this fraction of the flight's first reference's T is
                               refused (the reference flown kept; 0: none refused, the default): a

@@ -124,6 +124,10 @@ tune_ref *tune_replan_proto(const tune_ref *base, const tune_ref *tail_of, doubl
 #define TUNE_DAMP_HOLD 0.5
 #define TUNE_DAMP_SMOOTH 1.0
 double tune_damp_scale(int j);
+/* damp_bank_rate's gains (track.c): the bank's four-state observer (e, e', b, b') corrected
+ * after a sample n periods of Tc after the last, its poles exp(-w_a n Tc) twice and exp(-w_b n Tc)
+ * twice */
+void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4]);
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb);
 /* replan_wind's steady disturbance (track.c, track3d.c): the observer's b^ low-passed over
