@@ -181,6 +181,16 @@ typedef struct tune_fly_opts {
     double damp_bank_disturbance; /* 2D: the damping bank's candidates' disturbance pole, rad/s (0: the
                               observer's obs_disturbance, the default): faster than the observer's, a
                               wind's onset is taken up as wind, not as damping (measured, off: README) */
+    double damp_bank_rate; /* 2D: 1: the damping bank's candidates estimate the disturbance's rate too
+                              (e, e', b^, b^'; a ramp: a gust's slow swell is not taken for damping),
+                              the two disturbance poles at damp_bank_disturbance (else the observer's),
+                              the gains placed for the camera's sample interval (track.c); 0: off, the
+                              default */
+    double replan_damping_late; /* 2D: a damping re-plan whose reference ends later than the reference
+                              flown by more than this fraction of the flight's first reference's T is
+                              refused (the reference flown kept; 0: none refused, the default): a
+                              re-plan from a state late in a move that the planner can only stop
+                              slowly lands nowhere near its end (track.c) */
     double replan_cable;   /* 2D: the cable-length sensor's offset (measured minus true l, m) estimated in
                               flight from the swing's frequency (a bank of swing observers over offsets
                               -0.15..0.15 m, tuner/track.c track_cable_*); when the estimate has settled and
