@@ -154,6 +154,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_gain = 0.0;
     o->replan_gain_margin = 1.0;
     o->damp_bank_disturbance = 0.0;
+    o->drive_lag_max = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -691,6 +692,7 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_DELAY_MEMORY 5.0
 #define TRACK_DELAY_WAIT 1.0
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
+#define TRACK_NLAG 41   /* drive lags considered (drive_lag_max): 0 .. drive_lag_max in 40 steps */
 
 typedef struct track_ctl {
     const tune_ref *ref;
@@ -753,6 +755,17 @@ typedef struct track_ctl {
         int nrep; /* c->nreplan when plan was last set */
     } gq;
     double gf, gf_Tc; /* tune_gain_forget(o, gf_Tc) (gf_Tc 0: none yet) */
+    /* drive_lag_max (track_lag_*): per drive (trolley, hoist) and candidate lag tau_j = j drive_lag_max /
+     * (TRACK_NLAG - 1) the lag-filtered command's state d (the drive's acceleration at the period's end
+     * per unit gain) and the forgotten sums of a a, a m, m m of the encoder acceleration a on the
+     * filtered command's period mean m; the candidate chosen (0: no lag, the loop's own estimator), its
+     * lag (s), its mean of the last command and its fit's gain */
+    struct {
+        double d[2][TRACK_NLAG], S[2][TRACK_NLAG][3];
+        double e[TRACK_NLAG], be[TRACK_NLAG], Tc; /* exp(-Tc / tau_j), (tau_j / Tc) (1 - e) at Tc */
+        int j[2];
+        double tau[2], m[2], g[2]; /* the lag taken (s), its mean of the last command, its fit's gain */
+    } lq;
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
     long df_n;
@@ -1142,7 +1155,7 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     int fire = 0;
     for (int i = 0; i < 2; i++) {
-        double *S = c->gq.S[i], u = c->u0[i];
+        double *S = c->gq.S[i], u = c->lq.j[i] ? c->lq.m[i] : c->u0[i]; /* (the lag's mean: drive_lag_max) */
         S[0] = f * S[0] + a[i] * a[i];
         S[1] = f * S[1] + a[i] * u;
         S[2] = f * S[2] + u * u;
@@ -1189,6 +1202,115 @@ static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
             c->gq.plan[i] = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
         c->gq.nrep = c->nreplan;
     }
+}
+
+
+/* drive_lag_max (issue 16): the drives' first-order lags estimated in flight, led in the
+ * feed-forward. Why (rtg_track_family, drive_lags: both drives 0.3 s): a lagged drive gives
+ * its acceleration tau late, so the trolley trails its plan by tau v; at the speed limit it cannot
+ * catch up (0.25 m behind over the whole cruise at 15 m), and the loop's gain estimate, a least
+ * squares of the encoder acceleration on the command that a lag fits badly, falls to its 0.7
+ * clamp, so every command is 1.43 times too strong; the deficit is made up at the end, during
+ * the plan's swing-cancelling approach: 17.6 mm at 12 m, +62 / -55 mm at 15 / 16 m. Per drive
+ * a bank of TRACK_NLAG candidate lags tau_j (0 .. drive_lag_max), each the plant's discrete lag
+ * (fuzzy/flight.c) applied to the commands given: its state d and its period mean
+ * m = u + (d - u) (tau/T_c)(1 - e^{-T_c/tau}), d = u + (d - u) e^{-T_c/tau}; the least squares
+ * of the encoder acceleration on m per candidate, forgotten as the gain's (gain_time), its misfit
+ * 1 - (sum a m)^2 / (sum a a sum m m); a candidate is taken where its misfit is below
+ * TRACK_LAG_RATIO of the one taken (at first the lag 0, which is the loop's own estimator's fit:
+ * the encoders are exact, so without a lag no candidate fits better and nothing changes, the
+ * same bits), and then the drive's gain is its fit's, S_am / S_mm, clamped as the loop's. Led:
+ * the feed-forward commands the plan's acceleration tau ahead, (v_ref(t + tau + T_c) -
+ * v_ref(t + tau)) / T_c, so the lagged drive gives it about on time (the velocity change a lag
+ * holds back after a step, a tau, is what the lead gives early); the observer's planned
+ * acceleration stays the plan's at t. Measured and left off (README, "Drive lags"): the lag is
+ * found within the first periods of a move (its start, at the acceleration limit from rest, is a
+ * step) and the gain no longer collapses, but the start is what a lag cannot follow and at the
+ * speed limit no lead makes it up (the trolley still 0.25 m behind at 15 m), and the shipped
+ * controller's end approach with the lead lands some lagged plants worse (the mix 32 -> 30 misses
+ * of 96, the family at 3 and 12 m 5 -> 6 of 38, combined_weak at 12 m +47.7 -> -218 mm) */
+#define TRACK_LAG_RATIO 0.5
+#define TRACK_LAG_FIT 1e-6
+
+static void track_lag_reset(track_ctl *c)
+{
+    double Tc = c->lq.Tc, e[TRACK_NLAG], be[TRACK_NLAG];
+    memcpy(e, c->lq.e, sizeof e);
+    memcpy(be, c->lq.be, sizeof be);
+    memset(&c->lq, 0, sizeof c->lq);
+    c->lq.Tc = Tc; /* (the constants kept: the same period, the same values) */
+    memcpy(c->lq.e, e, sizeof e);
+    memcpy(c->lq.be, be, sizeof be);
+}
+
+/* the period's encoder accelerations a[i] on the last commands into the candidates' fits; the
+ * candidate taken, its mean of the last command and, where it has a lag, its fit's gain (the
+ * loop's gain estimate then, track_step) */
+static void track_lag_update(track_ctl *c, double Tc, const double a[2])
+{
+    const tune_fly_opts *o = c->o;
+    if (!(o->drive_lag_max > 0.0))
+        return;
+    if (!(Tc == c->lq.Tc)) {
+        for (int j = 0; j < TRACK_NLAG; j++) {
+            double tau = o->drive_lag_max * (double)j / (double)(TRACK_NLAG - 1);
+            c->lq.e[j] = j ? exp(-Tc / tau) : 0.0;
+            c->lq.be[j] = j ? tau / Tc * (1.0 - c->lq.e[j]) : 0.0;
+        }
+        c->lq.Tc = Tc;
+    }
+    const double f = c->gf, acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
+    for (int i = 0; i < 2; i++) {
+        double u = c->u0[i], best = INFINITY, mis[TRACK_NLAG], mj[TRACK_NLAG];
+        int jb = 0;
+        for (int j = 0; j < TRACK_NLAG; j++) {
+            double *d = &c->lq.d[i][j], *S = c->lq.S[i][j];
+            double m = u + (*d - u) * c->lq.be[j];
+            mj[j] = m;
+            *d = u + (*d - u) * c->lq.e[j];
+            S[0] = f * S[0] + a[i] * a[i];
+            S[1] = f * S[1] + a[i] * m;
+            S[2] = f * S[2] + m * m;
+            mis[j] = S[0] > 0.0 && S[2] > 0.0 ? 1.0 - S[1] * S[1] / (S[0] * S[2]) : INFINITY;
+            if (mis[j] < best) {
+                best = mis[j];
+                jb = j;
+            }
+        }
+        double umin = 0.02 * acc[i];
+        const double *S0 = c->lq.S[i][0];
+        int *jc = &c->lq.j[i];
+        /* (too little command yet, or the lag 0 fitting, TRACK_LAG_FIT: the choice stays) */
+        if (S0[2] > umin * umin / (1.0 - f) && mis[0] > TRACK_LAG_FIT && jb != *jc &&
+            mis[jb] < TRACK_LAG_RATIO * mis[*jc])
+            *jc = jb;
+        c->lq.tau[i] = o->drive_lag_max * (double)*jc / (double)(TRACK_NLAG - 1);
+        c->lq.m[i] = mj[*jc];
+        if (*jc) {
+            const double *S = c->lq.S[i][*jc];
+            double g = S[1] / S[2];
+            c->lq.g[i] = g < 0.7 ? 0.7 : g > 1.4 ? 1.4 : g;
+        }
+    }
+}
+
+
+/* the feed-forward of axis q (drive i) from ref at tr: the plan's acceleration over the period,
+ * led by the drive's estimated lag (aff itself without one) */
+static double track_lag_lead(const track_ctl *c, const tune_ref *ref, double tr, double Tc, int i, double aff)
+{
+    double tau = c->lq.tau[i];
+    if (!(tau > 0.0))
+        return aff;
+    double va, vb;
+    if (i == 0) {
+        tune_ref_eval(ref, tr + tau, NULL, &va, NULL, NULL, NULL, NULL, NULL, NULL);
+        tune_ref_eval(ref, tr + tau + Tc, NULL, &vb, NULL, NULL, NULL, NULL, NULL, NULL);
+    } else {
+        tune_ref_eval(ref, tr + tau, NULL, NULL, NULL, &va, NULL, NULL, NULL, NULL);
+        tune_ref_eval(ref, tr + tau + Tc, NULL, NULL, NULL, &vb, NULL, NULL, NULL, NULL);
+    }
+    return (vb - va) / Tc;
 }
 
 /* replan_wind in 2D (issue 16): the wind's re-plan of the rest of the move at TRACK_WIND_VEL of
@@ -1313,6 +1435,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
     track_gain_reset(c);
+    track_lag_reset(c);
     c->wf = c->wl = c->wl2 = 0.0;
     c->next_wind = 0.0;
     c->nwind = 0;
@@ -1468,6 +1591,14 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
         }
     }
+    if (o->drive_lag_max > 0.0 && !c->first) {
+        const double al2[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
+        if (!(Tc == c->gf_Tc)) {
+            c->gf = tune_gain_forget(o, Tc);
+            c->gf_Tc = Tc;
+        }
+        track_lag_update(c, Tc, al2);
+    }
     if (o->replan_gain > 0.0 && !c->first)
         track_gain_replan(c, s, t);
     replan_wind_check(c, s);
@@ -1523,6 +1654,9 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         }
         tune_gain_update(o, c->S[0], &c->gn[0], aT, c->u0[0], c->ref->act.acc[CRANE_X_T], c->gf);
         tune_gain_update(o, c->S[1], &c->gn[1], al, c->u0[1], c->ref->act.acc[CRANE_L], c->gf);
+        for (int i = 0; i < 2; i++)
+            if (c->lq.j[i]) /* (drive_lag_max: a lag found, the gain its fit's) */
+                c->gn[i] = c->lq.g[i];
         double w2 = (c->g - al) / c->l0;
         double rdot = c->edh + c->vrr0; /* the swing rate, observed */
         if (o->damp_adapt > 0.0) {
@@ -1670,11 +1804,13 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         return fr;
     }
     double affT = (vr1 - vr) / Tc, affl = (vlr1 - vlr) / Tc;
+    /* drive_lag_max: the plan's accelerations led by the drives' lags (the observer's stays affT) */
+    const double affTc = track_lag_lead(c, ref, tr, Tc, 0, affT), afflc = track_lag_lead(c, ref, tr, Tc, 1, affl);
     /* a damping error is cancelled through the trolley: the swing then
      * follows the planned (nominal) dynamics */
     double acan = -o->damp_cancel * c->dD * (vrr + c->edh);
-    u[CRANE_X_T] = (affT - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
-    u[CRANE_L] = tune_hoist_law(ref, o, affl, c->out[c->jo[TUNE_OUT_DL]], c->gn[1], s->l, s->v_l, Tc);
+    u[CRANE_X_T] = (affTc - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
+    u[CRANE_L] = tune_hoist_law(ref, o, afflc, c->out[c->jo[TUNE_OUT_DL]], c->gn[1], s->l, s->v_l, Tc);
     /* the flight core saturates the same way; the observer needs the result */
     double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};
     double uT = u[CRANE_X_T];

@@ -250,6 +250,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.replan_gain_margin) ||
         crane_case_get_double(c, "tune", "damp_bank_disturbance", o->fly.damp_bank_disturbance,
                               &o->fly.damp_bank_disturbance) ||
+        crane_case_get_double(c, "tune", "drive_lag_max", o->fly.drive_lag_max, &o->fly.drive_lag_max) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
         return TUNE_ERR_INPUT;
     if (seed < 0)
@@ -336,6 +337,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_gain >= 0.0 && o->fly.replan_gain <= 0.5))
         return crane_case_fail(c, "tune", "replan_gain", "must be 0 (never) or in (0, 0.5] (a gain's change), got %g",
                                o->fly.replan_gain), TUNE_ERR_INPUT;
+    if (!(o->fly.drive_lag_max >= 0.0 && o->fly.drive_lag_max <= 1.0))
+        return crane_case_fail(c, "tune", "drive_lag_max", "must be 0 (off) or in (0, 1] s, got %g",
+                               o->fly.drive_lag_max), TUNE_ERR_INPUT;
     if (!(o->fly.replan_gain_margin >= 0.5 && o->fly.replan_gain_margin <= 1.0))
         return crane_case_fail(c, "tune", "replan_gain_margin", "must be in [0.5, 1], got %g",
                                o->fly.replan_gain_margin), TUNE_ERR_INPUT;
