@@ -1009,8 +1009,136 @@ static int t_bank(const char *case_path, const char *plant_file)
     return failures != 0;
 }
 
+
+/* T13 drive_lag_max (the drives' lags estimated in flight, tuner/track.c track_lag_*). The bank
+ * (tune_lag_update) on a synthetic drive whose period means come from an independent integration of
+ * the lag a' = (g u - a) / tau (RK4, 200 steps a period): over a command of steps the lag taken is
+ * within one candidate step of the true one (0.4 s / 40) and its gain within 0.5% of the true one;
+ * without a lag none is taken. Flights: lag-free plants (nominal 2..16 m, weak trolley and hoist, the
+ * tuning's training and robustness plants at 3 and 15 m) the same bits with it on, both controllers;
+ * drive_lags (0.3 s both) at 15 and 16 m printed, the untuned controller's at 15 m with it <= measured
+ * + 5% and a third of it without or less (it is left off: it does not meet the issue's figures) */
+static double lag_rhs(double a, double gu, double tau) { return (gu - a) / tau; }
+
+static int t_lag(const char *case_path, const char *fll, const char *train_case)
+{
+    const double Tc = 0.01, lag_max = 0.4, f = exp(-Tc / 2.0);
+    double e[TUNE_NLAG], be[TUNE_NLAG];
+    tune_lag_consts(lag_max, Tc, e, be);
+    static const double taus[] = {0.0, 0.05, 0.13, 0.2275, 0.3, 0.37};
+    static const double gains[] = {0.9, 1.0, 1.1};
+    for (int it = 0; it < 6; it++)
+        for (int ig = 0; ig < 3; ig++) {
+            double tau = taus[it], g = gains[ig], a = 0.0;
+            tune_lag_bank b;
+            memset(&b, 0, sizeof b);
+            for (int k = 0; k < 800; k++) {
+                /* steps: 0.25 for 1 s, 0 for 1.5 s, -0.25 for 0.7 s, 0.1 for 1.3 s, then 0 */
+                double t = k * Tc, u = t < 1.0 ? 0.25 : t < 2.5 ? 0.0 : t < 3.2 ? -0.25 : t < 4.5 ? 0.1 : 0.0;
+                double mean = 0.0;
+                if (tau > 0.0) {
+                    const int n = 200;
+                    double h = Tc / n;
+                    for (int q = 0; q < n; q++) {
+                        /* the acceleration and its integral together (RK4 on (a, int a)) */
+                        double k1 = lag_rhs(a, g * u, tau), k2 = lag_rhs(a + 0.5 * h * k1, g * u, tau);
+                        double k3 = lag_rhs(a + 0.5 * h * k2, g * u, tau), k4 = lag_rhs(a + h * k3, g * u, tau);
+                        mean += h / 6.0 * (a + 2.0 * (a + 0.5 * h * k1) + 2.0 * (a + 0.5 * h * k2) + (a + h * k3));
+                        a += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+                    }
+                    mean /= Tc;
+                } else {
+                    mean = g * u;
+                }
+                tune_lag_update(&b, e, be, f, u, mean, 0.02 * 0.25);
+            }
+            double tj = lag_max * b.j / (TUNE_NLAG - 1), step = lag_max / (TUNE_NLAG - 1);
+            printf("T13 lag %.4f s gain %.2f: taken %.3f s, gain %.5f\n", tau, g, tj, b.j ? b.g : NAN);
+            CHECK(fabs(tj - tau) <= step * (1.0 + 1e-9), "lag %.4f s gain %.2f: taken %.4f s", tau, g, tj);
+            if (tau > 0.0)
+                CHECK(b.j > 0 && fabs(b.g / g - 1.0) <= 0.005, "lag %.4f s gain %.2f: the fit's gain %.5f", tau, g, b.g);
+        }
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *e0 = tune_controller_default(&st.spec.limits), *et = fz_engine_load(fll);
+    CHECK(e0 && fz_engine_status(e0) == FZ_OK, "the untuned controller");
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    CHECK(st.fly.drive_lag_max == 0.0, "%s: drive_lag_max is on (this test compares it with off)", case_path);
+    if (failures)
+        return 1;
+    tune_fly_opts on = st.fly, off = st.fly;
+    on.drive_lag_max = 0.4;
+    fz_plant nom, tw, hw, lag;
+    fz_plant_nominal(&nom);
+    tw = hw = lag = nom;
+    snprintf(tw.name, sizeof tw.name, "trolley_weak");
+    tw.trolley_gain = 0.9;
+    snprintf(hw.name, sizeof hw.name, "hoist_weak");
+    hw.hoist_gain = 0.9;
+    snprintf(lag.name, sizeof lag.name, "drive_lags");
+    lag.trolley_lag = lag.hoist_lag = 0.3;
+    tune_fly_result r, r0;
+    const fz_plant *same[3] = {&nom, &tw, &hw};
+    for (int k = 0; k < 2; k++) {
+        fz_engine *ek = k ? et : e0;
+        for (int q = 0; q < 3; q++)
+            for (int d = 2; d <= 16; d += q ? 9 : 7)
+                if (fly_one(&st, &off, d, ek, same[q], &r0) && fly_one(&st, &on, d, ek, same[q], &r))
+                    CHECK(same_flight(&r, &r0), "%s %d m (%s): drive_lag_max changed a lag-free flight (eps %.17g / %.17g)",
+                          same[q]->name, d, k ? fll : "untuned", r.eps_m, r0.eps_m);
+    }
+    /* the lags at 15 and 16 m (printed, both controllers); the untuned controller (fixed by the code)
+     * at 15 m: measured off +269.9 mm, on +78.22 mm: on <= measured + 5%, a third of off or less */
+    for (int k = 0; k < 2; k++)
+        for (int d = 15; d <= 16; d++)
+            if (fly_one(&st, &off, d, k ? et : e0, &lag, &r0) && fly_one(&st, &on, d, k ? et : e0, &lag, &r)) {
+                printf("T13 drive_lags %d m (%s): off eps %+.2f mm T/T_opt %.4f; on eps %+.2f mm T/T_opt %.4f v_land "
+                       "%.3f m/s\n", d, k ? fll : "untuned", 1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m,
+                       r.T_land / r.T_opt, r.v_land_m_s);
+                if (!k && d == 15)
+                    CHECK(fabs(r.eps_m) <= 1.05 * 78.22e-3 && fabs(r0.eps_m) >= 3.0 * fabs(r.eps_m),
+                          "untuned drive_lags 15 m: on %.2f mm (<= %.2f), off %.2f mm (>= 3 x on)", 1e3 * r.eps_m,
+                          1.05 * 78.22, 1e3 * r0.eps_m);
+            }
+    crane_case_free(c);
+    /* the tuning's flights at 3 and 15 m on its training and robustness plants: the same bits */
+    c = make(train_case, &o);
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    on = off = st.fly;
+    on.drive_lag_max = 0.4;
+    int nfl = 0;
+    for (int m = 0; m < 2 && !failures; m++) {
+        double d0 = m ? 15.0 : 3.0;
+        tune_ref *ref = NULL;
+        char err[512];
+        CHECK(tune_setup_ref(&st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
+        for (int p = 0; ref && p < o.nplants + o.nrobust; p++) {
+            const fz_plant *pl = p < o.nplants ? &o.plants[p] : &o.robust[p - o.nplants];
+            for (int k = 0; k < 2; k++) {
+                fz_engine *ek = k ? et : e0;
+                tune_result q0 = tune_fly(ref, ek, pl, &off, NULL, NULL, &r0, err, sizeof err);
+                tune_result q1 = tune_fly(ref, ek, pl, &on, NULL, NULL, &r, err, sizeof err);
+                CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
+                      "tuning flight D0 %g plant %s (%s): drive_lag_max acted (eps %.17g / %.17g)", d0, pl->name,
+                      k ? fll : "untuned", r.eps_m, r0.eps_m);
+                nfl++;
+            }
+        }
+        tune_ref_free(ref);
+    }
+    printf("tuning flights the same bits with drive_lag_max 0.4: %d pairs\n", nfl);
+    fz_engine_free(e0);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "lag"))
+        return t_lag(argv[2], argv[3], argv[4]);
     if (argc >= 4 && !strcmp(argv[1], "bank"))
         return t_bank(argv[2], argv[3]);
     if (argc >= 3 && !strcmp(argv[1], "plant_opt"))
@@ -1032,6 +1160,6 @@ int main(int argc, char **argv)
     if (argc >= 5 && !strcmp(argv[1], "cli"))
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
-                    "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth\n");
+                    "replan_warm CASE | gain CASE FLL TRAIN_CASE | lag CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth\n");
     return 2;
 }

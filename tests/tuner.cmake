@@ -28,6 +28,10 @@ if(TARGET rtg_tuner)
   # the damping bank's own disturbance pole (damp_bank_disturbance): a damping error under wind and delay
   add_test(NAME tune_bank_disturbance
            COMMAND test_tune bank ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini)
+  # the drives' lags estimated in flight (drive_lag_max): the bank on a synthetic drive, lag-free flights the same bits
+  add_test(NAME tune_drive_lag
+           COMMAND test_tune lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits

@@ -692,7 +692,6 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_DELAY_MEMORY 5.0
 #define TRACK_DELAY_WAIT 1.0
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
-#define TRACK_NLAG 41   /* drive lags considered (drive_lag_max): 0 .. drive_lag_max in 40 steps */
 
 typedef struct track_ctl {
     const tune_ref *ref;
@@ -755,16 +754,12 @@ typedef struct track_ctl {
         int nrep; /* c->nreplan when plan was last set */
     } gq;
     double gf, gf_Tc; /* tune_gain_forget(o, gf_Tc) (gf_Tc 0: none yet) */
-    /* drive_lag_max (track_lag_*): per drive (trolley, hoist) and candidate lag tau_j = j drive_lag_max /
-     * (TRACK_NLAG - 1) the lag-filtered command's state d (the drive's acceleration at the period's end
-     * per unit gain) and the forgotten sums of a a, a m, m m of the encoder acceleration a on the
-     * filtered command's period mean m; the candidate chosen (0: no lag, the loop's own estimator), its
-     * lag (s), its mean of the last command and its fit's gain */
+    /* drive_lag_max (track_lag_*): per drive (trolley, hoist) the bank of candidate lags
+     * (tune_lag_update), the lag taken (s); the candidates' constants at Tc */
     struct {
-        double d[2][TRACK_NLAG], S[2][TRACK_NLAG][3];
-        double e[TRACK_NLAG], be[TRACK_NLAG], Tc; /* exp(-Tc / tau_j), (tau_j / Tc) (1 - e) at Tc */
-        int j[2];
-        double tau[2], m[2], g[2]; /* the lag taken (s), its mean of the last command, its fit's gain */
+        tune_lag_bank b[2];
+        double tau[2];
+        double e[TUNE_NLAG], be[TUNE_NLAG], Tc;
     } lq;
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
@@ -1155,7 +1150,7 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     int fire = 0;
     for (int i = 0; i < 2; i++) {
-        double *S = c->gq.S[i], u = c->lq.j[i] ? c->lq.m[i] : c->u0[i]; /* (the lag's mean: drive_lag_max) */
+        double *S = c->gq.S[i], u = c->lq.b[i].j ? c->lq.b[i].m : c->u0[i]; /* (the lag's mean: drive_lag_max) */
         S[0] = f * S[0] + a[i] * a[i];
         S[1] = f * S[1] + a[i] * u;
         S[2] = f * S[2] + u * u;
@@ -1217,7 +1212,7 @@ static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
  * m = u + (d - u) (tau/T_c)(1 - e^{-T_c/tau}), d = u + (d - u) e^{-T_c/tau}; the least squares
  * of the encoder acceleration on m per candidate, forgotten as the gain's (gain_time), its misfit
  * 1 - (sum a m)^2 / (sum a a sum m m); a candidate is taken where its misfit is below
- * TRACK_LAG_RATIO of the one taken (at first the lag 0, which is the loop's own estimator's fit:
+ * TUNE_LAG_RATIO of the one taken (at first the lag 0, which is the loop's own estimator's fit:
  * the encoders are exact, so without a lag no candidate fits better and nothing changes, the
  * same bits), and then the drive's gain is its fit's, S_am / S_mm, clamped as the loop's. Led:
  * the feed-forward commands the plan's acceleration tau ahead, (v_ref(t + tau + T_c) -
@@ -1229,71 +1224,65 @@ static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
  * speed limit no lead makes it up (the trolley still 0.25 m behind at 15 m), and the shipped
  * controller's end approach with the lead lands some lagged plants worse (the mix 32 -> 30 misses
  * of 96, the family at 3 and 12 m 5 -> 6 of 38, combined_weak at 12 m +47.7 -> -218 mm) */
-#define TRACK_LAG_RATIO 0.5
-#define TRACK_LAG_FIT 1e-6
+void tune_lag_consts(double lag_max, double Tc, double e[TUNE_NLAG], double be[TUNE_NLAG])
+{
+    for (int j = 0; j < TUNE_NLAG; j++) {
+        double tau = lag_max * (double)j / (double)(TUNE_NLAG - 1);
+        e[j] = j ? exp(-Tc / tau) : 0.0;
+        be[j] = j ? tau / Tc * (1.0 - e[j]) : 0.0;
+    }
+}
+
+void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f, double u,
+                     double a, double umin)
+{
+    double best = INFINITY, mis[TUNE_NLAG], mj[TUNE_NLAG];
+    int jb = 0;
+    for (int j = 0; j < TUNE_NLAG; j++) {
+        double *d = &b->d[j], *S = b->S[j];
+        double m = u + (*d - u) * be[j];
+        mj[j] = m;
+        *d = u + (*d - u) * e[j];
+        S[0] = f * S[0] + a * a;
+        S[1] = f * S[1] + a * m;
+        S[2] = f * S[2] + m * m;
+        mis[j] = S[0] > 0.0 && S[2] > 0.0 ? 1.0 - S[1] * S[1] / (S[0] * S[2]) : INFINITY;
+        if (mis[j] < best) {
+            best = mis[j];
+            jb = j;
+        }
+    }
+    /* (too little command yet, or the lag 0 fitting: the choice stays) */
+    if (b->S[0][2] > umin * umin / (1.0 - f) && mis[0] > TUNE_LAG_FIT && jb != b->j && mis[jb] < TUNE_LAG_RATIO * mis[b->j])
+        b->j = jb;
+    b->m = mj[b->j];
+    if (b->j) {
+        const double *S = b->S[b->j];
+        double g = S[1] / S[2];
+        b->g = g < 0.7 ? 0.7 : g > 1.4 ? 1.4 : g;
+    }
+}
 
 static void track_lag_reset(track_ctl *c)
 {
-    double Tc = c->lq.Tc, e[TRACK_NLAG], be[TRACK_NLAG];
-    memcpy(e, c->lq.e, sizeof e);
-    memcpy(be, c->lq.be, sizeof be);
-    memset(&c->lq, 0, sizeof c->lq);
-    c->lq.Tc = Tc; /* (the constants kept: the same period, the same values) */
-    memcpy(c->lq.e, e, sizeof e);
-    memcpy(c->lq.be, be, sizeof be);
+    memset(c->lq.b, 0, sizeof c->lq.b);
+    c->lq.tau[0] = c->lq.tau[1] = 0.0;
 }
 
-/* the period's encoder accelerations a[i] on the last commands into the candidates' fits; the
- * candidate taken, its mean of the last command and, where it has a lag, its fit's gain (the
- * loop's gain estimate then, track_step) */
+/* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken */
 static void track_lag_update(track_ctl *c, double Tc, const double a[2])
 {
     const tune_fly_opts *o = c->o;
-    if (!(o->drive_lag_max > 0.0))
-        return;
     if (!(Tc == c->lq.Tc)) {
-        for (int j = 0; j < TRACK_NLAG; j++) {
-            double tau = o->drive_lag_max * (double)j / (double)(TRACK_NLAG - 1);
-            c->lq.e[j] = j ? exp(-Tc / tau) : 0.0;
-            c->lq.be[j] = j ? tau / Tc * (1.0 - c->lq.e[j]) : 0.0;
-        }
+        tune_lag_consts(o->drive_lag_max, Tc, c->lq.e, c->lq.be);
         c->lq.Tc = Tc;
     }
-    const double f = c->gf, acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
+    const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     for (int i = 0; i < 2; i++) {
-        double u = c->u0[i], best = INFINITY, mis[TRACK_NLAG], mj[TRACK_NLAG];
-        int jb = 0;
-        for (int j = 0; j < TRACK_NLAG; j++) {
-            double *d = &c->lq.d[i][j], *S = c->lq.S[i][j];
-            double m = u + (*d - u) * c->lq.be[j];
-            mj[j] = m;
-            *d = u + (*d - u) * c->lq.e[j];
-            S[0] = f * S[0] + a[i] * a[i];
-            S[1] = f * S[1] + a[i] * m;
-            S[2] = f * S[2] + m * m;
-            mis[j] = S[0] > 0.0 && S[2] > 0.0 ? 1.0 - S[1] * S[1] / (S[0] * S[2]) : INFINITY;
-            if (mis[j] < best) {
-                best = mis[j];
-                jb = j;
-            }
-        }
-        double umin = 0.02 * acc[i];
-        const double *S0 = c->lq.S[i][0];
-        int *jc = &c->lq.j[i];
-        /* (too little command yet, or the lag 0 fitting, TRACK_LAG_FIT: the choice stays) */
-        if (S0[2] > umin * umin / (1.0 - f) && mis[0] > TRACK_LAG_FIT && jb != *jc &&
-            mis[jb] < TRACK_LAG_RATIO * mis[*jc])
-            *jc = jb;
-        c->lq.tau[i] = o->drive_lag_max * (double)*jc / (double)(TRACK_NLAG - 1);
-        c->lq.m[i] = mj[*jc];
-        if (*jc) {
-            const double *S = c->lq.S[i][*jc];
-            double g = S[1] / S[2];
-            c->lq.g[i] = g < 0.7 ? 0.7 : g > 1.4 ? 1.4 : g;
-        }
+        tune_lag_update(&c->lq.b[i], c->lq.e, c->lq.be, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
+        c->lq.tau[i] = o->drive_lag_max * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
     }
 }
-
 
 /* the feed-forward of axis q (drive i) from ref at tr: the plan's acceleration over the period,
  * led by the drive's estimated lag (aff itself without one) */
@@ -1591,7 +1580,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
         }
     }
-    if (o->drive_lag_max > 0.0 && !c->first) {
+    if (o->drive_lag_max > 0.0 && !c->first) { /* (before the triggers: the gain watch takes its mean) */
         const double al2[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
         if (!(Tc == c->gf_Tc)) {
             c->gf = tune_gain_forget(o, Tc);
@@ -1655,8 +1644,8 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         tune_gain_update(o, c->S[0], &c->gn[0], aT, c->u0[0], c->ref->act.acc[CRANE_X_T], c->gf);
         tune_gain_update(o, c->S[1], &c->gn[1], al, c->u0[1], c->ref->act.acc[CRANE_L], c->gf);
         for (int i = 0; i < 2; i++)
-            if (c->lq.j[i]) /* (drive_lag_max: a lag found, the gain its fit's) */
-                c->gn[i] = c->lq.g[i];
+            if (c->lq.b[i].j) /* (drive_lag_max: a lag found, the gain its fit's) */
+                c->gn[i] = c->lq.b[i].g;
         double w2 = (c->g - al) / c->l0;
         double rdot = c->edh + c->vrr0; /* the swing rate, observed */
         if (o->damp_adapt > 0.0) {

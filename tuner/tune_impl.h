@@ -124,6 +124,28 @@ tune_ref *tune_replan_proto(const tune_ref *base, const tune_ref *tail_of, doubl
 #define TUNE_DAMP_HOLD 0.5
 #define TUNE_DAMP_SMOOTH 1.0
 double tune_damp_scale(int j);
+/* drive_lag_max's bank of drive lags (track.c track_lag_*), one per drive: TUNE_NLAG candidate
+ * first-order lags tau_j = j lag_max / (TUNE_NLAG - 1), each the plant's discrete lag (fuzzy/flight.c)
+ * applied to the commands given, its state d and period mean m, and the least squares sums of
+ * a a, a m, m m of the encoder acceleration a on m forgotten by f per period. tune_lag_consts: the
+ * candidates' e = exp(-T_c / tau_j) and be = (tau_j / T_c)(1 - e) (0 for tau_0 = 0).
+ * tune_lag_update: one period's command u and acceleration a; the candidate taken (j) moves to the
+ * best fitting one where the command so far is above umin (as the gain estimator's: S_mm of the lag 0
+ * above umin^2 / (1 - f)), the lag 0 misfits by more than TUNE_LAG_FIT and the best one's misfit
+ * 1 - S_am^2 / (S_aa S_mm) is below TUNE_LAG_RATIO of the taken one's; then m is the taken one's mean
+ * of u and, for j > 0, g its fit's gain S_am / S_mm clamped to [0.7, 1.4] */
+#define TUNE_NLAG 41
+#define TUNE_LAG_RATIO 0.5
+#define TUNE_LAG_FIT 1e-6
+typedef struct tune_lag_bank {
+    double d[TUNE_NLAG], S[TUNE_NLAG][3];
+    int j;
+    double m, g;
+} tune_lag_bank;
+void tune_lag_consts(double lag_max, double Tc, double e[TUNE_NLAG], double be[TUNE_NLAG]);
+void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f, double u,
+                     double a, double umin);
+
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb);
 /* replan_wind's steady disturbance (track.c, track3d.c): the observer's b^ low-passed over
