@@ -1150,7 +1150,7 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     int fire = 0;
     for (int i = 0; i < 2; i++) {
-        double *S = c->gq.S[i], u = c->lq.b[i].j ? c->lq.b[i].m : c->u0[i]; /* (the lag's mean: drive_lag_max) */
+        double *S = c->gq.S[i], u = c->u0[i];
         S[0] = f * S[0] + a[i] * a[i];
         S[1] = f * S[1] + a[i] * u;
         S[2] = f * S[2] + u * u;
@@ -1236,12 +1236,11 @@ void tune_lag_consts(double lag_max, double Tc, double e[TUNE_NLAG], double be[T
 void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f, double u,
                      double a, double umin)
 {
-    double best = INFINITY, mis[TUNE_NLAG], mj[TUNE_NLAG];
+    double best = INFINITY, mis[TUNE_NLAG];
     int jb = 0;
     for (int j = 0; j < TUNE_NLAG; j++) {
         double *d = &b->d[j], *S = b->S[j];
         double m = u + (*d - u) * be[j];
-        mj[j] = m;
         *d = u + (*d - u) * e[j];
         S[0] = f * S[0] + a * a;
         S[1] = f * S[1] + a * m;
@@ -1255,7 +1254,6 @@ void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double b
     /* (too little command yet, or the lag 0 fitting: the choice stays) */
     if (b->S[0][2] > umin * umin / (1.0 - f) && mis[0] > TUNE_LAG_FIT && jb != b->j && mis[jb] < TUNE_LAG_RATIO * mis[b->j])
         b->j = jb;
-    b->m = mj[b->j];
     if (b->j) {
         const double *S = b->S[b->j];
         double g = S[1] / S[2];
@@ -1580,7 +1578,7 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
             }
         }
     }
-    if (o->drive_lag_max > 0.0 && !c->first) { /* (before the triggers: the gain watch takes its mean) */
+    if (o->drive_lag_max > 0.0 && !c->first) {
         const double al2[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
         if (!(Tc == c->gf_Tc)) {
             c->gf = tune_gain_forget(o, Tc);

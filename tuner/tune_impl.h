@@ -132,15 +132,15 @@ double tune_damp_scale(int j);
  * tune_lag_update: one period's command u and acceleration a; the candidate taken (j) moves to the
  * best fitting one where the command so far is above umin (as the gain estimator's: S_mm of the lag 0
  * above umin^2 / (1 - f)), the lag 0 misfits by more than TUNE_LAG_FIT and the best one's misfit
- * 1 - S_am^2 / (S_aa S_mm) is below TUNE_LAG_RATIO of the taken one's; then m is the taken one's mean
- * of u and, for j > 0, g its fit's gain S_am / S_mm clamped to [0.7, 1.4] */
+ * 1 - S_am^2 / (S_aa S_mm) is below TUNE_LAG_RATIO of the taken one's; then, for j > 0, g is its
+ * fit's gain S_am / S_mm clamped to [0.7, 1.4] */
 #define TUNE_NLAG 41
 #define TUNE_LAG_RATIO 0.5
 #define TUNE_LAG_FIT 1e-6
 typedef struct tune_lag_bank {
     double d[TUNE_NLAG], S[TUNE_NLAG][3];
     int j;
-    double m, g;
+    double g;
 } tune_lag_bank;
 void tune_lag_consts(double lag_max, double Tc, double e[TUNE_NLAG], double be[TUNE_NLAG]);
 void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f, double u,
