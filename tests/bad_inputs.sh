@@ -43,6 +43,8 @@ check "--set malformed" "expected section.key=value" "$rtg" simulate "$good" --s
 check "--set trolley out of range" "--set move.d0: trolley start x_T = 10 m" "$rtg" simulate "$good" --set move.d0=18
 check "3D controller with a known camera delay (2D only)" "has no damp_adapt, camera_delay" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.camera_delay=0.1
 check "3D controller with the gain re-plan (2D only)" "has no replan_gain (2D only: give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_gain=0.06
+check "3D controller with the drive lags (2D only)" "has no drive_lag_max (2D only: give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.drive_lag_max=0.4
+check "drive_lag_max out of range" "drive_lag_max: must be 0 (off) or in (0, 1] s, got 2" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.drive_lag_max=2
 check "--set bad tune.replan_gain" "replan_gain: must be 0 (never) or in (0, 0.5]" "$rtg" fuzzy "$good" --set tune.replan_gain=-0.1
 check "--set bad tune.damp_bank_disturbance" "damp_bank_disturbance: must be 0 (the observer's pole) or in (0, 20] rad/s, got 30" "$rtg" fuzzy "$good" --set tune.damp_bank_disturbance=30
 check "3D controller with the deficit re-plan (2D only)" "camera_stamp or replan_deficit (give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_deficit=0.03

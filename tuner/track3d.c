@@ -679,8 +679,12 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
                               "camera_stamp or replan_deficit (give 0)");
         return TUNE_ERR_INPUT;
     }
-    if (o->replan_gain > 0.0 || o->drive_lag_max > 0.0) {
-        snprintf(err, errlen, "the 3D tracking controller has no replan_gain or drive_lag_max (2D only: give 0)");
+    if (o->replan_gain > 0.0) {
+        snprintf(err, errlen, "the 3D tracking controller has no replan_gain (2D only: give 0)");
+        return TUNE_ERR_INPUT;
+    }
+    if (o->drive_lag_max > 0.0) {
+        snprintf(err, errlen, "the 3D tracking controller has no drive_lag_max (2D only: give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;
