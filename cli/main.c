@@ -172,7 +172,7 @@ static const command commands[] = {
      "damp_bank_disturbance (2D, 0 = the observer's obs_disturbance, the default: the disturbance pole of the\n"
      "damping bank's candidates, rad/s; faster, a wind's onset is taken up as wind, not as damping).\n"
      "drive_lag_max (2D, 0 s = off, measured and left off: the drives' first-order lags estimated in flight\n"
-     "over [0, this], a lag found led in the feed-forward and its fit giving the drive's gain).\n"
+     "over [0, this], the trolley's lag led in the feed-forward, each lag's fit giving its drive's gain).\n"
      "Multi-start: [tune] starts (1) runs the whole tuning (ISRES, then COBYLA, from the start\n"
      "controller) from that many NLopt seeds derived from --seed and keeps the controller with the best\n"
      "TRAINING objective (never chosen on validation or robustness flights); the same at any -j.\n"

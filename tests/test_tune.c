@@ -1090,7 +1090,7 @@ static int t_lag(const char *case_path, const char *fll, const char *train_case)
                           same[q]->name, d, k ? fll : "untuned", r.eps_m, r0.eps_m);
     }
     /* the lags at 15 and 16 m (printed, both controllers); the untuned controller (fixed by the code)
-     * at 15 m: measured off +269.9 mm, on +78.22 mm: on <= measured + 5%, a third of off or less */
+     * at 15 m: measured off +269.9 mm, on +58.36 mm: on <= measured + 5%, a third of off or less */
     for (int k = 0; k < 2; k++)
         for (int d = 15; d <= 16; d++)
             if (fly_one(&st, &off, d, k ? et : e0, &lag, &r0) && fly_one(&st, &on, d, k ? et : e0, &lag, &r)) {
@@ -1098,9 +1098,9 @@ static int t_lag(const char *case_path, const char *fll, const char *train_case)
                        "%.3f m/s\n", d, k ? fll : "untuned", 1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m,
                        r.T_land / r.T_opt, r.v_land_m_s);
                 if (!k && d == 15)
-                    CHECK(fabs(r.eps_m) <= 1.05 * 78.22e-3 && fabs(r0.eps_m) >= 3.0 * fabs(r.eps_m),
+                    CHECK(fabs(r.eps_m) <= 1.05 * 58.36e-3 && fabs(r0.eps_m) >= 3.0 * fabs(r.eps_m),
                           "untuned drive_lags 15 m: on %.2f mm (<= %.2f), off %.2f mm (>= 3 x on)", 1e3 * r.eps_m,
-                          1.05 * 78.22, 1e3 * r0.eps_m);
+                          1.05 * 58.36, 1e3 * r0.eps_m);
             }
     crane_case_free(c);
     /* the tuning's flights at 3 and 15 m on its training and robustness plants: the same bits */

@@ -1207,23 +1207,24 @@ static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
  * squares of the encoder acceleration on the command that a lag fits badly, falls to its 0.7
  * clamp, so every command is 1.43 times too strong; the deficit is made up at the end, during
  * the plan's swing-cancelling approach: 17.6 mm at 12 m, +62 / -55 mm at 15 / 16 m. Per drive
- * a bank of TRACK_NLAG candidate lags tau_j (0 .. drive_lag_max), each the plant's discrete lag
+ * a bank of TUNE_NLAG candidate lags tau_j (0 .. drive_lag_max), each the plant's discrete lag
  * (fuzzy/flight.c) applied to the commands given: its state d and its period mean
  * m = u + (d - u) (tau/T_c)(1 - e^{-T_c/tau}), d = u + (d - u) e^{-T_c/tau}; the least squares
  * of the encoder acceleration on m per candidate, forgotten as the gain's (gain_time), its misfit
  * 1 - (sum a m)^2 / (sum a a sum m m); a candidate is taken where its misfit is below
  * TUNE_LAG_RATIO of the one taken (at first the lag 0, which is the loop's own estimator's fit:
  * the encoders are exact, so without a lag no candidate fits better and nothing changes, the
- * same bits), and then the drive's gain is its fit's, S_am / S_mm, clamped as the loop's. Led:
- * the feed-forward commands the plan's acceleration tau ahead, (v_ref(t + tau + T_c) -
- * v_ref(t + tau)) / T_c, so the lagged drive gives it about on time (the velocity change a lag
- * holds back after a step, a tau, is what the lead gives early); the observer's planned
- * acceleration stays the plan's at t. Measured and left off (README, "Drive lags"): the lag is
- * found within the first periods of a move (its start, at the acceleration limit from rest, is a
- * step) and the gain no longer collapses, but the start is what a lag cannot follow and at the
- * speed limit no lead makes it up (the trolley still 0.25 m behind at 15 m), and the shipped
- * controller's end approach with the lead lands some lagged plants worse (the mix 32 -> 30 misses
- * of 96, the family at 3 and 12 m 5 -> 6 of 38, combined_weak at 12 m +47.7 -> -218 mm) */
+ * same bits), and then the drive's gain is its fit's, S_am / S_mm, clamped as the loop's (the gain
+ * re-plan's watch keeps the raw command: its misfit gate still blocks a lagged drive). Led (the
+ * trolley's; the hoist's lag gives only its gain: track_lag_lead): the feed-forward commands the
+ * plan's acceleration tau ahead, (v_ref(t + tau + T_c) - v_ref(t + tau)) / T_c, so the lagged drive
+ * gives it about on time (the velocity change a lag holds back after a step, a tau, is what the lead
+ * gives early); the observer's planned acceleration stays the plan's at t. Measured and left off
+ * (README, "Drive lags"): the lag is found within the first periods of a move (its start, at the
+ * acceleration limit from rest, is a step) and the gain no longer collapses, but the start is what a
+ * lag cannot follow and at the speed limit no lead makes it up (the trolley still 0.25 m behind at
+ * 15 m); the family is no worse (5 of 38 at 3 and 12 m, worst 47.7 -> 46.0 mm; 9 -> 7 at 15 and 16
+ * m, drive_lags met) but the mix trades six misses for five (32 -> 31 of 96) */
 void tune_lag_consts(double lag_max, double Tc, double e[TUNE_NLAG], double be[TUNE_NLAG])
 {
     for (int j = 0; j < TUNE_NLAG; j++) {
@@ -1282,21 +1283,19 @@ static void track_lag_update(track_ctl *c, double Tc, const double a[2])
     }
 }
 
-/* the feed-forward of axis q (drive i) from ref at tr: the plan's acceleration over the period,
- * led by the drive's estimated lag (aff itself without one) */
-static double track_lag_lead(const track_ctl *c, const tune_ref *ref, double tr, double Tc, int i, double aff)
+/* the trolley's feed-forward from ref at tr: the plan's acceleration over the period led by the
+ * trolley's estimated lag (aff itself without one). (The hoist's lag is estimated, its fit giving
+ * the hoist's gain, but not led: led too, the mix 31 -> 30 misses of 96 but the family 5 -> 6 of
+ * 38 at 3 and 12 m, combined_weak 12 m +46.0 -> -218.4 mm, and 7 -> 7 at 15 and 16 m, worst 71.8 ->
+ * 132.3 mm) */
+static double track_lag_lead(const track_ctl *c, const tune_ref *ref, double tr, double Tc, double aff)
 {
-    double tau = c->lq.tau[i];
+    double tau = c->lq.tau[0];
     if (!(tau > 0.0))
         return aff;
     double va, vb;
-    if (i == 0) {
-        tune_ref_eval(ref, tr + tau, NULL, &va, NULL, NULL, NULL, NULL, NULL, NULL);
-        tune_ref_eval(ref, tr + tau + Tc, NULL, &vb, NULL, NULL, NULL, NULL, NULL, NULL);
-    } else {
-        tune_ref_eval(ref, tr + tau, NULL, NULL, NULL, &va, NULL, NULL, NULL, NULL);
-        tune_ref_eval(ref, tr + tau + Tc, NULL, NULL, NULL, &vb, NULL, NULL, NULL, NULL);
-    }
+    tune_ref_eval(ref, tr + tau, NULL, &va, NULL, NULL, NULL, NULL, NULL, NULL);
+    tune_ref_eval(ref, tr + tau + Tc, NULL, &vb, NULL, NULL, NULL, NULL, NULL, NULL);
     return (vb - va) / Tc;
 }
 
@@ -1791,13 +1790,13 @@ static fz_result track_step(void *self, const fz_sense *s, double u[CRANE_NU], c
         return fr;
     }
     double affT = (vr1 - vr) / Tc, affl = (vlr1 - vlr) / Tc;
-    /* drive_lag_max: the plan's accelerations led by the drives' lags (the observer's stays affT) */
-    const double affTc = track_lag_lead(c, ref, tr, Tc, 0, affT), afflc = track_lag_lead(c, ref, tr, Tc, 1, affl);
+    /* drive_lag_max: the plan's trolley acceleration led by the trolley's lag (the observer's stays affT) */
+    const double affTc = track_lag_lead(c, ref, tr, Tc, affT);
     /* a damping error is cancelled through the trolley: the swing then
      * follows the planned (nominal) dynamics */
     double acan = -o->damp_cancel * c->dD * (vrr + c->edh);
     u[CRANE_X_T] = (affTc - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
-    u[CRANE_L] = tune_hoist_law(ref, o, afflc, c->out[c->jo[TUNE_OUT_DL]], c->gn[1], s->l, s->v_l, Tc);
+    u[CRANE_L] = tune_hoist_law(ref, o, affl, c->out[c->jo[TUNE_OUT_DL]], c->gn[1], s->l, s->v_l, Tc);
     /* the flight core saturates the same way; the observer needs the result */
     double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};
     double uT = u[CRANE_X_T];

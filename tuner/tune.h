@@ -183,9 +183,10 @@ typedef struct tune_fly_opts {
                               wind's onset is taken up as wind, not as damping (measured, off: README) */
     double drive_lag_max;  /* 2D: the drives' first-order lags estimated in flight over [0, this] s (track.c
                               track_lag_*: per drive a bank of candidate lags, each fitting the encoder
-                              acceleration to the lag-filtered command by least squares); a lag found
-                              is led in the feed-forward (the plan's acceleration commanded that lag
-                              ahead) and its fit gives the drive's gain (0: off, the default) */
+                              acceleration to the lag-filtered command by least squares); the
+                              trolley's lag is led in the feed-forward (the plan's acceleration
+                              commanded that lag ahead) and each lag's fit gives its drive's gain (0:
+                              off, the default) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
