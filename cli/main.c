@@ -177,6 +177,8 @@ static const command commands[] = {
      "replan_cable (2D, 0 m; 0.04 in ch7.ini and tune_ch7.ini: the cable sensor's offset estimated in flight\n"
      "from the swing's frequency, a bank of observers over -0.15..0.15 m; settled more than this from the\n"
      "offset corrected so far, the loop's cable is corrected by it and the rest of the move re-planned).\n"
+     "drive_lag_max (2D, 0 s = off, measured and left off: the drives' first-order lags estimated in flight\n"
+     "over [0, this], the trolley's lag led in the feed-forward, each lag's fit giving its drive's gain).\n"
      "Multi-start: [tune] starts (1) runs the whole tuning (ISRES, then COBYLA, from the start\n"
      "controller) from that many NLopt seeds derived from --seed and keeps the controller with the best\n"
      "TRAINING objective (never chosen on validation or robustness flights); the same at any -j.\n"

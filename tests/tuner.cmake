@@ -34,6 +34,10 @@ if(TARGET rtg_tuner)
                    ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_strong.ini ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini)
   # damp_bank_rate's observer gains: the poles placed
   add_test(NAME tune_bank_rate_gains COMMAND test_tune bank_rate_gains)
+  # the drives' lags estimated in flight (drive_lag_max): the bank on a synthetic drive, lag-free flights the same bits
+  add_test(NAME tune_drive_lag
+           COMMAND test_tune lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits

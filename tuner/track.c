@@ -159,6 +159,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->damp_bank_rate = 0.0;
+    o->drive_lag_max = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -782,6 +783,13 @@ typedef struct track_ctl {
         int nrep; /* c->nreplan when plan was last set */
     } gq;
     double gf, gf_Tc; /* tune_gain_forget(o, gf_Tc) (gf_Tc 0: none yet) */
+    /* drive_lag_max (track_lag_*): per drive (trolley, hoist) the bank of candidate lags
+     * (tune_lag_update), the lag taken (s); the candidates' constants at Tc */
+    struct {
+        tune_lag_bank b[2];
+        double tau[2];
+        double e[TUNE_NLAG], be[TUNE_NLAG], Tc;
+    } lq;
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
     long df_n;
@@ -1247,6 +1255,106 @@ static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
     }
 }
 
+
+/* drive_lag_max (issue 16): the drives' first-order lags estimated in flight, led in the
+ * feed-forward. Why (rtg_track_family, drive_lags: both drives 0.3 s): a lagged drive gives
+ * its acceleration tau late, so the trolley trails its plan by tau v; at the speed limit it cannot
+ * catch up (0.25 m behind over the whole cruise at 15 m), and the loop's gain estimate, a least
+ * squares of the encoder acceleration on the command that a lag fits badly, falls to its 0.7
+ * clamp, so every command is 1.43 times too strong; the deficit is made up at the end, during
+ * the plan's swing-cancelling approach: 17.6 mm at 12 m, +62 / -55 mm at 15 / 16 m. Per drive
+ * a bank of TUNE_NLAG candidate lags tau_j (0 .. drive_lag_max), each the plant's discrete lag
+ * (fuzzy/flight.c) applied to the commands given: its state d and its period mean
+ * m = u + (d - u) (tau/T_c)(1 - e^{-T_c/tau}), d = u + (d - u) e^{-T_c/tau}; the least squares
+ * of the encoder acceleration on m per candidate, forgotten as the gain's (gain_time), its misfit
+ * 1 - (sum a m)^2 / (sum a a sum m m); a candidate is taken where its misfit is below
+ * TUNE_LAG_RATIO of the one taken (at first the lag 0, which is the loop's own estimator's fit:
+ * the encoders are exact, so without a lag no candidate fits better and nothing changes, the
+ * same bits), and then the drive's gain is its fit's, S_am / S_mm, clamped as the loop's (the gain
+ * re-plan's watch keeps the raw command: its misfit gate still blocks a lagged drive). Led (the
+ * trolley's; the hoist's lag gives only its gain: track_lag_lead): the feed-forward commands the
+ * plan's acceleration tau ahead, (v_ref(t + tau + T_c) - v_ref(t + tau)) / T_c, so the lagged drive
+ * gives it about on time (the velocity change a lag holds back after a step, a tau, is what the lead
+ * gives early); the observer's planned acceleration stays the plan's at t. Measured and left off
+ * (README, "Drive lags"): the lag is found within the first periods of a move (its start, at the
+ * acceleration limit from rest, is a step) and the gain no longer collapses, but the start is what a
+ * lag cannot follow and at the speed limit no lead makes it up (the trolley still 0.25 m behind at
+ * 15 m); the family is no worse (5 of 38 at 3 and 12 m, worst 47.7 -> 46.0 mm; 9 -> 7 at 15 and 16
+ * m, drive_lags met) but the mix trades six misses for five (32 -> 31 of 96) */
+void tune_lag_consts(double lag_max, double Tc, double e[TUNE_NLAG], double be[TUNE_NLAG])
+{
+    for (int j = 0; j < TUNE_NLAG; j++) {
+        double tau = lag_max * (double)j / (double)(TUNE_NLAG - 1);
+        e[j] = j ? exp(-Tc / tau) : 0.0;
+        be[j] = j ? tau / Tc * (1.0 - e[j]) : 0.0;
+    }
+}
+
+void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f, double u,
+                     double a, double umin)
+{
+    double best = INFINITY, mis[TUNE_NLAG];
+    int jb = 0;
+    for (int j = 0; j < TUNE_NLAG; j++) {
+        double *d = &b->d[j], *S = b->S[j];
+        double m = u + (*d - u) * be[j];
+        *d = u + (*d - u) * e[j];
+        S[0] = f * S[0] + a * a;
+        S[1] = f * S[1] + a * m;
+        S[2] = f * S[2] + m * m;
+        mis[j] = S[0] > 0.0 && S[2] > 0.0 ? 1.0 - S[1] * S[1] / (S[0] * S[2]) : INFINITY;
+        if (mis[j] < best) {
+            best = mis[j];
+            jb = j;
+        }
+    }
+    /* (too little command yet, or the lag 0 fitting: the choice stays) */
+    if (b->S[0][2] > umin * umin / (1.0 - f) && mis[0] > TUNE_LAG_FIT && jb != b->j && mis[jb] < TUNE_LAG_RATIO * mis[b->j])
+        b->j = jb;
+    if (b->j) {
+        const double *S = b->S[b->j];
+        double g = S[1] / S[2];
+        b->g = g < 0.7 ? 0.7 : g > 1.4 ? 1.4 : g;
+    }
+}
+
+static void track_lag_reset(track_ctl *c)
+{
+    memset(c->lq.b, 0, sizeof c->lq.b);
+    c->lq.tau[0] = c->lq.tau[1] = 0.0;
+}
+
+/* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken */
+static void track_lag_update(track_ctl *c, double Tc, const double a[2])
+{
+    const tune_fly_opts *o = c->o;
+    if (!(Tc == c->lq.Tc)) {
+        tune_lag_consts(o->drive_lag_max, Tc, c->lq.e, c->lq.be);
+        c->lq.Tc = Tc;
+    }
+    const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
+    for (int i = 0; i < 2; i++) {
+        tune_lag_update(&c->lq.b[i], c->lq.e, c->lq.be, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
+        c->lq.tau[i] = o->drive_lag_max * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
+    }
+}
+
+/* the trolley's feed-forward from ref at tr: the plan's acceleration over the period led by the
+ * trolley's estimated lag (aff itself without one). (The hoist's lag is estimated, its fit giving
+ * the hoist's gain, but not led: led too, the mix 31 -> 30 misses of 96 but the family 5 -> 6 of
+ * 38 at 3 and 12 m, combined_weak 12 m +46.0 -> -218.4 mm, and 7 -> 7 at 15 and 16 m, worst 71.8 ->
+ * 132.3 mm) */
+static double track_lag_lead(const track_ctl *c, const tune_ref *ref, double tr, double Tc, double aff)
+{
+    double tau = c->lq.tau[0];
+    if (!(tau > 0.0))
+        return aff;
+    double va, vb;
+    tune_ref_eval(ref, tr + tau, NULL, &va, NULL, NULL, NULL, NULL, NULL, NULL);
+    tune_ref_eval(ref, tr + tau + Tc, NULL, &vb, NULL, NULL, NULL, NULL, NULL, NULL);
+    return (vb - va) / Tc;
+}
+
 /* replan_wind in 2D (issue 16): the wind's re-plan of the rest of the move at TRACK_WIND_VEL of
  * the trolley's speed limit, without the wind in the model. Why (rtg_track_family, the family
  * at D0 = 3, 12 m): at 12 m the plan cruises at the trolley's speed limit; a wind against the
@@ -1371,6 +1479,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
     track_gain_reset(c);
+    track_lag_reset(c);
     c->wf = c->wl = c->wl2 = 0.0;
     c->next_wind = 0.0;
     c->nwind = 0;
@@ -1693,6 +1802,14 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             }
         }
     }
+    if (o->drive_lag_max > 0.0 && !c->first) {
+        const double al2[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
+        if (!(Tc == c->gf_Tc)) {
+            c->gf = tune_gain_forget(o, Tc);
+            c->gf_Tc = Tc;
+        }
+        track_lag_update(c, Tc, al2);
+    }
     if (o->replan_gain > 0.0 && !c->first)
         track_gain_replan(c, s, t);
     replan_wind_check(c, s);
@@ -1758,6 +1875,9 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
         }
         tune_gain_update(o, c->S[0], &c->gn[0], aT, c->u0[0], c->ref->act.acc[CRANE_X_T], c->gf);
         tune_gain_update(o, c->S[1], &c->gn[1], al, c->u0[1], c->ref->act.acc[CRANE_L], c->gf);
+        for (int i = 0; i < 2; i++)
+            if (c->lq.b[i].j) /* (drive_lag_max: a lag found, the gain its fit's) */
+                c->gn[i] = c->lq.b[i].g;
         double w2 = (c->g - al) / c->l0;
         double rdot = c->edh + c->vrr0; /* the swing rate, observed */
         if (o->damp_adapt > 0.0) {
@@ -1961,10 +2081,12 @@ c->damp_est =
         return fr;
     }
     double affT = (vr1 - vr) / Tc, affl = (vlr1 - vlr) / Tc;
+    /* drive_lag_max: the plan's trolley acceleration led by the trolley's lag (the observer's stays affT) */
+    const double affTc = track_lag_lead(c, ref, tr, Tc, affT);
     /* a damping error is cancelled through the trolley: the swing then
      * follows the planned (nominal) dynamics */
     double acan = -o->damp_cancel * c->dD * (vrr + c->edh);
-    u[CRANE_X_T] = (affT - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
+    u[CRANE_X_T] = (affTc - aeq + acan + c->out[c->jo[TUNE_OUT_DT]] + c->out[c->jo[TUNE_OUT_DS]]) / c->gn[0];
     u[CRANE_L] = tune_hoist_law(ref, o, affl, c->out[c->jo[TUNE_OUT_DL]], c->gn[1], s->l, s->v_l, Tc);
     /* the flight core saturates the same way; the observer needs the result */
     double vel[CRANE_NU] = {0, 0, 0, s->v_T, s->v_l};

@@ -198,6 +198,12 @@ typedef struct tune_fly_opts {
                               corrected by it from then on and the rest of the move re-planned from the
                               corrected state (0: never, the default); at least replan_gap apart, none
                               within replan_stop of the end */
+    double drive_lag_max;  /* 2D: the drives' first-order lags estimated in flight over [0, this] s (track.c
+                              track_lag_*: per drive a bank of candidate lags, each fitting the encoder
+                              acceleration to the lag-filtered command by least squares); the
+                              trolley's lag is led in the feed-forward (the plan's acceleration
+                              commanded that lag ahead) and each lag's fit gives its drive's gain (0:
+                              off, the default) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
