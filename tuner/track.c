@@ -1325,12 +1325,19 @@ static fz_result track_reset(void *self, const fz_task *task)
  * (histories, exact), the swing error from its current estimate taken
  * back along its rate. Against the current estimate, not the prediction
  * made then: corrections since then are not lost. */
-static double track_xr_delayed(const track_ctl *c, double *jf)
+double tune_ring_at(long k, int n, double *jf, long *i0, long *i1)
 {
-    if (*jf > (double)c->k) *jf = (double)c->k;
+    if (*jf > (double)k) *jf = (double)k;
     long j0 = (long)floor(*jf);
     double w = *jf - (double)j0;
-    long i0 = (c->k - j0) % TRACK_NDELAY, i1 = (c->k - j0 - (w > 0.0)) % TRACK_NDELAY;
+    *i0 = (k - j0) % n;
+    *i1 = (k - j0 - (w > 0.0)) % n;
+    return w;
+}
+static double track_xr_delayed(const track_ctl *c, double *jf)
+{
+    long i0, i1;
+    double w = tune_ring_at(c->k, TRACK_NDELAY, jf, &i0, &i1);
     return (1.0 - w) * (c->xT_hist[i0] + c->rr_hist[i0]) + w * (c->xT_hist[i1] + c->rr_hist[i1]);
 }
 static double track_xs_delayed(const track_ctl *c, double jf, double Tc, double eh, double edh)
@@ -1339,13 +1346,9 @@ static double track_xs_delayed(const track_ctl *c, double jf, double Tc, double 
     return xr + eh - jf * Tc * edh;
 }
 
-/* camera_stamp (issue 16): the held sample's age from its frame's time stamp, in periods, the
- * innovation's delay; -1 when the option is off or the camera does not stamp its frames (then
- * camera_delay's or the search's). Rounded to 1e-9 periods (a 0.1 s camera at 0.01 s: 10 periods,
- * not 10 plus the clocks' rounding); a stamp ahead of the clock (a stamp error) is a sample of now,
- * one older than the histories (0.31 s at 0.01 s) their oldest. Without a delay the age is 0: the
- * default observer's innovation, the same bits. */
-static double track_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double Tc)
+/* camera_stamp (issue 16): the held sample's age from its frame's time stamp (tune_stamp_lag,
+ * tune_impl.h), at most the histories' oldest (0.31 s at 0.01 s). */
+double tune_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double Tc, double max)
 {
     if (!(o->camera_stamp > 0.0) || isnan(s->t_x_s))
         return -1.0;
@@ -1354,7 +1357,11 @@ static double track_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double 
     double jf = floor((s->t - s->t_x_s) / Tc * 1e9 + 0.5) * 1e-9;
     if (!(jf > 0.0))
         return 0.0;
-    return jf > (double)(TRACK_NDELAY - 1) ? (double)(TRACK_NDELAY - 1) : jf;
+    return jf > max ? max : jf;
+}
+static double track_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double Tc)
+{
+    return tune_stamp_lag(o, s, Tc, (double)(TRACK_NDELAY - 1));
 }
 /* the delay searched (camera_delay_max): neither stamped nor known (camera_delay) */
 static int track_searching(const tune_fly_opts *o, const fz_sense *s, double Tc)

@@ -130,6 +130,8 @@ typedef struct lag3 {
     int j;                       /* the candidate taken */
 } lag3;
 
+#define TRACK3D_NHIST 32 /* camera_stamp's histories: 0 .. 31 periods (0.31 s at 0.01 s; track.c's) */
+
 typedef struct ctl3 {
     const tune_ref *ref;
     fz_engine *e, *ey;  /* trolley and hoist engine; gantry (X, Y) and yaw engine */
@@ -147,6 +149,10 @@ typedef struct ctl3 {
     double v0[CRANE_NU], u0[CRANE_NU];
     double l0, w2th, Dth, Bth;
     double meas0[3];
+    /* camera_stamp: the last TRACK3D_NHIST periods' X_T, Y_T, theta_v (encoders) and the
+     * reference's r_x, r_y, theta_s (ring by k, tune_ring_at), re-expressed with the observers
+     * about a re-planned reference */
+    double hist[TRACK3D_NHIST][6];
     long k, k_sample;
     int first;
     /* re-planning (replan): the reference re-planned from the observed state (NULL: ref) */
@@ -351,10 +357,35 @@ static void damp_predict(ctl3 *c, double w2, double ax, double ay, double Tc)
     }
 }
 
-/* a new sample (innovations nu[2] of the observers, their n periods): the candidates' squared
+/* camera_stamp: an observer's error (e, e') taken back jT = the sample's age (s) along its rate,
+ * against the current estimate as track.c's track_xs_delayed (0: e itself, the same bits) */
+static double err_at(double e, double ed, double jT)
+{
+    return jT > 0.0 ? e - jT * ed : e;
+}
+
+/* camera_stamp: the measured errors em[CH_N] of a sample jf periods old (tune_stamp_lag): the
+ * swing the camera saw, (x_s - X_T, y_s - Y_T) then in the vehicle frame then, and the skew, less
+ * the reference's then (the histories, interpolated); returns the age, s (jf cut to the
+ * histories) */
+static double stamp_errors(ctl3 *c, const fz_sense *s, double jf, double em[CH_N])
+{
+    long i0, i1;
+    double w = tune_ring_at(c->k, TRACK3D_NHIST, &jf, &i0, &i1), h[6];
+    for (int q = 0; q < 6; q++)
+        h[q] = (1.0 - w) * c->hist[i0][q] + w * c->hist[i1][q];
+    double ct = cos(h[2]), st = sin(h[2]), dx = s->x_s - h[0], dy = s->y_s - h[1];
+    em[CH_X] = dx * ct + dy * st - h[3];
+    em[CH_Y] = -dx * st + dy * ct - h[4];
+    em[CH_TH] = s->theta_s - h[5];
+    return jf * s->period;
+}
+
+/* a new sample (the measured errors em[2] of the swing channels, the sample's age jT, s:
+ * camera_stamp; innovations nu[2] of the observers, their n periods): the candidates' squared
  * smoothed innovations (TUNE_DAMP_SMOOTH), their corrections (obs_correct's gains), the estimate
  * (tune_damp_settle) */
-static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const double nu[2], long n, double Tc, double t)
+static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu[2], long n, double Tc, double t)
 {
     double f = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
     double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
@@ -368,7 +399,7 @@ static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const 
     for (int j = 0; j < TRACK3D_NDAMP; j++) {
         double s = 0.0;
         for (int ch = 0; ch < 2; ch++) {
-            double *b = c->dbank[j][ch], d = rm[ch] - sw[ch] - b[0];
+            double *b = c->dbank[j][ch], d = em[ch] - err_at(b[0], b[1], jT);
             c->dm[j][ch] += al * (d - c->dm[j][ch]);
             s += c->dm[j][ch] * c->dm[j][ch];
             b[0] += g1 * d;
@@ -450,6 +481,13 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         c->ob[ch].eh += sw[ch] - sw1[ch];
         c->ob[ch].edh += sw[3 + ch] - sw1[3 + ch];
     }
+    /* camera_stamp: the reference's histories re-expressed with the observers (the spreader they
+     * predict at each age, the reference's then plus the error taken back along its rate, kept) */
+    for (int j = 0; j < TRACK3D_NHIST && c->o->camera_stamp > 0.0; j++) {
+        double *h = c->hist[((c->k - j) % TRACK3D_NHIST + TRACK3D_NHIST) % TRACK3D_NHIST], jT = (double)j * s->period;
+        for (int ch = 0; ch < CH_N; ch++)
+            h[3 + ch] -= (sw[ch] - sw1[ch]) - jT * (sw[3 + ch] - sw1[3 + ch]);
+    }
     for (int j = 0; j < TRACK3D_NDAMP && c->o->replan_damping > 0.0; j++)
         for (int ch = 0; ch < 2; ch++) {
             c->dbank[j][ch][0] += sw[ch] - sw1[ch];
@@ -501,6 +539,10 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         c->meas0[0] = s->x_s;
         c->meas0[1] = s->y_s;
         c->meas0[2] = s->theta_s;
+        for (int j = 0; j < TRACK3D_NHIST && o->camera_stamp > 0.0; j++) {
+            const double h[6] = {s->X_T, s->Y_T, s->theta_v, sw[0], sw[1], sw[2]};
+            memcpy(c->hist[j], h, sizeof h);
+        }
         c->first = 0;
     } else {
         double am[CRANE_NU], gf = tune_gain_forget(o, Tc);
@@ -517,14 +559,26 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             damp_predict(c, w2, ax, ay, Tc);
         obs_predict(c, CH_TH, c->w2th, c->Dth, c->Bth, am[CRANE_THETA_V], Tc);
         c->k++;
+        if (o->camera_stamp > 0.0) {
+            const double h[6] = {s->X_T, s->Y_T, s->theta_v, sw[0], sw[1], sw[2]};
+            memcpy(c->hist[c->k % TRACK3D_NHIST], h, sizeof h);
+        }
         if (s->x_s != c->meas0[0] || s->y_s != c->meas0[1] || s->theta_s != c->meas0[2]) {
             long n = c->k - c->k_sample;
+            /* the measured errors: now's (rm - sw), or (camera_stamp) the sample's age's */
+            double em[CH_N], jT = 0.0, jf = tune_stamp_lag(o, s, Tc, (double)(TRACK3D_NHIST - 1));
+            if (jf > 0.0)
+                jT = stamp_errors(c, s, jf, em);
+            else
+                for (int ch = 0; ch < CH_N; ch++)
+                    em[ch] = rm[ch] - sw[ch];
             if (o->replan_damping > 0.0) {
-                double nu[2] = {rm[0] - sw[0] - c->ob[CH_X].eh, rm[1] - sw[1] - c->ob[CH_Y].eh};
-                damp_correct(c, rm, sw, nu, n, Tc, t);
+                double nu[2] = {em[0] - err_at(c->ob[CH_X].eh, c->ob[CH_X].edh, jT),
+                                em[1] - err_at(c->ob[CH_Y].eh, c->ob[CH_Y].edh, jT)};
+                damp_correct(c, em, jT, nu, n, Tc, t);
             }
             for (int ch = 0; ch < CH_N; ch++)
-                obs_correct(c, ch, rm[ch] - sw[ch] - c->ob[ch].eh, n);
+                obs_correct(c, ch, em[ch] - err_at(c->ob[ch].eh, c->ob[ch].edh, jT), n);
             c->meas0[0] = s->x_s;
             c->meas0[1] = s->y_s;
             c->meas0[2] = s->theta_s;
@@ -673,10 +727,9 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
         tune_fly_opts_default(&od);
         o = &od;
     }
-    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->camera_stamp > 0.0 ||
-        o->replan_deficit > 0.0) {
-        snprintf(err, errlen, "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max, "
-                              "camera_stamp or replan_deficit (give 0)");
+    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan_deficit > 0.0) {
+        snprintf(err, errlen, "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max "
+                              "or replan_deficit (give 0)");
         return TUNE_ERR_INPUT;
     }
     if (o->replan_gain > 0.0) {

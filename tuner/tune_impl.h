@@ -132,6 +132,18 @@ double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn
  * exact on a ramp; track3d.c says why 4 s and why double). */
 #define TUNE_WIND_TIME 4.0
 double tune_wind_smooth(double *bl, double *bl2, double bh, double f);
+/* camera_stamp (track.c, track3d.c): the held camera sample's age from its frame's time stamp
+ * (fz_sense.t_x_s: x_s's, and in 3D y_s's and theta_s's, one camera clock), in periods of Tc,
+ * the innovation's delay; -1 when o->camera_stamp is off or the camera does not stamp its frames.
+ * Rounded to 1e-9 periods (a 0.1 s camera at 0.01 s: 10 periods, not 10 plus the clocks'
+ * rounding); a stamp ahead of the clock (a stamp error) is a sample of now, one older than max
+ * periods (the controller's histories) max. Without a delay the age is 0: the observers'
+ * undelayed innovation, the same bits. */
+double tune_stamp_lag(const tune_fly_opts *o, const fz_sense *s, double Tc, double max);
+/* A history of the last n periods in a ring (entry k % n at period k, k the period now): the
+ * entries *i0, *i1 to interpolate between, (1 - w) at *i0 and w (returned) at *i1, for the value
+ * *jf (fractional) periods ago; *jf is cut to k (the start's, held before it). */
+double tune_ring_at(long k, int n, double *jf, long *i0, long *i1);
 /* a flight core result as the tuner's */
 tune_result tune_of_flight(fz_result fr);
 
