@@ -35,6 +35,14 @@
  *   test_track3d replan CASE MOVES FLL REPLAN_WIND EPS_MM PLANT...
  *       re-planning on the observed disturbance (t_replan): the nominal
  *       flights the same bits with it, the PLANTs within EPS_MM with it.
+ *   test_track3d camera_stamp CASE MOVES FLL 1 EPS_MM PLANT...
+ *       the camera's frame stamps ([tune] camera_stamp = 1: each sample taken at its age), as
+ *       t_replan's: the nominal flights the same bits with them (no delay: age 0), the PLANTs
+ *       within EPS_MM with them, at least one outside EPS_MM without.
+ *   test_track3d replan_gain CASE MOVES FLL REPLAN_GAIN EPS_MM PLANT...
+ *       the gain re-plan ([tune] replan_gain), as t_replan's, the landing time against the
+ *       plant's own optimum where that is longer (tune_plant_T_opt: a weak drive cannot follow
+ *       the model's T_opt): T_land <= 1.05 max(T_opt, T_plant), T_land / T_plant printed.
  *   test_track3d replan_damping CASE MOVES FLL REPLAN_DAMPING EPS_MM PLANT...
  *       re-planning with the damping estimated in flight ([tune] replan_damping,
  *       t_replan): against the case with replan_damping = 0, the nominal
@@ -217,7 +225,8 @@ static int t_replan(int argc, char **argv)
 {
     if (argc < 8)
         return 2;
-    int damping = !strcmp(argv[1], "replan_damping");
+    int damping = !strcmp(argv[1], "replan_damping"), stamp = !strcmp(argv[1], "camera_stamp"),
+        gain = !strcmp(argv[1], "replan_gain");
     plan_spec base;
     tune_fly_opts off, on;
     if (load_spec(argv[2], &base, NULL, &off))
@@ -229,6 +238,12 @@ static int t_replan(int argc, char **argv)
     if (damping) {
         on.replan_damping = atof(argv[5]);
         off.replan_damping = 0.0;
+    } else if (stamp) {
+        on.camera_stamp = atof(argv[5]);
+        off.camera_stamp = 0.0;
+    } else if (gain) {
+        on.replan_gain = atof(argv[5]);
+        off.replan_gain = 0.0;
     } else {
         on.replan_wind = atof(argv[5]);
         off.replan_wind = 0.0;
@@ -277,13 +292,20 @@ static int t_replan(int argc, char **argv)
                   pls[k].name, 1e3 * b.eps_m, 1e3 * b.eps_y_m, 1e3 * tol);
             CHECK(fabs(b.skew_rad) <= 0.24 * DEG, "%s on %s: skew %g deg > 0.24 deg", mv[m].name, pls[k].name,
                   b.skew_rad / DEG);
-            CHECK(b.T_land <= 1.05 * b.T_opt, "%s on %s: T_land %g s > 1.05 T_opt (%g s)", mv[m].name, pls[k].name,
-                  b.T_land, b.T_opt);
+            double T_pl = b.T_opt, T_p = NAN;
+            if (gain) {
+                /* (a strong drive follows the model's plan: the yardstick is the longer of the two) */
+                CHECK(tune_plant_T_opt(ref, &pls[k], &T_p, err, sizeof err) == TUNE_OK, "%s", err);
+                printf("         T_plant %8.3f s: T_land / T_plant %.4f\n", T_p, b.T_land / T_p);
+                T_pl = fmax(T_pl, T_p);
+            }
+            CHECK(b.T_land <= 1.05 * T_pl, "%s on %s: T_land %g s > 1.05 T_%s (%g s)", mv[m].name, pls[k].name,
+                  b.T_land, gain ? "plant" : "opt", T_pl);
         }
         tune_ref_free(ref);
     }
-    CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing",
-          damping ? "replan_damping" : "replan_wind", 1e3 * tol);
+    const char *key = damping ? "replan_damping" : stamp ? "camera_stamp" : gain ? "replan_gain" : "replan_wind";
+    CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing", key, 1e3 * tol);
     printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
     rtg_free(mv);
     free(pls);
@@ -704,11 +726,12 @@ int main(int argc, char **argv)
         return t_planar(argc, argv);
     if (!strcmp(argv[1], "touchdown"))
         return t_touchdown(argc, argv);
-    if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping"))
+    if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping") || !strcmp(argv[1], "camera_stamp") ||
+        !strcmp(argv[1], "replan_gain"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))
         return t_replan2d(argc, argv);
-    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|replan_damping2d|replan_wind2d|replan_wind2d_same|tune|trace ...\n");
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|camera_stamp|replan_gain|replan_damping2d|replan_wind2d|replan_wind2d_same|tune|trace ...\n");
     return 2;
 }

@@ -744,11 +744,12 @@ typedef struct track_ctl {
     double bk1, bk2, bk3; /* the bank's observer gains (damp_bank_disturbance; else the observer's k1..k3) */
     double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
     long dfd_n;
-    /* replan_gain (track_gain_*): per drive (trolley, hoist) the forgotten sums of a a, a u, u u of
-     * the encoder acceleration a on the command u (the fit's quality: a lag is no gain), the
-     * settling estimate and since when, the gains (<= 1) the reference flown was planned with */
+    /* replan_gain (track_gain_*): per drive (trolley, hoist) the fit of the encoder acceleration
+     * on the command (tune_gain_fit: its quality, a lag is no gain; the settling estimate and since
+     * when), the gains (<= 1) the reference flown was planned with */
     struct {
-        double S[2][3], ref[2], since[2], plan[2], next;
+        tune_gain_fit fit[2];
+        double plan[2], next;
         double f, f_Tc; /* tune_gain_forget(o, f_Tc) (f_Tc 0: none yet) */
         int nrep; /* c->nreplan when plan was last set */
     } gq;
@@ -1088,29 +1089,50 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
 /* replan_gain: re-plan the rest of the move at the drives' estimated gains (replan's: the
  * acceleration limits times the gains below 1; the plant's speed limit stays: a weak drive's
  * saturated command (v_max - v) / T_c still closes the gap to v_max by its gain each period) when
- * the trolley's estimate has settled (within TRACK_GAIN_SETTLE for TRACK_GAIN_HOLD s, the least
- * squares fit explaining all but TRACK_GAIN_FIT of the acceleration's square: a lag fits no
- * gain) and differs from the gain the reference was planned with (1 at first) by more than
+ * the trolley's estimate has settled (tune_gain_fit_update, tune_impl.h: within TUNE_GAIN_SETTLE
+ * for TUNE_GAIN_HOLD s, the least squares fit explaining all but TUNE_GAIN_FIT of the
+ * acceleration's square: a lag fits no gain) and differs from the gain the reference was planned with (1 at first) by more than
  * replan_gain; replan_gap apart, none within replan_stop of the reference's end. The plant's
  * weak drive gives g a_c of the command a_c: a plan at the true limits asks a_max of a drive that
  * gives g a_max, its feed-forward divided by g saturates, and the loop lands on time but off
  * target (trolley 10% weak, 12 m: 42 mm); the plan at g a_max it can follow. */
-#define TRACK_GAIN_SETTLE 0.005
-#define TRACK_GAIN_HOLD 0.5
-#define TRACK_GAIN_FIT 1e-3
+void tune_gain_fit_reset(tune_gain_fit *g)
+{
+    memset(g, 0, sizeof *g);
+    g->ref = 1.0;
+    g->since = -1.0;
+}
+
+int tune_gain_fit_update(tune_gain_fit *g, double a, double u, double acc, double f, double t)
+{
+    double *S = g->S;
+    S[0] = f * S[0] + a * a;
+    S[1] = f * S[1] + a * u;
+    S[2] = f * S[2] + u * u;
+    double umin = 0.02 * acc;
+    if (!(S[2] > umin * umin / (1.0 - f)) || !(S[0] > 0.0)) {
+        g->since = -1.0;
+        return 0;
+    }
+    double gg = S[1] / S[2], miss = 1.0 - S[1] * S[1] / (S[0] * S[2]);
+    if (g->since < 0.0 || fabs(gg / g->ref - 1.0) > TUNE_GAIN_SETTLE || !(miss < TUNE_GAIN_FIT)) {
+        g->ref = gg;
+        g->since = miss < TUNE_GAIN_FIT ? t : -1.0;
+        return 0;
+    }
+    return t - g->since >= TUNE_GAIN_HOLD;
+}
 
 static void track_gain_reset(track_ctl *c)
 {
     memset(&c->gq, 0, sizeof c->gq);
     for (int i = 0; i < 2; i++) {
-        c->gq.ref[i] = 1.0;
-        c->gq.since[i] = -1.0;
+        tune_gain_fit_reset(&c->gq.fit[i]);
         c->gq.plan[i] = 1.0;
     }
 }
 
-/* the largest acceleration of motored axis q that ref asks for from its time tr on, m/s^2 */
-static double track_gain_demand(const tune_ref *ref, double tr, int q)
+double tune_gain_demand(const tune_ref *ref, double tr, int q)
 {
     int k0 = tr > 0.0 ? (int)(tr / ref->tau) : 0;
     double m = 0.0;
@@ -1142,30 +1164,17 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     int fire = 0;
     for (int i = 0; i < 2; i++) {
-        double *S = c->gq.S[i], u = c->u0[i];
-        S[0] = f * S[0] + a[i] * a[i];
-        S[1] = f * S[1] + a[i] * u;
-        S[2] = f * S[2] + u * u;
-        double umin = 0.02 * acc[i];
-        if (!(S[2] > umin * umin / (1.0 - f)) || !(S[0] > 0.0)) {
-            c->gq.since[i] = -1.0;
+        if (!tune_gain_fit_update(&c->gq.fit[i], a[i], c->u0[i], acc[i], f, t))
             continue;
-        }
-        double g = S[1] / S[2], miss = 1.0 - S[1] * S[1] / (S[0] * S[2]);
-        if (c->gq.since[i] < 0.0 || fabs(g / c->gq.ref[i] - 1.0) > TRACK_GAIN_SETTLE || !(miss < TRACK_GAIN_FIT)) {
-            c->gq.ref[i] = g;
-            c->gq.since[i] = miss < TRACK_GAIN_FIT ? t : -1.0;
-            continue;
-        }
         double ge = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
         /* the trolley's only: a weak hoist is left to the braking curve (touchdown_speed). Re-planned,
          * a hoist-limited move lands at rest but late (hoist_weak 3 m 0.961 -> 1.028 T_opt), which a
          * cable read long then pushes past 1.05 (gen_mix.py's mix_15, 0.908 hoist and 56 mm: 1.013 ->
          * 1.082 at 3 m, 1.023 -> 1.139 at 12 m; the mix 44 -> 43 misses of 96 trolley-only) */
-        if (i == 0 && t - c->gq.since[i] >= TRACK_GAIN_HOLD && fabs(ge - c->gq.plan[i]) > o->replan_gain) {
+        if (i == 0 && fabs(ge - c->gq.plan[i]) > o->replan_gain) {
             const tune_ref *rf = c->cur ? c->cur : c->ref;
             int q = i ? CRANE_L : CRANE_X_T;
-            if (ge > c->gq.plan[i] || track_gain_demand(rf, t - c->t0, q) > ge * acc[i])
+            if (ge > c->gq.plan[i] || tune_gain_demand(rf, t - c->t0, q) > ge * acc[i])
                 fire = 1;
         }
     }

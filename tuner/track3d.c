@@ -132,6 +132,8 @@ typedef struct lag3 {
 
 #define TRACK3D_NHIST 32 /* camera_stamp's histories: 0 .. 31 periods (0.31 s at 0.01 s; track.c's) */
 
+#define TRACK3D_NGAIN 3
+
 typedef struct ctl3 {
     const tune_ref *ref;
     fz_engine *e, *ey;  /* trolley and hoist engine; gantry (X, Y) and yaw engine */
@@ -179,7 +181,14 @@ typedef struct ctl3 {
     double damp_ref, damp_since; /* the estimate has stayed within TRACK3D_DAMP_SETTLE of damp_ref since
                                     damp_since, s (< 0: no estimate) */
     double next_damp;    /* no re-plan on the damping before this time, s */
+    /* replan_gain: the watched drives' (gain_q) gain fits, the gains (<= 1) the reference flown was
+     * planned with, no gain re-plan before gnext (s) */
+    tune_gain_fit gfit[TRACK3D_NGAIN];
+    double gplan[TRACK3D_NGAIN], gnext;
 } ctl3;
+
+/* replan_gain's drives: the trolley, the gantry along Y and along X (not the hoist: track.c) */
+static const int gain_q[TRACK3D_NGAIN] = {CRANE_X_T, CRANE_Y_V, CRANE_X_V};
 
 /* the steady part of the swing channels' disturbances (replan_wind, and the force a re-plan
  * models): b^ low-passed over this time, s, about a swing period at the cables here (2 pi /
@@ -223,6 +232,11 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->damp_ref = 0.0;
     c->damp_since = -1.0;
     c->next_damp = 0.0;
+    for (int i = 0; i < TRACK3D_NGAIN; i++) {
+        tune_gain_fit_reset(&c->gfit[i]);
+        c->gplan[i] = 1.0;
+    }
+    c->gnext = 0.0;
     fz_engine_reset(c->e);
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
@@ -432,7 +446,8 @@ static void obs_correct(ctl3 *c, int ch, double nu, long n)
  * failures with replan_wind = 0.02) times their estimated gains below 1, warm from the rest of
  * the flown reference, no retry (plan_spec retries 0: a failed re-plan keeps the reference). On success the observed errors are re-expressed about the new
  * reference; a failed re-plan keeps the reference flown so far. */
-static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6], double dscale)
+static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6], double dscale,
+                   int gain)
 {
     const tune_ref *base = c->ref;
     const plan_spec *bs = &base->spec;
@@ -463,14 +478,17 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
      * (plan_margin_gantry, as bs's limits), authority left to the feedback (at the true limits the
      * 1.5 kN wind along X re-planned bay4_row12 at 19.6 s with the gantry 39 mm behind, 2.8 s
      * longer: 73.6 mm across the beam at 1.13 T_opt; 8.2 mm at 1.025 so); the damping's at the
-     * true limits (at the margin D_r x1.7 6.1 mm against 4.8, every damping flight ~1.024 T_opt) */
+     * true limits (at the margin D_r x1.7 6.1 mm against 4.8, every damping flight ~1.024 T_opt);
+     * the gain's (gain: replan_gain) at the true limits times the gains, the trolley's times
+     * replan_gain_margin, as in 2D (a gantry 10% weak at the margin: bay4_row12 / bay3_yaw land
+     * within 0.2 mm at 1.066 / 1.077 T_opt, at the true limits as well at 1.044 / 1.051) */
     double gq[CRANE_NU];
     for (int q = 0; q < CRANE_NU; q++) {
         gq[q] = c->gn[q];
-        if (dscale == c->dscale && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
+        if (dscale == c->dscale && !gain && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
             gq[q] = fmin(gq[q], 1.0) * bs->limits.acc[q] / base->act.acc[q];
     }
-    if (tune_replan(base, x0, F, gq, 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
+    if (tune_replan(base, x0, F, gq, gain ? c->o->replan_gain_margin : 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
         c->nreplan_fail++;
         return -1;
     }
@@ -506,6 +524,27 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     return 0;
 }
 
+/* replan_gain (track.c's track_gain_watch, on the trolley and the gantry): the period's encoder
+ * accelerations am on the last commands into the drives' fits (forgotten by f); 1 when some
+ * drive's fit has settled, its estimated gain (below 1) differs from the one planned with by more
+ * than replan_gain, and it is stronger than planned or the rest of ref from tr asks more of it
+ * than it gives (the moves the hoist bounds: no re-plan) */
+static int gain_watch(ctl3 *c, const double am[CRANE_NU], double f, double t, const tune_ref *ref, double tr)
+{
+    int fire = 0;
+    for (int i = 0; i < TRACK3D_NGAIN; i++) {
+        int q = gain_q[i];
+        double acc = c->ref->act.acc[q];
+        if (!tune_gain_fit_update(&c->gfit[i], am[q], c->u0[q], acc, f, t))
+            continue;
+        double ge = c->gn[q] < 1.0 ? c->gn[q] : 1.0;
+        if (fabs(ge - c->gplan[i]) > c->o->replan_gain &&
+            (ge > c->gplan[i] || tune_gain_demand(ref, tr, q) > ge * acc))
+            fire = 1;
+    }
+    return fire;
+}
+
 static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
 {
     ctl3 *c = self;
@@ -529,7 +568,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         c->b_plan[1] = -c->f_plan[0] * st + c->f_plan[1] * ct;
     }
     skew_lin(c, s, sw);
-    int was_first = c->first;
+    int was_first = c->first, gwatch = 0;
     if (c->first) {
         tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
         for (int ch = 0; ch < CH_N; ch++) {
@@ -551,6 +590,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             tune_gain_update(o, c->S[i], &c->gn[i], am[i], c->u0[i], c->ref->act.acc[i], gf);
             lag_update(c, i, am[i], c->u0[i], Tc);
         }
+        if (o->replan_gain > 0.0)
+            gwatch = gain_watch(c, am, gf, t, ref, tr);
         double w2 = (c->g - am[CRANE_L]) / c->l0;
         double ax = am[CRANE_X_T] + am[CRANE_X_V] * ct + am[CRANE_Y_V] * st;
         double ay = -am[CRANE_X_V] * st + am[CRANE_Y_V] * ct + s->x_T * am[CRANE_THETA_V];
@@ -603,6 +644,15 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             c->next_wind = t + o->replan_gap;
         }
     }
+    /* replan_gain: the rest at the drives' estimated gains, replan_gap apart */
+    int gdue = 0;
+    if (gwatch && t >= c->gnext) {
+        c->gnext = t + o->replan_gap;
+        if (!due) {
+            due = 1;
+            gdue = 1;
+        }
+    }
     double dscale = c->dscale;
     int ddue = 0;
     if (!was_first && o->replan_damping > 0.0 && c->damp_est > 0.0 && t >= c->next_damp &&
@@ -613,7 +663,10 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         c->next_damp = t + o->replan_gap;
     }
     if (due) {
-        if (tr < ref->T - o->replan_stop && replan3(c, s, ref, tr, sw, dscale) == 0) {
+        if (tr < ref->T - o->replan_stop &&
+            replan3(c, s, ref, tr, sw, dscale, gdue && !ddue) == 0) {
+            for (int i = 0; i < TRACK3D_NGAIN; i++) /* (every re-plan is at the gains now: replan3) */
+                c->gplan[i] = c->gn[gain_q[i]] < 1.0 ? c->gn[gain_q[i]] : 1.0;
             if (ddue) {
                 /* the swing observers become the chosen candidate's (its error, rate and disturbance
                  * explain the swing with the damping now planned: worst landing of the damping plants
@@ -730,10 +783,6 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
     if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan_deficit > 0.0) {
         snprintf(err, errlen, "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max "
                               "or replan_deficit (give 0)");
-        return TUNE_ERR_INPUT;
-    }
-    if (o->replan_gain > 0.0) {
-        snprintf(err, errlen, "the 3D tracking controller has no replan_gain (2D only: give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;

@@ -53,6 +53,24 @@ double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, 
  * every drive and period: computed once). */
 double tune_gain_forget(const tune_fly_opts *o, double Tc);
 void tune_gain_update(const tune_fly_opts *o, double S[2], double *gn, double a, double u, double acc, double f);
+/* replan_gain's watch of a drive's gain (track.c, track3d.c): least squares of the encoder
+ * acceleration a on the command u, forgotten by f a period (tune_gain_forget); S the sums a a,
+ * a u, u u. tune_gain_fit_update adds a period (t, s; acc the drive's limit: below 0.02 of it
+ * over the memory the drive is not excited, no estimate) and returns 1 when the fit's gain has
+ * stayed within TUNE_GAIN_SETTLE (relative) of one value (ref, since since; < 0: none) for
+ * TUNE_GAIN_HOLD s while explaining all but TUNE_GAIN_FIT of the acceleration's square (a lag
+ * fits no gain). tune_gain_demand: the largest acceleration of motored axis q that ref asks for
+ * from its time tr on, m/s^2. */
+#define TUNE_GAIN_SETTLE 0.005
+#define TUNE_GAIN_HOLD 0.5
+#define TUNE_GAIN_FIT 1e-3
+typedef struct tune_gain_fit {
+    double S[3];
+    double ref, since;
+} tune_gain_fit;
+void tune_gain_fit_reset(tune_gain_fit *g);
+int tune_gain_fit_update(tune_gain_fit *g, double a, double u, double acc, double f, double t);
+double tune_gain_demand(const tune_ref *ref, double tr, int q);
 /* The observer's gains (track.c: the poles obs_bandwidth, obs_disturbance) at period Tc. */
 void tune_obs_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3);
 /* A tracking engine's inputs by name (map[ni]: TUNE_IN_*) and outputs (jo[TUNE_OUT_N]); -1 (why in err)
