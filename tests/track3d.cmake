@@ -48,6 +48,25 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_replan_wind_x
            COMMAND test_track3d replan ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.02 26.3
                    ${_c}/plants/train/wind_1.5kN.ini)
+  # the camera's frame stamps ([tune] camera_stamp = 1, plan_3d.ini's: x_s, y_s and theta_s each taken
+  # at its age, tuner/track3d.c): the nominal flights the same bits as with camera_stamp = 0; the
+  # family's camera_slow (10 Hz, 0.1 s late) and a 20 Hz camera 0.15 s late with 2.5 mm of noise
+  # within 6.17 mm on every move (measured + 5%: 5.87 mm across the beam on bay0_row4,
+  # camera_late_noisy; camera_slow 0.24 mm, the nominal flight's); without them 14 of the 16
+  # flights miss 25 mm (598 / 592 mm)
+  add_test(NAME track3d_camera_stamp
+           COMMAND test_track3d camera_stamp ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 1 6.17
+                   ${_c}/plants/family/camera_slow.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/plants/camera_late_noisy.ini)
+  # the gain re-plan ([tune] replan_gain = 0.06, plan_3d.ini's: the trolley's and the gantry's
+  # gains, track.c's watch): the nominal flights the same bits as with replan_gain = 0; a gantry
+  # 10% weak, 15% weak with 2.5 mm of noise and the family's trolley 10% weak within 2.66 mm
+  # (measured + 5%: 2.53 mm, gantry_0.85_noise) and 1.05 of the plant's own optimum where it is
+  # longer than T_opt (tune_plant_T_opt; measured <= 1.0012); without it 5 of the 24 flights
+  # miss 25 mm (552 / 798 mm on bay4_row12)
+  set(_g3d ${CMAKE_CURRENT_SOURCE_DIR}/data/plants)
+  add_test(NAME track3d_replan_gain
+           COMMAND test_track3d replan_gain ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.06 2.66
+                   ${_g3d}/gantry_0.9.ini ${_g3d}/gantry_0.85_noise.ini ${_c}/plants/family/trolley_weak.ini)
   # re-planning with the radial damping estimated in flight ([tune] replan_damping = 0.1, plan_3d.ini's
   # default, tuner/track3d.c): the nominal flights the same bits as with replan_damping = 0; D_r x0.5,
   # x0.6, x1.7, x2 within 5.08 mm on every move (measured + 5%: 4.84 mm, D_r x1.7 on bay3_yaw across
@@ -100,7 +119,8 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_tune
            COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned_noreplan.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
-  set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_wind_x track3d_replan_damping
+  set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_wind_x
+                       track3d_camera_stamp track3d_replan_gain track3d_replan_damping
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)

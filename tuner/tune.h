@@ -133,7 +133,8 @@ typedef struct tune_fly_opts {
     double camera_stamp;   /* 1: the innovation's delay is each sample's age from the camera's frame
                               time stamp (fz_sense.t_x_s), where the camera stamps its frames; it
                               replaces camera_delay and the search there (0, the default; 1 in
-                              cases/ch7.ini and cases/tune_ch7.ini) */
+                              cases/ch7.ini, cases/tune_ch7.ini and cases/plan_3d.ini; in 3D x_s, y_s
+                              and theta_s, one camera clock) */
     double touchdown_speed; /* hoist braking curve near touch-down: the lowering speed allowed at
                               touchdown_margin above the planned landing (and below), m/s (0.16; 0: off) */
     double touchdown_margin; /* how far early the spreader may meet the container (a cable reading
@@ -171,10 +172,11 @@ typedef struct tune_fly_opts {
                               tune_replan_proto): a function of the reference, the time and the rounded
                               values alone, kept in the reference, so that the tuner's evaluations
                               re-plan a training flight once; 0 (default): from the measured state */
-    double replan_gain;    /* 2D: re-plan the rest of the move at the drives' estimated gains (the
-                              acceleration limits times the gains below 1) when the trolley's estimate
+    double replan_gain;    /* re-plan the rest of the move at the drives' estimated gains (the
+                              acceleration limits times the gains below 1) when the trolley's (3D:
+                              or the gantry's along X or Y, track3d.c) estimate
                               has settled and differs from the gain the reference was planned with (1
-                              at first) by more than this (a weak hoist is left to the braking curve) (0: never, the default; ch7.ini 0.06); at least
+                              at first) by more than this (a weak hoist is left to the braking curve) (0: never, the default; ch7.ini and plan_3d.ini 0.06); at least
                               replan_gap apart, none within replan_stop of the end (track.c) */
     double replan_gain_margin; /* such a re-plan is made at this fraction of the trolley's limit times
                               its gain (1) */
