@@ -1091,9 +1091,9 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
  * saturated command (v_max - v) / T_c still closes the gap to v_max by its gain each period) when
  * the trolley's estimate has settled (tune_gain_fit_update, tune_impl.h: within TUNE_GAIN_SETTLE
  * for TUNE_GAIN_HOLD s, the least squares fit explaining all but TUNE_GAIN_FIT of the
- * acceleration's square: a lag fits no gain) and differs from the gain the reference was planned with (1 at first) by more than
- * replan_gain; replan_gap apart, none within replan_stop of the reference's end. The plant's
- * weak drive gives g a_c of the command a_c: a plan at the true limits asks a_max of a drive that
+ * acceleration's square: a lag fits no gain) and differs from the gain the reference was planned
+ * with (1 at first) by more than replan_gain; replan_gap apart, none within replan_stop of the
+ * reference's end. The plant's weak drive gives g a_c of the command a_c: a plan at the true limits asks a_max of a drive that
  * gives g a_max, its feed-forward divided by g saturates, and the loop lands on time but off
  * target (trolley 10% weak, 12 m: 42 mm); the plan at g a_max it can follow. */
 void tune_gain_fit_reset(tune_gain_fit *g)
@@ -1329,11 +1329,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     return FZ_OK;
 }
 
-/* The spreader X the camera should see with a delay of jf periods
- * (fractional): the trolley's and the reference swing's values then
- * (histories, exact), the swing error from its current estimate taken
- * back along its rate. Against the current estimate, not the prediction
- * made then: corrections since then are not lost. */
+/* a ring history's entries jf periods ago (tune_impl.h) */
 double tune_ring_at(long k, int n, double *jf, long *i0, long *i1)
 {
     if (*jf > (double)k) *jf = (double)k;
@@ -1343,6 +1339,12 @@ double tune_ring_at(long k, int n, double *jf, long *i0, long *i1)
     *i1 = (k - j0 - (w > 0.0)) % n;
     return w;
 }
+
+/* The spreader X the camera should see with a delay of jf periods
+ * (fractional): the trolley's and the reference swing's values then
+ * (histories, exact), the swing error from its current estimate taken
+ * back along its rate. Against the current estimate, not the prediction
+ * made then: corrections since then are not lost. */
 static double track_xr_delayed(const track_ctl *c, double *jf)
 {
     long i0, i1;

@@ -89,8 +89,24 @@
  *   model's D_r scaled; D_alpha the model's), the observers taking the
  *   chosen candidate's states. The bank only watches: without a re-plan
  *   the flight is the same bits.
+ * Camera stamps (camera_stamp, 1 in plan_3d.ini): the three cameras share
+ *   one clock (fz_sense.t_x_s); a new sample of age d (tune_stamp_lag) is
+ *   compared with what the observers say the camera saw then: the encoders'
+ *   X_T, Y_T, theta_v and the reference's r_x, r_y, theta_s d ago (rings of
+ *   TRACK3D_NHIST periods, tune_ring_at), the swing turned into the vehicle
+ *   frame of then, against the observers' errors taken back along their
+ *   rates (e - d e', as track.c's track_xs_delayed), the damping bank's
+ *   candidates the same; a re-plan re-expresses the histories with the
+ *   observers. Age 0 (a prompt camera): the undelayed innovation, the same
+ *   bits.
+ * Gain re-plan (replan_gain, 0.06 in plan_3d.ini): track.c's watch
+ *   (tune_gain_fit_update, tune_gain_demand) on the trolley and the gantry
+ *   along Y and X; a settled estimate more than replan_gain from the gain
+ *   planned with, on a reference asking more of that drive than it gives,
+ *   re-plans the rest at the true limits times the gains (the trolley's
+ *   times replan_gain_margin), replan_gap apart.
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
- *   camera_stamp, replan_deficit, replan_gain (track.c).
+ *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
  *   plan_margin_hoist and plan_margin_gantry of the limits
  *   (tune_ref_plan_margin3), T_opt at the true limits.
