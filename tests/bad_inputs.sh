@@ -42,14 +42,12 @@ check "--set bad plan.stack_mu_max" "--set plan.stack_mu_max: must be 0 (Ipopt's
 check "--set malformed" "expected section.key=value" "$rtg" simulate "$good" --set damping_r=1
 check "--set trolley out of range" "--set move.d0: trolley start x_T = 10 m" "$rtg" simulate "$good" --set move.d0=18
 check "3D controller with a known camera delay (2D only)" "has no damp_adapt, camera_delay" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.camera_delay=0.1
-check "3D controller with the gain re-plan (2D only)" "has no replan_gain (2D only: give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_gain=0.06
 check "--set bad tune.replan_gain" "replan_gain: must be 0 (never) or in (0, 0.5]" "$rtg" fuzzy "$good" --set tune.replan_gain=-0.1
 check "--set bad tune.damp_bank_disturbance" "damp_bank_disturbance: must be 0 (the observer's pole) or in (0, 20] rad/s, got 30" "$rtg" fuzzy "$good" --set tune.damp_bank_disturbance=30
-check "3D controller with the deficit re-plan (2D only)" "camera_stamp or replan_deficit (give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_deficit=0.03
+check "3D controller with the deficit re-plan (2D only)" "camera_delay_max or replan_deficit (give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_deficit=0.03
 check "--set bad tune.camera_stamp" "--set tune.camera_stamp: must be 0 or 1, got 0.5" "$rtg" fuzzy "$good" --set tune.camera_stamp=0.5
 check "--set bad plant.sense_stamp" "--set plant.sense_stamp: must be 0 or 1, got 0.5" "$rtg" fuzzy "$good" --set plant.sense_stamp=0.5
 check "--set bad plant.sense_stamp_error" "--set plant.sense_stamp_error: must be in [-1, 1] s, got 2" "$rtg" fuzzy "$good" --set plant.sense_stamp_error=2
-check "3D controller with camera stamps (2D only)" "camera_stamp or replan_deficit (give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.camera_stamp=1
 check "--set bad tune.replan_margin" "replan_margin: must be in [0.5, 1], got 1.2" "$rtg" fuzzy "$good" --set tune.replan_margin=1.2
 check "--set bad tune.starts" "starts: must be 1..16, got 17" "$rtg" tune "$dir/../../../cases/tune_fast.ini" --set tune.starts=17
 check "thesis controller on a 3D move" "the thesis controller flies trolley and hoist only" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini"
