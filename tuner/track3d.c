@@ -89,8 +89,24 @@
  *   model's D_r scaled; D_alpha the model's), the observers taking the
  *   chosen candidate's states. The bank only watches: without a re-plan
  *   the flight is the same bits.
+ * Camera stamps (camera_stamp, 1 in plan_3d.ini): the three cameras share
+ *   one clock (fz_sense.t_x_s); a new sample of age d (tune_stamp_lag) is
+ *   compared with what the observers say the camera saw then: the encoders'
+ *   X_T, Y_T, theta_v and the reference's r_x, r_y, theta_s d ago (rings of
+ *   TRACK3D_NHIST periods, tune_ring_at), the swing turned into the vehicle
+ *   frame of then, against the observers' errors taken back along their
+ *   rates (e - d e', as track.c's track_xs_delayed), the damping bank's
+ *   candidates the same; a re-plan re-expresses the histories with the
+ *   observers. Age 0 (a prompt camera): the undelayed innovation, the same
+ *   bits.
+ * Gain re-plan (replan_gain, 0.06 in plan_3d.ini): track.c's watch
+ *   (tune_gain_fit_update, tune_gain_demand) on the trolley and the gantry
+ *   along Y and X; a settled estimate more than replan_gain from the gain
+ *   planned with, on a reference asking more of that drive than it gives,
+ *   re-plans the rest at the true limits times the gains (the trolley's
+ *   times replan_gain_margin), replan_gap apart.
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
- *   camera_stamp, replan_deficit, replan_gain (track.c).
+ *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
  *   plan_margin_hoist and plan_margin_gantry of the limits
  *   (tune_ref_plan_margin3), T_opt at the true limits.
@@ -130,6 +146,10 @@ typedef struct lag3 {
     int j;                       /* the candidate taken */
 } lag3;
 
+#define TRACK3D_NHIST 32 /* camera_stamp's histories: 0 .. 31 periods (0.31 s at 0.01 s; track.c's) */
+
+#define TRACK3D_NGAIN 3
+
 typedef struct ctl3 {
     const tune_ref *ref;
     fz_engine *e, *ey;  /* trolley and hoist engine; gantry (X, Y) and yaw engine */
@@ -147,6 +167,10 @@ typedef struct ctl3 {
     double v0[CRANE_NU], u0[CRANE_NU];
     double l0, w2th, Dth, Bth;
     double meas0[3];
+    /* camera_stamp: the last TRACK3D_NHIST periods' X_T, Y_T, theta_v (encoders) and the
+     * reference's r_x, r_y, theta_s (ring by k, tune_ring_at), re-expressed with the observers
+     * about a re-planned reference */
+    double hist[TRACK3D_NHIST][6];
     long k, k_sample;
     int first;
     /* re-planning (replan): the reference re-planned from the observed state (NULL: ref) */
@@ -173,7 +197,14 @@ typedef struct ctl3 {
     double damp_ref, damp_since; /* the estimate has stayed within TRACK3D_DAMP_SETTLE of damp_ref since
                                     damp_since, s (< 0: no estimate) */
     double next_damp;    /* no re-plan on the damping before this time, s */
+    /* replan_gain: the watched drives' (gain_q) gain fits, the gains (<= 1) the reference flown was
+     * planned with, no gain re-plan before gnext (s) */
+    tune_gain_fit gfit[TRACK3D_NGAIN];
+    double gplan[TRACK3D_NGAIN], gnext;
 } ctl3;
+
+/* replan_gain's drives: the trolley, the gantry along Y and along X (not the hoist: track.c) */
+static const int gain_q[TRACK3D_NGAIN] = {CRANE_X_T, CRANE_Y_V, CRANE_X_V};
 
 /* the steady part of the swing channels' disturbances (replan_wind, and the force a re-plan
  * models): b^ low-passed over this time, s, about a swing period at the cables here (2 pi /
@@ -217,6 +248,11 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->damp_ref = 0.0;
     c->damp_since = -1.0;
     c->next_damp = 0.0;
+    for (int i = 0; i < TRACK3D_NGAIN; i++) {
+        tune_gain_fit_reset(&c->gfit[i]);
+        c->gplan[i] = 1.0;
+    }
+    c->gnext = 0.0;
     fz_engine_reset(c->e);
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
@@ -351,10 +387,35 @@ static void damp_predict(ctl3 *c, double w2, double ax, double ay, double Tc)
     }
 }
 
-/* a new sample (innovations nu[2] of the observers, their n periods): the candidates' squared
+/* camera_stamp: an observer's error (e, e') taken back jT = the sample's age (s) along its rate,
+ * against the current estimate as track.c's track_xs_delayed (0: e itself, the same bits) */
+static double err_at(double e, double ed, double jT)
+{
+    return jT > 0.0 ? e - jT * ed : e;
+}
+
+/* camera_stamp: the measured errors em[CH_N] of a sample jf periods old (tune_stamp_lag): the
+ * swing the camera saw, (x_s - X_T, y_s - Y_T) then in the vehicle frame then, and the skew, less
+ * the reference's then (the histories, interpolated); returns the age, s (jf cut to the
+ * histories) */
+static double stamp_errors(ctl3 *c, const fz_sense *s, double jf, double em[CH_N])
+{
+    long i0, i1;
+    double w = tune_ring_at(c->k, TRACK3D_NHIST, &jf, &i0, &i1), h[6];
+    for (int q = 0; q < 6; q++)
+        h[q] = (1.0 - w) * c->hist[i0][q] + w * c->hist[i1][q];
+    double ct = cos(h[2]), st = sin(h[2]), dx = s->x_s - h[0], dy = s->y_s - h[1];
+    em[CH_X] = dx * ct + dy * st - h[3];
+    em[CH_Y] = -dx * st + dy * ct - h[4];
+    em[CH_TH] = s->theta_s - h[5];
+    return jf * s->period;
+}
+
+/* a new sample (the measured errors em[2] of the swing channels, the sample's age jT, s:
+ * camera_stamp; innovations nu[2] of the observers, their n periods): the candidates' squared
  * smoothed innovations (TUNE_DAMP_SMOOTH), their corrections (obs_correct's gains), the estimate
  * (tune_damp_settle) */
-static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const double nu[2], long n, double Tc, double t)
+static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu[2], long n, double Tc, double t)
 {
     double f = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
     double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
@@ -368,7 +429,7 @@ static void damp_correct(ctl3 *c, const double rm[2], const double sw[6], const 
     for (int j = 0; j < TRACK3D_NDAMP; j++) {
         double s = 0.0;
         for (int ch = 0; ch < 2; ch++) {
-            double *b = c->dbank[j][ch], d = rm[ch] - sw[ch] - b[0];
+            double *b = c->dbank[j][ch], d = em[ch] - err_at(b[0], b[1], jT);
             c->dm[j][ch] += al * (d - c->dm[j][ch]);
             s += c->dm[j][ch] * c->dm[j][ch];
             b[0] += g1 * d;
@@ -401,7 +462,8 @@ static void obs_correct(ctl3 *c, int ch, double nu, long n)
  * failures with replan_wind = 0.02) times their estimated gains below 1, warm from the rest of
  * the flown reference, no retry (plan_spec retries 0: a failed re-plan keeps the reference). On success the observed errors are re-expressed about the new
  * reference; a failed re-plan keeps the reference flown so far. */
-static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6], double dscale)
+static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6], double dscale,
+                   int gain)
 {
     const tune_ref *base = c->ref;
     const plan_spec *bs = &base->spec;
@@ -432,14 +494,17 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
      * (plan_margin_gantry, as bs's limits), authority left to the feedback (at the true limits the
      * 1.5 kN wind along X re-planned bay4_row12 at 19.6 s with the gantry 39 mm behind, 2.8 s
      * longer: 73.6 mm across the beam at 1.13 T_opt; 8.2 mm at 1.025 so); the damping's at the
-     * true limits (at the margin D_r x1.7 6.1 mm against 4.8, every damping flight ~1.024 T_opt) */
+     * true limits (at the margin D_r x1.7 6.1 mm against 4.8, every damping flight ~1.024 T_opt);
+     * the gain's (gain: replan_gain) at the true limits times the gains, the trolley's times
+     * replan_gain_margin, as in 2D (a gantry 10% weak at the margin: bay4_row12 / bay3_yaw land
+     * within 0.2 mm at 1.066 / 1.077 T_opt, at the true limits as well at 1.044 / 1.051) */
     double gq[CRANE_NU];
     for (int q = 0; q < CRANE_NU; q++) {
         gq[q] = c->gn[q];
-        if (dscale == c->dscale && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
+        if (dscale == c->dscale && !gain && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
             gq[q] = fmin(gq[q], 1.0) * bs->limits.acc[q] / base->act.acc[q];
     }
-    if (tune_replan(base, x0, F, gq, 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
+    if (tune_replan(base, x0, F, gq, gain ? c->o->replan_gain_margin : 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
         c->nreplan_fail++;
         return -1;
     }
@@ -449,6 +514,13 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     for (int ch = 0; ch < CH_N; ch++) {
         c->ob[ch].eh += sw[ch] - sw1[ch];
         c->ob[ch].edh += sw[3 + ch] - sw1[3 + ch];
+    }
+    /* camera_stamp: the reference's histories re-expressed with the observers (the spreader they
+     * predict at each age, the reference's then plus the error taken back along its rate, kept) */
+    for (int j = 0; j < TRACK3D_NHIST && c->o->camera_stamp > 0.0; j++) {
+        double *h = c->hist[((c->k - j) % TRACK3D_NHIST + TRACK3D_NHIST) % TRACK3D_NHIST], jT = (double)j * s->period;
+        for (int ch = 0; ch < CH_N; ch++)
+            h[3 + ch] -= (sw[ch] - sw1[ch]) - jT * (sw[3 + ch] - sw1[3 + ch]);
     }
     for (int j = 0; j < TRACK3D_NDAMP && c->o->replan_damping > 0.0; j++)
         for (int ch = 0; ch < 2; ch++) {
@@ -466,6 +538,27 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     c->f_plan[1] = F[1] / m;
     c->nreplan++;
     return 0;
+}
+
+/* replan_gain (track.c's track_gain_watch, on the trolley and the gantry): the period's encoder
+ * accelerations am on the last commands into the drives' fits (forgotten by f); 1 when some
+ * drive's fit has settled, its estimated gain (below 1) differs from the one planned with by more
+ * than replan_gain, and it is stronger than planned or the rest of ref from tr asks more of it
+ * than it gives (the moves the hoist bounds: no re-plan) */
+static int gain_watch(ctl3 *c, const double am[CRANE_NU], double f, double t, const tune_ref *ref, double tr)
+{
+    int fire = 0;
+    for (int i = 0; i < TRACK3D_NGAIN; i++) {
+        int q = gain_q[i];
+        double acc = c->ref->act.acc[q];
+        if (!tune_gain_fit_update(&c->gfit[i], am[q], c->u0[q], acc, f, t))
+            continue;
+        double ge = c->gn[q] < 1.0 ? c->gn[q] : 1.0;
+        if (fabs(ge - c->gplan[i]) > c->o->replan_gain &&
+            (ge > c->gplan[i] || tune_gain_demand(ref, tr, q) > ge * acc))
+            fire = 1;
+    }
+    return fire;
 }
 
 static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
@@ -491,7 +584,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         c->b_plan[1] = -c->f_plan[0] * st + c->f_plan[1] * ct;
     }
     skew_lin(c, s, sw);
-    int was_first = c->first;
+    int was_first = c->first, gwatch = 0;
     if (c->first) {
         tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
         for (int ch = 0; ch < CH_N; ch++) {
@@ -501,6 +594,10 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         c->meas0[0] = s->x_s;
         c->meas0[1] = s->y_s;
         c->meas0[2] = s->theta_s;
+        for (int j = 0; j < TRACK3D_NHIST && o->camera_stamp > 0.0; j++) {
+            const double h[6] = {s->X_T, s->Y_T, s->theta_v, sw[0], sw[1], sw[2]};
+            memcpy(c->hist[j], h, sizeof h);
+        }
         c->first = 0;
     } else {
         double am[CRANE_NU], gf = tune_gain_forget(o, Tc);
@@ -509,6 +606,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             tune_gain_update(o, c->S[i], &c->gn[i], am[i], c->u0[i], c->ref->act.acc[i], gf);
             lag_update(c, i, am[i], c->u0[i], Tc);
         }
+        if (o->replan_gain > 0.0)
+            gwatch = gain_watch(c, am, gf, t, ref, tr);
         double w2 = (c->g - am[CRANE_L]) / c->l0;
         double ax = am[CRANE_X_T] + am[CRANE_X_V] * ct + am[CRANE_Y_V] * st;
         double ay = -am[CRANE_X_V] * st + am[CRANE_Y_V] * ct + s->x_T * am[CRANE_THETA_V];
@@ -517,14 +616,26 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             damp_predict(c, w2, ax, ay, Tc);
         obs_predict(c, CH_TH, c->w2th, c->Dth, c->Bth, am[CRANE_THETA_V], Tc);
         c->k++;
+        if (o->camera_stamp > 0.0) {
+            const double h[6] = {s->X_T, s->Y_T, s->theta_v, sw[0], sw[1], sw[2]};
+            memcpy(c->hist[c->k % TRACK3D_NHIST], h, sizeof h);
+        }
         if (s->x_s != c->meas0[0] || s->y_s != c->meas0[1] || s->theta_s != c->meas0[2]) {
             long n = c->k - c->k_sample;
+            /* the measured errors: now's (rm - sw), or (camera_stamp) the sample's age's */
+            double em[CH_N], jT = 0.0, jf = tune_stamp_lag(o, s, Tc, (double)(TRACK3D_NHIST - 1));
+            if (jf > 0.0)
+                jT = stamp_errors(c, s, jf, em);
+            else
+                for (int ch = 0; ch < CH_N; ch++)
+                    em[ch] = rm[ch] - sw[ch];
             if (o->replan_damping > 0.0) {
-                double nu[2] = {rm[0] - sw[0] - c->ob[CH_X].eh, rm[1] - sw[1] - c->ob[CH_Y].eh};
-                damp_correct(c, rm, sw, nu, n, Tc, t);
+                double nu[2] = {em[0] - err_at(c->ob[CH_X].eh, c->ob[CH_X].edh, jT),
+                                em[1] - err_at(c->ob[CH_Y].eh, c->ob[CH_Y].edh, jT)};
+                damp_correct(c, em, jT, nu, n, Tc, t);
             }
             for (int ch = 0; ch < CH_N; ch++)
-                obs_correct(c, ch, rm[ch] - sw[ch] - c->ob[ch].eh, n);
+                obs_correct(c, ch, em[ch] - err_at(c->ob[ch].eh, c->ob[ch].edh, jT), n);
             c->meas0[0] = s->x_s;
             c->meas0[1] = s->y_s;
             c->meas0[2] = s->theta_s;
@@ -549,6 +660,15 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
             c->next_wind = t + o->replan_gap;
         }
     }
+    /* replan_gain: the rest at the drives' estimated gains, replan_gap apart */
+    int gdue = 0;
+    if (gwatch && t >= c->gnext) {
+        c->gnext = t + o->replan_gap;
+        if (!due) {
+            due = 1;
+            gdue = 1;
+        }
+    }
     double dscale = c->dscale;
     int ddue = 0;
     if (!was_first && o->replan_damping > 0.0 && c->damp_est > 0.0 && t >= c->next_damp &&
@@ -559,7 +679,10 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         c->next_damp = t + o->replan_gap;
     }
     if (due) {
-        if (tr < ref->T - o->replan_stop && replan3(c, s, ref, tr, sw, dscale) == 0) {
+        if (tr < ref->T - o->replan_stop &&
+            replan3(c, s, ref, tr, sw, dscale, gdue && !ddue) == 0) {
+            for (int i = 0; i < TRACK3D_NGAIN; i++) /* (every re-plan is at the gains now: replan3) */
+                c->gplan[i] = c->gn[gain_q[i]] < 1.0 ? c->gn[gain_q[i]] : 1.0;
             if (ddue) {
                 /* the swing observers become the chosen candidate's (its error, rate and disturbance
                  * explain the swing with the damping now planned: worst landing of the damping plants
@@ -673,14 +796,9 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
         tune_fly_opts_default(&od);
         o = &od;
     }
-    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->camera_stamp > 0.0 ||
-        o->replan_deficit > 0.0) {
-        snprintf(err, errlen, "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max, "
-                              "camera_stamp or replan_deficit (give 0)");
-        return TUNE_ERR_INPUT;
-    }
-    if (o->replan_gain > 0.0) {
-        snprintf(err, errlen, "the 3D tracking controller has no replan_gain (2D only: give 0)");
+    if (o->damp_adapt > 0.0 || o->camera_delay > 0.0 || o->camera_delay_max > 0.0 || o->replan_deficit > 0.0) {
+        snprintf(err, errlen, "the 3D tracking controller has no damp_adapt, camera_delay, camera_delay_max "
+                              "or replan_deficit (give 0)");
         return TUNE_ERR_INPUT;
     }
     if (o->drive_lag_max > 0.0) {
