@@ -226,7 +226,7 @@ static crane_result add_entry(crane_case *c, const char *file, int line, const c
         return set_error(c, "--set %s.%s: unknown section [%s]", section, key, section);
     }
     if (!key_known(sec, key)) {
-        char known[600];
+        char known[1200];
         known_keys(sec, known, sizeof known);
         if (line > 0)
             return set_error(c, "%s:%d: [%s] %s: unknown key (known: %s)", file, line, section, key, known);
@@ -504,7 +504,7 @@ static crane_result read_keys(crane_case *c, const char *section, const keyspec 
         const keyspec *k = ks;
         while (k->key && strcmp(k->key, e->key)) k++;
         if (!k->key) {
-            char known[600] = "";
+            char known[1200] = "";
             for (const keyspec *q = ks; q->key; q++) {
                 strncat(known, q->key, sizeof known - strlen(known) - 2);
                 if (q[1].key) strncat(known, " ", sizeof known - strlen(known) - 1);

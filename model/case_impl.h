@@ -20,7 +20,7 @@ typedef struct case_motion case_motion;
 
 struct crane_case {
     crane_result status;
-    char err[1024];
+    char err[2048];
     char *path;
     case_entry *e;
     int n, cap;
