@@ -16,6 +16,12 @@ if(RTG_FUZZ)
 endif()
 
 add_compile_options(-Wall -Wextra -Wshadow -ffp-contract=off)
+# issue 13: -O3 where CMake's RelWithDebInfo / Release say -O2 (the closed-loop flight about 8% faster,
+# bench_sim): the same floating-point operations in the same order (no fast-math, no contraction:
+# every figure bit for bit)
+foreach(v CMAKE_C_FLAGS_RELWITHDEBINFO CMAKE_C_FLAGS_RELEASE)
+  string(REPLACE "-O2" "-O3" ${v} "${${v}}")
+endforeach()
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 if(RTG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

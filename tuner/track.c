@@ -773,6 +773,7 @@ typedef struct track_ctl {
     int damp_jb;
     double bk1, bk2, bk3; /* the bank's observer gains (damp_bank_disturbance; else the observer's k1..k3) */
     double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
+    double dg1;              /* 1 - pow(1 - bk1, n) there (bk1 is set once a flight) */
     long dfd_n;
     /* replan_gain (track_gain_*): per drive (trolley, hoist) the fit of the encoder acceleration
      * on the command (tune_gain_fit: its quality, a lag is no gain; the settling estimate and since
@@ -809,6 +810,7 @@ typedef struct track_ctl {
     int cable_ok;
     double ck1, ck2, ck3; /* the cable bank's observer gains (TRACK_CABLE_BANDWIDTH) */
     double cf, cas, cf_Tc; /* exp(-n Tc / TRACK_CABLE_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = cf_n */
+    double cg1;            /* 1 - pow(1 - ck1, n) there (ck1 is set once a flight) */
     long cf_n;
     /* replan_wind: the steady part of the disturbance, tune_wind_smooth's 2 wl - wl2 */
     double wf, wl, wl2;
@@ -1982,6 +1984,7 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                 if (!(n == c->dfd_n && Tc == c->dfd_Tc)) {
                     c->dfd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
                     c->das = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                    c->dg1 = 1.0 - pow(1.0 - c->bk1, (double)n);
                     c->dfd_n = n;
                     c->dfd_Tc = Tc;
                 }
@@ -1992,7 +1995,7 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                 c->dn = fd * c->dn + 1.0;
                 const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->bk2, gk3 = gn * c->bk3;
                 /* (the observer's g1 where the bank's pole is the observer's: the same bits) */
-                double g1b = c->bk1 == c->k1 ? g1 : 1.0 - pow(1.0 - c->bk1, gn);
+                double g1b = c->bk1 == c->k1 ? g1 : c->dg1;
                 if (g1b > 0.5)
                     g1b = 0.5;
                 if (o->damp_bank_rate > 0.0 && !(n == c->bL_n && Tc == c->bL_Tc)) {
@@ -2026,6 +2029,7 @@ c->damp_est =
                 if (!(n == c->cf_n && Tc == c->cf_Tc)) {
                     c->cf = exp(-(double)n * Tc / TRACK_CABLE_MEMORY);
                     c->cas = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                    c->cg1 = 1.0 - pow(1.0 - c->ck1, (double)n);
                     c->cf_n = n;
                     c->cf_Tc = Tc;
                 }
@@ -2033,7 +2037,7 @@ c->damp_est =
                 double xr_d = track_xr_delayed(c, &jf);
                 c->cn = fd * c->cn + 1.0;
                 const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->ck2, gk3 = gn * c->ck3;
-                double g1b = 1.0 - pow(1.0 - c->ck1, gn);
+                double g1b = c->cg1;
                 if (g1b > 0.5)
                     g1b = 0.5;
                 for (int j = 0; j < TRACK_NCABLE; j++) {
