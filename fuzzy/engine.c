@@ -1402,23 +1402,28 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
     double A = 0.0, M = 0.0, *ya = e->ya, *yb = e->yb;
     const int clip = impl != FZ_OP_PRODUCT;
     /* only the intervals where an active term is not 0 (the others add nothing) */
-    int g_lo = v->ng, g_hi = -1;
-    for (int k = 0; k < v->nterms; k++)
-        if (v->deg[k] > 0.0) {
+    /* (the loops' invariants in locals: the same operations, in the same order) */
+    const double *deg = v->deg, *gy0 = v->gy0, *gy1 = v->gy1, *gx = v->gx;
+    const int *goff = v->goff, *gk = v->gk, nterms = v->nterms, ng = v->ng;
+    int g_lo = ng, g_hi = -1;
+    for (int k = 0; k < nterms; k++)
+        if (deg[k] > 0.0) {
             if (v->gfirst[k] < g_lo)
                 g_lo = v->gfirst[k];
             if (v->glast[k] > g_hi)
                 g_hi = v->glast[k];
         }
-    for (int g = g_lo; g <= g_hi && g + 1 < v->ng; g++) {
+    if (g_hi > ng - 2)
+        g_hi = ng - 2;
+    for (int g = g_lo; g <= g_hi; g++) {
         double y0[FZ_GRID_MAXT], y1[FZ_GRID_MAXT], d[FZ_GRID_MAXT], ts[FZ_GRID_MAXT + 2];
         int m = 0, nt = 0;
-        for (int q = v->goff[g]; q < v->goff[g + 1]; q++) {
-            double dk = v->deg[v->gk[q]];
+        for (int q = goff[g], q1 = goff[g + 1]; q < q1; q++) {
+            double dk = deg[gk[q]];
             if (dk <= 0.0)
                 continue;
-            y0[m] = v->gy0[q];
-            y1[m] = v->gy1[q];
+            y0[m] = gy0[q];
+            y1[m] = gy1[q];
             d[m] = dk;
             if (clip && (y0[m] - dk) * (y1[m] - dk) < 0.0)
                 ts[nt++] = (dk - y0[m]) / (y1[m] - y0[m]); /* where the line meets its clip level */
@@ -1426,7 +1431,7 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
         }
         if (!m)
             continue;
-        const double x0 = v->gx[g], w = v->gx[g + 1] - x0;
+        const double x0 = gx[g], w = gx[g + 1] - x0;
         if (m == 1 && clip) {
             /* one clipped line: at most two pieces */
             if (nt) {
@@ -1756,28 +1761,36 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             /* the rules of the terms not 0 of its two inputs (table_blocks) */
             const fz_var *va = &e->in[bl->ga], *vb = &e->in[bl->gb];
             const int *za = e->nzk + e->nzoff[bl->ga], *zb = e->nzk + e->nzoff[bl->gb];
-            for (int ia = 0; ia < e->nnz[bl->ga]; ia++) {
-                const double ma = va->mu_in[za[ia]];
-                const int *row = bl->gtab + (size_t)za[ia] * bl->ntb;
-                for (int ib = 0; ib < e->nnz[bl->gb]; ib++) {
-                    int r = row[zb[ib]];
+            /* (the loop's invariants in locals: the same operations, in the same order) */
+            const int na = e->nnz[bl->ga], nb = e->nnz[bl->gb], ntb = bl->ntb, tprod = bl->conj == FZ_OP_PRODUCT;
+            const int *gtab = bl->gtab;
+            const fz_rule *rules = bl->rules;
+            const double *mua = va->mu_in, *mub = vb->mu_in;
+            int nfired = 0;
+            for (int ia = 0; ia < na; ia++) {
+                const double ma = mua[za[ia]];
+                const int *row = gtab + (size_t)za[ia] * ntb;
+                for (int ib = 0; ib < nb; ib++) {
+                    const int kb = zb[ib], r = row[kb];
                     if (r < 0)
                         continue;
-                    const fz_rule *ru = &bl->rules[r];
-                    const double mb = vb->mu_in[zb[ib]];
-                    double d = bl->conj == FZ_OP_PRODUCT ? ma * mb : (ma < mb ? ma : mb);
+                    const fz_rule *ru = &rules[r];
+                    const double mb = mub[kb];
+                    double d = tprod ? ma * mb : (ma < mb ? ma : mb);
                     d *= ru->weight;
                     if (!(d >= FZ_MACHEPS))
                         continue;
-                    e->nfired++;
+                    nfired++;
                     fz_var *v = &e->out[ru->cons[0].var];
                     if (!v->enabled)
                         continue;
                     v->fired = 1;
-                    if (d > v->deg[ru->cons[0].term])
-                        v->deg[ru->cons[0].term] = d;
+                    double *dg = &v->deg[ru->cons[0].term];
+                    if (d > *dg)
+                        *dg = d;
                 }
             }
+            e->nfired += nfired;
             continue;
         }
         /* the block's live rules in order: the set bits of live in [g0, g0 + nrules) */
