@@ -1927,8 +1927,11 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
              * its reference (a lag, a weak drive) is then no offset */
             const double Dp = c->Dr_plan, rr0 = c->rr_hist[c->k % TRACK_NDELAY], da = aT - c->aff0, bp = c->b_plan;
             const double lm = c->l0 + c->loff, w2r = (c->g - c->alr0) / c->lr0;
+            double w2c[TRACK_NCABLE]; /* (the candidates' w_j^2 first: the same operations) */
+            for (int j = 0; j < TRACK_NCABLE; j++)
+                w2c[j] = (c->g - al) / (lm - TRACK_CABLE_OFF(j));
             for (int j = 0; j < TRACK_NCABLE; j++) {
-                double *bk = c->cbank[j], w2j = (c->g - al) / (lm - TRACK_CABLE_OFF(j));
+                double *bk = c->cbank[j], w2j = w2c[j];
                 bk[1] += Tc * (-w2j * bk[0] - Dp * bk[1] - (w2j - w2r) * rr0 - da + bk[2] - bp);
                 bk[0] += Tc * bk[1];
             }
@@ -2005,17 +2008,25 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                     c->bL_n = n;
                     c->bL_Tc = Tc;
                 }
-                for (int j = 0; j < TUNE_NDAMP; j++) {
-                    double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
-                    double m = c->dm[j] + as * (d - c->dm[j]);
-                    c->dm[j] = m;
-                    c->dsse[j] = fd * c->dsse[j] + m * m;
-                    if (o->damp_bank_rate > 0.0) {
-                        bk[0] += c->bL[0] * d;
-                        bk[1] += c->bL[1] * d;
-                        bk[2] += c->bL[2] * d;
-                        bk[3] += c->bL[3] * d;
-                    } else {
+                /* (one loop per gain set, the gains in locals: the same operations, in the same order) */
+                if (o->damp_bank_rate > 0.0) {
+                    const double L0 = c->bL[0], L1 = c->bL[1], L2 = c->bL[2], L3 = c->bL[3];
+                    for (int j = 0; j < TUNE_NDAMP; j++) {
+                        double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
+                        double m = c->dm[j] + as * (d - c->dm[j]);
+                        c->dm[j] = m;
+                        c->dsse[j] = fd * c->dsse[j] + m * m;
+                        bk[0] += L0 * d;
+                        bk[1] += L1 * d;
+                        bk[2] += L2 * d;
+                        bk[3] += L3 * d;
+                    }
+                } else {
+                    for (int j = 0; j < TUNE_NDAMP; j++) {
+                        double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
+                        double m = c->dm[j] + as * (d - c->dm[j]);
+                        c->dm[j] = m;
+                        c->dsse[j] = fd * c->dsse[j] + m * m;
                         bk[0] += g1b * d;
                         bk[1] += gk2 * d;
                         bk[2] += gk3 * d;
