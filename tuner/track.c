@@ -762,7 +762,8 @@ typedef struct track_ctl {
      * the camera's delay as the observer's), their squared innovations forgotten over
      * TUNE_DAMP_MEMORY; the estimate tune_damp_settle's */
     double dscale, Dr_plan;  /* the reference flown was planned with D_r times dscale, Dr_plan (the observer's) */
-    double dbank[TUNE_NDAMP][4]; /* e, e', b^ (and b^' with damp_bank_rate) */
+    double dbank[4][TUNE_NDAMP]; /* [i][j]: candidate j's e, e', b^ (and b^' with damp_bank_rate), by
+                                  * component (the bank's loops vectorise) */
     double bL[4];        /* damp_bank_rate: the bank's gains for a sample bL_n periods of bL_Tc s after the last */
     long bL_n;
     double bL_Tc;
@@ -1063,8 +1064,8 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     c->eh = rr + c->eh - r1;
     c->edh = vrr + c->edh - v1;
     for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0; j++) {
-        c->dbank[j][0] += rr - r1;
-        c->dbank[j][1] += vrr - v1;
+        c->dbank[0][j] += rr - r1;
+        c->dbank[1][j] += vrr - v1;
     }
     for (int j = 0; j < TRACK_NCABLE && c->o->replan_cable > 0.0; j++) {
         c->cbank[j][0] += rr - r1;
@@ -1811,9 +1812,9 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, c->damp_est, end_max)
                                                       : replan(c, s, rr0, vrr0, 1.0, c->damp_est, end_max);
             if (rc == 0) {
-                c->eh = c->dbank[c->damp_jb][0];
-                c->edh = c->dbank[c->damp_jb][1];
-                c->bh = c->bw = c->dbank[c->damp_jb][2];
+                c->eh = c->dbank[0][c->damp_jb];
+                c->edh = c->dbank[1][c->damp_jb];
+                c->bh = c->bw = c->dbank[2][c->damp_jb];
                 memset(c->dsse, 0, sizeof c->dsse);
                 memset(c->dm, 0, sizeof c->dm);
                 c->dsse_plan = c->dn = 0.0;
@@ -1882,7 +1883,7 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             c->bank[j][1] = c->bank[j][2] = 0.0;
         }
         for (int j = 0; j < TUNE_NDAMP; j++)
-            c->dbank[j][0] = c->eh;
+            c->dbank[0][j] = c->eh;
         for (int j = 0; j < TRACK_NCABLE; j++)
             c->cbank[j][0] = c->eh;
     } else {
@@ -1911,14 +1912,17 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             /* e'' = -w^2 e - D_plan e' - (D_j - D_plan) (r_ref' + e') - (a - a_ff) + b - b_plan
              * (the loop's invariants in locals: the same operations, in the same order) */
             const double Dp = c->Dr_plan, vr0 = c->vrr0, da = aT - c->aff0, bp = c->b_plan;
-            for (int j = 0; j < TUNE_NDAMP; j++) {
-                double *bk = c->dbank[j], Dj = c->Dj[j];
-                bk[1] += Tc * (-w2 * bk[0] - Dp * bk[1] - (Dj - Dp) * (bk[1] + vr0) - da + bk[2] - bp);
-                bk[0] += Tc * bk[1];
+            {
+                double *restrict e0 = c->dbank[0], *restrict e1 = c->dbank[1], *restrict e2 = c->dbank[2];
+                for (int j = 0; j < TUNE_NDAMP; j++) {
+                    const double Dj = c->Dj[j];
+                    e1[j] += Tc * (-w2 * e0[j] - Dp * e1[j] - (Dj - Dp) * (e1[j] + vr0) - da + e2[j] - bp);
+                    e0[j] += Tc * e1[j];
+                }
             }
             if (o->damp_bank_rate > 0.0)
                 for (int j = 0; j < TUNE_NDAMP; j++)
-                    c->dbank[j][2] += Tc * c->dbank[j][3];
+                    c->dbank[2][j] += Tc * c->dbank[3][j];
         }
         if (cbank_on) {
             /* e'' = -w_j^2 e - D_plan e' - (w_j^2 - w_ref^2) r_ref - (a - a_ff) + b - b_plan, w_j^2 the
@@ -2010,26 +2014,30 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                 }
                 /* (one loop per gain set, the gains in locals: the same operations, in the same order) */
                 if (o->damp_bank_rate > 0.0) {
+                    double *restrict e0 = c->dbank[0], *restrict e1 = c->dbank[1], *restrict e2 = c->dbank[2];
+                    double *restrict e3 = c->dbank[3], *restrict dm = c->dm, *restrict dsse = c->dsse;
                     const double L0 = c->bL[0], L1 = c->bL[1], L2 = c->bL[2], L3 = c->bL[3];
                     for (int j = 0; j < TUNE_NDAMP; j++) {
-                        double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
-                        double m = c->dm[j] + as * (d - c->dm[j]);
-                        c->dm[j] = m;
-                        c->dsse[j] = fd * c->dsse[j] + m * m;
-                        bk[0] += L0 * d;
-                        bk[1] += L1 * d;
-                        bk[2] += L2 * d;
-                        bk[3] += L3 * d;
+                        double d = xs - (xr_d + e0[j] - jT * e1[j]);
+                        double m = dm[j] + as * (d - dm[j]);
+                        dm[j] = m;
+                        dsse[j] = fd * dsse[j] + m * m;
+                        e0[j] += L0 * d;
+                        e1[j] += L1 * d;
+                        e2[j] += L2 * d;
+                        e3[j] += L3 * d;
                     }
                 } else {
+                    double *restrict e0 = c->dbank[0], *restrict e1 = c->dbank[1], *restrict e2 = c->dbank[2];
+                    double *restrict dm = c->dm, *restrict dsse = c->dsse;
                     for (int j = 0; j < TUNE_NDAMP; j++) {
-                        double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
-                        double m = c->dm[j] + as * (d - c->dm[j]);
-                        c->dm[j] = m;
-                        c->dsse[j] = fd * c->dsse[j] + m * m;
-                        bk[0] += g1b * d;
-                        bk[1] += gk2 * d;
-                        bk[2] += gk3 * d;
+                        double d = xs - (xr_d + e0[j] - jT * e1[j]);
+                        double m = dm[j] + as * (d - dm[j]);
+                        dm[j] = m;
+                        dsse[j] = fd * dsse[j] + m * m;
+                        e0[j] += g1b * d;
+                        e1[j] += gk2 * d;
+                        e2[j] += gk3 * d;
                     }
                 }
 c->damp_est =
