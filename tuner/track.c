@@ -804,7 +804,7 @@ typedef struct track_ctl {
      * their smoothed squared innovations forgotten over TRACK_CABLE_MEMORY, as the damping bank's */
     double loff;
     double lr0, alr0; /* the last period's reference cable (m) and hoist acceleration (m/s^2) */
-    double cbank[TRACK_NCABLE][3];
+    double cbank[3][TRACK_NCABLE]; /* [i][j]: candidate j's e, e', b^, by component (its loops vectorise) */
     double csse[TRACK_NCABLE], cn;
     double cm[TRACK_NCABLE];
     double cable_est, cable_ref, cable_since, next_cable;
@@ -1068,8 +1068,8 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
         c->dbank[1][j] += vrr - v1;
     }
     for (int j = 0; j < TRACK_NCABLE && c->o->replan_cable > 0.0; j++) {
-        c->cbank[j][0] += rr - r1;
-        c->cbank[j][1] += vrr - v1;
+        c->cbank[0][j] += rr - r1;
+        c->cbank[1][j] += vrr - v1;
     }
     for (int j = 0; j < TRACK_NDELAY && c->o->camera_delay_max > 0.0; j++) { /* (the delay bank too) */
         c->bank[j][0] += rr - r1;
@@ -1885,7 +1885,7 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
         for (int j = 0; j < TUNE_NDAMP; j++)
             c->dbank[0][j] = c->eh;
         for (int j = 0; j < TRACK_NCABLE; j++)
-            c->cbank[j][0] = c->eh;
+            c->cbank[0][j] = c->eh;
     } else {
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
@@ -1934,10 +1934,11 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             double w2c[TRACK_NCABLE]; /* (the candidates' w_j^2 first: the same operations) */
             for (int j = 0; j < TRACK_NCABLE; j++)
                 w2c[j] = (c->g - al) / (lm - TRACK_CABLE_OFF(j));
+            double *restrict e0 = c->cbank[0], *restrict e1 = c->cbank[1], *restrict e2 = c->cbank[2];
             for (int j = 0; j < TRACK_NCABLE; j++) {
-                double *bk = c->cbank[j], w2j = w2c[j];
-                bk[1] += Tc * (-w2j * bk[0] - Dp * bk[1] - (w2j - w2r) * rr0 - da + bk[2] - bp);
-                bk[0] += Tc * bk[1];
+                const double w2j = w2c[j];
+                e1[j] += Tc * (-w2j * e0[j] - Dp * e1[j] - (w2j - w2r) * rr0 - da + e2[j] - bp);
+                e0[j] += Tc * e1[j];
             }
         }
         if (track_searching(o, s, Tc))
@@ -2059,14 +2060,18 @@ c->damp_est =
                 double g1b = c->cg1;
                 if (g1b > 0.5)
                     g1b = 0.5;
-                for (int j = 0; j < TRACK_NCABLE; j++) {
-                    double *bk = c->cbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
-                    double m = c->cm[j] + as * (d - c->cm[j]);
-                    c->cm[j] = m;
-                    c->csse[j] = fd * c->csse[j] + m * m;
-                    bk[0] += g1b * d;
-                    bk[1] += gk2 * d;
-                    bk[2] += gk3 * d;
+                {
+                    double *restrict e0 = c->cbank[0], *restrict e1 = c->cbank[1], *restrict e2 = c->cbank[2];
+                    double *restrict cm = c->cm, *restrict csse = c->csse;
+                    for (int j = 0; j < TRACK_NCABLE; j++) {
+                        double d = xs - (xr_d + e0[j] - jT * e1[j]);
+                        double m = cm[j] + as * (d - cm[j]);
+                        cm[j] = m;
+                        csse[j] = fd * csse[j] + m * m;
+                        e0[j] += g1b * d;
+                        e1[j] += gk2 * d;
+                        e2[j] += gk3 * d;
+                    }
                 }
                 track_cable_settle(c, t);
             }
