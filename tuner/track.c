@@ -762,7 +762,8 @@ typedef struct track_ctl {
      * the camera's delay as the observer's), their squared innovations forgotten over
      * TUNE_DAMP_MEMORY; the estimate tune_damp_settle's */
     double dscale, Dr_plan;  /* the reference flown was planned with D_r times dscale, Dr_plan (the observer's) */
-    double dbank[TUNE_NDAMP][4]; /* e, e', b^ (and b^' with damp_bank_rate) */
+    double dbank[4][TUNE_NDAMP]; /* [i][j]: candidate j's e, e', b^ (and b^' with damp_bank_rate), by
+                                  * component (the bank's loops vectorise) */
     double bL[4];        /* damp_bank_rate: the bank's gains for a sample bL_n periods of bL_Tc s after the last */
     long bL_n;
     double bL_Tc;
@@ -773,6 +774,7 @@ typedef struct track_ctl {
     int damp_jb;
     double bk1, bk2, bk3; /* the bank's observer gains (damp_bank_disturbance; else the observer's k1..k3) */
     double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
+    double dg1;              /* 1 - pow(1 - bk1, n) there (bk1 is set once a flight) */
     long dfd_n;
     /* replan_gain (track_gain_*): per drive (trolley, hoist) the fit of the encoder acceleration
      * on the command (tune_gain_fit: its quality, a lag is no gain; the settling estimate and since
@@ -802,13 +804,14 @@ typedef struct track_ctl {
      * their smoothed squared innovations forgotten over TRACK_CABLE_MEMORY, as the damping bank's */
     double loff;
     double lr0, alr0; /* the last period's reference cable (m) and hoist acceleration (m/s^2) */
-    double cbank[TRACK_NCABLE][3];
+    double cbank[3][TRACK_NCABLE]; /* [i][j]: candidate j's e, e', b^, by component (its loops vectorise) */
     double csse[TRACK_NCABLE], cn;
     double cm[TRACK_NCABLE];
     double cable_est, cable_ref, cable_since, next_cable;
     int cable_ok;
     double ck1, ck2, ck3; /* the cable bank's observer gains (TRACK_CABLE_BANDWIDTH) */
     double cf, cas, cf_Tc; /* exp(-n Tc / TRACK_CABLE_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = cf_n */
+    double cg1;            /* 1 - pow(1 - ck1, n) there (ck1 is set once a flight) */
     long cf_n;
     /* replan_wind: the steady part of the disturbance, tune_wind_smooth's 2 wl - wl2 */
     double wf, wl, wl2;
@@ -1061,12 +1064,12 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     c->eh = rr + c->eh - r1;
     c->edh = vrr + c->edh - v1;
     for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0; j++) {
-        c->dbank[j][0] += rr - r1;
-        c->dbank[j][1] += vrr - v1;
+        c->dbank[0][j] += rr - r1;
+        c->dbank[1][j] += vrr - v1;
     }
     for (int j = 0; j < TRACK_NCABLE && c->o->replan_cable > 0.0; j++) {
-        c->cbank[j][0] += rr - r1;
-        c->cbank[j][1] += vrr - v1;
+        c->cbank[0][j] += rr - r1;
+        c->cbank[1][j] += vrr - v1;
     }
     for (int j = 0; j < TRACK_NDELAY && c->o->camera_delay_max > 0.0; j++) { /* (the delay bank too) */
         c->bank[j][0] += rr - r1;
@@ -1809,9 +1812,9 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, c->damp_est, end_max)
                                                       : replan(c, s, rr0, vrr0, 1.0, c->damp_est, end_max);
             if (rc == 0) {
-                c->eh = c->dbank[c->damp_jb][0];
-                c->edh = c->dbank[c->damp_jb][1];
-                c->bh = c->bw = c->dbank[c->damp_jb][2];
+                c->eh = c->dbank[0][c->damp_jb];
+                c->edh = c->dbank[1][c->damp_jb];
+                c->bh = c->bw = c->dbank[2][c->damp_jb];
                 memset(c->dsse, 0, sizeof c->dsse);
                 memset(c->dm, 0, sizeof c->dm);
                 c->dsse_plan = c->dn = 0.0;
@@ -1880,9 +1883,9 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             c->bank[j][1] = c->bank[j][2] = 0.0;
         }
         for (int j = 0; j < TUNE_NDAMP; j++)
-            c->dbank[j][0] = c->eh;
+            c->dbank[0][j] = c->eh;
         for (int j = 0; j < TRACK_NCABLE; j++)
-            c->cbank[j][0] = c->eh;
+            c->cbank[0][j] = c->eh;
     } else {
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
@@ -1909,14 +1912,17 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             /* e'' = -w^2 e - D_plan e' - (D_j - D_plan) (r_ref' + e') - (a - a_ff) + b - b_plan
              * (the loop's invariants in locals: the same operations, in the same order) */
             const double Dp = c->Dr_plan, vr0 = c->vrr0, da = aT - c->aff0, bp = c->b_plan;
-            for (int j = 0; j < TUNE_NDAMP; j++) {
-                double *bk = c->dbank[j], Dj = c->Dj[j];
-                bk[1] += Tc * (-w2 * bk[0] - Dp * bk[1] - (Dj - Dp) * (bk[1] + vr0) - da + bk[2] - bp);
-                bk[0] += Tc * bk[1];
+            {
+                double *restrict e0 = c->dbank[0], *restrict e1 = c->dbank[1], *restrict e2 = c->dbank[2];
+                for (int j = 0; j < TUNE_NDAMP; j++) {
+                    const double Dj = c->Dj[j];
+                    e1[j] += Tc * (-w2 * e0[j] - Dp * e1[j] - (Dj - Dp) * (e1[j] + vr0) - da + e2[j] - bp);
+                    e0[j] += Tc * e1[j];
+                }
             }
             if (o->damp_bank_rate > 0.0)
                 for (int j = 0; j < TUNE_NDAMP; j++)
-                    c->dbank[j][2] += Tc * c->dbank[j][3];
+                    c->dbank[2][j] += Tc * c->dbank[3][j];
         }
         if (cbank_on) {
             /* e'' = -w_j^2 e - D_plan e' - (w_j^2 - w_ref^2) r_ref - (a - a_ff) + b - b_plan, w_j^2 the
@@ -1925,10 +1931,14 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
              * its reference (a lag, a weak drive) is then no offset */
             const double Dp = c->Dr_plan, rr0 = c->rr_hist[c->k % TRACK_NDELAY], da = aT - c->aff0, bp = c->b_plan;
             const double lm = c->l0 + c->loff, w2r = (c->g - c->alr0) / c->lr0;
+            double w2c[TRACK_NCABLE]; /* (the candidates' w_j^2 first: the same operations) */
+            for (int j = 0; j < TRACK_NCABLE; j++)
+                w2c[j] = (c->g - al) / (lm - TRACK_CABLE_OFF(j));
+            double *restrict e0 = c->cbank[0], *restrict e1 = c->cbank[1], *restrict e2 = c->cbank[2];
             for (int j = 0; j < TRACK_NCABLE; j++) {
-                double *bk = c->cbank[j], w2j = (c->g - al) / (lm - TRACK_CABLE_OFF(j));
-                bk[1] += Tc * (-w2j * bk[0] - Dp * bk[1] - (w2j - w2r) * rr0 - da + bk[2] - bp);
-                bk[0] += Tc * bk[1];
+                const double w2j = w2c[j];
+                e1[j] += Tc * (-w2j * e0[j] - Dp * e1[j] - (w2j - w2r) * rr0 - da + e2[j] - bp);
+                e0[j] += Tc * e1[j];
             }
         }
         if (track_searching(o, s, Tc))
@@ -1982,6 +1992,7 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                 if (!(n == c->dfd_n && Tc == c->dfd_Tc)) {
                     c->dfd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
                     c->das = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                    c->dg1 = 1.0 - pow(1.0 - c->bk1, (double)n);
                     c->dfd_n = n;
                     c->dfd_Tc = Tc;
                 }
@@ -1992,7 +2003,7 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                 c->dn = fd * c->dn + 1.0;
                 const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->bk2, gk3 = gn * c->bk3;
                 /* (the observer's g1 where the bank's pole is the observer's: the same bits) */
-                double g1b = c->bk1 == c->k1 ? g1 : 1.0 - pow(1.0 - c->bk1, gn);
+                double g1b = c->bk1 == c->k1 ? g1 : c->dg1;
                 if (g1b > 0.5)
                     g1b = 0.5;
                 if (o->damp_bank_rate > 0.0 && !(n == c->bL_n && Tc == c->bL_Tc)) {
@@ -2002,20 +2013,32 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                     c->bL_n = n;
                     c->bL_Tc = Tc;
                 }
-                for (int j = 0; j < TUNE_NDAMP; j++) {
-                    double *bk = c->dbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
-                    double m = c->dm[j] + as * (d - c->dm[j]);
-                    c->dm[j] = m;
-                    c->dsse[j] = fd * c->dsse[j] + m * m;
-                    if (o->damp_bank_rate > 0.0) {
-                        bk[0] += c->bL[0] * d;
-                        bk[1] += c->bL[1] * d;
-                        bk[2] += c->bL[2] * d;
-                        bk[3] += c->bL[3] * d;
-                    } else {
-                        bk[0] += g1b * d;
-                        bk[1] += gk2 * d;
-                        bk[2] += gk3 * d;
+                /* (one loop per gain set, the gains in locals: the same operations, in the same order) */
+                if (o->damp_bank_rate > 0.0) {
+                    double *restrict e0 = c->dbank[0], *restrict e1 = c->dbank[1], *restrict e2 = c->dbank[2];
+                    double *restrict e3 = c->dbank[3], *restrict dm = c->dm, *restrict dsse = c->dsse;
+                    const double L0 = c->bL[0], L1 = c->bL[1], L2 = c->bL[2], L3 = c->bL[3];
+                    for (int j = 0; j < TUNE_NDAMP; j++) {
+                        double d = xs - (xr_d + e0[j] - jT * e1[j]);
+                        double m = dm[j] + as * (d - dm[j]);
+                        dm[j] = m;
+                        dsse[j] = fd * dsse[j] + m * m;
+                        e0[j] += L0 * d;
+                        e1[j] += L1 * d;
+                        e2[j] += L2 * d;
+                        e3[j] += L3 * d;
+                    }
+                } else {
+                    double *restrict e0 = c->dbank[0], *restrict e1 = c->dbank[1], *restrict e2 = c->dbank[2];
+                    double *restrict dm = c->dm, *restrict dsse = c->dsse;
+                    for (int j = 0; j < TUNE_NDAMP; j++) {
+                        double d = xs - (xr_d + e0[j] - jT * e1[j]);
+                        double m = dm[j] + as * (d - dm[j]);
+                        dm[j] = m;
+                        dsse[j] = fd * dsse[j] + m * m;
+                        e0[j] += g1b * d;
+                        e1[j] += gk2 * d;
+                        e2[j] += gk3 * d;
                     }
                 }
 c->damp_est =
@@ -2026,6 +2049,7 @@ c->damp_est =
                 if (!(n == c->cf_n && Tc == c->cf_Tc)) {
                     c->cf = exp(-(double)n * Tc / TRACK_CABLE_MEMORY);
                     c->cas = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                    c->cg1 = 1.0 - pow(1.0 - c->ck1, (double)n);
                     c->cf_n = n;
                     c->cf_Tc = Tc;
                 }
@@ -2033,17 +2057,21 @@ c->damp_est =
                 double xr_d = track_xr_delayed(c, &jf);
                 c->cn = fd * c->cn + 1.0;
                 const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->ck2, gk3 = gn * c->ck3;
-                double g1b = 1.0 - pow(1.0 - c->ck1, gn);
+                double g1b = c->cg1;
                 if (g1b > 0.5)
                     g1b = 0.5;
-                for (int j = 0; j < TRACK_NCABLE; j++) {
-                    double *bk = c->cbank[j], d = xs - (xr_d + bk[0] - jT * bk[1]);
-                    double m = c->cm[j] + as * (d - c->cm[j]);
-                    c->cm[j] = m;
-                    c->csse[j] = fd * c->csse[j] + m * m;
-                    bk[0] += g1b * d;
-                    bk[1] += gk2 * d;
-                    bk[2] += gk3 * d;
+                {
+                    double *restrict e0 = c->cbank[0], *restrict e1 = c->cbank[1], *restrict e2 = c->cbank[2];
+                    double *restrict cm = c->cm, *restrict csse = c->csse;
+                    for (int j = 0; j < TRACK_NCABLE; j++) {
+                        double d = xs - (xr_d + e0[j] - jT * e1[j]);
+                        double m = cm[j] + as * (d - cm[j]);
+                        cm[j] = m;
+                        csse[j] = fd * csse[j] + m * m;
+                        e0[j] += g1b * d;
+                        e1[j] += gk2 * d;
+                        e2[j] += gk3 * d;
+                    }
                 }
                 track_cable_settle(c, t);
             }
