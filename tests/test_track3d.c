@@ -43,6 +43,10 @@
  *       the gain re-plan ([tune] replan_gain), as t_replan's, the landing time against the
  *       plant's own optimum where that is longer (tune_plant_T_opt: a weak drive cannot follow
  *       the model's T_opt): T_land <= 1.05 max(T_opt, T_plant), T_land / T_plant printed.
+ *   test_track3d replan_cable CASE MOVES FLL REPLAN_CABLE EPS_MM PLANT...
+ *       the cable offset's re-plan ([tune] replan_cable, tuner/track3d.c), as t_replan's:
+ *       against the case with replan_cable = 0, the nominal flights the same bits, the PLANTs
+ *       within EPS_MM, 0.24 deg and 1.05 T_opt with it, at least one outside EPS_MM without.
  *   test_track3d replan_damping CASE MOVES FLL REPLAN_DAMPING EPS_MM PLANT...
  *       re-planning with the damping estimated in flight ([tune] replan_damping,
  *       t_replan): against the case with replan_damping = 0, the nominal
@@ -226,7 +230,7 @@ static int t_replan(int argc, char **argv)
     if (argc < 8)
         return 2;
     int damping = !strcmp(argv[1], "replan_damping"), stamp = !strcmp(argv[1], "camera_stamp"),
-        gain = !strcmp(argv[1], "replan_gain");
+        gain = !strcmp(argv[1], "replan_gain"), cable = !strcmp(argv[1], "replan_cable");
     plan_spec base;
     tune_fly_opts off, on;
     if (load_spec(argv[2], &base, NULL, &off))
@@ -244,6 +248,9 @@ static int t_replan(int argc, char **argv)
     } else if (gain) {
         on.replan_gain = atof(argv[5]);
         off.replan_gain = 0.0;
+    } else if (cable) {
+        on.replan_cable = atof(argv[5]);
+        off.replan_cable = 0.0;
     } else {
         on.replan_wind = atof(argv[5]);
         off.replan_wind = 0.0;
@@ -304,7 +311,11 @@ static int t_replan(int argc, char **argv)
         }
         tune_ref_free(ref);
     }
-    const char *key = damping ? "replan_damping" : stamp ? "camera_stamp" : gain ? "replan_gain" : "replan_wind";
+    const char *key = damping ? "replan_damping"
+                      : stamp ? "camera_stamp"
+                      : gain  ? "replan_gain"
+                      : cable ? "replan_cable"
+                              : "replan_wind";
     CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing", key, 1e3 * tol);
     printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
     rtg_free(mv);
@@ -727,7 +738,7 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "touchdown"))
         return t_touchdown(argc, argv);
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping") || !strcmp(argv[1], "camera_stamp") ||
-        !strcmp(argv[1], "replan_gain"))
+        !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

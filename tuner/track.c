@@ -697,27 +697,13 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_DELAY_MEMORY 5.0
 #define TRACK_DELAY_WAIT 1.0
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
-/* replan_cable's bank (issue 16, README): TRACK_NCABLE candidate cable offsets (measured minus true
- * l) TRACK_CABLE_STEP (m) apart about 0, -0.15..0.15 m; their observers' poles at
- * TRACK_CABLE_BANDWIDTH rad/s (the loop's obs_bandwidth, 3, absorbs an offset's model error:
- * innovations of 0.03 mm rms on a 0.1 m offset, lost in any camera noise), their innovations
- * smoothed over TUNE_DAMP_SMOOTH s, squared and forgotten over TRACK_CABLE_MEMORY s; the estimate
- * taken (track_cable_settle) from TRACK_CABLE_WAIT s on (an initial swing's transient first) after
- * TRACK_CABLE_SAMPLES samples, when it leaves less than TRACK_CABLE_RATIO of the squared
- * innovations of the candidate at the offset corrected so far and has stayed within
- * TRACK_CABLE_SETTLE m for TRACK_CABLE_HOLD s; the re-plan at TRACK_CABLE_MARGIN of the
- * trolley's limit (at 1 a lagging trolley landing on time was 124 mm off: mix_15 at 12 m) */
-#define TRACK_NCABLE 13
-#define TRACK_CABLE_STEP 0.025
-#define TRACK_CABLE_OFF(j) (TRACK_CABLE_STEP * (double)((j) - TRACK_NCABLE / 2))
-#define TRACK_CABLE_MEMORY 4.0
-#define TRACK_CABLE_BANDWIDTH 0.7
-#define TRACK_CABLE_RATIO 0.2
-#define TRACK_CABLE_SAMPLES 20.0
-#define TRACK_CABLE_SETTLE 0.01
-#define TRACK_CABLE_HOLD 1.0
-#define TRACK_CABLE_WAIT 2.0
-#define TRACK_CABLE_MARGIN 0.97
+/* replan_cable's bank (issue 16, README): tune_impl.h's TUNE_CABLE_* (the 3D controller's too) */
+#define TRACK_NCABLE TUNE_NCABLE
+#define TRACK_CABLE_STEP TUNE_CABLE_STEP
+#define TRACK_CABLE_OFF(j) TUNE_CABLE_OFF(j)
+#define TRACK_CABLE_MEMORY TUNE_CABLE_MEMORY
+#define TRACK_CABLE_BANDWIDTH TUNE_CABLE_BANDWIDTH
+#define TRACK_CABLE_MARGIN TUNE_CABLE_MARGIN
 
 typedef struct track_ctl {
     const tune_ref *ref;
@@ -1709,40 +1695,60 @@ void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4]
     solve4(M, L);
 }
 
-/* replan_cable's estimate from the bank's squared innovations: the candidate explaining the samples
- * best, refined by the parabola through it and its neighbours, taken (cable_ok, cable_est) from
- * TRACK_CABLE_WAIT s on when it is interior to the bank, leaves less than TRACK_CABLE_RATIO of
+/* replan_cable's estimate (tune_impl.h) from the bank's squared innovations: the candidate explaining
+ * the samples best, refined by the parabola through it and its neighbours, taken (returns 1, *est)
+ * from TUNE_CABLE_WAIT s on when it is interior to the bank, leaves less than TUNE_CABLE_RATIO of
  * the squared innovations at the offset corrected so far (interpolated between its candidates)
- * after TRACK_CABLE_SAMPLES samples and has stayed within TRACK_CABLE_SETTLE of one value for
- * TRACK_CABLE_HOLD s */
-static void track_cable_settle(track_ctl *c, double t)
+ * after TUNE_CABLE_SAMPLES samples and has stayed within TUNE_CABLE_SETTLE of one value for
+ * TUNE_CABLE_HOLD s */
+int tune_cable_settle(const double csse[TUNE_NCABLE], double cn, double loff, double t, double *ref, double *since,
+                      double *est)
 {
     int jb = 0;
-    for (int j = 1; j < TRACK_NCABLE; j++)
-        if (c->csse[j] < c->csse[jb]) jb = j;
-    c->cable_ok = 0;
+    for (int j = 1; j < TUNE_NCABLE; j++)
+        if (csse[j] < csse[jb]) jb = j;
     /* the bank's squared innovations at the offset corrected so far (interpolated) */
-    double uj = c->loff / TRACK_CABLE_STEP + (double)(TRACK_NCABLE / 2);
+    double uj = loff / TUNE_CABLE_STEP + (double)(TUNE_NCABLE / 2);
     int j0 = (int)floor(uj);
     if (j0 < 0) j0 = 0;
-    if (j0 > TRACK_NCABLE - 2) j0 = TRACK_NCABLE - 2;
-    double wj = uj - (double)j0, s_cur = (1.0 - wj) * c->csse[j0] + wj * c->csse[j0 + 1];
-    if (t < TRACK_CABLE_WAIT || c->cn < TRACK_CABLE_SAMPLES || !(c->csse[jb] < TRACK_CABLE_RATIO * s_cur) ||
-        jb == 0 || jb == TRACK_NCABLE - 1) {
-        c->cable_since = -1.0;
-        return;
+    if (j0 > TUNE_NCABLE - 2) j0 = TUNE_NCABLE - 2;
+    double wj = uj - (double)j0, s_cur = (1.0 - wj) * csse[j0] + wj * csse[j0 + 1];
+    if (t < TUNE_CABLE_WAIT || cn < TUNE_CABLE_SAMPLES || !(csse[jb] < TUNE_CABLE_RATIO * s_cur) || jb == 0 ||
+        jb == TUNE_NCABLE - 1) {
+        *since = -1.0;
+        return 0;
     }
-    double off = 0.0, y0 = c->csse[jb - 1], y1 = c->csse[jb], y2 = c->csse[jb + 1], q = y0 - 2.0 * y1 + y2;
+    double off = 0.0, y0 = csse[jb - 1], y1 = csse[jb], y2 = csse[jb + 1], q = y0 - 2.0 * y1 + y2;
     if (q > 0.0) off = 0.5 * (y0 - y2) / q;
-    double est = TRACK_CABLE_OFF(jb) + off * TRACK_CABLE_STEP;
-    if (c->cable_since < 0.0 || fabs(est - c->cable_ref) > TRACK_CABLE_SETTLE) {
-        c->cable_ref = est;
-        c->cable_since = t;
+    double e = TUNE_CABLE_OFF(jb) + off * TUNE_CABLE_STEP;
+    if (*since < 0.0 || fabs(e - *ref) > TUNE_CABLE_SETTLE) {
+        *ref = e;
+        *since = t;
     }
-    if (t - c->cable_since < TRACK_CABLE_HOLD)
-        return;
-    c->cable_est = est;
-    c->cable_ok = 1;
+    if (t - *since < TUNE_CABLE_HOLD)
+        return 0;
+    *est = e;
+    return 1;
+}
+
+void tune_cable_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3)
+{
+    tune_fly_opts ob = *o;
+    ob.obs_bandwidth = TUNE_CABLE_BANDWIDTH;
+    tune_obs_gains(&ob, Tc, k1, k2, k3);
+}
+
+void tune_cable_consts(long n, double Tc, double k1, double *f, double *as, double *g1)
+{
+    *f = exp(-(double)n * Tc / TUNE_CABLE_MEMORY);
+    *as = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+    double g = 1.0 - pow(1.0 - k1, (double)n);
+    *g1 = g > 0.5 ? 0.5 : g;
+}
+
+static void track_cable_settle(track_ctl *c, double t)
+{
+    c->cable_ok = tune_cable_settle(c->csse, c->cn, c->loff, t, &c->cable_ref, &c->cable_since, &c->cable_est);
 }
 
 /* replan_cable's trigger (track_step's start): the settled estimate differs from the offset corrected
@@ -1864,11 +1870,8 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
             ob.obs_disturbance = o->damp_bank_disturbance;
             tune_obs_gains(&ob, Tc, &c->bk1, &c->bk2, &c->bk3);
         }
-        if (o->replan_cable > 0.0) {
-            tune_fly_opts ob = *o;
-            ob.obs_bandwidth = TRACK_CABLE_BANDWIDTH;
-            tune_obs_gains(&ob, Tc, &c->ck1, &c->ck2, &c->ck3);
-        }
+        if (o->replan_cable > 0.0)
+            tune_cable_gains(o, Tc, &c->ck1, &c->ck2, &c->ck3);
         c->eh = rm - rr;
         c->edh = 0.0;
         c->first = 0;

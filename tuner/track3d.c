@@ -201,6 +201,19 @@ typedef struct ctl3 {
      * planned with, no gain re-plan before gnext (s) */
     tune_gain_fit gfit[TRACK3D_NGAIN];
     double gplan[TRACK3D_NGAIN], gnext;
+    /* replan_cable (track.c's, tune_impl.h's TUNE_CABLE_*): the cable offset corrected (the loop's
+     * cable is the measured less loff, m) and a bank of swing observer pairs (r_x, r_y: e, e', b^
+     * each) over offsets TUNE_CABLE_OFF(j), each predicted with its cable on the observed swing and
+     * corrected by its own innovation, their smoothed squared innovations (both channels) forgotten
+     * over TUNE_CABLE_MEMORY */
+    double loff;
+    double lr0, alr0;    /* the last period's reference cable (m) and hoist acceleration (m/s^2) */
+    double cbank[TUNE_NCABLE][2][3];
+    double csse[TUNE_NCABLE], cn;
+    double cm[TUNE_NCABLE][2];
+    double cable_est, cable_ref, cable_since, next_cable;
+    int cable_ok;
+    double ck1, ck2, ck3; /* the bank's observer gains (tune_cable_gains) */
 } ctl3;
 
 /* replan_gain's drives: the trolley, the gantry along Y and along X (not the hoist: track.c) */
@@ -253,6 +266,15 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
         c->gplan[i] = 1.0;
     }
     c->gnext = 0.0;
+    c->loff = c->lr0 = c->alr0 = 0.0;
+    memset(c->cbank, 0, sizeof c->cbank);
+    memset(c->csse, 0, sizeof c->csse);
+    memset(c->cm, 0, sizeof c->cm);
+    c->cn = 0.0;
+    c->cable_est = c->cable_ref = 0.0;
+    c->cable_since = -1.0;
+    c->next_cable = 0.0;
+    c->cable_ok = 0;
     fz_engine_reset(c->e);
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
@@ -441,6 +463,51 @@ static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu
     c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
 }
 
+/* replan_cable's bank: each candidate's two swing observers predicted as obs_predict_swing's, the
+ * pendulum's w_j^2 on the cable measured less its offset (at the hoist's measured acceleration al),
+ * about the reference's (its cable and hoist acceleration, w_ref^2): e'' = -w_j^2 e - (D(r^) r^' -
+ * D(r_ref) r_ref') - (w_j^2 - w_ref^2) r_ref - (a - a_ff) + b - b_plan, as track.c's (a hoist off
+ * its reference is no offset) */
+static void cable_predict(ctl3 *c, double al, double ax, double ay, double Tc)
+{
+    double dr[2], lm = c->l0 + c->loff, w2r = (c->g - c->alr0) / c->lr0;
+    const double a[2] = {ax - c->ob[CH_X].aff0, ay - c->ob[CH_Y].aff0};
+    swing_damping(c->Dr_plan, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
+    for (int j = 0; j < TUNE_NCABLE; j++) {
+        double *x = c->cbank[j][0], *y = c->cbank[j][1], dh[2], w2j = (c->g - al) / (lm - TUNE_CABLE_OFF(j));
+        swing_damping(c->Dr_plan, c->Da0, c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1], c->sw0[4] + y[1],
+                      dh);
+        for (int ch = 0; ch < 2; ch++) {
+            double *b = c->cbank[j][ch];
+            b[1] += Tc * (-w2j * b[0] - (dh[ch] - dr[ch]) - (w2j - w2r) * c->sw0[ch] - a[ch] + (b[2] - c->b_plan[ch]));
+            b[0] += Tc * b[1];
+        }
+    }
+}
+
+/* replan_cable's bank on a new sample (the measured errors em[2] of the swing channels of age jT,
+ * s; n periods after the last): the candidates' smoothed squared innovations, their corrections
+ * (tune_cable_gains), the estimate (tune_cable_settle) */
+static void cable_correct(ctl3 *c, const double em[2], double jT, long n, double Tc, double t)
+{
+    double f, as, g1, gn = (double)n;
+    tune_cable_consts(n, Tc, c->ck1, &f, &as, &g1);
+    c->cn = f * c->cn + 1.0;
+    for (int j = 0; j < TUNE_NCABLE; j++) {
+        double q = 0.0;
+        for (int ch = 0; ch < 2; ch++) {
+            double *b = c->cbank[j][ch], d = em[ch] - err_at(b[0], b[1], jT);
+            c->cm[j][ch] += as * (d - c->cm[j][ch]);
+            q += c->cm[j][ch] * c->cm[j][ch];
+            b[0] += g1 * d;
+            b[1] += gn * c->ck2 * d;
+            b[2] += gn * c->ck3 * d;
+        }
+        c->csse[j] = f * c->csse[j] + q;
+    }
+    c->cable_ok = tune_cable_settle(c->csse, c->cn, c->loff, t, &c->cable_ref, &c->cable_since, &c->cable_est);
+}
+
 static void obs_correct(ctl3 *c, int ch, double nu, long n)
 {
     obs3 *b = &c->ob[ch];
@@ -463,7 +530,7 @@ static void obs_correct(ctl3 *c, int ch, double nu, long n)
  * the flown reference, no retry (plan_spec retries 0: a failed re-plan keeps the reference). On success the observed errors are re-expressed about the new
  * reference; a failed re-plan keeps the reference flown so far. */
 static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6], double dscale,
-                   int gain)
+                   double margin)
 {
     const tune_ref *base = c->ref;
     const plan_spec *bs = &base->spec;
@@ -497,14 +564,16 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
      * true limits (at the margin D_r x1.7 6.1 mm against 4.8, every damping flight ~1.024 T_opt);
      * the gain's (gain: replan_gain) at the true limits times the gains, the trolley's times
      * replan_gain_margin, as in 2D (a gantry 10% weak at the margin: bay4_row12 / bay3_yaw land
-     * within 0.2 mm at 1.066 / 1.077 T_opt, at the true limits as well at 1.044 / 1.051) */
+     * within 0.2 mm at 1.066 / 1.077 T_opt, at the true limits as well at 1.044 / 1.051); margin > 0
+     * (the gain's: replan_gain_margin, the cable's: TUNE_CABLE_MARGIN) the gain's way */
+    const int gain = margin > 0.0;
     double gq[CRANE_NU];
     for (int q = 0; q < CRANE_NU; q++) {
         gq[q] = c->gn[q];
         if (dscale == c->dscale && !gain && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
             gq[q] = fmin(gq[q], 1.0) * bs->limits.acc[q] / base->act.acc[q];
     }
-    if (tune_replan(base, x0, F, gq, gain ? c->o->replan_gain_margin : 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
+    if (tune_replan(base, x0, F, gq, gain ? margin : 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
         c->nreplan_fail++;
         return -1;
     }
@@ -526,6 +595,11 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         for (int ch = 0; ch < 2; ch++) {
             c->dbank[j][ch][0] += sw[ch] - sw1[ch];
             c->dbank[j][ch][1] += sw[3 + ch] - sw1[3 + ch];
+        }
+    for (int j = 0; j < TUNE_NCABLE && c->o->replan_cable > 0.0; j++)
+        for (int ch = 0; ch < 2; ch++) {
+            c->cbank[j][ch][0] += sw[ch] - sw1[ch];
+            c->cbank[j][ch][1] += sw[3 + ch] - sw1[3 + ch];
         }
     c->dscale = dscale;
     c->Dr_plan = c->Dr0 * dscale;
@@ -561,10 +635,19 @@ static int gain_watch(ctl3 *c, const double am[CRANE_NU], double f, double t, co
     return fire;
 }
 
-static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], char *err, size_t errlen)
+static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err, size_t errlen)
 {
     ctl3 *c = self;
     const tune_fly_opts *o = c->o;
+    /* replan_cable: the loop reads the cable corrected by the offset estimated (without it the
+     * sense as given) */
+    fz_sense sc;
+    const fz_sense *s = s_in;
+    if (o->replan_cable > 0.0) {
+        sc = *s_in;
+        sc.l = s_in->l - c->loff;
+        s = &sc;
+    }
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     double Tc = s->period, t = s->t, tr = t - c->t0;
     double qr[CRANE_NU], vr[CRANE_NU], vr1[CRANE_NU], sw[6];
@@ -585,11 +668,19 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
     }
     skew_lin(c, s, sw);
     int was_first = c->first, gwatch = 0;
+    /* the cable bank watches while a re-plan can still come (track.c's) */
+    const int cbank_on = o->replan_cable > 0.0 && tr < ref->T - o->replan_stop;
     if (c->first) {
         tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
         for (int ch = 0; ch < CH_N; ch++) {
             c->ob[ch].eh = rm[ch] - sw[ch];
             c->ob[ch].edh = c->ob[ch].bh = 0.0;
+        }
+        if (o->replan_cable > 0.0) {
+            tune_cable_gains(o, Tc, &c->ck1, &c->ck2, &c->ck3);
+            for (int j = 0; j < TUNE_NCABLE; j++)
+                for (int ch = 0; ch < 2; ch++)
+                    c->cbank[j][ch][0] = c->ob[ch].eh;
         }
         c->meas0[0] = s->x_s;
         c->meas0[1] = s->y_s;
@@ -614,6 +705,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         obs_predict_swing(c, w2, ax, ay, Tc);
         if (o->replan_damping > 0.0)
             damp_predict(c, w2, ax, ay, Tc);
+        if (cbank_on)
+            cable_predict(c, am[CRANE_L], ax, ay, Tc);
         obs_predict(c, CH_TH, c->w2th, c->Dth, c->Bth, am[CRANE_THETA_V], Tc);
         c->k++;
         if (o->camera_stamp > 0.0) {
@@ -634,6 +727,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
                                 em[1] - err_at(c->ob[CH_Y].eh, c->ob[CH_Y].edh, jT)};
                 damp_correct(c, em, jT, nu, n, Tc, t);
             }
+            if (cbank_on)
+                cable_correct(c, em, jT, n, Tc, t);
             for (int ch = 0; ch < CH_N; ch++)
                 obs_correct(c, ch, em[ch] - err_at(c->ob[ch].eh, c->ob[ch].edh, jT), n);
             c->meas0[0] = s->x_s;
@@ -678,9 +773,30 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         ddue = 1;
         c->next_damp = t + o->replan_gap;
     }
+    /* replan_cable (track.c's track_cable_replan): the settled estimate differs from the offset
+     * corrected so far by more than replan_cable: the loop's cable is the measured less the estimate
+     * from now on and the rest re-planned from the corrected state at TUNE_CABLE_MARGIN of the
+     * trolley's limit (with any other re-plan due now; a failed re-plan keeps the correction flown
+     * so far) */
+    double loff_old = c->loff;
+    int cdue = 0;
+    if (!was_first && o->replan_cable > 0.0 && c->cable_ok && t >= c->next_cable &&
+        fabs(c->cable_est - c->loff) > o->replan_cable && tr < ref->T - o->replan_stop) {
+        c->next_cable = t + o->replan_gap;
+        c->loff = c->cable_est;
+        c->l0 -= c->loff - loff_old;
+        sc.l = s_in->l - c->loff;
+        due = cdue = 1;
+    }
     if (due) {
-        if (tr < ref->T - o->replan_stop &&
-            replan3(c, s, ref, tr, sw, dscale, gdue && !ddue) == 0) {
+        double margin = cdue ? TUNE_CABLE_MARGIN : gdue && !ddue ? o->replan_gain_margin : 0.0;
+        if (!(tr < ref->T - o->replan_stop && replan3(c, s, ref, tr, sw, dscale, margin) == 0)) {
+            if (cdue) {
+                c->l0 += c->loff - loff_old;
+                c->loff = loff_old;
+                sc.l = s_in->l - c->loff;
+            }
+        } else {
             for (int i = 0; i < TRACK3D_NGAIN; i++) /* (every re-plan is at the gains now: replan3) */
                 c->gplan[i] = c->gn[gain_q[i]] < 1.0 ? c->gn[gain_q[i]] : 1.0;
             if (ddue) {
@@ -775,6 +891,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s, double u[CRANE_NU], ch
         c->u0[i] = u[i];
     }
     c->l0 = s->l;
+    c->lr0 = lr;
+    c->alr0 = alr;
     memcpy(c->sw0, sw, sizeof c->sw0);
     return FZ_OK;
 }

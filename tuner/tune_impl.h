@@ -170,6 +170,39 @@ void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double b
 
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb);
+/* replan_cable's bank (track.c, track3d.c; issue 16, README): TUNE_NCABLE candidate cable offsets
+ * (measured minus true l) TUNE_CABLE_STEP (m) apart about 0, -0.15..0.15 m; their observers' poles
+ * at TUNE_CABLE_BANDWIDTH rad/s (the loop's obs_bandwidth, 3, absorbs an offset's model error:
+ * innovations of 0.03 mm rms on a 0.1 m offset, lost in any camera noise; tune_cable_gains), their
+ * innovations smoothed over TUNE_DAMP_SMOOTH s, squared and forgotten over TUNE_CABLE_MEMORY s; the
+ * estimate taken (tune_cable_settle) from TUNE_CABLE_WAIT s on (an initial swing's transient first)
+ * after TUNE_CABLE_SAMPLES samples, when it leaves less than TUNE_CABLE_RATIO of the squared
+ * innovations of the candidate at the offset corrected so far and has stayed within
+ * TUNE_CABLE_SETTLE m for TUNE_CABLE_HOLD s; the re-plan at TUNE_CABLE_MARGIN of the trolley's
+ * limit (at 1 a lagging 2D trolley landing on time was 124 mm off: mix_15 at 12 m) */
+#define TUNE_NCABLE 13
+#define TUNE_CABLE_STEP 0.025
+#define TUNE_CABLE_OFF(j) (TUNE_CABLE_STEP * (double)((j) - TUNE_NCABLE / 2))
+#define TUNE_CABLE_MEMORY 4.0
+#define TUNE_CABLE_BANDWIDTH 0.7
+#define TUNE_CABLE_RATIO 0.2
+#define TUNE_CABLE_SAMPLES 20.0
+#define TUNE_CABLE_SETTLE 0.01
+#define TUNE_CABLE_HOLD 1.0
+#define TUNE_CABLE_WAIT 2.0
+#define TUNE_CABLE_MARGIN 0.97
+/* tune_cable_settle (track.c): the estimate from the bank's squared innovations csse over cn
+ * samples at time t, loff the offset corrected so far: the candidate explaining the samples best,
+ * refined by the parabola through it and its neighbours, taken (returns 1, *est) when it is
+ * interior to the bank and passes the tests above (*ref, *since: the settling's value and since
+ * when, < 0: none); 0 (*est kept) else. tune_cable_gains: the bank's observer gains at Tc
+ * (tune_obs_gains at TUNE_CABLE_BANDWIDTH). tune_cable_consts: a sample n periods of Tc after the
+ * last, the forgetting exp(-n Tc / TUNE_CABLE_MEMORY) (*f), the smoothing's 1 - exp(-n Tc /
+ * TUNE_DAMP_SMOOTH) (*as) and the error's gain 1 - (1 - k1)^n, at most 0.5 (*g1). */
+int tune_cable_settle(const double csse[TUNE_NCABLE], double cn, double loff, double t, double *ref, double *since,
+                      double *est);
+void tune_cable_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3);
+void tune_cable_consts(long n, double Tc, double k1, double *f, double *as, double *g1);
 /* replan_wind's steady disturbance (track.c, track3d.c): the observer's b^ low-passed over
  * TUNE_WIND_TIME s (f = T_c / TUNE_WIND_TIME a period), *bl, and that low-passed again, *bl2,
  * each period; returns 2 bl - bl2 (Brown's double smoothing: the low-pass without its lag,
