@@ -791,8 +791,7 @@ typedef struct track_ctl {
     double cbank[TRACK_NCABLE][3];
     double csse[TRACK_NCABLE], cn;
     double cm[TRACK_NCABLE];
-    double cable_est, cable_ref, cable_since, next_cable;
-    int cable_ok;
+    tune_cable_watch cw;
     double ck1, ck2, ck3; /* the cable bank's observer gains (TRACK_CABLE_BANDWIDTH) */
     double cf, cas, cf_Tc; /* exp(-n Tc / TRACK_CABLE_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = cf_n */
     long cf_n;
@@ -1483,10 +1482,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     memset(c->csse, 0, sizeof c->csse);
     memset(c->cm, 0, sizeof c->cm);
     c->cn = 0.0;
-    c->cable_est = c->cable_ref = 0.0;
-    c->cable_since = -1.0;
-    c->next_cable = 0.0;
-    c->cable_ok = 0;
+    tune_cable_watch_reset(&c->cw);
     fz_engine_reset(c->e);
     return FZ_OK;
 }
@@ -1701,9 +1697,9 @@ void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4]
  * the squared innovations at the offset corrected so far (interpolated between its candidates)
  * after TUNE_CABLE_SAMPLES samples and has stayed within TUNE_CABLE_SETTLE of one value for
  * TUNE_CABLE_HOLD s */
-int tune_cable_settle(const double csse[TUNE_NCABLE], double cn, double loff, double t, double *ref, double *since,
-                      double *est)
+int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], double cn, double loff, double t)
 {
+    w->ok = 0;
     int jb = 0;
     for (int j = 1; j < TUNE_NCABLE; j++)
         if (csse[j] < csse[jb]) jb = j;
@@ -1715,20 +1711,42 @@ int tune_cable_settle(const double csse[TUNE_NCABLE], double cn, double loff, do
     double wj = uj - (double)j0, s_cur = (1.0 - wj) * csse[j0] + wj * csse[j0 + 1];
     if (t < TUNE_CABLE_WAIT || cn < TUNE_CABLE_SAMPLES || !(csse[jb] < TUNE_CABLE_RATIO * s_cur) || jb == 0 ||
         jb == TUNE_NCABLE - 1) {
-        *since = -1.0;
+        w->since = -1.0;
         return 0;
     }
     double off = 0.0, y0 = csse[jb - 1], y1 = csse[jb], y2 = csse[jb + 1], q = y0 - 2.0 * y1 + y2;
     if (q > 0.0) off = 0.5 * (y0 - y2) / q;
     double e = TUNE_CABLE_OFF(jb) + off * TUNE_CABLE_STEP;
-    if (*since < 0.0 || fabs(e - *ref) > TUNE_CABLE_SETTLE) {
-        *ref = e;
-        *since = t;
+    if (w->since < 0.0 || fabs(e - w->ref) > TUNE_CABLE_SETTLE) {
+        w->ref = e;
+        w->since = t;
     }
-    if (t - *since < TUNE_CABLE_HOLD)
+    if (t - w->since < TUNE_CABLE_HOLD)
         return 0;
-    *est = e;
+    w->est = e;
+    w->ok = 1;
     return 1;
+}
+
+void tune_cable_watch_reset(tune_cable_watch *w)
+{
+    w->est = w->ref = w->next = 0.0;
+    w->since = -1.0;
+    w->ok = 0;
+}
+
+int tune_cable_due(const tune_cable_watch *w, const tune_fly_opts *o, double loff, double t)
+{
+    return o->replan_cable > 0.0 && w->ok && t >= w->next && fabs(w->est - loff) > o->replan_cable;
+}
+
+const fz_sense *tune_cable_sense(const tune_fly_opts *o, const fz_sense *s_in, double loff, fz_sense *sc)
+{
+    if (!(o->replan_cable > 0.0))
+        return s_in;
+    *sc = *s_in;
+    sc->l = s_in->l - loff;
+    return sc;
 }
 
 void tune_cable_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3)
@@ -1748,7 +1766,7 @@ void tune_cable_consts(long n, double Tc, double k1, double *f, double *as, doub
 
 static void track_cable_settle(track_ctl *c, double t)
 {
-    c->cable_ok = tune_cable_settle(c->csse, c->cn, c->loff, t, &c->cable_ref, &c->cable_since, &c->cable_est);
+    tune_cable_settle(&c->cw, c->csse, c->cn, c->loff, t);
 }
 
 /* replan_cable's trigger (track_step's start): the settled estimate differs from the offset corrected
@@ -1759,15 +1777,14 @@ static void track_cable_replan(track_ctl *c, const fz_sense *s, fz_sense *sc)
 {
     const tune_fly_opts *o = c->o;
     double t = s->t;
-    if (!(o->replan_cable > 0.0) || c->first || !c->cable_ok || t < c->next_cable ||
-        !(fabs(c->cable_est - c->loff) > o->replan_cable))
+    if (c->first || !tune_cable_due(&c->cw, o, c->loff, t))
         return;
     const tune_ref *rf = c->cur ? c->cur : c->ref;
-    c->next_cable = t + o->replan_gap;
+    c->cw.next = t + o->replan_gap;
     if (!(t - c->t0 < rf->T - o->replan_stop))
         return;
     double old = c->loff, rr0, vrr0;
-    c->loff = c->cable_est;
+    c->loff = c->cw.est;
     c->l0 -= c->loff - old;
     sc->l = s->l - c->loff;
     tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
@@ -1782,15 +1799,9 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
 {
     track_ctl *c = self;
     const tune_fly_opts *o = c->o;
-    /* replan_cable: the loop reads the cable corrected by the offset estimated (without it the
-     * sense as given) */
+    /* replan_cable: the loop reads the cable corrected by the offset estimated (tune_cable_sense) */
     fz_sense sc;
-    const fz_sense *s = s_in;
-    if (o->replan_cable > 0.0) {
-        sc = *s_in;
-        sc.l = s_in->l - c->loff;
-        s = &sc;
-    }
+    const fz_sense *s = tune_cable_sense(o, s_in, c->loff, &sc);
     double Tc = s->period, t = s->t;
     if (o->replan > 0.0 && !c->first && t >= c->next_replan) {
         const tune_ref *rf = c->cur ? c->cur : c->ref;

@@ -211,8 +211,7 @@ typedef struct ctl3 {
     double cbank[TUNE_NCABLE][2][3];
     double csse[TUNE_NCABLE], cn;
     double cm[TUNE_NCABLE][2];
-    double cable_est, cable_ref, cable_since, next_cable;
-    int cable_ok;
+    tune_cable_watch cw;
     double ck1, ck2, ck3; /* the bank's observer gains (tune_cable_gains) */
 } ctl3;
 
@@ -271,10 +270,7 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     memset(c->csse, 0, sizeof c->csse);
     memset(c->cm, 0, sizeof c->cm);
     c->cn = 0.0;
-    c->cable_est = c->cable_ref = 0.0;
-    c->cable_since = -1.0;
-    c->next_cable = 0.0;
-    c->cable_ok = 0;
+    tune_cable_watch_reset(&c->cw);
     fz_engine_reset(c->e);
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
@@ -505,7 +501,7 @@ static void cable_correct(ctl3 *c, const double em[2], double jT, long n, double
         }
         c->csse[j] = f * c->csse[j] + q;
     }
-    c->cable_ok = tune_cable_settle(c->csse, c->cn, c->loff, t, &c->cable_ref, &c->cable_since, &c->cable_est);
+    tune_cable_settle(&c->cw, c->csse, c->cn, c->loff, t);
 }
 
 static void obs_correct(ctl3 *c, int ch, double nu, long n)
@@ -639,15 +635,9 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
 {
     ctl3 *c = self;
     const tune_fly_opts *o = c->o;
-    /* replan_cable: the loop reads the cable corrected by the offset estimated (without it the
-     * sense as given) */
+    /* replan_cable: the loop reads the cable corrected by the offset estimated (tune_cable_sense) */
     fz_sense sc;
-    const fz_sense *s = s_in;
-    if (o->replan_cable > 0.0) {
-        sc = *s_in;
-        sc.l = s_in->l - c->loff;
-        s = &sc;
-    }
+    const fz_sense *s = tune_cable_sense(o, s_in, c->loff, &sc);
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     double Tc = s->period, t = s->t, tr = t - c->t0;
     double qr[CRANE_NU], vr[CRANE_NU], vr1[CRANE_NU], sw[6];
@@ -780,10 +770,9 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
      * so far) */
     double loff_old = c->loff;
     int cdue = 0;
-    if (!was_first && o->replan_cable > 0.0 && c->cable_ok && t >= c->next_cable &&
-        fabs(c->cable_est - c->loff) > o->replan_cable && tr < ref->T - o->replan_stop) {
-        c->next_cable = t + o->replan_gap;
-        c->loff = c->cable_est;
+    if (!was_first && tune_cable_due(&c->cw, o, c->loff, t) && tr < ref->T - o->replan_stop) {
+        c->cw.next = t + o->replan_gap;
+        c->loff = c->cw.est;
         c->l0 -= c->loff - loff_old;
         sc.l = s_in->l - c->loff;
         due = cdue = 1;

@@ -191,17 +191,28 @@ double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn
 #define TUNE_CABLE_HOLD 1.0
 #define TUNE_CABLE_WAIT 2.0
 #define TUNE_CABLE_MARGIN 0.97
-/* tune_cable_settle (track.c): the estimate from the bank's squared innovations csse over cn
- * samples at time t, loff the offset corrected so far: the candidate explaining the samples best,
- * refined by the parabola through it and its neighbours, taken (returns 1, *est) when it is
- * interior to the bank and passes the tests above (*ref, *since: the settling's value and since
- * when, < 0: none); 0 (*est kept) else. tune_cable_gains: the bank's observer gains at Tc
- * (tune_obs_gains at TUNE_CABLE_BANDWIDTH). tune_cable_consts: a sample n periods of Tc after the
- * last, the forgetting exp(-n Tc / TUNE_CABLE_MEMORY) (*f), the smoothing's 1 - exp(-n Tc /
- * TUNE_DAMP_SMOOTH) (*as) and the error's gain 1 - (1 - k1)^n, at most 0.5 (*g1). */
-int tune_cable_settle(const double csse[TUNE_NCABLE], double cn, double loff, double t, double *ref, double *since,
-                      double *est);
+/* replan_cable's watch of the estimate (track.c, track3d.c): est the settled estimate (m; ok 1 when
+ * it is), ref and since the settling's value and since when (s; < 0: none), no re-plan before next
+ * (s). tune_cable_settle: the estimate from the bank's squared innovations csse over cn samples at
+ * time t, loff the offset corrected so far: the candidate explaining the samples best, refined by
+ * the parabola through it and its neighbours, taken (w->ok 1, w->est; returned) when it is interior
+ * to the bank and passes the tests above; w->est kept else. tune_cable_due: 1 when replan_cable is
+ * on and the settled estimate differs from loff by more than it, from w->next on.
+ * tune_cable_gains: the bank's observer gains at Tc (tune_obs_gains at TUNE_CABLE_BANDWIDTH).
+ * tune_cable_consts: a sample n periods of Tc after the last, the forgetting exp(-n Tc /
+ * TUNE_CABLE_MEMORY) (*f), the smoothing's 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) (*as) and the error's
+ * gain 1 - (1 - k1)^n, at most 0.5 (*g1). */
+typedef struct tune_cable_watch {
+    double est, ref, since, next;
+    int ok;
+} tune_cable_watch;
+void tune_cable_watch_reset(tune_cable_watch *w);
+int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], double cn, double loff, double t);
+int tune_cable_due(const tune_cable_watch *w, const tune_fly_opts *o, double loff, double t);
 void tune_cable_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3);
+/* the sense the loop reads (track.c, track3d.c): with replan_cable on, s_in with the cable the measured
+ * less loff (in *sc, returned), else s_in itself */
+const fz_sense *tune_cable_sense(const tune_fly_opts *o, const fz_sense *s_in, double loff, fz_sense *sc);
 void tune_cable_consts(long n, double Tc, double k1, double *f, double *as, double *g1);
 /* replan_wind's steady disturbance (track.c, track3d.c): the observer's b^ low-passed over
  * TUNE_WIND_TIME s (f = T_c / TUNE_WIND_TIME a period), *bl, and that low-passed again, *bl2,
