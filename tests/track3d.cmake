@@ -67,6 +67,20 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_replan_gain
            COMMAND test_track3d replan_gain ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.06 2.66
                    ${_g3d}/gantry_0.9.ini ${_g3d}/gantry_0.85_noise.ini ${_c}/plants/family/trolley_weak.ini)
+  # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
+  # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
+  # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
+  # (measured + 5%: 1.56 mm across the beam, cable_long on bay2_row6; T_land <= 1.0177 T_opt); without
+  # it cable_long lands at 1.081-1.101 T_opt and 15 of the 16 flights miss 1.64 mm (26.7 mm, cable_short
+  # on bay3_yaw). With 2.5 mm of camera noise and -0.06 m within 5.79 mm (measured + 5%: 5.51 mm,
+  # bay1_row4, where the estimate does not settle and the flight is the same bits as without; the
+  # moves that re-plan within 2.63 mm), 16.1 mm without
+  add_test(NAME track3d_replan_cable
+           COMMAND test_track3d replan_cable ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.04 1.64
+                   ${_c}/plants/family/cable_long.ini ${_c}/plants/family/cable_short.ini)
+  add_test(NAME track3d_replan_cable_noise
+           COMMAND test_track3d replan_cable ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.04 5.79
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/plants/cable_-0.06_noise.ini)
   # re-planning with the radial damping estimated in flight ([tune] replan_damping = 0.1, plan_3d.ini's
   # default, tuner/track3d.c): the nominal flights the same bits as with replan_damping = 0; D_r x0.5,
   # x0.6, x1.7, x2 within 5.08 mm on every move (measured + 5%: 4.84 mm, D_r x1.7 on bay3_yaw across
@@ -120,7 +134,7 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d tune ${_c}/tune_3d.ini ${_c}/tuned_noreplan.fll ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_short.csv
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
   set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_wind_x
-                       track3d_camera_stamp track3d_replan_gain track3d_replan_damping
+                       track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)
