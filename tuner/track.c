@@ -1692,7 +1692,7 @@ void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4]
 }
 
 /* replan_cable's estimate (tune_impl.h) from the bank's squared innovations: the candidate explaining
- * the samples best, refined by the parabola through it and its neighbours, taken (returns 1, *est)
+ * the samples best, refined by the parabola through it and its neighbours, taken (returns 1, w->est)
  * from TUNE_CABLE_WAIT s on when it is interior to the bank, leaves less than TUNE_CABLE_RATIO of
  * the squared innovations at the offset corrected so far (interpolated between its candidates)
  * after TUNE_CABLE_SAMPLES samples and has stayed within TUNE_CABLE_SETTLE of one value for

@@ -105,6 +105,14 @@
  *   planned with, on a reference asking more of that drive than it gives,
  *   re-plans the rest at the true limits times the gains (the trolley's
  *   times replan_gain_margin), replan_gap apart.
+ * Cable offset (replan_cable, 0.04 in plan_3d.ini): track.c's bank over cable offsets
+ *   (tune_impl.h's TUNE_CABLE_*, tune_cable_settle, tune_cable_due), each candidate a pair of
+ *   swing observers (r_x, r_y; cable_predict, cable_correct) predicted with the pendulum's w^2
+ *   on the measured cable less its offset, corrected at the sample's age, the two directions'
+ *   smoothed squared innovations summed; a settled estimate more than replan_cable from the
+ *   offset corrected so far corrects the loop's cable (tune_cable_sense) and re-plans the rest
+ *   from the corrected state, the trolley at TUNE_CABLE_MARGIN, replan_gap apart. The bank only
+ *   watches: without a re-plan the flight is the same bits.
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
