@@ -1553,6 +1553,27 @@ static double track_lag(const track_ctl *c, const fz_sense *s, double Tc)
  * re-plan. Taken back into the chosen candidate before its innovation, so that the observer the
  * loop flies is never replaced by a stale one: while the delay chosen is 0 the loop's observer is
  * then never changed by the bank (candidate 0's arithmetic is the loop's: the same bits). */
+/* A bank's correction at a camera sample (the damping bank's and the cable bank's, by component:
+ * e0, e1, e2 the candidates' swing errors, their rates and disturbances; m, sse their smoothed
+ * innovations and forgotten sums): candidate j's innovation d = x_s - (xr_d + e0 - jT e1) (its error
+ * taken back along its rate to the sample's age), smoothed by as, its square into sse forgotten by
+ * fd, and the three gains. The same operations in the same order for every candidate (restrict: the
+ * loop runs two at a time) */
+static inline void bank_correct(double *restrict e0, double *restrict e1, double *restrict e2, double *restrict m,
+                                   double *restrict sse, int n, double xs, double xr_d, double jT, double as, double fd,
+                                   double g1, double g2, double g3)
+{
+    for (int j = 0; j < n; j++) {
+        double d = xs - (xr_d + e0[j] - jT * e1[j]);
+        double mj = m[j] + as * (d - m[j]);
+        m[j] = mj;
+        sse[j] = fd * sse[j] + mj * mj;
+        e0[j] += g1 * d;
+        e1[j] += g2 * d;
+        e2[j] += g3 * d;
+    }
+}
+
 static void track_bank_sync(track_ctl *c, int nd)
 {
     if (nd <= 1)
@@ -2043,19 +2064,10 @@ static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU]
                         e3[j] += L3 * d;
                     }
                 } else {
-                    double *restrict e0 = c->dbank[0], *restrict e1 = c->dbank[1], *restrict e2 = c->dbank[2];
-                    double *restrict dm = c->dm, *restrict dsse = c->dsse;
-                    for (int j = 0; j < TUNE_NDAMP; j++) {
-                        double d = xs - (xr_d + e0[j] - jT * e1[j]);
-                        double m = dm[j] + as * (d - dm[j]);
-                        dm[j] = m;
-                        dsse[j] = fd * dsse[j] + m * m;
-                        e0[j] += g1b * d;
-                        e1[j] += gk2 * d;
-                        e2[j] += gk3 * d;
-                    }
+                    bank_correct(c->dbank[0], c->dbank[1], c->dbank[2], c->dm, c->dsse, TUNE_NDAMP, xs, xr_d, jT, as,
+                                 fd, g1b, gk2, gk3);
                 }
-c->damp_est =
+                c->damp_est =
                     tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
             }
             if (cbank_on) {
@@ -2074,19 +2086,8 @@ c->damp_est =
                 double g1b = c->cg1;
                 if (g1b > 0.5)
                     g1b = 0.5;
-                {
-                    double *restrict e0 = c->cbank[0], *restrict e1 = c->cbank[1], *restrict e2 = c->cbank[2];
-                    double *restrict cm = c->cm, *restrict csse = c->csse;
-                    for (int j = 0; j < TRACK_NCABLE; j++) {
-                        double d = xs - (xr_d + e0[j] - jT * e1[j]);
-                        double m = cm[j] + as * (d - cm[j]);
-                        cm[j] = m;
-                        csse[j] = fd * csse[j] + m * m;
-                        e0[j] += g1b * d;
-                        e1[j] += gk2 * d;
-                        e2[j] += gk3 * d;
-                    }
-                }
+                bank_correct(c->cbank[0], c->cbank[1], c->cbank[2], c->cm, c->csse, TRACK_NCABLE, xs, xr_d, jT, as, fd,
+                             g1b, gk2, gk3);
                 track_cable_settle(c, t);
             }
             for (int j = 0; j < nd && nd > 1; j++) {
