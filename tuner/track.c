@@ -1819,7 +1819,9 @@ static void track_cable_replan(track_ctl *c, const fz_sense *s, fz_sense *sc)
     }
 }
 
-static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err, size_t errlen)
+/* (RTG_CLONES_AVX2: also for AVX2, chosen at load; the same bits) */
+RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err,
+                                            size_t errlen)
 {
     track_ctl *c = self;
     const tune_fly_opts *o = c->o;

@@ -53,6 +53,21 @@ int rtg_cmp_double(const void *a, const void *b);
  * mean of the two middle values for even n; NaN for n <= 0. */
 double rtg_median(double *v, int n);
 
+/* A hot function compiled twice, for AVX2 and for the baseline x86-64, the
+ * one the CPU runs chosen once at load (GCC's target_clones, an ifunc):
+ * the same IEEE operations in the same order either way (no FMA, no
+ * contraction: -ffp-contract=off; vectorising does not reorder), so the
+ * same bits; only the encoding (VEX, 3-operand) and the vector width
+ * differ. The closed-loop flight's controller step (tuner/track.c) runs
+ * 15% faster so on this machine's AMD EPYC (issue 13). Empty elsewhere
+ * (other compilers, architectures, the sanitizer builds). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(__SANITIZE_ADDRESS__) && !defined(RTG_NO_CLONES)
+#define RTG_CLONES_AVX2 __attribute__((target_clones("avx2", "default")))
+#else
+#define RTG_CLONES_AVX2
+#endif
+
 /* ------------------------------------------------------------------ */
 /* Parallel for (util/par.c)                                           */
 /* ------------------------------------------------------------------ */
