@@ -58,8 +58,8 @@ double rtg_median(double *v, int n);
  * the same IEEE operations in the same order either way (no FMA, no
  * contraction: -ffp-contract=off; vectorising does not reorder), so the
  * same bits; only the encoding (VEX, 3-operand) and the vector width
- * differ. The closed-loop flight's controller step (tuner/track.c) runs
- * 15% faster so on this machine's AMD EPYC (issue 13). Empty elsewhere
+ * differ. The closed-loop flight with the controller step (tuner/track.c)
+ * cloned takes 0.87 of the time on this machine's AMD EPYC (issue 13). Empty elsewhere
  * (other compilers, architectures, the sanitizer builds). */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
     !defined(__SANITIZE_ADDRESS__) && !defined(RTG_NO_CLONES)
