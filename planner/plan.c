@@ -92,6 +92,9 @@
 #define INF_BOUND 1e19
 #define CLEAR_TOL 1e-3      /* the dense re-flight keeps stack_margin to 1 mm */
 #define EDGE_STEPS 1.0      /* planar: the stack rows' relief starts this many sample steps beyond the edge */
+#define FOOT_SKEW (2.0 * M_PI / 180.0) /* rad: the spreader skew the NLP's footprint allows for (foot_hw) */
+#define FOOT_YAW (1.0 * M_PI / 180.0)  /* rad: over stacks, the gantry's yaw stays within its start and end
+                                        * widened by this (node bounds), inside FOOT_SKEW */
 
 /* Ipopt's MUMPS is not thread safe: every call into Ipopt holds this lock;
  * the evaluation callbacks release it while they integrate. */
@@ -437,7 +440,7 @@ static double foot_hw(const plan_spec *s)
 {
     if (!(s->container_length > 0))
         return fmax(s->spreader_half_width, 0.5 * s->container_width);
-    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
+    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + FOOT_SKEW;
     return foot_hw_at(s, psi);
 }
 
@@ -456,7 +459,7 @@ static double foot_hy_at(const plan_spec *s, double psi)
  * yaw plus 2 deg of skew (sin grows, cos <= 1) */
 static double foot_hy(const plan_spec *s)
 {
-    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
+    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + FOOT_SKEW;
     double w = fmax(s->spreader_half_width, 0.5 * s->container_width);
     return w * sin(psi) + 0.5 * s->container_length;
 }
@@ -531,7 +534,11 @@ static double node(const walker *w, int k, int a)
 static void range_of(const plan *p, int q, double *lo, double *hi)
 {
     const crane_limits *L = &p->s.limits;
-    if (q == CRANE_X_T) {
+    if (q == CRANE_THETA_V) {
+        double a = p->s.x0[CRANE_THETA_V], b = plan_end_of(&p->s, CRANE_THETA_V);
+        *lo = fmin(a, b) - FOOT_YAW;
+        *hi = fmax(a, b) + FOOT_YAW;
+    } else if (q == CRANE_X_T) {
         *lo = L->trolley_min;
         *hi = L->trolley_max;
     } else {
@@ -940,7 +947,10 @@ static plan_result build(plan *p)
                 if (rate) {
                     lo = -L->vel[q] * (1.0 - VEL_MARGIN);
                     hi = -lo;
-                } else if (has_range(q)) {
+                } else if (has_range(q) || (q == CRANE_THETA_V && s->nstack > 0)) {
+                    /* over stacks the yaw too (issue 17): the NLP's footprint (foot_hw, foot_hy)
+                     * assumes the start's or end's yaw plus FOOT_SKEW; a plan that yawed further
+                     * would leave the clearance model it is solved on */
                     range_of(p, q, &lo, &hi);
                 }
             }
@@ -1613,6 +1623,55 @@ static int sky_clears(const plan *p, double T, double ts, double tx, double lu, 
     return 1;
 }
 
+/* 3D (issue 17): the axes the skyline guess moves besides the trolley, every driven gantry
+ * axis, each a rest-to-rest trapezoid at its acceleration limit over the trolley's [ts, ts + tx]
+ * (a straight path in the plane when the yaw is still) */
+static int sky_gantry(const plan_spec *s, int g)
+{
+    return plan_is_3d(s) && g >= CRANE_X_V && g <= CRANE_THETA_V && plan_drives(s, g);
+}
+
+/* as sky_clears on the 3D model: the load's rigid position (swing zero) from crane_spreader, every
+ * stack of the block checked on the footprint (foot_hw along X, foot_hy along Y), each widened by
+ * the swing bound 2 a l / g of the axis that moves the load that way */
+static int sky_clears3(const plan *p, double T, double ts, double tx, double lu, double tu, double td)
+{
+    const plan_spec *s = &p->s;
+    const crane_limits *L = &s->limits;
+    double l0 = s->x0[CRANE_L], aL = L->acc[CRANE_L], hw = foot_hw(s), hy = foot_hy(s);
+    double g = s->params.g > 0 ? s->params.g : 9.81, ax = L->acc[CRANE_X_T], ay = 0.0;
+    if (sky_gantry(s, CRANE_X_V))
+        ax = fmax(ax, L->acc[CRANE_X_V]);
+    if (sky_gantry(s, CRANE_Y_V))
+        ay = L->acc[CRANE_Y_V];
+    double x[CRANE_NX];
+    for (int i = 1; i < SKY_NT; i++) {
+        double t = T * i / SKY_NT;
+        if (t <= ts || t >= ts + tx)
+            continue; /* the trolley and the gantry at rest at their start or end */
+        memcpy(x, s->x0, sizeof x);
+        for (int i2 = CRANE_NU; i2 < CRANE_NX; i2++)
+            x[i2] = 0.0; /* rates and swing */
+        x[CRANE_X_T] = s->x0[CRANE_X_T] + trap_pos(s->x_T1 - s->x0[CRANE_X_T], L->acc[CRANE_X_T], tx, t - ts);
+        for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+            if (sky_gantry(s, q))
+                x[q] = s->x0[q] + trap_pos(plan_end_of(s, q) - s->x0[q], L->acc[q], tx, t - ts);
+        double l = t < tu ? l0 + trap_pos(lu - l0, aL, tu, t)
+                 : t > T - td ? lu + trap_pos(s->l1 - lu, aL, td, t - (T - td)) : lu;
+        x[CRANE_L] = l;
+        double ps[3];
+        crane_spreader(&s->params, x, ps, NULL, NULL);
+        double dx = 2.0 * ax / g * l, dy = 2.0 * ay / g * l, z = ps[2] - s->container_height;
+        for (int k = 0; k < p->nst; k++) {
+            const plan_stack *st = &p->st[k];
+            if (ps[0] > st->x_from - hw - dx && ps[0] < st->x_to + hw + dx && ps[1] > st->y_from - hy - dy &&
+                ps[1] < st->y_to + hy + dy && z < st->height + s->stack_margin + SKY_DZ - 1e-6)
+                return 0;
+        }
+    }
+    return 1;
+}
+
 /* the skyline profile into p->sky_*; returns 1 when found */
 static int sky_profile(plan *p)
 {
@@ -1626,10 +1685,15 @@ static int sky_profile(plan *p)
     double dx = s->x_T1 - s->x0[CRANE_X_T];
     double tu = plan_bcb_time(lu - l0, aL, vL), td = plan_bcb_time(s->l1 - lu, aL, vL);
     double tx0 = plan_bcb_time(dx, aT, vT);
+    const int d3 = plan_is_3d(s);
+    int (*clears)(const plan *, double, double, double, double, double, double) = d3 ? sky_clears3 : sky_clears;
+    for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++) /* 3D: the slowest horizontal axis */
+        if (sky_gantry(s, q))
+            tx0 = fmax(tx0, plan_bcb_time(plan_end_of(s, q) - s->x0[q], L->acc[q], L->vel[q]));
     /* sequential: always clears */
     double Thi = tu + tx0 + td, Tlo = fmax(p->T_rigid, fmax(tu + td, tx0));
     double best_ts = tu, best_tx = tx0;
-    if (!sky_clears(p, Thi, tu, tx0, lu, tu, td))
+    if (!clears(p, Thi, tu, tx0, lu, tu, td))
         return 0;
     while (Thi - Tlo > 0.02) {
         double T = 0.5 * (Tlo + Thi);
@@ -1639,7 +1703,7 @@ static int sky_profile(plan *p)
             double tx = tx0 + (T - tx0) * ix / SKY_NX;
             for (int is = 0; is <= SKY_NS && !found; is++) {
                 double ts = (T - tx) * is / SKY_NS;
-                if (sky_clears(p, T, ts, tx, lu, tu, td)) {
+                if (clears(p, T, ts, tx, lu, tu, td)) {
                     found = 1;
                     fts = ts;
                     ftx = tx;
@@ -1834,6 +1898,9 @@ static void guess_controls(plan *p, double *z)
             uT = trap_int(dx, aT, p->sky_ts, p->sky_tx, t0, t1) / tau;
             uL = (trap_int(p->sky_lu - l0, aL, 0, p->sky_tu, t0, t1) +
                   trap_int(l1 - p->sky_lu, aL, T0 - p->sky_td, p->sky_td, t0, t1)) / tau;
+            for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+                if (sky_gantry(s, g))
+                    ug[g] = trap_int(plan_end_of(s, g) - s->x0[g], L->acc[g], p->sky_ts, p->sky_tx, t0, t1) / tau;
         } else if (up) {
             double lu = fmin(lreq, fmin(l0, l1));
             double t1h = plan_bcb_time(lu - l0, aL, vL) * 1.1, t2h = plan_bcb_time(l1 - lu, aL, vL) * 1.1;
@@ -2111,18 +2178,31 @@ typedef struct fly_stats {
 } fly_stats;
 
 /* clearance of the load's underside over the stacks its footprint overlaps
- * (state x: the footprint at the spreader's yaw theta_v + theta_s) */
-static double clearance_at(const plan *p, const double x[CRANE_NX], const double ps[3])
+ * between two consecutive re-flight samples a and b (states xa, xb, the
+ * spreader at pa, pb; b = a for one sample): the footprint at each sample
+ * is the box of half extents foot_hw_at, foot_hy_at at the spreader's yaw
+ * theta_v + theta_s; between them the load is taken anywhere in the box
+ * spanning both, widened by d, at the lower sample's underside less d. d
+ * bounds how far the load leaves the straight line from a to b in one step
+ * dt: A dt^2 / 8 with A = 2 g, above any acceleration of the spreader (the
+ * drives' limits are fractions of g, the swing's g tan of its angle). So an
+ * overlap shorter than a sample step still counts (issue 17: a footprint
+ * crossing a stack's corner for 10 ms between two samples 17 ms apart). */
+static double clearance_at(const plan *p, const double xa[CRANE_NX], const double pa[3], const double xb[CRANE_NX],
+                           const double pb[3], double dt)
 {
-    double psi = x[CRANE_THETA_V] + x[CRANE_THETA_S];
-    double c = INFINITY, hw = foot_hw_at(&p->s, psi), hy = foot_hy_at(&p->s, psi);
+    double g = p->s.params.g > 0 ? p->s.params.g : 9.81, d = 0.25 * g * dt * dt;
+    double psa = xa[CRANE_THETA_V] + xa[CRANE_THETA_S], psb = xb[CRANE_THETA_V] + xb[CRANE_THETA_S];
+    double hwa = foot_hw_at(&p->s, psa), hya = foot_hy_at(&p->s, psa);
+    double hwb = foot_hw_at(&p->s, psb), hyb = foot_hy_at(&p->s, psb);
+    double x0 = fmin(pa[0] - hwa, pb[0] - hwb) - d, x1 = fmax(pa[0] + hwa, pb[0] + hwb) + d;
+    double y0 = fmin(pa[1] - hya, pb[1] - hyb) - d, y1 = fmax(pa[1] + hya, pb[1] + hyb) + d;
+    double z = fmin(pa[2], pb[2]) - d - p->s.container_height;
+    double c = INFINITY;
     for (int i = 0; i < p->s.nstack; i++) {
         const plan_stack *k = &p->s.stacks[i];
-        if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to && ps[1] + hy > k->y_from && ps[1] - hy < k->y_to) {
-            double d = ps[2] - p->s.container_height - k->height;
-            if (d < c)
-                c = d;
-        }
+        if (x1 > k->x_from && x0 < k->x_to && y1 > k->y_from && y0 < k->y_to && z - k->height < c)
+            c = z - k->height;
     }
     return c;
 }
@@ -2160,7 +2240,10 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     memcpy(smp.x, x, sizeof x);
     memcpy(smp.u, p->acc, sizeof smp.u);
     crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s));
+    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s, smp.x, smp.p_s, 0.0));
+    double xp[CRANE_NX], pp[3]; /* the sample before */
+    memcpy(xp, smp.x, sizeof xp);
+    memcpy(pp, smp.p_s, sizeof pp);
     int stop = fn ? fn(user, &smp) : 0;
     for (int k = 0; k < N && !stop; k++) {
         double u[CRANE_NU];
@@ -2184,7 +2267,11 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
                 fix_motored(p, k, tl, smp.x);
             }
             crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-            st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s));
+            if (p->s.nstack > 0) {
+                st->min_clear = fmin(st->min_clear, clearance_at(p, xp, pp, smp.x, smp.p_s, tau / sub));
+                memcpy(xp, smp.x, sizeof xp);
+                memcpy(pp, smp.p_s, sizeof pp);
+            }
             if (fn)
                 stop = fn(user, &smp);
         }
@@ -2953,12 +3040,14 @@ plan_result plan_solve(plan *p)
     /* over stacks (planar, from rest): the skyline guess */
     {
         const double *x0 = p->s.x0;
+        int rest = 1; /* every axis from rest (3D: the gantry's too) */
+        for (int q = 0; q < CRANE_NU; q++)
+            rest = rest && x0[CRANE_RATE(q)] == 0;
         p->sky_ok = r == PLAN_OPTIMAL && p->s.nstack > 0 && p->s.stack_strategy == PLAN_STACKS_SKYLINE &&
-                    !plan_is_3d(&p->s) && x0[CRANE_RATE(CRANE_X_T)] == 0 &&
-                    x0[CRANE_RATE(CRANE_L)] == 0 && sky_profile(p);
+                    (!plan_is_3d(&p->s) || p->s.stack_skyline_3d) && rest && sky_profile(p);
     }
     int plain_taken = 0;
-    if (r == PLAN_OPTIMAL && p->sky_ok && p->s.stack_plain_first &&
+    if (r == PLAN_OPTIMAL && p->sky_ok && p->s.stack_plain_first && !plan_is_3d(&p->s) &&
         fmin(p->s.x0[CRANE_L], p->s.l1) <= stack_cable(p) + PLAIN_FIRST_DL) {
         plan_result rp = plain_first(p);
         if (rp == PLAN_ERR_NOMEM)
@@ -2996,6 +3085,19 @@ plan_result plan_solve(plan *p)
                          a == 1 ? "from the cold guess with the monotone barrier update"
                                 : "from a hoist-up, cross, lower guess",
                          plan_result_to_string(r), p->iters);
+            }
+        }
+        if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM && retry && p->sky_ok &&
+            plan_is_3d(&p->s)) {
+            /* a 3D move over stacks that the skyline guess did not solve: attempt 0 from the plain
+             * cold guess (the method before stack_skyline_3d), so that no move plans worse with it */
+            p->sky_ok = 0;
+            r = cold_restart(p, retry);
+            p->sky_ok = 1;
+            if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
+                size_t len = strlen(tried);
+                snprintf(tried + len, sizeof tried - len, "%sfrom the plain cold guess (%s after %d iterations)",
+                         len ? "; " : "", plan_result_to_string(r), p->iters);
             }
         }
         if (r == PLAN_ERR_SOLVER && retry && stack_mu_capped(p)) {

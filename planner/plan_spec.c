@@ -187,6 +187,7 @@ void plan_spec_default(plan_spec *s)
     s->stack_mu_max = 1e-2;
     s->stack_hessian = PLAN_HESS_SR1;
     s->stack_plain_first = 1;
+    s->stack_skyline_3d = 1;
     s->spreader_half_width = 1.219;
     s->dt_out = 0.1;
     s->print_level = 0;
@@ -755,6 +756,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("stack_mu_max", stack_mu_max);
     GETD("stack_aggregate", stack_aggregate);
     GETI("stack_plain_first", stack_plain_first);
+    GETI("stack_skyline_3d", stack_skyline_3d);
     GETD("spreader_half_width", spreader_half_width);
     GETD("container_height", container_height);
     GETD("container_width", container_width);
@@ -882,6 +884,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->stack_aggregate == 0 || (s->stack_aggregate >= 1 && s->stack_aggregate <= 1e6), "stack_aggregate",
           "must be 0 (off) or in [1, 1e6] 1/m");
     CHECK(s->stack_plain_first == 0 || s->stack_plain_first == 1, "stack_plain_first", "must be 0 or 1");
+    CHECK(s->stack_skyline_3d == 0 || s->stack_skyline_3d == 1, "stack_skyline_3d", "must be 0 or 1");
     CHECK(s->stack_mu_max == 0 || (s->stack_mu_max >= 1e-9 && s->stack_mu_max <= 1e5), "stack_mu_max",
           "must be 0 (Ipopt's own) or in [1e-9, 1e5]");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
