@@ -2177,32 +2177,56 @@ typedef struct fly_stats {
     double min_clear;
 } fly_stats;
 
+/* narrows [*s0, *s1] (within [0, 1]) to where lo < c + s dc < hi (either bound infinite) */
+static void band(double c, double dc, double lo, double hi, double *s0, double *s1)
+{
+    if (dc == 0.0) {
+        if (!(lo < c && c < hi))
+            *s1 = -1.0;
+        return;
+    }
+    double u = (lo - c) / dc, v = (hi - c) / dc; /* -inf, +inf from an infinite bound */
+    if (dc < 0.0) {
+        double w = u;
+        u = v;
+        v = w;
+    }
+    *s0 = fmax(*s0, u);
+    *s1 = fmin(*s1, v);
+}
+
 /* clearance of the load's underside over the stacks its footprint overlaps
  * between two consecutive re-flight samples a and b (states xa, xb, the
- * spreader at pa, pb; b = a for one sample): the footprint at each sample
- * is the box of half extents foot_hw_at, foot_hy_at at the spreader's yaw
- * theta_v + theta_s; between them the load is taken anywhere in the box
- * spanning both, widened by d, at the lower sample's underside less d. d
- * bounds how far the load leaves the straight line from a to b in one step
- * dt: A dt^2 / 8 with A = 2 g, above any acceleration of the spreader (the
- * drives' limits are fractions of g, the swing's g tan of its angle). So an
- * overlap shorter than a sample step still counts (issue 17: a footprint
- * crossing a stack's corner for 10 ms between two samples 17 ms apart). */
-static double clearance_at(const plan *p, const double xa[CRANE_NX], const double pa[3], const double xb[CRANE_NX],
-                           const double pb[3], double dt)
+ * spreader at pa, pb moving at va, vb; b = a for a single sample, dt = 0).
+ * The footprint is the box of half extents foot_hw_at, foot_hy_at at the
+ * spreader's yaw theta_v + theta_s, the larger of the two samples'; the load
+ * moves on the straight line from a to b, which it leaves by at most
+ * |a| dt^2 / 8 for an acceleration a constant over the step (the drives' are:
+ * the samples split the segments), |vb - va| dt / 8, taken twice over. The
+ * box so widened overlaps a stack on a part of the step (band), and there
+ * the underside is lowest at one end of that part. So an overlap shorter
+ * than a sample step counts (issue 17: a footprint crossing a stack's corner
+ * for 10 ms between two samples 17 ms apart), and at the samples the check
+ * is the one before. */
+static double clearance_at(const plan *p, const double xa[CRANE_NX], const double pa[3], const double va[3],
+                           const double xb[CRANE_NX], const double pb[3], const double vb[3], double dt)
 {
-    double g = p->s.params.g > 0 ? p->s.params.g : 9.81, d = 0.25 * g * dt * dt;
+    double d = 0.25 * dt * sqrt((vb[0] - va[0]) * (vb[0] - va[0]) + (vb[1] - va[1]) * (vb[1] - va[1]) +
+                                (vb[2] - va[2]) * (vb[2] - va[2]));
     double psa = xa[CRANE_THETA_V] + xa[CRANE_THETA_S], psb = xb[CRANE_THETA_V] + xb[CRANE_THETA_S];
-    double hwa = foot_hw_at(&p->s, psa), hya = foot_hy_at(&p->s, psa);
-    double hwb = foot_hw_at(&p->s, psb), hyb = foot_hy_at(&p->s, psb);
-    double x0 = fmin(pa[0] - hwa, pb[0] - hwb) - d, x1 = fmax(pa[0] + hwa, pb[0] + hwb) + d;
-    double y0 = fmin(pa[1] - hya, pb[1] - hyb) - d, y1 = fmax(pa[1] + hya, pb[1] + hyb) + d;
-    double z = fmin(pa[2], pb[2]) - d - p->s.container_height;
+    double hw = fmax(foot_hw_at(&p->s, psa), foot_hw_at(&p->s, psb)) + d;
+    double hy = fmax(foot_hy_at(&p->s, psa), foot_hy_at(&p->s, psb)) + d;
     double c = INFINITY;
     for (int i = 0; i < p->s.nstack; i++) {
         const plan_stack *k = &p->s.stacks[i];
-        if (x1 > k->x_from && x0 < k->x_to && y1 > k->y_from && y0 < k->y_to && z - k->height < c)
-            c = z - k->height;
+        double s0 = 0.0, s1 = 1.0;
+        band(pa[0], pb[0] - pa[0], k->x_from - hw, k->x_to + hw, &s0, &s1);
+        band(pa[1], pb[1] - pa[1], k->y_from - hy, k->y_to + hy, &s0, &s1);
+        if (!(s0 <= s1))
+            continue;
+        double z = fmin(pa[2] + s0 * (pb[2] - pa[2]), pa[2] + s1 * (pb[2] - pa[2])) - d;
+        if (z - p->s.container_height - k->height < c)
+            c = z - p->s.container_height - k->height;
     }
     return c;
 }
@@ -2239,9 +2263,10 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     smp.t = 0;
     memcpy(smp.x, x, sizeof x);
     memcpy(smp.u, p->acc, sizeof smp.u);
-    crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s, smp.x, smp.p_s, 0.0));
-    double xp[CRANE_NX], pp[3]; /* the sample before */
+    double vp[3], vc[3];
+    crane_spreader(&p->s.params, smp.x, smp.p_s, vp, NULL);
+    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s, vp, smp.x, smp.p_s, vp, 0.0));
+    double xp[CRANE_NX], pp[3]; /* the sample before (vp its velocity) */
     memcpy(xp, smp.x, sizeof xp);
     memcpy(pp, smp.p_s, sizeof pp);
     int stop = fn ? fn(user, &smp) : 0;
@@ -2266,11 +2291,13 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
             } else {
                 fix_motored(p, k, tl, smp.x);
             }
-            crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
+            crane_spreader(&p->s.params, smp.x, smp.p_s, p->s.nstack > 0 ? vc : NULL, NULL);
             if (p->s.nstack > 0) {
-                st->min_clear = fmin(st->min_clear, clearance_at(p, xp, pp, smp.x, smp.p_s, tau / sub));
+                double c = clearance_at(p, xp, pp, vp, smp.x, smp.p_s, vc, tau / sub);
+                st->min_clear = fmin(st->min_clear, c);
                 memcpy(xp, smp.x, sizeof xp);
                 memcpy(pp, smp.p_s, sizeof pp);
+                memcpy(vp, vc, sizeof vp);
             }
             if (fn)
                 stop = fn(user, &smp);
