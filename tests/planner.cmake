@@ -251,3 +251,20 @@ add_test(NAME plan_batch_yard3d COMMAND $<TARGET_FILE:rtg> batch ${PLAN_CASES}/y
 # local optimum, 22.57 s against 22.86 s, so this checks the merge, not a fix)
 add_test(NAME plan_block3d_rows COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_block3d.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR}/cases ${CMAKE_CURRENT_LIST_DIR}/data/block3d_rows.csv)
+# the planner's dense re-flight over stacks against rtg simulate of the replay at 1 ms
+# (issue 17): the clearance it reports is no more than the 1 ms one (between its
+# samples too), the load keeps the margin, iterations and T within measured + 5%
+add_test(NAME plan_reflight_stack COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
+         ${PLAN_CASES}/plan_stack.ini "list:3 6 4.5" 69 27.36)
+set_tests_properties(plan_reflight_stack PROPERTIES ENVIRONMENT "LOAD=0 0 0")
+# plan_block3d.ini with the skyline guess (the yaw's nodes bounded to its end +- 1 deg
+# over stacks; unbounded, the plan yawed 14.7 deg and its footprint crossed a stack's
+# corner between the re-flight's samples): 443 iterations, T = 22.537 s
+add_test(NAME plan_reflight_block3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
+         ${PLAN_CASES}/plan_block3d.ini csv:${PLAN_CASES}/block3d_stacks.csv 465 23.66)
+# a yard3d move to bay 0 that failed before (row 5, "infeasible" after 1105
+# iterations at stack_edge 20): with stack_edge 100 and the skyline guess 79 iterations,
+# T = 26.617 s, the load over the grid's cells (every loaded cell a stack)
+add_test(NAME plan_reflight_yard3d_b0 COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
+         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 82 27.95 --set plan.stack_edge=100
+         --set move.d0=14.25 --set move.target_y=0)
