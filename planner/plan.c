@@ -3087,6 +3087,7 @@ plan_result plan_solve(plan *p)
         char tried[256] = "";
         int retry = p->s.retries;
         const int warm0 = p->warm;
+        const double edge0 = p->s.stack_edge; /* stack_edge_retry changes it for one attempt */
         for (int a = 0; a < 3; a++) {
             if (a == 2 && !(p->s.nstack > 0 || r == PLAN_ERR_INFEASIBLE || r0 == PLAN_ERR_INFEASIBLE))
                 break;
@@ -3106,6 +3107,20 @@ plan_result plan_solve(plan *p)
                     snprintf(tried, sizeof tried, "from the cold guess (%s after %d iterations)",
                              plan_result_to_string(r), p->iters);
                 }
+                double e0 = p->s.stack_edge, e1 = p->s.stack_edge_retry;
+                if (p->s.nstack > 0 && e1 > 0 && e1 != e0) {
+                    /* [plan] stack_edge_retry (moves over stacks, issue 17): the cold guess with
+                     * the other relief (cases/yard3d.ini: the moves from bays 0 and 1 fail at 20
+                     * and plan at 100, the others plan faster at 20) */
+                    p->s.stack_edge = e1;
+                    r = cold_restart(p, retry);
+                    if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM)
+                        break;
+                    p->s.stack_edge = e0;
+                    size_t len = strlen(tried);
+                    snprintf(tried + len, sizeof tried - len, "%swith stack_edge = %g (%s after %d iterations)",
+                             len ? "; " : "", e1, plan_result_to_string(r), p->iters);
+                }
             } else {
                 size_t len = strlen(tried);
                 snprintf(tried + len, sizeof tried - len, "%s%s (%s after %d iterations)", len ? "; " : "",
@@ -3114,6 +3129,7 @@ plan_result plan_solve(plan *p)
                          plan_result_to_string(r), p->iters);
             }
         }
+        p->s.stack_edge = edge0;
         if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM && retry && p->sky_ok &&
             plan_is_3d(&p->s)) {
             /* a 3D move over stacks that the skyline guess did not solve: attempt 0 from the plain

@@ -147,6 +147,8 @@ typedef struct plan_spec {
                               * its stacks, taken when it clears them (plan.c plain_first); 0: the method before */
     int stack_skyline_3d;    /* 3D moves over stacks from rest (issue 17): 1 (default) the skyline guess with the
                               * gantry's axes moving with the trolley (plan.c sky_clears3); 0: the plain guess */
+    double stack_edge_retry; /* 1/m, moves over stacks (issue 17): > 0, when the first attempt fails, the
+                              * cold guess once more with this stack_edge before the other attempts; 0 off */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     /* laden moves (issue 17): the container below the spreader; its underside
      * and footprint must clear the stacks. 0: the empty spreader. */
@@ -177,7 +179,7 @@ void plan_spec_default(plan_spec *s);
  * block_bay_pitch, block_container_width, block_container_length,
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
  * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact), stack_aggregate,
- * stack_plain_first (0 | 1), stack_skyline_3d (0 | 1),
+ * stack_plain_first (0 | 1), stack_skyline_3d (0 | 1), stack_edge_retry,
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns

@@ -757,6 +757,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("stack_aggregate", stack_aggregate);
     GETI("stack_plain_first", stack_plain_first);
     GETI("stack_skyline_3d", stack_skyline_3d);
+    GETD("stack_edge_retry", stack_edge_retry);
     GETD("spreader_half_width", spreader_half_width);
     GETD("container_height", container_height);
     GETD("container_width", container_width);
@@ -885,6 +886,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
           "must be 0 (off) or in [1, 1e6] 1/m");
     CHECK(s->stack_plain_first == 0 || s->stack_plain_first == 1, "stack_plain_first", "must be 0 or 1");
     CHECK(s->stack_skyline_3d == 0 || s->stack_skyline_3d == 1, "stack_skyline_3d", "must be 0 or 1");
+    CHECK(s->stack_edge_retry >= 0 && s->stack_edge_retry <= 1e4, "stack_edge_retry", "must be 0 (off) or in (0, 1e4] 1/m");
     CHECK(s->stack_mu_max == 0 || (s->stack_mu_max >= 1e-9 && s->stack_mu_max <= 1e5), "stack_mu_max",
           "must be 0 (Ipopt's own) or in [1e-9, 1e5]");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
