@@ -39,6 +39,10 @@ check "--set bad plan.stack_strategy" "--set plan.stack_strategy: expected skyli
     "$rtg" plan "$good" --set plan.stack_strategy=fast
 check "--set bad plan.stack_mu_max" "--set plan.stack_mu_max: must be 0 (Ipopt's own) or in [1e-9, 1e5]" \
     "$rtg" plan "$good" --set plan.stack_mu_max=-1
+check "--set bad plan.stack_edge_retry" "--set plan.stack_edge_retry: must be 0 (off) or in (0, 1e4] 1/m" \
+    "$rtg" plan "$good" --set plan.stack_edge_retry=-1
+check "--set bad plan.stack_skyline_3d" "--set plan.stack_skyline_3d: must be 0 or 1" \
+    "$rtg" plan "$good" --set plan.stack_skyline_3d=2
 check "--set malformed" "expected section.key=value" "$rtg" simulate "$good" --set damping_r=1
 check "--set trolley out of range" "--set move.d0: trolley start x_T = 10 m" "$rtg" simulate "$good" --set move.d0=18
 check "3D controller with a known camera delay (2D only)" "has no damp_adapt, camera_delay" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.camera_delay=0.1

@@ -262,9 +262,10 @@ set_tests_properties(plan_reflight_stack PROPERTIES ENVIRONMENT "LOAD=0 0 0")
 # corner between the re-flight's samples): 443 iterations, T = 22.537 s
 add_test(NAME plan_reflight_block3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
          ${PLAN_CASES}/plan_block3d.ini csv:${PLAN_CASES}/block3d_stacks.csv 465 23.66)
-# a yard3d move to bay 0 that failed before (row 5, "infeasible" after 1105
-# iterations at stack_edge 20): with stack_edge 100 and the skyline guess 79 iterations,
-# T = 26.617 s, the load over the grid's cells (every loaded cell a stack)
+# a yard3d move to bay 0 that failed before (row 5, "infeasible" at stack_edge 20, as
+# its first attempt still is): with the case's stack_edge_retry = 100 optimal, 208
+# iterations in all (129 + 79), T = 26.617 s, the load over the grid's cells (every
+# loaded cell a stack) on the 1 ms re-flight
 add_test(NAME plan_reflight_yard3d_b0 COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
-         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 82 27.95 --set plan.stack_edge=100
-         --set move.d0=14.25 --set move.target_y=0)
+         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 218 27.95 --set move.d0=14.25
+         --set move.target_y=0)
