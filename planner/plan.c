@@ -92,6 +92,9 @@
 #define INF_BOUND 1e19
 #define CLEAR_TOL 1e-3      /* the dense re-flight keeps stack_margin to 1 mm */
 #define EDGE_STEPS 1.0      /* planar: the stack rows' relief starts this many sample steps beyond the edge */
+#define FOOT_SKEW (2.0 * M_PI / 180.0) /* rad: the spreader skew the NLP's footprint allows for (foot_hw) */
+#define FOOT_YAW (1.0 * M_PI / 180.0)  /* rad: over stacks, the gantry's yaw stays within its start and end
+                                        * widened by this (node bounds), inside FOOT_SKEW */
 
 /* Ipopt's MUMPS is not thread safe: every call into Ipopt holds this lock;
  * the evaluation callbacks release it while they integrate. */
@@ -437,7 +440,7 @@ static double foot_hw(const plan_spec *s)
 {
     if (!(s->container_length > 0))
         return fmax(s->spreader_half_width, 0.5 * s->container_width);
-    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
+    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + FOOT_SKEW;
     return foot_hw_at(s, psi);
 }
 
@@ -456,7 +459,7 @@ static double foot_hy_at(const plan_spec *s, double psi)
  * yaw plus 2 deg of skew (sin grows, cos <= 1) */
 static double foot_hy(const plan_spec *s)
 {
-    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + 2.0 * M_PI / 180.0;
+    double psi = fmax(fabs(s->x0[CRANE_THETA_V]), fabs(plan_end_of(s, CRANE_THETA_V))) + FOOT_SKEW;
     double w = fmax(s->spreader_half_width, 0.5 * s->container_width);
     return w * sin(psi) + 0.5 * s->container_length;
 }
@@ -531,7 +534,11 @@ static double node(const walker *w, int k, int a)
 static void range_of(const plan *p, int q, double *lo, double *hi)
 {
     const crane_limits *L = &p->s.limits;
-    if (q == CRANE_X_T) {
+    if (q == CRANE_THETA_V) {
+        double a = p->s.x0[CRANE_THETA_V], b = plan_end_of(&p->s, CRANE_THETA_V);
+        *lo = fmin(a, b) - FOOT_YAW;
+        *hi = fmax(a, b) + FOOT_YAW;
+    } else if (q == CRANE_X_T) {
         *lo = L->trolley_min;
         *hi = L->trolley_max;
     } else {
@@ -940,7 +947,10 @@ static plan_result build(plan *p)
                 if (rate) {
                     lo = -L->vel[q] * (1.0 - VEL_MARGIN);
                     hi = -lo;
-                } else if (has_range(q)) {
+                } else if (has_range(q) || (q == CRANE_THETA_V && s->nstack > 0)) {
+                    /* over stacks the yaw too (issue 17): the NLP's footprint (foot_hw, foot_hy)
+                     * assumes the start's or end's yaw plus FOOT_SKEW; a plan that yawed further
+                     * would leave the clearance model it is solved on */
                     range_of(p, q, &lo, &hi);
                 }
             }
@@ -1613,6 +1623,55 @@ static int sky_clears(const plan *p, double T, double ts, double tx, double lu, 
     return 1;
 }
 
+/* 3D (issue 17): the axes the skyline guess moves besides the trolley, every driven gantry
+ * axis, each a rest-to-rest trapezoid at its acceleration limit over the trolley's [ts, ts + tx]
+ * (a straight path in the plane when the yaw is still) */
+static int sky_gantry(const plan_spec *s, int g)
+{
+    return plan_is_3d(s) && g >= CRANE_X_V && g <= CRANE_THETA_V && plan_drives(s, g);
+}
+
+/* as sky_clears on the 3D model: the load's rigid position (swing zero) from crane_spreader, every
+ * stack of the block checked on the footprint (foot_hw along X, foot_hy along Y), each widened by
+ * the swing bound 2 a l / g of the axis that moves the load that way */
+static int sky_clears3(const plan *p, double T, double ts, double tx, double lu, double tu, double td)
+{
+    const plan_spec *s = &p->s;
+    const crane_limits *L = &s->limits;
+    double l0 = s->x0[CRANE_L], aL = L->acc[CRANE_L], hw = foot_hw(s), hy = foot_hy(s);
+    double g = s->params.g > 0 ? s->params.g : 9.81, ax = L->acc[CRANE_X_T], ay = 0.0;
+    if (sky_gantry(s, CRANE_X_V))
+        ax = fmax(ax, L->acc[CRANE_X_V]);
+    if (sky_gantry(s, CRANE_Y_V))
+        ay = L->acc[CRANE_Y_V];
+    double x[CRANE_NX];
+    for (int i = 1; i < SKY_NT; i++) {
+        double t = T * i / SKY_NT;
+        if (t <= ts || t >= ts + tx)
+            continue; /* the trolley and the gantry at rest at their start or end */
+        memcpy(x, s->x0, sizeof x);
+        for (int i2 = CRANE_NU; i2 < CRANE_NX; i2++)
+            x[i2] = 0.0; /* rates and swing */
+        x[CRANE_X_T] = s->x0[CRANE_X_T] + trap_pos(s->x_T1 - s->x0[CRANE_X_T], L->acc[CRANE_X_T], tx, t - ts);
+        for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++)
+            if (sky_gantry(s, q))
+                x[q] = s->x0[q] + trap_pos(plan_end_of(s, q) - s->x0[q], L->acc[q], tx, t - ts);
+        double l = t < tu ? l0 + trap_pos(lu - l0, aL, tu, t)
+                 : t > T - td ? lu + trap_pos(s->l1 - lu, aL, td, t - (T - td)) : lu;
+        x[CRANE_L] = l;
+        double ps[3];
+        crane_spreader(&s->params, x, ps, NULL, NULL);
+        double dx = 2.0 * ax / g * l, dy = 2.0 * ay / g * l, z = ps[2] - s->container_height;
+        for (int k = 0; k < p->nst; k++) {
+            const plan_stack *st = &p->st[k];
+            if (ps[0] > st->x_from - hw - dx && ps[0] < st->x_to + hw + dx && ps[1] > st->y_from - hy - dy &&
+                ps[1] < st->y_to + hy + dy && z < st->height + s->stack_margin + SKY_DZ - 1e-6)
+                return 0;
+        }
+    }
+    return 1;
+}
+
 /* the skyline profile into p->sky_*; returns 1 when found */
 static int sky_profile(plan *p)
 {
@@ -1626,10 +1685,15 @@ static int sky_profile(plan *p)
     double dx = s->x_T1 - s->x0[CRANE_X_T];
     double tu = plan_bcb_time(lu - l0, aL, vL), td = plan_bcb_time(s->l1 - lu, aL, vL);
     double tx0 = plan_bcb_time(dx, aT, vT);
+    const int d3 = plan_is_3d(s);
+    int (*clears)(const plan *, double, double, double, double, double, double) = d3 ? sky_clears3 : sky_clears;
+    for (int q = CRANE_X_V; q <= CRANE_THETA_V; q++) /* 3D: the slowest horizontal axis */
+        if (sky_gantry(s, q))
+            tx0 = fmax(tx0, plan_bcb_time(plan_end_of(s, q) - s->x0[q], L->acc[q], L->vel[q]));
     /* sequential: always clears */
     double Thi = tu + tx0 + td, Tlo = fmax(p->T_rigid, fmax(tu + td, tx0));
     double best_ts = tu, best_tx = tx0;
-    if (!sky_clears(p, Thi, tu, tx0, lu, tu, td))
+    if (!clears(p, Thi, tu, tx0, lu, tu, td))
         return 0;
     while (Thi - Tlo > 0.02) {
         double T = 0.5 * (Tlo + Thi);
@@ -1639,7 +1703,7 @@ static int sky_profile(plan *p)
             double tx = tx0 + (T - tx0) * ix / SKY_NX;
             for (int is = 0; is <= SKY_NS && !found; is++) {
                 double ts = (T - tx) * is / SKY_NS;
-                if (sky_clears(p, T, ts, tx, lu, tu, td)) {
+                if (clears(p, T, ts, tx, lu, tu, td)) {
                     found = 1;
                     fts = ts;
                     ftx = tx;
@@ -1834,6 +1898,9 @@ static void guess_controls(plan *p, double *z)
             uT = trap_int(dx, aT, p->sky_ts, p->sky_tx, t0, t1) / tau;
             uL = (trap_int(p->sky_lu - l0, aL, 0, p->sky_tu, t0, t1) +
                   trap_int(l1 - p->sky_lu, aL, T0 - p->sky_td, p->sky_td, t0, t1)) / tau;
+            for (int g = CRANE_X_V; g <= CRANE_THETA_V; g++)
+                if (sky_gantry(s, g))
+                    ug[g] = trap_int(plan_end_of(s, g) - s->x0[g], L->acc[g], p->sky_ts, p->sky_tx, t0, t1) / tau;
         } else if (up) {
             double lu = fmin(lreq, fmin(l0, l1));
             double t1h = plan_bcb_time(lu - l0, aL, vL) * 1.1, t2h = plan_bcb_time(l1 - lu, aL, vL) * 1.1;
@@ -2110,19 +2177,56 @@ typedef struct fly_stats {
     double min_clear;
 } fly_stats;
 
-/* clearance of the load's underside over the stacks its footprint overlaps
- * (state x: the footprint at the spreader's yaw theta_v + theta_s) */
-static double clearance_at(const plan *p, const double x[CRANE_NX], const double ps[3])
+/* narrows [*s0, *s1] (within [0, 1]) to where lo < c + s dc < hi (either bound infinite) */
+static void band(double c, double dc, double lo, double hi, double *s0, double *s1)
 {
-    double psi = x[CRANE_THETA_V] + x[CRANE_THETA_S];
-    double c = INFINITY, hw = foot_hw_at(&p->s, psi), hy = foot_hy_at(&p->s, psi);
+    if (dc == 0.0) {
+        if (!(lo < c && c < hi))
+            *s1 = -1.0;
+        return;
+    }
+    double u = (lo - c) / dc, v = (hi - c) / dc; /* -inf, +inf from an infinite bound */
+    if (dc < 0.0) {
+        double w = u;
+        u = v;
+        v = w;
+    }
+    *s0 = fmax(*s0, u);
+    *s1 = fmin(*s1, v);
+}
+
+/* clearance of the load's underside over the stacks its footprint overlaps
+ * between two consecutive re-flight samples a and b (states xa, xb, the
+ * spreader at pa, pb moving at va, vb; b = a for a single sample, dt = 0).
+ * The footprint is the box of half extents foot_hw_at, foot_hy_at at the
+ * spreader's yaw theta_v + theta_s, the larger of the two samples'; the load
+ * moves on the straight line from a to b, which it leaves by at most
+ * |a| dt^2 / 8 for an acceleration a constant over the step (the drives' are:
+ * the samples split the segments), |vb - va| dt / 8, taken twice over. The
+ * box so widened overlaps a stack on a part of the step (band), and there
+ * the underside is lowest at one end of that part. So an overlap shorter
+ * than a sample step counts (issue 17: a footprint crossing a stack's corner
+ * for 10 ms between two samples 17 ms apart), and at the samples the check
+ * is the one before. */
+static double clearance_at(const plan *p, const double xa[CRANE_NX], const double pa[3], const double va[3],
+                           const double xb[CRANE_NX], const double pb[3], const double vb[3], double dt)
+{
+    double d = 0.25 * dt * sqrt((vb[0] - va[0]) * (vb[0] - va[0]) + (vb[1] - va[1]) * (vb[1] - va[1]) +
+                                (vb[2] - va[2]) * (vb[2] - va[2]));
+    double psa = xa[CRANE_THETA_V] + xa[CRANE_THETA_S], psb = xb[CRANE_THETA_V] + xb[CRANE_THETA_S];
+    double hw = fmax(foot_hw_at(&p->s, psa), foot_hw_at(&p->s, psb)) + d;
+    double hy = fmax(foot_hy_at(&p->s, psa), foot_hy_at(&p->s, psb)) + d;
+    double c = INFINITY;
     for (int i = 0; i < p->s.nstack; i++) {
         const plan_stack *k = &p->s.stacks[i];
-        if (ps[0] + hw > k->x_from && ps[0] - hw < k->x_to && ps[1] + hy > k->y_from && ps[1] - hy < k->y_to) {
-            double d = ps[2] - p->s.container_height - k->height;
-            if (d < c)
-                c = d;
-        }
+        double s0 = 0.0, s1 = 1.0;
+        band(pa[0], pb[0] - pa[0], k->x_from - hw, k->x_to + hw, &s0, &s1);
+        band(pa[1], pb[1] - pa[1], k->y_from - hy, k->y_to + hy, &s0, &s1);
+        if (!(s0 <= s1))
+            continue;
+        double z = fmin(pa[2] + s0 * (pb[2] - pa[2]), pa[2] + s1 * (pb[2] - pa[2])) - d;
+        if (z - p->s.container_height - k->height < c)
+            c = z - p->s.container_height - k->height;
     }
     return c;
 }
@@ -2159,8 +2263,12 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
     smp.t = 0;
     memcpy(smp.x, x, sizeof x);
     memcpy(smp.u, p->acc, sizeof smp.u);
-    crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s));
+    double vp[3], vc[3];
+    crane_spreader(&p->s.params, smp.x, smp.p_s, vp, NULL);
+    st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s, vp, smp.x, smp.p_s, vp, 0.0));
+    double xp[CRANE_NX], pp[3]; /* the sample before (vp its velocity) */
+    memcpy(xp, smp.x, sizeof xp);
+    memcpy(pp, smp.p_s, sizeof pp);
     int stop = fn ? fn(user, &smp) : 0;
     for (int k = 0; k < N && !stop; k++) {
         double u[CRANE_NU];
@@ -2183,8 +2291,14 @@ static plan_result fly(plan *p, crane_sample_fn fn, void *user, fly_stats *st)
             } else {
                 fix_motored(p, k, tl, smp.x);
             }
-            crane_spreader(&p->s.params, smp.x, smp.p_s, NULL, NULL);
-            st->min_clear = fmin(st->min_clear, clearance_at(p, smp.x, smp.p_s));
+            crane_spreader(&p->s.params, smp.x, smp.p_s, p->s.nstack > 0 ? vc : NULL, NULL);
+            if (p->s.nstack > 0) {
+                double c = clearance_at(p, xp, pp, vp, smp.x, smp.p_s, vc, tau / sub);
+                st->min_clear = fmin(st->min_clear, c);
+                memcpy(xp, smp.x, sizeof xp);
+                memcpy(pp, smp.p_s, sizeof pp);
+                memcpy(vp, vc, sizeof vp);
+            }
             if (fn)
                 stop = fn(user, &smp);
         }
@@ -2953,12 +3067,14 @@ plan_result plan_solve(plan *p)
     /* over stacks (planar, from rest): the skyline guess */
     {
         const double *x0 = p->s.x0;
+        int rest = 1; /* every axis from rest (3D: the gantry's too) */
+        for (int q = 0; q < CRANE_NU; q++)
+            rest = rest && x0[CRANE_RATE(q)] == 0;
         p->sky_ok = r == PLAN_OPTIMAL && p->s.nstack > 0 && p->s.stack_strategy == PLAN_STACKS_SKYLINE &&
-                    !plan_is_3d(&p->s) && x0[CRANE_RATE(CRANE_X_T)] == 0 &&
-                    x0[CRANE_RATE(CRANE_L)] == 0 && sky_profile(p);
+                    (!plan_is_3d(&p->s) || p->s.stack_skyline_3d) && rest && sky_profile(p);
     }
     int plain_taken = 0;
-    if (r == PLAN_OPTIMAL && p->sky_ok && p->s.stack_plain_first &&
+    if (r == PLAN_OPTIMAL && p->sky_ok && p->s.stack_plain_first && !plan_is_3d(&p->s) &&
         fmin(p->s.x0[CRANE_L], p->s.l1) <= stack_cable(p) + PLAIN_FIRST_DL) {
         plan_result rp = plain_first(p);
         if (rp == PLAN_ERR_NOMEM)
@@ -2971,6 +3087,7 @@ plan_result plan_solve(plan *p)
         char tried[256] = "";
         int retry = p->s.retries;
         const int warm0 = p->warm;
+        const double edge0 = p->s.stack_edge; /* stack_edge_retry changes it for one attempt */
         for (int a = 0; a < 3; a++) {
             if (a == 2 && !(p->s.nstack > 0 || r == PLAN_ERR_INFEASIBLE || r0 == PLAN_ERR_INFEASIBLE))
                 break;
@@ -2990,12 +3107,40 @@ plan_result plan_solve(plan *p)
                     snprintf(tried, sizeof tried, "from the cold guess (%s after %d iterations)",
                              plan_result_to_string(r), p->iters);
                 }
+                double e0 = p->s.stack_edge, e1 = p->s.stack_edge_retry;
+                if (p->s.nstack > 0 && e1 > 0 && e1 != e0) {
+                    /* [plan] stack_edge_retry (moves over stacks, issue 17): the cold guess with
+                     * the other relief (cases/yard3d.ini: the moves from bays 0 and 1 fail at 20
+                     * and plan at 100, the others plan faster at 20) */
+                    p->s.stack_edge = e1;
+                    r = cold_restart(p, retry);
+                    if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM)
+                        break;
+                    p->s.stack_edge = e0;
+                    size_t len = strlen(tried);
+                    snprintf(tried + len, sizeof tried - len, "%swith stack_edge = %g (%s after %d iterations)",
+                             len ? "; " : "", e1, plan_result_to_string(r), p->iters);
+                }
             } else {
                 size_t len = strlen(tried);
                 snprintf(tried + len, sizeof tried - len, "%s%s (%s after %d iterations)", len ? "; " : "",
                          a == 1 ? "from the cold guess with the monotone barrier update"
                                 : "from a hoist-up, cross, lower guess",
                          plan_result_to_string(r), p->iters);
+            }
+        }
+        p->s.stack_edge = edge0;
+        if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM && retry && p->sky_ok &&
+            plan_is_3d(&p->s)) {
+            /* a 3D move over stacks that the skyline guess did not solve: attempt 0 from the plain
+             * cold guess (the method before stack_skyline_3d), so that no move plans worse with it */
+            p->sky_ok = 0;
+            r = cold_restart(p, retry);
+            p->sky_ok = 1;
+            if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
+                size_t len = strlen(tried);
+                snprintf(tried + len, sizeof tried - len, "%sfrom the plain cold guess (%s after %d iterations)",
+                         len ? "; " : "", plan_result_to_string(r), p->iters);
             }
         }
         if (r == PLAN_ERR_SOLVER && retry && stack_mu_capped(p)) {
