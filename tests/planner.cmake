@@ -152,6 +152,12 @@ add_test(NAME plan_yard_stack_trials_y00622 COMMAND test_plan trials ${YARD} 208
 add_test(NAME plan_yard_stack_T_not_worse COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_T.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(plan_yard_stack_T_not_worse PROPERTIES TIMEOUT 600)
+# a guard of the iterations over stacks: five moves of gen_yard.py 1000 with
+# median and high counts (1 to 5 stacks), cold: the total at most the
+# measured 833 + 5 %, each optimal and no longer than measured (1e-5)
+add_test(NAME plan_yard_stack_iterations COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_iters.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(plan_yard_stack_iterations PROPERTIES TIMEOUT 600)
 add_test(NAME plan_warm COMMAND test_plan warm ${PLAN_CASES}/ch7.ini)
 add_test(NAME plan_jacobian COMMAND test_plan jacobian ${PLAN_CASES}/ch7.ini plan.segments=6 plan.samples=3)
 add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
