@@ -51,7 +51,7 @@ static const char *const keys_plan[] = {"segments", "samples", "tol", "constr_to
                                         "container_length", "block_file", "block_origin_x", "block_origin_y",
                                         "block_row_pitch", "block_bay_pitch", "block_container_width",
                                         "block_container_length", "block_tier_height", "stack_strategy", "stack_mu_max",
-                                        "stack_hessian", "stack_aggregate",
+                                        "stack_hessian", "stack_aggregate", "stack_smin",
                                         "stack_plain_first", NULL};
 static const char *const keys_fuzzy[] = {"control_period", "t_max", "tgo_switch", "dt_out", "integrator", NULL};
 static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "symmetric", "training_plants",

@@ -672,6 +672,59 @@ static void stack_rows_agg(walker *w, int k, const double *xs, const double *S, 
     }
 }
 
+/* [plan] stack_smin = rho > 0 (planar moves over two or more stacks): one
+ * clearance row per sample instead of one per sample and stack, the stacks'
+ * rows g_s at the sample aggregated by the Kreisselmeier-Steinhauser function
+ *     G = g_min - log(sum_s exp(-rho (g_s - g_min))) / rho <= min_s g_s
+ * (conservative by at most log(stacks) / rho, and by ~exp(-rho dg) / rho
+ * where one stack's row is dg below every other's), its gradient the
+ * exp-weighted mean of the stacks'. At a sample the load is over one stack
+ * or none: the others' rows carry the relief stack_edge d^2 of a stack
+ * beside it (metres), so G is the nearest stack's row but between two
+ * stacks. Issue 13: the stack rows are the bulk of Ipopt's KKT system over
+ * several stacks (y00454, 5 stacks: 800 of its 1515 rows; MUMPS about
+ * 13e3 instructions a row and factorisation) */
+static int stack_smin(const plan *p)
+{
+    return p->s.stack_smin > 0 && p->nst >= 2 && !plan_is_3d(&p->s) && !stack_agg(p);
+}
+
+static void stack_row_smin(walker *w, int k, const double ps[3], const double vs[3], const double *dps,
+                           const double *dvs, double kap, double dts, const double *Sj, int cx0, int cuu, int ctau)
+{
+    plan *p = w->p;
+    const int N = p->N, na = p->na, nu = p->nu, vals = w->mode >= 1, jac = w->mode == 1;
+    const double rho = p->s.stack_smin, sT = p->sT;
+    double gv[PLAN_MAX_STACKS], gxs[PLAN_MAX_STACKS][CRANE_NX], dl[PLAN_MAX_STACKS], gmin = INFINITY;
+    double G = 0, gx[CRANE_NX] = {0}, dlt = 0;
+    if (vals) {
+        for (int st = 0; st < p->nst; st++) {
+            gv[st] = stack_row(p, &p->st[st], vals, ps, vs, jac ? dps : NULL, jac ? dvs : NULL, kap, dts, gxs[st],
+                               &dl[st]);
+            if (gv[st] < gmin)
+                gmin = gv[st];
+        }
+        double W = 0;
+        for (int st = 0; st < p->nst; st++)
+            W += exp(-rho * (gv[st] - gmin));
+        G = gmin - log(W) / rho;
+        for (int st = 0; jac && st < p->nst; st++) {
+            double ws = exp(-rho * (gv[st] - gmin)) / W;
+            for (int i = 0; i < CRANE_NX; i++)
+                gx[i] += ws * gxs[st][i];
+            dlt += ws * dl[st];
+        }
+    }
+    put(w, 0, jac ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
+    for (int c = 0; c < nu; c++)
+        put(w, iu(p, k, c), jac ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
+    if (k >= 1)
+        for (int b = 0; b < na; b++)
+            put(w, is_(p, k, b), jac ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
+    row_is(w, ROW_STACK, k, -1, 1.0); /* -1: every stack */
+    row_end(w, G, 0.0, INF_BOUND);
+}
+
 static void walk(walker *w)
 {
     plan *p = w->p;
@@ -764,6 +817,10 @@ static void walk(walker *w)
                 }
                 /* planar: the relief starts EDGE_STEPS sample steps beyond the edge */
                 const double kap = plan_is_3d(&p->s) ? 0.0 : EDGE_STEPS, dts = tau / p->nsamp;
+                if (stack_smin(p)) {
+                    stack_row_smin(w, k, ps, vs, jac ? dps : NULL, jac ? dvs : NULL, kap, dts, Sj, cx0, cuu, ctau);
+                    continue;
+                }
                 for (int st = 0; st < p->nst; st++) {
                     const plan_stack *sk = &p->st[st];
                     double gx[CRANE_NX], dlt;
@@ -1144,6 +1201,7 @@ static double objective(const plan *p, const double *z, double *grad)
 static int use_hessian(const plan *p)
 {
     return p->s.stack_hessian == PLAN_HESS_EXACT && p->nst > 0 && !plan_is_3d(&p->s) && !stack_agg(p) &&
+           !stack_smin(p) &&
            p->s.integrator == PLAN_INTEGRATOR_RK4;
 }
 
@@ -2285,7 +2343,10 @@ static void describe_stuck(plan *p, char *buf, size_t n)
                  ri[0] == ROW_RANGE_LO ? "lower" : "upper");
         break;
     case ROW_STACK:
-        snprintf(what, sizeof what, "the clearance over stack %d", q + 1);
+        if (q < 0)
+            snprintf(what, sizeof what, "the clearance over the stacks");
+        else
+            snprintf(what, sizeof what, "the clearance over stack %d", q + 1);
         break;
     default:
         snprintf(what, sizeof what, "the %s jerk limit",

@@ -143,6 +143,8 @@ typedef struct plan_spec {
     int stack_hessian;       /* planar moves over stacks: PLAN_HESS_SR1 (default) or PLAN_HESS_EXACT */
     double stack_aggregate;  /* 1/m, planar moves over stacks: 0 (default) a clearance row per sample; rho > 0
                               * one per segment and stack, the samples' Kreisselmeier-Steinhauser minimum */
+    double stack_smin;       /* 1/m, planar moves over two or more stacks: 0 (default) a clearance row per sample
+                              * and stack; rho > 0 one per sample, the stacks' Kreisselmeier-Steinhauser minimum */
     int stack_plain_first;   /* planar moves over stacks from rest: 1 (default) first the move planned without
                               * its stacks, taken when it clears them (plan.c plain_first); 0: the method before */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
@@ -174,7 +176,7 @@ void plan_spec_default(plan_spec *s);
  * block_file with block_origin_x, block_origin_y, block_row_pitch,
  * block_bay_pitch, block_container_width, block_container_length,
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
- * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact), stack_aggregate,
+ * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact), stack_aggregate, stack_smin,
  * stack_plain_first (0 | 1),
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,

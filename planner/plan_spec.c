@@ -754,6 +754,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("stack_edge", stack_edge);
     GETD("stack_mu_max", stack_mu_max);
     GETD("stack_aggregate", stack_aggregate);
+    GETD("stack_smin", stack_smin);
     GETI("stack_plain_first", stack_plain_first);
     GETD("spreader_half_width", spreader_half_width);
     GETD("container_height", container_height);
@@ -880,6 +881,8 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->stack_margin >= 0, "stack_margin", "must be >= 0");
     CHECK(s->stack_edge > 0 && s->stack_edge <= 1e4, "stack_edge", "must be in (0, 1e4] 1/m");
     CHECK(s->stack_aggregate == 0 || (s->stack_aggregate >= 1 && s->stack_aggregate <= 1e6), "stack_aggregate",
+          "must be 0 (off) or in [1, 1e6] 1/m");
+    CHECK(s->stack_smin == 0 || (s->stack_smin >= 1 && s->stack_smin <= 1e6), "stack_smin",
           "must be 0 (off) or in [1, 1e6] 1/m");
     CHECK(s->stack_plain_first == 0 || s->stack_plain_first == 1, "stack_plain_first", "must be 0 or 1");
     CHECK(s->stack_mu_max == 0 || (s->stack_mu_max >= 1e-9 && s->stack_mu_max <= 1e5), "stack_mu_max",

@@ -152,6 +152,15 @@ add_test(NAME plan_yard_stack_trials_y00622 COMMAND test_plan trials ${YARD} 208
 add_test(NAME plan_yard_stack_T_not_worse COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_T.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(plan_yard_stack_T_not_worse PROPERTIES TIMEOUT 600)
+# [plan] stack_smin = 1e4 on yard moves over four and five stacks: optimal,
+# clear of the stacks on the dense re-flight, within the limits, no longer
+# than the sequential move, sway and landing re-flown
+add_test(NAME plan_yard_stack_smin_y00454 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=17.10
+         move.d0=-17.1 move.cable_start=6.91 move.cable_end=17.5 plan.stack_smin=10000
+         "plan.stacks=1.63 4.07 10.36; 4.48 6.92 2.59; 7.33 9.77 10.36; 10.18 12.62 5.18; 13.03 15.47 5.18")
+add_test(NAME plan_yard_stack_smin_y00360 COMMAND test_plan stack ${YARD} sim.dt_out=0.01 move.target=2.85
+         move.d0=14.25 move.cable_start=5.30 move.cable_end=12.32 plan.stack_smin=10000
+         "plan.stacks=4.48 6.92 2.59; 7.33 9.77 10.36; 10.18 12.62 5.18; 13.03 15.47 12.95")
 # a guard of the iterations over stacks: five moves of gen_yard.py 1000 with
 # median and high counts (1 to 5 stacks), cold: the total at most the
 # measured 833 + 5 %, each optimal and no longer than measured (1e-5)
@@ -165,6 +174,11 @@ add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/
 # [plan] stack_aggregate: the clearance rows' smooth minimum over a segment's samples
 add_test(NAME plan_jacobian_stack_aggregate COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2 plan.stack_aggregate=1000)
+# [plan] stack_smin: one clearance row per sample, the stacks' smooth minimum
+# (two stacks of different heights, rho 30 1/m: the weights mix over 3 cm)
+add_test(NAME plan_jacobian_stack_smin COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
+         plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2 "plan.stacks=2 3.5 4; 4 5.5 3"
+         plan.stack_smin=30)
 # the Hessian of [plan] stack_hessian = exact (planar moves over stacks)
 add_test(NAME plan_hessian_stack_jerk COMMAND test_plan hessian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
