@@ -121,6 +121,8 @@ struct plan {
     int seg_add;            /* segments beyond the spec's (the last attempt of a plain move: a fifth more) */
     int sr1;                /* the symmetric rank-one quasi-Newton update instead of BFGS (a last attempt) */
     int nst;                /* the NLP's stacks (merge_stacks): the spec's, adjacent equal ones merged */
+    int ngrp;               /* stack_smin: groups of stacks apart (smin_groups), one clearance row each a sample */
+    int grp[PLAN_MAX_STACKS]; /* ... the group of each stack */
     plan_stack st[PLAN_MAX_STACKS];
     int iters_total;        /* over every attempt of the last solve */
     int sky_ok;             /* the skyline guess was found (planar moves over stacks) */
@@ -686,7 +688,7 @@ static void stack_rows_agg(walker *w, int k, const double *xs, const double *S, 
  * 13e3 instructions a row and factorisation) */
 static int stack_smin(const plan *p)
 {
-    return p->s.stack_smin > 0 && p->nst >= 2 && !plan_is_3d(&p->s) && !stack_agg(p);
+    return p->s.stack_smin > 0 && p->ngrp < p->nst && !plan_is_3d(&p->s) && !stack_agg(p);
 }
 
 static void stack_row_smin(walker *w, int k, const double ps[3], const double vs[3], const double *dps,
@@ -695,34 +697,87 @@ static void stack_row_smin(walker *w, int k, const double ps[3], const double vs
     plan *p = w->p;
     const int N = p->N, na = p->na, nu = p->nu, vals = w->mode >= 1, jac = w->mode == 1;
     const double rho = p->s.stack_smin, sT = p->sT;
-    double gv[PLAN_MAX_STACKS], gxs[PLAN_MAX_STACKS][CRANE_NX], dl[PLAN_MAX_STACKS], gmin = INFINITY;
-    double G = 0, gx[CRANE_NX] = {0}, dlt = 0;
-    if (vals) {
-        for (int st = 0; st < p->nst; st++) {
-            gv[st] = stack_row(p, &p->st[st], vals, ps, vs, jac ? dps : NULL, jac ? dvs : NULL, kap, dts, gxs[st],
-                               &dl[st]);
-            if (gv[st] < gmin)
-                gmin = gv[st];
-        }
-        double W = 0;
+    double gv[PLAN_MAX_STACKS], gxs[PLAN_MAX_STACKS][CRANE_NX], dl[PLAN_MAX_STACKS];
+    for (int st = 0; vals && st < p->nst; st++)
+        gv[st] = stack_row(p, &p->st[st], vals, ps, vs, jac ? dps : NULL, jac ? dvs : NULL, kap, dts, gxs[st], &dl[st]);
+    for (int g = 0; g < p->ngrp; g++) {
+        double G = 0, gx[CRANE_NX] = {0}, dlt = 0, gmin = INFINITY, W = 0;
+        int first = -1;
         for (int st = 0; st < p->nst; st++)
-            W += exp(-rho * (gv[st] - gmin));
-        G = gmin - log(W) / rho;
-        for (int st = 0; jac && st < p->nst; st++) {
-            double ws = exp(-rho * (gv[st] - gmin)) / W;
-            for (int i = 0; i < CRANE_NX; i++)
-                gx[i] += ws * gxs[st][i];
-            dlt += ws * dl[st];
+            if (p->grp[st] == g) {
+                if (first < 0)
+                    first = st;
+                if (vals && gv[st] < gmin)
+                    gmin = gv[st];
+            }
+        if (vals) {
+            for (int st = 0; st < p->nst; st++)
+                if (p->grp[st] == g)
+                    W += exp(-rho * (gv[st] - gmin));
+            G = gmin - log(W) / rho;
+            for (int st = 0; jac && st < p->nst; st++) {
+                if (p->grp[st] != g)
+                    continue;
+                double ws = exp(-rho * (gv[st] - gmin)) / W;
+                for (int i = 0; i < CRANE_NX; i++)
+                    gx[i] += ws * gxs[st][i];
+                dlt += ws * dl[st];
+            }
         }
+        put(w, 0, jac ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
+        for (int c = 0; c < nu; c++)
+            put(w, iu(p, k, c), jac ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
+        if (k >= 1)
+            for (int b = 0; b < na; b++)
+                put(w, is_(p, k, b), jac ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
+        /* a group of one stack names it; of several: -1, the stacks */
+        int multi = 0;
+        for (int st = first + 1; st < p->nst; st++)
+            multi |= p->grp[st] == g;
+        row_is(w, ROW_STACK, k, multi ? -1 : first, 1.0);
+        row_end(w, G, 0.0, INF_BOUND);
     }
-    put(w, 0, jac ? (dot16(gx, Sj, ctau) - dlt) * sT / N : 0);
-    for (int c = 0; c < nu; c++)
-        put(w, iu(p, k, c), jac ? dot16(gx, Sj, cuu + c) * SCL(iu(p, k, c)) : 0);
-    if (k >= 1)
-        for (int b = 0; b < na; b++)
-            put(w, is_(p, k, b), jac ? dot16(gx, Sj, cx0 + b) * SCL(is_(p, k, b)) : 0);
-    row_is(w, ROW_STACK, k, -1, 1.0); /* -1: every stack */
-    row_end(w, G, 0.0, INF_BOUND);
+}
+
+/* stack_smin's groups: stacks sorted along X, each into the first group
+ * whose stacks all lie SMIN_GAP or more beyond it (the footprint-widened
+ * extents, and apart in Y or not), so that within a group at most one stack's row
+ * is near the load at a time: between two of them the relief stack_edge d^2
+ * of both is at least stack_edge (SMIN_GAP / 2)^2 (6 m at the yard's 100 1/m,
+ * 0.41 m gaps between container rows: stacks two rows apart share a group,
+ * neighbours do not). ngrp = nst: no row is saved, the method before */
+#define SMIN_GAP 0.5
+static void smin_groups(plan *p)
+{
+    p->ngrp = p->nst;
+    for (int st = 0; st < p->nst; st++)
+        p->grp[st] = st;
+    if (!(p->s.stack_smin > 0) || p->nst < 2 || plan_is_3d(&p->s))
+        return;
+    double hw = foot_hw(&p->s);
+    int ord[PLAN_MAX_STACKS];
+    for (int i = 0; i < p->nst; i++)
+        ord[i] = i;
+    for (int i = 1; i < p->nst; i++) /* insertion sort by x_from */
+        for (int j = i; j > 0 && p->st[ord[j]].x_from < p->st[ord[j - 1]].x_from; j--) {
+            int t = ord[j];
+            ord[j] = ord[j - 1];
+            ord[j - 1] = t;
+        }
+    double end[PLAN_MAX_STACKS]; /* each group's furthest widened right edge so far */
+    int ng = 0;
+    for (int i = 0; i < p->nst; i++) {
+        const plan_stack *a = &p->st[ord[i]];
+        int g = 0;
+        while (g < ng && !(a->x_from - hw - end[g] >= SMIN_GAP))
+            g++;
+        if (g == ng)
+            end[ng++] = a->x_to + hw;
+        else
+            end[g] = fmax(end[g], a->x_to + hw);
+        p->grp[ord[i]] = g;
+    }
+    p->ngrp = ng;
 }
 
 static void walk(walker *w)
@@ -933,6 +988,7 @@ static plan_result build(plan *p)
     p->m = s->samples * (p->samp_mul > 1 ? p->samp_mul : 1);
     p->nsamp = s->nstack > 0 ? p->m : 1;
     merge_stacks(p);
+    smin_groups(p);
     const int N = p->N, na = p->na, nu = p->nu;
     p->n = 1 + N * (nu + na);
     p->seg_xstride = p->nsamp * CRANE_NX;

@@ -174,11 +174,11 @@ add_test(NAME plan_jacobian_stack_jerk COMMAND test_plan jacobian ${PLAN_CASES}/
 # [plan] stack_aggregate: the clearance rows' smooth minimum over a segment's samples
 add_test(NAME plan_jacobian_stack_aggregate COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2 plan.stack_aggregate=1000)
-# [plan] stack_smin: one clearance row per sample, the stacks' smooth minimum
-# (two stacks of different heights, rho 30 1/m: the weights mix over 3 cm)
+# [plan] stack_smin: one clearance row per sample for stacks apart, their
+# smooth minimum (two stacks of different heights 3.5 m apart, one group;
+# rho 1 1/m, so that the weights mix over metres)
 add_test(NAME plan_jacobian_stack_smin COMMAND test_plan jacobian ${PLAN_CASES}/plan_stack.ini
-         plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2 "plan.stacks=2 3.5 4; 4 5.5 3"
-         plan.stack_smin=30)
+         plan.segments=6 plan.samples=3 "plan.stacks=1.5 2.5 4; 6 7 3" plan.stack_smin=1)
 # the Hessian of [plan] stack_hessian = exact (planar moves over stacks)
 add_test(NAME plan_hessian_stack_jerk COMMAND test_plan hessian ${PLAN_CASES}/plan_stack.ini
          plan.segments=6 plan.samples=3 plan.jerk_trolley=0.5 plan.jerk_hoist=0.2)
