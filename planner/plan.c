@@ -674,18 +674,18 @@ static void stack_rows_agg(walker *w, int k, const double *xs, const double *S, 
     }
 }
 
-/* [plan] stack_smin = rho > 0 (planar moves over two or more stacks): one
- * clearance row per sample instead of one per sample and stack, the stacks'
- * rows g_s at the sample aggregated by the Kreisselmeier-Steinhauser function
+/* [plan] stack_smin = rho > 0 (planar moves over stacks apart): one
+ * clearance row per sample and group of stacks (smin_groups) instead of one
+ * per sample and stack, the group's rows g_s at the sample aggregated by
+ * the Kreisselmeier-Steinhauser function
  *     G = g_min - log(sum_s exp(-rho (g_s - g_min))) / rho <= min_s g_s
  * (conservative by at most log(stacks) / rho, and by ~exp(-rho dg) / rho
  * where one stack's row is dg below every other's), its gradient the
  * exp-weighted mean of the stacks'. At a sample the load is over one stack
- * or none: the others' rows carry the relief stack_edge d^2 of a stack
- * beside it (metres), so G is the nearest stack's row but between two
- * stacks. Issue 13: the stack rows are the bulk of Ipopt's KKT system over
- * several stacks (y00454, 5 stacks: 800 of its 1515 rows; MUMPS about
- * 13e3 instructions a row and factorisation) */
+ * of a group or none: the others' rows carry the relief stack_edge d^2 of a
+ * stack beside it (metres), so G is the nearest stack's row. Issue 13: the stack rows are the bulk of Ipopt's KKT system over
+ * several stacks (y00454, 4 after the merging: 640 of its 1355 rows; MUMPS
+ * about 17e3 instructions a row and factorisation) */
 static int stack_smin(const plan *p)
 {
     return p->s.stack_smin > 0 && p->ngrp < p->nst && !plan_is_3d(&p->s) && !stack_agg(p);
