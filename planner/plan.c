@@ -683,8 +683,8 @@ static void stack_rows_agg(walker *w, int k, const double *xs, const double *S, 
  * where one stack's row is dg below every other's), its gradient the
  * exp-weighted mean of the stacks'. At a sample the load is over one stack
  * of a group or none: the others' rows carry the relief stack_edge d^2 of a
- * stack beside it (metres), so G is the nearest stack's row. Issue 13: the stack rows are the bulk of Ipopt's KKT system over
- * several stacks (y00454, 4 after the merging: 640 of its 1355 rows; MUMPS
+ * stack beside it (metres), so G is the nearest stack's row. Issue 13: the
+ * stack rows are the bulk of Ipopt's KKT system over several stacks (y00454, 4 after the merging: 640 of its 1355 rows; MUMPS
  * about 17e3 instructions a row and factorisation) */
 static int stack_smin(const plan *p)
 {
