@@ -1,5 +1,5 @@
 /* rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]
- *              [--fis start.fll] [--set KEY=VALUE]...
+ *              [--fis start.fll] [--starts-out PREFIX] [--set KEY=VALUE]...
  *
  * Tune the tracking controller (tuner/tune.h) on the case's crane and move:
  * plan the training moves (--d0, default [tune] d0 or 3,5,7,9,12,15) and
@@ -11,7 +11,9 @@
  * to stderr (a line updated in place on a terminal, one line per 100
  * evaluations otherwise). SIGINT/SIGTERM stop the run at the next
  * evaluation; the best controller so far and its report are still written
- * (atomically). Exit: 0 the controller (and report) were written, also
+ * (atomically). --starts-out PREFIX writes every start's controller of a
+ * multi-start ([tune] starts) as PREFIX0.fll, PREFIX1.fll, ... (the kept
+ * one is --out's, byte for byte). Exit: 0 the controller (and report) were written, also
  * after an interruption, and the tuned controller meets the requirements
  * (tune_check: validation moves tracked within 25 mm, landed within 25 mm
  * and 2% of the reference plan's T; every robustness plant landed within
@@ -55,6 +57,15 @@ static const char *write_fll(void *t, FILE *f)
 {
     return tune_write_fll(t, f) == TUNE_OK ? NULL : tune_error(t);
 }
+typedef struct start_out {
+    tune *t;
+    int k;
+} start_out;
+static const char *write_start_fll(void *ctx, FILE *f)
+{
+    start_out *so = ctx;
+    return tune_write_start_fll(so->t, so->k, f) == TUNE_OK ? NULL : tune_error(so->t);
+}
 static const char *write_report(void *t, FILE *f)
 {
     return tune_write_report(t, f) == TUNE_OK ? NULL : tune_error(t);
@@ -64,11 +75,11 @@ int cmd_tune(int argc, char **argv)
 {
     static const char default_out[] = "tuned.fll";
     const char *out_path = default_out, *json_path = NULL, *fis = NULL, *d0_list = NULL;
-    const char *seed_s = NULL, *jobs_s = NULL;
+    const char *seed_s = NULL, *jobs_s = NULL, *starts_out = NULL;
     const rtg_opt opts[] = {{"--d0", NULL, &d0_list, NULL},   {"--out", NULL, &out_path, NULL},
                             {"--json", NULL, &json_path, NULL}, {"--seed", NULL, &seed_s, NULL},
                             {"--jobs", "-j", &jobs_s, NULL},    {"--fis", NULL, &fis, NULL},
-                            {NULL, NULL, NULL, NULL}};
+                            {"--starts-out", NULL, &starts_out, NULL}, {NULL, NULL, NULL, NULL}};
     rtg_args a;
     int rc0 = rtg_parse_args("tune", argc, argv, opts, 1, &a);
     if (rc0)
@@ -185,6 +196,12 @@ int cmd_tune(int argc, char **argv)
     int code = rtg_output_write(out_path, "tune", NULL, write_fll, t);
     if (code == RTG_EXIT_OK && json_path)
         code = rtg_output_write(json_path, "tune", "report", write_report, t);
+    for (int k = 0; code == RTG_EXIT_OK && starts_out && k < tune_starts_run(t); k++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s%d.fll", starts_out, k);
+        start_out so = {t, k};
+        code = rtg_output_write(path, "tune", "start controller", write_start_fll, &so);
+    }
     fprintf(stderr,
             "rtg tune: %s: J %.6g -> %.6g, training max|eps| %.2f -> %.2f mm after %ld evaluations (%.1f ms each); "
             "wrote %s%s%s\n",

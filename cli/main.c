@@ -140,7 +140,7 @@ static const command commands[] = {
      "Plant files (cases/plants/*.ini, one [plant] section each) and lists of them (*.list) are what\n"
      "rtg tune trains on ([tune] plants, robust_plants) and what rtg bench --plants flies.\n"
      "Exit 1 if it does not land within move.landing_tolerance."},
-    {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]",
+    {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N] [--starts-out PREFIX]",
      "Tune a fuzzy tracking controller against time-optimal plans (references planned at [tune] plan_margin\n"
      "of the trolley limits, 1); exit 1 when the tuned controller misses a validation or robustness\n"
      "requirement (the controller and report are still written).\n"

@@ -295,6 +295,7 @@ static int t_seed(const char *case_path, const char *dir)
         printf("starts = 1: J %.9g, max|eps| %.4f mm\n", J1, 1e3 * e1);
     }
     o.starts = 2;
+    double Jrun0[2] = {NAN, NAN}, erun0[2] = {NAN, NAN};
     for (int run = 0; run < 2; run++) {
         o.threads = run ? 1 : 2;
         tune *t = tune_create(c, &o, NULL);
@@ -318,6 +319,10 @@ static int t_seed(const char *case_path, const char *dir)
         }
         CHECK(Jk[0] == J1 && ek[0] == e1, "T4: start 0 (J %.17g, %.17g m) is not the single tuning (%.17g, %.17g m)",
               Jk[0], ek[0], J1, e1);
+        CHECK(tune_start_select(t, 0, NULL) == -1, "T4: no select plants, yet start 0 has select misses");
+        if (run == 0)
+            for (int k = 0; k < 2; k++)
+                Jrun0[k] = Jk[k], erun0[k] = ek[k];
         CHECK(nk[0] + nk[1] + 1 == tune_evaluations(t), "T4: starts' evaluations %ld + %ld + 1 != %ld", nk[0], nk[1],
               tune_evaluations(t));
         double tol = crane_case_move(c)->landing_tolerance;
@@ -346,6 +351,65 @@ static int t_seed(const char *case_path, const char *dir)
     CHECK(text[0] && text[1] && !strcmp(text[0], text[1]), "T4: same seed gave different controllers");
     free(text[0]);
     free(text[1]);
+    /* T4b: select plants (here the robustness plants) choose the kept start: the starts' searches
+     * are the same bits, each start's misses and worst |eps| are its FLL's flights on them, the kept
+     * one is the fewest misses (then the worst |eps|, then training), its FLL --out's */
+    {
+        tune_opts os = o;
+        os.threads = 2;
+        os.nselect = o.nrobust;
+        memcpy(os.select, o.robust, sizeof o.robust);
+        tune *t = tune_create(c, &os, NULL);
+        CHECK(os.nselect > 0 && t && tune_status(t) >= 0 && tune_run(t) == TUNE_OK, "select tuning: %s",
+              t ? tune_error(t) : "nomem");
+        if (failures)
+            return 1;
+        int nsel = (os.nd0 + os.nval) * os.nselect, mk[2], want = -1;
+        double wk[2], Jk[2], ek[2];
+        char *kt[2] = {NULL, NULL};
+        static tune_fly_result rs[1024];
+        for (int k = 0; k < 2; k++) {
+            Jk[k] = tune_start_J(t, k, &ek[k], NULL);
+            CHECK(Jk[k] == Jrun0[k] && ek[k] == erun0[k], "T4b: start %d's J %.17g is not the same without select plants (%.17g)",
+                  k, Jk[k], Jrun0[k]);
+            mk[k] = tune_start_select(t, k, &wk[k]);
+            size_t len = 0;
+            FILE *f = open_memstream(&kt[k], &len);
+            CHECK(tune_write_start_fll(t, k, f) == TUNE_OK, "T4b: start %d's FLL: %s", k, tune_error(t));
+            fclose(f);
+            fz_engine *ek_e = fz_engine_parse(kt[k], "start");
+            CHECK(ek_e && fz_engine_status(ek_e) == FZ_OK, "T4b: start %d's FLL does not parse", k);
+            int n = tune_fly_set(t, ek_e, 3, rs, NULL, NULL, 1024), miss = 0;
+            double worst = 0.0, tol = crane_case_move(c)->landing_tolerance;
+            CHECK(n == nsel, "T4b: %d select flights, %d expected", n, nsel);
+            for (int i = 0; i < n; i++) {
+                double ae = rs[i].landed ? fabs(rs[i].eps_m) : HUGE_VAL;
+                worst = ae > worst ? ae : worst;
+                miss += !rs[i].landed || ae > tol || rs[i].T_land > 1.05 * rs[i].T_opt || rs[i].v_land_m_s > 0.2;
+            }
+            CHECK(miss == mk[k] && worst == wk[k], "T4b: start %d: %d misses, worst %.17g m; tune_start_select %d, %.17g",
+                  k, miss, worst, mk[k], wk[k]);
+            printf("T4b: start %d on %d select flights: %d misses, worst |eps| %.3f mm\n", k, n, miss, 1e3 * worst);
+            fz_engine_free(ek_e);
+        }
+        if (mk[0] != mk[1])
+            want = mk[1] < mk[0];
+        else if (wk[0] != wk[1])
+            want = wk[1] < wk[0];
+        else {
+            double tol = crane_case_move(c)->landing_tolerance;
+            int f0 = ek[0] <= tol, f1 = ek[1] <= tol;
+            want = f0 != f1 ? f1 : f0 ? Jk[1] < Jk[0] : (ek[1] < ek[0] || (ek[1] == ek[0] && Jk[1] < Jk[0]));
+        }
+        CHECK(tune_best_start(t) == want && tune_best_objective(t) == Jk[want], "T4b: kept start %d, the rule's is %d",
+              tune_best_start(t), want);
+        char *best = fll_text(t);
+        CHECK(best && kt[want] && !strcmp(best, kt[want]), "T4b: the kept FLL is not start %d's", want);
+        free(best);
+        free(kt[0]);
+        free(kt[1]);
+        tune_free(t);
+    }
     /* T5: reload and re-fly the validation moves */
     char *json = slurp(js);
     CHECK(json != NULL, "no report");

@@ -22,9 +22,11 @@ if(TARGET rtg_tuner)
            COMMAND test_tune loop ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
   # the 2D re-plan's warm starts (the rest of the reference, its prototype) against the cold re-plan
   add_test(NAME tune_replan_warm COMMAND test_tune replan_warm ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
-  # the shipped random combinations of plants (cases/plants/mix.list) are what their generator writes
+  # the shipped random combinations of plants are what their generator writes: the yardstick
+  # (cases/plants/mix.list, seed 1), the combinations trained on (train_mix, seed 2) and the
+  # multi-start's selection plants (select_mix, seed 3)
   add_test(NAME plants_mix_generated
-           COMMAND bash -c "d=$(mktemp -d) && python3 ${PROJECT_SOURCE_DIR}/cases/plants/gen_mix.py 24 1 $d >/dev/null && diff -r $d/mix ${PROJECT_SOURCE_DIR}/cases/plants/mix && diff $d/mix.list ${PROJECT_SOURCE_DIR}/cases/plants/mix.list; r=$?; rm -rf $d; exit $r")
+           COMMAND bash -c "d=$(mktemp -d) && p=${PROJECT_SOURCE_DIR}/cases/plants && python3 $p/gen_mix.py 24 1 $d >/dev/null && python3 $p/gen_mix.py 16 2 $d train_mix >/dev/null && python3 $p/gen_mix.py 16 3 $d select_mix >/dev/null && r=0; for s in mix train_mix select_mix; do diff -r $d/$s $p/$s && diff $d/$s.list $p/$s.list || r=1; done; rm -rf $d; exit $r")
   # the damping bank's own disturbance pole (damp_bank_disturbance): a damping error under wind and delay
   add_test(NAME tune_bank_disturbance
            COMMAND test_tune bank ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini)

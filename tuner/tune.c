@@ -121,6 +121,7 @@ void tune_opts_default(tune_opts *o)
     o->nplants = 1;
     fz_plant_nominal(&o->plants[0]);
     o->nrobust = 0;
+    o->nselect = 0;
     o->seed = 1;
     o->threads = 1;
     o->symmetric = 1;
@@ -210,6 +211,11 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         return crane_case_fail(c, "tune", "validation", "%s", err), TUNE_ERR_INPUT;
     if (load_plants(c, "plants", "plants/train.list", o->plants, &o->nplants, o->read_plants) != TUNE_OK ||
         load_plants(c, "robust_plants", "plants/robust.list", o->robust, &o->nrobust, o->read_plants) != TUNE_OK)
+        return TUNE_ERR_INPUT;
+    /* the multi-start's selection plants: none unless given */
+    o->nselect = 0;
+    if (crane_case_given(c, "tune", "select_plants") &&
+        load_plants(c, "select_plants", "", o->select, &o->nselect, o->read_plants) != TUNE_OK)
         return TUNE_ERR_INPUT;
     int seed = (int)o->seed, sym = o->symmetric, nplants = o->nplants;
     if (crane_case_get_int(c, "tune", "seed", seed, &seed) ||
@@ -415,6 +421,9 @@ struct tune {
     int cur_start, nstarts_run, best_start; /* multi-start: the running one, how many ran, the one kept */
     double start_J[TUNE_MAX_STARTS], start_eps[TUNE_MAX_STARTS];
     long start_evals[TUNE_MAX_STARTS];
+    double *z_starts;        /* [starts][nz]: every start's best z */
+    int start_sel_miss[TUNE_MAX_STARTS]; /* select_plants: misses, worst |eps| (m) per start */
+    double start_sel_eps[TUNE_MAX_STARTS];
 };
 
 static tune_result fail(tune *t, tune_result r, const char *fmt, ...)
@@ -448,6 +457,7 @@ void tune_free(tune *t)
     rtg_free(t->z_start);
     rtg_free(t->z_best);
     rtg_free(t->z_last);
+    rtg_free(t->z_starts);
     if (t->refs)
         for (int i = 0; i < t->nrefs; i++)
             tune_ref_free(t->refs[i]);
@@ -480,12 +490,14 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
     t->J_start = t->J_best = t->eps_start = t->eps_best = NAN;
     t->best_start = -1;
     for (int k = 0; k < TUNE_MAX_STARTS; k++) {
-        t->start_J[k] = t->start_eps[k] = NAN;
+        t->start_J[k] = t->start_eps[k] = t->start_sel_eps[k] = NAN;
         t->start_evals[k] = -1;
+        t->start_sel_miss[k] = -1;
     }
     snprintf(t->case_path, sizeof t->case_path, "%s", crane_case_path(c) ? crane_case_path(c) : "");
     if (o->nd0 < 1 || o->nd0 > TUNE_MAX_MOVES || o->nval < 0 || o->nval > TUNE_MAX_MOVES || o->nplants < 1 ||
-        o->nplants > TUNE_MAX_PLANTS || o->nrobust < 0 || o->nrobust > TUNE_MAX_PLANTS || o->threads < 1 ||
+        o->nplants > TUNE_MAX_PLANTS || o->nrobust < 0 || o->nrobust > TUNE_MAX_PLANTS || o->nselect < 0 ||
+        o->nselect > TUNE_MAX_PLANTS || o->threads < 1 ||
         o->starts < 1 || o->starts > TUNE_MAX_STARTS) {
         t->status = fail(t, TUNE_ERR_INPUT, "tune: bad option counts (moves, plants, threads, starts)");
         return t;
@@ -529,6 +541,7 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
     t->z_start = rtg_malloc(nzb);
     t->z_best = rtg_malloc(nzb);
     t->z_last = rtg_malloc(nzb);
+    t->z_starts = rtg_malloc(nzb * (size_t)o->starts);
     t->nrefs = o->nd0 + o->nval;
     t->refs = rtg_calloc((size_t)t->nrefs, sizeof *t->refs);
     t->nflights = o->nd0 * o->nplants;
@@ -539,7 +552,7 @@ tune *tune_create(crane_case *c, const tune_opts *o, const fz_engine *start)
     t->fres = rtg_calloc((size_t)maxf, sizeof *t->fres);
     t->nslots = o->threads;
     t->slot = rtg_calloc((size_t)t->nslots, sizeof *t->slot);
-    if (!t->z_start || !t->z_best || !t->z_last || !t->refs || !t->flights || !t->fres || !t->slot) {
+    if (!t->z_start || !t->z_best || !t->z_last || !t->z_starts || !t->refs || !t->flights || !t->fres || !t->slot) {
         t->status = fail(t, TUNE_ERR_NOMEM, "out of memory");
         return t;
     }
@@ -974,6 +987,80 @@ double tune_start_J(const tune *t, int k, double *max_eps, long *evals)
     return ok ? t->start_J[k] : NAN;
 }
 
+/* select_plants (tune_start_select): fly every start's controller on the
+ * select plants at all moves, count its misses and its worst |eps|; returns
+ * the start to keep, or -1 (message on t). */
+static int select_start(tune *t)
+{
+    const tune_opts *o = &t->o;
+    int n = (o->nd0 + o->nval) * o->nselect;
+    size_t nz = (size_t)(t->nz ? t->nz : 1);
+    tune_fly_result *res = rtg_calloc((size_t)n, sizeof *res);
+    fz_engine *e = fz_engine_clone(t->best);
+    int ks = -1;
+    if (!res || !e) {
+        fail(t, TUNE_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    for (int k = 0; k < t->nstarts_run; k++) {
+        if (tune_pmap_set(t->pm, e, t->z_starts + (size_t)k * nz) != FZ_OK) {
+            fail(t, TUNE_ERR_MODEL, "select_plants: start %d's controller: %s", k, fz_engine_error(e));
+            goto out;
+        }
+        if (tune_fly_set(t, e, 3, res, NULL, NULL, n) != n)
+            goto out;
+        int miss = 0;
+        double worst = 0.0;
+        for (int i = 0; i < n; i++) {
+            const tune_fly_result *q = &res[i];
+            double ae = q->landed && isfinite(q->eps_m) ? fabs(q->eps_m) : HUGE_VAL;
+            miss += !q->landed || ae > t->tol || !(q->T_land <= 1.05 * q->T_opt) || !(q->v_land_m_s <= 0.2);
+            if (ae > worst)
+                worst = ae;
+        }
+        t->start_sel_miss[k] = miss;
+        t->start_sel_eps[k] = worst;
+        if (ks < 0 || miss < t->start_sel_miss[ks] ||
+            (miss == t->start_sel_miss[ks] &&
+             (worst < t->start_sel_eps[ks] ||
+              (worst == t->start_sel_eps[ks] &&
+               better(t, t->start_J[k], t->start_eps[k], t->start_J[ks], t->start_eps[ks])))))
+            ks = k;
+        if (t->o.progress) {
+            fprintf(stderr, "rtg tune: start %d/%d on the %d select plants: %d of %d flights miss, worst |eps| %.2f mm\n",
+                    k + 1, t->o.starts, o->nselect, miss, n, 1e3 * worst);
+            fflush(stderr);
+        }
+    }
+out:
+    fz_engine_free(e);
+    rtg_free(res);
+    return ks;
+}
+
+int tune_start_select(const tune *t, int k, double *worst_eps)
+{
+    int ok = k >= 0 && k < t->nstarts_run;
+    if (worst_eps)
+        *worst_eps = ok ? t->start_sel_eps[k] : NAN;
+    return ok ? t->start_sel_miss[k] : -1;
+}
+
+tune_result tune_write_start_fll(tune *t, int k, FILE *f)
+{
+    if (k < 0 || k >= t->nstarts_run)
+        return fail(t, TUNE_ERR_INPUT, "start %d not run", k);
+    fz_engine *e = fz_engine_clone(t->best);
+    if (!e)
+        return fail(t, TUNE_ERR_NOMEM, "out of memory");
+    tune_result r = TUNE_OK;
+    if (tune_pmap_set(t->pm, e, t->z_starts + (size_t)k * (size_t)(t->nz ? t->nz : 1)) != FZ_OK ||
+        fz_engine_write(e, f) != FZ_OK)
+        r = fail(t, TUNE_ERR_IO, "%s", fz_engine_error(e));
+    fz_engine_free(e);
+    return r;
+}
+
 /* Multi-start: start k runs both stages from the start controller with
  * NLopt seeded by tune_start_seed(seed, k); the training flights (and their
  * noise, seeded by seed) are the same for every start, so their objectives
@@ -1029,6 +1116,7 @@ tune_result tune_run(tune *t)
         t->start_J[k] = t->J_best;
         t->start_eps[k] = t->eps_best;
         t->start_evals[k] = t->nevals - ev0;
+        memcpy(t->z_starts + (size_t)k * (nzb / sizeof(double)), t->z_best, nzb);
         t->nstarts_run = k + 1;
         if (t->best_start < 0 || better(t, t->J_best, t->eps_best, Jk, ek)) {
             t->best_start = k;
@@ -1044,6 +1132,18 @@ tune_result tune_run(tune *t)
         }
         if (r != TUNE_OK)
             break;
+    }
+    /* select plants: the kept start is the one that misses fewest of their flights */
+    if (r == TUNE_OK && t->o.nselect > 0 && t->nstarts_run > 0) {
+        int ks = select_start(t);
+        if (ks < 0) {
+            rtg_free(zk);
+            return t->status = TUNE_ERR_MODEL;
+        }
+        t->best_start = ks;
+        Jk = t->start_J[ks];
+        ek = t->start_eps[ks];
+        memcpy(zk, t->z_starts + (size_t)ks * (nzb / sizeof(double)), nzb);
     }
     if (t->best_start >= 0) { /* the kept start's controller */
         t->J_best = Jk;
@@ -1072,7 +1172,8 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
         return -1;
     int n = 0;
     const tune_opts *o = &t->o;
-    n = which == 0 ? t->nflights : which == 1 ? o->nval : o->nval * o->nrobust;
+    n = which == 0 ? t->nflights : which == 1 ? o->nval : which == 2 ? o->nval * o->nrobust
+                                                       : (o->nd0 + o->nval) * o->nselect;
     if (n > max || n == 0)
         return n == 0 ? 0 : (fail(t, TUNE_ERR_INPUT, "tune_fly_set: %d flights, room for %d", n, max), -1);
     flight *fl = rtg_calloc((size_t)n, sizeof *fl);
@@ -1090,6 +1191,11 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
     }
     if (which == 0)
         memcpy(fl, t->flights, sizeof *fl * (size_t)n);
+    else if (which == 3)
+        for (int i = 0; i < n; i++) {
+            fl[i].ref = i / o->nselect;
+            fl[i].plant = o->select[i % o->nselect];
+        }
     else
         for (int i = 0; i < n; i++) {
             fl[i].ref = o->nd0 + (which == 1 ? i : i / o->nrobust);
@@ -1121,7 +1227,9 @@ int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, d
                 d0[i] = tune_ref_d0(t->refs[fl[i].ref]);
             if (pname)
                 pname[i] = which == 0 ? o->plants[i % o->nplants].name
-                         : which == 1 ? "nominal" : o->robust[i % o->nrobust].name;
+                         : which == 1 ? "nominal"
+                         : which == 2 ? o->robust[i % o->nrobust].name
+                                      : o->select[i % o->nselect].name;
             if (rc[i] != TUNE_OK && rc[i] != TUNE_ERR_MODEL) {
                 fail(t, rc[i], "%s", errs[i]);
                 ok = 0;
@@ -1346,7 +1454,10 @@ tune_result tune_write_report(tune *t, FILE *f)
     rtg_json_object(&j, "multistart");
     rtg_json_int(&j, "starts", o->starts);
     rtg_json_int(&j, "kept", t->best_start);
-    rtg_json_str(&j, "selection", "the best training objective (feasible max|eps| first, then J)");
+    rtg_json_str(&j, "selection", o->nselect > 0 ? "the fewest misses on the select plants (then their worst "
+                                                    "|eps|, then the training objective)"
+                                                  : "the best training objective (feasible max|eps| first, then J)");
+    rtg_json_int(&j, "select_plants", o->nselect);
     rtg_json_array(&j, "runs");
     for (int k = 0; k < t->nstarts_run; k++) {
         rtg_json_object(&j, NULL);
@@ -1355,6 +1466,10 @@ tune_result tune_write_report(tune *t, FILE *f)
         rtg_json_num(&j, "J", t->start_J[k], 17);
         rtg_json_num(&j, "max_eps_m", t->start_eps[k], 17);
         rtg_json_int(&j, "evaluations", t->start_evals[k]);
+        if (o->nselect > 0) {
+            rtg_json_int(&j, "select_misses", t->start_sel_miss[k]);
+            rtg_json_num(&j, "select_max_eps_m", t->start_sel_eps[k], 17);
+        }
         rtg_json_end(&j);
     }
     rtg_json_end(&j);

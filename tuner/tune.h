@@ -389,6 +389,9 @@ typedef struct tune_opts {
     fz_plant plants[TUNE_MAX_PLANTS];
     int nrobust;                    /* robustness plants of the report */
     fz_plant robust[TUNE_MAX_PLANTS];
+    int nselect;                    /* [tune] select_plants: the multi-start's held-out selection plants
+                                       (0, the default: the best training result is kept) */
+    fz_plant select[TUNE_MAX_PLANTS];
     unsigned seed;                  /* nlopt_srand and the training noise (1) */
     int threads;                    /* flights of one evaluation in parallel (1) */
     int symmetric;                  /* breakpoints symmetric about ZE (1) */
@@ -397,7 +400,8 @@ typedef struct tune_opts {
     int local_maxeval;              /* LN_COBYLA evaluations (1200) */
     int starts;                     /* independent tunings (ISRES + COBYLA from the start controller),
                                        NLopt seeded by tune_start_seed(seed, k), k = 0..starts-1;
-                                       the one with the best TRAINING objective is kept (1; 1..TUNE_MAX_STARTS) */
+                                       the one with the best TRAINING objective is kept (1; 1..TUNE_MAX_STARTS),
+                                       or with select plants the one that misses fewest of their flights */
     double w_dev, w_eps, w_time;    /* objective weights (1, 1, 1) */
     double dev_scale, eps_scale, time_frac; /* normalisers (0.025 m, 0.025 m, 0.02) */
     double plan_margin;             /* reference moves planned at plan_margin x the trolley's
@@ -422,7 +426,8 @@ void tune_opts_default(tune_opts *o);
  * hoist and trolley 3% slow, a 1.5 kN wind against the move),
  * robust_plants (the report's, default
  * plants/robust.list: D_r x0.5 and x2, swing 0.1 m, noise 5 mm, hoist 5%
- * slow), seed, threads, symmetric, training_plants (the first N of
+ * slow), select_plants (no default: the multi-start's selection plants,
+ * tune_start_select), seed, threads, symmetric, training_plants (the first N of
  * plants), global_maxeval, global_population,
  * local_maxeval, starts, w_dev, w_eps, w_time, plan_margin (1), plan_margin_hoist
  * (1), the loop's obs_bandwidth, obs_disturbance, gain_time, damp_adapt,
@@ -492,6 +497,18 @@ unsigned tune_start_seed(unsigned seed, int k);
 int tune_starts_run(const tune *t);
 int tune_best_start(const tune *t);
 double tune_start_J(const tune *t, int k, double *max_eps, long *evals);
+/* With [tune] select_plants (tune_opts nselect > 0) the kept start is chosen
+ * on them, not on the training result: each start's controller flies every
+ * select plant at the training and validation moves; the start with the
+ * fewest misses (not landed, |eps| > the landing tolerance, T_land > 1.05
+ * T_opt or a touch-down faster than 0.2 m/s: rtg_track_family's criterion)
+ * is kept, then the smaller worst |eps|, then the better training result
+ * (better()), then the earlier start. Start k's misses and worst |eps| (m)
+ * of those flights (-1 / NaN without select plants or for a start not run). */
+int tune_start_select(const tune *t, int k, double *worst_eps);
+/* Start k's controller as FLL (the kept start's is tune_write_fll's, byte for
+ * byte). TUNE_ERR_INPUT for a start not run. */
+tune_result tune_write_start_fll(tune *t, int k, FILE *f);
 
 /* The requirements of issue 6 checked on controller e: validation moves
  * (nominal plant): landed, tracking deviation <= dev_scale (25 mm), |eps| <=
@@ -516,7 +533,8 @@ tune_result tune_write_fll(tune *t, FILE *f);
  * (tune_plan_true). */
 tune_result tune_write_report(tune *t, FILE *f);
 
-/* Fly the validation (which = 1), training (0) or robustness (2) flights of
+/* Fly the validation (which = 1), training (0), robustness (2) or select (3:
+ * every select plant at the training then the validation moves) flights of
  * controller e: n results into res[] (at most max). The order is the
  * report's. Returns the count, or -1 (message on t). */
 int tune_fly_set(tune *t, const fz_engine *e, int which, tune_fly_result *res, double *d0, const char **plant,

@@ -13,10 +13,18 @@ uniformly within the issue's range (the damping scale log-uniformly in
   0..2 kN with gusts of 0..25 % of it; cable_offset 0..0.1 m.
 At least two effects per crane (a draw with fewer is drawn again).
 
-usage: python3 cases/plants/gen_mix.py [N] [SEED] [DIR]
-  (defaults 24, 1, the folder of this script): writes DIR/mix/mix_NN.ini and
-  DIR/mix.list, and prints the list. Flown by
-  ./build/tuner/rtg_track_family cases/ch7.ini cases/tuned.fll cases/plants/mix.list 3,7,12,15 -j 2
+usage: python3 cases/plants/gen_mix.py [N] [SEED] [DIR] [SET]
+  (defaults 24, 1, the folder of this script, mix): writes DIR/SET/SET_NN.ini
+  and DIR/SET.list, and prints the list. A noisy crane's noise seed is
+  1000 * SEED + its index (0-based). The sets in the repository:
+    gen_mix.py 24 1 cases/plants mix        the yardstick (never trained on),
+      flown by ./build/tuner/rtg_track_family cases/ch7.ini cases/tuned.fll
+      cases/plants/mix.list 3,7,12,15 -j 2
+    gen_mix.py 16 2 cases/plants train_mix  combinations to train on
+      (cases/plants/train.list names the ones it trains on)
+    gen_mix.py 16 3 cases/plants select_mix the multi-start's held-out
+      selection plants (cases/tune_ch7.ini: [tune] select_plants)
+  (test plants_mix_generated regenerates them and compares.)
 """
 import math
 import os
@@ -55,25 +63,31 @@ def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 24
     seed = int(sys.argv[2]) if len(sys.argv) > 2 else 1
     out = sys.argv[3] if len(sys.argv) > 3 else os.path.dirname(os.path.abspath(__file__))
+    sset = sys.argv[4] if len(sys.argv) > 4 else "mix"
     rng = random.Random(seed)
-    os.makedirs(os.path.join(out, "mix"), exist_ok=True)
+    os.makedirs(os.path.join(out, sset), exist_ok=True)
+    # the yardstick's headers as they were; another set names itself
+    tag = "%d %d" % (n, seed) if sset == "mix" else "%d %d DIR %s" % (n, seed, sset)
     names = []
     for i in range(n):
         keys = draw(rng)
         while len({k for k, _ in keys if k not in ("damping_alpha_scale", "sense_rate", "wind_gust")}) < 2:
             keys = draw(rng)
-        name = "mix_%02d" % (i + 1)
-        with open(os.path.join(out, "mix", name + ".ini"), "w") as f:
-            f.write("; gen_mix.py %d %d: crane %d of the random combinations (issue 16)\n" % (n, seed, i + 1))
+        name = "%s_%02d" % (sset, i + 1)
+        with open(os.path.join(out, sset, name + ".ini"), "w") as f:
+            f.write("; gen_mix.py %s: crane %d of the random combinations (issue 16)\n" % (tag, i + 1))
             f.write("[plant]\nname = %s\n" % name)
             if any(k == "noise_sd" for k, _ in keys):
-                f.write("seed = %d\n" % (1000 + i))
+                f.write("seed = %d\n" % (1000 * seed + i))
             for k, v in keys:
                 f.write("%s = %s\n" % (k, v))
-        names.append("mix/" + name + ".ini")
-    with open(os.path.join(out, "mix.list"), "w") as f:
-        f.write("# gen_mix.py %d %d: random combinations of the family's effects (issue 16),\n" % (n, seed))
-        f.write("# none trained on; see cases/plants/gen_mix.py for the ranges.\n")
+        names.append(sset + "/" + name + ".ini")
+    with open(os.path.join(out, sset + ".list"), "w") as f:
+        f.write("# gen_mix.py %s: random combinations of the family's effects (issue 16),\n" % tag)
+        if sset == "mix":
+            f.write("# none trained on; see cases/plants/gen_mix.py for the ranges.\n")
+        else:
+            f.write("# see cases/plants/gen_mix.py for the ranges and what the set is for.\n")
         for nm in names:
             f.write(nm + "\n")
     print("\n".join(names))
