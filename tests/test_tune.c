@@ -351,7 +351,8 @@ static int t_seed(const char *case_path, const char *dir)
     CHECK(text[0] && text[1] && !strcmp(text[0], text[1]), "T4: same seed gave different controllers");
     free(text[0]);
     free(text[1]);
-    /* T4b: select plants (here the robustness plants) choose the kept start: the starts' searches
+    /* T4b: select plants (here the robustness plants) choose the kept start (among those meeting the
+     * training constraint): the starts' searches
      * are the same bits, each start's misses and worst |eps| are its FLL's flights on them, the kept
      * one is the fewest misses (then the worst |eps|, then training), its FLL --out's */
     {
@@ -392,7 +393,10 @@ static int t_seed(const char *case_path, const char *dir)
             printf("T4b: start %d on %d select flights: %d misses, worst |eps| %.3f mm\n", k, n, miss, 1e3 * worst);
             fz_engine_free(ek_e);
         }
-        if (mk[0] != mk[1])
+        double tol0 = crane_case_move(c)->landing_tolerance;
+        if ((ek[0] <= tol0) != (ek[1] <= tol0))
+            want = ek[1] <= tol0;
+        else if (mk[0] != mk[1])
             want = mk[1] < mk[0];
         else if (wk[0] != wk[1])
             want = wk[1] < wk[0];

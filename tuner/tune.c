@@ -1020,8 +1020,10 @@ static int select_start(tune *t)
         }
         t->start_sel_miss[k] = miss;
         t->start_sel_eps[k] = worst;
-        if (ks < 0 || miss < t->start_sel_miss[ks] ||
-            (miss == t->start_sel_miss[ks] &&
+        /* a start that meets the training constraint first (rtg tune's training requirement) */
+        int f = t->start_eps[k] <= t->tol, fs = ks >= 0 && t->start_eps[ks] <= t->tol;
+        if (ks < 0 || f > fs || (f == fs && miss < t->start_sel_miss[ks]) ||
+            (f == fs && miss == t->start_sel_miss[ks] &&
              (worst < t->start_sel_eps[ks] ||
               (worst == t->start_sel_eps[ks] &&
                better(t, t->start_J[k], t->start_eps[k], t->start_J[ks], t->start_eps[ks])))))
@@ -1454,8 +1456,8 @@ tune_result tune_write_report(tune *t, FILE *f)
     rtg_json_object(&j, "multistart");
     rtg_json_int(&j, "starts", o->starts);
     rtg_json_int(&j, "kept", t->best_start);
-    rtg_json_str(&j, "selection", o->nselect > 0 ? "the fewest misses on the select plants (then their worst "
-                                                    "|eps|, then the training objective)"
+    rtg_json_str(&j, "selection", o->nselect > 0 ? "the training constraint met first, then the fewest misses on "
+                                                    "the select plants, their worst |eps|, the training objective"
                                                   : "the best training objective (feasible max|eps| first, then J)");
     rtg_json_int(&j, "select_plants", o->nselect);
     rtg_json_array(&j, "runs");

@@ -502,8 +502,10 @@ double tune_start_J(const tune *t, int k, double *max_eps, long *evals);
  * select plant at the training and validation moves; the start with the
  * fewest misses (not landed, |eps| > the landing tolerance, T_land > 1.05
  * T_opt or a touch-down faster than 0.2 m/s: rtg_track_family's criterion)
- * is kept, then the smaller worst |eps|, then the better training result
- * (better()), then the earlier start. Start k's misses and worst |eps| (m)
+ * among the starts that meet the training constraint (max |eps| <= the
+ * landing tolerance; all starts when none does) is kept, then the smaller
+ * worst |eps|, then the better training result (better()), then the earlier
+ * start. Start k's misses and worst |eps| (m)
  * of those flights (-1 / NaN without select plants or for a start not run). */
 int tune_start_select(const tune *t, int k, double *worst_eps);
 /* Start k's controller as FLL (the kept start's is tune_write_fll's, byte for
