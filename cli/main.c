@@ -143,10 +143,14 @@ static const command commands[] = {
      "Plant files (cases/plants/*.ini, one [plant] section each) and lists of them (*.list) are what\n"
      "rtg tune trains on ([tune] plants, robust_plants) and what rtg bench --plants flies.\n"
      "Exit 1 if it does not land within move.landing_tolerance."},
-    {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N]",
+    {"tune", cmd_tune, "rtg tune CASE [--d0 LIST] [--out tuned.fll] [--json report.json] [--seed N] [-j N] [--starts-out PREFIX]",
      "Tune a fuzzy tracking controller against time-optimal plans (references planned at [tune] plan_margin\n"
      "of the trolley limits, 1); exit 1 when the tuned controller misses a validation or robustness\n"
      "requirement (the controller and report are still written).\n"
+     "[tune] starts = K runs K tunings from seeds derived from --seed and keeps the best training result;\n"
+     "with [tune] select_plants (a plant file or list; tune_ch7.ini: plants/select_mix.list) the start\n"
+     "that meets the training constraint and misses fewest flights on those held-out plants (training and\n"
+     "validation moves); --starts-out PREFIX writes every start's controller as PREFIX0.fll, PREFIX1.fll, ...\n"
      "The loop's observer and estimators ([tune] keys, defaults in brackets): obs_bandwidth (3 rad/s,\n"
      "swing), obs_disturbance (0.5 rad/s: a steady force such as wind, estimated; the trolley reference\n"
      "is offset so that the spreader lands on the target; 0: none), gain_time (2 s: the drives' gains\n"
