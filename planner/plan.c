@@ -3201,7 +3201,7 @@ plan_result plan_solve(plan *p)
     if (r == PLAN_OPTIMAL && !plain_taken) {
         char first[sizeof p->err];
         plan_result r0 = PLAN_OPTIMAL;
-        char tried[256] = "";
+        char tried[640] = ""; /* the attempts tried, for the message (fail: p->err, 1024 in all) */
         int retry = p->s.retries;
         const int warm0 = p->warm;
         const double edge0 = p->s.stack_edge; /* stack_edge_retry changes it for one attempt */
@@ -3301,7 +3301,9 @@ plan_result plan_solve(plan *p)
             r != PLAN_ERR_CHECK && r0 != PLAN_ERR_CHECK) {
             /* Every attempt failed in Ipopt: is there a feasible point? */
             double v = phase1(p);
+            int feasible = 0; /* a phase-1 solve found a point meeting every constraint */
             if (v <= 10.0 * p->s.constr_tol) {
+                feasible = 1;
                 /* yes: optimise from it */
                 memcpy(p->zg, p->zs, sizeof(double) * (size_t)p->n);
                 p->mu_monotone = 0;
@@ -3328,7 +3330,27 @@ plan_result plan_solve(plan *p)
                          "%.3g (scaled)%s; %s",
                          v, where, ipopt_hint(Infeasible_Problem_Detected));
             }
-            if (r != PLAN_OPTIMAL) {
+            if (r != PLAN_OPTIMAL && !feasible && !isfinite(v) && r0 == PLAN_ERR_INFEASIBLE) {
+                /* every attempt ended "infeasible (locally)" but the phase-1 solve neither
+                 * found a feasible point nor converged to an infeasible one: the verdict is
+                 * not checked, so it is not reported as infeasible (issue 13) */
+                r = PLAN_ERR_SOLVER;
+                fail(p, r,
+                     "solver failure: Ipopt found no feasible point, but a feasibility solve (phase 1) did not "
+                     "confirm that there is none (it did not converge): the move may be feasible; try: raise "
+                     "[plan] max_iter or segments, or plan it after a neighbouring move; the first attempt: %s; "
+                     "checked by retrying %s",
+                     first, tried);
+            } else if (r != PLAN_OPTIMAL && feasible && r0 == PLAN_ERR_INFEASIBLE) {
+                /* the first attempt said infeasible, but the phase-1 solve found a
+                 * feasible point: never report a feasible move as infeasible (issue 13) */
+                r = PLAN_ERR_SOLVER;
+                fail(p, r,
+                     "solver failure: no attempt converged, but the move is feasible (a phase-1 solve found a "
+                     "point meeting every constraint; try: raise [plan] max_iter or segments, or plan it after "
+                     "a neighbouring move); the first attempt: %s; checked by retrying %s",
+                     first, tried);
+            } else if (r != PLAN_OPTIMAL) {
                 /* report the first attempt's diagnosis, and that it was checked */
                 r = r0;
                 fail(p, r, "%s; checked by retrying %s", first, tried);
