@@ -197,6 +197,24 @@ static plan_result fail(plan *p, plan_result r, const char *fmt, ...)
     return r;
 }
 
+/* the retries' list of a failed plan (plan_solve's message): appends one
+ * entry, "; "-separated, truncated at n like snprintf */
+static void tried_add(char *tried, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void tried_add(char *tried, size_t n, const char *fmt, ...)
+{
+    size_t len = strlen(tried);
+    if (len + 1 >= n)
+        return;
+    if (len) {
+        snprintf(tried + len, n - len, "; ");
+        len = strlen(tried);
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(tried + len, n - len, fmt, ap);
+    va_end(ap);
+}
+
 static void free_layout(plan *p)
 {
     rtg_free(p->sc); rtg_free(p->xL); rtg_free(p->xU); rtg_free(p->gL); rtg_free(p->gU);
@@ -3221,8 +3239,8 @@ plan_result plan_solve(plan *p)
                     r = cold_restart(p, retry);
                     if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM)
                         break;
-                    snprintf(tried, sizeof tried, "from the cold guess (%s after %d iterations)",
-                             plan_result_to_string(r), p->iters);
+                    tried_add(tried, sizeof tried, "from the cold guess (%s after %d iterations)",
+                              plan_result_to_string(r), p->iters);
                 }
                 double e0 = p->s.stack_edge, e1 = p->s.stack_edge_retry;
                 if (p->s.nstack > 0 && e1 > 0 && e1 != e0) {
@@ -3234,16 +3252,14 @@ plan_result plan_solve(plan *p)
                     if (r == PLAN_OPTIMAL || r == PLAN_ERR_INPUT || r == PLAN_ERR_NOMEM)
                         break;
                     p->s.stack_edge = e0;
-                    size_t len = strlen(tried);
-                    snprintf(tried + len, sizeof tried - len, "%swith stack_edge = %g (%s after %d iterations)",
-                             len ? "; " : "", e1, plan_result_to_string(r), p->iters);
+                    tried_add(tried, sizeof tried, "with stack_edge = %g (%s after %d iterations)", e1,
+                              plan_result_to_string(r), p->iters);
                 }
             } else {
-                size_t len = strlen(tried);
-                snprintf(tried + len, sizeof tried - len, "%s%s (%s after %d iterations)", len ? "; " : "",
-                         a == 1 ? "from the cold guess with the monotone barrier update"
-                                : "from a hoist-up, cross, lower guess",
-                         plan_result_to_string(r), p->iters);
+                tried_add(tried, sizeof tried, "%s (%s after %d iterations)",
+                          a == 1 ? "from the cold guess with the monotone barrier update"
+                                 : "from a hoist-up, cross, lower guess",
+                          plan_result_to_string(r), p->iters);
             }
         }
         p->s.stack_edge = edge0;
@@ -3255,9 +3271,8 @@ plan_result plan_solve(plan *p)
             r = cold_restart(p, retry);
             p->sky_ok = 1;
             if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
-                size_t len = strlen(tried);
-                snprintf(tried + len, sizeof tried - len, "%sfrom the plain cold guess (%s after %d iterations)",
-                         len ? "; " : "", plan_result_to_string(r), p->iters);
+                tried_add(tried, sizeof tried, "from the plain cold guess (%s after %d iterations)",
+                          plan_result_to_string(r), p->iters);
             }
         }
         if (r == PLAN_ERR_SOLVER && retry && stack_mu_capped(p)) {
@@ -3269,9 +3284,8 @@ plan_result plan_solve(plan *p)
             r = cold_restart(p, retry);
             p->mu_uncap = 0;
             if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
-                size_t len = strlen(tried);
-                snprintf(tried + len, sizeof tried - len, "%swith the barrier parameter uncapped (%s after %d iterations)",
-                         len ? "; " : "", plan_result_to_string(r), p->iters);
+                tried_add(tried, sizeof tried, "with the barrier parameter uncapped (%s after %d iterations)",
+                          plan_result_to_string(r), p->iters);
             }
         }
         for (int last = 0; last < 2 && r == PLAN_ERR_SOLVER && retry && p->s.nstack == 0 && r0 == PLAN_ERR_SOLVER;
@@ -3292,9 +3306,8 @@ plan_result plan_solve(plan *p)
             if (r == PLAN_OPTIMAL)
                 r = attempt(p, 0, 0);
             if (r != PLAN_OPTIMAL && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM) {
-                size_t len = strlen(tried);
-                snprintf(tried + len, sizeof tried - len, "%swith %s (%s after %d iterations)", len ? "; " : "",
-                         last == 0 ? "the SR1 update" : "a fifth more segments", plan_result_to_string(r), p->iters);
+                tried_add(tried, sizeof tried, "with %s (%s after %d iterations)",
+                          last == 0 ? "the SR1 update" : "a fifth more segments", plan_result_to_string(r), p->iters);
             }
         }
         if (r != PLAN_OPTIMAL && retry && tried[0] && r != PLAN_ERR_INPUT && r != PLAN_ERR_NOMEM &&
@@ -3315,9 +3328,8 @@ plan_result plan_solve(plan *p)
                 if (r == PLAN_OPTIMAL)
                     r = extract_and_verify(p);
                 if (r != PLAN_OPTIMAL) {
-                    size_t len = strlen(tried);
-                    snprintf(tried + len, sizeof tried - len, "; from the feasible point a phase-1 solve found (%s)",
-                             plan_result_to_string(r));
+                    tried_add(tried, sizeof tried, "from the feasible point a phase-1 solve found (%s)",
+                              plan_result_to_string(r));
                 }
             } else if (isfinite(v)) {
                 /* no: the verdict is infeasible, and checked */
