@@ -588,9 +588,16 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         } else if (ctl->reference) {
             double xr, zr;
             ctl->reference(ctl->self, t1, &xr, &zr);
-            double dev = hypot(ps[0] - xr, ps[2] - zr);
-            if (dev > res->max_track_dev_m || !isfinite(dev))
-                res->max_track_dev_m = dev;
+            /* hypot (a libm call, faithfully rounded) only where it can raise the maximum: with the
+             * larger |component| in [2^-400, 2^400] (no overflow, the smaller's square negligible if it
+             * underflows) sqrt(a^2 + b^2) is within 3 ulp of the exact, so the bound times 1 + 2^-48
+             * is above hypot(a, b): at most the maximum, hypot cannot exceed it. NaN, inf: evaluated */
+            const double ex = ps[0] - xr, ez = ps[2] - zr, em = fmax(fabs(ex), fabs(ez));
+            if (!(em >= 0x1p-400 && em <= 0x1p400 && sqrt(ex * ex + ez * ez) * (1.0 + 0x1p-48) <= res->max_track_dev_m)) {
+                double dev = hypot(ex, ez);
+                if (dev > res->max_track_dev_m || !isfinite(dev))
+                    res->max_track_dev_m = dev;
+            }
         }
         double vTn = fabs(x[CRANE_RATE(CRANE_X_T)]), vln = fabs(x[CRANE_RATE(CRANE_L)]);
         if (vTn > res->max_abs_vT)
