@@ -1197,7 +1197,7 @@ double tune_gain_demand(const tune_ref *ref, double tr, int q)
  * gain of some drive has settled and differs from the planned one by more than replan_gain, and
  * the drive is stronger than planned or the rest of the reference asks more of it than it gives
  * (a weak trolley on a hoist-limited move follows its plan: no re-plan) */
-static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
+static int track_gain_watch(track_ctl *c, const fz_sense *s, double t, const double a[2])
 {
     const tune_fly_opts *o = c->o;
     if (c->gq.nrep != c->nreplan) {
@@ -1212,7 +1212,6 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
         c->gq.f_Tc = Tc;
     }
     const double f = c->gq.f;
-    const double a[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     int fire = 0;
     for (int i = 0; i < 2; i++) {
@@ -1234,10 +1233,10 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t)
 }
 
 /* the trigger (track_step's start): the rest of the move re-planned at the gains */
-static void track_gain_replan(track_ctl *c, const fz_sense *s, double t)
+static void track_gain_replan(track_ctl *c, const fz_sense *s, double t, const double a[2])
 {
     const tune_fly_opts *o = c->o;
-    if (!track_gain_watch(c, s, t) || t < c->gq.next)
+    if (!track_gain_watch(c, s, t, a) || t < c->gq.next)
         return;
     const tune_ref *rf = c->cur ? c->cur : c->ref;
     c->gq.next = t + o->replan_gap;
@@ -1829,6 +1828,13 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     fz_sense sc;
     const fz_sense *s = tune_cable_sense(o, s_in, c->loff, &sc);
     double Tc = s->period, t = s->t;
+    /* the encoders' accelerations over the last period (trolley, hoist), once for every use below
+     * (the same operations: the same bits) */
+    double aenc[2] = {0.0, 0.0};
+    if (!c->first) {
+        aenc[0] = (s->v_T - c->vT0) / Tc;
+        aenc[1] = (s->v_l - c->vl0) / Tc;
+    }
     if (o->replan > 0.0 && !c->first && t >= c->next_replan) {
         const tune_ref *rf = c->cur ? c->cur : c->ref;
         c->next_replan += o->replan;
@@ -1864,7 +1870,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         }
     }
     if (o->drive_lag_max > 0.0 && !c->first) {
-        const double al2[2] = {(s->v_T - c->vT0) / Tc, (s->v_l - c->vl0) / Tc};
+        const double al2[2] = {aenc[0], aenc[1]};
         if (!(Tc == c->gf_Tc)) {
             c->gf = tune_gain_forget(o, Tc);
             c->gf_Tc = Tc;
@@ -1872,7 +1878,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         track_lag_update(c, Tc, al2);
     }
     if (o->replan_gain > 0.0 && !c->first)
-        track_gain_replan(c, s, t);
+        track_gain_replan(c, s, t, aenc);
     replan_wind_check(c, s);
     if (o->replan_cable > 0.0)
         track_cable_replan(c, s_in, &sc);
@@ -1926,7 +1932,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     } else {
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
-        double aT = (s->v_T - c->vT0) / Tc, al = (s->v_l - c->vl0) / Tc;
+        double aT = aenc[0], al = aenc[1];
         if (!(Tc == c->gf_Tc)) {
             c->gf = tune_gain_forget(o, Tc);
             c->gf_Tc = Tc;
