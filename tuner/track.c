@@ -444,6 +444,28 @@ static void ref_axis(const tune_ref *r, double t, int i, double *q, double *v)
     *v = v0 + a * s;
 }
 
+/* the trolley's and the hoist's speeds at t alone (the tracking loop's look-ahead): ref_axis's
+ * operations for v, the segment found once for both (the same bits) */
+static inline void ref_speeds(const tune_ref *r, double t, double *vT, double *vl)
+{
+    const int n = r->nseg;
+    if (t >= r->T) {
+        *vT = r->v[n * CRANE_NU + CRANE_X_T];
+        *vl = r->v[n * CRANE_NU + CRANE_L];
+        double s = t - r->T, vc = TUNE_CREEP_SPEED, ac = TUNE_CREEP_ACC, s1 = vc / ac;
+        *vl += s <= s1 ? ac * s : vc;
+        return;
+    }
+    if (t < 0.0)
+        t = 0.0;
+    int k = (int)(t / r->tau);
+    if (k >= n)
+        k = n - 1;
+    const double s = t - k * r->tau;
+    *vT = r->v[k * CRANE_NU + CRANE_X_T] + r->a[k * CRANE_NU + CRANE_X_T] * s;
+    *vl = r->v[k * CRANE_NU + CRANE_L] + r->a[k * CRANE_NU + CRANE_L] * s;
+}
+
 /* the swing channels j0 .. j1 - 1 (TUNE_SW_*) at t into w[j], their rates into w[3 + j]: cubic
  * Hermite on the sample bracket ts[lo] <= t < ts[lo + 1] (unique: ts is increasing), found from
  * the index the sample spacing suggests (plan_trajectory's are nearly even); after T held at rest */
@@ -1900,7 +1922,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     } else {
         tune_ref_eval(ref, tr, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
     }
-    tune_ref_eval(ref, tr + Tc, NULL, &vr1, NULL, &vlr1, NULL, NULL, NULL, NULL);
+    ref_speeds(ref, tr + Tc, &vr1, &vlr1);
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
     if (c->first) {
