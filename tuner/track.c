@@ -1853,6 +1853,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     /* the encoders' accelerations over the last period (trolley, hoist), once for every use below
      * (the same operations: the same bits) */
     double aenc[2] = {0.0, 0.0};
+    int dsettle = 0, csettle = 0; /* the banks' estimates to update this period */
     if (!c->first) {
         aenc[0] = (s->v_T - c->vT0) / Tc;
         aenc[1] = (s->v_l - c->vl0) / Tc;
@@ -2097,8 +2098,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                     bank_correct(c->dbank[0], c->dbank[1], c->dbank[2], c->dm, c->dsse, TUNE_NDAMP, xs, xr_d, jT, as,
                                  fd, g1b, gk2, gk3);
                 }
-                c->damp_est =
-                    tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+                dsettle = 1; /* (tune_damp_settle after the engine: below) */
             }
             if (cbank_on) {
                 double jf = track_lag(c, s, Tc);
@@ -2118,7 +2118,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                     g1b = 0.5;
                 bank_correct(c->cbank[0], c->cbank[1], c->cbank[2], c->cm, c->csse, TRACK_NCABLE, xs, xr_d, jT, as, fd,
                              g1b, gk2, gk3);
-                track_cable_settle(c, t);
+                csettle = 1; /* (track_cable_settle after the engine: below) */
             }
             for (int j = 0; j < nd && nd > 1; j++) {
                 /* each candidate's observer corrected by its own innovation */
@@ -2167,6 +2167,13 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     for (int i = 0; i < c->ni; i++)
         in[i] = v[c->map[i]];
     fz_result fr = fz_engine_process(c->e, in, c->out);
+    /* the damping and cable banks' estimates from their squared innovations of this sample, read
+     * at the next period's start only: here, after the engine, not straight after the banks' vector
+     * stores (their scalar loads then wait less); nothing between changes what they read */
+    if (dsettle)
+        c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+    if (csettle)
+        track_cable_settle(c, t);
     if (fr != FZ_OK) {
         snprintf(err, errlen, "t = %.2f s: controller: %s", t, fz_engine_error(c->e));
         return fr;
