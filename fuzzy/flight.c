@@ -588,12 +588,16 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         } else if (ctl->reference) {
             double xr, zr;
             ctl->reference(ctl->self, t1, &xr, &zr);
-            /* hypot (a libm call, faithfully rounded) only where it can raise the maximum: with the
-             * larger |component| in [2^-400, 2^400] (no overflow, the smaller's square negligible if it
-             * underflows) sqrt(a^2 + b^2) is within 3 ulp of the exact, so the bound times 1 + 2^-48
-             * is above hypot(a, b): at most the maximum, hypot cannot exceed it. NaN, inf: evaluated */
-            const double ex = ps[0] - xr, ez = ps[2] - zr, em = fmax(fabs(ex), fabs(ez));
-            if (!(em >= 0x1p-400 && em <= 0x1p400 && sqrt(ex * ex + ez * ez) * (1.0 + 0x1p-48) <= res->max_track_dev_m)) {
+            /* hypot (a libm call, faithfully rounded: within 2u = 2^-52 of the exact H) only where it
+             * can raise the maximum M: with the larger |component| in [2^-400, 2^400] (no overflow; a
+             * square of the smaller that underflows is negligible) s = a^2 + b^2 rounded is within 2u of
+             * H^2, so hypot^2 <= s (1 + 7u) and M^2 >= RN(M M) / (1 + u): s (1 + 2^-48) rounded at most
+             * RN(M M) means hypot <= M, which cannot raise it. RN(M M) 0 or subnormal (M < 2^-511), NaN:
+             * evaluated; inf (M >= 2^512): hypot <= 2^401 < M, as evaluated. NaN, inf components:
+             * evaluated */
+            const double ex = ps[0] - xr, ez = ps[2] - zr, ax = fabs(ex), az = fabs(ez), em = ax > az ? ax : az;
+            const double M = res->max_track_dev_m;
+            if (!(em >= 0x1p-400 && em <= 0x1p400 && (ex * ex + ez * ez) * (1.0 + 0x1p-48) <= M * M)) {
                 double dev = hypot(ex, ez);
                 if (dev > res->max_track_dev_m || !isfinite(dev))
                     res->max_track_dev_m = dev;
