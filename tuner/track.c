@@ -1849,14 +1849,16 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     /* replan_cable: the loop reads the cable corrected by the offset estimated (tune_cable_sense) */
     fz_sense sc;
     const fz_sense *s = tune_cable_sense(o, s_in, c->loff, &sc);
-    double Tc = s->period, t = s->t;
+    /* (period, time and speeds from s_in: *s is its copy but for the cable, so the same values,
+     * without waiting on the copy's stores just made) */
+    double Tc = s_in->period, t = s_in->t;
     /* the encoders' accelerations over the last period (trolley, hoist), once for every use below
      * (the same operations: the same bits) */
     double aenc[2] = {0.0, 0.0};
     int dsettle = 0, csettle = 0; /* the banks' estimates to update this period */
     if (!c->first) {
-        aenc[0] = (s->v_T - c->vT0) / Tc;
-        aenc[1] = (s->v_l - c->vl0) / Tc;
+        aenc[0] = (s_in->v_T - c->vT0) / Tc;
+        aenc[1] = (s_in->v_l - c->vl0) / Tc;
     }
     if (o->replan > 0.0 && !c->first && t >= c->next_replan) {
         const tune_ref *rf = c->cur ? c->cur : c->ref;
