@@ -542,10 +542,14 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
         double t_hit = Tc;
         int done = 0;
         if (o->rk4) {
+            /* RK4 in place (its loads then not straight after a copy's stores), the period's start
+             * kept in xn for CVODES (the same operations on the same values: the same bits) */
             memcpy(xn, x, sizeof xn);
-            crane_rk4(&P, xn, up, Tc, Tc);
-            crane_spreader(&P, xn, ps, vs, NULL);
+            crane_rk4(&P, x, up, Tc, Tc);
+            crane_spreader(&P, x, ps, vs, NULL);
             done = ps[2] > 0.0 && isfinite(ps[2]);
+            if (!done)
+                memcpy(x, xn, sizeof x);
         }
         if (!done) {
             if (!sim) {
@@ -566,14 +570,15 @@ fz_result fz_flight(const fz_task *task, fz_controller *ctl, const fz_plant *pl,
                     break;
                 }
             }
-            crane_result cr = crane_sim_propagate(sim, x, up, NULL, Tc, 1, xn, NULL, NULL, 0.0, &t_hit);
+            double xs0[CRANE_NX];
+            memcpy(xs0, x, sizeof xs0);
+            crane_result cr = crane_sim_propagate(sim, xs0, up, NULL, Tc, 1, x, NULL, NULL, 0.0, &t_hit);
             if (cr != CRANE_OK) {
                 snprintf(err, errlen, "t = %.2f s: crane model: %s", t, crane_sim_error(sim));
                 rc = FZ_ERR_MODEL;
                 break;
             }
         }
-        memcpy(x, xn, sizeof x);
         res->nperiods = k + 1;
         if (!done)
             crane_spreader(&P, x, ps, vs, NULL); /* (RK4's state: ps, vs above) */
