@@ -2047,7 +2047,11 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             c->nsse = f * c->nsse + 1.0;
             if (c->nsse >= TRACK_DELAY_SAMPLES && t >= TRACK_DELAY_WAIT && c->sse[jb] < o->camera_delay_ratio * c->sse[c->jd])
                 c->jd = jb;
-            nu = s->x_s - track_xs_delayed(c, track_lag(c, s, Tc), Tc, c->eh, c->edh);
+            /* the innovation's delay (clamped to the histories) and the reference spreader then, once
+             * for the observer and both banks (track_xs_delayed's operations; the same bits) */
+            double jf_d = track_lag(c, s, Tc);
+            const double xr_dd = track_xr_delayed(c, &jf_d);
+            nu = s->x_s - (xr_dd + c->eh - jf_d * Tc * c->edh);
             if (!(n == c->pg_n && c->k1 == c->pg_k1)) {
                 c->pg = pow(1.0 - c->k1, (double)n);
                 c->pg_n = n;
@@ -2056,7 +2060,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             double g1 = 1.0 - c->pg, gn = (double)n;
             if (g1 > 0.5) g1 = 0.5;
             if (dbank_on) {
-                double jf = track_lag(c, s, Tc);
+                double jf = jf_d;
                 if (!(n == c->dfd_n && Tc == c->dfd_Tc)) {
                     c->dfd = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
                     c->das = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
@@ -2065,7 +2069,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                     c->dfd_Tc = Tc;
                 }
                 double fd = c->dfd, as = c->das;
-                double xr_d = track_xr_delayed(c, &jf); /* (the same for every candidate) */
+                double xr_d = xr_dd; /* (the same for every candidate) */
                 c->dm[TUNE_NDAMP] += as * (nu - c->dm[TUNE_NDAMP]);
                 c->dsse_plan = fd * c->dsse_plan + c->dm[TUNE_NDAMP] * c->dm[TUNE_NDAMP];
                 c->dn = fd * c->dn + 1.0;
@@ -2103,7 +2107,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                 dsettle = 1; /* (tune_damp_settle after the engine: below) */
             }
             if (cbank_on) {
-                double jf = track_lag(c, s, Tc);
+                double jf = jf_d;
                 if (!(n == c->cf_n && Tc == c->cf_Tc)) {
                     c->cf = exp(-(double)n * Tc / TRACK_CABLE_MEMORY);
                     c->cas = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
@@ -2112,7 +2116,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                     c->cf_Tc = Tc;
                 }
                 double fd = c->cf, as = c->cas;
-                double xr_d = track_xr_delayed(c, &jf);
+                double xr_d = xr_dd;
                 c->cn = fd * c->cn + 1.0;
                 const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->ck2, gk3 = gn * c->ck3;
                 double g1b = c->cg1;
