@@ -1057,6 +1057,7 @@ static int t_bank(const char *case_path, const char *plant_file)
     tune_fly_opts on = st.fly, off = st.fly;
     off.damp_bank_disturbance = 0.0;
     on.damp_bank_disturbance = 1.5;
+    off.damp_bank_wind = on.damp_bank_wind = 0.0; /* (the bank at its pole from the start) */
     tune_fly_result r, r0;
     for (int d = 3; d <= 7; d += 4)
         if (fly_one(&st, &off, d, e, &pl, &r0) && fly_one(&st, &on, d, e, &pl, &r)) {
@@ -1106,6 +1107,7 @@ static int t_bank_late(const char *case_path, const char *strong_file, const cha
     bd.replan_damping_late = 0.0;
     late.damp_bank_disturbance = 1.5;
     late.replan_damping_late = 0.1;
+    off.damp_bank_wind = bd.damp_bank_wind = late.damp_bank_wind = 0.0; /* (the bank at its pole from the start) */
     tune_fly_result r0, r1, r2;
     if (fly_one(&st, &off, 12, e, &ps, &r0) && fly_one(&st, &bd, 12, e, &ps, &r1) && fly_one(&st, &late, 12, e, &ps, &r2)) {
         printf("T13 %s 12 m, untuned: the observer's pole eps %+.2f mm (T_land / T_opt %.4f); the bank at 1.5 rad/s "
@@ -1124,6 +1126,82 @@ static int t_bank_late(const char *case_path, const char *strong_file, const cha
         if (fly_one(&st, &off, d, e, &nom, &r0) && fly_one(&st, &late, d, e, &nom, &r2))
             CHECK(same_flight(&r2, &r0), "nominal %d m: changed (eps %.17g / %.17g)", d, r2.eps_m, r0.eps_m);
     fz_engine_free(e);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T14 damp_bank_wind (README issue 16): a second damping bank at damp_bank_disturbance's 1.5 rad/s
+ * from the start, its estimate taken for the damping re-plan only once the steady wind estimated
+ * exceeds 0.05 m/s^2 (500 N on the 10 t spreader), with replan_damping_late 0.1: the shipped FLL on
+ * mix_07 (D_r x0.341, 829 N, a 0.05 s late 10 Hz camera) misses without it (measured -58.1 / -163.6
+ * mm at 3 / 12 m) and lands within the issue's figures with it (-0.89 / -3.58 mm); the nominal
+ * flights and the tuning's flights (TRAIN_CASE's loop, training and robustness plants, training and
+ * validation moves: the wind plant among them) the same bits with it as without, so the shipped
+ * tuning stays what rtg tune produces */
+static tune_fly_opts bank_wind_opts(const tune_fly_opts *base, int on)
+{
+    tune_fly_opts f = *base;
+    f.damp_bank_disturbance = on ? 1.5 : 0.0;
+    f.damp_bank_wind = on ? 0.05 : 0.0;
+    f.replan_damping_late = on ? 0.1 : 0.0;
+    f.damp_bank_rate = 0.0;
+    return f;
+}
+
+static int t_bank_wind(const char *case_path, const char *fll, const char *mix07_file, const char *train_case)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_plant p7, nom;
+    char err[512];
+    CHECK(fz_plant_load(mix07_file, &p7, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = bank_wind_opts(&st.fly, 0), on = bank_wind_opts(&st.fly, 1);
+    tune_fly_result r, r0;
+    for (int d = 3; d <= 12; d += 9)
+        if (fly_one(&st, &off, d, et, &p7, &r0) && fly_one(&st, &on, d, et, &p7, &r)) {
+            printf("T14 %s, %d m, %s: without the wind's bank eps %+.2f mm, T_land / T_opt %.4f; with it %+.2f mm, "
+                   "%.4f, v_land %.3f m/s\n", p7.name, d, fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m,
+                   r.T_land / r.T_opt, r.v_land_m_s);
+            CHECK(fabs(r0.eps_m) > 0.025, "%d m: without it %.2f mm: the test shows nothing", d, 1e3 * r0.eps_m);
+            CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                  "%d m: eps %.2f mm, T_land / T_opt %.4f, v_land %.3f m/s", d, 1e3 * r.eps_m, r.T_land / r.T_opt,
+                  r.v_land_m_s);
+        }
+    for (int d = 2; d <= 16; d += 7)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: the wind's bank changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    crane_case_free(c);
+    c = make(train_case, &o);
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    off = bank_wind_opts(&st.fly, 0);
+    on = bank_wind_opts(&st.fly, 1);
+    int nfl = 0;
+    for (int m = 0; m < o.nd0 + o.nval && !failures; m++) {
+        double d0 = m < o.nd0 ? o.d0[m] : o.val[m - o.nd0];
+        tune_ref *ref = NULL;
+        CHECK(tune_setup_ref(&st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
+        for (int p = 0; ref && p < o.nplants + o.nrobust; p++) {
+            const fz_plant *pl = p < o.nplants ? &o.plants[p] : &o.robust[p - o.nplants];
+            tune_result q0 = tune_fly(ref, et, pl, &off, NULL, NULL, &r0, err, sizeof err);
+            tune_result q1 = tune_fly(ref, et, pl, &on, NULL, NULL, &r, err, sizeof err);
+            CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
+                  "tuning flight D0 %g plant %s: the wind's bank acted (eps %.17g / %.17g)", d0, pl->name, r.eps_m,
+                  r0.eps_m);
+            nfl++;
+        }
+        tune_ref_free(ref);
+    }
+    printf("tuning flights the same bits with damp_bank_wind 0.05: %d (%d moves, %d + %d plants)\n", nfl,
+           o.nd0 + o.nval, o.nplants, o.nrobust);
+    fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
 }
@@ -1392,6 +1470,8 @@ int main(int argc, char **argv)
         return t_bank_late(argv[2], argv[3], argv[4]);
     if (argc >= 2 && !strcmp(argv[1], "bank_rate_gains"))
         return t_bank_rate_gains();
+    if (argc >= 6 && !strcmp(argv[1], "bank_wind"))
+        return t_bank_wind(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 4 && !strcmp(argv[1], "bank"))
         return t_bank(argv[2], argv[3]);
     if (argc >= 3 && !strcmp(argv[1], "plant_opt"))
@@ -1414,6 +1494,6 @@ int main(int argc, char **argv)
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
                     "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth | bank CASE PLANT | "
-                    "bank_late CASE PLANT PLANT | bank_rate_gains | cable CASE FLL SWING_PLANT | lag CASE FLL TRAIN_CASE\n");
+                    "bank_late CASE PLANT PLANT | bank_rate_gains | bank_wind CASE FLL MIX07_PLANT TRAIN_CASE | cable CASE FLL SWING_PLANT | lag CASE FLL TRAIN_CASE\n");
     return 2;
 }

@@ -34,6 +34,10 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_late
            COMMAND test_tune bank_late ${PROJECT_SOURCE_DIR}/cases/ch7.ini
                    ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_strong.ini ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini)
+  # damp_bank_wind: the second bank's estimate once a wind is seen (mix_07 lands); nominal and tuning flights the same bits
+  add_test(NAME tune_bank_wind
+           COMMAND test_tune bank_wind ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
   # damp_bank_rate's observer gains: the poles placed
   add_test(NAME tune_bank_rate_gains COMMAND test_tune bank_rate_gains)
   # the drives' lags estimated in flight (drive_lag_max): the bank on a synthetic drive, lag-free flights the same bits

@@ -156,6 +156,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_gain = 0.0;
     o->replan_gain_margin = 1.0;
     o->damp_bank_disturbance = 0.0;
+    o->damp_bank_wind = 0.0;
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->damp_bank_rate = 0.0;
@@ -759,6 +760,14 @@ typedef struct track_ctl {
     double damp_est, damp_ref, damp_since, next_damp;
     int damp_jb;
     double bk1, bk2, bk3; /* the bank's observer gains (damp_bank_disturbance; else the observer's k1..k3) */
+    /* damp_bank_wind: a second bank, at damp_bank_disturbance's pole from the start (its candidates'
+     * e, e', b^; smoothed innovations; squared; the estimate and its settling), whose estimate the
+     * damping re-plan takes once the steady wind estimated exceeds damp_bank_wind (dbw); the
+     * observer's own sums (dsse_plan, dn) the first bank's */
+    double wbank[3][TUNE_NDAMP], wsse[TUNE_NDAMP], wm[TUNE_NDAMP];
+    double wk1, wk2, wk3, wg1, w_est, w_ref, w_since;
+    long wg_n;
+    int w_jb, dbw;
     double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
     double dg1;              /* 1 - pow(1 - bk1, n) there (bk1 is set once a flight) */
     long dfd_n;
@@ -1031,6 +1040,9 @@ double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn
  * really give), the trolley's by margin too (replan_margin: authority left
  * to the feedback; 1 for the periodic re-plan), warm from the last
  * re-plan. A failed re-plan keeps the reference flown so far. */
+/* damp_bank_wind's second bank runs (at damp_bank_disturbance's pole, which it needs) */
+static int wind_bank(const tune_fly_opts *o) { return o->damp_bank_wind > 0.0 && o->damp_bank_disturbance > 0.0; }
+
 /* the re-planned reference nr (kept: the reference's prototype, not the flight's to free) from
  * now on: the errors re-expressed about it; planned with the disturbance b (m/s^2) and D_r
  * times dscale */
@@ -1051,6 +1063,10 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0; j++) {
         c->dbank[0][j] += rr - r1;
         c->dbank[1][j] += vrr - v1;
+    }
+    for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0 && wind_bank(c->o); j++) {
+        c->wbank[0][j] += rr - r1;
+        c->wbank[1][j] += vrr - v1;
     }
     for (int j = 0; j < TRACK_NCABLE && c->o->replan_cable > 0.0; j++) {
         c->cbank[0][j] += rr - r1;
@@ -1475,6 +1491,14 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->damp_since = -1.0;
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
+    memset(c->wbank, 0, sizeof c->wbank);
+    memset(c->wsse, 0, sizeof c->wsse);
+    memset(c->wm, 0, sizeof c->wm);
+    c->w_est = c->w_ref = 0.0;
+    c->w_since = -1.0;
+    c->w_jb = TUNE_NDAMP / 2;
+    c->wg_n = -1;
+    c->dbw = 0;
     track_gain_reset(c);
     track_lag_reset(c);
     c->wf = c->wl = c->wl2 = 0.0;
@@ -1838,8 +1862,11 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             replan(c, s, rr0, vrr0, 1.0, c->dscale, INFINITY);
         }
     }
-    if (o->replan_damping > 0.0 && !c->first && c->damp_est > 0.0 && t >= c->next_damp &&
-        fabs(c->damp_est / c->dscale - 1.0) > o->replan_damping) {
+    /* damp_bank_wind: the wind seen, the second bank's estimate (its candidate's state then the observer's) */
+    const int wb = wind_bank(o) && c->dbw;
+    const double dest = wb ? c->w_est : c->damp_est;
+    if (o->replan_damping > 0.0 && !c->first && dest > 0.0 && t >= c->next_damp &&
+        fabs(dest / c->dscale - 1.0) > o->replan_damping) {
         /* the damping estimated differs from the planned: the rest of the move with it; the
          * observer then the chosen candidate's, the candidates' innovations against the new model */
         const tune_ref *rf = c->cur ? c->cur : c->ref;
@@ -1849,17 +1876,27 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             tune_ref_eval(rf, t - c->t0, NULL, NULL, NULL, NULL, &rr0, &vrr0, NULL, NULL);
             /* replan_damping_late: refused when it ends that much later than the reference flown */
             double end_max = o->replan_damping_late > 0.0 ? c->t0 + rf->T + o->replan_damping_late * c->ref->T : INFINITY;
-            int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, c->damp_est, end_max)
-                                                      : replan(c, s, rr0, vrr0, 1.0, c->damp_est, end_max);
-            if (rc == 0) {
+            int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, dest, end_max)
+                                                      : replan(c, s, rr0, vrr0, 1.0, dest, end_max);
+            if (rc == 0 && wb) {
+                c->eh = c->wbank[0][c->w_jb];
+                c->edh = c->wbank[1][c->w_jb];
+                c->bh = c->bw = c->wbank[2][c->w_jb];
+            } else if (rc == 0) {
                 c->eh = c->dbank[0][c->damp_jb];
                 c->edh = c->dbank[1][c->damp_jb];
                 c->bh = c->bw = c->dbank[2][c->damp_jb];
+            }
+            if (rc == 0) {
                 memset(c->dsse, 0, sizeof c->dsse);
                 memset(c->dm, 0, sizeof c->dm);
                 c->dsse_plan = c->dn = 0.0;
                 c->damp_est = 0.0;
                 c->damp_since = -1.0;
+                memset(c->wsse, 0, sizeof c->wsse);
+                memset(c->wm, 0, sizeof c->wm);
+                c->w_est = 0.0;
+                c->w_since = -1.0;
             }
         }
     }
@@ -1902,7 +1939,12 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         c->bk1 = c->k1;
         c->bk2 = c->k2;
         c->bk3 = c->k3;
-        if (o->damp_bank_disturbance > 0.0) {
+        if (wind_bank(o)) {
+            tune_fly_opts ob = *o;
+            ob.obs_disturbance = o->damp_bank_disturbance;
+            tune_obs_gains(&ob, Tc, &c->wk1, &c->wk2, &c->wk3);
+        }
+        if (o->damp_bank_disturbance > 0.0 && !(wind_bank(o))) {
             tune_fly_opts ob = *o;
             ob.obs_disturbance = o->damp_bank_disturbance;
             tune_obs_gains(&ob, Tc, &c->bk1, &c->bk2, &c->bk3);
@@ -1921,6 +1963,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         }
         for (int j = 0; j < TUNE_NDAMP; j++)
             c->dbank[0][j] = c->eh;
+        for (int j = 0; j < TUNE_NDAMP && wind_bank(o); j++)
+            c->wbank[0][j] = c->eh;
         for (int j = 0; j < TRACK_NCABLE; j++)
             c->cbank[0][j] = c->eh;
     } else {
@@ -1960,6 +2004,14 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             if (o->damp_bank_rate > 0.0)
                 for (int j = 0; j < TUNE_NDAMP; j++)
                     c->dbank[2][j] += Tc * c->dbank[3][j];
+            if (wind_bank(o)) {
+                double *restrict e0 = c->wbank[0], *restrict e1 = c->wbank[1], *restrict e2 = c->wbank[2];
+                for (int j = 0; j < TUNE_NDAMP; j++) {
+                    const double Dj = c->Dj[j];
+                    e1[j] += Tc * (-w2 * e0[j] - Dp * e1[j] - (Dj - Dp) * (e1[j] + vr0) - da + e2[j] - bp);
+                    e0[j] += Tc * e1[j];
+                }
+            }
         }
         if (cbank_on) {
             /* e'' = -w_j^2 e - D_plan e' - (w_j^2 - w_ref^2) r_ref - (a - a_ff) + b - b_plan, w_j^2 the
@@ -2071,6 +2123,16 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                 }
                 c->damp_est =
                     tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+                if (wind_bank(o)) {
+                    if (!(n == c->wg_n)) {
+                        c->wg1 = 1.0 - pow(1.0 - c->wk1, (double)n);
+                        c->wg_n = n;
+                    }
+                    double g1w = c->wg1 > 0.5 ? 0.5 : c->wg1;
+                    bank_correct(c->wbank[0], c->wbank[1], c->wbank[2], c->wm, c->wsse, TUNE_NDAMP, xs, xr_d, jT, as,
+                                 fd, g1w, gn * c->wk2, gn * c->wk3);
+                    c->w_est = tune_damp_settle(c->wsse, c->dsse_plan, c->dn, t, &c->w_ref, &c->w_since, &c->w_jb);
+                }
             }
             if (cbank_on) {
                 double jf = track_lag(c, s, Tc);
@@ -2122,8 +2184,10 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             c->sd[1] -= c->k2 * sn;
         }
         c->bw = c->bh;
-        if (o->replan_wind > 0.0)
+        if (o->replan_wind > 0.0 || wind_bank(o))
             c->wf = tune_wind_smooth(&c->wl, &c->wl2, c->bh, Tc / TUNE_WIND_TIME);
+        if (wind_bank(o) && fabs(c->wf) > o->damp_bank_wind)
+            c->dbw = 1; /* (the wind seen: the second bank's estimate from now on) */
     }
     /* a steady disturbance (wind) holds the swing at e_eq = b / w^2: the
      * trolley reference is shifted by -e_eq so that the spreader, not the

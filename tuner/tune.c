@@ -256,6 +256,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.replan_gain_margin) ||
         crane_case_get_double(c, "tune", "damp_bank_disturbance", o->fly.damp_bank_disturbance,
                               &o->fly.damp_bank_disturbance) ||
+        crane_case_get_double(c, "tune", "damp_bank_wind", o->fly.damp_bank_wind, &o->fly.damp_bank_wind) ||
         crane_case_get_double(c, "tune", "replan_damping_late", o->fly.replan_damping_late,
                               &o->fly.replan_damping_late) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
@@ -343,6 +344,16 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.damp_bank_disturbance >= 0.0 && o->fly.damp_bank_disturbance <= 20.0))
         return crane_case_fail(c, "tune", "damp_bank_disturbance",
                                "must be 0 (the observer's pole) or in (0, 20] rad/s, got %g", o->fly.damp_bank_disturbance),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_wind >= 0.0 && o->fly.damp_bank_wind <= 10.0))
+        return crane_case_fail(c, "tune", "damp_bank_wind", "must be 0 (from the start) or in (0, 10] m/s^2, got %g",
+                               o->fly.damp_bank_wind),
+               TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_wind > 0.0 && !(o->fly.damp_bank_disturbance > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_wind", "needs damp_bank_disturbance > 0 (its bank's pole)"),
+               TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_wind > 0.0 && o->fly.damp_bank_rate > 0.0)
+        return crane_case_fail(c, "tune", "damp_bank_wind", "not with damp_bank_rate (its bank has no rate state)"),
                TUNE_ERR_INPUT;
     if (!(o->fly.damp_bank_rate == 0.0 || o->fly.damp_bank_rate == 1.0))
         return crane_case_fail(c, "tune", "damp_bank_rate", "must be 0 (off) or 1 (on), got %g", o->fly.damp_bank_rate),

@@ -183,6 +183,10 @@ typedef struct tune_fly_opts {
     double damp_bank_disturbance; /* 2D: the damping bank's candidates' disturbance pole, rad/s (0: the
                               observer's obs_disturbance, the default): faster than the observer's, a
                               wind's onset is taken up as wind, not as damping (measured, off: README) */
+    double damp_bank_wind; /* 2D: the damping bank at damp_bank_disturbance only once the steady wind
+                              estimated (replan_wind's, m/s^2) exceeds this in magnitude, at the observer's
+                              pole until then (0: from the start, the default; needs damp_bank_disturbance):
+                              a windless flight's bank is the observer's, the same bits (track.c) */
     double damp_bank_rate; /* 2D: 1: the damping bank's candidates estimate the disturbance's rate too
                               (e, e', b^, b^'; a ramp: a gust's slow swell is not taken for damping),
                               the two disturbance poles at damp_bank_disturbance (else the observer's),
