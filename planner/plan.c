@@ -127,6 +127,8 @@ struct plan {
     int ngrp;               /* stack_smin: groups of stacks apart (smin_groups), one clearance row each a sample */
     int grp[PLAN_MAX_STACKS]; /* ... the group of each stack */
     plan_stack st[PLAN_MAX_STACKS];
+    double end_r2[2][PLAN_MAX_STACKS]; /* stack_ends: (d^2 + e^2) of each NLP stack at the start (0) and end (1) */
+    double end_z[2];        /* ... and the spreader's height there */
     int iters_total;        /* over every attempt of the last solve */
     int sky_ok;             /* the skyline guess was found (planar moves over stacks) */
     double sky_T, sky_ts, sky_tx, sky_lu, sky_tu, sky_td; /* its T, trolley start and duration, hoist level and times */
@@ -575,6 +577,71 @@ static double dot16(const double *g, const double *S, int col)
     return s;
 }
 
+/* The distances (d^2 + e^2, as in stack_row) of the move's start and end
+ * spreader positions outside each NLP stack's footprint-widened extent, and
+ * the spreader's heights there (build, after merge_stacks). The end state:
+ * the driven coordinates at their ends, at rest, the swing zero (the final
+ * node's bounds; r_y and theta_s only in a box about zero). */
+static void stack_ends(plan *p)
+{
+    const plan_spec *s = &p->s;
+    double x[2][CRANE_NX];
+    memcpy(x[0], s->x0, sizeof(double) * CRANE_NX);
+    memcpy(x[1], s->x0, sizeof(double) * CRANE_NX);
+    for (int q = 0; q < CRANE_NQ; q++) {
+        x[1][q] = q < CRANE_NU ? plan_end_of(s, q) : 0.0;
+        x[1][CRANE_RATE(q)] = 0.0;
+    }
+    double hw = foot_hw(s), hy = foot_hy(s);
+    for (int e = 0; e < 2; e++) {
+        double ps[3], vs[3];
+        crane_spreader(&s->params, x[e], ps, vs, NULL);
+        p->end_z[e] = ps[2];
+        for (int st = 0; st < p->nst; st++) {
+            const plan_stack *sk = &p->st[st];
+            double d = fmax(0.0, fmax(sk->x_from - hw - ps[0], ps[0] - (sk->x_to + hw)));
+            double ey = fmax(0.0, fmax(sk->y_from - hy - ps[1], ps[1] - (sk->y_to + hy)));
+            p->end_r2[e][st] = d * d + ey * ey;
+        }
+    }
+}
+
+/* The relief coefficient C of stack st's clearance rows (moves over stacks,
+ * issue 17). The relief C (d^2 + e^2) lets the load pass low beside a stack
+ * (a conservative C1 edge instead of the footprint's step), but at the move's
+ * start and end the load is at its container's height right next to the
+ * stack: at [plan] stack_edge alone the row can be infeasible at the NLP's own
+ * fixed end node (cases/yard3d.ini, row 1 of bay 1 a stack of 1 tier beside
+ * the truck lane: 20 d^2 >= container height + margin = 2.891 m needs d >=
+ * 0.380 m, the target is 0.307 m outside the widened footprint, every attempt
+ * infeasible by 0.0732 m). So where an end point (start or end) violates the
+ * row at stack_edge, C is raised to the coefficient that satisfies it with
+ * room, C (d^2 + e^2) = RELIEF_ROOM x the clearance it needs there (4: of the
+ * 12 moves of cases/yard3d_grid.csv to bays 0-1, max_iter 600, 11 plan at 2
+ * and at 4; row 5 to bay 1 with the case's max_iter 3000 plans in 1419
+ * iterations to T = 27.150 s at 2, in 636 to 26.456 s at 4, and was still
+ * running after 4 minutes at 10); elsewhere C is
+ * exactly stack_edge (every plan whose end points the default satisfies: the
+ * same bits). Not raised where it cannot help (the end point inside the
+ * widened footprint, d = e = 0) or would exceed stack_edge's own bound, 1e4
+ * 1/m (then the move stays infeasible as before). The margin counts
+ * margin_extra (raised by the re-flight's dips) and stack_edge the retry's
+ * (stack_edge_retry), both changed between solves of one build. */
+#define RELIEF_ROOM 4.0
+#define RELIEF_MAX 1e4
+static double stack_C(const plan *p, const plan_stack *sk)
+{
+    const int st = (int)(sk - p->st);
+    double C = p->s.stack_edge, Cr = C;
+    for (int e = 0; e < 2; e++) {
+        double need = p->s.container_height + sk->height + (p->s.stack_margin + p->margin_extra) - p->end_z[e];
+        double r2 = p->end_r2[e][st];
+        if (need > 0 && r2 > 0 && C * r2 < need)
+            Cr = fmax(Cr, RELIEF_ROOM * need / r2);
+    }
+    return Cr <= RELIEF_MAX ? Cr : C;
+}
+
 /* the clearance row of stack sk at one sample (walk): the spreader's
  * position ps and velocity vs there and, with vals, their Jacobians dps,
  * dvs over the full state (NULL: the value only); kap, dts as in walk. Returns the row's value;
@@ -624,13 +691,13 @@ static double stack_row(const plan *p, const plan_stack *sk, int vals, const dou
             d = 0;
         }
     }
+    const double C = stack_C(p, sk); /* stack_edge, or the end points' relief */
     if (vals && dps)
         for (int i = 0; i < CRANE_NX; i++)
-            gx[i] = dps[2 * CRANE_NX + i] +
-                    2.0 * p->s.stack_edge * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
-    *dlt = 2.0 * p->s.stack_edge * d * dlT;
+            gx[i] = dps[2 * CRANE_NX + i] + 2.0 * C * (d * (dd * dps[i] - ddl[i]) + e * de * dps[CRANE_NX + i]);
+    *dlt = 2.0 * C * d * dlT;
     return ps[2] - p->s.container_height - sk->height - (p->s.stack_margin + p->margin_extra) +
-           p->s.stack_edge * (d * d + e * e);
+           C * (d * d + e * e);
 }
 
 #define SCL(j) (p->sc ? p->sc[j] : 1.0)
@@ -1013,6 +1080,7 @@ static plan_result build(plan *p)
     p->m = s->samples * (p->samp_mul > 1 ? p->samp_mul : 1);
     p->nsamp = s->nstack > 0 ? p->m : 1;
     merge_stacks(p);
+    stack_ends(p);
     smin_groups(p);
     const int N = p->N, na = p->na, nu = p->nu;
     p->n = 1 + N * (nu + na);
