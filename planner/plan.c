@@ -27,7 +27,8 @@
  *            overlaps the stack; at C = 20 the relief 0.41 m beside a stack, the
  *            gap between container rows 2.85 m apart, is 3.4 m, so landing
  *            beside a stack of two tiers needs a steeper edge: the yard case
- *            uses 100),
+ *            uses 100; per stack C is raised where the move's start or end
+ *            point would violate the row, stack_C),
  *            from the integrator's intermediate samples and their sensitivities;
  *            planar moves measure d beyond kap |v_x| dt_s instead (kap =
  *            EDGE_STEPS = 1, v_x the spreader's speed along X, dt_s = tau /

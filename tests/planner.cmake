@@ -282,10 +282,18 @@ set_tests_properties(plan_reflight_stack PROPERTIES ENVIRONMENT "LOAD=0 0 0")
 # corner between the re-flight's samples): 443 iterations, T = 22.537 s
 add_test(NAME plan_reflight_block3d COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
          ${PLAN_CASES}/plan_block3d.ini csv:${PLAN_CASES}/block3d_stacks.csv 465 23.66)
-# a yard3d move to bay 0 that failed before (row 5, "infeasible" at stack_edge 20, as
-# its first attempt still is): with the case's stack_edge_retry = 100 optimal, 208
-# iterations in all (129 + 79), T = 26.617 s, the load over the grid's cells (every
-# loaded cell a stack) on the 1 ms re-flight
+# a yard3d move to bay 0 that failed before (row 5, "infeasible" at stack_edge 20: the
+# truck lane beside bay 0's 1-tier stack in rows 1-2; then optimal with the case's
+# stack_edge_retry = 100, 208 iterations in all, T = 26.617 s): with the end points'
+# relief (plan.c stack_C) optimal at its first attempt, 63 iterations, T = 26.616 s, the
+# load over the grid's cells (every loaded cell a stack) on the 1 ms re-flight
 add_test(NAME plan_reflight_yard3d_b0 COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
-         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 218 27.95 --set move.d0=14.25
+         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 67 27.95 --set move.d0=14.25
          --set move.target_y=0)
+# row 5 to bay 1 (the truck lane beside bay 1's 1-tier stack in row 1): at stack_edge 20
+# the NLP's own end node violated that stack's row by 0.0732 m, every attempt failed
+# (1643 iterations with max_iter 600); with the end points' relief (plan.c stack_C, C =
+# 122.7 1/m for that stack) optimal with the case's max_iter, 636 iterations, T = 26.456 s
+add_test(NAME plan_reflight_yard3d_b1 COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
+         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 668 27.78 --set move.d0=14.25
+         --set move.target_y=6.5)
