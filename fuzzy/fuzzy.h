@@ -341,6 +341,9 @@ typedef struct fz_fly_result {
     int within3;         /* landed, |eps|, |eps_y| <= landing_tolerance and |skew| <= skew_tolerance */
     double cable_offset_est; /* 2D tracking controller (tuner/track.c replan_cable): the cable sensor's
                               offset it corrected at the end of the flight, m (0: none) */
+    int nreplan, nreplan_fail; /* 2D tracking controller (tuner/track.c): the re-plans installed, and
+                              those that failed in Ipopt (the reference flown kept; a re-plan refused
+                              as ending too late, replan_damping_late, is neither) */
 } fz_fly_result;
 
 /* Per sample (t = 0, every dt_out, touch-down): t, true state x[16],

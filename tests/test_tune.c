@@ -1206,6 +1206,48 @@ static int t_bank_wind(const char *case_path, const char *fll, const char *mix07
     return failures != 0;
 }
 
+/* T15 the re-plan counters (fz_fly_result.nreplan, nreplan_fail; README issue 16, "Failed
+ * re-plans"): the shipped FLL and ch7.ini on combined_mild at 3 m, whose damping re-plan at 14.0 s
+ * (3.8 s before the reference's end: the hoist's limit times its estimated gain 0.95 cannot stop
+ * it in time) fails in Ipopt, the reference flown kept (measured: one failed, none installed); at
+ * 12 m its damping re-plan succeeds (one installed, none failed); the nominal flights re-plan
+ * nothing. On the base the counters do not exist. */
+static int t_replan_count(const char *case_path, const char *fll, const char *mild_file)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_plant pm, nom;
+    char err[512];
+    CHECK(fz_plant_load(mild_file, &pm, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_result r;
+    if (fly_one(&st, &st.fly, 3, et, &pm, &r)) {
+        printf("T15 %s 3 m: re-plans %d, failed %d, eps %+.2f mm, T_land / T_opt %.4f\n", pm.name, r.nreplan,
+               r.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt);
+        CHECK(r.nreplan_fail == 1 && r.nreplan == 0, "%s 3 m: %d re-plans, %d failed (measured 0, 1)", pm.name,
+              r.nreplan, r.nreplan_fail);
+    }
+    if (fly_one(&st, &st.fly, 12, et, &pm, &r)) {
+        printf("T15 %s 12 m: re-plans %d, failed %d, eps %+.2f mm\n", pm.name, r.nreplan, r.nreplan_fail,
+               1e3 * r.eps_m);
+        CHECK(r.nreplan == 1 && r.nreplan_fail == 0, "%s 12 m: %d re-plans, %d failed (measured 1, 0)", pm.name,
+              r.nreplan, r.nreplan_fail);
+    }
+    for (int d = 2; d <= 16; d += 7)
+        if (fly_one(&st, &st.fly, d, et, &nom, &r))
+            CHECK(r.nreplan == 0 && r.nreplan_fail == 0, "nominal %d m: %d re-plans, %d failed", d, r.nreplan,
+                  r.nreplan_fail);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 static double det4(double M[4][4])
 {
     double A[4][4], d = 1.0;
@@ -1470,6 +1512,8 @@ int main(int argc, char **argv)
         return t_bank_late(argv[2], argv[3], argv[4]);
     if (argc >= 2 && !strcmp(argv[1], "bank_rate_gains"))
         return t_bank_rate_gains();
+    if (argc >= 5 && !strcmp(argv[1], "replan_count"))
+        return t_replan_count(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_wind"))
         return t_bank_wind(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 4 && !strcmp(argv[1], "bank"))

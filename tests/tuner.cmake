@@ -38,6 +38,10 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_wind
            COMMAND test_tune bank_wind ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
+  # the re-plan counters (fz_fly_result.nreplan, nreplan_fail): a damping re-plan that fails in Ipopt late in the move
+  add_test(NAME tune_replan_count
+           COMMAND test_tune replan_count ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_mild.ini)
   # damp_bank_rate's observer gains: the poles placed
   add_test(NAME tune_bank_rate_gains COMMAND test_tune bank_rate_gains)
   # the drives' lags estimated in flight (drive_lag_max): the bank on a synthetic drive, lag-free flights the same bits

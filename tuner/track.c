@@ -2361,6 +2361,8 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     fz_result fr = fz_flight(&task, &ctl, pl, &o->fly, fn, user, res, err, errlen);
     res->T_opt = ref->T_true;
     res->cable_offset_est = c.loff;
+    res->nreplan = c.nreplan;
+    res->nreplan_fail = c.nreplan_fail;
     if (!c.cur_kept)
         tune_ref_free(c.cur);
     return tune_of_flight(fr);

@@ -13,7 +13,9 @@
  * flights that miss |eps| <= 25 mm, T_land <= 1.05 T_opt or v <= 0.2 m/s; a
  * miss on T_land alone that lands within 1.05 of the plant's own optimum is
  * marked "MISS (plant)": the plant cannot physically follow the model's
- * optimum. */
+ * optimum. A flight one of whose in-flight re-plans failed in Ipopt (the
+ * reference flown kept: fz_fly_result.nreplan_fail) is marked "(re-plans
+ * failed: N)", and a last line counts those flights and their misses. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -134,7 +136,7 @@ int main(int argc, char **argv)
     job j = {&s, refs, eng, pl, np, res, rc, T_pl, errs, dep};
     rtg_parallel_for(n, nth < 16 ? nth : 16, fly_one, &j);
     double weps = 0, wrel = 0, wv = 0;
-    int miss = 0, miss_plant = 0;
+    int miss = 0, miss_plant = 0, nfail_fl = 0, nfail_miss = 0;
     printf("%6s %-20s %9s %8s %7s %8s %8s %8s%s\n", "D0", "plant", "eps_mm", "T/Topt", "v_land", "dev_mm", "T_ref/To",
            "T_pl/To", dep ? "   dep_mm" : "");
     for (int m = 0; m < nd; m++)
@@ -153,9 +155,14 @@ int main(int argc, char **argv)
             int bad = fabs(r->eps_m) > 0.025 || rel > 1.05 || r->v_land_m_s > 0.2;
             /* missed on the landing time alone, within 1.05 of the plant's own optimum */
             int plant = bad && fabs(r->eps_m) <= 0.025 && r->v_land_m_s <= 0.2 && r->T_land <= 1.05 * T_pl[i];
-            printf("%6g %-20s %+9.2f %8.4f %7.3f %8.2f %8.4f %8.4f%s%s\n", d0[m], pl[p].name, 1e3 * r->eps_m, rel,
+            char fcol[48] = "";
+            if (r->nreplan_fail)
+                snprintf(fcol, sizeof fcol, "  (re-plans failed: %d)", r->nreplan_fail);
+            printf("%6g %-20s %+9.2f %8.4f %7.3f %8.2f %8.4f %8.4f%s%s%s\n", d0[m], pl[p].name, 1e3 * r->eps_m, rel,
                    r->v_land_m_s, 1e3 * r->max_track_dev_m, r->T_plan / r->T_opt, T_pl[i] / r->T_opt, dcol,
-                   plant ? "  MISS (plant)" : bad ? "  MISS" : "");
+                   plant ? "  MISS (plant)" : bad ? "  MISS" : "", fcol);
+            nfail_fl += r->nreplan_fail > 0;
+            nfail_miss += r->nreplan_fail > 0 && bad;
             miss_plant += plant;
             weps = fmax(weps, fabs(r->eps_m));
             wrel = fmax(wrel, rel);
@@ -165,6 +172,8 @@ int main(int argc, char **argv)
     printf("worst |eps| %.2f mm, worst T_land/T_opt %.4f, worst v_land %.3f m/s, misses %d of %d"
            " (%d of them within 1.05 of the plant's own optimum)\n",
            1e3 * weps, wrel, wv, miss, n, miss_plant);
+    printf("flights with a failed re-plan (the reference flown kept): %d of %d, %d of them missing\n", nfail_fl, n,
+           nfail_miss);
     for (int m = 0; m < nd; m++)
         tune_ref_free(refs[m]);
     for (int k = 0; k < nth && k < 16; k++)
