@@ -224,13 +224,18 @@ static int t_moves(int argc, char **argv)
  * without it printed beside), and at least one flight without it missing EPS_MM (the feature
  * is what lands them).
  * replan_damping: the same for [tune] replan_damping = the value (without: the case with
- * replan_damping = 0). */
+ * replan_damping = 0).
+ * damp_bank_wind: REPLAN_WIND is W/P ([tune] damp_bank_wind = W, damp_bank_disturbance = P; without:
+ * the case with damp_bank_wind = 0); a PLANT without wind (wind_force and wind_force_y 0) flies
+ * the same bits with it as without (the second bank's estimate is never taken), the tests above
+ * on the others. */
 static int t_replan(int argc, char **argv)
 {
     if (argc < 8)
         return 2;
     int damping = !strcmp(argv[1], "replan_damping"), stamp = !strcmp(argv[1], "camera_stamp"),
-        gain = !strcmp(argv[1], "replan_gain"), cable = !strcmp(argv[1], "replan_cable");
+        gain = !strcmp(argv[1], "replan_gain"), cable = !strcmp(argv[1], "replan_cable"),
+        bankw = !strcmp(argv[1], "damp_bank_wind");
     plan_spec base;
     tune_fly_opts off, on;
     if (load_spec(argv[2], &base, NULL, &off))
@@ -251,6 +256,10 @@ static int t_replan(int argc, char **argv)
     } else if (cable) {
         on.replan_cable = atof(argv[5]);
         off.replan_cable = 0.0;
+    } else if (bankw) {
+        if (sscanf(argv[5], "%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance) != 2)
+            return 2;
+        off.damp_bank_wind = 0.0;
     } else {
         on.replan_wind = atof(argv[5]);
         off.replan_wind = 0.0;
@@ -291,9 +300,16 @@ static int t_replan(int argc, char **argv)
                 continue;
             printf("without: ");
             show(mv[m].name, pls[k].name, &a);
-            off_missed += !(fabs(a.eps_m) <= tol && fabs(a.eps_y_m) <= tol);
             printf("with:    ");
             show(mv[m].name, pls[k].name, &b);
+            if (bankw && pls[k].wind_force == 0.0 && pls[k].wind_force_y == 0.0) {
+                CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.eps_y_m == b.eps_y_m &&
+                          a.skew_rad == b.skew_rad && a.max_track_dev_m == b.max_track_dev_m,
+                      "%s on %s (no wind): damp_bank_wind changed the flight (eps %.17g / %.17g)", mv[m].name,
+                      pls[k].name, a.eps_m, b.eps_m);
+                continue;
+            }
+            off_missed += !(fabs(a.eps_m) <= tol && fabs(a.eps_y_m) <= tol);
             CHECK(b.landed, "%s on %s: did not land", mv[m].name, pls[k].name);
             CHECK(fabs(b.eps_m) <= tol && fabs(b.eps_y_m) <= tol, "%s on %s: eps (%g, %g) mm > %g mm", mv[m].name,
                   pls[k].name, 1e3 * b.eps_m, 1e3 * b.eps_y_m, 1e3 * tol);
@@ -315,6 +331,7 @@ static int t_replan(int argc, char **argv)
                       : stamp ? "camera_stamp"
                       : gain  ? "replan_gain"
                       : cable ? "replan_cable"
+                      : bankw ? "damp_bank_wind"
                               : "replan_wind";
     CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing", key, 1e3 * tol);
     printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
@@ -738,7 +755,7 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "touchdown"))
         return t_touchdown(argc, argv);
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping") || !strcmp(argv[1], "camera_stamp") ||
-        !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable"))
+        !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable") || !strcmp(argv[1], "damp_bank_wind"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

@@ -67,6 +67,15 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_replan_gain
            COMMAND test_track3d replan_gain ${_c}/plan_3d.ini ${_c}/moves3d.csv ${_c}/tuned_noreplan.fll 0.06 2.66
                    ${_g3d}/gantry_0.9.ini ${_g3d}/gantry_0.85_noise.ini ${_c}/plants/family/trolley_weak.ini)
+  # damp_bank_wind in 3D ([tune] damp_bank_wind = 0.05 m/s^2 with damp_bank_disturbance = 1.5 rad/s,
+  # off in plan_3d.ini: the family's combined_strong lands later with it, README; tuner/track3d.c,
+  # track.c's second damping bank): the nominal flights and the windless damping_x0.3's the same bits
+  # as without; mix_07 (D_r x0.341, 829 N) within 6.65 mm on the four moves it misses without
+  # (measured + 5%: 6.33 mm across the beam on bay2_row6; without 75.3 / 132.2 / 109.6 / 89.2 mm)
+  add_test(NAME track3d_damp_bank_wind
+           COMMAND test_track3d damp_bank_wind ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_bankw.csv
+                   ${_c}/tuned_noreplan.fll 0.05/1.5 6.65 ${_c}/plants/mix/mix_07.ini
+                   ${_c}/plants/family/damping_x0.3.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move

@@ -784,12 +784,12 @@ typedef struct track_ctl {
     double bk1, bk2, bk3; /* the bank's observer gains (damp_bank_disturbance; else the observer's k1..k3) */
     /* damp_bank_wind: a second bank, at damp_bank_disturbance's pole from the start (its candidates'
      * e, e', b^; smoothed innovations; squared; the estimate and its settling), whose estimate the
-     * damping re-plan takes once the steady wind estimated exceeds damp_bank_wind (dbw); the
+     * damping re-plan takes once the steady wind estimated exceeds damp_bank_wind (ww.seen); the
      * observer's own sums (dsse_plan, dn) the first bank's */
     double wbank[3][TUNE_NDAMP], wsse[TUNE_NDAMP], wm[TUNE_NDAMP];
-    double wk1, wk2, wk3, wg1, w_est, w_ref, w_since;
+    double wk1, wk2, wk3, wg1;
     long wg_n;
-    int w_jb, dbw;
+    tune_wind_watch ww; /* its estimate, and whether the wind was seen (tune_impl.h) */
     double dfd, das, dfd_Tc; /* exp(-n Tc / TUNE_DAMP_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = dfd_n */
     double dg1;              /* 1 - pow(1 - bk1, n) there (bk1 is set once a flight) */
     long dfd_n;
@@ -1031,6 +1031,36 @@ int tune_replan(const tune_ref *base, const double x0[CRANE_NX], const double F_
 
 double tune_damp_scale(int j) { return exp2(0.25 * (double)(j - TUNE_NDAMP / 2)); }
 
+/* damp_bank_wind's second bank (tune_impl.h; the 2D and the 3D controller's) */
+void tune_wind_bank_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3)
+{
+    tune_fly_opts ob = *o;
+    ob.obs_disturbance = o->damp_bank_disturbance;
+    tune_obs_gains(&ob, Tc, k1, k2, k3);
+}
+void tune_wind_watch_reset(tune_wind_watch *w)
+{
+    w->est = w->ref = 0.0;
+    w->since = -1.0;
+    w->jb = TUNE_NDAMP / 2;
+    w->seen = 0;
+}
+void tune_wind_watch_restart(tune_wind_watch *w)
+{
+    w->est = 0.0;
+    w->since = -1.0;
+}
+void tune_wind_watch_see(tune_wind_watch *w, const tune_fly_opts *o, double wind)
+{
+    if (tune_wind_bank(o) && fabs(wind) > o->damp_bank_wind)
+        w->seen = 1; /* (the wind seen: the second bank's estimate from now on) */
+}
+double tune_wind_watch_settle(tune_wind_watch *w, const double sse[TUNE_NDAMP], double sse_plan, double dn, double t)
+{
+    w->est = tune_damp_settle(sse, sse_plan, dn, t, &w->ref, &w->since, &w->jb);
+    return w->est;
+}
+
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb_out)
 {
@@ -1062,8 +1092,6 @@ double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn
  * really give), the trolley's by margin too (replan_margin: authority left
  * to the feedback; 1 for the periodic re-plan), warm from the last
  * re-plan. A failed re-plan keeps the reference flown so far. */
-/* damp_bank_wind's second bank runs (at damp_bank_disturbance's pole, which it needs) */
-static int wind_bank(const tune_fly_opts *o) { return o->damp_bank_wind > 0.0 && o->damp_bank_disturbance > 0.0; }
 
 /* the re-planned reference nr (kept: the reference's prototype, not the flight's to free) from
  * now on: the errors re-expressed about it; planned with the disturbance b (m/s^2) and D_r
@@ -1086,7 +1114,7 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
         c->dbank[0][j] += rr - r1;
         c->dbank[1][j] += vrr - v1;
     }
-    for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0 && wind_bank(c->o); j++) {
+    for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0 && tune_wind_bank(c->o); j++) {
         c->wbank[0][j] += rr - r1;
         c->wbank[1][j] += vrr - v1;
     }
@@ -1515,11 +1543,8 @@ static fz_result track_reset(void *self, const fz_task *task)
     memset(c->wbank, 0, sizeof c->wbank);
     memset(c->wsse, 0, sizeof c->wsse);
     memset(c->wm, 0, sizeof c->wm);
-    c->w_est = c->w_ref = 0.0;
-    c->w_since = -1.0;
-    c->w_jb = TUNE_NDAMP / 2;
+    tune_wind_watch_reset(&c->ww);
     c->wg_n = -1;
-    c->dbw = 0;
     track_gain_reset(c);
     track_lag_reset(c);
     c->wf = c->wl = c->wl2 = 0.0;
@@ -1894,8 +1919,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         }
     }
     /* damp_bank_wind: the wind seen, the second bank's estimate (its candidate's state then the observer's) */
-    const int wb = wind_bank(o) && c->dbw;
-    const double dest = wb ? c->w_est : c->damp_est;
+    const int wb = tune_wind_watch_on(&c->ww, o);
+    const double dest = wb ? c->ww.est : c->damp_est;
     if (o->replan_damping > 0.0 && !c->first && dest > 0.0 && t >= c->next_damp &&
         fabs(dest / c->dscale - 1.0) > o->replan_damping) {
         /* the damping estimated differs from the planned: the rest of the move with it; the
@@ -1910,9 +1935,9 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, dest, end_max)
                                                       : replan(c, s, rr0, vrr0, 1.0, dest, end_max);
             if (rc == 0 && wb) {
-                c->eh = c->wbank[0][c->w_jb];
-                c->edh = c->wbank[1][c->w_jb];
-                c->bh = c->bw = c->wbank[2][c->w_jb];
+                c->eh = c->wbank[0][c->ww.jb];
+                c->edh = c->wbank[1][c->ww.jb];
+                c->bh = c->bw = c->wbank[2][c->ww.jb];
             } else if (rc == 0) {
                 c->eh = c->dbank[0][c->damp_jb];
                 c->edh = c->dbank[1][c->damp_jb];
@@ -1926,8 +1951,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                 c->damp_since = -1.0;
                 memset(c->wsse, 0, sizeof c->wsse);
                 memset(c->wm, 0, sizeof c->wm);
-                c->w_est = 0.0;
-                c->w_since = -1.0;
+                tune_wind_watch_restart(&c->ww);
             }
         }
     }
@@ -1970,12 +1994,9 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         c->bk1 = c->k1;
         c->bk2 = c->k2;
         c->bk3 = c->k3;
-        if (wind_bank(o)) {
-            tune_fly_opts ob = *o;
-            ob.obs_disturbance = o->damp_bank_disturbance;
-            tune_obs_gains(&ob, Tc, &c->wk1, &c->wk2, &c->wk3);
-        }
-        if (o->damp_bank_disturbance > 0.0 && !(wind_bank(o))) {
+        if (tune_wind_bank(o))
+            tune_wind_bank_gains(o, Tc, &c->wk1, &c->wk2, &c->wk3);
+        if (o->damp_bank_disturbance > 0.0 && !(tune_wind_bank(o))) {
             tune_fly_opts ob = *o;
             ob.obs_disturbance = o->damp_bank_disturbance;
             tune_obs_gains(&ob, Tc, &c->bk1, &c->bk2, &c->bk3);
@@ -1994,7 +2015,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         }
         for (int j = 0; j < TUNE_NDAMP; j++)
             c->dbank[0][j] = c->eh;
-        for (int j = 0; j < TUNE_NDAMP && wind_bank(o); j++)
+        for (int j = 0; j < TUNE_NDAMP && tune_wind_bank(o); j++)
             c->wbank[0][j] = c->eh;
         for (int j = 0; j < TRACK_NCABLE; j++)
             c->cbank[0][j] = c->eh;
@@ -2035,7 +2056,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             if (o->damp_bank_rate > 0.0)
                 for (int j = 0; j < TUNE_NDAMP; j++)
                     c->dbank[2][j] += Tc * c->dbank[3][j];
-            if (wind_bank(o)) {
+            if (tune_wind_bank(o)) {
                 double *restrict e0 = c->wbank[0], *restrict e1 = c->wbank[1], *restrict e2 = c->wbank[2];
                 for (int j = 0; j < TUNE_NDAMP; j++) {
                     const double Dj = c->Dj[j];
@@ -2157,7 +2178,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                                  fd, g1b, gk2, gk3);
                 }
                 dsettle = 1; /* (tune_damp_settle after the engine: below) */
-                if (wind_bank(o)) {
+                if (tune_wind_bank(o)) {
                     if (!(n == c->wg_n)) {
                         c->wg1 = 1.0 - pow(1.0 - c->wk1, (double)n);
                         c->wg_n = n;
@@ -2217,10 +2238,9 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             c->sd[1] -= c->k2 * sn;
         }
         c->bw = c->bh;
-        if (o->replan_wind > 0.0 || wind_bank(o))
+        if (o->replan_wind > 0.0 || tune_wind_bank(o))
             c->wf = tune_wind_smooth(&c->wl, &c->wl2, c->bh, Tc / TUNE_WIND_TIME);
-        if (wind_bank(o) && fabs(c->wf) > o->damp_bank_wind)
-            c->dbw = 1; /* (the wind seen: the second bank's estimate from now on) */
+        tune_wind_watch_see(&c->ww, o, c->wf);
     }
     /* a steady disturbance (wind) holds the swing at e_eq = b / w^2: the
      * trolley reference is shifted by -e_eq so that the spreader, not the
@@ -2241,8 +2261,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
      * stores (their scalar loads then wait less); nothing between changes what they read */
     if (dsettle) {
         c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
-        if (wind_bank(o)) /* damp_bank_wind's second bank, read at the next period's start too */
-            c->w_est = tune_damp_settle(c->wsse, c->dsse_plan, c->dn, t, &c->w_ref, &c->w_since, &c->w_jb);
+        if (tune_wind_bank(o)) /* damp_bank_wind's second bank, read at the next period's start too */
+            tune_wind_watch_settle(&c->ww, c->wsse, c->dsse_plan, c->dn, t);
     }
     if (csettle)
         track_cable_settle(c, t);

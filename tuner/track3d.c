@@ -205,6 +205,14 @@ typedef struct ctl3 {
     double damp_ref, damp_since; /* the estimate has stayed within TRACK3D_DAMP_SETTLE of damp_ref since
                                     damp_since, s (< 0: no estimate) */
     double next_damp;    /* no re-plan on the damping before this time, s */
+    /* damp_bank_wind (track.c's, tune_impl.h): a second bank of the same candidates at
+     * damp_bank_disturbance's pole from the start (wk1..wk3), its smoothed innovations and their
+     * squares (the observers' sums dsse_plan, dn the first bank's), its estimate's watch (ww): the
+     * damping re-plan takes its estimate once the steady wind estimated (|bf|) exceeded the key */
+    double wbank[TRACK3D_NDAMP][2][3];
+    double wsse[TRACK3D_NDAMP], wm[TRACK3D_NDAMP][2];
+    double wk1, wk2, wk3;
+    tune_wind_watch ww;
     /* replan_gain: the watched drives' (gain_q) gain fits, the gains (<= 1) the reference flown was
      * planned with, no gain re-plan before gnext (s) */
     tune_gain_fit gfit[TRACK3D_NGAIN];
@@ -268,6 +276,11 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->damp_ref = 0.0;
     c->damp_since = -1.0;
     c->next_damp = 0.0;
+    memset(c->wbank, 0, sizeof c->wbank);
+    memset(c->wsse, 0, sizeof c->wsse);
+    memset(c->wm, 0, sizeof c->wm);
+    c->wk1 = c->wk2 = c->wk3 = 0.0;
+    tune_wind_watch_reset(&c->ww);
     for (int i = 0; i < TRACK3D_NGAIN; i++) {
         tune_gain_fit_reset(&c->gfit[i]);
         c->gplan[i] = 1.0;
@@ -396,14 +409,15 @@ static void obs_predict_swing(ctl3 *c, double w2, double ax, double ay, double T
     by->eh += Tc * by->edh;
 }
 
-/* replan_damping's bank: each candidate's two swing observers predicted as obs_predict_swing's,
- * with its own D_r on the observed swing (the reference's swing damped at D_r_plan) */
-static void damp_predict(ctl3 *c, double w2, double ax, double ay, double Tc)
+/* replan_damping's bank (dbank, or damp_bank_wind's wbank): each candidate's two swing observers
+ * predicted as obs_predict_swing's, with its own D_r on the observed swing (the reference's swing
+ * damped at D_r_plan) */
+static void damp_predict(ctl3 *c, double bank[TRACK3D_NDAMP][2][3], double w2, double ax, double ay, double Tc)
 {
     double dr[2];
     swing_damping(c->Dr_plan, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
     for (int j = 0; j < TRACK3D_NDAMP; j++) {
-        double *x = c->dbank[j][0], *y = c->dbank[j][1], dh[2];
+        double *x = bank[j][0], *y = bank[j][1], dh[2];
         swing_damping(c->Dj[j], c->Da0, c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1],
                       c->sw0[4] + y[1], dh);
         x[1] += Tc * (-w2 * x[0] - (dh[0] - dr[0]) - (ax - c->ob[CH_X].aff0) + (x[2] - c->b_plan[0]));
@@ -441,30 +455,44 @@ static double stamp_errors(ctl3 *c, const fz_sense *s, double jf, double em[CH_N
  * camera_stamp; innovations nu[2] of the observers, their n periods): the candidates' squared
  * smoothed innovations (TUNE_DAMP_SMOOTH), their corrections (obs_correct's gains), the estimate
  * (tune_damp_settle) */
+/* one bank's candidates on the sample (bank, its smoothed innovations m and squares sse; the
+ * observers' gains k1..k3 corrected n periods after the last; al the smoothing, f the forgetting) */
+static void damp_bank_correct(double bank[TRACK3D_NDAMP][2][3], double m[][2], double sse[TRACK3D_NDAMP],
+                              const double em[2], double jT, long n, double k1, double k2, double k3, double al,
+                              double f)
+{
+    double g1 = 1.0 - pow(1.0 - k1, (double)n), gn = (double)n;
+    if (g1 > 0.5) g1 = 0.5;
+    for (int j = 0; j < TRACK3D_NDAMP; j++) {
+        double s = 0.0;
+        for (int ch = 0; ch < 2; ch++) {
+            double *b = bank[j][ch], d = em[ch] - err_at(b[0], b[1], jT);
+            m[j][ch] += al * (d - m[j][ch]);
+            s += m[j][ch] * m[j][ch];
+            b[0] += g1 * d;
+            b[1] += gn * k2 * d;
+            b[2] += gn * k3 * d;
+        }
+        sse[j] = f * sse[j] + s;
+    }
+}
+
 static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu[2], long n, double Tc, double t)
 {
     double f = exp(-(double)n * Tc / TUNE_DAMP_MEMORY);
-    double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
-    if (g1 > 0.5) g1 = 0.5;
     double al = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
     double *mp = c->dm[TRACK3D_NDAMP];
     mp[0] += al * (nu[0] - mp[0]);
     mp[1] += al * (nu[1] - mp[1]);
     c->dsse_plan = f * c->dsse_plan + mp[0] * mp[0] + mp[1] * mp[1];
     c->dn = f * c->dn + 1.0;
-    for (int j = 0; j < TRACK3D_NDAMP; j++) {
-        double s = 0.0;
-        for (int ch = 0; ch < 2; ch++) {
-            double *b = c->dbank[j][ch], d = em[ch] - err_at(b[0], b[1], jT);
-            c->dm[j][ch] += al * (d - c->dm[j][ch]);
-            s += c->dm[j][ch] * c->dm[j][ch];
-            b[0] += g1 * d;
-            b[1] += gn * c->k2 * d;
-            b[2] += gn * c->k3 * d;
-        }
-        c->dsse[j] = f * c->dsse[j] + s;
-    }
+    damp_bank_correct(c->dbank, c->dm, c->dsse, em, jT, n, c->k1, c->k2, c->k3, al, f);
     c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+    /* damp_bank_wind's second bank: its own pole, the observers' sums the first bank's */
+    if (tune_wind_bank(c->o)) {
+        damp_bank_correct(c->wbank, c->wm, c->wsse, em, jT, n, c->wk1, c->wk2, c->wk3, al, f);
+        tune_wind_watch_settle(&c->ww, c->wsse, c->dsse_plan, c->dn, t);
+    }
 }
 
 /* replan_cable's bank: each candidate's two swing observers predicted as obs_predict_swing's, the
@@ -600,6 +628,11 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
             c->dbank[j][ch][0] += sw[ch] - sw1[ch];
             c->dbank[j][ch][1] += sw[3 + ch] - sw1[3 + ch];
         }
+    for (int j = 0; j < TRACK3D_NDAMP && c->o->replan_damping > 0.0 && tune_wind_bank(c->o); j++)
+        for (int ch = 0; ch < 2; ch++) {
+            c->wbank[j][ch][0] += sw[ch] - sw1[ch];
+            c->wbank[j][ch][1] += sw[3 + ch] - sw1[3 + ch];
+        }
     for (int j = 0; j < TUNE_NCABLE && c->o->replan_cable > 0.0; j++)
         for (int ch = 0; ch < 2; ch++) {
             c->cbank[j][ch][0] += sw[ch] - sw1[ch];
@@ -670,6 +703,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
     const int cbank_on = o->replan_cable > 0.0 && tr < ref->T - o->replan_stop;
     if (c->first) {
         tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
+        if (tune_wind_bank(o))
+            tune_wind_bank_gains(o, Tc, &c->wk1, &c->wk2, &c->wk3);
         for (int ch = 0; ch < CH_N; ch++) {
             c->ob[ch].eh = rm[ch] - sw[ch];
             c->ob[ch].edh = c->ob[ch].bh = 0.0;
@@ -702,7 +737,9 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
         double ay = -am[CRANE_X_V] * st + am[CRANE_Y_V] * ct + s->x_T * am[CRANE_THETA_V];
         obs_predict_swing(c, w2, ax, ay, Tc);
         if (o->replan_damping > 0.0)
-            damp_predict(c, w2, ax, ay, Tc);
+            damp_predict(c, c->dbank, w2, ax, ay, Tc);
+        if (o->replan_damping > 0.0 && tune_wind_bank(o))
+            damp_predict(c, c->wbank, w2, ax, ay, Tc);
         if (cbank_on)
             cable_predict(c, am[CRANE_L], ax, ay, Tc);
         obs_predict(c, CH_TH, c->w2th, c->Dth, c->Bth, am[CRANE_THETA_V], Tc);
@@ -743,6 +780,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
         for (int ch = 0; ch < 2; ch++) {
             c->bf[ch] = tune_wind_smooth(&c->bl[ch], &c->bl2[ch], c->ob[ch].bh, f);
         }
+        tune_wind_watch_see(&c->ww, o, hypot(c->bf[0], c->bf[1]));
         if (o->replan > 0.0 && t >= c->next_replan) {
             c->next_replan += o->replan;
             due = 1;
@@ -764,10 +802,13 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
     }
     double dscale = c->dscale;
     int ddue = 0;
-    if (!was_first && o->replan_damping > 0.0 && c->damp_est > 0.0 && t >= c->next_damp &&
-        fabs(c->damp_est / dscale - 1.0) > o->replan_damping && tr < ref->T - o->replan_stop) {
+    /* damp_bank_wind: the wind seen, the second bank's estimate (its candidate's state then the observers') */
+    const int wb = tune_wind_watch_on(&c->ww, o);
+    const double dest = wb ? c->ww.est : c->damp_est;
+    if (!was_first && o->replan_damping > 0.0 && dest > 0.0 && t >= c->next_damp &&
+        fabs(dest / dscale - 1.0) > o->replan_damping && tr < ref->T - o->replan_stop) {
         due = 1;
-        dscale = c->damp_est;
+        dscale = dest;
         ddue = 1;
         c->next_damp = t + o->replan_gap;
     }
@@ -801,16 +842,20 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
                  * explain the swing with the damping now planned: worst landing of the damping plants
                  * 4.65 mm against 11.45 keeping the observers' own, 6.16 taking all but b^), and the
                  * candidates' innovations start again against the new model */
+                const double(*jb)[3] = wb ? c->wbank[c->ww.jb] : c->dbank[c->damp_jb];
                 for (int ch = 0; ch < 2; ch++) {
-                    c->ob[ch].eh = c->dbank[c->damp_jb][ch][0];
-                    c->ob[ch].edh = c->dbank[c->damp_jb][ch][1];
-                    c->ob[ch].bh = c->dbank[c->damp_jb][ch][2];
+                    c->ob[ch].eh = jb[ch][0];
+                    c->ob[ch].edh = jb[ch][1];
+                    c->ob[ch].bh = jb[ch][2];
                 }
                 memset(c->dsse, 0, sizeof c->dsse);
                 memset(c->dm, 0, sizeof c->dm);
                 c->dsse_plan = c->dn = 0.0;
                 c->damp_est = 0.0;
                 c->damp_since = -1.0;
+                memset(c->wsse, 0, sizeof c->wsse);
+                memset(c->wm, 0, sizeof c->wm);
+                tune_wind_watch_restart(&c->ww);
             }
             ref = c->cur;
             tr = 0.0;

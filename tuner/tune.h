@@ -182,11 +182,15 @@ typedef struct tune_fly_opts {
                               its gain (1) */
     double damp_bank_disturbance; /* 2D: the damping bank's candidates' disturbance pole, rad/s (0: the
                               observer's obs_disturbance, the default): faster than the observer's, a
-                              wind's onset is taken up as wind, not as damping (measured, off: README) */
-    double damp_bank_wind; /* 2D: the damping bank at damp_bank_disturbance only once the steady wind
-                              estimated (replan_wind's, m/s^2) exceeds this in magnitude, at the observer's
-                              pole until then (0: from the start, the default; needs damp_bank_disturbance):
-                              a windless flight's bank is the observer's, the same bits (track.c) */
+                              wind's onset is taken up as wind, not as damping (measured, off: README);
+                              3D: only damp_bank_wind's second bank's pole */
+    double damp_bank_wind; /* 2D and 3D: > 0: a second damping bank at damp_bank_disturbance from the
+                              start, whose estimate the damping re-plan takes once the steady wind
+                              estimated (replan_wind's, m/s^2; 3D: |b^| of both swing channels) exceeds
+                              this in magnitude, the first bank's (at the observer's pole) until then
+                              (0, the default: no second bank, the 2D bank at damp_bank_disturbance from
+                              the start; needs damp_bank_disturbance): a windless flight is
+                              the flight without it, the same bits (track.c, track3d.c, tune_impl.h) */
     double damp_bank_rate; /* 2D: 1: the damping bank's candidates estimate the disturbance's rate too
                               (e, e', b^, b^'; a ramp: a gust's slow swell is not taken for damping),
                               the two disturbance poles at damp_bank_disturbance (else the observer's),

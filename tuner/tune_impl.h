@@ -170,6 +170,32 @@ void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double b
 
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb);
+/* damp_bank_wind's second damping bank (track.c, track3d.c; README): on when damp_bank_wind > 0 and
+ * damp_bank_disturbance > 0 (its candidates' disturbance pole; tune_wind_bank_gains: tune_obs_gains
+ * there), it runs from the flight's start beside the first bank (the same TUNE_NDAMP candidates, the
+ * first bank's sse_plan and dn); its estimate's watch (tune_damp_settle's est, ref, since, jb) and
+ * seen: 1 once the steady wind estimated (tune_wind_smooth's, m/s^2, in magnitude) has exceeded
+ * damp_bank_wind (tune_wind_watch_see), from then on the damping re-plan takes this bank's estimate
+ * and its candidate's state (tune_wind_watch_on). tune_wind_watch_settle: the estimate of the bank's
+ * squared innovations sse at time t (returned, in w->est); tune_wind_watch_restart: none (after a
+ * damping re-plan, the bank's sums cleared by the caller). */
+typedef struct tune_wind_watch {
+    double est, ref, since;
+    int jb, seen;
+} tune_wind_watch;
+static inline int tune_wind_bank(const tune_fly_opts *o)
+{
+    return o->damp_bank_wind > 0.0 && o->damp_bank_disturbance > 0.0;
+}
+static inline int tune_wind_watch_on(const tune_wind_watch *w, const tune_fly_opts *o)
+{
+    return tune_wind_bank(o) && w->seen;
+}
+void tune_wind_bank_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3);
+void tune_wind_watch_reset(tune_wind_watch *w);
+void tune_wind_watch_restart(tune_wind_watch *w);
+void tune_wind_watch_see(tune_wind_watch *w, const tune_fly_opts *o, double wind);
+double tune_wind_watch_settle(tune_wind_watch *w, const double sse[TUNE_NDAMP], double sse_plan, double dn, double t);
 /* replan_cable's bank (track.c, track3d.c; issue 16, README): TUNE_NCABLE candidate cable offsets
  * (measured minus true l) TUNE_CABLE_STEP (m) apart about 0, -0.15..0.15 m; their observers' poles
  * at TUNE_CABLE_BANDWIDTH rad/s (the loop's obs_bandwidth, 3, absorbs an offset's model error:
