@@ -21,5 +21,8 @@ void plan_ipopt_clock_fast(int on);
 /* MUMPS's save-file size bookkeeping skipped on this thread (on != 0) or
  * done (0, the default): mumps_save.c */
 void plan_mumps_skip_save_size(int on);
+/* 1: MA27's entry points on SuiteSparse's LDL are linked in (ma27_ldl.c;
+ * Ipopt's linear_solver = ma27 uses them) */
+int plan_ldl_linked(void);
 
 #endif

@@ -186,6 +186,7 @@ void plan_spec_default(plan_spec *s)
     s->stack_strategy = PLAN_STACKS_SKYLINE;
     s->stack_mu_max = 1e-2;
     s->stack_hessian = PLAN_HESS_SR1;
+    s->stack_linear_solver = PLAN_LS_MUMPS;
     s->stack_plain_first = 1;
     s->stack_skyline_3d = 1;
     s->spreader_half_width = 1.219;
@@ -733,6 +734,18 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         s->stack_hessian = PLAN_HESS_SR1;
     else {
         crane_case_fail(c, "plan", "stack_hessian", "expected sr1 or exact, got '%s'", sh);
+        goto bad;
+    }
+    const char *sl = NULL;
+    if (crane_case_get_string(c, "plan", "stack_linear_solver", s->stack_linear_solver == PLAN_LS_LDL ? "ldl" : "mumps",
+                              &sl) != CRANE_OK)
+        goto bad;
+    if (!strcmp(sl, "ldl"))
+        s->stack_linear_solver = PLAN_LS_LDL;
+    else if (!strcmp(sl, "mumps"))
+        s->stack_linear_solver = PLAN_LS_MUMPS;
+    else {
+        crane_case_fail(c, "plan", "stack_linear_solver", "expected mumps or ldl, got '%s'", sl);
         goto bad;
     }
     GETD("rk4_step", rk4_step);

@@ -6,6 +6,8 @@ planned by each method side by side, in one run:
     uncapped  skyline guess, Ipopt's own adaptive barrier parameter
               ([plan] stack_mu_max = 0: the method before)
     now       the defaults (skyline guess, stack_mu_max = 1e-2)
+    ldl       the defaults with [plan] stack_linear_solver = ldl
+              (planner/ma27_ldl.c in MUMPS's place)
 
     python3 cases/yard/bench_stacks.py RTG [N] [SEED] [-j J] [--methods a,b,..]
         (N = 1000, SEED = 13: the moves of gen_yard.py N SEED that cross
@@ -35,6 +37,7 @@ METHODS = {
     "now": [],
     "sr1": ["--set", "plan.stack_hessian=sr1"],
     "exact": ["--set", "plan.stack_hessian=exact"],
+    "ldl": ["--set", "plan.stack_linear_solver=ldl"],
 }
 
 

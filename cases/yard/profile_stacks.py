@@ -6,8 +6,9 @@ factorisations, how many and what each costs, and the solves), the NLP's
 rows and Jacobians (plan.c compute_rows: the RK4 sweeps with sensitivities)
 and the dense re-flight (extract_and_verify), per iteration.
 
-    python3 cases/yard/profile_stacks.py RTG [N] [SEED] NAME ...
-        (N = 1000, SEED = 13; e.g. y00044 y00736 y00454)
+    python3 cases/yard/profile_stacks.py RTG [N] [SEED] [--ldl] NAME ...
+        (N = 1000, SEED = 13; e.g. y00044 y00736 y00454; --ldl: with
+        [plan] stack_linear_solver = ldl, planner/ma27_ldl.c in MUMPS's place)
 
 Instruction counts, not times: they do not depend on the machine's load
 (callgrind is ~50x slower than a plain run: a move of 0.3 s takes ~15 s).
@@ -63,14 +64,17 @@ def main():
         nums.append(args.pop(0))
     n = nums[0] if nums else "1000"
     seed = nums[1] if len(nums) > 1 else "13"
+    ldl = "--ldl" in args
+    if ldl:
+        args.remove("--ldl")
     if not args:
         sys.exit(__doc__)
     gen = subprocess.run([sys.executable, os.path.join(HERE, "gen_yard.py"), n, seed], check=True,
                          capture_output=True, text=True).stdout
     rows = {r["name"]: r for r in csv.DictReader(io.StringIO(gen))}
     case = os.path.join(HERE, "yard.ini")
-    print("move: stacks, iterations (Jacobians), instructions all / an iteration; MUMPS (factorisations: "
-          "share, count, each; solves); NLP rows; re-flight")
+    print("move: stacks, iterations (Jacobians), instructions all / an iteration; %s (factorisations: " %
+          ("LDL (ma27_ldl.c)" if ldl else "MUMPS") + "share, count, each; solves); NLP rows; re-flight")
     with tempfile.TemporaryDirectory() as tmp:
         for name in args:
             r = rows.get(name)
@@ -81,17 +85,27 @@ def main():
                   "--set", "move.d0=%.6g" % (float(r["start"]) - float(r["target"])),
                   "--set", "move.cable_start=" + r["cable_start"], "--set", "move.cable_end=" + r["cable_end"],
                   "--set", "plan.stacks=" + r["stacks"]]
+            if ldl:
+                mv += ["--set", "plan.stack_linear_solver=ldl"]
             out = os.path.join(tmp, "cg.out")
             p = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out, rtg, "plan", case] + mv +
                                ["--out", "/dev/null"], capture_output=True, text=True)
             m = re.search(r"(\d+) iterations", p.stderr)
             it = int(m.group(1)) if m else 0
             inc = inclusive(out, ["PROGRAM TOTALS", "???:dmumps_c ", "MumpsSolverInterface::Factorization(bool",
-                                  "MumpsSolverInterface::Solve(int", "plan.c:compute_rows", "plan.c:extract_and_verify"])
-            c = calls(out, ["MumpsSolverInterface::Factorization", "cb_jac"])
+                                  "MumpsSolverInterface::Solve(int", "plan.c:compute_rows", "plan.c:extract_and_verify",
+                                  "Ma27TSolverInterface::Factorization(int", "Ma27TSolverInterface::Backsolve(int"])
+            c = calls(out, ["MumpsSolverInterface::Factorization", "cb_jac", "Ma27TSolverInterface::Factorization"])
+            if ldl:
+                # the same columns: "MUMPS" is then the linear solver behind Ipopt's MA27 interface
+                inc["???:dmumps_c "] = inc["Ma27TSolverInterface::Factorization(int"] + \
+                    inc["Ma27TSolverInterface::Backsolve(int"]
+                inc["MumpsSolverInterface::Factorization(bool"] = inc["Ma27TSolverInterface::Factorization(int"]
+                inc["MumpsSolverInterface::Solve(int"] = inc["Ma27TSolverInterface::Backsolve(int"]
+                c["MumpsSolverInterface::Factorization"] = c["Ma27TSolverInterface::Factorization"]
             tot = inc["PROGRAM TOTALS"] or 1
             nf = c["MumpsSolverInterface::Factorization"] or 1
-            print("%s: %d stacks, %d iterations (%d Jacobians), %.2fe9 / %.1fe6; MUMPS %.0f %% (factorisations %.0f %%, "
+            print("%s: %d stacks, %d iterations (%d Jacobians), %.2fe9 / %.1fe6; solver %.0f %% (factorisations %.0f %%, "
                   "%d, %.1fe6 each; solves %.0f %%); NLP rows %.0f %%; re-flight %.0f %%" %
                   (name, len(r["stacks"].split(";")), it, c["cb_jac"], tot / 1e9, tot / max(it, 1) / 1e6,
                    100 * inc["???:dmumps_c "] / tot, 100 * inc["MumpsSolverInterface::Factorization(bool"] / tot, nf,
