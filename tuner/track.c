@@ -771,22 +771,25 @@ typedef struct track_ctl {
      * the camera's delay as the observer's), their squared innovations forgotten over
      * TUNE_DAMP_MEMORY; the estimate tune_damp_settle's */
     double dscale, Dr_plan;  /* the reference flown was planned with D_r times dscale, Dr_plan (the observer's) */
-    double dbank[4][TUNE_NDAMP]; /* [i][j]: candidate j's e, e', b^ (and b^' with damp_bank_rate), by
-                                  * component (the bank's loops vectorise) */
+    double dbank[4][2 * TUNE_NDAMP]; /* [i][j]: candidate j's e, e', b^ (and b^' with damp_bank_rate), by
+                                      * component (the bank's loops vectorise); damp_bank_wind's second
+                                      * bank's candidate j at TUNE_NDAMP + j (the two banks in one loop) */
     double bL[4];        /* damp_bank_rate: the bank's gains for a sample bL_n periods of bL_Tc s after the last */
     long bL_n;
     double bL_Tc;
-    double Dj[TUNE_NDAMP]; /* the candidates' D_r, 1/s: Dr0 * tune_damp_scale(j), once a flight */
-    double dsse[TUNE_NDAMP], dsse_plan, dn;
-    double dm[TUNE_NDAMP + 1]; /* their innovations (and the observer's, last) smoothed over TUNE_DAMP_SMOOTH */
+    double Dj[2 * TUNE_NDAMP]; /* the candidates' D_r, 1/s: Dr0 * tune_damp_scale(j), once a flight (the
+                                * second bank's the same, at TUNE_NDAMP + j) */
+    double dsse[2 * TUNE_NDAMP], dsse_plan, dn; /* (the second bank's at TUNE_NDAMP + j) */
+    double dm[2 * TUNE_NDAMP], dm_obs; /* their innovations (and the observer's) smoothed over TUNE_DAMP_SMOOTH */
+    double bg[3][2 * TUNE_NDAMP], bg_key[6]; /* damp_bank_wind: both banks' gains by candidate, for the gains bg_key */
     double damp_est, damp_ref, damp_since, next_damp;
     int damp_jb;
     double bk1, bk2, bk3; /* the bank's observer gains (damp_bank_disturbance; else the observer's k1..k3) */
     /* damp_bank_wind: a second bank, at damp_bank_disturbance's pole from the start (its candidates'
      * e, e', b^; smoothed innovations; squared; the estimate and its settling), whose estimate the
      * damping re-plan takes once the steady wind estimated exceeds damp_bank_wind (ww.seen); the
-     * observer's own sums (dsse_plan, dn) the first bank's */
-    double wbank[3][TUNE_NDAMP], wsse[TUNE_NDAMP], wm[TUNE_NDAMP];
+     * observer's own sums (dsse_plan, dn) the first bank's; its e, e', b^, smoothed and squared
+     * innovations in dbank, dm, dsse at TUNE_NDAMP + j */
     double wk1, wk2, wk3, wg1;
     long wg_n;
     tune_wind_watch ww; /* its estimate, and whether the wind was seen (tune_impl.h) */
@@ -1110,13 +1113,9 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     tune_ref_eval(nr, 0.0, NULL, NULL, NULL, NULL, &r1, &v1, NULL, NULL);
     c->eh = rr + c->eh - r1;
     c->edh = vrr + c->edh - v1;
-    for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0; j++) {
-        c->dbank[0][j] += rr - r1;
+    for (int j = 0, nb = tune_wind_bank(c->o) ? 2 * TUNE_NDAMP : TUNE_NDAMP; j < nb && c->o->replan_damping > 0.0; j++) {
+        c->dbank[0][j] += rr - r1; /* (and damp_bank_wind's second bank) */
         c->dbank[1][j] += vrr - v1;
-    }
-    for (int j = 0; j < TUNE_NDAMP && c->o->replan_damping > 0.0 && tune_wind_bank(c->o); j++) {
-        c->wbank[0][j] += rr - r1;
-        c->wbank[1][j] += vrr - v1;
     }
     for (int j = 0; j < TRACK_NCABLE && c->o->replan_cable > 0.0; j++) {
         c->cbank[0][j] += rr - r1;
@@ -1535,14 +1534,13 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->bL_Tc = 0.0;
     memset(c->dsse, 0, sizeof c->dsse);
     memset(c->dm, 0, sizeof c->dm);
+    c->dm_obs = 0.0;
     c->dsse_plan = c->dn = 0.0;
     c->damp_est = c->damp_ref = 0.0;
     c->damp_since = -1.0;
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
-    memset(c->wbank, 0, sizeof c->wbank);
-    memset(c->wsse, 0, sizeof c->wsse);
-    memset(c->wm, 0, sizeof c->wm);
+    memset(c->bg_key, 0, sizeof c->bg_key);
     tune_wind_watch_reset(&c->ww);
     c->wg_n = -1;
     track_gain_reset(c);
@@ -1641,6 +1639,36 @@ static inline void bank_correct(double *restrict e0, double *restrict e1, double
         e0[j] += g1 * d;
         e1[j] += g2 * d;
         e2[j] += g3 * d;
+    }
+}
+
+/* the damping banks' prediction over a period (n candidates: the first bank's, damp_bank_wind's second
+ * bank's after them): e'' = -w^2 e - D_plan e' - (D_j - D_plan) (r_ref' + e') - (a - a_ff) + b - b_plan */
+static inline void damp_bank_predict(double *restrict e0, double *restrict e1, const double *restrict e2,
+                                     const double *restrict Dj, int n, double Tc, double w2, double Dp, double vr0,
+                                     double da, double bp)
+{
+    for (int j = 0; j < n; j++) {
+        const double D = Dj[j];
+        e1[j] += Tc * (-w2 * e0[j] - Dp * e1[j] - (D - Dp) * (e1[j] + vr0) - da + e2[j] - bp);
+        e0[j] += Tc * e1[j];
+    }
+}
+
+/* bank_correct with candidate j's gains g1[j], g2[j], g3[j] (damp_bank_wind: the two damping banks in
+ * one loop) */
+static inline void bank_correct_g(double *restrict e0, double *restrict e1, double *restrict e2, double *restrict m,
+                                  double *restrict sse, int n, double xs, double xr_d, double jT, double as, double fd,
+                                  const double *restrict g1, const double *restrict g2, const double *restrict g3)
+{
+    for (int j = 0; j < n; j++) {
+        double d = xs - (xr_d + e0[j] - jT * e1[j]);
+        double mj = m[j] + as * (d - m[j]);
+        m[j] = mj;
+        sse[j] = fd * sse[j] + mj * mj;
+        e0[j] += g1[j] * d;
+        e1[j] += g2[j] * d;
+        e2[j] += g3[j] * d;
     }
 }
 
@@ -1935,22 +1963,21 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, dest, end_max)
                                                       : replan(c, s, rr0, vrr0, 1.0, dest, end_max);
             if (rc == 0 && wb) {
-                c->eh = c->wbank[0][c->ww.jb];
-                c->edh = c->wbank[1][c->ww.jb];
-                c->bh = c->bw = c->wbank[2][c->ww.jb];
+                c->eh = c->dbank[0][TUNE_NDAMP + c->ww.jb];
+                c->edh = c->dbank[1][TUNE_NDAMP + c->ww.jb];
+                c->bh = c->bw = c->dbank[2][TUNE_NDAMP + c->ww.jb];
             } else if (rc == 0) {
                 c->eh = c->dbank[0][c->damp_jb];
                 c->edh = c->dbank[1][c->damp_jb];
                 c->bh = c->bw = c->dbank[2][c->damp_jb];
             }
             if (rc == 0) {
-                memset(c->dsse, 0, sizeof c->dsse);
+                memset(c->dsse, 0, sizeof c->dsse); /* (both banks') */
                 memset(c->dm, 0, sizeof c->dm);
+                c->dm_obs = 0.0;
                 c->dsse_plan = c->dn = 0.0;
                 c->damp_est = 0.0;
                 c->damp_since = -1.0;
-                memset(c->wsse, 0, sizeof c->wsse);
-                memset(c->wm, 0, sizeof c->wm);
                 tune_wind_watch_restart(&c->ww);
             }
         }
@@ -2015,8 +2042,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         }
         for (int j = 0; j < TUNE_NDAMP; j++)
             c->dbank[0][j] = c->eh;
-        for (int j = 0; j < TUNE_NDAMP && tune_wind_bank(o); j++)
-            c->wbank[0][j] = c->eh;
+        for (int j = TUNE_NDAMP; j < 2 * TUNE_NDAMP && tune_wind_bank(o); j++)
+            c->dbank[0][j] = c->eh;
         for (int j = 0; j < TRACK_NCABLE; j++)
             c->cbank[0][j] = c->eh;
     } else {
@@ -2045,25 +2072,14 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             /* e'' = -w^2 e - D_plan e' - (D_j - D_plan) (r_ref' + e') - (a - a_ff) + b - b_plan
              * (the loop's invariants in locals: the same operations, in the same order) */
             const double Dp = c->Dr_plan, vr0 = c->vrr0, da = aT - c->aff0, bp = c->b_plan;
-            {
-                double *restrict e0 = c->dbank[0], *restrict e1 = c->dbank[1], *restrict e2 = c->dbank[2];
-                for (int j = 0; j < TUNE_NDAMP; j++) {
-                    const double Dj = c->Dj[j];
-                    e1[j] += Tc * (-w2 * e0[j] - Dp * e1[j] - (Dj - Dp) * (e1[j] + vr0) - da + e2[j] - bp);
-                    e0[j] += Tc * e1[j];
-                }
-            }
+            /* (damp_bank_wind's second bank in the same loop: its candidates after the first's) */
+            if (tune_wind_bank(o))
+                damp_bank_predict(c->dbank[0], c->dbank[1], c->dbank[2], c->Dj, 2 * TUNE_NDAMP, Tc, w2, Dp, vr0, da, bp);
+            else
+                damp_bank_predict(c->dbank[0], c->dbank[1], c->dbank[2], c->Dj, TUNE_NDAMP, Tc, w2, Dp, vr0, da, bp);
             if (o->damp_bank_rate > 0.0)
                 for (int j = 0; j < TUNE_NDAMP; j++)
                     c->dbank[2][j] += Tc * c->dbank[3][j];
-            if (tune_wind_bank(o)) {
-                double *restrict e0 = c->wbank[0], *restrict e1 = c->wbank[1], *restrict e2 = c->wbank[2];
-                for (int j = 0; j < TUNE_NDAMP; j++) {
-                    const double Dj = c->Dj[j];
-                    e1[j] += Tc * (-w2 * e0[j] - Dp * e1[j] - (Dj - Dp) * (e1[j] + vr0) - da + e2[j] - bp);
-                    e0[j] += Tc * e1[j];
-                }
-            }
         }
         if (cbank_on) {
             /* e'' = -w_j^2 e - D_plan e' - (w_j^2 - w_ref^2) r_ref - (a - a_ff) + b - b_plan, w_j^2 the
@@ -2143,8 +2159,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                 }
                 double fd = c->dfd, as = c->das;
                 double xr_d = xr_dd; /* (the same for every candidate) */
-                c->dm[TUNE_NDAMP] += as * (nu - c->dm[TUNE_NDAMP]);
-                c->dsse_plan = fd * c->dsse_plan + c->dm[TUNE_NDAMP] * c->dm[TUNE_NDAMP];
+                c->dm_obs += as * (nu - c->dm_obs);
+                c->dsse_plan = fd * c->dsse_plan + c->dm_obs * c->dm_obs;
                 c->dn = fd * c->dn + 1.0;
                 const double xs = s->x_s, jT = jf * Tc, gk2 = gn * c->bk2, gk3 = gn * c->bk3;
                 /* (the observer's g1 where the bank's pole is the observer's: the same bits) */
@@ -2173,7 +2189,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                         e2[j] += L2 * d;
                         e3[j] += L3 * d;
                     }
-                } else {
+                } else if (!tune_wind_bank(o)) {
                     bank_correct(c->dbank[0], c->dbank[1], c->dbank[2], c->dm, c->dsse, TUNE_NDAMP, xs, xr_d, jT, as,
                                  fd, g1b, gk2, gk3);
                 }
@@ -2184,8 +2200,33 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                         c->wg_n = n;
                     }
                     double g1w = c->wg1 > 0.5 ? 0.5 : c->wg1;
-                    bank_correct(c->wbank[0], c->wbank[1], c->wbank[2], c->wm, c->wsse, TUNE_NDAMP, xs, xr_d, jT, as,
-                                 fd, g1w, gn * c->wk2, gn * c->wk3);
+                    const double gw2 = gn * c->wk2, gw3 = gn * c->wk3;
+                    if (o->damp_bank_rate > 0.0) {
+                        bank_correct(c->dbank[0] + TUNE_NDAMP, c->dbank[1] + TUNE_NDAMP, c->dbank[2] + TUNE_NDAMP,
+                                     c->dm + TUNE_NDAMP, c->dsse + TUNE_NDAMP, TUNE_NDAMP, xs, xr_d, jT, as, fd, g1w,
+                                     gw2, gw3);
+                    } else {
+                        /* both banks in one loop, each candidate with its bank's gains (the same operations) */
+                        if (!(c->bg_key[0] == g1b && c->bg_key[1] == gk2 && c->bg_key[2] == gk3 && c->bg_key[3] == g1w &&
+                              c->bg_key[4] == gw2 && c->bg_key[5] == gw3)) {
+                            for (int j = 0; j < TUNE_NDAMP; j++) {
+                                c->bg[0][j] = g1b;
+                                c->bg[1][j] = gk2;
+                                c->bg[2][j] = gk3;
+                                c->bg[0][TUNE_NDAMP + j] = g1w;
+                                c->bg[1][TUNE_NDAMP + j] = gw2;
+                                c->bg[2][TUNE_NDAMP + j] = gw3;
+                            }
+                            c->bg_key[0] = g1b;
+                            c->bg_key[1] = gk2;
+                            c->bg_key[2] = gk3;
+                            c->bg_key[3] = g1w;
+                            c->bg_key[4] = gw2;
+                            c->bg_key[5] = gw3;
+                        }
+                        bank_correct_g(c->dbank[0], c->dbank[1], c->dbank[2], c->dm, c->dsse, 2 * TUNE_NDAMP, xs, xr_d,
+                                       jT, as, fd, c->bg[0], c->bg[1], c->bg[2]);
+                    }
                 }
             }
             if (cbank_on) {
@@ -2262,7 +2303,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     if (dsettle) {
         c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
         if (tune_wind_bank(o)) /* damp_bank_wind's second bank, read at the next period's start too */
-            tune_wind_watch_settle(&c->ww, c->wsse, c->dsse_plan, c->dn, t);
+            tune_wind_watch_settle(&c->ww, c->dsse + TUNE_NDAMP, c->dsse_plan, c->dn, t);
     }
     if (csettle)
         track_cable_settle(c, t);
@@ -2367,7 +2408,7 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     c.g = sp->params.g;
     c.Dr0 = sp->params.D_r;
     for (int j = 0; j < TUNE_NDAMP; j++)
-        c.Dj[j] = c.Dr0 * tune_damp_scale(j);
+        c.Dj[j] = c.Dj[TUNE_NDAMP + j] = c.Dr0 * tune_damp_scale(j);
     fz_task task;
     memset(&task, 0, sizeof task);
     task.params = sp->params;
