@@ -1063,13 +1063,22 @@ double tune_wind_watch_settle(tune_wind_watch *w, const double sse[TUNE_NDAMP], 
     w->est = tune_damp_settle(sse, sse_plan, dn, t, &w->ref, &w->since, &w->jb);
     return w->est;
 }
+double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn,
+                                 double t)
+{
+    w->est = tune_damp_settle_jb(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb);
+    return w->est;
+}
 
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb_out)
 {
-    int jb = 0;
-    for (int j = 1; j < TUNE_NDAMP; j++)
-        if (sse[j] < sse[jb]) jb = j;
+    return tune_damp_settle_jb(sse, tune_argmin(sse, TUNE_NDAMP), sse_plan, dn, t, ref, since, jb_out);
+}
+double tune_damp_settle_jb(const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn, double t, double *ref,
+                           double *since, int *jb_out)
+{
+    const int jb = jb0;
     if (dn < TUNE_DAMP_SAMPLES || !(sse[jb] < TUNE_DAMP_RATIO * sse_plan) || jb == 0 || jb == TUNE_NDAMP - 1) {
         *since = -1.0;
         return 0.0;
@@ -1822,9 +1831,7 @@ void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4]
 int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], double cn, double loff, double t)
 {
     w->ok = 0;
-    int jb = 0;
-    for (int j = 1; j < TUNE_NCABLE; j++)
-        if (csse[j] < csse[jb]) jb = j;
+    const int jb = tune_argmin(csse, TUNE_NCABLE);
     /* the bank's squared innovations at the offset corrected so far (interpolated) */
     double uj = loff / TUNE_CABLE_STEP + (double)(TUNE_NCABLE / 2);
     int j0 = (int)floor(uj);

@@ -170,6 +170,40 @@ void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double b
 
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb);
+/* tune_damp_settle with the best candidate jb0 given (tune_argmin's of sse) */
+double tune_damp_settle_jb(const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn, double t, double *ref,
+                           double *since, int *jb);
+/* the first index of the least of x[0..n) (n >= 1): x[j] < x[jb], jb so far (a NaN never taken, but at 0;
+ * the least so far kept in a register, not loaded through jb: a short dependency chain per candidate).
+ * tune_argmin2: the same of x and of y, in one loop (two independent chains) */
+static inline int tune_argmin(const double *x, int n)
+{
+    int jb = 0;
+    double mb = x[0];
+    for (int j = 1; j < n; j++)
+        if (x[j] < mb) {
+            mb = x[j];
+            jb = j;
+        }
+    return jb;
+}
+static inline void tune_argmin2(const double *x, const double *y, int n, int *jx, int *jy)
+{
+    int ja = 0, jb = 0;
+    double ma = x[0], mb = y[0];
+    for (int j = 1; j < n; j++) {
+        if (x[j] < ma) {
+            ma = x[j];
+            ja = j;
+        }
+        if (y[j] < mb) {
+            mb = y[j];
+            jb = j;
+        }
+    }
+    *jx = ja;
+    *jy = jb;
+}
 /* damp_bank_wind's second damping bank (track.c, track3d.c; README): on when damp_bank_wind > 0 and
  * damp_bank_disturbance > 0 (its candidates' disturbance pole; tune_wind_bank_gains: tune_obs_gains
  * there), it runs from the flight's start beside the first bank (the same TUNE_NDAMP candidates, the
@@ -196,6 +230,8 @@ void tune_wind_watch_reset(tune_wind_watch *w);
 void tune_wind_watch_restart(tune_wind_watch *w);
 void tune_wind_watch_see(tune_wind_watch *w, const tune_fly_opts *o, double wind);
 double tune_wind_watch_settle(tune_wind_watch *w, const double sse[TUNE_NDAMP], double sse_plan, double dn, double t);
+double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn,
+                                 double t);
 /* replan_cable's bank (track.c, track3d.c; issue 16, README): TUNE_NCABLE candidate cable offsets
  * (measured minus true l) TUNE_CABLE_STEP (m) apart about 0, -0.15..0.15 m; their observers' poles
  * at TUNE_CABLE_BANDWIDTH rad/s (the loop's obs_bandwidth, 3, absorbs an offset's model error:
