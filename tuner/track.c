@@ -722,6 +722,10 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
 /* replan_cable's bank (issue 16, README): tune_impl.h's TUNE_CABLE_* (the 3D controller's too) */
 #define TRACK_NCABLE TUNE_NCABLE
+/* the damping banks' rows (both banks' 2 TUNE_NDAMP candidates) and the cable bank's, rounded up to
+ * whole 32-byte vectors */
+#define TRACK_DROW ((2 * TUNE_NDAMP + 3) / 4 * 4)
+#define TRACK_CROW ((TRACK_NCABLE + 3) / 4 * 4)
 #define TRACK_CABLE_STEP TUNE_CABLE_STEP
 #define TRACK_CABLE_OFF(j) TUNE_CABLE_OFF(j)
 #define TRACK_CABLE_MEMORY TUNE_CABLE_MEMORY
@@ -771,17 +775,22 @@ typedef struct track_ctl {
      * the camera's delay as the observer's), their squared innovations forgotten over
      * TUNE_DAMP_MEMORY; the estimate tune_damp_settle's */
     double dscale, Dr_plan;  /* the reference flown was planned with D_r times dscale, Dr_plan (the observer's) */
-    double dbank[4][2 * TUNE_NDAMP]; /* [i][j]: candidate j's e, e', b^ (and b^' with damp_bank_rate), by
-                                      * component (the bank's loops vectorise); damp_bank_wind's second
-                                      * bank's candidate j at TUNE_NDAMP + j (the two banks in one loop) */
+    /* (the banks' rows TRACK_DROW, TRACK_CROW long and 64-byte aligned: their loops' vector loads and
+     * stores never split a cache line, a load then takes the value of the last period's store) */
+    _Alignas(64) double dbank[4][TRACK_DROW]; /* [i][j]: candidate j's e, e', b^ (and b^' with damp_bank_rate),
+                                               * by component (the bank's loops vectorise); damp_bank_wind's
+                                               * second bank's candidate j at TUNE_NDAMP + j (both in one loop) */
     double bL[4];        /* damp_bank_rate: the bank's gains for a sample bL_n periods of bL_Tc s after the last */
     long bL_n;
     double bL_Tc;
-    double Dj[2 * TUNE_NDAMP]; /* the candidates' D_r, 1/s: Dr0 * tune_damp_scale(j), once a flight (the
+    _Alignas(64) double Dj[TRACK_DROW]; /* the candidates' D_r, 1/s: Dr0 * tune_damp_scale(j), once a flight (the
                                 * second bank's the same, at TUNE_NDAMP + j) */
-    double dsse[2 * TUNE_NDAMP], dsse_plan, dn; /* (the second bank's at TUNE_NDAMP + j) */
-    double dm[2 * TUNE_NDAMP], dm_obs; /* their innovations (and the observer's) smoothed over TUNE_DAMP_SMOOTH */
-    double bg[3][2 * TUNE_NDAMP], bg_key[6]; /* damp_bank_wind: both banks' gains by candidate, for the gains bg_key */
+    _Alignas(64) double dsse[TRACK_DROW]; /* (the second bank's at TUNE_NDAMP + j) */
+    double dsse_plan, dn;
+    _Alignas(64) double dm[TRACK_DROW]; /* their innovations (and the observer's) smoothed over TUNE_DAMP_SMOOTH */
+    double dm_obs;
+    _Alignas(64) double bg[3][TRACK_DROW]; /* damp_bank_wind: both banks' gains by candidate, for the gains bg_key */
+    double bg_key[6];
     double damp_est, damp_ref, damp_since, next_damp;
     int damp_jb;
     double bk1, bk2, bk3; /* the bank's observer gains (damp_bank_disturbance; else the observer's k1..k3) */
@@ -824,9 +833,10 @@ typedef struct track_ctl {
      * their smoothed squared innovations forgotten over TRACK_CABLE_MEMORY, as the damping bank's */
     double loff;
     double lr0, alr0; /* the last period's reference cable (m) and hoist acceleration (m/s^2) */
-    double cbank[3][TRACK_NCABLE]; /* [i][j]: candidate j's e, e', b^, by component (its loops vectorise) */
-    double csse[TRACK_NCABLE], cn;
-    double cm[TRACK_NCABLE];
+    _Alignas(64) double cbank[3][TRACK_CROW]; /* [i][j]: candidate j's e, e', b^, by component (its loops vectorise) */
+    _Alignas(64) double csse[TRACK_CROW];
+    double cn;
+    _Alignas(64) double cm[TRACK_CROW];
     tune_cable_watch cw;
     double ck1, ck2, ck3; /* the cable bank's observer gains (TRACK_CABLE_BANDWIDTH) */
     double cf, cas, cf_Tc; /* exp(-n Tc / TRACK_CABLE_MEMORY), 1 - exp(-n Tc / TUNE_DAMP_SMOOTH) at n = cf_n */
@@ -2307,10 +2317,15 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     /* the damping and cable banks' estimates from their squared innovations of this sample, read
      * at the next period's start only: here, after the engine, not straight after the banks' vector
      * stores (their scalar loads then wait less); nothing between changes what they read */
-    if (dsettle) {
+    if (dsettle && tune_wind_bank(o)) {
+        /* damp_bank_wind's second bank, read at the next period's start too (both banks' best
+         * candidates in one loop) */
+        int jd, jw;
+        tune_argmin2(c->dsse, c->dsse + TUNE_NDAMP, TUNE_NDAMP, &jd, &jw);
+        c->damp_est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+        tune_wind_watch_settle_jb(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t);
+    } else if (dsettle) {
         c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
-        if (tune_wind_bank(o)) /* damp_bank_wind's second bank, read at the next period's start too */
-            tune_wind_watch_settle(&c->ww, c->dsse + TUNE_NDAMP, c->dsse_plan, c->dn, t);
     }
     if (csettle)
         track_cable_settle(c, t);
