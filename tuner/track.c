@@ -1841,7 +1841,9 @@ void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4]
 int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], double cn, double loff, double t)
 {
     w->ok = 0;
-    const int jb = tune_argmin(csse, TUNE_NCABLE);
+    int jb = 0;
+    for (int j = 1; j < TUNE_NCABLE; j++)
+        if (csse[j] < csse[jb]) jb = j;
     /* the bank's squared innovations at the offset corrected so far (interpolated) */
     double uj = loff / TUNE_CABLE_STEP + (double)(TUNE_NCABLE / 2);
     int j0 = (int)floor(uj);
