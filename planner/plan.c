@@ -2827,9 +2827,13 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
         add_str(nlp, "limited_memory_update_type", "sr1");
     }
     add_str(nlp, "nlp_scaling_method", "none");
-    if (!p->hess && p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_linear_solver == PLAN_LS_LDL && plan_ldl_linked())
-        /* [plan] stack_linear_solver = ldl: MA27's entry points, which
-         * planner/ma27_ldl.c defines on SuiteSparse's LDL^T */
+    if (!p->hess && !plan_is_3d(&p->s) &&
+        (p->nst > 0 ? p->s.stack_linear_solver : p->s.plain_linear_solver) == PLAN_LS_LDL && plan_ldl_linked())
+        /* [plan] stack_linear_solver = ldl (moves over stacks), plain_linear_solver = ldl
+         * (moves without: BFGS or, in the last attempt, SR1; with the rk4 integrator the
+         * low-rank rows of limited_memory_aug_solver = extended, the dense tail of
+         * ma27_ldl.c): MA27's entry points, which planner/ma27_ldl.c defines on
+         * SuiteSparse's LDL^T */
         add_str(nlp, "linear_solver", "ma27");
     add_num(nlp, "tol", p->s.tol);
     add_num(nlp, "constr_viol_tol", p->s.constr_tol);

@@ -89,7 +89,8 @@ typedef enum plan_stack_hessian {
 } plan_stack_hessian;
 
 /* Ipopt's linear solver for the KKT systems of a planar move over stacks
- * ([plan] stack_linear_solver; every other move keeps MUMPS). */
+ * ([plan] stack_linear_solver) or of a planar move without stacks ([plan]
+ * plain_linear_solver); 3D moves keep MUMPS. */
 typedef enum plan_stack_linear_solver {
     PLAN_LS_MUMPS = 0,       /* MUMPS (Debian's libdmumps_seq; the method before) */
     PLAN_LS_LDL = 1          /* SuiteSparse's LDL^T behind Ipopt's MA27 interface: CAMD with the primal rows
@@ -151,6 +152,8 @@ typedef struct plan_spec {
                               * 0: Ipopt's own, the method before; plan.c run_ipopt) */
     int stack_hessian;       /* planar moves over stacks: PLAN_HESS_SR1 (default) or PLAN_HESS_EXACT */
     int stack_linear_solver; /* planar moves over stacks: PLAN_LS_MUMPS (default) or PLAN_LS_LDL */
+    int plain_linear_solver; /* planar moves without stacks (and the plain-first solve of a move over stacks):
+                              * PLAN_LS_MUMPS (default) or PLAN_LS_LDL */
     double stack_aggregate;  /* 1/m, planar moves over stacks: 0 (default) a clearance row per sample; rho > 0
                               * one per segment and stack, the samples' Kreisselmeier-Steinhauser minimum */
     double stack_smin;       /* 1/m, planar moves over two or more stacks: 0 (default) a clearance row per sample
@@ -191,7 +194,7 @@ void plan_spec_default(plan_spec *s);
  * block_bay_pitch, block_container_width, block_container_length,
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
  * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact),
- * stack_linear_solver (mumps | ldl), stack_aggregate, stack_smin,
+ * stack_linear_solver (mumps | ldl), plain_linear_solver (mumps | ldl), stack_aggregate, stack_smin,
  * stack_plain_first (0 | 1), stack_skyline_3d (0 | 1), stack_edge_retry,
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,

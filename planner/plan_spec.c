@@ -187,6 +187,7 @@ void plan_spec_default(plan_spec *s)
     s->stack_mu_max = 1e-2;
     s->stack_hessian = PLAN_HESS_SR1;
     s->stack_linear_solver = PLAN_LS_MUMPS;
+    s->plain_linear_solver = PLAN_LS_MUMPS;
     s->stack_plain_first = 1;
     s->stack_skyline_3d = 1;
     s->spreader_half_width = 1.219;
@@ -746,6 +747,17 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
         s->stack_linear_solver = PLAN_LS_MUMPS;
     else {
         crane_case_fail(c, "plan", "stack_linear_solver", "expected mumps or ldl, got '%s'", sl);
+        goto bad;
+    }
+    if (crane_case_get_string(c, "plan", "plain_linear_solver", s->plain_linear_solver == PLAN_LS_LDL ? "ldl" : "mumps",
+                              &sl) != CRANE_OK)
+        goto bad;
+    if (!strcmp(sl, "ldl"))
+        s->plain_linear_solver = PLAN_LS_LDL;
+    else if (!strcmp(sl, "mumps"))
+        s->plain_linear_solver = PLAN_LS_MUMPS;
+    else {
+        crane_case_fail(c, "plan", "plain_linear_solver", "expected mumps or ldl, got '%s'", sl);
         goto bad;
     }
     GETD("rk4_step", rk4_step);
