@@ -7,7 +7,8 @@
 # within 1e-5 relative of MUMPS's (the same local optimum; the moves that
 # any change of rounding moves between local optima, README, are not here),
 # and Ipopt says which solver it ran: ma27 for the stack NLP with ldl, never
-# with the default.
+# with the default (y00044's plain-first solve, a plain move's, on MUMPS:
+# plain_linear_solver = mumps; yard.ini has ldl, yard_plain_ldl.sh).
 #   yard_stack_ldl.sh RTG SOURCE_DIR
 set -u
 rtg=$1
@@ -35,7 +36,7 @@ bad=0
 for ls in mumps ldl; do
     "$rtg" plan "$src/cases/yard/yard.ini" --set move.target=5.70 --set move.d0=-5.70 --set move.cable_start=6.74 \
         --set move.cable_end=14.91 --set "plan.stacks=1.63 4.07 7.77" --set plan.stack_linear_solver=$ls \
-        --set plan.print_level=5 --out /dev/null > "$tmp/p_$ls.log" 2>&1
+        --set plan.plain_linear_solver=mumps --set plan.print_level=5 --out /dev/null > "$tmp/p_$ls.log" 2>&1
     n27=$(grep -c "running with linear solver ma27" "$tmp/p_$ls.log")
     want=0
     [ $ls = ldl ] && want=1
