@@ -155,15 +155,15 @@ set_tests_properties(plan_yard_stack_T_not_worse PROPERTIES TIMEOUT 600)
 # [plan] stack_linear_solver = ldl (planner/ma27_ldl.c behind Ipopt's MA27
 # interface): four yard moves over 1-4 stacks optimal with MUMPS and with it,
 # T within 1e-5; Ipopt runs ma27 for the stack NLP with ldl only
-add_test(NAME plan_yard_stack_ldl COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_ldl.sh $<TARGET_FILE:rtg>
-         ${CMAKE_SOURCE_DIR})
+add_test(NAME plan_yard_stack_ldl COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_ldl.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR} stack)
 set_tests_properties(plan_yard_stack_ldl PROPERTIES TIMEOUT 600)
 # [plan] plain_linear_solver = ldl: twelve plain yard moves (warm chains of
 # rtg batch) and y00043 (gen_yard.py 120 3: BFGS fails, the SR1 attempt plans
 # it) optimal with MUMPS and with it, T within 1e-5; Ipopt runs ma27 for a
 # plain move with ldl only
-add_test(NAME plan_yard_plain_ldl COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_plain_ldl.sh $<TARGET_FILE:rtg>
-         ${CMAKE_SOURCE_DIR})
+add_test(NAME plan_yard_plain_ldl COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_ldl.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR} plain)
 set_tests_properties(plan_yard_plain_ldl PROPERTIES TIMEOUT 600)
 # [plan] stack_smin = 1e4 on yard moves over four and five stacks: optimal,
 # clear of the stacks on the dense re-flight, within the limits, no longer
