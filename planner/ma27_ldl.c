@@ -1,5 +1,7 @@
-/* ma27_ldl.c: MA27's entry points on SuiteSparse's LDL (issue 13, an
- * experiment: [plan] stack_linear_solver = ldl).
+/* ma27_ldl.c: MA27's entry points on SuiteSparse's LDL (issue 13:
+ * [plan] stack_linear_solver = ldl for planar moves over stacks, off by
+ * default; [plan] plain_linear_solver = ldl for planar moves without, set
+ * in cases/yard/yard.ini).
  *
  * Debian's Ipopt 3.11.9 is built with the HSL loader: linear_solver =
  * ma27 makes its Ma27TSolverInterface call ma27id_/ma27ad_/ma27bd_/ma27cd_,
