@@ -624,6 +624,21 @@ done:
     return r;
 }
 
+/* a [plan] key that names one of two choices, a (value va) or b (vb), def
+ * when absent: the value, or -1 after the case's error "expected a or b" */
+static int plan_choice(crane_case *c, const char *key, const char *def, const char *a, int va, const char *b, int vb)
+{
+    const char *v = NULL;
+    if (crane_case_get_string(c, "plan", key, def, &v) != CRANE_OK)
+        return -1;
+    if (!strcmp(v, a))
+        return va;
+    if (!strcmp(v, b))
+        return vb;
+    crane_case_fail(c, "plan", key, "expected %s or %s, got '%s'", a, b, v);
+    return -1;
+}
+
 #define GETD(key, field)                                                         \
     do {                                                                         \
         if (crane_case_get_double(c, "plan", key, s->field, &s->field) != CRANE_OK) \
@@ -703,62 +718,27 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("constr_tol", constr_tol);
     GETI("max_iter", max_iter);
     GETI("retries", retries);
-    const char *ig = NULL;
-    if (crane_case_get_string(c, "plan", "integrator", "rk4", &ig) != CRANE_OK)
-        goto bad;
-    if (!strcmp(ig, "rk4"))
-        s->integrator = PLAN_INTEGRATOR_RK4;
-    else if (!strcmp(ig, "cvodes"))
-        s->integrator = PLAN_INTEGRATOR_CVODES;
-    else {
-        crane_case_fail(c, "plan", "integrator", "expected rk4 or cvodes, got '%s'", ig);
-        goto bad;
-    }
-    const char *sg = NULL;
-    if (crane_case_get_string(c, "plan", "stack_strategy", "skyline", &sg) != CRANE_OK)
-        goto bad;
-    if (!strcmp(sg, "skyline"))
-        s->stack_strategy = PLAN_STACKS_SKYLINE;
-    else if (!strcmp(sg, "plain"))
-        s->stack_strategy = PLAN_STACKS_PLAIN;
-    else {
-        crane_case_fail(c, "plan", "stack_strategy", "expected skyline or plain, got '%s'", sg);
-        goto bad;
-    }
-    const char *sh = NULL;
-    if (crane_case_get_string(c, "plan", "stack_hessian", s->stack_hessian == PLAN_HESS_EXACT ? "exact" : "sr1", &sh) !=
-        CRANE_OK)
-        goto bad;
-    if (!strcmp(sh, "exact"))
-        s->stack_hessian = PLAN_HESS_EXACT;
-    else if (!strcmp(sh, "sr1"))
-        s->stack_hessian = PLAN_HESS_SR1;
-    else {
-        crane_case_fail(c, "plan", "stack_hessian", "expected sr1 or exact, got '%s'", sh);
-        goto bad;
-    }
-    const char *sl = NULL;
-    if (crane_case_get_string(c, "plan", "stack_linear_solver", s->stack_linear_solver == PLAN_LS_LDL ? "ldl" : "mumps",
-                              &sl) != CRANE_OK)
-        goto bad;
-    if (!strcmp(sl, "ldl"))
-        s->stack_linear_solver = PLAN_LS_LDL;
-    else if (!strcmp(sl, "mumps"))
-        s->stack_linear_solver = PLAN_LS_MUMPS;
-    else {
-        crane_case_fail(c, "plan", "stack_linear_solver", "expected mumps or ldl, got '%s'", sl);
-        goto bad;
-    }
-    if (crane_case_get_string(c, "plan", "plain_linear_solver", s->plain_linear_solver == PLAN_LS_LDL ? "ldl" : "mumps",
-                              &sl) != CRANE_OK)
-        goto bad;
-    if (!strcmp(sl, "ldl"))
-        s->plain_linear_solver = PLAN_LS_LDL;
-    else if (!strcmp(sl, "mumps"))
-        s->plain_linear_solver = PLAN_LS_MUMPS;
-    else {
-        crane_case_fail(c, "plan", "plain_linear_solver", "expected mumps or ldl, got '%s'", sl);
-        goto bad;
+    {
+        int v;
+        if ((v = plan_choice(c, "integrator", "rk4", "rk4", PLAN_INTEGRATOR_RK4, "cvodes", PLAN_INTEGRATOR_CVODES)) < 0)
+            goto bad;
+        s->integrator = (plan_integrator)v;
+        if ((v = plan_choice(c, "stack_strategy", "skyline", "skyline", PLAN_STACKS_SKYLINE, "plain",
+                             PLAN_STACKS_PLAIN)) < 0)
+            goto bad;
+        s->stack_strategy = (plan_stack_strategy)v;
+        if ((v = plan_choice(c, "stack_hessian", s->stack_hessian == PLAN_HESS_EXACT ? "exact" : "sr1", "sr1",
+                             PLAN_HESS_SR1, "exact", PLAN_HESS_EXACT)) < 0)
+            goto bad;
+        s->stack_hessian = v;
+        if ((v = plan_choice(c, "stack_linear_solver", s->stack_linear_solver == PLAN_LS_LDL ? "ldl" : "mumps", "mumps",
+                             PLAN_LS_MUMPS, "ldl", PLAN_LS_LDL)) < 0)
+            goto bad;
+        s->stack_linear_solver = v;
+        if ((v = plan_choice(c, "plain_linear_solver", s->plain_linear_solver == PLAN_LS_LDL ? "ldl" : "mumps", "mumps",
+                             PLAN_LS_MUMPS, "ldl", PLAN_LS_LDL)) < 0)
+            goto bad;
+        s->plain_linear_solver = v;
     }
     GETD("rk4_step", rk4_step);
     GETD("rtol", rtol);
