@@ -20,8 +20,9 @@
  *   N_Vector operations at 16 states, and its Hermite dense output is less
  *   accurate than the steps), with the local-extrapolation error estimate in
  *   CVODES's weighted RMS norm (rtol |y| + atol), a standard step controller,
- *   and steps that end exactly on every output time and input switch (no
- *   interpolation). No sensitivities.
+ *   steps that end exactly on every input switch, and the outputs between
+ *   from a quintic Hermite interpolant of each step (erk_dense: the steps'
+ *   own length, not the outputs', sets the cost). No sensitivities.
  * Units: SI, radians, seconds.
  */
 #include <math.h>
@@ -708,8 +709,21 @@ typedef struct erk_state {
     double h;        /* next step to try (0: estimate) */
     double k[ERK_MAXS][CRANE_NX];
     int k0_valid;    /* k[0] holds f(t, x) (FSAL) */
+    double a0[CRANE_NX]; /* d^2x/dt^2 at the step's start (the dense output's), if a0_valid */
+    int a0_valid;
     long nrhs, nrej;
 } erk_state;
+
+/* The outputs of one input segment [ta, tb] (crane_simulate_case): the next is
+ * t = *iout dt_out (at tb if it falls within 1e-9 dt_out beyond it). */
+typedef struct erk_out {
+    crane_sim *s;
+    crane_sample_fn fn;
+    void *user;
+    double dt_out, tb;
+    long *iout;
+    int stop; /* fn asked to stop */
+} erk_out;
 
 static int erk_f(crane_sim *s, double t, const double *x, double *f)
 {
@@ -733,9 +747,85 @@ static double erk_norm(const crane_sim *s, const double *v, const double *y0, co
     return sqrt(acc / CRANE_NX);
 }
 
+/* d^2x/dt^2 at (t, x) with f = f(t, x): the derivative of f along the
+ * solution, (f(t + d, x + d f) - f) / d, d = 1e-7 s (its truncation error
+ * ~ 5e-8 |x'''|, its rounding ~ 2e-9 |f|: in the dense output below it is
+ * multiplied by h^2 / 60 at most, under 1e-11 m at the steps of rtol 1e-8).
+ * Returns 1 outside the model's domain. */
+static int erk_accel(crane_sim *s, erk_state *E, double t, const double *x, const double *f, double *a)
+{
+    const double d = 1e-7;
+    double y[CRANE_NX], g[CRANE_NX];
+    for (int q = 0; q < CRANE_NX; q++) y[q] = x[q] + d * f[q];
+    E->nrhs++;
+    if (erk_f(s, t + d, y, g)) return 1;
+    for (int q = 0; q < CRANE_NX; q++) a[q] = (g[q] - f[q]) / d;
+    return 0;
+}
+
+/* The outputs that fall in the accepted step [t0, t1] (x0 -> x1, f0 = f(t0, x0)
+ * in E->k[0] before the step): from the quintic Hermite interpolant of x, f
+ * and d^2x/dt^2 at both ends (error O(h^6), one right-hand side a step for the
+ * second derivative; the step's own x1 at t1 itself), so the steps need not
+ * end on the output times. f1 = f(t1, x1) (f1s: the FSAL stage, or NULL) is
+ * left in E->k[0] for the next step and *dense set. Returns 1 outside the
+ * model's domain (message on s). */
+static int erk_dense(crane_sim *s, erk_state *E, erk_out *o, double t0, const double *x0, const double *f1s,
+                     double t1, const double *x1, int *dense)
+{
+    double tn = (double)*o->iout * o->dt_out;
+    if (tn > o->tb + 1e-9 * o->dt_out || (tn < o->tb ? tn : o->tb) > t1) return 0; /* none in this step */
+    const double *f0 = E->k[0];
+    double f1[CRANE_NX], a1[CRANE_NX];
+    int bad = 0;
+    if (!E->a0_valid) bad = erk_accel(s, E, t0, x0, f0, E->a0);
+    if (!bad && f1s) {
+        memcpy(f1, f1s, sizeof f1); /* FSAL: the last stage */
+    } else if (!bad) {
+        E->nrhs++;
+        bad = erk_f(s, t1, x1, f1);
+    }
+    if (!bad) bad = erk_accel(s, E, t1, x1, f1, a1);
+    if (bad) {
+        sim_error(s, "ERK failed at t = %.6g s: the state left the model's domain (cable nearly horizontal, or "
+                     "l <= sqrt(2) R with a rotating spreader): check the initial swing and the inputs", t1);
+        return 1;
+    }
+    const double h = t1 - t0;
+    for (;;) {
+        double tout = (double)*o->iout * o->dt_out;
+        if (tout > o->tb + 1e-9 * o->dt_out) break;
+        double te = tout < o->tb ? tout : o->tb;
+        if (te > t1) break;
+        double xe[CRANE_NX];
+        if (te >= t1) {
+            memcpy(xe, x1, sizeof xe);
+        } else {
+            double th = (te - t0) / h, t2 = th * th, t3 = t2 * th, t4 = t3 * th, t5 = t4 * th;
+            double H0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5, H5 = 1.0 - H0;
+            double H1 = th - 6.0 * t3 + 8.0 * t4 - 3.0 * t5, H4 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5;
+            double H2 = 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5), H3 = 0.5 * (t3 - 2.0 * t4 + t5);
+            for (int q = 0; q < CRANE_NX; q++)
+                xe[q] = H0 * x0[q] + H5 * x1[q] + h * (H1 * f0[q] + H4 * f1[q]) + h * h * (H2 * E->a0[q] + H3 * a1[q]);
+        }
+        (*o->iout)++;
+        if (emit(s, o->fn, o->user, te, xe)) {
+            o->stop = 1;
+            break;
+        }
+    }
+    memcpy(E->k[0], f1, sizeof f1);
+    E->k0_valid = 1;
+    memcpy(E->a0, a1, sizeof a1);
+    E->a0_valid = 1;
+    *dense = 1;
+    return 0;
+}
+
 /* Integrate x from t to tout (inputs constant in s->ua, or the motion's
- * spline). Returns 0, or 1 with the message on s. */
-static int erk_advance(crane_sim *s, erk_state *E, double *t, double *x, double tout, long max_steps)
+ * spline); with o, the outputs on the way from the dense output (erk_dense).
+ * Returns 0, or 1 with the message on s. */
+static int erk_advance(crane_sim *s, erk_state *E, double *t, double *x, double tout, long max_steps, erk_out *o)
 {
     const erk_tab *T = &E->T;
     const int ns = T->s;
@@ -811,12 +901,21 @@ static int erk_advance(crane_sim *s, erk_state *E, double *t, double *x, double 
             continue;
         }
         nfail = 0;
+        double t0 = *t, x0[CRANE_NX];
         *t = last ? tout : *t + h;
+        if (o) memcpy(x0, x, sizeof x0);
         memcpy(x, y1, sizeof y1);
-        if (T->fsal)
+        int dense = 0; /* erk_dense left f(t, x) in k[0], d^2x/dt^2 in a0 */
+        if (o && erk_dense(s, E, o, t0, x0, T->fsal ? E->k[ns - 1] : NULL, *t, x, &dense)) return 1;
+        if (dense) {
+        } else if (T->fsal) {
             memcpy(E->k[0], E->k[ns - 1], sizeof E->k[0]);
-        else
+            E->a0_valid = 0;
+        } else {
             E->k0_valid = 0;
+            E->a0_valid = 0;
+        }
+        if (o && o->stop) break;
         double fac = en > 0.0 ? fmin(5.0, fmax(0.2, 0.9 * pow(en, -1.0 / order))) : 5.0;
         /* a step shortened to land on tout keeps the step it would have taken */
         E->h = (last && h < hs ? hs : h) * fac;
@@ -885,8 +984,17 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
             if (flag) { rc = cv_fail(s, flag, ta, " (restart)"); break; }
         } else if (E) {
             E->k0_valid = 0; /* the input switched: f(ta, x) is new */
+            E->a0_valid = 0;
         }
         double t = ta;
+        if (E) {
+            /* natural steps to the switch, the outputs on the way from the dense output */
+            erk_out o = {s, fn, user, so->dt_out, tb, &iout, 0};
+            if (erk_advance(s, E, &t, x, tb, (long)so->max_steps, &o)) { rc = CRANE_ERR_SOLVER; goto done; }
+            if (o.stop) goto done;
+            ta = tb;
+            continue;
+        }
         for (;;) {
             double tout = iout * so->dt_out;
             int is_out = tout <= tb + 1e-9 * so->dt_out;
@@ -896,8 +1004,6 @@ crane_result crane_simulate_case(const crane_case *c, crane_sample_fn fn, void *
                 int flag = CVode(s->cv, target, s->y, &tret, CV_NORMAL);
                 if (flag < 0) { rc = cv_fail(s, flag, tret, ""); goto done; }
                 memcpy(x, N_VGetArrayPointer(s->y), sizeof x);
-            } else if (E) {
-                if (erk_advance(s, E, &t, x, target, (long)so->max_steps)) { rc = CRANE_ERR_SOLVER; goto done; }
             } else {
                 double span = target - t;
                 if (span > 0.0) {
