@@ -151,26 +151,29 @@ static void test_rk4(int ncase, char **cases)
 
 /* [sim] method = erk at rtol 1e-8 against CVODES at rtol 1e-12 (an independent integrator, four
  * orders tighter): the spreader within 1e-7 m at every output, on every case (CVODES itself at
- * rtol 1e-8 is 1.3e-7 m off on experiment 6: tests/bench_sim) */
+ * rtol 1e-8 is 1.3e-7 m off on experiment 6: tests/bench_sim); outputs every 0.1 s and every
+ * 0.013 s (several inside one step of about 0.13 s, none on a step's end: the dense output) */
 static void test_erk(int ncase, char **cases)
 {
-    for (int i = 0; i < ncase; i++) {
-        const char *s1[] = {"sim.method=cvodes", "sim.rtol=1e-12", "sim.atol=1e-14", "sim.dt_out=0.1"};
-        const char *s2[] = {"sim.method=erk", "sim.rtol=1e-8", "sim.atol=1e-10", "sim.dt_out=0.1"};
-        crane_case *a = crane_case_load(cases[i], 4, s1), *b = crane_case_load(cases[i], 4, s2);
-        CHECK(!crane_case_status(a) && !crane_case_status(b), "%s: %s", cases[i], crane_case_error(a));
+    for (int i = 0; i < 2 * ncase; i++) {
+        const char *dt = i < ncase ? "sim.dt_out=0.1" : "sim.dt_out=0.013";
+        const char *s1[] = {"sim.method=cvodes", "sim.rtol=1e-12", "sim.atol=1e-14", dt};
+        const char *s2[] = {"sim.method=erk", "sim.rtol=1e-8", "sim.atol=1e-10", dt};
+        const char *cs = cases[i % ncase];
+        crane_case *a = crane_case_load(cs, 4, s1), *b = crane_case_load(cs, 4, s2);
+        CHECK(!crane_case_status(a) && !crane_case_status(b), "%s: %s", cs, crane_case_error(a));
         trace *ta = calloc(1, sizeof *ta), *tb = calloc(1, sizeof *tb);
         char err[512];
         CHECK(crane_simulate_case(a, keep_ps, ta, err, sizeof err) == CRANE_OK, "%s", err);
         CHECK(crane_simulate_case(b, keep_ps, tb, err, sizeof err) == CRANE_OK, "%s", err);
-        CHECK(ta->n == tb->n, "%s: %d vs %d samples", cases[i], ta->n, tb->n);
+        CHECK(ta->n == tb->n, "%s: %d vs %d samples", cs, ta->n, tb->n);
         double worst = 0;
         for (int j = 0; j < 3 * (ta->n < 20000 ? ta->n : 20000); j++)
             if (fabs(ta->p[j] - tb->p[j]) > worst) worst = fabs(ta->p[j] - tb->p[j]);
-        const char *base = strrchr(cases[i], '/');
-        printf("erk %-36s %5d samples: largest |CVODES 1e-12 - ERK 1e-8| = %.2e m\n", base ? base + 1 : cases[i],
-               ta->n, worst);
-        CHECK(worst < 1e-7, "%s: ERK at rtol 1e-8 is %.3e m off", cases[i], worst);
+        const char *base = strrchr(cs, '/');
+        printf("erk %-36s %5d samples (%s): largest |CVODES 1e-12 - ERK 1e-8| = %.2e m\n", base ? base + 1 : cs,
+               ta->n, dt + 4, worst);
+        CHECK(worst < 1e-7, "%s (%s): ERK at rtol 1e-8 is %.3e m off", cs, dt + 4, worst);
         free(ta);
         free(tb);
         crane_case_free(a);
