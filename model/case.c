@@ -50,7 +50,7 @@ static const char *const keys_plan[] = {"segments", "samples", "tol", "constr_to
                                         "stack_edge", "container_height", "container_width", "smooth_3d",
                                         "container_length", "block_file", "block_origin_x", "block_origin_y",
                                         "block_row_pitch", "block_bay_pitch", "block_container_width",
-                                        "block_container_length", "block_tier_height", "stack_strategy", "stack_mu_max",
+                                        "block_container_length", "block_tier_height", "stack_strategy", "stack_mu_max", "stack_mu_max_3d",
                                          "stack_hessian", "stack_aggregate", "stack_smin",
                                          "stack_plain_first", "stack_skyline_3d", "stack_edge_retry",
                                          "stack_linear_solver", "plain_linear_solver", NULL};

@@ -2777,9 +2777,13 @@ plan_result plan_set_guess_tail(plan *p, const double *acc, int M, double tau, d
     return PLAN_OPTIMAL;
 }
 
-/* 1 when the move's adaptive barrier parameter is capped by [plan]
- * stack_mu_max (planar moves over stacks; run_ipopt) */
-static int stack_mu_capped(const plan *p) { return p->nst > 0 && !plan_is_3d(&p->s) && p->s.stack_mu_max > 0; }
+/* the cap of the move's adaptive barrier parameter over stacks (run_ipopt):
+ * [plan] stack_mu_max on planar moves, stack_mu_max_3d on 3D ones; 0 none */
+static double stack_mu_cap(const plan *p)
+{
+    return p->nst > 0 ? (plan_is_3d(&p->s) ? p->s.stack_mu_max_3d : p->s.stack_mu_max) : 0.0;
+}
+static int stack_mu_capped(const plan *p) { return stack_mu_cap(p) > 0; }
 
 static void add_str(IpoptProblem nlp, const char *k, const char *v) { AddIpoptStrOption(nlp, (char *)k, (char *)v); }
 static void add_num(IpoptProblem nlp, const char *k, double v) { AddIpoptNumOption(nlp, (char *)k, v); }
@@ -2853,8 +2857,12 @@ static plan_result run_ipopt(plan *p, int *ipopt_status)
          * capped at 1e-2: 59, 1e-3: 26). The 69 stack moves of gen_yard.py
          * 1000 (rtg batch -j 1, the same machine and load): iterations 13530
          * -> 7659; 1e-3: 8840, 1e-4: 10745, monotone from 1e-2: 7574 (the
-         * local optima of either side: see README) */
-        add_num(nlp, "mu_max", p->s.stack_mu_max);
+         * local optima of either side: see README). 3D moves over stacks
+         * ([plan] stack_mu_max_3d, off in code, 1e-2 in cases/yard3d.ini):
+         * the same drift, to ~10 x T_rigid on yard3d's moves to bay 1 (row
+         * 5: 636 iterations uncapped, 129 capped; row 4: 9072 over four
+         * attempts, 151 in one; the same T) */
+        add_num(nlp, "mu_max", stack_mu_cap(p));
     }
     add_num(nlp, "nlp_lower_bound_inf", -INF_BOUND);
     add_num(nlp, "nlp_upper_bound_inf", INF_BOUND);

@@ -150,6 +150,8 @@ typedef struct plan_spec {
     int stack_strategy;      /* PLAN_STACKS_SKYLINE (default) or PLAN_STACKS_PLAIN (planar moves over stacks) */
     double stack_mu_max;     /* planar moves over stacks: cap of Ipopt's adaptive barrier parameter (1e-2;
                               * 0: Ipopt's own, the method before; plan.c run_ipopt) */
+    double stack_mu_max_3d;  /* the same cap on 3D moves over stacks (0, Ipopt's own: the default;
+                              * cases/yard3d.ini 1e-2) */
     int stack_hessian;       /* planar moves over stacks: PLAN_HESS_SR1 (default) or PLAN_HESS_EXACT */
     int stack_linear_solver; /* planar moves over stacks: PLAN_LS_MUMPS (default) or PLAN_LS_LDL */
     int plain_linear_solver; /* planar moves without stacks (and the plain-first solve of a move over stacks):
@@ -193,7 +195,7 @@ void plan_spec_default(plan_spec *s);
  * block_file with block_origin_x, block_origin_y, block_row_pitch,
  * block_bay_pitch, block_container_width, block_container_length,
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
- * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact),
+ * stack_strategy (skyline | plain), stack_mu_max, stack_mu_max_3d, stack_hessian (sr1 | exact),
  * stack_linear_solver (mumps | ldl), plain_linear_solver (mumps | ldl), stack_aggregate, stack_smin,
  * stack_plain_first (0 | 1), stack_skyline_3d (0 | 1), stack_edge_retry,
  * spreader_half_width, container_height, container_width, container_length, print_level,

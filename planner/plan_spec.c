@@ -185,6 +185,7 @@ void plan_spec_default(plan_spec *s)
     s->stack_edge = 20.0;
     s->stack_strategy = PLAN_STACKS_SKYLINE;
     s->stack_mu_max = 1e-2;
+    s->stack_mu_max_3d = 0.0;
     s->stack_hessian = PLAN_HESS_SR1;
     s->stack_linear_solver = PLAN_LS_MUMPS;
     s->plain_linear_solver = PLAN_LS_MUMPS;
@@ -759,6 +760,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETD("stack_margin", stack_margin);
     GETD("stack_edge", stack_edge);
     GETD("stack_mu_max", stack_mu_max);
+    GETD("stack_mu_max_3d", stack_mu_max_3d);
     GETD("stack_aggregate", stack_aggregate);
     GETD("stack_smin", stack_smin);
     GETI("stack_plain_first", stack_plain_first);
@@ -896,6 +898,8 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->stack_skyline_3d == 0 || s->stack_skyline_3d == 1, "stack_skyline_3d", "must be 0 or 1");
     CHECK(s->stack_edge_retry >= 0 && s->stack_edge_retry <= 1e4, "stack_edge_retry", "must be 0 (off) or in (0, 1e4] 1/m");
     CHECK(s->stack_mu_max == 0 || (s->stack_mu_max >= 1e-9 && s->stack_mu_max <= 1e5), "stack_mu_max",
+          "must be 0 (Ipopt's own) or in [1e-9, 1e5]");
+    CHECK(s->stack_mu_max_3d == 0 || (s->stack_mu_max_3d >= 1e-9 && s->stack_mu_max_3d <= 1e5), "stack_mu_max_3d",
           "must be 0 (Ipopt's own) or in [1e-9, 1e5]");
     CHECK(s->spreader_half_width >= 0, "spreader_half_width", "must be >= 0");
     CHECK(s->container_height >= 0 && s->container_height < 10, "container_height", "must be in [0, 10) m");

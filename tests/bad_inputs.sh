@@ -39,6 +39,8 @@ check "--set bad plan.stack_strategy" "--set plan.stack_strategy: expected skyli
     "$rtg" plan "$good" --set plan.stack_strategy=fast
 check "--set bad plan.stack_mu_max" "--set plan.stack_mu_max: must be 0 (Ipopt's own) or in [1e-9, 1e5]" \
     "$rtg" plan "$good" --set plan.stack_mu_max=-1
+check "--set bad plan.stack_mu_max_3d" "--set plan.stack_mu_max_3d: must be 0 (Ipopt's own) or in [1e-9, 1e5]" \
+    "$rtg" plan "$good" --set plan.stack_mu_max_3d=1e6
 check "--set bad plan.stack_edge_retry" "--set plan.stack_edge_retry: must be 0 (off) or in (0, 1e4] 1/m" \
     "$rtg" plan "$good" --set plan.stack_edge_retry=-1
 check "--set bad plan.stack_linear_solver" "--set plan.stack_linear_solver: expected mumps or ldl, got 'ma57'" \

@@ -306,7 +306,14 @@ add_test(NAME plan_reflight_yard3d_b0 COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/pla
 # row 5 to bay 1 (the truck lane beside bay 1's 1-tier stack in row 1): at stack_edge 20
 # the NLP's own end node violated that stack's row by 0.0732 m, every attempt failed
 # (1643 iterations with max_iter 600); with the end points' relief (plan.c stack_C, C =
-# 122.7 1/m for that stack) optimal with the case's max_iter, 636 iterations, T = 26.456 s
+# 122.7 1/m for that stack) optimal with the case's max_iter, 636 iterations, T = 26.456 s;
+# with the case's stack_mu_max_3d = 1e-2 (the barrier parameter capped) 129 iterations
 add_test(NAME plan_reflight_yard3d_b1 COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
-         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 668 27.78 --set move.d0=14.25
+         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 136 27.78 --set move.d0=14.25
          --set move.target_y=6.5)
+# r5_b4_yaw of cases/yard3d_moves.csv (row 5 of bay 0 to the truck lane of bay 4 with 1 deg
+# of yaw): uncapped (stack_mu_max_3d = 0) a local optimum at T = 52.22 s (649 iterations);
+# with the case's cap 26.456 s, hoist-limited as the others, 60 iterations
+add_test(NAME plan_reflight_yard3d_yaw COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plan_reflight_clear.sh $<TARGET_FILE:rtg>
+         ${PLAN_CASES}/yard3d.ini grid:${PLAN_CASES}/yard3d_block.csv 63 27.78 --set move.d0=14.25
+         --set move.target_y=26 --set move.theta_v_end_deg=1)
