@@ -19,7 +19,8 @@
  * the cap the move is planned from its own cold start. A move's plan is
  * then a function of the moves file's content, the same bits at any -j, in
  * any row order and under mpirun. Chains over stacks (the slow moves) are
- * handed out first. --cold: every move from its own cold start (one move a
+ * handed out first; [plan] stack_warm = 0: the moves over stacks each from
+ * its own cold start (still chained). --cold: every move from its own cold start (one move a
  * chain), the reference the warm starts are checked against
  * (tests/batch_cold.sh).
  *
@@ -228,7 +229,16 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
                     best = h;
                 }
             }
-            if (best >= 0 && spec.nstack > 0) {
+            if (best >= 0 && spec.nstack > 0 && !spec.stack_warm) {
+                /* [plan] stack_warm = 0 (cases/yard/yard.ini): over stacks
+                 * every move from its own cold start, its plan then the
+                 * same as alone; in the 10 000-move yard on ldl
+                 * (stack_linear_solver) the warm chains took 16 % more
+                 * iterations than cold starts, and a neighbour's start
+                 * led some moves to a far longer local optimum (y01050
+                 * +42.6 %; README, "The linear solver over stacks") */
+                best = -1;
+            } else if (best >= 0 && spec.nstack > 0) {
                 /* over stacks (a few hundred iterations, cold or warm, and
                  * far more varied): warm with the planner's own retries */
                 warm_st = plan_set_guess(p, solved[best]) == PLAN_OPTIMAL;

@@ -164,6 +164,8 @@ typedef struct plan_spec {
                               * gantry's axes moving with the trolley (plan.c sky_clears3); 0: the plain guess */
     double stack_edge_retry; /* 1/m, moves over stacks (issue 17): > 0, when the first attempt fails, the
                               * cold guess once more with this stack_edge before the other attempts; 0 off */
+    int stack_warm;          /* rtg batch, moves over stacks: 1 (default) warm-started from the nearest solved
+                              * move of the chain over the same stacks; 0: each from its own cold start */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     /* laden moves (issue 17): the container below the spreader; its underside
      * and footprint must clear the stacks. 0: the empty spreader. */
@@ -195,7 +197,7 @@ void plan_spec_default(plan_spec *s);
  * block_tier_height (plan_read_block_file), stack_margin, stack_edge,
  * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact),
  * stack_linear_solver (mumps | ldl), plain_linear_solver (mumps | ldl), stack_aggregate, stack_smin,
- * stack_plain_first (0 | 1), stack_skyline_3d (0 | 1), stack_edge_retry,
+ * stack_plain_first (0 | 1), stack_skyline_3d (0 | 1), stack_edge_retry, stack_warm (0 | 1),
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns

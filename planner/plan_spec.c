@@ -190,6 +190,7 @@ void plan_spec_default(plan_spec *s)
     s->plain_linear_solver = PLAN_LS_MUMPS;
     s->stack_plain_first = 1;
     s->stack_skyline_3d = 1;
+    s->stack_warm = 1;
     s->spreader_half_width = 1.219;
     s->dt_out = 0.1;
     s->print_level = 0;
@@ -764,6 +765,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETI("stack_plain_first", stack_plain_first);
     GETI("stack_skyline_3d", stack_skyline_3d);
     GETD("stack_edge_retry", stack_edge_retry);
+    GETI("stack_warm", stack_warm);
     GETD("spreader_half_width", spreader_half_width);
     GETD("container_height", container_height);
     GETD("container_width", container_width);
@@ -894,6 +896,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
           "must be 0 (off) or in [1, 1e6] 1/m");
     CHECK(s->stack_plain_first == 0 || s->stack_plain_first == 1, "stack_plain_first", "must be 0 or 1");
     CHECK(s->stack_skyline_3d == 0 || s->stack_skyline_3d == 1, "stack_skyline_3d", "must be 0 or 1");
+    CHECK(s->stack_warm == 0 || s->stack_warm == 1, "stack_warm", "must be 0 or 1");
     CHECK(s->stack_edge_retry >= 0 && s->stack_edge_retry <= 1e4, "stack_edge_retry", "must be 0 (off) or in (0, 1e4] 1/m");
     CHECK(s->stack_mu_max == 0 || (s->stack_mu_max >= 1e-9 && s->stack_mu_max <= 1e5), "stack_mu_max",
           "must be 0 (Ipopt's own) or in [1e-9, 1e5]");

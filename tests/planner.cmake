@@ -152,6 +152,13 @@ add_test(NAME plan_yard_stack_trials_y00622 COMMAND test_plan trials ${YARD} 208
 add_test(NAME plan_yard_stack_T_not_worse COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_T.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(plan_yard_stack_T_not_worse PROPERTIES TIMEOUT 600)
+# [plan] stack_warm = 0 (yard.ini): rtg batch plans every move over stacks
+# from its own cold start: the seven yard moves over one stack (a chain)
+# each the same T and iterations in the batch as alone, y01050 no longer
+# than MUMPS's plan (with ldl and warm chains +42.6 %)
+add_test(NAME plan_yard_stack_cold COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_cold.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(plan_yard_stack_cold PROPERTIES TIMEOUT 600)
 # [plan] stack_linear_solver = ldl (planner/ma27_ldl.c behind Ipopt's MA27
 # interface): four yard moves over 1-4 stacks optimal with MUMPS and with it,
 # T within 1e-5; Ipopt runs ma27 for the stack NLP with ldl only
