@@ -320,9 +320,15 @@ void ma27bd_(int *n_, int *nz_, const int *irn, const int *icn, double *a, int *
                 ldl_dsolve(ns, zt, d);
                 ldl_ltsolve(ns, zt, ilp, ili, lx);
             }
+            /* S's lower triangle (row t >= column u) only: dsytrf_ and
+             * dsytrs_ ("L") read no other entry; the upper one is zeroed */
             double smag = 0; /* the largest magnitude of S's terms */
             for (int t = 0; t < nt; t++)
                 for (int u = 0; u < nt; u++) {
+                    if (u > t) {
+                        sf[(size_t)u * (size_t)nt + (size_t)t] = 0.0;
+                        continue;
+                    }
                     const double *kt = k12 + (size_t)t * (size_t)ns, *zu = z + (size_t)u * (size_t)ns;
                     double acc = 0, mg = 0;
                     for (int s = 0; s < ns; s++) {
