@@ -272,6 +272,29 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
                 if (!warm_st && rk->r == PLAN_OPTIMAL && (cold_iters < 0 || plan_get_iterations(p) < cold_iters))
                     cold_iters = plan_get_iterations(p);
             }
+            if (spec.nstack > 0 && spec.stack_second_mu_max > 0 && !plan_is_3d(&spec)) {
+                /* [plan] stack_second_mu_max: a second start of a planar
+                 * move over stacks, from its own cold guess with this cap
+                 * of the barrier parameter; the lower T is the plan (the
+                 * first on a tie, or when the second fails), a function of
+                 * the move and its chain alone */
+                plan_spec s2 = spec;
+                s2.stack_mu_max = spec.stack_second_mu_max;
+                plan *q = plan_create(&s2);
+                if (q && plan_status(q) == PLAN_OPTIMAL)
+                    plan_solve(q);
+                if (q && plan_status(q) == PLAN_OPTIMAL &&
+                    (plan_status(p) != PLAN_OPTIMAL || plan_get_T(q) < plan_get_T(p))) {
+                    plan *t = p;
+                    p = q;
+                    q = t;
+                }
+                if (q) { /* the other solve's iterations and time count too */
+                    extra_iters += plan_get_iterations(q);
+                    extra_s += plan_get_solve_seconds(q);
+                }
+                plan_free(q);
+            }
             rk->r = plan_status(p);
         }
         rk->T = plan_get_T(p);

@@ -53,7 +53,8 @@ static const char *const keys_plan[] = {"segments", "samples", "tol", "constr_to
                                         "block_container_length", "block_tier_height", "stack_strategy", "stack_mu_max",
                                          "stack_hessian", "stack_aggregate", "stack_smin",
                                          "stack_plain_first", "stack_skyline_3d", "stack_edge_retry",
-                                         "stack_linear_solver", "plain_linear_solver", "stack_warm", NULL};
+                                         "stack_linear_solver", "plain_linear_solver", "stack_warm",
+                                         "stack_second_mu_max", NULL};
 static const char *const keys_fuzzy[] = {"control_period", "t_max", "tgo_switch", "dt_out", "integrator", NULL};
 static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "symmetric", "training_plants",
                                         "global_maxeval", "global_population", "local_maxeval", "w_dev", "w_eps",

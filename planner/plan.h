@@ -166,6 +166,8 @@ typedef struct plan_spec {
                               * cold guess once more with this stack_edge before the other attempts; 0 off */
     int stack_warm;          /* rtg batch, moves over stacks: 1 (default) warm-started from the nearest solved
                               * move of the chain over the same stacks; 0: each from its own cold start */
+    double stack_second_mu_max; /* rtg batch, planar moves over stacks: > 0, a second start from the move's
+                              * own cold guess with this stack_mu_max, the lower T kept; 0 (default) off */
     double spreader_half_width; /* m (1.219, half an ISO container width) */
     /* laden moves (issue 17): the container below the spreader; its underside
      * and footprint must clear the stacks. 0: the empty spreader. */
@@ -198,6 +200,7 @@ void plan_spec_default(plan_spec *s);
  * stack_strategy (skyline | plain), stack_mu_max, stack_hessian (sr1 | exact),
  * stack_linear_solver (mumps | ldl), plain_linear_solver (mumps | ldl), stack_aggregate, stack_smin,
  * stack_plain_first (0 | 1), stack_skyline_3d (0 | 1), stack_edge_retry, stack_warm (0 | 1),
+ * stack_second_mu_max,
  * spreader_half_width, container_height, container_width, container_length, print_level,
  * full_state, ipopt). The move's start: x_T0 = target + d0 - x_v,
  * l0 = cable_start (unless [initial] gives x_T or l); the target x_T1 = target - x_v. Returns

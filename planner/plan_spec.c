@@ -766,6 +766,7 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     GETI("stack_skyline_3d", stack_skyline_3d);
     GETD("stack_edge_retry", stack_edge_retry);
     GETI("stack_warm", stack_warm);
+    GETD("stack_second_mu_max", stack_second_mu_max);
     GETD("spreader_half_width", spreader_half_width);
     GETD("container_height", container_height);
     GETD("container_width", container_width);
@@ -897,6 +898,8 @@ plan_result plan_spec_from_case(crane_case *c, plan_spec *s, char *err, size_t e
     CHECK(s->stack_plain_first == 0 || s->stack_plain_first == 1, "stack_plain_first", "must be 0 or 1");
     CHECK(s->stack_skyline_3d == 0 || s->stack_skyline_3d == 1, "stack_skyline_3d", "must be 0 or 1");
     CHECK(s->stack_warm == 0 || s->stack_warm == 1, "stack_warm", "must be 0 or 1");
+    CHECK(s->stack_second_mu_max == 0 || (s->stack_second_mu_max >= 1e-9 && s->stack_second_mu_max <= 1e5),
+          "stack_second_mu_max", "must be 0 (off) or in [1e-9, 1e5]");
     CHECK(s->stack_edge_retry >= 0 && s->stack_edge_retry <= 1e4, "stack_edge_retry", "must be 0 (off) or in (0, 1e4] 1/m");
     CHECK(s->stack_mu_max == 0 || (s->stack_mu_max >= 1e-9 && s->stack_mu_max <= 1e5), "stack_mu_max",
           "must be 0 (Ipopt's own) or in [1e-9, 1e5]");

@@ -47,6 +47,8 @@ check "--set bad plan.plain_linear_solver" "--set plan.plain_linear_solver: expe
     "$rtg" plan "$good" --set plan.plain_linear_solver=ma27
 check "--set bad plan.stack_warm" "--set plan.stack_warm: must be 0 or 1" \
     "$rtg" plan "$good" --set plan.stack_warm=2
+check "--set bad plan.stack_second_mu_max" "--set plan.stack_second_mu_max: must be 0 (off) or in [1e-9, 1e5]" \
+    "$rtg" plan "$good" --set plan.stack_second_mu_max=-1
 check "--set bad plan.stack_skyline_3d" "--set plan.stack_skyline_3d: must be 0 or 1" \
     "$rtg" plan "$good" --set plan.stack_skyline_3d=2
 check "--set malformed" "expected section.key=value" "$rtg" simulate "$good" --set damping_r=1

@@ -159,6 +159,12 @@ set_tests_properties(plan_yard_stack_T_not_worse PROPERTIES TIMEOUT 600)
 add_test(NAME plan_yard_stack_cold COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_cold.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(plan_yard_stack_cold PROPERTIES TIMEOUT 600)
+# [plan] stack_second_mu_max = 5e-3 (off in yard.ini): a second cold start
+# per move over stacks, the lower T kept: y00454 and y00662 (one start on ldl
+# +1.03 % / +1.0 % over MUMPS's answers) no longer than one start nor MUMPS
+add_test(NAME plan_yard_stack_second COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_second.sh $<TARGET_FILE:rtg>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(plan_yard_stack_second PROPERTIES TIMEOUT 600)
 # [plan] stack_linear_solver = ldl (planner/ma27_ldl.c behind Ipopt's MA27
 # interface): four yard moves over 1-4 stacks optimal with MUMPS and with it,
 # T within 1e-5; Ipopt runs ma27 for the stack NLP with ldl only
@@ -183,7 +189,8 @@ add_test(NAME plan_yard_stack_smin_y00360 COMMAND test_plan stack ${YARD} sim.dt
          "plan.stacks=4.48 6.92 2.59; 7.33 9.77 10.36; 10.18 12.62 5.18; 13.03 15.47 12.95")
 # a guard of the iterations over stacks: five moves of gen_yard.py 1000 with
 # median and high counts (1 to 5 stacks), cold: the total at most the
-# measured 833 + 5 %, each optimal and no longer than measured (1e-5)
+# measured 833 + 5 %, each optimal and no longer than measured (1e-5); on
+# MUMPS, the method measured (yard.ini has stack_linear_solver = ldl)
 add_test(NAME plan_yard_stack_iterations COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/yard_stack_iters.sh $<TARGET_FILE:rtg>
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(plan_yard_stack_iterations PROPERTIES TIMEOUT 600)

@@ -9,6 +9,10 @@
 # cold plan, callgrind): 70-78 % MUMPS (factorisations 42-50 %, about 1.6
 # a iteration with the inertia corrections of SR1), 14-17 % the NLP's rows
 # and RK4 sensitivities, the rest Ipopt and the re-flight (README).
+# The guard is MUMPS's (the method measured): stack_linear_solver = mumps,
+# though yard.ini sets ldl since issue 13's stack_warm (with ldl the five
+# take 759 iterations, and y00454 ends at another local optimum, 41.381 s,
+# +1.03 %; with stack_second_mu_max = 5e-3 at 40.571 s: yard_stack_second.sh).
 #   yard_stack_iters.sh RTG SOURCE_DIR
 set -u
 rtg=$1
@@ -30,7 +34,8 @@ y00622,20.68939871
 y00905,33.75514753
 y00454,40.9594188
 CSV
-"$rtg" batch "$tmp/moves.csv" "$src/cases/yard/yard.ini" -j 2 --cold --out "$tmp/out.csv" > "$tmp/log" 2>&1
+"$rtg" batch "$tmp/moves.csv" "$src/cases/yard/yard.ini" --set plan.stack_linear_solver=mumps -j 2 --cold \
+    --out "$tmp/out.csv" > "$tmp/log" 2>&1
 rc=$?
 if [ $rc -ne 0 ]; then
     cat "$tmp/log"

@@ -5,16 +5,24 @@ planned by each method side by side, in one run:
               methods before)
     uncapped  skyline guess, Ipopt's own adaptive barrier parameter
               ([plan] stack_mu_max = 0: the method before)
-    now       the defaults (skyline guess, stack_mu_max = 1e-2)
-    ldl       the defaults with [plan] stack_linear_solver = ldl
-              (planner/ma27_ldl.c in MUMPS's place)
+    now       yard.ini as it is (skyline guess, stack_mu_max = 1e-2,
+              stack_linear_solver = ldl: planner/ma27_ldl.c in MUMPS's
+              place, stack_warm = 0: every move from its own cold start)
+    ldl       [plan] stack_linear_solver = ldl (today the same as now)
+    ldlwarm   ldl with stack_warm = 1 (each move warm-started from the
+              nearest solved one of its chain over the same stacks)
+    mumps     stack_linear_solver = mumps, stack_warm = 1 (yard.ini before
+              stack_warm: MUMPS, warm chains)
+    second    now with [plan] stack_second_mu_max = 5e-3 (a second cold
+              start with that barrier cap, the lower T kept)
 
     python3 cases/yard/bench_stacks.py RTG [N] [SEED] [-j J] [--methods a,b,..]
         (N = 1000, SEED = 13: the moves of gen_yard.py N SEED that cross
         stacks; --methods: default uncapped,now; plain takes ~4 s a move)
 
-Each method is one `rtg batch` of those moves on the yard case (moves over
-stacks are never warm-started from one another: every one is a cold plan).
+Each method is one `rtg batch` of those moves on the yard case (with
+stack_warm = 1 the chains over the same stacks are those of the whole
+yard's batch: no chain over stacks reaches chain_max).
 Prints per method: optimal / failed, the batch's CPU time (user + system of
 the batch and its workers: the machine may be shared, so CPU, not wall), the
 plan time (solve_s, wall) median, quartiles, largest and how many <= 0.5 s,
@@ -38,6 +46,9 @@ METHODS = {
     "sr1": ["--set", "plan.stack_hessian=sr1"],
     "exact": ["--set", "plan.stack_hessian=exact"],
     "ldl": ["--set", "plan.stack_linear_solver=ldl"],
+    "ldlwarm": ["--set", "plan.stack_linear_solver=ldl", "--set", "plan.stack_warm=1"],
+    "mumps": ["--set", "plan.stack_linear_solver=mumps", "--set", "plan.stack_warm=1"],
+    "second": ["--set", "plan.stack_second_mu_max=5e-3"],
 }
 
 
