@@ -19,7 +19,8 @@
  * the cap the move is planned from its own cold start. A move's plan is
  * then a function of the moves file's content, the same bits at any -j, in
  * any row order and under mpirun. Chains over stacks (the slow moves) are
- * handed out first. --cold: every move from its own cold start (one move a
+ * handed out first; [plan] stack_warm = 0: the moves over stacks each from
+ * its own cold start (still chained). --cold: every move from its own cold start (one move a
  * chain), the reference the warm starts are checked against
  * (tests/batch_cold.sh).
  *
@@ -228,7 +229,16 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
                     best = h;
                 }
             }
-            if (best >= 0 && spec.nstack > 0) {
+            if (best >= 0 && spec.nstack > 0 && !spec.stack_warm) {
+                /* [plan] stack_warm = 0 (cases/yard/yard.ini): over stacks
+                 * every move from its own cold start, its plan then the
+                 * same as alone; in the 10 000-move yard on ldl
+                 * (stack_linear_solver) the warm chains took 16 % more
+                 * iterations than cold starts, and a neighbour's start
+                 * led some moves to a far longer local optimum (y01050
+                 * +42.6 %; README, "The linear solver over stacks") */
+                best = -1;
+            } else if (best >= 0 && spec.nstack > 0) {
                 /* over stacks (a few hundred iterations, cold or warm, and
                  * far more varied): warm with the planner's own retries */
                 warm_st = plan_set_guess(p, solved[best]) == PLAN_OPTIMAL;
@@ -261,6 +271,29 @@ static size_t plan_chain(void *user, int c, int worker, void *out, size_t cap)
                 rk->r = plan_solve(p);
                 if (!warm_st && rk->r == PLAN_OPTIMAL && (cold_iters < 0 || plan_get_iterations(p) < cold_iters))
                     cold_iters = plan_get_iterations(p);
+            }
+            if (spec.nstack > 0 && spec.stack_second_mu_max > 0 && !plan_is_3d(&spec)) {
+                /* [plan] stack_second_mu_max: a second start of a planar
+                 * move over stacks, from its own cold guess with this cap
+                 * of the barrier parameter; the lower T is the plan (the
+                 * first on a tie, or when the second fails), a function of
+                 * the move and its chain alone */
+                plan_spec s2 = spec;
+                s2.stack_mu_max = spec.stack_second_mu_max;
+                plan *q = plan_create(&s2);
+                if (q && plan_status(q) == PLAN_OPTIMAL)
+                    plan_solve(q);
+                if (q && plan_status(q) == PLAN_OPTIMAL &&
+                    (plan_status(p) != PLAN_OPTIMAL || plan_get_T(q) < plan_get_T(p))) {
+                    plan *t = p;
+                    p = q;
+                    q = t;
+                }
+                if (q) { /* the other solve's iterations and time count too */
+                    extra_iters += plan_get_iterations(q);
+                    extra_s += plan_get_solve_seconds(q);
+                }
+                plan_free(q);
             }
             rk->r = plan_status(p);
         }
