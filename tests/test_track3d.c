@@ -47,6 +47,11 @@
  *       the cable offset's re-plan ([tune] replan_cable, tuner/track3d.c), as t_replan's:
  *       against the case with replan_cable = 0, the nominal flights the same bits, the PLANTs
  *       within EPS_MM, 0.24 deg and 1.05 T_opt with it, at least one outside EPS_MM without.
+ *   test_track3d replan_damping_iso CASE MOVES FLL RATIO EPS_MM PLANT...
+ *       the damping's isotropy test ([tune] replan_damping_iso = RATIO, tuner/track3d.c), as
+ *       t_replan's: the nominal flights the same bits, a PLANT with the model's D_alpha and D_theta
+ *       the same bits, the others within EPS_MM, 0.24 deg and 1.05 T_opt with it, at least one
+ *       outside EPS_MM without.
  *   test_track3d replan_damping CASE MOVES FLL REPLAN_DAMPING EPS_MM PLANT...
  *       re-planning with the damping estimated in flight ([tune] replan_damping,
  *       t_replan): against the case with replan_damping = 0, the nominal
@@ -228,14 +233,18 @@ static int t_moves(int argc, char **argv)
  * damp_bank_wind: REPLAN_WIND is W/P ([tune] damp_bank_wind = W, damp_bank_disturbance = P; without:
  * the case with damp_bank_wind = 0); a PLANT without wind (wind_force and wind_force_y 0) flies
  * the same bits with it as without (the second bank's estimate is never taken), the tests above
- * on the others. */
+ * on the others.
+ * replan_damping_iso: REPLAN_WIND is [tune] replan_damping_iso (without: 0); a PLANT whose
+ * damping_alpha_scale and damping_theta_scale are 1 flies the same bits with it as without (listed
+ * to show that the test of the scaled damping does not fire on a radial damping alone), the tests
+ * above on the others. */
 static int t_replan(int argc, char **argv)
 {
     if (argc < 8)
         return 2;
     int damping = !strcmp(argv[1], "replan_damping"), stamp = !strcmp(argv[1], "camera_stamp"),
         gain = !strcmp(argv[1], "replan_gain"), cable = !strcmp(argv[1], "replan_cable"),
-        bankw = !strcmp(argv[1], "damp_bank_wind");
+        bankw = !strcmp(argv[1], "damp_bank_wind"), iso = !strcmp(argv[1], "replan_damping_iso");
     plan_spec base;
     tune_fly_opts off, on;
     if (load_spec(argv[2], &base, NULL, &off))
@@ -256,6 +265,9 @@ static int t_replan(int argc, char **argv)
     } else if (cable) {
         on.replan_cable = atof(argv[5]);
         off.replan_cable = 0.0;
+    } else if (iso) {
+        on.replan_damping_iso = atof(argv[5]);
+        off.replan_damping_iso = 0.0;
     } else if (bankw) {
         if (sscanf(argv[5], "%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance) != 2)
             return 2;
@@ -302,6 +314,14 @@ static int t_replan(int argc, char **argv)
             show(mv[m].name, pls[k].name, &a);
             printf("with:    ");
             show(mv[m].name, pls[k].name, &b);
+            if (iso && pls[k].damping_alpha_scale == 1.0 && pls[k].damping_theta_scale == 1.0) {
+                CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.eps_y_m == b.eps_y_m &&
+                          a.skew_rad == b.skew_rad && a.max_track_dev_m == b.max_track_dev_m,
+                      "%s on %s (D_alpha, D_theta the model's): replan_damping_iso changed the flight (eps %.17g / "
+                      "%.17g)",
+                      mv[m].name, pls[k].name, a.eps_m, b.eps_m);
+                continue;
+            }
             if (bankw && pls[k].wind_force == 0.0 && pls[k].wind_force_y == 0.0) {
                 CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.eps_y_m == b.eps_y_m &&
                           a.skew_rad == b.skew_rad && a.max_track_dev_m == b.max_track_dev_m,
@@ -332,6 +352,7 @@ static int t_replan(int argc, char **argv)
                       : gain  ? "replan_gain"
                       : cable ? "replan_cable"
                       : bankw ? "damp_bank_wind"
+                      : iso   ? "replan_damping_iso"
                               : "replan_wind";
     CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing", key, 1e3 * tol);
     printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
@@ -755,7 +776,8 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "touchdown"))
         return t_touchdown(argc, argv);
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping") || !strcmp(argv[1], "camera_stamp") ||
-        !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable") || !strcmp(argv[1], "damp_bank_wind"))
+        !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable") || !strcmp(argv[1], "damp_bank_wind") ||
+        !strcmp(argv[1], "replan_damping_iso"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

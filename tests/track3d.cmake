@@ -76,6 +76,16 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d damp_bank_wind ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_bankw.csv
                    ${_c}/tuned_noreplan.fll 0.05/1.5 6.65 ${_c}/plants/mix/mix_07.ini
                    ${_c}/plants/family/damping_x0.3.ini)
+  # the damping's isotropy ([tune] replan_damping_iso = 0.5, tuner/track3d.c: after a damping re-plan,
+  # D_alpha and D_theta tested for D_r's scale and re-planned with it): the nominal flights and the
+  # robust D_r x2's (D_alpha, D_theta the model's) the same bits as without; the family's damping_x3
+  # and damping_x0.3 (every damping x3 / x0.3) within 7.15 mm on the moves that travel and yaw the
+  # gantry (measured + 5%: 6.81 mm, damping_x3 on bay2_row6 along X; without 86.5 / 81.8 / 154.7 mm
+  # across the beam on bay2_row6 / bay2_row10 / bay3_yaw, damping_x0.3 28.7 mm on bay3_yaw)
+  add_test(NAME track3d_replan_damping_iso
+           COMMAND test_track3d replan_damping_iso ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_iso.csv
+                   ${_c}/tuned_noreplan.fll 0.5 7.15 ${_c}/plants/family/damping_x3.ini
+                   ${_c}/plants/family/damping_x0.3.ini ${_c}/plants/robust/damping_r_doubled.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -144,6 +154,7 @@ if(TARGET rtg_tuner)
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
   set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_wind_x
                        track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
+                       track3d_replan_damping_iso
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)

@@ -113,6 +113,15 @@
  *   offset corrected so far corrects the loop's cable (tune_cable_sense) and re-plans the rest
  *   from the corrected state, the trolley at TUNE_CABLE_MARGIN, replan_gap apart. The bank only
  *   watches: without a re-plan the flight is the same bits.
+ * Isotropic damping (replan_damping_iso, a ratio; off in code): the damping re-plan scales D_r
+ *   alone, but a damping that scales alike in every direction (the family's damping_x3: D_r, D_alpha
+ *   and D_theta x3) leaves the moves that travel the gantry and yaw 34-282 mm off across the beam.
+ *   After a damping re-plan two tests: a second bank of the damping's candidates with D_alpha scaled
+ *   as their D_r, against the first's best; a second skew observer with D_theta times the D_r scale
+ *   flown, against the skew observer; either leaving less than the ratio of its counterpart's
+ *   smoothed squared innovations re-plans the rest with that damping scaled too (replan_gap apart,
+ *   not within replan_stop; not once damp_bank_wind's watch has seen a wind). A plant whose D_alpha
+ *   and D_theta are the model's does not fire it (3d, train and robust lists: the same bits).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -167,6 +176,21 @@ typedef struct ctl3 {
     double out[16];
     double k_x, k_y, k_th; /* scales: gantry X, Y and yaw limits over the trolley's */
     double g, Dr0, Da0;
+    /* replan_damping_iso: D_alpha and D_theta tested for D_r's scale. A bank of the damping's
+     * candidates with D_alpha scaled as D_r (abank, its smoothed innovations am and squares asse,
+     * its estimate a_est as the first bank's); a second skew observer (obt) with D_theta times the
+     * D_r scale flown, both skew observers' innovations smoothed and squared (tm, tsse: obt's; tm0,
+     * tsse0: the skew observer's) */
+    int iso;             /* replan_damping_iso > 0 */
+    double Da_plan;      /* the swing observers' D_alpha (1/s): Da0 times ascale */
+    double ascale, tscale; /* the reference flown was planned with D_alpha, D_theta times these */
+    double Daj[TRACK3D_NDAMP], Da_model[TRACK3D_NDAMP]; /* the candidates' D_alpha: scaled as Dj, the model's */
+    double abank[TRACK3D_NDAMP][2][3], asse[TRACK3D_NDAMP], am[TRACK3D_NDAMP][2];
+    double a_est, a_ref, a_since;
+    int a_jb;
+    obs3 obt;
+    double tm, tm0, tsse, tsse0, Dth0;
+    crane_params par;    /* the model skew_lin linearises: the plan's, D_theta times tscale */
     double sw0[6];       /* the reference swing of the last period */
     double k1, k2, k3;
     obs3 ob[CH_N];
@@ -268,6 +292,18 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->nreplan = c->nreplan_fail = 0;
     c->dscale = 1.0;
     c->Dr_plan = c->Dr0;
+    c->Da_plan = c->Da0;
+    c->ascale = 1.0;
+    memset(&c->obt, 0, sizeof c->obt);
+    c->tm = c->tm0 = c->tsse = c->tsse0 = 0.0;
+    c->tscale = 1.0;
+    c->par = c->ref->spec.params;
+    memset(c->abank, 0, sizeof c->abank);
+    memset(c->asse, 0, sizeof c->asse);
+    memset(c->am, 0, sizeof c->am);
+    c->a_est = c->a_ref = 0.0;
+    c->a_since = -1.0;
+    c->a_jb = 0;
     memset(c->dbank, 0, sizeof c->dbank);
     memset(c->dsse, 0, sizeof c->dsse);
     memset(c->dm, 0, sizeof c->dm);
@@ -364,7 +400,7 @@ static void skew_lin(ctl3 *c, const fz_sense *s, const double sw[6])
     x[CRANE_RATE(CRANE_X_T)] = s->v_T;
     x[CRANE_RATE(CRANE_L)] = s->v_l;
     int row = CRANE_RATE(CRANE_THETA_S);
-    if (crane_rhs_jac(&c->ref->spec.params, x, u, f, J, Ju) == 0 && isfinite(J[row * CRANE_NX + CRANE_THETA_S])) {
+    if (crane_rhs_jac(&c->par, x, u, f, J, Ju) == 0 && isfinite(J[row * CRANE_NX + CRANE_THETA_S])) {
         c->w2th = -J[row * CRANE_NX + CRANE_THETA_S];
         c->Dth = -J[row * CRANE_NX + row];
         c->Bth = Ju[row * CRANE_NU + CRANE_THETA_V];
@@ -400,9 +436,9 @@ static void obs_predict_swing(ctl3 *c, double w2, double ax, double ay, double T
 {
     obs3 *bx = &c->ob[CH_X], *by = &c->ob[CH_Y];
     double dh[2], dr[2];
-    swing_damping(c->Dr_plan, c->Da0, c->sw0[0] + bx->eh, c->sw0[1] + by->eh, c->sw0[3] + bx->edh,
+    swing_damping(c->Dr_plan, c->Da_plan, c->sw0[0] + bx->eh, c->sw0[1] + by->eh, c->sw0[3] + bx->edh,
                   c->sw0[4] + by->edh, dh);
-    swing_damping(c->Dr_plan, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
+    swing_damping(c->Dr_plan, c->Da_plan, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
     bx->edh += Tc * (-w2 * bx->eh - (dh[0] - dr[0]) - (ax - bx->aff0) + (bx->bh - c->b_plan[0]));
     by->edh += Tc * (-w2 * by->eh - (dh[1] - dr[1]) - (ay - by->aff0) + (by->bh - c->b_plan[1]));
     bx->eh += Tc * bx->edh;
@@ -412,13 +448,14 @@ static void obs_predict_swing(ctl3 *c, double w2, double ax, double ay, double T
 /* replan_damping's bank (dbank, or damp_bank_wind's wbank): each candidate's two swing observers
  * predicted as obs_predict_swing's, with its own D_r on the observed swing (the reference's swing
  * damped at D_r_plan) */
-static void damp_predict(ctl3 *c, double bank[TRACK3D_NDAMP][2][3], double w2, double ax, double ay, double Tc)
+static void damp_predict(ctl3 *c, double bank[TRACK3D_NDAMP][2][3], const double *Da, double w2, double ax, double ay,
+                         double Tc)
 {
     double dr[2];
-    swing_damping(c->Dr_plan, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
+    swing_damping(c->Dr_plan, c->Da_plan, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
     for (int j = 0; j < TRACK3D_NDAMP; j++) {
         double *x = bank[j][0], *y = bank[j][1], dh[2];
-        swing_damping(c->Dj[j], c->Da0, c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1],
+        swing_damping(c->Dj[j], Da[j], c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1],
                       c->sw0[4] + y[1], dh);
         x[1] += Tc * (-w2 * x[0] - (dh[0] - dr[0]) - (ax - c->ob[CH_X].aff0) + (x[2] - c->b_plan[0]));
         y[1] += Tc * (-w2 * y[0] - (dh[1] - dr[1]) - (ay - c->ob[CH_Y].aff0) + (y[2] - c->b_plan[1]));
@@ -488,6 +525,10 @@ static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu
     c->dn = f * c->dn + 1.0;
     damp_bank_correct(c->dbank, c->dm, c->dsse, em, jT, n, c->k1, c->k2, c->k3, al, f);
     c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+    if (c->iso) {
+        damp_bank_correct(c->abank, c->am, c->asse, em, jT, n, c->k1, c->k2, c->k3, al, f);
+        c->a_est = tune_damp_settle(c->asse, c->dsse_plan, c->dn, t, &c->a_ref, &c->a_since, &c->a_jb);
+    }
     /* damp_bank_wind's second bank: its own pole, the observers' sums the first bank's */
     if (tune_wind_bank(c->o)) {
         damp_bank_correct(c->wbank, c->wm, c->wsse, em, jT, n, c->wk1, c->wk2, c->wk3, al, f);
@@ -504,10 +545,10 @@ static void cable_predict(ctl3 *c, double al, double ax, double ay, double Tc)
 {
     double dr[2], lm = c->l0 + c->loff, w2r = (c->g - c->alr0) / c->lr0;
     const double a[2] = {ax - c->ob[CH_X].aff0, ay - c->ob[CH_Y].aff0};
-    swing_damping(c->Dr_plan, c->Da0, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
+    swing_damping(c->Dr_plan, c->Da_plan, c->sw0[0], c->sw0[1], c->sw0[3], c->sw0[4], dr);
     for (int j = 0; j < TUNE_NCABLE; j++) {
         double *x = c->cbank[j][0], *y = c->cbank[j][1], dh[2], w2j = (c->g - al) / (lm - TUNE_CABLE_OFF(j));
-        swing_damping(c->Dr_plan, c->Da0, c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1], c->sw0[4] + y[1],
+        swing_damping(c->Dr_plan, c->Da_plan, c->sw0[0] + x[0], c->sw0[1] + y[0], c->sw0[3] + x[1], c->sw0[4] + y[1],
                       dh);
         for (int ch = 0; ch < 2; ch++) {
             double *b = c->cbank[j][ch];
@@ -562,7 +603,7 @@ static void obs_correct(ctl3 *c, int ch, double nu, long n)
  * the flown reference, no retry (plan_spec retries 0: a failed re-plan keeps the reference). On success the observed errors are re-expressed about the new
  * reference; a failed re-plan keeps the reference flown so far. */
 static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, const double sw[6], double dscale,
-                   double margin)
+                   double as, double ts, int damp, double margin)
 {
     const tune_ref *base = c->ref;
     const plan_spec *bs = &base->spec;
@@ -584,7 +625,7 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     }
     /* the damping's re-plan: the single low-pass (its b^ swings with the damping error, which the
      * double smoothing passes twice as much of: D_r x2 5.51 mm against 2.93) */
-    const double *bs_ = dscale != c->dscale ? c->bl : c->bf;
+    const double *bs_ = damp ? c->bl : c->bf;
     double bx = bs_[0], by = bs_[1], ct = cos(s->theta_v), st = sin(s->theta_v), m = bs->params.m_s;
     double F[2] = {m * (bx * ct - by * st), m * (bx * st + by * ct)};
     tune_ref *nr = NULL;
@@ -602,8 +643,15 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     double gq[CRANE_NU];
     for (int q = 0; q < CRANE_NU; q++) {
         gq[q] = c->gn[q];
-        if (dscale == c->dscale && !gain && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
+        if (!damp && !gain && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
             gq[q] = fmin(gq[q], 1.0) * bs->limits.acc[q] / base->act.acc[q];
+    }
+    tune_ref b2;
+    if (as != 1.0 || ts != 1.0) {
+        b2 = *base;
+        b2.spec.params.D_alpha = c->Da0 * as;
+        b2.spec.params.D_theta = c->Dth0 * ts;
+        base = &b2;
     }
     if (tune_replan(base, x0, F, gq, gain ? margin : 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
         c->nreplan_fail++;
@@ -633,6 +681,11 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
             c->wbank[j][ch][0] += sw[ch] - sw1[ch];
             c->wbank[j][ch][1] += sw[3 + ch] - sw1[3 + ch];
         }
+    for (int j = 0; j < TRACK3D_NDAMP && c->o->replan_damping > 0.0 && c->iso; j++)
+        for (int ch = 0; ch < 2; ch++) {
+            c->abank[j][ch][0] += sw[ch] - sw1[ch];
+            c->abank[j][ch][1] += sw[3 + ch] - sw1[3 + ch];
+        }
     for (int j = 0; j < TUNE_NCABLE && c->o->replan_cable > 0.0; j++)
         for (int ch = 0; ch < 2; ch++) {
             c->cbank[j][ch][0] += sw[ch] - sw1[ch];
@@ -640,6 +693,12 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         }
     c->dscale = dscale;
     c->Dr_plan = c->Dr0 * dscale;
+    c->ascale = as;
+    c->tscale = ts;
+    c->par.D_theta = c->Dth0 * ts;
+    c->obt.eh += sw[2] - sw1[2];
+    c->obt.edh += sw[5] - sw1[5];
+    c->Da_plan = c->Da0 * as;
     tune_ref_free(c->cur);
     c->cur = nr;
     c->t0 = s->t;
@@ -737,11 +796,23 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
         double ay = -am[CRANE_X_V] * st + am[CRANE_Y_V] * ct + s->x_T * am[CRANE_THETA_V];
         obs_predict_swing(c, w2, ax, ay, Tc);
         if (o->replan_damping > 0.0)
-            damp_predict(c, c->dbank, w2, ax, ay, Tc);
+            damp_predict(c, c->dbank, c->Da_model, w2, ax, ay, Tc);
+        if (o->replan_damping > 0.0 && c->iso)
+            damp_predict(c, c->abank, c->Daj, w2, ax, ay, Tc);
         if (o->replan_damping > 0.0 && tune_wind_bank(o))
-            damp_predict(c, c->wbank, w2, ax, ay, Tc);
+            damp_predict(c, c->wbank, c->Da_model, w2, ax, ay, Tc);
         if (cbank_on)
             cable_predict(c, am[CRANE_L], ax, ay, Tc);
+        if (c->iso) {
+            /* replan_damping_iso's skew observer: e'' = -w2 e - D e' - dD (theta_ref' + e') + B (a - a_ff)
+             * + b, dD the D_theta it adds (the linearisation's damping is D_theta: crane_rhs_jac's
+             * -d theta_s'' / d theta_s' = 0.0900 / 0.2700 at D_theta 0.09 / 0.27 over bay4_row12) */
+            obs3 *b = &c->obt;
+            double dD = (c->dscale / c->tscale - 1.0) * c->par.D_theta;
+            b->edh += Tc * (-c->w2th * b->eh - c->Dth * b->edh - dD * (c->sw0[5] + b->edh) +
+                            c->Bth * (am[CRANE_THETA_V] - c->ob[CH_TH].aff0) + b->bh);
+            b->eh += Tc * b->edh;
+        }
         obs_predict(c, CH_TH, c->w2th, c->Dth, c->Bth, am[CRANE_THETA_V], Tc);
         c->k++;
         if (o->camera_stamp > 0.0) {
@@ -764,6 +835,20 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
             }
             if (cbank_on)
                 cable_correct(c, em, jT, n, Tc, t);
+            if (c->iso) {
+                double nt = em[CH_TH] - err_at(c->obt.eh, c->obt.edh, jT),
+                       n0 = em[CH_TH] - err_at(c->ob[CH_TH].eh, c->ob[CH_TH].edh, jT);
+                double ft = exp(-(double)n * Tc / TUNE_DAMP_MEMORY), at = 1.0 - exp(-(double)n * Tc / TUNE_DAMP_SMOOTH);
+                c->tm += at * (nt - c->tm);
+                c->tm0 += at * (n0 - c->tm0);
+                c->tsse = ft * c->tsse + c->tm * c->tm;
+                c->tsse0 = ft * c->tsse0 + c->tm0 * c->tm0;
+                double g1 = 1.0 - pow(1.0 - c->k1, (double)n), gn = (double)n;
+                if (g1 > 0.5) g1 = 0.5;
+                c->obt.eh += g1 * nt;
+                c->obt.edh += gn * c->k2 * nt;
+                c->obt.bh += gn * c->k3 * nt;
+            }
             for (int ch = 0; ch < CH_N; ch++)
                 obs_correct(c, ch, em[ch] - err_at(c->ob[ch].eh, c->ob[ch].edh, jT), n);
             c->meas0[0] = s->x_s;
@@ -812,6 +897,50 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
         ddue = 1;
         c->next_damp = t + o->replan_gap;
     }
+    /* replan_damping_iso: after a damping re-plan at the model's D_alpha (D_theta), the bank with
+     * D_alpha scaled as D_r (the skew observer with D_theta times the D_r scale flown) leaves less than
+     * replan_damping_iso of its counterpart's squared innovations: the rest re-planned with that damping
+     * at the D_r scale flown too, the swing observers taking that bank's best candidate's states (the
+     * skew observer the scaled one's). Before, at the first damping estimate, the two banks cannot be
+     * told apart (0.7 s into bay2_row6 on D_r x3: the scaled bank wins on D_r x3 alone, whose D_alpha is
+     * the model's); 5-7 s in, they are (2-8 times each other's). A later damping re-plan keeps each
+     * scaled damping at the new scale. Not once damp_bank_wind's watch has seen a wind (wb: the damping
+     * then the second bank's, which the first bank, at the observer's pole, does not share: mix_07 on
+     * bay2_row6 13.7 mm against 6.3 with both keys) */
+    double ascale = c->ascale;
+    int adue = 0;
+    if (!was_first && c->iso && !wb && !ddue && c->dscale != 1.0 && c->ascale == 1.0 && t >= c->next_damp &&
+        tr < ref->T - o->replan_stop && c->dn > 0.0) {
+        double ma = INFINITY, md = INFINITY;
+        int ja = 0;
+        for (int j = 0; j < TRACK3D_NDAMP; j++) {
+            if (c->asse[j] < ma) {
+                ma = c->asse[j];
+                ja = j;
+            }
+            md = fmin(md, c->dsse[j]);
+        }
+        if (ma < o->replan_damping_iso * md) {
+            due = 1;
+            adue = 1;
+            c->a_jb = ja;
+            ascale = c->dscale;
+            c->next_damp = t + o->replan_gap;
+        }
+    }
+    if (ddue)
+        ascale = c->ascale == 1.0 ? 1.0 : dscale;
+    double tscale = c->tscale;
+    int tdue = 0;
+    if (!was_first && c->iso && !wb && !ddue && c->dscale != 1.0 && c->tscale == 1.0 && t >= c->next_damp &&
+        tr < ref->T - o->replan_stop && c->tsse0 > 0.0 && c->tsse < o->replan_damping_iso * c->tsse0) {
+        due = 1;
+        tdue = 1;
+        tscale = c->dscale;
+        c->next_damp = t + o->replan_gap;
+    }
+    if (ddue)
+        tscale = c->tscale == 1.0 ? 1.0 : dscale;
     /* replan_cable (track.c's track_cable_replan): the settled estimate differs from the offset
      * corrected so far by more than replan_cable: the loop's cable is the measured less the estimate
      * from now on and the rest re-planned from the corrected state at TUNE_CABLE_MARGIN of the
@@ -828,7 +957,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
     }
     if (due) {
         double margin = cdue ? TUNE_CABLE_MARGIN : gdue && !ddue ? o->replan_gain_margin : 0.0;
-        if (!(tr < ref->T - o->replan_stop && replan3(c, s, ref, tr, sw, dscale, margin) == 0)) {
+        if (!(tr < ref->T - o->replan_stop &&
+              replan3(c, s, ref, tr, sw, dscale, ascale, tscale, ddue || adue || tdue, margin) == 0)) {
             if (cdue) {
                 c->l0 += c->loff - loff_old;
                 c->loff = loff_old;
@@ -837,12 +967,12 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
         } else {
             for (int i = 0; i < TRACK3D_NGAIN; i++) /* (every re-plan is at the gains now: replan3) */
                 c->gplan[i] = c->gn[gain_q[i]] < 1.0 ? c->gn[gain_q[i]] : 1.0;
-            if (ddue) {
+            if (ddue || adue) {
                 /* the swing observers become the chosen candidate's (its error, rate and disturbance
                  * explain the swing with the damping now planned: worst landing of the damping plants
                  * 4.65 mm against 11.45 keeping the observers' own, 6.16 taking all but b^), and the
                  * candidates' innovations start again against the new model */
-                const double(*jb)[3] = wb ? c->wbank[c->ww.jb] : c->dbank[c->damp_jb];
+                const double(*jb)[3] = wb ? c->wbank[c->ww.jb] : adue ? c->abank[c->a_jb] : c->dbank[c->damp_jb];
                 for (int ch = 0; ch < 2; ch++) {
                     c->ob[ch].eh = jb[ch][0];
                     c->ob[ch].edh = jb[ch][1];
@@ -856,6 +986,16 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
                 memset(c->wsse, 0, sizeof c->wsse);
                 memset(c->wm, 0, sizeof c->wm);
                 tune_wind_watch_restart(&c->ww);
+                memset(c->asse, 0, sizeof c->asse);
+                memset(c->am, 0, sizeof c->am);
+                c->a_est = 0.0;
+                c->a_since = -1.0;
+            }
+            if (tdue)
+                c->ob[CH_TH] = c->obt;
+            if (ddue || adue || tdue) {
+                c->obt = c->ob[CH_TH];
+                c->tm = c->tm0 = c->tsse = c->tsse0 = 0.0;
             }
             ref = c->cur;
             tr = 0.0;
@@ -988,6 +1128,12 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
     for (int j = 0; j < TRACK3D_NDAMP; j++)
         c.Dj[j] = c.Dr0 * damp_scale(j);
     c.Da0 = sp->params.D_alpha;
+    c.Dth0 = sp->params.D_theta;
+    c.iso = o->replan_damping_iso > 0.0;
+    for (int j = 0; j < TRACK3D_NDAMP; j++) {
+        c.Daj[j] = c.Da0 * damp_scale(j);
+        c.Da_model[j] = c.Da0;
+    }
     c.Bth = -1.0;
     fz_task task;
     memset(&task, 0, sizeof task);

@@ -201,6 +201,16 @@ typedef struct tune_fly_opts {
                               refused (the reference flown kept; 0: none refused, the default): a
                               re-plan from a state late in a move that the planner can only stop
                               slowly lands nowhere near its end (track.c) */
+    double replan_damping_iso; /* 3D (the planar swing has no tangential part, no skew: the 2D
+                              controller ignores it), needs replan_damping: whether the swing's tangential
+                              damping D_alpha and the skew's D_theta are the model's times the radial
+                              D_r's estimated scale too (a damping that scales alike in every direction):
+                              a second bank of the damping's candidates with D_alpha scaled as D_r, and a
+                              second skew observer with D_theta times the D_r scale flown; after a
+                              damping re-plan, when either leaves less than this fraction (0..1) of the
+                              squared innovations of its counterpart at the model's damping, the rest of
+                              the move is re-planned with that damping scaled too (0: off, the default;
+                              tuner/track3d.c) */
     double replan_cable;   /* 2D: the cable-length sensor's offset (measured minus true l, m) estimated in
                               flight from the swing's frequency (a bank of swing observers over offsets
                               -0.15..0.15 m, tuner/track.c track_cable_*); when the estimate has settled and
