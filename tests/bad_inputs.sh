@@ -56,6 +56,8 @@ check "--set bad tune.replan_gain" "replan_gain: must be 0 (never) or in (0, 0.5
 check "--set bad tune.damp_bank_disturbance" "damp_bank_disturbance: must be 0 (the observer's pole) or in (0, 20] rad/s, got 30" "$rtg" fuzzy "$good" --set tune.damp_bank_disturbance=30
 check "--set bad tune.damp_bank_wind" "damp_bank_wind: must be 0 (from the start) or in (0, 10] m/s^2, got -1" "$rtg" fuzzy "$good" --set tune.damp_bank_wind=-1
 check "damp_bank_wind without its pole" "damp_bank_wind: needs damp_bank_disturbance > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_disturbance=0
+check "--set bad tune.damp_bank_wind_ratio" "damp_bank_wind_ratio: must be 0 (off) or in (0.1, 1), got 0.05" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_ratio=0.05
+check "damp_bank_wind_ratio without its bank" "damp_bank_wind_ratio: needs damp_bank_wind > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0.16
 check "3D controller with the deficit re-plan (2D only)" "camera_delay_max or replan_deficit (give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_deficit=0.03
 check "--set bad tune.camera_stamp" "--set tune.camera_stamp: must be 0 or 1, got 0.5" "$rtg" fuzzy "$good" --set tune.camera_stamp=0.5
 check "--set bad plant.sense_stamp" "--set plant.sense_stamp: must be 0 or 1, got 0.5" "$rtg" fuzzy "$good" --set plant.sense_stamp=0.5

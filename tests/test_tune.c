@@ -1206,6 +1206,64 @@ static int t_bank_wind(const char *case_path, const char *fll, const char *mix07
     return failures != 0;
 }
 
+/* T14 damp_bank_wind_ratio (README issue 16): damp_bank_wind's second bank settles at a looser ratio
+ * (0.16 of the observer's smoothed squared innovations, not 0.1) where its estimate is at least x1.8
+ * off the damping planned. mix_03 (D_r x2.47 under 1791 N with a 436 N gust of 8 s, 6.3 mm noise): as
+ * shipped its bank's best candidate is right (x2.38-2.83) from 7 s on but leaves 0.13 of the
+ * innovations, settles 3.6 s before the end and the re-plan fails (measured +58.68 mm at 3 m); with the
+ * key it re-plans at 7 s and lands (measured -1.62 mm). The nominal flights and a windless damping
+ * plant (mix_11, D_r x0.54) the same bits with it; tune_ch7.ini (the tuning's case) cannot set it
+ * (it needs damp_bank_wind, which tune_ch7.ini leaves 0), so no tuning flight can change. */
+static int t_bank_wind_ratio(const char *case_path, const char *fll, const char *mix03_file, const char *mix11_file,
+                             const char *train_case)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_plant p3, p11, nom;
+    char err[512];
+    CHECK(fz_plant_load(mix03_file, &p3, 1, err, sizeof err) == 1, "%s", err);
+    CHECK(fz_plant_load(mix11_file, &p11, 1, err, sizeof err) == 1, "%s", err);
+    CHECK(st.fly.damp_bank_wind > 0.0 && st.fly.damp_bank_wind_ratio == 0.0,
+          "%s: damp_bank_wind %g, damp_bank_wind_ratio %g: the test wants the bank on and the key off", case_path,
+          st.fly.damp_bank_wind, st.fly.damp_bank_wind_ratio);
+    if (failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    on.damp_bank_wind_ratio = 0.16;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 3.0, et, &p3, &r0) && fly_one(&st, &on, 3.0, et, &p3, &r)) {
+        printf("T14 %s, 3 m: without damp_bank_wind_ratio eps %+.2f mm, T_land / T_opt %.4f; with 0.16 %+.2f mm, "
+               "%.4f, v_land %.3f m/s\n", p3.name, 1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m,
+               r.T_land / r.T_opt, r.v_land_m_s);
+        CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
+        CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "with it: eps %.2f mm, T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
+              r.v_land_m_s);
+    }
+    for (int d = 2; d <= 16; d += 7)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: the key changed the flight (eps %.17g / %.17g)", d, r.eps_m,
+                  r0.eps_m);
+    for (int d = 3; d <= 12; d += 9)
+        if (fly_one(&st, &off, d, et, &p11, &r0) && fly_one(&st, &on, d, et, &p11, &r))
+            CHECK(same_flight(&r, &r0), "%s %d m (no wind): the key changed the flight (eps %.17g / %.17g)", p11.name,
+                  d, r.eps_m, r0.eps_m);
+    crane_case_free(c);
+    c = make(train_case, &o);
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    CHECK(st.fly.damp_bank_wind == 0.0 && st.fly.damp_bank_wind_ratio == 0.0,
+          "%s: damp_bank_wind %g, damp_bank_wind_ratio %g: the tuning's flights could see the key", train_case,
+          st.fly.damp_bank_wind, st.fly.damp_bank_wind_ratio);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T15 the re-plan counters (fz_fly_result.nreplan, nreplan_fail; README issue 16, "Failed
  * re-plans"): the shipped FLL and ch7.ini on combined_mild at 3 m, whose damping re-plan at 14.0 s
  * (3.8 s before the reference's end: the hoist's limit times its estimated gain 0.95 cannot stop
@@ -1514,6 +1572,8 @@ int main(int argc, char **argv)
         return t_bank_rate_gains();
     if (argc >= 5 && !strcmp(argv[1], "replan_count"))
         return t_replan_count(argv[2], argv[3], argv[4]);
+    if (argc >= 7 && !strcmp(argv[1], "bank_wind_ratio"))
+        return t_bank_wind_ratio(argv[2], argv[3], argv[4], argv[5], argv[6]);
     if (argc >= 6 && !strcmp(argv[1], "bank_wind"))
         return t_bank_wind(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 4 && !strcmp(argv[1], "bank"))
@@ -1538,6 +1598,7 @@ int main(int argc, char **argv)
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
                     "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth | bank CASE PLANT | "
-                    "bank_late CASE PLANT PLANT | bank_rate_gains | bank_wind CASE FLL MIX07_PLANT TRAIN_CASE | cable CASE FLL SWING_PLANT | lag CASE FLL TRAIN_CASE\n");
+                    "bank_late CASE PLANT PLANT | bank_rate_gains | bank_wind CASE FLL MIX07_PLANT TRAIN_CASE | "
+                    "bank_wind_ratio CASE FLL MIX03_PLANT MIX11_PLANT TRAIN_CASE | cable CASE FLL SWING_PLANT | lag CASE FLL TRAIN_CASE\n");
     return 2;
 }

@@ -38,6 +38,12 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_wind
            COMMAND test_tune bank_wind ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_07.ini ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
+  # damp_bank_wind_ratio: the wind bank settles at a looser ratio far from the plan (mix_03 lands at 3 m); nominal and
+  # windless flights the same bits, the tuning's case cannot set it
+  add_test(NAME tune_bank_wind_ratio
+           COMMAND test_tune bank_wind_ratio ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_03.ini ${PROJECT_SOURCE_DIR}/cases/plants/mix/mix_11.ini
+                   ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
   # the re-plan counters (fz_fly_result.nreplan, nreplan_fail): a damping re-plan that fails in Ipopt late in the move
   add_test(NAME tune_replan_count
            COMMAND test_tune replan_count ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll

@@ -157,6 +157,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_gain_margin = 1.0;
     o->damp_bank_disturbance = 0.0;
     o->damp_bank_wind = 0.0;
+    o->damp_bank_wind_ratio = 0.0;
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->damp_bank_rate = 0.0;
@@ -1080,6 +1081,21 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
     return w->est;
 }
 
+/* damp_bank_wind_ratio (tune_impl.h): a gust that swells near the swing's frequency (mix_03: 436 N
+ * of gust on 1791 N, 8 s period) leaves the second bank's best candidate, right within a step
+ * (x2.38-2.83 for the true x2.47), 0.13 of the observer's squared innovations for the whole move:
+ * at TUNE_DAMP_RATIO it settles 3.6 s before the end, where the re-plan fails; the estimates such a
+ * ratio settles wrongly lie near the plan (x0.8-1.1 on wind_2kN, mix_04, mix_18), so the looser
+ * ratio takes only an estimate TUNE_WIND_FAR off the damping planned */
+double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
+                                    double dn, double t, double ratio, double dscale)
+{
+    w->est = tune_damp_settle_ratio(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb, ratio);
+    if (w->est > 0.0 && !(sse[jb0] < TUNE_DAMP_RATIO * sse_plan) && fabs(log(w->est / dscale)) < log(TUNE_WIND_FAR))
+        w->est = 0.0;
+    return w->est;
+}
+
 double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn, double t, double *ref, double *since,
                         int *jb_out)
 {
@@ -1088,8 +1104,13 @@ double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn
 double tune_damp_settle_jb(const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn, double t, double *ref,
                            double *since, int *jb_out)
 {
+    return tune_damp_settle_ratio(sse, jb0, sse_plan, dn, t, ref, since, jb_out, TUNE_DAMP_RATIO);
+}
+double tune_damp_settle_ratio(const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn, double t, double *ref,
+                              double *since, int *jb_out, double ratio)
+{
     const int jb = jb0;
-    if (dn < TUNE_DAMP_SAMPLES || !(sse[jb] < TUNE_DAMP_RATIO * sse_plan) || jb == 0 || jb == TUNE_NDAMP - 1) {
+    if (dn < TUNE_DAMP_SAMPLES || !(sse[jb] < ratio * sse_plan) || jb == 0 || jb == TUNE_NDAMP - 1) {
         *since = -1.0;
         return 0.0;
     }
@@ -2325,7 +2346,11 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         int jd, jw;
         tune_argmin2(c->dsse, c->dsse + TUNE_NDAMP, TUNE_NDAMP, &jd, &jw);
         c->damp_est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
-        tune_wind_watch_settle_jb(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t);
+        if (o->damp_bank_wind_ratio > 0.0) /* (its settling ratio looser far from the plan) */
+            tune_wind_watch_settle_ratio(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
+                                         o->damp_bank_wind_ratio, c->dscale);
+        else
+            tune_wind_watch_settle_jb(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t);
     } else if (dsettle) {
         c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
     }

@@ -191,6 +191,12 @@ typedef struct tune_fly_opts {
                               (0, the default: no second bank, the 2D bank at damp_bank_disturbance from
                               the start; needs damp_bank_disturbance): a windless flight is
                               the flight without it, the same bits (track.c, track3d.c, tune_impl.h) */
+    double damp_bank_wind_ratio; /* 2D: > 0.1: damp_bank_wind's second bank settles also where its best
+                              candidate leaves less than this fraction of the observer's smoothed squared
+                              innovations (not only TUNE_DAMP_RATIO's 0.1), when its estimate is at least
+                              TUNE_WIND_FAR (x1.8) from the damping planned (a gust's swell leaves 0.13 of
+                              them unexplained on a x2.5 damping error: README issue 16); 0: off, the
+                              default; needs damp_bank_wind; a flight whose wind stays unseen the same bits */
     double damp_bank_rate; /* 2D: 1: the damping bank's candidates estimate the disturbance's rate too
                               (e, e', b^, b^'; a ramp: a gust's slow swell is not taken for damping),
                               the two disturbance poles at damp_bank_disturbance (else the observer's),

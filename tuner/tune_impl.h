@@ -173,6 +173,9 @@ double tune_damp_settle(const double sse[TUNE_NDAMP], double sse_plan, double dn
 /* tune_damp_settle with the best candidate jb0 given (tune_argmin's of sse) */
 double tune_damp_settle_jb(const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn, double t, double *ref,
                            double *since, int *jb);
+/* tune_damp_settle_jb with the settling ratio given (TUNE_DAMP_RATIO there) */
+double tune_damp_settle_ratio(const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn, double t, double *ref,
+                              double *since, int *jb, double ratio);
 /* the first index of the least of x[0..n) (n >= 1): x[j] < x[jb], jb so far (a NaN never taken, but at 0;
  * the least so far kept in a register, not loaded through jb: a short dependency chain per candidate).
  * tune_argmin2: the same of x and of y, in one loop (two independent chains) */
@@ -232,6 +235,13 @@ void tune_wind_watch_see(tune_wind_watch *w, const tune_fly_opts *o, double wind
 double tune_wind_watch_settle(tune_wind_watch *w, const double sse[TUNE_NDAMP], double sse_plan, double dn, double t);
 double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn,
                                  double t);
+/* damp_bank_wind_ratio (2D; README issue 16): tune_wind_watch_settle_jb with the settling ratio
+ * `ratio` (> TUNE_DAMP_RATIO) in place of TUNE_DAMP_RATIO, the estimate then taken only where it is
+ * at least TUNE_WIND_FAR times (or 1 / TUNE_WIND_FAR of) dscale, the damping scale planned, or
+ * passes TUNE_DAMP_RATIO too: near the plan a gust's or a lag's residue is taken for damping */
+#define TUNE_WIND_FAR 1.8
+double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
+                                    double dn, double t, double ratio, double dscale);
 /* replan_cable's bank (track.c, track3d.c; issue 16, README): TUNE_NCABLE candidate cable offsets
  * (measured minus true l) TUNE_CABLE_STEP (m) apart about 0, -0.15..0.15 m; their observers' poles
  * at TUNE_CABLE_BANDWIDTH rad/s (the loop's obs_bandwidth, 3, absorbs an offset's model error:
