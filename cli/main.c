@@ -188,7 +188,7 @@ static const command commands[] = {
      "0.1 in ch7.ini);\n"
      "damp_bank_wind_ratio (2D, 0 = off, measured and left off: damp_bank_wind's bank settles also where its best\n"
      "candidate leaves less than this fraction (0.1 otherwise) of the observer's squared innovations, its estimate\n"
-     "then at least x1.8 from the damping planned: a gust's swell is not a damping candidate's to explain);\n"
+     "then at least x1.8 the damping planned: a gust's swell is not a damping candidate's to explain);\n"
      "damp_bank_rate (2D, 0; 1: the damping bank's candidates estimate the disturbance's rate too, a ramp).\n"
      "replan_cable (2D and 3D, 0 m; 0.04 in ch7.ini, tune_ch7.ini and plan_3d.ini: the cable sensor's offset\n"
      "estimated in flight from the swing's frequency (3D: along X and Y), a bank of observers over\n"

@@ -1208,7 +1208,7 @@ static int t_bank_wind(const char *case_path, const char *fll, const char *mix07
 
 /* T14 damp_bank_wind_ratio (README issue 16): damp_bank_wind's second bank settles at a looser ratio
  * (0.16 of the observer's smoothed squared innovations, not 0.1) where its estimate is at least x1.8
- * off the damping planned. mix_03 (D_r x2.47 under 1791 N with a 436 N gust of 8 s, 6.3 mm noise): as
+ * the damping planned. mix_03 (D_r x2.47 under 1791 N with a 436 N gust of 8 s, 6.3 mm noise): as
  * shipped its bank's best candidate is right (x2.38-2.83) from 7 s on but leaves 0.13 of the
  * innovations, settles 3.6 s before the end and the re-plan fails (measured +58.68 mm at 3 m); with the
  * key it re-plans at 7 s and lands (measured -1.62 mm). The nominal flights and a windless damping

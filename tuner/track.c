@@ -1085,13 +1085,14 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
  * of gust on 1791 N, 8 s period) leaves the second bank's best candidate, right within a step
  * (x2.38-2.83 for the true x2.47), 0.13 of the observer's squared innovations for the whole move:
  * at TUNE_DAMP_RATIO it settles 3.6 s before the end, where the re-plan fails; the estimates such a
- * ratio settles wrongly lie near the plan (x0.8-1.1 on wind_2kN, mix_04, mix_18), so the looser
- * ratio takes only an estimate TUNE_WIND_FAR off the damping planned */
+ * ratio settles wrongly lie near the plan (x0.8-1.1 on wind_2kN, mix_04, mix_18) or below it (x0.48
+ * for select_mix_09's x0.715), so the looser ratio takes only an estimate at least TUNE_WIND_FAR
+ * times the damping planned (a gust's swell reads as more damping, not less) */
 double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
                                     double dn, double t, double ratio, double dscale)
 {
     w->est = tune_damp_settle_ratio(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb, ratio);
-    if (w->est > 0.0 && !(sse[jb0] < TUNE_DAMP_RATIO * sse_plan) && fabs(log(w->est / dscale)) < log(TUNE_WIND_FAR))
+    if (w->est > 0.0 && !(sse[jb0] < TUNE_DAMP_RATIO * sse_plan) && w->est / dscale < TUNE_WIND_FAR)
         w->est = 0.0;
     return w->est;
 }

@@ -194,7 +194,7 @@ typedef struct tune_fly_opts {
     double damp_bank_wind_ratio; /* 2D: > 0.1: damp_bank_wind's second bank settles also where its best
                               candidate leaves less than this fraction of the observer's smoothed squared
                               innovations (not only TUNE_DAMP_RATIO's 0.1), when its estimate is at least
-                              TUNE_WIND_FAR (x1.8) from the damping planned (a gust's swell leaves 0.13 of
+                              TUNE_WIND_FAR (x1.8) the damping planned (a gust's swell leaves 0.13 of
                               them unexplained on a x2.5 damping error: README issue 16); 0: off, the
                               default; needs damp_bank_wind; a flight whose wind stays unseen the same bits */
     double damp_bank_rate; /* 2D: 1: the damping bank's candidates estimate the disturbance's rate too

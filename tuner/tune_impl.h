@@ -237,7 +237,7 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
                                  double t);
 /* damp_bank_wind_ratio (2D; README issue 16): tune_wind_watch_settle_jb with the settling ratio
  * `ratio` (> TUNE_DAMP_RATIO) in place of TUNE_DAMP_RATIO, the estimate then taken only where it is
- * at least TUNE_WIND_FAR times (or 1 / TUNE_WIND_FAR of) dscale, the damping scale planned, or
+ * at least TUNE_WIND_FAR times dscale, the damping scale planned, or
  * passes TUNE_DAMP_RATIO too: near the plan a gust's or a lag's residue is taken for damping */
 #define TUNE_WIND_FAR 1.8
 double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
