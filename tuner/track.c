@@ -2347,7 +2347,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         int jd, jw;
         tune_argmin2(c->dsse, c->dsse + TUNE_NDAMP, TUNE_NDAMP, &jd, &jw);
         c->damp_est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
-        if (o->damp_bank_wind_ratio > 0.0) /* (its settling ratio looser far from the plan) */
+        if (o->damp_bank_wind_ratio > 0.0) /* (its settling ratio looser well above the plan) */
             tune_wind_watch_settle_ratio(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
                                          o->damp_bank_wind_ratio, c->dscale);
         else
