@@ -65,7 +65,7 @@ static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "
                                         "touchdown_margin", "replan_deficit", "replan_margin",
                                         "replan_gap", "starts", "replan_wind", "replan_damping",
                                         "replan_damping_grid", "replan_gain", "replan_gain_margin", "camera_stamp",
-                                        "damp_bank_disturbance", "damp_bank_wind", "replan_damping_late", "damp_bank_rate", "replan_cable",
+                                        "damp_bank_disturbance", "damp_bank_wind", "replan_damping_late", "replan_behind", "replan_behind_margin", "damp_bank_rate", "replan_cable",
                                         "drive_lag_max",
                                         NULL};
 /* [plant]: the crane a controller flies (fuzzy/flight.c, fz_plant_from_case) */

@@ -12,3 +12,7 @@ target_compile_definitions(rtg_tuner PRIVATE RTG_CASES_DIR="${CMAKE_SOURCE_DIR}/
 # Figures (built, not a test): rtg_track_family CASE FLL PLANTS [D0LIST] [-j N] [--set KEY=VALUE]...
 add_executable(rtg_track_family track_family.c)
 target_link_libraries(rtg_track_family PRIVATE rtg_tuner)
+
+# Diagnosis (built, not a test): rtg_track_trace CASE FLL PLANTS D0 PLANT [--set KEY=VALUE]...
+add_executable(rtg_track_trace track_trace.c)
+target_link_libraries(rtg_track_trace PRIVATE rtg_tuner)

@@ -161,6 +161,8 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_damping_late = 0.0;
     o->damp_bank_rate = 0.0;
     o->drive_lag_max = 0.0;
+    o->replan_behind = 0.0;
+    o->replan_behind_margin = 0.85;
 }
 
 /* ------------------------------------------------------------------ */
@@ -769,6 +771,7 @@ typedef struct track_ctl {
     double lost;         /* trolley speed the saturation has cost since the last re-plan, m/s */
     double next_deficit; /* no re-plan on the deficit before this time, s */
     int nreplan, nreplan_fail;
+    int nbehind;         /* replan_behind: its re-plan tried (once a flight) */
     int first;
     /* replan_damping: a bank of swing observers (e, e', b^) over D_r scales (tune_damp_scale),
      * each predicted with its D_r on the observed swing and corrected by its own innovation (at
@@ -820,6 +823,8 @@ typedef struct track_ctl {
     struct {
         tune_lag_bank b[2];
         double tau[2];
+        int on[2]; /* the drive's lag led (the trolley's) and its fit its gain: drive_lag_max, or
+                    * replan_behind's re-plan made (the bank then watched until it) */
         double e[TUNE_NLAG], be[TUNE_NLAG], Tc;
     } lq;
     /* per-period constants computed once (the same values: the same bits) */
@@ -1398,10 +1403,18 @@ void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double b
     }
 }
 
+/* the lag bank's range: drive_lag_max, else replan_behind's TRACK_BEHIND_LAG_MAX (0: no bank) */
+#define TRACK_BEHIND_LAG_MAX 0.4
+static double track_lag_max(const tune_fly_opts *o)
+{
+    return o->drive_lag_max > 0.0 ? o->drive_lag_max : o->replan_behind > 0.0 ? TRACK_BEHIND_LAG_MAX : 0.0;
+}
+
 static void track_lag_reset(track_ctl *c)
 {
     memset(c->lq.b, 0, sizeof c->lq.b);
     c->lq.tau[0] = c->lq.tau[1] = 0.0;
+    c->lq.on[0] = c->lq.on[1] = c->o->drive_lag_max > 0.0;
 }
 
 /* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken */
@@ -1409,13 +1422,13 @@ static void track_lag_update(track_ctl *c, double Tc, const double a[2])
 {
     const tune_fly_opts *o = c->o;
     if (!(Tc == c->lq.Tc)) {
-        tune_lag_consts(o->drive_lag_max, Tc, c->lq.e, c->lq.be);
+        tune_lag_consts(track_lag_max(o), Tc, c->lq.e, c->lq.be);
         c->lq.Tc = Tc;
     }
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     for (int i = 0; i < 2; i++) {
         tune_lag_update(&c->lq.b[i], c->lq.e, c->lq.be, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
-        c->lq.tau[i] = o->drive_lag_max * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
+        c->lq.tau[i] = track_lag_max(o) * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
     }
 }
 
@@ -1427,7 +1440,7 @@ static void track_lag_update(track_ctl *c, double Tc, const double a[2])
 static double track_lag_lead(const track_ctl *c, const tune_ref *ref, double tr, double Tc, double aff)
 {
     double tau = c->lq.tau[0];
-    if (!(tau > 0.0))
+    if (!c->lq.on[0] || !(tau > 0.0))
         return aff;
     double va, vb;
     tune_ref_eval(ref, tr + tau, NULL, &va, NULL, NULL, NULL, NULL, NULL, NULL);
@@ -1545,6 +1558,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->lost = 0.0;
     c->next_deficit = 0.0;
     c->nreplan = c->nreplan_fail = 0;
+    c->nbehind = 0;
     c->first = 1;
     c->dscale = 1.0;
     c->Dr_plan = c->Dr0;
@@ -1936,6 +1950,56 @@ static void track_cable_replan(track_ctl *c, const fz_sense *s, fz_sense *sc)
     }
 }
 
+/* replan_behind (issue 16): the trolley cruising at its speed limit behind the reference cruising
+ * there too, by more than the key (m): a drive lag tau has cost tau v_max at the start (the plan
+ * starts at the acceleration limit from rest, which a lagged drive cannot follow, and no command at
+ * the limits makes it up; the feedback then catches up in the approach, a draw), a weak drive its
+ * deficit. Then the rest of the move is re-planned once from the measured state (replan, the
+ * speeds clamped to the limits: a lagged drive overshoots them a little) with the trolley's
+ * acceleration limit times replan_behind_margin and its gain: the lag-fitted gain where the lag
+ * bank (tune_lag_update over 0 .. TRACK_BEHIND_LAG_MAX, or drive_lag_max) found a lag (the shared
+ * estimate reads a lag as a gain, down to its 0.7 clamp, and a re-plan at 0.7 lands late), the
+ * shared estimate otherwise; from then on the trolley's lag is led in the feed-forward and its fit
+ * is the trolley's gain (drive_lag_max's track_lag_lead): the rest starts at cruise, where a lag
+ * costs nothing, and its approach's steps are commanded tau early, at a margin the led steps and
+ * the feedback fit in. Only where the reference cruises at TRACK_BEHIND_CRUISE of the speed limit,
+ * the trolley within TRACK_BEHIND_DV of that speed, the deficit along the move (from the feedback's
+ * wind-offset trolley reference) above the key; not within replan_stop of the reference's end, not
+ * in a period that re-planned already. A failed re-plan keeps the reference flown and the gains.
+ * Until it fires the flight is the flight without the key, the same bits (the lag bank only
+ * watches: lq.on) */
+#define TRACK_BEHIND_CRUISE 0.999
+#define TRACK_BEHIND_DV 0.005
+
+static void track_behind(track_ctl *c, const fz_sense *s)
+{
+    const tune_fly_opts *o = c->o;
+    const tune_ref *rf = c->cur ? c->cur : c->ref;
+    const double tr = s->t - c->t0, vTm = rf->act.vel[CRANE_X_T], vlm = rf->act.vel[CRANE_L];
+    if (c->nbehind || !(tr < rf->T - o->replan_stop) || c->t0 == s->t)
+        return;
+    double xr, vr, lr, rr0, vrr0;
+    tune_ref_eval(rf, tr, &xr, &vr, &lr, NULL, &rr0, &vrr0, NULL, NULL);
+    if (!(fabs(vr) >= TRACK_BEHIND_CRUISE * vTm) || !(fabs(s->v_T - vr) < TRACK_BEHIND_DV))
+        return;
+    double beq = (c->bw - c->b_plan) / c->g;
+    beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq;
+    const double d = (xr - beq * lr - s->x_T) * (vr > 0.0 ? 1.0 : -1.0);
+    if (!(d > o->replan_behind))
+        return;
+    c->nbehind++;
+    const double g0 = c->gn[0];
+    if (c->lq.b[0].j)
+        c->gn[0] = c->lq.b[0].g;
+    fz_sense sb = *s;
+    sb.v_T = sb.v_T > vTm ? vTm : sb.v_T < -vTm ? -vTm : sb.v_T;
+    sb.v_l = sb.v_l > vlm ? vlm : sb.v_l < -vlm ? -vlm : sb.v_l;
+    if (replan(c, &sb, rr0, vrr0, o->replan_behind_margin, c->dscale, INFINITY) == 0)
+        c->lq.on[0] = 1;
+    else
+        c->gn[0] = g0;
+}
+
 /* (RTG_CLONES_AVX2: also for AVX2, chosen at load; the same bits) */
 RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err,
                                             size_t errlen)
@@ -2001,7 +2065,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             }
         }
     }
-    if (o->drive_lag_max > 0.0 && !c->first) {
+    if (track_lag_max(o) > 0.0 && !c->first) {
         const double al2[2] = {aenc[0], aenc[1]};
         if (!(Tc == c->gf_Tc)) {
             c->gf = tune_gain_forget(o, Tc);
@@ -2014,6 +2078,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     replan_wind_check(c, s);
     if (o->replan_cable > 0.0)
         track_cable_replan(c, s_in, &sc);
+    if (o->replan_behind > 0.0 && !c->first)
+        track_behind(c, s);
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     double tr = t - c->t0;
     /* the damping bank watches while a re-plan can still come: no trigger re-plans within
@@ -2076,7 +2142,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         tune_gain_update(o, c->S[0], &c->gn[0], aT, c->u0[0], c->ref->act.acc[CRANE_X_T], c->gf);
         tune_gain_update(o, c->S[1], &c->gn[1], al, c->u0[1], c->ref->act.acc[CRANE_L], c->gf);
         for (int i = 0; i < 2; i++)
-            if (c->lq.b[i].j) /* (drive_lag_max: a lag found, the gain its fit's) */
+            if (c->lq.on[i] && c->lq.b[i].j) /* (drive_lag_max: a lag found, the gain its fit's) */
                 c->gn[i] = c->lq.b[i].g;
         double w2 = (c->g - al) / c->l0;
         double rdot = c->edh + c->vrr0; /* the swing rate, observed */

@@ -259,6 +259,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "damp_bank_wind", o->fly.damp_bank_wind, &o->fly.damp_bank_wind) ||
         crane_case_get_double(c, "tune", "replan_damping_late", o->fly.replan_damping_late,
                               &o->fly.replan_damping_late) ||
+        crane_case_get_double(c, "tune", "replan_behind", o->fly.replan_behind, &o->fly.replan_behind) ||
+        crane_case_get_double(c, "tune", "replan_behind_margin", o->fly.replan_behind_margin,
+                              &o->fly.replan_behind_margin) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_cable", o->fly.replan_cable, &o->fly.replan_cable) ||
         crane_case_get_double(c, "tune", "drive_lag_max", o->fly.drive_lag_max, &o->fly.drive_lag_max) ||
@@ -357,6 +360,14 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (!(o->fly.damp_bank_rate == 0.0 || o->fly.damp_bank_rate == 1.0))
         return crane_case_fail(c, "tune", "damp_bank_rate", "must be 0 (off) or 1 (on), got %g", o->fly.damp_bank_rate),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_behind >= 0.0 && o->fly.replan_behind <= 10.0))
+        return crane_case_fail(c, "tune", "replan_behind", "must be 0 (off) or in (0, 10] m, got %g",
+                               o->fly.replan_behind),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_behind_margin > 0.0 && o->fly.replan_behind_margin <= 1.0))
+        return crane_case_fail(c, "tune", "replan_behind_margin", "must be in (0, 1], got %g",
+                               o->fly.replan_behind_margin),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_damping_late >= 0.0 && o->fly.replan_damping_late <= 10.0))
         return crane_case_fail(c, "tune", "replan_damping_late", "must be 0 (none refused) or in (0, 10], got %g",

@@ -214,6 +214,15 @@ typedef struct tune_fly_opts {
                               trolley's lag is led in the feed-forward (the plan's acceleration
                               commanded that lag ahead) and each lag's fit gives its drive's gain (0:
                               off, the default) */
+    double replan_behind;  /* 2D: > 0: while the reference cruises at the trolley's speed limit and the
+                              trolley cruises with it, but behind it by more than this (m; a drive lag
+                              tau costs tau v_max at the start, which no command at the limits makes
+                              up), the rest of the move is re-planned once from the measured state
+                              with the trolley's acceleration limit times replan_behind_margin and its
+                              lag-fitted gain (a bank of candidate lags watches from the start), and
+                              from then on the trolley's lag is led in the feed-forward (track.c
+                              track_behind); 0: off, the default */
+    double replan_behind_margin; /* that re-plan's factor on the trolley's acceleration limit (0.85) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
