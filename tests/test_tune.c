@@ -583,6 +583,7 @@ static int t_loop(const char *case_path, const char *fll)
     CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
     if (failures)
         return 1;
+    st.fly.replan_behind = 0.0; /* (T10's deficit re-plan alone: ch7.ini's replan_behind lands the weak trolley too; T15) */
     tune_fly_opts fo = st.fly, off = st.fly;
     off.touchdown_speed = 0.0;
     double a = st.spec.limits.acc[CRANE_L], Tc = st.fly.fly.control_period;
@@ -814,6 +815,7 @@ static int t_gain(const char *case_path, const char *fll, const char *train_case
     CHECK(st.fly.replan_gain > 0.0, "%s: no [tune] replan_gain", case_path);
     if (failures)
         return 1;
+    st.fly.replan_behind = 0.0; /* (the gain re-plan alone: ch7.ini's replan_behind lands the weak trolley too; T15) */
     tune_fly_opts on = st.fly, off = st.fly;
     off.replan_gain = 0.0;
     fz_plant nom, tw, hw, lag;
@@ -1435,6 +1437,7 @@ static int t_lag(const char *case_path, const char *fll, const char *train_case)
     CHECK(st.fly.drive_lag_max == 0.0, "%s: drive_lag_max is on (this test compares it with off)", case_path);
     if (failures)
         return 1;
+    st.fly.replan_behind = 0.0; /* (drive_lag_max alone: ch7.ini's replan_behind leads the lag too; T15) */
     tune_fly_opts on = st.fly, off = st.fly;
     on.drive_lag_max = 0.4;
     fz_plant nom, tw, hw, lag;
@@ -1502,8 +1505,84 @@ static int t_lag(const char *case_path, const char *fll, const char *train_case)
     return failures != 0;
 }
 
+/* T15 replan_behind (README issue 16, "Drive lags"): the trolley cruising at its speed limit behind
+ * the cruising reference by more than 0.1 m re-plans the rest once at 0.85 of its acceleration limit
+ * times its lag-fitted gain and leads its lag from then on. The shipped FLL on the mix's lagged
+ * trolleys at 15 m (mix_02: 0.264 s, gain 0.963; mix_24: 0.206 s, 6.1 mm noise) misses without it
+ * (measured +73.82 / +59.43 mm) and lands within the issue's figures with it (-10.17 / -5.32 mm,
+ * 1.0273 / 1.0189 T_opt); the nominal flights and the tuning's flights (TRAIN_CASE's loop, its
+ * training and robustness plants at 3 and 15 m, none of them lagged) the same bits with it as without
+ * (the lag bank only watches until the re-plan) */
+static int t_behind(const char *case_path, const char *fll, const char *mix_dir, const char *train_case)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    st.fly.replan_behind = 0.0; /* (off: compared with on below; ch7.ini sets 0.1) */
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    static const char *names[2] = {"mix_02", "mix_24"};
+    fz_plant pm[2], nom;
+    char err[512], path[1024];
+    for (int k = 0; k < 2; k++) {
+        snprintf(path, sizeof path, "%s/%s.ini", mix_dir, names[k]);
+        CHECK(fz_plant_load(path, &pm[k], 1, err, sizeof err) == 1, "%s", err);
+    }
+    if (failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    on.replan_behind = 0.1;
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, 15.0, et, &pm[k], &r0) && fly_one(&st, &on, 15.0, et, &pm[k], &r)) {
+            printf("T15 %s 15 m (%s): without replan_behind eps %+.2f mm, T_land / T_opt %.4f; with it %+.2f mm, "
+                   "%.4f, v_land %.3f m/s, re-plans %d\n", pm[k].name, fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+                   1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+            CHECK(fabs(r0.eps_m) > 0.025, "%s: without it %.2f mm: the test shows nothing", pm[k].name, 1e3 * r0.eps_m);
+            CHECK(fabs(r.eps_m) <= 0.025 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                  "%s: eps %.2f mm, T_land / T_opt %.4f, v_land %.3f m/s", pm[k].name, 1e3 * r.eps_m,
+                  r.T_land / r.T_opt, r.v_land_m_s);
+            CHECK(r.nreplan == r0.nreplan + 1, "%s: re-plans %d with it, %d without (one more expected)", pm[k].name,
+                  r.nreplan, r0.nreplan);
+        }
+    for (int d = 2; d <= 16; d += 7)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: replan_behind changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    crane_case_free(c);
+    /* the tuning's flights at 3 and 15 m on its training and robustness plants: the same bits */
+    c = make(train_case, &o);
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    on = off = st.fly;
+    on.replan_behind = 0.1;
+    int nfl = 0;
+    for (int m = 0; m < 2 && !failures; m++) {
+        double d0 = m ? 15.0 : 3.0;
+        tune_ref *ref = NULL;
+        CHECK(tune_setup_ref(&st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
+        for (int p = 0; ref && p < o.nplants + o.nrobust; p++) {
+            const fz_plant *pl = p < o.nplants ? &o.plants[p] : &o.robust[p - o.nplants];
+            tune_result q0 = tune_fly(ref, et, pl, &off, NULL, NULL, &r0, err, sizeof err);
+            tune_result q1 = tune_fly(ref, et, pl, &on, NULL, NULL, &r, err, sizeof err);
+            CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
+                  "tuning flight D0 %g plant %s: replan_behind acted (eps %.17g / %.17g)", d0, pl->name, r.eps_m,
+                  r0.eps_m);
+            nfl++;
+        }
+        tune_ref_free(ref);
+    }
+    printf("tuning flights the same bits with replan_behind 0.1: %d pairs\n", nfl);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 6 && !strcmp(argv[1], "behind"))
+        return t_behind(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "lag"))
         return t_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "cable"))
@@ -1538,6 +1617,6 @@ int main(int argc, char **argv)
         return t_cli(argv[2], argv[3], argv[4]);
     fprintf(stderr, "usage: test_tune params | validate CASE FLL | seed CASE DIR | cli RTG CASE DIR | loop CASE FLL | "
                     "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth | bank CASE PLANT | "
-                    "bank_late CASE PLANT PLANT | bank_rate_gains | bank_wind CASE FLL MIX07_PLANT TRAIN_CASE | cable CASE FLL SWING_PLANT | lag CASE FLL TRAIN_CASE\n");
+                    "bank_late CASE PLANT PLANT | bank_rate_gains | bank_wind CASE FLL MIX07_PLANT TRAIN_CASE | cable CASE FLL SWING_PLANT | lag CASE FLL TRAIN_CASE | behind CASE FLL MIX_DIR TRAIN_CASE\n");
     return 2;
 }

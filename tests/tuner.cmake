@@ -48,6 +48,10 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_drive_lag
            COMMAND test_tune lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
+  # replan_behind: a lagged trolley cruising behind re-plans once and leads its lag (mix_02, mix_24 15 m land); nominal and tuning flights the same bits
+  add_test(NAME tune_replan_behind
+           COMMAND test_tune behind ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix ${PROJECT_SOURCE_DIR}/cases/tune_ch7.ini)
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits
