@@ -359,6 +359,9 @@ static int t_replan2d(int argc, char **argv)
     if (!e)
         return 1;
     tune_fly_opts off = su.fly, on = su.fly;
+    /* (the re-plan tested alone: ch7.ini's replan_behind off in both, it re-plans a trolley a wind holds
+     * back at its speed limit too) */
+    off.replan_behind = on.replan_behind = 0.0;
     /* replan_damping2d, replan_wind2d, replan_wind2d_same (no EPS_MM: every flight the same bits) */
     int wind = !strncmp(argv[1], "replan_wind2d", 13), same = !strcmp(argv[1], "replan_wind2d_same"), a0 = same ? 5 : 6;
     if (wind) {
@@ -521,6 +524,7 @@ static int t_planar(int argc, char **argv)
     tune_fly_opts fo3 = fo; /* ch7.ini's 2D gain re-plan off: the 3D controller has none (it refuses the key);
                              * the nominal plant's flight never re-plans on a gain */
     fo3.replan_gain = 0.0;
+    fo3.replan_behind = 0.0; /* (2D only; the nominal plant never falls behind: the 2D flight is the same) */
     CHECK(tune_fly3d(r3, e, NULL, NULL, &fo3, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
     CHECK(tune_fly(r2, e, NULL, &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
     a.T_opt = b.T_opt = plan_get_T(p);
