@@ -1398,30 +1398,34 @@ void tune_lag_consts(double lag_max, double Tc, double e[TUNE_NLAG], double be[T
     }
 }
 
-void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f, double u,
-                     double a, double umin)
+/* (RTG_CLONES_AVX2: its candidates four at a time where AVX2 is; the same bits) */
+RTG_CLONES_AVX2 void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f,
+                                     double u, double a, double umin)
 {
+    const double S0 = f * b->S0 + a * a; /* the same sum for every candidate */
+    b->S0 = S0;
+    /* the candidates' sums and misfits in one loop over arrays (it vectorises: the divisions two
+     * at a time), their argmin in another: per candidate the same operations, the same bits */
     double best = INFINITY, mis[TUNE_NLAG];
     int jb = 0;
     for (int j = 0; j < TUNE_NLAG; j++) {
-        double *d = &b->d[j], *S = b->S[j];
-        double m = u + (*d - u) * be[j];
-        *d = u + (*d - u) * e[j];
-        S[0] = f * S[0] + a * a;
-        S[1] = f * S[1] + a * m;
-        S[2] = f * S[2] + m * m;
-        mis[j] = S[0] > 0.0 && S[2] > 0.0 ? 1.0 - S[1] * S[1] / (S[0] * S[2]) : INFINITY;
+        double m = u + (b->d[j] - u) * be[j];
+        b->d[j] = u + (b->d[j] - u) * e[j];
+        double S1 = f * b->S1[j] + a * m, S2 = f * b->S2[j] + m * m;
+        b->S1[j] = S1;
+        b->S2[j] = S2;
+        mis[j] = S0 > 0.0 && S2 > 0.0 ? 1.0 - S1 * S1 / (S0 * S2) : INFINITY;
+    }
+    for (int j = 0; j < TUNE_NLAG; j++)
         if (mis[j] < best) {
             best = mis[j];
             jb = j;
         }
-    }
     /* (too little command yet, or the lag 0 fitting: the choice stays) */
-    if (b->S[0][2] > umin * umin / (1.0 - f) && mis[0] > TUNE_LAG_FIT && jb != b->j && mis[jb] < TUNE_LAG_RATIO * mis[b->j])
+    if (b->S2[0] > umin * umin / (1.0 - f) && mis[0] > TUNE_LAG_FIT && jb != b->j && mis[jb] < TUNE_LAG_RATIO * mis[b->j])
         b->j = jb;
     if (b->j) {
-        const double *S = b->S[b->j];
-        double g = S[1] / S[2];
+        double g = b->S1[b->j] / b->S2[b->j];
         b->g = g < 0.7 ? 0.7 : g > 1.4 ? 1.4 : g;
     }
 }
@@ -1449,7 +1453,10 @@ static void track_lag_update(track_ctl *c, double Tc, const double a[2])
         c->lq.Tc = Tc;
     }
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
-    for (int i = 0; i < 2; i++) {
+    /* the hoist's bank only for drive_lag_max: replan_behind reads the trolley's alone (lq.on[1]
+     * stays 0), and the bank's 41 candidates a drive cost ~0.2 ms a flight */
+    const int nd = o->drive_lag_max > 0.0 ? 2 : 1;
+    for (int i = 0; i < nd; i++) {
         tune_lag_update(&c->lq.b[i], c->lq.e, c->lq.be, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
         c->lq.tau[i] = track_lag_max(o) * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
     }
@@ -2001,10 +2008,13 @@ static void track_behind(track_ctl *c, const fz_sense *s)
     const double tr = s->t - c->t0, vTm = rf->act.vel[CRANE_X_T], vlm = rf->act.vel[CRANE_L];
     if (c->nbehind || !(tr < rf->T - o->replan_stop) || c->t0 == s->t)
         return;
-    double xr, vr, lr, rr0, vrr0;
-    tune_ref_eval(rf, tr, &xr, &vr, &lr, NULL, &rr0, &vrr0, NULL, NULL);
+    /* the cruise test on the reference's speeds alone (ref_speeds: tune_ref_eval's bits), the
+     * whole evaluation (positions, swing) only where it passes: this runs every period */
+    double xr, vr, lr, rr0, vrr0, vlr;
+    ref_speeds(rf, tr, &vr, &vlr);
     if (!(fabs(vr) >= TRACK_BEHIND_CRUISE * vTm) || !(fabs(s->v_T - vr) < TRACK_BEHIND_DV))
         return;
+    tune_ref_eval(rf, tr, &xr, &vr, &lr, NULL, &rr0, &vrr0, NULL, NULL);
     double beq = (c->bw - c->b_plan) / c->g;
     beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq;
     const double d = (xr - beq * lr - s->x_T) * (vr > 0.0 ? 1.0 : -1.0);

@@ -160,7 +160,9 @@ void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4]
 #define TUNE_LAG_RATIO 0.5
 #define TUNE_LAG_FIT 1e-6
 typedef struct tune_lag_bank {
-    double d[TUNE_NLAG], S[TUNE_NLAG][3];
+    /* d: each candidate's lagged command; the exponentially weighted sums of a^2 (S0, the same
+     * for every candidate), a m (S1) and m^2 (S2), m the candidate's period mean (track.c) */
+    double d[TUNE_NLAG], S1[TUNE_NLAG], S2[TUNE_NLAG], S0;
     int j;
     double g;
 } tune_lag_bank;
