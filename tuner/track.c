@@ -1398,32 +1398,38 @@ void tune_lag_consts(double lag_max, double Tc, double e[TUNE_NLAG], double be[T
     }
 }
 
-/* (RTG_CLONES_AVX2: its candidates four at a time where AVX2 is; the same bits) */
-RTG_CLONES_AVX2 void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f,
-                                     double u, double a, double umin)
+void tune_lag_update(tune_lag_bank *b, const double e[TUNE_NLAG], const double be[TUNE_NLAG], double f, double u,
+                     double a, double umin)
 {
     const double S0 = f * b->S0 + a * a; /* the same sum for every candidate */
     b->S0 = S0;
-    /* the candidates' sums and misfits in one loop over arrays (it vectorises: the divisions two
-     * at a time), their argmin in another: per candidate the same operations, the same bits */
-    double best = INFINITY, mis[TUNE_NLAG];
-    int jb = 0;
+    /* the candidates' sums in one loop over arrays (it vectorises), then their misfits
+     * mis_j = 1 - S1_j^2 / (S0 S2_j) and the first least of them only where the choice can
+     * change: with enough command and the lag 0 not fitting (a plant without a lag fits it, so
+     * a nominal flight skips the 41 divisions a period); per candidate the same operations as
+     * before, the same bits */
     for (int j = 0; j < TUNE_NLAG; j++) {
         double m = u + (b->d[j] - u) * be[j];
         b->d[j] = u + (b->d[j] - u) * e[j];
-        double S1 = f * b->S1[j] + a * m, S2 = f * b->S2[j] + m * m;
-        b->S1[j] = S1;
-        b->S2[j] = S2;
-        mis[j] = S0 > 0.0 && S2 > 0.0 ? 1.0 - S1 * S1 / (S0 * S2) : INFINITY;
+        b->S1[j] = f * b->S1[j] + a * m;
+        b->S2[j] = f * b->S2[j] + m * m;
     }
-    for (int j = 0; j < TUNE_NLAG; j++)
-        if (mis[j] < best) {
-            best = mis[j];
-            jb = j;
-        }
+#define LAG_MIS(j) (S0 > 0.0 && b->S2[j] > 0.0 ? 1.0 - b->S1[j] * b->S1[j] / (S0 * b->S2[j]) : INFINITY)
     /* (too little command yet, or the lag 0 fitting: the choice stays) */
-    if (b->S2[0] > umin * umin / (1.0 - f) && mis[0] > TUNE_LAG_FIT && jb != b->j && mis[jb] < TUNE_LAG_RATIO * mis[b->j])
-        b->j = jb;
+    if (b->S2[0] > umin * umin / (1.0 - f) && LAG_MIS(0) > TUNE_LAG_FIT) {
+        double best = INFINITY, mis[TUNE_NLAG];
+        int jb = 0;
+        for (int j = 0; j < TUNE_NLAG; j++)
+            mis[j] = LAG_MIS(j);
+        for (int j = 0; j < TUNE_NLAG; j++)
+            if (mis[j] < best) {
+                best = mis[j];
+                jb = j;
+            }
+        if (jb != b->j && mis[jb] < TUNE_LAG_RATIO * mis[b->j])
+            b->j = jb;
+    }
+#undef LAG_MIS
     if (b->j) {
         double g = b->S1[b->j] / b->S2[b->j];
         b->g = g < 0.7 ? 0.7 : g > 1.4 ? 1.4 : g;
