@@ -803,6 +803,37 @@ static int same_flight(const tune_fly_result *a, const tune_fly_result *b)
            a->v_land_m_s == b->v_land_m_s && a->nperiods == b->nperiods;
 }
 
+/* The tuning's flights on its training and robustness plants, each flown with off and with on by
+ * every controller eng[0..ne) (names[k] in the messages): CHECK that they are the same bits (what:
+ * the key said to have acted). The moves: d0s[0..nd0), or with d0s NULL the tuning's own moves
+ * and validation moves. Returns the pairs flown. */
+static int same_tuning_flights(tune_setup *st, const tune_opts *o, const double *d0s, int nd0, fz_engine *const eng[],
+                               const char *const names[], int ne, const tune_fly_opts *off, const tune_fly_opts *on,
+                               const char *what)
+{
+    int nfl = 0, nm = d0s ? nd0 : o->nd0 + o->nval;
+    tune_fly_result r, r0;
+    char err[512];
+    for (int m = 0; m < nm && !failures; m++) {
+        double d0 = d0s ? d0s[m] : m < o->nd0 ? o->d0[m] : o->val[m - o->nd0];
+        tune_ref *ref = NULL;
+        CHECK(tune_setup_ref(st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
+        for (int p = 0; ref && p < o->nplants + o->nrobust; p++) {
+            const fz_plant *pl = p < o->nplants ? &o->plants[p] : &o->robust[p - o->nplants];
+            for (int k = 0; k < ne; k++) {
+                tune_result q0 = tune_fly(ref, eng[k], pl, off, NULL, NULL, &r0, err, sizeof err);
+                tune_result q1 = tune_fly(ref, eng[k], pl, on, NULL, NULL, &r, err, sizeof err);
+                CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
+                      "tuning flight D0 %g plant %s (%s): %s acted (eps %.17g / %.17g)", d0, pl->name, names[k], what,
+                      r.eps_m, r0.eps_m);
+                nfl++;
+            }
+        }
+        tune_ref_free(ref);
+    }
+    return nfl;
+}
+
 static int t_gain(const char *case_path, const char *fll, const char *train_case)
 {
     tune_opts o;
@@ -891,26 +922,9 @@ static int t_gain(const char *case_path, const char *fll, const char *train_case
     on = off = st.fly;
     on.replan_gain = 0.06;
     off.replan_gain = 0.0;
-    int nfl = 0;
-    for (int m = 0; m < o.nd0 + o.nval && !failures; m++) {
-        double d0 = m < o.nd0 ? o.d0[m] : o.val[m - o.nd0];
-        tune_ref *ref = NULL;
-        char err[512];
-        CHECK(tune_setup_ref(&st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
-        for (int p = 0; ref && p < o.nplants + o.nrobust; p++) {
-            const fz_plant *pl = p < o.nplants ? &o.plants[p] : &o.robust[p - o.nplants];
-            for (int k = 0; k < 2; k++) {
-                fz_engine *ek = k ? et : e;
-                tune_result q0 = tune_fly(ref, ek, pl, &off, NULL, NULL, &r0, err, sizeof err);
-                tune_result q1 = tune_fly(ref, ek, pl, &on, NULL, NULL, &r, err, sizeof err);
-                CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
-                      "tuning flight D0 %g plant %s (%s): the gain re-plan acted (eps %.17g / %.17g)", d0, pl->name,
-                      k ? fll : "untuned", r.eps_m, r0.eps_m);
-                nfl++;
-            }
-        }
-        tune_ref_free(ref);
-    }
+    fz_engine *const eng[] = {e, et};
+    const char *const names[] = {"untuned", fll};
+    int nfl = same_tuning_flights(&st, &o, NULL, 0, eng, names, 2, &off, &on, "the gain re-plan");
     printf("tuning flights the same bits with replan_gain 0.06: %d pairs (%d moves, %d + %d plants)\n", nfl,
            o.nd0 + o.nval, o.nplants, o.nrobust);
     fz_engine_free(e);
@@ -1185,22 +1199,7 @@ static int t_bank_wind(const char *case_path, const char *fll, const char *mix07
     CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
     off = bank_wind_opts(&st.fly, 0);
     on = bank_wind_opts(&st.fly, 1);
-    int nfl = 0;
-    for (int m = 0; m < o.nd0 + o.nval && !failures; m++) {
-        double d0 = m < o.nd0 ? o.d0[m] : o.val[m - o.nd0];
-        tune_ref *ref = NULL;
-        CHECK(tune_setup_ref(&st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
-        for (int p = 0; ref && p < o.nplants + o.nrobust; p++) {
-            const fz_plant *pl = p < o.nplants ? &o.plants[p] : &o.robust[p - o.nplants];
-            tune_result q0 = tune_fly(ref, et, pl, &off, NULL, NULL, &r0, err, sizeof err);
-            tune_result q1 = tune_fly(ref, et, pl, &on, NULL, NULL, &r, err, sizeof err);
-            CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
-                  "tuning flight D0 %g plant %s: the wind's bank acted (eps %.17g / %.17g)", d0, pl->name, r.eps_m,
-                  r0.eps_m);
-            nfl++;
-        }
-        tune_ref_free(ref);
-    }
+    int nfl = same_tuning_flights(&st, &o, NULL, 0, &et, &fll, 1, &off, &on, "the wind's bank");
     printf("tuning flights the same bits with damp_bank_wind 0.05: %d (%d moves, %d + %d plants)\n", nfl,
            o.nd0 + o.nval, o.nplants, o.nrobust);
     fz_engine_free(et);
@@ -1536,26 +1535,10 @@ static int t_lag(const char *case_path, const char *fll, const char *train_case)
     CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
     on = off = st.fly;
     on.drive_lag_max = 0.4;
-    int nfl = 0;
-    for (int m = 0; m < 2 && !failures; m++) {
-        double d0 = m ? 15.0 : 3.0;
-        tune_ref *ref = NULL;
-        char err[512];
-        CHECK(tune_setup_ref(&st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
-        for (int p = 0; ref && p < o.nplants + o.nrobust; p++) {
-            const fz_plant *pl = p < o.nplants ? &o.plants[p] : &o.robust[p - o.nplants];
-            for (int k = 0; k < 2; k++) {
-                fz_engine *ek = k ? et : e0;
-                tune_result q0 = tune_fly(ref, ek, pl, &off, NULL, NULL, &r0, err, sizeof err);
-                tune_result q1 = tune_fly(ref, ek, pl, &on, NULL, NULL, &r, err, sizeof err);
-                CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
-                      "tuning flight D0 %g plant %s (%s): drive_lag_max acted (eps %.17g / %.17g)", d0, pl->name,
-                      k ? fll : "untuned", r.eps_m, r0.eps_m);
-                nfl++;
-            }
-        }
-        tune_ref_free(ref);
-    }
+    fz_engine *const eng[] = {e0, et};
+    const char *const names[] = {"untuned", fll};
+    const double d0s[] = {3.0, 15.0};
+    int nfl = same_tuning_flights(&st, &o, d0s, 2, eng, names, 2, &off, &on, "drive_lag_max");
     printf("tuning flights the same bits with drive_lag_max 0.4: %d pairs\n", nfl);
     fz_engine_free(e0);
     fz_engine_free(et);
@@ -1615,22 +1598,8 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
     CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
     on = off = st.fly;
     on.replan_behind = 0.1;
-    int nfl = 0;
-    for (int m = 0; m < 2 && !failures; m++) {
-        double d0 = m ? 15.0 : 3.0;
-        tune_ref *ref = NULL;
-        CHECK(tune_setup_ref(&st, d0, NULL, &ref, err, sizeof err) == TUNE_OK, "D0 %g: %s", d0, err);
-        for (int p = 0; ref && p < o.nplants + o.nrobust; p++) {
-            const fz_plant *pl = p < o.nplants ? &o.plants[p] : &o.robust[p - o.nplants];
-            tune_result q0 = tune_fly(ref, et, pl, &off, NULL, NULL, &r0, err, sizeof err);
-            tune_result q1 = tune_fly(ref, et, pl, &on, NULL, NULL, &r, err, sizeof err);
-            CHECK(q0 == TUNE_OK && q1 == TUNE_OK && same_flight(&r, &r0),
-                  "tuning flight D0 %g plant %s: replan_behind acted (eps %.17g / %.17g)", d0, pl->name, r.eps_m,
-                  r0.eps_m);
-            nfl++;
-        }
-        tune_ref_free(ref);
-    }
+    const double d0s[] = {3.0, 15.0};
+    int nfl = same_tuning_flights(&st, &o, d0s, 2, &et, &fll, 1, &off, &on, "replan_behind");
     printf("tuning flights the same bits with replan_behind 0.1: %d pairs\n", nfl);
     fz_engine_free(et);
     crane_case_free(c);
