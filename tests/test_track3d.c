@@ -52,6 +52,10 @@
  *       t_replan's: the nominal flights the same bits, a PLANT with the model's D_alpha and D_theta
  *       the same bits, the others within EPS_MM, 0.24 deg and 1.05 T_opt with it, at least one
  *       outside EPS_MM without.
+ *   test_track3d replan_end_late CASE MOVES FLL LATE/RATIO EPS_MM PLANT...
+ *       refusing the late re-plans ([tune] replan_end_late = LATE, tuner/track3d.c), as t_replan's:
+ *       the nominal flights the same bits, the PLANTs within EPS_MM, 0.24 deg and RATIO T_opt (at
+ *       most 1.05) with it, at least one later than 1.05 T_opt without.
  *   test_track3d replan_damping CASE MOVES FLL REPLAN_DAMPING EPS_MM PLANT...
  *       re-planning with the damping estimated in flight ([tune] replan_damping,
  *       t_replan): against the case with replan_damping = 0, the nominal
@@ -237,14 +241,19 @@ static int t_moves(int argc, char **argv)
  * replan_damping_iso: REPLAN_WIND is [tune] replan_damping_iso (without: 0); a PLANT whose
  * damping_alpha_scale and damping_theta_scale are 1 flies the same bits with it as without (listed
  * to show that the test of the scaled damping does not fire on a radial damping alone), the tests
- * above on the others. */
+ * above on the others.
+ * replan_end_late: REPLAN_WIND is LATE/RATIO ([tune] replan_end_late = LATE; without: 0): with it
+ * T_land <= RATIO T_opt (RATIO <= 1.05), and at least one flight without it lands later than 1.05
+ * T_opt (not: outside EPS_MM). */
 static int t_replan(int argc, char **argv)
 {
     if (argc < 8)
         return 2;
     int damping = !strcmp(argv[1], "replan_damping"), stamp = !strcmp(argv[1], "camera_stamp"),
         gain = !strcmp(argv[1], "replan_gain"), cable = !strcmp(argv[1], "replan_cable"),
-        bankw = !strcmp(argv[1], "damp_bank_wind"), iso = !strcmp(argv[1], "replan_damping_iso");
+        bankw = !strcmp(argv[1], "damp_bank_wind"), iso = !strcmp(argv[1], "replan_damping_iso"),
+        late = !strcmp(argv[1], "replan_end_late");
+    double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
     if (load_spec(argv[2], &base, NULL, &off))
@@ -268,6 +277,10 @@ static int t_replan(int argc, char **argv)
     } else if (iso) {
         on.replan_damping_iso = atof(argv[5]);
         off.replan_damping_iso = 0.0;
+    } else if (late) {
+        if (sscanf(argv[5], "%lf/%lf", &on.replan_end_late, &T_ratio) != 2 || !(T_ratio <= 1.05))
+            return 2;
+        off.replan_end_late = 0.0;
     } else if (bankw) {
         if (sscanf(argv[5], "%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance) != 2)
             return 2;
@@ -329,7 +342,7 @@ static int t_replan(int argc, char **argv)
                       pls[k].name, a.eps_m, b.eps_m);
                 continue;
             }
-            off_missed += !(fabs(a.eps_m) <= tol && fabs(a.eps_y_m) <= tol);
+            off_missed += late ? !(a.T_land <= 1.05 * a.T_opt) : !(fabs(a.eps_m) <= tol && fabs(a.eps_y_m) <= tol);
             CHECK(b.landed, "%s on %s: did not land", mv[m].name, pls[k].name);
             CHECK(fabs(b.eps_m) <= tol && fabs(b.eps_y_m) <= tol, "%s on %s: eps (%g, %g) mm > %g mm", mv[m].name,
                   pls[k].name, 1e3 * b.eps_m, 1e3 * b.eps_y_m, 1e3 * tol);
@@ -342,8 +355,8 @@ static int t_replan(int argc, char **argv)
                 printf("         T_plant %8.3f s: T_land / T_plant %.4f\n", T_p, b.T_land / T_p);
                 T_pl = fmax(T_pl, T_p);
             }
-            CHECK(b.T_land <= 1.05 * T_pl, "%s on %s: T_land %g s > 1.05 T_%s (%g s)", mv[m].name, pls[k].name,
-                  b.T_land, gain ? "plant" : "opt", T_pl);
+            CHECK(b.T_land <= T_ratio * T_pl, "%s on %s: T_land %g s > %g T_%s (%g s)", mv[m].name, pls[k].name,
+                  b.T_land, T_ratio, gain ? "plant" : "opt", T_pl);
         }
         tune_ref_free(ref);
     }
@@ -353,9 +366,15 @@ static int t_replan(int argc, char **argv)
                       : cable ? "replan_cable"
                       : bankw ? "damp_bank_wind"
                       : iso   ? "replan_damping_iso"
+                      : late  ? "replan_end_late"
                               : "replan_wind";
-    CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing", key, 1e3 * tol);
-    printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
+    if (late) {
+        CHECK(off_missed > 0, "without %s every flight lands by 1.05 T_opt: the test shows nothing", key);
+        printf("without it %d flights land later than 1.05 T_opt\n", off_missed);
+    } else {
+        CHECK(off_missed > 0, "without %s every flight lands within %g mm: the test shows nothing", key, 1e3 * tol);
+        printf("without it %d flights miss %g mm\n", off_missed, 1e3 * tol);
+    }
     rtg_free(mv);
     free(pls);
     fz_engine_free(e);
@@ -781,7 +800,7 @@ int main(int argc, char **argv)
         return t_touchdown(argc, argv);
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping") || !strcmp(argv[1], "camera_stamp") ||
         !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable") || !strcmp(argv[1], "damp_bank_wind") ||
-        !strcmp(argv[1], "replan_damping_iso"))
+        !strcmp(argv[1], "replan_damping_iso") || !strcmp(argv[1], "replan_end_late"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

@@ -86,6 +86,14 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d replan_damping_iso ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_iso.csv
                    ${_c}/tuned_noreplan.fll 0.5 7.15 ${_c}/plants/family/damping_x3.ini
                    ${_c}/plants/family/damping_x0.3.ini ${_c}/plants/robust/damping_r_doubled.ini)
+  # refusing the late re-plans ([tune] replan_end_late = 0.02, plan_3d.ini's: a wind's or damping's
+  # re-plan ending more than 0.02 of the first reference's T after its end refused): the nominal flights
+  # the same bits as without; the family's wind_2kN on bay3_yaw (its wind re-plan at 10.75 s would end at
+  # 20.27 s, 1.052 T_opt) within 1.0265 T_opt and 42.4 mm (measured + 5%: 1.0252 T_opt, -9.0 / +40.35 mm);
+  # without it 1.0506 T_opt, +91.5 / +66.6 mm
+  add_test(NAME track3d_replan_end_late
+           COMMAND test_track3d replan_end_late ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_late.csv
+                   ${_c}/tuned_noreplan.fll 0.02/1.0265 42.4 ${_c}/plants/family/wind_2kN.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -154,7 +162,7 @@ if(TARGET rtg_tuner)
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
   set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_wind_x
                        track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
-                       track3d_replan_damping_iso
+                       track3d_replan_damping_iso track3d_replan_end_late
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)

@@ -122,6 +122,10 @@
  *   smoothed squared innovations re-plans the rest with that damping scaled too (replan_gap apart,
  *   not within replan_stop; not once damp_bank_wind's watch has seen a wind). A plant whose D_alpha
  *   and D_theta are the model's does not fire it (3d, train and robust lists: the same bits).
+ * Late re-plans (replan_end_late, a fraction; off in code, 0.02 in plan_3d.ini): a wind's or a
+ *   damping's re-plan whose reference ends more than that fraction of the first reference's T
+ *   after the first reference's end is refused, the reference flown kept (the gain's and the
+ *   cable's re-plans never are: a weak drive or a cable read long needs the time).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -658,6 +662,14 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         return -1;
     }
     plan_free(p);
+    /* replan_end_late: a wind's or damping's re-plan ending more than that fraction of the first
+     * reference's T after its end is refused (the flight started at 0 on c->ref), the reference
+     * flown kept: landing past 1.05 T_opt misses the time whatever it does to the landing
+     * (combined_strong's damping re-plan at 18.8 s ended 3.5 s late on bay4_row12) */
+    if (c->o->replan_end_late > 0.0 && !gain && s->t + nr->T > (1.0 + c->o->replan_end_late) * c->ref->T) {
+        tune_ref_free(nr);
+        return -1;
+    }
     double sw1[6];
     tune_ref_eval3(nr, 0.0, NULL, NULL, sw1, NULL);
     for (int ch = 0; ch < CH_N; ch++) {

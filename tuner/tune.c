@@ -267,6 +267,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_damping_iso", o->fly.replan_damping_iso,
                               &o->fly.replan_damping_iso) ||
+        crane_case_get_double(c, "tune", "replan_end_late", o->fly.replan_end_late, &o->fly.replan_end_late) ||
         crane_case_get_double(c, "tune", "replan_cable", o->fly.replan_cable, &o->fly.replan_cable) ||
         crane_case_get_double(c, "tune", "drive_lag_max", o->fly.drive_lag_max, &o->fly.drive_lag_max) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
@@ -391,6 +392,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (o->fly.replan_damping_iso > 0.0 && !(o->fly.replan_damping > 0.0))
         return crane_case_fail(c, "tune", "replan_damping_iso", "needs replan_damping > 0"), TUNE_ERR_INPUT;
+    if (!(o->fly.replan_end_late >= 0.0 && o->fly.replan_end_late <= 1.0))
+        return crane_case_fail(c, "tune", "replan_end_late", "must be 0 (none refused) or in (0, 1], got %g",
+                               o->fly.replan_end_late),
+               TUNE_ERR_INPUT;
     if (!(o->fly.replan_cable >= 0.0 && o->fly.replan_cable <= 0.1))
         return crane_case_fail(c, "tune", "replan_cable", "must be 0 (never) or in (0, 0.1] m, got %g",
                                o->fly.replan_cable), TUNE_ERR_INPUT;
