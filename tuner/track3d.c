@@ -125,7 +125,8 @@
  * Late re-plans (replan_end_late, a fraction; off in code, 0.02 in plan_3d.ini): a wind's or a
  *   damping's re-plan whose reference ends more than that fraction of the first reference's T
  *   after the first reference's end is refused, the reference flown kept (the gain's and the
- *   cable's re-plans never are: a weak drive or a cable read long needs the time).
+ *   cable's re-plans never are: a weak drive or a cable read long needs the time); a wind's at
+ *   drives' gains below 1 is first tried again at their nominal gains.
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -665,10 +666,31 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     /* replan_end_late: a wind's or damping's re-plan ending more than that fraction of the first
      * reference's T after its end is refused (the flight started at 0 on c->ref), the reference
      * flown kept: landing past 1.05 T_opt misses the time whatever it does to the landing
-     * (combined_strong's damping re-plan at 18.8 s ended 3.5 s late on bay4_row12) */
-    if (c->o->replan_end_late > 0.0 && !gain && s->t + nr->T > (1.0 + c->o->replan_end_late) * c->ref->T) {
+     * (combined_strong's damping re-plan at 18.8 s ended 3.5 s late on bay4_row12). A wind's, at
+     * drives' gains below 1, is first tried again at their nominal gains (the gantry's and the
+     * yaw's at the margin), a weak drive's lag then the feedback's: mix_18 (a hoist 9 % weak)
+     * 5 -> 3 failed checks, mix_09 10 -> 8, combined_weak 11 -> 10 against refusing it outright */
+    const double end_max = (1.0 + c->o->replan_end_late) * c->ref->T;
+    if (c->o->replan_end_late > 0.0 && !gain && s->t + nr->T > end_max) {
         tune_ref_free(nr);
-        return -1;
+        nr = NULL;
+        int weak = 0;
+        for (int q = 0; q < CRANE_NU; q++) {
+            double g1 = q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V ? bs->limits.acc[q] / base->act.acc[q] : 1.0;
+            weak |= gq[q] != g1;
+            gq[q] = g1;
+        }
+        if (damp || !weak)
+            return -1;
+        if (tune_replan(base, x0, F, gq, 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
+            c->nreplan_fail++;
+            return -1;
+        }
+        plan_free(p);
+        if (s->t + nr->T > end_max) {
+            tune_ref_free(nr);
+            return -1;
+        }
     }
     double sw1[6];
     tune_ref_eval3(nr, 0.0, NULL, NULL, sw1, NULL);

@@ -220,8 +220,10 @@ typedef struct tune_fly_opts {
     double replan_end_late; /* 3D: a wind's or damping's re-plan whose reference ends more than this
                               fraction of the first reference's T after the first reference's end is
                               refused, the reference flown kept (0: none refused, the default; the gain's
-                              and the cable's re-plans never are): a re-plan that moves the landing past
-                              1.05 T_opt misses the time whatever it does to the landing (tuner/track3d.c) */
+                              and the cable's re-plans never are; a wind's at drives' gains below 1 is
+                              first tried again at the nominal gains): a re-plan that moves the landing
+                              past 1.05 T_opt misses the time whatever it does to the landing
+                              (tuner/track3d.c) */
     double replan_cable;   /* 2D: the cable-length sensor's offset (measured minus true l, m) estimated in
                               flight from the swing's frequency (a bank of swing observers over offsets
                               -0.15..0.15 m, tuner/track.c track_cable_*); when the estimate has settled and
