@@ -94,6 +94,13 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_replan_end_late
            COMMAND test_track3d replan_end_late ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_late.csv
                    ${_c}/tuned_noreplan.fll 0.02/1.0265 42.4 ${_c}/plants/family/wind_2kN.ini)
+  # the same key's retry of a refused wind re-plan at the nominal gains: mix_09 (1.8 kN, a hoist 9 % weak,
+  # a cable read 8 cm long) on bay2_row10 within 1.0064 T_opt and 19.6 mm (measured + 5%: 1.0061 T_opt,
+  # -15.2 / +18.6 mm); refused without the retry 1.0289 T_opt, +12.1 / -49.8 mm; without the key 1.0947
+  # T_opt, -124.7 / +40.0 mm
+  add_test(NAME track3d_replan_end_late_gain
+           COMMAND test_track3d replan_end_late ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_late_gain.csv
+                   ${_c}/tuned_noreplan.fll 0.02/1.0064 19.6 ${_c}/plants/mix/mix_09.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -162,7 +169,7 @@ if(TARGET rtg_tuner)
                    ${_t3d_dir} $<TARGET_FILE:rtg>)
   set_tests_properties(track3d_planar track3d_symmetry track3d_moves track3d_lag track3d_replan_wind track3d_replan_wind_x
                        track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
-                       track3d_replan_damping_iso track3d_replan_end_late
+                       track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_tune
                        PROPERTIES TIMEOUT 300)
