@@ -726,6 +726,7 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
 /* replan_cable's bank (issue 16, README): tune_impl.h's TUNE_CABLE_* (the 3D controller's too) */
 #define TRACK_NCABLE TUNE_NCABLE
+#define TRACK_LAG_LOG 4096 /* replan_behind's lag bank: periods logged before a replay (41 s at 0.01 s) */
 /* the damping banks' rows (both banks' 2 TUNE_NDAMP candidates) and the cable bank's, rounded up to
  * whole 32-byte vectors */
 #define TRACK_DROW ((2 * TUNE_NDAMP + 3) / 4 * 4)
@@ -828,6 +829,13 @@ typedef struct track_ctl {
         int on[2]; /* the drive's lag led (the trolley's) and its fit its gain: drive_lag_max, or
                     * replan_behind's re-plan made (the bank then watched until it) */
         double e[TUNE_NLAG], be[TUNE_NLAG], Tc;
+        /* replan_behind alone (no drive_lag_max): the trolley bank's periods logged (the command
+         * u and acceleration a; log_Tc, log_f, log_umin the same for every logged period) and
+         * replayed only when track_behind reads the bank, when the log is full, or when Tc, f or
+         * umin change: a flight that never falls behind never pays for the bank; the same
+         * operations in the same order, the same bits */
+        double log[TRACK_LAG_LOG][2], log_Tc, log_f, log_umin;
+        int log_n;
     } lq;
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
@@ -1445,27 +1453,59 @@ static double track_lag_max(const tune_fly_opts *o)
 
 static void track_lag_reset(track_ctl *c)
 {
+    c->lq.log_n = 0;
     memset(c->lq.b, 0, sizeof c->lq.b);
     c->lq.tau[0] = c->lq.tau[1] = 0.0;
     c->lq.on[0] = c->lq.on[1] = c->o->drive_lag_max > 0.0;
 }
 
-/* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken */
-static void track_lag_update(track_ctl *c, double Tc, const double a[2])
+/* one period into drive i's bank: the lag taken */
+static void track_lag_period(track_ctl *c, int i, double Tc, double f, double u, double a, double umin)
 {
     const tune_fly_opts *o = c->o;
     if (!(Tc == c->lq.Tc)) {
         tune_lag_consts(track_lag_max(o), Tc, c->lq.e, c->lq.be);
         c->lq.Tc = Tc;
     }
+    tune_lag_update(&c->lq.b[i], c->lq.e, c->lq.be, f, u, a, umin);
+    c->lq.tau[i] = track_lag_max(o) * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
+}
+
+/* the trolley bank's logged periods replayed (track_lag_update's lazy case): before its state is read */
+static void track_lag_flush(track_ctl *c)
+{
+    for (int k = 0; k < c->lq.log_n; k++)
+        track_lag_period(c, 0, c->lq.log_Tc, c->lq.log_f, c->lq.log[k][0], c->lq.log[k][1], c->lq.log_umin);
+    c->lq.log_n = 0;
+}
+
+/* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken */
+static void track_lag_update(track_ctl *c, double Tc, const double a[2])
+{
+    const tune_fly_opts *o = c->o;
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     /* the hoist's bank only for drive_lag_max: replan_behind reads the trolley's alone (lq.on[1]
      * stays 0), and the bank's 41 candidates a drive cost ~0.2 ms a flight */
     const int nd = o->drive_lag_max > 0.0 ? 2 : 1;
-    for (int i = 0; i < nd; i++) {
-        tune_lag_update(&c->lq.b[i], c->lq.e, c->lq.be, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
-        c->lq.tau[i] = track_lag_max(o) * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
+    if (!c->lq.on[0] && nd == 1) {
+        /* replan_behind watching: read only when it fires (track_behind), never after it fired
+         * and failed; logged until then */
+        if (c->nbehind)
+            return;
+        const double umin = 0.02 * acc[0];
+        if (c->lq.log_n == TRACK_LAG_LOG ||
+            (c->lq.log_n && !(Tc == c->lq.log_Tc && c->gf == c->lq.log_f && umin == c->lq.log_umin)))
+            track_lag_flush(c);
+        c->lq.log_Tc = Tc;
+        c->lq.log_f = c->gf;
+        c->lq.log_umin = umin;
+        c->lq.log[c->lq.log_n][0] = c->u0[0];
+        c->lq.log[c->lq.log_n][1] = a[0];
+        c->lq.log_n++;
+        return;
     }
+    for (int i = 0; i < nd; i++)
+        track_lag_period(c, i, Tc, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
 }
 
 /* the trolley's feed-forward from ref at tr: the plan's acceleration over the period led by the
@@ -2028,6 +2068,7 @@ static void track_behind(track_ctl *c, const fz_sense *s)
         return;
     c->nbehind++;
     const double g0 = c->gn[0];
+    track_lag_flush(c);
     if (c->lq.b[0].j)
         c->gn[0] = c->lq.b[0].g;
     fz_sense sb = *s;
