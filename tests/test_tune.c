@@ -1587,6 +1587,16 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
                   r.T_land / r.T_opt, r.v_land_m_s);
             CHECK(r.nreplan == r0.nreplan + 1, "%s: re-plans %d with it, %d without (one more expected)", pm[k].name,
                   r.nreplan, r0.nreplan);
+            /* the lag bank's periods replayed only when read (the default log of 4096), every period
+             * (1) or every 7: the same flight */
+            for (int lg = 1; lg <= 7; lg += 6) {
+                tune_fly_opts ol = on;
+                ol.behind_log = lg;
+                tune_fly_result rl;
+                if (fly_one(&st, &ol, 15.0, et, &pm[k], &rl))
+                    CHECK(same_flight(&rl, &r), "%s: the lag bank replayed every %d periods changed the flight "
+                          "(eps %.17g / %.17g)", pm[k].name, lg, rl.eps_m, r.eps_m);
+            }
         }
     for (int d = 2; d <= 16; d += 7)
         if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))

@@ -130,6 +130,9 @@ const char *tune_result_to_string(tune_result r)
     return "unknown result";
 }
 
+/* replan_behind's lag bank: periods logged before a replay (41 s at 0.01 s; track_lag_update) */
+#define TRACK_LAG_LOG 4096
+
 void tune_fly_opts_default(tune_fly_opts *o)
 {
     fz_fly_opts_default(&o->fly);
@@ -165,6 +168,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->drive_lag_max = 0.0;
     o->replan_behind = 0.0;
     o->replan_behind_margin = 0.85;
+    o->behind_log = TRACK_LAG_LOG;
 }
 
 /* ------------------------------------------------------------------ */
@@ -726,7 +730,6 @@ int tune_is_tracking(const fz_engine *e, char *err, size_t errlen)
 #define TRACK_NDELAY 32 /* camera delays considered: 0 .. 31 periods (0.31 s at 0.01 s) */
 /* replan_cable's bank (issue 16, README): tune_impl.h's TUNE_CABLE_* (the 3D controller's too) */
 #define TRACK_NCABLE TUNE_NCABLE
-#define TRACK_LAG_LOG 4096 /* replan_behind's lag bank: periods logged before a replay (41 s at 0.01 s) */
 /* the damping banks' rows (both banks' 2 TUNE_NDAMP candidates) and the cable bank's, rounded up to
  * whole 32-byte vectors */
 #define TRACK_DROW ((2 * TUNE_NDAMP + 3) / 4 * 4)
@@ -1493,7 +1496,7 @@ static void track_lag_update(track_ctl *c, double Tc, const double a[2])
         if (c->nbehind)
             return;
         const double umin = 0.02 * acc[0];
-        if (c->lq.log_n == TRACK_LAG_LOG ||
+        if (c->lq.log_n >= (o->behind_log >= 1 && o->behind_log < TRACK_LAG_LOG ? o->behind_log : TRACK_LAG_LOG) ||
             (c->lq.log_n && !(Tc == c->lq.log_Tc && c->gf == c->lq.log_f && umin == c->lq.log_umin)))
             track_lag_flush(c);
         c->lq.log_Tc = Tc;

@@ -239,6 +239,9 @@ typedef struct tune_fly_opts {
                               from then on the trolley's lag is led in the feed-forward (track.c
                               track_behind); 0: off, the default */
     double replan_behind_margin; /* that re-plan's factor on the trolley's acceleration limit (0.85) */
+    int behind_log;        /* periods replan_behind's lag bank logs before it replays them (track.c,
+                              1..4096, the default 4096; not a case key: the flight is the same bits
+                              at any value, which the tests check at 1 and 7) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
