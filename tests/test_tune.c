@@ -1598,6 +1598,7 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
     CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
     on = off = st.fly;
     on.replan_behind = 0.1;
+    on.replan_behind_damping = 0.5; /* (ch7.ini's too: it acts only in replan_behind's re-plan) */
     const double d0s[] = {3.0, 15.0};
     int nfl = same_tuning_flights(&st, &o, d0s, 2, &et, &fll, 1, &off, &on, "replan_behind");
     printf("tuning flights the same bits with replan_behind 0.1: %d pairs\n", nfl);
@@ -1606,8 +1607,51 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
     return failures != 0;
 }
 
+/* T16 replan_behind_damping (README issue 16, "Behind at the speed limit"): replan_behind's re-plan
+ * at the damping bank's best candidate's D_r, not settled yet. mix_11 (a 0.282 s trolley lag, 9 mm
+ * of noise on a 10 Hz camera 0.083 s late, D_r x0.536) re-plans behind 3.75 / 3.91 s into the move at
+ * 12 / 15 m, the bank's best candidate then x0.5 / x0.59 at 0.28 / 0.31 of the observer's squared
+ * innovations (0.1 settles it): on the planned damping it misses (measured -116.15 / -99.38 mm),
+ * at the candidate's (x0.528 / x0.563) it lands (-1.53 / +4.74 mm at 1.0078 / 1.0107 T_opt) */
+static int t_behind_damping(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_plant pm;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_11.ini", mix_dir);
+    CHECK(fz_plant_load(path, &pm, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_behind = on.replan_behind = 0.1;
+    off.replan_behind_damping = 0.0;
+    on.replan_behind_damping = 0.5;
+    static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {1.53, 4.74};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &pm, &r0) && fly_one(&st, &on, d0[k], et, &pm, &r)) {
+            printf("T16 mix_11 %g m (%s): without replan_behind_damping eps %+.2f mm, T_land / T_opt %.4f; with it "
+                   "%+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", d0[k], fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+                   1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+            CHECK(fabs(r0.eps_m) > 0.025, "%g m: without it %.2f mm: the test shows nothing", d0[k], 1e3 * r0.eps_m);
+            CHECK(fabs(r.eps_m) <= 1.05e-3 * eps_mm[k] && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                  "%g m: eps %.2f mm (measured %.2f), T_land / T_opt %.4f, v_land %.3f m/s", d0[k], 1e3 * r.eps_m,
+                  eps_mm[k], r.T_land / r.T_opt, r.v_land_m_s);
+        }
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "behind_damping"))
+        return t_behind_damping(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "behind"))
         return t_behind(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "lag"))

@@ -165,6 +165,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->drive_lag_max = 0.0;
     o->replan_behind = 0.0;
     o->replan_behind_margin = 0.85;
+    o->replan_behind_damping = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -2003,7 +2004,15 @@ static void track_cable_replan(track_ctl *c, const fz_sense *s, fz_sense *sc)
  * wind-offset trolley reference) above the key; not within replan_stop of the reference's end, not
  * in a period that re-planned already. A failed re-plan keeps the reference flown and the gains.
  * Until it fires the flight is the flight without the key, the same bits (the lag bank only
- * watches: lq.on) */
+ * watches: lq.on). replan_behind_damping (a ratio, with replan_damping): that re-plan is made at
+ * the damping bank's best candidate's D_r (refined by the parabola through its neighbours, as
+ * tune_damp_settle's) where the candidate is interior to the bank, leaves less than the ratio of
+ * the observer's own squared innovations and is more than replan_damping off the D_r planned,
+ * though the estimate has not settled (TUNE_DAMP_RATIO, TUNE_DAMP_HOLD): the re-plan comes 3.7-4 s
+ * into the move, before the damping bank settles under camera noise, and a plan from the start of
+ * the cruise on the wrong damping lands its approach off (mix_11, D_r x0.54, 9 mm noise, 12 m:
+ * -116 mm; the bank's best x0.53 at 0.28 of the observer's: -1.5 mm); then the observer and the bank
+ * are the damping re-plan's after it (the candidate's state, the sums restarted) */
 #define TRACK_BEHIND_CRUISE 0.999
 #define TRACK_BEHIND_DV 0.005
 
@@ -2033,10 +2042,42 @@ static void track_behind(track_ctl *c, const fz_sense *s)
     fz_sense sb = *s;
     sb.v_T = sb.v_T > vTm ? vTm : sb.v_T < -vTm ? -vTm : sb.v_T;
     sb.v_l = sb.v_l > vlm ? vlm : sb.v_l < -vlm ? -vlm : sb.v_l;
-    if (replan(c, &sb, rr0, vrr0, o->replan_behind_margin, c->dscale, INFINITY) == 0)
+    /* replan_behind_damping: the damping bank's best candidate, not settled yet */
+    int jc = -1;
+    double ds = c->dscale;
+    if (o->replan_behind_damping > 0.0 && o->replan_damping > 0.0) {
+        const int wb = tune_wind_watch_on(&c->ww, o);
+        const double *sse = c->dsse + (wb ? TUNE_NDAMP : 0);
+        const int jb = tune_argmin(sse, TUNE_NDAMP);
+        if (c->dn >= TUNE_DAMP_SAMPLES && jb > 0 && jb < TUNE_NDAMP - 1 &&
+            sse[jb] < o->replan_behind_damping * c->dsse_plan) {
+            double off = 0.0, y0 = sse[jb - 1], y1 = sse[jb], y2 = sse[jb + 1], q = y0 - 2.0 * y1 + y2;
+            if (q > 0.0)
+                off = 0.5 * (y0 - y2) / q;
+            const double est = exp2(0.25 * ((double)jb + off - (double)(TUNE_NDAMP / 2)));
+            if (fabs(est / c->dscale - 1.0) > o->replan_damping) {
+                ds = est;
+                jc = (wb ? TUNE_NDAMP : 0) + jb;
+            }
+        }
+    }
+    if (replan(c, &sb, rr0, vrr0, o->replan_behind_margin, ds, INFINITY) == 0) {
         c->lq.on[0] = 1;
-    else
+        if (jc >= 0) { /* (as the damping re-plan: the observer its candidate's, the sums restarted) */
+            c->eh = c->dbank[0][jc];
+            c->edh = c->dbank[1][jc];
+            c->bh = c->bw = c->dbank[2][jc];
+            memset(c->dsse, 0, sizeof c->dsse);
+            memset(c->dm, 0, sizeof c->dm);
+            c->dm_obs = 0.0;
+            c->dsse_plan = c->dn = 0.0;
+            c->damp_est = 0.0;
+            c->damp_since = -1.0;
+            tune_wind_watch_restart(&c->ww);
+        }
+    } else {
         c->gn[0] = g0;
+    }
 }
 
 /* (RTG_CLONES_AVX2: also for AVX2, chosen at load; the same bits) */

@@ -264,6 +264,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_behind", o->fly.replan_behind, &o->fly.replan_behind) ||
         crane_case_get_double(c, "tune", "replan_behind_margin", o->fly.replan_behind_margin,
                               &o->fly.replan_behind_margin) ||
+        crane_case_get_double(c, "tune", "replan_behind_damping", o->fly.replan_behind_damping,
+                              &o->fly.replan_behind_damping) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_damping_iso", o->fly.replan_damping_iso,
                               &o->fly.replan_damping_iso) ||
@@ -380,6 +382,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_behind_margin > 0.0 && o->fly.replan_behind_margin <= 1.0))
         return crane_case_fail(c, "tune", "replan_behind_margin", "must be in (0, 1], got %g",
                                o->fly.replan_behind_margin),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_behind_damping >= 0.0 && o->fly.replan_behind_damping < 1.0))
+        return crane_case_fail(c, "tune", "replan_behind_damping", "must be 0 (off) or in (0, 1), got %g",
+                               o->fly.replan_behind_damping),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_damping_late >= 0.0 && o->fly.replan_damping_late <= 10.0))
         return crane_case_fail(c, "tune", "replan_damping_late", "must be 0 (none refused) or in (0, 10], got %g",

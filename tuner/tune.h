@@ -239,6 +239,12 @@ typedef struct tune_fly_opts {
                               from then on the trolley's lag is led in the feed-forward (track.c
                               track_behind); 0: off, the default */
     double replan_behind_margin; /* that re-plan's factor on the trolley's acceleration limit (0.85) */
+    double replan_behind_damping; /* 2D, with replan_damping: > 0: replan_behind's re-plan takes the damping
+                              bank's best candidate's D_r (refined as tune_damp_settle's) where it is
+                              interior to the bank, leaves less than this ratio of the observer's squared
+                              innovations and differs from the planned D_r by more than replan_damping,
+                              though not settled yet (the observer and the bank then the damping
+                              re-plan's: its candidate's state, the sums restarted); 0: off, the default */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
