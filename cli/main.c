@@ -208,6 +208,8 @@ static const command commands[] = {
      "replan_behind_damping (2D, 0 = off; 0.5 in ch7.ini: that re-plan at the damping bank's best\n"
      "candidate's D_r where it leaves less than this ratio of the observer's squared innovations, though\n"
      "not settled yet; with replan_damping).\n"
+     "replan_behind_keep (2D, 0 = off; 1 in ch7.ini: once that re-plan is made, every later re-plan of the\n"
+     "flight at most at replan_behind_margin of the trolley's acceleration limit).\n"
      "Multi-start: [tune] starts (1) runs the whole tuning (ISRES, then COBYLA, from the start\n"
      "controller) from that many NLopt seeds derived from --seed and keeps the controller with the best\n"
      "TRAINING objective (never chosen on validation or robustness flights); the same at any -j.\n"

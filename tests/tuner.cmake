@@ -62,6 +62,10 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_behind_damping
            COMMAND test_tune behind_damping ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # replan_behind_keep: the re-plans after replan_behind's at its margin (mix_12 12 m lands, missed without)
+  add_test(NAME tune_behind_keep
+           COMMAND test_tune behind_keep ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits

@@ -166,6 +166,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_behind = 0.0;
     o->replan_behind_margin = 0.85;
     o->replan_behind_damping = 0.0;
+    o->replan_behind_keep = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -775,6 +776,7 @@ typedef struct track_ctl {
     double next_deficit; /* no re-plan on the deficit before this time, s */
     int nreplan, nreplan_fail;
     int nbehind;         /* replan_behind: its re-plan tried (once a flight) */
+    int behind_ok;       /* and made (replan_behind_keep: the later re-plans at its margin) */
     int first;
     /* replan_damping: a bank of swing observers (e, e', b^) over D_r scales (tune_damp_scale),
      * each predicted with its D_r on the observed swing and corrected by its own innovation (at
@@ -1198,15 +1200,18 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * steady force (wind) in the model, the acceleration limits scaled by the
  * drives' estimated gains where these are below 1 (what the drives can
  * really give), the trolley's by margin too (replan_margin: authority left
- * to the feedback; 1 for the periodic re-plan), warm from the rest of the
- * reference flown (the first re-plan of a flight from its reference's
- * prototype: tune_replan's proto). A failed re-plan keeps the reference
- * flown so far. */
+ * to the feedback; 1 for the periodic re-plan; replan_behind_keep: at most
+ * replan_behind_margin once replan_behind's re-plan is made, the lag led),
+ * warm from the rest of the reference flown (the first re-plan of a flight
+ * from its reference's prototype: tune_replan's proto). A failed re-plan
+ * keeps the reference flown so far. */
 static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale, double end_max)
 {
     const tune_ref *base = c->ref;
     double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
     double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    if (c->behind_ok && c->o->replan_behind_keep > 0.0 && margin > c->o->replan_behind_margin)
+        margin = c->o->replan_behind_margin; /* (replan_behind_keep) */
     replan_start(c, s, rr, vrr, x0);
     tune_ref *nr = NULL;
     plan *p = NULL;
@@ -1236,7 +1241,8 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
     int kept = 0;
     const double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
     const double meas[6] = {s->x_T, s->v_T, s->l, s->v_l, rr + c->eh, vrr + c->edh};
-    tune_ref *nr = tune_replan_proto(base, base, s->t - c->t0, 1.0, base->spec.retries, dscale, gn,
+    const double margin = c->behind_ok && c->o->replan_behind_keep > 0.0 ? c->o->replan_behind_margin : 1.0;
+    tune_ref *nr = tune_replan_proto(base, base, s->t - c->t0, margin, base->spec.retries, dscale, gn,
                                      c->o->replan_damping_grid, meas, &dq, &kept);
     if (!nr) {
         c->nreplan_fail++;
@@ -1596,6 +1602,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->next_deficit = 0.0;
     c->nreplan = c->nreplan_fail = 0;
     c->nbehind = 0;
+    c->behind_ok = 0;
     c->first = 1;
     c->dscale = 1.0;
     c->Dr_plan = c->Dr0;
@@ -2063,6 +2070,7 @@ static void track_behind(track_ctl *c, const fz_sense *s)
     }
     if (replan(c, &sb, rr0, vrr0, o->replan_behind_margin, ds, INFINITY) == 0) {
         c->lq.on[0] = 1;
+        c->behind_ok = 1;
         if (jc >= 0) { /* (as the damping re-plan: the observer its candidate's, the sums restarted) */
             c->eh = c->dbank[0][jc];
             c->edh = c->dbank[1][jc];

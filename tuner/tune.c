@@ -266,6 +266,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.replan_behind_margin) ||
         crane_case_get_double(c, "tune", "replan_behind_damping", o->fly.replan_behind_damping,
                               &o->fly.replan_behind_damping) ||
+        crane_case_get_double(c, "tune", "replan_behind_keep", o->fly.replan_behind_keep,
+                              &o->fly.replan_behind_keep) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_damping_iso", o->fly.replan_damping_iso,
                               &o->fly.replan_damping_iso) ||
@@ -382,6 +384,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_behind_margin > 0.0 && o->fly.replan_behind_margin <= 1.0))
         return crane_case_fail(c, "tune", "replan_behind_margin", "must be in (0, 1], got %g",
                                o->fly.replan_behind_margin),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_behind_keep == 0.0 || o->fly.replan_behind_keep == 1.0))
+        return crane_case_fail(c, "tune", "replan_behind_keep", "must be 0 (off) or 1 (on), got %g",
+                               o->fly.replan_behind_keep),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_behind_damping >= 0.0 && o->fly.replan_behind_damping < 1.0))
         return crane_case_fail(c, "tune", "replan_behind_damping", "must be 0 (off) or in (0, 1), got %g",

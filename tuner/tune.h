@@ -245,6 +245,10 @@ typedef struct tune_fly_opts {
                               innovations and differs from the planned D_r by more than replan_damping,
                               though not settled yet (the observer and the bank then the damping
                               re-plan's: its candidate's state, the sums restarted); 0: off, the default */
+    double replan_behind_keep; /* 2D: 1: once replan_behind's re-plan is made, every later re-plan of the
+                              flight (cable, wind, gain, damping) at most at replan_behind_margin of the
+                              trolley's acceleration limit (the lag led needs it as much); 0: off, the
+                              default */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
