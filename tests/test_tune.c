@@ -1600,6 +1600,7 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
     on.replan_behind = 0.1;
     on.replan_behind_damping = 0.5; /* (ch7.ini's too: they act only from replan_behind's re-plan on) */
     on.replan_behind_keep = 1.0;
+    on.replan_behind_lag = 0.2; /* (and from the lag its bank finds) */
     const double d0s[] = {3.0, 15.0};
     int nfl = same_tuning_flights(&st, &o, d0s, 2, &et, &fll, 1, &off, &on, "replan_behind");
     printf("tuning flights the same bits with replan_behind 0.1: %d pairs\n", nfl);
@@ -1689,8 +1690,51 @@ static int t_behind_keep(const char *case_path, const char *fll, const char *mix
     return failures != 0;
 }
 
+/* T18 replan_behind_lag (README issue 16, "Behind at the speed limit"): a re-plan before
+ * replan_behind's, where its lag bank has found a trolley lag of at least 0.2 s, made as
+ * replan_behind's (the lag-fitted gain, 0.85 of the limit, the lag led). mix_15 (a 0.26 s trolley
+ * lag, hoist 9 % weak, the cable read 56 mm long) at 12 m re-plans for the cable at 3.01 s (0.97, the
+ * shared gain estimate 0.967 the lag read as a gain, the lag not led) and never falls 0.1 m behind:
+ * measured +31.29 mm; made as replan_behind's -15.59 mm at 1.0100 T_opt */
+static int t_behind_lag(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_plant pm;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_15.ini", mix_dir);
+    CHECK(fz_plant_load(path, &pm, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_behind = on.replan_behind = 0.1;
+    off.replan_behind_lag = 0.0;
+    on.replan_behind_lag = 0.2;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 12.0, et, &pm, &r0) && fly_one(&st, &on, 12.0, et, &pm, &r)) {
+        printf("T18 mix_15 12 m (%s): without replan_behind_lag eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
+               "with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+               r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+        CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
+        CHECK(fabs(r.eps_m) <= 1.05 * 15.59e-3 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "eps %.2f mm (measured -15.59), T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
+              r.v_land_m_s);
+        CHECK(r.nreplan == 1 && r0.nreplan == 1, "re-plans %d with it, %d without (1: the cable's)", r.nreplan,
+              r0.nreplan);
+    }
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "behind_lag"))
+        return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_keep"))
         return t_behind_keep(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_damping"))

@@ -66,6 +66,10 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_behind_keep
            COMMAND test_tune behind_keep ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # replan_behind_lag: a re-plan before replan_behind's made as it where a 0.2 s trolley lag is found (mix_15 12 m lands, missed without)
+  add_test(NAME tune_behind_lag
+           COMMAND test_tune behind_lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits

@@ -167,6 +167,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_behind_margin = 0.85;
     o->replan_behind_damping = 0.0;
     o->replan_behind_keep = 0.0;
+    o->replan_behind_lag = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1201,7 +1202,9 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * drives' estimated gains where these are below 1 (what the drives can
  * really give), the trolley's by margin too (replan_margin: authority left
  * to the feedback; 1 for the periodic re-plan; replan_behind_keep: at most
- * replan_behind_margin once replan_behind's re-plan is made, the lag led),
+ * replan_behind_margin once replan_behind's re-plan is made, the lag led;
+ * replan_behind_lag: made as replan_behind's where the lag bank has found
+ * a trolley lag of at least the key, not led yet),
  * warm from the rest of the reference flown (the first re-plan of a flight
  * from its reference's prototype: tune_replan's proto). A failed re-plan
  * keeps the reference flown so far. */
@@ -1212,6 +1215,15 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
     double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
     if (c->behind_ok && c->o->replan_behind_keep > 0.0 && margin > c->o->replan_behind_margin)
         margin = c->o->replan_behind_margin; /* (replan_behind_keep) */
+    /* replan_behind_lag: a trolley lag of at least the key found, not led yet: this re-plan as
+     * replan_behind's (the lag-fitted gain, its margin, the lag led once it is made) */
+    const int lead = c->o->replan_behind_lag > 0.0 && !c->lq.on[0] && c->lq.b[0].j > 0 &&
+                     c->lq.tau[0] >= c->o->replan_behind_lag - 1e-9;
+    if (lead) {
+        gn[3] = c->lq.b[0].g;
+        if (margin > c->o->replan_behind_margin)
+            margin = c->o->replan_behind_margin;
+    }
     replan_start(c, s, rr, vrr, x0);
     tune_ref *nr = NULL;
     plan *p = NULL;
@@ -1224,6 +1236,11 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
             return 1;
         }
         replan_install(c, s, nr, 0, rr, vrr, c->bw, dscale);
+        if (lead) { /* (replan_behind_lag: as track_behind's) */
+            c->gn[0] = gn[3];
+            c->lq.on[0] = 1;
+            c->behind_ok = 1;
+        }
         return 0;
     }
     c->nreplan_fail++;

@@ -249,6 +249,11 @@ typedef struct tune_fly_opts {
                               flight (cable, wind, gain, damping) at most at replan_behind_margin of the
                               trolley's acceleration limit (the lag led needs it as much); 0: off, the
                               default */
+    double replan_behind_lag; /* 2D, with replan_behind: > 0: where replan_behind's lag bank has found a
+                              trolley lag of at least this (s) and it is not led yet, any re-plan (the
+                              cable's, wind's, gain's, damping's) is made as replan_behind's: the
+                              lag-fitted gain, at most replan_behind_margin of the trolley's limit,
+                              the lag led from then on (track.c replan); 0: off, the default */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
