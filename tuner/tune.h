@@ -246,12 +246,14 @@ typedef struct tune_fly_opts {
                               though not settled yet (the observer and the bank then the damping
                               re-plan's: its candidate's state, the sums restarted); 0: off, the default */
     double replan_behind_keep; /* 2D: 1: once replan_behind's re-plan is made, every later re-plan of the
-                              flight (cable, wind, gain, damping) at most at replan_behind_margin of the
-                              trolley's acceleration limit (the lag led needs it as much); 0: off, the
-                              default */
+                              flight (track.c replan and replan_ref: cable, gain, damping, periodic,
+                              deficit; not the wind's, which comes only before the cruise) at most at
+                              replan_behind_margin of the trolley's acceleration limit (the lag led
+                              needs it as much); 0: off, the default */
     double replan_behind_lag; /* 2D, with replan_behind: > 0: where replan_behind's lag bank has found a
-                              trolley lag of at least this (s) and it is not led yet, any re-plan (the
-                              cable's, wind's, gain's, damping's) is made as replan_behind's: the
+                              trolley lag of at least this (s) and it is not led yet, a re-plan of track.c
+                              replan (cable, gain, damping, periodic, deficit; not the wind's nor a
+                              replan_damping_grid prototype) is made as replan_behind's: the
                               lag-fitted gain, at most replan_behind_margin of the trolley's limit,
                               the lag led from then on (track.c replan); 0: off, the default */
 } tune_fly_opts;
