@@ -1603,7 +1603,8 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
     on.replan_behind_lag = 0.2; /* (and from the lag its bank finds) */
     const double d0s[] = {3.0, 15.0};
     int nfl = same_tuning_flights(&st, &o, d0s, 2, &et, &fll, 1, &off, &on, "replan_behind");
-    printf("tuning flights the same bits with replan_behind 0.1: %d pairs\n", nfl);
+    printf("tuning flights the same bits with replan_behind 0.1 (replan_behind_damping 0.5, _keep 1, _lag 0.2): "
+           "%d pairs\n", nfl);
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
