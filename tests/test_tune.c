@@ -1608,9 +1608,144 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
     CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
     on = off = st.fly;
     on.replan_behind = 0.1;
+    on.replan_behind_damping = 0.5; /* (ch7.ini's too: they act only from replan_behind's re-plan on) */
+    on.replan_behind_keep = 1.0;
+    on.replan_behind_lag = 0.2; /* (and from the lag its bank finds) */
     const double d0s[] = {3.0, 15.0};
     int nfl = same_tuning_flights(&st, &o, d0s, 2, &et, &fll, 1, &off, &on, "replan_behind");
-    printf("tuning flights the same bits with replan_behind 0.1: %d pairs\n", nfl);
+    printf("tuning flights the same bits with replan_behind 0.1 (replan_behind_damping 0.5, _keep 1, _lag 0.2): "
+           "%d pairs\n", nfl);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T16 replan_behind_damping (README issue 16, "Behind at the speed limit"): replan_behind's re-plan
+ * at the damping bank's best candidate's D_r, not settled yet. mix_11 (a 0.282 s trolley lag, 9 mm
+ * of noise on a 10 Hz camera 0.083 s late, D_r x0.536) re-plans behind 3.75 / 3.91 s into the move at
+ * 12 / 15 m, the bank's best candidate then x0.5 / x0.59 at 0.28 / 0.31 of the observer's squared
+ * innovations (0.1 settles it): on the planned damping it misses (measured -116.15 / -99.38 mm),
+ * at the candidate's (x0.528 / x0.563) it lands (-1.53 / +4.74 mm at 1.0078 / 1.0107 T_opt) */
+static int t_behind_damping(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_plant pm;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_11.ini", mix_dir);
+    CHECK(fz_plant_load(path, &pm, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_behind = on.replan_behind = 0.1;
+    off.replan_behind_damping = 0.0;
+    on.replan_behind_damping = 0.5;
+    static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {1.53, 4.74};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &pm, &r0) && fly_one(&st, &on, d0[k], et, &pm, &r)) {
+            printf("T16 mix_11 %g m (%s): without replan_behind_damping eps %+.2f mm, T_land / T_opt %.4f; with it "
+                   "%+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", d0[k], fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+                   1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+            CHECK(fabs(r0.eps_m) > 0.025, "%g m: without it %.2f mm: the test shows nothing", d0[k], 1e3 * r0.eps_m);
+            CHECK(fabs(r.eps_m) <= 1.05e-3 * eps_mm[k] && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                  "%g m: eps %.2f mm (measured %.2f), T_land / T_opt %.4f, v_land %.3f m/s", d0[k], 1e3 * r.eps_m,
+                  eps_mm[k], r.T_land / r.T_opt, r.v_land_m_s);
+        }
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T17 replan_behind_keep (README issue 16, "Behind at the speed limit"): once replan_behind's re-plan
+ * is made, the later re-plans at most at its margin on the trolley. mix_12 (a 0.172 s trolley lag,
+ * 3.3 mm noise, hoist 6 % weak, the cable read 86 mm short) at 12 m re-plans behind at 3.76 s (0.85),
+ * then for the cable offset at 4.0 s (0.97 of the limit, the lag led): measured +35.86 mm at 0.9889
+ * T_opt; keeping 0.85 for the cable's re-plan +1.94 mm at 0.9984 */
+static int t_behind_keep(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_plant pm;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_12.ini", mix_dir);
+    CHECK(fz_plant_load(path, &pm, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_behind = on.replan_behind = 0.1;
+    off.replan_behind_keep = 0.0;
+    on.replan_behind_keep = 1.0;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 12.0, et, &pm, &r0) && fly_one(&st, &on, 12.0, et, &pm, &r)) {
+        printf("T17 mix_12 12 m (%s): without replan_behind_keep eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
+               "with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+               r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+        CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
+        CHECK(fabs(r.eps_m) <= 1.05 * 1.94e-3 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "eps %.2f mm (measured 1.94), T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
+              r.v_land_m_s);
+        CHECK(r.nreplan == 2 && r0.nreplan == 2, "re-plans %d with it, %d without (2: behind, cable)", r.nreplan,
+              r0.nreplan);
+    }
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T18 replan_behind_lag (README issue 16, "Behind at the speed limit"): a re-plan before
+ * replan_behind's, where its lag bank has found a trolley lag of at least 0.2 s, made as
+ * replan_behind's (the lag-fitted gain, 0.85 of the limit, the lag led). mix_15 (a 0.26 s trolley
+ * lag, hoist 9 % weak, the cable read 56 mm long) at 12 m re-plans for the cable at 3.01 s (0.97, the
+ * shared gain estimate 0.967 the lag read as a gain, the lag not led) and never falls 0.1 m behind:
+ * measured +31.29 mm; made as replan_behind's -15.59 mm at 1.0100 T_opt */
+static int t_behind_lag(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    tune_setup st;
+    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    fz_engine *et = fz_engine_load(fll);
+    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_plant pm;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_15.ini", mix_dir);
+    CHECK(fz_plant_load(path, &pm, 1, err, sizeof err) == 1, "%s", err);
+    if (failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_behind = on.replan_behind = 0.1;
+    off.replan_behind_lag = 0.0;
+    on.replan_behind_lag = 0.2;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 12.0, et, &pm, &r0) && fly_one(&st, &on, 12.0, et, &pm, &r)) {
+        printf("T18 mix_15 12 m (%s): without replan_behind_lag eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
+               "with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+               r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+        CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
+        CHECK(fabs(r.eps_m) <= 1.05 * 15.59e-3 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "eps %.2f mm (measured -15.59), T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
+              r.v_land_m_s);
+        CHECK(r.nreplan == 1 && r0.nreplan == 1, "re-plans %d with it, %d without (1: the cable's)", r.nreplan,
+              r0.nreplan);
+        /* the lazy lag bank read by the re-plan: replayed every period or every 7 the same flight */
+        for (int lg = 1; lg <= 7; lg += 6) {
+            tune_fly_opts ol = on;
+            ol.behind_log = lg;
+            tune_fly_result rl;
+            if (fly_one(&st, &ol, 12.0, et, &pm, &rl))
+                CHECK(same_flight(&rl, &r), "the lag bank replayed every %d periods changed the flight (eps %.17g / "
+                      "%.17g)", lg, rl.eps_m, r.eps_m);
+        }
+    }
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -1618,6 +1753,12 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
 
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "behind_lag"))
+        return t_behind_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "behind_keep"))
+        return t_behind_keep(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "behind_damping"))
+        return t_behind_damping(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "behind"))
         return t_behind(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "lag"))
