@@ -130,6 +130,9 @@ const char *tune_result_to_string(tune_result r)
     return "unknown result";
 }
 
+/* replan_behind's lag bank: periods logged before a replay (41 s at 0.01 s; track_lag_update) */
+#define TRACK_LAG_LOG 4096
+
 void tune_fly_opts_default(tune_fly_opts *o)
 {
     fz_fly_opts_default(&o->fly);
@@ -166,6 +169,10 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->drive_lag_max = 0.0;
     o->replan_behind = 0.0;
     o->replan_behind_margin = 0.85;
+    o->behind_log = TRACK_LAG_LOG;
+    o->replan_behind_damping = 0.0;
+    o->replan_behind_keep = 0.0;
+    o->replan_behind_lag = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -775,6 +782,7 @@ typedef struct track_ctl {
     double next_deficit; /* no re-plan on the deficit before this time, s */
     int nreplan, nreplan_fail;
     int nbehind;         /* replan_behind: its re-plan tried (once a flight) */
+    int behind_ok;       /* and made (replan_behind_keep: the later re-plans at its margin) */
     int first;
     /* replan_damping: a bank of swing observers (e, e', b^) over D_r scales (tune_damp_scale),
      * each predicted with its D_r on the observed swing and corrected by its own innovation (at
@@ -829,6 +837,13 @@ typedef struct track_ctl {
         int on[2]; /* the drive's lag led (the trolley's) and its fit its gain: drive_lag_max, or
                     * replan_behind's re-plan made (the bank then watched until it) */
         double e[TUNE_NLAG], be[TUNE_NLAG], Tc;
+        /* replan_behind alone (no drive_lag_max): the trolley bank's periods logged (the command
+         * u and acceleration a; log_Tc, log_f, log_umin the same for every logged period) and
+         * replayed only when track_behind reads the bank, when the log is full, or when Tc, f or
+         * umin change: a flight that never falls behind never pays for the bank; the same
+         * operations in the same order, the same bits */
+        double log[TRACK_LAG_LOG][2], log_Tc, log_f, log_umin;
+        int log_n;
     } lq;
     /* per-period constants computed once (the same values: the same bits) */
     double df, df_Tc;        /* exp(-n Tc / TRACK_DELAY_MEMORY) at n = df_n, Tc = df_Tc */
@@ -1198,15 +1213,32 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * steady force (wind) in the model, the acceleration limits scaled by the
  * drives' estimated gains where these are below 1 (what the drives can
  * really give), the trolley's by margin too (replan_margin: authority left
- * to the feedback; 1 for the periodic re-plan), warm from the rest of the
- * reference flown (the first re-plan of a flight from its reference's
- * prototype: tune_replan's proto). A failed re-plan keeps the reference
- * flown so far. */
+ * to the feedback; 1 for the periodic re-plan; replan_behind_keep: at most
+ * replan_behind_margin once replan_behind's re-plan is made, the lag led;
+ * replan_behind_lag: made as replan_behind's where the lag bank has found
+ * a trolley lag of at least the key, not led yet),
+ * warm from the rest of the reference flown (the first re-plan of a flight
+ * from its reference's prototype: tune_replan's proto). A failed re-plan
+ * keeps the reference flown so far. */
+static void track_lag_flush(track_ctl *c);
 static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale, double end_max)
 {
     const tune_ref *base = c->ref;
     double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
     double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    if (c->behind_ok && c->o->replan_behind_keep > 0.0 && margin > c->o->replan_behind_margin)
+        margin = c->o->replan_behind_margin; /* (replan_behind_keep) */
+    /* replan_behind_lag: a trolley lag of at least the key found, not led yet: this re-plan as
+     * replan_behind's (the lag-fitted gain, its margin, the lag led once it is made) */
+    if (c->o->replan_behind_lag > 0.0 && !c->lq.on[0])
+        track_lag_flush(c); /* (the lazy bank read: its logged periods first) */
+    const int lead = c->o->replan_behind_lag > 0.0 && !c->lq.on[0] && c->lq.b[0].j > 0 &&
+                     c->lq.tau[0] >= c->o->replan_behind_lag - 1e-9;
+    if (lead) {
+        gn[3] = c->lq.b[0].g;
+        if (margin > c->o->replan_behind_margin)
+            margin = c->o->replan_behind_margin;
+    }
     replan_start(c, s, rr, vrr, x0);
     tune_ref *nr = NULL;
     plan *p = NULL;
@@ -1219,6 +1251,11 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
             return 1;
         }
         replan_install(c, s, nr, 0, rr, vrr, c->bw, dscale);
+        if (lead) { /* (replan_behind_lag: as track_behind's) */
+            c->gn[0] = gn[3];
+            c->lq.on[0] = 1;
+            c->behind_ok = 1;
+        }
         return 0;
     }
     c->nreplan_fail++;
@@ -1236,7 +1273,8 @@ static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, do
     int kept = 0;
     const double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
     const double meas[6] = {s->x_T, s->v_T, s->l, s->v_l, rr + c->eh, vrr + c->edh};
-    tune_ref *nr = tune_replan_proto(base, base, s->t - c->t0, 1.0, base->spec.retries, dscale, gn,
+    const double margin = c->behind_ok && c->o->replan_behind_keep > 0.0 ? c->o->replan_behind_margin : 1.0;
+    tune_ref *nr = tune_replan_proto(base, base, s->t - c->t0, margin, base->spec.retries, dscale, gn,
                                      c->o->replan_damping_grid, meas, &dq, &kept);
     if (!nr) {
         c->nreplan_fail++;
@@ -1446,27 +1484,60 @@ static double track_lag_max(const tune_fly_opts *o)
 
 static void track_lag_reset(track_ctl *c)
 {
+    c->lq.log_n = 0;
     memset(c->lq.b, 0, sizeof c->lq.b);
     c->lq.tau[0] = c->lq.tau[1] = 0.0;
     c->lq.on[0] = c->lq.on[1] = c->o->drive_lag_max > 0.0;
 }
 
-/* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken */
-static void track_lag_update(track_ctl *c, double Tc, const double a[2])
+/* one period into drive i's bank: the lag taken */
+static void track_lag_period(track_ctl *c, int i, double Tc, double f, double u, double a, double umin)
 {
     const tune_fly_opts *o = c->o;
     if (!(Tc == c->lq.Tc)) {
         tune_lag_consts(track_lag_max(o), Tc, c->lq.e, c->lq.be);
         c->lq.Tc = Tc;
     }
+    tune_lag_update(&c->lq.b[i], c->lq.e, c->lq.be, f, u, a, umin);
+    c->lq.tau[i] = track_lag_max(o) * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
+}
+
+/* the trolley bank's logged periods replayed (track_lag_update's lazy case): before its state is read */
+static void track_lag_flush(track_ctl *c)
+{
+    for (int k = 0; k < c->lq.log_n; k++)
+        track_lag_period(c, 0, c->lq.log_Tc, c->lq.log_f, c->lq.log[k][0], c->lq.log[k][1], c->lq.log_umin);
+    c->lq.log_n = 0;
+}
+
+/* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken */
+static void track_lag_update(track_ctl *c, double Tc, const double a[2])
+{
+    const tune_fly_opts *o = c->o;
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
     /* the hoist's bank only for drive_lag_max: replan_behind reads the trolley's alone (lq.on[1]
      * stays 0), and the bank's 41 candidates a drive cost ~0.2 ms a flight */
     const int nd = o->drive_lag_max > 0.0 ? 2 : 1;
-    for (int i = 0; i < nd; i++) {
-        tune_lag_update(&c->lq.b[i], c->lq.e, c->lq.be, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
-        c->lq.tau[i] = track_lag_max(o) * (double)c->lq.b[i].j / (double)(TUNE_NLAG - 1);
+    if (!c->lq.on[0] && nd == 1) {
+        /* replan_behind watching: read only when it fires (track_behind) or, with
+         * replan_behind_lag, when a re-plan is made (replan); not after replan_behind fired and
+         * failed unless replan_behind_lag reads it; logged until read */
+        if (c->nbehind && !(o->replan_behind_lag > 0.0))
+            return;
+        const double umin = 0.02 * acc[0];
+        if (c->lq.log_n >= (o->behind_log >= 1 && o->behind_log < TRACK_LAG_LOG ? o->behind_log : TRACK_LAG_LOG) ||
+            (c->lq.log_n && !(Tc == c->lq.log_Tc && c->gf == c->lq.log_f && umin == c->lq.log_umin)))
+            track_lag_flush(c);
+        c->lq.log_Tc = Tc;
+        c->lq.log_f = c->gf;
+        c->lq.log_umin = umin;
+        c->lq.log[c->lq.log_n][0] = c->u0[0];
+        c->lq.log[c->lq.log_n][1] = a[0];
+        c->lq.log_n++;
+        return;
     }
+    for (int i = 0; i < nd; i++)
+        track_lag_period(c, i, Tc, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
 }
 
 /* the trolley's feed-forward from ref at tr: the plan's acceleration over the period led by the
@@ -1596,6 +1667,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->next_deficit = 0.0;
     c->nreplan = c->nreplan_fail = 0;
     c->nbehind = 0;
+    c->behind_ok = 0;
     c->first = 1;
     c->dscale = 1.0;
     c->Dr_plan = c->Dr0;
@@ -2004,7 +2076,15 @@ static void track_cable_replan(track_ctl *c, const fz_sense *s, fz_sense *sc)
  * wind-offset trolley reference) above the key; not within replan_stop of the reference's end, not
  * in a period that re-planned already. A failed re-plan keeps the reference flown and the gains.
  * Until it fires the flight is the flight without the key, the same bits (the lag bank only
- * watches: lq.on) */
+ * watches: lq.on). replan_behind_damping (a ratio, with replan_damping): that re-plan is made at
+ * the damping bank's best candidate's D_r (refined by the parabola through its neighbours, as
+ * tune_damp_settle's) where the candidate is interior to the bank, leaves less than the ratio of
+ * the observer's own squared innovations and is more than replan_damping off the D_r planned,
+ * though the estimate has not settled (TUNE_DAMP_RATIO, TUNE_DAMP_HOLD): the re-plan comes 3.7-4 s
+ * into the move, before the damping bank settles under camera noise, and a plan from the start of
+ * the cruise on the wrong damping lands its approach off (mix_11, D_r x0.54, 9 mm noise, 12 m:
+ * -116 mm; the bank's best x0.53 at 0.28 of the observer's: -1.5 mm); then the observer and the bank
+ * are the damping re-plan's after it (the candidate's state, the sums restarted) */
 #define TRACK_BEHIND_CRUISE 0.999
 #define TRACK_BEHIND_DV 0.005
 
@@ -2029,15 +2109,49 @@ static void track_behind(track_ctl *c, const fz_sense *s)
         return;
     c->nbehind++;
     const double g0 = c->gn[0];
+    track_lag_flush(c);
     if (c->lq.b[0].j)
         c->gn[0] = c->lq.b[0].g;
     fz_sense sb = *s;
     sb.v_T = sb.v_T > vTm ? vTm : sb.v_T < -vTm ? -vTm : sb.v_T;
     sb.v_l = sb.v_l > vlm ? vlm : sb.v_l < -vlm ? -vlm : sb.v_l;
-    if (replan(c, &sb, rr0, vrr0, o->replan_behind_margin, c->dscale, INFINITY) == 0)
+    /* replan_behind_damping: the damping bank's best candidate, not settled yet */
+    int jc = -1;
+    double ds = c->dscale;
+    if (o->replan_behind_damping > 0.0 && o->replan_damping > 0.0) {
+        const int wb = tune_wind_watch_on(&c->ww, o);
+        const double *sse = c->dsse + (wb ? TUNE_NDAMP : 0);
+        const int jb = tune_argmin(sse, TUNE_NDAMP);
+        if (c->dn >= TUNE_DAMP_SAMPLES && jb > 0 && jb < TUNE_NDAMP - 1 &&
+            sse[jb] < o->replan_behind_damping * c->dsse_plan) {
+            double off = 0.0, y0 = sse[jb - 1], y1 = sse[jb], y2 = sse[jb + 1], q = y0 - 2.0 * y1 + y2;
+            if (q > 0.0)
+                off = 0.5 * (y0 - y2) / q;
+            const double est = exp2(0.25 * ((double)jb + off - (double)(TUNE_NDAMP / 2)));
+            if (fabs(est / c->dscale - 1.0) > o->replan_damping) {
+                ds = est;
+                jc = (wb ? TUNE_NDAMP : 0) + jb;
+            }
+        }
+    }
+    if (replan(c, &sb, rr0, vrr0, o->replan_behind_margin, ds, INFINITY) == 0) {
         c->lq.on[0] = 1;
-    else
+        c->behind_ok = 1;
+        if (jc >= 0) { /* (as the damping re-plan: the observer its candidate's, the sums restarted) */
+            c->eh = c->dbank[0][jc];
+            c->edh = c->dbank[1][jc];
+            c->bh = c->bw = c->dbank[2][jc];
+            memset(c->dsse, 0, sizeof c->dsse);
+            memset(c->dm, 0, sizeof c->dm);
+            c->dm_obs = 0.0;
+            c->dsse_plan = c->dn = 0.0;
+            c->damp_est = 0.0;
+            c->damp_since = -1.0;
+            tune_wind_watch_restart(&c->ww);
+        }
+    } else {
         c->gn[0] = g0;
+    }
 }
 
 /* (RTG_CLONES_AVX2: also for AVX2, chosen at load; the same bits) */

@@ -246,6 +246,26 @@ typedef struct tune_fly_opts {
                               from then on the trolley's lag is led in the feed-forward (track.c
                               track_behind); 0: off, the default */
     double replan_behind_margin; /* that re-plan's factor on the trolley's acceleration limit (0.85) */
+    int behind_log;        /* periods replan_behind's lag bank logs before it replays them (track.c,
+                              1..4096, the default 4096; not a case key: the flight is the same bits
+                              at any value, which the tests check at 1 and 7) */
+    double replan_behind_damping; /* 2D, with replan_damping: > 0: replan_behind's re-plan takes the damping
+                              bank's best candidate's D_r (refined as tune_damp_settle's) where it is
+                              interior to the bank, leaves less than this ratio of the observer's squared
+                              innovations and differs from the planned D_r by more than replan_damping,
+                              though not settled yet (the observer and the bank then the damping
+                              re-plan's: its candidate's state, the sums restarted); 0: off, the default */
+    double replan_behind_keep; /* 2D: 1: once replan_behind's re-plan is made, every later re-plan of the
+                              flight (track.c replan and replan_ref: cable, gain, damping, periodic,
+                              deficit; not the wind's, which comes only before the cruise) at most at
+                              replan_behind_margin of the trolley's acceleration limit (the lag led
+                              needs it as much); 0: off, the default */
+    double replan_behind_lag; /* 2D, with replan_behind: > 0: where replan_behind's lag bank has found a
+                              trolley lag of at least this (s) and it is not led yet, a re-plan of track.c
+                              replan (cable, gain, damping, periodic, deficit; not the wind's nor a
+                              replan_damping_grid prototype) is made as replan_behind's: the
+                              lag-fitted gain, at most replan_behind_margin of the trolley's limit,
+                              the lag led from then on (track.c replan); 0: off, the default */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
