@@ -842,7 +842,8 @@ typedef struct track_ctl {
          * replayed only when track_behind reads the bank, when the log is full, or when Tc, f or
          * umin change: a flight that never falls behind never pays for the bank; the same
          * operations in the same order, the same bits */
-        double log[TRACK_LAG_LOG][2], log_Tc, log_f, log_umin;
+        double (*log)[2]; /* TRACK_LAG_LOG entries, tune_fly's (not cleared: each written before it is read) */
+        double log_Tc, log_f, log_umin;
         int log_n;
     } lq;
     /* per-period constants computed once (the same values: the same bits) */
@@ -2646,6 +2647,8 @@ tune_result tune_fly(const tune_ref *ref, fz_engine *e, const fz_plant *pl, cons
     }
     track_ctl c;
     memset(&c, 0, sizeof c);
+    double lag_log[TRACK_LAG_LOG][2]; /* (outside c: clearing its 64 KB cost ~5 % of a flight's wall time) */
+    c.lq.log = lag_log;
     c.df_n = c.pg_n = c.dfd_n = c.cf_n = -1; /* (no cached constants yet) */
     c.ref = ref;
     c.e = e;
