@@ -2060,6 +2060,23 @@ static void track_cable_replan(track_ctl *c, const fz_sense *s, fz_sense *sc)
     }
 }
 
+/* after a re-plan at a damping candidate's D_r: the observer takes candidate j's state (j indexes
+ * both banks' columns, TUNE_NDAMP + j the wind bank's) and both banks' sums and the damping and wind
+ * watches restart against the new model */
+static void track_damp_take(track_ctl *c, int j)
+{
+    c->eh = c->dbank[0][j];
+    c->edh = c->dbank[1][j];
+    c->bh = c->bw = c->dbank[2][j];
+    memset(c->dsse, 0, sizeof c->dsse);
+    memset(c->dm, 0, sizeof c->dm);
+    c->dm_obs = 0.0;
+    c->dsse_plan = c->dn = 0.0;
+    c->damp_est = 0.0;
+    c->damp_since = -1.0;
+    tune_wind_watch_restart(&c->ww);
+}
+
 /* replan_behind (issue 16): the trolley cruising at its speed limit behind the reference cruising
  * there too, by more than the key (m): a drive lag tau has cost tau v_max at the start (the plan
  * starts at the acceleration limit from rest, which a lagged drive cannot follow, and no command at
@@ -2138,18 +2155,8 @@ static void track_behind(track_ctl *c, const fz_sense *s)
     if (replan(c, &sb, rr0, vrr0, o->replan_behind_margin, ds, INFINITY) == 0) {
         c->lq.on[0] = 1;
         c->behind_ok = 1;
-        if (jc >= 0) { /* (as the damping re-plan: the observer its candidate's, the sums restarted) */
-            c->eh = c->dbank[0][jc];
-            c->edh = c->dbank[1][jc];
-            c->bh = c->bw = c->dbank[2][jc];
-            memset(c->dsse, 0, sizeof c->dsse);
-            memset(c->dm, 0, sizeof c->dm);
-            c->dm_obs = 0.0;
-            c->dsse_plan = c->dn = 0.0;
-            c->damp_est = 0.0;
-            c->damp_since = -1.0;
-            tune_wind_watch_restart(&c->ww);
-        }
+        if (jc >= 0) /* (as the damping re-plan) */
+            track_damp_take(c, jc);
     } else {
         c->gn[0] = g0;
     }
@@ -2200,24 +2207,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             double end_max = o->replan_damping_late > 0.0 ? c->t0 + rf->T + o->replan_damping_late * c->ref->T : INFINITY;
             int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, dest, end_max)
                                                       : replan(c, s, rr0, vrr0, 1.0, dest, end_max);
-            if (rc == 0 && wb) {
-                c->eh = c->dbank[0][TUNE_NDAMP + c->ww.jb];
-                c->edh = c->dbank[1][TUNE_NDAMP + c->ww.jb];
-                c->bh = c->bw = c->dbank[2][TUNE_NDAMP + c->ww.jb];
-            } else if (rc == 0) {
-                c->eh = c->dbank[0][c->damp_jb];
-                c->edh = c->dbank[1][c->damp_jb];
-                c->bh = c->bw = c->dbank[2][c->damp_jb];
-            }
-            if (rc == 0) {
-                memset(c->dsse, 0, sizeof c->dsse); /* (both banks') */
-                memset(c->dm, 0, sizeof c->dm);
-                c->dm_obs = 0.0;
-                c->dsse_plan = c->dn = 0.0;
-                c->damp_est = 0.0;
-                c->damp_since = -1.0;
-                tune_wind_watch_restart(&c->ww);
-            }
+            if (rc == 0)
+                track_damp_take(c, wb ? TUNE_NDAMP + c->ww.jb : c->damp_jb);
         }
     }
     if (track_lag_max(o) > 0.0 && !c->first) {
