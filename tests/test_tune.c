@@ -1620,6 +1620,42 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
     return failures != 0;
 }
 
+/* The replan_behind_* tests' set-up (T16-T18): case_path's setup, the FLL and the mix plant `name`
+ * (CHECKed: NULL where any failed) */
+static crane_case *behind_setup(const char *case_path, const char *fll, const char *mix_dir, const char *name,
+                                tune_setup *st, fz_engine **et, fz_plant *pm)
+{
+    tune_opts o;
+    crane_case *c = make(case_path, &o);
+    CHECK(tune_setup_from_case(c, st) == TUNE_OK, "setup: %s", crane_case_error(c));
+    *et = fz_engine_load(fll);
+    CHECK(*et && fz_engine_status(*et) == FZ_OK, "%s: %s", fll, *et ? fz_engine_error(*et) : "nomem");
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/%s.ini", mix_dir, name);
+    CHECK(fz_plant_load(path, pm, 1, err, sizeof err) == 1, "%s", err);
+    return failures ? NULL : c;
+}
+
+/* The replan_behind_* tests' pair of flights (T16-T18): plant pm at d0 with the key (named key, the
+ * test tag) off and on: CHECKs that without it the flight misses 25 mm and with it lands within 1.05
+ * of its measured |eps| (eps_mm), by 1.05 T_opt and at <= 0.2 m/s. Returns 1 with r0 (off) and r
+ * (on) flown, 0 where either did not fly */
+static int behind_pair(const char *tag, const char *key, const tune_setup *st, fz_engine *et, const fz_plant *pm,
+                       const tune_fly_opts *off, const tune_fly_opts *on, double d0, double eps_mm,
+                       tune_fly_result *r0, tune_fly_result *r)
+{
+    if (!fly_one(st, off, d0, et, pm, r0) || !fly_one(st, on, d0, et, pm, r))
+        return 0;
+    printf("%s %s %g m: without %s eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; with it %+.2f mm, %.4f, "
+           "v_land %.3f m/s, re-plans %d\n", tag, pm->name, d0, key, 1e3 * r0->eps_m, r0->T_land / r0->T_opt,
+           r0->nreplan, 1e3 * r->eps_m, r->T_land / r->T_opt, r->v_land_m_s, r->nreplan);
+    CHECK(fabs(r0->eps_m) > 0.025, "%g m: without it %.2f mm: the test shows nothing", d0, 1e3 * r0->eps_m);
+    CHECK(fabs(r->eps_m) <= 1.05e-3 * eps_mm && r->T_land <= 1.05 * r->T_opt && r->v_land_m_s <= 0.2,
+          "%g m: eps %.2f mm (measured %.2f), T_land / T_opt %.4f, v_land %.3f m/s", d0, 1e3 * r->eps_m, eps_mm,
+          r->T_land / r->T_opt, r->v_land_m_s);
+    return 1;
+}
+
 /* T16 replan_behind_damping (README issue 16, "Behind at the speed limit"): replan_behind's re-plan
  * at the damping bank's best candidate's D_r, not settled yet. mix_11 (a 0.282 s trolley lag, 9 mm
  * of noise on a 10 Hz camera 0.083 s late, D_r x0.536) re-plans behind 3.75 / 3.91 s into the move at
@@ -1628,17 +1664,11 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
  * at the candidate's (x0.528 / x0.563) it lands (-1.53 / +4.74 mm at 1.0078 / 1.0107 T_opt) */
 static int t_behind_damping(const char *case_path, const char *fll, const char *mix_dir)
 {
-    tune_opts o;
-    crane_case *c = make(case_path, &o);
     tune_setup st;
-    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
-    fz_engine *et = fz_engine_load(fll);
-    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_engine *et = NULL;
     fz_plant pm;
-    char err[512], path[1024];
-    snprintf(path, sizeof path, "%s/mix_11.ini", mix_dir);
-    CHECK(fz_plant_load(path, &pm, 1, err, sizeof err) == 1, "%s", err);
-    if (failures)
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_11", &st, &et, &pm);
+    if (!c)
         return 1;
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_behind = on.replan_behind = 0.1;
@@ -1647,15 +1677,7 @@ static int t_behind_damping(const char *case_path, const char *fll, const char *
     static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {1.53, 4.74};
     tune_fly_result r, r0;
     for (int k = 0; k < 2; k++)
-        if (fly_one(&st, &off, d0[k], et, &pm, &r0) && fly_one(&st, &on, d0[k], et, &pm, &r)) {
-            printf("T16 mix_11 %g m (%s): without replan_behind_damping eps %+.2f mm, T_land / T_opt %.4f; with it "
-                   "%+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", d0[k], fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
-                   1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
-            CHECK(fabs(r0.eps_m) > 0.025, "%g m: without it %.2f mm: the test shows nothing", d0[k], 1e3 * r0.eps_m);
-            CHECK(fabs(r.eps_m) <= 1.05e-3 * eps_mm[k] && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
-                  "%g m: eps %.2f mm (measured %.2f), T_land / T_opt %.4f, v_land %.3f m/s", d0[k], 1e3 * r.eps_m,
-                  eps_mm[k], r.T_land / r.T_opt, r.v_land_m_s);
-        }
+        behind_pair("T16", "replan_behind_damping", &st, et, &pm, &off, &on, d0[k], eps_mm[k], &r0, &r);
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -1668,34 +1690,20 @@ static int t_behind_damping(const char *case_path, const char *fll, const char *
  * T_opt; keeping 0.85 for the cable's re-plan +1.94 mm at 0.9984 */
 static int t_behind_keep(const char *case_path, const char *fll, const char *mix_dir)
 {
-    tune_opts o;
-    crane_case *c = make(case_path, &o);
     tune_setup st;
-    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
-    fz_engine *et = fz_engine_load(fll);
-    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_engine *et = NULL;
     fz_plant pm;
-    char err[512], path[1024];
-    snprintf(path, sizeof path, "%s/mix_12.ini", mix_dir);
-    CHECK(fz_plant_load(path, &pm, 1, err, sizeof err) == 1, "%s", err);
-    if (failures)
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_12", &st, &et, &pm);
+    if (!c)
         return 1;
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_behind = on.replan_behind = 0.1;
     off.replan_behind_keep = 0.0;
     on.replan_behind_keep = 1.0;
     tune_fly_result r, r0;
-    if (fly_one(&st, &off, 12.0, et, &pm, &r0) && fly_one(&st, &on, 12.0, et, &pm, &r)) {
-        printf("T17 mix_12 12 m (%s): without replan_behind_keep eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
-               "with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
-               r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
-        CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
-        CHECK(fabs(r.eps_m) <= 1.05 * 1.94e-3 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
-              "eps %.2f mm (measured 1.94), T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
-              r.v_land_m_s);
+    if (behind_pair("T17", "replan_behind_keep", &st, et, &pm, &off, &on, 12.0, 1.94, &r0, &r))
         CHECK(r.nreplan == 2 && r0.nreplan == 2, "re-plans %d with it, %d without (2: behind, cable)", r.nreplan,
               r0.nreplan);
-    }
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -1709,31 +1717,18 @@ static int t_behind_keep(const char *case_path, const char *fll, const char *mix
  * measured +31.29 mm; made as replan_behind's -15.59 mm at 1.0100 T_opt */
 static int t_behind_lag(const char *case_path, const char *fll, const char *mix_dir)
 {
-    tune_opts o;
-    crane_case *c = make(case_path, &o);
     tune_setup st;
-    CHECK(tune_setup_from_case(c, &st) == TUNE_OK, "setup: %s", crane_case_error(c));
-    fz_engine *et = fz_engine_load(fll);
-    CHECK(et && fz_engine_status(et) == FZ_OK, "%s: %s", fll, et ? fz_engine_error(et) : "nomem");
+    fz_engine *et = NULL;
     fz_plant pm;
-    char err[512], path[1024];
-    snprintf(path, sizeof path, "%s/mix_15.ini", mix_dir);
-    CHECK(fz_plant_load(path, &pm, 1, err, sizeof err) == 1, "%s", err);
-    if (failures)
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_15", &st, &et, &pm);
+    if (!c)
         return 1;
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_behind = on.replan_behind = 0.1;
     off.replan_behind_lag = 0.0;
     on.replan_behind_lag = 0.2;
     tune_fly_result r, r0;
-    if (fly_one(&st, &off, 12.0, et, &pm, &r0) && fly_one(&st, &on, 12.0, et, &pm, &r)) {
-        printf("T18 mix_15 12 m (%s): without replan_behind_lag eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
-               "with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", fll, 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
-               r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
-        CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
-        CHECK(fabs(r.eps_m) <= 1.05 * 15.59e-3 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
-              "eps %.2f mm (measured -15.59), T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
-              r.v_land_m_s);
+    if (behind_pair("T18", "replan_behind_lag", &st, et, &pm, &off, &on, 12.0, 15.59, &r0, &r)) {
         CHECK(r.nreplan == 1 && r0.nreplan == 1, "re-plans %d with it, %d without (1: the cable's)", r.nreplan,
               r0.nreplan);
         /* the lazy lag bank read by the re-plan: replayed every period or every 7 the same flight */
