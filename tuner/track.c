@@ -173,6 +173,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_behind_damping = 0.0;
     o->replan_behind_keep = 0.0;
     o->replan_behind_lag = 0.0;
+    o->replan_wind_eq = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1241,17 +1242,33 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
             margin = c->o->replan_behind_margin;
     }
     replan_start(c, s, rr, vrr, x0);
+    double bplan = c->bw;
     tune_ref *nr = NULL;
     plan *p = NULL;
     const tune_ref *rf = c->cur ? c->cur : c->ref;
-    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p) == 0) {
+    const double weq = c->o->replan_wind_eq;
+    for (int pass = weq == 1.0 ? 1 : 0; pass < (weq > 0.0 ? 2 : 1); pass++) {
+        if (pass == 1) {
+            /* (replan_wind_eq: about the rest of the wind's equilibrium, as the feedback's offset;
+             * 2: only where the re-plan with the observed wind in the model failed) */
+            double beq = (c->bw - c->b_plan) / c->g;
+            beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq; /* (the feedback's clamp) */
+            bplan = c->b_plan;
+            F[0] = bplan * base->spec.params.m_s;
+            x0[CRANE_X_T] += beq * s->l;
+            x0[CRANE_RATE(CRANE_X_T)] += beq * s->v_l;
+            x0[CRANE_R_X] -= beq * s->l;
+            x0[CRANE_RATE(CRANE_R_X)] -= beq * s->v_l;
+        }
+        if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p))
+            continue;
         c->iters_replan += plan_get_iterations(p);
         plan_free(p);
         if (s->t + nr->T > end_max) { /* (replan_damping_late) */
             tune_ref_free(nr);
             return 1;
         }
-        replan_install(c, s, nr, 0, rr, vrr, c->bw, dscale);
+        replan_install(c, s, nr, 0, rr, vrr, bplan, dscale);
         if (lead) { /* (replan_behind_lag: as track_behind's) */
             c->gn[0] = gn[3];
             c->lq.on[0] = 1;

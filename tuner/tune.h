@@ -266,6 +266,16 @@ typedef struct tune_fly_opts {
                               replan_damping_grid prototype) is made as replan_behind's: the
                               lag-fitted gain, at most replan_behind_margin of the trolley's limit,
                               the lag led from then on (track.c replan); 0: off, the default */
+    double replan_wind_eq; /* 2D: 1: a re-plan of track.c replan (cable, gain, damping, behind, periodic,
+                              deficit) is planned about the wind's equilibrium: with the force the
+                              reference flown was planned with (b_plan), the start's trolley and swing
+                              shifted by the rest of the observed wind's offset e_eq = (b - b_plan) l / g
+                              (and its rate), which the feedback keeps offsetting as before; the
+                              planner's end (r_x = 0 at rest) is an equilibrium only without a force,
+                              and with a heavy damping under a wind no such end is reachable (Ipopt:
+                              infeasible); 2: so only where the re-plan with the observed wind in the
+                              model failed (a retry: every other flight the same bits); 0: off, the
+                              default (the observed wind in the model). Measured, left off (README) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
