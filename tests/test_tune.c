@@ -1750,57 +1750,69 @@ static int t_behind_lag(const char *case_path, const char *fll, const char *mix_
  * equilibrium. mix_03 (D_r x2.47, a 1791 N wind with 436 N gusts) at 3 m: the damping re-plan at
  * 14.20 s (D_r x3.08, the wind in the model) fails in Ipopt (no feasible point: the planner's end,
  * r_x = 0 at rest, is no equilibrium under a force, and with that damping the trolley cannot swing
- * the spreader there) and the flight lands +58.68 mm off; planned about the equilibrium (key 2, a
- * retry of the failed re-plan only) it is planned and installed: measured -8.61 mm, but at 1.0626
- * T_opt (the heavier damping's longer rest). combined_strong (D_r x3 under 2 kN against) at 3 m:
- * the same failure planned too, and lands worse (measured +124.21 mm: the cable read 0.1 m short
- * touches down 1.2 s before the plan's end, the re-planned spreader reaches the target at it). The
- * nominal flights (no re-plan) the same bits with the key at 1 */
-static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir, const char *strong_file)
+ * the spreader there): +58.68 mm; planned about the equilibrium (key 1) it is planned, a rest 0.9 s
+ * longer than the one flown: measured -8.61 mm at 1.0626 T_opt; key 2 (the retry of a failed
+ * re-plan, refused where it ends more than 0.02 T after the reference flown) refuses it: the flight
+ * without the key, bit for bit. combined_strong (D_r x3 under 2 kN against, the cable read 0.1 m
+ * short) at 3 m: the same with key 1 measured +124.21 mm (the touch-down 1.2 s before the re-plan's
+ * end, its spreader still 119 mm from the target), key 2 the flight without it. select_mix_13 (D_r
+ * x1.82 under 1647 N) at 3 m: the damping re-plan at 14.71 s fails, +29.17 mm; the retry ends 0.08 s
+ * after the reference flown: measured -2.48 mm at 1.0137 T_opt. The nominal flights (no re-plan)
+ * the same bits with the key at 1 */
+static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir, const char *strong_file,
+                     const char *sel13_file)
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant pm, ps, nom;
+    fz_plant pm, ps, p13, nom;
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_03", &st, &et, &pm);
     char err[512];
     CHECK(fz_plant_load(strong_file, &ps, 1, err, sizeof err) == 1, "%s", err);
+    CHECK(fz_plant_load(sel13_file, &p13, 1, err, sizeof err) == 1, "%s", err);
     if (!c || failures)
         return 1;
-    tune_fly_opts off = st.fly, on = st.fly;
+    tune_fly_opts off = st.fly, one = st.fly, two = st.fly;
     off.replan_wind_eq = 0.0;
-    on.replan_wind_eq = 2.0;
-    tune_fly_result r, r0;
-    if (fly_one(&st, &off, 3.0, et, &pm, &r0) && fly_one(&st, &on, 3.0, et, &pm, &r)) {
-        printf("T19 mix_03 3 m: without replan_wind_eq eps %+.2f mm, T_land / T_opt %.4f, re-plans %d (failed %d); "
-               "with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d (failed %d)\n", 1e3 * r0.eps_m,
-               r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s,
-               r.nreplan, r.nreplan_fail);
+    one.replan_wind_eq = 1.0;
+    two.replan_wind_eq = 2.0;
+    static const double eps1_mm[2] = {-8.61, 124.21}, tl1[2] = {1.0626, 0.9316};
+    const fz_plant *pl[2] = {&pm, &ps};
+    tune_fly_result r0, r1, r2;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, 3.0, et, pl[k], &r0) && fly_one(&st, &one, 3.0, et, pl[k], &r1) &&
+            fly_one(&st, &two, 3.0, et, pl[k], &r2)) {
+            printf("T19 %s 3 m: without replan_wind_eq eps %+.2f mm, T_land / T_opt %.4f, re-plans %d (failed %d); "
+                   "at 1 %+.2f mm, %.4f, re-plans %d (failed %d); at 2 %+.2f mm, re-plans %d (failed %d)\n",
+                   pl[k]->name, 1e3 * r0.eps_m, r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r1.eps_m,
+                   r1.T_land / r1.T_opt, r1.nreplan, r1.nreplan_fail, 1e3 * r2.eps_m, r2.nreplan, r2.nreplan_fail);
+            CHECK(r0.nreplan == 0 && r0.nreplan_fail == 1 && fabs(r0.eps_m) > 0.025,
+                  "%s without it: %d re-plans, %d failed, %.2f mm (measured 0, 1, > 25 mm)", pl[k]->name, r0.nreplan,
+                  r0.nreplan_fail, 1e3 * r0.eps_m);
+            CHECK(r1.nreplan == 1 && r1.nreplan_fail == 0 && fabs(1e3 * r1.eps_m - eps1_mm[k]) < 0.05 * fabs(eps1_mm[k]) &&
+                      fabs(r1.T_land / r1.T_opt - tl1[k]) < 0.005,
+                  "%s at 1: %d re-plans, %d failed, %.2f mm, %.4f T_opt (measured 1, 0, %.2f mm, %.4f)", pl[k]->name,
+                  r1.nreplan, r1.nreplan_fail, 1e3 * r1.eps_m, r1.T_land / r1.T_opt, eps1_mm[k], tl1[k]);
+            CHECK(same_flight(&r0, &r2) && r2.nreplan_fail == 1,
+                  "%s at 2: the late retry not refused (eps %.17g / %.17g, re-plans %d, failed %d)", pl[k]->name,
+                  r2.eps_m, r0.eps_m, r2.nreplan, r2.nreplan_fail);
+        }
+    if (fly_one(&st, &off, 3.0, et, &p13, &r0) && fly_one(&st, &two, 3.0, et, &p13, &r2)) {
+        printf("T19 %s 3 m: without eps %+.2f mm, re-plans %d (failed %d); at 2 %+.2f mm, %.4f T_opt, v_land %.3f "
+               "m/s, re-plans %d (failed %d)\n", p13.name, 1e3 * r0.eps_m, r0.nreplan, r0.nreplan_fail,
+               1e3 * r2.eps_m, r2.T_land / r2.T_opt, r2.v_land_m_s, r2.nreplan, r2.nreplan_fail);
         CHECK(r0.nreplan == 0 && r0.nreplan_fail == 1 && fabs(r0.eps_m) > 0.025,
-              "without it: %d re-plans, %d failed, %.2f mm (measured 0, 1, +58.68 mm)", r0.nreplan, r0.nreplan_fail,
-              1e3 * r0.eps_m);
-        CHECK(r.nreplan == 1 && r.nreplan_fail == 0, "with it: %d re-plans, %d failed (measured 1, 0)", r.nreplan,
-              r.nreplan_fail);
-        CHECK(fabs(r.eps_m) <= 1.05e-3 * 8.61 && r.T_land <= 1.05 * 1.0626 * r.T_opt && r.v_land_m_s <= 0.2,
-              "with it: eps %.2f mm (measured -8.61), T_land / T_opt %.4f (1.0626), v_land %.3f m/s", 1e3 * r.eps_m,
-              r.T_land / r.T_opt, r.v_land_m_s);
-    }
-    if (fly_one(&st, &off, 3.0, et, &ps, &r0) && fly_one(&st, &on, 3.0, et, &ps, &r)) {
-        printf("T19 %s 3 m: without eps %+.2f mm, re-plans %d (failed %d); with it %+.2f mm, re-plans %d (failed "
-               "%d)\n", ps.name, 1e3 * r0.eps_m, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.nreplan,
-               r.nreplan_fail);
-        CHECK(r0.nreplan == 0 && r0.nreplan_fail == 1, "%s without it: %d re-plans, %d failed (measured 0, 1)",
-              ps.name, r0.nreplan, r0.nreplan_fail);
-        CHECK(r.nreplan == 1 && r.nreplan_fail == 0 && fabs(1e3 * r.eps_m - 124.21) < 0.05 * 124.21,
-              "%s with it: %d re-plans, %d failed, %.2f mm (measured 1, 0, +124.21 mm)", ps.name, r.nreplan,
-              r.nreplan_fail, 1e3 * r.eps_m);
+              "%s without it: %d re-plans, %d failed, %.2f mm (measured 0, 1, +29.17 mm)", p13.name, r0.nreplan,
+              r0.nreplan_fail, 1e3 * r0.eps_m);
+        CHECK(r2.nreplan == 1 && r2.nreplan_fail == 0 && fabs(r2.eps_m) <= 1.05e-3 * 2.48 &&
+                  r2.T_land <= 1.05 * r2.T_opt && r2.v_land_m_s <= 0.2,
+              "%s at 2: %d re-plans, %d failed, eps %.2f mm (measured -2.48), T_land / T_opt %.4f, v_land %.3f m/s",
+              p13.name, r2.nreplan, r2.nreplan_fail, 1e3 * r2.eps_m, r2.T_land / r2.T_opt, r2.v_land_m_s);
     }
     fz_plant_nominal(&nom);
-    tune_fly_opts one = st.fly;
-    one.replan_wind_eq = 1.0;
     for (int d = 2; d <= 16; d += 7)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &one, d, et, &nom, &r))
-            CHECK(same_flight(&r0, &r), "nominal %d m: the key at 1 changed the flight (eps %.17g / %.17g)", d,
-                  r0.eps_m, r.eps_m);
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &one, d, et, &nom, &r1))
+            CHECK(same_flight(&r0, &r1), "nominal %d m: the key at 1 changed the flight (eps %.17g / %.17g)", d,
+                  r0.eps_m, r1.eps_m);
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -1808,8 +1820,8 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
 
 int main(int argc, char **argv)
 {
-    if (argc >= 6 && !strcmp(argv[1], "wind_eq"))
-        return t_wind_eq(argv[2], argv[3], argv[4], argv[5]);
+    if (argc >= 7 && !strcmp(argv[1], "wind_eq"))
+        return t_wind_eq(argv[2], argv[3], argv[4], argv[5], argv[6]);
     if (argc >= 5 && !strcmp(argv[1], "behind_lag"))
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_keep"))
@@ -1856,6 +1868,6 @@ int main(int argc, char **argv)
                     "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth | bank CASE PLANT | "
                     "bank_late CASE PLANT PLANT | bank_rate_gains | bank_wind CASE FLL MIX07_PLANT TRAIN_CASE | "
                     "bank_wind_ratio CASE FLL MIX03_PLANT MIX11_PLANT TRAIN_CASE | cable CASE FLL SWING_PLANT | lag CASE FLL TRAIN_CASE | "
-                    "behind CASE FLL MIX_DIR TRAIN_CASE | wind_eq CASE FLL MIX_DIR STRONG_PLANT\n");
+                    "behind CASE FLL MIX_DIR TRAIN_CASE | wind_eq CASE FLL MIX_DIR STRONG_PLANT SELECT13_PLANT\n");
     return 2;
 }

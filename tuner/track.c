@@ -1222,6 +1222,14 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * warm from the rest of the reference flown (the first re-plan of a flight
  * from its reference's prototype: tune_replan's proto). A failed re-plan
  * keeps the reference flown so far. */
+/* replan_wind_eq = 2: the retry about the wind's equilibrium is refused where it ends more than this
+ * (of the first reference's T) after the reference flown. The retries measured on the mix and the
+ * family that run longer (0.83-1.66 s, 0.047-0.09 T: the damping re-plans under a wind 3.3-3.6 s before
+ * the end at D_r x2.9-3.1, mix_19's at x1.2 13 s before it) land late (mix_03 3 m 1.0626 T_opt) or,
+ * where the cable reads short and the spreader touches down 1.2-1.4 s before the plan's end, off
+ * (combined_strong 3 / 12 m +124 / +199 mm): such a rest has its spreader reach the target only at
+ * its end (118-236 mm from it while the planned spreader descends its last 0.1 m) */
+#define TRACK_WIND_EQ_LATE 0.02
 static void track_lag_flush(track_ctl *c);
 static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale, double end_max)
 {
@@ -1264,6 +1272,10 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
             continue;
         c->iters_replan += plan_get_iterations(p);
         plan_free(p);
+        if (pass == 1 && weq == 2.0 && s->t + nr->T > c->t0 + rf->T + TRACK_WIND_EQ_LATE * c->ref->T) {
+            tune_ref_free(nr); /* (replan_wind_eq's retry ending late: refused, the failure kept) */
+            break;
+        }
         if (s->t + nr->T > end_max) { /* (replan_damping_late) */
             tune_ref_free(nr);
             return 1;

@@ -274,8 +274,10 @@ typedef struct tune_fly_opts {
                               planner's end (r_x = 0 at rest) is an equilibrium only without a force,
                               and with a heavy damping under a wind no such end is reachable (Ipopt:
                               infeasible); 2: so only where the re-plan with the observed wind in the
-                              model failed (a retry: every other flight the same bits); 0: off, the
-                              default (the observed wind in the model). Measured, left off (README) */
+                              model failed (a retry: every other flight the same bits), refused where it
+                              ends more than TRACK_WIND_EQ_LATE (0.02) of the first reference's T after
+                              the reference flown (2 in cases/ch7.ini); 0: off, the default (the
+                              observed wind in the model) */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
