@@ -173,6 +173,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_behind_damping = 0.0;
     o->replan_behind_keep = 0.0;
     o->replan_behind_lag = 0.0;
+    o->replan_wind_eq = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1221,6 +1222,14 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * warm from the rest of the reference flown (the first re-plan of a flight
  * from its reference's prototype: tune_replan's proto). A failed re-plan
  * keeps the reference flown so far. */
+/* replan_wind_eq = 2: the retry about the wind's equilibrium is refused where it ends more than this
+ * (of the first reference's T) after the reference flown. The retries measured on the mix and the
+ * family that run longer (0.83-1.66 s, 0.047-0.09 T: the damping re-plans under a wind 3.3-3.6 s before
+ * the end at D_r x2.9-3.1, mix_19's at x1.2 13 s before it) land late (mix_03 3 m 1.0626 T_opt) or,
+ * where the cable reads short and the spreader touches down 1.2-1.4 s before the plan's end, off
+ * (combined_strong 3 / 12 m +124 / +199 mm): such a rest has its spreader reach the target only at
+ * its end (118-236 mm from it while the planned spreader descends its last 0.1 m) */
+#define TRACK_WIND_EQ_LATE 0.02
 static void track_lag_flush(track_ctl *c);
 static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale, double end_max)
 {
@@ -1241,17 +1250,37 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
             margin = c->o->replan_behind_margin;
     }
     replan_start(c, s, rr, vrr, x0);
+    double bplan = c->bw;
     tune_ref *nr = NULL;
     plan *p = NULL;
     const tune_ref *rf = c->cur ? c->cur : c->ref;
-    if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p) == 0) {
+    const double weq = c->o->replan_wind_eq;
+    for (int pass = weq == 1.0 ? 1 : 0; pass < (weq > 0.0 ? 2 : 1); pass++) {
+        if (pass == 1) {
+            /* (replan_wind_eq: about the rest of the wind's equilibrium, as the feedback's offset;
+             * 2: only where the re-plan with the observed wind in the model failed) */
+            double beq = (c->bw - c->b_plan) / c->g;
+            beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq; /* (the feedback's clamp) */
+            bplan = c->b_plan;
+            F[0] = bplan * base->spec.params.m_s;
+            x0[CRANE_X_T] += beq * s->l;
+            x0[CRANE_RATE(CRANE_X_T)] += beq * s->v_l;
+            x0[CRANE_R_X] -= beq * s->l;
+            x0[CRANE_RATE(CRANE_R_X)] -= beq * s->v_l;
+        }
+        if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p))
+            continue;
         c->iters_replan += plan_get_iterations(p);
         plan_free(p);
+        if (pass == 1 && weq == 2.0 && s->t + nr->T > c->t0 + rf->T + TRACK_WIND_EQ_LATE * c->ref->T) {
+            tune_ref_free(nr); /* (replan_wind_eq's retry ending late: refused, the failure kept) */
+            break;
+        }
         if (s->t + nr->T > end_max) { /* (replan_damping_late) */
             tune_ref_free(nr);
             return 1;
         }
-        replan_install(c, s, nr, 0, rr, vrr, c->bw, dscale);
+        replan_install(c, s, nr, 0, rr, vrr, bplan, dscale);
         if (lead) { /* (replan_behind_lag: as track_behind's) */
             c->gn[0] = gn[3];
             c->lq.on[0] = 1;
