@@ -56,6 +56,10 @@
  *       refusing the late re-plans ([tune] replan_end_late = LATE, tuner/track3d.c), as t_replan's:
  *       the nominal flights the same bits, the PLANTs within EPS_MM, 0.24 deg and RATIO T_opt (at
  *       most 1.05) with it, at least one later than 1.05 T_opt without.
+ *   test_track3d wind_offset_lead CASE MOVES FLL LEAD EPS_MM PLANT...
+ *       the wind offsets from b^ led by LEAD s ([tune] wind_offset_lead, tuner/track3d.c), as
+ *       t_replan's: the nominal flights the same bits, the PLANTs within EPS_MM, 0.24 deg and 1.05
+ *       T_opt with it, at least one outside EPS_MM without.
  *   test_track3d replan_damping CASE MOVES FLL REPLAN_DAMPING EPS_MM PLANT...
  *       re-planning with the damping estimated in flight ([tune] replan_damping,
  *       t_replan): against the case with replan_damping = 0, the nominal
@@ -252,7 +256,7 @@ static int t_replan(int argc, char **argv)
     int damping = !strcmp(argv[1], "replan_damping"), stamp = !strcmp(argv[1], "camera_stamp"),
         gain = !strcmp(argv[1], "replan_gain"), cable = !strcmp(argv[1], "replan_cable"),
         bankw = !strcmp(argv[1], "damp_bank_wind"), iso = !strcmp(argv[1], "replan_damping_iso"),
-        late = !strcmp(argv[1], "replan_end_late");
+        late = !strcmp(argv[1], "replan_end_late"), lead = !strcmp(argv[1], "wind_offset_lead");
     double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
@@ -281,6 +285,9 @@ static int t_replan(int argc, char **argv)
         if (sscanf(argv[5], "%lf/%lf", &on.replan_end_late, &T_ratio) != 2 || !(T_ratio <= 1.05))
             return 2;
         off.replan_end_late = 0.0;
+    } else if (lead) {
+        on.wind_offset_lead = atof(argv[5]);
+        off.wind_offset_lead = 0.0;
     } else if (bankw) {
         if (sscanf(argv[5], "%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance) != 2)
             return 2;
@@ -367,6 +374,7 @@ static int t_replan(int argc, char **argv)
                       : bankw ? "damp_bank_wind"
                       : iso   ? "replan_damping_iso"
                       : late  ? "replan_end_late"
+                      : lead  ? "wind_offset_lead"
                               : "replan_wind";
     if (late) {
         CHECK(off_missed > 0, "without %s every flight lands by 1.05 T_opt: the test shows nothing", key);
@@ -800,11 +808,12 @@ int main(int argc, char **argv)
         return t_touchdown(argc, argv);
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping") || !strcmp(argv[1], "camera_stamp") ||
         !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable") || !strcmp(argv[1], "damp_bank_wind") ||
-        !strcmp(argv[1], "replan_damping_iso") || !strcmp(argv[1], "replan_end_late"))
+        !strcmp(argv[1], "replan_damping_iso") || !strcmp(argv[1], "replan_end_late") ||
+        !strcmp(argv[1], "wind_offset_lead"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))
         return t_replan2d(argc, argv);
-    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|camera_stamp|replan_gain|replan_damping2d|replan_wind2d|replan_wind2d_same|tune|trace ...\n");
+    fprintf(stderr, "usage: test_track3d moves|symmetry|planar|touchdown|replan|replan_damping|camera_stamp|replan_gain|replan_damping2d|replan_wind2d|replan_wind2d_same|wind_offset_lead|tune|trace ...\n");
     return 2;
 }

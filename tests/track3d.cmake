@@ -101,6 +101,15 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_replan_end_late_gain
            COMMAND test_track3d replan_end_late ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_late_gain.csv
                    ${_c}/tuned_noreplan.fll 0.02/1.0064 19.6 ${_c}/plants/mix/mix_09.ini)
+  # the wind offsets from b^ led ([tune] wind_offset_lead = 0.4 s, plan_3d.ini's: in a channel whose
+  # reference was planned with a wind of at least replan_wind along it): the nominal flights the same
+  # bits as without; the family's wind_2kN_against and the training wind_1.5kN on bay0_row4 and
+  # bay1_row4 within 24.4 mm (measured + 5%: 23.23 mm, wind_1.5kN on bay1_row4 along X); without it
+  # 25.89 mm (wind_2kN_against on bay0_row4) and 25.0012 mm (wind_1.5kN on bay1_row4)
+  add_test(NAME track3d_wind_offset_lead
+           COMMAND test_track3d wind_offset_lead ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_lead.csv
+                   ${_c}/tuned_noreplan.fll 0.4 24.4 ${_c}/plants/family/wind_2kN_against.ini
+                   ${_c}/plants/train/wind_1.5kN.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move

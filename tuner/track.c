@@ -165,6 +165,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_damping_late = 0.0;
     o->replan_damping_iso = 0.0;
     o->replan_end_late = 0.0;
+    o->wind_offset_lead = 0.0;
     o->damp_bank_rate = 0.0;
     o->drive_lag_max = 0.0;
     o->replan_behind = 0.0;

@@ -127,6 +127,14 @@
  *   after the first reference's end is refused, the reference flown kept (the gain's and the
  *   cable's re-plans never are: a weak drive or a cable read long needs the time); a wind's at
  *   drives' gains below 1 is first tried again at their nominal gains.
+ * Wind offsets led (wind_offset_lead, s; off in code, 0.4 in plan_3d.ini): the observer's b^ lags a
+ *   gust by its disturbance pole (0.5 rad/s against the family's 8 s gust: about 0.84 of the gust's
+ *   static deflection left at the touch-down); in a swing channel whose reference flown was planned
+ *   with a wind of at least replan_wind along it, the wind offset takes b^ + lead (b^ - L b^) / 0.5 s
+ *   (L: b^ low-passed over TRACK3D_LEAD_SMOOTH), its rate read from the low-pass's lag. A flight that
+ *   never plans with such a wind is the same bits (the nominal and damping plants: b^ also swings
+ *   with a damping error, which the lead would amplify: robust D_r x2 on bay3_yaw 21 -> 29 mm
+ *   ungated).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -172,6 +180,7 @@ typedef struct lag3 {
 
 #define TRACK3D_NGAIN 3
 
+#define TRACK3D_LEAD_SMOOTH 0.5 /* wind_offset_lead's low-pass, s */
 typedef struct ctl3 {
     const tune_ref *ref;
     fz_engine *e, *ey;  /* trolley and hoist engine; gantry (X, Y) and yaw engine */
@@ -258,6 +267,7 @@ typedef struct ctl3 {
     double cm[TUNE_NCABLE][2];
     tune_cable_watch cw;
     double ck1, ck2, ck3; /* the bank's observer gains (tune_cable_gains) */
+    double bhs[2]; /* wind_offset_lead: the swing observers' b^ low-passed over TRACK3D_LEAD_SMOOTH */
 } ctl3;
 
 /* replan_gain's drives: the trolley, the gantry along Y and along X (not the hoist: track.c) */
@@ -333,6 +343,7 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     memset(c->cm, 0, sizeof c->cm);
     c->cn = 0.0;
     tune_cable_watch_reset(&c->cw);
+    c->bhs[0] = c->bhs[1] = 0.0;
     fz_engine_reset(c->e);
     if (c->ey != c->e)
         fz_engine_reset(c->ey);
@@ -1011,6 +1022,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
                     c->ob[ch].eh = jb[ch][0];
                     c->ob[ch].edh = jb[ch][1];
                     c->ob[ch].bh = jb[ch][2];
+                    c->bhs[ch] = c->ob[ch].bh;
                 }
                 memset(c->dsse, 0, sizeof c->dsse);
                 memset(c->dm, 0, sizeof c->dm);
@@ -1041,7 +1053,14 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
     double lr = qr[CRANE_L], vlr = vr[CRANE_L], alr = (vr1[CRANE_L] - vr[CRANE_L]) / Tc;
     double eeq[2], veq[2], aeq[2];
     for (int ch = 0; ch < 2; ch++) {
-        double beq = (c->ob[ch].bh - c->b_plan[ch]) / c->g;
+        double bh = c->ob[ch].bh;
+        if (o->wind_offset_lead > 0.0)
+            c->bhs[ch] += (1.0 - exp(-Tc / TRACK3D_LEAD_SMOOTH)) * (bh - c->bhs[ch]);
+        /* wind_offset_lead: in a channel whose reference flown was planned with a wind of at least
+         * replan_wind along it, b^ led by the key's time (its rate from the low-pass's lag) */
+        if (o->wind_offset_lead > 0.0 && fabs(c->b_plan[ch]) >= o->replan_wind)
+            bh += o->wind_offset_lead * (bh - c->bhs[ch]) / TRACK3D_LEAD_SMOOTH;
+        double beq = (bh - c->b_plan[ch]) / c->g;
         if (beq > 0.1) beq = 0.1;
         if (beq < -0.1) beq = -0.1;
         eeq[ch] = beq * lr;

@@ -224,6 +224,12 @@ typedef struct tune_fly_opts {
                               first tried again at the nominal gains): a re-plan that moves the landing
                               past 1.05 T_opt misses the time whatever it does to the landing
                               (tuner/track3d.c) */
+    double wind_offset_lead; /* 3D: the wind offsets (the trolley's and the gantry's references shifted by
+                              the swing observers' b^ l / g) from b^ led by this time (s: b^ + lead (b^ - L
+                              b^) / TRACK3D_LEAD_SMOOTH, L the low-pass over it) in a swing channel whose
+                              reference flown was planned with a wind of at least replan_wind along it,
+                              against the observer's disturbance lag on a gust (0: off, the default; 0.4 in
+                              plan_3d.ini; tuner/track3d.c) */
     double replan_cable;   /* 2D: the cable-length sensor's offset (measured minus true l, m) estimated in
                               flight from the swing's frequency (a bank of swing observers over offsets
                               -0.15..0.15 m, tuner/track.c track_cable_*); when the estimate has settled and
