@@ -52,10 +52,11 @@
  *       t_replan's: the nominal flights the same bits, a PLANT with the model's D_alpha and D_theta
  *       the same bits, the others within EPS_MM, 0.24 deg and 1.05 T_opt with it, at least one
  *       outside EPS_MM without.
- *   test_track3d replan_end_late CASE MOVES FLL LATE/RATIO EPS_MM PLANT...
+ *   test_track3d replan_end_late CASE MOVES FLL LATE/RATIO[/LEAD] EPS_MM PLANT...
  *       refusing the late re-plans ([tune] replan_end_late = LATE, tuner/track3d.c), as t_replan's:
  *       the nominal flights the same bits, the PLANTs within EPS_MM, 0.24 deg and RATIO T_opt (at
- *       most 1.05) with it, at least one later than 1.05 T_opt without.
+ *       most 1.05) with it, at least one later than 1.05 T_opt without; LEAD: both flights at
+ *       wind_offset_lead = LEAD (the case's without it).
  *   test_track3d wind_offset_lead CASE MOVES FLL LEAD EPS_MM PLANT...
  *       the wind offsets from b^ led by LEAD s ([tune] wind_offset_lead, tuner/track3d.c), as
  *       t_replan's: the nominal flights the same bits, the PLANTs within EPS_MM, 0.24 deg and 1.05
@@ -282,9 +283,12 @@ static int t_replan(int argc, char **argv)
         on.replan_damping_iso = atof(argv[5]);
         off.replan_damping_iso = 0.0;
     } else if (late) {
-        if (sscanf(argv[5], "%lf/%lf", &on.replan_end_late, &T_ratio) != 2 || !(T_ratio <= 1.05))
+        /* LATE/RATIO[/LEAD]: LEAD the wind_offset_lead of both flights (the case's without it) */
+        double lead_s = off.wind_offset_lead;
+        if (sscanf(argv[5], "%lf/%lf/%lf", &on.replan_end_late, &T_ratio, &lead_s) < 2 || !(T_ratio <= 1.05))
             return 2;
         off.replan_end_late = 0.0;
+        on.wind_offset_lead = off.wind_offset_lead = lead_s;
     } else if (lead) {
         on.wind_offset_lead = atof(argv[5]);
         off.wind_offset_lead = 0.0;

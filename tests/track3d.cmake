@@ -90,10 +90,12 @@ if(TARGET rtg_tuner)
   # re-plan ending more than 0.02 of the first reference's T after its end refused): the nominal flights
   # the same bits as without; the family's wind_2kN on bay3_yaw (its wind re-plan at 10.75 s would end at
   # 20.27 s, 1.052 T_opt) within 1.0265 T_opt and 42.4 mm (measured + 5%: 1.0252 T_opt, -9.0 / +40.35 mm);
-  # without it 1.0506 T_opt, +91.5 / +66.6 mm
+  # without it 1.0506 T_opt, +91.5 / +66.6 mm. Both flights at wind_offset_lead = 0 (plan_3d.ini's 0.4
+  # moves this flight's wind re-plans: it then lands at 1.0254 T_opt, -3.0 / +41.7 mm, without the
+  # late re-plan either way, and the test would show nothing)
   add_test(NAME track3d_replan_end_late
            COMMAND test_track3d replan_end_late ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_late.csv
-                   ${_c}/tuned_noreplan.fll 0.02/1.0265 42.4 ${_c}/plants/family/wind_2kN.ini)
+                   ${_c}/tuned_noreplan.fll 0.02/1.0265/0 42.4 ${_c}/plants/family/wind_2kN.ini)
   # the same key's retry of a refused wind re-plan at the nominal gains: mix_09 (1.8 kN, a hoist 9 % weak,
   # a cable read 8 cm long) on bay2_row10 within 1.0064 T_opt and 19.6 mm (measured + 5%: 1.0061 T_opt,
   # -15.2 / +18.6 mm); refused without the retry 1.0289 T_opt, +12.1 / -49.8 mm; without the key 1.0947

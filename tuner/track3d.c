@@ -130,7 +130,7 @@
  * Wind offsets led (wind_offset_lead, s; off in code, 0.4 in plan_3d.ini): the observer's b^ lags a
  *   gust by its disturbance pole (0.5 rad/s against the family's 8 s gust: about 0.84 of the gust's
  *   static deflection left at the touch-down); in a swing channel whose reference flown was planned
- *   with a wind of at least replan_wind along it, the wind offset takes b^ + lead (b^ - L b^) / 0.5 s
+ *   with a wind of at least replan_wind (> 0) along it, the wind offset takes b^ + lead (b^ - L b^) / 0.5 s
  *   (L: b^ low-passed over TRACK3D_LEAD_SMOOTH), its rate read from the low-pass's lag. A flight that
  *   never plans with such a wind is the same bits (the nominal and damping plants: b^ also swings
  *   with a damping error, which the lead would amplify: robust D_r x2 on bay3_yaw 21 -> 29 mm
@@ -1058,7 +1058,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
             c->bhs[ch] += (1.0 - exp(-Tc / TRACK3D_LEAD_SMOOTH)) * (bh - c->bhs[ch]);
         /* wind_offset_lead: in a channel whose reference flown was planned with a wind of at least
          * replan_wind along it, b^ led by the key's time (its rate from the low-pass's lag) */
-        if (o->wind_offset_lead > 0.0 && fabs(c->b_plan[ch]) >= o->replan_wind)
+        if (o->wind_offset_lead > 0.0 && o->replan_wind > 0.0 && fabs(c->b_plan[ch]) >= o->replan_wind)
             bh += o->wind_offset_lead * (bh - c->bhs[ch]) / TRACK3D_LEAD_SMOOTH;
         double beq = (bh - c->b_plan[ch]) / c->g;
         if (beq > 0.1) beq = 0.1;
