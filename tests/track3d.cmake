@@ -90,10 +90,12 @@ if(TARGET rtg_tuner)
   # re-plan ending more than 0.02 of the first reference's T after its end refused): the nominal flights
   # the same bits as without; the family's wind_2kN on bay3_yaw (its wind re-plan at 10.75 s would end at
   # 20.27 s, 1.052 T_opt) within 1.0265 T_opt and 42.4 mm (measured + 5%: 1.0252 T_opt, -9.0 / +40.35 mm);
-  # without it 1.0506 T_opt, +91.5 / +66.6 mm
+  # without it 1.0506 T_opt, +91.5 / +66.6 mm. Both flights at wind_offset_lead = 0 (plan_3d.ini's 0.4
+  # moves this flight's wind re-plans: it then lands at 1.0254 T_opt, -3.0 / +41.7 mm, without the
+  # late re-plan either way, and the test would show nothing)
   add_test(NAME track3d_replan_end_late
            COMMAND test_track3d replan_end_late ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_late.csv
-                   ${_c}/tuned_noreplan.fll 0.02/1.0265 42.4 ${_c}/plants/family/wind_2kN.ini)
+                   ${_c}/tuned_noreplan.fll 0.02/1.0265/0 42.4 ${_c}/plants/family/wind_2kN.ini)
   # the same key's retry of a refused wind re-plan at the nominal gains: mix_09 (1.8 kN, a hoist 9 % weak,
   # a cable read 8 cm long) on bay2_row10 within 1.0064 T_opt and 19.6 mm (measured + 5%: 1.0061 T_opt,
   # -15.2 / +18.6 mm); refused without the retry 1.0289 T_opt, +12.1 / -49.8 mm; without the key 1.0947
@@ -101,6 +103,15 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_replan_end_late_gain
            COMMAND test_track3d replan_end_late ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_late_gain.csv
                    ${_c}/tuned_noreplan.fll 0.02/1.0064 19.6 ${_c}/plants/mix/mix_09.ini)
+  # the wind offsets from b^ led ([tune] wind_offset_lead = 0.4 s, plan_3d.ini's: in a channel whose
+  # reference was planned with a wind of at least replan_wind along it): the nominal flights the same
+  # bits as without; the family's wind_2kN_against and the training wind_1.5kN on bay0_row4 and
+  # bay1_row4 within 24.4 mm (measured + 5%: 23.23 mm, wind_1.5kN on bay1_row4 along X); without it
+  # 25.89 mm (wind_2kN_against on bay0_row4) and 25.0012 mm (wind_1.5kN on bay1_row4)
+  add_test(NAME track3d_wind_offset_lead
+           COMMAND test_track3d wind_offset_lead ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_lead.csv
+                   ${_c}/tuned_noreplan.fll 0.4 24.4 ${_c}/plants/family/wind_2kN_against.ini
+                   ${_c}/plants/train/wind_1.5kN.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
