@@ -173,6 +173,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_behind_damping = 0.0;
     o->replan_behind_keep = 0.0;
     o->replan_behind_lag = 0.0;
+    o->touchdown_lead = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -2162,6 +2163,36 @@ static void track_behind(track_ctl *c, const fz_sense *s)
     }
 }
 
+/* touchdown_lead: the hoist's reference (l, its rate; either may be NULL) at tr from T - lead on,
+ * where the plan is still lowering there: from the planned state at T - lead it accelerates at
+ * TUNE_CREEP_ACC up to TUNE_CREEP_SPEED (the creep's, which otherwise starts from rest at T), instead
+ * of decelerating onto the container at rest. The plan's last deceleration at the hoist's limit a
+ * puts the planned landing 0.59 of the lead early (the cable reaches its end where
+ * v_a s + a s^2 / 2 = a lead^2 / 2, v_a = a lead: s = 0.41 lead) at 1.41 a lead; a spreader the
+ * cable reads h higher than it is is met at that speed, not from rest at T (sqrt(2 h / a) later) */
+static void track_td_lead(const tune_ref *r, double lead, double tr, double *l, double *vl)
+{
+    const double ta = r->T - lead;
+    if (!(tr > ta))
+        return;
+    double qa, va;
+    ref_axis(r, ta, CRANE_L, &qa, &va);
+    if (!(va > 0.0))
+        return; /* (the hoist not lowering there: the plan's) */
+    const double vc = TUNE_CREEP_SPEED, ac = TUNE_CREEP_ACC, s = tr - ta;
+    double q, v;
+    if (va >= vc) {
+        q = qa + va * s;
+        v = va;
+    } else {
+        const double s1 = (vc - va) / ac;
+        q = s <= s1 ? qa + va * s + 0.5 * ac * s * s : qa + va * s1 + 0.5 * ac * s1 * s1 + vc * (s - s1);
+        v = s <= s1 ? va + ac * s : vc;
+    }
+    if (l) *l = q;
+    if (vl) *vl = v;
+}
+
 /* (RTG_CLONES_AVX2: also for AVX2, chosen at load; the same bits) */
 RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err,
                                             size_t errlen)
@@ -2245,6 +2276,10 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         tune_ref_eval(ref, tr, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
     }
     ref_speeds(ref, tr + Tc, &vr1, &vlr1);
+    if (o->touchdown_lead > 0.0) { /* (the hoist's reference creeping early) */
+        track_td_lead(ref, o->touchdown_lead, tr, &lr, &vlr);
+        track_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vlr1);
+    }
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
     if (c->first) {

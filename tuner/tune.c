@@ -269,6 +269,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_behind_keep", o->fly.replan_behind_keep,
                               &o->fly.replan_behind_keep) ||
         crane_case_get_double(c, "tune", "replan_behind_lag", o->fly.replan_behind_lag, &o->fly.replan_behind_lag) ||
+        crane_case_get_double(c, "tune", "touchdown_lead", o->fly.touchdown_lead, &o->fly.touchdown_lead) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_damping_iso", o->fly.replan_damping_iso,
                               &o->fly.replan_damping_iso) ||
@@ -386,6 +387,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_behind_margin > 0.0 && o->fly.replan_behind_margin <= 1.0))
         return crane_case_fail(c, "tune", "replan_behind_margin", "must be in (0, 1], got %g",
                                o->fly.replan_behind_margin),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.touchdown_lead >= 0.0 && o->fly.touchdown_lead <= 2.0))
+        return crane_case_fail(c, "tune", "touchdown_lead", "must be 0 (off) or in (0, 2] s, got %g",
+                               o->fly.touchdown_lead),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_behind_lag >= 0.0 && o->fly.replan_behind_lag <= 0.4))
         return crane_case_fail(c, "tune", "replan_behind_lag", "must be 0 (off) or in (0, 0.4] s, got %g",

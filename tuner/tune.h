@@ -266,6 +266,13 @@ typedef struct tune_fly_opts {
                               replan_damping_grid prototype) is made as replan_behind's: the
                               lag-fitted gain, at most replan_behind_margin of the trolley's limit,
                               the lag led from then on (track.c replan); 0: off, the default */
+    double touchdown_lead; /* 2D: > 0 (s): the hoist's reference creeps from this long before the
+                              reference's end instead of from its end at rest: from the planned state
+                              at T - touchdown_lead, still lowering, it accelerates at the creep's
+                              TUNE_CREEP_ACC to TUNE_CREEP_SPEED (track.c track_td_lead), so a spreader
+                              left above the container (a cable read long) is met at speed, not from
+                              rest; the planned touch-down comes 0.59 of the lead early, at 1.41 times the
+                              hoist's limit times the lead; 0: off, the default */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
