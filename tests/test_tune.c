@@ -1746,8 +1746,72 @@ static int t_behind_lag(const char *case_path, const char *fll, const char *mix_
     return failures != 0;
 }
 
+/* T19 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
+ * T - lead instead of from rest at T. A cable that reads long leaves the spreader above the
+ * container at the plan's end, at rest: the creep from rest needs sqrt(2 h / a) more (mix_09, a cable
+ * read 82 mm long that no bank sees, at 12 m: measured 1.0696 T_opt; mix_22, 17 mm, at 15 m: 1.0620);
+ * with a 0.3 s lead the spreader is met at speed (-3.78 mm at 1.0483 / +4.46 mm at 1.0410). On the
+ * nominal plant the planned landing comes (2 - sqrt 2) lead early at sqrt 2 a lead (a the hoist's
+ * limit, the plan's last deceleration's): a known answer; every flight the same bits without it */
+static int t_touchdown_lead(const char *case_path, const char *fll, const char *mix_dir)
+{
+    static const char *const names[2] = {"mix_09", "mix_22"};
+    static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {3.78, 4.46}, t_on[2] = {1.0483, 1.0410};
+    const double lead = 0.3;
+    for (int k = 0; k < 2; k++) {
+        tune_setup st;
+        fz_engine *et = NULL;
+        fz_plant pm;
+        crane_case *c = behind_setup(case_path, fll, mix_dir, names[k], &st, &et, &pm);
+        if (!c)
+            return 1;
+        tune_fly_opts off = st.fly, on = st.fly;
+        off.touchdown_lead = 0.0;
+        on.touchdown_lead = lead;
+        tune_fly_result r0, r;
+        if (fly_one(&st, &off, d0[k], et, &pm, &r0) && fly_one(&st, &on, d0[k], et, &pm, &r)) {
+            printf("T19 %s %g m: without touchdown_lead eps %+.2f mm, T_land / T_opt %.4f, v_land %.3f m/s; with "
+                   "%.1f s %+.2f mm, %.4f, %.3f m/s\n", pm.name, d0[k], 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+                   r0.v_land_m_s, lead, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+            CHECK(r0.T_land > 1.05 * r0.T_opt && fabs(r0.eps_m) <= 0.025, "%s: without it %.2f mm at %.4f T_opt: the "
+                  "test shows nothing", pm.name, 1e3 * r0.eps_m, r0.T_land / r0.T_opt);
+            CHECK(r.T_land <= 1.05 * r.T_opt && r.T_land <= (t_on[k] + 0.002) * r.T_opt &&
+                      fabs(r.eps_m) <= 1.05e-3 * eps_mm[k] && r.v_land_m_s <= 0.2,
+                  "%s: with it eps %.2f mm (measured %.2f), T_land / T_opt %.4f (%.4f), v_land %.3f m/s", pm.name,
+                  1e3 * r.eps_m, eps_mm[k], r.T_land / r.T_opt, t_on[k], r.v_land_m_s);
+        }
+        if (k == 0) {
+            /* the nominal plant: the known answer, and the same bits without the key */
+            fz_plant nom;
+            fz_plant_nominal(&nom);
+            const double a = st.spec.limits.acc[CRANE_L];
+            tune_fly_opts def = st.fly;
+            def.touchdown_lead = 0.0;
+            for (int d = 2; d <= 16; d += 7) {
+                tune_fly_result rn, rn0, rd;
+                if (!fly_one(&st, &on, d, et, &nom, &rn) || !fly_one(&st, &off, d, et, &nom, &rn0) ||
+                    !fly_one(&st, &def, d, et, &nom, &rd))
+                    continue;
+                const double dt = rn.T_plan - (2.0 - sqrt(2.0)) * lead - rn.T_land, dv = rn.v_land_m_s / (sqrt(2.0) * a * lead);
+                printf("T19 nominal %d m: eps %+.3f mm, T_land %.3f s (T_ref %.3f, less (2 - sqrt 2) lead: %+.4f s), "
+                       "v_land %.4f m/s (%.3f of sqrt 2 a lead)\n", d, 1e3 * rn.eps_m, rn.T_land, rn.T_plan, dt,
+                       rn.v_land_m_s, dv);
+                CHECK(fabs(rn.eps_m) <= 0.5e-3 && fabs(dt) <= 0.005 && fabs(dv - 1.0) <= 0.01,
+                      "nominal %d m: eps %.3f mm, T_land off the known answer by %.4f s, v_land %.3f of it", d,
+                      1e3 * rn.eps_m, dt, dv);
+                CHECK(same_flight(&rn0, &rd), "nominal %d m: touchdown_lead 0 changed the flight", d);
+            }
+        }
+        fz_engine_free(et);
+        crane_case_free(c);
+    }
+    return failures != 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "touchdown_lead"))
+        return t_touchdown_lead(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_lag"))
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_keep"))

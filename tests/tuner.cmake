@@ -70,6 +70,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_behind_lag
            COMMAND test_tune behind_lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # touchdown_lead: the hoist's reference creeps from T - 0.3 s (mix_09 12 m, mix_22 15 m, a cable read long, land by
+  # 1.05 T_opt, late without; the nominal's landing the known answer)
+  add_test(NAME tune_touchdown_lead
+           COMMAND test_tune touchdown_lead ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits
