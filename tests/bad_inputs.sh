@@ -64,6 +64,7 @@ check "replan_behind_damping out of range" "replan_behind_damping: must be 0 (of
 check "replan_behind_keep not 0 or 1" "replan_behind_keep: must be 0 (off) or 1 (on), got 0.5" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_behind_keep=0.5
 check "replan_behind_lag out of range" "replan_behind_lag: must be 0 (off) or in (0, 0.4] s, got 0.5" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_behind_lag=0.5
 check "touchdown_lead out of range" "touchdown_lead: must be 0 (off) or in (0, 2] s, got 3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.touchdown_lead=3
+check "touchdown_lead_late out of range" "touchdown_lead_late: must be 0 (always) or in (0, 0.5], got 0.6" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.touchdown_lead_late=0.6
 check "3D controller with touchdown_lead (2D only)" "has no touchdown_lead (2D only: give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.touchdown_lead=0.3
 check "drive_lag_max out of range" "drive_lag_max: must be 0 (off) or in (0, 1] s, got 2" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.drive_lag_max=2
 check "--set bad tune.replan_gain" "replan_gain: must be 0 (never) or in (0, 0.5]" "$rtg" fuzzy "$good" --set tune.replan_gain=-0.1

@@ -565,6 +565,8 @@ static int t_planar(int argc, char **argv)
                              * the nominal plant's flight never re-plans on a gain */
     fo3.replan_gain = 0.0;
     fo3.replan_behind = 0.0; /* (2D only; the nominal plant never falls behind: the 2D flight is the same) */
+    fo3.touchdown_lead = 0.0; /* (2D only; the nominal plant never re-plans: ch7.ini's lead, gated on a late
+                               * re-plan, leaves the 2D flight the same) */
     CHECK(tune_fly3d(r3, e, NULL, NULL, &fo3, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
     CHECK(tune_fly(r2, e, NULL, &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
     a.T_opt = b.T_opt = plan_get_T(p);

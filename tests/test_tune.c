@@ -1747,17 +1747,20 @@ static int t_behind_lag(const char *case_path, const char *fll, const char *mix_
 }
 
 /* T19 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
- * T - lead instead of from rest at T. A cable that reads long leaves the spreader above the
- * container at the plan's end, at rest: the creep from rest needs sqrt(2 h / a) more (mix_09, a cable
- * read 82 mm long that no bank sees, at 12 m: measured 1.0696 T_opt; mix_22, 17 mm, at 15 m: 1.0620);
- * with a 0.3 s lead the spreader is met at speed (-3.78 mm at 1.0483 / +4.46 mm at 1.0410). On the
- * nominal plant the planned landing comes (2 - sqrt 2) lead early at sqrt 2 a lead (a the hoist's
- * limit, the plan's last deceleration's): a known answer; every flight the same bits without it */
+ * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
+ * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
+ * the container at the plan's end, at rest: the creep from rest needs sqrt(2 h / a) more (mix_09, a
+ * cable read 82 mm long that no bank sees, at 12 m after the wind's re-plan: measured 1.0696 T_opt;
+ * mix_22, 17 mm, at 15 m after a damping re-plan: 1.0620); with cases/ch7.ini's 0.5 s the spreader
+ * is met at speed (-6.56 mm at 1.0375 / +5.97 mm at 1.0316). On the nominal plant with the lead
+ * always on (touchdown_lead_late 0) the planned landing comes (2 - sqrt 2) lead early at sqrt 2 a
+ * lead (a the hoist's limit, the plan's last deceleration's): a known answer; with the gate, the
+ * nominal (no re-plan) the same bits as without the key */
 static int t_touchdown_lead(const char *case_path, const char *fll, const char *mix_dir)
 {
     static const char *const names[2] = {"mix_09", "mix_22"};
-    static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {3.78, 4.46}, t_on[2] = {1.0483, 1.0410};
-    const double lead = 0.3;
+    static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {6.56, 5.97}, t_on[2] = {1.0375, 1.0316};
+    const double lead = 0.5, late = 0.02;
     for (int k = 0; k < 2; k++) {
         tune_setup st;
         fz_engine *et = NULL;
@@ -1768,11 +1771,12 @@ static int t_touchdown_lead(const char *case_path, const char *fll, const char *
         tune_fly_opts off = st.fly, on = st.fly;
         off.touchdown_lead = 0.0;
         on.touchdown_lead = lead;
+        on.touchdown_lead_late = late;
         tune_fly_result r0, r;
         if (fly_one(&st, &off, d0[k], et, &pm, &r0) && fly_one(&st, &on, d0[k], et, &pm, &r)) {
             printf("T19 %s %g m: without touchdown_lead eps %+.2f mm, T_land / T_opt %.4f, v_land %.3f m/s; with "
-                   "%.1f s %+.2f mm, %.4f, %.3f m/s\n", pm.name, d0[k], 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
-                   r0.v_land_m_s, lead, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+                   "%.1f s (late %.2f) %+.2f mm, %.4f, %.3f m/s\n", pm.name, d0[k], 1e3 * r0.eps_m,
+                   r0.T_land / r0.T_opt, r0.v_land_m_s, lead, late, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
             CHECK(r0.T_land > 1.05 * r0.T_opt && fabs(r0.eps_m) <= 0.025, "%s: without it %.2f mm at %.4f T_opt: the "
                   "test shows nothing", pm.name, 1e3 * r0.eps_m, r0.T_land / r0.T_opt);
             CHECK(r.T_land <= 1.05 * r.T_opt && r.T_land <= (t_on[k] + 0.002) * r.T_opt &&
@@ -1781,25 +1785,28 @@ static int t_touchdown_lead(const char *case_path, const char *fll, const char *
                   1e3 * r.eps_m, eps_mm[k], r.T_land / r.T_opt, t_on[k], r.v_land_m_s);
         }
         if (k == 0) {
-            /* the nominal plant: the known answer, and the same bits without the key */
+            /* the nominal plant: the known answer with the lead always on; with the gate the same bits as
+             * without the key (it never re-plans) */
             fz_plant nom;
             fz_plant_nominal(&nom);
             const double a = st.spec.limits.acc[CRANE_L];
-            tune_fly_opts def = st.fly;
-            def.touchdown_lead = 0.0;
+            tune_fly_opts always = on;
+            always.touchdown_lead_late = 0.0;
             for (int d = 2; d <= 16; d += 7) {
-                tune_fly_result rn, rn0, rd;
-                if (!fly_one(&st, &on, d, et, &nom, &rn) || !fly_one(&st, &off, d, et, &nom, &rn0) ||
-                    !fly_one(&st, &def, d, et, &nom, &rd))
+                tune_fly_result rn, rn0, rg;
+                if (!fly_one(&st, &always, d, et, &nom, &rn) || !fly_one(&st, &off, d, et, &nom, &rn0) ||
+                    !fly_one(&st, &on, d, et, &nom, &rg))
                     continue;
-                const double dt = rn.T_plan - (2.0 - sqrt(2.0)) * lead - rn.T_land, dv = rn.v_land_m_s / (sqrt(2.0) * a * lead);
-                printf("T19 nominal %d m: eps %+.3f mm, T_land %.3f s (T_ref %.3f, less (2 - sqrt 2) lead: %+.4f s), "
-                       "v_land %.4f m/s (%.3f of sqrt 2 a lead)\n", d, 1e3 * rn.eps_m, rn.T_land, rn.T_plan, dt,
-                       rn.v_land_m_s, dv);
-                CHECK(fabs(rn.eps_m) <= 0.5e-3 && fabs(dt) <= 0.005 && fabs(dv - 1.0) <= 0.01,
-                      "nominal %d m: eps %.3f mm, T_land off the known answer by %.4f s, v_land %.3f of it", d,
+                const double dt = rn.T_plan - (2.0 - sqrt(2.0)) * lead - rn.T_land,
+                             dv = rn.v_land_m_s / (sqrt(2.0) * a * lead);
+                printf("T19 nominal %d m, the lead always: eps %+.3f mm, T_land %.3f s (T_ref %.3f, less (2 - sqrt 2) "
+                       "lead: %+.4f s), v_land %.4f m/s (%.4f of sqrt 2 a lead)\n", d, 1e3 * rn.eps_m, rn.T_land,
+                       rn.T_plan, dt, rn.v_land_m_s, dv);
+                CHECK(fabs(rn.eps_m) <= 0.6e-3 && fabs(dt) <= 0.005 && fabs(dv - 1.0) <= 0.01,
+                      "nominal %d m: eps %.3f mm, T_land off the known answer by %.4f s, v_land %.4f of it", d,
                       1e3 * rn.eps_m, dt, dv);
-                CHECK(same_flight(&rn0, &rd), "nominal %d m: touchdown_lead 0 changed the flight", d);
+                CHECK(same_flight(&rg, &rn0), "nominal %d m: touchdown_lead with touchdown_lead_late %.2f changed the "
+                      "flight", d, late);
             }
         }
         fz_engine_free(et);

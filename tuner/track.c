@@ -174,6 +174,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_behind_keep = 0.0;
     o->replan_behind_lag = 0.0;
     o->touchdown_lead = 0.0;
+    o->touchdown_lead_late = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -2276,7 +2277,10 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         tune_ref_eval(ref, tr, &xr, &vr, &lr, &vlr, &rr, &vrr, NULL, NULL);
     }
     ref_speeds(ref, tr + Tc, &vr1, &vlr1);
-    if (o->touchdown_lead > 0.0) { /* (the hoist's reference creeping early) */
+    /* (the hoist's reference creeping early; touchdown_lead_late: only where a re-plan has made the
+     * reference flown end that much after the first's) */
+    if (o->touchdown_lead > 0.0 && (!(o->touchdown_lead_late > 0.0) ||
+                                    c->t0 + ref->T > (1.0 + o->touchdown_lead_late) * c->ref->T)) {
         track_td_lead(ref, o->touchdown_lead, tr, &lr, &vlr);
         track_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vlr1);
     }

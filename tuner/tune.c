@@ -270,6 +270,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.replan_behind_keep) ||
         crane_case_get_double(c, "tune", "replan_behind_lag", o->fly.replan_behind_lag, &o->fly.replan_behind_lag) ||
         crane_case_get_double(c, "tune", "touchdown_lead", o->fly.touchdown_lead, &o->fly.touchdown_lead) ||
+        crane_case_get_double(c, "tune", "touchdown_lead_late", o->fly.touchdown_lead_late,
+                              &o->fly.touchdown_lead_late) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_damping_iso", o->fly.replan_damping_iso,
                               &o->fly.replan_damping_iso) ||
@@ -387,6 +389,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_behind_margin > 0.0 && o->fly.replan_behind_margin <= 1.0))
         return crane_case_fail(c, "tune", "replan_behind_margin", "must be in (0, 1], got %g",
                                o->fly.replan_behind_margin),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.touchdown_lead_late >= 0.0 && o->fly.touchdown_lead_late <= 0.5))
+        return crane_case_fail(c, "tune", "touchdown_lead_late", "must be 0 (always) or in (0, 0.5], got %g",
+                               o->fly.touchdown_lead_late),
                TUNE_ERR_INPUT;
     if (!(o->fly.touchdown_lead >= 0.0 && o->fly.touchdown_lead <= 2.0))
         return crane_case_fail(c, "tune", "touchdown_lead", "must be 0 (off) or in (0, 2] s, got %g",

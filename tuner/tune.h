@@ -273,6 +273,10 @@ typedef struct tune_fly_opts {
                               left above the container (a cable read long) is met at speed, not from
                               rest; the planned touch-down comes 0.59 of the lead early, at 1.41 times the
                               hoist's limit times the lead; 0: off, the default */
+    double touchdown_lead_late; /* 2D, with touchdown_lead: > 0: the lead only where the reference flown
+                              (re-planned) ends more than this ratio of the first reference's T after
+                              the first reference's end (a landing on time can afford the creep from
+                              rest; a re-plan that has spent the time cannot); 0: always, the default */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
