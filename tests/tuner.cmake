@@ -70,6 +70,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_behind_lag
            COMMAND test_tune behind_lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
+  # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
+  add_test(NAME tune_touchdown_lead
+           COMMAND test_tune touchdown_lead ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # replan_wind_eq: a re-plan failed in Ipopt (the wind in the model, D_r x2-3) planned about the wind's equilibrium
   # (select_mix_13 3 m lands, missed without; the late retries refused: mix_03, combined_strong 3 m the same bits)
   add_test(NAME tune_wind_eq

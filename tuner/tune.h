@@ -272,6 +272,17 @@ typedef struct tune_fly_opts {
                               replan_damping_grid prototype) is made as replan_behind's: the
                               lag-fitted gain, at most replan_behind_margin of the trolley's limit,
                               the lag led from then on (track.c replan); 0: off, the default */
+    double touchdown_lead; /* 2D: > 0 (s): the hoist's reference creeps from this long before the
+                              reference's end instead of from its end at rest: from the planned state
+                              at T - touchdown_lead, still lowering, it accelerates at the creep's
+                              TUNE_CREEP_ACC to TUNE_CREEP_SPEED (track.c track_td_lead), so a spreader
+                              left above the container (a cable read long) is met at speed, not from
+                              rest; the planned touch-down comes 0.59 of the lead early, at 1.41 times the
+                              hoist's limit times the lead; 0: off, the default */
+    double touchdown_lead_late; /* 2D, with touchdown_lead: > 0: the lead only where the reference flown
+                              (re-planned) ends more than this ratio of the first reference's T after
+                              the first reference's end (a landing on time can afford the creep from
+                              rest; a re-plan that has spent the time cannot); 0: always, the default */
     double replan_wind_eq; /* 2D: 1: a re-plan of track.c replan (cable, gain, damping, behind, periodic,
                               deficit) is planned about the wind's equilibrium: with the force the
                               reference flown was planned with (b_plan), the start's trolley and swing
