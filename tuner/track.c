@@ -174,6 +174,8 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_behind_damping = 0.0;
     o->replan_behind_keep = 0.0;
     o->replan_behind_lag = 0.0;
+    o->replan_damping_lag = 0.0;
+    o->replan_damping_lag_ratio = 0.0;
     o->touchdown_lead = 0.0;
     o->touchdown_lead_late = 0.0;
     o->replan_wind_eq = 0.0;
@@ -2224,6 +2226,26 @@ static void track_td_lead(const tune_ref *r, double lead, double tr, double *l, 
     if (vl) *vl = v;
 }
 
+/* replan_damping_lag: a trolley lag of at least the key found by replan_behind's lag bank (read:
+ * its logged periods first) and not led yet: the damping re-plan refused. A lag holds the trolley's
+ * acceleration back, and the swing it leaves (the step's response tau late) is what the damping bank
+ * fits with a wrong D_r: mix_19 (0.172 s trolley lag, the model's damping) at 12 m is read as x0.74
+ * at 2.2 s (the lag bank has 0.170 s by then) and re-planned so, -17.05 mm at 1.087 T_opt (a later
+ * re-plan at x1.20 fails) */
+static int track_damp_lag(track_ctl *c, int wb)
+{
+    const tune_fly_opts *o = c->o;
+    if (!(o->replan_damping_lag > 0.0) || c->lq.on[0] || !(track_lag_max(o) > 0.0))
+        return 0;
+    track_lag_flush(c);
+    if (!(c->lq.b[0].j > 0 && c->lq.tau[0] >= o->replan_damping_lag - 1e-9))
+        return 0;
+    /* replan_damping_lag_ratio: taken still where the estimate's candidate leaves less than it of
+     * the observer's squared innovations */
+    const double sse = c->dsse[wb ? TUNE_NDAMP + c->ww.jb : c->damp_jb];
+    return !(o->replan_damping_lag_ratio > 0.0 && sse < o->replan_damping_lag_ratio * c->dsse_plan);
+}
+
 /* (RTG_CLONES_AVX2: also for AVX2, chosen at load; the same bits) */
 RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err,
                                             size_t errlen)
@@ -2257,7 +2279,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     const int wb = tune_wind_watch_on(&c->ww, o);
     const double dest = wb ? c->ww.est : c->damp_est;
     if (o->replan_damping > 0.0 && !c->first && dest > 0.0 && t >= c->next_damp &&
-        fabs(dest / c->dscale - 1.0) > o->replan_damping) {
+        fabs(dest / c->dscale - 1.0) > o->replan_damping && !track_damp_lag(c, wb)) {
         /* the damping estimated differs from the planned: the rest of the move with it; the
          * observer then the chosen candidate's, the candidates' innovations against the new model */
         const tune_ref *rf = c->cur ? c->cur : c->ref;

@@ -269,6 +269,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_behind_keep", o->fly.replan_behind_keep,
                               &o->fly.replan_behind_keep) ||
         crane_case_get_double(c, "tune", "replan_behind_lag", o->fly.replan_behind_lag, &o->fly.replan_behind_lag) ||
+        crane_case_get_double(c, "tune", "replan_damping_lag", o->fly.replan_damping_lag, &o->fly.replan_damping_lag) ||
+        crane_case_get_double(c, "tune", "replan_damping_lag_ratio", o->fly.replan_damping_lag_ratio,
+                              &o->fly.replan_damping_lag_ratio) ||
         crane_case_get_double(c, "tune", "touchdown_lead", o->fly.touchdown_lead, &o->fly.touchdown_lead) ||
         crane_case_get_double(c, "tune", "touchdown_lead_late", o->fly.touchdown_lead_late,
                               &o->fly.touchdown_lead_late) ||
@@ -403,6 +406,14 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_behind_lag >= 0.0 && o->fly.replan_behind_lag <= 0.4))
         return crane_case_fail(c, "tune", "replan_behind_lag", "must be 0 (off) or in (0, 0.4] s, got %g",
                                o->fly.replan_behind_lag),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_damping_lag >= 0.0 && o->fly.replan_damping_lag <= 0.4))
+        return crane_case_fail(c, "tune", "replan_damping_lag", "must be 0 (off) or in (0, 0.4] s, got %g",
+                               o->fly.replan_damping_lag),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_damping_lag_ratio >= 0.0 && o->fly.replan_damping_lag_ratio < 0.1))
+        return crane_case_fail(c, "tune", "replan_damping_lag_ratio", "must be 0 (off) or in (0, 0.1), got %g",
+                               o->fly.replan_damping_lag_ratio),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_wind_eq == 0.0 || o->fly.replan_wind_eq == 1.0 || o->fly.replan_wind_eq == 2.0))
         return crane_case_fail(c, "tune", "replan_wind_eq", "must be 0 (off), 1 (on) or 2 (a failed re-plan's retry), got %g",

@@ -272,6 +272,13 @@ typedef struct tune_fly_opts {
                               replan_damping_grid prototype) is made as replan_behind's: the
                               lag-fitted gain, at most replan_behind_margin of the trolley's limit,
                               the lag led from then on (track.c replan); 0: off, the default */
+    double replan_damping_lag; /* 2D, with replan_damping and replan_behind: > 0 (s): the damping re-plan
+                              refused while replan_behind's lag bank has found a trolley lag of at least
+                              this and it is not led yet (a lag's swing read as damping: mix_19; track.c
+                              track_step); 0: off, the default */
+    double replan_damping_lag_ratio; /* 2D, with replan_damping_lag: > 0 (below TUNE_DAMP_RATIO's 0.1):
+                              such a re-plan made still where the estimate's candidate leaves less
+                              than this of the observer's squared innovations; 0: always refused */
     double touchdown_lead; /* 2D: > 0 (s): the hoist's reference creeps from this long before the
                               reference's end instead of from its end at rest: from the planned state
                               at T - touchdown_lead, still lowering, it accelerates at the creep's
