@@ -63,6 +63,8 @@ check "replan_behind_margin out of range" "replan_behind_margin: must be in (0, 
 check "replan_behind_damping out of range" "replan_behind_damping: must be 0 (off) or in (0, 1), got 1" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_behind_damping=1
 check "replan_behind_keep not 0 or 1" "replan_behind_keep: must be 0 (off) or 1 (on), got 0.5" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_behind_keep=0.5
 check "replan_behind_lag out of range" "replan_behind_lag: must be 0 (off) or in (0, 0.4] s, got 0.5" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_behind_lag=0.5
+check "replan_damping_lag out of range" "replan_damping_lag: must be 0 (off) or in (0, 0.4] s, got 0.5" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_damping_lag=0.5
+check "replan_damping_lag_ratio out of range" "replan_damping_lag_ratio: must be 0 (off) or in (0, 0.1), got 0.1" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_damping_lag_ratio=0.1
 check "touchdown_lead out of range" "touchdown_lead: must be 0 (off) or in (0, 2] s, got 3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.touchdown_lead=3
 check "touchdown_lead_late out of range" "touchdown_lead_late: must be 0 (always) or in (0, 0.5], got 0.6" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.touchdown_lead_late=0.6
 check "3D controller with touchdown_lead (2D only)" "has no touchdown_lead (2D only: give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.touchdown_lead=0.3

@@ -1746,6 +1746,59 @@ static int t_behind_lag(const char *case_path, const char *fll, const char *mix_
     return failures != 0;
 }
 
+/* T21 replan_damping_lag (README issue 16, "A trolley lag read as damping"): the damping re-plan
+ * refused where replan_behind's lag bank has found a trolley lag of at least 0.1 s, unless the
+ * estimate's candidate leaves less than 0.02 of the observer's squared innovations. mix_19 (a 0.172 s
+ * trolley lag, the model's damping, 202 N) at 12 m is read as D_r x0.74 at 2.17 s (the candidate at
+ * 0.043 of the observer's sums; the lag bank 0.170 s) and re-planned so, a later re-plan at x1.20
+ * failing: measured -17.05 mm at 1.0870 T_opt; refused, +2.62 mm at 0.9928. mix_17 (a 0.291 s lag and
+ * D_r x0.538) at 3 m is read as x0.557 at 0.0086 of them: re-planned as without the key, the same bits;
+ * the nominal (no lag) the same bits */
+static int t_damping_lag(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pm, p17, nom;
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_19", &st, &et, &pm);
+    if (!c)
+        return 1;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_17.ini", mix_dir);
+    CHECK(fz_plant_load(path, &p17, 1, err, sizeof err) == 1, "%s", err);
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_damping_lag = 0.0;
+    off.replan_damping_lag_ratio = 0.0;
+    on.replan_damping_lag = 0.1;
+    on.replan_damping_lag_ratio = 0.02;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 12.0, et, &pm, &r0) && fly_one(&st, &on, 12.0, et, &pm, &r)) {
+        printf("T21 mix_19 12 m: without replan_damping_lag eps %+.2f mm, T_land / T_opt %.4f, re-plans %d (failed %d); "
+               "with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d (failed %d)\n", 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+               r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan, r.nreplan_fail);
+        CHECK(r0.T_land > 1.05 * r0.T_opt, "without it %.4f T_opt: the test shows nothing", r0.T_land / r0.T_opt);
+        CHECK(fabs(r.eps_m) <= 1.05e-3 * 2.62 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "eps %.2f mm (measured +2.62), T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
+              r.v_land_m_s);
+        CHECK(r0.nreplan_fail == 1 && r.nreplan_fail == 0, "failed re-plans %d without it, %d with (1, 0 expected)",
+              r0.nreplan_fail, r.nreplan_fail);
+        CHECK(r.nreplan < r0.nreplan, "re-plans %d with it, %d without (fewer expected)", r.nreplan, r0.nreplan);
+    }
+    if (!failures && fly_one(&st, &off, 3.0, et, &p17, &r0) && fly_one(&st, &on, 3.0, et, &p17, &r)) {
+        printf("T21 mix_17 3 m: eps %+.2f mm, re-plans %d (with the key %+.2f, %d)\n", 1e3 * r0.eps_m, r0.nreplan,
+               1e3 * r.eps_m, r.nreplan);
+        CHECK(r0.nreplan >= 1 && same_flight(&r, &r0), "mix_17 3 m: the key changed the flight (eps %.17g / %.17g)",
+              r.eps_m, r0.eps_m);
+    }
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: replan_damping_lag changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -1895,6 +1948,8 @@ int main(int argc, char **argv)
         return t_wind_eq(argv[2], argv[3], argv[4], argv[5], argv[6]);
     if (argc >= 5 && !strcmp(argv[1], "behind_lag"))
         return t_behind_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "damping_lag"))
+        return t_damping_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_keep"))
         return t_behind_keep(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_damping"))

@@ -70,6 +70,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_behind_lag
            COMMAND test_tune behind_lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # replan_damping_lag: the damping re-plan refused where a 0.1 s trolley lag is found and the estimate explains
+  # the swing no better than 0.02 (mix_19 12 m lands, missed without; mix_17 3 m and the nominal the same bits)
+  add_test(NAME tune_damping_lag
+           COMMAND test_tune damping_lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead
