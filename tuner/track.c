@@ -161,6 +161,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_bank_disturbance = 0.0;
     o->damp_bank_wind = 0.0;
     o->damp_bank_wind_ratio = 0.0;
+    o->damp_bank_wind_edge = 0.0;
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->replan_damping_iso = 0.0;
@@ -1120,7 +1121,29 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
 double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
                                     double dn, double t, double ratio, double dscale)
 {
-    w->est = tune_damp_settle_ratio(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb, ratio);
+    return tune_wind_watch_settle_edge(w, sse, jb0, sse_plan, dn, t, ratio, dscale, 0);
+}
+/* damp_bank_wind_edge: mix_03 (D_r x2.47 under 1791 N and 436 N of gust) at 7 m has the second bank's
+ * best candidate at the range's end, x4, from 5.5 s to the end (x3.36 within 0.01 of its sums: the bank
+ * cannot tell them apart), at 0.15 -> 0.11 of the observer's sums: never interior, nothing settles
+ * (+55.02 mm); taken at 0.16 it re-plans at x4 at 5.79 s and then at x1.90 at 8.84 s: +10.02 mm */
+double tune_wind_watch_settle_edge(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
+                                   double dn, double t, double ratio, double dscale, int edge)
+{
+    if (edge && jb0 == TUNE_NDAMP - 1 && dn >= TUNE_DAMP_SAMPLES && sse[jb0] < ratio * sse_plan) {
+        const double est = tune_damp_scale(jb0);
+        w->est = 0.0;
+        if (w->since < 0.0 || fabs(est / w->ref - 1.0) > TUNE_DAMP_SETTLE) {
+            w->ref = est;
+            w->since = t;
+        }
+        if (t - w->since >= TUNE_DAMP_HOLD) {
+            w->jb = jb0;
+            w->est = est;
+        }
+    } else {
+        w->est = tune_damp_settle_ratio(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb, ratio);
+    }
     if (w->est > 0.0 && !(sse[jb0] < TUNE_DAMP_RATIO * sse_plan) && w->est / dscale < TUNE_WIND_FAR)
         w->est = 0.0;
     return w->est;
@@ -2629,8 +2652,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         tune_argmin2(c->dsse, c->dsse + TUNE_NDAMP, TUNE_NDAMP, &jd, &jw);
         c->damp_est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
         if (o->damp_bank_wind_ratio > 0.0) /* (its settling ratio looser well above the plan) */
-            tune_wind_watch_settle_ratio(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
-                                         o->damp_bank_wind_ratio, c->dscale);
+            tune_wind_watch_settle_edge(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
+                                         o->damp_bank_wind_ratio, c->dscale, o->damp_bank_wind_edge > 0.0);
         else
             tune_wind_watch_settle_jb(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t);
     } else if (dsettle) {

@@ -259,6 +259,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "damp_bank_wind", o->fly.damp_bank_wind, &o->fly.damp_bank_wind) ||
         crane_case_get_double(c, "tune", "damp_bank_wind_ratio", o->fly.damp_bank_wind_ratio,
                               &o->fly.damp_bank_wind_ratio) ||
+        crane_case_get_double(c, "tune", "damp_bank_wind_edge", o->fly.damp_bank_wind_edge,
+                              &o->fly.damp_bank_wind_edge) ||
         crane_case_get_double(c, "tune", "replan_damping_late", o->fly.replan_damping_late,
                               &o->fly.replan_damping_late) ||
         crane_case_get_double(c, "tune", "replan_behind", o->fly.replan_behind, &o->fly.replan_behind) ||
@@ -380,6 +382,13 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
           (o->fly.damp_bank_wind_ratio > TUNE_DAMP_RATIO && o->fly.damp_bank_wind_ratio < 1.0)))
         return crane_case_fail(c, "tune", "damp_bank_wind_ratio", "must be 0 (off) or in (%g, 1), got %g",
                                TUNE_DAMP_RATIO, o->fly.damp_bank_wind_ratio),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_wind_edge == 0.0 || o->fly.damp_bank_wind_edge == 1.0))
+        return crane_case_fail(c, "tune", "damp_bank_wind_edge", "must be 0 (off) or 1, got %g",
+                               o->fly.damp_bank_wind_edge),
+               TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_wind_edge > 0.0 && !(o->fly.damp_bank_wind_ratio > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_wind_edge", "needs damp_bank_wind_ratio > 0 (the settling it widens)"),
                TUNE_ERR_INPUT;
     if (o->fly.damp_bank_wind_ratio > 0.0 && !(o->fly.damp_bank_wind > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_wind_ratio", "needs damp_bank_wind > 0 (the bank it loosens)"),

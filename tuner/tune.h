@@ -191,6 +191,9 @@ typedef struct tune_fly_opts {
                               (0, the default: no second bank, the 2D bank at damp_bank_disturbance from
                               the start; needs damp_bank_disturbance): a windless flight is
                               the flight without it, the same bits (track.c, track3d.c, tune_impl.h) */
+    double damp_bank_wind_edge; /* 2D, with damp_bank_wind_ratio: 1: that looser settling also takes the
+                              range's upper end (x4) as the estimate (track.c tune_wind_watch_settle_edge);
+                              0: off, the default */
     double damp_bank_wind_ratio; /* 2D: > 0.1: damp_bank_wind's second bank settles also where its best
                               candidate leaves less than this fraction of the observer's smoothed squared
                               innovations (not only TUNE_DAMP_RATIO's 0.1), when its estimate is at least

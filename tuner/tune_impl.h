@@ -244,6 +244,11 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
 #define TUNE_WIND_FAR 1.8
 double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
                                     double dn, double t, double ratio, double dscale);
+/* damp_bank_wind_edge (2D; README issue 16): tune_wind_watch_settle_ratio where edge is nonzero also
+ * takes the range's upper end (TUNE_NDAMP - 1, x4) as the estimate (x4, no parabola), under the same
+ * ratio, TUNE_WIND_FAR and hold; edge 0: tune_wind_watch_settle_ratio */
+double tune_wind_watch_settle_edge(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
+                                   double dn, double t, double ratio, double dscale, int edge);
 /* replan_cable's bank (track.c, track3d.c; issue 16, README): TUNE_NCABLE candidate cable offsets
  * (measured minus true l) TUNE_CABLE_STEP (m) apart about 0, -0.15..0.15 m; their observers' poles
  * at TUNE_CABLE_BANDWIDTH rad/s (the loop's obs_bandwidth, 3, absorbs an offset's model error:
