@@ -190,6 +190,8 @@ static const command commands[] = {
      "damp_bank_wind_ratio (2D, 0 = off, measured and left off: damp_bank_wind's bank settles also where its best\n"
      "candidate leaves less than this fraction (0.1 otherwise) of the observer's squared innovations, its estimate\n"
      "then at least x1.8 the damping planned: a gust's swell is not a damping candidate's to explain);\n"
+     "damp_bank_wind_edge (2D, 0 = off, measured and left off; 1, with damp_bank_wind_ratio: that settling also takes\n"
+     "the range's upper end, x4, as the estimate);\n"
      "damp_bank_rate (2D, 0; 1: the damping bank's candidates estimate the disturbance's rate too, a ramp).\n"
      "replan_damping_iso (3D, 0 = off; 0.5 in plan_3d.ini; needs replan_damping: after a damping re-plan, the\n"
      "swing's tangential damping D_alpha and the skew's D_theta tested for the same scale as D_r (a second damping\n"

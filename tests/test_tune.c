@@ -1799,6 +1799,44 @@ static int t_damping_lag(const char *case_path, const char *fll, const char *mix
     return failures != 0;
 }
 
+/* T22 damp_bank_wind_edge (README issue 16, "The wind bank at its range's end"): with damp_bank_wind_ratio
+ * 0.16 the second bank's settling also takes the range's upper end (x4). mix_03 (D_r x2.47, 1791 N, 436 N
+ * of gust) at 7 m: the bank's best is x4 from 5.5 s on at 0.15 -> 0.11 of the observer's sums, nothing
+ * settles (measured +55.02 mm); with the key a re-plan at x4 at 5.79 s, then at x1.90: +10.02 mm at
+ * 1.0003 T_opt; the nominal the same bits */
+static int t_bank_wind_edge(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pm, nom;
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_03", &st, &et, &pm);
+    if (!c)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.damp_bank_wind_ratio = on.damp_bank_wind_ratio = 0.16;
+    off.damp_bank_wind_edge = 0.0;
+    on.damp_bank_wind_edge = 1.0;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 7.0, et, &pm, &r0) && fly_one(&st, &on, 7.0, et, &pm, &r)) {
+        printf("T22 mix_03 7 m: without damp_bank_wind_edge eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; with it "
+               "%+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", 1e3 * r0.eps_m, r0.T_land / r0.T_opt, r0.nreplan,
+               1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+        CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
+        CHECK(fabs(r.eps_m) <= 1.05e-3 * 10.02 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "eps %.2f mm (measured +10.02), T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
+              r.v_land_m_s);
+        CHECK(r.nreplan == 2 && r0.nreplan == 0, "re-plans %d with it, %d without (2, 0 expected)", r.nreplan, r0.nreplan);
+    }
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_wind_edge changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -1950,6 +1988,8 @@ int main(int argc, char **argv)
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "damping_lag"))
         return t_damping_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "bank_wind_edge"))
+        return t_bank_wind_edge(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_keep"))
         return t_behind_keep(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_damping"))

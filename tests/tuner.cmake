@@ -75,6 +75,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_damping_lag
            COMMAND test_tune damping_lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # damp_bank_wind_edge: the wind bank's looser settling takes the range's end, x4 (mix_03 7 m lands, missed
+  # without; the nominal the same bits)
+  add_test(NAME tune_bank_wind_edge
+           COMMAND test_tune bank_wind_edge ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead
