@@ -1116,6 +1116,9 @@ static int t_bank_late(const char *case_path, const char *strong_file, const cha
     if (failures)
         return 1;
     fz_plant_nominal(&nom);
+    /* (replan_damping_lag off, as measured: ch7.ini's 0.1 refuses combined_strong's damping re-plan, its
+     * 0.15 s trolley lag) */
+    st.fly.replan_damping_lag = 0.0;
     tune_fly_opts off = st.fly, bd = st.fly, late = st.fly;
     off.damp_bank_disturbance = 0.0;
     off.replan_damping_late = 0.0;
@@ -1931,6 +1934,9 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
     CHECK(fz_plant_load(sel13_file, &p13, 1, err, sizeof err) == 1, "%s", err);
     if (!c || failures)
         return 1;
+    /* (replan_damping_lag off, as measured: ch7.ini's 0.1 refuses combined_strong's damping re-plan, its
+     * 0.15 s trolley lag) */
+    st.fly.replan_damping_lag = 0.0;
     tune_fly_opts off = st.fly, one = st.fly, two = st.fly;
     off.replan_wind_eq = 0.0;
     one.replan_wind_eq = 1.0;
