@@ -161,6 +161,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_bank_disturbance = 0.0;
     o->damp_bank_wind = 0.0;
     o->damp_bank_wind_ratio = 0.0;
+    o->damp_bank_wind_edge = 0.0;
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->replan_damping_iso = 0.0;
@@ -174,6 +175,8 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_behind_damping = 0.0;
     o->replan_behind_keep = 0.0;
     o->replan_behind_lag = 0.0;
+    o->replan_damping_lag = 0.0;
+    o->replan_damping_lag_ratio = 0.0;
     o->touchdown_lead = 0.0;
     o->touchdown_lead_late = 0.0;
     o->replan_wind_eq = 0.0;
@@ -1118,7 +1121,29 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
 double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
                                     double dn, double t, double ratio, double dscale)
 {
-    w->est = tune_damp_settle_ratio(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb, ratio);
+    return tune_wind_watch_settle_edge(w, sse, jb0, sse_plan, dn, t, ratio, dscale, 0);
+}
+/* damp_bank_wind_edge: mix_03 (D_r x2.47 under 1791 N and 436 N of gust) at 7 m has the second bank's
+ * best candidate at the range's end, x4, from 5.5 s to the end (x3.36 within 0.01 of its sums: the bank
+ * cannot tell them apart), at 0.15 -> 0.11 of the observer's sums: never interior, nothing settles
+ * (+55.02 mm); taken at 0.16 it re-plans at x4 at 5.79 s and then at x1.90 at 8.84 s: +10.02 mm */
+double tune_wind_watch_settle_edge(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
+                                   double dn, double t, double ratio, double dscale, int edge)
+{
+    if (edge && jb0 == TUNE_NDAMP - 1 && dn >= TUNE_DAMP_SAMPLES && sse[jb0] < ratio * sse_plan) {
+        const double est = tune_damp_scale(jb0);
+        w->est = 0.0;
+        if (w->since < 0.0 || fabs(est / w->ref - 1.0) > TUNE_DAMP_SETTLE) {
+            w->ref = est;
+            w->since = t;
+        }
+        if (t - w->since >= TUNE_DAMP_HOLD) {
+            w->jb = jb0;
+            w->est = est;
+        }
+    } else {
+        w->est = tune_damp_settle_ratio(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb, ratio);
+    }
     if (w->est > 0.0 && !(sse[jb0] < TUNE_DAMP_RATIO * sse_plan) && w->est / dscale < TUNE_WIND_FAR)
         w->est = 0.0;
     return w->est;
@@ -2224,6 +2249,26 @@ static void track_td_lead(const tune_ref *r, double lead, double tr, double *l, 
     if (vl) *vl = v;
 }
 
+/* replan_damping_lag: a trolley lag of at least the key found by replan_behind's lag bank (read:
+ * its logged periods first) and not led yet: the damping re-plan refused. A lag holds the trolley's
+ * acceleration back, and the swing it leaves (the step's response tau late) is what the damping bank
+ * fits with a wrong D_r: mix_19 (0.172 s trolley lag, the model's damping) at 12 m is read as x0.74
+ * at 2.2 s (the lag bank has 0.170 s by then) and re-planned so, -17.05 mm at 1.087 T_opt (a later
+ * re-plan at x1.20 fails) */
+static int track_damp_lag(track_ctl *c, int wb)
+{
+    const tune_fly_opts *o = c->o;
+    if (!(o->replan_damping_lag > 0.0) || c->lq.on[0] || !(track_lag_max(o) > 0.0))
+        return 0;
+    track_lag_flush(c);
+    if (!(c->lq.b[0].j > 0 && c->lq.tau[0] >= o->replan_damping_lag - 1e-9))
+        return 0;
+    /* replan_damping_lag_ratio: taken still where the estimate's candidate leaves less than it of
+     * the observer's squared innovations */
+    const double sse = c->dsse[wb ? TUNE_NDAMP + c->ww.jb : c->damp_jb];
+    return !(o->replan_damping_lag_ratio > 0.0 && sse < o->replan_damping_lag_ratio * c->dsse_plan);
+}
+
 /* (RTG_CLONES_AVX2: also for AVX2, chosen at load; the same bits) */
 RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err,
                                             size_t errlen)
@@ -2257,7 +2302,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     const int wb = tune_wind_watch_on(&c->ww, o);
     const double dest = wb ? c->ww.est : c->damp_est;
     if (o->replan_damping > 0.0 && !c->first && dest > 0.0 && t >= c->next_damp &&
-        fabs(dest / c->dscale - 1.0) > o->replan_damping) {
+        fabs(dest / c->dscale - 1.0) > o->replan_damping && !track_damp_lag(c, wb)) {
         /* the damping estimated differs from the planned: the rest of the move with it; the
          * observer then the chosen candidate's, the candidates' innovations against the new model */
         const tune_ref *rf = c->cur ? c->cur : c->ref;
@@ -2607,8 +2652,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         tune_argmin2(c->dsse, c->dsse + TUNE_NDAMP, TUNE_NDAMP, &jd, &jw);
         c->damp_est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
         if (o->damp_bank_wind_ratio > 0.0) /* (its settling ratio looser well above the plan) */
-            tune_wind_watch_settle_ratio(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
-                                         o->damp_bank_wind_ratio, c->dscale);
+            tune_wind_watch_settle_edge(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
+                                         o->damp_bank_wind_ratio, c->dscale, o->damp_bank_wind_edge > 0.0);
         else
             tune_wind_watch_settle_jb(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t);
     } else if (dsettle) {
