@@ -1111,6 +1111,35 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
     return w->est;
 }
 
+/* tune_damp_settle_ratio's estimate: the best candidate jb0 leaving less than ratio of the
+ * observer's squared innovations, refined by a parabola through its neighbours, once it has held
+ * within TUNE_DAMP_SETTLE for TUNE_DAMP_HOLD; edge (damp_bank_wind_edge): the range's upper end
+ * too, taken as it is (no parabola there: tune_damp_scale(TUNE_NDAMP - 1), x4) */
+static double damp_settle(const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn, double t, double *ref,
+                          double *since, int *jb_out, double ratio, int edge)
+{
+    const int jb = jb0;
+    const int top = edge && jb == TUNE_NDAMP - 1;
+    if (dn < TUNE_DAMP_SAMPLES || !(sse[jb] < ratio * sse_plan) || jb == 0 || (jb == TUNE_NDAMP - 1 && !top)) {
+        *since = -1.0;
+        return 0.0;
+    }
+    double off = 0.0;
+    if (!top) {
+        const double y0 = sse[jb - 1], y1 = sse[jb], y2 = sse[jb + 1], q = y0 - 2.0 * y1 + y2;
+        if (q > 0.0) off = 0.5 * (y0 - y2) / q;
+    }
+    double est = exp2(0.25 * ((double)jb + off - (double)(TUNE_NDAMP / 2)));
+    if (*since < 0.0 || fabs(est / *ref - 1.0) > TUNE_DAMP_SETTLE) {
+        *ref = est;
+        *since = t;
+    }
+    if (t - *since < TUNE_DAMP_HOLD)
+        return 0.0;
+    *jb_out = jb;
+    return est;
+}
+
 /* damp_bank_wind_ratio (tune_impl.h): a gust that swells near the swing's frequency (mix_03: 436 N
  * of gust on 1791 N, 8 s period) leaves the second bank's best candidate, right within a step
  * (x2.38-2.83 for the true x2.47), 0.13 of the observer's squared innovations for the whole move:
@@ -1130,20 +1159,7 @@ double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_ND
 double tune_wind_watch_settle_edge(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
                                    double dn, double t, double ratio, double dscale, int edge)
 {
-    if (edge && jb0 == TUNE_NDAMP - 1 && dn >= TUNE_DAMP_SAMPLES && sse[jb0] < ratio * sse_plan) {
-        const double est = tune_damp_scale(jb0);
-        w->est = 0.0;
-        if (w->since < 0.0 || fabs(est / w->ref - 1.0) > TUNE_DAMP_SETTLE) {
-            w->ref = est;
-            w->since = t;
-        }
-        if (t - w->since >= TUNE_DAMP_HOLD) {
-            w->jb = jb0;
-            w->est = est;
-        }
-    } else {
-        w->est = tune_damp_settle_ratio(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb, ratio);
-    }
+    w->est = damp_settle(sse, jb0, sse_plan, dn, t, &w->ref, &w->since, &w->jb, ratio, edge);
     if (w->est > 0.0 && !(sse[jb0] < TUNE_DAMP_RATIO * sse_plan) && w->est / dscale < TUNE_WIND_FAR)
         w->est = 0.0;
     return w->est;
@@ -1162,22 +1178,7 @@ double tune_damp_settle_jb(const double sse[TUNE_NDAMP], int jb0, double sse_pla
 double tune_damp_settle_ratio(const double sse[TUNE_NDAMP], int jb0, double sse_plan, double dn, double t, double *ref,
                               double *since, int *jb_out, double ratio)
 {
-    const int jb = jb0;
-    if (dn < TUNE_DAMP_SAMPLES || !(sse[jb] < ratio * sse_plan) || jb == 0 || jb == TUNE_NDAMP - 1) {
-        *since = -1.0;
-        return 0.0;
-    }
-    double off = 0.0, y0 = sse[jb - 1], y1 = sse[jb], y2 = sse[jb + 1], q = y0 - 2.0 * y1 + y2;
-    if (q > 0.0) off = 0.5 * (y0 - y2) / q;
-    double est = exp2(0.25 * ((double)jb + off - (double)(TUNE_NDAMP / 2)));
-    if (*since < 0.0 || fabs(est / *ref - 1.0) > TUNE_DAMP_SETTLE) {
-        *ref = est;
-        *since = t;
-    }
-    if (t - *since < TUNE_DAMP_HOLD)
-        return 0.0;
-    *jb_out = jb;
-    return est;
+    return damp_settle(sse, jb0, sse_plan, dn, t, ref, since, jb_out, ratio, 0);
 }
 
 /* Re-plan the rest of the move from the sensed and observed state
