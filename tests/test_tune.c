@@ -1840,6 +1840,57 @@ static int t_bank_wind_edge(const char *case_path, const char *fll, const char *
     return failures != 0;
 }
 
+/* T23 replan_arrive (README issue 16, "A cable read short under other effects"): after a damping re-plan
+ * the hoist's reference over the re-plan's last 3 s reaches the landing at the key's speed instead of at
+ * rest. mix_05 (the cable read 54 mm short, D_r x1.62, 337 N of wind, r_x 0.141 m) at 15 m: the damping
+ * re-plan at 19.05 s ends at 22.67 s and the spreader, 54 mm lower than the loop believes, touches down
+ * 1.45 s before that (sqrt(2 d / a) before the plan's rest) with the trolley still closing on the target:
+ * measured +88.97 mm at 0.9684 T_opt; at 0.12 m/s +11.96 mm at 1.0076. mix_06 at 3 m (a damping re-plan;
+ * the hoist's time sets the move, its last 3 s decelerate at the hoist's limit: no profile arrives at
+ * speed) and the nominal (no re-plan) at 3 and 15 m the same bits */
+static int t_replan_arrive(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pm, p6, nom;
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_05", &st, &et, &pm);
+    if (!c)
+        return 1;
+    char path[1024], err[512];
+    snprintf(path, sizeof path, "%s/mix_06.ini", mix_dir);
+    CHECK(fz_plant_load(path, &p6, 1, err, sizeof err) == 1, "%s", err);
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_arrive = 0.0;
+    on.replan_arrive = 0.12;
+    tune_fly_result r, r0;
+    if (!failures && fly_one(&st, &off, 15.0, et, &pm, &r0) && fly_one(&st, &on, 15.0, et, &pm, &r)) {
+        printf("T23 mix_05 15 m: without replan_arrive eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; with 0.12 m/s "
+               "%+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", 1e3 * r0.eps_m, r0.T_land / r0.T_opt, r0.nreplan,
+               1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+        CHECK(fabs(r0.eps_m) > 0.025 && r0.T_land < r0.T_opt, "without it %.2f mm at %.4f T_opt: the test shows nothing",
+              1e3 * r0.eps_m, r0.T_land / r0.T_opt);
+        CHECK(fabs(r.eps_m) <= 1.05e-3 * 11.96 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "eps %.2f mm (measured +11.96), T_land / T_opt %.4f, v_land %.3f m/s", 1e3 * r.eps_m, r.T_land / r.T_opt,
+              r.v_land_m_s);
+        CHECK(r.nreplan == 1 && r0.nreplan == 1, "re-plans %d with it, %d without (1, 1 expected)", r.nreplan,
+              r0.nreplan);
+    }
+    if (!failures && fly_one(&st, &off, 3.0, et, &p6, &r0) && fly_one(&st, &on, 3.0, et, &p6, &r)) {
+        printf("T23 mix_06 3 m: eps %+.2f mm, re-plans %d (with the key %+.2f, %d)\n", 1e3 * r0.eps_m, r0.nreplan,
+               1e3 * r.eps_m, r.nreplan);
+        CHECK(r0.nreplan >= 1 && same_flight(&r, &r0), "mix_06 3 m: the key changed the flight (eps %.17g / %.17g)",
+              r.eps_m, r0.eps_m);
+    }
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: replan_arrive changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -1986,6 +2037,8 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
 
 int main(int argc, char **argv)
 {
+    if (argc >= 5 && !strcmp(argv[1], "replan_arrive"))
+        return t_replan_arrive(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "touchdown_lead"))
         return t_touchdown_lead(argv[2], argv[3], argv[4]);
     if (argc >= 7 && !strcmp(argv[1], "wind_eq"))

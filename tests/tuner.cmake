@@ -85,6 +85,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_touchdown_lead
            COMMAND test_tune touchdown_lead ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # replan_arrive: after a damping re-plan the hoist arrives at 0.12 m/s over the re-plan's last 3 s (mix_05 15 m, the
+  # cable read 54 mm short, lands, +88.97 mm without; mix_06 3 m and the nominal the same bits)
+  add_test(NAME tune_replan_arrive
+           COMMAND test_tune replan_arrive ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # replan_wind_eq: a re-plan failed in Ipopt (the wind in the model, D_r x2-3) planned about the wind's equilibrium
   # (select_mix_13 3 m lands, missed without; the late retries refused: mix_03, combined_strong 3 m the same bits)
   add_test(NAME tune_wind_eq

@@ -179,6 +179,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_damping_lag_ratio = 0.0;
     o->touchdown_lead = 0.0;
     o->touchdown_lead_late = 0.0;
+    o->replan_arrive = 0.0;
     o->replan_wind_eq = 0.0;
 }
 
@@ -788,6 +789,13 @@ typedef struct track_ctl {
     double lost;         /* trolley speed the saturation has cost since the last re-plan, m/s */
     double next_deficit; /* no re-plan on the deficit before this time, s */
     int nreplan, nreplan_fail;
+    /* replan_arrive (track_arrive): the hoist's profile for the reference arr.ref (a damping re-plan's):
+     * from l0 at v0 to vm at a (t1 s), at vm, to the arrival speed at a (the last t3 s), at T */
+    struct {
+        const tune_ref *ref;
+        int nrep; /* c->nreplan when it was set (a later re-plan's reference may reuse the address) */
+        double l0, v0, vm, va, a, t1, t3, T, ts; /* (ts: the profile's start in the reference's time) */
+    } arr;
     int nbehind;         /* replan_behind: its re-plan tried (once a flight) */
     int behind_ok;       /* and made (replan_behind_keep: the later re-plans at its margin) */
     int first;
@@ -1755,6 +1763,7 @@ static fz_result track_reset(void *self, const fz_task *task)
     memset(c->cm, 0, sizeof c->cm);
     c->cn = 0.0;
     tune_cable_watch_reset(&c->cw);
+    c->arr.ref = NULL;
     fz_engine_reset(c->e);
     return FZ_OK;
 }
@@ -2250,6 +2259,97 @@ static void track_td_lead(const tune_ref *r, double lead, double tr, double *l, 
     if (vl) *vl = v;
 }
 
+/* replan_arrive: over the last TRACK_ARRIVE_WINDOW s of a damping re-plan's reference (all of it where
+ * shorter), the hoist's profile from the planned state there (l0, v0) to the reference's end (l(T),
+ * reached at T at the key's speed v_a instead of at rest): to v_m at the hoist's limit a (times its
+ * estimated gain below 1), at v_m, to v_a at a in the last t3 s; v_m found by bisection so that the
+ * travel is the reference's in the window (none: the reference's own hoist kept, c->arr.ref NULL; so
+ * where the plan's hoist decelerates at its limit through the window, as on the moves the hoist's time
+ * sets, no profile arrives at speed and the flight is the same bits). A spreader the cable reads d
+ * short then touches down d / v_a before the end, not sqrt(2 d / a) (mix_05, 54 mm: 0.45 s, not 1.04) */
+#define TRACK_ARRIVE_WINDOW 3.0
+static double arrive_travel(double v0, double vm, double va, double a, double T, double *t1, double *t3)
+{
+    *t1 = fabs(vm - v0) / a;
+    *t3 = fabs(va - vm) / a;
+    const double d1 = 0.5 * (v0 + vm) * *t1, d3 = 0.5 * (vm + va) * *t3, tc = T - *t1 - *t3;
+    return tc < 0.0 ? NAN : d1 + d3 + vm * tc;
+}
+
+static void track_arrive_set(track_ctl *c, const tune_ref *r)
+{
+    c->arr.ref = NULL;
+    if (!r)
+        return;
+    /* (the last TRACK_ARRIVE_WINDOW s of the reference only: from its planned state there) */
+    const double W = TRACK_ARRIVE_WINDOW, ts = r->T > W ? r->T - W : 0.0, Tw = r->T - ts;
+    double l0, v0;
+    ref_axis(r, ts, CRANE_L, &l0, &v0);
+    const double D = r->q[r->nseg * CRANE_NU + CRANE_L] - l0;
+    const double a = r->act.acc[CRANE_L] * (c->gn[1] < 1.0 ? c->gn[1] : 1.0), va = c->o->replan_arrive;
+    const double vmax = r->act.vel[CRANE_L];
+    if (!(D > 0.0 && v0 >= 0.0 && a > 0.0))
+        return;
+    /* v_m where the profile fits in T: t1 + t3 = |v0 - v_a| / a between v0 and v_a, growing by 2 / a outside */
+    const double slack = Tw - fabs(v0 - va) / a;
+    if (!(slack >= 0.0))
+        return;
+    const double w = 0.5 * a * slack * (1.0 - 1e-9); /* (inside: tc >= 0 after rounding) */
+    double lo = fmin(v0, va) - w, hi = fmax(v0, va) + w, t1, t3;
+    lo = lo < 0.0 ? 0.0 : lo;
+    hi = hi > vmax ? vmax : hi;
+    if (!(arrive_travel(v0, lo, va, a, Tw, &t1, &t3) <= D && arrive_travel(v0, hi, va, a, Tw, &t1, &t3) >= D))
+        return;
+    for (int k = 0; k < 60; k++) {
+        double mid = 0.5 * (lo + hi);
+        if (arrive_travel(v0, mid, va, a, Tw, &t1, &t3) > D)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    double vm = 0.5 * (lo + hi);
+    if (isnan(arrive_travel(v0, vm, va, a, Tw, &t1, &t3)))
+        return;
+    c->arr.ref = r;
+    c->arr.nrep = c->nreplan;
+    c->arr.l0 = l0;
+    c->arr.v0 = v0;
+    c->arr.vm = vm;
+    c->arr.va = va;
+    c->arr.a = a;
+    c->arr.t1 = t1;
+    c->arr.t3 = t3;
+    c->arr.T = Tw;
+    c->arr.ts = ts;
+}
+
+/* the profile's cable and rate at tr (either may be NULL); after T on at v_a */
+static void track_arrive(const track_ctl *c, double tr, double *l, double *vl)
+{
+    const double v0 = c->arr.v0, vm = c->arr.vm, va = c->arr.va, t1 = c->arr.t1, t3 = c->arr.t3, T = c->arr.T;
+    const double tc = T - t1 - t3, d1 = 0.5 * (v0 + vm) * t1, d3 = 0.5 * (vm + va) * t3;
+    double q, v;
+    if (tr < 0.0)
+        tr = 0.0;
+    if (tr < t1) {
+        const double s1 = t1 > 0.0 ? (vm - v0) / t1 : 0.0;
+        v = v0 + s1 * tr;
+        q = v0 * tr + 0.5 * s1 * tr * tr;
+    } else if (tr < t1 + tc) {
+        v = vm;
+        q = d1 + vm * (tr - t1);
+    } else if (tr < T) {
+        const double s3 = t3 > 0.0 ? (va - vm) / t3 : 0.0, u = tr - t1 - tc;
+        v = vm + s3 * u;
+        q = d1 + vm * tc + vm * u + 0.5 * s3 * u * u;
+    } else {
+        v = va;
+        q = d1 + vm * tc + d3 + va * (tr - T);
+    }
+    if (l) *l = c->arr.l0 + q;
+    if (vl) *vl = v;
+}
+
 /* replan_damping_lag: a trolley lag of at least the key found by replan_behind's lag bank (read:
  * its logged periods first) and not led yet: the damping re-plan refused. A lag holds the trolley's
  * acceleration back, and the swing it leaves (the step's response tau late) is what the damping bank
@@ -2315,8 +2415,11 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             double end_max = o->replan_damping_late > 0.0 ? c->t0 + rf->T + o->replan_damping_late * c->ref->T : INFINITY;
             int rc = o->replan_damping_grid > 0.0 && !c->cur ? replan_ref(c, s, rr0, vrr0, dest, end_max)
                                                       : replan(c, s, rr0, vrr0, 1.0, dest, end_max);
-            if (rc == 0)
+            if (rc == 0) {
                 track_damp_take(c, wb ? TUNE_NDAMP + c->ww.jb : c->damp_jb);
+                if (o->replan_arrive > 0.0)
+                    track_arrive_set(c, c->cur);
+            }
         }
     }
     if (track_lag_max(o) > 0.0 && !c->first) {
@@ -2359,6 +2462,12 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                                     c->t0 + ref->T > (1.0 + o->touchdown_lead_late) * c->ref->T)) {
         track_td_lead(ref, o->touchdown_lead, tr, &lr, &vlr);
         track_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vlr1);
+    }
+    if (o->replan_arrive > 0.0 && c->arr.ref && c->arr.ref == ref && c->arr.nrep == c->nreplan) {
+        if (tr >= c->arr.ts)
+            track_arrive(c, tr - c->arr.ts, &lr, &vlr);
+        if (tr + Tc >= c->arr.ts)
+            track_arrive(c, tr + Tc - c->arr.ts, NULL, &vlr1);
     }
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
@@ -2711,6 +2820,20 @@ static void track_reference(void *self, double t, double *x_s, double *z_s)
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     const double tr = t - c->t0;
     tune_ref_eval(ref, tr, &c->re.xT, &c->re.vT, &c->re.l, &c->re.vl, &c->re.rx, &c->re.vrx, x_s, z_s);
+    if (c->o->replan_arrive > 0.0 && c->arr.ref && c->arr.ref == ref && c->arr.nrep == c->nreplan &&
+        tr >= c->arr.ts && tr < ref->T) {
+        /* (replan_arrive: the planned spreader on the hoist's profile flown) */
+        double x[CRANE_NX], ps[3];
+        memcpy(x, ref->spec.x0, sizeof x);
+        x[CRANE_X_T] = c->re.xT;
+        x[CRANE_R_X] = c->re.rx;
+        x[CRANE_RATE(CRANE_X_T)] = c->re.vT;
+        x[CRANE_RATE(CRANE_R_X)] = c->re.vrx;
+        track_arrive(c, tr - c->arr.ts, &x[CRANE_L], &x[CRANE_RATE(CRANE_L)]);
+        crane_spreader(&ref->spec.params, x, ps, NULL, NULL);
+        *x_s = ps[0];
+        *z_s = ps[2];
+    }
     c->re.ref = ref;
     c->re.tr = tr;
     c->re.nreplan = c->nreplan;

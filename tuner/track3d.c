@@ -1166,6 +1166,10 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
         snprintf(err, errlen, "the 3D tracking controller has no touchdown_lead (2D only: give 0)");
         return TUNE_ERR_INPUT;
     }
+    if (o->replan_arrive > 0.0) {
+        snprintf(err, errlen, "the 3D tracking controller has no replan_arrive (2D only: give 0)");
+        return TUNE_ERR_INPUT;
+    }
     ctl3 c;
     memset(&c, 0, sizeof c);
     c.ref = ref;

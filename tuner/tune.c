@@ -275,6 +275,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_damping_lag_ratio", o->fly.replan_damping_lag_ratio,
                               &o->fly.replan_damping_lag_ratio) ||
         crane_case_get_double(c, "tune", "touchdown_lead", o->fly.touchdown_lead, &o->fly.touchdown_lead) ||
+        crane_case_get_double(c, "tune", "replan_arrive", o->fly.replan_arrive, &o->fly.replan_arrive) ||
         crane_case_get_double(c, "tune", "touchdown_lead_late", o->fly.touchdown_lead_late,
                               &o->fly.touchdown_lead_late) ||
         crane_case_get_double(c, "tune", "replan_wind_eq", o->fly.replan_wind_eq, &o->fly.replan_wind_eq) ||
@@ -407,6 +408,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.touchdown_lead_late >= 0.0 && o->fly.touchdown_lead_late <= 0.5))
         return crane_case_fail(c, "tune", "touchdown_lead_late", "must be 0 (always) or in (0, 0.5], got %g",
                                o->fly.touchdown_lead_late),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_arrive == 0.0 || (o->fly.replan_arrive >= 0.01 && o->fly.replan_arrive <= 0.2)))
+        return crane_case_fail(c, "tune", "replan_arrive", "must be 0 (off) or in [0.01, 0.2] m/s, got %g",
+                               o->fly.replan_arrive),
                TUNE_ERR_INPUT;
     if (!(o->fly.touchdown_lead >= 0.0 && o->fly.touchdown_lead <= 2.0))
         return crane_case_fail(c, "tune", "touchdown_lead", "must be 0 (off) or in (0, 2] s, got %g",

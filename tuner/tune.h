@@ -293,6 +293,12 @@ typedef struct tune_fly_opts {
                               (re-planned) ends more than this ratio of the first reference's T after
                               the first reference's end (a landing on time can afford the creep from
                               rest; a re-plan that has spent the time cannot); 0: always, the default */
+    double replan_arrive; /* 2D: > 0 (m/s): after a damping re-plan (the swing model was wrong, so the
+                              cable bank, which fits the swing's frequency at the planned damping, has not
+                              seen the cable's offset), the re-planned hoist reference reaches the planned
+                              landing at its end at this speed instead of at rest (track.c track_arrive):
+                              a cable read short by d touches down d / v before the end, not
+                              sqrt(2 d / a); 0: off, the default */
     double replan_wind_eq; /* 2D: 1: a re-plan of track.c replan (cable, gain, damping, behind, periodic,
                               deficit) is planned about the wind's equilibrium: with the force the
                               reference flown was planned with (b_plan), the start's trolley and swing
