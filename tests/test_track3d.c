@@ -579,6 +579,7 @@ static int t_planar(int argc, char **argv)
     fo3.replan_behind = 0.0; /* (2D only; the nominal plant never falls behind: the 2D flight is the same) */
     fo3.touchdown_lead = 0.0; /* (2D only; the nominal plant never re-plans: ch7.ini's lead, gated on a late
                                * re-plan, leaves the 2D flight the same) */
+    fo3.replan_arrive = 0.0; /* (2D only; gated on a damping re-plan, which the nominal never makes) */
     CHECK(tune_fly3d(r3, e, NULL, NULL, &fo3, NULL, NULL, &a, err, sizeof err) == TUNE_OK, "fly 3D: %s", err);
     CHECK(tune_fly(r2, e, NULL, &fo, NULL, NULL, &b, err, sizeof err) == TUNE_OK, "fly 2D: %s", err);
     a.T_opt = b.T_opt = plan_get_T(p);
