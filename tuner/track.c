@@ -1260,7 +1260,10 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * its end (118-236 mm from it while the planned spreader descends its last 0.1 m) */
 #define TRACK_WIND_EQ_LATE 0.02
 static void track_lag_flush(track_ctl *c);
-static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin, double dscale, double end_max)
+/* (cold, as replan_ref and track_first: out of track_step's hot text, where their calls' blocks
+ * move too; the flight 3-5 % faster side by side, the same bits) */
+__attribute__((noinline, cold)) static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double margin,
+                                                  double dscale, double end_max)
 {
     const tune_ref *base = c->ref;
     double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
@@ -1325,7 +1328,8 @@ static int replan(track_ctl *c, const fz_sense *s, double rr, double vrr, double
  * to the grid about the reference's (its prototype, kept in it: tune_replan_proto), D_r times
  * dscale and the limits times the gains rounded, the base's force; the rest of the errors
  * carried over (re-expressed about the new reference) */
-static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr, double dscale, double end_max)
+__attribute__((noinline, cold)) static int replan_ref(track_ctl *c, const fz_sense *s, double rr, double vrr,
+                                                      double dscale, double end_max)
 {
     const tune_ref *base = c->ref;
     double dq = 1.0;
@@ -2270,6 +2274,42 @@ static int track_damp_lag(track_ctl *c, int wb)
     return !(o->replan_damping_lag_ratio > 0.0 && sse < o->replan_damping_lag_ratio * c->dsse_plan);
 }
 
+/* track_step's first period: the observers' gains and the banks' states from the first measurement
+ * (cold: once a flight, out of the periods' code) */
+__attribute__((noinline, cold)) static void track_first(track_ctl *c, const tune_fly_opts *o, const fz_sense *s,
+                                                         double Tc, double rm, double rr)
+{
+    tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
+    c->bk1 = c->k1;
+    c->bk2 = c->k2;
+    c->bk3 = c->k3;
+    if (tune_wind_bank(o))
+        tune_wind_bank_gains(o, Tc, &c->wk1, &c->wk2, &c->wk3);
+    if (o->damp_bank_disturbance > 0.0 && !(tune_wind_bank(o))) {
+        tune_fly_opts ob = *o;
+        ob.obs_disturbance = o->damp_bank_disturbance;
+        tune_obs_gains(&ob, Tc, &c->bk1, &c->bk2, &c->bk3);
+    }
+    if (o->replan_cable > 0.0)
+        tune_cable_gains(o, Tc, &c->ck1, &c->ck2, &c->ck3);
+    c->eh = rm - rr;
+    c->edh = 0.0;
+    c->first = 0;
+    c->meas0 = s->x_s;
+    for (int j = 0; j < TRACK_NDELAY; j++) {
+        c->xT_hist[j] = s->X_T;
+        c->rr_hist[j] = rr;
+        c->bank[j][0] = c->eh;
+        c->bank[j][1] = c->bank[j][2] = 0.0;
+    }
+    for (int j = 0; j < TUNE_NDAMP; j++)
+        c->dbank[0][j] = c->eh;
+    for (int j = TUNE_NDAMP; j < 2 * TUNE_NDAMP && tune_wind_bank(o); j++)
+        c->dbank[0][j] = c->eh;
+    for (int j = 0; j < TRACK_NCABLE; j++)
+        c->cbank[0][j] = c->eh;
+}
+
 /* (RTG_CLONES_AVX2: also for AVX2, chosen at load; the same bits) */
 RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, double u[CRANE_NU], char *err,
                                             size_t errlen)
@@ -2363,35 +2403,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
     if (c->first) {
-        tune_obs_gains(o, Tc, &c->k1, &c->k2, &c->k3);
-        c->bk1 = c->k1;
-        c->bk2 = c->k2;
-        c->bk3 = c->k3;
-        if (tune_wind_bank(o))
-            tune_wind_bank_gains(o, Tc, &c->wk1, &c->wk2, &c->wk3);
-        if (o->damp_bank_disturbance > 0.0 && !(tune_wind_bank(o))) {
-            tune_fly_opts ob = *o;
-            ob.obs_disturbance = o->damp_bank_disturbance;
-            tune_obs_gains(&ob, Tc, &c->bk1, &c->bk2, &c->bk3);
-        }
-        if (o->replan_cable > 0.0)
-            tune_cable_gains(o, Tc, &c->ck1, &c->ck2, &c->ck3);
-        c->eh = rm - rr;
-        c->edh = 0.0;
-        c->first = 0;
-        c->meas0 = s->x_s;
-        for (int j = 0; j < TRACK_NDELAY; j++) {
-            c->xT_hist[j] = s->X_T;
-            c->rr_hist[j] = rr;
-            c->bank[j][0] = c->eh;
-            c->bank[j][1] = c->bank[j][2] = 0.0;
-        }
-        for (int j = 0; j < TUNE_NDAMP; j++)
-            c->dbank[0][j] = c->eh;
-        for (int j = TUNE_NDAMP; j < 2 * TUNE_NDAMP && tune_wind_bank(o); j++)
-            c->dbank[0][j] = c->eh;
-        for (int j = 0; j < TRACK_NCABLE; j++)
-            c->cbank[0][j] = c->eh;
+        track_first(c, o, s, Tc, rm, rr);
     } else {
         /* the last period again, with the accelerations the drives really
          * gave (encoder speeds): a drive gain or lag does not look like swing */
