@@ -467,20 +467,31 @@ static int rk4_planar(const crane_params *p, double x[CRANE_NX], const double u[
     return 0;
 }
 
+static void rk4_general(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU], double dt,
+                        long long n);
 void crane_rk4(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU], double tau, double h)
 {
     if (!(tau > 0.0)) return;
     double steps = ceil(tau / h - 1e-9);
     long long n = steps < 1.0 ? 1 : steps > 1e12 ? (long long)1e12 : (long long)steps; /* (a huge ratio would not fit) */
     double dt = tau / (double)n;
-    double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX];
     if (planar_state(p, x, u)) {
         /* the planar fast path; a step leaving the domain is redone below from the start */
+        double y[CRANE_NX];
         memcpy(y, x, sizeof y);
         if (!rk4_planar(p, x, u, dt, n))
             return;
         memcpy(x, y, sizeof y);
     }
+    rk4_general(p, x, u, dt, n);
+}
+
+/* crane_rk4's general steps (every state; its own function, noinline: the planar path's code
+ * together, not spread through the general one's; the same operations) */
+__attribute__((noinline)) static void rk4_general(const crane_params *p, double x[CRANE_NX], const double u[CRANE_NU],
+                                                  double dt, long long n)
+{
+    double k1[CRANE_NX], k2[CRANE_NX], k3[CRANE_NX], k4[CRANE_NX], y[CRANE_NX];
     for (long long s = 0; s < n; s++) {
         crane_rhs(p, x, u, k1);
         for (int i = 0; i < CRANE_NX; i++) y[i] = x[i] + 0.5 * dt * k1[i];
