@@ -2280,7 +2280,7 @@ static double arrive_travel(double v0, double vm, double va, double a, double T,
     return tc < 0.0 ? NAN : d1 + d3 + vm * tc;
 }
 
-static void track_arrive_set(track_ctl *c, const tune_ref *r)
+__attribute__((noinline, cold)) static void track_arrive_set(track_ctl *c, const tune_ref *r)
 {
     c->arr.ref = NULL;
     if (!r)
@@ -2328,7 +2328,7 @@ static void track_arrive_set(track_ctl *c, const tune_ref *r)
 }
 
 /* the profile's cable and rate at tr (either may be NULL); after T on at v_a */
-static void track_arrive(const track_ctl *c, double tr, double *l, double *vl)
+__attribute__((noinline)) static void track_arrive(const track_ctl *c, double tr, double *l, double *vl)
 {
     const double v0 = c->arr.v0, vm = c->arr.vm, va = c->arr.va, t1 = c->arr.t1, t3 = c->arr.t3, T = c->arr.T;
     const double tc = T - t1 - t3, d1 = 0.5 * (v0 + vm) * t1, d3 = 0.5 * (vm + va) * t3;
@@ -2822,6 +2822,23 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     return FZ_OK;
 }
 
+/* replan_arrive: the planned spreader (x_s, z_s) on the hoist's profile flown at tr (track_reference's;
+ * out of line: its frame and call stay off the flight's per-period path) */
+__attribute__((noinline, cold)) static void track_arrive_spreader(const track_ctl *c, const tune_ref *ref, double tr,
+                                                                  double *x_s, double *z_s)
+{
+    double x[CRANE_NX], ps[3];
+    memcpy(x, ref->spec.x0, sizeof x);
+    x[CRANE_X_T] = c->re.xT;
+    x[CRANE_R_X] = c->re.rx;
+    x[CRANE_RATE(CRANE_X_T)] = c->re.vT;
+    x[CRANE_RATE(CRANE_R_X)] = c->re.vrx;
+    track_arrive(c, tr - c->arr.ts, &x[CRANE_L], &x[CRANE_RATE(CRANE_L)]);
+    crane_spreader(&ref->spec.params, x, ps, NULL, NULL);
+    *x_s = ps[0];
+    *z_s = ps[2];
+}
+
 /* the planned spreader: the reference flown (re-planned: the latest, from its start; as the 3D
  * controller's), so that a flight's tracking deviation is from what it flies, not from a plan
  * it has left (before, a re-planned flight's deviation grew by the re-plan's difference: 302-1094
@@ -2834,17 +2851,7 @@ static void track_reference(void *self, double t, double *x_s, double *z_s)
     tune_ref_eval(ref, tr, &c->re.xT, &c->re.vT, &c->re.l, &c->re.vl, &c->re.rx, &c->re.vrx, x_s, z_s);
     if (c->o->replan_arrive > 0.0 && c->arr.ref && c->arr.ref == ref && c->arr.nrep == c->nreplan &&
         tr >= c->arr.ts && tr < ref->T) {
-        /* (replan_arrive: the planned spreader on the hoist's profile flown) */
-        double x[CRANE_NX], ps[3];
-        memcpy(x, ref->spec.x0, sizeof x);
-        x[CRANE_X_T] = c->re.xT;
-        x[CRANE_R_X] = c->re.rx;
-        x[CRANE_RATE(CRANE_X_T)] = c->re.vT;
-        x[CRANE_RATE(CRANE_R_X)] = c->re.vrx;
-        track_arrive(c, tr - c->arr.ts, &x[CRANE_L], &x[CRANE_RATE(CRANE_L)]);
-        crane_spreader(&ref->spec.params, x, ps, NULL, NULL);
-        *x_s = ps[0];
-        *z_s = ps[2];
+        track_arrive_spreader(c, ref, tr, x_s, z_s); /* (replan_arrive: the planned spreader on the hoist's profile flown) */
     }
     c->re.ref = ref;
     c->re.tr = tr;
