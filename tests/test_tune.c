@@ -1840,6 +1840,61 @@ static int t_bank_wind_edge(const char *case_path, const char *fll, const char *
     return failures != 0;
 }
 
+/* T23 damp_bank_wind_drive (README issue 16, "The looser wind settling gated on the drives"): with
+ * damp_bank_wind_ratio 0.16 and its edge, select_mix_02 (D_r x1.81, a 0.29 s hoist lag, 790 N) at 7 m
+ * settles at x2.44 at 5.93 s (its lag read as damping), then re-plans at x2.89 and x1.50: measured
+ * -226.90 mm; its hoist's gain is estimated 0.70 from the start, so with the gate at 0.95 nothing
+ * settles that the bank's own ratio would not: the flight without the ratio, bit for bit (+35.83 mm).
+ * mix_03 (both drives' gains 1.035 and 1.0) at 7 m the same bits with or without the gate (+10.02 mm,
+ * 2 re-plans); the nominal the same bits */
+static int t_bank_wind_drive(const char *case_path, const char *fll, const char *mix_dir, const char *sel02_file)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pm, p02, nom;
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_03", &st, &et, &pm);
+    char err[512];
+    CHECK(fz_plant_load(sel02_file, &p02, 1, err, sizeof err) == 1, "%s", err);
+    if (!c || failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts bare = st.fly, off = st.fly, on = st.fly;
+    bare.damp_bank_wind_ratio = bare.damp_bank_wind_edge = bare.damp_bank_wind_drive = 0.0;
+    off.damp_bank_wind_ratio = on.damp_bank_wind_ratio = 0.16;
+    off.damp_bank_wind_edge = on.damp_bank_wind_edge = 1.0;
+    off.damp_bank_wind_drive = 0.0;
+    on.damp_bank_wind_drive = 0.95;
+    tune_fly_result r, r0, rb;
+    if (fly_one(&st, &bare, 7.0, et, &p02, &rb) && fly_one(&st, &off, 7.0, et, &p02, &r0) &&
+        fly_one(&st, &on, 7.0, et, &p02, &r)) {
+        printf("T23 select_mix_02 7 m: without the ratio eps %+.2f mm, re-plans %d (failed %d); with the ratio and "
+               "the edge %+.2f mm, T_land / T_opt %.4f, re-plans %d (failed %d); and damp_bank_wind_drive 0.95 %+.2f mm, "
+               "%.4f, re-plans %d (failed %d)\n", 1e3 * rb.eps_m, rb.nreplan, rb.nreplan_fail, 1e3 * r0.eps_m,
+               r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.nreplan,
+               r.nreplan_fail);
+        CHECK(fabs(r0.eps_m) > 0.2, "without the gate %.2f mm (measured -226.90): the test shows nothing",
+              1e3 * r0.eps_m);
+        CHECK(same_flight(&r, &rb), "with the gate not the flight without the ratio (eps %.17g / %.17g)", r.eps_m,
+              rb.eps_m);
+        CHECK(fabs(1e3 * r.eps_m - 35.83) < 0.05 * 35.83, "with the gate %.2f mm (measured +35.83)", 1e3 * r.eps_m);
+    }
+    if (!failures && fly_one(&st, &off, 7.0, et, &pm, &r0) && fly_one(&st, &on, 7.0, et, &pm, &r)) {
+        printf("T23 mix_03 7 m: with the ratio and the edge eps %+.2f mm, re-plans %d; and the gate %+.2f mm, %.4f "
+               "T_opt, re-plans %d\n", 1e3 * r0.eps_m, r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.nreplan);
+        CHECK(same_flight(&r, &r0), "mix_03 7 m: the gate changed the flight (eps %.17g / %.17g)", r.eps_m, r0.eps_m);
+        CHECK(r.nreplan == 2 && fabs(r.eps_m) <= 1.05e-3 * 10.02 && r.T_land <= 1.05 * r.T_opt,
+              "mix_03 7 m: %d re-plans, %.2f mm, %.4f T_opt (measured 2, +10.02, 1.0003)", r.nreplan, 1e3 * r.eps_m,
+              r.T_land / r.T_opt);
+    }
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &bare, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_wind_drive changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -1994,6 +2049,8 @@ int main(int argc, char **argv)
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "damping_lag"))
         return t_damping_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 6 && !strcmp(argv[1], "bank_wind_drive"))
+        return t_bank_wind_drive(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "bank_wind_edge"))
         return t_bank_wind_edge(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_keep"))

@@ -80,6 +80,13 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_wind_edge
            COMMAND test_tune bank_wind_edge ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # damp_bank_wind_drive: the wind bank's looser settling (ratio 0.16 and its edge) only while both drives' gains
+  # are estimated at 0.95 or more (select_mix_02 7 m, its hoist lag read as damping: -226.90 mm without, the flight
+  # without the ratio with; mix_03 7 m and the nominal the same bits)
+  add_test(NAME tune_bank_wind_drive
+           COMMAND test_tune bank_wind_drive ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix
+                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix/select_mix_02.ini)
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead

@@ -162,6 +162,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_bank_wind = 0.0;
     o->damp_bank_wind_ratio = 0.0;
     o->damp_bank_wind_edge = 0.0;
+    o->damp_bank_wind_drive = 0.0;
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->replan_damping_iso = 0.0;
@@ -1179,6 +1180,18 @@ double tune_damp_settle_ratio(const double sse[TUNE_NDAMP], int jb0, double sse_
                               double *since, int *jb_out, double ratio)
 {
     return damp_settle(sse, jb0, sse_plan, dn, t, ref, since, jb_out, ratio, 0);
+}
+
+/* damp_bank_wind_drive (README issue 16, "The looser wind settling gated on the drives"): the
+ * looser settling (damp_bank_wind_ratio, its edge) takes a residue the second bank leaves for
+ * damping; a drive off its model leaves one of its own that reads as more damping (select_mix_02's
+ * 0.29 s hoist lag: x2.44 at 5.93 s for the true x1.81, its hoist's gain estimated 0.70;
+ * train_mix_07's 0.063 s trolley lag, its gain 0.89): so only while both drives' gains estimated in
+ * flight are at least the key (mix_03's 1.035 and 1.0); 0: always (the key off) */
+static int track_wind_drives_fit(const track_ctl *c)
+{
+    const double g = c->o->damp_bank_wind_drive;
+    return !(g > 0.0) || (c->gn[0] >= g && c->gn[1] >= g);
 }
 
 /* Re-plan the rest of the move from the sensed and observed state
@@ -2652,7 +2665,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         int jd, jw;
         tune_argmin2(c->dsse, c->dsse + TUNE_NDAMP, TUNE_NDAMP, &jd, &jw);
         c->damp_est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
-        if (o->damp_bank_wind_ratio > 0.0) /* (its settling ratio looser well above the plan) */
+        if (o->damp_bank_wind_ratio > 0.0 && track_wind_drives_fit(c)) /* (its ratio looser well above the plan) */
             tune_wind_watch_settle_edge(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
                                          o->damp_bank_wind_ratio, c->dscale, o->damp_bank_wind_edge > 0.0);
         else

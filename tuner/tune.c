@@ -261,6 +261,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.damp_bank_wind_ratio) ||
         crane_case_get_double(c, "tune", "damp_bank_wind_edge", o->fly.damp_bank_wind_edge,
                               &o->fly.damp_bank_wind_edge) ||
+        crane_case_get_double(c, "tune", "damp_bank_wind_drive", o->fly.damp_bank_wind_drive,
+                              &o->fly.damp_bank_wind_drive) ||
         crane_case_get_double(c, "tune", "replan_damping_late", o->fly.replan_damping_late,
                               &o->fly.replan_damping_late) ||
         crane_case_get_double(c, "tune", "replan_behind", o->fly.replan_behind, &o->fly.replan_behind) ||
@@ -389,6 +391,16 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (o->fly.damp_bank_wind_edge > 0.0 && !(o->fly.damp_bank_wind_ratio > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_wind_edge", "needs damp_bank_wind_ratio > 0 (the settling it widens)"),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_wind_drive >= 0.0 && o->fly.damp_bank_wind_drive <= 1.0))
+        return crane_case_fail(c, "tune", "damp_bank_wind_drive", "must be 0 (off) or in (0, 1] (a drive gain), got %g",
+                               o->fly.damp_bank_wind_drive),
+               TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_wind_drive > 0.0 && !(o->fly.damp_bank_wind_ratio > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_wind_drive", "needs damp_bank_wind_ratio > 0 (the settling it gates)"),
+               TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_wind_drive > 0.0 && !(o->fly.replan_gain > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_wind_drive", "needs replan_gain > 0 (the gains it reads)"),
                TUNE_ERR_INPUT;
     if (o->fly.damp_bank_wind_ratio > 0.0 && !(o->fly.damp_bank_wind > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_wind_ratio", "needs damp_bank_wind > 0 (the bank it loosens)"),

@@ -194,6 +194,10 @@ typedef struct tune_fly_opts {
     double damp_bank_wind_edge; /* 2D, with damp_bank_wind_ratio: 1: that looser settling also takes the
                               range's upper end (x4) as the estimate (track.c tune_wind_watch_settle_edge);
                               0: off, the default */
+    double damp_bank_wind_drive; /* 2D, with damp_bank_wind_ratio: in (0, 1]: that looser settling only
+                              while both drives' gains estimated in flight (replan_gain's) are at least
+                              this (a drive's lag or weakness read as damping: track.c
+                              track_wind_drives_fit); 0: off, the default */
     double damp_bank_wind_ratio; /* 2D: > 0.1: damp_bank_wind's second bank settles also where its best
                               candidate leaves less than this fraction of the observer's smoothed squared
                               innovations (not only TUNE_DAMP_RATIO's 0.1), when its estimate is at least
