@@ -1231,12 +1231,13 @@ static int t_bank_wind_ratio(const char *case_path, const char *fll, const char 
     char err[512];
     CHECK(fz_plant_load(mix03_file, &p3, 1, err, sizeof err) == 1, "%s", err);
     CHECK(fz_plant_load(mix11_file, &p11, 1, err, sizeof err) == 1, "%s", err);
-    CHECK(st.fly.damp_bank_wind > 0.0 && st.fly.damp_bank_wind_ratio == 0.0,
-          "%s: damp_bank_wind %g, damp_bank_wind_ratio %g: the test wants the bank on and the key off", case_path,
-          st.fly.damp_bank_wind, st.fly.damp_bank_wind_ratio);
+    CHECK(st.fly.damp_bank_wind > 0.0, "%s: damp_bank_wind %g: the test wants the bank on", case_path,
+          st.fly.damp_bank_wind);
     if (failures)
         return 1;
     fz_plant_nominal(&nom);
+    /* (the key alone, as measured: cases/ch7.ini sets it with its edge and damp_bank_wind_drive, T23) */
+    st.fly.damp_bank_wind_ratio = st.fly.damp_bank_wind_edge = st.fly.damp_bank_wind_drive = 0.0;
     tune_fly_opts off = st.fly, on = st.fly;
     on.damp_bank_wind_ratio = 0.16;
     tune_fly_result r, r0;
@@ -1992,6 +1993,9 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
     /* (replan_damping_lag off, as measured: ch7.ini's 0.1 refuses combined_strong's damping re-plan, its
      * 0.15 s trolley lag) */
     st.fly.replan_damping_lag = 0.0;
+    /* (nor the wind bank's looser settling, cases/ch7.ini's damp_bank_wind_ratio with its edge and gate:
+     * it re-plans mix_03 at 3 m at 7.26 s, T14, where no re-plan fails) */
+    st.fly.damp_bank_wind_ratio = st.fly.damp_bank_wind_edge = st.fly.damp_bank_wind_drive = 0.0;
     tune_fly_opts off = st.fly, one = st.fly, two = st.fly;
     off.replan_wind_eq = 0.0;
     one.replan_wind_eq = 1.0;

@@ -399,7 +399,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (o->fly.damp_bank_wind_drive > 0.0 && !(o->fly.damp_bank_wind_ratio > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_wind_drive", "needs damp_bank_wind_ratio > 0 (the settling it gates)"),
                TUNE_ERR_INPUT;
-    if (o->fly.damp_bank_wind_drive > 0.0 && !(o->fly.replan_gain > 0.0))
+    if (o->fly.damp_bank_wind_drive > 0.0 && o->fly.replan_gain == 0.0) /* (a bad replan_gain: its own error) */
         return crane_case_fail(c, "tune", "damp_bank_wind_drive", "needs replan_gain > 0 (the gains it reads)"),
                TUNE_ERR_INPUT;
     if (o->fly.damp_bank_wind_ratio > 0.0 && !(o->fly.damp_bank_wind > 0.0))
