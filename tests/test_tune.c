@@ -1674,6 +1674,7 @@ static int t_behind_damping(const char *case_path, const char *fll, const char *
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_11", &st, &et, &pm);
     if (!c)
         return 1;
+    st.fly.damp_bank_low_ratio = 0.0; /* (as measured: cases/ch7.ini's 0.6 re-plans mix_11 at 3.70 s first, T24) */
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_behind = on.replan_behind = 0.1;
     off.replan_behind_damping = 0.0;
@@ -1896,6 +1897,53 @@ static int t_bank_wind_drive(const char *case_path, const char *fll, const char 
     return failures != 0;
 }
 
+/* T24 damp_bank_low_ratio (README issue 16, "A damping below the plan under noise"): mix_11 (D_r x0.536, a
+ * 0.282 s trolley lag, 9 mm of noise at 10 Hz 0.083 s late) at 3 / 7 m: the first damping bank's best
+ * candidate is right (x0.57-0.59 at 4.40 s) but leaves 0.33-0.55 of the observer's squared innovations
+ * (its residue 0.9 mm: the noise), never under 0.1: nothing re-planned, measured -57.19 / -44.80 mm;
+ * with 0.6 it re-plans at 4.40 s (not refused by replan_damping_lag: a noise's residue, not a lag's):
+ * -9.80 / -8.68 mm at 1.0007 T_opt. mix_19 (a 0.172 s lag read as x0.74, residue 0.1 mm) at 12 m and the
+ * nominal the same bits */
+static int t_bank_low(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pm, p19, nom;
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_11", &st, &et, &pm);
+    if (!c)
+        return 1;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_19.ini", mix_dir);
+    CHECK(fz_plant_load(path, &p19, 1, err, sizeof err) == 1, "%s", err);
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.damp_bank_low_ratio = 0.0;
+    on.damp_bank_low_ratio = 0.6;
+    static const double d0[2] = {3.0, 7.0}, eps_mm[2] = {-9.80, -8.68};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &pm, &r0) && fly_one(&st, &on, d0[k], et, &pm, &r)) {
+            printf("T24 mix_11 %g m: without damp_bank_low_ratio eps %+.2f mm, re-plans %d; with 0.6 %+.2f mm, T_land / "
+                   "T_opt %.4f, v_land %.3f m/s, re-plans %d\n", d0[k], 1e3 * r0.eps_m, r0.nreplan, 1e3 * r.eps_m,
+                   r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+            CHECK(fabs(r0.eps_m) > 0.025 && r0.nreplan == 0, "without it %.2f mm, %d re-plans: the test shows nothing",
+                  1e3 * r0.eps_m, r0.nreplan);
+            CHECK(fabs(1e3 * r.eps_m - eps_mm[k]) < 0.05 * fabs(eps_mm[k]) && r.T_land <= 1.05 * r.T_opt &&
+                      r.nreplan == 1,
+                  "%g m with it: %.2f mm (measured %+.2f), %.4f T_opt, %d re-plans (1)", d0[k], 1e3 * r.eps_m, eps_mm[k],
+                  r.T_land / r.T_opt, r.nreplan);
+        }
+    if (fly_one(&st, &off, 12.0, et, &p19, &r0) && fly_one(&st, &on, 12.0, et, &p19, &r))
+        CHECK(same_flight(&r, &r0), "mix_19 12 m: the key changed the flight (eps %.17g / %.17g)", r.eps_m, r0.eps_m);
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_low_ratio changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -2053,6 +2101,8 @@ int main(int argc, char **argv)
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "damping_lag"))
         return t_damping_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "bank_low"))
+        return t_bank_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_wind_drive"))
         return t_bank_wind_drive(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "bank_wind_edge"))

@@ -87,6 +87,11 @@ if(TARGET rtg_tuner)
            COMMAND test_tune bank_wind_drive ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix/select_mix_02.ini)
+  # damp_bank_low_ratio: the first damping bank settles at 0.6 where its estimate is x0.75 the plan or less and its
+  # residue the camera's noise (mix_11 3 / 7 m land, missed without; mix_19 12 m and the nominal the same bits)
+  add_test(NAME tune_bank_low
+           COMMAND test_tune bank_low ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead

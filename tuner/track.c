@@ -163,6 +163,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_bank_wind_ratio = 0.0;
     o->damp_bank_wind_edge = 0.0;
     o->damp_bank_wind_drive = 0.0;
+    o->damp_bank_low_ratio = 0.0;
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->replan_damping_iso = 0.0;
@@ -888,6 +889,8 @@ typedef struct track_ctl {
         int nreplan;
         double xT, vT, l, vl, rx, vrx;
     } re;
+    int damp_low; /* damp_bank_low_ratio: the first bank's estimate taken at that looser ratio only */
+    double damp_lref, damp_lsince; /* (its own hold) */
 } track_ctl;
 
 /* the re-plan's problem: base's with the start x0, the force F_s, D_r times D_r_scale, the true
@@ -1180,6 +1183,33 @@ double tune_damp_settle_ratio(const double sse[TUNE_NDAMP], int jb0, double sse_
                               double *since, int *jb_out, double ratio)
 {
     return damp_settle(sse, jb0, sse_plan, dn, t, ref, since, jb_out, ratio, 0);
+}
+
+/* damp_bank_low_ratio (README issue 16, "A damping below the plan under noise"): the first damping
+ * bank settles also where its best candidate jd leaves less than the key of the observer's smoothed
+ * squared innovations (not only TUNE_DAMP_RATIO's), when its estimate is at most TUNE_DAMP_LOW_FAR
+ * times the damping planned: mix_11 (D_r x0.536, 9 mm of noise at 10 Hz) has its best candidate right
+ * (x0.59-0.71) from 2 s on at 0.33-0.55 of those sums, never under 0.1; 0: the bank's own ratio */
+static double track_damp_settle_low(track_ctl *c, int jd, double t)
+{
+    const double est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+    const double lr = c->o->damp_bank_low_ratio;
+    c->damp_low = 0;
+    if (!(lr > 0.0))
+        return est;
+    /* (its own hold: where the bank's own ratio settles, the flight as without the key) */
+    int jl = c->damp_jb;
+    const double rms = sqrt(c->dsse[jd] / (c->dn > 1.0 ? c->dn : 1.0));
+    double el = 0.0;
+    if (rms >= TUNE_DAMP_LOW_RMS)
+        el = tune_damp_settle_ratio(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_lref, &c->damp_lsince, &jl, lr);
+    else
+        c->damp_lsince = -1.0;
+    if (est > 0.0 || !(el > 0.0 && el / c->dscale <= TUNE_DAMP_LOW_FAR))
+        return est;
+    c->damp_jb = jl;
+    c->damp_low = 1;
+    return el;
 }
 
 /* damp_bank_wind_drive (README issue 16, "The looser wind settling gated on the drives"): the
@@ -1752,6 +1782,9 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->dsse_plan = c->dn = 0.0;
     c->damp_est = c->damp_ref = 0.0;
     c->damp_since = -1.0;
+    c->damp_low = 0;
+    c->damp_lref = 0.0;
+    c->damp_lsince = -1.0;
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
     memset(c->bg_key, 0, sizeof c->bg_key);
@@ -2144,6 +2177,8 @@ static void track_damp_take(track_ctl *c, int j)
     c->dm_obs = 0.0;
     c->dsse_plan = c->dn = 0.0;
     c->damp_est = 0.0;
+    c->damp_low = 0;
+    c->damp_lsince = -1.0;
     c->damp_since = -1.0;
     tune_wind_watch_restart(&c->ww);
 }
@@ -2280,6 +2315,8 @@ static int track_damp_lag(track_ctl *c, int wb)
     /* replan_damping_lag_ratio: taken still where the estimate's candidate leaves less than it of
      * the observer's squared innovations */
     const double sse = c->dsse[wb ? TUNE_NDAMP + c->ww.jb : c->damp_jb];
+    if (!wb && c->damp_low) /* (damp_bank_low_ratio's estimate: a noise's residue, not a lag's: taken) */
+        return 0;
     return !(o->replan_damping_lag_ratio > 0.0 && sse < o->replan_damping_lag_ratio * c->dsse_plan);
 }
 
@@ -2664,14 +2701,14 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
          * candidates in one loop) */
         int jd, jw;
         tune_argmin2(c->dsse, c->dsse + TUNE_NDAMP, TUNE_NDAMP, &jd, &jw);
-        c->damp_est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+        c->damp_est = track_damp_settle_low(c, jd, t);
         if (o->damp_bank_wind_ratio > 0.0 && track_wind_drives_fit(c)) /* (its ratio looser well above the plan) */
             tune_wind_watch_settle_edge(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
                                          o->damp_bank_wind_ratio, c->dscale, o->damp_bank_wind_edge > 0.0);
         else
             tune_wind_watch_settle_jb(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t);
     } else if (dsettle) {
-        c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+        c->damp_est = track_damp_settle_low(c, tune_argmin(c->dsse, TUNE_NDAMP), t);
     }
     if (csettle)
         track_cable_settle(c, t);

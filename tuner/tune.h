@@ -198,6 +198,10 @@ typedef struct tune_fly_opts {
                               while both drives' gains estimated in flight (replan_gain's) are at least
                               this (a drive's lag or weakness read as damping: track.c
                               track_wind_drives_fit); 0: off, the default */
+    double damp_bank_low_ratio; /* 2D: in (0.1, 1): the first damping bank settles also where its best
+                              candidate leaves less than this fraction of the observer's smoothed squared
+                              innovations, when its estimate is at most TUNE_DAMP_LOW_FAR (x0.75) the
+                              damping planned (track.c track_damp_settle_low); 0: off, the default */
     double damp_bank_wind_ratio; /* 2D: > 0.1: damp_bank_wind's second bank settles also where its best
                               candidate leaves less than this fraction of the observer's smoothed squared
                               innovations (not only TUNE_DAMP_RATIO's 0.1), when its estimate is at least

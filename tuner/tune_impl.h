@@ -242,6 +242,13 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
  * at least TUNE_WIND_FAR times dscale, the damping scale planned, or
  * passes TUNE_DAMP_RATIO too: near the plan a gust's or a lag's residue is taken for damping */
 #define TUNE_WIND_FAR 1.8
+/* damp_bank_low_ratio (track.c track_damp_settle_low): the first bank's looser ratio takes only an
+ * estimate at most this times the damping planned (a damping well below the plan: mix_11's x0.536) */
+#define TUNE_DAMP_LOW_FAR 0.75
+/* and only where its best candidate's smoothed squared innovations over the samples counted are at
+ * least this squared (m): a residue of the camera's noise (mix_11's 9 mm: 0.9 mm), not a drive lag's
+ * misfit (mix_19's 0.17 s: 0.1 mm) */
+#define TUNE_DAMP_LOW_RMS 0.5e-3
 double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
                                     double dn, double t, double ratio, double dscale);
 /* damp_bank_wind_edge (2D; README issue 16): tune_wind_watch_settle_ratio where edge is nonzero also
