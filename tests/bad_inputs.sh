@@ -76,7 +76,7 @@ check "--set bad tune.damp_bank_wind" "damp_bank_wind: must be 0 (from the start
 check "--set bad tune.replan_damping_iso" "replan_damping_iso: must be 0 (off) or in (0, 1] (a ratio), got 2" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_damping_iso=2
 check "--set bad tune.replan_end_late" "replan_end_late: must be 0 (none refused) or in (0, 1], got 2" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_end_late=2
 check "--set bad tune.wind_offset_lead" "wind_offset_lead: must be 0 (off) or in (0, 5] s, got 6" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.wind_offset_lead=6
-check "replan_damping_iso without replan_damping" "replan_damping_iso: needs replan_damping > 0" "$rtg" fuzzy "$good" --set tune.replan_damping_iso=0.5 --set tune.replan_damping=0
+check "replan_damping_iso without replan_damping" "replan_damping_iso: needs replan_damping > 0" "$rtg" fuzzy "$good" --set tune.replan_damping_iso=0.5 --set tune.replan_damping=0 --set tune.damp_bank_low_ratio=0
 check "damp_bank_wind without its pole" "damp_bank_wind: needs damp_bank_disturbance > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_disturbance=0
 check "--set bad tune.damp_bank_wind_ratio" "damp_bank_wind_ratio: must be 0 (off) or in (0.1, 1), got 0.05" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_ratio=0.05
 check "--set bad tune.damp_bank_wind_edge" "damp_bank_wind_edge: must be 0 (off) or 1, got 2" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_edge=2

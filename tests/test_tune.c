@@ -1074,6 +1074,7 @@ static int t_bank(const char *case_path, const char *plant_file)
     off.damp_bank_disturbance = 0.0;
     on.damp_bank_disturbance = 1.5;
     off.damp_bank_wind = on.damp_bank_wind = 0.0; /* (the bank at its pole from the start) */
+    off.damp_bank_low_ratio = on.damp_bank_low_ratio = 0.0; /* (as measured: with ch7.ini's 0.6 off lands, -11.36 mm at 3 m) */
     tune_fly_result r, r0;
     for (int d = 3; d <= 7; d += 4)
         if (fly_one(&st, &off, d, e, &pl, &r0) && fly_one(&st, &on, d, e, &pl, &r)) {
@@ -1164,6 +1165,9 @@ static tune_fly_opts bank_wind_opts(const tune_fly_opts *base, int on)
     f.damp_bank_wind = on ? 0.05 : 0.0;
     f.replan_damping_late = on ? 0.1 : 0.0;
     f.damp_bank_rate = 0.0;
+    /* (as measured: cases/ch7.ini's damp_bank_low_ratio lands mix_07 without the wind's bank too, -2.82 /
+     * -3.72 mm at 3 / 12 m, README "A damping below the plan under noise") */
+    f.damp_bank_low_ratio = 0.0;
     return f;
 }
 
