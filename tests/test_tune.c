@@ -1074,6 +1074,7 @@ static int t_bank(const char *case_path, const char *plant_file)
     off.damp_bank_disturbance = 0.0;
     on.damp_bank_disturbance = 1.5;
     off.damp_bank_wind = on.damp_bank_wind = 0.0; /* (the bank at its pole from the start) */
+    off.damp_bank_low_ratio = on.damp_bank_low_ratio = 0.0; /* (as measured: with ch7.ini's 0.6 off lands, -11.36 mm at 3 m) */
     tune_fly_result r, r0;
     for (int d = 3; d <= 7; d += 4)
         if (fly_one(&st, &off, d, e, &pl, &r0) && fly_one(&st, &on, d, e, &pl, &r)) {
@@ -1164,6 +1165,9 @@ static tune_fly_opts bank_wind_opts(const tune_fly_opts *base, int on)
     f.damp_bank_wind = on ? 0.05 : 0.0;
     f.replan_damping_late = on ? 0.1 : 0.0;
     f.damp_bank_rate = 0.0;
+    /* (as measured: cases/ch7.ini's damp_bank_low_ratio lands mix_07 without the wind's bank too, -2.82 /
+     * -3.72 mm at 3 / 12 m, README "A damping below the plan under noise") */
+    f.damp_bank_low_ratio = 0.0;
     return f;
 }
 
@@ -1231,12 +1235,13 @@ static int t_bank_wind_ratio(const char *case_path, const char *fll, const char 
     char err[512];
     CHECK(fz_plant_load(mix03_file, &p3, 1, err, sizeof err) == 1, "%s", err);
     CHECK(fz_plant_load(mix11_file, &p11, 1, err, sizeof err) == 1, "%s", err);
-    CHECK(st.fly.damp_bank_wind > 0.0 && st.fly.damp_bank_wind_ratio == 0.0,
-          "%s: damp_bank_wind %g, damp_bank_wind_ratio %g: the test wants the bank on and the key off", case_path,
-          st.fly.damp_bank_wind, st.fly.damp_bank_wind_ratio);
+    CHECK(st.fly.damp_bank_wind > 0.0, "%s: damp_bank_wind %g: the test wants the bank on", case_path,
+          st.fly.damp_bank_wind);
     if (failures)
         return 1;
     fz_plant_nominal(&nom);
+    /* (the key alone, as measured: cases/ch7.ini sets it with its edge and damp_bank_wind_drive, T24) */
+    st.fly.damp_bank_wind_ratio = st.fly.damp_bank_wind_edge = st.fly.damp_bank_wind_drive = 0.0;
     tune_fly_opts off = st.fly, on = st.fly;
     on.damp_bank_wind_ratio = 0.16;
     tune_fly_result r, r0;
@@ -1673,6 +1678,7 @@ static int t_behind_damping(const char *case_path, const char *fll, const char *
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_11", &st, &et, &pm);
     if (!c)
         return 1;
+    st.fly.damp_bank_low_ratio = 0.0; /* (as measured: cases/ch7.ini's 0.6 re-plans mix_11 at 3.70 s first, T25) */
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_behind = on.replan_behind = 0.1;
     off.replan_behind_damping = 0.0;
@@ -1891,6 +1897,108 @@ static int t_replan_arrive(const char *case_path, const char *fll, const char *m
     return failures != 0;
 }
 
+/* T24 damp_bank_wind_drive (README issue 16, "The looser wind settling gated on the drives"): with
+ * damp_bank_wind_ratio 0.16 and its edge, select_mix_02 (D_r x1.81, a 0.29 s hoist lag, 790 N) at 7 m
+ * settles at x2.44 at 5.93 s (its lag read as damping), then re-plans at x2.89 and x1.50: measured
+ * -226.90 mm; its hoist's gain is estimated 0.70 from the start, so with the gate at 0.95 nothing
+ * settles that the bank's own ratio would not: the flight without the ratio, bit for bit (+35.83 mm).
+ * mix_03 (both drives' gains 1.035 and 1.0) at 7 m the same bits with or without the gate (+10.02 mm,
+ * 2 re-plans); the nominal the same bits */
+static int t_bank_wind_drive(const char *case_path, const char *fll, const char *mix_dir, const char *sel02_file)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pm, p02, nom;
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_03", &st, &et, &pm);
+    char err[512];
+    CHECK(fz_plant_load(sel02_file, &p02, 1, err, sizeof err) == 1, "%s", err);
+    if (!c || failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts bare = st.fly, off = st.fly, on = st.fly;
+    bare.damp_bank_wind_ratio = bare.damp_bank_wind_edge = bare.damp_bank_wind_drive = 0.0;
+    off.damp_bank_wind_ratio = on.damp_bank_wind_ratio = 0.16;
+    off.damp_bank_wind_edge = on.damp_bank_wind_edge = 1.0;
+    off.damp_bank_wind_drive = 0.0;
+    on.damp_bank_wind_drive = 0.95;
+    tune_fly_result r, r0, rb;
+    if (fly_one(&st, &bare, 7.0, et, &p02, &rb) && fly_one(&st, &off, 7.0, et, &p02, &r0) &&
+        fly_one(&st, &on, 7.0, et, &p02, &r)) {
+        printf("T24 select_mix_02 7 m: without the ratio eps %+.2f mm, re-plans %d (failed %d); with the ratio and "
+               "the edge %+.2f mm, T_land / T_opt %.4f, re-plans %d (failed %d); and damp_bank_wind_drive 0.95 %+.2f mm, "
+               "%.4f, re-plans %d (failed %d)\n", 1e3 * rb.eps_m, rb.nreplan, rb.nreplan_fail, 1e3 * r0.eps_m,
+               r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.nreplan,
+               r.nreplan_fail);
+        CHECK(fabs(r0.eps_m) > 0.2, "without the gate %.2f mm (measured -226.90): the test shows nothing",
+              1e3 * r0.eps_m);
+        CHECK(same_flight(&r, &rb), "with the gate not the flight without the ratio (eps %.17g / %.17g)", r.eps_m,
+              rb.eps_m);
+        CHECK(fabs(1e3 * r.eps_m - 35.83) < 0.05 * 35.83, "with the gate %.2f mm (measured +35.83)", 1e3 * r.eps_m);
+    }
+    if (!failures && fly_one(&st, &off, 7.0, et, &pm, &r0) && fly_one(&st, &on, 7.0, et, &pm, &r)) {
+        printf("T24 mix_03 7 m: with the ratio and the edge eps %+.2f mm, re-plans %d; and the gate %+.2f mm, %.4f "
+               "T_opt, re-plans %d\n", 1e3 * r0.eps_m, r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.nreplan);
+        CHECK(same_flight(&r, &r0), "mix_03 7 m: the gate changed the flight (eps %.17g / %.17g)", r.eps_m, r0.eps_m);
+        CHECK(r.nreplan == 2 && fabs(r.eps_m) <= 1.05e-3 * 10.02 && r.T_land <= 1.05 * r.T_opt,
+              "mix_03 7 m: %d re-plans, %.2f mm, %.4f T_opt (measured 2, +10.02, 1.0003)", r.nreplan, 1e3 * r.eps_m,
+              r.T_land / r.T_opt);
+    }
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &bare, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_wind_drive changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T25 damp_bank_low_ratio (README issue 16, "A damping below the plan under noise"): mix_11 (D_r x0.536, a
+ * 0.282 s trolley lag, 9 mm of noise at 10 Hz 0.083 s late) at 3 / 7 m: the first damping bank's best
+ * candidate is right (x0.57-0.59 at 4.40 s) but leaves 0.33-0.55 of the observer's squared innovations
+ * (its residue 0.9 mm: the noise), never under 0.1: nothing re-planned, measured -57.19 / -44.80 mm;
+ * with 0.6 it re-plans at 4.40 s (not refused by replan_damping_lag: a noise's residue, not a lag's):
+ * -9.80 / -8.68 mm at 1.0007 T_opt. mix_19 (a 0.172 s lag read as x0.74, residue 0.1 mm) at 12 m and the
+ * nominal the same bits */
+static int t_bank_low(const char *case_path, const char *fll, const char *mix_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pm, p19, nom;
+    crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_11", &st, &et, &pm);
+    if (!c)
+        return 1;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_19.ini", mix_dir);
+    CHECK(fz_plant_load(path, &p19, 1, err, sizeof err) == 1, "%s", err);
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.damp_bank_low_ratio = 0.0;
+    on.damp_bank_low_ratio = 0.6;
+    static const double d0[2] = {3.0, 7.0}, eps_mm[2] = {-9.80, -8.68};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &pm, &r0) && fly_one(&st, &on, d0[k], et, &pm, &r)) {
+            printf("T25 mix_11 %g m: without damp_bank_low_ratio eps %+.2f mm, re-plans %d; with 0.6 %+.2f mm, T_land / "
+                   "T_opt %.4f, v_land %.3f m/s, re-plans %d\n", d0[k], 1e3 * r0.eps_m, r0.nreplan, 1e3 * r.eps_m,
+                   r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+            CHECK(fabs(r0.eps_m) > 0.025 && r0.nreplan == 0, "without it %.2f mm, %d re-plans: the test shows nothing",
+                  1e3 * r0.eps_m, r0.nreplan);
+            CHECK(fabs(1e3 * r.eps_m - eps_mm[k]) < 0.05 * fabs(eps_mm[k]) && r.T_land <= 1.05 * r.T_opt &&
+                      r.nreplan == 1,
+                  "%g m with it: %.2f mm (measured %+.2f), %.4f T_opt, %d re-plans (1)", d0[k], 1e3 * r.eps_m, eps_mm[k],
+                  r.T_land / r.T_opt, r.nreplan);
+        }
+    if (fly_one(&st, &off, 12.0, et, &p19, &r0) && fly_one(&st, &on, 12.0, et, &p19, &r))
+        CHECK(same_flight(&r, &r0), "mix_19 12 m: the key changed the flight (eps %.17g / %.17g)", r.eps_m, r0.eps_m);
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_low_ratio changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -1988,6 +2096,9 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
     /* (replan_damping_lag off, as measured: ch7.ini's 0.1 refuses combined_strong's damping re-plan, its
      * 0.15 s trolley lag) */
     st.fly.replan_damping_lag = 0.0;
+    /* (nor the wind bank's looser settling, cases/ch7.ini's damp_bank_wind_ratio with its edge and gate:
+     * it re-plans mix_03 at 3 m at 7.26 s, T14, where no re-plan fails) */
+    st.fly.damp_bank_wind_ratio = st.fly.damp_bank_wind_edge = st.fly.damp_bank_wind_drive = 0.0;
     tune_fly_opts off = st.fly, one = st.fly, two = st.fly;
     off.replan_wind_eq = 0.0;
     one.replan_wind_eq = 1.0;
@@ -2047,6 +2158,10 @@ int main(int argc, char **argv)
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "damping_lag"))
         return t_damping_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "bank_low"))
+        return t_bank_low(argv[2], argv[3], argv[4]);
+    if (argc >= 6 && !strcmp(argv[1], "bank_wind_drive"))
+        return t_bank_wind_drive(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "bank_wind_edge"))
         return t_bank_wind_edge(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "behind_keep"))
