@@ -67,7 +67,7 @@ check "replan_damping_lag out of range" "replan_damping_lag: must be 0 (off) or 
 check "replan_damping_lag_ratio out of range" "replan_damping_lag_ratio: must be 0 (off) or in (0, 0.1), got 0.1" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_damping_lag_ratio=0.1
 check "touchdown_lead out of range" "touchdown_lead: must be 0 (off) or in (0, 2] s, got 3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.touchdown_lead=3
 check "touchdown_lead_late out of range" "touchdown_lead_late: must be 0 (always) or in (0, 0.5], got 0.6" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.touchdown_lead_late=0.6
-check "3D controller with touchdown_lead (2D only)" "has no touchdown_lead (2D only: give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.touchdown_lead=0.3
+check "touchdown_lead out of range (3D)" "touchdown_lead: must be 0 (off) or in (0, 2] s, got 3" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.touchdown_lead=3
 check "replan_wind_eq not 0, 1 or 2" "replan_wind_eq: must be 0 (off), 1 (on) or 2 (a failed re-plan's retry), got 3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_wind_eq=3
 check "drive_lag_max out of range" "drive_lag_max: must be 0 (off) or in (0, 1] s, got 2" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.drive_lag_max=2
 check "--set bad tune.replan_gain" "replan_gain: must be 0 (never) or in (0, 0.5]" "$rtg" fuzzy "$good" --set tune.replan_gain=-0.1
@@ -75,6 +75,7 @@ check "--set bad tune.damp_bank_disturbance" "damp_bank_disturbance: must be 0 (
 check "--set bad tune.damp_bank_wind" "damp_bank_wind: must be 0 (from the start) or in (0, 10] m/s^2, got -1" "$rtg" fuzzy "$good" --set tune.damp_bank_wind=-1
 check "--set bad tune.replan_damping_iso" "replan_damping_iso: must be 0 (off) or in (0, 1] (a ratio), got 2" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_damping_iso=2
 check "--set bad tune.replan_end_late" "replan_end_late: must be 0 (none refused) or in (0, 1], got 2" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_end_late=2
+check "--set bad tune.touchdown_lead_calm" "touchdown_lead_calm: must be 0 (off) or 1 (on), got 0.5" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.touchdown_lead_calm=0.5
 check "--set bad tune.wind_offset_lead" "wind_offset_lead: must be 0 (off) or in (0, 5] s, got 6" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.wind_offset_lead=6
 check "replan_damping_iso without replan_damping" "replan_damping_iso: needs replan_damping > 0" "$rtg" fuzzy "$good" --set tune.replan_damping_iso=0.5 --set tune.replan_damping=0
 check "damp_bank_wind without its pole" "damp_bank_wind: needs damp_bank_disturbance > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_disturbance=0

@@ -247,6 +247,9 @@ static int t_moves(int argc, char **argv)
  * damping_alpha_scale and damping_theta_scale are 1 flies the same bits with it as without (listed
  * to show that the test of the scaled damping does not fire on a radial damping alone), the tests
  * above on the others.
+ * touchdown_lead: REPLAN_WIND is LEAD/LATE/RATIO ([tune] touchdown_lead = LEAD, touchdown_lead_late =
+ * LATE; without: both 0): T_land <= RATIO T_opt, at least one flight without it later than 1.05 T_opt;
+ * with LATE 0 (always) the nominal flights land within 1 mm, (2 - sqrt 2) LEAD earlier (to 0.02 s).
  * replan_end_late: REPLAN_WIND is LATE/RATIO ([tune] replan_end_late = LATE; without: 0): with it
  * T_land <= RATIO T_opt (RATIO <= 1.05), and at least one flight without it lands later than 1.05
  * T_opt (not: outside EPS_MM). */
@@ -257,7 +260,8 @@ static int t_replan(int argc, char **argv)
     int damping = !strcmp(argv[1], "replan_damping"), stamp = !strcmp(argv[1], "camera_stamp"),
         gain = !strcmp(argv[1], "replan_gain"), cable = !strcmp(argv[1], "replan_cable"),
         bankw = !strcmp(argv[1], "damp_bank_wind"), iso = !strcmp(argv[1], "replan_damping_iso"),
-        late = !strcmp(argv[1], "replan_end_late"), lead = !strcmp(argv[1], "wind_offset_lead");
+        late = !strcmp(argv[1], "replan_end_late"), lead = !strcmp(argv[1], "wind_offset_lead"),
+        tdl = !strcmp(argv[1], "touchdown_lead");
     double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
@@ -292,6 +296,12 @@ static int t_replan(int argc, char **argv)
     } else if (lead) {
         on.wind_offset_lead = atof(argv[5]);
         off.wind_offset_lead = 0.0;
+    } else if (tdl) {
+        /* LEAD/LATE/RATIO: touchdown_lead, touchdown_lead_late, T_land within RATIO T_opt */
+        if (sscanf(argv[5], "%lf/%lf/%lf", &on.touchdown_lead, &on.touchdown_lead_late, &T_ratio) != 3 ||
+            !(T_ratio <= 1.05))
+            return 2;
+        off.touchdown_lead = off.touchdown_lead_late = 0.0;
     } else if (bankw) {
         if (sscanf(argv[5], "%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance) != 2)
             return 2;
@@ -324,9 +334,18 @@ static int t_replan(int argc, char **argv)
         CHECK(tune_fly3d(ref, e, NULL, &nom, &off, NULL, NULL, &a, err, sizeof err) == TUNE_OK &&
                   tune_fly3d(ref, e, NULL, &nom, &on, NULL, NULL, &b, err, sizeof err) == TUNE_OK,
               "%s nominal: %s", mv[m].name, err);
-        CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.eps_y_m == b.eps_y_m && a.skew_rad == b.skew_rad &&
-                  a.max_track_dev_m == b.max_track_dev_m,
-              "%s nominal: re-planning changed the flight (eps %.17g / %.17g)", mv[m].name, a.eps_m, b.eps_m);
+        if (tdl && !(on.touchdown_lead_late > 0.0)) {
+            /* (the lead always on: the nominal lands (2 - sqrt 2) lead early, at most 1 mm off) */
+            show(mv[m].name, nom.name, &b);
+            CHECK(b.landed && fabs(b.eps_m) <= 1e-3 && fabs(b.eps_y_m) <= 1e-3 &&
+                      fabs(b.T_land - (a.T_land - (2.0 - sqrt(2.0)) * on.touchdown_lead)) <= 0.02,
+                  "%s nominal: eps (%g, %g) mm, T_land %.4f s against %.4f - (2 - sqrt 2) lead", mv[m].name,
+                  1e3 * b.eps_m, 1e3 * b.eps_y_m, b.T_land, a.T_land);
+        } else {
+            CHECK(a.T_land == b.T_land && a.eps_m == b.eps_m && a.eps_y_m == b.eps_y_m &&
+                      a.skew_rad == b.skew_rad && a.max_track_dev_m == b.max_track_dev_m,
+                  "%s nominal: re-planning changed the flight (eps %.17g / %.17g)", mv[m].name, a.eps_m, b.eps_m);
+        }
         for (int k = 0; k < np; k++) {
             q = tune_fly3d(ref, e, NULL, &pls[k], &off, NULL, NULL, &a, err, sizeof err);
             if (q == TUNE_OK)
@@ -353,7 +372,7 @@ static int t_replan(int argc, char **argv)
                       pls[k].name, a.eps_m, b.eps_m);
                 continue;
             }
-            off_missed += late ? !(a.T_land <= 1.05 * a.T_opt) : !(fabs(a.eps_m) <= tol && fabs(a.eps_y_m) <= tol);
+            off_missed += late || tdl ? !(a.T_land <= 1.05 * a.T_opt) : !(fabs(a.eps_m) <= tol && fabs(a.eps_y_m) <= tol);
             CHECK(b.landed, "%s on %s: did not land", mv[m].name, pls[k].name);
             CHECK(fabs(b.eps_m) <= tol && fabs(b.eps_y_m) <= tol, "%s on %s: eps (%g, %g) mm > %g mm", mv[m].name,
                   pls[k].name, 1e3 * b.eps_m, 1e3 * b.eps_y_m, 1e3 * tol);
@@ -379,8 +398,9 @@ static int t_replan(int argc, char **argv)
                       : iso   ? "replan_damping_iso"
                       : late  ? "replan_end_late"
                       : lead  ? "wind_offset_lead"
+                      : tdl   ? "touchdown_lead"
                               : "replan_wind";
-    if (late) {
+    if (late || tdl) {
         CHECK(off_missed > 0, "without %s every flight lands by 1.05 T_opt: the test shows nothing", key);
         printf("without it %d flights land later than 1.05 T_opt\n", off_missed);
     } else {
@@ -815,7 +835,7 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping") || !strcmp(argv[1], "camera_stamp") ||
         !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable") || !strcmp(argv[1], "damp_bank_wind") ||
         !strcmp(argv[1], "replan_damping_iso") || !strcmp(argv[1], "replan_end_late") ||
-        !strcmp(argv[1], "wind_offset_lead"))
+        !strcmp(argv[1], "wind_offset_lead") || !strcmp(argv[1], "touchdown_lead"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

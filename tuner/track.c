@@ -167,6 +167,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_damping_iso = 0.0;
     o->replan_end_late = 0.0;
     o->wind_offset_lead = 0.0;
+    o->touchdown_lead_calm = 0.0;
     o->damp_bank_rate = 0.0;
     o->drive_lag_max = 0.0;
     o->replan_behind = 0.0;
@@ -2227,7 +2228,7 @@ static void track_behind(track_ctl *c, const fz_sense *s)
  * puts the planned landing 0.59 of the lead early (the cable reaches its end where
  * v_a s + a s^2 / 2 = a lead^2 / 2, v_a = a lead: s = 0.41 lead) at 1.41 a lead; a spreader the
  * cable reads h higher than it is is met at that speed, not from rest at T (sqrt(2 h / a) later) */
-static void track_td_lead(const tune_ref *r, double lead, double tr, double *l, double *vl)
+void tune_td_lead(const tune_ref *r, double lead, double tr, double *l, double *vl)
 {
     const double ta = r->T - lead;
     if (!(tr > ta))
@@ -2248,6 +2249,14 @@ static void track_td_lead(const tune_ref *r, double lead, double tr, double *l, 
     }
     if (l) *l = q;
     if (vl) *vl = v;
+}
+
+/* touchdown_lead's gate (touchdown_lead_late: the lead only where the reference flown, ref from t0 on,
+ * ends more than the key's ratio of the first reference's T after the first's end; 0: always) */
+int tune_td_lead_on(const tune_fly_opts *o, double t0, const tune_ref *ref, const tune_ref *first)
+{
+    return o->touchdown_lead > 0.0 &&
+           (!(o->touchdown_lead_late > 0.0) || t0 + ref->T > (1.0 + o->touchdown_lead_late) * first->T);
 }
 
 /* replan_damping_lag: a trolley lag of at least the key found by replan_behind's lag bank (read:
@@ -2355,10 +2364,9 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     ref_speeds(ref, tr + Tc, &vr1, &vlr1);
     /* (the hoist's reference creeping early; touchdown_lead_late: only where a re-plan has made the
      * reference flown end that much after the first's) */
-    if (o->touchdown_lead > 0.0 && (!(o->touchdown_lead_late > 0.0) ||
-                                    c->t0 + ref->T > (1.0 + o->touchdown_lead_late) * c->ref->T)) {
-        track_td_lead(ref, o->touchdown_lead, tr, &lr, &vlr);
-        track_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vlr1);
+    if (tune_td_lead_on(o, c->t0, ref, c->ref)) {
+        tune_td_lead(ref, o->touchdown_lead, tr, &lr, &vlr);
+        tune_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vlr1);
     }
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;

@@ -135,6 +135,12 @@
  *   never plans with such a wind is the same bits (the nominal and damping plants: b^ also swings
  *   with a damping error, which the lead would amplify: robust D_r x2 on bay3_yaw 21 -> 29 mm
  *   ungated).
+ * The touch-down's lead (touchdown_lead, s, with touchdown_lead_late; off in code): track.c's, the
+ *   hoist's reference creeping from T - lead (tune_td_lead; its feed-forward and the drive lag's
+ *   look-ahead too) where tune_td_lead_on's gate lets it (a re-plan that has made the reference flown
+ *   end late), so a spreader left above the container (a cable read long) is met at speed;
+ *   touchdown_lead_calm (0/1, off in code): not where the reference flown was planned with a wind of
+ *   at least replan_wind along either swing channel (its offset still closing at T).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -1049,6 +1055,15 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
             tune_ref_eval3(ref, tr + Tc, NULL, vr1, NULL, NULL);
         }
     }
+    /* touchdown_lead (track.c's): the hoist's reference creeping from T - lead where the gate lets it */
+    /* (touchdown_lead_calm: not where the reference flown was planned with a wind of replan_wind) */
+    const int tdl = tune_td_lead_on(o, c->t0, ref, c->ref) &&
+                    !(o->touchdown_lead_calm > 0.0 && o->replan_wind > 0.0 &&
+                      (fabs(c->b_plan[0]) >= o->replan_wind || fabs(c->b_plan[1]) >= o->replan_wind));
+    if (tdl) {
+        tune_td_lead(ref, o->touchdown_lead, tr, &qr[CRANE_L], &vr[CRANE_L]);
+        tune_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vr1[CRANE_L]);
+    }
     /* the wind offsets of the two swing channels (track.c) along the planned cable */
     double lr = qr[CRANE_L], vlr = vr[CRANE_L], alr = (vr1[CRANE_L] - vr[CRANE_L]) / Tc;
     double eeq[2], veq[2], aeq[2];
@@ -1078,6 +1093,10 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
             double va[CRANE_NU], vb[CRANE_NU], tl = lag_tau(c->lag[i].j);
             tune_ref_eval3(ref, tr + tl, NULL, va, NULL, NULL);
             tune_ref_eval3(ref, tr + tl + Tc, NULL, vb, NULL, NULL);
+            if (tdl && i == CRANE_L) {
+                tune_td_lead(ref, o->touchdown_lead, tr + tl, NULL, &va[CRANE_L]);
+                tune_td_lead(ref, o->touchdown_lead, tr + tl + Tc, NULL, &vb[CRANE_L]);
+            }
             dlag[i] = (vb[i] - va[i]) / Tc - aff[i];
         }
     fz_result fr;
@@ -1160,10 +1179,6 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
     }
     if (o->replan_behind > 0.0) {
         snprintf(err, errlen, "the 3D tracking controller has no replan_behind (2D only: give 0)");
-        return TUNE_ERR_INPUT;
-    }
-    if (o->touchdown_lead > 0.0) {
-        snprintf(err, errlen, "the 3D tracking controller has no touchdown_lead (2D only: give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;

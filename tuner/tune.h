@@ -233,6 +233,11 @@ typedef struct tune_fly_opts {
                               reference flown was planned with a wind of at least replan_wind along it,
                               against the observer's disturbance lag on a gust (0: off, the default; 0.4 in
                               plan_3d.ini; tuner/track3d.c) */
+    double touchdown_lead_calm; /* 3D, with touchdown_lead: 1: the lead only where the reference flown was
+                              not planned with a wind of at least replan_wind (> 0) along either swing
+                              channel (a wind's offset still closing at T is landed on 0.29 of the lead
+                              earlier: the training wind_1.5kN 23.2 -> 32.3 mm); 0: off, the default (the
+                              lead wherever touchdown_lead_late lets it; tuner/track3d.c) */
     double replan_cable;   /* 2D: the cable-length sensor's offset (measured minus true l, m) estimated in
                               flight from the swing's frequency (a bank of swing observers over offsets
                               -0.15..0.15 m, tuner/track.c track_cable_*); when the estimate has settled and

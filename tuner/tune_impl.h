@@ -46,6 +46,13 @@ struct tune_ref {
  * touchdown_margin) at the sensed cable l and its rate v_l. */
 double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, double dl, double gn, double l,
                       double v_l, double Tc);
+/* touchdown_lead, both controllers' (track.c): the hoist's reference (l, its rate; either may be
+ * NULL) at tr of r from T - lead on, creeping at TUNE_CREEP_ACC up to TUNE_CREEP_SPEED from the
+ * planned state at T - lead where the plan still lowers there; tune_td_lead_on: whether it applies
+ * (touchdown_lead > 0 and touchdown_lead_late's gate: the reference flown, ref from the flight's
+ * t0 on, ending more than that ratio of the first reference's T after first's end; 0: always). */
+void tune_td_lead(const tune_ref *r, double lead, double tr, double *l, double *vl);
+int tune_td_lead_on(const tune_fly_opts *o, double t0, const tune_ref *ref, const tune_ref *first);
 /* A drive's gain estimate (track.c): least squares of the actual
  * acceleration a on the command u, forgotten over o->gain_time; S[2] the
  * sums, *gn the estimate (clamped to [0.7, 1.4]), acc the drive's limit, f the
