@@ -112,6 +112,16 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d wind_offset_lead ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_lead.csv
                    ${_c}/tuned_noreplan.fll 0.4 24.4 ${_c}/plants/family/wind_2kN_against.ini
                    ${_c}/plants/train/wind_1.5kN.ini)
+  # the touch-down's lead in 3D ([tune] touchdown_lead = 0.5 s, touchdown_lead_late = 0: always, with
+  # plan_3d.ini's touchdown_lead_calm = 1): the nominal flights within 1 mm, (2 - sqrt 2) 0.5 s earlier;
+  # mix_08 (a cable read 25 mm long) on bay4_row12 / bay3_yaw by 1.0339 T_opt (measured + 5 % of the
+  # excess: 1.0322 / 1.0281; without 1.0634 / 1.0644), every flight within 24.4 mm: the training
+  # wind_1.5kN on bay1_row4 23.23 mm (the lead not taken: its reference planned with the wind; with it
+  # ungated 32.32 mm)
+  add_test(NAME track3d_touchdown_lead
+           COMMAND test_track3d touchdown_lead ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_tdl.csv
+                   ${_c}/tuned_noreplan.fll 0.5/0/1.0339 24.4 ${_c}/plants/mix/mix_08.ini
+                   ${_c}/plants/train/wind_1.5kN.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -182,6 +192,6 @@ if(TARGET rtg_tuner)
                        track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
-                       track3d_replan_wind_2d_same track3d_touchdown track3d_tune
+                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()
