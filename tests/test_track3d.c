@@ -250,6 +250,7 @@ static int t_moves(int argc, char **argv)
  * touchdown_lead: REPLAN_WIND is LEAD/LATE/RATIO ([tune] touchdown_lead = LEAD, touchdown_lead_late =
  * LATE; without: both 0): T_land <= RATIO T_opt, at least one flight without it later than 1.05 T_opt;
  * with LATE 0 (always) the nominal flights land within 1 mm, (2 - sqrt 2) LEAD earlier (to 0.02 s).
+ * damp_bank_low_ratio: the same for [tune] damp_bank_low_ratio = the value (without: 0).
  * replan_end_late: REPLAN_WIND is LATE/RATIO ([tune] replan_end_late = LATE; without: 0): with it
  * T_land <= RATIO T_opt (RATIO <= 1.05), and at least one flight without it lands later than 1.05
  * T_opt (not: outside EPS_MM). */
@@ -261,7 +262,7 @@ static int t_replan(int argc, char **argv)
         gain = !strcmp(argv[1], "replan_gain"), cable = !strcmp(argv[1], "replan_cable"),
         bankw = !strcmp(argv[1], "damp_bank_wind"), iso = !strcmp(argv[1], "replan_damping_iso"),
         late = !strcmp(argv[1], "replan_end_late"), lead = !strcmp(argv[1], "wind_offset_lead"),
-        tdl = !strcmp(argv[1], "touchdown_lead");
+        tdl = !strcmp(argv[1], "touchdown_lead"), low = !strcmp(argv[1], "damp_bank_low_ratio");
     double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
@@ -302,6 +303,9 @@ static int t_replan(int argc, char **argv)
             !(T_ratio <= 1.05))
             return 2;
         off.touchdown_lead = off.touchdown_lead_late = 0.0;
+    } else if (low) {
+        on.damp_bank_low_ratio = atof(argv[5]);
+        off.damp_bank_low_ratio = 0.0;
     } else if (bankw) {
         if (sscanf(argv[5], "%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance) != 2)
             return 2;
@@ -399,6 +403,7 @@ static int t_replan(int argc, char **argv)
                       : late  ? "replan_end_late"
                       : lead  ? "wind_offset_lead"
                       : tdl   ? "touchdown_lead"
+                      : low   ? "damp_bank_low_ratio"
                               : "replan_wind";
     if (late || tdl) {
         CHECK(off_missed > 0, "without %s every flight lands by 1.05 T_opt: the test shows nothing", key);
@@ -836,7 +841,8 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "replan") || !strcmp(argv[1], "replan_damping") || !strcmp(argv[1], "camera_stamp") ||
         !strcmp(argv[1], "replan_gain") || !strcmp(argv[1], "replan_cable") || !strcmp(argv[1], "damp_bank_wind") ||
         !strcmp(argv[1], "replan_damping_iso") || !strcmp(argv[1], "replan_end_late") ||
-        !strcmp(argv[1], "wind_offset_lead") || !strcmp(argv[1], "touchdown_lead"))
+        !strcmp(argv[1], "wind_offset_lead") || !strcmp(argv[1], "touchdown_lead") ||
+        !strcmp(argv[1], "damp_bank_low_ratio"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

@@ -122,6 +122,13 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d touchdown_lead ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_tdl.csv
                    ${_c}/tuned_noreplan.fll 0.5/0/1.0339 24.4 ${_c}/plants/mix/mix_08.ini
                    ${_c}/plants/train/wind_1.5kN.ini)
+  # a damping below the plan under a looser settling in 3D ([tune] damp_bank_low_ratio = 0.6, the 2D key,
+  # track.c's tune_damp_settle_low; in plan_3d.ini): the nominal flights the same bits as without; mix_07
+  # (D_r x0.341, an 829 N wind, 10 Hz 0.05 s late) on bay1_row4, bay2_row6, bay2_row10 within 21.5 mm
+  # (measured + 5%: 20.46 mm, bay2_row6 along X); without it 72.7 / 106.2 / 99.3 mm
+  add_test(NAME track3d_damp_bank_low_ratio
+           COMMAND test_track3d damp_bank_low_ratio ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_low.csv
+                   ${_c}/tuned_noreplan.fll 0.6 21.5 ${_c}/plants/mix/mix_07.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -192,6 +199,6 @@ if(TARGET rtg_tuner)
                        track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
-                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_tune
+                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

@@ -1199,26 +1199,31 @@ double tune_damp_settle_ratio(const double sse[TUNE_NDAMP], int jb0, double sse_
  * squared innovations (not only TUNE_DAMP_RATIO's), when its estimate is at most TUNE_DAMP_LOW_FAR
  * times the damping planned: mix_11 (D_r x0.536, 9 mm of noise at 10 Hz) has its best candidate right
  * (x0.59-0.71) from 2 s on at 0.33-0.55 of those sums, never under 0.1; 0: the bank's own ratio */
-static double track_damp_settle_low(track_ctl *c, int jd, double t)
+double tune_damp_settle_low(const double sse[TUNE_NDAMP], int jd, double sse_plan, double dn, double t, double *ref,
+                            double *since, int *jb, double lr, double dscale, double *lref, double *lsince, int *low)
 {
-    const double est = tune_damp_settle_jb(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
-    const double lr = c->o->damp_bank_low_ratio;
-    c->damp_low = 0;
+    const double est = tune_damp_settle_jb(sse, jd, sse_plan, dn, t, ref, since, jb);
+    *low = 0;
     if (!(lr > 0.0))
         return est;
     /* (its own hold: where the bank's own ratio settles, the flight as without the key) */
-    int jl = c->damp_jb;
-    const double rms = sqrt(c->dsse[jd] / (c->dn > 1.0 ? c->dn : 1.0));
+    int jl = *jb;
+    const double rms = sqrt(sse[jd] / (dn > 1.0 ? dn : 1.0));
     double el = 0.0;
     if (rms >= TUNE_DAMP_LOW_RMS)
-        el = tune_damp_settle_ratio(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_lref, &c->damp_lsince, &jl, lr);
+        el = tune_damp_settle_ratio(sse, jd, sse_plan, dn, t, lref, lsince, &jl, lr);
     else
-        c->damp_lsince = -1.0;
-    if (est > 0.0 || !(el > 0.0 && el / c->dscale <= TUNE_DAMP_LOW_FAR))
+        *lsince = -1.0;
+    if (est > 0.0 || !(el > 0.0 && el / dscale <= TUNE_DAMP_LOW_FAR))
         return est;
-    c->damp_jb = jl;
-    c->damp_low = 1;
+    *jb = jl;
+    *low = 1;
     return el;
+}
+static double track_damp_settle_low(track_ctl *c, int jd, double t)
+{
+    return tune_damp_settle_low(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb,
+                                c->o->damp_bank_low_ratio, c->dscale, &c->damp_lref, &c->damp_lsince, &c->damp_low);
 }
 
 /* damp_bank_wind_drive (README issue 16, "The looser wind settling gated on the drives"): the

@@ -248,6 +248,8 @@ typedef struct ctl3 {
     int damp_jb;         /* its candidate */
     double damp_ref, damp_since; /* the estimate has stayed within TRACK3D_DAMP_SETTLE of damp_ref since
                                     damp_since, s (< 0: no estimate) */
+    double damp_lref, damp_lsince; /* damp_bank_low_ratio's own hold (track.c's, tune_damp_settle_low) */
+    int damp_low;        /* the estimate is that looser ratio's */
     double next_damp;    /* no re-plan on the damping before this time, s */
     /* damp_bank_wind (track.c's, tune_impl.h): a second bank of the same candidates at
      * damp_bank_disturbance's pole from the start (wk1..wk3), its smoothed innovations and their
@@ -332,6 +334,9 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->damp_est = 0.0;
     c->damp_ref = 0.0;
     c->damp_since = -1.0;
+    c->damp_lref = 0.0;
+    c->damp_lsince = -1.0;
+    c->damp_low = 0;
     c->next_damp = 0.0;
     memset(c->wbank, 0, sizeof c->wbank);
     memset(c->wsse, 0, sizeof c->wsse);
@@ -546,7 +551,10 @@ static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu
     c->dsse_plan = f * c->dsse_plan + mp[0] * mp[0] + mp[1] * mp[1];
     c->dn = f * c->dn + 1.0;
     damp_bank_correct(c->dbank, c->dm, c->dsse, em, jT, n, c->k1, c->k2, c->k3, al, f);
-    c->damp_est = tune_damp_settle(c->dsse, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb);
+    /* damp_bank_low_ratio (2D's, README "A damping below the plan under noise"; 0, off: tune_damp_settle's) */
+    c->damp_est = tune_damp_settle_low(c->dsse, tune_argmin(c->dsse, TRACK3D_NDAMP), c->dsse_plan, c->dn, t,
+                                       &c->damp_ref, &c->damp_since, &c->damp_jb, c->o->damp_bank_low_ratio, c->dscale,
+                                       &c->damp_lref, &c->damp_lsince, &c->damp_low);
     if (c->iso) {
         damp_bank_correct(c->abank, c->am, c->asse, em, jT, n, c->k1, c->k2, c->k3, al, f);
         c->a_est = tune_damp_settle(c->asse, c->dsse_plan, c->dn, t, &c->a_ref, &c->a_since, &c->a_jb);
@@ -1035,6 +1043,8 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
                 c->dsse_plan = c->dn = 0.0;
                 c->damp_est = 0.0;
                 c->damp_since = -1.0;
+                c->damp_lsince = -1.0;
+                c->damp_low = 0;
                 memset(c->wsse, 0, sizeof c->wsse);
                 memset(c->wm, 0, sizeof c->wm);
                 tune_wind_watch_restart(&c->ww);

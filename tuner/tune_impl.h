@@ -256,6 +256,13 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
  * least this squared (m): a residue of the camera's noise (mix_11's 9 mm: 0.9 mm), not a drive lag's
  * misfit (mix_19's 0.17 s: 0.1 mm) */
 #define TUNE_DAMP_LOW_RMS 0.5e-3
+/* damp_bank_low_ratio's settling (2D track.c, 3D track3d.c): tune_damp_settle_jb (ref, since, jb), and
+ * where that has nothing, the looser ratio lr (> 0; 0: tune_damp_settle_jb alone) with its own hold
+ * (lref, lsince) when the best candidate jd's residue is at least TUNE_DAMP_LOW_RMS, its estimate taken
+ * only at most TUNE_DAMP_LOW_FAR times dscale, the damping scale planned (*low = 1 then, *jb its
+ * candidate) */
+double tune_damp_settle_low(const double sse[TUNE_NDAMP], int jd, double sse_plan, double dn, double t, double *ref,
+                            double *since, int *jb, double lr, double dscale, double *lref, double *lsince, int *low);
 double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
                                     double dn, double t, double ratio, double dscale);
 /* damp_bank_wind_edge (2D; README issue 16): tune_wind_watch_settle_ratio where edge is nonzero also
