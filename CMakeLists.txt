@@ -23,6 +23,22 @@ foreach(v CMAKE_C_FLAGS_RELWITHDEBINFO CMAKE_C_FLAGS_RELEASE)
   string(REPLACE "-O2" "-O3" ${v} "${${v}}")
 endforeach()
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
+# issue 13: the closed-loop flight's hot functions placed together, first, on a page of their own
+# (util/hot_text.ld), so that code added elsewhere (tuner/track.c's cold paths, say) no longer moves
+# them: each function its own section, ordered by a script GNU ld adds to its default one. Placement
+# only (the same code, the same bits); skipped where the linker does not take the script (the
+# sanitizer builds do not need it).
+option(RTG_HOT_TEXT "Place the flight's hot functions first (util/hot_text.ld)" ON)
+if(RTG_HOT_TEXT AND NOT RTG_SANITIZE)
+  include(CheckLinkerFlag)
+  set(_hot_ld ${CMAKE_CURRENT_SOURCE_DIR}/util/hot_text.ld)
+  check_linker_flag(C "-Wl,-T,${_hot_ld}" RTG_LD_HOT_TEXT)
+  if(RTG_LD_HOT_TEXT)
+    add_compile_options(-ffunction-sections)
+    add_link_options("-Wl,-T,${_hot_ld}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_hot_ld})
+  endif()
+endif()
 if(RTG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

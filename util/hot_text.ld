@@ -1,0 +1,60 @@
+/* util/hot_text.ld: the closed-loop flight's hot functions in one output section of their own,
+ * before .text, starting on a page, in a fixed order (issue 13). Added to GNU ld's default script
+ * (INSERT) by CMakeLists.txt, with -ffunction-sections so that each function is its own input
+ * section (.text.NAME; a clone .text.NAME.avx2, GCC's split-off cold blocks .text.unlikely.NAME,
+ * which stay in .text). Without it the flight's code sat spread over ~400 KB in link order (the
+ * tuner's objects first), so that code added anywhere in tuner/track.c moved the engine and the
+ * plant model: +-2.5 % of the flight's time from a whole-program shift alone, 8 % when cold code
+ * moved. Here nothing before the section moves it (ALIGN), and the engine's and the model's code
+ * come first, track.c's last, track_step's AVX2 clone at the end: edits to track.c move only
+ * track.c's hot code, edits anywhere else none of it; each function on a 64-byte line (bench_sim's
+ * tracking flight 0.96-0.97 of the unordered layout; at 32 or 128 bytes 5-7 % slower than at 64,
+ * the default 16 1 % faster than unordered). Placement only: the same code, the same bits.
+ * A function renamed here and not in its file just falls back to .text. */
+SECTIONS
+{
+  .text.rtg_hot : ALIGN(4096)
+  {
+    . = ALIGN(64);
+    *(.text.fz_engine_process .text.fz_engine_process.*)
+    . = ALIGN(64);
+    *(.text.centroid_exact .text.centroid_exact.*)
+    . = ALIGN(64);
+    *(.text.centroid_grid .text.centroid_grid.*)
+    . = ALIGN(64);
+    *(.text.crane_rk4 .text.crane_rk4.*)
+    . = ALIGN(64);
+    *(.text.crane_spreader .text.crane_spreader.*)
+    . = ALIGN(64);
+    *(.text.fz_flight .text.fz_flight.*)
+    . = ALIGN(64);
+    *(.text.fz_saturate .text.fz_saturate.*)
+    . = ALIGN(64);
+    *(.text.camera_read .text.camera_read.*)
+    . = ALIGN(64);
+    *(.text.tune_ref_eval .text.tune_ref_eval.*)
+    . = ALIGN(64);
+    *(.text.ref_axis .text.ref_axis.*)
+    . = ALIGN(64);
+    *(.text.track_reference .text.track_reference.*)
+    . = ALIGN(64);
+    *(.text.track_gain_replan .text.track_gain_replan.*)
+    . = ALIGN(64);
+    *(.text.tune_cable_settle .text.tune_cable_settle.*)
+    . = ALIGN(64);
+    *(.text.track_behind .text.track_behind.*)
+    . = ALIGN(64);
+    *(.text.track_lag_update .text.track_lag_update.*)
+    . = ALIGN(64);
+    *(.text.track_damp_settle_low .text.track_damp_settle_low.*)
+    . = ALIGN(64);
+    *(.text.replan_wind_check .text.replan_wind_check.*)
+    . = ALIGN(64);
+    *(.text.tune_wind_watch_settle_edge .text.tune_wind_watch_settle_edge.*)
+    . = ALIGN(64);
+    *(.text.track_cable_replan .text.track_cable_replan.*)
+    . = ALIGN(64);
+    *(.text.track_step.avx2)
+  }
+}
+INSERT BEFORE .text;
