@@ -2389,6 +2389,13 @@ __attribute__((noinline, cold)) static void track_arrive_set(track_ctl *c, const
     c->arr.ts = ts;
 }
 
+/* replan_arrive's profile applies to ref: set for it (track_arrive_set) and no re-plan since (a later
+ * re-plan's reference may reuse the address) */
+static inline int track_arrive_on(const track_ctl *c, const tune_ref *ref)
+{
+    return c->o->replan_arrive > 0.0 && c->arr.ref && c->arr.ref == ref && c->arr.nrep == c->nreplan;
+}
+
 /* the profile's cable and rate at tr (either may be NULL); after T on at v_a */
 __attribute__((noinline)) static void track_arrive(const track_ctl *c, double tr, double *l, double *vl)
 {
@@ -2566,7 +2573,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         tune_td_lead(ref, o->touchdown_lead, tr, &lr, &vlr);
         tune_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vlr1);
     }
-    if (o->replan_arrive > 0.0 && c->arr.ref && c->arr.ref == ref && c->arr.nrep == c->nreplan) {
+    if (track_arrive_on(c, ref)) {
         if (tr >= c->arr.ts)
             track_arrive(c, tr - c->arr.ts, &lr, &vlr);
         if (tr + Tc >= c->arr.ts)
@@ -2912,7 +2919,7 @@ static void track_reference(void *self, double t, double *x_s, double *z_s)
     const tune_ref *ref = c->cur ? c->cur : c->ref;
     const double tr = t - c->t0;
     tune_ref_eval(ref, tr, &c->re.xT, &c->re.vT, &c->re.l, &c->re.vl, &c->re.rx, &c->re.vrx, x_s, z_s);
-    if (c->o->replan_arrive > 0.0 && c->arr.ref && c->arr.ref == ref && c->arr.nrep == c->nreplan &&
+    if (track_arrive_on(c, ref) &&
         tr >= c->arr.ts && tr < ref->T) {
         track_arrive_spreader(c, ref, tr, x_s, z_s); /* (replan_arrive: the planned spreader on the hoist's profile flown) */
     }
