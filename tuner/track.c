@@ -1623,15 +1623,26 @@ static void track_lag_period(track_ctl *c, int i, double Tc, double f, double u,
 }
 
 /* the trolley bank's logged periods replayed (track_lag_update's lazy case): before its state is read */
-static void track_lag_flush(track_ctl *c)
+__attribute__((noinline)) static void track_lag_flush(track_ctl *c)
 {
     for (int k = 0; k < c->lq.log_n; k++)
         track_lag_period(c, 0, c->lq.log_Tc, c->lq.log_f, c->lq.log[k][0], c->lq.log[k][1], c->lq.log_umin);
     c->lq.log_n = 0;
 }
 
-/* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken */
-static void track_lag_update(track_ctl *c, double Tc, const double a[2])
+/* the drives' banks run on the period (track_lag_update's other case: drive_lag_max, or the
+ * trolley's bank once replan_behind has fired and taken its lag) */
+__attribute__((noinline)) static void track_lag_banks(track_ctl *c, int nd, double Tc, const double a[2],
+                                                      const double acc[2])
+{
+    for (int i = 0; i < nd; i++)
+        track_lag_period(c, i, Tc, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
+}
+
+/* the period's encoder accelerations a[i] on the last commands into the drives' banks: the lag taken.
+ * Inline in track_step, the banks' replay and runs out of line: replan_behind's watch (every period of
+ * a flight that does not fall behind) only logs two doubles */
+static inline void track_lag_update(track_ctl *c, double Tc, const double a[2])
 {
     const tune_fly_opts *o = c->o;
     const double acc[2] = {c->ref->act.acc[CRANE_X_T], c->ref->act.acc[CRANE_L]};
@@ -1656,8 +1667,7 @@ static void track_lag_update(track_ctl *c, double Tc, const double a[2])
         c->lq.log_n++;
         return;
     }
-    for (int i = 0; i < nd; i++)
-        track_lag_period(c, i, Tc, c->gf, c->u0[i], a[i], 0.02 * acc[i]);
+    track_lag_banks(c, nd, Tc, a, acc);
 }
 
 /* the trolley's feed-forward from ref at tr: the plan's acceleration over the period led by the
@@ -2231,19 +2241,13 @@ static void track_damp_take(track_ctl *c, int j)
 #define TRACK_BEHIND_CRUISE 0.999
 #define TRACK_BEHIND_DV 0.005
 
-static void track_behind(track_ctl *c, const fz_sense *s)
+/* (track_behind where the trolley cruises with its reference: the rest out of line) */
+__attribute__((noinline)) static void track_behind_cruise(track_ctl *c, const fz_sense *s, const tune_ref *rf,
+                                                          double tr)
 {
     const tune_fly_opts *o = c->o;
-    const tune_ref *rf = c->cur ? c->cur : c->ref;
-    const double tr = s->t - c->t0, vTm = rf->act.vel[CRANE_X_T], vlm = rf->act.vel[CRANE_L];
-    if (c->nbehind || !(tr < rf->T - o->replan_stop) || c->t0 == s->t)
-        return;
-    /* the cruise test on the reference's speeds alone (ref_speeds: tune_ref_eval's bits), the
-     * whole evaluation (positions, swing) only where it passes: this runs every period */
-    double xr, vr, lr, rr0, vrr0, vlr;
-    ref_speeds(rf, tr, &vr, &vlr);
-    if (!(fabs(vr) >= TRACK_BEHIND_CRUISE * vTm) || !(fabs(s->v_T - vr) < TRACK_BEHIND_DV))
-        return;
+    const double vTm = rf->act.vel[CRANE_X_T], vlm = rf->act.vel[CRANE_L];
+    double xr, vr, lr, rr0, vrr0;
     tune_ref_eval(rf, tr, &xr, &vr, &lr, NULL, &rr0, &vrr0, NULL, NULL);
     double beq = (c->bw - c->b_plan) / c->g;
     beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq;
@@ -2285,6 +2289,23 @@ static void track_behind(track_ctl *c, const fz_sense *s)
     } else {
         c->gn[0] = g0;
     }
+}
+
+/* replan_behind's watch, every period: inline in track_step; the cruise test on the reference's
+ * speeds alone (ref_speeds: tune_ref_eval's bits), the whole evaluation (positions, swing) and the
+ * re-plan out of line, only where it passes */
+static inline void track_behind(track_ctl *c, const fz_sense *s)
+{
+    const tune_fly_opts *o = c->o;
+    const tune_ref *rf = c->cur ? c->cur : c->ref;
+    const double tr = s->t - c->t0, vTm = rf->act.vel[CRANE_X_T];
+    if (c->nbehind || !(tr < rf->T - o->replan_stop) || c->t0 == s->t)
+        return;
+    double vr, vlr;
+    ref_speeds(rf, tr, &vr, &vlr);
+    if (!(fabs(vr) >= TRACK_BEHIND_CRUISE * vTm) || !(fabs(s->v_T - vr) < TRACK_BEHIND_DV))
+        return;
+    track_behind_cruise(c, s, rf, tr);
 }
 
 /* touchdown_lead: the hoist's reference (l, its rate; either may be NULL) at tr from T - lead on,

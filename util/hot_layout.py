@@ -150,7 +150,7 @@ def main():
     for name, gap in zip(o, g):
         print("    . = ALIGN(64);")
         if gap:
-            print(f"    . = . + {LINE * gap};")
+            print(f"    . = . + (DEFINED(fz_flight) ? {LINE * gap} : 0);")
         print(f"    *(.text.{name})" if name.endswith(".avx2") else f"    *(.text.{name} .text.{name}.*)")
 
 

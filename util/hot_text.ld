@@ -12,13 +12,14 @@
  * the default 16 1 % faster than unordered). Placement only: the same code, the same bits.
  * A function renamed here and not in its file just falls back to .text.
  * The order within the two groups (the engine's, the model's and the flight loop's code; track.c's)
- * and the gaps (. = . + 64 n: lines left empty) spread the lines a period runs over the L1
+ * and the gaps (. = . + 64 n: lines left empty; only where the flight loop is linked, so that
+ * a program without it gets no section of padding alone, RWX) spread the lines a period runs over the L1
  * instruction cache's 64 sets (32 KB, 8 ways, 64-byte lines: a line's set is its address's bits
  * 6-11): ~470 lines a period, ~440 of them here, within 512; in the order before (by module) 23 sets
  * held more than 8 of them (up to 12, so that those sets missed every period: cachegrind's I1
- * misses in bench_sim 5 1.31e6, here 0.38e6, bd2ff13 0.56e6), here none more than 8.5:
+ * misses in bench_sim 5 1.31e6, here 0.38e6, bd2ff13 0.56e6), here none more than 8.2:
  * util/hot_layout.py (its docstring: callgrind --dump-instr=yes of `rtg fuzzy cases/ch7.ini --fis
- * cases/tuned.fll`, then an annealing of the sets' load; seed 4; helper flight13e, README). Edits
+ * cases/tuned.fll`, then an annealing of the sets' load; seed 1; helper flight13e, README). Edits
  * to these functions move their lines: the order is then only a layout; re-run the script and
  * measure side by side. */
 SECTIONS
@@ -26,60 +27,52 @@ SECTIONS
   .text.rtg_hot : ALIGN(4096)
   {
     . = ALIGN(64);
-    *(.text.fz_flight .text.fz_flight.*)
-    . = ALIGN(64);
-    . = . + 512;
-    *(.text.camera_read .text.camera_read.*)
-    . = ALIGN(64);
-    . = . + 192;
+    . = . + (DEFINED(fz_flight) ? 384 : 0);
     *(.text.crane_spreader .text.crane_spreader.*)
     . = ALIGN(64);
-    . = . + 384;
-    *(.text.fz_saturate .text.fz_saturate.*)
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.fz_flight .text.fz_flight.*)
     . = ALIGN(64);
-    . = . + 256;
+    . = . + (DEFINED(fz_flight) ? 512 : 0);
+    *(.text.crane_rk4 .text.crane_rk4.*)
+    . = ALIGN(64);
     *(.text.centroid_exact .text.centroid_exact.*)
     *(.text.centroid_grid .text.centroid_grid.*)
     . = ALIGN(64);
-    . = . + 320;
-    *(.text.crane_rk4 .text.crane_rk4.*)
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.camera_read .text.camera_read.*)
     . = ALIGN(64);
-    . = . + 256;
     *(.text.fz_engine_process .text.fz_engine_process.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.fz_saturate .text.fz_saturate.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 448 : 0);
+    *(.text.tune_ref_eval .text.tune_ref_eval.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 384 : 0);
+    *(.text.tune_wind_watch_settle_edge .text.tune_wind_watch_settle_edge.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 320 : 0);
+    *(.text.tune_cable_settle .text.tune_cable_settle.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.track_damp_settle_low .text.track_damp_settle_low.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 128 : 0);
+    *(.text.track_gain_replan .text.track_gain_replan.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 320 : 0);
+    *(.text.ref_axis .text.ref_axis.*)
     . = ALIGN(64);
     *(.text.replan_wind_check .text.replan_wind_check.*)
     . = ALIGN(64);
-    . = . + 448;
-    *(.text.track_behind .text.track_behind.*)
-    . = ALIGN(64);
-    . = . + 64;
-    *(.text.track_reference .text.track_reference.*)
-    . = ALIGN(64);
-    . = . + 320;
-    *(.text.tune_ref_eval .text.tune_ref_eval.*)
-    . = ALIGN(64);
-    . = . + 448;
+    . = . + (DEFINED(fz_flight) ? 512 : 0);
     *(.text.track_cable_replan .text.track_cable_replan.*)
     . = ALIGN(64);
-    . = . + 320;
-    *(.text.track_damp_settle_low .text.track_damp_settle_low.*)
+    . = . + (DEFINED(fz_flight) ? 128 : 0);
+    *(.text.track_reference .text.track_reference.*)
     . = ALIGN(64);
-    . = . + 64;
-    *(.text.tune_cable_settle .text.tune_cable_settle.*)
-    . = ALIGN(64);
-    . = . + 192;
-    *(.text.track_gain_replan .text.track_gain_replan.*)
-    . = ALIGN(64);
-    . = . + 256;
-    *(.text.ref_axis .text.ref_axis.*)
-    . = ALIGN(64);
-    . = . + 512;
-    *(.text.track_lag_update .text.track_lag_update.*)
-    . = ALIGN(64);
-    . = . + 384;
-    *(.text.tune_wind_watch_settle_edge .text.tune_wind_watch_settle_edge.*)
-    . = ALIGN(64);
-    . = . + 64;
     *(.text.track_step.avx2)
   }
 }
