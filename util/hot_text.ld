@@ -17,7 +17,7 @@
  * instruction cache's 64 sets (32 KB, 8 ways, 64-byte lines: a line's set is its address's bits
  * 6-11): ~470 lines a period, ~440 of them here, within 512; in the order before (by module) 23 sets
  * held more than 8 of them (up to 12, so that those sets missed every period: cachegrind's I1
- * misses in bench_sim 5 1.31e6, here 0.38e6, bd2ff13 0.56e6), here none more than 8.2:
+ * misses in bench_sim 5 1.31e6, here 0.39e6, bd2ff13 0.56e6), here none more than 8.2:
  * util/hot_layout.py (its docstring: callgrind --dump-instr=yes of `rtg fuzzy cases/ch7.ini --fis
  * cases/tuned.fll`, then an annealing of the sets' load; seed 1; helper flight13e, README). Edits
  * to these functions move their lines: the order is then only a layout; re-run the script and
