@@ -1921,6 +1921,9 @@ static int t_bank_wind_drive(const char *case_path, const char *fll, const char 
     off.damp_bank_wind_edge = on.damp_bank_wind_edge = 1.0;
     off.damp_bank_wind_drive = 0.0;
     on.damp_bank_wind_drive = 0.95;
+    /* (as measured: cases/ch7.ini's replan_hoist_fit re-plans select_mix_02's lagged hoist at its gain 1:
+     * without the gate then -63.14 mm at 1.0987 T_opt, with it the same +35.83) */
+    bare.replan_hoist_fit = off.replan_hoist_fit = on.replan_hoist_fit = 0.0;
     tune_fly_result r, r0, rb;
     if (fly_one(&st, &bare, 7.0, et, &p02, &rb) && fly_one(&st, &off, 7.0, et, &p02, &r0) &&
         fly_one(&st, &on, 7.0, et, &p02, &r)) {
@@ -1946,6 +1949,53 @@ static int t_bank_wind_drive(const char *case_path, const char *fll, const char 
     for (int d = 3; d <= 15; d += 12)
         if (fly_one(&st, &bare, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
             CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_wind_drive changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T26 replan_hoist_fit (README issue 16, "A hoist lag read as a weak hoist in the re-plans"): train_mix_12
+ * (a 0.242 s hoist lag, hoist 1.037, D_r x0.315) at 3 / 12 m: the damping re-plan at 0.72 s takes the
+ * hoist's gain estimate 0.727 / 0.705 (the lag read as a gain; the gain watch's fit leaves 0.11 / 0.26 of
+ * the acceleration's square) and its reference ends at 19.52 / 19.77 s for 17.80 / 18.45: measured
+ * 1.0822 / 1.0594 T_opt; with 0.05 the re-plan takes the hoist at 1 and lands at 0.9870 / 0.9737
+ * (-0.27 / -1.11 mm). train_mix_08 12 m (its hoist fits: 2e-16 left) and the nominal the same bits */
+static int t_hoist_fit(const char *case_path, const char *fll, const char *dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pm, p08, nom;
+    crane_case *c = behind_setup(case_path, fll, dir, "train_mix_12", &st, &et, &pm);
+    if (!c)
+        return 1;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/train_mix_08.ini", dir);
+    CHECK(fz_plant_load(path, &p08, 1, err, sizeof err) == 1, "%s", err);
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_hoist_fit = 0.0;
+    on.replan_hoist_fit = 0.05;
+    static const double d0[2] = {3.0, 12.0}, t_on[2] = {0.9870, 0.9737};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &pm, &r0) && fly_one(&st, &on, d0[k], et, &pm, &r)) {
+            printf("T26 train_mix_12 %g m: without replan_hoist_fit eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
+                   "with 0.05 %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", d0[k], 1e3 * r0.eps_m,
+                   r0.T_land / r0.T_opt, r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+            CHECK(r0.T_land > 1.05 * r0.T_opt && fabs(r0.eps_m) <= 0.025, "%g m: without it %.2f mm at %.4f T_opt: "
+                  "the test shows nothing", d0[k], 1e3 * r0.eps_m, r0.T_land / r0.T_opt);
+            CHECK(r.T_land <= 1.05 * r.T_opt && fabs(r.T_land / r.T_opt - t_on[k]) <= 0.002 && fabs(r.eps_m) <= 0.01 &&
+                      r.v_land_m_s <= 0.2 && r.nreplan == 1,
+                  "%g m with it: %.2f mm, %.4f T_opt (measured %.4f), %.3f m/s, %d re-plans (1)", d0[k], 1e3 * r.eps_m,
+                  r.T_land / r.T_opt, t_on[k], r.v_land_m_s, r.nreplan);
+        }
+    if (fly_one(&st, &off, 12.0, et, &p08, &r0) && fly_one(&st, &on, 12.0, et, &p08, &r))
+        CHECK(same_flight(&r, &r0), "train_mix_08 12 m: the key changed the flight (eps %.17g / %.17g)", r.eps_m,
+              r0.eps_m);
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: replan_hoist_fit changed the flight (eps %.17g / %.17g)", d,
                   r.eps_m, r0.eps_m);
     fz_engine_free(et);
     crane_case_free(c);
@@ -2158,6 +2208,8 @@ int main(int argc, char **argv)
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "damping_lag"))
         return t_damping_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "hoist_fit"))
+        return t_hoist_fit(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "bank_low"))
         return t_bank_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_wind_drive"))

@@ -92,6 +92,12 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_low
            COMMAND test_tune bank_low ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # replan_hoist_fit: a re-plan takes the hoist's gain estimate only where its fit leaves under 0.05 (train_mix_12 3 /
+  # 12 m, a 0.24 s hoist lag read as a 0.7 gain, late without it, 0.987 / 0.974 T_opt with it; train_mix_08 12 m and the
+  # nominal the same bits)
+  add_test(NAME tune_hoist_fit
+           COMMAND test_tune hoist_fit ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead

@@ -184,6 +184,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->touchdown_lead_late = 0.0;
     o->replan_arrive = 0.0;
     o->replan_wind_eq = 0.0;
+    o->replan_hoist_fit = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1281,6 +1282,24 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     c->nreplan++;
 }
 
+/* replan_hoist_fit (README issue 16, "A hoist lag read as a weak hoist in the re-plans"): the hoist's gain
+ * a re-plan takes (its acceleration limit times it where below 1): the loop's estimate only where the
+ * gain watch's least squares fit of the hoist's encoder acceleration on its command (track_gain_watch's,
+ * forgotten over gain_time) leaves less than the key of the acceleration's square unexplained, else 1. A
+ * hoist lag of 0.23-0.27 s reads as a gain at the 0.7 clamp early in the move or after its cruise
+ * (train_mix_12 0.727 at 0.72 s, its fit leaving 0.11; select_mix_05 0.700 at 7.99 s, 0.69), and the
+ * damping or cable re-plan then slows the hoist: its reference ends 0.06-0.10 T late (train_mix_12 3 m
+ * 19.52 s for 17.80). A hoist that is only weak fits its gain exactly (mix_21 0.921, mix_15 0.908: the
+ * misfit 1e-15); 0: the estimate always, the default */
+static double track_replan_hoist_gain(const track_ctl *c)
+{
+    const double r = c->o->replan_hoist_fit;
+    const double *S = c->gq.fit[1].S;
+    if (!(r > 0.0) || !(c->gn[1] < 1.0) || !(S[0] > 0.0 && S[2] > 0.0))
+        return c->gn[1];
+    return 1.0 - S[1] * S[1] / (S[0] * S[2]) < r ? c->gn[1] : 1.0;
+}
+
 /* a re-plan's start: the first reference's state with the trolley and hoist from the encoders
  * (the cable as measured) and the swing and its rate from the observer about the reference's
  * rr, vrr */
@@ -1324,7 +1343,7 @@ __attribute__((noinline, cold)) static int replan(track_ctl *c, const fz_sense *
 {
     const tune_ref *base = c->ref;
     double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
-    double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], track_replan_hoist_gain(c)};
     if (c->behind_ok && c->o->replan_behind_keep > 0.0 && margin > c->o->replan_behind_margin)
         margin = c->o->replan_behind_margin; /* (replan_behind_keep) */
     /* replan_behind_lag: a trolley lag of at least the key found, not led yet: this re-plan as
@@ -1391,7 +1410,7 @@ __attribute__((noinline, cold)) static int replan_ref(track_ctl *c, const fz_sen
     const tune_ref *base = c->ref;
     double dq = 1.0;
     int kept = 0;
-    const double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    const double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], track_replan_hoist_gain(c)};
     const double meas[6] = {s->x_T, s->v_T, s->l, s->v_l, rr + c->eh, vrr + c->edh};
     const double margin = c->behind_ok && c->o->replan_behind_keep > 0.0 ? c->o->replan_behind_margin : 1.0;
     tune_ref *nr = tune_replan_proto(base, base, s->t - c->t0, margin, base->spec.retries, dscale, gn,

@@ -279,6 +279,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_damping_lag_ratio", o->fly.replan_damping_lag_ratio,
                               &o->fly.replan_damping_lag_ratio) ||
         crane_case_get_double(c, "tune", "touchdown_lead", o->fly.touchdown_lead, &o->fly.touchdown_lead) ||
+        crane_case_get_double(c, "tune", "replan_hoist_fit", o->fly.replan_hoist_fit, &o->fly.replan_hoist_fit) ||
         crane_case_get_double(c, "tune", "replan_arrive", o->fly.replan_arrive, &o->fly.replan_arrive) ||
         crane_case_get_double(c, "tune", "touchdown_lead_late", o->fly.touchdown_lead_late,
                               &o->fly.touchdown_lead_late) ||
@@ -436,6 +437,13 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_arrive == 0.0 || (o->fly.replan_arrive >= 0.01 && o->fly.replan_arrive <= 0.2)))
         return crane_case_fail(c, "tune", "replan_arrive", "must be 0 (off) or in [0.01, 0.2] m/s, got %g",
                                o->fly.replan_arrive),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_hoist_fit >= 0.0 && o->fly.replan_hoist_fit < 1.0))
+        return crane_case_fail(c, "tune", "replan_hoist_fit", "must be 0 (off) or in (0, 1), got %g",
+                               o->fly.replan_hoist_fit),
+               TUNE_ERR_INPUT;
+    if (o->fly.replan_hoist_fit > 0.0 && o->fly.replan_gain == 0.0) /* (a bad replan_gain: its own error) */
+        return crane_case_fail(c, "tune", "replan_hoist_fit", "needs replan_gain > 0 (the gain watch's fit it reads)"),
                TUNE_ERR_INPUT;
     if (!(o->fly.touchdown_lead >= 0.0 && o->fly.touchdown_lead <= 2.0))
         return crane_case_fail(c, "tune", "touchdown_lead", "must be 0 (off) or in (0, 2] s, got %g",

@@ -295,6 +295,11 @@ typedef struct tune_fly_opts {
     double replan_damping_lag_ratio; /* 2D, with replan_damping_lag: > 0 (below TUNE_DAMP_RATIO's 0.1):
                               such a re-plan made still where the estimate's candidate leaves less
                               than this of the observer's squared innovations; 0: always refused */
+    double replan_hoist_fit; /* 2D, with replan_gain: in (0, 1): a re-plan takes the hoist's gain estimate
+                              (its acceleration limit times it below 1) only where the gain watch's fit of
+                              the hoist's encoder acceleration on its command leaves less than this of the
+                              acceleration's square unexplained (a hoist lag fits no gain), else 1
+                              (track.c track_replan_hoist_gain); 0: the estimate always, the default */
     double touchdown_lead; /* 2D: > 0 (s): the hoist's reference creeps from this long before the
                               reference's end instead of from its end at rest: from the planned state
                               at T - touchdown_lead, still lowering, it accelerates at the creep's
