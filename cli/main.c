@@ -237,6 +237,8 @@ static const command commands[] = {
      "spreader the cable reads too high is met at speed; the planned landing (2 - sqrt 2) of it early at\n"
      "sqrt 2 times the hoist's limit times it. touchdown_lead_late (0 = always, the default; 0.02 in ch7.ini):\n"
      "the lead only where a re-plan has made the reference flown end more than this ratio of T late.\n"
+     "touchdown_lead_damped (2D, 0 = off, the default, or 1): the lead also where the reference flown was\n"
+     "planned at a damping other than the model's (a damping re-plan, wherever it ends).\n"
      "replan_arrive (2D, 0 m/s = off, the default; 0.12 in ch7.ini): after a damping re-plan, the hoist's\n"
      "reference over the re-plan's last 3 s reaches the landing at this speed instead of at rest (where the\n"
      "plan's hoist has the slack): a spreader the cable reads d low touches down d / v early, not sqrt(2 d / a).\n"

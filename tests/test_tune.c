@@ -1955,6 +1955,53 @@ static int t_bank_wind_drive(const char *case_path, const char *fll, const char 
     return failures != 0;
 }
 
+/* T27 touchdown_lead_damped (README issue 16, "A cable read long after a damping re-plan on time"):
+ * train_mix_08 (a cable read 76 mm long, D_r x2.8) and train_mix_09 (61 mm, D_r x0.38) at 3 m re-plan on
+ * the damping at 1.91 / 3.71 s and the re-plan ends on time (17.84 / 17.69 s for 17.80: under
+ * touchdown_lead_late's 0.02), so the spreader at rest above the container at T is lowered from rest:
+ * measured 1.0713 / 1.0561 T_opt; with the key the lead meets it at speed: 1.0257 / 1.0115 (+2.02 / +2.56
+ * mm). The nominal (no re-plan) the same bits */
+static int t_lead_damped(const char *case_path, const char *fll, const char *dir)
+{
+    static const char *const names[2] = {"train_mix_08", "train_mix_09"};
+    static const double t_on[2] = {1.0257, 1.0115};
+    for (int k = 0; k < 2; k++) {
+        tune_setup st;
+        fz_engine *et = NULL;
+        fz_plant pm;
+        crane_case *c = behind_setup(case_path, fll, dir, names[k], &st, &et, &pm);
+        if (!c)
+            return 1;
+        tune_fly_opts off = st.fly, on = st.fly;
+        off.touchdown_lead_damped = 0.0;
+        on.touchdown_lead_damped = 1.0;
+        tune_fly_result r, r0;
+        if (fly_one(&st, &off, 3.0, et, &pm, &r0) && fly_one(&st, &on, 3.0, et, &pm, &r)) {
+            printf("T27 %s 3 m: without touchdown_lead_damped eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; with it "
+                   "%+.2f mm, %.4f, v_land %.3f m/s\n", pm.name, 1e3 * r0.eps_m, r0.T_land / r0.T_opt, r0.nreplan,
+                   1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+            CHECK(r0.T_land > 1.05 * r0.T_opt && fabs(r0.eps_m) <= 0.025 && r0.nreplan == 1,
+                  "%s: without it %.2f mm at %.4f T_opt, %d re-plans: the test shows nothing", pm.name,
+                  1e3 * r0.eps_m, r0.T_land / r0.T_opt, r0.nreplan);
+            CHECK(r.T_land <= 1.05 * r.T_opt && fabs(r.T_land / r.T_opt - t_on[k]) <= 0.002 && fabs(r.eps_m) <= 0.01 &&
+                      r.v_land_m_s <= 0.2,
+                  "%s with it: %.2f mm, %.4f T_opt (measured %.4f), %.3f m/s", pm.name, 1e3 * r.eps_m,
+                  r.T_land / r.T_opt, t_on[k], r.v_land_m_s);
+        }
+        if (k == 0) {
+            fz_plant nom;
+            fz_plant_nominal(&nom);
+            for (int d = 3; d <= 15; d += 12)
+                if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+                    CHECK(same_flight(&r, &r0), "nominal %d m: touchdown_lead_damped changed the flight (eps %.17g / "
+                          "%.17g)", d, r.eps_m, r0.eps_m);
+        }
+        fz_engine_free(et);
+        crane_case_free(c);
+    }
+    return failures != 0;
+}
+
 /* T26 replan_hoist_fit (README issue 16, "A hoist lag read as a weak hoist in the re-plans"): train_mix_12
  * (a 0.242 s hoist lag, hoist 1.037, D_r x0.315) at 3 / 12 m: the damping re-plan at 0.72 s takes the
  * hoist's gain estimate 0.727 / 0.705 (the lag read as a gain; the gain watch's fit leaves 0.11 / 0.26 of
@@ -2208,6 +2255,8 @@ int main(int argc, char **argv)
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "damping_lag"))
         return t_damping_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "lead_damped"))
+        return t_lead_damped(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "hoist_fit"))
         return t_hoist_fit(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "bank_low"))

@@ -98,6 +98,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_hoist_fit
            COMMAND test_tune hoist_fit ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)
+  # touchdown_lead_damped (off in ch7.ini): the lead also after a damping re-plan that ends on time (train_mix_08 /
+  # _09 3 m, a cable read 76 / 61 mm long, late without it, 1.0257 / 1.0115 T_opt with it; the nominal the same bits)
+  add_test(NAME tune_lead_damped
+           COMMAND test_tune lead_damped ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead

@@ -185,6 +185,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_arrive = 0.0;
     o->replan_wind_eq = 0.0;
     o->replan_hoist_fit = 0.0;
+    o->touchdown_lead_damped = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -2344,6 +2345,20 @@ int tune_td_lead_on(const tune_fly_opts *o, double t0, const tune_ref *ref, cons
            (!(o->touchdown_lead_late > 0.0) || t0 + ref->T > (1.0 + o->touchdown_lead_late) * first->T);
 }
 
+/* touchdown_lead_damped (README issue 16, "A cable read long after a damping re-plan on time"): the lead
+ * also where the reference flown was planned at a damping other than the model's (a damping re-plan,
+ * wherever it ends), not only past touchdown_lead_late. Such a re-plan can end on time (train_mix_08 3 m
+ * at 1.0020 T, train_mix_09 3 m at 0.9940 T) while the cable reads 61-76 mm long, unseen (the cable bank
+ * fits the swing's frequency at the planned damping): the spreader at rest above the container at T,
+ * lowered from rest, lands at 1.0713 / 1.0561 T_opt; 0: touchdown_lead_late's gate alone, the default */
+static int track_td_lead_on(const track_ctl *c, const tune_ref *ref)
+{
+    const tune_fly_opts *o = c->o;
+    if (tune_td_lead_on(o, c->t0, ref, c->ref))
+        return 1;
+    return o->touchdown_lead > 0.0 && o->touchdown_lead_damped > 0.0 && ref != c->ref && c->dscale != 1.0;
+}
+
 /* replan_arrive: over the last TRACK_ARRIVE_WINDOW s of a damping re-plan's reference (all of it where
  * shorter), the hoist's profile from the planned state there (l0, v0) to the reference's end (l(T),
  * reached at T at the key's speed v_a instead of at rest): to v_m at the hoist's limit a (times its
@@ -2588,7 +2603,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     ref_speeds(ref, tr + Tc, &vr1, &vlr1);
     /* (the hoist's reference creeping early; touchdown_lead_late: only where a re-plan has made the
      * reference flown end that much after the first's) */
-    if (tune_td_lead_on(o, c->t0, ref, c->ref)) {
+    if (track_td_lead_on(c, ref)) { /* (touchdown_lead_damped: also after a damping re-plan) */
         tune_td_lead(ref, o->touchdown_lead, tr, &lr, &vlr);
         tune_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vlr1);
     }
