@@ -1959,8 +1959,9 @@ static int t_bank_wind_drive(const char *case_path, const char *fll, const char 
  * train_mix_08 (a cable read 76 mm long, D_r x2.8) and train_mix_09 (61 mm, D_r x0.38) at 3 m re-plan on
  * the damping at 1.91 / 3.71 s and the re-plan ends on time (17.84 / 17.69 s for 17.80: under
  * touchdown_lead_late's 0.02), so the spreader at rest above the container at T is lowered from rest:
- * measured 1.0713 / 1.0561 T_opt; with the key the lead meets it at speed: 1.0257 / 1.0115 (+2.02 / +2.56
- * mm). The nominal (no re-plan) the same bits */
+ * measured 1.0713 / 1.0561 T_opt; with the key at 0.05 m (the cable bank's best candidate, not settled,
+ * reads +0.150 / +0.100 m) the lead meets it at speed: 1.0257 / 1.0115 (+2.02 / +2.56 mm). The nominal (no
+ * re-plan) the same bits */
 static int t_lead_damped(const char *case_path, const char *fll, const char *dir)
 {
     static const char *const names[2] = {"train_mix_08", "train_mix_09"};
@@ -1973,8 +1974,8 @@ static int t_lead_damped(const char *case_path, const char *fll, const char *dir
         if (!c)
             return 1;
         tune_fly_opts off = st.fly, on = st.fly;
-        off.touchdown_lead_damped = 0.0;
-        on.touchdown_lead_damped = 1.0;
+        off.touchdown_lead_damped = 0.0; /* (cases/ch7.ini's 0.05 too: the key's value) */
+        on.touchdown_lead_damped = 0.05;
         tune_fly_result r, r0;
         if (fly_one(&st, &off, 3.0, et, &pm, &r0) && fly_one(&st, &on, 3.0, et, &pm, &r)) {
             printf("T27 %s 3 m: without touchdown_lead_damped eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; with it "

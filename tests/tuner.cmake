@@ -98,8 +98,9 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_hoist_fit
            COMMAND test_tune hoist_fit ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)
-  # touchdown_lead_damped (off in ch7.ini): the lead also after a damping re-plan that ends on time (train_mix_08 /
-  # _09 3 m, a cable read 76 / 61 mm long, late without it, 1.0257 / 1.0115 T_opt with it; the nominal the same bits)
+  # touchdown_lead_damped: the lead also after a damping re-plan that ends on time where the cable bank's best candidate
+  # reads the cable 0.05 m long or more (train_mix_08 / _09 3 m, a cable read 76 / 61 mm long, late without it, 1.0257 /
+  # 1.0115 T_opt with it; the nominal the same bits)
   add_test(NAME tune_lead_damped
            COMMAND test_tune lead_damped ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)

@@ -2349,14 +2349,24 @@ int tune_td_lead_on(const tune_fly_opts *o, double t0, const tune_ref *ref, cons
  * also where the reference flown was planned at a damping other than the model's (a damping re-plan,
  * wherever it ends), not only past touchdown_lead_late. Such a re-plan can end on time (train_mix_08 3 m
  * at 1.0020 T, train_mix_09 3 m at 0.9940 T) while the cable reads 61-76 mm long, unseen (the cable bank
- * fits the swing's frequency at the planned damping): the spreader at rest above the container at T,
- * lowered from rest, lands at 1.0713 / 1.0561 T_opt; 0: touchdown_lead_late's gate alone, the default */
+ * fits the swing's frequency at the planned damping, so it does not settle): the spreader at rest above the
+ * container at T, lowered from rest, lands at 1.0713 / 1.0561 T_opt. Only where the cable bank's best
+ * candidate, settled or not, reads the cable at least the key (m) long: +0.150 / +0.100 m on these, at most
+ * +0.025 on the damping re-plans whose cable is right (combined_mild 12 m, damping_x3, damping_r_halved;
+ * -0.150 on mix_03, mix_07, train_mix_06), which the lead only costs eps; 0: touchdown_lead_late's gate
+ * alone, the default. (The bank stops replan_stop before the end: its candidates' sums are those of then) */
 static int track_td_lead_on(const track_ctl *c, const tune_ref *ref)
 {
     const tune_fly_opts *o = c->o;
     if (tune_td_lead_on(o, c->t0, ref, c->ref))
         return 1;
-    return o->touchdown_lead > 0.0 && o->touchdown_lead_damped > 0.0 && ref != c->ref && c->dscale != 1.0;
+    if (!(o->touchdown_lead > 0.0 && o->touchdown_lead_damped > 0.0 && ref != c->ref && c->dscale != 1.0))
+        return 0;
+    int jb = 0;
+    for (int j = 1; j < TRACK_NCABLE; j++)
+        if (c->csse[j] < c->csse[jb])
+            jb = j;
+    return TRACK_CABLE_OFF(jb) >= o->touchdown_lead_damped - 1e-9;
 }
 
 /* replan_arrive: over the last TRACK_ARRIVE_WINDOW s of a damping re-plan's reference (all of it where

@@ -447,9 +447,12 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (o->fly.replan_hoist_fit > 0.0 && o->fly.replan_gain == 0.0) /* (a bad replan_gain: its own error) */
         return crane_case_fail(c, "tune", "replan_hoist_fit", "needs replan_gain > 0 (the gain watch's fit it reads)"),
                TUNE_ERR_INPUT;
-    if (!(o->fly.touchdown_lead_damped == 0.0 || o->fly.touchdown_lead_damped == 1.0))
-        return crane_case_fail(c, "tune", "touchdown_lead_damped", "must be 0 (off) or 1 (on), got %g",
+    if (!(o->fly.touchdown_lead_damped >= 0.0 && o->fly.touchdown_lead_damped <= 0.15))
+        return crane_case_fail(c, "tune", "touchdown_lead_damped", "must be 0 (off) or in (0, 0.15] m, got %g",
                                o->fly.touchdown_lead_damped),
+               TUNE_ERR_INPUT;
+    if (o->fly.touchdown_lead_damped > 0.0 && !(o->fly.replan_cable > 0.0))
+        return crane_case_fail(c, "tune", "touchdown_lead_damped", "needs replan_cable > 0 (the cable bank it reads)"),
                TUNE_ERR_INPUT;
     if (!(o->fly.touchdown_lead >= 0.0 && o->fly.touchdown_lead <= 2.0))
         return crane_case_fail(c, "tune", "touchdown_lead", "must be 0 (off) or in (0, 2] s, got %g",

@@ -311,10 +311,11 @@ typedef struct tune_fly_opts {
                               (re-planned) ends more than this ratio of the first reference's T after
                               the first reference's end (a landing on time can afford the creep from
                               rest; a re-plan that has spent the time cannot); 0: always, the default */
-    double touchdown_lead_damped; /* 2D, with touchdown_lead: 1: the lead also where the reference flown
-                              was planned at a damping other than the model's (a damping re-plan, wherever
-                              it ends; track.c track_td_lead_on); 0: touchdown_lead_late's gate alone, the
-                              default */
+    double touchdown_lead_damped; /* 2D, with touchdown_lead and replan_cable: > 0 (m): the lead also where
+                              the reference flown was planned at a damping other than the model's (a damping
+                              re-plan, wherever it ends) and the cable bank's best candidate (settled or not)
+                              reads the cable at least this long (track.c track_td_lead_on); 0:
+                              touchdown_lead_late's gate alone, the default */
     double replan_arrive; /* 2D: > 0 (m/s): after a damping re-plan (the swing model was wrong, so the
                               cable bank, which fits the swing's frequency at the planned damping, has not
                               seen the cable's offset), the re-planned hoist reference reaches the planned
