@@ -184,6 +184,8 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->touchdown_lead_late = 0.0;
     o->replan_arrive = 0.0;
     o->replan_wind_eq = 0.0;
+    o->replan_hoist_fit = 0.0;
+    o->touchdown_lead_damped = 0.0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1281,6 +1283,24 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     c->nreplan++;
 }
 
+/* replan_hoist_fit (README issue 16, "A hoist lag read as a weak hoist in the re-plans"): the hoist's gain
+ * a re-plan takes (its acceleration limit times it where below 1): the loop's estimate only where the
+ * gain watch's least squares fit of the hoist's encoder acceleration on its command (track_gain_watch's,
+ * forgotten over gain_time) leaves less than the key of the acceleration's square unexplained, else 1. A
+ * hoist lag of 0.23-0.27 s reads as a gain at the 0.7 clamp early in the move or after its cruise
+ * (train_mix_12 0.727 at 0.72 s, its fit leaving 0.11; select_mix_05 0.700 at 7.99 s, 0.69), and the
+ * damping or cable re-plan then slows the hoist: its reference ends 0.06-0.10 T late (train_mix_12 3 m
+ * 19.52 s for 17.80). A hoist that is only weak fits its gain exactly (mix_21 0.921, mix_15 0.908: the
+ * misfit 1e-15); 0: the estimate always, the default */
+static double track_replan_hoist_gain(const track_ctl *c)
+{
+    const double r = c->o->replan_hoist_fit;
+    const double *S = c->gq.fit[1].S;
+    if (!(r > 0.0) || !(c->gn[1] < 1.0) || !(S[0] > 0.0 && S[2] > 0.0))
+        return c->gn[1];
+    return 1.0 - S[1] * S[1] / (S[0] * S[2]) < r ? c->gn[1] : 1.0;
+}
+
 /* a re-plan's start: the first reference's state with the trolley and hoist from the encoders
  * (the cable as measured) and the swing and its rate from the observer about the reference's
  * rr, vrr */
@@ -1324,7 +1344,7 @@ __attribute__((noinline, cold)) static int replan(track_ctl *c, const fz_sense *
 {
     const tune_ref *base = c->ref;
     double x0[CRANE_NX], F[2] = {c->bw * base->spec.params.m_s, base->spec.params.F_s[1]};
-    double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], track_replan_hoist_gain(c)};
     if (c->behind_ok && c->o->replan_behind_keep > 0.0 && margin > c->o->replan_behind_margin)
         margin = c->o->replan_behind_margin; /* (replan_behind_keep) */
     /* replan_behind_lag: a trolley lag of at least the key found, not led yet: this re-plan as
@@ -1391,7 +1411,7 @@ __attribute__((noinline, cold)) static int replan_ref(track_ctl *c, const fz_sen
     const tune_ref *base = c->ref;
     double dq = 1.0;
     int kept = 0;
-    const double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], c->gn[1]};
+    const double gn[CRANE_NU] = {1.0, 1.0, 1.0, c->gn[0], track_replan_hoist_gain(c)};
     const double meas[6] = {s->x_T, s->v_T, s->l, s->v_l, rr + c->eh, vrr + c->edh};
     const double margin = c->behind_ok && c->o->replan_behind_keep > 0.0 ? c->o->replan_behind_margin : 1.0;
     tune_ref *nr = tune_replan_proto(base, base, s->t - c->t0, margin, base->spec.retries, dscale, gn,
@@ -2346,6 +2366,30 @@ int tune_td_lead_on(const tune_fly_opts *o, double t0, const tune_ref *ref, cons
            (!(o->touchdown_lead_late > 0.0) || t0 + ref->T > (1.0 + o->touchdown_lead_late) * first->T);
 }
 
+/* touchdown_lead_damped (README issue 16, "A cable read long after a damping re-plan on time"): the lead
+ * also where the reference flown was planned at a damping other than the model's (a damping re-plan,
+ * wherever it ends), not only past touchdown_lead_late. Such a re-plan can end on time (train_mix_08 3 m
+ * at 1.0020 T, train_mix_09 3 m at 0.9940 T) while the cable reads 61-76 mm long, unseen (the cable bank
+ * fits the swing's frequency at the planned damping, so it does not settle): the spreader at rest above the
+ * container at T, lowered from rest, lands at 1.0713 / 1.0561 T_opt. Only where the cable bank's best
+ * candidate, settled or not, reads the cable at least the key (m) long: +0.150 / +0.100 m on these, at most
+ * +0.025 on the damping re-plans whose cable is right (combined_mild 12 m, damping_x3, damping_r_halved;
+ * -0.150 on mix_03, mix_07, train_mix_06), which the lead only costs eps; 0: touchdown_lead_late's gate
+ * alone, the default. (The bank stops replan_stop before the end: its candidates' sums are those of then) */
+static int track_td_lead_on(const track_ctl *c, const tune_ref *ref)
+{
+    const tune_fly_opts *o = c->o;
+    if (tune_td_lead_on(o, c->t0, ref, c->ref))
+        return 1;
+    if (!(o->touchdown_lead > 0.0 && o->touchdown_lead_damped > 0.0 && ref != c->ref && c->dscale != 1.0))
+        return 0;
+    int jb = 0;
+    for (int j = 1; j < TRACK_NCABLE; j++)
+        if (c->csse[j] < c->csse[jb])
+            jb = j;
+    return TRACK_CABLE_OFF(jb) >= o->touchdown_lead_damped - 1e-9;
+}
+
 /* replan_arrive: over the last TRACK_ARRIVE_WINDOW s of a damping re-plan's reference (all of it where
  * shorter), the hoist's profile from the planned state there (l0, v0) to the reference's end (l(T),
  * reached at T at the key's speed v_a instead of at rest): to v_m at the hoist's limit a (times its
@@ -2590,7 +2634,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     ref_speeds(ref, tr + Tc, &vr1, &vlr1);
     /* (the hoist's reference creeping early; touchdown_lead_late: only where a re-plan has made the
      * reference flown end that much after the first's) */
-    if (tune_td_lead_on(o, c->t0, ref, c->ref)) {
+    if (track_td_lead_on(c, ref)) { /* (touchdown_lead_damped: also after a damping re-plan) */
         tune_td_lead(ref, o->touchdown_lead, tr, &lr, &vlr);
         tune_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vlr1);
     }

@@ -295,6 +295,11 @@ typedef struct tune_fly_opts {
     double replan_damping_lag_ratio; /* 2D, with replan_damping_lag: > 0 (below TUNE_DAMP_RATIO's 0.1):
                               such a re-plan made still where the estimate's candidate leaves less
                               than this of the observer's squared innovations; 0: always refused */
+    double replan_hoist_fit; /* 2D, with replan_gain: in (0, 1): a re-plan takes the hoist's gain estimate
+                              (its acceleration limit times it below 1) only where the gain watch's fit of
+                              the hoist's encoder acceleration on its command leaves less than this of the
+                              acceleration's square unexplained (a hoist lag fits no gain), else 1
+                              (track.c track_replan_hoist_gain); 0: the estimate always, the default */
     double touchdown_lead; /* 2D: > 0 (s): the hoist's reference creeps from this long before the
                               reference's end instead of from its end at rest: from the planned state
                               at T - touchdown_lead, still lowering, it accelerates at the creep's
@@ -306,6 +311,11 @@ typedef struct tune_fly_opts {
                               (re-planned) ends more than this ratio of the first reference's T after
                               the first reference's end (a landing on time can afford the creep from
                               rest; a re-plan that has spent the time cannot); 0: always, the default */
+    double touchdown_lead_damped; /* 2D, with touchdown_lead and replan_cable: > 0 (m): the lead also where
+                              the reference flown was planned at a damping other than the model's (a damping
+                              re-plan, wherever it ends) and the cable bank's best candidate (settled or not)
+                              reads the cable at least this long (track.c track_td_lead_on); 0:
+                              touchdown_lead_late's gate alone, the default */
     double replan_arrive; /* 2D: > 0 (m/s): after a damping re-plan (the swing model was wrong, so the
                               cable bank, which fits the swing's frequency at the planned damping, has not
                               seen the cable's offset), the re-planned hoist reference reaches the planned
