@@ -129,6 +129,13 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_damp_bank_low_ratio
            COMMAND test_track3d damp_bank_low_ratio ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_low.csv
                    ${_c}/tuned_noreplan.fll 0.6 21.5 ${_c}/plants/mix/mix_07.ini)
+  # the damping banks started from the first measured errors in 3D ([tune] damp_bank_start = 1, as the 2D
+  # controller's banks): the nominal flights the same bits as without; mix_16 (D_r x1.405, r_x -0.165 m,
+  # 10 Hz 0.079 s late) on bay2_row6, bay4_row12, bay3_yaw within 6.3 mm (measured + 5%: 6.00 mm,
+  # bay3_yaw across the beam); without it 51.2 / 80.7 / 51.7 mm
+  add_test(NAME track3d_damp_bank_start
+           COMMAND test_track3d damp_bank_start ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_start.csv
+                   ${_c}/tuned_noreplan.fll 1 6.3 ${_c}/plants/mix/mix_16.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -199,6 +206,6 @@ if(TARGET rtg_tuner)
                        track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
-                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_tune
+                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

@@ -827,6 +827,11 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
             c->ob[ch].eh = rm[ch] - sw[ch];
             c->ob[ch].edh = c->ob[ch].bh = 0.0;
         }
+        /* damp_bank_start: the damping banks' candidates from the first measured errors, as the
+         * observers (track.c's track_first; off: from 0, an initial swing's transient in their sums) */
+        for (int j = 0; j < TRACK3D_NDAMP && o->damp_bank_start > 0.0; j++)
+            for (int ch = 0; ch < 2; ch++)
+                c->dbank[j][ch][0] = c->wbank[j][ch][0] = c->abank[j][ch][0] = c->ob[ch].eh;
         if (o->replan_cable > 0.0) {
             tune_cable_gains(o, Tc, &c->ck1, &c->ck2, &c->ck3);
             for (int j = 0; j < TUNE_NCABLE; j++)

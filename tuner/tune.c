@@ -290,6 +290,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "wind_offset_lead", o->fly.wind_offset_lead, &o->fly.wind_offset_lead) ||
         crane_case_get_double(c, "tune", "touchdown_lead_calm", o->fly.touchdown_lead_calm,
                               &o->fly.touchdown_lead_calm) ||
+        crane_case_get_double(c, "tune", "damp_bank_start", o->fly.damp_bank_start, &o->fly.damp_bank_start) ||
         crane_case_get_double(c, "tune", "replan_cable", o->fly.replan_cable, &o->fly.replan_cable) ||
         crane_case_get_double(c, "tune", "drive_lag_max", o->fly.drive_lag_max, &o->fly.drive_lag_max) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
@@ -488,6 +489,12 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.touchdown_lead_calm == 0.0 || o->fly.touchdown_lead_calm == 1.0))
         return crane_case_fail(c, "tune", "touchdown_lead_calm", "must be 0 (off) or 1 (on), got %g",
                                o->fly.touchdown_lead_calm), TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_start == 0.0 || o->fly.damp_bank_start == 1.0))
+        return crane_case_fail(c, "tune", "damp_bank_start", "must be 0 (off) or 1 (on), got %g",
+                               o->fly.damp_bank_start), TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_start > 0.0 && !(o->fly.replan_damping > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_start", "needs replan_damping > 0 (the banks it starts)"),
+               TUNE_ERR_INPUT;
     if (!(o->fly.replan_gain >= 0.0 && o->fly.replan_gain <= 0.5))
         return crane_case_fail(c, "tune", "replan_gain", "must be 0 (never) or in (0, 0.5] (a gain's change), got %g",
                                o->fly.replan_gain), TUNE_ERR_INPUT;
