@@ -89,6 +89,10 @@ check "damp_bank_wind_drive without its ratio" "damp_bank_wind_drive: needs damp
 check "damp_bank_wind_drive without replan_gain" "damp_bank_wind_drive: needs replan_gain > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_ratio=0.16 --set tune.damp_bank_wind_drive=0.95 --set tune.replan_gain=0
 check "--set bad tune.damp_bank_low_ratio" "damp_bank_low_ratio: must be 0 (off) or in (0.1, 1), got 1" "$rtg" fuzzy "$good" --set tune.damp_bank_low_ratio=1
 check "damp_bank_low_ratio without replan_damping" "damp_bank_low_ratio: needs replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_low_ratio=0.6 --set tune.replan_damping=0
+check "--set bad tune.damp_bank_start" "damp_bank_start: must be 0 (off) or 1 (on), got 0.5" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.damp_bank_start=0.5
+check "--set bad tune.replan_damping_nominal" "replan_damping_nominal: must be 0 (off) or 1 (on), got 0.5" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_damping_nominal=0.5
+check "replan_damping_nominal without replan_end_late" "replan_damping_nominal: needs replan_end_late > 0" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_damping_nominal=1 --set tune.replan_end_late=0
+check "damp_bank_start without replan_damping" "damp_bank_start: needs replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_start=1 --set tune.replan_damping=0 --set tune.damp_bank_low_ratio=0
 check "damp_bank_wind_ratio without its bank" "damp_bank_wind_ratio: needs damp_bank_wind > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0.16
 check "3D controller with the deficit re-plan (2D only)" "camera_delay_max or replan_deficit (give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_deficit=0.03
 check "--set bad tune.camera_stamp" "--set tune.camera_stamp: must be 0 or 1, got 0.5" "$rtg" fuzzy "$good" --set tune.camera_stamp=0.5

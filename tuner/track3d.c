@@ -141,6 +141,15 @@
  *   end late), so a spreader left above the container (a cable read long) is met at speed;
  *   touchdown_lead_calm (0/1, off in code): not where the reference flown was planned with a wind of
  *   at least replan_wind along either swing channel (its offset still closing at T).
+ * The damping banks' start (damp_bank_start, s; off in code): the banks' candidates (the first bank,
+ *   damp_bank_wind's, replan_damping_iso's) start from the first measured swing errors, as the
+ *   observers do (track.c's track_first: the 2D banks always do); off, they start from 0 and an initial
+ *   swing's transient fills their squared innovations for 10 s and more (mix_21, r_x -0.156 m under D_r
+ *   x2.35: the first bank's best candidate right from 4.5 s, under 0.1 of the observer's sums only at
+ *   14.3 s).
+ * A damping re-plan at the nominal gains (replan_damping_nominal, 0/1; off in code): a damping re-plan
+ *   that replan_end_late refuses at the drives' estimated gains is tried again at their nominal gains
+ *   (the true limits), as a wind's is (mix_21, a hoist 8 % weak: every damping re-plan refused so).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -699,13 +708,18 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     if (c->o->replan_end_late > 0.0 && !gain && s->t + nr->T > end_max) {
         tune_ref_free(nr);
         nr = NULL;
+        /* replan_damping_nominal: a damping's too (at the true limits, its own; mix_21, a hoist 8 % weak
+         * under D_r x2.35, had every damping re-plan refused so) */
+        const int dnom = damp && c->o->replan_damping_nominal > 0.0;
         int weak = 0;
         for (int q = 0; q < CRANE_NU; q++) {
-            double g1 = q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V ? bs->limits.acc[q] / base->act.acc[q] : 1.0;
+            double g1 = !dnom && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V)
+                            ? bs->limits.acc[q] / base->act.acc[q]
+                            : 1.0;
             weak |= gq[q] != g1;
             gq[q] = g1;
         }
-        if (damp || !weak)
+        if ((damp && !dnom) || !weak)
             return -1;
         if (tune_replan(base, x0, F, gq, 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
             c->nreplan_fail++;

@@ -246,11 +246,14 @@ typedef struct tune_fly_opts {
                               channel (a wind's offset still closing at T is landed on 0.29 of the lead
                               earlier: the training wind_1.5kN 23.2 -> 32.3 mm); 0: off, the default (the
                               lead wherever touchdown_lead_late lets it; tuner/track3d.c) */
+    double replan_damping_nominal; /* 3D, with replan_end_late: 1: a damping re-plan refused as ending late
+                              at the drives' estimated gains is tried again at their nominal gains (the
+                              true limits), as a wind's is; 0: off, the default (refused; tuner/track3d.c) */
     double damp_bank_start; /* 3D, with replan_damping: 1: the damping banks' candidates start from the first
-                              measured swing and skew errors, as the observers do (the 2D controller's
-                              banks always do); 0: off, the default (they start from 0 and carry an initial
-                              swing's transient in their squared innovations: mix_21's r_x -0.156 m held the
-                              first bank's ratio above 0.1 until 14.3 s; tuner/track3d.c) */
+                              measured swing errors, as the observers do (the 2D controller's banks always
+                              do); 0: off, the default (they start from 0 and carry an initial swing's
+                              transient in their squared innovations: mix_21's r_x -0.156 m held the first
+                              bank's ratio above 0.1 until 14.3 s; tuner/track3d.c) */
     double replan_cable;   /* 2D: the cable-length sensor's offset (measured minus true l, m) estimated in
                               flight from the swing's frequency (a bank of swing observers over offsets
                               -0.15..0.15 m, tuner/track.c track_cable_*); when the estimate has settled and
