@@ -136,6 +136,14 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_damp_bank_start
            COMMAND test_track3d damp_bank_start ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_start.csv
                    ${_c}/tuned_noreplan.fll 1 6.3 ${_c}/plants/mix/mix_16.ini)
+  # a damping re-plan refused as late tried at the nominal gains ([tune] replan_damping_nominal = 1, with
+  # plan_3d.ini's replan_end_late and damp_bank_start): the nominal flights the same bits as without; mix_21
+  # (D_r x2.35, a hoist 8 % weak, r_x -0.156 m) on bay0_row4, bay1_gantryx within 24.3 mm (measured + 5%:
+  # 23.13 mm, bay1_gantryx across the beam); without it 41.2 / 47.5 mm
+  add_test(NAME track3d_replan_damping_nominal
+           COMMAND test_track3d replan_damping_nominal ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_nominal.csv ${_c}/tuned_noreplan.fll 1 24.3
+                   ${_c}/plants/mix/mix_21.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -206,6 +214,7 @@ if(TARGET rtg_tuner)
                        track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
-                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start track3d_tune
+                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start
+                       track3d_replan_damping_nominal track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

@@ -141,13 +141,13 @@
  *   end late), so a spreader left above the container (a cable read long) is met at speed;
  *   touchdown_lead_calm (0/1, off in code): not where the reference flown was planned with a wind of
  *   at least replan_wind along either swing channel (its offset still closing at T).
- * The damping banks' start (damp_bank_start, s; off in code): the banks' candidates (the first bank,
+ * The damping banks' start (damp_bank_start, 0/1; off in code, 1 in plan_3d.ini): the banks' candidates (the first bank,
  *   damp_bank_wind's, replan_damping_iso's) start from the first measured swing errors, as the
  *   observers do (track.c's track_first: the 2D banks always do); off, they start from 0 and an initial
  *   swing's transient fills their squared innovations for 10 s and more (mix_21, r_x -0.156 m under D_r
  *   x2.35: the first bank's best candidate right from 4.5 s, under 0.1 of the observer's sums only at
  *   14.3 s).
- * A damping re-plan at the nominal gains (replan_damping_nominal, 0/1; off in code): a damping re-plan
+ * A damping re-plan at the nominal gains (replan_damping_nominal, 0/1; off in code, 1 in plan_3d.ini): a damping re-plan
  *   that replan_end_late refuses at the drives' estimated gains is tried again at their nominal gains
  *   (the true limits), as a wind's is (mix_21, a hoist 8 % weak: every damping re-plan refused so).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
