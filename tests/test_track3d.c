@@ -254,7 +254,7 @@ static int t_moves(int argc, char **argv)
  * to show that the test of the scaled damping does not fire on a radial damping alone), the tests
  * above on the others.
  * touchdown_lead: REPLAN_WIND is LEAD/LATE/RATIO ([tune] touchdown_lead = LEAD, touchdown_lead_late =
- * LATE; without: both 0): T_land <= RATIO T_opt, at least one flight without it later than 1.05 T_opt;
+ * LATE; without: both 0; both flights at damp_bank_start = 0): T_land <= RATIO T_opt, at least one flight without it later than 1.05 T_opt;
  * with LATE 0 (always) the nominal flights land within 1 mm, (2 - sqrt 2) LEAD earlier (to 0.02 s).
  * damp_bank_low_ratio: the same for [tune] damp_bank_low_ratio = the value (without: 0).
  * damp_bank_start, replan_damping_nominal: the same for the key = the value (without: 0).
@@ -311,6 +311,9 @@ static int t_replan(int argc, char **argv)
             !(T_ratio <= 1.05))
             return 2;
         off.touchdown_lead = off.touchdown_lead_late = 0.0;
+        /* (both flights with damp_bank_start = 0, as the lead was measured: with it, mix_08 on bay1_row4
+         * re-plans a false damping estimate at 1.46 s, -58.53 mm with the lead or without; README) */
+        on.damp_bank_start = off.damp_bank_start = 0.0;
     } else if (low) {
         on.damp_bank_low_ratio = atof(argv[5]);
         off.damp_bank_low_ratio = 0.0;

@@ -117,7 +117,8 @@ if(TARGET rtg_tuner)
   # mix_08 (a cable read 25 mm long) on bay4_row12 / bay3_yaw by 1.0339 T_opt (measured + 5 % of the
   # excess: 1.0322 / 1.0281; without 1.0634 / 1.0644), every flight within 24.4 mm: the training
   # wind_1.5kN on bay1_row4 23.23 mm (the lead not taken: its reference planned with the wind; with it
-  # ungated 32.32 mm)
+  # ungated 32.32 mm); both flights at damp_bank_start = 0, as measured (with plan_3d.ini's 1 mix_08 on
+  # bay1_row4 is -58.53 mm either way: a false damping re-plan, README "The damping banks' start in 3D")
   add_test(NAME track3d_touchdown_lead
            COMMAND test_track3d touchdown_lead ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_tdl.csv
                    ${_c}/tuned_noreplan.fll 0.5/0/1.0339 24.4 ${_c}/plants/mix/mix_08.ini

@@ -258,6 +258,7 @@ typedef struct ctl3 {
     double damp_ref, damp_since; /* the estimate has stayed within TRACK3D_DAMP_SETTLE of damp_ref since
                                     damp_since, s (< 0: no estimate) */
     double damp_lref, damp_lsince; /* damp_bank_low_ratio's own hold (track.c's, tune_damp_settle_low) */
+    double damp_href, damp_hsince; /* damp_bank_high_ratio's own hold */
     int damp_low;        /* the estimate is that looser ratio's */
     double next_damp;    /* no re-plan on the damping before this time, s */
     /* damp_bank_wind (track.c's, tune_impl.h): a second bank of the same candidates at
@@ -345,6 +346,8 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->damp_since = -1.0;
     c->damp_lref = 0.0;
     c->damp_lsince = -1.0;
+    c->damp_href = 0.0;
+    c->damp_hsince = -1.0;
     c->damp_low = 0;
     c->next_damp = 0.0;
     memset(c->wbank, 0, sizeof c->wbank);
@@ -561,9 +564,22 @@ static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu
     c->dn = f * c->dn + 1.0;
     damp_bank_correct(c->dbank, c->dm, c->dsse, em, jT, n, c->k1, c->k2, c->k3, al, f);
     /* damp_bank_low_ratio (2D's, README "A damping below the plan under noise"; 0, off: tune_damp_settle's) */
-    c->damp_est = tune_damp_settle_low(c->dsse, tune_argmin(c->dsse, TRACK3D_NDAMP), c->dsse_plan, c->dn, t,
-                                       &c->damp_ref, &c->damp_since, &c->damp_jb, c->o->damp_bank_low_ratio, c->dscale,
-                                       &c->damp_lref, &c->damp_lsince, &c->damp_low);
+    const int jd = tune_argmin(c->dsse, TRACK3D_NDAMP);
+    c->damp_est = tune_damp_settle_low(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb,
+                                       c->o->damp_bank_low_ratio, c->dscale, &c->damp_lref, &c->damp_lsince,
+                                       &c->damp_low);
+    /* damp_bank_high_ratio: the same looser settling above the plan, taken at TUNE_WIND_FAR of it or more
+     * (its own hold; mix_22, D_r x2.18 under 4.3 mm of noise at 10 Hz: its best candidate x2.378 from 1.5
+     * s at 0.13-0.38 of the observer's sums) */
+    if (c->o->damp_bank_high_ratio > 0.0 && !(c->damp_est > 0.0)) {
+        int jh = c->damp_jb;
+        double eh = tune_damp_settle_ratio(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_href, &c->damp_hsince, &jh,
+                                           c->o->damp_bank_high_ratio);
+        if (eh > 0.0 && eh / c->dscale >= TUNE_WIND_FAR) {
+            c->damp_est = eh;
+            c->damp_jb = jh;
+        }
+    }
     if (c->iso) {
         damp_bank_correct(c->abank, c->am, c->asse, em, jT, n, c->k1, c->k2, c->k3, al, f);
         c->a_est = tune_damp_settle(c->asse, c->dsse_plan, c->dn, t, &c->a_ref, &c->a_since, &c->a_jb);
@@ -1063,6 +1079,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
                 c->damp_est = 0.0;
                 c->damp_since = -1.0;
                 c->damp_lsince = -1.0;
+                c->damp_hsince = -1.0;
                 c->damp_low = 0;
                 memset(c->wsse, 0, sizeof c->wsse);
                 memset(c->wm, 0, sizeof c->wm);

@@ -293,6 +293,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "damp_bank_start", o->fly.damp_bank_start, &o->fly.damp_bank_start) ||
         crane_case_get_double(c, "tune", "replan_damping_nominal", o->fly.replan_damping_nominal,
                               &o->fly.replan_damping_nominal) ||
+        crane_case_get_double(c, "tune", "damp_bank_high_ratio", o->fly.damp_bank_high_ratio,
+                              &o->fly.damp_bank_high_ratio) ||
         crane_case_get_double(c, "tune", "replan_cable", o->fly.replan_cable, &o->fly.replan_cable) ||
         crane_case_get_double(c, "tune", "drive_lag_max", o->fly.drive_lag_max, &o->fly.drive_lag_max) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
@@ -494,6 +496,14 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.damp_bank_start == 0.0 || o->fly.damp_bank_start == 1.0))
         return crane_case_fail(c, "tune", "damp_bank_start", "must be 0 (off) or 1 (on), got %g",
                                o->fly.damp_bank_start), TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_high_ratio == 0.0 ||
+          (o->fly.damp_bank_high_ratio > TUNE_DAMP_RATIO && o->fly.damp_bank_high_ratio < 1.0)))
+        return crane_case_fail(c, "tune", "damp_bank_high_ratio", "must be 0 (off) or in (%g, 1), got %g",
+                               TUNE_DAMP_RATIO, o->fly.damp_bank_high_ratio),
+               TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_high_ratio > 0.0 && !(o->fly.replan_damping > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_high_ratio", "needs replan_damping > 0 (the bank it loosens)"),
+               TUNE_ERR_INPUT;
     if (!(o->fly.replan_damping_nominal == 0.0 || o->fly.replan_damping_nominal == 1.0))
         return crane_case_fail(c, "tune", "replan_damping_nominal", "must be 0 (off) or 1 (on), got %g",
                                o->fly.replan_damping_nominal), TUNE_ERR_INPUT;

@@ -246,6 +246,11 @@ typedef struct tune_fly_opts {
                               channel (a wind's offset still closing at T is landed on 0.29 of the lead
                               earlier: the training wind_1.5kN 23.2 -> 32.3 mm); 0: off, the default (the
                               lead wherever touchdown_lead_late lets it; tuner/track3d.c) */
+    double damp_bank_high_ratio; /* 3D, with replan_damping: in (0.1, 1): the first damping bank settles also
+                              where its best candidate leaves less than this of the observer's smoothed
+                              squared innovations (not 0.1 alone) when its estimate is at least TUNE_WIND_FAR
+                              (x1.8) the damping planned (damp_bank_low_ratio's above the plan); 0: off, the
+                              default (tuner/track3d.c) */
     double replan_damping_nominal; /* 3D, with replan_end_late: 1: a damping re-plan refused as ending late
                               at the drives' estimated gains is tried again at their nominal gains (the
                               true limits), as a wind's is; 0: off, the default (refused; tuner/track3d.c) */
