@@ -145,6 +145,13 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d replan_damping_nominal ${_c}/plan_3d.ini
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_nominal.csv ${_c}/tuned_noreplan.fll 1 24.3
                    ${_c}/plants/mix/mix_21.ini)
+  # a damping above the plan under a looser settling ([tune] damp_bank_high_ratio = 0.4, in plan_3d.ini):
+  # the nominal flight the same bits as without; mix_22 (D_r x2.18, 4.3 mm of noise at 10 Hz) on bay1_row4
+  # within 23.6 mm (measured + 5%: 22.47 mm across the beam); without it +50.11 mm
+  add_test(NAME track3d_damp_bank_high_ratio
+           COMMAND test_track3d damp_bank_high_ratio ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_high.csv ${_c}/tuned_noreplan.fll 0.4 23.6
+                   ${_c}/plants/mix/mix_22.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -216,6 +223,6 @@ if(TARGET rtg_tuner)
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start
-                       track3d_replan_damping_nominal track3d_tune
+                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

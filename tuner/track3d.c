@@ -147,6 +147,9 @@
  *   swing's transient fills their squared innovations for 10 s and more (mix_21, r_x -0.156 m under D_r
  *   x2.35: the first bank's best candidate right from 4.5 s, under 0.1 of the observer's sums only at
  *   14.3 s).
+ * A damping above the plan under noise (damp_bank_high_ratio, a ratio; off in code, 0.4 in plan_3d.ini):
+ *   damp_bank_low_ratio's looser settling of the first bank (tune_damp_settle_ratio, its own hold) taken
+ *   where the estimate is at least TUNE_WIND_FAR (x1.8) the damping planned.
  * A damping re-plan at the nominal gains (replan_damping_nominal, 0/1; off in code, 1 in plan_3d.ini): a damping re-plan
  *   that replan_end_late refuses at the drives' estimated gains is tried again at their nominal gains
  *   (the true limits), as a wind's is (mix_21, a hoist 8 % weak: every damping re-plan refused so).
