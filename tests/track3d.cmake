@@ -117,7 +117,8 @@ if(TARGET rtg_tuner)
   # mix_08 (a cable read 25 mm long) on bay4_row12 / bay3_yaw by 1.0339 T_opt (measured + 5 % of the
   # excess: 1.0322 / 1.0281; without 1.0634 / 1.0644), every flight within 24.4 mm: the training
   # wind_1.5kN on bay1_row4 23.23 mm (the lead not taken: its reference planned with the wind; with it
-  # ungated 32.32 mm)
+  # ungated 32.32 mm); both flights at damp_bank_start = 0, as measured (with plan_3d.ini's 1 mix_08 on
+  # bay1_row4 is -58.53 mm either way: a false damping re-plan, README "The damping banks' start in 3D")
   add_test(NAME track3d_touchdown_lead
            COMMAND test_track3d touchdown_lead ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_tdl.csv
                    ${_c}/tuned_noreplan.fll 0.5/0/1.0339 24.4 ${_c}/plants/mix/mix_08.ini
@@ -129,6 +130,28 @@ if(TARGET rtg_tuner)
   add_test(NAME track3d_damp_bank_low_ratio
            COMMAND test_track3d damp_bank_low_ratio ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_low.csv
                    ${_c}/tuned_noreplan.fll 0.6 21.5 ${_c}/plants/mix/mix_07.ini)
+  # the damping banks started from the first measured errors in 3D ([tune] damp_bank_start = 1, as the 2D
+  # controller's banks): the nominal flights the same bits as without; mix_16 (D_r x1.405, r_x -0.165 m,
+  # 10 Hz 0.079 s late) on bay2_row6, bay4_row12, bay3_yaw within 6.3 mm (measured + 5%: 6.00 mm,
+  # bay3_yaw across the beam); without it 51.2 / 80.7 / 51.7 mm
+  add_test(NAME track3d_damp_bank_start
+           COMMAND test_track3d damp_bank_start ${_c}/plan_3d.ini ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_start.csv
+                   ${_c}/tuned_noreplan.fll 1 6.3 ${_c}/plants/mix/mix_16.ini)
+  # a damping re-plan refused as late tried at the nominal gains ([tune] replan_damping_nominal = 1, with
+  # plan_3d.ini's replan_end_late and damp_bank_start): the nominal flights the same bits as without; mix_21
+  # (D_r x2.35, a hoist 8 % weak, r_x -0.156 m) on bay0_row4, bay1_gantryx within 24.3 mm (measured + 5%:
+  # 23.13 mm, bay1_gantryx across the beam); without it 41.2 / 47.5 mm
+  add_test(NAME track3d_replan_damping_nominal
+           COMMAND test_track3d replan_damping_nominal ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_nominal.csv ${_c}/tuned_noreplan.fll 1 24.3
+                   ${_c}/plants/mix/mix_21.ini)
+  # a damping above the plan under a looser settling ([tune] damp_bank_high_ratio = 0.4, in plan_3d.ini):
+  # the nominal flight the same bits as without; mix_22 (D_r x2.18, 4.3 mm of noise at 10 Hz) on bay1_row4
+  # within 23.6 mm (measured + 5%: 22.47 mm across the beam); without it +50.11 mm
+  add_test(NAME track3d_damp_bank_high_ratio
+           COMMAND test_track3d damp_bank_high_ratio ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_high.csv ${_c}/tuned_noreplan.fll 0.4 23.6
+                   ${_c}/plants/mix/mix_22.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -199,6 +222,7 @@ if(TARGET rtg_tuner)
                        track3d_camera_stamp track3d_replan_gain track3d_replan_cable track3d_replan_cable_noise track3d_replan_damping
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
-                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_tune
+                       track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start
+                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

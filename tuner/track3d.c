@@ -141,6 +141,18 @@
  *   end late), so a spreader left above the container (a cable read long) is met at speed;
  *   touchdown_lead_calm (0/1, off in code): not where the reference flown was planned with a wind of
  *   at least replan_wind along either swing channel (its offset still closing at T).
+ * The damping banks' start (damp_bank_start, 0/1; off in code, 1 in plan_3d.ini): the banks' candidates (the first bank,
+ *   damp_bank_wind's, replan_damping_iso's) start from the first measured swing errors, as the
+ *   observers do (track.c's track_first: the 2D banks always do); off, they start from 0 and an initial
+ *   swing's transient fills their squared innovations for 10 s and more (mix_21, r_x -0.156 m under D_r
+ *   x2.35: the first bank's best candidate right from 4.5 s, under 0.1 of the observer's sums only at
+ *   14.3 s).
+ * A damping above the plan under noise (damp_bank_high_ratio, a ratio; off in code, 0.4 in plan_3d.ini):
+ *   damp_bank_low_ratio's looser settling of the first bank (tune_damp_settle_ratio, its own hold) taken
+ *   where the estimate is at least TUNE_WIND_FAR (x1.8) the damping planned.
+ * A damping re-plan at the nominal gains (replan_damping_nominal, 0/1; off in code, 1 in plan_3d.ini): a damping re-plan
+ *   that replan_end_late refuses at the drives' estimated gains is tried again at their nominal gains
+ *   (the true limits), as a wind's is (mix_21, a hoist 8 % weak: every damping re-plan refused so).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -249,6 +261,7 @@ typedef struct ctl3 {
     double damp_ref, damp_since; /* the estimate has stayed within TRACK3D_DAMP_SETTLE of damp_ref since
                                     damp_since, s (< 0: no estimate) */
     double damp_lref, damp_lsince; /* damp_bank_low_ratio's own hold (track.c's, tune_damp_settle_low) */
+    double damp_href, damp_hsince; /* damp_bank_high_ratio's own hold */
     int damp_low;        /* the estimate is that looser ratio's */
     double next_damp;    /* no re-plan on the damping before this time, s */
     /* damp_bank_wind (track.c's, tune_impl.h): a second bank of the same candidates at
@@ -336,6 +349,8 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     c->damp_since = -1.0;
     c->damp_lref = 0.0;
     c->damp_lsince = -1.0;
+    c->damp_href = 0.0;
+    c->damp_hsince = -1.0;
     c->damp_low = 0;
     c->next_damp = 0.0;
     memset(c->wbank, 0, sizeof c->wbank);
@@ -552,9 +567,22 @@ static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu
     c->dn = f * c->dn + 1.0;
     damp_bank_correct(c->dbank, c->dm, c->dsse, em, jT, n, c->k1, c->k2, c->k3, al, f);
     /* damp_bank_low_ratio (2D's, README "A damping below the plan under noise"; 0, off: tune_damp_settle's) */
-    c->damp_est = tune_damp_settle_low(c->dsse, tune_argmin(c->dsse, TRACK3D_NDAMP), c->dsse_plan, c->dn, t,
-                                       &c->damp_ref, &c->damp_since, &c->damp_jb, c->o->damp_bank_low_ratio, c->dscale,
-                                       &c->damp_lref, &c->damp_lsince, &c->damp_low);
+    const int jd = tune_argmin(c->dsse, TRACK3D_NDAMP);
+    c->damp_est = tune_damp_settle_low(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb,
+                                       c->o->damp_bank_low_ratio, c->dscale, &c->damp_lref, &c->damp_lsince,
+                                       &c->damp_low);
+    /* damp_bank_high_ratio: the same looser settling above the plan, taken at TUNE_WIND_FAR of it or more
+     * (its own hold; mix_22, D_r x2.18 under 4.3 mm of noise at 10 Hz: its best candidate x2.378 from 1.5
+     * s at 0.13-0.38 of the observer's sums) */
+    if (c->o->damp_bank_high_ratio > 0.0 && !(c->damp_est > 0.0)) {
+        int jh = c->damp_jb;
+        double eh = tune_damp_settle_ratio(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_href, &c->damp_hsince, &jh,
+                                           c->o->damp_bank_high_ratio);
+        if (eh > 0.0 && eh / c->dscale >= TUNE_WIND_FAR) {
+            c->damp_est = eh;
+            c->damp_jb = jh;
+        }
+    }
     if (c->iso) {
         damp_bank_correct(c->abank, c->am, c->asse, em, jT, n, c->k1, c->k2, c->k3, al, f);
         c->a_est = tune_damp_settle(c->asse, c->dsse_plan, c->dn, t, &c->a_ref, &c->a_since, &c->a_jb);
@@ -699,13 +727,18 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
     if (c->o->replan_end_late > 0.0 && !gain && s->t + nr->T > end_max) {
         tune_ref_free(nr);
         nr = NULL;
+        /* replan_damping_nominal: a damping's too (at the true limits, its own; mix_21, a hoist 8 % weak
+         * under D_r x2.35, had every damping re-plan refused so) */
+        const int dnom = damp && c->o->replan_damping_nominal > 0.0;
         int weak = 0;
         for (int q = 0; q < CRANE_NU; q++) {
-            double g1 = q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V ? bs->limits.acc[q] / base->act.acc[q] : 1.0;
+            double g1 = !dnom && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V)
+                            ? bs->limits.acc[q] / base->act.acc[q]
+                            : 1.0;
             weak |= gq[q] != g1;
             gq[q] = g1;
         }
-        if (damp || !weak)
+        if ((damp && !dnom) || !weak)
             return -1;
         if (tune_replan(base, x0, F, gq, 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
             c->nreplan_fail++;
@@ -827,6 +860,11 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
             c->ob[ch].eh = rm[ch] - sw[ch];
             c->ob[ch].edh = c->ob[ch].bh = 0.0;
         }
+        /* damp_bank_start: the damping banks' candidates from the first measured errors, as the
+         * observers (track.c's track_first; off: from 0, an initial swing's transient in their sums) */
+        for (int j = 0; j < TRACK3D_NDAMP && o->damp_bank_start > 0.0; j++)
+            for (int ch = 0; ch < 2; ch++)
+                c->dbank[j][ch][0] = c->wbank[j][ch][0] = c->abank[j][ch][0] = c->ob[ch].eh;
         if (o->replan_cable > 0.0) {
             tune_cable_gains(o, Tc, &c->ck1, &c->ck2, &c->ck3);
             for (int j = 0; j < TUNE_NCABLE; j++)
@@ -1044,6 +1082,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
                 c->damp_est = 0.0;
                 c->damp_since = -1.0;
                 c->damp_lsince = -1.0;
+                c->damp_hsince = -1.0;
                 c->damp_low = 0;
                 memset(c->wsse, 0, sizeof c->wsse);
                 memset(c->wm, 0, sizeof c->wm);
