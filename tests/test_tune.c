@@ -1999,6 +1999,57 @@ static int t_bank_low(const char *case_path, const char *fll, const char *mix_di
     return failures != 0;
 }
 
+/* T26 damp_bank_calm (README issue 16, "A damping between the bank's candidates"): train_mix_10 (D_r x1.295, a
+ * 0.904 trolley, small lags, a 7 mm cable offset, no wind) at 12 / 15 m: the first damping bank's best
+ * candidate, x1.19, leaves 0.105-0.122 of the observer's squared innovations the whole move, never under 0.1,
+ * while the second (damp_bank_wind's) settles at x1.28-1.29: no damping re-plan, measured +27.34 / +28.98 mm
+ * (missed); with 0.2 the second bank's estimate is taken: +0.59 / +1.74 mm at 1.0212 / 1.0260 T_opt. The
+ * nominal plant with D_r x1.292 alone (select_mix_11's damping): +36.68 -> +0.87 mm at 12 m. mix_05 at 12 m (a
+ * first re-plan to x0.305, the second bank's x1.60 more than x1.41 from it: refused) and the nominal the same
+ * bits */
+static int t_bank_calm(const char *case_path, const char *fll, const char *train_dir, const char *mix_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant pt, p05, nom, pd;
+    crane_case *c = behind_setup(case_path, fll, train_dir, "train_mix_10", &st, &et, &pt);
+    if (!c)
+        return 1;
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/mix_05.ini", mix_dir);
+    CHECK(fz_plant_load(path, &p05, 1, err, sizeof err) == 1, "%s", err);
+    fz_plant_nominal(&nom);
+    pd = nom;
+    pd.damping_r_scale = pd.damping_alpha_scale = 1.292;
+    snprintf(pd.name, sizeof pd.name, "damping_x1.292");
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.damp_bank_calm = 0.0;
+    on.damp_bank_calm = 0.2;
+    static const double d0[3] = {12.0, 15.0, 12.0}, eps_mm[3] = {+0.59, +1.74, +0.87};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 3; k++) {
+        const fz_plant *pl = k < 2 ? &pt : &pd;
+        if (fly_one(&st, &off, d0[k], et, pl, &r0) && fly_one(&st, &on, d0[k], et, pl, &r)) {
+            printf("T26 %s %g m: without damp_bank_calm eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; with 0.2 %+.2f "
+                   "mm, %.4f, re-plans %d\n", pl->name, d0[k], 1e3 * r0.eps_m, r0.T_land / r0.T_opt, r0.nreplan,
+                   1e3 * r.eps_m, r.T_land / r.T_opt, r.nreplan);
+            CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
+            CHECK(fabs(1e3 * r.eps_m - eps_mm[k]) < 0.5 && r.T_land <= 1.05 * r.T_opt,
+                  "%s %g m with it: %.2f mm (measured %+.2f), %.4f T_opt", pl->name, d0[k], 1e3 * r.eps_m, eps_mm[k],
+                  r.T_land / r.T_opt);
+        }
+    }
+    if (fly_one(&st, &off, 12.0, et, &p05, &r0) && fly_one(&st, &on, 12.0, et, &p05, &r))
+        CHECK(same_flight(&r, &r0), "mix_05 12 m: the key changed the flight (eps %.17g / %.17g)", r.eps_m, r0.eps_m);
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_calm changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -2160,6 +2211,8 @@ int main(int argc, char **argv)
         return t_damping_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "bank_low"))
         return t_bank_low(argv[2], argv[3], argv[4]);
+    if (argc >= 6 && !strcmp(argv[1], "bank_calm"))
+        return t_bank_calm(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 6 && !strcmp(argv[1], "bank_wind_drive"))
         return t_bank_wind_drive(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "bank_wind_edge"))

@@ -92,6 +92,12 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_low
            COMMAND test_tune bank_low ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # damp_bank_calm: no wind seen, the second damping bank's estimate taken where the first's best candidate, one step
+  # off a damping between two candidates, leaves less than 0.2 (train_mix_10 12 / 15 m and a D_r x1.292 land, missed
+  # without; mix_05 12 m and the nominal the same bits)
+  add_test(NAME tune_bank_calm
+           COMMAND test_tune bank_calm ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train_mix ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead

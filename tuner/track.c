@@ -164,6 +164,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_bank_wind_edge = 0.0;
     o->damp_bank_wind_drive = 0.0;
     o->damp_bank_low_ratio = 0.0;
+    o->damp_bank_calm = 0.0;
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->replan_damping_iso = 0.0;
@@ -1224,6 +1225,25 @@ static double track_damp_settle_low(track_ctl *c, int jd, double t)
 {
     return tune_damp_settle_low(c->dsse, jd, c->dsse_plan, c->dn, t, &c->damp_ref, &c->damp_since, &c->damp_jb,
                                 c->o->damp_bank_low_ratio, c->dscale, &c->damp_lref, &c->damp_lsince, &c->damp_low);
+}
+
+/* damp_bank_calm (README issue 16, "A damping between the bank's candidates"): select_mix_11's and
+ * train_mix_10's D_r x1.29 alone (their other effects removed; no wind) lie between the first bank's candidates x1.19 and x1.41: its
+ * best, x1.19, leaves 0.116-0.121 of the observer's squared innovations the whole move, never under
+ * TUNE_DAMP_RATIO, and nothing re-plans (+36.7 / +37.0 mm at 12 m), while the second bank (its
+ * disturbance state takes up the candidate's misfit) settles at x1.286-1.292 from 1.5 s on. Without a
+ * wind seen and with the first bank unsettled, the second bank's settled estimate is taken where the
+ * first's best candidate leaves less than the key and is within one candidate of the second's */
+#define TUNE_DAMP_CALM_NEAR 0.5 /* (log2: two candidates, x1.41, of the damping planned) */
+static int track_damp_calm(const track_ctl *c)
+{
+    const tune_fly_opts *o = c->o;
+    if (!(o->damp_bank_calm > 0.0) || c->damp_est > 0.0 || !(c->ww.est > 0.0) || !(c->dn >= TUNE_DAMP_SAMPLES))
+        return 0;
+    if (!(fabs(log2(c->ww.est / c->dscale)) <= TUNE_DAMP_CALM_NEAR))
+        return 0;
+    const int jd = tune_argmin(c->dsse, TUNE_NDAMP);
+    return abs(jd - c->ww.jb) <= 1 && c->dsse[jd] < o->damp_bank_calm * c->dsse_plan;
 }
 
 /* damp_bank_wind_drive (README issue 16, "The looser wind settling gated on the drives"): the
@@ -2510,8 +2530,9 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             replan(c, s, rr0, vrr0, 1.0, c->dscale, INFINITY);
         }
     }
-    /* damp_bank_wind: the wind seen, the second bank's estimate (its candidate's state then the observer's) */
-    const int wb = tune_wind_watch_on(&c->ww, o);
+    /* damp_bank_wind: the wind seen, the second bank's estimate (its candidate's state then the observer's);
+     * damp_bank_calm: so too without a wind where the first bank's best candidate is near but unsettled */
+    const int wb = tune_wind_watch_on(&c->ww, o) || track_damp_calm(c);
     const double dest = wb ? c->ww.est : c->damp_est;
     if (o->replan_damping > 0.0 && !c->first && dest > 0.0 && t >= c->next_damp &&
         fabs(dest / c->dscale - 1.0) > o->replan_damping && !track_damp_lag(c, wb)) {

@@ -265,6 +265,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.damp_bank_wind_drive) ||
         crane_case_get_double(c, "tune", "damp_bank_low_ratio", o->fly.damp_bank_low_ratio,
                               &o->fly.damp_bank_low_ratio) ||
+        crane_case_get_double(c, "tune", "damp_bank_calm", o->fly.damp_bank_calm, &o->fly.damp_bank_calm) ||
         crane_case_get_double(c, "tune", "replan_damping_late", o->fly.replan_damping_late,
                               &o->fly.replan_damping_late) ||
         crane_case_get_double(c, "tune", "replan_behind", o->fly.replan_behind, &o->fly.replan_behind) ||
@@ -404,6 +405,13 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (o->fly.damp_bank_low_ratio > 0.0 && !(o->fly.replan_damping > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_low_ratio", "needs replan_damping > 0 (the bank it loosens)"),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_calm == 0.0 || (o->fly.damp_bank_calm > TUNE_DAMP_RATIO && o->fly.damp_bank_calm < 1.0)))
+        return crane_case_fail(c, "tune", "damp_bank_calm", "must be 0 (off) or in (%g, 1), got %g", TUNE_DAMP_RATIO,
+                               o->fly.damp_bank_calm),
+               TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_calm > 0.0 && !(o->fly.damp_bank_wind > 0.0 && o->fly.replan_damping > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_calm", "needs damp_bank_wind > 0 and replan_damping > 0 (the banks it reads)"),
                TUNE_ERR_INPUT;
     if (!(o->fly.damp_bank_wind_drive >= 0.0 && o->fly.damp_bank_wind_drive <= 1.0))
         return crane_case_fail(c, "tune", "damp_bank_wind_drive", "must be 0 (off) or in (0, 1] (a drive gain), got %g",

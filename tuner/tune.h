@@ -198,6 +198,12 @@ typedef struct tune_fly_opts {
                               while both drives' gains estimated in flight (replan_gain's) are at least
                               this (a drive's lag or weakness read as damping: track.c
                               track_wind_drives_fit); 0: off, the default */
+    double damp_bank_calm; /* 2D, with damp_bank_wind: in (0.1, 1): no wind seen and the first damping bank
+                              unsettled, the second bank's settled estimate is taken for the damping re-plan
+                              where the first bank's best candidate leaves less than this fraction of the
+                              observer's smoothed squared innovations and lies within one candidate of the
+                              second's (a damping between two candidates: track.c track_damp_calm); 0: off,
+                              the default */
     double damp_bank_low_ratio; /* 2D: in (0.1, 1): the first damping bank settles also where its best
                               candidate leaves less than this fraction of the observer's smoothed squared
                               innovations, when its estimate is at most TUNE_DAMP_LOW_FAR (x0.75) the
