@@ -90,7 +90,7 @@ check "damp_bank_wind_drive without replan_gain" "damp_bank_wind_drive: needs re
 check "--set bad tune.damp_bank_low_ratio" "damp_bank_low_ratio: must be 0 (off) or in (0.1, 1), got 1" "$rtg" fuzzy "$good" --set tune.damp_bank_low_ratio=1
 check "damp_bank_low_ratio without replan_damping" "damp_bank_low_ratio: needs replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_low_ratio=0.6 --set tune.replan_damping=0
 check "--set bad tune.damp_bank_calm" "damp_bank_calm: must be 0 (off) or in (0.1, 1), got 0.05" "$rtg" fuzzy "$good" --set tune.damp_bank_calm=0.05
-check "damp_bank_calm without its banks" "damp_bank_calm: needs damp_bank_wind > 0 and replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_calm=0.2 --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0 --set tune.damp_bank_wind_edge=0
+check "damp_bank_calm without its banks" "damp_bank_calm: needs damp_bank_wind > 0 and replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_calm=0.2 --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0 --set tune.damp_bank_wind_edge=0 --set tune.damp_bank_wind_drive=0
 check "damp_bank_wind_ratio without its bank" "damp_bank_wind_ratio: needs damp_bank_wind > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0.16
 check "3D controller with the deficit re-plan (2D only)" "camera_delay_max or replan_deficit (give 0)" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_deficit=0.03
 check "--set bad tune.camera_stamp" "--set tune.camera_stamp: must be 0 or 1, got 0.5" "$rtg" fuzzy "$good" --set tune.camera_stamp=0.5

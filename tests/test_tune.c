@@ -1780,6 +1780,9 @@ static int t_damping_lag(const char *case_path, const char *fll, const char *mix
     off.replan_damping_lag_ratio = 0.0;
     on.replan_damping_lag = 0.1;
     on.replan_damping_lag_ratio = 0.02;
+    /* (as measured: with cases/ch7.ini's damp_bank_calm the flight without the key re-plans otherwise, +72.80 mm at
+     * 1.0163 T_opt; with it the same +2.62 mm) */
+    off.damp_bank_calm = on.damp_bank_calm = 0.0;
     tune_fly_result r, r0;
     if (fly_one(&st, &off, 12.0, et, &pm, &r0) && fly_one(&st, &on, 12.0, et, &pm, &r)) {
         printf("T21 mix_19 12 m: without replan_damping_lag eps %+.2f mm, T_land / T_opt %.4f, re-plans %d (failed %d); "

@@ -410,9 +410,6 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         return crane_case_fail(c, "tune", "damp_bank_calm", "must be 0 (off) or in (%g, 1), got %g", TUNE_DAMP_RATIO,
                                o->fly.damp_bank_calm),
                TUNE_ERR_INPUT;
-    if (o->fly.damp_bank_calm > 0.0 && !(o->fly.damp_bank_wind > 0.0 && o->fly.replan_damping > 0.0))
-        return crane_case_fail(c, "tune", "damp_bank_calm", "needs damp_bank_wind > 0 and replan_damping > 0 (the banks it reads)"),
-               TUNE_ERR_INPUT;
     if (!(o->fly.damp_bank_wind_drive >= 0.0 && o->fly.damp_bank_wind_drive <= 1.0))
         return crane_case_fail(c, "tune", "damp_bank_wind_drive", "must be 0 (off) or in (0, 1] (a drive gain), got %g",
                                o->fly.damp_bank_wind_drive),
@@ -510,6 +507,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                                o->fly.replan_damping), TUNE_ERR_INPUT;
     if (!(o->fly.damp_cancel >= 0.0 && o->fly.damp_cancel <= 2.0))
         return crane_case_fail(c, "tune", "damp_cancel", "must be in [0, 2], got %g", o->fly.damp_cancel),
+               TUNE_ERR_INPUT;
+    /* (last: the keys it needs report their own errors first) */
+    if (o->fly.damp_bank_calm > 0.0 && !(o->fly.damp_bank_wind > 0.0 && o->fly.replan_damping > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_calm", "needs damp_bank_wind > 0 and replan_damping > 0 (the banks it reads)"),
                TUNE_ERR_INPUT;
     return TUNE_OK;
 }
