@@ -66,7 +66,7 @@ static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "
                                         "touchdown_margin", "replan_deficit", "replan_margin",
                                         "replan_gap", "starts", "replan_wind", "replan_damping",
                                         "replan_damping_grid", "replan_gain", "replan_gain_margin", "camera_stamp",
-                                        "damp_bank_disturbance", "damp_bank_wind", "damp_bank_wind_ratio", "damp_bank_wind_edge", "damp_bank_wind_drive", "damp_bank_low_ratio", "damp_bank_calm", "replan_damping_late", "replan_behind", "replan_behind_margin", "replan_behind_damping", "replan_behind_keep", "replan_behind_lag", "replan_damping_lag", "replan_damping_lag_ratio", "touchdown_lead", "touchdown_lead_late", "replan_wind_eq", "damp_bank_rate", "replan_cable",
+                                        "damp_bank_disturbance", "damp_bank_wind", "damp_bank_wind_ratio", "damp_bank_wind_edge", "damp_bank_wind_drive", "damp_bank_low_ratio", "damp_bank_calm", "damp_bank_wind_low", "replan_damping_late", "replan_behind", "replan_behind_margin", "replan_behind_damping", "replan_behind_keep", "replan_behind_lag", "replan_damping_lag", "replan_damping_lag_ratio", "touchdown_lead", "touchdown_lead_late", "replan_wind_eq", "damp_bank_rate", "replan_cable",
                                         "replan_damping_iso", "replan_end_late", "wind_offset_lead", "touchdown_lead_calm",
                                         "drive_lag_max", "replan_arrive",
                                         NULL};

@@ -89,6 +89,8 @@ check "damp_bank_wind_drive without its ratio" "damp_bank_wind_drive: needs damp
 check "damp_bank_wind_drive without replan_gain" "damp_bank_wind_drive: needs replan_gain > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_ratio=0.16 --set tune.damp_bank_wind_drive=0.95 --set tune.replan_gain=0
 check "--set bad tune.damp_bank_low_ratio" "damp_bank_low_ratio: must be 0 (off) or in (0.1, 1), got 1" "$rtg" fuzzy "$good" --set tune.damp_bank_low_ratio=1
 check "damp_bank_low_ratio without replan_damping" "damp_bank_low_ratio: needs replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_low_ratio=0.6 --set tune.replan_damping=0
+check "--set bad tune.damp_bank_wind_low" "damp_bank_wind_low: must be 0 (off) or in (0.1, 1), got 1" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_low=1
+check "damp_bank_wind_low without its bank" "damp_bank_wind_low: needs damp_bank_wind > 0 and replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_low=0.15 --set tune.damp_bank_calm=0 --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0 --set tune.damp_bank_wind_edge=0 --set tune.damp_bank_wind_drive=0
 check "--set bad tune.damp_bank_calm" "damp_bank_calm: must be 0 (off) or in (0.1, 1), got 0.05" "$rtg" fuzzy "$good" --set tune.damp_bank_calm=0.05
 check "damp_bank_calm without its banks" "damp_bank_calm: needs damp_bank_wind > 0 and replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_calm=0.2 --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0 --set tune.damp_bank_wind_edge=0 --set tune.damp_bank_wind_drive=0
 check "damp_bank_wind_ratio without its bank" "damp_bank_wind_ratio: needs damp_bank_wind > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0.16

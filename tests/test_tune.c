@@ -2053,6 +2053,48 @@ static int t_bank_calm(const char *case_path, const char *fll, const char *train
     return failures != 0;
 }
 
+/* T27 damp_bank_wind_low (README issue 16, "A damping below the plan under a wind"): select_mix_06 (D_r x0.331,
+ * 1740 N, a 0.183 s hoist lag, 9.6 mm of noise): the wind seen, the second damping bank's best candidate right
+ * (x0.30-0.35) at 0.12-0.14 of the observer's squared innovations, never under 0.1: nothing re-planned at 7 m
+ * (-77.96 mm), one re-plan and a failed one at 15 m (-34.97 mm); with 0.15 a damping re-plan more: -17.88 mm at 1.0513 T_opt (7 m,
+ * late), -21.28 mm at 0.9975 (15 m, lands). The nominal the same bits */
+static int t_bank_wind_low(const char *case_path, const char *fll, const char *sel_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant ps, nom;
+    crane_case *c = behind_setup(case_path, fll, sel_dir, "select_mix_06", &st, &et, &ps);
+    if (!c)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.damp_bank_wind_low = 0.0;
+    on.damp_bank_wind_low = 0.15;
+    static const double d0[2] = {7.0, 15.0}, eps_mm[2] = {-17.88, -21.28};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &ps, &r0) && fly_one(&st, &on, d0[k], et, &ps, &r)) {
+            printf("T27 select_mix_06 %g m: without damp_bank_wind_low eps %+.2f mm, T_land / T_opt %.4f, re-plans %d "
+                   "(failed %d); with 0.15 %+.2f mm, %.4f, re-plans %d (failed %d)\n", d0[k], 1e3 * r0.eps_m,
+                   r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.nreplan,
+                   r.nreplan_fail);
+            CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
+            /* (one re-plan more: the damping's) */
+            CHECK(fabs(1e3 * r.eps_m - eps_mm[k]) < 0.05 * fabs(eps_mm[k]) && r.nreplan == r0.nreplan + 1,
+                  "%g m with it: %.2f mm (measured %+.2f), %d re-plans (%d expected)", d0[k], 1e3 * r.eps_m, eps_mm[k],
+                  r.nreplan, r0.nreplan + 1);
+        }
+    if (fly_one(&st, &on, 15.0, et, &ps, &r))
+        CHECK(r.T_land <= 1.05 * r.T_opt, "15 m with it: %.4f T_opt (lands by 1.05 expected)", r.T_land / r.T_opt);
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_wind_low changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -2216,6 +2258,8 @@ int main(int argc, char **argv)
         return t_bank_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_calm"))
         return t_bank_calm(argv[2], argv[3], argv[4], argv[5]);
+    if (argc >= 5 && !strcmp(argv[1], "bank_wind_low"))
+        return t_bank_wind_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_wind_drive"))
         return t_bank_wind_drive(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "bank_wind_edge"))

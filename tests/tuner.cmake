@@ -98,6 +98,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_calm
            COMMAND test_tune bank_calm ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/train_mix ${PROJECT_SOURCE_DIR}/cases/plants/mix)
+  # damp_bank_wind_low: the wind seen, the second damping bank settles also at 0.15 for an estimate x0.75 the plan or
+  # less (select_mix_06 7 m -77.96 -> -17.88 mm, 15 m lands, missed without; the nominal the same bits)
+  add_test(NAME tune_bank_wind_low
+           COMMAND test_tune bank_wind_low ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead

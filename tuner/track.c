@@ -165,6 +165,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_bank_wind_drive = 0.0;
     o->damp_bank_low_ratio = 0.0;
     o->damp_bank_calm = 0.0;
+    o->damp_bank_wind_low = 0.0;
     o->replan_cable = 0.0;
     o->replan_damping_late = 0.0;
     o->replan_damping_iso = 0.0;
@@ -901,6 +902,7 @@ typedef struct track_ctl {
     } re;
     int damp_low; /* damp_bank_low_ratio: the first bank's estimate taken at that looser ratio only */
     double damp_lref, damp_lsince; /* (its own hold) */
+    double wl_ref, wl_since; /* damp_bank_wind_low: the second bank's looser settling's own hold */
 } track_ctl;
 
 /* the re-plan's problem: base's with the start x0, the force F_s, D_r times D_r_scale, the true
@@ -1244,6 +1246,29 @@ static int track_damp_calm(const track_ctl *c)
         return 0;
     const int jd = tune_argmin(c->dsse, TUNE_NDAMP);
     return abs(jd - c->ww.jb) <= 1 && c->dsse[jd] < o->damp_bank_calm * c->dsse_plan;
+}
+
+/* damp_bank_wind_low (README issue 16, "A damping below the plan under a wind"): select_mix_06 (D_r x0.331,
+ * 1740 N with 168 N of gust, a 0.183 s hoist lag, 9.6 mm of noise) at 3 / 7 m: the wind seen, the second
+ * bank's best candidate is right (x0.30-0.35 from 7 s on) but leaves 0.12-0.14 of the observer's squared
+ * innovations, never under 0.1 (damp_bank_wind_ratio's looser settling takes only estimates x1.8 the plan
+ * or more, and its drives' gate blocks it: the hoist's gain read 0.70): nothing re-planned, -96.55 / -77.96
+ * mm. The same bank settles also at the key's ratio (its own hold) where its own has nothing and the
+ * estimate is at most TUNE_DAMP_LOW_FAR (x0.75) the damping planned (damp_bank_low_ratio's rule for the
+ * first bank); 0: off */
+static void track_wind_low(track_ctl *c, int jw, double t)
+{
+    if (c->ww.est > 0.0) {
+        c->wl_since = -1.0;
+        return;
+    }
+    int jl = c->ww.jb;
+    const double el = tune_damp_settle_ratio(c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t, &c->wl_ref, &c->wl_since,
+                                             &jl, c->o->damp_bank_wind_low);
+    if (el > 0.0 && el / c->dscale <= TUNE_DAMP_LOW_FAR) {
+        c->ww.est = el;
+        c->ww.jb = jl;
+    }
 }
 
 /* damp_bank_wind_drive (README issue 16, "The looser wind settling gated on the drives"): the
@@ -1823,6 +1848,8 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->damp_low = 0;
     c->damp_lref = 0.0;
     c->damp_lsince = -1.0;
+    c->wl_ref = 0.0;
+    c->wl_since = -1.0;
     c->next_damp = 0.0;
     c->damp_jb = TUNE_NDAMP / 2;
     memset(c->bg_key, 0, sizeof c->bg_key);
@@ -2219,6 +2246,7 @@ static void track_damp_take(track_ctl *c, int j)
     c->damp_low = 0;
     c->damp_lsince = -1.0;
     c->damp_since = -1.0;
+    c->wl_since = -1.0;
     tune_wind_watch_restart(&c->ww);
 }
 
@@ -2869,6 +2897,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                                          o->damp_bank_wind_ratio, c->dscale, o->damp_bank_wind_edge > 0.0);
         else
             tune_wind_watch_settle_jb(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t);
+        if (o->damp_bank_wind_low > 0.0)
+            track_wind_low(c, jw, t);
     } else if (dsettle) {
         c->damp_est = track_damp_settle_low(c, tune_argmin(c->dsse, TUNE_NDAMP), t);
     }

@@ -266,6 +266,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "damp_bank_low_ratio", o->fly.damp_bank_low_ratio,
                               &o->fly.damp_bank_low_ratio) ||
         crane_case_get_double(c, "tune", "damp_bank_calm", o->fly.damp_bank_calm, &o->fly.damp_bank_calm) ||
+        crane_case_get_double(c, "tune", "damp_bank_wind_low", o->fly.damp_bank_wind_low, &o->fly.damp_bank_wind_low) ||
         crane_case_get_double(c, "tune", "replan_damping_late", o->fly.replan_damping_late,
                               &o->fly.replan_damping_late) ||
         crane_case_get_double(c, "tune", "replan_behind", o->fly.replan_behind, &o->fly.replan_behind) ||
@@ -406,6 +407,11 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (o->fly.damp_bank_low_ratio > 0.0 && !(o->fly.replan_damping > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_low_ratio", "needs replan_damping > 0 (the bank it loosens)"),
                TUNE_ERR_INPUT;
+    if (!(o->fly.damp_bank_wind_low == 0.0 ||
+          (o->fly.damp_bank_wind_low > TUNE_DAMP_RATIO && o->fly.damp_bank_wind_low < 1.0)))
+        return crane_case_fail(c, "tune", "damp_bank_wind_low", "must be 0 (off) or in (%g, 1), got %g",
+                               TUNE_DAMP_RATIO, o->fly.damp_bank_wind_low),
+               TUNE_ERR_INPUT;
     if (!(o->fly.damp_bank_calm == 0.0 || (o->fly.damp_bank_calm > TUNE_DAMP_RATIO && o->fly.damp_bank_calm < 1.0)))
         return crane_case_fail(c, "tune", "damp_bank_calm", "must be 0 (off) or in (%g, 1), got %g", TUNE_DAMP_RATIO,
                                o->fly.damp_bank_calm),
@@ -511,6 +517,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     /* (last: the keys it needs report their own errors first) */
     if (o->fly.damp_bank_calm > 0.0 && !(o->fly.damp_bank_wind > 0.0 && o->fly.replan_damping > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_calm", "needs damp_bank_wind > 0 and replan_damping > 0 (the banks it reads)"),
+               TUNE_ERR_INPUT;
+    if (o->fly.damp_bank_wind_low > 0.0 && !(o->fly.damp_bank_wind > 0.0 && o->fly.replan_damping > 0.0))
+        return crane_case_fail(c, "tune", "damp_bank_wind_low", "needs damp_bank_wind > 0 and replan_damping > 0 (the bank it loosens)"),
                TUNE_ERR_INPUT;
     return TUNE_OK;
 }

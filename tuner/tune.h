@@ -204,6 +204,11 @@ typedef struct tune_fly_opts {
                               observer's smoothed squared innovations and lies within one candidate of the
                               second's (a damping between two candidates: track.c track_damp_calm); 0: off,
                               the default */
+    double damp_bank_wind_low; /* 2D, with damp_bank_wind: in (0.1, 1): the wind seen, the second damping bank
+                              settles also where its best candidate leaves less than this fraction of the
+                              observer's smoothed squared innovations, when its estimate is at most
+                              TUNE_DAMP_LOW_FAR (x0.75) the damping planned (track.c track_wind_low); 0: off,
+                              the default */
     double damp_bank_low_ratio; /* 2D: in (0.1, 1): the first damping bank settles also where its best
                               candidate leaves less than this fraction of the observer's smoothed squared
                               innovations, when its estimate is at most TUNE_DAMP_LOW_FAR (x0.75) the
