@@ -197,7 +197,7 @@ static const command commands[] = {
      "damp_bank_low_ratio (2D and 3D, 0 = off; 0.6 in ch7.ini and plan_3d.ini: where the first damping bank's own\n"
      "test has no estimate, it settles also at this ratio, for an estimate at most x0.75 of the damping planned whose\n"
      "best candidate's residue is at least 0.5 mm: camera noise, not a drive lag's misfit);\n"
-     "damp_bank_wind_low (2D, 0 = off; needs damp_bank_wind: the wind seen, its bank settles also where its best\n"
+     "damp_bank_wind_low (2D, 0 = off; 0.15 in ch7.ini; needs damp_bank_wind: the wind seen, its bank settles also where its best\n"
      "candidate leaves less than this fraction of the observer's squared innovations, for an estimate at most x0.75\n"
      "of the damping planned);\n"
      "damp_bank_calm (2D, 0 = off; 0.2 in ch7.ini; needs damp_bank_wind: no wind seen and the first damping bank unsettled, the\n"
