@@ -2165,6 +2165,9 @@ static int t_bank_wind_low(const char *case_path, const char *fll, const char *s
     if (!c)
         return 1;
     fz_plant_nominal(&nom);
+    /* (replan_hoist_fit off, as measured: with cases/ch7.ini's 0.05 select_mix_06's 0.183 s hoist lag is not
+     * taken as a weak hoist in the damping re-plan, and 7 m lands -61.41 mm with the key, a miss either way) */
+    st.fly.replan_hoist_fit = 0.0;
     tune_fly_opts off = st.fly, on = st.fly;
     off.damp_bank_wind_low = 0.0;
     on.damp_bank_wind_low = 0.15;
