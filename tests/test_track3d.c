@@ -65,6 +65,8 @@
  *       the same for [tune] replan_damping_nominal = 1 (without: 0).
  *   test_track3d damp_bank_high_ratio CASE MOVES FLL RATIO EPS_MM PLANT...
  *       the same for [tune] damp_bank_high_ratio = RATIO (without: 0).
+ *   test_track3d replan_arrive CASE MOVES FLL SPEED EPS_MM PLANT...
+ *       the same for [tune] replan_arrive = SPEED (without: 0).
  *   test_track3d wind_offset_lead CASE MOVES FLL LEAD EPS_MM PLANT...
  *       the wind offsets from b^ led by LEAD s ([tune] wind_offset_lead, tuner/track3d.c), as
  *       t_replan's: the nominal flights the same bits, the PLANTs within EPS_MM, 0.24 deg and 1.05
@@ -259,7 +261,7 @@ static int t_moves(int argc, char **argv)
  * LATE; without: both 0; both flights at damp_bank_start = 0): T_land <= RATIO T_opt, at least one flight without it later than 1.05 T_opt;
  * with LATE 0 (always) the nominal flights land within 1 mm, (2 - sqrt 2) LEAD earlier (to 0.02 s).
  * damp_bank_low_ratio: the same for [tune] damp_bank_low_ratio = the value (without: 0).
- * damp_bank_start, replan_damping_nominal, damp_bank_high_ratio: the same for the key = the value
+ * damp_bank_start, replan_damping_nominal, damp_bank_high_ratio, replan_arrive: the same for the key = the value
  * (without: 0).
  * replan_end_late: REPLAN_WIND is LATE/RATIO ([tune] replan_end_late = LATE; without: 0): with it
  * T_land <= RATIO T_opt (RATIO <= 1.05), and at least one flight without it lands later than 1.05
@@ -274,7 +276,7 @@ static int t_replan(int argc, char **argv)
         late = !strcmp(argv[1], "replan_end_late"), lead = !strcmp(argv[1], "wind_offset_lead"),
         tdl = !strcmp(argv[1], "touchdown_lead"), low = !strcmp(argv[1], "damp_bank_low_ratio"),
         start = !strcmp(argv[1], "damp_bank_start"), dnom = !strcmp(argv[1], "replan_damping_nominal"),
-        high = !strcmp(argv[1], "damp_bank_high_ratio");
+        high = !strcmp(argv[1], "damp_bank_high_ratio"), arrive = !strcmp(argv[1], "replan_arrive");
     double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
@@ -327,6 +329,9 @@ static int t_replan(int argc, char **argv)
     } else if (high) {
         on.damp_bank_high_ratio = atof(argv[5]);
         off.damp_bank_high_ratio = 0.0;
+    } else if (arrive) {
+        on.replan_arrive = atof(argv[5]);
+        off.replan_arrive = 0.0;
     } else if (dnom) {
         on.replan_damping_nominal = atof(argv[5]);
         off.replan_damping_nominal = 0.0;
@@ -431,6 +436,7 @@ static int t_replan(int argc, char **argv)
                       : start ? "damp_bank_start"
                       : dnom  ? "replan_damping_nominal"
                       : high  ? "damp_bank_high_ratio"
+                      : arrive ? "replan_arrive"
                               : "replan_wind";
     if (late || tdl) {
         CHECK(off_missed > 0, "without %s every flight lands by 1.05 T_opt: the test shows nothing", key);
@@ -870,7 +876,8 @@ int main(int argc, char **argv)
         !strcmp(argv[1], "replan_damping_iso") || !strcmp(argv[1], "replan_end_late") ||
         !strcmp(argv[1], "wind_offset_lead") || !strcmp(argv[1], "touchdown_lead") ||
         !strcmp(argv[1], "damp_bank_low_ratio") || !strcmp(argv[1], "damp_bank_start") ||
-        !strcmp(argv[1], "replan_damping_nominal") || !strcmp(argv[1], "damp_bank_high_ratio"))
+        !strcmp(argv[1], "replan_damping_nominal") || !strcmp(argv[1], "damp_bank_high_ratio") ||
+        !strcmp(argv[1], "replan_arrive"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

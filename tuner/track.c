@@ -571,6 +571,24 @@ void tune_ref_eval(const tune_ref *r, double t, double *xT, double *vT, double *
     }
 }
 
+void tune_ref_spreader3(const tune_ref *r, const double q[CRANE_NU], const double v[CRANE_NU],
+                        const double sw[TUNE_SW_N], double ps[3])
+{
+    double x[CRANE_NX];
+    memcpy(x, r->spec.x0, sizeof x);
+    for (int i = 0; i < CRANE_NU; i++) {
+        x[i] = q[i];
+        x[CRANE_RATE(i)] = v[i];
+    }
+    x[CRANE_R_X] = sw[TUNE_SW_RX];
+    x[CRANE_R_Y] = sw[TUNE_SW_RY];
+    x[CRANE_THETA_S] = sw[TUNE_SW_TH];
+    x[CRANE_RATE(CRANE_R_X)] = sw[3 + TUNE_SW_RX];
+    x[CRANE_RATE(CRANE_R_Y)] = sw[3 + TUNE_SW_RY];
+    x[CRANE_RATE(CRANE_THETA_S)] = sw[3 + TUNE_SW_TH];
+    crane_spreader(&r->spec.params, x, ps, NULL, NULL);
+}
+
 void tune_ref_eval3(const tune_ref *r, double t, double q[CRANE_NU], double v[CRANE_NU], double sw[6], double ps[3])
 {
     double Q[CRANE_NU], V[CRANE_NU], W[TUNE_SW_N];
@@ -581,23 +599,10 @@ void tune_ref_eval3(const tune_ref *r, double t, double q[CRANE_NU], double v[CR
     if (v) memcpy(v, V, sizeof V);
     if (sw) memcpy(sw, W, sizeof W);
     if (ps) {
-        if (t >= r->T && r->have_end) {
+        if (t >= r->T && r->have_end)
             memcpy(ps, r->ps_T, 3 * sizeof(double));
-        } else {
-            double x[CRANE_NX];
-            memcpy(x, r->spec.x0, sizeof x);
-            for (int i = 0; i < CRANE_NU; i++) {
-                x[i] = Q[i];
-                x[CRANE_RATE(i)] = V[i];
-            }
-            x[CRANE_R_X] = W[TUNE_SW_RX];
-            x[CRANE_R_Y] = W[TUNE_SW_RY];
-            x[CRANE_THETA_S] = W[TUNE_SW_TH];
-            x[CRANE_RATE(CRANE_R_X)] = W[3 + TUNE_SW_RX];
-            x[CRANE_RATE(CRANE_R_Y)] = W[3 + TUNE_SW_RY];
-            x[CRANE_RATE(CRANE_THETA_S)] = W[3 + TUNE_SW_TH];
-            crane_spreader(&r->spec.params, x, ps, NULL, NULL);
-        }
+        else
+            tune_ref_spreader3(r, Q, V, W, ps);
     }
 }
 
@@ -799,13 +804,8 @@ typedef struct track_ctl {
     double lost;         /* trolley speed the saturation has cost since the last re-plan, m/s */
     double next_deficit; /* no re-plan on the deficit before this time, s */
     int nreplan, nreplan_fail;
-    /* replan_arrive (track_arrive): the hoist's profile for the reference arr.ref (a damping re-plan's):
-     * from l0 at v0 to vm at a (t1 s), at vm, to the arrival speed at a (the last t3 s), at T */
-    struct {
-        const tune_ref *ref;
-        int nrep; /* c->nreplan when it was set (a later re-plan's reference may reuse the address) */
-        double l0, v0, vm, va, a, t1, t3, T, ts; /* (ts: the profile's start in the reference's time) */
-    } arr;
+    /* replan_arrive (tune_arrive_set): the hoist's profile for the reference arr.ref (a damping re-plan's) */
+    tune_arrive arr;
     int nbehind;         /* replan_behind: its re-plan tried (once a flight) */
     int behind_ok;       /* and made (replan_behind_keep: the later re-plans at its margin) */
     int first;
@@ -2441,15 +2441,14 @@ static int track_td_lead_on(const track_ctl *c, const tune_ref *ref)
     return TRACK_CABLE_OFF(jb) >= o->touchdown_lead_damped - 1e-9;
 }
 
-/* replan_arrive: over the last TRACK_ARRIVE_WINDOW s of a damping re-plan's reference (all of it where
+/* replan_arrive: over the last TUNE_ARRIVE_WINDOW s of a damping re-plan's reference (all of it where
  * shorter), the hoist's profile from the planned state there (l0, v0) to the reference's end (l(T),
  * reached at T at the key's speed v_a instead of at rest): to v_m at the hoist's limit a (times its
  * estimated gain below 1), at v_m, to v_a at a in the last t3 s; v_m found by bisection so that the
- * travel is the reference's in the window (none: the reference's own hoist kept, c->arr.ref NULL; so
+ * travel is the reference's in the window (none: the reference's own hoist kept, arr->ref NULL; so
  * where the plan's hoist decelerates at its limit through the window, as on the moves the hoist's time
  * sets, no profile arrives at speed and the flight is the same bits). A spreader the cable reads d
  * short then touches down d / v_a before the end, not sqrt(2 d / a) (mix_05, 54 mm: 0.45 s, not 1.04) */
-#define TRACK_ARRIVE_WINDOW 3.0
 static double arrive_travel(double v0, double vm, double va, double a, double T, double *t1, double *t3)
 {
     *t1 = fabs(vm - v0) / a;
@@ -2458,17 +2457,17 @@ static double arrive_travel(double v0, double vm, double va, double a, double T,
     return tc < 0.0 ? NAN : d1 + d3 + vm * tc;
 }
 
-__attribute__((noinline, cold)) static void track_arrive_set(track_ctl *c, const tune_ref *r)
+__attribute__((noinline, cold)) void tune_arrive_set(tune_arrive *arr, const tune_ref *r, double gn, double va, int nrep)
 {
-    c->arr.ref = NULL;
+    arr->ref = NULL;
     if (!r)
         return;
-    /* (the last TRACK_ARRIVE_WINDOW s of the reference only: from its planned state there) */
-    const double W = TRACK_ARRIVE_WINDOW, ts = r->T > W ? r->T - W : 0.0, Tw = r->T - ts;
+    /* (the last TUNE_ARRIVE_WINDOW s of the reference only: from its planned state there) */
+    const double W = TUNE_ARRIVE_WINDOW, ts = r->T > W ? r->T - W : 0.0, Tw = r->T - ts;
     double l0, v0;
     ref_axis(r, ts, CRANE_L, &l0, &v0);
     const double D = r->q[r->nseg * CRANE_NU + CRANE_L] - l0;
-    const double a = r->act.acc[CRANE_L] * (c->gn[1] < 1.0 ? c->gn[1] : 1.0), va = c->o->replan_arrive;
+    const double a = r->act.acc[CRANE_L] * (gn < 1.0 ? gn : 1.0);
     const double vmax = r->act.vel[CRANE_L];
     if (!(D > 0.0 && v0 >= 0.0 && a > 0.0))
         return;
@@ -2492,30 +2491,30 @@ __attribute__((noinline, cold)) static void track_arrive_set(track_ctl *c, const
     double vm = 0.5 * (lo + hi);
     if (isnan(arrive_travel(v0, vm, va, a, Tw, &t1, &t3)))
         return;
-    c->arr.ref = r;
-    c->arr.nrep = c->nreplan;
-    c->arr.l0 = l0;
-    c->arr.v0 = v0;
-    c->arr.vm = vm;
-    c->arr.va = va;
-    c->arr.a = a;
-    c->arr.t1 = t1;
-    c->arr.t3 = t3;
-    c->arr.T = Tw;
-    c->arr.ts = ts;
+    arr->ref = r;
+    arr->nrep = nrep;
+    arr->l0 = l0;
+    arr->v0 = v0;
+    arr->vm = vm;
+    arr->va = va;
+    arr->a = a;
+    arr->t1 = t1;
+    arr->t3 = t3;
+    arr->T = Tw;
+    arr->ts = ts;
 }
 
-/* replan_arrive's profile applies to ref: set for it (track_arrive_set) and no re-plan since (a later
+/* replan_arrive's profile applies to ref: set for it (tune_arrive_set) and no re-plan since (a later
  * re-plan's reference may reuse the address) */
 static inline int track_arrive_on(const track_ctl *c, const tune_ref *ref)
 {
-    return c->o->replan_arrive > 0.0 && c->arr.ref && c->arr.ref == ref && c->arr.nrep == c->nreplan;
+    return c->o->replan_arrive > 0.0 && tune_arrive_on(&c->arr, ref, c->nreplan);
 }
 
 /* the profile's cable and rate at tr (either may be NULL); after T on at v_a */
-__attribute__((noinline)) static void track_arrive(const track_ctl *c, double tr, double *l, double *vl)
+__attribute__((noinline)) void tune_arrive_eval(const tune_arrive *arr, double tr, double *l, double *vl)
 {
-    const double v0 = c->arr.v0, vm = c->arr.vm, va = c->arr.va, t1 = c->arr.t1, t3 = c->arr.t3, T = c->arr.T;
+    const double v0 = arr->v0, vm = arr->vm, va = arr->va, t1 = arr->t1, t3 = arr->t3, T = arr->T;
     const double tc = T - t1 - t3, d1 = 0.5 * (v0 + vm) * t1, d3 = 0.5 * (vm + va) * t3;
     double q, v;
     if (tr < 0.0)
@@ -2535,7 +2534,7 @@ __attribute__((noinline)) static void track_arrive(const track_ctl *c, double tr
         v = va;
         q = d1 + vm * tc + d3 + va * (tr - T);
     }
-    if (l) *l = c->arr.l0 + q;
+    if (l) *l = arr->l0 + q;
     if (vl) *vl = v;
 }
 
@@ -2646,7 +2645,7 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             if (rc == 0) {
                 track_damp_take(c, wb ? TUNE_NDAMP + c->ww.jb : c->damp_jb);
                 if (o->replan_arrive > 0.0)
-                    track_arrive_set(c, c->cur);
+                    tune_arrive_set(&c->arr, c->cur, c->gn[1], o->replan_arrive, c->nreplan);
             }
         }
     }
@@ -2692,9 +2691,9 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     }
     if (track_arrive_on(c, ref)) {
         if (tr >= c->arr.ts)
-            track_arrive(c, tr - c->arr.ts, &lr, &vlr);
+            tune_arrive_eval(&c->arr, tr - c->arr.ts, &lr, &vlr);
         if (tr + Tc >= c->arr.ts)
-            track_arrive(c, tr + Tc - c->arr.ts, NULL, &vlr1);
+            tune_arrive_eval(&c->arr, tr + Tc - c->arr.ts, NULL, &vlr1);
     }
     /* measurement (the camera's x_s less the trolley) */
     double rm = s->x_s - s->X_T;
@@ -3022,7 +3021,7 @@ __attribute__((noinline, cold)) static void track_arrive_spreader(const track_ct
     x[CRANE_R_X] = c->re.rx;
     x[CRANE_RATE(CRANE_X_T)] = c->re.vT;
     x[CRANE_RATE(CRANE_R_X)] = c->re.vrx;
-    track_arrive(c, tr - c->arr.ts, &x[CRANE_L], &x[CRANE_RATE(CRANE_L)]);
+    tune_arrive_eval(&c->arr, tr - c->arr.ts, &x[CRANE_L], &x[CRANE_RATE(CRANE_L)]);
     crane_spreader(&ref->spec.params, x, ps, NULL, NULL);
     *x_s = ps[0];
     *z_s = ps[2];

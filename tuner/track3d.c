@@ -247,6 +247,8 @@ typedef struct ctl3 {
     double bl[2], bl2[2]; /* b^ low-passed, and that low-passed again (TRACK3D_WIND_TIME each) */
     double next_wind;    /* no re-plan on the disturbance before this time, s */
     int nreplan, nreplan_fail;
+    /* replan_arrive (tune_arrive_set, track.c's): the hoist's profile after a damping re-plan */
+    tune_arrive arr;
     /* replan_damping: the radial damping estimated by a bank of swing observers (r_x, r_y: e, e',
      * b^ each) over D_r scales (damp_scale), each predicted with its D_r on the observed swing and
      * corrected by its own innovation; their squared innovations forgotten over TRACK3D_DAMP_MEMORY */
@@ -326,6 +328,7 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     memset(c->bl2, 0, sizeof c->bl2);
     c->next_wind = 0.0;
     c->nreplan = c->nreplan_fail = 0;
+    c->arr.ref = NULL;
     c->dscale = 1.0;
     c->Dr_plan = c->Dr0;
     c->Da_plan = c->Da0;
@@ -1102,6 +1105,9 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
             tr = 0.0;
             tune_ref_eval3(ref, tr, qr, vr, sw, NULL);
             tune_ref_eval3(ref, tr + Tc, NULL, vr1, NULL, NULL);
+            /* replan_arrive (track.c's): after a damping re-plan, the hoist arriving at the key's speed */
+            if (ddue && o->replan_arrive > 0.0)
+                tune_arrive_set(&c->arr, c->cur, c->gn[CRANE_L], o->replan_arrive, c->nreplan);
         }
     }
     /* touchdown_lead (track.c's): the hoist's reference creeping from T - lead where the gate lets it */
@@ -1112,6 +1118,13 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
     if (tdl) {
         tune_td_lead(ref, o->touchdown_lead, tr, &qr[CRANE_L], &vr[CRANE_L]);
         tune_td_lead(ref, o->touchdown_lead, tr + Tc, NULL, &vr1[CRANE_L]);
+    }
+    const int arr = o->replan_arrive > 0.0 && tune_arrive_on(&c->arr, ref, c->nreplan);
+    if (arr) {
+        if (tr >= c->arr.ts)
+            tune_arrive_eval(&c->arr, tr - c->arr.ts, &qr[CRANE_L], &vr[CRANE_L]);
+        if (tr + Tc >= c->arr.ts)
+            tune_arrive_eval(&c->arr, tr + Tc - c->arr.ts, NULL, &vr1[CRANE_L]);
     }
     /* the wind offsets of the two swing channels (track.c) along the planned cable */
     double lr = qr[CRANE_L], vlr = vr[CRANE_L], alr = (vr1[CRANE_L] - vr[CRANE_L]) / Tc;
@@ -1145,6 +1158,12 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
             if (tdl && i == CRANE_L) {
                 tune_td_lead(ref, o->touchdown_lead, tr + tl, NULL, &va[CRANE_L]);
                 tune_td_lead(ref, o->touchdown_lead, tr + tl + Tc, NULL, &vb[CRANE_L]);
+            }
+            if (arr && i == CRANE_L) {
+                if (tr + tl >= c->arr.ts)
+                    tune_arrive_eval(&c->arr, tr + tl - c->arr.ts, NULL, &va[CRANE_L]);
+                if (tr + tl + Tc >= c->arr.ts)
+                    tune_arrive_eval(&c->arr, tr + tl + Tc - c->arr.ts, NULL, &vb[CRANE_L]);
             }
             dlag[i] = (vb[i] - va[i]) / Tc - aff[i];
         }
@@ -1204,7 +1223,17 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
 static void ctl3_reference(void *self, double t, double p[3])
 {
     ctl3 *c = self;
-    tune_ref_eval3(c->cur ? c->cur : c->ref, t - c->t0, NULL, NULL, NULL, p);
+    const tune_ref *ref = c->cur ? c->cur : c->ref;
+    const double tr = t - c->t0;
+    if (c->o->replan_arrive > 0.0 && tune_arrive_on(&c->arr, ref, c->nreplan) && tr >= c->arr.ts && tr < ref->T) {
+        /* (replan_arrive: the planned spreader on the hoist's profile flown) */
+        double q[CRANE_NU], v[CRANE_NU], sw[TUNE_SW_N];
+        tune_ref_eval3(ref, tr, q, v, sw, NULL);
+        tune_arrive_eval(&c->arr, tr - c->arr.ts, &q[CRANE_L], &v[CRANE_L]);
+        tune_ref_spreader3(ref, q, v, sw, p);
+        return;
+    }
+    tune_ref_eval3(ref, tr, NULL, NULL, NULL, p);
 }
 
 tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, const fz_plant *pl,
@@ -1228,10 +1257,6 @@ tune_result tune_fly3d(const tune_ref *ref, fz_engine *e, fz_engine *e_gantry, c
     }
     if (o->replan_behind > 0.0) {
         snprintf(err, errlen, "the 3D tracking controller has no replan_behind (2D only: give 0)");
-        return TUNE_ERR_INPUT;
-    }
-    if (o->replan_arrive > 0.0) {
-        snprintf(err, errlen, "the 3D tracking controller has no replan_arrive (2D only: give 0)");
         return TUNE_ERR_INPUT;
     }
     ctl3 c;

@@ -340,10 +340,10 @@ typedef struct tune_fly_opts {
                               re-plan, wherever it ends) and the cable bank's best candidate (settled or not)
                               reads the cable at least this long (track.c track_td_lead_on); 0:
                               touchdown_lead_late's gate alone, the default */
-    double replan_arrive; /* 2D: > 0 (m/s): after a damping re-plan (the swing model was wrong, so the
+    double replan_arrive; /* 2D and 3D: > 0 (m/s): after a damping re-plan (the swing model was wrong, so the
                               cable bank, which fits the swing's frequency at the planned damping, has not
                               seen the cable's offset), the re-planned hoist reference reaches the planned
-                              landing at its end at this speed instead of at rest (track.c track_arrive):
+                              landing at its end at this speed instead of at rest (track.c tune_arrive_set):
                               a cable read short by d touches down d / v before the end, not
                               sqrt(2 d / a); 0: off, the default */
     double replan_wind_eq; /* 2D: 1: a re-plan of track.c replan (cable, gain, damping, behind, periodic,

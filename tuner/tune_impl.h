@@ -53,6 +53,29 @@ double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, 
  * t0 on, ending more than that ratio of the first reference's T after first's end; 0: always). */
 void tune_td_lead(const tune_ref *r, double lead, double tr, double *l, double *vl);
 int tune_td_lead_on(const tune_fly_opts *o, double t0, const tune_ref *ref, const tune_ref *first);
+/* replan_arrive, both controllers' (track.c): after a damping re-plan, the hoist's reference over the
+ * last TUNE_ARRIVE_WINDOW s of that re-plan's reference r (all of it where shorter) a profile from the
+ * planned state there (l0, v0) to r's landing at its end T reached at the key's speed va instead of at
+ * rest: to vm at the hoist's limit a (times its estimated gain gn below 1), at vm, to va at a in the
+ * last t3 s, on at va after T. tune_arrive_set: the profile for r (nrep: the controller's re-plan
+ * count then; none fits: ref NULL, r's own hoist kept); tune_arrive_on: it applies to ref, no re-plan
+ * since (nrep: the count now; a later re-plan's reference may reuse the address); tune_arrive_eval:
+ * the profile's cable and rate (either may be NULL) at tr from ts (the profile's start in r's time). */
+#define TUNE_ARRIVE_WINDOW 3.0
+typedef struct tune_arrive {
+    const tune_ref *ref;
+    int nrep;
+    double l0, v0, vm, va, a, t1, t3, T, ts;
+} tune_arrive;
+void tune_arrive_set(tune_arrive *arr, const tune_ref *r, double gn, double va, int nrep);
+void tune_arrive_eval(const tune_arrive *arr, double tr, double *l, double *vl);
+static inline int tune_arrive_on(const tune_arrive *arr, const tune_ref *ref, int nrep)
+{
+    return arr->ref && arr->ref == ref && arr->nrep == nrep;
+}
+/* The planned spreader (global) of r's state q, v (the motored axes), sw (tune_ref_eval3's) */
+void tune_ref_spreader3(const tune_ref *r, const double q[CRANE_NU], const double v[CRANE_NU],
+                        const double sw[TUNE_SW_N], double ps[3]);
 /* A drive's gain estimate (track.c): least squares of the actual
  * acceleration a on the command u, forgotten over o->gain_time; S[2] the
  * sums, *gn the estimate (clamped to [0.7, 1.4]), acc the drive's limit, f the
