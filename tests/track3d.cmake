@@ -152,6 +152,13 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d damp_bank_high_ratio ${_c}/plan_3d.ini
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_high.csv ${_c}/tuned_noreplan.fll 0.4 23.6
                    ${_c}/plants/mix/mix_22.ini)
+  # replan_arrive in 3D ([tune] replan_arrive = 0.12, track.c's tune_arrive_set; off in plan_3d.ini): the nominal
+  # flight the same bits as without; mix_22 on bay4_row12 within 82.9 mm (measured + 5%: -78.93 mm across the
+  # beam, at 1.0158 T_opt); without it -83.66 mm at 1.0057 (README "The 2D arrival in 3D")
+  add_test(NAME track3d_replan_arrive
+           COMMAND test_track3d replan_arrive ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_arrive.csv ${_c}/tuned_noreplan.fll 0.12 82.9
+                   ${_c}/plants/mix/mix_22.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -223,6 +230,6 @@ if(TARGET rtg_tuner)
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start
-                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_tune
+                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_replan_arrive track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()
