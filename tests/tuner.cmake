@@ -115,6 +115,18 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_wind_low
            COMMAND test_tune bank_wind_low ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
+  # replan_brake: a trolley 1.4 % weak (train_mix_16, under replan_gain's 0.06) re-planned in the final braking at the
+  # limit: 12 / 15 m +20.24 / +32.97 mm -> -0.00 / -0.00 mm at 1.0044 / 1.0035 T_opt (cases/ch7.ini); off, 15 m misses
+  # by more than 31 mm; the nominal at 12 m the same bits either way
+  add_test(NAME tune_replan_brake
+           COMMAND bash -c "t=$<TARGET_FILE:rtg_track_trace> && c=${PROJECT_SOURCE_DIR}/cases && p=$c/plants && \
+                   for d in 12 15; do $t $c/ch7.ini $c/tuned.fll $p/train_mix.list $d train_mix_16 | tail -1 | \
+                   awk '{e=$6+0; r=$9+0; print; ok = $1 == \"train_mix_16\" && e < 1 && e > -1 && r < 1.05} END {exit !ok}' || exit 1; done && \
+                   $t $c/ch7.ini $c/tuned.fll $p/train_mix.list 15 train_mix_16 --set tune.replan_brake=0 | tail -1 | \
+                   awk '{e=$6+0; print; ok = $1 == \"train_mix_16\" && e > 31} END {exit !ok}' && \
+                   a=$($t $c/ch7.ini $c/tuned.fll $p/train.list 12 nominal | tail -1) && \
+                   b=$($t $c/ch7.ini $c/tuned.fll $p/train.list 12 nominal --set tune.replan_brake=0 | tail -1) && \
+                   echo $a && test \"$a\" = \"$b\"")
   # touchdown_lead: the hoist's reference creeps from T - 0.5 s after a late re-plan (mix_09 12 m, mix_22 15 m, a cable
   # read long, land by 1.05 T_opt, late without; the nominal's landing the known answer, with the gate the same bits)
   add_test(NAME tune_touchdown_lead

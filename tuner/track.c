@@ -153,6 +153,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_deficit = 0.0;
     o->replan_margin = 0.95;
     o->replan_gap = 3.0;
+    o->replan_brake = 0.0;
     o->replan_wind = 0.0;
     o->replan_damping = 0.0;
     o->replan_damping_grid = 0.0;
@@ -852,6 +853,7 @@ typedef struct track_ctl {
         double plan[2], next;
         double f, f_Tc; /* tune_gain_forget(o, f_Tc) (f_Tc 0: none yet) */
         int nrep; /* c->nreplan when plan was last set */
+        int weak; /* replan_brake: the trolley's fit last settled below the gain planned with */
     } gq;
     double gf, gf_Tc; /* tune_gain_forget(o, gf_Tc) (gf_Tc 0: none yet) */
     /* drive_lag_max (track_lag_*): per drive (trolley, hoist) the bank of candidate lags
@@ -1536,6 +1538,11 @@ double tune_gain_demand(const tune_ref *ref, double tr, int q)
  * gain of some drive has settled and differs from the planned one by more than replan_gain, and
  * the drive is stronger than planned or the rest of the reference asks more of it than it gives
  * (a weak trolley on a hoist-limited move follows its plan: no re-plan) */
+/* replan_brake: the trolley's settled estimate at least this far below the gain planned with (train_mix_16's
+ * 0.986; without it, any settled estimate below the plan: wind_2kN 12 m -110.6 mm, 1.19 T_opt, the family 3 -> 6
+ * of 38) */
+#define TRACK_BRAKE_WEAK 0.01
+
 static int track_gain_watch(track_ctl *c, const fz_sense *s, double t, const double a[2])
 {
     const tune_fly_opts *o = c->o;
@@ -1557,6 +1564,8 @@ static int track_gain_watch(track_ctl *c, const fz_sense *s, double t, const dou
         if (!tune_gain_fit_update(&c->gq.fit[i], a[i], c->u0[i], acc[i], f, t))
             continue;
         double ge = c->gn[i] < 1.0 ? c->gn[i] : 1.0;
+        if (i == 0)
+            c->gq.weak = ge < c->gq.plan[0] - TRACK_BRAKE_WEAK;
         /* the trolley's only: a weak hoist is left to the braking curve (touchdown_speed). Re-planned,
          * a hoist-limited move lands at rest but late (hoist_weak 3 m 0.961 -> 1.028 T_opt), which a
          * cable read long then pushes past 1.05 (gen_mix.py's mix_15, 0.908 hoist and 56 mm: 1.013 ->
@@ -2994,6 +3003,17 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
          * so the rest of the move is re-planned from the state reached, below the limit */
         c->lost += Tc * fabs(uT - u[CRANE_X_T]) * c->gn[0];
         if (c->lost > o->replan_deficit && t >= c->next_deficit && tr < ref->T - o->replan_stop) {
+            replan(c, s, rr, vrr, o->replan_margin, c->dscale, INFINITY); /* (ref may be freed: not used below) */
+            c->lost = 0.0;
+            c->next_deficit = t + o->replan_gap;
+        }
+    }
+    if (o->replan_brake > 0.0) {
+        /* replan_brake: the same sum, only while the reference brakes the trolley (the final
+         * braking at the limit, where the feedback has no authority left) */
+        if (affT * vr < 0.0 && c->gq.weak)
+            c->lost += Tc * fabs(uT - u[CRANE_X_T]) * c->gn[0];
+        if (c->lost > o->replan_brake && t >= c->next_deficit && tr < ref->T - o->replan_stop) {
             replan(c, s, rr, vrr, o->replan_margin, c->dscale, INFINITY); /* (ref may be freed: not used below) */
             c->lost = 0.0;
             c->next_deficit = t + o->replan_gap;

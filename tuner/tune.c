@@ -245,6 +245,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan", o->fly.replan, &o->fly.replan) ||
         crane_case_get_double(c, "tune", "replan_stop", o->fly.replan_stop, &o->fly.replan_stop) ||
         crane_case_get_double(c, "tune", "replan_deficit", o->fly.replan_deficit, &o->fly.replan_deficit) ||
+        crane_case_get_double(c, "tune", "replan_brake", o->fly.replan_brake, &o->fly.replan_brake) ||
         crane_case_get_double(c, "tune", "replan_margin", o->fly.replan_margin, &o->fly.replan_margin) ||
         crane_case_get_double(c, "tune", "replan_gap", o->fly.replan_gap, &o->fly.replan_gap) ||
         crane_case_get_double(c, "tune", "replan_wind", o->fly.replan_wind, &o->fly.replan_wind) ||
@@ -369,6 +370,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_deficit >= 0.0 && o->fly.replan_deficit <= 100.0))
         return crane_case_fail(c, "tune", "replan_deficit", "must be 0 (never) or in (0, 100] m/s, got %g",
                                o->fly.replan_deficit), TUNE_ERR_INPUT;
+    if (!(o->fly.replan_brake >= 0.0 && o->fly.replan_brake <= 100.0))
+        return crane_case_fail(c, "tune", "replan_brake", "must be 0 (never) or in (0, 100] m/s, got %g",
+                               o->fly.replan_brake), TUNE_ERR_INPUT;
     if (!(o->fly.replan_margin >= 0.5 && o->fly.replan_margin <= 1.0))
         return crane_case_fail(c, "tune", "replan_margin", "must be in [0.5, 1], got %g", o->fly.replan_margin),
                TUNE_ERR_INPUT;
@@ -562,6 +566,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (o->fly.damp_bank_wind_low > 0.0 && !(o->fly.damp_bank_wind > 0.0 && o->fly.replan_damping > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_wind_low", "needs damp_bank_wind > 0 and replan_damping > 0 (the bank it loosens)"),
+               TUNE_ERR_INPUT;
+    if (o->fly.replan_brake > 0.0 && !(o->fly.replan_gain > 0.0))
+        return crane_case_fail(c, "tune", "replan_brake", "needs replan_gain > 0 (the gain watch's fit it reads)"),
                TUNE_ERR_INPUT;
     return TUNE_OK;
 }

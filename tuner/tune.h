@@ -147,6 +147,11 @@ typedef struct tune_fly_opts {
     double replan_margin;  /* such a re-plan is made at this fraction of the trolley's acceleration
                               limit, leaving the feedback authority for the rest (0.95) */
     double replan_gap;     /* at least this long between two such re-plans, s (3) */
+    double replan_brake;   /* the same re-plan (replan_margin, replan_gap) on the deficit summed only while
+                              the reference brakes the trolley (its acceleration against its speed) and
+                              the trolley's settled gain (replan_gain's watch, needed) is 0.01 or more
+                              below the plan's: the final braking at the limit, m/s (0: never, the
+                              default; 2D only) */
     double replan_wind;    /* re-plan the rest of the move when the observed steady disturbance (the
                               swing observers' b^ double-smoothed over TUNE_WIND_TIME, a wind) differs from
                               the one the reference was planned with by this much, m/s^2 (0: never, the
