@@ -2126,6 +2126,9 @@ static int t_bank_calm(const char *case_path, const char *fll, const char *train
     tune_fly_opts off = st.fly, on = st.fly;
     off.damp_bank_calm = 0.0;
     on.damp_bank_calm = 0.2;
+    /* (as measured, before cases/ch7.ini's replan_brake: with it the flight without the key re-plans otherwise,
+     * train_mix_10 15 m -9.96 mm at 1.2048 T_opt, 5 re-plans; with the key the same +1.74 mm) */
+    off.replan_brake = on.replan_brake = 0.0;
     static const double d0[3] = {12.0, 15.0, 12.0}, eps_mm[3] = {+0.59, +1.74, +0.87};
     tune_fly_result r, r0;
     for (int k = 0; k < 3; k++) {
