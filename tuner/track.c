@@ -3006,10 +3006,10 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
             c->lost = 0.0;
             c->next_deficit = t + o->replan_gap;
         }
-    }
-    if (o->replan_brake > 0.0) {
+    } else if (o->replan_brake > 0.0) {
         /* replan_brake: the same sum, only while the reference brakes the trolley (the final
-         * braking at the limit, where the feedback has no authority left) */
+         * braking at the limit, where the feedback has no authority left); not with
+         * replan_deficit, whose sum it would read (tune.c refuses both in a case) */
         if (affT * vr < 0.0 && c->gq.weak)
             c->lost += Tc * fabs(uT - u[CRANE_X_T]) * c->gn[0];
         if (c->lost > o->replan_brake && t >= c->next_deficit && tr < ref->T - o->replan_stop) {

@@ -570,6 +570,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (o->fly.replan_brake > 0.0 && !(o->fly.replan_gain > 0.0))
         return crane_case_fail(c, "tune", "replan_brake", "needs replan_gain > 0 (the gain watch's fit it reads)"),
                TUNE_ERR_INPUT;
+    if (o->fly.replan_brake > 0.0 && o->fly.replan_deficit > 0.0)
+        return crane_case_fail(c, "tune", "replan_brake", "not with replan_deficit > 0 (its narrower form: give one of them 0)"),
+               TUNE_ERR_INPUT;
     return TUNE_OK;
 }
 
