@@ -1628,6 +1628,14 @@ static int t_behind(const char *case_path, const char *fll, const char *mix_dir,
     return failures != 0;
 }
 
+/* plant `name` of directory dir (dir/name.ini) into *pl, CHECKed */
+static void dir_plant(const char *dir, const char *name, fz_plant *pl)
+{
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s/%s.ini", dir, name);
+    CHECK(fz_plant_load(path, pl, 1, err, sizeof err) == 1, "%s", err);
+}
+
 /* The replan_behind_* tests' set-up (T16-T18): case_path's setup, the FLL and the mix plant `name`
  * (CHECKed: NULL where any failed) */
 static crane_case *behind_setup(const char *case_path, const char *fll, const char *mix_dir, const char *name,
@@ -1638,9 +1646,7 @@ static crane_case *behind_setup(const char *case_path, const char *fll, const ch
     CHECK(tune_setup_from_case(c, st) == TUNE_OK, "setup: %s", crane_case_error(c));
     *et = fz_engine_load(fll);
     CHECK(*et && fz_engine_status(*et) == FZ_OK, "%s: %s", fll, *et ? fz_engine_error(*et) : "nomem");
-    char err[512], path[1024];
-    snprintf(path, sizeof path, "%s/%s.ini", mix_dir, name);
-    CHECK(fz_plant_load(path, pm, 1, err, sizeof err) == 1, "%s", err);
+    dir_plant(mix_dir, name, pm);
     return failures ? NULL : c;
 }
 
@@ -1771,9 +1777,7 @@ static int t_damping_lag(const char *case_path, const char *fll, const char *mix
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_19", &st, &et, &pm);
     if (!c)
         return 1;
-    char err[512], path[1024];
-    snprintf(path, sizeof path, "%s/mix_17.ini", mix_dir);
-    CHECK(fz_plant_load(path, &p17, 1, err, sizeof err) == 1, "%s", err);
+    dir_plant(mix_dir, "mix_17", &p17);
     fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_damping_lag = 0.0;
@@ -1865,9 +1869,7 @@ static int t_replan_arrive(const char *case_path, const char *fll, const char *m
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_05", &st, &et, &pm);
     if (!c)
         return 1;
-    char path[1024], err[512];
-    snprintf(path, sizeof path, "%s/mix_06.ini", mix_dir);
-    CHECK(fz_plant_load(path, &p6, 1, err, sizeof err) == 1, "%s", err);
+    dir_plant(mix_dir, "mix_06", &p6);
     fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_arrive = 0.0;
@@ -2020,9 +2022,7 @@ static int t_hoist_fit(const char *case_path, const char *fll, const char *dir)
     crane_case *c = behind_setup(case_path, fll, dir, "train_mix_12", &st, &et, &pm);
     if (!c)
         return 1;
-    char err[512], path[1024];
-    snprintf(path, sizeof path, "%s/train_mix_08.ini", dir);
-    CHECK(fz_plant_load(path, &p08, 1, err, sizeof err) == 1, "%s", err);
+    dir_plant(dir, "train_mix_08", &p08);
     fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_hoist_fit = 0.0;
@@ -2068,9 +2068,7 @@ static int t_bank_low(const char *case_path, const char *fll, const char *mix_di
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_11", &st, &et, &pm);
     if (!c)
         return 1;
-    char err[512], path[1024];
-    snprintf(path, sizeof path, "%s/mix_19.ini", mix_dir);
-    CHECK(fz_plant_load(path, &p19, 1, err, sizeof err) == 1, "%s", err);
+    dir_plant(mix_dir, "mix_19", &p19);
     fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.damp_bank_low_ratio = 0.0;
@@ -2116,9 +2114,7 @@ static int t_bank_calm(const char *case_path, const char *fll, const char *train
     crane_case *c = behind_setup(case_path, fll, train_dir, "train_mix_10", &st, &et, &pt);
     if (!c)
         return 1;
-    char err[512], path[1024];
-    snprintf(path, sizeof path, "%s/mix_05.ini", mix_dir);
-    CHECK(fz_plant_load(path, &p05, 1, err, sizeof err) == 1, "%s", err);
+    dir_plant(mix_dir, "mix_05", &p05);
     fz_plant_nominal(&nom);
     pd = nom;
     pd.damping_r_scale = pd.damping_alpha_scale = 1.292;
