@@ -2278,8 +2278,16 @@ static int t_touchdown_lead(const char *case_path, const char *fll, const char *
  * after the reference flown: measured -2.48 mm at 1.0137 T_opt. The nominal flights (no re-plan)
  * the same bits with the key at 1 */
 static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir, const char *strong_file,
-                     const char *sel13_file)
+                     const char *sel13_file, const char *part)
 {
+    /* part: "mix_03" (with the nominal flights), "combined_strong", "select_mix_13", or NULL for all
+     * (three ctest entries, so that the re-plans Ipopt refuses, most of the run, go in parallel) */
+    const int all = part == NULL, do_k[2] = {all || !strcmp(part, "mix_03"), all || !strcmp(part, "combined_strong")},
+              do13 = all || !strcmp(part, "select_mix_13");
+    if (!do_k[0] && !do_k[1] && !do13) {
+        fprintf(stderr, "wind_eq: unknown part '%s' (mix_03, combined_strong or select_mix_13)\n", part);
+        return 2;
+    }
     tune_setup st;
     fz_engine *et = NULL;
     fz_plant pm, ps, p13, nom;
@@ -2303,7 +2311,7 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
     const fz_plant *pl[2] = {&pm, &ps};
     tune_fly_result r0, r1, r2;
     for (int k = 0; k < 2; k++)
-        if (fly_one(&st, &off, 3.0, et, pl[k], &r0) && fly_one(&st, &one, 3.0, et, pl[k], &r1) &&
+        if (do_k[k] && fly_one(&st, &off, 3.0, et, pl[k], &r0) && fly_one(&st, &one, 3.0, et, pl[k], &r1) &&
             fly_one(&st, &two, 3.0, et, pl[k], &r2)) {
             printf("T19 %s 3 m: without replan_wind_eq eps %+.2f mm, T_land / T_opt %.4f, re-plans %d (failed %d); "
                    "at 1 %+.2f mm, %.4f, re-plans %d (failed %d); at 2 %+.2f mm, re-plans %d (failed %d)\n",
@@ -2320,7 +2328,7 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
                   "%s at 2: the late retry not refused (eps %.17g / %.17g, re-plans %d, failed %d)", pl[k]->name,
                   r2.eps_m, r0.eps_m, r2.nreplan, r2.nreplan_fail);
         }
-    if (fly_one(&st, &off, 3.0, et, &p13, &r0) && fly_one(&st, &two, 3.0, et, &p13, &r2)) {
+    if (do13 && fly_one(&st, &off, 3.0, et, &p13, &r0) && fly_one(&st, &two, 3.0, et, &p13, &r2)) {
         printf("T19 %s 3 m: without eps %+.2f mm, re-plans %d (failed %d); at 2 %+.2f mm, %.4f T_opt, v_land %.3f "
                "m/s, re-plans %d (failed %d)\n", p13.name, 1e3 * r0.eps_m, r0.nreplan, r0.nreplan_fail,
                1e3 * r2.eps_m, r2.T_land / r2.T_opt, r2.v_land_m_s, r2.nreplan, r2.nreplan_fail);
@@ -2333,7 +2341,7 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
               p13.name, r2.nreplan, r2.nreplan_fail, 1e3 * r2.eps_m, r2.T_land / r2.T_opt, r2.v_land_m_s);
     }
     fz_plant_nominal(&nom);
-    for (int d = 2; d <= 16; d += 7)
+    for (int d = 2; d <= 16 && do_k[0]; d += 7)
         if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &one, d, et, &nom, &r1))
             CHECK(same_flight(&r0, &r1), "nominal %d m: the key at 1 changed the flight (eps %.17g / %.17g)", d,
                   r0.eps_m, r1.eps_m);
@@ -2349,7 +2357,7 @@ int main(int argc, char **argv)
     if (argc >= 5 && !strcmp(argv[1], "touchdown_lead"))
         return t_touchdown_lead(argv[2], argv[3], argv[4]);
     if (argc >= 7 && !strcmp(argv[1], "wind_eq"))
-        return t_wind_eq(argv[2], argv[3], argv[4], argv[5], argv[6]);
+        return t_wind_eq(argv[2], argv[3], argv[4], argv[5], argv[6], argc >= 8 ? argv[7] : NULL);
     if (argc >= 5 && !strcmp(argv[1], "behind_lag"))
         return t_behind_lag(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "damping_lag"))
@@ -2412,6 +2420,7 @@ int main(int argc, char **argv)
                     "replan_warm CASE | gain CASE FLL TRAIN_CASE | plant_opt CASE | wind_smooth | bank CASE PLANT | "
                     "bank_late CASE PLANT PLANT | bank_rate_gains | bank_wind CASE FLL MIX07_PLANT TRAIN_CASE | "
                     "bank_wind_ratio CASE FLL MIX03_PLANT MIX11_PLANT TRAIN_CASE | cable CASE FLL SWING_PLANT | lag CASE FLL TRAIN_CASE | "
-                    "behind CASE FLL MIX_DIR TRAIN_CASE | wind_eq CASE FLL MIX_DIR STRONG_PLANT SELECT13_PLANT\n");
+                    "behind CASE FLL MIX_DIR TRAIN_CASE | wind_eq CASE FLL MIX_DIR STRONG_PLANT SELECT13_PLANT\n"
+                    "       [mix_03|combined_strong|select_mix_13]\n");
     return 2;
 }

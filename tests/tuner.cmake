@@ -139,10 +139,13 @@ if(TARGET rtg_tuner)
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # replan_wind_eq: a re-plan failed in Ipopt (the wind in the model, D_r x2-3) planned about the wind's equilibrium
   # (select_mix_13 3 m lands, missed without; the late retries refused: mix_03, combined_strong 3 m the same bits)
-  add_test(NAME tune_wind_eq
-           COMMAND test_tune wind_eq ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
-                   ${PROJECT_SOURCE_DIR}/cases/plants/mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_strong.ini
-                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix/select_mix_13.ini)
+  # (one entry per plant: the re-plans Ipopt refuses are most of its time, 74 s plain, 490 s under ASan)
+  foreach(part mix_03 combined_strong select_mix_13)
+    add_test(NAME tune_wind_eq_${part}
+             COMMAND test_tune wind_eq ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                     ${PROJECT_SOURCE_DIR}/cases/plants/mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_strong.ini
+                     ${PROJECT_SOURCE_DIR}/cases/plants/select_mix/select_mix_13.ini ${part})
+  endforeach()
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits
