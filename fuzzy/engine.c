@@ -319,6 +319,7 @@ static void term_support(fz_term *t)
 static void grid_build(fz_var *v)
 {
     v->grid_ok = 0;
+    v->grid2 = 0;
     v->ng = 0;
     if (v->nterms > FZ_GRID_MAXT || !(v->max > v->min))
         return;
@@ -372,6 +373,14 @@ static void grid_build(fz_var *v)
     v->goff[ng - 1] = ne;
     v->ng = ng;
     v->grid_ok = 1;
+    /* grid2: at most two terms an interval and gfirst, glast non-decreasing in
+     * k (a Ruspini partition's shape): centroid_grid2 */
+    int g2 = 1;
+    for (int g = 0; g + 1 < ng && g2; g++)
+        g2 = v->goff[g + 1] - v->goff[g] <= 2;
+    for (int k = 0; k < v->nterms && g2; k++)
+        g2 = v->glast[k] >= v->gfirst[k] && (k == 0 || (v->gfirst[k] >= v->gfirst[k - 1] && v->glast[k] >= v->glast[k - 1]));
+    v->grid2 = g2;
 }
 
 /* Which rule blocks are tables (fz_block.table): their rules are found from
@@ -415,6 +424,21 @@ static int table_blocks(fz_engine *e)
             bl->ntb = e->in[bl->gb].nterms;
             need += (size_t)e->in[bl->ga].nterms * (size_t)bl->ntb;
         }
+    }
+    /* nz_min: a table cell fires (d >= FZ_MACHEPS) only when both its
+     * memberships are >= FZ_MACHEPS when every table block takes the minimum
+     * and its weights are in [0, 1] (min(ma, mb) w <= ma, or <= 0): the lists
+     * of the terms not 0 then keep only those (the others' cells never fire) */
+    e->nz_min = need && !e->no_pair ? FZ_MACHEPS : -INFINITY;
+    for (int b = 0; b < e->nblocks; b++) {
+        const fz_block *bl = &e->blocks[b];
+        if (!bl->table)
+            continue;
+        if (bl->conj == FZ_OP_PRODUCT)
+            e->nz_min = -INFINITY;
+        for (int r = 0; r < bl->nrules; r++)
+            if (!(bl->rules[r].weight >= 0.0 && bl->rules[r].weight <= 1.0))
+                e->nz_min = -INFINITY;
     }
     rtg_free(e->tables);
     e->tables = NULL;
@@ -1501,8 +1525,87 @@ static double centroid_grid(fz_engine *e, const fz_var *v, fz_op impl)
     return M / A;
 }
 
+/* centroid_grid with the min implication on a grid2 (grid_build: at most two
+ * terms an interval, gfirst and glast non-decreasing): the same pieces with
+ * the same operations in the same order, the two entries of an interval read
+ * without centroid_grid's gather loop and the range of intervals from the
+ * first and the last active term (tests fuzzy_engine 24 against it). */
+static double centroid_grid2(const fz_var *v)
+{
+    double A = 0.0, M = 0.0;
+    const double *deg = v->deg, *gy0 = v->gy0, *gy1 = v->gy1, *gx = v->gx;
+    const int *goff = v->goff, *gk = v->gk, nterms = v->nterms;
+    int k_lo = 0, k_hi = nterms - 1;
+    while (k_lo < nterms && !(deg[k_lo] > 0.0))
+        k_lo++;
+    if (k_lo == nterms)
+        return M / A;
+    while (!(deg[k_hi] > 0.0))
+        k_hi--;
+    int g_lo = v->gfirst[k_lo], g_hi = v->glast[k_hi];
+    if (g_hi > v->ng - 2)
+        g_hi = v->ng - 2;
+    for (int g = g_lo; g <= g_hi; g++) {
+        const int q = goff[g], n = goff[g + 1] - q;
+        if (!n)
+            continue;
+        int a = -1, b = -1;
+        if (!(deg[gk[q]] <= 0.0))
+            a = q;
+        if (n == 2 && !(deg[gk[q + 1]] <= 0.0)) {
+            if (a < 0)
+                a = q + 1;
+            else
+                b = q + 1;
+        }
+        if (a < 0)
+            continue;
+        const double x0 = gx[g], w = gx[g + 1] - x0;
+        const double ya = gy0[a], yb = gy1[a], da = deg[gk[a]];
+        if (b < 0) {
+            /* one clipped line: at most two pieces */
+            if ((ya - da) * (yb - da) < 0.0) {
+                double tc = (da - ya) / (yb - ya), xc = x0 + w * tc;
+                add_piece(x0, ya < da ? ya : da, xc, da, &A, &M);
+                add_piece(xc, da, x0 + w, yb < da ? yb : da, &A, &M);
+            } else {
+                add_piece(x0, ya < da ? ya : da, x0 + w, yb < da ? yb : da, &A, &M);
+            }
+            continue;
+        }
+        /* two clipped lines: centroid_grid's m == 2 */
+        const double za = gy0[b], zb = gy1[b], db = deg[gk[b]];
+        double ts[2];
+        int nt = 0;
+        if ((ya - da) * (yb - da) < 0.0)
+            ts[nt++] = (da - ya) / (yb - ya);
+        if ((za - db) * (zb - db) < 0.0)
+            ts[nt++] = (db - za) / (zb - za);
+        if (nt == 2 && ts[0] > ts[1]) {
+            double tt = ts[0];
+            ts[0] = ts[1];
+            ts[1] = tt;
+        }
+        const double sl0 = yb - ya, sl1 = zb - za;
+        double ta = 0.0;
+        for (int p = 0; p <= nt; p++) {
+            double tb = p < nt ? ts[p] : 1.0;
+            if (!(tb > ta))
+                continue;
+            double va0 = ya + sl0 * ta, vb0 = ya + sl0 * tb;
+            double va1 = za + sl1 * ta, vb1 = za + sl1 * tb;
+            envelope2(va0 < da ? va0 : da, va1 < db ? va1 : db, vb0 < da ? vb0 : da, vb1 < db ? vb1 : db,
+                      x0 + w * ta, w * (tb - ta), &A, &M);
+            ta = tb;
+        }
+    }
+    return M / A;
+}
+
 static double centroid_exact(fz_engine *e, const fz_var *v, fz_op impl)
 {
+    if (v->grid2 && impl != FZ_OP_PRODUCT && !e->no_grid && !e->no_pair)
+        return centroid_grid2(v);
     if (v->grid_ok && !e->no_grid)
         return centroid_grid(e, v, impl);
     double *xs = e->xs;
@@ -1663,6 +1766,7 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             /* the memberships (the same input bit for bit: the memo's) */
             int *nz = e->nzk + off, n = 0, *sp = e->sup + off;
             const int list = e->tables != NULL;
+            const double nz_min = e->nz_min; /* (table_blocks: -inf, or FZ_MACHEPS) */
             unsigned long long pat = 0;
             if (v->cell && x > v->c_lo && x < v->c_hi) {
                 /* in the memo's cell: only its terms in support change (the others stay 0) */
@@ -1673,7 +1777,7 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
                     v->mu_in[k] = mu;
                     if (mu == 0.0)
                         pat |= 1ull << k;
-                    else if (list)
+                    else if (list && !(mu < nz_min))
                         nz[n++] = k;
                 }
             } else {
@@ -1687,7 +1791,7 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
                     v->mu_in[k] = mu;
                     if (mu == 0.0)
                         pat |= k < 64 ? 1ull << k : 0;
-                    else if (list)
+                    else if (list && !(mu < nz_min))
                         nz[n++] = k;
                     if (in_sup)
                         sp[ns++] = k;

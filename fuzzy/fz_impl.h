@@ -65,6 +65,7 @@ typedef struct fz_var {
      * the range (its ends included); on interval g, the terms that are not 0
      * there, gk[goff[g]..goff[g+1]), with their values gy0, gy1 at its ends */
     int grid_ok, ng;
+    int grid2;           /* (grid_build) at most two terms an interval, gfirst and glast non-decreasing */
     double *gx, *gy0, *gy1;
     int *goff, *gk;
     int *gfirst, *glast; /* [nterms]: the first and last interval where term k is not 0 (none: ng, -1) */
@@ -174,8 +175,9 @@ struct fz_engine {
     unsigned long long *use;     /* [sum of input terms][nw]: simple rules naming input term (i, k) */
     unsigned long long *live;    /* [nw] scratch */
     int *act;                    /* [max output terms] scratch: active output terms */
-    int *nzk;                    /* [sum of input terms] scratch: each input's terms not 0, from nzoff[i] */
+    int *nzk;                    /* [sum of input terms] scratch: each input's terms not 0 (and >= nz_min), from nzoff[i] */
     int *nzoff, *nnz;            /* [nin] */
+    double nz_min;               /* (table_blocks) the least membership in those lists: -inf, or FZ_MACHEPS */
     int *sup;                    /* [sum of input terms]: each input's terms in support at x_memo, from nzoff[i] */
     int *tables;                 /* the table blocks' gtab (one allocation) */
     fz_fast *fast;               /* [rules, numbered across the blocks] */
@@ -184,6 +186,7 @@ struct fz_engine {
     int no_grid;                 /* 1: the exact centroid never takes the grid (tests compare the two) */
     int no_table;                /* 1 (then fz_engine_finish again): no table blocks (tests compare the two) */
     int no_fast;                 /* 1 (then fz_engine_finish again): no compiled rules (tests compare the two) */
+    int no_pair;                 /* 1: no paths for at most two terms at a time (centroid_grid2; tests compare) */
 };
 
 /* engine.c */

@@ -2,7 +2,7 @@
 if(TARGET rtg_fuzzy)
   add_executable(test_fuzzy_engine ${CMAKE_CURRENT_SOURCE_DIR}/test_fuzzy_engine.c)
   target_link_libraries(test_fuzzy_engine PRIVATE rtg_fuzzy)
-  add_test(NAME fuzzy_engine COMMAND test_fuzzy_engine)
+  add_test(NAME fuzzy_engine COMMAND test_fuzzy_engine ${PROJECT_SOURCE_DIR}/cases/tuned.fll)
 
   # fuzzylite cross-check: skipped (exit 77) when Debian's fuzzylite is absent
   add_executable(test_fuzzy_fll ${CMAKE_CURRENT_SOURCE_DIR}/test_fuzzy_fll.c)

@@ -23,7 +23,7 @@
 #include <string.h>
 
 #include "fuzzy.h"
-#include "fz_impl.h" /* 21: the general centroid walk (no_grid); 22, 23: no_table, no_fast, the memos */
+#include "fz_impl.h" /* 21: the general centroid walk (no_grid); 22, 23: no_table, no_fast, the memos; 24: no_pair */
 
 #include "check.h"
 #define NEAR(a, b, tol, what) CHECK(fabs((a) - (b)) <= (tol), "%s: got %.15g, want %.15g", what, (a), (b))
@@ -127,7 +127,7 @@ static double ind_centroid(const double *d, int n)
     return M / A;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     /* 1. single triangle, fully activated: centroid (a + b + c)/3 */
     fz_engine *e = one("Triangle 0 1 3", 0, 4, "Minimum", "");
@@ -717,6 +717,67 @@ int main(void)
         fz_engine_free(m);
         fz_engine_free(w);
         free(txt);
+    }
+    /* 24. the paths for at most two terms at a time (no_pair: off): the
+     * centroid on a grid of at most two terms an interval (centroid_grid2)
+     * and the table blocks' lists without the memberships below FZ_MACHEPS
+     * (nz_min), against the general code with its memos cleared before every
+     * inference: the tracking controller (argv[1], cases/tuned.fll: 5
+     * Ruspini terms an input, 7 triangles an output, three 5x5 tables, min)
+     * and the thesis controller, 40 000 inferences each of inputs that walk,
+     * are held, sit on a vertex or within 3e-6 of one (fuzzylite's tolerance,
+     * where three terms are not 0: the flight's inputs) and leave the range:
+     * the same outputs bit for bit and the same number of rules fired */
+    CHECK(argc > 1, "24 needs the path of cases/tuned.fll");
+    for (int c = 0; c < 2 && argc > 1; c++) {
+        fz_engine *m = c ? fz_engine_parse(fz_thesis_fll(), "case24") : fz_engine_load(argv[1]);
+        fz_engine *w = c ? fz_engine_parse(fz_thesis_fll(), "case24") : fz_engine_load(argv[1]);
+        CHECK(fz_engine_status(m) == FZ_OK && fz_engine_status(w) == FZ_OK, "24 load: %s", fz_engine_error(m));
+        w->no_pair = 1;
+        CHECK(fz_engine_finish(w) == 0, "24 finish");
+        int nin = fz_engine_ninputs(m), nout = fz_engine_noutputs(m), same = 1, nf_same = 1, g2 = 0;
+        for (int j = 0; j < nout; j++)
+            g2 += m->out[j].grid2;
+        if (!c)
+            CHECK(g2 == nout && m->nz_min == FZ_MACHEPS && w->nz_min == -INFINITY,
+                  "24 the tracking controller takes the paths (grid2 %d of %d, nz_min %g)", g2, nout, m->nz_min);
+        double in[8] = {0};
+        unsigned long long sd = 24 + (unsigned long long)c;
+        static const double off[8] = {0.0, 1e-12, -1e-12, 5e-7, -9.9e-7, 1e-6, -2e-6, 3e-6};
+        for (int k = 0; k < 40000; k++) {
+            for (int i = 0; i < nin; i++) {
+                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
+                double u = (double)(sd >> 11) / 9007199254740992.0, lo, hi;
+                fz_engine_input_range(m, i, &lo, &hi);
+                const fz_var *v = &m->in[i];
+                if (u < 0.3) {
+                    /* held exactly */
+                } else if (u < 0.55) {
+                    const fz_term *t = &v->terms[(int)(u * 1000) % v->nterms];
+                    double x = t->p[(int)(u * 7777) % t->np];
+                    in[i] = isfinite(x) ? x + off[(int)(u * 1e5) % 8] : off[(int)(u * 1e5) % 8];
+                } else if (u < 0.57) {
+                    in[i] = (int)(u * 1e4) % 2 ? lo - 1.0 : hi + 1.0; /* out of range (lock-range clips) */
+                } else {
+                    in[i] += (u - 0.785) * 0.02 * (hi - lo); /* a small step */
+                }
+            }
+            double o1[4], o2[4];
+            fz_engine_process(m, in, o1);
+            fz_engine_memo_clear(w);
+            fz_engine_process(w, in, o2);
+            for (int j = 0; j < nout; j++)
+                if (memcmp(&o1[j], &o2[j], sizeof(double)))
+                    same = 0;
+            if (fz_engine_nfired(m) != fz_engine_nfired(w))
+                nf_same = 0;
+        }
+        CHECK(same && nf_same, "24 %s: the pair paths and the general code differ (outputs %d, nfired %d)",
+              c ? "thesis" : "tracking", same, nf_same);
+        printf("24 pair paths vs general, %s controller (grid2 %d of %d outputs): %s\n", c ? "thesis" : "tracking", g2,
+               nout, same && nf_same ? "identical" : "DIFFER");
+        fz_engine_free(m);
+        fz_engine_free(w);
     }
     fz_engine_free(NULL);
     printf("%s (%d failures)\n", failures ? "FAILED" : "passed", failures);
