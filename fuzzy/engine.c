@@ -187,6 +187,20 @@ static FZ_INLINE double term_mu_tol(const fz_term *t, double x);
 
 double fz_term_mu(const fz_term *t, double x) { return term_mu_tol(t, x); }
 
+/* term_mu_tol's Triangle (x not NaN: the same value for NaN unless p[2] is inf) */
+static FZ_INLINE double tri_mu(const fz_term *t, double x)
+{
+    const double *p = t->p, h = t->height;
+    if (p[0] - x >= FZ_MACHEPS || x - p[2] >= FZ_MACHEPS)
+        return 0.0;
+    const double d1 = x - p[1];
+    if (fabs(d1) < FZ_MACHEPS)
+        return h;
+    if (d1 < 0.0)
+        return p[0] == -INFINITY ? h : h * (x - p[0]) / (p[1] - p[0]);
+    return p[2] == INFINITY ? h : h * (p[2] - x) / (p[2] - p[1]);
+}
+
 /* fz_term_mu, inlined where the engine evaluates its inputs */
 static FZ_INLINE double term_mu_tol(const fz_term *t, double x)
 {
@@ -199,16 +213,8 @@ static FZ_INLINE double term_mu_tol(const fz_term *t, double x)
      *   lt(x, p) <=> p - x >= eps,  gt(x, p) <=> x - p >= eps,
      *   eq(x, p) <=> |x - p| < eps, le(x, p) <=> x - p < eps. */
     switch (t->kind) {
-    case FZ_TRIANGLE: {
-        if (p[0] - x >= FZ_MACHEPS || x - p[2] >= FZ_MACHEPS)
-            return 0.0;
-        const double d1 = x - p[1];
-        if (fabs(d1) < FZ_MACHEPS)
-            return h;
-        if (d1 < 0.0)
-            return p[0] == -INFINITY ? h : h * (x - p[0]) / (p[1] - p[0]);
-        return p[2] == INFINITY ? h : h * (p[2] - x) / (p[2] - p[1]);
-    }
+    case FZ_TRIANGLE:
+        return tri_mu(t, x);
     case FZ_TRAPEZOID:
         if (p[0] - x >= FZ_MACHEPS || x - p[3] >= FZ_MACHEPS)
             return 0.0;
@@ -1771,10 +1777,15 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             if (v->cell && x > v->c_lo && x < v->c_hi) {
                 /* in the memo's cell: only its terms in support change (the others stay 0) */
                 pat = v->c_pat;
-                for (int q = 0; q < v->nsup; q++) {
+                /* (x is not NaN here; the loop's invariants in locals) */
+                const int ns = v->nsup;
+                const fz_term *terms = v->terms;
+                double *mu_in = v->mu_in;
+                for (int q = 0; q < ns; q++) {
                     const int k = sp[q];
-                    double mu = term_mu_tol(&v->terms[k], x);
-                    v->mu_in[k] = mu;
+                    const fz_term *t = &terms[k];
+                    double mu = t->kind == FZ_TRIANGLE ? tri_mu(t, x) : term_mu_tol(t, x);
+                    mu_in[k] = mu;
                     if (mu == 0.0)
                         pat |= 1ull << k;
                     else if (list && !(mu < nz_min))
