@@ -415,6 +415,7 @@ static int table_blocks(fz_engine *e)
         fz_block *bl = &e->blocks[b];
         bl->table = 0;
         bl->gtab = NULL;
+        bl->gcell = NULL;
         int va = 0, ta = 0, vb = 0, tb = 0, ok = bl->nrules > 0 && !e->no_table;
         for (int r = 0; r < bl->nrules && ok; r++) {
             ok = table_rule(&bl->rules[r], &va, &ta, &vb, &tb);
@@ -448,31 +449,42 @@ static int table_blocks(fz_engine *e)
     }
     rtg_free(e->tables);
     e->tables = NULL;
+    rtg_free(e->tcells);
+    e->tcells = NULL;
     if (!need)
         return 0;
     e->tables = rtg_malloc(need * sizeof(int));
-    if (!e->tables)
+    e->tcells = rtg_calloc(need, sizeof(fz_tcell));
+    if (!e->tables || !e->tcells)
         return -1;
     int *t = e->tables;
+    fz_tcell *tc = e->tcells;
     for (int b = 0; b < e->nblocks; b++) {
         fz_block *bl = &e->blocks[b];
         if (!bl->table)
             continue;
         size_t n = (size_t)e->in[bl->ga].nterms * (size_t)bl->ntb;
         bl->gtab = t;
+        bl->gcell = tc;
         t += n;
+        tc += n;
         for (size_t q = 0; q < n; q++)
             bl->gtab[q] = -1;
         for (int r = 0; r < bl->nrules; r++) {
             int va = 0, ta = 0, vb = 0, tb = 0;
             table_rule(&bl->rules[r], &va, &ta, &vb, &tb);
             int a = va == bl->ga ? ta : tb, c = va == bl->ga ? tb : ta;
-            int *cell = &bl->gtab[(size_t)a * bl->ntb + c];
+            size_t q = (size_t)a * bl->ntb + c;
+            int *cell = &bl->gtab[q];
             if (*cell >= 0) {
                 bl->table = 0; /* (a, b) twice: the walk over the rules */
                 break;
             }
             *cell = r;
+            const fz_rule *ru = &bl->rules[r];
+            bl->gcell[q].ru = ru;
+            bl->gcell[q].ov = &e->out[ru->cons[0].var];
+            bl->gcell[q].dg = &e->out[ru->cons[0].var].deg[ru->cons[0].term];
         }
     }
     return 0;
@@ -663,6 +675,7 @@ void fz_engine_destroy_parts(fz_engine *e)
     rtg_free(e->yb);
     rtg_free(e->stack);
     rtg_free(e->tables);
+    rtg_free(e->tcells);
     rtg_free(e->fast);
     rtg_free(e->source);
 }
@@ -1878,29 +1891,28 @@ fz_result fz_engine_process(fz_engine *e, const double *in, double *out)
             const int *za = e->nzk + e->nzoff[bl->ga], *zb = e->nzk + e->nzoff[bl->gb];
             /* (the loop's invariants in locals: the same operations, in the same order) */
             const int na = e->nnz[bl->ga], nb = e->nnz[bl->gb], ntb = bl->ntb, tprod = bl->conj == FZ_OP_PRODUCT;
-            const int *gtab = bl->gtab;
-            const fz_rule *rules = bl->rules;
+            const fz_tcell *gcell = bl->gcell;
             const double *mua = va->mu_in, *mub = vb->mu_in;
             int nfired = 0;
             for (int ia = 0; ia < na; ia++) {
                 const double ma = mua[za[ia]];
-                const int *row = gtab + (size_t)za[ia] * ntb;
+                const fz_tcell *row = gcell + (size_t)za[ia] * ntb;
                 for (int ib = 0; ib < nb; ib++) {
-                    const int kb = zb[ib], r = row[kb];
-                    if (r < 0)
+                    const int kb = zb[ib];
+                    const fz_tcell *cl = &row[kb];
+                    if (!cl->ru)
                         continue;
-                    const fz_rule *ru = &rules[r];
                     const double mb = mub[kb];
                     double d = tprod ? ma * mb : (ma < mb ? ma : mb);
-                    d *= ru->weight;
+                    d *= cl->ru->weight;
                     if (!(d >= FZ_MACHEPS))
                         continue;
                     nfired++;
-                    fz_var *v = &e->out[ru->cons[0].var];
+                    fz_var *v = cl->ov;
                     if (!v->enabled)
                         continue;
                     v->fired = 1;
-                    double *dg = &v->deg[ru->cons[0].term];
+                    double *dg = cl->dg;
                     if (d > *dg)
                         *dg = d;
                 }

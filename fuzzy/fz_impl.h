@@ -132,7 +132,16 @@ typedef struct fz_block {
      * is its rule (-1: none), in the engine's table allocation */
     int table, ga, gb, ntb;
     int *gtab;
+    struct fz_tcell *gcell; /* [the same cells]: gtab's rule compiled (ru NULL: none) */
 } fz_block;
+
+/* A table block's cell (table_blocks): its rule (the weight read at each
+ * inference), its consequent's output and degree slot (deg[term]) */
+typedef struct fz_tcell {
+    const fz_rule *ru;
+    fz_var *ov;
+    double *dg;
+} fz_tcell;
 
 /* A simple rule outside a table block compiled for fz_engine_process
  * (fz_engine_finish): its n <= FZ_FAST_MAXP memberships in the antecedent's
@@ -180,6 +189,7 @@ struct fz_engine {
     double nz_min;               /* (table_blocks) the least membership in those lists: -inf, or FZ_MACHEPS */
     int *sup;                    /* [sum of input terms]: each input's terms in support at x_memo, from nzoff[i] */
     int *tables;                 /* the table blocks' gtab (one allocation) */
+    fz_tcell *tcells;            /* the table blocks' gcell (one allocation) */
     fz_fast *fast;               /* [rules, numbered across the blocks] */
     int masked;                  /* some simple rule outside a table block (use[] is not all 0) */
     unsigned long long *zmask;   /* [nin][nw]: per input the OR of use over its terms with membership 0 */
