@@ -20,7 +20,8 @@
  * misses in bench_sim 5 1.31e6, here 0.39e6, bd2ff13 0.56e6), here none more than 8.2:
  * util/hot_layout.py (its docstring: callgrind --dump-instr=yes of `rtg fuzzy cases/ch7.ini --fis
  * cases/tuned.fll`, then an annealing of the sets' load; seed 1, helper flight13e; again after the
- * engine's pair paths, seed 5 (max 9.2: 448 lines here now), helper flight13f, README). Edits
+ * engine's pair paths and compiled table cells, seed 7 (max 9.1: 447 lines here now), helper
+ * flight13f, README). Edits
  * to these functions move their lines: the order is then only a layout; re-run the script and
  * measure side by side. */
 SECTIONS
@@ -28,47 +29,53 @@ SECTIONS
   .text.rtg_hot : ALIGN(4096)
   {
     . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 448 : 0);
-    *(.text.fz_saturate .text.fz_saturate.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 64 : 0);
-    *(.text.crane_spreader .text.crane_spreader.*)
-    . = ALIGN(64);
-    *(.text.crane_rk4 .text.crane_rk4.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 384 : 0);
+    . = . + (DEFINED(fz_flight) ? 320 : 0);
     *(.text.camera_read .text.camera_read.*)
     . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 512 : 0);
     *(.text.centroid_exact .text.centroid_exact.*)
     . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 512 : 0);
-    *(.text.fz_engine_process .text.fz_engine_process.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 192 : 0);
-    *(.text.fz_flight .text.fz_flight.*)
-    . = ALIGN(64);
-    *(.text.tune_wind_watch_settle_edge .text.tune_wind_watch_settle_edge.*)
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.crane_rk4 .text.crane_rk4.*)
     . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 320 : 0);
-    *(.text.ref_axis .text.ref_axis.*)
+    *(.text.crane_spreader .text.crane_spreader.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 192 : 0);
+    *(.text.fz_engine_process .text.fz_engine_process.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 384 : 0);
+    *(.text.fz_saturate .text.fz_saturate.*)
     . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 256 : 0);
-    *(.text.track_cable_replan .text.track_cable_replan.*)
-    . = ALIGN(64);
-    *(.text.replan_wind_check .text.replan_wind_check.*)
-    . = ALIGN(64);
-    *(.text.track_gain_replan .text.track_gain_replan.*)
-    . = ALIGN(64);
-    *(.text.tune_cable_settle .text.tune_cable_settle.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 192 : 0);
-    *(.text.tune_ref_eval .text.tune_ref_eval.*)
+    *(.text.fz_flight .text.fz_flight.*)
     . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 128 : 0);
+    *(.text.tune_wind_watch_settle_edge .text.tune_wind_watch_settle_edge.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 512 : 0);
     *(.text.track_reference .text.track_reference.*)
     . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 192 : 0);
+    . = . + (DEFINED(fz_flight) ? 320 : 0);
     *(.text.track_damp_settle_low .text.track_damp_settle_low.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 192 : 0);
+    *(.text.track_cable_replan .text.track_cable_replan.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.tune_ref_eval .text.tune_ref_eval.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 192 : 0);
+    *(.text.track_gain_replan .text.track_gain_replan.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.replan_wind_check .text.replan_wind_check.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 128 : 0);
+    *(.text.ref_axis .text.ref_axis.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 192 : 0);
+    *(.text.tune_cable_settle .text.tune_cable_settle.*)
     . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 128 : 0);
     *(.text.track_step.avx2)
