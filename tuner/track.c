@@ -139,6 +139,8 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->t_after = 20.0;
     o->obs_bandwidth = 3.0;
     o->obs_disturbance = 0.5;
+    o->obs_slow_bandwidth = 0.0;
+    o->obs_slow_noise = 0.005;
     o->gain_time = 2.0;
     o->damp_adapt = 0.0;
     o->damp_cancel = 1.0;
@@ -910,6 +912,12 @@ typedef struct track_ctl {
     int damp_low; /* damp_bank_low_ratio: the first bank's estimate taken at that looser ratio only */
     double damp_lref, damp_lsince; /* (its own hold) */
     double wl_ref, wl_since; /* damp_bank_wind_low: the second bank's looser settling's own hold */
+    /* obs_slow_bandwidth: the measured swing error at the last two samples, the interval between
+     * them (periods), the sum of the squared second differences and their count; the slow observer on */
+    double sz[2], sd2;
+    long sn, snd2;
+    int sk, slow; /* (sk: the samples in sz at the interval sn, up to the current) */
+    double fe[3], fk[3]; /* the slow observer (e^, e^', b^) the loop then reads, its gains */
 } track_ctl;
 
 /* the re-plan's problem: base's with the start x0, the force F_s, D_r times D_r_scale, the true
@@ -1316,6 +1324,8 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
     tune_ref_eval(nr, 0.0, NULL, NULL, NULL, NULL, &r1, &v1, NULL, NULL);
     c->eh = rr + c->eh - r1;
     c->edh = vrr + c->edh - v1;
+    c->fe[0] += rr - r1; /* (obs_slow_bandwidth's observer too) */
+    c->fe[1] += vrr - v1;
     for (int j = 0, nb = tune_wind_bank(c->o) ? 2 * TUNE_NDAMP : TUNE_NDAMP; j < nb && c->o->replan_damping > 0.0; j++) {
         c->dbank[0][j] += rr - r1; /* (and damp_bank_wind's second bank) */
         c->dbank[1][j] += vrr - v1;
@@ -1909,6 +1919,11 @@ static fz_result track_reset(void *self, const fz_task *task)
     c->cn = 0.0;
     tune_cable_watch_reset(&c->cw);
     c->arr.ref = NULL;
+    c->sz[0] = c->sz[1] = c->sd2 = 0.0;
+    c->sn = -1;
+    c->snd2 = 0;
+    c->sk = 0;
+    c->slow = 0;
     fz_engine_reset(c->e);
     return FZ_OK;
 }
@@ -2569,6 +2584,41 @@ static int track_damp_lag(track_ctl *c, int wb)
     return !(o->replan_damping_lag_ratio > 0.0 && sse < o->replan_damping_lag_ratio * c->dsse_plan);
 }
 
+/* obs_slow_bandwidth (README issue 16, "Camera noise at 10 Hz"): at each new sample, n periods after
+ * the last, z = x_s - x_s,ref(t - d) the measured swing error. Samples TUNE_SLOW_INTERVAL or more
+ * apart at equal intervals give the second difference z_k - 2 z_k-1 + z_k-2, the noise's 6 sd^2 in
+ * the mean of its square (the swing's own: under a millimetre at 10 Hz). At the TUNE_SLOW_SAMPLES-th
+ * (2 s of a 10 Hz camera), sd >= obs_slow_noise starts a second observer from the loop's, the same
+ * model with its double pole at obs_slow_bandwidth, corrected by its own innovation; the loop's
+ * inputs es, esd and the wind offset's b^ are then that observer's (the wind's b^ moved by the noise
+ * through the offset b^ l / g: the trolley's reference chased the noise). The loop's observer, the
+ * banks and the re-plans keep their gains and states (a slower observer's larger innovations made the
+ * damping bank's settling ratio read low: train_mix_13 3 m re-planned to x1.37, +75 mm). A camera of
+ * every period, or quiet, leaves the flight the same bits. */
+static void track_slow(track_ctl *c, const tune_fly_opts *o, long n, double Tc, double z)
+{
+    if (c->slow)
+        return;
+    if ((double)n * Tc >= TUNE_SLOW_INTERVAL - 1e-9 && n == c->sn && c->sk >= 2) {
+        double d2 = z - 2.0 * c->sz[0] + c->sz[1];
+        c->sd2 += d2 * d2;
+        c->snd2++;
+        if (c->snd2 == TUNE_SLOW_SAMPLES && c->sd2 >= 6.0 * (double)c->snd2 * o->obs_slow_noise * o->obs_slow_noise) {
+            tune_fly_opts os = *o;
+            os.obs_bandwidth = o->obs_slow_bandwidth;
+            tune_obs_gains(&os, Tc, &c->fk[0], &c->fk[1], &c->fk[2]);
+            c->fe[0] = c->eh;
+            c->fe[1] = c->edh;
+            c->fe[2] = c->bh;
+            c->slow = 1;
+        }
+    }
+    c->sk = n == c->sn ? c->sk + 1 : 1;
+    c->sz[1] = c->sz[0];
+    c->sz[0] = z;
+    c->sn = n;
+}
+
 /* track_step's first period: the observers' gains and the banks' states from the first measurement
  * (cold: once a flight, out of the periods' code) */
 __attribute__((noinline, cold)) static void track_first(track_ctl *c, const tune_fly_opts *o, const fz_sense *s,
@@ -2730,6 +2780,11 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         }
         c->edh += Tc * (-w2 * c->eh - c->Dr_plan * c->edh - c->dD * rdot - (aT - c->aff0) + c->bh - c->b_plan);
         c->eh += Tc * c->edh;
+        if (c->slow) { /* (obs_slow_bandwidth's observer: the same model) */
+            c->fe[1] += Tc * (-w2 * c->fe[0] - c->Dr_plan * c->fe[1] - c->dD * (c->fe[1] + c->vrr0) - (aT - c->aff0) +
+                              c->fe[2] - c->b_plan);
+            c->fe[0] += Tc * c->fe[1];
+        }
         if (dbank_on) {
             /* e'' = -w^2 e - D_plan e' - (D_j - D_plan) (r_ref' + e') - (a - a_ff) + b - b_plan
              * (the loop's invariants in locals: the same operations, in the same order) */
@@ -2929,6 +2984,16 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                 c->edh = c->bank[c->jd][1];
                 c->bh = c->bank[c->jd][2];
             }
+            if (c->slow) {
+                /* obs_slow_bandwidth's observer, by its own innovation */
+                double df = s->x_s - (xr_dd + c->fe[0] - jf_d * Tc * c->fe[1]);
+                double gf = 1.0 - pow(1.0 - c->fk[0], gn);
+                c->fe[0] += (gf > 0.5 ? 0.5 : gf) * df;
+                c->fe[1] += gn * c->fk[1] * df;
+                c->fe[2] += gn * c->fk[2] * df;
+            } else if (o->obs_slow_bandwidth > 0.0) {
+                track_slow(c, o, n, Tc, s->x_s - xr_dd);
+            }
         }
         /* the damping error: a normalised gradient step along the
          * sensitivity of the observed swing to it */
@@ -2948,13 +3013,15 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
     /* a steady disturbance (wind) holds the swing at e_eq = b / w^2: the
      * trolley reference is shifted by -e_eq so that the spreader, not the
      * trolley, is on the plan, and the swing is corrected about e_eq */
-    double beq = (c->bw - c->b_plan) / c->g;
+    /* (obs_slow_bandwidth: the slow observer's, once the camera is found slow and noisy) */
+    double beq = ((c->slow ? c->fe[2] : c->bw) - c->b_plan) / c->g;
     if (beq > 0.1) beq = 0.1;
     if (beq < -0.1) beq = -0.1;
     /* along the planned cable: the offset's rate and acceleration are fed
      * forward too (the swing offset grows with the cable) */
     double eeq = beq * lr, veq = beq * vlr, aeq = beq * (vlr1 - vlr) / Tc;
-    double v[TUNE_IN_N] = {xr - eeq - s->x_T, vr - veq - s->v_T, c->eh - eeq, c->edh - veq, lr - s->l, vlr - s->v_l};
+    const double es = c->slow ? c->fe[0] : c->eh, esd = c->slow ? c->fe[1] : c->edh;
+    double v[TUNE_IN_N] = {xr - eeq - s->x_T, vr - veq - s->v_T, es - eeq, esd - veq, lr - s->l, vlr - s->v_l};
     double in[TUNE_IN_N];
     for (int i = 0; i < c->ni; i++)
         in[i] = v[c->map[i]];

@@ -123,6 +123,14 @@ typedef struct tune_fly_opts {
     double obs_bandwidth;  /* swing observer: its double pole (swing error and rate), rad/s (3) */
     double obs_disturbance; /* its disturbance pole, rad/s (0.5): the observer estimates a steady
                               force (wind) and the trolley reference is offset by its swing; 0: none */
+    double obs_slow_bandwidth; /* 2D: in (obs_disturbance, obs_bandwidth) rad/s: once the camera is found
+                              slow and noisy from its samples (an interval of TUNE_SLOW_INTERVAL, 0.05 s, or
+                              more between new samples, and a noise, from the first TUNE_SLOW_SAMPLES (20)
+                              second differences of the measured swing error, of obs_slow_noise or more), the
+                              loop's swing and wind inputs come from a second observer with its double pole
+                              here (the loop's observer, the banks and the re-plans as before: track.c
+                              track_slow); 0: off, the default */
+    double obs_slow_noise; /* its noise threshold, m (0.005) */
     double gain_time;      /* drive gain estimate: forgetting time, s (2); 0: gains taken as 1 */
     double damp_adapt;     /* swing damping error estimate: adaptation rate, 1/s (0: none) */
     double damp_cancel;    /* fraction of the estimated damping error cancelled by the trolley (1) */

@@ -275,6 +275,11 @@ double tune_wind_watch_settle_jb(tune_wind_watch *w, const double sse[TUNE_NDAMP
 /* damp_bank_low_ratio (track.c track_damp_settle_low): the first bank's looser ratio takes only an
  * estimate at most this times the damping planned (a damping well below the plan: mix_11's x0.536) */
 #define TUNE_DAMP_LOW_FAR 0.75
+/* obs_slow_bandwidth (2D; README issue 16, "Camera noise at 10 Hz"): the camera is slow where its new
+ * samples come at least this far apart (s; a 10 Hz camera: 0.1), and its noise is read once, from the
+ * first TUNE_SLOW_SAMPLES second differences of the measured swing error at equal intervals */
+#define TUNE_SLOW_INTERVAL 0.05
+#define TUNE_SLOW_SAMPLES 20
 /* and only where its best candidate's smoothed squared innovations over the samples counted are at
  * least this squared (m): a residue of the camera's noise (mix_11's 9 mm: 0.9 mm), not a drive lag's
  * misfit (mix_19's 0.17 s: 0.1 mm) */
