@@ -2195,6 +2195,46 @@ static int t_bank_wind_low(const char *case_path, const char *fll, const char *s
     return failures != 0;
 }
 
+/* T30 obs_slow_bandwidth (README issue 16, "Camera noise at 10 Hz"): train_mix_13 (8.7 mm of noise at 10 Hz,
+ * 1.6 kN, a 0.11 s hoist lag, a 0.904 hoist): the wind offset's b^ moves with the noise and the trolley's
+ * reference with it; without the key +29.16 / +33.45 mm at 12 / 15 m (misses), with 1.5 rad/s +8.65 / +13.01 mm
+ * (the noise read 6.0 mm, over obs_slow_noise's 5). The same bits: train_mix_08 (3.1 mm at every period: not
+ * slow), train_mix_06 (10 Hz, no noise: not noisy), the nominal */
+static int t_slow_noise(const char *case_path, const char *fll, const char *train_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant ps, p8, p6, nom;
+    crane_case *c = behind_setup(case_path, fll, train_dir, "train_mix_13", &st, &et, &ps);
+    if (!c)
+        return 1;
+    dir_plant(train_dir, "train_mix_08", &p8);
+    dir_plant(train_dir, "train_mix_06", &p6);
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.obs_slow_bandwidth = 0.0;
+    on.obs_slow_bandwidth = 1.5;
+    static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {8.65, 13.01};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &ps, &r0) && fly_one(&st, &on, d0[k], et, &ps, &r)) {
+            printf("T30 train_mix_13 %g m: without obs_slow_bandwidth eps %+.2f mm, T_land / T_opt %.4f; with 1.5 "
+                   "%+.2f mm, %.4f\n", d0[k], 1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m, r.T_land / r.T_opt);
+            CHECK(fabs(r0.eps_m) > 0.025, "without it %.2f mm: the test shows nothing", 1e3 * r0.eps_m);
+            CHECK(fabs(1e3 * r.eps_m - eps_mm[k]) < 0.05 * fabs(eps_mm[k]) + 0.1 && r.T_land <= 1.05 * r.T_opt,
+                  "%g m with it: %.2f mm (measured %+.2f), %.4f T_opt", d0[k], 1e3 * r.eps_m, eps_mm[k],
+                  r.T_land / r.T_opt);
+        }
+    const fz_plant *same[3] = {&p8, &p6, &nom};
+    for (int k = 0; k < 3; k++)
+        if (fly_one(&st, &off, 12.0, et, same[k], &r0) && fly_one(&st, &on, 12.0, et, same[k], &r))
+            CHECK(same_flight(&r, &r0), "%s 12 m: obs_slow_bandwidth changed the flight (eps %.17g / %.17g)",
+                  same[k]->name, r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -2362,6 +2402,8 @@ int main(int argc, char **argv)
         return t_bank_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_calm"))
         return t_bank_calm(argv[2], argv[3], argv[4], argv[5]);
+    if (argc >= 5 && !strcmp(argv[1], "slow_noise"))
+        return t_slow_noise(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "bank_wind_low"))
         return t_bank_wind_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_wind_drive"))

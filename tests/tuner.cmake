@@ -115,6 +115,12 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_wind_low
            COMMAND test_tune bank_wind_low ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
+  # obs_slow_bandwidth: a camera found slow and noisy, the loop's swing and wind inputs from a second observer at
+  # 1.5 rad/s (train_mix_13 12 / 15 m +29.16 / +33.45 -> +8.65 / +13.01 mm, missed without; train_mix_08 at every
+  # period, train_mix_06 quiet at 10 Hz and the nominal the same bits)
+  add_test(NAME tune_slow_noise
+           COMMAND test_tune slow_noise ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)
   # replan_brake: a trolley 1.4 % weak (train_mix_16, under replan_gain's 0.06) re-planned in the final braking at the
   # limit: 12 / 15 m +20.24 / +32.97 mm -> -0.00 / -0.00 mm at 1.0044 / 1.0035 T_opt (cases/ch7.ini); off, 15 m misses
   # by more than 31 mm; the nominal at 12 m the same bits either way
