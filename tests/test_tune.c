@@ -1685,6 +1685,7 @@ static int t_behind_damping(const char *case_path, const char *fll, const char *
     if (!c)
         return 1;
     st.fly.damp_bank_low_ratio = 0.0; /* (as measured: cases/ch7.ini's 0.6 re-plans mix_11 at 3.70 s first, T25) */
+    st.fly.obs_slow_bandwidth = 0.0;  /* (as measured: mix_11's 9 mm at 10 Hz is taken by cases/ch7.ini's 1.5, T30) */
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_behind = on.replan_behind = 0.1;
     off.replan_behind_damping = 0.0;
@@ -2070,6 +2071,9 @@ static int t_bank_low(const char *case_path, const char *fll, const char *mix_di
         return 1;
     dir_plant(mix_dir, "mix_19", &p19);
     fz_plant_nominal(&nom);
+    /* (as measured: mix_11's 9 mm at 10 Hz is taken by cases/ch7.ini's obs_slow_bandwidth, T30: with it -6.05 /
+     * -6.46 mm with 0.6) */
+    st.fly.obs_slow_bandwidth = 0.0;
     tune_fly_opts off = st.fly, on = st.fly;
     off.damp_bank_low_ratio = 0.0;
     on.damp_bank_low_ratio = 0.6;
