@@ -2594,12 +2594,13 @@ static int track_damp_lag(track_ctl *c, int wb)
  * through the offset b^ l / g: the trolley's reference chased the noise). The loop's observer, the
  * banks and the re-plans keep their gains and states (a slower observer's larger innovations made the
  * damping bank's settling ratio read low: train_mix_13 3 m re-planned to x1.37, +75 mm). A camera of
- * every period, or quiet, leaves the flight the same bits. */
+ * every period, or quiet, leaves the flight the same bits. Called at the slow samples only, before the
+ * observer starts. */
 static void track_slow(track_ctl *c, const tune_fly_opts *o, long n, double Tc, double z)
 {
-    if (c->slow)
+    if (c->snd2 >= TUNE_SLOW_SAMPLES) /* (decided, once) */
         return;
-    if ((double)n * Tc >= TUNE_SLOW_INTERVAL - 1e-9 && n == c->sn && c->sk >= 2) {
+    if (n == c->sn && c->sk >= 2) {
         double d2 = z - 2.0 * c->sz[0] + c->sz[1];
         c->sd2 += d2 * d2;
         c->snd2++;
@@ -2991,8 +2992,8 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
                 c->fe[0] += (gf > 0.5 ? 0.5 : gf) * df;
                 c->fe[1] += gn * c->fk[1] * df;
                 c->fe[2] += gn * c->fk[2] * df;
-            } else if (o->obs_slow_bandwidth > 0.0) {
-                track_slow(c, o, n, Tc, s->x_s - xr_dd);
+            } else if (o->obs_slow_bandwidth > 0.0 && (double)n * Tc >= TUNE_SLOW_INTERVAL - 1e-9) {
+                track_slow(c, o, n, Tc, s->x_s - xr_dd); /* (a camera of every period: nothing to do) */
             }
         }
         /* the damping error: a normalised gradient step along the
