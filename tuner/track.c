@@ -1262,19 +1262,19 @@ static int track_damp_calm(const track_ctl *c)
  * or more, and its drives' gate blocks it: the hoist's gain read 0.70): nothing re-planned, -96.55 / -77.96
  * mm. The same bank settles also at the key's ratio (its own hold) where its own has nothing and the
  * estimate is at most TUNE_DAMP_LOW_FAR (x0.75) the damping planned (damp_bank_low_ratio's rule for the
- * first bank); 0: off */
-static void track_wind_low(track_ctl *c, int jw, double t)
+ * first bank); 0: off. tune_impl.h (the 3D controller's too) */
+void tune_wind_watch_low(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jw, double sse_plan, double dn,
+                         double t, double low, double dscale, double *lref, double *lsince)
 {
-    if (c->ww.est > 0.0) {
-        c->wl_since = -1.0;
+    if (w->est > 0.0) {
+        *lsince = -1.0;
         return;
     }
-    int jl = c->ww.jb;
-    const double el = tune_damp_settle_ratio(c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t, &c->wl_ref, &c->wl_since,
-                                             &jl, c->o->damp_bank_wind_low);
-    if (el > 0.0 && el / c->dscale <= TUNE_DAMP_LOW_FAR) {
-        c->ww.est = el;
-        c->ww.jb = jl;
+    int jl = w->jb;
+    const double el = tune_damp_settle_ratio(sse, jw, sse_plan, dn, t, lref, lsince, &jl, low);
+    if (el > 0.0 && el / dscale <= TUNE_DAMP_LOW_FAR) {
+        w->est = el;
+        w->jb = jl;
     }
 }
 
@@ -1283,12 +1283,8 @@ static void track_wind_low(track_ctl *c, int jw, double t)
  * damping; a drive off its model leaves one of its own that reads as more damping (select_mix_02's
  * 0.29 s hoist lag: x2.44 at 5.93 s for the true x1.81, its hoist's gain estimated 0.70;
  * train_mix_07's 0.063 s trolley lag, its gain 0.89): so only while both drives' gains estimated in
- * flight are at least the key (mix_03's 1.035 and 1.0); 0: always (the key off) */
-static int track_wind_drives_fit(const track_ctl *c)
-{
-    const double g = c->o->damp_bank_wind_drive;
-    return !(g > 0.0) || (c->gn[0] >= g && c->gn[1] >= g);
-}
+ * flight are at least the key (mix_03's 1.035 and 1.0); 0: always (the key off). tune_impl.h
+ * tune_wind_drives_fit (the 3D controller's too), on c->gn[0..2) here */
 
 /* Re-plan the rest of the move from the sensed and observed state
  * (tune_replan): the trolley and hoist from the encoders (the cable as
@@ -2968,13 +2964,9 @@ RTG_CLONES_AVX2 static fz_result track_step(void *self, const fz_sense *s_in, do
         int jd, jw;
         tune_argmin2(c->dsse, c->dsse + TUNE_NDAMP, TUNE_NDAMP, &jd, &jw);
         c->damp_est = track_damp_settle_low(c, jd, t);
-        if (o->damp_bank_wind_ratio > 0.0 && track_wind_drives_fit(c)) /* (its ratio looser well above the plan) */
-            tune_wind_watch_settle_edge(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t,
-                                         o->damp_bank_wind_ratio, c->dscale, o->damp_bank_wind_edge > 0.0);
-        else
-            tune_wind_watch_settle_jb(&c->ww, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t);
-        if (o->damp_bank_wind_low > 0.0)
-            track_wind_low(c, jw, t);
+        /* (the wind keys' settling, tune_impl.h: the 3D controller's too; both drives' gains) */
+        tune_wind_watch_settle_keys(&c->ww, o, c->dsse + TUNE_NDAMP, jw, c->dsse_plan, c->dn, t, c->dscale, c->gn, 2,
+                                    &c->wl_ref, &c->wl_since);
     } else if (dsettle) {
         c->damp_est = track_damp_settle_low(c, tune_argmin(c->dsse, TUNE_NDAMP), t);
     }

@@ -274,6 +274,7 @@ typedef struct ctl3 {
     double wsse[TRACK3D_NDAMP], wm[TRACK3D_NDAMP][2];
     double wk1, wk2, wk3;
     tune_wind_watch ww;
+    double wl_ref, wl_since; /* damp_bank_wind_low: the second bank's looser settling's own hold (track.c's) */
     /* replan_gain: the watched drives' (gain_q) gain fits, the gains (<= 1) the reference flown was
      * planned with, no gain re-plan before gnext (s) */
     tune_gain_fit gfit[TRACK3D_NGAIN];
@@ -361,6 +362,8 @@ static fz_result ctl3_reset(void *self, const fz_task *task)
     memset(c->wm, 0, sizeof c->wm);
     c->wk1 = c->wk2 = c->wk3 = 0.0;
     tune_wind_watch_reset(&c->ww);
+    c->wl_ref = 0.0;
+    c->wl_since = -1.0;
     for (int i = 0; i < TRACK3D_NGAIN; i++) {
         tune_gain_fit_reset(&c->gfit[i]);
         c->gplan[i] = 1.0;
@@ -590,10 +593,15 @@ static void damp_correct(ctl3 *c, const double em[2], double jT, const double nu
         damp_bank_correct(c->abank, c->am, c->asse, em, jT, n, c->k1, c->k2, c->k3, al, f);
         c->a_est = tune_damp_settle(c->asse, c->dsse_plan, c->dn, t, &c->a_ref, &c->a_since, &c->a_jb);
     }
-    /* damp_bank_wind's second bank: its own pole, the observers' sums the first bank's */
+    /* damp_bank_wind's second bank: its own pole, the observers' sums the first bank's; its settling with
+     * the 2D wind keys (damp_bank_wind_ratio, _edge, _drive, _low; tune_impl.h
+     * tune_wind_watch_settle_keys; all off: tune_wind_watch_settle's), damp_bank_wind_drive's gate on the
+     * trolley's, the hoist's and the gantry's gains (gw) */
     if (tune_wind_bank(c->o)) {
         damp_bank_correct(c->wbank, c->wm, c->wsse, em, jT, n, c->wk1, c->wk2, c->wk3, al, f);
-        tune_wind_watch_settle(&c->ww, c->wsse, c->dsse_plan, c->dn, t);
+        const double gw[4] = {c->gn[CRANE_X_T], c->gn[CRANE_L], c->gn[CRANE_Y_V], c->gn[CRANE_X_V]};
+        tune_wind_watch_settle_keys(&c->ww, c->o, c->wsse, tune_argmin(c->wsse, TRACK3D_NDAMP), c->dsse_plan, c->dn,
+                                    t, c->dscale, gw, 4, &c->wl_ref, &c->wl_since);
     }
 }
 
@@ -1090,6 +1098,7 @@ static fz_result ctl3_step(void *self, const fz_sense *s_in, double u[CRANE_NU],
                 memset(c->wsse, 0, sizeof c->wsse);
                 memset(c->wm, 0, sizeof c->wm);
                 tune_wind_watch_restart(&c->ww);
+                c->wl_since = -1.0;
                 memset(c->asse, 0, sizeof c->asse);
                 memset(c->am, 0, sizeof c->am);
                 c->a_est = 0.0;

@@ -293,6 +293,42 @@ double tune_wind_watch_settle_ratio(tune_wind_watch *w, const double sse[TUNE_ND
  * ratio, TUNE_WIND_FAR and hold; edge 0: tune_wind_watch_settle_ratio */
 double tune_wind_watch_settle_edge(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jb0, double sse_plan,
                                    double dn, double t, double ratio, double dscale, int edge);
+/* damp_bank_wind_low (2D track.c, 3D track3d.c; README issue 16): where w has no estimate, the second
+ * bank settles also at the ratio low (its own hold lref, lsince) on its best candidate jw, the estimate
+ * taken (w->est, w->jb) only at most TUNE_DAMP_LOW_FAR times dscale, the damping scale planned; w
+ * holding an estimate, the hold is cleared */
+void tune_wind_watch_low(tune_wind_watch *w, const double sse[TUNE_NDAMP], int jw, double sse_plan, double dn,
+                         double t, double low, double dscale, double *lref, double *lsince);
+/* damp_bank_wind_drive (2D track.c, 3D track3d.c): 1 where the key is off or each of the n drives'
+ * gains estimated in flight gn[0..n) is at least the key (a drive's lag or weakness read as damping) */
+static inline int tune_wind_drives_fit(const tune_fly_opts *o, const double *gn, int n)
+{
+    const double g = o->damp_bank_wind_drive;
+    if (!(g > 0.0))
+        return 1;
+    for (int i = 0; i < n; i++)
+        if (!(gn[i] >= g))
+            return 0;
+    return 1;
+}
+/* damp_bank_wind's second bank's settling with the wind keys (2D track.c, 3D track3d.c): on its best
+ * candidate jw of its squared innovations sse, damp_bank_wind_ratio's looser settling (its edge:
+ * damp_bank_wind_edge) while the drives' gains gn[0..n) fit (damp_bank_wind_drive), else the bank's own
+ * ratio; then damp_bank_wind_low's (its hold lref, lsince). Every key off: tune_wind_watch_settle_jb */
+static inline double tune_wind_watch_settle_keys(tune_wind_watch *w, const tune_fly_opts *o,
+                                                 const double sse[TUNE_NDAMP], int jw, double sse_plan, double dn,
+                                                 double t, double dscale, const double *gn, int n, double *lref,
+                                                 double *lsince)
+{
+    if (o->damp_bank_wind_ratio > 0.0 && tune_wind_drives_fit(o, gn, n)) /* (its ratio looser well above the plan) */
+        tune_wind_watch_settle_edge(w, sse, jw, sse_plan, dn, t, o->damp_bank_wind_ratio, dscale,
+                                    o->damp_bank_wind_edge > 0.0);
+    else
+        tune_wind_watch_settle_jb(w, sse, jw, sse_plan, dn, t);
+    if (o->damp_bank_wind_low > 0.0)
+        tune_wind_watch_low(w, sse, jw, sse_plan, dn, t, o->damp_bank_wind_low, dscale, lref, lsince);
+    return w->est;
+}
 /* replan_cable's bank (track.c, track3d.c; issue 16, README): TUNE_NCABLE candidate cable offsets
  * (measured minus true l) TUNE_CABLE_STEP (m) apart about 0, -0.15..0.15 m; their observers' poles
  * at TUNE_CABLE_BANDWIDTH rad/s (the loop's obs_bandwidth, 3, absorbs an offset's model error:
