@@ -67,6 +67,10 @@
  *       the same for [tune] damp_bank_high_ratio = RATIO (without: 0).
  *   test_track3d replan_arrive CASE MOVES FLL SPEED EPS_MM PLANT...
  *       the same for [tune] replan_arrive = SPEED (without: 0).
+ *   test_track3d damp_bank_wind_keys CASE MOVES FLL W/P/R/E/D/L EPS_MM PLANT...
+ *       the same for the wind bank's settling keys ([tune] damp_bank_wind_ratio = R,
+ *       damp_bank_wind_edge = E, damp_bank_wind_drive = D, damp_bank_wind_low = L; without: 0),
+ *       both flights at damp_bank_wind = W, damp_bank_disturbance = P.
  *   test_track3d wind_offset_lead CASE MOVES FLL LEAD EPS_MM PLANT...
  *       the wind offsets from b^ led by LEAD s ([tune] wind_offset_lead, tuner/track3d.c), as
  *       t_replan's: the nominal flights the same bits, the PLANTs within EPS_MM, 0.24 deg and 1.05
@@ -263,6 +267,9 @@ static int t_moves(int argc, char **argv)
  * damp_bank_low_ratio: the same for [tune] damp_bank_low_ratio = the value (without: 0).
  * damp_bank_start, replan_damping_nominal, damp_bank_high_ratio, replan_arrive: the same for the key = the value
  * (without: 0).
+ * damp_bank_wind_keys: REPLAN_WIND is W/P/R/E/D/L, both flights at damp_bank_wind = W, damp_bank_disturbance =
+ * P, with them the 2D wind bank's settling keys damp_bank_wind_ratio = R, _edge = E, _drive = D, _low = L
+ * (without: all four 0).
  * replan_end_late: REPLAN_WIND is LATE/RATIO ([tune] replan_end_late = LATE; without: 0): with it
  * T_land <= RATIO T_opt (RATIO <= 1.05), and at least one flight without it lands later than 1.05
  * T_opt (not: outside EPS_MM). */
@@ -276,7 +283,8 @@ static int t_replan(int argc, char **argv)
         late = !strcmp(argv[1], "replan_end_late"), lead = !strcmp(argv[1], "wind_offset_lead"),
         tdl = !strcmp(argv[1], "touchdown_lead"), low = !strcmp(argv[1], "damp_bank_low_ratio"),
         start = !strcmp(argv[1], "damp_bank_start"), dnom = !strcmp(argv[1], "replan_damping_nominal"),
-        high = !strcmp(argv[1], "damp_bank_high_ratio"), arrive = !strcmp(argv[1], "replan_arrive");
+        high = !strcmp(argv[1], "damp_bank_high_ratio"), arrive = !strcmp(argv[1], "replan_arrive"),
+        wkeys = !strcmp(argv[1], "damp_bank_wind_keys");
     double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
@@ -339,6 +347,16 @@ static int t_replan(int argc, char **argv)
         if (sscanf(argv[5], "%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance) != 2)
             return 2;
         off.damp_bank_wind = 0.0;
+    } else if (wkeys) {
+        /* W/P/R/E/D/L: both flights at damp_bank_wind = W, damp_bank_disturbance = P; with: the wind
+         * bank's settling keys damp_bank_wind_ratio = R, _edge = E, _drive = D, _low = L (without: 0) */
+        if (sscanf(argv[5], "%lf/%lf/%lf/%lf/%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance,
+                   &on.damp_bank_wind_ratio, &on.damp_bank_wind_edge, &on.damp_bank_wind_drive,
+                   &on.damp_bank_wind_low) != 6)
+            return 2;
+        off.damp_bank_wind = on.damp_bank_wind;
+        off.damp_bank_disturbance = on.damp_bank_disturbance;
+        off.damp_bank_wind_ratio = off.damp_bank_wind_edge = off.damp_bank_wind_drive = off.damp_bank_wind_low = 0.0;
     } else {
         on.replan_wind = atof(argv[5]);
         off.replan_wind = 0.0;
@@ -877,7 +895,7 @@ int main(int argc, char **argv)
         !strcmp(argv[1], "wind_offset_lead") || !strcmp(argv[1], "touchdown_lead") ||
         !strcmp(argv[1], "damp_bank_low_ratio") || !strcmp(argv[1], "damp_bank_start") ||
         !strcmp(argv[1], "replan_damping_nominal") || !strcmp(argv[1], "damp_bank_high_ratio") ||
-        !strcmp(argv[1], "replan_arrive"))
+        !strcmp(argv[1], "replan_arrive") || !strcmp(argv[1], "damp_bank_wind_keys"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

@@ -152,6 +152,15 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d damp_bank_high_ratio ${_c}/plan_3d.ini
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_high.csv ${_c}/tuned_noreplan.fll 0.4 23.6
                    ${_c}/plants/mix/mix_22.ini)
+  # the 2D wind bank's settling keys in 3D ([tune] damp_bank_wind_ratio = 0.16, _edge = 1, _drive = 0.95, _low =
+  # 0.15, both flights at damp_bank_wind = 0.05, damp_bank_disturbance = 1.5, the ch7.ini values; off in
+  # plan_3d.ini): the nominal flight the same bits as without; mix_03 (D_r x2.47 under 1791 N gusting 436 N) on
+  # bay0_yaw_only within 9.1 mm (measured + 5%: +8.64 mm along X, the damping re-planned at x2.09 at 15.01 s);
+  # without them -141.98 mm (README "The wind bank's settling in 3D")
+  add_test(NAME track3d_damp_bank_wind_keys
+           COMMAND test_track3d damp_bank_wind_keys ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_wkeys.csv ${_c}/tuned_noreplan.fll 0.05/1.5/0.16/1/0.95/0.15 9.1
+                   ${_c}/plants/mix/mix_03.ini)
   # replan_arrive in 3D ([tune] replan_arrive = 0.12, track.c's tune_arrive_set; off in plan_3d.ini): the nominal
   # flight the same bits as without; mix_22 on bay4_row12 within 82.9 mm (measured + 5%: -78.93 mm across the
   # beam, at 1.0158 T_opt); without it -83.66 mm at 1.0057 (README "The 2D arrival in 3D")
@@ -230,6 +239,6 @@ if(TARGET rtg_tuner)
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start
-                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_replan_arrive track3d_tune
+                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_damp_bank_wind_keys track3d_replan_arrive track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()
