@@ -196,29 +196,29 @@ typedef struct tune_fly_opts {
                               (0, the default: no second bank, the 2D bank at damp_bank_disturbance from
                               the start; needs damp_bank_disturbance): a windless flight is
                               the flight without it, the same bits (track.c, track3d.c, tune_impl.h) */
-    double damp_bank_wind_edge; /* 2D, with damp_bank_wind_ratio: 1: that looser settling also takes the
+    double damp_bank_wind_edge; /* 2D and 3D, with damp_bank_wind_ratio: 1: that looser settling also takes the
                               range's upper end (x4) as the estimate (track.c tune_wind_watch_settle_edge);
                               0: off, the default */
-    double damp_bank_wind_drive; /* 2D, with damp_bank_wind_ratio: in (0, 1]: that looser settling only
+    double damp_bank_wind_drive; /* 2D and 3D, with damp_bank_wind_ratio: in (0, 1]: that looser settling only
                               while both drives' gains estimated in flight (replan_gain's) are at least
-                              this (a drive's lag or weakness read as damping: track.c
-                              track_wind_drives_fit); 0: off, the default */
+                              this (3D: the trolley's, the hoist's and the gantry's; a drive's lag or
+                              weakness read as damping: tune_impl.h tune_wind_drives_fit); 0: off, the default */
     double damp_bank_calm; /* 2D, with damp_bank_wind: in (0.1, 1): no wind seen and the first damping bank
                               unsettled, the second bank's settled estimate is taken for the damping re-plan
                               where the first bank's best candidate leaves less than this fraction of the
                               observer's smoothed squared innovations and lies within one candidate of the
                               second's (a damping between two candidates: track.c track_damp_calm); 0: off,
                               the default */
-    double damp_bank_wind_low; /* 2D, with damp_bank_wind: in (0.1, 1): the wind seen, the second damping bank
+    double damp_bank_wind_low; /* 2D and 3D, with damp_bank_wind: in (0.1, 1): the wind seen, the second damping bank
                               settles also where its best candidate leaves less than this fraction of the
                               observer's smoothed squared innovations, when its estimate is at most
-                              TUNE_DAMP_LOW_FAR (x0.75) the damping planned (track.c track_wind_low); 0: off,
+                              TUNE_DAMP_LOW_FAR (x0.75) the damping planned (tune_impl.h tune_wind_watch_low); 0: off,
                               the default */
     double damp_bank_low_ratio; /* 2D: in (0.1, 1): the first damping bank settles also where its best
                               candidate leaves less than this fraction of the observer's smoothed squared
                               innovations, when its estimate is at most TUNE_DAMP_LOW_FAR (x0.75) the
                               damping planned (track.c track_damp_settle_low); 0: off, the default */
-    double damp_bank_wind_ratio; /* 2D: > 0.1: damp_bank_wind's second bank settles also where its best
+    double damp_bank_wind_ratio; /* 2D and 3D (track3d.c: the same tune_impl.h settling): > 0.1: damp_bank_wind's second bank settles also where its best
                               candidate leaves less than this fraction of the observer's smoothed squared
                               innovations (not only TUNE_DAMP_RATIO's 0.1), when its estimate is at least
                               TUNE_WIND_FAR (x1.8) the damping planned (a gust's swell leaves 0.13 of
