@@ -190,6 +190,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->touchdown_lead_late = 0.0;
     o->replan_arrive = 0.0;
     o->replan_wind_eq = 0.0;
+    o->replan_wind_eq_late = 0.0;
     o->replan_hoist_fit = 0.0;
     o->touchdown_lead_damped = 0.0;
 }
@@ -1414,6 +1415,7 @@ __attribute__((noinline, cold)) static int replan(track_ctl *c, const fz_sense *
     plan *p = NULL;
     const tune_ref *rf = c->cur ? c->cur : c->ref;
     const double weq = c->o->replan_wind_eq;
+    int late = 0; /* (replan_wind_eq_late: the first pass refused by replan_damping_late) */
     for (int pass = weq == 1.0 ? 1 : 0; pass < (weq > 0.0 ? 2 : 1); pass++) {
         if (pass == 1) {
             /* (replan_wind_eq: about the rest of the wind's equilibrium, as the feedback's offset;
@@ -1427,16 +1429,28 @@ __attribute__((noinline, cold)) static int replan(track_ctl *c, const fz_sense *
             x0[CRANE_R_X] -= beq * s->l;
             x0[CRANE_RATE(CRANE_R_X)] -= beq * s->v_l;
         }
-        if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p))
+        if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p)) {
+            if (late)
+                return 1; /* (replan_wind_eq_late's retry failed: refused late, as without it) */
             continue;
+        }
         c->iters_replan += plan_get_iterations(p);
         plan_free(p);
-        if (pass == 1 && weq == 2.0 && s->t + nr->T > c->t0 + rf->T + TRACK_WIND_EQ_LATE * c->ref->T) {
+        if (pass == 1 && weq == 2.0 &&
+            s->t + nr->T > c->t0 + rf->T + (late ? c->o->replan_wind_eq_late : TRACK_WIND_EQ_LATE) * c->ref->T) {
             tune_ref_free(nr); /* (replan_wind_eq's retry ending late: refused, the failure kept) */
+            if (late)
+                return 1;
             break;
         }
         if (s->t + nr->T > end_max) { /* (replan_damping_late) */
             tune_ref_free(nr);
+            /* replan_wind_eq_late: the damping re-plan with the observed wind in the model refused late,
+             * tried once more about the wind's equilibrium (pass 1) where the wind is off the plan's */
+            if (pass == 0 && weq == 2.0 && c->o->replan_wind_eq_late > 0.0 && c->bw != c->b_plan) {
+                late = 1;
+                continue;
+            }
             return 1;
         }
         replan_install(c, s, nr, 0, rr, vrr, bplan, dscale);

@@ -289,6 +289,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "touchdown_lead_late", o->fly.touchdown_lead_late,
                               &o->fly.touchdown_lead_late) ||
         crane_case_get_double(c, "tune", "replan_wind_eq", o->fly.replan_wind_eq, &o->fly.replan_wind_eq) ||
+        crane_case_get_double(c, "tune", "replan_wind_eq_late", o->fly.replan_wind_eq_late,
+                              &o->fly.replan_wind_eq_late) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_damping_iso", o->fly.replan_damping_iso,
                               &o->fly.replan_damping_iso) ||
@@ -493,6 +495,14 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_wind_eq == 0.0 || o->fly.replan_wind_eq == 1.0 || o->fly.replan_wind_eq == 2.0))
         return crane_case_fail(c, "tune", "replan_wind_eq", "must be 0 (off), 1 (on) or 2 (a failed re-plan's retry), got %g",
                                o->fly.replan_wind_eq),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_wind_eq_late >= 0.0 && o->fly.replan_wind_eq_late <= 0.2))
+        return crane_case_fail(c, "tune", "replan_wind_eq_late", "must be 0 (off) or in (0, 0.2], got %g",
+                               o->fly.replan_wind_eq_late),
+               TUNE_ERR_INPUT;
+    if (o->fly.replan_wind_eq_late > 0.0 && !(o->fly.replan_wind_eq == 2.0 && o->fly.replan_damping_late > 0.0))
+        return crane_case_fail(c, "tune", "replan_wind_eq_late",
+                               "needs replan_wind_eq = 2 and replan_damping_late > 0 (the refusal it retries)"),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_behind_keep == 0.0 || o->fly.replan_behind_keep == 1.0))
         return crane_case_fail(c, "tune", "replan_behind_keep", "must be 0 (off) or 1 (on), got %g",

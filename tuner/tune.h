@@ -363,6 +363,14 @@ typedef struct tune_fly_opts {
                               ends more than TRACK_WIND_EQ_LATE (0.02) of the first reference's T after
                               the reference flown (2 in cases/ch7.ini); 0: off, the default (the
                               observed wind in the model) */
+    double replan_wind_eq_late; /* 2D, with replan_wind_eq = 2 and replan_damping_late: > 0 (of the first
+                              reference's T): a damping re-plan with the observed wind in the model that
+                              replan_damping_late refuses (it ends too late: the planner's end, r_x = 0 at
+                              rest, is no equilibrium under the force) is tried once more about the wind's
+                              equilibrium, as replan_wind_eq's retry of a failed one, and taken where it
+                              ends at most the key after the reference flown (else refused as before);
+                              0: off, the default (README issue 16, "A damping re-plan under a wind
+                              refused late") */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
