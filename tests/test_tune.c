@@ -2195,6 +2195,54 @@ static int t_bank_wind_low(const char *case_path, const char *fll, const char *s
     return failures != 0;
 }
 
+/* T28 replan_wind_eq_late (README issue 16, "A damping re-plan under a wind refused late"): select_mix_13
+ * (D_r x1.82 under a 1647 N wind, a 1.088 trolley lagged 0.076 s, a 10 Hz camera) at 12 / 15 m: the damping
+ * re-plan at 14.91 / 18.61 s (x1.80 / x1.74, the wind in the model) ends 2.81 / 2.87 s after the reference
+ * flown, refused by replan_damping_late (0.1 T): +92.11 / +98.34 mm; the same rest about the wind's
+ * equilibrium ends 0.63 / 0.61 s after it (0.034 / 0.028 T), taken at cases/ch7.ini's 0.04: measured
+ * -17.59 / -5.05 mm at 1.0347 / 1.0281 T_opt. select_mix_02 at 3 m (its retry 0.74 s, 0.041 T, late)
+ * and the nominal flights the same bits with the key */
+static int t_wind_eq_late(const char *case_path, const char *fll, const char *sel_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant p13, p02, nom;
+    crane_case *c = behind_setup(case_path, fll, sel_dir, "select_mix_13", &st, &et, &p13);
+    dir_plant(sel_dir, "select_mix_02", &p02);
+    if (!c || failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_wind_eq_late = 0.0;
+    on.replan_wind_eq_late = 0.04;
+    static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {-17.59, -5.05}, tl[2] = {1.0347, 1.0281};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &p13, &r0) && fly_one(&st, &on, d0[k], et, &p13, &r)) {
+            printf("T28 select_mix_13 %g m: without replan_wind_eq_late eps %+.2f mm, T_land / T_opt %.4f, re-plans %d "
+                   "(failed %d); with 0.04 %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d (failed %d)\n", d0[k],
+                   1e3 * r0.eps_m, r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt,
+                   r.v_land_m_s, r.nreplan, r.nreplan_fail);
+            CHECK(r0.nreplan == 0 && fabs(r0.eps_m) > 0.025, "%g m without it: %d re-plans, %.2f mm (measured 0, > 25 mm)",
+                  d0[k], r0.nreplan, 1e3 * r0.eps_m);
+            /* (one re-plan more: the damping's, about the equilibrium) */
+            CHECK(r.nreplan == 1 && fabs(1e3 * r.eps_m - eps_mm[k]) < 0.05 * fabs(eps_mm[k]) &&
+                      fabs(r.T_land / r.T_opt - tl[k]) < 0.005 && r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+                  "%g m with it: %d re-plans, %.2f mm (measured %+.2f), %.4f T_opt (measured %.4f), v_land %.3f m/s",
+                  d0[k], r.nreplan, 1e3 * r.eps_m, eps_mm[k], r.T_land / r.T_opt, tl[k], r.v_land_m_s);
+        }
+    if (fly_one(&st, &off, 3.0, et, &p02, &r0) && fly_one(&st, &on, 3.0, et, &p02, &r))
+        CHECK(same_flight(&r, &r0), "select_mix_02 3 m: its retry (0.041 T late) taken (eps %.17g / %.17g)", r.eps_m,
+              r0.eps_m);
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: replan_wind_eq_late changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -2362,6 +2410,8 @@ int main(int argc, char **argv)
         return t_bank_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_calm"))
         return t_bank_calm(argv[2], argv[3], argv[4], argv[5]);
+    if (argc >= 5 && !strcmp(argv[1], "wind_eq_late"))
+        return t_wind_eq_late(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "bank_wind_low"))
         return t_bank_wind_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_wind_drive"))

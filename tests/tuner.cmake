@@ -115,6 +115,12 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_wind_low
            COMMAND test_tune bank_wind_low ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
+  # replan_wind_eq_late: a damping re-plan under a wind refused late (replan_damping_late) tried about the wind's
+  # equilibrium (select_mix_13 12 / 15 m +92.11 / +98.34 -> -17.59 / -5.05 mm; select_mix_02 3 m, its retry 0.041 T
+  # late, and the nominal the same bits)
+  add_test(NAME tune_wind_eq_late
+           COMMAND test_tune wind_eq_late ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
   # replan_brake: a trolley 1.4 % weak (train_mix_16, under replan_gain's 0.06) re-planned in the final braking at the
   # limit: 12 / 15 m +20.24 / +32.97 mm -> -0.00 / -0.00 mm at 1.0044 / 1.0035 T_opt (cases/ch7.ini); off, 15 m misses
   # by more than 31 mm; the nominal at 12 m the same bits either way
