@@ -1293,6 +1293,9 @@ static int t_replan_count(const char *case_path, const char *fll, const char *mi
     if (failures)
         return 1;
     fz_plant_nominal(&nom);
+    /* (replan_hoist_curve off, as measured: cases/ch7.ini's 0.99 plans combined_mild's failed re-plan at 3 m from
+     * the hoist's rate cut to its braking curve, T29) */
+    st.fly.replan_hoist_curve = 0.0;
     tune_fly_result r;
     if (fly_one(&st, &st.fly, 3, et, &pm, &r)) {
         printf("T15 %s 3 m: re-plans %d, failed %d, eps %+.2f mm, T_land / T_opt %.4f\n", pm.name, r.nreplan,
@@ -2243,6 +2246,61 @@ static int t_wind_eq_late(const char *case_path, const char *fll, const char *se
     return failures != 0;
 }
 
+/* T29 replan_hoist_curve (README issue 16, "A hoist past its braking curve at a re-plan"): select_mix_16 (D_r
+ * x2.68, a 449 N wind, a trolley lag 0.19 s read as the gain's 0.70 clamp) at 3 m: the damping re-plan at 13.80 s
+ * starts with the hoist at 0.3994 m/s 0.7735 m before the end's cable, which needs 0.1031 m/s^2 of the hoist's
+ * 0.1 to stop there: no plan (Ipopt fails with the wind in the model and about the equilibrium, at any damping
+ * or force), +38.03 mm. From the rate cut to 0.99 of the braking curve it is planned (late with the wind in the
+ * model, taken about the equilibrium by cases/ch7.ini's replan_wind_eq_late): measured -8.50 mm at 1.0450 T_opt.
+ * combined_mild at 3 m (the hoist at 0.383 m/s with 0.77 m left, its limit times the gain 0.95 short): -21.47 mm
+ * with a failed re-plan, +0.93 with the key. The nominal flights the same bits */
+static int t_hoist_curve(const char *case_path, const char *fll, const char *sel_dir, const char *mild_file)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant p16, pm, nom;
+    crane_case *c = behind_setup(case_path, fll, sel_dir, "select_mix_16", &st, &et, &p16);
+    char err[512];
+    CHECK(fz_plant_load(mild_file, &pm, 1, err, sizeof err) == 1, "%s", err);
+    if (!c || failures)
+        return 1;
+    fz_plant_nominal(&nom);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_hoist_curve = 0.0;
+    on.replan_hoist_curve = 0.99;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 3.0, et, &p16, &r0) && fly_one(&st, &on, 3.0, et, &p16, &r)) {
+        printf("T29 select_mix_16 3 m: without replan_hoist_curve eps %+.2f mm, T_land / T_opt %.4f, re-plans %d (failed "
+               "%d); with 0.99 %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d (failed %d)\n", 1e3 * r0.eps_m,
+               r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s,
+               r.nreplan, r.nreplan_fail);
+        CHECK(r0.nreplan == 0 && r0.nreplan_fail == 1 && fabs(r0.eps_m) > 0.025,
+              "without it: %d re-plans, %d failed, %.2f mm (measured 0, 1, +38.03 mm)", r0.nreplan, r0.nreplan_fail,
+              1e3 * r0.eps_m);
+        CHECK(r.nreplan == 1 && r.nreplan_fail == 0 && fabs(1e3 * r.eps_m + 8.50) < 0.05 * 8.50 &&
+                  r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "with it: %d re-plans, %d failed, %.2f mm (measured -8.50), %.4f T_opt, v_land %.3f m/s", r.nreplan,
+              r.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+    }
+    if (fly_one(&st, &off, 3.0, et, &pm, &r0) && fly_one(&st, &on, 3.0, et, &pm, &r)) {
+        printf("T29 combined_mild 3 m: without eps %+.2f mm, re-plans %d (failed %d); with 0.99 %+.2f mm, %.4f T_opt, "
+               "re-plans %d (failed %d)\n", 1e3 * r0.eps_m, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m,
+               r.T_land / r.T_opt, r.nreplan, r.nreplan_fail);
+        CHECK(r0.nreplan_fail == 1 && fabs(r0.eps_m) > 0.015, "combined_mild without it: %d failed, %.2f mm (measured "
+              "1, -21.47)", r0.nreplan_fail, 1e3 * r0.eps_m);
+        CHECK(r.nreplan_fail == 0 && r.nreplan == r0.nreplan + 1 && fabs(r.eps_m) < 0.005 && r.T_land <= 1.05 * r.T_opt,
+              "combined_mild with it: %d re-plans, %d failed, %.2f mm (measured +0.93), %.4f T_opt", r.nreplan,
+              r.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt);
+    }
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: replan_hoist_curve changed the flight (eps %.17g / %.17g)", d,
+                  r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -2343,6 +2401,10 @@ static int t_wind_eq(const char *case_path, const char *fll, const char *mix_dir
     /* (nor the wind bank's looser settling, cases/ch7.ini's damp_bank_wind_ratio with its edge and gate:
      * it re-plans mix_03 at 3 m at 7.26 s, T14, where no re-plan fails) */
     st.fly.damp_bank_wind_ratio = st.fly.damp_bank_wind_edge = st.fly.damp_bank_wind_drive = 0.0;
+    /* (nor replan_hoist_curve, cases/ch7.ini's 0.99: with these keys off it plans mix_03's failed re-plan at 3 m
+     * from the hoist's rate cut to its braking curve, late, and at 2 with replan_wind_eq_late about the
+     * equilibrium: +92.59 mm, measured) */
+    st.fly.replan_hoist_curve = 0.0;
     tune_fly_opts off = st.fly, one = st.fly, two = st.fly;
     off.replan_wind_eq = 0.0;
     one.replan_wind_eq = 1.0;
@@ -2410,6 +2472,8 @@ int main(int argc, char **argv)
         return t_bank_low(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "bank_calm"))
         return t_bank_calm(argv[2], argv[3], argv[4], argv[5]);
+    if (argc >= 6 && !strcmp(argv[1], "hoist_curve"))
+        return t_hoist_curve(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "wind_eq_late"))
         return t_wind_eq_late(argv[2], argv[3], argv[4]);
     if (argc >= 5 && !strcmp(argv[1], "bank_wind_low"))

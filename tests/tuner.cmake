@@ -121,6 +121,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_wind_eq_late
            COMMAND test_tune wind_eq_late ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
+  # replan_hoist_curve: a re-plan failed with the hoist past its braking curve tried from its rate cut to 0.99 of the
+  # curve (select_mix_16 3 m +38.03 -> -8.50 mm, combined_mild 3 m -21.47 -> +0.93 mm; the nominal the same bits)
+  add_test(NAME tune_hoist_curve
+           COMMAND test_tune hoist_curve ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_mild.ini)
   # replan_brake: a trolley 1.4 % weak (train_mix_16, under replan_gain's 0.06) re-planned in the final braking at the
   # limit: 12 / 15 m +20.24 / +32.97 mm -> -0.00 / -0.00 mm at 1.0044 / 1.0035 T_opt (cases/ch7.ini); off, 15 m misses
   # by more than 31 mm; the nominal at 12 m the same bits either way

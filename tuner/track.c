@@ -191,6 +191,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_arrive = 0.0;
     o->replan_wind_eq = 0.0;
     o->replan_wind_eq_late = 0.0;
+    o->replan_hoist_curve = 0.0;
     o->replan_hoist_fit = 0.0;
     o->touchdown_lead_damped = 0.0;
 }
@@ -1387,6 +1388,26 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * (combined_strong 3 / 12 m +124 / +199 mm): such a rest has its spreader reach the target only at
  * its end (118-236 mm from it while the planned spreader descends its last 0.1 m) */
 #define TRACK_WIND_EQ_LATE 0.02
+/* replan_hoist_curve (README issue 16, "A hoist past its braking curve at a re-plan"): x0 (replan_start's)
+ * with the hoist's rate toward the end's cable l1 cut to the key times the braking curve sqrt(2 a |l1 - l|),
+ * a the hoist's limit times its gain taken below 1 (gn), where the measured rate is past that cut (at the
+ * curve itself the planner finds no point either: select_mix_16 15 m at 19.54 s, 0.3775 m/s at a curve of
+ * 0.37747): 1 so, 0 (x0 as replan_start's) where it is not. Past it no plan stops the hoist at l1 within its limit (the
+ * planner's end), whatever the damping, the force or the trolley's limit: select_mix_16 3 m at 13.80 s,
+ * 0.7735 m left at 0.3994 m/s, needs 0.1031 m/s^2 of the 0.1 */
+static int track_hoist_curve(const track_ctl *c, const fz_sense *s, double rr, double vrr, const double gn[CRANE_NU],
+                             double x0[CRANE_NX])
+{
+    const tune_ref *base = c->ref;
+    replan_start(c, s, rr, vrr, x0);
+    const double a = base->act.acc[CRANE_L] * (gn[CRANE_L] < 1.0 ? gn[CRANE_L] : 1.0);
+    const double d = base->spec.l1 - x0[CRANE_L], v = x0[CRANE_RATE(CRANE_L)];
+    const double f = c->o->replan_hoist_curve;
+    if (!(v * d > 0.0) || !(v * v > f * f * 2.0 * a * fabs(d)))
+        return 0;
+    x0[CRANE_RATE(CRANE_L)] = copysign(f * sqrt(2.0 * a * fabs(d)), v);
+    return 1;
+}
 static void track_lag_flush(track_ctl *c);
 /* (cold, as replan_ref and track_first: out of track_step's hot text, where their calls' blocks
  * move too; the flight 3-5 % faster side by side, the same bits) */
@@ -1416,50 +1437,62 @@ __attribute__((noinline, cold)) static int replan(track_ctl *c, const fz_sense *
     const tune_ref *rf = c->cur ? c->cur : c->ref;
     const double weq = c->o->replan_wind_eq;
     int late = 0; /* (replan_wind_eq_late: the first pass refused by replan_damping_late) */
-    for (int pass = weq == 1.0 ? 1 : 0; pass < (weq > 0.0 ? 2 : 1); pass++) {
-        if (pass == 1) {
-            /* (replan_wind_eq: about the rest of the wind's equilibrium, as the feedback's offset;
-             * 2: only where the re-plan with the observed wind in the model failed) */
-            double beq = (c->bw - c->b_plan) / c->g;
-            beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq; /* (the feedback's clamp) */
-            bplan = c->b_plan;
-            F[0] = bplan * base->spec.params.m_s;
-            x0[CRANE_X_T] += beq * s->l;
-            x0[CRANE_RATE(CRANE_X_T)] += beq * s->v_l;
-            x0[CRANE_R_X] -= beq * s->l;
-            x0[CRANE_RATE(CRANE_R_X)] -= beq * s->v_l;
+    /* replan_hoist_curve: the re-plan failed (with replan_wind_eq's retry), tried again from the hoist's
+     * rate cut to its braking curve where it is past it (hc 1) */
+    for (int hc = 0; hc < (c->o->replan_hoist_curve > 0.0 ? 2 : 1); hc++) {
+        if (hc == 1) {
+            if (!track_hoist_curve(c, s, rr, vrr, gn, x0))
+                break;
+            bplan = c->bw;
+            F[0] = c->bw * base->spec.params.m_s;
+            late = 0;
         }
-        if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr, &p)) {
-            if (late)
-                return 1; /* (replan_wind_eq_late's retry failed: refused late, as without it) */
-            continue;
-        }
-        c->iters_replan += plan_get_iterations(p);
-        plan_free(p);
-        if (pass == 1 && weq == 2.0 &&
-            s->t + nr->T > c->t0 + rf->T + (late ? c->o->replan_wind_eq_late : TRACK_WIND_EQ_LATE) * c->ref->T) {
-            tune_ref_free(nr); /* (replan_wind_eq's retry ending late: refused, the failure kept) */
-            if (late)
-                return 1;
-            break;
-        }
-        if (s->t + nr->T > end_max) { /* (replan_damping_late) */
-            tune_ref_free(nr);
-            /* replan_wind_eq_late: the damping re-plan with the observed wind in the model refused late,
-             * tried once more about the wind's equilibrium (pass 1) where the wind is off the plan's */
-            if (pass == 0 && weq == 2.0 && c->o->replan_wind_eq_late > 0.0 && c->bw != c->b_plan) {
-                late = 1;
+        for (int pass = weq == 1.0 ? 1 : 0; pass < (weq > 0.0 ? 2 : 1); pass++) {
+            if (pass == 1) {
+                /* (replan_wind_eq: about the rest of the wind's equilibrium, as the feedback's offset;
+                 * 2: only where the re-plan with the observed wind in the model failed) */
+                double beq = (c->bw - c->b_plan) / c->g;
+                beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq; /* (the feedback's clamp) */
+                bplan = c->b_plan;
+                F[0] = bplan * base->spec.params.m_s;
+                x0[CRANE_X_T] += beq * s->l;
+                x0[CRANE_RATE(CRANE_X_T)] += beq * s->v_l;
+                x0[CRANE_R_X] -= beq * s->l;
+                x0[CRANE_RATE(CRANE_R_X)] -= beq * s->v_l;
+            }
+            if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr,
+                            &p)) {
+                if (late)
+                    return 1; /* (replan_wind_eq_late's retry failed: refused late, as without it) */
                 continue;
             }
-            return 1;
+            c->iters_replan += plan_get_iterations(p);
+            plan_free(p);
+            if (pass == 1 && weq == 2.0 &&
+                s->t + nr->T > c->t0 + rf->T + (late ? c->o->replan_wind_eq_late : TRACK_WIND_EQ_LATE) * c->ref->T) {
+                tune_ref_free(nr); /* (replan_wind_eq's retry ending late: refused, the failure kept) */
+                if (late)
+                    return 1;
+                break;
+            }
+            if (s->t + nr->T > end_max) { /* (replan_damping_late) */
+                tune_ref_free(nr);
+                /* replan_wind_eq_late: the damping re-plan with the observed wind in the model refused late,
+                 * tried once more about the wind's equilibrium (pass 1) where the wind is off the plan's */
+                if (pass == 0 && weq == 2.0 && c->o->replan_wind_eq_late > 0.0 && c->bw != c->b_plan) {
+                    late = 1;
+                    continue;
+                }
+                return 1;
+            }
+            replan_install(c, s, nr, 0, rr, vrr, bplan, dscale);
+            if (lead) { /* (replan_behind_lag: as track_behind's) */
+                c->gn[0] = gn[3];
+                c->lq.on[0] = 1;
+                c->behind_ok = 1;
+            }
+            return 0;
         }
-        replan_install(c, s, nr, 0, rr, vrr, bplan, dscale);
-        if (lead) { /* (replan_behind_lag: as track_behind's) */
-            c->gn[0] = gn[3];
-            c->lq.on[0] = 1;
-            c->behind_ok = 1;
-        }
-        return 0;
     }
     c->nreplan_fail++;
     return -1;

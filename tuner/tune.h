@@ -371,6 +371,13 @@ typedef struct tune_fly_opts {
                               ends at most the key after the reference flown (else refused as before);
                               0: off, the default (README issue 16, "A damping re-plan under a wind
                               refused late") */
+    double replan_hoist_curve; /* 2D: in (0, 1]: a re-plan of track.c replan that failed (with replan_wind_eq's
+                              retry) where the hoist's measured rate toward the end's cable is past its
+                              braking curve sqrt(2 a d) (a its limit times the gain the re-plan takes, d
+                              the cable left: no plan can stop it there) is tried once more (and its
+                              retries) from that rate cut to the key times the curve, the rest of the
+                              hoist's error left to the feedback; 0: off, the default (README issue 16,
+                              "A hoist past its braking curve at a re-plan") */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
