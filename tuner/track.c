@@ -1392,9 +1392,9 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * with the hoist's rate toward the end's cable l1 cut to the key times the braking curve sqrt(2 a |l1 - l|),
  * a the hoist's limit times its gain taken below 1 (gn), where the measured rate is past that cut (at the
  * curve itself the planner finds no point either: select_mix_16 15 m at 19.54 s, 0.3775 m/s at a curve of
- * 0.37747): 1 so, 0 (x0 as replan_start's) where it is not. Past it no plan stops the hoist at l1 within its limit (the
- * planner's end), whatever the damping, the force or the trolley's limit: select_mix_16 3 m at 13.80 s,
- * 0.7735 m left at 0.3994 m/s, needs 0.1031 m/s^2 of the 0.1 */
+ * 0.37747): 1 so, 0 (x0 as replan_start's) where it is not. Past the curve no plan stops the hoist at l1
+ * within its limit (the planner's end), whatever the damping, the force or the trolley's limit:
+ * select_mix_16 3 m at 13.80 s, 0.7735 m left at 0.3994 m/s, needs 0.1031 m/s^2 of the 0.1 */
 static int track_hoist_curve(const track_ctl *c, const fz_sense *s, double rr, double vrr, const double gn[CRANE_NU],
                              double x0[CRANE_NX])
 {
