@@ -126,6 +126,12 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_hoist_curve
            COMMAND test_tune hoist_curve ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_mild.ini)
+  # obs_slow_bandwidth: a camera found slow and noisy, the loop's swing and wind inputs from a second observer at
+  # 1.5 rad/s (train_mix_13 12 / 15 m +29.16 / +33.45 -> +8.65 / +13.01 mm, missed without; train_mix_08 at every
+  # period, train_mix_06 quiet at 10 Hz and the nominal the same bits)
+  add_test(NAME tune_slow_noise
+           COMMAND test_tune slow_noise ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)
   # replan_brake: a trolley 1.4 % weak (train_mix_16, under replan_gain's 0.06) re-planned in the final braking at the
   # limit: 12 / 15 m +20.24 / +32.97 mm -> -0.00 / -0.00 mm at 1.0044 / 1.0035 T_opt (cases/ch7.ini); off, 15 m misses
   # by more than 31 mm; the nominal at 12 m the same bits either way
@@ -150,10 +156,13 @@ if(TARGET rtg_tuner)
                    ${PROJECT_SOURCE_DIR}/cases/plants/mix)
   # replan_wind_eq: a re-plan failed in Ipopt (the wind in the model, D_r x2-3) planned about the wind's equilibrium
   # (select_mix_13 3 m lands, missed without; the late retries refused: mix_03, combined_strong 3 m the same bits)
-  add_test(NAME tune_wind_eq
-           COMMAND test_tune wind_eq ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
-                   ${PROJECT_SOURCE_DIR}/cases/plants/mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_strong.ini
-                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix/select_mix_13.ini)
+  # (one entry per plant: the re-plans Ipopt refuses are most of its time, 74 s plain, 490 s under ASan)
+  foreach(part mix_03 combined_strong select_mix_13)
+    add_test(NAME tune_wind_eq_${part}
+             COMMAND test_tune wind_eq ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                     ${PROJECT_SOURCE_DIR}/cases/plants/mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_strong.ini
+                     ${PROJECT_SOURCE_DIR}/cases/plants/select_mix/select_mix_13.ini ${part})
+  endforeach()
   # the move planned on the plant itself (tune_plant_T_opt) against the plant written as model keys
   add_test(NAME tune_plant_opt COMMAND test_tune plant_opt ${PROJECT_SOURCE_DIR}/cases/ch7.ini)
   # the 2D gain re-plan (replan_gain): the weak drives land; nominal, lag and tuning flights the same bits
