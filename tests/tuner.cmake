@@ -115,6 +115,17 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_bank_wind_low
            COMMAND test_tune bank_wind_low ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
+  # replan_wind_eq_late: a damping re-plan under a wind refused late (replan_damping_late) tried about the wind's
+  # equilibrium (select_mix_13 12 / 15 m +92.11 / +98.34 -> -17.59 / -5.05 mm; select_mix_02 3 m, its retry 0.041 T
+  # late, and the nominal the same bits)
+  add_test(NAME tune_wind_eq_late
+           COMMAND test_tune wind_eq_late ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
+  # replan_hoist_curve: a re-plan failed with the hoist past its braking curve tried from its rate cut to 0.99 of the
+  # curve (select_mix_16 3 m +38.03 -> -8.50 mm, combined_mild 3 m -21.47 -> +0.93 mm; the nominal the same bits)
+  add_test(NAME tune_hoist_curve
+           COMMAND test_tune hoist_curve ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_mild.ini)
   # obs_slow_bandwidth: a camera found slow and noisy, the loop's swing and wind inputs from a second observer at
   # 1.5 rad/s (train_mix_13 12 / 15 m +29.16 / +33.45 -> +8.65 / +13.01 mm, missed without; train_mix_08 at every
   # period, train_mix_06 quiet at 10 Hz and the nominal the same bits)
