@@ -29,55 +29,61 @@ SECTIONS
   .text.rtg_hot : ALIGN(4096)
   {
     . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 320 : 0);
-    *(.text.camera_read .text.camera_read.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 512 : 0);
-    *(.text.centroid_exact .text.centroid_exact.*)
+    . = . + (DEFINED(fz_flight) ? 128 : 0);
+    *(.text.fz_flight .text.fz_flight.*)
     . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.centroid_exact .text.centroid_exact.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 512 : 0);
+    *(.text.fz_saturate .text.fz_saturate.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 64 : 0);
+    *(.text.damp_settle .text.damp_settle.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 64 : 0);
     *(.text.crane_rk4 .text.crane_rk4.*)
     . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 320 : 0);
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
     *(.text.crane_spreader .text.crane_spreader.*)
     . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 192 : 0);
     *(.text.fz_engine_process .text.fz_engine_process.*)
     . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 384 : 0);
-    *(.text.fz_saturate .text.fz_saturate.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 256 : 0);
-    *(.text.fz_flight .text.fz_flight.*)
+    . = . + (DEFINED(fz_flight) ? 64 : 0);
+    *(.text.camera_read .text.camera_read.*)
     . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 128 : 0);
-    *(.text.tune_wind_watch_settle_edge .text.tune_wind_watch_settle_edge.*)
+    *(.text.tune_cable_settle .text.tune_cable_settle.*)
     . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 512 : 0);
-    *(.text.track_reference .text.track_reference.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 320 : 0);
-    *(.text.track_damp_settle_low .text.track_damp_settle_low.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 192 : 0);
-    *(.text.track_cable_replan .text.track_cable_replan.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 256 : 0);
-    *(.text.tune_ref_eval .text.tune_ref_eval.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 192 : 0);
+    . = . + (DEFINED(fz_flight) ? 128 : 0);
     *(.text.track_gain_replan .text.track_gain_replan.*)
     . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 256 : 0);
     *(.text.replan_wind_check .text.replan_wind_check.*)
     . = ALIGN(64);
+    *(.text.tune_ref_eval .text.tune_ref_eval.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 512 : 0);
+    *(.text.tune_wind_watch_settle_edge .text.tune_wind_watch_settle_edge.*)
+    . = ALIGN(64);
+    *(.text.track_damp_settle_low .text.track_damp_settle_low.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 128 : 0);
+    *(.text.track_reference .text.track_reference.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 192 : 0);
+    *(.text.track_cable_replan .text.track_cable_replan.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.track_td_lead_on .text.track_td_lead_on.*)
+    . = ALIGN(64);
+    . = . + (DEFINED(fz_flight) ? 256 : 0);
+    *(.text.track_damp_calm .text.track_damp_calm.*)
+    . = ALIGN(64);
     . = . + (DEFINED(fz_flight) ? 128 : 0);
     *(.text.ref_axis .text.ref_axis.*)
     . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 192 : 0);
-    *(.text.tune_cable_settle .text.tune_cable_settle.*)
-    . = ALIGN(64);
-    . = . + (DEFINED(fz_flight) ? 128 : 0);
     *(.text.track_step.avx2)
   }
 }
