@@ -20,8 +20,9 @@
  * misses in bench_sim 5 1.31e6, here 0.39e6, bd2ff13 0.56e6), here none more than 8.2:
  * util/hot_layout.py (its docstring: callgrind --dump-instr=yes of `rtg fuzzy cases/ch7.ini --fis
  * cases/tuned.fll`, then an annealing of the sets' load; seed 1, helper flight13e; again after the
- * engine's pair paths and compiled table cells, seed 7 (max 9.1: 447 lines here now), helper
- * flight13f, README). Edits
+ * engine's pair paths and compiled table cells, seed 7 (max 9.1: 447 lines), helper flight13f;
+ * again on session 12's merged code with damp_settle, track_td_lead_on and track_damp_calm in,
+ * seed 2 of 8 (max 9.0: 461 lines here), README's Measured table). Edits
  * to these functions move their lines: the order is then only a layout; re-run the script and
  * measure side by side. */
 SECTIONS
