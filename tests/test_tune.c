@@ -803,6 +803,20 @@ static int same_flight(const tune_fly_result *a, const tune_fly_result *b)
            a->v_land_m_s == b->v_land_m_s && a->nperiods == b->nperiods;
 }
 
+/* The nominal plant at 3 and 15 m flown with off and with on: CHECK the same bits (key: the key said to
+ * have acted, for the message) */
+static void nominal_same(const tune_setup *st, const tune_fly_opts *off, const tune_fly_opts *on, fz_engine *e,
+                         const char *key)
+{
+    fz_plant nom;
+    fz_plant_nominal(&nom);
+    tune_fly_result r0, r;
+    for (int d = 3; d <= 15; d += 12)
+        if (fly_one(st, off, d, e, &nom, &r0) && fly_one(st, on, d, e, &nom, &r))
+            CHECK(same_flight(&r, &r0), "nominal %d m: %s changed the flight (eps %.17g / %.17g)", d, key, r.eps_m,
+                  r0.eps_m);
+}
+
 /* The tuning's flights on its training and robustness plants, each flown with off and with on by
  * every controller eng[0..ne) (names[k] in the messages): CHECK that they are the same bits (what:
  * the key said to have acted). The moves: d0s[0..nd0), or with d0s NULL the tuning's own moves
@@ -1777,12 +1791,11 @@ static int t_damping_lag(const char *case_path, const char *fll, const char *mix
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant pm, p17, nom;
+    fz_plant pm, p17;
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_19", &st, &et, &pm);
     if (!c)
         return 1;
     dir_plant(mix_dir, "mix_17", &p17);
-    fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_damping_lag = 0.0;
     off.replan_damping_lag_ratio = 0.0;
@@ -1810,10 +1823,7 @@ static int t_damping_lag(const char *case_path, const char *fll, const char *mix
         CHECK(r0.nreplan >= 1 && same_flight(&r, &r0), "mix_17 3 m: the key changed the flight (eps %.17g / %.17g)",
               r.eps_m, r0.eps_m);
     }
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: replan_damping_lag changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "replan_damping_lag");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -1828,11 +1838,10 @@ static int t_bank_wind_edge(const char *case_path, const char *fll, const char *
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant pm, nom;
+    fz_plant pm;
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_03", &st, &et, &pm);
     if (!c)
         return 1;
-    fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.damp_bank_wind_ratio = on.damp_bank_wind_ratio = 0.16;
     off.damp_bank_wind_edge = 0.0;
@@ -1848,10 +1857,7 @@ static int t_bank_wind_edge(const char *case_path, const char *fll, const char *
               r.v_land_m_s);
         CHECK(r.nreplan == 2 && r0.nreplan == 0, "re-plans %d with it, %d without (2, 0 expected)", r.nreplan, r0.nreplan);
     }
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_wind_edge changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "damp_bank_wind_edge");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -1869,12 +1875,11 @@ static int t_replan_arrive(const char *case_path, const char *fll, const char *m
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant pm, p6, nom;
+    fz_plant pm, p6;
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_05", &st, &et, &pm);
     if (!c)
         return 1;
     dir_plant(mix_dir, "mix_06", &p6);
-    fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_arrive = 0.0;
     on.replan_arrive = 0.12;
@@ -1897,10 +1902,7 @@ static int t_replan_arrive(const char *case_path, const char *fll, const char *m
         CHECK(r0.nreplan >= 1 && same_flight(&r, &r0), "mix_06 3 m: the key changed the flight (eps %.17g / %.17g)",
               r.eps_m, r0.eps_m);
     }
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: replan_arrive changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "replan_arrive");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -1917,13 +1919,12 @@ static int t_bank_wind_drive(const char *case_path, const char *fll, const char 
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant pm, p02, nom;
+    fz_plant pm, p02;
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_03", &st, &et, &pm);
     char err[512];
     CHECK(fz_plant_load(sel02_file, &p02, 1, err, sizeof err) == 1, "%s", err);
     if (!c || failures)
         return 1;
-    fz_plant_nominal(&nom);
     tune_fly_opts bare = st.fly, off = st.fly, on = st.fly;
     bare.damp_bank_wind_ratio = bare.damp_bank_wind_edge = bare.damp_bank_wind_drive = 0.0;
     off.damp_bank_wind_ratio = on.damp_bank_wind_ratio = 0.16;
@@ -1955,10 +1956,7 @@ static int t_bank_wind_drive(const char *case_path, const char *fll, const char 
               "mix_03 7 m: %d re-plans, %.2f mm, %.4f T_opt (measured 2, +10.02, 1.0003)", r.nreplan, 1e3 * r.eps_m,
               r.T_land / r.T_opt);
     }
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &bare, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_wind_drive changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &bare, &on, et, "damp_bank_wind_drive");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -1998,14 +1996,8 @@ static int t_lead_damped(const char *case_path, const char *fll, const char *dir
                   "%s with it: %.2f mm, %.4f T_opt (measured %.4f), %.3f m/s", pm.name, 1e3 * r.eps_m,
                   r.T_land / r.T_opt, t_on[k], r.v_land_m_s);
         }
-        if (k == 0) {
-            fz_plant nom;
-            fz_plant_nominal(&nom);
-            for (int d = 3; d <= 15; d += 12)
-                if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-                    CHECK(same_flight(&r, &r0), "nominal %d m: touchdown_lead_damped changed the flight (eps %.17g / "
-                          "%.17g)", d, r.eps_m, r0.eps_m);
-        }
+        if (k == 0)
+            nominal_same(&st, &off, &on, et, "touchdown_lead_damped");
         fz_engine_free(et);
         crane_case_free(c);
     }
@@ -2022,12 +2014,11 @@ static int t_hoist_fit(const char *case_path, const char *fll, const char *dir)
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant pm, p08, nom;
+    fz_plant pm, p08;
     crane_case *c = behind_setup(case_path, fll, dir, "train_mix_12", &st, &et, &pm);
     if (!c)
         return 1;
     dir_plant(dir, "train_mix_08", &p08);
-    fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_hoist_fit = 0.0;
     on.replan_hoist_fit = 0.05;
@@ -2048,10 +2039,7 @@ static int t_hoist_fit(const char *case_path, const char *fll, const char *dir)
     if (fly_one(&st, &off, 12.0, et, &p08, &r0) && fly_one(&st, &on, 12.0, et, &p08, &r))
         CHECK(same_flight(&r, &r0), "train_mix_08 12 m: the key changed the flight (eps %.17g / %.17g)", r.eps_m,
               r0.eps_m);
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: replan_hoist_fit changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "replan_hoist_fit");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -2068,12 +2056,11 @@ static int t_bank_low(const char *case_path, const char *fll, const char *mix_di
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant pm, p19, nom;
+    fz_plant pm, p19;
     crane_case *c = behind_setup(case_path, fll, mix_dir, "mix_11", &st, &et, &pm);
     if (!c)
         return 1;
     dir_plant(mix_dir, "mix_19", &p19);
-    fz_plant_nominal(&nom);
     /* (as measured: mix_11's 9 mm at 10 Hz is taken by cases/ch7.ini's obs_slow_bandwidth, T30: with it -6.05 /
      * -6.46 mm with 0.6) */
     st.fly.obs_slow_bandwidth = 0.0;
@@ -2096,10 +2083,7 @@ static int t_bank_low(const char *case_path, const char *fll, const char *mix_di
         }
     if (fly_one(&st, &off, 12.0, et, &p19, &r0) && fly_one(&st, &on, 12.0, et, &p19, &r))
         CHECK(same_flight(&r, &r0), "mix_19 12 m: the key changed the flight (eps %.17g / %.17g)", r.eps_m, r0.eps_m);
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_low_ratio changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "damp_bank_low_ratio");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -2148,10 +2132,7 @@ static int t_bank_calm(const char *case_path, const char *fll, const char *train
     }
     if (fly_one(&st, &off, 12.0, et, &p05, &r0) && fly_one(&st, &on, 12.0, et, &p05, &r))
         CHECK(same_flight(&r, &r0), "mix_05 12 m: the key changed the flight (eps %.17g / %.17g)", r.eps_m, r0.eps_m);
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_calm changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "damp_bank_calm");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -2166,11 +2147,10 @@ static int t_bank_wind_low(const char *case_path, const char *fll, const char *s
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant ps, nom;
+    fz_plant ps;
     crane_case *c = behind_setup(case_path, fll, sel_dir, "select_mix_06", &st, &et, &ps);
     if (!c)
         return 1;
-    fz_plant_nominal(&nom);
     /* (replan_hoist_fit off, as measured: with cases/ch7.ini's 0.05 select_mix_06's 0.183 s hoist lag is not
      * taken as a weak hoist in the damping re-plan, and 7 m lands -61.41 mm with the key, a miss either way) */
     st.fly.replan_hoist_fit = 0.0;
@@ -2193,10 +2173,7 @@ static int t_bank_wind_low(const char *case_path, const char *fll, const char *s
         }
     if (fly_one(&st, &on, 15.0, et, &ps, &r))
         CHECK(r.T_land <= 1.05 * r.T_opt, "15 m with it: %.4f T_opt (lands by 1.05 expected)", r.T_land / r.T_opt);
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: damp_bank_wind_low changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "damp_bank_wind_low");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -2253,12 +2230,11 @@ static int t_wind_eq_late(const char *case_path, const char *fll, const char *se
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant p13, p02, nom;
+    fz_plant p13, p02;
     crane_case *c = behind_setup(case_path, fll, sel_dir, "select_mix_13", &st, &et, &p13);
     dir_plant(sel_dir, "select_mix_02", &p02);
     if (!c || failures)
         return 1;
-    fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_wind_eq_late = 0.0;
     on.replan_wind_eq_late = 0.04;
@@ -2281,10 +2257,7 @@ static int t_wind_eq_late(const char *case_path, const char *fll, const char *se
     if (fly_one(&st, &off, 3.0, et, &p02, &r0) && fly_one(&st, &on, 3.0, et, &p02, &r))
         CHECK(same_flight(&r, &r0), "select_mix_02 3 m: its retry (0.041 T late) taken (eps %.17g / %.17g)", r.eps_m,
               r0.eps_m);
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: replan_wind_eq_late changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "replan_wind_eq_late");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -2302,13 +2275,12 @@ static int t_hoist_curve(const char *case_path, const char *fll, const char *sel
 {
     tune_setup st;
     fz_engine *et = NULL;
-    fz_plant p16, pm, nom;
+    fz_plant p16, pm;
     crane_case *c = behind_setup(case_path, fll, sel_dir, "select_mix_16", &st, &et, &p16);
     char err[512];
     CHECK(fz_plant_load(mild_file, &pm, 1, err, sizeof err) == 1, "%s", err);
     if (!c || failures)
         return 1;
-    fz_plant_nominal(&nom);
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_hoist_curve = 0.0;
     on.replan_hoist_curve = 0.99;
@@ -2336,10 +2308,7 @@ static int t_hoist_curve(const char *case_path, const char *fll, const char *sel
               "combined_mild with it: %d re-plans, %d failed, %.2f mm (measured +0.93), %.4f T_opt", r.nreplan,
               r.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt);
     }
-    for (int d = 3; d <= 15; d += 12)
-        if (fly_one(&st, &off, d, et, &nom, &r0) && fly_one(&st, &on, d, et, &nom, &r))
-            CHECK(same_flight(&r, &r0), "nominal %d m: replan_hoist_curve changed the flight (eps %.17g / %.17g)", d,
-                  r.eps_m, r0.eps_m);
+    nominal_same(&st, &off, &on, et, "replan_hoist_curve");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
