@@ -30,6 +30,13 @@
 
 /* one input x on [0, 1] with term A = Triangle 0 0.5 1 (mu(x) known), one
  * output y on [lo, hi] with the given term; rule "if x is A then y is T" */
+/* a uniform in [0, 1) from a 64-bit LCG (Knuth's MMIX constants); advances *sd */
+static double lcg_u(unsigned long long *sd)
+{
+    *sd = *sd * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*sd >> 11) / 9007199254740992.0;
+}
+
 static fz_engine *one(const char *oterm, double lo, double hi, const char *impl, const char *extra)
 {
     char buf[2048];
@@ -554,8 +561,7 @@ int main(int argc, char **argv)
             for (int k = 0; k < 20000; k++) {
                 double in[5], o1[2], o2[2];
                 for (int i = 0; i < 5; i++) {
-                    sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
-                    double u = (double)(sd >> 11) / 9007199254740992.0, lo, hi;
+                    double u = lcg_u(&sd), lo, hi;
                     fz_engine_input_range(g, i, &lo, &hi);
                     in[i] = i == 4 ? (u < 0.5 ? 0.0 : 50.0 * u) : lo + (hi - lo) * u;
                 }
@@ -606,8 +612,7 @@ int main(int argc, char **argv)
                         "  implication: Minimum\n  activation: General\n", conj ? "AlgebraicProduct" : "Minimum");
         for (int ka = 0; ka < 5; ka++)
             for (int kb = 0; kb < 5; kb++) {
-                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
-                double wgt = 0.2 + 0.8 * (double)(sd >> 11) / 9007199254740992.0;
+                double wgt = 0.2 + 0.8 * lcg_u(&sd);
                 if (ka == 1 && kb == 3)
                     q += sprintf(q, "  rule: if b is %s and a is %s then o0 is %s with %.4f\n", tn[kb], tn[ka],
                                  tn[(ka + kb) % 5], wgt);
@@ -630,8 +635,7 @@ int main(int argc, char **argv)
         for (int k = 0; k < 20000 && t->blocks[0].table; k++) {
             double in[3], o1[2], o2[2];
             for (int i = 0; i < 3; i++) {
-                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
-                double u = (double)(sd >> 11) / 9007199254740992.0;
+                double u = lcg_u(&sd);
                 in[i] = k % 4 == 0 ? vx[(int)(u * 5) % 5] : -1.1 + 2.2 * u;
             }
             fz_engine_process(t, in, o1);
@@ -679,8 +683,7 @@ int main(int argc, char **argv)
         unsigned long long sd = 23 + (unsigned long long)conj;
         for (int k = 0; k < 20000; k++) {
             for (int i = 0; i < nin; i++) {
-                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
-                double u = (double)(sd >> 11) / 9007199254740992.0, lo, hi;
+                double u = lcg_u(&sd), lo, hi;
                 fz_engine_input_range(m, i, &lo, &hi);
                 const fz_var *v = &m->in[i];
                 if (u < 0.4) {
@@ -746,8 +749,7 @@ int main(int argc, char **argv)
         static const double off[8] = {0.0, 1e-12, -1e-12, 5e-7, -9.9e-7, 1e-6, -2e-6, 3e-6};
         for (int k = 0; k < 40000; k++) {
             for (int i = 0; i < nin; i++) {
-                sd = sd * 6364136223846793005ULL + 1442695040888963407ULL;
-                double u = (double)(sd >> 11) / 9007199254740992.0, lo, hi;
+                double u = lcg_u(&sd), lo, hi;
                 fz_engine_input_range(m, i, &lo, &hi);
                 const fz_var *v = &m->in[i];
                 if (u < 0.3) {
