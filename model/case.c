@@ -70,6 +70,7 @@ static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "
                                         "replan_damping_iso", "replan_end_late", "wind_offset_lead", "touchdown_lead_calm", "damp_bank_start",
                                         "replan_damping_nominal", "damp_bank_high_ratio",
                                         "drive_lag_max", "replan_arrive", "replan_hoist_fit", "touchdown_lead_damped", "replan_brake", "replan_wind_eq_late", "replan_hoist_curve",
+                                        "replan_damping_hoist",
                                         NULL};
 /* [plant]: the crane a controller flies (fuzzy/flight.c, fz_plant_from_case) */
 static const char *const keys_plant[] = {"name", "damping_r_scale", "damping_alpha_scale", "damping_theta_scale",

@@ -2314,6 +2314,49 @@ static int t_hoist_curve(const char *case_path, const char *fll, const char *sel
     return failures != 0;
 }
 
+/* T31 replan_damping_hoist (README issue 16, "A damping re-plan braking a lagged hoist at its limit"):
+ * train_mix_15 (D_r x1.887, a hoist lag 0.107 s, the cable read 49 mm short, a 10 Hz camera) at 12 m: the
+ * damping re-plan at 3.71 s (x1.99, to 19.063 s) brakes the hoist onto the landing at its limit; the lagged
+ * hoist runs 37 mm ahead of it with no authority left and touches down 1.3 s before the end, the spreader
+ * still swinging in: measured +70.17 mm at 0.9623 T_opt. Planned once more at 0.75 of the hoist's limit (the
+ * gain watch's fit leaves 0.0066 unexplained; it ends 68 ms later): -0.78 mm at 1.0088 T_opt. train_mix_06
+ * at 12 m (a damping re-plan, no hoist lag: the fit exact) and the nominal flights the same bits */
+static int t_damping_hoist(const char *case_path, const char *fll, const char *train_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant p15, p06;
+    crane_case *c = behind_setup(case_path, fll, train_dir, "train_mix_15", &st, &et, &p15);
+    if (!c || failures)
+        return 1;
+    dir_plant(train_dir, "train_mix_06", &p06);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_damping_hoist = 0.0;
+    on.replan_damping_hoist = 0.75;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 12.0, et, &p15, &r0) && fly_one(&st, &on, 12.0, et, &p15, &r)) {
+        printf("T31 train_mix_15 12 m: without replan_damping_hoist eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
+               "with 0.75 %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
+               r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
+        CHECK(r0.nreplan == 1 && r0.eps_m > 0.025, "without it: %d re-plans, %.2f mm (measured 1, +70.17 mm)",
+              r0.nreplan, 1e3 * r0.eps_m);
+        CHECK(r.nreplan == 1 && fabs(r.eps_m) < 0.005 && r.T_land <= 1.05 * r.T_opt &&
+                  fabs(r.T_land / r.T_opt - 1.0088) < 0.005 && r.v_land_m_s <= 0.2,
+              "with it: %d re-plans, %.2f mm (measured -0.78), %.4f T_opt (measured 1.0088), v_land %.3f m/s",
+              r.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+    }
+    if (fly_one(&st, &off, 12.0, et, &p06, &r0) && fly_one(&st, &on, 12.0, et, &p06, &r)) {
+        printf("T31 train_mix_06 12 m: eps %+.2f / %+.2f mm, re-plans %d / %d\n", 1e3 * r0.eps_m, 1e3 * r.eps_m,
+               r0.nreplan, r.nreplan);
+        CHECK(r0.nreplan >= 1 && r.eps_m == r0.eps_m && r.T_land == r0.T_land && r.nreplan == r0.nreplan,
+              "train_mix_06 (no hoist lag) not the same bits: %.6f / %.6f mm", 1e3 * r0.eps_m, 1e3 * r.eps_m);
+    }
+    nominal_same(&st, &off, &on, et, "replan_damping_hoist");
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -2495,6 +2538,8 @@ int main(int argc, char **argv)
         return t_bank_calm(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "slow_noise"))
         return t_slow_noise(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "damping_hoist"))
+        return t_damping_hoist(argv[2], argv[3], argv[4]);
     if (argc >= 6 && !strcmp(argv[1], "hoist_curve"))
         return t_hoist_curve(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "wind_eq_late"))

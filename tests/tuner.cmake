@@ -126,6 +126,11 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_hoist_curve
            COMMAND test_tune hoist_curve ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_mild.ini)
+  # replan_damping_hoist: a damping re-plan of a lagged hoist planned at 0.75 of its limit (train_mix_15 12 m
+  # +70.17 -> -0.78 mm; train_mix_06 12 m, no hoist lag, and the nominal the same bits)
+  add_test(NAME tune_damping_hoist
+           COMMAND test_tune damping_hoist ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)
   # obs_slow_bandwidth: a camera found slow and noisy, the loop's swing and wind inputs from a second observer at
   # 1.5 rad/s (train_mix_13 12 / 15 m +29.16 / +33.45 -> +8.65 / +13.01 mm, missed without; train_mix_08 at every
   # period, train_mix_06 quiet at 10 Hz and the nominal the same bits)

@@ -194,6 +194,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_wind_eq = 0.0;
     o->replan_wind_eq_late = 0.0;
     o->replan_hoist_curve = 0.0;
+    o->replan_damping_hoist = 0.0;
     o->replan_hoist_fit = 0.0;
     o->touchdown_lead_damped = 0.0;
 }
@@ -1414,6 +1415,23 @@ static int track_hoist_curve(const track_ctl *c, const fz_sense *s, double rr, d
     x0[CRANE_RATE(CRANE_L)] = copysign(f * sqrt(2.0 * a * fabs(d)), v);
     return 1;
 }
+/* replan_damping_hoist (README issue 16, "A damping re-plan braking a lagged hoist at its limit"): a
+ * damping re-plan is planned a second time with the hoist's limit times the key where the gain watch's
+ * least squares fit of the hoist's encoder acceleration on its command (track_replan_hoist_gain's) leaves
+ * at least TRACK_HOIST_LAG_FIT of the acceleration's square unexplained (a lag fits no gain: train_mix_15
+ * 0.0066 at 3.71 s, its hoist lagged 0.107 s; train_mix_05 0.021, 0.273 s; a hoist without a lag 0 to
+ * 1e-15), and the second plan taken where it ends at most TRACK_HOIST_LAG_LATE (of the first reference's T)
+ * after the first: the plan at the hoist's full limit brakes it onto the landing at that limit, a lagged
+ * hoist runs ahead of it there with no authority left to the feedback (train_mix_15 12 m: 37 mm ahead at
+ * 17.75 s with its cable read 49 mm short, touching down 1.3 s before the re-plan's end, the spreader 70 mm
+ * short of the target) */
+#define TRACK_HOIST_LAG_FIT 0.002
+#define TRACK_HOIST_LAG_LATE 0.005
+static int track_hoist_lagged(const track_ctl *c)
+{
+    const double *S = c->gq.fit[1].S;
+    return S[0] > 0.0 && S[2] > 0.0 && 1.0 - S[1] * S[1] / (S[0] * S[2]) >= TRACK_HOIST_LAG_FIT;
+}
 static void track_lag_flush(track_ctl *c);
 /* (cold, as replan_ref and track_first: out of track_step's hot text, where their calls' blocks
  * move too; the flight 3-5 % faster side by side, the same bits) */
@@ -1490,6 +1508,26 @@ __attribute__((noinline, cold)) static int replan(track_ctl *c, const fz_sense *
                     continue;
                 }
                 return 1;
+            }
+            if (c->o->replan_damping_hoist > 0.0 && dscale != c->dscale && track_hoist_lagged(c)) {
+                /* replan_damping_hoist: the same problem with the hoist's limit times the key, taken where
+                 * it ends at most TRACK_HOIST_LAG_LATE after the plan at the full limit */
+                double gh[CRANE_NU];
+                memcpy(gh, gn, sizeof gh);
+                gh[CRANE_L] = (gh[CRANE_L] < 1.0 ? gh[CRANE_L] : 1.0) * c->o->replan_damping_hoist;
+                tune_ref *nh = NULL;
+                plan *ph = NULL;
+                if (!tune_replan(base, x0, F, gh, margin, base->spec.retries, NULL, rf, s->t - c->t0, 0, dscale, &nh,
+                                 &ph)) {
+                    c->iters_replan += plan_get_iterations(ph);
+                    plan_free(ph);
+                    if (nh->T <= nr->T + TRACK_HOIST_LAG_LATE * c->ref->T) {
+                        tune_ref_free(nr);
+                        nr = nh;
+                    } else {
+                        tune_ref_free(nh);
+                    }
+                }
             }
             replan_install(c, s, nr, 0, rr, vrr, bplan, dscale);
             if (lead) { /* (replan_behind_lag: as track_behind's) */

@@ -295,6 +295,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.replan_wind_eq_late) ||
         crane_case_get_double(c, "tune", "replan_hoist_curve", o->fly.replan_hoist_curve,
                               &o->fly.replan_hoist_curve) ||
+        crane_case_get_double(c, "tune", "replan_damping_hoist", o->fly.replan_damping_hoist,
+                              &o->fly.replan_damping_hoist) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_damping_iso", o->fly.replan_damping_iso,
                               &o->fly.replan_damping_iso) ||
@@ -519,6 +521,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_hoist_curve >= 0.0 && o->fly.replan_hoist_curve <= 1.0))
         return crane_case_fail(c, "tune", "replan_hoist_curve", "must be 0 (off) or in (0, 1], got %g",
                                o->fly.replan_hoist_curve),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_damping_hoist >= 0.0 && o->fly.replan_damping_hoist <= 1.0))
+        return crane_case_fail(c, "tune", "replan_damping_hoist", "must be 0 (off) or in (0, 1], got %g",
+                               o->fly.replan_damping_hoist),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_behind_keep == 0.0 || o->fly.replan_behind_keep == 1.0))
         return crane_case_fail(c, "tune", "replan_behind_keep", "must be 0 (off) or 1 (on), got %g",

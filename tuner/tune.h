@@ -386,6 +386,12 @@ typedef struct tune_fly_opts {
                               retries) from that rate cut to the key times the curve, the rest of the
                               hoist's error left to the feedback; 0: off, the default (README issue 16,
                               "A hoist past its braking curve at a re-plan") */
+    double replan_damping_hoist; /* 2D: in (0, 1]: a damping re-plan (track.c replan) where the gain watch's
+                              fit of the hoist's acceleration on its command leaves at least 0.002 of it
+                              unexplained (a hoist lag) planned once more with the hoist's limit times the
+                              key, taken where it ends at most 0.005 T after the plan at the full limit
+                              (feedback authority in the hoist's final braking); 0: off, the default (README
+                              issue 16, "A damping re-plan braking a lagged hoist at its limit") */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
