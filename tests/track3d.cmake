@@ -152,6 +152,14 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d damp_bank_high_ratio ${_c}/plan_3d.ini
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_high.csv ${_c}/tuned_noreplan.fll 0.4 23.6
                    ${_c}/plants/mix/mix_22.ini)
+  # a damping re-plan with the gantry's X and Y at 0.9 of their limits ([tune] replan_damping_margin_gantry = 0.9):
+  # the nominal flight the same bits as without; mix_11 (D_r x0.536, a 0.28 s trolley lag, 9 mm of noise at
+  # 10 Hz 0.083 s late) on bay4_row12 within 23.3 mm, 0.24 deg, 1.05 T_opt (measured + 5%: +22.16 mm across
+  # the beam, 0.155 deg, 1.0245 T_opt); without it -77.16 mm and 0.261 deg
+  add_test(NAME track3d_replan_damping_margin_gantry
+           COMMAND test_track3d replan_damping_margin_gantry ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_dmargin.csv ${_c}/tuned_noreplan.fll 0.9 23.3
+                   ${_c}/plants/mix/mix_11.ini)
   # the 2D wind bank's settling keys in 3D ([tune] damp_bank_wind_ratio = 0.16, _edge = 1, _drive = 0.95, _low =
   # 0.15, both flights at damp_bank_wind = 0.05, damp_bank_disturbance = 1.5, the ch7.ini values; off in
   # plan_3d.ini): the nominal flight the same bits as without; mix_03 (D_r x2.47 under 1791 N gusting 436 N) on
@@ -239,6 +247,6 @@ if(TARGET rtg_tuner)
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start
-                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_damp_bank_wind_keys track3d_replan_arrive track3d_tune
+                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_replan_damping_margin_gantry track3d_damp_bank_wind_keys track3d_replan_arrive track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

@@ -178,6 +178,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->damp_bank_start = 0.0;
     o->replan_damping_nominal = 0.0;
     o->damp_bank_high_ratio = 0.0;
+    o->replan_damping_margin_gantry = 0.0;
     o->damp_bank_rate = 0.0;
     o->drive_lag_max = 0.0;
     o->replan_behind = 0.0;

@@ -153,6 +153,9 @@
  * A damping re-plan at the nominal gains (replan_damping_nominal, 0/1; off in code, 1 in plan_3d.ini): a damping re-plan
  *   that replan_end_late refuses at the drives' estimated gains is tried again at their nominal gains
  *   (the true limits), as a wind's is (mix_21, a hoist 8 % weak: every damping re-plan refused so).
+ * A damping re-plan's gantry margin (replan_damping_margin_gantry, a fraction; off in code): a damping
+ *   re-plan plans the gantry's X and Y at that fraction of their true limits (times their gains below
+ *   1), the yaw, the trolley and the hoist at theirs (off: every axis at its true limit).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -714,6 +717,14 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         gq[q] = c->gn[q];
         if (!damp && !gain && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
             gq[q] = fmin(gq[q], 1.0) * bs->limits.acc[q] / base->act.acc[q];
+    }
+    /* replan_damping_margin_gantry: a damping re-plan with the gantry's X and Y at that fraction of their
+     * true limits (times their gains below 1), authority left to their feedback: at the true limits the
+     * re-planned gantry and yaw used 0.94 of theirs to the end and the skew was left to a saturated yaw
+     * (mix_11 on bay4_row12: 0.261 deg, -77.2 mm across the beam; at 0.9 0.155 deg, 22.2 mm) */
+    if (damp && c->o->replan_damping_margin_gantry > 0.0) {
+        gq[CRANE_X_V] = fmin(gq[CRANE_X_V], 1.0) * c->o->replan_damping_margin_gantry;
+        gq[CRANE_Y_V] = fmin(gq[CRANE_Y_V], 1.0) * c->o->replan_damping_margin_gantry;
     }
     tune_ref b2;
     if (as != 1.0 || ts != 1.0) {

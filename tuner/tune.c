@@ -307,6 +307,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.replan_damping_nominal) ||
         crane_case_get_double(c, "tune", "damp_bank_high_ratio", o->fly.damp_bank_high_ratio,
                               &o->fly.damp_bank_high_ratio) ||
+        crane_case_get_double(c, "tune", "replan_damping_margin_gantry", o->fly.replan_damping_margin_gantry,
+                              &o->fly.replan_damping_margin_gantry) ||
         crane_case_get_double(c, "tune", "replan_cable", o->fly.replan_cable, &o->fly.replan_cable) ||
         crane_case_get_double(c, "tune", "drive_lag_max", o->fly.drive_lag_max, &o->fly.drive_lag_max) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
@@ -561,6 +563,14 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (o->fly.damp_bank_high_ratio > 0.0 && !(o->fly.replan_damping > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_high_ratio", "needs replan_damping > 0 (the bank it loosens)"),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_damping_margin_gantry >= 0.0 && o->fly.replan_damping_margin_gantry < 1.0))
+        return crane_case_fail(c, "tune", "replan_damping_margin_gantry", "must be 0 (off) or in (0, 1), got %g",
+                               o->fly.replan_damping_margin_gantry),
+               TUNE_ERR_INPUT;
+    if (o->fly.replan_damping_margin_gantry > 0.0 && !(o->fly.replan_damping > 0.0))
+        return crane_case_fail(c, "tune", "replan_damping_margin_gantry",
+                               "needs replan_damping > 0 (the re-plan it limits)"),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_damping_nominal == 0.0 || o->fly.replan_damping_nominal == 1.0))
         return crane_case_fail(c, "tune", "replan_damping_nominal", "must be 0 (off) or 1 (on), got %g",

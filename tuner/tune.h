@@ -278,6 +278,13 @@ typedef struct tune_fly_opts {
     double replan_damping_nominal; /* 3D, with replan_end_late: 1: a damping re-plan refused as ending late
                               at the drives' estimated gains is tried again at their nominal gains (the
                               true limits), as a wind's is; 0: off, the default (refused; tuner/track3d.c) */
+    double replan_damping_margin_gantry; /* 3D, with replan_damping: in (0, 1): a damping re-plan (the first bank's,
+                              damp_bank_wind's, replan_damping_iso's) plans the gantry's X and Y accelerations
+                              at this fraction of their true limits (times their gains below 1), the yaw, the
+                              trolley and the hoist at theirs, authority left to the gantry's feedback (mix_11
+                              on bay4_row12: the yaw at its limit, the skew 0.261 deg); replan_end_late's retry
+                              at the nominal gains at the true limits as before; 0: off, the default (every
+                              damping re-plan at the true limits; tuner/track3d.c) */
     double damp_bank_start; /* 3D, with replan_damping: 1: the damping banks' candidates start from the first
                               measured swing errors, as the observers do (the 2D controller's banks always
                               do); 0: off, the default (they start from 0 and carry an initial swing's
