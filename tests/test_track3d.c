@@ -69,6 +69,8 @@
  *       the same for [tune] replan_arrive = SPEED (without: 0).
  *   test_track3d replan_damping_margin_gantry CASE MOVES FLL MARGIN EPS_MM PLANT...
  *       the same for [tune] replan_damping_margin_gantry = MARGIN (without: 0).
+ *   test_track3d cable_bank_ratio CASE MOVES FLL RATIO EPS_MM PLANT...
+ *       the same for [tune] cable_bank_ratio = RATIO (without: 0).
  *   test_track3d damp_bank_wind_keys CASE MOVES FLL W/P/R/E/D/L EPS_MM PLANT...
  *       the same for the wind bank's settling keys ([tune] damp_bank_wind_ratio = R,
  *       damp_bank_wind_edge = E, damp_bank_wind_drive = D, damp_bank_wind_low = L; without: 0),
@@ -267,8 +269,8 @@ static int t_moves(int argc, char **argv)
  * LATE; without: both 0; both flights at damp_bank_start = 0): T_land <= RATIO T_opt, at least one flight without it later than 1.05 T_opt;
  * with LATE 0 (always) the nominal flights land within 1 mm, (2 - sqrt 2) LEAD earlier (to 0.02 s).
  * damp_bank_low_ratio: the same for [tune] damp_bank_low_ratio = the value (without: 0).
- * damp_bank_start, replan_damping_nominal, damp_bank_high_ratio, replan_arrive, replan_damping_margin_gantry: the
- * same for the key = the value
+ * damp_bank_start, replan_damping_nominal, damp_bank_high_ratio, replan_arrive, replan_damping_margin_gantry,
+ * cable_bank_ratio: the same for the key = the value
  * (without: 0).
  * damp_bank_wind_keys: REPLAN_WIND is W/P/R/E/D/L, both flights at damp_bank_wind = W, damp_bank_disturbance =
  * P, with them the 2D wind bank's settling keys damp_bank_wind_ratio = R, _edge = E, _drive = D, _low = L
@@ -287,7 +289,8 @@ static int t_replan(int argc, char **argv)
         tdl = !strcmp(argv[1], "touchdown_lead"), low = !strcmp(argv[1], "damp_bank_low_ratio"),
         start = !strcmp(argv[1], "damp_bank_start"), dnom = !strcmp(argv[1], "replan_damping_nominal"),
         high = !strcmp(argv[1], "damp_bank_high_ratio"), arrive = !strcmp(argv[1], "replan_arrive"),
-        wkeys = !strcmp(argv[1], "damp_bank_wind_keys"), dmg = !strcmp(argv[1], "replan_damping_margin_gantry");
+        wkeys = !strcmp(argv[1], "damp_bank_wind_keys"), dmg = !strcmp(argv[1], "replan_damping_margin_gantry"),
+        cratio = !strcmp(argv[1], "cable_bank_ratio");
     double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
@@ -349,6 +352,9 @@ static int t_replan(int argc, char **argv)
     } else if (dmg) {
         on.replan_damping_margin_gantry = atof(argv[5]);
         off.replan_damping_margin_gantry = 0.0;
+    } else if (cratio) {
+        on.cable_bank_ratio = atof(argv[5]);
+        off.cable_bank_ratio = 0.0;
     } else if (bankw) {
         if (sscanf(argv[5], "%lf/%lf", &on.damp_bank_wind, &on.damp_bank_disturbance) != 2)
             return 2;
@@ -462,6 +468,7 @@ static int t_replan(int argc, char **argv)
                       : high  ? "damp_bank_high_ratio"
                       : arrive ? "replan_arrive"
                       : dmg    ? "replan_damping_margin_gantry"
+                      : cratio ? "cable_bank_ratio"
                               : "replan_wind";
     if (late || tdl) {
         CHECK(off_missed > 0, "without %s every flight lands by 1.05 T_opt: the test shows nothing", key);
@@ -903,7 +910,7 @@ int main(int argc, char **argv)
         !strcmp(argv[1], "damp_bank_low_ratio") || !strcmp(argv[1], "damp_bank_start") ||
         !strcmp(argv[1], "replan_damping_nominal") || !strcmp(argv[1], "damp_bank_high_ratio") ||
         !strcmp(argv[1], "replan_arrive") || !strcmp(argv[1], "damp_bank_wind_keys") ||
-        !strcmp(argv[1], "replan_damping_margin_gantry"))
+        !strcmp(argv[1], "replan_damping_margin_gantry") || !strcmp(argv[1], "cable_bank_ratio"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

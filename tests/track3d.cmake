@@ -160,6 +160,14 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d replan_damping_margin_gantry ${_c}/plan_3d.ini
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_dmargin.csv ${_c}/tuned_noreplan.fll 0.9 23.3
                    ${_c}/plants/mix/mix_11.ini)
+  # the cable bank's estimate taken at a looser ratio ([tune] cable_bank_ratio = 0.3): the nominal flight the
+  # same bits as without; mix_01 (a cable read 59 mm short, 6.1 mm of noise, drive lags) on bay4_row12 within
+  # 1.3 mm (measured + 5%: -1.22 mm across the beam, the offset settled at -0.061 m at 4.56 s); without it
+  # +35.59 / -30.97 mm
+  add_test(NAME track3d_cable_bank_ratio
+           COMMAND test_track3d cable_bank_ratio ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_cratio.csv ${_c}/tuned_noreplan.fll 0.3 1.3
+                   ${_c}/plants/mix/mix_01.ini)
   # the 2D wind bank's settling keys in 3D ([tune] damp_bank_wind_ratio = 0.16, _edge = 1, _drive = 0.95, _low =
   # 0.15, both flights at damp_bank_wind = 0.05, damp_bank_disturbance = 1.5, the ch7.ini values; off in
   # plan_3d.ini): the nominal flight the same bits as without; mix_03 (D_r x2.47 under 1791 N gusting 436 N) on
@@ -247,6 +255,6 @@ if(TARGET rtg_tuner)
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start
-                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_replan_damping_margin_gantry track3d_damp_bank_wind_keys track3d_replan_arrive track3d_tune
+                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_replan_damping_margin_gantry track3d_cable_bank_ratio track3d_damp_bank_wind_keys track3d_replan_arrive track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

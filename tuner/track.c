@@ -179,6 +179,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_damping_nominal = 0.0;
     o->damp_bank_high_ratio = 0.0;
     o->replan_damping_margin_gantry = 0.0;
+    o->cable_bank_ratio = 0.0;
     o->damp_bank_rate = 0.0;
     o->drive_lag_max = 0.0;
     o->replan_behind = 0.0;
@@ -2229,11 +2230,13 @@ void tune_bank_rate_gains(double Tc, long n, double w_a, double w_b, double L[4]
 
 /* replan_cable's estimate (tune_impl.h) from the bank's squared innovations: the candidate explaining
  * the samples best, refined by the parabola through it and its neighbours, taken (returns 1, w->est)
- * from TUNE_CABLE_WAIT s on when it is interior to the bank, leaves less than TUNE_CABLE_RATIO of
+ * from TUNE_CABLE_WAIT s on when it is interior to the bank, leaves less than ratio (TUNE_CABLE_RATIO; 3D:
+ * cable_bank_ratio where set) of
  * the squared innovations at the offset corrected so far (interpolated between its candidates)
  * after TUNE_CABLE_SAMPLES samples and has stayed within TUNE_CABLE_SETTLE of one value for
  * TUNE_CABLE_HOLD s */
-int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], double cn, double loff, double t)
+int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], double cn, double loff, double t,
+                      double ratio)
 {
     w->ok = 0;
     int jb = 0;
@@ -2245,7 +2248,7 @@ int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], doubl
     if (j0 < 0) j0 = 0;
     if (j0 > TUNE_NCABLE - 2) j0 = TUNE_NCABLE - 2;
     double wj = uj - (double)j0, s_cur = (1.0 - wj) * csse[j0] + wj * csse[j0 + 1];
-    if (t < TUNE_CABLE_WAIT || cn < TUNE_CABLE_SAMPLES || !(csse[jb] < TUNE_CABLE_RATIO * s_cur) || jb == 0 ||
+    if (t < TUNE_CABLE_WAIT || cn < TUNE_CABLE_SAMPLES || !(csse[jb] < ratio * s_cur) || jb == 0 ||
         jb == TUNE_NCABLE - 1) {
         w->since = -1.0;
         return 0;
@@ -2302,7 +2305,7 @@ void tune_cable_consts(long n, double Tc, double k1, double *f, double *as, doub
 
 static void track_cable_settle(track_ctl *c, double t)
 {
-    tune_cable_settle(&c->cw, c->csse, c->cn, c->loff, t);
+    tune_cable_settle(&c->cw, c->csse, c->cn, c->loff, t, TUNE_CABLE_RATIO);
 }
 
 /* replan_cable's trigger (track_step's start): the settled estimate differs from the offset corrected

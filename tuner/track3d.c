@@ -154,8 +154,12 @@
  *   that replan_end_late refuses at the drives' estimated gains is tried again at their nominal gains
  *   (the true limits), as a wind's is (mix_21, a hoist 8 % weak: every damping re-plan refused so).
  * A damping re-plan's gantry margin (replan_damping_margin_gantry, a fraction; off in code): a damping
- *   re-plan plans the gantry's X and Y at that fraction of their true limits (times their gains below
- *   1), the yaw, the trolley and the hoist at theirs (off: every axis at its true limit).
+ *   re-plan at a damping estimated below the model's plans the gantry's X and Y at that fraction of their
+ *   true limits (times their gains below 1), the yaw, the trolley and the hoist at theirs (off: every
+ *   axis at its true limit).
+ * The cable bank's looser ratio (cable_bank_ratio, off in code): tune_cable_settle's estimate taken where
+ *   the best candidate leaves less than the key of the squared innovations at the offset corrected so far
+ *   (not TUNE_CABLE_RATIO's 0.2, the 2D controller's).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -650,7 +654,11 @@ static void cable_correct(ctl3 *c, const double em[2], double jT, long n, double
         }
         c->csse[j] = f * c->csse[j] + q;
     }
-    tune_cable_settle(&c->cw, c->csse, c->cn, c->loff, t);
+    /* cable_bank_ratio: the estimate taken also where it leaves less than that of the squared innovations at
+     * the offset corrected so far (not TUNE_CABLE_RATIO's 0.2 alone: mix_01, 6.1 mm of noise and a 0.15 s
+     * trolley lag, had its best candidate at -0.05 m, the true -0.059, from 6 s on at 0.22-0.27 of them) */
+    tune_cable_settle(&c->cw, c->csse, c->cn, c->loff, t,
+                      c->o->cable_bank_ratio > 0.0 ? c->o->cable_bank_ratio : TUNE_CABLE_RATIO);
 }
 
 static void obs_correct(ctl3 *c, int ch, double nu, long n)
@@ -718,11 +726,13 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         if (!damp && !gain && (q == CRANE_X_V || q == CRANE_Y_V || q == CRANE_THETA_V))
             gq[q] = fmin(gq[q], 1.0) * bs->limits.acc[q] / base->act.acc[q];
     }
-    /* replan_damping_margin_gantry: a damping re-plan with the gantry's X and Y at that fraction of their
-     * true limits (times their gains below 1), authority left to their feedback: at the true limits the
+    /* replan_damping_margin_gantry: a damping re-plan at a damping below the model's with the gantry's X and
+     * Y at that fraction of their true limits (times their gains below 1), authority left to their feedback
+     * (above the model's, ungated, the 777 set's wind_y_500N, whose wind settles the bank at x1.8 and more,
+     * missed bay2_row6 by 85 mm at 0.9, 31 at 0.95, 248 at 0.97): at the true limits the
      * re-planned gantry and yaw used 0.94 of theirs to the end and the skew was left to a saturated yaw
      * (mix_11 on bay4_row12: 0.261 deg, -77.2 mm across the beam; at 0.9 0.155 deg, 22.2 mm) */
-    if (damp && c->o->replan_damping_margin_gantry > 0.0) {
+    if (damp && c->o->replan_damping_margin_gantry > 0.0 && dscale < 1.0) {
         gq[CRANE_X_V] = fmin(gq[CRANE_X_V], 1.0) * c->o->replan_damping_margin_gantry;
         gq[CRANE_Y_V] = fmin(gq[CRANE_Y_V], 1.0) * c->o->replan_damping_margin_gantry;
     }

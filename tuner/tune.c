@@ -309,6 +309,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.damp_bank_high_ratio) ||
         crane_case_get_double(c, "tune", "replan_damping_margin_gantry", o->fly.replan_damping_margin_gantry,
                               &o->fly.replan_damping_margin_gantry) ||
+        crane_case_get_double(c, "tune", "cable_bank_ratio", o->fly.cable_bank_ratio, &o->fly.cable_bank_ratio) ||
         crane_case_get_double(c, "tune", "replan_cable", o->fly.replan_cable, &o->fly.replan_cable) ||
         crane_case_get_double(c, "tune", "drive_lag_max", o->fly.drive_lag_max, &o->fly.drive_lag_max) ||
         tune3d_opts_from_case(c, o) != TUNE_OK || fz_fly_opts_from_case(c, &o->fly.fly) != FZ_OK)
@@ -563,6 +564,13 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (o->fly.damp_bank_high_ratio > 0.0 && !(o->fly.replan_damping > 0.0))
         return crane_case_fail(c, "tune", "damp_bank_high_ratio", "needs replan_damping > 0 (the bank it loosens)"),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.cable_bank_ratio == 0.0 || (o->fly.cable_bank_ratio > TUNE_CABLE_RATIO && o->fly.cable_bank_ratio < 1.0)))
+        return crane_case_fail(c, "tune", "cable_bank_ratio", "must be 0 (off) or in (%g, 1), got %g", TUNE_CABLE_RATIO,
+                               o->fly.cable_bank_ratio),
+               TUNE_ERR_INPUT;
+    if (o->fly.cable_bank_ratio > 0.0 && !(o->fly.replan_cable > 0.0))
+        return crane_case_fail(c, "tune", "cable_bank_ratio", "needs replan_cable > 0 (the bank it loosens)"),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_damping_margin_gantry >= 0.0 && o->fly.replan_damping_margin_gantry < 1.0))
         return crane_case_fail(c, "tune", "replan_damping_margin_gantry", "must be 0 (off) or in (0, 1), got %g",

@@ -278,8 +278,13 @@ typedef struct tune_fly_opts {
     double replan_damping_nominal; /* 3D, with replan_end_late: 1: a damping re-plan refused as ending late
                               at the drives' estimated gains is tried again at their nominal gains (the
                               true limits), as a wind's is; 0: off, the default (refused; tuner/track3d.c) */
+    double cable_bank_ratio; /* 3D, with replan_cable: in (0.2, 1): the cable bank's estimate is taken where its best
+                              candidate leaves less than this of the squared innovations at the offset corrected
+                              so far (TUNE_CABLE_RATIO's 0.2 in 2D and by default; the other tests of
+                              tune_cable_settle as before); 0: off, the default (tuner/track3d.c) */
     double replan_damping_margin_gantry; /* 3D, with replan_damping: in (0, 1): a damping re-plan (the first bank's,
-                              damp_bank_wind's, replan_damping_iso's) plans the gantry's X and Y accelerations
+                              damp_bank_wind's, replan_damping_iso's) at a damping estimated below the model's
+                              (a lighter swing) plans the gantry's X and Y accelerations
                               at this fraction of their true limits (times their gains below 1), the yaw, the
                               trolley and the hoist at theirs, authority left to the gantry's feedback (mix_11
                               on bay4_row12: the yaw at its limit, the skew 0.261 deg); replan_end_late's retry

@@ -340,7 +340,8 @@ static inline double tune_wind_watch_settle_keys(tune_wind_watch *w, const tune_
  * innovations of 0.03 mm rms on a 0.1 m offset, lost in any camera noise; tune_cable_gains), their
  * innovations smoothed over TUNE_DAMP_SMOOTH s, squared and forgotten over TUNE_CABLE_MEMORY s; the
  * estimate taken (tune_cable_settle) from TUNE_CABLE_WAIT s on (an initial swing's transient first)
- * after TUNE_CABLE_SAMPLES samples, when it leaves less than TUNE_CABLE_RATIO of the squared
+ * after TUNE_CABLE_SAMPLES samples, when it leaves less than TUNE_CABLE_RATIO (the argument ratio:
+ * 3D's [tune] cable_bank_ratio where set) of the squared
  * innovations of the candidate at the offset corrected so far and has stayed within
  * TUNE_CABLE_SETTLE m for TUNE_CABLE_HOLD s; the re-plan at TUNE_CABLE_MARGIN of the trolley's
  * limit (at 1 a lagging 2D trolley landing on time was 124 mm off: mix_15 at 12 m) */
@@ -371,7 +372,8 @@ typedef struct tune_cable_watch {
     int ok;
 } tune_cable_watch;
 void tune_cable_watch_reset(tune_cable_watch *w);
-int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], double cn, double loff, double t);
+int tune_cable_settle(tune_cable_watch *w, const double csse[TUNE_NCABLE], double cn, double loff, double t,
+                      double ratio);
 int tune_cable_due(const tune_cable_watch *w, const tune_fly_opts *o, double loff, double t);
 void tune_cable_gains(const tune_fly_opts *o, double Tc, double *k1, double *k2, double *k3);
 /* the sense the loop reads (track.c, track3d.c): with replan_cable on, s_in with the cable the measured
