@@ -59,7 +59,7 @@ static const char *const keys_fuzzy[] = {"control_period", "t_max", "tgo_switch"
 static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "symmetric", "training_plants",
                                         "global_maxeval", "global_population", "local_maxeval", "w_dev", "w_eps",
                                         "w_time", "plan_margin", "plan_margin_hoist", "plants", "robust_plants",
-                                        "select_plants", "obs_bandwidth", "obs_disturbance", "obs_slow_bandwidth", "obs_slow_noise", "gain_time", "damp_adapt",
+                                        "select_plants", "obs_bandwidth", "obs_disturbance", "obs_slow_bandwidth", "obs_slow_noise", "obs_slow_early", "gain_time", "damp_adapt",
                                         "damp_cancel", "camera_delay_max",
                                         "camera_delay_ratio", "replan", "replan_stop", "moves3d", "w_skew",
                                         "plan_margin_gantry", "camera_delay", "touchdown_speed",

@@ -107,6 +107,7 @@ check "damp_bank_high_ratio without replan_damping" "damp_bank_high_ratio: needs
 check "damp_bank_start without replan_damping" "damp_bank_start: needs replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_start=1 --set tune.replan_damping=0 --set tune.damp_bank_low_ratio=0
 check "--set bad tune.obs_slow_bandwidth" "obs_slow_bandwidth: must be 0 (off) or in (obs_disturbance, obs_bandwidth) = (0.5, 3) rad/s, got 3" "$rtg" fuzzy "$good" --set tune.obs_slow_bandwidth=3
 check "--set bad tune.obs_slow_noise" "obs_slow_noise: must be in [0, 0.1] m, got -0.001" "$rtg" fuzzy "$good" --set tune.obs_slow_noise=-0.001
+check "--set bad tune.obs_slow_early" "obs_slow_early: must be 0 (off) or in [obs_slow_noise, 0.1] = [0.005, 0.1] m, got 0.004" "$rtg" fuzzy "$good" --set tune.obs_slow_early=0.004
 check "--set bad tune.damp_bank_wind_low" "damp_bank_wind_low: must be 0 (off) or in (0.1, 1), got 1" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_low=1
 check "damp_bank_wind_low without its bank" "damp_bank_wind_low: needs damp_bank_wind > 0 and replan_damping > 0" "$rtg" fuzzy "$good" --set tune.damp_bank_wind_low=0.15 --set tune.damp_bank_calm=0 --set tune.damp_bank_wind=0 --set tune.damp_bank_wind_ratio=0 --set tune.damp_bank_wind_edge=0 --set tune.damp_bank_wind_drive=0
 check "--set bad tune.damp_bank_calm" "damp_bank_calm: must be 0 (off) or in (0.1, 1), got 0.05" "$rtg" fuzzy "$good" --set tune.damp_bank_calm=0.05

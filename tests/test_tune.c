@@ -2198,6 +2198,7 @@ static int t_slow_noise(const char *case_path, const char *fll, const char *trai
     tune_fly_opts off = st.fly, on = st.fly;
     off.obs_slow_bandwidth = 0.0;
     on.obs_slow_bandwidth = 1.5;
+    off.obs_slow_early = on.obs_slow_early = 0.0; /* (the decision at 2 s: T31 for obs_slow_early) */
     static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {8.65, 13.01};
     tune_fly_result r, r0;
     for (int k = 0; k < 2; k++)
@@ -2214,6 +2215,54 @@ static int t_slow_noise(const char *case_path, const char *fll, const char *trai
         if (fly_one(&st, &off, 12.0, et, same[k], &r0) && fly_one(&st, &on, 12.0, et, same[k], &r))
             CHECK(same_flight(&r, &r0), "%s 12 m: obs_slow_bandwidth changed the flight (eps %.17g / %.17g)",
                   same[k]->name, r.eps_m, r0.eps_m);
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T31 obs_slow_early (README issue 16, "Camera noise at 10 Hz"): the noise read from the first 20 second differences
+ * at 2 s is a draw of +-20 %; with obs_slow_early = 0.007 a read under 7 mm goes on to 40 (4 s) and starts the slow
+ * observer there at obs_slow_noise's 5 mm. select_mix_12 (7.5 mm at 10 Hz, read 4.4 at 2 s, not taken without the
+ * key) is taken at 4 s: 12 m +16.29 -> +18.10 mm (a different flight, both land); train_mix_13 (8.7 mm, read 6.0 at
+ * 2 s) is taken at 4 s instead: 12 / 15 m +8.65 / +13.01 -> +6.89 / +12.45 mm (land); train_mix_06 (10 Hz, no
+ * noise) and the nominal the same bits */
+static int t_slow_early(const char *case_path, const char *fll, const char *train_dir, const char *sel_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant p13, p12, p6;
+    crane_case *c = behind_setup(case_path, fll, train_dir, "train_mix_13", &st, &et, &p13);
+    if (!c)
+        return 1;
+    dir_plant(sel_dir, "select_mix_12", &p12);
+    dir_plant(train_dir, "train_mix_06", &p6);
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.obs_slow_bandwidth = on.obs_slow_bandwidth = 1.5;
+    off.obs_slow_noise = on.obs_slow_noise = 0.005;
+    off.obs_slow_early = 0.0;
+    on.obs_slow_early = 0.007;
+    static const double d0[2] = {12.0, 15.0}, eps_mm[2] = {6.89, 12.45};
+    tune_fly_result r, r0;
+    for (int k = 0; k < 2; k++)
+        if (fly_one(&st, &off, d0[k], et, &p13, &r0) && fly_one(&st, &on, d0[k], et, &p13, &r)) {
+            printf("T31 train_mix_13 %g m: without obs_slow_early eps %+.2f mm, T_land / T_opt %.4f; with 0.007 "
+                   "%+.2f mm, %.4f\n", d0[k], 1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m, r.T_land / r.T_opt);
+            CHECK(fabs(1e3 * r.eps_m - eps_mm[k]) < 0.05 * fabs(eps_mm[k]) + 0.1 && r.T_land <= 1.05 * r.T_opt,
+                  "%g m with it: %.2f mm (measured %+.2f), %.4f T_opt", d0[k], 1e3 * r.eps_m, eps_mm[k],
+                  r.T_land / r.T_opt);
+        }
+    if (fly_one(&st, &off, 12.0, et, &p12, &r0) && fly_one(&st, &on, 12.0, et, &p12, &r)) {
+        printf("T31 select_mix_12 12 m: without obs_slow_early eps %+.2f mm, T_land / T_opt %.4f; with 0.007 %+.2f mm, "
+               "%.4f\n", 1e3 * r0.eps_m, r0.T_land / r0.T_opt, 1e3 * r.eps_m, r.T_land / r.T_opt);
+        CHECK(!same_flight(&r, &r0), "select_mix_12 12 m: the same flight with the key (its 7.5 mm not taken at 4 s)");
+        CHECK(fabs(1e3 * r.eps_m - 18.10) < 0.05 * 18.10 && fabs(1e3 * r0.eps_m - 16.29) < 0.05 * 16.29,
+              "select_mix_12 12 m: %.2f / %.2f mm with / without it (measured +18.10 / +16.29)", 1e3 * r.eps_m,
+              1e3 * r0.eps_m);
+    }
+    if (fly_one(&st, &off, 12.0, et, &p6, &r0) && fly_one(&st, &on, 12.0, et, &p6, &r))
+        CHECK(same_flight(&r, &r0), "train_mix_06 12 m: obs_slow_early changed the flight (eps %.17g / %.17g)", r.eps_m,
+              r0.eps_m);
+    nominal_same(&st, &off, &on, et, "obs_slow_early");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -2495,6 +2544,8 @@ int main(int argc, char **argv)
         return t_bank_calm(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "slow_noise"))
         return t_slow_noise(argv[2], argv[3], argv[4]);
+    if (argc >= 6 && !strcmp(argv[1], "slow_early"))
+        return t_slow_early(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 6 && !strcmp(argv[1], "hoist_curve"))
         return t_hoist_curve(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "wind_eq_late"))

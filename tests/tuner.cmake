@@ -132,6 +132,12 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_slow_noise
            COMMAND test_tune slow_noise ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/train_mix)
+  # obs_slow_early: a noise read under 7 mm at 2 s read again at 4 s (select_mix_12's 7.5 mm read 4.4 at 2 s, taken at
+  # 4 s: 12 m +16.29 -> +18.10 mm; train_mix_13 12 / 15 m +8.65 / +13.01 -> +6.89 / +12.45 mm; train_mix_06 and the
+  # nominal the same bits)
+  add_test(NAME tune_slow_early
+           COMMAND test_tune slow_early ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train_mix ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
   # replan_brake: a trolley 1.4 % weak (train_mix_16, under replan_gain's 0.06) re-planned in the final braking at the
   # limit: 12 / 15 m +20.24 / +32.97 mm -> -0.00 / -0.00 mm at 1.0044 / 1.0035 T_opt (cases/ch7.ini); off, 15 m misses
   # by more than 31 mm; the nominal at 12 m the same bits either way

@@ -141,6 +141,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->obs_disturbance = 0.5;
     o->obs_slow_bandwidth = 0.0;
     o->obs_slow_noise = 0.005;
+    o->obs_slow_early = 0.0;
     o->gain_time = 2.0;
     o->damp_adapt = 0.0;
     o->damp_cancel = 1.0;
@@ -2637,17 +2638,25 @@ static int track_damp_lag(track_ctl *c, int wb)
  * through the offset b^ l / g: the trolley's reference chased the noise). The loop's observer, the
  * banks and the re-plans keep their gains and states (a slower observer's larger innovations made the
  * damping bank's settling ratio read low: train_mix_13 3 m re-planned to x1.37, +75 mm). A camera of
- * every period, or quiet, leaves the flight the same bits. Called at the slow samples only, before the
+ * every period, or quiet, leaves the flight the same bits. obs_slow_early (0: off): the first
+ * TUNE_SLOW_SAMPLES start the observer only at a noise of obs_slow_early or more; below it the sum
+ * goes on to 2 TUNE_SLOW_SAMPLES (4 s at 10 Hz) and starts it there at obs_slow_noise: a 20-sample
+ * read is +-20 % (8 draws of the noise's seed: mix_22's 4.3 mm read 3.8-6.1, select_mix_12's 7.5 mm
+ * 4.4-9.8), and a clear noise still starts at 2 s. Called at the slow samples only, before the
  * observer starts. */
 static void track_slow(track_ctl *c, const tune_fly_opts *o, long n, double Tc, double z)
 {
-    if (c->snd2 >= TUNE_SLOW_SAMPLES) /* (decided, once) */
+    /* obs_slow_early: the first TUNE_SLOW_SAMPLES decide at it, below it the count goes on to twice them */
+    const int late = o->obs_slow_early > 0.0;
+    if (c->snd2 >= (late ? 2 * TUNE_SLOW_SAMPLES : TUNE_SLOW_SAMPLES)) /* (decided, once) */
         return;
     if (n == c->sn && c->sk >= 2) {
         double d2 = z - 2.0 * c->sz[0] + c->sz[1];
         c->sd2 += d2 * d2;
         c->snd2++;
-        if (c->snd2 == TUNE_SLOW_SAMPLES && c->sd2 >= 6.0 * (double)c->snd2 * o->obs_slow_noise * o->obs_slow_noise) {
+        const double th = late && c->snd2 == TUNE_SLOW_SAMPLES ? o->obs_slow_early : o->obs_slow_noise;
+        if ((c->snd2 == TUNE_SLOW_SAMPLES || (late && c->snd2 == 2 * TUNE_SLOW_SAMPLES)) &&
+            c->sd2 >= 6.0 * (double)c->snd2 * th * th) {
             tune_fly_opts os = *o;
             os.obs_bandwidth = o->obs_slow_bandwidth;
             tune_obs_gains(&os, Tc, &c->fk[0], &c->fk[1], &c->fk[2]);

@@ -235,6 +235,7 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "obs_disturbance", o->fly.obs_disturbance, &o->fly.obs_disturbance) ||
         crane_case_get_double(c, "tune", "obs_slow_bandwidth", o->fly.obs_slow_bandwidth, &o->fly.obs_slow_bandwidth) ||
         crane_case_get_double(c, "tune", "obs_slow_noise", o->fly.obs_slow_noise, &o->fly.obs_slow_noise) ||
+        crane_case_get_double(c, "tune", "obs_slow_early", o->fly.obs_slow_early, &o->fly.obs_slow_early) ||
         crane_case_get_double(c, "tune", "gain_time", o->fly.gain_time, &o->fly.gain_time) ||
         crane_case_get_double(c, "tune", "damp_adapt", o->fly.damp_adapt, &o->fly.damp_adapt) ||
         crane_case_get_double(c, "tune", "damp_cancel", o->fly.damp_cancel, &o->fly.damp_cancel) ||
@@ -351,6 +352,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.obs_slow_noise >= 0.0 && o->fly.obs_slow_noise <= 0.1))
         return crane_case_fail(c, "tune", "obs_slow_noise", "must be in [0, 0.1] m, got %g", o->fly.obs_slow_noise),
                TUNE_ERR_INPUT;
+    if (!(o->fly.obs_slow_early == 0.0 ||
+          (o->fly.obs_slow_early >= o->fly.obs_slow_noise && o->fly.obs_slow_early <= 0.1)))
+        return crane_case_fail(c, "tune", "obs_slow_early", "must be 0 (off) or in [obs_slow_noise, 0.1] = [%g, 0.1] m, got %g",
+                               o->fly.obs_slow_noise, o->fly.obs_slow_early), TUNE_ERR_INPUT;
     if (!(o->fly.gain_time >= 0.0 && o->fly.gain_time <= 1e3))
         return crane_case_fail(c, "tune", "gain_time", "must be in [0, 1000] s, got %g", o->fly.gain_time),
                TUNE_ERR_INPUT;
