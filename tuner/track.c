@@ -918,6 +918,7 @@ typedef struct track_ctl {
     /* obs_slow_bandwidth: the measured swing error at the last two samples, the interval between
      * them (periods), the sum of the squared second differences and their count; the slow observer on */
     double sz[2], sd2;
+    double sa[2 * TUNE_SLOW_SAMPLES]; /* obs_slow_early: the |second differences|, for their median */
     long sn, snd2;
     int sk, slow; /* (sk: the samples in sz at the interval sn, up to the current) */
     double fe[3], fk[3]; /* the slow observer (e^, e^', b^) the loop then reads, its gains */
@@ -2639,11 +2640,13 @@ static int track_damp_lag(track_ctl *c, int wb)
  * banks and the re-plans keep their gains and states (a slower observer's larger innovations made the
  * damping bank's settling ratio read low: train_mix_13 3 m re-planned to x1.37, +75 mm). A camera of
  * every period, or quiet, leaves the flight the same bits. obs_slow_early (0: off): the first
- * TUNE_SLOW_SAMPLES start the observer only at a noise of obs_slow_early or more; below it the sum
- * goes on to 2 TUNE_SLOW_SAMPLES (4 s at 10 Hz) and starts it there at obs_slow_noise: a 20-sample
- * read is +-20 % (8 draws of the noise's seed: mix_22's 4.3 mm read 3.8-6.1, select_mix_12's 7.5 mm
- * 4.4-9.8), and a clear noise still starts at 2 s. Called at the slow samples only, before the
- * observer starts. */
+ * TUNE_SLOW_SAMPLES start the observer only at a noise of obs_slow_early or more; below it the count
+ * goes on to 2 TUNE_SLOW_SAMPLES (4 s at 10 Hz) and starts it there where the median of their
+ * absolute values reads obs_slow_noise or more: a 20-sample read is a draw of +-20 % (8 seeds each:
+ * mix_22's 4.3 mm read 3.8-6.1, select_mix_12's 7.5 mm 4.4-9.8), a clear noise still starts at 2 s,
+ * and the median leaves out the reference's jumps that the mean square over 4 s reads on quiet
+ * plants (select_mix_15, train_mix_09 at 12 m: 6.7 / 6.5 mm, their median 0.9 / 1.0). Called at the
+ * slow samples only, before the observer starts. */
 static void track_slow(track_ctl *c, const tune_fly_opts *o, long n, double Tc, double z)
 {
     /* obs_slow_early: the first TUNE_SLOW_SAMPLES decide at it, below it the count goes on to twice them */
@@ -2654,9 +2657,27 @@ static void track_slow(track_ctl *c, const tune_fly_opts *o, long n, double Tc, 
         double d2 = z - 2.0 * c->sz[0] + c->sz[1];
         c->sd2 += d2 * d2;
         c->snd2++;
-        const double th = late && c->snd2 == TUNE_SLOW_SAMPLES ? o->obs_slow_early : o->obs_slow_noise;
-        if ((c->snd2 == TUNE_SLOW_SAMPLES || (late && c->snd2 == 2 * TUNE_SLOW_SAMPLES)) &&
-            c->sd2 >= 6.0 * (double)c->snd2 * th * th) {
+        int take;
+        if (!late) {
+            take = c->snd2 == TUNE_SLOW_SAMPLES && c->sd2 >= 6.0 * (double)c->snd2 * o->obs_slow_noise * o->obs_slow_noise;
+        } else {
+            c->sa[c->snd2 - 1] = fabs(d2);
+            take = c->snd2 == TUNE_SLOW_SAMPLES && c->sd2 >= 6.0 * (double)c->snd2 * o->obs_slow_early * o->obs_slow_early;
+            if (c->snd2 == 2 * TUNE_SLOW_SAMPLES) {
+                /* the median |second difference|, 0.6745 sqrt(6) sd of a white noise: a re-plan's or the delay
+                 * bank's jump of the reference (a quiet plant's mean square read 6.5 mm at 4 s) is not in it */
+                double *a = c->sa;
+                for (int i = 1; i < 2 * TUNE_SLOW_SAMPLES; i++)
+                    for (int j = i; j > 0 && a[j - 1] > a[j]; j--) {
+                        double t = a[j];
+                        a[j] = a[j - 1];
+                        a[j - 1] = t;
+                    }
+                const double med = 0.5 * (a[TUNE_SLOW_SAMPLES - 1] + a[TUNE_SLOW_SAMPLES]);
+                take = med >= 0.6745 * sqrt(6.0) * o->obs_slow_noise;
+            }
+        }
+        if (take) {
             tune_fly_opts os = *o;
             os.obs_bandwidth = o->obs_slow_bandwidth;
             tune_obs_gains(&os, Tc, &c->fk[0], &c->fk[1], &c->fk[2]);

@@ -133,8 +133,8 @@ typedef struct tune_fly_opts {
     double obs_slow_noise; /* its noise threshold, m (0.005) */
     double obs_slow_early; /* 2D: 0 or in [obs_slow_noise, 0.1] m: the noise at the first TUNE_SLOW_SAMPLES second
                               differences starts the second observer only at this or more; below it the count goes
-                              on to 2 TUNE_SLOW_SAMPLES and the observer starts there at obs_slow_noise (a noise
-                              read from twice the samples); 0: off, the default (decided at TUNE_SLOW_SAMPLES) */
+                              on to 2 TUNE_SLOW_SAMPLES and the observer starts there where their median absolute
+                              value reads obs_slow_noise or more; 0: off, the default (decided at TUNE_SLOW_SAMPLES) */
     double gain_time;      /* drive gain estimate: forgetting time, s (2); 0: gains taken as 1 */
     double damp_adapt;     /* swing damping error estimate: adaptation rate, 1/s (0: none) */
     double damp_cancel;    /* fraction of the estimated damping error cancelled by the trolley (1) */
