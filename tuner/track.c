@@ -2659,10 +2659,12 @@ static void track_slow(track_ctl *c, const tune_fly_opts *o, long n, double Tc, 
         c->snd2++;
         int take;
         if (!late) {
-            take = c->snd2 == TUNE_SLOW_SAMPLES && c->sd2 >= 6.0 * (double)c->snd2 * o->obs_slow_noise * o->obs_slow_noise;
+            take = c->snd2 == TUNE_SLOW_SAMPLES &&
+                   c->sd2 >= 6.0 * (double)c->snd2 * o->obs_slow_noise * o->obs_slow_noise;
         } else {
             c->sa[c->snd2 - 1] = fabs(d2);
-            take = c->snd2 == TUNE_SLOW_SAMPLES && c->sd2 >= 6.0 * (double)c->snd2 * o->obs_slow_early * o->obs_slow_early;
+            take = c->snd2 == TUNE_SLOW_SAMPLES &&
+                   c->sd2 >= 6.0 * (double)c->snd2 * o->obs_slow_early * o->obs_slow_early;
             if (c->snd2 == 2 * TUNE_SLOW_SAMPLES) {
                 /* the median |second difference|, 0.6745 sqrt(6) sd of a white noise: a re-plan's or the delay
                  * bank's jump of the reference (a quiet plant's mean square read 6.5 mm at 4 s) is not in it */

@@ -354,8 +354,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                TUNE_ERR_INPUT;
     if (!(o->fly.obs_slow_early == 0.0 ||
           (o->fly.obs_slow_early >= o->fly.obs_slow_noise && o->fly.obs_slow_early <= 0.1)))
-        return crane_case_fail(c, "tune", "obs_slow_early", "must be 0 (off) or in [obs_slow_noise, 0.1] = [%g, 0.1] m, got %g",
-                               o->fly.obs_slow_noise, o->fly.obs_slow_early), TUNE_ERR_INPUT;
+        return crane_case_fail(c, "tune", "obs_slow_early",
+                               "must be 0 (off) or in [obs_slow_noise, 0.1] = [%g, 0.1] m, got %g", o->fly.obs_slow_noise,
+                               o->fly.obs_slow_early), TUNE_ERR_INPUT;
     if (!(o->fly.gain_time >= 0.0 && o->fly.gain_time <= 1e3))
         return crane_case_fail(c, "tune", "gain_time", "must be in [0, 1000] s, got %g", o->fly.gain_time),
                TUNE_ERR_INPUT;
