@@ -73,6 +73,9 @@ check "replan_arrive out of range (3D case)" "replan_arrive: must be 0 (off) or 
 check "replan_wind_eq not 0, 1 or 2" "replan_wind_eq: must be 0 (off), 1 (on) or 2 (a failed re-plan's retry), got 3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_wind_eq=3
 check "replan_wind_eq_late out of range" "replan_wind_eq_late: must be 0 (off) or in (0, 0.2], got 0.3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_wind_eq_late=0.3
 check "replan_wind_eq_late without replan_wind_eq = 2" "replan_wind_eq_late: needs replan_wind_eq = 2 and replan_damping_late > 0" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_wind_eq_late=0.04 --set tune.replan_wind_eq=1
+check "replan_start_clamp not 0 or 1" "replan_start_clamp: must be 0 (off) or 1 (on), got 0.5" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_start_clamp=0.5
+check "replan_hoist_lag out of range" "replan_hoist_lag: must be 0 (off) or in [0.5, 1), got 1" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_hoist_lag=1
+check "replan_hoist_lag without replan_hoist_fit" "replan_hoist_lag: needs replan_hoist_fit > 0" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_hoist_lag=0.9 --set tune.replan_hoist_fit=0
 check "replan_hoist_curve out of range" "replan_hoist_curve: must be 0 (off) or in (0, 1], got 1.5" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_hoist_curve=1.5
 check "drive_lag_max out of range" "drive_lag_max: must be 0 (off) or in (0, 1] s, got 2" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.drive_lag_max=2
 check "--set bad tune.replan_gain" "replan_gain: must be 0 (never) or in (0, 0.5]" "$rtg" fuzzy "$good" --set tune.replan_gain=-0.1

@@ -2314,6 +2314,92 @@ static int t_hoist_curve(const char *case_path, const char *fll, const char *sel
     return failures != 0;
 }
 
+/* T30 replan_start_clamp (docs/tracking.md issue 16, "A re-plan's start past a speed limit"): a re-plan whose
+ * start has a drive's encoder speed past its speed limit (the drive settles on it from above, e.g. 4e-7 m/s
+ * over) is refused by the planner. train_mix_01 at 15 m: the re-plan fails (+15.12 mm at 1.0412 T_opt); with
+ * the speed taken at the limit it is made (+0.25 mm at 1.0218). select_mix_02 at 7 m: the re-plan at 12.89 s
+ * (the hoist 0.452000403 m/s of the 0.452) fails without it; with it it is planned and refused as ending late
+ * (replan_damping_late), the landing the same (+35.83 mm). The nominal flights the same bits */
+static int t_start_clamp(const char *case_path, const char *fll, const char *train_dir, const char *sel_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant p1, p2;
+    crane_case *c = behind_setup(case_path, fll, train_dir, "train_mix_01", &st, &et, &p1);
+    if (!c || failures)
+        return 1;
+    dir_plant(sel_dir, "select_mix_02", &p2);
+    if (failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_start_clamp = 0.0;
+    on.replan_start_clamp = 1.0;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 15.0, et, &p1, &r0) && fly_one(&st, &on, 15.0, et, &p1, &r)) {
+        printf("T30 train_mix_01 15 m: without replan_start_clamp eps %+.2f mm, T_land / T_opt %.4f, re-plans %d "
+               "(failed %d); with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d (failed %d)\n", 1e3 * r0.eps_m,
+               r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s,
+               r.nreplan, r.nreplan_fail);
+        CHECK(r0.nreplan == 0 && r0.nreplan_fail == 1 && fabs(1e3 * r0.eps_m - 15.12) < 0.05 * 15.12,
+              "without it: %d re-plans, %d failed, %.2f mm (measured 0, 1, +15.12 mm)", r0.nreplan, r0.nreplan_fail,
+              1e3 * r0.eps_m);
+        CHECK(r.nreplan == 1 && r.nreplan_fail == 0 && fabs(r.eps_m) < 0.001 &&
+                  fabs(r.T_land / r.T_opt - 1.0218) < 0.005 && r.v_land_m_s <= 0.2,
+              "with it: %d re-plans, %d failed, %.2f mm (measured +0.25), %.4f T_opt (1.0218), v_land %.3f m/s",
+              r.nreplan, r.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+    }
+    if (fly_one(&st, &off, 7.0, et, &p2, &r0) && fly_one(&st, &on, 7.0, et, &p2, &r)) {
+        printf("T30 select_mix_02 7 m: without eps %+.2f mm, re-plans %d (failed %d); with it %+.2f mm, re-plans %d "
+               "(failed %d)\n", 1e3 * r0.eps_m, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.nreplan, r.nreplan_fail);
+        CHECK(r0.nreplan_fail == 1 && r.nreplan_fail == 0 && r.nreplan == 0 && fabs(r.eps_m - r0.eps_m) < 1e-4,
+              "select_mix_02 7 m: failed %d -> %d, re-plans %d, %.2f -> %.2f mm (measured 1 -> 0, 0, the same +35.83)",
+              r0.nreplan_fail, r.nreplan_fail, r.nreplan, 1e3 * r0.eps_m, 1e3 * r.eps_m);
+    }
+    nominal_same(&st, &off, &on, et, "replan_start_clamp");
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T31 replan_hoist_lag (docs/tracking.md issue 16, "A hoist lag's braking after a re-plan"): select_mix_06 (D_r
+ * x0.331, 1740 N, a 0.183 s hoist lag the gain watch reads at its 0.70 clamp, refused by replan_hoist_fit) at 3
+ * / 7 m: the damping re-plan at 7.16 / 7.22 s (x0.35 / x0.39, right) brakes the hoist at its full limit, the
+ * lagged hoist cannot follow it and the spreader touches down early at 0.10 m/s: -46.58 / -61.41 mm at 0.9614 /
+ * 0.9567 T_opt. Re-planned at 0.9 of the hoist's limit: -7.96 / -9.48 mm at 1.0028 / 1.0071. The nominal
+ * flights the same bits */
+static int t_hoist_lag(const char *case_path, const char *fll, const char *sel_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant p6;
+    crane_case *c = behind_setup(case_path, fll, sel_dir, "select_mix_06", &st, &et, &p6);
+    if (!c || failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_hoist_lag = 0.0;
+    on.replan_hoist_lag = 0.9;
+    const double d0[2] = {3.0, 7.0}, e0[2] = {-46.58, -61.41}, e1[2] = {-7.96, -9.48}, t1[2] = {1.0028, 1.0071};
+    for (int i = 0; i < 2; i++) {
+        tune_fly_result r, r0;
+        if (!fly_one(&st, &off, d0[i], et, &p6, &r0) || !fly_one(&st, &on, d0[i], et, &p6, &r))
+            continue;
+        printf("T31 select_mix_06 %g m: without replan_hoist_lag eps %+.2f mm, T_land / T_opt %.4f, v_land %.3f m/s; "
+               "with 0.9 %+.2f mm, %.4f, %.3f m/s (re-plans %d, failed %d)\n", d0[i], 1e3 * r0.eps_m,
+               r0.T_land / r0.T_opt, r0.v_land_m_s, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan,
+               r.nreplan_fail);
+        CHECK(fabs(1e3 * r0.eps_m - e0[i]) < 0.05 * fabs(e0[i]), "without it at %g m: %+.2f mm (measured %+.2f)", d0[i],
+              1e3 * r0.eps_m, e0[i]);
+        CHECK(fabs(1e3 * r.eps_m - e1[i]) < 0.05 * fabs(e1[i]) && fabs(r.T_land / r.T_opt - t1[i]) < 0.005 &&
+                  r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "with it at %g m: %+.2f mm (measured %+.2f), %.4f T_opt (%.4f), v_land %.3f m/s", d0[i], 1e3 * r.eps_m,
+              e1[i], r.T_land / r.T_opt, t1[i], r.v_land_m_s);
+    }
+    nominal_same(&st, &off, &on, et, "replan_hoist_lag");
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
 /* T20 touchdown_lead (README issue 16, "The touch-down's lead"): the hoist's reference creeps from
  * T - lead instead of from rest at T, where a re-plan has made the reference flown end more than
  * touchdown_lead_late (0.02) of T after the first's. A cable that reads long leaves the spreader above
@@ -2495,6 +2581,10 @@ int main(int argc, char **argv)
         return t_bank_calm(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "slow_noise"))
         return t_slow_noise(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "hoist_lag"))
+        return t_hoist_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 6 && !strcmp(argv[1], "start_clamp"))
+        return t_start_clamp(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 6 && !strcmp(argv[1], "hoist_curve"))
         return t_hoist_curve(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "wind_eq_late"))

@@ -126,6 +126,17 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_hoist_curve
            COMMAND test_tune hoist_curve ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix ${PROJECT_SOURCE_DIR}/cases/plants/family/combined_mild.ini)
+  # replan_start_clamp: a re-plan's start past a drive's speed limit taken at it (the planner refused it:
+  # train_mix_01 15 m's failed re-plan made, +15.12 -> +0.25 mm; select_mix_02 7 m 1 -> 0 failed; the nominal the
+  # same bits)
+  add_test(NAME tune_start_clamp
+           COMMAND test_tune start_clamp ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/train_mix ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
+  # replan_hoist_lag: a hoist lag (its gain refused by replan_hoist_fit) re-planned at 0.9 of the hoist's limit
+  # (select_mix_06 3 / 7 m -46.58 / -61.41 -> -7.96 / -9.48 mm; the nominal the same bits)
+  add_test(NAME tune_hoist_lag
+           COMMAND test_tune hoist_lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
+                   ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
   # obs_slow_bandwidth: a camera found slow and noisy, the loop's swing and wind inputs from a second observer at
   # 1.5 rad/s (train_mix_13 12 / 15 m +29.16 / +33.45 -> +8.65 / +13.01 mm, missed without; train_mix_08 at every
   # period, train_mix_06 quiet at 10 Hz and the nominal the same bits)

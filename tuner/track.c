@@ -194,6 +194,8 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_wind_eq = 0.0;
     o->replan_wind_eq_late = 0.0;
     o->replan_hoist_curve = 0.0;
+    o->replan_start_clamp = 0.0;
+    o->replan_hoist_lag = 0.0;
     o->replan_hoist_fit = 0.0;
     o->touchdown_lead_damped = 0.0;
 }
@@ -1349,14 +1351,23 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
  * (train_mix_12 0.727 at 0.72 s, its fit leaving 0.11; select_mix_05 0.700 at 7.99 s, 0.69), and the
  * damping or cable re-plan then slows the hoist: its reference ends 0.06-0.10 T late (train_mix_12 3 m
  * 19.52 s for 17.80). A hoist that is only weak fits its gain exactly (mix_21 0.921, mix_15 0.908: the
- * misfit 1e-15); 0: the estimate always, the default */
+ * misfit 1e-15); 0: the estimate always, the default.
+ * replan_hoist_lag (docs/tracking.md issue 16, "A hoist lag's braking after a re-plan"): where the fit
+ * refuses the estimate, the key instead of 1. A re-plan at the hoist's full limit brakes it at the limit
+ * to the end's cable; a hoist that lags (select_mix_06's 0.183 s) starts its braking late, the loop's
+ * command saturated at the limit cannot make that up, and the spreader touches down 0.7-0.9 s early at
+ * 0.10-0.11 m/s, the trolley still placing it (3 / 7 / 12 m -46.58 / -61.41 / -64.35 mm; with the hoist
+ * lag removed +5.82 / +4.12 / -19.08 mm at 1.00 T_opt): the re-plan at 0.9 of the limit leaves the
+ * loop that authority (-7.96 / -9.48 / -18.02 mm at 1.0028 / 1.0071 / 0.9849 T_opt) */
 static double track_replan_hoist_gain(const track_ctl *c)
 {
     const double r = c->o->replan_hoist_fit;
     const double *S = c->gq.fit[1].S;
     if (!(r > 0.0) || !(c->gn[1] < 1.0) || !(S[0] > 0.0 && S[2] > 0.0))
         return c->gn[1];
-    return 1.0 - S[1] * S[1] / (S[0] * S[2]) < r ? c->gn[1] : 1.0;
+    if (1.0 - S[1] * S[1] / (S[0] * S[2]) < r)
+        return c->gn[1];
+    return c->o->replan_hoist_lag > 0.0 ? c->o->replan_hoist_lag : 1.0;
 }
 
 /* a re-plan's start: the first reference's state with the trolley and hoist from the encoders
@@ -1369,6 +1380,18 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
     x0[CRANE_RATE(CRANE_X_T)] = s->v_T;
     x0[CRANE_L] = s->l;
     x0[CRANE_RATE(CRANE_L)] = s->v_l;
+    /* replan_start_clamp (docs/tracking.md issue 16, "A re-plan's start past a speed limit"): an
+     * encoder speed past the drive's speed limit taken at the limit. The plant's drive settles on
+     * its limit from above (select_mix_02 7 m's hoist at 12.89 s: 0.452000403 m/s of the 0.452)
+     * and the planner refuses a start past it (plan.c: "the start trolley or hoist speed exceeds
+     * its limit"): such a re-plan always failed; a speed within the limit is taken as it is */
+    if (c->o->replan_start_clamp > 0.0)
+        for (int q = 0; q < 2; q++) {
+            const int i = q ? CRANE_L : CRANE_X_T;
+            const double vm = c->ref->act.vel[i];
+            if (fabs(x0[CRANE_RATE(i)]) > vm)
+                x0[CRANE_RATE(i)] = copysign(vm, x0[CRANE_RATE(i)]);
+        }
     x0[CRANE_R_X] = rr + c->eh;
     x0[CRANE_RATE(CRANE_R_X)] = vrr + c->edh;
 }

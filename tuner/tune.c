@@ -295,6 +295,9 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
                               &o->fly.replan_wind_eq_late) ||
         crane_case_get_double(c, "tune", "replan_hoist_curve", o->fly.replan_hoist_curve,
                               &o->fly.replan_hoist_curve) ||
+        crane_case_get_double(c, "tune", "replan_start_clamp", o->fly.replan_start_clamp,
+                              &o->fly.replan_start_clamp) ||
+        crane_case_get_double(c, "tune", "replan_hoist_lag", o->fly.replan_hoist_lag, &o->fly.replan_hoist_lag) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
         crane_case_get_double(c, "tune", "replan_damping_iso", o->fly.replan_damping_iso,
                               &o->fly.replan_damping_iso) ||
@@ -478,6 +481,13 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         return crane_case_fail(c, "tune", "replan_hoist_fit", "must be 0 (off) or in (0, 1), got %g",
                                o->fly.replan_hoist_fit),
                TUNE_ERR_INPUT;
+    if (!(o->fly.replan_hoist_lag == 0.0 || (o->fly.replan_hoist_lag >= 0.5 && o->fly.replan_hoist_lag < 1.0)))
+        return crane_case_fail(c, "tune", "replan_hoist_lag", "must be 0 (off) or in [0.5, 1), got %g",
+                               o->fly.replan_hoist_lag),
+               TUNE_ERR_INPUT;
+    if (o->fly.replan_hoist_lag > 0.0 && !(o->fly.replan_hoist_fit > 0.0))
+        return crane_case_fail(c, "tune", "replan_hoist_lag", "needs replan_hoist_fit > 0 (the fit that refuses the gain)"),
+               TUNE_ERR_INPUT;
     if (o->fly.replan_hoist_fit > 0.0 && o->fly.replan_gain == 0.0) /* (a bad replan_gain: its own error) */
         return crane_case_fail(c, "tune", "replan_hoist_fit", "needs replan_gain > 0 (the gain watch's fit it reads)"),
                TUNE_ERR_INPUT;
@@ -519,6 +529,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (!(o->fly.replan_hoist_curve >= 0.0 && o->fly.replan_hoist_curve <= 1.0))
         return crane_case_fail(c, "tune", "replan_hoist_curve", "must be 0 (off) or in (0, 1], got %g",
                                o->fly.replan_hoist_curve),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_start_clamp == 0.0 || o->fly.replan_start_clamp == 1.0))
+        return crane_case_fail(c, "tune", "replan_start_clamp", "must be 0 (off) or 1 (on), got %g",
+                               o->fly.replan_start_clamp),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_behind_keep == 0.0 || o->fly.replan_behind_keep == 1.0))
         return crane_case_fail(c, "tune", "replan_behind_keep", "must be 0 (off) or 1 (on), got %g",

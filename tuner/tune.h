@@ -386,6 +386,17 @@ typedef struct tune_fly_opts {
                               retries) from that rate cut to the key times the curve, the rest of the
                               hoist's error left to the feedback; 0: off, the default (README issue 16,
                               "A hoist past its braking curve at a re-plan") */
+    double replan_start_clamp; /* 2D: 1: a re-plan's start (track.c replan_start) takes an encoder speed past
+                              the trolley's or hoist's speed limit at that limit (the planner refuses such a
+                              start: the drive settles on its limit from above, e.g. 4e-7 m/s over it, and
+                              the re-plan always failed there); 0: off, the default (docs/tracking.md issue
+                              16, "A re-plan's start past a speed limit") */
+    double replan_hoist_lag; /* 2D, with replan_hoist_fit: in [0.5, 1): where replan_hoist_fit refuses the
+                              hoist's gain estimate (its fit leaves the key or more unexplained: a hoist lag),
+                              the re-plan takes the hoist's acceleration limit times this instead of 1, so
+                              that the lagged drive has authority left in the final braking (track.c
+                              track_replan_hoist_gain); 0: 1 there, the default (docs/tracking.md issue 16,
+                              "A hoist lag's braking after a re-plan") */
 } tune_fly_opts;
 void tune_fly_opts_default(tune_fly_opts *o);
 
