@@ -2022,6 +2022,9 @@ static int t_hoist_fit(const char *case_path, const char *fll, const char *dir)
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_hoist_fit = 0.0;
     on.replan_hoist_fit = 0.05;
+    /* (replan_hoist_lag off, as measured: cases/ch7.ini's 0.85 re-plans the lagged hoist at 0.85 of its limit
+     * where this key refuses its estimate, T31) */
+    off.replan_hoist_lag = on.replan_hoist_lag = 0.0;
     static const double d0[2] = {3.0, 12.0}, t_on[2] = {0.9870, 0.9737};
     tune_fly_result r, r0;
     for (int k = 0; k < 2; k++)
@@ -2365,8 +2368,8 @@ static int t_start_clamp(const char *case_path, const char *fll, const char *tra
  * x0.331, 1740 N, a 0.183 s hoist lag the gain watch reads at its 0.70 clamp, refused by replan_hoist_fit) at 3
  * / 7 m: the damping re-plan at 7.16 / 7.22 s (x0.35 / x0.39, right) brakes the hoist at its full limit, the
  * lagged hoist cannot follow it and the spreader touches down early at 0.10 m/s: -46.58 / -61.41 mm at 0.9614 /
- * 0.9567 T_opt. Re-planned at 0.9 of the hoist's limit: -7.96 / -9.48 mm at 1.0028 / 1.0071. The nominal
- * flights the same bits */
+ * 0.9567 T_opt. Re-planned at 0.85 of the hoist's limit (cases/ch7.ini): -11.45 / -16.31 mm at 1.0118 /
+ * 1.0128. The nominal flights the same bits */
 static int t_hoist_lag(const char *case_path, const char *fll, const char *sel_dir)
 {
     tune_setup st;
@@ -2377,14 +2380,14 @@ static int t_hoist_lag(const char *case_path, const char *fll, const char *sel_d
         return 1;
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_hoist_lag = 0.0;
-    on.replan_hoist_lag = 0.9;
-    const double d0[2] = {3.0, 7.0}, e0[2] = {-46.58, -61.41}, e1[2] = {-7.96, -9.48}, t1[2] = {1.0028, 1.0071};
+    on.replan_hoist_lag = 0.85;
+    const double d0[2] = {3.0, 7.0}, e0[2] = {-46.58, -61.41}, e1[2] = {-11.45, -16.31}, t1[2] = {1.0118, 1.0128};
     for (int i = 0; i < 2; i++) {
         tune_fly_result r, r0;
         if (!fly_one(&st, &off, d0[i], et, &p6, &r0) || !fly_one(&st, &on, d0[i], et, &p6, &r))
             continue;
         printf("T31 select_mix_06 %g m: without replan_hoist_lag eps %+.2f mm, T_land / T_opt %.4f, v_land %.3f m/s; "
-               "with 0.9 %+.2f mm, %.4f, %.3f m/s (re-plans %d, failed %d)\n", d0[i], 1e3 * r0.eps_m,
+               "with 0.85 %+.2f mm, %.4f, %.3f m/s (re-plans %d, failed %d)\n", d0[i], 1e3 * r0.eps_m,
                r0.T_land / r0.T_opt, r0.v_land_m_s, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan,
                r.nreplan_fail);
         CHECK(fabs(1e3 * r0.eps_m - e0[i]) < 0.05 * fabs(e0[i]), "without it at %g m: %+.2f mm (measured %+.2f)", d0[i],

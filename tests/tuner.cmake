@@ -132,8 +132,8 @@ if(TARGET rtg_tuner)
   add_test(NAME tune_start_clamp
            COMMAND test_tune start_clamp ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/train_mix ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
-  # replan_hoist_lag: a hoist lag (its gain refused by replan_hoist_fit) re-planned at 0.9 of the hoist's limit
-  # (select_mix_06 3 / 7 m -46.58 / -61.41 -> -7.96 / -9.48 mm; the nominal the same bits)
+  # replan_hoist_lag: a hoist lag (its gain refused by replan_hoist_fit) re-planned at 0.85 of the hoist's limit
+  # (select_mix_06 3 / 7 m -46.58 / -61.41 -> -11.45 / -16.31 mm; the nominal the same bits)
   add_test(NAME tune_hoist_lag
            COMMAND test_tune hoist_lag ${PROJECT_SOURCE_DIR}/cases/ch7.ini ${PROJECT_SOURCE_DIR}/cases/tuned.fll
                    ${PROJECT_SOURCE_DIR}/cases/plants/select_mix)
