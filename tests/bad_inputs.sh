@@ -98,7 +98,7 @@ check "damp_bank_low_ratio without replan_damping" "damp_bank_low_ratio: needs r
 check "--set bad tune.replan_hoist_fit" "replan_hoist_fit: must be 0 (off) or in (0, 1), got 1" "$rtg" fuzzy "$good" --set tune.replan_hoist_fit=1
 check "replan_hoist_fit without replan_gain" "replan_hoist_fit: needs replan_gain > 0" "$rtg" fuzzy "$good" --set tune.replan_hoist_fit=0.05 --set tune.replan_gain=0 --set tune.damp_bank_wind_drive=0
 check "--set bad tune.replan_brake" "replan_brake: must be 0 (never) or in (0, 100] m/s, got -1" "$rtg" fuzzy "$good" --set tune.replan_brake=-1
-check "replan_brake without replan_gain" "replan_brake: needs replan_gain > 0" "$rtg" fuzzy "$good" --set tune.replan_brake=0.01 --set tune.replan_gain=0 --set tune.damp_bank_wind_drive=0 --set tune.replan_hoist_fit=0
+check "replan_brake without replan_gain" "replan_brake: needs replan_gain > 0" "$rtg" fuzzy "$good" --set tune.replan_brake=0.01 --set tune.replan_gain=0 --set tune.damp_bank_wind_drive=0 --set tune.replan_hoist_fit=0 --set tune.replan_hoist_lag=0
 check "replan_brake with replan_deficit" "replan_brake: not with replan_deficit > 0" "$rtg" fuzzy "$good" --set tune.replan_deficit=0.03
 check "--set bad tune.touchdown_lead_damped" "touchdown_lead_damped: must be 0 (off) or in (0, 0.15] m, got 0.5" "$rtg" fuzzy "$good" --set tune.touchdown_lead_damped=0.5
 check "touchdown_lead_damped without replan_cable" "touchdown_lead_damped: needs replan_cable > 0" "$rtg" fuzzy "$good" --set tune.touchdown_lead_damped=0.05 --set tune.replan_cable=0
