@@ -1357,8 +1357,8 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
  * to the end's cable; a hoist that lags (select_mix_06's 0.183 s) starts its braking late, the loop's
  * command saturated at the limit cannot make that up, and the spreader touches down 0.7-0.9 s early at
  * 0.10-0.11 m/s, the trolley still placing it (3 / 7 / 12 m -46.58 / -61.41 / -64.35 mm; with the hoist
- * lag removed +5.82 / +4.12 / -19.08 mm at 1.00 T_opt): the re-plan at 0.9 of the limit leaves the
- * loop that authority (-7.96 / -9.48 / -18.02 mm at 1.0028 / 1.0071 / 0.9849 T_opt) */
+ * lag removed +5.82 / +4.12 / -19.08 mm at 1.00 T_opt): the re-plan at 0.85 of the limit (cases/ch7.ini)
+ * leaves the loop that authority (-11.45 / -16.31 / -21.72 mm at 1.0118 / 1.0128 / 0.9918 T_opt) */
 static double track_replan_hoist_gain(const track_ctl *c)
 {
     const double r = c->o->replan_hoist_fit;
