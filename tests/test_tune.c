@@ -2022,6 +2022,9 @@ static int t_hoist_fit(const char *case_path, const char *fll, const char *dir)
     tune_fly_opts off = st.fly, on = st.fly;
     off.replan_hoist_fit = 0.0;
     on.replan_hoist_fit = 0.05;
+    /* (replan_hoist_lag off, as measured: cases/ch7.ini's 0.85 re-plans the lagged hoist at 0.85 of its limit
+     * where this key refuses its estimate, T31) */
+    off.replan_hoist_lag = on.replan_hoist_lag = 0.0;
     static const double d0[2] = {3.0, 12.0}, t_on[2] = {0.9870, 0.9737};
     tune_fly_result r, r0;
     for (int k = 0; k < 2; k++)
@@ -2363,7 +2366,7 @@ static int t_hoist_curve(const char *case_path, const char *fll, const char *sel
     return failures != 0;
 }
 
-/* T31 replan_damping_hoist (README issue 16, "A damping re-plan braking a lagged hoist at its limit"):
+/* T32 replan_damping_hoist (README issue 16, "A damping re-plan braking a lagged hoist at its limit"):
  * train_mix_15 (D_r x1.887, a hoist lag 0.107 s, the cable read 49 mm short, a 10 Hz camera) at 12 m: the
  * damping re-plan at 3.71 s (x1.99, to 19.063 s) brakes the hoist onto the landing at its limit; the lagged
  * hoist runs 37 mm ahead of it with no authority left and touches down 1.3 s before the end, the spreader
@@ -2384,7 +2387,7 @@ static int t_damping_hoist(const char *case_path, const char *fll, const char *t
     on.replan_damping_hoist = 0.75;
     tune_fly_result r, r0;
     if (fly_one(&st, &off, 12.0, et, &p15, &r0) && fly_one(&st, &on, 12.0, et, &p15, &r)) {
-        printf("T31 train_mix_15 12 m: without replan_damping_hoist eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
+        printf("T32 train_mix_15 12 m: without replan_damping_hoist eps %+.2f mm, T_land / T_opt %.4f, re-plans %d; "
                "with 0.75 %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d\n", 1e3 * r0.eps_m, r0.T_land / r0.T_opt,
                r0.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan);
         CHECK(r0.nreplan == 1 && r0.eps_m > 0.025, "without it: %d re-plans, %.2f mm (measured 1, +70.17 mm)",
@@ -2395,12 +2398,98 @@ static int t_damping_hoist(const char *case_path, const char *fll, const char *t
               r.nreplan, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
     }
     if (fly_one(&st, &off, 12.0, et, &p06, &r0) && fly_one(&st, &on, 12.0, et, &p06, &r)) {
-        printf("T31 train_mix_06 12 m: eps %+.2f / %+.2f mm, re-plans %d / %d\n", 1e3 * r0.eps_m, 1e3 * r.eps_m,
+        printf("T32 train_mix_06 12 m: eps %+.2f / %+.2f mm, re-plans %d / %d\n", 1e3 * r0.eps_m, 1e3 * r.eps_m,
                r0.nreplan, r.nreplan);
         CHECK(r0.nreplan >= 1 && r.eps_m == r0.eps_m && r.T_land == r0.T_land && r.nreplan == r0.nreplan,
               "train_mix_06 (no hoist lag) not the same bits: %.6f / %.6f mm", 1e3 * r0.eps_m, 1e3 * r.eps_m);
     }
     nominal_same(&st, &off, &on, et, "replan_damping_hoist");
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T33 replan_start_clamp (docs/tracking.md issue 16, "A re-plan's start past a speed limit"): a re-plan whose
+ * start has a drive's encoder speed past its speed limit (the drive settles on it from above, e.g. 4e-7 m/s
+ * over) is refused by the planner. train_mix_01 at 15 m: the re-plan fails (+15.12 mm at 1.0412 T_opt); with
+ * the speed taken at the limit it is made (+0.25 mm at 1.0218). select_mix_02 at 7 m: the re-plan at 12.89 s
+ * (the hoist 0.452000403 m/s of the 0.452) fails without it; with it it is planned and refused as ending late
+ * (replan_damping_late), the landing the same (+35.83 mm). The nominal flights the same bits */
+static int t_start_clamp(const char *case_path, const char *fll, const char *train_dir, const char *sel_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant p1, p2;
+    crane_case *c = behind_setup(case_path, fll, train_dir, "train_mix_01", &st, &et, &p1);
+    if (!c || failures)
+        return 1;
+    dir_plant(sel_dir, "select_mix_02", &p2);
+    if (failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_start_clamp = 0.0;
+    on.replan_start_clamp = 1.0;
+    tune_fly_result r, r0;
+    if (fly_one(&st, &off, 15.0, et, &p1, &r0) && fly_one(&st, &on, 15.0, et, &p1, &r)) {
+        printf("T33 train_mix_01 15 m: without replan_start_clamp eps %+.2f mm, T_land / T_opt %.4f, re-plans %d "
+               "(failed %d); with it %+.2f mm, %.4f, v_land %.3f m/s, re-plans %d (failed %d)\n", 1e3 * r0.eps_m,
+               r0.T_land / r0.T_opt, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s,
+               r.nreplan, r.nreplan_fail);
+        CHECK(r0.nreplan == 0 && r0.nreplan_fail == 1 && fabs(1e3 * r0.eps_m - 15.12) < 0.05 * 15.12,
+              "without it: %d re-plans, %d failed, %.2f mm (measured 0, 1, +15.12 mm)", r0.nreplan, r0.nreplan_fail,
+              1e3 * r0.eps_m);
+        CHECK(r.nreplan == 1 && r.nreplan_fail == 0 && fabs(r.eps_m) < 0.001 &&
+                  fabs(r.T_land / r.T_opt - 1.0218) < 0.005 && r.v_land_m_s <= 0.2,
+              "with it: %d re-plans, %d failed, %.2f mm (measured +0.25), %.4f T_opt (1.0218), v_land %.3f m/s",
+              r.nreplan, r.nreplan_fail, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s);
+    }
+    if (fly_one(&st, &off, 7.0, et, &p2, &r0) && fly_one(&st, &on, 7.0, et, &p2, &r)) {
+        printf("T33 select_mix_02 7 m: without eps %+.2f mm, re-plans %d (failed %d); with it %+.2f mm, re-plans %d "
+               "(failed %d)\n", 1e3 * r0.eps_m, r0.nreplan, r0.nreplan_fail, 1e3 * r.eps_m, r.nreplan, r.nreplan_fail);
+        CHECK(r0.nreplan_fail == 1 && r.nreplan_fail == 0 && r.nreplan == 0 && fabs(r.eps_m - r0.eps_m) < 1e-4,
+              "select_mix_02 7 m: failed %d -> %d, re-plans %d, %.2f -> %.2f mm (measured 1 -> 0, 0, the same +35.83)",
+              r0.nreplan_fail, r.nreplan_fail, r.nreplan, 1e3 * r0.eps_m, 1e3 * r.eps_m);
+    }
+    nominal_same(&st, &off, &on, et, "replan_start_clamp");
+    fz_engine_free(et);
+    crane_case_free(c);
+    return failures != 0;
+}
+
+/* T34 replan_hoist_lag (docs/tracking.md issue 16, "A hoist lag's braking after a re-plan"): select_mix_06 (D_r
+ * x0.331, 1740 N, a 0.183 s hoist lag the gain watch reads at its 0.70 clamp, refused by replan_hoist_fit) at 3
+ * / 7 m: the damping re-plan at 7.16 / 7.22 s (x0.35 / x0.39, right) brakes the hoist at its full limit, the
+ * lagged hoist cannot follow it and the spreader touches down early at 0.10 m/s: -46.58 / -61.41 mm at 0.9614 /
+ * 0.9567 T_opt. Re-planned at 0.85 of the hoist's limit (cases/ch7.ini): -11.45 / -16.31 mm at 1.0118 /
+ * 1.0128. The nominal flights the same bits */
+static int t_hoist_lag(const char *case_path, const char *fll, const char *sel_dir)
+{
+    tune_setup st;
+    fz_engine *et = NULL;
+    fz_plant p6;
+    crane_case *c = behind_setup(case_path, fll, sel_dir, "select_mix_06", &st, &et, &p6);
+    if (!c || failures)
+        return 1;
+    tune_fly_opts off = st.fly, on = st.fly;
+    off.replan_hoist_lag = 0.0;
+    on.replan_hoist_lag = 0.85;
+    const double d0[2] = {3.0, 7.0}, e0[2] = {-46.58, -61.41}, e1[2] = {-11.45, -16.31}, t1[2] = {1.0118, 1.0128};
+    for (int i = 0; i < 2; i++) {
+        tune_fly_result r, r0;
+        if (!fly_one(&st, &off, d0[i], et, &p6, &r0) || !fly_one(&st, &on, d0[i], et, &p6, &r))
+            continue;
+        printf("T34 select_mix_06 %g m: without replan_hoist_lag eps %+.2f mm, T_land / T_opt %.4f, v_land %.3f m/s; "
+               "with 0.85 %+.2f mm, %.4f, %.3f m/s (re-plans %d, failed %d)\n", d0[i], 1e3 * r0.eps_m,
+               r0.T_land / r0.T_opt, r0.v_land_m_s, 1e3 * r.eps_m, r.T_land / r.T_opt, r.v_land_m_s, r.nreplan,
+               r.nreplan_fail);
+        CHECK(fabs(1e3 * r0.eps_m - e0[i]) < 0.05 * fabs(e0[i]), "without it at %g m: %+.2f mm (measured %+.2f)", d0[i],
+              1e3 * r0.eps_m, e0[i]);
+        CHECK(fabs(1e3 * r.eps_m - e1[i]) < 0.05 * fabs(e1[i]) && fabs(r.T_land / r.T_opt - t1[i]) < 0.005 &&
+                  r.T_land <= 1.05 * r.T_opt && r.v_land_m_s <= 0.2,
+              "with it at %g m: %+.2f mm (measured %+.2f), %.4f T_opt (%.4f), v_land %.3f m/s", d0[i], 1e3 * r.eps_m,
+              e1[i], r.T_land / r.T_opt, t1[i], r.v_land_m_s);
+    }
+    nominal_same(&st, &off, &on, et, "replan_hoist_lag");
     fz_engine_free(et);
     crane_case_free(c);
     return failures != 0;
@@ -2591,6 +2680,10 @@ int main(int argc, char **argv)
         return t_slow_early(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "damping_hoist"))
         return t_damping_hoist(argv[2], argv[3], argv[4]);
+    if (argc >= 5 && !strcmp(argv[1], "hoist_lag"))
+        return t_hoist_lag(argv[2], argv[3], argv[4]);
+    if (argc >= 6 && !strcmp(argv[1], "start_clamp"))
+        return t_start_clamp(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 6 && !strcmp(argv[1], "hoist_curve"))
         return t_hoist_curve(argv[2], argv[3], argv[4], argv[5]);
     if (argc >= 5 && !strcmp(argv[1], "wind_eq_late"))
