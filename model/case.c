@@ -69,7 +69,7 @@ static const char *const keys_tune[] = {"d0", "validation", "seed", "threads", "
                                         "damp_bank_disturbance", "damp_bank_wind", "damp_bank_wind_ratio", "damp_bank_wind_edge", "damp_bank_wind_drive", "damp_bank_low_ratio", "damp_bank_calm", "damp_bank_wind_low", "replan_damping_late", "replan_behind", "replan_behind_margin", "replan_behind_damping", "replan_behind_keep", "replan_behind_lag", "replan_damping_lag", "replan_damping_lag_ratio", "touchdown_lead", "touchdown_lead_late", "replan_wind_eq", "damp_bank_rate", "replan_cable",
                                         "replan_damping_iso", "replan_end_late", "wind_offset_lead", "touchdown_lead_calm", "damp_bank_start",
                                         "replan_damping_nominal", "damp_bank_high_ratio",
-                                        "drive_lag_max", "replan_arrive", "replan_hoist_fit", "touchdown_lead_damped", "replan_brake", "replan_wind_eq_late", "replan_hoist_curve",
+                                        "drive_lag_max", "replan_arrive", "replan_hoist_fit", "touchdown_lead_damped", "replan_brake", "replan_wind_eq_late", "replan_hoist_curve", "replan_wind_eq_min",
                                         NULL};
 /* [plant]: the crane a controller flies (fuzzy/flight.c, fz_plant_from_case) */
 static const char *const keys_plant[] = {"name", "damping_r_scale", "damping_alpha_scale", "damping_theta_scale",

@@ -69,6 +69,7 @@ check "touchdown_lead out of range" "touchdown_lead: must be 0 (off) or in (0, 2
 check "touchdown_lead_late out of range" "touchdown_lead_late: must be 0 (always) or in (0, 0.5], got 0.6" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.touchdown_lead_late=0.6
 check "touchdown_lead out of range (3D)" "touchdown_lead: must be 0 (off) or in (0, 2] s, got 3" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.touchdown_lead=3
 check "replan_arrive out of range" "replan_arrive: must be 0 (off) or in [0.01, 0.2] m/s, got 0.3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_arrive=0.3
+check "replan_wind_eq_min out of range (3D case)" "replan_wind_eq_min: must be 0 (off) or in (0, 1] m/s^2, got 2" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_wind_eq_min=2
 check "replan_arrive out of range (3D case)" "replan_arrive: must be 0 (off) or in [0.01, 0.2] m/s, got 0.005" "$rtg" fuzzy "$dir/../../../cases/plan_3d.ini" --fis "$dir/../../../cases/tuned.fll" --set tune.replan_arrive=0.005
 check "replan_wind_eq not 0, 1 or 2" "replan_wind_eq: must be 0 (off), 1 (on) or 2 (a failed re-plan's retry), got 3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_wind_eq=3
 check "replan_wind_eq_late out of range" "replan_wind_eq_late: must be 0 (off) or in (0, 0.2], got 0.3" "$rtg" fuzzy "$dir/../../../cases/ch7.ini" --set tune.replan_wind_eq_late=0.3

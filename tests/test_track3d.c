@@ -284,7 +284,7 @@ static int t_replan(int argc, char **argv)
         tdl = !strcmp(argv[1], "touchdown_lead"), low = !strcmp(argv[1], "damp_bank_low_ratio"),
         start = !strcmp(argv[1], "damp_bank_start"), dnom = !strcmp(argv[1], "replan_damping_nominal"),
         high = !strcmp(argv[1], "damp_bank_high_ratio"), arrive = !strcmp(argv[1], "replan_arrive"),
-        wkeys = !strcmp(argv[1], "damp_bank_wind_keys");
+        wkeys = !strcmp(argv[1], "damp_bank_wind_keys"), weqm = !strcmp(argv[1], "replan_wind_eq_min");
     double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
@@ -339,6 +339,8 @@ static int t_replan(int argc, char **argv)
         off.damp_bank_high_ratio = 0.0;
     } else if (arrive) {
         on.replan_arrive = atof(argv[5]);
+    } else if (weqm) {
+        on.replan_wind_eq_min = atof(argv[5]);
         off.replan_arrive = 0.0;
     } else if (dnom) {
         on.replan_damping_nominal = atof(argv[5]);
@@ -455,6 +457,7 @@ static int t_replan(int argc, char **argv)
                       : dnom  ? "replan_damping_nominal"
                       : high  ? "damp_bank_high_ratio"
                       : arrive ? "replan_arrive"
+                      : weqm ? "replan_wind_eq_min"
                               : "replan_wind";
     if (late || tdl) {
         CHECK(off_missed > 0, "without %s every flight lands by 1.05 T_opt: the test shows nothing", key);
@@ -895,7 +898,8 @@ int main(int argc, char **argv)
         !strcmp(argv[1], "wind_offset_lead") || !strcmp(argv[1], "touchdown_lead") ||
         !strcmp(argv[1], "damp_bank_low_ratio") || !strcmp(argv[1], "damp_bank_start") ||
         !strcmp(argv[1], "replan_damping_nominal") || !strcmp(argv[1], "damp_bank_high_ratio") ||
-        !strcmp(argv[1], "replan_arrive") || !strcmp(argv[1], "damp_bank_wind_keys"))
+        !strcmp(argv[1], "replan_arrive") || !strcmp(argv[1], "replan_wind_eq_min") ||
+        !strcmp(argv[1], "damp_bank_wind_keys"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))

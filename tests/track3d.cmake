@@ -168,6 +168,14 @@ if(TARGET rtg_tuner)
            COMMAND test_track3d replan_arrive ${_c}/plan_3d.ini
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_arrive.csv ${_c}/tuned_noreplan.fll 0.12 82.9
                    ${_c}/plants/mix/mix_22.ini)
+  # a failed re-plan under a wind retried about its equilibrium ([tune] replan_wind_eq_min = 0.1, track.c's
+  # tune_wind_eq_shift; off in plan_3d.ini): the nominal flight the same bits as without; combined_strong (2 kN)
+  # on bay1_gantryx within 26.2 mm (measured + 5%: -24.92 mm across the beam); without it +164.03 mm
+  # (docs/tracking3d.md "Failed re-plans under mix_03's wind")
+  add_test(NAME track3d_replan_wind_eq_min
+           COMMAND test_track3d replan_wind_eq_min ${_c}/plan_3d.ini
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/moves3d_weq.csv ${_c}/tuned_noreplan.fll 0.1 26.2
+                   ${_c}/plants/family/combined_strong.ini)
   # the cable offset's re-plan ([tune] replan_cable = 0.04, plan_3d.ini's: track.c's bank of observers
   # over offsets, on r_x and r_y): the nominal flights the same bits as with replan_cable = 0; the
   # family's cable_long / cable_short (+-0.1 m) within 1.64 mm, 0.24 deg and 1.05 T_opt on every move
@@ -239,6 +247,6 @@ if(TARGET rtg_tuner)
                        track3d_replan_damping_iso track3d_replan_end_late track3d_replan_end_late_gain
                        track3d_replan_damping_2d track3d_replan_wind_2d track3d_replan_wind_2d_gust
                        track3d_replan_wind_2d_same track3d_touchdown track3d_touchdown_lead track3d_damp_bank_low_ratio track3d_damp_bank_start
-                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_damp_bank_wind_keys track3d_replan_arrive track3d_tune
+                       track3d_replan_damping_nominal track3d_damp_bank_high_ratio track3d_damp_bank_wind_keys track3d_replan_arrive track3d_replan_wind_eq_min track3d_tune
                        PROPERTIES TIMEOUT 300)
 endif()

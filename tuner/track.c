@@ -193,6 +193,7 @@ void tune_fly_opts_default(tune_fly_opts *o)
     o->replan_arrive = 0.0;
     o->replan_wind_eq = 0.0;
     o->replan_wind_eq_late = 0.0;
+    o->replan_wind_eq_min = 0.0;
     o->replan_hoist_curve = 0.0;
     o->replan_hoist_fit = 0.0;
     o->touchdown_lead_damped = 0.0;
@@ -1401,6 +1402,15 @@ static void replan_start(const track_ctl *c, const fz_sense *s, double rr, doubl
  * 0.37747): 1 so, 0 (x0 as replan_start's) where it is not. Past the curve no plan stops the hoist at l1
  * within its limit (the planner's end), whatever the damping, the force or the trolley's limit:
  * select_mix_16 3 m at 13.80 s, 0.7735 m left at 0.3994 m/s, needs 0.1031 m/s^2 of the 0.1 */
+void tune_wind_eq_shift(double db, double g, double l, double v_l, double *q, double *vq, double *r, double *vr)
+{
+    double beq = db / g;
+    beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq; /* (the feedback's clamp) */
+    *q += beq * l;
+    *vq += beq * v_l;
+    *r -= beq * l;
+    *vr -= beq * v_l;
+}
 static int track_hoist_curve(const track_ctl *c, const fz_sense *s, double rr, double vrr, const double gn[CRANE_NU],
                              double x0[CRANE_NX])
 {
@@ -1457,14 +1467,10 @@ __attribute__((noinline, cold)) static int replan(track_ctl *c, const fz_sense *
             if (pass == 1) {
                 /* (replan_wind_eq: about the rest of the wind's equilibrium, as the feedback's offset;
                  * 2: only where the re-plan with the observed wind in the model failed) */
-                double beq = (c->bw - c->b_plan) / c->g;
-                beq = beq > 0.1 ? 0.1 : beq < -0.1 ? -0.1 : beq; /* (the feedback's clamp) */
                 bplan = c->b_plan;
                 F[0] = bplan * base->spec.params.m_s;
-                x0[CRANE_X_T] += beq * s->l;
-                x0[CRANE_RATE(CRANE_X_T)] += beq * s->v_l;
-                x0[CRANE_R_X] -= beq * s->l;
-                x0[CRANE_RATE(CRANE_R_X)] -= beq * s->v_l;
+                tune_wind_eq_shift(c->bw - c->b_plan, c->g, s->l, s->v_l, &x0[CRANE_X_T], &x0[CRANE_RATE(CRANE_X_T)],
+                                   &x0[CRANE_R_X], &x0[CRANE_RATE(CRANE_R_X)]);
             }
             if (tune_replan(base, x0, F, gn, margin, base->spec.retries, NULL, rf, s->t - c->t0, !c->cur, dscale, &nr,
                             &p)) {

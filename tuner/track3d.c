@@ -153,6 +153,10 @@
  * A damping re-plan at the nominal gains (replan_damping_nominal, 0/1; off in code, 1 in plan_3d.ini): a damping re-plan
  *   that replan_end_late refuses at the drives' estimated gains is tried again at their nominal gains
  *   (the true limits), as a wind's is (mix_21, a hoist 8 % weak: every damping re-plan refused so).
+ * A failed re-plan about the wind's equilibrium (replan_wind_eq_min, m/s^2; off in code): under an
+ *   observed steady wind of at least the key, tried again with the force the reference flown was
+ *   planned with and the start shifted by the rest of the observed one's offset (2D's retry), then
+ *   without a force about the whole observed one's (replan3).
  * Not in 3D (rejected): damp_adapt, camera_delay, camera_delay_max,
  *   replan_deficit (track.c).
  * Plan margins: the reference is planned at plan_margin (trolley),
@@ -696,6 +700,7 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
      * double smoothing passes twice as much of: D_r x2 5.51 mm against 2.93) */
     const double *bs_ = damp ? c->bl : c->bf;
     double bx = bs_[0], by = bs_[1], ct = cos(s->theta_v), st = sin(s->theta_v), m = bs->params.m_s;
+    const double bo[2] = {bx, by}; /* (replan_wind_eq_min's retries: the observed) */
     double F[2] = {m * (bx * ct - by * st), m * (bx * st + by * ct)};
     tune_ref *nr = NULL;
     plan *p = NULL;
@@ -722,7 +727,35 @@ static int replan3(ctl3 *c, const fz_sense *s, const tune_ref *ref, double tr, c
         b2.spec.params.D_theta = c->Dth0 * ts;
         base = &b2;
     }
-    if (tune_replan(base, x0, F, gq, gain ? margin : 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p)) {
+    /* replan_wind_eq_min (README issue 17): a failed re-plan under an observed wind of at least the key
+     * tried again about the wind's equilibrium (tune_wind_eq_shift in each swing channel whose drive
+     * the move drives: the trolley along X, the gantry's y_v along Y, as the loop's offsets), first
+     * with the force the reference
+     * flown was planned with (2D's retry), then without a force about the whole observed one's (the
+     * planner's end, r = 0 at rest, the equilibrium): the reference's planned disturbance b_plan that
+     * one's */
+    int rc = tune_replan(base, x0, F, gq, gain ? margin : 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p);
+    const int weq = c->o->replan_wind_eq_min > 0.0 && hypot(bo[0], bo[1]) >= c->o->replan_wind_eq_min;
+    for (int pass = 1; rc && weq && pass <= 2; pass++) {
+        static const int pq[2] = {CRANE_X_T, CRANE_Y_V}, rq[2] = {CRANE_R_X, CRANE_R_Y};
+        const double b0[2] = {pass == 1 ? c->b_plan[0] : 0.0, pass == 1 ? c->b_plan[1] : 0.0};
+        double x1[CRANE_NX];
+        memcpy(x1, x0, sizeof x1);
+        for (int ch = 0; ch < 2; ch++)
+            if (plan_drives(bs, pq[ch]))
+                tune_wind_eq_shift(bo[ch] - b0[ch], c->g, s->l, s->v_l, &x1[pq[ch]], &x1[CRANE_RATE(pq[ch])],
+                                   &x1[rq[ch]], &x1[CRANE_RATE(rq[ch])]);
+        const double F1[2] = {pass == 1 ? m * c->f_plan[0] : 0.0, pass == 1 ? m * c->f_plan[1] : 0.0};
+        rc = tune_replan(base, x1, F1, gq, gain ? margin : 1.0, 0, NULL, ref, tr, 0, dscale, &nr, &p);
+        if (!rc) {
+            memcpy(x0, x1, sizeof x1);
+            F[0] = F1[0];
+            F[1] = F1[1];
+            bx = b0[0];
+            by = b0[1];
+        }
+    }
+    if (rc) {
         c->nreplan_fail++;
         return -1;
     }

@@ -293,6 +293,8 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
         crane_case_get_double(c, "tune", "replan_wind_eq", o->fly.replan_wind_eq, &o->fly.replan_wind_eq) ||
         crane_case_get_double(c, "tune", "replan_wind_eq_late", o->fly.replan_wind_eq_late,
                               &o->fly.replan_wind_eq_late) ||
+        crane_case_get_double(c, "tune", "replan_wind_eq_min", o->fly.replan_wind_eq_min,
+                              &o->fly.replan_wind_eq_min) ||
         crane_case_get_double(c, "tune", "replan_hoist_curve", o->fly.replan_hoist_curve,
                               &o->fly.replan_hoist_curve) ||
         crane_case_get_double(c, "tune", "damp_bank_rate", o->fly.damp_bank_rate, &o->fly.damp_bank_rate) ||
@@ -515,6 +517,10 @@ tune_result tune_opts_from_case(crane_case *c, tune_opts *o)
     if (o->fly.replan_wind_eq_late > 0.0 && !(o->fly.replan_wind_eq == 2.0 && o->fly.replan_damping_late > 0.0))
         return crane_case_fail(c, "tune", "replan_wind_eq_late",
                                "needs replan_wind_eq = 2 and replan_damping_late > 0 (the refusal it retries)"),
+               TUNE_ERR_INPUT;
+    if (!(o->fly.replan_wind_eq_min >= 0.0 && o->fly.replan_wind_eq_min <= 1.0))
+        return crane_case_fail(c, "tune", "replan_wind_eq_min", "must be 0 (off) or in (0, 1] m/s^2, got %g",
+                               o->fly.replan_wind_eq_min),
                TUNE_ERR_INPUT;
     if (!(o->fly.replan_hoist_curve >= 0.0 && o->fly.replan_hoist_curve <= 1.0))
         return crane_case_fail(c, "tune", "replan_hoist_curve", "must be 0 (off) or in (0, 1], got %g",

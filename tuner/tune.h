@@ -379,6 +379,13 @@ typedef struct tune_fly_opts {
                               ends at most the key after the reference flown (else refused as before);
                               0: off, the default (README issue 16, "A damping re-plan under a wind
                               refused late") */
+    double replan_wind_eq_min; /* 3D: > 0 (m/s^2): a failed re-plan of track3d.c replan3 where the observed
+                              steady disturbance |b| is at least the key is tried again about the wind's
+                              equilibrium (track.c's tune_wind_eq_shift in each swing channel whose drive
+                              the move drives), with the force the reference flown was planned with
+                              (replan_wind_eq's retry), then without a force about the whole observed
+                              one's; 0: off, the default (docs/tracking3d.md, "Failed re-plans under
+                              mix_03's wind") */
     double replan_hoist_curve; /* 2D: in (0, 1]: a re-plan of track.c replan that failed (with replan_wind_eq's
                               retry) where the hoist's measured rate toward the end's cable is past its
                               braking curve sqrt(2 a d) (a its limit times the gain the re-plan takes, d

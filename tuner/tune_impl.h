@@ -52,6 +52,11 @@ double tune_hoist_law(const tune_ref *ref, const tune_fly_opts *o, double affl, 
  * (touchdown_lead > 0 and touchdown_lead_late's gate: the reference flown, ref from the flight's
  * t0 on, ending more than that ratio of the first reference's T after first's end; 0: always). */
 void tune_td_lead(const tune_ref *r, double lead, double tr, double *l, double *vl);
+/* replan_wind_eq, both controllers' (track.c): a re-plan's start about the wind's equilibrium: the
+ * drive's position q and rate vq shifted by the rest of the wind's offset e_eq = db l / g (db the
+ * observed disturbance less the one planned with, clamped to the feedback's 0.1 rad) and its rate
+ * db l' / g, the swing r, vr by -e_eq (the loop's errors the same before and after) */
+void tune_wind_eq_shift(double db, double g, double l, double v_l, double *q, double *vq, double *r, double *vr);
 int tune_td_lead_on(const tune_fly_opts *o, double t0, const tune_ref *ref, const tune_ref *first);
 /* replan_arrive, both controllers' (track.c): after a damping re-plan, the hoist's reference over the
  * last TUNE_ARRIVE_WINDOW s of that re-plan's reference r (all of it where shorter) a profile from the
