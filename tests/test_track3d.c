@@ -339,9 +339,10 @@ static int t_replan(int argc, char **argv)
         off.damp_bank_high_ratio = 0.0;
     } else if (arrive) {
         on.replan_arrive = atof(argv[5]);
+        off.replan_arrive = 0.0;
     } else if (weqm) {
         on.replan_wind_eq_min = atof(argv[5]);
-        off.replan_arrive = 0.0;
+        off.replan_wind_eq_min = 0.0;
     } else if (dnom) {
         on.replan_damping_nominal = atof(argv[5]);
         off.replan_damping_nominal = 0.0;
