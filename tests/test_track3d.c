@@ -290,7 +290,8 @@ static int t_replan(int argc, char **argv)
         start = !strcmp(argv[1], "damp_bank_start"), dnom = !strcmp(argv[1], "replan_damping_nominal"),
         high = !strcmp(argv[1], "damp_bank_high_ratio"), arrive = !strcmp(argv[1], "replan_arrive"),
         wkeys = !strcmp(argv[1], "damp_bank_wind_keys"), dmg = !strcmp(argv[1], "replan_damping_margin_gantry"),
-        cratio = !strcmp(argv[1], "cable_bank_ratio");
+        cratio = !strcmp(argv[1], "cable_bank_ratio"),
+        weqm = !strcmp(argv[1], "replan_wind_eq_min");
     double T_ratio = 1.05;
     plan_spec base;
     tune_fly_opts off, on;
@@ -346,6 +347,9 @@ static int t_replan(int argc, char **argv)
     } else if (arrive) {
         on.replan_arrive = atof(argv[5]);
         off.replan_arrive = 0.0;
+    } else if (weqm) {
+        on.replan_wind_eq_min = atof(argv[5]);
+        off.replan_wind_eq_min = 0.0;
     } else if (dnom) {
         on.replan_damping_nominal = atof(argv[5]);
         off.replan_damping_nominal = 0.0;
@@ -469,6 +473,7 @@ static int t_replan(int argc, char **argv)
                       : arrive ? "replan_arrive"
                       : dmg    ? "replan_damping_margin_gantry"
                       : cratio ? "cable_bank_ratio"
+                      : weqm   ? "replan_wind_eq_min"
                               : "replan_wind";
     if (late || tdl) {
         CHECK(off_missed > 0, "without %s every flight lands by 1.05 T_opt: the test shows nothing", key);
@@ -910,7 +915,8 @@ int main(int argc, char **argv)
         !strcmp(argv[1], "damp_bank_low_ratio") || !strcmp(argv[1], "damp_bank_start") ||
         !strcmp(argv[1], "replan_damping_nominal") || !strcmp(argv[1], "damp_bank_high_ratio") ||
         !strcmp(argv[1], "replan_arrive") || !strcmp(argv[1], "damp_bank_wind_keys") ||
-        !strcmp(argv[1], "replan_damping_margin_gantry") || !strcmp(argv[1], "cable_bank_ratio"))
+        !strcmp(argv[1], "replan_damping_margin_gantry") || !strcmp(argv[1], "cable_bank_ratio") ||
+        !strcmp(argv[1], "replan_wind_eq_min"))
         return t_replan(argc, argv);
     if (!strcmp(argv[1], "replan_damping2d") || !strcmp(argv[1], "replan_wind2d") ||
         !strcmp(argv[1], "replan_wind2d_same"))
