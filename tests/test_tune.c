@@ -2400,7 +2400,7 @@ static int t_damping_hoist(const char *case_path, const char *fll, const char *t
     if (fly_one(&st, &off, 12.0, et, &p06, &r0) && fly_one(&st, &on, 12.0, et, &p06, &r)) {
         printf("T32 train_mix_06 12 m: eps %+.2f / %+.2f mm, re-plans %d / %d\n", 1e3 * r0.eps_m, 1e3 * r.eps_m,
                r0.nreplan, r.nreplan);
-        CHECK(r0.nreplan >= 1 && r.eps_m == r0.eps_m && r.T_land == r0.T_land && r.nreplan == r0.nreplan,
+        CHECK(r0.nreplan >= 1 && same_flight(&r, &r0) && r.nreplan == r0.nreplan,
               "train_mix_06 (no hoist lag) not the same bits: %.6f / %.6f mm", 1e3 * r0.eps_m, 1e3 * r.eps_m);
     }
     nominal_same(&st, &off, &on, et, "replan_damping_hoist");
