@@ -1365,13 +1365,18 @@ static void replan_install(track_ctl *c, const fz_sense *s, tune_ref *nr, int ke
  * 0.10-0.11 m/s, the trolley still placing it (3 / 7 / 12 m -46.58 / -61.41 / -64.35 mm; with the hoist
  * lag removed +5.82 / +4.12 / -19.08 mm at 1.00 T_opt): the re-plan at 0.85 of the limit (cases/ch7.ini)
  * leaves the loop that authority (-11.45 / -16.31 / -21.72 mm at 1.0118 / 1.0128 / 0.9918 T_opt) */
+/* the fraction of the hoist's encoder acceleration's square that the gain watch's least squares fit on its
+ * command leaves unexplained (0 for a drive that is only weak, more for a lag); -1 before the fit has data
+ * (read by replan_hoist_fit / replan_hoist_lag and replan_damping_hoist) */
+static double track_hoist_misfit(const track_ctl *c)
+{
+    const double *S = c->gq.fit[1].S;
+    return S[0] > 0.0 && S[2] > 0.0 ? 1.0 - S[1] * S[1] / (S[0] * S[2]) : -1.0;
+}
 static double track_replan_hoist_gain(const track_ctl *c)
 {
     const double r = c->o->replan_hoist_fit;
-    const double *S = c->gq.fit[1].S;
-    if (!(r > 0.0) || !(c->gn[1] < 1.0) || !(S[0] > 0.0 && S[2] > 0.0))
-        return c->gn[1];
-    if (1.0 - S[1] * S[1] / (S[0] * S[2]) < r)
+    if (!(r > 0.0) || !(c->gn[1] < 1.0) || track_hoist_misfit(c) < r)
         return c->gn[1];
     return c->o->replan_hoist_lag > 0.0 ? c->o->replan_hoist_lag : 1.0;
 }
@@ -1464,11 +1469,7 @@ static int track_hoist_curve(const track_ctl *c, const fz_sense *s, double rr, d
  * short of the target) */
 #define TRACK_HOIST_LAG_FIT 0.002
 #define TRACK_HOIST_LAG_LATE 0.005
-static int track_hoist_lagged(const track_ctl *c)
-{
-    const double *S = c->gq.fit[1].S;
-    return S[0] > 0.0 && S[2] > 0.0 && 1.0 - S[1] * S[1] / (S[0] * S[2]) >= TRACK_HOIST_LAG_FIT;
-}
+static int track_hoist_lagged(const track_ctl *c) { return track_hoist_misfit(c) >= TRACK_HOIST_LAG_FIT; }
 static void track_lag_flush(track_ctl *c);
 /* (cold, as replan_ref and track_first: out of track_step's hot text, where their calls' blocks
  * move too; the flight 3-5 % faster side by side, the same bits) */
